@@ -1,0 +1,18 @@
+//! Monte Carlo integration, usable without any rendering: random numbers, point sets,
+//! estimators with their errors, distributions, warps, quadrature and `integrate`.
+
+pub mod error;
+pub mod rng;
+pub mod stats;
+pub mod estimate;
+pub mod sequence;
+pub mod quadrature;
+pub mod distribution;
+pub mod warp;
+pub mod rejection;
+pub mod chi2;
+pub mod integrate;
+
+pub use error::{McError, McResult};
+pub use estimate::{Estimate, EstimateN};
+pub use rng::Pcg32;
