@@ -11,6 +11,7 @@ pub mod distribution;
 pub mod warp;
 pub mod rejection;
 pub mod chi2;
+pub mod integrand;
 pub mod integrate;
 
 pub use error::{McError, McResult};
