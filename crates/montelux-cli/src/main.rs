@@ -1,1 +1,188 @@
-fn main(){}
+//! `montelux`: the command-line face of the engine. Parses arguments, prints results;
+//! every computation is the engine's.
+
+mod demo;
+mod expression;
+
+use std::time::Instant;
+
+use anyhow::{bail, Context, Result};
+use clap::{Args, Parser, Subcommand};
+
+use montelux::mc::estimate::fmt_sig;
+use montelux::mc::integrate::{integrate, Integral, Options};
+use montelux::mc::quadrature::{quadrature, Rule};
+use montelux::mc::sequence::PointSetKind;
+
+use expression::Expression;
+
+#[derive(Parser)]
+#[command(name = "montelux", version, about = "Monte Carlo integration and light transport, with error bars on every estimate")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Estimate ∫ f over a box by Monte Carlo or randomised QMC, with its standard error.
+    Integrate(IntegrateArgs),
+    /// Apply a deterministic tensor-product quadrature rule, to compare against.
+    Quadrature(QuadratureArgs),
+    /// A tour of the integration toolkit: the lecture's examples, run and checked.
+    Demo,
+}
+
+#[derive(Args)]
+struct DomainArgs {
+    /// The integrand, e.g. '5*x^4' or 'sin(x0)*x1'; variables x, y, z or x0 … x9.
+    expression: String,
+    /// One interval a:b per axis (repeat, or separate by commas); default [0,1] on every axis.
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    domain: Vec<String>,
+    /// Number of dimensions, when the expression does not read them all (default: the
+    /// domain's axes, or the highest variable used).
+    #[arg(long)]
+    dim: Option<usize>,
+}
+
+#[derive(Args)]
+struct IntegrateArgs {
+    #[command(flatten)]
+    domain: DomainArgs,
+    /// Number of samples (the first round when a target error is set).
+    #[arg(long, short, default_value_t = 100_000)]
+    n: u64,
+    /// Point set: independent, stratified, lhs, halton, sobol.
+    #[arg(long, short, default_value = "independent")]
+    method: String,
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Independent randomisations for the error bar of the QMC point sets.
+    #[arg(long, default_value_t = 8)]
+    replicates: u64,
+    /// Stop when the standard error is at most this.
+    #[arg(long)]
+    target_abs_error: Option<f64>,
+    /// Stop when the standard error relative to |estimate| is at most this.
+    #[arg(long)]
+    target_rel_error: Option<f64>,
+    /// The most samples a target-error run may take.
+    #[arg(long, default_value_t = 1 << 30)]
+    max_n: u64,
+    /// Confidence level of the printed interval.
+    #[arg(long, default_value_t = 0.95)]
+    level: f64,
+    /// Threads for evaluating the integrand (default: all cores).
+    #[arg(long)]
+    threads: Option<usize>,
+}
+
+#[derive(Args)]
+struct QuadratureArgs {
+    #[command(flatten)]
+    domain: DomainArgs,
+    /// Nodes per axis.
+    #[arg(long, short, default_value_t = 16)]
+    n: usize,
+    /// midpoint, trapezoid, simpson, gauss-legendre.
+    #[arg(long, short, default_value = "gauss-legendre")]
+    rule: String,
+}
+
+fn parse_interval(s: &str) -> Result<(f64, f64)> {
+    let (a, b) = s.split_once(':').with_context(|| format!("--domain: `{s}` is not an interval a:b"))?;
+    let a: f64 = a.trim().parse().with_context(|| format!("--domain: lower bound `{a}` in `{s}` is not a number"))?;
+    let b: f64 = b.trim().parse().with_context(|| format!("--domain: upper bound `{b}` in `{s}` is not a number"))?;
+    Ok((a, b))
+}
+
+/// The expression and its domain, consistent with each other.
+fn setup(args: &DomainArgs) -> Result<(Expression, Vec<(f64, f64)>)> {
+    let given: Vec<(f64, f64)> = args.domain.iter().filter(|s| !s.is_empty()).map(|s| parse_interval(s)).collect::<Result<_>>()?;
+    let dim_hint = match (args.dim, given.len()) {
+        (Some(d), 0) => Some(d),
+        (Some(d), k) if d == k || k == 1 => Some(d),
+        (Some(d), k) => bail!("--dim {d} disagrees with the {k} intervals of --domain"),
+        (None, 0) => None,
+        (None, k) => Some(k),
+    };
+    if dim_hint == Some(0) {
+        bail!("--dim must be at least 1");
+    }
+    let expr = Expression::parse(&args.expression, dim_hint)?;
+    let domain = match given.len() {
+        0 => vec![(0.0, 1.0); expr.dim()],
+        1 => vec![given[0]; expr.dim()],
+        _ => given,
+    };
+    Ok((expr, domain))
+}
+
+fn print_integral(r: &Integral, level: f64) {
+    let (lo, hi) = r.ci(0, level);
+    println!("estimate   {}", fmt_sig(r.mean(0), 10));
+    println!("std error  {}  (relative {})", fmt_sig(r.std_error(0), 3), fmt_sig(r.estimates[0].relative_error(), 3));
+    println!("{:<10} [{}, {}]", format!("{}% CI", level * 100.0), fmt_sig(lo, 10), fmt_sig(hi, 10));
+    if r.units != r.n {
+        println!("samples    {} ({} randomised replicates of {} points, method {})", r.n, r.units, r.n / r.units, r.method.name());
+    } else {
+        println!("samples    {} (method {})", r.n, r.method.name());
+    }
+    if let Some(c) = r.converged {
+        println!("target     {} after {} evaluations", if c { "met" } else { "NOT met (max_n reached)" }, r.evaluations);
+    }
+    println!("time       {:.3} s  ({:.3} M samples/s)", r.seconds, r.evaluations as f64 / r.seconds.max(1e-12) / 1e6);
+}
+
+fn run_integrate(a: &IntegrateArgs) -> Result<()> {
+    if !(a.level > 0.0 && a.level < 1.0) {
+        bail!("--level must lie in (0, 1), got {}", a.level);
+    }
+    let (mut expr, domain) = setup(&a.domain)?;
+    let method: PointSetKind = a.method.parse()?;
+    let opts = Options {
+        method,
+        n: a.n,
+        seed: a.seed,
+        replicates: a.replicates,
+        target_abs_error: a.target_abs_error,
+        target_rel_error: a.target_rel_error,
+        max_n: a.max_n.max(if a.target_abs_error.is_none() && a.target_rel_error.is_none() { a.n } else { 0 }),
+        ..Options::default()
+    };
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(a.threads.unwrap_or(0)).build()?;
+    let r = pool.install(|| integrate(&mut expr, &domain, None, &opts))?;
+    println!("∫ {} over {}", a.domain.expression, describe_domain(&domain));
+    print_integral(&r, a.level);
+    Ok(())
+}
+
+fn describe_domain(domain: &[(f64, f64)]) -> String {
+    domain.iter().map(|(a, b)| format!("[{a}, {b}]")).collect::<Vec<_>>().join("×")
+}
+
+fn run_quadrature(a: &QuadratureArgs) -> Result<()> {
+    let (mut expr, domain) = setup(&a.domain)?;
+    let rule: Rule = a.rule.parse()?;
+    let t = Instant::now();
+    let r = quadrature(&mut expr, &domain, a.n, rule)?;
+    println!("∫ {} over {}", a.domain.expression, describe_domain(&domain));
+    println!("value      {}", fmt_sig(r.value[0], 15));
+    println!("rule       {} with {} nodes per axis ({} evaluations)", a.rule, r.nodes_per_axis, r.evaluations);
+    println!("time       {:.3} s", t.elapsed().as_secs_f64());
+    Ok(())
+}
+
+fn main() {
+    let cli = Cli::parse();
+    let result = match &cli.command {
+        Command::Integrate(a) => run_integrate(a),
+        Command::Quadrature(a) => run_quadrature(a),
+        Command::Demo => demo::run(),
+    };
+    if let Err(e) = result {
+        eprintln!("error: {e:#}");
+        std::process::exit(2);
+    }
+}

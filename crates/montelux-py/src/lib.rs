@@ -1,0 +1,41 @@
+//! PyO3 bindings of the montelux engine: conversions of arrays and errors only; every
+//! computation lives in the engine. Engine errors become ValueError with the engine's
+//! message (which names the parameter); an exception raised by a user callback is
+//! re-raised unchanged.
+
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+
+use montelux::mc::McError;
+
+mod arrays;
+mod distributions;
+mod estimate;
+mod integrate;
+mod rejection;
+mod warp;
+
+/// An engine error as a Python exception. A callback's own exception, stashed by the
+/// adaptor that called it, takes precedence.
+pub(crate) fn to_py_err(e: McError, stashed: Option<PyErr>) -> PyErr {
+    match stashed {
+        Some(err) => err,
+        None => PyValueError::new_err(e.to_string()),
+    }
+}
+
+pub(crate) fn value_error(msg: impl Into<String>) -> PyErr {
+    PyValueError::new_err(msg.into())
+}
+
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    estimate::register(m)?;
+    integrate::register(m)?;
+    distributions::register(m)?;
+    rejection::register(m)?;
+    let w = PyModule::new(m.py(), "warp")?;
+    warp::register(&w)?;
+    m.add_submodule(&w)?;
+    Ok(())
+}

@@ -47,15 +47,16 @@ impl Estimate {
         self.m2 += delta * (x - self.mean);
     }
 
-    /// Add many samples. Pairwise: the slice is summarised in two passes, then merged,
-    /// which is more accurate and faster than one Welford step per sample.
+    /// Add many samples: the slice is summarised in two passes of pairwise summation
+    /// (rounding error O(ε log N) rather than O(ε N)), then merged — more accurate and
+    /// faster than one Welford step per sample.
     pub fn add_all(&mut self, xs: &[f64]) {
         if xs.is_empty() {
             return;
         }
         let n = xs.len() as f64;
-        let mean = xs.iter().sum::<f64>() / n;
-        let m2 = xs.iter().map(|&x| (x - mean) * (x - mean)).sum::<f64>();
+        let mean = pairwise_sum(xs, |x| x) / n;
+        let m2 = pairwise_sum(xs, |x| (x - mean) * (x - mean));
         self.merge(&Estimate { n: xs.len() as u64, mean, m2 });
     }
 
@@ -138,6 +139,16 @@ impl fmt::Display for Estimate {
             fmt_sig(hi, 5),
             self.n
         )
+    }
+}
+
+/// Σ g(xᵢ) by pairwise (cascade) summation.
+fn pairwise_sum(xs: &[f64], g: impl Fn(f64) -> f64 + Copy) -> f64 {
+    if xs.len() <= 256 {
+        xs.iter().map(|&x| g(x)).sum()
+    } else {
+        let (a, b) = xs.split_at(xs.len() / 2);
+        pairwise_sum(a, g) + pairwise_sum(b, g)
     }
 }
 

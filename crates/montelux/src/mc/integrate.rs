@@ -1,1 +1,407 @@
-//! placeholder being written
+//! `integrate`: the secondary estimator over a box B = [a₁,b₁]×…×[a_d,b_d],
+//!   ⟨I⟩_N = (1/N) Σ f(x_i) / p(x_i),   Var⟨I⟩_N = σ²_prim / N,
+//! with p = 1/|B| for points spread over the box, or a user density (importance sampling).
+//! Plain Monte Carlo reports s/√N over the N primary estimates. Randomised QMC point sets
+//! (stratified, Latin hypercube, Halton, Sobol) are not independent point by point, so their
+//! error comes from R independent randomisations: ⟨I⟩ = mean of the R replicate means, with
+//! standard error s_R/√R and a Student-t interval on R − 1 degrees of freedom.
+//! A target error (absolute or relative) doubles the sample count until the reported
+//! standard error meets it, or the maximum count is reached.
+
+use std::time::Instant;
+
+use super::error::{McError, McResult};
+use super::estimate::Estimate;
+use super::integrand::{check_domain, check_finite, Integrand};
+use super::sequence::{PointSet, PointSetKind};
+
+/// A sampling density for importance sampling: maps uniform points of [0,1)^d to points x
+/// with density p(x) (with respect to volume on the domain), in batches.
+pub trait Density {
+    fn dim(&self) -> usize;
+    /// For each row u of `u`, write the sample x into `x` and p(x) into `pdf`.
+    fn sample_batch(&mut self, u: &[f64], x: &mut [f64], pdf: &mut [f64]) -> McResult<()>;
+    /// p(x) for each row of `x`.
+    fn pdf_batch(&mut self, x: &[f64], pdf: &mut [f64]) -> McResult<()>;
+}
+
+/// How to integrate: the point set, the sample budget, the stop rule.
+#[derive(Clone, Debug)]
+pub struct Options {
+    pub method: PointSetKind,
+    /// Number of integrand evaluations (the first round, when a target error is set).
+    pub n: u64,
+    pub seed: u64,
+    /// Independent randomisations for the randomised-QMC point sets (ignored for
+    /// independent sampling, whose points are themselves independent).
+    pub replicates: u64,
+    pub target_abs_error: Option<f64>,
+    pub target_rel_error: Option<f64>,
+    /// The most evaluations a target-error run may take.
+    pub max_n: u64,
+    /// Points per call of the integrand.
+    pub batch: usize,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            method: PointSetKind::Independent,
+            n: 100_000,
+            seed: 0,
+            replicates: 8,
+            target_abs_error: None,
+            target_rel_error: None,
+            max_n: 1 << 30,
+            batch: 1 << 16,
+        }
+    }
+}
+
+/// The result of an integration: one estimate per output component.
+#[derive(Clone, Debug)]
+pub struct Integral {
+    /// Estimates over the independent units: points (independent sampling) or replicate
+    /// means (randomised QMC). Their mean is the integral, their std error its error.
+    pub estimates: Vec<Estimate>,
+    /// Integrand evaluations that make up the estimate.
+    pub n: u64,
+    /// Integrand evaluations in all (including earlier rounds of a target-error run).
+    pub evaluations: u64,
+    /// Independent units behind the error bar: n for independent sampling, R for RQMC.
+    pub units: u64,
+    pub method: PointSetKind,
+    /// Whether the target error was met (None: no target was set).
+    pub converged: Option<bool>,
+    pub seconds: f64,
+}
+
+impl Integral {
+    pub fn outputs(&self) -> usize {
+        self.estimates.len()
+    }
+    pub fn mean(&self, k: usize) -> f64 {
+        self.estimates[k].mean()
+    }
+    pub fn std_error(&self, k: usize) -> f64 {
+        self.estimates[k].std_error()
+    }
+    /// Student-t interval on (units − 1) degrees of freedom.
+    pub fn ci(&self, k: usize, level: f64) -> (f64, f64) {
+        self.estimates[k].ci_student(level)
+    }
+    /// Worst standard error over the components, absolute and relative to |mean|.
+    fn worst_errors(&self) -> (f64, f64) {
+        self.estimates.iter().fold((0.0f64, 0.0f64), |(a, r), e| {
+            (a.max(e.std_error()), r.max(e.relative_error()))
+        })
+    }
+}
+
+/// Where samples come from and how they are weighted: f(x)·|B| for x uniform in the box,
+/// f(x)/p(x) under a density.
+enum Mapping<'a> {
+    Box { lower: Vec<f64>, extent: Vec<f64>, volume: f64 },
+    Density(&'a mut dyn Density),
+}
+
+/// Evaluates primary estimates f(x)/p(x) for batches of unit-cube points.
+struct Sampler<'f, 'd> {
+    f: &'f mut dyn Integrand,
+    mapping: Mapping<'d>,
+    dim: usize,
+    outputs: usize,
+    x: Vec<f64>,
+    pdf: Vec<f64>,
+    values: Vec<f64>,
+    evaluations: u64,
+}
+
+impl<'f, 'd> Sampler<'f, 'd> {
+    fn new(f: &'f mut dyn Integrand, domain: &[(f64, f64)], density: Option<&'d mut dyn Density>) -> McResult<Self> {
+        check_domain(domain)?;
+        let dim = domain.len();
+        if f.dim() != dim {
+            return Err(McError::param("domain", format!("has {dim} axes but the integrand takes {} variables", f.dim())));
+        }
+        let outputs = f.outputs();
+        if outputs == 0 {
+            return Err(McError::param("f", "returns no values"));
+        }
+        let mapping = match density {
+            Some(d) => {
+                if d.dim() != dim {
+                    return Err(McError::param("density", format!("is {}-dimensional but the domain has {dim} axes", d.dim())));
+                }
+                Mapping::Density(d)
+            }
+            None => {
+                let lower: Vec<f64> = domain.iter().map(|r| r.0).collect();
+                let extent: Vec<f64> = domain.iter().map(|r| r.1 - r.0).collect();
+                let volume = extent.iter().product();
+                Mapping::Box { lower, extent, volume }
+            }
+        };
+        Ok(Sampler { f, mapping, dim, outputs, x: Vec::new(), pdf: Vec::new(), values: Vec::new(), evaluations: 0 })
+    }
+
+    /// Primary estimates at the unit-cube points `u` (row-major), into `self.values`.
+    fn eval_unit(&mut self, u: &[f64]) -> McResult<&[f64]> {
+        let count = u.len() / self.dim;
+        self.x.resize(u.len(), 0.0);
+        self.pdf.resize(count, 0.0);
+        match &mut self.mapping {
+            Mapping::Box { lower, extent, volume } => {
+                for (xi, ui) in self.x.chunks_exact_mut(self.dim).zip(u.chunks_exact(self.dim)) {
+                    for j in 0..xi.len() {
+                        xi[j] = lower[j] + extent[j] * ui[j];
+                    }
+                }
+                self.pdf.fill(1.0 / *volume);
+            }
+            Mapping::Density(d) => {
+                d.sample_batch(u, &mut self.x, &mut self.pdf)?;
+            }
+        }
+        self.weigh()
+    }
+
+    /// Primary estimates at given points x of the domain.
+    fn eval_points(&mut self, x: &[f64]) -> McResult<&[f64]> {
+        let count = x.len() / self.dim;
+        self.x.clear();
+        self.x.extend_from_slice(x);
+        self.pdf.resize(count, 0.0);
+        match &mut self.mapping {
+            Mapping::Box { volume, .. } => self.pdf.fill(1.0 / *volume),
+            Mapping::Density(d) => d.pdf_batch(x, &mut self.pdf)?,
+        }
+        self.weigh()
+    }
+
+    /// values = f(x) / p(x), checked.
+    fn weigh(&mut self) -> McResult<&[f64]> {
+        let count = self.pdf.len();
+        if let Some(i) = self.pdf.iter().position(|p| !(p.is_finite() && *p > 0.0)) {
+            return Err(McError::param(
+                "density",
+                format!("pdf is {} at the sampled point {:?}; a density must be positive and finite where it samples", self.pdf[i], &self.x[i * self.dim..(i + 1) * self.dim]),
+            ));
+        }
+        self.values.resize(count * self.outputs, 0.0);
+        self.f.eval_batch(&self.x, &mut self.values)?;
+        check_finite("the integrand", &self.x, self.dim, &self.values, self.outputs)?;
+        for (v, p) in self.values.chunks_exact_mut(self.outputs).zip(&self.pdf) {
+            v.iter_mut().for_each(|vk| *vk /= p);
+        }
+        self.evaluations += count as u64;
+        Ok(&self.values)
+    }
+}
+
+/// Accumulate per-component estimates of a row-major block of values with `k` columns.
+fn accumulate(estimates: &mut [Estimate], values: &[f64], k: usize, scratch: &mut Vec<f64>) {
+    for (c, e) in estimates.iter_mut().enumerate() {
+        scratch.clear();
+        scratch.extend(values.iter().skip(c).step_by(k));
+        e.add_all(scratch);
+    }
+}
+
+fn validate(opts: &Options) -> McResult<()> {
+    if opts.n == 0 {
+        return Err(McError::param("n", "must be at least 1"));
+    }
+    if opts.batch == 0 {
+        return Err(McError::param("batch", "must be at least 1"));
+    }
+    for (name, t) in [("target_abs_error", opts.target_abs_error), ("target_rel_error", opts.target_rel_error)] {
+        if let Some(t) = t {
+            if !(t > 0.0 && t.is_finite()) {
+                return Err(McError::param(name, format!("must be positive and finite, got {t}")));
+            }
+        }
+    }
+    if opts.method.is_randomised_qmc() && opts.replicates < 2 {
+        return Err(McError::param("replicates", "must be at least 2: randomised QMC takes its error bar from the spread of independent replicates"));
+    }
+    if opts.method.is_randomised_qmc() && opts.n < opts.replicates {
+        return Err(McError::param("n", format!("{} is fewer than one point per replicate ({} replicates)", opts.n, opts.replicates)));
+    }
+    if opts.max_n < opts.n {
+        return Err(McError::param("max_n", format!("{} is below n = {}", opts.max_n, opts.n)));
+    }
+    Ok(())
+}
+
+fn target_met(result: &Integral, opts: &Options) -> bool {
+    let (abs, rel) = result.worst_errors();
+    opts.target_abs_error.map_or(true, |t| abs <= t) && opts.target_rel_error.map_or(true, |t| rel <= t)
+}
+
+/// Integrate `f` over `domain` with the given options; `density`, if given, is the
+/// importance-sampling density that points are drawn from.
+pub fn integrate(f: &mut dyn Integrand, domain: &[(f64, f64)], density: Option<&mut dyn Density>, opts: &Options) -> McResult<Integral> {
+    validate(opts)?;
+    let start = Instant::now();
+    let mut sampler = Sampler::new(f, domain, density)?;
+    let has_target = opts.target_abs_error.is_some() || opts.target_rel_error.is_some();
+    let mut result = if opts.method.is_randomised_qmc() {
+        integrate_rqmc(&mut sampler, opts, has_target)?
+    } else {
+        integrate_independent(&mut sampler, opts, has_target)?
+    };
+    result.seconds = start.elapsed().as_secs_f64();
+    Ok(result)
+}
+
+/// Independent points: every primary estimate is a unit; a target error keeps drawing.
+fn integrate_independent(s: &mut Sampler<'_, '_>, opts: &Options, has_target: bool) -> McResult<Integral> {
+    let dim = s.dim;
+    let points = PointSet::new(PointSetKind::Independent, dim, opts.max_n, opts.seed)?;
+    let mut estimates = vec![Estimate::new(); s.outputs];
+    let (mut u, mut scratch) = (Vec::new(), Vec::new());
+    let mut done = 0u64;
+    let mut goal = opts.n;
+    let mut result;
+    loop {
+        while done < goal {
+            let count = (goal - done).min(opts.batch as u64) as usize;
+            u.resize(count * dim, 0.0);
+            points.fill(0, done, &mut u);
+            let k = s.outputs;
+            let values = s.eval_unit(&u)?;
+            accumulate(&mut estimates, values, k, &mut scratch);
+            done += count as u64;
+        }
+        result = Integral {
+            estimates: estimates.clone(),
+            n: done,
+            evaluations: s.evaluations,
+            units: done,
+            method: PointSetKind::Independent,
+            converged: None,
+            seconds: 0.0,
+        };
+        if !has_target {
+            break;
+        }
+        let met = target_met(&result, opts);
+        if met || done >= opts.max_n {
+            result.converged = Some(met);
+            break;
+        }
+        // Aim for the count the current variance says is needed (with 10% margin),
+        // at least doubling the batch we have and never past the maximum.
+        goal = next_goal(&result, opts, done).min(opts.max_n);
+    }
+    Ok(result)
+}
+
+/// The count at which the error target would be met if the variance stays as estimated.
+fn next_goal(result: &Integral, opts: &Options, done: u64) -> u64 {
+    let (abs, rel) = result.worst_errors();
+    let mut ratio: f64 = 2.0;
+    if let Some(t) = opts.target_abs_error {
+        ratio = ratio.max((abs / t).powi(2) * 1.1);
+    }
+    if let Some(t) = opts.target_rel_error {
+        ratio = ratio.max((rel / t).powi(2) * 1.1);
+    }
+    let ratio = if ratio.is_finite() { ratio.min(64.0) } else { 2.0 };
+    ((done as f64) * ratio).ceil() as u64
+}
+
+/// Randomised QMC: R replicates, each a mean over its points; the error from their spread.
+fn integrate_rqmc(s: &mut Sampler<'_, '_>, opts: &Options, has_target: bool) -> McResult<Integral> {
+    let dim = s.dim;
+    let r = opts.replicates;
+    let extensible = opts.method.is_extensible();
+    let mut per_replicate = opts.n / r;
+    let mut u = Vec::new();
+    let mut scratch = Vec::new();
+    // Running per-replicate, per-component means of the primary estimates.
+    let mut sums: Vec<Vec<Estimate>> = vec![vec![Estimate::new(); s.outputs]; r as usize];
+    let mut done_per_replicate = 0u64;
+    let mut round = 0u64;
+    loop {
+        // Fixed-size designs start afresh each round (a design is not extensible): a new
+        // seed per round keeps rounds independent.
+        let seed = if extensible { opts.seed } else { super::rng::hash_words(&[opts.seed, round]) };
+        let points = PointSet::new(opts.method, dim, if extensible { opts.max_n.max(per_replicate) } else { per_replicate }, seed)?;
+        let target_len = points.design_len().unwrap_or(per_replicate);
+        if !extensible {
+            sums.iter_mut().for_each(|v| v.iter_mut().for_each(|e| *e = Estimate::new()));
+            done_per_replicate = 0;
+        }
+        for (rep, rep_sums) in sums.iter_mut().enumerate() {
+            let mut at = done_per_replicate;
+            while at < target_len {
+                let count = (target_len - at).min(opts.batch as u64) as usize;
+                u.resize(count * dim, 0.0);
+                points.fill(rep as u64, at, &mut u);
+                let k = s.outputs;
+                let values = s.eval_unit(&u)?;
+                accumulate(rep_sums, values, k, &mut scratch);
+                at += count as u64;
+            }
+        }
+        done_per_replicate = target_len;
+        let estimates: Vec<Estimate> = (0..s.outputs)
+            .map(|c| {
+                let mut e = Estimate::new();
+                sums.iter().for_each(|rep| e.add(rep[c].mean()));
+                e
+            })
+            .collect();
+        let mut result = Integral {
+            estimates,
+            n: done_per_replicate * r,
+            evaluations: s.evaluations,
+            units: r,
+            method: opts.method,
+            converged: None,
+            seconds: 0.0,
+        };
+        if !has_target {
+            return Ok(result);
+        }
+        let met = target_met(&result, opts);
+        let next = (per_replicate * 2).min(opts.max_n / r);
+        if met || next <= per_replicate || s.evaluations + next * r > opts.max_n.saturating_mul(2) {
+            result.converged = Some(met);
+            return Ok(result);
+        }
+        per_replicate = next;
+        round += 1;
+    }
+}
+
+/// The secondary estimator on given points x_i of the domain (the lecture's worked example):
+/// (1/N) Σ f(x_i)/p(x_i) with p the density's pdf, or 1/|B| without one.
+pub fn integrate_points(f: &mut dyn Integrand, domain: &[(f64, f64)], density: Option<&mut dyn Density>, points: &[f64]) -> McResult<Integral> {
+    let start = Instant::now();
+    let mut s = Sampler::new(f, domain, density)?;
+    let dim = s.dim;
+    if points.is_empty() || points.len() % dim != 0 {
+        return Err(McError::param("points", format!("need a non-empty array of shape (n, {dim}), got {} values", points.len())));
+    }
+    if let Some(i) = points.iter().position(|v| !v.is_finite()) {
+        return Err(McError::param("points", format!("value {} at index {i} is not finite", points[i])));
+    }
+    let mut estimates = vec![Estimate::new(); s.outputs];
+    let mut scratch = Vec::new();
+    let k = s.outputs;
+    let values = s.eval_points(points)?;
+    accumulate(&mut estimates, values, k, &mut scratch);
+    let n = (points.len() / dim) as u64;
+    Ok(Integral {
+        estimates,
+        n,
+        evaluations: n,
+        units: n,
+        method: PointSetKind::Independent,
+        converged: None,
+        seconds: start.elapsed().as_secs_f64(),
+    })
+}

@@ -13,6 +13,7 @@ pub mod rejection;
 pub mod chi2;
 pub mod integrand;
 pub mod integrate;
+pub mod densities;
 
 pub use error::{McError, McResult};
 pub use estimate::{Estimate, EstimateN};

@@ -1,0 +1,436 @@
+//! `montelux.integrate`, `montelux.quadrature` and `montelux.points`: Python integrands are
+//! vectorised (called with an (n, d) array, returning (n,) or (n, k)) and called in batches.
+
+use numpy::{PyArray1, PyArrayMethods};
+use pyo3::prelude::*;
+
+use montelux::mc::error::{McError, McResult};
+use montelux::mc::estimate::fmt_sig;
+use montelux::mc::integrand::{check_domain, Integrand};
+use montelux::mc::integrate::{integrate as mc_integrate, integrate_points, Density, Integral, Options};
+use montelux::mc::quadrature::{quadrature as mc_quadrature, Rule};
+use montelux::mc::sequence::{PointSet, PointSetKind};
+
+use crate::arrays::{rows, to_array};
+use crate::distributions::native_density;
+use crate::{to_py_err, value_error};
+
+/// A Python callable as an engine integrand. The first exception it raises is kept so the
+/// caller sees it unchanged.
+pub struct PyIntegrand<'py> {
+    py: Python<'py>,
+    f: Bound<'py, PyAny>,
+    dim: usize,
+    outputs: usize,
+    pub error: Option<PyErr>,
+    name: &'static str,
+}
+
+impl<'py> PyIntegrand<'py> {
+    /// Wrap `f`; its output width is learned by one call at `probe` (a point of the domain).
+    pub fn new(py: Python<'py>, f: Bound<'py, PyAny>, dim: usize, probe: &[f64], name: &'static str) -> PyResult<Self> {
+        if !f.is_callable() {
+            return Err(value_error(format!("`{name}` must be callable")));
+        }
+        let mut me = PyIntegrand { py, f, dim, outputs: 1, error: None, name };
+        let out = me.call(probe)?;
+        me.outputs = out.1;
+        Ok(me)
+    }
+
+    /// Call f on count × dim points; returns (values, outputs per point).
+    fn call(&self, points: &[f64]) -> PyResult<(Vec<f64>, usize)> {
+        let count = points.len() / self.dim;
+        let x = PyArray1::from_slice(self.py, points).reshape([count, self.dim])?;
+        let y = self.f.call1((x,))?;
+        let np = self.py.import("numpy")?;
+        let y = np.call_method1("asarray", (y, "float64")).map_err(|e| {
+            value_error(format!("`{}` must return a numeric array: {e}", self.name))
+        })?;
+        let shape: Vec<usize> = y.getattr("shape")?.extract()?;
+        let k = match shape.as_slice() {
+            [n] if *n == count => 1,
+            [n, k] if *n == count && *k > 0 => *k,
+            [] if count == 1 => 1,
+            _ => {
+                return Err(value_error(format!(
+                    "`{}` was called with an array of shape ({count}, {}) and must return shape ({count},) or ({count}, k), got {shape:?}",
+                    self.name, self.dim
+                )))
+            }
+        };
+        let (v, _) = rows(self.py, &y.call_method1("reshape", (-1,))?, 1, self.name)?;
+        Ok((v, k))
+    }
+}
+
+impl Integrand for PyIntegrand<'_> {
+    fn dim(&self) -> usize {
+        self.dim
+    }
+    fn outputs(&self) -> usize {
+        self.outputs
+    }
+    fn eval_batch(&mut self, points: &[f64], out: &mut [f64]) -> McResult<()> {
+        match self.call(points) {
+            Ok((v, k)) if k == self.outputs => {
+                out.copy_from_slice(&v);
+                Ok(())
+            }
+            Ok((_, k)) => {
+                let e = value_error(format!("`{}` returned {k} values per point, earlier {}", self.name, self.outputs));
+                let msg = e.to_string();
+                self.error = Some(e);
+                Err(McError::Callback(msg))
+            }
+            Err(e) => {
+                let msg = e.to_string();
+                self.error = Some(e);
+                Err(McError::Callback(msg))
+            }
+        }
+    }
+}
+
+/// A Python object with vectorised `sample(u) -> x` and `pdf(x) -> p` as a density.
+struct PyDensity<'py> {
+    py: Python<'py>,
+    obj: Bound<'py, PyAny>,
+    dim: usize,
+    error: Option<PyErr>,
+}
+
+impl PyDensity<'_> {
+    fn call(&self, method: &str, arg: &[f64], cols: usize, out_cols: usize) -> PyResult<Vec<f64>> {
+        let count = arg.len() / cols;
+        let a = PyArray1::from_slice(self.py, arg).reshape([count, cols])?;
+        let a: Bound<'_, PyAny> = if cols == 1 { a.call_method1("reshape", (-1,))? } else { a.into_any() };
+        let y = self.obj.call_method1(method, (a,))?;
+        let (v, n) = rows(self.py, &y, out_cols, &format!("density.{method}(...)"))?;
+        if n != count {
+            return Err(value_error(format!("density.{method} returned {n} rows for {count} inputs")));
+        }
+        Ok(v)
+    }
+    fn stash<T>(&mut self, r: PyResult<T>) -> McResult<T> {
+        r.map_err(|e| {
+            let msg = e.to_string();
+            self.error = Some(e);
+            McError::Callback(msg)
+        })
+    }
+}
+
+impl Density for PyDensity<'_> {
+    fn dim(&self) -> usize {
+        self.dim
+    }
+    fn sample_batch(&mut self, u: &[f64], x: &mut [f64], pdf: &mut [f64]) -> McResult<()> {
+        let xs = self.call("sample", u, self.dim, self.dim);
+        let xs = self.stash(xs)?;
+        x.copy_from_slice(&xs);
+        self.pdf_batch(&xs, pdf)
+    }
+    fn pdf_batch(&mut self, x: &[f64], pdf: &mut [f64]) -> McResult<()> {
+        let p = self.call("pdf", x, self.dim, 1);
+        let p = self.stash(p)?;
+        pdf.copy_from_slice(&p);
+        Ok(())
+    }
+}
+
+/// `domain` as a list of (a, b) pairs, validated.
+pub fn parse_domain(domain: &Bound<'_, PyAny>) -> PyResult<Vec<(f64, f64)>> {
+    let d: Vec<(f64, f64)> = domain
+        .extract()
+        .map_err(|_| value_error("`domain` must be a sequence of (a, b) pairs, e.g. [(0, 1), (0, 1)]"))?;
+    check_domain(&d).map_err(|e| to_py_err(e, None))?;
+    Ok(d)
+}
+
+fn midpoint(domain: &[(f64, f64)]) -> Vec<f64> {
+    domain.iter().map(|(a, b)| 0.5 * (a + b)).collect()
+}
+
+/// The result of `integrate`: the integral's estimate and its error.
+#[pyclass(name = "Integral", module = "montelux")]
+pub struct PyIntegral {
+    inner: Integral,
+}
+
+impl PyIntegral {
+    fn per_component<'py>(&self, py: Python<'py>, f: impl Fn(usize) -> f64) -> PyResult<Bound<'py, PyAny>> {
+        let v: Vec<f64> = (0..self.inner.outputs()).map(f).collect();
+        if v.len() == 1 {
+            Ok(v[0].into_pyobject(py)?.into_any())
+        } else {
+            Ok(PyArray1::from_vec(py, v).into_any())
+        }
+    }
+}
+
+#[pymethods]
+impl PyIntegral {
+    /// The estimate of the integral (a float, or an array for vector-valued integrands).
+    #[getter]
+    fn mean<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.per_component(py, |k| self.inner.mean(k))
+    }
+    /// Its standard error.
+    #[getter]
+    fn stderr<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.per_component(py, |k| self.inner.std_error(k))
+    }
+    /// Variance per sample, n·stderr²: the sample variance of f/p for independent sampling,
+    /// so strategies compare at equal n.
+    #[getter]
+    fn variance<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.per_component(py, |k| self.inner.n as f64 * self.inner.std_error(k).powi(2))
+    }
+    #[getter]
+    fn relative_error<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.per_component(py, |k| self.inner.estimates[k].relative_error())
+    }
+    /// Integrand evaluations behind the estimate.
+    #[getter]
+    fn n(&self) -> u64 {
+        self.inner.n
+    }
+    /// Integrand evaluations in all (a target-error run may discard earlier rounds).
+    #[getter]
+    fn evaluations(&self) -> u64 {
+        self.inner.evaluations
+    }
+    /// Independent units behind the error bar (n, or the number of RQMC replicates).
+    #[getter]
+    fn units(&self) -> u64 {
+        self.inner.units
+    }
+    #[getter]
+    fn method(&self) -> &'static str {
+        self.inner.method.name()
+    }
+    /// Whether the target error was met; None when no target was set.
+    #[getter]
+    fn converged(&self) -> Option<bool> {
+        self.inner.converged
+    }
+    #[getter]
+    fn seconds(&self) -> f64 {
+        self.inner.seconds
+    }
+    /// Student-t confidence interval (lo, hi) at `level` (arrays for vector integrands).
+    #[pyo3(signature = (level=0.95))]
+    fn ci<'py>(&self, py: Python<'py>, level: f64) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+        if !(level > 0.0 && level < 1.0) {
+            return Err(value_error(format!("`level` must lie in (0, 1), got {level}")));
+        }
+        Ok((
+            self.per_component(py, |k| self.inner.ci(k, level).0)?,
+            self.per_component(py, |k| self.inner.ci(k, level).1)?,
+        ))
+    }
+    /// The per-component estimates (over units) as montelux.Estimate objects.
+    fn estimates(&self) -> Vec<crate::estimate::PyEstimate> {
+        self.inner.estimates.iter().map(|e| crate::estimate::PyEstimate { inner: *e }).collect()
+    }
+    fn __str__(&self) -> String {
+        let parts: Vec<String> = (0..self.inner.outputs())
+            .map(|k| {
+                let (lo, hi) = self.inner.ci(k, 0.95);
+                format!(
+                    "{} ± {} (95% CI [{}, {}]",
+                    fmt_sig(self.inner.mean(k), 5),
+                    fmt_sig(self.inner.std_error(k), 2),
+                    fmt_sig(lo, 5),
+                    fmt_sig(hi, 5)
+                )
+            })
+            .collect();
+        let tail = if self.inner.units != self.inner.n {
+            format!(", n={}, {} replicates)", self.inner.n, self.inner.units)
+        } else {
+            format!(", n={})", self.inner.n)
+        };
+        if parts.len() == 1 {
+            format!("{}{tail}", parts[0])
+        } else {
+            format!("[{}]{tail}", parts.iter().map(|p| format!("{p})")).collect::<Vec<_>>().join(", "))
+        }
+    }
+    fn __repr__(&self) -> String {
+        format!("Integral({}, method={})", self.__str__(), self.inner.method.name())
+    }
+}
+
+/// integrate(f, domain, n=100000, method="independent", seed=0, ...) -> Integral
+#[pyfunction]
+#[pyo3(signature = (f, domain, n=100_000, method="independent", seed=0, replicates=8, target_abs_error=None, target_rel_error=None, max_n=None, density=None, points=None, batch=65_536))]
+#[allow(clippy::too_many_arguments)]
+fn integrate<'py>(
+    py: Python<'py>,
+    f: Bound<'py, PyAny>,
+    domain: &Bound<'py, PyAny>,
+    n: i64,
+    method: &str,
+    seed: u64,
+    replicates: i64,
+    target_abs_error: Option<f64>,
+    target_rel_error: Option<f64>,
+    max_n: Option<i64>,
+    density: Option<Bound<'py, PyAny>>,
+    points: Option<Bound<'py, PyAny>>,
+    batch: i64,
+) -> PyResult<PyIntegral> {
+    let domain = parse_domain(domain)?;
+    let dim = domain.len();
+    let kind: PointSetKind = method.parse().map_err(|e| to_py_err(e, None))?;
+    if n < 1 {
+        return Err(value_error(format!("`n` must be at least 1, got {n}")));
+    }
+    if replicates < 1 {
+        return Err(value_error(format!("`replicates` must be at least 1, got {replicates}")));
+    }
+    if batch < 1 {
+        return Err(value_error(format!("`batch` must be at least 1, got {batch}")));
+    }
+    let max_n = match max_n {
+        Some(m) if m < 1 => return Err(value_error(format!("`max_n` must be at least 1, got {m}"))),
+        Some(m) => m as u64,
+        None if target_abs_error.is_some() || target_rel_error.is_some() => (1u64 << 30).max(n as u64),
+        None => n as u64,
+    };
+    let given = match &points {
+        Some(p) => Some(rows(py, p, dim, "points")?),
+        None => None,
+    };
+    let probe = match &given {
+        Some((v, _)) if !v.is_empty() => v[..dim].to_vec(),
+        _ => midpoint(&domain),
+    };
+    let mut integrand = PyIntegrand::new(py, f, dim, &probe, "f")?;
+    let opts = Options {
+        method: kind,
+        n: n as u64,
+        seed,
+        replicates: replicates as u64,
+        target_abs_error,
+        target_rel_error,
+        max_n,
+        batch: batch as usize,
+    };
+    let mut native = match &density {
+        Some(d) => native_density(d)?,
+        None => None,
+    };
+    let mut py_density = match (&density, &native) {
+        (Some(d), None) => {
+            for m in ["sample", "pdf"] {
+                if !d.hasattr(m)? {
+                    return Err(value_error(format!("`density` must be a montelux distribution or have vectorised `sample(u)` and `pdf(x)` methods; it has no `{m}`")));
+                }
+            }
+            Some(PyDensity { py, obj: d.clone(), dim, error: None })
+        }
+        _ => None,
+    };
+    let density_ref: Option<&mut dyn Density> = match (&mut native, &mut py_density) {
+        (Some(d), _) => Some(d.as_mut()),
+        (None, Some(d)) => Some(d as &mut dyn Density),
+        _ => None,
+    };
+    let result = match given {
+        Some((v, _)) => integrate_points(&mut integrand, &domain, density_ref, &v),
+        None => mc_integrate(&mut integrand, &domain, density_ref, &opts),
+    };
+    match result {
+        Ok(inner) => Ok(PyIntegral { inner }),
+        Err(e) => {
+            let stashed = integrand.error.take().or_else(|| py_density.as_mut().and_then(|d| d.error.take()));
+            Err(to_py_err(e, stashed))
+        }
+    }
+}
+
+/// The result of `quadrature`.
+#[pyclass(name = "QuadratureResult", module = "montelux")]
+pub struct PyQuadrature {
+    value: Vec<f64>,
+    #[pyo3(get)]
+    evaluations: u64,
+    #[pyo3(get)]
+    rule: String,
+    #[pyo3(get)]
+    nodes_per_axis: usize,
+}
+
+#[pymethods]
+impl PyQuadrature {
+    /// The quadrature value (a float, or an array for vector-valued integrands).
+    #[getter]
+    fn value<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        if self.value.len() == 1 {
+            Ok(self.value[0].into_pyobject(py)?.into_any())
+        } else {
+            Ok(PyArray1::from_vec(py, self.value.clone()).into_any())
+        }
+    }
+    fn __float__(&self) -> PyResult<f64> {
+        if self.value.len() == 1 {
+            Ok(self.value[0])
+        } else {
+            Err(value_error("a vector-valued quadrature has no single float value"))
+        }
+    }
+    fn __repr__(&self) -> String {
+        let v: Vec<String> = self.value.iter().map(|v| fmt_sig(*v, 12)).collect();
+        format!("QuadratureResult(value={}, rule={}, nodes_per_axis={}, evaluations={})", v.join(", "), self.rule, self.nodes_per_axis, self.evaluations)
+    }
+}
+
+/// quadrature(f, domain, n=16, rule="gauss-legendre"): tensor-product rule with n nodes per axis.
+#[pyfunction]
+#[pyo3(signature = (f, domain, n=16, rule="gauss-legendre"))]
+fn quadrature<'py>(py: Python<'py>, f: Bound<'py, PyAny>, domain: &Bound<'py, PyAny>, n: i64, rule: &str) -> PyResult<PyQuadrature> {
+    let domain = parse_domain(domain)?;
+    let rule_kind: Rule = rule.parse().map_err(|e| to_py_err(e, None))?;
+    if n < 1 {
+        return Err(value_error(format!("`n` must be at least 1, got {n}")));
+    }
+    let mut integrand = PyIntegrand::new(py, f, domain.len(), &midpoint(&domain), "f")?;
+    match mc_quadrature(&mut integrand, &domain, n as usize, rule_kind) {
+        Ok(r) => Ok(PyQuadrature { value: r.value, evaluations: r.evaluations, rule: rule.to_string(), nodes_per_axis: r.nodes_per_axis }),
+        Err(e) => Err(to_py_err(e, integrand.error.take())),
+    }
+}
+
+/// points(n, dim, method="sobol", seed=0, replicate=0, start=0): an (n, dim) array in [0,1)^dim.
+#[pyfunction]
+#[pyo3(signature = (n, dim, method="sobol", seed=0, replicate=0, start=0))]
+fn points<'py>(py: Python<'py>, n: i64, dim: i64, method: &str, seed: u64, replicate: u64, start: u64) -> PyResult<Bound<'py, PyAny>> {
+    let kind: PointSetKind = method.parse().map_err(|e| to_py_err(e, None))?;
+    if n < 1 {
+        return Err(value_error(format!("`n` must be at least 1, got {n}")));
+    }
+    if dim < 1 {
+        return Err(value_error(format!("`dim` must be at least 1, got {dim}")));
+    }
+    let (n, dim) = (n as u64, dim as usize);
+    let set = PointSet::new(kind, dim, n.max(start + n), seed).map_err(|e| to_py_err(e, None))?;
+    let len = set.design_len().map_or(n, |l| l.min(n));
+    let out = py.detach(|| {
+        let mut out = vec![0.0; len as usize * dim];
+        set.fill(replicate, start, &mut out);
+        out
+    });
+    to_array(py, out, dim, false)
+}
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyIntegral>()?;
+    m.add_class::<PyQuadrature>()?;
+    m.add_function(wrap_pyfunction!(integrate, m)?)?;
+    m.add_function(wrap_pyfunction!(quadrature, m)?)?;
+    m.add_function(wrap_pyfunction!(points, m)?)?;
+    Ok(())
+}

@@ -1,0 +1,50 @@
+"""montelux: Monte Carlo integration (and, soon, light transport) with error bars on
+every estimate.
+
+    >>> import montelux as ml
+    >>> est = ml.integrate(lambda x: 5 * x[:, 0] ** 4, domain=[(0, 1)], n=100_000, seed=1)
+    >>> print(est)            # 1.00… ± 0.0042 (95% CI [...], n=100000)
+
+Integrands are vectorised: called with an array of shape (n, d), they return shape (n,)
+or (n, k). Everything is computed by the Rust engine; this package re-exports it and adds
+the convergence study and its plot.
+"""
+
+from ._core import (
+    Alias,
+    Analytic,
+    Discrete,
+    Estimate,
+    Integral,
+    Piecewise1D,
+    Piecewise2D,
+    QuadratureResult,
+    RejectionResult,
+    integrate,
+    points,
+    quadrature,
+    rejection_sample,
+    warp,
+)
+from .convergence import ConvergenceStudy, convergence_study
+
+__all__ = [
+    "Alias",
+    "Analytic",
+    "ConvergenceStudy",
+    "Discrete",
+    "Estimate",
+    "Integral",
+    "Piecewise1D",
+    "Piecewise2D",
+    "QuadratureResult",
+    "RejectionResult",
+    "convergence_study",
+    "integrate",
+    "points",
+    "quadrature",
+    "rejection_sample",
+    "warp",
+]
+
+__version__ = "0.1.0"
