@@ -59,7 +59,7 @@ def test_monte_carlo_slope_is_minus_one_half():
                                  ns=[2 ** k for k in range(8, 17, 2)], method="independent", seeds=200)
     assert study.slope == pytest.approx(-0.5, abs=0.05)
     # and the reported error tracks the true RMSE at every N
-    assert np.all(np.abs(study.mean_stderr / study.rmse - 1) < 0.25)
+    assert np.all(np.abs(study.reported_error / study.rmse - 1) < 0.25)
 
 
 def test_sobol_slope_is_steeper_than_minus_0_8():

@@ -1,9 +1,6 @@
-"""Convergence study: the true error of ``integrate`` against N (and time), over
-independent seeds, with the fitted log–log slope (−½ for Monte Carlo, steeper for QMC on
-smooth integrands).
-
-RMSE(N) = sqrt(mean over seeds of (estimate − truth)²); the slope is the least-squares
-fit of log RMSE on log N.
+"""Convergence study: the true error of ``integrate`` against N (and time) over independent
+seeds, with the fitted log–log slope (−½ for Monte Carlo, steeper for randomised QMC on
+smooth integrands). The study runs in the engine; this module adds the plot.
 """
 
 from __future__ import annotations
@@ -12,7 +9,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ._core import integrate
+from . import _core
 
 
 @dataclass
@@ -20,39 +17,28 @@ class ConvergenceStudy:
     method: str
     ns: np.ndarray
     rmse: np.ndarray
-    mean_stderr: np.ndarray
+    reported_error: np.ndarray
     seconds: np.ndarray
     slope: float
     estimates: np.ndarray = field(repr=False)
 
-    def plot(self, ax=None, label=None):
-        """Error vs N on log–log axes (needs matplotlib)."""
+    def plot(self, ax=None, against="n", label=None):
+        """RMSE against N (``against="n"``) or time (``"time"``) on log–log axes, with the
+        reported standard error dashed (needs matplotlib)."""
         import matplotlib.pyplot as plt
 
         ax = ax or plt.gca()
-        ax.loglog(self.ns, self.rmse, "o-", label=label or f"{self.method} (slope {self.slope:.2f})")
-        ax.loglog(self.ns, self.mean_stderr, "--", alpha=0.6, label="reported std error")
-        ax.set_xlabel("N (integrand evaluations)")
+        x = self.ns if against == "n" else self.seconds
+        ax.loglog(x, self.rmse, "o-", label=label or f"{self.method} (slope {self.slope:.2f})")
+        ax.loglog(x, self.reported_error, "--", alpha=0.6, label=f"{self.method}: reported std error")
+        ax.set_xlabel("N (integrand evaluations)" if against == "n" else "time per run (s)")
         ax.set_ylabel("RMSE")
         ax.legend()
         return ax
 
 
-def convergence_study(f, domain, truth, ns, method="independent", seeds=16, **kwargs) -> ConvergenceStudy:
-    """Integrate ``f`` at each N in ``ns`` for ``seeds`` independent seeds; report the RMSE
-    against ``truth``, the mean reported standard error, the time and the log–log slope."""
-    ns = np.asarray(ns, dtype=np.int64)
-    if ns.ndim != 1 or len(ns) < 2 or np.any(ns < 1):
-        raise ValueError("`ns` must be a list of at least two positive sample counts")
-    if int(seeds) < 2:
-        raise ValueError("`seeds` must be at least 2")
-    est = np.empty((len(ns), int(seeds)))
-    err = np.empty_like(est)
-    secs = np.empty_like(est)
-    for i, n in enumerate(ns):
-        for s in range(int(seeds)):
-            r = integrate(f, domain, n=int(n), method=method, seed=s, **kwargs)
-            est[i, s], err[i, s], secs[i, s] = r.mean, r.stderr, r.seconds
-    rmse = np.sqrt(np.mean((est - truth) ** 2, axis=1))
-    slope = float(np.polyfit(np.log(ns), np.log(rmse), 1)[0])
-    return ConvergenceStudy(method, ns, rmse, err.mean(axis=1), secs.mean(axis=1), slope, est)
+def convergence_study(f, domain, truth, ns, method="independent", seeds=16, replicates=8) -> ConvergenceStudy:
+    """Integrate ``f`` at each N in ``ns`` with seeds 0 … seeds−1; report the RMSE against
+    ``truth``, the RMS reported standard error, the mean time per run and the log–log slope."""
+    d = _core.convergence_study(f, domain, float(truth), [int(n) for n in ns], method, int(seeds), int(replicates))
+    return ConvergenceStudy(method=method, **d)

@@ -29,6 +29,8 @@ enum Command {
     Integrate(IntegrateArgs),
     /// Apply a deterministic tensor-product quadrature rule, to compare against.
     Quadrature(QuadratureArgs),
+    /// Error against N over independent seeds, with the fitted log–log slope.
+    Convergence(ConvergenceArgs),
     /// A tour of the integration toolkit: the lecture's examples, run and checked.
     Demo,
 }
@@ -88,6 +90,40 @@ struct QuadratureArgs {
     /// midpoint, trapezoid, simpson, gauss-legendre.
     #[arg(long, short, default_value = "gauss-legendre")]
     rule: String,
+}
+
+#[derive(Args)]
+struct ConvergenceArgs {
+    #[command(flatten)]
+    domain: DomainArgs,
+    /// The exact value of the integral.
+    #[arg(long, allow_hyphen_values = true)]
+    exact: f64,
+    /// Sample counts to study (comma-separated).
+    #[arg(long, value_delimiter = ',', default_value = "256,1024,4096,16384,65536")]
+    ns: Vec<u64>,
+    /// Point set: independent, stratified, lhs, halton, sobol.
+    #[arg(long, short, default_value = "independent")]
+    method: String,
+    /// Independent runs per sample count.
+    #[arg(long, default_value_t = 32)]
+    seeds: u64,
+    #[arg(long, default_value_t = 8)]
+    replicates: u64,
+}
+
+fn run_convergence(a: &ConvergenceArgs) -> Result<()> {
+    let (mut expr, domain) = setup(&a.domain)?;
+    let method: PointSetKind = a.method.parse()?;
+    let base = Options { method, replicates: a.replicates, ..Options::default() };
+    let s = montelux::mc::convergence::study(&mut expr, &domain, a.exact, &a.ns, a.seeds, &base)?;
+    println!("∫ {} over {} = {} ({} runs per N, method {})", a.domain.expression, describe_domain(&domain), a.exact, a.seeds, method.name());
+    println!("{:>12} {:>12} {:>14} {:>12}", "N", "RMSE", "reported err", "time/run");
+    for i in 0..s.ns.len() {
+        println!("{:>12} {:>12} {:>14} {:>10.4} s", s.ns[i], fmt_sig(s.rmse[i], 3), fmt_sig(s.reported_error[i], 3), s.seconds[i]);
+    }
+    println!("log–log slope of RMSE vs N: {:.3} (Monte Carlo: −0.5)", s.slope);
+    Ok(())
 }
 
 fn parse_interval(s: &str) -> Result<(f64, f64)> {
@@ -179,6 +215,7 @@ fn main() {
     let result = match &cli.command {
         Command::Integrate(a) => run_integrate(a),
         Command::Quadrature(a) => run_quadrature(a),
+        Command::Convergence(a) => run_convergence(a),
         Command::Demo => demo::run(),
     };
     if let Err(e) = result {

@@ -426,7 +426,47 @@ fn points<'py>(py: Python<'py>, n: i64, dim: i64, method: &str, seed: u64, repli
     to_array(py, out, dim, false)
 }
 
+/// convergence_study(f, domain, truth, ns, method="independent", seeds=16, replicates=8)
+/// -> dict of ns, rmse, reported_error, seconds, slope, estimates (the engine's study).
+#[pyfunction]
+#[pyo3(signature = (f, domain, truth, ns, method="independent", seeds=16, replicates=8))]
+#[allow(clippy::too_many_arguments)]
+fn convergence_study<'py>(
+    py: Python<'py>,
+    f: Bound<'py, PyAny>,
+    domain: &Bound<'py, PyAny>,
+    truth: f64,
+    ns: Vec<i64>,
+    method: &str,
+    seeds: i64,
+    replicates: i64,
+) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
+    let domain = parse_domain(domain)?;
+    let kind: PointSetKind = method.parse().map_err(|e| to_py_err(e, None))?;
+    if ns.iter().any(|&n| n < 1) {
+        return Err(value_error("`ns` must hold positive sample counts"));
+    }
+    if seeds < 2 || replicates < 1 {
+        return Err(value_error(format!("`seeds` must be ≥ 2 and `replicates` ≥ 1, got {seeds} and {replicates}")));
+    }
+    let mut integrand = PyIntegrand::new(py, f, domain.len(), &midpoint(&domain), "f")?;
+    let ns: Vec<u64> = ns.into_iter().map(|n| n as u64).collect();
+    let base = Options { method: kind, replicates: replicates as u64, ..Options::default() };
+    let s = montelux::mc::convergence::study(&mut integrand, &domain, truth, &ns, seeds as u64, &base)
+        .map_err(|e| to_py_err(e, integrand.error.take()))?;
+    let d = pyo3::types::PyDict::new(py);
+    d.set_item("ns", PyArray1::from_vec(py, s.ns))?;
+    d.set_item("rmse", PyArray1::from_vec(py, s.rmse))?;
+    d.set_item("reported_error", PyArray1::from_vec(py, s.reported_error))?;
+    d.set_item("seconds", PyArray1::from_vec(py, s.seconds))?;
+    d.set_item("slope", s.slope)?;
+    let cols = seeds as usize;
+    d.set_item("estimates", to_array(py, s.estimates.concat(), cols, false)?)?;
+    Ok(d)
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(convergence_study, m)?)?;
     m.add_class::<PyIntegral>()?;
     m.add_class::<PyQuadrature>()?;
     m.add_function(wrap_pyfunction!(integrate, m)?)?;

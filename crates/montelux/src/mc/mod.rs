@@ -14,6 +14,7 @@ pub mod chi2;
 pub mod integrand;
 pub mod integrate;
 pub mod densities;
+pub mod convergence;
 
 pub use error::{McError, McResult};
 pub use estimate::{Estimate, EstimateN};
