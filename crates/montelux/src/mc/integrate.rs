@@ -328,7 +328,7 @@ fn integrate_rqmc(s: &mut Sampler<'_, '_>, opts: &Options, has_target: bool) -> 
         // Fixed-size designs start afresh each round (a design is not extensible): a new
         // seed per round keeps rounds independent.
         let seed = if extensible { opts.seed } else { super::rng::hash_words(&[opts.seed, round]) };
-        let points = PointSet::new(opts.method, dim, if extensible { opts.max_n.max(per_replicate) } else { per_replicate }, seed)?;
+        let points = PointSet::new(opts.method, dim, if extensible { (opts.max_n / r).max(per_replicate) } else { per_replicate }, seed)?;
         let target_len = points.design_len().unwrap_or(per_replicate);
         if !extensible {
             sums.iter_mut().for_each(|v| v.iter_mut().for_each(|e| *e = Estimate::new()));
@@ -368,7 +368,9 @@ fn integrate_rqmc(s: &mut Sampler<'_, '_>, opts: &Options, has_target: bool) -> 
         }
         let met = target_met(&result, opts);
         let next = (per_replicate * 2).min(opts.max_n / r);
-        if met || next <= per_replicate || s.evaluations + next * r > opts.max_n.saturating_mul(2) {
+        // Extending a sequence re-uses its points; a fixed design starts afresh each round.
+        let within_budget = if extensible { next * r <= opts.max_n } else { s.evaluations + next * r <= opts.max_n };
+        if met || next <= per_replicate || !within_budget {
             result.converged = Some(met);
             return Ok(result);
         }
@@ -404,4 +406,97 @@ pub fn integrate_points(f: &mut dyn Integrand, domain: &[(f64, f64)], density: O
         converged: None,
         seconds: start.elapsed().as_secs_f64(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mc::distribution::Analytic1D;
+    use crate::mc::integrand::FnIntegrand;
+
+    fn f5x4() -> FnIntegrand<impl FnMut(&[f64]) -> f64> {
+        FnIntegrand::new(1, |x: &[f64]| 5.0 * x[0].powi(4))
+    }
+
+    #[test]
+    fn lecture_running_estimates() {
+        let samples = [0.86, 0.41, 0.02, 0.38];
+        let expect = [2.74, 1.44, 0.96, 0.75];
+        for k in 1..=4 {
+            let r = integrate_points(&mut f5x4(), &[(0.0, 1.0)], None, &samples[..k]).unwrap();
+            assert!((r.mean(0) - expect[k - 1]).abs() < 0.005, "k={k}: {}", r.mean(0));
+        }
+    }
+
+    #[test]
+    fn unbiased_with_error_sigma_over_root_n_for_every_point_set() {
+        for method in [PointSetKind::Independent, PointSetKind::Stratified, PointSetKind::LatinHypercube, PointSetKind::Halton, PointSetKind::Sobol] {
+            let mut means = Estimate::new();
+            let mut reported = Estimate::new();
+            for seed in 0..400 {
+                let opts = Options { method, n: 1024, seed, ..Options::default() };
+                let r = integrate(&mut f5x4(), &[(0.0, 1.0)], None, &opts).unwrap();
+                means.add(r.mean(0));
+                reported.add(r.std_error(0).powi(2));
+            }
+            assert!((means.mean() - 1.0).abs() < 4.0 * means.std_error(), "{method:?}: {}", means.mean());
+            let ratio = reported.mean().sqrt() / means.std_dev();
+            assert!((ratio - 1.0).abs() < 0.15, "{method:?}: reported/actual {ratio}");
+        }
+    }
+
+    #[test]
+    fn importance_sampling_with_p_proportional_to_f_is_exact() {
+        let mut p = Analytic1D::power(4.0).unwrap();
+        let opts = Options { n: 10_000, ..Options::default() };
+        let r = integrate(&mut f5x4(), &[(0.0, 1.0)], Some(&mut p), &opts).unwrap();
+        assert!((r.mean(0) - 1.0).abs() < 1e-13);
+        assert!(r.std_error(0) < 1e-14);
+    }
+
+    #[test]
+    fn target_errors_are_met_and_reported() {
+        for method in [PointSetKind::Independent, PointSetKind::Sobol, PointSetKind::Stratified] {
+            let opts = Options { method, n: 1000, target_rel_error: Some(1e-3), ..Options::default() };
+            let r = integrate(&mut f5x4(), &[(0.0, 1.0)], None, &opts).unwrap();
+            assert_eq!(r.converged, Some(true), "{method:?}");
+            assert!(r.estimates[0].relative_error() <= 1e-3);
+            assert!((r.mean(0) - 1.0).abs() < 4.0 * r.std_error(0));
+        }
+        let opts = Options { n: 100, target_abs_error: Some(1e-9), max_n: 10_000, ..Options::default() };
+        let r = integrate(&mut f5x4(), &[(0.0, 1.0)], None, &opts).unwrap();
+        assert_eq!(r.converged, Some(false));
+        assert!(r.evaluations <= 10_000);
+        let opts = Options { method: PointSetKind::Stratified, n: 128, target_abs_error: Some(1e-12), max_n: 20_000, ..Options::default() };
+        let r = integrate(&mut f5x4(), &[(0.0, 1.0)], None, &opts).unwrap();
+        assert_eq!(r.converged, Some(false));
+        assert!(r.evaluations <= 20_000, "{}", r.evaluations);
+    }
+
+    #[test]
+    fn deterministic_whatever_the_batch_size() {
+        for method in [PointSetKind::Independent, PointSetKind::Sobol] {
+            let a = integrate(&mut f5x4(), &[(0.0, 1.0)], None, &Options { method, n: 50_000, seed: 3, ..Options::default() }).unwrap();
+            let b = integrate(&mut f5x4(), &[(0.0, 1.0)], None, &Options { method, n: 50_000, seed: 3, batch: 999, ..Options::default() }).unwrap();
+            assert!((a.mean(0) - b.mean(0)).abs() <= 1e-14 * a.mean(0).abs(), "{method:?}");
+        }
+    }
+
+    #[test]
+    fn bad_input_is_an_error_naming_the_parameter() {
+        let name = |r: McResult<Integral>| match r {
+            Err(McError::InvalidParameter { name, .. }) => name,
+            other => panic!("expected an invalid parameter, got {other:?}"),
+        };
+        let d = [(0.0, 1.0)];
+        assert_eq!(name(integrate(&mut f5x4(), &d, None, &Options { n: 0, ..Options::default() })), "n");
+        assert_eq!(name(integrate(&mut f5x4(), &[], None, &Options::default())), "domain");
+        assert_eq!(name(integrate(&mut f5x4(), &[(1.0, 0.0)], None, &Options::default())), "domain");
+        assert_eq!(name(integrate(&mut f5x4(), &[(0.0, 1.0); 2], None, &Options::default())), "domain");
+        assert_eq!(name(integrate(&mut f5x4(), &d, None, &Options { method: PointSetKind::Sobol, replicates: 1, ..Options::default() })), "replicates");
+        assert_eq!(name(integrate(&mut f5x4(), &d, None, &Options { target_rel_error: Some(-1.0), ..Options::default() })), "target_rel_error");
+        let mut nan = FnIntegrand::new(1, |x: &[f64]| if x[0] > 0.5 { f64::NAN } else { 1.0 });
+        assert!(matches!(integrate(&mut nan, &d, None, &Options::default()), Err(McError::NonFinite { .. })));
+        assert_eq!(name(integrate_points(&mut f5x4(), &d, None, &[])), "points");
+    }
 }

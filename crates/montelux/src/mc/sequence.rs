@@ -446,11 +446,14 @@ fn pow_le(m: u64, d: usize, n: u64) -> bool {
 /// Cells per axis: every axis at ⌊n^(1/d)⌋, then axes incremented round-robin while the
 /// product stays ≤ n.
 fn strata_counts(n: u64, d: usize) -> Vec<u64> {
+    if d == 1 {
+        return vec![n];
+    }
     let mut m = ((n as f64).powf(1.0 / d as f64).floor() as u64).max(1);
     while m > 1 && !pow_le(m, d, n) {
         m -= 1;
     }
-    while pow_le(m + 1, d, n) {
+    while m < u64::MAX && pow_le(m + 1, d, n) {
         m += 1;
     }
     let mut counts = vec![m; d];
@@ -967,7 +970,10 @@ mod tests {
         assert_eq!(strata_counts(5, 1), vec![5]);
         assert_eq!(strata_counts(3, 10), vec![2, 1, 1, 1, 1, 1, 1, 1, 1, 1]);
         assert_eq!(strata_counts(u64::MAX, 1), vec![u64::MAX]);
-        assert_eq!(strata_counts(u64::MAX, 2), vec![4294967295, 4294967295]);
+        assert_eq!(strata_counts(u64::MAX, 2), vec![1 << 32, (1 << 32) - 1]);
+        let mut c = vec![2u64; 64];
+        c[63] = 1;
+        assert_eq!(strata_counts(u64::MAX, 64), c);
         for (n, dim) in [(1000u64, 3usize), (4096, 6), (97, 2), (50, 1)] {
             let s = set(PointSetKind::Stratified, dim, n, 5);
             let m = s.strata_per_axis().unwrap().to_vec();

@@ -1,0 +1,58 @@
+#!/usr/bin/env bash
+# `make bench`: the side-by-side integration benchmark (montelux vs scipy vs vegas).
+# Makes its own virtual environment benches/.venv (vegas, scipy, numpy, matplotlib, maturin;
+# the project's .venv is left alone), builds montelux in release mode and installs it there,
+# runs the Rust point-generation bench if it builds, then benches/integration.py, which
+# writes benches/RESULTS.md, benches/error_vs_time.png and benches/results.json.
+# Everything runs on one thread. About 6-9 minutes on a 2-core machine.
+#
+#   bash benches/run.sh             # the full run
+#   bash benches/run.sh --quick     # smoke test: tiny sizes, writes to /tmp/montelux-bench-quick
+#   BENCH_CARGO=0 bash benches/run.sh   # skip `cargo bench`
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1 NUMEXPR_NUM_THREADS=1 \
+  VECLIB_MAXIMUM_THREADS=1 RAYON_NUM_THREADS=1
+
+VENV=benches/.venv
+if [ ! -x "$VENV/bin/python" ]; then
+  echo "== creating $VENV =="
+  python3 -m venv "$VENV"
+fi
+. "$VENV/bin/activate"
+if ! python -c "import vegas, scipy, numpy, matplotlib, maturin" >/dev/null 2>&1; then
+  echo "== installing vegas, scipy, numpy, matplotlib, maturin into $VENV =="
+  python -m pip install --quiet --upgrade pip
+  python -m pip install --quiet vegas "scipy>=1.9" "numpy>=1.21" "matplotlib>=3.5" "maturin>=1.5,<2"
+fi
+
+TMP=$(mktemp -d)
+trap 'rm -rf "$TMP"' EXIT
+
+echo "== building montelux (release wheel) =="
+maturin build --release --quiet -o "$TMP/wheel"
+python -m pip install --quiet --force-reinstall --no-deps "$TMP"/wheel/montelux-*.whl
+python -c "import montelux, sys; print('montelux', montelux.__version__, 'from', montelux.__file__)"
+
+ARGS=("$@")
+if [ "${BENCH_CARGO:-1}" != "0" ] && [[ " ${ARGS[*]-} " != *" --quick "* ]]; then
+  echo "== cargo bench -p montelux --bench points (Rust-only point rates; 5 min limit) =="
+  set +e
+  timeout 300 cargo bench -p montelux --bench points -- --warm-up-time 1 --measurement-time 2 \
+    >"$TMP/cargo-bench.log" 2>&1
+  rc=$?
+  set -e
+  grep -E "M points/s|^error" "$TMP/cargo-bench.log" || true
+  echo "   (exit status $rc)"
+  export MONTELUX_CARGO_BENCH_LOG="$TMP/cargo-bench.log" MONTELUX_CARGO_BENCH_RC=$rc
+fi
+
+echo "== benches/integration.py =="
+if [[ " ${ARGS[*]-} " == *" --quick "* ]]; then
+  out="${TMPDIR:-/tmp}/montelux-bench-quick"
+  python benches/integration.py --out "$out" "$@"
+  echo "quick run: see $out/RESULTS.md (benches/RESULTS.md is only written by the full run)"
+else
+  python benches/integration.py "$@"
+fi
