@@ -39,7 +39,7 @@ impl Expression {
                 None => bail!("unknown variable `{n}` in `{source}`: use x, y, z or x0 … x9"),
             }
         }
-        let uses_xyz = names.iter().any(|n| matches!(n.as_str(), "y" | "z"));
+        let uses_xyz = names.iter().any(|n| matches!(n.as_str(), "x" | "y" | "z"));
         let uses_indexed = names.iter().any(|n| n.len() > 1);
         if uses_xyz && uses_indexed {
             bail!("`{source}` mixes x, y, z with x0 … x9: use one naming");

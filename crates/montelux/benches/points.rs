@@ -40,7 +40,7 @@ fn main() {
             b.iter(|| {
                 rep += 1;
                 set.fill(rep, 0, &mut out);
-                black_box(&out[0])
+                black_box(out[0])
             })
         });
     }

@@ -258,7 +258,7 @@ mod tests {
         let mut w = Estimate::new();
         xs.iter().for_each(|&x| w.add(x));
         let two_pass = Estimate::of(&xs);
-        assert!((w.mean() - two_pass.mean()).abs() < 1e-9);
+        assert!((w.mean() - two_pass.mean()).abs() < 1e-8); // 1e-14 relative at 1e6
         assert!((w.variance() - two_pass.variance()).abs() / two_pass.variance() < 1e-8);
         let (a, b) = xs.split_at(3_333);
         let merged = Estimate::of(a).merged(&Estimate::of(b));

@@ -89,7 +89,7 @@ pub fn rule_1d(rule: Rule, n: usize, a: f64, b: f64) -> McResult<(Vec<f64>, Vec<
     if !b.is_finite() {
         return Err(McError::param("b", format!("must be finite, got {b}")));
     }
-    if !(a < b) {
+    if a >= b {
         return Err(McError::param("b", format!("need a < b, got a = {a}, b = {b}")));
     }
     let len = b - a;

@@ -291,11 +291,28 @@ impl PointSet {
     }
 
     fn fill_independent(&self, replicate: u64, start: u64, out: &mut [f64]) {
-        for (p, row) in out.chunks_exact_mut(self.dim).enumerate() {
-            let mut rng = Pcg32::for_sample(self.seed, replicate, start.wrapping_add(p as u64));
+        // Four points at a time: their generators are independent dependency chains, so
+        // interleaving their draws lets the CPU overlap the LCG multiplies.
+        const G: usize = 4;
+        let d = self.dim;
+        let mut blocks = out.chunks_exact_mut(G * d);
+        let mut index = start;
+        for block in &mut blocks {
+            let mut rngs: [Pcg32; G] =
+                std::array::from_fn(|q| Pcg32::for_sample(self.seed, replicate, index.wrapping_add(q as u64)));
+            for j in 0..d {
+                for (q, rng) in rngs.iter_mut().enumerate() {
+                    block[q * d + j] = rng.next_f64();
+                }
+            }
+            index = index.wrapping_add(G as u64);
+        }
+        for row in blocks.into_remainder().chunks_exact_mut(d) {
+            let mut rng = Pcg32::for_sample(self.seed, replicate, index);
             for x in row {
                 *x = rng.next_f64();
             }
+            index = index.wrapping_add(1);
         }
     }
 
@@ -593,15 +610,22 @@ impl HaltonAxis {
 }
 
 struct HaltonState {
-    /// Base-b digits of the current index (digit 0 first), K of them.
+    /// The low L digits are handled together as one "super-digit" in base B = b^L.
+    low_digits: usize,
+    low_base: u64,
+    /// Current super-digit Σ_{k<L} a_k b^k.
+    low: u64,
+    /// Base-b digits of the current index (digit 0 first), K of them; only k ≥ L are kept
+    /// up to date.
     digits: Vec<u64>,
-    /// contrib[k] = σ_k(digit k) · b^(K−1−k) for k ≥ 1 (contrib[0] unused).
+    /// contrib[k] = σ_k(a_k) · b^(K−1−k) for k ≥ L.
     contrib: Vec<u64>,
     perms: Vec<Perm>,
-    /// Σ_{k≥1} contrib[k].
+    /// Σ_{k≥L} contrib[k].
     rest: u64,
-    /// σ_0(a) · b^(K−1) for every digit a, when worth tabulating.
-    table0: Vec<u64>,
+    /// Σ_{k<L} σ_k(a_k) · b^(K−1−k) for every super-digit, when worth tabulating (else L = 1
+    /// and σ_0 is evaluated per point).
+    table: Vec<u64>,
     fill_key: u64,
 }
 
@@ -613,30 +637,59 @@ impl HaltonState {
         let perms: Vec<Perm> = (0..kd)
             .map(|k| Perm::new(b, mix64(axis_key ^ (k as u64 + 1).wrapping_mul(GOLDEN))))
             .collect();
+        // Tabulate the low digits together while the table stays small and is used enough.
+        let tabulate = (b as usize) <= count.max(64);
+        let (mut low_digits, mut low_base) = (1usize, b);
+        if tabulate {
+            let cap = b.max((count as u64).min(4096));
+            while low_digits < kd && low_base.saturating_mul(b) <= cap {
+                low_digits += 1;
+                low_base *= b;
+            }
+        }
+        let mut table = Vec::new();
+        if tabulate {
+            table.push(0u64);
+            for k in 0..low_digits {
+                let mut next = Vec::with_capacity(table.len() * b as usize);
+                for a in 0..b {
+                    let c = perms[k].apply(a).wrapping_mul(ax.pows[k]);
+                    next.extend(table.iter().map(|&t| t.wrapping_add(c)));
+                }
+                table = next;
+            }
+        }
         let mut digits = Vec::with_capacity(kd);
         let mut i = start;
         for _ in 0..kd {
             digits.push(i % b);
             i /= b;
         }
+        let low = digits[..low_digits].iter().rev().fold(0u64, |acc, &a| acc * b + a);
         let mut contrib = vec![0u64; kd];
         let mut rest = 0u64;
-        for k in 1..kd {
+        for k in low_digits..kd {
             contrib[k] = perms[k].apply(digits[k]).wrapping_mul(ax.pows[k]);
             rest = rest.wrapping_add(contrib[k]);
         }
-        let table0 = if (b as usize) <= count.max(64) {
-            (0..b).map(|a| perms[0].apply(a).wrapping_mul(ax.pows[0])).collect()
-        } else {
-            Vec::new()
-        };
-        HaltonState { digits, contrib, perms, rest, table0, fill_key: mix64(axis_key ^ GOLDEN) }
+        HaltonState {
+            low_digits,
+            low_base,
+            low,
+            digits,
+            contrib,
+            perms,
+            rest,
+            table,
+            fill_key: mix64(axis_key ^ GOLDEN),
+        }
     }
 
-    /// Advance digits 1.. by one (digit 0 just wrapped).
+    /// Advance digits L.. by one (the super-digit just wrapped); past digit K−1 the index
+    /// wraps modulo b^K.
     #[inline(never)]
     fn carry(&mut self, ax: &HaltonAxis) {
-        for k in 1..self.digits.len() {
+        for k in self.low_digits..self.digits.len() {
             let mut a = self.digits[k] + 1;
             let wrapped = a == ax.base;
             if wrapped {
@@ -657,7 +710,7 @@ impl HaltonState {
 fn halton_run(st: &mut HaltonState, ax: &HaltonAxis, rows: &mut [f64], d: usize, j: usize, first: u64) {
     #[cfg(target_arch = "x86_64")]
     {
-        if std::arch::is_x86_feature_detected!("avx512f") {
+        if std::arch::is_x86_feature_detected!("avx512f") && std::arch::is_x86_feature_detected!("avx512dq") {
             // SAFETY: the CPU supports the features the function is compiled for.
             return unsafe { halton_run_avx512(st, ax, rows, d, j, first) };
         }
@@ -674,24 +727,23 @@ fn halton_run_avx512(st: &mut HaltonState, ax: &HaltonAxis, rows: &mut [f64], d:
 #[inline(always)]
 fn halton_run_generic(st: &mut HaltonState, ax: &HaltonAxis, rows: &mut [f64], d: usize, j: usize, first: u64) {
     let count = rows.len() / d;
-    let b = ax.base;
     let scale = ax.scale;
     let mut p = 0usize;
     while p < count {
-        let a0 = st.digits[0];
-        let run = ((b - a0) as usize).min(count - p);
+        let s0 = st.low;
+        let run = ((st.low_base - s0) as usize).min(count - p);
         let rest = st.rest;
-        if !st.table0.is_empty() && !ax.fill {
-            let table = &st.table0[a0 as usize..a0 as usize + run];
+        if !st.table.is_empty() && !ax.fill {
+            let table = &st.table[s0 as usize..s0 as usize + run];
             for (row, &c) in rows[p * d..(p + run) * d].chunks_exact_mut(d).zip(table) {
                 row[j] = (rest.wrapping_add(c) as f64 * scale).min(ONE_MINUS_EPS);
             }
         } else {
             for t in 0..run {
-                let a = a0 + t as u64;
-                let c = match st.table0.get(a as usize) {
+                let s = s0 + t as u64;
+                let c = match st.table.get(s as usize) {
                     Some(&c) => c,
-                    None => st.perms[0].apply(a).wrapping_mul(ax.pows[0]),
+                    None => st.perms[0].apply(s).wrapping_mul(ax.pows[0]),
                 };
                 let mut x = rest.wrapping_add(c) as f64;
                 if ax.fill {
@@ -702,12 +754,12 @@ fn halton_run_generic(st: &mut HaltonState, ax: &HaltonAxis, rows: &mut [f64], d
             }
         }
         p += run;
-        let a = a0 + run as u64;
-        if a == b {
-            st.digits[0] = 0;
+        let s = s0 + run as u64;
+        if s == st.low_base {
+            st.low = 0;
             st.carry(ax);
         } else {
-            st.digits[0] = a;
+            st.low = s;
         }
     }
 }
