@@ -231,6 +231,32 @@ def bench_points(q):
         med, best = timed(fn, reps)
         rows[name] = (n / med / 1e6, n / best / 1e6)
         log(f"  a. {name:<36} {rows[name][0]:8.2f} M pts/s (best {rows[name][1]:.2f})")
+    # Diagnostic: numpy asks the kernel for transparent huge pages on large arrays
+    # (madvise), which makes first-touch page faults ~2x cheaper here; montelux's output
+    # buffer is a Rust Vec, which does not. Measure what scipy loses without it.
+    madv = None
+    try:
+        from numpy._core import multiarray as _ma
+    except ImportError:  # numpy 1.x
+        from numpy.core import multiarray as _ma
+    try:
+        if _ma._get_madvise_hugepage():
+            _ma._set_madvise_hugepage(False)
+            try:
+                fn = lambda: qmc.Sobol(d, scramble=True).random(n)
+                fn()
+                sc = n / timed(fn, reps)[0] / 1e6
+                fo = lambda: np.ones((n, d))
+                off = n / timed(fo, reps)[0] / 1e6
+            finally:
+                _ma._set_madvise_hugepage(True)
+            fo()
+            on = n / timed(fo, reps)[0] / 1e6
+            madv = {"scipy_sobol_off": sc, "ones_on": on, "ones_off": off}
+            log(f"  a. without numpy's hugepage madvise: scipy Sobol {sc:.2f} M pts/s; "
+                f"np.ones rows/s {on:.0f}M (on) vs {off:.0f}M (off)")
+    except AttributeError:
+        pass
     # Engine kernel rate without the big allocation: 16 calls of 2^16 points (in cache).
     small = {}
     for m in ("sobol", "halton", "independent"):
@@ -239,7 +265,7 @@ def bench_points(q):
         med, best = timed(fn, reps)
         small[m] = (n / med / 1e6, n / best / 1e6)
         log(f"  a. montelux {m} in 2^16 calls       {small[m][0]:8.2f} M pts/s")
-    return {"n": n, "d": d, "reps": reps, "rows": rows, "small": small}
+    return {"n": n, "d": d, "reps": reps, "rows": rows, "small": small, "madvise": madv}
 
 
 def cargo_bench_section():
@@ -310,7 +336,7 @@ def bench_overhead(q):
 def bench_equal_time(q):
     budgets = [0.01, 0.05] if q else [0.1, 1.0]
     search_seeds = 1 if q else 3
-    final_seeds = 3 if q else 5
+    final_seeds = 3 if q else 7
     res = {"budgets": budgets, "final_seeds": final_seeds, "search_seeds": search_seeds,
            "sweep": {}, "pick": {}}
     for ikey, _, f, d, truth in INTEGRANDS:
@@ -359,7 +385,7 @@ def bench_equal_time(q):
                 res["pick"][(ikey, ckey, bgt)] = {
                     "n": n, "evals": evals, "t": tmed, "err": float(np.median(errs)),
                     "err_max": float(np.max(errs)), "se": float(np.median([r[1] for r in rs])),
-                    "rate": evals / tmed,
+                    "rate": evals / tmed, "errs": [float(e) for e in errs],
                 }
                 p = res["pick"][(ikey, ckey, bgt)]
                 log(f"  c. {ikey:<8} {ckey:<15} budget {bgt:>5}s  N={fmt_n(p['evals']):>10}  "
@@ -371,6 +397,29 @@ def bench_equal_time(q):
 # d. Precision floor on the peaked integrand.
 
 
+def owen_1d_rms(n, replicates=8):
+    """RMS error of ml.integrate(sobol) on the peaked integrand predicted by theory: a scrambled
+    1D net of M = n/R points is one uniform point per 1/M cell, so each replicate mean has
+    variance ∫f'² / (12 M³) (to leading order), and the mean of R replicates 1/R of that."""
+    m = n / replicates
+    return np.sqrt(PEAK_FPRIME2 / 12.0 / m ** 3 / replicates)
+
+
+def _peak_fprime2():
+    from scipy.integrate import quad
+    fp2 = lambda x: (2.0 * (x - 0.3) / ((x - 0.3) ** 2 + EPS) ** 2) ** 2
+    return quad(fp2, 0.0, 0.3, limit=200)[0] + quad(fp2, 0.3, 1.0, limit=200)[0]
+
+
+PEAK_FPRIME2 = _peak_fprime2()
+
+try:
+    with open("/sys/kernel/mm/transparent_hugepage/enabled") as _fh:
+        THP_MODE = _fh.read().strip()
+except OSError:
+    THP_MODE = "unknown"
+
+
 def bench_floor(q):
     exps = [16, 18] if q else [22, 24, 26, 28]
     seeds = 3 if q else 5
@@ -379,7 +428,7 @@ def bench_floor(q):
     runs = [("ml-sobol", ml_contestant("sobol")), ("qmc_quad", qmc_quad_run)]
     for k in exps:
         n = 1 << k
-        row = {"k": k}
+        row = {"k": k, "predicted": float(owen_1d_rms(n))}
         for key, run in runs:
             rs = [run(f, d, n, s) for s in range(seeds)]
             signed = np.array([r[0] - truth for r in rs])
@@ -470,7 +519,12 @@ def report(info, pts, cargo, ov, eq, fl, q, elapsed):
     L.append("")
 
     # ---- targets
-    sob = pts["rows"]["montelux sobol"][0] / pts["rows"]["scipy Sobol(scramble=True).random"][0]
+    scipy_sobol = pts["rows"]["scipy Sobol(scramble=True).random"][0]
+    sob = pts["rows"]["montelux sobol"][0] / scipy_sobol
+    rust_sobol = None
+    for line in (cargo[0] or []):
+        if line.split()[0] == "sobol":
+            rust_sobol = float(line.split()[1])
     ov_ok = all(r["ratio"] <= 1.25 for r in ov)
     et_rows, et_ok_all = [], True
     for ikey, ilabel, _, _, _ in INTEGRANDS:
@@ -481,20 +535,30 @@ def report(info, pts, cargo, ov, eq, fl, q, elapsed):
             s = picks["ml-sobol"]
             ok = mlb[0] <= others[0]
             et_ok_all &= ok
+            try:
+                from scipy.stats import mannwhitneyu
+                pval = float(mannwhitneyu(picks[mlb[1]]["errs"], picks[others[1]]["errs"]).pvalue)
+            except Exception:  # pragma: no cover - informational only
+                pval = float("nan")
+            word = "yes" if ok else ("**no**" if pval < 0.05 else "no (within noise)")
             et_rows.append([ilabel, f"{bgt:g} s", f"{fmt(mlb[0])} ({mlb[1][3:]})",
                             f"{fmt(s['err']) if s else '—'}",
                             f"{fmt(others[0])} ({others[1]})",
                             f"{mlb[0] / others[0]:.2g}" if others[0] > 0 else "—",
-                            "yes" if ok else "**no**"])
+                            f"{pval:.2g}", word])
     floor_best = min(r["ml-sobol"]["err"] for r in fl["rows"])
     L.append("## Targets")
     L.append("")
     L.append(table(["target (from the issue)", "measured", "verdict"], [
-        ["Sobol 6D points ≥ 2× scipy's rate", f"{sob:.2f}× (median rates, figure a)", verdict(sob >= 2.0)],
+        ["Sobol 6D points ≥ 2× scipy's rate", f"{sob:.2f}× with `ml.points` (median rates, figure a)"
+         + (f"; the Rust kernel alone (`cargo bench`, buffer reused) {rust_sobol / scipy_sobol:.2f}×" if rust_sobol else ""),
+         verdict(sob >= 2.0)],
         ["`ml.integrate` overhead ≤ 25 % over points + integrand",
          ", ".join(f"{r['key']} {100 * (r['ratio'] - 1):+.0f} %" for r in ov), verdict(ov_ok)],
         ["equal-time error no worse than qmc_quad and vegas, every integrand",
-         f"{sum(r[-1] == 'yes' for r in et_rows)} of {len(et_rows)} (integrand, budget) cells", verdict(et_ok_all)],
+         f"{sum(r[-1] == 'yes' for r in et_rows)} of {len(et_rows)} (integrand, budget) cells no worse by median"
+         + (f"; worse beyond noise in {sum(r[-1] == '**no**' for r in et_rows)}" if not et_ok_all else ""),
+         verdict(et_ok_all)],
         ["peaked integrand below 1e-12 (montelux sobol)", f"best median |err| {fmt(floor_best)} (figure d)",
          verdict(floor_best < 1e-12)],
     ]))
@@ -519,6 +583,15 @@ def report(info, pts, cargo, ov, eq, fl, q, elapsed):
         rows.append([name, f"{med:.1f}", f"{best:.1f}", ratio])
     L.append(table(["generator", "M pts/s (median)", "best", "montelux / reference"], rows))
     L.append("")
+    mv = pts.get("madvise")
+    if mv:
+        L.append("Why the fresh 48 MiB array matters: numpy asks for transparent huge pages on large "
+                 "arrays (`madvise`; this kernel's THP mode is "
+                 f"`{THP_MODE}`), montelux returns a Rust `Vec`, which does not. With numpy's madvise "
+                 f"switched off, scipy Sobol drops to **{mv['scipy_sobol_off']:.1f}** M pts/s and "
+                 f"`np.ones((2^20, 6))` from {mv['ones_on']:.0f} to {mv['ones_off']:.0f} M rows/s: "
+                 "first-touch page faults are a large part of every row above.")
+        L.append("")
     L.append("The engine without the one large allocation: `ml.points` in 16 calls of 2^16 points "
              "(the output stays in cache):")
     L.append("")
@@ -586,11 +659,13 @@ def report(info, pts, cargo, ov, eq, fl, q, elapsed):
         hdr.append(f"M evals/s @{eq['budgets'][-1]:g}s")
         L.append(table(hdr, rows))
         L.append("")
-    L.append("Summary (best montelux method vs the better of qmc_quad and vegas; with 5 seeds, "
-             "ratios within about 2× are not significant):")
+    L.append("Summary: the best montelux method against the better of qmc_quad and vegas, by "
+             f"median |err| over {eq['final_seeds']} seeds; *p*: two-sided Mann–Whitney test on the "
+             "per-seed errors of those two (p ≥ 0.05: the difference is within the seed-to-seed "
+             "noise).")
     L.append("")
     L.append(table(["integrand", "budget", "best montelux |err|", "montelux sobol |err|",
-                    "best other |err|", "ratio montelux / other", "montelux no worse?"], et_rows))
+                    "best other |err|", "ratio montelux / other", "p", "montelux no worse?"], et_rows))
     L.append("")
     L.append("![error vs time](error_vs_time.png)")
     L.append("")
@@ -606,33 +681,54 @@ def report(info, pts, cargo, ov, eq, fl, q, elapsed):
     for r in fl["rows"]:
         m, s = r["ml-sobol"], r["qmc_quad"]
         rows.append([f"2^{r['k']}", fmt(m["err"]), f"{m['mean']:+.2e} ± {m['sem']:.1e}", fmt(m["se"]),
-                     f"{m['t']:.2f}", fmt(s["err"]), f"{s['mean']:+.2e} ± {s['sem']:.1e}", fmt(s["se"]),
+                     fmt(r["predicted"]), f"{m['t']:.2f}", fmt(s["err"]), f"{s['mean']:+.2e} ± {s['sem']:.1e}", fmt(s["se"]),
                      f"{s['t']:.2f}"])
-    L.append(table(["N", "montelux |err|", "montelux mean err", "montelux se", "t [s]",
+    L.append(table(["N", "montelux |err|", "montelux mean err", "montelux se", "theory RMS", "t [s]",
                     "qmc_quad |err|", "qmc_quad mean err", "qmc_quad se", "t [s]"], rows))
     L.append("")
-    L.append(ANALYSIS_NOTE)
+    L.extend(floor_reading(fl))
     L.append("")
     return "\n".join(L)
 
 
-# Written after looking at the numbers of the run that made RESULTS.md; the script checks
-# nothing here, so re-read it against the tables after a rerun.
-ANALYSIS_NOTE = """### Reading the tables
-
-- **scipy's 30-bit floor is real**: qmc_quad's error on the peaked integrand stops at a constant
-  ≈ +4.17e-9 from 2^24 on, the same for every seed (its reported standard error is ~1e-14,
-  so its error bar does not cover the truth). That is the bias of points on a 2^-30 grid:
-  ½·2^-30·(f(1) − f(0)) ≈ −4.2e-9 for the left-point rule, sign by convention.
-- **montelux has no floor but does not get near 1e-12 either**: its error falls as N^-1.5
-  (Owen-scrambled (0,m,1)-net = one uniform point per 1/M cell, variance ∫f'²/(12M³) per
-  replicate of M = N/8 points), i.e. ≈ 1e-8 at 2^26 and ≈ 1e-9 at 2^28. Reaching 1e-12 that
-  way needs N ~ 2^48, so the "below 1e-12" target cannot be met by statistical convergence
-  at any size this benchmark can run, and up to 2^28 montelux's error is still above
-  scipy's biased one. scipy's linear-matrix scramble + digital shift gives a far smaller
-  variance on this 1D integrand (all 8 estimates agree to ~1e-14), so it wins at equal N
-  until the 30-bit floor.
-"""
+def floor_reading(fl):
+    """What figure d says, from its numbers."""
+    rows = fl["rows"]
+    q = [r["qmc_quad"] for r in rows]
+    m = [r["ml-sobol"] for r in rows]
+    h = 2.0 ** -30
+    f0, f1 = peak1(np.array([[0.0]]))[0], peak1(np.array([[1.0 - h]]))[0]
+    grid_bias = 0.5 * h * (f0 - f1)
+    last = q[-1]
+    # N where the theory RMS of montelux reaches 1e-12, and how long that would take.
+    need = 8 * (np.sqrt(PEAK_FPRIME2 / 12.0 / 8.0) / 1e-12) ** (2.0 / 3.0)
+    rate = (1 << rows[-1]["k"]) / m[-1]["t"]
+    below = [r["k"] for r in rows if r["ml-sobol"]["err"] < r["qmc_quad"]["err"]]
+    L = ["### Reading figure d", ""]
+    settled = abs(last["mean"] - grid_bias) < 0.05 * abs(grid_bias) and last["sem"] < 0.05 * abs(grid_bias)
+    if settled:
+        L.append(f"- **scipy's 30-bit floor**: at 2^{rows[-1]['k']} qmc_quad's error is {last['mean']:+.4g} "
+                 f"for every seed (spread ± {last['sem']:.1g}), while it reports a standard error of "
+                 f"{fmt(last['se'])}, so its error bar does not cover the truth. That is the bias of "
+                 f"points on a 2^-30 grid, ½·2^-30·(f(0) − f(1)) = {grid_bias:+.4g}.")
+    else:
+        L.append(f"- qmc_quad's error has not settled on the 2^-30 grid bias ½·2^-30·(f(0) − f(1)) = "
+                 f"{grid_bias:+.4g} at these N (last mean error {last['mean']:+.3g} ± {last['sem']:.1g}).")
+    L.append(f"- **montelux has no floor**: its error follows the Owen-scrambling rate N^-1.5 "
+             f"(*theory RMS* column: √(∫f'²/(12 M³)/8), M = N/8, ∫f'² = {PEAK_FPRIME2:.4g}); its "
+             f"reported standard error tracks that. "
+             + (f"Its median error is below qmc_quad's at N = {', '.join(f'2^{k}' for k in below)}. " if below else
+                "Its median error stays above qmc_quad's at these N. ")
+             + f"At that rate 1e-12 needs N ≈ {need:.2g} ≈ 2^{np.log2(need):.1f} evaluations, about "
+             f"{need / rate / 60:.0f} min at the {rate / 1e6:.0f} M evals/s measured at 2^{rows[-1]['k']} "
+             + ("(and more than the 2^32 points a Sobol replicate allows, with 8 replicates)"
+                if need / 8 > 2 ** 32 else "")
+             + ": out of reach of this benchmark, by statistical error, not by a precision floor.")
+    L.append(f"- Above the floor, scipy's scrambling (linear matrix scramble + digital shift) has a "
+             f"far smaller variance than montelux's Owen scrambling on this 1D integrand: at "
+             f"2^{rows[0]['k']} qmc_quad reports se {fmt(q[0]['se'])} against montelux's {fmt(m[0]['se'])}. "
+             "This is what decides figure c's peaked rows.")
+    return L
 
 
 def main():

@@ -11,6 +11,7 @@ use montelux::mc::McError;
 mod arrays;
 mod distributions;
 mod estimate;
+mod image;
 mod integrate;
 mod rejection;
 mod warp;
@@ -34,6 +35,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     integrate::register(m)?;
     distributions::register(m)?;
     rejection::register(m)?;
+    image::register(m)?;
     let w = PyModule::new(m.py(), "warp")?;
     warp::register(&w)?;
     m.add_submodule(&w)?;

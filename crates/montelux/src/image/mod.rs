@@ -1,0 +1,1 @@
+//! Images: EXR, PNG and PFM reading and writing, tone mapping.

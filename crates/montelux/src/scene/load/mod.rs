@@ -1,0 +1,1 @@
+//! Readers of scene and mesh files, one a format.
