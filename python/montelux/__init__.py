@@ -23,8 +23,10 @@ from ._core import (
     integrate,
     points,
     quadrature,
+    read_image,
     rejection_sample,
     warp,
+    write_image,
 )
 from .convergence import ConvergenceStudy, convergence_study
 
@@ -43,8 +45,10 @@ __all__ = [
     "integrate",
     "points",
     "quadrature",
+    "read_image",
     "rejection_sample",
     "warp",
+    "write_image",
 ]
 
 __version__ = "0.1.0"

@@ -7,12 +7,8 @@ use crate::value_error;
 
 /// A float64 array viewed as n rows of `cols` values: shape (n, cols), or (n,) when cols == 1.
 pub fn rows<'py>(py: Python<'py>, obj: &Bound<'py, PyAny>, cols: usize, name: &str) -> PyResult<(Vec<f64>, usize)> {
-    let np = py.import("numpy")?;
-    let arr = np
-        .call_method1("ascontiguousarray", (obj,))
-        .and_then(|a| a.call_method1("astype", ("float64",)))
-        .map_err(|e| value_error(format!("`{name}` must be a numeric array: {e}")))?;
-    let shape: Vec<usize> = arr.getattr("shape")?.extract()?;
+    let arr = crate::integrate::as_float64(py, obj).map_err(|e| value_error(format!("`{name}` must be a numeric array: {e}")))?;
+    let shape: Vec<usize> = arr.shape().to_vec();
     let n = match shape.as_slice() {
         [n] if cols == 1 => *n,
         [n, c] if *c == cols => *n,
@@ -20,9 +16,7 @@ pub fn rows<'py>(py: Python<'py>, obj: &Bound<'py, PyAny>, cols: usize, name: &s
             return Err(value_error(format!("`{name}` must have shape (n, {cols}), got {shape:?}")));
         }
     };
-    let flat = arr.call_method1("reshape", (-1,))?;
-    let flat = flat.cast::<PyArray1<f64>>().map_err(|e| value_error(format!("`{name}`: {e}")))?;
-    let v = flat.readonly().as_slice().map(<[f64]>::to_vec).map_err(|e| value_error(format!("`{name}`: {e}")))?;
+    let v = arr.readonly().as_slice().map(<[f64]>::to_vec).map_err(|e| value_error(format!("`{name}`: {e}")))?;
     Ok((v, n))
 }
 

@@ -1,7 +1,8 @@
 //! `montelux.integrate`, `montelux.quadrature` and `montelux.points`: Python integrands are
 //! vectorised (called with an (n, d) array, returning (n,) or (n, k)) and called in batches.
 
-use numpy::{PyArray1, PyArrayMethods};
+use numpy::{PyArray1, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
+use pyo3::types::PyDict;
 use pyo3::prelude::*;
 
 use montelux::mc::error::{McError, McResult};
@@ -33,21 +34,19 @@ impl<'py> PyIntegrand<'py> {
             return Err(value_error(format!("`{name}` must be callable")));
         }
         let mut me = PyIntegrand { py, f, dim, outputs: 1, error: None, name };
-        let out = me.call(probe)?;
-        me.outputs = out.1;
+        me.outputs = me.call(probe, None)?;
         Ok(me)
     }
 
-    /// Call f on count × dim points; returns (values, outputs per point).
-    fn call(&self, points: &[f64]) -> PyResult<(Vec<f64>, usize)> {
+    /// Call f on count × dim points, writing its values into `out` when given (one copy;
+    /// none on the way out when f returns a contiguous float64 array); returns the number
+    /// of values per point.
+    fn call(&self, points: &[f64], out: Option<&mut [f64]>) -> PyResult<usize> {
         let count = points.len() / self.dim;
         let x = PyArray1::from_slice(self.py, points).reshape([count, self.dim])?;
         let y = self.f.call1((x,))?;
-        let np = self.py.import("numpy")?;
-        let y = np.call_method1("asarray", (y, "float64")).map_err(|e| {
-            value_error(format!("`{}` must return a numeric array: {e}", self.name))
-        })?;
-        let shape: Vec<usize> = y.getattr("shape")?.extract()?;
+        let y = as_float64(self.py, &y).map_err(|e| value_error(format!("`{}` must return a numeric array: {e}", self.name)))?;
+        let shape = y.shape().to_vec();
         let k = match shape.as_slice() {
             [n] if *n == count => 1,
             [n, k] if *n == count && *k > 0 => *k,
@@ -59,9 +58,25 @@ impl<'py> PyIntegrand<'py> {
                 )))
             }
         };
-        let (v, _) = rows(self.py, &y.call_method1("reshape", (-1,))?, 1, self.name)?;
-        Ok((v, k))
+        if let Some(out) = out {
+            let ro = y.readonly();
+            let values = ro.as_slice().map_err(|e| value_error(format!("`{}`: {e}", self.name)))?;
+            if values.len() != out.len() {
+                return Err(value_error(format!("`{}` returned {k} values per point, earlier {}", self.name, out.len() / count.max(1))));
+            }
+            out.copy_from_slice(values);
+        }
+        Ok(k)
     }
+}
+
+/// `obj` as a C-contiguous float64 numpy array (no copy when it already is one).
+pub fn as_float64<'py>(py: Python<'py>, obj: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let np = py.import("numpy")?;
+    let kwargs = PyDict::new(py);
+    kwargs.set_item("dtype", np.getattr("float64")?)?;
+    let arr = np.call_method("ascontiguousarray", (obj,), Some(&kwargs))?;
+    Ok(arr.cast_into::<PyArrayDyn<f64>>()?)
 }
 
 impl Integrand for PyIntegrand<'_> {
@@ -72,17 +87,8 @@ impl Integrand for PyIntegrand<'_> {
         self.outputs
     }
     fn eval_batch(&mut self, points: &[f64], out: &mut [f64]) -> McResult<()> {
-        match self.call(points) {
-            Ok((v, k)) if k == self.outputs => {
-                out.copy_from_slice(&v);
-                Ok(())
-            }
-            Ok((_, k)) => {
-                let e = value_error(format!("`{}` returned {k} values per point, earlier {}", self.name, self.outputs));
-                let msg = e.to_string();
-                self.error = Some(e);
-                Err(McError::Callback(msg))
-            }
+        match self.call(points, Some(out)) {
+            Ok(_) => Ok(()),
             Err(e) => {
                 let msg = e.to_string();
                 self.error = Some(e);

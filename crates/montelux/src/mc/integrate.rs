@@ -101,7 +101,7 @@ impl Integral {
 /// Where samples come from and how they are weighted: f(x)·|B| for x uniform in the box,
 /// f(x)/p(x) under a density.
 enum Mapping<'a> {
-    Box { lower: Vec<f64>, extent: Vec<f64>, volume: f64 },
+    Box { lower: Vec<f64>, extent: Vec<f64>, volume: f64, unit: bool },
     Density(&'a mut dyn Density),
 }
 
@@ -139,7 +139,8 @@ impl<'f, 'd> Sampler<'f, 'd> {
                 let lower: Vec<f64> = domain.iter().map(|r| r.0).collect();
                 let extent: Vec<f64> = domain.iter().map(|r| r.1 - r.0).collect();
                 let volume = extent.iter().product();
-                Mapping::Box { lower, extent, volume }
+                let unit = domain.iter().all(|&(a, b)| a == 0.0 && b == 1.0);
+                Mapping::Box { lower, extent, volume, unit }
             }
         };
         Ok(Sampler { f, mapping, dim, outputs, x: Vec::new(), pdf: Vec::new(), values: Vec::new(), evaluations: 0 })
@@ -147,60 +148,90 @@ impl<'f, 'd> Sampler<'f, 'd> {
 
     /// Primary estimates at the unit-cube points `u` (row-major), into `self.values`.
     fn eval_unit(&mut self, u: &[f64]) -> McResult<&[f64]> {
-        let count = u.len() / self.dim;
-        self.x.resize(u.len(), 0.0);
-        self.pdf.resize(count, 0.0);
-        match &mut self.mapping {
-            Mapping::Box { lower, extent, volume } => {
-                for (xi, ui) in self.x.chunks_exact_mut(self.dim).zip(u.chunks_exact(self.dim)) {
-                    for j in 0..xi.len() {
-                        xi[j] = lower[j] + extent[j] * ui[j];
+        let Sampler { f, mapping, dim, outputs, x, pdf, values, evaluations } = self;
+        let count = u.len() / *dim;
+        values.resize(count * *outputs, 0.0);
+        match mapping {
+            Mapping::Box { lower, extent, volume, unit } => {
+                // On the unit cube the points are used as they come: no copy.
+                let points: &[f64] = if *unit {
+                    u
+                } else {
+                    x.resize(u.len(), 0.0);
+                    for (xi, ui) in x.chunks_exact_mut(*dim).zip(u.chunks_exact(*dim)) {
+                        for j in 0..xi.len() {
+                            xi[j] = lower[j] + extent[j] * ui[j];
+                        }
                     }
+                    x
+                };
+                eval_checked(&mut **f, points, *dim, values, *outputs)?;
+                if *volume != 1.0 {
+                    values.iter_mut().for_each(|v| *v *= *volume);
                 }
-                self.pdf.fill(1.0 / *volume);
             }
             Mapping::Density(d) => {
-                d.sample_batch(u, &mut self.x, &mut self.pdf)?;
+                x.resize(u.len(), 0.0);
+                pdf.resize(count, 0.0);
+                d.sample_batch(u, x, pdf)?;
+                check_pdf(pdf, x, *dim)?;
+                eval_checked(&mut **f, x, *dim, values, *outputs)?;
+                divide_by_pdf(values, pdf, *outputs);
             }
         }
-        self.weigh()
+        *evaluations += count as u64;
+        Ok(values)
     }
 
     /// Primary estimates at given points x of the domain.
-    fn eval_points(&mut self, x: &[f64]) -> McResult<&[f64]> {
-        let count = x.len() / self.dim;
-        self.x.clear();
-        self.x.extend_from_slice(x);
-        self.pdf.resize(count, 0.0);
-        match &mut self.mapping {
-            Mapping::Box { volume, .. } => self.pdf.fill(1.0 / *volume),
-            Mapping::Density(d) => d.pdf_batch(x, &mut self.pdf)?,
+    fn eval_points(&mut self, points: &[f64]) -> McResult<&[f64]> {
+        let Sampler { f, mapping, dim, outputs, pdf, values, evaluations, .. } = self;
+        let count = points.len() / *dim;
+        values.resize(count * *outputs, 0.0);
+        eval_checked(&mut **f, points, *dim, values, *outputs)?;
+        match mapping {
+            Mapping::Box { volume, .. } => values.iter_mut().for_each(|v| *v *= *volume),
+            Mapping::Density(d) => {
+                pdf.resize(count, 0.0);
+                d.pdf_batch(points, pdf)?;
+                check_pdf(pdf, points, *dim)?;
+                divide_by_pdf(values, pdf, *outputs);
+            }
         }
-        self.weigh()
+        *evaluations += count as u64;
+        Ok(values)
     }
+}
 
-    /// values = f(x) / p(x), checked.
-    fn weigh(&mut self) -> McResult<&[f64]> {
-        let count = self.pdf.len();
-        if let Some(i) = self.pdf.iter().position(|p| !(p.is_finite() && *p > 0.0)) {
-            return Err(McError::param(
-                "density",
-                format!("pdf is {} at the sampled point {:?}; a density must be positive and finite where it samples", self.pdf[i], &self.x[i * self.dim..(i + 1) * self.dim]),
-            ));
-        }
-        self.values.resize(count * self.outputs, 0.0);
-        self.f.eval_batch(&self.x, &mut self.values)?;
-        check_finite("the integrand", &self.x, self.dim, &self.values, self.outputs)?;
-        for (v, p) in self.values.chunks_exact_mut(self.outputs).zip(&self.pdf) {
-            v.iter_mut().for_each(|vk| *vk /= p);
-        }
-        self.evaluations += count as u64;
-        Ok(&self.values)
+/// f at `points` into `values`, refusing NaN and infinities.
+fn eval_checked(f: &mut dyn Integrand, points: &[f64], dim: usize, values: &mut [f64], outputs: usize) -> McResult<()> {
+    f.eval_batch(points, values)?;
+    check_finite("the integrand", points, dim, values, outputs)
+}
+
+/// A density must be positive and finite wherever it samples.
+fn check_pdf(pdf: &[f64], x: &[f64], dim: usize) -> McResult<()> {
+    match pdf.iter().position(|p| !(p.is_finite() && *p > 0.0)) {
+        None => Ok(()),
+        Some(i) => Err(McError::param(
+            "density",
+            format!("pdf is {} at the sampled point {:?}; a density must be positive and finite where it samples", pdf[i], &x[i * dim..(i + 1) * dim]),
+        )),
+    }
+}
+
+fn divide_by_pdf(values: &mut [f64], pdf: &[f64], outputs: usize) {
+    for (v, p) in values.chunks_exact_mut(outputs).zip(pdf) {
+        v.iter_mut().for_each(|vk| *vk /= p);
     }
 }
 
 /// Accumulate per-component estimates of a row-major block of values with `k` columns.
 fn accumulate(estimates: &mut [Estimate], values: &[f64], k: usize, scratch: &mut Vec<f64>) {
+    if k == 1 {
+        estimates[0].add_all(values);
+        return;
+    }
     for (c, e) in estimates.iter_mut().enumerate() {
         scratch.clear();
         scratch.extend(values.iter().skip(c).step_by(k));

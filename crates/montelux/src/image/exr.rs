@@ -1,0 +1,106 @@
+//! OpenEXR through the `exr` crate's high-level API.
+//!
+//! Reading takes the first valid layer (part) at its largest resolution level, every
+//! channel, f16 and u32 samples widened to f32, the data window as the image (the display
+//! window is ignored). Channels come back in the canonical order of the module docs.
+//! Writing stores one scan-line layer, every channel as f32, ZIP-compressed (lossless), so a
+//! write–read round trip is bit-exact.
+
+use std::io::Cursor;
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::path::Path;
+
+use ::exr::prelude::traits::{ReadChannels, ReadLayers, WritableImage};
+use ::exr::prelude::{read, AnyChannel, AnyChannels, Encoding, FlatSamples, Image as ExrImage, Layer, LayerAttributes, Text, Vec2};
+
+use super::{atomic, check_shape, Image, ImageError};
+
+/// Sort key of the canonical channel order: unprefixed first, then by prefix; within a
+/// prefix R, G, B, A, then the rest by name.
+fn order_key(name: &str) -> (bool, &str, u8, &str) {
+    let (prefix, suffix) = name.rsplit_once('.').unwrap_or(("", name));
+    let rank = match suffix {
+        "R" => 0,
+        "G" => 1,
+        "B" => 2,
+        "A" => 3,
+        _ => 4,
+    };
+    (!prefix.is_empty(), prefix, rank, suffix)
+}
+
+pub(crate) fn decode(path: &Path, bytes: Vec<u8>) -> Result<Image, ImageError> {
+    // The decoder is third-party code fed user data: a panic in it becomes an error.
+    let decoded = catch_unwind(AssertUnwindSafe(|| {
+        read()
+            .no_deep_data()
+            .largest_resolution_level()
+            .all_channels()
+            .first_valid_layer()
+            .all_attributes()
+            .pedantic()
+            .from_buffered(Cursor::new(bytes))
+    }))
+    .map_err(|_| ImageError::format(path, "the OpenEXR decoder failed on this file"))?
+    .map_err(|e| ImageError::format(path, format!("not a readable OpenEXR file: {e}")))?;
+
+    let layer = decoded.layer_data;
+    let Vec2(width, height) = layer.size;
+    let mut list: Vec<(String, &AnyChannel<FlatSamples>)> =
+        layer.channel_data.list.iter().map(|c| (c.name.to_string(), c)).collect();
+    list.sort_by(|a, b| order_key(&a.0).cmp(&order_key(&b.0)));
+    let channels: Vec<String> = list.iter().map(|(n, _)| n.clone()).collect();
+    let n = check_shape(width, height, &channels).map_err(|e| ImageError::format(path, e.to_string()))?;
+    let pixels = width * height;
+    let c = channels.len();
+    let mut data = vec![0.0f32; n];
+    for (k, (name, ch)) in list.iter().enumerate() {
+        if ch.sampling != Vec2(1, 1) {
+            return Err(ImageError::format(
+                path,
+                format!("channel {name:?} is subsampled ({}×{}); subsampled channels are not supported", ch.sampling.0, ch.sampling.1),
+            ));
+        }
+        let len = match &ch.sample_data {
+            FlatSamples::F16(v) => v.len(),
+            FlatSamples::F32(v) => v.len(),
+            FlatSamples::U32(v) => v.len(),
+        };
+        if len != pixels {
+            return Err(ImageError::format(path, format!("channel {name:?} has {len} samples for {pixels} pixels")));
+        }
+        let dst = data.iter_mut().skip(k).step_by(c);
+        match &ch.sample_data {
+            FlatSamples::F16(v) => dst.zip(v).for_each(|(d, s)| *d = s.to_f32()),
+            FlatSamples::F32(v) => dst.zip(v).for_each(|(d, &s)| *d = s),
+            FlatSamples::U32(v) => dst.zip(v).for_each(|(d, &s)| *d = s as f32),
+        }
+    }
+    Ok(Image { width, height, channels, data })
+}
+
+pub(crate) fn write(path: &Path, image: &Image) -> Result<(), ImageError> {
+    let c = image.channels.len();
+    let mut list = Vec::with_capacity(c);
+    for (k, name) in image.channels.iter().enumerate() {
+        let text = Text::new_or_none(name)
+            .filter(|t| !t.as_slice().is_empty())
+            .ok_or_else(|| ImageError::unsupported(path, format!("channel name {name:?} is not valid in OpenEXR (Latin-1 only)")))?;
+        let samples: Vec<f32> = image.data.iter().skip(k).step_by(c).copied().collect();
+        list.push(AnyChannel::new(text, FlatSamples::F32(samples)));
+    }
+    let layer = Layer::new(
+        Vec2(image.width, image.height),
+        LayerAttributes::default(),
+        Encoding::SMALL_LOSSLESS,
+        AnyChannels::sort(list.into()),
+    );
+    let exr_image = ExrImage::from_layer(layer);
+    atomic::write_with(path, |w| {
+        exr_image.write().to_buffered(w).map_err(|e| match e {
+            ::exr::error::Error::Io(io) => ImageError::io(path, io),
+            other => ImageError::unsupported(path, format!("OpenEXR encoder: {other}")),
+        })
+    })
+}
+
