@@ -1,5 +1,5 @@
-"""montelux: Monte Carlo integration (and, soon, light transport) with error bars on
-every estimate.
+"""montelux: Monte Carlo integration and light transport, with error bars on every
+estimate.
 
     >>> import montelux as ml
     >>> est = ml.integrate(lambda x: 5 * x[:, 0] ** 4, domain=[(0, 1)], n=100_000, seed=1)
@@ -8,6 +8,9 @@ every estimate.
 Integrands are vectorised: called with an array of shape (n, d), they return shape (n,)
 or (n, k). Everything is computed by the Rust engine; this package re-exports it and adds
 the convergence study and its plot.
+
+    >>> scene = ml.Scene.cornell_box()       # or ml.load_scene("scene.xml", spp=64)
+    >>> hits = scene.intersect(origins, directions)   # (n, 3) arrays in, dict of arrays out
 """
 
 from ._core import (
@@ -20,7 +23,9 @@ from ._core import (
     Piecewise2D,
     QuadratureResult,
     RejectionResult,
+    Scene,
     integrate,
+    load_scene,
     points,
     quadrature,
     read_image,
@@ -41,8 +46,10 @@ __all__ = [
     "Piecewise2D",
     "QuadratureResult",
     "RejectionResult",
+    "Scene",
     "convergence_study",
     "integrate",
+    "load_scene",
     "points",
     "quadrature",
     "read_image",

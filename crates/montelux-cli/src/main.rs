@@ -31,6 +31,9 @@ enum Command {
     Quadrature(QuadratureArgs),
     /// Error against N over independent seeds, with the fitted log–log slope.
     Convergence(ConvergenceArgs),
+    /// Summarise a Mitsuba 3 XML scene (the built-in Cornell box when no file is given)
+    /// and build its BVH.
+    Info(InfoArgs),
     /// A tour of the integration toolkit: the lecture's examples, run and checked.
     Demo,
 }
@@ -90,6 +93,42 @@ struct QuadratureArgs {
     /// midpoint, trapezoid, simpson, gauss-legendre.
     #[arg(long, short, default_value = "gauss-legendre")]
     rule: String,
+}
+
+#[derive(Args)]
+struct InfoArgs {
+    /// The scene file (Mitsuba 3 XML); default: the built-in Cornell box.
+    scene: Option<std::path::PathBuf>,
+    /// Override a scene parameter, as `mitsuba -D spp=64` (repeatable).
+    #[arg(short = 'D', value_name = "NAME=VALUE")]
+    define: Vec<String>,
+}
+
+fn parse_defines(defs: &[String]) -> Result<Vec<(String, String)>> {
+    defs.iter()
+        .map(|d| {
+            let (k, v) = d.split_once('=').with_context(|| format!("-D {d}: expected NAME=VALUE"))?;
+            if k.is_empty() {
+                bail!("-D {d}: the parameter name is empty");
+            }
+            Ok((k.to_string(), v.to_string()))
+        })
+        .collect()
+}
+
+fn run_info(a: &InfoArgs) -> Result<()> {
+    let params = parse_defines(&a.define)?;
+    let t = Instant::now();
+    let scene = match &a.scene {
+        Some(path) => montelux::scene::load_file(path, &params)?,
+        None => montelux::scene::Scene::cornell_box_with(&params)?,
+    };
+    let load = t.elapsed().as_secs_f64();
+    println!("{}", scene.summary());
+    println!("loaded in {load:.3} s");
+    let accel = montelux::geometry::Accel::build(scene.shapes.iter().map(|s| s.shape.clone()).collect());
+    println!("{}", accel.stats());
+    Ok(())
 }
 
 #[derive(Args)]
@@ -216,6 +255,7 @@ fn main() {
         Command::Integrate(a) => run_integrate(a),
         Command::Quadrature(a) => run_quadrature(a),
         Command::Convergence(a) => run_convergence(a),
+        Command::Info(a) => run_info(a),
         Command::Demo => demo::run(),
     };
     if let Err(e) = result {

@@ -14,6 +14,7 @@ mod estimate;
 mod image;
 mod integrate;
 mod rejection;
+mod scene;
 mod warp;
 
 /// An engine error as a Python exception. A callback's own exception, stashed by the
@@ -36,6 +37,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     distributions::register(m)?;
     rejection::register(m)?;
     image::register(m)?;
+    scene::register(m)?;
     let w = PyModule::new(m.py(), "warp")?;
     warp::register(&w)?;
     m.add_submodule(&w)?;

@@ -1,7 +1,23 @@
 //! Scenes: what a scene file describes (shapes, materials, emitters, textures, the sensor
 //! and film, the sampler and integrator settings), loaded into one `Scene`.
 
+pub mod bsdf;
+pub mod builtin;
+pub mod emitter;
 pub mod error;
 pub mod load;
+pub mod scene;
+pub mod sensor;
+pub mod settings;
+pub mod spectrum;
+pub mod texture;
 
+pub use bsdf::Bsdf;
+pub use emitter::Emitter;
 pub use error::{SceneError, SceneResult};
+pub use load::mitsuba_xml::{load_file, load_string};
+pub use scene::{Scene, SceneShape, SceneSummary};
+pub use sensor::{Camera, Film, RFilter, Sensor};
+pub use settings::{Integrator, Sampler, SamplerKind};
+pub use spectrum::{FloatParam, Spectrum, SpectrumParam};
+pub use texture::Texture;

@@ -1,0 +1,210 @@
+//! `montelux.Scene` and `montelux.load_scene`: a loaded scene, its summary, and vectorised
+//! ray queries against its BVH (built on first use; the GIL is released and rays are
+//! traced on all cores).
+
+use std::path::PathBuf;
+use std::sync::OnceLock;
+
+use glam::Vec3;
+use numpy::PyArray1;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyTuple};
+use rayon::prelude::*;
+
+use montelux::geometry::{Accel, Ray};
+use montelux::scene::{load_file, Scene};
+
+use crate::arrays::{rows, to_array};
+use crate::value_error;
+
+#[pyclass(name = "Scene", module = "montelux", frozen)]
+pub struct PyScene {
+    scene: Scene,
+    accel: OnceLock<Accel>,
+}
+
+impl PyScene {
+    fn accel(&self, py: Python<'_>) -> &Accel {
+        py.detach(|| self.accel.get_or_init(|| Accel::build(self.scene.shapes.iter().map(|s| s.shape.clone()).collect())))
+    }
+}
+
+fn params_of(kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Vec<(String, String)>> {
+    let mut out = Vec::new();
+    if let Some(k) = kwargs {
+        for (key, value) in k.iter() {
+            let key: String = key.extract()?;
+            let value = if let Ok(b) = value.extract::<bool>() { b.to_string() } else { value.str()?.to_string() };
+            out.push((key, value));
+        }
+    }
+    Ok(out)
+}
+
+#[pymethods]
+impl PyScene {
+    /// The built-in Cornell box (Mitsuba 3's), with optional parameter overrides (spp=…, res=…).
+    #[staticmethod]
+    #[pyo3(signature = (**params))]
+    fn cornell_box(params: Option<&Bound<'_, PyDict>>) -> PyResult<PyScene> {
+        let p = params_of(params)?;
+        let scene = Scene::cornell_box_with(&p).map_err(|e| value_error(e.to_string()))?;
+        Ok(PyScene { scene, accel: OnceLock::new() })
+    }
+
+    /// A dict of the scene's counts and settings.
+    fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let s = self.scene.summary();
+        let d = PyDict::new(py);
+        d.set_item("source", s.source.map(|p| p.display().to_string()))?;
+        d.set_item("shapes", s.shapes)?;
+        d.set_item("shapes_by_kind", s.shapes_by_kind)?;
+        d.set_item("triangles", s.triangles)?;
+        d.set_item("vertices", s.vertices)?;
+        d.set_item("emitters", s.emitters)?;
+        d.set_item("emitters_by_kind", s.emitters_by_kind)?;
+        d.set_item("bsdfs", s.bsdfs)?;
+        d.set_item("textures", s.textures)?;
+        d.set_item("camera", s.camera)?;
+        d.set_item("camera_origin", s.camera_origin.to_vec())?;
+        d.set_item("camera_direction", s.camera_direction.to_vec())?;
+        d.set_item("fov", s.x_fov)?;
+        d.set_item("width", s.width)?;
+        d.set_item("height", s.height)?;
+        d.set_item("rfilter", s.rfilter)?;
+        d.set_item("sampler", s.sampler)?;
+        d.set_item("spp", s.spp)?;
+        d.set_item("integrator", s.integrator)?;
+        d.set_item("max_depth", s.max_depth)?;
+        Ok(d)
+    }
+
+    /// Statistics of the scene's BVH (built on first use).
+    fn bvh_stats(&self, py: Python<'_>) -> String {
+        self.accel(py).stats().to_string()
+    }
+
+    /// Nearest hits of rays (origins, directions: (n, 3) arrays; t_max optional (n,) or
+    /// scalar): a dict of `t` (inf on a miss), `position` and `normal` (geometric, NaN on a
+    /// miss), `shading_normal`, `uv`, `shape` and `prim` (−1 on a miss).
+    #[pyo3(signature = (origins, directions, t_max=None))]
+    fn intersect<'py>(&self, py: Python<'py>, origins: &Bound<'py, PyAny>, directions: &Bound<'py, PyAny>, t_max: Option<&Bound<'py, PyAny>>) -> PyResult<Bound<'py, PyDict>> {
+        let rays = self.rays(py, origins, directions, t_max)?;
+        let accel = self.accel(py);
+        let n = rays.len();
+        let hits: Vec<Option<montelux::geometry::Hit>> = py.detach(|| rays.par_iter().map(|r| accel.intersect(r)).collect());
+        let mut t = vec![f32::INFINITY as f64; n];
+        let mut pos = vec![f64::NAN; 3 * n];
+        let mut nrm = vec![f64::NAN; 3 * n];
+        let mut sn = vec![f64::NAN; 3 * n];
+        let mut uv = vec![f64::NAN; 2 * n];
+        let mut shape = vec![-1i64; n];
+        let mut prim = vec![-1i64; n];
+        for (i, h) in hits.iter().enumerate() {
+            if let Some(h) = h {
+                t[i] = h.t as f64;
+                for k in 0..3 {
+                    pos[3 * i + k] = h.p[k] as f64;
+                    nrm[3 * i + k] = h.n_geo[k] as f64;
+                    sn[3 * i + k] = h.n_shading[k] as f64;
+                }
+                uv[2 * i] = h.uv.x as f64;
+                uv[2 * i + 1] = h.uv.y as f64;
+                shape[i] = h.shape as i64;
+                prim[i] = h.prim as i64;
+            }
+        }
+        let d = PyDict::new(py);
+        d.set_item("t", PyArray1::from_vec(py, t))?;
+        d.set_item("position", to_array(py, pos, 3, false)?)?;
+        d.set_item("normal", to_array(py, nrm, 3, false)?)?;
+        d.set_item("shading_normal", to_array(py, sn, 3, false)?)?;
+        d.set_item("uv", to_array(py, uv, 2, false)?)?;
+        d.set_item("shape", PyArray1::from_vec(py, shape))?;
+        d.set_item("prim", PyArray1::from_vec(py, prim))?;
+        Ok(d)
+    }
+
+    /// Whether each ray is blocked before t_max (the visibility V(x, y) of the area form).
+    #[pyo3(signature = (origins, directions, t_max=None))]
+    fn occluded<'py>(&self, py: Python<'py>, origins: &Bound<'py, PyAny>, directions: &Bound<'py, PyAny>, t_max: Option<&Bound<'py, PyAny>>) -> PyResult<Bound<'py, PyArray1<bool>>> {
+        let rays = self.rays(py, origins, directions, t_max)?;
+        let accel = self.accel(py);
+        let v: Vec<bool> = py.detach(|| rays.par_iter().map(|r| accel.occluded(r)).collect());
+        Ok(PyArray1::from_vec(py, v))
+    }
+
+    #[getter]
+    fn triangles(&self) -> usize {
+        self.scene.summary().triangles
+    }
+    #[getter]
+    fn source(&self) -> Option<String> {
+        self.scene.source.as_ref().map(|p| p.display().to_string())
+    }
+    fn __repr__(&self) -> String {
+        self.scene.summary().to_string()
+    }
+}
+
+impl PyScene {
+    fn rays<'py>(&self, py: Python<'py>, origins: &Bound<'py, PyAny>, directions: &Bound<'py, PyAny>, t_max: Option<&Bound<'py, PyAny>>) -> PyResult<Vec<Ray>> {
+        let (o, n) = rows(py, origins, 3, "origins")?;
+        let (d, m) = rows(py, directions, 3, "directions")?;
+        if n != m {
+            return Err(value_error(format!("`origins` has {n} rows but `directions` has {m}")));
+        }
+        let t: Vec<f64> = match t_max {
+            None => vec![f64::INFINITY; n],
+            Some(v) => {
+                if let Ok(x) = v.extract::<f64>() {
+                    vec![x; n]
+                } else {
+                    let (t, k) = rows(py, v, 1, "t_max")?;
+                    if k != n {
+                        return Err(value_error(format!("`t_max` has {k} values for {n} rays")));
+                    }
+                    t
+                }
+            }
+        };
+        if let Some(i) = o.iter().chain(&d).position(|x| !x.is_finite()) {
+            return Err(value_error(format!("ray {} has a non-finite origin or direction", (i % (3 * n)) / 3)));
+        }
+        if let Some(i) = (0..n).find(|&i| d[3 * i] == 0.0 && d[3 * i + 1] == 0.0 && d[3 * i + 2] == 0.0) {
+            return Err(value_error(format!("`directions`: ray {i} has a zero direction")));
+        }
+        if let Some(i) = t.iter().position(|x| x.is_nan() || *x <= 0.0) {
+            return Err(value_error(format!("`t_max` must be positive, got {} for ray {i}", t[i])));
+        }
+        Ok((0..n)
+            .map(|i| {
+                let v = |a: &[f64]| Vec3::new(a[3 * i] as f32, a[3 * i + 1] as f32, a[3 * i + 2] as f32);
+                Ray::with_t_max(v(&o), v(&d), t[i] as f32)
+            })
+            .collect())
+    }
+}
+
+/// load_scene(path, **params): a Mitsuba 3 XML scene, with `$name` parameters overridden
+/// (like `mitsuba -D spp=64`).
+#[pyfunction]
+#[pyo3(signature = (path, **params))]
+fn load_scene(py: Python<'_>, path: PathBuf, params: Option<&Bound<'_, PyDict>>) -> PyResult<PyScene> {
+    let p = params_of(params)?;
+    let scene = py.detach(|| load_file(&path, &p)).map_err(|e| {
+        if !path.exists() {
+            pyo3::exceptions::PyFileNotFoundError::new_err((2, e.to_string(), path.display().to_string()))
+        } else {
+            value_error(e.to_string())
+        }
+    })?;
+    Ok(PyScene { scene, accel: OnceLock::new() })
+}
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let _ = PyTuple::empty(m.py());
+    m.add_class::<PyScene>()?;
+    m.add_function(wrap_pyfunction!(load_scene, m)?)?;
+    Ok(())
+}

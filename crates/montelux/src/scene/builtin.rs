@@ -1,0 +1,22 @@
+//! The built-in scene: Mitsuba 3's Cornell box (`../shared/scenes/cornell-box/scene.xml`),
+//! compiled into the library so it needs no file at run time.
+
+use std::path::Path;
+
+use super::load::mitsuba_xml;
+use super::scene::Scene;
+
+/// The Cornell box's XML, as compiled in.
+pub const CORNELL_BOX_XML: &str = include_str!("../../../../../shared/scenes/cornell-box/scene.xml");
+
+impl Scene {
+    /// Mitsuba 3's Cornell box: 256², path tracer with max_depth 8, 64 spp.
+    pub fn cornell_box() -> Scene {
+        Scene::cornell_box_with(&[]).expect("the built-in Cornell box loads")
+    }
+
+    /// The Cornell box with its `<default>`s overridden (`spp`, `res`, `max_depth`).
+    pub fn cornell_box_with(params: &[(String, String)]) -> crate::scene::SceneResult<Scene> {
+        mitsuba_xml::load_string(CORNELL_BOX_XML, Path::new("."), params)
+    }
+}

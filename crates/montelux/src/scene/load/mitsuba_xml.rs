@@ -1,0 +1,2120 @@
+//! Mitsuba 3 XML scene files (`version="3.x"`, and the 0.x–2.x versions Mitsuba 3 reads).
+//!
+//! Loading runs in two passes, as Mitsuba's own parser does:
+//!
+//! 1. **parse**: the XML (and every `<include>`) becomes a flat list of object nodes with
+//!    typed properties; `$name` parameters are substituted in every attribute (`<default>`s
+//!    fill in what the caller did not pass; the first definition wins), ids are registered,
+//!    `<path>` adds search folders, transforms are composed (each operation applies after the
+//!    ones before it: T ← op · T), and files older than 2.0 get Mitsuba's upgrade
+//!    (camelCase names → snake_case; `diffuse_reflectance` of `diffuse` → `reflectance`;
+//!    `uoffset`/`voffset`/`uscale`/`vscale` → `to_uv`).
+//! 2. **build**: each node becomes a typed object of the [`Scene`]; references are resolved
+//!    (forward references work; reference cycles are errors), every property must be one the
+//!    plugin reads (Mitsuba's "unreferenced property" is an error here), and missing required
+//!    parameters, missing files and wrong value types are errors.
+//!
+//! Every error names the file, the line and the element (`<bsdf type="foo">`).
+//! Relative filenames are searched in: the folders of `<path>` elements (latest first), the
+//! folder of the file that holds the element and of the files including it, and the scene's
+//! folder (`base_dir` for [`load_string`]).
+//!
+//! | element / plugin | supported | notes |
+//! |---|---|---|
+//! | `<scene version>` | yes | any x.y.z; < 2.0 upgraded as Mitsuba 3 does |
+//! | `<default>`, `$name` | yes | caller's params override defaults; unknown `$name` is an error; `\$` escapes |
+//! | `<include filename [name]>` | yes | relative to the including file; cycles detected; a `<scene>` root is merged |
+//! | `<path value>` | yes | child of the root only; folder must exist |
+//! | `id`, `<ref id [name]>`, `<alias id as>` | yes | refs to bsdfs, textures, spectra, emitters, shapegroups |
+//! | `<float> <integer> <boolean> <string> <rgb> <spectrum> <point> <vector>` | yes | `<spectrum value="0.5">`, `"400:0.1, 500:0.2"`, `filename` (two columns λ value) |
+//! | `<spectrum type>` | `uniform`, `srgb`, `regular`, `irregular`, `blackbody` | others: error |
+//! | `<transform>` | `translate rotate scale matrix lookat` | matrix row-major, 16 or 9 values |
+//! | shapes | `obj ply serialized rectangle cube sphere disk cylinder shapegroup instance` | meshes transformed to world at load; instances flattened (see below) |
+//! | shapes | not: `sdfgrid`, `bsplinecurve`, `linearcurve`, `ellipsoids`, `heightfield`, `merge` | error naming the plugin |
+//! | bsdfs | `diffuse twosided conductor roughconductor dielectric thindielectric roughdielectric plastic roughplastic mask bumpmap normalmap blendbsdf principled principledthin` | parameters stored; Mitsuba's defaults |
+//! | bsdfs | not: `hair`, `measured`, `pplastic`, `polarizer`, `retarder`, `circular`, `null`, … | error |
+//! | textures | `bitmap` (PNG/JPEG/BMP/EXR/HDR/PFM via `image::read_texture`), `checkerboard`, `mesh_attribute`, `rawconstant` | `volume`, `gridvolume`: error |
+//! | emitters | `area` (on a shape), `point`, `spot`, `constant`, `envmap`, `directional` | `projector`, `sunsky`, `directionalarea`: error |
+//! | sensors | `perspective`, `orthographic` | `thinlens`, `radiancemeter`, `irradiancemeter`, `batch`, `distant`: error; one sensor per scene |
+//! | film | `hdrfilm` | `specfilm`: error |
+//! | rfilter | `box`, `gaussian`, `tent` | `mitchell`, `catmullrom`, `lanczos`: error |
+//! | sampler | `independent stratified multijitter ldsampler orthogonal` | mapped to our point sets (see `settings`) |
+//! | integrator | any of Mitsuba's by name (`path direct ptracer volpath volpathmis aov depth stokes prb …`) | `moment` is unwrapped to its single inner integrator |
+//! | `<medium> <phase> <volume>` | no | error: participating media are not supported |
+//!
+//! Instancing: `<shape type="shapegroup" id>` holds shapes but renders nothing itself; each
+//! `<shape type="instance">` copies the group's shapes into world space through its
+//! `to_world` (meshes re-transformed; spheres, disks, cylinders get the composed transform).
+//! Shapes in groups may not carry area emitters (as in Mitsuba).
+
+use std::cell::Cell;
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::rc::Rc;
+use std::sync::Arc;
+
+use glam::{Mat3, Mat4, Vec2, Vec3};
+
+use crate::geometry::{Cylinder, Disk, Shape, Sphere, Transform, TriangleMesh};
+use crate::image::Image;
+use crate::scene::bsdf::{lookup_ior, Bsdf, ConductorIor, Distribution, Principled, Roughness, CONDUCTOR_MATERIALS, NAMED_IORS};
+use crate::scene::emitter::Emitter;
+use crate::scene::error::{SceneError, SceneResult};
+use crate::scene::scene::{Scene, SceneShape};
+use crate::scene::sensor::{Camera, Film, FovAxis, Orthographic, Perspective, RFilter, Sensor};
+use crate::scene::settings::{Integrator, ParamValue, Sampler, SamplerKind};
+use crate::scene::spectrum::{FloatParam, Spectrum, SpectrumParam};
+use crate::scene::texture::{FilterType, Texture, WrapMode};
+
+/// Load a scene file; `params` override its `<default>`s (like `mitsuba -D name=value`).
+pub fn load_file(path: &Path, params: &[(String, String)]) -> SceneResult<Scene> {
+    let text = std::fs::read_to_string(path).map_err(|e| SceneError::io(path, e))?;
+    let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+    let mut scene = load(&text, path, &dir, params)?;
+    scene.source = Some(path.to_path_buf());
+    Ok(scene)
+}
+
+/// Load a scene from XML text; relative filenames are resolved against `base_dir`.
+/// Errors name the file as `<string>`.
+pub fn load_string(xml: &str, base_dir: &Path, params: &[(String, String)]) -> SceneResult<Scene> {
+    load(xml, Path::new("<string>"), base_dir, params)
+}
+
+fn load(text: &str, file: &Path, dir: &Path, params: &[(String, String)]) -> SceneResult<Scene> {
+    let mut parser = Parser::new(params);
+    let mut search = vec![dir.to_path_buf()];
+    let canonical = std::fs::canonicalize(file).unwrap_or_else(|_| file.to_path_buf());
+    parser.include_stack.push(canonical);
+    parser.parse_text(text, Rc::new(file.to_path_buf()), dir, None, None, &mut search, &mut 0)?;
+    parser.final_search = search;
+    Builder::new(&parser).build_scene()
+}
+
+// ============================================================================================
+//   Pass 1: XML → nodes
+// ============================================================================================
+
+/// Where an element is: file, line, and the element as written (`<bsdf type="foo">`).
+#[derive(Clone, Debug)]
+struct Loc {
+    file: Rc<PathBuf>,
+    line: usize,
+    element: String,
+}
+
+impl Loc {
+    fn err(&self, msg: impl Into<String>) -> SceneError {
+        SceneError::new(msg).in_file(&*self.file).at_line(self.line).at_element(self.element.clone())
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Tag {
+    Scene,
+    Shape,
+    Bsdf,
+    Texture,
+    /// `<spectrum type="…">`: a spectrum plugin (in Mitsuba, a texture).
+    Spectrum,
+    Emitter,
+    Sensor,
+    Film,
+    RFilter,
+    Sampler,
+    Integrator,
+    Medium,
+    Phase,
+    Volume,
+}
+
+impl Tag {
+    fn from_name(s: &str) -> Option<Tag> {
+        Some(match s {
+            "scene" => Tag::Scene,
+            "shape" => Tag::Shape,
+            "bsdf" => Tag::Bsdf,
+            "texture" => Tag::Texture,
+            "emitter" => Tag::Emitter,
+            "sensor" => Tag::Sensor,
+            "film" => Tag::Film,
+            "rfilter" => Tag::RFilter,
+            "sampler" => Tag::Sampler,
+            "integrator" => Tag::Integrator,
+            "medium" => Tag::Medium,
+            "phase" => Tag::Phase,
+            "volume" => Tag::Volume,
+            _ => return None,
+        })
+    }
+    fn name(&self) -> &'static str {
+        match self {
+            Tag::Scene => "scene",
+            Tag::Shape => "shape",
+            Tag::Bsdf => "bsdf",
+            Tag::Texture => "texture",
+            Tag::Spectrum => "spectrum",
+            Tag::Emitter => "emitter",
+            Tag::Sensor => "sensor",
+            Tag::Film => "film",
+            Tag::RFilter => "rfilter",
+            Tag::Sampler => "sampler",
+            Tag::Integrator => "integrator",
+            Tag::Medium => "medium",
+            Tag::Phase => "phase",
+            Tag::Volume => "volume",
+        }
+    }
+}
+
+#[derive(Clone, Debug)]
+enum Value {
+    Float(f64),
+    Integer(i64),
+    Bool(bool),
+    Str(String),
+    Vector(Vec3),
+    Rgb([f32; 3]),
+    Spectrum(Spectrum),
+    Transform(Transform),
+    /// A nested object (node index).
+    Object(usize),
+    /// `<ref id>`, resolved in pass 2.
+    Ref(String),
+}
+
+impl Value {
+    fn type_name(&self) -> &'static str {
+        match self {
+            Value::Float(_) => "a float",
+            Value::Integer(_) => "an integer",
+            Value::Bool(_) => "a boolean",
+            Value::Str(_) => "a string",
+            Value::Vector(_) => "a point/vector",
+            Value::Rgb(_) => "an rgb colour",
+            Value::Spectrum(_) => "a spectrum",
+            Value::Transform(_) => "a transform",
+            Value::Object(_) => "an object",
+            Value::Ref(_) => "a reference",
+        }
+    }
+}
+
+#[derive(Clone, Debug)]
+struct Prop {
+    name: String,
+    value: Value,
+    loc: Loc,
+}
+
+#[derive(Clone, Debug)]
+struct Node {
+    tag: Tag,
+    plugin: String,
+    id: Option<String>,
+    loc: Loc,
+    props: Vec<Prop>,
+    /// Search folders in force where the node was written.
+    search: Vec<PathBuf>,
+    /// The node's file has version < 2.0 (Mitsuba 0.x syntax, upgraded).
+    legacy: bool,
+}
+
+struct Parser {
+    nodes: Vec<Node>,
+    ids: HashMap<String, usize>,
+    /// (`$name`, value), longest key first.
+    params: Vec<(String, String)>,
+    include_stack: Vec<PathBuf>,
+    final_search: Vec<PathBuf>,
+}
+
+/// Per-file state while parsing one document.
+struct FileCtx<'d, 'i> {
+    doc: &'d roxmltree::Document<'i>,
+    file: Rc<PathBuf>,
+    dir: PathBuf,
+    legacy: bool,
+}
+
+impl FileCtx<'_, '_> {
+    fn line(&self, n: roxmltree::Node) -> usize {
+        self.doc.text_pos_at(n.range().start).row as usize
+    }
+}
+
+const MAX_INCLUDE_DEPTH: usize = 32;
+
+fn describe(tag: &str, attrs: &[(String, String)]) -> String {
+    let mut s = format!("<{tag}");
+    for key in ["type", "name", "id", "filename", "value"] {
+        if let Some((_, v)) = attrs.iter().find(|(k, _)| k == key) {
+            let v: String = if v.chars().count() > 40 { v.chars().take(40).chain("…".chars()).collect() } else { v.clone() };
+            s.push_str(&format!(" {key}=\"{v}\""));
+            if key == "type" || key == "name" {
+                break;
+            }
+        }
+    }
+    s.push('>');
+    s
+}
+
+impl Parser {
+    fn new(params: &[(String, String)]) -> Parser {
+        let mut p: Vec<(String, String)> = params.iter().map(|(k, v)| (format!("${k}"), v.clone())).collect();
+        p.sort_by_key(|(k, _)| std::cmp::Reverse(k.len()));
+        Parser { nodes: Vec::new(), ids: HashMap::new(), params: p, include_stack: Vec::new(), final_search: Vec::new() }
+    }
+
+    /// Replace `$name` by its value (longest names first); an undefined `$name` is an error;
+    /// `\$` stands for a literal `$`.
+    fn substitute(&self, value: &str, loc: &Loc) -> SceneResult<String> {
+        if !value.contains('$') {
+            return Ok(value.to_string());
+        }
+        let mut v = value.to_string();
+        for (key, val) in &self.params {
+            let mut pos = 0;
+            while let Some(off) = v[pos..].find(key.as_str()) {
+                let at = pos + off;
+                if at > 0 && v.as_bytes()[at - 1] == b'\\' {
+                    pos = at + key.len();
+                } else {
+                    v.replace_range(at..at + key.len(), val);
+                    pos = at + val.len();
+                }
+            }
+        }
+        let bytes = v.as_bytes();
+        for (i, &b) in bytes.iter().enumerate() {
+            if b == b'$' && !(i > 0 && bytes[i - 1] == b'\\') {
+                let name: String =
+                    v[i + 1..].chars().take_while(|c| c.is_ascii_alphanumeric() || *c == '_').collect();
+                return Err(loc.err(format!("undefined parameter ${name} (define it with <default name=\"{name}\" value=\"…\"/> or pass it as a parameter)")));
+            }
+        }
+        Ok(v.replace("\\$", "$"))
+    }
+
+    /// Parse one document. `parent`: the node its content joins (None for the main file);
+    /// `include_name`: the `name` of the `<include>` for a non-scene root.
+    #[allow(clippy::too_many_arguments)]
+    fn parse_text(
+        &mut self,
+        text: &str,
+        file: Rc<PathBuf>,
+        dir: &Path,
+        parent: Option<usize>,
+        include_name: Option<String>,
+        search: &mut Vec<PathBuf>,
+        args: &mut usize,
+    ) -> SceneResult<()> {
+        let doc = roxmltree::Document::parse(text).map_err(|e| {
+            SceneError::new(format!("malformed XML: {e}")).in_file(&*file).at_line(e.pos().row as usize)
+        })?;
+        let root = doc.root_element();
+        let line = doc.text_pos_at(root.range().start).row as usize;
+        let root_loc = Loc { file: file.clone(), line, element: format!("<{}>", root.tag_name().name()) };
+        let version = match root.attribute("version") {
+            Some(v) => self.substitute(v, &root_loc)?,
+            None => return Err(root_loc.err("the root element needs a version attribute (e.g. version=\"3.0.0\")")),
+        };
+        let ver = parse_version(&version).ok_or_else(|| root_loc.err(format!("invalid version number \"{version}\"")))?;
+        let ctx = FileCtx { doc: &doc, file, dir: dir.to_path_buf(), legacy: ver < (2, 0, 0) };
+        let is_scene = root.tag_name().name() == "scene";
+        match (parent, is_scene) {
+            (None, true) => {
+                let attrs = self.attributes(root, &ctx, &["version"], &["version"], &root_loc)?;
+                let loc = Loc { element: describe("scene", &attrs), ..root_loc };
+                self.nodes.push(Node {
+                    tag: Tag::Scene,
+                    plugin: "scene".into(),
+                    id: None,
+                    loc,
+                    props: vec![],
+                    search: search.clone(),
+                    legacy: ctx.legacy,
+                });
+                let mut args = 0;
+                for child in root.children().filter(|c| c.is_element()) {
+                    self.parse_element(child, 0, true, &ctx, search, &mut args)?;
+                }
+            }
+            (Some(p), true) => {
+                for child in root.children().filter(|c| c.is_element()) {
+                    self.parse_element(child, p, true, &ctx, search, args)?;
+                }
+            }
+            (Some(p), false) => {
+                let before = self.nodes[p].props.len();
+                self.parse_element(root, p, false, &ctx, search, args)?;
+                if let (Some(name), Some(prop)) = (include_name, self.nodes[p].props.get_mut(before)) {
+                    prop.name = name;
+                }
+            }
+            (None, false) => {
+                return Err(root_loc.err(format!("the root element must be <scene>, not <{}>", root.tag_name().name())))
+            }
+        }
+        Ok(())
+    }
+
+    /// Substituted attributes of `el`, checked against `allowed` (and `required`).
+    fn attributes(
+        &self,
+        el: roxmltree::Node,
+        ctx: &FileCtx,
+        allowed: &[&str],
+        required: &[&str],
+        loc: &Loc,
+    ) -> SceneResult<Vec<(String, String)>> {
+        let _ = ctx;
+        let mut out = Vec::new();
+        for a in el.attributes() {
+            let v = self.substitute(a.value(), loc)?;
+            out.push((a.name().to_string(), v));
+        }
+        let element = describe(el.tag_name().name(), &out);
+        for (k, _) in &out {
+            if !allowed.contains(&k.as_str()) {
+                return Err(Loc { element, ..loc.clone() }.err(format!(
+                    "unexpected attribute \"{k}\" (allowed: {})",
+                    allowed.join(", ")
+                )));
+            }
+        }
+        for r in required {
+            if !out.iter().any(|(k, _)| k == r) {
+                return Err(Loc { element, ..loc.clone() }.err(format!("missing attribute \"{r}\"")));
+            }
+        }
+        Ok(out)
+    }
+
+    fn add_prop(&mut self, parent: usize, name: String, value: Value, loc: Loc, legacy: bool) -> SceneResult<()> {
+        let name = if legacy { camel_to_snake(&name) } else { name };
+        if self.nodes[parent].props.iter().any(|p| p.name == name) {
+            return Err(loc.err(format!("property \"{name}\" is given more than once")));
+        }
+        self.nodes[parent].props.push(Prop { name, value, loc });
+        Ok(())
+    }
+
+    fn parse_element(
+        &mut self,
+        el: roxmltree::Node,
+        parent: usize,
+        parent_is_root: bool,
+        ctx: &FileCtx,
+        search: &mut Vec<PathBuf>,
+        args: &mut usize,
+    ) -> SceneResult<()> {
+        let tag_name = el.tag_name().name();
+        let line = ctx.line(el);
+        let raw: Vec<(String, String)> = el.attributes().map(|a| (a.name().to_string(), a.value().to_string())).collect();
+        let loc = Loc { file: ctx.file.clone(), line, element: describe(tag_name, &raw) };
+        let get = |attrs: &[(String, String)], k: &str| attrs.iter().find(|(n, _)| n == k).map(|(_, v)| v.clone());
+        let next_arg = |args: &mut usize| {
+            let n = format!("_arg_{args}");
+            *args += 1;
+            n
+        };
+        let no_children = |loc: &Loc| -> SceneResult<()> {
+            if let Some(c) = el.children().find(|c| c.is_element()) {
+                return Err(loc.err(format!("<{}> cannot occur inside a property element", c.tag_name().name())));
+            }
+            Ok(())
+        };
+
+        let object_tag = if tag_name == "spectrum" && el.attribute("type").is_some() { Some(Tag::Spectrum) } else { Tag::from_name(tag_name) };
+        if let Some(tag) = object_tag {
+            if tag == Tag::Scene {
+                return Err(loc.err("<scene> can only be the root element"));
+            }
+            // `version` appears on the root object of an included non-scene file
+            let attrs = self.attributes(el, ctx, &["type", "id", "name", "version"], &["type"], &loc)?;
+            let loc = Loc { element: describe(tag_name, &attrs), ..loc };
+            let plugin = get(&attrs, "type").unwrap_or_default();
+            let id = get(&attrs, "id");
+            let idx = self.nodes.len();
+            if let Some(id) = &id {
+                if let Some(&prev) = self.ids.get(id) {
+                    let p = &self.nodes[prev].loc;
+                    return Err(loc.err(format!("duplicate id \"{id}\" (first defined at {}:{})", p.file.display(), p.line)));
+                }
+                self.ids.insert(id.clone(), idx);
+            }
+            self.nodes.push(Node { tag, plugin, id, loc: loc.clone(), props: vec![], search: search.clone(), legacy: ctx.legacy });
+            let name = match get(&attrs, "name") {
+                Some(n) => n,
+                None => next_arg(args),
+            };
+            self.add_prop(parent, name, Value::Object(idx), loc, ctx.legacy)?;
+            let mut child_args = 0;
+            for child in el.children().filter(|c| c.is_element()) {
+                self.parse_element(child, idx, false, ctx, search, &mut child_args)?;
+            }
+            return Ok(());
+        }
+
+        match tag_name {
+            "float" | "integer" | "boolean" | "string" | "rgb" => {
+                let attrs = self.attributes(el, ctx, &["name", "value"], &["name", "value"], &loc)?;
+                let loc = Loc { element: describe(tag_name, &attrs), ..loc };
+                no_children(&loc)?;
+                let name = get(&attrs, "name").unwrap_or_default();
+                let v = get(&attrs, "value").unwrap_or_default();
+                let value = match tag_name {
+                    "float" => Value::Float(parse_f64(&v).map_err(|m| loc.err(m))?),
+                    "integer" => Value::Integer(
+                        v.trim().parse::<i64>().map_err(|_| loc.err(format!("could not parse integer value \"{v}\"")))?,
+                    ),
+                    "boolean" => match v.trim().to_ascii_lowercase().as_str() {
+                        "true" => Value::Bool(true),
+                        "false" => Value::Bool(false),
+                        _ => return Err(loc.err(format!("could not parse boolean value \"{v}\" (must be \"true\" or \"false\")"))),
+                    },
+                    "string" => Value::Str(v),
+                    _ => {
+                        let t = parse_floats(&v).map_err(|m| loc.err(m))?;
+                        match t.len() {
+                            1 => Value::Rgb([t[0] as f32; 3]),
+                            3 => Value::Rgb([t[0] as f32, t[1] as f32, t[2] as f32]),
+                            n => return Err(loc.err(format!("<rgb> needs one or three values, got {n}"))),
+                        }
+                    }
+                };
+                self.add_prop(parent, name, value, loc, ctx.legacy)
+            }
+            "spectrum" => {
+                let attrs = self.attributes(el, ctx, &["name", "value", "filename"], &["name"], &loc)?;
+                let loc = Loc { element: describe(tag_name, &attrs), ..loc };
+                no_children(&loc)?;
+                let name = get(&attrs, "name").unwrap_or_default();
+                let spectrum = match (get(&attrs, "value"), get(&attrs, "filename")) {
+                    (Some(v), None) => parse_spectrum(&v).map_err(|m| loc.err(m))?,
+                    (None, Some(f)) => {
+                        let path = resolve_in(&f, search, &[]).ok_or_else(|| loc.err(format!("spectrum file \"{f}\" not found")))?;
+                        let text = std::fs::read_to_string(&path).map_err(|e| loc.err(format!("cannot read \"{}\": {e}", path.display())))?;
+                        spectrum_from_file(&text).map_err(|m| loc.err(format!("{}: {m}", path.display())))?
+                    }
+                    _ => return Err(loc.err("<spectrum> needs either a \"value\" or a \"filename\" attribute (not both)")),
+                };
+                self.add_prop(parent, name, Value::Spectrum(spectrum), loc, ctx.legacy)
+            }
+            "point" | "vector" => {
+                let attrs = self.attributes(el, ctx, &["name", "value", "x", "y", "z"], &["name"], &loc)?;
+                let loc = Loc { element: describe(tag_name, &attrs), ..loc };
+                no_children(&loc)?;
+                let name = get(&attrs, "name").unwrap_or_default();
+                let v = xyz(&attrs, None, &loc)?;
+                self.add_prop(parent, name, Value::Vector(v), loc, ctx.legacy)
+            }
+            "transform" => {
+                let attrs = self.attributes(el, ctx, &["name"], &["name"], &loc)?;
+                let loc = Loc { element: describe(tag_name, &attrs), ..loc };
+                let mut t = Transform::IDENTITY;
+                for op in el.children().filter(|c| c.is_element()) {
+                    let op_line = ctx.line(op);
+                    let op_loc = Loc { file: ctx.file.clone(), line: op_line, element: format!("<{}>", op.tag_name().name()) };
+                    let m = self.transform_op(op, ctx, &op_loc)?;
+                    t = m.compose(&t);
+                }
+                let name = get(&attrs, "name").unwrap_or_default();
+                self.add_prop(parent, name, Value::Transform(t), loc, ctx.legacy)
+            }
+            "ref" => {
+                let attrs = self.attributes(el, ctx, &["id", "name"], &["id"], &loc)?;
+                let loc = Loc { element: describe(tag_name, &attrs), ..loc };
+                no_children(&loc)?;
+                let name = match get(&attrs, "name") {
+                    Some(n) => n,
+                    None => next_arg(args),
+                };
+                self.add_prop(parent, name, Value::Ref(get(&attrs, "id").unwrap_or_default()), loc, ctx.legacy)
+            }
+            "alias" => {
+                let attrs = self.attributes(el, ctx, &["id", "as"], &["id", "as"], &loc)?;
+                let loc = Loc { element: describe(tag_name, &attrs), ..loc };
+                let (src, dst) = (get(&attrs, "id").unwrap_or_default(), get(&attrs, "as").unwrap_or_default());
+                if self.ids.contains_key(&dst) {
+                    return Err(loc.err(format!("alias destination id \"{dst}\" already exists")));
+                }
+                let idx = *self.ids.get(&src).ok_or_else(|| loc.err(format!("alias source id \"{src}\" not found")))?;
+                self.ids.insert(dst, idx);
+                Ok(())
+            }
+            "default" => {
+                let attrs = self.attributes(el, ctx, &["name", "value"], &["name", "value"], &loc)?;
+                let loc = Loc { element: describe(tag_name, &attrs), ..loc };
+                let name = get(&attrs, "name").unwrap_or_default();
+                if name.is_empty() {
+                    return Err(loc.err("<default> needs a non-empty name"));
+                }
+                let key = format!("${name}");
+                if !self.params.iter().any(|(k, _)| *k == key) {
+                    let pos = self.params.iter().position(|(k, _)| k.len() < key.len()).unwrap_or(self.params.len());
+                    self.params.insert(pos, (key, get(&attrs, "value").unwrap_or_default()));
+                }
+                Ok(())
+            }
+            "path" => {
+                let attrs = self.attributes(el, ctx, &["value"], &["value"], &loc)?;
+                let loc = Loc { element: describe(tag_name, &attrs), ..loc };
+                if !parent_is_root {
+                    return Err(loc.err("<path> can only be a child of the root element"));
+                }
+                let v = PathBuf::from(get(&attrs, "value").unwrap_or_default());
+                let mut dir = if v.is_absolute() { v.clone() } else { ctx.dir.join(&v) };
+                if !dir.is_dir() && !v.is_absolute() {
+                    if let Some(found) = resolve_in(&v.to_string_lossy(), search, &[]) {
+                        dir = found;
+                    }
+                }
+                if !dir.is_dir() {
+                    return Err(loc.err(format!("<path>: folder \"{}\" not found", dir.display())));
+                }
+                search.insert(0, dir);
+                Ok(())
+            }
+            "include" => {
+                let attrs = self.attributes(el, ctx, &["filename", "name"], &["filename"], &loc)?;
+                let loc = Loc { element: describe(tag_name, &attrs), ..loc };
+                let f = get(&attrs, "filename").unwrap_or_default();
+                let mut inc_search = search.clone();
+                inc_search.insert(0, ctx.dir.clone());
+                let path = resolve_in(&f, &inc_search, &[]).ok_or_else(|| loc.err(format!("included file \"{f}\" not found")))?;
+                let canonical = std::fs::canonicalize(&path).unwrap_or_else(|_| path.clone());
+                if let Some(i) = self.include_stack.iter().position(|p| *p == canonical) {
+                    let chain: Vec<String> =
+                        self.include_stack[i..].iter().chain(std::iter::once(&canonical)).map(|p| p.display().to_string()).collect();
+                    return Err(loc.err(format!("cyclic include: {}", chain.join(" → "))));
+                }
+                if self.include_stack.len() >= MAX_INCLUDE_DEPTH {
+                    return Err(loc.err(format!("includes nested deeper than {MAX_INCLUDE_DEPTH}")));
+                }
+                let text = std::fs::read_to_string(&path).map_err(|e| loc.err(format!("cannot read included file \"{}\": {e}", path.display())))?;
+                let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+                self.include_stack.push(canonical);
+                let r = self.parse_text(&text, Rc::new(path), &dir, Some(parent), get(&attrs, "name"), &mut inc_search, args);
+                self.include_stack.pop();
+                r
+            }
+            "translate" | "rotate" | "scale" | "lookat" | "matrix" => {
+                Err(loc.err(format!("<{tag_name}> can only appear inside a <transform>")))
+            }
+            other => Err(loc.err(format!("unknown element <{other}>"))),
+        }
+    }
+
+    /// One operation of a `<transform>` as a matrix.
+    fn transform_op(&self, op: roxmltree::Node, ctx: &FileCtx, loc: &Loc) -> SceneResult<Transform> {
+        let name = op.tag_name().name();
+        if let Some(c) = op.children().find(|c| c.is_element()) {
+            return Err(loc.err(format!("<{}> cannot occur inside <{name}>", c.tag_name().name())));
+        }
+        let get = |attrs: &[(String, String)], k: &str| attrs.iter().find(|(n, _)| n == k).map(|(_, v)| v.clone());
+        match name {
+            "translate" => {
+                let attrs = self.attributes(op, ctx, &["value", "x", "y", "z"], &[], loc)?;
+                Ok(Transform::translate(xyz(&attrs, Some(0.0), loc)?))
+            }
+            "scale" => {
+                let attrs = self.attributes(op, ctx, &["value", "x", "y", "z"], &[], loc)?;
+                let s = xyz(&attrs, Some(1.0), loc)?;
+                Transform::scale(s).ok_or_else(|| loc.err(format!("scale {s} has a zero factor: the transform would be singular")))
+            }
+            "rotate" => {
+                let attrs = self.attributes(op, ctx, &["value", "x", "y", "z", "angle"], &["angle"], loc)?;
+                let axis = xyz(&attrs, Some(0.0), loc)?;
+                let angle = parse_f64(&get(&attrs, "angle").unwrap_or_default()).map_err(|m| loc.err(m))? as f32;
+                Transform::rotate(axis, angle).ok_or_else(|| loc.err("rotation axis cannot be zero"))
+            }
+            "lookat" => {
+                let attrs = self.attributes(op, ctx, &["origin", "target", "up"], &["origin", "target"], loc)?;
+                let o = vec3_from(&get(&attrs, "origin").unwrap_or_default(), loc)?;
+                let t = vec3_from(&get(&attrs, "target").unwrap_or_default(), loc)?;
+                let mut up = match get(&attrs, "up") {
+                    Some(u) if !u.trim().is_empty() => vec3_from(&u, loc)?,
+                    _ => Vec3::ZERO,
+                };
+                if up == Vec3::ZERO {
+                    let d = (t - o).normalize_or_zero();
+                    up = coordinate_system(d);
+                }
+                Transform::look_at(o, t, up)
+                    .ok_or_else(|| loc.err("invalid lookat: origin equals target, or up is parallel to the view direction"))
+            }
+            "matrix" => {
+                let attrs = self.attributes(op, ctx, &["value"], &["value"], loc)?;
+                let v = parse_floats(&get(&attrs, "value").unwrap_or_default()).map_err(|m| loc.err(m))?;
+                let m = match v.len() {
+                    16 => Mat4::from_cols_array(&std::array::from_fn(|i| v[i] as f32)).transpose(),
+                    9 => {
+                        let m3 = Mat3::from_cols_array(&std::array::from_fn(|i| v[i] as f32)).transpose();
+                        Mat4::from_mat3(m3)
+                    }
+                    n => return Err(loc.err(format!("<matrix> needs 9 or 16 values, got {n}"))),
+                };
+                Transform::from_matrix(m).ok_or_else(|| loc.err("the matrix is singular or not finite"))
+            }
+            other => Err(loc.err(format!("unexpected <{other}> inside <transform> (expected translate, rotate, scale, lookat or matrix)"))),
+        }
+    }
+}
+
+fn parse_version(s: &str) -> Option<(u32, u32, u32)> {
+    let parts: Vec<&str> = s.trim().split('.').collect();
+    if parts.is_empty() || parts.len() > 3 {
+        return None;
+    }
+    let mut v = [0u32; 3];
+    for (i, p) in parts.iter().enumerate() {
+        v[i] = p.parse().ok()?;
+    }
+    Some((v[0], v[1], v[2]))
+}
+
+/// Mitsuba's rule: an uppercase letter after a lowercase one starts a new `_`-separated word;
+/// a run of uppercase letters stays in that word (`intIOR` → `int_ior`, `toWorld` → `to_world`).
+fn camel_to_snake(s: &str) -> String {
+    let c: Vec<char> = s.chars().collect();
+    let mut out = String::with_capacity(s.len() + 4);
+    let mut i = 0;
+    while i < c.len() {
+        if i > 0 && c[i - 1].is_ascii_lowercase() && c[i].is_ascii_uppercase() {
+            out.push('_');
+            out.push(c[i].to_ascii_lowercase());
+            while i + 1 < c.len() && c[i + 1].is_ascii_uppercase() {
+                i += 1;
+                out.push(c[i].to_ascii_lowercase());
+            }
+        } else {
+            out.push(c[i]);
+        }
+        i += 1;
+    }
+    out
+}
+
+fn tokens(s: &str) -> impl Iterator<Item = &str> {
+    s.split(|c: char| c == ',' || c.is_whitespace()).filter(|t| !t.is_empty())
+}
+
+fn parse_f64(s: &str) -> Result<f64, String> {
+    let t = s.trim();
+    match t.parse::<f64>() {
+        Ok(v) if v.is_finite() => Ok(v),
+        Ok(_) => Err(format!("\"{s}\" is not a finite number")),
+        Err(_) => Err(format!("could not parse floating point value \"{s}\"")),
+    }
+}
+
+fn parse_floats(s: &str) -> Result<Vec<f64>, String> {
+    tokens(s).map(parse_f64).collect()
+}
+
+fn vec3_from(s: &str, loc: &Loc) -> SceneResult<Vec3> {
+    let v = parse_floats(s).map_err(|m| loc.err(m))?;
+    if v.len() != 3 {
+        return Err(loc.err(format!("expected 3 values, got {} in \"{s}\"", v.len())));
+    }
+    Ok(Vec3::new(v[0] as f32, v[1] as f32, v[2] as f32))
+}
+
+/// x/y/z attributes or `value` (1 value: all three; 3 values). `default`: value of a missing
+/// component (None: all three are required).
+fn xyz(attrs: &[(String, String)], default: Option<f32>, loc: &Loc) -> SceneResult<Vec3> {
+    let get = |k: &str| attrs.iter().find(|(n, _)| n == k).map(|(_, v)| v.as_str());
+    if let Some(v) = get("value") {
+        if get("x").is_some() || get("y").is_some() || get("z").is_some() {
+            return Err(loc.err("cannot mix \"value\" with \"x\"/\"y\"/\"z\""));
+        }
+        let t = parse_floats(v).map_err(|m| loc.err(m))?;
+        return match t.len() {
+            1 => Ok(Vec3::splat(t[0] as f32)),
+            3 => Ok(Vec3::new(t[0] as f32, t[1] as f32, t[2] as f32)),
+            n => Err(loc.err(format!("\"value\" needs 1 or 3 numbers, got {n}"))),
+        };
+    }
+    let mut out = [0f32; 3];
+    for (i, k) in ["x", "y", "z"].iter().enumerate() {
+        out[i] = match (get(k), default) {
+            (Some(s), _) => parse_f64(s).map_err(|m| loc.err(m))? as f32,
+            (None, Some(d)) => d,
+            (None, None) => return Err(loc.err(format!("missing attribute \"{k}\" (or give \"value\")"))),
+        };
+    }
+    Ok(Vec3::from(out))
+}
+
+/// The first vector of Mitsuba's `coordinate_system(n)` (Duff et al. 2017), used as `up`
+/// when a lookat gives none.
+fn coordinate_system(n: Vec3) -> Vec3 {
+    let sign = 1f32.copysign(n.z);
+    let a = -1.0 / (sign + n.z);
+    let b = n.x * n.y * a;
+    Vec3::new(n.x * n.x * a * sign + 1.0, sign * b, -sign * n.x)
+}
+
+fn parse_spectrum(s: &str) -> Result<Spectrum, String> {
+    let toks: Vec<&str> = tokens(s).collect();
+    if toks.len() == 1 && !toks[0].contains(':') {
+        return Ok(Spectrum::Uniform(parse_f64(toks[0])? as f32));
+    }
+    if toks.is_empty() {
+        return Err("empty spectrum value".into());
+    }
+    let mut wl = Vec::new();
+    let mut vals = Vec::new();
+    for t in toks {
+        let (a, b) = t.split_once(':').ok_or_else(|| format!("invalid spectrum entry \"{t}\" (expected wavelength:value pairs)"))?;
+        wl.push(parse_f64(a)? as f32);
+        vals.push(parse_f64(b)? as f32);
+    }
+    sampled(wl, vals)
+}
+
+fn sampled(wavelengths: Vec<f32>, values: Vec<f32>) -> Result<Spectrum, String> {
+    if wavelengths.len() < 2 {
+        return Err("a sampled spectrum needs at least two wavelength:value pairs".into());
+    }
+    if wavelengths.len() != values.len() {
+        return Err(format!("{} wavelengths but {} values", wavelengths.len(), values.len()));
+    }
+    if wavelengths.windows(2).any(|w| w[1] <= w[0]) {
+        return Err("wavelengths must be strictly increasing".into());
+    }
+    Ok(Spectrum::Sampled { wavelengths, values })
+}
+
+fn spectrum_from_file(text: &str) -> Result<Spectrum, String> {
+    let (mut wl, mut vals) = (Vec::new(), Vec::new());
+    for (i, line) in text.lines().enumerate() {
+        let l = line.trim();
+        if l.is_empty() || l.starts_with('#') {
+            continue;
+        }
+        let t: Vec<&str> = l.split_whitespace().collect();
+        if t.len() < 2 {
+            return Err(format!("line {}: expected \"wavelength value\"", i + 1));
+        }
+        wl.push(parse_f64(t[0]).map_err(|m| format!("line {}: {m}", i + 1))? as f32);
+        vals.push(parse_f64(t[1]).map_err(|m| format!("line {}: {m}", i + 1))? as f32);
+    }
+    sampled(wl, vals)
+}
+
+/// `name` if absolute and present, else the first `dir/name` that exists in `dirs`, then in
+/// `more`.
+fn resolve_in(name: &str, dirs: &[PathBuf], more: &[PathBuf]) -> Option<PathBuf> {
+    let p = Path::new(name);
+    if p.is_absolute() {
+        return p.exists().then(|| p.to_path_buf());
+    }
+    dirs.iter().chain(more).map(|d| d.join(p)).find(|c| c.exists())
+}
+
+// ============================================================================================
+//   Pass 2: nodes → Scene
+// ============================================================================================
+
+/// A node's properties with "was it read" marks, so unread ones can be reported.
+struct Props<'a> {
+    node: &'a Node,
+    used: Vec<Cell<bool>>,
+}
+
+impl<'a> Props<'a> {
+    fn new(node: &'a Node) -> Props<'a> {
+        Props { node, used: node.props.iter().map(|_| Cell::new(false)).collect() }
+    }
+    fn err(&self, msg: impl Into<String>) -> SceneError {
+        self.node.loc.err(msg)
+    }
+    fn has(&self, name: &str) -> bool {
+        self.node.props.iter().any(|p| p.name == name)
+    }
+    fn get(&self, name: &str) -> Option<&'a Prop> {
+        let i = self.node.props.iter().position(|p| p.name == name)?;
+        self.used[i].set(true);
+        Some(&self.node.props[i])
+    }
+    fn type_err(&self, p: &Prop, want: &str) -> SceneError {
+        p.loc.err(format!("\"{}\" of <{} type=\"{}\"> must be {want}, not {}", p.name, self.node.tag.name(), self.node.plugin, p.value.type_name()))
+    }
+    fn opt_float(&self, name: &str) -> SceneResult<Option<f32>> {
+        match self.get(name) {
+            None => Ok(None),
+            Some(Prop { value: Value::Float(v), .. }) => Ok(Some(*v as f32)),
+            Some(Prop { value: Value::Integer(v), .. }) => Ok(Some(*v as f32)),
+            Some(p) => Err(self.type_err(p, "a <float>")),
+        }
+    }
+    fn float(&self, name: &str, default: f32) -> SceneResult<f32> {
+        Ok(self.opt_float(name)?.unwrap_or(default))
+    }
+    fn opt_int(&self, name: &str) -> SceneResult<Option<i64>> {
+        match self.get(name) {
+            None => Ok(None),
+            Some(Prop { value: Value::Integer(v), .. }) => Ok(Some(*v)),
+            Some(p) => Err(self.type_err(p, "an <integer>")),
+        }
+    }
+    fn int(&self, name: &str, default: i64) -> SceneResult<i64> {
+        Ok(self.opt_int(name)?.unwrap_or(default))
+    }
+    fn u32(&self, name: &str, default: u32) -> SceneResult<u32> {
+        let p = self.node.props.iter().find(|p| p.name == name);
+        let v = self.int(name, default as i64)?;
+        u32::try_from(v).map_err(|_| match p {
+            Some(p) => p.loc.err(format!("\"{name}\" must be a non-negative integer below 2³², got {v}")),
+            None => self.err(format!("\"{name}\" out of range")),
+        })
+    }
+    fn bool(&self, name: &str, default: bool) -> SceneResult<bool> {
+        match self.get(name) {
+            None => Ok(default),
+            Some(Prop { value: Value::Bool(v), .. }) => Ok(*v),
+            Some(p) => Err(self.type_err(p, "a <boolean>")),
+        }
+    }
+    fn opt_string(&self, name: &str) -> SceneResult<Option<(String, &'a Loc)>> {
+        match self.get(name) {
+            None => Ok(None),
+            Some(Prop { value: Value::Str(v), loc, .. }) => Ok(Some((v.clone(), loc))),
+            Some(p) => Err(self.type_err(p, "a <string>")),
+        }
+    }
+    fn opt_vector(&self, name: &str) -> SceneResult<Option<Vec3>> {
+        match self.get(name) {
+            None => Ok(None),
+            Some(Prop { value: Value::Vector(v), .. }) => Ok(Some(*v)),
+            Some(p) => Err(self.type_err(p, "a <point> or <vector>")),
+        }
+    }
+    fn transform(&self, name: &str) -> SceneResult<Option<Transform>> {
+        match self.get(name) {
+            None => Ok(None),
+            Some(Prop { value: Value::Transform(t), .. }) => Ok(Some(*t)),
+            Some(p) => Err(self.type_err(p, "a <transform>")),
+        }
+    }
+    /// Object-valued properties (nested or referenced) not yet read, in order.
+    fn objects(&self) -> Vec<&'a Prop> {
+        self.node
+            .props
+            .iter()
+            .enumerate()
+            .filter(|(i, p)| !self.used[*i].get() && matches!(p.value, Value::Object(_) | Value::Ref(_)))
+            .map(|(i, p)| {
+                self.used[i].set(true);
+                p
+            })
+            .collect()
+    }
+    /// Every property must have been read: Mitsuba's "unreferenced property" is an error.
+    fn finish(&self) -> SceneResult<()> {
+        for (i, p) in self.node.props.iter().enumerate() {
+            if !self.used[i].get() {
+                let what = if p.name.starts_with("_arg_") { "unexpected nested object".to_string() } else { format!("unknown parameter \"{}\"", p.name) };
+                return Err(p.loc.err(format!("{what} for <{} type=\"{}\"> (unreferenced property)", self.node.tag.name(), self.node.plugin)));
+            }
+        }
+        Ok(())
+    }
+}
+
+#[derive(Clone, Copy, Debug)]
+enum Built {
+    Bsdf(usize),
+    Texture(usize),
+    Emitter(usize),
+    Group(usize),
+}
+
+struct Builder<'p> {
+    p: &'p Parser,
+    shapes: Vec<SceneShape>,
+    bsdfs: Vec<Bsdf>,
+    emitters: Vec<Emitter>,
+    textures: Vec<Texture>,
+    groups: Vec<Vec<SceneShape>>,
+    built: HashMap<usize, Built>,
+    in_progress: Vec<usize>,
+    images: HashMap<(PathBuf, bool), Arc<Image>>,
+}
+
+const SUPPORTED: &[(Tag, &[&str])] = &[
+    (Tag::Shape, &["obj", "ply", "serialized", "rectangle", "cube", "sphere", "disk", "cylinder", "shapegroup", "instance"]),
+    (
+        Tag::Bsdf,
+        &[
+            "diffuse", "twosided", "conductor", "roughconductor", "dielectric", "thindielectric", "roughdielectric", "plastic",
+            "roughplastic", "mask", "bumpmap", "normalmap", "blendbsdf", "principled", "principledthin",
+        ],
+    ),
+    (Tag::Texture, &["bitmap", "checkerboard", "mesh_attribute", "rawconstant"]),
+    (Tag::Spectrum, &["uniform", "srgb", "regular", "irregular", "blackbody", "rawconstant"]),
+    (Tag::Emitter, &["area", "point", "spot", "constant", "envmap", "directional"]),
+    (Tag::Sensor, &["perspective", "orthographic"]),
+    (Tag::Film, &["hdrfilm"]),
+    (Tag::RFilter, &["box", "gaussian", "tent"]),
+    (Tag::Sampler, &["independent", "stratified", "multijitter", "ldsampler", "orthogonal"]),
+    (
+        Tag::Integrator,
+        &[
+            "path", "direct", "ptracer", "volpath", "volpathmis", "aov", "depth", "stokes", "moment", "prb", "prb_basic",
+            "prbvolpath", "direct_projective", "prb_projective",
+        ],
+    ),
+];
+
+impl<'p> Builder<'p> {
+    fn new(p: &'p Parser) -> Builder<'p> {
+        Builder {
+            p,
+            shapes: vec![],
+            bsdfs: vec![],
+            emitters: vec![],
+            textures: vec![],
+            groups: vec![],
+            built: HashMap::new(),
+            in_progress: vec![],
+            images: HashMap::new(),
+        }
+    }
+
+    fn node(&self, i: usize) -> &'p Node {
+        &self.p.nodes[i]
+    }
+
+    /// Check the node's plugin is one we build; the error names the plugin.
+    fn check_plugin(&self, i: usize) -> SceneResult<()> {
+        let n = self.node(i);
+        match SUPPORTED.iter().find(|(t, _)| *t == n.tag) {
+            None => Err(n.loc.err(format!("<{}> is not supported (participating media and volumes are outside montelux's scope)", n.tag.name()))),
+            Some((_, list)) if !list.contains(&n.plugin.as_str()) => Err(n.loc.err(format!(
+                "unsupported {} plugin \"{}\" (supported: {})",
+                n.tag.name(),
+                n.plugin,
+                list.join(", ")
+            ))),
+            _ => Ok(()),
+        }
+    }
+
+    /// The node an object-valued property designates.
+    fn target(&self, p: &Prop) -> SceneResult<usize> {
+        match &p.value {
+            Value::Object(i) => Ok(*i),
+            Value::Ref(id) => self.p.ids.get(id).copied().ok_or_else(|| p.loc.err(format!("reference to undefined id \"{id}\""))),
+            _ => Err(p.loc.err(format!("\"{}\" must be an object, not {}", p.name, p.value.type_name()))),
+        }
+    }
+
+    fn enter(&mut self, i: usize, via: &Prop) -> SceneResult<()> {
+        if self.in_progress.contains(&i) {
+            return Err(via.loc.err(format!("reference cycle through {}", self.node(i).loc.element)));
+        }
+        self.in_progress.push(i);
+        Ok(())
+    }
+
+    fn resolve_file(&self, props: &Props, name: &str) -> SceneResult<(PathBuf, String)> {
+        let Some((f, loc)) = props.opt_string(name)? else {
+            return Err(props.err(format!("missing required parameter \"{name}\"")));
+        };
+        let node = props.node;
+        match resolve_in(&f, &node.search, &self.p.final_search) {
+            Some(p) => Ok((p, f)),
+            None => {
+                let dirs: Vec<String> = node.search.iter().chain(&self.p.final_search).map(|d| d.display().to_string()).collect();
+                let mut dedup: Vec<String> = Vec::new();
+                for d in dirs {
+                    if !dedup.contains(&d) {
+                        dedup.push(d);
+                    }
+                }
+                Err(loc.err(format!("file \"{f}\" not found (searched: {})", dedup.join(", "))))
+            }
+        }
+    }
+
+    fn load_image(&mut self, props: &Props, raw: bool) -> SceneResult<(PathBuf, Arc<Image>)> {
+        let (path, _) = self.resolve_file(props, "filename")?;
+        if let Some(img) = self.images.get(&(path.clone(), raw)) {
+            return Ok((path, img.clone()));
+        }
+        let r = if raw { crate::image::read_texture_raw(&path) } else { crate::image::read_texture(&path) };
+        let loc = &props.get("filename").map(|p| p.loc.clone()).unwrap_or_else(|| props.node.loc.clone());
+        let img = Arc::new(r.map_err(|e| loc.err(format!("cannot load image: {e}")))?);
+        self.images.insert((path.clone(), raw), img.clone());
+        Ok((path, img))
+    }
+
+    // ---------------------------------------------------------------- scene
+
+    fn build_scene(mut self) -> SceneResult<Scene> {
+        let root = self.node(0);
+        let props = Props::new(root);
+        let mut sensor_node: Option<usize> = None;
+        let mut integrator_node: Option<usize> = None;
+        for prop in props.objects() {
+            let i = self.target(prop)?;
+            let n = self.node(i);
+            match n.tag {
+                Tag::Shape => {
+                    if matches!(prop.value, Value::Ref(_)) {
+                        return Err(prop.loc.err("a shape cannot be referenced from the scene (use shapegroup/instance)"));
+                    }
+                    self.check_plugin(i)?;
+                    if n.plugin == "shapegroup" {
+                        self.build_group(i, prop)?;
+                    } else {
+                        self.build_shape(i, prop)?;
+                    }
+                }
+                Tag::Bsdf => {
+                    self.build_bsdf(i, prop)?;
+                }
+                Tag::Texture | Tag::Spectrum => {
+                    self.build_texture_node(i, prop)?;
+                }
+                Tag::Emitter => {
+                    self.check_plugin(i)?;
+                    if n.plugin == "area" {
+                        return Err(n.loc.err("an area emitter must be nested in (or referenced from) a <shape>"));
+                    }
+                    self.build_emitter(i, prop)?;
+                }
+                Tag::Sensor => {
+                    if let Some(prev) = sensor_node {
+                        let pl = &self.node(prev).loc;
+                        return Err(n.loc.err(format!("more than one <sensor> (the first is at line {}); montelux renders one sensor", pl.line)));
+                    }
+                    sensor_node = Some(i);
+                }
+                Tag::Integrator => {
+                    if let Some(prev) = integrator_node {
+                        let pl = &self.node(prev).loc;
+                        return Err(n.loc.err(format!("more than one <integrator> (the first is at line {})", pl.line)));
+                    }
+                    integrator_node = Some(i);
+                }
+                Tag::Medium | Tag::Phase | Tag::Volume => self.check_plugin(i)?,
+                Tag::Film | Tag::RFilter | Tag::Sampler | Tag::Scene => {
+                    return Err(n.loc.err(format!("<{}> must be nested in a <sensor>/<film>, not in the scene", n.tag.name())))
+                }
+            }
+        }
+        props.finish()?;
+        let sensor = match sensor_node {
+            Some(i) => self.build_sensor(i)?,
+            None => default_sensor(),
+        };
+        let integrator = match integrator_node {
+            Some(i) => self.build_integrator(i)?,
+            None => Integrator::default(),
+        };
+        Ok(Scene {
+            shapes: self.shapes,
+            bsdfs: self.bsdfs,
+            emitters: self.emitters,
+            textures: self.textures,
+            sensor,
+            integrator,
+            source: None,
+        })
+    }
+
+    // ---------------------------------------------------------------- shapes
+
+    /// Build shape node `i` and add it (or, for an instance, its copies) to the scene.
+    fn build_shape(&mut self, i: usize, via: &Prop) -> SceneResult<()> {
+        let (shapes, area) = self.shape_parts(i, via, false)?;
+        let node = self.node(i);
+        for mut s in shapes {
+            let index = self.shapes.len();
+            if let Some(radiance) = &area {
+                s.emitter = Some(self.emitters.len());
+                self.emitters.push(Emitter::Area { radiance: radiance.clone(), shape: index });
+            }
+            if s.id.is_none() {
+                s.id = node.id.clone();
+            }
+            self.shapes.push(s);
+        }
+        Ok(())
+    }
+
+    fn build_group(&mut self, i: usize, via: &Prop) -> SceneResult<usize> {
+        if let Some(Built::Group(g)) = self.built.get(&i) {
+            return Ok(*g);
+        }
+        self.enter(i, via)?;
+        let node = self.node(i);
+        let props = Props::new(node);
+        let mut members = Vec::new();
+        for prop in props.objects() {
+            let c = self.target(prop)?;
+            let cn = self.node(c);
+            if cn.tag != Tag::Shape {
+                return Err(prop.loc.err(format!("a shapegroup holds shapes, not <{}>", cn.tag.name())));
+            }
+            self.check_plugin(c)?;
+            if cn.plugin == "shapegroup" || cn.plugin == "instance" {
+                return Err(cn.loc.err("nested shapegroups and instances inside a shapegroup are not supported"));
+            }
+            let (shapes, area) = self.shape_parts(c, prop, true)?;
+            if area.is_some() {
+                return Err(cn.loc.err("shapes in a shapegroup cannot carry area emitters"));
+            }
+            members.extend(shapes.into_iter().map(|mut s| {
+                s.id = s.id.or_else(|| cn.id.clone());
+                s
+            }));
+        }
+        props.finish()?;
+        self.in_progress.pop();
+        let g = self.groups.len();
+        self.groups.push(members);
+        self.built.insert(i, Built::Group(g));
+        Ok(g)
+    }
+
+    /// The shapes of node `i` (one, or an instance's copies) and its area emitter's radiance.
+    fn shape_parts(&mut self, i: usize, via: &Prop, in_group: bool) -> SceneResult<(Vec<SceneShape>, Option<SpectrumParam>)> {
+        self.check_plugin(i)?;
+        let node = self.node(i);
+        let props = Props::new(node);
+        let plugin = node.plugin.as_str();
+        if plugin == "shapegroup" {
+            return Err(node.loc.err("a shapegroup must be a direct child of the scene"));
+        }
+        let to_world = props.transform("to_world")?.unwrap_or_default();
+
+        if plugin == "instance" {
+            let mut group = None;
+            for prop in props.objects() {
+                let c = self.target(prop)?;
+                let cn = self.node(c);
+                if cn.tag == Tag::Shape && cn.plugin == "shapegroup" {
+                    if group.is_some() {
+                        return Err(prop.loc.err("an instance refers to exactly one shapegroup"));
+                    }
+                    group = Some(self.build_group(c, prop)?);
+                } else {
+                    return Err(prop.loc.err(format!("an instance takes a reference to a shapegroup, not {}", cn.loc.element)));
+                }
+            }
+            props.finish()?;
+            let Some(g) = group else {
+                return Err(node.loc.err("an instance needs a <ref id=\"…\"/> to a shapegroup"));
+            };
+            let mut out = Vec::new();
+            for s in &self.groups[g] {
+                let shape = transform_shape(&s.shape, &to_world).map_err(|m| node.loc.err(m))?;
+                out.push(SceneShape { shape, bsdf: s.bsdf, emitter: None, id: s.id.clone(), flip_normals: s.flip_normals });
+            }
+            let _ = (via, in_group);
+            return Ok((out, None));
+        }
+
+        let flip_normals = props.bool("flip_normals", false)?;
+        let shape = match plugin {
+            "obj" | "ply" | "serialized" => {
+                let (path, _) = self.resolve_file(&props, "filename")?;
+                let face_normals = props.bool("face_normals", false)?;
+                let (mesh, flip_uv) = match plugin {
+                    "obj" => (super::obj::read_obj(&path), props.bool("flip_tex_coords", true)?),
+                    "ply" => (super::ply::read_ply(&path), props.bool("flip_tex_coords", false)?),
+                    _ => {
+                        let index = props.int("shape_index", 0)?;
+                        let index = usize::try_from(index).map_err(|_| props.err(format!("shape_index must be ≥ 0, got {index}")))?;
+                        (super::serialized::read_serialized(&path, index), false)
+                    }
+                };
+                let mut mesh2 = mesh.map_err(|e| self.mesh_error(e, node))?;
+                if face_normals {
+                    mesh2.normals = None;
+                }
+                if flip_uv {
+                    if let Some(uvs) = &mut mesh2.uvs {
+                        for uv in uvs.iter_mut() {
+                            *uv = Vec2::new(uv.x, 1.0 - uv.y);
+                        }
+                    }
+                }
+                mesh2.transform(&to_world);
+                mesh2.validate().map_err(|m| node.loc.err(format!("{}: {m}", path.display())))?;
+                if mesh2.indices.is_empty() {
+                    return Err(node.loc.err(format!("{}: the mesh has no triangles", path.display())));
+                }
+                Shape::mesh(mesh2).map_err(|m| node.loc.err(format!("{}: {m}", path.display())))?
+            }
+            "rectangle" | "cube" => {
+                let mut m = if plugin == "rectangle" { TriangleMesh::rectangle() } else { TriangleMesh::cube() };
+                m.transform(&to_world);
+                Shape::mesh(m).map_err(|m| node.loc.err(m))?
+            }
+            "sphere" => {
+                let center = props.opt_vector("center")?.unwrap_or(Vec3::ZERO);
+                let radius = props.float("radius", 1.0)?;
+                let s = Transform::scale(Vec3::splat(radius)).ok_or_else(|| props.err("sphere radius must be non-zero"))?;
+                let t = to_world.compose(&Transform::translate(center)).compose(&s);
+                Shape::Sphere(Sphere::from_transform(&t).map_err(|m| node.loc.err(m))?)
+            }
+            "disk" => Shape::Disk(Disk::new(to_world)),
+            "cylinder" => {
+                let p0 = props.opt_vector("p0")?.unwrap_or(Vec3::ZERO);
+                let p1 = props.opt_vector("p1")?.unwrap_or(Vec3::Z);
+                let radius = props.float("radius", 1.0)?;
+                let c = Cylinder::new(p0, p1, radius).map_err(|m| node.loc.err(m))?;
+                Shape::Cylinder(Cylinder::from_transform(to_world.compose(&c.to_world)))
+            }
+            other => return Err(node.loc.err(format!("unsupported shape plugin \"{other}\""))),
+        };
+
+        let mut bsdf = None;
+        let mut area = None;
+        for prop in props.objects() {
+            let c = self.target(prop)?;
+            let cn = self.node(c);
+            match cn.tag {
+                Tag::Bsdf => {
+                    if bsdf.is_some() {
+                        return Err(prop.loc.err("a shape takes one BSDF"));
+                    }
+                    bsdf = Some(self.build_bsdf(c, prop)?);
+                }
+                Tag::Emitter => {
+                    self.check_plugin(c)?;
+                    if cn.plugin != "area" {
+                        return Err(cn.loc.err(format!("only an area emitter can be attached to a shape, not \"{}\"", cn.plugin)));
+                    }
+                    if area.is_some() {
+                        return Err(prop.loc.err("a shape takes one area emitter"));
+                    }
+                    let ep = Props::new(cn);
+                    let radiance = self.spectrum_param(&ep, "radiance", SpectrumParam::uniform(1.0))?;
+                    ep.finish()?;
+                    area = Some(radiance);
+                }
+                Tag::Medium | Tag::Phase | Tag::Volume => self.check_plugin(c)?,
+                _ => return Err(prop.loc.err(format!("a shape cannot contain {}", cn.loc.element))),
+            }
+        }
+        props.finish()?;
+        Ok((vec![SceneShape { shape, bsdf, emitter: None, id: node.id.clone(), flip_normals }], area))
+    }
+
+    fn mesh_error(&self, e: SceneError, node: &Node) -> SceneError {
+        let mut e = e;
+        if e.file.is_none() {
+            return e.in_file(&*node.loc.file).at_line(node.loc.line).at_element(node.loc.element.clone());
+        }
+        e.message = format!("{} (loaded for {} at {}:{})", e.message, node.loc.element, node.loc.file.display(), node.loc.line);
+        e
+    }
+
+    // ---------------------------------------------------------------- parameters
+
+    fn spectrum_param(&mut self, props: &Props, name: &str, default: SpectrumParam) -> SceneResult<SpectrumParam> {
+        let Some(p) = props.get(name) else { return Ok(default) };
+        Ok(match &p.value {
+            Value::Float(v) => SpectrumParam::uniform(*v as f32),
+            Value::Integer(v) => SpectrumParam::uniform(*v as f32),
+            Value::Rgb(c) => SpectrumParam::rgb(*c),
+            Value::Spectrum(s) => SpectrumParam::Value(s.clone()),
+            Value::Object(_) | Value::Ref(_) => {
+                let i = self.target(p)?;
+                match self.node(i).tag {
+                    Tag::Texture | Tag::Spectrum => match self.build_texture_node(i, p)? {
+                        Either::Spectrum(s) => SpectrumParam::Value(s),
+                        Either::Texture(t) => SpectrumParam::Texture(t),
+                    },
+                    _ => return Err(p.loc.err(format!("\"{name}\" must be a spectrum or a texture, not {}", self.node(i).loc.element))),
+                }
+            }
+            _ => return Err(props.type_err(p, "a spectrum (<rgb>, <spectrum>, <float> or a <texture>)")),
+        })
+    }
+
+    fn float_param(&mut self, props: &Props, name: &str, default: Option<f32>) -> SceneResult<FloatParam> {
+        let Some(p) = props.get(name) else {
+            return default.map(FloatParam::Value).ok_or_else(|| props.err(format!("missing required parameter \"{name}\"")));
+        };
+        Ok(match &p.value {
+            Value::Float(v) => FloatParam::Value(*v as f32),
+            Value::Integer(v) => FloatParam::Value(*v as f32),
+            Value::Spectrum(Spectrum::Uniform(v)) => FloatParam::Value(*v),
+            Value::Rgb(c) if c[0] == c[1] && c[1] == c[2] => FloatParam::Value(c[0]),
+            Value::Object(_) | Value::Ref(_) => {
+                let i = self.target(p)?;
+                match self.node(i).tag {
+                    Tag::Texture | Tag::Spectrum => match self.build_texture_node(i, p)? {
+                        Either::Spectrum(Spectrum::Uniform(v)) => FloatParam::Value(v),
+                        Either::Spectrum(_) => return Err(p.loc.err(format!("\"{name}\" must be a scalar, not a coloured spectrum"))),
+                        Either::Texture(t) => FloatParam::Texture(t),
+                    },
+                    _ => return Err(p.loc.err(format!("\"{name}\" must be a float or a texture, not {}", self.node(i).loc.element))),
+                }
+            }
+            _ => return Err(props.type_err(p, "a <float> or a <texture>")),
+        })
+    }
+
+    /// int_ior / ext_ior: a number or a name from Mitsuba's table.
+    fn ior(&self, props: &Props, name: &str, default: &str) -> SceneResult<f32> {
+        match props.get(name) {
+            None => Ok(lookup_ior(default).unwrap_or(1.0)),
+            Some(Prop { value: Value::Float(v), .. }) => Ok(*v as f32),
+            Some(Prop { value: Value::Integer(v), .. }) => Ok(*v as f32),
+            Some(Prop { value: Value::Str(s), loc, .. }) => lookup_ior(s).ok_or_else(|| {
+                let names: Vec<&str> = NAMED_IORS.iter().map(|(n, _)| *n).collect();
+                loc.err(format!("unknown IOR name \"{s}\" (known: {})", names.join(", ")))
+            }),
+            Some(p) => Err(props.type_err(p, "a <float> or a <string> material name")),
+        }
+    }
+
+    fn roughness(&mut self, props: &Props, anisotropic: bool) -> SceneResult<Roughness> {
+        let distribution = match props.opt_string("distribution")? {
+            None => Distribution::Beckmann,
+            Some((s, loc)) => match s.as_str() {
+                "beckmann" => Distribution::Beckmann,
+                "ggx" => Distribution::Ggx,
+                _ => return Err(loc.err(format!("unknown microfacet distribution \"{s}\" (expected beckmann or ggx)"))),
+            },
+        };
+        let (alpha_u, alpha_v) = if anisotropic && (props.has("alpha_u") || props.has("alpha_v")) {
+            if !props.has("alpha_u") || !props.has("alpha_v") {
+                return Err(props.err("give both alpha_u and alpha_v"));
+            }
+            if props.has("alpha") {
+                return Err(props.err("give either alpha or alpha_u/alpha_v, not both"));
+            }
+            (self.float_param(props, "alpha_u", None)?, self.float_param(props, "alpha_v", None)?)
+        } else {
+            let a = self.float_param(props, "alpha", Some(0.1))?;
+            (a.clone(), a)
+        };
+        let sample_visible = props.bool("sample_visible", true)?;
+        Ok(Roughness { distribution, alpha_u, alpha_v, sample_visible })
+    }
+
+    fn conductor_ior(&mut self, props: &Props) -> SceneResult<ConductorIor> {
+        let material = props.opt_string("material")?;
+        let explicit = props.has("eta") || props.has("k");
+        match material {
+            Some((m, loc)) if m != "none" => {
+                if explicit {
+                    return Err(loc.err("give either eta/k or material, not both"));
+                }
+                if !CONDUCTOR_MATERIALS.contains(&m.as_str()) {
+                    return Err(loc.err(format!("unknown conductor material \"{m}\" (known: {}, none)", CONDUCTOR_MATERIALS.join(", "))));
+                }
+                Ok(ConductorIor::Material(m))
+            }
+            _ => Ok(ConductorIor::Explicit {
+                eta: self.spectrum_param(props, "eta", SpectrumParam::uniform(0.0))?,
+                k: self.spectrum_param(props, "k", SpectrumParam::uniform(1.0))?,
+            }),
+        }
+    }
+
+    // ---------------------------------------------------------------- bsdfs
+
+    fn build_bsdf(&mut self, i: usize, via: &Prop) -> SceneResult<usize> {
+        if let Some(b) = self.built.get(&i) {
+            return match b {
+                Built::Bsdf(b) => Ok(*b),
+                _ => Err(via.loc.err("not a bsdf")),
+            };
+        }
+        let node = self.node(i);
+        if node.tag != Tag::Bsdf {
+            return Err(via.loc.err(format!("expected a bsdf, found {}", node.loc.element)));
+        }
+        self.check_plugin(i)?;
+        self.enter(i, via)?;
+        let props = Props::new(node);
+        let nested = |b: &mut Self, want: usize| -> SceneResult<Vec<usize>> {
+            let mut v = Vec::new();
+            for prop in props.objects() {
+                let c = b.target(prop)?;
+                if b.node(c).tag != Tag::Bsdf {
+                    return Err(prop.loc.err(format!("<bsdf type=\"{}\"> expects nested bsdfs here, not {}", node.plugin, b.node(c).loc.element)));
+                }
+                v.push(b.build_bsdf(c, prop)?);
+            }
+            if v.len() != want && !(want == 2 && v.len() == 1 && node.plugin == "twosided") {
+                return Err(node.loc.err(format!("<bsdf type=\"{}\"> needs {want} nested bsdf(s), got {}", node.plugin, v.len())));
+            }
+            Ok(v)
+        };
+        let legacy_refl = node.legacy && node.plugin == "diffuse" && props.has("diffuse_reflectance");
+        let bsdf = match node.plugin.as_str() {
+            "diffuse" => {
+                let name = if legacy_refl { "diffuse_reflectance" } else { "reflectance" };
+                Bsdf::Diffuse { reflectance: self.spectrum_param(&props, name, SpectrumParam::uniform(0.5))? }
+            }
+            "twosided" => {
+                let v = nested(self, 2)?;
+                Bsdf::TwoSided { front: v[0], back: *v.get(1).unwrap_or(&v[0]) }
+            }
+            "conductor" | "roughconductor" => {
+                let ior = self.conductor_ior(&props)?;
+                let specular_reflectance = self.spectrum_param(&props, "specular_reflectance", SpectrumParam::uniform(1.0))?;
+                if node.plugin == "conductor" {
+                    Bsdf::Conductor { ior, specular_reflectance }
+                } else {
+                    let roughness = self.roughness(&props, true)?;
+                    Bsdf::RoughConductor { ior, specular_reflectance, roughness }
+                }
+            }
+            "dielectric" | "thindielectric" | "roughdielectric" => {
+                let int_ior = self.ior(&props, "int_ior", "bk7")?;
+                let ext_ior = self.ior(&props, "ext_ior", "air")?;
+                let specular_reflectance = self.spectrum_param(&props, "specular_reflectance", SpectrumParam::uniform(1.0))?;
+                let specular_transmittance = self.spectrum_param(&props, "specular_transmittance", SpectrumParam::uniform(1.0))?;
+                match node.plugin.as_str() {
+                    "dielectric" => Bsdf::Dielectric { int_ior, ext_ior, specular_reflectance, specular_transmittance },
+                    "thindielectric" => Bsdf::ThinDielectric { int_ior, ext_ior, specular_reflectance, specular_transmittance },
+                    _ => {
+                        let roughness = self.roughness(&props, true)?;
+                        Bsdf::RoughDielectric { int_ior, ext_ior, specular_reflectance, specular_transmittance, roughness }
+                    }
+                }
+            }
+            "plastic" | "roughplastic" => {
+                let diffuse_reflectance = self.spectrum_param(&props, "diffuse_reflectance", SpectrumParam::uniform(0.5))?;
+                let specular_reflectance = self.spectrum_param(&props, "specular_reflectance", SpectrumParam::uniform(1.0))?;
+                let nonlinear = props.bool("nonlinear", false)?;
+                let int_ior = self.ior(&props, "int_ior", "polypropylene")?;
+                let ext_ior = self.ior(&props, "ext_ior", "air")?;
+                if node.plugin == "plastic" {
+                    Bsdf::Plastic { diffuse_reflectance, specular_reflectance, nonlinear, int_ior, ext_ior }
+                } else {
+                    let roughness = self.roughness(&props, false)?;
+                    Bsdf::RoughPlastic { diffuse_reflectance, specular_reflectance, nonlinear, int_ior, ext_ior, roughness }
+                }
+            }
+            "mask" => {
+                let opacity = self.float_param(&props, "opacity", Some(0.5))?;
+                Bsdf::Mask { opacity, nested: nested(self, 1)?[0] }
+            }
+            "blendbsdf" => {
+                let weight = self.float_param(&props, "weight", None)?;
+                let v = nested(self, 2)?;
+                Bsdf::Blend { weight, bsdfs: [v[0], v[1]] }
+            }
+            "normalmap" => {
+                let Some(p) = props.get("normalmap") else {
+                    return Err(node.loc.err("missing required parameter \"normalmap\" (a texture)"));
+                };
+                let normalmap = self.texture_index(p)?;
+                props.bool("flip_invalid_normals", true)?;
+                props.bool("use_shadowing_function", true)?;
+                Bsdf::NormalMap { normalmap, nested: nested_one_bsdf(self, &props, node)? }
+            }
+            "bumpmap" => {
+                let scale = props.float("scale", 1.0)?;
+                props.bool("flip_invalid_normals", true)?;
+                props.bool("use_shadowing_function", true)?;
+                let (mut tex, mut inner) = (None, None);
+                for prop in props.objects() {
+                    let c = self.target(prop)?;
+                    match self.node(c).tag {
+                        Tag::Texture | Tag::Spectrum if tex.is_none() => tex = Some(self.texture_index(prop)?),
+                        Tag::Bsdf if inner.is_none() => inner = Some(self.build_bsdf(c, prop)?),
+                        _ => return Err(prop.loc.err("a bumpmap takes one texture and one nested bsdf")),
+                    }
+                }
+                match (tex, inner) {
+                    (Some(texture), Some(nested)) => Bsdf::BumpMap { texture, scale, nested },
+                    _ => return Err(node.loc.err("a bumpmap needs a nested texture and a nested bsdf")),
+                }
+            }
+            "principled" | "principledthin" => {
+                let thin = node.plugin == "principledthin";
+                let z = Some(0.0);
+                let base_color = self.spectrum_param(&props, "base_color", SpectrumParam::uniform(0.5))?;
+                let pr = Principled {
+                    base_color,
+                    roughness: self.float_param(&props, "roughness", Some(0.5))?,
+                    metallic: if thin { FloatParam::Value(0.0) } else { self.float_param(&props, "metallic", z)? },
+                    specular: if thin { 0.5 } else { props.float("specular", 0.5)? },
+                    spec_tint: self.float_param(&props, "spec_tint", z)?,
+                    anisotropic: self.float_param(&props, "anisotropic", z)?,
+                    sheen: self.float_param(&props, "sheen", z)?,
+                    sheen_tint: self.float_param(&props, "sheen_tint", z)?,
+                    clearcoat: if thin { FloatParam::Value(0.0) } else { self.float_param(&props, "clearcoat", z)? },
+                    clearcoat_gloss: if thin { FloatParam::Value(0.0) } else { self.float_param(&props, "clearcoat_gloss", z)? },
+                    spec_trans: self.float_param(&props, "spec_trans", z)?,
+                    eta: if thin {
+                        Some(self.float_param(&props, "eta", Some(1.5))?)
+                    } else if props.has("eta") {
+                        if props.has("specular") {
+                            return Err(node.loc.err("give either eta or specular, not both"));
+                        }
+                        Some(self.float_param(&props, "eta", None)?)
+                    } else {
+                        None
+                    },
+                    diff_trans: if thin { self.float_param(&props, "diff_trans", z)? } else { FloatParam::Value(0.0) },
+                    flatness: self.float_param(&props, "flatness", z)?,
+                };
+                for rate in [
+                    "diffuse_reflectance_sampling_rate",
+                    "main_specular_sampling_rate",
+                    "clearcoat_sampling_rate",
+                    "specular_reflectance_sampling_rate",
+                    "specular_transmittance_sampling_rate",
+                    "diffuse_transmittance_sampling_rate",
+                ] {
+                    props.opt_float(rate)?;
+                }
+                if thin {
+                    Bsdf::PrincipledThin(Box::new(pr))
+                } else {
+                    Bsdf::Principled(Box::new(pr))
+                }
+            }
+            other => return Err(node.loc.err(format!("unsupported bsdf plugin \"{other}\""))),
+        };
+        props.finish()?;
+        self.in_progress.pop();
+        let idx = self.bsdfs.len();
+        self.bsdfs.push(bsdf);
+        self.built.insert(i, Built::Bsdf(idx));
+        Ok(idx)
+    }
+
+    // ---------------------------------------------------------------- textures
+
+    fn texture_index(&mut self, p: &Prop) -> SceneResult<usize> {
+        let i = self.target(p)?;
+        match self.node(i).tag {
+            Tag::Texture | Tag::Spectrum => match self.build_texture_node(i, p)? {
+                Either::Texture(t) => Ok(t),
+                Either::Spectrum(_) => Err(p.loc.err("expected a texture, got a constant spectrum")),
+            },
+            _ => Err(p.loc.err(format!("\"{}\" must be a texture, not {}", p.name, self.node(i).loc.element))),
+        }
+    }
+
+    fn build_texture_node(&mut self, i: usize, via: &Prop) -> SceneResult<Either> {
+        if let Some(Built::Texture(t)) = self.built.get(&i) {
+            return Ok(Either::Texture(*t));
+        }
+        self.check_plugin(i)?;
+        let node = self.node(i);
+        let props = Props::new(node);
+        let to_uv = |props: &Props| -> SceneResult<Mat3> {
+            let legacy = node.legacy && ["uoffset", "voffset", "uscale", "vscale"].iter().any(|k| props.has(k));
+            if legacy {
+                let uo = props.float("uoffset", 0.0)?;
+                let vo = props.float("voffset", 0.0)?;
+                let us = props.float("uscale", 1.0)?;
+                let vs = props.float("vscale", 1.0)?;
+                return Ok(Mat3::from_scale(Vec2::new(us, vs)) * Mat3::from_translation(Vec2::new(uo, vo)));
+            }
+            Ok(props.transform("to_uv")?.map(|t| uv_matrix(&t.matrix)).unwrap_or(Mat3::IDENTITY))
+        };
+        let result = match (node.tag, node.plugin.as_str()) {
+            (Tag::Spectrum, "uniform") => Either::Spectrum(Spectrum::Uniform(props.float("value", 1.0)?)),
+            (Tag::Spectrum, "srgb") => match props.get("color") {
+                Some(Prop { value: Value::Rgb(c), .. }) => Either::Spectrum(Spectrum::Rgb(*c)),
+                Some(p) => return Err(props.type_err(p, "an <rgb>")),
+                None => return Err(node.loc.err("missing required parameter \"color\"")),
+            },
+            (Tag::Spectrum, "blackbody") => {
+                let t = props.opt_float("temperature")?.ok_or_else(|| node.loc.err("missing required parameter \"temperature\""))?;
+                if t <= 0.0 {
+                    return Err(node.loc.err(format!("temperature must be positive, got {t}")));
+                }
+                props.opt_float("wavelength_min")?;
+                props.opt_float("wavelength_max")?;
+                Either::Spectrum(Spectrum::Blackbody { temperature: t })
+            }
+            (Tag::Spectrum, "regular") => {
+                let lo = props.float("wavelength_min", 360.0)?;
+                let hi = props.float("wavelength_max", 830.0)?;
+                let (v, loc) = props.opt_string("values")?.ok_or_else(|| node.loc.err("missing required parameter \"values\""))?;
+                let vals: Vec<f32> = parse_floats(&v).map_err(|m| loc.err(m))?.into_iter().map(|x| x as f32).collect();
+                let n = vals.len();
+                if n < 2 {
+                    return Err(loc.err("a regular spectrum needs at least 2 values"));
+                }
+                let wl = (0..n).map(|k| lo + (hi - lo) * k as f32 / (n - 1) as f32).collect();
+                Either::Spectrum(sampled(wl, vals).map_err(|m| loc.err(m))?)
+            }
+            (Tag::Spectrum, "irregular") => {
+                let (w, loc) = props.opt_string("wavelengths")?.ok_or_else(|| node.loc.err("missing required parameter \"wavelengths\""))?;
+                let (v, _) = props.opt_string("values")?.ok_or_else(|| node.loc.err("missing required parameter \"values\""))?;
+                let wl = parse_floats(&w).map_err(|m| loc.err(m))?.into_iter().map(|x| x as f32).collect();
+                let vals = parse_floats(&v).map_err(|m| loc.err(m))?.into_iter().map(|x| x as f32).collect();
+                Either::Spectrum(sampled(wl, vals).map_err(|m| loc.err(m))?)
+            }
+            (_, "rawconstant") => {
+                let (value, channels) = match props.get("value") {
+                    Some(Prop { value: Value::Float(v), .. }) => (Vec3::splat(*v as f32), 1),
+                    Some(Prop { value: Value::Integer(v), .. }) => (Vec3::splat(*v as f32), 1),
+                    Some(Prop { value: Value::Vector(v), .. }) => (*v, 3),
+                    Some(Prop { value: Value::Rgb(c), .. }) => (Vec3::from(*c), 3),
+                    Some(p) => return Err(props.type_err(p, "a <float> or a <vector>")),
+                    None => return Err(node.loc.err("missing required parameter \"value\"")),
+                };
+                self.push_texture(i, Texture::RawConstant { value, channels }, &props)?
+            }
+            (Tag::Texture, "bitmap") => {
+                let raw = props.bool("raw", false)?;
+                let (filename, image) = self.load_image(&props, raw)?;
+                let filter = match props.opt_string("filter_type")? {
+                    None => FilterType::Bilinear,
+                    Some((s, loc)) => match s.as_str() {
+                        "bilinear" => FilterType::Bilinear,
+                        "nearest" => FilterType::Nearest,
+                        _ => return Err(loc.err(format!("unknown filter_type \"{s}\" (expected nearest or bilinear)"))),
+                    },
+                };
+                let wrap = match props.opt_string("wrap_mode")? {
+                    None => WrapMode::Repeat,
+                    Some((s, loc)) => match s.as_str() {
+                        "repeat" => WrapMode::Repeat,
+                        "mirror" => WrapMode::Mirror,
+                        "clamp" => WrapMode::Clamp,
+                        _ => return Err(loc.err(format!("unknown wrap_mode \"{s}\" (expected repeat, mirror or clamp)"))),
+                    },
+                };
+                props.bool("accel", true)?;
+                if let Some((f, loc)) = props.opt_string("format")? {
+                    if !matches!(f.as_str(), "auto" | "variant") {
+                        return Err(loc.err(format!("bitmap format \"{f}\" is not supported (auto only)")));
+                    }
+                }
+                let to_uv = to_uv(&props)?;
+                self.push_texture(i, Texture::Bitmap { filename, image, filter, wrap, raw, to_uv }, &props)?
+            }
+            (Tag::Texture, "checkerboard") => {
+                let color0 = self.spectrum_param(&props, "color0", SpectrumParam::uniform(0.4))?;
+                let color1 = self.spectrum_param(&props, "color1", SpectrumParam::uniform(0.2))?;
+                let to_uv = to_uv(&props)?;
+                self.push_texture(i, Texture::Checkerboard { color0, color1, to_uv }, &props)?
+            }
+            (Tag::Texture, "mesh_attribute") => {
+                let (name, loc) = props.opt_string("name")?.ok_or_else(|| node.loc.err("missing required parameter \"name\""))?;
+                if !(name.starts_with("vertex_") || name.starts_with("face_")) {
+                    return Err(loc.err(format!("mesh attribute \"{name}\" must start with vertex_ or face_")));
+                }
+                let scale = props.float("scale", 1.0)?;
+                self.push_texture(i, Texture::MeshAttribute { name, scale }, &props)?
+            }
+            (_, other) => return Err(node.loc.err(format!("unsupported {} plugin \"{other}\"", node.tag.name()))),
+        };
+        let _ = via;
+        props.finish()?;
+        Ok(result)
+    }
+
+    fn push_texture(&mut self, i: usize, t: Texture, _props: &Props) -> SceneResult<Either> {
+        let idx = self.textures.len();
+        self.textures.push(t);
+        self.built.insert(i, Built::Texture(idx));
+        Ok(Either::Texture(idx))
+    }
+
+    // ---------------------------------------------------------------- emitters
+
+    fn build_emitter(&mut self, i: usize, via: &Prop) -> SceneResult<usize> {
+        if let Some(Built::Emitter(e)) = self.built.get(&i) {
+            return Ok(*e);
+        }
+        self.check_plugin(i)?;
+        let node = self.node(i);
+        let props = Props::new(node);
+        let to_world = props.transform("to_world")?;
+        let e = match node.plugin.as_str() {
+            "point" => {
+                let pos = props.opt_vector("position")?;
+                let position = match (pos, to_world) {
+                    (Some(_), Some(_)) => return Err(node.loc.err("give either position or to_world, not both")),
+                    (Some(p), None) => p,
+                    (None, Some(t)) => t.point(Vec3::ZERO),
+                    (None, None) => Vec3::ZERO,
+                };
+                Emitter::Point { position, intensity: self.spectrum_param(&props, "intensity", SpectrumParam::uniform(1.0))? }
+            }
+            "spot" => {
+                let intensity = self.spectrum_param(&props, "intensity", SpectrumParam::uniform(1.0))?;
+                let cutoff_angle = props.float("cutoff_angle", 20.0)?;
+                let beam_width = props.float("beam_width", cutoff_angle * 0.75)?;
+                if !(cutoff_angle > 0.0 && cutoff_angle <= 180.0 && beam_width > 0.0) {
+                    return Err(node.loc.err(format!("spot angles must be positive (cutoff_angle {cutoff_angle}, beam_width {beam_width})")));
+                }
+                let texture = match props.get("texture") {
+                    Some(p) => Some(self.texture_index(p)?),
+                    None => None,
+                };
+                Emitter::Spot { to_world: to_world.unwrap_or_default(), intensity, cutoff_angle, beam_width, texture }
+            }
+            "constant" => Emitter::Constant { radiance: self.spectrum_param(&props, "radiance", SpectrumParam::uniform(1.0))? },
+            "envmap" => {
+                let (filename, image) = self.load_image(&props, false)?;
+                let scale = props.float("scale", 1.0)?;
+                Emitter::Envmap { filename, image, scale, to_world: to_world.unwrap_or_default() }
+            }
+            "directional" => {
+                let dir = props.opt_vector("direction")?;
+                let d = match (dir, to_world) {
+                    (Some(_), Some(_)) => return Err(node.loc.err("give either direction or to_world, not both")),
+                    (Some(d), None) => d,
+                    (None, Some(t)) => t.vector(Vec3::Z),
+                    (None, None) => Vec3::Z,
+                };
+                let direction = d.try_normalize().ok_or_else(|| node.loc.err("the direction must be non-zero"))?;
+                Emitter::Directional { direction, irradiance: self.spectrum_param(&props, "irradiance", SpectrumParam::uniform(1.0))? }
+            }
+            other => return Err(node.loc.err(format!("unsupported emitter plugin \"{other}\""))),
+        };
+        props.finish()?;
+        let _ = via;
+        let idx = self.emitters.len();
+        self.emitters.push(e);
+        self.built.insert(i, Built::Emitter(idx));
+        Ok(idx)
+    }
+
+    // ---------------------------------------------------------------- sensor
+
+    fn build_sensor(&mut self, i: usize) -> SceneResult<Sensor> {
+        self.check_plugin(i)?;
+        let node = self.node(i);
+        let props = Props::new(node);
+        let (mut film, mut sampler) = (None, None);
+        for prop in props.objects() {
+            let c = self.target(prop)?;
+            match self.node(c).tag {
+                Tag::Film if film.is_none() => film = Some(self.build_film(c)?),
+                Tag::Sampler if sampler.is_none() => sampler = Some(self.build_sampler(c)?),
+                _ => return Err(prop.loc.err(format!("a sensor takes one <film> and one <sampler>, not {}", self.node(c).loc.element))),
+            }
+        }
+        let film = film.unwrap_or_default();
+        let sampler = sampler.unwrap_or_default();
+        let to_world = props.transform("to_world")?.unwrap_or_default();
+        let near_clip = props.float("near_clip", 0.01)?;
+        let far_clip = props.float("far_clip", 1e4)?;
+        if !(near_clip > 0.0 && far_clip > near_clip) {
+            return Err(node.loc.err(format!("need 0 < near_clip < far_clip, got {near_clip} and {far_clip}")));
+        }
+        props.opt_float("shutter_open")?;
+        props.opt_float("shutter_close")?;
+        let camera = if node.plugin == "perspective" {
+            let aspect = film.width as f64 / film.height as f64;
+            let focus_distance = props.float("focus_distance", far_clip)?;
+            let (fov, fov_axis, x_fov) = parse_fov(&props, aspect)?;
+            Camera::Perspective(Perspective {
+                to_world,
+                fov,
+                fov_axis,
+                x_fov,
+                principal_point_offset_x: props.float("principal_point_offset_x", 0.0)?,
+                principal_point_offset_y: props.float("principal_point_offset_y", 0.0)?,
+                near_clip,
+                far_clip,
+                focus_distance,
+            })
+        } else {
+            Camera::Orthographic(Orthographic { to_world, near_clip, far_clip })
+        };
+        props.finish()?;
+        Ok(Sensor { camera, film, sampler })
+    }
+
+    fn build_film(&mut self, i: usize) -> SceneResult<Film> {
+        self.check_plugin(i)?;
+        let node = self.node(i);
+        let props = Props::new(node);
+        let width = props.u32("width", 768)?;
+        let height = props.u32("height", 576)?;
+        if width == 0 || height == 0 {
+            return Err(node.loc.err(format!("film size must be positive, got {width}×{height}")));
+        }
+        if width as usize > crate::image::MAX_DIMENSION || height as usize > crate::image::MAX_DIMENSION {
+            return Err(node.loc.err(format!("film size {width}×{height} exceeds {} per side", crate::image::MAX_DIMENSION)));
+        }
+        let crop_offset_x = props.u32("crop_offset_x", 0)?;
+        let crop_offset_y = props.u32("crop_offset_y", 0)?;
+        let crop_width = props.u32("crop_width", width)?;
+        let crop_height = props.u32("crop_height", height)?;
+        if crop_width == 0
+            || crop_height == 0
+            || crop_offset_x as u64 + crop_width as u64 > width as u64
+            || crop_offset_y as u64 + crop_height as u64 > height as u64
+        {
+            return Err(node.loc.err(format!(
+                "crop window {crop_width}×{crop_height} at ({crop_offset_x}, {crop_offset_y}) does not fit the {width}×{height} film"
+            )));
+        }
+        let pixel_format = props.opt_string("pixel_format")?.map(|s| s.0).unwrap_or_else(|| "rgb".into());
+        if !matches!(pixel_format.as_str(), "rgb" | "rgba" | "luminance" | "luminance_alpha" | "xyz" | "xyza") {
+            return Err(node.loc.err(format!("unknown pixel_format \"{pixel_format}\"")));
+        }
+        let component_format = props.opt_string("component_format")?.map(|s| s.0).unwrap_or_else(|| "float16".into());
+        if !matches!(component_format.as_str(), "float16" | "float32" | "uint32") {
+            return Err(node.loc.err(format!("unknown component_format \"{component_format}\"")));
+        }
+        props.opt_string("file_format")?;
+        props.bool("banner", true)?;
+        props.bool("compensate", false)?;
+        let sample_border = props.bool("sample_border", false)?;
+        let mut rfilter = None;
+        for prop in props.objects() {
+            let c = self.target(prop)?;
+            if self.node(c).tag != Tag::RFilter || rfilter.is_some() {
+                return Err(prop.loc.err(format!("a film takes one <rfilter>, not {}", self.node(c).loc.element)));
+            }
+            rfilter = Some(self.build_rfilter(c)?);
+        }
+        props.finish()?;
+        Ok(Film {
+            width,
+            height,
+            crop_offset_x,
+            crop_offset_y,
+            crop_width,
+            crop_height,
+            rfilter: rfilter.unwrap_or(RFilter::Gaussian { stddev: 0.5 }),
+            pixel_format,
+            component_format,
+            sample_border,
+        })
+    }
+
+    fn build_rfilter(&mut self, i: usize) -> SceneResult<RFilter> {
+        self.check_plugin(i)?;
+        let node = self.node(i);
+        let props = Props::new(node);
+        let f = match node.plugin.as_str() {
+            "box" => RFilter::Box,
+            "gaussian" => RFilter::Gaussian { stddev: props.float("stddev", 0.5)? },
+            _ => RFilter::Tent { radius: props.float("radius", 1.0)? },
+        };
+        match f {
+            RFilter::Gaussian { stddev: r } | RFilter::Tent { radius: r } if r <= 0.0 => {
+                return Err(node.loc.err(format!("filter width must be positive, got {r}")))
+            }
+            _ => {}
+        }
+        props.finish()?;
+        Ok(f)
+    }
+
+    fn build_sampler(&mut self, i: usize) -> SceneResult<Sampler> {
+        self.check_plugin(i)?;
+        let node = self.node(i);
+        let props = Props::new(node);
+        let kind = match node.plugin.as_str() {
+            "independent" => SamplerKind::Independent,
+            "stratified" => SamplerKind::Stratified,
+            "multijitter" => SamplerKind::Multijitter,
+            "ldsampler" => SamplerKind::LdSampler,
+            _ => SamplerKind::Orthogonal,
+        };
+        let sample_count = props.u32("sample_count", 4)?;
+        if sample_count == 0 {
+            return Err(node.loc.err("sample_count must be at least 1"));
+        }
+        let seed = props.u32("seed", 0)?;
+        let jitter = if matches!(kind, SamplerKind::Stratified | SamplerKind::Multijitter | SamplerKind::Orthogonal) {
+            props.bool("jitter", true)?
+        } else {
+            true
+        };
+        if kind == SamplerKind::Orthogonal {
+            props.opt_int("strength")?;
+        }
+        props.finish()?;
+        Ok(Sampler { kind, sample_count, seed, jitter })
+    }
+
+    // ---------------------------------------------------------------- integrator
+
+    fn build_integrator(&mut self, i: usize) -> SceneResult<Integrator> {
+        self.check_plugin(i)?;
+        let node = self.node(i);
+        let props = Props::new(node);
+        if node.plugin == "moment" {
+            let inner = props.objects();
+            props.finish()?;
+            let [only] = inner.as_slice() else {
+                return Err(node.loc.err(format!("montelux unwraps a moment integrator holding exactly one integrator, found {}", inner.len())));
+            };
+            let c = self.target(only)?;
+            if self.node(c).tag != Tag::Integrator {
+                return Err(only.loc.err("a moment integrator wraps an <integrator>"));
+            }
+            if self.node(c).plugin == "moment" {
+                return Err(only.loc.err("nested moment integrators"));
+            }
+            return self.build_integrator(c);
+        }
+        let mut it = Integrator { kind: node.plugin.clone(), ..Integrator::default() };
+        let int32 = |v: i64, p: &str| i32::try_from(v).map_err(|_| node.loc.err(format!("{p} out of range: {v}")));
+        it.max_depth = int32(props.int("max_depth", -1)?, "max_depth")?;
+        if it.max_depth < -1 {
+            return Err(node.loc.err(format!("max_depth must be -1 (unbounded) or ≥ 0, got {}", it.max_depth)));
+        }
+        it.rr_depth = int32(props.int("rr_depth", 5)?, "rr_depth")?;
+        it.hide_emitters = props.bool("hide_emitters", false)?;
+        if node.plugin == "direct" {
+            let shading = props.u32("shading_samples", 1)?;
+            it.emitter_samples = Some(props.u32("emitter_samples", shading)?);
+            it.bsdf_samples = Some(props.u32("bsdf_samples", shading)?);
+        }
+        for p in &node.props {
+            if props.has(&p.name) && !matches!(p.value, Value::Object(_) | Value::Ref(_)) {
+                let Some(pp) = props.get(&p.name) else { continue };
+                let v = match &pp.value {
+                    Value::Float(v) => ParamValue::Float(*v),
+                    Value::Integer(v) => ParamValue::Integer(*v),
+                    Value::Bool(v) => ParamValue::Boolean(*v),
+                    Value::Str(v) => ParamValue::String(v.clone()),
+                    _ => return Err(props.type_err(pp, "a float, integer, boolean or string")),
+                };
+                if !matches!(p.name.as_str(), "max_depth" | "rr_depth" | "hide_emitters" | "emitter_samples" | "bsdf_samples" | "shading_samples") {
+                    it.params.insert(p.name.clone(), v);
+                }
+            }
+        }
+        props.finish()?;
+        Ok(it)
+    }
+}
+
+/// A constant spectrum (from a spectrum plugin) or a texture index.
+enum Either {
+    Spectrum(Spectrum),
+    Texture(usize),
+}
+
+fn nested_one_bsdf(b: &mut Builder, props: &Props, node: &Node) -> SceneResult<usize> {
+    let mut out = None;
+    for prop in props.objects() {
+        let c = b.target(prop)?;
+        if b.node(c).tag != Tag::Bsdf || out.is_some() {
+            return Err(prop.loc.err(format!("<bsdf type=\"{}\"> takes one nested bsdf, not {}", node.plugin, b.node(c).loc.element)));
+        }
+        out = Some(b.build_bsdf(c, prop)?);
+    }
+    out.ok_or_else(|| node.loc.err(format!("<bsdf type=\"{}\"> needs a nested bsdf", node.plugin)))
+}
+
+/// The 2-D affine part of a 4×4 `to_uv` transform: rows/columns x, y and the translation.
+fn uv_matrix(m: &Mat4) -> Mat3 {
+    Mat3::from_cols(
+        Vec3::new(m.x_axis.x, m.x_axis.y, 0.0),
+        Vec3::new(m.y_axis.x, m.y_axis.y, 0.0),
+        Vec3::new(m.w_axis.x, m.w_axis.y, 1.0),
+    )
+}
+
+/// Mitsuba's `parse_fov`: (fov as given, its axis, the horizontal fov) in degrees.
+fn parse_fov(props: &Props, aspect: f64) -> SceneResult<(f32, FovAxis, f32)> {
+    if props.has("fov") && props.has("focal_length") {
+        return Err(props.err("give either fov or focal_length, not both"));
+    }
+    let (fov, axis) = if let Some(f) = props.opt_float("fov")? {
+        let axis = match props.opt_string("fov_axis")? {
+            None => FovAxis::X,
+            Some((s, loc)) => match s.to_ascii_lowercase().as_str() {
+                "x" => FovAxis::X,
+                "y" => FovAxis::Y,
+                "diagonal" => FovAxis::Diagonal,
+                "smaller" => FovAxis::Smaller,
+                "larger" => FovAxis::Larger,
+                _ => return Err(loc.err(format!("fov_axis must be x, y, diagonal, smaller or larger, not \"{s}\""))),
+            },
+        };
+        (f as f64, axis)
+    } else {
+        props.opt_string("fov_axis")?;
+        let (f, loc) = props.opt_string("focal_length")?.unwrap_or(("50mm".into(), &props.node.loc));
+        let num = f.strip_suffix("mm").unwrap_or(&f);
+        let mm = parse_f64(num).map_err(|_| loc.err(format!("could not parse focal_length \"{f}\" (expected e.g. \"50mm\")")))?;
+        if mm <= 0.0 {
+            return Err(loc.err(format!("focal_length must be positive, got \"{f}\"")));
+        }
+        (2.0 * ((36f64 * 36.0 + 24.0 * 24.0).sqrt() / (2.0 * mm)).atan().to_degrees(), FovAxis::Diagonal)
+    };
+    let resolved = match axis {
+        FovAxis::Smaller if aspect > 1.0 => FovAxis::Y,
+        FovAxis::Smaller => FovAxis::X,
+        FovAxis::Larger if aspect > 1.0 => FovAxis::X,
+        FovAxis::Larger => FovAxis::Y,
+        a => a,
+    };
+    let half = (0.5 * fov.to_radians()).tan();
+    let x_fov = match resolved {
+        FovAxis::Y => 2.0 * (half * aspect).atan().to_degrees(),
+        FovAxis::Diagonal => {
+            let width = 2.0 * half / (1.0 + 1.0 / (aspect * aspect)).sqrt();
+            2.0 * (width * 0.5).atan().to_degrees()
+        }
+        _ => fov,
+    };
+    if !(x_fov > 0.0 && x_fov < 180.0 && fov > 0.0 && fov < 180.0) {
+        return Err(props.err(format!("the field of view must lie in (0, 180) degrees, got {fov} (horizontal {x_fov})")));
+    }
+    Ok((fov as f32, axis, x_fov as f32))
+}
+
+fn default_sensor() -> Sensor {
+    let film = Film::default();
+    let aspect = film.width as f64 / film.height as f64;
+    let fov = 2.0 * ((36f64 * 36.0 + 24.0 * 24.0).sqrt() / 100.0).atan().to_degrees();
+    let half = (0.5 * fov.to_radians()).tan();
+    let width = 2.0 * half / (1.0 + 1.0 / (aspect * aspect)).sqrt();
+    let x_fov = 2.0 * (width * 0.5).atan().to_degrees();
+    Sensor {
+        camera: Camera::Perspective(Perspective {
+            to_world: Transform::IDENTITY,
+            fov: fov as f32,
+            fov_axis: FovAxis::Diagonal,
+            x_fov: x_fov as f32,
+            principal_point_offset_x: 0.0,
+            principal_point_offset_y: 0.0,
+            near_clip: 0.01,
+            far_clip: 1e4,
+            focus_distance: 1e4,
+        }),
+        film,
+        sampler: Sampler::default(),
+    }
+}
+
+/// A copy of `s` moved by `t` (for instances).
+fn transform_shape(s: &Shape, t: &Transform) -> Result<Shape, String> {
+    Ok(match s {
+        Shape::Mesh(m) => {
+            let mut m = m.mesh().clone();
+            m.transform(t);
+            Shape::mesh(m)?
+        }
+        Shape::Sphere(sp) => {
+            let st = Transform::scale(Vec3::splat(sp.radius)).ok_or("zero-radius sphere")?;
+            let local = Transform::translate(sp.center).compose(&st);
+            Shape::Sphere(Sphere::from_transform(&t.compose(&local))?)
+        }
+        Shape::Disk(d) => Shape::Disk(Disk::new(t.compose(&d.to_world))),
+        Shape::Cylinder(c) => Shape::Cylinder(Cylinder::from_transform(t.compose(&c.to_world))),
+    })
+}
+
+#[cfg(test)]
+#[path = "mitsuba_xml_tests.rs"]
+mod tests;

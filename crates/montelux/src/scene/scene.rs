@@ -1,0 +1,161 @@
+//! The `Scene`: everything a scene file describes, in world space, with a readable summary.
+
+use std::collections::BTreeMap;
+use std::fmt;
+use std::path::PathBuf;
+
+use super::bsdf::Bsdf;
+use super::emitter::Emitter;
+use super::sensor::{Camera, Sensor};
+use super::settings::Integrator;
+use super::texture::Texture;
+use crate::geometry::Shape;
+
+/// One shape of the scene with what is attached to it.
+#[derive(Clone, Debug)]
+pub struct SceneShape {
+    pub shape: Shape,
+    /// Index into `Scene::bsdfs`; None means Mitsuba's default (diffuse, reflectance 0.5).
+    pub bsdf: Option<usize>,
+    /// Index into `Scene::emitters` of its area emitter.
+    pub emitter: Option<usize>,
+    pub id: Option<String>,
+    /// Normals (and so the emitting side of an area light) point inward.
+    pub flip_normals: bool,
+}
+
+impl SceneShape {
+    pub fn kind(&self) -> &'static str {
+        shape_kind(&self.shape)
+    }
+    pub fn triangle_count(&self) -> usize {
+        match &self.shape {
+            Shape::Mesh(m) => m.mesh().triangle_count(),
+            _ => 0,
+        }
+    }
+}
+
+fn shape_kind(s: &Shape) -> &'static str {
+    match s {
+        Shape::Mesh(_) => "mesh",
+        Shape::Sphere(_) => "sphere",
+        Shape::Disk(_) => "disk",
+        Shape::Cylinder(_) => "cylinder",
+    }
+}
+
+#[derive(Clone, Debug)]
+pub struct Scene {
+    pub shapes: Vec<SceneShape>,
+    pub bsdfs: Vec<Bsdf>,
+    pub emitters: Vec<Emitter>,
+    pub textures: Vec<Texture>,
+    /// Camera, film and sampler.
+    pub sensor: Sensor,
+    pub integrator: Integrator,
+    /// The file it was loaded from, if any.
+    pub source: Option<PathBuf>,
+}
+
+/// Counts and settings of a scene, for `montelux info` and `repr` in Python.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SceneSummary {
+    pub source: Option<PathBuf>,
+    pub shapes: usize,
+    /// Shapes by kind ("mesh", "sphere", "disk", "cylinder").
+    pub shapes_by_kind: BTreeMap<String, usize>,
+    pub triangles: usize,
+    pub vertices: usize,
+    pub emitters: usize,
+    /// Emitters by kind ("area", "point", …).
+    pub emitters_by_kind: BTreeMap<String, usize>,
+    pub bsdfs: usize,
+    pub textures: usize,
+    pub camera: String,
+    pub camera_origin: [f32; 3],
+    pub camera_direction: [f32; 3],
+    /// Horizontal field of view (degrees); None for orthographic cameras.
+    pub x_fov: Option<f32>,
+    pub width: u32,
+    pub height: u32,
+    pub rfilter: String,
+    pub sampler: String,
+    pub spp: u32,
+    pub integrator: String,
+    pub max_depth: i32,
+}
+
+impl Scene {
+    pub fn summary(&self) -> SceneSummary {
+        let mut shapes_by_kind = BTreeMap::new();
+        let (mut triangles, mut vertices) = (0, 0);
+        for s in &self.shapes {
+            *shapes_by_kind.entry(s.kind().to_string()).or_insert(0) += 1;
+            if let Shape::Mesh(m) = &s.shape {
+                triangles += m.mesh().triangle_count();
+                vertices += m.mesh().vertex_count();
+            }
+        }
+        let mut emitters_by_kind = BTreeMap::new();
+        for e in &self.emitters {
+            *emitters_by_kind.entry(e.kind().to_string()).or_insert(0) += 1;
+        }
+        let cam = &self.sensor.camera;
+        SceneSummary {
+            source: self.source.clone(),
+            shapes: self.shapes.len(),
+            shapes_by_kind,
+            triangles,
+            vertices,
+            emitters: self.emitters.len(),
+            emitters_by_kind,
+            bsdfs: self.bsdfs.len(),
+            textures: self.textures.len(),
+            camera: cam.kind().to_string(),
+            camera_origin: cam.origin().to_array(),
+            camera_direction: cam.direction().to_array(),
+            x_fov: match cam {
+                Camera::Perspective(p) => Some(p.x_fov),
+                Camera::Orthographic(_) => None,
+            },
+            width: self.sensor.film.width,
+            height: self.sensor.film.height,
+            rfilter: self.sensor.film.rfilter.kind().to_string(),
+            sampler: self.sensor.sampler.kind.name().to_string(),
+            spp: self.sensor.sampler.sample_count,
+            integrator: self.integrator.kind.clone(),
+            max_depth: self.integrator.max_depth,
+        }
+    }
+}
+
+fn counts(m: &BTreeMap<String, usize>) -> String {
+    if m.is_empty() {
+        return "none".into();
+    }
+    m.iter().map(|(k, v)| format!("{v} {k}")).collect::<Vec<_>>().join(", ")
+}
+
+impl fmt::Display for SceneSummary {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match &self.source {
+            Some(p) => writeln!(f, "scene      {}", p.display())?,
+            None => writeln!(f, "scene      (built in)")?,
+        }
+        writeln!(f, "shapes     {} ({})", self.shapes, counts(&self.shapes_by_kind))?;
+        writeln!(f, "triangles  {} ({} vertices)", self.triangles, self.vertices)?;
+        writeln!(f, "emitters   {} ({})", self.emitters, counts(&self.emitters_by_kind))?;
+        writeln!(f, "materials  {} bsdfs, {} textures", self.bsdfs, self.textures)?;
+        let [ox, oy, oz] = self.camera_origin;
+        let [dx, dy, dz] = self.camera_direction;
+        write!(f, "camera     {} at ({ox}, {oy}, {oz}) looking ({dx:.4}, {dy:.4}, {dz:.4})", self.camera)?;
+        match self.x_fov {
+            Some(fov) => writeln!(f, ", fov_x {fov:.4}°")?,
+            None => writeln!(f)?,
+        }
+        writeln!(f, "film       {}×{}, {} filter", self.width, self.height, self.rfilter)?;
+        writeln!(f, "sampler    {}, {} spp", self.sampler, self.spp)?;
+        write!(f, "integrator {}, max_depth {}", self.integrator, self.max_depth)
+    }
+}

@@ -1,0 +1,137 @@
+//! The sensor: a camera (perspective or orthographic, looking along +z of `to_world` with +y
+//! up), its film (pixel grid, crop window, reconstruction filter) and its sampler.
+//!
+//! Perspective (Mitsuba's convention): a film point (x, y) ∈ [0,1]² (x right, y down) maps to
+//! the camera-space direction ∝ ((½ − x)·2 tan(fov_x/2), (½ − y)·2 tan(fov_x/2)/aspect, 1):
+//! the image's right is the camera's −x (`look_at` puts +x at up × forward, i.e. left), and
+//! the principal point is shifted by (offset_x, offset_y) in units of the film size.
+
+use glam::Vec3;
+
+use super::settings::Sampler;
+use crate::geometry::Transform;
+
+/// Which extent of the film `fov` spans (Mitsuba's `fov_axis`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FovAxis {
+    X,
+    Y,
+    Diagonal,
+    Smaller,
+    Larger,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Perspective {
+    pub to_world: Transform,
+    /// The field of view as given, in degrees, along `fov_axis` (from `focal_length` when no
+    /// fov was given: fov = 2 atan(√(36²+24²) / 2f) along the diagonal).
+    pub fov: f32,
+    pub fov_axis: FovAxis,
+    /// The horizontal field of view (degrees) this gives for the film's aspect ratio.
+    pub x_fov: f32,
+    pub principal_point_offset_x: f32,
+    pub principal_point_offset_y: f32,
+    pub near_clip: f32,
+    pub far_clip: f32,
+    pub focus_distance: f32,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Orthographic {
+    /// Maps the [−1,1]² (x, y) square at z ∈ [near, far] to world space.
+    pub to_world: Transform,
+    pub near_clip: f32,
+    pub far_clip: f32,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum Camera {
+    Perspective(Perspective),
+    Orthographic(Orthographic),
+}
+
+impl Camera {
+    pub fn to_world(&self) -> &Transform {
+        match self {
+            Camera::Perspective(p) => &p.to_world,
+            Camera::Orthographic(o) => &o.to_world,
+        }
+    }
+    /// Camera position in world space.
+    pub fn origin(&self) -> Vec3 {
+        self.to_world().point(Vec3::ZERO)
+    }
+    /// Unit viewing direction (+z of the camera) in world space.
+    pub fn direction(&self) -> Vec3 {
+        self.to_world().vector(Vec3::Z).normalize_or_zero()
+    }
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Camera::Perspective(_) => "perspective",
+            Camera::Orthographic(_) => "orthographic",
+        }
+    }
+}
+
+/// Pixel reconstruction filter (weights of a sample at offset (dx, dy) pixels:
+/// w(dx)·w(dy)).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum RFilter {
+    /// w = 1 on |d| ≤ ½.
+    Box,
+    /// w = exp(−d²/2σ²) − exp(−r²/2σ²) on |d| ≤ r = 4σ (Mitsuba's truncation), σ = stddev.
+    Gaussian { stddev: f32 },
+    /// w = max(0, 1 − |d|/radius).
+    Tent { radius: f32 },
+}
+
+impl RFilter {
+    pub fn kind(&self) -> &'static str {
+        match self {
+            RFilter::Box => "box",
+            RFilter::Gaussian { .. } => "gaussian",
+            RFilter::Tent { .. } => "tent",
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Film {
+    pub width: u32,
+    pub height: u32,
+    pub crop_offset_x: u32,
+    pub crop_offset_y: u32,
+    pub crop_width: u32,
+    pub crop_height: u32,
+    pub rfilter: RFilter,
+    /// "rgb", "rgba", "luminance", … as given (Mitsuba's default "rgb").
+    pub pixel_format: String,
+    /// "float16", "float32", "uint32" as given (Mitsuba's default "float16").
+    pub component_format: String,
+    pub sample_border: bool,
+}
+
+impl Default for Film {
+    fn default() -> Self {
+        Film {
+            width: 768,
+            height: 576,
+            crop_offset_x: 0,
+            crop_offset_y: 0,
+            crop_width: 768,
+            crop_height: 576,
+            rfilter: RFilter::Gaussian { stddev: 0.5 },
+            pixel_format: "rgb".into(),
+            component_format: "float16".into(),
+            sample_border: false,
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Sensor {
+    pub camera: Camera,
+    pub film: Film,
+    pub sampler: Sampler,
+}

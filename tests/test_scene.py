@@ -1,0 +1,92 @@
+"""Scenes from Python: loading, summaries, vectorised ray queries, errors."""
+
+import glob
+import os
+
+import numpy as np
+import pytest
+
+import montelux as ml
+
+SHARED = os.path.join(os.path.dirname(__file__), "..", "..", "shared", "scenes")
+needs_shared = pytest.mark.skipif(not os.path.isdir(SHARED), reason="../shared/scenes is absent")
+
+
+def test_cornell_box_summary():
+    s = ml.Scene.cornell_box()
+    d = s.summary()
+    assert d["shapes"] == 8 and d["triangles"] == 36
+    assert d["emitters_by_kind"] == {"area": 1}
+    assert (d["width"], d["height"], d["spp"]) == (256, 256, 64)
+    assert d["fov"] == pytest.approx(39.3077, abs=1e-4)
+    assert d["integrator"] == "path" and d["max_depth"] == 8
+    assert "triangles  36" in repr(s)
+    assert ml.Scene.cornell_box(spp=16, res=128).summary()["spp"] == 16
+    assert ml.Scene.cornell_box(res=128).summary()["width"] == 128
+
+
+def test_rays_inside_the_box_hit_walls_at_known_distances():
+    s = ml.Scene.cornell_box()
+    # Above both boxes (y = 0.8), axis-aligned rays meet the side wall x = −1, the ceiling
+    # y = 1 (beside the light, which hangs at y = 0.99 around x = 0) and the back wall z = −1.
+    o = np.array([[0.0, 0.8, 0.0], [0.6, 0.8, 0.0], [0.5, 0.8, 0.9]])
+    d = np.array([[-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, -1.0]])
+    h = s.intersect(o, d)
+    assert h["t"] == pytest.approx([1.0, 0.2, 1.9], abs=1e-5)
+    assert np.allclose(np.abs(h["normal"][0]), [1, 0, 0], atol=1e-5)
+    assert np.all(h["shape"] >= 0) and np.all(h["prim"] >= 0)
+    # rays leaving through the open front miss
+    miss = s.intersect([[0.0, 0.0, 0.0]], [[0.0, 0.0, 1.0]])
+    assert np.isinf(miss["t"][0]) and miss["shape"][0] == -1 and np.all(np.isnan(miss["normal"][0]))
+
+
+def test_occlusion_matches_intersection():
+    s = ml.Scene.cornell_box()
+    rng = np.random.default_rng(4)
+    o = rng.uniform(-0.9, 0.9, size=(20_000, 3))
+    d = rng.normal(size=(20_000, 3))
+    h = s.intersect(o, d)
+    t_max = rng.uniform(0.01, 3.0, size=len(o))
+    occ = s.occluded(o, d, t_max)
+    np.testing.assert_array_equal(occ, h["t"] < t_max)
+
+
+def test_ray_errors():
+    s = ml.Scene.cornell_box()
+    with pytest.raises(ValueError, match="origins"):
+        s.intersect(np.zeros((3, 2)), np.ones((3, 3)))
+    with pytest.raises(ValueError, match="rows"):
+        s.intersect(np.zeros((3, 3)), np.ones((2, 3)))
+    with pytest.raises(ValueError, match="zero direction"):
+        s.intersect(np.zeros((1, 3)), np.zeros((1, 3)))
+    with pytest.raises(ValueError, match="non-finite"):
+        s.intersect(np.full((1, 3), np.nan), np.ones((1, 3)))
+    with pytest.raises(ValueError, match="t_max"):
+        s.occluded(np.zeros((1, 3)), np.ones((1, 3)), -1.0)
+
+
+def test_missing_and_malformed_files(tmp_path):
+    with pytest.raises(FileNotFoundError):
+        ml.load_scene(tmp_path / "nope.xml")
+    bad = tmp_path / "bad.xml"
+    bad.write_text('<scene version="3.0.0">\n  <bsdf type="nonsense"/>\n</scene>\n')
+    with pytest.raises(ValueError, match=r"bad.xml:2.*nonsense"):
+        ml.load_scene(bad)
+    bad.write_text('<scene version="3.0.0">\n  <shape type="obj">\n')
+    with pytest.raises(ValueError, match="bad.xml"):
+        ml.load_scene(bad)
+
+
+@needs_shared
+def test_shared_scenes_load():
+    files = sorted(glob.glob(os.path.join(SHARED, "mitsuba-tests", "tests", "scenes", "*", "*.xml")))
+    assert len(files) >= 15
+    for f in files:
+        if "various_shapes" in f:
+            with pytest.raises(ValueError, match="sdfgrid"):
+                ml.load_scene(f)
+            continue
+        s = ml.load_scene(f, spp=4)
+        d = s.summary()
+        assert d["shapes"] >= 1 and d["spp"] == 4, f
+        assert d["emitters"] >= 1, f
