@@ -1,7 +1,25 @@
 //! Geometry: transforms, triangle meshes, rays and their intersection with shapes, the BVH.
 
+pub mod accel;
+pub mod bounds;
+pub mod bvh;
+pub mod cylinder;
+pub mod disk;
+pub mod hit;
 pub mod mesh;
+pub mod ray;
+pub mod shape;
+pub mod sphere;
 pub mod transform;
+pub mod triangle;
 
+pub use accel::{Accel, BvhStats};
+pub use bounds::Bounds3;
+pub use cylinder::Cylinder;
+pub use disk::Disk;
+pub use hit::Hit;
 pub use mesh::TriangleMesh;
+pub use ray::{offset_ray_origin, Ray};
+pub use shape::{AreaSample, Mesh, Shape, SolidAngleSample};
+pub use sphere::Sphere;
 pub use transform::Transform;

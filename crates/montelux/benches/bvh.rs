@@ -1,0 +1,137 @@
+//! BVH build and traversal throughput: a ≥ 1M-triangle displaced sphere and a Cornell-box
+//! made of TriangleMesh::cube/rectangle. Build: triangles/s (best of 3). Traversal: Mrays/s
+//! for camera rays (closest hit), shadow rays (occlusion towards a light point) and diffuse
+//! bounce rays (closest hit, cosine-distributed from the camera hits), one thread and all
+//! threads (rayon). Run: cargo bench -p montelux --bench bvh
+
+use std::hint::black_box;
+use std::time::Instant;
+
+use glam::{Vec2, Vec3};
+use montelux::geometry::{Accel, Ray, Shape, Transform, TriangleMesh};
+use montelux::mc::rng::Pcg32;
+use rayon::prelude::*;
+
+fn displaced_sphere(n_theta: u32, n_phi: u32) -> TriangleMesh {
+    let mut m = TriangleMesh::default();
+    let r = |th: f32, ph: f32| 1.0 + 0.04 * (13.0 * th).sin() * (17.0 * ph).cos() + 0.015 * (61.0 * th + 5.0 * ph).sin();
+    for i in 0..=n_theta {
+        let th = std::f32::consts::PI * i as f32 / n_theta as f32;
+        for j in 0..n_phi {
+            let ph = std::f32::consts::TAU * j as f32 / n_phi as f32;
+            m.positions.push(r(th, ph) * Vec3::new(th.sin() * ph.cos(), th.sin() * ph.sin(), th.cos()));
+        }
+    }
+    let v = |i: u32, j: u32| i * n_phi + j % n_phi;
+    for i in 0..n_theta {
+        for j in 0..n_phi {
+            m.indices.push([v(i, j), v(i + 1, j), v(i + 1, j + 1)]);
+            m.indices.push([v(i, j), v(i + 1, j + 1), v(i, j + 1)]);
+        }
+    }
+    m
+}
+
+fn placed(mut m: TriangleMesh, t: Transform) -> Shape {
+    m.transform(&t);
+    Shape::mesh(m).expect("valid mesh")
+}
+
+fn cornell_box() -> Vec<Shape> {
+    let rect = TriangleMesh::rectangle;
+    let tr = Transform::translate;
+    let rot = |a: Vec3, d: f32| Transform::rotate(a, d).unwrap();
+    let sc = |s: Vec3| Transform::scale(s).unwrap();
+    vec![
+        placed(rect(), tr(Vec3::new(0.0, -1.0, 0.0)).compose(&rot(Vec3::X, -90.0))), // floor
+        placed(rect(), tr(Vec3::new(0.0, 1.0, 0.0)).compose(&rot(Vec3::X, 90.0))),   // ceiling
+        placed(rect(), tr(Vec3::new(0.0, 0.0, -1.0))),                               // back
+        placed(rect(), tr(Vec3::new(-1.0, 0.0, 0.0)).compose(&rot(Vec3::Y, 90.0))),  // left
+        placed(rect(), tr(Vec3::new(1.0, 0.0, 0.0)).compose(&rot(Vec3::Y, -90.0))),  // right
+        placed(rect(), tr(Vec3::new(0.0, 0.99, 0.0)).compose(&rot(Vec3::X, 90.0)).compose(&sc(Vec3::splat(0.25)))), // light
+        placed(TriangleMesh::cube(), tr(Vec3::new(0.33, -0.7, 0.37)).compose(&rot(Vec3::Y, -17.0)).compose(&sc(Vec3::splat(0.3)))),
+        placed(TriangleMesh::cube(), tr(Vec3::new(-0.33, -0.4, -0.28)).compose(&rot(Vec3::Y, 18.0)).compose(&sc(Vec3::new(0.3, 0.6, 0.3)))),
+    ]
+}
+
+fn camera_rays(eye: Vec3, target: Vec3, fov_deg: f32, res: u32) -> Vec<Ray> {
+    let cam = Transform::look_at(eye, target, Vec3::Y).unwrap();
+    let h = (fov_deg.to_radians() * 0.5).tan();
+    (0..res * res)
+        .map(|k| {
+            let (x, y) = ((k % res) as f32 + 0.5, (k / res) as f32 + 0.5);
+            let d = Vec3::new(h * (1.0 - 2.0 * x / res as f32), h * (1.0 - 2.0 * y / res as f32), 1.0);
+            Ray::new(eye, cam.vector(d).normalize())
+        })
+        .collect()
+}
+
+/// Shadow rays to a light point and cosine-weighted bounce rays from the camera hits.
+fn secondary_rays(accel: &Accel, cam: &[Ray], light: Vec3) -> (Vec<Ray>, Vec<Ray>) {
+    let mut rng = Pcg32::new(1, 1);
+    let (mut shadow, mut bounce) = (vec![], vec![]);
+    for r in cam {
+        if let Some(h) = accel.intersect(r) {
+            let n = if h.n_geo.dot(r.d) < 0.0 { h.n_geo } else { -h.n_geo };
+            let jitter = Vec3::new(rng.next_f32() - 0.5, 0.0, rng.next_f32() - 0.5) * 0.4;
+            shadow.push(h.spawn_ray_to(light + jitter));
+            let u = Vec2::new(rng.next_f32(), rng.next_f32());
+            let w = montelux::mc::warp::cosine_hemisphere(u.as_dvec2()).as_vec3();
+            let (s, t) = n.any_orthonormal_pair();
+            bounce.push(h.spawn_ray(s * w.x + t * w.y + n * w.z));
+        }
+    }
+    (shadow, bounce)
+}
+
+fn rate(rays: &[Ray], f: impl Fn(&Ray) -> bool + Sync, parallel: bool) -> f64 {
+    let mut best = f64::INFINITY;
+    for _ in 0..3 {
+        let t = Instant::now();
+        let hits = if parallel {
+            rays.par_iter().with_min_len(512).filter(|r| f(r)).count()
+        } else {
+            rays.iter().filter(|r| f(r)).count()
+        };
+        black_box(hits);
+        best = best.min(t.elapsed().as_secs_f64());
+    }
+    rays.len() as f64 / best / 1e6
+}
+
+fn report(name: &str, shapes: Vec<Shape>, eye: Vec3, target: Vec3, fov: f32, light: Vec3) {
+    let tris: usize = shapes.iter().map(|s| s.primitive_count()).sum();
+    let mut best = f64::INFINITY;
+    let mut accel = None;
+    for _ in 0..3 {
+        let copy = shapes.clone();
+        let t = Instant::now();
+        let a = Accel::build(copy);
+        best = best.min(t.elapsed().as_secs_f64());
+        accel = Some(a);
+    }
+    let accel = accel.unwrap();
+    println!("\n{name}: {tris} triangles");
+    println!("  {}", accel.stats());
+    println!("  build: {:.3} s best of 3 = {:.2} M tris/s ({} threads)", best, tris as f64 / best / 1e6, rayon::current_num_threads());
+    let cam = camera_rays(eye, target, fov, 512);
+    let (shadow, bounce) = secondary_rays(&accel, &cam, light);
+    let closest = |r: &Ray| accel.intersect(r).is_some();
+    let occl = |r: &Ray| accel.occluded(r);
+    println!("  {:<10} {:>8} {:>12} {:>12}", "rays", "count", "1 thread", "all threads");
+    for (kind, rays, f) in [
+        ("camera", &cam, &closest as &(dyn Fn(&Ray) -> bool + Sync)),
+        ("shadow", &shadow, &occl),
+        ("diffuse", &bounce, &closest),
+    ] {
+        let st = rate(rays, f, false);
+        let mt = rate(rays, f, true);
+        println!("  {:<10} {:>8} {:>9.2} Mr/s {:>9.2} Mr/s", kind, rays.len(), st, mt);
+    }
+}
+
+fn main() {
+    let sphere = vec![Shape::mesh(displaced_sphere(512, 1024)).expect("valid mesh")];
+    report("displaced sphere", sphere, Vec3::new(0.0, 0.3, 3.2), Vec3::ZERO, 45.0, Vec3::new(3.0, 4.0, 5.0));
+    report("cornell box", cornell_box(), Vec3::new(0.0, 0.0, 3.9), Vec3::ZERO, 39.0, Vec3::new(0.0, 0.98, 0.0));
+}

@@ -1,0 +1,361 @@
+//! The scene's acceleration structure: a BVH per triangle mesh (over its non-degenerate
+//! triangles, whose vertices are copied in leaf order so a leaf is one contiguous run of
+//! memory), and a top-level BVH over all shapes (meshes by their root box, spheres, disks
+//! and cylinders analytically). Closest hit: ordered traversal, t_max shrinking to the
+//! nearest hit so far; the Hit is built once at the end. Occlusion: stop at the first hit.
+//!
+//! Ids: Hit.shape is the index into `shapes()`, Hit.prim the triangle index in its mesh
+//! (0 for analytic shapes). Zero-area triangles are left out of the BVH and never hit.
+
+use std::fmt;
+use std::time::Instant;
+
+use glam::{Vec3, Vec3A};
+use rayon::prelude::*;
+
+use super::bounds::Bounds3;
+use super::bvh::{BuildPrim, Bvh, TreeStats};
+use super::hit::Hit;
+use super::ray::{PreparedRay, Ray};
+use super::shape::{Mesh, Shape};
+use super::triangle::{intersect_triangle, is_degenerate, triangle_surface};
+
+const MESH_MAX_LEAF: usize = 4;
+const TOP_MAX_LEAF: usize = 2;
+
+/// One mesh's BVH with its triangles in leaf order.
+#[derive(Clone, Debug, Default)]
+struct MeshAccel {
+    bvh: Bvh,
+    tris: Vec<[Vec3; 3]>,
+}
+
+/// Statistics of the built structure (top level and all mesh levels together).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct BvhStats {
+    pub shapes: usize,
+    /// Triangles in the BVHs plus analytic shapes (zero-area triangles excluded).
+    pub primitives: usize,
+    pub degenerate_triangles: usize,
+    pub nodes: usize,
+    pub leaves: usize,
+    /// Depth of the top level plus the deepest mesh level below it.
+    pub max_depth: usize,
+    /// Expected cost of a ray meeting the root, in primitive tests (C_trav = 1).
+    pub sah_cost: f64,
+    pub build_seconds: f64,
+    pub bytes: usize,
+}
+
+impl fmt::Display for BvhStats {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "BVH: {} shapes, {} primitives ({} degenerate triangles skipped), {} nodes, {} leaves, \
+             max depth {}, SAH cost {:.2}, {:.1} MiB, built in {:.3} s",
+            self.shapes,
+            self.primitives,
+            self.degenerate_triangles,
+            self.nodes,
+            self.leaves,
+            self.max_depth,
+            self.sah_cost,
+            self.bytes as f64 / (1024.0 * 1024.0),
+            self.build_seconds
+        )
+    }
+}
+
+/// What traversal remembers of the nearest hit so far.
+#[derive(Clone, Copy, Debug)]
+struct Record {
+    t: f32,
+    shape: u32,
+    prim: u32,
+    b1: f32,
+    b2: f32,
+}
+
+#[derive(Clone, Debug)]
+pub struct Accel {
+    shapes: Vec<Shape>,
+    meshes: Vec<Option<MeshAccel>>,
+    top: Bvh,
+    stats: BvhStats,
+}
+
+fn build_mesh(m: &Mesh) -> (MeshAccel, usize) {
+    let mesh = m.mesh();
+    let prims: Vec<BuildPrim> = mesh
+        .indices
+        .par_iter()
+        .enumerate()
+        .with_min_len(4096)
+        .filter_map(|(i, _)| {
+            let [a, b, c] = m.vertices(i);
+            if is_degenerate(a, b, c) {
+                return None;
+            }
+            let (a, b, c) = (Vec3A::from(a), Vec3A::from(b), Vec3A::from(c));
+            Some(BuildPrim { lo: a.min(b).min(c), hi: a.max(b).max(c), id: i as u32 })
+        })
+        .collect();
+    let degenerate = mesh.indices.len() - prims.len();
+    let bvh = Bvh::build(prims, MESH_MAX_LEAF);
+    let tris = bvh.order.par_iter().with_min_len(4096).map(|&id| m.vertices(id as usize)).collect();
+    (MeshAccel { bvh, tris }, degenerate)
+}
+
+impl MeshAccel {
+    #[inline(always)]
+    fn intersect(&self, r: &PreparedRay, t_max: &mut f32) -> Option<(usize, f32, f32)> {
+        let mut best = None;
+        self.bvh.traverse(r, t_max, |first, count, t_max| {
+            for (k, tri) in self.tris[first..first + count].iter().enumerate() {
+                if let Some(h) = intersect_triangle(r, tri[0], tri[1], tri[2], *t_max) {
+                    *t_max = h.t;
+                    best = Some((first + k, h.b1, h.b2));
+                }
+            }
+            false
+        });
+        best
+    }
+
+    #[inline(always)]
+    fn occluded(&self, r: &PreparedRay, t_max: f32) -> bool {
+        let mut t = t_max;
+        self.bvh.traverse(r, &mut t, |first, count, t_max| {
+            self.tris[first..first + count].iter().any(|tri| intersect_triangle(r, tri[0], tri[1], tri[2], *t_max).is_some())
+        })
+    }
+}
+
+impl Accel {
+    /// Build the two-level structure (meshes in parallel, large meshes' subtrees too).
+    pub fn build(shapes: Vec<Shape>) -> Accel {
+        let start = Instant::now();
+        let built: Vec<Option<(MeshAccel, usize)>> = shapes
+            .par_iter()
+            .map(|s| match s {
+                Shape::Mesh(m) => Some(build_mesh(m)),
+                _ => None,
+            })
+            .collect();
+        let mut degenerate = 0;
+        let meshes: Vec<Option<MeshAccel>> = built
+            .into_iter()
+            .map(|b| {
+                b.map(|(m, d)| {
+                    degenerate += d;
+                    m
+                })
+            })
+            .collect();
+        let top_prims: Vec<BuildPrim> = shapes
+            .iter()
+            .enumerate()
+            .filter_map(|(i, s)| {
+                let b = match &meshes[i] {
+                    Some(m) => m.bvh.bounds(),
+                    None => s.bounds(),
+                };
+                (!b.is_empty() && b.min.is_finite() && b.max.is_finite())
+                    .then(|| BuildPrim { lo: b.min.into(), hi: b.max.into(), id: i as u32 })
+            })
+            .collect();
+        let top = Bvh::build(top_prims, TOP_MAX_LEAF);
+        let build_seconds = start.elapsed().as_secs_f64();
+
+        // Statistics: a mesh in a top-level leaf costs its own SAH cost (relative to its root,
+        // taken as the leaf's box).
+        let mesh_stats: Vec<Option<TreeStats>> = meshes.iter().map(|m| m.as_ref().map(|m| m.bvh.stats(|_| 1.0))).collect();
+        let top_stats = top.stats(|k| {
+            let s = top.order[k] as usize;
+            match (&meshes[s], &mesh_stats[s]) {
+                (Some(_), Some(st)) => st.sah_cost,
+                _ => 1.0,
+            }
+        });
+        let mut stats = BvhStats {
+            shapes: shapes.len(),
+            degenerate_triangles: degenerate,
+            nodes: top_stats.nodes,
+            leaves: top_stats.leaves,
+            sah_cost: top_stats.sah_cost,
+            build_seconds,
+            ..Default::default()
+        };
+        let mut deepest_mesh = 0;
+        for (i, s) in shapes.iter().enumerate() {
+            match (&meshes[i], &mesh_stats[i]) {
+                (Some(m), Some(st)) => {
+                    stats.primitives += st.primitives;
+                    stats.nodes += st.nodes;
+                    stats.leaves += st.leaves;
+                    deepest_mesh = deepest_mesh.max(st.max_depth);
+                    stats.bytes += m.bvh.nodes.len() * 32 + m.tris.len() * 36 + m.bvh.order.len() * 4;
+                }
+                _ => stats.primitives += s.primitive_count(),
+            }
+        }
+        stats.max_depth = top_stats.max_depth + deepest_mesh;
+        stats.bytes += top.nodes.len() * 32 + top.order.len() * 4;
+        Accel { shapes, meshes, top, stats }
+    }
+
+    pub fn shapes(&self) -> &[Shape] {
+        &self.shapes
+    }
+    pub fn stats(&self) -> BvhStats {
+        self.stats
+    }
+    pub fn bounds(&self) -> Bounds3 {
+        self.top.bounds()
+    }
+
+    /// The nearest hit with t ∈ (0, ray.t_max), if any. Invalid rays (NaN, zero direction)
+    /// hit nothing.
+    pub fn intersect(&self, ray: &Ray) -> Option<Hit> {
+        if !ray.is_valid() {
+            return None;
+        }
+        let r = PreparedRay::new(ray);
+        let mut t_max = ray.t_max;
+        let mut rec: Option<Record> = None;
+        self.top.traverse(&r, &mut t_max, |first, count, t_max| {
+            for &s in &self.top.order[first..first + count] {
+                let s = s as usize;
+                match &self.shapes[s] {
+                    Shape::Mesh(_) => {
+                        if let Some(m) = &self.meshes[s] {
+                            if let Some((k, b1, b2)) = m.intersect(&r, t_max) {
+                                rec = Some(Record { t: *t_max, shape: s as u32, prim: m.bvh.order[k], b1, b2 });
+                            }
+                        }
+                    }
+                    shape => {
+                        if let Some(t) = analytic_intersect(shape, ray, *t_max) {
+                            *t_max = t;
+                            rec = Some(Record { t, shape: s as u32, prim: 0, b1: 0.0, b2: 0.0 });
+                        }
+                    }
+                }
+            }
+            false
+        });
+        rec.map(|rec| self.make_hit(ray, rec))
+    }
+
+    /// Whether anything is hit with t ∈ (0, ray.t_max).
+    pub fn occluded(&self, ray: &Ray) -> bool {
+        if !ray.is_valid() {
+            return false;
+        }
+        let r = PreparedRay::new(ray);
+        let mut t_max = ray.t_max;
+        self.top.traverse(&r, &mut t_max, |first, count, t_max| {
+            self.top.order[first..first + count].iter().any(|&s| {
+                let s = s as usize;
+                match &self.shapes[s] {
+                    Shape::Mesh(_) => self.meshes[s].as_ref().is_some_and(|m| m.occluded(&r, *t_max)),
+                    shape => analytic_intersect(shape, ray, *t_max).is_some(),
+                }
+            })
+        })
+    }
+
+    fn make_hit(&self, ray: &Ray, rec: Record) -> Hit {
+        let (p, p_error, n_geo, n_shading, uv) = match &self.shapes[rec.shape as usize] {
+            Shape::Mesh(m) => {
+                let mesh = m.mesh();
+                let idx = mesh.indices[rec.prim as usize].map(|i| i as usize);
+                let s = triangle_surface(
+                    idx.map(|i| mesh.positions[i]),
+                    mesh.normals.as_ref().map(|n| idx.map(|i| n[i])),
+                    mesh.uvs.as_ref().map(|u| idx.map(|i| u[i])),
+                    rec.b1,
+                    rec.b2,
+                );
+                (s.p, s.p_error, s.n_geo, s.n_shading, s.uv)
+            }
+            Shape::Sphere(s) => {
+                let (p, e, n, uv) = s.surface(ray.o, ray.d, rec.t);
+                (p, e, n, n, uv)
+            }
+            Shape::Disk(d) => {
+                let (p, e, n, uv) = d.surface(ray.o, ray.d, rec.t);
+                (p, e, n, n, uv)
+            }
+            Shape::Cylinder(c) => {
+                let (p, e, n, uv) = c.surface(ray.o, ray.d, rec.t);
+                (p, e, n, n, uv)
+            }
+        };
+        Hit { t: rec.t, p, p_error, n_geo, n_shading, uv, shape: rec.shape, prim: rec.prim }
+    }
+
+    /// Reference answer by testing every primitive (for tests and debugging).
+    #[cfg(test)]
+    pub(crate) fn intersect_brute(&self, ray: &Ray) -> Option<Hit> {
+        if !ray.is_valid() {
+            return None;
+        }
+        let r = PreparedRay::new(ray);
+        let mut t_max = ray.t_max;
+        let mut rec = None;
+        for (s, shape) in self.shapes.iter().enumerate() {
+            match shape {
+                Shape::Mesh(m) => {
+                    for prim in 0..m.mesh().indices.len() {
+                        let [a, b, c] = m.vertices(prim);
+                        if is_degenerate(a, b, c) {
+                            continue;
+                        }
+                        if let Some(h) = intersect_triangle(&r, a, b, c, t_max) {
+                            t_max = h.t;
+                            rec = Some(Record { t: h.t, shape: s as u32, prim: prim as u32, b1: h.b1, b2: h.b2 });
+                        }
+                    }
+                }
+                _ => {
+                    if let Some(t) = analytic_intersect(shape, ray, t_max) {
+                        t_max = t;
+                        rec = Some(Record { t, shape: s as u32, prim: 0, b1: 0.0, b2: 0.0 });
+                    }
+                }
+            }
+        }
+        rec.map(|rec| self.make_hit(ray, rec))
+    }
+
+    /// t of the given primitive alone along the ray (for tie checks in tests).
+    #[cfg(test)]
+    pub(crate) fn intersect_one(&self, ray: &Ray, shape: u32, prim: u32) -> Option<f32> {
+        let r = PreparedRay::new(ray);
+        match self.shapes.get(shape as usize)? {
+            Shape::Mesh(m) => {
+                let [a, b, c] = m.vertices(prim as usize);
+                if is_degenerate(a, b, c) {
+                    return None;
+                }
+                intersect_triangle(&r, a, b, c, ray.t_max).map(|h| h.t)
+            }
+            s => analytic_intersect(s, ray, ray.t_max),
+        }
+    }
+}
+
+#[inline]
+fn analytic_intersect(shape: &Shape, ray: &Ray, t_max: f32) -> Option<f32> {
+    match shape {
+        Shape::Sphere(s) => s.intersect(ray.o, ray.d, t_max),
+        Shape::Disk(d) => d.intersect(ray.o, ray.d, t_max),
+        Shape::Cylinder(c) => c.intersect(ray.o, ray.d, t_max),
+        Shape::Mesh(_) => None,
+    }
+}
+
+#[cfg(test)]
+#[path = "accel_tests.rs"]
+mod tests;

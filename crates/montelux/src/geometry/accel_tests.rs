@@ -1,0 +1,358 @@
+//! Tests of the acceleration structure against brute force, watertightness and
+//! self-intersection avoidance.
+
+use glam::{Vec2, Vec3};
+use rayon::prelude::*;
+
+use super::*;
+use crate::geometry::{Cylinder, Disk, Sphere, Transform, TriangleMesh};
+use crate::mc::rng::Pcg32;
+
+fn rand3(rng: &mut Pcg32) -> Vec3 {
+    Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32())
+}
+fn rand_dir(rng: &mut Pcg32) -> Vec3 {
+    loop {
+        let v = rand3(rng) * 2.0 - 1.0;
+        if v.length_squared() <= 1.0 && v.length_squared() > 1e-6 {
+            return v.normalize();
+        }
+    }
+}
+
+fn soup(n: usize, seed: u64) -> TriangleMesh {
+    let mut rng = Pcg32::new(seed, 3);
+    let mut m = TriangleMesh::default();
+    for i in 0..n {
+        let c = rand3(&mut rng) * 10.0;
+        let s = 0.05 + rng.next_f32() * 0.6;
+        for _ in 0..3 {
+            m.positions.push(c + (rand3(&mut rng) - 0.5) * s);
+        }
+        let b = 3 * i as u32;
+        m.indices.push([b, b + 1, b + 2]);
+    }
+    m
+}
+
+/// A grid with zero-area triangles (repeated vertex, collinear), duplicated and overlapping
+/// coplanar triangles.
+fn degenerate_mesh() -> TriangleMesh {
+    let n = 20;
+    let mut m = TriangleMesh::default();
+    for j in 0..=n {
+        for i in 0..=n {
+            m.positions.push(Vec3::new(i as f32 * 0.5, j as f32 * 0.5, 0.0));
+        }
+    }
+    let v = |i: u32, j: u32| j * (n + 1) + i;
+    for j in 0..n {
+        for i in 0..n {
+            m.indices.push([v(i, j), v(i + 1, j), v(i + 1, j + 1)]);
+            m.indices.push([v(i + 1, j + 1), v(i, j + 1), v(i, j)]);
+            if (i + j) % 3 == 0 {
+                m.indices.push([v(i, j), v(i + 1, j), v(i + 1, j + 1)]); // duplicate
+                m.indices.push([v(i, j), v(i, j), v(i + 1, j)]); // repeated vertex
+            }
+            if (i + j) % 5 == 0 && i + 2 <= n {
+                m.indices.push([v(i, j), v(i + 1, j), v(i + 2, j)]); // collinear
+                m.indices.push([v(i, j), v(i + 2, j), v(i + 1, j + 1)]); // overlapping coplanar
+            }
+        }
+    }
+    // a vertical wall crossing the grid (meets it along a shared line) and a sliver
+    let b = m.positions.len() as u32;
+    m.positions.extend([Vec3::new(0.0, 5.0, -2.0), Vec3::new(10.0, 5.0, -2.0), Vec3::new(10.0, 5.0, 2.0), Vec3::new(0.0, 5.0, 2.0)]);
+    m.indices.extend([[b, b + 1, b + 2], [b + 2, b + 3, b]]);
+    let b = m.positions.len() as u32;
+    m.positions.extend([Vec3::new(1.0, 1.0, 1.0), Vec3::new(9.0, 1.0, 1.0), Vec3::new(9.0, 1.0 + 1e-6, 1.0)]);
+    m.indices.push([b, b + 1, b + 2]);
+    m
+}
+
+fn transformed(mut m: TriangleMesh, t: &Transform) -> TriangleMesh {
+    m.transform(t);
+    m
+}
+
+fn mixed_scene(scale: f32, offset: f32) -> Vec<Shape> {
+    let world = Transform::translate(Vec3::splat(offset)).compose(&Transform::scale(Vec3::splat(scale)).unwrap());
+    let mut shapes = vec![];
+    let mut rng = Pcg32::new(11, 5);
+    for k in 0..12 {
+        let c = rand3(&mut rng) * 10.0;
+        let t = world
+            .compose(&Transform::translate(c))
+            .compose(&Transform::rotate(rand_dir(&mut rng), rng.next_f32() * 360.0).unwrap())
+            .compose(&Transform::scale(Vec3::splat(0.3 + rng.next_f32())).unwrap());
+        let shape = match k % 5 {
+            0 => Shape::Sphere(Sphere::from_transform(&t).unwrap()),
+            1 => Shape::Disk(Disk::new(t)),
+            2 => Shape::Cylinder(Cylinder::from_transform(t)),
+            3 => Shape::mesh(transformed(TriangleMesh::cube(), &t)).unwrap(),
+            _ => Shape::mesh(transformed(TriangleMesh::rectangle(), &t)).unwrap(),
+        };
+        shapes.push(shape);
+    }
+    shapes.push(Shape::mesh(transformed(soup(2000, 4), &world)).unwrap());
+    shapes
+}
+
+/// Compare BVH and brute force for closest hit and occlusion on `rays`.
+fn check_against_brute(accel: &Accel, rays: &[Ray]) -> usize {
+    let failures: Vec<String> = rays
+        .par_iter()
+        .enumerate()
+        .filter_map(|(i, ray)| {
+            let a = accel.intersect(ray);
+            let b = accel.intersect_brute(ray);
+            match (a, b) {
+                (None, None) => {}
+                (Some(a), Some(b)) => {
+                    let same = (a.shape, a.prim) == (b.shape, b.prim);
+                    let rel = ((a.t - b.t) / b.t).abs();
+                    // a tie: the BVH's primitive is hit at the same distance
+                    let tie = accel.intersect_one(ray, a.shape, a.prim).is_some_and(|t| ((t - b.t) / b.t).abs() <= 1e-6);
+                    if !(rel <= 1e-6 && (same || tie)) {
+                        return Some(format!("ray {i} {ray:?}: bvh {:?}/{}/{} brute {:?}/{}/{}", a.t, a.shape, a.prim, b.t, b.shape, b.prim));
+                    }
+                }
+                (a, b) => return Some(format!("ray {i} {ray:?}: bvh {:?} brute {:?}", a.map(|h| h.t), b.map(|h| h.t))),
+            }
+            let occ = accel.occluded(ray);
+            let expected = b.is_some();
+            if occ != expected {
+                return Some(format!("ray {i} {ray:?}: occluded {occ}, brute says {expected}"));
+            }
+            None
+        })
+        .collect();
+    assert!(failures.is_empty(), "{} of {} rays disagree, e.g.\n{}", failures.len(), rays.len(), failures[..failures.len().min(5)].join("\n"));
+    rays.len()
+}
+
+fn random_rays(n: usize, seed: u64, lo: Vec3, hi: Vec3) -> Vec<Ray> {
+    let mut rng = Pcg32::new(seed, 9);
+    (0..n)
+        .map(|_| {
+            let o = lo + rand3(&mut rng) * (hi - lo);
+            let d = rand_dir(&mut rng) * (0.5 + rng.next_f32() * 2.0);
+            let t_max = if rng.next_f32() < 0.3 { rng.next_f32() * (hi - lo).length() } else { f32::INFINITY };
+            Ray::with_t_max(o, d, t_max)
+        })
+        .collect()
+}
+
+/// Rays through vertices and along edges of the meshes among `shapes`.
+fn edge_rays(shapes: &[Shape], n: usize, seed: u64) -> Vec<Ray> {
+    let mut rng = Pcg32::new(seed, 13);
+    let meshes: Vec<&TriangleMesh> = shapes.iter().filter_map(|s| if let Shape::Mesh(m) = s { Some(m.mesh()) } else { None }).collect();
+    (0..n)
+        .map(|_| {
+            let m = meshes[rng.next_below(meshes.len() as u32) as usize];
+            let tri = m.indices[rng.next_below(m.indices.len() as u32) as usize].map(|i| m.positions[i as usize]);
+            let (a, b) = (tri[rng.next_below(3) as usize], tri[rng.next_below(3) as usize]);
+            match rng.next_below(3) {
+                // along the edge line, from outside it
+                0 if a != b => Ray::new(a - (b - a) * (0.5 + rng.next_f32()), b - a),
+                // at the vertex
+                1 => {
+                    let o = a + rand_dir(&mut rng) * 3.0;
+                    Ray::new(o, a - o)
+                }
+                // at a point on the edge
+                _ => {
+                    let q = a + (b - a) * rng.next_f32();
+                    let o = q + rand_dir(&mut rng) * 3.0;
+                    Ray::new(o, q - o)
+                }
+            }
+        })
+        .collect()
+}
+
+/// Rays spawned from hits of `seeds` in random directions (either side).
+fn spawned_rays(accel: &Accel, seeds: &[Ray], seed: u64) -> Vec<(Hit, Ray)> {
+    let mut rng = Pcg32::new(seed, 17);
+    seeds
+        .iter()
+        .filter_map(|r| accel.intersect(r))
+        .map(|h| {
+            let d = rand_dir(&mut rng);
+            (h, h.spawn_ray(d))
+        })
+        .collect()
+}
+
+#[test]
+fn geometry_accel_matches_brute_force() {
+    let mut total = 0;
+    // random triangle soup
+    let accel = Accel::build(vec![Shape::mesh(soup(10_000, 1)).unwrap()]);
+    total += check_against_brute(&accel, &random_rays(20_000, 1, Vec3::splat(-2.0), Vec3::splat(12.0)));
+    total += check_against_brute(&accel, &edge_rays(accel.shapes(), 10_000, 2));
+    let seeds = random_rays(10_000, 3, Vec3::splat(-2.0), Vec3::splat(12.0));
+    let spawned: Vec<Ray> = spawned_rays(&accel, &seeds, 4).into_iter().map(|(_, r)| r).collect();
+    total += check_against_brute(&accel, &spawned);
+    // degenerate mesh
+    let accel = Accel::build(vec![Shape::mesh(degenerate_mesh()).unwrap()]);
+    assert!(accel.stats().degenerate_triangles > 0);
+    total += check_against_brute(&accel, &random_rays(20_000, 5, Vec3::new(-1.0, -1.0, -3.0), Vec3::new(11.0, 11.0, 3.0)));
+    total += check_against_brute(&accel, &edge_rays(accel.shapes(), 20_000, 6));
+    let seeds = random_rays(10_000, 7, Vec3::new(-1.0, -1.0, -3.0), Vec3::new(11.0, 11.0, 3.0));
+    let spawned: Vec<Ray> = spawned_rays(&accel, &seeds, 8).into_iter().map(|(_, r)| r).collect();
+    total += check_against_brute(&accel, &spawned);
+    // a mix of analytic shapes and meshes
+    let accel = Accel::build(mixed_scene(1.0, 0.0));
+    total += check_against_brute(&accel, &random_rays(30_000, 9, Vec3::splat(-2.0), Vec3::splat(12.0)));
+    total += check_against_brute(&accel, &edge_rays(accel.shapes(), 5_000, 10));
+    let seeds = random_rays(10_000, 11, Vec3::splat(-2.0), Vec3::splat(12.0));
+    let spawned: Vec<Ray> = spawned_rays(&accel, &seeds, 12).into_iter().map(|(_, r)| r).collect();
+    total += check_against_brute(&accel, &spawned);
+    assert!(total >= 100_000, "{total}");
+}
+
+#[test]
+fn geometry_accel_invalid_rays_and_empty_scenes_do_not_panic() {
+    let accel = Accel::build(mixed_scene(1.0, 0.0));
+    for r in [
+        Ray::new(Vec3::NAN, Vec3::X),
+        Ray::new(Vec3::ZERO, Vec3::new(f32::NAN, 1.0, 0.0)),
+        Ray::new(Vec3::ZERO, Vec3::ZERO),
+        Ray::with_t_max(Vec3::ZERO, Vec3::X, f32::NAN),
+        Ray::new(Vec3::splat(f32::INFINITY), Vec3::X),
+    ] {
+        assert!(accel.intersect(&r).is_none() && !accel.occluded(&r));
+    }
+    let empty = Accel::build(vec![]);
+    assert!(empty.intersect(&Ray::new(Vec3::ZERO, Vec3::X)).is_none());
+    let all_degenerate = TriangleMesh { positions: vec![Vec3::ZERO, Vec3::X, Vec3::X * 2.0], indices: vec![[0, 1, 2], [0, 0, 0]], ..Default::default() };
+    let a = Accel::build(vec![Shape::mesh(all_degenerate).unwrap()]);
+    assert!(a.intersect(&Ray::new(Vec3::new(0.5, 0.0, 1.0), -Vec3::Z)).is_none());
+    assert!(Shape::mesh(TriangleMesh { positions: vec![Vec3::ZERO], indices: vec![[0, 1, 2]], ..Default::default() }).is_err());
+    let s = a.stats().to_string();
+    assert!(s.contains("2 degenerate"), "{s}");
+}
+
+/// A closed UV sphere with shared vertices (poles as single vertices).
+fn uv_sphere(n_theta: u32, n_phi: u32) -> TriangleMesh {
+    let mut m = TriangleMesh::default();
+    m.positions.push(Vec3::Z);
+    for i in 1..n_theta {
+        let th = std::f32::consts::PI * i as f32 / n_theta as f32;
+        for j in 0..n_phi {
+            let ph = std::f32::consts::TAU * j as f32 / n_phi as f32;
+            m.positions.push(Vec3::new(th.sin() * ph.cos(), th.sin() * ph.sin(), th.cos()));
+        }
+    }
+    m.positions.push(-Vec3::Z);
+    let ring = |i: u32, j: u32| 1 + (i - 1) * n_phi + j % n_phi;
+    let south = m.positions.len() as u32 - 1;
+    for j in 0..n_phi {
+        m.indices.push([0, ring(1, j), ring(1, j + 1)]);
+        m.indices.push([south, ring(n_theta - 1, j + 1), ring(n_theta - 1, j)]);
+    }
+    for i in 1..n_theta - 1 {
+        for j in 0..n_phi {
+            m.indices.push([ring(i, j), ring(i + 1, j), ring(i + 1, j + 1)]);
+            m.indices.push([ring(i, j), ring(i + 1, j + 1), ring(i, j + 1)]);
+        }
+    }
+    m
+}
+
+#[test]
+fn geometry_accel_is_watertight_at_edges_and_vertices() {
+    let mut rng = Pcg32::new(21, 1);
+    for (mesh, inner) in [(uv_sphere(60, 90), 0.8f32), (TriangleMesh::cube(), 0.95)] {
+        let big = transformed(mesh.clone(), &Transform::translate(Vec3::splat(1000.0)).compose(&Transform::scale(Vec3::splat(37.0)).unwrap()));
+        for (mesh, origin, scale) in [(mesh, Vec3::ZERO, 1.0f32), (big, Vec3::splat(1000.0), 37.0)] {
+            let accel = Accel::build(vec![Shape::mesh(mesh.clone()).unwrap()]);
+            let mut leaks = 0;
+            let mut n = 0;
+            for tri in &mesh.indices {
+                let v = tri.map(|i| mesh.positions[i as usize]);
+                for k in 0..3 {
+                    let (a, b) = (v[k], v[(k + 1) % 3]);
+                    for target in [a, a + (b - a) * 0.5, a + (b - a) * rng.next_f32()] {
+                        // from inside, and from outside through the target into the inside
+                        let inside = origin + (rand3(&mut rng) - 0.5) * inner * scale;
+                        let outside = target + (target - inside).normalize() * 3.0 * scale;
+                        for o in [inside, outside] {
+                            n += 1;
+                            if accel.intersect(&Ray::new(o, target - o)).is_none() {
+                                if leaks < 3 {
+                                    eprintln!("leak {o:?} -> {target:?} brute {:?}", accel.intersect_brute(&Ray::new(o, target - o)).map(|h| h.t));
+                                }
+                                leaks += 1;
+                            }
+                        }
+                    }
+                }
+            }
+            assert_eq!(leaks, 0, "{leaks} of {n} rays leaked through edges/vertices (scale {scale}, {} tris)", mesh.indices.len());
+        }
+    }
+}
+
+#[test]
+fn geometry_accel_spawned_rays_do_not_self_intersect() {
+    for (scale, offset) in [(1.0f32, 0.0f32), (1e4, 1e4)] {
+        let accel = Accel::build(mixed_scene(scale, offset));
+        let lo = Vec3::splat(offset - 2.0 * scale);
+        let hi = Vec3::splat(offset + 12.0 * scale);
+        let seeds = random_rays(60_000, 31, lo, hi);
+        let mut rng = Pcg32::new(33, 2);
+        let mut tested = 0;
+        let mut bad = vec![];
+        for r in &seeds {
+            let Some(h) = accel.intersect(r) else { continue };
+            for side in [1.0f32, -1.0] {
+                // direction in the hemisphere of ±n_geo
+                let mut d = rand_dir(&mut rng);
+                if d.dot(h.n_geo) * side < 0.0 {
+                    d = -d;
+                }
+                let ray = h.spawn_ray(d);
+                tested += 1;
+                if let Some(h2) = accel.intersect(&ray) {
+                    let planar = !matches!(accel.shapes()[h.shape as usize], Shape::Sphere(_) | Shape::Cylinder(_));
+                    let same = (h2.shape, h2.prim) == (h.shape, h.prim);
+                    if same && (planar || h2.t * d.length() < 1e-3 * scale) {
+                        bad.push(format!("shape {} prim {} re-hit at t = {:e} (side {side})", h.shape, h.prim, h2.t));
+                    }
+                }
+                // shadow rays back to the surface point that spawned the seed ray
+                let to = h.spawn_ray_to(r.o);
+                let _ = accel.occluded(&to);
+            }
+        }
+        assert!(tested > 10_000, "{tested}");
+        assert!(bad.is_empty(), "scale {scale}: {} of {tested} self-hits, e.g. {:?}", bad.len(), &bad[..bad.len().min(5)]);
+    }
+}
+
+#[test]
+fn geometry_accel_hit_records() {
+    // mesh with normals and uvs: the rectangle, hit at its centre
+    let accel = Accel::build(vec![
+        Shape::mesh(TriangleMesh::rectangle()).unwrap(),
+        Shape::Sphere(Sphere::new(Vec3::new(0.0, 0.0, -5.0), 1.0).unwrap()),
+    ]);
+    let h = accel.intersect(&Ray::new(Vec3::new(0.5, -0.5, 2.0), -Vec3::Z)).unwrap();
+    assert_eq!((h.shape, h.t), (0, 2.0));
+    assert!((h.uv - Vec2::new(0.75, 0.25)).length() < 1e-6 && h.n_geo == Vec3::Z && h.n_shading == Vec3::Z);
+    let h = accel.intersect(&Ray::new(Vec3::new(0.3, 0.0, -1.0), -Vec3::Z)).unwrap();
+    assert_eq!(h.shape, 1);
+    assert!((h.p - Vec3::new(0.0, 0.0, -4.0)).length() > 0.0);
+    let h = accel.intersect(&Ray::new(Vec3::new(0.0, 0.0, 0.5), -Vec3::Z)).unwrap();
+    assert_eq!(h.shape, 0);
+    let h2 = accel.intersect(&h.spawn_ray(-Vec3::Z)).unwrap();
+    assert_eq!(h2.shape, 1);
+    assert!((h2.t - 4.0).abs() < 1e-4 && (h2.n_geo - Vec3::Z).length() < 1e-5 && (h2.uv.y - 0.0).abs() < 1e-3);
+    assert!(!accel.occluded(&h.spawn_ray_to(h2.p)) && accel.occluded(&Ray::new(Vec3::new(0.0, 0.0, 1.0), Vec3::new(0.0, 0.0, -10.0))));
+    let st = accel.stats();
+    assert_eq!(st.primitives, 3);
+    assert!(st.nodes >= 2 && st.sah_cost > 0.0);
+    assert!(accel.bounds().contains(Vec3::new(0.0, 0.0, -5.5), 0.0));
+}

@@ -1,0 +1,395 @@
+//! Bounding volume hierarchy: binned SAH build, flattened depth-first into 32-byte nodes.
+//!
+//! Surface area heuristic: splitting a node N into L, R costs
+//!   C(L, R) = C_trav + (S(L)·n_L + S(R)·n_R)/S(N)   (primitive test cost 1),
+//! against n_N for a leaf; S(·) is the surface area (the probability that a ray meeting N
+//! meets the child). Centroids are binned into 16 bins per axis on all three axes in one
+//! pass; the best of the 3·15 bin boundaries wins. A node becomes a leaf when it has ≤ 1
+//! primitive, or ≤ `max_leaf` and the leaf is no dearer than the split; nodes that cannot
+//! be split by centroid (all centroids equal) or sit below depth 40 are halved by index,
+//! which bounds the depth (< 80, the traversal stack) whatever the input.
+//! Large subtrees (≥ 8192 primitives) are built on both halves at once (rayon::join),
+//! each into its own node array, spliced together at the end.
+//!
+//! Layout: node i's first child is i + 1, its second child's index is stored; a leaf
+//! stores its first primitive and count (primitives are reordered so leaves are ranges).
+//! Traversal is ordered by the sign of the ray direction on the split axis (near child
+//! first), and pruned by the current t_max.
+
+use glam::{Vec3, Vec3A};
+
+use super::bounds::Bounds3;
+use super::ray::PreparedRay;
+
+/// Axis-aligned bounds of a primitive with its id, as the builder sees it.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct BuildPrim {
+    pub lo: Vec3A,
+    pub hi: Vec3A,
+    pub id: u32,
+}
+
+/// A flattened node: 32 bytes, two to a cache line.
+#[derive(Clone, Copy, Debug, Default)]
+#[repr(C, align(32))]
+pub(crate) struct Node {
+    lo: [f32; 3],
+    /// Leaf: first primitive. Interior: index of the second child.
+    offset: u32,
+    hi: [f32; 3],
+    /// Leaf: primitive count (> 0, low 24 bits). Interior: 0 there, split axis in the top 8.
+    meta: u32,
+}
+
+const _: () = assert!(std::mem::size_of::<Node>() == 32);
+
+const BINS: usize = 16;
+const C_TRAV: f32 = 1.0;
+const PAR_THRESHOLD: usize = 8192;
+const INDEX_SPLIT_DEPTH: u32 = 40;
+pub(crate) const STACK: usize = 96;
+
+impl Node {
+    fn leaf(b: (Vec3A, Vec3A), first: u32, count: u32) -> Node {
+        Node { lo: b.0.to_array(), offset: first, hi: b.1.to_array(), meta: count }
+    }
+    fn interior(b: (Vec3A, Vec3A), second: u32, axis: usize) -> Node {
+        Node { lo: b.0.to_array(), offset: second, hi: b.1.to_array(), meta: (axis as u32) << 24 }
+    }
+    #[inline(always)]
+    pub fn count(&self) -> u32 {
+        self.meta & 0x00ff_ffff
+    }
+    #[inline(always)]
+    pub fn axis(&self) -> usize {
+        (self.meta >> 24) as usize
+    }
+    #[inline(always)]
+    pub fn lo(&self) -> Vec3A {
+        Vec3A::new(self.lo[0], self.lo[1], self.lo[2])
+    }
+    #[inline(always)]
+    pub fn hi(&self) -> Vec3A {
+        Vec3A::new(self.hi[0], self.hi[1], self.hi[2])
+    }
+    pub fn bounds(&self) -> Bounds3 {
+        Bounds3 { min: Vec3::from_array(self.lo), max: Vec3::from_array(self.hi) }
+    }
+}
+
+/// A built hierarchy: nodes, and `order[k]` = id of the k-th primitive in leaf order.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Bvh {
+    pub nodes: Vec<Node>,
+    pub order: Vec<u32>,
+}
+
+/// Shape of a built hierarchy.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct TreeStats {
+    pub nodes: usize,
+    pub leaves: usize,
+    pub max_depth: usize,
+    pub primitives: usize,
+    /// SAH cost Σ_interior S/S_root·C_trav + Σ_leaf S/S_root·n (primitive test = 1).
+    pub sah_cost: f64,
+}
+
+fn area(lo: Vec3A, hi: Vec3A) -> f32 {
+    let d = (hi - lo).max(Vec3A::ZERO);
+    2.0 * (d.x * d.y + d.y * d.z + d.z * d.x)
+}
+
+type Box3 = (Vec3A, Vec3A);
+const EMPTY: Box3 = (Vec3A::INFINITY, Vec3A::NEG_INFINITY);
+
+#[inline(always)]
+fn centroid(p: &BuildPrim) -> Vec3A {
+    (p.lo + p.hi) * 0.5
+}
+
+enum Decision {
+    Leaf,
+    Split { axis: usize, mid: usize, left: Box3, right: Box3, left_c: Box3, right_c: Box3 },
+}
+
+/// Choose how to treat `prims` (bounds `b`, centroid bounds `cb`) and partition them.
+#[inline(never)]
+fn decide(prims: &mut [BuildPrim], b: Box3, cb: Box3, depth: u32, max_leaf: usize) -> Decision {
+    let n = prims.len();
+    if n <= 1 {
+        return Decision::Leaf;
+    }
+    let extent = cb.1 - cb.0;
+    if depth >= INDEX_SPLIT_DEPTH || !(extent.max_element() > 0.0) {
+        return if n <= max_leaf { Decision::Leaf } else { index_split(prims, b) };
+    }
+    // Bin on all three axes (fewer bins for small nodes: a bin per primitive suffices).
+    let nb = n.clamp(4, BINS);
+    let scale = Vec3A::select(extent.cmpgt(Vec3A::ZERO), Vec3A::splat(nb as f32 * (1.0 - 1e-6)) / extent, Vec3A::ZERO);
+    let mut bins = [[(EMPTY, 0u32); BINS]; 3];
+    let bin_of = |p: &BuildPrim| -> [usize; 3] {
+        let f = ((centroid(p) - cb.0) * scale).max(Vec3A::ZERO).min(Vec3A::splat((nb - 1) as f32));
+        [f.x as usize, f.y as usize, f.z as usize]
+    };
+    for p in prims.iter() {
+        let k = bin_of(p);
+        for (axis, &i) in k.iter().enumerate() {
+            let bin = &mut bins[axis][i];
+            bin.0 .0 = bin.0 .0.min(p.lo);
+            bin.0 .1 = bin.0 .1.max(p.hi);
+            bin.1 += 1;
+        }
+    }
+    let total = area(b.0, b.1).max(f32::MIN_POSITIVE);
+    let mut best = (f32::INFINITY, 0usize, 0usize);
+    for axis in 0..3 {
+        if !(extent[axis] > 0.0) {
+            continue;
+        }
+        let mut right_cost = [0.0f32; BINS];
+        let (mut acc, mut cnt) = (EMPTY, 0u32);
+        for i in (1..nb).rev() {
+            let (bb, c) = bins[axis][i];
+            acc = (acc.0.min(bb.0), acc.1.max(bb.1));
+            cnt += c;
+            right_cost[i] = if cnt > 0 { area(acc.0, acc.1) * cnt as f32 } else { 0.0 };
+        }
+        let (mut acc, mut cnt) = (EMPTY, 0u32);
+        for i in 0..nb - 1 {
+            let (bb, c) = bins[axis][i];
+            acc = (acc.0.min(bb.0), acc.1.max(bb.1));
+            cnt += c;
+            if cnt == 0 || cnt as usize == n {
+                continue;
+            }
+            let cost = C_TRAV + (area(acc.0, acc.1) * cnt as f32 + right_cost[i + 1]) / total;
+            if cost < best.0 {
+                best = (cost, axis, i);
+            }
+        }
+    }
+    if !best.0.is_finite() {
+        return if n <= max_leaf { Decision::Leaf } else { index_split(prims, b) };
+    }
+    if n <= max_leaf && n as f32 <= best.0 {
+        return Decision::Leaf;
+    }
+    let (_, axis, split) = best;
+    // Partition: bins 0..=split to the left.
+    let (c0, sc) = (cb.0[axis], scale[axis]);
+    let goes_left = |p: &BuildPrim| {
+        let c = 0.5 * (p.lo[axis] + p.hi[axis]);
+        (((c - c0) * sc).max(0.0).min((nb - 1) as f32) as usize) <= split
+    };
+    let (mut i, mut j) = (0usize, n);
+    while i < j {
+        if goes_left(&prims[i]) {
+            i += 1;
+        } else {
+            j -= 1;
+            prims.swap(i, j);
+        }
+    }
+    let mid = i;
+    let (mut left, mut right) = (EMPTY, EMPTY);
+    for bin in &bins[axis][..=split] {
+        left = (left.0.min(bin.0 .0), left.1.max(bin.0 .1));
+    }
+    for bin in &bins[axis][split + 1..nb] {
+        right = (right.0.min(bin.0 .0), right.1.max(bin.0 .1));
+    }
+    let left_c = centroid_bounds(&prims[..mid]);
+    let right_c = centroid_bounds(&prims[mid..]);
+    Decision::Split { axis, mid, left, right, left_c, right_c }
+}
+
+fn bounds_of(prims: &[BuildPrim]) -> Box3 {
+    prims.iter().fold(EMPTY, |b, p| (b.0.min(p.lo), b.1.max(p.hi)))
+}
+fn centroid_bounds(prims: &[BuildPrim]) -> Box3 {
+    prims.iter().fold(EMPTY, |b, p| {
+        let c = centroid(p);
+        (b.0.min(c), b.1.max(c))
+    })
+}
+
+fn index_split(prims: &mut [BuildPrim], b: Box3) -> Decision {
+    let mid = prims.len() / 2;
+    let axis = ((b.1 - b.0).max(Vec3A::ZERO)).to_array().iter().enumerate().fold(0, |best, (i, &v)| {
+        if v > (b.1 - b.0)[best] {
+            i
+        } else {
+            best
+        }
+    });
+    let (l, r) = prims.split_at(mid);
+    Decision::Split {
+        axis,
+        mid,
+        left: bounds_of(l),
+        right: bounds_of(r),
+        left_c: centroid_bounds(l),
+        right_c: centroid_bounds(r),
+    }
+}
+
+struct Ctx {
+    max_leaf: usize,
+}
+
+fn build_serial(ctx: &Ctx, prims: &mut [BuildPrim], offset: usize, b: Box3, cb: Box3, depth: u32, nodes: &mut Vec<Node>) {
+    let idx = nodes.len();
+    nodes.push(Node::default());
+    match decide(prims, b, cb, depth, ctx.max_leaf) {
+        Decision::Leaf => nodes[idx] = Node::leaf(b, offset as u32, prims.len() as u32),
+        Decision::Split { axis, mid, left, right, left_c, right_c } => {
+            let (l, r) = prims.split_at_mut(mid);
+            build_serial(ctx, l, offset, left, left_c, depth + 1, nodes);
+            let second = nodes.len() as u32;
+            build_serial(ctx, r, offset + mid, right, right_c, depth + 1, nodes);
+            nodes[idx] = Node::interior(b, second, axis);
+        }
+    }
+}
+
+/// A subtree of the parallel build: a depth-first chunk with chunk-local child indices,
+/// or a split whose halves were built concurrently.
+enum Sub {
+    Chunk(Vec<Node>),
+    Split { b: Box3, axis: usize, children: Box<(Sub, Sub)> },
+}
+
+fn build_parallel(ctx: &Ctx, prims: &mut [BuildPrim], offset: usize, b: Box3, cb: Box3, depth: u32) -> Sub {
+    if prims.len() < PAR_THRESHOLD {
+        let mut nodes = Vec::with_capacity(prims.len() / 2 + 1);
+        build_serial(ctx, prims, offset, b, cb, depth, &mut nodes);
+        return Sub::Chunk(nodes);
+    }
+    match decide(prims, b, cb, depth, ctx.max_leaf) {
+        Decision::Leaf => Sub::Chunk(vec![Node::leaf(b, offset as u32, prims.len() as u32)]),
+        Decision::Split { axis, mid, left, right, left_c, right_c } => {
+            let (l, r) = prims.split_at_mut(mid);
+            let children = rayon::join(
+                || build_parallel(ctx, l, offset, left, left_c, depth + 1),
+                || build_parallel(ctx, r, offset + mid, right, right_c, depth + 1),
+            );
+            Sub::Split { b, axis, children: Box::new(children) }
+        }
+    }
+}
+
+fn flatten(sub: Sub, out: &mut Vec<Node>) {
+    match sub {
+        Sub::Chunk(nodes) => {
+            let base = out.len() as u32;
+            out.extend(nodes.into_iter().map(|mut n| {
+                if n.count() == 0 {
+                    n.offset += base;
+                }
+                n
+            }));
+        }
+        Sub::Split { b, axis, children } => {
+            let idx = out.len();
+            out.push(Node::default());
+            let (l, r) = *children;
+            flatten(l, out);
+            let second = out.len() as u32;
+            flatten(r, out);
+            out[idx] = Node::interior(b, second, axis);
+        }
+    }
+}
+
+impl Bvh {
+    /// Build over `prims` (consumed: reordered into leaf order). Leaves hold ≤ `max_leaf`
+    /// primitives unless a node cannot be split.
+    pub fn build(mut prims: Vec<BuildPrim>, max_leaf: usize) -> Bvh {
+        if prims.is_empty() {
+            return Bvh::default();
+        }
+        // The leaf count field has 24 bits.
+        let ctx = Ctx { max_leaf: max_leaf.clamp(1, 255) };
+        let b = bounds_of(&prims);
+        let cb = centroid_bounds(&prims);
+        let sub = build_parallel(&ctx, &mut prims, 0, b, cb, 0);
+        let mut nodes = Vec::with_capacity(prims.len());
+        flatten(sub, &mut nodes);
+        nodes.shrink_to_fit();
+        Bvh { nodes, order: prims.iter().map(|p| p.id).collect() }
+    }
+
+    pub fn bounds(&self) -> Bounds3 {
+        self.nodes.first().map(|n| n.bounds()).unwrap_or(Bounds3::EMPTY)
+    }
+
+    /// Tree statistics; `leaf_cost(k)` is the cost of testing the k-th primitive in leaf
+    /// order (1 for a triangle; a nested BVH's own cost for a shape in the top level).
+    pub fn stats(&self, leaf_cost: impl Fn(usize) -> f64) -> TreeStats {
+        let mut s = TreeStats { primitives: self.order.len(), ..Default::default() };
+        let Some(root) = self.nodes.first() else { return s };
+        let root_area = (root.bounds().surface_area() as f64).max(f64::MIN_POSITIVE);
+        let mut stack = vec![(0usize, 1usize)];
+        while let Some((i, depth)) = stack.pop() {
+            let n = &self.nodes[i];
+            s.nodes += 1;
+            s.max_depth = s.max_depth.max(depth);
+            let rel = n.bounds().surface_area() as f64 / root_area;
+            if n.count() > 0 {
+                s.leaves += 1;
+                let first = n.offset as usize;
+                let cost: f64 = (first..first + n.count() as usize).map(&leaf_cost).sum();
+                s.sah_cost += rel * cost;
+            } else {
+                s.sah_cost += rel * C_TRAV as f64;
+                stack.push((i + 1, depth + 1));
+                stack.push((n.offset as usize, depth + 1));
+            }
+        }
+        s
+    }
+
+    /// Visit the leaves the ray reaches, near first, pruned by `t_max` (which `leaf` may
+    /// shrink). `leaf(first, count, t_max)` returns true to stop. Returns whether stopped.
+    #[inline(always)]
+    pub fn traverse<F: FnMut(usize, usize, &mut f32) -> bool>(&self, r: &PreparedRay, t_max: &mut f32, mut leaf: F) -> bool {
+        let nodes = &self.nodes[..];
+        if nodes.is_empty() {
+            return false;
+        }
+        // Uninitialised: zeroing 384 bytes per call costs more than a small mesh's traversal.
+        let mut stack = [std::mem::MaybeUninit::<u32>::uninit(); STACK];
+        let mut sp = 0usize;
+        let mut i = 0usize;
+        loop {
+            let node = &nodes[i];
+            if r.hits_box(node.lo(), node.hi(), *t_max) {
+                let count = node.count() as usize;
+                if count > 0 {
+                    if leaf(node.offset as usize, count, t_max) {
+                        return true;
+                    }
+                } else {
+                    let second = node.offset;
+                    // The build bounds the depth below STACK, so sp stays in range.
+                    if r.neg[node.axis()] {
+                        stack[sp] = std::mem::MaybeUninit::new((i + 1) as u32);
+                        i = second as usize;
+                    } else {
+                        stack[sp] = std::mem::MaybeUninit::new(second);
+                        i += 1;
+                    }
+                    sp += 1;
+                    continue;
+                }
+            }
+            if sp == 0 {
+                return false;
+            }
+            sp -= 1;
+            // SAFETY: entries below sp were all written by the pushes above.
+            i = unsafe { stack[sp].assume_init() } as usize;
+        }
+    }
+}

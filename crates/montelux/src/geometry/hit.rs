@@ -1,0 +1,45 @@
+//! The record of a ray's nearest surface: where (p with its rounding bound p_error), which
+//! way the surface faces (geometric normal per winding / outward, shading normal from
+//! interpolated vertex normals), its uv, and which shape and primitive. Secondary rays
+//! start at `offset_ray_origin(p, p_error, n_geo, d)` so they cannot re-hit the surface at
+//! t ≈ 0; a shadow ray towards q ends at t = 1 − ε_shadow, just short of q.
+
+use glam::{Vec2, Vec3};
+
+use super::ray::{offset_ray_origin, Ray};
+
+/// Shadow rays to a point stop at t_max = 1 − SHADOW_EPSILON (d = q − o).
+pub const SHADOW_EPSILON: f32 = 1e-4;
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Hit {
+    pub t: f32,
+    pub p: Vec3,
+    pub p_error: Vec3,
+    /// Unit geometric normal: (p1 − p0) × (p2 − p0) for triangles, outward for analytic shapes.
+    pub n_geo: Vec3,
+    pub n_shading: Vec3,
+    pub uv: Vec2,
+    pub shape: u32,
+    pub prim: u32,
+}
+
+impl Hit {
+    /// A ray leaving the surface in direction d (t_max = ∞).
+    pub fn spawn_ray(&self, d: Vec3) -> Ray {
+        Ray { o: offset_ray_origin(self.p, self.p_error, self.n_geo, d), d, t_max: f32::INFINITY }
+    }
+
+    /// A shadow ray from the surface towards q: d = q − o, t ∈ (0, 1 − SHADOW_EPSILON).
+    pub fn spawn_ray_to(&self, q: Vec3) -> Ray {
+        let o = offset_ray_origin(self.p, self.p_error, self.n_geo, q - self.p);
+        Ray { o, d: q - o, t_max: 1.0 - SHADOW_EPSILON }
+    }
+
+    /// A shadow ray between two surfaces, both ends offset (pbrt's SpawnRayTo(Interaction)).
+    pub fn spawn_ray_to_hit(&self, other: &Hit) -> Ray {
+        let o = offset_ray_origin(self.p, self.p_error, self.n_geo, other.p - self.p);
+        let q = offset_ray_origin(other.p, other.p_error, other.n_geo, o - other.p);
+        Ray { o, d: q - o, t_max: 1.0 - SHADOW_EPSILON }
+    }
+}
