@@ -189,23 +189,23 @@ fn geometry_accel_matches_brute_force() {
     let mut total = 0;
     // random triangle soup
     let accel = Accel::build(vec![Shape::mesh(soup(10_000, 1)).unwrap()]);
-    total += check_against_brute(&accel, &random_rays(20_000, 1, Vec3::splat(-2.0), Vec3::splat(12.0)));
-    total += check_against_brute(&accel, &edge_rays(accel.shapes(), 10_000, 2));
-    let seeds = random_rays(10_000, 3, Vec3::splat(-2.0), Vec3::splat(12.0));
+    total += check_against_brute(&accel, &random_rays(6_000, 1, Vec3::splat(-2.0), Vec3::splat(12.0)));
+    total += check_against_brute(&accel, &edge_rays(accel.shapes(), 3_000, 2));
+    let seeds = random_rays(3_000, 3, Vec3::splat(-2.0), Vec3::splat(12.0));
     let spawned: Vec<Ray> = spawned_rays(&accel, &seeds, 4).into_iter().map(|(_, r)| r).collect();
     total += check_against_brute(&accel, &spawned);
     // degenerate mesh
     let accel = Accel::build(vec![Shape::mesh(degenerate_mesh()).unwrap()]);
     assert!(accel.stats().degenerate_triangles > 0);
-    total += check_against_brute(&accel, &random_rays(20_000, 5, Vec3::new(-1.0, -1.0, -3.0), Vec3::new(11.0, 11.0, 3.0)));
-    total += check_against_brute(&accel, &edge_rays(accel.shapes(), 20_000, 6));
+    total += check_against_brute(&accel, &random_rays(30_000, 5, Vec3::new(-1.0, -1.0, -3.0), Vec3::new(11.0, 11.0, 3.0)));
+    total += check_against_brute(&accel, &edge_rays(accel.shapes(), 30_000, 6));
     let seeds = random_rays(10_000, 7, Vec3::new(-1.0, -1.0, -3.0), Vec3::new(11.0, 11.0, 3.0));
     let spawned: Vec<Ray> = spawned_rays(&accel, &seeds, 8).into_iter().map(|(_, r)| r).collect();
     total += check_against_brute(&accel, &spawned);
     // a mix of analytic shapes and meshes
     let accel = Accel::build(mixed_scene(1.0, 0.0));
     total += check_against_brute(&accel, &random_rays(30_000, 9, Vec3::splat(-2.0), Vec3::splat(12.0)));
-    total += check_against_brute(&accel, &edge_rays(accel.shapes(), 5_000, 10));
+    total += check_against_brute(&accel, &edge_rays(accel.shapes(), 10_000, 10));
     let seeds = random_rays(10_000, 11, Vec3::splat(-2.0), Vec3::splat(12.0));
     let spawned: Vec<Ray> = spawned_rays(&accel, &seeds, 12).into_iter().map(|(_, r)| r).collect();
     total += check_against_brute(&accel, &spawned);

@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Build the fuzz targets with libFuzzer on stable Rust (the flags cargo-fuzz passes for
+# `-s none`: SanitizerCoverage with inline 8-bit counters and comparison tracing) and run
+# one of them.   usage: fuzz/run.sh TARGET [SECONDS] [extra libFuzzer flags]
+#   TARGET: obj | ply | serialized     corpus: fuzz/corpus/TARGET (seeded from fuzz/seeds)
+#   crashes land in fuzz/artifacts/TARGET/; replay one with: fuzz/run.sh TARGET 0 FILE
+set -euo pipefail
+cd "$(dirname "$0")"
+target=${1:?usage: run.sh obj|ply|serialized [seconds] [libFuzzer flags]}
+secs=${2:-60}
+shift $(( $# < 2 ? $# : 2 ))
+triple=$(rustc -vV | sed -n 's/^host: //p')
+export RUSTFLAGS="-Cpasses=sancov-module -Cllvm-args=-sanitizer-coverage-level=4 \
+ -Cllvm-args=-sanitizer-coverage-inline-8bit-counters -Cllvm-args=-sanitizer-coverage-pc-table \
+ -Cllvm-args=-sanitizer-coverage-trace-compares --cfg fuzzing"
+cargo build --release --target "$triple" --bin "$target"
+bin=target/$triple/release/$target
+mkdir -p "corpus/$target" "artifacts/$target"
+cp -n seeds/"$target"/* "corpus/$target/" 2>/dev/null || true
+if [ "$secs" = 0 ]; then exec "$bin" "$@"; fi
+exec "$bin" "corpus/$target" -artifact_prefix="artifacts/$target/" -max_total_time="$secs" \
+  -max_len=65536 -rss_limit_mb=2048 -timeout=10 -print_final_stats=1 "$@"
