@@ -35,7 +35,7 @@ CASES = [
 ]
 
 
-@pytest.mark.parametrize("method", ["independent", "stratified", "lhs", "halton", "sobol"])
+@pytest.mark.parametrize("method", ["independent", "stratified", "lhs", "halton", "sobol", "sobol-lms"])
 @pytest.mark.parametrize("case", CASES, ids=[c[0] for c in CASES])
 def test_unbiased_over_seeds(case, method):
     _, f, domain, truth = case
@@ -45,7 +45,7 @@ def test_unbiased_over_seeds(case, method):
     assert abs(est.mean() - truth) < 4 * se + 1e-15
 
 
-@pytest.mark.parametrize("method", ["independent", "sobol", "stratified"])
+@pytest.mark.parametrize("method", ["independent", "sobol", "sobol-lms", "stratified"])
 def test_reported_error_matches_the_spread(method):
     f = lambda x: 5 * x[:, 0] ** 4 * (1 + x[:, 1])
     runs = [ml.integrate(f, [(0, 1), (0, 1)], n=1024, method=method, seed=s, replicates=16) for s in range(1000)]
@@ -198,3 +198,13 @@ def test_points_api():
         assert np.all(np.bincount((p[:, j] * 1024).astype(int), minlength=1024) == 1)
     # full double precision, not 32-bit values
     assert np.any((p * 2.0 ** 40) % 1 != 0)
+
+
+def test_sobol_lms_reaches_full_precision_on_the_peaked_integrand():
+    # 53-bit points: no 2^-30 grid bias; under the linear matrix scramble the error of this
+    # smooth 1D integrand falls far below scipy's 4.2e-9 floor at 2^22 points.
+    eps = 1e-3
+    truth = (np.arctan(0.7 / np.sqrt(eps)) + np.arctan(0.3 / np.sqrt(eps))) / np.sqrt(eps)
+    r = ml.integrate(lambda x: 1 / ((x[:, 0] - 0.3) ** 2 + eps), [(0, 1)], n=2 ** 22, method="sobol-lms", seed=0)
+    assert abs(r.mean - truth) < max(4 * r.stderr, 1e-13)
+    assert abs(r.mean - truth) < 1e-9

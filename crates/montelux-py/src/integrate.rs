@@ -424,12 +424,15 @@ fn points<'py>(py: Python<'py>, n: i64, dim: i64, method: &str, seed: u64, repli
     let (n, dim) = (n as u64, dim as usize);
     let set = PointSet::new(kind, dim, n.max(start + n), seed).map_err(|e| to_py_err(e, None))?;
     let len = set.design_len().map_or(n, |l| l.min(n));
-    let out = py.detach(|| {
-        let mut out = vec![0.0; len as usize * dim];
-        set.fill(replicate, start, &mut out);
-        out
-    });
-    to_array(py, out, dim, false)
+    // numpy allocates (large arrays get transparent huge pages from its allocator, so
+    // first-touch page faults stay cheap); the engine fills it in place without the GIL.
+    let array = numpy::PyArray2::<f64>::zeros(py, [len as usize, dim], false);
+    {
+        let mut rw = array.readwrite();
+        let out = rw.as_slice_mut().map_err(|e| value_error(format!("points: {e}")))?;
+        py.detach(|| set.fill(replicate, start, out));
+    }
+    Ok(array.into_any())
 }
 
 /// convergence_study(f, domain, truth, ns, method="independent", seeds=16, replicates=8)

@@ -6,6 +6,7 @@ pub mod rng;
 pub mod stats;
 pub mod estimate;
 pub mod sequence;
+pub mod sobol_lms;
 pub mod quadrature;
 pub mod distribution;
 pub mod warp;

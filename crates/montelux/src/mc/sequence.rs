@@ -15,6 +15,7 @@
 //!   reversed bits, Laine–Karras/Burley 2020, keyed per replicate and axis), the 21 bits below
 //!   filled from a hash of (key, scrambled value): x_ij = (v' · 2^32 + lo) >> 11 · 2^-53.
 //!   Scrambling keeps the (t,m,s)-net property of every 2^m-point block.
+//! - Sobol-LMS: the same points under a linear matrix scramble and digital shift (`sobol_lms`).
 //!
 //! Everything is a pure function of (seed, replicate, index): batches may be made in any order.
 
@@ -58,15 +59,18 @@ pub enum PointSetKind {
     LatinHypercube,
     Halton,
     Sobol,
+    /// Sobol under a linear matrix scramble and digital shift (see `sobol_lms`).
+    SobolLms,
 }
 
 impl PointSetKind {
-    pub const ALL: [PointSetKind; 5] = [
+    pub const ALL: [PointSetKind; 6] = [
         PointSetKind::Independent,
         PointSetKind::Stratified,
         PointSetKind::LatinHypercube,
         PointSetKind::Halton,
         PointSetKind::Sobol,
+        PointSetKind::SobolLms,
     ];
 
     /// Canonical name (parses back with `FromStr`).
@@ -77,12 +81,13 @@ impl PointSetKind {
             PointSetKind::LatinHypercube => "latin-hypercube",
             PointSetKind::Halton => "halton",
             PointSetKind::Sobol => "sobol",
+            PointSetKind::SobolLms => "sobol-lms",
         }
     }
 
     /// Whether points can be added one at a time (no fixed design size).
     pub fn is_extensible(&self) -> bool {
-        matches!(self, PointSetKind::Independent | PointSetKind::Halton | PointSetKind::Sobol)
+        matches!(self, PointSetKind::Independent | PointSetKind::Halton | PointSetKind::Sobol | PointSetKind::SobolLms)
     }
 
     /// Whether the points of one replicate are dependent, so error bars need independent
@@ -106,12 +111,13 @@ impl FromStr for PointSetKind {
             "stratified" | "jittered" => Ok(PointSetKind::Stratified),
             "lhs" | "latin-hypercube" => Ok(PointSetKind::LatinHypercube),
             "halton" => Ok(PointSetKind::Halton),
-            "sobol" => Ok(PointSetKind::Sobol),
+            "sobol" | "sobol-owen" => Ok(PointSetKind::Sobol),
+            "sobol-lms" | "sobol_lms" => Ok(PointSetKind::SobolLms),
             _ => Err(McError::param(
                 "method",
                 format!(
                     "unknown point set `{s}`; expected one of independent (mc, random), \
-                     stratified (jittered), lhs (latin-hypercube), halton, sobol"
+                     stratified (jittered), lhs (latin-hypercube), halton, sobol, sobol-lms"
                 ),
             )),
         }
@@ -197,7 +203,7 @@ impl PointSet {
                     ));
                 }
             }
-            PointSetKind::Sobol => {
+            PointSetKind::Sobol | PointSetKind::SobolLms => {
                 if dim > MAX_SOBOL_DIM {
                     return Err(McError::param(
                         "dim",
@@ -280,6 +286,7 @@ impl PointSet {
             PointSetKind::LatinHypercube => self.fill_lhs(replicate, start, out),
             PointSetKind::Halton => self.fill_halton(replicate, start, out),
             PointSetKind::Sobol => self.fill_sobol(replicate, start, out),
+            PointSetKind::SobolLms => super::sobol_lms::fill(sobol_directions(), self.dim, self.seed, replicate, start, out),
         }
     }
 
