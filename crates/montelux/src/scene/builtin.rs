@@ -1,5 +1,6 @@
-//! The built-in scene: Mitsuba 3's Cornell box (`../shared/scenes/cornell-box/scene.xml`),
-//! compiled into the library so it needs no file at run time.
+//! The built-in scene: Mitsuba 3's Cornell box, shipped as `scenes/cornell-box.xml` (the same
+//! file as the validation scene `../shared/scenes/cornell-box/scene.xml`; a test keeps them
+//! identical) and compiled into the library, so it needs no file at build or run time.
 
 use std::path::Path;
 
@@ -7,7 +8,7 @@ use super::load::mitsuba_xml;
 use super::scene::Scene;
 
 /// The Cornell box's XML, as compiled in.
-pub const CORNELL_BOX_XML: &str = include_str!("../../../../../shared/scenes/cornell-box/scene.xml");
+pub const CORNELL_BOX_XML: &str = include_str!("../../../../scenes/cornell-box.xml");
 
 impl Scene {
     /// Mitsuba 3's Cornell box: 256², path tracer with max_depth 8, 64 spp.
@@ -18,5 +19,17 @@ impl Scene {
     /// The Cornell box with its `<default>`s overridden (`spp`, `res`, `max_depth`).
     pub fn cornell_box_with(params: &[(String, String)]) -> crate::scene::SceneResult<Scene> {
         mitsuba_xml::load_string(CORNELL_BOX_XML, Path::new("."), params)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn shipped_scene_is_the_validation_scene() {
+        let shared = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/scenes/cornell-box/scene.xml");
+        match std::fs::read_to_string(shared) {
+            Ok(text) => assert_eq!(text, super::CORNELL_BOX_XML, "scenes/cornell-box.xml differs from {shared}"),
+            Err(_) => eprintln!("note: {shared} is absent; comparison skipped"),
+        }
     }
 }
