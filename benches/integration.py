@@ -105,10 +105,23 @@ def vegas_run(f, d, n, seed):
     return float(r.mean), float(r.sdev), int(warm.sum_neval + r.sum_neval), t
 
 
+def _has_method(m):
+    try:
+        ml.points(8, 1, method=m)
+        return True
+    except ValueError:
+        return False
+
+
+# Sobol under a linear matrix scramble + digital shift (the scramble family scipy uses, in
+# 53 bits); benchmarked when the installed montelux has it.
+HAS_LMS = _has_method("sobol-lms")
+
 CONTESTANTS = [
     # key, label, run, first N, is montelux
     ("ml-independent", "montelux independent", ml_contestant("independent"), 1 << 10, True),
     ("ml-sobol", "montelux sobol", ml_contestant("sobol"), 1 << 10, True),
+] + ([("ml-sobol-lms", "montelux sobol-lms", ml_contestant("sobol-lms"), 1 << 10, True)] if HAS_LMS else []) + [
     ("ml-halton", "montelux halton", ml_contestant("halton"), 1 << 10, True),
     ("qmc_quad", "scipy qmc_quad (Sobol)", qmc_quad_run, 1 << 10, False),
     ("vegas", "vegas (10+10 itn)", vegas_run, 1 << 7, False),
@@ -204,7 +217,8 @@ def machine():
         "vegas": vegas.__version__,
         "montelux": getattr(ml, "__version__", "?"),
         "commit": sh(f"git -C {ROOT} rev-parse --short HEAD"),
-        "dirty": bool(sh(f"git -C {ROOT} status --porcelain --untracked-files=no")),
+        # Uncommitted changes to the engine (the benchmark's own files in benches/ aside).
+        "dirty": bool(sh(f"git -C {ROOT} status --porcelain --untracked-files=no -- . ':!benches'")),
         "date": datetime.datetime.now().astimezone().strftime("%Y-%m-%d %H:%M %Z"),
         "load": load,
     }
@@ -220,6 +234,7 @@ def bench_points(q):
     rows = {}
     specs = [
         ("montelux sobol", lambda: ml.points(n, d, method="sobol")),
+    ] + ([("montelux sobol-lms", lambda: ml.points(n, d, method="sobol-lms"))] if HAS_LMS else []) + [
         ("montelux halton", lambda: ml.points(n, d, method="halton")),
         ("montelux independent", lambda: ml.points(n, d, method="independent")),
         ("scipy Sobol(scramble=True).random", lambda: qmc.Sobol(d, scramble=True).random(n)),
@@ -257,14 +272,31 @@ def bench_points(q):
                 f"np.ones rows/s {on:.0f}M (on) vs {off:.0f}M (off)")
     except AttributeError:
         pass
-    # Engine kernel rate without the big allocation: 16 calls of 2^16 points (in cache).
+    # The same 2^20 points in 16 calls of 2^16 (3 MiB arrays, each dropped before the next
+    # call); scipy the same way: one scrambled engine, 16 consecutive random(2^16) calls.
+    def ml_small(m):
+        def go():
+            for k in range(16):
+                ml.points(1 << 16, d, method=m, start=k << 16)
+        return go
+
+    def scipy_small(cls):
+        def go():
+            eng = cls(d, scramble=True)
+            for _ in range(16):
+                eng.random(1 << 16)
+        return go
+
     small = {}
-    for m in ("sobol", "halton", "independent"):
-        fn = lambda m=m: [ml.points(1 << 16, d, method=m, start=k << 16) for k in range(16)]
+    for name, fn in [("montelux sobol", ml_small("sobol"))] + (
+            [("montelux sobol-lms", ml_small("sobol-lms"))] if HAS_LMS else []) + [
+                     ("montelux halton", ml_small("halton")),
+                     ("montelux independent", ml_small("independent")),
+                     ("scipy Sobol", scipy_small(qmc.Sobol)), ("scipy Halton", scipy_small(qmc.Halton))]:
         fn()
         med, best = timed(fn, reps)
-        small[m] = (n / med / 1e6, n / best / 1e6)
-        log(f"  a. montelux {m} in 2^16 calls       {small[m][0]:8.2f} M pts/s")
+        small[name] = (n / med / 1e6, n / best / 1e6)
+        log(f"  a. {name + ' in 16 calls of 2^16':<36} {small[name][0]:8.2f} M pts/s")
     return {"n": n, "d": d, "reps": reps, "rows": rows, "small": small, "madvise": madv}
 
 
@@ -425,7 +457,8 @@ def bench_floor(q):
     seeds = 3 if q else 5
     rows = []
     _, _, f, d, truth = INTEGRANDS[2]
-    runs = [("ml-sobol", ml_contestant("sobol")), ("qmc_quad", qmc_quad_run)]
+    runs = [("ml-sobol", ml_contestant("sobol"))] + (
+        [("ml-sobol-lms", ml_contestant("sobol-lms"))] if HAS_LMS else []) + [("qmc_quad", qmc_quad_run)]
     for k in exps:
         n = 1 << k
         row = {"k": k, "predicted": float(owen_1d_rms(n))}
@@ -439,7 +472,7 @@ def bench_floor(q):
             log(f"  d. 2^{k} {key:<9} median |err| {row[key]['err']:.3e}  mean err {row[key]['mean']:+.3e} "
                 f"± {row[key]['sem']:.1e}  reported se {row[key]['se']:.1e}  t {row[key]['t']:.2f}s")
         rows.append(row)
-    return {"rows": rows, "seeds": seeds}
+    return {"rows": rows, "seeds": seeds, "runs": [k for k, _ in runs]}
 
 
 # ---------------------------------------------------------------------------------------
@@ -452,22 +485,30 @@ def plot(eq, path):
     import matplotlib.pyplot as plt
 
     styles = {"ml-independent": ("C0", "o", "-"), "ml-sobol": ("C1", "s", "-"),
-              "ml-halton": ("C2", "^", "-"), "qmc_quad": ("C3", "D", "--"), "vegas": ("C4", "v", "--")}
+              "ml-halton": ("C2", "^", "-"), "ml-sobol-lms": ("C5", "P", "-"), "qmc_quad": ("C3", "D", "--"), "vegas": ("C4", "v", "--")}
     fig, axes = plt.subplots(1, 3, figsize=(16, 5))
-    for ax, (ikey, label, _, _, _) in zip(axes, INTEGRANDS):
+    for ax, (ikey, label, _, _, truth) in zip(axes, INTEGRANDS):
+        ulp = float(np.spacing(truth))
+        lowest = np.inf
         for ckey, clabel, _, _, _ in CONTESTANTS:
             sw = eq["sweep"][(ikey, ckey)]
             c, m, ls = styles[ckey]
             t = [s["t"] for s in sw]
-            e = [max(s["err"], 1e-17) for s in sw]
+            # An error of exactly 0 (the double nearest the truth) is drawn at half an ulp.
+            e = [s["err"] if s["err"] > 0 else ulp / 2 for s in sw]
+            lowest = min(lowest, min(e))
             ax.loglog(t, e, ls, color=c, marker=m, ms=4, lw=1.2, alpha=0.8, label=clabel)
             for bgt in eq["budgets"]:
                 p = eq["pick"].get((ikey, ckey, bgt))
                 if p:
-                    ax.loglog([p["t"]], [max(p["err"], 1e-17)], marker=m, color=c, ms=10,
-                              mfc="none", mew=2)
+                    ax.loglog([p["t"]], [p["err"] if p["err"] > 0 else ulp / 2], marker=m, color=c,
+                              ms=10, mfc="none", mew=2)
         for bgt in eq["budgets"]:
             ax.axvline(bgt, color="grey", lw=0.8, ls=":")
+        if lowest < 100 * ulp:
+            ax.axhline(ulp, color="black", lw=0.8, ls="--")
+            ax.annotate("1 ulp of the truth (0 drawn at ½ ulp)", (0.02, ulp), xycoords=("axes fraction", "data"),
+                        xytext=(0, 3), textcoords="offset points", fontsize=7)
         ax.set_title(label)
         ax.set_xlabel("wall time per run [s] (one thread)")
         ax.grid(True, which="major", alpha=0.3)
@@ -503,7 +544,7 @@ def report(info, pts, cargo, ov, eq, fl, q, elapsed):
         ["CPU", f"{info['cpu']} ({info['cores']} cores), {info['mem_gib']} GiB"],
         ["OS kernel", info["kernel"]],
         ["Python / numpy / scipy / vegas", f"{info['python']} / {info['numpy']} / {info['scipy']} / {info['vegas']}"],
-        ["montelux", f"{info['montelux']} at {info['commit']}{' (+ uncommitted changes)' if info['dirty'] else ''}"],
+        ["montelux", f"{info['montelux']} at {info['commit']}{' (+ uncommitted changes outside benches/)' if info['dirty'] else ''}"],
         ["date", info["date"]],
         ["load average at start", ", ".join(f"{x:.2f}" for x in info["load"]) if info["load"] else "?"],
         ["run time of this script", f"{elapsed / 60:.1f} min"],
@@ -512,6 +553,12 @@ def report(info, pts, cargo, ov, eq, fl, q, elapsed):
           if info.get("others") else "?")],
     ]))
     L.append("")
+    if info.get("others") and info["others"][0] > 0.3:
+        L.append(f"> **The machine was busy**: other processes used {info['others'][0]:.2f} of its "
+                 f"{info['cores']} cores on average during this run, so the timings (and the N "
+                 "picked for each time budget) are noisier than usual. Rerun on a quiet machine "
+                 "before quoting them.")
+        L.append("")
     L.append("N is always the **total** number of integrand evaluations: `ml.integrate(n=N)` splits "
              "it over 8 randomised replicates, so `qmc_quad` gets `n_points=N/8, n_estimates=8`; "
              "vegas gets `neval=N` per iteration for 10 adapting + 10 kept iterations and its N is "
@@ -521,6 +568,11 @@ def report(info, pts, cargo, ov, eq, fl, q, elapsed):
     # ---- targets
     scipy_sobol = pts["rows"]["scipy Sobol(scramble=True).random"][0]
     sob = pts["rows"]["montelux sobol"][0] / scipy_sobol
+    scipy_small = pts["small"]["scipy Sobol"][0]
+    sob_small = pts["small"]["montelux sobol"][0] / scipy_small
+    if HAS_LMS:
+        lms_a = pts["rows"]["montelux sobol-lms"][0] / scipy_sobol
+        lms_small = pts["small"]["montelux sobol-lms"][0] / scipy_small
     rust_sobol = None
     for line in (cargo[0] or []):
         if line.split()[0] == "sobol":
@@ -546,12 +598,15 @@ def report(info, pts, cargo, ov, eq, fl, q, elapsed):
                             f"{fmt(others[0])} ({others[1]})",
                             f"{mlb[0] / others[0]:.2g}" if others[0] > 0 else "—",
                             f"{pval:.2g}", word])
-    floor_best = min(r["ml-sobol"]["err"] for r in fl["rows"])
+    floor_best = {k: min((r[k]["err"], r["k"]) for r in fl["rows"]) for k in fl["runs"] if k.startswith("ml-")}
+    floor_ok = any(v[0] < 1e-12 for v in floor_best.values())
     L.append("## Targets")
     L.append("")
     L.append(table(["target (from the issue)", "measured", "verdict"], [
-        ["Sobol 6D points ≥ 2× scipy's rate", f"{sob:.2f}× with `ml.points` (median rates, figure a)"
-         + (f"; the Rust kernel alone (`cargo bench`, buffer reused) {rust_sobol / scipy_sobol:.2f}×" if rust_sobol else ""),
+        ["Sobol 6D points ≥ 2× scipy's rate",
+         f"sobol (Owen): {sob:.2f}× with `ml.points(2^20, 6)`; {sob_small:.2f}× in 2^16-point calls"
+         + (f"; sobol-lms: {lms_a:.2f}× and {lms_small:.2f}×" if HAS_LMS else "")
+         + (f"; Rust `fill` alone (`cargo bench`) {rust_sobol / scipy_small:.2f}× scipy's 2^16-call rate" if rust_sobol else ""),
          verdict(sob >= 2.0)],
         ["`ml.integrate` overhead ≤ 25 % over points + integrand",
          ", ".join(f"{r['key']} {100 * (r['ratio'] - 1):+.0f} %" for r in ov), verdict(ov_ok)],
@@ -559,8 +614,9 @@ def report(info, pts, cargo, ov, eq, fl, q, elapsed):
          f"{sum(r[-1] == 'yes' for r in et_rows)} of {len(et_rows)} (integrand, budget) cells no worse by median"
          + (f"; worse beyond noise in {sum(r[-1] == '**no**' for r in et_rows)}" if not et_ok_all else ""),
          verdict(et_ok_all)],
-        ["peaked integrand below 1e-12 (montelux sobol)", f"best median |err| {fmt(floor_best)} (figure d)",
-         verdict(floor_best < 1e-12)],
+        ["peaked integrand below 1e-12",
+         "; ".join(f"{k[3:]}: best median |err| {fmt(v[0])} (at 2^{v[1]})" for k, v in floor_best.items())
+         + " (figure d)", verdict(floor_ok) + (" (by " + ", ".join(k[3:] for k, v in floor_best.items() if v[0] < 1e-12) + ")" if floor_ok else "")],
     ]))
     L.append("")
 
@@ -573,6 +629,7 @@ def report(info, pts, cargo, ov, eq, fl, q, elapsed):
     L.append("")
     r = pts["rows"]
     ref = {"montelux sobol": "scipy Sobol(scramble=True).random",
+           "montelux sobol-lms": "scipy Sobol(scramble=True).random",
            "montelux halton": "scipy Halton(scramble=True).random",
            "montelux independent": "numpy default_rng().random"}
     rows = []
@@ -585,18 +642,27 @@ def report(info, pts, cargo, ov, eq, fl, q, elapsed):
     L.append("")
     mv = pts.get("madvise")
     if mv:
-        L.append("Why the fresh 48 MiB array matters: numpy asks for transparent huge pages on large "
-                 "arrays (`madvise`; this kernel's THP mode is "
-                 f"`{THP_MODE}`), montelux returns a Rust `Vec`, which does not. With numpy's madvise "
-                 f"switched off, scipy Sobol drops to **{mv['scipy_sobol_off']:.1f}** M pts/s and "
-                 f"`np.ones((2^20, 6))` from {mv['ones_on']:.0f} to {mv['ones_off']:.0f} M rows/s: "
-                 "first-touch page faults are a large part of every row above.")
+        sm = pts["small"]
+        keep_ml = r["montelux sobol"][0] / sm["montelux sobol"][0]
+        keep_sc = r["scipy Sobol(scramble=True).random"][0] / sm["scipy Sobol"][0]
+        L.append("Why a fresh 48 MiB array matters: its first-touch page faults. numpy asks the "
+                 "kernel for transparent huge pages on large arrays (`madvise`; this kernel's THP "
+                 f"mode is `{THP_MODE}`); a buffer allocated outside numpy's allocator does not get "
+                 f"them. With numpy's madvise switched off, scipy Sobol drops to "
+                 f"**{mv['scipy_sobol_off']:.1f}** M pts/s and `np.ones((2^20, 6))` from "
+                 f"{mv['ones_on']:.0f} to {mv['ones_off']:.0f} M rows/s. Fresh-array rate as a share "
+                 f"of the 2^16-call rate below: montelux sobol {100 * keep_ml:.0f} %, scipy "
+                 f"Sobol {100 * keep_sc:.0f} %.")
         L.append("")
-    L.append("The engine without the one large allocation: `ml.points` in 16 calls of 2^16 points "
-             "(the output stays in cache):")
+    L.append("In smaller calls: the same 2^20 points as 16 calls of 2^16 points (3 MiB each, below "
+             "numpy's 4 MiB huge-page threshold), each result dropped before the next; scipy as one "
+             "scrambled engine and 16 `random(2^16)` calls:")
     L.append("")
-    L.append(table(["montelux kind", "M pts/s (median)", "best"],
-                   [[m, f"{v[0]:.1f}", f"{v[1]:.1f}"] for m, v in pts["small"].items()]))
+    sm = pts["small"]
+    ref2 = {"montelux sobol": "scipy Sobol", "montelux sobol-lms": "scipy Sobol", "montelux halton": "scipy Halton"}
+    L.append(table(["generator", "M pts/s (median)", "best", "montelux / scipy"],
+                   [[k, f"{v[0]:.1f}", f"{v[1]:.1f}",
+                     f"{v[0] / sm[ref2[k]][0]:.2f}×" if k in ref2 else ""] for k, v in sm.items()]))
     L.append("")
     rates, why = cargo
     if rates:
@@ -673,18 +739,20 @@ def report(info, pts, cargo, ov, eq, fl, q, elapsed):
     # ---- d
     L.append("## d. Precision floor: peaked 1D integrand at large N")
     L.append("")
-    L.append(f"{fl['seeds']} seeds per N; montelux `ml.integrate(n=N, method=\"sobol\")` vs "
+    names = {"ml-sobol": "montelux sobol (Owen)", "ml-sobol-lms": "montelux sobol-lms", "qmc_quad": "scipy qmc_quad"}
+    L.append(f"{fl['seeds']} seeds per N; `ml.integrate(n=N, method=...)` vs "
              "`qmc_quad(n_points=N/8, n_estimates=8)` (same total N). Signed mean error ± its "
-             "standard error over the seeds shows a bias.")
+             "standard error over the seeds shows a bias; *theory RMS* (Owen-scrambled sobol only) "
+             "is explained below. One ulp of the truth (≈ 94.6) is 1.4e-14.")
     L.append("")
     rows = []
     for r in fl["rows"]:
-        m, s = r["ml-sobol"], r["qmc_quad"]
-        rows.append([f"2^{r['k']}", fmt(m["err"]), f"{m['mean']:+.2e} ± {m['sem']:.1e}", fmt(m["se"]),
-                     fmt(r["predicted"]), f"{m['t']:.2f}", fmt(s["err"]), f"{s['mean']:+.2e} ± {s['sem']:.1e}", fmt(s["se"]),
-                     f"{s['t']:.2f}"])
-    L.append(table(["N", "montelux |err|", "montelux mean err", "montelux se", "theory RMS", "t [s]",
-                    "qmc_quad |err|", "qmc_quad mean err", "qmc_quad se", "t [s]"], rows))
+        for key in fl["runs"]:
+            m = r[key]
+            rows.append([f"2^{r['k']}", names[key], fmt(m["err"]), f"{m['mean']:+.2e} ± {m['sem']:.1e}",
+                         fmt(m["se"]), fmt(r["predicted"]) if key == "ml-sobol" else "",
+                         f"{m['t']:.2f}"])
+    L.append(table(["N", "method", "median |err|", "mean err ± sem", "reported se", "theory RMS", "t [s]"], rows))
     L.append("")
     L.extend(floor_reading(fl))
     L.append("")
@@ -714,20 +782,29 @@ def floor_reading(fl):
     else:
         L.append(f"- qmc_quad's error has not settled on the 2^-30 grid bias ½·2^-30·(f(0) − f(1)) = "
                  f"{grid_bias:+.4g} at these N (last mean error {last['mean']:+.3g} ± {last['sem']:.1g}).")
-    L.append(f"- **montelux has no floor**: its error follows the Owen-scrambling rate N^-1.5 "
-             f"(*theory RMS* column: √(∫f'²/(12 M³)/8), M = N/8, ∫f'² = {PEAK_FPRIME2:.4g}); its "
-             f"reported standard error tracks that. "
+    L.append(f"- **montelux sobol (Owen scrambling) has no floor**: its error follows the "
+             f"Owen-scrambling rate N^-1.5 (*theory RMS*: √(∫f'²/(12 M³)/8), M = N/8, "
+             f"∫f'² = {PEAK_FPRIME2:.4g}), and its reported standard error tracks that. "
              + (f"Its median error is below qmc_quad's at N = {', '.join(f'2^{k}' for k in below)}. " if below else
                 "Its median error stays above qmc_quad's at these N. ")
              + f"At that rate 1e-12 needs N ≈ {need:.2g} ≈ 2^{np.log2(need):.1f} evaluations, about "
-             f"{need / rate / 60:.0f} min at the {rate / 1e6:.0f} M evals/s measured at 2^{rows[-1]['k']} "
-             + ("(and more than the 2^32 points a Sobol replicate allows, with 8 replicates)"
+             f"{need / rate / 60:.0f} min at the {rate / 1e6:.0f} M evals/s measured at 2^{rows[-1]['k']}"
+             + (" (and more than the 2^32 points a Sobol replicate allows, with 8 replicates)"
                 if need / 8 > 2 ** 32 else "")
-             + ": out of reach of this benchmark, by statistical error, not by a precision floor.")
-    L.append(f"- Above the floor, scipy's scrambling (linear matrix scramble + digital shift) has a "
-             f"far smaller variance than montelux's Owen scrambling on this 1D integrand: at "
-             f"2^{rows[0]['k']} qmc_quad reports se {fmt(q[0]['se'])} against montelux's {fmt(m[0]['se'])}. "
-             "This is what decides figure c's peaked rows.")
+             + ": out of reach by statistical error, not by a precision floor.")
+    if "ml-sobol-lms" in rows[0]:
+        lm = [r["ml-sobol-lms"] for r in rows]
+        best = min((x["err"], r["k"]) for x, r in zip(lm, rows))
+        L.append(f"- **montelux sobol-lms** (the scramble family scipy uses — linear matrix scramble + "
+                 f"digital shift — carried in 53 bits): its error is {fmt(lm[0]['err'])} at "
+                 f"2^{rows[0]['k']} already (qmc_quad: {fmt(q[0]['err'])}, montelux Owen: "
+                 f"{fmt(m[0]['err'])}) and reaches {fmt(best[0])} at 2^{best[1]}"
+                 + (": the small variance of scipy's scramble on this integrand, without its 30-bit floor."
+                    if best[0] < 0.1 * abs(grid_bias) else "."))
+    L.append(f"- Above the floor, the linear-matrix-scramble family has a far smaller variance than "
+             f"Owen scrambling on this 1D integrand: at 2^{rows[0]['k']} qmc_quad reports se "
+             f"{fmt(q[0]['se'])} against montelux sobol's {fmt(m[0]['se'])}. This is what decides "
+             "figure c's peaked rows for the Owen-scrambled sets.")
     return L
 
 

@@ -4,7 +4,7 @@
 # the project's .venv is left alone), builds montelux in release mode and installs it there,
 # runs the Rust point-generation bench if it builds, then benches/integration.py, which
 # writes benches/RESULTS.md, benches/error_vs_time.png and benches/results.json.
-# Everything runs on one thread. About 6-9 minutes on a 2-core machine.
+# Everything runs on one thread. About 5 minutes on a 2-core machine, 8-9 the first time.
 #
 #   bash benches/run.sh             # the full run
 #   bash benches/run.sh --quick     # smoke test: tiny sizes, writes to /tmp/montelux-bench-quick
@@ -26,6 +26,11 @@ if ! python -c "import vegas, scipy, numpy, matplotlib, maturin" >/dev/null 2>&1
   python -m pip install --quiet --upgrade pip
   python -m pip install --quiet vegas "scipy>=1.9" "numpy>=1.21" "matplotlib>=3.5" "maturin>=1.5,<2"
 fi
+
+# Our own cargo target folder (inside the gitignored venv): a build of the project running
+# at the same time in target/ cannot pull files from under this one. The first run compiles
+# from scratch (~1.5 min for the wheel, ~1.5 min for the Rust bench); later runs are incremental.
+export CARGO_TARGET_DIR="$PWD/$VENV/cargo-target"
 
 TMP=$(mktemp -d)
 trap 'rm -rf "$TMP"' EXIT

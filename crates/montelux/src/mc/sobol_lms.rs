@@ -89,7 +89,8 @@ pub(crate) fn fill(dirs: &[[u32; 32]], dim: usize, seed: u64, replicate: u64, st
                 }
             }
             for (x, s) in row.iter_mut().zip(&state) {
-                *x = (s >> 11) as f64 * TWO_M53;
+                // < 2^53, so the signed conversion (one instruction without AVX-512) is exact
+                *x = ((s >> 11) as i64) as f64 * TWO_M53;
             }
             i = i.wrapping_add(1);
         }
