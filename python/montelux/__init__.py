@@ -3,7 +3,7 @@ estimate.
 
     >>> import montelux as ml
     >>> est = ml.integrate(lambda x: 5 * x[:, 0] ** 4, domain=[(0, 1)], n=100_000, seed=1)
-    >>> print(est)            # 1.00… ± 0.0042 (95% CI [...], n=100000)
+    >>> print(est)            # 0.99691 ± 0.0042 (95% CI [0.98866, 1.0052], n=100000)
 
 Integrands are vectorised: called with an array of shape (n, d), they return shape (n,)
 or (n, k). Everything is computed by the Rust engine; this package re-exports it and adds
