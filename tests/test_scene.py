@@ -90,3 +90,19 @@ def test_shared_scenes_load():
         d = s.summary()
         assert d["shapes"] >= 1 and d["spp"] == 4, f
         assert d["emitters"] >= 1, f
+
+
+def test_no_leaks_through_the_cornell_box_seams():
+    # Pixel-centre camera rays run exactly along the corner seams where separately
+    # transformed walls meet; with exact quarter-turn rotations no ray entering the box
+    # slips out between them.
+    s = ml.Scene.cornell_box()
+    n, t = 256, np.tan(np.radians(39.3077) / 2)
+    i, j = np.meshgrid(np.arange(n) + 0.5, np.arange(n) + 0.5)
+    d = np.stack([-(2 * i / n - 1).ravel() * t, (1 - 2 * j / n).ravel() * t, -np.ones(n * n)], axis=1)
+    o = np.tile([0.0, 0.0, 3.9], (n * n, 1))
+    p = o + 2.9 * d  # where each ray crosses the box's open front z = 1
+    entering = (np.abs(p[:, 0]) < 0.999) & (np.abs(p[:, 1]) < 0.999)
+    hits = s.intersect(o, d)
+    assert entering.sum() > 50_000
+    assert not np.any(np.isinf(hits["t"][entering]))

@@ -5,7 +5,7 @@
 //! Intersection in object space (f64): a = d_x² + d_y², b = 2(o_x d_x + o_y d_y),
 //! c = o_x² + o_y² − 1 with the closest-approach discriminant Δ = 4a(1 + |f|)(1 − |f|),
 //! f = o_xy − (b/2a) d_xy; the nearest root with 0 ≤ z ≤ 1 wins. The point is taken on the
-//! world ray in f64, p_error = γ₄|p|. uv = (φ/2π, z) as in Mitsuba.
+//! world ray in f64, p_error = γ₄|p| + γ₂|t d| (the second term: t arrives rounded to f32). uv = (φ/2π, z) as in Mitsuba.
 //!
 //! Sampling: (φ, z) = (2πu₀, u₁), pdf_A = 1/area. Uniform by area for circular cylinders
 //! (the Mitsuba form); for a to_world that makes the section elliptic the density varies with
@@ -105,7 +105,7 @@ impl Cylinder {
             phi += TAU;
         }
         let p = pw.as_vec3();
-        (p, gamma(4) * p.abs(), self.normal_at(po), DVec2::new(phi / TAU, po.z).as_vec2())
+        (p, gamma(4) * p.abs() + gamma(2) * (t * d).abs(), self.normal_at(po), DVec2::new(phi / TAU, po.z).as_vec2())
     }
 
     pub fn sample_area(&self, u: Vec2) -> (Vec3, Vec3) {

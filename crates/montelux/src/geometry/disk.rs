@@ -1,7 +1,7 @@
 //! Disk: in object space the unit disk z = 0, x² + y² ≤ 1, normal +z; placed by `to_world`
 //! (Mitsuba's `disk`). The surface is defined through M⁻¹: a world ray maps to o' = M⁻¹o,
 //! d' = M⁻¹d (f64), t = −o'_z/d'_z, hit iff x'² + y'² ≤ 1. The hit point is taken on the
-//! world ray in f64 (it lies on the M⁻¹-plane to f64 precision), so p_error = γ₄|p| covers
+//! world ray in f64 (it lies on the M⁻¹-plane to f64 precision), so p_error = γ₄|p| + γ₂|t d| (the second term: t arrives rounded to f32) covers
 //! the rounding to f32. Normal (M⁻¹)ᵀ ẑ; uv = (r, φ/2π) as in Mitsuba.
 //!
 //! Sampling: concentric map onto the unit disk, then M (an affine map scales all areas of
@@ -75,7 +75,7 @@ impl Disk {
             phi += TAU;
         }
         let p = pw.as_vec3();
-        (p, gamma(4) * p.abs(), self.normal(), DVec2::new(r, phi / TAU).as_vec2())
+        (p, gamma(4) * p.abs() + gamma(2) * (t * d).abs(), self.normal(), DVec2::new(r, phi / TAU).as_vec2())
     }
 
     pub fn sample_area(&self, u: Vec2) -> (Vec3, Vec3) {

@@ -39,10 +39,28 @@ impl Transform {
         Transform::from_matrix(Mat4::from_scale(s))
     }
 
-    /// Rotation by `degrees` about `axis` (right-handed); None for a zero axis.
+    /// Rotation by `degrees` about `axis` (right-handed); None for a zero axis. Computed in
+    /// f64, with quarter turns exact (cos 90° = 0, not the f32 −4.4e-8 that would open seams
+    /// between walls meeting at a corner).
     pub fn rotate(axis: Vec3, degrees: f32) -> Option<Transform> {
-        let a = axis.try_normalize()?;
-        let m = Mat4::from_axis_angle(a, degrees.to_radians());
+        let a = axis.as_dvec3().try_normalize()?;
+        let deg = degrees as f64;
+        let quarter = deg / 90.0;
+        let (sin, cos) = if quarter == quarter.round() {
+            [(0.0, 1.0), (1.0, 0.0), (0.0, -1.0), (-1.0, 0.0)][(quarter.round() as i64).rem_euclid(4) as usize]
+        } else {
+            deg.to_radians().sin_cos()
+        };
+        let t = 1.0 - cos;
+        let (x, y, z) = (a.x, a.y, a.z);
+        // Rodrigues' formula, columns of R.
+        let m = glam::DMat4::from_cols(
+            glam::DVec4::new(t * x * x + cos, t * x * y + sin * z, t * x * z - sin * y, 0.0),
+            glam::DVec4::new(t * x * y - sin * z, t * y * y + cos, t * y * z + sin * x, 0.0),
+            glam::DVec4::new(t * x * z + sin * y, t * y * z - sin * x, t * z * z + cos, 0.0),
+            glam::DVec4::W,
+        )
+        .as_mat4();
         Some(Transform { matrix: m, inverse: m.transpose() })
     }
 
@@ -97,7 +115,12 @@ mod tests {
         assert_eq!(m.point(Vec3::ONE), Vec3::new(3.0, 4.0, 5.0));
         assert!((m.inverse().point(Vec3::new(3.0, 4.0, 5.0)) - Vec3::ONE).length() < 1e-6);
         let r = Transform::rotate(Vec3::Z, 90.0).unwrap();
-        assert!((r.point(Vec3::X) - Vec3::Y).length() < 1e-6);
+        assert_eq!(r.point(Vec3::X), Vec3::Y, "quarter turns are exact");
+        assert_eq!(Transform::rotate(Vec3::X, -90.0).unwrap().point(Vec3::Y), -Vec3::Z);
+        assert_eq!(Transform::rotate(Vec3::Y, 180.0).unwrap().point(Vec3::X), -Vec3::X);
+        let r = Transform::rotate(Vec3::new(1.0, 1.0, 0.0), 37.0).unwrap();
+        let g = Mat4::from_axis_angle(Vec3::new(1.0, 1.0, 0.0).normalize(), 37f32.to_radians());
+        assert!((r.point(Vec3::Z) - g.transform_point3(Vec3::Z)).length() < 1e-6);
         assert!(Transform::scale(Vec3::new(1.0, 0.0, 1.0)).is_none());
     }
 
