@@ -2,11 +2,11 @@
 # Build the fuzz targets with libFuzzer on stable Rust (the flags cargo-fuzz passes for
 # `-s none`: SanitizerCoverage with inline 8-bit counters and comparison tracing) and run
 # one of them.   usage: fuzz/run.sh TARGET [SECONDS] [extra libFuzzer flags]
-#   TARGET: obj | ply | serialized     corpus: fuzz/corpus/TARGET (seeded from fuzz/seeds)
+#   TARGET: obj | ply | serialized | mitsuba_xml     corpus: fuzz/corpus/TARGET (seeded from fuzz/seeds)
 #   crashes land in fuzz/artifacts/TARGET/; replay one with: fuzz/run.sh TARGET 0 FILE
 set -euo pipefail
 cd "$(dirname "$0")"
-target=${1:?usage: run.sh obj|ply|serialized [seconds] [libFuzzer flags]}
+target=${1:?usage: run.sh obj|ply|serialized|mitsuba_xml [seconds] [libFuzzer flags]}
 secs=${2:-60}
 shift $(( $# < 2 ? $# : 2 ))
 triple=$(rustc -vV | sed -n 's/^host: //p')
@@ -17,6 +17,17 @@ cargo build --release --target "$triple" --bin "$target"
 bin=target/$triple/release/$target
 mkdir -p "corpus/$target" "artifacts/$target"
 cp -n seeds/"$target"/* "corpus/$target/" 2>/dev/null || true
+# The shared validation scenes seed the corpus too (read from ../shared, never copied into
+# the repository).
+shared=../../shared/scenes
+case "$target" in
+  obj) ext=obj ;; ply) ext=ply ;; serialized) ext=serialized ;; mitsuba_xml) ext=xml ;;
+esac
+if [ -d "$shared" ]; then
+  find "$shared" -name "*.$ext" -size -200k | while read -r f; do
+    cp -n "$f" "corpus/$target/shared_$(echo "$f" | tr '/' '_')" 2>/dev/null || true
+  done
+fi
 if [ "$secs" = 0 ]; then exec "$bin" "$@"; fi
 exec "$bin" "corpus/$target" -artifact_prefix="artifacts/$target/" -max_total_time="$secs" \
   -max_len=65536 -rss_limit_mb=2048 -timeout=10 -print_final_stats=1 "$@"

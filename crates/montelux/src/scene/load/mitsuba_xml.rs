@@ -227,6 +227,10 @@ struct Parser {
     params: Vec<(String, String)>,
     include_stack: Vec<PathBuf>,
     final_search: Vec<PathBuf>,
+    /// Bytes produced by `$name` substitution so far (bounded by [`MAX_SUBSTITUTED_BYTES`]).
+    substituted: Cell<usize>,
+    /// Object elements open around the one being parsed (bounded by [`MAX_NESTING`]).
+    depth: usize,
 }
 
 /// Per-file state while parsing one document.
@@ -244,6 +248,12 @@ impl FileCtx<'_, '_> {
 }
 
 const MAX_INCLUDE_DEPTH: usize = 32;
+/// Deepest nesting of objects in the XML, and longest chain of objects built through one
+/// another (refs included): both recurse, so unbounded depth would overflow the stack.
+const MAX_NESTING: usize = 100;
+/// Most text `$name` substitution may produce, all attributes together: `<default>`s built
+/// from other `<default>`s grow exponentially ("billion laughs").
+const MAX_SUBSTITUTED_BYTES: usize = 16 << 20;
 
 fn describe(tag: &str, attrs: &[(String, String)]) -> String {
     let mut s = format!("<{tag}");
@@ -264,7 +274,7 @@ impl Parser {
     fn new(params: &[(String, String)]) -> Parser {
         let mut p: Vec<(String, String)> = params.iter().map(|(k, v)| (format!("${k}"), v.clone())).collect();
         p.sort_by_key(|(k, _)| std::cmp::Reverse(k.len()));
-        Parser { nodes: Vec::new(), ids: HashMap::new(), params: p, include_stack: Vec::new(), final_search: Vec::new() }
+        Parser { nodes: Vec::new(), ids: HashMap::new(), params: p, include_stack: Vec::new(), final_search: Vec::new(), substituted: Cell::new(0), depth: 0 }
     }
 
     /// Replace `$name` by its value (longest names first); an undefined `$name` is an error;
@@ -281,6 +291,12 @@ impl Parser {
                 if at > 0 && v.as_bytes()[at - 1] == b'\\' {
                     pos = at + key.len();
                 } else {
+                    if self.substituted.get() + v.len() - key.len() + val.len() > MAX_SUBSTITUTED_BYTES {
+                        return Err(loc.err(format!(
+                            "$name substitution produces more than {} MiB of attribute text (<default>s defined from one another?)",
+                            MAX_SUBSTITUTED_BYTES >> 20
+                        )));
+                    }
                     v.replace_range(at..at + key.len(), val);
                     pos = at + val.len();
                 }
@@ -294,6 +310,7 @@ impl Parser {
                 return Err(loc.err(format!("undefined parameter ${name} (define it with <default name=\"{name}\" value=\"…\"/> or pass it as a parameter)")));
             }
         }
+        self.substituted.set(self.substituted.get() + v.len());
         Ok(v.replace("\\$", "$"))
     }
 
@@ -432,6 +449,9 @@ impl Parser {
             if tag == Tag::Scene {
                 return Err(loc.err("<scene> can only be the root element"));
             }
+            if self.depth >= MAX_NESTING {
+                return Err(loc.err(format!("objects nested deeper than {MAX_NESTING}")));
+            }
             // `version` appears on the root object of an included non-scene file
             let attrs = self.attributes(el, ctx, &["type", "id", "name", "version"], &["type"], &loc)?;
             let loc = Loc { element: describe(tag_name, &attrs), ..loc };
@@ -451,10 +471,12 @@ impl Parser {
                 None => next_arg(args),
             };
             self.add_prop(parent, name, Value::Object(idx), loc, ctx.legacy)?;
+            self.depth += 1;
             let mut child_args = 0;
             for child in el.children().filter(|c| c.is_element()) {
                 self.parse_element(child, idx, false, ctx, search, &mut child_args)?;
             }
+            self.depth -= 1;
             return Ok(());
         }
 
@@ -1017,6 +1039,9 @@ impl<'p> Builder<'p> {
     fn enter(&mut self, i: usize, via: &Prop) -> SceneResult<()> {
         if self.in_progress.contains(&i) {
             return Err(via.loc.err(format!("reference cycle through {}", self.node(i).loc.element)));
+        }
+        if self.in_progress.len() >= MAX_NESTING {
+            return Err(via.loc.err(format!("objects nested (or referenced in a chain) deeper than {MAX_NESTING}")));
         }
         self.in_progress.push(i);
         Ok(())
@@ -1610,6 +1635,14 @@ impl<'p> Builder<'p> {
         if let Some(Built::Texture(t)) = self.built.get(&i) {
             return Ok(Either::Texture(*t));
         }
+        // textures reference textures (`checkerboard`'s `color0`…): a cycle would recurse forever
+        self.enter(i, via)?;
+        let r = self.build_texture_node_inner(i, via);
+        self.in_progress.pop();
+        r
+    }
+
+    fn build_texture_node_inner(&mut self, i: usize, via: &Prop) -> SceneResult<Either> {
         self.check_plugin(i)?;
         let node = self.node(i);
         let props = Props::new(node);

@@ -482,3 +482,32 @@ fn shared_scenes_load_and_match_their_files() {
     assert_eq!((s.summary().camera_origin, s.sensor.sampler.sample_count, s.integrator.max_depth), ([-24.0, 0.0, 0.0], 7, 2));
     assert_eq!(s.summary().emitters_by_kind.get("constant"), Some(&1));
 }
+
+/// Inputs the `mitsuba_xml` fuzz target (fuzz/fuzz_targets/mitsuba_xml.rs) showed to crash
+/// or hang; each must now give a `SceneError`.
+#[test]
+fn fuzz_regressions() {
+    // a cycle of texture refs recursed until the stack overflowed (SIGSEGV)
+    let e = err(r#"<texture type="checkerboard" id="a"><ref name="color0" id="b"/></texture><texture type="checkerboard" id="b"><ref name="color0" id="a"/></texture><bsdf type="diffuse"><ref name="reflectance" id="a"/></bsdf>"#);
+    assert!(e.contains("reference cycle"), "{e}");
+    let e = err(r#"<texture type="checkerboard" id="a"><ref name="color0" id="a"/></texture><bsdf type="diffuse"><ref name="reflectance" id="a"/></bsdf>"#);
+    assert!(e.contains("reference cycle"), "{e}");
+    // <default>s doubling one another: 2^33 bytes of substituted text (timeout / OOM)
+    let mut body = String::from(r#"<default name="a0" value="xx"/>"#);
+    for i in 1..34 {
+        body += &format!(r#"<default name="a{i}" value="$a{j}$a{j}"/>"#, j = i - 1);
+    }
+    let e = err(&body);
+    assert!(e.contains("substitution produces more than"), "{e}");
+    // thousands of nested objects: deep recursion in both passes
+    let n = 3000;
+    let e = err(&format!("{}{}", r#"<bsdf type="twosided">"#.repeat(n), "</bsdf>".repeat(n)));
+    assert!(e.contains("nested deeper than"), "{e}");
+    // a long (acyclic) chain of refs: deep recursion when building
+    let mut body: String = (0..n).map(|i| format!(r#"<texture type="checkerboard" id="t{i}"><ref name="color0" id="t{}"/></texture>"#, i + 1)).collect();
+    body += &format!(r#"<texture type="checkerboard" id="t{n}"/><bsdf type="diffuse"><ref name="reflectance" id="t0"/></bsdf>"#);
+    let e = err(&body);
+    assert!(e.contains("deeper than"), "{e}");
+    // legitimate nesting and shared textures still load
+    ok(r#"<texture type="checkerboard" id="c"/><bsdf type="blendbsdf"><ref name="weight" id="c"/><bsdf type="twosided"><bsdf type="diffuse"><ref name="reflectance" id="c"/></bsdf></bsdf><bsdf type="diffuse"><ref name="reflectance" id="c"/></bsdf></bsdf>"#);
+}

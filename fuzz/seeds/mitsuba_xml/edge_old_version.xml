@@ -1,0 +1,1 @@
+<scene version="0.5.0"><bsdf type="diffuse"><rgb name="diffuseReflectance" value="0.1 0.2 0.3"/></bsdf><texture type="bitmap"><float name="uoffset" value="0.5"/><float name="vscale" value="2"/><string name="filename" value="x.png"/></texture><integrator type="path"><integer name="maxDepth" value="3"/></integrator></scene>
