@@ -4,4 +4,5 @@
 pub mod geometry;
 pub mod image;
 pub mod mc;
+pub mod render;
 pub mod scene;

@@ -3,6 +3,7 @@
 
 pub mod bsdf;
 pub mod builtin;
+pub mod color;
 pub mod emitter;
 pub mod error;
 pub mod load;

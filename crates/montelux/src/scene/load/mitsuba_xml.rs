@@ -1323,7 +1323,7 @@ impl<'p> Builder<'p> {
                         return Err(prop.loc.err("a shape takes one area emitter"));
                     }
                     let ep = Props::new(cn);
-                    let radiance = self.spectrum_param(&ep, "radiance", SpectrumParam::uniform(1.0))?;
+                    let radiance = self.emission_param(&ep, "radiance", 1.0)?;
                     ep.finish()?;
                     area = Some(radiance);
                 }
@@ -1364,6 +1364,29 @@ impl<'p> Builder<'p> {
                 }
             }
             _ => return Err(props.type_err(p, "a spectrum (<rgb>, <spectrum>, <float> or a <texture>)")),
+        })
+    }
+
+    /// An emitter's radiance, intensity or irradiance. Mitsuba's RGB variants take a plain
+    /// number there — `<float>`, `<integer>`, `<spectrum type="uniform">`, or the default — as
+    /// the grey (v, v, v), but a `<spectrum value="v"/>` as a flat spectrum, v·xyz_to_srgb(1, 1, 1)
+    /// (see `scene::color`). The former are stored as `Spectrum::Rgb([v; 3])`, so that an
+    /// emitter's `Spectrum::Uniform` always means the latter.
+    fn emission_param(&mut self, props: &Props, name: &str, default: f32) -> SceneResult<SpectrumParam> {
+        let grey = |v: f32| SpectrumParam::rgb([v; 3]);
+        let uniform_plugin = match props.get(name) {
+            None => return Ok(grey(default)),
+            Some(Prop { value: Value::Float(v), .. }) => return Ok(grey(*v as f32)),
+            Some(Prop { value: Value::Integer(v), .. }) => return Ok(grey(*v as f32)),
+            Some(p @ Prop { value: Value::Object(_) | Value::Ref(_), .. }) => {
+                let n = self.node(self.target(p)?);
+                n.tag == Tag::Spectrum && n.plugin == "uniform"
+            }
+            Some(_) => false,
+        };
+        Ok(match self.spectrum_param(props, name, grey(default))? {
+            SpectrumParam::Value(Spectrum::Uniform(v)) if uniform_plugin => grey(v),
+            other => other,
         })
     }
 
@@ -1779,10 +1802,10 @@ impl<'p> Builder<'p> {
                     (None, Some(t)) => t.point(Vec3::ZERO),
                     (None, None) => Vec3::ZERO,
                 };
-                Emitter::Point { position, intensity: self.spectrum_param(&props, "intensity", SpectrumParam::uniform(1.0))? }
+                Emitter::Point { position, intensity: self.emission_param(&props, "intensity", 1.0)? }
             }
             "spot" => {
-                let intensity = self.spectrum_param(&props, "intensity", SpectrumParam::uniform(1.0))?;
+                let intensity = self.emission_param(&props, "intensity", 1.0)?;
                 let cutoff_angle = props.float("cutoff_angle", 20.0)?;
                 let beam_width = props.float("beam_width", cutoff_angle * 0.75)?;
                 if !(cutoff_angle > 0.0 && cutoff_angle <= 180.0 && beam_width > 0.0) {
@@ -1794,7 +1817,7 @@ impl<'p> Builder<'p> {
                 };
                 Emitter::Spot { to_world: to_world.unwrap_or_default(), intensity, cutoff_angle, beam_width, texture }
             }
-            "constant" => Emitter::Constant { radiance: self.spectrum_param(&props, "radiance", SpectrumParam::uniform(1.0))? },
+            "constant" => Emitter::Constant { radiance: self.emission_param(&props, "radiance", 1.0)? },
             "envmap" => {
                 let (filename, image) = self.load_image(&props, false)?;
                 let scale = props.float("scale", 1.0)?;
@@ -1809,7 +1832,7 @@ impl<'p> Builder<'p> {
                     (None, None) => Vec3::Z,
                 };
                 let direction = d.try_normalize().ok_or_else(|| node.loc.err("the direction must be non-zero"))?;
-                Emitter::Directional { direction, irradiance: self.spectrum_param(&props, "irradiance", SpectrumParam::uniform(1.0))? }
+                Emitter::Directional { direction, irradiance: self.emission_param(&props, "irradiance", 1.0)? }
             }
             other => return Err(node.loc.err(format!("unsupported emitter plugin \"{other}\""))),
         };

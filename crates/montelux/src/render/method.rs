@@ -1,0 +1,122 @@
+//! Which estimator of L(x→Θ) to use for a camera ray, by name.
+//!
+//! Direct illumination, L = Le + ∫ f Le cos θ dω, by five strategies (all unbiased for the
+//! same quantity; see direct.rs), and global illumination by the path tracer (path.rs).
+
+use super::world::RenderError;
+
+/// How the direct-lighting integral is sampled.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Strategy {
+    /// Directions uniform on the hemisphere, pdf 1/2π (hemisphere form).
+    HemisphereUniform,
+    /// Cosine-weighted directions, pdf cos θ/π.
+    HemisphereCosine,
+    /// Directions from the BSDF's own sampling routine.
+    Bsdf,
+    /// Points on the emitters (area form: V·G and the area → solid angle Jacobian).
+    Light,
+    /// Light and BSDF samples combined by multiple importance sampling.
+    Mis,
+}
+
+impl Strategy {
+    pub const ALL: [Strategy; 5] = [Strategy::HemisphereUniform, Strategy::HemisphereCosine, Strategy::Bsdf, Strategy::Light, Strategy::Mis];
+
+    pub fn name(&self) -> &'static str {
+        match self {
+            Strategy::HemisphereUniform => "hemisphere-uniform",
+            Strategy::HemisphereCosine => "hemisphere-cosine",
+            Strategy::Bsdf => "bsdf",
+            Strategy::Light => "light",
+            Strategy::Mis => "mis",
+        }
+    }
+
+    pub fn parse(name: &str) -> Result<Strategy, RenderError> {
+        Strategy::ALL.into_iter().find(|s| s.name() == name).ok_or_else(|| {
+            RenderError::InvalidArgument(format!(
+                "unknown strategy \"{name}\" (expected one of: {})",
+                Strategy::ALL.map(|s| s.name()).join(", ")
+            ))
+        })
+    }
+}
+
+/// Veach's weighting of the two techniques of `mis`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Heuristic {
+    /// w_a = (n_a p_a)² / ((n_a p_a)² + (n_b p_b)²)
+    Power,
+    /// w_a = n_a p_a / (n_a p_a + n_b p_b)
+    Balance,
+}
+
+impl Heuristic {
+    #[inline]
+    pub fn weight(&self, a: f32, b: f32) -> f32 {
+        let (a, b) = match self {
+            Heuristic::Power => (a * a, b * b),
+            Heuristic::Balance => (a, b),
+        };
+        if a + b > 0.0 && (a + b).is_finite() {
+            a / (a + b)
+        } else if a.is_infinite() {
+            1.0
+        } else {
+            0.0
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Method {
+    /// Direct illumination. `emitter_samples` light samples and `bsdf_samples` direction
+    /// samples per camera sample (Mitsuba's `direct` is `Mis` with its two counts); the
+    /// single-technique strategies use the count of their own kind.
+    Direct { strategy: Strategy, heuristic: Heuristic, emitter_samples: u32, bsdf_samples: u32, hide_emitters: bool },
+    /// Unidirectional path tracing with next-event estimation and MIS (power heuristic),
+    /// Mitsuba 3's depth convention: max_depth = 1 sees emitters only, 2 adds direct light,
+    /// −1 is unbounded; Russian roulette from `rr_depth` on.
+    Path { max_depth: i32, rr_depth: i32, hide_emitters: bool },
+}
+
+impl Method {
+    pub fn name(&self) -> String {
+        match self {
+            Method::Direct { strategy, .. } => format!("direct ({})", strategy.name()),
+            Method::Path { max_depth, .. } => format!("path (max_depth {max_depth})"),
+        }
+    }
+
+    /// The method a Mitsuba `<integrator>` describes (`path`, `direct`).
+    pub fn from_scene(integrator: &crate::scene::Integrator) -> Result<Method, RenderError> {
+        match integrator.kind.as_str() {
+            "path" => Ok(Method::Path { max_depth: integrator.max_depth, rr_depth: integrator.rr_depth, hide_emitters: integrator.hide_emitters }),
+            "direct" => Ok(Method::Direct {
+                strategy: Strategy::Mis,
+                heuristic: Heuristic::Power,
+                emitter_samples: integrator.emitter_samples.unwrap_or(1),
+                bsdf_samples: integrator.bsdf_samples.unwrap_or(1),
+                hide_emitters: integrator.hide_emitters,
+            }),
+            other => Err(RenderError::Unsupported(format!("integrator \"{other}\""))),
+        }
+    }
+
+    /// Direct illumination by one strategy, one sample of each kind.
+    pub fn direct(strategy: Strategy) -> Method {
+        Method::Direct { strategy, heuristic: Heuristic::Power, emitter_samples: 1, bsdf_samples: 1, hide_emitters: false }
+    }
+
+    /// Radiance along a camera ray.
+    #[inline]
+    pub fn radiance(&self, world: &super::World, ray: &crate::geometry::Ray, sampler: &mut super::sampler::Sampler) -> glam::Vec3 {
+        match *self {
+            Method::Direct { strategy, heuristic, emitter_samples, bsdf_samples, hide_emitters } => {
+                super::direct::radiance(world, ray, sampler, strategy, heuristic, emitter_samples, bsdf_samples, hide_emitters)
+            }
+            Method::Path { max_depth, rr_depth, hide_emitters } => super::path::radiance(world, ray, sampler, max_depth, rr_depth, hide_emitters),
+        }
+    }
+}

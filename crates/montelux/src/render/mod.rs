@@ -1,0 +1,26 @@
+//! The renderer: radiance L(x→Θ) estimated by Monte Carlo integration of the rendering
+//! equation, in its hemisphere form (directions) and its area form (points on emitters),
+//! accumulated per pixel into Estimates so that every pixel carries its own error bar.
+//!
+//! Flow: `World::new(&Scene)` (geometry, materials, lights, camera ready to sample) →
+//! `Method` (which estimator) → `render(&World, &RenderOptions, progress)` → `Film`.
+
+pub mod camera;
+pub mod direct;
+pub mod film;
+pub mod filter;
+pub mod frame;
+pub mod light;
+pub mod material;
+pub mod method;
+pub mod path;
+pub mod probe;
+pub mod render_loop;
+pub mod sampler;
+pub mod texture;
+pub mod world;
+
+pub use film::Film;
+pub use method::{Method, Strategy};
+pub use render_loop::{render, Progress, RenderOptions, RenderOutput, StopReason};
+pub use world::{RenderError, World};

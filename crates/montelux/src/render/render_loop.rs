@@ -1,0 +1,326 @@
+//! The render loop: progressive passes over tiles, in parallel (rayon), until a stop rule
+//! holds. Sample s of pixel p draws its numbers from (seed, p, s) only and is added to p's
+//! Estimate in index order, so the image is bit-identical on 1 or N threads and whatever
+//! the pass schedule was.
+//!
+//! Stop rules, checked after every pass (a pass is never cut short, so the image written
+//! after a time limit or a cancel has its true per-pixel counts):
+//! * `spp` reached (every pixel);
+//! * `time_limit` reached (the next pass is sized to fit the time left);
+//! * the progress callback returns false (Ctrl-C in the CLI, KeyboardInterrupt in Python);
+//! * `target_error`: the 95% CI half-width of a pixel's luminance, 1.96·s_Y/√n, relative to
+//!   max(Y, 1% of the image's mean Y) is ≤ target for at least `target_fraction` of the
+//!   pixels (checked once every pixel has `min_spp` samples), or `max_spp` is reached.
+//!   With `adaptive`, converged pixels stop taking samples (see film.rs for why the image
+//!   stays unbiased) and the rule is met when the fraction is; without it, all pixels go on.
+
+use std::time::Instant;
+
+use rayon::prelude::*;
+
+use super::film::{Film, Tile, LUMINANCE};
+use super::method::Method;
+use super::sampler::Sampler;
+use super::world::{RenderError, World};
+
+#[derive(Clone, Debug)]
+pub struct RenderOptions {
+    pub method: Method,
+    /// Samples per pixel (the target when no target error is given).
+    pub spp: u32,
+    pub seed: u64,
+    /// Worker threads (None: all cores).
+    pub threads: Option<usize>,
+    /// Wall-clock budget in seconds.
+    pub time_limit: Option<f64>,
+    /// Relative 95% CI half-width to reach.
+    pub target_error: Option<f64>,
+    /// Fraction of pixels that must reach it.
+    pub target_fraction: f64,
+    /// Most samples per pixel under a target error.
+    pub max_spp: u32,
+    /// Fewest samples per pixel before the error is trusted.
+    pub min_spp: u32,
+    /// Send further samples only to unconverged pixels.
+    pub adaptive: bool,
+}
+
+impl RenderOptions {
+    pub fn new(method: Method, spp: u32) -> RenderOptions {
+        RenderOptions {
+            method,
+            spp,
+            seed: 0,
+            threads: None,
+            time_limit: None,
+            target_error: None,
+            target_fraction: 0.95,
+            max_spp: 1 << 16,
+            min_spp: 16,
+            adaptive: false,
+        }
+    }
+
+    fn validate(&self) -> Result<(), RenderError> {
+        let bad = |m: String| Err(RenderError::InvalidArgument(m));
+        if self.spp == 0 && self.target_error.is_none() {
+            return bad("spp must be ≥ 1".into());
+        }
+        if let Some(t) = self.time_limit {
+            if !(t > 0.0 && t.is_finite()) {
+                return bad(format!("time_limit must be > 0 seconds, got {t}"));
+            }
+        }
+        if let Some(e) = self.target_error {
+            if !(e > 0.0 && e.is_finite()) {
+                return bad(format!("target_error must be > 0, got {e}"));
+            }
+        }
+        if !(self.target_fraction > 0.0 && self.target_fraction <= 1.0) {
+            return bad(format!("target_fraction must be in (0, 1], got {}", self.target_fraction));
+        }
+        if self.max_spp == 0 {
+            return bad("max_spp must be ≥ 1".into());
+        }
+        if self.threads == Some(0) {
+            return bad("threads must be ≥ 1".into());
+        }
+        if let Method::Path { max_depth, .. } = self.method {
+            if max_depth < -1 {
+                return bad(format!("max_depth must be ≥ −1, got {max_depth}"));
+            }
+        }
+        Ok(())
+    }
+
+    /// The per-pixel sample goal.
+    fn goal(&self) -> u32 {
+        if self.target_error.is_some() {
+            self.max_spp
+        } else {
+            self.spp
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StopReason {
+    SamplesReached,
+    TargetErrorReached,
+    MaxSamplesReached,
+    TimeLimit,
+    Cancelled,
+}
+
+impl StopReason {
+    pub fn describe(&self) -> &'static str {
+        match self {
+            StopReason::SamplesReached => "samples per pixel reached",
+            StopReason::TargetErrorReached => "target error reached",
+            StopReason::MaxSamplesReached => "max spp reached before the target error",
+            StopReason::TimeLimit => "time limit reached",
+            StopReason::Cancelled => "cancelled",
+        }
+    }
+}
+
+/// The state after a pass, given to the progress callback.
+#[derive(Clone, Copy, Debug)]
+pub struct Progress {
+    pub pass: u32,
+    /// Image samples per pixel so far (the mean over pixels).
+    pub spp: f64,
+    /// The per-pixel goal (spp, or max_spp under a target error).
+    pub spp_goal: u32,
+    /// Camera samples drawn so far (all pixels).
+    pub samples: u64,
+    pub elapsed: f64,
+    pub samples_per_second: f64,
+    /// Under a target error: the fraction of pixels that reached it.
+    pub converged: Option<f64>,
+    /// Seconds left at the current rate to reach the spp goal (or the time limit).
+    pub eta: f64,
+}
+
+/// A finished render.
+#[derive(Clone, Debug)]
+pub struct RenderOutput {
+    pub film: Film,
+    pub stop: StopReason,
+    pub passes: u32,
+    pub seconds: f64,
+    pub samples: u64,
+    /// Fraction of pixels at the target error (None without a target).
+    pub converged: Option<f64>,
+    pub method: Method,
+}
+
+impl RenderOutput {
+    pub fn samples_per_second(&self) -> f64 {
+        self.samples as f64 / self.seconds.max(1e-9)
+    }
+}
+
+#[inline]
+fn render_tile(world: &World, method: &Method, seed: u64, film_width: u32, tile: &mut Tile, until: u32, adaptive: bool) -> u64 {
+    let mut drawn = 0u64;
+    for i in 0..tile.pixels.len() {
+        if !tile.active[i] {
+            continue;
+        }
+        let (x, y) = (tile.x0 + i as u32 % tile.width, tile.y0 + i as u32 / tile.width);
+        let pixel = (y as u64) * film_width as u64 + x as u64;
+        let start = tile.next_sample[i];
+        for s in start..until {
+            let mut sampler = Sampler::new(seed, pixel, s as u64);
+            let u = sampler.next_2d();
+            let (pos, weight) = world.filter.sample(x, y, [u.x, u.y]);
+            let fp = world.film_position(pos[0], pos[1]);
+            let ray = world.camera.ray(fp.x, fp.y);
+            let l = method.radiance(world, &ray, &mut sampler) * weight;
+            let l = if l.is_finite() { l.as_dvec3() } else { glam::DVec3::ZERO };
+            let v = [l.x, l.y, l.z, LUMINANCE[0] * l.x + LUMINANCE[1] * l.y + LUMINANCE[2] * l.z];
+            if adaptive && s % 2 == 1 {
+                tile.pilot[i].add(v);
+            } else {
+                tile.pixels[i].add(v);
+            }
+        }
+        drawn += (until.max(start) - start) as u64;
+        tile.next_sample[i] = until.max(start);
+    }
+    drawn
+}
+
+/// Relative 95% CI half-width of luminance with the floor described above.
+#[inline]
+fn relative_half_width(e: &super::film::PixelEstimate, floor: f64) -> f64 {
+    let y = e.mean()[3];
+    let s = e.std_error()[3];
+    if !s.is_finite() {
+        return f64::INFINITY;
+    }
+    1.96 * s / y.abs().max(floor)
+}
+
+/// Render the world with the options; `progress` is called after every pass and stops the
+/// render (cleanly, after that pass) by returning false.
+pub fn render(world: &World, options: &RenderOptions, progress: &mut dyn FnMut(&Progress) -> bool) -> Result<RenderOutput, RenderError> {
+    options.validate()?;
+    let pool = match options.threads {
+        Some(n) => Some(rayon::ThreadPoolBuilder::new().num_threads(n).build().map_err(|e| RenderError::InvalidArgument(format!("cannot start {n} threads: {e}")))?),
+        None => None,
+    };
+    render_on_pool(world, options, pool.as_ref(), progress)
+}
+
+fn render_on_pool(world: &World, options: &RenderOptions, pool: Option<&rayon::ThreadPool>, progress: &mut dyn FnMut(&Progress) -> bool) -> Result<RenderOutput, RenderError> {
+    let (width, height) = world.size();
+    let adaptive = options.adaptive && options.target_error.is_some();
+    let mut film = Film::new(width, height, adaptive);
+    let goal = options.goal();
+    // adaptive: pixel sample indices alternate image / pilot, so draw twice the goal
+    let index_goal = if adaptive { goal.saturating_mul(2) } else { goal };
+    let pixels = (width as u64 * height as u64).max(1);
+    let start = Instant::now();
+    let mut drawn: u64 = 0;
+    let mut pass = 0u32;
+    let mut reached: u32 = 0; // sample index all active pixels have reached
+    let mut converged = None;
+    let stop = loop {
+        // size the pass: 1 sample first, then about half a second of work, within the goal
+        let elapsed = start.elapsed().as_secs_f64();
+        let rate = if elapsed > 0.0 && drawn > 0 { drawn as f64 / elapsed } else { 0.0 };
+        let active_pixels: u64 = film.tiles.iter().flat_map(|t| t.active.iter()).filter(|&&a| a).count() as u64;
+        let mut step = if pass == 0 {
+            if adaptive {
+                2
+            } else {
+                1
+            }
+        } else {
+            let per_pass = (rate * 0.5 / active_pixels.max(1) as f64).floor() as u32;
+            per_pass.clamp(1, 1 << 14)
+        };
+        if let Some(limit) = options.time_limit {
+            if rate > 0.0 {
+                let left = (limit - elapsed).max(0.0);
+                let fit = (left * rate / active_pixels.max(1) as f64).floor() as u32;
+                step = step.min(fit.max(1));
+            }
+        }
+        if options.target_error.is_some() && reached < options.min_spp.min(index_goal) {
+            step = step.min(options.min_spp.min(index_goal) - reached).max(1);
+        }
+        if adaptive && step % 2 == 1 {
+            step += 1;
+        }
+        let until = reached.saturating_add(step).min(index_goal);
+        let method = options.method;
+        let seed = options.seed;
+        let tiles = &mut film.tiles;
+        let mut work = move || tiles.par_iter_mut().map(|t| render_tile(world, &method, seed, width, t, until, adaptive)).sum::<u64>();
+        drawn += match pool {
+            Some(p) => p.install(work),
+            None => work(),
+        };
+        reached = until;
+        pass += 1;
+
+        // convergence
+        if let Some(target) = options.target_error {
+            let floor = 0.01 * film.mean_luminance().abs().max(1e-12);
+            let trusted = reached >= options.min_spp.min(index_goal);
+            let mut ok = 0u64;
+            for t in film.tiles.iter_mut() {
+                for i in 0..t.pixels.len() {
+                    let e = if adaptive { &t.pilot[i] } else { &t.pixels[i] };
+                    let done = trusted && relative_half_width(e, floor) <= target;
+                    if done {
+                        ok += 1;
+                    }
+                    if adaptive && done {
+                        t.active[i] = false;
+                    }
+                }
+            }
+            converged = Some(ok as f64 / pixels as f64);
+        }
+        let elapsed = start.elapsed().as_secs_f64();
+        let samples_per_second = drawn as f64 / elapsed.max(1e-9);
+        let spp_mean = film.total_samples() as f64 / pixels as f64;
+        let left_samples = (index_goal.saturating_sub(reached)) as f64 * pixels as f64;
+        let mut eta = left_samples / samples_per_second.max(1e-9);
+        if let Some(limit) = options.time_limit {
+            eta = eta.min((limit - elapsed).max(0.0));
+        }
+        let keep_going = progress(&Progress {
+            pass,
+            spp: spp_mean,
+            spp_goal: goal,
+            samples: drawn,
+            elapsed,
+            samples_per_second,
+            converged,
+            eta,
+        });
+        if let (Some(c), true) = (converged, reached >= options.min_spp.min(index_goal)) {
+            if c >= options.target_fraction {
+                break StopReason::TargetErrorReached;
+            }
+        }
+        if reached >= index_goal || film.tiles.iter().all(|t| t.active.iter().all(|a| !a)) {
+            break if options.target_error.is_some() { StopReason::MaxSamplesReached } else { StopReason::SamplesReached };
+        }
+        if !keep_going {
+            break StopReason::Cancelled;
+        }
+        if let Some(limit) = options.time_limit {
+            if elapsed >= limit {
+                break StopReason::TimeLimit;
+            }
+        }
+    };
+    let seconds = start.elapsed().as_secs_f64();
+    Ok(RenderOutput { film, stop, passes: pass, seconds, samples: drawn, converged, method: options.method })
+}

@@ -1,0 +1,204 @@
+//! Textures evaluated at a surface point, and colours that are either a constant or a
+//! texture. A bitmap is looked up at uv' = M·(u, v, 1) in texel space x = u'·W (row 0 the
+//! image's top row at v' = 0, as Mitsuba 3 does): `nearest` takes texel ⌊x⌋, `bilinear`
+//! blends the four texels around x − ½; indices outside the image wrap by `repeat`
+//! (i mod W), `mirror` (period 2W, reflected) or `clamp`. A checkerboard is colour0 where
+//! frac(u') and frac(v') are both below ½ or both above, colour1 elsewhere.
+
+use std::sync::Arc;
+
+use glam::{Mat3, Vec2, Vec3};
+
+use crate::image::Image;
+use crate::scene::texture::{FilterType, Texture, WrapMode};
+
+/// A texture ready to evaluate (RGB).
+#[derive(Clone, Debug)]
+pub enum RenderTexture {
+    Bitmap { image: Arc<Image>, filter: FilterType, wrap: WrapMode, to_uv: Mat3 },
+    Checkerboard { color0: Vec3, color1: Vec3, to_uv: Mat3 },
+    Constant(Vec3),
+}
+
+/// A colour parameter: constant, or a texture index into `World::textures`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Color {
+    Constant(Vec3),
+    Texture(u32),
+}
+
+impl Color {
+    #[inline]
+    pub fn eval(&self, textures: &[RenderTexture], uv: Vec2) -> Vec3 {
+        match *self {
+            Color::Constant(c) => c,
+            Color::Texture(i) => textures[i as usize].eval(uv),
+        }
+    }
+    /// The colour's mean over the texture (for light power and summaries).
+    pub fn average(&self, textures: &[RenderTexture]) -> Vec3 {
+        match *self {
+            Color::Constant(c) => c,
+            Color::Texture(i) => textures[i as usize].average(),
+        }
+    }
+}
+
+#[inline]
+fn map_uv(m: &Mat3, uv: Vec2) -> Vec2 {
+    let p = *m * Vec3::new(uv.x, uv.y, 1.0);
+    Vec2::new(p.x, p.y)
+}
+
+#[inline]
+fn wrap(i: i64, n: i64, mode: WrapMode) -> usize {
+    let r = match mode {
+        WrapMode::Repeat => i.rem_euclid(n),
+        WrapMode::Clamp => i.clamp(0, n - 1),
+        WrapMode::Mirror => {
+            let k = i.rem_euclid(2 * n);
+            if k >= n {
+                2 * n - 1 - k
+            } else {
+                k
+            }
+        }
+    };
+    r as usize
+}
+
+impl RenderTexture {
+    /// From the scene's description; `None` for kinds the renderer does not evaluate yet.
+    pub fn from_scene(t: &Texture, checker_colors: impl Fn(&crate::scene::SpectrumParam) -> Option<Vec3>) -> Option<RenderTexture> {
+        match t {
+            Texture::Bitmap { image, filter, wrap, to_uv, .. } => Some(RenderTexture::Bitmap {
+                image: image.clone(),
+                filter: *filter,
+                wrap: *wrap,
+                to_uv: *to_uv,
+            }),
+            Texture::Checkerboard { color0, color1, to_uv } => Some(RenderTexture::Checkerboard {
+                color0: checker_colors(color0)?,
+                color1: checker_colors(color1)?,
+                to_uv: *to_uv,
+            }),
+            Texture::RawConstant { value, .. } => Some(RenderTexture::Constant(*value)),
+            Texture::MeshAttribute { .. } => None,
+        }
+    }
+
+    #[inline]
+    fn texel(image: &Image, x: usize, y: usize) -> Vec3 {
+        let c = image.num_channels();
+        let i = (y * image.width + x) * c;
+        let px = &image.data[i..i + c];
+        if c >= 3 {
+            Vec3::new(px[0], px[1], px[2])
+        } else {
+            Vec3::splat(px[0])
+        }
+    }
+
+    pub fn eval(&self, uv: Vec2) -> Vec3 {
+        match self {
+            RenderTexture::Constant(c) => *c,
+            RenderTexture::Checkerboard { color0, color1, to_uv } => {
+                let p = map_uv(to_uv, uv);
+                let (fu, fv) = (p.x - p.x.floor(), p.y - p.y.floor());
+                if (fu < 0.5) == (fv < 0.5) {
+                    *color0
+                } else {
+                    *color1
+                }
+            }
+            RenderTexture::Bitmap { image, filter, wrap: mode, to_uv } => {
+                let (w, h) = (image.width as i64, image.height as i64);
+                if w == 0 || h == 0 {
+                    return Vec3::ZERO;
+                }
+                let p = map_uv(to_uv, uv);
+                if !p.is_finite() {
+                    return Vec3::ZERO;
+                }
+                let (x, y) = (p.x as f64 * w as f64, p.y as f64 * h as f64);
+                match filter {
+                    FilterType::Nearest => {
+                        let (ix, iy) = (wrap(x.floor() as i64, w, *mode), wrap(y.floor() as i64, h, *mode));
+                        Self::texel(image, ix, iy)
+                    }
+                    FilterType::Bilinear => {
+                        let (x, y) = (x - 0.5, y - 0.5);
+                        let (x0, y0) = (x.floor(), y.floor());
+                        let (fx, fy) = ((x - x0) as f32, (y - y0) as f32);
+                        let (x0, y0) = (x0 as i64, y0 as i64);
+                        let (xa, xb) = (wrap(x0, w, *mode), wrap(x0 + 1, w, *mode));
+                        let (ya, yb) = (wrap(y0, h, *mode), wrap(y0 + 1, h, *mode));
+                        let top = Self::texel(image, xa, ya) * (1.0 - fx) + Self::texel(image, xb, ya) * fx;
+                        let bottom = Self::texel(image, xa, yb) * (1.0 - fx) + Self::texel(image, xb, yb) * fx;
+                        top * (1.0 - fy) + bottom * fy
+                    }
+                }
+            }
+        }
+    }
+
+    pub fn average(&self) -> Vec3 {
+        match self {
+            RenderTexture::Constant(c) => *c,
+            RenderTexture::Checkerboard { color0, color1, .. } => 0.5 * (*color0 + *color1),
+            RenderTexture::Bitmap { image, .. } => {
+                let n = (image.width * image.height).max(1);
+                let mut sum = glam::DVec3::ZERO;
+                for y in 0..image.height {
+                    for x in 0..image.width {
+                        sum += Self::texel(image, x, y).as_dvec3();
+                    }
+                }
+                (sum / n as f64).as_vec3()
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn ramp() -> RenderTexture {
+        // 4×2 image, value = x + 10·y in every channel
+        let data: Vec<f32> = (0..2).flat_map(|y| (0..4).flat_map(move |x| [(x + 10 * y) as f32; 3])).collect();
+        let image = Image::rgb(4, 2, data).unwrap();
+        RenderTexture::Bitmap { image: Arc::new(image), filter: FilterType::Bilinear, wrap: WrapMode::Clamp, to_uv: Mat3::IDENTITY }
+    }
+
+    #[test]
+    fn render_texture_wrap_modes() {
+        assert_eq!(wrap(-1, 4, WrapMode::Repeat), 3);
+        assert_eq!(wrap(5, 4, WrapMode::Repeat), 1);
+        assert_eq!(wrap(-1, 4, WrapMode::Clamp), 0);
+        assert_eq!(wrap(9, 4, WrapMode::Clamp), 3);
+        assert_eq!(wrap(4, 4, WrapMode::Mirror), 3);
+        assert_eq!(wrap(-1, 4, WrapMode::Mirror), 0);
+        assert_eq!(wrap(8, 4, WrapMode::Mirror), 0);
+    }
+
+    #[test]
+    fn render_texture_bilinear_hits_texel_centres_and_interpolates() {
+        let t = ramp();
+        // centre of texel (1, 0): u = 1.5/4, v = 0.5/2
+        assert!((t.eval(Vec2::new(1.5 / 4.0, 0.25)).x - 1.0).abs() < 1e-5);
+        // halfway between texels (1,0) and (2,1)
+        assert!((t.eval(Vec2::new(2.0 / 4.0, 0.5)).x - (1.5 + 5.0)).abs() < 1e-4);
+        // clamped beyond the edge
+        assert!((t.eval(Vec2::new(-3.0, 0.25)).x - 0.0).abs() < 1e-5);
+    }
+
+    #[test]
+    fn render_texture_checkerboard_quadrants() {
+        let c = RenderTexture::Checkerboard { color0: Vec3::ZERO, color1: Vec3::ONE, to_uv: Mat3::IDENTITY };
+        assert_eq!(c.eval(Vec2::new(0.25, 0.25)), Vec3::ZERO);
+        assert_eq!(c.eval(Vec2::new(0.75, 0.25)), Vec3::ONE);
+        assert_eq!(c.eval(Vec2::new(0.75, 0.75)), Vec3::ZERO);
+        assert_eq!(c.eval(Vec2::new(-0.25, 0.25)), Vec3::ONE);
+    }
+}
