@@ -81,7 +81,7 @@ pub fn eval(filter: RFilter, d: f32) -> f32 {
 fn gaussian_w(sigma: f64, d: f64) -> f64 {
     let r = GAUSSIAN_RADIUS_SIGMAS * sigma;
     let d = d.abs();
-    if !(d < r) {
+    if d.is_nan() || d >= r {
         return 0.0;
     }
     let alpha = 0.5 / (sigma * sigma);
@@ -98,7 +98,7 @@ const Z_NODES: usize = 64;
 fn gaussian_integral_gl(sigma: f64, a: f64, b: f64, nodes: &(Vec<f64>, Vec<f64>)) -> f64 {
     let r = GAUSSIAN_RADIUS_SIGMAS * sigma;
     let (a, b) = (a.max(-r), b.min(r));
-    if !(b > a) {
+    if a.is_nan() || b.is_nan() || b <= a {
         return 0.0;
     }
     let (mid, half) = (0.5 * (a + b), 0.5 * (b - a));
@@ -163,7 +163,7 @@ impl GaussTable {
     /// q̃(x), the unnormalised interpolant (0 outside [−r, r]).
     #[inline]
     fn density(&self, x: f64) -> f64 {
-        if !(x.abs() <= self.r) {
+        if x.is_nan() || x.abs() > self.r {
             return 0.0;
         }
         let (j, t) = self.locate(x);
@@ -173,7 +173,7 @@ impl GaussTable {
     /// ∫_{−r}^x q̃.
     #[inline]
     fn mass(&self, x: f64) -> f64 {
-        if !(x > -self.r) {
+        if x.is_nan() || x <= -self.r {
             return 0.0;
         }
         if x >= self.r {
@@ -400,7 +400,7 @@ impl FilterSampler {
 
     fn pdf_f64(&self, i: u32, d: f64) -> f64 {
         let s = self.seg(i);
-        if !(d >= s.a && d <= s.b) {
+        if !(s.a..=s.b).contains(&d) {
             return 0.0;
         }
         self.shape.density(d) / (s.mb - s.ma)
@@ -495,7 +495,7 @@ mod tests {
     fn integral(a: f64, b: f64, g: impl Fn(f64) -> f64) -> f64 {
         let (t, wt) = gl(64);
         let piece = |lo: f64, hi: f64| -> f64 {
-            if !(hi > lo) {
+            if hi <= lo {
                 return 0.0;
             }
             let (mid, half) = (0.5 * (lo + hi), 0.5 * (hi - lo));
@@ -573,7 +573,8 @@ mod tests {
             let got = gaussian_integral(sigma, a, b);
             assert!((got - z).abs() < 1e-14 * z, "σ {sigma} [{a}, {b}]: {got} vs {z}");
             let s2 = sigma * std::f64::consts::SQRT_2;
-            let closed = sigma * (0.5 * std::f64::consts::PI).sqrt() * (erf(b / s2) - erf(a / s2)) - (-8f64).exp() * (b - a);
+            let closed =
+                sigma * (0.5 * std::f64::consts::PI).sqrt() * (erf(b / s2) - erf(a / s2)) - (-8f64).exp() * (b - a);
             assert!((closed - z).abs() < 1e-9 * z);
         }
         let s = FilterSampler::new(RFilter::Gaussian { stddev: 0.5 }, 5);
@@ -609,11 +610,19 @@ mod tests {
         let s = FilterSampler::new(RFilter::Tent { radius: radius as f32 }, 64);
         for k in 1..100 {
             let d = -radius + 2.0 * radius * k as f64 / 100.0;
-            let f = if d <= 0.0 { (d + radius).powi(2) / (2.0 * radius * radius) } else { 1.0 - (radius - d).powi(2) / (2.0 * radius * radius) };
+            let f = if d <= 0.0 {
+                (d + radius).powi(2) / (2.0 * radius * radius)
+            } else {
+                1.0 - (radius - d).powi(2) / (2.0 * radius * radius)
+            };
             // The CDF at the returned offset is the (f32) uniform given.
             let u = f as f32;
             let (got, w) = s.sample_f64(20, u);
-            let cdf = if got <= 0.0 { (got + radius).powi(2) / (2.0 * radius * radius) } else { 1.0 - (radius - got).powi(2) / (2.0 * radius * radius) };
+            let cdf = if got <= 0.0 {
+                (got + radius).powi(2) / (2.0 * radius * radius)
+            } else {
+                1.0 - (radius - got).powi(2) / (2.0 * radius * radius)
+            };
             assert!((cdf - u as f64).abs() < 1e-14, "tent: u = {u} gave {got} with F = {cdf}");
             assert!((got - d).abs() < 1e-5, "tent: u = {f} gave {got}, expected {d}");
             assert_eq!(w, 1.0);
@@ -754,7 +763,10 @@ mod tests {
     fn render_filter_gaussian_weights_near_one() {
         for bins in [32, 64, 128, 256] {
             let (lo, hi, e2) = gaussian_weight_stats(0.5, bins);
-            eprintln!("gaussian σ = 0.5, {bins} bins: weights in [{lo:.5}, {hi:.5}], E[weight²] ≤ 1 + {:.2e}", e2 - 1.0);
+            eprintln!(
+                "gaussian σ = 0.5, {bins} bins: weights in [{lo:.5}, {hi:.5}], E[weight²] ≤ 1 + {:.2e}",
+                e2 - 1.0
+            );
         }
         for stddev in [0.5f32, 0.3, 0.8, 2.0] {
             let (lo, hi, e2) = gaussian_weight_stats(stddev, GAUSSIAN_BINS);

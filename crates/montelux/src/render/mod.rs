@@ -6,6 +6,8 @@
 //! `Method` (which estimator) → `render(&World, &RenderOptions, progress)` → `Film`.
 
 pub mod camera;
+pub mod compare;
+pub mod convergence;
 pub mod direct;
 pub mod film;
 pub mod filter;
@@ -24,3 +26,6 @@ pub use film::Film;
 pub use method::{Method, Strategy};
 pub use render_loop::{render, Progress, RenderOptions, RenderOutput, StopReason};
 pub use world::{RenderError, World};
+
+#[cfg(test)]
+mod tests;
