@@ -70,3 +70,201 @@ fn render_cornell_box_direct_matches_mitsuba() {
     let b = o.block.unwrap();
     assert!(b.passed, "{b:?}");
 }
+
+/// Each `tests/scenes/<group>/<name>_<integrator>.xml` with its `refs/<name>_ref_rgb.exr`.
+fn mitsuba_test_scenes() -> Vec<(PathBuf, PathBuf, PathBuf)> {
+    let root = shared().join("mitsuba-tests/tests/scenes");
+    let mut out = Vec::new();
+    let mut groups: Vec<_> = std::fs::read_dir(&root).map(|d| d.filter_map(|e| e.ok()).map(|e| e.path()).collect()).unwrap_or_default();
+    groups.sort();
+    for g in groups {
+        let mut files: Vec<_> = std::fs::read_dir(&g).map(|d| d.filter_map(|e| e.ok()).map(|e| e.path()).collect()).unwrap_or_default();
+        files.sort();
+        for f in files.into_iter().filter(|f| f.extension().is_some_and(|e| e == "xml")) {
+            let stem = f.file_stem().unwrap().to_string_lossy().to_string();
+            let name = stem.rsplit_once('_').map(|(a, _)| a.to_string()).unwrap_or(stem);
+            let r = g.join("refs").join(format!("{name}_ref_rgb.exr"));
+            let v = g.join("refs").join(format!("{name}_ref_rgb_var.exr"));
+            out.push((f, r, v));
+        }
+    }
+    out
+}
+
+#[test]
+fn render_texture_interp_matches_mitsuba() {
+    let (scene, r, v) = mitsuba_test_scenes().into_iter().find(|(s, ..)| s.ends_with("test_texture_interp_direct.xml")).expect("texture_interp scene");
+    let o = check(&scene, None, &r, &v, None, 3);
+    assert!(o.pixel.passed, "{:?}", o.pixel);
+}
+
+/// Every scene of mitsuba-tests: supported ones are rendered and their pass fraction
+/// printed; the others must fail to load or compile with a clear "not supported" error.
+#[test]
+fn render_mitsuba_test_scenes_report() {
+    let scenes = mitsuba_test_scenes();
+    assert!(scenes.len() >= 20, "found {} scenes", scenes.len());
+    let mut rows = Vec::new();
+    for (scene_path, r, v) in scenes {
+        let name = scene_path.file_name().unwrap().to_string_lossy().to_string();
+        if name == "test_texture_interp_direct.xml" {
+            continue; // asserted by its own test
+        }
+        let scene = match load_file(&scene_path, &[]) {
+            Ok(s) => s,
+            Err(e) => {
+                let msg = e.to_string();
+                assert!(msg.contains("not supported"), "{name}: unclear load error: {msg}");
+                rows.push(format!("{name:50} not loaded: {msg}"));
+                continue;
+            }
+        };
+        if let Err(e) = World::new(&scene) {
+            let msg = e.to_string();
+            assert!(msg.contains("not supported yet"), "{name}: unclear error: {msg}");
+            rows.push(format!("{name:50} not supported yet: {msg}"));
+            continue;
+        }
+        let o = check(&scene_path, None, &r, &v, None, 4);
+        rows.push(format!("{name:50} per-pixel pass {:.4} {}", o.pixel.pass_fraction, if o.pixel.passed { "PASS" } else { "FAIL" }));
+    }
+    eprintln!("\nmitsuba-tests at spp = 32,000,000 / pixels:\n{}", rows.join("\n"));
+}
+
+/// Block means (8×8) per channel in XYZ of an H×W×3 RGB image.
+fn blocks_xyz(rgb: &[f32], w: usize, h: usize) -> Vec<f64> {
+    let xyz = ztest::rgb_to_xyz(rgb);
+    let (bw, bh) = (w / 8, h / 8);
+    let mut out = vec![0.0; bw * bh * 3];
+    for y in 0..bh * 8 {
+        for x in 0..bw * 8 {
+            for c in 0..3 {
+                out[((y / 8) * bw + x / 8) * 3 + c] += xyz[(y * w + x) * 3 + c] / 64.0;
+            }
+        }
+    }
+    out
+}
+
+/// Block means of the variance of the pixel means (stderr², XYZ) divided by 64: the
+/// variance of a block mean of 64 independent pixels.
+fn blocks_var_of_mean(stderr: &[f32], w: usize, h: usize) -> Vec<f64> {
+    // Var(XYZ) of a pixel from per-channel RGB variances, ignoring RGB covariances, is not
+    // exact; instead the XYZ variance is bounded by (|M|·σ)²: conservative by at most the
+    // correlation between channels.
+    let m = ztest::SRGB_TO_XYZ;
+    let (bw, bh) = (w / 8, h / 8);
+    let mut out = vec![0.0; bw * bh * 3];
+    for y in 0..bh * 8 {
+        for x in 0..bw * 8 {
+            let i = (y * w + x) * 3;
+            let s = [stderr[i] as f64, stderr[i + 1] as f64, stderr[i + 2] as f64];
+            for c in 0..3 {
+                let sd = m[c][0] * s[0] + m[c][1] * s[1] + m[c][2] * s[2];
+                out[((y / 8) * bw + x / 8) * 3 + c] += sd * sd / (64.0 * 64.0);
+            }
+        }
+    }
+    out
+}
+
+/// Block z statistic between two block-mean images with their variances of the mean.
+fn max_block_z(a: &[f64], va: &[f64], b: &[f64], vb: &[f64], skip: impl Fn(usize) -> bool) -> (f64, usize) {
+    let mut worst = (0.0, 0);
+    for k in 0..a.len() {
+        if skip(k) {
+            continue;
+        }
+        let var = va[k] + vb[k] + (1e-3 * b[k]).powi(2);
+        let z = if var > 0.0 { (a[k] - b[k]).abs() / var.sqrt() } else if a[k] == b[k] { 0.0 } else { f64::INFINITY };
+        if z > worst.0 {
+            worst = (z, k);
+        }
+    }
+    worst
+}
+
+/// Each direct strategy against Mitsuba's `direct` reference, with its own standard error:
+/// the block-averaged relative difference below 1% and within 4 of its standard errors;
+/// light and mis (no blind spots) also pass the block z-test on every block. The variance
+/// ordering of the lecture: light, mis ≪ cosine < uniform.
+#[test]
+fn render_direct_strategies_match_mitsuba_direct() {
+    let dir = shared().join("cornell-box");
+    let scene = load_file(&dir.join("scene.xml"), &[]).unwrap();
+    let world = World::new(&scene).unwrap();
+    let (w, h) = world.size();
+    let (w, h) = (w as usize, h as usize);
+    let (r, ..) = rgb_of(&dir.join("ref_direct.exr"));
+    let (v, ..) = rgb_of(&dir.join("ref_direct_var.exr"));
+    let ref_blocks = blocks_xyz(&r, w, h);
+    let ref_var: Vec<f64> = blocks_xyz(&v, w, h).iter().map(|x| x.max(0.0) / (64.0 * 8192.0)).collect();
+    let mut variance = Vec::new();
+    for (k, s) in Strategy::ALL.into_iter().enumerate() {
+        let spp = 64;
+        let mut o = RenderOptions::new(Method::direct(s), spp);
+        o.seed = 100 + k as u64;
+        let out = render(&world, &o, &mut |_| true).unwrap();
+        let (img, err) = (out.film.mean_rgb(), out.film.stderr_rgb());
+        let per_sample: f64 = err.chunks(3).map(|e| (e[1] as f64).powi(2) * spp as f64).sum::<f64>() / (w * h) as f64;
+        variance.push(per_sample);
+        let blocks = blocks_xyz(&img, w, h);
+        let var = blocks_var_of_mean(&err, w, h);
+        // block-averaged relative difference of Y, Σ_b (img_b − ref_b) / Σ_b ref_b (weighted by
+        // the reference, so that near-black blocks do not dominate), and its standard error
+        let (mut diff, mut total, mut var_sum) = (0.0, 0.0, 0.0);
+        for k in (1..blocks.len()).step_by(3) {
+            diff += blocks[k] - ref_blocks[k];
+            total += ref_blocks[k];
+            var_sum += var[k] + ref_var[k];
+        }
+        let (rel, se) = (diff / total, var_sum.sqrt() / total);
+        // the block test: own variance, floored by the reference's per-sample variance at our
+        // spp (Mitsuba's `direct` is our `mis`; light-only sampling is noisier, not less
+        // noisy): blocks at the image's edges whose few filter-tail samples rarely reach the
+        // floor would otherwise report "0 ± 0"
+        let floored: Vec<f64> = var.iter().zip(&ref_var).map(|(a, b)| a.max(b * 8192.0 / spp as f64)).collect();
+        let (max_z, worst) = max_block_z(&blocks, &floored, &ref_blocks, &ref_var, |_| false);
+        eprintln!(
+            "{:20} {spp} spp {:.2} s  per-sample variance (G) {per_sample:.5}  block-averaged ΔY {:+.3}% ± {:.3}%  block max|z| {max_z:.2} (block {worst})",
+            s.name(),
+            out.seconds,
+            rel * 100.0,
+            se * 100.0
+        );
+        assert!(rel.abs() < 0.01 && rel.abs() < 4.0 * se.max(1e-4), "{}: block-averaged relative difference {rel} ± {se}", s.name());
+        if matches!(s, Strategy::Light | Strategy::Mis) {
+            assert!(max_z < 5.0, "{}: block max |z| = {max_z}", s.name());
+        }
+    }
+    let [uni, cos, _bsdf, light, mis] = variance[..] else { unreachable!() };
+    assert!(light < 0.25 * cos && mis < 0.25 * cos && cos < uni, "variances {variance:?}");
+}
+
+/// All five direct strategies agree pairwise on the Cornell box by the per-block z-test
+/// (64×64, so that every block gets enough samples for the direction strategies to meet the
+/// light even where only a sliver of it is visible, and their own variances are honest).
+#[test]
+fn render_direct_strategies_agree_pairwise() {
+    let scene = montelux::scene::Scene::cornell_box_with(&[("res".into(), "64".into())]).unwrap();
+    let world = World::new(&scene).unwrap();
+    let (w, h) = world.size();
+    let (w, h) = (w as usize, h as usize);
+    let mut renders = Vec::new();
+    for (k, s) in Strategy::ALL.into_iter().enumerate() {
+        let spp = if matches!(s, Strategy::Light | Strategy::Mis) { 256 } else { 2048 };
+        let mut o = RenderOptions::new(Method::direct(s), spp);
+        o.seed = 200 + k as u64;
+        let out = render(&world, &o, &mut |_| true).unwrap();
+        renders.push((s, blocks_xyz(&out.film.mean_rgb(), w, h), blocks_var_of_mean(&out.film.stderr_rgb(), w, h)));
+    }
+    for i in 0..renders.len() {
+        for j in i + 1..renders.len() {
+            let (a, b) = (&renders[i], &renders[j]);
+            let (z, worst) = max_block_z(&a.1, &a.2, &b.1, &b.2, |_| false);
+            eprintln!("{:20} vs {:20} block max|z| {z:.2} (block {worst})", a.0.name(), b.0.name());
+            assert!(z < 5.0, "{} vs {}: block max |z| = {z} at block {worst}", a.0.name(), b.0.name());
+        }
+    }
+}
+

@@ -213,7 +213,11 @@ mod tests {
     #[test]
     fn render_convergence_slope_is_minus_one_half() {
         let world = tiny_world();
-        let method = Method::from_scene(&world.scene_integrator).unwrap();
+        // the path tracer with directly seen emitters hidden: their pixel-filter noise (a
+        // few pixels at the light's edge, Bernoulli-like) makes a 16² image's RMSE too
+        // noisy for a tight slope test
+        let Method::Path { max_depth, rr_depth, .. } = Method::from_scene(&world.scene_integrator).unwrap() else { panic!() };
+        let method = Method::Path { max_depth, rr_depth, hide_emitters: true };
         let levels = [4, 8, 16, 32, 64, 128];
         let t = std::time::Instant::now();
         let d = convergence(&world, method, None, &levels, 7, Some(2)).unwrap();
@@ -265,3 +269,4 @@ mod tests {
         assert!(log_slope(&[2.0], &[1.0]).is_nan());
     }
 }
+

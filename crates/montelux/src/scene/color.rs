@@ -99,8 +99,8 @@ const LAMBDA_MAX: f64 = 830.0;
 const N: usize = 95;
 /// Points of the sum over [LAMBDA_MIN, LAMBDA_MAX].
 const STEPS: usize = 1000;
-/// 1/∫ȳ as Mitsuba computes it (MI_CIE_Y_NORMALIZATION).
-const CIE_Y_NORMALIZATION: f64 = 1.0 / 106.7502593994140625;
+/// 1/∫ȳ as Mitsuba computes it (MI_CIE_Y_NORMALIZATION, 1/106.7502593994140625).
+const CIE_Y_NORMALIZATION: f64 = 1.0 / 106.750_259_399_414_06;
 /// D65 is divided by this so that it integrates to a luminance of 1 (MI_CIE_D65_NORMALIZATION).
 const D65_NORMALIZATION: f64 = 98.99741751876255;
 
@@ -272,10 +272,10 @@ mod tests {
         // Independently: 0.78 · M · N · ∫₄₀₀⁷⁰⁰ (x̄, ȳ, z̄) D65/N₆₅ dλ, the integral done exactly
         // (Simpson per table segment) rather than by Mitsuba's 1000-point sum. That sum weighs
         // points 470/999 nm apart by 470/1000 nm, so it is 0.999 × the integral, up to the ends
-        // of [400, 700] falling between its points (≲ 5e-4 here).
+        // of [400, 700] falling between its points (≈ 1e-4 here).
         let xyz = [&CIE_X, &CIE_Y, &CIE_Z].map(|t| 0.78 * CIE_Y_NORMALIZATION * 0.999 * exact_integral(t, 400.0, 700.0));
         let expect = xyz_to_srgb(xyz);
-        assert!(close(rgb, expect, 5e-4), "{rgb:?} vs {expect:?}");
+        assert!(close(rgb, expect, 2e-4), "{rgb:?} vs {expect:?}");
         // not quite grey: the spectrum misses the ends of the visible range
         assert!(rgb.iter().all(|&c| c < 0.78));
     }

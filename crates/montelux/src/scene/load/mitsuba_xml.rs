@@ -1018,7 +1018,7 @@ impl<'p> Builder<'p> {
         match SUPPORTED.iter().find(|(t, _)| *t == n.tag) {
             None => Err(n.loc.err(format!("<{}> is not supported (participating media and volumes are outside montelux's scope)", n.tag.name()))),
             Some((_, list)) if !list.contains(&n.plugin.as_str()) => Err(n.loc.err(format!(
-                "unsupported {} plugin \"{}\" (supported: {})",
+                "{} plugin \"{}\" is not supported (supported: {})",
                 n.tag.name(),
                 n.plugin,
                 list.join(", ")
@@ -1299,7 +1299,7 @@ impl<'p> Builder<'p> {
                 let c = Cylinder::new(p0, p1, radius).map_err(|m| node.loc.err(m))?;
                 Shape::Cylinder(Cylinder::from_transform(to_world.compose(&c.to_world)))
             }
-            other => return Err(node.loc.err(format!("unsupported shape plugin \"{other}\""))),
+            other => return Err(node.loc.err(format!("shape plugin \"{other}\" is not supported"))),
         };
 
         let mut bsdf = None;
@@ -1631,7 +1631,7 @@ impl<'p> Builder<'p> {
                     Bsdf::Principled(Box::new(pr))
                 }
             }
-            other => return Err(node.loc.err(format!("unsupported bsdf plugin \"{other}\""))),
+            other => return Err(node.loc.err(format!("bsdf plugin \"{other}\" is not supported"))),
         };
         props.finish()?;
         self.in_progress.pop();
@@ -1769,7 +1769,7 @@ impl<'p> Builder<'p> {
                 let scale = props.float("scale", 1.0)?;
                 self.push_texture(i, Texture::MeshAttribute { name, scale }, &props)?
             }
-            (_, other) => return Err(node.loc.err(format!("unsupported {} plugin \"{other}\"", node.tag.name()))),
+            (_, other) => return Err(node.loc.err(format!("{} plugin \"{other}\" is not supported", node.tag.name()))),
         };
         let _ = via;
         props.finish()?;
@@ -1834,7 +1834,7 @@ impl<'p> Builder<'p> {
                 let direction = d.try_normalize().ok_or_else(|| node.loc.err("the direction must be non-zero"))?;
                 Emitter::Directional { direction, irradiance: self.emission_param(&props, "irradiance", 1.0)? }
             }
-            other => return Err(node.loc.err(format!("unsupported emitter plugin \"{other}\""))),
+            other => return Err(node.loc.err(format!("emitter plugin \"{other}\" is not supported"))),
         };
         props.finish()?;
         let _ = via;

@@ -389,7 +389,7 @@ fn malformed_inputs_give_clear_errors() {
     assert!(e.message.contains("version"), "{e}");
     let e = load_string("<scene version=\"3.0.0\">\n\n  <shape type=\"sdfgrid\"/></scene>", Path::new("."), &[]).unwrap_err();
     assert_eq!((e.line, e.element.as_deref()), (Some(3), Some("<shape type=\"sdfgrid\">")));
-    assert!(e.to_string().contains("unsupported shape plugin \"sdfgrid\""), "{e}");
+    assert!(e.to_string().contains("shape plugin \"sdfgrid\" is not supported"), "{e}");
     let e = err(r#"<shape type="obj"><string name="filename" value="missing.obj"/></shape>"#);
     assert!(e.contains("missing.obj") && e.contains("not found"), "{e}");
     let e = err(r#"<shape type="obj"/>"#);
@@ -444,7 +444,7 @@ fn shared_scenes_load_and_match_their_files() {
         let r = load_file(f, &[]);
         if name == "test_various_shapes_path" {
             let e = r.unwrap_err();
-            assert!(e.to_string().contains("unsupported shape plugin \"sdfgrid\""), "{e}");
+            assert!(e.to_string().contains("shape plugin \"sdfgrid\" is not supported"), "{e}");
             assert_eq!(e.line, Some(141));
             assert!(e.file.as_ref().unwrap().ends_with("test_various_shapes_path.xml"));
             continue;
