@@ -11,6 +11,9 @@ the convergence study and its plot.
 
     >>> scene = ml.Scene.cornell_box()       # or ml.load_scene("scene.xml", spp=64)
     >>> hits = scene.intersect(origins, directions)   # (n, 3) arrays in, dict of arrays out
+    >>> r = ml.render(scene, spp=64)          # r.image, r.stderr (H, W, 3), r.spp (H, W)
+    >>> r.save("box.exr")                     # R G B + stderr.R/G/B + spp channels
+    >>> scene.irradiance([0, -1, 0], [0, 1, 0], n=4096)   # EstimateRGB: mean, stderr, ci()
 """
 
 from ._core import (
@@ -18,11 +21,14 @@ from ._core import (
     Analytic,
     Discrete,
     Estimate,
+    EstimateRGB,
     Integral,
     Piecewise1D,
     Piecewise2D,
     QuadratureResult,
     RejectionResult,
+    Render,
+    RenderProgress,
     Scene,
     integrate,
     load_scene,
@@ -30,6 +36,7 @@ from ._core import (
     quadrature,
     read_image,
     rejection_sample,
+    render,
     warp,
     write_image,
 )
@@ -41,11 +48,14 @@ __all__ = [
     "ConvergenceStudy",
     "Discrete",
     "Estimate",
+    "EstimateRGB",
     "Integral",
     "Piecewise1D",
     "Piecewise2D",
     "QuadratureResult",
     "RejectionResult",
+    "Render",
+    "RenderProgress",
     "Scene",
     "convergence_study",
     "integrate",
@@ -54,6 +64,7 @@ __all__ = [
     "quadrature",
     "read_image",
     "rejection_sample",
+    "render",
     "warp",
     "write_image",
 ]

@@ -15,7 +15,7 @@ use montelux::image::{self as img, Image, ImageError, WriteOptions};
 use crate::value_error;
 
 /// An engine image error as the Python exception users expect.
-fn to_py(e: ImageError) -> PyErr {
+pub(crate) fn to_py(e: ImageError) -> PyErr {
     match &e {
         ImageError::Io { path, source } => {
             let file = path.display().to_string();

@@ -14,6 +14,7 @@ mod estimate;
 mod image;
 mod integrate;
 mod rejection;
+mod render;
 mod scene;
 mod warp;
 
@@ -38,6 +39,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     rejection::register(m)?;
     image::register(m)?;
     scene::register(m)?;
+    render::register(m)?;
     let w = PyModule::new(m.py(), "warp")?;
     warp::register(&w)?;
     m.add_submodule(&w)?;

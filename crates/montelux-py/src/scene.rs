@@ -12,6 +12,7 @@ use pyo3::types::{PyDict, PyTuple};
 use rayon::prelude::*;
 
 use montelux::geometry::{Accel, Ray};
+use montelux::render::World;
 use montelux::scene::{load_file, Scene};
 
 use crate::arrays::{rows, to_array};
@@ -21,11 +22,35 @@ use crate::value_error;
 pub struct PyScene {
     scene: Scene,
     accel: OnceLock<Accel>,
+    /// The scene compiled for rendering (render.rs), built on first use; Err: what the
+    /// renderer cannot evaluate.
+    world: OnceLock<Result<World, String>>,
 }
 
 impl PyScene {
+    fn new(scene: Scene) -> PyScene {
+        PyScene { scene, accel: OnceLock::new(), world: OnceLock::new() }
+    }
+
     fn accel(&self, py: Python<'_>) -> &Accel {
+        // the world's BVH is built from the same shapes in the same order: reuse it
+        if let Some(Ok(w)) = self.world.get() {
+            return &w.accel;
+        }
         py.detach(|| self.accel.get_or_init(|| Accel::build(self.scene.shapes.iter().map(|s| s.shape.clone()).collect())))
+    }
+
+    /// The World for rendering and probes, built once (GIL released).
+    pub(crate) fn world(&self, py: Python<'_>) -> PyResult<&World> {
+        let w = py.detach(|| self.world.get_or_init(|| World::new(&self.scene).map_err(|e| e.to_string())));
+        w.as_ref().map_err(|e| match &self.scene.source {
+            Some(p) => value_error(format!("{}: {e}", p.display())),
+            None => value_error(e.clone()),
+        })
+    }
+
+    pub(crate) fn builtin_cornell_box() -> PyResult<PyScene> {
+        Ok(PyScene::new(Scene::cornell_box_with(&[]).map_err(|e| value_error(e.to_string()))?))
     }
 }
 
@@ -49,7 +74,7 @@ impl PyScene {
     fn cornell_box(params: Option<&Bound<'_, PyDict>>) -> PyResult<PyScene> {
         let p = params_of(params)?;
         let scene = Scene::cornell_box_with(&p).map_err(|e| value_error(e.to_string()))?;
-        Ok(PyScene { scene, accel: OnceLock::new() })
+        Ok(PyScene::new(scene))
     }
 
     /// A dict of the scene's counts and settings.
@@ -134,6 +159,25 @@ impl PyScene {
         Ok(PyArray1::from_vec(py, v))
     }
 
+    /// The radiance arriving at ``point`` from ``direction`` (along the ray point + t·direction,
+    /// what a camera at ``point`` looking along ``direction`` measures), estimated from ``n``
+    /// samples of the chosen estimator (as in ``render``: the scene's integrator by default).
+    /// Returns an ``EstimateRGB``.
+    #[pyo3(signature = (point, direction, n=1024, integrator=None, strategy=None, max_depth=None, seed=0))]
+    #[allow(clippy::too_many_arguments)]
+    fn radiance(&self, py: Python<'_>, point: &Bound<'_, PyAny>, direction: &Bound<'_, PyAny>, n: i64, integrator: Option<&str>, strategy: Option<&str>, max_depth: Option<i64>, seed: i128) -> PyResult<crate::render::PyEstimateRGB> {
+        crate::render::radiance(py, self, point, direction, n, integrator, strategy, max_depth, seed)
+    }
+
+    /// The irradiance E = ∫ L cos θ dω from the lights at ``point`` on a surface facing
+    /// ``normal``, by a direct-lighting ``strategy`` (``"hemisphere-uniform"``,
+    /// ``"hemisphere-cosine"``, ``"bsdf"``, ``"light"``, ``"mis"``), from ``n`` samples.
+    /// Returns an ``EstimateRGB``.
+    #[pyo3(signature = (point, normal, n=1024, strategy="mis", seed=0))]
+    fn irradiance(&self, py: Python<'_>, point: &Bound<'_, PyAny>, normal: &Bound<'_, PyAny>, n: i64, strategy: &str, seed: i128) -> PyResult<crate::render::PyEstimateRGB> {
+        crate::render::irradiance(py, self, point, normal, n, strategy, seed)
+    }
+
     #[getter]
     fn triangles(&self) -> usize {
         self.scene.summary().triangles
@@ -199,7 +243,7 @@ fn load_scene(py: Python<'_>, path: PathBuf, params: Option<&Bound<'_, PyDict>>)
             value_error(e.to_string())
         }
     })?;
-    Ok(PyScene { scene, accel: OnceLock::new() })
+    Ok(PyScene::new(scene))
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

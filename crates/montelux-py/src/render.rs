@@ -1,0 +1,667 @@
+//! `montelux.render`, its result `Render`, the per-pass `RenderProgress`, and the radiance
+//! probes behind `Scene.radiance` / `Scene.irradiance` (answered as an `EstimateRGB`).
+//!
+//! Rendering runs with the GIL released on the engine's thread pool. After every pass the
+//! GIL is re-acquired on the calling thread to call the user's callback and to check for
+//! signals, so Ctrl-C (KeyboardInterrupt) stops a render cleanly after the current pass.
+
+use std::path::PathBuf;
+
+use glam::Vec3;
+use numpy::{PyArray1, PyArrayMethods};
+use pyo3::exceptions::{PyKeyboardInterrupt, PyTypeError};
+use pyo3::prelude::*;
+use pyo3::types::PyBytes;
+
+use montelux::image::{self as img, srgb_encode, WriteOptions};
+use montelux::mc::estimate::fmt_sig;
+use montelux::mc::EstimateN;
+use montelux::render::{probe, render as engine_render, Method, Progress, RenderOptions, RenderOutput, StopReason, Strategy, World};
+use montelux::scene::Integrator;
+
+use crate::arrays::vector;
+use crate::estimate::PyEstimate;
+use crate::scene::PyScene;
+use crate::value_error;
+
+// ---------------------------------------------------------------------------------------
+// argument checks
+
+fn positive_u32(name: &str, v: i64) -> PyResult<u32> {
+    if v < 1 {
+        return Err(value_error(format!("`{name}` must be ≥ 1, got {v}")));
+    }
+    u32::try_from(v).map_err(|_| value_error(format!("`{name}` must be at most {}, got {v}", u32::MAX)))
+}
+
+fn seed_of(seed: i128) -> PyResult<u64> {
+    u64::try_from(seed).map_err(|_| value_error(format!("`seed` must be an integer in [0, 2**64), got {seed}")))
+}
+
+fn depth_of(name: &str, v: i64, min: i64) -> PyResult<i32> {
+    if v < min || v > i32::MAX as i64 {
+        return Err(value_error(format!("`{name}` must be ≥ {min}{}, got {v}", if min < 0 { " (−1: unbounded)" } else { "" })));
+    }
+    Ok(v as i32)
+}
+
+fn point_of(py: Python<'_>, obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec3> {
+    let v = vector(py, obj, name)?;
+    if v.len() != 3 {
+        return Err(value_error(format!("`{name}` must have shape (3,), got ({},)", v.len())));
+    }
+    if v.iter().any(|x| !x.is_finite()) {
+        return Err(value_error(format!("`{name}` must be finite, got {v:?}")));
+    }
+    Ok(Vec3::new(v[0] as f32, v[1] as f32, v[2] as f32))
+}
+
+/// The estimator asked for: `integrator` "path" | "direct" | None (the scene's own, or
+/// "direct" when a `strategy` is given); depth overrides only for "path", strategies only
+/// for "direct". `hide_emitters` always comes from the scene's integrator.
+pub(crate) fn resolve_method(world: &World, integrator: Option<&str>, strategy: Option<&str>, max_depth: Option<i64>, rr_depth: Option<i64>) -> PyResult<Method> {
+    let strategy = strategy.map(Strategy::parse).transpose().map_err(|e| value_error(format!("`strategy`: {e}")))?;
+    let scene = &world.scene_integrator;
+    let kind = match (integrator, strategy) {
+        (Some(k @ ("path" | "direct")), _) => k,
+        (Some(other), _) => return Err(value_error(format!("`integrator` must be \"path\" or \"direct\", got {other:?}"))),
+        (None, Some(_)) => "direct",
+        (None, None) => match scene.kind.as_str() {
+            k @ ("path" | "direct") => k,
+            _ => {
+                let e = Method::from_scene(scene).err().map(|e| e.to_string()).unwrap_or_default();
+                return Err(value_error(format!("the scene's {e}; pass integrator=\"path\" or \"direct\"")));
+            }
+        },
+    };
+    match kind {
+        "path" => {
+            if strategy.is_some() {
+                return Err(value_error("`strategy` selects a direct-lighting estimator; it cannot be combined with integrator=\"path\""));
+            }
+            let base = if scene.kind == "path" { scene.clone() } else { Integrator::default() };
+            let max_depth = match max_depth {
+                Some(d) => depth_of("max_depth", d, -1)?,
+                None => base.max_depth,
+            };
+            let rr_depth = match rr_depth {
+                Some(d) => depth_of("rr_depth", d, 1)?,
+                None => base.rr_depth,
+            };
+            Ok(Method::Path { max_depth, rr_depth, hide_emitters: scene.hide_emitters })
+        }
+        _ => {
+            for (name, v) in [("max_depth", max_depth), ("rr_depth", rr_depth)] {
+                if v.is_some() {
+                    return Err(value_error(format!("`{name}` applies to integrator=\"path\" only; direct illumination has no depth")));
+                }
+            }
+            let mut m = if scene.kind == "direct" { Method::from_scene(scene).map_err(|e| value_error(e.to_string()))? } else { Method::direct(Strategy::Mis) };
+            if let Method::Direct { strategy: s, hide_emitters, .. } = &mut m {
+                if let Some(chosen) = strategy {
+                    *s = chosen;
+                }
+                *hide_emitters = scene.hide_emitters;
+            }
+            Ok(m)
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// progress
+
+/// The state of a render after a pass, given to `render(callback=…)`.
+#[pyclass(name = "RenderProgress", module = "montelux", frozen)]
+pub struct PyProgress {
+    /// Passes done so far (1 after the first).
+    #[pyo3(get, name = "pass")]
+    pass_: u32,
+    /// Image samples per pixel so far, the mean over pixels (a float).
+    #[pyo3(get)]
+    spp: f64,
+    /// The per-pixel goal: `spp`, or `max_spp` under a target error.
+    #[pyo3(get)]
+    spp_goal: u32,
+    /// Camera samples drawn so far, all pixels.
+    #[pyo3(get)]
+    samples: u64,
+    /// Seconds since the render started.
+    #[pyo3(get)]
+    elapsed: f64,
+    #[pyo3(get)]
+    samples_per_second: f64,
+    /// Under a target error, the fraction of pixels that reached it (else None).
+    #[pyo3(get)]
+    converged: Option<f64>,
+    /// Estimated seconds left to the goal (or to the time limit).
+    #[pyo3(get)]
+    eta: f64,
+}
+
+#[pymethods]
+impl PyProgress {
+    /// The fields as a dict.
+    fn as_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
+        let d = pyo3::types::PyDict::new(py);
+        d.set_item("pass", self.pass_)?;
+        d.set_item("spp", self.spp)?;
+        d.set_item("spp_goal", self.spp_goal)?;
+        d.set_item("samples", self.samples)?;
+        d.set_item("elapsed", self.elapsed)?;
+        d.set_item("samples_per_second", self.samples_per_second)?;
+        d.set_item("converged", self.converged)?;
+        d.set_item("eta", self.eta)?;
+        Ok(d)
+    }
+    fn __repr__(&self) -> String {
+        let conv = self.converged.map(|c| format!(", converged={:.1}%", 100.0 * c)).unwrap_or_default();
+        format!(
+            "RenderProgress(pass={}, spp={}/{}, samples={}, elapsed={:.2}s, {}/s{conv}, eta={:.1}s)",
+            self.pass_,
+            fmt_sig(self.spp, 4),
+            self.spp_goal,
+            self.samples,
+            self.elapsed,
+            fmt_sig(self.samples_per_second, 3),
+            self.eta
+        )
+    }
+}
+
+impl From<&Progress> for PyProgress {
+    fn from(p: &Progress) -> Self {
+        PyProgress { pass_: p.pass, spp: p.spp, spp_goal: p.spp_goal, samples: p.samples, elapsed: p.elapsed, samples_per_second: p.samples_per_second, converged: p.converged, eta: p.eta }
+    }
+}
+
+/// Call the callback with the progress: Ok(false) when it asks to stop (returns a falsy
+/// value other than None).
+fn call_back(py: Python<'_>, callback: &Py<PyAny>, p: &Progress) -> PyResult<bool> {
+    let r = callback.bind(py).call1((PyProgress::from(p),))?;
+    Ok(r.is_none() || r.is_truthy()?)
+}
+
+// ---------------------------------------------------------------------------------------
+// Render
+
+fn stop_token(s: StopReason) -> &'static str {
+    match s {
+        StopReason::SamplesReached => "spp_reached",
+        StopReason::TargetErrorReached => "target_error_reached",
+        StopReason::MaxSamplesReached => "max_spp_reached",
+        StopReason::TimeLimit => "time_limit",
+        StopReason::Cancelled => "cancelled",
+    }
+}
+
+/// A finished render: the image with its per-pixel standard error and sample count.
+#[pyclass(name = "Render", module = "montelux", frozen)]
+pub struct PyRender {
+    out: RenderOutput,
+    image: Py<PyAny>,
+    stderr: Py<PyAny>,
+    spp: Py<PyAny>,
+}
+
+impl PyRender {
+    fn new(py: Python<'_>, out: RenderOutput) -> PyResult<PyRender> {
+        let (w, h) = (out.film.width as usize, out.film.height as usize);
+        let image = PyArray1::from_vec(py, out.film.mean_rgb()).reshape([h, w, 3])?.into_any().unbind();
+        let stderr = PyArray1::from_vec(py, out.film.stderr_rgb()).reshape([h, w, 3])?.into_any().unbind();
+        let spp = PyArray1::from_vec(py, out.film.counts()).reshape([h, w])?.into_any().unbind();
+        Ok(PyRender { out, image, stderr, spp })
+    }
+
+    fn mean_spp(&self) -> String {
+        let m = self.out.film.total_samples() as f64 / (self.out.film.width as f64 * self.out.film.height as f64).max(1.0);
+        if m.fract() == 0.0 {
+            format!("{m}")
+        } else {
+            fmt_sig(m, 4)
+        }
+    }
+
+    /// 8-bit sRGB bytes, row-major RGB.
+    fn srgb8(&self, exposure: f32) -> Vec<u8> {
+        let scale = exposure.exp2();
+        self.out
+            .film
+            .mean_rgb()
+            .into_iter()
+            .map(|v| {
+                let v = v * scale;
+                let e = if v.is_nan() { 0.0 } else if v.is_infinite() { if v > 0.0 { 1.0 } else { 0.0 } } else { srgb_encode(v) };
+                (e.clamp(0.0, 1.0) * 255.0).round() as u8
+            })
+            .collect()
+    }
+}
+
+#[pymethods]
+impl PyRender {
+    /// Mean radiance per pixel, (height, width, 3) float32, linear sRGB, top row first. The
+    /// same array on every access (as are `stderr` and `spp`); `save` and `_repr_png_` use
+    /// the render's own values, whatever is done to it.
+    #[getter]
+    fn image(&self, py: Python<'_>) -> Py<PyAny> {
+        self.image.clone_ref(py)
+    }
+    /// Standard error of each pixel's mean, (height, width, 3) float32 (0 where a pixel has
+    /// fewer than 2 samples).
+    #[getter]
+    fn stderr(&self, py: Python<'_>) -> Py<PyAny> {
+        self.stderr.clone_ref(py)
+    }
+    /// Image samples per pixel, (height, width) uint32.
+    #[getter]
+    fn spp(&self, py: Python<'_>) -> Py<PyAny> {
+        self.spp.clone_ref(py)
+    }
+    #[getter]
+    fn width(&self) -> u32 {
+        self.out.film.width
+    }
+    #[getter]
+    fn height(&self) -> u32 {
+        self.out.film.height
+    }
+    /// Wall-clock seconds the render took.
+    #[getter]
+    fn time(&self) -> f64 {
+        self.out.seconds
+    }
+    /// Camera samples drawn (all pixels; under `adaptive`, the deciding samples included).
+    #[getter]
+    fn samples(&self) -> u64 {
+        self.out.samples
+    }
+    #[getter]
+    fn samples_per_second(&self) -> f64 {
+        self.out.samples_per_second()
+    }
+    /// Why the render stopped: "spp_reached", "target_error_reached", "max_spp_reached",
+    /// "time_limit" or "cancelled".
+    #[getter]
+    fn stop_reason(&self) -> &'static str {
+        stop_token(self.out.stop)
+    }
+    #[getter]
+    fn passes(&self) -> u32 {
+        self.out.passes
+    }
+    /// Under a target error, the fraction of pixels that reached it; else None.
+    #[getter]
+    fn converged(&self) -> Option<f64> {
+        self.out.converged
+    }
+    /// Mean over pixels of the relative standard error of luminance s_Y/Y (pixels with Y > 0).
+    #[getter]
+    fn mean_relative_stderr(&self) -> f64 {
+        self.out.film.mean_relative_stderr()
+    }
+    /// The estimator used, e.g. "path (max_depth 8)" or "direct (mis)".
+    #[getter]
+    fn method(&self) -> String {
+        self.out.method.name()
+    }
+
+    /// Write the render by extension: ``.exr`` stores ``R G B`` plus ``stderr.R stderr.G
+    /// stderr.B`` and ``spp`` (float32); ``.pfm`` the colour only; ``.png`` the colour
+    /// multiplied by ``2**exposure``, sRGB-encoded and clamped, at ``bit_depth`` (8 or 16)
+    /// bits. Written atomically. Raises OSError naming the file when it cannot be written,
+    /// ValueError (naming the file) for an unknown extension.
+    #[pyo3(signature = (path, exposure=0.0, bit_depth=8))]
+    fn save(&self, py: Python<'_>, path: PathBuf, exposure: f32, bit_depth: u8) -> PyResult<()> {
+        if !exposure.is_finite() {
+            return Err(value_error(format!("`exposure` must be finite, got {exposure}")));
+        }
+        let with_error = path.extension().and_then(|e| e.to_str()).is_some_and(|e| e.eq_ignore_ascii_case("exr"));
+        let image = self.out.film.to_image(with_error).map_err(|e| value_error(format!("{}: {e}", path.display())))?;
+        let options = WriteOptions { exposure, png_bit_depth: bit_depth };
+        py.detach(|| img::write_image(&path, &image, &options)).map_err(crate::image::to_py)
+    }
+
+    /// PNG bytes of the tone-mapped image (sRGB, clamped): how Jupyter displays a Render.
+    fn _repr_png_<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyBytes>> {
+        use image::ImageEncoder;
+        let (w, h) = (self.out.film.width, self.out.film.height);
+        let rgb = self.srgb8(0.0);
+        let mut bytes = Vec::new();
+        image::codecs::png::PngEncoder::new(&mut bytes)
+            .write_image(&rgb, w, h, image::ExtendedColorType::Rgb8)
+            .map_err(|e| value_error(format!("cannot encode the render as PNG: {e}")))?;
+        Ok(PyBytes::new(py, &bytes))
+    }
+
+    fn __repr__(&self) -> String {
+        let o = &self.out;
+        let conv = o.converged.map(|c| format!(", {:.1}% of pixels at the target error", 100.0 * c)).unwrap_or_default();
+        format!(
+            "Render({}×{}, {}, {} spp (min {}), {} samples in {:.3} s ({} samples/s, {} passes), stopped: {}{conv}, mean relative stderr {:.3}%)",
+            o.film.width,
+            o.film.height,
+            o.method.name(),
+            self.mean_spp(),
+            o.film.min_spp(),
+            o.samples,
+            o.seconds,
+            fmt_sig(o.samples_per_second(), 3),
+            o.passes,
+            o.stop.describe(),
+            100.0 * o.film.mean_relative_stderr()
+        )
+    }
+}
+
+/// Render a scene by Monte Carlo; every pixel carries its own error bar.
+///
+/// ``scene``: a ``Scene`` (default: the built-in Cornell box). ``spp``: samples per pixel
+/// (default: the scene's sample count). ``integrator``: ``"path"`` or ``"direct"`` (default:
+/// the scene's own); ``strategy`` (``"hemisphere-uniform"``, ``"hemisphere-cosine"``,
+/// ``"bsdf"``, ``"light"``, ``"mis"``) picks how direct light is sampled and implies
+/// ``"direct"``. ``max_depth`` (−1: unbounded) and ``rr_depth`` override the path tracer's.
+/// The image depends only on ``seed`` (and the options), not on ``threads`` (default: all
+/// cores) or timing.
+///
+/// Stopping: after ``spp`` samples per pixel; or with ``target_error`` when the relative 95%
+/// CI half-width of luminance is ≤ ``target_error`` for ``target_fraction`` of the pixels, at
+/// most ``max_spp`` samples per pixel (default: ``spp`` if given, else 65536), with
+/// ``adaptive=True`` sending samples only to pixels not yet converged; or after
+/// ``time_limit`` seconds; passes are never cut short.
+///
+/// ``callback(progress)`` is called after every pass with a ``RenderProgress`` (``pass``,
+/// ``spp``, ``spp_goal``, ``samples``, ``elapsed``, ``samples_per_second``, ``converged``,
+/// ``eta``; ``progress.as_dict()``). Returning ``False`` (any falsy value but ``None``)
+/// stops the render after that pass (``stop_reason == "cancelled"``). If it raises, the
+/// render stops and the exception propagates. A progress bar with tqdm::
+///
+///     from tqdm.auto import tqdm
+///     with tqdm(unit="spp") as bar:
+///         def show(p):
+///             bar.total = p.spp_goal
+///             bar.update(p.spp - bar.n)
+///         r = ml.render(scene, callback=show)
+///
+/// Ctrl-C (KeyboardInterrupt) also stops the render after the current pass, then raises
+/// KeyboardInterrupt; the partial render is kept as the exception's ``render`` attribute
+/// (in Jupyter: ``sys.last_value.render``).
+///
+/// Returns a ``Render``. Raises ValueError naming the parameter for a bad option, and with
+/// the engine's "… is not supported yet" for a scene the renderer cannot evaluate.
+#[pyfunction]
+#[pyo3(signature = (scene=None, spp=None, *, integrator=None, strategy=None, max_depth=None, rr_depth=None, seed=0, threads=None, target_error=None, target_fraction=0.95, max_spp=None, adaptive=false, time_limit=None, callback=None))]
+#[allow(clippy::too_many_arguments)]
+fn render(
+    py: Python<'_>,
+    scene: Option<&Bound<'_, PyAny>>,
+    spp: Option<i64>,
+    integrator: Option<&str>,
+    strategy: Option<&str>,
+    max_depth: Option<i64>,
+    rr_depth: Option<i64>,
+    seed: i128,
+    threads: Option<i64>,
+    target_error: Option<f64>,
+    target_fraction: f64,
+    max_spp: Option<i64>,
+    adaptive: bool,
+    time_limit: Option<f64>,
+    callback: Option<Bound<'_, PyAny>>,
+) -> PyResult<PyRender> {
+    // cheap checks first, before any scene work
+    let spp = spp.map(|v| positive_u32("spp", v)).transpose()?;
+    let max_spp = max_spp.map(|v| positive_u32("max_spp", v)).transpose()?;
+    let threads = threads.map(|v| positive_u32("threads", v).map(|t| t as usize)).transpose()?;
+    let seed = seed_of(seed)?;
+    if let Some(t) = time_limit {
+        if !(t > 0.0 && t.is_finite()) {
+            return Err(value_error(format!("`time_limit` must be a positive number of seconds, got {t}")));
+        }
+    }
+    if let Some(e) = target_error {
+        if !(e > 0.0 && e.is_finite()) {
+            return Err(value_error(format!("`target_error` must be > 0 (a relative error, e.g. 0.05), got {e}")));
+        }
+    }
+    if !(target_fraction > 0.0 && target_fraction <= 1.0) {
+        return Err(value_error(format!("`target_fraction` must lie in (0, 1], got {target_fraction}")));
+    }
+    if target_error.is_none() {
+        if max_spp.is_some() {
+            return Err(value_error("`max_spp` applies with `target_error` only; without it, pass `spp`"));
+        }
+        if adaptive {
+            return Err(value_error("`adaptive=True` needs `target_error` (it decides which pixels have converged)"));
+        }
+    }
+    if let Some(cb) = &callback {
+        if !cb.is_callable() {
+            return Err(PyTypeError::new_err("`callback` must be callable (it is called with a RenderProgress after every pass)"));
+        }
+    }
+
+    let owned;
+    let scene: &PyScene = match scene {
+        None => {
+            owned = PyScene::builtin_cornell_box()?;
+            &owned
+        }
+        Some(s) => match s.cast::<PyScene>() {
+            Ok(s) => s.get(),
+            Err(_) => {
+                let t = s.get_type().name().map(|n| n.to_string()).unwrap_or_default();
+                return Err(PyTypeError::new_err(format!("`scene` must be a montelux.Scene (ml.load_scene(path) or ml.Scene.cornell_box()), got {t}")));
+            }
+        },
+    };
+    let world = scene.world(py)?;
+    let method = resolve_method(world, integrator, strategy, max_depth, rr_depth)?;
+    let spp_goal = spp.unwrap_or(world.scene_spp);
+    if spp_goal == 0 {
+        return Err(value_error("`spp`: the scene asks for 0 samples per pixel; pass spp ≥ 1"));
+    }
+    let mut options = RenderOptions::new(method, spp_goal);
+    options.seed = seed;
+    options.threads = threads;
+    options.time_limit = time_limit;
+    options.target_error = target_error;
+    options.target_fraction = target_fraction;
+    options.adaptive = adaptive;
+    if target_error.is_some() {
+        options.max_spp = max_spp.or(spp).unwrap_or(options.max_spp);
+    }
+
+    let callback = callback.map(Bound::unbind);
+    let mut error: Option<PyErr> = None;
+    let result = py.detach(|| {
+        let mut progress = |p: &Progress| -> bool {
+            Python::attach(|py| {
+                if let Some(cb) = &callback {
+                    match call_back(py, cb, p) {
+                        Ok(true) => {}
+                        Ok(false) => return false,
+                        Err(e) => {
+                            error = Some(e);
+                            return false;
+                        }
+                    }
+                }
+                if let Err(e) = py.check_signals() {
+                    error = Some(e);
+                    return false;
+                }
+                true
+            })
+        };
+        engine_render(world, &options, &mut progress)
+    });
+    let out = result.map_err(|e| value_error(e.to_string()))?;
+    let r = PyRender::new(py, out)?;
+    match error {
+        None => Ok(r),
+        Some(e) => {
+            if e.is_instance_of::<PyKeyboardInterrupt>(py) {
+                // best effort: keep the partial render on the exception
+                if let Ok(obj) = Bound::new(py, r) {
+                    let _ = e.value(py).setattr("render", obj);
+                }
+            }
+            Err(e)
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// probes
+
+/// An RGB Monte Carlo estimate (a radiance or an irradiance): per-channel mean, standard
+/// error and confidence interval from one set of `n` samples. ``est[k]`` is channel k as
+/// an ``Estimate``.
+#[pyclass(name = "EstimateRGB", module = "montelux", frozen)]
+pub struct PyEstimateRGB {
+    inner: EstimateN<3>,
+}
+
+type Arrays<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>);
+
+impl PyEstimateRGB {
+    fn array<'py>(py: Python<'py>, v: [f64; 3]) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_vec(py, v.to_vec())
+    }
+}
+
+#[pymethods]
+impl PyEstimateRGB {
+    /// Samples behind the estimate.
+    #[getter]
+    fn n(&self) -> u64 {
+        self.inner.count()
+    }
+    /// Samples behind the estimate (same as `n`).
+    #[getter]
+    fn count(&self) -> u64 {
+        self.inner.count()
+    }
+    /// Mean R, G, B, shape (3,).
+    #[getter]
+    fn mean<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        Self::array(py, self.inner.mean())
+    }
+    /// Standard error of the mean per channel, s/√n, shape (3,).
+    #[getter]
+    fn std_error<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        Self::array(py, self.inner.std_error())
+    }
+    /// Same as `std_error` (the name `Estimate` uses).
+    #[getter]
+    fn stderr<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        Self::array(py, self.inner.std_error())
+    }
+    /// Unbiased sample variance per channel.
+    #[getter]
+    fn variance<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        Self::array(py, self.inner.variance())
+    }
+    /// std_error / |mean| per channel.
+    #[getter]
+    fn relative_error<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        Self::array(py, std::array::from_fn(|k| self.inner.component(k).relative_error()))
+    }
+
+    /// Confidence interval at `level` per channel: (lo, hi), two arrays of shape (3,);
+    /// kind "student" (default) or "normal".
+    #[pyo3(signature = (level=0.95, kind="student"))]
+    fn ci<'py>(&self, py: Python<'py>, level: f64, kind: &str) -> PyResult<Arrays<'py>> {
+        if !(level > 0.0 && level < 1.0) {
+            return Err(value_error(format!("`level` must lie in (0, 1), got {level}")));
+        }
+        let student = match kind {
+            "student" | "t" => true,
+            "normal" | "z" => false,
+            other => return Err(value_error(format!("`kind` must be \"student\" or \"normal\", got {other:?}"))),
+        };
+        let ci: [(f64, f64); 3] = std::array::from_fn(|k| {
+            let c = self.inner.component(k);
+            if student {
+                c.ci_student(level)
+            } else {
+                c.ci_normal(level)
+            }
+        });
+        Ok((Self::array(py, ci.map(|c| c.0)), Self::array(py, ci.map(|c| c.1))))
+    }
+
+    /// Channel k (0, 1, 2 or −1 …) as an `Estimate`.
+    fn __getitem__(&self, k: isize) -> PyResult<PyEstimate> {
+        let i = if k < 0 { k + 3 } else { k };
+        if !(0..3).contains(&i) {
+            return Err(pyo3::exceptions::PyIndexError::new_err(format!("EstimateRGB has channels 0, 1, 2; got index {k}")));
+        }
+        Ok(PyEstimate { inner: self.inner.component(i as usize) })
+    }
+    fn __len__(&self) -> usize {
+        3
+    }
+    fn __repr__(&self) -> String {
+        let m = self.inner.mean().map(|x| fmt_sig(x, 5));
+        let s = self.inner.std_error().map(|x| fmt_sig(x, 2));
+        format!("EstimateRGB(mean=[{}], stderr=[{}], n={})", m.join(", "), s.join(", "), self.inner.count())
+    }
+}
+
+fn probe_n(n: i64) -> PyResult<u64> {
+    if n < 1 {
+        return Err(value_error(format!("`n` must be ≥ 1, got {n}")));
+    }
+    Ok(n as u64)
+}
+
+/// Scene.radiance: the radiance arriving at `point` from `direction`.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn radiance(
+    py: Python<'_>,
+    scene: &PyScene,
+    point: &Bound<'_, PyAny>,
+    direction: &Bound<'_, PyAny>,
+    n: i64,
+    integrator: Option<&str>,
+    strategy: Option<&str>,
+    max_depth: Option<i64>,
+    seed: i128,
+) -> PyResult<PyEstimateRGB> {
+    let p = point_of(py, point, "point")?;
+    let d = point_of(py, direction, "direction")?;
+    if d == Vec3::ZERO {
+        return Err(value_error("`direction` must be a non-zero vector"));
+    }
+    let n = probe_n(n)?;
+    let seed = seed_of(seed)?;
+    let world = scene.world(py)?;
+    let method = resolve_method(world, integrator, strategy, max_depth, None)?;
+    let e = py.detach(|| probe::radiance(world, p, d, n, &method, seed)).map_err(|e| value_error(e.to_string()))?;
+    Ok(PyEstimateRGB { inner: e })
+}
+
+/// Scene.irradiance: the irradiance at `point` on a surface facing `normal`.
+pub(crate) fn irradiance(py: Python<'_>, scene: &PyScene, point: &Bound<'_, PyAny>, normal: &Bound<'_, PyAny>, n: i64, strategy: &str, seed: i128) -> PyResult<PyEstimateRGB> {
+    let p = point_of(py, point, "point")?;
+    let nrm = point_of(py, normal, "normal")?;
+    if nrm == Vec3::ZERO {
+        return Err(value_error("`normal` must be a non-zero vector"));
+    }
+    let n = probe_n(n)?;
+    let seed = seed_of(seed)?;
+    let strategy = Strategy::parse(strategy).map_err(|e| value_error(format!("`strategy`: {e}")))?;
+    let world = scene.world(py)?;
+    let e = py.detach(|| probe::irradiance(world, p, nrm, n, strategy, seed)).map_err(|e| value_error(e.to_string()))?;
+    Ok(PyEstimateRGB { inner: e })
+}
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyRender>()?;
+    m.add_class::<PyProgress>()?;
+    m.add_class::<PyEstimateRGB>()?;
+    m.add_function(wrap_pyfunction!(render, m)?)?;
+    Ok(())
+}
