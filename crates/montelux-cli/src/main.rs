@@ -3,6 +3,8 @@
 
 mod demo;
 mod expression;
+mod render_cmd;
+mod scene_study;
 
 use std::time::Instant;
 
@@ -30,12 +32,26 @@ enum Command {
     /// Apply a deterministic tensor-product quadrature rule, to compare against.
     Quadrature(QuadratureArgs),
     /// Error against N over independent seeds, with the fitted log–log slope.
+    ///
+    /// Scene form: `montelux convergence scene.xml [--spp 1,2,…] [--reference ref.exr]`
+    /// (a first argument ending in .xml): the RMSE of renders against a reference, per spp
+    /// and per second, with the fitted slopes, plotted to conv.png and listed in conv.csv.
     Convergence(ConvergenceArgs),
+    /// Direct-lighting strategies on one scene (default: the built-in Cornell box): variance,
+    /// time and efficiency at equal spp and at equal time; a side-by-side PNG of the renders
+    /// and their standard errors, and the table as .csv and .md beside it.
+    Compare(scene_study::CompareArgs),
     /// Summarise a Mitsuba 3 XML scene (the built-in Cornell box when no file is given)
     /// and build its BVH.
     Info(InfoArgs),
     /// A tour of the integration toolkit: the lecture's examples, run and checked.
     Demo,
+    /// Render a scene (default: the built-in Cornell box) to EXR and PNG, with error bars.
+    ///
+    /// The EXR holds R G B, the standard error of every pixel (stderr.R/G/B) and its sample
+    /// count (spp); the PNG beside it is the tone-mapped 8-bit sRGB image. Ctrl-C stops after
+    /// the current pass and writes what was rendered (exit status 130).
+    Render(render_cmd::RenderArgs),
 }
 
 #[derive(Args)]
@@ -135,9 +151,9 @@ fn run_info(a: &InfoArgs) -> Result<()> {
 struct ConvergenceArgs {
     #[command(flatten)]
     domain: DomainArgs,
-    /// The exact value of the integral.
+    /// The exact value of the integral (required for an integrand).
     #[arg(long, allow_hyphen_values = true)]
-    exact: f64,
+    exact: Option<f64>,
     /// Sample counts to study (comma-separated).
     #[arg(long, value_delimiter = ',', default_value = "256,1024,4096,16384,65536")]
     ns: Vec<u64>,
@@ -149,14 +165,23 @@ struct ConvergenceArgs {
     seeds: u64,
     #[arg(long, default_value_t = 8)]
     replicates: u64,
+    #[command(flatten)]
+    scene: scene_study::SceneConvergenceArgs,
 }
 
 fn run_convergence(a: &ConvergenceArgs) -> Result<()> {
+    if scene_study::is_scene(&a.domain.expression) {
+        return scene_study::run_scene_convergence(a);
+    }
+    if let Some(flag) = a.scene.first_given() {
+        bail!("{flag} applies to a scene (a first argument ending in .xml), not to the integrand {}", a.domain.expression);
+    }
+    let exact = a.exact.context("--exact: give the exact value of the integral")?;
     let (mut expr, domain) = setup(&a.domain)?;
     let method: PointSetKind = a.method.parse()?;
     let base = Options { method, replicates: a.replicates, ..Options::default() };
-    let s = montelux::mc::convergence::study(&mut expr, &domain, a.exact, &a.ns, a.seeds, &base)?;
-    println!("∫ {} over {} = {} ({} runs per N, method {})", a.domain.expression, describe_domain(&domain), a.exact, a.seeds, method.name());
+    let s = montelux::mc::convergence::study(&mut expr, &domain, exact, &a.ns, a.seeds, &base)?;
+    println!("∫ {} over {} = {} ({} runs per N, method {})", a.domain.expression, describe_domain(&domain), exact, a.seeds, method.name());
     println!("{:>12} {:>12} {:>14} {:>12}", "N", "RMSE", "reported err", "time/run");
     for i in 0..s.ns.len() {
         println!("{:>12} {:>12} {:>14} {:>10.4} s", s.ns[i], fmt_sig(s.rmse[i], 3), fmt_sig(s.reported_error[i], 3), s.seconds[i]);
@@ -257,6 +282,8 @@ fn main() {
         Command::Convergence(a) => run_convergence(a),
         Command::Info(a) => run_info(a),
         Command::Demo => demo::run(),
+        Command::Render(a) => render_cmd::run(a),
+        Command::Compare(a) => scene_study::run_compare(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");

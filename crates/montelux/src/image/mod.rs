@@ -24,6 +24,7 @@ mod exr;
 mod ldr;
 mod pfm;
 mod tonemap;
+pub mod plot;
 pub mod ztest;
 
 use std::path::{Path, PathBuf};

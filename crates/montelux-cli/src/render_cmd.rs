@@ -1,0 +1,422 @@
+//! `montelux render`: a scene (or the built-in Cornell box) rendered to an EXR with its
+//! per-pixel standard errors and sample counts, plus a PNG to look at.
+//!
+//! Everything that can be wrong with the input (flags, -D, the scene, its plugins, the output
+//! path) is checked before the first sample, so a bad run writes nothing and leaves an
+//! existing output as it was. The image is written once, at the end, atomically.
+
+use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Duration;
+
+use anyhow::{bail, Context, Result};
+use clap::Args;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+
+use montelux::image::{write_image, WriteOptions};
+use montelux::mc::estimate::fmt_sig;
+use montelux::render::method::Heuristic;
+use montelux::render::{render, Method, Progress, RenderOptions, StopReason, Strategy, World};
+use montelux::scene::Scene;
+
+/// Exit status after Ctrl-C (the partial image is written first), as shells report SIGINT.
+const EXIT_CANCELLED: i32 = 130;
+
+#[derive(Args)]
+pub struct RenderArgs {
+    /// The scene file (Mitsuba 3 XML); default: the built-in Cornell box.
+    scene: Option<PathBuf>,
+    /// Override a scene parameter, as `mitsuba -D spp=64` (repeatable; applies to the
+    /// built-in box too: res, spp, max_depth).
+    #[arg(short = 'D', value_name = "NAME=VALUE")]
+    define: Vec<String>,
+    /// Samples per pixel (default: the scene's sampler sample_count).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..), conflicts_with = "target_error")]
+    spp: Option<u32>,
+    /// Integrator (default: the scene's).
+    #[arg(long, value_parser = ["path", "direct"])]
+    integrator: Option<String>,
+    /// Direct-lighting strategy: hemisphere-uniform, hemisphere-cosine, bsdf, light or mis
+    /// (default mis); implies --integrator direct.
+    #[arg(long, value_parser = parse_strategy)]
+    strategy: Option<Strategy>,
+    /// Longest path of the path tracer (−1: unbounded; default: the scene's).
+    #[arg(long, value_name = "N", allow_hyphen_values = true, value_parser = clap::value_parser!(i32).range(-1..))]
+    max_depth: Option<i32>,
+    /// Depth from which the path tracer plays Russian roulette (default: the scene's).
+    #[arg(long, value_name = "N", allow_hyphen_values = true)]
+    rr_depth: Option<i32>,
+    /// Seed of the sample streams (default: the scene's sampler seed).
+    #[arg(long, value_name = "S")]
+    seed: Option<u64>,
+    /// Worker threads (default: all cores). The image does not depend on it.
+    #[arg(long, value_name = "T", value_parser = clap::value_parser!(u64).range(1..4096))]
+    threads: Option<u64>,
+    /// Render until the relative 95% CI half-width of pixel luminance is at most E
+    /// (e.g. 0.05) for --target-fraction of the pixels, or --max-spp is reached.
+    #[arg(long, value_name = "E", allow_hyphen_values = true, value_parser = parse_positive)]
+    target_error: Option<f64>,
+    /// Fraction of pixels that must reach --target-error (default 0.95).
+    #[arg(long, value_name = "F", allow_hyphen_values = true, value_parser = parse_fraction)]
+    target_fraction: Option<f64>,
+    /// Most samples per pixel under --target-error (default 65536).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
+    max_spp: Option<u32>,
+    /// Under --target-error, stop sampling pixels that have converged.
+    #[arg(long)]
+    adaptive: bool,
+    /// Wall-clock budget: 30s, 2m, 1.5h, or bare seconds (45). The render stops after the
+    /// pass that reaches it and writes what it has.
+    #[arg(long, value_name = "DURATION", allow_hyphen_values = true, value_parser = parse_duration)]
+    time: Option<f64>,
+    /// Output image, .exr (all channels) or .png; the other of the two is written beside it
+    /// with the same stem (default: <scene stem>.exr and .png in the current directory).
+    #[arg(short = 'o', long, value_name = "FILE")]
+    output: Option<PathBuf>,
+    /// No progress bar (there is none either when stderr is not a terminal).
+    #[arg(long, short = 'q')]
+    quiet: bool,
+}
+
+fn parse_strategy(s: &str) -> Result<Strategy, String> {
+    Strategy::parse(s).map_err(|e| e.to_string())
+}
+
+fn parse_positive(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(v) if v > 0.0 && v.is_finite() => Ok(v),
+        Ok(_) => Err(format!("must be a number > 0, got \"{s}\"")),
+        Err(_) => Err(format!("\"{s}\" is not a number")),
+    }
+}
+
+fn parse_fraction(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(v) if v > 0.0 && v <= 1.0 => Ok(v),
+        Ok(_) => Err(format!("must lie in (0, 1], got \"{s}\"")),
+        Err(_) => Err(format!("\"{s}\" is not a number")),
+    }
+}
+
+/// A duration in seconds: `30s`, `2m`, `1.5h`, `250ms`, or bare seconds `45`.
+pub fn parse_duration(s: &str) -> Result<f64, String> {
+    let t = s.trim();
+    let (number, unit) = if let Some(n) = t.strip_suffix("ms") {
+        (n, 1e-3)
+    } else if let Some(n) = t.strip_suffix('s') {
+        (n, 1.0)
+    } else if let Some(n) = t.strip_suffix('m') {
+        (n, 60.0)
+    } else if let Some(n) = t.strip_suffix('h') {
+        (n, 3600.0)
+    } else {
+        (t, 1.0)
+    };
+    let bad = || format!("expected a duration such as 30s, 2m, 1.5h or 45 (seconds), got \"{s}\"");
+    let number = number.trim();
+    // digits and one point only: no signs, exponents, inf or nan
+    if number.is_empty() || !number.chars().all(|c| c.is_ascii_digit() || c == '.') {
+        return Err(bad());
+    }
+    let v: f64 = number.parse().map_err(|_| bad())?;
+    let seconds = v * unit;
+    if !(seconds > 0.0 && seconds.is_finite()) {
+        return Err(format!("the time limit must be more than 0 seconds, got \"{s}\""));
+    }
+    Ok(seconds)
+}
+
+/// The EXR and PNG paths to write.
+fn output_paths(a: &RenderArgs) -> Result<(PathBuf, PathBuf)> {
+    let given = match &a.output {
+        Some(p) => p.clone(),
+        None => {
+            let stem = match &a.scene {
+                Some(scene) => scene.file_stem().map(|s| s.to_os_string()).with_context(|| format!("{}: the scene path has no file name", scene.display()))?,
+                None => "cornell-box".into(),
+            };
+            // the stem as it is, dots included: `a.b.xml` → `a.b.exr`
+            let mut name = stem;
+            name.push(".exr");
+            PathBuf::from(name)
+        }
+    };
+    let ext = given.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
+    if ext != "exr" && ext != "png" {
+        bail!("-o {}: the output must end in .exr or .png (both are written)", given.display());
+    }
+    if given.file_stem().is_none_or(|s| s.is_empty()) {
+        bail!("-o {}: the output needs a file name", given.display());
+    }
+    if let Some(dir) = given.parent().filter(|d| !d.as_os_str().is_empty()) {
+        if !dir.is_dir() {
+            bail!("-o {}: the directory {} does not exist", given.display(), dir.display());
+        }
+    }
+    let (exr, png) = if ext == "exr" { (given.clone(), given.with_extension("png")) } else { (given.with_extension("exr"), given.clone()) };
+    Ok((exr, png))
+}
+
+/// Flags that make no sense together, refused before the scene is read.
+fn check_flags(a: &RenderArgs) -> Result<()> {
+    if a.target_error.is_none() {
+        for (given, flag) in [(a.max_spp.is_some(), "--max-spp"), (a.target_fraction.is_some(), "--target-fraction"), (a.adaptive, "--adaptive")] {
+            if given {
+                bail!("{flag} applies only with --target-error E");
+            }
+        }
+    }
+    if let (Some("path"), Some(s)) = (a.integrator.as_deref(), a.strategy) {
+        bail!("--strategy {} applies to the direct integrator, not --integrator path", s.name());
+    }
+    let direct = a.integrator.as_deref() == Some("direct") || a.strategy.is_some();
+    if direct && (a.max_depth.is_some() || a.rr_depth.is_some()) {
+        let flag = if a.max_depth.is_some() { "--max-depth" } else { "--rr-depth" };
+        bail!("{flag} applies to the path tracer, not the direct integrator");
+    }
+    Ok(())
+}
+
+/// The estimator: the scene's integrator unless overridden.
+fn method(a: &RenderArgs, scene: &Scene, scene_name: &str) -> Result<Method> {
+    let integrator = &scene.integrator;
+    let kind = match (a.integrator.as_deref(), a.strategy) {
+        (Some(k), _) => k.to_string(),
+        (None, Some(_)) => "direct".to_string(),
+        (None, None) => integrator.kind.clone(),
+    };
+    match kind.as_str() {
+        "direct" => {
+            if a.max_depth.is_some() || a.rr_depth.is_some() {
+                let flag = if a.max_depth.is_some() { "--max-depth" } else { "--rr-depth" };
+                bail!("{flag} applies to the path tracer; the integrator of {scene_name} is direct (add --integrator path)");
+            }
+            if a.integrator.is_none() && a.strategy.is_none() {
+                return Method::from_scene(integrator).with_context(|| format!("{scene_name}: its integrator"));
+            }
+            Ok(Method::Direct {
+                strategy: a.strategy.unwrap_or(Strategy::Mis),
+                heuristic: Heuristic::Power,
+                emitter_samples: integrator.emitter_samples.unwrap_or(1),
+                bsdf_samples: integrator.bsdf_samples.unwrap_or(1),
+                hide_emitters: integrator.hide_emitters,
+            })
+        }
+        "path" => {
+            let (max_depth, rr_depth) = if integrator.kind == "path" || a.integrator.is_none() {
+                (integrator.max_depth, integrator.rr_depth)
+            } else {
+                // the scene's integrator is another kind: Mitsuba's path defaults
+                (-1, 5)
+            };
+            Ok(Method::Path { max_depth: a.max_depth.unwrap_or(max_depth), rr_depth: a.rr_depth.unwrap_or(rr_depth), hide_emitters: integrator.hide_emitters })
+        }
+        _ => {
+            let e = Method::from_scene(integrator).expect_err("path and direct are handled above");
+            bail!("{scene_name}: {e} (render it with --integrator path or --integrator direct)")
+        }
+    }
+}
+
+fn fmt_duration(seconds: f64) -> String {
+    if seconds < 60.0 {
+        format!("{seconds:.1} s")
+    } else if seconds < 3600.0 {
+        let s = seconds.round() as u64;
+        format!("{} min {:02} s", s / 60, s % 60)
+    } else {
+        let m = (seconds / 60.0).round() as u64;
+        format!("{} h {:02} min", m / 60, m % 60)
+    }
+}
+
+fn fmt_eta(seconds: f64) -> String {
+    if !seconds.is_finite() {
+        return "?".into();
+    }
+    let s = seconds.ceil() as u64;
+    match s {
+        0..=59 => format!("{s}s"),
+        60..=3599 => format!("{}m{:02}s", s / 60, s % 60),
+        _ => format!("{}h{:02}m", s / 3600, s % 3600 / 60),
+    }
+}
+
+fn fmt_spp(spp: f64) -> String {
+    if (spp - spp.round()).abs() < 1e-9 {
+        format!("{}", spp.round() as u64)
+    } else {
+        format!("{spp:.1}")
+    }
+}
+
+fn fmt_percent(fraction: f64) -> String {
+    format!("{}%", fmt_sig(fraction * 100.0, 2))
+}
+
+static CANCEL: AtomicBool = AtomicBool::new(false);
+
+/// The first Ctrl-C asks the render to stop after its current pass; the second exits.
+fn install_ctrlc(bar: ProgressBar) {
+    let handler_bar = bar.clone();
+    let installed = ctrlc::set_handler(move || {
+        let bar = &handler_bar;
+        if CANCEL.swap(true, Ordering::SeqCst) {
+            bar.abandon();
+            eprintln!("montelux: interrupted; no image written");
+            std::process::exit(EXIT_CANCELLED);
+        }
+        bar.suspend(|| eprintln!("montelux: stopping after this pass to write the image (Ctrl-C again to quit without it)"));
+    });
+    if let Err(e) = installed {
+        bar.suspend(|| eprintln!("montelux: warning: Ctrl-C will not stop the render cleanly: {e}"));
+    }
+}
+
+fn progress_bar(quiet: bool) -> ProgressBar {
+    if quiet || !std::io::stderr().is_terminal() {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::with_draw_target(None, ProgressDrawTarget::stderr())
+    }
+}
+
+pub fn run(a: &RenderArgs) -> Result<()> {
+    let params = super::parse_defines(&a.define)?;
+    check_flags(a)?;
+    let (exr_path, png_path) = output_paths(a)?;
+    let bar = progress_bar(a.quiet);
+    install_ctrlc(bar.clone());
+
+    let scene = match &a.scene {
+        Some(path) => montelux::scene::load_file(path, &params)?,
+        None => Scene::cornell_box_with(&params).context("the built-in Cornell box")?,
+    };
+    let scene_name = match &a.scene {
+        Some(path) => path.display().to_string(),
+        None => "the built-in Cornell box".to_string(),
+    };
+    let method = method(a, &scene, &scene_name)?;
+    let world = World::new(&scene).with_context(|| format!("{scene_name}: cannot render"))?;
+    let spp = match a.spp {
+        Some(n) => n,
+        None if a.target_error.is_some() => 1,
+        None if world.scene_spp == 0 => bail!("{scene_name}: the sampler asks for 0 samples per pixel (sample_count); give --spp N"),
+        None => world.scene_spp,
+    };
+    let mut options = RenderOptions::new(method, spp);
+    options.seed = a.seed.unwrap_or(world.scene_seed as u64);
+    options.threads = a.threads.map(|t| t as usize);
+    options.time_limit = a.time;
+    options.target_error = a.target_error;
+    options.target_fraction = a.target_fraction.unwrap_or(options.target_fraction);
+    options.max_spp = a.max_spp.unwrap_or(options.max_spp);
+    options.adaptive = a.adaptive;
+
+    let (width, height) = world.size();
+    if !a.quiet {
+        let goal = match options.target_error {
+            Some(e) => format!("to ±{} on {} of pixels (≤ {} spp)", fmt_percent(e), fmt_percent(options.target_fraction), options.max_spp),
+            None => format!("{spp} spp"),
+        };
+        let threads = options.threads.map_or_else(|| format!("{} threads", rayon::current_num_threads()), |t| format!("{t} thread{}", if t == 1 { "" } else { "s" }));
+        let limit = a.time.map(|t| format!(", at most {}", fmt_duration(t))).unwrap_or_default();
+        eprintln!("rendering {scene_name}: {width}×{height}, {}, {goal}, seed {}, {threads}{limit}", method.name(), options.seed);
+    }
+
+    let (target_fraction, time_limit) = (options.target_fraction, options.time_limit);
+    if !bar.is_hidden() {
+        let template = "{elapsed:>4} [{bar:20.cyan/blue}] {wide_msg}";
+        bar.set_style(ProgressStyle::with_template(template).expect("a valid template").progress_chars("=> "));
+        bar.set_length(1000);
+        bar.set_message("first pass…");
+        bar.enable_steady_tick(Duration::from_millis(200));
+    }
+    let mut on_pass = |p: &Progress| {
+        let cancelled = CANCEL.load(Ordering::SeqCst);
+        if !bar.is_hidden() {
+            // how far along: samples towards the goal, pixels towards the target fraction,
+            // time towards the limit, whichever is furthest
+            let mut fraction = p.spp / p.spp_goal.max(1) as f64;
+            if let Some(c) = p.converged {
+                fraction = fraction.max(c / target_fraction);
+            }
+            if let Some(limit) = time_limit {
+                fraction = fraction.max(p.elapsed / limit);
+            }
+            bar.set_position((fraction.clamp(0.0, 1.0) * 1000.0) as u64);
+            // most important first: a narrow terminal cuts the end
+            let mut msg = format!("{}/{} spp", fmt_spp((p.spp * 10.0).floor() / 10.0), p.spp_goal);
+            if let Some(c) = p.converged {
+                msg.push_str(&format!(" · {:.1}% converged", c * 100.0));
+            }
+            msg.push_str(&format!(
+                " · eta {}{} · {:.2} Msamples/s · pass {}",
+                if p.converged.is_some() { "≤ " } else { "" },
+                fmt_eta(p.eta),
+                p.samples_per_second / 1e6,
+                p.pass
+            ));
+            if cancelled {
+                msg = format!("stopping… {msg}");
+            }
+            bar.set_message(msg);
+        }
+        !cancelled
+    };
+    let out = render(&world, &options, &mut on_pass).with_context(|| format!("{scene_name}: cannot render"))?;
+    bar.finish_and_clear();
+
+    let image = out.film.to_image(true).context("the rendered image")?;
+    let write = |path: &Path| write_image(path, &image, &WriteOptions::default()).context("cannot write the image");
+    write(&exr_path)?;
+    write(&png_path)?;
+
+    let film = &out.film;
+    let pixels = (film.width as u64 * film.height as u64).max(1);
+    let mean_spp = film.total_samples() as f64 / pixels as f64;
+    let error = if film.min_spp() >= 2 { format!("mean relative std. error {}", fmt_percent(film.mean_relative_stderr())) } else { "no std. error (1 spp)".to_string() };
+    let converged = match (out.converged, options.target_error) {
+        (Some(c), Some(e)) => format!(", {} of pixels within ±{}", fmt_percent(c), fmt_percent(e)),
+        _ => String::new(),
+    };
+    println!(
+        "wrote {}, {} — {}×{}, {} spp (min {}), {}, {} Msamples/s, {}{}, {}",
+        exr_path.display(),
+        png_path.display(),
+        film.width,
+        film.height,
+        fmt_spp(mean_spp),
+        film.min_spp(),
+        fmt_duration(out.seconds),
+        fmt_sig(out.samples_per_second() / 1e6, 3),
+        error,
+        converged,
+        out.stop.describe()
+    );
+    if out.stop == StopReason::Cancelled {
+        std::io::stdout().flush().ok();
+        std::process::exit(EXIT_CANCELLED);
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::parse_duration;
+
+    #[test]
+    fn durations() {
+        assert_eq!(parse_duration("30s"), Ok(30.0));
+        assert_eq!(parse_duration("2m"), Ok(120.0));
+        assert_eq!(parse_duration("1.5h"), Ok(5400.0));
+        assert_eq!(parse_duration("45"), Ok(45.0));
+        assert_eq!(parse_duration("0.25"), Ok(0.25));
+        assert_eq!(parse_duration("250ms"), Ok(0.25));
+        assert_eq!(parse_duration(" 3 s "), Ok(3.0));
+        for bad in ["", "s", "abc", "3x", "-5", "-5s", "0", "0s", "inf", "nan", "1e3", "3 minutes", "1..2s"] {
+            assert!(parse_duration(bad).is_err(), "{bad:?} should be refused");
+        }
+    }
+}
