@@ -1,5 +1,9 @@
-# The two commands of the README: `make demo` runs the main job, `make test` runs all tests.
-.PHONY: demo test bench python
+# The two commands of the README: `make render` runs the main job (the built-in Cornell box
+# to cornell-box.exr and cornell-box.png), `make test` runs all tests.
+.PHONY: render demo test bench python
+
+render:
+	cargo run --release -p montelux-cli -- render -o cornell-box.exr
 
 demo:
 	cargo run --release -p montelux-cli -- demo

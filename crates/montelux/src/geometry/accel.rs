@@ -22,6 +22,46 @@ use super::triangle::{intersect_triangle, is_degenerate, triangle_surface};
 
 const MESH_MAX_LEAF: usize = 4;
 const TOP_MAX_LEAF: usize = 2;
+/// Meshes of at most this many triangles share one BVH (a two-level traversal would spend
+/// more on the top level than on their few triangles).
+const SMALL_MESH: usize = 1024;
+
+/// The small meshes' triangles in one BVH, each with its (shape, triangle) id.
+#[derive(Clone, Debug, Default)]
+struct MergedAccel {
+    mesh: MeshAccel,
+    /// (shape, triangle index in its mesh) per triangle, in leaf order.
+    ids: Vec<(u32, u32)>,
+}
+
+fn build_merged(shapes: &[Shape]) -> (Option<MergedAccel>, usize) {
+    let mut prims = Vec::new();
+    let mut all = Vec::new();
+    let mut degenerate = 0;
+    for (s, shape) in shapes.iter().enumerate() {
+        let Shape::Mesh(m) = shape else { continue };
+        if m.mesh().triangle_count() > SMALL_MESH {
+            continue;
+        }
+        for i in 0..m.mesh().triangle_count() {
+            let [a, b, c] = m.vertices(i);
+            if is_degenerate(a, b, c) {
+                degenerate += 1;
+                continue;
+            }
+            let (a3, b3, c3) = (Vec3A::from(a), Vec3A::from(b), Vec3A::from(c));
+            prims.push(BuildPrim { lo: a3.min(b3).min(c3), hi: a3.max(b3).max(c3), id: all.len() as u32 });
+            all.push(([a, b, c], (s as u32, i as u32)));
+        }
+    }
+    if all.is_empty() {
+        return (None, degenerate);
+    }
+    let bvh = Bvh::build(prims, MESH_MAX_LEAF);
+    let tris = bvh.order.iter().map(|&k| all[k as usize].0).collect();
+    let ids = bvh.order.iter().map(|&k| all[k as usize].1).collect();
+    (Some(MergedAccel { mesh: MeshAccel { bvh, tris }, ids }), degenerate)
+}
 
 /// One mesh's BVH with its triangles in leaf order.
 #[derive(Clone, Debug, Default)]
@@ -79,7 +119,10 @@ struct Record {
 #[derive(Clone, Debug)]
 pub struct Accel {
     shapes: Vec<Shape>,
+    /// Per shape: its own BVH for large meshes (None for small meshes and analytic shapes).
     meshes: Vec<Option<MeshAccel>>,
+    /// The small meshes together; in the top level as the id `shapes.len()`.
+    merged: Option<MergedAccel>,
     top: Bvh,
     stats: BvhStats,
 }
@@ -138,11 +181,11 @@ impl Accel {
         let built: Vec<Option<(MeshAccel, usize)>> = shapes
             .par_iter()
             .map(|s| match s {
-                Shape::Mesh(m) => Some(build_mesh(m)),
+                Shape::Mesh(m) if m.mesh().triangle_count() > SMALL_MESH => Some(build_mesh(m)),
                 _ => None,
             })
             .collect();
-        let mut degenerate = 0;
+        let (merged, mut degenerate) = build_merged(&shapes);
         let meshes: Vec<Option<MeshAccel>> = built
             .into_iter()
             .map(|b| {
@@ -152,26 +195,37 @@ impl Accel {
                 })
             })
             .collect();
-        let top_prims: Vec<BuildPrim> = shapes
+        let mut top_prims: Vec<BuildPrim> = shapes
             .iter()
             .enumerate()
             .filter_map(|(i, s)| {
-                let b = match &meshes[i] {
-                    Some(m) => m.bvh.bounds(),
-                    None => s.bounds(),
+                let b = match (&meshes[i], s) {
+                    (Some(m), _) => m.bvh.bounds(),
+                    (None, Shape::Mesh(_)) => return None, // in the merged BVH
+                    (None, s) => s.bounds(),
                 };
                 (!b.is_empty() && b.min.is_finite() && b.max.is_finite())
                     .then(|| BuildPrim { lo: b.min.into(), hi: b.max.into(), id: i as u32 })
             })
             .collect();
+        if let Some(m) = &merged {
+            let b = m.mesh.bvh.bounds();
+            if !b.is_empty() {
+                top_prims.push(BuildPrim { lo: b.min.into(), hi: b.max.into(), id: shapes.len() as u32 });
+            }
+        }
         let top = Bvh::build(top_prims, TOP_MAX_LEAF);
         let build_seconds = start.elapsed().as_secs_f64();
 
         // Statistics: a mesh in a top-level leaf costs its own SAH cost (relative to its root,
         // taken as the leaf's box).
         let mesh_stats: Vec<Option<TreeStats>> = meshes.iter().map(|m| m.as_ref().map(|m| m.bvh.stats(|_| 1.0))).collect();
+        let merged_stats = merged.as_ref().map(|m| m.mesh.bvh.stats(|_| 1.0));
         let top_stats = top.stats(|k| {
             let s = top.order[k] as usize;
+            if s == shapes.len() {
+                return merged_stats.as_ref().map_or(1.0, |st| st.sah_cost);
+            }
             match (&meshes[s], &mesh_stats[s]) {
                 (Some(_), Some(st)) => st.sah_cost,
                 _ => 1.0,
@@ -188,20 +242,28 @@ impl Accel {
         };
         let mut deepest_mesh = 0;
         for (i, s) in shapes.iter().enumerate() {
-            match (&meshes[i], &mesh_stats[i]) {
-                (Some(m), Some(st)) => {
+            match (&meshes[i], &mesh_stats[i], s) {
+                (Some(m), Some(st), _) => {
                     stats.primitives += st.primitives;
                     stats.nodes += st.nodes;
                     stats.leaves += st.leaves;
                     deepest_mesh = deepest_mesh.max(st.max_depth);
                     stats.bytes += m.bvh.nodes.len() * 32 + m.tris.len() * 36 + m.bvh.order.len() * 4;
                 }
+                (_, _, Shape::Mesh(_)) => {}
                 _ => stats.primitives += s.primitive_count(),
             }
         }
+        if let (Some(m), Some(st)) = (&merged, &merged_stats) {
+            stats.primitives += st.primitives;
+            stats.nodes += st.nodes;
+            stats.leaves += st.leaves;
+            deepest_mesh = deepest_mesh.max(st.max_depth);
+            stats.bytes += m.mesh.bvh.nodes.len() * 32 + m.mesh.tris.len() * 36 + m.ids.len() * 8 + m.mesh.bvh.order.len() * 4;
+        }
         stats.max_depth = top_stats.max_depth + deepest_mesh;
         stats.bytes += top.nodes.len() * 32 + top.order.len() * 4;
-        Accel { shapes, meshes, top, stats }
+        Accel { shapes, meshes, merged, top, stats }
     }
 
     pub fn shapes(&self) -> &[Shape] {
@@ -226,6 +288,15 @@ impl Accel {
         self.top.traverse(&r, &mut t_max, |first, count, t_max| {
             for &s in &self.top.order[first..first + count] {
                 let s = s as usize;
+                if s == self.shapes.len() {
+                    if let Some(m) = &self.merged {
+                        if let Some((k, b1, b2)) = m.mesh.intersect(&r, t_max) {
+                            let (shape, prim) = m.ids[k];
+                            rec = Some(Record { t: *t_max, shape, prim, b1, b2 });
+                        }
+                    }
+                    continue;
+                }
                 match &self.shapes[s] {
                     Shape::Mesh(_) => {
                         if let Some(m) = &self.meshes[s] {
@@ -257,6 +328,9 @@ impl Accel {
         self.top.traverse(&r, &mut t_max, |first, count, t_max| {
             self.top.order[first..first + count].iter().any(|&s| {
                 let s = s as usize;
+                if s == self.shapes.len() {
+                    return self.merged.as_ref().is_some_and(|m| m.mesh.occluded(&r, *t_max));
+                }
                 match &self.shapes[s] {
                     Shape::Mesh(_) => self.meshes[s].as_ref().is_some_and(|m| m.occluded(&r, *t_max)),
                     shape => analytic_intersect(shape, ray, *t_max).is_some(),
