@@ -14,6 +14,8 @@ the convergence study and its plot.
     >>> r = ml.render(scene, spp=64)          # r.image, r.stderr (H, W, 3), r.spp (H, W)
     >>> r.save("box.exr")                     # R G B + stderr.R/G/B + spp channels
     >>> scene.irradiance([0, -1, 0], [0, 1, 0], n=4096)   # EstimateRGB: mean, stderr, ci()
+    >>> ml.convergence(scene, spp=(1, 4, 16, 64)).plot()  # RMSE vs spp and time, slopes
+    >>> ml.compare(scene, spp=16).table                   # direct-lighting strategies
 """
 
 from ._core import (
@@ -40,7 +42,10 @@ from ._core import (
     warp,
     write_image,
 )
-from .convergence import ConvergenceStudy, convergence_study
+from .integral_convergence import ConvergenceStudy, convergence_study
+
+# integrals: convergence_study (integral_convergence.py); scenes: convergence (render_study.py)
+from .render_study import RenderConvergence, StrategyComparison, compare, convergence
 
 __all__ = [
     "Alias",
@@ -55,8 +60,12 @@ __all__ = [
     "QuadratureResult",
     "RejectionResult",
     "Render",
+    "RenderConvergence",
     "RenderProgress",
     "Scene",
+    "StrategyComparison",
+    "compare",
+    "convergence",
     "convergence_study",
     "integrate",
     "load_scene",

@@ -16,6 +16,7 @@ mod integrate;
 mod rejection;
 mod render;
 mod scene;
+mod study;
 mod warp;
 
 /// An engine error as a Python exception. A callback's own exception, stashed by the
@@ -40,6 +41,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     image::register(m)?;
     scene::register(m)?;
     render::register(m)?;
+    study::register(m)?;
     let w = PyModule::new(m.py(), "warp")?;
     warp::register(&w)?;
     m.add_submodule(&w)?;
