@@ -5,12 +5,13 @@
 //! nearest hit so far; the Hit is built once at the end. Occlusion: stop at the first hit.
 //!
 //! Ids: Hit.shape is the index into `shapes()`, Hit.prim the triangle index in its mesh
-//! (0 for analytic shapes). Zero-area triangles are left out of the BVH and never hit.
+//! (0 for analytic shapes), Hit.bary its barycentrics (b₁, b₂) (0 for analytic shapes).
+//! Zero-area triangles are left out of the BVH and never hit.
 
 use std::fmt;
 use std::time::Instant;
 
-use glam::{Vec3, Vec3A};
+use glam::{Vec2, Vec3, Vec3A};
 use rayon::prelude::*;
 
 use super::bounds::Bounds3;
@@ -18,6 +19,7 @@ use super::bvh::{BuildPrim, Bvh, TreeStats};
 use super::hit::Hit;
 use super::ray::{PreparedRay, Ray};
 use super::shape::{Mesh, Shape};
+use super::tangent;
 use super::triangle::{intersect_triangle, is_degenerate, triangle_surface};
 
 const MESH_MAX_LEAF: usize = 4;
@@ -340,7 +342,7 @@ impl Accel {
     }
 
     fn make_hit(&self, ray: &Ray, rec: Record) -> Hit {
-        let (p, p_error, n_geo, n_shading, uv) = match &self.shapes[rec.shape as usize] {
+        let (p, p_error, n_geo, n_shading, uv, (dp_du, dp_dv)) = match &self.shapes[rec.shape as usize] {
             Shape::Mesh(m) => {
                 let mesh = m.mesh();
                 let idx = mesh.indices[rec.prim as usize].map(|i| i as usize);
@@ -351,22 +353,23 @@ impl Accel {
                     rec.b1,
                     rec.b2,
                 );
-                (s.p, s.p_error, s.n_geo, s.n_shading, s.uv)
+                (s.p, s.p_error, s.n_geo, s.n_shading, s.uv, (s.dp_du, s.dp_dv))
             }
             Shape::Sphere(s) => {
                 let (p, e, n, uv) = s.surface(ray.o, ray.d, rec.t);
-                (p, e, n, n, uv)
+                (p, e, n, n, uv, tangent::sphere_dp_duv(s, p))
             }
             Shape::Disk(d) => {
                 let (p, e, n, uv) = d.surface(ray.o, ray.d, rec.t);
-                (p, e, n, n, uv)
+                (p, e, n, n, uv, tangent::disk_dp_duv(d, p))
             }
             Shape::Cylinder(c) => {
                 let (p, e, n, uv) = c.surface(ray.o, ray.d, rec.t);
-                (p, e, n, n, uv)
+                (p, e, n, n, uv, tangent::cylinder_dp_duv(c, p))
             }
         };
-        Hit { t: rec.t, p, p_error, n_geo, n_shading, uv, shape: rec.shape, prim: rec.prim }
+        let bary = Vec2::new(rec.b1, rec.b2);
+        Hit { t: rec.t, p, p_error, n_geo, n_shading, uv, dp_du, dp_dv, bary, shape: rec.shape, prim: rec.prim }
     }
 
     /// Reference answer by testing every primitive (for tests and debugging).

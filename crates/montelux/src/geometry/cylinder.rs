@@ -108,11 +108,12 @@ impl Cylinder {
         (p, gamma(4) * p.abs() + gamma(2) * (t * d).abs(), self.normal_at(po), DVec2::new(phi / TAU, po.z).as_vec2())
     }
 
-    pub fn sample_area(&self, u: Vec2) -> (Vec3, Vec3) {
+    /// Uniform point by area: (p, n, uv), uv = (φ/2π, z) as in [`Cylinder::surface`].
+    pub fn sample_area(&self, u: Vec2) -> (Vec3, Vec3, Vec2) {
         let phi = TAU * u.x as f64;
         let po = DVec3::new(phi.cos(), phi.sin(), u.y as f64);
         let p = self.to_world.matrix.as_dmat4().transform_point3(po);
-        (p.as_vec3(), self.normal_at(po))
+        (p.as_vec3(), self.normal_at(po), DVec2::new(phi / TAU, po.z).as_vec2())
     }
 }
 

@@ -78,10 +78,15 @@ impl Disk {
         (p, gamma(4) * p.abs() + gamma(2) * (t * d).abs(), self.normal(), DVec2::new(r, phi / TAU).as_vec2())
     }
 
-    pub fn sample_area(&self, u: Vec2) -> (Vec3, Vec3) {
+    /// Uniform point by area: (p, n, uv), uv as in [`Disk::surface`].
+    pub fn sample_area(&self, u: Vec2) -> (Vec3, Vec3, Vec2) {
         let q = warp::uniform_disk(u.as_dvec2());
         let p = self.to_world.matrix.as_dmat4().transform_point3(DVec3::new(q.x, q.y, 0.0));
-        (p.as_vec3(), self.normal())
+        let mut phi = q.y.atan2(q.x);
+        if phi < 0.0 {
+            phi += TAU;
+        }
+        (p.as_vec3(), self.normal(), DVec2::new(q.length(), phi / TAU).as_vec2())
     }
 }
 

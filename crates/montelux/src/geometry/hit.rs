@@ -1,8 +1,10 @@
 //! The record of a ray's nearest surface: where (p with its rounding bound p_error), which
 //! way the surface faces (geometric normal per winding / outward, shading normal from
-//! interpolated vertex normals), its uv, and which shape and primitive. Secondary rays
-//! start at `offset_ray_origin(p, p_error, n_geo, d)` so they cannot re-hit the surface at
-//! t ≈ 0; a shadow ray towards q ends at t = 1 − ε_shadow, just short of q.
+//! interpolated vertex normals), its uv with the tangents ∂p/∂u, ∂p/∂v of the shape's uv
+//! parametrisation (Mitsuba's dp_du / dp_dv, see `tangent`), the triangle barycentrics, and
+//! which shape and primitive. Secondary rays start at `offset_ray_origin(p, p_error, n_geo,
+//! d)` so they cannot re-hit the surface at t ≈ 0; a shadow ray towards q ends at
+//! t = 1 − ε_shadow, just short of q.
 
 use glam::{Vec2, Vec3};
 
@@ -11,7 +13,7 @@ use super::ray::{offset_ray_origin, Ray};
 /// Shadow rays to a point stop at t_max = 1 − SHADOW_EPSILON (d = q − o).
 pub const SHADOW_EPSILON: f32 = 1e-4;
 
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Hit {
     pub t: f32,
     pub p: Vec3,
@@ -20,6 +22,12 @@ pub struct Hit {
     pub n_geo: Vec3,
     pub n_shading: Vec3,
     pub uv: Vec2,
+    /// ∂p/∂u and ∂p/∂v at p (not normalised; `tangent` gives the formulas per shape).
+    pub dp_du: Vec3,
+    pub dp_dv: Vec3,
+    /// Barycentrics (b₁, b₂) of triangle vertices 1 and 2 (b₀ = 1 − b₁ − b₂); zero for
+    /// analytic shapes.
+    pub bary: Vec2,
     pub shape: u32,
     pub prim: u32,
 }

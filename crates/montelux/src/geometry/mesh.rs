@@ -1,6 +1,12 @@
 //! Triangle meshes as loaded: vertex positions, optional per-vertex normals and uvs, and
 //! index triples, in world space once `transform` has been applied (normals by (M⁻¹)ᵀ,
 //! winding reversed when M flips handedness so geometric normals keep their side).
+//!
+//! Named attributes (Mitsuba's mesh attributes, read by `mesh_attribute` textures): a
+//! `vertex_*` attribute holds `channels` values per vertex, a `face_*` one `channels` values
+//! per triangle (a polygon's value repeated over each triangle it was split into). They are
+//! not geometric: `transform` leaves them as they are (Mitsuba does not transform them
+//! either) and the winding swap keeps every vertex and triangle index, so they stay attached.
 
 use glam::{Vec2, Vec3};
 
@@ -14,6 +20,27 @@ pub struct TriangleMesh {
     /// Per-vertex texture coordinates, if the file has them.
     pub uvs: Option<Vec<Vec2>>,
     pub indices: Vec<[u32; 3]>,
+    /// Named per-vertex / per-triangle attributes (`vertex_color`, `face_weight`, …).
+    pub attributes: Vec<MeshAttribute>,
+}
+
+/// A named attribute of a mesh: `channels` values per vertex, or per triangle if `per_face`.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct MeshAttribute {
+    /// Mitsuba's name, starting with `vertex_` or `face_` (e.g. `vertex_color`).
+    pub name: String,
+    pub per_face: bool,
+    pub channels: usize,
+    /// `channels` values per vertex (triangle), vertex (triangle) after vertex.
+    pub data: Vec<f32>,
+}
+
+impl MeshAttribute {
+    /// The values of vertex (or triangle) `i`.
+    #[inline]
+    pub fn get(&self, i: usize) -> &[f32] {
+        &self.data[i * self.channels..(i + 1) * self.channels]
+    }
 }
 
 impl TriangleMesh {
@@ -22,6 +49,13 @@ impl TriangleMesh {
     }
     pub fn vertex_count(&self) -> usize {
         self.positions.len()
+    }
+    /// The attribute called `name`, by index into `attributes`.
+    pub fn attribute_index(&self, name: &str) -> Option<usize> {
+        self.attributes.iter().position(|a| a.name == name)
+    }
+    pub fn attribute(&self, name: &str) -> Option<&MeshAttribute> {
+        self.attributes.iter().find(|a| a.name == name)
     }
 
     /// Check what readers cannot guarantee: finite values, indices in range, attribute
@@ -50,10 +84,19 @@ impl TriangleMesh {
         if let Some((t, tri)) = self.indices.iter().enumerate().find(|(_, t)| t.iter().any(|&v| v as usize >= n)) {
             return Err(format!("triangle {t} refers to vertex {:?} but there are {n} vertices", tri));
         }
+        for (k, a) in self.attributes.iter().enumerate() {
+            let (count, what) = if a.per_face { (self.indices.len(), "triangles") } else { (n, "vertices") };
+            if a.channels == 0 || a.data.len() != count * a.channels {
+                return Err(format!("attribute \"{}\" has {} values of {} channels for {count} {what}", a.name, a.data.len(), a.channels));
+            }
+            if self.attributes[..k].iter().any(|b| b.name == a.name) {
+                return Err(format!("two attributes named \"{}\"", a.name));
+            }
+        }
         Ok(())
     }
 
-    /// Apply `t` to positions and normals.
+    /// Apply `t` to positions and normals (attributes are kept as they are).
     pub fn transform(&mut self, t: &Transform) {
         if t.is_identity() {
             return;
@@ -73,9 +116,22 @@ impl TriangleMesh {
         }
     }
 
-    /// Append another mesh (indices shifted); attributes kept only if both have them.
+    /// Append another mesh (indices shifted); normals, uvs and each named attribute kept
+    /// only if both have them (attributes: the same name, kind and channel count).
     pub fn append(&mut self, other: &TriangleMesh) {
         let base = self.positions.len() as u32;
+        if self.positions.is_empty() {
+            self.attributes = other.attributes.clone();
+        } else {
+            let mut kept = Vec::with_capacity(self.attributes.len());
+            for mut a in std::mem::take(&mut self.attributes) {
+                if let Some(b) = other.attributes.iter().find(|b| b.name == a.name && b.per_face == a.per_face && b.channels == a.channels) {
+                    a.data.extend_from_slice(&b.data);
+                    kept.push(a);
+                }
+            }
+            self.attributes = kept;
+        }
         let keep_normals = self.normals.is_some() && other.normals.is_some() || self.positions.is_empty() && other.normals.is_some();
         let keep_uvs = self.uvs.is_some() && other.uvs.is_some() || self.positions.is_empty() && other.uvs.is_some();
         self.normals = if keep_normals {
@@ -115,6 +171,7 @@ impl TriangleMesh {
             normals: Some(vec![Vec3::Z; 4]),
             uvs: Some(vec![Vec2::new(0.0, 0.0), Vec2::new(1.0, 0.0), Vec2::new(1.0, 1.0), Vec2::new(0.0, 1.0)]),
             indices: vec![[0, 1, 2], [2, 3, 0]],
+            attributes: Vec::new(),
         }
     }
 
@@ -181,6 +238,44 @@ mod tests {
             let [a, b, cc] = c.indices[t].map(|i| c.positions[i as usize]);
             assert!(geometric_normal(&c, t).dot((a + b + cc) / 3.0) > 0.0);
         }
+    }
+
+    fn with_attributes(mut m: TriangleMesh) -> TriangleMesh {
+        let (v, t) = (m.vertex_count(), m.triangle_count());
+        m.attributes.push(MeshAttribute { name: "vertex_color".into(), per_face: false, channels: 3, data: (0..3 * v).map(|i| i as f32).collect() });
+        m.attributes.push(MeshAttribute { name: "face_weight".into(), per_face: true, channels: 1, data: (0..t).map(|i| i as f32 * 0.5).collect() });
+        m
+    }
+
+    #[test]
+    fn geometry_mesh_attributes_survive_transform_and_append() {
+        let m = with_attributes(TriangleMesh::cube());
+        m.validate().unwrap();
+        let mut mirrored = m.clone();
+        mirrored.transform(&Transform::scale(Vec3::new(-1.0, 2.0, 1.0)).unwrap());
+        assert_eq!(mirrored.attributes, m.attributes);
+        // append: kept when both have them (shifted by nothing: values are per element)
+        let mut a = with_attributes(TriangleMesh::rectangle());
+        a.append(&with_attributes(TriangleMesh::rectangle()));
+        a.validate().unwrap();
+        assert_eq!(a.attribute("face_weight").unwrap().data, [0.0, 0.5, 0.0, 0.5]);
+        assert_eq!(a.attribute("vertex_color").unwrap().get(5), [3.0, 4.0, 5.0]);
+        // into an empty mesh: taken over; with a mesh lacking one: dropped
+        let mut e = TriangleMesh::default();
+        e.append(&m);
+        assert_eq!(e.attributes, m.attributes);
+        let mut b = with_attributes(TriangleMesh::rectangle());
+        b.append(&TriangleMesh::rectangle());
+        assert!(b.attributes.is_empty());
+        b.validate().unwrap();
+        // wrong lengths and duplicate names are refused
+        let mut bad = with_attributes(TriangleMesh::rectangle());
+        bad.attributes[1].data.pop();
+        assert!(bad.validate().unwrap_err().contains("face_weight"));
+        let mut dup = with_attributes(TriangleMesh::rectangle());
+        dup.attributes[1].name = "vertex_color".into();
+        dup.attributes[1].per_face = false;
+        assert!(dup.validate().is_err());
     }
 
     #[test]

@@ -10,6 +10,7 @@ pub mod mesh;
 pub mod ray;
 pub mod shape;
 pub mod sphere;
+pub mod tangent;
 pub mod transform;
 pub mod triangle;
 

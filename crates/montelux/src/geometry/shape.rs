@@ -8,6 +8,9 @@
 //! θ_p between n and p − x; spheres seen from outside instead sample their visible cap
 //! (uniform cone, pdf_ω = 1/(2π(1 − cos θ_max))), which wastes no samples on the back.
 //! Degenerate shapes (zero area) return pdf 0 and no solid-angle sample.
+//! Every sampled point carries the uv a ray hitting it would report (textured emitters):
+//! for a triangle with barycentrics (b₀, b₁, b₂) of its vertices, uv = Σ bᵢ uvᵢ, or (b₁, b₂)
+//! without vertex uvs, as `triangle_surface`; the analytic shapes' own uv maps otherwise.
 
 use glam::{Vec2, Vec3};
 
@@ -80,6 +83,8 @@ pub struct AreaSample {
     /// Density w.r.t. area (1/area; 0 for a degenerate shape).
     pub pdf_area: f32,
     pub prim: u32,
+    /// Surface uv at p (as a ray hit there reports it).
+    pub uv: Vec2,
 }
 
 /// A point sampled on a shape as seen from a reference point.
@@ -90,6 +95,8 @@ pub struct SolidAngleSample {
     /// Density w.r.t. solid angle at the reference point.
     pub pdf_sa: f32,
     pub prim: u32,
+    /// Surface uv at p (as a ray hit there reports it).
+    pub uv: Vec2,
 }
 
 impl From<Sphere> for Shape {
@@ -157,43 +164,52 @@ impl Shape {
     /// Uniform point by area; `u` places it, `u_choice` picks the triangle of a mesh.
     pub fn sample_area(&self, u: Vec2, u_choice: f32) -> AreaSample {
         let pdf_area = self.pdf_area();
-        let (p, n, prim) = match self {
+        let (p, n, prim, uv) = match self {
             Shape::Mesh(m) => match &m.areas {
                 Some(dist) => {
                     let i = dist.sample(u_choice as f64);
                     let [a, b, c] = m.vertices(i);
+                    // barycentrics of a, b, c
                     let bary = warp::uniform_triangle(u.as_dvec2());
-                    let p = bary.x * a.as_dvec3() + bary.y * b.as_dvec3() + (1.0 - bary.x - bary.y) * c.as_dvec3();
-                    (p.as_vec3(), triangle_normal(a, b, c), i as u32)
+                    let (b0, b1, b2) = (bary.x, bary.y, 1.0 - bary.x - bary.y);
+                    let p = b0 * a.as_dvec3() + b1 * b.as_dvec3() + b2 * c.as_dvec3();
+                    let uv = match &m.mesh.uvs {
+                        Some(t) => {
+                            let [ta, tb, tc] = m.mesh.indices[i].map(|k| t[k as usize].as_dvec2());
+                            (b0 * ta + b1 * tb + b2 * tc).as_vec2()
+                        }
+                        None => Vec2::new(b1 as f32, b2 as f32),
+                    };
+                    (p.as_vec3(), triangle_normal(a, b, c), i as u32, uv)
                 }
-                None => (m.mesh.positions.first().copied().unwrap_or(Vec3::ZERO), Vec3::Z, 0),
+                None => (m.mesh.positions.first().copied().unwrap_or(Vec3::ZERO), Vec3::Z, 0, Vec2::ZERO),
             },
             Shape::Sphere(s) => {
-                let (p, n) = s.sample_area(u);
-                (p, n, 0)
+                let (p, n, uv) = s.sample_area(u);
+                (p, n, 0, uv)
             }
             Shape::Disk(d) => {
-                let (p, n) = d.sample_area(u);
-                (p, n, 0)
+                let (p, n, uv) = d.sample_area(u);
+                (p, n, 0, uv)
             }
             Shape::Cylinder(c) => {
-                let (p, n) = c.sample_area(u);
-                (p, n, 0)
+                let (p, n, uv) = c.sample_area(u);
+                (p, n, 0, uv)
             }
         };
-        AreaSample { p, n, pdf_area, prim }
+        AreaSample { p, n, pdf_area, prim, uv }
     }
 
     /// A point on the shape as seen from `reference`, with its solid-angle density there.
     pub fn sample_solid_angle(&self, reference: Vec3, u: Vec2, u_choice: f32) -> Option<SolidAngleSample> {
         if let Shape::Sphere(s) = self {
             if let Some((p, n, pdf_sa)) = s.sample_cone(reference, u) {
-                return Some(SolidAngleSample { p, n, pdf_sa, prim: 0 });
+                return Some(SolidAngleSample { p, n, pdf_sa, prim: 0, uv: super::sphere::sphere_uv(n.as_dvec3()) });
             }
         }
         let a = self.sample_area(u, u_choice);
         let pdf_sa = area_to_solid_angle(a.pdf_area, reference, a.p, a.n);
-        (pdf_sa > 0.0 && pdf_sa.is_finite()).then_some(SolidAngleSample { p: a.p, n: a.n, pdf_sa, prim: a.prim })
+        (pdf_sa > 0.0 && pdf_sa.is_finite()).then_some(SolidAngleSample { p: a.p, n: a.n, pdf_sa, prim: a.prim, uv: a.uv })
     }
 
     /// Solid-angle density of `sample_solid_angle` from `reference` for the point p (normal n).
@@ -292,6 +308,58 @@ mod tests {
         solid_angle_chi2(Shape::mesh(TriangleMesh::rectangle()).unwrap(), x, Some((0.35, 1.0)));
         let disk = Shape::Disk(Disk::new(Transform::scale(Vec3::new(1.5, 0.8, 1.0)).unwrap()));
         solid_angle_chi2(disk, x, Some((0.45, 1.0)));
+    }
+
+    #[test]
+    fn geometry_shape_sampled_uv_is_the_hit_uv() {
+        // A ray from just outside each sampled point (along its normal) hits it first and
+        // reports the same uv; φ-like coordinates compared modulo 1 (seams), poles skipped.
+        let mut rng = Pcg32::new(21, 4);
+        let mut plain = TriangleMesh::cube();
+        plain.uvs = None;
+        plain.normals = None;
+        let mut rect = TriangleMesh::rectangle();
+        rect.transform(&Transform::rotate(Vec3::new(1.0, 2.0, 0.5), 35.0).unwrap());
+        let shapes = [
+            (Shape::mesh(TriangleMesh::cube()).unwrap(), false),
+            (Shape::mesh(plain).unwrap(), false),
+            (Shape::mesh(rect).unwrap(), false),
+            (Shape::Sphere(Sphere::new(Vec3::new(0.3, -0.2, 0.5), 1.5).unwrap()), true),
+            (Shape::Disk(Disk::new(Transform::rotate(Vec3::X, 30.0).unwrap().compose(&Transform::scale(Vec3::new(2.0, 1.0, 1.0)).unwrap()))), true),
+            (Shape::Cylinder(Cylinder::new(Vec3::new(0.0, 0.0, -1.0), Vec3::new(0.5, 0.0, 1.0), 0.7).unwrap()), true),
+        ];
+        for (shape, periodic) in shapes {
+            let accel = Accel::build(vec![shape.clone()]);
+            let close = |a: Vec2, b: Vec2| {
+                let d = (a - b).abs();
+                let d = if periodic { d.min(Vec2::ONE - d) } else { d };
+                d.max_element() < 2e-4
+            };
+            let mut checked = 0;
+            for k in 0..2000 {
+                let u = Vec2::new(rng.next_f32(), rng.next_f32());
+                let uc = rng.next_f32();
+                let (p, n, uv) = if k % 2 == 0 {
+                    let a = shape.sample_area(u, uc);
+                    (a.p, a.n, a.uv)
+                } else {
+                    let x = Vec3::new(4.0, 3.0, 5.0);
+                    let Some(s) = shape.sample_solid_angle(x, u, uc) else { continue };
+                    if s.n.dot(x - s.p) <= 0.05 * (x - s.p).length() {
+                        continue; // back-facing or grazing: the ray would meet the shape elsewhere first
+                    }
+                    (s.p, s.n, s.uv)
+                };
+                let o = p + n * 0.5;
+                let Some(h) = accel.intersect(&Ray::new(o, p - o)) else { panic!("{shape:?}: no hit at {p}") };
+                if (h.p - p).length() > 1e-3 || (periodic && (h.uv.y < 1e-3 || h.uv.y > 1.0 - 1e-3 || h.uv.x < 1e-3)) {
+                    continue; // another face first, or a pole / the disk's centre where φ is undefined
+                }
+                assert!(close(h.uv, uv), "{shape:?}: sampled uv {uv} vs hit uv {} at {p}", h.uv);
+                checked += 1;
+            }
+            assert!(checked > 500, "{shape:?}: {checked}");
+        }
     }
 
     #[test]

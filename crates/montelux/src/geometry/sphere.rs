@@ -115,10 +115,10 @@ impl Sphere {
         (p, gamma(4) * p.abs(), w.as_vec3(), sphere_uv(w))
     }
 
-    /// Uniform point by area: (p, n).
-    pub fn sample_area(&self, u: Vec2) -> (Vec3, Vec3) {
+    /// Uniform point by area: (p, n, uv), uv as in [`Sphere::surface`].
+    pub fn sample_area(&self, u: Vec2) -> (Vec3, Vec3, Vec2) {
         let w = warp::uniform_sphere(u.as_dvec2());
-        ((self.center.as_dvec3() + self.radius as f64 * w).as_vec3(), w.as_vec3())
+        ((self.center.as_dvec3() + self.radius as f64 * w).as_vec3(), w.as_vec3(), sphere_uv(w))
     }
 
     /// cos θ_max of the cone of directions from `x` that meet the sphere, if x is outside.

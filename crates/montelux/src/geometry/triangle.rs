@@ -16,6 +16,7 @@
 use glam::{DVec3, Vec2, Vec3};
 
 use super::ray::{gamma, PreparedRay};
+use super::tangent::triangle_dp_duv;
 
 /// Whether (a, b, c) has zero area (its f64 edge cross product vanishes, or not finite).
 pub fn is_degenerate(a: Vec3, b: Vec3, c: Vec3) -> bool {
@@ -97,6 +98,9 @@ pub(crate) struct TriangleSurface {
     pub n_geo: Vec3,
     pub n_shading: Vec3,
     pub uv: Vec2,
+    /// ∂p/∂u, ∂p/∂v (`tangent::triangle_dp_duv`).
+    pub dp_du: Vec3,
+    pub dp_dv: Vec3,
 }
 
 /// Unit normal (p1 − p0) × (p2 − p0) (counter-clockwise winding faces it), computed in f64
@@ -129,7 +133,8 @@ pub(crate) fn triangle_surface(
         Some(t) => b0 * t[0] + b1 * t[1] + b2 * t[2],
         None => Vec2::new(b1, b2),
     };
-    TriangleSurface { p: point, p_error: gamma(7) * abs_sum, n_geo, n_shading, uv }
+    let (dp_du, dp_dv) = triangle_dp_duv(p, uvs, n_geo);
+    TriangleSurface { p: point, p_error: gamma(7) * abs_sum, n_geo, n_shading, uv, dp_du, dp_dv }
 }
 
 #[cfg(test)]

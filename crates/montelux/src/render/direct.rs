@@ -6,17 +6,21 @@
 //! with G = cos θ_x cos θ_y / |x − y|². Direction strategies estimate the first form with
 //! f·cos·Le/p(ω): p = 1/2π (hemisphere-uniform), cos θ/π (hemisphere-cosine) or the BSDF's
 //! own density (bsdf); `light` estimates the second with a point y on a light chosen with
-//! pmf 1/n, converted to solid angle (p_ω = p_A |x − y|²/cos θ_y), which turns V·G·dA into
-//! V·cos θ_x dω. `mis` takes one of each and weights them by Veach's power (or balance)
-//! heuristic, w_light + w_bsdf = 1 for every direction both can produce.
-//! Dirac (point) lights cannot be met by a direction: every direction strategy adds them
-//! exactly, f·cos θ·V·I/r², so all five estimate the same quantity.
+//! a pmf based on its power (World::sample_light, light::LightSelection), converted to
+//! solid angle (p_ω = p_A |x − y|²/cos θ_y), which turns V·G·dA into V·cos θ_x dω; environment lights
+//! (constant, envmap) give directions directly, with their own solid-angle density. `mis`
+//! takes one of each and weights them by Veach's power (or balance) heuristic,
+//! w_light + w_bsdf = 1 for every direction both can produce; a direction that
+//! meets light i (or escapes to the environment) is weighted with pmf_i · p_ω of that light.
+//! Dirac lights (point, spot, directional) cannot be met by a direction: every direction
+//! strategy adds them exactly, f·cos θ·V·E (E = I/r² or the directional irradiance), so all
+//! five estimate the same quantity.
 
 use glam::Vec3;
 
 use super::frame::Frame;
 use super::light::Light;
-use super::material::Material;
+use super::material::{Material, MaterialContext};
 use super::method::{Heuristic, Strategy};
 use super::sampler::Sampler;
 use super::world::{Interaction, World};
@@ -26,17 +30,18 @@ use crate::mc::warp;
 /// A point to shade: where, its frame, the direction towards the viewer (local) and the
 /// material (by value, so probes can shade a virtual surface).
 #[derive(Clone, Copy, Debug)]
-pub struct ShadingPoint {
+pub struct ShadingPoint<'a> {
     pub hit: Hit,
     pub frame: Frame,
     pub wi: Vec3,
-    pub material: Material,
+    pub material: &'a Material,
+    pub ctx: MaterialContext<'a>,
 }
 
-impl ShadingPoint {
+impl<'a> ShadingPoint<'a> {
     #[inline]
-    pub fn of(world: &World, it: &Interaction) -> ShadingPoint {
-        ShadingPoint { hit: it.hit, frame: it.frame, wi: it.wi, material: world.materials[it.material as usize] }
+    pub fn of(world: &'a World, it: &Interaction) -> ShadingPoint<'a> {
+        ShadingPoint { hit: it.hit, frame: it.frame, wi: it.wi, material: &world.materials[it.material as usize], ctx: world.material_context(it) }
     }
 }
 
@@ -53,18 +58,14 @@ pub fn radiance(world: &World, ray: &Ray, sampler: &mut Sampler, strategy: Strat
 /// One light sample from the shading point: (f·cos·Le/p, p_light (incl. pmf), p_bsdf, delta).
 #[inline]
 pub fn light_sample(world: &World, sp: &ShadingPoint, sampler: &mut Sampler) -> Option<(Vec3, f32, f32, bool)> {
-    let n = world.lights.len();
     let u_light = sampler.next_1d();
     let u = sampler.next_2d();
     let u_choice = sampler.next_1d();
-    if n == 0 {
-        return None;
-    }
-    let index = ((u_light * n as f32) as usize).min(n - 1);
+    let (index, pmf) = world.sample_light(u_light)?;
     let light = &world.lights[index];
-    let ls = light.sample(world.geometry(), sp.hit.p, u, u_choice)?;
+    let ls = light.sample(&world.light_context(), sp.hit.p, u, u_choice)?;
     let wo = sp.frame.to_local(ls.wi);
-    let ctx = super::material::SurfaceContext { uv: sp.hit.uv, textures: &world.textures };
+    let ctx = sp.ctx;
     let f = sp.material.eval(&ctx, sp.wi, wo);
     if f == Vec3::ZERO {
         return None;
@@ -73,7 +74,6 @@ pub fn light_sample(world: &World, sp: &ShadingPoint, sampler: &mut Sampler) -> 
     if world.occluded(&shadow) {
         return None;
     }
-    let pmf = world.light_pmf();
     let p_light = ls.pdf * pmf;
     let p_bsdf = if ls.delta { 0.0 } else { sp.material.pdf(&ctx, sp.wi, wo) };
     Some((f * ls.radiance / p_light, p_light, p_bsdf, ls.delta))
@@ -90,29 +90,24 @@ pub fn trace_to_light(world: &World, sp: &ShadingPoint, wo_world: Vec3) -> (Vec3
                 if le == Vec3::ZERO {
                     return (Vec3::ZERO, 0.0);
                 }
-                let pdf = world.lights[l as usize].pdf(world.geometry(), sp.hit.p, it.hit.p, it.hit.n_geo);
-                (le, pdf * world.light_pmf())
+                (le, world.light_pdf(l, sp.hit.p, &it))
             }
             None => (Vec3::ZERO, 0.0),
         },
-        None => match world.environment {
-            Some(e) => {
-                let pdf = world.lights[e as usize].pdf(world.geometry(), sp.hit.p, Vec3::ZERO, Vec3::ZERO);
-                (world.environment_radiance(wo_world), pdf * world.light_pmf())
-            }
-            None => (Vec3::ZERO, 0.0),
-        },
+        None => (world.environment_radiance(wo_world), world.environment_pdf(wo_world)),
     }
 }
 
-/// f·cos·V·I/r² summed over the Dirac lights (which no direction can meet).
+/// f·cos·V·E summed over the Dirac lights (which no direction can meet).
 fn dirac_lights(world: &World, sp: &ShadingPoint) -> Vec3 {
-    let ctx = super::material::SurfaceContext { uv: sp.hit.uv, textures: &world.textures };
+    let ctx = sp.ctx;
+    let lctx = world.light_context();
     let mut sum = Vec3::ZERO;
     for light in world.lights.iter().filter(|l| l.is_delta()) {
-        if let Some(ls) = light.sample(world.geometry(), sp.hit.p, glam::Vec2::ZERO, 0.0) {
+        if let Some(ls) = light.sample(&lctx, sp.hit.p, glam::Vec2::ZERO, 0.0) {
             let f = sp.material.eval(&ctx, sp.wi, sp.frame.to_local(ls.wi));
-            if f != Vec3::ZERO && !world.occluded(&sp.hit.spawn_ray_to(ls.p)) {
+            let shadow = if ls.infinite { sp.hit.spawn_ray(ls.wi) } else { sp.hit.spawn_ray_to(ls.p) };
+            if f != Vec3::ZERO && !world.occluded(&shadow) {
                 sum += f * ls.radiance;
             }
         }
@@ -122,7 +117,7 @@ fn dirac_lights(world: &World, sp: &ShadingPoint) -> Vec3 {
 
 /// A direction by a direction strategy: (local direction, its density, f·cos/p).
 #[inline]
-fn direction_sample(sp: &ShadingPoint, ctx: &super::material::SurfaceContext, strategy: Strategy, sampler: &mut Sampler) -> Option<(Vec3, f32, Vec3, bool)> {
+fn direction_sample(sp: &ShadingPoint, ctx: &MaterialContext, strategy: Strategy, sampler: &mut Sampler) -> Option<(Vec3, f32, Vec3, bool)> {
     let u1 = sampler.next_1d();
     let u2 = sampler.next_2d();
     match strategy {
@@ -149,7 +144,7 @@ fn direction_sample(sp: &ShadingPoint, ctx: &super::material::SurfaceContext, st
 /// The reflected part ∫ f Le cos dω at the shading point, by the given strategy.
 #[allow(clippy::too_many_arguments)]
 pub fn reflected(world: &World, sp: &ShadingPoint, sampler: &mut Sampler, strategy: Strategy, heuristic: Heuristic, emitter_samples: u32, bsdf_samples: u32) -> Vec3 {
-    let ctx = super::material::SurfaceContext { uv: sp.hit.uv, textures: &world.textures };
+    let ctx = sp.ctx;
     let mut total = Vec3::ZERO;
     match strategy {
         Strategy::Light => {

@@ -94,11 +94,15 @@ impl Film {
         })
     }
 
-    /// Standard error of the mean per channel, H × W × 3.
+    /// Standard error of the mean per channel, H × W × 3; NaN where a pixel has fewer than
+    /// 2 samples (its error is unknown, not zero).
     pub fn stderr_rgb(&self) -> Vec<f32> {
         self.gather(3, |e| {
+            if e.count() < 2 {
+                return [f32::NAN; 4];
+            }
             let s = e.std_error();
-            let f = |v: f64| if v.is_finite() { v as f32 } else { 0.0 };
+            let f = |v: f64| if v.is_finite() { v as f32 } else { f32::NAN };
             [f(s[0]), f(s[1]), f(s[2]), 0.0]
         })
     }
@@ -130,19 +134,19 @@ impl Film {
     }
 
     /// Mean over pixels of the relative standard error of luminance, s_Y/Y, over pixels
-    /// with Y > 0.
+    /// with Y > 0 and at least 2 samples; NaN when there are none (e.g. at 1 spp).
     pub fn mean_relative_stderr(&self) -> f64 {
         let (mut sum, mut n) = (0.0, 0usize);
         for e in self.tiles.iter().flat_map(|t| t.pixels.iter()) {
             let y = e.mean()[3];
             let s = e.std_error()[3];
-            if y > 0.0 && s.is_finite() {
+            if y > 0.0 && s.is_finite() && e.count() >= 2 {
                 sum += s / y;
                 n += 1;
             }
         }
         if n == 0 {
-            0.0
+            f64::NAN
         } else {
             sum / n as f64
         }

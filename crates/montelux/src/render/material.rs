@@ -9,12 +9,47 @@
 
 use glam::{Vec2, Vec3};
 
-use super::texture::{Color, RenderTexture};
+use super::bsdf::conductor::Conductor;
+use super::bsdf::dielectric::Dielectric;
+use super::bsdf::nested::NestedBsdf;
+use super::bsdf::plastic::Plastic;
+use super::bsdf::roughconductor::RoughConductor;
+use super::bsdf::roughdielectric::RoughDielectric;
+use super::bsdf::roughplastic::RoughPlastic;
+use super::bsdf::thindielectric::ThinDielectric;
+use super::bsdf::{blend, bumpmap, mask, normalmap};
+use super::frame::Frame;
+use super::texture::{Color, RenderTexture, Scalar};
 use crate::mc::warp;
 
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// The closed set of materials, matched. Wrappers (mask, blend, normal and bump maps) hold
+/// what they wrap; `twosided` is resolved by the world into a front and a back material.
+#[derive(Clone, Debug, PartialEq)]
 pub enum Material {
     Diffuse { reflectance: Color },
+    Conductor(Conductor),
+    RoughConductor(RoughConductor),
+    Dielectric(Dielectric),
+    ThinDielectric(ThinDielectric),
+    RoughDielectric(RoughDielectric),
+    Plastic(Plastic),
+    RoughPlastic(Box<RoughPlastic>),
+    /// Opacity-weighted mix of `nested` and a pass-through (null) interface.
+    Mask { opacity: Scalar, nested: Box<Material> },
+    /// (1 − w)·f₀ + w·f₁.
+    Blend { weight: Scalar, bsdfs: Box<[Material; 2]> },
+    /// `nested` in the shading frame of a tangent-space normal map (texture index).
+    NormalMap { texture: u32, nested: Box<Material> },
+    /// `nested` in the shading frame tilted by the gradient of a height texture · scale.
+    BumpMap { texture: u32, scale: f32, nested: Box<Material> },
+    /// `twosided` inside another wrapper: seen from behind (wi.z < 0), the back material
+    /// with wi.z and wo.z mirrored. (At the top level the world resolves it instead.)
+    TwoSided { bsdfs: Box<[Material; 2]> },
+}
+
+#[inline]
+fn mirror(v: Vec3) -> Vec3 {
+    Vec3::new(v.x, v.y, -v.z)
 }
 
 /// A direction drawn by a BSDF.
@@ -37,9 +72,46 @@ pub struct SurfaceContext<'a> {
     pub textures: &'a [RenderTexture],
 }
 
+/// The surface point as the wrappers see it: the leaf context plus the geometry a
+/// normal or bump map perturbs (world space).
+#[derive(Clone, Copy, Debug)]
+pub struct MaterialContext<'a> {
+    pub surface: SurfaceContext<'a>,
+    /// The unperturbed shading frame on the shape's front side.
+    pub front: Frame,
+    pub n_geo: Vec3,
+    pub dp_du: Vec3,
+    pub dp_dv: Vec3,
+}
+
+impl<'a> MaterialContext<'a> {
+    /// A context with no surface geometry (virtual surfaces of probes).
+    pub fn flat(surface: SurfaceContext<'a>, frame: Frame) -> Self {
+        MaterialContext { surface, front: frame, n_geo: frame.n, dp_du: frame.s, dp_dv: frame.t }
+    }
+}
+
 #[inline]
 pub fn cosine_hemisphere(u: Vec2) -> Vec3 {
     warp::cosine_hemisphere(u.as_dvec2()).as_vec3()
+}
+
+/// A material and its context, as a wrapper's nested BSDF.
+struct Nested<'a, 'b>(&'a Material, &'a MaterialContext<'b>);
+
+impl NestedBsdf for Nested<'_, '_> {
+    #[inline]
+    fn eval(&self, wi: Vec3, wo: Vec3) -> Vec3 {
+        self.0.eval(self.1, wi, wo)
+    }
+    #[inline]
+    fn pdf(&self, wi: Vec3, wo: Vec3) -> f32 {
+        self.0.pdf(self.1, wi, wo)
+    }
+    #[inline]
+    fn sample(&self, wi: Vec3, u1: f32, u2: Vec2) -> Option<BsdfSample> {
+        self.0.sample(self.1, wi, u1, u2)
+    }
 }
 
 impl Material {
@@ -47,11 +119,35 @@ impl Material {
     pub fn is_smooth(&self) -> bool {
         match self {
             Material::Diffuse { .. } => true,
+            Material::Conductor(b) => b.is_smooth(),
+            Material::RoughConductor(b) => b.is_smooth(),
+            Material::Dielectric(b) => b.is_smooth(),
+            Material::ThinDielectric(b) => b.is_smooth(),
+            Material::RoughDielectric(b) => b.is_smooth(),
+            Material::Plastic(b) => b.is_smooth(),
+            Material::RoughPlastic(b) => b.is_smooth(),
+            Material::Mask { nested, .. } | Material::NormalMap { nested, .. } | Material::BumpMap { nested, .. } => nested.is_smooth(),
+            Material::Blend { bsdfs, .. } | Material::TwoSided { bsdfs } => bsdfs[0].is_smooth() || bsdfs[1].is_smooth(),
+        }
+    }
+
+    /// The perturbed frame of a normal or bump map, relative to the unperturbed one.
+    #[inline]
+    fn perturbation(&self, mc: &MaterialContext, wi: Vec3) -> Option<Frame> {
+        let ctx = &mc.surface;
+        match self {
+            Material::NormalMap { texture, .. } => Some(normalmap::local_frame(ctx.textures[*texture as usize].eval(ctx.uv), wi, true)),
+            Material::BumpMap { texture, scale, .. } => {
+                let g = ctx.textures[*texture as usize].eval_gradient(ctx.uv).unwrap_or(Vec2::ZERO) * *scale;
+                Some(bumpmap::local_frame(&mc.front, mc.n_geo, mc.dp_du, mc.dp_dv, g, wi, true))
+            }
+            _ => None,
         }
     }
 
     #[inline]
-    pub fn eval(&self, ctx: &SurfaceContext, wi: Vec3, wo: Vec3) -> Vec3 {
+    pub fn eval(&self, mc: &MaterialContext, wi: Vec3, wo: Vec3) -> Vec3 {
+        let ctx = &mc.surface;
         match self {
             Material::Diffuse { reflectance } => {
                 if wi.z <= 0.0 || wo.z <= 0.0 {
@@ -59,11 +155,32 @@ impl Material {
                 }
                 reflectance.eval(ctx.textures, ctx.uv) * (wo.z * std::f32::consts::FRAC_1_PI)
             }
+            Material::Conductor(b) => b.eval(ctx, wi, wo),
+            Material::RoughConductor(b) => b.eval(ctx, wi, wo),
+            Material::Dielectric(b) => b.eval(ctx, wi, wo),
+            Material::ThinDielectric(b) => b.eval(ctx, wi, wo),
+            Material::RoughDielectric(b) => b.eval(ctx, wi, wo),
+            Material::Plastic(b) => b.eval(ctx, wi, wo),
+            Material::RoughPlastic(b) => b.eval(ctx, wi, wo),
+            Material::Mask { opacity, nested } => mask::eval(mask::opacity(opacity.eval(ctx.textures, ctx.uv)), &Nested(nested, mc), wi, wo),
+            Material::Blend { weight, bsdfs } => blend::eval(blend::weight(weight.eval(ctx.textures, ctx.uv)), &Nested(&bsdfs[0], mc), &Nested(&bsdfs[1], mc), wi, wo),
+            Material::NormalMap { nested, .. } | Material::BumpMap { nested, .. } => {
+                let p = self.perturbation(mc, wi).unwrap_or(Frame { s: Vec3::X, t: Vec3::Y, n: Vec3::Z });
+                normalmap::eval_perturbed(&p, &Nested(nested, mc), wi, wo, true)
+            }
+            Material::TwoSided { bsdfs } => {
+                if wi.z > 0.0 {
+                    bsdfs[0].eval(mc, wi, wo)
+                } else {
+                    bsdfs[1].eval(mc, mirror(wi), mirror(wo))
+                }
+            }
         }
     }
 
     #[inline]
-    pub fn pdf(&self, _ctx: &SurfaceContext, wi: Vec3, wo: Vec3) -> f32 {
+    pub fn pdf(&self, mc: &MaterialContext, wi: Vec3, wo: Vec3) -> f32 {
+        let ctx = &mc.surface;
         match self {
             Material::Diffuse { .. } => {
                 if wi.z <= 0.0 || wo.z <= 0.0 {
@@ -72,12 +189,33 @@ impl Material {
                     wo.z * std::f32::consts::FRAC_1_PI
                 }
             }
+            Material::Conductor(b) => b.pdf(ctx, wi, wo),
+            Material::RoughConductor(b) => b.pdf(ctx, wi, wo),
+            Material::Dielectric(b) => b.pdf(ctx, wi, wo),
+            Material::ThinDielectric(b) => b.pdf(ctx, wi, wo),
+            Material::RoughDielectric(b) => b.pdf(ctx, wi, wo),
+            Material::Plastic(b) => b.pdf(ctx, wi, wo),
+            Material::RoughPlastic(b) => b.pdf(ctx, wi, wo),
+            Material::Mask { opacity, nested } => mask::pdf(mask::opacity(opacity.eval(ctx.textures, ctx.uv)), &Nested(nested, mc), wi, wo),
+            Material::Blend { weight, bsdfs } => blend::pdf(blend::weight(weight.eval(ctx.textures, ctx.uv)), &Nested(&bsdfs[0], mc), &Nested(&bsdfs[1], mc), wi, wo),
+            Material::NormalMap { nested, .. } | Material::BumpMap { nested, .. } => {
+                let p = self.perturbation(mc, wi).unwrap_or(Frame { s: Vec3::X, t: Vec3::Y, n: Vec3::Z });
+                normalmap::pdf_perturbed(&p, &Nested(nested, mc), wi, wo)
+            }
+            Material::TwoSided { bsdfs } => {
+                if wi.z > 0.0 {
+                    bsdfs[0].pdf(mc, wi, wo)
+                } else {
+                    bsdfs[1].pdf(mc, mirror(wi), mirror(wo))
+                }
+            }
         }
     }
 
     /// A direction for `wi` from two uniform numbers (u1 picks a lobe in layered materials).
     #[inline]
-    pub fn sample(&self, ctx: &SurfaceContext, wi: Vec3, _u1: f32, u2: Vec2) -> Option<BsdfSample> {
+    pub fn sample(&self, mc: &MaterialContext, wi: Vec3, u1: f32, u2: Vec2) -> Option<BsdfSample> {
+        let ctx = &mc.surface;
         match self {
             Material::Diffuse { reflectance } => {
                 if wi.z <= 0.0 {
@@ -90,13 +228,26 @@ impl Material {
                 }
                 Some(BsdfSample { wo, pdf, weight: reflectance.eval(ctx.textures, ctx.uv), delta: false, eta: 1.0 })
             }
-        }
-    }
-
-    /// Hemispherical albedo for normal-ish incidence (for summaries and tests).
-    pub fn albedo(&self, ctx: &SurfaceContext) -> Vec3 {
-        match self {
-            Material::Diffuse { reflectance } => reflectance.eval(ctx.textures, ctx.uv),
+            Material::Conductor(b) => b.sample(ctx, wi, u1, u2),
+            Material::RoughConductor(b) => b.sample(ctx, wi, u1, u2),
+            Material::Dielectric(b) => b.sample(ctx, wi, u1, u2),
+            Material::ThinDielectric(b) => b.sample(ctx, wi, u1, u2),
+            Material::RoughDielectric(b) => b.sample(ctx, wi, u1, u2),
+            Material::Plastic(b) => b.sample(ctx, wi, u1, u2),
+            Material::RoughPlastic(b) => b.sample(ctx, wi, u1, u2),
+            Material::Mask { opacity, nested } => mask::sample(mask::opacity(opacity.eval(ctx.textures, ctx.uv)), &Nested(nested, mc), wi, u1, u2),
+            Material::Blend { weight, bsdfs } => blend::sample(blend::weight(weight.eval(ctx.textures, ctx.uv)), &Nested(&bsdfs[0], mc), &Nested(&bsdfs[1], mc), wi, u1, u2),
+            Material::NormalMap { nested, .. } | Material::BumpMap { nested, .. } => {
+                let p = self.perturbation(mc, wi).unwrap_or(Frame { s: Vec3::X, t: Vec3::Y, n: Vec3::Z });
+                normalmap::sample_perturbed(&p, &Nested(nested, mc), wi, u1, u2, true)
+            }
+            Material::TwoSided { bsdfs } => {
+                if wi.z > 0.0 {
+                    bsdfs[0].sample(mc, wi, u1, u2)
+                } else {
+                    bsdfs[1].sample(mc, mirror(wi), u1, u2).map(|s| BsdfSample { wo: mirror(s.wo), ..s })
+                }
+            }
         }
     }
 }
@@ -112,7 +263,7 @@ mod tests {
     #[test]
     fn render_material_diffuse_sample_matches_pdf_and_eval() {
         let m = Material::Diffuse { reflectance: Color::Constant(Vec3::new(0.2, 0.5, 0.8)) };
-        let ctx = SurfaceContext { uv: Vec2::ZERO, textures: &[] };
+        let ctx = MaterialContext::flat(SurfaceContext { uv: Vec2::ZERO, textures: &[] }, Frame::from_normal(Vec3::Z));
         let wi = Vec3::new(0.3, 0.1, 0.9).normalize();
         let mut rng = Pcg32::new(3, 4);
         for _ in 0..1000 {
@@ -133,5 +284,26 @@ mod tests {
         // seen from behind: black
         assert_eq!(m.eval(&ctx, -wi, Vec3::Z), Vec3::ZERO);
         assert!(m.sample(&ctx, -wi, 0.5, Vec2::splat(0.5)).is_none());
+    }
+}
+
+#[cfg(test)]
+mod twosided_tests {
+    use super::*;
+
+    /// A nested twosided diffuse seen from behind reflects like its front, with the
+    /// directions mirrored; sampling stays on the viewer's side.
+    #[test]
+    fn render_material_nested_twosided_mirrors_the_back() {
+        let d = |c: f32| Material::Diffuse { reflectance: Color::Constant(Vec3::splat(c)) };
+        let m = Material::TwoSided { bsdfs: Box::new([d(0.8), d(0.3)]) };
+        let ctx = MaterialContext::flat(SurfaceContext { uv: Vec2::ZERO, textures: &[] }, Frame::from_normal(Vec3::Z));
+        let (wi, wo) = (Vec3::new(0.1, 0.2, 0.97).normalize(), Vec3::new(-0.3, 0.1, 0.95).normalize());
+        assert!((m.eval(&ctx, wi, wo) - d(0.8).eval(&ctx, wi, wo)).abs().max_element() < 1e-7);
+        assert!((m.eval(&ctx, mirror(wi), mirror(wo)) - d(0.3).eval(&ctx, wi, wo)).abs().max_element() < 1e-7);
+        assert_eq!(m.eval(&ctx, mirror(wi), wo), Vec3::ZERO);
+        let s = m.sample(&ctx, mirror(wi), 0.5, Vec2::new(0.3, 0.6)).unwrap();
+        assert!(s.wo.z < 0.0 && (s.weight - Vec3::splat(0.3)).abs().max_element() < 1e-6);
+        assert!((m.pdf(&ctx, mirror(wi), s.wo) - s.pdf).abs() < 1e-5);
     }
 }

@@ -5,6 +5,7 @@
 //! Flow: `World::new(&Scene)` (geometry, materials, lights, camera ready to sample) →
 //! `Method` (which estimator) → `render(&World, &RenderOptions, progress)` → `Film`.
 
+pub mod bsdf;
 pub mod camera;
 pub mod compare;
 pub mod convergence;
@@ -14,6 +15,8 @@ pub mod filter;
 pub mod frame;
 pub mod light;
 pub mod material;
+pub mod material_build;
+pub mod mesh_attribute;
 pub mod method;
 pub mod path;
 pub mod probe;

@@ -2,8 +2,9 @@
 //! MIS-weighted + next-event estimate from a light sample, MIS-weighted), the path extended
 //! by BSDF sampling (throughput *= f cos θ / p). Power-heuristic MIS between the light
 //! sample (p_light = pmf · p_ω) and the BSDF sample (p_bsdf) at every vertex, as Mitsuba 3's
-//! `path`. Depth counts segments: max_depth = 1 sees emitters only, 2 adds direct light,
-//! −1 is unbounded. Russian roulette from rr_depth on: continue with q = min(max(T)·η², 0.95)
+//! `path`; emission met by a BSDF sample is weighted with pmf · p_ω of the light it meets
+//! (or of the environment, for escaped rays). Depth counts segments: max_depth = 1 sees
+//! emitters only, 2 adds direct light, −1 is unbounded. Russian roulette from rr_depth on: continue with q = min(max(T)·η², 0.95)
 //! and divide the throughput by q, which keeps the estimator unbiased.
 
 use glam::Vec3;
@@ -29,11 +30,9 @@ pub fn radiance(world: &World, camera_ray: &Ray, sampler: &mut Sampler, max_dept
     let mut prev_delta = true;
     loop {
         let Some(it) = world.intersect(&ray) else {
-            if let Some(e) = world.environment {
-                if !(hide_emitters && depth == 0) {
-                    let em_pdf = if prev_delta { 0.0 } else { world.light_pmf() * world.lights[e as usize].pdf(world.geometry(), prev_p, Vec3::ZERO, Vec3::ZERO) };
-                    result += throughput * world.environment_radiance(ray.d) * mis.weight(prev_pdf, em_pdf);
-                }
+            if world.environment.is_some() && !(hide_emitters && depth == 0) {
+                let em_pdf = if prev_delta { 0.0 } else { world.environment_pdf(ray.d) };
+                result += throughput * world.environment_radiance(ray.d) * mis.weight(prev_pdf, em_pdf);
             }
             break;
         };
@@ -41,7 +40,7 @@ pub fn radiance(world: &World, camera_ray: &Ray, sampler: &mut Sampler, max_dept
             if !(hide_emitters && depth == 0) {
                 let le = world.emitted(&it);
                 if le != Vec3::ZERO {
-                    let em_pdf = if prev_delta { 0.0 } else { world.light_pmf() * world.lights[l as usize].pdf(world.geometry(), prev_p, it.hit.p, it.hit.n_geo) };
+                    let em_pdf = if prev_delta { 0.0 } else { world.light_pdf(l, prev_p, &it) };
                     result += throughput * le * mis.weight(prev_pdf, em_pdf);
                 }
             }
@@ -50,7 +49,7 @@ pub fn radiance(world: &World, camera_ray: &Ray, sampler: &mut Sampler, max_dept
             break;
         }
         let sp = ShadingPoint::of(world, &it);
-        let ctx = world.surface_context(&it);
+        let ctx = sp.ctx;
         if sp.material.is_smooth() {
             if let Some((c, p_light, p_bsdf, delta)) = light_sample(world, &sp, sampler) {
                 let w = if delta { 1.0 } else { mis.weight(p_light, p_bsdf) };

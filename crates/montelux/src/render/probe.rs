@@ -11,7 +11,7 @@ use glam::{Vec2, Vec3};
 
 use super::direct::{reflected, ShadingPoint};
 use super::frame::Frame;
-use super::material::Material;
+use super::material::{Material, MaterialContext, SurfaceContext};
 use super::method::{Heuristic, Method, Strategy};
 use super::sampler::Sampler;
 use super::texture::Color;
@@ -51,8 +51,11 @@ pub fn irradiance(world: &World, point: Vec3, normal: Vec3, n: u64, strategy: St
     let nrm = check(point, normal, n, "normal")?;
     // the point carries no rounding error of its own; offset by a relative epsilon
     let p_error = Vec3::splat(point.abs().max_element().max(1.0) * 1e-6);
-    let hit = Hit { t: 0.0, p: point, p_error, n_geo: nrm, n_shading: nrm, uv: Vec2::ZERO, shape: u32::MAX, prim: 0 };
-    let sp = ShadingPoint { hit, frame: Frame::from_normal(nrm), wi: Vec3::Z, material: Material::Diffuse { reflectance: Color::Constant(Vec3::ONE) } };
+    let hit = Hit { t: 0.0, p: point, p_error, n_geo: nrm, n_shading: nrm, uv: Vec2::ZERO, dp_du: Vec3::ZERO, dp_dv: Vec3::ZERO, bary: Vec2::ZERO, shape: u32::MAX, prim: 0 };
+    let white = Material::Diffuse { reflectance: Color::Constant(Vec3::ONE) };
+    let frame = Frame::from_normal(nrm);
+    let ctx = MaterialContext::flat(SurfaceContext { uv: Vec2::ZERO, textures: &world.textures }, frame);
+    let sp = ShadingPoint { hit, frame, wi: Vec3::Z, material: &white, ctx };
     let mut e = EstimateN::<3>::new();
     for s in 0..n {
         let mut sampler = Sampler::new(seed, u64::MAX - 1, s);

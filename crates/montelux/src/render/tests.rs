@@ -148,12 +148,12 @@ fn render_same_seed_same_image_on_1_and_2_threads() {
 
 #[test]
 fn render_unsupported_plugins_are_refused_by_name() {
-    let scene = load_string(&format!(r#"{SCENE_OPEN}<shape type="sphere"><bsdf type="conductor"/></shape></scene>"#), Path::new("."), &[]).unwrap();
+    let scene = load_string(&format!(r#"{SCENE_OPEN}<shape type="sphere"><bsdf type="principled"/></shape></scene>"#), Path::new("."), &[]).unwrap();
     let e = World::new(&scene).unwrap_err().to_string();
-    assert!(e.contains("conductor") && e.contains("not supported yet"), "{e}");
-    let scene = load_string(&format!(r#"{SCENE_OPEN}<emitter type="directional"><vector name="direction" x="0" y="0" z="-1"/></emitter></scene>"#), Path::new("."), &[]).unwrap();
+    assert!(e.contains("principled") && e.contains("not supported yet"), "{e}");
+    let scene = load_string(&format!(r#"{SCENE_OPEN}<emitter type="constant"/><emitter type="constant"/></scene>"#), Path::new("."), &[]).unwrap();
     let e = World::new(&scene).unwrap_err().to_string();
-    assert!(e.contains("directional") && e.contains("not supported yet"), "{e}");
+    assert!(e.contains("environment emitter") && e.contains("not supported yet"), "{e}");
 }
 
 #[test]

@@ -44,6 +44,32 @@ impl Color {
     }
 }
 
+/// A scalar parameter (roughness, opacity, weight): constant, or a texture read as one
+/// value: its luminance 0.2126 R + 0.7152 G + 0.0722 B (Mitsuba's `eval_1` of an RGB
+/// texture; a grey texture gives its value).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Scalar {
+    Constant(f32),
+    Texture(u32),
+}
+
+impl Scalar {
+    #[inline]
+    pub fn eval(&self, textures: &[RenderTexture], uv: Vec2) -> f32 {
+        match *self {
+            Scalar::Constant(v) => v,
+            Scalar::Texture(i) => {
+                let c = textures[i as usize].eval(uv);
+                if c.x == c.y && c.y == c.z {
+                    c.x
+                } else {
+                    0.212671 * c.x + 0.715160 * c.y + 0.072169 * c.z
+                }
+            }
+        }
+    }
+}
+
 #[inline]
 fn map_uv(m: &Mat3, uv: Vec2) -> Vec2 {
     let p = *m * Vec3::new(uv.x, uv.y, 1.0);
@@ -157,6 +183,51 @@ impl RenderTexture {
                 (sum / n as f64).as_vec3()
             }
         }
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// Gradient of a bitmap in uv (for bump maps), as Mitsuba 3's `BitmapTexture::eval_1_grad`
+// (v3.9.1). For bilinear filtering, with x = u'W − ½, y = v'H − ½ (uv' = M·uv), the four
+// texels f₀₀, f₁₀, f₀₁, f₁₁ around (x, y) (their luminance for RGB images) and the weights
+// w₁ = (x − ⌊x⌋, y − ⌊y⌋), w₀ = 1 − w₁:
+//   ∂f/∂x = w₀,y (f₁₀ − f₀₀) + w₁,y (f₁₁ − f₀₁),   ∂f/∂y = w₀,x (f₀₁ − f₀₀) + w₁,x (f₁₁ − f₁₀),
+//   ∇_uv f = (W (M₀₀ ∂f/∂x + M₁₀ ∂f/∂y), H (M₀₁ ∂f/∂x + M₁₁ ∂f/∂y))
+// (Mitsuba applies the resolution after the transposed 2×2 part of M, so for non-square
+// images under a rotating M this is not the exact chain rule: kept as Mitsuba has it).
+// Nearest filtering: zero. Other textures: None (Mitsuba has no gradient for them).
+// ---------------------------------------------------------------------------------------
+impl RenderTexture {
+    pub fn eval_gradient(&self, uv: Vec2) -> Option<Vec2> {
+        let RenderTexture::Bitmap { image, filter, wrap: mode, to_uv } = self else { return None };
+        let (w, h) = (image.width as i64, image.height as i64);
+        if *filter == FilterType::Nearest || w == 0 || h == 0 {
+            return Some(Vec2::ZERO);
+        }
+        let p = map_uv(to_uv, uv);
+        if !p.is_finite() {
+            return Some(Vec2::ZERO);
+        }
+        let (x, y) = (p.x as f64 * w as f64 - 0.5, p.y as f64 * h as f64 - 0.5);
+        let (x0, y0) = (x.floor(), y.floor());
+        let (fx, fy) = ((x - x0) as f32, (y - y0) as f32);
+        let (x0, y0) = (x0 as i64, y0 as i64);
+        let (xa, xb) = (wrap(x0, w, *mode), wrap(x0 + 1, w, *mode));
+        let (ya, yb) = (wrap(y0, h, *mode), wrap(y0 + 1, h, *mode));
+        let rgb = image.num_channels() >= 3;
+        let f = |x: usize, y: usize| {
+            let v = Self::texel(image, x, y);
+            if rgb {
+                v.dot(Vec3::new(0.212671, 0.715160, 0.072169))
+            } else {
+                v.x
+            }
+        };
+        let (f00, f10, f01, f11) = (f(xa, ya), f(xb, ya), f(xa, yb), f(xb, yb));
+        let dfx = (1.0 - fy) * (f10 - f00) + fy * (f11 - f01);
+        let dfy = (1.0 - fx) * (f01 - f00) + fx * (f11 - f10);
+        let (c0, c1) = (to_uv.col(0), to_uv.col(1));
+        Some(Vec2::new(w as f32 * (c0.x * dfx + c0.y * dfy), h as f32 * (c1.x * dfx + c1.y * dfy)))
     }
 }
 

@@ -1,7 +1,9 @@
 //! The world: a `Scene` compiled for rendering. Geometry in the acceleration structure;
 //! per shape its front material, its back material (Some only under `twosided`) and its
 //! area light; colours converted to linear sRGB as Mitsuba 3's RGB variants do
-//! (scene::color); lights chosen uniformly (pmf 1/n, as Mitsuba 3 does by default).
+//! (scene::color); lights chosen by their power, mixed with the uniform choice
+//! (light::LightSelection; Mitsuba 3 chooses uniformly by default), the environment
+//! (constant or envmap) met by escaped rays.
 //!
 //! Anything the renderer does not evaluate yet is refused here with a clear
 //! "not supported yet" naming the plugin and the shape or emitter using it, never skipped.
@@ -10,9 +12,11 @@ use glam::{Vec2, Vec3};
 
 use super::camera::CameraModel;
 use super::filter::PixelFilter;
+use super::bsdf::normalmap;
 use super::frame::Frame;
-use super::light::Light;
-use super::material::{Material, SurfaceContext};
+use super::light::{AreaLight, ConstantLight, DirectionalLight, EnvmapLight, Light, LightContext, LightSelection, PointLight, SpotLight};
+use super::material::{Material, MaterialContext, SurfaceContext};
+use super::material_build::MaterialBuilder;
 use super::texture::{Color, RenderTexture};
 use crate::geometry::{Accel, Hit, Ray, Shape};
 use crate::scene::color::{spectrum_to_rgb, SpectrumRole};
@@ -58,7 +62,9 @@ pub struct World {
     pub shapes: Vec<ShapeInfo>,
     pub materials: Vec<Material>,
     pub lights: Vec<Light>,
-    /// The environment light (constant), if any: radiance of escaped rays.
+    /// Which light a light sample uses (pmf ∝ power, mixed with uniform).
+    pub light_selection: LightSelection,
+    /// The environment light (constant or envmap), if any: radiance of escaped rays.
     pub environment: Option<u32>,
     pub textures: Vec<RenderTexture>,
     pub camera: CameraModel,
@@ -100,15 +106,13 @@ impl World {
         // materials, by scene bsdf index
         let mut materials: Vec<Material> = vec![Material::Diffuse { reflectance: Color::Constant(Vec3::splat(0.5)) }];
         let mut leaf_index: Vec<Option<u32>> = vec![None; scene.bsdfs.len()];
+        let all_textures: Vec<RenderTexture> = scene_textures.iter().map(|t| t.clone().unwrap_or(RenderTexture::Constant(Vec3::ZERO))).collect();
+        let builder = MaterialBuilder { bsdfs: &scene.bsdfs, textures: &scene_textures, all_textures: &all_textures };
         let mut leaf = |i: usize, materials: &mut Vec<Material>, who: &str| -> Result<u32, RenderError> {
             if let Some(m) = leaf_index[i] {
                 return Ok(m);
             }
-            let m = match &scene.bsdfs[i] {
-                Bsdf::Diffuse { reflectance } => Material::Diffuse { reflectance: rgb(reflectance, SpectrumRole::Reflectance, &scene_textures, "diffuse reflectance")? },
-                other => return Err(RenderError::Unsupported(format!("bsdf \"{}\" (used by {who})", other.kind()))),
-            };
-            materials.push(m);
+            materials.push(builder.build(i, who, 0)?);
             let k = (materials.len() - 1) as u32;
             leaf_index[i] = Some(k);
             Ok(k)
@@ -133,8 +137,8 @@ impl World {
                 None => None,
                 Some(e) => match &scene.emitters[e] {
                     Emitter::Area { radiance, .. } => {
-                        let radiance = constant_rgb(radiance, SpectrumRole::Emission, &format!("area emitter radiance of {who}"))?;
-                        lights.push(Light::Area { shape: k as u32, radiance, flip: s.flip_normals });
+                        let radiance = rgb(radiance, SpectrumRole::Emission, &scene_textures, &format!("area emitter radiance of {who}"))?;
+                        lights.push(Light::Area(AreaLight { shape: k as u32, radiance, flip: s.flip_normals }));
                         Some((lights.len() - 1) as u32)
                     }
                     other => return Err(RenderError::Unsupported(format!("emitter \"{}\" on {who}", other.kind()))),
@@ -150,28 +154,49 @@ impl World {
                 Emitter::Area { .. } => {}
                 Emitter::Point { position, intensity } => {
                     let intensity = constant_rgb(intensity, SpectrumRole::Emission, "point emitter intensity")?;
-                    lights.push(Light::Point { position: *position, intensity });
+                    lights.push(Light::Point(PointLight { position: *position, intensity }));
                 }
-                Emitter::Constant { radiance } => {
+                Emitter::Spot { to_world, intensity, cutoff_angle, beam_width, texture } => {
+                    let intensity = constant_rgb(intensity, SpectrumRole::Emission, "spot emitter intensity")?;
+                    let texture = match texture {
+                        Some(t) => Some(rgb(&SpectrumParam::Texture(*t), SpectrumRole::Reflectance, &scene_textures, "spot emitter texture")?),
+                        None => None,
+                    };
+                    lights.push(Light::Spot(SpotLight::new(to_world, intensity, *cutoff_angle, *beam_width, texture)));
+                }
+                Emitter::Directional { direction, irradiance } => {
+                    let irradiance = constant_rgb(irradiance, SpectrumRole::Emission, "directional emitter irradiance")?;
+                    lights.push(Light::Directional(DirectionalLight { direction: direction.normalize(), irradiance }));
+                }
+                Emitter::Constant { .. } | Emitter::Envmap { .. } => {
                     if environment.is_some() {
                         return Err(RenderError::Unsupported("more than one environment emitter".into()));
                     }
-                    let radiance = constant_rgb(radiance, SpectrumRole::Emission, "constant emitter radiance")?;
-                    lights.push(Light::Constant { radiance });
+                    let light = match e {
+                        Emitter::Constant { radiance } => Light::Constant(ConstantLight { radiance: constant_rgb(radiance, SpectrumRole::Emission, "constant emitter radiance")? }),
+                        Emitter::Envmap { image, scale, to_world, .. } => {
+                            let env = EnvmapLight::new(image, *scale, to_world).map_err(|m| RenderError::Unsupported(format!("envmap emitter (emitter {k}): {m}")))?;
+                            Light::Envmap(std::sync::Arc::new(env))
+                        }
+                        _ => unreachable!(),
+                    };
+                    lights.push(light);
                     environment = Some((lights.len() - 1) as u32);
                 }
-                other => return Err(RenderError::Unsupported(format!("emitter \"{}\" (emitter {k})", other.kind()))),
             }
         }
 
-        let textures = scene_textures.into_iter().map(|t| t.unwrap_or(RenderTexture::Constant(Vec3::ZERO))).collect();
+        let textures: Vec<RenderTexture> = scene_textures.into_iter().map(|t| t.unwrap_or(RenderTexture::Constant(Vec3::ZERO))).collect();
+        let accel = Accel::build(geometry);
+        let light_selection = LightSelection::by_power(&lights, &LightContext { shapes: accel.shapes(), textures: &textures }, &accel.bounds());
         let film = &scene.sensor.film;
         let crop = (film.crop_offset_x, film.crop_offset_y, film.crop_width.max(1), film.crop_height.max(1));
         Ok(World {
-            accel: Accel::build(geometry),
+            accel,
             shapes,
             materials,
             lights,
+            light_selection,
             environment,
             textures,
             camera: CameraModel::new(&scene.sensor.camera, film),
@@ -188,22 +213,47 @@ impl World {
         self.accel.shapes()
     }
 
+    /// What the lights read of the world (shapes, textures).
+    #[inline]
+    pub fn light_context(&self) -> LightContext<'_> {
+        LightContext { shapes: self.accel.shapes(), textures: &self.textures }
+    }
+
     /// Probability of choosing light `i` for a light sample.
     #[inline]
-    pub fn light_pmf(&self) -> f32 {
-        if self.lights.is_empty() {
-            0.0
-        } else {
-            1.0 / self.lights.len() as f32
+    pub fn light_pmf(&self, i: u32) -> f32 {
+        self.light_selection.pmf(i as usize)
+    }
+
+    /// A light for a light sample from one uniform: (index, its pmf); None without lights.
+    #[inline]
+    pub fn sample_light(&self, u: f32) -> Option<(usize, f32)> {
+        self.light_selection.sample(u)
+    }
+
+    /// Density (solid angle at x, selection pmf included) with which a light sample from x
+    /// produces the direction towards the surface point of `it` on area light `light`.
+    #[inline]
+    pub fn light_pdf(&self, light: u32, x: Vec3, it: &Interaction) -> f32 {
+        self.light_pmf(light) * self.lights[light as usize].pdf(&self.light_context(), x, it.hit.p, it.hit.n_geo)
+    }
+
+    /// Radiance of the environment arriving along −d (rays of direction d that escape).
+    #[inline]
+    pub fn environment_radiance(&self, d: Vec3) -> Vec3 {
+        match self.environment {
+            Some(e) => self.lights[e as usize].eval_direction(d.normalize_or_zero()),
+            None => Vec3::ZERO,
         }
     }
 
-    /// Radiance of the environment towards −d (rays that escape).
+    /// Density (solid angle, selection pmf included) with which a light sample produces
+    /// the escaped direction d from the environment; 0 without one.
     #[inline]
-    pub fn environment_radiance(&self, _d: Vec3) -> Vec3 {
-        match self.environment.map(|i| self.lights[i as usize]) {
-            Some(Light::Constant { radiance }) => radiance,
-            _ => Vec3::ZERO,
+    pub fn environment_pdf(&self, d: Vec3) -> f32 {
+        match self.environment {
+            Some(e) => self.light_pmf(e) * self.lights[e as usize].pdf_direction(d.normalize_or_zero()),
+            None => 0.0,
         }
     }
 
@@ -217,12 +267,13 @@ impl World {
             hit.n_shading = -hit.n_shading;
         }
         let d = ray.d.normalize();
-        let mut frame = Frame::from_normal(hit.n_shading);
+        let mut frame = normalmap::shading_frame(hit.n_shading, hit.dp_du);
         let mut wi = frame.to_local(-d);
         let mut material = info.front;
         if wi.z < 0.0 {
             if let Some(back) = info.back {
-                frame = Frame::from_normal(-hit.n_shading);
+                // twosided: the back material sees the front frame mirrored (wi.z, wo.z flipped)
+                frame = Frame { s: frame.s, t: frame.t, n: -frame.n };
                 wi = frame.to_local(-d);
                 material = back;
             }
@@ -238,9 +289,9 @@ impl World {
     /// Radiance emitted by the surface of `it` towards the previous vertex (area lights).
     #[inline]
     pub fn emitted(&self, it: &Interaction) -> Vec3 {
-        match it.light.map(|i| self.lights[i as usize]) {
+        match it.light.map(|i| &self.lights[i as usize]) {
             // normals are already flipped for flip_normals shapes
-            Some(Light::Area { radiance, .. }) => Light::area_radiance(radiance, false, it.hit.n_shading, it.frame.to_world(it.wi)),
+            Some(Light::Area(a)) => a.emitted(&self.light_context(), it.hit.uv, it.hit.n_shading, it.frame.to_world(it.wi)),
             _ => Vec3::ZERO,
         }
     }
@@ -248,6 +299,14 @@ impl World {
     #[inline]
     pub fn surface_context(&self, it: &Interaction) -> SurfaceContext<'_> {
         SurfaceContext { uv: it.hit.uv, textures: &self.textures }
+    }
+
+    /// What the material dispatch needs at the interaction (the unperturbed front frame for
+    /// bump maps, the surface derivatives).
+    #[inline]
+    pub fn material_context(&self, it: &Interaction) -> MaterialContext<'_> {
+        let front = normalmap::shading_frame(it.hit.n_shading, it.hit.dp_du);
+        MaterialContext { surface: self.surface_context(it), front, n_geo: it.hit.n_geo, dp_du: it.hit.dp_du, dp_dv: it.hit.dp_dv }
     }
 
     /// Width and height of the rendered window.

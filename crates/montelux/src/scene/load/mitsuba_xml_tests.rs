@@ -511,3 +511,31 @@ fn fuzz_regressions() {
     // legitimate nesting and shared textures still load
     ok(r#"<texture type="checkerboard" id="c"/><bsdf type="blendbsdf"><ref name="weight" id="c"/><bsdf type="twosided"><bsdf type="diffuse"><ref name="reflectance" id="c"/></bsdf></bsdf><bsdf type="diffuse"><ref name="reflectance" id="c"/></bsdf></bsdf>"#);
 }
+
+/// The mesh_attributes scenes: the PLY's attributes reach the scene's mesh (through the
+/// loader's face_normals / flip_tex_coords / to_world steps) and the textures name them.
+#[test]
+fn scene_mesh_attributes_scenes_keep_their_attributes() {
+    let dir = Path::new(SHARED).join("mitsuba-tests/tests/scenes/mesh_attributes");
+    if !dir.exists() {
+        eprintln!("note: {} is absent; test skipped", dir.display());
+        return;
+    }
+    for (file, name) in [
+        ("test_mesh_attributes_1_face_direct.xml", "face_weight"),
+        ("test_mesh_attributes_3_face_direct.xml", "face_color"),
+        ("test_mesh_attributes_3_vertex_direct.xml", "vertex_color"),
+    ] {
+        let s = load_file(&dir.join(file), &[]).unwrap_or_else(|e| panic!("{file}: {e}"));
+        assert!(s.textures.iter().any(|t| matches!(t, Texture::MeshAttribute { name: n, scale } if n == name && *scale == 1.0)), "{file}");
+        let meshes: Vec<&TriangleMesh> = s.shapes.iter().filter_map(|sh| if let Shape::Mesh(m) = &sh.shape { Some(m.mesh()) } else { None }).collect();
+        assert_eq!(meshes.len(), 1, "{file}");
+        let m = meshes[0];
+        let got: Vec<(&str, bool, usize, usize)> = m.attributes.iter().map(|a| (a.name.as_str(), a.per_face, a.channels, a.data.len())).collect();
+        assert_eq!(got, [("vertex_color", false, 3, 3 * 1192), ("face_color", true, 3, 3 * 528), ("face_weight", true, 1, 528)], "{file}");
+        // moved by to_world (translate 0 0 1), attributes as in the file
+        let raw = crate::scene::load::ply::read_ply(&dir.join("meshes/sphere_attribute.ply")).unwrap();
+        assert!((m.positions[7] - (raw.positions[7] + Vec3::Z)).length() < 1e-6);
+        assert_eq!(m.attributes, raw.attributes);
+    }
+}

@@ -164,6 +164,7 @@ fn parse(text: &str) -> SceneResult<TriangleMesh> {
         normals: all_normals.then(|| Vec::with_capacity(total)),
         uvs: all_uvs.then(|| Vec::with_capacity(total)),
         indices: Vec::new(),
+        attributes: Vec::new(),
     };
     for model in &models {
         let m = &model.mesh;

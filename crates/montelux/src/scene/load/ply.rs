@@ -15,15 +15,36 @@
 //! stored: no transform, no texture-coordinate flip (Mitsuba's `flip_tex_coords` belongs to
 //! the scene loader).
 //!
+//! Other scalar properties of `vertex` and `face` become named mesh attributes as Mitsuba 3's
+//! PLY loader groups them (`find_other_fields`, v3.9.1):
+//!
+//! - colour: `r g b` (+ `a`), or `red green blue` (+ `alpha`), anywhere in the record →
+//!   `vertex_color` / `face_color` with 3 (4) channels;
+//! - otherwise `{prefix}_{c}`: consecutive properties (the reserved x y z nx ny nz, uv and
+//!   colour names, and lists, are passed over without breaking a run) sharing a prefix, with
+//!   one-letter postfixes running through one of x y z w · r g b a · 0 1 2 3 · 1 2 3 4 from
+//!   its start, form `vertex_{prefix}` / `face_{prefix}` (`…_{prefix}_color` for r g b a);
+//!   only runs of 1 or 3 are kept. A run whose sequence breaks is dropped, together with the
+//!   following properties that start with its prefix, and — as in Mitsuba — the property
+//!   after them; a prefix already used is dropped the same way. Properties without `_` or with
+//!   a longer postfix are ignored;
+//! - values: floating-point ones as stored; `uchar` as the integer (Mitsuba applies no
+//!   scaling to 8-bit data); other integer types as Mitsuba's normalised, gamma-flagged
+//!   conversion does: x = v / max (the type's largest value), then sRGB → linear
+//!   (x ≤ 0.04045: x/12.92, else ((x + 0.055)/1.055)^2.4).
+//!
+//! Face attributes are stored per triangle: a polygon's value is repeated over its fan.
+//!
 //! A lying header cannot make us allocate more than the body can hold: before reading an
 //! element, the smallest size of its records times its count is checked against the bytes
 //! that remain (binary), and reservations are capped by the bytes present (ascii).
 
+use std::collections::HashSet;
 use std::path::Path;
 
 use glam::{Vec2, Vec3};
 
-use crate::geometry::mesh::TriangleMesh;
+use crate::geometry::mesh::{MeshAttribute, TriangleMesh};
 use crate::scene::error::{SceneError, SceneResult};
 
 /// Read and parse a PLY file.
@@ -74,6 +95,140 @@ impl Scalar {
     fn is_integer(self) -> bool {
         !matches!(self, Scalar::F32 | Scalar::F64)
     }
+    /// A mesh attribute's value as Mitsuba converts it (see the module header).
+    fn attribute_value(self, v: f64) -> f32 {
+        let max = match self {
+            Scalar::F32 | Scalar::F64 | Scalar::U8 => return v as f32,
+            Scalar::I8 => i8::MAX as f64,
+            Scalar::I16 => i16::MAX as f64,
+            Scalar::U16 => u16::MAX as f64,
+            Scalar::I32 => i32::MAX as f64,
+            Scalar::U32 => u32::MAX as f64,
+        };
+        let x = v / max;
+        (if x <= 0.04045 { x / 12.92 } else { ((x + 0.055) / 1.055).powf(2.4) }) as f32
+    }
+}
+
+/// A mesh attribute found among an element's properties: its name and the indices of its
+/// properties, channel by channel.
+#[derive(Clone, Debug, PartialEq)]
+struct AttributeLayout {
+    name: String,
+    props: Vec<usize>,
+}
+
+/// Group the non-reserved scalar properties of an element into attributes named
+/// `{kind}…` (kind `vertex_` or `face_`), as Mitsuba's `find_other_fields` does (module
+/// header). `reserved[k]`: property k is one of the element's own (position, normal, uv,
+/// indices) or a list.
+fn attribute_layouts(kind: &str, props: &[Property], reserved: &[bool]) -> Vec<AttributeLayout> {
+    const POSTFIXES: [&[u8; 4]; 4] = [b"xr01", b"yg12", b"zb23", b"wa34"];
+    let find = |name: &str| props.iter().position(|p| p.name == name && matches!(p.kind, Kind::Scalar(_)));
+    let mut out = Vec::new();
+    let push = |out: &mut Vec<AttributeLayout>, name: String, props: Vec<usize>| {
+        if !out.iter().any(|a: &AttributeLayout| a.name == name) {
+            out.push(AttributeLayout { name, props });
+        }
+    };
+    // colour
+    let rgb = match (find("r"), find("g"), find("b")) {
+        (Some(r), Some(g), Some(b)) => Some(([r, g, b], find("a"))),
+        _ => match (find("red"), find("green"), find("blue")) {
+            (Some(r), Some(g), Some(b)) => Some(([r, g, b], find("alpha").or_else(|| find("a")))),
+            _ => None,
+        },
+    };
+    if let Some((c, a)) = rgb {
+        let mut v = c.to_vec();
+        v.extend(a);
+        push(&mut out, format!("{kind}color"), v);
+    }
+    let colour_names = ["r", "g", "b", "a", "red", "green", "blue", "alpha"];
+    let is_reserved = |i: usize| reserved[i] || colour_names.contains(&props[i].name.as_str());
+
+    let mut encountered: HashSet<String> = HashSet::new();
+    let (mut prefix, mut category, mut level, mut reading) = (String::new(), 0usize, 0usize, false);
+    let flush = |out: &mut Vec<AttributeLayout>, prefix: &str, category: usize, level: usize, encountered: &mut HashSet<String>| {
+        if level != 1 && level != 3 {
+            return;
+        }
+        let fields: Option<Vec<usize>> = (0..level).map(|l| find(&format!("{prefix}_{}", POSTFIXES[l][category] as char))).collect();
+        if let Some(fields) = fields {
+            let suffix = if category == 1 { "_color" } else { "" };
+            push(out, format!("{kind}{prefix}{suffix}"), fields);
+            encountered.insert(prefix.to_string());
+        }
+    };
+    let n = props.len();
+    let mut i = 0;
+    while i < n {
+        if is_reserved(i) {
+            i += 1;
+            continue;
+        }
+        let name = props[i].name.as_str();
+        let Some(pos) = name.rfind('_') else {
+            if reading {
+                flush(&mut out, &prefix, category, level, &mut encountered);
+                (prefix, category, level, reading) = (String::new(), 0, 0, false);
+            }
+            i += 1;
+            continue;
+        };
+        let (head, postfix) = (&name[..pos], &name.as_bytes()[pos + 1..]);
+        if postfix.len() != 1 {
+            if reading {
+                flush(&mut out, &prefix, category, level, &mut encountered);
+                (prefix, category, level, reading) = (String::new(), 0, 0, false);
+            }
+            i += 1;
+            continue;
+        }
+        if reading && head != prefix {
+            flush(&mut out, &prefix, category, level, &mut encountered);
+            (prefix, category, level, reading) = (String::new(), 0, 0, false);
+        }
+        if !reading && encountered.contains(head) {
+            while i < n && props[i].name.starts_with(head) {
+                i += 1;
+            }
+            i += 1; // Mitsuba's loop increment passes over one more property
+            continue;
+        }
+        let c = postfix[0];
+        if !reading {
+            let Some(j) = POSTFIXES[0].iter().position(|&p| p == c) else {
+                i += 1;
+                continue;
+            };
+            (prefix, category, reading) = (head.to_string(), j, true);
+        } else if level >= 4 || c != POSTFIXES[level][category] {
+            // a broken sequence: drop it and the properties sharing its prefix
+            let head = head.to_string();
+            (prefix, category, level, reading) = (String::new(), 0, 0, false);
+            while i < n && props[i].name.starts_with(&head) {
+                i += 1;
+            }
+            if i == n {
+                break;
+            }
+        }
+        level += 1;
+        i += 1;
+    }
+    if reading {
+        flush(&mut out, &prefix, category, level, &mut encountered);
+    }
+    out
+}
+
+/// Storage for the attributes of one element while its records are read.
+fn new_attributes(layouts: &[AttributeLayout], per_face: bool, count: usize) -> Vec<MeshAttribute> {
+    layouts
+        .iter()
+        .map(|l| MeshAttribute { name: l.name.clone(), per_face, channels: l.props.len(), data: Vec::with_capacity(count * l.props.len()) })
+        .collect()
 }
 
 #[derive(Clone, Debug)]
@@ -444,6 +599,12 @@ fn read_body(header: &Header, body: &mut dyn Body) -> SceneResult<TriangleMesh> 
                 mesh.positions.reserve_exact(count);
                 let mut normals = layout.normal.map(|_| Vec::with_capacity(count));
                 let mut uvs = layout.uv.map(|_| Vec::with_capacity(count));
+                let own: Vec<usize> = layout.pos.iter().chain(layout.normal.iter().flatten()).chain(layout.uv.iter().flatten()).copied().collect();
+                let reserved: Vec<bool> = (0..el.props.len())
+                    .map(|k| own.contains(&k) || matches!(el.props[k].kind, Kind::List { .. }) || ["x", "y", "z", "nx", "ny", "nz", "u", "v"].contains(&el.props[k].name.as_str()))
+                    .collect();
+                let layouts = attribute_layouts("vertex_", &el.props, &reserved);
+                let mut attributes = new_attributes(&layouts, false, count);
                 for i in 0..count {
                     values.clear();
                     let at = |e: SceneError, body: &dyn Body| body.locate(e.at_element(format!("vertex {i}")));
@@ -469,9 +630,11 @@ fn read_body(header: &Header, body: &mut dyn Body) -> SceneResult<TriangleMesh> 
                     if let (Some(t), Some(ix)) = (uvs.as_mut(), layout.uv) {
                         t.push(Vec2::new(f(ix[0]), f(ix[1])));
                     }
+                    push_attributes(&mut attributes, &layouts, &el.props, &values, 1);
                 }
                 mesh.normals = normals;
                 mesh.uvs = uvs;
+                mesh.attributes.extend(attributes);
             }
             "face" => {
                 let list = el.props.iter().position(|p| p.name == "vertex_indices" || p.name == "vertex_index");
@@ -482,15 +645,23 @@ fn read_body(header: &Header, body: &mut dyn Body) -> SceneResult<TriangleMesh> 
                     return Err(SceneError::new(format!("face property {:?} must be a list", el.props[list].name)).at_element("face"));
                 }
                 mesh.indices.reserve(count);
+                let reserved: Vec<bool> = (0..el.props.len())
+                    .map(|k| matches!(el.props[k].kind, Kind::List { .. }) || ["i0", "i1", "i2"].contains(&el.props[k].name.as_str()))
+                    .collect();
+                let layouts = attribute_layouts("face_", &el.props, &reserved);
+                let mut attributes = new_attributes(&layouts, true, count);
                 let mut face: Vec<u32> = Vec::new();
                 for i in 0..count {
                     let at = |e: SceneError, body: &dyn Body| body.locate(e.at_element(format!("face {i}")));
+                    values.clear();
+                    let before = mesh.indices.len();
                     for (k, p) in el.props.iter().enumerate() {
                         match p.kind {
                             Kind::Scalar(s) => {
-                                body.value(s).map_err(|e| at(e, body))?;
+                                values.push(body.value(s).map_err(|e| at(e, body))?);
                             }
                             Kind::List { count, item } => {
+                                values.push(0.0);
                                 let n = body.value(count).and_then(list_len).map_err(|e| at(e, body))?;
                                 if k != list {
                                     body.skip(item, n).map_err(|e| at(e, body))?;
@@ -516,7 +687,9 @@ fn read_body(header: &Header, body: &mut dyn Body) -> SceneResult<TriangleMesh> 
                             }
                         }
                     }
+                    push_attributes(&mut attributes, &layouts, &el.props, &values, mesh.indices.len() - before);
                 }
+                mesh.attributes.extend(attributes);
             }
             _ => {
                 for i in 0..count {
@@ -538,6 +711,18 @@ fn read_body(header: &Header, body: &mut dyn Body) -> SceneResult<TriangleMesh> 
     }
     mesh.validate().map_err(SceneError::new)?;
     Ok(mesh)
+}
+
+/// Append one record's attribute values, `times` times (a face's triangles).
+fn push_attributes(attributes: &mut [MeshAttribute], layouts: &[AttributeLayout], props: &[Property], values: &[f64], times: usize) {
+    for (a, l) in attributes.iter_mut().zip(layouts) {
+        for _ in 0..times {
+            for &k in &l.props {
+                let Kind::Scalar(ty) = props[k].kind else { continue };
+                a.data.push(ty.attribute_value(values[k]));
+            }
+        }
+    }
 }
 
 fn list_len(v: f64) -> Result<u64, SceneError> {
@@ -576,6 +761,7 @@ pub(crate) mod tests {
             uvs: Some(vec![Vec2::new(0.0, 0.0), Vec2::new(1.0, 0.0), Vec2::new(1.0, 1.0), Vec2::new(0.0, 1.0), Vec2::new(0.5, 0.75)]),
             // a quad 0 1 2 3 and a triangle 3 2 4
             indices: vec![[0, 1, 2], [0, 2, 3], [3, 2, 4]],
+            attributes: Vec::new(),
         }
     }
 
@@ -655,6 +841,119 @@ pub(crate) mod tests {
         assert_eq!(m.triangle_count(), 1);
         assert_eq!(m.uvs.unwrap()[2], Vec2::new(0.0, 1.0));
         assert!(m.normals.is_none());
+    }
+
+    fn attr<'a>(m: &'a TriangleMesh, name: &str) -> &'a MeshAttribute {
+        m.attribute(name).unwrap_or_else(|| panic!("no attribute {name}: {:?}", m.attributes.iter().map(|a| &a.name).collect::<Vec<_>>()))
+    }
+
+    /// Mitsuba 3.9.1's grouping and conversion of extra properties, on the same files
+    /// (values and names as `mi.traverse` of the loaded ply shows them).
+    #[test]
+    fn scene_ply_attributes_grouped_as_mitsuba() {
+        let text = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n\
+            property uchar red\nproperty uchar green\nproperty uchar blue\nproperty uchar alpha\nproperty float temp_x\n\
+            property short foo_0\nproperty float bar_r\nproperty float bar_g\nproperty float bar_b\n\
+            element face 1\nproperty list uchar int vertex_indices\nproperty uchar r\nproperty uchar g\nproperty uchar b\nproperty float w_1\nend_header\n\
+            0 0 0 255 128 0 64 0.5 7 0.1 0.2 0.3\n1 0 0 0 255 10 255 1.5 -7 0.4 0.5 0.6\n0 1 0 30 60 90 128 2.5 100 0.7 0.8 0.9\n3 0 1 2 200 100 50 3.25\n";
+        let m = parse_ply(text.as_bytes(), Path::new("t.ply")).unwrap();
+        let names: Vec<&str> = m.attributes.iter().map(|a| a.name.as_str()).collect();
+        assert_eq!(names, ["vertex_color", "vertex_temp", "vertex_foo", "vertex_bar_color", "face_color", "face_w"]);
+        let c = attr(&m, "vertex_color");
+        assert_eq!((c.per_face, c.channels), (false, 4));
+        assert_eq!(c.data, [255.0, 128.0, 0.0, 64.0, 0.0, 255.0, 10.0, 255.0, 30.0, 60.0, 90.0, 128.0]);
+        assert_eq!(attr(&m, "vertex_temp").data, [0.5, 1.5, 2.5]);
+        let foo = &attr(&m, "vertex_foo").data; // short: v/32767, then sRGB → linear
+        for (v, e) in foo.iter().zip([1.65348e-05f32, -1.65348e-05, 0.000236211]) {
+            assert!((v - e).abs() <= 1e-5 * e.abs(), "{foo:?}");
+        }
+        assert_eq!(attr(&m, "vertex_bar_color").data, [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9]);
+        let fc = attr(&m, "face_color");
+        assert_eq!((fc.per_face, fc.channels, fc.data.as_slice()), (true, 3, [200.0, 100.0, 50.0].as_slice()));
+        assert_eq!(attr(&m, "face_w").data, [3.25]);
+
+        let text = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n\
+            property uchar a_0\nproperty char b_0\nproperty ushort c_0\nproperty int d_0\nproperty uint e_0\nproperty double f_0\n\
+            property uchar g_x\nproperty uchar g_y\nproperty uchar g_z\nproperty uchar h_x\nproperty uchar h_y\n\
+            element face 1\nproperty list uchar int vertex_indices\nend_header\n\
+            0 0 0 255 127 65535 5 6 0.25 10 20 30 1 2\n1 0 0 128 -128 1000 -5 7 0.5 40 50 60 3 4\n0 1 0 1 0 0 100000 8 0.75 70 80 90 5 6\n3 0 1 2\n";
+        let m = parse_ply(text.as_bytes(), Path::new("t2.ply")).unwrap();
+        let mut names: Vec<&str> = m.attributes.iter().map(|a| a.name.as_str()).collect();
+        names.sort();
+        // vertex_h has 2 fields: dropped, as Mitsuba does
+        assert_eq!(names, ["vertex_a", "vertex_b", "vertex_c", "vertex_d", "vertex_e", "vertex_f", "vertex_g"]);
+        let expect: [(&str, [f32; 3]); 6] = [
+            ("vertex_a", [255.0, 128.0, 1.0]),
+            ("vertex_b", [1.0, -0.0780088, 0.0]),
+            ("vertex_c", [1.0, 0.00118104, 0.0]),
+            ("vertex_d", [1.80209e-10, -1.80209e-10, 3.60419e-06]),
+            ("vertex_e", [1.08126e-10, 1.26147e-10, 1.44168e-10]),
+            ("vertex_f", [0.25, 0.5, 0.75]),
+        ];
+        for (name, e) in expect {
+            let d = &attr(&m, name).data;
+            for (v, e) in d.iter().zip(e) {
+                assert!((v - e).abs() <= 2e-5 * e.abs(), "{name}: {d:?}");
+            }
+        }
+        assert_eq!(attr(&m, "vertex_g").data, [10.0, 20.0, 30.0, 40.0, 50.0, 60.0, 70.0, 80.0, 90.0]);
+    }
+
+    #[test]
+    fn scene_ply_attribute_runs_and_polygons() {
+        let props = |names: &[&str]| names.iter().map(|n| Property { name: n.to_string(), kind: Kind::Scalar(Scalar::F32) }).collect::<Vec<_>>();
+        let groups = |names: &[&str]| {
+            let p = props(names);
+            attribute_layouts("vertex_", &p, &vec![false; p.len()]).into_iter().map(|a| (a.name, a.props)).collect::<Vec<_>>()
+        };
+        // a run is broken by another prefix, may be interrupted by reserved names
+        assert_eq!(groups(&["n_x", "n_y", "n_z", "k_1", "k_2", "k_3"]), [("vertex_n".to_string(), vec![0, 1, 2]), ("vertex_k".to_string(), vec![3, 4, 5])]);
+        assert_eq!(groups(&["q_r", "q_g", "q_b", "single"]), [("vertex_q_color".to_string(), vec![0, 1, 2])]);
+        // a sequence that starts wrong or has 2 or 4 members is dropped
+        assert!(groups(&["m_y", "m_z"]).is_empty());
+        assert!(groups(&["m_x", "m_y"]).is_empty());
+        assert!(groups(&["m_0", "m_1", "m_2", "m_3"]).is_empty());
+        // a broken sequence drops its prefix's properties, (Mitsuba's loop) the next one, and
+        // leaves the count of the following run one ahead, which drops it too (Mitsuba: [])
+        assert!(groups(&["m_x", "m_z", "m_w", "skipped_x", "t_x"]).is_empty());
+        // a prefix seen before is dropped the same way
+        assert_eq!(groups(&["s_x", "o_x", "s_y", "after_x", "z_0"]), [("vertex_s".to_string(), vec![0]), ("vertex_o".to_string(), vec![1]), ("vertex_z".to_string(), vec![4])]);
+
+        // a quad's face attribute repeats over its two triangles; uv / normals are not attributes
+        let text = "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\nproperty float s\nproperty float t\nproperty float nx\nproperty float ny\nproperty float nz\nproperty float k_0\n\
+            element face 2\nproperty list uchar int vertex_indices\nproperty float id_0\nend_header\n\
+            0 0 0 0 0 0 0 1 10\n1 0 0 1 0 0 0 1 11\n1 1 0 1 1 0 0 1 12\n0 1 0 0 1 0 0 1 13\n4 0 1 2 3 7\n3 0 2 3 8\n";
+        let m = parse_ply(text.as_bytes(), Path::new("q.ply")).unwrap();
+        assert_eq!(m.indices.len(), 3);
+        assert_eq!(m.attributes.len(), 2);
+        assert_eq!(attr(&m, "vertex_k").data, [10.0, 11.0, 12.0, 13.0]);
+        assert_eq!(attr(&m, "face_id").data, [7.0, 7.0, 8.0]);
+        m.validate().unwrap();
+    }
+
+    /// The mesh_attributes test mesh: its three attributes, with the values stored in the file
+    /// (read back here from the binary records: vertex = 11 floats, face = u8 + 3 i32 + 4 floats).
+    #[test]
+    fn scene_ply_mesh_attributes_test_mesh() {
+        let Some(path) = shared("mitsuba-tests/tests/scenes/mesh_attributes/meshes/sphere_attribute.ply") else { return };
+        let bytes = std::fs::read(&path).unwrap();
+        let m = read_ply(&path).unwrap();
+        assert_eq!((m.vertex_count(), m.triangle_count()), (1192, 528));
+        let names: Vec<(&str, bool, usize, usize)> = m.attributes.iter().map(|a| (a.name.as_str(), a.per_face, a.channels, a.data.len())).collect();
+        assert_eq!(names, [("vertex_color", false, 3, 3 * 1192), ("face_color", true, 3, 3 * 528), ("face_weight", true, 1, 528)]);
+        let body = bytes.windows(11).position(|w| w == b"end_header\n").unwrap() + 11;
+        let f32_at = |o: usize| f32::from_le_bytes(bytes[o..o + 4].try_into().unwrap());
+        for v in [0usize, 1, 517, 1191] {
+            let rec = body + v * 44;
+            assert_eq!(attr(&m, "vertex_color").get(v), [f32_at(rec + 32), f32_at(rec + 36), f32_at(rec + 40)], "vertex {v}");
+        }
+        let faces = body + 1192 * 44;
+        for f in [0usize, 14, 272, 527] {
+            let rec = faces + f * 29;
+            assert_eq!(bytes[rec], 3);
+            assert_eq!(attr(&m, "face_color").get(f), [f32_at(rec + 13), f32_at(rec + 17), f32_at(rec + 21)], "face {f}");
+            assert_eq!(attr(&m, "face_weight").get(f), [f32_at(rec + 25)], "face {f}");
+        }
     }
 
     #[test]

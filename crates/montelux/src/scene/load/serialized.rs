@@ -197,7 +197,7 @@ fn parse(bytes: &[u8], shape_index: usize) -> SceneResult<TriangleMesh> {
             [i(0), i(1), i(2)]
         })
         .collect();
-    let mesh = TriangleMesh { positions, normals, uvs, indices };
+    let mesh = TriangleMesh { positions, normals, uvs, indices, attributes: Vec::new() };
     mesh.validate().map_err(err)?;
     Ok(mesh)
 }

@@ -1,0 +1,71 @@
+//! Area light: a shape emitting radiance L(y) from its front side (the side of its normal,
+//! or the opposite side under flip_normals), L a constant or a texture of the surface uv
+//! (Mitsuba's `area` emitter with a spatially varying `radiance`):
+//!
+//!   Le(y → ω) = L(uv(y)) if ⟨n(y), ω⟩ > 0 (front), else 0.
+//!
+//! Sampling from x: a point y by the shape's solid-angle sampler (uniform by area converted
+//! by |x − y|²/|cos θ_y|, or the visible cap of a sphere; geometry::shape), which carries the
+//! uv of y, so the radiance arriving along ω = (y − x)/|y − x| is L(uv(y)). The density is
+//! the shape's, whatever the texture: unbiased for any texture, if not importance-sampled
+//! by it as Mitsuba does (it samples the texture's uv distribution instead).
+//!
+//! Power: Φ = π A L̄ (Lambertian emission over area A), L̄ the texture's mean.
+
+use glam::{Vec2, Vec3};
+
+use super::{LightContext, LightSample};
+use crate::render::texture::Color;
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AreaLight {
+    /// Index of the emitting shape.
+    pub shape: u32,
+    pub radiance: Color,
+    /// The emitting side is opposite to the shape's normal (flip_normals).
+    pub flip: bool,
+}
+
+impl AreaLight {
+    /// Radiance leaving the surface point of normal n (already flipped where the shape's
+    /// normals are) and uv in direction w.
+    #[inline]
+    pub fn emitted(&self, ctx: &LightContext, uv: Vec2, n: Vec3, w: Vec3) -> Vec3 {
+        Self::emitted_towards(self.radiance, ctx, uv, n.dot(w), false)
+    }
+
+    #[inline]
+    fn emitted_towards(radiance: Color, ctx: &LightContext, uv: Vec2, cos: f32, flip: bool) -> Vec3 {
+        if (cos > 0.0) != flip && cos != 0.0 {
+            radiance.eval(ctx.textures, uv)
+        } else {
+            Vec3::ZERO
+        }
+    }
+
+    #[inline]
+    pub fn sample(&self, ctx: &LightContext, x: Vec3, u: Vec2, u_choice: f32) -> Option<LightSample> {
+        let s = ctx.shapes[self.shape as usize].sample_solid_angle(x, u, u_choice)?;
+        let d = s.p - x;
+        let dist = d.length();
+        if dist.is_nan() || dist <= 0.0 {
+            return None;
+        }
+        let wi = d / dist;
+        // s.n is the shape's own (unflipped) normal: the emitting side is chosen by `flip`
+        let le = Self::emitted_towards(self.radiance, ctx, s.uv, s.n.dot(-wi), self.flip);
+        if le == Vec3::ZERO {
+            return None;
+        }
+        Some(LightSample { wi, p: s.p, radiance: le, pdf: s.pdf_sa, delta: false, infinite: false })
+    }
+
+    #[inline]
+    pub fn pdf(&self, ctx: &LightContext, x: Vec3, p: Vec3, n: Vec3) -> f32 {
+        ctx.shapes[self.shape as usize].pdf_solid_angle(x, p, n)
+    }
+
+    pub fn power(&self, ctx: &LightContext) -> Vec3 {
+        self.radiance.average(ctx.textures) * (std::f32::consts::PI * ctx.shapes[self.shape as usize].area())
+    }
+}
