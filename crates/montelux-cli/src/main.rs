@@ -142,8 +142,29 @@ fn run_info(a: &InfoArgs) -> Result<()> {
     let load = t.elapsed().as_secs_f64();
     println!("{}", scene.summary());
     println!("loaded in {load:.3} s");
-    let accel = montelux::geometry::Accel::build(scene.shapes.iter().map(|s| s.shape.clone()).collect());
-    println!("{}", accel.stats());
+    let count = |kinds: Vec<&str>| {
+        let mut m = std::collections::BTreeMap::new();
+        for k in kinds {
+            *m.entry(k).or_insert(0) += 1;
+        }
+        if m.is_empty() { "none".to_string() } else { m.iter().map(|(k, n)| format!("{k} ×{n}")).collect::<Vec<_>>().join(", ") }
+    };
+    println!("bsdfs      {}", count(scene.bsdfs.iter().map(|b| b.kind()).collect()));
+    println!("emitters   {}", count(scene.emitters.iter().map(|e| e.kind()).collect()));
+    // what the renderer makes of it: the first unsupported plugin, by name and user
+    let t = Instant::now();
+    match montelux::render::World::new(&scene) {
+        Ok(world) => {
+            println!("renderer   supported (world built in {:.3} s)", t.elapsed().as_secs_f64());
+            println!("{}", world.accel.stats());
+        }
+        Err(e) => {
+            let file = scene.source.as_ref().map(|p| format!("{}: ", p.display())).unwrap_or_default();
+            println!("renderer   {file}{e}");
+            let accel = montelux::geometry::Accel::build(scene.shapes.iter().map(|s| s.shape.clone()).collect());
+            println!("{}", accel.stats());
+        }
+    }
     Ok(())
 }
 

@@ -98,13 +98,15 @@ fn render_texture_interp_matches_mitsuba() {
     assert!(o.pixel.passed, "{:?}", o.pixel);
 }
 
-/// Every scene of mitsuba-tests: supported ones are rendered and their pass fraction
-/// printed; the others must fail to load or compile with a clear "not supported" error.
+/// Every scene of mitsuba-tests: supported ones are rendered, their pass fraction printed,
+/// and each must pass the per-pixel test; the others must fail to load or compile with a
+/// clear "not supported" error.
 #[test]
 fn render_mitsuba_test_scenes_report() {
     let scenes = mitsuba_test_scenes();
     assert!(scenes.len() >= 20, "found {} scenes", scenes.len());
     let mut rows = Vec::new();
+    let mut failed = Vec::new();
     for (scene_path, r, v) in scenes {
         let name = scene_path.file_name().unwrap().to_string_lossy().to_string();
         if name == "test_texture_interp_direct.xml" {
@@ -127,8 +129,13 @@ fn render_mitsuba_test_scenes_report() {
         }
         let o = check(&scene_path, None, &r, &v, None, 4);
         rows.push(format!("{name:50} per-pixel pass {:.4} {}", o.pixel.pass_fraction, if o.pixel.passed { "PASS" } else { "FAIL" }));
+        if !o.pixel.passed {
+            failed.push(name);
+        }
     }
     eprintln!("\nmitsuba-tests at spp = 32,000,000 / pixels:\n{}", rows.join("\n"));
+    // every scene the renderer supports must pass (seeds are fixed: the result is deterministic)
+    assert!(failed.is_empty(), "failing the per-pixel test: {failed:?}");
 }
 
 /// Block means (8×8) per channel in XYZ of an H×W×3 RGB image.

@@ -228,15 +228,17 @@ fn render_on_pool(world: &World, options: &RenderOptions, pool: Option<&rayon::T
     let mut reached: u32 = 0; // sample index all active pixels have reached
     let mut converged = None;
     let stop = loop {
-        // size the pass: 1 sample first, then about half a second of work, within the goal
+        // size the pass: 2 samples first, then about half a second of work, within the goal
         let elapsed = start.elapsed().as_secs_f64();
         let rate = if elapsed > 0.0 && drawn > 0 { drawn as f64 / elapsed } else { 0.0 };
         let active_pixels: u64 = film.tiles.iter().flat_map(|t| t.active.iter()).filter(|&&a| a).count() as u64;
+        // the first pass takes 2 samples (4 adaptive: 2 image + 2 pilot), so that every
+        // image, even one stopped by time after a single pass, has a standard error
         let mut step = if pass == 0 {
             if adaptive {
-                2
+                4
             } else {
-                1
+                2
             }
         } else {
             let per_pass = (rate * 0.5 / active_pixels.max(1) as f64).floor() as u32;

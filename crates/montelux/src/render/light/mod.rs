@@ -228,9 +228,8 @@ impl LightSelection {
 
     /// In proportion to the mean over RGB of each light's power within the local and the
     /// infinite group, the groups split by count, mixed half and half with the uniform
-    /// choice (see the module header); the infinite
-    /// lights' power is taken through the bounding sphere of `scene_bounds` and the point
-    /// and spot lights.
+    /// choice (see the module header); the infinite lights' power is taken through the
+    /// bounding sphere of `scene_bounds` and the point and spot lights.
     pub fn by_power(lights: &[Light], ctx: &LightContext, scene_bounds: &Bounds3) -> LightSelection {
         let bounds = lights.iter().fold(*scene_bounds, |b, l| match l {
             Light::Point(p) => b.extend(p.position),
