@@ -105,12 +105,19 @@ fn render_texture_interp_matches_mitsuba() {
 fn render_mitsuba_test_scenes_report() {
     let scenes = mitsuba_test_scenes();
     assert!(scenes.len() >= 20, "found {} scenes", scenes.len());
+    let filtered = std::env::var("MONTELUX_SCENES").is_ok();
     let mut rows = Vec::new();
     let mut failed = Vec::new();
     for (scene_path, r, v) in scenes {
         let name = scene_path.file_name().unwrap().to_string_lossy().to_string();
         if name == "test_texture_interp_direct.xml" {
             continue; // asserted by its own test
+        }
+        // MONTELUX_SCENES=substring renders only the matching scenes (for development)
+        if let Ok(only) = std::env::var("MONTELUX_SCENES") {
+            if !scene_path.to_string_lossy().contains(only.as_str()) {
+                continue;
+            }
         }
         let scene = match load_file(&scene_path, &[]) {
             Ok(s) => s,

@@ -19,6 +19,8 @@ use super::bsdf::roughplastic::RoughPlastic;
 use super::bsdf::thindielectric::ThinDielectric;
 use super::bsdf::{blend, bumpmap, mask, normalmap};
 use super::frame::Frame;
+use super::mesh_attribute;
+use crate::geometry::TriangleMesh;
 use super::texture::{Color, RenderTexture, Scalar};
 use crate::mc::warp;
 
@@ -45,6 +47,9 @@ pub enum Material {
     /// `twosided` inside another wrapper: seen from behind (wi.z < 0), the back material
     /// with wi.z and wo.z mirrored. (At the top level the world resolves it instead.)
     TwoSided { bsdfs: Box<[Material; 2]> },
+    /// Mitsuba's `null`: light passes straight through (a Dirac lobe wo = −wi, weight 1);
+    /// nothing is reflected.
+    Null,
 }
 
 #[inline]
@@ -82,12 +87,48 @@ pub struct MaterialContext<'a> {
     pub n_geo: Vec3,
     pub dp_du: Vec3,
     pub dp_dv: Vec3,
+    /// The hit triangle mesh, triangle and barycentrics (for mesh-attribute textures).
+    pub mesh: Option<&'a TriangleMesh>,
+    pub prim: u32,
+    pub bary: Vec2,
 }
 
 impl<'a> MaterialContext<'a> {
     /// A context with no surface geometry (virtual surfaces of probes).
     pub fn flat(surface: SurfaceContext<'a>, frame: Frame) -> Self {
-        MaterialContext { surface, front: frame, n_geo: frame.n, dp_du: frame.s, dp_dv: frame.t }
+        MaterialContext { surface, front: frame, n_geo: frame.n, dp_du: frame.s, dp_dv: frame.t, mesh: None, prim: 0, bary: Vec2::ZERO }
+    }
+
+    /// The value of a mesh-attribute texture at the hit (0 off meshes or without it).
+    fn attribute(&self, texture: u32) -> Option<Vec3> {
+        let RenderTexture::MeshAttribute { name, scale } = &self.surface.textures[texture as usize] else { return None };
+        let value = self
+            .mesh
+            .and_then(|m| m.attribute_index(name).map(|k| mesh_attribute::eval_attribute(m, k, self.prim, self.bary)))
+            .unwrap_or(Vec3::ZERO);
+        Some(value * *scale)
+    }
+
+    /// A colour at the hit, mesh attributes included.
+    #[inline]
+    pub fn color(&self, c: &Color) -> Vec3 {
+        match *c {
+            Color::Texture(i) => self.attribute(i).unwrap_or_else(|| c.eval(self.surface.textures, self.surface.uv)),
+            Color::Constant(v) => v,
+        }
+    }
+
+    /// A scalar at the hit, mesh attributes included (their luminance, as `Scalar`).
+    #[inline]
+    pub fn scalar(&self, s: &Scalar) -> f32 {
+        match *s {
+            Scalar::Texture(i) => match self.attribute(i) {
+                Some(v) if v.x == v.y && v.y == v.z => v.x,
+                Some(v) => 0.212671 * v.x + 0.715160 * v.y + 0.072169 * v.z,
+                None => s.eval(self.surface.textures, self.surface.uv),
+            },
+            Scalar::Constant(v) => v,
+        }
     }
 }
 
@@ -128,6 +169,7 @@ impl Material {
             Material::RoughPlastic(b) => b.is_smooth(),
             Material::Mask { nested, .. } | Material::NormalMap { nested, .. } | Material::BumpMap { nested, .. } => nested.is_smooth(),
             Material::Blend { bsdfs, .. } | Material::TwoSided { bsdfs } => bsdfs[0].is_smooth() || bsdfs[1].is_smooth(),
+            Material::Null => false,
         }
     }
 
@@ -153,7 +195,7 @@ impl Material {
                 if wi.z <= 0.0 || wo.z <= 0.0 {
                     return Vec3::ZERO;
                 }
-                reflectance.eval(ctx.textures, ctx.uv) * (wo.z * std::f32::consts::FRAC_1_PI)
+                mc.color(reflectance) * (wo.z * std::f32::consts::FRAC_1_PI)
             }
             Material::Conductor(b) => b.eval(ctx, wi, wo),
             Material::RoughConductor(b) => b.eval(ctx, wi, wo),
@@ -162,12 +204,13 @@ impl Material {
             Material::RoughDielectric(b) => b.eval(ctx, wi, wo),
             Material::Plastic(b) => b.eval(ctx, wi, wo),
             Material::RoughPlastic(b) => b.eval(ctx, wi, wo),
-            Material::Mask { opacity, nested } => mask::eval(mask::opacity(opacity.eval(ctx.textures, ctx.uv)), &Nested(nested, mc), wi, wo),
-            Material::Blend { weight, bsdfs } => blend::eval(blend::weight(weight.eval(ctx.textures, ctx.uv)), &Nested(&bsdfs[0], mc), &Nested(&bsdfs[1], mc), wi, wo),
+            Material::Mask { opacity, nested } => mask::eval(mask::opacity(mc.scalar(opacity)), &Nested(nested, mc), wi, wo),
+            Material::Blend { weight, bsdfs } => blend::eval(blend::weight(mc.scalar(weight)), &Nested(&bsdfs[0], mc), &Nested(&bsdfs[1], mc), wi, wo),
             Material::NormalMap { nested, .. } | Material::BumpMap { nested, .. } => {
                 let p = self.perturbation(mc, wi).unwrap_or(Frame { s: Vec3::X, t: Vec3::Y, n: Vec3::Z });
                 normalmap::eval_perturbed(&p, &Nested(nested, mc), wi, wo, true)
             }
+            Material::Null => Vec3::ZERO,
             Material::TwoSided { bsdfs } => {
                 if wi.z > 0.0 {
                     bsdfs[0].eval(mc, wi, wo)
@@ -196,12 +239,13 @@ impl Material {
             Material::RoughDielectric(b) => b.pdf(ctx, wi, wo),
             Material::Plastic(b) => b.pdf(ctx, wi, wo),
             Material::RoughPlastic(b) => b.pdf(ctx, wi, wo),
-            Material::Mask { opacity, nested } => mask::pdf(mask::opacity(opacity.eval(ctx.textures, ctx.uv)), &Nested(nested, mc), wi, wo),
-            Material::Blend { weight, bsdfs } => blend::pdf(blend::weight(weight.eval(ctx.textures, ctx.uv)), &Nested(&bsdfs[0], mc), &Nested(&bsdfs[1], mc), wi, wo),
+            Material::Mask { opacity, nested } => mask::pdf(mask::opacity(mc.scalar(opacity)), &Nested(nested, mc), wi, wo),
+            Material::Blend { weight, bsdfs } => blend::pdf(blend::weight(mc.scalar(weight)), &Nested(&bsdfs[0], mc), &Nested(&bsdfs[1], mc), wi, wo),
             Material::NormalMap { nested, .. } | Material::BumpMap { nested, .. } => {
                 let p = self.perturbation(mc, wi).unwrap_or(Frame { s: Vec3::X, t: Vec3::Y, n: Vec3::Z });
                 normalmap::pdf_perturbed(&p, &Nested(nested, mc), wi, wo)
             }
+            Material::Null => 0.0,
             Material::TwoSided { bsdfs } => {
                 if wi.z > 0.0 {
                     bsdfs[0].pdf(mc, wi, wo)
@@ -226,7 +270,7 @@ impl Material {
                 if !(pdf > 0.0) {
                     return None;
                 }
-                Some(BsdfSample { wo, pdf, weight: reflectance.eval(ctx.textures, ctx.uv), delta: false, eta: 1.0 })
+                Some(BsdfSample { wo, pdf, weight: mc.color(reflectance), delta: false, eta: 1.0 })
             }
             Material::Conductor(b) => b.sample(ctx, wi, u1, u2),
             Material::RoughConductor(b) => b.sample(ctx, wi, u1, u2),
@@ -235,12 +279,13 @@ impl Material {
             Material::RoughDielectric(b) => b.sample(ctx, wi, u1, u2),
             Material::Plastic(b) => b.sample(ctx, wi, u1, u2),
             Material::RoughPlastic(b) => b.sample(ctx, wi, u1, u2),
-            Material::Mask { opacity, nested } => mask::sample(mask::opacity(opacity.eval(ctx.textures, ctx.uv)), &Nested(nested, mc), wi, u1, u2),
-            Material::Blend { weight, bsdfs } => blend::sample(blend::weight(weight.eval(ctx.textures, ctx.uv)), &Nested(&bsdfs[0], mc), &Nested(&bsdfs[1], mc), wi, u1, u2),
+            Material::Mask { opacity, nested } => mask::sample(mask::opacity(mc.scalar(opacity)), &Nested(nested, mc), wi, u1, u2),
+            Material::Blend { weight, bsdfs } => blend::sample(blend::weight(mc.scalar(weight)), &Nested(&bsdfs[0], mc), &Nested(&bsdfs[1], mc), wi, u1, u2),
             Material::NormalMap { nested, .. } | Material::BumpMap { nested, .. } => {
                 let p = self.perturbation(mc, wi).unwrap_or(Frame { s: Vec3::X, t: Vec3::Y, n: Vec3::Z });
                 normalmap::sample_perturbed(&p, &Nested(nested, mc), wi, u1, u2, true)
             }
+            Material::Null => Some(BsdfSample { wo: -wi, pdf: 1.0, weight: Vec3::ONE, delta: true, eta: 1.0 }),
             Material::TwoSided { bsdfs } => {
                 if wi.z > 0.0 {
                     bsdfs[0].sample(mc, wi, u1, u2)
@@ -305,5 +350,17 @@ mod twosided_tests {
         let s = m.sample(&ctx, mirror(wi), 0.5, Vec2::new(0.3, 0.6)).unwrap();
         assert!(s.wo.z < 0.0 && (s.weight - Vec3::splat(0.3)).abs().max_element() < 1e-6);
         assert!((m.pdf(&ctx, mirror(wi), s.wo) - s.pdf).abs() < 1e-5);
+    }
+
+    #[test]
+    fn render_material_null_passes_light_straight_through() {
+        let ctx = MaterialContext::flat(SurfaceContext { uv: Vec2::ZERO, textures: &[] }, Frame::from_normal(Vec3::Z));
+        let wi = Vec3::new(0.3, -0.2, 0.9).normalize();
+        for w in [wi, -wi] {
+            let s = Material::Null.sample(&ctx, w, 0.3, Vec2::new(0.1, 0.7)).unwrap();
+            assert_eq!((s.wo, s.weight, s.delta), (-w, Vec3::ONE, true));
+        }
+        assert_eq!(Material::Null.eval(&ctx, wi, Vec3::Z), Vec3::ZERO);
+        assert!(!Material::Null.is_smooth());
     }
 }

@@ -31,31 +31,40 @@ pub struct MaterialBuilder<'a> {
 }
 
 impl MaterialBuilder<'_> {
-    fn color(&self, s: &SpectrumParam, role: SpectrumRole, what: &str) -> Result<Color, RenderError> {
+    /// Whether texture i may be used here: mesh attributes only where the material dispatch
+    /// evaluates them (`attributes`: diffuse reflectance, blend weight, mask opacity).
+    fn usable(&self, i: usize, attributes: bool, what: &str) -> Result<(), RenderError> {
+        match self.textures.get(i) {
+            Some(Some(RenderTexture::MeshAttribute { .. })) if !attributes => Err(RenderError::Unsupported(format!("{what}: a mesh_attribute texture here"))),
+            Some(Some(_)) => Ok(()),
+            _ => Err(RenderError::Unsupported(format!("{what}: this texture kind"))),
+        }
+    }
+
+    fn color_with(&self, s: &SpectrumParam, role: SpectrumRole, what: &str, attributes: bool) -> Result<Color, RenderError> {
         match s {
             SpectrumParam::Value(v) => spectrum_to_rgb(v, role).map(|c| Color::Constant(Vec3::from(c))).map_err(|e| RenderError::Unsupported(format!("{what}: {e}; this spectrum"))),
-            SpectrumParam::Texture(i) => match self.textures.get(*i) {
-                Some(Some(_)) => Ok(Color::Texture(*i as u32)),
-                _ => Err(RenderError::Unsupported(format!("{what}: this texture kind"))),
-            },
+            SpectrumParam::Texture(i) => self.usable(*i, attributes, what).map(|_| Color::Texture(*i as u32)),
+        }
+    }
+
+    fn color(&self, s: &SpectrumParam, role: SpectrumRole, what: &str) -> Result<Color, RenderError> {
+        self.color_with(s, role, what, false)
+    }
+
+    fn scalar_with(&self, f: &FloatParam, what: &str, attributes: bool) -> Result<Scalar, RenderError> {
+        match f {
+            FloatParam::Value(v) => Ok(Scalar::Constant(*v)),
+            FloatParam::Texture(i) => self.usable(*i, attributes, what).map(|_| Scalar::Texture(*i as u32)),
         }
     }
 
     fn scalar(&self, f: &FloatParam, what: &str) -> Result<Scalar, RenderError> {
-        match f {
-            FloatParam::Value(v) => Ok(Scalar::Constant(*v)),
-            FloatParam::Texture(i) => match self.textures.get(*i) {
-                Some(Some(_)) => Ok(Scalar::Texture(*i as u32)),
-                _ => Err(RenderError::Unsupported(format!("{what}: this texture kind"))),
-            },
-        }
+        self.scalar_with(f, what, false)
     }
 
     fn texture(&self, i: usize, what: &str) -> Result<u32, RenderError> {
-        match self.textures.get(i) {
-            Some(Some(_)) => Ok(i as u32),
-            _ => Err(RenderError::Unsupported(format!("{what}: this texture kind"))),
-        }
+        self.usable(i, false, what).map(|_| i as u32)
     }
 
     fn ior(&self, ior: &ConductorIor, who: &str) -> Result<(Color, Color), RenderError> {
@@ -86,7 +95,7 @@ impl MaterialBuilder<'_> {
         let nested = |j: usize| self.build(j, who, depth + 1).map(Box::new);
         let refl = |s: &SpectrumParam, what: &str| self.color(s, SpectrumRole::Reflectance, what);
         Ok(match b {
-            Bsdf::Diffuse { reflectance } => Material::Diffuse { reflectance: refl(reflectance, "diffuse reflectance")? },
+            Bsdf::Diffuse { reflectance } => Material::Diffuse { reflectance: self.color_with(reflectance, SpectrumRole::Reflectance, "diffuse reflectance", true)? },
             Bsdf::Conductor { ior, specular_reflectance } => {
                 let (eta, k) = self.ior(ior, who)?;
                 Material::Conductor(Conductor { eta, k, specular_reflectance: refl(specular_reflectance, "specular_reflectance")? })
@@ -141,9 +150,9 @@ impl MaterialBuilder<'_> {
                     self.all_textures,
                 )))
             }
-            Bsdf::Mask { opacity, nested: n } => Material::Mask { opacity: self.scalar(opacity, "mask opacity")?, nested: nested(*n)? },
+            Bsdf::Mask { opacity, nested: n } => Material::Mask { opacity: self.scalar_with(opacity, "mask opacity", true)?, nested: nested(*n)? },
             Bsdf::Blend { weight, bsdfs } => Material::Blend {
-                weight: self.scalar(weight, "blendbsdf weight")?,
+                weight: self.scalar_with(weight, "blendbsdf weight", true)?,
                 bsdfs: Box::new([self.build(bsdfs[0], who, depth + 1)?, self.build(bsdfs[1], who, depth + 1)?]),
             },
             Bsdf::NormalMap { normalmap, nested: n } => Material::NormalMap { texture: self.texture(*normalmap, "normalmap")?, nested: nested(*n)? },
@@ -155,6 +164,7 @@ impl MaterialBuilder<'_> {
                 Material::BumpMap { texture: t, scale: *scale, nested: nested(*n)? }
             }
             Bsdf::TwoSided { front, back } => Material::TwoSided { bsdfs: Box::new([self.build(*front, who, depth + 1)?, self.build(*back, who, depth + 1)?]) },
+            Bsdf::Null => Material::Null,
             other @ (Bsdf::Principled(_) | Bsdf::PrincipledThin(_)) => return Err(unsupported(other)),
         })
     }

@@ -18,6 +18,9 @@ pub enum RenderTexture {
     Bitmap { image: Arc<Image>, filter: FilterType, wrap: WrapMode, to_uv: Mat3 },
     Checkerboard { color0: Vec3, color1: Vec3, to_uv: Mat3 },
     Constant(Vec3),
+    /// A per-vertex or per-face attribute of the hit mesh, times `scale`: evaluated by the
+    /// material dispatch, which knows the mesh (`MaterialContext::color`); `eval` gives 0.
+    MeshAttribute { name: String, scale: f32 },
 }
 
 /// A colour parameter: constant, or a texture index into `World::textures`.
@@ -109,7 +112,7 @@ impl RenderTexture {
                 to_uv: *to_uv,
             }),
             Texture::RawConstant { value, .. } => Some(RenderTexture::Constant(*value)),
-            Texture::MeshAttribute { .. } => None,
+            Texture::MeshAttribute { name, scale } => Some(RenderTexture::MeshAttribute { name: name.clone(), scale: *scale }),
         }
     }
 
@@ -128,6 +131,7 @@ impl RenderTexture {
     pub fn eval(&self, uv: Vec2) -> Vec3 {
         match self {
             RenderTexture::Constant(c) => *c,
+            RenderTexture::MeshAttribute { .. } => Vec3::ZERO,
             RenderTexture::Checkerboard { color0, color1, to_uv } => {
                 let p = map_uv(to_uv, uv);
                 let (fu, fv) = (p.x - p.x.floor(), p.y - p.y.floor());
@@ -171,6 +175,9 @@ impl RenderTexture {
     pub fn average(&self) -> Vec3 {
         match self {
             RenderTexture::Constant(c) => *c,
+            // never asked for: mesh attributes are allowed only where no mean is needed
+            // (diffuse reflectance, blend weight, mask opacity; see material_build.rs)
+            RenderTexture::MeshAttribute { scale, .. } => Vec3::splat(0.5 * scale),
             RenderTexture::Checkerboard { color0, color1, .. } => 0.5 * (*color0 + *color1),
             RenderTexture::Bitmap { image, .. } => {
                 let n = (image.width * image.height).max(1);

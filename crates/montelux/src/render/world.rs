@@ -306,7 +306,11 @@ impl World {
     #[inline]
     pub fn material_context(&self, it: &Interaction) -> MaterialContext<'_> {
         let front = normalmap::shading_frame(it.hit.n_shading, it.hit.dp_du);
-        MaterialContext { surface: self.surface_context(it), front, n_geo: it.hit.n_geo, dp_du: it.hit.dp_du, dp_dv: it.hit.dp_dv }
+        let mesh = match self.geometry().get(it.hit.shape as usize) {
+            Some(Shape::Mesh(m)) => Some(m.mesh()),
+            _ => None,
+        };
+        MaterialContext { surface: self.surface_context(it), front, n_geo: it.hit.n_geo, dp_du: it.hit.dp_du, dp_dv: it.hit.dp_dv, mesh, prim: it.hit.prim, bary: it.hit.bary }
     }
 
     /// Width and height of the rendered window.

@@ -84,6 +84,8 @@ pub enum Bsdf {
     Blend { weight: FloatParam, bsdfs: [usize; 2] },
     Principled(Box<Principled>),
     PrincipledThin(Box<Principled>),
+    /// An invisible interface: light passes straight through (e.g. to bound media).
+    Null,
 }
 
 impl Bsdf {
@@ -105,6 +107,7 @@ impl Bsdf {
             Bsdf::Blend { .. } => "blendbsdf",
             Bsdf::Principled(_) => "principled",
             Bsdf::PrincipledThin(_) => "principledthin",
+            Bsdf::Null => "null",
         }
     }
 }

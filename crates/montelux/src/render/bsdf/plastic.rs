@@ -41,7 +41,7 @@ pub fn mitsuba_mean(c: &Color, textures: &[RenderTexture]) -> f32 {
             RenderTexture::Constant(v) => channel_mean(*v),
             RenderTexture::Checkerboard { color0, color1, .. } => 0.5 * (channel_mean(*color0) + channel_mean(*color1)),
             // luminance is linear, so the mean luminance is the luminance of the mean
-            t @ RenderTexture::Bitmap { .. } => t.average().dot(Vec3::new(0.212671, 0.715160, 0.072169)),
+            t @ (RenderTexture::Bitmap { .. } | RenderTexture::MeshAttribute { .. }) => t.average().dot(Vec3::new(0.212671, 0.715160, 0.072169)),
         },
     }
 }

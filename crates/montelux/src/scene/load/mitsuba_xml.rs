@@ -31,7 +31,7 @@
 //! | `<transform>` | `translate rotate scale matrix lookat` | matrix row-major, 16 or 9 values |
 //! | shapes | `obj ply serialized rectangle cube sphere disk cylinder shapegroup instance` | meshes transformed to world at load; instances flattened (see below) |
 //! | shapes | not: `sdfgrid`, `bsplinecurve`, `linearcurve`, `ellipsoids`, `heightfield`, `merge` | error naming the plugin |
-//! | bsdfs | `diffuse twosided conductor roughconductor dielectric thindielectric roughdielectric plastic roughplastic mask bumpmap normalmap blendbsdf principled principledthin` | parameters stored; Mitsuba's defaults |
+//! | bsdfs | `diffuse twosided conductor roughconductor dielectric thindielectric roughdielectric plastic roughplastic mask bumpmap normalmap blendbsdf null principled principledthin` | parameters stored; Mitsuba's defaults |
 //! | bsdfs | not: `hair`, `measured`, `pplastic`, `polarizer`, `retarder`, `circular`, `null`, … | error |
 //! | textures | `bitmap` (PNG/JPEG/BMP/EXR/HDR/PFM via `image::read_texture`), `checkerboard`, `mesh_attribute`, `rawconstant` | `volume`, `gridvolume`: error |
 //! | emitters | `area` (on a shape), `point`, `spot`, `constant`, `envmap`, `directional` | `projector`, `sunsky`, `directionalarea`: error |
@@ -974,7 +974,7 @@ const SUPPORTED: &[(Tag, &[&str])] = &[
         Tag::Bsdf,
         &[
             "diffuse", "twosided", "conductor", "roughconductor", "dielectric", "thindielectric", "roughdielectric", "plastic",
-            "roughplastic", "mask", "bumpmap", "normalmap", "blendbsdf", "principled", "principledthin",
+            "roughplastic", "mask", "bumpmap", "normalmap", "blendbsdf", "null", "principled", "principledthin",
         ],
     ),
     (Tag::Texture, &["bitmap", "checkerboard", "mesh_attribute", "rawconstant"]),
@@ -1554,6 +1554,7 @@ impl<'p> Builder<'p> {
                 let opacity = self.float_param(&props, "opacity", Some(0.5))?;
                 Bsdf::Mask { opacity, nested: nested(self, 1)?[0] }
             }
+            "null" => Bsdf::Null,
             "blendbsdf" => {
                 let weight = self.float_param(&props, "weight", None)?;
                 let v = nested(self, 2)?;
