@@ -159,8 +159,7 @@ fn run_info(a: &InfoArgs) -> Result<()> {
             println!("{}", world.accel.stats());
         }
         Err(e) => {
-            let file = scene.source.as_ref().map(|p| format!("{}: ", p.display())).unwrap_or_default();
-            println!("renderer   {file}{e}");
+            println!("renderer   {e}");
             let accel = montelux::geometry::Accel::build(scene.shapes.iter().map(|s| s.shape.clone()).collect());
             println!("{}", accel.stats());
         }

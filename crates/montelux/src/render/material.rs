@@ -19,7 +19,6 @@ use super::bsdf::roughplastic::RoughPlastic;
 use super::bsdf::thindielectric::ThinDielectric;
 use super::bsdf::{blend, bumpmap, mask, normalmap};
 use super::frame::Frame;
-use super::mesh_attribute;
 use crate::geometry::TriangleMesh;
 use super::texture::{Color, RenderTexture, Scalar};
 use crate::mc::warp;
@@ -70,11 +69,22 @@ pub struct BsdfSample {
     pub eta: f32,
 }
 
-/// What a material needs to know of the surface point besides the directions.
+/// What a material needs to know of the surface point besides the directions: its uv and
+/// the textures, and for mesh-attribute textures the hit mesh, triangle and barycentrics.
 #[derive(Clone, Copy, Debug)]
 pub struct SurfaceContext<'a> {
     pub uv: Vec2,
     pub textures: &'a [RenderTexture],
+    pub mesh: Option<&'a TriangleMesh>,
+    pub prim: u32,
+    pub bary: Vec2,
+}
+
+impl<'a> SurfaceContext<'a> {
+    /// A context off any mesh.
+    pub const fn new(uv: Vec2, textures: &'a [RenderTexture]) -> Self {
+        SurfaceContext { uv, textures, mesh: None, prim: 0, bary: Vec2::ZERO }
+    }
 }
 
 /// The surface point as the wrappers see it: the leaf context plus the geometry a
@@ -87,48 +97,22 @@ pub struct MaterialContext<'a> {
     pub n_geo: Vec3,
     pub dp_du: Vec3,
     pub dp_dv: Vec3,
-    /// The hit triangle mesh, triangle and barycentrics (for mesh-attribute textures).
-    pub mesh: Option<&'a TriangleMesh>,
-    pub prim: u32,
-    pub bary: Vec2,
 }
 
 impl<'a> MaterialContext<'a> {
     /// A context with no surface geometry (virtual surfaces of probes).
     pub fn flat(surface: SurfaceContext<'a>, frame: Frame) -> Self {
-        MaterialContext { surface, front: frame, n_geo: frame.n, dp_du: frame.s, dp_dv: frame.t, mesh: None, prim: 0, bary: Vec2::ZERO }
+        MaterialContext { surface, front: frame, n_geo: frame.n, dp_du: frame.s, dp_dv: frame.t }
     }
 
-    /// The value of a mesh-attribute texture at the hit (0 off meshes or without it).
-    fn attribute(&self, texture: u32) -> Option<Vec3> {
-        let RenderTexture::MeshAttribute { name, scale } = &self.surface.textures[texture as usize] else { return None };
-        let value = self
-            .mesh
-            .and_then(|m| m.attribute_index(name).map(|k| mesh_attribute::eval_attribute(m, k, self.prim, self.bary)))
-            .unwrap_or(Vec3::ZERO);
-        Some(value * *scale)
-    }
-
-    /// A colour at the hit, mesh attributes included.
     #[inline]
     pub fn color(&self, c: &Color) -> Vec3 {
-        match *c {
-            Color::Texture(i) => self.attribute(i).unwrap_or_else(|| c.eval(self.surface.textures, self.surface.uv)),
-            Color::Constant(v) => v,
-        }
+        c.at(&self.surface)
     }
 
-    /// A scalar at the hit, mesh attributes included (their luminance, as `Scalar`).
     #[inline]
     pub fn scalar(&self, s: &Scalar) -> f32 {
-        match *s {
-            Scalar::Texture(i) => match self.attribute(i) {
-                Some(v) if v.x == v.y && v.y == v.z => v.x,
-                Some(v) => 0.212671 * v.x + 0.715160 * v.y + 0.072169 * v.z,
-                None => s.eval(self.surface.textures, self.surface.uv),
-            },
-            Scalar::Constant(v) => v,
-        }
+        s.at(&self.surface)
     }
 }
 
@@ -308,7 +292,7 @@ mod tests {
     #[test]
     fn render_material_diffuse_sample_matches_pdf_and_eval() {
         let m = Material::Diffuse { reflectance: Color::Constant(Vec3::new(0.2, 0.5, 0.8)) };
-        let ctx = MaterialContext::flat(SurfaceContext { uv: Vec2::ZERO, textures: &[] }, Frame::from_normal(Vec3::Z));
+        let ctx = MaterialContext::flat(SurfaceContext::new(Vec2::ZERO, &[]), Frame::from_normal(Vec3::Z));
         let wi = Vec3::new(0.3, 0.1, 0.9).normalize();
         let mut rng = Pcg32::new(3, 4);
         for _ in 0..1000 {
@@ -342,7 +326,7 @@ mod twosided_tests {
     fn render_material_nested_twosided_mirrors_the_back() {
         let d = |c: f32| Material::Diffuse { reflectance: Color::Constant(Vec3::splat(c)) };
         let m = Material::TwoSided { bsdfs: Box::new([d(0.8), d(0.3)]) };
-        let ctx = MaterialContext::flat(SurfaceContext { uv: Vec2::ZERO, textures: &[] }, Frame::from_normal(Vec3::Z));
+        let ctx = MaterialContext::flat(SurfaceContext::new(Vec2::ZERO, &[]), Frame::from_normal(Vec3::Z));
         let (wi, wo) = (Vec3::new(0.1, 0.2, 0.97).normalize(), Vec3::new(-0.3, 0.1, 0.95).normalize());
         assert!((m.eval(&ctx, wi, wo) - d(0.8).eval(&ctx, wi, wo)).abs().max_element() < 1e-7);
         assert!((m.eval(&ctx, mirror(wi), mirror(wo)) - d(0.3).eval(&ctx, wi, wo)).abs().max_element() < 1e-7);
@@ -354,7 +338,7 @@ mod twosided_tests {
 
     #[test]
     fn render_material_null_passes_light_straight_through() {
-        let ctx = MaterialContext::flat(SurfaceContext { uv: Vec2::ZERO, textures: &[] }, Frame::from_normal(Vec3::Z));
+        let ctx = MaterialContext::flat(SurfaceContext::new(Vec2::ZERO, &[]), Frame::from_normal(Vec3::Z));
         let wi = Vec3::new(0.3, -0.2, 0.9).normalize();
         for w in [wi, -wi] {
             let s = Material::Null.sample(&ctx, w, 0.3, Vec2::new(0.1, 0.7)).unwrap();

@@ -18,11 +18,13 @@ use super::texture::{Color, RenderTexture, Scalar};
 use super::world::RenderError;
 use crate::scene::bsdf::{ConductorIor, Distribution, Roughness};
 use crate::scene::color::{spectrum_to_rgb, SpectrumRole};
-use crate::scene::{Bsdf, FloatParam, SpectrumParam};
+use crate::scene::{Bsdf, FloatParam, Origin, SpectrumParam};
 
 /// What building a material needs: the scene's BSDFs and the (evaluable) textures.
 pub struct MaterialBuilder<'a> {
     pub bsdfs: &'a [Bsdf],
+    /// Where each BSDF was written (for messages); may be shorter than `bsdfs`.
+    pub origins: &'a [Origin],
     /// Per scene texture: Some when the renderer can evaluate it.
     pub textures: &'a [Option<RenderTexture>],
     /// The same, with placeholders for the unevaluable ones (for constructors that look at
@@ -31,8 +33,8 @@ pub struct MaterialBuilder<'a> {
 }
 
 impl MaterialBuilder<'_> {
-    /// Whether texture i may be used here: mesh attributes only where the material dispatch
-    /// evaluates them (`attributes`: diffuse reflectance, blend weight, mask opacity).
+    /// Whether texture i may be used here: mesh attributes everywhere except where a
+    /// texture's mean is needed (the plastics' sampling weight) or a map is read by uv.
     fn usable(&self, i: usize, attributes: bool, what: &str) -> Result<(), RenderError> {
         match self.textures.get(i) {
             Some(Some(RenderTexture::MeshAttribute { .. })) if !attributes => Err(RenderError::Unsupported(format!("{what}: a mesh_attribute texture here"))),
@@ -49,7 +51,7 @@ impl MaterialBuilder<'_> {
     }
 
     fn color(&self, s: &SpectrumParam, role: SpectrumRole, what: &str) -> Result<Color, RenderError> {
-        self.color_with(s, role, what, false)
+        self.color_with(s, role, what, true)
     }
 
     fn scalar_with(&self, f: &FloatParam, what: &str, attributes: bool) -> Result<Scalar, RenderError> {
@@ -60,7 +62,7 @@ impl MaterialBuilder<'_> {
     }
 
     fn scalar(&self, f: &FloatParam, what: &str) -> Result<Scalar, RenderError> {
-        self.scalar_with(f, what, false)
+        self.scalar_with(f, what, true)
     }
 
     fn texture(&self, i: usize, what: &str) -> Result<u32, RenderError> {
@@ -85,14 +87,20 @@ impl MaterialBuilder<'_> {
         Ok((kind, self.scalar(&r.alpha_u, "alpha_u")?, self.scalar(&r.alpha_v, "alpha_v")?, r.sample_visible))
     }
 
-    /// The material of scene BSDF `i`; `who` names the shape for error messages.
-    pub fn build(&self, i: usize, who: &str, depth: usize) -> Result<Material, RenderError> {
+    /// The material of scene BSDF `i`; `user` names the shape for error messages, which also
+    /// give the file and line of the BSDF at fault.
+    pub fn build(&self, i: usize, user: &str, depth: usize) -> Result<Material, RenderError> {
+        let who = &match self.origins.get(i) {
+            Some(o) => format!("{user}; defined at {o}"),
+            None => user.to_string(),
+        };
+        let who = who.as_str();
         if depth > 16 {
             return Err(RenderError::Unsupported(format!("BSDFs nested more than 16 deep (used by {who})")));
         }
         let unsupported = |b: &Bsdf| RenderError::Unsupported(format!("bsdf \"{}\" (used by {who})", b.kind()));
         let b = &self.bsdfs[i];
-        let nested = |j: usize| self.build(j, who, depth + 1).map(Box::new);
+        let nested = |j: usize| self.build(j, user, depth + 1).map(Box::new);
         let refl = |s: &SpectrumParam, what: &str| self.color(s, SpectrumRole::Reflectance, what);
         Ok(match b {
             Bsdf::Diffuse { reflectance } => Material::Diffuse { reflectance: self.color_with(reflectance, SpectrumRole::Reflectance, "diffuse reflectance", true)? },
@@ -128,8 +136,8 @@ impl MaterialBuilder<'_> {
                 })
             }
             Bsdf::Plastic { diffuse_reflectance, specular_reflectance, nonlinear, int_ior, ext_ior } => Material::Plastic(Plastic::new(
-                refl(diffuse_reflectance, "diffuse_reflectance")?,
-                refl(specular_reflectance, "specular_reflectance")?,
+                self.color_with(diffuse_reflectance, SpectrumRole::Reflectance, "diffuse_reflectance", false)?,
+                self.color_with(specular_reflectance, SpectrumRole::Reflectance, "specular_reflectance", false)?,
                 int_ior / ext_ior,
                 *nonlinear,
                 self.all_textures,
@@ -140,8 +148,8 @@ impl MaterialBuilder<'_> {
                     return Err(RenderError::Unsupported(format!("a textured roughplastic alpha (used by {who})")));
                 };
                 Material::RoughPlastic(Box::new(RoughPlastic::new(
-                    refl(diffuse_reflectance, "diffuse_reflectance")?,
-                    refl(specular_reflectance, "specular_reflectance")?,
+                    self.color_with(diffuse_reflectance, SpectrumRole::Reflectance, "diffuse_reflectance", false)?,
+                    self.color_with(specular_reflectance, SpectrumRole::Reflectance, "specular_reflectance", false)?,
                     int_ior / ext_ior,
                     *nonlinear,
                     kind,
@@ -153,7 +161,7 @@ impl MaterialBuilder<'_> {
             Bsdf::Mask { opacity, nested: n } => Material::Mask { opacity: self.scalar_with(opacity, "mask opacity", true)?, nested: nested(*n)? },
             Bsdf::Blend { weight, bsdfs } => Material::Blend {
                 weight: self.scalar_with(weight, "blendbsdf weight", true)?,
-                bsdfs: Box::new([self.build(bsdfs[0], who, depth + 1)?, self.build(bsdfs[1], who, depth + 1)?]),
+                bsdfs: Box::new([self.build(bsdfs[0], user, depth + 1)?, self.build(bsdfs[1], user, depth + 1)?]),
             },
             Bsdf::NormalMap { normalmap, nested: n } => Material::NormalMap { texture: self.texture(*normalmap, "normalmap")?, nested: nested(*n)? },
             Bsdf::BumpMap { texture, scale, nested: n } => {
@@ -163,7 +171,7 @@ impl MaterialBuilder<'_> {
                 }
                 Material::BumpMap { texture: t, scale: *scale, nested: nested(*n)? }
             }
-            Bsdf::TwoSided { front, back } => Material::TwoSided { bsdfs: Box::new([self.build(*front, who, depth + 1)?, self.build(*back, who, depth + 1)?]) },
+            Bsdf::TwoSided { front, back } => Material::TwoSided { bsdfs: Box::new([self.build(*front, user, depth + 1)?, self.build(*back, user, depth + 1)?]) },
             Bsdf::Null => Material::Null,
             other @ (Bsdf::Principled(_) | Bsdf::PrincipledThin(_)) => return Err(unsupported(other)),
         })

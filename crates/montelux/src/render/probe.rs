@@ -54,7 +54,7 @@ pub fn irradiance(world: &World, point: Vec3, normal: Vec3, n: u64, strategy: St
     let hit = Hit { t: 0.0, p: point, p_error, n_geo: nrm, n_shading: nrm, uv: Vec2::ZERO, dp_du: Vec3::ZERO, dp_dv: Vec3::ZERO, bary: Vec2::ZERO, shape: u32::MAX, prim: 0 };
     let white = Material::Diffuse { reflectance: Color::Constant(Vec3::ONE) };
     let frame = Frame::from_normal(nrm);
-    let ctx = MaterialContext::flat(SurfaceContext { uv: Vec2::ZERO, textures: &world.textures }, frame);
+    let ctx = MaterialContext::flat(SurfaceContext::new(Vec2::ZERO, &world.textures), frame);
     let sp = ShadingPoint { hit, frame, wi: Vec3::Z, material: &white, ctx };
     let mut e = EstimateN::<3>::new();
     for s in 0..n {

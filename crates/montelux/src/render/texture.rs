@@ -9,6 +9,7 @@ use std::sync::Arc;
 
 use glam::{Mat3, Vec2, Vec3};
 
+use super::material::SurfaceContext;
 use crate::image::Image;
 use crate::scene::texture::{FilterType, Texture, WrapMode};
 
@@ -38,6 +39,15 @@ impl Color {
             Color::Texture(i) => textures[i as usize].eval(uv),
         }
     }
+    /// The colour at a surface point, mesh attributes included.
+    #[inline]
+    pub fn at(&self, ctx: &SurfaceContext) -> Vec3 {
+        match *self {
+            Color::Constant(c) => c,
+            Color::Texture(i) => ctx.textures[i as usize].at(ctx),
+        }
+    }
+
     /// The colour's mean over the texture (for light power and summaries).
     pub fn average(&self, textures: &[RenderTexture]) -> Vec3 {
         match *self {
@@ -57,19 +67,30 @@ pub enum Scalar {
 }
 
 impl Scalar {
+    /// The value at a surface point, mesh attributes included.
+    #[inline]
+    pub fn at(&self, ctx: &SurfaceContext) -> f32 {
+        match *self {
+            Scalar::Constant(v) => v,
+            Scalar::Texture(i) => luminance_or_grey(ctx.textures[i as usize].at(ctx)),
+        }
+    }
+
     #[inline]
     pub fn eval(&self, textures: &[RenderTexture], uv: Vec2) -> f32 {
         match *self {
             Scalar::Constant(v) => v,
-            Scalar::Texture(i) => {
-                let c = textures[i as usize].eval(uv);
-                if c.x == c.y && c.y == c.z {
-                    c.x
-                } else {
-                    0.212671 * c.x + 0.715160 * c.y + 0.072169 * c.z
-                }
-            }
+            Scalar::Texture(i) => luminance_or_grey(textures[i as usize].eval(uv)),
         }
+    }
+}
+
+#[inline]
+fn luminance_or_grey(c: Vec3) -> f32 {
+    if c.x == c.y && c.y == c.z {
+        c.x
+    } else {
+        0.212671 * c.x + 0.715160 * c.y + 0.072169 * c.z
     }
 }
 
@@ -128,9 +149,22 @@ impl RenderTexture {
         }
     }
 
+    /// The value at a surface point: `eval(uv)`, or the mesh attribute of the hit triangle.
+    #[inline]
+    pub fn at(&self, ctx: &SurfaceContext) -> Vec3 {
+        match self {
+            RenderTexture::MeshAttribute { name, scale } => {
+                let v = ctx.mesh.and_then(|m| m.attribute_index(name).map(|k| super::mesh_attribute::eval_attribute(m, k, ctx.prim, ctx.bary)));
+                v.unwrap_or(Vec3::ZERO) * *scale
+            }
+            t => t.eval(ctx.uv),
+        }
+    }
+
     pub fn eval(&self, uv: Vec2) -> Vec3 {
         match self {
             RenderTexture::Constant(c) => *c,
+            // needs the hit mesh: see `at` (uv alone cannot say)
             RenderTexture::MeshAttribute { .. } => Vec3::ZERO,
             RenderTexture::Checkerboard { color0, color1, to_uv } => {
                 let p = map_uv(to_uv, uv);

@@ -81,6 +81,7 @@ fn rgb(s: &SpectrumParam, role: SpectrumRole, textures: &[Option<RenderTexture>]
     match s {
         SpectrumParam::Value(v) => spectrum_to_rgb(v, role).map(|c| Color::Constant(Vec3::from(c))).map_err(|e| RenderError::Unsupported(format!("{what}: {e}; this spectrum"))),
         SpectrumParam::Texture(i) => match textures.get(*i) {
+            Some(Some(RenderTexture::MeshAttribute { .. })) => Err(RenderError::Unsupported(format!("{what}: a mesh_attribute texture here"))),
             Some(Some(_)) => Ok(Color::Texture(*i as u32)),
             _ => Err(RenderError::Unsupported(format!("{what}: this texture kind"))),
         },
@@ -107,7 +108,7 @@ impl World {
         let mut materials: Vec<Material> = vec![Material::Diffuse { reflectance: Color::Constant(Vec3::splat(0.5)) }];
         let mut leaf_index: Vec<Option<u32>> = vec![None; scene.bsdfs.len()];
         let all_textures: Vec<RenderTexture> = scene_textures.iter().map(|t| t.clone().unwrap_or(RenderTexture::Constant(Vec3::ZERO))).collect();
-        let builder = MaterialBuilder { bsdfs: &scene.bsdfs, textures: &scene_textures, all_textures: &all_textures };
+        let builder = MaterialBuilder { bsdfs: &scene.bsdfs, origins: &scene.bsdf_origins, textures: &scene_textures, all_textures: &all_textures };
         let mut leaf = |i: usize, materials: &mut Vec<Material>, who: &str| -> Result<u32, RenderError> {
             if let Some(m) = leaf_index[i] {
                 return Ok(m);
@@ -298,7 +299,11 @@ impl World {
 
     #[inline]
     pub fn surface_context(&self, it: &Interaction) -> SurfaceContext<'_> {
-        SurfaceContext { uv: it.hit.uv, textures: &self.textures }
+        let mesh = match self.geometry().get(it.hit.shape as usize) {
+            Some(Shape::Mesh(m)) => Some(m.mesh()),
+            _ => None,
+        };
+        SurfaceContext { uv: it.hit.uv, textures: &self.textures, mesh, prim: it.hit.prim, bary: it.hit.bary }
     }
 
     /// What the material dispatch needs at the interaction (the unperturbed front frame for
@@ -306,11 +311,7 @@ impl World {
     #[inline]
     pub fn material_context(&self, it: &Interaction) -> MaterialContext<'_> {
         let front = normalmap::shading_frame(it.hit.n_shading, it.hit.dp_du);
-        let mesh = match self.geometry().get(it.hit.shape as usize) {
-            Some(Shape::Mesh(m)) => Some(m.mesh()),
-            _ => None,
-        };
-        MaterialContext { surface: self.surface_context(it), front, n_geo: it.hit.n_geo, dp_du: it.hit.dp_du, dp_dv: it.hit.dp_dv, mesh, prim: it.hit.prim, bary: it.hit.bary }
+        MaterialContext { surface: self.surface_context(it), front, n_geo: it.hit.n_geo, dp_du: it.hit.dp_du, dp_dv: it.hit.dp_dv }
     }
 
     /// Width and height of the rendered window.

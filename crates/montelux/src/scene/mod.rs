@@ -17,7 +17,7 @@ pub use bsdf::Bsdf;
 pub use emitter::Emitter;
 pub use error::{SceneError, SceneResult};
 pub use load::mitsuba_xml::{load_file, load_string};
-pub use scene::{Scene, SceneShape, SceneSummary};
+pub use scene::{Origin, Scene, SceneShape, SceneSummary};
 pub use sensor::{Camera, Film, RFilter, Sensor};
 pub use settings::{Integrator, Sampler, SamplerKind};
 pub use spectrum::{FloatParam, Spectrum, SpectrumParam};

@@ -45,11 +45,28 @@ fn shape_kind(s: &Shape) -> &'static str {
     }
 }
 
+/// Where an element was written: file and line (for messages about it after loading).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Origin {
+    pub file: PathBuf,
+    pub line: usize,
+}
+
+impl fmt::Display for Origin {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}:{}", self.file.display(), self.line)
+    }
+}
+
 #[derive(Clone, Debug)]
 pub struct Scene {
     pub shapes: Vec<SceneShape>,
     pub bsdfs: Vec<Bsdf>,
+    /// Where each of `bsdfs` was written.
+    pub bsdf_origins: Vec<Origin>,
     pub emitters: Vec<Emitter>,
+    /// Where each of `emitters` was written (an area emitter: its shape).
+    pub emitter_origins: Vec<Origin>,
     pub textures: Vec<Texture>,
     /// Camera, film and sampler.
     pub sensor: Sensor,

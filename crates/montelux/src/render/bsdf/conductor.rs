@@ -189,7 +189,7 @@ mod tests {
     use crate::mc::rng::Pcg32;
 
     fn ctx() -> SurfaceContext<'static> {
-        SurfaceContext { uv: Vec2::ZERO, textures: &[] }
+        SurfaceContext::new(Vec2::ZERO, &[])
     }
 
     fn gold() -> Conductor {

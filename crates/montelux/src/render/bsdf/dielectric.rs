@@ -48,7 +48,7 @@ impl Dielectric {
             BsdfSample {
                 wo: reflect(wi),
                 pdf: r,
-                weight: self.specular_reflectance.eval(ctx.textures, ctx.uv),
+                weight: self.specular_reflectance.at(ctx),
                 delta: true,
                 eta: 1.0,
             }
@@ -56,7 +56,7 @@ impl Dielectric {
             BsdfSample {
                 wo: refract(wi, cos_theta_t, eta_ti),
                 pdf: 1.0 - r,
-                weight: self.specular_transmittance.eval(ctx.textures, ctx.uv) * (eta_ti * eta_ti),
+                weight: self.specular_transmittance.at(ctx) * (eta_ti * eta_ti),
                 delta: true,
                 eta: eta_it,
             }
@@ -71,7 +71,7 @@ mod tests {
     use crate::mc::rng::Pcg32;
 
     fn ctx() -> SurfaceContext<'static> {
-        SurfaceContext { uv: Vec2::ZERO, textures: &[] }
+        SurfaceContext::new(Vec2::ZERO, &[])
     }
 
     fn glass(eta: f32) -> Dielectric {

@@ -123,7 +123,7 @@ impl Plastic {
 
     /// Mitsuba's `eval_diffuse_reflectance`: the base albedo ρ at the point.
     pub fn diffuse_albedo(&self, ctx: &SurfaceContext) -> Vec3 {
-        self.diffuse_reflectance.eval(ctx.textures, ctx.uv)
+        self.diffuse_reflectance.at(ctx)
     }
 
     #[inline]
@@ -175,7 +175,7 @@ impl Plastic {
         let f_i = self.fresnel(wi.z);
         let p_s = self.prob_specular(f_i);
         if u1 < p_s {
-            let ks = self.specular_reflectance.eval(ctx.textures, ctx.uv);
+            let ks = self.specular_reflectance.at(ctx);
             return Some(BsdfSample { wo: reflect(wi), pdf: p_s, weight: ks * (f_i / p_s), delta: true, eta: 1.0 });
         }
         let p_d = 1.0 - p_s;
@@ -204,7 +204,7 @@ mod tests {
     use crate::mc::rng::Pcg32;
     use crate::scene::texture::{FilterType, WrapMode};
 
-    const CTX: SurfaceContext<'static> = SurfaceContext { uv: Vec2::new(0.3, 0.7), textures: &[] };
+    const CTX: SurfaceContext<'static> = SurfaceContext::new(Vec2::new(0.3, 0.7), &[]);
 
     fn grey(v: f32) -> Color {
         Color::Constant(Vec3::splat(v))
@@ -388,7 +388,7 @@ mod tests {
         let m = Plastic::new(Color::Texture(2), grey(1.0), 1.5, false, &tex);
         assert!((m.specular_sampling_weight - 1.0 / (1.0 + lum)).abs() < 1e-6);
         // the reflectances themselves are looked up at the point
-        let ctx = SurfaceContext { uv: Vec2::new(0.25, 0.25), textures: &tex };
+        let ctx = SurfaceContext::new(Vec2::new(0.25, 0.25), &tex);
         let m = Plastic::new(Color::Texture(0), Color::Texture(1), 1.5, false, &tex);
         let wi = dir(30.0, 0.0);
         let s = m.sample(&ctx, wi, 0.0, Vec2::splat(0.5)).unwrap();

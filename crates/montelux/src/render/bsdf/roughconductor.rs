@@ -40,8 +40,8 @@ impl RoughConductor {
     pub fn distribution(&self, ctx: &SurfaceContext) -> Microfacet {
         Microfacet::new(
             self.kind,
-            self.alpha_u.eval(ctx.textures, ctx.uv),
-            self.alpha_v.eval(ctx.textures, ctx.uv),
+            self.alpha_u.at(ctx),
+            self.alpha_v.at(ctx),
             self.sample_visible,
         )
     }
@@ -133,7 +133,7 @@ mod tests {
     const THETAS_DEG: [f32; 4] = [0.0, 30.0, 60.0, 85.0];
 
     fn ctx() -> SurfaceContext<'static> {
-        SurfaceContext { uv: Vec2::ZERO, textures: &[] }
+        SurfaceContext::new(Vec2::ZERO, &[])
     }
 
     fn c3(v: [f32; 3]) -> Color {
@@ -317,7 +317,7 @@ mod tests {
     fn render_bsdf_roughconductor_textured_alpha() {
         // α from a (grey) texture behaves as the constant
         let textures = [RenderTexture::Constant(Vec3::splat(0.3))];
-        let ctx_t = SurfaceContext { uv: Vec2::new(0.4, 0.6), textures: &textures };
+        let ctx_t = SurfaceContext::new(Vec2::new(0.4, 0.6), &textures);
         let constant = gold(MicrofacetType::Ggx, (0.3, 0.3), true);
         let textured = RoughConductor { alpha_u: Scalar::Texture(0), alpha_v: Scalar::Texture(0), ..constant };
         let (wi, wo) = (dir(40.0, 20.0), dir(35.0, 190.0));

@@ -64,8 +64,8 @@ impl RoughDielectric {
     fn distribution(&self, ctx: &SurfaceContext) -> Microfacet {
         Microfacet::new(
             self.kind,
-            self.alpha_u.eval(ctx.textures, ctx.uv),
-            self.alpha_v.eval(ctx.textures, ctx.uv),
+            self.alpha_u.at(ctx),
+            self.alpha_v.at(ctx),
             self.sample_visible,
         )
     }
@@ -110,13 +110,13 @@ impl RoughDielectric {
         let (wi_m, wo_m) = (wi.dot(m), wo.dot(m));
         let f = fresnel_dielectric(wi_m, self.eta).0;
         if reflect {
-            self.specular_reflectance.eval(ctx.textures, ctx.uv) * (f * dd * g / (4.0 * cos_theta_i.abs()))
+            self.specular_reflectance.at(ctx) * (f * dd * g / (4.0 * cos_theta_i.abs()))
         } else {
             let inv_eta = 1.0 / eta;
             let scale = inv_eta * inv_eta;
             let denom = wi_m + eta * wo_m;
             let value = (scale * (1.0 - f) * dd * g * eta * eta * wi_m * wo_m / (cos_theta_i * denom * denom)).abs();
-            self.specular_transmittance.eval(ctx.textures, ctx.uv) * value
+            self.specular_transmittance.at(ctx) * value
         }
     }
 
@@ -167,11 +167,11 @@ impl RoughDielectric {
         let (f, cos_theta_t, eta_it, eta_ti) = fresnel_dielectric(wi_m, self.eta);
         let (wo, mut pdf, colour, eta, dwh_dwo) = if u1 <= f {
             let wo = reflect_about(wi, m);
-            let c = self.specular_reflectance.eval(ctx.textures, ctx.uv);
+            let c = self.specular_reflectance.at(ctx);
             (wo, pdf_m * f, c, 1.0, 1.0 / (4.0 * wo.dot(m)))
         } else {
             let wo = refract_about(wi, m, cos_theta_t, eta_ti);
-            let c = self.specular_transmittance.eval(ctx.textures, ctx.uv) * (eta_ti * eta_ti);
+            let c = self.specular_transmittance.at(ctx) * (eta_ti * eta_ti);
             let wo_m = wo.dot(m);
             let denom = wi_m + eta_it * wo_m;
             (wo, pdf_m * (1.0 - f), c, eta_it, eta_it * eta_it * wo_m / (denom * denom))
@@ -209,7 +209,7 @@ mod tests {
     const CHI2_TESTS: usize = 2 * 2 * 3 * 8;
 
     fn ctx() -> SurfaceContext<'static> {
-        SurfaceContext { uv: Vec2::ZERO, textures: &[] }
+        SurfaceContext::new(Vec2::ZERO, &[])
     }
 
     fn rough(kind: MicrofacetType, alpha: f32, sample_visible: bool) -> RoughDielectric {
@@ -557,7 +557,7 @@ mod tests {
         assert!(b.is_smooth());
         // roughness from a texture: the same as the constant
         let textures = [crate::render::texture::RenderTexture::Constant(Vec3::splat(0.3))];
-        let tctx = SurfaceContext { uv: Vec2::new(0.2, 0.7), textures: &textures };
+        let tctx = SurfaceContext::new(Vec2::new(0.2, 0.7), &textures);
         let bt = RoughDielectric { alpha_u: Scalar::Texture(0), alpha_v: Scalar::Texture(0), ..b };
         let (wi, wo) = (dir(40.0, 10.0), dir(160.0, 200.0));
         assert_eq!(bt.eval(&tctx, wi, wo), b.eval(&ctx(), wi, wo));

@@ -219,7 +219,7 @@ impl RoughPlastic {
 
     /// Mitsuba's `eval_diffuse_reflectance`: the base albedo ρ at the point.
     pub fn diffuse_albedo(&self, ctx: &SurfaceContext) -> Vec3 {
-        self.diffuse_reflectance.eval(ctx.textures, ctx.uv)
+        self.diffuse_reflectance.at(ctx)
     }
 
     #[inline]
@@ -251,7 +251,7 @@ impl RoughPlastic {
         let h = (wo + wi).normalize();
         let f = fresnel_dielectric(wi.dot(h), self.eta).0;
         let specular = f * distr.d(h) * distr.g(wi, wo, h) / (4.0 * cos_i);
-        let ks = self.specular_reflectance.eval(ctx.textures, ctx.uv);
+        let ks = self.specular_reflectance.at(ctx);
 
         let (t_i, t_o) = (self.transmittance(cos_i), self.transmittance(cos_o));
         let rho = internal_scattering(self.diffuse_albedo(ctx), self.internal_reflectance, self.nonlinear);
@@ -311,7 +311,7 @@ mod tests {
     use crate::mc::rng::Pcg32;
     use crate::render::bsdf::plastic::{DEFAULT_EXT_IOR, DEFAULT_INT_IOR};
 
-    const CTX: SurfaceContext<'static> = SurfaceContext { uv: Vec2::new(0.3, 0.7), textures: &[] };
+    const CTX: SurfaceContext<'static> = SurfaceContext::new(Vec2::new(0.3, 0.7), &[]);
     const ANGLES: [f32; 4] = [0.0, 30.0, 60.0, 85.0];
     const ALPHAS: [f32; 3] = [0.05, 0.2, 0.6];
     const KINDS: [MicrofacetType; 2] = [MicrofacetType::Beckmann, MicrofacetType::Ggx];

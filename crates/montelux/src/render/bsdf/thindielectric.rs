@@ -55,7 +55,7 @@ impl ThinDielectric {
             BsdfSample {
                 wo: reflect(wi),
                 pdf: r,
-                weight: self.specular_reflectance.eval(ctx.textures, ctx.uv),
+                weight: self.specular_reflectance.at(ctx),
                 delta: true,
                 eta: 1.0,
             }
@@ -63,7 +63,7 @@ impl ThinDielectric {
             BsdfSample {
                 wo: -wi,
                 pdf: 1.0 - r,
-                weight: self.specular_transmittance.eval(ctx.textures, ctx.uv),
+                weight: self.specular_transmittance.at(ctx),
                 delta: true,
                 eta: 1.0,
             }
@@ -78,7 +78,7 @@ mod tests {
     use crate::mc::rng::Pcg32;
 
     fn ctx() -> SurfaceContext<'static> {
-        SurfaceContext { uv: Vec2::ZERO, textures: &[] }
+        SurfaceContext::new(Vec2::ZERO, &[])
     }
 
     fn dir(theta_deg: f32, phi_deg: f32) -> Vec3 {

@@ -104,6 +104,9 @@ struct Loc {
 }
 
 impl Loc {
+    fn origin(&self) -> crate::scene::Origin {
+        crate::scene::Origin { file: (*self.file).clone(), line: self.line }
+    }
     fn err(&self, msg: impl Into<String>) -> SceneError {
         SceneError::new(msg).in_file(&*self.file).at_line(self.line).at_element(self.element.clone())
     }
@@ -960,7 +963,9 @@ struct Builder<'p> {
     p: &'p Parser,
     shapes: Vec<SceneShape>,
     bsdfs: Vec<Bsdf>,
+    bsdf_origins: Vec<crate::scene::Origin>,
     emitters: Vec<Emitter>,
+    emitter_origins: Vec<crate::scene::Origin>,
     textures: Vec<Texture>,
     groups: Vec<Vec<SceneShape>>,
     built: HashMap<usize, Built>,
@@ -999,7 +1004,9 @@ impl<'p> Builder<'p> {
             p,
             shapes: vec![],
             bsdfs: vec![],
+            bsdf_origins: vec![],
             emitters: vec![],
+            emitter_origins: vec![],
             textures: vec![],
             groups: vec![],
             built: HashMap::new(),
@@ -1146,7 +1153,9 @@ impl<'p> Builder<'p> {
         Ok(Scene {
             shapes: self.shapes,
             bsdfs: self.bsdfs,
+            bsdf_origins: self.bsdf_origins,
             emitters: self.emitters,
+            emitter_origins: self.emitter_origins,
             textures: self.textures,
             sensor,
             integrator,
@@ -1165,6 +1174,7 @@ impl<'p> Builder<'p> {
             if let Some(radiance) = &area {
                 s.emitter = Some(self.emitters.len());
                 self.emitters.push(Emitter::Area { radiance: radiance.clone(), shape: index });
+                self.emitter_origins.push(node.loc.origin());
             }
             if s.id.is_none() {
                 s.id = node.id.clone();
@@ -1638,6 +1648,7 @@ impl<'p> Builder<'p> {
         self.in_progress.pop();
         let idx = self.bsdfs.len();
         self.bsdfs.push(bsdf);
+        self.bsdf_origins.push(self.node(i).loc.origin());
         self.built.insert(i, Built::Bsdf(idx));
         Ok(idx)
     }
@@ -1841,6 +1852,7 @@ impl<'p> Builder<'p> {
         let _ = via;
         let idx = self.emitters.len();
         self.emitters.push(e);
+        self.emitter_origins.push(self.node(i).loc.origin());
         self.built.insert(i, Built::Emitter(idx));
         Ok(idx)
     }
