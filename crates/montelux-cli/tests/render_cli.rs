@@ -189,15 +189,15 @@ fn missing_and_unsupported_scenes_are_refused() {
         <film type="hdrfilm"><integer name="width" value="8"/><integer name="height" value="8"/></film>
     </sensor>
     <emitter type="constant"/>
-    <shape type="sphere"><bsdf type="conductor"/></shape>
+    <shape type="sphere"><bsdf type="principled"/></shape>
 </scene>"#;
     std::fs::write(dir.join("shiny.xml"), xml).unwrap();
     let before = files(&dir);
     let o = montelux(&dir, &["render", "shiny.xml", "--spp", "1"]);
-    assert_refused(&o, &["shiny.xml", "conductor", "not supported"], &dir, &before);
+    assert_refused(&o, &["shiny.xml", "principled", "not supported"], &dir, &before);
 
     // an integrator we do not have: refused, unless another is asked for
-    let xml = xml.replace(r#"<bsdf type="conductor"/>"#, r#"<bsdf type="diffuse"/>"#).replace("<sensor", r#"<integrator type="volpath"/><sensor"#);
+    let xml = xml.replace(r#"<bsdf type="principled"/>"#, r#"<bsdf type="diffuse"/>"#).replace("<sensor", r#"<integrator type="volpath"/><sensor"#);
     std::fs::write(dir.join("fog.xml"), xml).unwrap();
     let before = files(&dir);
     let o = montelux(&dir, &["render", "fog.xml", "--spp", "1"]);
