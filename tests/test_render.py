@@ -118,7 +118,7 @@ def test_keyboard_interrupt_from_callback_keeps_the_partial_render(box):
         ml.render(box, spp=100_000, callback=interrupt)
     partial = info.value.render
     assert isinstance(partial, ml.Render) and partial.passes == 1 and partial.stop_reason == "cancelled"
-    assert np.all(partial.spp == 1)
+    assert np.all(partial.spp == 2)  # the first pass takes 2 samples per pixel
 
 
 @pytest.mark.skipif(sys.platform == "win32", reason="POSIX signals")
