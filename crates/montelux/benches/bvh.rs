@@ -2,7 +2,7 @@
 //! made of TriangleMesh::cube/rectangle. Build: triangles/s (best of 3). Traversal: Mrays/s
 //! for camera rays (closest hit), shadow rays (occlusion towards a light point) and diffuse
 //! bounce rays (closest hit, cosine-distributed from the camera hits), one thread and all
-//! threads (rayon). Run: cargo bench -p montelux --bench bvh
+//! threads (rayon); one thread is timed by its CPU time. Run: cargo bench -p montelux --bench bvh
 
 use std::hint::black_box;
 use std::time::Instant;
@@ -84,17 +84,28 @@ fn secondary_rays(accel: &Accel, cam: &[Ray], light: Vec3) -> (Vec<Ray>, Vec<Ray
     (shadow, bounce)
 }
 
+/// CPU time of the calling thread: unlike wall time, it does not count the time other
+/// jobs on a shared machine take the core away.
+fn thread_cpu_seconds() -> f64 {
+    let mut ts = libc::timespec { tv_sec: 0, tv_nsec: 0 };
+    // SAFETY: a valid out-pointer for clock_gettime.
+    unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9
+}
+
+/// Mrays/s, best of 3: one thread by its CPU time, all threads by wall time.
 fn rate(rays: &[Ray], f: impl Fn(&Ray) -> bool + Sync, parallel: bool) -> f64 {
     let mut best = f64::INFINITY;
     for _ in 0..3 {
-        let t = Instant::now();
+        let (t, c) = (Instant::now(), thread_cpu_seconds());
         let hits = if parallel {
             rays.par_iter().with_min_len(512).filter(|r| f(r)).count()
         } else {
             rays.iter().filter(|r| f(r)).count()
         };
         black_box(hits);
-        best = best.min(t.elapsed().as_secs_f64());
+        let took = if parallel { t.elapsed().as_secs_f64() } else { thread_cpu_seconds() - c };
+        best = best.min(took);
     }
     rays.len() as f64 / best / 1e6
 }

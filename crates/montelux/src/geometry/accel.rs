@@ -16,6 +16,7 @@ use rayon::prelude::*;
 
 use super::bounds::Bounds3;
 use super::bvh::{BuildPrim, Bvh, TreeStats};
+use super::bvh4::Bvh4;
 use super::hit::Hit;
 use super::ray::{PreparedRay, Ray};
 use super::shape::{Mesh, Shape};
@@ -62,13 +63,15 @@ fn build_merged(shapes: &[Shape]) -> (Option<MergedAccel>, usize) {
     let bvh = Bvh::build(prims, MESH_MAX_LEAF);
     let tris = bvh.order.iter().map(|&k| all[k as usize].0).collect();
     let ids = bvh.order.iter().map(|&k| all[k as usize].1).collect();
-    (Some(MergedAccel { mesh: MeshAccel { bvh, tris }, ids }), degenerate)
+    (Some(MergedAccel { mesh: MeshAccel::new(bvh, tris), ids }), degenerate)
 }
 
 /// One mesh's BVH with its triangles in leaf order.
 #[derive(Clone, Debug, Default)]
 struct MeshAccel {
-    bvh: Bvh,
+    bvh: Bvh4,
+    /// Statistics of the binary hierarchy it was collapsed from.
+    stats: TreeStats,
     tris: Vec<[Vec3; 3]>,
 }
 
@@ -125,7 +128,7 @@ pub struct Accel {
     meshes: Vec<Option<MeshAccel>>,
     /// The small meshes together; in the top level as the id `shapes.len()`.
     merged: Option<MergedAccel>,
-    top: Bvh,
+    top: Bvh4,
     stats: BvhStats,
 }
 
@@ -148,10 +151,15 @@ fn build_mesh(m: &Mesh) -> (MeshAccel, usize) {
     let degenerate = mesh.indices.len() - prims.len();
     let bvh = Bvh::build(prims, MESH_MAX_LEAF);
     let tris = bvh.order.par_iter().with_min_len(4096).map(|&id| m.vertices(id as usize)).collect();
-    (MeshAccel { bvh, tris }, degenerate)
+    (MeshAccel::new(bvh, tris), degenerate)
 }
 
 impl MeshAccel {
+    fn new(bvh: Bvh, tris: Vec<[Vec3; 3]>) -> MeshAccel {
+        let stats = bvh.stats(|_| 1.0);
+        MeshAccel { bvh: Bvh4::from_binary(bvh), stats, tris }
+    }
+
     #[inline(always)]
     fn intersect(&self, r: &PreparedRay, t_max: &mut f32) -> Option<(usize, f32, f32)> {
         let mut best = None;
@@ -202,7 +210,7 @@ impl Accel {
             .enumerate()
             .filter_map(|(i, s)| {
                 let b = match (&meshes[i], s) {
-                    (Some(m), _) => m.bvh.bounds(),
+                    (Some(m), _) => m.bvh.bounds,
                     (None, Shape::Mesh(_)) => return None, // in the merged BVH
                     (None, s) => s.bounds(),
                 };
@@ -211,7 +219,7 @@ impl Accel {
             })
             .collect();
         if let Some(m) = &merged {
-            let b = m.mesh.bvh.bounds();
+            let b = m.mesh.bvh.bounds;
             if !b.is_empty() {
                 top_prims.push(BuildPrim { lo: b.min.into(), hi: b.max.into(), id: shapes.len() as u32 });
             }
@@ -221,8 +229,8 @@ impl Accel {
 
         // Statistics: a mesh in a top-level leaf costs its own SAH cost (relative to its root,
         // taken as the leaf's box).
-        let mesh_stats: Vec<Option<TreeStats>> = meshes.iter().map(|m| m.as_ref().map(|m| m.bvh.stats(|_| 1.0))).collect();
-        let merged_stats = merged.as_ref().map(|m| m.mesh.bvh.stats(|_| 1.0));
+        let mesh_stats: Vec<Option<TreeStats>> = meshes.iter().map(|m| m.as_ref().map(|m| m.stats)).collect();
+        let merged_stats = merged.as_ref().map(|m| m.mesh.stats);
         let top_stats = top.stats(|k| {
             let s = top.order[k] as usize;
             if s == shapes.len() {
@@ -250,7 +258,7 @@ impl Accel {
                     stats.nodes += st.nodes;
                     stats.leaves += st.leaves;
                     deepest_mesh = deepest_mesh.max(st.max_depth);
-                    stats.bytes += m.bvh.nodes.len() * 32 + m.tris.len() * 36 + m.bvh.order.len() * 4;
+                    stats.bytes += m.bvh.bytes() + m.tris.len() * 36;
                 }
                 (_, _, Shape::Mesh(_)) => {}
                 _ => stats.primitives += s.primitive_count(),
@@ -261,10 +269,11 @@ impl Accel {
             stats.nodes += st.nodes;
             stats.leaves += st.leaves;
             deepest_mesh = deepest_mesh.max(st.max_depth);
-            stats.bytes += m.mesh.bvh.nodes.len() * 32 + m.mesh.tris.len() * 36 + m.ids.len() * 8 + m.mesh.bvh.order.len() * 4;
+            stats.bytes += m.mesh.bvh.bytes() + m.mesh.tris.len() * 36 + m.ids.len() * 8;
         }
         stats.max_depth = top_stats.max_depth + deepest_mesh;
-        stats.bytes += top.nodes.len() * 32 + top.order.len() * 4;
+        let top = Bvh4::from_binary(top);
+        stats.bytes += top.bytes();
         Accel { shapes, meshes, merged, top, stats }
     }
 
@@ -275,7 +284,7 @@ impl Accel {
         self.stats
     }
     pub fn bounds(&self) -> Bounds3 {
-        self.top.bounds()
+        self.top.bounds
     }
 
     /// The nearest hit with t ∈ (0, ray.t_max), if any. Invalid rays (NaN, zero direction)

@@ -13,13 +13,11 @@
 //!
 //! Layout: node i's first child is i + 1, its second child's index is stored; a leaf
 //! stores its first primitive and count (primitives are reordered so leaves are ranges).
-//! Traversal is ordered by the sign of the ray direction on the split axis (near child
-//! first), and pruned by the current t_max.
+//! Rays traverse the 4-wide hierarchy collapsed from this one (`bvh4.rs`).
 
 use glam::{Vec3, Vec3A};
 
 use super::bounds::Bounds3;
-use super::ray::PreparedRay;
 
 /// Axis-aligned bounds of a primitive with its id, as the builder sees it.
 #[derive(Clone, Copy, Debug)]
@@ -37,7 +35,8 @@ pub(crate) struct Node {
     /// Leaf: first primitive. Interior: index of the second child.
     offset: u32,
     hi: [f32; 3],
-    /// Leaf: primitive count (> 0, low 24 bits). Interior: 0 there, split axis in the top 8.
+    /// Leaf: primitive count (> 0, low 24 bits). Interior: 0 there, split axis in the top 8
+    /// (kept for inspection; traversal orders by distance).
     meta: u32,
 }
 
@@ -47,7 +46,6 @@ const BINS: usize = 16;
 const C_TRAV: f32 = 1.0;
 const PAR_THRESHOLD: usize = 8192;
 const INDEX_SPLIT_DEPTH: u32 = 40;
-pub(crate) const STACK: usize = 96;
 
 impl Node {
     fn leaf(b: (Vec3A, Vec3A), first: u32, count: u32) -> Node {
@@ -60,9 +58,10 @@ impl Node {
     pub fn count(&self) -> u32 {
         self.meta & 0x00ff_ffff
     }
+    /// Leaf: first primitive. Interior: index of the second child.
     #[inline(always)]
-    pub fn axis(&self) -> usize {
-        (self.meta >> 24) as usize
+    pub fn offset(&self) -> u32 {
+        self.offset
     }
     #[inline(always)]
     pub fn lo(&self) -> Vec3A {
@@ -348,48 +347,5 @@ impl Bvh {
             }
         }
         s
-    }
-
-    /// Visit the leaves the ray reaches, near first, pruned by `t_max` (which `leaf` may
-    /// shrink). `leaf(first, count, t_max)` returns true to stop. Returns whether stopped.
-    #[inline(always)]
-    pub fn traverse<F: FnMut(usize, usize, &mut f32) -> bool>(&self, r: &PreparedRay, t_max: &mut f32, mut leaf: F) -> bool {
-        let nodes = &self.nodes[..];
-        if nodes.is_empty() {
-            return false;
-        }
-        // Uninitialised: zeroing 384 bytes per call costs more than a small mesh's traversal.
-        let mut stack = [std::mem::MaybeUninit::<u32>::uninit(); STACK];
-        let mut sp = 0usize;
-        let mut i = 0usize;
-        loop {
-            let node = &nodes[i];
-            if r.hits_box(node.lo(), node.hi(), *t_max) {
-                let count = node.count() as usize;
-                if count > 0 {
-                    if leaf(node.offset as usize, count, t_max) {
-                        return true;
-                    }
-                } else {
-                    let second = node.offset;
-                    // The build bounds the depth below STACK, so sp stays in range.
-                    if r.neg[node.axis()] {
-                        stack[sp] = std::mem::MaybeUninit::new((i + 1) as u32);
-                        i = second as usize;
-                    } else {
-                        stack[sp] = std::mem::MaybeUninit::new(second);
-                        i += 1;
-                    }
-                    sp += 1;
-                    continue;
-                }
-            }
-            if sp == 0 {
-                return false;
-            }
-            sp -= 1;
-            // SAFETY: entries below sp were all written by the pushes above.
-            i = unsafe { stack[sp].assume_init() } as usize;
-        }
     }
 }

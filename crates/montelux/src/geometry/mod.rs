@@ -3,6 +3,7 @@
 pub mod accel;
 pub mod bounds;
 pub mod bvh;
+pub mod bvh4;
 pub mod cylinder;
 pub mod disk;
 pub mod hit;

@@ -8,7 +8,7 @@
 //! direction w, then round each coordinate one ulp further away: the new origin is then
 //! guaranteed to lie on the correct side of the surface.
 
-use glam::{BVec3A, Vec3, Vec3A};
+use glam::{Vec3, Vec3A};
 
 /// Machine epsilon for rounding to nearest (half an ulp of 1).
 pub const MACHINE_EPSILON: f32 = f32::EPSILON * 0.5;
@@ -99,7 +99,6 @@ pub(crate) struct PreparedRay {
     pub o: Vec3A,
     /// 1/(d + 0): zero components (either sign) give +∞.
     pub inv: Vec3A,
-    pub neg_mask: BVec3A,
     pub neg: [bool; 3],
     pub k: [usize; 3],
     pub shear: Vec3,
@@ -110,7 +109,6 @@ impl PreparedRay {
     pub fn new(ray: &Ray) -> PreparedRay {
         let d = ray.d + Vec3::ZERO; // −0 → +0
         let inv = Vec3A::ONE / Vec3A::from(d);
-        let neg_mask = inv.cmplt(Vec3A::ZERO);
         let a = d.abs();
         let kz = if a.x > a.y && a.x > a.z {
             0
@@ -125,23 +123,10 @@ impl PreparedRay {
         PreparedRay {
             o: ray.o.into(),
             inv,
-            neg_mask,
             neg: [inv.x < 0.0, inv.y < 0.0, inv.z < 0.0],
             k: [kx, ky, kz],
             shear: Vec3::new(-d[kx] / dz, -d[ky] / dz, 1.0 / dz),
         }
-    }
-
-    /// Whether the box [lo, hi] meets the ray within (0, t_max]. NaN lanes (origin on a
-    /// slab plane of a zero direction component) are dropped by the operand order of
-    /// SSE max/min (`max(NaN, 0) = 0`), which leaves that slab unconstrained, as it should.
-    #[inline(always)]
-    pub fn hits_box(&self, lo: Vec3A, hi: Vec3A, t_max: f32) -> bool {
-        let near = Vec3A::select(self.neg_mask, hi, lo);
-        let far = Vec3A::select(self.neg_mask, lo, hi);
-        let tn = ((near - self.o) * self.inv).max(Vec3A::ZERO).max_element();
-        let tf = ((far - self.o) * self.inv * (1.0 + 2.0 * gamma(3))).min(Vec3A::splat(t_max)).min_element();
-        tn <= tf
     }
 }
 
