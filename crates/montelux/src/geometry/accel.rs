@@ -1,6 +1,5 @@
 //! The scene's acceleration structure: a BVH per triangle mesh (over its non-degenerate
-//! triangles, whose vertices are copied in leaf order so a leaf is one contiguous run of
-//! memory), and a top-level BVH over all shapes (meshes by their root box, spheres, disks
+//! triangles, whose vertices are copied into groups of four per leaf for the SIMD test), and a top-level BVH over all shapes (meshes by their root box, spheres, disks
 //! and cylinders analytically). Closest hit: ordered traversal, t_max shrinking to the
 //! nearest hit so far; the Hit is built once at the end. Occlusion: stop at the first hit.
 //!
@@ -21,9 +20,14 @@ use super::hit::Hit;
 use super::ray::{PreparedRay, Ray};
 use super::shape::{Mesh, Shape};
 use super::tangent;
-use super::triangle::{intersect_triangle, is_degenerate, triangle_surface};
+#[cfg(test)]
+use super::triangle::intersect_triangle;
+use super::triangle::{is_degenerate, triangle_surface};
+use super::triangle4::{intersect4, occluded4, Ray4, Tri4};
 
 const MESH_MAX_LEAF: usize = 4;
+/// Triangles intersected together (`triangle4.rs`).
+const LANES: usize = 4;
 const TOP_MAX_LEAF: usize = 2;
 /// Meshes of at most this many triangles share one BVH (a two-level traversal would spend
 /// more on the top level than on their few triangles).
@@ -33,7 +37,7 @@ const SMALL_MESH: usize = 1024;
 #[derive(Clone, Debug, Default)]
 struct MergedAccel {
     mesh: MeshAccel,
-    /// (shape, triangle index in its mesh) per triangle, in leaf order.
+    /// (shape, triangle index in its mesh) per triangle slot (as `mesh.bvh.order`).
     ids: Vec<(u32, u32)>,
 }
 
@@ -60,19 +64,22 @@ fn build_merged(shapes: &[Shape]) -> (Option<MergedAccel>, usize) {
     if all.is_empty() {
         return (None, degenerate);
     }
-    let bvh = Bvh::build(prims, MESH_MAX_LEAF);
-    let tris = bvh.order.iter().map(|&k| all[k as usize].0).collect();
-    let ids = bvh.order.iter().map(|&k| all[k as usize].1).collect();
-    (Some(MergedAccel { mesh: MeshAccel::new(bvh, tris), ids }), degenerate)
+    // SAH per triangle, not per group of four: rays start inside the few large boxes of a
+    // scene like the Cornell box, where grouping four walls into one leaf (free by the
+    // block count) makes most rays test it (measured: 22–40% fewer rays/s there).
+    let mesh = MeshAccel::new(Bvh::build(prims, MESH_MAX_LEAF, 1), |k| all[k as usize].0);
+    let ids = mesh.bvh.order.iter().map(|&k| all.get(k as usize).map_or((u32::MAX, u32::MAX), |a| a.1)).collect();
+    (Some(MergedAccel { mesh, ids }), degenerate)
 }
 
-/// One mesh's BVH with its triangles in leaf order.
+/// One mesh's BVH with its triangles in groups of four, a group per leaf (slot k of
+/// group g is triangle `bvh.order[4g + k]`).
 #[derive(Clone, Debug, Default)]
 struct MeshAccel {
     bvh: Bvh4,
     /// Statistics of the binary hierarchy it was collapsed from.
     stats: TreeStats,
-    tris: Vec<[Vec3; 3]>,
+    tris: Vec<Tri4>,
 }
 
 /// Statistics of the built structure (top level and all mesh levels together).
@@ -149,25 +156,45 @@ fn build_mesh(m: &Mesh) -> (MeshAccel, usize) {
         })
         .collect();
     let degenerate = mesh.indices.len() - prims.len();
-    let bvh = Bvh::build(prims, MESH_MAX_LEAF);
-    let tris = bvh.order.par_iter().with_min_len(4096).map(|&id| m.vertices(id as usize)).collect();
-    (MeshAccel::new(bvh, tris), degenerate)
+    (MeshAccel::new(Bvh::build(prims, MESH_MAX_LEAF, LANES), |id| m.vertices(id as usize)), degenerate)
 }
 
 impl MeshAccel {
-    fn new(bvh: Bvh, tris: Vec<[Vec3; 3]>) -> MeshAccel {
+    /// Collapse `bvh` and pack the triangles (`triangle(id)`: the vertices of primitive id).
+    fn new(bvh: Bvh, triangle: impl Fn(u32) -> [Vec3; 3] + Sync) -> MeshAccel {
         let stats = bvh.stats(|_| 1.0);
-        MeshAccel { bvh: Bvh4::from_binary(bvh), stats, tris }
+        let bvh = Bvh4::from_binary(bvh, LANES);
+        let tris = bvh
+            .order
+            .par_chunks(LANES)
+            .with_min_len(1024)
+            .map(|group| {
+                let mut t = [[Vec3::ZERO; 3]; LANES];
+                let n = group.iter().take_while(|&&id| id != u32::MAX).count();
+                for (slot, &id) in t.iter_mut().zip(&group[..n]) {
+                    *slot = triangle(id);
+                }
+                Tri4::new(&t[..n])
+            })
+            .collect();
+        MeshAccel { bvh, stats, tris }
+    }
+
+    /// The groups of a leaf: (group, triangles in it) for `count` triangles from `first`.
+    #[inline(always)]
+    fn groups(first: usize, count: usize) -> impl Iterator<Item = (usize, usize)> {
+        (0..count.div_ceil(LANES)).map(move |j| (first + j, (count - j * LANES).min(LANES)))
     }
 
     #[inline(always)]
     fn intersect(&self, r: &PreparedRay, t_max: &mut f32) -> Option<(usize, f32, f32)> {
         let mut best = None;
+        let r4 = Ray4::new(r);
         self.bvh.traverse(r, t_max, |first, count, t_max| {
-            for (k, tri) in self.tris[first..first + count].iter().enumerate() {
-                if let Some(h) = intersect_triangle(r, tri[0], tri[1], tri[2], *t_max) {
+            for (g, n) in Self::groups(first, count) {
+                if let Some((lane, h)) = intersect4(r, &r4, &self.tris[g], n, *t_max) {
                     *t_max = h.t;
-                    best = Some((first + k, h.b1, h.b2));
+                    best = Some((g * LANES + lane, h.b1, h.b2));
                 }
             }
             false
@@ -178,8 +205,9 @@ impl MeshAccel {
     #[inline(always)]
     fn occluded(&self, r: &PreparedRay, t_max: f32) -> bool {
         let mut t = t_max;
+        let r4 = Ray4::new(r);
         self.bvh.traverse(r, &mut t, |first, count, t_max| {
-            self.tris[first..first + count].iter().any(|tri| intersect_triangle(r, tri[0], tri[1], tri[2], *t_max).is_some())
+            Self::groups(first, count).any(|(g, n)| occluded4(r, &r4, &self.tris[g], n, *t_max))
         })
     }
 }
@@ -224,7 +252,7 @@ impl Accel {
                 top_prims.push(BuildPrim { lo: b.min.into(), hi: b.max.into(), id: shapes.len() as u32 });
             }
         }
-        let top = Bvh::build(top_prims, TOP_MAX_LEAF);
+        let top = Bvh::build(top_prims, TOP_MAX_LEAF, 1);
         let build_seconds = start.elapsed().as_secs_f64();
 
         // Statistics: a mesh in a top-level leaf costs its own SAH cost (relative to its root,
@@ -258,7 +286,7 @@ impl Accel {
                     stats.nodes += st.nodes;
                     stats.leaves += st.leaves;
                     deepest_mesh = deepest_mesh.max(st.max_depth);
-                    stats.bytes += m.bvh.bytes() + m.tris.len() * 36;
+                    stats.bytes += m.bvh.bytes() + std::mem::size_of_val(&m.tris[..]);
                 }
                 (_, _, Shape::Mesh(_)) => {}
                 _ => stats.primitives += s.primitive_count(),
@@ -269,10 +297,10 @@ impl Accel {
             stats.nodes += st.nodes;
             stats.leaves += st.leaves;
             deepest_mesh = deepest_mesh.max(st.max_depth);
-            stats.bytes += m.mesh.bvh.bytes() + m.mesh.tris.len() * 36 + m.ids.len() * 8;
+            stats.bytes += m.mesh.bvh.bytes() + std::mem::size_of_val(&m.mesh.tris[..]) + m.ids.len() * 8;
         }
         stats.max_depth = top_stats.max_depth + deepest_mesh;
-        let top = Bvh4::from_binary(top);
+        let top = Bvh4::from_binary(top, 1);
         stats.bytes += top.bytes();
         Accel { shapes, meshes, merged, top, stats }
     }

@@ -1,8 +1,8 @@
 //! Bounding volume hierarchy: binned SAH build, flattened depth-first into 32-byte nodes.
 //!
 //! Surface area heuristic: splitting a node N into L, R costs
-//!   C(L, R) = C_trav + (S(L)·n_L + S(R)·n_R)/S(N)   (primitive test cost 1),
-//! against n_N for a leaf; S(·) is the surface area (the probability that a ray meeting N
+//!   C(L, R) = C_trav + (S(L)·⌈n_L/B⌉ + S(R)·⌈n_R/B⌉)/S(N)   (one test of B primitives: 1),
+//! against ⌈n_N/B⌉ for a leaf (B: primitives intersected together, 4 for triangles); S(·) is the surface area (the probability that a ray meeting N
 //! meets the child). Centroids are binned into 16 bins per axis on all three axes in one
 //! pass; the best of the 3·15 bin boundaries wins. A node becomes a leaf when it has ≤ 1
 //! primitive, or ≤ `max_leaf` and the leaf is no dearer than the split; nodes that cannot
@@ -114,8 +114,9 @@ enum Decision {
 
 /// Choose how to treat `prims` (bounds `b`, centroid bounds `cb`) and partition them.
 #[inline(never)]
-fn decide(prims: &mut [BuildPrim], b: Box3, cb: Box3, depth: u32, max_leaf: usize) -> Decision {
-    let n = prims.len();
+fn decide(prims: &mut [BuildPrim], b: Box3, cb: Box3, depth: u32, ctx: &Ctx) -> Decision {
+    let (n, max_leaf) = (prims.len(), ctx.max_leaf);
+    let blocks = |count: u32| count.div_ceil(ctx.block) as f32;
     if n <= 1 {
         return Decision::Leaf;
     }
@@ -152,7 +153,7 @@ fn decide(prims: &mut [BuildPrim], b: Box3, cb: Box3, depth: u32, max_leaf: usiz
             let (bb, c) = bins[axis][i];
             acc = (acc.0.min(bb.0), acc.1.max(bb.1));
             cnt += c;
-            right_cost[i] = if cnt > 0 { area(acc.0, acc.1) * cnt as f32 } else { 0.0 };
+            right_cost[i] = if cnt > 0 { area(acc.0, acc.1) * blocks(cnt) } else { 0.0 };
         }
         let (mut acc, mut cnt) = (EMPTY, 0u32);
         for i in 0..nb - 1 {
@@ -162,7 +163,7 @@ fn decide(prims: &mut [BuildPrim], b: Box3, cb: Box3, depth: u32, max_leaf: usiz
             if cnt == 0 || cnt as usize == n {
                 continue;
             }
-            let cost = C_TRAV + (area(acc.0, acc.1) * cnt as f32 + right_cost[i + 1]) / total;
+            let cost = C_TRAV + (area(acc.0, acc.1) * blocks(cnt) + right_cost[i + 1]) / total;
             if cost < best.0 {
                 best = (cost, axis, i);
             }
@@ -171,7 +172,7 @@ fn decide(prims: &mut [BuildPrim], b: Box3, cb: Box3, depth: u32, max_leaf: usiz
     if !best.0.is_finite() {
         return if n <= max_leaf { Decision::Leaf } else { index_split(prims, b) };
     }
-    if n <= max_leaf && n as f32 <= best.0 {
+    if n <= max_leaf && blocks(n as u32) <= best.0 {
         return Decision::Leaf;
     }
     let (_, axis, split) = best;
@@ -235,12 +236,14 @@ fn index_split(prims: &mut [BuildPrim], b: Box3) -> Decision {
 
 struct Ctx {
     max_leaf: usize,
+    /// Primitives tested together (SIMD): a leaf of n costs ⌈n/block⌉ tests.
+    block: u32,
 }
 
 fn build_serial(ctx: &Ctx, prims: &mut [BuildPrim], offset: usize, b: Box3, cb: Box3, depth: u32, nodes: &mut Vec<Node>) {
     let idx = nodes.len();
     nodes.push(Node::default());
-    match decide(prims, b, cb, depth, ctx.max_leaf) {
+    match decide(prims, b, cb, depth, ctx) {
         Decision::Leaf => nodes[idx] = Node::leaf(b, offset as u32, prims.len() as u32),
         Decision::Split { axis, mid, left, right, left_c, right_c } => {
             let (l, r) = prims.split_at_mut(mid);
@@ -265,7 +268,7 @@ fn build_parallel(ctx: &Ctx, prims: &mut [BuildPrim], offset: usize, b: Box3, cb
         build_serial(ctx, prims, offset, b, cb, depth, &mut nodes);
         return Sub::Chunk(nodes);
     }
-    match decide(prims, b, cb, depth, ctx.max_leaf) {
+    match decide(prims, b, cb, depth, ctx) {
         Decision::Leaf => Sub::Chunk(vec![Node::leaf(b, offset as u32, prims.len() as u32)]),
         Decision::Split { axis, mid, left, right, left_c, right_c } => {
             let (l, r) = prims.split_at_mut(mid);
@@ -303,13 +306,13 @@ fn flatten(sub: Sub, out: &mut Vec<Node>) {
 
 impl Bvh {
     /// Build over `prims` (consumed: reordered into leaf order). Leaves hold ≤ `max_leaf`
-    /// primitives unless a node cannot be split.
-    pub fn build(mut prims: Vec<BuildPrim>, max_leaf: usize) -> Bvh {
+    /// primitives; primitives are tested `block` at a time (a leaf of n costs ⌈n/block⌉).
+    pub fn build(mut prims: Vec<BuildPrim>, max_leaf: usize, block: usize) -> Bvh {
         if prims.is_empty() {
             return Bvh::default();
         }
         // The leaf count field has 24 bits.
-        let ctx = Ctx { max_leaf: max_leaf.clamp(1, 255) };
+        let ctx = Ctx { max_leaf: max_leaf.clamp(1, 255), block: block.clamp(1, 255) as u32 };
         let b = bounds_of(&prims);
         let cb = centroid_bounds(&prims);
         let sub = build_parallel(&ctx, &mut prims, 0, b, cb, 0);

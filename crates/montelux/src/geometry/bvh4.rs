@@ -59,14 +59,19 @@ pub(crate) struct Bvh4 {
 }
 
 impl Bvh4 {
-    pub fn from_binary(bin: Bvh) -> Bvh4 {
-        let mut nodes = Vec::with_capacity(bin.nodes.len() / 2 + 1);
+    /// Collapse `bin`. With `lanes` > 1 the primitives are regrouped for SIMD tests: each
+    /// leaf starts a new group of `lanes` slots (`order` padded with `u32::MAX`), and a
+    /// leaf child stores its first group; slot k of group g is `order[lanes·g + k]`.
+    pub fn from_binary(bin: Bvh, lanes: usize) -> Bvh4 {
+        let mut c = Collapse { bin: &bin, lanes: lanes.max(1), nodes: Vec::with_capacity(bin.nodes.len() / 2 + 1), order: Vec::new() };
         if !bin.nodes.is_empty() {
-            emit(&bin, 0, &mut nodes);
+            c.emit(0);
         }
+        let (mut nodes, order) = (c.nodes, c.order);
         nodes.shrink_to_fit();
         let bounds = bin.bounds();
-        Bvh4 { nodes, order: bin.order, bounds }
+        let order = if lanes > 1 { order } else { bin.order };
+        Bvh4 { nodes, order, bounds }
     }
 
     /// Memory held: nodes and the leaf order.
@@ -167,44 +172,64 @@ struct Entry {
     t: f32,
 }
 
-/// Write the wide node for binary node `b` (and its subtree); returns its index.
-fn emit(bin: &Bvh, b: usize, out: &mut Vec<Node4>) -> u32 {
-    let idx = out.len();
-    out.push(Node4::EMPTY);
-    let nodes = &bin.nodes;
-    let mut kids = [0usize; 4];
-    let mut k = if nodes[b].count() > 0 {
-        kids[0] = b;
-        1
-    } else {
-        kids[0] = b + 1;
-        kids[1] = nodes[b].offset() as usize;
-        2
-    };
-    while k < 4 {
-        let widest = (0..k)
-            .filter(|&j| nodes[kids[j]].count() == 0)
-            .max_by(|&x, &y| nodes[kids[x]].bounds().surface_area().total_cmp(&nodes[kids[y]].bounds().surface_area()));
-        let Some(j) = widest else { break };
-        let c = kids[j];
-        kids[j] = c + 1;
-        kids[k] = nodes[c].offset() as usize;
-        k += 1;
-    }
-    let mut node = Node4::EMPTY;
-    for (slot, &c) in kids[..k].iter().enumerate() {
-        let (lo, hi) = (nodes[c].lo(), nodes[c].hi());
-        for axis in 0..3 {
-            node.planes[2 * axis][slot] = lo[axis];
-            node.planes[2 * axis + 1][slot] = hi[axis];
-        }
-        if nodes[c].count() > 0 {
-            node.child[slot] = nodes[c].offset();
-            node.count[slot] = nodes[c].count();
+/// The state of a collapse: the wide nodes written so far and (in groups) the order.
+struct Collapse<'a> {
+    bin: &'a Bvh,
+    lanes: usize,
+    nodes: Vec<Node4>,
+    order: Vec<u32>,
+}
+
+impl Collapse<'_> {
+    /// Write the wide node for binary node `b` (and its subtree); returns its index.
+    fn emit(&mut self, b: usize) -> u32 {
+        let idx = self.nodes.len();
+        self.nodes.push(Node4::EMPTY);
+        let nodes = &self.bin.nodes;
+        let mut kids = [0usize; 4];
+        let mut k = if nodes[b].count() > 0 {
+            kids[0] = b;
+            1
         } else {
-            node.child[slot] = emit(bin, c, out);
+            kids[0] = b + 1;
+            kids[1] = nodes[b].offset() as usize;
+            2
+        };
+        while k < 4 {
+            let widest = (0..k)
+                .filter(|&j| nodes[kids[j]].count() == 0)
+                .max_by(|&x, &y| nodes[kids[x]].bounds().surface_area().total_cmp(&nodes[kids[y]].bounds().surface_area()));
+            let Some(j) = widest else { break };
+            let c = kids[j];
+            kids[j] = c + 1;
+            kids[k] = nodes[c].offset() as usize;
+            k += 1;
         }
+        let mut node = Node4::EMPTY;
+        for (slot, &c) in kids[..k].iter().enumerate() {
+            let (lo, hi) = (nodes[c].lo(), nodes[c].hi());
+            for axis in 0..3 {
+                node.planes[2 * axis][slot] = lo[axis];
+                node.planes[2 * axis + 1][slot] = hi[axis];
+            }
+            let count = nodes[c].count();
+            if count == 0 {
+                node.child[slot] = self.emit(c);
+                continue;
+            }
+            node.count[slot] = count;
+            let first = nodes[c].offset();
+            node.child[slot] = if self.lanes > 1 {
+                let group = (self.order.len() / self.lanes) as u32;
+                self.order.extend_from_slice(&self.bin.order[first as usize..(first + count) as usize]);
+                let padded = self.order.len().next_multiple_of(self.lanes);
+                self.order.resize(padded, u32::MAX);
+                group
+            } else {
+                first
+            };
+        }
+        self.nodes[idx] = node;
+        idx as u32
     }
-    out[idx] = node;
-    idx as u32
 }

@@ -14,6 +14,7 @@ pub mod sphere;
 pub mod tangent;
 pub mod transform;
 pub mod triangle;
+pub mod triangle4;
 
 pub use accel::{Accel, BvhStats};
 pub use bounds::Bounds3;
