@@ -57,7 +57,7 @@ fn build_merged(shapes: &[Shape]) -> (Option<MergedAccel>, usize) {
                 continue;
             }
             let (a3, b3, c3) = (Vec3A::from(a), Vec3A::from(b), Vec3A::from(c));
-            prims.push(BuildPrim { lo: a3.min(b3).min(c3), hi: a3.max(b3).max(c3), id: all.len() as u32 });
+            prims.push(BuildPrim::new(a3.min(b3).min(c3), a3.max(b3).max(c3), all.len() as u32));
             all.push(([a, b, c], (s as u32, i as u32)));
         }
     }
@@ -152,7 +152,7 @@ fn build_mesh(m: &Mesh) -> (MeshAccel, usize) {
                 return None;
             }
             let (a, b, c) = (Vec3A::from(a), Vec3A::from(b), Vec3A::from(c));
-            Some(BuildPrim { lo: a.min(b).min(c), hi: a.max(b).max(c), id: i as u32 })
+            Some(BuildPrim::new(a.min(b).min(c), a.max(b).max(c), i as u32))
         })
         .collect();
     let degenerate = mesh.indices.len() - prims.len();
@@ -243,13 +243,13 @@ impl Accel {
                     (None, s) => s.bounds(),
                 };
                 (!b.is_empty() && b.min.is_finite() && b.max.is_finite())
-                    .then(|| BuildPrim { lo: b.min.into(), hi: b.max.into(), id: i as u32 })
+                    .then(|| BuildPrim::new(b.min.into(), b.max.into(), i as u32))
             })
             .collect();
         if let Some(m) = &merged {
             let b = m.mesh.bvh.bounds;
             if !b.is_empty() {
-                top_prims.push(BuildPrim { lo: b.min.into(), hi: b.max.into(), id: shapes.len() as u32 });
+                top_prims.push(BuildPrim::new(b.min.into(), b.max.into(), shapes.len() as u32));
             }
         }
         let top = Bvh::build(top_prims, TOP_MAX_LEAF, 1);

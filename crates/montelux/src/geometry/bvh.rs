@@ -15,16 +15,36 @@
 //! stores its first primitive and count (primitives are reordered so leaves are ranges).
 //! Rays traverse the 4-wide hierarchy collapsed from this one (`bvh4.rs`).
 
-use glam::{Vec3, Vec3A};
+use glam::{Vec3, Vec3A, Vec4};
 
 use super::bounds::Bounds3;
 
-/// Axis-aligned bounds of a primitive with its id, as the builder sees it.
+/// Axis-aligned bounds of a primitive with its id, as the builder sees it: 32 bytes (the
+/// id rides in the lower corner's fourth lane), so the build moves less memory.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct BuildPrim {
-    pub lo: Vec3A,
-    pub hi: Vec3A,
-    pub id: u32,
+    lo_id: Vec4,
+    hi: Vec3A,
+}
+
+const _: () = assert!(std::mem::size_of::<BuildPrim>() == 32);
+
+impl BuildPrim {
+    pub fn new(lo: Vec3A, hi: Vec3A, id: u32) -> BuildPrim {
+        BuildPrim { lo_id: lo.extend(f32::from_bits(id)), hi }
+    }
+    #[inline(always)]
+    pub fn lo(&self) -> Vec3A {
+        Vec3A::from_vec4(self.lo_id)
+    }
+    #[inline(always)]
+    pub fn hi(&self) -> Vec3A {
+        self.hi
+    }
+    #[inline(always)]
+    pub fn id(&self) -> u32 {
+        self.lo_id.w.to_bits()
+    }
 }
 
 /// A flattened node: 32 bytes, two to a cache line.
@@ -45,6 +65,8 @@ const _: () = assert!(std::mem::size_of::<Node>() == 32);
 const BINS: usize = 16;
 const C_TRAV: f32 = 1.0;
 const PAR_THRESHOLD: usize = 8192;
+/// Ranges binned by two threads at once.
+const PAR_BIN_THRESHOLD: usize = 1 << 16;
 const INDEX_SPLIT_DEPTH: u32 = 40;
 
 impl Node {
@@ -104,7 +126,7 @@ const EMPTY: Box3 = (Vec3A::INFINITY, Vec3A::NEG_INFINITY);
 
 #[inline(always)]
 fn centroid(p: &BuildPrim) -> Vec3A {
-    (p.lo + p.hi) * 0.5
+    (p.lo() + p.hi()) * 0.5
 }
 
 enum Decision {
@@ -127,20 +149,7 @@ fn decide(prims: &mut [BuildPrim], b: Box3, cb: Box3, depth: u32, ctx: &Ctx) -> 
     // Bin on all three axes (fewer bins for small nodes: a bin per primitive suffices).
     let nb = n.clamp(4, BINS);
     let scale = Vec3A::select(extent.cmpgt(Vec3A::ZERO), Vec3A::splat(nb as f32 * (1.0 - 1e-6)) / extent, Vec3A::ZERO);
-    let mut bins = [[(EMPTY, 0u32); BINS]; 3];
-    let bin_of = |p: &BuildPrim| -> [usize; 3] {
-        let f = ((centroid(p) - cb.0) * scale).max(Vec3A::ZERO).min(Vec3A::splat((nb - 1) as f32));
-        [f.x as usize, f.y as usize, f.z as usize]
-    };
-    for p in prims.iter() {
-        let k = bin_of(p);
-        for (axis, &i) in k.iter().enumerate() {
-            let bin = &mut bins[axis][i];
-            bin.0 .0 = bin.0 .0.min(p.lo);
-            bin.0 .1 = bin.0 .1.max(p.hi);
-            bin.1 += 1;
-        }
-    }
+    let bins = bin_prims(prims, cb.0, scale, nb);
     let total = area(b.0, b.1).max(f32::MIN_POSITIVE);
     let mut best = (f32::INFINITY, 0usize, 0usize);
     for axis in 0..3 {
@@ -176,17 +185,17 @@ fn decide(prims: &mut [BuildPrim], b: Box3, cb: Box3, depth: u32, ctx: &Ctx) -> 
         return Decision::Leaf;
     }
     let (_, axis, split) = best;
-    // Partition: bins 0..=split to the left.
+    // Partition: bins 0..=split to the left; the children's centroid bounds on the way.
     let (c0, sc) = (cb.0[axis], scale[axis]);
-    let goes_left = |p: &BuildPrim| {
-        let c = 0.5 * (p.lo[axis] + p.hi[axis]);
-        (((c - c0) * sc).max(0.0).min((nb - 1) as f32) as usize) <= split
-    };
+    let (mut left_c, mut right_c) = (EMPTY, EMPTY);
     let (mut i, mut j) = (0usize, n);
     while i < j {
-        if goes_left(&prims[i]) {
+        let c = centroid(&prims[i]);
+        if (((c[axis] - c0) * sc).max(0.0).min((nb - 1) as f32) as usize) <= split {
+            left_c = (left_c.0.min(c), left_c.1.max(c));
             i += 1;
         } else {
+            right_c = (right_c.0.min(c), right_c.1.max(c));
             j -= 1;
             prims.swap(i, j);
         }
@@ -199,13 +208,42 @@ fn decide(prims: &mut [BuildPrim], b: Box3, cb: Box3, depth: u32, ctx: &Ctx) -> 
     for bin in &bins[axis][split + 1..nb] {
         right = (right.0.min(bin.0 .0), right.1.max(bin.0 .1));
     }
-    let left_c = centroid_bounds(&prims[..mid]);
-    let right_c = centroid_bounds(&prims[mid..]);
     Decision::Split { axis, mid, left, right, left_c, right_c }
 }
 
+/// Per axis and bin: the bounds and count of the primitives whose centroid falls in it.
+type Bins = [[(Box3, u32); BINS]; 3];
+
+/// Bin `prims` by centroid (bin = ⌊(c − c₀)·scale⌋, clamped to nb − 1) on all three axes;
+/// large ranges are binned in halves at once and merged.
+fn bin_prims(prims: &[BuildPrim], c0: Vec3A, scale: Vec3A, nb: usize) -> Bins {
+    if prims.len() >= PAR_BIN_THRESHOLD {
+        let (l, r) = prims.split_at(prims.len() / 2);
+        let (mut a, b) = rayon::join(|| bin_prims(l, c0, scale, nb), || bin_prims(r, c0, scale, nb));
+        for (axis_a, axis_b) in a.iter_mut().zip(&b) {
+            for (x, y) in axis_a.iter_mut().zip(axis_b) {
+                *x = ((x.0 .0.min(y.0 .0), x.0 .1.max(y.0 .1)), x.1 + y.1);
+            }
+        }
+        return a;
+    }
+    let mut bins = [[(EMPTY, 0u32); BINS]; 3];
+    let top = Vec3A::splat((nb - 1) as f32);
+    for p in prims {
+        let (lo, hi) = (p.lo(), p.hi());
+        let f = (((lo + hi) * 0.5 - c0) * scale).max(Vec3A::ZERO).min(top);
+        for (axis, i) in [f.x as usize, f.y as usize, f.z as usize].into_iter().enumerate() {
+            let bin = &mut bins[axis][i];
+            bin.0 .0 = bin.0 .0.min(lo);
+            bin.0 .1 = bin.0 .1.max(hi);
+            bin.1 += 1;
+        }
+    }
+    bins
+}
+
 fn bounds_of(prims: &[BuildPrim]) -> Box3 {
-    prims.iter().fold(EMPTY, |b, p| (b.0.min(p.lo), b.1.max(p.hi)))
+    prims.iter().fold(EMPTY, |b, p| (b.0.min(p.lo()), b.1.max(p.hi())))
 }
 fn centroid_bounds(prims: &[BuildPrim]) -> Box3 {
     prims.iter().fold(EMPTY, |b, p| {
@@ -319,7 +357,7 @@ impl Bvh {
         let mut nodes = Vec::with_capacity(prims.len());
         flatten(sub, &mut nodes);
         nodes.shrink_to_fit();
-        Bvh { nodes, order: prims.iter().map(|p| p.id).collect() }
+        Bvh { nodes, order: prims.iter().map(|p| p.id()).collect() }
     }
 
     pub fn bounds(&self) -> Bounds3 {
