@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use std::sync::OnceLock;
 
 use glam::Vec3;
-use numpy::PyArray1;
+use numpy::{PyArray1, PyArray2, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 use rayon::prelude::*;
@@ -15,7 +15,6 @@ use montelux::geometry::{Accel, Ray};
 use montelux::render::World;
 use montelux::scene::{load_file, Scene};
 
-use crate::arrays::{rows, to_array};
 use crate::value_error;
 
 #[pyclass(name = "Scene", module = "montelux", frozen)]
@@ -117,36 +116,38 @@ impl PyScene {
         let rays = self.rays(py, origins, directions, t_max)?;
         let accel = self.accel(py);
         let n = rays.len();
-        let hits: Vec<Option<montelux::geometry::Hit>> = py.detach(|| rays.par_iter().map(|r| accel.intersect(r)).collect());
-        let mut t = vec![f32::INFINITY as f64; n];
-        let mut pos = vec![f64::NAN; 3 * n];
-        let mut nrm = vec![f64::NAN; 3 * n];
-        let mut sn = vec![f64::NAN; 3 * n];
-        let mut uv = vec![f64::NAN; 2 * n];
-        let mut shape = vec![-1i64; n];
-        let mut prim = vec![-1i64; n];
-        for (i, h) in hits.iter().enumerate() {
-            if let Some(h) = h {
-                t[i] = h.t as f64;
-                for k in 0..3 {
-                    pos[3 * i + k] = h.p[k] as f64;
-                    nrm[3 * i + k] = h.n_geo[k] as f64;
-                    sn[3 * i + k] = h.n_shading[k] as f64;
-                }
-                uv[2 * i] = h.uv.x as f64;
-                uv[2 * i + 1] = h.uv.y as f64;
-                shape[i] = h.shape as i64;
-                prim[i] = h.prim as i64;
-            }
+        // numpy allocates the outputs; the engine fills them in place, in parallel, without the GIL.
+        let t_a = PyArray1::<f64>::zeros(py, n, false);
+        let pos_a = PyArray2::<f64>::zeros(py, [n, 3], false);
+        let nrm_a = PyArray2::<f64>::zeros(py, [n, 3], false);
+        let sn_a = PyArray2::<f64>::zeros(py, [n, 3], false);
+        let uv_a = PyArray2::<f64>::zeros(py, [n, 2], false);
+        let shape_a = PyArray1::<i64>::zeros(py, n, false);
+        let prim_a = PyArray1::<i64>::zeros(py, n, false);
+        {
+            let (mut t, mut pos, mut nrm, mut sn) = (t_a.readwrite(), pos_a.readwrite(), nrm_a.readwrite(), sn_a.readwrite());
+            let (mut uv, mut shape, mut prim) = (uv_a.readwrite(), shape_a.readwrite(), prim_a.readwrite());
+            let slice = |e: numpy::AsSliceError| value_error(format!("intersect: {e}"));
+            let out = HitArrays {
+                t: t.as_slice_mut().map_err(slice)?,
+                position: pos.as_slice_mut().map_err(slice)?,
+                normal: nrm.as_slice_mut().map_err(slice)?,
+                shading_normal: sn.as_slice_mut().map_err(slice)?,
+                uv: uv.as_slice_mut().map_err(slice)?,
+                shape: shape.as_slice_mut().map_err(slice)?,
+                prim: prim.as_slice_mut().map_err(slice)?,
+            };
+            py.detach(|| out.fill(accel, &rays));
         }
+        let (t, pos, nrm, sn, uv, shape, prim) = (t_a, pos_a, nrm_a, sn_a, uv_a, shape_a, prim_a);
         let d = PyDict::new(py);
-        d.set_item("t", PyArray1::from_vec(py, t))?;
-        d.set_item("position", to_array(py, pos, 3, false)?)?;
-        d.set_item("normal", to_array(py, nrm, 3, false)?)?;
-        d.set_item("shading_normal", to_array(py, sn, 3, false)?)?;
-        d.set_item("uv", to_array(py, uv, 2, false)?)?;
-        d.set_item("shape", PyArray1::from_vec(py, shape))?;
-        d.set_item("prim", PyArray1::from_vec(py, prim))?;
+        d.set_item("t", t)?;
+        d.set_item("position", pos)?;
+        d.set_item("normal", nrm)?;
+        d.set_item("shading_normal", sn)?;
+        d.set_item("uv", uv)?;
+        d.set_item("shape", shape)?;
+        d.set_item("prim", prim)?;
         Ok(d)
     }
 
@@ -193,40 +194,140 @@ impl PyScene {
 
 impl PyScene {
     fn rays<'py>(&self, py: Python<'py>, origins: &Bound<'py, PyAny>, directions: &Bound<'py, PyAny>, t_max: Option<&Bound<'py, PyAny>>) -> PyResult<Vec<Ray>> {
-        let (o, n) = rows(py, origins, 3, "origins")?;
-        let (d, m) = rows(py, directions, 3, "directions")?;
+        let o_arr = float_rows(py, origins, 3, "origins")?;
+        let d_arr = float_rows(py, directions, 3, "directions")?;
+        let (n, m) = (o_arr.shape()[0], d_arr.shape()[0]);
         if n != m {
             return Err(value_error(format!("`origins` has {n} rows but `directions` has {m}")));
         }
-        let t: Vec<f64> = match t_max {
-            None => vec![f64::INFINITY; n],
-            Some(v) => {
-                if let Ok(x) = v.extract::<f64>() {
-                    vec![x; n]
-                } else {
-                    let (t, k) = rows(py, v, 1, "t_max")?;
-                    if k != n {
-                        return Err(value_error(format!("`t_max` has {k} values for {n} rays")));
-                    }
-                    t
+        let t_arr = match t_max {
+            Some(v) if v.extract::<f64>().is_err() => {
+                let t = float_rows(py, v, 1, "t_max")?;
+                if t.shape()[0] != n {
+                    return Err(value_error(format!("`t_max` has {} values for {n} rays", t.shape()[0])));
+                }
+                Some(t)
+            }
+            _ => None,
+        };
+        let t_scalar = t_max.and_then(|v| v.extract::<f64>().ok()).unwrap_or(f64::INFINITY);
+        let (o_ro, d_ro) = (o_arr.readonly(), d_arr.readonly());
+        let t_ro = t_arr.as_ref().map(|t| t.readonly());
+        let slice = |e: numpy::AsSliceError| value_error(format!("rays: {e}"));
+        let (o, d) = (o_ro.as_slice().map_err(slice)?, d_ro.as_slice().map_err(slice)?);
+        let t = match &t_ro {
+            Some(t) => Some(t.as_slice().map_err(slice)?),
+            None => None,
+        };
+        // Rays are built on all cores; if any is bad, the first bad one is reported.
+        py.detach(|| {
+            let t_of = |i: usize| t.map_or(t_scalar, |t| t[i]);
+            let problem = |i: usize| -> Option<String> {
+                let (oi, di) = (&o[3 * i..3 * i + 3], &d[3 * i..3 * i + 3]);
+                if oi.iter().chain(di).any(|x| !x.is_finite()) {
+                    return Some(format!("ray {i} has a non-finite origin or direction"));
+                }
+                if di.iter().all(|&x| x == 0.0) {
+                    return Some(format!("`directions`: ray {i} has a zero direction"));
+                }
+                let ti = t_of(i);
+                (ti.is_nan() || ti <= 0.0).then(|| format!("`t_max` must be positive, got {ti} for ray {i}"))
+            };
+            let rays: Vec<Ray> = (0..n)
+                .into_par_iter()
+                .with_min_len(4096)
+                .map(|i| {
+                    let v = |a: &[f64]| Vec3::new(a[3 * i] as f32, a[3 * i + 1] as f32, a[3 * i + 2] as f32);
+                    Ray::with_t_max(v(o), v(d), t_of(i) as f32)
+                })
+                .collect();
+            // A bad input row gives a ray that is not valid (f32 overflow alone does too).
+            if rays.par_iter().with_min_len(4096).all(|r| r.is_valid()) {
+                return Ok(rays);
+            }
+            match (0..n).find_map(problem) {
+                Some(e) => Err(e),
+                None => Ok(rays),
+            }
+        })
+        .map_err(value_error)
+    }
+}
+
+/// `obj` as a contiguous float64 array of shape (n, cols) (or (n,) when cols is 1),
+/// without a copy when it already is one.
+fn float_rows<'py>(py: Python<'py>, obj: &Bound<'py, PyAny>, cols: usize, name: &str) -> PyResult<Bound<'py, numpy::PyArrayDyn<f64>>> {
+    let arr = crate::integrate::as_float64(py, obj).map_err(|e| value_error(format!("`{name}` must be a numeric array: {e}")))?;
+    match arr.shape() {
+        [_] if cols == 1 => Ok(arr),
+        [_, c] if *c == cols => Ok(arr),
+        shape => Err(value_error(format!("`{name}` must have shape (n, {cols}), got {shape:?}"))),
+    }
+}
+
+/// The outputs of `Scene.intersect`, row i for ray i (misses: t = ∞, NaN vectors, ids −1).
+struct HitArrays<'a> {
+    t: &'a mut [f64],
+    position: &'a mut [f64],
+    normal: &'a mut [f64],
+    shading_normal: &'a mut [f64],
+    uv: &'a mut [f64],
+    shape: &'a mut [i64],
+    prim: &'a mut [i64],
+}
+
+impl HitArrays<'_> {
+    /// Rays per piece of work.
+    const CHUNK: usize = 4096;
+
+    /// Trace `rays` into the rows, halving the work across threads down to CHUNK rays.
+    fn fill(self, accel: &Accel, rays: &[Ray]) {
+        let n = rays.len();
+        if n > Self::CHUNK {
+            let mid = n / 2;
+            let (a, b) = self.split_at(mid);
+            let (ra, rb) = rays.split_at(mid);
+            rayon::join(|| a.fill(accel, ra), || b.fill(accel, rb));
+            return;
+        }
+        for (i, r) in rays.iter().enumerate() {
+            let put = |out: &mut [f64], v: &[f32]| out.iter_mut().zip(v).for_each(|(o, &x)| *o = x as f64);
+            let (v3, v2) = (3 * i..3 * i + 3, 2 * i..2 * i + 2);
+            match accel.intersect(r) {
+                Some(h) => {
+                    self.t[i] = h.t as f64;
+                    put(&mut self.position[v3.clone()], &h.p.to_array());
+                    put(&mut self.normal[v3.clone()], &h.n_geo.to_array());
+                    put(&mut self.shading_normal[v3], &h.n_shading.to_array());
+                    put(&mut self.uv[v2], &h.uv.to_array());
+                    self.shape[i] = h.shape as i64;
+                    self.prim[i] = h.prim as i64;
+                }
+                None => {
+                    self.t[i] = f64::INFINITY;
+                    self.position[v3.clone()].fill(f64::NAN);
+                    self.normal[v3.clone()].fill(f64::NAN);
+                    self.shading_normal[v3].fill(f64::NAN);
+                    self.uv[v2].fill(f64::NAN);
+                    self.shape[i] = -1;
+                    self.prim[i] = -1;
                 }
             }
-        };
-        if let Some(i) = o.iter().chain(&d).position(|x| !x.is_finite()) {
-            return Err(value_error(format!("ray {} has a non-finite origin or direction", (i % (3 * n)) / 3)));
         }
-        if let Some(i) = (0..n).find(|&i| d[3 * i] == 0.0 && d[3 * i + 1] == 0.0 && d[3 * i + 2] == 0.0) {
-            return Err(value_error(format!("`directions`: ray {i} has a zero direction")));
-        }
-        if let Some(i) = t.iter().position(|x| x.is_nan() || *x <= 0.0) {
-            return Err(value_error(format!("`t_max` must be positive, got {} for ray {i}", t[i])));
-        }
-        Ok((0..n)
-            .map(|i| {
-                let v = |a: &[f64]| Vec3::new(a[3 * i] as f32, a[3 * i + 1] as f32, a[3 * i + 2] as f32);
-                Ray::with_t_max(v(&o), v(&d), t[i] as f32)
-            })
-            .collect())
+    }
+
+    fn split_at(self, mid: usize) -> (Self, Self) {
+        let (t0, t1) = self.t.split_at_mut(mid);
+        let (p0, p1) = self.position.split_at_mut(3 * mid);
+        let (n0, n1) = self.normal.split_at_mut(3 * mid);
+        let (s0, s1) = self.shading_normal.split_at_mut(3 * mid);
+        let (u0, u1) = self.uv.split_at_mut(2 * mid);
+        let (h0, h1) = self.shape.split_at_mut(mid);
+        let (q0, q1) = self.prim.split_at_mut(mid);
+        (
+            HitArrays { t: t0, position: p0, normal: n0, shading_normal: s0, uv: u0, shape: h0, prim: q0 },
+            HitArrays { t: t1, position: p1, normal: n1, shading_normal: s1, uv: u1, shape: h1, prim: q1 },
+        )
     }
 }
 
