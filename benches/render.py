@@ -896,7 +896,8 @@ def report(data, quick, plot_name):
     if r_llvm is not None:
         L.append(f"- **Samples/s on the Cornell box ≥ 2× Mitsuba llvm_ad_rgb ({cfg['threads']} threads): "
                  f"{verdict(r_llvm >= 2)}** — {r_llvm:.2f}× ({ml_['msps']:.3f} vs {c256['mitsuba-llvm']['msps']:.3f} "
-                 f"Msamples/s at {ckey.split('-')[1]}²{extra}).")
+                 f"Msamples/s at {ckey.split('-')[1]}²{extra}; cores obtained in the timed renders: montelux "
+                 f"{ml_['cores']:.2f}, llvm_ad_rgb {c256['mitsuba-llvm']['cores']:.2f}).")
     L.append(f"- **Samples/s on the Cornell box ≥ 5× Mitsuba scalar_rgb ({cfg['threads']} threads): "
              f"{verdict(r_scal >= 5)}** — {r_scal:.2f}× ({ml_['msps']:.3f} vs {c256['mitsuba-scalar']['msps']:.3f} "
              "Msamples/s).")
@@ -905,13 +906,16 @@ def report(data, quick, plot_name):
         ratio = sweep["at"]["montelux"][0] / sweep["at"][best][0]
         bestb = min((r for r in rends if r != "montelux"), key=lambda r: sweep["at_block"][r][0])
         ratio_b = sweep["at_block"]["montelux"][0] / sweep["at_block"][bestb][0]
+        besta = min((r for r in rends if r != "montelux"), key=lambda r: sweep["at_away"][r][0])
+        ratio_a = sweep["at_away"]["montelux"][0] / sweep["at_away"][besta][0]
         L.append(f"- **Equal-time RMSE ≤ 0.7× Mitsuba's best variant: {verdict(ratio <= 0.7)}** — on the Cornell box "
                  f"{ckey.split('-')[1]}² after {sweep['T']:.2f} s of rendering, montelux's per-pixel RMSE is "
                  f"{ratio:.2f}× that of {LABEL[best]} (the better Mitsuba there; {sweep['at']['montelux'][0]:.4g} vs "
-                 f"{sweep['at'][best][0]:.4g}). Part of this is the film, not speed: Mitsuba splats each sample into "
-                 f"its neighbours' pixels (see the sweep section); the RMSE of 32×32 block means, where that sharing no "
-                 f"longer helps, is {ratio_b:.2f}× {LABEL[bestb]}'s. Scene by scene, from the warm renders: the "
-                 "*eq-time RMSE* columns below.")
+                 f"{sweep['at'][best][0]:.4g}). Much of this is the film, not speed (see the film check): Mitsuba "
+                 f"splats each sample into its neighbours' pixels, montelux samples the filter's footprint per pixel, "
+                 f"which is noisy at the edges of the directly visible light. Away from the light montelux's RMSE is "
+                 f"{ratio_a:.2f}× {LABEL[besta]}'s; for 32×32 block means {ratio_b:.2f}× {LABEL[bestb]}'s. "
+                 "Scene by scene, from the warm renders: the *eq-time RMSE* columns below.")
     sc = data["scaling"].get("montelux")
     if sc:
         s1 = summary(sc)
@@ -923,6 +927,10 @@ def report(data, quick, plot_name):
                  + (f". Mitsuba llvm_ad_rgb on the same machine: {c256['mitsuba-llvm']['msps'] / summary(data['scaling']['mitsuba-llvm'])['msps']:.2f}× "
                     f"({c256['mitsuba-llvm']['cores']:.2f} cores)" if "mitsuba-llvm" in data["scaling"] else "")
                  + ".")
+        if cores2 < 0.8 * cfg["threads"]:
+            L.append(f"  **Caveat:** other jobs kept this shared machine busy: the {cfg['threads']}-thread renders got only "
+                     f"{cores2:.2f} cores, so this ratio measures the machine's load as much as montelux's scaling; "
+                     "rerun on an idle machine.")
     bm = main["bigmesh"]
     mem = {r: bm["montelux"]["rss"] / bm[r]["rss"] for r in rends if r != "montelux"}
     L.append(f"- **Peak memory on the {b['triangles'] / 1e6:.2f}M-triangle scene ≤ 1.2× Mitsuba's: "
