@@ -219,16 +219,17 @@ def mitsuba_test_scenes(limit=None):
     for f in sorted(glob.glob(os.path.join(root, "*", "*.xml"))):
         stem = os.path.basename(f)[:-4]
         name = stem.rsplit("_", 1)[0]
+        label = f"{os.path.basename(os.path.dirname(f))}/{stem}"
         ref = os.path.join(os.path.dirname(f), "refs", f"{name}_ref_rgb.exr")
         var = os.path.join(os.path.dirname(f), "refs", f"{name}_ref_rgb_var.exr")
         try:
             s = ml.load_scene(f)
             r = ml.render(s, spp=1, threads=1)
         except Exception as e:  # noqa: BLE001 - "not supported" is the expected one
-            skipped.append((stem, str(e).split(": ", 1)[-1][:120]))
+            skipped.append((label, str(e).split(": ", 1)[-1][:120]))
             continue
         if os.path.exists(ref) and os.path.exists(var):
-            out.append((stem, f, ref, var, r.width * r.height))
+            out.append((label, f, ref, var, r.width * r.height))
     if limit:
         out = out[:limit]
     return out, skipped
@@ -644,7 +645,7 @@ def run_benchmark(args, cfg, out_dir, cache):
             tasks = []
             for name, xml, ref, var, px in tests:
                 spp = test_spp(cfg, px)
-                save = os.path.join(work, f"test-{name}-{rend}-{rep}.npy")
+                save = os.path.join(work, f"test-{name.replace('/', '-')}-{rend}-{rep}.npy")
                 tasks.append({"name": name, "xml": xml, "params": {},
                               "renders": [{"spp": max(1, spp // 8), "seed": 1, "warmup": True},
                                           {"spp": spp, "seed": 2, "save": save}]})
@@ -733,7 +734,8 @@ def run_benchmark(args, cfg, out_dir, cache):
     for rend, runs in data["tests"].items():
         for res in runs:
             for t in res["tasks"]:
-                img = np.load(os.path.join(work, f"test-{t['name']}-{rend}-{data['tests'][rend].index(res)}.npy"))
+                img = np.load(os.path.join(work, f"test-{t['name'].replace('/', '-')}-{rend}-"
+                                               f"{data['tests'][rend].index(res)}.npy"))
                 t["rmse"], t["rmse_raw"] = refs[t["name"]].rmse(img)
                 t["dy"] = refs[t["name"]].dy(img)
     for rend, runs in data["sweep"].items():
@@ -936,6 +938,11 @@ def report(data, quick, plot_name):
     L.append(f"- **Peak memory on the {b['triangles'] / 1e6:.2f}M-triangle scene ≤ 1.2× Mitsuba's: "
              f"{verdict(all(x <= 1.2 for x in mem.values()))}** — montelux {bm['montelux']['rss']:.0f} MiB; "
              + "; ".join(f"{LABEL[r]} {bm[r]['rss']:.0f} MiB (ratio {x:.2f})" for r, x in mem.items())
+             + ". Over the import-only process (the scene's own share): montelux "
+             f"{bm['montelux']['rss'] - data['baseline']['montelux']['maxrss_mb']:.0f} MiB, "
+             + ", ".join(f"{LABEL[r]} {bm[r]['rss'] - data['baseline'][r]['maxrss_mb']:.0f} MiB" for r in mem)
+             + f" (montelux {(bm['montelux']['rss'] - data['baseline']['montelux']['maxrss_mb']) * 2**20 / b['triangles']:.0f}"
+             " bytes per triangle)"
              + ". Whole worker processes (Python, numpy and the renderer's module included; import alone: "
              + ", ".join(f"{LABEL[r]} {data['baseline'][r]['maxrss_mb']:.0f} MiB" for r in rends) + ")"
              + (f"; the montelux CLI (no Python) peaks at {med([c['maxrss_mb'] for c in data['cli']['bigmesh']]):.0f} MiB"
@@ -1079,6 +1086,7 @@ def report(data, quick, plot_name):
         L.append("|" + "---|" * 3 + "---:|" * (len(rends) * 3 - 1 + 1) + "---|")
         ratios = {r: [] for r in rends}
         eq_ratios = []
+        flagged = []
         for i, name in enumerate(data["tests_list"]):
             fig = {}
             for r in rends:
@@ -1086,7 +1094,11 @@ def report(data, quick, plot_name):
                 tasks = [x["tasks"][i] for x in runs]
                 wall = med([t["renders"][-1]["wall"] for t in tasks])
                 fig[r] = dict(wall=wall, spp=tasks[0]["renders"][-1]["spp"], rmse=med([t["rmse"] for t in tasks]),
-                              dy=med([t["dy"][0] for t in tasks]))
+                              dy=med([t["dy"][0] for t in tasks]), dy_se=med([t["dy"][1] for t in tasks]))
+                # the repetitions' ΔY pooled: |mean| beyond 4 of its standard errors and above 1% is flagged
+                dys = [t["dy"][0] for t in tasks]
+                se = math.sqrt(sum(t["dy"][1] ** 2 for t in tasks)) / len(tasks)
+                fig[r]["flag"] = abs(statistics.mean(dys)) > max(0.01, 4 * se)
             spp = fig["montelux"]["spp"]
             px = data["samples_px"][name]
             ms = {r: px * spp / fig[r]["wall"] / 1e6 for r in rends}
@@ -1099,12 +1111,18 @@ def report(data, quick, plot_name):
             L.append(f"| {name} | {px} | {spp} | " + " | ".join(f"{ms[r]:.3f}" for r in rends) + " | "
                      + " | ".join(f"{ms['montelux'] / ms[r]:.2f}×" for r in rends if r != "montelux") + " | "
                      + " | ".join(fmt(fig[r]["rmse"], 3) for r in rends) + f" | {eqr:.2f} | "
-                     + " / ".join(f"{fig[r]['dy'] * 100:+.2f}%" for r in rends) + " |")
+                     + " / ".join(f"{fig[r]['dy'] * 100:+.2f}%{' ⚠' if fig[r]['flag'] else ''}" for r in rends) + " |")
+            flagged += [(name, LABEL[r], fig[r]["dy"], fig[r]["dy_se"]) for r in rends if fig[r]["flag"]]
         gm = lambda xs: math.exp(statistics.mean(math.log(x) for x in xs if x > 0))  # noqa: E731
         L.append("")
         L.append("Geometric means over these scenes: samples/s montelux ÷ " + ", ".join(
             f"{LABEL[r]} {gm(ratios[r]):.2f}×" for r in rends if r != "montelux")
             + f"; equal-time RMSE montelux ÷ best Mitsuba {gm([x for x in eq_ratios if x == x]):.2f}.")
+        L.append("")
+        L.append("⚠: the image's mean luminance differs from the reference's by more than 1% and more than 4 standard "
+                 "errors (pooled over the repetitions; pixels taken as independent, so the error is rough): "
+                 + ("; ".join(f"{n} {lab} {d * 100:+.2f}% (± {e * 100:.2f}% each)" for n, lab, d, e in flagged)
+                    if flagged else "none") + ".")
         L.append("")
         if data.get("tests_skipped"):
             L.append("Not rendered (montelux does not support them yet): " + "; ".join(
