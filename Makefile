@@ -16,3 +16,4 @@ python:
 
 bench:
 	bash benches/run.sh
+bench-render: ; bash benches/render.sh

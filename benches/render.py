@@ -586,7 +586,7 @@ def run_benchmark(args, cfg, out_dir, cache):
     cli = os.path.join(os.environ.get("CARGO_TARGET_DIR", os.path.join(ROOT, "target")), "release", "montelux")
     cli = cli if os.path.exists(cli) else None
     data = {"config": cfg, "info": info, "renderers": renderers, "main": {}, "tests": {}, "sweep": {}, "cli": {},
-            "baseline": {}, "scaling": {}, "refs": {}}
+            "baseline": {}, "scaling": {}, "scaling2": {}, "refs": {}}
     print("== preparing scenes", flush=True)
     big_xml, ntri, ply_size = make_bigmesh(cache, cfg["big"]["grid"])
     data["bigmesh"] = {"xml": big_xml, "triangles": ntri, "ply_mib": ply_size / 2**20, "grid": cfg["big"]["grid"]}
@@ -619,13 +619,22 @@ def run_benchmark(args, cfg, out_dir, cache):
                 res = runner.run(rend, [{"name": sc["key"], "xml": sc["xml"], "params": sc["params"], "renders": renders}])
                 res["image"] = renders[1]["save"]
                 data["main"].setdefault(sc["key"], {}).setdefault(rend, []).append(res)
-            if sc["key"] == scenes[0]["key"]:
-                # scaling: the same on 1 thread (montelux, and Mitsuba LLVM for comparison)
-                for rend in rotated([r for r in ("montelux", "mitsuba-llvm") if r in renderers], rep):
-                    renders = [{"spp": sc["spp"], "seed": 1, "warmup": True}, {"spp": sc["spp"], "seed": 2}]
-                    res = runner.run(rend, [{"name": sc["key"], "xml": sc["xml"], "params": sc["params"],
-                                             "renders": renders}], threads=1, tag="1 thread")
-                    data["scaling"].setdefault(rend, []).append(res)
+
+    # 1a. scaling: 2 threads and 1 thread back to back (montelux, and Mitsuba LLVM for comparison),
+    # each group after waiting for the CPUs to be idle, since other jobs' load decides this one
+    sc = scenes[0]
+    data["scaling_idle"] = []
+    for rep in range(cfg["reps"]):
+        idle, waited = wait_for_idle(args.scaling_wait, 0.9)
+        data["scaling_idle"].append((idle, waited))
+        print(f"== scaling, repetition {rep + 1}/{cfg['reps']} (CPUs {idle * 100:.0f}% idle after {waited:.0f} s)",
+              flush=True)
+        for rend in rotated([r for r in ("montelux", "mitsuba-llvm") if r in renderers], rep):
+            for threads in (2, 1):
+                renders = [{"spp": sc["spp"], "seed": 1, "warmup": True}, {"spp": sc["spp"], "seed": 2}]
+                res = runner.run(rend, [{"name": sc["key"], "xml": sc["xml"], "params": sc["params"],
+                                         "renders": renders}], threads=threads, tag=f"scaling {threads}T")
+                data["scaling" if threads == 1 else "scaling2"].setdefault(rend, []).append(res)
 
     # 1b. Mitsuba LLVM with an empty kernel cache (its first run ever on a machine)
     if "mitsuba-llvm" in renderers:
@@ -812,7 +821,8 @@ def annotate(data):
     cfg = data["config"]
     scenes = {f"cornell-{res}": res * res for res, _ in cfg["cornell"]}
     scenes["bigmesh"] = cfg["big"]["res"] ** 2
-    for key, by in list(data["main"].items()) + [("cornell-%d" % cfg["cornell"][0][0], data["scaling"])]:
+    c0 = "cornell-%d" % cfg["cornell"][0][0]
+    for key, by in list(data["main"].items()) + [(c0, data["scaling"]), (c0, data.get("scaling2", {}))]:
         for rend, runs in by.items():
             for res in runs:
                 r = res["tasks"][0]["renders"][-1]
@@ -921,13 +931,25 @@ def report(data, quick, plot_name):
     sc = data["scaling"].get("montelux")
     if sc:
         s1 = summary(sc)
-        sl = ml_["msps"] / s1["msps"]
-        cores2 = ml_["cores"]
+        s2 = summary(data["scaling2"]["montelux"]) if data.get("scaling2", {}).get("montelux") else ml_
+        sl = s2["msps"] / s1["msps"]
+        cores2 = s2["cores"]
+
+        def per_cpu(runs):   # samples per CPU-second of the timed render (rayon's spinning counted)
+            return med([r["_samples"] / max(r["tasks"][0]["renders"][-1]["cpu"], 1e-9) for r in runs])
+        eff = per_cpu(data["scaling2"]["montelux"]) / per_cpu(sc) if data.get("scaling2", {}).get("montelux") else None
+        idle = data.get("scaling_idle") or []
         L.append(f"- **Scaling, samples/s on 2 threads ≥ 1.8× 1 thread: {verdict(sl >= 1.8)}** — {sl:.2f}× on the "
-                 f"Cornell box {ckey.split('-')[1]}² ({ml_['msps']:.3f} vs {s1['msps']:.3f} Msamples/s); the 2-thread "
-                 f"renders got {cores2:.2f} cores (1-thread: {s1['cores']:.2f})"
-                 + (f". Mitsuba llvm_ad_rgb on the same machine: {c256['mitsuba-llvm']['msps'] / summary(data['scaling']['mitsuba-llvm'])['msps']:.2f}× "
-                    f"({c256['mitsuba-llvm']['cores']:.2f} cores)" if "mitsuba-llvm" in data["scaling"] else "")
+                 f"Cornell box {ckey.split('-')[1]}² ({s2['msps']:.3f} vs {s1['msps']:.3f} Msamples/s, the two run back "
+                 f"to back); the 2-thread renders got {cores2:.2f} cores (1-thread: {s1['cores']:.2f})"
+                 + ("; before each pair the CPUs were " + ", ".join(f"{i * 100:.0f}%" for i, _ in idle) + " idle"
+                    if idle else "")
+                 + (f". Mitsuba llvm_ad_rgb the same way: "
+                    f"{summary(data['scaling2']['mitsuba-llvm'])['msps'] / summary(data['scaling']['mitsuba-llvm'])['msps']:.2f}× "
+                    f"({summary(data['scaling2']['mitsuba-llvm'])['cores']:.2f} cores)"
+                    if data.get("scaling2", {}).get("mitsuba-llvm") else "")
+                 + (f". Samples per CPU-second, 2 threads ÷ 1 thread: {eff:.2f} (1.0: the work parallelises without "
+                    f"overhead, so {cfg['threads']} free cores would give ≈ {cfg['threads'] * eff:.2f}×)" if eff else "")
                  + ".")
         if cores2 < 0.8 * cfg["threads"]:
             L.append(f"  **Caveat:** other jobs kept this shared machine busy: the {cfg['threads']}-thread renders got only "
@@ -1003,8 +1025,9 @@ def report(data, quick, plot_name):
         f"{k} {LABEL[r]}: " + ", ".join(f"{x:.3f}" for x in by[r]["msps_all"]) for k, by in main.items() for r in rends))
     L.append("")
     if data["scaling"]:
-        L.append("Scaling runs (1 thread, " + ckey + "): " + "; ".join(
-            f"{LABEL[r]} {summary(runs)['msps']:.3f} Msamples/s ({summary(runs)['cores']:.2f} cores)"
+        L.append("Scaling runs (" + ckey + ", 2 threads / 1 thread, Msamples/s with the cores obtained): " + "; ".join(
+            f"{LABEL[r]} " + ", ".join(f"{warm(a)['msps']:.3f} ({warm(a)['cores']:.2f}) / {warm(b)['msps']:.3f} "
+                                       f"({warm(b)['cores']:.2f})" for a, b in zip(data["scaling2"].get(r, []), runs))
             for r, runs in data["scaling"].items()) + ".")
         L.append("")
 
@@ -1217,6 +1240,8 @@ def main():
     ap.add_argument("--no-llvm", dest="llvm", action="store_false", help="Mitsuba scalar_rgb only")
     ap.add_argument("--max-wait", type=float,
                     help="seconds to wait at the start for other jobs to leave the CPUs idle (default 30; --quick: 0)")
+    ap.add_argument("--scaling-wait", type=float,
+                    help="seconds to wait for idle CPUs before each 2-thread/1-thread scaling pair (default 60; --quick: 0)")
     ap.add_argument("--keep-work", action="store_true", help="keep the worker images (in the output folder)")
     ap.add_argument("--report-only", help="rewrite the report from a results JSON")
     ap.add_argument("--worker", help=argparse.SUPPRESS)
@@ -1227,6 +1252,8 @@ def main():
     cfg = CONFIG["quick" if args.quick else "full"]
     if args.max_wait is None:
         args.max_wait = 0.0 if args.quick else 30.0
+    if args.scaling_wait is None:
+        args.scaling_wait = 0.0 if args.quick else 60.0
     out = args.out or ("/tmp/montelux-render-quick" if args.quick else HERE)
     os.makedirs(out, exist_ok=True)
     cache = os.path.join(out, "cache") if args.quick else os.path.join(HERE, ".cache")
