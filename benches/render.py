@@ -450,11 +450,14 @@ def blocks(img):
 
 
 class Reference:
-    """A reference image (XYZ) and the mean squared noise it adds to an RMSE against it, per
-    pixel and for 32×32 block means."""
+    """A reference image (XYZ) and the squared noise it adds to an RMSE against it: a per-pixel
+    map of its variance of the mean (averaged over X, Y, Z), for all pixels, for the pixels away
+    from directly visible emitters, and for 32×32 block means."""
 
-    def __init__(self, img_xyz, noise_mse, source, noise_block=None):
-        self.img, self.noise, self.source = img_xyz, float(noise_mse), source
+    def __init__(self, img_xyz, noise_map, source, noise_block=None):
+        self.img, self.source = img_xyz, source
+        self.noise_map = np.asarray(noise_map, np.float64)
+        self.noise = float(self.noise_map.mean())
         self.block = blocks(img_xyz)
         # block means of independent pixels: noise / BLOCK² (the fallback; exact when given)
         self.noise_block = float(noise_block) if noise_block is not None else self.noise / BLOCK**2
@@ -466,12 +469,13 @@ class Reference:
             for dx in range(-3, 4):
                 near[3:3 + h, 3:3 + w] |= bright[3 + dy:3 + dy + h, 3 + dx:3 + dx + w]
         self.keep = ~near[3:3 + h, 3:3 + w]
+        self.noise_away = float(self.noise_map[self.keep].mean()) if self.keep.any() else 0.0
 
     @classmethod
     def from_exr(cls, ref, var, spp, source):
         r = xyz(read_rgb(ref))
         v = np.clip(xyz(read_rgb(var)), 0, None)   # the var images hold XYZ variances stored as RGB
-        return cls(r, float(np.mean(v)) / spp, source)
+        return cls(r, v.mean(axis=-1) / spp, source)
 
     def rmse(self, img_rgb):
         d = xyz(img_rgb) - self.img
@@ -479,10 +483,10 @@ class Reference:
         return math.sqrt(max(mse - self.noise, 0.0)), math.sqrt(mse)
 
     def rmse_away(self, img_rgb):
-        """Per-pixel RMSE over the pixels away from directly visible emitters (self.keep); the
-        reference's noise taken as uniform over the image."""
+        """Per-pixel RMSE over the pixels away from directly visible emitters (self.keep), the
+        reference's noise over those pixels subtracted."""
         d = (xyz(img_rgb) - self.img)[self.keep]
-        return math.sqrt(max(float(np.mean(d * d)) - self.noise, 0.0)) if d.size else None
+        return math.sqrt(max(float(np.mean(d * d)) - self.noise_away, 0.0)) if d.size else None
 
     def rmse_block(self, img_rgb):
         """RMSE of the 32×32 block means: the error at a coarser scale, where Mitsuba's splatting
@@ -503,26 +507,25 @@ def make_reference(runner, key, renderer, xml, params, spp, chunks, cache):
     their spread estimates the noise of the mean. Cached in `cache` by scene and settings."""
     d = os.path.join(cache, "refs")
     os.makedirs(d, exist_ok=True)
-    tag = f"{key}-{renderer}-{spp}spp-{'-'.join(f'{k}{v}' for k, v in sorted(params.items()))}"
+    tag = f"v2-{key}-{renderer}-{spp}spp-{'-'.join(f'{k}{v}' for k, v in sorted(params.items()))}"
     path = os.path.join(d, tag + ".npz")
     if os.path.exists(path):
         z = np.load(path)
         meta = json.loads(str(z["meta"]))
-        return Reference(z["img"], float(z["noise"]), meta["source"] + " (cached)",
-                         float(z["noise_block"]) if "noise_block" in z else None)
+        return Reference(z["img"], z["noise_map"], meta["source"] + " (cached)", float(z["noise_block"]))
     per = max(1, spp // chunks)
     renders = [{"spp": per, "seed": 1000 + k, "save": os.path.join(runner.work, f"{tag}-{k}.npy")} for k in range(chunks)]
     print(f"== reference for {key}: {renderer}, {chunks} × {per} spp", flush=True)
     res = runner.run(renderer, [{"name": key, "xml": xml, "params": params, "renders": renders}], tag="reference")
     imgs = np.stack([xyz(np.load(r["save"])) for r in renders])
     img = imgs.mean(axis=0)
-    noise = float(np.mean(imgs.var(axis=0, ddof=1)) / chunks)
+    noise_map = imgs.var(axis=0, ddof=1).mean(axis=-1) / chunks
     noise_block = float(np.mean(np.stack([blocks(x) for x in imgs]).var(axis=0, ddof=1)) / chunks)
     secs = sum(r["wall"] for r in res["tasks"][0]["renders"])
     source = f"{LABEL[renderer]}, {per * chunks} spp ({chunks} chunks), {secs:.0f} s"
-    np.savez(path, img=img, noise=noise, noise_block=noise_block,
+    np.savez(path, img=img, noise_map=noise_map, noise_block=noise_block,
              meta=json.dumps({"source": source, "xml": xml, "params": params}))
-    return Reference(img, noise, source, noise_block)
+    return Reference(img, noise_map, source, noise_block)
 
 
 # ---------------------------------------------------------------------------------------
@@ -712,7 +715,8 @@ def run_benchmark(args, cfg, out_dir, cache):
                                          cfg["ref_chunks"], cache)
     for name, xml, ref, var, px in tests:
         refs[name] = Reference.from_exr(ref, var, TESTS_REF_SPP, "mitsuba-tests reference")
-    data["refs"] = {k: {"source": r.source, "noise_rmse": math.sqrt(r.noise)} for k, r in refs.items()}
+    data["refs"] = {k: {"source": r.source, "noise_rmse": math.sqrt(r.noise), "noise_rmse_away": math.sqrt(r.noise_away),
+                        "away_fraction": float(r.keep.mean())} for k, r in refs.items()}
 
     for sc in scenes:
         for rend, runs in data["main"][sc["key"]].items():
@@ -1156,8 +1160,10 @@ def report(data, quick, plot_name):
     L.append("## References")
     L.append("")
     for k in [k for k in main]:
-        L.append(f"- {k}: {data['refs'][k]['source']}; its noise, RMSE {data['refs'][k]['noise_rmse']:.2g}, is "
-                 "subtracted from the mean squared error.")
+        rf = data["refs"][k]
+        L.append(f"- {k}: {rf['source']}; its noise, RMSE {rf['noise_rmse']:.2g} ({rf.get('noise_rmse_away', 0):.2g} away "
+                 f"from the light, {rf.get('away_fraction', 1) * 100:.1f}% of the pixels), is subtracted from the mean "
+                 "squared error.")
     L.append("")
     L.append("## How to rerun")
     L.append("")
