@@ -1153,7 +1153,8 @@ def report(data, quick, plot_name):
         L.append("")
         if data.get("tests_skipped"):
             L.append("Not rendered (montelux does not support them yet): " + "; ".join(
-                f"`{s}` ({why})" for s, why in data["tests_skipped"]) + ".")
+                f"`{s}` ({why.replace(os.path.join(ROOT, '..') + os.sep, '../')})" for s, why in data["tests_skipped"])
+                + ".")
             L.append("")
 
     # ---- references
