@@ -152,6 +152,39 @@ impl TriangleMesh {
         self.indices.extend(other.indices.iter().map(|t| [t[0] + base, t[1] + base, t[2] + base]));
     }
 
+    /// Smooth vertex normals where a file gave none, as Mitsuba 3 makes them: each vertex
+    /// gets Σ over its triangles of the unit face normal times the triangle's angle at the
+    /// vertex (Thürmer & Wüthrich 1998), normalised; a vertex whose sum vanishes gets
+    /// (1, 0, 0) as in Mitsuba. Zero-area triangles contribute nothing. Call after
+    /// `transform` (the angles are those of world space, as in Mitsuba).
+    pub fn compute_vertex_normals(&mut self) {
+        let mut sums = vec![glam::DVec3::ZERO; self.positions.len()];
+        for tri in &self.indices {
+            let v = tri.map(|i| self.positions[i as usize].as_dvec3());
+            let n = (v[1] - v[0]).cross(v[2] - v[0]);
+            if !(n.length_squared() > 0.0) || !n.is_finite() {
+                continue;
+            }
+            let n = n.normalize();
+            for k in 0..3 {
+                let (a, b) = ((v[(k + 1) % 3] - v[k]).normalize(), (v[(k + 2) % 3] - v[k]).normalize());
+                sums[tri[k] as usize] += n * unit_angle(a, b);
+            }
+        }
+        self.normals = Some(
+            sums.into_iter()
+                .map(|s| {
+                    let l = s.length();
+                    if l > 0.0 && l.is_finite() {
+                        (s / l).as_vec3()
+                    } else {
+                        Vec3::X
+                    }
+                })
+                .collect(),
+        );
+    }
+
     /// Surface area Σ ½|(b − a) × (c − a)|.
     pub fn area(&self) -> f64 {
         self.indices
@@ -208,6 +241,30 @@ mod tests {
     fn geometric_normal(m: &TriangleMesh, t: usize) -> Vec3 {
         let [a, b, c] = m.indices[t].map(|i| m.positions[i as usize]);
         (b - a).cross(c - a).normalize()
+    }
+
+    /// Angle weights: a corner shared by three faces at right angles gets the diagonal
+    /// whatever the faces' triangulation (the cube's corner vertices are shared here);
+    /// a flat mesh its face normal; an unused vertex Mitsuba's (1, 0, 0).
+    #[test]
+    fn vertex_normals_are_angle_weighted() {
+        // A corner of three unit squares, each split into two triangles, sharing vertices.
+        let p = |x: f32, y: f32, z: f32| Vec3::new(x, y, z);
+        let mut m = TriangleMesh {
+            positions: vec![p(0., 0., 0.), p(1., 0., 0.), p(0., 1., 0.), p(0., 0., 1.), p(1., 1., 0.), p(0., 1., 1.), p(1., 0., 1.), p(5., 5., 5.)],
+            ..Default::default()
+        };
+        // −z face (0,2,4,1), −x face (0,3,5,2), −y face (0,1,6,3), each as two triangles
+        // that both touch the corner: its angle there is split between them.
+        m.indices = vec![[0, 2, 4], [0, 4, 1], [0, 3, 5], [0, 5, 2], [0, 1, 6], [0, 6, 3]];
+        m.compute_vertex_normals();
+        let n = m.normals.as_ref().unwrap();
+        assert!((n[0] + Vec3::ONE.normalize()).length() < 1e-6, "{:?}", n[0]);
+        assert_eq!(n[7], Vec3::X);
+        let mut flat = TriangleMesh::rectangle();
+        flat.normals = None;
+        flat.compute_vertex_normals();
+        assert!(flat.normals.unwrap().iter().all(|v| (*v - Vec3::Z).length() < 1e-6));
     }
 
     #[test]
@@ -286,5 +343,14 @@ mod tests {
         let mut m = TriangleMesh::rectangle();
         m.positions[1].x = f32::NAN;
         assert!(m.validate().unwrap_err().contains("vertex 1"));
+    }
+}
+
+/// The angle between unit vectors a and b, accurate near 0 and π (unlike acos of the dot).
+fn unit_angle(a: glam::DVec3, b: glam::DVec3) -> f64 {
+    if a.dot(b) < 0.0 {
+        std::f64::consts::PI - 2.0 * ((a + b).length() * 0.5).min(1.0).asin()
+    } else {
+        2.0 * ((a - b).length() * 0.5).min(1.0).asin()
     }
 }

@@ -1283,6 +1283,11 @@ impl<'p> Builder<'p> {
                     }
                 }
                 mesh2.transform(&to_world);
+                if !face_normals && mesh2.normals.is_none() {
+                    // Mitsuba smooths a mesh that came without normals (its
+                    // recompute_vertex_normals, in world space).
+                    mesh2.compute_vertex_normals();
+                }
                 mesh2.validate().map_err(|m| node.loc.err(format!("{}: {m}", path.display())))?;
                 if mesh2.indices.is_empty() {
                     return Err(node.loc.err(format!("{}: the mesh has no triangles", path.display())));
