@@ -7,6 +7,8 @@ pub mod stats;
 pub mod estimate;
 pub mod sequence;
 pub mod sobol_lms;
+#[cfg(target_arch = "x86_64")]
+mod sobol_avx512;
 pub mod quadrature;
 pub mod distribution;
 pub mod warp;

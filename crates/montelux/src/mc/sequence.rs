@@ -48,8 +48,14 @@ const GOLDEN: u64 = 0x9e37_79b9_7f4a_7c15;
 /// Points per chunk in the axis-by-axis loops (the chunk's rows stay in L1).
 const CHUNK: usize = 256;
 /// Sobol axes are processed eight at a time (one SIMD register of u32).
-const LANES: usize = 8;
+pub(super) const LANES: usize = 8;
 type Lane = [u32; LANES];
+/// The constants of the Owen-scrambling hash (`scramble_lanes`).
+pub(super) const OWEN_M1: u32 = 0x3d20_adea;
+pub(super) const OWEN_M2: u32 = 0x0552_6c56;
+pub(super) const OWEN_M3: u32 = 0x53a2_2864;
+pub(super) const OWEN_FILL_M1: u32 = 0x9e37_79b1;
+pub(super) const OWEN_FILL_M2: u32 = 0x85eb_ca6b;
 
 /// Which construction a [`PointSet`] uses.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -139,6 +145,9 @@ pub struct PointSet {
     halton: Vec<HaltonAxis>,
     /// Sobol: bit-reversed direction numbers, grouped by 8 axes: [group][bit][lane].
     sobol_dirs: Vec<[Lane; 32]>,
+    /// Sobol, d ≤ 16 on x86-64: the tables of the all-lanes AVX-512 kernel.
+    #[cfg(target_arch = "x86_64")]
+    sobol_packed: Option<Box<super::sobol_avx512::Packed>>,
 }
 
 #[derive(Clone, Debug)]
@@ -171,6 +180,8 @@ impl PointSet {
             design_len: None,
             halton: Vec::new(),
             sobol_dirs: Vec::new(),
+            #[cfg(target_arch = "x86_64")]
+            sobol_packed: None,
         };
         match kind {
             PointSetKind::Independent => {}
@@ -229,6 +240,10 @@ impl PointSet {
                         block
                     })
                     .collect();
+                #[cfg(target_arch = "x86_64")]
+                if kind == PointSetKind::Sobol && super::sobol_avx512::available() {
+                    set.sobol_packed = super::sobol_avx512::Packed::new(dim, table).map(Box::new);
+                }
             }
         }
         Ok(set)
@@ -406,17 +421,56 @@ impl PointSet {
             let local = index as u32;
             let room = (1u64 << 32) - local as u64;
             let seg = ((count - p0) as u64).min(room) as usize;
-            let (keys, mut state) = self.sobol_setup(replicate, block, local);
+            let keys = self.sobol_keys(replicate, block);
             let rows = &mut out[p0 * d..(p0 + seg) * d];
-            sobol_dispatch(rows, d, local, &mut state, &self.sobol_dirs, &keys);
+            self.sobol_segment(rows, local, &keys);
             p0 += seg;
             index = index.wrapping_add(seg as u64);
         }
     }
+
+    /// `rows.len() / d` points from `local` on, within one 2^32 segment.
+    fn sobol_segment(&self, rows: &mut [f64], local: u32, keys: &[LaneKeys]) {
+        let d = self.dim;
+        #[cfg(target_arch = "x86_64")]
+        if let Some(pk) = &self.sobol_packed {
+            // Points up to the next multiple of the block size one at a time, then whole
+            // blocks with every SIMD lane busy, then the rest one at a time.
+            let b = pk.block();
+            let count = rows.len() / d;
+            let head = ((b - local as usize % b) % b).min(count);
+            let blocks = (count - head) / b * b;
+            let (head_rows, rest) = rows.split_at_mut(head * d);
+            let (block_rows, tail_rows) = rest.split_at_mut(blocks * d);
+            if head > 0 {
+                let mut state = self.sobol_state(local);
+                sobol_dispatch(head_rows, d, local, &mut state, &self.sobol_dirs, keys);
+            }
+            let mid = (local as u64 + head as u64) as u32;
+            if blocks > 0 {
+                super::sobol_avx512::fill(pk, block_rows, mid, &self.sobol_state(mid), keys);
+            }
+            if !tail_rows.is_empty() {
+                let last = (mid as u64 + blocks as u64) as u32;
+                let mut state = self.sobol_state(last);
+                sobol_dispatch(tail_rows, d, last, &mut state, &self.sobol_dirs, keys);
+            }
+            return;
+        }
+        let mut state = self.sobol_state(local);
+        sobol_dispatch(rows, d, local, &mut state, &self.sobol_dirs, keys);
+    }
+
     /// Per-lane scramble keys of (replicate, block) and the Gray-code state of point
     /// `local`: the XOR of the directions over the bits of g = local ⊕ (local >> 1).
+    #[cfg(test)]
     fn sobol_setup(&self, replicate: u64, block: u64, local: u32) -> (Vec<LaneKeys>, Vec<Lane>) {
-        let keys = (0..self.sobol_dirs.len())
+        (self.sobol_keys(replicate, block), self.sobol_state(local))
+    }
+
+    /// Per-lane scramble keys of (replicate, 2^32-point block).
+    fn sobol_keys(&self, replicate: u64, block: u64) -> Vec<LaneKeys> {
+        (0..self.sobol_dirs.len())
             .map(|g| {
                 let mut k = LaneKeys { add: [0; LANES], mul: [1; LANES], fill: [0; LANES] };
                 for l in 0..LANES {
@@ -428,10 +482,14 @@ impl PointSet {
                 }
                 k
             })
-            .collect();
+            .collect()
+    }
+
+    /// The Gray-code state of point `local`: the XOR of the directions over the bits of
+    /// g = local ⊕ (local >> 1).
+    fn sobol_state(&self, local: u32) -> Vec<Lane> {
         let gray = local ^ (local >> 1);
-        let state = self
-            .sobol_dirs
+        self.sobol_dirs
             .iter()
             .map(|dirs| {
                 let mut v = [0u32; LANES];
@@ -444,8 +502,7 @@ impl PointSet {
                 }
                 v
             })
-            .collect();
-        (keys, state)
+            .collect()
     }
 }
 
@@ -793,10 +850,10 @@ fn sobol_directions() -> &'static [[u32; 32]] {
 }
 
 #[derive(Clone, Copy, Debug)]
-struct LaneKeys {
-    add: Lane,
-    mul: Lane,
-    fill: Lane,
+pub(super) struct LaneKeys {
+    pub(super) add: Lane,
+    pub(super) mul: Lane,
+    pub(super) fill: Lane,
 }
 
 /// Owen scrambling of 8 bit-reversed Sobol values and their conversion to f64.
@@ -809,17 +866,17 @@ fn scramble_lanes(v: &Lane, k: &LaneKeys) -> [f64; LANES] {
     let mut out = [0.0f64; LANES];
     for l in 0..LANES {
         let mut x = v[l];
-        x ^= x.wrapping_mul(0x3d20_adea);
+        x ^= x.wrapping_mul(OWEN_M1);
         x = x.wrapping_add(k.add[l]);
         x = x.wrapping_mul(k.mul[l]);
-        x ^= x.wrapping_mul(0x0552_6c56);
-        x ^= x.wrapping_mul(0x53a2_2864);
+        x ^= x.wrapping_mul(OWEN_M2);
+        x ^= x.wrapping_mul(OWEN_M3);
         let hi = x.reverse_bits();
         // Digits 33..53: what a full nested scramble gives below the 32-bit net, a hash of
         // the (unique) scrambled prefix and the key.
-        let mut h = (hi ^ k.fill[l]).wrapping_mul(0x9e37_79b1);
+        let mut h = (hi ^ k.fill[l]).wrapping_mul(OWEN_FILL_M1);
         h ^= h >> 16;
-        h = h.wrapping_mul(0x85eb_ca6b);
+        h = h.wrapping_mul(OWEN_FILL_M2);
         h ^= h >> 13;
         out[l] = hi as f64 * TWO_M32 + (h >> 11) as f64 * TWO_M53;
     }
@@ -1176,6 +1233,38 @@ mod tests {
             let mut slow = vec![0.0; fast.len()];
             fill_sobol_portable(&s, 1, 100, &mut slow);
             assert_eq!(fast, slow, "d={dim}");
+        }
+        // Every dimension of the all-lanes kernel (d ≤ 16) and one past it, with starts and
+        // counts that leave a partial block at either end (or no whole block at all), and
+        // runs that cross a 2^32 boundary.
+        for dim in 1usize..=17 {
+            let s = set(PointSetKind::Sobol, dim, 1 << 32, 5);
+            for (start, count) in [(0u64, 1000usize), (7, 1), (3, 29), (13, 517), ((1 << 32) - 21, 50), (5 << 32, 64)] {
+                let fast = s.points(2, start, count);
+                let mut slow = vec![0.0; fast.len()];
+                for (p, row) in slow.chunks_exact_mut(dim).enumerate() {
+                    fill_sobol_portable(&s, 2, start + p as u64, row);
+                }
+                assert_eq!(fast, slow, "d={dim} start={start} count={count}");
+            }
+        }
+    }
+
+    /// The AVX-512 kernel's two bit reversals (GFNI and nibble table) give the same bits.
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn sobol_avx512_with_and_without_gfni_agree() {
+        for dim in [1usize, 3, 6, 8, 13, 16] {
+            let s = set(PointSetKind::Sobol, dim, 1 << 20, 11);
+            let Some(pk) = &s.sobol_packed else { return };
+            let n = 64 * pk.block();
+            let keys = s.sobol_keys(1, 0);
+            let first = 8 * pk.block() as u32;
+            let (mut a, mut b) = (vec![0.0; n * dim], vec![0.0; n * dim]);
+            super::super::sobol_avx512::fill_with(pk, &mut a, first, &s.sobol_state(first), &keys, true);
+            super::super::sobol_avx512::fill_with(pk, &mut b, first, &s.sobol_state(first), &keys, false);
+            assert_eq!(a, b, "d={dim}");
+            assert_eq!(a, s.points(1, first as u64, n), "d={dim}");
         }
     }
 
