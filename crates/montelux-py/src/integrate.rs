@@ -426,7 +426,11 @@ fn points<'py>(py: Python<'py>, n: i64, dim: i64, method: &str, seed: u64, repli
     let len = set.design_len().map_or(n, |l| l.min(n));
     // numpy allocates (large arrays get transparent huge pages from its allocator, so
     // first-touch page faults stay cheap); the engine fills it in place without the GIL.
-    let array = numpy::PyArray2::<f64>::zeros(py, [len as usize, dim], false);
+    // Not zeroed first (np.empty, not np.zeros): a reused heap block would be cleared only
+    // to be overwritten, which cost 14 % of a 2^16-point call.
+    // SAFETY: `fill` writes all len·dim elements (len rows of dim, no partial row) before
+    // anything reads them, and f64 has no invalid bit patterns.
+    let array = unsafe { numpy::PyArray2::<f64>::new(py, [len as usize, dim], false) };
     {
         let mut rw = array.readwrite();
         let out = rw.as_slice_mut().map_err(|e| value_error(format!("points: {e}")))?;
