@@ -17,6 +17,9 @@
 //!   Scrambling keeps the (t,m,s)-net property of every 2^m-point block.
 //! - Sobol-LMS: the same points under a linear matrix scramble and digital shift (`sobol_lms`).
 //!
+//! The Sobol kernel here runs 8 axes per SIMD word; for d ≤ 16 on AVX-512 CPUs `sobol_avx512`
+//! packs whole blocks of points into 16-lane words instead (same bits, every lane busy).
+//!
 //! Everything is a pure function of (seed, replicate, index): batches may be made in any order.
 
 use std::str::FromStr;
@@ -241,7 +244,7 @@ impl PointSet {
                     })
                     .collect();
                 #[cfg(target_arch = "x86_64")]
-                if kind == PointSetKind::Sobol && super::sobol_avx512::available() {
+                if kind == PointSetKind::Sobol {
                     set.sobol_packed = super::sobol_avx512::Packed::new(dim, table).map(Box::new);
                 }
             }

@@ -57,9 +57,10 @@ pub(super) struct Packed {
 }
 
 impl Packed {
-    /// `dirs[j][c]`: the bit-reversed direction numbers of axis j. None above MAX_DIM.
+    /// `dirs[j][c]`: the bit-reversed direction numbers of axis j. None above MAX_DIM, or
+    /// where the CPU lacks AVX-512 (so a `Packed` exists only where the kernel runs).
     pub(super) fn new(dim: usize, dirs: &[[u32; 32]]) -> Option<Packed> {
-        if dim == 0 || dim > MAX_DIM || dirs.len() < dim {
+        if dim == 0 || dim > MAX_DIM || dirs.len() < dim || !available() {
             return None;
         }
         let block = W / gcd(dim, W);
@@ -89,7 +90,7 @@ impl Packed {
 }
 
 /// Whether this CPU runs the kernel.
-pub(super) fn available() -> bool {
+fn available() -> bool {
     std::arch::is_x86_feature_detected!("avx512f")
         && std::arch::is_x86_feature_detected!("avx512bw")
         && std::arch::is_x86_feature_detected!("avx512dq")
@@ -101,7 +102,7 @@ fn has_gfni() -> bool {
 
 /// Points first.. of one 2^32 segment, whole blocks (rows.len() a multiple of B·d,
 /// `first` a multiple of B); `state[j / 8][j % 8]` = v_j(g(first)); `keys` as in
-/// `sequence`. Call only when `available()`.
+/// `sequence`.
 pub(super) fn fill(pk: &Packed, rows: &mut [f64], first: u32, state: &[[u32; LANES]], keys: &[LaneKeys]) {
     fill_with(pk, rows, first, state, keys, true)
 }
@@ -110,7 +111,7 @@ pub(super) fn fill(pk: &Packed, rows: &mut [f64], first: u32, state: &[[u32; LAN
 pub(super) fn fill_with(pk: &Packed, rows: &mut [f64], first: u32, state: &[[u32; LANES]], keys: &[LaneKeys], gfni: bool) {
     let gfni = gfni && has_gfni();
     let (d, r) = (pk.dim, pk.words);
-    debug_assert!(rows.len() % (pk.block * d) == 0 && first as usize % pk.block == 0);
+    debug_assert!(rows.len().is_multiple_of(pk.block * d) && (first as usize).is_multiple_of(pk.block));
     let lane_of = |q: usize, l: usize| (q * W + slot(l)) % d;
     let word = |f: &dyn Fn(usize) -> u32, q: usize| -> Word { std::array::from_fn(|l| f(lane_of(q, l))) };
     let mut st = [[0u32; W]; MAX_DIM];
@@ -126,7 +127,8 @@ pub(super) fn fill_with(pk: &Packed, rows: &mut [f64], first: u32, state: &[[u32
     macro_rules! by_dim {
         ($($n:literal)*) => {
             match (d, gfni) {
-                // SAFETY: `available()` was checked by the caller; gfni just now.
+                // SAFETY: a `Packed` exists only on CPUs with AVX-512 (`Packed::new`); gfni
+                // was checked just now.
                 $(($n, true) => unsafe { run_gfni::<$n>(pk, rows, first, &mut st, &wk) },
                   ($n, false) => unsafe { run_plain::<$n>(pk, rows, first, &mut st, &wk) },)*
                 _ => unreachable!("Packed::new caps the dimension"),
