@@ -200,6 +200,18 @@ def test_points_api():
     assert np.any((p * 2.0 ** 40) % 1 != 0)
 
 
+def test_points_fill_every_element_of_their_fresh_array():
+    # The array comes uninitialised (np.empty): stale heap contents must never show through.
+    # Dirty the heap with NaN blocks of the same sizes, then check every method writes all.
+    for method in ["independent", "stratified", "lhs", "halton", "sobol", "sobol-lms"]:
+        for n, d in [(1, 1), (7, 3), (1000, 6), (4096, 17), (1 << 16, 6)]:
+            del_me = [np.full((n, d), np.nan) for _ in range(4)]
+            del del_me
+            p = ml.points(n, d, method=method, seed=2, replicate=1, start=3)
+            assert np.all((p >= 0) & (p < 1)), (method, n, d)
+            assert np.array_equal(p, ml.points(n, d, method=method, seed=2, replicate=1, start=3))
+
+
 def test_sobol_lms_reaches_full_precision_on_the_peaked_integrand():
     # 53-bit points: no 2^-30 grid bias; under the linear matrix scramble the error of this
     # smooth 1D integrand falls far below scipy's 4.2e-9 floor at 2^22 points.
