@@ -220,3 +220,30 @@ def test_sobol_lms_reaches_full_precision_on_the_peaked_integrand():
     r = ml.integrate(lambda x: 1 / ((x[:, 0] - 0.3) ** 2 + eps), [(0, 1)], n=2 ** 22, method="sobol-lms", seed=0)
     assert abs(r.mean - truth) < max(4 * r.stderr, 1e-13)
     assert abs(r.mean - truth) < 1e-9
+
+
+def test_integrand_arrays_it_keeps_are_never_rewritten():
+    # ml.integrate reuses its points array between batches only when f kept no reference
+    # to it (nor to a view of it): what f keeps must stay exactly as it was passed.
+    kept, views, copies = [], [], []
+
+    def keep(x):
+        kept.append(x)
+        copies.append(x.copy())
+        return x[:, 0]
+
+    def keep_view(x):
+        views.append(x[:, 1])
+        copies.append(x[:, 1].copy())
+        return x[:, 0] + x[:, 1]
+
+    ml.integrate(keep, [(0, 1)] * 2, n=5000, method="sobol", seed=1, batch=512)
+    assert len(kept) > 3 and all(np.array_equal(a, b) for a, b in zip(kept, copies))
+    copies.clear()
+    ml.integrate(keep_view, [(0, 1)] * 2, n=5000, method="sobol", seed=1, batch=512)
+    assert len(views) > 3 and all(np.array_equal(a, b) for a, b in zip(views, copies))
+    # Reuse does not change the estimate.
+    f = lambda x: np.prod(1 + 0.5 * np.cos(2 * np.pi * x), axis=1)  # noqa: E731
+    a = ml.integrate(f, [(0, 1)] * 3, n=1 << 14, method="sobol", seed=4, batch=1000).mean
+    b = ml.integrate(lambda x: f(x.copy()), [(0, 1)] * 3, n=1 << 14, method="sobol", seed=4, batch=1000).mean
+    assert a == b

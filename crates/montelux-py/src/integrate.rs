@@ -1,7 +1,7 @@
 //! `montelux.integrate`, `montelux.quadrature` and `montelux.points`: Python integrands are
 //! vectorised (called with an (n, d) array, returning (n,) or (n, k)) and called in batches.
 
-use numpy::{PyArray1, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
+use numpy::{PyArray1, PyArray2, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::types::PyDict;
 use pyo3::prelude::*;
 
@@ -25,6 +25,11 @@ pub struct PyIntegrand<'py> {
     outputs: usize,
     pub error: Option<PyErr>,
     name: &'static str,
+    /// The array of the last batch's points, rewritten for the next batch of the same shape
+    /// when nothing else holds a reference to it (or to a view of it): a fresh array per
+    /// batch cost a page fault per 4 KiB in reused-then-trimmed heap, up to half the time
+    /// of `integrate` on a cheap integrand.
+    spare: Option<Bound<'py, PyArray2<f64>>>,
 }
 
 impl<'py> PyIntegrand<'py> {
@@ -33,7 +38,7 @@ impl<'py> PyIntegrand<'py> {
         if !f.is_callable() {
             return Err(value_error(format!("`{name}` must be callable")));
         }
-        let mut me = PyIntegrand { py, f, dim, outputs: 1, error: None, name };
+        let mut me = PyIntegrand { py, f, dim, outputs: 1, error: None, name, spare: None };
         me.outputs = me.call(probe, None)?;
         Ok(me)
     }
@@ -41,10 +46,10 @@ impl<'py> PyIntegrand<'py> {
     /// Call f on count × dim points, writing its values into `out` when given (one copy;
     /// none on the way out when f returns a contiguous float64 array); returns the number
     /// of values per point.
-    fn call(&self, points: &[f64], out: Option<&mut [f64]>) -> PyResult<usize> {
+    fn call(&mut self, points: &[f64], out: Option<&mut [f64]>) -> PyResult<usize> {
         let count = points.len() / self.dim;
-        let x = PyArray1::from_slice(self.py, points).reshape([count, self.dim])?;
-        let y = self.f.call1((x,))?;
+        let x = self.points_array(points, count)?;
+        let y = self.f.call1((x.clone(),))?;
         let y = as_float64(self.py, &y).map_err(|e| value_error(format!("`{}` must return a numeric array: {e}", self.name)))?;
         let shape = y.shape().to_vec();
         let k = match shape.as_slice() {
@@ -66,7 +71,38 @@ impl<'py> PyIntegrand<'py> {
             }
             out.copy_from_slice(values);
         }
+        drop(y);
+        self.spare = Some(x);
         Ok(k)
+    }
+
+    /// `points` as a (count, dim) array: the spare one rewritten when only we hold it (a
+    /// reference count of 1: f kept neither it nor a view, whose base would count), else new.
+    fn points_array(&mut self, points: &[f64], count: usize) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        if let Some(a) = self.spare.take() {
+            // SAFETY: `a` is a live object (we hold a reference); reading its count is sound.
+            let refs = unsafe { pyo3::ffi::Py_REFCNT(a.as_ptr()) };
+            if refs == 1 && a.shape() == [count, self.dim] {
+                if let Ok(mut rw) = a.try_readwrite() {
+                    if let Ok(buf) = rw.as_slice_mut() {
+                        buf.copy_from_slice(points);
+                        drop(rw);
+                        return Ok(a);
+                    }
+                }
+            }
+        }
+        // SAFETY: every element is written by the copy below before the array is shared.
+        let a = unsafe { PyArray2::<f64>::new(self.py, [count, self.dim], false) };
+        // A new C-contiguous array we alone hold: readable, writable and unborrowed.
+        if let Ok(mut rw) = a.try_readwrite() {
+            if let Ok(buf) = rw.as_slice_mut() {
+                buf.copy_from_slice(points);
+                drop(rw);
+                return Ok(a);
+            }
+        }
+        PyArray1::from_slice(self.py, points).reshape([count, self.dim])
     }
 }
 
