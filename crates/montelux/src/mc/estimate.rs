@@ -60,6 +60,32 @@ impl Estimate {
         self.merge(&Estimate { n: xs.len() as u64, mean, m2 });
     }
 
+    /// The estimate of yᵢ = scale · xs[i·stride] (i = 0, 1, … while in range) in one pass,
+    /// or None when a sum is not finite (some yᵢ is NaN or infinite, or squares overflowed).
+    /// About `shift` K, a guess of the mean (the running mean, or any one yᵢ): the sums
+    /// S₁ = Σ(yᵢ − K) and S₂ = Σ(yᵢ − K)², pairwise over blocks of eight independent lanes,
+    /// give x̄ = K + S₁/n and M2 = S₂ − S₁²/n. With K within a few standard deviations of
+    /// the mean, the subtraction costs only a few ulps of M2 (relative error
+    /// ~ ε·log n·(1 + (x̄ − K)²/s²)), like the two-pass formula of `add_all` at half the reads.
+    pub fn of_scaled(xs: &[f64], stride: usize, scale: f64, shift: f64) -> Option<Estimate> {
+        let stride = stride.max(1);
+        let n = xs.len().div_ceil(stride);
+        if n == 0 {
+            return Some(Estimate::new());
+        }
+        let (s1, s2) = shifted_sums(xs, stride, scale, shift);
+        if !(s1.is_finite() && s2.is_finite()) {
+            return None;
+        }
+        let nf = n as f64;
+        let mean = shift + s1 / nf;
+        let m2 = s2 - s1 * (s1 / nf);
+        if !mean.is_finite() {
+            return None;
+        }
+        Some(Estimate::from_parts(n as u64, mean, m2))
+    }
+
     /// Merge another estimate of the same quantity into this one (exact).
     pub fn merge(&mut self, other: &Estimate) {
         if other.n == 0 {
@@ -150,6 +176,42 @@ fn pairwise_sum(xs: &[f64], g: impl Fn(f64) -> f64 + Copy) -> f64 {
         let (a, b) = xs.split_at(xs.len() / 2);
         pairwise_sum(a, g) + pairwise_sum(b, g)
     }
+}
+
+/// (Σ(yᵢ − K), Σ(yᵢ − K)²) for yᵢ = scale·xs[i·stride]: pairwise over halves down to
+/// blocks of 256 values, each summed in eight lanes (so the compiler vectorises it).
+fn shifted_sums(xs: &[f64], stride: usize, scale: f64, shift: f64) -> (f64, f64) {
+    let n = xs.len().div_ceil(stride);
+    if n > 256 {
+        let (a, b) = xs.split_at((n / 2) * stride);
+        let (a1, a2) = shifted_sums(a, stride, scale, shift);
+        let (b1, b2) = shifted_sums(b, stride, scale, shift);
+        return (a1 + b1, a2 + b2);
+    }
+    let (mut s1, mut s2) = ([0.0f64; 8], [0.0f64; 8]);
+    if stride == 1 {
+        let mut chunks = xs.chunks_exact(8);
+        for c in &mut chunks {
+            for j in 0..8 {
+                let d = c[j] * scale - shift;
+                s1[j] += d;
+                s2[j] += d * d;
+            }
+        }
+        for (j, &x) in chunks.remainder().iter().enumerate() {
+            let d = x * scale - shift;
+            s1[j] += d;
+            s2[j] += d * d;
+        }
+    } else {
+        for (i, &x) in xs.iter().step_by(stride).enumerate() {
+            let d = x * scale - shift;
+            s1[i % 8] += d;
+            s2[i % 8] += d * d;
+        }
+    }
+    let lanes = |s: [f64; 8]| ((s[0] + s[1]) + (s[2] + s[3])) + ((s[4] + s[5]) + (s[6] + s[7]));
+    (lanes(s1), lanes(s2))
 }
 
 /// A number with `digits` significant digits, in plain or scientific notation as fits.
@@ -249,6 +311,36 @@ mod tests {
         assert_eq!(e.mean(), 3.5);
         assert!((e.m2() / 6.0 - 11.0 / 12.0).abs() < 1e-15);
         assert!((e.variance() - 11.0 / 10.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn one_pass_shifted_sums_match_two_pass() {
+        let mut rng = Pcg32::new(5, 1);
+        // Offset data (mean 1e6, spread 1): the shift keeps M2 accurate to ~1e-12 relative,
+        // whether it is the first value or far off by a few standard deviations.
+        let xs: Vec<f64> = (0..30_011).map(|_| 1e6 + rng.next_f64()).collect();
+        let exact = Estimate::of(&xs);
+        for shift in [xs[0], 1e6 + 0.5, 1e6 - 3.0] {
+            let e = Estimate::of_scaled(&xs, 1, 1.0, shift).unwrap();
+            assert_eq!(e.count(), exact.count());
+            assert!((e.mean() - exact.mean()).abs() <= 4.0 * f64::EPSILON * exact.mean(), "{shift}");
+            assert!((e.m2() / exact.m2() - 1.0).abs() < 1e-9, "{shift}: {} vs {}", e.m2(), exact.m2());
+        }
+        // Strided (component 1 of 3 per row) and scaled: the same as copying them out first.
+        let rows: Vec<f64> = (0..3 * 1001).map(|_| rng.next_f64()).collect();
+        let col: Vec<f64> = rows.iter().skip(1).step_by(3).map(|v| v * 2.5).collect();
+        let e = Estimate::of_scaled(&rows[1..], 3, 2.5, col[0]).unwrap();
+        let exact = Estimate::of(&col);
+        assert_eq!(e.count(), 1001);
+        assert!((e.mean() - exact.mean()).abs() < 1e-14);
+        assert!((e.m2() / exact.m2() - 1.0).abs() < 1e-13);
+        // Any NaN or infinity (or overflowing squares) is reported, never summed away.
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 1e300] {
+            let mut ys = xs.clone();
+            ys[777] = bad;
+            assert!(Estimate::of_scaled(&ys, 1, 1.0, ys[0]).is_none(), "{bad}");
+        }
+        assert_eq!(Estimate::of_scaled(&[], 1, 1.0, 0.0), Some(Estimate::new()));
     }
 
     #[test]

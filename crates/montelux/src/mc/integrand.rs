@@ -12,6 +12,22 @@ pub trait Integrand {
     /// Evaluate at `points` (row-major, count × dim) and write count × outputs values
     /// (row-major) into `out`.
     fn eval_batch(&mut self, points: &[f64], out: &mut [f64]) -> McResult<()>;
+
+    /// Evaluate at `count` points that `fill` writes (row-major, count × dim) into a buffer
+    /// of the integrand's own, then lend those points and the count × outputs values to
+    /// `take`. For integrands that hand their points to foreign code (the numpy array a
+    /// Python function is called with): the engine writes each batch's points straight into
+    /// that array and reads the values where the function left them, copying neither.
+    /// Returns `take`'s result. `None` (the default): not supported, and neither closure
+    /// was called; the engine then uses `eval_batch`.
+    fn eval_in_place(
+        &mut self,
+        _count: usize,
+        _fill: &mut dyn FnMut(&mut [f64]),
+        _take: &mut dyn FnMut(&[f64], &[f64]) -> McResult<()>,
+    ) -> Option<McResult<()>> {
+        None
+    }
 }
 
 /// A scalar Rust closure of one point, as an [`Integrand`].

@@ -111,6 +111,7 @@ struct Sampler<'f, 'd> {
     mapping: Mapping<'d>,
     dim: usize,
     outputs: usize,
+    u: Vec<f64>,
     x: Vec<f64>,
     pdf: Vec<f64>,
     values: Vec<f64>,
@@ -143,44 +144,60 @@ impl<'f, 'd> Sampler<'f, 'd> {
                 Mapping::Box { lower, extent, volume, unit }
             }
         };
-        Ok(Sampler { f, mapping, dim, outputs, x: Vec::new(), pdf: Vec::new(), values: Vec::new(), evaluations: 0 })
+        Ok(Sampler { f, mapping, dim, outputs, u: Vec::new(), x: Vec::new(), pdf: Vec::new(), values: Vec::new(), evaluations: 0 })
     }
 
-    /// Primary estimates at the unit-cube points `u` (row-major), into `self.values`.
-    fn eval_unit(&mut self, u: &[f64]) -> McResult<&[f64]> {
-        let Sampler { f, mapping, dim, outputs, x, pdf, values, evaluations } = self;
-        let count = u.len() / *dim;
-        values.resize(count * *outputs, 0.0);
+    /// Add to `estimates` (one per output) the primary estimates at `count` unit-cube
+    /// points that `fill` writes (row-major).
+    ///
+    /// Box domain: the points are written (and mapped onto the box in place) straight into
+    /// the integrand's own buffer when it has one (`Integrand::eval_in_place`: the numpy
+    /// array a Python integrand is called with), and its values are summed where it left
+    /// them, in one pass that also checks that they are finite and scales them by |B|.
+    fn eval_fill(&mut self, count: usize, fill: &mut dyn FnMut(&mut [f64]), estimates: &mut [Estimate]) -> McResult<()> {
+        let Sampler { f, mapping, dim, outputs, u, x, pdf, values, evaluations } = self;
+        let (dim, k) = (*dim, *outputs);
         match mapping {
             Mapping::Box { lower, extent, volume, unit } => {
-                // On the unit cube the points are used as they come: no copy.
-                let points: &[f64] = if *unit {
-                    u
-                } else {
-                    x.resize(u.len(), 0.0);
-                    for (xi, ui) in x.chunks_exact_mut(*dim).zip(u.chunks_exact(*dim)) {
-                        for j in 0..xi.len() {
-                            xi[j] = lower[j] + extent[j] * ui[j];
+                let mut to_box = |buf: &mut [f64]| {
+                    fill(buf);
+                    // On the unit cube the points are used as they come.
+                    if !*unit {
+                        for xi in buf.chunks_exact_mut(dim) {
+                            for j in 0..xi.len() {
+                                xi[j] = lower[j] + extent[j] * xi[j];
+                            }
                         }
                     }
-                    x
                 };
-                eval_checked(&mut **f, points, *dim, values, *outputs)?;
-                if *volume != 1.0 {
-                    values.iter_mut().for_each(|v| *v *= *volume);
+                let volume = *volume;
+                let mut take = |points: &[f64], vals: &[f64]| accumulate(estimates, vals, k, volume, Some((points, dim)));
+                match f.eval_in_place(count, &mut to_box, &mut take) {
+                    Some(r) => r?,
+                    None => {
+                        u.resize(count * dim, 0.0);
+                        to_box(u);
+                        values.resize(count * k, 0.0);
+                        f.eval_batch(u, values)?;
+                        take(u, values)?;
+                    }
                 }
             }
             Mapping::Density(d) => {
+                u.resize(count * dim, 0.0);
+                fill(u);
                 x.resize(u.len(), 0.0);
                 pdf.resize(count, 0.0);
                 d.sample_batch(u, x, pdf)?;
-                check_pdf(pdf, x, *dim)?;
-                eval_checked(&mut **f, x, *dim, values, *outputs)?;
-                divide_by_pdf(values, pdf, *outputs);
+                check_pdf(pdf, x, dim)?;
+                values.resize(count * k, 0.0);
+                eval_checked(&mut **f, x, dim, values, k)?;
+                divide_by_pdf(values, pdf, k);
+                accumulate(estimates, values, k, 1.0, None)?;
             }
         }
         *evaluations += count as u64;
-        Ok(values)
+        Ok(())
     }
 
     /// Primary estimates at given points x of the domain.
@@ -226,17 +243,29 @@ fn divide_by_pdf(values: &mut [f64], pdf: &[f64], outputs: usize) {
     }
 }
 
-/// Accumulate per-component estimates of a row-major block of values with `k` columns.
-fn accumulate(estimates: &mut [Estimate], values: &[f64], k: usize, scratch: &mut Vec<f64>) {
-    if k == 1 {
-        estimates[0].add_all(values);
-        return;
+/// Add scale·values (row-major, `k` columns) to the per-component estimates: one pass per
+/// component (`Estimate::of_scaled`, about the running mean), merged by Chan's formula.
+/// With `check` = (the points, dim), a value that is not finite is an error naming its point
+/// (the first in row-major order), found by a second look only when a sum came out so.
+/// Finite values whose squares overflow are summed the two-pass way, as `add_all` does.
+fn accumulate(estimates: &mut [Estimate], values: &[f64], k: usize, scale: f64, check: Option<(&[f64], usize)>) -> McResult<()> {
+    let mut batch = Vec::with_capacity(k);
+    for (c, e) in estimates.iter().enumerate() {
+        let col = &values[c.min(values.len())..];
+        let shift = if e.count() > 0 { e.mean() } else { col.first().map_or(0.0, |v| v * scale) };
+        match Estimate::of_scaled(col, k, scale, shift) {
+            Some(b) => batch.push(b),
+            None => {
+                if let Some((points, dim)) = check {
+                    check_finite("the integrand", points, dim, values, k)?;
+                }
+                let scaled: Vec<f64> = col.iter().step_by(k).map(|v| v * scale).collect();
+                batch.push(Estimate::of(&scaled));
+            }
+        }
     }
-    for (c, e) in estimates.iter_mut().enumerate() {
-        scratch.clear();
-        scratch.extend(values.iter().skip(c).step_by(k));
-        e.add_all(scratch);
-    }
+    estimates.iter_mut().zip(&batch).for_each(|(e, b)| e.merge(b));
+    Ok(())
 }
 
 fn validate(opts: &Options) -> McResult<()> {
@@ -291,18 +320,13 @@ fn integrate_independent(s: &mut Sampler<'_, '_>, opts: &Options, has_target: bo
     let dim = s.dim;
     let points = PointSet::new(PointSetKind::Independent, dim, opts.max_n, opts.seed)?;
     let mut estimates = vec![Estimate::new(); s.outputs];
-    let (mut u, mut scratch) = (Vec::new(), Vec::new());
     let mut done = 0u64;
     let mut goal = opts.n;
     let mut result;
     loop {
         while done < goal {
             let count = (goal - done).min(opts.batch as u64) as usize;
-            u.resize(count * dim, 0.0);
-            points.fill(0, done, &mut u);
-            let k = s.outputs;
-            let values = s.eval_unit(&u)?;
-            accumulate(&mut estimates, values, k, &mut scratch);
+            s.eval_fill(count, &mut |u| points.fill(0, done, u), &mut estimates)?;
             done += count as u64;
         }
         result = Integral {
@@ -349,8 +373,6 @@ fn integrate_rqmc(s: &mut Sampler<'_, '_>, opts: &Options, has_target: bool) -> 
     let r = opts.replicates;
     let extensible = opts.method.is_extensible();
     let mut per_replicate = opts.n / r;
-    let mut u = Vec::new();
-    let mut scratch = Vec::new();
     // Running per-replicate, per-component means of the primary estimates.
     let mut sums: Vec<Vec<Estimate>> = vec![vec![Estimate::new(); s.outputs]; r as usize];
     let mut done_per_replicate = 0u64;
@@ -369,11 +391,7 @@ fn integrate_rqmc(s: &mut Sampler<'_, '_>, opts: &Options, has_target: bool) -> 
             let mut at = done_per_replicate;
             while at < target_len {
                 let count = (target_len - at).min(opts.batch as u64) as usize;
-                u.resize(count * dim, 0.0);
-                points.fill(rep as u64, at, &mut u);
-                let k = s.outputs;
-                let values = s.eval_unit(&u)?;
-                accumulate(rep_sums, values, k, &mut scratch);
+                s.eval_fill(count, &mut |u| points.fill(rep as u64, at, u), rep_sums)?;
                 at += count as u64;
             }
         }
@@ -423,10 +441,9 @@ pub fn integrate_points(f: &mut dyn Integrand, domain: &[(f64, f64)], density: O
         return Err(McError::param("points", format!("value {} at index {i} is not finite", points[i])));
     }
     let mut estimates = vec![Estimate::new(); s.outputs];
-    let mut scratch = Vec::new();
     let k = s.outputs;
     let values = s.eval_points(points)?;
-    accumulate(&mut estimates, values, k, &mut scratch);
+    accumulate(&mut estimates, values, k, 1.0, None)?;
     let n = (points.len() / dim) as u64;
     Ok(Integral {
         estimates,
@@ -511,6 +528,67 @@ mod tests {
             let b = integrate(&mut f5x4(), &[(0.0, 1.0)], None, &Options { method, n: 50_000, seed: 3, batch: 999, ..Options::default() }).unwrap();
             assert!((a.mean(0) - b.mean(0)).abs() <= 1e-14 * a.mean(0).abs(), "{method:?}");
         }
+    }
+
+    /// An integrand with its own points buffer, as the Python one has (the numpy array).
+    struct InPlace {
+        buf: Vec<f64>,
+        vals: Vec<f64>,
+        calls: usize,
+    }
+    fn g(x: &[f64]) -> f64 {
+        if x[0] > 2.9 && x[1] > 1.0 { f64::NAN } else { x[0] * x[1].sin() }
+    }
+    impl Integrand for InPlace {
+        fn dim(&self) -> usize {
+            2
+        }
+        fn eval_batch(&mut self, _: &[f64], _: &mut [f64]) -> McResult<()> {
+            unreachable!("the engine must use eval_in_place")
+        }
+        fn eval_in_place(&mut self, count: usize, fill: &mut dyn FnMut(&mut [f64]), take: &mut dyn FnMut(&[f64], &[f64]) -> McResult<()>) -> Option<McResult<()>> {
+            self.calls += 1;
+            self.buf.resize(count * 2, f64::NAN);
+            fill(&mut self.buf);
+            self.vals = self.buf.chunks_exact(2).map(g).collect();
+            Some(take(&self.buf, &self.vals))
+        }
+    }
+
+    #[test]
+    fn points_written_into_the_integrands_buffer_give_the_same_estimate() {
+        let d = [(1.0, 3.0), (-1.0, 0.5)];
+        for method in [PointSetKind::Independent, PointSetKind::Sobol, PointSetKind::Stratified] {
+            let opts = Options { method, n: 20_000, seed: 7, batch: 3000, ..Options::default() };
+            let mut own = InPlace { buf: Vec::new(), vals: Vec::new(), calls: 0 };
+            let a = integrate(&mut own, &d, None, &opts).unwrap();
+            let b = integrate(&mut FnIntegrand::new(2, g), &d, None, &opts).unwrap();
+            assert!(own.calls >= 7, "{method:?}: {} calls", own.calls);
+            assert_eq!(a.estimates, b.estimates, "{method:?}");
+            assert_eq!((a.n, a.evaluations, a.units), (b.n, b.evaluations, b.units));
+        }
+        // A NaN is refused, naming the point it came from.
+        let d = [(2.0, 3.0), (0.0, 2.0)];
+        let mut own = InPlace { buf: Vec::new(), vals: Vec::new(), calls: 0 };
+        match integrate(&mut own, &d, None, &Options { n: 10_000, ..Options::default() }) {
+            Err(McError::NonFinite { point, value, .. }) => assert!(value.is_nan() && point[0] > 2.9 && point[1] > 1.0, "{point:?}"),
+            other => panic!("expected NonFinite, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn one_pass_accumulation_matches_two_pass_add_all() {
+        // Values far from zero with a small spread, in batches: the shifted one-pass sums
+        // agree with Estimate::of of all of them to rounding.
+        let f = |x: &[f64]| 1e8 + x[0];
+        let opts = Options { n: 100_000, batch: 4096, ..Options::default() };
+        let r = integrate(&mut FnIntegrand::new(1, f), &[(0.0, 1.0)], None, &opts).unwrap();
+        let points = PointSet::new(PointSetKind::Independent, 1, opts.max_n, 0).unwrap();
+        let mut u = vec![0.0; 100_000];
+        points.fill(0, 0, &mut u);
+        let exact = Estimate::of(&u.iter().map(|&x| f(&[x])).collect::<Vec<_>>());
+        assert!((r.mean(0) - exact.mean()).abs() <= 2.0 * f64::EPSILON * 1e8);
+        assert!((r.estimates[0].m2() / exact.m2() - 1.0).abs() < 1e-6, "{} vs {}", r.estimates[0].m2(), exact.m2());
     }
 
     #[test]
