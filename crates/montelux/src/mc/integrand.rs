@@ -3,6 +3,9 @@
 
 use super::error::{McError, McResult};
 
+/// What `Integrand::eval_in_place` lends a batch's points and values to.
+pub type TakeBatch<'a> = dyn FnMut(&[f64], &[f64]) -> McResult<()> + 'a;
+
 /// A function of `dim()` variables with `outputs()` components, evaluated in batches.
 pub trait Integrand {
     fn dim(&self) -> usize;
@@ -20,12 +23,7 @@ pub trait Integrand {
     /// that array and reads the values where the function left them, copying neither.
     /// Returns `take`'s result. `None` (the default): not supported, and neither closure
     /// was called; the engine then uses `eval_batch`.
-    fn eval_in_place(
-        &mut self,
-        _count: usize,
-        _fill: &mut dyn FnMut(&mut [f64]),
-        _take: &mut dyn FnMut(&[f64], &[f64]) -> McResult<()>,
-    ) -> Option<McResult<()>> {
+    fn eval_in_place(&mut self, _count: usize, _fill: &mut dyn FnMut(&mut [f64]), _take: &mut TakeBatch<'_>) -> Option<McResult<()>> {
         None
     }
 }

@@ -546,7 +546,7 @@ mod tests {
         fn eval_batch(&mut self, _: &[f64], _: &mut [f64]) -> McResult<()> {
             unreachable!("the engine must use eval_in_place")
         }
-        fn eval_in_place(&mut self, count: usize, fill: &mut dyn FnMut(&mut [f64]), take: &mut dyn FnMut(&[f64], &[f64]) -> McResult<()>) -> Option<McResult<()>> {
+        fn eval_in_place(&mut self, count: usize, fill: &mut dyn FnMut(&mut [f64]), take: &mut crate::mc::integrand::TakeBatch<'_>) -> Option<McResult<()>> {
             self.calls += 1;
             self.buf.resize(count * 2, f64::NAN);
             fill(&mut self.buf);
