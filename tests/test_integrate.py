@@ -247,3 +247,31 @@ def test_integrand_arrays_it_keeps_are_never_rewritten():
     a = ml.integrate(f, [(0, 1)] * 3, n=1 << 14, method="sobol", seed=4, batch=1000).mean
     b = ml.integrate(lambda x: f(x.copy()), [(0, 1)] * 3, n=1 << 14, method="sobol", seed=4, batch=1000).mean
     assert a == b
+
+
+def test_values_are_read_where_f_leaves_them_whatever_it_returns():
+    # The engine writes the points into the array f gets and sums f's values in place:
+    # f may return that array itself, a view of it, integers, a non-contiguous or a
+    # float32 array, or scribble on its input; the estimate is the same as from a copy.
+    dom = [(0, 1)] * 2
+    ref = ml.integrate(lambda x: x[:, 0].copy(), dom, n=20_000, method="sobol", seed=2, batch=3000)
+    for f in [lambda x: x[:, :1],                       # a (n, 1) view of the points
+              lambda x: x[:, 0],                        # a strided view
+              lambda x: np.ascontiguousarray(x[:, 0]).astype(np.float32).astype(np.float64),
+              lambda x: np.asfortranarray(np.stack([x[:, 0]] * 1, axis=1)),
+              ]:
+        r = ml.integrate(f, dom, n=20_000, method="sobol", seed=2, batch=3000)
+        assert r.mean == pytest.approx(ref.mean, rel=1e-7) and r.n == ref.n
+
+    def scribble(x):
+        v = x[:, 0].copy()
+        x[:] = -1.0                                     # f may write to its input
+        return v
+
+    r = ml.integrate(scribble, dom, n=20_000, method="sobol", seed=2, batch=3000)
+    assert r.mean == ref.mean and r.stderr == ref.stderr
+    ints = ml.integrate(lambda x: (x[:, 0] < 0.25).astype(int), dom, n=4096, method="sobol", seed=0)
+    assert ints.mean == pytest.approx(0.25, abs=1e-3)
+    # A NaN on a box other than the unit square names the point (in the box) it came from.
+    with pytest.raises(ValueError, match=r"non-finite value \(NaN\) at point \[2\.9\d*, 5\.\d+\]"):
+        ml.integrate(lambda x: np.where(x[:, 0] > 2.9, np.nan, 1.0), [(2, 3), (5, 6)], n=10_000, method="sobol")

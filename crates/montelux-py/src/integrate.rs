@@ -7,7 +7,7 @@ use pyo3::prelude::*;
 
 use montelux::mc::error::{McError, McResult};
 use montelux::mc::estimate::fmt_sig;
-use montelux::mc::integrand::{check_domain, Integrand};
+use montelux::mc::integrand::{check_domain, Integrand, TakeBatch};
 use montelux::mc::integrate::{integrate as mc_integrate, integrate_points, Density, Integral, Options};
 use montelux::mc::quadrature::{quadrature as mc_quadrature, Rule};
 use montelux::mc::sequence::{PointSet, PointSetKind};
@@ -48,21 +48,8 @@ impl<'py> PyIntegrand<'py> {
     /// of values per point.
     fn call(&mut self, points: &[f64], out: Option<&mut [f64]>) -> PyResult<usize> {
         let count = points.len() / self.dim;
-        let x = self.points_array(points, count)?;
-        let y = self.f.call1((x.clone(),))?;
-        let y = as_float64(self.py, &y).map_err(|e| value_error(format!("`{}` must return a numeric array: {e}", self.name)))?;
-        let shape = y.shape().to_vec();
-        let k = match shape.as_slice() {
-            [n] if *n == count => 1,
-            [n, k] if *n == count && *k > 0 => *k,
-            [] if count == 1 => 1,
-            _ => {
-                return Err(value_error(format!(
-                    "`{}` was called with an array of shape ({count}, {}) and must return shape ({count},) or ({count}, k), got {shape:?}",
-                    self.name, self.dim
-                )))
-            }
-        };
+        let x = self.points_array(count, &mut |buf| buf.copy_from_slice(points))?;
+        let (y, k) = self.apply(&x, count)?;
         if let Some(out) = out {
             let ro = y.readonly();
             let values = ro.as_slice().map_err(|e| value_error(format!("`{}`: {e}", self.name)))?;
@@ -76,38 +63,71 @@ impl<'py> PyIntegrand<'py> {
         Ok(k)
     }
 
-    /// `points` as a (count, dim) array: the spare one rewritten when only we hold it (a
-    /// reference count of 1: f kept neither it nor a view, whose base would count), else new.
-    fn points_array(&mut self, points: &[f64], count: usize) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    /// f(x) as a C-contiguous float64 array, checked to have shape (count,) or (count, k);
+    /// returns it and k.
+    fn apply(&self, x: &Bound<'py, PyArray2<f64>>, count: usize) -> PyResult<(Bound<'py, PyArrayDyn<f64>>, usize)> {
+        let y = self.f.call1((x,))?;
+        let y = as_float64(self.py, &y).map_err(|e| value_error(format!("`{}` must return a numeric array: {e}", self.name)))?;
+        let k = match y.shape() {
+            [n] if *n == count => 1,
+            [n, k] if *n == count && *k > 0 => *k,
+            [] if count == 1 => 1,
+            shape => {
+                return Err(value_error(format!(
+                    "`{}` was called with an array of shape ({count}, {}) and must return shape ({count},) or ({count}, k), got {shape:?}",
+                    self.name, self.dim
+                )))
+            }
+        };
+        Ok((y, k))
+    }
+
+    /// A (count, dim) array that `fill` has written every element of: the spare one
+    /// rewritten when only we hold it (a reference count of 1: f kept neither it nor a
+    /// view, whose base would count), else a new uninitialised one.
+    fn points_array(&mut self, count: usize, fill: &mut dyn FnMut(&mut [f64])) -> PyResult<Bound<'py, PyArray2<f64>>> {
         if let Some(a) = self.spare.take() {
             // SAFETY: `a` is a live object (we hold a reference); reading its count is sound.
             let refs = unsafe { pyo3::ffi::Py_REFCNT(a.as_ptr()) };
             if refs == 1 && a.shape() == [count, self.dim] {
                 if let Ok(mut rw) = a.try_readwrite() {
                     if let Ok(buf) = rw.as_slice_mut() {
-                        buf.copy_from_slice(points);
+                        fill(buf);
                         drop(rw);
                         return Ok(a);
                     }
                 }
             }
         }
-        // SAFETY: every element is written by the copy below before the array is shared.
+        // SAFETY: `fill` writes every element (count rows of dim) before the array is shared.
         let a = unsafe { PyArray2::<f64>::new(self.py, [count, self.dim], false) };
         // A new C-contiguous array we alone hold: readable, writable and unborrowed.
         if let Ok(mut rw) = a.try_readwrite() {
             if let Ok(buf) = rw.as_slice_mut() {
-                buf.copy_from_slice(points);
+                fill(buf);
                 drop(rw);
                 return Ok(a);
             }
         }
-        PyArray1::from_slice(self.py, points).reshape([count, self.dim])
+        let mut v = vec![0.0; count * self.dim];
+        fill(&mut v);
+        PyArray1::from_vec(self.py, v).reshape([count, self.dim])
+    }
+
+    fn stash(&mut self, e: PyErr) -> McError {
+        let msg = e.to_string();
+        self.error = Some(e);
+        McError::Callback(msg)
     }
 }
 
 /// `obj` as a C-contiguous float64 numpy array (no copy when it already is one).
 pub fn as_float64<'py>(py: Python<'py>, obj: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    if let Ok(a) = obj.cast::<PyArrayDyn<f64>>() {
+        if a.is_c_contiguous() {
+            return Ok(a.clone());
+        }
+    }
     let np = py.import("numpy")?;
     let kwargs = PyDict::new(py);
     kwargs.set_item("dtype", np.getattr("float64")?)?;
@@ -125,12 +145,38 @@ impl Integrand for PyIntegrand<'_> {
     fn eval_batch(&mut self, points: &[f64], out: &mut [f64]) -> McResult<()> {
         match self.call(points, Some(out)) {
             Ok(_) => Ok(()),
-            Err(e) => {
-                let msg = e.to_string();
-                self.error = Some(e);
-                Err(McError::Callback(msg))
-            }
+            Err(e) => Err(self.stash(e)),
         }
+    }
+    /// The engine writes the points into the array f is called with, and sums the values
+    /// where f returned them (a contiguous float64 array is read as it is).
+    fn eval_in_place(&mut self, count: usize, fill: &mut dyn FnMut(&mut [f64]), take: &mut TakeBatch<'_>) -> Option<McResult<()>> {
+        let x = match self.points_array(count, fill) {
+            Ok(x) => x,
+            Err(e) => return Some(Err(self.stash(e))),
+        };
+        let (y, k) = match self.apply(&x, count) {
+            Ok(r) => r,
+            Err(e) => return Some(Err(self.stash(e))),
+        };
+        if k != self.outputs {
+            let e = value_error(format!("`{}` returned {k} values per point, earlier {}", self.name, self.outputs));
+            return Some(Err(self.stash(e)));
+        }
+        let result = {
+            // Shared borrows only (y may be a view of x); f has returned, no Python runs
+            // while they live.
+            match (x.try_readonly(), y.try_readonly()) {
+                (Ok(xr), Ok(yr)) => match (xr.as_slice(), yr.as_slice()) {
+                    (Ok(points), Ok(values)) => take(points, values),
+                    (Err(e), _) | (_, Err(e)) => Err(self.stash(value_error(format!("`{}`: {e}", self.name)))),
+                },
+                (Err(e), _) | (_, Err(e)) => Err(self.stash(value_error(format!("`{}`: {e}", self.name)))),
+            }
+        };
+        drop(y);
+        self.spare = Some(x);
+        Some(result)
     }
 }
 
