@@ -200,6 +200,18 @@ def test_points_api():
     assert np.any((p * 2.0 ** 40) % 1 != 0)
 
 
+def test_points_fill_every_element_of_their_fresh_array():
+    # The array comes uninitialised (np.empty): stale heap contents must never show through.
+    # Dirty the heap with NaN blocks of the same sizes, then check every method writes all.
+    for method in ["independent", "stratified", "lhs", "halton", "sobol", "sobol-lms"]:
+        for n, d in [(1, 1), (7, 3), (1000, 6), (4096, 17), (1 << 16, 6)]:
+            del_me = [np.full((n, d), np.nan) for _ in range(4)]
+            del del_me
+            p = ml.points(n, d, method=method, seed=2, replicate=1, start=3)
+            assert np.all((p >= 0) & (p < 1)), (method, n, d)
+            assert np.array_equal(p, ml.points(n, d, method=method, seed=2, replicate=1, start=3))
+
+
 def test_sobol_lms_reaches_full_precision_on_the_peaked_integrand():
     # 53-bit points: no 2^-30 grid bias; under the linear matrix scramble the error of this
     # smooth 1D integrand falls far below scipy's 4.2e-9 floor at 2^22 points.
@@ -208,3 +220,58 @@ def test_sobol_lms_reaches_full_precision_on_the_peaked_integrand():
     r = ml.integrate(lambda x: 1 / ((x[:, 0] - 0.3) ** 2 + eps), [(0, 1)], n=2 ** 22, method="sobol-lms", seed=0)
     assert abs(r.mean - truth) < max(4 * r.stderr, 1e-13)
     assert abs(r.mean - truth) < 1e-9
+
+
+def test_integrand_arrays_it_keeps_are_never_rewritten():
+    # ml.integrate reuses its points array between batches only when f kept no reference
+    # to it (nor to a view of it): what f keeps must stay exactly as it was passed.
+    kept, views, copies = [], [], []
+
+    def keep(x):
+        kept.append(x)
+        copies.append(x.copy())
+        return x[:, 0]
+
+    def keep_view(x):
+        views.append(x[:, 1])
+        copies.append(x[:, 1].copy())
+        return x[:, 0] + x[:, 1]
+
+    ml.integrate(keep, [(0, 1)] * 2, n=5000, method="sobol", seed=1, batch=512)
+    assert len(kept) > 3 and all(np.array_equal(a, b) for a, b in zip(kept, copies))
+    copies.clear()
+    ml.integrate(keep_view, [(0, 1)] * 2, n=5000, method="sobol", seed=1, batch=512)
+    assert len(views) > 3 and all(np.array_equal(a, b) for a, b in zip(views, copies))
+    # Reuse does not change the estimate.
+    f = lambda x: np.prod(1 + 0.5 * np.cos(2 * np.pi * x), axis=1)  # noqa: E731
+    a = ml.integrate(f, [(0, 1)] * 3, n=1 << 14, method="sobol", seed=4, batch=1000).mean
+    b = ml.integrate(lambda x: f(x.copy()), [(0, 1)] * 3, n=1 << 14, method="sobol", seed=4, batch=1000).mean
+    assert a == b
+
+
+def test_values_are_read_where_f_leaves_them_whatever_it_returns():
+    # The engine writes the points into the array f gets and sums f's values in place:
+    # f may return that array itself, a view of it, integers, a non-contiguous or a
+    # float32 array, or scribble on its input; the estimate is the same as from a copy.
+    dom = [(0, 1)] * 2
+    ref = ml.integrate(lambda x: x[:, 0].copy(), dom, n=20_000, method="sobol", seed=2, batch=3000)
+    for f in [lambda x: x[:, :1],                       # a (n, 1) view of the points
+              lambda x: x[:, 0],                        # a strided view
+              lambda x: np.ascontiguousarray(x[:, 0]).astype(np.float32).astype(np.float64),
+              lambda x: np.asfortranarray(np.stack([x[:, 0]] * 1, axis=1)),
+              ]:
+        r = ml.integrate(f, dom, n=20_000, method="sobol", seed=2, batch=3000)
+        assert r.mean == pytest.approx(ref.mean, rel=1e-7) and r.n == ref.n
+
+    def scribble(x):
+        v = x[:, 0].copy()
+        x[:] = -1.0                                     # f may write to its input
+        return v
+
+    r = ml.integrate(scribble, dom, n=20_000, method="sobol", seed=2, batch=3000)
+    assert r.mean == ref.mean and r.stderr == ref.stderr
+    ints = ml.integrate(lambda x: (x[:, 0] < 0.25).astype(int), dom, n=4096, method="sobol", seed=0)
+    assert ints.mean == pytest.approx(0.25, abs=1e-3)
+    # A NaN on a box other than the unit square names the point (in the box) it came from.
+    with pytest.raises(ValueError, match=r"non-finite value \(NaN\) at point \[2\.9\d*, 5\.\d+\]"):
+        ml.integrate(lambda x: np.where(x[:, 0] > 2.9, np.nan, 1.0), [(2, 3), (5, 6)], n=10_000, method="sobol")

@@ -1,13 +1,13 @@
 //! `montelux.integrate`, `montelux.quadrature` and `montelux.points`: Python integrands are
 //! vectorised (called with an (n, d) array, returning (n,) or (n, k)) and called in batches.
 
-use numpy::{PyArray1, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
+use numpy::{PyArray1, PyArray2, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::types::PyDict;
 use pyo3::prelude::*;
 
 use montelux::mc::error::{McError, McResult};
 use montelux::mc::estimate::fmt_sig;
-use montelux::mc::integrand::{check_domain, Integrand};
+use montelux::mc::integrand::{check_domain, Integrand, TakeBatch};
 use montelux::mc::integrate::{integrate as mc_integrate, integrate_points, Density, Integral, Options};
 use montelux::mc::quadrature::{quadrature as mc_quadrature, Rule};
 use montelux::mc::sequence::{PointSet, PointSetKind};
@@ -25,6 +25,11 @@ pub struct PyIntegrand<'py> {
     outputs: usize,
     pub error: Option<PyErr>,
     name: &'static str,
+    /// The array of the last batch's points, rewritten for the next batch of the same shape
+    /// when nothing else holds a reference to it (or to a view of it): a fresh array per
+    /// batch cost a page fault per 4 KiB in reused-then-trimmed heap, up to half the time
+    /// of `integrate` on a cheap integrand.
+    spare: Option<Bound<'py, PyArray2<f64>>>,
 }
 
 impl<'py> PyIntegrand<'py> {
@@ -33,7 +38,7 @@ impl<'py> PyIntegrand<'py> {
         if !f.is_callable() {
             return Err(value_error(format!("`{name}` must be callable")));
         }
-        let mut me = PyIntegrand { py, f, dim, outputs: 1, error: None, name };
+        let mut me = PyIntegrand { py, f, dim, outputs: 1, error: None, name, spare: None };
         me.outputs = me.call(probe, None)?;
         Ok(me)
     }
@@ -41,23 +46,10 @@ impl<'py> PyIntegrand<'py> {
     /// Call f on count × dim points, writing its values into `out` when given (one copy;
     /// none on the way out when f returns a contiguous float64 array); returns the number
     /// of values per point.
-    fn call(&self, points: &[f64], out: Option<&mut [f64]>) -> PyResult<usize> {
+    fn call(&mut self, points: &[f64], out: Option<&mut [f64]>) -> PyResult<usize> {
         let count = points.len() / self.dim;
-        let x = PyArray1::from_slice(self.py, points).reshape([count, self.dim])?;
-        let y = self.f.call1((x,))?;
-        let y = as_float64(self.py, &y).map_err(|e| value_error(format!("`{}` must return a numeric array: {e}", self.name)))?;
-        let shape = y.shape().to_vec();
-        let k = match shape.as_slice() {
-            [n] if *n == count => 1,
-            [n, k] if *n == count && *k > 0 => *k,
-            [] if count == 1 => 1,
-            _ => {
-                return Err(value_error(format!(
-                    "`{}` was called with an array of shape ({count}, {}) and must return shape ({count},) or ({count}, k), got {shape:?}",
-                    self.name, self.dim
-                )))
-            }
-        };
+        let x = self.points_array(count, &mut |buf| buf.copy_from_slice(points))?;
+        let (y, k) = self.apply(&x, count)?;
         if let Some(out) = out {
             let ro = y.readonly();
             let values = ro.as_slice().map_err(|e| value_error(format!("`{}`: {e}", self.name)))?;
@@ -66,12 +58,76 @@ impl<'py> PyIntegrand<'py> {
             }
             out.copy_from_slice(values);
         }
+        drop(y);
+        self.spare = Some(x);
         Ok(k)
+    }
+
+    /// f(x) as a C-contiguous float64 array, checked to have shape (count,) or (count, k);
+    /// returns it and k.
+    fn apply(&self, x: &Bound<'py, PyArray2<f64>>, count: usize) -> PyResult<(Bound<'py, PyArrayDyn<f64>>, usize)> {
+        let y = self.f.call1((x,))?;
+        let y = as_float64(self.py, &y).map_err(|e| value_error(format!("`{}` must return a numeric array: {e}", self.name)))?;
+        let k = match y.shape() {
+            [n] if *n == count => 1,
+            [n, k] if *n == count && *k > 0 => *k,
+            [] if count == 1 => 1,
+            shape => {
+                return Err(value_error(format!(
+                    "`{}` was called with an array of shape ({count}, {}) and must return shape ({count},) or ({count}, k), got {shape:?}",
+                    self.name, self.dim
+                )))
+            }
+        };
+        Ok((y, k))
+    }
+
+    /// A (count, dim) array that `fill` has written every element of: the spare one
+    /// rewritten when only we hold it (a reference count of 1: f kept neither it nor a
+    /// view, whose base would count), else a new uninitialised one.
+    fn points_array(&mut self, count: usize, fill: &mut dyn FnMut(&mut [f64])) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        if let Some(a) = self.spare.take() {
+            // SAFETY: `a` is a live object (we hold a reference); reading its count is sound.
+            let refs = unsafe { pyo3::ffi::Py_REFCNT(a.as_ptr()) };
+            if refs == 1 && a.shape() == [count, self.dim] {
+                if let Ok(mut rw) = a.try_readwrite() {
+                    if let Ok(buf) = rw.as_slice_mut() {
+                        fill(buf);
+                        drop(rw);
+                        return Ok(a);
+                    }
+                }
+            }
+        }
+        // SAFETY: `fill` writes every element (count rows of dim) before the array is shared.
+        let a = unsafe { PyArray2::<f64>::new(self.py, [count, self.dim], false) };
+        // A new C-contiguous array we alone hold: readable, writable and unborrowed.
+        if let Ok(mut rw) = a.try_readwrite() {
+            if let Ok(buf) = rw.as_slice_mut() {
+                fill(buf);
+                drop(rw);
+                return Ok(a);
+            }
+        }
+        let mut v = vec![0.0; count * self.dim];
+        fill(&mut v);
+        PyArray1::from_vec(self.py, v).reshape([count, self.dim])
+    }
+
+    fn stash(&mut self, e: PyErr) -> McError {
+        let msg = e.to_string();
+        self.error = Some(e);
+        McError::Callback(msg)
     }
 }
 
 /// `obj` as a C-contiguous float64 numpy array (no copy when it already is one).
 pub fn as_float64<'py>(py: Python<'py>, obj: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    if let Ok(a) = obj.cast::<PyArrayDyn<f64>>() {
+        if a.is_c_contiguous() {
+            return Ok(a.clone());
+        }
+    }
     let np = py.import("numpy")?;
     let kwargs = PyDict::new(py);
     kwargs.set_item("dtype", np.getattr("float64")?)?;
@@ -89,12 +145,38 @@ impl Integrand for PyIntegrand<'_> {
     fn eval_batch(&mut self, points: &[f64], out: &mut [f64]) -> McResult<()> {
         match self.call(points, Some(out)) {
             Ok(_) => Ok(()),
-            Err(e) => {
-                let msg = e.to_string();
-                self.error = Some(e);
-                Err(McError::Callback(msg))
-            }
+            Err(e) => Err(self.stash(e)),
         }
+    }
+    /// The engine writes the points into the array f is called with, and sums the values
+    /// where f returned them (a contiguous float64 array is read as it is).
+    fn eval_in_place(&mut self, count: usize, fill: &mut dyn FnMut(&mut [f64]), take: &mut TakeBatch<'_>) -> Option<McResult<()>> {
+        let x = match self.points_array(count, fill) {
+            Ok(x) => x,
+            Err(e) => return Some(Err(self.stash(e))),
+        };
+        let (y, k) = match self.apply(&x, count) {
+            Ok(r) => r,
+            Err(e) => return Some(Err(self.stash(e))),
+        };
+        if k != self.outputs {
+            let e = value_error(format!("`{}` returned {k} values per point, earlier {}", self.name, self.outputs));
+            return Some(Err(self.stash(e)));
+        }
+        let result = {
+            // Shared borrows only (y may be a view of x); f has returned, no Python runs
+            // while they live.
+            match (x.try_readonly(), y.try_readonly()) {
+                (Ok(xr), Ok(yr)) => match (xr.as_slice(), yr.as_slice()) {
+                    (Ok(points), Ok(values)) => take(points, values),
+                    (Err(e), _) | (_, Err(e)) => Err(self.stash(value_error(format!("`{}`: {e}", self.name)))),
+                },
+                (Err(e), _) | (_, Err(e)) => Err(self.stash(value_error(format!("`{}`: {e}", self.name)))),
+            }
+        };
+        drop(y);
+        self.spare = Some(x);
+        Some(result)
     }
 }
 
@@ -426,7 +508,11 @@ fn points<'py>(py: Python<'py>, n: i64, dim: i64, method: &str, seed: u64, repli
     let len = set.design_len().map_or(n, |l| l.min(n));
     // numpy allocates (large arrays get transparent huge pages from its allocator, so
     // first-touch page faults stay cheap); the engine fills it in place without the GIL.
-    let array = numpy::PyArray2::<f64>::zeros(py, [len as usize, dim], false);
+    // Not zeroed first (np.empty, not np.zeros): a reused heap block would be cleared only
+    // to be overwritten, which cost 14 % of a 2^16-point call.
+    // SAFETY: `fill` writes all len·dim elements (len rows of dim, no partial row) before
+    // anything reads them, and f64 has no invalid bit patterns.
+    let array = unsafe { numpy::PyArray2::<f64>::new(py, [len as usize, dim], false) };
     {
         let mut rw = array.readwrite();
         let out = rw.as_slice_mut().map_err(|e| value_error(format!("points: {e}")))?;
