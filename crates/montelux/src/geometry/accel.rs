@@ -1,6 +1,7 @@
 //! The scene's acceleration structure: a BVH per triangle mesh (over its non-degenerate
-//! triangles, whose vertices are copied into groups of four per leaf for the SIMD test), and a top-level BVH over all shapes (meshes by their root box, spheres, disks
-//! and cylinders analytically). Closest hit: ordered traversal, t_max shrinking to the
+//! triangles, whose vertices are copied into groups of four per leaf for the SIMD test),
+//! and a top-level BVH over all shapes (meshes by their root box, spheres, disks and
+//! cylinders analytically); all 4-wide (`bvh4.rs`). Closest hit: ordered traversal, t_max shrinking to the
 //! nearest hit so far; the Hit is built once at the end. Occlusion: stop at the first hit.
 //!
 //! Ids: Hit.shape is the index into `shapes()`, Hit.prim the triangle index in its mesh
