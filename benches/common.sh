@@ -1,6 +1,6 @@
-# Sourced by the benchmark scripts (benches/render.sh): the shared steps of making a bench
-# virtual environment and installing a release build of montelux into it, as benches/run.sh
-# and benches/raytracing.sh do them inline.
+# Sourced by the benchmark scripts (benches/run.sh, raytracing.sh, render.sh): the shared
+# steps of making a bench virtual environment and installing a release build of montelux
+# into it.
 #
 #   bench_venv DIR "import check" pip-requirement...   # create DIR if needed, activate, install
 #   bench_build_wheel                                  # maturin build --release, install into the venv

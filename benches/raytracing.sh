@@ -14,44 +14,16 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1 NUMEXPR_NUM_THREADS=1 \
-  VECLIB_MAXIMUM_THREADS=1
+. benches/common.sh
 unset RAYON_NUM_THREADS   # raytracing.py sets it per worker process
 
-VENV=benches/.venv-rt
-if [ ! -x "$VENV/bin/python" ]; then
-  echo "== creating $VENV =="
-  python3 -m venv "$VENV"
-fi
-. "$VENV/bin/activate"
-if ! python -c "import numpy, embreex, maturin" >/dev/null 2>&1; then
-  echo "== installing numpy, embreex, maturin into $VENV =="
-  python -m pip install --quiet --upgrade pip
-  python -m pip install --quiet "numpy>=1.21" "embreex==4.4.0.post1" "maturin>=1.5,<2"
-fi
+bench_venv benches/.venv-rt "import numpy, embreex, maturin" "numpy>=1.21" "embreex==4.4.0.post1" "maturin>=1.5,<2"
 
 TMP=$(mktemp -d)
 trap 'rm -rf "$TMP"' EXIT
 
-echo "== building montelux (release wheel) =="
-# target/ is shared with whatever else builds in this checkout; a concurrent build can
-# replace target/maturin/ under maturin's feet, so try a few times.
-built=0
-for attempt in 1 2 3; do
-  if maturin build --release --quiet -o "$TMP/wheel" >"$TMP/maturin.log" 2>&1; then
-    built=1
-    break
-  fi
-  echo "   maturin build failed (attempt $attempt): $(tail -n 1 "$TMP/maturin.log")"
-  rm -rf "$TMP/wheel"
-  sleep 5
-done
-if [ "$built" != 1 ]; then
-  cat "$TMP/maturin.log"
-  exit 1
-fi
-python -m pip install --quiet --force-reinstall --no-deps "$TMP"/wheel/montelux-*.whl
-python -c "import montelux, embreex, sys; print('montelux', montelux.__version__, 'from', montelux.__file__); print('embreex', embreex.__version__)"
+bench_build_wheel
+python -c "import embreex; print('embreex', embreex.__version__)"
 
 ARGS=("$@")
 if [ "${BENCH_CARGO:-1}" != "0" ] && [[ " ${ARGS[*]-} " != *" --quick "* ]]; then

@@ -12,20 +12,11 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1 NUMEXPR_NUM_THREADS=1 \
-  VECLIB_MAXIMUM_THREADS=1 RAYON_NUM_THREADS=1
+. benches/common.sh
+export RAYON_NUM_THREADS=1
 
 VENV=benches/.venv
-if [ ! -x "$VENV/bin/python" ]; then
-  echo "== creating $VENV =="
-  python3 -m venv "$VENV"
-fi
-. "$VENV/bin/activate"
-if ! python -c "import vegas, scipy, numpy, matplotlib, maturin" >/dev/null 2>&1; then
-  echo "== installing vegas, scipy, numpy, matplotlib, maturin into $VENV =="
-  python -m pip install --quiet --upgrade pip
-  python -m pip install --quiet vegas "scipy>=1.9" "numpy>=1.21" "matplotlib>=3.5" "maturin>=1.5,<2"
-fi
+bench_venv "$VENV" "import vegas, scipy, numpy, matplotlib, maturin" vegas "scipy>=1.9" "numpy>=1.21" "matplotlib>=3.5" "maturin>=1.5,<2"
 
 # Our own cargo target folder (inside the gitignored venv): a build of the project running
 # at the same time in target/ cannot pull files from under this one. The first run compiles
@@ -35,10 +26,7 @@ export CARGO_TARGET_DIR="$PWD/$VENV/cargo-target"
 TMP=$(mktemp -d)
 trap 'rm -rf "$TMP"' EXIT
 
-echo "== building montelux (release wheel) =="
-maturin build --release --quiet -o "$TMP/wheel"
-python -m pip install --quiet --force-reinstall --no-deps "$TMP"/wheel/montelux-*.whl
-python -c "import montelux, sys; print('montelux', montelux.__version__, 'from', montelux.__file__)"
+bench_build_wheel
 
 ARGS=("$@")
 if [ "${BENCH_CARGO:-1}" != "0" ] && [[ " ${ARGS[*]-} " != *" --quick "* ]]; then
