@@ -64,6 +64,19 @@ def test_seed_determinism_and_threads(box, small):
     assert not np.array_equal(other.image, small.image)
 
 
+def test_reconstructions_agree_and_splatting_is_less_noisy(box):
+    # the same filtered image in expectation; splatting shares samples between neighbours
+    splat = ml.render(box, spp=64, seed=5)
+    sampled = ml.render(box, spp=64, seed=6, reconstruction="sampled")
+    assert np.all(splat.spp == 64) and np.all(sampled.spp == 64)
+    both = np.sqrt(splat.stderr**2 + sampled.stderr**2)
+    ok = both > 0
+    z = (splat.image - sampled.image)[ok] / both[ok]
+    assert np.mean(np.abs(z) < 1.96) > 0.9, "the two agree within their error bars"
+    lit = (splat.stderr > 0) & (sampled.stderr > 0)
+    assert np.median(sampled.stderr[lit] / splat.stderr[lit]) > 1.3
+
+
 def test_integrators_and_strategies(box):
     d = ml.render(box, spp=4, integrator="direct")
     assert d.method == "direct (mis)"
@@ -238,6 +251,7 @@ def test_radiance_probe(box):
         (dict(target_error=0.1, max_spp=0), "max_spp"),
         (dict(max_spp=16), "max_spp"),
         (dict(adaptive=True), "adaptive"),
+        (dict(reconstruction="blur"), "reconstruction"),
     ],
 )
 def test_render_errors_name_the_parameter(box, kwargs, name):

@@ -16,6 +16,7 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use montelux::image::{write_image, WriteOptions};
 use montelux::mc::estimate::fmt_sig;
+use montelux::render::film::Reconstruction;
 use montelux::render::method::Heuristic;
 use montelux::render::{render, Method, Progress, RenderOptions, StopReason, Strategy, World};
 use montelux::scene::Scene;
@@ -66,6 +67,11 @@ pub struct RenderArgs {
     /// Under --target-error, stop sampling pixels that have converged.
     #[arg(long)]
     adaptive: bool,
+    /// How samples become pixels: splat (default; Mitsuba's film: every sample weighted
+    /// into the pixels its filter reaches, less noise, neighbours correlated) or sampled
+    /// (filter importance sampling: every pixel a plain mean of its own samples).
+    #[arg(long, value_name = "R", value_parser = parse_reconstruction)]
+    reconstruction: Option<Reconstruction>,
     /// Wall-clock budget: 30s, 2m, 1.5h, or bare seconds (45). The render stops after the
     /// pass that reaches it and writes what it has.
     #[arg(long, value_name = "DURATION", allow_hyphen_values = true, value_parser = parse_duration)]
@@ -81,6 +87,10 @@ pub struct RenderArgs {
 
 fn parse_strategy(s: &str) -> Result<Strategy, String> {
     Strategy::parse(s).map_err(|e| e.to_string())
+}
+
+fn parse_reconstruction(s: &str) -> Result<Reconstruction, String> {
+    Reconstruction::from_name(s.trim()).ok_or_else(|| format!("expected splat or sampled, got \"{s}\""))
 }
 
 fn parse_positive(s: &str) -> Result<f64, String> {
@@ -313,6 +323,9 @@ pub fn run(a: &RenderArgs) -> Result<()> {
     options.target_fraction = a.target_fraction.unwrap_or(options.target_fraction);
     options.max_spp = a.max_spp.unwrap_or(options.max_spp);
     options.adaptive = a.adaptive;
+    if let Some(r) = a.reconstruction {
+        options.reconstruction = r;
+    }
 
     let (width, height) = world.size();
     if !a.quiet {

@@ -129,6 +129,7 @@ fn bad_arguments_are_refused_with_the_parameter_named() {
     let cases: &[(&[&str], &[&str])] = &[
         (&["--strategy", "sideways"], &["--strategy", "sideways", "hemisphere-uniform", "mis"]),
         (&["--integrator", "volpath"], &["--integrator", "volpath"]),
+        (&["--reconstruction", "blur"], &["--reconstruction", "blur", "splat or sampled"]),
         (&["--spp", "0"], &["--spp"]),
         (&["-D", "res"], &["-D res", "NAME=VALUE"]),
         (&["-D", "max_depth=deep"], &["max_depth", "deep"]),
@@ -242,7 +243,7 @@ fn top_level_help_lists_render() {
     assert!(stdout(&o).lines().any(|l| l.trim_start().starts_with("render ")), "{}", stdout(&o));
     let o = Command::new(BIN).args(["render", "--help"]).output().unwrap();
     assert_ok(&o);
-    for flag in ["--spp", "--integrator", "--strategy", "--max-depth", "--rr-depth", "--seed", "--threads", "--target-error", "--target-fraction", "--max-spp", "--adaptive", "--time", "--output", "--quiet", "-D"] {
+    for flag in ["--spp", "--integrator", "--strategy", "--max-depth", "--rr-depth", "--seed", "--threads", "--target-error", "--target-fraction", "--max-spp", "--adaptive", "--reconstruction", "--time", "--output", "--quiet", "-D"] {
         assert!(stdout(&o).contains(flag), "render --help lacks {flag}");
     }
 }

@@ -16,6 +16,7 @@ use pyo3::types::PyBytes;
 use montelux::image::{self as img, srgb_encode, WriteOptions};
 use montelux::mc::estimate::fmt_sig;
 use montelux::mc::EstimateN;
+use montelux::render::film::Reconstruction;
 use montelux::render::{probe, render as engine_render, Method, Progress, RenderOptions, RenderOutput, StopReason, Strategy, World};
 use montelux::scene::Integrator;
 
@@ -370,6 +371,12 @@ impl PyRender {
 /// ``adaptive=True`` sending samples only to pixels not yet converged; or after
 /// ``time_limit`` seconds; passes are never cut short.
 ///
+/// ``reconstruction``: ``"splat"`` (default, Mitsuba's film: every sample is weighted into
+/// all pixels its filter reaches, which lowers per-pixel noise but correlates neighbours —
+/// the per-pixel ``stderr`` stays right, a sum over pixels has more variance than the sum
+/// of theirs) or ``"sampled"`` (filter importance sampling: every pixel a plain mean of its
+/// own samples, independent of its neighbours).
+///
 /// ``callback(progress)`` is called after every pass with a ``RenderProgress`` (``pass``,
 /// ``spp``, ``spp_goal``, ``samples``, ``elapsed``, ``samples_per_second``, ``converged``,
 /// ``eta``; ``progress.as_dict()``). Returning ``False`` (any falsy value but ``None``)
@@ -390,7 +397,7 @@ impl PyRender {
 /// Returns a ``Render``. Raises ValueError naming the parameter for a bad option, and with
 /// the engine's "… is not supported yet" for a scene the renderer cannot evaluate.
 #[pyfunction]
-#[pyo3(signature = (scene=None, spp=None, *, integrator=None, strategy=None, max_depth=None, rr_depth=None, seed=0, threads=None, target_error=None, target_fraction=0.95, max_spp=None, adaptive=false, time_limit=None, callback=None))]
+#[pyo3(signature = (scene=None, spp=None, *, integrator=None, strategy=None, max_depth=None, rr_depth=None, seed=0, threads=None, target_error=None, target_fraction=0.95, max_spp=None, adaptive=false, reconstruction="splat", time_limit=None, callback=None))]
 #[allow(clippy::too_many_arguments)]
 fn render(
     py: Python<'_>,
@@ -406,6 +413,7 @@ fn render(
     target_fraction: f64,
     max_spp: Option<i64>,
     adaptive: bool,
+    reconstruction: &str,
     time_limit: Option<f64>,
     callback: Option<Bound<'_, PyAny>>,
 ) -> PyResult<PyRender> {
@@ -414,6 +422,8 @@ fn render(
     let max_spp = max_spp.map(|v| positive_u32("max_spp", v)).transpose()?;
     let threads = threads.map(|v| positive_u32("threads", v).map(|t| t as usize)).transpose()?;
     let seed = seed_of(seed)?;
+    let reconstruction = Reconstruction::from_name(reconstruction)
+        .ok_or_else(|| value_error(format!("`reconstruction` must be \"splat\" or \"sampled\", got {reconstruction:?}")))?;
     if let Some(t) = time_limit {
         if !(t > 0.0 && t.is_finite()) {
             return Err(value_error(format!("`time_limit` must be a positive number of seconds, got {t}")));
@@ -468,6 +478,7 @@ fn render(
     options.target_error = target_error;
     options.target_fraction = target_fraction;
     options.adaptive = adaptive;
+    options.reconstruction = reconstruction;
     if target_error.is_some() {
         options.max_spp = max_spp.or(spp).unwrap_or(options.max_spp);
     }

@@ -4,6 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use montelux::image::{read_image, ztest};
+use montelux::render::film::Reconstruction;
 use montelux::render::{render, Method, RenderOptions, Strategy, World};
 use montelux::scene::load_file;
 
@@ -218,6 +219,8 @@ fn render_direct_strategies_match_mitsuba_direct() {
         let spp = 64;
         let mut o = RenderOptions::new(Method::direct(s), spp);
         o.seed = 100 + k as u64;
+        // block variances from our own per-pixel errors need independent pixels
+        o.reconstruction = Reconstruction::Sampled;
         let out = render(&world, &o, &mut |_| true).unwrap();
         let (img, err) = (out.film.mean_rgb(), out.film.stderr_rgb());
         let per_sample: f64 = err.chunks(3).map(|e| (e[1] as f64).powi(2) * spp as f64).sum::<f64>() / (w * h) as f64;
@@ -269,6 +272,7 @@ fn render_direct_strategies_agree_pairwise() {
         let spp = if matches!(s, Strategy::Light | Strategy::Mis) { 256 } else { 2048 };
         let mut o = RenderOptions::new(Method::direct(s), spp);
         o.seed = 200 + k as u64;
+        o.reconstruction = Reconstruction::Sampled;
         let out = render(&world, &o, &mut |_| true).unwrap();
         renders.push((s, blocks_xyz(&out.film.mean_rgb(), w, h), blocks_var_of_mean(&out.film.stderr_rgb(), w, h)));
     }
@@ -282,3 +286,50 @@ fn render_direct_strategies_agree_pairwise() {
     }
 }
 
+
+/// Our per-pixel error bars are honest, splatted or not: against Mitsuba's `direct`
+/// reference (8192 spp, its own variance added), z = (img − ref)/√(se² + var_ref/8192) per
+/// pixel (Y) must look standard normal: 95% of |z| below 1.96 and the median |z| at 0.674.
+/// The bounds (coverage 0.93–0.965, median 0.62–0.73) allow for a t-like tail at 64 spp and
+/// for pixels at the light's edge, whose samples are Bernoulli-like; an error bar 15% too
+/// small or too large fails them. Splatting must also lower the per-pixel variance by at
+/// least 2× (the effective sample count (∫w)²/∫w² is π for the Gaussian of σ = ½).
+#[test]
+fn render_pixel_error_bars_cover_the_reference() {
+    let dir = shared().join("cornell-box");
+    let scene = load_file(&dir.join("scene.xml"), &[]).unwrap();
+    let world = World::new(&scene).unwrap();
+    let (r, ..) = rgb_of(&dir.join("ref_direct.exr"));
+    let (v, ..) = rgb_of(&dir.join("ref_direct_var.exr"));
+    let y = |p: &[f32], i: usize| ztest::rgb_to_xyz(&p[3 * i..3 * i + 3])[1];
+    let mut mean_var = Vec::new();
+    for (k, recon) in [Reconstruction::Splat, Reconstruction::Sampled].into_iter().enumerate() {
+        let mut o = RenderOptions::new(Method::direct(Strategy::Mis), 64);
+        o.seed = 300 + k as u64;
+        o.reconstruction = recon;
+        let out = render(&world, &o, &mut |_| true).unwrap();
+        let pixels = out.film.pixels();
+        let (mut z, mut var) = (Vec::with_capacity(pixels.len()), 0.0);
+        for (i, p) in pixels.iter().enumerate() {
+            // the film's own luminance (Rec. 709 Y = XYZ's Y) and its standard error
+            let se = p.std_error[3];
+            let vref = y(&v, i).max(0.0) / 8192.0;
+            let total = se * se + vref + (1e-3 * y(&r, i)).powi(2);
+            if total > 0.0 && se > 0.0 {
+                z.push(((p.mean[3] - y(&r, i)) / total.sqrt()).abs());
+                var += se * se;
+            }
+        }
+        z.sort_by(|a, b| a.total_cmp(b));
+        let m = z.len() as f64;
+        let inside = z.iter().filter(|&&x| x < 1.96).count() as f64 / m;
+        let median = z[z.len() / 2];
+        eprintln!("{}: {} pixels, |z| < 1.96 for {inside:.4}, median |z| {median:.4}, mean se² {:.3e}", recon.name(), z.len(), var / m);
+        assert!((0.93..0.965).contains(&inside), "{}: coverage {inside}", recon.name());
+        assert!((0.62..0.73).contains(&median), "{}: median |z| {median}", recon.name());
+        mean_var.push(var / m);
+    }
+    let ratio = mean_var[1] / mean_var[0];
+    eprintln!("per-pixel variance, sampled / splat: {ratio:.2}");
+    assert!(ratio > 2.0, "splatting should lower per-pixel variance about π-fold, got {ratio}");
+}

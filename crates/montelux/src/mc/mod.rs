@@ -5,6 +5,7 @@ pub mod error;
 pub mod rng;
 pub mod stats;
 pub mod estimate;
+pub mod ratio;
 pub mod sequence;
 pub mod sobol_lms;
 #[cfg(target_arch = "x86_64")]

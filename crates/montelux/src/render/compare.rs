@@ -107,10 +107,10 @@ pub(crate) fn with_pool<T: Send>(threads: Option<usize>, f: impl FnOnce() -> Res
 /// over R, G, B.
 pub fn film_variances(film: &Film) -> (f64, f64) {
     let (mut vm, mut vs, mut k) = (0.0, 0.0, 0u64);
-    film.for_each_pixel(|_, _, e| {
-        let n = e.count();
+    for e in film.pixels() {
+        let n = e.count;
         if n >= 2 {
-            let var = e.variance();
+            let var = e.sample_variance();
             for v in &var[..3] {
                 if v.is_finite() {
                     vs += v;
@@ -119,7 +119,7 @@ pub fn film_variances(film: &Film) -> (f64, f64) {
             }
             k += 3;
         }
-    });
+    }
     if k == 0 {
         (f64::NAN, f64::NAN)
     } else {
@@ -460,8 +460,9 @@ mod tests {
         let shown = compare_with(&world, &[Strategy::Light], 4, 0, None, true).unwrap();
         assert!(!hidden.show_emitters && shown.show_emitters);
         let brightest = |c: &Comparison| c.equal_spp[0].film.mean_rgb().into_iter().fold(0.0f32, f32::max);
-        // the light's radiance is 18.4 in red; reflected light stays far below it
-        assert!(brightest(&shown) > 10.0 && brightest(&hidden) < 5.0, "{} {}", brightest(&shown), brightest(&hidden));
+        // the light's radiance is 18.4 in red; at 16² its image is about two pixels wide, so
+        // the filtered pixels peak near half of it (≈ 9.7); reflected light stays below 1
+        assert!(brightest(&shown) > 5.0 && brightest(&hidden) < 1.0, "{} {}", brightest(&shown), brightest(&hidden));
         assert!(shown.results[0].variance_of_mean > 10.0 * hidden.results[0].variance_of_mean);
     }
 

@@ -22,6 +22,7 @@ pub mod path;
 pub mod probe;
 pub mod render_loop;
 pub mod sampler;
+pub mod splat;
 pub mod texture;
 pub mod world;
 

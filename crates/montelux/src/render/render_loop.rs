@@ -18,7 +18,8 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
-use super::film::{Film, Tile, LUMINANCE};
+use super::film::{Film, Reconstruction, Tile, LUMINANCE};
+use super::splat::Splat;
 use super::method::Method;
 use super::sampler::Sampler;
 use super::world::{RenderError, World};
@@ -43,6 +44,8 @@ pub struct RenderOptions {
     pub min_spp: u32,
     /// Send further samples only to unconverged pixels.
     pub adaptive: bool,
+    /// Splatted (Mitsuba's film, the default) or filter-importance-sampled pixels (film.rs).
+    pub reconstruction: Reconstruction,
 }
 
 impl RenderOptions {
@@ -58,6 +61,7 @@ impl RenderOptions {
             max_spp: 1 << 16,
             min_spp: 16,
             adaptive: false,
+            reconstruction: Reconstruction::Splat,
         }
     }
 
@@ -161,46 +165,54 @@ impl RenderOutput {
     }
 }
 
+/// Samples [next_sample, until) of the tile's active pixels, sample index first (film.rs).
+#[allow(clippy::too_many_arguments)]
 #[inline]
-fn render_tile(world: &World, method: &Method, seed: u64, film_width: u32, tile: &mut Tile, until: u32, adaptive: bool) -> u64 {
+fn render_tile(world: &World, method: &Method, seed: u64, film_width: u32, splat: Option<&Splat>, tile: &mut Tile, until: u32, adaptive: bool) -> u64 {
     let mut drawn = 0u64;
-    for i in 0..tile.pixels.len() {
-        if !tile.active[i] {
-            continue;
-        }
-        let (x, y) = (tile.x0 + i as u32 % tile.width, tile.y0 + i as u32 / tile.width);
-        let pixel = (y as u64) * film_width as u64 + x as u64;
-        let start = tile.next_sample[i];
-        for s in start..until {
+    let first = (0..tile.next_sample.len()).filter(|&i| tile.active[i]).map(|i| tile.next_sample[i]).min().unwrap_or(until);
+    for s in first..until {
+        for i in 0..tile.next_sample.len() {
+            if !tile.active[i] || s < tile.next_sample[i] {
+                continue;
+            }
+            let (x, y) = (tile.x0 + i as u32 % tile.width, tile.y0 + i as u32 / tile.width);
+            let pixel = (y as u64) * film_width as u64 + x as u64;
             let mut sampler = Sampler::new(seed, pixel, s as u64);
             let u = sampler.next_2d();
-            let (pos, weight) = world.filter.sample(x, y, [u.x, u.y]);
+            let pilot = adaptive && s % 2 == 1;
+            let (pos, weight) = match splat {
+                Some(_) => ([x as f32 + u.x, y as f32 + u.y], 1.0),
+                None => world.filter.sample(x, y, [u.x, u.y]),
+            };
             let fp = world.film_position(pos[0], pos[1]);
             let ray = world.camera.ray(fp.x, fp.y);
             let l = method.radiance(world, &ray, &mut sampler) * weight;
             let l = if l.is_finite() { l.as_dvec3() } else { glam::DVec3::ZERO };
             let v = [l.x, l.y, l.z, LUMINANCE[0] * l.x + LUMINANCE[1] * l.y + LUMINANCE[2] * l.z];
-            if adaptive && s % 2 == 1 {
-                tile.pilot[i].add(v);
-            } else {
-                tile.pixels[i].add(v);
+            match splat {
+                _ if pilot => tile.pilot[i].add(1.0, v),
+                Some(sp) if !sp.is_box() => tile.add_splat(sp, i, pos[0] as f64, pos[1] as f64, v),
+                _ => tile.add_own(i, 1.0, v),
             }
+            drawn += 1;
         }
-        drawn += (until.max(start) - start) as u64;
-        tile.next_sample[i] = until.max(start);
+    }
+    for i in 0..tile.next_sample.len() {
+        if tile.active[i] {
+            tile.next_sample[i] = until.max(tile.next_sample[i]);
+        }
     }
     drawn
 }
 
 /// Relative 95% CI half-width of luminance with the floor described above.
 #[inline]
-fn relative_half_width(e: &super::film::PixelEstimate, floor: f64) -> f64 {
-    let y = e.mean()[3];
-    let s = e.std_error()[3];
-    if !s.is_finite() {
+fn relative_half_width(mean_y: f64, stderr_y: f64, floor: f64) -> f64 {
+    if !stderr_y.is_finite() {
         return f64::INFINITY;
     }
-    1.96 * s / y.abs().max(floor)
+    1.96 * stderr_y / mean_y.abs().max(floor)
 }
 
 /// Render the world with the options; `progress` is called after every pass and stops the
@@ -217,7 +229,7 @@ pub fn render(world: &World, options: &RenderOptions, progress: &mut dyn FnMut(&
 fn render_on_pool(world: &World, options: &RenderOptions, pool: Option<&rayon::ThreadPool>, progress: &mut dyn FnMut(&Progress) -> bool) -> Result<RenderOutput, RenderError> {
     let (width, height) = world.size();
     let adaptive = options.adaptive && options.target_error.is_some();
-    let mut film = Film::new(width, height, adaptive);
+    let mut film = Film::new(width, height, adaptive, world.filter.x().filter(), options.reconstruction);
     let goal = options.goal();
     // adaptive: pixel sample indices alternate image / pilot, so draw twice the goal
     let index_goal = if adaptive { goal.saturating_mul(2) } else { goal };
@@ -260,8 +272,9 @@ fn render_on_pool(world: &World, options: &RenderOptions, pool: Option<&rayon::T
         let until = reached.saturating_add(step).min(index_goal);
         let method = options.method;
         let seed = options.seed;
+        let splat = film.splat;
         let tiles = &mut film.tiles;
-        let mut work = move || tiles.par_iter_mut().map(|t| render_tile(world, &method, seed, width, t, until, adaptive)).sum::<u64>();
+        let mut work = move || tiles.par_iter_mut().map(|t| render_tile(world, &method, seed, width, splat.as_ref(), t, until, adaptive)).sum::<u64>();
         drawn += match pool {
             Some(p) => p.install(work),
             None => work(),
@@ -271,20 +284,24 @@ fn render_on_pool(world: &World, options: &RenderOptions, pool: Option<&rayon::T
 
         // convergence
         if let Some(target) = options.target_error {
-            let floor = 0.01 * film.mean_luminance().abs().max(1e-12);
             let trusted = reached >= options.min_spp.min(index_goal);
             let mut ok = 0u64;
-            for t in film.tiles.iter_mut() {
-                for i in 0..t.pixels.len() {
-                    let e = if adaptive { &t.pilot[i] } else { &t.pixels[i] };
-                    let done = trusted && relative_half_width(e, floor) <= target;
-                    if done {
-                        ok += 1;
-                    }
-                    if adaptive && done {
-                        t.active[i] = false;
+            if adaptive {
+                let floor = 0.01 * film.mean_luminance().abs().max(1e-12);
+                for t in film.tiles.iter_mut() {
+                    for i in 0..t.pilot.len() {
+                        let e = &t.pilot[i];
+                        let done = trusted && relative_half_width(e.mean()[3], e.std_error()[3], floor) <= target;
+                        ok += u64::from(done);
+                        if done {
+                            t.active[i] = false;
+                        }
                     }
                 }
+            } else {
+                let values = film.pixels();
+                let floor = 0.01 * Film::mean_luminance_of(&values).abs().max(1e-12);
+                ok = values.iter().filter(|e| trusted && e.count >= 2 && relative_half_width(e.mean[3], e.std_error[3], floor) <= target).count() as u64;
             }
             converged = Some(ok as f64 / pixels as f64);
         }
