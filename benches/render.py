@@ -927,9 +927,8 @@ def report(data, quick, plot_name):
         L.append(f"- **Equal-time RMSE ≤ 0.7× Mitsuba's best variant: {verdict(ratio <= 0.7)}** — on the Cornell box "
                  f"{ckey.split('-')[1]}² after {sweep['T']:.2f} s of rendering, montelux's per-pixel RMSE is "
                  f"{ratio:.2f}× that of {LABEL[best]} (the better Mitsuba there; {sweep['at']['montelux'][0]:.4g} vs "
-                 f"{sweep['at'][best][0]:.4g}). Much of this is the film, not speed (see the film check): Mitsuba "
-                 f"splats each sample into its neighbours' pixels, montelux samples the filter's footprint per pixel, "
-                 f"which is noisy at the edges of the directly visible light. Away from the light montelux's RMSE is "
+                 f"{sweep['at'][best][0]:.4g}). Both films splat (see the film check), so at equal spp the errors are alike "
+                 f"and the equal-time gap is samples/s. Away from the light montelux's RMSE is "
                  f"{ratio_a:.2f}× {LABEL[besta]}'s; for 32×32 block means {ratio_b:.2f}× {LABEL[bestb]}'s. "
                  "Scene by scene, from the warm renders: the *eq-time RMSE* columns below.")
     sc = data["scaling"].get("montelux")
@@ -1061,16 +1060,14 @@ def report(data, quick, plot_name):
                      + ", ".join(f"{p['spp']}: {p['wall']:.2f}, {p['rmse']:.3g}, {fmt(p['rmse_away'], 3)}, "
                                  f"{p['rmse_block']:.2g}" for p in sweep["pts"][r]) + " |")
         L.append("")
-        L.append("Why the per-pixel RMSEs differ so much at equal spp (the *film check* below): Mitsuba's film "
-                 "*splats* every sample into all pixels within the filter's radius (Gaussian, σ = 0.5 px, radius "
-                 "2 px), weighted by the filter, so each pixel averages samples shared with its neighbours: lower "
-                 "variance per pixel at a given spp, correlated noise between neighbours. montelux importance-samples "
-                 "the filter instead (crates/montelux/src/render/filter.rs): every pixel is a plain mean of its own "
-                 "independent samples, drawn over the filter's ±2 px footprint (same expectation, honest per-pixel "
-                 "error bars). Near the directly visible light, whose radiance is ~30× the scene's, a pixel's "
-                 "samples land on or off the light by chance: that edge noise dominates montelux's image-wide RMSE. "
-                 "The *away from the light* columns leave out the pixels with reference Y > 1 and 3 px around them; "
-                 "the 32×32-block RMSE compares the error at a coarse scale.")
+        L.append("The film: like Mitsuba's, montelux's default film *splats* every sample into all pixels within "
+                 "the filter's radius (Gaussian, σ = 0.5 px, radius 2 px), weighted by the filter, each pixel the "
+                 "ratio Σ w·L / Σ w (crates/montelux/src/render/film.rs; per-pixel error bars by the delta method). "
+                 "Neighbours share samples: lower variance per pixel at a given spp, correlated noise between "
+                 "neighbours. montelux's `reconstruction=\"sampled\"` importance-samples the filter instead (every "
+                 "pixel a plain mean of its own samples, independent of its neighbours) at about 5× the per-pixel "
+                 "variance on this scene. The *away from the light* columns leave out the pixels with reference "
+                 "Y > 1 and 3 px around them; the 32×32-block RMSE compares the error at a coarse scale.")
         L.append("")
 
     if data.get("film") and isinstance(next(iter(data["film"]["var"]["box"].values())), dict):
@@ -1089,7 +1086,11 @@ def report(data, quick, plot_name):
                      f"{a_['away'] / b_['away']:.2f} | {a_['light_share'] * 100:.0f}% |")
         L.append("")
         rb = f["var"]["box"]["montelux"]["all"] / f["var"]["box"][mb]["all"]
-        if 0.8 <= rb <= 1.25:
+        rg = f["var"]["gaussian"]["montelux"]["all"] / f["var"]["gaussian"][mb]["all"]
+        if 0.8 <= rb <= 1.25 and 0.8 <= rg <= 1.25:
+            L.append(f"With either filter the two renderers' per-pixel variances agree (Gaussian {rg:.2f}, box "
+                     f"{rb:.2f}): same film, alike per-sample noise of the two path tracers.")
+        elif 0.8 <= rb <= 1.25:
             L.append(f"With a box filter (no sharing, no wide footprint) the two renderers' per-pixel variances agree "
                      f"(ratio {rb:.2f}): the per-sample noise of the two path tracers is alike, and the gap on the "
                      "Cornell box comes from the film's handling of the Gaussian filter, not from the integrator.")
