@@ -90,8 +90,23 @@ impl Splat {
             return (first, 0);
         }
         let count = ((last as u32 - first + 1) as usize).min(MAX_TAPS);
-        for (k, w) in weights[..count].iter_mut().enumerate() {
-            *w = self.weight(x - (first as f64 + k as f64 + 0.5));
+        let d0 = x - (first as f64 + 0.5);
+        match self.kind {
+            Kind::Gaussian { alpha, bias } => {
+                // e^{−α(d₀ − k)²} by the recurrence g_{k+1} = g_k·q_k, q_k = e^{α(2(d₀ − k) − 1)},
+                // q_{k+1} = q_k·e^{−2α}: two exponentials per axis instead of one per pixel
+                let (mut g, mut q, step) = ((-alpha * d0 * d0).exp(), (alpha * (2.0 * d0 - 1.0)).exp(), (-2.0 * alpha).exp());
+                for w in weights[..count].iter_mut() {
+                    *w = (g - bias).max(0.0);
+                    g *= q;
+                    q *= step;
+                }
+            }
+            _ => {
+                for (k, w) in weights[..count].iter_mut().enumerate() {
+                    *w = self.weight(d0 - k as f64);
+                }
+            }
         }
         (first, count)
     }
