@@ -139,7 +139,7 @@ impl World {
                 Some(e) => match &scene.emitters[e] {
                     Emitter::Area { radiance, .. } => {
                         let radiance = rgb(radiance, SpectrumRole::Emission, &scene_textures, &format!("area emitter radiance of {who}"))?;
-                        lights.push(Light::Area(AreaLight { shape: k as u32, radiance, flip: s.flip_normals }));
+                        lights.push(Light::Area(AreaLight::new(k as u32, &s.shape, radiance, s.flip_normals)));
                         Some((lights.len() - 1) as u32)
                     }
                     other => return Err(RenderError::Unsupported(format!("emitter \"{}\" on {who}", other.kind()))),

@@ -10,23 +10,41 @@
 //! the shape's, whatever the texture: unbiased for any texture, if not importance-sampled
 //! by it as Mitsuba does (it samples the texture's uv distribution instead).
 //!
+//! Meshes are sampled from a table built once (triangles.rs: the same density, in f32,
+//! without per-sample normals); the analytic shapes by their own samplers.
+//!
 //! Power: Φ = π A L̄ (Lambertian emission over area A), L̄ the texture's mean.
+
+use std::sync::Arc;
 
 use glam::{Vec2, Vec3};
 
+use super::triangles::EmitterTriangles;
 use super::{LightContext, LightSample};
+use crate::geometry::Shape;
 use crate::render::texture::Color;
 
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct AreaLight {
     /// Index of the emitting shape.
     pub shape: u32,
     pub radiance: Color,
     /// The emitting side is opposite to the shape's normal (flip_normals).
     pub flip: bool,
+    /// The mesh's triangles prepared for sampling (None for analytic or degenerate shapes).
+    pub triangles: Option<Arc<EmitterTriangles>>,
 }
 
 impl AreaLight {
+    /// The area light of shape `index` (`shape` its geometry).
+    pub fn new(index: u32, shape: &Shape, radiance: Color, flip: bool) -> AreaLight {
+        let triangles = match shape {
+            Shape::Mesh(m) => EmitterTriangles::new(m).map(Arc::new),
+            _ => None,
+        };
+        AreaLight { shape: index, radiance, flip, triangles }
+    }
+
     /// Radiance leaving the surface point of normal n (already flipped where the shape's
     /// normals are) and uv in direction w.
     #[inline]
@@ -45,6 +63,21 @@ impl AreaLight {
 
     #[inline]
     pub fn sample(&self, ctx: &LightContext, x: Vec3, u: Vec2, u_choice: f32) -> Option<LightSample> {
+        if let Some(t) = &self.triangles {
+            let s = t.sample(x, u, u_choice)?;
+            // front side: the normal faces x (cos < 0), or away from it under flip
+            if (s.cos < 0.0) == self.flip {
+                return None;
+            }
+            let le = match self.radiance {
+                Color::Constant(c) => c,
+                radiance => radiance.eval(ctx.textures, t.uv(s.prim, s.bary)),
+            };
+            if le == Vec3::ZERO {
+                return None;
+            }
+            return Some(LightSample { wi: s.wi, p: s.p, radiance: le, pdf: s.pdf, delta: false, infinite: false });
+        }
         let s = ctx.shapes[self.shape as usize].sample_solid_angle(x, u, u_choice)?;
         let d = s.p - x;
         let dist = d.length();
@@ -62,6 +95,9 @@ impl AreaLight {
 
     #[inline]
     pub fn pdf(&self, ctx: &LightContext, x: Vec3, p: Vec3, n: Vec3) -> f32 {
+        if let Some(t) = &self.triangles {
+            return t.pdf(x, p, n);
+        }
         ctx.shapes[self.shape as usize].pdf_solid_angle(x, p, n)
     }
 

@@ -48,6 +48,7 @@ mod directional;
 mod envmap;
 mod point;
 mod spot;
+mod triangles;
 #[cfg(test)]
 mod tests;
 
