@@ -21,7 +21,6 @@ use super::bsdf::{blend, bumpmap, mask, normalmap};
 use super::frame::Frame;
 use crate::geometry::TriangleMesh;
 use super::texture::{Color, RenderTexture, Scalar};
-use crate::mc::warp;
 
 /// The closed set of materials, matched. Wrappers (mask, blend, normal and bump maps) hold
 /// what they wrap; `twosided` is resolved by the world into a front and a back material.
@@ -118,7 +117,7 @@ impl<'a> MaterialContext<'a> {
 
 #[inline]
 pub fn cosine_hemisphere(u: Vec2) -> Vec3 {
-    warp::cosine_hemisphere(u.as_dvec2()).as_vec3()
+    super::bsdf::cosine::cosine_hemisphere(u)
 }
 
 /// A material and its context, as a wrapper's nested BSDF.
