@@ -31,7 +31,7 @@ use crate::mc::warp;
 /// material (by value, so probes can shade a virtual surface).
 #[derive(Clone, Copy, Debug)]
 pub struct ShadingPoint<'a> {
-    pub hit: Hit,
+    pub hit: &'a Hit,
     pub frame: Frame,
     pub wi: Vec3,
     pub material: &'a Material,
@@ -40,8 +40,8 @@ pub struct ShadingPoint<'a> {
 
 impl<'a> ShadingPoint<'a> {
     #[inline]
-    pub fn of(world: &'a World, it: &Interaction) -> ShadingPoint<'a> {
-        ShadingPoint { hit: it.hit, frame: it.frame, wi: it.wi, material: &world.materials[it.material as usize], ctx: world.material_context(it) }
+    pub fn of(world: &'a World, it: &'a Interaction) -> ShadingPoint<'a> {
+        ShadingPoint { hit: &it.hit, frame: it.frame, wi: it.wi, material: &world.materials[it.material as usize], ctx: world.material_context(it) }
     }
 }
 
@@ -65,8 +65,8 @@ pub fn light_sample(world: &World, sp: &ShadingPoint, sampler: &mut Sampler) -> 
     let light = &world.lights[index];
     let ls = light.sample(&world.light_context(), sp.hit.p, u, u_choice)?;
     let wo = sp.frame.to_local(ls.wi);
-    let ctx = sp.ctx;
-    let f = sp.material.eval(&ctx, sp.wi, wo);
+    let ctx = &sp.ctx;
+    let (f, pdf) = sp.material.eval_and_pdf(ctx, sp.wi, wo);
     if f == Vec3::ZERO {
         return None;
     }
@@ -75,7 +75,7 @@ pub fn light_sample(world: &World, sp: &ShadingPoint, sampler: &mut Sampler) -> 
         return None;
     }
     let p_light = ls.pdf * pmf;
-    let p_bsdf = if ls.delta { 0.0 } else { sp.material.pdf(&ctx, sp.wi, wo) };
+    let p_bsdf = if ls.delta { 0.0 } else { pdf.unwrap_or_else(|| sp.material.pdf(ctx, sp.wi, wo)) };
     Some((f * ls.radiance / p_light, p_light, p_bsdf, ls.delta))
 }
 
@@ -100,12 +100,12 @@ pub fn trace_to_light(world: &World, sp: &ShadingPoint, wo_world: Vec3) -> (Vec3
 
 /// f·cos·V·E summed over the Dirac lights (which no direction can meet).
 fn dirac_lights(world: &World, sp: &ShadingPoint) -> Vec3 {
-    let ctx = sp.ctx;
+    let ctx = &sp.ctx;
     let lctx = world.light_context();
     let mut sum = Vec3::ZERO;
     for light in world.lights.iter().filter(|l| l.is_delta()) {
         if let Some(ls) = light.sample(&lctx, sp.hit.p, glam::Vec2::ZERO, 0.0) {
-            let f = sp.material.eval(&ctx, sp.wi, sp.frame.to_local(ls.wi));
+            let f = sp.material.eval(ctx, sp.wi, sp.frame.to_local(ls.wi));
             let shadow = if ls.infinite { sp.hit.spawn_ray(ls.wi) } else { sp.hit.spawn_ray_to(ls.p) };
             if f != Vec3::ZERO && !world.occluded(&shadow) {
                 sum += f * ls.radiance;
@@ -144,7 +144,7 @@ fn direction_sample(sp: &ShadingPoint, ctx: &MaterialContext, strategy: Strategy
 /// The reflected part ∫ f Le cos dω at the shading point, by the given strategy.
 #[allow(clippy::too_many_arguments)]
 pub fn reflected(world: &World, sp: &ShadingPoint, sampler: &mut Sampler, strategy: Strategy, heuristic: Heuristic, emitter_samples: u32, bsdf_samples: u32) -> Vec3 {
-    let ctx = sp.ctx;
+    let ctx = &sp.ctx;
     let mut total = Vec3::ZERO;
     match strategy {
         Strategy::Light => {
@@ -159,7 +159,7 @@ pub fn reflected(world: &World, sp: &ShadingPoint, sampler: &mut Sampler, strate
         Strategy::HemisphereUniform | Strategy::HemisphereCosine | Strategy::Bsdf => {
             let n = bsdf_samples.max(1);
             for _ in 0..n {
-                if let Some((wo, _, weight, _)) = direction_sample(sp, &ctx, strategy, sampler) {
+                if let Some((wo, _, weight, _)) = direction_sample(sp, ctx, strategy, sampler) {
                     let (le, _) = trace_to_light(world, sp, sp.frame.to_world(wo));
                     total += weight * le;
                 }
@@ -181,7 +181,7 @@ pub fn reflected(world: &World, sp: &ShadingPoint, sampler: &mut Sampler, strate
             if nb > 0 {
                 let mut sum = Vec3::ZERO;
                 for _ in 0..nb {
-                    if let Some((wo, pdf, weight, delta)) = direction_sample(sp, &ctx, Strategy::Bsdf, sampler) {
+                    if let Some((wo, pdf, weight, delta)) = direction_sample(sp, ctx, Strategy::Bsdf, sampler) {
                         let (le, p_light) = trace_to_light(world, sp, sp.frame.to_world(wo));
                         if le != Vec3::ZERO {
                             let w = if delta { 1.0 } else { heuristic.weight(nb as f32 * pdf, ne as f32 * p_light) };

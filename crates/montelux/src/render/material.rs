@@ -204,6 +204,22 @@ impl Material {
         }
     }
 
+    /// `eval`, with the `pdf` where it comes at no extra cost (the diffuse lobe); None: call
+    /// `pdf` if it is needed.
+    #[inline]
+    pub fn eval_and_pdf(&self, mc: &MaterialContext, wi: Vec3, wo: Vec3) -> (Vec3, Option<f32>) {
+        match self {
+            Material::Diffuse { reflectance } => {
+                if wi.z <= 0.0 || wo.z <= 0.0 {
+                    return (Vec3::ZERO, Some(0.0));
+                }
+                let pdf = wo.z * std::f32::consts::FRAC_1_PI;
+                (mc.color(reflectance) * pdf, Some(pdf))
+            }
+            _ => (self.eval(mc, wi, wo), None),
+        }
+    }
+
     #[inline]
     pub fn pdf(&self, mc: &MaterialContext, wi: Vec3, wo: Vec3) -> f32 {
         let ctx = &mc.surface;

@@ -49,8 +49,8 @@ pub fn radiance(world: &World, camera_ray: &Ray, sampler: &mut Sampler, max_dept
             break;
         }
         let sp = ShadingPoint::of(world, &it);
-        let ctx = sp.ctx;
-        if sp.material.is_smooth() {
+        let ctx = &sp.ctx;
+        if world.smooth[it.material as usize] {
             if let Some((c, p_light, p_bsdf, delta)) = light_sample(world, &sp, sampler) {
                 let w = if delta { 1.0 } else { mis.weight(p_light, p_bsdf) };
                 result += throughput * c * w;
@@ -58,7 +58,7 @@ pub fn radiance(world: &World, camera_ray: &Ray, sampler: &mut Sampler, max_dept
         }
         let u1 = sampler.next_1d();
         let u2 = sampler.next_2d();
-        let Some(bs) = sp.material.sample(&ctx, sp.wi, u1, u2) else { break };
+        let Some(bs) = sp.material.sample(ctx, sp.wi, u1, u2) else { break };
         throughput *= bs.weight;
         eta *= bs.eta;
         let wo = it.frame.to_world(bs.wo);

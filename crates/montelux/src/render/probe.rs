@@ -55,7 +55,7 @@ pub fn irradiance(world: &World, point: Vec3, normal: Vec3, n: u64, strategy: St
     let white = Material::Diffuse { reflectance: Color::Constant(Vec3::ONE) };
     let frame = Frame::from_normal(nrm);
     let ctx = MaterialContext::flat(SurfaceContext::new(Vec2::ZERO, &world.textures), frame);
-    let sp = ShadingPoint { hit, frame, wi: Vec3::Z, material: &white, ctx };
+    let sp = ShadingPoint { hit: &hit, frame, wi: Vec3::Z, material: &white, ctx };
     let mut e = EstimateN::<3>::new();
     for s in 0..n {
         let mut sampler = Sampler::new(seed, u64::MAX - 1, s);

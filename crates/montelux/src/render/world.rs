@@ -54,6 +54,8 @@ pub struct Interaction {
     pub wi: Vec3,
     pub material: u32,
     pub light: Option<u32>,
+    /// `frame` is the front frame mirrored (n → −n): the back material of a twosided shape.
+    pub mirrored: bool,
 }
 
 #[derive(Clone, Debug)]
@@ -61,6 +63,8 @@ pub struct World {
     pub accel: Accel,
     pub shapes: Vec<ShapeInfo>,
     pub materials: Vec<Material>,
+    /// Per material: whether it has a non-Dirac component (`Material::is_smooth`).
+    pub smooth: Vec<bool>,
     pub lights: Vec<Light>,
     /// Which light a light sample uses (pmf ∝ power, mixed with uniform).
     pub light_selection: LightSelection,
@@ -192,10 +196,12 @@ impl World {
         let light_selection = LightSelection::by_power(&lights, &LightContext { shapes: accel.shapes(), textures: &textures }, &accel.bounds());
         let film = &scene.sensor.film;
         let crop = (film.crop_offset_x, film.crop_offset_y, film.crop_width.max(1), film.crop_height.max(1));
+        let smooth = materials.iter().map(Material::is_smooth).collect();
         Ok(World {
             accel,
             shapes,
             materials,
+            smooth,
             lights,
             light_selection,
             environment,
@@ -271,15 +277,17 @@ impl World {
         let mut frame = normalmap::shading_frame(hit.n_shading, hit.dp_du);
         let mut wi = frame.to_local(-d);
         let mut material = info.front;
+        let mut mirrored = false;
         if wi.z < 0.0 {
             if let Some(back) = info.back {
                 // twosided: the back material sees the front frame mirrored (wi.z, wo.z flipped)
                 frame = Frame { s: frame.s, t: frame.t, n: -frame.n };
-                wi = frame.to_local(-d);
+                wi.z = -wi.z;
                 material = back;
+                mirrored = true;
             }
         }
-        Some(Interaction { hit, frame, wi, material, light: info.light })
+        Some(Interaction { hit, frame, wi, material, light: info.light, mirrored })
     }
 
     #[inline]
@@ -310,7 +318,7 @@ impl World {
     /// bump maps, the surface derivatives).
     #[inline]
     pub fn material_context(&self, it: &Interaction) -> MaterialContext<'_> {
-        let front = normalmap::shading_frame(it.hit.n_shading, it.hit.dp_du);
+        let front = if it.mirrored { Frame { s: it.frame.s, t: it.frame.t, n: -it.frame.n } } else { it.frame };
         MaterialContext { surface: self.surface_context(it), front, n_geo: it.hit.n_geo, dp_du: it.hit.dp_du, dp_dv: it.hit.dp_dv }
     }
 

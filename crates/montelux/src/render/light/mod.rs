@@ -281,8 +281,8 @@ impl LightSelection {
     #[inline]
     pub fn sample(&self, u: f32) -> Option<(usize, f32)> {
         let n = self.pmf.len();
-        if n == 0 {
-            return None;
+        if n <= 1 {
+            return self.pmf.first().map(|&p| (0, p));
         }
         let i = match &self.distribution {
             Some(d) => d.sample(u as f64),
