@@ -120,6 +120,20 @@ pub fn cosine_hemisphere(u: Vec2) -> Vec3 {
     super::bsdf::cosine::cosine_hemisphere(u)
 }
 
+/// The diffuse lobe's sample: cosine-weighted, weight ρ.
+#[inline(always)]
+fn diffuse_sample(reflectance: &Color, mc: &MaterialContext, wi: Vec3, u2: Vec2) -> Option<BsdfSample> {
+    if wi.z <= 0.0 {
+        return None;
+    }
+    let wo = cosine_hemisphere(u2);
+    let pdf = wo.z * std::f32::consts::FRAC_1_PI;
+    if !(pdf > 0.0) {
+        return None;
+    }
+    Some(BsdfSample { wo, pdf, weight: mc.color(reflectance), delta: false, eta: 1.0 })
+}
+
 /// A material and its context, as a wrapper's nested BSDF.
 struct Nested<'a, 'b>(&'a Material, &'a MaterialContext<'b>);
 
@@ -206,7 +220,7 @@ impl Material {
 
     /// `eval`, with the `pdf` where it comes at no extra cost (the diffuse lobe); None: call
     /// `pdf` if it is needed.
-    #[inline]
+    #[inline(always)]
     pub fn eval_and_pdf(&self, mc: &MaterialContext, wi: Vec3, wo: Vec3) -> (Vec3, Option<f32>) {
         match self {
             Material::Diffuse { reflectance } => {
@@ -256,21 +270,19 @@ impl Material {
     }
 
     /// A direction for `wi` from two uniform numbers (u1 picks a lobe in layered materials).
-    #[inline]
+    /// The diffuse lobe is inlined into the caller; every other material is dispatched.
+    #[inline(always)]
     pub fn sample(&self, mc: &MaterialContext, wi: Vec3, u1: f32, u2: Vec2) -> Option<BsdfSample> {
+        match self {
+            Material::Diffuse { reflectance } => diffuse_sample(reflectance, mc, wi, u2),
+            _ => self.sample_dispatch(mc, wi, u1, u2),
+        }
+    }
+
+    fn sample_dispatch(&self, mc: &MaterialContext, wi: Vec3, u1: f32, u2: Vec2) -> Option<BsdfSample> {
         let ctx = &mc.surface;
         match self {
-            Material::Diffuse { reflectance } => {
-                if wi.z <= 0.0 {
-                    return None;
-                }
-                let wo = cosine_hemisphere(u2);
-                let pdf = wo.z * std::f32::consts::FRAC_1_PI;
-                if !(pdf > 0.0) {
-                    return None;
-                }
-                Some(BsdfSample { wo, pdf, weight: mc.color(reflectance), delta: false, eta: 1.0 })
-            }
+            Material::Diffuse { reflectance } => diffuse_sample(reflectance, mc, wi, u2),
             Material::Conductor(b) => b.sample(ctx, wi, u1, u2),
             Material::RoughConductor(b) => b.sample(ctx, wi, u1, u2),
             Material::Dielectric(b) => b.sample(ctx, wi, u1, u2),

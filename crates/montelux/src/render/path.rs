@@ -29,7 +29,8 @@ pub fn radiance(world: &World, camera_ray: &Ray, sampler: &mut Sampler, max_dept
     let mut prev_pdf = 1.0f32;
     let mut prev_delta = true;
     loop {
-        let Some(it) = world.intersect(&ray) else {
+        let found = world.intersect(&ray);
+        let Some(it) = &found else {
             if world.environment.is_some() && !(hide_emitters && depth == 0) {
                 let em_pdf = if prev_delta { 0.0 } else { world.environment_pdf(ray.d) };
                 result += throughput * world.environment_radiance(ray.d) * mis.weight(prev_pdf, em_pdf);
@@ -38,9 +39,9 @@ pub fn radiance(world: &World, camera_ray: &Ray, sampler: &mut Sampler, max_dept
         };
         if let Some(l) = it.light {
             if !(hide_emitters && depth == 0) {
-                let le = world.emitted(&it);
+                let le = world.emitted(it);
                 if le != Vec3::ZERO {
-                    let em_pdf = if prev_delta { 0.0 } else { world.light_pdf(l, prev_p, &it) };
+                    let em_pdf = if prev_delta { 0.0 } else { world.light_pdf(l, prev_p, it) };
                     result += throughput * le * mis.weight(prev_pdf, em_pdf);
                 }
             }
@@ -48,7 +49,7 @@ pub fn radiance(world: &World, camera_ray: &Ray, sampler: &mut Sampler, max_dept
         if max_depth >= 0 && depth + 1 >= max_depth {
             break;
         }
-        let sp = ShadingPoint::of(world, &it);
+        let sp = ShadingPoint::of(world, it);
         let ctx = &sp.ctx;
         if world.smooth[it.material as usize] {
             if let Some((c, p_light, p_bsdf, delta)) = light_sample(world, &sp, sampler) {

@@ -129,9 +129,16 @@ impl Light {
     }
 
     /// A direction towards the light from x; `u` two uniforms, `u_choice` one more (which
-    /// triangle of a mesh).
-    #[inline]
+    /// triangle of a mesh). Area lights are inlined into the caller, the others dispatched.
+    #[inline(always)]
     pub fn sample(&self, ctx: &LightContext, x: Vec3, u: Vec2, u_choice: f32) -> Option<LightSample> {
+        match self {
+            Light::Area(a) => a.sample(ctx, x, u, u_choice),
+            _ => self.sample_dispatch(ctx, x, u, u_choice),
+        }
+    }
+
+    fn sample_dispatch(&self, ctx: &LightContext, x: Vec3, u: Vec2, u_choice: f32) -> Option<LightSample> {
         match self {
             Light::Area(a) => a.sample(ctx, x, u, u_choice),
             Light::Point(p) => p.sample(x),
