@@ -48,6 +48,7 @@ mod directional;
 mod envmap;
 mod point;
 mod spot;
+mod triangles;
 #[cfg(test)]
 mod tests;
 
@@ -128,9 +129,16 @@ impl Light {
     }
 
     /// A direction towards the light from x; `u` two uniforms, `u_choice` one more (which
-    /// triangle of a mesh).
-    #[inline]
+    /// triangle of a mesh). Area lights are inlined into the caller, the others dispatched.
+    #[inline(always)]
     pub fn sample(&self, ctx: &LightContext, x: Vec3, u: Vec2, u_choice: f32) -> Option<LightSample> {
+        match self {
+            Light::Area(a) => a.sample(ctx, x, u, u_choice),
+            _ => self.sample_dispatch(ctx, x, u, u_choice),
+        }
+    }
+
+    fn sample_dispatch(&self, ctx: &LightContext, x: Vec3, u: Vec2, u_choice: f32) -> Option<LightSample> {
         match self {
             Light::Area(a) => a.sample(ctx, x, u, u_choice),
             Light::Point(p) => p.sample(x),
@@ -280,8 +288,8 @@ impl LightSelection {
     #[inline]
     pub fn sample(&self, u: f32) -> Option<(usize, f32)> {
         let n = self.pmf.len();
-        if n == 0 {
-            return None;
+        if n <= 1 {
+            return self.pmf.first().map(|&p| (0, p));
         }
         let i = match &self.distribution {
             Some(d) => d.sample(u as f64),
