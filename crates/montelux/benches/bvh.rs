@@ -3,6 +3,7 @@
 //! for camera rays (closest hit), shadow rays (occlusion towards a light point) and diffuse
 //! bounce rays (closest hit, cosine-distributed from the camera hits), one thread and all
 //! threads (rayon); one thread is timed by its CPU time. Run: cargo bench -p montelux --bench bvh
+//! (BVH_BENCH_ONE_THREAD=1: one thread only).
 
 use std::hint::black_box;
 use std::time::Instant;
@@ -136,9 +137,14 @@ fn report(name: &str, shapes: Vec<Shape>, eye: Vec3, target: Vec3, fov: f32, lig
         ("diffuse", &bounce, &closest),
     ] {
         let st = rate(rays, f, false);
-        let mt = rate(rays, f, true);
+        let mt = if one_thread_only() { f64::NAN } else { rate(rays, f, true) };
         println!("  {:<10} {:>8} {:>9.2} Mr/s {:>9.2} Mr/s", kind, rays.len(), st, mt);
     }
+}
+
+/// BVH_BENCH_ONE_THREAD=1 skips the all-threads rates (quicker A/B runs on a shared machine).
+fn one_thread_only() -> bool {
+    std::env::var_os("BVH_BENCH_ONE_THREAD").is_some()
 }
 
 fn main() {
