@@ -1,8 +1,10 @@
 //! The scene's acceleration structure: a BVH per triangle mesh (over its non-degenerate
 //! triangles, whose vertices are copied into groups of four per leaf for the SIMD test),
 //! and a top-level BVH over all shapes (meshes by their root box, spheres, disks and
-//! cylinders analytically); all 4-wide (`bvh4.rs`). Closest hit: ordered traversal, t_max shrinking to the
+//! cylinders analytically); all 8-wide (`bvh8.rs`). Closest hit: ordered traversal, t_max shrinking to the
 //! nearest hit so far; the Hit is built once at the end. Occlusion: stop at the first hit.
+//! Both queries run compiled for AVX2 where the CPU has it (checked at run time; the same
+//! f32 operations, so the same answers), else with SSE2 / portable lanes.
 //!
 //! Ids: Hit.shape is the index into `shapes()`, Hit.prim the triangle index in its mesh
 //! (0 for analytic shapes), Hit.bary its barycentrics (b₁, b₂) (0 for analytic shapes).
@@ -16,7 +18,9 @@ use rayon::prelude::*;
 
 use super::bounds::Bounds3;
 use super::bvh::{BuildPrim, Bvh, TreeStats};
-use super::bvh4::Bvh4;
+use super::bvh8::{has_avx2, Bvh8, Lanes2x4, Lanes8};
+#[cfg(target_arch = "x86_64")]
+use super::bvh8::Avx8;
 use super::hit::Hit;
 use super::ray::{PreparedRay, Ray};
 use super::shape::{Mesh, Shape};
@@ -77,7 +81,7 @@ fn build_merged(shapes: &[Shape]) -> (Option<MergedAccel>, usize) {
 /// group g is triangle `bvh.order[4g + k]`).
 #[derive(Clone, Debug, Default)]
 struct MeshAccel {
-    bvh: Bvh4,
+    bvh: Bvh8,
     /// Statistics of the binary hierarchy it was collapsed from.
     stats: TreeStats,
     tris: Vec<Tri4>,
@@ -119,15 +123,22 @@ impl fmt::Display for BvhStats {
     }
 }
 
-/// What traversal remembers of the nearest hit so far.
+/// What traversal remembers of the nearest hit so far. A mesh BVH's hit keeps its triangle
+/// slot (`slot`, in the BVH's grouped order; `shape` = `shapes.len()` for the merged BVH)
+/// and is resolved to (shape, prim) only once, at the end, where the vertices are read
+/// back from the Tri4 block the test just loaded instead of through the index buffer.
 #[derive(Clone, Copy, Debug)]
 struct Record {
     t: f32,
     shape: u32,
+    /// Final when `slot` is `NO_SLOT`.
     prim: u32,
+    slot: u32,
     b1: f32,
     b2: f32,
 }
+
+const NO_SLOT: u32 = u32::MAX;
 
 #[derive(Clone, Debug)]
 pub struct Accel {
@@ -136,7 +147,7 @@ pub struct Accel {
     meshes: Vec<Option<MeshAccel>>,
     /// The small meshes together; in the top level as the id `shapes.len()`.
     merged: Option<MergedAccel>,
-    top: Bvh4,
+    top: Bvh8,
     stats: BvhStats,
 }
 
@@ -164,7 +175,7 @@ impl MeshAccel {
     /// Collapse `bvh` and pack the triangles (`triangle(id)`: the vertices of primitive id).
     fn new(bvh: Bvh, triangle: impl Fn(u32) -> [Vec3; 3] + Sync) -> MeshAccel {
         let stats = bvh.stats(|_| 1.0);
-        let bvh = Bvh4::from_binary(bvh, LANES);
+        let bvh = Bvh8::from_binary(bvh, LANES);
         let tris = bvh
             .order
             .par_chunks(LANES)
@@ -188,10 +199,10 @@ impl MeshAccel {
     }
 
     #[inline(always)]
-    fn intersect(&self, r: &PreparedRay, t_max: &mut f32) -> Option<(usize, f32, f32)> {
+    fn intersect<L: Lanes8>(&self, r: &PreparedRay, t_max: &mut f32) -> Option<(usize, f32, f32)> {
         let mut best = None;
         let r4 = Ray4::new(r);
-        self.bvh.traverse(r, t_max, |first, count, t_max| {
+        self.bvh.traverse::<L, true, _>(r, t_max, |first, count, t_max| {
             for (g, n) in Self::groups(first, count) {
                 if let Some((lane, h)) = intersect4(r, &r4, &self.tris[g], n, *t_max) {
                     *t_max = h.t;
@@ -204,13 +215,58 @@ impl MeshAccel {
     }
 
     #[inline(always)]
-    fn occluded(&self, r: &PreparedRay, t_max: f32) -> bool {
+    fn occluded<L: Lanes8>(&self, r: &PreparedRay, t_max: f32) -> bool {
         let mut t = t_max;
         let r4 = Ray4::new(r);
-        self.bvh.traverse(r, &mut t, |first, count, t_max| {
+        self.bvh.traverse::<L, false, _>(r, &mut t, |first, count, t_max| {
             Self::groups(first, count).any(|(g, n)| occluded4(r, &r4, &self.tris[g], n, *t_max))
         })
     }
+}
+
+/// The lanes a traversal runs on, and how a mesh's traversal is entered with them: the
+/// AVX2 one through a function compiled for AVX2 (a closure, such as the top level's leaf
+/// visitor, is compiled on its own without it, so its Avx8 operations would not inline).
+trait Isa: Lanes8 {
+    fn mesh_intersect(m: &MeshAccel, r: &PreparedRay, t_max: &mut f32) -> Option<(usize, f32, f32)>;
+    fn mesh_occluded(m: &MeshAccel, r: &PreparedRay, t_max: f32) -> bool;
+}
+
+impl Isa for Lanes2x4 {
+    #[inline(always)]
+    fn mesh_intersect(m: &MeshAccel, r: &PreparedRay, t_max: &mut f32) -> Option<(usize, f32, f32)> {
+        m.intersect::<Self>(r, t_max)
+    }
+    #[inline(always)]
+    fn mesh_occluded(m: &MeshAccel, r: &PreparedRay, t_max: f32) -> bool {
+        m.occluded::<Self>(r, t_max)
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+impl Isa for Avx8 {
+    #[inline(always)]
+    fn mesh_intersect(m: &MeshAccel, r: &PreparedRay, t_max: &mut f32) -> Option<(usize, f32, f32)> {
+        // SAFETY: Avx8 is only used once the CPU is known to have AVX2.
+        unsafe { mesh_intersect_avx2(m, r, t_max) }
+    }
+    #[inline(always)]
+    fn mesh_occluded(m: &MeshAccel, r: &PreparedRay, t_max: f32) -> bool {
+        // SAFETY: as above.
+        unsafe { mesh_occluded_avx2(m, r, t_max) }
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma,bmi1")]
+unsafe fn mesh_intersect_avx2(m: &MeshAccel, r: &PreparedRay, t_max: &mut f32) -> Option<(usize, f32, f32)> {
+    m.intersect::<Avx8>(r, t_max)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma,bmi1")]
+unsafe fn mesh_occluded_avx2(m: &MeshAccel, r: &PreparedRay, t_max: f32) -> bool {
+    m.occluded::<Avx8>(r, t_max)
 }
 
 impl Accel {
@@ -301,7 +357,7 @@ impl Accel {
             stats.bytes += m.mesh.bvh.bytes() + std::mem::size_of_val(&m.mesh.tris[..]) + m.ids.len() * 8;
         }
         stats.max_depth = top_stats.max_depth + deepest_mesh;
-        let top = Bvh4::from_binary(top, 1);
+        let top = Bvh8::from_binary(top, 1);
         stats.bytes += top.bytes();
         Accel { shapes, meshes, merged, top, stats }
     }
@@ -319,20 +375,35 @@ impl Accel {
     /// The nearest hit with t ∈ (0, ray.t_max), if any. Invalid rays (NaN, zero direction)
     /// hit nothing.
     pub fn intersect(&self, ray: &Ray) -> Option<Hit> {
+        #[cfg(target_arch = "x86_64")]
+        if has_avx2() {
+            // SAFETY: the CPU has AVX2 (and FMA, BMI1).
+            return unsafe { self.intersect_avx2(ray) };
+        }
+        self.intersect_with::<Lanes2x4>(ray)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma,bmi1")]
+    unsafe fn intersect_avx2(&self, ray: &Ray) -> Option<Hit> {
+        self.intersect_with::<Avx8>(ray)
+    }
+
+    #[inline(always)]
+    fn intersect_with<L: Isa>(&self, ray: &Ray) -> Option<Hit> {
         if !ray.is_valid() {
             return None;
         }
         let r = PreparedRay::new(ray);
         let mut t_max = ray.t_max;
         let mut rec: Option<Record> = None;
-        self.top.traverse(&r, &mut t_max, |first, count, t_max| {
+        self.top.traverse::<L, true, _>(&r, &mut t_max, |first, count, t_max| {
             for &s in &self.top.order[first..first + count] {
                 let s = s as usize;
                 if s == self.shapes.len() {
                     if let Some(m) = &self.merged {
-                        if let Some((k, b1, b2)) = m.mesh.intersect(&r, t_max) {
-                            let (shape, prim) = m.ids[k];
-                            rec = Some(Record { t: *t_max, shape, prim, b1, b2 });
+                        if let Some((k, b1, b2)) = L::mesh_intersect(&m.mesh, &r, t_max) {
+                            rec = Some(Record { t: *t_max, shape: s as u32, prim: 0, slot: k as u32, b1, b2 });
                         }
                     }
                     continue;
@@ -340,15 +411,15 @@ impl Accel {
                 match &self.shapes[s] {
                     Shape::Mesh(_) => {
                         if let Some(m) = &self.meshes[s] {
-                            if let Some((k, b1, b2)) = m.intersect(&r, t_max) {
-                                rec = Some(Record { t: *t_max, shape: s as u32, prim: m.bvh.order[k], b1, b2 });
+                            if let Some((k, b1, b2)) = L::mesh_intersect(m, &r, t_max) {
+                                rec = Some(Record { t: *t_max, shape: s as u32, prim: 0, slot: k as u32, b1, b2 });
                             }
                         }
                     }
                     shape => {
                         if let Some(t) = analytic_intersect(shape, ray, *t_max) {
                             *t_max = t;
-                            rec = Some(Record { t, shape: s as u32, prim: 0, b1: 0.0, b2: 0.0 });
+                            rec = Some(Record { t, shape: s as u32, prim: 0, slot: NO_SLOT, b1: 0.0, b2: 0.0 });
                         }
                     }
                 }
@@ -360,34 +431,69 @@ impl Accel {
 
     /// Whether anything is hit with t ∈ (0, ray.t_max).
     pub fn occluded(&self, ray: &Ray) -> bool {
+        #[cfg(target_arch = "x86_64")]
+        if has_avx2() {
+            // SAFETY: the CPU has AVX2 (and FMA, BMI1).
+            return unsafe { self.occluded_avx2(ray) };
+        }
+        self.occluded_with::<Lanes2x4>(ray)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma,bmi1")]
+    unsafe fn occluded_avx2(&self, ray: &Ray) -> bool {
+        self.occluded_with::<Avx8>(ray)
+    }
+
+    #[inline(always)]
+    fn occluded_with<L: Isa>(&self, ray: &Ray) -> bool {
         if !ray.is_valid() {
             return false;
         }
         let r = PreparedRay::new(ray);
         let mut t_max = ray.t_max;
-        self.top.traverse(&r, &mut t_max, |first, count, t_max| {
+        self.top.traverse::<L, false, _>(&r, &mut t_max, |first, count, t_max| {
             self.top.order[first..first + count].iter().any(|&s| {
                 let s = s as usize;
                 if s == self.shapes.len() {
-                    return self.merged.as_ref().is_some_and(|m| m.mesh.occluded(&r, *t_max));
+                    return self.merged.as_ref().is_some_and(|m| L::mesh_occluded(&m.mesh, &r, *t_max));
                 }
                 match &self.shapes[s] {
-                    Shape::Mesh(_) => self.meshes[s].as_ref().is_some_and(|m| m.occluded(&r, *t_max)),
+                    Shape::Mesh(_) => self.meshes[s].as_ref().is_some_and(|m| L::mesh_occluded(m, &r, *t_max)),
                     shape => analytic_intersect(shape, ray, *t_max).is_some(),
                 }
             })
         })
     }
 
+    /// (shape, prim) of a record, and the triangle's vertices where a mesh BVH found it.
+    fn resolve(&self, rec: &Record) -> (u32, u32, Option<[Vec3; 3]>) {
+        if rec.slot == NO_SLOT {
+            return (rec.shape, rec.prim, None);
+        }
+        let k = rec.slot as usize;
+        let (mesh, shape, prim) = if rec.shape as usize == self.shapes.len() {
+            let Some(m) = &self.merged else { unreachable!("a merged-BVH hit without a merged BVH") };
+            let (s, p) = m.ids[k];
+            (&m.mesh, s, p)
+        } else {
+            let Some(m) = &self.meshes[rec.shape as usize] else { unreachable!("a mesh-BVH hit without a mesh BVH") };
+            (m, rec.shape, m.bvh.order[k])
+        };
+        (shape, prim, Some(mesh.tris[k / LANES].triangle(k % LANES)))
+    }
+
     fn make_hit(&self, ray: &Ray, rec: Record) -> Hit {
+        let (shape, prim, tri) = self.resolve(&rec);
+        let rec = Record { shape, prim, slot: NO_SLOT, ..rec };
         let (p, p_error, n_geo, n_shading, uv, (dp_du, dp_dv)) = match &self.shapes[rec.shape as usize] {
             Shape::Mesh(m) => {
                 let mesh = m.mesh();
-                let idx = mesh.indices[rec.prim as usize].map(|i| i as usize);
+                let idx = || mesh.indices[rec.prim as usize].map(|i| i as usize);
                 let s = triangle_surface(
-                    idx.map(|i| mesh.positions[i]),
-                    mesh.normals.as_ref().map(|n| idx.map(|i| n[i])),
-                    mesh.uvs.as_ref().map(|u| idx.map(|i| u[i])),
+                    tri.unwrap_or_else(|| idx().map(|i| mesh.positions[i])),
+                    mesh.normals.as_ref().map(|n| idx().map(|i| n[i])),
+                    mesh.uvs.as_ref().map(|u| idx().map(|i| u[i])),
                     rec.b1,
                     rec.b2,
                 );
@@ -410,6 +516,16 @@ impl Accel {
         Hit { t: rec.t, p, p_error, n_geo, n_shading, uv, dp_du, dp_dv, bary, shape: rec.shape, prim: rec.prim }
     }
 
+    /// `intersect` and `occluded` on the portable lanes, whatever the CPU (for tests).
+    #[cfg(test)]
+    pub(crate) fn intersect_portable(&self, ray: &Ray) -> Option<Hit> {
+        self.intersect_with::<Lanes2x4>(ray)
+    }
+    #[cfg(test)]
+    pub(crate) fn occluded_portable(&self, ray: &Ray) -> bool {
+        self.occluded_with::<Lanes2x4>(ray)
+    }
+
     /// Reference answer by testing every primitive (for tests and debugging).
     #[cfg(test)]
     pub(crate) fn intersect_brute(&self, ray: &Ray) -> Option<Hit> {
@@ -429,14 +545,14 @@ impl Accel {
                         }
                         if let Some(h) = intersect_triangle(&r, a, b, c, t_max) {
                             t_max = h.t;
-                            rec = Some(Record { t: h.t, shape: s as u32, prim: prim as u32, b1: h.b1, b2: h.b2 });
+                            rec = Some(Record { t: h.t, shape: s as u32, prim: prim as u32, slot: NO_SLOT, b1: h.b1, b2: h.b2 });
                         }
                     }
                 }
                 _ => {
                     if let Some(t) = analytic_intersect(shape, ray, t_max) {
                         t_max = t;
-                        rec = Some(Record { t, shape: s as u32, prim: 0, b1: 0.0, b2: 0.0 });
+                        rec = Some(Record { t, shape: s as u32, prim: 0, slot: NO_SLOT, b1: 0.0, b2: 0.0 });
                     }
                 }
             }

@@ -120,6 +120,10 @@ fn check_against_brute(accel: &Accel, rays: &[Ray]) -> usize {
                 (a, b) => return Some(format!("ray {i} {ray:?}: bvh {:?} brute {:?}", a.map(|h| h.t), b.map(|h| h.t))),
             }
             let occ = accel.occluded(ray);
+            // The portable lanes give the same answers as the dispatched (AVX2) ones.
+            if accel.intersect_portable(ray) != a || accel.occluded_portable(ray) != occ {
+                return Some(format!("ray {i} {ray:?}: portable and dispatched traversal differ"));
+            }
             let expected = b.is_some();
             if occ != expected {
                 return Some(format!("ray {i} {ray:?}: occluded {occ}, brute says {expected}"));

@@ -13,7 +13,7 @@
 //!
 //! Layout: node i's first child is i + 1, its second child's index is stored; a leaf
 //! stores its first primitive and count (primitives are reordered so leaves are ranges).
-//! Rays traverse the 4-wide hierarchy collapsed from this one (`bvh4.rs`).
+//! Rays traverse the 8-wide hierarchy collapsed from this one (`bvh8.rs`).
 
 use glam::{Vec3, Vec3A, Vec4};
 

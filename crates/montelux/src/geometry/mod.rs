@@ -3,7 +3,7 @@
 pub mod accel;
 pub mod bounds;
 pub mod bvh;
-pub mod bvh4;
+pub mod bvh8;
 pub mod cylinder;
 pub mod disk;
 pub mod hit;

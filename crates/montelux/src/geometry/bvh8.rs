@@ -1,0 +1,410 @@
+//! An 8-wide BVH for traversal, collapsed from the binary SAH hierarchy of `bvh.rs`.
+//!
+//! Collapse: a wide node takes the two children of a binary node and, while it has fewer
+//! than eight, replaces the interior child of largest surface area by its two children
+//! (the one a ray is most likely to enter). Leaves stay the binary leaves (primitive
+//! ranges in leaf order). Nodes are written depth first, so a node's subtree follows it.
+//! Eight children per node make the tree about two thirds as deep as a 4-wide one: fewer
+//! dependent node loads (cache misses) per ray, which is what incoherent rays wait on.
+//!
+//! Layout: 256 bytes (four cache lines), the eight child boxes stored by plane,
+//! [lo_x, hi_x, lo_y, hi_y, lo_z, hi_z] × 8 lanes, so one slab test covers all eight
+//! children (one AVX2 register a plane, or two SSE halves): per axis t = (plane − o)·(1/d),
+//! the near plane chosen by the sign of d; t_near = max(0, t_x, t_y, t_z), t_far =
+//! min(t_max, t'_x, t'_y, t'_z) with the far planes scaled by 1 + 2γ₄ (pbrt-v4's
+//! conservative slab test, one rounding more), hit iff t_near ≤ t_far.
+//! NaN lanes (origin on a slab plane of a zero direction component) are dropped by the
+//! operand order of max/min (`max(NaN, acc) = acc`, SSE and AVX alike), leaving that slab
+//! unconstrained. Unused child slots hold the empty box [+∞, −∞], which no ray meets.
+//!
+//! Traversal: the children a ray meets (nodes and leaves alike) are visited nearest first
+//! by t_near: the nearest is taken at once, the others pushed far to near with their
+//! t_near (their nodes prefetched), and a popped entry whose t_near is beyond the current
+//! t_max is skipped. Occlusion (any hit, fixed t_max) skips the sorting: the first child
+//! met is taken, the rest pushed in slot order. The lane type `L` picks the instruction set: `Lanes2x4` everywhere,
+//! `Avx8` only inside functions compiled for AVX2 after runtime detection (see `accel.rs`).
+
+use glam::Vec4;
+
+use super::bounds::Bounds3;
+use super::bvh::Bvh;
+use super::ray::{gamma, PreparedRay};
+
+/// Children per node.
+const W: usize = 8;
+
+/// Eight child boxes by plane, the children's indices and leaf sizes.
+#[derive(Clone, Copy, Debug)]
+#[repr(C, align(64))]
+pub(crate) struct Node8 {
+    planes: [[f32; W]; 6],
+    /// Interior child: node index. Leaf child: first primitive (leaf order).
+    child: [u32; W],
+    /// 0: interior child (or an unused slot); > 0: leaf with this many primitives.
+    count: [u32; W],
+}
+
+const _: () = assert!(std::mem::size_of::<Node8>() == 256);
+
+impl Node8 {
+    const EMPTY: Node8 = Node8 {
+        planes: [[f32::INFINITY; W], [f32::NEG_INFINITY; W], [f32::INFINITY; W], [f32::NEG_INFINITY; W], [f32::INFINITY; W], [f32::NEG_INFINITY; W]],
+        child: [0; W],
+        count: [0; W],
+    };
+}
+
+/// Eight f32 lanes: the operations of the slab test.
+pub(crate) trait Lanes8: Copy {
+    fn splat(x: f32) -> Self;
+    fn load(a: &[f32; W]) -> Self;
+    fn sub(self, b: Self) -> Self;
+    fn mul(self, b: Self) -> Self;
+    /// Lane-wise max; where `self` is NaN the result is `b`.
+    fn max(self, b: Self) -> Self;
+    /// Lane-wise min; where `self` is NaN the result is `b`.
+    fn min(self, b: Self) -> Self;
+    /// Bit i set iff lane i of self ≤ b (false for NaN).
+    fn le_mask(self, b: Self) -> u32;
+    fn to_array(self) -> [f32; W];
+}
+
+/// Portable lanes: two 4-lane glam vectors (SSE2 on x86-64).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Lanes2x4(Vec4, Vec4);
+
+impl Lanes8 for Lanes2x4 {
+    #[inline(always)]
+    fn splat(x: f32) -> Self {
+        Lanes2x4(Vec4::splat(x), Vec4::splat(x))
+    }
+    #[inline(always)]
+    fn load(a: &[f32; W]) -> Self {
+        Lanes2x4(Vec4::new(a[0], a[1], a[2], a[3]), Vec4::new(a[4], a[5], a[6], a[7]))
+    }
+    #[inline(always)]
+    fn sub(self, b: Self) -> Self {
+        Lanes2x4(self.0 - b.0, self.1 - b.1)
+    }
+    #[inline(always)]
+    fn mul(self, b: Self) -> Self {
+        Lanes2x4(self.0 * b.0, self.1 * b.1)
+    }
+    #[inline(always)]
+    fn max(self, b: Self) -> Self {
+        Lanes2x4(self.0.max(b.0), self.1.max(b.1))
+    }
+    #[inline(always)]
+    fn min(self, b: Self) -> Self {
+        Lanes2x4(self.0.min(b.0), self.1.min(b.1))
+    }
+    #[inline(always)]
+    fn le_mask(self, b: Self) -> u32 {
+        self.0.cmple(b.0).bitmask() | self.1.cmple(b.1).bitmask() << 4
+    }
+    #[inline(always)]
+    fn to_array(self) -> [f32; W] {
+        let (a, b) = (self.0.to_array(), self.1.to_array());
+        [a[0], a[1], a[2], a[3], b[0], b[1], b[2], b[3]]
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+pub(crate) use avx::Avx8;
+
+#[cfg(target_arch = "x86_64")]
+mod avx {
+    use std::arch::x86_64::*;
+
+    use super::{Lanes8, W};
+
+    /// One AVX register. Only to be used inside functions compiled with
+    /// `#[target_feature(enable = "avx2")]`, called after `has_avx2()` said yes: the
+    /// methods are inlined there (and only there are the intrinsics valid).
+    #[derive(Clone, Copy, Debug)]
+    pub(crate) struct Avx8(__m256);
+
+    // SAFETY (all methods): AVX is available wherever an Avx8 is used (see the type).
+    impl Lanes8 for Avx8 {
+        #[inline(always)]
+        fn splat(x: f32) -> Self {
+            Avx8(unsafe { _mm256_set1_ps(x) })
+        }
+        #[inline(always)]
+        fn load(a: &[f32; W]) -> Self {
+            Avx8(unsafe { _mm256_loadu_ps(a.as_ptr()) })
+        }
+        #[inline(always)]
+        fn sub(self, b: Self) -> Self {
+            Avx8(unsafe { _mm256_sub_ps(self.0, b.0) })
+        }
+        #[inline(always)]
+        fn mul(self, b: Self) -> Self {
+            Avx8(unsafe { _mm256_mul_ps(self.0, b.0) })
+        }
+        #[inline(always)]
+        fn max(self, b: Self) -> Self {
+            // vmaxps returns the second operand where either is NaN.
+            Avx8(unsafe { _mm256_max_ps(self.0, b.0) })
+        }
+        #[inline(always)]
+        fn min(self, b: Self) -> Self {
+            Avx8(unsafe { _mm256_min_ps(self.0, b.0) })
+        }
+        #[inline(always)]
+        fn le_mask(self, b: Self) -> u32 {
+            unsafe { _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LE_OQ>(self.0, b.0)) as u32 }
+        }
+        #[inline(always)]
+        fn to_array(self) -> [f32; W] {
+            let mut a = [0.0; W];
+            unsafe { _mm256_storeu_ps(a.as_mut_ptr(), self.0) };
+            a
+        }
+    }
+}
+
+/// Whether this CPU runs the AVX2 traversal (checked once, then cached by std).
+#[inline]
+pub(crate) fn has_avx2() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") && std::is_x86_feature_detected!("bmi1")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+/// Entries of the traversal stack: the binary build bounds the depth below 80, and each
+/// wide node leaves at most 7 behind.
+const STACK: usize = 576;
+
+/// The collapsed hierarchy: wide nodes, `order[k]` = id of the k-th primitive in leaf
+/// order (the binary hierarchy's), and the root box.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Bvh8 {
+    pub nodes: Vec<Node8>,
+    pub order: Vec<u32>,
+    pub bounds: Bounds3,
+}
+
+impl Bvh8 {
+    /// Collapse `bin`. With `lanes` > 1 the primitives are regrouped for SIMD tests: each
+    /// leaf starts a new group of `lanes` slots (`order` padded with `u32::MAX`), and a
+    /// leaf child stores its first group; slot k of group g is `order[lanes·g + k]`.
+    pub fn from_binary(bin: Bvh, lanes: usize) -> Bvh8 {
+        let mut c = Collapse { bin: &bin, lanes: lanes.max(1), nodes: Vec::with_capacity(bin.nodes.len() / 4 + 1), order: Vec::new() };
+        if !bin.nodes.is_empty() {
+            c.emit(0);
+        }
+        let (mut nodes, order) = (c.nodes, c.order);
+        nodes.shrink_to_fit();
+        let bounds = bin.bounds();
+        let order = if lanes > 1 { order } else { bin.order };
+        Bvh8 { nodes, order, bounds }
+    }
+
+    /// Memory held: nodes and the leaf order.
+    pub fn bytes(&self) -> usize {
+        self.nodes.len() * std::mem::size_of::<Node8>() + self.order.len() * 4
+    }
+
+    /// Visit the leaves the ray reaches, near first (`NEAREST_FIRST`; else in slot order,
+    /// for any-hit queries), pruned by `t_max` (which `leaf` may shrink).
+    /// `leaf(first, count, t_max)` returns true to stop. Returns whether stopped.
+    #[inline(always)]
+    pub fn traverse<L: Lanes8, const NEAREST_FIRST: bool, F: FnMut(usize, usize, &mut f32) -> bool>(
+        &self,
+        r: &PreparedRay,
+        t_max: &mut f32,
+        mut leaf: F,
+    ) -> bool {
+        let nodes = &self.nodes[..];
+        if nodes.is_empty() {
+            return false;
+        }
+        let o = [L::splat(r.o.x), L::splat(r.o.y), L::splat(r.o.z)];
+        let inv = [L::splat(r.inv.x), L::splat(r.inv.y), L::splat(r.inv.z)];
+        // The far planes' margin: 1 + 2γ₄ covers the rounding of inv·scale as well.
+        let c = 1.0 + 2.0 * gamma(4);
+        let inv_far = [L::splat(r.inv.x * c), L::splat(r.inv.y * c), L::splat(r.inv.z * c)];
+        let near = [r.neg[0] as usize, 2 + r.neg[1] as usize, 4 + r.neg[2] as usize];
+        let far = [1 - r.neg[0] as usize, 3 - r.neg[1] as usize, 5 - r.neg[2] as usize];
+        // Uninitialised: zeroing 7 KiB per call costs more than a small mesh's traversal.
+        let mut stack = [std::mem::MaybeUninit::<Entry>::uninit(); STACK];
+        let mut sp = 0usize;
+        let mut cur = Entry { child: 0, count: 0, t: 0.0 };
+        loop {
+            if cur.count > 0 {
+                if leaf(cur.child as usize, cur.count as usize, t_max) {
+                    return true;
+                }
+            } else {
+                let n = &nodes[cur.child as usize];
+                let p = &n.planes;
+                let tx = L::load(&p[near[0]]).sub(o[0]).mul(inv[0]);
+                let ty = L::load(&p[near[1]]).sub(o[1]).mul(inv[1]);
+                let tz = L::load(&p[near[2]]).sub(o[2]).mul(inv[2]);
+                let t_near = tz.max(ty.max(tx.max(L::splat(0.0))));
+                let fx = L::load(&p[far[0]]).sub(o[0]).mul(inv_far[0]);
+                let fy = L::load(&p[far[1]]).sub(o[1]).mul(inv_far[1]);
+                let fz = L::load(&p[far[2]]).sub(o[2]).mul(inv_far[2]);
+                let t_far = fz.min(fy.min(fx.min(L::splat(*t_max))));
+                let mut mask = t_near.le_mask(t_far);
+                if mask != 0 {
+                    let tn = t_near.to_array();
+                    let entry = |slot: usize| Entry { child: n.child[slot], count: n.count[slot], t: tn[slot] };
+                    let first = entry(mask.trailing_zeros() as usize);
+                    mask &= mask - 1;
+                    if mask == 0 {
+                        cur = first;
+                        continue;
+                    }
+                    if !NEAREST_FIRST {
+                        // Any hit: the first now, the others pushed as they come.
+                        while mask != 0 {
+                            let e = entry(mask.trailing_zeros() as usize);
+                            if e.count == 0 {
+                                prefetch(&nodes[e.child as usize]);
+                            }
+                            stack[sp] = std::mem::MaybeUninit::new(e);
+                            sp += 1;
+                            mask &= mask - 1;
+                        }
+                        cur = first;
+                        continue;
+                    }
+                    // Several children: push all, far ones deepest (insertion sort of at
+                    // most eight), then pop the nearest. Nodes pushed are prefetched.
+                    let base = sp;
+                    let mut push = |e: Entry, sp: &mut usize| {
+                        if e.count == 0 {
+                            prefetch(&nodes[e.child as usize]);
+                        }
+                        let mut j = *sp;
+                        // SAFETY: entries base..sp were written just above.
+                        while j > base && unsafe { stack[j - 1].assume_init() }.t < e.t {
+                            stack[j] = stack[j - 1];
+                            j -= 1;
+                        }
+                        // The build bounds the depth, so sp stays below STACK.
+                        stack[j] = std::mem::MaybeUninit::new(e);
+                        *sp += 1;
+                    };
+                    push(first, &mut sp);
+                    while mask != 0 {
+                        push(entry(mask.trailing_zeros() as usize), &mut sp);
+                        mask &= mask - 1;
+                    }
+                    sp -= 1;
+                    // SAFETY: just written.
+                    cur = unsafe { stack[sp].assume_init() };
+                    continue;
+                }
+            }
+            loop {
+                if sp == 0 {
+                    return false;
+                }
+                sp -= 1;
+                // SAFETY: entries below sp were all written by the pushes above.
+                let e = unsafe { stack[sp].assume_init() };
+                if e.t <= *t_max {
+                    cur = e;
+                    break;
+                }
+            }
+        }
+    }
+}
+
+/// Start loading a node that is likely visited later (its four cache lines).
+#[inline(always)]
+fn prefetch(n: &Node8) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
+        let p = (n as *const Node8).cast::<i8>();
+        // SAFETY: prefetching is a hint; all addresses lie inside the node.
+        unsafe {
+            _mm_prefetch::<_MM_HINT_T0>(p);
+            _mm_prefetch::<_MM_HINT_T0>(p.add(64));
+            _mm_prefetch::<_MM_HINT_T0>(p.add(128));
+            _mm_prefetch::<_MM_HINT_T0>(p.add(192));
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = n;
+}
+
+/// A child to visit: node index (count 0) or leaf range, and where the ray enters it.
+#[derive(Clone, Copy, Debug)]
+struct Entry {
+    child: u32,
+    count: u32,
+    t: f32,
+}
+
+/// The state of a collapse: the wide nodes written so far and (in groups) the order.
+struct Collapse<'a> {
+    bin: &'a Bvh,
+    lanes: usize,
+    nodes: Vec<Node8>,
+    order: Vec<u32>,
+}
+
+impl Collapse<'_> {
+    /// Write the wide node for binary node `b` (and its subtree); returns its index.
+    fn emit(&mut self, b: usize) -> u32 {
+        let idx = self.nodes.len();
+        self.nodes.push(Node8::EMPTY);
+        let nodes = &self.bin.nodes;
+        let mut kids = [0usize; W];
+        let mut k = if nodes[b].count() > 0 {
+            kids[0] = b;
+            1
+        } else {
+            kids[0] = b + 1;
+            kids[1] = nodes[b].offset() as usize;
+            2
+        };
+        while k < W {
+            let widest = (0..k)
+                .filter(|&j| nodes[kids[j]].count() == 0)
+                .max_by(|&x, &y| nodes[kids[x]].bounds().surface_area().total_cmp(&nodes[kids[y]].bounds().surface_area()));
+            let Some(j) = widest else { break };
+            let c = kids[j];
+            kids[j] = c + 1;
+            kids[k] = nodes[c].offset() as usize;
+            k += 1;
+        }
+        let mut node = Node8::EMPTY;
+        for (slot, &c) in kids[..k].iter().enumerate() {
+            let (lo, hi) = (nodes[c].lo(), nodes[c].hi());
+            for axis in 0..3 {
+                node.planes[2 * axis][slot] = lo[axis];
+                node.planes[2 * axis + 1][slot] = hi[axis];
+            }
+            let count = nodes[c].count();
+            if count == 0 {
+                node.child[slot] = self.emit(c);
+                continue;
+            }
+            node.count[slot] = count;
+            let first = nodes[c].offset();
+            node.child[slot] = if self.lanes > 1 {
+                let group = (self.order.len() / self.lanes) as u32;
+                self.order.extend_from_slice(&self.bin.order[first as usize..(first + count) as usize]);
+                let padded = self.order.len().next_multiple_of(self.lanes);
+                self.order.resize(padded, u32::MAX);
+                group
+            } else {
+                first
+            };
+        }
+        self.nodes[idx] = node;
+        idx as u32
+    }
+}
