@@ -397,35 +397,18 @@ impl Accel {
         let r = PreparedRay::new(ray);
         let mut t_max = ray.t_max;
         let mut rec: Option<Record> = None;
-        self.top.traverse::<L, true, _>(&r, &mut t_max, |first, count, t_max| {
-            for &s in &self.top.order[first..first + count] {
-                let s = s as usize;
-                if s == self.shapes.len() {
-                    if let Some(m) = &self.merged {
-                        if let Some((k, b1, b2)) = L::mesh_intersect(&m.mesh, &r, t_max) {
-                            rec = Some(Record { t: *t_max, shape: s as u32, prim: 0, slot: k as u32, b1, b2 });
-                        }
-                    }
-                    continue;
+        if let [s] = self.top.order[..] {
+            // One entry at the top (one large mesh, or only small ones): its own root node
+            // culls as well as the top level's would.
+            self.intersect_shape::<L>(s as usize, ray, &r, &mut t_max, &mut rec);
+        } else {
+            self.top.traverse::<L, true, _>(&r, &mut t_max, |first, count, t_max| {
+                for &s in &self.top.order[first..first + count] {
+                    self.intersect_shape::<L>(s as usize, ray, &r, t_max, &mut rec);
                 }
-                match &self.shapes[s] {
-                    Shape::Mesh(_) => {
-                        if let Some(m) = &self.meshes[s] {
-                            if let Some((k, b1, b2)) = L::mesh_intersect(m, &r, t_max) {
-                                rec = Some(Record { t: *t_max, shape: s as u32, prim: 0, slot: k as u32, b1, b2 });
-                            }
-                        }
-                    }
-                    shape => {
-                        if let Some(t) = analytic_intersect(shape, ray, *t_max) {
-                            *t_max = t;
-                            rec = Some(Record { t, shape: s as u32, prim: 0, slot: NO_SLOT, b1: 0.0, b2: 0.0 });
-                        }
-                    }
-                }
-            }
-            false
-        });
+                false
+            });
+        }
         rec.map(|rec| self.make_hit(ray, rec))
     }
 
@@ -452,18 +435,53 @@ impl Accel {
         }
         let r = PreparedRay::new(ray);
         let mut t_max = ray.t_max;
+        if let [s] = self.top.order[..] {
+            return self.occluded_shape::<L>(s as usize, ray, &r, t_max);
+        }
         self.top.traverse::<L, false, _>(&r, &mut t_max, |first, count, t_max| {
-            self.top.order[first..first + count].iter().any(|&s| {
-                let s = s as usize;
-                if s == self.shapes.len() {
-                    return self.merged.as_ref().is_some_and(|m| L::mesh_occluded(&m.mesh, &r, *t_max));
-                }
-                match &self.shapes[s] {
-                    Shape::Mesh(_) => self.meshes[s].as_ref().is_some_and(|m| L::mesh_occluded(m, &r, *t_max)),
-                    shape => analytic_intersect(shape, ray, *t_max).is_some(),
-                }
-            })
+            self.top.order[first..first + count].iter().any(|&s| self.occluded_shape::<L>(s as usize, ray, &r, *t_max))
         })
+    }
+
+    /// The nearest hit on top-level entry `s` (a shape, or `shapes.len()`: the merged
+    /// small meshes) below `t_max`, into `rec` (shrinking `t_max`).
+    #[inline(always)]
+    fn intersect_shape<L: Isa>(&self, s: usize, ray: &Ray, r: &PreparedRay, t_max: &mut f32, rec: &mut Option<Record>) {
+        if s == self.shapes.len() {
+            if let Some(m) = &self.merged {
+                if let Some((k, b1, b2)) = L::mesh_intersect(&m.mesh, r, t_max) {
+                    *rec = Some(Record { t: *t_max, shape: s as u32, prim: 0, slot: k as u32, b1, b2 });
+                }
+            }
+            return;
+        }
+        match &self.shapes[s] {
+            Shape::Mesh(_) => {
+                if let Some(m) = &self.meshes[s] {
+                    if let Some((k, b1, b2)) = L::mesh_intersect(m, r, t_max) {
+                        *rec = Some(Record { t: *t_max, shape: s as u32, prim: 0, slot: k as u32, b1, b2 });
+                    }
+                }
+            }
+            shape => {
+                if let Some(t) = analytic_intersect(shape, ray, *t_max) {
+                    *t_max = t;
+                    *rec = Some(Record { t, shape: s as u32, prim: 0, slot: NO_SLOT, b1: 0.0, b2: 0.0 });
+                }
+            }
+        }
+    }
+
+    /// Whether top-level entry `s` is hit below `t_max`.
+    #[inline(always)]
+    fn occluded_shape<L: Isa>(&self, s: usize, ray: &Ray, r: &PreparedRay, t_max: f32) -> bool {
+        if s == self.shapes.len() {
+            return self.merged.as_ref().is_some_and(|m| L::mesh_occluded(&m.mesh, r, t_max));
+        }
+        match &self.shapes[s] {
+            Shape::Mesh(_) => self.meshes[s].as_ref().is_some_and(|m| L::mesh_occluded(m, r, t_max)),
+            shape => analytic_intersect(shape, ray, t_max).is_some(),
+        }
     }
 
     /// (shape, prim) of a record, and the triangle's vertices where a mesh BVH found it.
