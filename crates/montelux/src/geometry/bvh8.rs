@@ -164,9 +164,26 @@ mod avx {
     }
 }
 
-/// Whether this CPU runs the AVX2 traversal (checked once, then cached by std).
+/// Whether this CPU runs the AVX2 traversal: checked once, then cached. Setting the
+/// environment variable MONTELUX_NO_AVX2 (to anything) forces the portable lanes, to
+/// compare the two.
 #[inline]
+#[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
 pub(crate) fn has_avx2() -> bool {
+    use std::sync::atomic::{AtomicU8, Ordering};
+    // 0: not checked yet, 1: no, 2: yes.
+    static STATE: AtomicU8 = AtomicU8::new(0);
+    match STATE.load(Ordering::Relaxed) {
+        0 => {
+            let yes = detect_avx2() && std::env::var_os("MONTELUX_NO_AVX2").is_none();
+            STATE.store(1 + yes as u8, Ordering::Relaxed);
+            yes
+        }
+        s => s == 2,
+    }
+}
+
+fn detect_avx2() -> bool {
     #[cfg(target_arch = "x86_64")]
     {
         std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") && std::is_x86_feature_detected!("bmi1")
