@@ -18,9 +18,9 @@ use rayon::prelude::*;
 
 use super::bounds::Bounds3;
 use super::bvh::{BuildPrim, Bvh, TreeStats};
-use super::bvh8::{has_avx2, Bvh8, Lanes2x4, Lanes8};
+use super::bvh8::{Bvh8, Lanes2x4, Lanes8};
 #[cfg(target_arch = "x86_64")]
-use super::bvh8::Avx8;
+use super::bvh8::{has_avx2, Avx8};
 use super::hit::Hit;
 use super::ray::{PreparedRay, Ray};
 use super::shape::{Mesh, Shape};

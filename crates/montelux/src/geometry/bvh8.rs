@@ -167,8 +167,8 @@ mod avx {
 /// Whether this CPU runs the AVX2 traversal: checked once, then cached. Setting the
 /// environment variable MONTELUX_NO_AVX2 (to anything) forces the portable lanes, to
 /// compare the two.
+#[cfg(target_arch = "x86_64")]
 #[inline]
-#[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
 pub(crate) fn has_avx2() -> bool {
     use std::sync::atomic::{AtomicU8, Ordering};
     // 0: not checked yet, 1: no, 2: yes.
@@ -183,15 +183,9 @@ pub(crate) fn has_avx2() -> bool {
     }
 }
 
+#[cfg(target_arch = "x86_64")]
 fn detect_avx2() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") && std::is_x86_feature_detected!("bmi1")
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        false
-    }
+    std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") && std::is_x86_feature_detected!("bmi1")
 }
 
 /// Entries of the traversal stack: the binary build bounds the depth below 80, and each
