@@ -835,7 +835,7 @@ fn halton_run_generic(st: &mut HaltonState, ax: &HaltonAxis, rows: &mut [f64], d
 // Sobol.
 
 /// Bit-reversed Joe–Kuo direction numbers, [axis][bit], for MAX_SOBOL_DIM axes.
-fn sobol_directions() -> &'static [[u32; 32]] {
+pub(crate) fn sobol_directions() -> &'static [[u32; 32]] {
     static TABLE: OnceLock<Vec<[u32; 32]>> = OnceLock::new();
     TABLE.get_or_init(|| {
         let params = sobol::params::JoeKuoD6::standard();
@@ -884,6 +884,23 @@ fn scramble_lanes(v: &Lane, k: &LaneKeys) -> [f64; LANES] {
         out[l] = hi as f64 * TWO_M32 + (h >> 11) as f64 * TWO_M53;
     }
     out
+}
+
+/// The Owen-scrambling hash of [`scramble_lanes`] on one word, for callers outside the
+/// lane kernels (the render sampler). `x` holds the digits of a value in [0,1) bit-reversed
+/// (bit 0 the most significant digit); every output bit depends on the same input bit and
+/// the ones below it only (xor with an even multiple, add, odd multiply), and flips it by
+/// a function of them, so `owen_hash(x, ..).reverse_bits()` is a nested scramble of the
+/// value keyed by (add, mul): Laine–Karras / Burley 2020. Exactly the 32 bits of
+/// `scramble_lanes` (checked in the tests).
+#[inline(always)]
+pub(crate) fn owen_hash(mut x: u32, add: u32, mul: u32) -> u32 {
+    x ^= x.wrapping_mul(OWEN_M1);
+    x = x.wrapping_add(add);
+    x = x.wrapping_mul(mul);
+    x ^= x.wrapping_mul(OWEN_M2);
+    x ^= x.wrapping_mul(OWEN_M3);
+    x
 }
 
 #[inline(always)]
@@ -1268,6 +1285,20 @@ mod tests {
             super::super::sobol_avx512::fill_with(pk, &mut b, first, &s.sobol_state(first), &keys, false);
             assert_eq!(a, b, "d={dim}");
             assert_eq!(a, s.points(1, first as u64, n), "d={dim}");
+        }
+    }
+
+    #[test]
+    fn owen_hash_matches_the_lane_kernel() {
+        let mut rng = Pcg32::new(77, 1);
+        for _ in 0..1000 {
+            let v: Lane = std::array::from_fn(|_| rng.next_u32());
+            let k = LaneKeys { add: std::array::from_fn(|_| rng.next_u32()), mul: std::array::from_fn(|_| rng.next_u32() | 1), fill: [0; LANES] };
+            let f = scramble_lanes(&v, &k);
+            for l in 0..LANES {
+                let hi = owen_hash(v[l], k.add[l], k.mul[l]).reverse_bits();
+                assert_eq!((f[l] * 4_294_967_296.0).floor() as u32, hi);
+            }
         }
     }
 
