@@ -22,6 +22,7 @@ pub mod path;
 pub mod probe;
 pub mod render_loop;
 pub mod sampler;
+pub mod sobol_sampler;
 pub mod splat;
 pub mod texture;
 pub mod world;
@@ -29,6 +30,7 @@ pub mod world;
 pub use film::Film;
 pub use method::{Method, Strategy};
 pub use render_loop::{render, Progress, RenderOptions, RenderOutput, StopReason};
+pub use sampler::SamplerType;
 pub use world::{RenderError, World};
 
 #[cfg(test)]

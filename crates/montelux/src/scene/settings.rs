@@ -1,19 +1,22 @@
 //! Render settings from the scene file: the sampler (how many samples per pixel, from which
 //! point set) and the integrator (which estimator, with its parameters).
 //!
-//! Sampler mapping to our point sets (`mc::sequence::PointSetKind`):
+//! Sampler mapping: the point set a study of the scene's integrand uses
+//! (`mc::sequence::PointSetKind`), and the camera samples the renderer draws
+//! (`render::SamplerType`: per-pixel Owen-scrambled Sobol for every stratified kind):
 //!
-//! | Mitsuba       | ours             | why |
-//! |---------------|------------------|-----|
-//! | `independent` | `Independent`    | i.i.d. uniform |
-//! | `stratified`  | `Stratified`     | jittered strata per pixel |
-//! | `multijitter` | `LatinHypercube` | (correlated) multi-jitter is stratified in every 1-D projection, as LHS is |
-//! | `ldsampler`   | `Sobol`          | Mitsuba's ldsampler is a scrambled (0,2)-sequence; Owen-scrambled Sobol is its low-discrepancy kin |
-//! | `orthogonal`  | `LatinHypercube` | orthogonal-array sampling, likewise stratified in projections |
+//! | Mitsuba       | point set        | camera samples | why |
+//! |---------------|------------------|----------------|-----|
+//! | `independent` | `Independent`    | `Independent`  | i.i.d. uniform |
+//! | `stratified`  | `Stratified`     | `Sobol`        | jittered strata per pixel; a (0,2)-net per 2D request is stratified in every 2^m grid and in progressive (non-square) counts too |
+//! | `multijitter` | `LatinHypercube` | `Sobol`        | (correlated) multi-jitter is stratified in every 1-D projection, as LHS is; so are the Sobol nets, in 2D as well |
+//! | `ldsampler`   | `Sobol`          | `Sobol`        | Mitsuba's ldsampler is a scrambled (0,2)-sequence padded per dimension: the same construction |
+//! | `orthogonal`  | `LatinHypercube` | `Sobol`        | orthogonal-array sampling, likewise stratified in projections |
 
 use std::collections::BTreeMap;
 
 use crate::mc::sequence::PointSetKind;
+use crate::render::SamplerType;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum SamplerKind {
@@ -41,6 +44,13 @@ impl SamplerKind {
             SamplerKind::Stratified => PointSetKind::Stratified,
             SamplerKind::Multijitter | SamplerKind::Orthogonal => PointSetKind::LatinHypercube,
             SamplerKind::LdSampler => PointSetKind::Sobol,
+        }
+    }
+    /// The renderer's camera samples for this sampler (table above).
+    pub fn camera_sampler(&self) -> SamplerType {
+        match self {
+            SamplerKind::Independent => SamplerType::Independent,
+            SamplerKind::Stratified | SamplerKind::Multijitter | SamplerKind::LdSampler | SamplerKind::Orthogonal => SamplerType::Sobol,
         }
     }
 }

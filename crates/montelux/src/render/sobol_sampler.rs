@@ -1,0 +1,178 @@
+//! Owen-scrambled Sobol camera samples: every 1D/2D request of a camera sample gets its own
+//! randomisation of Sobol's first two dimensions, a (0,2)-sequence ("padding", as pbrt-v4's
+//! PaddedSobolSampler, Mitsuba's ldsampler and Burley 2020 do).
+//!
+//! Sample s of pixel p, k-th request of that sample (1D or 2D), t = s mod 2^32,
+//! b = ⌊s / 2^32⌋:
+//!
+//! ```text
+//!   κ_k = hash(seed, p, b, k)                keys of this (pixel, request): κs, κx, κy
+//!   i   = N_κs(t)                            index shuffle
+//!   1D: u = O_κx(C₀ i)       2D: (u, v) = (O_κx(C₀ i), O_κy(C₁ i))
+//! ```
+//!
+//! C₀ (bit reversal: van der Corput) and C₁ (the Pascal matrix mod 2) are the generator
+//! matrices of Sobol's first two dimensions, a (0,2)-sequence: the 2^m indices of an aligned
+//! block (bits ≥ m fixed) give one point in every elementary interval 2^-a × 2^-(m−a). O is
+//! nested uniform (Owen) scrambling by hashing (`mc::sequence::owen_hash`, the scramble
+//! `PointSet` uses: digit j is flipped by a hash of the digits above it). N is the same kind
+//! of nested scramble applied to the index read most significant bit first (Burley's
+//! shuffle): bit q of N(t) is t_q flipped by a hash of t's bits above q, so N maps every
+//! aligned block of 2^m indices one to one onto an aligned block. Hence:
+//!
+//! - every aligned block of 2^m samples of a pixel (the first 2^m, and any later block
+//!   [j·2^m, (j+1)·2^m), whatever the pass schedule) puts exactly one point in each
+//!   elementary interval 2^-a × 2^-(m−a) of every 2D request and in each 2^-m interval of
+//!   every 1D request;
+//! - one sample's coordinates are i.i.d. uniform on [0,1): Owen scrambling sends any fixed
+//!   point to a uniform one, and x, y and every request k have independent keys, so an
+//!   estimate is unbiased whatever (and however many) numbers a path consumes;
+//! - requests are independent of one another (without the shuffle, request k's 1D values
+//!   would be one fixed nested permutation of request k′'s over the whole pixel, and a
+//!   product of two requests would not converge at all).
+//!
+//! Subsequences: the even samples alone are not nets (they are the points of a net with
+//! one digit fixed: one half of the pixel in y). A caller that splits samples by parity
+//! (the adaptive renderer's image / pilot) uses `new_interleaved`: sample s is index ⌊s/2⌋
+//! of one of two independent randomisations, chosen by s mod 2, so each half is a full
+//! sequence of nets. Samples s ≥ 2^32 start fresh randomisations, one per 2^32 block.
+//!
+//! Cost: three 64-bit key hashes, three Owen hashes, four bit reversals and four table
+//! loads per 2D request.
+
+use crate::mc::rng::{hash_words, mix64};
+use crate::mc::sequence::owen_hash;
+
+const TAG: u64 = 0x534f_424f_4c50_4958; // "SOBOLPIX"
+const GOLDEN: u64 = 0x9e37_79b9_7f4a_7c15;
+const KEY_X: u64 = 0x243f_6a88_85a3_08d3;
+const KEY_Y: u64 = 0x1319_8a2e_0370_7344;
+
+/// Bit-reversed direction numbers of C₁ (Sobol's second dimension): v₀ = 1/2,
+/// v_{c+1} = v_c ⊕ v_c/2 as 32-bit fractions, reversed.
+const fn c1_directions() -> [u32; 32] {
+    let mut d = [0u32; 32];
+    let mut v = 1u32 << 31;
+    let mut c = 0;
+    while c < 32 {
+        d[c] = v.reverse_bits();
+        v ^= v >> 1;
+        c += 1;
+    }
+    d
+}
+
+/// `C1_BYTES[j][b]`: ⊕ of the reversed directions of index bits 8j + c over the set bits c
+/// of the byte b, so that (C₁ i) reversed is four loads.
+static C1_BYTES: [[u32; 256]; 4] = c1_byte_tables();
+
+const fn c1_byte_tables() -> [[u32; 256]; 4] {
+    let d = c1_directions();
+    let mut t = [[0u32; 256]; 4];
+    let mut j = 0;
+    while j < 4 {
+        let mut b = 0;
+        while b < 256 {
+            let mut x = 0u32;
+            let mut c = 0;
+            while c < 8 {
+                if (b >> c) & 1 == 1 {
+                    x ^= d[8 * j + c];
+                }
+                c += 1;
+            }
+            t[j][b] = x;
+            b += 1;
+        }
+        j += 1;
+    }
+    t
+}
+
+/// (C₁ i), bit-reversed.
+#[inline(always)]
+fn c1_reversed(g: u32) -> u32 {
+    C1_BYTES[0][(g & 0xff) as usize]
+        ^ C1_BYTES[1][((g >> 8) & 0xff) as usize]
+        ^ C1_BYTES[2][((g >> 16) & 0xff) as usize]
+        ^ C1_BYTES[3][(g >> 24) as usize]
+}
+
+/// A scrambled 32-bit fraction to f32 in [0, 1) (its top 24 bits).
+#[inline(always)]
+fn to_unit(v: u32) -> f32 {
+    (v >> 8) as f32 * (1.0 / (1u32 << 24) as f32)
+}
+
+/// (add, odd multiplier) of an Owen hash from 64 key bits.
+#[inline(always)]
+fn split(h: u64) -> (u32, u32) {
+    (h as u32, (h >> 32) as u32 | 1)
+}
+
+/// The numbers of one camera sample; see the module header.
+#[derive(Clone, Debug)]
+pub struct SobolSampler {
+    /// hash(seed, pixel, 2^32-block of the sample index).
+    key: u64,
+    /// The sample index mod 2^32.
+    index: u32,
+    /// Requests made so far.
+    request: u32,
+}
+
+impl SobolSampler {
+    #[inline]
+    pub fn new(seed: u64, pixel: u64, sample: u64) -> SobolSampler {
+        SobolSampler { key: hash_words(&[seed, TAG, pixel, sample >> 32]), index: sample as u32, request: 0 }
+    }
+
+    /// Sample s of a pixel whose samples alternate between two uses by parity: index ⌊s/2⌋
+    /// of the randomisation of stream s mod 2 (see the module header).
+    #[inline]
+    pub fn new_interleaved(seed: u64, pixel: u64, sample: u64) -> SobolSampler {
+        let (stream, s) = (1 + (sample & 1), sample >> 1);
+        SobolSampler { key: hash_words(&[seed, TAG, pixel, s >> 32, stream]), index: s as u32, request: 0 }
+    }
+
+    /// The key of the next request, and the shuffled index i it uses.
+    #[inline(always)]
+    fn next_request(&mut self) -> (u64, u32) {
+        let k = self.key.wrapping_add((self.request as u64 + 1).wrapping_mul(GOLDEN));
+        self.request = self.request.wrapping_add(1);
+        let (add, mul) = split(mix64(k));
+        (k, owen_hash(self.index.reverse_bits(), add, mul).reverse_bits())
+    }
+
+    /// Uniform in [0, 1).
+    #[inline]
+    pub fn next_1d(&mut self) -> f32 {
+        let (k, i) = self.next_request();
+        let (ax, mx) = split(mix64(k ^ KEY_X));
+        to_unit(owen_hash(i, ax, mx).reverse_bits())
+    }
+
+    /// Uniform in [0, 1)².
+    #[inline]
+    pub fn next_2d(&mut self) -> [f32; 2] {
+        let (k, i) = self.next_request();
+        let (ax, mx) = split(mix64(k ^ KEY_X));
+        let (ay, my) = split(mix64(k ^ KEY_Y));
+        let x = owen_hash(i, ax, mx).reverse_bits();
+        let y = owen_hash(c1_reversed(i), ay, my).reverse_bits();
+        [to_unit(x), to_unit(y)]
+    }
+
+    /// The request's 32-bit values before the conversion to f32 (tests).
+    #[cfg(test)]
+    fn next_2d_bits(&mut self) -> [u32; 2] {
+        let (k, i) = self.next_request();
+        let (ax, mx) = split(mix64(k ^ KEY_X));
+        let (ay, my) = split(mix64(k ^ KEY_Y));
+        [owen_hash(i, ax, mx).reverse_bits(), owen_hash(c1_reversed(i), ay, my).reverse_bits()]
+    }
+}
+
+#[cfg(test)]
+#[path = "sobol_sampler_tests.rs"]
+mod tests;
