@@ -37,15 +37,15 @@
 //! of one of two independent randomisations, chosen by s mod 2, so each half is a full
 //! sequence of nets. Samples s ≥ 2^32 start fresh randomisations, one per 2^32 block.
 //!
-//! Cost: three 64-bit key hashes, three Owen hashes, four bit reversals and four table
-//! loads per 2D request.
+//! Keys: one 64-bit hash per request (shuffle and x seeds), one more for y; each Owen hash
+//! takes a 32-bit seed (its multiplier from the seed, as Burley 2020). Cost per 2D request:
+//! two 64-bit hashes, three Owen hashes, three bit reversals, four table loads.
 
 use crate::mc::rng::{hash_words, mix64};
 use crate::mc::sequence::owen_hash;
 
 const TAG: u64 = 0x534f_424f_4c50_4958; // "SOBOLPIX"
 const GOLDEN: u64 = 0x9e37_79b9_7f4a_7c15;
-const KEY_X: u64 = 0x243f_6a88_85a3_08d3;
 const KEY_Y: u64 = 0x1319_8a2e_0370_7344;
 
 /// Bit-reversed direction numbers of C₁ (Sobol's second dimension): v₀ = 1/2,
@@ -62,8 +62,9 @@ const fn c1_directions() -> [u32; 32] {
     d
 }
 
-/// `C1_BYTES[j][b]`: ⊕ of the reversed directions of index bits 8j + c over the set bits c
-/// of the byte b, so that (C₁ i) reversed is four loads.
+/// `C1_BYTES[j][b]`: ⊕ of the reversed directions of index bits 31 − (8j + c) over the set
+/// bits c of the byte b: indexed by the bytes of the *bit-reversed* index, which is what the
+/// shuffle produces, so that (C₁ i) reversed is four loads with no reversal of i.
 static C1_BYTES: [[u32; 256]; 4] = c1_byte_tables();
 
 const fn c1_byte_tables() -> [[u32; 256]; 4] {
@@ -77,7 +78,7 @@ const fn c1_byte_tables() -> [[u32; 256]; 4] {
             let mut c = 0;
             while c < 8 {
                 if (b >> c) & 1 == 1 {
-                    x ^= d[8 * j + c];
+                    x ^= d[31 - (8 * j + c)];
                 }
                 c += 1;
             }
@@ -89,9 +90,9 @@ const fn c1_byte_tables() -> [[u32; 256]; 4] {
     t
 }
 
-/// (C₁ i), bit-reversed.
+/// (C₁ i), bit-reversed, from r = i bit-reversed.
 #[inline(always)]
-fn c1_reversed(g: u32) -> u32 {
+fn c1_of_reversed(g: u32) -> u32 {
     C1_BYTES[0][(g & 0xff) as usize]
         ^ C1_BYTES[1][((g >> 8) & 0xff) as usize]
         ^ C1_BYTES[2][((g >> 16) & 0xff) as usize]
@@ -104,10 +105,11 @@ fn to_unit(v: u32) -> f32 {
     (v >> 8) as f32 * (1.0 / (1u32 << 24) as f32)
 }
 
-/// (add, odd multiplier) of an Owen hash from 64 key bits.
+/// Nested scramble of bit-reversed digits keyed by one 32-bit seed, multiplier from the
+/// seed's high half as in Burley 2020.
 #[inline(always)]
-fn split(h: u64) -> (u32, u32) {
-    (h as u32, (h >> 32) as u32 | 1)
+fn owen(x: u32, seed: u32) -> u32 {
+    owen_hash(x, seed, (seed >> 16) | 1)
 }
 
 /// The numbers of one camera sample; see the module header.
@@ -115,8 +117,8 @@ fn split(h: u64) -> (u32, u32) {
 pub struct SobolSampler {
     /// hash(seed, pixel, 2^32-block of the sample index).
     key: u64,
-    /// The sample index mod 2^32.
-    index: u32,
+    /// The sample index mod 2^32, bit-reversed.
+    rev_index: u32,
     /// Requests made so far.
     request: u32,
 }
@@ -124,7 +126,7 @@ pub struct SobolSampler {
 impl SobolSampler {
     #[inline]
     pub fn new(seed: u64, pixel: u64, sample: u64) -> SobolSampler {
-        SobolSampler { key: hash_words(&[seed, TAG, pixel, sample >> 32]), index: sample as u32, request: 0 }
+        SobolSampler { key: hash_words(&[seed, TAG, pixel, sample >> 32]), rev_index: (sample as u32).reverse_bits(), request: 0 }
     }
 
     /// Sample s of a pixel whose samples alternate between two uses by parity: index ⌊s/2⌋
@@ -132,44 +134,45 @@ impl SobolSampler {
     #[inline]
     pub fn new_interleaved(seed: u64, pixel: u64, sample: u64) -> SobolSampler {
         let (stream, s) = (1 + (sample & 1), sample >> 1);
-        SobolSampler { key: hash_words(&[seed, TAG, pixel, s >> 32, stream]), index: s as u32, request: 0 }
+        SobolSampler { key: hash_words(&[seed, TAG, pixel, s >> 32, stream]), rev_index: (s as u32).reverse_bits(), request: 0 }
     }
 
-    /// The key of the next request, and the shuffled index i it uses.
+    /// The next request's key bits h and its shuffled index i, bit-reversed: N(t)
+    /// reversed is the Owen hash of t reversed (seed: the low half of h).
     #[inline(always)]
     fn next_request(&mut self) -> (u64, u32) {
-        let k = self.key.wrapping_add((self.request as u64 + 1).wrapping_mul(GOLDEN));
+        let h = mix64(self.key.wrapping_add((self.request as u64 + 1).wrapping_mul(GOLDEN)));
         self.request = self.request.wrapping_add(1);
-        let (add, mul) = split(mix64(k));
-        (k, owen_hash(self.index.reverse_bits(), add, mul).reverse_bits())
+        (h, owen(self.rev_index, h as u32))
     }
 
     /// Uniform in [0, 1).
     #[inline]
     pub fn next_1d(&mut self) -> f32 {
-        let (k, i) = self.next_request();
-        let (ax, mx) = split(mix64(k ^ KEY_X));
-        to_unit(owen_hash(i, ax, mx).reverse_bits())
+        to_unit(self.next_1d_bits())
     }
 
     /// Uniform in [0, 1)².
     #[inline]
     pub fn next_2d(&mut self) -> [f32; 2] {
-        let (k, i) = self.next_request();
-        let (ax, mx) = split(mix64(k ^ KEY_X));
-        let (ay, my) = split(mix64(k ^ KEY_Y));
-        let x = owen_hash(i, ax, mx).reverse_bits();
-        let y = owen_hash(c1_reversed(i), ay, my).reverse_bits();
+        let [x, y] = self.next_2d_bits();
         [to_unit(x), to_unit(y)]
     }
 
-    /// The request's 32-bit values before the conversion to f32 (tests).
-    #[cfg(test)]
+    /// O_κx(C₀ i) as a 32-bit fraction: C₀ i reversed is i itself.
+    #[inline(always)]
+    fn next_1d_bits(&mut self) -> u32 {
+        let (h, r) = self.next_request();
+        owen(r.reverse_bits(), (h >> 32) as u32).reverse_bits()
+    }
+
+    /// (O_κx(C₀ i), O_κy(C₁ i)) as 32-bit fractions.
+    #[inline(always)]
     fn next_2d_bits(&mut self) -> [u32; 2] {
-        let (k, i) = self.next_request();
-        let (ax, mx) = split(mix64(k ^ KEY_X));
-        let (ay, my) = split(mix64(k ^ KEY_Y));
-        [owen_hash(i, ax, mx).reverse_bits(), owen_hash(c1_reversed(i), ay, my).reverse_bits()]
+        let (h, r) = self.next_request();
+        let x = owen(r.reverse_bits(), (h >> 32) as u32).reverse_bits();
+        let y = owen(c1_of_reversed(r), mix64(h ^ KEY_Y) as u32).reverse_bits();
+        [x, y]
     }
 }
 

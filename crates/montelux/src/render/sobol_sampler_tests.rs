@@ -24,7 +24,7 @@ fn directions_match_the_joe_kuo_table() {
                 v ^= dirs[1][c];
             }
         }
-        assert_eq!(c1_reversed(g), v, "g = {g:#x}");
+        assert_eq!(c1_of_reversed(g.reverse_bits()), v, "g = {g:#x}");
     }
 }
 
@@ -318,8 +318,8 @@ fn padded_requests_are_decorrelated() {
         let key = hash_words(&[8, TAG, p, 0]);
         let g = s as u32;
         let u = |k: u64| {
-            let (a, m) = split(mix64(key.wrapping_add(k.wrapping_mul(GOLDEN)) ^ KEY_X));
-            to_unit(owen_hash(g, a, m).reverse_bits())
+            let h = mix64(key.wrapping_add(k.wrapping_mul(GOLDEN)));
+            to_unit(owen(g, (h >> 32) as u32).reverse_bits())
         };
         (u(1), u(2))
     });
