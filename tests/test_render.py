@@ -77,6 +77,15 @@ def test_reconstructions_agree_and_splatting_is_less_noisy(box):
     assert np.median(sampled.stderr[lit] / splat.stderr[lit]) > 1.3
 
 
+def test_sampler_choice(box, small):
+    sobol = ml.render(box, spp=8, seed=3, sampler="sobol")
+    np.testing.assert_array_equal(ml.render(box, spp=8, seed=3, sampler="sobol", threads=1).image, sobol.image)
+    assert not np.array_equal(sobol.image, small.image)
+    # the built-in box's sampler is independent: the default
+    np.testing.assert_array_equal(ml.render(box, spp=8, seed=3, sampler="independent").image, small.image)
+    assert abs(sobol.image.mean() / small.image.mean() - 1) < 0.1
+
+
 def test_integrators_and_strategies(box):
     d = ml.render(box, spp=4, integrator="direct")
     assert d.method == "direct (mis)"
@@ -246,6 +255,7 @@ def test_radiance_probe(box):
         (dict(time_limit=0.0), "time_limit"),
         (dict(seed=-1), "seed"),
         (dict(threads=0), "threads"),
+        (dict(sampler="halton"), "sampler"),
         (dict(target_error=0.0), "target_error"),
         (dict(target_error=0.1, target_fraction=1.5), "target_fraction"),
         (dict(target_error=0.1, max_spp=0), "max_spp"),

@@ -18,7 +18,7 @@ use montelux::image::{write_image, WriteOptions};
 use montelux::mc::estimate::fmt_sig;
 use montelux::render::film::Reconstruction;
 use montelux::render::method::Heuristic;
-use montelux::render::{render, Method, Progress, RenderOptions, StopReason, Strategy, World};
+use montelux::render::{render, Method, Progress, RenderOptions, SamplerType, StopReason, Strategy, World};
 use montelux::scene::Scene;
 
 /// Exit status after Ctrl-C (the partial image is written first), as shells report SIGINT.
@@ -48,6 +48,11 @@ pub struct RenderArgs {
     /// Depth from which the path tracer plays Russian roulette (default: the scene's).
     #[arg(long, value_name = "N", allow_hyphen_values = true)]
     rr_depth: Option<i32>,
+    /// Camera samples: independent (i.i.d.) or sobol (Owen-scrambled Sobol nets per pixel);
+    /// default: the scene's sampler (independent → independent, stratified, multijitter,
+    /// ldsampler, orthogonal → sobol).
+    #[arg(long, value_name = "KIND", value_parser = parse_sampler)]
+    sampler: Option<SamplerType>,
     /// Seed of the sample streams (default: the scene's sampler seed).
     #[arg(long, value_name = "S")]
     seed: Option<u64>,
@@ -91,6 +96,10 @@ fn parse_strategy(s: &str) -> Result<Strategy, String> {
 
 fn parse_reconstruction(s: &str) -> Result<Reconstruction, String> {
     Reconstruction::from_name(s.trim()).ok_or_else(|| format!("expected splat or sampled, got \"{s}\""))
+}
+
+fn parse_sampler(s: &str) -> Result<SamplerType, String> {
+    s.parse()
 }
 
 fn parse_positive(s: &str) -> Result<f64, String> {
@@ -326,6 +335,7 @@ pub fn run(a: &RenderArgs) -> Result<()> {
     if let Some(r) = a.reconstruction {
         options.reconstruction = r;
     }
+    options.sampler = a.sampler.unwrap_or_else(|| SamplerType::from_scene(scene.sensor.sampler.kind));
 
     let (width, height) = world.size();
     if !a.quiet {
@@ -335,7 +345,7 @@ pub fn run(a: &RenderArgs) -> Result<()> {
         };
         let threads = options.threads.map_or_else(|| format!("{} threads", rayon::current_num_threads()), |t| format!("{t} thread{}", if t == 1 { "" } else { "s" }));
         let limit = a.time.map(|t| format!(", at most {}", fmt_duration(t))).unwrap_or_default();
-        eprintln!("rendering {scene_name}: {width}×{height}, {}, {goal}, seed {}, {threads}{limit}", method.name(), options.seed);
+        eprintln!("rendering {scene_name}: {width}×{height}, {}, {goal}, {} sampler, seed {}, {threads}{limit}", method.name(), options.sampler, options.seed);
     }
 
     let (target_fraction, time_limit) = (options.target_fraction, options.time_limit);

@@ -135,6 +135,7 @@ fn bad_arguments_are_refused_with_the_parameter_named() {
         (&["-D", "max_depth=deep"], &["max_depth", "deep"]),
         (&["-D", "spp=0"], &["sample_count"]),
         (&["--threads", "0"], &["--threads"]),
+        (&["--sampler", "halton"], &["--sampler", "halton", "independent", "sobol"]),
         (&["--max-spp", "8"], &["--max-spp", "--target-error"]),
         (&["--adaptive"], &["--adaptive", "--target-error"]),
         (&["--target-error", "0.1", "--spp", "8"], &["--spp", "--target-error"]),
@@ -204,6 +205,16 @@ fn same_seed_same_image_on_one_and_two_threads() {
     let o = montelux(&dir, &["render", "-D", "res=24", "--spp", "4", "--seed", "8", "-o", "d.exr"]);
     assert_ok(&o);
     assert_ne!(read_image(&dir.join("d.exr")).unwrap().data, a.data, "another seed, another image");
+
+    // Sobol camera samples: deterministic across thread counts too; the scene's sampler
+    // (independent) is the default.
+    for (threads, name) in [("1", "s1.exr"), ("2", "s2.exr")] {
+        assert_ok(&montelux(&dir, &["render", "-D", "res=24", "--spp", "4", "--seed", "7", "--sampler", "sobol", "--threads", threads, "-o", name]));
+    }
+    assert_eq!(std::fs::read(dir.join("s1.exr")).unwrap(), std::fs::read(dir.join("s2.exr")).unwrap());
+    assert_ne!(read_image(&dir.join("s1.exr")).unwrap().data, a.data, "sobol differs from independent");
+    assert_ok(&montelux(&dir, &["render", "-D", "res=24", "--spp", "4", "--seed", "7", "--sampler", "independent", "-o", "i.exr"]));
+    assert_eq!(std::fs::read(dir.join("i.exr")).unwrap(), std::fs::read(dir.join("a.exr")).unwrap());
 }
 
 #[cfg(unix)]
@@ -243,7 +254,7 @@ fn top_level_help_lists_render() {
     assert!(stdout(&o).lines().any(|l| l.trim_start().starts_with("render ")), "{}", stdout(&o));
     let o = Command::new(BIN).args(["render", "--help"]).output().unwrap();
     assert_ok(&o);
-    for flag in ["--spp", "--integrator", "--strategy", "--max-depth", "--rr-depth", "--seed", "--threads", "--target-error", "--target-fraction", "--max-spp", "--adaptive", "--reconstruction", "--time", "--output", "--quiet", "-D"] {
+    for flag in ["--spp", "--integrator", "--strategy", "--max-depth", "--rr-depth", "--seed", "--sampler", "--threads", "--target-error", "--target-fraction", "--max-spp", "--adaptive", "--reconstruction", "--time", "--output", "--quiet", "-D"] {
         assert!(stdout(&o).contains(flag), "render --help lacks {flag}");
     }
 }

@@ -17,7 +17,7 @@ use montelux::image::{self as img, srgb_encode, WriteOptions};
 use montelux::mc::estimate::fmt_sig;
 use montelux::mc::EstimateN;
 use montelux::render::film::Reconstruction;
-use montelux::render::{probe, render as engine_render, Method, Progress, RenderOptions, RenderOutput, StopReason, Strategy, World};
+use montelux::render::{probe, render as engine_render, Method, Progress, RenderOptions, RenderOutput, SamplerType, StopReason, Strategy, World};
 use montelux::scene::Integrator;
 
 use crate::arrays::vector;
@@ -363,7 +363,10 @@ impl PyRender {
 /// ``"bsdf"``, ``"light"``, ``"mis"``) picks how direct light is sampled and implies
 /// ``"direct"``. ``max_depth`` (−1: unbounded) and ``rr_depth`` override the path tracer's.
 /// The image depends only on ``seed`` (and the options), not on ``threads`` (default: all
-/// cores) or timing.
+/// cores) or timing. ``sampler``: the camera samples, ``"independent"`` (i.i.d.) or
+/// ``"sobol"`` (Owen-scrambled Sobol nets per pixel: lower error at equal spp); default: the
+/// scene's sampler (``independent`` → independent; ``stratified``, ``multijitter``,
+/// ``ldsampler``, ``orthogonal`` → sobol).
 ///
 /// Stopping: after ``spp`` samples per pixel; or with ``target_error`` when the relative 95%
 /// CI half-width of luminance is ≤ ``target_error`` for ``target_fraction`` of the pixels, at
@@ -397,7 +400,7 @@ impl PyRender {
 /// Returns a ``Render``. Raises ValueError naming the parameter for a bad option, and with
 /// the engine's "… is not supported yet" for a scene the renderer cannot evaluate.
 #[pyfunction]
-#[pyo3(signature = (scene=None, spp=None, *, integrator=None, strategy=None, max_depth=None, rr_depth=None, seed=0, threads=None, target_error=None, target_fraction=0.95, max_spp=None, adaptive=false, reconstruction="splat", time_limit=None, callback=None))]
+#[pyo3(signature = (scene=None, spp=None, *, integrator=None, strategy=None, max_depth=None, rr_depth=None, seed=0, sampler=None, threads=None, target_error=None, target_fraction=0.95, max_spp=None, adaptive=false, reconstruction="splat", time_limit=None, callback=None))]
 #[allow(clippy::too_many_arguments)]
 fn render(
     py: Python<'_>,
@@ -408,6 +411,7 @@ fn render(
     max_depth: Option<i64>,
     rr_depth: Option<i64>,
     seed: i128,
+    sampler: Option<&str>,
     threads: Option<i64>,
     target_error: Option<f64>,
     target_fraction: f64,
@@ -424,6 +428,7 @@ fn render(
     let seed = seed_of(seed)?;
     let reconstruction = Reconstruction::from_name(reconstruction)
         .ok_or_else(|| value_error(format!("`reconstruction` must be \"splat\" or \"sampled\", got {reconstruction:?}")))?;
+    let sampler = sampler.map(|s| s.parse::<SamplerType>().map_err(|e| value_error(format!("`sampler`: {e}")))).transpose()?;
     if let Some(t) = time_limit {
         if !(t > 0.0 && t.is_finite()) {
             return Err(value_error(format!("`time_limit` must be a positive number of seconds, got {t}")));
@@ -479,6 +484,7 @@ fn render(
     options.target_fraction = target_fraction;
     options.adaptive = adaptive;
     options.reconstruction = reconstruction;
+    options.sampler = sampler.unwrap_or_else(|| SamplerType::from_scene(scene.sampler_kind()));
     if target_error.is_some() {
         options.max_spp = max_spp.or(spp).unwrap_or(options.max_spp);
     }

@@ -1,11 +1,15 @@
 //! Renders against Mitsuba 3 references (../shared/scenes), with the two z-tests of
 //! `image::ztest` at spp = 32,000,000 / pixels. A failure is a bias to find.
+//!
+//! Camera samples: independent, or every test with Sobol under MONTELUX_TEST_SAMPLER=sobol;
+//! the Cornell box path test also runs with Sobol always (the z-tests use the reference's
+//! per-sample variance, so a lower-variance sampler is held to the same bias bound).
 
 use std::path::{Path, PathBuf};
 
 use montelux::image::{read_image, ztest};
 use montelux::render::film::Reconstruction;
-use montelux::render::{render, Method, RenderOptions, Strategy, World};
+use montelux::render::{render, Method, RenderOptions, SamplerType, Strategy, World};
 use montelux::scene::load_file;
 
 fn shared() -> PathBuf {
@@ -18,12 +22,21 @@ fn rgb_of(path: &Path) -> (Vec<f32>, usize, usize) {
     (img.data.clone(), img.width, img.height)
 }
 
+/// The sampler of these tests (MONTELUX_TEST_SAMPLER=independent|sobol; default independent).
+fn sampler_under_test() -> SamplerType {
+    std::env::var("MONTELUX_TEST_SAMPLER").map(|s| s.parse().unwrap_or_else(|e| panic!("MONTELUX_TEST_SAMPLER: {e}"))).unwrap_or_default()
+}
+
 struct Outcome {
     pixel: ztest::PixelTest,
     block: Option<ztest::BlockTest>,
 }
 
 fn check(scene: &Path, method: Option<Method>, reference: &Path, var: &Path, spp_ref: Option<f64>, seed: u64) -> Outcome {
+    check_with(scene, method, reference, var, spp_ref, seed, sampler_under_test())
+}
+
+fn check_with(scene: &Path, method: Option<Method>, reference: &Path, var: &Path, spp_ref: Option<f64>, seed: u64, sampler: SamplerType) -> Outcome {
     let scene = load_file(scene, &[]).unwrap_or_else(|e| panic!("{e}"));
     let world = World::new(&scene).unwrap_or_else(|e| panic!("{e}"));
     let (w, h) = world.size();
@@ -31,6 +44,7 @@ fn check(scene: &Path, method: Option<Method>, reference: &Path, var: &Path, spp
     let method = method.unwrap_or_else(|| Method::from_scene(&scene.integrator).unwrap());
     let mut options = RenderOptions::new(method, spp);
     options.seed = seed;
+    options.sampler = sampler;
     let t = std::time::Instant::now();
     let out = render(&world, &options, &mut |_| true).unwrap();
     let img = out.film.mean_rgb();
@@ -40,7 +54,7 @@ fn check(scene: &Path, method: Option<Method>, reference: &Path, var: &Path, spp
     let pixel = ztest::per_pixel_test(&img, &r, &v, rw, rh, spp as f64).unwrap();
     let block = spp_ref.map(|s| ztest::block_test(&img, &r, &v, rw, rh, spp as f64, s).unwrap());
     eprintln!(
-        "{}: {} spp, {:.2} s ({:.2} Msamples/s); per-pixel pass {:.5} (max z {:.2}); block {:?}",
+        "{}: {} spp ({sampler}), {:.2} s ({:.2} Msamples/s); per-pixel pass {:.5} (max z {:.2}); block {:?}",
         reference.display(),
         spp,
         t.elapsed().as_secs_f64(),
@@ -56,6 +70,15 @@ fn check(scene: &Path, method: Option<Method>, reference: &Path, var: &Path, spp
 fn render_cornell_box_path_matches_mitsuba() {
     let dir = shared().join("cornell-box");
     let o = check(&dir.join("scene.xml"), None, &dir.join("ref_path_d8.exr"), &dir.join("ref_path_d8_var.exr"), Some(8192.0), 1);
+    assert!(o.pixel.passed, "{:?}", o.pixel);
+    let b = o.block.unwrap();
+    assert!(b.passed, "{b:?}");
+}
+
+#[test]
+fn render_cornell_box_path_sobol_matches_mitsuba() {
+    let dir = shared().join("cornell-box");
+    let o = check_with(&dir.join("scene.xml"), None, &dir.join("ref_path_d8.exr"), &dir.join("ref_path_d8_var.exr"), Some(8192.0), 5, SamplerType::Sobol);
     assert!(o.pixel.passed, "{:?}", o.pixel);
     let b = o.block.unwrap();
     assert!(b.passed, "{b:?}");
@@ -221,6 +244,7 @@ fn render_direct_strategies_match_mitsuba_direct() {
         o.seed = 100 + k as u64;
         // block variances from our own per-pixel errors need independent pixels
         o.reconstruction = Reconstruction::Sampled;
+        o.sampler = sampler_under_test();
         let out = render(&world, &o, &mut |_| true).unwrap();
         let (img, err) = (out.film.mean_rgb(), out.film.stderr_rgb());
         let per_sample: f64 = err.chunks(3).map(|e| (e[1] as f64).powi(2) * spp as f64).sum::<f64>() / (w * h) as f64;
@@ -273,6 +297,7 @@ fn render_direct_strategies_agree_pairwise() {
         let mut o = RenderOptions::new(Method::direct(s), spp);
         o.seed = 200 + k as u64;
         o.reconstruction = Reconstruction::Sampled;
+        o.sampler = sampler_under_test();
         let out = render(&world, &o, &mut |_| true).unwrap();
         renders.push((s, blocks_xyz(&out.film.mean_rgb(), w, h), blocks_var_of_mean(&out.film.stderr_rgb(), w, h)));
     }

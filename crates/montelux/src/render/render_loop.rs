@@ -21,7 +21,7 @@ use rayon::prelude::*;
 use super::film::{Film, Reconstruction, Tile, LUMINANCE};
 use super::splat::Splat;
 use super::method::Method;
-use super::sampler::Sampler;
+use super::sampler::{Sampler, SamplerType};
 use super::world::{RenderError, World};
 
 #[derive(Clone, Debug)]
@@ -46,6 +46,8 @@ pub struct RenderOptions {
     pub adaptive: bool,
     /// Splatted (Mitsuba's film, the default) or filter-importance-sampled pixels (film.rs).
     pub reconstruction: Reconstruction,
+    /// Which numbers camera samples draw (independent PCG or per-pixel Owen-scrambled Sobol).
+    pub sampler: SamplerType,
 }
 
 impl RenderOptions {
@@ -62,6 +64,7 @@ impl RenderOptions {
             min_spp: 16,
             adaptive: false,
             reconstruction: Reconstruction::Splat,
+            sampler: SamplerType::Independent,
         }
     }
 
@@ -168,7 +171,7 @@ impl RenderOutput {
 /// Samples [next_sample, until) of the tile's active pixels, sample index first (film.rs).
 #[allow(clippy::too_many_arguments)]
 #[inline]
-fn render_tile(world: &World, method: &Method, seed: u64, film_width: u32, splat: Option<&Splat>, tile: &mut Tile, until: u32, adaptive: bool) -> u64 {
+fn render_tile(world: &World, method: &Method, sampler_type: SamplerType, seed: u64, film_width: u32, splat: Option<&Splat>, tile: &mut Tile, until: u32, adaptive: bool) -> u64 {
     let mut drawn = 0u64;
     let first = (0..tile.next_sample.len()).filter(|&i| tile.active[i]).map(|i| tile.next_sample[i]).min().unwrap_or(until);
     for s in first..until {
@@ -178,7 +181,9 @@ fn render_tile(world: &World, method: &Method, seed: u64, film_width: u32, splat
             }
             let (x, y) = (tile.x0 + i as u32 % tile.width, tile.y0 + i as u32 / tile.width);
             let pixel = (y as u64) * film_width as u64 + x as u64;
-            let mut sampler = Sampler::new(seed, pixel, s as u64);
+            // adaptive: even samples feed the image, odd ones the pilot; each half must be a
+            // low-discrepancy sequence of its own
+            let mut sampler = if adaptive { Sampler::with_type_interleaved(sampler_type, seed, pixel, s as u64) } else { Sampler::with_type(sampler_type, seed, pixel, s as u64) };
             let u = sampler.next_2d();
             let pilot = adaptive && s % 2 == 1;
             let (pos, weight) = match splat {
@@ -272,9 +277,10 @@ fn render_on_pool(world: &World, options: &RenderOptions, pool: Option<&rayon::T
         let until = reached.saturating_add(step).min(index_goal);
         let method = options.method;
         let seed = options.seed;
+        let sampler_type = options.sampler;
         let splat = film.splat;
         let tiles = &mut film.tiles;
-        let mut work = move || tiles.par_iter_mut().map(|t| render_tile(world, &method, seed, width, splat.as_ref(), t, until, adaptive)).sum::<u64>();
+        let mut work = move || tiles.par_iter_mut().map(|t| render_tile(world, &method, sampler_type, seed, width, splat.as_ref(), t, until, adaptive)).sum::<u64>();
         drawn += match pool {
             Some(p) => p.install(work),
             None => work(),
