@@ -84,6 +84,10 @@ RENDERERS = ("montelux", "mitsuba-scalar", "mitsuba-llvm")
 VARIANT = {"mitsuba-scalar": "scalar_rgb", "mitsuba-llvm": "llvm_ad_rgb"}
 LABEL = {"montelux": "montelux", "mitsuba-scalar": "Mitsuba scalar_rgb", "mitsuba-llvm": "Mitsuba llvm_ad_rgb",
          "montelux-cli": "montelux CLI"}
+# error-vs-time sweep keys with the low-discrepancy sampler
+LD = "+ld"
+LABEL.update({"montelux" + LD: "montelux, Sobol-Owen", "mitsuba-scalar" + LD: "Mitsuba scalar_rgb, ldsampler",
+              "mitsuba-llvm" + LD: "Mitsuba llvm_ad_rgb, ldsampler"})
 
 CONFIG = {
     "full": dict(reps=3, test_reps=2, sweep_reps=2, threads=2,
@@ -664,20 +668,29 @@ def run_benchmark(args, cfg, out_dir, cache):
             res = runner.run(rend, tasks, tag="mitsuba-tests")
             data["tests"].setdefault(rend, []).append(res)
 
-    # 3. error vs time on the Cornell box 256²: spp doubling until the time budget is spent
+    # 3. error vs time on the Cornell box 256²: spp doubling until the time budget is spent, with
+    # the scene's sampler (independent) and with each renderer's low-discrepancy one (the scene
+    # file's sampler set to ldsampler: Mitsuba's ldsampler, montelux's Owen-scrambled Sobol)
     sc = scenes[0]
+    ld_xml = os.path.join(cache, "cornell-box-ldsampler.xml")
+    text = open(CORNELL_XML).read()
+    assert '<sampler type="independent">' in text
+    with open(ld_xml, "w") as f:
+        f.write(text.replace('<sampler type="independent">', '<sampler type="ldsampler">'))
     for rep in range(cfg["sweep_reps"]):
         print(f"== error vs time sweep ({sc['key']}), repetition {rep + 1}/{cfg['sweep_reps']}", flush=True)
         order = renderers if rep % 2 == 0 else renderers[::-1]
         for rend in order:
-            renders = [{"spp": 4, "seed": 99, "warmup": True}]
-            for spp in cfg["sweep_levels"]:
-                renders.append({"spp": spp, "seed": 100 + spp,
-                                "save": os.path.join(work, f"sweep-{rend}-{rep}-{spp}.npy")})
-            res = runner.run(rend, [{"name": sc["key"], "xml": sc["xml"], "params": sc["params"], "renders": renders,
-                                     "budget": cfg["sweep_budget"]}], tag="sweep")
-            res["saves"] = {str(r["spp"]): r["save"] for r in renders[1:]}
-            data["sweep"].setdefault(rend, []).append(res)
+            for suffix, xml in (("", sc["xml"]), (LD, ld_xml)):
+                key = rend + suffix
+                renders = [{"spp": 4, "seed": 99, "warmup": True}]
+                for spp in cfg["sweep_levels"]:
+                    renders.append({"spp": spp, "seed": 100 + spp,
+                                    "save": os.path.join(work, f"sweep-{key}-{rep}-{spp}.npy")})
+                res = runner.run(rend, [{"name": sc["key"], "xml": xml, "params": sc["params"], "renders": renders,
+                                         "budget": cfg["sweep_budget"]}], tag="sweep")
+                res["saves"] = {str(r["spp"]): r["save"] for r in renders[1:]}
+                data["sweep"].setdefault(key, []).append(res)
 
     # 3b. the film: per-pixel variance per spp with the scene's Gaussian filter and with a box
     # filter, montelux and the faster Mitsuba variant, from the spread of independent renders
@@ -924,13 +937,20 @@ def report(data, quick, plot_name):
         ratio_b = sweep["at_block"]["montelux"][0] / sweep["at_block"][bestb][0]
         besta = min((r for r in rends if r != "montelux"), key=lambda r: sweep["at_away"][r][0])
         ratio_a = sweep["at_away"]["montelux"][0] / sweep["at_away"][besta][0]
-        L.append(f"- **Equal-time RMSE ≤ 0.7× Mitsuba's best variant: {verdict(ratio <= 0.7)}** — on the Cornell box "
-                 f"{ckey.split('-')[1]}² after {sweep['T']:.2f} s of rendering, montelux's per-pixel RMSE is "
-                 f"{ratio:.2f}× that of {LABEL[best]} (the better Mitsuba there; {sweep['at']['montelux'][0]:.4g} vs "
-                 f"{sweep['at'][best][0]:.4g}). Both films splat (see the film check), so at equal spp the errors are alike "
-                 f"and the equal-time gap is samples/s. Away from the light montelux's RMSE is "
-                 f"{ratio_a:.2f}× {LABEL[besta]}'s; for 32×32 block means {ratio_b:.2f}× {LABEL[bestb]}'s. "
-                 "Scene by scene, from the warm renders: the *eq-time RMSE* columns below.")
+        mi_keys = [k for k in sweep["at"] if not k.startswith("montelux")]
+        ml_keys = [k for k in sweep["at"] if k.startswith("montelux")]
+        best_mi = min(mi_keys, key=lambda r: sweep["at"][r][0])
+        best_ml = min(ml_keys, key=lambda r: sweep["at"][r][0])
+        ratio_best = sweep["at"][best_ml][0] / sweep["at"][best_mi][0]
+        L.append(f"- **Equal-time RMSE ≤ 0.7× Mitsuba's best variant: {verdict(ratio_best <= 0.7)}** — on the Cornell "
+                 f"box {ckey.split('-')[1]}² after {sweep['T']:.2f} s of rendering, each renderer with its best sampler: "
+                 f"{LABEL[best_ml]}'s per-pixel RMSE is {ratio_best:.2f}× that of {LABEL[best_mi]} "
+                 f"({sweep['at'][best_ml][0]:.4g} vs {sweep['at'][best_mi][0]:.4g}). With the scene's own sampler "
+                 f"(independent) for both: {ratio:.2f}× {LABEL[best]}'s ({sweep['at']['montelux'][0]:.4g} vs "
+                 f"{sweep['at'][best][0]:.4g}); away from the light {ratio_a:.2f}× {LABEL[besta]}'s; for 32×32 block "
+                 f"means {ratio_b:.2f}× {LABEL[bestb]}'s. Both films splat (see the film check), so at equal spp and "
+                 "sampler the errors are alike and the gap is samples/s. Scene by scene, from the warm renders: the "
+                 "*eq-time RMSE* columns below (independent sampler).")
     sc = data["scaling"].get("montelux")
     if sc:
         s1 = summary(sc)
@@ -1051,7 +1071,7 @@ def report(data, quick, plot_name):
         mb = sweep["at_block"]["montelux"][0]
         ma = sweep["at_away"]["montelux"][0]
         xt = lambda ex: " (extrapolated)" if ex else ""  # noqa: E731
-        for r in rends:
+        for r in [k for k in rends + [x + LD for x in rends] if k in sweep["at"]]:
             e, ex = sweep["at"][r]
             eb, exb = sweep["at_block"][r]
             ea, exa = sweep["at_away"][r]
@@ -1212,14 +1232,16 @@ def plot(data, path):
     fig, ax = plt.subplots(1, 3, figsize=(15, 4.6))
     colors = {"montelux": "C3", "mitsuba-scalar": "C0", "mitsuba-llvm": "C2"}
     for r, ps in s["pts"].items():
+        base = r[:-len(LD)] if r.endswith(LD) else r
+        ls = ":" if r.endswith(LD) else "-"
         t = [p["wall"] for p in ps]
-        ax[0].loglog(t, [p["rmse"] for p in ps], "o-", color=colors[r], label=LABEL[r])
+        ax[0].loglog(t, [p["rmse"] for p in ps], "o" + ls, color=colors[base], label=LABEL[r])
         away = [(p["wall"], p["rmse_away"]) for p in ps if p["rmse_away"]]
-        ax[1].loglog([a for a, _ in away], [b for _, b in away], "s--", color=colors[r], label=LABEL[r])
-        ax[2].loglog([p["spp"] for p in ps], [p["rmse"] for p in ps], "o-", color=colors[r], label=LABEL[r])
+        ax[1].loglog([a for a, _ in away], [b for _, b in away], "s" + ls, color=colors[base], label=LABEL[r])
+        ax[2].loglog([p["spp"] for p in ps], [p["rmse"] for p in ps], "o" + ls, color=colors[base], label=LABEL[r])
         for p in ps:
             ax[0].annotate(str(p["spp"]), (p["wall"], p["rmse"]), textcoords="offset points", xytext=(3, 3),
-                           fontsize=6, color=colors[r])
+                           fontsize=6, color=colors[base])
     for a in ax[:2]:
         a.axvline(s["T"], color="grey", ls=":", lw=1)
         a.set_xlabel(f"render wall time, s ({data['config']['threads']} threads, warm)")
