@@ -1062,7 +1062,9 @@ def report(data, quick, plot_name):
                  f"budget of {cfg['sweep_budget']:.0f} s is spent; RMSE against {data['refs'][ckey]['source']}, "
                  f"whose own noise (RMSE {data['refs'][ckey]['noise_rmse']:.2g}) is subtracted. Medians of "
                  f"{cfg['sweep_reps']} repetitions. Equal time T = {sweep['T']:.2f} s (the longest time all renderers "
-                 "reached; log-log interpolation).")
+                 "reached; log-log interpolation). *ldsampler* / *Sobol-Owen* rows: the scene's sampler set to "
+                 "`ldsampler` (Mitsuba's low-discrepancy sampler, which rounds spp up to a power of 4, at least 4: its points are "
+                 "listed at the spp it rendered; montelux maps it to its Owen-scrambled Sobol sampler).")
         L.append("")
         L.append("| renderer | RMSE at T | ÷ montelux's | RMSE·√t (lower is better) | RMSE away from the light at T "
                  "| ÷ montelux's | 32×32-block RMSE at T | ÷ montelux's | points (spp: s, RMSE, away, block) |")
@@ -1201,15 +1203,24 @@ def sweep_summary(data):
     if not data["sweep"]:
         return None
     pts, eff = {}, {}
+
+    def rendered_spp(r, spp):
+        # Mitsuba's ldsampler renders the next power of 4, at least 4 (its log warns "rounding to")
+        if r.endswith(LD) and not r.startswith("montelux"):
+            return max(4, 4 ** math.ceil(math.log(spp, 4) - 1e-9))
+        return spp
+
     for r, runs in data["sweep"].items():
         by = {}
+        tops = []
         for res in runs:
             for p in res["points"]:
-                by.setdefault(p["spp"], []).append(p)
+                spp = rendered_spp(r, p["spp"])
+                by.setdefault(spp, []).append(dict(p, spp=spp))
+            tops.append(max(rendered_spp(r, p["spp"]) for p in res["points"]))
         pts[r] = [{"spp": s, "wall": med([p["wall"] for p in ps]), "rmse": med([p["rmse"] for p in ps]),
                    "rmse_block": med([p["rmse_block"] for p in ps]), "rmse_away": med([p["rmse_away"] for p in ps])}
-                  for s, ps in sorted(by.items()) if len(ps) == len(runs) or s <= min(
-                      max(p["spp"] for p in res["points"]) for res in runs)]
+                  for s, ps in sorted(by.items()) if s <= min(tops)]
         pts[r] = [p for p in pts[r] if p["rmse"] > 0]
         good = [p for p in pts[r] if p["spp"] >= 4] or pts[r]
         eff[r] = med([p["rmse"] * math.sqrt(p["wall"]) for p in good])

@@ -459,6 +459,17 @@ impl PixelFilter {
     }
 }
 
+/// The filters the tests try (filter.rs and splat.rs).
+#[cfg(test)]
+pub(crate) const TEST_FILTERS: [RFilter; 6] = [
+    RFilter::Box,
+    RFilter::Tent { radius: 1.0 },
+    RFilter::Tent { radius: 2.3 },
+    RFilter::Gaussian { stddev: 0.5 },
+    RFilter::Gaussian { stddev: 0.3 },
+    RFilter::Gaussian { stddev: 0.8 },
+];
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -467,14 +478,7 @@ mod tests {
     use statrs::function::erf::erf;
     use std::sync::OnceLock;
 
-    const FILTERS: [RFilter; 6] = [
-        RFilter::Box,
-        RFilter::Tent { radius: 1.0 },
-        RFilter::Tent { radius: 2.3 },
-        RFilter::Gaussian { stddev: 0.5 },
-        RFilter::Gaussian { stddev: 0.3 },
-        RFilter::Gaussian { stddev: 0.8 },
-    ];
+    const FILTERS: [RFilter; 6] = super::TEST_FILTERS;
 
     fn gaussian_integral(sigma: f64, a: f64, b: f64) -> f64 {
         gaussian_integral_gl(sigma, a, b, gl(Z_NODES))

@@ -118,15 +118,7 @@ mod tests {
 
     #[test]
     fn render_splat_footprint_is_every_pixel_with_nonzero_weight() {
-        let filters = [
-            RFilter::Box,
-            RFilter::Tent { radius: 1.0 },
-            RFilter::Tent { radius: 2.3 },
-            RFilter::Gaussian { stddev: 0.5 },
-            RFilter::Gaussian { stddev: 0.3 },
-            RFilter::Gaussian { stddev: 1.7 },
-        ];
-        for filter in filters {
+        for filter in super::super::filter::TEST_FILTERS.into_iter().chain([RFilter::Gaussian { stddev: 1.7 }]) {
             let s = Splat::new(filter).unwrap();
             let reference = |d: f64| super::super::filter::eval(filter, d as f32) as f64;
             for k in 0..4000 {
