@@ -4,8 +4,10 @@
 //! method) and its sample count. Two reconstructions:
 //! * `Splat` (default): a sample uniform in its pixel adds L to every pixel its filter
 //!   reaches (splat.rs). Neighbours share samples, so pixels are less noisy at equal spp
-//!   (Cornell box, Gaussian σ = ½: ≈ 3× lower variance) but correlated: a sum over pixels
-//!   has a larger variance than the sum of their variances.
+//!   (Cornell box, Gaussian σ = ½: ≈ 5× lower variance than `Sampled`; the effective count
+//!   (∫w)²/∫w² alone gives π) but correlated: a sum over pixels has a larger variance than
+//!   the sum of their variances. The error bars are slightly conservative (a pixel's own
+//!   samples are stratified to it, the delta method assumes i.i.d. positions).
 //! * `Sampled`: filter importance sampling (filter.rs); each pixel is a plain mean of its
 //!   own samples' weight·L (wᵢ = 1), unbiased and independent of its neighbours.
 //!   The box filter gives the same image both ways.
