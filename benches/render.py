@@ -672,11 +672,7 @@ def run_benchmark(args, cfg, out_dir, cache):
     # the scene's sampler (independent) and with each renderer's low-discrepancy one (the scene
     # file's sampler set to ldsampler: Mitsuba's ldsampler, montelux's Owen-scrambled Sobol)
     sc = scenes[0]
-    ld_xml = os.path.join(cache, "cornell-box-ldsampler.xml")
-    text = open(CORNELL_XML).read()
-    assert '<sampler type="independent">' in text
-    with open(ld_xml, "w") as f:
-        f.write(text.replace('<sampler type="independent">', '<sampler type="ldsampler">'))
+    ld_xml = cornell_variant(cache, "ldsampler", '<sampler type="independent">', '<sampler type="ldsampler">')
     for rep in range(cfg["sweep_reps"]):
         print(f"== error vs time sweep ({sc['key']}), repetition {rep + 1}/{cfg['sweep_reps']}", flush=True)
         order = renderers if rep % 2 == 0 else renderers[::-1]
@@ -695,11 +691,7 @@ def run_benchmark(args, cfg, out_dir, cache):
     # 3b. the film: per-pixel variance per spp with the scene's Gaussian filter and with a box
     # filter, montelux and the faster Mitsuba variant, from the spread of independent renders
     sc = scenes[0]
-    box_xml = os.path.join(cache, "cornell-box-boxfilter.xml")
-    text = open(CORNELL_XML).read()
-    assert '<rfilter type="gaussian"/>' in text
-    with open(box_xml, "w") as f:
-        f.write(text.replace('<rfilter type="gaussian"/>', '<rfilter type="box"/>'))
+    box_xml = cornell_variant(cache, "boxfilter", '<rfilter type="gaussian"/>', '<rfilter type="box"/>')
     mi_best = "mitsuba-llvm" if "mitsuba-llvm" in renderers else "mitsuba-scalar"
     print("== film check: per-pixel variance, Gaussian vs box filter", flush=True)
     fspp, fk = cfg["film_spp"], cfg["film_renders"]
@@ -785,6 +777,16 @@ def run_benchmark(args, cfg, out_dir, cache):
     if not args.keep_work:
         shutil.rmtree(work, ignore_errors=True)
     return data
+
+
+def cornell_variant(cache, name, old, new):
+    """The Cornell box XML with one element replaced, written to cache/cornell-box-<name>.xml."""
+    path = os.path.join(cache, f"cornell-box-{name}.xml")
+    text = open(CORNELL_XML).read()
+    assert old in text, f"{CORNELL_XML} has no {old}"
+    with open(path, "w") as f:
+        f.write(text.replace(old, new))
+    return path
 
 
 def test_spp(cfg, px):
