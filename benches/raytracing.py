@@ -16,9 +16,11 @@ What is measured, for two scenes (the Cornell box, 36 triangles; a displaced UV 
   the first `run`, timed with a one-ray `run`). Mesh upload (PLY parsing for montelux,
   embreex's Python-level copy into Embree's buffers) is not timed for either.
 - Traversal: the same rays, generated once with numpy, through `scene.intersect` /
-  `scene.occluded` (montelux, float64 arrays in, its native input) and `EmbreeScene.run`
-  (float32 arrays in, its native input; `output=1` for closest hit so both return a full
-  hit record; `query="OCCLUDED"` with per-ray t_max for shadow rays). Only the call is
+  `scene.occluded` (montelux) and `EmbreeScene.run` (embreex), both given float32 arrays
+  and returning the same hit record: embreex's `output=1` (t, u, v, Ng, geomID, primID)
+  and montelux's `fields=("t", "bary", "normal", "shape", "prim")`, float32 with int32 ids;
+  `query="OCCLUDED"` with per-ray t_max for shadow rays. A further column gives montelux
+  with float64 arrays and its full default record (also position, shading normal, uv). Only the call is
   timed; median of the repetitions, the two engines interleaved repetition by repetition
   so that load from other processes on this shared machine hits both alike.
   Ray kinds: camera (pinhole grid), shadow (primary hit -> random point on the light, with
@@ -39,8 +41,7 @@ What is measured, for two scenes (the Cornell box, 36 triangles; a displaced UV 
   and occlusion answers agree, for >= 99.9% of rays of every kind.
 
 Both engines are measured through their Python array interfaces, so numpy conversion and
-output allocation are inside every number for both; montelux's wrapper returns more (f64
-position, normals, uv) than embreex's (f32 t, u, v, Ng, ids). The `null` row measures that
+output allocation are inside every number for both. The `null` row measures that
 overhead; `cargo bench -p montelux --bench bvh` (quoted when its log is given) is Rust-only.
 """
 
@@ -67,6 +68,9 @@ import numpy as np  # noqa: E402
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 
+# The hit record embreex's run(output=1) returns (tfar, u, v, Ng, geomID, primID), by
+# montelux's field names.
+EMBREE_FIELDS = ("t", "bary", "normal", "shape", "prim")
 EPS = 1e-4          # ray-origin offset along the normal (both scenes are ~2 units across)
 CHUNK = 32768       # rays per embreex call when Embree runs on several Python threads
 AGREE_TOL = 1e-4    # relative hit-distance tolerance of the cross-check
@@ -429,13 +433,15 @@ def worker(work, threads, reps, build_reps):
             o64, d64 = o.astype(np.float64), d.astype(np.float64)
             t64 = t.astype(np.float64) if t is not None else None
             if t is not None:
-                calls = {"montelux": lambda: sc.occluded(o64, d64, t64),
+                calls = {"montelux": lambda: sc.occluded(o, d, t),
                          "embree": lambda: E.occluded(o, d, t),
-                         "embree_nonrobust": lambda: Ef.occluded(o, d, t)}
+                         "embree_nonrobust": lambda: Ef.occluded(o, d, t),
+                         "montelux_full": lambda: sc.occluded(o64, d64, t64)}
             else:
-                calls = {"montelux": lambda: sc.intersect(o64, d64),
+                calls = {"montelux": lambda: sc.intersect(o, d, fields=EMBREE_FIELDS),
                          "embree": lambda: E.intersect(o, d),
-                         "embree_nonrobust": lambda: Ef.intersect(o, d)}
+                         "embree_nonrobust": lambda: Ef.intersect(o, d),
+                         "montelux_full": lambda: sc.intersect(o64, d64)}
             results = {k: f() for k, f in calls.items()}          # warm-up, and the answers
             times = {k: [] for k in calls}
             cpus = {k: [] for k in calls}
@@ -628,8 +634,10 @@ def report(info, prep, workers, cargo, elapsed, quick):
     L.append("")
     L.append("**Both engines are measured through Python array interfaces**: input conversion, output allocation "
              "and (for Embree on several threads) chunking and concatenation are inside every number. "
-             "montelux gets float64 arrays and returns t, position, normal, shading normal, uv, shape, prim as "
-             "float64/int64; embreex gets float32 and returns t, u, v, Ng (float32) and ids. The *null* row "
+             "Both get float32 arrays and return the same hit record, float32 t, u, v (barycentrics), Ng and "
+             "int32 ids (montelux: `fields=(\"t\", \"bary\", \"normal\", \"shape\", \"prim\")`); the "
+             "*montelux full record* column is montelux given float64 arrays and returning its default record "
+             "(also position, shading normal, uv) in float64/int64. The *null* row "
              "(rays that miss the scene's bounding box) shows that per-ray cost of each wrapper.")
     L.append("")
     L.append("Embree: `EmbreeScene(robust=True)` (embreex's default, `RTC_SCENE_FLAG_ROBUST`, the watertight mode "
@@ -688,8 +696,8 @@ def report(info, prep, workers, cargo, elapsed, quick):
     sep = "|---|---|---:|"
     for wk in workers:
         t = wk["threads"]
-        hdr += f"montelux {t}T | Embree {t}T | ratio {t}T | Embree non-robust {t}T | "
-        sep += "---:|---:|---:|---:|"
+        hdr += f"montelux {t}T | Embree {t}T | ratio {t}T | Embree non-robust {t}T | montelux full record {t}T | "
+        sep += "---:|---:|---:|---:|---:|"
     hdr += "agree |"
     sep += "---:|"
     L.append(hdr)
@@ -700,7 +708,8 @@ def report(info, prep, workers, cargo, elapsed, quick):
             for wk in workers:
                 e = wk["scenes"][scene]["rays"][kind]
                 m, em, ef = mrays(e, "montelux"), mrays(e, "embree"), mrays(e, "embree_nonrobust")
-                row += f"{m:.2f} | {em:.2f} | {m / em:.2f} | {ef:.2f} | "
+                mf = mrays(e, "montelux_full") if "montelux_full" in e["times"] else float("nan")
+                row += f"{m:.2f} | {em:.2f} | {m / em:.2f} | {ef:.2f} | {mf:.2f} | "
             ag = [wk["scenes"][scene]["rays"][kind].get("agree") for wk in workers]
             row += (f"{min(ag) * 100:.3f}% |" if ag[0] is not None else "— |")
             L.append(row)
@@ -788,7 +797,7 @@ def report(info, prep, workers, cargo, elapsed, quick):
              f"Cornell camera ray. In the {nall}-thread run the null rows got only {cores(wn, 'cornell', 'null', 'montelux'):.2f} / "
              f"{cores(wn, 'sphere', 'null', 'montelux'):.2f} cores for montelux (Embree's chunked calls "
              f"{cores(wn, 'cornell', 'null', 'embree'):.2f} / {cores(wn, 'sphere', 'null', 'embree'):.2f}): "
-             "montelux's input copy, ray set-up and output filling run on one thread around the parallel traversal.")
+             "what is left of montelux's wrapper runs on one thread around the parallel traversal.")
     sub = []
     for scene in ("cornell", "sphere"):
         rs = w1["scenes"][scene]["rays"]

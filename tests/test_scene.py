@@ -65,6 +65,39 @@ def test_ray_errors():
         s.occluded(np.zeros((1, 3)), np.ones((1, 3)), -1.0)
 
 
+def test_intersect_fields_and_float32_rows():
+    s = ml.Scene.cornell_box()
+    rng = np.random.default_rng(5)
+    o = rng.uniform(-0.9, 0.9, size=(10_000, 3)).astype(np.float32)
+    d = rng.normal(size=(10_000, 3)).astype(np.float32)
+    d[:100] = [0, 0, 1]  # some leave through the open front
+    o[:100] = [0, 0, 0.95]
+    full = s.intersect(o.astype(np.float64), d.astype(np.float64), fields=ml.Scene.INTERSECT_FIELDS)
+    assert set(full) == set(ml.Scene.INTERSECT_FIELDS) and full["t"].dtype == np.float64 and full["prim"].dtype == np.int64
+    # float32 rows: the same (single-precision) rays, so the same answers, in float32 / int32
+    lean = s.intersect(o, d, fields=["t", "normal", "bary", "shape", "prim"])
+    assert list(lean) == ["t", "normal", "bary", "shape", "prim"]
+    assert lean["t"].dtype == np.float32 and lean["normal"].shape == (10_000, 3) and lean["shape"].dtype == np.int32
+    hit = np.isfinite(full["t"])
+    assert 0 < hit.sum() < len(o) - 50
+    np.testing.assert_array_equal(lean["t"], full["t"].astype(np.float32))
+    np.testing.assert_array_equal(lean["normal"], full["normal"].astype(np.float32))
+    np.testing.assert_array_equal(lean["prim"], full["prim"])
+    b = full["bary"][hit]
+    assert np.all(b >= 0) and np.all(b.sum(axis=1) <= 1 + 1e-6) and np.all(np.isnan(full["bary"][~hit]))
+    # the default fields are unchanged
+    assert set(s.intersect(o[:3], d[:3])) == {"t", "position", "normal", "shading_normal", "uv", "shape", "prim"}
+    np.testing.assert_array_equal(s.occluded(o, d, 0.5), s.occluded(o.astype(np.float64), d.astype(np.float64), 0.5))
+    with pytest.raises(ValueError, match='unknown field "depth"'):
+        s.intersect(o, d, fields=["t", "depth"])
+    bad = d.copy()
+    bad[7] = 0
+    with pytest.raises(ValueError, match="ray 7 has a zero direction"):
+        s.intersect(o, bad, fields=["t"])
+    with pytest.raises(ValueError, match="ray 7"):
+        s.occluded(o, bad)
+
+
 def test_missing_and_malformed_files(tmp_path):
     with pytest.raises(FileNotFoundError):
         ml.load_scene(tmp_path / "nope.xml")

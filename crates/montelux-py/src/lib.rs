@@ -13,6 +13,7 @@ mod distributions;
 mod estimate;
 mod image;
 mod integrate;
+mod ray_query;
 mod rejection;
 mod render;
 mod scene;

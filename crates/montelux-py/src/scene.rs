@@ -5,16 +5,15 @@
 use std::path::PathBuf;
 use std::sync::OnceLock;
 
-use glam::Vec3;
-use numpy::{PyArray1, PyArray2, PyArrayMethods, PyUntypedArrayMethods};
+use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
-use rayon::prelude::*;
 
-use montelux::geometry::{Accel, Ray};
+use montelux::geometry::Accel;
 use montelux::render::World;
 use montelux::scene::{load_file, Scene};
 
+use crate::ray_query;
 use crate::value_error;
 
 #[pyclass(name = "Scene", module = "montelux", frozen)]
@@ -72,6 +71,13 @@ fn params_of(kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Vec<(String, String
 
 #[pymethods]
 impl PyScene {
+    /// Every column `intersect(…, fields=…)` can return.
+    #[classattr]
+    #[allow(non_snake_case)]
+    fn INTERSECT_FIELDS() -> Vec<&'static str> {
+        ray_query::FIELDS.to_vec()
+    }
+
     /// The built-in Cornell box (Mitsuba 3's), with optional parameter overrides (spp=…, res=…).
     #[staticmethod]
     #[pyo3(signature = (**params))]
@@ -115,54 +121,29 @@ impl PyScene {
 
     /// Nearest hits of rays (origins, directions: (n, 3) arrays; t_max optional (n,) or
     /// scalar): a dict of `t` (inf on a miss), `position` and `normal` (geometric, NaN on a
-    /// miss), `shading_normal`, `uv`, `shape` and `prim` (−1 on a miss).
-    #[pyo3(signature = (origins, directions, t_max=None))]
-    fn intersect<'py>(&self, py: Python<'py>, origins: &Bound<'py, PyAny>, directions: &Bound<'py, PyAny>, t_max: Option<&Bound<'py, PyAny>>) -> PyResult<Bound<'py, PyDict>> {
-        let rays = self.rays(py, origins, directions, t_max)?;
+    /// miss), `shading_normal`, `uv`, `shape` and `prim` (−1 on a miss); `fields` picks
+    /// which (also `bary`: the triangle barycentrics b₁, b₂). Float32 origins and
+    /// directions give float32 columns and int32 ids, anything else float64 and int64.
+    #[pyo3(signature = (origins, directions, t_max=None, fields=None))]
+    fn intersect<'py>(&self, py: Python<'py>, origins: &Bound<'py, PyAny>, directions: &Bound<'py, PyAny>, t_max: Option<&Bound<'py, PyAny>>, fields: Option<Vec<String>>) -> PyResult<Bound<'py, PyDict>> {
+        let fields = ray_query::parse_fields(fields)?;
         let accel = self.accel(py);
-        let n = rays.len();
-        // numpy allocates the outputs; the engine fills them in place, in parallel, without the GIL.
-        let t_a = PyArray1::<f64>::zeros(py, n, false);
-        let pos_a = PyArray2::<f64>::zeros(py, [n, 3], false);
-        let nrm_a = PyArray2::<f64>::zeros(py, [n, 3], false);
-        let sn_a = PyArray2::<f64>::zeros(py, [n, 3], false);
-        let uv_a = PyArray2::<f64>::zeros(py, [n, 2], false);
-        let shape_a = PyArray1::<i64>::zeros(py, n, false);
-        let prim_a = PyArray1::<i64>::zeros(py, n, false);
-        {
-            let (mut t, mut pos, mut nrm, mut sn) = (t_a.readwrite(), pos_a.readwrite(), nrm_a.readwrite(), sn_a.readwrite());
-            let (mut uv, mut shape, mut prim) = (uv_a.readwrite(), shape_a.readwrite(), prim_a.readwrite());
-            let slice = |e: numpy::AsSliceError| value_error(format!("intersect: {e}"));
-            let out = HitArrays {
-                t: t.as_slice_mut().map_err(slice)?,
-                position: pos.as_slice_mut().map_err(slice)?,
-                normal: nrm.as_slice_mut().map_err(slice)?,
-                shading_normal: sn.as_slice_mut().map_err(slice)?,
-                uv: uv.as_slice_mut().map_err(slice)?,
-                shape: shape.as_slice_mut().map_err(slice)?,
-                prim: prim.as_slice_mut().map_err(slice)?,
-            };
-            py.detach(|| out.fill(accel, &rays));
+        if ray_query::is_float32(origins, directions) {
+            ray_query::intersect::<f32>(py, accel, origins, directions, t_max, &fields)
+        } else {
+            ray_query::intersect::<f64>(py, accel, origins, directions, t_max, &fields)
         }
-        let (t, pos, nrm, sn, uv, shape, prim) = (t_a, pos_a, nrm_a, sn_a, uv_a, shape_a, prim_a);
-        let d = PyDict::new(py);
-        d.set_item("t", t)?;
-        d.set_item("position", pos)?;
-        d.set_item("normal", nrm)?;
-        d.set_item("shading_normal", sn)?;
-        d.set_item("uv", uv)?;
-        d.set_item("shape", shape)?;
-        d.set_item("prim", prim)?;
-        Ok(d)
     }
 
     /// Whether each ray is blocked before t_max (the visibility V(x, y) of the area form).
     #[pyo3(signature = (origins, directions, t_max=None))]
     fn occluded<'py>(&self, py: Python<'py>, origins: &Bound<'py, PyAny>, directions: &Bound<'py, PyAny>, t_max: Option<&Bound<'py, PyAny>>) -> PyResult<Bound<'py, PyArray1<bool>>> {
-        let rays = self.rays(py, origins, directions, t_max)?;
         let accel = self.accel(py);
-        let v: Vec<bool> = py.detach(|| rays.par_iter().map(|r| accel.occluded(r)).collect());
-        Ok(PyArray1::from_vec(py, v))
+        if ray_query::is_float32(origins, directions) {
+            ray_query::occluded::<f32>(py, accel, origins, directions, t_max)
+        } else {
+            ray_query::occluded::<f64>(py, accel, origins, directions, t_max)
+        }
     }
 
     /// The radiance arriving at ``point`` from ``direction`` (along the ray point + t·direction,
@@ -194,145 +175,6 @@ impl PyScene {
     }
     fn __repr__(&self) -> String {
         self.scene.summary().to_string()
-    }
-}
-
-impl PyScene {
-    fn rays<'py>(&self, py: Python<'py>, origins: &Bound<'py, PyAny>, directions: &Bound<'py, PyAny>, t_max: Option<&Bound<'py, PyAny>>) -> PyResult<Vec<Ray>> {
-        let o_arr = float_rows(py, origins, 3, "origins")?;
-        let d_arr = float_rows(py, directions, 3, "directions")?;
-        let (n, m) = (o_arr.shape()[0], d_arr.shape()[0]);
-        if n != m {
-            return Err(value_error(format!("`origins` has {n} rows but `directions` has {m}")));
-        }
-        let t_arr = match t_max {
-            Some(v) if v.extract::<f64>().is_err() => {
-                let t = float_rows(py, v, 1, "t_max")?;
-                if t.shape()[0] != n {
-                    return Err(value_error(format!("`t_max` has {} values for {n} rays", t.shape()[0])));
-                }
-                Some(t)
-            }
-            _ => None,
-        };
-        let t_scalar = t_max.and_then(|v| v.extract::<f64>().ok()).unwrap_or(f64::INFINITY);
-        let (o_ro, d_ro) = (o_arr.readonly(), d_arr.readonly());
-        let t_ro = t_arr.as_ref().map(|t| t.readonly());
-        let slice = |e: numpy::AsSliceError| value_error(format!("rays: {e}"));
-        let (o, d) = (o_ro.as_slice().map_err(slice)?, d_ro.as_slice().map_err(slice)?);
-        let t = match &t_ro {
-            Some(t) => Some(t.as_slice().map_err(slice)?),
-            None => None,
-        };
-        // Rays are built on all cores; if any is bad, the first bad one is reported.
-        py.detach(|| {
-            let t_of = |i: usize| t.map_or(t_scalar, |t| t[i]);
-            let problem = |i: usize| -> Option<String> {
-                let (oi, di) = (&o[3 * i..3 * i + 3], &d[3 * i..3 * i + 3]);
-                if oi.iter().chain(di).any(|x| !x.is_finite()) {
-                    return Some(format!("ray {i} has a non-finite origin or direction"));
-                }
-                if di.iter().all(|&x| x == 0.0) {
-                    return Some(format!("`directions`: ray {i} has a zero direction"));
-                }
-                let ti = t_of(i);
-                (ti.is_nan() || ti <= 0.0).then(|| format!("`t_max` must be positive, got {ti} for ray {i}"))
-            };
-            let rays: Vec<Ray> = (0..n)
-                .into_par_iter()
-                .with_min_len(4096)
-                .map(|i| {
-                    let v = |a: &[f64]| Vec3::new(a[3 * i] as f32, a[3 * i + 1] as f32, a[3 * i + 2] as f32);
-                    Ray::with_t_max(v(o), v(d), t_of(i) as f32)
-                })
-                .collect();
-            // A bad input row gives a ray that is not valid (f32 overflow alone does too).
-            if rays.par_iter().with_min_len(4096).all(|r| r.is_valid()) {
-                return Ok(rays);
-            }
-            match (0..n).find_map(problem) {
-                Some(e) => Err(e),
-                None => Ok(rays),
-            }
-        })
-        .map_err(value_error)
-    }
-}
-
-/// `obj` as a contiguous float64 array of shape (n, cols) (or (n,) when cols is 1),
-/// without a copy when it already is one.
-fn float_rows<'py>(py: Python<'py>, obj: &Bound<'py, PyAny>, cols: usize, name: &str) -> PyResult<Bound<'py, numpy::PyArrayDyn<f64>>> {
-    let arr = crate::integrate::as_float64(py, obj).map_err(|e| value_error(format!("`{name}` must be a numeric array: {e}")))?;
-    match arr.shape() {
-        [_] if cols == 1 => Ok(arr),
-        [_, c] if *c == cols => Ok(arr),
-        shape => Err(value_error(format!("`{name}` must have shape (n, {cols}), got {shape:?}"))),
-    }
-}
-
-/// The outputs of `Scene.intersect`, row i for ray i (misses: t = ∞, NaN vectors, ids −1).
-struct HitArrays<'a> {
-    t: &'a mut [f64],
-    position: &'a mut [f64],
-    normal: &'a mut [f64],
-    shading_normal: &'a mut [f64],
-    uv: &'a mut [f64],
-    shape: &'a mut [i64],
-    prim: &'a mut [i64],
-}
-
-impl HitArrays<'_> {
-    /// Rays per piece of work.
-    const CHUNK: usize = 4096;
-
-    /// Trace `rays` into the rows, halving the work across threads down to CHUNK rays.
-    fn fill(self, accel: &Accel, rays: &[Ray]) {
-        let n = rays.len();
-        if n > Self::CHUNK {
-            let mid = n / 2;
-            let (a, b) = self.split_at(mid);
-            let (ra, rb) = rays.split_at(mid);
-            rayon::join(|| a.fill(accel, ra), || b.fill(accel, rb));
-            return;
-        }
-        for (i, r) in rays.iter().enumerate() {
-            let put = |out: &mut [f64], v: &[f32]| out.iter_mut().zip(v).for_each(|(o, &x)| *o = x as f64);
-            let (v3, v2) = (3 * i..3 * i + 3, 2 * i..2 * i + 2);
-            match accel.intersect(r) {
-                Some(h) => {
-                    self.t[i] = h.t as f64;
-                    put(&mut self.position[v3.clone()], &h.p.to_array());
-                    put(&mut self.normal[v3.clone()], &h.n_geo.to_array());
-                    put(&mut self.shading_normal[v3], &h.n_shading.to_array());
-                    put(&mut self.uv[v2], &h.uv.to_array());
-                    self.shape[i] = h.shape as i64;
-                    self.prim[i] = h.prim as i64;
-                }
-                None => {
-                    self.t[i] = f64::INFINITY;
-                    self.position[v3.clone()].fill(f64::NAN);
-                    self.normal[v3.clone()].fill(f64::NAN);
-                    self.shading_normal[v3].fill(f64::NAN);
-                    self.uv[v2].fill(f64::NAN);
-                    self.shape[i] = -1;
-                    self.prim[i] = -1;
-                }
-            }
-        }
-    }
-
-    fn split_at(self, mid: usize) -> (Self, Self) {
-        let (t0, t1) = self.t.split_at_mut(mid);
-        let (p0, p1) = self.position.split_at_mut(3 * mid);
-        let (n0, n1) = self.normal.split_at_mut(3 * mid);
-        let (s0, s1) = self.shading_normal.split_at_mut(3 * mid);
-        let (u0, u1) = self.uv.split_at_mut(2 * mid);
-        let (h0, h1) = self.shape.split_at_mut(mid);
-        let (q0, q1) = self.prim.split_at_mut(mid);
-        (
-            HitArrays { t: t0, position: p0, normal: n0, shading_normal: s0, uv: u0, shape: h0, prim: q0 },
-            HitArrays { t: t1, position: p1, normal: n1, shading_normal: s1, uv: u1, shape: h1, prim: q1 },
-        )
     }
 }
 

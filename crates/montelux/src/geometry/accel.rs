@@ -21,13 +21,13 @@ use super::bvh::{BuildPrim, Bvh, TreeStats};
 use super::bvh8::{Bvh8, Lanes2x4, Lanes8};
 #[cfg(target_arch = "x86_64")]
 use super::bvh8::{has_avx2, Avx8};
-use super::hit::Hit;
+use super::hit::{Hit, Nearest};
 use super::ray::{PreparedRay, Ray};
 use super::shape::{Mesh, Shape};
 use super::tangent;
 #[cfg(test)]
 use super::triangle::intersect_triangle;
-use super::triangle::{is_degenerate, triangle_surface};
+use super::triangle::{is_degenerate, triangle_normal, triangle_surface};
 use super::triangle4::{intersect4, occluded4, Ray4, Tri4};
 
 /// Leaf sizes: a large mesh's leaf holds up to two groups of four (fewer nodes for
@@ -379,22 +379,33 @@ impl Accel {
     /// The nearest hit with t ∈ (0, ray.t_max), if any. Invalid rays (NaN, zero direction)
     /// hit nothing.
     pub fn intersect(&self, ray: &Ray) -> Option<Hit> {
+        self.nearest_record(ray).map(|rec| self.make_hit(ray, rec))
+    }
+
+    /// The nearest hit as `intersect` finds it, without the shading data (position,
+    /// shading normal, uv, tangents) that a `Hit` adds: what a visibility or distance query
+    /// needs, and cheaper.
+    pub fn nearest(&self, ray: &Ray) -> Option<Nearest> {
+        self.nearest_record(ray).map(|rec| self.make_nearest(ray, rec))
+    }
+
+    fn nearest_record(&self, ray: &Ray) -> Option<Record> {
         #[cfg(target_arch = "x86_64")]
         if has_avx2() {
             // SAFETY: the CPU has AVX2 (and FMA, BMI1).
-            return unsafe { self.intersect_avx2(ray) };
+            return unsafe { self.nearest_record_avx2(ray) };
         }
-        self.intersect_with::<Lanes2x4>(ray)
+        self.nearest_record_with::<Lanes2x4>(ray)
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma,bmi1")]
-    unsafe fn intersect_avx2(&self, ray: &Ray) -> Option<Hit> {
-        self.intersect_with::<Avx8>(ray)
+    unsafe fn nearest_record_avx2(&self, ray: &Ray) -> Option<Record> {
+        self.nearest_record_with::<Avx8>(ray)
     }
 
     #[inline(always)]
-    fn intersect_with<L: Isa>(&self, ray: &Ray) -> Option<Hit> {
+    fn nearest_record_with<L: Isa>(&self, ray: &Ray) -> Option<Record> {
         if !ray.is_valid() {
             return None;
         }
@@ -413,7 +424,7 @@ impl Accel {
                 false
             });
         }
-        rec.map(|rec| self.make_hit(ray, rec))
+        rec
     }
 
     /// Whether anything is hit with t ∈ (0, ray.t_max).
@@ -505,6 +516,20 @@ impl Accel {
         (shape, prim, Some(mesh.tris[k / LANES].triangle(k % LANES)))
     }
 
+    fn make_nearest(&self, ray: &Ray, rec: Record) -> Nearest {
+        let (shape, prim, tri) = self.resolve(&rec);
+        let bary = Vec2::new(rec.b1, rec.b2);
+        let n_geo = match (&self.shapes[shape as usize], tri) {
+            (_, Some([a, b, c])) => triangle_normal(a, b, c),
+            (Shape::Mesh(m), None) => {
+                let [a, b, c] = m.vertices(prim as usize);
+                triangle_normal(a, b, c)
+            }
+            _ => return self.make_hit(ray, rec).nearest(),
+        };
+        Nearest { t: rec.t, shape, prim, bary, n_geo }
+    }
+
     fn make_hit(&self, ray: &Ray, rec: Record) -> Hit {
         let (shape, prim, tri) = self.resolve(&rec);
         let rec = Record { shape, prim, slot: NO_SLOT, ..rec };
@@ -541,7 +566,7 @@ impl Accel {
     /// `intersect` and `occluded` on the portable lanes, whatever the CPU (for tests).
     #[cfg(test)]
     pub(crate) fn intersect_portable(&self, ray: &Ray) -> Option<Hit> {
-        self.intersect_with::<Lanes2x4>(ray)
+        self.nearest_record_with::<Lanes2x4>(ray).map(|rec| self.make_hit(ray, rec))
     }
     #[cfg(test)]
     pub(crate) fn occluded_portable(&self, ray: &Ray) -> bool {

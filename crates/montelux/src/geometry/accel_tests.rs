@@ -119,6 +119,10 @@ fn check_against_brute(accel: &Accel, rays: &[Ray]) -> usize {
                 }
                 (a, b) => return Some(format!("ray {i} {ray:?}: bvh {:?} brute {:?}", a.map(|h| h.t), b.map(|h| h.t))),
             }
+            // The lean query finds the same hit as the full one.
+            if accel.nearest(ray) != a.map(|h| h.nearest()) {
+                return Some(format!("ray {i} {ray:?}: nearest {:?} differs from intersect {:?}", accel.nearest(ray), a.map(|h| h.nearest())));
+            }
             let occ = accel.occluded(ray);
             // The portable lanes give the same answers as the dispatched (AVX2) ones.
             if accel.intersect_portable(ray) != a || accel.occluded_portable(ray) != occ {

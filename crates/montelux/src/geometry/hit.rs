@@ -4,7 +4,8 @@
 //! parametrisation (Mitsuba's dp_du / dp_dv, see `tangent`), the triangle barycentrics, and
 //! which shape and primitive. Secondary rays start at `offset_ray_origin(p, p_error, n_geo,
 //! d)` so they cannot re-hit the surface at t ≈ 0; a shadow ray towards q ends at
-//! t = 1 − ε_shadow, just short of q.
+//! t = 1 − ε_shadow, just short of q. `Nearest` is the lean part of a Hit (distance, ids,
+//! barycentrics, geometric normal): what a distance or visibility query returns.
 
 use glam::{Vec2, Vec3};
 
@@ -32,7 +33,21 @@ pub struct Hit {
     pub prim: u32,
 }
 
+/// The part of a `Hit` that needs no shading data: the fields of the same names.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Nearest {
+    pub t: f32,
+    pub shape: u32,
+    pub prim: u32,
+    pub bary: Vec2,
+    pub n_geo: Vec3,
+}
+
 impl Hit {
+    pub fn nearest(&self) -> Nearest {
+        Nearest { t: self.t, shape: self.shape, prim: self.prim, bary: self.bary, n_geo: self.n_geo }
+    }
+
     /// A ray leaving the surface in direction d (t_max = ∞).
     pub fn spawn_ray(&self, d: Vec3) -> Ray {
         Ray { o: offset_ray_origin(self.p, self.p_error, self.n_geo, d), d, t_max: f32::INFINITY }

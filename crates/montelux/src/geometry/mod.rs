@@ -20,7 +20,7 @@ pub use accel::{Accel, BvhStats};
 pub use bounds::Bounds3;
 pub use cylinder::Cylinder;
 pub use disk::Disk;
-pub use hit::Hit;
+pub use hit::{Hit, Nearest};
 pub use mesh::TriangleMesh;
 pub use ray::{offset_ray_origin, Ray};
 pub use shape::{AreaSample, Mesh, Shape, SolidAngleSample};
