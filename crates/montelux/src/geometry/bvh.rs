@@ -390,3 +390,74 @@ impl Bvh {
         s
     }
 }
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mc::rng::Pcg32;
+
+    /// Boxes of random size around random points, some clustered (equal centroids).
+    fn prims(n: usize) -> Vec<BuildPrim> {
+        let mut rng = Pcg32::new(7, 1);
+        let mut r3 = || Vec3A::new(rng.next_f32(), rng.next_f32(), rng.next_f32());
+        (0..n)
+            .map(|i| {
+                let c = if i % 97 == 0 { Vec3A::splat(0.5) } else { r3() * 10.0 };
+                let h = r3() * 0.2;
+                BuildPrim::new(c - h, c + h, i as u32)
+            })
+            .collect()
+    }
+
+    fn fingerprint(bvh: &Bvh) -> (Vec<[u32; 8]>, Vec<u32>) {
+        let nodes = bvh
+            .nodes
+            .iter()
+            .map(|n| [n.lo[0].to_bits(), n.lo[1].to_bits(), n.lo[2].to_bits(), n.offset, n.hi[0].to_bits(), n.hi[1].to_bits(), n.hi[2].to_bits(), n.meta])
+            .collect();
+        (nodes, bvh.order.clone())
+    }
+
+    /// The parallel build (subtrees, binning halves) gives the same tree on any number of
+    /// threads.
+    #[test]
+    fn geometry_bvh_build_is_deterministic_across_thread_counts() {
+        let input = prims(150_000);
+        let build = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            pool.install(|| fingerprint(&Bvh::build(input.clone(), 8, 4)))
+        };
+        let one = build(1);
+        assert_eq!(one, build(2));
+        assert_eq!(one, build(3));
+    }
+
+    /// Every primitive appears once in leaf order; leaves hold ≤ max_leaf; boxes nest.
+    #[test]
+    fn geometry_bvh_build_is_a_valid_tree() {
+        let input = prims(20_000);
+        let bvh = Bvh::build(input.clone(), 8, 4);
+        let mut seen = bvh.order.clone();
+        seen.sort_unstable();
+        assert_eq!(seen, (0..input.len() as u32).collect::<Vec<_>>());
+        let mut stack = vec![0usize];
+        let mut covered = 0;
+        while let Some(i) = stack.pop() {
+            let n = &bvh.nodes[i];
+            if n.count() > 0 {
+                assert!(n.count() <= 8);
+                for k in n.offset()..n.offset() + n.count() {
+                    let p = &input[bvh.order[k as usize] as usize];
+                    assert!(n.lo().cmple(p.lo()).all() && p.hi().cmple(n.hi()).all());
+                }
+                covered += n.count();
+            } else {
+                for c in [i + 1, n.offset() as usize] {
+                    let k = &bvh.nodes[c];
+                    assert!(n.lo().cmple(k.lo()).all() && k.hi().cmple(n.hi()).all());
+                    stack.push(c);
+                }
+            }
+        }
+        assert_eq!(covered as usize, input.len());
+    }
+}
