@@ -2,9 +2,13 @@
 //!
 //! Surface area heuristic: splitting a node N into L, R costs
 //!   C(L, R) = C_trav + (S(L)·⌈n_L/B⌉ + S(R)·⌈n_R/B⌉)/S(N)   (one test of B primitives: 1),
-//! against ⌈n_N/B⌉ for a leaf (B: primitives intersected together, 4 for triangles); S(·) is the surface area (the probability that a ray meeting N
+//! against ⌈n_N/B⌉ for a leaf (B: primitives intersected together, 4 for triangles, a power of two); S(·) is the surface area (the probability that a ray meeting N
 //! meets the child). Centroids are binned into 16 bins per axis on all three axes in one
-//! pass; the best of the 3·15 bin boundaries wins. A node becomes a leaf when it has ≤ 1
+//! pass (bin ⌊f⌋ of f = (c − c₀)·scale, c₀ and scale from the node's centroid bounds; long
+//! ranges alternate between two bin sets, merged after, as neighbouring primitives often
+//! share a bin and would otherwise wait on each other's update); the best of the 3·15 bin
+//! boundaries wins. The partition sends f < split + 1 to the left (two-sided: a primitive
+//! on the wrong side is swapped with one on the wrong side of the other end). A node becomes a leaf when it has ≤ 1
 //! primitive, or ≤ `max_leaf` and the leaf is no dearer than the split; nodes that cannot
 //! be split by centroid (all centroids equal) or sit below depth 40 are halved by index,
 //! which bounds the depth (< 80, the traversal stack) whatever the input.
@@ -134,11 +138,55 @@ enum Decision {
     Split { axis: usize, mid: usize, left: Box3, right: Box3, left_c: Box3, right_c: Box3 },
 }
 
+/// A node's binning grid: a centroid's bin coordinate is f = (c − c₀)·scale, its bin on
+/// each axis ⌊f⌋ clamped to 0..nb (binning and partition both go through `coord`, so they
+/// agree bit for bit).
+struct Grid {
+    c0: Vec3A,
+    scale: Vec3A,
+    /// nb − 1 in every lane.
+    top: Vec3A,
+}
+
+impl Grid {
+    #[inline(always)]
+    fn coord(&self, p: &BuildPrim) -> Vec3A {
+        (centroid(p) - self.c0) * self.scale
+    }
+    /// The bin on each axis. NaN coordinates land in bin 0 (max returns its second
+    /// operand for NaN); the mask only tells the compiler the index is in range.
+    #[inline(always)]
+    fn bins(&self, p: &BuildPrim) -> [usize; 3] {
+        let [x, y, z] = truncate(self.coord(p).max(Vec3A::ZERO).min(self.top));
+        [x as usize & (BINS - 1), y as usize & (BINS - 1), z as usize & (BINS - 1)]
+    }
+}
+
+/// ⌊f⌋ lane by lane for 0 ≤ f < 2³¹: one vector conversion (cvttps2dq) where SSE2 is
+/// there, instead of three saturating scalar ones.
+#[inline(always)]
+fn truncate(f: Vec3A) -> [u32; 3] {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::{_mm_cvtsi128_si32, _mm_cvttps_epi32, _mm_shuffle_epi32};
+        // SAFETY: SSE2 is part of the x86-64 baseline; these only compute on registers.
+        unsafe {
+            let i = _mm_cvttps_epi32(f.into());
+            let lane = |v| _mm_cvtsi128_si32(v) as u32;
+            [lane(i), lane(_mm_shuffle_epi32::<1>(i)), lane(_mm_shuffle_epi32::<2>(i))]
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        [f.x as u32, f.y as u32, f.z as u32]
+    }
+}
+
 /// Choose how to treat `prims` (bounds `b`, centroid bounds `cb`) and partition them.
 #[inline(never)]
 fn decide(prims: &mut [BuildPrim], b: Box3, cb: Box3, depth: u32, ctx: &Ctx) -> Decision {
     let (n, max_leaf) = (prims.len(), ctx.max_leaf);
-    let blocks = |count: u32| count.div_ceil(ctx.block) as f32;
+    let blocks = |count: u32| ((count + ctx.block - 1) >> ctx.block_shift) as f32;
     if n <= 1 {
         return Decision::Leaf;
     }
@@ -149,26 +197,26 @@ fn decide(prims: &mut [BuildPrim], b: Box3, cb: Box3, depth: u32, ctx: &Ctx) -> 
     // Bin on all three axes (fewer bins for small nodes: a bin per primitive suffices).
     let nb = n.clamp(4, BINS);
     let scale = Vec3A::select(extent.cmpgt(Vec3A::ZERO), Vec3A::splat(nb as f32 * (1.0 - 1e-6)) / extent, Vec3A::ZERO);
-    let bins = bin_prims(prims, cb.0, scale, nb);
+    let grid = Grid { c0: cb.0, scale, top: Vec3A::splat((nb - 1) as f32) };
+    let bins = bin_prims(prims, &grid);
     let total = area(b.0, b.1).max(f32::MIN_POSITIVE);
     let mut best = (f32::INFINITY, 0usize, 0usize);
     for axis in 0..3 {
         if !(extent[axis] > 0.0) {
             continue;
         }
+        let (lo, hi, count) = (&bins.lo[axis], &bins.hi[axis], &bins.count[axis]);
         let mut right_cost = [0.0f32; BINS];
         let (mut acc, mut cnt) = (EMPTY, 0u32);
         for i in (1..nb).rev() {
-            let (bb, c) = bins[axis][i];
-            acc = (acc.0.min(bb.0), acc.1.max(bb.1));
-            cnt += c;
+            acc = (acc.0.min(lo[i]), acc.1.max(hi[i]));
+            cnt += count[i];
             right_cost[i] = if cnt > 0 { area(acc.0, acc.1) * blocks(cnt) } else { 0.0 };
         }
         let (mut acc, mut cnt) = (EMPTY, 0u32);
         for i in 0..nb - 1 {
-            let (bb, c) = bins[axis][i];
-            acc = (acc.0.min(bb.0), acc.1.max(bb.1));
-            cnt += c;
+            acc = (acc.0.min(lo[i]), acc.1.max(hi[i]));
+            cnt += count[i];
             if cnt == 0 || cnt as usize == n {
                 continue;
             }
@@ -185,61 +233,107 @@ fn decide(prims: &mut [BuildPrim], b: Box3, cb: Box3, depth: u32, ctx: &Ctx) -> 
         return Decision::Leaf;
     }
     let (_, axis, split) = best;
-    // Partition: bins 0..=split to the left; the children's centroid bounds on the way.
-    let (c0, sc) = (cb.0[axis], scale[axis]);
+    // Partition (two-sided): bins 0..=split, i.e. f < split + 1, to the left (NaN too, as
+    // in `Grid::bins`); the children's centroid bounds on the way.
+    let limit = (split + 1) as f32;
+    let goes_left = |p: &BuildPrim| !(grid.coord(p)[axis] >= limit);
     let (mut left_c, mut right_c) = (EMPTY, EMPTY);
     let (mut i, mut j) = (0usize, n);
-    while i < j {
-        let c = centroid(&prims[i]);
-        if (((c[axis] - c0) * sc).max(0.0).min((nb - 1) as f32) as usize) <= split {
+    loop {
+        while i < j && goes_left(&prims[i]) {
+            let c = centroid(&prims[i]);
             left_c = (left_c.0.min(c), left_c.1.max(c));
             i += 1;
-        } else {
+        }
+        while i < j && !goes_left(&prims[j - 1]) {
+            let c = centroid(&prims[j - 1]);
             right_c = (right_c.0.min(c), right_c.1.max(c));
             j -= 1;
-            prims.swap(i, j);
         }
+        if i == j {
+            break;
+        }
+        // prims[i] goes right, prims[j − 1] left: swap them into place.
+        prims.swap(i, j - 1);
+        let (cl, cr) = (centroid(&prims[i]), centroid(&prims[j - 1]));
+        left_c = (left_c.0.min(cl), left_c.1.max(cl));
+        right_c = (right_c.0.min(cr), right_c.1.max(cr));
+        i += 1;
+        j -= 1;
     }
     let mid = i;
     let (mut left, mut right) = (EMPTY, EMPTY);
-    for bin in &bins[axis][..=split] {
-        left = (left.0.min(bin.0 .0), left.1.max(bin.0 .1));
-    }
-    for bin in &bins[axis][split + 1..nb] {
-        right = (right.0.min(bin.0 .0), right.1.max(bin.0 .1));
+    for k in 0..nb {
+        let side = if k <= split { &mut left } else { &mut right };
+        *side = (side.0.min(bins.lo[axis][k]), side.1.max(bins.hi[axis][k]));
     }
     Decision::Split { axis, mid, left, right, left_c, right_c }
 }
 
 /// Per axis and bin: the bounds and count of the primitives whose centroid falls in it.
-type Bins = [[(Box3, u32); BINS]; 3];
+#[derive(Clone, Copy)]
+struct Bins {
+    lo: [[Vec3A; BINS]; 3],
+    hi: [[Vec3A; BINS]; 3],
+    count: [[u32; BINS]; 3],
+}
 
-/// Bin `prims` by centroid (bin = ⌊(c − c₀)·scale⌋, clamped to nb − 1) on all three axes;
-/// large ranges are binned in halves at once and merged.
-fn bin_prims(prims: &[BuildPrim], c0: Vec3A, scale: Vec3A, nb: usize) -> Bins {
+impl Bins {
+    const EMPTY: Bins = Bins { lo: [[Vec3A::INFINITY; BINS]; 3], hi: [[Vec3A::NEG_INFINITY; BINS]; 3], count: [[0; BINS]; 3] };
+
+    #[inline(always)]
+    fn add(&mut self, p: &BuildPrim, grid: &Grid) {
+        let (lo, hi) = (p.lo(), p.hi());
+        for (axis, i) in grid.bins(p).into_iter().enumerate() {
+            self.lo[axis][i] = self.lo[axis][i].min(lo);
+            self.hi[axis][i] = self.hi[axis][i].max(hi);
+            self.count[axis][i] += 1;
+        }
+    }
+
+    fn merge(&mut self, o: &Bins) {
+        for axis in 0..3 {
+            for i in 0..BINS {
+                self.lo[axis][i] = self.lo[axis][i].min(o.lo[axis][i]);
+                self.hi[axis][i] = self.hi[axis][i].max(o.hi[axis][i]);
+                self.count[axis][i] += o.count[axis][i];
+            }
+        }
+    }
+}
+
+/// Ranges at least this long are binned into two bin sets, alternating primitives, and
+/// merged: neighbouring primitives often share bins, and one set would chain each
+/// update to the previous one (store → load → min → store).
+const TWO_SETS: usize = 64;
+
+/// Bin `prims` by centroid on all three axes; large ranges are binned in halves at once
+/// and merged (min, max and counts: the same bins in any order).
+fn bin_prims(prims: &[BuildPrim], grid: &Grid) -> Bins {
     if prims.len() >= PAR_BIN_THRESHOLD {
         let (l, r) = prims.split_at(prims.len() / 2);
-        let (mut a, b) = rayon::join(|| bin_prims(l, c0, scale, nb), || bin_prims(r, c0, scale, nb));
-        for (axis_a, axis_b) in a.iter_mut().zip(&b) {
-            for (x, y) in axis_a.iter_mut().zip(axis_b) {
-                *x = ((x.0 .0.min(y.0 .0), x.0 .1.max(y.0 .1)), x.1 + y.1);
-            }
+        let (mut a, b) = rayon::join(|| bin_prims(l, grid), || bin_prims(r, grid));
+        a.merge(&b);
+        return a;
+    }
+    let mut a = Bins::EMPTY;
+    if prims.len() < TWO_SETS {
+        for p in prims {
+            a.add(p, grid);
         }
         return a;
     }
-    let mut bins = [[(EMPTY, 0u32); BINS]; 3];
-    let top = Vec3A::splat((nb - 1) as f32);
-    for p in prims {
-        let (lo, hi) = (p.lo(), p.hi());
-        let f = (((lo + hi) * 0.5 - c0) * scale).max(Vec3A::ZERO).min(top);
-        for (axis, i) in [f.x as usize, f.y as usize, f.z as usize].into_iter().enumerate() {
-            let bin = &mut bins[axis][i];
-            bin.0 .0 = bin.0 .0.min(lo);
-            bin.0 .1 = bin.0 .1.max(hi);
-            bin.1 += 1;
-        }
+    let mut b = Bins::EMPTY;
+    let pairs = prims.chunks_exact(2);
+    for p in pairs.remainder() {
+        a.add(p, grid);
     }
-    bins
+    for pair in pairs {
+        a.add(&pair[0], grid);
+        b.add(&pair[1], grid);
+    }
+    a.merge(&b);
+    a
 }
 
 fn bounds_of(prims: &[BuildPrim]) -> Box3 {
@@ -274,8 +368,10 @@ fn index_split(prims: &mut [BuildPrim], b: Box3) -> Decision {
 
 struct Ctx {
     max_leaf: usize,
-    /// Primitives tested together (SIMD): a leaf of n costs ⌈n/block⌉ tests.
+    /// Primitives tested together (SIMD; a power of two, 2^block_shift): a leaf of n costs
+    /// ⌈n/block⌉ tests.
     block: u32,
+    block_shift: u32,
 }
 
 fn build_serial(ctx: &Ctx, prims: &mut [BuildPrim], offset: usize, b: Box3, cb: Box3, depth: u32, nodes: &mut Vec<Node>) {
@@ -344,13 +440,15 @@ fn flatten(sub: Sub, out: &mut Vec<Node>) {
 
 impl Bvh {
     /// Build over `prims` (consumed: reordered into leaf order). Leaves hold ≤ `max_leaf`
-    /// primitives; primitives are tested `block` at a time (a leaf of n costs ⌈n/block⌉).
+    /// primitives; primitives are tested `block` at a time (a leaf of n costs ⌈n/block⌉;
+    /// rounded up to a power of two).
     pub fn build(mut prims: Vec<BuildPrim>, max_leaf: usize, block: usize) -> Bvh {
         if prims.is_empty() {
             return Bvh::default();
         }
         // The leaf count field has 24 bits.
-        let ctx = Ctx { max_leaf: max_leaf.clamp(1, 255), block: block.clamp(1, 255) as u32 };
+        let block = (block.clamp(1, 128) as u32).next_power_of_two();
+        let ctx = Ctx { max_leaf: max_leaf.clamp(1, 255), block, block_shift: block.trailing_zeros() };
         let b = bounds_of(&prims);
         let cb = centroid_bounds(&prims);
         let sub = build_parallel(&ctx, &mut prims, 0, b, cb, 0);
@@ -390,6 +488,7 @@ impl Bvh {
         s
     }
 }
+
 #[cfg(test)]
 mod tests {
     use super::*;
