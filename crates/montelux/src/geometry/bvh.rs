@@ -13,13 +13,17 @@
 //! be split by centroid (all centroids equal) or sit below depth 40 are halved by index,
 //! which bounds the depth (< 80, the traversal stack) whatever the input.
 //! Large subtrees (≥ 8192 primitives) are built on both halves at once (rayon::join),
-//! each into its own node array, spliced together at the end.
+//! each into its own node array, spliced together at the end (again two halves at once);
+//! the bounds before and the statistics after are parallel too. Every parallel step splits
+//! at fixed points and combines exactly (min, max, integer sums, sums in a fixed tree), so
+//! the tree is the same on any number of threads.
 //!
 //! Layout: node i's first child is i + 1, its second child's index is stored; a leaf
 //! stores its first primitive and count (primitives are reordered so leaves are ranges).
 //! Rays traverse the 8-wide hierarchy collapsed from this one (`bvh8.rs`).
 
 use glam::{Vec3, Vec3A, Vec4};
+use rayon::prelude::*;
 
 use super::bounds::Bounds3;
 
@@ -390,10 +394,19 @@ fn build_serial(ctx: &Ctx, prims: &mut [BuildPrim], offset: usize, b: Box3, cb: 
 }
 
 /// A subtree of the parallel build: a depth-first chunk with chunk-local child indices,
-/// or a split whose halves were built concurrently.
+/// or a split whose halves were built concurrently (`nodes`: its node count).
 enum Sub {
     Chunk(Vec<Node>),
-    Split { b: Box3, axis: usize, children: Box<(Sub, Sub)> },
+    Split { b: Box3, axis: usize, nodes: usize, children: Box<(Sub, Sub)> },
+}
+
+impl Sub {
+    fn nodes(&self) -> usize {
+        match self {
+            Sub::Chunk(nodes) => nodes.len(),
+            Sub::Split { nodes, .. } => *nodes,
+        }
+    }
 }
 
 fn build_parallel(ctx: &Ctx, prims: &mut [BuildPrim], offset: usize, b: Box3, cb: Box3, depth: u32) -> Sub {
@@ -410,32 +423,50 @@ fn build_parallel(ctx: &Ctx, prims: &mut [BuildPrim], offset: usize, b: Box3, cb
                 || build_parallel(ctx, l, offset, left, left_c, depth + 1),
                 || build_parallel(ctx, r, offset + mid, right, right_c, depth + 1),
             );
-            Sub::Split { b, axis, children: Box::new(children) }
+            let nodes = 1 + children.0.nodes() + children.1.nodes();
+            Sub::Split { b, axis, nodes, children: Box::new(children) }
         }
     }
 }
 
-fn flatten(sub: Sub, out: &mut Vec<Node>) {
+/// Write `sub` depth first into `out` (exactly its nodes), whose first node has index
+/// `base`; the two halves of a split are written at once.
+fn flatten(sub: Sub, out: &mut [Node], base: u32) {
     match sub {
         Sub::Chunk(nodes) => {
-            let base = out.len() as u32;
-            out.extend(nodes.into_iter().map(|mut n| {
+            for (o, mut n) in out.iter_mut().zip(nodes) {
                 if n.count() == 0 {
                     n.offset += base;
                 }
-                n
-            }));
+                *o = n;
+            }
         }
-        Sub::Split { b, axis, children } => {
-            let idx = out.len();
-            out.push(Node::default());
+        Sub::Split { b, axis, children, .. } => {
             let (l, r) = *children;
-            flatten(l, out);
-            let second = out.len() as u32;
-            flatten(r, out);
-            out[idx] = Node::interior(b, second, axis);
+            let (first, rest) = out.split_first_mut().expect("a split has nodes");
+            let (lo, ro) = rest.split_at_mut(l.nodes());
+            let second = base + 1 + lo.len() as u32;
+            *first = Node::interior(b, second, axis);
+            rayon::join(|| flatten(l, lo, base + 1), || flatten(r, ro, second));
         }
     }
+}
+
+/// Bounds and centroid bounds of `prims` in one pass (in parallel: min and max give the
+/// same result in any order).
+fn both_bounds(prims: &[BuildPrim]) -> (Box3, Box3) {
+    let union = |a: (Box3, Box3), b: (Box3, Box3)| {
+        ((a.0 .0.min(b.0 .0), a.0 .1.max(b.0 .1)), (a.1 .0.min(b.1 .0), a.1 .1.max(b.1 .1)))
+    };
+    prims
+        .par_chunks(1 << 14)
+        .map(|chunk| {
+            chunk.iter().fold((EMPTY, EMPTY), |(b, c), p| {
+                let m = centroid(p);
+                ((b.0.min(p.lo()), b.1.max(p.hi())), (c.0.min(m), c.1.max(m)))
+            })
+        })
+        .reduce(|| (EMPTY, EMPTY), union)
 }
 
 impl Bvh {
@@ -449,13 +480,11 @@ impl Bvh {
         // The leaf count field has 24 bits.
         let block = (block.clamp(1, 128) as u32).next_power_of_two();
         let ctx = Ctx { max_leaf: max_leaf.clamp(1, 255), block, block_shift: block.trailing_zeros() };
-        let b = bounds_of(&prims);
-        let cb = centroid_bounds(&prims);
+        let (b, cb) = both_bounds(&prims);
         let sub = build_parallel(&ctx, &mut prims, 0, b, cb, 0);
-        let mut nodes = Vec::with_capacity(prims.len());
-        flatten(sub, &mut nodes);
-        nodes.shrink_to_fit();
-        Bvh { nodes, order: prims.iter().map(|p| p.id()).collect() }
+        let mut nodes = vec![Node::default(); sub.nodes()];
+        let (_, order) = rayon::join(|| flatten(sub, &mut nodes, 0), || prims.par_iter().with_min_len(1 << 14).map(|p| p.id()).collect());
+        Bvh { nodes, order }
     }
 
     pub fn bounds(&self) -> Bounds3 {
@@ -464,11 +493,37 @@ impl Bvh {
 
     /// Tree statistics; `leaf_cost(k)` is the cost of testing the k-th primitive in leaf
     /// order (1 for a triangle; a nested BVH's own cost for a shape in the top level).
-    pub fn stats(&self, leaf_cost: impl Fn(usize) -> f64) -> TreeStats {
+    pub fn stats(&self, leaf_cost: impl Fn(usize) -> f64 + Sync) -> TreeStats {
         let mut s = TreeStats { primitives: self.order.len(), ..Default::default() };
         let Some(root) = self.nodes.first() else { return s };
         let root_area = (root.bounds().surface_area() as f64).max(f64::MIN_POSITIVE);
-        let mut stack = vec![(0usize, 1usize)];
+        let part = self.stats_of(0, self.nodes.len(), 1, root_area, &leaf_cost);
+        (s.nodes, s.leaves, s.max_depth, s.sah_cost) = (part.nodes, part.leaves, part.max_depth, part.sah_cost);
+        s
+    }
+
+    /// Statistics of the subtree of node `i` (nodes i..end, at `depth`); large subtrees
+    /// have their two halves counted at once (a fixed order of sums, so the same result
+    /// on any number of threads).
+    fn stats_of(&self, i: usize, end: usize, depth: usize, root_area: f64, leaf_cost: &(impl Fn(usize) -> f64 + Sync)) -> TreeStats {
+        let n = &self.nodes[i];
+        if n.count() == 0 && end - i >= PAR_THRESHOLD {
+            let rel = n.bounds().surface_area() as f64 / root_area;
+            let second = n.offset as usize;
+            let (l, r) = rayon::join(
+                || self.stats_of(i + 1, second, depth + 1, root_area, leaf_cost),
+                || self.stats_of(second, end, depth + 1, root_area, leaf_cost),
+            );
+            return TreeStats {
+                nodes: 1 + l.nodes + r.nodes,
+                leaves: l.leaves + r.leaves,
+                max_depth: l.max_depth.max(r.max_depth),
+                primitives: 0,
+                sah_cost: rel * C_TRAV as f64 + l.sah_cost + r.sah_cost,
+            };
+        }
+        let mut s = TreeStats::default();
+        let mut stack = vec![(i, depth)];
         while let Some((i, depth)) = stack.pop() {
             let n = &self.nodes[i];
             s.nodes += 1;
@@ -477,7 +532,7 @@ impl Bvh {
             if n.count() > 0 {
                 s.leaves += 1;
                 let first = n.offset as usize;
-                let cost: f64 = (first..first + n.count() as usize).map(&leaf_cost).sum();
+                let cost: f64 = (first..first + n.count() as usize).map(leaf_cost).sum();
                 s.sah_cost += rel * cost;
             } else {
                 s.sah_cost += rel * C_TRAV as f64;
