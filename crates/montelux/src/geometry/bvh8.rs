@@ -25,6 +25,7 @@
 //! `Avx8` only inside functions compiled for AVX2 after runtime detection (see `accel.rs`).
 
 use glam::Vec4;
+use rayon::prelude::*;
 
 use super::bounds::Bounds3;
 use super::bvh::Bvh;
@@ -206,7 +207,12 @@ impl Bvh8 {
     /// leaf starts a new group of `lanes` slots (`order` padded with `u32::MAX`), and a
     /// leaf child stores its first group; slot k of group g is `order[lanes·g + k]`.
     pub fn from_binary(bin: Bvh, lanes: usize) -> Bvh8 {
-        let mut c = Collapse { bin: &bin, lanes: lanes.max(1), nodes: Vec::with_capacity(bin.nodes.len() / 4 + 1), order: Vec::new() };
+        Self::collapse(bin, lanes, PAR_COLLAPSE)
+    }
+
+    fn collapse(bin: Bvh, lanes: usize, par_len: usize) -> Bvh8 {
+        let mut c = Collapse::new(&bin, lanes.max(1), par_len);
+        c.nodes.reserve(bin.nodes.len() / 4 + 1);
         if !bin.nodes.is_empty() {
             c.emit(0);
         }
@@ -358,15 +364,36 @@ struct Entry {
     t: f32,
 }
 
+/// Subtrees of at least this many binary nodes are collapsed on their own (in parallel
+/// with their siblings) and spliced in.
+const PAR_COLLAPSE: usize = 1 << 15;
+
 /// The state of a collapse: the wide nodes written so far and (in groups) the order.
+/// Indices are local to these arrays; `splice` appends a separately collapsed subtree.
 struct Collapse<'a> {
     bin: &'a Bvh,
     lanes: usize,
+    /// `PAR_COLLAPSE` (usize::MAX: all in one, for tests).
+    par_len: usize,
     nodes: Vec<Node8>,
     order: Vec<u32>,
 }
 
-impl Collapse<'_> {
+impl<'a> Collapse<'a> {
+    fn new(bin: &'a Bvh, lanes: usize, par_len: usize) -> Collapse<'a> {
+        Collapse { bin, lanes, par_len, nodes: Vec::new(), order: Vec::new() }
+    }
+
+    /// Binary nodes in the subtree of binary node `b` (depth first, it spans b..end: the
+    /// end of its last second child, a leaf).
+    fn subtree_len(&self, b: usize) -> usize {
+        let mut c = b;
+        while self.bin.nodes[c].count() == 0 {
+            c = self.bin.nodes[c].offset() as usize;
+        }
+        c + 1 - b
+    }
+
     /// Write the wide node for binary node `b` (and its subtree); returns its index.
     fn emit(&mut self, b: usize) -> u32 {
         let idx = self.nodes.len();
@@ -391,6 +418,18 @@ impl Collapse<'_> {
             kids[k] = nodes[c].offset() as usize;
             k += 1;
         }
+        // Large interior children: collapsed at once, each on its own.
+        let (bin, lanes) = (self.bin, self.lanes);
+        let mut large: Vec<(usize, Collapse)> = kids[..k]
+            .iter()
+            .enumerate()
+            .filter(|&(_, &c)| nodes[c].count() == 0 && self.subtree_len(c) >= self.par_len)
+            .map(|(slot, _)| (slot, Collapse::new(bin, lanes, self.par_len)))
+            .collect();
+        large.par_iter_mut().for_each(|(slot, sub)| {
+            sub.emit(kids[*slot]);
+        });
+        let mut large = large.into_iter().peekable();
         let mut node = Node8::EMPTY;
         for (slot, &c) in kids[..k].iter().enumerate() {
             let (lo, hi) = (nodes[c].lo(), nodes[c].hi());
@@ -400,7 +439,10 @@ impl Collapse<'_> {
             }
             let count = nodes[c].count();
             if count == 0 {
-                node.child[slot] = self.emit(c);
+                node.child[slot] = match large.next_if(|(s, _)| *s == slot) {
+                    Some((_, sub)) => self.splice(sub),
+                    None => self.emit(c),
+                };
                 continue;
             }
             node.count[slot] = count;
@@ -417,5 +459,55 @@ impl Collapse<'_> {
         }
         self.nodes[idx] = node;
         idx as u32
+    }
+
+    /// Append a subtree collapsed on its own, shifting its node indices (interior children:
+    /// count 0 and a nonzero local index, as its root is nobody's child there) and groups;
+    /// the result is what `emit` would have written. Returns the index of its root.
+    fn splice(&mut self, sub: Collapse) -> u32 {
+        let base = self.nodes.len() as u32;
+        let group_base = (self.order.len() / self.lanes) as u32;
+        let grouped = self.lanes > 1;
+        self.nodes.extend(sub.nodes.into_iter().map(|mut n| {
+            for (child, &count) in n.child.iter_mut().zip(&n.count) {
+                if count == 0 && *child != 0 {
+                    *child += base;
+                } else if count > 0 && grouped {
+                    *child += group_base;
+                }
+            }
+            n
+        }));
+        self.order.extend_from_slice(&sub.order);
+        base
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::bvh::BuildPrim;
+    use glam::Vec3A;
+
+    /// Collapsing large subtrees on their own and splicing them in writes the same
+    /// hierarchy as one depth-first pass.
+    #[test]
+    fn geometry_bvh8_parallel_collapse_matches_serial() {
+        let prims: Vec<BuildPrim> = (0..60_000u32)
+            .map(|i| {
+                let c = Vec3A::new((i % 37) as f32, (i % 101) as f32 * 0.3, (i as f32).sqrt());
+                BuildPrim::new(c, c + Vec3A::splat(0.5 + (i % 7) as f32 * 0.1), i)
+            })
+            .collect();
+        let bin = Bvh::build(prims, 8, 4);
+        for lanes in [1, 4] {
+            let (a, b) = (Bvh8::collapse(bin.clone(), lanes, 64), Bvh8::collapse(bin.clone(), lanes, usize::MAX));
+            assert_eq!(a.order, b.order);
+            assert_eq!(a.nodes.len(), b.nodes.len());
+            for (x, y) in a.nodes.iter().zip(&b.nodes) {
+                assert_eq!((x.child, x.count), (y.child, y.count));
+                assert_eq!(x.planes.map(|p| p.map(f32::to_bits)), y.planes.map(|p| p.map(f32::to_bits)));
+            }
+        }
     }
 }
