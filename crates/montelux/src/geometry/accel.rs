@@ -11,6 +11,7 @@
 //! Zero-area triangles are left out of the BVH and never hit.
 
 use std::fmt;
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 use glam::{Vec2, Vec3, Vec3A};
@@ -157,21 +158,26 @@ pub struct Accel {
 
 fn build_mesh(m: &Mesh) -> (MeshAccel, usize) {
     let mesh = m.mesh();
-    let prims: Vec<BuildPrim> = mesh
-        .indices
-        .par_iter()
-        .enumerate()
+    // Indexed, so collected in place; the (rare) zero-area triangles are marked with the
+    // id u32::MAX and dropped after.
+    let degenerate = AtomicUsize::new(0);
+    let mut prims: Vec<BuildPrim> = (0..mesh.indices.len())
+        .into_par_iter()
         .with_min_len(4096)
-        .filter_map(|(i, _)| {
+        .map(|i| {
             let [a, b, c] = m.vertices(i);
             if is_degenerate(a, b, c) {
-                return None;
+                degenerate.fetch_add(1, Ordering::Relaxed);
+                return BuildPrim::new(Vec3A::ZERO, Vec3A::ZERO, u32::MAX);
             }
             let (a, b, c) = (Vec3A::from(a), Vec3A::from(b), Vec3A::from(c));
-            Some(BuildPrim::new(a.min(b).min(c), a.max(b).max(c), i as u32))
+            BuildPrim::new(a.min(b).min(c), a.max(b).max(c), i as u32)
         })
         .collect();
-    let degenerate = mesh.indices.len() - prims.len();
+    let degenerate = degenerate.into_inner();
+    if degenerate > 0 {
+        prims.retain(|p| p.id() != u32::MAX);
+    }
     (MeshAccel::new(Bvh::build(prims, MESH_MAX_LEAF, LANES), |id| m.vertices(id as usize)), degenerate)
 }
 
