@@ -124,9 +124,10 @@ pub struct TreeStats {
     pub sah_cost: f64,
 }
 
-fn area(lo: Vec3A, hi: Vec3A) -> f32 {
+/// Half the surface area (the SAH only takes ratios of areas; halving is exact).
+fn half_area(lo: Vec3A, hi: Vec3A) -> f32 {
     let d = (hi - lo).max(Vec3A::ZERO);
-    2.0 * (d.x * d.y + d.y * d.z + d.z * d.x)
+    d.x * d.y + d.y * d.z + d.z * d.x
 }
 
 type Box3 = (Vec3A, Vec3A);
@@ -202,8 +203,9 @@ fn decide(prims: &mut [BuildPrim], b: Box3, cb: Box3, depth: u32, ctx: &Ctx) -> 
     let nb = n.clamp(4, BINS);
     let scale = Vec3A::select(extent.cmpgt(Vec3A::ZERO), Vec3A::splat(nb as f32 * (1.0 - 1e-6)) / extent, Vec3A::ZERO);
     let grid = Grid { c0: cb.0, scale, top: Vec3A::splat((nb - 1) as f32) };
-    let bins = bin_prims(prims, &grid);
-    let total = area(b.0, b.1).max(f32::MIN_POSITIVE);
+    let mut bins = Bins::EMPTY;
+    bin_prims(prims, &grid, &mut bins);
+    let total = half_area(b.0, b.1).max(f32::MIN_POSITIVE);
     let mut best = (f32::INFINITY, 0usize, 0usize);
     for axis in 0..3 {
         if !(extent[axis] > 0.0) {
@@ -215,7 +217,7 @@ fn decide(prims: &mut [BuildPrim], b: Box3, cb: Box3, depth: u32, ctx: &Ctx) -> 
         for i in (1..nb).rev() {
             acc = (acc.0.min(lo[i]), acc.1.max(hi[i]));
             cnt += count[i];
-            right_cost[i] = if cnt > 0 { area(acc.0, acc.1) * blocks(cnt) } else { 0.0 };
+            right_cost[i] = if cnt > 0 { half_area(acc.0, acc.1) * blocks(cnt) } else { 0.0 };
         }
         let (mut acc, mut cnt) = (EMPTY, 0u32);
         for i in 0..nb - 1 {
@@ -224,7 +226,7 @@ fn decide(prims: &mut [BuildPrim], b: Box3, cb: Box3, depth: u32, ctx: &Ctx) -> 
             if cnt == 0 || cnt as usize == n {
                 continue;
             }
-            let cost = C_TRAV + (area(acc.0, acc.1) * blocks(cnt) + right_cost[i + 1]) / total;
+            let cost = C_TRAV + (half_area(acc.0, acc.1) * blocks(cnt) + right_cost[i + 1]) / total;
             if cost < best.0 {
                 best = (cost, axis, i);
             }
@@ -311,33 +313,33 @@ impl Bins {
 /// update to the previous one (store → load → min → store).
 const TWO_SETS: usize = 64;
 
-/// Bin `prims` by centroid on all three axes; large ranges are binned in halves at once
-/// and merged (min, max and counts: the same bins in any order).
-fn bin_prims(prims: &[BuildPrim], grid: &Grid) -> Bins {
+/// Add `prims` to `out`, binned by centroid on all three axes; large ranges are binned
+/// in halves at once and merged (min, max and counts: the same bins in any order). Bins
+/// are filled in place: returned by value they would be copied (1.7 KiB) per node.
+fn bin_prims(prims: &[BuildPrim], grid: &Grid, out: &mut Bins) {
     if prims.len() >= PAR_BIN_THRESHOLD {
         let (l, r) = prims.split_at(prims.len() / 2);
-        let (mut a, b) = rayon::join(|| bin_prims(l, grid), || bin_prims(r, grid));
-        a.merge(&b);
-        return a;
+        let mut b = Bins::EMPTY;
+        rayon::join(|| bin_prims(l, grid, out), || bin_prims(r, grid, &mut b));
+        out.merge(&b);
+        return;
     }
-    let mut a = Bins::EMPTY;
     if prims.len() < TWO_SETS {
         for p in prims {
-            a.add(p, grid);
+            out.add(p, grid);
         }
-        return a;
+        return;
     }
     let mut b = Bins::EMPTY;
     let pairs = prims.chunks_exact(2);
     for p in pairs.remainder() {
-        a.add(p, grid);
+        out.add(p, grid);
     }
     for pair in pairs {
-        a.add(&pair[0], grid);
+        out.add(&pair[0], grid);
         b.add(&pair[1], grid);
     }
-    a.merge(&b);
-    a
+    out.merge(&b);
 }
 
 fn bounds_of(prims: &[BuildPrim]) -> Box3 {
