@@ -184,8 +184,8 @@ fn build_mesh(m: &Mesh) -> (MeshAccel, usize) {
 impl MeshAccel {
     /// Collapse `bvh` and pack the triangles (`triangle(id)`: the vertices of primitive id).
     fn new(bvh: Bvh, triangle: impl Fn(u32) -> [Vec3; 3] + Sync) -> MeshAccel {
-        let stats = bvh.stats(|_| 1.0);
-        let bvh = Bvh8::from_binary(bvh, LANES);
+        // Both only read the binary hierarchy.
+        let (stats, bvh) = rayon::join(|| bvh.stats(|_| 1.0), || Bvh8::from_binary(&bvh, LANES));
         let tris = bvh
             .order
             .par_chunks(LANES)
@@ -367,7 +367,7 @@ impl Accel {
             stats.bytes += m.mesh.bvh.bytes() + std::mem::size_of_val(&m.mesh.tris[..]) + m.ids.len() * 8;
         }
         stats.max_depth = top_stats.max_depth + deepest_mesh;
-        let top = Bvh8::from_binary(top, 1);
+        let top = Bvh8::from_binary(&top, 1);
         stats.bytes += top.bytes();
         Accel { shapes, meshes, merged, top, stats }
     }

@@ -206,20 +206,20 @@ impl Bvh8 {
     /// Collapse `bin`. With `lanes` > 1 the primitives are regrouped for SIMD tests: each
     /// leaf starts a new group of `lanes` slots (`order` padded with `u32::MAX`), and a
     /// leaf child stores its first group; slot k of group g is `order[lanes·g + k]`.
-    pub fn from_binary(bin: Bvh, lanes: usize) -> Bvh8 {
+    pub fn from_binary(bin: &Bvh, lanes: usize) -> Bvh8 {
         Self::collapse(bin, lanes, PAR_COLLAPSE)
     }
 
-    fn collapse(bin: Bvh, lanes: usize, par_len: usize) -> Bvh8 {
-        let mut c = Collapse::new(&bin, lanes.max(1), par_len);
+    fn collapse(bin: &Bvh, lanes: usize, par_len: usize) -> Bvh8 {
+        let mut c = Collapse::new(bin, lanes.max(1), par_len);
         c.nodes.reserve(bin.nodes.len() / 4 + 1);
         if !bin.nodes.is_empty() {
-            c.emit(0);
+            c.emit(0, bin.nodes.len());
         }
         let (mut nodes, order) = (c.nodes, c.order);
         nodes.shrink_to_fit();
         let bounds = bin.bounds();
-        let order = if lanes > 1 { order } else { bin.order };
+        let order = if lanes > 1 { order } else { bin.order.clone() };
         Bvh8 { nodes, order, bounds }
     }
 
@@ -384,54 +384,59 @@ impl<'a> Collapse<'a> {
         Collapse { bin, lanes, par_len, nodes: Vec::new(), order: Vec::new() }
     }
 
-    /// Binary nodes in the subtree of binary node `b` (depth first, it spans b..end: the
-    /// end of its last second child, a leaf).
-    fn subtree_len(&self, b: usize) -> usize {
-        let mut c = b;
-        while self.bin.nodes[c].count() == 0 {
-            c = self.bin.nodes[c].offset() as usize;
-        }
-        c + 1 - b
-    }
-
-    /// Write the wide node for binary node `b` (and its subtree); returns its index.
-    fn emit(&mut self, b: usize) -> u32 {
+    /// Write the wide node for binary node `b`, whose subtree has `len` binary nodes (and
+    /// its subtree); returns its index.
+    fn emit(&mut self, b: usize, len: usize) -> u32 {
         let idx = self.nodes.len();
         self.nodes.push(Node8::EMPTY);
         let nodes = &self.bin.nodes;
-        let mut kids = [0usize; W];
-        let mut k = if nodes[b].count() > 0 {
-            kids[0] = b;
-            1
-        } else {
-            kids[0] = b + 1;
-            kids[1] = nodes[b].offset() as usize;
-            2
+        // Children (binary node, subtree length) and, to pick the one to open, the surface
+        // area of the interior ones (−∞ for leaves). Depth first, an interior node c's
+        // subtree c..c + len holds its first child's subtree, then its second's.
+        let halves = |c: usize, len: usize| {
+            let second = nodes[c].offset() as usize;
+            ((c + 1, second - c - 1), (second, len - (second - c)))
         };
+        let area = |c: usize| if nodes[c].count() == 0 { nodes[c].bounds().surface_area() } else { f32::NEG_INFINITY };
+        let mut kids = [(0usize, 0usize); W];
+        let mut areas = [f32::NEG_INFINITY; W];
+        let mut k = 1;
+        kids[0] = (b, len);
+        if nodes[b].count() == 0 {
+            (kids[0], kids[1]) = halves(b, len);
+            (areas[0], areas[1]) = (area(kids[0].0), area(kids[1].0));
+            k = 2;
+        }
         while k < W {
-            let widest = (0..k)
-                .filter(|&j| nodes[kids[j]].count() == 0)
-                .max_by(|&x, &y| nodes[kids[x]].bounds().surface_area().total_cmp(&nodes[kids[y]].bounds().surface_area()));
+            // The interior child of largest area (the last of equals).
+            let mut widest = None;
+            for j in 0..k {
+                if nodes[kids[j].0].count() == 0 && widest.is_none_or(|w: usize| areas[j].total_cmp(&areas[w]).is_ge()) {
+                    widest = Some(j);
+                }
+            }
             let Some(j) = widest else { break };
-            let c = kids[j];
-            kids[j] = c + 1;
-            kids[k] = nodes[c].offset() as usize;
+            (kids[j], kids[k]) = halves(kids[j].0, kids[j].1);
+            (areas[j], areas[k]) = (area(kids[j].0), area(kids[k].0));
             k += 1;
         }
         // Large interior children: collapsed at once, each on its own.
-        let (bin, lanes) = (self.bin, self.lanes);
-        let mut large: Vec<(usize, Collapse)> = kids[..k]
-            .iter()
-            .enumerate()
-            .filter(|&(_, &c)| nodes[c].count() == 0 && self.subtree_len(c) >= self.par_len)
-            .map(|(slot, _)| (slot, Collapse::new(bin, lanes, self.par_len)))
-            .collect();
-        large.par_iter_mut().for_each(|(slot, sub)| {
-            sub.emit(kids[*slot]);
-        });
+        let (bin, lanes, par_len) = (self.bin, self.lanes, self.par_len);
+        let mut large: Vec<(usize, Collapse)> = Vec::new();
+        if len >= par_len {
+            large = kids[..k]
+                .iter()
+                .enumerate()
+                .filter(|&(_, &(c, len))| nodes[c].count() == 0 && len >= par_len)
+                .map(|(slot, _)| (slot, Collapse::new(bin, lanes, par_len)))
+                .collect();
+            large.par_iter_mut().for_each(|(slot, sub)| {
+                sub.emit(kids[*slot].0, kids[*slot].1);
+            });
+        }
         let mut large = large.into_iter().peekable();
         let mut node = Node8::EMPTY;
-        for (slot, &c) in kids[..k].iter().enumerate() {
+        for (slot, &(c, len)) in kids[..k].iter().enumerate() {
             let (lo, hi) = (nodes[c].lo(), nodes[c].hi());
             for axis in 0..3 {
                 node.planes[2 * axis][slot] = lo[axis];
@@ -441,7 +446,7 @@ impl<'a> Collapse<'a> {
             if count == 0 {
                 node.child[slot] = match large.next_if(|(s, _)| *s == slot) {
                     Some((_, sub)) => self.splice(sub),
-                    None => self.emit(c),
+                    None => self.emit(c, len),
                 };
                 continue;
             }
@@ -501,7 +506,7 @@ mod tests {
             .collect();
         let bin = Bvh::build(prims, 8, 4);
         for lanes in [1, 4] {
-            let (a, b) = (Bvh8::collapse(bin.clone(), lanes, 64), Bvh8::collapse(bin.clone(), lanes, usize::MAX));
+            let (a, b) = (Bvh8::collapse(&bin, lanes, 64), Bvh8::collapse(&bin, lanes, usize::MAX));
             assert_eq!(a.order, b.order);
             assert_eq!(a.nodes.len(), b.nodes.len());
             for (x, y) in a.nodes.iter().zip(&b.nodes) {
