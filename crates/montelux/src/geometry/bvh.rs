@@ -192,7 +192,8 @@ fn truncate(f: Vec3A) -> [u32; 3] {
 fn decide(prims: &mut [BuildPrim], b: Box3, cb: Box3, depth: u32, ctx: &Ctx) -> Decision {
     let (n, max_leaf) = (prims.len(), ctx.max_leaf);
     let blocks = |count: u32| ((count + ctx.block - 1) >> ctx.block_shift) as f32;
-    if n <= 1 {
+    // A split costs at least C_trav, so a leaf of one block is never dearer than a split.
+    if n <= 1 || (n <= max_leaf && blocks(n as u32) <= C_TRAV) {
         return Decision::Leaf;
     }
     let extent = cb.1 - cb.0;
