@@ -5,8 +5,8 @@
 //! against ⌈n_N/B⌉ for a leaf (B: primitives intersected together, 4 for triangles, a power of two); S(·) is the surface area (the probability that a ray meeting N
 //! meets the child). Centroids are binned into 16 bins per axis on all three axes in one
 //! pass (bin ⌊f⌋ of f = (c − c₀)·scale, c₀ and scale from the node's centroid bounds; long
-//! ranges alternate between two bin sets, merged after, as neighbouring primitives often
-//! share a bin and would otherwise wait on each other's update); the best of the 3·15 bin
+//! ranges go round four bin sets, merged after, as neighbouring primitives often share a
+//! bin and would otherwise wait on each other's update); the best of the 3·15 bin
 //! boundaries wins. The partition sends f < split + 1 to the left (two-sided: a primitive
 //! on the wrong side is swapped with one on the wrong side of the other end). A node becomes a leaf when it has ≤ 1
 //! primitive, or ≤ `max_leaf` and the leaf is no dearer than the split; nodes that cannot
@@ -309,10 +309,11 @@ impl Bins {
     }
 }
 
-/// Ranges at least this long are binned into two bin sets, alternating primitives, and
-/// merged: neighbouring primitives often share bins, and one set would chain each
-/// update to the previous one (store → load → min → store).
-const TWO_SETS: usize = 64;
+/// Ranges at least this long are binned into four bin sets, primitive k into set k mod 4,
+/// and merged: neighbouring primitives often share bins, and one set would chain each
+/// update to the previous one (store → load → min → store). Measured on the 1M-triangle
+/// sphere (1 thread): two sets 0.54 → 0.40 s (with the cheaper bin index), four 8% less.
+const SETS_MIN: usize = 64;
 
 /// Add `prims` to `out`, binned by centroid on all three axes; large ranges are binned
 /// in halves at once and merged (min, max and counts: the same bins in any order). Bins
@@ -325,22 +326,26 @@ fn bin_prims(prims: &[BuildPrim], grid: &Grid, out: &mut Bins) {
         out.merge(&b);
         return;
     }
-    if prims.len() < TWO_SETS {
+    if prims.len() < SETS_MIN {
         for p in prims {
             out.add(p, grid);
         }
         return;
     }
-    let mut b = Bins::EMPTY;
-    let pairs = prims.chunks_exact(2);
-    for p in pairs.remainder() {
+    let (mut b, mut c, mut d) = (Bins::EMPTY, Bins::EMPTY, Bins::EMPTY);
+    let quads = prims.chunks_exact(4);
+    for p in quads.remainder() {
         out.add(p, grid);
     }
-    for pair in pairs {
-        out.add(&pair[0], grid);
-        b.add(&pair[1], grid);
+    for q in quads {
+        out.add(&q[0], grid);
+        b.add(&q[1], grid);
+        c.add(&q[2], grid);
+        d.add(&q[3], grid);
     }
     out.merge(&b);
+    out.merge(&c);
+    out.merge(&d);
 }
 
 fn bounds_of(prims: &[BuildPrim]) -> Box3 {
