@@ -2,16 +2,18 @@
 //!
 //! Surface area heuristic: splitting a node N into L, R costs
 //!   C(L, R) = C_trav + (S(L)·⌈n_L/B⌉ + S(R)·⌈n_R/B⌉)/S(N)   (one test of B primitives: 1),
-//! against ⌈n_N/B⌉ for a leaf (B: primitives intersected together, 4 for triangles, a power of two); S(·) is the surface area (the probability that a ray meeting N
-//! meets the child). Centroids are binned into 16 bins per axis on all three axes in one
-//! pass (bin ⌊f⌋ of f = (c − c₀)·scale, c₀ and scale from the node's centroid bounds; long
-//! ranges go round four bin sets, merged after, as neighbouring primitives often share a
-//! bin and would otherwise wait on each other's update); the best of the 3·15 bin
-//! boundaries wins. The partition sends f < split + 1 to the left (two-sided: a primitive
-//! on the wrong side is swapped with one on the wrong side of the other end). A node becomes a leaf when it has ≤ 1
-//! primitive, or ≤ `max_leaf` and the leaf is no dearer than the split; nodes that cannot
-//! be split by centroid (all centroids equal) or sit below depth 40 are halved by index,
-//! which bounds the depth (< 80, the traversal stack) whatever the input.
+//! against ⌈n_N/B⌉ for a leaf (B: primitives intersected together, 4 for triangles, a
+//! power of two); S(·) is the surface area (the probability that a ray meeting N meets the
+//! child). Centroids are binned into 16 bins per axis on all three axes in one pass (bin
+//! ⌊f⌋ of f = (c − c₀)·scale, c₀ and scale from the node's centroid bounds; long ranges go
+//! round four bin sets, merged after, as neighbouring primitives often share a bin and
+//! would otherwise wait on each other's update); the best of the 3·15 bin boundaries wins.
+//! The partition sends f < split + 1 to the left (two-sided: a primitive on the wrong side
+//! is swapped with one on the wrong side of the other end).
+//! A node becomes a leaf when it has ≤ 1 primitive, or ≤ `max_leaf` and the leaf is no
+//! dearer than the split (without binning when it is one block: a split costs ≥ C_trav);
+//! nodes that cannot be split by centroid (all centroids equal) or sit below depth 40 are
+//! halved by index, which bounds the depth (< 80, the traversal stack) whatever the input.
 //! Large subtrees (≥ 8192 primitives) are built on both halves at once (rayon::join),
 //! each into its own node array, spliced together at the end (again two halves at once);
 //! the bounds before and the statistics after are parallel too. Every parallel step splits

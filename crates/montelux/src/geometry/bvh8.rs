@@ -4,6 +4,8 @@
 //! than eight, replaces the interior child of largest surface area by its two children
 //! (the one a ray is most likely to enter). Leaves stay the binary leaves (primitive
 //! ranges in leaf order). Nodes are written depth first, so a node's subtree follows it.
+//! Large subtrees are collapsed in parallel, each into arrays of its own appended after
+//! (indices shifted), which writes the same nodes as one pass.
 //! Eight children per node make the tree about two thirds as deep as a 4-wide one: fewer
 //! dependent node loads (cache misses) per ray, which is what incoherent rays wait on.
 //!
