@@ -11,6 +11,7 @@
 //! Zero-area triangles are left out of the BVH and never hit.
 
 use std::fmt;
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 use glam::{Vec2, Vec3, Vec3A};
@@ -157,29 +158,34 @@ pub struct Accel {
 
 fn build_mesh(m: &Mesh) -> (MeshAccel, usize) {
     let mesh = m.mesh();
-    let prims: Vec<BuildPrim> = mesh
-        .indices
-        .par_iter()
-        .enumerate()
+    // Indexed, so collected in place; the (rare) zero-area triangles are marked with the
+    // id u32::MAX and dropped after.
+    let degenerate = AtomicUsize::new(0);
+    let mut prims: Vec<BuildPrim> = (0..mesh.indices.len())
+        .into_par_iter()
         .with_min_len(4096)
-        .filter_map(|(i, _)| {
+        .map(|i| {
             let [a, b, c] = m.vertices(i);
             if is_degenerate(a, b, c) {
-                return None;
+                degenerate.fetch_add(1, Ordering::Relaxed);
+                return BuildPrim::new(Vec3A::ZERO, Vec3A::ZERO, u32::MAX);
             }
             let (a, b, c) = (Vec3A::from(a), Vec3A::from(b), Vec3A::from(c));
-            Some(BuildPrim::new(a.min(b).min(c), a.max(b).max(c), i as u32))
+            BuildPrim::new(a.min(b).min(c), a.max(b).max(c), i as u32)
         })
         .collect();
-    let degenerate = mesh.indices.len() - prims.len();
+    let degenerate = degenerate.into_inner();
+    if degenerate > 0 {
+        prims.retain(|p| p.id() != u32::MAX);
+    }
     (MeshAccel::new(Bvh::build(prims, MESH_MAX_LEAF, LANES), |id| m.vertices(id as usize)), degenerate)
 }
 
 impl MeshAccel {
     /// Collapse `bvh` and pack the triangles (`triangle(id)`: the vertices of primitive id).
     fn new(bvh: Bvh, triangle: impl Fn(u32) -> [Vec3; 3] + Sync) -> MeshAccel {
-        let stats = bvh.stats(|_| 1.0);
-        let bvh = Bvh8::from_binary(bvh, LANES);
+        // Both only read the binary hierarchy.
+        let (stats, bvh) = rayon::join(|| bvh.stats(|_| 1.0), || Bvh8::from_binary(&bvh, LANES));
         let tris = bvh
             .order
             .par_chunks(LANES)
@@ -361,7 +367,7 @@ impl Accel {
             stats.bytes += m.mesh.bvh.bytes() + std::mem::size_of_val(&m.mesh.tris[..]) + m.ids.len() * 8;
         }
         stats.max_depth = top_stats.max_depth + deepest_mesh;
-        let top = Bvh8::from_binary(top, 1);
+        let top = Bvh8::from_binary(&top, 1);
         stats.bytes += top.bytes();
         Accel { shapes, meshes, merged, top, stats }
     }

@@ -2,20 +2,30 @@
 //!
 //! Surface area heuristic: splitting a node N into L, R costs
 //!   C(L, R) = C_trav + (S(L)·⌈n_L/B⌉ + S(R)·⌈n_R/B⌉)/S(N)   (one test of B primitives: 1),
-//! against ⌈n_N/B⌉ for a leaf (B: primitives intersected together, 4 for triangles); S(·) is the surface area (the probability that a ray meeting N
-//! meets the child). Centroids are binned into 16 bins per axis on all three axes in one
-//! pass; the best of the 3·15 bin boundaries wins. A node becomes a leaf when it has ≤ 1
-//! primitive, or ≤ `max_leaf` and the leaf is no dearer than the split; nodes that cannot
-//! be split by centroid (all centroids equal) or sit below depth 40 are halved by index,
-//! which bounds the depth (< 80, the traversal stack) whatever the input.
+//! against ⌈n_N/B⌉ for a leaf (B: primitives intersected together, 4 for triangles, a
+//! power of two); S(·) is the surface area (the probability that a ray meeting N meets the
+//! child). Centroids are binned into 16 bins per axis on all three axes in one pass (bin
+//! ⌊f⌋ of f = (c − c₀)·scale, c₀ and scale from the node's centroid bounds; long ranges go
+//! round four bin sets, merged after, as neighbouring primitives often share a bin and
+//! would otherwise wait on each other's update); the best of the 3·15 bin boundaries wins.
+//! The partition sends f < split + 1 to the left (two-sided: a primitive on the wrong side
+//! is swapped with one on the wrong side of the other end).
+//! A node becomes a leaf when it has ≤ 1 primitive, or ≤ `max_leaf` and the leaf is no
+//! dearer than the split (without binning when it is one block: a split costs ≥ C_trav);
+//! nodes that cannot be split by centroid (all centroids equal) or sit below depth 40 are
+//! halved by index, which bounds the depth (< 80, the traversal stack) whatever the input.
 //! Large subtrees (≥ 8192 primitives) are built on both halves at once (rayon::join),
-//! each into its own node array, spliced together at the end.
+//! each into its own node array, spliced together at the end (again two halves at once);
+//! the bounds before and the statistics after are parallel too. Every parallel step splits
+//! at fixed points and combines exactly (min, max, integer sums, sums in a fixed tree), so
+//! the tree is the same on any number of threads.
 //!
 //! Layout: node i's first child is i + 1, its second child's index is stored; a leaf
 //! stores its first primitive and count (primitives are reordered so leaves are ranges).
 //! Rays traverse the 8-wide hierarchy collapsed from this one (`bvh8.rs`).
 
 use glam::{Vec3, Vec3A, Vec4};
+use rayon::prelude::*;
 
 use super::bounds::Bounds3;
 
@@ -116,9 +126,10 @@ pub struct TreeStats {
     pub sah_cost: f64,
 }
 
-fn area(lo: Vec3A, hi: Vec3A) -> f32 {
+/// Half the surface area (the SAH only takes ratios of areas; halving is exact).
+fn half_area(lo: Vec3A, hi: Vec3A) -> f32 {
     let d = (hi - lo).max(Vec3A::ZERO);
-    2.0 * (d.x * d.y + d.y * d.z + d.z * d.x)
+    d.x * d.y + d.y * d.z + d.z * d.x
 }
 
 type Box3 = (Vec3A, Vec3A);
@@ -134,12 +145,57 @@ enum Decision {
     Split { axis: usize, mid: usize, left: Box3, right: Box3, left_c: Box3, right_c: Box3 },
 }
 
+/// A node's binning grid: a centroid's bin coordinate is f = (c − c₀)·scale, its bin on
+/// each axis ⌊f⌋ clamped to 0..nb (binning and partition both go through `coord`, so they
+/// agree bit for bit).
+struct Grid {
+    c0: Vec3A,
+    scale: Vec3A,
+    /// nb − 1 in every lane.
+    top: Vec3A,
+}
+
+impl Grid {
+    #[inline(always)]
+    fn coord(&self, p: &BuildPrim) -> Vec3A {
+        (centroid(p) - self.c0) * self.scale
+    }
+    /// The bin on each axis. NaN coordinates land in bin 0 (max returns its second
+    /// operand for NaN); the mask only tells the compiler the index is in range.
+    #[inline(always)]
+    fn bins(&self, p: &BuildPrim) -> [usize; 3] {
+        let [x, y, z] = truncate(self.coord(p).max(Vec3A::ZERO).min(self.top));
+        [x as usize & (BINS - 1), y as usize & (BINS - 1), z as usize & (BINS - 1)]
+    }
+}
+
+/// ⌊f⌋ lane by lane for 0 ≤ f < 2³¹: one vector conversion (cvttps2dq) where SSE2 is
+/// there, instead of three saturating scalar ones.
+#[inline(always)]
+fn truncate(f: Vec3A) -> [u32; 3] {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::{_mm_cvtsi128_si32, _mm_cvttps_epi32, _mm_shuffle_epi32};
+        // SAFETY: SSE2 is part of the x86-64 baseline; these only compute on registers.
+        unsafe {
+            let i = _mm_cvttps_epi32(f.into());
+            let lane = |v| _mm_cvtsi128_si32(v) as u32;
+            [lane(i), lane(_mm_shuffle_epi32::<1>(i)), lane(_mm_shuffle_epi32::<2>(i))]
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        [f.x as u32, f.y as u32, f.z as u32]
+    }
+}
+
 /// Choose how to treat `prims` (bounds `b`, centroid bounds `cb`) and partition them.
 #[inline(never)]
 fn decide(prims: &mut [BuildPrim], b: Box3, cb: Box3, depth: u32, ctx: &Ctx) -> Decision {
     let (n, max_leaf) = (prims.len(), ctx.max_leaf);
-    let blocks = |count: u32| count.div_ceil(ctx.block) as f32;
-    if n <= 1 {
+    let blocks = |count: u32| ((count + ctx.block - 1) >> ctx.block_shift) as f32;
+    // A split costs at least C_trav, so a leaf of one block is never dearer than a split.
+    if n <= 1 || (n <= max_leaf && blocks(n as u32) <= C_TRAV) {
         return Decision::Leaf;
     }
     let extent = cb.1 - cb.0;
@@ -149,30 +205,31 @@ fn decide(prims: &mut [BuildPrim], b: Box3, cb: Box3, depth: u32, ctx: &Ctx) -> 
     // Bin on all three axes (fewer bins for small nodes: a bin per primitive suffices).
     let nb = n.clamp(4, BINS);
     let scale = Vec3A::select(extent.cmpgt(Vec3A::ZERO), Vec3A::splat(nb as f32 * (1.0 - 1e-6)) / extent, Vec3A::ZERO);
-    let bins = bin_prims(prims, cb.0, scale, nb);
-    let total = area(b.0, b.1).max(f32::MIN_POSITIVE);
+    let grid = Grid { c0: cb.0, scale, top: Vec3A::splat((nb - 1) as f32) };
+    let mut bins = Bins::EMPTY;
+    bin_prims(prims, &grid, &mut bins);
+    let total = half_area(b.0, b.1).max(f32::MIN_POSITIVE);
     let mut best = (f32::INFINITY, 0usize, 0usize);
     for axis in 0..3 {
         if !(extent[axis] > 0.0) {
             continue;
         }
+        let (lo, hi, count) = (&bins.lo[axis], &bins.hi[axis], &bins.count[axis]);
         let mut right_cost = [0.0f32; BINS];
         let (mut acc, mut cnt) = (EMPTY, 0u32);
         for i in (1..nb).rev() {
-            let (bb, c) = bins[axis][i];
-            acc = (acc.0.min(bb.0), acc.1.max(bb.1));
-            cnt += c;
-            right_cost[i] = if cnt > 0 { area(acc.0, acc.1) * blocks(cnt) } else { 0.0 };
+            acc = (acc.0.min(lo[i]), acc.1.max(hi[i]));
+            cnt += count[i];
+            right_cost[i] = if cnt > 0 { half_area(acc.0, acc.1) * blocks(cnt) } else { 0.0 };
         }
         let (mut acc, mut cnt) = (EMPTY, 0u32);
         for i in 0..nb - 1 {
-            let (bb, c) = bins[axis][i];
-            acc = (acc.0.min(bb.0), acc.1.max(bb.1));
-            cnt += c;
+            acc = (acc.0.min(lo[i]), acc.1.max(hi[i]));
+            cnt += count[i];
             if cnt == 0 || cnt as usize == n {
                 continue;
             }
-            let cost = C_TRAV + (area(acc.0, acc.1) * blocks(cnt) + right_cost[i + 1]) / total;
+            let cost = C_TRAV + (half_area(acc.0, acc.1) * blocks(cnt) + right_cost[i + 1]) / total;
             if cost < best.0 {
                 best = (cost, axis, i);
             }
@@ -185,61 +242,112 @@ fn decide(prims: &mut [BuildPrim], b: Box3, cb: Box3, depth: u32, ctx: &Ctx) -> 
         return Decision::Leaf;
     }
     let (_, axis, split) = best;
-    // Partition: bins 0..=split to the left; the children's centroid bounds on the way.
-    let (c0, sc) = (cb.0[axis], scale[axis]);
+    // Partition (two-sided): bins 0..=split, i.e. f < split + 1, to the left (NaN too, as
+    // in `Grid::bins`); the children's centroid bounds on the way.
+    let limit = (split + 1) as f32;
+    let goes_left = |p: &BuildPrim| !(grid.coord(p)[axis] >= limit);
     let (mut left_c, mut right_c) = (EMPTY, EMPTY);
     let (mut i, mut j) = (0usize, n);
-    while i < j {
-        let c = centroid(&prims[i]);
-        if (((c[axis] - c0) * sc).max(0.0).min((nb - 1) as f32) as usize) <= split {
+    loop {
+        while i < j && goes_left(&prims[i]) {
+            let c = centroid(&prims[i]);
             left_c = (left_c.0.min(c), left_c.1.max(c));
             i += 1;
-        } else {
+        }
+        while i < j && !goes_left(&prims[j - 1]) {
+            let c = centroid(&prims[j - 1]);
             right_c = (right_c.0.min(c), right_c.1.max(c));
             j -= 1;
-            prims.swap(i, j);
         }
+        if i == j {
+            break;
+        }
+        // prims[i] goes right, prims[j − 1] left: swap them into place.
+        prims.swap(i, j - 1);
+        let (cl, cr) = (centroid(&prims[i]), centroid(&prims[j - 1]));
+        left_c = (left_c.0.min(cl), left_c.1.max(cl));
+        right_c = (right_c.0.min(cr), right_c.1.max(cr));
+        i += 1;
+        j -= 1;
     }
     let mid = i;
     let (mut left, mut right) = (EMPTY, EMPTY);
-    for bin in &bins[axis][..=split] {
-        left = (left.0.min(bin.0 .0), left.1.max(bin.0 .1));
-    }
-    for bin in &bins[axis][split + 1..nb] {
-        right = (right.0.min(bin.0 .0), right.1.max(bin.0 .1));
+    for k in 0..nb {
+        let side = if k <= split { &mut left } else { &mut right };
+        *side = (side.0.min(bins.lo[axis][k]), side.1.max(bins.hi[axis][k]));
     }
     Decision::Split { axis, mid, left, right, left_c, right_c }
 }
 
 /// Per axis and bin: the bounds and count of the primitives whose centroid falls in it.
-type Bins = [[(Box3, u32); BINS]; 3];
+#[derive(Clone, Copy)]
+struct Bins {
+    lo: [[Vec3A; BINS]; 3],
+    hi: [[Vec3A; BINS]; 3],
+    count: [[u32; BINS]; 3],
+}
 
-/// Bin `prims` by centroid (bin = ⌊(c − c₀)·scale⌋, clamped to nb − 1) on all three axes;
-/// large ranges are binned in halves at once and merged.
-fn bin_prims(prims: &[BuildPrim], c0: Vec3A, scale: Vec3A, nb: usize) -> Bins {
-    if prims.len() >= PAR_BIN_THRESHOLD {
-        let (l, r) = prims.split_at(prims.len() / 2);
-        let (mut a, b) = rayon::join(|| bin_prims(l, c0, scale, nb), || bin_prims(r, c0, scale, nb));
-        for (axis_a, axis_b) in a.iter_mut().zip(&b) {
-            for (x, y) in axis_a.iter_mut().zip(axis_b) {
-                *x = ((x.0 .0.min(y.0 .0), x.0 .1.max(y.0 .1)), x.1 + y.1);
+impl Bins {
+    const EMPTY: Bins = Bins { lo: [[Vec3A::INFINITY; BINS]; 3], hi: [[Vec3A::NEG_INFINITY; BINS]; 3], count: [[0; BINS]; 3] };
+
+    #[inline(always)]
+    fn add(&mut self, p: &BuildPrim, grid: &Grid) {
+        let (lo, hi) = (p.lo(), p.hi());
+        for (axis, i) in grid.bins(p).into_iter().enumerate() {
+            self.lo[axis][i] = self.lo[axis][i].min(lo);
+            self.hi[axis][i] = self.hi[axis][i].max(hi);
+            self.count[axis][i] += 1;
+        }
+    }
+
+    fn merge(&mut self, o: &Bins) {
+        for axis in 0..3 {
+            for i in 0..BINS {
+                self.lo[axis][i] = self.lo[axis][i].min(o.lo[axis][i]);
+                self.hi[axis][i] = self.hi[axis][i].max(o.hi[axis][i]);
+                self.count[axis][i] += o.count[axis][i];
             }
         }
-        return a;
     }
-    let mut bins = [[(EMPTY, 0u32); BINS]; 3];
-    let top = Vec3A::splat((nb - 1) as f32);
-    for p in prims {
-        let (lo, hi) = (p.lo(), p.hi());
-        let f = (((lo + hi) * 0.5 - c0) * scale).max(Vec3A::ZERO).min(top);
-        for (axis, i) in [f.x as usize, f.y as usize, f.z as usize].into_iter().enumerate() {
-            let bin = &mut bins[axis][i];
-            bin.0 .0 = bin.0 .0.min(lo);
-            bin.0 .1 = bin.0 .1.max(hi);
-            bin.1 += 1;
+}
+
+/// Ranges at least this long are binned into four bin sets, primitive k into set k mod 4,
+/// and merged: neighbouring primitives often share bins, and one set would chain each
+/// update to the previous one (store → load → min → store). Measured on the 1M-triangle
+/// sphere (1 thread): two sets 0.54 → 0.40 s (with the cheaper bin index), four 8% less.
+const SETS_MIN: usize = 64;
+
+/// Add `prims` to `out`, binned by centroid on all three axes; large ranges are binned
+/// in halves at once and merged (min, max and counts: the same bins in any order). Bins
+/// are filled in place: returned by value they would be copied (1.7 KiB) per node.
+fn bin_prims(prims: &[BuildPrim], grid: &Grid, out: &mut Bins) {
+    if prims.len() >= PAR_BIN_THRESHOLD {
+        let (l, r) = prims.split_at(prims.len() / 2);
+        let mut b = Bins::EMPTY;
+        rayon::join(|| bin_prims(l, grid, out), || bin_prims(r, grid, &mut b));
+        out.merge(&b);
+        return;
+    }
+    if prims.len() < SETS_MIN {
+        for p in prims {
+            out.add(p, grid);
         }
+        return;
     }
-    bins
+    let (mut b, mut c, mut d) = (Bins::EMPTY, Bins::EMPTY, Bins::EMPTY);
+    let quads = prims.chunks_exact(4);
+    for p in quads.remainder() {
+        out.add(p, grid);
+    }
+    for q in quads {
+        out.add(&q[0], grid);
+        b.add(&q[1], grid);
+        c.add(&q[2], grid);
+        d.add(&q[3], grid);
+    }
+    out.merge(&b);
+    out.merge(&c);
+    out.merge(&d);
 }
 
 fn bounds_of(prims: &[BuildPrim]) -> Box3 {
@@ -274,8 +382,10 @@ fn index_split(prims: &mut [BuildPrim], b: Box3) -> Decision {
 
 struct Ctx {
     max_leaf: usize,
-    /// Primitives tested together (SIMD): a leaf of n costs ⌈n/block⌉ tests.
+    /// Primitives tested together (SIMD; a power of two, 2^block_shift): a leaf of n costs
+    /// ⌈n/block⌉ tests.
     block: u32,
+    block_shift: u32,
 }
 
 fn build_serial(ctx: &Ctx, prims: &mut [BuildPrim], offset: usize, b: Box3, cb: Box3, depth: u32, nodes: &mut Vec<Node>) {
@@ -294,10 +404,19 @@ fn build_serial(ctx: &Ctx, prims: &mut [BuildPrim], offset: usize, b: Box3, cb: 
 }
 
 /// A subtree of the parallel build: a depth-first chunk with chunk-local child indices,
-/// or a split whose halves were built concurrently.
+/// or a split whose halves were built concurrently (`nodes`: its node count).
 enum Sub {
     Chunk(Vec<Node>),
-    Split { b: Box3, axis: usize, children: Box<(Sub, Sub)> },
+    Split { b: Box3, axis: usize, nodes: usize, children: Box<(Sub, Sub)> },
+}
+
+impl Sub {
+    fn nodes(&self) -> usize {
+        match self {
+            Sub::Chunk(nodes) => nodes.len(),
+            Sub::Split { nodes, .. } => *nodes,
+        }
+    }
 }
 
 fn build_parallel(ctx: &Ctx, prims: &mut [BuildPrim], offset: usize, b: Box3, cb: Box3, depth: u32) -> Sub {
@@ -314,50 +433,68 @@ fn build_parallel(ctx: &Ctx, prims: &mut [BuildPrim], offset: usize, b: Box3, cb
                 || build_parallel(ctx, l, offset, left, left_c, depth + 1),
                 || build_parallel(ctx, r, offset + mid, right, right_c, depth + 1),
             );
-            Sub::Split { b, axis, children: Box::new(children) }
+            let nodes = 1 + children.0.nodes() + children.1.nodes();
+            Sub::Split { b, axis, nodes, children: Box::new(children) }
         }
     }
 }
 
-fn flatten(sub: Sub, out: &mut Vec<Node>) {
+/// Write `sub` depth first into `out` (exactly its nodes), whose first node has index
+/// `base`; the two halves of a split are written at once.
+fn flatten(sub: Sub, out: &mut [Node], base: u32) {
     match sub {
         Sub::Chunk(nodes) => {
-            let base = out.len() as u32;
-            out.extend(nodes.into_iter().map(|mut n| {
+            for (o, mut n) in out.iter_mut().zip(nodes) {
                 if n.count() == 0 {
                     n.offset += base;
                 }
-                n
-            }));
+                *o = n;
+            }
         }
-        Sub::Split { b, axis, children } => {
-            let idx = out.len();
-            out.push(Node::default());
+        Sub::Split { b, axis, children, .. } => {
             let (l, r) = *children;
-            flatten(l, out);
-            let second = out.len() as u32;
-            flatten(r, out);
-            out[idx] = Node::interior(b, second, axis);
+            let (first, rest) = out.split_first_mut().expect("a split has nodes");
+            let (lo, ro) = rest.split_at_mut(l.nodes());
+            let second = base + 1 + lo.len() as u32;
+            *first = Node::interior(b, second, axis);
+            rayon::join(|| flatten(l, lo, base + 1), || flatten(r, ro, second));
         }
     }
+}
+
+/// Bounds and centroid bounds of `prims` in one pass (in parallel: min and max give the
+/// same result in any order).
+fn both_bounds(prims: &[BuildPrim]) -> (Box3, Box3) {
+    let union = |a: (Box3, Box3), b: (Box3, Box3)| {
+        ((a.0 .0.min(b.0 .0), a.0 .1.max(b.0 .1)), (a.1 .0.min(b.1 .0), a.1 .1.max(b.1 .1)))
+    };
+    prims
+        .par_chunks(1 << 14)
+        .map(|chunk| {
+            chunk.iter().fold((EMPTY, EMPTY), |(b, c), p| {
+                let m = centroid(p);
+                ((b.0.min(p.lo()), b.1.max(p.hi())), (c.0.min(m), c.1.max(m)))
+            })
+        })
+        .reduce(|| (EMPTY, EMPTY), union)
 }
 
 impl Bvh {
     /// Build over `prims` (consumed: reordered into leaf order). Leaves hold ≤ `max_leaf`
-    /// primitives; primitives are tested `block` at a time (a leaf of n costs ⌈n/block⌉).
+    /// primitives; primitives are tested `block` at a time (a leaf of n costs ⌈n/block⌉;
+    /// rounded up to a power of two).
     pub fn build(mut prims: Vec<BuildPrim>, max_leaf: usize, block: usize) -> Bvh {
         if prims.is_empty() {
             return Bvh::default();
         }
         // The leaf count field has 24 bits.
-        let ctx = Ctx { max_leaf: max_leaf.clamp(1, 255), block: block.clamp(1, 255) as u32 };
-        let b = bounds_of(&prims);
-        let cb = centroid_bounds(&prims);
+        let block = (block.clamp(1, 128) as u32).next_power_of_two();
+        let ctx = Ctx { max_leaf: max_leaf.clamp(1, 255), block, block_shift: block.trailing_zeros() };
+        let (b, cb) = both_bounds(&prims);
         let sub = build_parallel(&ctx, &mut prims, 0, b, cb, 0);
-        let mut nodes = Vec::with_capacity(prims.len());
-        flatten(sub, &mut nodes);
-        nodes.shrink_to_fit();
-        Bvh { nodes, order: prims.iter().map(|p| p.id()).collect() }
+        let mut nodes = vec![Node::default(); sub.nodes()];
+        let (_, order) = rayon::join(|| flatten(sub, &mut nodes, 0), || prims.par_iter().with_min_len(1 << 14).map(|p| p.id()).collect());
+        Bvh { nodes, order }
     }
 
     pub fn bounds(&self) -> Bounds3 {
@@ -366,11 +503,37 @@ impl Bvh {
 
     /// Tree statistics; `leaf_cost(k)` is the cost of testing the k-th primitive in leaf
     /// order (1 for a triangle; a nested BVH's own cost for a shape in the top level).
-    pub fn stats(&self, leaf_cost: impl Fn(usize) -> f64) -> TreeStats {
+    pub fn stats(&self, leaf_cost: impl Fn(usize) -> f64 + Sync) -> TreeStats {
         let mut s = TreeStats { primitives: self.order.len(), ..Default::default() };
         let Some(root) = self.nodes.first() else { return s };
         let root_area = (root.bounds().surface_area() as f64).max(f64::MIN_POSITIVE);
-        let mut stack = vec![(0usize, 1usize)];
+        let part = self.stats_of(0, self.nodes.len(), 1, root_area, &leaf_cost);
+        (s.nodes, s.leaves, s.max_depth, s.sah_cost) = (part.nodes, part.leaves, part.max_depth, part.sah_cost);
+        s
+    }
+
+    /// Statistics of the subtree of node `i` (nodes i..end, at `depth`); large subtrees
+    /// have their two halves counted at once (a fixed order of sums, so the same result
+    /// on any number of threads).
+    fn stats_of(&self, i: usize, end: usize, depth: usize, root_area: f64, leaf_cost: &(impl Fn(usize) -> f64 + Sync)) -> TreeStats {
+        let n = &self.nodes[i];
+        if n.count() == 0 && end - i >= PAR_THRESHOLD {
+            let rel = n.bounds().surface_area() as f64 / root_area;
+            let second = n.offset as usize;
+            let (l, r) = rayon::join(
+                || self.stats_of(i + 1, second, depth + 1, root_area, leaf_cost),
+                || self.stats_of(second, end, depth + 1, root_area, leaf_cost),
+            );
+            return TreeStats {
+                nodes: 1 + l.nodes + r.nodes,
+                leaves: l.leaves + r.leaves,
+                max_depth: l.max_depth.max(r.max_depth),
+                primitives: 0,
+                sah_cost: rel * C_TRAV as f64 + l.sah_cost + r.sah_cost,
+            };
+        }
+        let mut s = TreeStats::default();
+        let mut stack = vec![(i, depth)];
         while let Some((i, depth)) = stack.pop() {
             let n = &self.nodes[i];
             s.nodes += 1;
@@ -379,7 +542,7 @@ impl Bvh {
             if n.count() > 0 {
                 s.leaves += 1;
                 let first = n.offset as usize;
-                let cost: f64 = (first..first + n.count() as usize).map(&leaf_cost).sum();
+                let cost: f64 = (first..first + n.count() as usize).map(leaf_cost).sum();
                 s.sah_cost += rel * cost;
             } else {
                 s.sah_cost += rel * C_TRAV as f64;
@@ -388,5 +551,77 @@ impl Bvh {
             }
         }
         s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mc::rng::Pcg32;
+
+    /// Boxes of random size around random points, some clustered (equal centroids).
+    fn prims(n: usize) -> Vec<BuildPrim> {
+        let mut rng = Pcg32::new(7, 1);
+        let mut r3 = || Vec3A::new(rng.next_f32(), rng.next_f32(), rng.next_f32());
+        (0..n)
+            .map(|i| {
+                let c = if i % 97 == 0 { Vec3A::splat(0.5) } else { r3() * 10.0 };
+                let h = r3() * 0.2;
+                BuildPrim::new(c - h, c + h, i as u32)
+            })
+            .collect()
+    }
+
+    fn fingerprint(bvh: &Bvh) -> (Vec<[u32; 8]>, Vec<u32>) {
+        let nodes = bvh
+            .nodes
+            .iter()
+            .map(|n| [n.lo[0].to_bits(), n.lo[1].to_bits(), n.lo[2].to_bits(), n.offset, n.hi[0].to_bits(), n.hi[1].to_bits(), n.hi[2].to_bits(), n.meta])
+            .collect();
+        (nodes, bvh.order.clone())
+    }
+
+    /// The parallel build (subtrees, binning halves) gives the same tree on any number of
+    /// threads.
+    #[test]
+    fn geometry_bvh_build_is_deterministic_across_thread_counts() {
+        let input = prims(150_000);
+        let build = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            pool.install(|| fingerprint(&Bvh::build(input.clone(), 8, 4)))
+        };
+        let one = build(1);
+        assert_eq!(one, build(2));
+        assert_eq!(one, build(3));
+    }
+
+    /// Every primitive appears once in leaf order; leaves hold ≤ max_leaf; boxes nest.
+    #[test]
+    fn geometry_bvh_build_is_a_valid_tree() {
+        let input = prims(20_000);
+        let bvh = Bvh::build(input.clone(), 8, 4);
+        let mut seen = bvh.order.clone();
+        seen.sort_unstable();
+        assert_eq!(seen, (0..input.len() as u32).collect::<Vec<_>>());
+        let mut stack = vec![0usize];
+        let mut covered = 0;
+        while let Some(i) = stack.pop() {
+            let n = &bvh.nodes[i];
+            if n.count() > 0 {
+                assert!(n.count() <= 8);
+                for k in n.offset()..n.offset() + n.count() {
+                    let p = &input[bvh.order[k as usize] as usize];
+                    assert!(n.lo().cmple(p.lo()).all() && p.hi().cmple(n.hi()).all());
+                }
+                covered += n.count();
+            } else {
+                for c in [i + 1, n.offset() as usize] {
+                    let k = &bvh.nodes[c];
+                    assert!(n.lo().cmple(k.lo()).all() && k.hi().cmple(n.hi()).all());
+                    stack.push(c);
+                }
+            }
+        }
+        assert_eq!(covered as usize, input.len());
     }
 }

@@ -4,6 +4,8 @@
 //! than eight, replaces the interior child of largest surface area by its two children
 //! (the one a ray is most likely to enter). Leaves stay the binary leaves (primitive
 //! ranges in leaf order). Nodes are written depth first, so a node's subtree follows it.
+//! Large subtrees are collapsed in parallel, each into arrays of its own appended after
+//! (indices shifted), which writes the same nodes as one pass.
 //! Eight children per node make the tree about two thirds as deep as a 4-wide one: fewer
 //! dependent node loads (cache misses) per ray, which is what incoherent rays wait on.
 //!
@@ -25,6 +27,7 @@
 //! `Avx8` only inside functions compiled for AVX2 after runtime detection (see `accel.rs`).
 
 use glam::Vec4;
+use rayon::prelude::*;
 
 use super::bounds::Bounds3;
 use super::bvh::Bvh;
@@ -205,15 +208,20 @@ impl Bvh8 {
     /// Collapse `bin`. With `lanes` > 1 the primitives are regrouped for SIMD tests: each
     /// leaf starts a new group of `lanes` slots (`order` padded with `u32::MAX`), and a
     /// leaf child stores its first group; slot k of group g is `order[lanes·g + k]`.
-    pub fn from_binary(bin: Bvh, lanes: usize) -> Bvh8 {
-        let mut c = Collapse { bin: &bin, lanes: lanes.max(1), nodes: Vec::with_capacity(bin.nodes.len() / 4 + 1), order: Vec::new() };
+    pub fn from_binary(bin: &Bvh, lanes: usize) -> Bvh8 {
+        Self::collapse(bin, lanes, PAR_COLLAPSE)
+    }
+
+    fn collapse(bin: &Bvh, lanes: usize, par_len: usize) -> Bvh8 {
+        let mut c = Collapse::new(bin, lanes.max(1), par_len);
+        c.nodes.reserve(bin.nodes.len() / 4 + 1);
         if !bin.nodes.is_empty() {
-            c.emit(0);
+            c.emit(0, bin.nodes.len());
         }
         let (mut nodes, order) = (c.nodes, c.order);
         nodes.shrink_to_fit();
         let bounds = bin.bounds();
-        let order = if lanes > 1 { order } else { bin.order };
+        let order = if lanes > 1 { order } else { bin.order.clone() };
         Bvh8 { nodes, order, bounds }
     }
 
@@ -358,41 +366,79 @@ struct Entry {
     t: f32,
 }
 
+/// Subtrees of at least this many binary nodes are collapsed on their own (in parallel
+/// with their siblings) and spliced in.
+const PAR_COLLAPSE: usize = 1 << 15;
+
 /// The state of a collapse: the wide nodes written so far and (in groups) the order.
+/// Indices are local to these arrays; `splice` appends a separately collapsed subtree.
 struct Collapse<'a> {
     bin: &'a Bvh,
     lanes: usize,
+    /// `PAR_COLLAPSE` (usize::MAX: all in one, for tests).
+    par_len: usize,
     nodes: Vec<Node8>,
     order: Vec<u32>,
 }
 
-impl Collapse<'_> {
-    /// Write the wide node for binary node `b` (and its subtree); returns its index.
-    fn emit(&mut self, b: usize) -> u32 {
+impl<'a> Collapse<'a> {
+    fn new(bin: &'a Bvh, lanes: usize, par_len: usize) -> Collapse<'a> {
+        Collapse { bin, lanes, par_len, nodes: Vec::new(), order: Vec::new() }
+    }
+
+    /// Write the wide node for binary node `b`, whose subtree has `len` binary nodes (and
+    /// its subtree); returns its index.
+    fn emit(&mut self, b: usize, len: usize) -> u32 {
         let idx = self.nodes.len();
         self.nodes.push(Node8::EMPTY);
         let nodes = &self.bin.nodes;
-        let mut kids = [0usize; W];
-        let mut k = if nodes[b].count() > 0 {
-            kids[0] = b;
-            1
-        } else {
-            kids[0] = b + 1;
-            kids[1] = nodes[b].offset() as usize;
-            2
+        // Children (binary node, subtree length) and, to pick the one to open, the surface
+        // area of the interior ones (−∞ for leaves). Depth first, an interior node c's
+        // subtree c..c + len holds its first child's subtree, then its second's.
+        let halves = |c: usize, len: usize| {
+            let second = nodes[c].offset() as usize;
+            ((c + 1, second - c - 1), (second, len - (second - c)))
         };
+        let area = |c: usize| if nodes[c].count() == 0 { nodes[c].bounds().surface_area() } else { f32::NEG_INFINITY };
+        let mut kids = [(0usize, 0usize); W];
+        let mut areas = [f32::NEG_INFINITY; W];
+        let mut k = 1;
+        kids[0] = (b, len);
+        if nodes[b].count() == 0 {
+            (kids[0], kids[1]) = halves(b, len);
+            (areas[0], areas[1]) = (area(kids[0].0), area(kids[1].0));
+            k = 2;
+        }
         while k < W {
-            let widest = (0..k)
-                .filter(|&j| nodes[kids[j]].count() == 0)
-                .max_by(|&x, &y| nodes[kids[x]].bounds().surface_area().total_cmp(&nodes[kids[y]].bounds().surface_area()));
+            // The interior child of largest area (the last of equals).
+            let mut widest = None;
+            for j in 0..k {
+                if nodes[kids[j].0].count() == 0 && widest.is_none_or(|w: usize| areas[j].total_cmp(&areas[w]).is_ge()) {
+                    widest = Some(j);
+                }
+            }
             let Some(j) = widest else { break };
-            let c = kids[j];
-            kids[j] = c + 1;
-            kids[k] = nodes[c].offset() as usize;
+            (kids[j], kids[k]) = halves(kids[j].0, kids[j].1);
+            (areas[j], areas[k]) = (area(kids[j].0), area(kids[k].0));
             k += 1;
         }
+        // Large interior children: collapsed at once, each on its own.
+        let (bin, lanes, par_len) = (self.bin, self.lanes, self.par_len);
+        let mut large: Vec<(usize, Collapse)> = Vec::new();
+        if len >= par_len {
+            large = kids[..k]
+                .iter()
+                .enumerate()
+                .filter(|&(_, &(c, len))| nodes[c].count() == 0 && len >= par_len)
+                .map(|(slot, _)| (slot, Collapse::new(bin, lanes, par_len)))
+                .collect();
+            large.par_iter_mut().for_each(|(slot, sub)| {
+                sub.emit(kids[*slot].0, kids[*slot].1);
+            });
+        }
+        let mut large = large.into_iter().peekable();
         let mut node = Node8::EMPTY;
-        for (slot, &c) in kids[..k].iter().enumerate() {
+        for (slot, &(c, len)) in kids[..k].iter().enumerate() {
             let (lo, hi) = (nodes[c].lo(), nodes[c].hi());
             for axis in 0..3 {
                 node.planes[2 * axis][slot] = lo[axis];
@@ -400,7 +446,10 @@ impl Collapse<'_> {
             }
             let count = nodes[c].count();
             if count == 0 {
-                node.child[slot] = self.emit(c);
+                node.child[slot] = match large.next_if(|(s, _)| *s == slot) {
+                    Some((_, sub)) => self.splice(sub),
+                    None => self.emit(c, len),
+                };
                 continue;
             }
             node.count[slot] = count;
@@ -417,5 +466,55 @@ impl Collapse<'_> {
         }
         self.nodes[idx] = node;
         idx as u32
+    }
+
+    /// Append a subtree collapsed on its own, shifting its node indices (interior children:
+    /// count 0 and a nonzero local index, as its root is nobody's child there) and groups;
+    /// the result is what `emit` would have written. Returns the index of its root.
+    fn splice(&mut self, sub: Collapse) -> u32 {
+        let base = self.nodes.len() as u32;
+        let group_base = (self.order.len() / self.lanes) as u32;
+        let grouped = self.lanes > 1;
+        self.nodes.extend(sub.nodes.into_iter().map(|mut n| {
+            for (child, &count) in n.child.iter_mut().zip(&n.count) {
+                if count == 0 && *child != 0 {
+                    *child += base;
+                } else if count > 0 && grouped {
+                    *child += group_base;
+                }
+            }
+            n
+        }));
+        self.order.extend_from_slice(&sub.order);
+        base
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::bvh::BuildPrim;
+    use glam::Vec3A;
+
+    /// Collapsing large subtrees on their own and splicing them in writes the same
+    /// hierarchy as one depth-first pass.
+    #[test]
+    fn geometry_bvh8_parallel_collapse_matches_serial() {
+        let prims: Vec<BuildPrim> = (0..60_000u32)
+            .map(|i| {
+                let c = Vec3A::new((i % 37) as f32, (i % 101) as f32 * 0.3, (i as f32).sqrt());
+                BuildPrim::new(c, c + Vec3A::splat(0.5 + (i % 7) as f32 * 0.1), i)
+            })
+            .collect();
+        let bin = Bvh::build(prims, 8, 4);
+        for lanes in [1, 4] {
+            let (a, b) = (Bvh8::collapse(&bin, lanes, 64), Bvh8::collapse(&bin, lanes, usize::MAX));
+            assert_eq!(a.order, b.order);
+            assert_eq!(a.nodes.len(), b.nodes.len());
+            for (x, y) in a.nodes.iter().zip(&b.nodes) {
+                assert_eq!((x.child, x.count), (y.child, y.count));
+                assert_eq!(x.planes.map(|p| p.map(f32::to_bits)), y.planes.map(|p| p.map(f32::to_bits)));
+            }
+        }
     }
 }
