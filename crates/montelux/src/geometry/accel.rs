@@ -76,7 +76,7 @@ fn build_merged(shapes: &[Shape]) -> (Option<MergedAccel>, usize) {
     // SAH per triangle, not per group of four: rays start inside the few large boxes of a
     // scene like the Cornell box, where grouping four walls into one leaf (free by the
     // block count) makes most rays test it (measured: 22–40% fewer rays/s there).
-    let mesh = MeshAccel::new(Bvh::build(prims, MERGED_MAX_LEAF, 1), |k| all[k as usize].0);
+    let mesh = MeshAccel::new(Bvh::build(prims, MERGED_MAX_LEAF, 1), MERGED_MAX_LEAF, 1, |k| all[k as usize].0);
     let ids = mesh.bvh.order.iter().map(|&k| all.get(k as usize).map_or((u32::MAX, u32::MAX), |a| a.1)).collect();
     (Some(MergedAccel { mesh, ids }), degenerate)
 }
@@ -172,14 +172,14 @@ fn build_mesh(m: &Mesh) -> (MeshAccel, usize) {
         })
         .collect();
     let degenerate = mesh.indices.len() - prims.len();
-    (MeshAccel::new(Bvh::build(prims, MESH_MAX_LEAF, LANES), |id| m.vertices(id as usize)), degenerate)
+    (MeshAccel::new(Bvh::build(prims, MESH_MAX_LEAF, LANES), MESH_MAX_LEAF, LANES, |id| m.vertices(id as usize)), degenerate)
 }
 
 impl MeshAccel {
     /// Collapse `bvh` and pack the triangles (`triangle(id)`: the vertices of primitive id).
-    fn new(bvh: Bvh, triangle: impl Fn(u32) -> [Vec3; 3] + Sync) -> MeshAccel {
+    fn new(bvh: Bvh, max_leaf: usize, block: usize, triangle: impl Fn(u32) -> [Vec3; 3] + Sync) -> MeshAccel {
         let stats = bvh.stats(|_| 1.0);
-        let bvh = Bvh8::from_binary(bvh, LANES);
+        let bvh = Bvh8::from_binary(bvh, LANES, max_leaf, block);
         let tris = bvh
             .order
             .par_chunks(LANES)
@@ -361,7 +361,7 @@ impl Accel {
             stats.bytes += m.mesh.bvh.bytes() + std::mem::size_of_val(&m.mesh.tris[..]) + m.ids.len() * 8;
         }
         stats.max_depth = top_stats.max_depth + deepest_mesh;
-        let top = Bvh8::from_binary(top, 1);
+        let top = Bvh8::from_binary(top, 1, TOP_MAX_LEAF, 1);
         stats.bytes += top.bytes();
         Accel { shapes, meshes, merged, top, stats }
     }

@@ -1,9 +1,8 @@
 //! An 8-wide BVH for traversal, collapsed from the binary SAH hierarchy of `bvh.rs`.
 //!
-//! Collapse: a wide node takes the two children of a binary node and, while it has fewer
-//! than eight, replaces the interior child of largest surface area by its two children
-//! (the one a ray is most likely to enter). Leaves stay the binary leaves (primitive
-//! ranges in leaf order). Nodes are written depth first, so a node's subtree follows it.
+//! Collapse: which binary subtrees become a wide node's (at most eight) children, and which
+//! of them are leaves (a primitive range in leaf order), is the SAH-optimal plan of
+//! `collapse.rs`. Nodes are written depth first, so a node's subtree follows it.
 //! Eight children per node make the tree about two thirds as deep as a 4-wide one: fewer
 //! dependent node loads (cache misses) per ray, which is what incoherent rays wait on.
 //!
@@ -28,6 +27,7 @@ use glam::Vec4;
 
 use super::bounds::Bounds3;
 use super::bvh::Bvh;
+use super::collapse::Plan;
 use super::ray::{gamma, PreparedRay};
 
 /// Children per node.
@@ -47,6 +47,27 @@ pub(crate) struct Node8 {
 const _: () = assert!(std::mem::size_of::<Node8>() == 256);
 
 impl Node8 {
+    #[cfg(test)]
+    /// Whether slot s holds a child (unused slots hold the empty box).
+    pub fn child_used(&self, s: usize) -> bool {
+        self.planes[0][s] <= self.planes[1][s]
+    }
+    #[cfg(test)]
+    /// Primitives of the leaf in slot s (0: an interior child).
+    pub fn leaf_count(&self, s: usize) -> u32 {
+        self.count[s]
+    }
+    #[cfg(test)]
+    /// Node index (interior) or first group / primitive (leaf) of slot s.
+    pub fn child_index(&self, s: usize) -> usize {
+        self.child[s] as usize
+    }
+    #[cfg(test)]
+    /// The box of slot s.
+    pub fn child_bounds(&self, s: usize) -> Bounds3 {
+        let p = &self.planes;
+        Bounds3 { min: glam::Vec3::new(p[0][s], p[2][s], p[4][s]), max: glam::Vec3::new(p[1][s], p[3][s], p[5][s]) }
+    }
     const EMPTY: Node8 = Node8 {
         planes: [[f32::INFINITY; W], [f32::NEG_INFINITY; W], [f32::INFINITY; W], [f32::NEG_INFINITY; W], [f32::INFINITY; W], [f32::NEG_INFINITY; W]],
         child: [0; W],
@@ -205,8 +226,9 @@ impl Bvh8 {
     /// Collapse `bin`. With `lanes` > 1 the primitives are regrouped for SIMD tests: each
     /// leaf starts a new group of `lanes` slots (`order` padded with `u32::MAX`), and a
     /// leaf child stores its first group; slot k of group g is `order[lanes·g + k]`.
-    pub fn from_binary(bin: Bvh, lanes: usize) -> Bvh8 {
-        let mut c = Collapse { bin: &bin, lanes: lanes.max(1), nodes: Vec::with_capacity(bin.nodes.len() / 4 + 1), order: Vec::new() };
+    pub fn from_binary(bin: Bvh, lanes: usize, max_leaf: usize, block: usize) -> Bvh8 {
+        let plan = Plan::new(&bin, max_leaf, block);
+        let mut c = Collapse { bin: &bin, plan: &plan, lanes: lanes.max(1), nodes: Vec::with_capacity(bin.nodes.len() / 4 + 1), order: Vec::new() };
         if !bin.nodes.is_empty() {
             c.emit(0);
         }
@@ -361,6 +383,7 @@ struct Entry {
 /// The state of a collapse: the wide nodes written so far and (in groups) the order.
 struct Collapse<'a> {
     bin: &'a Bvh,
+    plan: &'a Plan,
     lanes: usize,
     nodes: Vec<Node8>,
     order: Vec<u32>,
@@ -373,24 +396,7 @@ impl Collapse<'_> {
         self.nodes.push(Node8::EMPTY);
         let nodes = &self.bin.nodes;
         let mut kids = [0usize; W];
-        let mut k = if nodes[b].count() > 0 {
-            kids[0] = b;
-            1
-        } else {
-            kids[0] = b + 1;
-            kids[1] = nodes[b].offset() as usize;
-            2
-        };
-        while k < W {
-            let widest = (0..k)
-                .filter(|&j| nodes[kids[j]].count() == 0)
-                .max_by(|&x, &y| nodes[kids[x]].bounds().surface_area().total_cmp(&nodes[kids[y]].bounds().surface_area()));
-            let Some(j) = widest else { break };
-            let c = kids[j];
-            kids[j] = c + 1;
-            kids[k] = nodes[c].offset() as usize;
-            k += 1;
-        }
+        let k = self.plan.children(self.bin, b, &mut kids);
         let mut node = Node8::EMPTY;
         for (slot, &c) in kids[..k].iter().enumerate() {
             let (lo, hi) = (nodes[c].lo(), nodes[c].hi());
@@ -398,13 +404,12 @@ impl Collapse<'_> {
                 node.planes[2 * axis][slot] = lo[axis];
                 node.planes[2 * axis + 1][slot] = hi[axis];
             }
-            let count = nodes[c].count();
-            if count == 0 {
+            if !self.plan.is_leaf(c) {
                 node.child[slot] = self.emit(c);
                 continue;
             }
+            let (first, count) = self.plan.range(c);
             node.count[slot] = count;
-            let first = nodes[c].offset();
             node.child[slot] = if self.lanes > 1 {
                 let group = (self.order.len() / self.lanes) as u32;
                 self.order.extend_from_slice(&self.bin.order[first as usize..(first + count) as usize]);

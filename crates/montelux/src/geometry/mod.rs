@@ -4,6 +4,7 @@ pub mod accel;
 pub mod bounds;
 pub mod bvh;
 pub mod bvh8;
+mod collapse;
 pub mod cylinder;
 pub mod disk;
 pub mod hit;
