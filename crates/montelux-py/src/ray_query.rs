@@ -7,8 +7,9 @@
 //! one pass; on a bad one the outputs are dropped and the rows searched for it). Outputs are only the columns asked
 //! for, in the inputs' precision (float32 rows give float32 columns and int32 ids, float64
 //! rows float64 and int64); a query that needs no shading data (position, shading normal,
-//! uv) uses the engine's lean `Accel::nearest`. Work is split in halves across the cores
-//! down to `CHUNK` rays.
+//! uv) uses the engine's lean `Accel::nearest`. Rays are traced two at a time
+//! (`Accel::intersect2`, interleaved traversals), and the work is split in halves across
+//! the cores down to `CHUNK` rays.
 
 use std::ops::Range;
 
@@ -18,7 +19,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rayon::prelude::*;
 
-use montelux::geometry::{Accel, Ray};
+use montelux::geometry::{Accel, Hit, Nearest, Ray};
 
 use crate::value_error;
 
@@ -343,60 +344,84 @@ impl<'a, T: Real> Columns<'a, T> {
             );
             return x && y;
         }
-        let Columns {
-            mut floats,
-            mut ids,
-            surface,
-        } = self;
+        let mut cols = self;
         let mut valid = true;
-        for (row, i) in range.enumerate() {
-            let ray = rays.get(i);
-            valid &= ray.is_valid();
-            let put = |col: &mut Option<&mut [T]>, w: usize, v: &[f32]| {
-                if let Some(c) = col {
-                    c[w * row..w * row + w]
-                        .iter_mut()
-                        .zip(v)
-                        .for_each(|(o, &x)| *o = T::of(x));
+        // Rays two at a time: the engine traces a pair together, which is faster.
+        let (start, end) = (range.start, range.end);
+        let mut i = start;
+        while i < end {
+            if i + 1 < end {
+                let pair = [rays.get(i), rays.get(i + 1)];
+                valid &= pair[0].is_valid() && pair[1].is_valid();
+                if cols.surface {
+                    let [a, b] = accel.intersect2([&pair[0], &pair[1]]);
+                    cols.put_hit(i - start, a.as_ref());
+                    cols.put_hit(i + 1 - start, b.as_ref());
+                } else {
+                    let [a, b] = accel.nearest2([&pair[0], &pair[1]]);
+                    cols.put(i - start, a);
+                    cols.put(i + 1 - start, b);
                 }
-            };
-            let found = if surface {
-                accel.intersect(&ray).map(|h| {
-                    put(&mut floats[1], 3, &h.p.to_array());
-                    put(&mut floats[3], 3, &h.n_shading.to_array());
-                    put(&mut floats[4], 2, &h.uv.to_array());
-                    h.nearest()
-                })
+                i += 2;
             } else {
-                accel.nearest(&ray)
-            };
-            match found {
-                Some(h) => {
-                    put(&mut floats[0], 1, &[h.t]);
-                    put(&mut floats[2], 3, &h.n_geo.to_array());
-                    put(&mut floats[5], 2, &h.bary.to_array());
-                    for (col, id) in ids.iter_mut().zip([h.shape, h.prim]) {
-                        if let Some(c) = col {
-                            c[row] = T::id(id);
-                        }
-                    }
+                let ray = rays.get(i);
+                valid &= ray.is_valid();
+                if cols.surface {
+                    cols.put_hit(i - start, accel.intersect(&ray).as_ref());
+                } else {
+                    cols.put(i - start, accel.nearest(&ray));
                 }
-                None => {
-                    if let Some(c) = &mut floats[0] {
-                        c[row] = T::infinity();
-                    }
-                    for k in 1..6 {
-                        if let Some(c) = &mut floats[k] {
-                            c[WIDTH[k] * row..WIDTH[k] * (row + 1)].fill(T::nan());
-                        }
-                    }
-                    for c in ids.iter_mut().flatten() {
-                        c[row] = T::MISS_ID;
-                    }
-                }
+                i += 1;
             }
         }
         valid
+    }
+
+    /// Write one column's row (w values).
+    fn put_floats(&mut self, k: usize, row: usize, v: &[f32]) {
+        if let Some(c) = &mut self.floats[k] {
+            let w = WIDTH[k];
+            c[w * row..w * row + w].iter_mut().zip(v).for_each(|(o, &x)| *o = T::of(x));
+        }
+    }
+
+    /// Write row `row` from a full hit record (or a miss).
+    fn put_hit(&mut self, row: usize, hit: Option<&Hit>) {
+        if let Some(h) = hit {
+            self.put_floats(1, row, &h.p.to_array());
+            self.put_floats(3, row, &h.n_shading.to_array());
+            self.put_floats(4, row, &h.uv.to_array());
+        }
+        self.put(row, hit.map(|h| h.nearest()));
+    }
+
+    /// Write row `row`'s lean columns, and on a miss all of them.
+    fn put(&mut self, row: usize, found: Option<Nearest>) {
+        match found {
+            Some(h) => {
+                self.put_floats(0, row, &[h.t]);
+                self.put_floats(2, row, &h.n_geo.to_array());
+                self.put_floats(5, row, &h.bary.to_array());
+                for (col, id) in self.ids.iter_mut().zip([h.shape, h.prim]) {
+                    if let Some(c) = col {
+                        c[row] = T::id(id);
+                    }
+                }
+            }
+            None => {
+                if let Some(c) = &mut self.floats[0] {
+                    c[row] = T::infinity();
+                }
+                for k in 1..6 {
+                    if let Some(c) = &mut self.floats[k] {
+                        c[WIDTH[k] * row..WIDTH[k] * (row + 1)].fill(T::nan());
+                    }
+                }
+                for c in self.ids.iter_mut().flatten() {
+                    c[row] = T::MISS_ID;
+                }
+            }
+        }
     }
 }
 

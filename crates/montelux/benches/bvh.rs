@@ -2,7 +2,8 @@
 //! made of TriangleMesh::cube/rectangle. Build: triangles/s (best of 3). Traversal: Mrays/s
 //! for camera rays (closest hit), shadow rays (occlusion towards a light point) and diffuse
 //! bounce rays (closest hit, cosine-distributed from the camera hits), one thread and all
-//! threads (rayon); one thread is timed by its CPU time. Run: cargo bench -p montelux --bench bvh
+//! threads (rayon), closest hits also two at a time (`Accel::intersect2`); one thread is
+//! timed by its CPU time. Run: cargo bench -p montelux --bench bvh
 //! (BVH_BENCH_ONE_THREAD=1: one thread only).
 
 use std::hint::black_box;
@@ -131,6 +132,13 @@ fn report(name: &str, shapes: Vec<Shape>, eye: Vec3, target: Vec3, fov: f32, lig
     let closest = |r: &Ray| accel.intersect(r).is_some();
     let occl = |r: &Ray| accel.occluded(r);
     println!("  {:<10} {:>8} {:>12} {:>12}", "rays", "count", "1 thread", "all threads");
+    // Closest hits two at a time (interleaved traversals), as Scene.intersect traces them.
+    let pairs = |r: &Ray, s: &Ray| accel.intersect2([r, s]).iter().filter(|h| h.is_some()).count();
+    for (kind, rays) in [("camera", &cam), ("diffuse", &bounce)] {
+        let st = rate_pairs(rays, &pairs, false);
+        let mt = if one_thread_only() { f64::NAN } else { rate_pairs(rays, &pairs, true) };
+        println!("  {:<10} {:>8} {:>9.2} Mr/s {:>9.2} Mr/s   (two at a time)", kind, rays.len(), st, mt);
+    }
     for (kind, rays, f) in [
         ("camera", &cam, &closest as &(dyn Fn(&Ray) -> bool + Sync)),
         ("shadow", &shadow, &occl),
@@ -140,6 +148,23 @@ fn report(name: &str, shapes: Vec<Shape>, eye: Vec3, target: Vec3, fov: f32, lig
         let mt = if one_thread_only() { f64::NAN } else { rate(rays, f, true) };
         println!("  {:<10} {:>8} {:>9.2} Mr/s {:>9.2} Mr/s", kind, rays.len(), st, mt);
     }
+}
+
+/// As `rate`, for a query of two rays at once.
+fn rate_pairs(rays: &[Ray], f: &(dyn Fn(&Ray, &Ray) -> usize + Sync), parallel: bool) -> f64 {
+    let mut best = f64::INFINITY;
+    for _ in 0..3 {
+        let (t, c) = (Instant::now(), thread_cpu_seconds());
+        let hits: usize = if parallel {
+            rays.par_chunks(2).with_min_len(256).map(|p| if let [a, b] = p { f(a, b) } else { 0 }).sum()
+        } else {
+            rays.chunks(2).map(|p| if let [a, b] = p { f(a, b) } else { 0 }).sum()
+        };
+        black_box(hits);
+        let took = if parallel { t.elapsed().as_secs_f64() } else { thread_cpu_seconds() - c };
+        best = best.min(took);
+    }
+    rays.len() as f64 / best / 1e6
 }
 
 /// BVH_BENCH_ONE_THREAD=1 skips the all-threads rates (quicker A/B runs on a shared machine).

@@ -218,6 +218,22 @@ impl MeshAccel {
         best
     }
 
+    /// `intersect` of two rays at once (`Bvh8::traverse2`).
+    #[inline(always)]
+    fn intersect2<L: Lanes8>(&self, r: [&PreparedRay; 2], t_max: [&mut f32; 2]) -> [Option<(usize, f32, f32)>; 2] {
+        let mut best = [None, None];
+        let r4 = [Ray4::new(r[0]), Ray4::new(r[1])];
+        self.bvh.traverse2::<L, _>(r, t_max, |k, first, count, t_max| {
+            for (g, n) in Self::groups(first, count) {
+                if let Some((lane, h)) = intersect4(r[k], &r4[k], &self.tris[g], n, *t_max) {
+                    *t_max = h.t;
+                    best[k] = Some((g * LANES + lane, h.b1, h.b2));
+                }
+            }
+        });
+        best
+    }
+
     #[inline(always)]
     fn occluded<L: Lanes8>(&self, r: &PreparedRay, t_max: f32) -> bool {
         let mut t = t_max;
@@ -233,6 +249,7 @@ impl MeshAccel {
 /// visitor, is compiled on its own without it, so its Avx8 operations would not inline).
 trait Isa: Lanes8 {
     fn mesh_intersect(m: &MeshAccel, r: &PreparedRay, t_max: &mut f32) -> Option<(usize, f32, f32)>;
+    fn mesh_intersect2(m: &MeshAccel, r: [&PreparedRay; 2], t_max: [&mut f32; 2]) -> [Option<(usize, f32, f32)>; 2];
     fn mesh_occluded(m: &MeshAccel, r: &PreparedRay, t_max: f32) -> bool;
 }
 
@@ -240,6 +257,10 @@ impl Isa for Lanes2x4 {
     #[inline(always)]
     fn mesh_intersect(m: &MeshAccel, r: &PreparedRay, t_max: &mut f32) -> Option<(usize, f32, f32)> {
         m.intersect::<Self>(r, t_max)
+    }
+    #[inline(always)]
+    fn mesh_intersect2(m: &MeshAccel, r: [&PreparedRay; 2], t_max: [&mut f32; 2]) -> [Option<(usize, f32, f32)>; 2] {
+        m.intersect2::<Self>(r, t_max)
     }
     #[inline(always)]
     fn mesh_occluded(m: &MeshAccel, r: &PreparedRay, t_max: f32) -> bool {
@@ -255,6 +276,11 @@ impl Isa for Avx8 {
         unsafe { mesh_intersect_avx2(m, r, t_max) }
     }
     #[inline(always)]
+    fn mesh_intersect2(m: &MeshAccel, r: [&PreparedRay; 2], t_max: [&mut f32; 2]) -> [Option<(usize, f32, f32)>; 2] {
+        // SAFETY: as above.
+        unsafe { mesh_intersect2_avx2(m, r, t_max) }
+    }
+    #[inline(always)]
     fn mesh_occluded(m: &MeshAccel, r: &PreparedRay, t_max: f32) -> bool {
         // SAFETY: as above.
         unsafe { mesh_occluded_avx2(m, r, t_max) }
@@ -265,6 +291,12 @@ impl Isa for Avx8 {
 #[target_feature(enable = "avx2,fma,bmi1")]
 unsafe fn mesh_intersect_avx2(m: &MeshAccel, r: &PreparedRay, t_max: &mut f32) -> Option<(usize, f32, f32)> {
     m.intersect::<Avx8>(r, t_max)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma,bmi1")]
+unsafe fn mesh_intersect2_avx2(m: &MeshAccel, r: [&PreparedRay; 2], t_max: [&mut f32; 2]) -> [Option<(usize, f32, f32)>; 2] {
+    m.intersect2::<Avx8>(r, t_max)
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -387,6 +419,49 @@ impl Accel {
     /// needs, and cheaper.
     pub fn nearest(&self, ray: &Ray) -> Option<Nearest> {
         self.nearest_record(ray).map(|rec| self.make_nearest(ray, rec))
+    }
+
+    /// `intersect` of two rays, traced together: where the scene's top level is a single
+    /// mesh BVH their traversals are interleaved (`Bvh8::traverse2`), which hides part of
+    /// each one's load and branch latency; else one after the other.
+    pub fn intersect2(&self, rays: [&Ray; 2]) -> [Option<Hit>; 2] {
+        let [a, b] = self.nearest_record2(rays);
+        [a.map(|rec| self.make_hit(rays[0], rec)), b.map(|rec| self.make_hit(rays[1], rec))]
+    }
+
+    /// `nearest` of two rays, traced together (as `intersect2`).
+    pub fn nearest2(&self, rays: [&Ray; 2]) -> [Option<Nearest>; 2] {
+        let [a, b] = self.nearest_record2(rays);
+        [a.map(|rec| self.make_nearest(rays[0], rec)), b.map(|rec| self.make_nearest(rays[1], rec))]
+    }
+
+    fn nearest_record2(&self, rays: [&Ray; 2]) -> [Option<Record>; 2] {
+        #[cfg(target_arch = "x86_64")]
+        if has_avx2() {
+            // SAFETY: the CPU has AVX2 (and FMA, BMI1).
+            return unsafe { self.nearest_record2_avx2(rays) };
+        }
+        self.nearest_record2_with::<Lanes2x4>(rays)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma,bmi1")]
+    unsafe fn nearest_record2_avx2(&self, rays: [&Ray; 2]) -> [Option<Record>; 2] {
+        self.nearest_record2_with::<Avx8>(rays)
+    }
+
+    #[inline(always)]
+    fn nearest_record2_with<L: Isa>(&self, rays: [&Ray; 2]) -> [Option<Record>; 2] {
+        let one = |r: &Ray| self.nearest_record_with::<L>(r);
+        let [s] = self.top.order[..] else { return [one(rays[0]), one(rays[1])] };
+        let s = s as usize;
+        let mesh = if s == self.shapes.len() { self.merged.as_ref().map(|m| &m.mesh) } else { self.meshes[s].as_ref() };
+        let (Some(mesh), true) = (mesh, rays[0].is_valid() && rays[1].is_valid()) else { return [one(rays[0]), one(rays[1])] };
+        let (r0, r1) = (PreparedRay::new(rays[0]), PreparedRay::new(rays[1]));
+        let (mut t0, mut t1) = (rays[0].t_max, rays[1].t_max);
+        let found = L::mesh_intersect2(mesh, [&r0, &r1], [&mut t0, &mut t1]);
+        let rec = |f: Option<(usize, f32, f32)>, t| f.map(|(k, b1, b2)| Record { t, shape: s as u32, prim: 0, slot: k as u32, b1, b2 });
+        [rec(found[0], t0), rec(found[1], t1)]
     }
 
     fn nearest_record(&self, ray: &Ray) -> Option<Record> {

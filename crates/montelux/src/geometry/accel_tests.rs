@@ -136,6 +136,12 @@ fn check_against_brute(accel: &Accel, rays: &[Ray]) -> usize {
         })
         .collect();
     assert!(failures.is_empty(), "{} of {} rays disagree, e.g.\n{}", failures.len(), rays.len(), failures[..failures.len().min(5)].join("\n"));
+    // Two rays traced together find what each finds alone.
+    for (i, pair) in rays.chunks_exact(2).enumerate() {
+        let (a, b) = (&pair[0], &pair[1]);
+        assert_eq!(accel.intersect2([a, b]), [accel.intersect(a), accel.intersect(b)], "rays {} and {}", 2 * i, 2 * i + 1);
+        assert_eq!(accel.nearest2([b, a]), [accel.nearest(b), accel.nearest(a)], "rays {} and {}", 2 * i + 1, 2 * i);
+    }
     rays.len()
 }
 

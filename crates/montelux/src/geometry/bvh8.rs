@@ -20,7 +20,10 @@
 //! by t_near: the nearest is taken at once, the others pushed far to near with their
 //! t_near (their nodes prefetched), and a popped entry whose t_near is beyond the current
 //! t_max is skipped. Occlusion (any hit, fixed t_max) skips the sorting: the first child
-//! met is taken, the rest pushed in slot order. The lane type `L` picks the instruction set: `Lanes2x4` everywhere,
+//! met is taken, the rest pushed in slot order. A traversal is a `Walk` advanced a step
+//! (one node or leaf) at a time; `traverse2` advances two rays' walks alternately, so the
+//! processor overlaps their dependent loads and mispredicted branches (8–24 % more rays/s
+//! than one after the other, measured). The lane type `L` picks the instruction set: `Lanes2x4` everywhere,
 //! `Avx8` only inside functions compiled for AVX2 after runtime detection (see `accel.rs`).
 
 use glam::Vec4;
@@ -254,100 +257,181 @@ impl Bvh8 {
         t_max: &mut f32,
         mut leaf: F,
     ) -> bool {
-        let nodes = &self.nodes[..];
-        if nodes.is_empty() {
+        if self.nodes.is_empty() {
             return false;
         }
-        let o = [L::splat(r.o.x), L::splat(r.o.y), L::splat(r.o.z)];
-        let inv = [L::splat(r.inv.x), L::splat(r.inv.y), L::splat(r.inv.z)];
+        let mut w = Walk::<L>::new(r);
+        loop {
+            match w.step::<NEAREST_FIRST, _>(&self.nodes, t_max, &mut leaf) {
+                Step::Going => {}
+                Step::Done => return false,
+                Step::Stopped => return true,
+            }
+        }
+    }
+
+    /// `traverse` (nearest first, never stopped) of two rays at once, their steps
+    /// interleaved so that the processor overlaps the two chains of dependent node loads
+    /// and branches. `leaf(ray, first, count, t_max)`, ray 0 or 1.
+    #[inline(always)]
+    pub fn traverse2<L: Lanes8, F: FnMut(usize, usize, usize, &mut f32)>(&self, r: [&PreparedRay; 2], t_max: [&mut f32; 2], mut leaf: F) {
+        if self.nodes.is_empty() {
+            return;
+        }
+        let [t0, t1] = t_max;
+        let (mut a, mut b) = (Walk::<L>::new(r[0]), Walk::<L>::new(r[1]));
+        macro_rules! step {
+            ($w:expr, $t:expr, $k:expr) => {
+                $w.step::<true, _>(&self.nodes, $t, &mut |first, count, t: &mut f32| {
+                    leaf($k, first, count, t);
+                    false
+                })
+            };
+        }
+        loop {
+            let (sa, sb) = (step!(a, t0, 0), step!(b, t1, 1));
+            match (sa, sb) {
+                (Step::Going, Step::Going) => {}
+                (Step::Going, _) => {
+                    while step!(a, t0, 0) == Step::Going {}
+                    return;
+                }
+                (_, Step::Going) => {
+                    while step!(b, t1, 1) == Step::Going {}
+                    return;
+                }
+                _ => return,
+            }
+        }
+    }
+}
+
+/// What a step of a walk left to do.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Step {
+    Going,
+    /// No entries left.
+    Done,
+    /// The leaf visitor asked to stop.
+    Stopped,
+}
+
+/// One ray's traversal: its slab-test constants, the stack, the entry visited next.
+struct Walk<L: Lanes8> {
+    o: [L; 3],
+    inv: [L; 3],
+    inv_far: [L; 3],
+    near: [usize; 3],
+    far: [usize; 3],
+    stack: [std::mem::MaybeUninit<Entry>; STACK],
+    sp: usize,
+    cur: Entry,
+}
+
+impl<L: Lanes8> Walk<L> {
+    #[inline(always)]
+    fn new(r: &PreparedRay) -> Self {
         // The far planes' margin: 1 + 2γ₄ covers the rounding of inv·scale as well.
         let c = 1.0 + 2.0 * gamma(4);
-        let inv_far = [L::splat(r.inv.x * c), L::splat(r.inv.y * c), L::splat(r.inv.z * c)];
-        let near = [r.neg[0] as usize, 2 + r.neg[1] as usize, 4 + r.neg[2] as usize];
-        let far = [1 - r.neg[0] as usize, 3 - r.neg[1] as usize, 5 - r.neg[2] as usize];
-        // Uninitialised: zeroing 7 KiB per call costs more than a small mesh's traversal.
-        let mut stack = [std::mem::MaybeUninit::<Entry>::uninit(); STACK];
-        let mut sp = 0usize;
-        let mut cur = Entry { child: 0, count: 0, t: 0.0 };
-        loop {
-            if cur.count > 0 {
-                if leaf(cur.child as usize, cur.count as usize, t_max) {
-                    return true;
+        Walk {
+            o: [L::splat(r.o.x), L::splat(r.o.y), L::splat(r.o.z)],
+            inv: [L::splat(r.inv.x), L::splat(r.inv.y), L::splat(r.inv.z)],
+            inv_far: [L::splat(r.inv.x * c), L::splat(r.inv.y * c), L::splat(r.inv.z * c)],
+            near: [r.neg[0] as usize, 2 + r.neg[1] as usize, 4 + r.neg[2] as usize],
+            far: [1 - r.neg[0] as usize, 3 - r.neg[1] as usize, 5 - r.neg[2] as usize],
+            // Uninitialised: zeroing 7 KiB per call costs more than a small mesh's traversal.
+            stack: [std::mem::MaybeUninit::<Entry>::uninit(); STACK],
+            sp: 0,
+            cur: Entry { child: 0, count: 0, t: 0.0 },
+        }
+    }
+
+    /// Visit the current entry (a leaf: call `leaf`; a node: test its children, push the
+    /// ones met), then choose the next.
+    #[inline(always)]
+    fn step<const NEAREST_FIRST: bool, F: FnMut(usize, usize, &mut f32) -> bool>(&mut self, nodes: &[Node8], t_max: &mut f32, leaf: &mut F) -> Step {
+        let cur = self.cur;
+        if cur.count > 0 {
+            if leaf(cur.child as usize, cur.count as usize, t_max) {
+                return Step::Stopped;
+            }
+        } else {
+            let n = &nodes[cur.child as usize];
+            let p = &n.planes;
+            let (o, inv, inv_far, near, far) = (&self.o, &self.inv, &self.inv_far, &self.near, &self.far);
+            let tx = L::load(&p[near[0]]).sub(o[0]).mul(inv[0]);
+            let ty = L::load(&p[near[1]]).sub(o[1]).mul(inv[1]);
+            let tz = L::load(&p[near[2]]).sub(o[2]).mul(inv[2]);
+            let t_near = tz.max(ty.max(tx.max(L::splat(0.0))));
+            let fx = L::load(&p[far[0]]).sub(o[0]).mul(inv_far[0]);
+            let fy = L::load(&p[far[1]]).sub(o[1]).mul(inv_far[1]);
+            let fz = L::load(&p[far[2]]).sub(o[2]).mul(inv_far[2]);
+            let t_far = fz.min(fy.min(fx.min(L::splat(*t_max))));
+            let mut mask = t_near.le_mask(t_far);
+            if mask != 0 {
+                let tn = t_near.to_array();
+                let entry = |slot: usize| Entry { child: n.child[slot], count: n.count[slot], t: tn[slot] };
+                let first = entry(mask.trailing_zeros() as usize);
+                mask &= mask - 1;
+                if mask == 0 {
+                    self.cur = first;
+                    return Step::Going;
                 }
-            } else {
-                let n = &nodes[cur.child as usize];
-                let p = &n.planes;
-                let tx = L::load(&p[near[0]]).sub(o[0]).mul(inv[0]);
-                let ty = L::load(&p[near[1]]).sub(o[1]).mul(inv[1]);
-                let tz = L::load(&p[near[2]]).sub(o[2]).mul(inv[2]);
-                let t_near = tz.max(ty.max(tx.max(L::splat(0.0))));
-                let fx = L::load(&p[far[0]]).sub(o[0]).mul(inv_far[0]);
-                let fy = L::load(&p[far[1]]).sub(o[1]).mul(inv_far[1]);
-                let fz = L::load(&p[far[2]]).sub(o[2]).mul(inv_far[2]);
-                let t_far = fz.min(fy.min(fx.min(L::splat(*t_max))));
-                let mut mask = t_near.le_mask(t_far);
-                if mask != 0 {
-                    let tn = t_near.to_array();
-                    let entry = |slot: usize| Entry { child: n.child[slot], count: n.count[slot], t: tn[slot] };
-                    let first = entry(mask.trailing_zeros() as usize);
-                    mask &= mask - 1;
-                    if mask == 0 {
-                        cur = first;
-                        continue;
-                    }
-                    if !NEAREST_FIRST {
-                        // Any hit: the first now, the others pushed as they come.
-                        while mask != 0 {
-                            let e = entry(mask.trailing_zeros() as usize);
-                            if e.count == 0 {
-                                prefetch(&nodes[e.child as usize]);
-                            }
-                            stack[sp] = std::mem::MaybeUninit::new(e);
-                            sp += 1;
-                            mask &= mask - 1;
-                        }
-                        cur = first;
-                        continue;
-                    }
-                    // Several children: push all, far ones deepest (insertion sort of at
-                    // most eight), then pop the nearest. Nodes pushed are prefetched.
-                    let base = sp;
-                    let mut push = |e: Entry, sp: &mut usize| {
+                let stack = &mut self.stack;
+                if !NEAREST_FIRST {
+                    // Any hit: the first now, the others pushed as they come.
+                    while mask != 0 {
+                        let e = entry(mask.trailing_zeros() as usize);
                         if e.count == 0 {
                             prefetch(&nodes[e.child as usize]);
                         }
-                        let mut j = *sp;
-                        // SAFETY: entries base..sp were written just above.
-                        while j > base && unsafe { stack[j - 1].assume_init() }.t < e.t {
-                            stack[j] = stack[j - 1];
-                            j -= 1;
-                        }
-                        // The build bounds the depth, so sp stays below STACK.
-                        stack[j] = std::mem::MaybeUninit::new(e);
-                        *sp += 1;
-                    };
-                    push(first, &mut sp);
-                    while mask != 0 {
-                        push(entry(mask.trailing_zeros() as usize), &mut sp);
+                        stack[self.sp] = std::mem::MaybeUninit::new(e);
+                        self.sp += 1;
                         mask &= mask - 1;
                     }
-                    sp -= 1;
-                    // SAFETY: just written.
-                    cur = unsafe { stack[sp].assume_init() };
-                    continue;
+                    self.cur = first;
+                    return Step::Going;
                 }
-            }
-            loop {
-                if sp == 0 {
-                    return false;
+                // Several children: push all, far ones deepest (insertion sort of at
+                // most eight), then pop the nearest. Nodes pushed are prefetched.
+                let base = self.sp;
+                let mut sp = self.sp;
+                let mut push = |e: Entry, sp: &mut usize| {
+                    if e.count == 0 {
+                        prefetch(&nodes[e.child as usize]);
+                    }
+                    let mut j = *sp;
+                    // SAFETY: entries base..sp were written just above.
+                    while j > base && unsafe { stack[j - 1].assume_init() }.t < e.t {
+                        stack[j] = stack[j - 1];
+                        j -= 1;
+                    }
+                    // The build bounds the depth, so sp stays below STACK.
+                    stack[j] = std::mem::MaybeUninit::new(e);
+                    *sp += 1;
+                };
+                push(first, &mut sp);
+                while mask != 0 {
+                    push(entry(mask.trailing_zeros() as usize), &mut sp);
+                    mask &= mask - 1;
                 }
                 sp -= 1;
-                // SAFETY: entries below sp were all written by the pushes above.
-                let e = unsafe { stack[sp].assume_init() };
-                if e.t <= *t_max {
-                    cur = e;
-                    break;
-                }
+                self.sp = sp;
+                // SAFETY: just written.
+                self.cur = unsafe { stack[sp].assume_init() };
+                return Step::Going;
+            }
+        }
+        loop {
+            if self.sp == 0 {
+                return Step::Done;
+            }
+            self.sp -= 1;
+            // SAFETY: entries below sp were all written by the pushes above.
+            let e = unsafe { self.stack[self.sp].assume_init() };
+            if e.t <= *t_max {
+                self.cur = e;
+                return Step::Going;
             }
         }
     }

@@ -50,7 +50,8 @@ struct Entry {
 pub(crate) struct Plan {
     entries: Vec<Entry>,
     /// C_node(root): the SAH cost of the wide tree (the root is a wide node whatever it
-    /// holds; 0 for a leaf root).
+    /// holds; 0 for a leaf root). Read by the tests.
+    #[cfg_attr(not(test), allow(dead_code))]
     pub cost: f32,
 }
 
