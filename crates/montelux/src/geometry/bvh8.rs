@@ -1,9 +1,8 @@
 //! An 8-wide BVH for traversal, collapsed from the binary SAH hierarchy of `bvh.rs`.
 //!
-//! Collapse: a wide node takes the two children of a binary node and, while it has fewer
-//! than eight, replaces the interior child of largest surface area by its two children
-//! (the one a ray is most likely to enter). Leaves stay the binary leaves (primitive
-//! ranges in leaf order). Nodes are written depth first, so a node's subtree follows it.
+//! Collapse: which binary subtrees become a wide node's (at most eight) children, and which
+//! of them are leaves (a primitive range in leaf order), is the SAH-optimal plan of
+//! `collapse.rs`. Nodes are written depth first, so a node's subtree follows it.
 //! Large subtrees are collapsed in parallel, each into arrays of its own appended after
 //! (indices shifted), which writes the same nodes as one pass.
 //! Eight children per node make the tree about two thirds as deep as a 4-wide one: fewer
@@ -23,7 +22,10 @@
 //! by t_near: the nearest is taken at once, the others pushed far to near with their
 //! t_near (their nodes prefetched), and a popped entry whose t_near is beyond the current
 //! t_max is skipped. Occlusion (any hit, fixed t_max) skips the sorting: the first child
-//! met is taken, the rest pushed in slot order. The lane type `L` picks the instruction set: `Lanes2x4` everywhere,
+//! met is taken, the rest pushed in slot order. A traversal is a `Walk` advanced a step
+//! (one node or leaf) at a time; `traverse2` advances two rays' walks alternately, so the
+//! processor overlaps their dependent loads and mispredicted branches (8–24 % more rays/s
+//! than one after the other, measured). The lane type `L` picks the instruction set: `Lanes2x4` everywhere,
 //! `Avx8` only inside functions compiled for AVX2 after runtime detection (see `accel.rs`).
 
 use glam::Vec4;
@@ -31,6 +33,7 @@ use rayon::prelude::*;
 
 use super::bounds::Bounds3;
 use super::bvh::Bvh;
+use super::collapse::Plan;
 use super::ray::{gamma, PreparedRay};
 
 /// Children per node.
@@ -50,6 +53,27 @@ pub(crate) struct Node8 {
 const _: () = assert!(std::mem::size_of::<Node8>() == 256);
 
 impl Node8 {
+    #[cfg(test)]
+    /// Whether slot s holds a child (unused slots hold the empty box).
+    pub fn child_used(&self, s: usize) -> bool {
+        self.planes[0][s] <= self.planes[1][s]
+    }
+    #[cfg(test)]
+    /// Primitives of the leaf in slot s (0: an interior child).
+    pub fn leaf_count(&self, s: usize) -> u32 {
+        self.count[s]
+    }
+    #[cfg(test)]
+    /// Node index (interior) or first group / primitive (leaf) of slot s.
+    pub fn child_index(&self, s: usize) -> usize {
+        self.child[s] as usize
+    }
+    #[cfg(test)]
+    /// The box of slot s.
+    pub fn child_bounds(&self, s: usize) -> Bounds3 {
+        let p = &self.planes;
+        Bounds3 { min: glam::Vec3::new(p[0][s], p[2][s], p[4][s]), max: glam::Vec3::new(p[1][s], p[3][s], p[5][s]) }
+    }
     const EMPTY: Node8 = Node8 {
         planes: [[f32::INFINITY; W], [f32::NEG_INFINITY; W], [f32::INFINITY; W], [f32::NEG_INFINITY; W], [f32::INFINITY; W], [f32::NEG_INFINITY; W]],
         child: [0; W],
@@ -208,12 +232,15 @@ impl Bvh8 {
     /// Collapse `bin`. With `lanes` > 1 the primitives are regrouped for SIMD tests: each
     /// leaf starts a new group of `lanes` slots (`order` padded with `u32::MAX`), and a
     /// leaf child stores its first group; slot k of group g is `order[lanes·g + k]`.
-    pub fn from_binary(bin: &Bvh, lanes: usize) -> Bvh8 {
-        Self::collapse(bin, lanes, PAR_COLLAPSE)
+    /// Leaves hold at most `max_leaf` primitives, tested `block` at a time (the binary
+    /// build's parameters).
+    pub fn from_binary(bin: &Bvh, lanes: usize, max_leaf: usize, block: usize) -> Bvh8 {
+        Self::collapse(bin, lanes, max_leaf, block, PAR_COLLAPSE)
     }
 
-    fn collapse(bin: &Bvh, lanes: usize, par_len: usize) -> Bvh8 {
-        let mut c = Collapse::new(bin, lanes.max(1), par_len);
+    fn collapse(bin: &Bvh, lanes: usize, max_leaf: usize, block: usize, par_len: usize) -> Bvh8 {
+        let plan = Plan::new(bin, max_leaf, block);
+        let mut c = Collapse::new(bin, &plan, lanes.max(1), par_len);
         c.nodes.reserve(bin.nodes.len() / 4 + 1);
         if !bin.nodes.is_empty() {
             c.emit(0, bin.nodes.len());
@@ -240,100 +267,181 @@ impl Bvh8 {
         t_max: &mut f32,
         mut leaf: F,
     ) -> bool {
-        let nodes = &self.nodes[..];
-        if nodes.is_empty() {
+        if self.nodes.is_empty() {
             return false;
         }
-        let o = [L::splat(r.o.x), L::splat(r.o.y), L::splat(r.o.z)];
-        let inv = [L::splat(r.inv.x), L::splat(r.inv.y), L::splat(r.inv.z)];
+        let mut w = Walk::<L>::new(r);
+        loop {
+            match w.step::<NEAREST_FIRST, _>(&self.nodes, t_max, &mut leaf) {
+                Step::Going => {}
+                Step::Done => return false,
+                Step::Stopped => return true,
+            }
+        }
+    }
+
+    /// `traverse` (nearest first, never stopped) of two rays at once, their steps
+    /// interleaved so that the processor overlaps the two chains of dependent node loads
+    /// and branches. `leaf(ray, first, count, t_max)`, ray 0 or 1.
+    #[inline(always)]
+    pub fn traverse2<L: Lanes8, F: FnMut(usize, usize, usize, &mut f32)>(&self, r: [&PreparedRay; 2], t_max: [&mut f32; 2], mut leaf: F) {
+        if self.nodes.is_empty() {
+            return;
+        }
+        let [t0, t1] = t_max;
+        let (mut a, mut b) = (Walk::<L>::new(r[0]), Walk::<L>::new(r[1]));
+        macro_rules! step {
+            ($w:expr, $t:expr, $k:expr) => {
+                $w.step::<true, _>(&self.nodes, $t, &mut |first, count, t: &mut f32| {
+                    leaf($k, first, count, t);
+                    false
+                })
+            };
+        }
+        loop {
+            let (sa, sb) = (step!(a, t0, 0), step!(b, t1, 1));
+            match (sa, sb) {
+                (Step::Going, Step::Going) => {}
+                (Step::Going, _) => {
+                    while step!(a, t0, 0) == Step::Going {}
+                    return;
+                }
+                (_, Step::Going) => {
+                    while step!(b, t1, 1) == Step::Going {}
+                    return;
+                }
+                _ => return,
+            }
+        }
+    }
+}
+
+/// What a step of a walk left to do.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Step {
+    Going,
+    /// No entries left.
+    Done,
+    /// The leaf visitor asked to stop.
+    Stopped,
+}
+
+/// One ray's traversal: its slab-test constants, the stack, the entry visited next.
+struct Walk<L: Lanes8> {
+    o: [L; 3],
+    inv: [L; 3],
+    inv_far: [L; 3],
+    near: [usize; 3],
+    far: [usize; 3],
+    stack: [std::mem::MaybeUninit<Entry>; STACK],
+    sp: usize,
+    cur: Entry,
+}
+
+impl<L: Lanes8> Walk<L> {
+    #[inline(always)]
+    fn new(r: &PreparedRay) -> Self {
         // The far planes' margin: 1 + 2γ₄ covers the rounding of inv·scale as well.
         let c = 1.0 + 2.0 * gamma(4);
-        let inv_far = [L::splat(r.inv.x * c), L::splat(r.inv.y * c), L::splat(r.inv.z * c)];
-        let near = [r.neg[0] as usize, 2 + r.neg[1] as usize, 4 + r.neg[2] as usize];
-        let far = [1 - r.neg[0] as usize, 3 - r.neg[1] as usize, 5 - r.neg[2] as usize];
-        // Uninitialised: zeroing 7 KiB per call costs more than a small mesh's traversal.
-        let mut stack = [std::mem::MaybeUninit::<Entry>::uninit(); STACK];
-        let mut sp = 0usize;
-        let mut cur = Entry { child: 0, count: 0, t: 0.0 };
-        loop {
-            if cur.count > 0 {
-                if leaf(cur.child as usize, cur.count as usize, t_max) {
-                    return true;
+        Walk {
+            o: [L::splat(r.o.x), L::splat(r.o.y), L::splat(r.o.z)],
+            inv: [L::splat(r.inv.x), L::splat(r.inv.y), L::splat(r.inv.z)],
+            inv_far: [L::splat(r.inv.x * c), L::splat(r.inv.y * c), L::splat(r.inv.z * c)],
+            near: [r.neg[0] as usize, 2 + r.neg[1] as usize, 4 + r.neg[2] as usize],
+            far: [1 - r.neg[0] as usize, 3 - r.neg[1] as usize, 5 - r.neg[2] as usize],
+            // Uninitialised: zeroing 7 KiB per call costs more than a small mesh's traversal.
+            stack: [std::mem::MaybeUninit::<Entry>::uninit(); STACK],
+            sp: 0,
+            cur: Entry { child: 0, count: 0, t: 0.0 },
+        }
+    }
+
+    /// Visit the current entry (a leaf: call `leaf`; a node: test its children, push the
+    /// ones met), then choose the next.
+    #[inline(always)]
+    fn step<const NEAREST_FIRST: bool, F: FnMut(usize, usize, &mut f32) -> bool>(&mut self, nodes: &[Node8], t_max: &mut f32, leaf: &mut F) -> Step {
+        let cur = self.cur;
+        if cur.count > 0 {
+            if leaf(cur.child as usize, cur.count as usize, t_max) {
+                return Step::Stopped;
+            }
+        } else {
+            let n = &nodes[cur.child as usize];
+            let p = &n.planes;
+            let (o, inv, inv_far, near, far) = (&self.o, &self.inv, &self.inv_far, &self.near, &self.far);
+            let tx = L::load(&p[near[0]]).sub(o[0]).mul(inv[0]);
+            let ty = L::load(&p[near[1]]).sub(o[1]).mul(inv[1]);
+            let tz = L::load(&p[near[2]]).sub(o[2]).mul(inv[2]);
+            let t_near = tz.max(ty.max(tx.max(L::splat(0.0))));
+            let fx = L::load(&p[far[0]]).sub(o[0]).mul(inv_far[0]);
+            let fy = L::load(&p[far[1]]).sub(o[1]).mul(inv_far[1]);
+            let fz = L::load(&p[far[2]]).sub(o[2]).mul(inv_far[2]);
+            let t_far = fz.min(fy.min(fx.min(L::splat(*t_max))));
+            let mut mask = t_near.le_mask(t_far);
+            if mask != 0 {
+                let tn = t_near.to_array();
+                let entry = |slot: usize| Entry { child: n.child[slot], count: n.count[slot], t: tn[slot] };
+                let first = entry(mask.trailing_zeros() as usize);
+                mask &= mask - 1;
+                if mask == 0 {
+                    self.cur = first;
+                    return Step::Going;
                 }
-            } else {
-                let n = &nodes[cur.child as usize];
-                let p = &n.planes;
-                let tx = L::load(&p[near[0]]).sub(o[0]).mul(inv[0]);
-                let ty = L::load(&p[near[1]]).sub(o[1]).mul(inv[1]);
-                let tz = L::load(&p[near[2]]).sub(o[2]).mul(inv[2]);
-                let t_near = tz.max(ty.max(tx.max(L::splat(0.0))));
-                let fx = L::load(&p[far[0]]).sub(o[0]).mul(inv_far[0]);
-                let fy = L::load(&p[far[1]]).sub(o[1]).mul(inv_far[1]);
-                let fz = L::load(&p[far[2]]).sub(o[2]).mul(inv_far[2]);
-                let t_far = fz.min(fy.min(fx.min(L::splat(*t_max))));
-                let mut mask = t_near.le_mask(t_far);
-                if mask != 0 {
-                    let tn = t_near.to_array();
-                    let entry = |slot: usize| Entry { child: n.child[slot], count: n.count[slot], t: tn[slot] };
-                    let first = entry(mask.trailing_zeros() as usize);
-                    mask &= mask - 1;
-                    if mask == 0 {
-                        cur = first;
-                        continue;
-                    }
-                    if !NEAREST_FIRST {
-                        // Any hit: the first now, the others pushed as they come.
-                        while mask != 0 {
-                            let e = entry(mask.trailing_zeros() as usize);
-                            if e.count == 0 {
-                                prefetch(&nodes[e.child as usize]);
-                            }
-                            stack[sp] = std::mem::MaybeUninit::new(e);
-                            sp += 1;
-                            mask &= mask - 1;
-                        }
-                        cur = first;
-                        continue;
-                    }
-                    // Several children: push all, far ones deepest (insertion sort of at
-                    // most eight), then pop the nearest. Nodes pushed are prefetched.
-                    let base = sp;
-                    let mut push = |e: Entry, sp: &mut usize| {
+                let stack = &mut self.stack;
+                if !NEAREST_FIRST {
+                    // Any hit: the first now, the others pushed as they come.
+                    while mask != 0 {
+                        let e = entry(mask.trailing_zeros() as usize);
                         if e.count == 0 {
                             prefetch(&nodes[e.child as usize]);
                         }
-                        let mut j = *sp;
-                        // SAFETY: entries base..sp were written just above.
-                        while j > base && unsafe { stack[j - 1].assume_init() }.t < e.t {
-                            stack[j] = stack[j - 1];
-                            j -= 1;
-                        }
-                        // The build bounds the depth, so sp stays below STACK.
-                        stack[j] = std::mem::MaybeUninit::new(e);
-                        *sp += 1;
-                    };
-                    push(first, &mut sp);
-                    while mask != 0 {
-                        push(entry(mask.trailing_zeros() as usize), &mut sp);
+                        stack[self.sp] = std::mem::MaybeUninit::new(e);
+                        self.sp += 1;
                         mask &= mask - 1;
                     }
-                    sp -= 1;
-                    // SAFETY: just written.
-                    cur = unsafe { stack[sp].assume_init() };
-                    continue;
+                    self.cur = first;
+                    return Step::Going;
                 }
-            }
-            loop {
-                if sp == 0 {
-                    return false;
+                // Several children: push all, far ones deepest (insertion sort of at
+                // most eight), then pop the nearest. Nodes pushed are prefetched.
+                let base = self.sp;
+                let mut sp = self.sp;
+                let mut push = |e: Entry, sp: &mut usize| {
+                    if e.count == 0 {
+                        prefetch(&nodes[e.child as usize]);
+                    }
+                    let mut j = *sp;
+                    // SAFETY: entries base..sp were written just above.
+                    while j > base && unsafe { stack[j - 1].assume_init() }.t < e.t {
+                        stack[j] = stack[j - 1];
+                        j -= 1;
+                    }
+                    // The build bounds the depth, so sp stays below STACK.
+                    stack[j] = std::mem::MaybeUninit::new(e);
+                    *sp += 1;
+                };
+                push(first, &mut sp);
+                while mask != 0 {
+                    push(entry(mask.trailing_zeros() as usize), &mut sp);
+                    mask &= mask - 1;
                 }
                 sp -= 1;
-                // SAFETY: entries below sp were all written by the pushes above.
-                let e = unsafe { stack[sp].assume_init() };
-                if e.t <= *t_max {
-                    cur = e;
-                    break;
-                }
+                self.sp = sp;
+                // SAFETY: just written.
+                self.cur = unsafe { stack[sp].assume_init() };
+                return Step::Going;
+            }
+        }
+        loop {
+            if self.sp == 0 {
+                return Step::Done;
+            }
+            self.sp -= 1;
+            // SAFETY: entries below sp were all written by the pushes above.
+            let e = unsafe { self.stack[self.sp].assume_init() };
+            if e.t <= *t_max {
+                self.cur = e;
+                return Step::Going;
             }
         }
     }
@@ -374,6 +482,7 @@ const PAR_COLLAPSE: usize = 1 << 15;
 /// Indices are local to these arrays; `splice` appends a separately collapsed subtree.
 struct Collapse<'a> {
     bin: &'a Bvh,
+    plan: &'a Plan,
     lanes: usize,
     /// `PAR_COLLAPSE` (usize::MAX: all in one, for tests).
     par_len: usize,
@@ -382,8 +491,8 @@ struct Collapse<'a> {
 }
 
 impl<'a> Collapse<'a> {
-    fn new(bin: &'a Bvh, lanes: usize, par_len: usize) -> Collapse<'a> {
-        Collapse { bin, lanes, par_len, nodes: Vec::new(), order: Vec::new() }
+    fn new(bin: &'a Bvh, plan: &'a Plan, lanes: usize, par_len: usize) -> Collapse<'a> {
+        Collapse { bin, plan, lanes, par_len, nodes: Vec::new(), order: Vec::new() }
     }
 
     /// Write the wide node for binary node `b`, whose subtree has `len` binary nodes (and
@@ -392,45 +501,18 @@ impl<'a> Collapse<'a> {
         let idx = self.nodes.len();
         self.nodes.push(Node8::EMPTY);
         let nodes = &self.bin.nodes;
-        // Children (binary node, subtree length) and, to pick the one to open, the surface
-        // area of the interior ones (−∞ for leaves). Depth first, an interior node c's
-        // subtree c..c + len holds its first child's subtree, then its second's.
-        let halves = |c: usize, len: usize| {
-            let second = nodes[c].offset() as usize;
-            ((c + 1, second - c - 1), (second, len - (second - c)))
-        };
-        let area = |c: usize| if nodes[c].count() == 0 { nodes[c].bounds().surface_area() } else { f32::NEG_INFINITY };
+        // Children (binary node, subtree length), as planned.
         let mut kids = [(0usize, 0usize); W];
-        let mut areas = [f32::NEG_INFINITY; W];
-        let mut k = 1;
-        kids[0] = (b, len);
-        if nodes[b].count() == 0 {
-            (kids[0], kids[1]) = halves(b, len);
-            (areas[0], areas[1]) = (area(kids[0].0), area(kids[1].0));
-            k = 2;
-        }
-        while k < W {
-            // The interior child of largest area (the last of equals).
-            let mut widest = None;
-            for j in 0..k {
-                if nodes[kids[j].0].count() == 0 && widest.is_none_or(|w: usize| areas[j].total_cmp(&areas[w]).is_ge()) {
-                    widest = Some(j);
-                }
-            }
-            let Some(j) = widest else { break };
-            (kids[j], kids[k]) = halves(kids[j].0, kids[j].1);
-            (areas[j], areas[k]) = (area(kids[j].0), area(kids[k].0));
-            k += 1;
-        }
+        let k = self.plan.children(self.bin, b, len, &mut kids);
         // Large interior children: collapsed at once, each on its own.
-        let (bin, lanes, par_len) = (self.bin, self.lanes, self.par_len);
+        let (bin, plan, lanes, par_len) = (self.bin, self.plan, self.lanes, self.par_len);
         let mut large: Vec<(usize, Collapse)> = Vec::new();
         if len >= par_len {
             large = kids[..k]
                 .iter()
                 .enumerate()
-                .filter(|&(_, &(c, len))| nodes[c].count() == 0 && len >= par_len)
-                .map(|(slot, _)| (slot, Collapse::new(bin, lanes, par_len)))
+                .filter(|&(_, &(c, len))| !plan.is_leaf(c) && len >= par_len)
+                .map(|(slot, _)| (slot, Collapse::new(bin, plan, lanes, par_len)))
                 .collect();
             large.par_iter_mut().for_each(|(slot, sub)| {
                 sub.emit(kids[*slot].0, kids[*slot].1);
@@ -444,16 +526,15 @@ impl<'a> Collapse<'a> {
                 node.planes[2 * axis][slot] = lo[axis];
                 node.planes[2 * axis + 1][slot] = hi[axis];
             }
-            let count = nodes[c].count();
-            if count == 0 {
+            if !self.plan.is_leaf(c) {
                 node.child[slot] = match large.next_if(|(s, _)| *s == slot) {
                     Some((_, sub)) => self.splice(sub),
                     None => self.emit(c, len),
                 };
                 continue;
             }
+            let (first, count) = self.plan.range(c);
             node.count[slot] = count;
-            let first = nodes[c].offset();
             node.child[slot] = if self.lanes > 1 {
                 let group = (self.order.len() / self.lanes) as u32;
                 self.order.extend_from_slice(&self.bin.order[first as usize..(first + count) as usize]);
@@ -508,7 +589,7 @@ mod tests {
             .collect();
         let bin = Bvh::build(prims, 8, 4);
         for lanes in [1, 4] {
-            let (a, b) = (Bvh8::collapse(&bin, lanes, 64), Bvh8::collapse(&bin, lanes, usize::MAX));
+            let (a, b) = (Bvh8::collapse(&bin, lanes, 8, 4, 64), Bvh8::collapse(&bin, lanes, 8, 4, usize::MAX));
             assert_eq!(a.order, b.order);
             assert_eq!(a.nodes.len(), b.nodes.len());
             for (x, y) in a.nodes.iter().zip(&b.nodes) {
