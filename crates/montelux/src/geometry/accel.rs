@@ -99,8 +99,11 @@ pub struct BvhStats {
     /// Triangles in the BVHs plus analytic shapes (zero-area triangles excluded).
     pub primitives: usize,
     pub degenerate_triangles: usize,
+    /// Nodes and leaves of the binary hierarchies built.
     pub nodes: usize,
     pub leaves: usize,
+    /// Nodes of the 8-wide hierarchies traversed (collapsed from the binary ones).
+    pub wide_nodes: usize,
     /// Depth of the top level plus the deepest mesh level below it.
     pub max_depth: usize,
     /// Expected cost of a ray meeting the root, in primitive tests (C_trav = 1).
@@ -113,13 +116,14 @@ impl fmt::Display for BvhStats {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(
             f,
-            "BVH: {} shapes, {} primitives ({} degenerate triangles skipped), {} nodes, {} leaves, \
-             max depth {}, SAH cost {:.2}, {:.1} MiB, built in {:.3} s",
+            "BVH: {} shapes, {} primitives ({} degenerate triangles skipped), {} nodes, {} leaves \
+             (collapsed into {} 8-wide nodes), max depth {}, SAH cost {:.2}, {:.1} MiB, built in {:.3} s",
             self.shapes,
             self.primitives,
             self.degenerate_triangles,
             self.nodes,
             self.leaves,
+            self.wide_nodes,
             self.max_depth,
             self.sah_cost,
             self.bytes as f64 / (1024.0 * 1024.0),
@@ -386,6 +390,7 @@ impl Accel {
                     stats.leaves += st.leaves;
                     deepest_mesh = deepest_mesh.max(st.max_depth);
                     stats.bytes += m.bvh.bytes() + std::mem::size_of_val(&m.tris[..]);
+                    stats.wide_nodes += m.bvh.nodes.len();
                 }
                 (_, _, Shape::Mesh(_)) => {}
                 _ => stats.primitives += s.primitive_count(),
@@ -397,10 +402,12 @@ impl Accel {
             stats.leaves += st.leaves;
             deepest_mesh = deepest_mesh.max(st.max_depth);
             stats.bytes += m.mesh.bvh.bytes() + std::mem::size_of_val(&m.mesh.tris[..]) + m.ids.len() * 8;
+            stats.wide_nodes += m.mesh.bvh.nodes.len();
         }
         stats.max_depth = top_stats.max_depth + deepest_mesh;
         let top = Bvh8::from_binary(&top, 1, TOP_MAX_LEAF, 1);
         stats.bytes += top.bytes();
+        stats.wide_nodes += top.nodes.len();
         Accel { shapes, meshes, merged, top, stats }
     }
 
