@@ -103,15 +103,18 @@ impl Ctx<'_> {
         }
         let (l, r) = (&after[i + 1 - start], &after[node.offset() as usize - start]);
         let count = l.count + r.count;
-        // D(n, j) for j = 2..8, with the split that attains it.
+        // D(n, j) for j = 2..8, with the split that attains it (the first of equals;
+        // selects, not branches: which split wins is unpredictable).
         let mut d = [(f32::INFINITY, 0u8); W + 1];
         for (j, dj) in d.iter_mut().enumerate().skip(2) {
+            let (mut best, mut arg) = (f32::INFINITY, 0u8);
             for k in 1..j {
                 let c = l.cost[k - 1] + r.cost[j - k - 1];
-                if c < dj.0 {
-                    *dj = (c, k as u8);
-                }
+                let better = c < best;
+                best = if better { c } else { best };
+                arg = if better { k as u8 } else { arg };
             }
+            *dj = (best, arg);
         }
         let as_node = area * C_NODE + d[W].0;
         let as_leaf = if count as usize <= self.max_leaf { area * C_PRIM * groups(count) } else { f32::INFINITY };

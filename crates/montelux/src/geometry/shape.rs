@@ -12,6 +12,8 @@
 //! for a triangle with barycentrics (b₀, b₁, b₂) of its vertices, uv = Σ bᵢ uvᵢ, or (b₁, b₂)
 //! without vertex uvs, as `triangle_surface`; the analytic shapes' own uv maps otherwise.
 
+use std::sync::Arc;
+
 use glam::{Vec2, Vec3};
 
 use super::bounds::Bounds3;
@@ -23,11 +25,13 @@ use super::triangle::{is_degenerate, triangle_normal};
 use crate::mc::distribution::Discrete;
 use crate::mc::warp;
 
-/// A validated triangle mesh with its triangle-area distribution for sampling.
+/// A validated triangle mesh with its triangle-area distribution for sampling. Both are
+/// shared, not copied, by clones (the scene, its BVH and the renderer's world hold the
+/// same arrays).
 #[derive(Clone, Debug)]
 pub struct Mesh {
-    mesh: TriangleMesh,
-    areas: Option<Discrete>,
+    mesh: Arc<TriangleMesh>,
+    areas: Option<Arc<Discrete>>,
     area: f64,
 }
 
@@ -48,14 +52,14 @@ impl Mesh {
             })
             .collect();
         let area: f64 = weights.iter().sum();
-        let areas = if area > 0.0 && area.is_finite() { Discrete::new(&weights).ok() } else { None };
-        Ok(Mesh { mesh, areas, area })
+        let areas = if area > 0.0 && area.is_finite() { Discrete::new(&weights).ok().map(Arc::new) } else { None };
+        Ok(Mesh { mesh: Arc::new(mesh), areas, area })
     }
     pub fn mesh(&self) -> &TriangleMesh {
         &self.mesh
     }
     pub fn into_mesh(self) -> TriangleMesh {
-        self.mesh
+        Arc::try_unwrap(self.mesh).unwrap_or_else(|shared| (*shared).clone())
     }
     #[inline]
     pub fn vertices(&self, prim: usize) -> [Vec3; 3] {
