@@ -129,7 +129,6 @@ fn render_texture_interp_matches_mitsuba() {
 fn render_mitsuba_test_scenes_report() {
     let scenes = mitsuba_test_scenes();
     assert!(scenes.len() >= 20, "found {} scenes", scenes.len());
-    let filtered = std::env::var("MONTELUX_SCENES").is_ok();
     let mut rows = Vec::new();
     let mut failed = Vec::new();
     for (scene_path, r, v) in scenes {
