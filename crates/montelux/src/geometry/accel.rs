@@ -23,6 +23,7 @@ use super::bvh8::{Bvh8, Lanes2x4, Lanes8};
 #[cfg(target_arch = "x86_64")]
 use super::bvh8::{has_avx2, Avx8};
 use super::hit::{Hit, Nearest};
+use super::huge_pages;
 use super::ray::{PreparedRay, Ray};
 use super::shape::{Mesh, Shape};
 use super::tangent;
@@ -165,7 +166,8 @@ fn build_mesh(m: &Mesh) -> (MeshAccel, usize) {
     // Indexed, so collected in place; the (rare) zero-area triangles are marked with the
     // id u32::MAX and dropped after.
     let degenerate = AtomicUsize::new(0);
-    let mut prims: Vec<BuildPrim> = (0..mesh.indices.len())
+    let mut prims: Vec<BuildPrim> = huge_pages::vec_with_capacity(mesh.indices.len());
+    (0..mesh.indices.len())
         .into_par_iter()
         .with_min_len(4096)
         .map(|i| {
@@ -177,7 +179,7 @@ fn build_mesh(m: &Mesh) -> (MeshAccel, usize) {
             let (a, b, c) = (Vec3A::from(a), Vec3A::from(b), Vec3A::from(c));
             BuildPrim::new(a.min(b).min(c), a.max(b).max(c), i as u32)
         })
-        .collect();
+        .collect_into_vec(&mut prims);
     let degenerate = degenerate.into_inner();
     if degenerate > 0 {
         prims.retain(|p| p.id() != u32::MAX);
@@ -190,8 +192,8 @@ impl MeshAccel {
     fn new(bvh: Bvh, max_leaf: usize, block: usize, triangle: impl Fn(u32) -> [Vec3; 3] + Sync) -> MeshAccel {
         // Both only read the binary hierarchy.
         let (stats, bvh) = rayon::join(|| bvh.stats(|_| 1.0), || Bvh8::from_binary(&bvh, LANES, max_leaf, block));
-        let tris = bvh
-            .order
+        let mut tris = huge_pages::vec_with_capacity(bvh.order.len() / LANES);
+        bvh.order
             .par_chunks(LANES)
             .with_min_len(1024)
             .map(|group| {
@@ -202,7 +204,7 @@ impl MeshAccel {
                 }
                 Tri4::new(&t[..n])
             })
-            .collect();
+            .collect_into_vec(&mut tris);
         MeshAccel { bvh, stats, tris }
     }
 

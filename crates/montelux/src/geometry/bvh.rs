@@ -28,6 +28,7 @@ use glam::{Vec3, Vec3A, Vec4};
 use rayon::prelude::*;
 
 use super::bounds::Bounds3;
+use super::huge_pages;
 
 /// Axis-aligned bounds of a primitive with its id, as the builder sees it: 32 bytes (the
 /// id rides in the lower corner's fourth lane), so the build moves less memory.
@@ -492,8 +493,10 @@ impl Bvh {
         let ctx = Ctx { max_leaf: max_leaf.clamp(1, 255), block, block_shift: block.trailing_zeros() };
         let (b, cb) = both_bounds(&prims);
         let sub = build_parallel(&ctx, &mut prims, 0, b, cb, 0);
-        let mut nodes = vec![Node::default(); sub.nodes()];
-        let (_, order) = rayon::join(|| flatten(sub, &mut nodes, 0), || prims.par_iter().with_min_len(1 << 14).map(|p| p.id()).collect());
+        let mut nodes = huge_pages::vec_with_capacity(sub.nodes());
+        nodes.resize(sub.nodes(), Node::default());
+        let mut order = huge_pages::vec_with_capacity(prims.len());
+        rayon::join(|| flatten(sub, &mut nodes, 0), || prims.par_iter().with_min_len(1 << 14).map(|p| p.id()).collect_into_vec(&mut order));
         Bvh { nodes, order }
     }
 

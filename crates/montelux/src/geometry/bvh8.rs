@@ -34,6 +34,7 @@ use rayon::prelude::*;
 use super::bounds::Bounds3;
 use super::bvh::Bvh;
 use super::collapse::Plan;
+use super::huge_pages;
 use super::ray::{gamma, PreparedRay};
 
 /// Children per node.
@@ -240,8 +241,7 @@ impl Bvh8 {
 
     fn collapse(bin: &Bvh, lanes: usize, max_leaf: usize, block: usize, par_len: usize) -> Bvh8 {
         let plan = Plan::new(bin, max_leaf, block);
-        let mut c = Collapse::new(bin, &plan, lanes.max(1), par_len);
-        c.nodes.reserve(bin.nodes.len() / 4 + 1);
+        let mut c = Collapse::with_room(bin, &plan, lanes.max(1), par_len, bin.nodes.len(), bin.order.len());
         if !bin.nodes.is_empty() {
             c.emit(0, bin.nodes.len());
         }
@@ -491,8 +491,12 @@ struct Collapse<'a> {
 }
 
 impl<'a> Collapse<'a> {
-    fn new(bin: &'a Bvh, plan: &'a Plan, lanes: usize, par_len: usize) -> Collapse<'a> {
-        Collapse { bin, plan, lanes, par_len, nodes: Vec::new(), order: Vec::new() }
+    /// A collapse with room for a subtree of `len` binary nodes and `prims` primitives: about
+    /// len/4 wide nodes and, grouped, the primitives and the padding of at most (len + 1)/2
+    /// leaves.
+    fn with_room(bin: &'a Bvh, plan: &'a Plan, lanes: usize, par_len: usize, len: usize, prims: usize) -> Collapse<'a> {
+        let order = if lanes > 1 { prims + (lanes - 1) * len.div_ceil(2) } else { 0 };
+        Collapse { bin, plan, lanes, par_len, nodes: huge_pages::vec_with_capacity(len / 4 + 1), order: huge_pages::vec_with_capacity(order) }
     }
 
     /// Write the wide node for binary node `b`, whose subtree has `len` binary nodes (and
@@ -512,7 +516,7 @@ impl<'a> Collapse<'a> {
                 .iter()
                 .enumerate()
                 .filter(|&(_, &(c, len))| !plan.is_leaf(c) && len >= par_len)
-                .map(|(slot, _)| (slot, Collapse::new(bin, plan, lanes, par_len)))
+                .map(|(slot, &(c, len))| (slot, Collapse::with_room(bin, plan, lanes, par_len, len, plan.range(c).1 as usize)))
                 .collect();
             large.par_iter_mut().for_each(|(slot, sub)| {
                 sub.emit(kids[*slot].0, kids[*slot].1);

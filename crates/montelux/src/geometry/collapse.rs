@@ -16,6 +16,7 @@
 //! leaf order), so traversal visits fewer, fuller nodes.
 
 use super::bvh::Bvh;
+use super::huge_pages;
 
 /// Children per wide node.
 pub(crate) const W: usize = 8;
@@ -135,7 +136,8 @@ impl Plan {
         let root_area = bin.nodes.first().map_or(1.0, |r| r.bounds().surface_area()).max(f32::MIN_POSITIVE);
         let ctx = Ctx { bin, root_area, max_leaf, block: block.max(1) as u32 };
         let empty = Entry { cost: [0.0; W], choice: [FEWER; W], node_split: 0, first: 0, count: 0 };
-        let mut entries = vec![empty; n];
+        let mut entries = huge_pages::vec_with_capacity(n);
+        entries.resize(n, empty);
         if n > 0 {
             ctx.fill(&mut entries, 0);
         }

@@ -8,6 +8,7 @@ mod collapse;
 pub mod cylinder;
 pub mod disk;
 pub mod hit;
+mod huge_pages;
 pub mod mesh;
 pub mod ray;
 pub mod shape;
