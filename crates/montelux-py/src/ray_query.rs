@@ -8,7 +8,8 @@
 //! for, in the inputs' precision (float32 rows give float32 columns and int32 ids, float64
 //! rows float64 and int64); a query that needs no shading data (position, shading normal,
 //! uv) uses the engine's lean `Accel::nearest`. Rays are traced two at a time
-//! (`Accel::intersect2`, interleaved traversals), and the work is split in halves across
+//! (`Accel::nearest_each` / `intersect_each`: interleaved traversals, the row reading and
+//! column writing compiled into the same loop), and the work is split in halves across
 //! the cores down to `CHUNK` rays.
 
 use std::ops::Range;
@@ -19,7 +20,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rayon::prelude::*;
 
-use montelux::geometry::{Accel, Hit, Nearest, Ray};
+use montelux::geometry::{Accel, Batch, Hit, Nearest, Ray};
 
 use crate::value_error;
 
@@ -124,7 +125,7 @@ impl<T: Real> Rays<'_, T> {
         self.o.len() / 3
     }
 
-    #[inline]
+    #[inline(always)]
     fn get(&self, i: usize) -> Ray {
         let v = |a: &[T]| {
             Vec3::new(
@@ -344,40 +345,16 @@ impl<'a, T: Real> Columns<'a, T> {
             );
             return x && y;
         }
-        let mut cols = self;
-        let mut valid = true;
-        // Rays two at a time: the engine traces a pair together, which is faster.
-        let (start, end) = (range.start, range.end);
-        let mut i = start;
-        while i < end {
-            if i + 1 < end {
-                let pair = [rays.get(i), rays.get(i + 1)];
-                valid &= pair[0].is_valid() && pair[1].is_valid();
-                if cols.surface {
-                    let [a, b] = accel.intersect2([&pair[0], &pair[1]]);
-                    cols.put_hit(i - start, a.as_ref());
-                    cols.put_hit(i + 1 - start, b.as_ref());
-                } else {
-                    let [a, b] = accel.nearest2([&pair[0], &pair[1]]);
-                    cols.put(i - start, a);
-                    cols.put(i + 1 - start, b);
-                }
-                i += 2;
-            } else {
-                let ray = rays.get(i);
-                valid &= ray.is_valid();
-                if cols.surface {
-                    cols.put_hit(i - start, accel.intersect(&ray).as_ref());
-                } else {
-                    cols.put(i - start, accel.nearest(&ray));
-                }
-                i += 1;
-            }
+        let mut query = Query { rays, start: range.start, cols: self };
+        if query.cols.surface {
+            accel.intersect_each(range.len(), &mut query)
+        } else {
+            accel.nearest_each(range.len(), &mut query)
         }
-        valid
     }
 
     /// Write one column's row (w values).
+    #[inline(always)]
     fn put_floats(&mut self, k: usize, row: usize, v: &[f32]) {
         if let Some(c) = &mut self.floats[k] {
             let w = WIDTH[k];
@@ -386,6 +363,7 @@ impl<'a, T: Real> Columns<'a, T> {
     }
 
     /// Write row `row` from a full hit record (or a miss).
+    #[inline(always)]
     fn put_hit(&mut self, row: usize, hit: Option<&Hit>) {
         if let Some(h) = hit {
             self.put_floats(1, row, &h.p.to_array());
@@ -396,6 +374,7 @@ impl<'a, T: Real> Columns<'a, T> {
     }
 
     /// Write row `row`'s lean columns, and on a miss all of them.
+    #[inline(always)]
     fn put(&mut self, row: usize, found: Option<Nearest>) {
         match found {
             Some(h) => {
@@ -422,6 +401,54 @@ impl<'a, T: Real> Columns<'a, T> {
                 }
             }
         }
+    }
+}
+
+/// A piece of an intersect query: rays from `start` on, their rows written from 0 in
+/// `cols`. Its methods are compiled into the engine's loop (`Accel::nearest_each`).
+struct Query<'r, 'c, T: Real> {
+    rays: &'r Rays<'r, T>,
+    start: usize,
+    cols: Columns<'c, T>,
+}
+
+impl<T: Real> Batch<Nearest> for Query<'_, '_, T> {
+    #[inline(always)]
+    fn ray(&mut self, i: usize) -> Ray {
+        self.rays.get(self.start + i)
+    }
+    #[inline(always)]
+    fn found(&mut self, i: usize, result: Option<Nearest>) {
+        self.cols.put(i, result)
+    }
+}
+
+impl<T: Real> Batch<Hit> for Query<'_, '_, T> {
+    #[inline(always)]
+    fn ray(&mut self, i: usize) -> Ray {
+        self.rays.get(self.start + i)
+    }
+    #[inline(always)]
+    fn found(&mut self, i: usize, result: Option<Hit>) {
+        self.cols.put_hit(i, result.as_ref())
+    }
+}
+
+/// A piece of an occluded query: rays from `start` on, row i's answer in `out[i]`.
+struct Blocked<'r, 'o, T: Real> {
+    rays: &'r Rays<'r, T>,
+    start: usize,
+    out: &'o mut [bool],
+}
+
+impl<T: Real> Batch<()> for Blocked<'_, '_, T> {
+    #[inline(always)]
+    fn ray(&mut self, i: usize) -> Ray {
+        self.rays.get(self.start + i)
+    }
+    #[inline(always)]
+    fn found(&mut self, i: usize, result: Option<()>) {
+        self.out[i] = result.is_some();
     }
 }
 
@@ -511,13 +538,8 @@ pub(crate) fn occluded<'py, T: Real>(
             .map_err(|e| value_error(format!("occluded: {e}")))?;
         rows.with(py, |rays| {
             v.par_chunks_mut(CHUNK).enumerate().all(|(c, chunk)| {
-                let mut valid = true;
-                for (j, o) in chunk.iter_mut().enumerate() {
-                    let ray = rays.get(c * CHUNK + j);
-                    valid &= ray.is_valid();
-                    *o = accel.occluded(&ray);
-                }
-                valid
+                let n = chunk.len();
+                accel.occluded_each(n, &mut Blocked { rays, start: c * CHUNK, out: chunk })
             })
         })?;
     }

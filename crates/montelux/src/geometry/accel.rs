@@ -150,6 +150,13 @@ struct Record {
 
 const NO_SLOT: u32 = u32::MAX;
 
+/// The two ends of a batch query (`Accel::nearest_each`, `intersect_each`): where ray i
+/// comes from and where its result (`Nearest` or `Hit`; None: a miss) goes.
+pub trait Batch<O> {
+    fn ray(&mut self, i: usize) -> Ray;
+    fn found(&mut self, i: usize, result: Option<O>);
+}
+
 #[derive(Clone, Debug)]
 pub struct Accel {
     shapes: Vec<Shape>,
@@ -450,6 +457,61 @@ impl Accel {
         [a.map(|rec| self.make_nearest(rays[0], rec)), b.map(|rec| self.make_nearest(rays[1], rec))]
     }
 
+    /// `nearest` of the rays `batch.ray(0), …, batch.ray(n − 1)`, each handed to
+    /// `batch.found(i, result)` in order: the batch form of `nearest2`, for array queries.
+    /// The loop, `batch`'s methods included (mark them `#[inline(always)]`), is compiled
+    /// for the CPU's vector unit in one piece, so rays and results pass from the caller's
+    /// rows to its columns in registers (through calls they went through memory, written
+    /// field by field and read back as vectors: a store-forwarding stall per ray that cost
+    /// about as much as tracing a ray that misses the scene). Returns whether every ray
+    /// was valid (`Ray::is_valid`; an invalid one hits nothing).
+    pub fn nearest_each<B: Batch<Nearest>>(&self, n: usize, batch: &mut B) -> bool {
+        #[cfg(target_arch = "x86_64")]
+        if has_avx2() {
+            // SAFETY: the CPU has AVX2 (and FMA, BMI1).
+            return unsafe { self.each_avx2(n, batch, Self::make_nearest) };
+        }
+        self.each_with::<Lanes2x4, _, _, _>(n, batch, Self::make_nearest)
+    }
+
+    /// `intersect` of `batch`'s rays, as `nearest_each`.
+    pub fn intersect_each<B: Batch<Hit>>(&self, n: usize, batch: &mut B) -> bool {
+        #[cfg(target_arch = "x86_64")]
+        if has_avx2() {
+            // SAFETY: the CPU has AVX2 (and FMA, BMI1).
+            return unsafe { self.each_avx2(n, batch, Self::make_hit) };
+        }
+        self.each_with::<Lanes2x4, _, _, _>(n, batch, Self::make_hit)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma,bmi1")]
+    unsafe fn each_avx2<O, B: Batch<O>, M: Fn(&Self, &Ray, Record) -> O>(&self, n: usize, batch: &mut B, make: M) -> bool {
+        self.each_with::<Avx8, _, _, _>(n, batch, make)
+    }
+
+    /// The loop of `nearest_each` / `intersect_each`: rays two at a time, `make` turning
+    /// each record into the result.
+    #[inline(always)]
+    fn each_with<L: Isa, O, B: Batch<O>, M: Fn(&Self, &Ray, Record) -> O>(&self, n: usize, batch: &mut B, make: M) -> bool {
+        let mut valid = true;
+        let mut i = 0;
+        while i + 1 < n {
+            let (a, b) = (batch.ray(i), batch.ray(i + 1));
+            valid &= a.is_valid() & b.is_valid();
+            let [x, y] = self.nearest_record2_with::<L>([&a, &b]);
+            batch.found(i, x.map(|rec| make(self, &a, rec)));
+            batch.found(i + 1, y.map(|rec| make(self, &b, rec)));
+            i += 2;
+        }
+        if i < n {
+            let a = batch.ray(i);
+            valid &= a.is_valid();
+            batch.found(i, self.nearest_record_with::<L>(&a).map(|rec| make(self, &a, rec)));
+        }
+        valid
+    }
+
     fn nearest_record2(&self, rays: [&Ray; 2]) -> [Option<Record>; 2] {
         #[cfg(target_arch = "x86_64")]
         if has_avx2() {
@@ -525,6 +587,34 @@ impl Accel {
             return unsafe { self.occluded_avx2(ray) };
         }
         self.occluded_with::<Lanes2x4>(ray)
+    }
+
+    /// `occluded` of `batch`'s rays (as `nearest_each`): `batch.found(i, Some(()))` when
+    /// ray i is blocked, `None` when not. Returns whether every ray was valid.
+    pub fn occluded_each<B: Batch<()>>(&self, n: usize, batch: &mut B) -> bool {
+        #[cfg(target_arch = "x86_64")]
+        if has_avx2() {
+            // SAFETY: the CPU has AVX2 (and FMA, BMI1).
+            return unsafe { self.occluded_each_avx2(n, batch) };
+        }
+        self.occluded_each_with::<Lanes2x4, _>(n, batch)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma,bmi1")]
+    unsafe fn occluded_each_avx2<B: Batch<()>>(&self, n: usize, batch: &mut B) -> bool {
+        self.occluded_each_with::<Avx8, _>(n, batch)
+    }
+
+    #[inline(always)]
+    fn occluded_each_with<L: Isa, B: Batch<()>>(&self, n: usize, batch: &mut B) -> bool {
+        let mut valid = true;
+        for i in 0..n {
+            let r = batch.ray(i);
+            valid &= r.is_valid();
+            batch.found(i, self.occluded_with::<L>(&r).then_some(()));
+        }
+        valid
     }
 
     #[cfg(target_arch = "x86_64")]
@@ -606,6 +696,7 @@ impl Accel {
         (shape, prim, Some(mesh.tris[k / LANES].triangle(k % LANES)))
     }
 
+    #[inline(always)]
     fn make_nearest(&self, ray: &Ray, rec: Record) -> Nearest {
         let (shape, prim, tri) = self.resolve(&rec);
         let bary = Vec2::new(rec.b1, rec.b2);

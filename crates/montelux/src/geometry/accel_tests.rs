@@ -142,7 +142,51 @@ fn check_against_brute(accel: &Accel, rays: &[Ray]) -> usize {
         assert_eq!(accel.intersect2([a, b]), [accel.intersect(a), accel.intersect(b)], "rays {} and {}", 2 * i, 2 * i + 1);
         assert_eq!(accel.nearest2([b, a]), [accel.nearest(b), accel.nearest(a)], "rays {} and {}", 2 * i + 1, 2 * i);
     }
+    // The batch queries answer as the single-ray ones, in order (an odd count included).
+    let odd = &rays[..rays.len() - (rays.len() + 1) % 2];
+    let mut batch = Collect { rays: odd, nearest: vec![], hits: vec![], blocked: vec![] };
+    assert!(accel.nearest_each(odd.len(), &mut batch) && accel.intersect_each(odd.len(), &mut batch) && accel.occluded_each(odd.len(), &mut batch));
+    for (i, r) in odd.iter().enumerate() {
+        assert_eq!(batch.nearest[i], (i, accel.nearest(r)), "ray {i}");
+        assert_eq!(batch.hits[i], (i, accel.intersect(r)), "ray {i}");
+        assert_eq!(batch.blocked[i], (i, accel.occluded(r)), "ray {i}");
+    }
     rays.len()
+}
+
+/// A batch of rays whose results are collected with their indices.
+struct Collect<'a> {
+    rays: &'a [Ray],
+    nearest: Vec<(usize, Option<Nearest>)>,
+    hits: Vec<(usize, Option<Hit>)>,
+    blocked: Vec<(usize, bool)>,
+}
+
+impl Batch<Nearest> for Collect<'_> {
+    fn ray(&mut self, i: usize) -> Ray {
+        self.rays[i]
+    }
+    fn found(&mut self, i: usize, result: Option<Nearest>) {
+        self.nearest.push((i, result));
+    }
+}
+
+impl Batch<Hit> for Collect<'_> {
+    fn ray(&mut self, i: usize) -> Ray {
+        self.rays[i]
+    }
+    fn found(&mut self, i: usize, result: Option<Hit>) {
+        self.hits.push((i, result));
+    }
+}
+
+impl Batch<()> for Collect<'_> {
+    fn ray(&mut self, i: usize) -> Ray {
+        self.rays[i]
+    }
+    fn found(&mut self, i: usize, result: Option<()>) {
+        self.blocked.push((i, result.is_some()));
+    }
 }
 
 fn random_rays(n: usize, seed: u64, lo: Vec3, hi: Vec3) -> Vec<Ray> {
@@ -237,6 +281,14 @@ fn geometry_accel_invalid_rays_and_empty_scenes_do_not_panic() {
         Ray::new(Vec3::splat(f32::INFINITY), Vec3::X),
     ] {
         assert!(accel.intersect(&r).is_none() && !accel.occluded(&r));
+        // A batch with an invalid ray says so, and still answers the valid ones.
+        let good = Ray::new(Vec3::new(0.0, 0.0, 5.0), -Vec3::Z);
+        let rays = [good, r, good];
+        let mut batch = Collect { rays: &rays, nearest: vec![], hits: vec![], blocked: vec![] };
+        assert!(!accel.nearest_each(3, &mut batch) && !accel.intersect_each(3, &mut batch) && !accel.occluded_each(3, &mut batch));
+        assert_eq!(batch.nearest, vec![(0, accel.nearest(&good)), (1, None), (2, accel.nearest(&good))]);
+        assert_eq!(batch.blocked, vec![(0, accel.occluded(&good)), (1, false), (2, accel.occluded(&good))]);
+        assert_eq!(batch.hits, vec![(0, accel.intersect(&good)), (1, None), (2, accel.intersect(&good))]);
     }
     let empty = Accel::build(vec![]);
     assert!(empty.intersect(&Ray::new(Vec3::ZERO, Vec3::X)).is_none());

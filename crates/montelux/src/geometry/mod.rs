@@ -18,7 +18,7 @@ pub mod transform;
 pub mod triangle;
 pub mod triangle4;
 
-pub use accel::{Accel, BvhStats};
+pub use accel::{Accel, Batch, BvhStats};
 pub use bounds::Bounds3;
 pub use cylinder::Cylinder;
 pub use disk::Disk;

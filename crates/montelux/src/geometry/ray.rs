@@ -40,9 +40,13 @@ impl Ray {
     }
     /// Whether the ray can hit anything: finite origin, finite non-zero direction and
     /// t_max > 0 (NaN t_max counts as invalid).
+    /// Field by field, without branches: a ray just written field by field would stall a
+    /// vector load across its fields (store forwarding).
     #[inline]
     pub fn is_valid(&self) -> bool {
-        self.o.is_finite() && self.d.is_finite() && self.d != Vec3::ZERO && self.t_max > 0.0
+        let (o, d) = (self.o, self.d);
+        let finite = o.x.is_finite() & o.y.is_finite() & o.z.is_finite() & d.x.is_finite() & d.y.is_finite() & d.z.is_finite();
+        finite & ((d.x != 0.0) | (d.y != 0.0) | (d.z != 0.0)) & (self.t_max > 0.0)
     }
 }
 
