@@ -37,6 +37,8 @@ fn main() {
         let accel = Accel::build(vec![shape.clone()]);
         let s = start.elapsed().as_secs_f64();
         println!("{:.0} triangles: {:.3} s = {:.2} M tris/s (own build_seconds {:.3})", tris, s, tris / s / 1e6, accel.stats().build_seconds);
-        drop(accel);
+        if reps == 1 {
+            println!("{}", accel.stats());
+        }
     }
 }
