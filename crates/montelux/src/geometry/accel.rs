@@ -225,7 +225,7 @@ impl MeshAccel {
     fn intersect<L: Lanes8>(&self, r: &PreparedRay, t_max: &mut f32) -> Option<(usize, f32, f32)> {
         let mut best = None;
         let r4 = Ray4::new(r);
-        self.bvh.traverse::<L, true, _>(r, t_max, |first, count, t_max| {
+        self.bvh.traverse::<L, true, _, _>(r, t_max, &self.tris, |first, count, t_max| {
             for (g, n) in Self::groups(first, count) {
                 if let Some((lane, h)) = intersect4(r, &r4, &self.tris[g], n, *t_max) {
                     *t_max = h.t;
@@ -242,7 +242,7 @@ impl MeshAccel {
     fn intersect2<L: Lanes8>(&self, r: [&PreparedRay; 2], t_max: [&mut f32; 2]) -> [Option<(usize, f32, f32)>; 2] {
         let mut best = [None, None];
         let r4 = [Ray4::new(r[0]), Ray4::new(r[1])];
-        self.bvh.traverse2::<L, _>(r, t_max, |k, first, count, t_max| {
+        self.bvh.traverse2::<L, _, _>(r, t_max, &self.tris, |k, first, count, t_max| {
             for (g, n) in Self::groups(first, count) {
                 if let Some((lane, h)) = intersect4(r[k], &r4[k], &self.tris[g], n, *t_max) {
                     *t_max = h.t;
@@ -257,7 +257,7 @@ impl MeshAccel {
     fn occluded<L: Lanes8>(&self, r: &PreparedRay, t_max: f32) -> bool {
         let mut t = t_max;
         let r4 = Ray4::new(r);
-        self.bvh.traverse::<L, false, _>(r, &mut t, |first, count, t_max| {
+        self.bvh.traverse::<L, false, _, _>(r, &mut t, &self.tris, |first, count, t_max| {
             Self::groups(first, count).any(|(g, n)| occluded4(r, &r4, &self.tris[g], n, *t_max))
         })
     }
@@ -569,7 +569,7 @@ impl Accel {
             // culls as well as the top level's would.
             self.intersect_shape::<L>(s as usize, ray, &r, &mut t_max, &mut rec);
         } else {
-            self.top.traverse::<L, true, _>(&r, &mut t_max, |first, count, t_max| {
+            self.top.traverse::<L, true, (), _>(&r, &mut t_max, &[], |first, count, t_max| {
                 for &s in &self.top.order[first..first + count] {
                     self.intersect_shape::<L>(s as usize, ray, &r, t_max, &mut rec);
                 }
@@ -633,7 +633,7 @@ impl Accel {
         if let [s] = self.top.order[..] {
             return self.occluded_shape::<L>(s as usize, ray, &r, t_max);
         }
-        self.top.traverse::<L, false, _>(&r, &mut t_max, |first, count, t_max| {
+        self.top.traverse::<L, false, (), _>(&r, &mut t_max, &[], |first, count, t_max| {
             self.top.order[first..first + count].iter().any(|&s| self.occluded_shape::<L>(s as usize, ray, &r, *t_max))
         })
     }

@@ -21,7 +21,7 @@
 //! Traversal: the children a ray meets (nodes and leaves alike) are visited nearest first
 //! by t_near: the nearest is taken at once, the others pushed far to near with their
 //! t_near (their nodes prefetched), and a popped entry whose t_near is beyond the current
-//! t_max is skipped. Occlusion (any hit, fixed t_max) skips the sorting: the first child
+//! t_max is skipped; leaf children met have their data (`leaves`) prefetched too. Occlusion (any hit, fixed t_max) skips the sorting: the first child
 //! met is taken, the rest pushed in slot order. A traversal is a `Walk` advanced a step
 //! (one node or leaf) at a time; `traverse2` advances two rays' walks alternately, so the
 //! processor overlaps their dependent loads and mispredicted branches (8–24 % more rays/s
@@ -261,10 +261,11 @@ impl Bvh8 {
     /// for any-hit queries), pruned by `t_max` (which `leaf` may shrink).
     /// `leaf(first, count, t_max)` returns true to stop. Returns whether stopped.
     #[inline(always)]
-    pub fn traverse<L: Lanes8, const NEAREST_FIRST: bool, F: FnMut(usize, usize, &mut f32) -> bool>(
+    pub fn traverse<L: Lanes8, const NEAREST_FIRST: bool, T, F: FnMut(usize, usize, &mut f32) -> bool>(
         &self,
         r: &PreparedRay,
         t_max: &mut f32,
+        leaves: &[T],
         mut leaf: F,
     ) -> bool {
         if self.nodes.is_empty() {
@@ -272,7 +273,7 @@ impl Bvh8 {
         }
         let mut w = Walk::<L>::new(r);
         loop {
-            match w.step::<NEAREST_FIRST, _>(&self.nodes, t_max, &mut leaf) {
+            match w.step::<NEAREST_FIRST, _, _>(&self.nodes, t_max, leaves, &mut leaf) {
                 Step::Going => {}
                 Step::Done => return false,
                 Step::Stopped => return true,
@@ -284,7 +285,7 @@ impl Bvh8 {
     /// interleaved so that the processor overlaps the two chains of dependent node loads
     /// and branches. `leaf(ray, first, count, t_max)`, ray 0 or 1.
     #[inline(always)]
-    pub fn traverse2<L: Lanes8, F: FnMut(usize, usize, usize, &mut f32)>(&self, r: [&PreparedRay; 2], t_max: [&mut f32; 2], mut leaf: F) {
+    pub fn traverse2<L: Lanes8, T, F: FnMut(usize, usize, usize, &mut f32)>(&self, r: [&PreparedRay; 2], t_max: [&mut f32; 2], leaves: &[T], mut leaf: F) {
         if self.nodes.is_empty() {
             return;
         }
@@ -292,7 +293,7 @@ impl Bvh8 {
         let (mut a, mut b) = (Walk::<L>::new(r[0]), Walk::<L>::new(r[1]));
         macro_rules! step {
             ($w:expr, $t:expr, $k:expr) => {
-                $w.step::<true, _>(&self.nodes, $t, &mut |first, count, t: &mut f32| {
+                $w.step::<true, _, _>(&self.nodes, $t, leaves, &mut |first, count, t: &mut f32| {
                     leaf($k, first, count, t);
                     false
                 })
@@ -359,7 +360,7 @@ impl<L: Lanes8> Walk<L> {
     /// Visit the current entry (a leaf: call `leaf`; a node: test its children, push the
     /// ones met), then choose the next.
     #[inline(always)]
-    fn step<const NEAREST_FIRST: bool, F: FnMut(usize, usize, &mut f32) -> bool>(&mut self, nodes: &[Node8], t_max: &mut f32, leaf: &mut F) -> Step {
+    fn step<const NEAREST_FIRST: bool, T, F: FnMut(usize, usize, &mut f32) -> bool>(&mut self, nodes: &[Node8], t_max: &mut f32, leaves: &[T], leaf: &mut F) -> Step {
         let cur = self.cur;
         if cur.count > 0 {
             if leaf(cur.child as usize, cur.count as usize, t_max) {
@@ -384,6 +385,9 @@ impl<L: Lanes8> Walk<L> {
                 let first = entry(mask.trailing_zeros() as usize);
                 mask &= mask - 1;
                 if mask == 0 {
+                    if first.count > 0 {
+                        prefetch_leaf(leaves, first.child);
+                    }
                     self.cur = first;
                     return Step::Going;
                 }
@@ -394,6 +398,8 @@ impl<L: Lanes8> Walk<L> {
                         let e = entry(mask.trailing_zeros() as usize);
                         if e.count == 0 {
                             prefetch(&nodes[e.child as usize]);
+                        } else {
+                            prefetch_leaf(leaves, e.child);
                         }
                         stack[self.sp] = std::mem::MaybeUninit::new(e);
                         self.sp += 1;
@@ -409,6 +415,8 @@ impl<L: Lanes8> Walk<L> {
                 let mut push = |e: Entry, sp: &mut usize| {
                     if e.count == 0 {
                         prefetch(&nodes[e.child as usize]);
+                    } else {
+                        prefetch_leaf(leaves, e.child);
                     }
                     let mut j = *sp;
                     // SAFETY: entries base..sp were written just above.
@@ -464,6 +472,28 @@ fn prefetch(n: &Node8) {
     }
     #[cfg(not(target_arch = "x86_64"))]
     let _ = n;
+}
+
+/// Start loading the data of leaf child `child` (`leaves[child]`, if there is one: the
+/// first triangle group of a mesh's leaf), which is likely tested soon.
+#[inline(always)]
+fn prefetch_leaf<T>(leaves: &[T], child: u32) {
+    #[cfg(target_arch = "x86_64")]
+    if let (Some(data), true) = (leaves.get(child as usize), std::mem::size_of::<T>() > 0) {
+        use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
+        let (p, size) = ((data as *const T).cast::<i8>(), std::mem::size_of::<T>());
+        // SAFETY: prefetching is a hint; all addresses lie inside `data`.
+        unsafe {
+            let mut off = 0;
+            while off < size {
+                _mm_prefetch::<_MM_HINT_T0>(p.add(off));
+                off += 64;
+            }
+            _mm_prefetch::<_MM_HINT_T0>(p.add(size - 1));
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = (leaves, child);
 }
 
 /// A child to visit: node index (count 0) or leaf range, and where the ray enters it.
