@@ -333,9 +333,10 @@ impl<'a, T: Real> Columns<'a, T> {
         )
     }
 
-    /// Trace rays `range` into the rows; false if any ray was invalid.
+    /// Trace rays `range` into the rows; false if any ray was invalid. On one thread the
+    /// calling thread does it all (no hop into the pool).
     fn fill(self, accel: &Accel, rays: &Rays<'_, T>, range: Range<usize>) -> bool {
-        if range.len() > CHUNK {
+        if range.len() > CHUNK && rayon::current_num_threads() > 1 {
             let mid = range.len() / 2;
             let (a, b) = self.split_at(mid);
             let m = range.start + mid;
@@ -537,6 +538,9 @@ pub(crate) fn occluded<'py, T: Real>(
             .as_slice_mut()
             .map_err(|e| value_error(format!("occluded: {e}")))?;
         rows.with(py, |rays| {
+            if rayon::current_num_threads() == 1 {
+                return accel.occluded_each(v.len(), &mut Blocked { rays, start: 0, out: v });
+            }
             v.par_chunks_mut(CHUNK).enumerate().all(|(c, chunk)| {
                 let n = chunk.len();
                 accel.occluded_each(n, &mut Blocked { rays, start: c * CHUNK, out: chunk })
