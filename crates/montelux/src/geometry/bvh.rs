@@ -528,7 +528,9 @@ impl Bvh {
         let (b, cb) = both_bounds(&prims);
         let sub = build_parallel(&ctx, &mut prims, 0, b, cb, 0);
         let mut nodes = huge_pages::vec_with_capacity(sub.nodes());
-        nodes.resize(sub.nodes(), Node::default());
+        // Initialised in parallel: the first touch of fresh pages (zeroing them) is a
+        // large part of this cost.
+        rayon::iter::repeat_n(Node::default(), sub.nodes()).collect_into_vec(&mut nodes);
         let mut order = huge_pages::vec_with_capacity(prims.len());
         rayon::join(|| flatten(sub, &mut nodes, 0), || prims.par_iter().with_min_len(1 << 14).map(|p| p.id()).collect_into_vec(&mut order));
         Bvh { nodes, order }

@@ -15,6 +15,8 @@
 //! and merges small sibling leaves into one leaf (their primitives are contiguous in
 //! leaf order), so traversal visits fewer, fuller nodes.
 
+use rayon::prelude::*;
+
 use super::bvh::Bvh;
 use super::huge_pages;
 
@@ -137,7 +139,8 @@ impl Plan {
         let ctx = Ctx { bin, root_area, max_leaf, block: block.max(1) as u32 };
         let empty = Entry { cost: [0.0; W], choice: [FEWER; W], node_split: 0, first: 0, count: 0 };
         let mut entries = huge_pages::vec_with_capacity(n);
-        entries.resize(n, empty);
+        // Initialised in parallel (the first touch of fresh pages is most of the cost).
+        rayon::iter::repeat_n(empty, n).collect_into_vec(&mut entries);
         if n > 0 {
             ctx.fill(&mut entries, 0);
         }
