@@ -34,7 +34,8 @@ impl<const K: usize> RatioEstimate<K> {
     /// Add the value x with weight w > 0 (w ≤ 0 or non-finite is ignored).
     #[inline]
     pub fn add(&mut self, w: f64, x: [f64; K]) {
-        if !(w > 0.0 && w.is_finite()) {
+        // 0 < w < ∞ (false for NaN).
+        if !((w > 0.0) & (w < f64::INFINITY)) {
             return;
         }
         if self.w == 0.0 {
@@ -43,12 +44,18 @@ impl<const K: usize> RatioEstimate<K> {
         let w2 = w * w;
         self.w += w;
         self.w2 += w2;
+        // Channel by channel in separate loops, which the compiler turns into vector
+        // operations (one loop with three sums did not vectorise).
+        let d: [f64; K] = std::array::from_fn(|c| x[c] - self.shift[c]);
+        let t: [f64; K] = std::array::from_fn(|c| w2 * d[c]);
         for c in 0..K {
-            let d = x[c] - self.shift[c];
-            self.s1[c] += w * d;
-            let t = w2 * d;
-            self.s2[c] += t;
-            self.s3[c] += t * d;
+            self.s1[c] += w * d[c];
+        }
+        for c in 0..K {
+            self.s2[c] += t[c];
+        }
+        for c in 0..K {
+            self.s3[c] += t[c] * d[c];
         }
     }
 
