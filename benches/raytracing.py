@@ -874,7 +874,7 @@ def main():
     ap.add_argument("--out", default=HERE)
     ap.add_argument("--worker", type=int)
     ap.add_argument("--work")
-    ap.add_argument("--reps", type=int, default=5)
+    ap.add_argument("--reps", type=int, default=9)
     ap.add_argument("--build-reps", type=int, default=3)
     ap.add_argument("--max-wait", type=float, default=60.0,
                     help="seconds to wait, before each worker, for other jobs to leave the CPUs idle (default 60)")

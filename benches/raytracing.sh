@@ -4,7 +4,7 @@
 # .venv and benches/.venv are left alone), builds montelux in release mode from the repo root
 # and installs the wheel there, runs the Rust-only `cargo bench -p montelux --bench bvh` if it
 # finishes within its time limit, then benches/raytracing.py, which writes
-# benches/RESULTS-raytracing.md. About 3-5 minutes on a 2-core machine (more when cargo has
+# benches/RESULTS-raytracing.md. About 4-6 minutes on a 2-core machine (more when cargo has
 # to compile montelux from scratch; before each of its two timed worker processes the Python
 # part waits up to 60 s, `--max-wait`, for other jobs to leave the CPUs idle).
 #
