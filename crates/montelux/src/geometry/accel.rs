@@ -197,8 +197,7 @@ fn build_mesh(m: &Mesh) -> (MeshAccel, usize) {
 impl MeshAccel {
     /// Collapse `bvh` and pack the triangles (`triangle(id)`: the vertices of primitive id).
     fn new(bvh: Bvh, max_leaf: usize, block: usize, triangle: impl Fn(u32) -> [Vec3; 3] + Sync) -> MeshAccel {
-        // Both only read the binary hierarchy.
-        let (stats, bvh) = rayon::join(|| bvh.stats(|_| 1.0), || Bvh8::from_binary(&bvh, LANES, max_leaf, block));
+        let (stats, bvh) = (bvh.unit_stats, Bvh8::from_binary(&bvh, LANES, max_leaf, block));
         let mut tris = huge_pages::vec_with_capacity(bvh.order.len() / LANES);
         bvh.order
             .par_chunks(LANES)

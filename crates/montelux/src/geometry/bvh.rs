@@ -7,7 +7,9 @@
 //! child). Centroids are binned into 16 bins per axis on all three axes in one pass (bin
 //! ⌊f⌋ of f = (c − c₀)·scale, c₀ and scale from the node's centroid bounds; long ranges go
 //! round four bin sets, merged after, as neighbouring primitives often share a bin and
-//! would otherwise wait on each other's update); the best of the 3·15 bin boundaries wins.
+//! would otherwise wait on each other's update); the best of the 3·15 bin boundaries wins
+//! (the three axes swept at once, one per SIMD lane: 13 % fewer build instructions than
+//! one axis at a time).
 //! Nodes of ≥ 2·4096 primitives bin an evenly spaced sample of 4096–8191 of them (each
 //! standing for n/m) and take their children's bounds from the partition instead of the
 //! bins: on the 2M-triangle sphere this is 9 % less build time for +0.5 % SAH cost
@@ -20,7 +22,8 @@
 //! halved by index, which bounds the depth (< 80, the traversal stack) whatever the input.
 //! Large subtrees (≥ 8192 primitives) are built on both halves at once (rayon::join),
 //! each into its own node array, spliced together at the end (again two halves at once);
-//! the bounds before and the statistics after are parallel too. Every parallel step splits
+//! the bounds before are parallel too, and the statistics are tallied on the way (a
+//! separate pass over the tree was 8 % of the build's instructions). Every parallel step splits
 //! at fixed points and combines exactly (min, max, integer sums, sums in a fixed tree), so
 //! the tree is the same on any number of threads.
 //!
@@ -28,7 +31,7 @@
 //! stores its first primitive and count (primitives are reordered so leaves are ranges).
 //! Rays traverse the 8-wide hierarchy collapsed from this one (`bvh8.rs`).
 
-use glam::{Vec3, Vec3A, Vec4};
+use glam::{Mat4, Vec3, Vec3A, Vec4};
 use rayon::prelude::*;
 
 use super::bounds::Bounds3;
@@ -120,6 +123,8 @@ impl Node {
 pub(crate) struct Bvh {
     pub nodes: Vec<Node>,
     pub order: Vec<u32>,
+    /// `stats(|_| 1.0)`, tallied by the build (each primitive test costing 1).
+    pub unit_stats: TreeStats,
 }
 
 /// Shape of a built hierarchy.
@@ -226,41 +231,14 @@ fn decide(prims: &mut [BuildPrim], b: Box3, cb: Box3, depth: u32, ctx: &Ctx) -> 
         bin_prims(prims, &grid, &mut bins);
         (n, 1.0)
     };
-    let blocks = |count: u32| if sampled { (count as f32 * weight / ctx.block as f32).ceil() } else { blocks(count) };
     let total = half_area(b.0, b.1).max(f32::MIN_POSITIVE);
-    let mut best = (f32::INFINITY, 0usize, 0usize);
-    for axis in 0..3 {
-        if !(extent[axis] > 0.0) {
-            continue;
-        }
-        let (lo, hi, count) = (&bins.lo[axis], &bins.hi[axis], &bins.count[axis]);
-        let mut right_cost = [0.0f32; BINS];
-        let (mut acc, mut cnt) = (EMPTY, 0u32);
-        for i in (1..nb).rev() {
-            acc = (acc.0.min(lo[i]), acc.1.max(hi[i]));
-            cnt += count[i];
-            right_cost[i] = if cnt > 0 { half_area(acc.0, acc.1) * blocks(cnt) } else { 0.0 };
-        }
-        let (mut acc, mut cnt) = (EMPTY, 0u32);
-        for i in 0..nb - 1 {
-            acc = (acc.0.min(lo[i]), acc.1.max(hi[i]));
-            cnt += count[i];
-            if cnt == 0 || cnt as usize == binned {
-                continue;
-            }
-            let cost = C_TRAV + (half_area(acc.0, acc.1) * blocks(cnt) + right_cost[i + 1]) / total;
-            if cost < best.0 {
-                best = (cost, axis, i);
-            }
-        }
-    }
-    if !best.0.is_finite() {
+    let per_block = weight / ctx.block as f32;
+    let Some((raw, axis, split)) = sweep(&bins, nb, binned as f32, per_block) else {
         return if n <= max_leaf { Decision::Leaf } else { index_split(prims, b) };
-    }
-    if n <= max_leaf && blocks(binned as u32) <= best.0 {
+    };
+    if n <= max_leaf && (binned as f32 * per_block).ceil() <= C_TRAV + raw / total {
         return Decision::Leaf;
     }
-    let (_, axis, split) = best;
     // Partition (two-sided): bins 0..=split, i.e. f < split + 1, to the left (NaN too, as
     // in `Grid::bins`); the children's centroid bounds on the way.
     let limit = (split + 1) as f32;
@@ -276,6 +254,50 @@ fn decide(prims: &mut [BuildPrim], b: Box3, cb: Box3, depth: u32, ctx: &Ctx) -> 
         *side = (side.0.min(bins.lo[axis][k]), side.1.max(bins.hi[axis][k]));
     }
     Decision::Split { axis, mid, left, right, left_c, right_c }
+}
+
+/// The cheapest bin boundary: (S(L)·⌈n_L/B⌉ + S(R)·⌈n_R/B⌉ unnormalised, axis, last bin
+/// of the left side), or None when no boundary has primitives on both sides. The three
+/// axes are swept at once, one per lane (a bin's three boxes transposed so that their
+/// half areas come out together); `per_block` = primitives each binned one stands for ÷
+/// B, so ⌈count·per_block⌉ is the blocks of a side. Ties go to the lower axis, then bin.
+#[inline(always)]
+fn sweep(bins: &Bins, nb: usize, binned: f32, per_block: f32) -> Option<(f32, usize, usize)> {
+    let areas = |lo: [Vec3A; 3], hi: [Vec3A; 3]| {
+        let d = |a: usize| Vec4::from((hi[a] - lo[a]).max(Vec3A::ZERO).extend(0.0));
+        let m = Mat4::from_cols(d(0), d(1), d(2), Vec4::ZERO).transpose();
+        let (dx, dy, dz) = (m.x_axis, m.y_axis, m.z_axis);
+        dx * dy + dy * dz + dz * dx
+    };
+    let blocks = |count: Vec4| (count * per_block).ceil();
+    let mut right_cost = [Vec4::ZERO; BINS];
+    let (mut lo, mut hi, mut cnt) = ([Vec3A::INFINITY; 3], [Vec3A::NEG_INFINITY; 3], Vec4::ZERO);
+    for i in (1..nb).rev() {
+        for a in 0..3 {
+            lo[a] = lo[a].min(bins.lo[a][i]);
+            hi[a] = hi[a].max(bins.hi[a][i]);
+        }
+        cnt += bins.count[i];
+        right_cost[i] = areas(lo, hi) * blocks(cnt);
+    }
+    let (mut lo, mut hi, mut cnt) = ([Vec3A::INFINITY; 3], [Vec3A::NEG_INFINITY; 3], Vec4::ZERO);
+    let (mut best, mut best_bin) = (Vec4::INFINITY, Vec4::ZERO);
+    for i in 0..nb - 1 {
+        for a in 0..3 {
+            lo[a] = lo[a].min(bins.lo[a][i]);
+            hi[a] = hi[a].max(bins.hi[a][i]);
+        }
+        cnt += bins.count[i];
+        let cost = areas(lo, hi) * blocks(cnt) + right_cost[i + 1];
+        // Both sides non-empty (the fourth lane's count is always 0).
+        let valid = cnt.cmpgt(Vec4::ZERO) & cnt.cmplt(Vec4::splat(binned));
+        let better = valid & cost.cmplt(best);
+        best = Vec4::select(better, cost, best);
+        best_bin = Vec4::select(better, Vec4::splat(i as f32), best_bin);
+    }
+    let (cost, bin) = (best.to_array(), best_bin.to_array());
+    let axis = (0..3).fold(0, |a, k| if cost[k] < cost[a] { k } else { a });
+    cost[axis].is_finite().then(|| (cost[axis], axis, bin[axis] as usize))
 }
 
 /// Partition `prims` (two-sided): those that go left first, a primitive on the wrong side
@@ -319,20 +341,24 @@ fn partition<const BOUNDS: bool>(prims: &mut [BuildPrim], goes_left: impl Fn(&Bu
 struct Bins {
     lo: [[Vec3A; BINS]; 3],
     hi: [[Vec3A; BINS]; 3],
-    count: [[u32; BINS]; 3],
+    /// count[bin]: one lane per axis (x, y, z; w stays 0). Exact: fewer than 2²⁴ are binned.
+    count: [Vec4; BINS],
 }
 
 impl Bins {
-    const EMPTY: Bins = Bins { lo: [[Vec3A::INFINITY; BINS]; 3], hi: [[Vec3A::NEG_INFINITY; BINS]; 3], count: [[0; BINS]; 3] };
+    const EMPTY: Bins = Bins { lo: [[Vec3A::INFINITY; BINS]; 3], hi: [[Vec3A::NEG_INFINITY; BINS]; 3], count: [Vec4::ZERO; BINS] };
 
     #[inline(always)]
     fn add(&mut self, p: &BuildPrim, grid: &Grid) {
         let (lo, hi) = (p.lo(), p.hi());
-        for (axis, i) in grid.bins(p).into_iter().enumerate() {
+        let [x, y, z] = grid.bins(p);
+        for (axis, i) in [x, y, z].into_iter().enumerate() {
             self.lo[axis][i] = self.lo[axis][i].min(lo);
             self.hi[axis][i] = self.hi[axis][i].max(hi);
-            self.count[axis][i] += 1;
         }
+        self.count[x].x += 1.0;
+        self.count[y].y += 1.0;
+        self.count[z].z += 1.0;
     }
 
     fn merge(&mut self, o: &Bins) {
@@ -340,8 +366,10 @@ impl Bins {
             for i in 0..BINS {
                 self.lo[axis][i] = self.lo[axis][i].min(o.lo[axis][i]);
                 self.hi[axis][i] = self.hi[axis][i].max(o.hi[axis][i]);
-                self.count[axis][i] += o.count[axis][i];
             }
+        }
+        for i in 0..BINS {
+            self.count[i] += o.count[i];
         }
     }
 }
@@ -416,6 +444,8 @@ fn index_split(prims: &mut [BuildPrim], b: Box3) -> Decision {
 }
 
 struct Ctx {
+    /// Half the root's surface area (SAH costs are relative to it).
+    root_area: f64,
     max_leaf: usize,
     /// Primitives tested together (SIMD; a power of two, 2^block_shift): a leaf of n costs
     /// ⌈n/block⌉ tests.
@@ -423,16 +453,52 @@ struct Ctx {
     block_shift: u32,
 }
 
-fn build_serial(ctx: &Ctx, prims: &mut [BuildPrim], offset: usize, b: Box3, cb: Box3, depth: u32, nodes: &mut Vec<Node>) {
+/// The tree's statistics as the build goes (a primitive test costing 1), summed depth
+/// first within a serial subtree and left before right across parallel ones: the same
+/// sums on any number of threads.
+#[derive(Clone, Copy, Default)]
+struct Tally {
+    nodes: usize,
+    leaves: usize,
+    max_depth: usize,
+    sah: f64,
+}
+
+impl Tally {
+    /// Node of bounds `b` at `depth` (the root's is 0): a leaf of `count` primitives, or
+    /// interior (`count` 0).
+    #[inline(always)]
+    fn add(&mut self, ctx: &Ctx, b: Box3, depth: u32, count: usize) {
+        self.nodes += 1;
+        self.leaves += (count > 0) as usize;
+        self.max_depth = self.max_depth.max(depth as usize + 1);
+        let cost = if count > 0 { count as f64 } else { C_TRAV as f64 };
+        self.sah += half_area(b.0, b.1) as f64 / ctx.root_area * cost;
+    }
+
+    fn merge(&mut self, o: &Tally) {
+        self.nodes += o.nodes;
+        self.leaves += o.leaves;
+        self.max_depth = self.max_depth.max(o.max_depth);
+        self.sah += o.sah;
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn build_serial(ctx: &Ctx, prims: &mut [BuildPrim], offset: usize, b: Box3, cb: Box3, depth: u32, nodes: &mut Vec<Node>, tally: &mut Tally) {
     let idx = nodes.len();
     nodes.push(Node::default());
     match decide(prims, b, cb, depth, ctx) {
-        Decision::Leaf => nodes[idx] = Node::leaf(b, offset as u32, prims.len() as u32),
+        Decision::Leaf => {
+            nodes[idx] = Node::leaf(b, offset as u32, prims.len() as u32);
+            tally.add(ctx, b, depth, prims.len());
+        }
         Decision::Split { axis, mid, left, right, left_c, right_c } => {
+            tally.add(ctx, b, depth, 0);
             let (l, r) = prims.split_at_mut(mid);
-            build_serial(ctx, l, offset, left, left_c, depth + 1, nodes);
+            build_serial(ctx, l, offset, left, left_c, depth + 1, nodes, tally);
             let second = nodes.len() as u32;
-            build_serial(ctx, r, offset + mid, right, right_c, depth + 1, nodes);
+            build_serial(ctx, r, offset + mid, right, right_c, depth + 1, nodes, tally);
             nodes[idx] = Node::interior(b, second, axis);
         }
     }
@@ -454,20 +520,28 @@ impl Sub {
     }
 }
 
-fn build_parallel(ctx: &Ctx, prims: &mut [BuildPrim], offset: usize, b: Box3, cb: Box3, depth: u32) -> Sub {
+#[allow(clippy::too_many_arguments)]
+fn build_parallel(ctx: &Ctx, prims: &mut [BuildPrim], offset: usize, b: Box3, cb: Box3, depth: u32, tally: &mut Tally) -> Sub {
     if prims.len() < PAR_THRESHOLD {
         let mut nodes = Vec::with_capacity(prims.len() / 2 + 1);
-        build_serial(ctx, prims, offset, b, cb, depth, &mut nodes);
+        build_serial(ctx, prims, offset, b, cb, depth, &mut nodes, tally);
         return Sub::Chunk(nodes);
     }
     match decide(prims, b, cb, depth, ctx) {
-        Decision::Leaf => Sub::Chunk(vec![Node::leaf(b, offset as u32, prims.len() as u32)]),
+        Decision::Leaf => {
+            tally.add(ctx, b, depth, prims.len());
+            Sub::Chunk(vec![Node::leaf(b, offset as u32, prims.len() as u32)])
+        }
         Decision::Split { axis, mid, left, right, left_c, right_c } => {
+            tally.add(ctx, b, depth, 0);
             let (l, r) = prims.split_at_mut(mid);
+            let (mut lt, mut rt) = (Tally::default(), Tally::default());
             let children = rayon::join(
-                || build_parallel(ctx, l, offset, left, left_c, depth + 1),
-                || build_parallel(ctx, r, offset + mid, right, right_c, depth + 1),
+                || build_parallel(ctx, l, offset, left, left_c, depth + 1, &mut lt),
+                || build_parallel(ctx, r, offset + mid, right, right_c, depth + 1, &mut rt),
             );
+            tally.merge(&lt);
+            tally.merge(&rt);
             let nodes = 1 + children.0.nodes() + children.1.nodes();
             Sub::Split { b, axis, nodes, children: Box::new(children) }
         }
@@ -524,16 +598,25 @@ impl Bvh {
         }
         // The leaf count field has 24 bits.
         let block = (block.clamp(1, 128) as u32).next_power_of_two();
-        let ctx = Ctx { max_leaf: max_leaf.clamp(1, 255), block, block_shift: block.trailing_zeros() };
         let (b, cb) = both_bounds(&prims);
-        let sub = build_parallel(&ctx, &mut prims, 0, b, cb, 0);
+        let root_area = (half_area(b.0, b.1) as f64).max(f64::MIN_POSITIVE);
+        let ctx = Ctx { root_area, max_leaf: max_leaf.clamp(1, 255), block, block_shift: block.trailing_zeros() };
+        let mut tally = Tally::default();
+        let sub = build_parallel(&ctx, &mut prims, 0, b, cb, 0, &mut tally);
         let mut nodes = huge_pages::vec_with_capacity(sub.nodes());
         // Initialised in parallel: the first touch of fresh pages (zeroing them) is a
         // large part of this cost.
         rayon::iter::repeat_n(Node::default(), sub.nodes()).collect_into_vec(&mut nodes);
         let mut order = huge_pages::vec_with_capacity(prims.len());
         rayon::join(|| flatten(sub, &mut nodes, 0), || prims.par_iter().with_min_len(1 << 14).map(|p| p.id()).collect_into_vec(&mut order));
-        Bvh { nodes, order }
+        let unit_stats = TreeStats {
+            nodes: tally.nodes,
+            leaves: tally.leaves,
+            max_depth: tally.max_depth,
+            primitives: order.len(),
+            sah_cost: tally.sah,
+        };
+        Bvh { nodes, order, unit_stats }
     }
 
     pub fn bounds(&self) -> Bounds3 {
@@ -611,13 +694,13 @@ mod tests {
             .collect()
     }
 
-    fn fingerprint(bvh: &Bvh) -> (Vec<[u32; 8]>, Vec<u32>) {
+    fn fingerprint(bvh: &Bvh) -> (Vec<[u32; 8]>, Vec<u32>, u64) {
         let nodes = bvh
             .nodes
             .iter()
             .map(|n| [n.lo[0].to_bits(), n.lo[1].to_bits(), n.lo[2].to_bits(), n.offset, n.hi[0].to_bits(), n.hi[1].to_bits(), n.hi[2].to_bits(), n.meta])
             .collect();
-        (nodes, bvh.order.clone())
+        (nodes, bvh.order.clone(), bvh.unit_stats.sah_cost.to_bits())
     }
 
     /// The parallel build (subtrees, binning halves) gives the same tree on any number of
@@ -664,5 +747,9 @@ mod tests {
             }
         }
         assert_eq!(covered as usize, input.len());
+        // The build's own tally is the statistics pass's answer.
+        let (tally, pass) = (bvh.unit_stats, bvh.stats(|_| 1.0));
+        assert_eq!((tally.nodes, tally.leaves, tally.max_depth, tally.primitives), (pass.nodes, pass.leaves, pass.max_depth, pass.primitives));
+        assert!((tally.sah_cost - pass.sah_cost).abs() <= 1e-6 * pass.sah_cost, "{} vs {}", tally.sah_cost, pass.sah_cost);
     }
 }
