@@ -264,7 +264,7 @@ fn decide(prims: &mut [BuildPrim], b: Box3, cb: Box3, depth: u32, ctx: &Ctx) -> 
 #[inline(always)]
 fn sweep(bins: &Bins, nb: usize, binned: f32, per_block: f32) -> Option<(f32, usize, usize)> {
     let areas = |lo: [Vec3A; 3], hi: [Vec3A; 3]| {
-        let d = |a: usize| Vec4::from((hi[a] - lo[a]).max(Vec3A::ZERO).extend(0.0));
+        let d = |a: usize| (hi[a] - lo[a]).max(Vec3A::ZERO).extend(0.0);
         let m = Mat4::from_cols(d(0), d(1), d(2), Vec4::ZERO).transpose();
         let (dx, dy, dz) = (m.x_axis, m.y_axis, m.z_axis);
         dx * dy + dy * dz + dz * dx
