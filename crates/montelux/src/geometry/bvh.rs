@@ -10,10 +10,11 @@
 //! would otherwise wait on each other's update); the best of the 3·15 bin boundaries wins
 //! (the three axes swept at once, one per SIMD lane: 13 % fewer build instructions than
 //! one axis at a time).
-//! Nodes of ≥ 2·4096 primitives bin an evenly spaced sample of 4096–8191 of them (each
+//! Nodes of ≥ 2·1024 primitives bin an evenly spaced sample of 1024–2047 of them (each
 //! standing for n/m) and take their children's bounds from the partition instead of the
-//! bins: on the 2M-triangle sphere this is 9 % less build time for +0.5 % SAH cost
-//! (binning every primitive at every level was a third of the build).
+//! bins (binning every primitive at every level was a third of the build). On the
+//! 2M-triangle sphere, against binning all: SAH cost +0.5 % (66.28 → 66.57); build
+//! instructions, sample 4096 → 1024: −5 % (SAH 66.59 → 66.57); 256: −9 %, SAH 66.85.
 //! The partition sends f < split + 1 to the left (two-sided: a primitive on the wrong side
 //! is swapped with one on the wrong side of the other end).
 //! A node becomes a leaf when it has ≤ 1 primitive, or ≤ `max_leaf` and the leaf is no
@@ -82,7 +83,7 @@ const _: () = assert!(std::mem::size_of::<Node>() == 32);
 
 const BINS: usize = 16;
 /// Nodes of at least twice this many primitives bin a sample of about this many.
-const SAMPLE: usize = 4096;
+const SAMPLE: usize = 1024;
 const C_TRAV: f32 = 1.0;
 const PAR_THRESHOLD: usize = 8192;
 /// Ranges binned by two threads at once.
