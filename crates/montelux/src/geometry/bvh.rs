@@ -243,8 +243,15 @@ fn decide(prims: &mut [BuildPrim], b: Box3, cb: Box3, depth: u32, ctx: &Ctx) -> 
     // Partition (two-sided): bins 0..=split, i.e. f < split + 1, to the left (NaN too, as
     // in `Grid::bins`); the children's centroid bounds on the way.
     let limit = (split + 1) as f32;
-    let goes_left = |p: &BuildPrim| !(grid.coord(p)[axis] >= limit);
-    let (mid, left, right, left_c, right_c) = if sampled { partition::<true>(prims, goes_left) } else { partition::<false>(prims, goes_left) };
+    let (mid, left, right, left_c, right_c) = match (sampled, axis) {
+        (true, 0) => partition::<true>(prims, |p| !(grid.coord(p).x >= limit)),
+        (true, 1) => partition::<true>(prims, |p| !(grid.coord(p).y >= limit)),
+        (true, _) => partition::<true>(prims, |p| !(grid.coord(p).z >= limit)),
+        // The axis is fixed per loop: an indexed lane would be a branch per primitive.
+        (false, 0) => partition::<false>(prims, |p| !(grid.coord(p).x >= limit)),
+        (false, 1) => partition::<false>(prims, |p| !(grid.coord(p).y >= limit)),
+        (false, _) => partition::<false>(prims, |p| !(grid.coord(p).z >= limit)),
+    };
     if sampled {
         return Decision::Split { axis, mid, left, right, left_c, right_c };
     }
