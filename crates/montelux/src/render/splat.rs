@@ -19,8 +19,8 @@ pub const MAX_TAPS: usize = 16;
 enum Kind {
     Box,
     Tent,
-    /// w(d) = bias · expm1(α (r² − d²)), α = 1/2σ², bias = e^{−α r²}.
-    Gaussian { alpha: f64, bias: f64 },
+    /// w(d) = bias · expm1(α (r² − d²)), α = 1/2σ², bias = e^{−α r²}; step = e^{−2α}.
+    Gaussian { alpha: f64, bias: f64, step: f64 },
 }
 
 /// The splatting weights of one reconstruction filter.
@@ -38,7 +38,7 @@ impl Splat {
             RFilter::Tent { radius } if radius > 0.0 && radius.is_finite() => Kind::Tent,
             RFilter::Gaussian { stddev } if stddev > 0.0 && stddev.is_finite() => {
                 let alpha = 0.5 / (stddev as f64 * stddev as f64);
-                Kind::Gaussian { alpha, bias: (-alpha * radius * radius).exp() }
+                Kind::Gaussian { alpha, bias: (-alpha * radius * radius).exp(), step: (-2.0 * alpha).exp() }
             }
             _ => Kind::Box,
         };
@@ -71,7 +71,7 @@ impl Splat {
         match self.kind {
             Kind::Box => 1.0,
             Kind::Tent => 1.0 - d / self.radius,
-            Kind::Gaussian { alpha, bias } => (bias * (alpha * (self.radius - d) * (self.radius + d)).exp_m1()).max(0.0),
+            Kind::Gaussian { alpha, bias, .. } => (bias * (alpha * (self.radius - d) * (self.radius + d)).exp_m1()).max(0.0),
         }
     }
 
@@ -92,10 +92,10 @@ impl Splat {
         let count = ((last as u32 - first + 1) as usize).min(MAX_TAPS);
         let d0 = x - (first as f64 + 0.5);
         match self.kind {
-            Kind::Gaussian { alpha, bias } => {
+            Kind::Gaussian { alpha, bias, step } => {
                 // e^{−α(d₀ − k)²} by the recurrence g_{k+1} = g_k·q_k, q_k = e^{α(2(d₀ − k) − 1)},
                 // q_{k+1} = q_k·e^{−2α}: two exponentials per axis instead of one per pixel
-                let (mut g, mut q, step) = ((-alpha * d0 * d0).exp(), (alpha * (2.0 * d0 - 1.0)).exp(), (-2.0 * alpha).exp());
+                let (mut g, mut q) = ((-alpha * d0 * d0).exp(), (alpha * (2.0 * d0 - 1.0)).exp());
                 for w in weights[..count].iter_mut() {
                     *w = (g - bias).max(0.0);
                     g *= q;
