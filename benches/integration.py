@@ -1,7 +1,8 @@
 """Side-by-side integration benchmark: montelux vs scipy (qmc_quad, scipy.stats.qmc) vs vegas.
 
 Run by benches/run.sh (which makes benches/.venv and installs montelux into it); writes
-benches/RESULTS.md and benches/error_vs_time.png. Everything runs on one thread.
+benches/RESULTS.md (keeping the other benchmarks' sections at its end, results_index.py) and
+benches/error_vs_time.png. Everything runs on one thread.
 
     python benches/integration.py            # the full run (~5-7 minutes on 2 cores)
     python benches/integration.py --quick    # a smoke run with tiny budgets (not for quoting)
@@ -24,6 +25,8 @@ import platform
 import subprocess
 import sys
 import time
+
+import results_index  # benches/ (this script's folder)
 
 for _v in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMEXPR_NUM_THREADS",
            "VECLIB_MAXIMUM_THREADS", "RAYON_NUM_THREADS"):
@@ -894,8 +897,11 @@ def main():
     os.makedirs(args.out, exist_ok=True)
     plot(eq, os.path.join(args.out, "error_vs_time.png"))
     text = report(info, pts, cargo, ov, eq, fl, q, elapsed)
-    with open(os.path.join(args.out, "RESULTS.md"), "w", encoding="utf-8") as fh:
-        fh.write(text)
+    # The other benchmarks' sections of RESULTS.md (results_index.py) stay as they were.
+    path = os.path.join(args.out, "RESULTS.md")
+    kept = results_index.sections(open(path, encoding="utf-8").read()) if os.path.exists(path) else []
+    with open(path, "w", encoding="utf-8") as fh:
+        fh.write(text.rstrip() + "\n" + "".join("\n" + k for k in kept))
     # Raw numbers next to the report, for anyone who wants to re-plot.
     raw = {"machine": info, "points": pts, "overhead": ov, "floor": fl,
            "equal_time": {"budgets": eq["budgets"],

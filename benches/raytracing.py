@@ -1,7 +1,8 @@
 """Ray-tracing benchmark: montelux's BVH against Embree 4 (through `embreex`), side by side.
 
 Run by benches/raytracing.sh (which makes benches/.venv-rt with numpy, embreex and maturin
-and installs a release build of montelux into it); writes benches/RESULTS-raytracing.md.
+and installs a release build of montelux into it); writes benches/RESULTS-raytracing.md and
+its headline tables into the `raytracing` section of benches/RESULTS.md (results_index.py).
 
     python benches/raytracing.py                 # the full run (~2.5 minutes on 2 cores)
     python benches/raytracing.py --quick         # smoke run, small sizes, not for quoting
@@ -57,6 +58,8 @@ import subprocess
 import sys
 import tempfile
 import time
+
+import results_index  # benches/ (this script's folder)
 from concurrent.futures import ThreadPoolExecutor
 
 for _v in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMEXPR_NUM_THREADS",
@@ -907,7 +910,9 @@ def main():
     path = os.path.join(args.out, "RESULTS-raytracing.md")
     with open(path, "w") as f:
         f.write(text)
-    print(f"== wrote {path}")
+    results_index.write_section(args.out, "raytracing", results_index.summary(
+        text, ("Verdicts", "Traversal", "BVH build"), "Ray tracing: montelux BVH vs Embree 4", "RESULTS-raytracing.md"))
+    print(f"== wrote {path} and its section of {os.path.join(args.out, 'RESULTS.md')}")
     print(text.split("## Traversal")[0].split("## Verdicts")[1])
 
 

@@ -2,8 +2,8 @@
 
 Run by benches/render.sh (which makes benches/.venv-render with mitsuba, numpy, matplotlib
 and maturin, checks for Debian's libllvm19, and installs a release build of montelux into the
-venv); writes benches/RESULTS-render.md, benches/render_error_vs_time.png and
-benches/results-render.json.
+venv); writes benches/RESULTS-render.md, benches/render_error_vs_time.png,
+benches/results-render.json and the `render` section of benches/RESULTS.md (results_index.py).
 
     python benches/render.py                  # the full run (~15-20 minutes on 2 cores)
     python benches/render.py --quick          # smoke run, tiny sizes, to /tmp/montelux-render-quick
@@ -58,6 +58,8 @@ import statistics
 import subprocess
 import sys
 import time
+
+import results_index  # benches/ (this script's folder)
 import xml.etree.ElementTree as ET
 
 for _v in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMEXPR_NUM_THREADS",
@@ -1314,7 +1316,9 @@ def main():
     path = os.path.join(out, "RESULTS-render.md")
     with open(path, "w") as f:
         f.write(text)
-    print(f"== wrote {path} and {os.path.join(out, plot_name)}")
+    results_index.write_section(out, "render", results_index.summary(
+        text, ("Verdicts", "Main scenes"), "Rendering: montelux vs Mitsuba 3", "RESULTS-render.md"))
+    print(f"== wrote {path}, {os.path.join(out, plot_name)} and a section of {os.path.join(out, 'RESULTS.md')}")
     print(text.split("## Main scenes")[0].split("## Verdicts")[1])
 
 
