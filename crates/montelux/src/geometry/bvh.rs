@@ -711,6 +711,66 @@ mod tests {
         (nodes, bvh.order.clone(), bvh.unit_stats.sah_cost.to_bits())
     }
 
+    /// The three-lane sweep finds the boundary a plain per-axis search finds (same cost to
+    /// the bit, ties to the lower axis, then bin), empty bins and flat axes included.
+    #[test]
+    fn geometry_bvh_sweep_matches_one_axis_at_a_time() {
+        let mut rng = Pcg32::new(11, 5);
+        for round in 0..2000 {
+            let nb = [4, 5, 9, 16][round % 4];
+            let mut bins = Bins::EMPTY;
+            for axis in 0..3 {
+                for i in 0..nb {
+                    // Some bins empty; on a flat axis (every 7th round, axis 2) all in bin 0.
+                    let flat = round % 7 == 0 && axis == 2;
+                    let k = if flat { (i == 0) as u32 * 9 } else { rng.next_u32() % 4 };
+                    if k == 0 {
+                        continue;
+                    }
+                    let c = Vec3A::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 4.0;
+                    let h = Vec3A::new(rng.next_f32(), rng.next_f32(), rng.next_f32());
+                    bins.lo[axis][i] = c - h;
+                    bins.hi[axis][i] = c + h;
+                    bins.count[i][axis] = k as f32;
+                }
+            }
+            // Every axis bins the same primitives: top each up to the largest total.
+            let total = |bins: &Bins, a: usize| (0..nb).map(|i| bins.count[i][a]).sum::<f32>();
+            let binned = (0..3).map(|a| total(&bins, a)).fold(1.0, f32::max);
+            for axis in 0..3 {
+                let missing = binned - total(&bins, axis);
+                if missing > 0.0 {
+                    bins.count[nb - 1][axis] += missing;
+                    bins.lo[axis][nb - 1] = bins.lo[axis][nb - 1].min(Vec3A::ZERO);
+                    bins.hi[axis][nb - 1] = bins.hi[axis][nb - 1].max(Vec3A::ONE);
+                }
+            }
+            let per_block = if round % 2 == 0 { 0.25 } else { 0.37 };
+            let mut best: Option<(f32, usize, usize)> = None;
+            for axis in 0..3 {
+                for split in 0..nb - 1 {
+                    let side = |range: std::ops::Range<usize>| {
+                        let (mut b, mut n) = (EMPTY, 0.0f32);
+                        for i in range {
+                            b = (b.0.min(bins.lo[axis][i]), b.1.max(bins.hi[axis][i]));
+                            n += bins.count[i][axis];
+                        }
+                        (half_area(b.0, b.1), n)
+                    };
+                    let ((al, nl), (ar, nr)) = (side(0..split + 1), side(split + 1..nb));
+                    if nl == 0.0 || nr == 0.0 {
+                        continue;
+                    }
+                    let cost = al * (nl * per_block).ceil() + ar * (nr * per_block).ceil();
+                    if best.is_none_or(|b| cost < b.0) {
+                        best = Some((cost, axis, split));
+                    }
+                }
+            }
+            assert_eq!(sweep(&bins, nb, binned, per_block), best, "round {round}");
+        }
+    }
+
     /// The parallel build (subtrees, binning halves) gives the same tree on any number of
     /// threads.
     #[test]
