@@ -6,22 +6,31 @@
 #   crashes land in fuzz/artifacts/TARGET/; replay one with: fuzz/run.sh TARGET 0 FILE
 set -euo pipefail
 cd "$(dirname "$0")"
-target=${1:?usage: run.sh obj|ply|serialized|mitsuba_xml [seconds] [libFuzzer flags]}
+target=${1:?usage: run.sh obj|ply|serialized|mitsuba_xml|mitsuba_xml_parse [seconds] [libFuzzer flags]}
 secs=${2:-60}
 shift $(( $# < 2 ? $# : 2 ))
 triple=$(rustc -vV | sed -n 's/^host: //p')
 export RUSTFLAGS="-Cpasses=sancov-module -Cllvm-args=-sanitizer-coverage-level=4 \
  -Cllvm-args=-sanitizer-coverage-inline-8bit-counters -Cllvm-args=-sanitizer-coverage-pc-table \
  -Cllvm-args=-sanitizer-coverage-trace-compares --cfg fuzzing"
-cargo build --release --target "$triple" --bin "$target"
-bin=target/$triple/release/$target
+# mitsuba_xml_parse: the mitsuba_xml binary with an empty base folder (every file an input
+# names is missing), its own corpus and artifacts.
+binary=$target
+if [ "$target" = mitsuba_xml_parse ]; then
+  binary=mitsuba_xml
+  export MONTELUX_FUZZ_BASE="$PWD/target/empty-base"
+  mkdir -p "$MONTELUX_FUZZ_BASE"
+fi
+cargo build --release --target "$triple" --bin "$binary"
+bin=target/$triple/release/$binary
 mkdir -p "corpus/$target" "artifacts/$target"
-cp -n seeds/"$target"/* "corpus/$target/" 2>/dev/null || true
+seeds=$binary
+cp -n seeds/"$seeds"/* "corpus/$target/" 2>/dev/null || true
 # The shared validation scenes seed the corpus too (read from ../shared, never copied into
 # the repository).
 shared=../../shared/scenes
 case "$target" in
-  obj) ext=obj ;; ply) ext=ply ;; serialized) ext=serialized ;; mitsuba_xml) ext=xml ;;
+  obj) ext=obj ;; ply) ext=ply ;; serialized) ext=serialized ;; mitsuba_xml*) ext=xml ;;
 esac
 if [ -d "$shared" ]; then
   find "$shared" -name "*.$ext" -size -200k | while read -r f; do
