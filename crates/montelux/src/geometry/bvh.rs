@@ -14,7 +14,7 @@
 //! standing for n/m) and take their children's bounds from the partition instead of the
 //! bins (binning every primitive at every level was a third of the build). On the
 //! 2M-triangle sphere, against binning all: SAH cost +0.5 % (66.28 → 66.57); build
-//! instructions, sample 4096 → 1024: −5 % (SAH 66.59 → 66.57); 256: −9 %, SAH 66.85.
+//! instructions, sample 4096 → 1024: −4 % (SAH 66.59 → 66.57); 256: −8 %, SAH 66.85.
 //! The partition sends f < split + 1 to the left (two-sided: a primitive on the wrong side
 //! is swapped with one on the wrong side of the other end).
 //! A node becomes a leaf when it has ≤ 1 primitive, or ≤ `max_leaf` and the leaf is no
@@ -23,8 +23,8 @@
 //! halved by index, which bounds the depth (< 80, the traversal stack) whatever the input.
 //! Large subtrees (≥ 8192 primitives) are built on both halves at once (rayon::join),
 //! each into its own node array, spliced together at the end (again two halves at once);
-//! the bounds before are parallel too, and the statistics are tallied on the way (a
-//! separate pass over the tree was 8 % of the build's instructions). Every parallel step splits
+//! the bounds before are parallel too, and the statistics are tallied on the way (saving
+//! a separate walk over the tree: ~1 % of the build's instructions). Every parallel step splits
 //! at fixed points and combines exactly (min, max, integer sums, sums in a fixed tree), so
 //! the tree is the same on any number of threads.
 //!
