@@ -86,8 +86,6 @@ const BINS: usize = 16;
 const SAMPLE: usize = 1024;
 const C_TRAV: f32 = 1.0;
 const PAR_THRESHOLD: usize = 8192;
-/// Ranges binned by two threads at once.
-const PAR_BIN_THRESHOLD: usize = 1 << 16;
 const INDEX_SPLIT_DEPTH: u32 = 40;
 
 impl Node {
@@ -388,17 +386,11 @@ impl Bins {
 /// sphere (1 thread): two sets 0.54 → 0.40 s (with the cheaper bin index), four 8% less.
 const SETS_MIN: usize = 64;
 
-/// Add `prims` to `out`, binned by centroid on all three axes; large ranges are binned
-/// in halves at once and merged (min, max and counts: the same bins in any order). Bins
-/// are filled in place: returned by value they would be copied (1.7 KiB) per node.
+/// Add `prims` to `out`, binned by centroid on all three axes. Bins are filled in place:
+/// returned by value they would be copied (1.8 KiB) per node. (No node bins more than
+/// 2·SAMPLE − 1 primitives, so one thread bins each.)
+#[inline(never)]
 fn bin_prims(prims: &[BuildPrim], grid: &Grid, out: &mut Bins) {
-    if prims.len() >= PAR_BIN_THRESHOLD {
-        let (l, r) = prims.split_at(prims.len() / 2);
-        let mut b = Bins::EMPTY;
-        rayon::join(|| bin_prims(l, grid, out), || bin_prims(r, grid, &mut b));
-        out.merge(&b);
-        return;
-    }
     if prims.len() < SETS_MIN {
         for p in prims {
             out.add(p, grid);
