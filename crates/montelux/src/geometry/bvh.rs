@@ -763,7 +763,7 @@ mod tests {
         }
     }
 
-    /// The parallel build (subtrees, binning halves) gives the same tree on any number of
+    /// The parallel build (subtrees, flattening, the tally) gives the same tree on any number of
     /// threads.
     #[test]
     fn geometry_bvh_build_is_deterministic_across_thread_counts() {
