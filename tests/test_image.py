@@ -9,9 +9,6 @@ import pytest
 
 import montelux as ml
 
-CORNELL = Path(__file__).resolve().parents[2] / "shared" / "scenes" / "cornell-box"
-if not CORNELL.exists():
-    CORNELL = Path("/work/shared/scenes/cornell-box")
 
 
 def srgb(x):
@@ -82,10 +79,9 @@ def test_png_exposure_and_grey(tmp_path):
     assert abs(srgb(b[0, 1, 0]) - srgb(0.5)) <= 0.5 / 255
 
 
-def test_cornell_reference_exr():
+def test_cornell_reference_exr(shared):
+    CORNELL = shared / "cornell-box"
     path = CORNELL / "ref_path_d8.exr"
-    if not path.exists():
-        pytest.skip(f"{path} absent")
     a, channels = ml.read_image(path)
     assert channels == ["R", "G", "B"]
     assert a.shape == (256, 256, 3) and a.dtype == np.float32

@@ -8,8 +8,6 @@ import pytest
 
 import montelux as ml
 
-SHARED = os.path.join(os.path.dirname(__file__), "..", "..", "shared", "scenes")
-needs_shared = pytest.mark.skipif(not os.path.isdir(SHARED), reason="../shared/scenes is absent")
 
 
 def test_cornell_box_summary():
@@ -110,9 +108,8 @@ def test_missing_and_malformed_files(tmp_path):
         ml.load_scene(bad)
 
 
-@needs_shared
-def test_shared_scenes_load():
-    files = sorted(glob.glob(os.path.join(SHARED, "mitsuba-tests", "tests", "scenes", "*", "*.xml")))
+def test_shared_scenes_load(shared):
+    files = sorted(glob.glob(os.path.join(shared, "mitsuba-tests", "tests", "scenes", "*", "*.xml")))
     assert len(files) >= 15
     for f in files:
         if "various_shapes" in f:

@@ -12,9 +12,6 @@ use montelux::render::film::Reconstruction;
 use montelux::render::{render, Method, RenderOptions, SamplerType, Strategy, World};
 use montelux::scene::load_file;
 
-fn shared() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/scenes")
-}
 
 fn rgb_of(path: &Path) -> (Vec<f32>, usize, usize) {
     let img = read_image(path).unwrap_or_else(|e| panic!("{e}"));
@@ -68,7 +65,7 @@ fn check_with(scene: &Path, method: Option<Method>, reference: &Path, var: &Path
 
 #[test]
 fn render_cornell_box_path_matches_mitsuba() {
-    let dir = shared().join("cornell-box");
+    let Some(dir) = montelux_testdata::shared("cornell-box") else { return };
     let o = check(&dir.join("scene.xml"), None, &dir.join("ref_path_d8.exr"), &dir.join("ref_path_d8_var.exr"), Some(8192.0), 1);
     assert!(o.pixel.passed, "{:?}", o.pixel);
     let b = o.block.unwrap();
@@ -77,7 +74,7 @@ fn render_cornell_box_path_matches_mitsuba() {
 
 #[test]
 fn render_cornell_box_path_sobol_matches_mitsuba() {
-    let dir = shared().join("cornell-box");
+    let Some(dir) = montelux_testdata::shared("cornell-box") else { return };
     let o = check_with(&dir.join("scene.xml"), None, &dir.join("ref_path_d8.exr"), &dir.join("ref_path_d8_var.exr"), Some(8192.0), 5, SamplerType::Sobol);
     assert!(o.pixel.passed, "{:?}", o.pixel);
     let b = o.block.unwrap();
@@ -86,7 +83,7 @@ fn render_cornell_box_path_sobol_matches_mitsuba() {
 
 #[test]
 fn render_cornell_box_direct_matches_mitsuba() {
-    let dir = shared().join("cornell-box");
+    let Some(dir) = montelux_testdata::shared("cornell-box") else { return };
     let scene = load_file(&dir.join("scene.xml"), &[]).unwrap();
     let _ = scene;
     let o = check(&dir.join("scene.xml"), Some(Method::direct(Strategy::Mis)), &dir.join("ref_direct.exr"), &dir.join("ref_direct_var.exr"), Some(8192.0), 2);
@@ -96,8 +93,10 @@ fn render_cornell_box_direct_matches_mitsuba() {
 }
 
 /// Each `tests/scenes/<group>/<name>_<integrator>.xml` with its `refs/<name>_ref_rgb.exr`.
-fn mitsuba_test_scenes() -> Vec<(PathBuf, PathBuf, PathBuf)> {
-    let root = shared().join("mitsuba-tests/tests/scenes");
+/// None (the test skips, visibly) in a plain clone.
+#[track_caller]
+fn mitsuba_test_scenes() -> Option<Vec<(PathBuf, PathBuf, PathBuf)>> {
+    let root = montelux_testdata::shared("mitsuba-tests/tests/scenes")?;
     let mut out = Vec::new();
     let mut groups: Vec<_> = std::fs::read_dir(&root).map(|d| d.filter_map(|e| e.ok()).map(|e| e.path()).collect()).unwrap_or_default();
     groups.sort();
@@ -112,12 +111,13 @@ fn mitsuba_test_scenes() -> Vec<(PathBuf, PathBuf, PathBuf)> {
             out.push((f, r, v));
         }
     }
-    out
+    Some(out)
 }
 
 #[test]
 fn render_texture_interp_matches_mitsuba() {
-    let (scene, r, v) = mitsuba_test_scenes().into_iter().find(|(s, ..)| s.ends_with("test_texture_interp_direct.xml")).expect("texture_interp scene");
+    let Some(scenes) = mitsuba_test_scenes() else { return };
+    let (scene, r, v) = scenes.into_iter().find(|(s, ..)| s.ends_with("test_texture_interp_direct.xml")).expect("texture_interp scene");
     let o = check(&scene, None, &r, &v, None, 3);
     assert!(o.pixel.passed, "{:?}", o.pixel);
 }
@@ -127,7 +127,7 @@ fn render_texture_interp_matches_mitsuba() {
 /// clear "not supported" error.
 #[test]
 fn render_mitsuba_test_scenes_report() {
-    let scenes = mitsuba_test_scenes();
+    let Some(scenes) = mitsuba_test_scenes() else { return };
     assert!(scenes.len() >= 20, "found {} scenes", scenes.len());
     let mut rows = Vec::new();
     let mut failed = Vec::new();
@@ -227,7 +227,7 @@ fn max_block_z(a: &[f64], va: &[f64], b: &[f64], vb: &[f64], skip: impl Fn(usize
 /// ordering of the lecture: light, mis ≪ cosine < uniform.
 #[test]
 fn render_direct_strategies_match_mitsuba_direct() {
-    let dir = shared().join("cornell-box");
+    let Some(dir) = montelux_testdata::shared("cornell-box") else { return };
     let scene = load_file(&dir.join("scene.xml"), &[]).unwrap();
     let world = World::new(&scene).unwrap();
     let (w, h) = world.size();
@@ -320,7 +320,7 @@ fn render_direct_strategies_agree_pairwise() {
 /// least 2× (the effective sample count (∫w)²/∫w² is π for the Gaussian of σ = ½).
 #[test]
 fn render_pixel_error_bars_cover_the_reference() {
-    let dir = shared().join("cornell-box");
+    let Some(dir) = montelux_testdata::shared("cornell-box") else { return };
     let scene = load_file(&dir.join("scene.xml"), &[]).unwrap();
     let world = World::new(&scene).unwrap();
     let (r, ..) = rgb_of(&dir.join("ref_direct.exr"));

@@ -124,11 +124,7 @@ fn exr_half_and_uint_channels_are_widened() {
 
 #[test]
 fn exr_cornell_reference_reads() {
-    let dir = Path::new("/work/shared/scenes/cornell-box");
-    if !dir.exists() {
-        eprintln!("skipped: {} absent", dir.display());
-        return;
-    }
+    let Some(dir) = montelux_testdata::shared("cornell-box") else { return };
     // refs.json: mean_rgb of ref_path_d8.exr
     let mean_rgb = [0.2401634007692337f64, 0.14113040268421173, 0.05998324975371361];
     let img = read_image(&dir.join("ref_path_d8.exr")).unwrap();

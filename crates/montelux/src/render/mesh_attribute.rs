@@ -95,11 +95,7 @@ mod tests {
     use crate::scene::load::ply::read_ply;
 
     fn sphere_attribute_mesh() -> Option<TriangleMesh> {
-        let p = std::path::PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/scenes/mitsuba-tests/tests/scenes/mesh_attributes/meshes/sphere_attribute.ply"));
-        if !p.exists() {
-            eprintln!("note: {} is absent; test skipped", p.display());
-            return None;
-        }
+        let p = montelux_testdata::shared("mitsuba-tests/tests/scenes/mesh_attributes/meshes/sphere_attribute.ply")?;
         Some(read_ply(&p).unwrap())
     }
 

@@ -26,10 +26,8 @@ impl Scene {
 mod tests {
     #[test]
     fn shipped_scene_is_the_validation_scene() {
-        let shared = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/scenes/cornell-box/scene.xml");
-        match std::fs::read_to_string(shared) {
-            Ok(text) => assert_eq!(text, super::CORNELL_BOX_XML, "scenes/cornell-box.xml differs from {shared}"),
-            Err(_) => eprintln!("note: {shared} is absent; comparison skipped"),
-        }
+        let Some(shared) = montelux_testdata::shared("cornell-box/scene.xml") else { return };
+        let text = std::fs::read_to_string(&shared).unwrap();
+        assert_eq!(text, super::CORNELL_BOX_XML, "scenes/cornell-box.xml differs from {}", shared.display());
     }
 }

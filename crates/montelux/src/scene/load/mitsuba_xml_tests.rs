@@ -8,7 +8,11 @@ use glam::{Mat4, Vec3};
 use super::*;
 use crate::scene::sensor::Camera;
 
-const SHARED: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/scenes");
+/// The shared validation set, or None (the test skips, visibly) in a plain clone.
+#[track_caller]
+fn shared_dir() -> Option<String> {
+    montelux_testdata::shared_scenes().map(|p| p.display().to_string())
+}
 
 fn scene(body: &str) -> SceneResult<Scene> {
     load_string(&format!("<scene version=\"3.0.0\">{body}</scene>"), Path::new("."), &[])
@@ -70,8 +74,9 @@ fn cornell_box_builtin_matches_its_file() {
     let text = sum.to_string();
     assert!(text.contains("36") && text.contains("256×256") && text.contains("64 spp"), "{text}");
     // same as the shared file, and the defaults can be overridden
-    let f = load_file(Path::new(&format!("{SHARED}/cornell-box/scene.xml")), &[]).unwrap();
-    assert_eq!(f.summary().triangles, 36);
+    if let Some(shared) = montelux_testdata::shared("cornell-box/scene.xml") {
+        assert_eq!(load_file(&shared, &[]).unwrap().summary().triangles, 36);
+    }
     let o = Scene::cornell_box_with(&[p("spp", "16"), p("res", "32"), p("max_depth", "-1"), p("unused", "1")]).unwrap();
     assert_eq!((o.sensor.film.width, o.sensor.sampler.sample_count, o.integrator.max_depth), (32, 16, -1));
 }
@@ -146,7 +151,7 @@ fn include_path_and_cycles() {
     assert!(e.to_string().contains("cyclic include") && e.line == Some(2), "{e}");
     assert!(e.file.as_ref().unwrap().ends_with("b.xml"));
     // <path> adds a search folder for relative filenames
-    std::fs::copy(format!("{SHARED}/mitsuba-tests/common/meshes/rectangle.obj"), d.join("sub/meshes/r.obj")).unwrap();
+    std::fs::write(d.join("sub/meshes/r.obj"), "v -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nf 1 2 3\nf 1 3 4\n").unwrap();
     std::fs::write(d.join("p.xml"), r#"<scene version="3.0.0"><path value="sub"/><shape type="obj"><string name="filename" value="meshes/r.obj"/></shape></scene>"#).unwrap();
     assert_eq!(load_file(&d.join("p.xml"), &[]).unwrap().summary().triangles, 2);
     let e = scene(r#"<path value="/nonexistent/folder"/>"#).unwrap_err();
@@ -303,7 +308,8 @@ fn every_bsdf() {
 
 #[test]
 fn textures_emitters_sensors_films_samplers() {
-    let common = format!("{SHARED}/mitsuba-tests/common");
+    let Some(shared) = shared_dir() else { return };
+    let common = format!("{shared}/mitsuba-tests/common");
     let xml = r#"<scene version="3.0.0">
         <texture type="bitmap" id="wood"><string name="filename" value="textures/wood.jpg"/><string name="filter_type" value="nearest"/><string name="wrap_mode" value="clamp"/>
            <transform name="to_uv"><scale value="2"/><translate x="0.5"/></transform></texture>
@@ -419,7 +425,8 @@ fn malformed_inputs_give_clear_errors() {
 /// Scenes of the shared test suite, with what their files say.
 #[test]
 fn shared_scenes_load_and_match_their_files() {
-    let dir = format!("{SHARED}/mitsuba-tests/tests/scenes");
+    let Some(shared) = shared_dir() else { return };
+    let dir = format!("{shared}/mitsuba-tests/tests/scenes");
     let mut files = Vec::new();
     let mut stack = vec![PathBuf::from(&dir)];
     while let Some(d) = stack.pop() {
@@ -437,7 +444,7 @@ fn shared_scenes_load_and_match_their_files() {
     files.sort();
     assert_eq!(files.len(), 20);
     // the sphere.obj used everywhere, and the fragments' spheres
-    let sphere_tris = crate::scene::load::obj::read_obj(Path::new(&format!("{SHARED}/mitsuba-tests/common/meshes/sphere.obj"))).unwrap().triangle_count();
+    let sphere_tris = crate::scene::load::obj::read_obj(Path::new(&format!("{shared}/mitsuba-tests/common/meshes/sphere.obj"))).unwrap().triangle_count();
     let attr_tris = crate::scene::load::ply::read_ply(Path::new(&format!("{dir}/mesh_attributes/meshes/sphere_attribute.ply"))).unwrap().triangle_count();
     for f in &files {
         let name = f.file_stem().unwrap().to_string_lossy().to_string();
@@ -516,11 +523,7 @@ fn fuzz_regressions() {
 /// loader's face_normals / flip_tex_coords / to_world steps) and the textures name them.
 #[test]
 fn scene_mesh_attributes_scenes_keep_their_attributes() {
-    let dir = Path::new(SHARED).join("mitsuba-tests/tests/scenes/mesh_attributes");
-    if !dir.exists() {
-        eprintln!("note: {} is absent; test skipped", dir.display());
-        return;
-    }
+    let Some(dir) = montelux_testdata::shared("mitsuba-tests/tests/scenes/mesh_attributes") else { return };
     for (file, name) in [
         ("test_mesh_attributes_1_face_direct.xml", "face_weight"),
         ("test_mesh_attributes_3_face_direct.xml", "face_color"),

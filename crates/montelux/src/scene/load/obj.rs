@@ -295,7 +295,7 @@ mod tests {
     pub(crate) fn obj_seeds() -> Vec<Vec<u8>> {
         let mut seeds = vec![b"o a\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 1\nvn 0 0 1\nf 1/1/1 2/2/1 3/1/1 4/2/1\ng b\nf -1 -2 -3\nl 1 2\n".to_vec()];
         for rel in ["mitsuba-tests/tests/obj/rectangle_normals_uv.obj", "mitsuba-tests/common/meshes/cbox/smallbox.obj"] {
-            let p = std::path::PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/scenes/")).join(rel);
+            let p = montelux_testdata::shared_root().join(rel);
             if let Ok(b) = std::fs::read(p) {
                 seeds.push(b);
             }

@@ -738,14 +738,10 @@ pub(crate) mod tests {
     use super::*;
     use std::path::PathBuf;
 
+    /// The shared validation set's `rel`, or None (skipped visibly) in a plain clone.
+    #[track_caller]
     pub(crate) fn shared(rel: &str) -> Option<PathBuf> {
-        let p = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/scenes/")).join(rel);
-        if p.exists() {
-            Some(p)
-        } else {
-            eprintln!("note: {} is absent; test skipped", p.display());
-            None
-        }
+        montelux_testdata::shared(rel)
     }
 
     /// Count of the element `name` in a PLY file's own header.
@@ -1096,7 +1092,7 @@ pub(crate) mod tests {
     pub(crate) fn ply_seeds() -> Vec<Vec<u8>> {
         let mut seeds = vec![sample_ply("ascii"), sample_ply("binary_little_endian"), sample_ply("binary_big_endian")];
         for rel in ["mitsuba-tests/tests/ply/rectangle_normals_uv.ply", "mitsuba-tests/common/meshes/sphere.ply"] {
-            let p = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/scenes/")).join(rel);
+            let p = montelux_testdata::shared_root().join(rel);
             if let Ok(b) = std::fs::read(p) {
                 seeds.push(b);
             }

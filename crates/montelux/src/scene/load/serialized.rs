@@ -396,7 +396,7 @@ mod tests {
 
     pub(crate) fn serialized_seeds() -> Vec<Vec<u8>> {
         let mut seeds = vec![write_serialized(&meshes()), encode(&meshes()[..2], 3, true)];
-        let p = std::path::PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/scenes/mitsuba-tests/tests/serialized/rectangle_normals_uv.serialized"));
+        let p = montelux_testdata::shared_root().join("mitsuba-tests/tests/serialized/rectangle_normals_uv.serialized");
         if let Ok(b) = std::fs::read(p) {
             seeds.push(b);
         }
