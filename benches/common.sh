@@ -3,7 +3,10 @@
 # into it.
 #
 #   bench_venv DIR "import check" pip-requirement...   # create DIR if needed, activate, install
-#   bench_build_wheel                                  # maturin build --release, install into the venv
+#   bench_build_wheel                                  # maturin build (the dist profile), install into the venv
+
+# The benchmarks build the `dist` profile (fat LTO), not the everyday `release` one.
+export BENCH_PROFILE="${BENCH_PROFILE:-dist}"
 
 export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1 NUMEXPR_NUM_THREADS=1 \
   VECLIB_MAXIMUM_THREADS=1
@@ -33,7 +36,7 @@ bench_build_wheel() {
   echo "== building montelux (release wheel) =="
   local built=0 attempt
   for attempt in 1 2 3; do
-    if maturin build --release --quiet -o "$tmp/wheel" >"$tmp/maturin.log" 2>&1; then
+    if maturin build --profile "$BENCH_PROFILE" --quiet -o "$tmp/wheel" >"$tmp/maturin.log" 2>&1; then
       built=1
       break
     fi

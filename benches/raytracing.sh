@@ -2,7 +2,7 @@
 # The ray-tracing benchmark: montelux's BVH vs Embree 4 (PyPI `embreex`), side by side.
 # Makes its own virtual environment benches/.venv-rt (numpy, embreex, maturin; the project's
 # .venv and benches/.venv are left alone), builds montelux in release mode from the repo root
-# and installs the wheel there, runs the Rust-only `cargo bench -p montelux --bench bvh` if it
+# and installs the wheel there, runs the Rust-only `cargo bench -p montelux-bench --bench bvh` if it
 # finishes within its time limit, then benches/raytracing.py, which writes
 # benches/RESULTS-raytracing.md. About 4-6 minutes on a 2-core machine (more when cargo has
 # to compile montelux from scratch; before each of its two timed worker processes the Python
@@ -27,9 +27,9 @@ python -c "import embreex; print('embreex', embreex.__version__)"
 
 ARGS=("$@")
 if [ "${BENCH_CARGO:-1}" != "0" ] && [[ " ${ARGS[*]-} " != *" --quick "* ]]; then
-  echo "== cargo bench -p montelux --bench bvh (Rust only, all threads and 1; 4 min limit) =="
+  echo "== cargo bench -p montelux-bench --bench bvh (Rust only, all threads and 1; 4 min limit) =="
   set +e
-  timeout 240 cargo bench -p montelux --bench bvh >"$TMP/cargo-bvh.log" 2>&1
+  timeout 240 cargo bench -p montelux-bench --bench bvh >"$TMP/cargo-bvh.log" 2>&1
   rc=$?
   set -e
   grep -E "triangles$|build:|Mr/s|^error" "$TMP/cargo-bvh.log" || true

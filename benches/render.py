@@ -592,7 +592,7 @@ def run_benchmark(args, cfg, out_dir, cache):
     renderers = [r for r in RENDERERS if args.llvm or r != "mitsuba-llvm"]
     info = machine_info(args)
     info["load_before"] = os.getloadavg()
-    cli = os.path.join(os.environ.get("CARGO_TARGET_DIR", os.path.join(ROOT, "target")), "release", "montelux")
+    cli = os.path.join(os.environ.get("CARGO_TARGET_DIR", os.path.join(ROOT, "target")), os.environ.get("BENCH_PROFILE", "dist"), "montelux")
     cli = cli if os.path.exists(cli) else None
     data = {"config": cfg, "info": info, "renderers": renderers, "main": {}, "tests": {}, "sweep": {}, "cli": {},
             "baseline": {}, "scaling": {}, "scaling2": {}, "refs": {}}

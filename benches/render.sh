@@ -41,7 +41,7 @@ if [[ " ${ARGS[*]-} " != *" --no-llvm "* ]]; then
 fi
 
 echo "== building montelux (release CLI) =="
-cargo build --release --quiet -p montelux-cli
+cargo build --profile "$BENCH_PROFILE" --quiet -p montelux-cli
 bench_build_wheel
 
 echo "== benches/render.py =="

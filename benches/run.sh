@@ -30,9 +30,9 @@ bench_build_wheel
 
 ARGS=("$@")
 if [ "${BENCH_CARGO:-1}" != "0" ] && [[ " ${ARGS[*]-} " != *" --quick "* ]]; then
-  echo "== cargo bench -p montelux --bench points (Rust-only point rates; 5 min limit) =="
+  echo "== cargo bench -p montelux-bench --bench points (Rust-only point rates; 5 min limit) =="
   set +e
-  timeout 300 cargo bench -p montelux --bench points -- --warm-up-time 1 --measurement-time 2 \
+  timeout 300 cargo bench -p montelux-bench --bench points -- --warm-up-time 1 --measurement-time 2 \
     >"$TMP/cargo-bench.log" 2>&1
   rc=$?
   set -e

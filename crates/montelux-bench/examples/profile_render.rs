@@ -1,4 +1,4 @@
-//! Render the built-in Cornell box for profiling: `cargo run --release --example
+//! Render the built-in Cornell box for profiling: `cargo run --release -p montelux-bench --example
 //! profile_render -- [spp] [threads] [direct]`.
 use montelux::render::{render, Method, RenderOptions, Strategy, World};
 use montelux::scene::Scene;

@@ -1,5 +1,5 @@
 //! Build the BVH of a displaced UV sphere (the ray-tracing benchmark's mesh) several
-//! times, for profiling the build: `cargo run --release --example profile_build --
+//! times, for profiling the build: `cargo run --release -p montelux-bench --example profile_build --
 //! [n (n×n quads, 2n² triangles; default 1000)] [repetitions]`.
 use std::time::Instant;
 

@@ -3,7 +3,7 @@
 //! for camera rays (closest hit), shadow rays (occlusion towards a light point) and diffuse
 //! bounce rays (closest hit, cosine-distributed from the camera hits), one thread and all
 //! threads (rayon), closest hits also two at a time (`Accel::intersect2`); one thread is
-//! timed by its CPU time. Run: cargo bench -p montelux --bench bvh
+//! timed by its CPU time. Run: cargo bench -p montelux-bench --bench bvh
 //! (BVH_BENCH_ONE_THREAD=1: one thread only).
 
 use std::hint::black_box;

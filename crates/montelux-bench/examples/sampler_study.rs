@@ -1,7 +1,7 @@
 //! Independent vs Sobol camera samples: the cost per sample, and the Cornell box's per-pixel
 //! error against the Mitsuba 3 reference at equal spp, over several seeds.
 //!
-//! `cargo run --release -p montelux --example sampler_study -- [spp,spp,..] [seeds] [threads]`
+//! `cargo run --release -p montelux-bench --example sampler_study -- [spp,spp,..] [seeds] [threads]`
 //!
 //! The camera-sample loop here is the render loop's (`render_tile`): film position from the
 //! first 2D request, then the integrator, samples averaged per pixel; it takes the sampler
