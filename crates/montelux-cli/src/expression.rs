@@ -68,6 +68,41 @@ impl Expression {
     }
 }
 
+/// The value of a constant expression such as `PI`, `2*PI` or `-PI/2` (a domain bound).
+pub fn constant(source: &str) -> Result<f64> {
+    let flat = exmex::parse::<f64>(source).map_err(|e| anyhow::anyhow!("{e}")).with_context(|| format!("`{source}` is not a number or constant expression"))?;
+    if let Some(v) = flat.var_names().first() {
+        bail!("`{source}` is not a constant: it reads the variable `{v}` (constants such as PI are allowed)");
+    }
+    let v = flat.eval(&[]).map_err(|e| anyhow::anyhow!("cannot evaluate `{source}`: {e}"))?;
+    if !v.is_finite() {
+        bail!("`{source}` is {v}, not a finite number");
+    }
+    Ok(v)
+}
+
+/// An integrand that reports the evaluations made so far (for a progress line).
+pub struct Counted<'a, F: Integrand> {
+    pub inner: F,
+    pub on_batch: &'a mut (dyn FnMut(u64) + Send),
+    pub evaluations: u64,
+}
+
+impl<F: Integrand> Integrand for Counted<'_, F> {
+    fn dim(&self) -> usize {
+        self.inner.dim()
+    }
+    fn outputs(&self) -> usize {
+        self.inner.outputs()
+    }
+    fn eval_batch(&mut self, points: &[f64], out: &mut [f64]) -> McResult<()> {
+        self.inner.eval_batch(points, out)?;
+        self.evaluations += (points.len() / self.inner.dim().max(1)) as u64;
+        (self.on_batch)(self.evaluations);
+        Ok(())
+    }
+}
+
 impl Integrand for Expression {
     fn dim(&self) -> usize {
         self.dim
@@ -102,6 +137,16 @@ mod tests {
         assert_eq!(e.dim(), 5);
         assert_eq!(e.eval_point(&[1.0, 0.0, 0.0, 4.0, 0.0]).unwrap(), 3.0);
         assert_eq!(Expression::parse("1/2", None).unwrap().eval_point(&[0.0]).unwrap(), 0.5);
+    }
+
+    #[test]
+    fn constants() {
+        assert_eq!(constant("PI").unwrap(), std::f64::consts::PI);
+        assert_eq!(constant("-PI/2").unwrap(), -std::f64::consts::FRAC_PI_2);
+        assert_eq!(constant(" 3.5 ").unwrap(), 3.5);
+        assert_eq!(constant("-1e3").unwrap(), -1000.0);
+        assert!(constant("x").unwrap_err().to_string().contains("variable `x`"));
+        assert!(constant("1/0").is_err() && constant("abc(").is_err());
     }
 
     #[test]

@@ -17,36 +17,38 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use montelux::image::{write_image, WriteOptions};
 use montelux::mc::estimate::fmt_sig;
 use montelux::render::film::Reconstruction;
-use montelux::render::method::Heuristic;
-use montelux::render::{render, Method, Progress, RenderOptions, SamplerType, StopReason, Strategy, World};
+use montelux::render::{render, IntegratorKind, MethodChoice, Progress, RenderRequest, SamplerType, StopReason, Strategy, World, UNBOUNDED_SPP};
 use montelux::scene::Scene;
 
-/// Exit status after Ctrl-C (the partial image is written first), as shells report SIGINT.
+/// Exit status after Ctrl-C, SIGTERM or SIGHUP (the partial image is written first), as
+/// shells report SIGINT.
 const EXIT_CANCELLED: i32 = 130;
 
 #[derive(Args)]
 pub struct RenderArgs {
-    /// The scene file (Mitsuba 3 XML); default: the built-in Cornell box.
+    /// The scene file: Mitsuba 3 XML, or a bare mesh (.obj, .ply, .serialized) placed in a
+    /// default studio (camera framing it, environment and key light, ground plane; -D spp,
+    /// resx, resy, max_depth); default: the built-in Cornell box.
     scene: Option<PathBuf>,
     /// Override a scene parameter, as `mitsuba -D spp=64` (repeatable; applies to the
     /// built-in box too: res, spp, max_depth).
     #[arg(short = 'D', value_name = "NAME=VALUE")]
     define: Vec<String>,
     /// Samples per pixel (default: the scene's sampler sample_count).
-    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..), conflicts_with = "target_error")]
+    #[arg(long, value_name = "N", allow_hyphen_values = true, value_parser = crate::numbers::whole(1u32, u32::MAX), conflicts_with = "target_error")]
     spp: Option<u32>,
-    /// Integrator (default: the scene's).
-    #[arg(long, value_parser = ["path", "direct"])]
-    integrator: Option<String>,
+    /// Integrator: path or direct (default: the scene's).
+    #[arg(long, value_parser = parse_integrator)]
+    integrator: Option<IntegratorKind>,
     /// Direct-lighting strategy: hemisphere-uniform, hemisphere-cosine, bsdf, light or mis
     /// (default mis); implies --integrator direct.
     #[arg(long, value_parser = parse_strategy)]
     strategy: Option<Strategy>,
     /// Longest path of the path tracer (−1: unbounded; default: the scene's).
-    #[arg(long, value_name = "N", allow_hyphen_values = true, value_parser = clap::value_parser!(i32).range(-1..))]
+    #[arg(long, value_name = "N", allow_hyphen_values = true, value_parser = crate::numbers::whole(-1i32, i32::MAX))]
     max_depth: Option<i32>,
     /// Depth from which the path tracer plays Russian roulette (default: the scene's).
-    #[arg(long, value_name = "N", allow_hyphen_values = true)]
+    #[arg(long, value_name = "N", allow_hyphen_values = true, value_parser = crate::numbers::whole(1i32, i32::MAX))]
     rr_depth: Option<i32>,
     /// Camera samples: independent (i.i.d.) or sobol (Owen-scrambled Sobol nets per pixel);
     /// default: the scene's sampler (independent → independent, stratified, multijitter,
@@ -54,20 +56,20 @@ pub struct RenderArgs {
     #[arg(long, value_name = "KIND", value_parser = parse_sampler)]
     sampler: Option<SamplerType>,
     /// Seed of the sample streams (default: the scene's sampler seed).
-    #[arg(long, value_name = "S")]
+    #[arg(long, value_name = "S", allow_hyphen_values = true, value_parser = crate::numbers::whole(0u64, u64::MAX))]
     seed: Option<u64>,
     /// Worker threads (default: all cores). The image does not depend on it.
-    #[arg(long, value_name = "T", value_parser = clap::value_parser!(u64).range(1..4096))]
+    #[arg(long, value_name = "T", allow_hyphen_values = true, value_parser = crate::numbers::whole(1u64, montelux::render::MAX_THREADS as u64))]
     threads: Option<u64>,
     /// Render until the relative 95% CI half-width of pixel luminance is at most E
     /// (e.g. 0.05) for --target-fraction of the pixels, or --max-spp is reached.
-    #[arg(long, value_name = "E", allow_hyphen_values = true, value_parser = parse_positive)]
+    #[arg(long, value_name = "E", allow_hyphen_values = true, value_parser = crate::numbers::positive)]
     target_error: Option<f64>,
     /// Fraction of pixels that must reach --target-error (default 0.95).
-    #[arg(long, value_name = "F", allow_hyphen_values = true, value_parser = parse_fraction)]
+    #[arg(long, value_name = "F", allow_hyphen_values = true, value_parser = crate::numbers::fraction)]
     target_fraction: Option<f64>,
     /// Most samples per pixel under --target-error (default 65536).
-    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
+    #[arg(long, value_name = "N", allow_hyphen_values = true, value_parser = crate::numbers::whole(1u32, u32::MAX))]
     max_spp: Option<u32>,
     /// Under --target-error, stop sampling pixels that have converged.
     #[arg(long)]
@@ -77,8 +79,9 @@ pub struct RenderArgs {
     /// (filter importance sampling: every pixel a plain mean of its own samples).
     #[arg(long, value_name = "R", value_parser = parse_reconstruction)]
     reconstruction: Option<Reconstruction>,
-    /// Wall-clock budget: 30s, 2m, 1.5h, or bare seconds (45). The render stops after the
-    /// pass that reaches it and writes what it has.
+    /// Wall-clock budget: 30s, 2m, 1.5h, or bare seconds (45). Without --spp the render
+    /// goes on until the time is spent; with it, it stops at whichever comes first. The last
+    /// pass is sized to end at the limit, and the image has its true per-pixel counts.
     #[arg(long, value_name = "DURATION", allow_hyphen_values = true, value_parser = parse_duration)]
     time: Option<f64>,
     /// Output image, .exr (all channels) or .png; the other of the two is written beside it
@@ -88,6 +91,10 @@ pub struct RenderArgs {
     /// No progress bar (there is none either when stderr is not a terminal).
     #[arg(long, short = 'q')]
     quiet: bool,
+}
+
+pub(crate) fn parse_integrator(s: &str) -> Result<IntegratorKind, String> {
+    IntegratorKind::parse(s).map_err(|e| e.to_string())
 }
 
 fn parse_strategy(s: &str) -> Result<Strategy, String> {
@@ -100,22 +107,6 @@ fn parse_reconstruction(s: &str) -> Result<Reconstruction, String> {
 
 fn parse_sampler(s: &str) -> Result<SamplerType, String> {
     s.parse()
-}
-
-fn parse_positive(s: &str) -> Result<f64, String> {
-    match s.trim().parse::<f64>() {
-        Ok(v) if v > 0.0 && v.is_finite() => Ok(v),
-        Ok(_) => Err(format!("must be a number > 0, got \"{s}\"")),
-        Err(_) => Err(format!("\"{s}\" is not a number")),
-    }
-}
-
-fn parse_fraction(s: &str) -> Result<f64, String> {
-    match s.trim().parse::<f64>() {
-        Ok(v) if v > 0.0 && v <= 1.0 => Ok(v),
-        Ok(_) => Err(format!("must lie in (0, 1], got \"{s}\"")),
-        Err(_) => Err(format!("\"{s}\" is not a number")),
-    }
 }
 
 /// A duration in seconds: `30s`, `2m`, `1.5h`, `250ms`, or bare seconds `45`.
@@ -186,10 +177,10 @@ fn check_flags(a: &RenderArgs) -> Result<()> {
             }
         }
     }
-    if let (Some("path"), Some(s)) = (a.integrator.as_deref(), a.strategy) {
+    if let (Some(IntegratorKind::Path), Some(s)) = (a.integrator, a.strategy) {
         bail!("--strategy {} applies to the direct integrator, not --integrator path", s.name());
     }
-    let direct = a.integrator.as_deref() == Some("direct") || a.strategy.is_some();
+    let direct = a.integrator == Some(IntegratorKind::Direct) || a.strategy.is_some();
     if direct && (a.max_depth.is_some() || a.rr_depth.is_some()) {
         let flag = if a.max_depth.is_some() { "--max-depth" } else { "--rr-depth" };
         bail!("{flag} applies to the path tracer, not the direct integrator");
@@ -197,44 +188,20 @@ fn check_flags(a: &RenderArgs) -> Result<()> {
     Ok(())
 }
 
-/// The estimator: the scene's integrator unless overridden.
-fn method(a: &RenderArgs, scene: &Scene, scene_name: &str) -> Result<Method> {
-    let integrator = &scene.integrator;
-    let kind = match (a.integrator.as_deref(), a.strategy) {
-        (Some(k), _) => k.to_string(),
-        (None, Some(_)) => "direct".to_string(),
-        (None, None) => integrator.kind.clone(),
-    };
-    match kind.as_str() {
-        "direct" => {
-            if a.max_depth.is_some() || a.rr_depth.is_some() {
-                let flag = if a.max_depth.is_some() { "--max-depth" } else { "--rr-depth" };
-                bail!("{flag} applies to the path tracer; the integrator of {scene_name} is direct (add --integrator path)");
-            }
-            if a.integrator.is_none() && a.strategy.is_none() {
-                return Method::from_scene(integrator).with_context(|| format!("{scene_name}: its integrator"));
-            }
-            Ok(Method::Direct {
-                strategy: a.strategy.unwrap_or(Strategy::Mis),
-                heuristic: Heuristic::Power,
-                emitter_samples: integrator.emitter_samples.unwrap_or(1),
-                bsdf_samples: integrator.bsdf_samples.unwrap_or(1),
-                hide_emitters: integrator.hide_emitters,
-            })
-        }
-        "path" => {
-            let (max_depth, rr_depth) = if integrator.kind == "path" || a.integrator.is_none() {
-                (integrator.max_depth, integrator.rr_depth)
-            } else {
-                // the scene's integrator is another kind: Mitsuba's path defaults
-                (-1, 5)
-            };
-            Ok(Method::Path { max_depth: a.max_depth.unwrap_or(max_depth), rr_depth: a.rr_depth.unwrap_or(rr_depth), hide_emitters: integrator.hide_emitters })
-        }
-        _ => {
-            let e = Method::from_scene(integrator).expect_err("path and direct are handled above");
-            bail!("{scene_name}: {e} (render it with --integrator path or --integrator direct)")
-        }
+/// The render as asked for on the command line; the engine fills in the scene's settings.
+fn request(a: &RenderArgs) -> RenderRequest {
+    RenderRequest {
+        method: MethodChoice { integrator: a.integrator, strategy: a.strategy, max_depth: a.max_depth, rr_depth: a.rr_depth },
+        spp: a.spp,
+        seed: a.seed,
+        sampler: a.sampler,
+        threads: a.threads.map(|t| t as usize),
+        time_limit: a.time,
+        target_error: a.target_error,
+        target_fraction: a.target_fraction,
+        max_spp: a.max_spp,
+        adaptive: a.adaptive,
+        reconstruction: a.reconstruction,
     }
 }
 
@@ -276,17 +243,18 @@ fn fmt_percent(fraction: f64) -> String {
 
 static CANCEL: AtomicBool = AtomicBool::new(false);
 
-/// The first Ctrl-C asks the render to stop after its current pass; the second exits.
+/// The first Ctrl-C (or SIGTERM, SIGHUP: `timeout`, a closed terminal) asks the render to
+/// stop after its current pass and write what it has; the second exits without writing.
 fn install_ctrlc(bar: ProgressBar) {
     let handler_bar = bar.clone();
     let installed = ctrlc::set_handler(move || {
         let bar = &handler_bar;
         if CANCEL.swap(true, Ordering::SeqCst) {
             bar.abandon();
-            eprintln!("montelux: interrupted; no image written");
+            eprintln!("montelux: interrupted again; no image written");
             std::process::exit(EXIT_CANCELLED);
         }
-        bar.suspend(|| eprintln!("montelux: stopping after this pass to write the image (Ctrl-C again to quit without it)"));
+        bar.suspend(|| eprintln!("montelux: interrupted; stopping after this pass to write the image (interrupt again to quit without it)"));
     });
     if let Err(e) = installed {
         bar.suspend(|| eprintln!("montelux: warning: Ctrl-C will not stop the render cleanly: {e}"));
@@ -316,31 +284,14 @@ pub fn run(a: &RenderArgs) -> Result<()> {
         Some(path) => path.display().to_string(),
         None => "the built-in Cornell box".to_string(),
     };
-    let method = method(a, &scene, &scene_name)?;
     let world = World::new(&scene).with_context(|| format!("{scene_name}: cannot render"))?;
-    let spp = match a.spp {
-        Some(n) => n,
-        None if a.target_error.is_some() => 1,
-        None if world.scene_spp == 0 => bail!("{scene_name}: the sampler asks for 0 samples per pixel (sample_count); give --spp N"),
-        None => world.scene_spp,
-    };
-    let mut options = RenderOptions::new(method, spp);
-    options.seed = a.seed.unwrap_or(world.scene_seed as u64);
-    options.threads = a.threads.map(|t| t as usize);
-    options.time_limit = a.time;
-    options.target_error = a.target_error;
-    options.target_fraction = a.target_fraction.unwrap_or(options.target_fraction);
-    options.max_spp = a.max_spp.unwrap_or(options.max_spp);
-    options.adaptive = a.adaptive;
-    if let Some(r) = a.reconstruction {
-        options.reconstruction = r;
-    }
-    options.sampler = a.sampler.unwrap_or_else(|| SamplerType::from_scene(scene.sensor.sampler.kind));
-
+    let options = request(a).resolve(&world).with_context(|| format!("{scene_name}: cannot render"))?;
+    let (method, spp) = (options.method, options.spp);
     let (width, height) = world.size();
     if !a.quiet {
         let goal = match options.target_error {
             Some(e) => format!("to ±{} on {} of pixels (≤ {} spp)", fmt_percent(e), fmt_percent(options.target_fraction), options.max_spp),
+            None if spp == UNBOUNDED_SPP => "until the time limit".to_string(),
             None => format!("{spp} spp"),
         };
         let threads = options.threads.map_or_else(|| format!("{} threads", rayon::current_num_threads()), |t| format!("{t} thread{}", if t == 1 { "" } else { "s" }));
@@ -370,7 +321,8 @@ pub fn run(a: &RenderArgs) -> Result<()> {
             }
             bar.set_position((fraction.clamp(0.0, 1.0) * 1000.0) as u64);
             // most important first: a narrow terminal cuts the end
-            let mut msg = format!("{}/{} spp", fmt_spp((p.spp * 10.0).floor() / 10.0), p.spp_goal);
+            let done = fmt_spp((p.spp * 10.0).floor() / 10.0);
+            let mut msg = if p.spp_goal == UNBOUNDED_SPP { format!("{done} spp") } else { format!("{done}/{} spp", p.spp_goal) };
             if let Some(c) = p.converged {
                 msg.push_str(&format!(" · {:.1}% converged", c * 100.0));
             }

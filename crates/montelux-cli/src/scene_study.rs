@@ -15,8 +15,7 @@ use montelux::image::{read_image, write_image, WriteOptions};
 use montelux::mc::estimate::fmt_sig;
 use montelux::render::compare::compare_with;
 use montelux::render::convergence::{convergence, Reference, REFERENCE_FACTOR};
-use montelux::render::method::Heuristic;
-use montelux::render::{Method, Strategy, World};
+use montelux::render::{IntegratorKind, Method, MethodChoice, Strategy, World};
 use montelux::scene::Scene;
 
 fn parse_strategy(s: &str) -> Result<Strategy, String> {
@@ -72,21 +71,21 @@ pub struct CompareArgs {
     #[arg(long, value_delimiter = ',', value_parser = parse_strategy, default_value = "hemisphere-uniform,hemisphere-cosine,light,mis")]
     strategies: Vec<Strategy>,
     /// Samples per pixel of the equal-spp renders (at least 2, for a variance).
-    #[arg(long, default_value_t = 16, value_parser = clap::value_parser!(u32).range(2..))]
+    #[arg(long, default_value_t = 16, allow_hyphen_values = true, value_parser = crate::numbers::whole(2u32, u32::MAX))]
     spp: u32,
     /// Seed of the sample streams (default: the scene's sampler seed).
-    #[arg(long, value_name = "S")]
+    #[arg(long, value_name = "S", allow_hyphen_values = true, value_parser = crate::numbers::whole(0u64, u64::MAX))]
     seed: Option<u64>,
     /// Worker threads (default: all cores).
-    #[arg(long, value_name = "T", value_parser = clap::value_parser!(u64).range(1..4096))]
+    #[arg(long, value_name = "T", allow_hyphen_values = true, value_parser = crate::numbers::whole(1u64, montelux::render::MAX_THREADS as u64))]
     threads: Option<u64>,
     /// Keep emitters seen directly by the camera. By default they are hidden: their
     /// pixel-filter noise is the same for every strategy and swamps the differences.
     #[arg(long)]
     show_emitters: bool,
     /// Exposure of the PNG in stops.
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
-    exposure: f32,
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true, value_parser = crate::numbers::real)]
+    exposure: f64,
     /// The side-by-side image (.png, .exr or .pfm); the table is written beside it as .csv
     /// and .md with the same stem.
     #[arg(short = 'o', long, value_name = "FILE", default_value = "compare.png")]
@@ -107,7 +106,7 @@ pub fn run_compare(a: &CompareArgs) -> Result<()> {
     let table = c.table();
     print!("{table}");
     let image = c.side_by_side();
-    write_image(&a.output, &image, &WriteOptions { exposure: a.exposure, ..WriteOptions::default() }).context("cannot write the side-by-side image")?;
+    write_image(&a.output, &image, &WriteOptions { exposure: a.exposure as f32, ..WriteOptions::default() }).context("cannot write the side-by-side image")?;
     let (csv, md) = (a.output.with_extension("csv"), a.output.with_extension("md"));
     write_text(&csv, &c.to_csv())?;
     write_text(&md, &format!("# Direct-lighting strategies on {name}\n\n{table}"))?;
@@ -127,11 +126,11 @@ pub struct SceneConvergenceArgs {
     #[arg(long, value_name = "FILE")]
     reference: Option<PathBuf>,
     /// Samples per pixel to study, comma-separated [default: 1,2,4,8,16,32,64,128,256].
-    #[arg(long, value_delimiter = ',', value_name = "N,…", value_parser = clap::value_parser!(u32).range(1..))]
+    #[arg(long, value_delimiter = ',', value_name = "N,…", allow_hyphen_values = true, value_parser = crate::numbers::whole(1u32, u32::MAX))]
     spp: Option<Vec<u32>>,
-    /// Integrator (default: the scene's).
-    #[arg(long, value_parser = ["path", "direct"])]
-    integrator: Option<String>,
+    /// Integrator: path or direct (default: the scene's).
+    #[arg(long, value_parser = crate::render_cmd::parse_integrator)]
+    integrator: Option<IntegratorKind>,
     /// Direct-lighting strategy (default mis); implies --integrator direct.
     #[arg(long, value_parser = parse_strategy)]
     strategy: Option<Strategy>,
@@ -139,10 +138,10 @@ pub struct SceneConvergenceArgs {
     #[arg(short = 'D', value_name = "NAME=VALUE")]
     define: Vec<String>,
     /// Seed from which each level's seed is derived (default: the scene's sampler seed).
-    #[arg(long, value_name = "S")]
+    #[arg(long, value_name = "S", allow_hyphen_values = true, value_parser = crate::numbers::whole(0u64, u64::MAX))]
     seed: Option<u64>,
     /// Worker threads (default: all cores).
-    #[arg(long, value_name = "T", value_parser = clap::value_parser!(u64).range(1..4096))]
+    #[arg(long, value_name = "T", allow_hyphen_values = true, value_parser = crate::numbers::whole(1u64, montelux::render::MAX_THREADS as u64))]
     threads: Option<u64>,
     /// The plot (.png, .exr or .pfm): RMSE vs spp and vs time; the CSV (spp, seconds, rmse)
     /// is written beside it with the same stem [default: conv.png].
@@ -176,35 +175,19 @@ pub fn is_scene(first: &str) -> bool {
 
 /// The estimator: the scene's integrator unless --integrator or --strategy say otherwise.
 fn scene_method(a: &SceneConvergenceArgs, scene: &Scene) -> Result<Method> {
-    let integrator = &scene.integrator;
-    let kind = match (a.integrator.as_deref(), a.strategy) {
-        (Some("path"), Some(s)) => bail!("--strategy {} applies to the direct integrator, not --integrator path", s.name()),
-        (Some(k), _) => k.to_string(),
-        (None, Some(_)) => "direct".to_string(),
-        (None, None) => return Method::from_scene(integrator).context("the scene's integrator (choose one with --integrator path or direct)"),
-    };
-    Ok(match kind.as_str() {
-        "direct" => Method::Direct {
-            strategy: a.strategy.unwrap_or(Strategy::Mis),
-            heuristic: Heuristic::Power,
-            emitter_samples: integrator.emitter_samples.unwrap_or(1),
-            bsdf_samples: integrator.bsdf_samples.unwrap_or(1),
-            hide_emitters: integrator.hide_emitters,
-        },
-        _ if integrator.kind == "path" => Method::Path { max_depth: integrator.max_depth, rr_depth: integrator.rr_depth, hide_emitters: integrator.hide_emitters },
-        // the scene's integrator is another kind: Mitsuba's path defaults
-        _ => Method::Path { max_depth: -1, rr_depth: 5, hide_emitters: integrator.hide_emitters },
-    })
+    let choice = MethodChoice { integrator: a.integrator, strategy: a.strategy, max_depth: None, rr_depth: None };
+    Ok(choice.resolve(&scene.integrator)?)
 }
 
-/// `montelux convergence scene.xml …`.
-pub fn run_scene_convergence(a: &super::ConvergenceArgs) -> Result<()> {
+/// `montelux convergence [scene.xml] …`: the scene file, or None for the built-in box.
+pub fn run_scene_convergence(a: &super::ConvergenceArgs, scene_file: Option<&str>) -> Result<()> {
     let s = &a.scene;
+    let what = scene_file.unwrap_or("the built-in Cornell box");
     if a.exact.is_some() {
-        bail!("--exact applies to an integrand; {} is a scene (compare against --reference instead)", a.domain.expression);
+        bail!("--exact applies to an integrand; {what} is a scene (compare against --reference instead)");
     }
     if !a.domain.domain.is_empty() || a.domain.dim.is_some() {
-        bail!("--domain and --dim apply to an integrand; {} is a scene", a.domain.expression);
+        bail!("--domain and --dim apply to an integrand; {what} is a scene");
     }
     let output = s.output.clone().unwrap_or_else(|| PathBuf::from("conv.png"));
     check_output(&output, "-o")?;
@@ -212,8 +195,8 @@ pub fn run_scene_convergence(a: &super::ConvergenceArgs) -> Result<()> {
     if spp.is_empty() {
         bail!("--spp: give at least one sample count");
     }
-    let path = PathBuf::from(a.domain.expression.trim());
-    let (scene, name) = load_scene(Some(&path), &s.define)?;
+    let path = scene_file.map(|f| PathBuf::from(f.trim()));
+    let (scene, name) = load_scene(path.as_deref(), &s.define)?;
     let method = scene_method(s, &scene).with_context(|| name.clone())?;
     let world = World::new(&scene).with_context(|| format!("{name}: cannot render"))?;
     let (w, h) = world.size();

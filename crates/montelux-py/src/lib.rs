@@ -9,6 +9,7 @@ use pyo3::prelude::*;
 use montelux::mc::McError;
 
 mod arrays;
+mod cli;
 mod distributions;
 mod estimate;
 mod image;
@@ -43,6 +44,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     scene::register(m)?;
     render::register(m)?;
     study::register(m)?;
+    cli::register(m)?;
     let w = PyModule::new(m.py(), "warp")?;
     warp::register(&w)?;
     m.add_submodule(&w)?;

@@ -17,8 +17,7 @@ use montelux::image::{self as img, srgb_encode, WriteOptions};
 use montelux::mc::estimate::fmt_sig;
 use montelux::mc::EstimateN;
 use montelux::render::film::Reconstruction;
-use montelux::render::{probe, render as engine_render, Method, Progress, RenderOptions, RenderOutput, SamplerType, StopReason, Strategy, World};
-use montelux::scene::Integrator;
+use montelux::render::{probe, render as engine_render, IntegratorKind, Method, MethodChoice, Progress, RenderOutput, RenderRequest, SamplerType, StopReason, Strategy, World};
 
 use crate::arrays::vector;
 use crate::estimate::PyEstimate;
@@ -58,55 +57,18 @@ fn point_of(py: Python<'_>, obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec3
 }
 
 /// The estimator asked for: `integrator` "path" | "direct" | None (the scene's own, or
-/// "direct" when a `strategy` is given); depth overrides only for "path", strategies only
-/// for "direct". `hide_emitters` always comes from the scene's integrator.
+/// "direct" when a `strategy` is given); the engine's rules (`MethodChoice`) decide.
 pub(crate) fn resolve_method(world: &World, integrator: Option<&str>, strategy: Option<&str>, max_depth: Option<i64>, rr_depth: Option<i64>) -> PyResult<Method> {
+    Ok(method_choice(integrator, strategy, max_depth, rr_depth)?.resolve(&world.scene_integrator).map_err(|e| value_error(e.to_string()))?)
+}
+
+/// The keyword arguments of the estimator, as the engine's `MethodChoice`.
+fn method_choice(integrator: Option<&str>, strategy: Option<&str>, max_depth: Option<i64>, rr_depth: Option<i64>) -> PyResult<MethodChoice> {
+    let integrator = integrator.map(IntegratorKind::parse).transpose().map_err(|e| value_error(format!("`integrator`: {e}")))?;
     let strategy = strategy.map(Strategy::parse).transpose().map_err(|e| value_error(format!("`strategy`: {e}")))?;
-    let scene = &world.scene_integrator;
-    let kind = match (integrator, strategy) {
-        (Some(k @ ("path" | "direct")), _) => k,
-        (Some(other), _) => return Err(value_error(format!("`integrator` must be \"path\" or \"direct\", got {other:?}"))),
-        (None, Some(_)) => "direct",
-        (None, None) => match scene.kind.as_str() {
-            k @ ("path" | "direct") => k,
-            _ => {
-                let e = Method::from_scene(scene).err().map(|e| e.to_string()).unwrap_or_default();
-                return Err(value_error(format!("the scene's {e}; pass integrator=\"path\" or \"direct\"")));
-            }
-        },
-    };
-    match kind {
-        "path" => {
-            if strategy.is_some() {
-                return Err(value_error("`strategy` selects a direct-lighting estimator; it cannot be combined with integrator=\"path\""));
-            }
-            let base = if scene.kind == "path" { scene.clone() } else { Integrator::default() };
-            let max_depth = match max_depth {
-                Some(d) => depth_of("max_depth", d, -1)?,
-                None => base.max_depth,
-            };
-            let rr_depth = match rr_depth {
-                Some(d) => depth_of("rr_depth", d, 1)?,
-                None => base.rr_depth,
-            };
-            Ok(Method::Path { max_depth, rr_depth, hide_emitters: scene.hide_emitters })
-        }
-        _ => {
-            for (name, v) in [("max_depth", max_depth), ("rr_depth", rr_depth)] {
-                if v.is_some() {
-                    return Err(value_error(format!("`{name}` applies to integrator=\"path\" only; direct illumination has no depth")));
-                }
-            }
-            let mut m = if scene.kind == "direct" { Method::from_scene(scene).map_err(|e| value_error(e.to_string()))? } else { Method::direct(Strategy::Mis) };
-            if let Method::Direct { strategy: s, hide_emitters, .. } = &mut m {
-                if let Some(chosen) = strategy {
-                    *s = chosen;
-                }
-                *hide_emitters = scene.hide_emitters;
-            }
-            Ok(m)
-        }
-    }
+    let max_depth = max_depth.map(|d| depth_of("max_depth", d, -1)).transpose()?;
+    let rr_depth = rr_depth.map(|d| depth_of("rr_depth", d, 1)).transpose()?;
+    Ok(MethodChoice { integrator, strategy, max_depth, rr_depth })
 }
 
 // ---------------------------------------------------------------------------------------
@@ -400,7 +362,7 @@ impl PyRender {
 /// Returns a ``Render``. Raises ValueError naming the parameter for a bad option, and with
 /// the engine's "… is not supported yet" for a scene the renderer cannot evaluate.
 #[pyfunction]
-#[pyo3(signature = (scene=None, spp=None, *, integrator=None, strategy=None, max_depth=None, rr_depth=None, seed=0, sampler=None, threads=None, target_error=None, target_fraction=0.95, max_spp=None, adaptive=false, reconstruction="splat", time_limit=None, callback=None))]
+#[pyo3(signature = (scene=None, spp=None, *, integrator=None, strategy=None, max_depth=None, rr_depth=None, seed=None, sampler=None, threads=None, target_error=None, target_fraction=None, max_spp=None, adaptive=false, reconstruction="splat", time_limit=None, callback=None))]
 #[allow(clippy::too_many_arguments)]
 fn render(
     py: Python<'_>,
@@ -410,11 +372,11 @@ fn render(
     strategy: Option<&str>,
     max_depth: Option<i64>,
     rr_depth: Option<i64>,
-    seed: i128,
+    seed: Option<i128>,
     sampler: Option<&str>,
     threads: Option<i64>,
     target_error: Option<f64>,
-    target_fraction: f64,
+    target_fraction: Option<f64>,
     max_spp: Option<i64>,
     adaptive: bool,
     reconstruction: &str,
@@ -425,36 +387,29 @@ fn render(
     let spp = spp.map(|v| positive_u32("spp", v)).transpose()?;
     let max_spp = max_spp.map(|v| positive_u32("max_spp", v)).transpose()?;
     let threads = threads.map(|v| positive_u32("threads", v).map(|t| t as usize)).transpose()?;
-    let seed = seed_of(seed)?;
+    let seed = seed.map(seed_of).transpose()?;
     let reconstruction = Reconstruction::from_name(reconstruction)
         .ok_or_else(|| value_error(format!("`reconstruction` must be \"splat\" or \"sampled\", got {reconstruction:?}")))?;
     let sampler = sampler.map(|s| s.parse::<SamplerType>().map_err(|e| value_error(format!("`sampler`: {e}")))).transpose()?;
-    if let Some(t) = time_limit {
-        if !(t > 0.0 && t.is_finite()) {
-            return Err(value_error(format!("`time_limit` must be a positive number of seconds, got {t}")));
-        }
-    }
-    if let Some(e) = target_error {
-        if !(e > 0.0 && e.is_finite()) {
-            return Err(value_error(format!("`target_error` must be > 0 (a relative error, e.g. 0.05), got {e}")));
-        }
-    }
-    if !(target_fraction > 0.0 && target_fraction <= 1.0) {
-        return Err(value_error(format!("`target_fraction` must lie in (0, 1], got {target_fraction}")));
-    }
-    if target_error.is_none() {
-        if max_spp.is_some() {
-            return Err(value_error("`max_spp` applies with `target_error` only; without it, pass `spp`"));
-        }
-        if adaptive {
-            return Err(value_error("`adaptive=True` needs `target_error` (it decides which pixels have converged)"));
-        }
-    }
+    let choice = method_choice(integrator, strategy, max_depth, rr_depth)?;
     if let Some(cb) = &callback {
         if !cb.is_callable() {
             return Err(PyTypeError::new_err("`callback` must be callable (it is called with a RenderProgress after every pass)"));
         }
     }
+    let request = RenderRequest {
+        method: choice,
+        spp,
+        seed,
+        sampler,
+        threads,
+        time_limit,
+        target_error,
+        target_fraction,
+        max_spp,
+        adaptive,
+        reconstruction: Some(reconstruction),
+    };
 
     let owned;
     let scene: &PyScene = match scene {
@@ -471,23 +426,7 @@ fn render(
         },
     };
     let world = scene.world(py)?;
-    let method = resolve_method(world, integrator, strategy, max_depth, rr_depth)?;
-    let spp_goal = spp.unwrap_or(world.scene_spp);
-    if spp_goal == 0 {
-        return Err(value_error("`spp`: the scene asks for 0 samples per pixel; pass spp ≥ 1"));
-    }
-    let mut options = RenderOptions::new(method, spp_goal);
-    options.seed = seed;
-    options.threads = threads;
-    options.time_limit = time_limit;
-    options.target_error = target_error;
-    options.target_fraction = target_fraction;
-    options.adaptive = adaptive;
-    options.reconstruction = reconstruction;
-    options.sampler = sampler.unwrap_or_else(|| SamplerType::from_scene(scene.sampler_kind()));
-    if target_error.is_some() {
-        options.max_spp = max_spp.or(spp).unwrap_or(options.max_spp);
-    }
+    let options = request.resolve(world).map_err(|e| value_error(e.to_string()))?;
 
     let callback = callback.map(Bound::unbind);
     let mut error: Option<PyErr> = None;

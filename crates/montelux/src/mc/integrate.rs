@@ -29,7 +29,8 @@ pub trait Density {
 #[derive(Clone, Debug)]
 pub struct Options {
     pub method: PointSetKind,
-    /// Number of integrand evaluations (the first round, when a target error is set).
+    /// Number of integrand evaluations (the first round, when a target error is set);
+    /// randomised QMC rounds it up to a whole number of points per replicate.
     pub n: u64,
     pub seed: u64,
     /// Independent randomisations for the randomised-QMC point sets (ignored for
@@ -372,7 +373,8 @@ fn integrate_rqmc(s: &mut Sampler<'_, '_>, opts: &Options, has_target: bool) -> 
     let dim = s.dim;
     let r = opts.replicates;
     let extensible = opts.method.is_extensible();
-    let mut per_replicate = opts.n / r;
+    // at least n points in all: n rounded up to whole replicates
+    let mut per_replicate = opts.n.div_ceil(r);
     // Running per-replicate, per-component means of the primary estimates.
     let mut sums: Vec<Vec<Estimate>> = vec![vec![Estimate::new(); s.outputs]; r as usize];
     let mut done_per_replicate = 0u64;

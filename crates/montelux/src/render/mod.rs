@@ -21,6 +21,7 @@ pub mod method;
 pub mod path;
 pub mod probe;
 pub mod render_loop;
+pub mod request;
 pub mod sampler;
 pub mod sobol_sampler;
 pub mod splat;
@@ -29,7 +30,8 @@ pub mod world;
 
 pub use film::Film;
 pub use method::{Method, Strategy};
-pub use render_loop::{render, Progress, RenderOptions, RenderOutput, StopReason};
+pub use render_loop::{render, Progress, RenderOptions, RenderOutput, StopReason, MAX_THREADS, UNBOUNDED_SPP};
+pub use request::{IntegratorKind, MethodChoice, RenderRequest};
 pub use sampler::SamplerType;
 pub use world::{RenderError, World};
 

@@ -24,6 +24,12 @@ use super::method::Method;
 use super::sampler::{Sampler, SamplerType};
 use super::world::{RenderError, World};
 
+/// The spp goal of a render that runs until its time limit is spent (no sample goal).
+pub const UNBOUNDED_SPP: u32 = u32::MAX;
+
+/// The most worker threads a render (or the CLI's integration) may ask for, in both faces.
+pub const MAX_THREADS: usize = 1024;
+
 #[derive(Clone, Debug)]
 pub struct RenderOptions {
     pub method: Method,
@@ -68,10 +74,14 @@ impl RenderOptions {
         }
     }
 
-    fn validate(&self) -> Result<(), RenderError> {
+    /// Every option in range, or an error naming it.
+    pub fn validate(&self) -> Result<(), RenderError> {
         let bad = |m: String| Err(RenderError::InvalidArgument(m));
         if self.spp == 0 && self.target_error.is_none() {
             return bad("spp must be ≥ 1".into());
+        }
+        if self.spp == UNBOUNDED_SPP && self.target_error.is_none() && self.time_limit.is_none() {
+            return bad("an unbounded spp needs a time_limit (or a target_error) to stop".into());
         }
         if let Some(t) = self.time_limit {
             if !(t > 0.0 && t.is_finite()) {
@@ -89,8 +99,10 @@ impl RenderOptions {
         if self.max_spp == 0 {
             return bad("max_spp must be ≥ 1".into());
         }
-        if self.threads == Some(0) {
-            return bad("threads must be ≥ 1".into());
+        if let Some(t) = self.threads {
+            if t == 0 || t > MAX_THREADS {
+                return bad(format!("threads must be in 1..={MAX_THREADS}, got {t}"));
+            }
         }
         if let Method::Path { max_depth, .. } = self.method {
             if max_depth < -1 {
@@ -137,7 +149,8 @@ pub struct Progress {
     pub pass: u32,
     /// Image samples per pixel so far (the mean over pixels).
     pub spp: f64,
-    /// The per-pixel goal (spp, or max_spp under a target error).
+    /// The per-pixel goal (spp, or max_spp under a target error; `UNBOUNDED_SPP` when the
+    /// render runs until its time limit).
     pub spp_goal: u32,
     /// Camera samples drawn so far (all pixels).
     pub samples: u64,

@@ -78,6 +78,8 @@ pub struct World {
     /// Samples per pixel asked for by the scene file.
     pub scene_spp: u32,
     pub scene_seed: u32,
+    /// The scene's `<sampler>` type, as the camera samples it draws.
+    pub scene_sampler: super::SamplerType,
     pub scene_integrator: crate::scene::Integrator,
 }
 
@@ -211,6 +213,7 @@ impl World {
             crop,
             scene_spp: scene.sensor.sampler.sample_count,
             scene_seed: scene.sensor.sampler.seed,
+            scene_sampler: super::SamplerType::from_scene(scene.sensor.sampler.kind),
             scene_integrator: scene.integrator.clone(),
         })
     }

@@ -11,12 +11,14 @@ pub mod scene;
 pub mod sensor;
 pub mod settings;
 pub mod spectrum;
+pub mod studio;
 pub mod texture;
 
 pub use bsdf::Bsdf;
 pub use emitter::Emitter;
 pub use error::{SceneError, SceneResult};
-pub use load::mitsuba_xml::{load_file, load_string};
+pub use load::load_file;
+pub use load::mitsuba_xml::load_string;
 pub use scene::{Origin, Scene, SceneShape, SceneSummary};
 pub use sensor::{Camera, Film, RFilter, Sensor};
 pub use settings::{Integrator, Sampler, SamplerKind};

@@ -1,0 +1,192 @@
+//! What a user asks of a render, as both faces (the CLI and Python) take it: every field
+//! optional, the scene's own settings filling the gaps. `RenderRequest::resolve` turns it
+//! into `RenderOptions` by one set of rules, so the two faces cannot drift apart:
+//!
+//! * estimator: `integrator` (path | direct), or direct when a `strategy` is given, else the
+//!   scene's integrator. Path depths default to the scene's path integrator, or Mitsuba's
+//!   defaults (max_depth −1, rr_depth 5) when the scene's integrator is another kind; a
+//!   strategy with the path tracer, or a depth with direct lighting, is refused.
+//! * samples: `spp`; else under `target_error` the goal is `max_spp` (default 65,536, or
+//!   `spp` when given); else with a `time_limit` the render goes on until the time is spent;
+//!   else the scene's sampler count.
+//! * seed and sampler: the scene's `<sampler>` unless given.
+
+use super::film::Reconstruction;
+use super::method::{Heuristic, Method, Strategy};
+use super::render_loop::{RenderOptions, UNBOUNDED_SPP};
+use super::sampler::SamplerType;
+use super::world::{RenderError, World};
+use crate::scene::Integrator;
+
+/// The two integrators the renderer evaluates.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum IntegratorKind {
+    Path,
+    Direct,
+}
+
+impl IntegratorKind {
+    pub const ALL: [IntegratorKind; 2] = [IntegratorKind::Path, IntegratorKind::Direct];
+
+    pub fn name(&self) -> &'static str {
+        match self {
+            IntegratorKind::Path => "path",
+            IntegratorKind::Direct => "direct",
+        }
+    }
+
+    pub fn parse(name: &str) -> Result<IntegratorKind, RenderError> {
+        IntegratorKind::ALL
+            .into_iter()
+            .find(|k| k.name() == name.trim())
+            .ok_or_else(|| RenderError::InvalidArgument(format!("unknown integrator \"{name}\" (expected path or direct)")))
+    }
+}
+
+/// The estimator asked for; None everywhere: the scene's.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct MethodChoice {
+    pub integrator: Option<IntegratorKind>,
+    pub strategy: Option<Strategy>,
+    pub max_depth: Option<i32>,
+    pub rr_depth: Option<i32>,
+}
+
+impl MethodChoice {
+    /// The estimator for a scene whose integrator is `scene`.
+    pub fn resolve(&self, scene: &Integrator) -> Result<Method, RenderError> {
+        let bad = |m: String| Err(RenderError::InvalidArgument(m));
+        if let (Some(IntegratorKind::Path), Some(s)) = (self.integrator, self.strategy) {
+            return bad(format!("strategy {} selects a direct-lighting estimator; it cannot be combined with the path integrator", s.name()));
+        }
+        let kind = match (self.integrator, self.strategy) {
+            (Some(k), _) => k,
+            (None, Some(_)) => IntegratorKind::Direct,
+            (None, None) => match scene.kind.as_str() {
+                "path" => IntegratorKind::Path,
+                "direct" => IntegratorKind::Direct,
+                other => return bad(format!("the scene's integrator \"{other}\" is not supported yet: choose the path or direct integrator")),
+            },
+        };
+        match kind {
+            IntegratorKind::Direct => {
+                let given = [("max_depth", self.max_depth.is_some()), ("rr_depth", self.rr_depth.is_some())];
+                if let Some((name, _)) = given.iter().find(|(_, g)| *g) {
+                    return bad(format!("{name} applies to the path integrator only; direct illumination has no depth"));
+                }
+                Ok(Method::Direct {
+                    strategy: self.strategy.unwrap_or(Strategy::Mis),
+                    heuristic: Heuristic::Power,
+                    emitter_samples: scene.emitter_samples.unwrap_or(1),
+                    bsdf_samples: scene.bsdf_samples.unwrap_or(1),
+                    hide_emitters: scene.hide_emitters,
+                })
+            }
+            IntegratorKind::Path => {
+                let base = if scene.kind == "path" { scene.clone() } else { Integrator::default() };
+                let max_depth = self.max_depth.unwrap_or(base.max_depth);
+                let rr_depth = self.rr_depth.unwrap_or(base.rr_depth);
+                if max_depth < -1 {
+                    return bad(format!("max_depth must be ≥ −1 (−1: unbounded), got {max_depth}"));
+                }
+                if rr_depth < 1 {
+                    return bad(format!("rr_depth must be ≥ 1, got {rr_depth}"));
+                }
+                Ok(Method::Path { max_depth, rr_depth, hide_emitters: scene.hide_emitters })
+            }
+        }
+    }
+}
+
+/// A render as asked for; None: the scene's setting or the engine's default.
+#[derive(Clone, Debug, Default)]
+pub struct RenderRequest {
+    pub method: MethodChoice,
+    pub spp: Option<u32>,
+    pub seed: Option<u64>,
+    pub sampler: Option<SamplerType>,
+    pub threads: Option<usize>,
+    pub time_limit: Option<f64>,
+    pub target_error: Option<f64>,
+    pub target_fraction: Option<f64>,
+    pub max_spp: Option<u32>,
+    pub adaptive: bool,
+    pub reconstruction: Option<Reconstruction>,
+}
+
+impl RenderRequest {
+    /// The options for rendering `world`, validated (every error names its parameter).
+    pub fn resolve(&self, world: &World) -> Result<RenderOptions, RenderError> {
+        let bad = |m: &str| Err(RenderError::InvalidArgument(m.to_string()));
+        if self.target_error.is_none() {
+            if self.max_spp.is_some() {
+                return bad("max_spp applies with target_error only; without it, give spp");
+            }
+            if self.target_fraction.is_some() {
+                return bad("target_fraction applies with target_error only");
+            }
+            if self.adaptive {
+                return bad("adaptive needs target_error (it decides which pixels have converged)");
+            }
+        }
+        let method = self.method.resolve(&world.scene_integrator)?;
+        let spp = match (self.spp, self.target_error, self.time_limit) {
+            (Some(n), _, _) => n,
+            (None, Some(_), _) => 1,
+            (None, None, Some(_)) => UNBOUNDED_SPP,
+            (None, None, None) if world.scene_spp == 0 => return bad("spp: the scene's sampler asks for 0 samples per pixel (sample_count); give spp ≥ 1"),
+            (None, None, None) => world.scene_spp,
+        };
+        let mut o = RenderOptions::new(method, spp);
+        o.seed = self.seed.unwrap_or(world.scene_seed as u64);
+        o.sampler = self.sampler.unwrap_or(world.scene_sampler);
+        o.threads = self.threads;
+        o.time_limit = self.time_limit;
+        o.target_error = self.target_error;
+        o.target_fraction = self.target_fraction.unwrap_or(o.target_fraction);
+        if self.target_error.is_some() {
+            o.max_spp = self.max_spp.or(self.spp).unwrap_or(o.max_spp);
+        }
+        o.adaptive = self.adaptive;
+        o.reconstruction = self.reconstruction.unwrap_or(o.reconstruction);
+        o.validate()?;
+        Ok(o)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn integrator(kind: &str) -> Integrator {
+        Integrator { kind: kind.into(), max_depth: 8, rr_depth: 3, ..Integrator::default() }
+    }
+
+    #[test]
+    fn methods_follow_the_scene_unless_asked() {
+        let path = integrator("path");
+        assert_eq!(MethodChoice::default().resolve(&path).unwrap(), Method::Path { max_depth: 8, rr_depth: 3, hide_emitters: false });
+        let m = MethodChoice { max_depth: Some(2), ..Default::default() }.resolve(&path).unwrap();
+        assert_eq!(m, Method::Path { max_depth: 2, rr_depth: 3, hide_emitters: false });
+        let m = MethodChoice { strategy: Some(Strategy::Light), ..Default::default() }.resolve(&path).unwrap();
+        assert!(matches!(m, Method::Direct { strategy: Strategy::Light, .. }));
+        // the path tracer on a direct scene takes Mitsuba's path defaults
+        let m = MethodChoice { integrator: Some(IntegratorKind::Path), ..Default::default() }.resolve(&integrator("direct")).unwrap();
+        assert_eq!(m, Method::Path { max_depth: -1, rr_depth: 5, hide_emitters: false });
+        assert!(matches!(MethodChoice::default().resolve(&integrator("direct")).unwrap(), Method::Direct { strategy: Strategy::Mis, .. }));
+    }
+
+    #[test]
+    fn contradictions_are_refused() {
+        let path = integrator("path");
+        let e = MethodChoice { integrator: Some(IntegratorKind::Path), strategy: Some(Strategy::Bsdf), ..Default::default() }.resolve(&path).unwrap_err();
+        assert!(e.to_string().contains("strategy bsdf"), "{e}");
+        let e = MethodChoice { integrator: Some(IntegratorKind::Direct), rr_depth: Some(2), ..Default::default() }.resolve(&path).unwrap_err();
+        assert!(e.to_string().contains("rr_depth"), "{e}");
+        let e = MethodChoice { max_depth: Some(-2), ..Default::default() }.resolve(&path).unwrap_err();
+        assert!(e.to_string().contains("max_depth"), "{e}");
+        let e = MethodChoice::default().resolve(&integrator("volpath")).unwrap_err();
+        assert!(e.to_string().contains("volpath"), "{e}");
+        assert!(IntegratorKind::parse("bdpt").is_err());
+    }
+}
