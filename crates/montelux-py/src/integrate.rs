@@ -240,7 +240,26 @@ fn midpoint(domain: &[(f64, f64)]) -> Vec<f64> {
     domain.iter().map(|(a, b)| 0.5 * (a + b)).collect()
 }
 
-/// The result of `integrate`: the integral's estimate and its error.
+/// The result of ``integrate``: the estimate of an integral and its error bar.
+///
+/// Not constructed directly. For a scalar integrand the numbers are floats; for one that
+/// returns k values per point they are arrays of shape (k,), one entry per component.
+/// ``str(result)`` reads ``mean ± stderr (95% CI [lo, hi], n=N)`` (with the number of
+/// replicates for randomised QMC).
+///
+/// See Also
+/// --------
+/// integrate : Makes it.
+///
+/// Examples
+/// --------
+/// >>> import montelux as ml
+/// >>> r = ml.integrate(lambda x: 5 * x[:, 0] ** 4, domain=[(0, 1)], n=10_000, seed=1)
+/// >>> r.n, r.units, r.method, r.converged
+/// (10000, 10000, 'independent', None)
+/// >>> lo, hi = r.ci(0.99)
+/// >>> bool(lo < r.mean < hi) and r.stderr > 0
+/// True
 #[pyclass(name = "Integral", module = "montelux")]
 pub struct PyIntegral {
     inner: Integral,
@@ -259,22 +278,24 @@ impl PyIntegral {
 
 #[pymethods]
 impl PyIntegral {
-    /// The estimate of the integral (a float, or an array for vector-valued integrands).
+    /// The estimate of the integral (a float, or an array of shape (k,) for k components).
     #[getter]
     fn mean<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         self.per_component(py, |k| self.inner.mean(k))
     }
-    /// Its standard error.
+    /// Its standard error: s/√n over the points for independent sampling, s_R/√R over the
+    /// R replicate means for randomised QMC (a float or an array of shape (k,)).
     #[getter]
     fn stderr<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         self.per_component(py, |k| self.inner.std_error(k))
     }
     /// Variance per sample, n·stderr²: the sample variance of f/p for independent sampling,
-    /// so strategies compare at equal n.
+    /// so strategies compare at equal n (a float or an array of shape (k,)).
     #[getter]
     fn variance<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         self.per_component(py, |k| self.inner.n as f64 * self.inner.std_error(k).powi(2))
     }
+    /// Standard error relative to the estimate, stderr / |mean| (a float or an array).
     #[getter]
     fn relative_error<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         self.per_component(py, |k| self.inner.estimates[k].relative_error())
@@ -294,6 +315,9 @@ impl PyIntegral {
     fn units(&self) -> u64 {
         self.inner.units
     }
+    /// The point set used, by its canonical name (``"independent"``, ``"stratified"``,
+    /// ``"latin-hypercube"``, ``"halton"``, ``"sobol"``, ``"sobol-lms"``); ``"independent"``
+    /// for given ``points``.
     #[getter]
     fn method(&self) -> &'static str {
         self.inner.method.name()
@@ -303,11 +327,35 @@ impl PyIntegral {
     fn converged(&self) -> Option<bool> {
         self.inner.converged
     }
+    /// Wall-clock seconds the integration took.
     #[getter]
     fn seconds(&self) -> f64 {
         self.inner.seconds
     }
-    /// Student-t confidence interval (lo, hi) at `level` (arrays for vector integrands).
+    /// Student-t confidence interval, on ``units`` − 1 degrees of freedom.
+    ///
+    /// Parameters
+    /// ----------
+    /// level : float, default 0.95
+    ///     Coverage probability, in (0, 1).
+    ///
+    /// Returns
+    /// -------
+    /// tuple
+    ///     ``(lo, hi)``: floats, or arrays of shape (k,) for a vector-valued integrand.
+    ///
+    /// Raises
+    /// ------
+    /// ValueError
+    ///     If ``level`` is not in (0, 1).
+    ///
+    /// Examples
+    /// --------
+    /// >>> import montelux as ml
+    /// >>> r = ml.integrate(lambda x: x[:, 0], domain=[(0, 1)], n=1000)
+    /// >>> lo, hi = r.ci(0.99)
+    /// >>> bool(lo < 0.5 < hi)
+    /// True
     #[pyo3(signature = (level=0.95))]
     fn ci<'py>(&self, py: Python<'py>, level: f64) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
         if !(level > 0.0 && level < 1.0) {
@@ -318,7 +366,23 @@ impl PyIntegral {
             self.per_component(py, |k| self.inner.ci(k, level).1)?,
         ))
     }
-    /// The per-component estimates (over units) as montelux.Estimate objects.
+    /// The per-component estimates over the units, as ``Estimate`` objects.
+    ///
+    /// The units are the primary estimates f(x)/p(x) at the points for independent
+    /// sampling, the replicate means for randomised QMC; their mean is the integral and
+    /// their standard error its error.
+    ///
+    /// Returns
+    /// -------
+    /// list of Estimate
+    ///     One per component of the integrand.
+    ///
+    /// Examples
+    /// --------
+    /// >>> import montelux as ml
+    /// >>> r = ml.integrate(lambda x: x[:, 0], domain=[(0, 1)], n=1024, method="sobol")
+    /// >>> [e.n for e in r.estimates()]
+    /// [8]
     fn estimates(&self) -> Vec<crate::estimate::PyEstimate> {
         self.inner.estimates.iter().map(|e| crate::estimate::PyEstimate { inner: *e }).collect()
     }
@@ -351,7 +415,118 @@ impl PyIntegral {
     }
 }
 
-/// integrate(f, domain, n=100000, method="independent", seed=0, ...) -> Integral
+/// Estimate the integral of ``f`` over a box by Monte Carlo or randomised QMC.
+///
+/// The estimate is (1/N) Σ f(xᵢ)/p(xᵢ): p = 1/|B| for points spread over the box B by
+/// ``method``, or the pdf of ``density`` (importance sampling). Independent sampling
+/// reports s/√N over the N values f(xᵢ)/p(xᵢ). The randomised QMC methods (every method
+/// but ``"independent"``) take their error bar from ``replicates`` independent
+/// randomisations: the estimate is the mean of the replicate means, with standard error
+/// s_R/√R and a Student-t interval on R − 1 degrees of freedom. With a target error, the
+/// number of points grows until the reported standard error meets it or ``max_n`` is
+/// reached. The points are generated in Rust; only ``f`` runs in Python.
+///
+/// Parameters
+/// ----------
+/// f : callable
+///     The vectorised integrand: called with a float64 array of shape (m, d), m ≤
+///     ``batch`` points of the domain (d = ``len(domain)``), it returns shape (m,), or
+///     (m, k) to estimate k integrals at once. Called once first at a single point (the
+///     domain's centre, or the first of ``points``) to learn k.
+/// domain : sequence of (float, float)
+///     The box [a₁, b₁] × … × [a_d, b_d] as d pairs (a, b), finite with a < b, e.g.
+///     ``[(0, 1)] * 3``.
+/// n : int, default 100000
+///     Number of integrand evaluations (with a target error: in the first round). For
+///     randomised QMC, ``n // replicates`` points per replicate (``"stratified"`` uses the
+///     largest grid of at most that many cells).
+/// method : str, default "independent"
+///     The points: ``"independent"`` (i.i.d. uniform; also ``"mc"``, ``"random"``),
+///     ``"stratified"`` (jittered; also ``"jittered"``), ``"lhs"`` (Latin hypercube; also
+///     ``"latin-hypercube"``), ``"halton"`` (randomly permuted digits), ``"sobol"``
+///     (Owen-scrambled) or ``"sobol-lms"`` (linear matrix scramble and digital shift: best
+///     on smooth low-dimensional integrands). With ``density`` they are the uniforms
+///     passed to ``density.sample``.
+/// seed : int, default 0
+///     Seed of the random numbers (an integer in [0, 2**64)); the same seed and options
+///     give the same estimate.
+/// replicates : int, default 8
+///     Independent randomisations for the randomised QMC methods (at least 2, and at most
+///     ``n``); not used by ``"independent"``.
+/// target_abs_error : float, optional
+///     Stop once the standard error (the largest over components) is at most this.
+/// target_rel_error : float, optional
+///     Stop once the standard error relative to |mean| (the largest over components) is
+///     at most this. With either target, independent sampling goes on drawing (at least
+///     doubling the count each round, more where the variance says so) and randomised QMC
+///     doubles the points per replicate; ``Integral.converged`` says whether it was met.
+/// max_n : int, optional
+///     Most evaluations of a target-error run (default ``max(2**30, n)``); must be ≥ ``n``.
+/// density : object, optional
+///     The importance-sampling density: a ``Piecewise1D``, ``Piecewise2D`` or ``Analytic``
+///     (evaluated natively), or any object with vectorised ``sample(u)`` (uniforms of
+///     shape (m, d), (m,) when d = 1, to points of the same shape) and ``pdf(x)`` (points to
+///     densities of shape (m,)). Its pdf is with respect to volume, must be positive and
+///     finite wherever it samples, and its dimension must be d.
+/// points : array_like, optional
+///     Given points of the domain, shape (m, d) (or (m,) when d = 1): the estimate is then
+///     (1/m) Σ f(xᵢ)/p(xᵢ) at exactly these points, with p as above (the lecture's worked
+///     example), and ``method``, ``seed``, ``replicates``, the targets and ``max_n`` are
+///     not used.
+/// batch : int, default 65536
+///     Most points per call of ``f`` (bounds the memory used).
+///
+/// Returns
+/// -------
+/// Integral
+///     The estimate (``.mean``), its error (``.stderr``, ``.ci()``), the counts (``.n``,
+///     ``.evaluations``, ``.units``) and whether a target was met (``.converged``).
+///
+/// Raises
+/// ------
+/// ValueError
+///     For bad input, naming the parameter: an empty or reversed domain, ``n`` or
+///     ``batch`` < 1, an unknown ``method``, too few ``replicates``, ``max_n`` < ``n``,
+///     ``f`` not callable or returning the wrong shape or a NaN or infinite value, a
+///     density of the wrong dimension or with a pdf ≤ 0 where it samples, ``points`` of the
+///     wrong shape or not finite.
+/// Exception
+///     An exception raised by ``f`` (or by a Python ``density``) reaches the caller
+///     unchanged.
+///
+/// See Also
+/// --------
+/// quadrature : Deterministic tensor-product rules.
+/// points : The point sets themselves.
+/// convergence_study : RMSE against N over independent seeds.
+///
+/// Examples
+/// --------
+/// >>> import numpy as np
+/// >>> import montelux as ml
+/// >>> est = ml.integrate(lambda x: 5 * x[:, 0] ** 4, domain=[(0, 1)], n=100_000, seed=1)
+/// >>> print(est)
+/// 0.99691 ± 0.0042 (95% CI [0.98866, 1.0052], n=100000)
+///
+/// Randomised QMC with a relative-error target, in six dimensions:
+///
+/// >>> f = lambda x: np.prod(1 + 0.5 * np.cos(2 * np.pi * x), axis=1)
+/// >>> r = ml.integrate(f, domain=[(0, 1)] * 6, method="sobol", n=4096, target_rel_error=1e-3)
+/// >>> r.converged, r.units
+/// (True, 8)
+///
+/// Importance sampling with a density proportional to f is exact:
+///
+/// >>> r = ml.integrate(lambda x: 5 * x[:, 0] ** 4, domain=[(0, 1)], n=1000,
+/// ...                  density=ml.Analytic.power(4))
+/// >>> round(r.mean, 12), round(r.stderr, 12)
+/// (1.0, 0.0)
+///
+/// The estimate at given points:
+///
+/// >>> x = np.array([[0.86], [0.41], [0.02], [0.38]])
+/// >>> round(ml.integrate(lambda x: 5 * x[:, 0] ** 4, domain=[(0, 1)], points=x).mean, 2)
+/// 0.75
 #[pyfunction]
 #[pyo3(signature = (f, domain, n=100_000, method="independent", seed=0, replicates=8, target_abs_error=None, target_rel_error=None, max_n=None, density=None, points=None, batch=65_536))]
 #[allow(clippy::too_many_arguments)]
@@ -440,21 +615,37 @@ fn integrate<'py>(
     }
 }
 
-/// The result of `quadrature`.
+/// The result of ``quadrature``: the value of the rule, with no error estimate.
+///
+/// Not constructed directly. ``float(result)`` is the value of a scalar integrand.
+///
+/// See Also
+/// --------
+/// quadrature : Makes it.
+///
+/// Examples
+/// --------
+/// >>> import montelux as ml
+/// >>> r = ml.quadrature(lambda x: x[:, 0] * x[:, 1], domain=[(0, 1), (0, 2)], n=4)
+/// >>> round(float(r), 12), r.evaluations, r.nodes_per_axis, r.rule
+/// (1.0, 16, 4, 'gauss-legendre')
 #[pyclass(name = "QuadratureResult", module = "montelux")]
 pub struct PyQuadrature {
     value: Vec<f64>,
+    /// Integrand evaluations, nodes_per_axis ** d.
     #[pyo3(get)]
     evaluations: u64,
+    /// The rule, as it was named in the call.
     #[pyo3(get)]
     rule: String,
+    /// Nodes per axis (cells, for the midpoint rule).
     #[pyo3(get)]
     nodes_per_axis: usize,
 }
 
 #[pymethods]
 impl PyQuadrature {
-    /// The quadrature value (a float, or an array for vector-valued integrands).
+    /// The quadrature value (a float, or an array of shape (k,) for k components).
     #[getter]
     fn value<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         if self.value.len() == 1 {
@@ -476,7 +667,49 @@ impl PyQuadrature {
     }
 }
 
-/// quadrature(f, domain, n=16, rule="gauss-legendre"): tensor-product rule with n nodes per axis.
+/// Integrate ``f`` over a box by a deterministic tensor-product rule.
+///
+/// The yardstick for Monte Carlo: the 1-D rule with ``n`` nodes is applied on every axis:
+/// n^d evaluations in all (at most 2**40), with the error of the 1-D rule per axis.
+///
+/// Parameters
+/// ----------
+/// f : callable
+///     The vectorised integrand, as for ``integrate``: an array of shape (m, d) of points
+///     (at most 65536 per call) to values of shape (m,) or (m, k).
+/// domain : sequence of (float, float)
+///     The box as d pairs (a, b), finite with a < b.
+/// n : int, default 16
+///     Nodes per axis (cells, for the midpoint rule). ``"trapezoid"`` needs n ≥ 2 and
+///     ``"simpson"`` an odd n ≥ 3.
+/// rule : str, default "gauss-legendre"
+///     ``"midpoint"`` (composite, error O(h²)), ``"trapezoid"`` (O(h²)), ``"simpson"``
+///     (O(h⁴)) or ``"gauss-legendre"`` (also ``"gauss"``, ``"gl"``: exact for polynomials
+///     of degree ≤ 2n − 1 on each axis).
+///
+/// Returns
+/// -------
+/// QuadratureResult
+///     ``.value`` (a float, or an array of shape (k,)), ``.evaluations``,
+///     ``.nodes_per_axis``, ``.rule``.
+///
+/// Raises
+/// ------
+/// ValueError
+///     For a bad domain, an unknown rule, an ``n`` the rule cannot take, more than 2**40
+///     evaluations, or ``f`` returning the wrong shape or a NaN or infinite value.
+/// Exception
+///     An exception raised by ``f`` reaches the caller unchanged.
+///
+/// Examples
+/// --------
+/// >>> import numpy as np
+/// >>> import montelux as ml
+/// >>> r = ml.quadrature(lambda x: np.exp(-x[:, 0] * x[:, 1]), domain=[(0, 1)] * 2, n=32)
+/// >>> round(r.value, 10)
+/// 0.7965995993
+/// >>> ml.quadrature(lambda x: x[:, 0] ** 2, domain=[(0, 3)], n=3, rule="simpson").value
+/// 9.0
 #[pyfunction]
 #[pyo3(signature = (f, domain, n=16, rule="gauss-legendre"))]
 fn quadrature<'py>(py: Python<'py>, f: Bound<'py, PyAny>, domain: &Bound<'py, PyAny>, n: i64, rule: &str) -> PyResult<PyQuadrature> {
@@ -492,7 +725,52 @@ fn quadrature<'py>(py: Python<'py>, f: Bound<'py, PyAny>, domain: &Bound<'py, Py
     }
 }
 
-/// points(n, dim, method="sobol", seed=0, replicate=0, start=0): an (n, dim) array in [0,1)^dim.
+/// The point sets behind ``integrate``: points of the unit cube [0, 1)^dim.
+///
+/// Every point is uniform on the cube; each ``(seed, replicate)`` is an independent
+/// randomisation of the construction, and a point depends only on (seed, replicate,
+/// index), so a sequence can be generated in pieces with ``start``.
+///
+/// Parameters
+/// ----------
+/// n : int
+///     Number of points (≥ 1).
+/// dim : int
+///     Dimension (≥ 1; at most 1000 for the Sobol methods).
+/// method : str, default "sobol"
+///     ``"independent"``, ``"stratified"``, ``"lhs"``, ``"halton"``, ``"sobol"`` or
+///     ``"sobol-lms"``, as for ``integrate``.
+/// seed : int, default 0
+///     Seed of the randomisation (an integer in [0, 2**64)).
+/// replicate : int, default 0
+///     Which independent randomisation (``integrate`` uses 0 … replicates − 1).
+/// start : int, default 0
+///     Index of the first point, to continue a sequence: ``points(n, d, start=s)`` are
+///     rows s … s + n − 1 of the sequence.
+///
+/// Returns
+/// -------
+/// numpy.ndarray
+///     float64 of shape (n, dim); for ``"stratified"``, (m, dim) with m ≤ n the largest
+///     grid of at most n cells (one jittered point per cell).
+///
+/// Raises
+/// ------
+/// ValueError
+///     If ``n`` or ``dim`` < 1, ``method`` is unknown, or the construction cannot give
+///     that many dimensions or points.
+///
+/// Examples
+/// --------
+/// >>> import numpy as np
+/// >>> import montelux as ml
+/// >>> x = ml.points(1024, 3, seed=7)
+/// >>> x.shape, bool(x.min() >= 0 and x.max() < 1)
+/// ((1024, 3), True)
+/// >>> bool(np.array_equal(ml.points(512, 3, seed=7, start=512), x[512:]))
+/// True
+/// >>> ml.points(10, 2, method="stratified").shape
+/// (9, 2)
 #[pyfunction]
 #[pyo3(signature = (n, dim, method="sobol", seed=0, replicate=0, start=0))]
 fn points<'py>(py: Python<'py>, n: i64, dim: i64, method: &str, seed: u64, replicate: u64, start: u64) -> PyResult<Bound<'py, PyAny>> {
