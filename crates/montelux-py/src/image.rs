@@ -35,24 +35,49 @@ pub(crate) fn to_py(e: ImageError) -> PyErr {
     }
 }
 
-/// read_image(path, channels=None)
-/// --
+/// Read an image file into a float32 array, with its channel names.
 ///
-/// Read an image file into a float32 array.
+/// The format is chosen by extension: ``.exr`` (every channel of the first layer; half
+/// and uint samples widened; channels in canonical order — ``R G B A`` first, then others
+/// by name, then prefixed groups such as ``variance.R``), ``.pfm``, ``.png`` / ``.jpg`` /
+/// ``.jpeg`` / ``.bmp`` (linear values: the sRGB transfer is removed, alpha kept as
+/// stored; channels ``R G B [A]`` or ``Y [A]``) and ``.hdr``. Decoding runs without the GIL.
 ///
-/// Returns ``(pixels, channels)``: ``pixels`` of shape (height, width, C), top row first,
-/// always three-dimensional (a grey image has C = 1); ``channels`` the C channel names, e.g.
-/// ``["R", "G", "B"]``. Passing ``channels=["R", "G", "B"]`` returns just those, in that
-/// order (ValueError if one is missing).
+/// Parameters
+/// ----------
+/// path : str or os.PathLike
+///     The image file.
+/// channels : sequence of str, optional
+///     Return just these channels, in this order (e.g. ``["R", "G", "B"]``). Default: all.
 ///
-/// Formats by extension: ``.exr`` (every channel of the first layer; half and uint samples
-/// widened; channels in canonical order — ``R G B A`` first, then others by name, then
-/// prefixed groups such as ``variance.R``), ``.pfm``, ``.png`` / ``.jpg`` / ``.jpeg`` / ``.bmp``
-/// (linear values: the sRGB transfer is removed, alpha kept as stored; channels
-/// ``R G B [A]`` or ``Y [A]``), ``.hdr``.
+/// Returns
+/// -------
+/// pixels : numpy.ndarray
+///     float32 of shape (height, width, C), top row first; always three-dimensional (a
+///     grey image has C = 1).
+/// channels : list of str
+///     The C channel names, e.g. ``["R", "G", "B"]``.
 ///
-/// Raises OSError (e.g. FileNotFoundError) when the file cannot be opened, ValueError
-/// naming the file when its contents are malformed or its extension unknown.
+/// Raises
+/// ------
+/// OSError
+///     When the file cannot be opened (e.g. FileNotFoundError), with ``filename`` set.
+/// ValueError
+///     Naming the file, when its contents are malformed, its extension is unknown, or a
+///     requested channel is missing.
+///
+/// See Also
+/// --------
+/// write_image : The converse.
+///
+/// Examples
+/// --------
+/// >>> import numpy as np
+/// >>> import montelux as ml
+/// >>> ml.write_image("grey.exr", np.full((2, 3), 0.5))
+/// >>> pixels, names = ml.read_image("grey.exr")
+/// >>> pixels.shape, pixels.dtype, names
+/// ((2, 3, 1), dtype('float32'), ['Y'])
 #[pyfunction]
 #[pyo3(signature = (path, channels=None))]
 fn read_image<'py>(
@@ -74,26 +99,59 @@ fn read_image<'py>(
     Ok((array.into_any(), channels))
 }
 
-/// write_image(path, array, channels=None, exposure=0.0, bit_depth=8)
-/// --
+/// Write an array to an image file, atomically.
 ///
-/// Write a float array (height, width) or (height, width, C), top row first, to an image
-/// file, atomically: the data goes to a temporary file beside ``path`` that is renamed over
-/// it, so a failed write never leaves a partial file or damages an existing one.
+/// The data goes to a temporary file beside ``path`` that is then renamed over it, so a
+/// failed write never leaves a partial file or damages an existing one. The format is
+/// chosen by extension: ``.exr`` stores every channel as float32 exactly (NaN and inf
+/// included); ``.pfm`` needs exactly the channels ``R G B`` or ``Y``; ``.png`` takes the
+/// channels ``R G B [A]`` (or ``Y [A]``), multiplies colour by ``2**exposure``, applies the
+/// sRGB transfer and quantises to ``bit_depth`` bits, with alpha stored linearly, values
+/// clamped to [0, 1], +inf as white (NaN is an error). Encoding runs without the GIL.
 ///
-/// ``channels`` names the C channels; by default 1 → ``["Y"]``, 3 → ``["R", "G", "B"]``,
-/// 4 → ``["R", "G", "B", "A"]``; other counts need it. Any floating dtype (converted to
-/// float32); integer arrays are refused, as their scale would be a guess.
+/// Parameters
+/// ----------
+/// path : str or os.PathLike
+///     The file to write (``.exr``, ``.pfm`` or ``.png``).
+/// array : array_like
+///     Floating-point values of shape (height, width) or (height, width, C), top row
+///     first; any float dtype (converted to float32). Integer arrays are refused, as
+///     their scale would be a guess.
+/// channels : sequence of str, optional
+///     The names of the C channels. Default: ``["Y"]`` for 1, ``["R", "G", "B"]`` for 3,
+///     ``["R", "G", "B", "A"]`` for 4; other counts need it.
+/// exposure : float, default 0.0
+///     PNG only: colour is multiplied by ``2**exposure`` before encoding.
+/// bit_depth : int, default 8
+///     PNG only: 8 or 16 bits per sample.
 ///
-/// By extension: ``.exr`` stores every channel as float32 exactly (NaN and inf included);
-/// ``.pfm`` needs exactly ``R G B`` or ``Y``; ``.png`` takes the channels named
-/// ``R G B [A]`` (or ``Y [A]``), multiplies colour by ``2**exposure``, applies the sRGB
-/// transfer and quantises to ``bit_depth`` (8 or 16) bits; alpha is stored linearly; values
-/// are clamped to [0, 1], +inf becomes white, NaN is a ValueError. ``exposure`` and
-/// ``bit_depth`` only affect PNG.
+/// Returns
+/// -------
+/// None
 ///
-/// Raises ValueError for a bad shape, dtype, channel list or a format that cannot hold the
-/// data, OSError (naming the file) when it cannot be written.
+/// Raises
+/// ------
+/// ValueError
+///     For a bad shape, dtype or channel list, or a format that cannot hold the data
+///     (naming the parameter or the file).
+/// OSError
+///     Naming the file, when it cannot be written.
+///
+/// See Also
+/// --------
+/// read_image : The converse.
+/// Render.save : Writes a render with its error channels.
+///
+/// Examples
+/// --------
+/// >>> import numpy as np
+/// >>> import montelux as ml
+/// >>> rgb = np.linspace(0, 1, 4 * 6 * 3).reshape(4, 6, 3)
+/// >>> ml.write_image("ramp.exr", rgb)
+/// >>> ml.write_image("ramp.png", rgb, exposure=1.0, bit_depth=16)
+/// >>> ml.write_image("extra.exr", np.zeros((4, 6, 2)), channels=["Z", "mask"])
+/// >>> ml.read_image("extra.exr")[1]
+/// ['Z', 'mask']
 #[pyfunction]
 #[pyo3(signature = (path, array, channels=None, exposure=0.0, bit_depth=8))]
 fn write_image(

@@ -178,9 +178,6 @@ fn image_array<'py>(py: Python<'py>, data: Vec<f32>, width: usize, height: usize
 // ---------------------------------------------------------------------------------------
 // convergence
 
-/// _render_convergence(scene, spp, reference, integrator, strategy, max_depth, hide_emitters, seed, threads)
-/// --
-///
 /// The engine's convergence study of a render, as a dict of arrays and numbers (wrapped by
 /// ``montelux.convergence``).
 #[pyfunction]
@@ -271,9 +268,6 @@ fn _render_convergence<'py>(
 // ---------------------------------------------------------------------------------------
 // compare
 
-/// _render_compare(scene, strategies, spp, seed, threads, show_emitters)
-/// --
-///
 /// The engine's comparison of direct-lighting strategies, as a dict (wrapped by
 /// ``montelux.compare``).
 #[pyfunction]
