@@ -112,7 +112,18 @@ pub(crate) fn resolve_method(world: &World, integrator: Option<&str>, strategy: 
 // ---------------------------------------------------------------------------------------
 // progress
 
-/// The state of a render after a pass, given to `render(callback=…)`.
+/// The state of a render after a pass, as given to ``render(callback=...)``.
+///
+/// Not constructed directly. ``progress.as_dict()`` gives the fields as a dict.
+///
+/// Examples
+/// --------
+/// >>> import montelux as ml
+/// >>> seen = []
+/// >>> r = ml.render(ml.Scene.cornell_box(res=16), spp=4, callback=seen.append)
+/// >>> p = seen[-1]
+/// >>> p.spp, p.spp_goal, p.samples == r.samples
+/// (4.0, 4, True)
 #[pyclass(name = "RenderProgress", module = "montelux", frozen)]
 pub struct PyProgress {
     /// Passes done so far (1 after the first).
@@ -130,6 +141,7 @@ pub struct PyProgress {
     /// Seconds since the render started.
     #[pyo3(get)]
     elapsed: f64,
+    /// Camera samples per second so far.
     #[pyo3(get)]
     samples_per_second: f64,
     /// Under a target error, the fraction of pixels that reached it (else None).
@@ -143,6 +155,20 @@ pub struct PyProgress {
 #[pymethods]
 impl PyProgress {
     /// The fields as a dict.
+    ///
+    /// Returns
+    /// -------
+    /// dict
+    ///     ``pass``, ``spp``, ``spp_goal``, ``samples``, ``elapsed``,
+    ///     ``samples_per_second``, ``converged`` and ``eta``.
+    ///
+    /// Examples
+    /// --------
+    /// >>> import montelux as ml
+    /// >>> seen = []
+    /// >>> r = ml.render(ml.Scene.cornell_box(res=16), spp=2, callback=seen.append)
+    /// >>> sorted(seen[0].as_dict())[:3]
+    /// ['converged', 'elapsed', 'eta']
     fn as_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
         let d = pyo3::types::PyDict::new(py);
         d.set_item("pass", self.pass_)?;
@@ -197,6 +223,24 @@ fn stop_token(s: StopReason) -> &'static str {
 }
 
 /// A finished render: the image with its per-pixel standard error and sample count.
+///
+/// Not constructed directly: ``render`` returns it. In Jupyter it shows as the tone-mapped
+/// image (PNG, sRGB, clamped). ``repr(r)`` summarises the render (size, method, spp,
+/// samples, time, why it stopped, mean relative standard error).
+///
+/// See Also
+/// --------
+/// render : Makes it.
+///
+/// Examples
+/// --------
+/// >>> import montelux as ml
+/// >>> r = ml.render(ml.Scene.cornell_box(res=32), spp=4)
+/// >>> r.image.shape, r.image.dtype, r.stderr.shape, r.spp.shape
+/// ((32, 32, 3), dtype('float32'), (32, 32, 3), (32, 32))
+/// >>> r.width, r.height, r.stop_reason, r.method
+/// (32, 32, 'spp_reached', 'path (max_depth 8)')
+/// >>> r.save("box.exr")
 #[pyclass(name = "Render", module = "montelux", frozen)]
 pub struct PyRender {
     out: RenderOutput,
@@ -259,10 +303,12 @@ impl PyRender {
     fn spp(&self, py: Python<'_>) -> Py<PyAny> {
         self.spp.clone_ref(py)
     }
+    /// Image width in pixels.
     #[getter]
     fn width(&self) -> u32 {
         self.out.film.width
     }
+    /// Image height in pixels.
     #[getter]
     fn height(&self) -> u32 {
         self.out.film.height
@@ -277,6 +323,7 @@ impl PyRender {
     fn samples(&self) -> u64 {
         self.out.samples
     }
+    /// Camera samples per second of wall-clock time.
     #[getter]
     fn samples_per_second(&self) -> f64 {
         self.out.samples_per_second()
@@ -287,6 +334,7 @@ impl PyRender {
     fn stop_reason(&self) -> &'static str {
         stop_token(self.out.stop)
     }
+    /// Number of passes the render took (the callback is called after each).
     #[getter]
     fn passes(&self) -> u32 {
         self.out.passes
@@ -307,11 +355,41 @@ impl PyRender {
         self.out.method.name()
     }
 
-    /// Write the render by extension: ``.exr`` stores ``R G B`` plus ``stderr.R stderr.G
-    /// stderr.B`` and ``spp`` (float32); ``.pfm`` the colour only; ``.png`` the colour
-    /// multiplied by ``2**exposure``, sRGB-encoded and clamped, at ``bit_depth`` (8 or 16)
-    /// bits. Written atomically. Raises OSError naming the file when it cannot be written,
-    /// ValueError (naming the file) for an unknown extension.
+    /// Write the render to an image file, atomically, in the format of its extension.
+    ///
+    /// ``.exr`` stores ``R G B`` plus ``stderr.R stderr.G stderr.B`` and ``spp`` (all
+    /// float32); ``.pfm`` the colour only; ``.png`` the colour multiplied by
+    /// ``2**exposure``, sRGB-encoded and clamped to [0, 1].
+    ///
+    /// Parameters
+    /// ----------
+    /// path : str or os.PathLike
+    ///     The file to write: ``.exr``, ``.pfm`` or ``.png``.
+    /// exposure : float, default 0.0
+    ///     PNG only: colour is multiplied by ``2**exposure``; finite.
+    /// bit_depth : int, default 8
+    ///     PNG only: 8 or 16 bits per sample.
+    ///
+    /// Returns
+    /// -------
+    /// None
+    ///
+    /// Raises
+    /// ------
+    /// OSError
+    ///     Naming the file, when it cannot be written.
+    /// ValueError
+    ///     Naming the file, for an unknown extension or a bad ``bit_depth``; or for a
+    ///     non-finite ``exposure``.
+    ///
+    /// Examples
+    /// --------
+    /// >>> import montelux as ml
+    /// >>> r = ml.render(ml.Scene.cornell_box(res=16), spp=2)
+    /// >>> r.save("box.exr")
+    /// >>> ml.read_image("box.exr")[1]
+    /// ['R', 'G', 'B', 'spp', 'stderr.R', 'stderr.G', 'stderr.B']
+    /// >>> r.save("box.png", exposure=0.5)
     #[pyo3(signature = (path, exposure=0.0, bit_depth=8))]
     fn save(&self, py: Python<'_>, path: PathBuf, exposure: f32, bit_depth: u8) -> PyResult<()> {
         if !exposure.is_finite() {
@@ -357,34 +435,96 @@ impl PyRender {
 
 /// Render a scene by Monte Carlo; every pixel carries its own error bar.
 ///
-/// ``scene``: a ``Scene`` (default: the built-in Cornell box). ``spp``: samples per pixel
-/// (default: the scene's sample count). ``integrator``: ``"path"`` or ``"direct"`` (default:
-/// the scene's own); ``strategy`` (``"hemisphere-uniform"``, ``"hemisphere-cosine"``,
-/// ``"bsdf"``, ``"light"``, ``"mis"``) picks how direct light is sampled and implies
-/// ``"direct"``. ``max_depth`` (−1: unbounded) and ``rr_depth`` override the path tracer's.
-/// The image depends only on ``seed`` (and the options), not on ``threads`` (default: all
-/// cores) or timing. ``sampler``: the camera samples, ``"independent"`` (i.i.d.) or
-/// ``"sobol"`` (Owen-scrambled Sobol nets per pixel: lower error at equal spp); default: the
-/// scene's sampler (``independent`` → independent; ``stratified``, ``multijitter``,
-/// ``ldsampler``, ``orthogonal`` → sobol).
+/// Rendering runs in progressive passes on the engine's thread pool, without the GIL.
+/// The image depends only on ``seed`` and the options, not on ``threads`` or timing.
+/// Passes are never cut short, so a render stopped by a time limit, the callback or
+/// Ctrl-C has its true per-pixel counts.
 ///
-/// Stopping: after ``spp`` samples per pixel; or with ``target_error`` when the relative 95%
-/// CI half-width of luminance is ≤ ``target_error`` for ``target_fraction`` of the pixels, at
-/// most ``max_spp`` samples per pixel (default: ``spp`` if given, else 65536), with
-/// ``adaptive=True`` sending samples only to pixels not yet converged; or after
-/// ``time_limit`` seconds; passes are never cut short.
+/// Parameters
+/// ----------
+/// scene : Scene, optional
+///     The scene (``load_scene(path)`` or ``Scene.cornell_box()``). Default: the built-in
+///     Cornell box.
+/// spp : int, optional
+///     Samples per pixel (≥ 1). Default: the scene's sample count.
+/// integrator : {"path", "direct"}, optional
+///     ``"path"``: path tracing with next-event estimation, MIS and Russian roulette;
+///     ``"direct"``: direct illumination only. Default: the scene's own, or ``"direct"``
+///     when a ``strategy`` is given.
+/// strategy : str, optional
+///     How ``"direct"`` samples the light: ``"hemisphere-uniform"`` (pdf 1/2π),
+///     ``"hemisphere-cosine"`` (cos θ/π), ``"bsdf"``, ``"light"`` (points on the
+///     emitters) or ``"mis"`` (light + BSDF, power heuristic). Implies ``"direct"``;
+///     default: the scene's, else ``"mis"``.
+/// max_depth : int, optional
+///     For ``"path"``: the longest path, Mitsuba's meaning (1: emitters only, 2: direct
+///     light, −1: unbounded). Default: the scene's.
+/// rr_depth : int, optional
+///     For ``"path"``: the depth from which Russian roulette may end paths (≥ 1).
+///     Default: the scene's.
+/// seed : int, default 0
+///     Seed of the samples (an integer in [0, 2**64)).
+/// sampler : {"independent", "sobol"}, optional
+///     The camera samples: ``"independent"`` (i.i.d.) or ``"sobol"`` (Owen-scrambled
+///     Sobol nets per pixel: lower error at equal spp; the error bars, which assume
+///     independent samples, are then conservative). Default: the scene's sampler
+///     (``independent`` → independent; ``stratified``, ``multijitter``, ``ldsampler``,
+///     ``orthogonal`` → sobol).
+/// threads : int, optional
+///     Worker threads (≥ 1). Default: all cores.
+/// target_error : float, optional
+///     Stop when the 95% CI half-width of a pixel's luminance, relative to its value
+///     (floor: 1% of the image mean), is at most this for ``target_fraction`` of the
+///     pixels, or at ``max_spp``. E.g. 0.02 for ±2%.
+/// target_fraction : float, default 0.95
+///     With ``target_error``: the fraction of pixels that must reach it, in (0, 1].
+/// max_spp : int, optional
+///     With ``target_error`` only: the most samples per pixel. Default: ``spp`` if given,
+///     else 65536.
+/// adaptive : bool, default False
+///     With ``target_error`` only: converged pixels stop taking samples. To keep the image
+///     unbiased, samples of odd index only decide convergence and the image is made of
+///     the even ones.
+/// reconstruction : {"splat", "sampled"}, default "splat"
+///     ``"splat"`` (Mitsuba's film): every sample is weighted into all pixels its filter
+///     reaches, which lowers per-pixel noise but correlates neighbours (the per-pixel
+///     ``stderr`` stays right; a sum over pixels has more variance than the sum of
+///     theirs). ``"sampled"``: filter importance sampling, every pixel a plain mean of its
+///     own samples, independent of its neighbours.
+/// time_limit : float, optional
+///     Stop after the pass that reaches this many seconds (> 0).
+/// callback : callable, optional
+///     Called after every pass with a ``RenderProgress``. Returning ``False`` (any falsy
+///     value but ``None``) stops the render after that pass (``stop_reason ==
+///     "cancelled"``); if it raises, the render stops and the exception propagates.
 ///
-/// ``reconstruction``: ``"splat"`` (default, Mitsuba's film: every sample is weighted into
-/// all pixels its filter reaches, which lowers per-pixel noise but correlates neighbours —
-/// the per-pixel ``stderr`` stays right, a sum over pixels has more variance than the sum
-/// of theirs) or ``"sampled"`` (filter importance sampling: every pixel a plain mean of its
-/// own samples, independent of its neighbours).
+/// Returns
+/// -------
+/// Render
+///     ``.image``, ``.stderr`` (H, W, 3) and ``.spp`` (H, W), with ``.save()``,
+///     ``.stop_reason``, ``.time`` and more.
 ///
-/// ``callback(progress)`` is called after every pass with a ``RenderProgress`` (``pass``,
-/// ``spp``, ``spp_goal``, ``samples``, ``elapsed``, ``samples_per_second``, ``converged``,
-/// ``eta``; ``progress.as_dict()``). Returning ``False`` (any falsy value but ``None``)
-/// stops the render after that pass (``stop_reason == "cancelled"``). If it raises, the
-/// render stops and the exception propagates. A progress bar with tqdm::
+/// Raises
+/// ------
+/// ValueError
+///     Naming the parameter, for a bad option (e.g. ``max_spp`` or ``adaptive`` without
+///     ``target_error``, ``strategy`` with ``integrator="path"``), and with the engine's
+///     "... is not supported yet" for a scene the renderer cannot evaluate.
+/// TypeError
+///     If ``scene`` is not a ``Scene`` or ``callback`` is not callable.
+/// KeyboardInterrupt
+///     On Ctrl-C, after the current pass; the partial render is kept as the exception's
+///     ``render`` attribute (in Jupyter: ``sys.last_value.render``).
+///
+/// See Also
+/// --------
+/// Scene.radiance : One radiance estimate instead of an image.
+/// convergence : RMSE against spp and time.
+/// compare : Direct-lighting strategies side by side.
+///
+/// Notes
+/// -----
+/// A progress bar with tqdm::
 ///
 ///     from tqdm.auto import tqdm
 ///     with tqdm(unit="spp") as bar:
@@ -393,12 +533,20 @@ impl PyRender {
 ///             bar.update(p.spp - bar.n)
 ///         r = ml.render(scene, callback=show)
 ///
-/// Ctrl-C (KeyboardInterrupt) also stops the render after the current pass, then raises
-/// KeyboardInterrupt; the partial render is kept as the exception's ``render`` attribute
-/// (in Jupyter: ``sys.last_value.render``).
+/// Examples
+/// --------
+/// >>> import montelux as ml
+/// >>> scene = ml.Scene.cornell_box(res=32)
+/// >>> r = ml.render(scene, spp=4, seed=1)
+/// >>> r.image.shape, r.stop_reason
+/// ((32, 32, 3), 'spp_reached')
+/// >>> r.save("box.exr")
 ///
-/// Returns a ``Render``. Raises ValueError naming the parameter for a bad option, and with
-/// the engine's "… is not supported yet" for a scene the renderer cannot evaluate.
+/// Direct illumination by light sampling, stopping at a target error:
+///
+/// >>> r = ml.render(scene, strategy="light", target_error=0.5, max_spp=8, adaptive=True)
+/// >>> r.method, r.stop_reason in ("target_error_reached", "max_spp_reached")
+/// ('direct (light)', True)
 #[pyfunction]
 #[pyo3(signature = (scene=None, spp=None, *, integrator=None, strategy=None, max_depth=None, rr_depth=None, seed=0, sampler=None, threads=None, target_error=None, target_fraction=0.95, max_spp=None, adaptive=false, reconstruction="splat", time_limit=None, callback=None))]
 #[allow(clippy::too_many_arguments)]
@@ -532,9 +680,22 @@ fn render(
 // ---------------------------------------------------------------------------------------
 // probes
 
-/// An RGB Monte Carlo estimate (a radiance or an irradiance): per-channel mean, standard
-/// error and confidence interval from one set of `n` samples. ``est[k]`` is channel k as
-/// an ``Estimate``.
+/// An RGB Monte Carlo estimate: mean, standard error and interval per channel.
+///
+/// A radiance or an irradiance, from one set of ``n`` samples. Not constructed directly:
+/// ``Scene.radiance`` and ``Scene.irradiance`` return it. ``est[k]`` is channel k (0, 1, 2
+/// or negative) as an ``Estimate``; ``len(est)`` is 3.
+///
+/// Examples
+/// --------
+/// >>> import montelux as ml
+/// >>> e = ml.Scene.cornell_box().irradiance([0, -0.99, 0], [0, 1, 0], n=256)
+/// >>> e.mean.shape, e.n
+/// ((3,), 256)
+/// >>> red = e[0]
+/// >>> bool(red.mean == e.mean[0])
+/// True
+/// >>> lo, hi = e.ci(0.99)
 #[pyclass(name = "EstimateRGB", module = "montelux", frozen)]
 pub struct PyEstimateRGB {
     inner: EstimateN<3>,
@@ -586,8 +747,34 @@ impl PyEstimateRGB {
         Self::array(py, std::array::from_fn(|k| self.inner.component(k).relative_error()))
     }
 
-    /// Confidence interval at `level` per channel: (lo, hi), two arrays of shape (3,);
-    /// kind "student" (default) or "normal".
+    /// Confidence interval for the mean of each channel.
+    ///
+    /// Parameters
+    /// ----------
+    /// level : float, default 0.95
+    ///     Coverage probability, in (0, 1).
+    /// kind : {"student", "normal"}, default "student"
+    ///     ``"student"`` (or ``"t"``): Student-t on n − 1 degrees of freedom;
+    ///     ``"normal"`` (or ``"z"``): the normal quantile.
+    ///
+    /// Returns
+    /// -------
+    /// tuple of numpy.ndarray
+    ///     ``(lo, hi)``, each of shape (3,).
+    ///
+    /// Raises
+    /// ------
+    /// ValueError
+    ///     If ``level`` is not in (0, 1) or ``kind`` is unknown.
+    ///
+    /// Examples
+    /// --------
+    /// >>> import numpy as np
+    /// >>> import montelux as ml
+    /// >>> e = ml.Scene.cornell_box().irradiance([0, -0.99, 0], [0, 1, 0], n=256)
+    /// >>> lo, hi = e.ci(0.95, kind="normal")
+    /// >>> bool(np.all(lo <= e.mean) and np.all(e.mean <= hi))
+    /// True
     #[pyo3(signature = (level=0.95, kind="student"))]
     fn ci<'py>(&self, py: Python<'py>, level: f64, kind: &str) -> PyResult<Arrays<'py>> {
         if !(level > 0.0 && level < 1.0) {

@@ -16,6 +16,35 @@ use montelux::scene::{load_file, Scene};
 use crate::ray_query;
 use crate::value_error;
 
+/// A loaded scene, with vectorised ray queries against its BVH.
+///
+/// Shapes, materials, emitters, camera and film. Made by ``load_scene`` (a Mitsuba 3 XML
+/// file) or ``Scene.cornell_box()``; not constructed directly. ``repr(scene)`` is a summary
+/// (shapes, triangles, emitters, camera, film). The BVH is built on first use (on all
+/// cores, without the GIL), and ray queries trace on all cores; what the renderer needs is
+/// also built once, on the first ``render``, ``radiance`` or ``irradiance``.
+///
+/// Attributes
+/// ----------
+/// INTERSECT_FIELDS : list of str
+///     Every column ``intersect(..., fields=...)`` can return: ``t``, ``position``,
+///     ``normal``, ``shading_normal``, ``uv``, ``bary``, ``shape``, ``prim``.
+///
+/// See Also
+/// --------
+/// load_scene : Load a Mitsuba 3 XML scene.
+/// render : Render it.
+///
+/// Examples
+/// --------
+/// >>> import numpy as np
+/// >>> import montelux as ml
+/// >>> scene = ml.Scene.cornell_box(res=32, spp=4)
+/// >>> scene.triangles, scene.source
+/// (36, None)
+/// >>> hits = scene.intersect([[0.0, 0.8, 0.0]], [[-1.0, 0.0, 0.0]])
+/// >>> np.round(hits["t"], 4), hits["shape"] >= 0
+/// (array([1.]), array([ True]))
 #[pyclass(name = "Scene", module = "montelux", frozen)]
 pub struct PyScene {
     scene: Scene,
@@ -78,7 +107,33 @@ impl PyScene {
         ray_query::FIELDS.to_vec()
     }
 
-    /// The built-in Cornell box (Mitsuba 3's), with optional parameter overrides (spp=…, res=…).
+    /// The built-in Cornell box (Mitsuba 3's), with its defaults optionally overridden.
+    ///
+    /// By default 256 × 256 pixels, 64 samples per pixel, the path tracer with max_depth 8
+    /// and the independent sampler, as Mitsuba 3's ``cornell_box()``.
+    ///
+    /// Parameters
+    /// ----------
+    /// **params
+    ///     Overrides of the scene's ``<default>`` values, as for ``load_scene``: ``spp``,
+    ///     ``res`` (the width and height) and ``max_depth`` (−1: unbounded); other names
+    ///     are ignored.
+    ///
+    /// Returns
+    /// -------
+    /// Scene
+    ///
+    /// Raises
+    /// ------
+    /// ValueError
+    ///     If a value does not suit its parameter.
+    ///
+    /// Examples
+    /// --------
+    /// >>> import montelux as ml
+    /// >>> s = ml.Scene.cornell_box(res=64, spp=16)
+    /// >>> s.summary()["width"], s.summary()["spp"]
+    /// (64, 16)
     #[staticmethod]
     #[pyo3(signature = (**params))]
     fn cornell_box(params: Option<&Bound<'_, PyDict>>) -> PyResult<PyScene> {
@@ -87,7 +142,24 @@ impl PyScene {
         Ok(PyScene::new(scene))
     }
 
-    /// A dict of the scene's counts and settings.
+    /// The scene's counts and settings.
+    ///
+    /// Returns
+    /// -------
+    /// dict
+    ///     ``source`` (the file, or None), ``shapes``, ``shapes_by_kind`` (a dict),
+    ///     ``triangles``, ``vertices``, ``emitters``, ``emitters_by_kind``, ``bsdfs``,
+    ///     ``textures``, ``camera`` (its kind), ``camera_origin``, ``camera_direction``
+    ///     (lists of 3 floats), ``fov`` (horizontal field of view in degrees; None for an
+    ///     orthographic camera), ``width``, ``height``, ``rfilter``, ``sampler``, ``spp``,
+    ///     ``integrator`` and ``max_depth``.
+    ///
+    /// Examples
+    /// --------
+    /// >>> import montelux as ml
+    /// >>> d = ml.Scene.cornell_box().summary()
+    /// >>> d["shapes"], d["emitters_by_kind"], d["integrator"], d["max_depth"]
+    /// (8, {'area': 1}, 'path', 8)
     fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let s = self.scene.summary();
         let d = PyDict::new(py);
@@ -114,16 +186,72 @@ impl PyScene {
         Ok(d)
     }
 
-    /// Statistics of the scene's BVH (built on first use).
+    /// Statistics of the scene's BVH (built on first use), as text.
+    ///
+    /// Returns
+    /// -------
+    /// str
+    ///
+    /// Examples
+    /// --------
+    /// >>> import montelux as ml
+    /// >>> text = ml.Scene.cornell_box().bvh_stats()
     fn bvh_stats(&self, py: Python<'_>) -> String {
         self.accel(py).stats().to_string()
     }
 
-    /// Nearest hits of rays (origins, directions: (n, 3) arrays; t_max optional (n,) or
-    /// scalar): a dict of `t` (inf on a miss), `position` and `normal` (geometric, NaN on a
-    /// miss), `shading_normal`, `uv`, `shape` and `prim` (−1 on a miss); `fields` picks
-    /// which (also `bary`: the triangle barycentrics b₁, b₂). Float32 origins and
-    /// directions give float32 columns and int32 ids, anything else float64 and int64.
+    /// The nearest hit of each ray origin + t·direction, 0 < t < t_max.
+    ///
+    /// Rays are traced in single precision, on all cores, without the GIL. Float32
+    /// ``origins`` and ``directions`` give float32 columns and int32 ids (and are read
+    /// without a copy); anything else gives float64 columns and int64 ids.
+    ///
+    /// Parameters
+    /// ----------
+    /// origins : array_like
+    ///     Ray origins, shape (n, 3).
+    /// directions : array_like
+    ///     Ray directions, shape (n, 3), non-zero; not normalised (t is in units of their
+    ///     length).
+    /// t_max : float or array_like, optional
+    ///     The end of each ray: a float for all, or shape (n,); positive. Default: inf.
+    /// fields : sequence of str, optional
+    ///     The columns to return, in this order (any of ``Scene.INTERSECT_FIELDS``).
+    ///     Default: all but ``bary``. Asking for fewer saves time: ``t``, ``normal``,
+    ///     ``bary``, ``shape`` and ``prim`` alone skip the shading computations.
+    ///
+    /// Returns
+    /// -------
+    /// dict of numpy.ndarray
+    ///     One entry per field, row i for ray i: ``t`` (n,) the hit distance (inf on a
+    ///     miss); ``position`` (n, 3); ``normal`` (n, 3) the geometric normal;
+    ///     ``shading_normal`` (n, 3); ``uv`` (n, 2) the surface coordinates; ``bary``
+    ///     (n, 2) the triangle barycentrics (b₁, b₂); ``shape`` (n,) the shape's index and
+    ///     ``prim`` (n,) the primitive's (triangle's) index within it. On a miss vectors
+    ///     are NaN and ids −1.
+    ///
+    /// Raises
+    /// ------
+    /// ValueError
+    ///     For arrays of the wrong shape, different row counts, a ray with a non-finite
+    ///     origin or direction, a zero direction, a ``t_max`` ≤ 0 or NaN, a ray out of
+    ///     single-precision range (naming the first bad row; no partial result), or an
+    ///     unknown field.
+    ///
+    /// See Also
+    /// --------
+    /// occluded : Only whether each ray is blocked (faster).
+    ///
+    /// Examples
+    /// --------
+    /// >>> import numpy as np
+    /// >>> import montelux as ml
+    /// >>> scene = ml.Scene.cornell_box()
+    /// >>> o = np.array([[0.0, 0.8, 0.0], [0.0, 0.0, 0.0]])
+    /// >>> d = np.array([[-1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])   # the second leaves the box
+    /// >>> h = scene.intersect(o, d, fields=["t", "normal", "shape"])
+    /// >>> np.round(h["t"], 4), h["shape"]
+    /// (array([ 1., inf]), array([ 5, -1]))
     #[pyo3(signature = (origins, directions, t_max=None, fields=None))]
     fn intersect<'py>(&self, py: Python<'py>, origins: &Bound<'py, PyAny>, directions: &Bound<'py, PyAny>, t_max: Option<&Bound<'py, PyAny>>, fields: Option<Vec<String>>) -> PyResult<Bound<'py, PyDict>> {
         let fields = ray_query::parse_fields(fields)?;
@@ -135,7 +263,37 @@ impl PyScene {
         }
     }
 
-    /// Whether each ray is blocked before t_max (the visibility V(x, y) of the area form).
+    /// Whether each ray origin + t·direction hits anything with 0 < t < t_max.
+    ///
+    /// The complement of the visibility V(x, y) of the area form, for a segment from x
+    /// towards y with t_max = 1 and direction y − x. Traced in single precision, on all
+    /// cores, without the GIL.
+    ///
+    /// Parameters
+    /// ----------
+    /// origins : array_like
+    ///     Ray origins, shape (n, 3).
+    /// directions : array_like
+    ///     Ray directions, shape (n, 3), non-zero; not normalised.
+    /// t_max : float or array_like, optional
+    ///     The end of each ray: a float for all, or shape (n,); positive. Default: inf.
+    ///
+    /// Returns
+    /// -------
+    /// numpy.ndarray
+    ///     bool of shape (n,): True where the ray is blocked.
+    ///
+    /// Raises
+    /// ------
+    /// ValueError
+    ///     As for ``intersect``.
+    ///
+    /// Examples
+    /// --------
+    /// >>> import montelux as ml
+    /// >>> scene = ml.Scene.cornell_box()
+    /// >>> scene.occluded([[0.0, 0.8, 0.0], [0.0, 0.8, 0.0]], [[-1.0, 0.0, 0.0]] * 2, [0.5, 2.0])
+    /// array([False,  True])
     #[pyo3(signature = (origins, directions, t_max=None))]
     fn occluded<'py>(&self, py: Python<'py>, origins: &Bound<'py, PyAny>, directions: &Bound<'py, PyAny>, t_max: Option<&Bound<'py, PyAny>>) -> PyResult<Bound<'py, PyArray1<bool>>> {
         let accel = self.accel(py);
@@ -146,29 +304,106 @@ impl PyScene {
         }
     }
 
-    /// The radiance arriving at ``point`` from ``direction`` (along the ray point + t·direction,
-    /// what a camera at ``point`` looking along ``direction`` measures), estimated from ``n``
-    /// samples of the chosen estimator (as in ``render``: the scene's integrator by default).
-    /// Returns an ``EstimateRGB``.
+    /// The radiance arriving at ``point`` from ``direction``, estimated from ``n`` samples.
+    ///
+    /// That is the radiance along the ray point + t·direction: what a camera at ``point``
+    /// looking along ``direction`` measures. The estimator is chosen as in ``render``.
+    ///
+    /// Parameters
+    /// ----------
+    /// point : array_like
+    ///     Shape (3,), finite.
+    /// direction : array_like
+    ///     Shape (3,), non-zero (normalised here).
+    /// n : int, default 1024
+    ///     Number of samples (≥ 1).
+    /// integrator : {"path", "direct"}, optional
+    ///     The estimator. Default: the scene's own, or ``"direct"`` when a ``strategy`` is
+    ///     given.
+    /// strategy : str, optional
+    ///     How ``"direct"`` samples the light: ``"hemisphere-uniform"``,
+    ///     ``"hemisphere-cosine"``, ``"bsdf"``, ``"light"`` or ``"mis"`` (default: the
+    ///     scene's, else ``"mis"``).
+    /// max_depth : int, optional
+    ///     For ``"path"``: the longest path (1: emitters only, 2: direct light, −1:
+    ///     unbounded). Default: the scene's.
+    /// seed : int, default 0
+    ///     Seed of the samples (an integer in [0, 2**64)).
+    ///
+    /// Returns
+    /// -------
+    /// EstimateRGB
+    ///     Mean, standard error and confidence interval per channel.
+    ///
+    /// Raises
+    /// ------
+    /// ValueError
+    ///     For a bad option (naming it), a ``strategy`` or ``max_depth`` that does not fit
+    ///     the integrator, or a scene the renderer cannot evaluate.
+    ///
+    /// Examples
+    /// --------
+    /// >>> import montelux as ml
+    /// >>> scene = ml.Scene.cornell_box()
+    /// >>> L = scene.radiance([0, 0, 3.9], [0, 0, -1], n=64)
+    /// >>> L.mean.shape, L.n
+    /// ((3,), 64)
     #[pyo3(signature = (point, direction, n=1024, integrator=None, strategy=None, max_depth=None, seed=0))]
     #[allow(clippy::too_many_arguments)]
     fn radiance(&self, py: Python<'_>, point: &Bound<'_, PyAny>, direction: &Bound<'_, PyAny>, n: i64, integrator: Option<&str>, strategy: Option<&str>, max_depth: Option<i64>, seed: i128) -> PyResult<crate::render::PyEstimateRGB> {
         crate::render::radiance(py, self, point, direction, n, integrator, strategy, max_depth, seed)
     }
 
-    /// The irradiance E = ∫ L cos θ dω from the lights at ``point`` on a surface facing
-    /// ``normal``, by a direct-lighting ``strategy`` (``"hemisphere-uniform"``,
-    /// ``"hemisphere-cosine"``, ``"bsdf"``, ``"light"``, ``"mis"``), from ``n`` samples.
-    /// Returns an ``EstimateRGB``.
+    /// The irradiance from the lights at ``point`` on a surface facing ``normal``.
+    ///
+    /// E = ∫ L cos θ dω, estimated from ``n`` samples of a direct-lighting strategy as π
+    /// times the reflected radiance of a virtual white Lambertian surface at ``point``:
+    /// light reaching it directly from the emitters, with visibility.
+    ///
+    /// Parameters
+    /// ----------
+    /// point : array_like
+    ///     Shape (3,), finite.
+    /// normal : array_like
+    ///     Shape (3,), non-zero (normalised here).
+    /// n : int, default 1024
+    ///     Number of samples (≥ 1).
+    /// strategy : str, default "mis"
+    ///     ``"hemisphere-uniform"``, ``"hemisphere-cosine"``, ``"bsdf"``, ``"light"`` or
+    ///     ``"mis"`` (light and BSDF sampling, power heuristic). All estimate the same E.
+    /// seed : int, default 0
+    ///     Seed of the samples (an integer in [0, 2**64)).
+    ///
+    /// Returns
+    /// -------
+    /// EstimateRGB
+    ///     Mean, standard error and confidence interval per channel.
+    ///
+    /// Raises
+    /// ------
+    /// ValueError
+    ///     For a bad option (naming it) or a scene the renderer cannot evaluate.
+    ///
+    /// Examples
+    /// --------
+    /// >>> import numpy as np
+    /// >>> import montelux as ml
+    /// >>> scene = ml.Scene.cornell_box()
+    /// >>> a = scene.irradiance([0, -0.99, 0], [0, 1, 0], n=256, strategy="light")
+    /// >>> b = scene.irradiance([0, -0.99, 0], [0, 1, 0], n=256, strategy="mis")
+    /// >>> bool(np.all(np.abs(a.mean - b.mean) < 5 * np.hypot(a.stderr, b.stderr)))
+    /// True
     #[pyo3(signature = (point, normal, n=1024, strategy="mis", seed=0))]
     fn irradiance(&self, py: Python<'_>, point: &Bound<'_, PyAny>, normal: &Bound<'_, PyAny>, n: i64, strategy: &str, seed: i128) -> PyResult<crate::render::PyEstimateRGB> {
         crate::render::irradiance(py, self, point, normal, n, strategy, seed)
     }
 
+    /// Number of triangles in the scene's meshes (analytic shapes not counted).
     #[getter]
     fn triangles(&self) -> usize {
         self.scene.summary().triangles
     }
+    /// The scene file it was loaded from (None for the built-in Cornell box).
     #[getter]
     fn source(&self) -> Option<String> {
         self.scene.source.as_ref().map(|p| p.display().to_string())
@@ -178,8 +413,48 @@ impl PyScene {
     }
 }
 
-/// load_scene(path, **params): a Mitsuba 3 XML scene, with `$name` parameters overridden
-/// (like `mitsuba -D spp=64`).
+/// Load a Mitsuba 3 XML scene file, with its ``$name`` parameters overridden.
+///
+/// Reads Mitsuba 3 XML (and the 2.x files Mitsuba 3 reads) with the meshes it refers to
+/// (OBJ, PLY, serialized), resolving paths relative to the file. Parsing runs without the
+/// GIL. The README's "Scene support" lists what is read; anything else is an error.
+///
+/// Parameters
+/// ----------
+/// path : str or os.PathLike
+///     The ``.xml`` file.
+/// **params
+///     Values for the file's ``$name`` parameters, overriding its ``<default>``s (like
+///     ``mitsuba -D spp=64``): e.g. ``spp=64, res=512``. Values are converted with
+///     ``str()`` (booleans to ``true`` / ``false``); names the file does not use are
+///     ignored.
+///
+/// Returns
+/// -------
+/// Scene
+///
+/// Raises
+/// ------
+/// FileNotFoundError
+///     If ``path`` does not exist.
+/// ValueError
+///     For a file that cannot be read as a scene, naming the file, line and element (e.g.
+///     an unsupported plugin such as ``sdfgrid``, or an unknown ``$name``).
+///
+/// Examples
+/// --------
+/// >>> import montelux as ml
+/// >>> xml = '''<scene version="3.0.0">
+/// ...     <default name="r" value="1"/>
+/// ...     <shape type="sphere"><float name="radius" value="$r"/></shape>
+/// ... </scene>'''
+/// >>> with open("sphere.xml", "w") as f:
+/// ...     _ = f.write(xml)
+/// >>> scene = ml.load_scene("sphere.xml", r=2)
+/// >>> scene.summary()["shapes_by_kind"]
+/// {'sphere': 1}
+/// >>> float(scene.intersect([[0.0, 0.0, -5.0]], [[0.0, 0.0, 1.0]], fields=["t"])["t"][0])
+/// 3.0
 #[pyfunction]
 #[pyo3(signature = (path, **params))]
 fn load_scene(py: Python<'_>, path: PathBuf, params: Option<&Bound<'_, PyDict>>) -> PyResult<PyScene> {
