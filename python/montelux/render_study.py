@@ -16,7 +16,52 @@ from . import _core
 
 @dataclass
 class RenderConvergence:
-    """The result of ``convergence``: one row per spp level."""
+    """The result of ``convergence``: the RMSE of a render at each spp level.
+
+    ``str(result)`` is a table of the levels with the engine's summary.
+
+    Attributes
+    ----------
+    spp : numpy.ndarray
+        The spp levels, int64 of shape (L,).
+    seconds : numpy.ndarray
+        Render time of each level in seconds, shape (L,).
+    rmse : numpy.ndarray
+        RMSE of each level against the reference, over pixels and R, G, B, shape (L,).
+    slope_spp : float
+        Least-squares slope of log RMSE on log spp (−½ for Monte Carlo).
+    slope_time : float
+        Least-squares slope of log RMSE on log seconds (flatter where fixed costs
+        dominate small renders).
+    method : str
+        The estimator, e.g. ``"path (max_depth 8)"``.
+    width, height : int
+        The image size in pixels.
+    seed : int
+        The seed the levels' seeds were derived from.
+    reference_info : dict
+        Where the reference came from: ``source`` (``"rendered"`` or ``"given"``) and a
+        ``description``; for a rendered one also ``spp``, ``factor``, ``seed``,
+        ``seconds`` and ``rms_stderr`` (its own RMS error, a floor under the RMSE); for a
+        given one ``kind`` (``"path"``, ``"array"`` or ``"Render"``) and ``path``.
+    csv : str
+        The table as CSV (columns spp, seconds, rmse).
+    summary : str
+        The engine's summary of the study.
+    reference_image : numpy.ndarray or None
+        The reference, float32 of shape (H, W, 3).
+
+    See Also
+    --------
+    convergence : Makes it.
+
+    Examples
+    --------
+    >>> import montelux as ml
+    >>> c = ml.convergence(ml.Scene.cornell_box(res=16), spp=(1, 2, 4))
+    >>> c.spp, c.reference_info["source"], c.reference_image.shape
+    (array([1, 2, 4]), 'rendered', (16, 16, 3))
+    """
 
     spp: np.ndarray
     seconds: np.ndarray
@@ -33,7 +78,31 @@ class RenderConvergence:
     reference_image: np.ndarray | None = field(default=None, repr=False)
 
     def to_csv(self, path=None):
-        """The CSV text (columns spp, seconds, rmse); written to ``path`` when given."""
+        """The results as CSV (columns spp, seconds, rmse), returned or written to a file.
+
+        Parameters
+        ----------
+        path : str or os.PathLike, optional
+            Where to write the CSV (UTF-8). Default: return it instead.
+
+        Returns
+        -------
+        str or None
+            The CSV text when ``path`` is None, else None.
+
+        Raises
+        ------
+        OSError
+            If ``path`` cannot be written.
+
+        Examples
+        --------
+        >>> import montelux as ml
+        >>> c = ml.convergence(ml.Scene.cornell_box(res=16), spp=(1, 2))
+        >>> c.to_csv().splitlines()[0]
+        'spp,seconds,rmse'
+        >>> c.to_csv("convergence.csv")
+        """
         if path is None:
             return self.csv
         with open(os.fspath(path), "w", encoding="utf-8", newline="") as f:
@@ -41,9 +110,29 @@ class RenderConvergence:
         return None
 
     def plot(self, axes=None):
-        """Two log–log panels: RMSE vs spp and RMSE vs render time, each with the measured
-        points, a dashed slope −½ guide through their centroid and the fitted slope in the
-        legend. Returns the matplotlib Figure (draws into ``axes``, a pair, when given)."""
+        """Plot the RMSE against spp and against render time, log–log (needs matplotlib).
+
+        Each panel shows the measured points, a dashed slope −½ guide through their
+        centroid and the fitted slope in the legend.
+
+        Parameters
+        ----------
+        axes : sequence of two matplotlib.axes.Axes, optional
+            Where to draw the two panels. Default: a new 11 × 4.2 inch Figure (not shown
+            through pyplot).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            The figure drawn into.
+
+        Examples
+        --------
+        >>> import montelux as ml
+        >>> c = ml.convergence(ml.Scene.cornell_box(res=16), spp=(1, 2, 4))
+        >>> fig = c.plot()
+        >>> fig.savefig("convergence.png")
+        """
         if axes is None:
             from matplotlib.figure import Figure
 
@@ -87,22 +176,68 @@ def convergence(
     *,
     hide_emitters=None,
 ) -> RenderConvergence:
-    """Render ``scene`` (default: the built-in Cornell box) at each level of ``spp`` and
-    measure the RMSE against ``reference`` over pixels and R, G, B, with the least-squares
-    log–log slopes against spp and against render time.
+    """Measure the RMSE of a render against a reference as spp and time grow.
 
-    ``reference``: ``None`` (the engine renders one first by the same method at 16 × the
-    largest spp with its own seed, and says so in ``reference_info``; its own noise is a
-    floor under the RMSE, ``reference_info["rms_stderr"]``), a path to an image file
-    (``.exr``, ``.pfm``, …; channels R G B at the render's size), an (H, W, 3) array, or a
-    ``Render``. ``integrator``, ``strategy`` and ``max_depth`` choose the estimator as in
-    ``render``; ``hide_emitters`` (default: the scene's) blacks out emitters seen directly,
-    whose pixel-filter noise dominates the RMSE of small images. Each level renders with
-    its own seed derived from ``seed``.
+    RMSE = √(mean over pixels and R, G, B of (render − reference)²). Each level renders
+    with its own seed derived from ``seed``, so the levels are independent. The study runs
+    in the engine without the GIL (no progress callback; Ctrl-C is noticed when it
+    returns).
 
-    Returns a ``RenderConvergence`` (``.spp``, ``.seconds``, ``.rmse``, ``.slope_spp``,
-    ``.slope_time``, ``.reference_info``, ``.csv`` / ``.to_csv(path)``, ``.plot()``).
-    Raises ValueError naming the parameter for bad input.
+    Parameters
+    ----------
+    scene : Scene, optional
+        The scene. Default: the built-in Cornell box.
+    spp : int or sequence of int, default (1, 2, 4, ..., 256)
+        The spp levels (each ≥ 1).
+    reference : str, os.PathLike, numpy.ndarray or Render, optional
+        What to measure against: a path to an image file (``.exr``, ``.pfm``, ...; channels
+        R G B at the render's size), an (H, W, 3) array, or a ``Render``. Default: the
+        engine renders one first by the same method at 16 × the largest spp with its own
+        seed (its own noise is a floor under the RMSE, ``reference_info["rms_stderr"]``).
+    integrator : {"path", "direct"}, optional
+        The estimator, as for ``render``.
+    strategy : str, optional
+        The direct-lighting strategy, as for ``render`` (implies ``"direct"``).
+    max_depth : int, optional
+        For ``"path"``, as for ``render``.
+    seed : int, default 0
+        The seed the levels' seeds (and the reference's) are derived from.
+    threads : int, optional
+        Worker threads, in [1, 4096]. Default: all cores.
+    hide_emitters : bool, optional
+        Black out emitters seen directly, whose pixel-filter noise dominates the RMSE of
+        small images. Default: the scene's setting.
+
+    Returns
+    -------
+    RenderConvergence
+        ``.spp``, ``.seconds``, ``.rmse``, ``.slope_spp``, ``.slope_time``,
+        ``.reference_info``, ``.csv`` / ``.to_csv(path)``, ``.plot()``.
+
+    Raises
+    ------
+    ValueError
+        For bad input, naming the parameter (e.g. an empty ``spp``, a reference of the
+        wrong size), or a scene the renderer cannot evaluate.
+    TypeError
+        If ``scene`` is not a ``Scene``.
+
+    See Also
+    --------
+    render : One render.
+    convergence_study : The same study for an integral.
+
+    Examples
+    --------
+    >>> import montelux as ml
+    >>> scene = ml.Scene.cornell_box(res=16)
+    >>> c = ml.convergence(scene, spp=(1, 2, 4, 8))
+    >>> bool(c.rmse[-1] < c.rmse[0]), bool(-1.0 < c.slope_spp < 0)
+    (True, True)
+    >>> ref = ml.render(scene, spp=16, seed=99)
+    >>> c = ml.convergence(scene, spp=(1, 4), reference=ref)
+    >>> c.reference_info["source"], c.reference_info["kind"]
+    ('given', 'Render')
     """
     d = _core._render_convergence(scene, spp, reference, integrator, strategy, max_depth, hide_emitters, seed, threads)
     return RenderConvergence(**d)
@@ -110,7 +245,50 @@ def convergence(
 
 @dataclass
 class StrategyComparison:
-    """The result of ``compare``: the engine's numbers per strategy and the renders."""
+    """The result of ``compare``: the engine's numbers per strategy and the renders.
+
+    ``str(result)`` and its Jupyter display are the Markdown table.
+
+    Attributes
+    ----------
+    table : str
+        The engine's table (Markdown): per strategy, variance, time and efficiency at equal
+        spp and at equal time.
+    rows : list of dict
+        One dict per strategy, in order: ``strategy``, ``spp``, ``seconds``, ``samples``,
+        ``samples_per_second``, ``variance_of_mean`` and ``variance_per_sample`` (means
+        over pixels and channels), ``efficiency`` (1 / (per-sample variance × seconds per
+        sample)), ``relative_efficiency`` (to the first strategy), and the equal-time
+        ``equal_time_budget``, ``equal_time_seconds``, ``equal_time_spp``,
+        ``equal_time_variance_of_mean`` and ``equal_time_relative_efficiency``.
+    images : dict
+        Strategy name → its equal-spp render, float32 of shape (H, W, 3).
+    stderr : dict
+        Strategy name → the standard error of each pixel of that render, (H, W, 3).
+    width, height : int
+        The image size in pixels.
+    spp : int
+        Samples per pixel of the equal-spp renders.
+    seed : int
+        The seed of the equal-spp renders (common to all strategies).
+    show_emitters : bool
+        Whether emitters seen directly were kept.
+    time_budget : float
+        Seconds given to each strategy at equal time.
+    csv : str
+        The numbers as CSV, one row per strategy.
+
+    See Also
+    --------
+    compare : Makes it.
+
+    Examples
+    --------
+    >>> import montelux as ml
+    >>> c = ml.compare(ml.Scene.cornell_box(res=16), strategies=("light", "mis"), spp=4)
+    >>> [r["strategy"] for r in c.rows], c.images["mis"].shape
+    (['light', 'mis'], (16, 16, 3))
+    """
 
     table: str
     rows: list
@@ -126,13 +304,49 @@ class StrategyComparison:
     _side_by_side: np.ndarray = field(repr=False)
 
     def side_by_side(self) -> np.ndarray:
-        """The engine's side-by-side image, (H', W', 3) float32 linear RGB: the equal-spp
-        renders on top, their standard-error maps (one shared scale) below, each
-        strategy's name above its column (small renders enlarged)."""
+        """The engine's side-by-side image of the strategies.
+
+        The equal-spp renders on top, their standard-error maps (one shared scale) below,
+        each strategy's name above its column (small renders enlarged).
+
+        Returns
+        -------
+        numpy.ndarray
+            float32 linear RGB of shape (H', W', 3) (a copy).
+
+        Examples
+        --------
+        >>> import montelux as ml
+        >>> c = ml.compare(ml.Scene.cornell_box(res=16), strategies=("light", "mis"), spp=4)
+        >>> ml.write_image("strategies.png", c.side_by_side())
+        """
         return self._side_by_side.copy()
 
     def to_csv(self, path=None):
-        """The CSV text (one row per strategy); written to ``path`` when given."""
+        """The numbers as CSV (one row per strategy), returned or written to a file.
+
+        Parameters
+        ----------
+        path : str or os.PathLike, optional
+            Where to write the CSV (UTF-8). Default: return it instead.
+
+        Returns
+        -------
+        str or None
+            The CSV text when ``path`` is None, else None.
+
+        Raises
+        ------
+        OSError
+            If ``path`` cannot be written.
+
+        Examples
+        --------
+        >>> import montelux as ml
+        >>> c = ml.compare(ml.Scene.cornell_box(res=16), strategies=("light", "mis"), spp=4)
+        >>> len(c.to_csv().splitlines())
+        3
+        """
         if path is None:
             return self.csv
         with open(os.fspath(path), "w", encoding="utf-8", newline="") as f:
@@ -154,17 +368,58 @@ def compare(
     threads=None,
     show_emitters=False,
 ) -> StrategyComparison:
-    """Render ``scene`` (default: the built-in Cornell box) by direct lighting with each of
-    ``strategies`` (from ``"hemisphere-uniform"``, ``"hemisphere-cosine"``, ``"bsdf"``,
-    ``"light"``, ``"mis"``; the first is the baseline of the relative efficiencies) at
-    ``spp`` (≥ 2) samples per pixel with common random numbers, then again at equal time
-    (the median equal-spp time). Emitters seen directly are hidden unless
-    ``show_emitters``: their noise is the same for every strategy and swamps the rest.
+    """Compare direct-lighting strategies on a scene at equal spp and at equal time.
 
-    Returns a ``StrategyComparison``: ``.table`` (Markdown), ``.rows`` (a dict of numbers
-    per strategy), ``.images`` / ``.stderr`` (strategy name → (H, W, 3) float32 equal-spp
-    render and its standard error), ``.side_by_side()``, ``.csv``. Raises ValueError naming
-    the parameter for bad input.
+    Each strategy renders the scene by direct lighting at ``spp`` samples per pixel with
+    the same seed (common random numbers, so their differences are less noisy), then again
+    with another seed under a time limit equal to the median of the equal-spp times.
+    Efficiency is 1 / (variance per sample × time per sample). The study runs in the engine
+    without the GIL.
+
+    Parameters
+    ----------
+    scene : Scene, optional
+        The scene. Default: the built-in Cornell box.
+    strategies : str or sequence of str, default ("hemisphere-uniform", "hemisphere-cosine", "light", "mis")
+        From ``"hemisphere-uniform"``, ``"hemisphere-cosine"``, ``"bsdf"``, ``"light"``,
+        ``"mis"``, none twice; the first is the baseline of the relative efficiencies.
+    spp : int, default 16
+        Samples per pixel of the equal-spp renders (≥ 2: a variance needs two).
+    seed : int, default 0
+        Seed of the equal-spp renders (the equal-time ones derive theirs from it).
+    threads : int, optional
+        Worker threads, in [1, 4096]. Default: all cores.
+    show_emitters : bool, default False
+        Keep emitters seen directly. By default they are hidden: their noise is the same
+        for every strategy and swamps the rest.
+
+    Returns
+    -------
+    StrategyComparison
+        ``.table`` (Markdown), ``.rows`` (the numbers per strategy), ``.images`` /
+        ``.stderr`` (strategy name → equal-spp render and its standard error),
+        ``.side_by_side()``, ``.csv``.
+
+    Raises
+    ------
+    ValueError
+        For bad input, naming the parameter (an unknown or repeated strategy, ``spp`` < 2),
+        or a scene the renderer cannot evaluate.
+    TypeError
+        If ``scene`` is not a ``Scene``.
+
+    See Also
+    --------
+    render : Render with one strategy (``strategy=``).
+    convergence : RMSE against spp and time.
+
+    Examples
+    --------
+    >>> import montelux as ml
+    >>> c = ml.compare(ml.Scene.cornell_box(res=16), strategies=("hemisphere-uniform", "light"), spp=4)
+    >>> print(c.table)  # doctest: +SKIP
+    >>> bool(c.rows[1]["relative_efficiency"] > 1)   # light sampling beats the hemisphere
+    True
     """
     d = _core._render_compare(scene, strategies, spp, seed, threads, bool(show_emitters))
     names = [r["strategy"] for r in d["rows"]]
