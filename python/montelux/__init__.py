@@ -9,13 +9,16 @@ Integrands are vectorised: called with an array of shape (n, d), they return sha
 or (n, k). Everything is computed by the Rust engine; this package re-exports it and adds
 the convergence study and its plot.
 
-    >>> scene = ml.Scene.cornell_box()       # or ml.load_scene("scene.xml", spp=64)
-    >>> hits = scene.intersect(origins, directions)   # (n, 3) arrays in, dict of arrays out
-    >>> r = ml.render(scene, spp=64)          # r.image, r.stderr (H, W, 3), r.spp (H, W)
+    >>> import numpy as np
+    >>> scene = ml.Scene.cornell_box(res=64)  # or ml.load_scene("scenes/veach-mis.xml", spp=64)
+    >>> hits = scene.intersect(np.array([[0, 0, 3.9]]), np.array([[0, 0, -1]]))  # dict of arrays
+    >>> r = ml.render(scene, spp=16)          # r.image, r.stderr (H, W, 3), r.spp (H, W)
     >>> r.save("box.exr")                     # R G B + stderr.R/G/B + spp channels
-    >>> scene.irradiance([0, -1, 0], [0, 1, 0], n=4096)   # EstimateRGB: mean, stderr, ci()
-    >>> ml.convergence(scene, spp=(1, 4, 16, 64)).plot()  # RMSE vs spp and time, slopes
-    >>> ml.compare(scene, spp=16).table                   # direct-lighting strategies
+    >>> scene.irradiance([0, -0.99, 0], [0, 1, 0], n=4096)   # EstimateRGB: mean, stderr, ci()
+    >>> ml.convergence(scene, spp=(1, 4, 16)).plot()     # RMSE vs spp and time, slopes
+    >>> ml.compare(scene, spp=16).table                  # direct-lighting strategies
+
+Every public function and class documents itself: ``help(ml.integrate)``.
 """
 
 from ._core import (

@@ -70,6 +70,11 @@ impl Expression {
 
 /// The value of a constant expression such as `PI`, `2*PI` or `-PI/2` (a domain bound).
 pub fn constant(source: &str) -> Result<f64> {
+    if let Ok(v) = source.trim().parse::<f64>() {
+        if v.is_finite() {
+            return Ok(v);
+        }
+    }
     let flat = exmex::parse::<f64>(source).map_err(|e| anyhow::anyhow!("{e}")).with_context(|| format!("`{source}` is not a number or constant expression"))?;
     if let Some(v) = flat.var_names().first() {
         bail!("`{source}` is not a constant: it reads the variable `{v}` (constants such as PI are allowed)");

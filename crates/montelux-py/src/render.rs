@@ -408,7 +408,8 @@ impl PyRender {
 ///     The scene (``load_scene(path)`` or ``Scene.cornell_box()``). Default: the built-in
 ///     Cornell box.
 /// spp : int, optional
-///     Samples per pixel (≥ 1). Default: the scene's sample count.
+///     Samples per pixel (≥ 1). Default: the scene's sample count; with ``time_limit``
+///     and no ``spp``, the render goes on until the time is spent.
 /// integrator : {"path", "direct"}, optional
 ///     ``"path"``: path tracing with next-event estimation, MIS and Russian roulette;
 ///     ``"direct"``: direct illumination only. Default: the scene's own, or ``"direct"``
@@ -424,8 +425,9 @@ impl PyRender {
 /// rr_depth : int, optional
 ///     For ``"path"``: the depth from which Russian roulette may end paths (≥ 1).
 ///     Default: the scene's.
-/// seed : int, default 0
-///     Seed of the samples (an integer in [0, 2**64)).
+/// seed : int, optional
+///     Seed of the samples (an integer in [0, 2**64)). Default: the scene's sampler seed
+///     (Mitsuba's default is 0).
 /// sampler : {"independent", "sobol"}, optional
 ///     The camera samples: ``"independent"`` (i.i.d.) or ``"sobol"`` (Owen-scrambled
 ///     Sobol nets per pixel: lower error at equal spp; the error bars, which assume
@@ -438,8 +440,9 @@ impl PyRender {
 ///     Stop when the 95% CI half-width of a pixel's luminance, relative to its value
 ///     (floor: 1% of the image mean), is at most this for ``target_fraction`` of the
 ///     pixels, or at ``max_spp``. E.g. 0.02 for ±2%.
-/// target_fraction : float, default 0.95
-///     With ``target_error``: the fraction of pixels that must reach it, in (0, 1].
+/// target_fraction : float, optional
+///     With ``target_error`` only: the fraction of pixels that must reach it, in (0, 1].
+///     Default 0.95.
 /// max_spp : int, optional
 ///     With ``target_error`` only: the most samples per pixel. Default: ``spp`` if given,
 ///     else 65536.
@@ -454,7 +457,9 @@ impl PyRender {
 ///     theirs). ``"sampled"``: filter importance sampling, every pixel a plain mean of its
 ///     own samples, independent of its neighbours.
 /// time_limit : float, optional
-///     Stop after the pass that reaches this many seconds (> 0).
+///     A budget in seconds (> 0): without ``spp`` the render runs until it is spent, with
+///     ``spp`` it stops at whichever comes first. The last pass is sized to end at the
+///     limit; the image keeps its true per-pixel counts.
 /// callback : callable, optional
 ///     Called after every pass with a ``RenderProgress``. Returning ``False`` (any falsy
 ///     value but ``None``) stops the render after that pass (``stop_reason ==
