@@ -1,6 +1,9 @@
 //! numpy ⇄ Rust conversions with shape checks that raise ValueError naming the argument.
+//! Allocations sized by the caller fail as `MemoryError`, never as a Rust panic or abort:
+//! new arrays come from `numpy.empty` (which raises it), copies from `try_reserve`.
 
-use numpy::{PyArray1, PyArray2, PyArrayMethods, PyUntypedArrayMethods};
+use numpy::{Element, PyArray1, PyArray2, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
+use pyo3::exceptions::PyMemoryError;
 use pyo3::prelude::*;
 
 use crate::value_error;
@@ -16,7 +19,8 @@ pub fn rows<'py>(py: Python<'py>, obj: &Bound<'py, PyAny>, cols: usize, name: &s
             return Err(value_error(format!("`{name}` must have shape (n, {cols}), got {shape:?}")));
         }
     };
-    let v = arr.readonly().as_slice().map(<[f64]>::to_vec).map_err(|e| value_error(format!("`{name}`: {e}")))?;
+    let ro = arr.readonly();
+    let v = copy_of(ro.as_slice().map_err(|e| value_error(format!("`{name}`: {e}")))?, name)?;
     Ok((v, n))
 }
 
@@ -32,7 +36,8 @@ pub fn vector<'py>(py: Python<'py>, obj: &Bound<'py, PyAny>, name: &str) -> PyRe
     }
     let arr = np.call_method1("ascontiguousarray", (arr,))?;
     let arr = arr.cast::<PyArray1<f64>>().map_err(|e| value_error(format!("`{name}`: {e}")))?;
-    Ok(arr.readonly().as_slice().map_err(|e| value_error(format!("`{name}`: {e}")))?.to_vec())
+    let ro = arr.readonly();
+    copy_of(ro.as_slice().map_err(|e| value_error(format!("`{name}`: {e}")))?, name)
 }
 
 /// Rows of `cols` values as an (n, cols) array, or a 1-D array when cols == 1 and `squeeze`.
@@ -60,5 +65,40 @@ pub fn matrix<'py>(py: Python<'py>, obj: &Bound<'py, PyAny>, name: &str) -> PyRe
     let arr = arr.cast::<PyArray2<f64>>().map_err(|e| value_error(format!("`{name}`: {e}")))?;
     let ro = arr.readonly();
     let _ = ro.shape();
-    Ok((ro.as_slice().map_err(|e| value_error(format!("`{name}`: {e}")))?.to_vec(), h, w))
+    Ok((copy_of(ro.as_slice().map_err(|e| value_error(format!("`{name}`: {e}")))?, name)?, h, w))
+}
+
+/// A new, uninitialised array of `shape` from `numpy.empty`: a size numpy cannot allocate
+/// raises `MemoryError` (rust-numpy's own constructor would panic on the null pointer).
+pub fn empty<'py, T: Element>(py: Python<'py>, shape: &[usize]) -> PyResult<Bound<'py, PyArrayDyn<T>>> {
+    let np = py.import("numpy")?;
+    let dtype = numpy::dtype::<T>(py);
+    let a = np.getattr("empty")?.call1((shape.to_vec(), dtype.into_any()))?;
+    Ok(a.cast_into::<PyArrayDyn<T>>()?)
+}
+
+/// A (rows, cols) array from `numpy.empty`.
+pub fn empty2<'py, T: Element>(py: Python<'py>, rows: usize, cols: usize) -> PyResult<Bound<'py, PyArray2<T>>> {
+    Ok(empty::<T>(py, &[rows, cols])?.cast_into::<PyArray2<T>>()?)
+}
+
+/// `len` zeros, or `MemoryError`.
+pub fn zeros_vec<T: Clone + Default>(len: usize, what: &str) -> PyResult<Vec<T>> {
+    let mut v = Vec::new();
+    v.try_reserve_exact(len).map_err(|_| memory_error(len, std::mem::size_of::<T>(), what))?;
+    v.resize(len, T::default());
+    Ok(v)
+}
+
+/// A copy of `data`, or `MemoryError`.
+pub fn copy_of<T: Clone>(data: &[T], what: &str) -> PyResult<Vec<T>> {
+    let mut v = Vec::new();
+    v.try_reserve_exact(data.len()).map_err(|_| memory_error(data.len(), std::mem::size_of::<T>(), what))?;
+    v.extend_from_slice(data);
+    Ok(v)
+}
+
+fn memory_error(len: usize, size: usize, what: &str) -> PyErr {
+    let gib = len as f64 * size as f64 / (1u64 << 30) as f64;
+    PyMemoryError::new_err(format!("cannot allocate {gib:.2} GiB for `{what}` ({len} values)"))
 }

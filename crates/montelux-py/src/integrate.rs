@@ -99,8 +99,8 @@ impl<'py> PyIntegrand<'py> {
                 }
             }
         }
-        // SAFETY: `fill` writes every element (count rows of dim) before the array is shared.
-        let a = unsafe { PyArray2::<f64>::new(self.py, [count, self.dim], false) };
+        // `fill` writes every element (count rows of dim) before the array is shared.
+        let a = crate::arrays::empty2::<f64>(self.py, count, self.dim)?;
         // A new C-contiguous array we alone hold: readable, writable and unborrowed.
         if let Ok(mut rw) = a.try_readwrite() {
             if let Ok(buf) = rw.as_slice_mut() {
@@ -109,7 +109,7 @@ impl<'py> PyIntegrand<'py> {
                 return Ok(a);
             }
         }
-        let mut v = vec![0.0; count * self.dim];
+        let mut v = crate::arrays::zeros_vec(count.saturating_mul(self.dim), "points")?;
         fill(&mut v);
         PyArray1::from_vec(self.py, v).reshape([count, self.dim])
     }
@@ -788,9 +788,11 @@ fn points<'py>(py: Python<'py>, n: i64, dim: i64, method: &str, seed: u64, repli
     // first-touch page faults stay cheap); the engine fills it in place without the GIL.
     // Not zeroed first (np.empty, not np.zeros): a reused heap block would be cleared only
     // to be overwritten, which cost 14 % of a 2^16-point call.
-    // SAFETY: `fill` writes all len·dim elements (len rows of dim, no partial row) before
-    // anything reads them, and f64 has no invalid bit patterns.
-    let array = unsafe { numpy::PyArray2::<f64>::new(py, [len as usize, dim], false) };
+    // `fill` writes all len·dim elements (len rows of dim, no partial row) before anything
+    // reads them, and f64 has no invalid bit patterns; a size numpy cannot allocate raises
+    // MemoryError.
+    let len = usize::try_from(len).map_err(|_| pyo3::exceptions::PyMemoryError::new_err(format!("cannot allocate {len} points")))?;
+    let array = crate::arrays::empty2::<f64>(py, len, dim)?;
     {
         let mut rw = array.readwrite();
         let out = rw.as_slice_mut().map_err(|e| value_error(format!("points: {e}")))?;

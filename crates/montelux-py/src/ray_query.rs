@@ -467,21 +467,13 @@ pub(crate) fn intersect<'py, T: Real>(
     // numpy allocates the columns asked for, uninitialised: `fill` writes every row of
     // each (hit or miss), and on an error they are dropped unread.
     let dims = |w: usize| if w == 1 { vec![n] } else { vec![n, w] };
-    // SAFETY: as just said, no element is read before it is written.
+    // numpy.empty: a size it cannot allocate raises MemoryError
     let floats: Vec<Option<Bound<'py, PyArrayDyn<T>>>> = (0..6)
-        .map(|k| {
-            fields
-                .contains(&k)
-                .then(|| unsafe { PyArrayDyn::<T>::new(py, dims(WIDTH[k]), false) })
-        })
-        .collect();
+        .map(|k| fields.contains(&k).then(|| crate::arrays::empty::<T>(py, &dims(WIDTH[k]))).transpose())
+        .collect::<PyResult<_>>()?;
     let ids: Vec<Option<Bound<'py, PyArrayDyn<T::Id>>>> = (6..8)
-        .map(|k| {
-            fields
-                .contains(&k)
-                .then(|| unsafe { PyArrayDyn::<T::Id>::new(py, dims(1), false) })
-        })
-        .collect();
+        .map(|k| fields.contains(&k).then(|| crate::arrays::empty::<T::Id>(py, &dims(1))).transpose())
+        .collect::<PyResult<_>>()?;
     {
         let mut float_rw: Vec<_> = floats
             .iter()
@@ -531,8 +523,10 @@ pub(crate) fn occluded<'py, T: Real>(
 ) -> PyResult<Bound<'py, PyArray1<bool>>> {
     let rows = RowArrays::<T>::new(py, origins, directions, t_max)?;
     let n = rows.len();
-    let out = PyArray1::<bool>::zeros(py, n, false);
+    let out = crate::arrays::empty::<bool>(py, &[n])?.cast_into::<PyArray1<bool>>()?;
     {
+        // numpy.empty (MemoryError when it cannot allocate); every element is written below
+        out.readwrite().as_slice_mut().map_err(|e| value_error(format!("occluded: {e}")))?.fill(false);
         let mut rw = out.readwrite();
         let v = rw
             .as_slice_mut()

@@ -59,7 +59,19 @@ fn point_of(py: Python<'_>, obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec3
 /// The estimator asked for: `integrator` "path" | "direct" | None (the scene's own, or
 /// "direct" when a `strategy` is given); the engine's rules (`MethodChoice`) decide.
 pub(crate) fn resolve_method(world: &World, integrator: Option<&str>, strategy: Option<&str>, max_depth: Option<i64>, rr_depth: Option<i64>) -> PyResult<Method> {
-    Ok(method_choice(integrator, strategy, max_depth, rr_depth)?.resolve(&world.scene_integrator).map_err(|e| value_error(e.to_string()))?)
+    let choice = method_choice(integrator, strategy, max_depth, rr_depth)?;
+    check_scene_integrator(world, &choice)?;
+    choice.resolve(&world.scene_integrator).map_err(|e| value_error(e.to_string()))
+}
+
+/// A scene whose own integrator the renderer lacks, rendered with no integrator chosen: say
+/// which keyword picks one.
+fn check_scene_integrator(world: &World, choice: &MethodChoice) -> PyResult<()> {
+    let kind = world.scene_integrator.kind.as_str();
+    if choice.integrator.is_none() && choice.strategy.is_none() && !matches!(kind, "path" | "direct") {
+        return Err(value_error(format!("the scene's integrator \"{kind}\" is not supported yet; pass integrator=\"path\" or integrator=\"direct\"")));
+    }
+    Ok(())
 }
 
 /// The keyword arguments of the estimator, as the engine's `MethodChoice`.
@@ -579,6 +591,7 @@ fn render(
         },
     };
     let world = scene.world(py)?;
+    check_scene_integrator(world, &request.method)?;
     let options = request.resolve(world).map_err(|e| value_error(e.to_string()))?;
 
     let callback = callback.map(Bound::unbind);

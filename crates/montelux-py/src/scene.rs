@@ -76,11 +76,6 @@ impl PyScene {
         })
     }
 
-    /// The scene file's `<sampler type=…>`.
-    pub(crate) fn sampler_kind(&self) -> montelux::scene::SamplerKind {
-        self.scene.sensor.sampler.kind
-    }
-
     pub(crate) fn builtin_cornell_box() -> PyResult<PyScene> {
         Ok(PyScene::new(Scene::cornell_box_with(&[]).map_err(|e| value_error(e.to_string()))?))
     }

@@ -20,8 +20,8 @@ fn map_rows<'py>(
     f: impl Fn(&[f64], &mut [f64]) + Send + Sync,
 ) -> PyResult<Bound<'py, PyAny>> {
     let (x, n) = rows(py, input, in_cols, name)?;
+    let mut out = crate::arrays::zeros_vec::<f64>(n.saturating_mul(out_cols), name)?;
     let out = py.detach(|| {
-        let mut out = vec![0.0; n * out_cols];
         x.chunks_exact(in_cols).zip(out.chunks_exact_mut(out_cols)).for_each(|(a, b)| f(a, b));
         out
     });

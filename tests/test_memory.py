@@ -1,0 +1,46 @@
+"""Allocations too large for the machine come back as MemoryError, not as a Rust panic
+(PanicException) or an abort of the interpreter. Each case runs in a child interpreter under
+an address-space limit (resource.RLIMIT_AS), so the test cannot take the machine's memory."""
+
+import subprocess
+import sys
+import textwrap
+
+import pytest
+
+resource = pytest.importorskip("resource")
+
+CASES = {
+    "points": "ml.points(2**32 - 1, 1000)",
+    "integrate": "ml.integrate(lambda x: x[:, 0], domain=[(0, 1)] * 1000, n=10**8, batch=10**8)",
+    "intersect": "box.intersect(o, d)",
+    "occluded": "box.occluded(o, d, np.ones(len(o), np.float32))",
+    "warp": "ml.warp.uniform_disk(np.zeros((2, 2)))  # small: must work under the limit too",
+}
+
+
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_allocation_failure_is_memory_error(name):
+    code = textwrap.dedent(
+        f"""
+        import resource
+        import numpy as np
+        import montelux as ml
+        box = ml.Scene.cornell_box(res=16)
+        o = np.zeros((30_000_000, 3), np.float32); o[:, 2] = 3.9
+        d = np.zeros((30_000_000, 3), np.float32); d[:, 2] = -1
+        used = int(open("/proc/self/statm").read().split()[0]) * resource.getpagesize()
+        limit = used + ({16 if name == "occluded" else 200} << 20)
+        resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
+        try:
+            {CASES[name]}
+            print("ok")
+        except MemoryError as e:
+            print("MemoryError", e)
+        """
+    )
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0, f"the interpreter died ({p.returncode}):\n{p.stderr[-3000:]}"
+    assert "PanicException" not in p.stderr and "panicked" not in p.stderr, p.stderr
+    want = "ok" if name == "warp" else "MemoryError"
+    assert p.stdout.startswith(want), (p.stdout, p.stderr[-2000:])
