@@ -6,7 +6,7 @@
 //! existing output as it was. The image is written once, at the end, atomically.
 
 use std::io::{IsTerminal, Write};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
 
@@ -14,7 +14,7 @@ use anyhow::{bail, Context, Result};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
-use montelux::image::{write_image, WriteOptions};
+use montelux::image::{check_output, write_images, WriteOptions};
 use montelux::mc::estimate::fmt_sig;
 use montelux::render::film::Reconstruction;
 use montelux::render::{render, IntegratorKind, MethodChoice, Progress, RenderRequest, SamplerType, StopReason, Strategy, World, UNBOUNDED_SPP};
@@ -273,6 +273,9 @@ pub fn run(a: &RenderArgs) -> Result<()> {
     let params = super::parse_defines(&a.define)?;
     check_flags(a)?;
     let (exr_path, png_path) = output_paths(a)?;
+    for path in [&exr_path, &png_path] {
+        check_output(path).context("cannot write the image")?;
+    }
     let bar = progress_bar(a.quiet);
     install_ctrlc(bar.clone());
 
@@ -347,9 +350,9 @@ pub fn run(a: &RenderArgs) -> Result<()> {
     bar.finish_and_clear();
 
     let image = out.film.to_image(true).context("the rendered image")?;
-    let write = |path: &Path| write_image(path, &image, &WriteOptions::default()).context("cannot write the image");
-    write(&exr_path)?;
-    write(&png_path)?;
+    // both files, or neither: each is written in full to a temporary before either is renamed
+    let encoding = WriteOptions::default();
+    write_images(&[(&exr_path, &image, &encoding), (&png_path, &image, &encoding)]).context("cannot write the image")?;
 
     let film = &out.film;
     let pixels = (film.width as u64 * film.height as u64).max(1);

@@ -115,3 +115,17 @@ fn convergence_defaults_to_the_builtin_box() {
     assert!(stderr(&o).contains("the built-in Cornell box"), "{}", stderr(&o));
     assert_eq!(files(&dir), ["conv-reference.exr", "conv.csv", "conv.png"]);
 }
+
+#[test]
+fn every_output_is_checked_before_rendering() {
+    let dir = temp_dir("outputs");
+    std::fs::create_dir(dir.join("x.png")).unwrap();
+    std::fs::write(dir.join("x.exr"), b"old").unwrap();
+    let o = montelux(&dir, &["render", "-D", "res=8", "--spp", "2", "-o", "x.exr"]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = stderr(&o);
+    assert!(err.contains("x.png") && err.contains("directory"), "{err}");
+    assert!(!err.contains("rendering"), "refused after rendering: {err}");
+    assert_eq!(std::fs::read(dir.join("x.exr")).unwrap(), b"old", "the old EXR must stay");
+    assert_eq!(files(&dir), ["x.exr", "x.png"]);
+}

@@ -2,8 +2,11 @@
 //! (`.<name>.tmp-<pid>-<counter>`, created exclusively), which is flushed, fsynced and then
 //! renamed over the target. rename(2) within one directory is atomic, so a reader sees the
 //! old file or the new one, never a part. On any error the temporary is removed and the
-//! target is untouched. A process killed mid-write can leave a hidden `.tmp-` file behind,
-//! never a truncated target.
+//! target is untouched. A set of files written together (an EXR and its PNG) is prepared
+//! in full first and renamed only when every one of them is ready, so a failure leaves all
+//! the old files; a process killed between the renames is the only way to mix old and new.
+//! A process killed mid-write leaves a hidden `.tmp-` file behind, never a truncated target;
+//! the next write of that target removes such leftovers of processes no longer running.
 
 use std::fs::{File, OpenOptions};
 use std::io::{BufWriter, Write};
@@ -29,40 +32,91 @@ fn temp_path(path: &Path) -> Result<PathBuf, ImageError> {
     Ok(dir.join(tmp))
 }
 
-/// Write through `fill` into a temporary file, then move it to `path`. `fill` returns an
-/// error already naming `path`.
-pub(crate) fn write_with(
-    path: &Path,
-    fill: impl FnOnce(&mut BufWriter<File>) -> Result<(), ImageError>,
-) -> Result<(), ImageError> {
-    if path.is_dir() {
-        return Err(ImageError::unsupported(path, "the path is a directory"));
+/// A file written in full to its temporary, waiting to be renamed over its target. Dropped
+/// without `commit`, it removes the temporary.
+pub(crate) struct Pending {
+    tmp: PathBuf,
+    path: PathBuf,
+    done: bool,
+}
+
+impl Pending {
+    /// Move the temporary over the target.
+    pub(crate) fn commit(mut self) -> Result<(), ImageError> {
+        std::fs::rename(&self.tmp, &self.path).map_err(|e| ImageError::io(&self.path, e))?;
+        self.done = true;
+        sync_dir(&self.path);
+        Ok(())
     }
-    let tmp = temp_path(path)?;
-    let file = OpenOptions::new().write(true).create_new(true).open(&tmp).map_err(|e| ImageError::io(path, e))?;
-    let result = (|| {
-        let mut w = BufWriter::new(file);
-        fill(&mut w)?;
-        let file = w.into_inner().map_err(|e| ImageError::io(path, e.into_error()))?;
-        file.sync_all().map_err(|e| ImageError::io(path, e))?;
-        drop(file);
-        std::fs::rename(&tmp, path).map_err(|e| ImageError::io(path, e))
-    })();
-    match result {
-        Ok(()) => {
-            sync_dir(path);
-            Ok(())
-        }
-        Err(e) => {
-            let _ = std::fs::remove_file(&tmp);
-            Err(e)
+}
+
+impl Drop for Pending {
+    fn drop(&mut self) {
+        if !self.done {
+            let _ = std::fs::remove_file(&self.tmp);
         }
     }
 }
 
-/// Write `bytes` atomically to `path`.
-pub(crate) fn write_bytes(path: &Path, bytes: &[u8]) -> Result<(), ImageError> {
-    write_with(path, |w| w.write_all(bytes).map_err(|e| ImageError::io(path, e)))
+/// Check, before any work, that `path` can be written: not a directory, in an existing
+/// directory where a file can be created (a temporary is made and removed).
+pub(crate) fn check_writable(path: &Path) -> Result<(), ImageError> {
+    if path.is_dir() {
+        return Err(ImageError::unsupported(path, "the path is a directory"));
+    }
+    let tmp = temp_path(path)?;
+    OpenOptions::new().write(true).create_new(true).open(&tmp).map_err(|e| ImageError::io(path, e))?;
+    let _ = std::fs::remove_file(&tmp);
+    Ok(())
+}
+
+/// Write through `fill` into a temporary file beside `path`, flushed and fsynced, not yet
+/// renamed. `fill` returns an error already naming `path`.
+pub(crate) fn prepare(path: &Path, fill: impl FnOnce(&mut BufWriter<File>) -> Result<(), ImageError>) -> Result<Pending, ImageError> {
+    if path.is_dir() {
+        return Err(ImageError::unsupported(path, "the path is a directory"));
+    }
+    remove_stale_temporaries(path);
+    let tmp = temp_path(path)?;
+    let file = OpenOptions::new().write(true).create_new(true).open(&tmp).map_err(|e| ImageError::io(path, e))?;
+    let pending = Pending { tmp, path: path.to_path_buf(), done: false };
+    let mut w = BufWriter::new(file);
+    fill(&mut w)?;
+    let file = w.into_inner().map_err(|e| ImageError::io(path, e.into_error()))?;
+    file.sync_all().map_err(|e| ImageError::io(path, e))?;
+    Ok(pending)
+}
+
+/// Write through `fill` into a temporary file, then move it to `path`.
+#[cfg(test)]
+pub(crate) fn write_with(path: &Path, fill: impl FnOnce(&mut BufWriter<File>) -> Result<(), ImageError>) -> Result<(), ImageError> {
+    prepare(path, fill)?.commit()
+}
+
+/// Remove `.<name>.tmp-<pid>-<n>` files beside `path` left by processes that no longer run
+/// (a kill -9 mid-write). Only where a process's liveness can be told (Linux: /proc).
+fn remove_stale_temporaries(path: &Path) {
+    #[cfg(target_os = "linux")]
+    {
+        let (Some(name), dir) = (path.file_name(), path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."))) else { return };
+        let prefix = format!(".{}.tmp-", name.to_string_lossy());
+        let Ok(entries) = std::fs::read_dir(dir) else { return };
+        for e in entries.flatten() {
+            let file = e.file_name();
+            let Some(rest) = file.to_str().and_then(|f| f.strip_prefix(&prefix)) else { continue };
+            let Some(pid) = rest.split('-').next().and_then(|p| p.parse::<u32>().ok()) else { continue };
+            if pid != std::process::id() && !Path::new(&format!("/proc/{pid}")).exists() {
+                let _ = std::fs::remove_file(e.path());
+            }
+        }
+    }
+    #[cfg(not(target_os = "linux"))]
+    let _ = path;
+}
+
+/// `bytes` in a temporary beside `path`, ready to be renamed over it.
+pub(crate) fn prepare_bytes(path: &Path, bytes: &[u8]) -> Result<Pending, ImageError> {
+    prepare(path, |w| w.write_all(bytes).map_err(|e| ImageError::io(path, e)))
 }
 
 /// Make the rename durable (best effort: not every platform can open a directory).

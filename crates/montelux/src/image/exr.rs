@@ -79,7 +79,8 @@ pub(crate) fn decode(path: &Path, bytes: Vec<u8>) -> Result<Image, ImageError> {
     Ok(Image { width, height, channels, data })
 }
 
-pub(crate) fn write(path: &Path, image: &Image) -> Result<(), ImageError> {
+/// The EXR of `image` in a temporary beside `path` (atomic.rs), ready to be renamed.
+pub(crate) fn prepare(path: &Path, image: &Image) -> Result<atomic::Pending, ImageError> {
     let c = image.channels.len();
     let mut list = Vec::with_capacity(c);
     for (k, name) in image.channels.iter().enumerate() {
@@ -96,7 +97,7 @@ pub(crate) fn write(path: &Path, image: &Image) -> Result<(), ImageError> {
         AnyChannels::sort(list.into()),
     );
     let exr_image = ExrImage::from_layer(layer);
-    atomic::write_with(path, |w| {
+    atomic::prepare(path, |w| {
         exr_image.write().to_buffered(w).map_err(|e| match e {
             ::exr::error::Error::Io(io) => ImageError::io(path, io),
             other => ImageError::unsupported(path, format!("OpenEXR encoder: {other}")),

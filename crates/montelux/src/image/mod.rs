@@ -275,6 +275,27 @@ fn read_with(path: &Path, srgb: bool) -> Result<Image, ImageError> {
 /// Write an image atomically, choosing the format by extension: `.exr` (every channel, f32),
 /// `.pfm` (exactly `R G B` or `Y`), `.png` (`R G B [A]` or `Y [A]` by name, sRGB, exposure).
 pub fn write_image(path: &Path, image: &Image, options: &WriteOptions) -> Result<(), ImageError> {
+    prepare_image(path, image, options)?.commit()
+}
+
+/// Write several images together (an EXR and the PNG beside it): every file is encoded and
+/// written to its temporary first, and only when all are ready are they renamed over their
+/// targets, so an error in any of them leaves every old file as it was.
+pub fn write_images(files: &[(&Path, &Image, &WriteOptions)]) -> Result<(), ImageError> {
+    let pending = files.iter().map(|(path, image, options)| prepare_image(path, image, options)).collect::<Result<Vec<_>, _>>()?;
+    pending.into_iter().try_for_each(atomic::Pending::commit)
+}
+
+/// Check before any work that an image can be written to `path`: a format we write, not a
+/// directory, in an existing, writable directory.
+pub fn check_output(path: &Path) -> Result<(), ImageError> {
+    if matches!(format_of(path, WRITE_FORMATS)?, Format::Jpeg | Format::Bmp | Format::Hdr) {
+        return Err(ImageError::Extension { path: path.to_path_buf(), ext: ext_of(path), expected: WRITE_FORMATS });
+    }
+    atomic::check_writable(path)
+}
+
+fn prepare_image(path: &Path, image: &Image, options: &WriteOptions) -> Result<atomic::Pending, ImageError> {
     check_shape(image.width, image.height, &image.channels)?;
     if image.data.len() != image.width * image.height * image.channels.len() {
         return Err(ImageError::Invalid(format!(
@@ -286,14 +307,14 @@ pub fn write_image(path: &Path, image: &Image, options: &WriteOptions) -> Result
         )));
     }
     match format_of(path, WRITE_FORMATS)? {
-        Format::Exr => exr::write(path, image),
+        Format::Exr => exr::prepare(path, image),
         Format::Pfm => {
             let bytes = pfm::encode(path, image)?;
-            atomic::write_bytes(path, &bytes)
+            atomic::prepare_bytes(path, &bytes)
         }
         Format::Png => {
             let bytes = ldr::encode_png(path, image, options)?;
-            atomic::write_bytes(path, &bytes)
+            atomic::prepare_bytes(path, &bytes)
         }
         Format::Jpeg | Format::Bmp | Format::Hdr => {
             Err(ImageError::Extension { path: path.to_path_buf(), ext: ext_of(path), expected: WRITE_FORMATS })

@@ -437,3 +437,39 @@ fn jpeg_and_bmp_decode_through_the_image_crate() {
     assert_eq!((img.width, img.height), (8, 4));
     assert!((srgb_encode(img.get(0, 0, 2)) - 128.0 / 255.0).abs() < 0.05);
 }
+
+#[test]
+fn an_image_pair_is_written_together_or_not_at_all() {
+    let dir = TempDir::new("pair");
+    let (exr, png) = (dir.path("a.exr"), dir.path("a.png"));
+    std::fs::write(&exr, b"old exr").unwrap();
+    std::fs::write(&png, b"old png").unwrap();
+    let good = Image::rgb(2, 2, vec![0.5; 12]).unwrap();
+    let nan = Image::rgb(2, 2, vec![f32::NAN; 12]).unwrap();
+    let o = WriteOptions::default();
+    // the PNG encoder refuses NaN: the EXR, though ready first, is not renamed either
+    assert!(write_images(&[(&exr, &good, &o), (&png, &nan, &o)]).is_err());
+    assert_eq!(std::fs::read(&exr).unwrap(), b"old exr");
+    assert_eq!(std::fs::read(&png).unwrap(), b"old png");
+    assert_eq!(dir.listing(), vec!["a.exr", "a.png"], "no temporaries left");
+    write_images(&[(&exr, &good, &o), (&png, &good, &o)]).unwrap();
+    assert_eq!(read_image(&exr).unwrap().data, good.data);
+    assert!(std::fs::read(&png).unwrap().starts_with(b"\x89PNG"));
+}
+
+#[test]
+fn outputs_are_checked_before_work_and_stale_temporaries_go() {
+    let dir = TempDir::new("check");
+    std::fs::create_dir(dir.path("d.png")).unwrap();
+    let e = check_output(&dir.path("d.png")).unwrap_err().to_string();
+    assert!(e.contains("d.png") && e.contains("directory"), "{e}");
+    assert!(check_output(&dir.path("missing/x.exr")).is_err());
+    assert!(check_output(&dir.path("x.jpg")).is_err());
+    check_output(&dir.path("fine.exr")).unwrap();
+    assert_eq!(dir.listing(), vec!["d.png"], "the check leaves nothing behind");
+    // a leftover of a process killed mid-write (a pid that cannot run) is removed by the next write
+    std::fs::write(dir.path(".b.png.tmp-4294967294-0"), b"half").unwrap();
+    write_image(&dir.path("b.png"), &Image::rgb(1, 1, vec![0.2; 3]).unwrap(), &WriteOptions::default()).unwrap();
+    #[cfg(target_os = "linux")]
+    assert_eq!(dir.listing(), vec!["b.png", "d.png"]);
+}
