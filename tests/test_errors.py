@@ -113,3 +113,21 @@ def test_rejection_bad_arguments():
         ml.rejection_sample(f, 1.0, [(0, 1)], 0)
     with pytest.raises(ValueError, match="bound"):
         ml.rejection_sample(lambda x: 2 * x[:, 0], 1.0, [(0, 1)], 1000)
+
+
+@pytest.mark.parametrize(
+    "call, name",
+    [
+        (lambda: ml.integrate(lambda x: x[:, 0], domain=[(0, 1)], n=10, seed=-1), "seed"),
+        (lambda: ml.points(8, 2, seed=-3), "seed"),
+        (lambda: ml.points(8, 2, start=-1), "start"),
+        (lambda: ml.points(8, 2, start=2**64 - 2), "start"),
+        (lambda: ml.rejection_sample(lambda x: x[:, 0], 1.0, [(0, 1)], 10, seed=-5), "seed"),
+        (lambda: ml.Estimate.from_parts(-1, 0.0, 0.0), "n"),
+        (lambda: ml.render(ml.Scene.cornell_box(res=8), spp=1, seed=-1), "seed"),
+        (lambda: ml.render(ml.Scene.cornell_box(res=8), spp=1, threads=10_000), "threads"),
+    ],
+)
+def test_negative_or_huge_integers_are_value_errors_naming_the_parameter(call, name):
+    with pytest.raises(ValueError, match=name):
+        call()

@@ -95,7 +95,8 @@ impl PyEstimate {
     /// >>> e.variance, e.mean
     /// (1.0, 2.0)
     #[staticmethod]
-    fn from_parts(n: u64, mean: f64, m2: f64) -> PyResult<Self> {
+    fn from_parts(n: i128, mean: f64, m2: f64) -> PyResult<Self> {
+        let n = crate::unsigned("n", n)?;
         if !mean.is_finite() || !m2.is_finite() || m2 < 0.0 {
             return Err(value_error(format!("`mean` must be finite and `m2` finite and ≥ 0, got mean={mean}, m2={m2}")));
         }

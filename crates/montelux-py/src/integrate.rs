@@ -536,7 +536,7 @@ fn integrate<'py>(
     domain: &Bound<'py, PyAny>,
     n: i64,
     method: &str,
-    seed: u64,
+    seed: i128,
     replicates: i64,
     target_abs_error: Option<f64>,
     target_rel_error: Option<f64>,
@@ -545,6 +545,7 @@ fn integrate<'py>(
     points: Option<Bound<'py, PyAny>>,
     batch: i64,
 ) -> PyResult<PyIntegral> {
+    let seed = crate::unsigned("seed", seed)?;
     let domain = parse_domain(domain)?;
     let dim = domain.len();
     let kind: PointSetKind = method.parse().map_err(|e| to_py_err(e, None))?;
@@ -773,7 +774,8 @@ fn quadrature<'py>(py: Python<'py>, f: Bound<'py, PyAny>, domain: &Bound<'py, Py
 /// (9, 2)
 #[pyfunction]
 #[pyo3(signature = (n, dim, method="sobol", seed=0, replicate=0, start=0))]
-fn points<'py>(py: Python<'py>, n: i64, dim: i64, method: &str, seed: u64, replicate: u64, start: u64) -> PyResult<Bound<'py, PyAny>> {
+fn points<'py>(py: Python<'py>, n: i64, dim: i64, method: &str, seed: i128, replicate: i128, start: i128) -> PyResult<Bound<'py, PyAny>> {
+    let (seed, replicate, start) = (crate::unsigned("seed", seed)?, crate::unsigned("replicate", replicate)?, crate::unsigned("start", start)?);
     let kind: PointSetKind = method.parse().map_err(|e| to_py_err(e, None))?;
     if n < 1 {
         return Err(value_error(format!("`n` must be at least 1, got {n}")));
@@ -782,7 +784,8 @@ fn points<'py>(py: Python<'py>, n: i64, dim: i64, method: &str, seed: u64, repli
         return Err(value_error(format!("`dim` must be at least 1, got {dim}")));
     }
     let (n, dim) = (n as u64, dim as usize);
-    let set = PointSet::new(kind, dim, n.max(start + n), seed).map_err(|e| to_py_err(e, None))?;
+    let end = start.checked_add(n).ok_or_else(|| value_error(format!("`start` + `n` must be below 2**64, got {start} + {n}")))?;
+    let set = PointSet::new(kind, dim, n.max(end), seed).map_err(|e| to_py_err(e, None))?;
     let len = set.design_len().map_or(n, |l| l.min(n));
     // numpy allocates (large arrays get transparent huge pages from its allocator, so
     // first-touch page faults stay cheap); the engine fills it in place without the GIL.

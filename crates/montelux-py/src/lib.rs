@@ -34,6 +34,11 @@ pub(crate) fn value_error(msg: impl Into<String>) -> PyErr {
     PyValueError::new_err(msg.into())
 }
 
+/// A Python integer that must fit a u64 (seeds, counts, indices): ValueError naming it.
+pub(crate) fn unsigned(name: &str, v: i128) -> PyResult<u64> {
+    u64::try_from(v).map_err(|_| value_error(format!("`{name}` must be an integer in [0, 2**64), got {v}")))
+}
+
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     estimate::register(m)?;

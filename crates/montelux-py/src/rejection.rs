@@ -134,9 +134,11 @@ fn rejection_sample<'py>(
     bound: f64,
     domain: &Bound<'py, PyAny>,
     n: i64,
-    seed: u64,
-    max_proposals: Option<u64>,
+    seed: i128,
+    max_proposals: Option<i128>,
 ) -> PyResult<PyRejection> {
+    let seed = crate::unsigned("seed", seed)?;
+    let max_proposals = max_proposals.map(|m| crate::unsigned("max_proposals", m)).transpose()?;
     let domain = parse_domain(domain)?;
     if n < 1 {
         return Err(value_error(format!("`n` must be at least 1, got {n}")));

@@ -35,7 +35,7 @@ fn positive_u32(name: &str, v: i64) -> PyResult<u32> {
 }
 
 fn seed_of(seed: i128) -> PyResult<u64> {
-    u64::try_from(seed).map_err(|_| value_error(format!("`seed` must be an integer in [0, 2**64), got {seed}")))
+    crate::unsigned("seed", seed)
 }
 
 fn depth_of(name: &str, v: i64, min: i64) -> PyResult<i32> {
