@@ -32,18 +32,15 @@
     <emitter type="constant">
         <rgb name="radiance" value="0.08, 0.1, 0.14"/>
     </emitter>
-    <!-- disk light, radius 0.6, facing down. Its BSDF is given: Mitsuba 3 gives an emitting
-         shape without one a black diffuse (reflectance 0), montelux (so far) diffuse 0.5,
-         which made the floor +0.5 % brighter than Mitsuba's -->
+    <!-- disk light, radius 0.6, facing down, with no BSDF: Mitsuba 3 gives an emitting shape
+         without one a black diffuse (reflectance 0). montelux gave it diffuse 0.5, which made
+         the floor +0.5 % brighter than Mitsuba's (block max |z| 6.4): a regression test -->
     <shape type="disk">
         <transform name="to_world">
             <scale value="0.6"/>
             <rotate x="1" angle="90"/>
             <translate value="0.2, 2.2, 0.5"/>
         </transform>
-        <bsdf type="diffuse">
-            <rgb name="reflectance" value="0, 0, 0"/>
-        </bsdf>
         <emitter type="area">
             <rgb name="radiance" value="5, 4.6, 4"/>
         </emitter>

@@ -111,7 +111,12 @@ impl World {
             .collect();
 
         // materials, by scene bsdf index
-        let mut materials: Vec<Material> = vec![Material::Diffuse { reflectance: Color::Constant(Vec3::splat(0.5)) }];
+        // Mitsuba 3's defaults for a shape without a BSDF: diffuse 0.5, or black diffuse when
+        // the shape is an area emitter (its shape.cpp)
+        const DEFAULT_MATERIAL: u32 = 0;
+        const DEFAULT_EMITTER_MATERIAL: u32 = 1;
+        let mut materials: Vec<Material> =
+            vec![Material::Diffuse { reflectance: Color::Constant(Vec3::splat(0.5)) }, Material::Diffuse { reflectance: Color::Constant(Vec3::ZERO) }];
         let mut leaf_index: Vec<Option<u32>> = vec![None; scene.bsdfs.len()];
         let all_textures: Vec<RenderTexture> = scene_textures.iter().map(|t| t.clone().unwrap_or(RenderTexture::Constant(Vec3::ZERO))).collect();
         let builder = MaterialBuilder { bsdfs: &scene.bsdfs, origins: &scene.bsdf_origins, textures: &scene_textures, all_textures: &all_textures };
@@ -134,7 +139,8 @@ impl World {
                 None => format!("shape {k} ({})", s.kind()),
             };
             let (front, back) = match s.bsdf {
-                None => (0, None),
+                None if s.emitter.is_some() => (DEFAULT_EMITTER_MATERIAL, None),
+                None => (DEFAULT_MATERIAL, None),
                 Some(b) => match &scene.bsdfs[b] {
                     Bsdf::TwoSided { front, back } => (leaf(*front, &mut materials, &who)?, Some(leaf(*back, &mut materials, &who)?)),
                     _ => (leaf(b, &mut materials, &who)?, None),

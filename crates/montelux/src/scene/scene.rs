@@ -15,7 +15,8 @@ use crate::geometry::Shape;
 #[derive(Clone, Debug)]
 pub struct SceneShape {
     pub shape: Shape,
-    /// Index into `Scene::bsdfs`; None means Mitsuba's default (diffuse, reflectance 0.5).
+    /// Index into `Scene::bsdfs`; None means Mitsuba's default (diffuse, reflectance 0.5;
+    /// reflectance 0 on an area emitter).
     pub bsdf: Option<usize>,
     /// Index into `Scene::emitters` of its area emitter.
     pub emitter: Option<usize>,
