@@ -3,7 +3,16 @@
 //! image's top row at v' = 0, as Mitsuba 3 does): `nearest` takes texel ⌊x⌋, `bilinear`
 //! blends the four texels around x − ½; indices outside the image wrap by `repeat`
 //! (i mod W), `mirror` (period 2W, reflected) or `clamp`. A checkerboard is colour0 where
-//! frac(u') and frac(v') are both below ½ or both above, colour1 elsewhere.
+//! frac(u') and frac(v') are both at most ½ or both above, colour1 elsewhere.
+//!
+//! Read as one value (a [`Scalar`]: roughness, opacity, blend weight) a texture gives what
+//! Mitsuba 3's `eval_1` gives: a bitmap its luminance 0.2126 R + 0.7152 G + 0.0722 B (a grey
+//! one its value); a checkerboard the channel mean (R + G + B)/3 of a colour (the `eval_1` of
+//! Mitsuba's constant `srgb` colours; a grey colour its value) — and of the *other* colour
+//! than `eval` picks: colour0 where exactly one of frac(u'), frac(v') is above ½. Mitsuba's
+//! `src/textures/checkerboard.cpp` compares the two masks with `neq` in `eval_1` and `eq`
+//! in `eval` (checked in v3.9.1, whose renders are the references), so the same checkerboard
+//! is one pattern as a colour and its complement as a roughness. montelux does the same.
 
 use std::sync::Arc;
 
@@ -58,8 +67,7 @@ impl Color {
 }
 
 /// A scalar parameter (roughness, opacity, weight): constant, or a texture read as one
-/// value: its luminance 0.2126 R + 0.7152 G + 0.0722 B (Mitsuba's `eval_1` of an RGB
-/// texture; a grey texture gives its value).
+/// value, as Mitsuba's `eval_1` reads it ([`RenderTexture::eval_1`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Scalar {
     Constant(f32),
@@ -72,7 +80,7 @@ impl Scalar {
     pub fn at(&self, ctx: &SurfaceContext) -> f32 {
         match *self {
             Scalar::Constant(v) => v,
-            Scalar::Texture(i) => luminance_or_grey(ctx.textures[i as usize].at(ctx)),
+            Scalar::Texture(i) => ctx.textures[i as usize].at_1(ctx),
         }
     }
 
@@ -80,7 +88,7 @@ impl Scalar {
     pub fn eval(&self, textures: &[RenderTexture], uv: Vec2) -> f32 {
         match *self {
             Scalar::Constant(v) => v,
-            Scalar::Texture(i) => luminance_or_grey(textures[i as usize].eval(uv)),
+            Scalar::Texture(i) => textures[i as usize].eval_1(uv),
         }
     }
 }
@@ -98,6 +106,14 @@ fn luminance_or_grey(c: Vec3) -> f32 {
 fn map_uv(m: &Mat3, uv: Vec2) -> Vec2 {
     let p = *m * Vec3::new(uv.x, uv.y, 1.0);
     Vec2::new(p.x, p.y)
+}
+
+/// Whether uv' = M·uv lies on a checkerboard square of colour0 (for `eval`): frac(u') and
+/// frac(v') both above ½ or both not, as Mitsuba's `(uv − ⌊uv⌋) > .5` masks compare.
+#[inline]
+fn checker_even(m: &Mat3, uv: Vec2) -> bool {
+    let p = map_uv(m, uv);
+    (p.x - p.x.floor() > 0.5) == (p.y - p.y.floor() > 0.5)
 }
 
 #[inline]
@@ -161,15 +177,41 @@ impl RenderTexture {
         }
     }
 
+    /// The value at a surface point read as one number (see the header): `eval_1(uv)`, or
+    /// the luminance of the mesh attribute.
+    #[inline]
+    pub fn at_1(&self, ctx: &SurfaceContext) -> f32 {
+        match self {
+            RenderTexture::MeshAttribute { .. } => luminance_or_grey(self.at(ctx)),
+            t => t.eval_1(ctx.uv),
+        }
+    }
+
+    /// The texture at uv read as one number, as Mitsuba 3's `eval_1` (see the header): the
+    /// luminance of `eval`, but for a checkerboard the channel mean of the colour `eval`
+    /// does not pick (a grey value as it is, either way).
+    #[inline]
+    pub fn eval_1(&self, uv: Vec2) -> f32 {
+        match self {
+            RenderTexture::Checkerboard { color0, color1, to_uv } => {
+                let c = if checker_even(to_uv, uv) { *color1 } else { *color0 };
+                if c.x == c.y && c.y == c.z {
+                    c.x
+                } else {
+                    (c.x + c.y + c.z) / 3.0
+                }
+            }
+            t => luminance_or_grey(t.eval(uv)),
+        }
+    }
+
     pub fn eval(&self, uv: Vec2) -> Vec3 {
         match self {
             RenderTexture::Constant(c) => *c,
             // needs the hit mesh: see `at` (uv alone cannot say)
             RenderTexture::MeshAttribute { .. } => Vec3::ZERO,
             RenderTexture::Checkerboard { color0, color1, to_uv } => {
-                let p = map_uv(to_uv, uv);
-                let (fu, fv) = (p.x - p.x.floor(), p.y - p.y.floor());
-                if (fu < 0.5) == (fv < 0.5) {
+                if checker_even(to_uv, uv) {
                     *color0
                 } else {
                     *color1
@@ -312,5 +354,38 @@ mod tests {
         assert_eq!(c.eval(Vec2::new(0.75, 0.25)), Vec3::ONE);
         assert_eq!(c.eval(Vec2::new(0.75, 0.75)), Vec3::ZERO);
         assert_eq!(c.eval(Vec2::new(-0.25, 0.25)), Vec3::ONE);
+    }
+
+    /// Mitsuba 3.9.1 `scalar_rgb`: `mi.load_dict({'type': 'checkerboard', 'color0': {'type':
+    /// 'rgb', 'value': [0.2, 0.5, 0.9]}, 'color1': 0.4, 'to_uv': mi.ScalarTransform4f().scale([6,
+    /// 3, 1])})`, `eval` and `eval_1` at si.uv: `eval_1` takes the other colour, as its mean.
+    #[test]
+    fn render_texture_checkerboard_scalar_is_mitsubas_eval_1() {
+        let color0 = Vec3::new(0.2, 0.5, 0.9);
+        let c = RenderTexture::Checkerboard { color0, color1: Vec3::splat(0.4), to_uv: Mat3::from_diagonal(Vec3::new(6.0, 3.0, 1.0)) };
+        // (u, v, eval is color0, Mitsuba's eval_1)
+        let mitsuba = [
+            (0.05, 0.05, true, 0.4),
+            (0.1, 0.1, false, 0.53333336),
+            (0.2, 0.05, true, 0.4),
+            (0.05, 0.2, false, 0.53333336),
+            (0.3, 0.3, true, 0.4),
+            (0.9, 0.9, false, 0.53333336),
+            (0.25, 0.5, true, 0.4), // u' = 1.5, v' = 1.5: frac exactly ½ is "not above"
+            (-0.05, 0.1, false, 0.53333336),
+        ];
+        for (u, v, first, e1) in mitsuba {
+            let uv = Vec2::new(u, v);
+            assert_eq!(c.eval(uv), if first { color0 } else { Vec3::splat(0.4) }, "eval at {uv}");
+            assert!((c.eval_1(uv) - e1).abs() < 1e-6, "eval_1 at {uv}: {} vs Mitsuba {e1}", c.eval_1(uv));
+            let textures = [c.clone()];
+            let ctx = SurfaceContext::new(uv, &textures);
+            assert_eq!(Scalar::Texture(0).at(&ctx), c.eval_1(uv));
+            assert_eq!(Scalar::Texture(0).eval(&textures, uv), c.eval_1(uv));
+        }
+        // a bitmap's eval_1 stays its luminance (Mitsuba: 0.46506631 for this texel)
+        let image = Image::rgb(1, 1, vec![0.2, 0.5, 0.9]).unwrap();
+        let b = RenderTexture::Bitmap { image: Arc::new(image), filter: FilterType::Bilinear, wrap: WrapMode::Repeat, to_uv: Mat3::IDENTITY };
+        assert!((b.eval_1(Vec2::new(0.3, 0.3)) - 0.46506631).abs() < 1e-6);
     }
 }
