@@ -1,0 +1,91 @@
+<?xml version="1.0" encoding="utf-8"?>
+<!--
+  Validation scene "rough_tex_plastic": Mitsuba 3's roughplastic takes only a constant
+  alpha (a texture there is a load error in Mitsuba 3.9.1 and in montelux), so textured
+  roughness on it is a blendbsdf whose weight is a 0/1 checkerboard (a scalar reading of the
+  texture) between two GGX roughplastics of alpha 0.04 and 0.4: per point one roughness or
+  the other. On a sphere, over a diffuse checkerboard floor; sky environment map and a
+  rectangular area light; path tracer, max_depth 4.
+-->
+<scene version="3.0.0">
+    <default name="spp" value="64"/>
+
+    <integrator type="path">
+        <integer name="max_depth" value="4"/>
+    </integrator>
+
+    <sensor type="perspective">
+        <float name="fov" value="30"/>
+        <transform name="to_world">
+            <lookat origin="0, 1.0, 2.7" target="0, 0.42, 0" up="0, 1, 0"/>
+        </transform>
+        <sampler type="independent">
+            <integer name="sample_count" value="$spp"/>
+        </sampler>
+        <film type="hdrfilm">
+            <integer name="width" value="64"/>
+            <integer name="height" value="64"/>
+            <rfilter type="gaussian"/>
+        </film>
+    </sensor>
+
+    <emitter type="envmap">
+        <string name="filename" value="assets/sky.exr"/>
+    </emitter>
+    <shape type="rectangle">
+        <transform name="to_world">
+            <scale value="0.5"/>
+            <rotate x="1" angle="90"/>
+            <translate value="-0.8, 2.0, 0.8"/>
+        </transform>
+        <!-- black, as Mitsuba 3 makes an emitter without a BSDF (montelux did not before
+             main's 6584edf: explicit here, so these references test roughness alone) -->
+        <bsdf type="diffuse">
+            <rgb name="reflectance" value="0"/>
+        </bsdf>
+        <emitter type="area">
+            <rgb name="radiance" value="6, 5.5, 5"/>
+        </emitter>
+    </shape>
+
+    <shape type="sphere">
+        <point name="center" x="0" y="0.5" z="0"/>
+        <float name="radius" value="0.5"/>
+        <bsdf type="blendbsdf">
+            <texture name="weight" type="checkerboard">
+                <float name="color0" value="0"/>
+                <float name="color1" value="1"/>
+                <transform name="to_uv">
+                    <scale x="6" y="3"/>
+                </transform>
+            </texture>
+            <bsdf type="roughplastic">
+                <string name="distribution" value="ggx"/>
+                <rgb name="diffuse_reflectance" value="0.55, 0.15, 0.1"/>
+                <float name="alpha" value="0.04"/>
+            </bsdf>
+            <bsdf type="roughplastic">
+                <string name="distribution" value="ggx"/>
+                <rgb name="diffuse_reflectance" value="0.55, 0.15, 0.1"/>
+                <float name="alpha" value="0.4"/>
+            </bsdf>
+        </bsdf>
+    </shape>
+
+    <!-- floor y = 0: a diffuse checkerboard (the colour reading of the texture) -->
+    <shape type="rectangle">
+        <transform name="to_world">
+            <scale value="2, 2, 1"/>
+            <rotate x="1" angle="-90"/>
+        </transform>
+        <bsdf type="diffuse">
+            <texture name="reflectance" type="checkerboard">
+                <rgb name="color0" value="0.7, 0.65, 0.55"/>
+                <rgb name="color1" value="0.15, 0.2, 0.3"/>
+                <transform name="to_uv">
+                    <scale x="5" y="5"/>
+                </transform>
+            </texture>
+        </bsdf>
+    </shape>
+</scene>

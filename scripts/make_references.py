@@ -1,0 +1,282 @@
+#!/usr/bin/env python3
+"""Mitsuba 3 references for the in-repository validation set, scenes/validation/.
+
+For each scene `scenes/validation/<name>.xml` this renders, with Mitsuba 3 wrapping the
+scene's own integrator in Mitsuba's `moment` integrator:
+
+- `refs/<name>.exr`      the RGB mean image;
+- `refs/<name>_var.exr`  the per-sample variance E[x²] − E[x]², computed in CIE XYZ (the
+                         `moment` integrator's first and second moments are XYZ) and stored
+                         converted back to RGB with the inverse of the linear sRGB → XYZ
+                         matrix, the convention of ../shared/scenes/README.md (so a channel
+                         can be negative in RGB);
+- `refs/refs.json`       per scene: spp, Mitsuba version and variant, seconds, passes.
+
+The render is split into passes of `--pass-spp` samples (seeds 0, 1, 2, …) whose raw film
+sums (Σ w·x, Σ w·x², Σ w: Mitsuba's splatting film, gaussian filter) are added in float64
+before dividing, so the result is exactly one render of `--spp` samples per pixel.
+
+It also writes the scenes' assets (assets/tiles.png, holes.png, bumps.png, sky.exr and the
+mesh ico.obj, made with numpy, deterministic) when they are missing, or always with
+--assets. The references depend on them: after rewriting one, rerender every scene that
+uses it.
+
+How to rerun (once: a venv outside the repository, and Debian's LLVM 19 for the LLVM
+variant; LLVM 15 aborts, and `--variant scalar_rgb` needs nothing but is ~2.5× slower):
+
+    python3 -m venv /work/mitsuba-venv
+    /work/mitsuba-venv/bin/pip install mitsuba numpy
+    apt-get install -y libllvm19
+    DRJIT_LIBLLVM_PATH=/usr/lib/x86_64-linux-gnu/libLLVM-19.so \\
+        nice /work/mitsuba-venv/bin/python scripts/make_references.py [--scenes box,env] [--spp 32768]
+
+With --scenes only those are rerendered; the other entries of refs.json are kept. The
+default spp is 32768 at 64×64 (more than 4× the test's 32,000,000 / pixels, as the block
+test of crates/montelux/tests/validation_scenes.rs wants); 64×48 scenes get the same
+factor: spp = 4 · 32,000,000 / pixels rounded up to a multiple of --pass-spp, unless
+--spp is given.
+"""
+
+import argparse
+import datetime
+import json
+import math
+import os
+import sys
+import time
+
+import numpy as np
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+DIR = os.path.join(ROOT, "scenes", "validation")
+REFS = os.path.join(DIR, "refs")
+ASSETS = os.path.join(DIR, "assets")
+
+# rows of the linear sRGB -> XYZ matrix (../shared/scenes/README.md)
+SRGB_TO_XYZ = np.array([[0.412453, 0.357580, 0.180423],
+                        [0.212671, 0.715160, 0.072169],
+                        [0.019334, 0.119193, 0.950227]])
+XYZ_TO_SRGB = np.linalg.inv(SRGB_TO_XYZ)
+
+
+# ------------------------------------------------------------------------------ textures
+
+def tiles_png():
+    """32×32 sRGB tiles: 4×4 tiles of 8 px, colours alternating, 1-px grout, light noise."""
+    rng = np.random.default_rng(1)
+    img = np.zeros((32, 32, 3))
+    palette = np.array([[0.85, 0.80, 0.70], [0.55, 0.25, 0.18], [0.30, 0.45, 0.55], [0.75, 0.70, 0.35]])
+    for ty in range(4):
+        for tx in range(4):
+            img[ty * 8:(ty + 1) * 8, tx * 8:(tx + 1) * 8] = palette[(tx + 2 * ty) % 4]
+    img *= 0.9 + 0.1 * rng.random((32, 32, 1))
+    img[::8, :] = 0.15
+    img[:, ::8] = 0.15
+    return np.round(img * 255).astype(np.uint8)
+
+
+def holes_png():
+    """64×64 greyscale opacity: 1 (opaque) with a 3×3 grid of round holes, soft 2-px edges."""
+    y, x = np.mgrid[0:64, 0:64] + 0.5
+    op = np.ones((64, 64))
+    for cy in (12, 32, 52):
+        for cx in (12, 32, 52):
+            r = np.hypot(x - cx, y - cy)
+            op = np.minimum(op, np.clip((r - 6.5) / 2.0, 0, 1))
+    return np.round(op * 255).astype(np.uint8)[..., None]
+
+
+def sky_exr():
+    """64×32 lat-long sky (Mitsuba's envmap layout: row 0 is up, +y): blue zenith, bright
+    horizon, a broad warm glow (peak ~4× the mean), dark ground below the horizon."""
+    h, w = 32, 64
+    theta = (np.arange(h) + 0.5) / h * np.pi           # from +y
+    phi = (np.arange(w) + 0.5) / w * 2 * np.pi
+    th, ph = np.meshgrid(theta, phi, indexing="ij")
+    up = np.cos(th)
+    zenith, horizon, ground = np.array([0.25, 0.4, 0.9]), np.array([0.9, 0.85, 0.8]), np.array([0.12, 0.1, 0.08])
+    t = np.clip(up, 0, 1)[..., None] ** 0.5
+    img = np.where(up[..., None] > 0, horizon * (1 - t) + zenith * t, ground)
+    # Mitsuba's envmap direction for (u, v): (sin θ sin φ', cos θ, −sin θ cos φ') with φ' = 2πu; a
+    # glow around a direction above the horizon
+    d = np.stack([np.sin(th) * np.sin(ph), np.cos(th), -np.sin(th) * np.cos(ph)], -1)
+    g = np.array([0.5, 0.6, 0.62])
+    g /= np.linalg.norm(g)
+    c = np.clip(d @ g, 0, 1)
+    img = img + (c ** 16)[..., None] * np.array([3.0, 2.6, 1.8])
+    return img.astype(np.float32)
+
+
+def bumps_png():
+    """64×64 greyscale height map: smooth diagonal ripples (3 periods) times a slow bump."""
+    y, x = (np.mgrid[0:64, 0:64] + 0.5) / 64
+    hgt = 0.5 + 0.3 * np.sin(2 * np.pi * 3 * (x + y)) + 0.2 * np.cos(2 * np.pi * x) * np.cos(2 * np.pi * y)
+    return np.round(np.clip(hgt, 0, 1) * 255).astype(np.uint8)[..., None]
+
+
+def ico_obj():
+    """An icosahedron subdivided once (42 vertices, 80 faces) on the unit sphere, with
+    vertex normals, as OBJ text: a smooth-shaded mesh with a faceted outline."""
+    t = (1 + 5 ** 0.5) / 2
+    v = [(-1, t, 0), (1, t, 0), (-1, -t, 0), (1, -t, 0), (0, -1, t), (0, 1, t), (0, -1, -t), (0, 1, -t),
+         (t, 0, -1), (t, 0, 1), (-t, 0, -1), (-t, 0, 1)]
+    f = [(0, 11, 5), (0, 5, 1), (0, 1, 7), (0, 7, 10), (0, 10, 11), (1, 5, 9), (5, 11, 4), (11, 10, 2), (10, 7, 6),
+         (7, 1, 8), (3, 9, 4), (3, 4, 2), (3, 2, 6), (3, 6, 8), (3, 8, 9), (4, 9, 5), (2, 4, 11), (6, 2, 10), (8, 6, 7),
+         (9, 8, 1)]
+    verts = [np.array(p, float) / np.linalg.norm(p) for p in v]
+    mid = {}
+
+    def midpoint(a, b):
+        key = (min(a, b), max(a, b))
+        if key not in mid:
+            m = verts[a] + verts[b]
+            verts.append(m / np.linalg.norm(m))
+            mid[key] = len(verts) - 1
+        return mid[key]
+
+    faces = []
+    for a, b, c in f:
+        ab, bc, ca = midpoint(a, b), midpoint(b, c), midpoint(c, a)
+        faces += [(a, ab, ca), (b, bc, ab), (c, ca, bc), (ab, bc, ca)]
+    lines = ["# icosphere (1 subdivision), made by scripts/make_references.py"]
+    for p in verts:
+        lines.append("v %.6f %.6f %.6f" % tuple(p))
+    for p in verts:
+        lines.append("vn %.6f %.6f %.6f" % tuple(p))
+    for a, b, c in faces:
+        lines.append("f " + " ".join(f"{i + 1}//{i + 1}" for i in (a, b, c)))
+    return "\n".join(lines) + "\n"
+
+
+def make_assets(force):
+    import mitsuba as mi
+    os.makedirs(ASSETS, exist_ok=True)
+    made = []
+    for name, make in (("tiles.png", tiles_png), ("holes.png", holes_png), ("bumps.png", bumps_png),
+                       ("sky.exr", sky_exr), ("ico.obj", ico_obj)):
+        path = os.path.join(ASSETS, name)
+        if os.path.exists(path) and not force:
+            continue
+        arr = make()
+        if name.endswith(".obj"):
+            with open(path, "w") as fh:
+                fh.write(arr)
+        elif name.endswith(".png"):
+            pf = mi.Bitmap.PixelFormat.RGB if arr.shape[2] == 3 else mi.Bitmap.PixelFormat.Y
+            bmp = mi.Bitmap(arr, pf)
+            bmp.set_srgb_gamma(True)
+            bmp.write(path)
+        else:
+            mi.Bitmap(arr, mi.Bitmap.PixelFormat.RGB).write(path)
+        made.append(name)
+    return made
+
+
+# ------------------------------------------------------------------------------ references
+
+def scene_names():
+    return sorted(f[:-4] for f in os.listdir(DIR) if f.endswith(".xml"))
+
+
+def render_reference(name, spp, pass_spp, variant):
+    import drjit as dr
+    import mitsuba as mi
+    path = os.path.join(DIR, f"{name}.xml")
+    scene = mi.load_file(path)
+    sensor = scene.sensors()[0]
+    film = sensor.film()
+    w, h = film.crop_size()
+    moment = mi.load_dict({"type": "moment", "inner": scene.integrator()})
+    passes = math.ceil(spp / pass_spp)
+    acc, names = None, None
+    t0 = time.time()
+    for k in range(passes):
+        n = min(pass_spp, spp - k * pass_spp)
+        moment.render(scene, sensor, seed=k, spp=n, develop=False)
+        bmp = film.bitmap(raw=True)
+        if names is None:
+            names = [f.name for f in bmp.struct_()]
+        a = np.array(bmp, dtype=np.float64).reshape(h, w, len(names))
+        acc = a if acc is None else acc + a
+        dr.sync_thread()
+        if k == 0 or (k + 1) % 16 == 0 or k + 1 == passes:
+            el = time.time() - t0
+            print(f"  {name}: pass {k + 1}/{passes}, {el:.0f} s (eta {el / (k + 1) * (passes - k - 1):.0f} s)", flush=True)
+    seconds = time.time() - t0
+    ch = {c: i for i, c in enumerate(names)}
+    wsum = acc[..., ch["W"]]
+    assert (wsum > 0).all(), "pixels without weight"
+    rgb = np.stack([acc[..., ch[c]] for c in "RGB"], -1) / wsum[..., None]
+    m1 = np.stack([acc[..., ch[f"inner.{c}"]] for c in "XYZ"], -1) / wsum[..., None]
+    m2 = np.stack([acc[..., ch[f"m2_inner.{c}"]] for c in "XYZ"], -1) / wsum[..., None]
+    var_xyz = m2 - m1 * m1
+    var_rgb = var_xyz @ XYZ_TO_SRGB.T
+    # the moment integrator's first moment is the same render in XYZ
+    xyz_of_rgb = rgb @ SRGB_TO_XYZ.T
+    consistency = float(np.abs(xyz_of_rgb - m1).max() / max(np.abs(m1).max(), 1e-30))
+    os.makedirs(REFS, exist_ok=True)
+    for fname, img in ((f"{name}.exr", rgb), (f"{name}_var.exr", var_rgb)):
+        mi.Bitmap(img.astype(np.float32), mi.Bitmap.PixelFormat.RGB).write(os.path.join(REFS, fname))
+    return {
+        "name": name,
+        "scene": f"{name}.xml",
+        "file": f"refs/{name}.exr",
+        "var": f"refs/{name}_var.exr",
+        "width": int(w),
+        "height": int(h),
+        "spp": int(spp),
+        "passes": passes,
+        "pass_spp": pass_spp,
+        "mitsuba": mi.__version__,
+        "variant": variant,
+        "integrator": "scene's own, inside moment",
+        "seconds": round(seconds, 1),
+        "date": datetime.date.today().isoformat(),
+        "mean_rgb": [float(v) for v in rgb.reshape(-1, 3).mean(0)],
+        "mean_var_y": float(var_xyz[..., 1].mean()),
+        "min_var_xyz": float(var_xyz.min()),
+        "rgb_vs_xyz_moment_rel": consistency,
+    }
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--scenes", help="comma-separated names (default: every scenes/validation/*.xml)")
+    ap.add_argument("--spp", type=int, help="samples per pixel (default: 4 × 32,000,000 / pixels, rounded up to --pass-spp)")
+    ap.add_argument("--pass-spp", type=int, default=256)
+    ap.add_argument("--variant", default="llvm_ad_rgb")
+    ap.add_argument("--assets", action="store_true", help="rewrite the assets (textures, mesh) even if present")
+    ap.add_argument("--assets-only", action="store_true", help="write the missing assets and stop")
+    args = ap.parse_args()
+
+    import mitsuba as mi
+    mi.set_variant(args.variant)
+    made = make_assets(args.assets)
+    if made:
+        print("wrote assets:", ", ".join(made))
+    if args.assets_only:
+        return
+
+    names = args.scenes.split(",") if args.scenes else scene_names()
+    refs_path = os.path.join(REFS, "refs.json")
+    entries = {}
+    if os.path.exists(refs_path):
+        with open(refs_path) as f:
+            entries = {e["name"]: e for e in json.load(f)}
+    for name in names:
+        scene = mi.load_file(os.path.join(DIR, f"{name}.xml"))
+        w, h = scene.sensors()[0].film().crop_size()
+        spp = args.spp or math.ceil(4 * 32_000_000 / (w * h) / args.pass_spp) * args.pass_spp
+        del scene
+        print(f"{name}: {w}×{h}, {spp} spp ({args.variant})", flush=True)
+        e = render_reference(name, spp, args.pass_spp, args.variant)
+        print(f"  {name}: {e['seconds']} s, mean RGB {e['mean_rgb']}", flush=True)
+        entries[name] = e
+        # written after every scene, so that an interrupted run keeps what it finished
+        with open(refs_path, "w") as f:
+            json.dump([entries[k] for k in sorted(entries)], f, indent=1)
+            f.write("\n")
+
+
+if __name__ == "__main__":
+    sys.exit(main())
