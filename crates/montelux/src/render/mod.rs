@@ -7,6 +7,7 @@
 
 pub mod bsdf;
 pub mod camera;
+pub mod checkpoints;
 pub mod compare;
 pub mod convergence;
 pub mod direct;

@@ -1,23 +1,29 @@
 //! The render loop: progressive passes over tiles, in parallel (rayon), until a stop rule
 //! holds. Sample s of pixel p draws its numbers from (seed, p, s) only and is added to p's
 //! Estimate in index order, so the image is bit-identical on 1 or N threads and whatever
-//! the pass schedule was.
+//! the pass schedule was — given which samples each pixel gets, which the stop rules fix.
 //!
 //! Stop rules, checked after every pass (a pass is never cut short, so the image written
 //! after a time limit or a cancel has its true per-pixel counts):
 //! * `spp` reached (every pixel);
-//! * `time_limit` reached (the next pass is sized to fit the time left);
-//! * the progress callback returns false (Ctrl-C in the CLI, KeyboardInterrupt in Python);
 //! * `target_error`: the 95% CI half-width of a pixel's luminance, 1.96·s_Y/√n, relative to
 //!   max(Y, 1% of the image's mean Y) is ≤ target for at least `target_fraction` of the
-//!   pixels (checked once every pixel has `min_spp` samples), or `max_spp` is reached.
-//!   With `adaptive`, converged pixels stop taking samples (see film.rs for why the image
-//!   stays unbiased) and the rule is met when the fraction is; without it, all pixels go on.
+//!   pixels, or `max_spp` is reached. With `adaptive`, converged pixels stop taking samples
+//!   (see film.rs for why the image stays unbiased) and the rule is met when the fraction
+//!   is; without it, all pixels go on. Convergence is tested only at the fixed checkpoints
+//!   of [`Checkpoints`] (min_spp, then 25 % more each time, up to the goal), where a pass
+//!   always ends; passes are sized by the clock between them, which changes no sample. So
+//!   a target-error render, adaptive or not, is a function of its seed and options alone;
+//! * `time_limit` reached (the next pass is sized to fit the time left), or the progress
+//!   callback returns false (Ctrl-C in the CLI, KeyboardInterrupt in Python): these stop at
+//!   a pass boundary that depends on timing, so such an image is reproducible only up to
+//!   where it stopped (its per-pixel counts say where; the stop reason says why).
 
 use std::time::Instant;
 
 use rayon::prelude::*;
 
+use super::checkpoints::Checkpoints;
 use super::film::{Film, Reconstruction, Tile, LUMINANCE};
 use super::splat::Splat;
 use super::method::Method;
@@ -46,7 +52,8 @@ pub struct RenderOptions {
     pub target_fraction: f64,
     /// Most samples per pixel under a target error.
     pub max_spp: u32,
-    /// Fewest samples per pixel before the error is trusted.
+    /// Fewest samples per pixel before the error is trusted: the first convergence
+    /// checkpoint (sample indices: image and pilot samples together when adaptive).
     pub min_spp: u32,
     /// Send further samples only to unconverged pixels.
     pub adaptive: bool,
@@ -233,6 +240,32 @@ fn relative_half_width(mean_y: f64, stderr_y: f64, floor: f64) -> f64 {
     1.96 * stderr_y / mean_y.abs().max(floor)
 }
 
+/// Pixels at the target error: by their pilot estimate (adaptive; with `retire`, those
+/// also stop taking samples) or by their image estimate (which needs 2 samples for an
+/// error). Called from the first checkpoint on: before it nothing is trusted.
+fn converged_pixels(film: &mut Film, target: f64, adaptive: bool, retire: bool) -> u64 {
+    let mut ok = 0u64;
+    if adaptive {
+        let floor = 0.01 * film.mean_luminance().abs().max(1e-12);
+        for t in film.tiles.iter_mut() {
+            for i in 0..t.pilot.len() {
+                let e = &t.pilot[i];
+                // a retired pixel stays converged: its pilot no longer changes
+                let done = !t.active[i] || relative_half_width(e.mean()[3], e.std_error()[3], floor) <= target;
+                ok += u64::from(done);
+                if done && retire {
+                    t.active[i] = false;
+                }
+            }
+        }
+    } else {
+        let values = film.pixels();
+        let floor = 0.01 * Film::mean_luminance_of(&values).abs().max(1e-12);
+        ok = values.iter().filter(|e| e.count >= 2 && relative_half_width(e.mean[3], e.std_error[3], floor) <= target).count() as u64;
+    }
+    ok
+}
+
 /// Render the world with the options; `progress` is called after every pass and stops the
 /// render (cleanly, after that pass) by returning false.
 pub fn render(world: &World, options: &RenderOptions, progress: &mut dyn FnMut(&Progress) -> bool) -> Result<RenderOutput, RenderError> {
@@ -257,6 +290,8 @@ fn render_on_pool(world: &World, options: &RenderOptions, pool: Option<&rayon::T
     let mut pass = 0u32;
     let mut reached: u32 = 0; // sample index all active pixels have reached
     let mut converged = None;
+    // convergence is tested at these sample indices only (never by the clock)
+    let checkpoints = Checkpoints::new(options.min_spp, index_goal, adaptive);
     let stop = loop {
         // size the pass: 2 samples first, then about half a second of work, within the goal
         let elapsed = start.elapsed().as_secs_f64();
@@ -281,13 +316,15 @@ fn render_on_pool(world: &World, options: &RenderOptions, pool: Option<&rayon::T
                 step = step.min(fit.max(1));
             }
         }
-        if options.target_error.is_some() && reached < options.min_spp.min(index_goal) {
-            step = step.min(options.min_spp.min(index_goal) - reached).max(1);
-        }
         if adaptive && step % 2 == 1 {
             step += 1;
         }
-        let until = reached.saturating_add(step).min(index_goal);
+        let mut until = reached.saturating_add(step).min(index_goal);
+        if options.target_error.is_some() {
+            // a pass ends at the next checkpoint at the latest (checkpoints are even when
+            // adaptive, so image/pilot pairs stay whole)
+            until = until.min(checkpoints.next_after(reached));
+        }
         let method = options.method;
         let seed = options.seed;
         let sampler_type = options.sampler;
@@ -301,27 +338,11 @@ fn render_on_pool(world: &World, options: &RenderOptions, pool: Option<&rayon::T
         reached = until;
         pass += 1;
 
-        // convergence
+        // convergence: the fraction is reported after every pass; pixels retire and the
+        // render stops on it only at a checkpoint
+        let at_checkpoint = options.target_error.is_some() && checkpoints.is_checkpoint(reached);
         if let Some(target) = options.target_error {
-            let trusted = reached >= options.min_spp.min(index_goal);
-            let mut ok = 0u64;
-            if adaptive {
-                let floor = 0.01 * film.mean_luminance().abs().max(1e-12);
-                for t in film.tiles.iter_mut() {
-                    for i in 0..t.pilot.len() {
-                        let e = &t.pilot[i];
-                        let done = trusted && relative_half_width(e.mean()[3], e.std_error()[3], floor) <= target;
-                        ok += u64::from(done);
-                        if done {
-                            t.active[i] = false;
-                        }
-                    }
-                }
-            } else {
-                let values = film.pixels();
-                let floor = 0.01 * Film::mean_luminance_of(&values).abs().max(1e-12);
-                ok = values.iter().filter(|e| trusted && e.count >= 2 && relative_half_width(e.mean[3], e.std_error[3], floor) <= target).count() as u64;
-            }
+            let ok = if reached >= checkpoints.first() { converged_pixels(&mut film, target, adaptive, at_checkpoint) } else { 0 };
             converged = Some(ok as f64 / pixels as f64);
         }
         let elapsed = start.elapsed().as_secs_f64();
@@ -342,7 +363,7 @@ fn render_on_pool(world: &World, options: &RenderOptions, pool: Option<&rayon::T
             converged,
             eta,
         });
-        if let (Some(c), true) = (converged, reached >= options.min_spp.min(index_goal)) {
+        if let (Some(c), true) = (converged, at_checkpoint) {
             if c >= options.target_fraction {
                 break StopReason::TargetErrorReached;
             }

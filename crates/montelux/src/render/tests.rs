@@ -146,6 +146,45 @@ fn render_same_seed_same_image_on_1_and_2_threads() {
     assert!(a.2.iter().all(|&n| n == 6));
 }
 
+/// A target-error render, adaptive or not, is a function of its seed and options: the same
+/// film (means, errors, counts), stop and convergence on 1 and 2 threads, twice, and however
+/// the passes fall — a progress callback that sleeps makes the clock size them differently.
+#[test]
+fn render_target_error_renders_are_reproducible_whatever_the_timing() {
+    let scene = crate::scene::Scene::cornell_box_with(&[("res".into(), "24".into())]).unwrap();
+    let w = World::new(&scene).unwrap();
+    for adaptive in [false, true] {
+        let run = |threads: usize, sleep_ms: u64| {
+            let mut o = RenderOptions::new(Method::direct(Strategy::Mis), 1);
+            o.target_error = Some(0.08);
+            o.target_fraction = 0.9;
+            o.max_spp = 4096;
+            o.min_spp = 8;
+            o.adaptive = adaptive;
+            o.threads = Some(threads);
+            o.seed = 42;
+            let out = render(&w, &o, &mut |_| {
+                std::thread::sleep(std::time::Duration::from_millis(sleep_ms));
+                true
+            })
+            .unwrap();
+            let bits = |v: Vec<f32>| v.into_iter().map(f32::to_bits).collect::<Vec<_>>();
+            (bits(out.film.mean_rgb()), bits(out.film.stderr_rgb()), out.film.counts(), out.samples, out.stop, out.converged, out.passes)
+        };
+        let a = run(1, 0);
+        assert_eq!(a.4, StopReason::TargetErrorReached, "adaptive {adaptive}");
+        if adaptive {
+            assert!(a.2.iter().any(|&c| c != a.2[0]), "adaptive: pixels stopped at different counts");
+        }
+        for (threads, sleep_ms) in [(1, 0), (2, 0), (1, 15), (2, 4)] {
+            let b = run(threads, sleep_ms);
+            let what = format!("adaptive {adaptive}, {threads} threads, {sleep_ms} ms per pass ({} passes vs {})", b.6, a.6);
+            assert!(a.0 == b.0 && a.1 == b.1, "{what}: the image differs");
+            assert_eq!((&a.2, a.3, a.4, a.5), (&b.2, b.3, b.4, b.5), "{what}: counts, samples, stop or convergence differ");
+        }
+    }
+}
+
 #[test]
 fn render_unsupported_plugins_are_refused_by_name() {
     let scene = load_string(&format!(r#"{SCENE_OPEN}<shape type="sphere"><bsdf type="principled"/></shape></scene>"#), Path::new("."), &[]).unwrap();
