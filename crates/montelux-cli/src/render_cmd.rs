@@ -62,7 +62,9 @@ pub struct RenderArgs {
     #[arg(long, value_name = "T", allow_hyphen_values = true, value_parser = crate::numbers::whole(1u64, montelux::render::MAX_THREADS as u64))]
     threads: Option<u64>,
     /// Render until the relative 95% CI half-width of pixel luminance is at most E
-    /// (e.g. 0.05) for --target-fraction of the pixels, or --max-spp is reached.
+    /// (e.g. 0.05) for --target-fraction of the pixels, or --max-spp is reached. Convergence
+    /// is tested at fixed sample counts (16, then 25% more each time), not by the clock, so
+    /// the same seed gives the same image, with or without --adaptive, on any --threads.
     #[arg(long, value_name = "E", allow_hyphen_values = true, value_parser = crate::numbers::positive)]
     target_error: Option<f64>,
     /// Fraction of pixels that must reach --target-error (default 0.95).
@@ -81,7 +83,9 @@ pub struct RenderArgs {
     reconstruction: Option<Reconstruction>,
     /// Wall-clock budget: 30s, 2m, 1.5h, or bare seconds (45). Without --spp the render
     /// goes on until the time is spent; with it, it stops at whichever comes first. The last
-    /// pass is sized to end at the limit, and the image has its true per-pixel counts.
+    /// pass is sized to end at the limit, and the image has its true per-pixel counts. Where
+    /// the time stops a render depends on the machine: a render stopped by time ("time limit
+    /// reached") is reproducible only up to where it stopped.
     #[arg(long, value_name = "DURATION", allow_hyphen_values = true, value_parser = parse_duration)]
     time: Option<f64>,
     /// Output image, .exr (all channels) or .png; the other of the two is written beside it

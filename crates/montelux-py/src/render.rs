@@ -439,7 +439,9 @@ impl PyRender {
 /// target_error : float, optional
 ///     Stop when the 95% CI half-width of a pixel's luminance, relative to its value
 ///     (floor: 1% of the image mean), is at most this for ``target_fraction`` of the
-///     pixels, or at ``max_spp``. E.g. 0.02 for ±2%.
+///     pixels, or at ``max_spp``. E.g. 0.02 for ±2%. Convergence is tested at fixed
+///     sample counts (16, then 25% more each time), not by the clock: the same seed gives
+///     the same image, with or without ``adaptive``, on any number of threads.
 /// target_fraction : float, optional
 ///     With ``target_error`` only: the fraction of pixels that must reach it, in (0, 1].
 ///     Default 0.95.
@@ -459,7 +461,9 @@ impl PyRender {
 /// time_limit : float, optional
 ///     A budget in seconds (> 0): without ``spp`` the render runs until it is spent, with
 ///     ``spp`` it stops at whichever comes first. The last pass is sized to end at the
-///     limit; the image keeps its true per-pixel counts.
+///     limit; the image keeps its true per-pixel counts. Where the time stops a render
+///     depends on the machine, so a render stopped by it (``stop_reason ==
+///     "time_limit"``) is reproducible only up to where it stopped.
 /// callback : callable, optional
 ///     Called after every pass with a ``RenderProgress``. Returning ``False`` (any falsy
 ///     value but ``None``) stops the render after that pass (``stop_reason ==
