@@ -3,6 +3,7 @@
 
 pub mod geometry;
 pub mod image;
+pub mod input;
 pub mod mc;
 pub mod render;
 pub mod scene;
