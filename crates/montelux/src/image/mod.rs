@@ -261,7 +261,18 @@ pub fn read_image(path: &Path) -> Result<Image, ImageError> {
 
 fn read_with(path: &Path, srgb: bool) -> Result<Image, ImageError> {
     let format = format_of(path, READ_FORMATS)?;
-    let bytes = std::fs::read(path).map_err(|e| ImageError::io(path, e))?;
+    // a regular file of bounded size only (not /dev/zero, a FIFO…): input::bounded
+    let bytes = crate::input::read_bounded(path, crate::input::bounded::MAX_IMAGE_BYTES).map_err(|e| ImageError::io(path, e))?;
+    decode_with(path, format, bytes, srgb)
+}
+
+/// Decode the bytes of an image file as [`read_image`] would read them, the format chosen
+/// by `name`'s extension (`name` only labels errors; nothing is opened).
+pub fn decode_image(name: &Path, bytes: Vec<u8>) -> Result<Image, ImageError> {
+    decode_with(name, format_of(name, READ_FORMATS)?, bytes, true)
+}
+
+fn decode_with(path: &Path, format: Format, bytes: Vec<u8>, srgb: bool) -> Result<Image, ImageError> {
     match format {
         Format::Exr => exr::decode(path, bytes),
         Format::Pfm => pfm::decode(path, &bytes),

@@ -39,7 +39,19 @@ impl SceneError {
     pub fn io(file: impl AsRef<Path>, e: std::io::Error) -> Self {
         SceneError::new(format!("cannot read: {e}")).in_file(file)
     }
+    /// Loading was stopped by its interrupt check (`load::options`): Ctrl-C, a
+    /// KeyboardInterrupt.
+    pub fn interrupted() -> Self {
+        SceneError::new(INTERRUPTED)
+    }
+    /// Whether this is [`SceneError::interrupted`] (wherever it was raised).
+    pub fn is_interrupted(&self) -> bool {
+        self.message == INTERRUPTED
+    }
 }
+
+/// The message of an interrupted load.
+const INTERRUPTED: &str = "interrupted: loading stopped";
 
 impl fmt::Display for SceneError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {

@@ -1,9 +1,12 @@
 //! Readers of scene and mesh files, one a format.
 
 pub mod obj;
+pub mod options;
 pub mod ply;
 pub mod serialized;
 pub mod mitsuba_xml;
+
+pub use options::{Interrupt, LoadOptions};
 
 use std::path::Path;
 

@@ -16,22 +16,30 @@ use std::path::Path;
 
 use glam::{Vec2, Vec3};
 
+use super::options::Interrupt;
 use crate::geometry::mesh::TriangleMesh;
+use crate::input::bounded::MAX_MESH_BYTES;
+use crate::input::{excerpt, read_bounded};
 use crate::scene::error::{SceneError, SceneResult};
 
-/// Read and parse an OBJ file.
+/// Read and parse an OBJ file (a regular file of at most `input::bounded::MAX_MESH_BYTES`).
 pub fn read_obj(path: &Path) -> SceneResult<TriangleMesh> {
-    let bytes = std::fs::read(path).map_err(|e| SceneError::io(path, e))?;
+    read_obj_with(path, Interrupt::NEVER)
+}
+
+/// [`read_obj`], polling `interrupt` every few thousand lines of the first pass.
+pub fn read_obj_with(path: &Path, interrupt: Interrupt) -> SceneResult<TriangleMesh> {
+    let bytes = read_bounded(path, MAX_MESH_BYTES).map_err(|e| SceneError::io(path, e))?;
     let text = std::str::from_utf8(&bytes).map_err(|e| {
         let line = 1 + bytes[..e.valid_up_to()].iter().filter(|&&b| b == b'\n').count();
         SceneError::new("the file is not UTF-8 text").at_line(line).in_file(path)
     })?;
-    parse_obj(text, path)
+    parse(text, interrupt).map_err(|e| e.in_file(path))
 }
 
 /// Parse OBJ text; `name` only labels errors. No file is opened (`mtllib` is ignored).
 pub fn parse_obj(text: &str, name: &Path) -> SceneResult<TriangleMesh> {
-    parse(text).map_err(|e| e.in_file(name))
+    parse(text, Interrupt::NEVER).map_err(|e| e.in_file(name))
 }
 
 #[derive(Clone, Copy)]
@@ -45,7 +53,7 @@ const ATTR_NAMES: [&str; 3] = ["vertex position", "texture coordinate", "normal"
 
 /// The first pass: check every line as tobj will read it; returns whether the file has
 /// `l` lines (which tobj would turn into triangles and we must hide from it).
-fn check(text: &str) -> SceneResult<bool> {
+fn check(text: &str, interrupt: Interrupt) -> SceneResult<bool> {
     let mut counts = [0usize; 3];
     // Largest positive (1-based, made 0-based) reference of each kind and its line: checked
     // against the final counts, since tobj resolves positive indices after reading the file.
@@ -53,11 +61,12 @@ fn check(text: &str) -> SceneResult<bool> {
     let mut has_polylines = false;
     for (i, line) in text.lines().enumerate() {
         let line_no = i + 1;
+        interrupt.every(line_no).map_err(|e| e.at_line(line_no))?;
         let err = |msg: String| SceneError::new(msg).at_line(line_no);
         let mut words = line.split_whitespace();
         let Some(key) = words.next() else { continue };
         let finite = |what: &str, n: usize, words: &mut std::str::SplitWhitespace| -> SceneResult<Vec<f32>> {
-            let vals: Vec<f32> = words.take(n).map(|w| w.parse::<f32>().map_err(|_| err(format!("{w:?} is not a number ({what})")))).collect::<Result<_, _>>()?;
+            let vals: Vec<f32> = words.take(n).map(|w| w.parse::<f32>().map_err(|_| err(format!("{} is not a number ({what})", excerpt(w))))).collect::<Result<_, _>>()?;
             if vals.len() < n {
                 return Err(err(format!("a {what} needs {n} numbers, found {}", vals.len())));
             }
@@ -73,7 +82,7 @@ fn check(text: &str) -> SceneResult<bool> {
                 match rest.len() {
                     0 | 3 => {}
                     1 => {
-                        let w: f32 = rest[0].parse().map_err(|_| err(format!("{:?} is not a number (w)", rest[0])))?;
+                        let w: f32 = rest[0].parse().map_err(|_| err(format!("{} is not a number (w)", excerpt(rest[0]))))?;
                         if w == 0.0 || !p.iter().all(|x| (x / w).is_finite()) {
                             return Err(err(format!("vertex w = {w} makes the position non-finite")));
                         }
@@ -96,14 +105,14 @@ fn check(text: &str) -> SceneResult<bool> {
                     corners += 1;
                     let parts: Vec<&str> = w.split('/').collect();
                     if parts.len() > 3 || parts[0].is_empty() {
-                        return Err(err(format!("{w:?} is not a face corner (v, v/vt, v//vn or v/vt/vn)")));
+                        return Err(err(format!("{} is not a face corner (v, v/vt, v//vn or v/vt/vn)", excerpt(w))));
                     }
                     for (k, part) in parts.iter().enumerate() {
                         if part.is_empty() {
                             continue;
                         }
                         let attr = [Attr::Position, Attr::Uv, Attr::Normal][k] as usize;
-                        let x: isize = part.parse().map_err(|_| err(format!("{part:?} is not an index")))?;
+                        let x: isize = part.parse().map_err(|_| err(format!("{} is not an index", excerpt(part))))?;
                         let have = counts[attr];
                         if x == 0 {
                             return Err(err(format!("{} index 0: OBJ indices start at 1", ATTR_NAMES[attr])));
@@ -138,9 +147,9 @@ fn check(text: &str) -> SceneResult<bool> {
     Ok(has_polylines)
 }
 
-fn parse(text: &str) -> SceneResult<TriangleMesh> {
+fn parse(text: &str, interrupt: Interrupt) -> SceneResult<TriangleMesh> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let text: Cow<str> = if check(text)? {
+    let text: Cow<str> = if check(text, interrupt)? {
         // Hide polylines from tobj (it would triangulate `l a b c`), keeping line numbers.
         let kept: Vec<&str> = text.lines().map(|l| if l.split_whitespace().next() == Some("l") { "" } else { l }).collect();
         Cow::Owned(kept.join("\n"))
@@ -152,6 +161,7 @@ fn parse(text: &str) -> SceneResult<TriangleMesh> {
     let options = tobj::LoadOptions { triangulate: true, single_index: true, ignore_points: true, ignore_lines: true, ..Default::default() };
     let (models, _) = tobj::load_obj_buf(&mut text.as_bytes(), &options, |_| Ok(Default::default()))
         .map_err(|e| SceneError::new(format!("malformed OBJ: {e}")))?;
+    interrupt.check()?;
 
     let total: usize = models.iter().map(|m| m.mesh.positions.len() / 3).sum();
     if total > u32::MAX as usize {
@@ -179,7 +189,7 @@ fn parse(text: &str) -> SceneResult<TriangleMesh> {
         let local = (m.positions.len() / 3) as u32;
         for t in m.indices.chunks_exact(3) {
             if t.iter().any(|&i| i >= local) {
-                return Err(SceneError::new(format!("object {:?}: a face refers to a vertex it does not have", model.name)));
+                return Err(SceneError::new(format!("object {}: a face refers to a vertex it does not have", excerpt(&model.name))));
             }
             mesh.indices.push([t[0] + base, t[1] + base, t[2] + base]);
         }

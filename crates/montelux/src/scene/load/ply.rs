@@ -37,25 +37,38 @@
 //!
 //! A lying header cannot make us allocate more than the body can hold: before reading an
 //! element, the smallest size of its records times its count is checked against the bytes
-//! that remain (binary), and reservations are capped by the bytes present (ascii).
+//! that remain (binary), and reservations are capped by the bytes present (ascii). The
+//! header itself must end (`end_header`) within its first [`MAX_HEADER_BYTES`], and only a
+//! regular file of at most `input::bounded::MAX_MESH_BYTES` is read.
 
 use std::collections::HashSet;
 use std::path::Path;
 
 use glam::{Vec2, Vec3};
 
+use super::options::Interrupt;
 use crate::geometry::mesh::{MeshAttribute, TriangleMesh};
+use crate::input::bounded::MAX_MESH_BYTES;
+use crate::input::{excerpt, excerpt_bytes, read_bounded};
 use crate::scene::error::{SceneError, SceneResult};
+
+/// Longest header accepted: a file without `end_header` in its first 64 KiB is not a PLY.
+pub const MAX_HEADER_BYTES: usize = 64 << 10;
 
 /// Read and parse a PLY file.
 pub fn read_ply(path: &Path) -> SceneResult<TriangleMesh> {
-    let bytes = std::fs::read(path).map_err(|e| SceneError::io(path, e))?;
-    parse_ply(&bytes, path)
+    read_ply_with(path, Interrupt::NEVER)
+}
+
+/// [`read_ply`], polling `interrupt` every few thousand records.
+pub fn read_ply_with(path: &Path, interrupt: Interrupt) -> SceneResult<TriangleMesh> {
+    let bytes = read_bounded(path, MAX_MESH_BYTES).map_err(|e| SceneError::io(path, e))?;
+    parse(&bytes, interrupt).map_err(|e| e.in_file(path))
 }
 
 /// Parse PLY bytes; `name` only labels errors.
 pub fn parse_ply(bytes: &[u8], name: &Path) -> SceneResult<TriangleMesh> {
-    parse(bytes).map_err(|e| e.in_file(name))
+    parse(bytes, Interrupt::NEVER).map_err(|e| e.in_file(name))
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -284,11 +297,22 @@ fn parse_header(bytes: &[u8]) -> SceneResult<Header> {
     let mut line_no = 0usize;
     let mut format = None;
     let mut elements: Vec<Element> = Vec::new();
+    // the header must end within MAX_HEADER_BYTES: lines are looked for there only
+    let window = &bytes[..bytes.len().min(MAX_HEADER_BYTES)];
     loop {
-        if pos >= bytes.len() {
+        if pos >= window.len() {
+            if bytes.len() > MAX_HEADER_BYTES {
+                return Err(SceneError::new(format!("no end_header line in the first {} KiB (not a PLY file?)", MAX_HEADER_BYTES >> 10)).at_line(line_no.max(1)));
+            }
             return Err(SceneError::new("the header has no end_header line (file truncated or not a PLY file)").at_line(line_no.max(1)));
         }
-        let end = bytes[pos..].iter().position(|&b| b == b'\n').map(|i| pos + i);
+        let end = match window[pos..].iter().position(|&b| b == b'\n') {
+            Some(i) => Some(pos + i),
+            None if bytes.len() > MAX_HEADER_BYTES => {
+                return Err(SceneError::new(format!("no end_header line in the first {} KiB (not a PLY file?)", MAX_HEADER_BYTES >> 10)).at_line(line_no + 1));
+            }
+            None => None,
+        };
         let raw = &bytes[pos..end.unwrap_or(bytes.len())];
         pos = end.map_or(bytes.len(), |e| e + 1);
         line_no += 1;
@@ -311,7 +335,7 @@ fn parse_header(bytes: &[u8]) -> SceneResult<Header> {
                     Some("ascii") => Format::Ascii,
                     Some("binary_little_endian") => Format::BinaryLe,
                     Some("binary_big_endian") => Format::BinaryBe,
-                    other => return Err(err(format!("unknown PLY format {:?}", other.unwrap_or("")))),
+                    other => return Err(err(format!("unknown PLY format {}", excerpt(other.unwrap_or(""))))),
                 };
                 if format.is_some() {
                     return Err(err("a second format line".into()));
@@ -322,9 +346,9 @@ fn parse_header(bytes: &[u8]) -> SceneResult<Header> {
                 let (Some(name), Some(count)) = (words.next(), words.next()) else {
                     return Err(err("expected `element NAME COUNT`".into()));
                 };
-                let count: u64 = count.parse().map_err(|_| err(format!("element {name}: the count {count:?} is not a non-negative integer")))?;
+                let count: u64 = count.parse().map_err(|_| err(format!("element {}: the count {} is not a non-negative integer", excerpt(name), excerpt(count))))?;
                 if elements.iter().any(|e| e.name == name) {
-                    return Err(err(format!("a second element named {name:?}")));
+                    return Err(err(format!("a second element named {}", excerpt(name))));
                 }
                 elements.push(Element { name: name.to_string(), count, props: Vec::new() });
             }
@@ -335,7 +359,7 @@ fn parse_header(bytes: &[u8]) -> SceneResult<Header> {
                 let ty = words.next().ok_or_else(|| err("expected `property TYPE NAME`".into()))?;
                 let scalar = |s: Option<&str>| -> SceneResult<Scalar> {
                     let s = s.ok_or_else(|| err("incomplete property line".into()))?;
-                    Scalar::from_name(s).ok_or_else(|| err(format!("unknown property type {s:?}")))
+                    Scalar::from_name(s).ok_or_else(|| err(format!("unknown property type {}", excerpt(s))))
                 };
                 let kind = if ty == "list" {
                     let count = scalar(words.next())?;
@@ -349,7 +373,7 @@ fn parse_header(bytes: &[u8]) -> SceneResult<Header> {
                 };
                 let name = words.next().ok_or_else(|| err("the property has no name".into()))?;
                 if el.props.iter().any(|p| p.name == name) {
-                    return Err(err(format!("element {}: a second property named {name:?}", el.name)));
+                    return Err(err(format!("element {}: a second property named {}", excerpt(&el.name), excerpt(name))));
                 }
                 el.props.push(Property { name: name.to_string(), kind });
             }
@@ -357,7 +381,7 @@ fn parse_header(bytes: &[u8]) -> SceneResult<Header> {
                 let format = format.ok_or_else(|| err("the header has no format line".into()))?;
                 return Ok(Header { format, elements, body: pos, lines: line_no });
             }
-            Some(other) => return Err(err(format!("unknown header keyword {other:?}"))),
+            Some(other) => return Err(err(format!("unknown header keyword {}", excerpt(other)))),
         }
     }
 }
@@ -484,7 +508,7 @@ impl Body for Ascii<'_> {
         let parsed = std::str::from_utf8(t).ok().and_then(|s| s.parse::<f64>().ok());
         match parsed {
             Some(v) if !ty.is_integer() || v.fract() == 0.0 => Ok(v),
-            _ => Err(SceneError::new(format!("{:?} is not a valid {ty:?} value", String::from_utf8_lossy(t))).at_line(self.token_line)),
+            _ => Err(SceneError::new(format!("{} is not a valid {ty:?} value", excerpt_bytes(t))).at_line(self.token_line)),
         }
     }
     fn skip(&mut self, ty: Scalar, n: u64) -> Result<(), SceneError> {
@@ -523,7 +547,7 @@ fn vertex_layout(el: &Element) -> SceneResult<VertexLayout> {
             None => Ok(None),
             Some(i) => match el.props[i].kind {
                 Kind::Scalar(_) => Ok(Some(i)),
-                Kind::List { .. } => Err(SceneError::new(format!("vertex property {name:?} is a list; it must be a scalar"))),
+                Kind::List { .. } => Err(SceneError::new(format!("vertex property {} is a list; it must be a scalar", excerpt(name)))),
             },
         }
     };
@@ -549,22 +573,22 @@ fn vertex_layout(el: &Element) -> SceneResult<VertexLayout> {
     Ok(VertexLayout { pos: [x, y, z], normal, uv })
 }
 
-fn parse(bytes: &[u8]) -> SceneResult<TriangleMesh> {
+fn parse(bytes: &[u8], interrupt: Interrupt) -> SceneResult<TriangleMesh> {
     let header = parse_header(bytes)?;
     let data = &bytes[header.body..];
     match header.format {
         Format::Ascii => {
             let mut body = Ascii { data, pos: 0, line: header.lines + 1, token_line: header.lines + 1 };
-            read_body(&header, &mut body)
+            read_body(&header, &mut body, interrupt)
         }
         Format::BinaryLe | Format::BinaryBe => {
             let mut body = Binary { data, pos: 0, big_endian: header.format == Format::BinaryBe };
-            read_body(&header, &mut body)
+            read_body(&header, &mut body, interrupt)
         }
     }
 }
 
-fn read_body(header: &Header, body: &mut dyn Body) -> SceneResult<TriangleMesh> {
+fn read_body(header: &Header, body: &mut dyn Body, interrupt: Interrupt) -> SceneResult<TriangleMesh> {
     let vertex_count = match header.elements.iter().find(|e| e.name == "vertex") {
         Some(e) => e.count,
         None => return Err(SceneError::new("the header declares no vertex element")),
@@ -587,10 +611,10 @@ fn read_body(header: &Header, body: &mut dyn Body) -> SceneResult<TriangleMesh> 
             return Err(SceneError::new(format!(
                 "the header declares {} {} records of at least {min} bytes each, but only {} bytes remain",
                 el.count,
-                el.name,
+                excerpt(&el.name),
                 body.remaining()
             ))
-            .at_element(el.name.clone()));
+            .at_element(format!("element {}", excerpt(&el.name))));
         }
         let count = el.count as usize; // fits: checked above
         match el.name.as_str() {
@@ -606,6 +630,7 @@ fn read_body(header: &Header, body: &mut dyn Body) -> SceneResult<TriangleMesh> 
                 let layouts = attribute_layouts("vertex_", &el.props, &reserved);
                 let mut attributes = new_attributes(&layouts, false, count);
                 for i in 0..count {
+                    interrupt.every(i + 1).map_err(|e| body.locate(e.at_element(format!("vertex {i}"))))?;
                     values.clear();
                     let at = |e: SceneError, body: &dyn Body| body.locate(e.at_element(format!("vertex {i}")));
                     for p in &el.props {
@@ -642,7 +667,7 @@ fn read_body(header: &Header, body: &mut dyn Body) -> SceneResult<TriangleMesh> 
                     return Err(SceneError::new("the face element has no vertex_indices list").at_element("face"));
                 };
                 if matches!(el.props[list].kind, Kind::Scalar(_)) {
-                    return Err(SceneError::new(format!("face property {:?} must be a list", el.props[list].name)).at_element("face"));
+                    return Err(SceneError::new(format!("face property {} must be a list", excerpt(&el.props[list].name))).at_element("face"));
                 }
                 mesh.indices.reserve(count);
                 let reserved: Vec<bool> = (0..el.props.len())
@@ -652,6 +677,7 @@ fn read_body(header: &Header, body: &mut dyn Body) -> SceneResult<TriangleMesh> 
                 let mut attributes = new_attributes(&layouts, true, count);
                 let mut face: Vec<u32> = Vec::new();
                 for i in 0..count {
+                    interrupt.every(i + 1).map_err(|e| body.locate(e.at_element(format!("face {i}"))))?;
                     let at = |e: SceneError, body: &dyn Body| body.locate(e.at_element(format!("face {i}")));
                     values.clear();
                     let before = mesh.indices.len();
@@ -693,12 +719,13 @@ fn read_body(header: &Header, body: &mut dyn Body) -> SceneResult<TriangleMesh> 
             }
             _ => {
                 for i in 0..count {
+                    interrupt.every(i + 1).map_err(|e| body.locate(e.at_element(format!("{} {i}", excerpt(&el.name)))))?;
                     for p in &el.props {
                         let r = match p.kind {
                             Kind::Scalar(s) => body.skip(s, 1),
                             Kind::List { count, item } => body.value(count).and_then(list_len).and_then(|n| body.skip(item, n)),
                         };
-                        r.map_err(|e| body.locate(e.at_element(format!("{} {i}", el.name))))?;
+                        r.map_err(|e| body.locate(e.at_element(format!("{} {i}", excerpt(&el.name)))))?;
                     }
                 }
             }
@@ -1014,7 +1041,7 @@ pub(crate) mod tests {
         let at = lying.windows(16).position(|w| w == b"element vertex 5").unwrap();
         lying.splice(at..at + 16, b"element vertex 999999999".iter().copied());
         let e = err(&lying);
-        assert!(e.contains("999999999 vertex records") && e.contains("bytes remain"), "{e}");
+        assert!(e.contains("999999999 \"vertex\" records") && e.contains("bytes remain"), "{e}");
         let mut lying = sample_ply("binary_little_endian");
         lying.splice(at..at + 16, b"element vertex 6".iter().copied());
         err(&lying);

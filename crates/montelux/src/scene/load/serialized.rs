@@ -14,8 +14,13 @@
 //! After the last mesh: the file offset of each mesh (`u64`; `u32` in version 3), then the
 //! mesh count (`u32`). Colours are skipped; the face-normals hint is the scene's business.
 //!
-//! Allocation is bounded by the data present: the payload is inflated through a limit equal
-//! to the size the header claims, and its length is checked before anything is decoded.
+//! Allocation is bounded by the data present, not by what a header claims: only a regular
+//! file of at most `input::bounded::MAX_MESH_BYTES` is read; the size the mesh header
+//! declares (V, T and the flags give it exactly) may be at most [`MAX_INFLATION`] times
+//! the compressed stream holding it (mesh data deflates about 1.2–5:1; a "zlib bomb" of
+//! zeros 1000:1), checked before inflating; the payload is inflated into a buffer of
+//! exactly that size, never beyond it — a stream holding more than its header declares is
+//! an error — and its length is checked before anything is decoded.
 
 use std::io::Read;
 use std::path::Path;
@@ -25,8 +30,18 @@ use flate2::write::ZlibEncoder;
 use flate2::Compression;
 use glam::{Vec2, Vec3};
 
+use super::options::Interrupt;
 use crate::geometry::mesh::TriangleMesh;
+use crate::input::bounded::MAX_MESH_BYTES;
+use crate::input::{excerpt, read_bounded};
 use crate::scene::error::{SceneError, SceneResult};
+
+/// Most bytes a mesh's stream may inflate to per compressed byte (plus [`INFLATION_SLACK`]).
+pub const MAX_INFLATION: u64 = 64;
+/// Inflated bytes allowed on top of [`MAX_INFLATION`] × the compressed size (small meshes).
+const INFLATION_SLACK: u64 = 1 << 20;
+/// Bytes inflated between two polls of the interrupt check.
+const CHUNK: u64 = 4 << 20;
 
 const FORMAT_ID: u16 = 0x041C;
 const HAS_NORMALS: u32 = 0x0001;
@@ -37,13 +52,18 @@ const DOUBLE: u32 = 0x2000;
 
 /// Read mesh `shape_index` (from 0) of a `.serialized` file.
 pub fn read_serialized(path: &Path, shape_index: usize) -> SceneResult<TriangleMesh> {
-    let bytes = std::fs::read(path).map_err(|e| SceneError::io(path, e))?;
-    parse_serialized(&bytes, shape_index, path)
+    read_serialized_with(path, shape_index, Interrupt::NEVER)
+}
+
+/// [`read_serialized`], polling `interrupt` between inflated chunks.
+pub fn read_serialized_with(path: &Path, shape_index: usize, interrupt: Interrupt) -> SceneResult<TriangleMesh> {
+    let bytes = read_bounded(path, MAX_MESH_BYTES).map_err(|e| SceneError::io(path, e))?;
+    parse(&bytes, shape_index, interrupt).map_err(|e| e.in_file(path))
 }
 
 /// Parse mesh `shape_index` of `.serialized` bytes; `name` only labels errors.
 pub fn parse_serialized(bytes: &[u8], shape_index: usize, name: &Path) -> SceneResult<TriangleMesh> {
-    parse(bytes, shape_index).map_err(|e| e.in_file(name))
+    parse(bytes, shape_index, Interrupt::NEVER).map_err(|e| e.in_file(name))
 }
 
 /// Write `meshes` as a version-4, single-precision `.serialized` file.
@@ -61,7 +81,7 @@ fn u64_at(b: &[u8], at: usize) -> Option<u64> {
     b.get(at..at.checked_add(8)?).map(|s| u64::from_le_bytes(s.try_into().unwrap_or([0; 8])))
 }
 
-fn parse(bytes: &[u8], shape_index: usize) -> SceneResult<TriangleMesh> {
+fn parse(bytes: &[u8], shape_index: usize, interrupt: Interrupt) -> SceneResult<TriangleMesh> {
     if (4..8).contains(&bytes.len()) && u32_at(bytes, bytes.len() - 4) == Some(0) {
         return Err(SceneError::new("the file holds no meshes (its mesh count is 0)"));
     }
@@ -137,7 +157,7 @@ fn parse(bytes: &[u8], shape_index: usize) -> SceneResult<TriangleMesh> {
         }
         name = String::from_utf8_lossy(&raw).into_owned();
     }
-    let label = if name.is_empty() { format!("mesh {shape_index}") } else { format!("mesh {shape_index} ({name:?})") };
+    let label = if name.is_empty() { format!("mesh {shape_index}") } else { format!("mesh {shape_index} ({})", excerpt(&name)) };
     let err = |msg: String| SceneError::new(msg).at_element(label.clone());
     let mut b16 = [0u8; 16];
     z.read_exact(&mut b16).map_err(|e| zerr("vertex and triangle counts", e))?;
@@ -161,15 +181,42 @@ fn parse(bytes: &[u8], shape_index: usize) -> SceneResult<TriangleMesh> {
         .checked_mul(per_vertex * fsize)
         .and_then(|v| triangles.checked_mul(3 * isize_).and_then(|t| v.checked_add(t)))
         .ok_or_else(|| err(format!("{vertices} vertices and {triangles} triangles: impossibly large")))?;
-    // Inflate at most `need` bytes: a lying count cannot make us allocate more than the
-    // stream really holds.
-    let mut payload = Vec::new();
-    z.by_ref().take(need).read_to_end(&mut payload).map_err(|e| zerr("mesh data", e))?;
+    // The declared size against the compressed stream: a header cannot make us inflate (and
+    // allocate) more than MAX_INFLATION times the bytes the file really spends on it.
+    let compressed = (end - (start + 4)) as u64;
+    let allowed = compressed.saturating_mul(MAX_INFLATION).saturating_add(INFLATION_SLACK);
+    if need > allowed {
+        return Err(err(format!(
+            "{vertices} vertices and {triangles} triangles need {need} bytes of data, more than {MAX_INFLATION} times its {compressed}-byte compressed stream: mesh data does not compress that well (a zlib bomb, or a corrupt header)"
+        )));
+    }
+    // Inflate exactly `need` bytes (need ≤ allowed: the buffer is bounded by the file), in
+    // chunks between which the interrupt is polled.
+    let mut payload = Vec::with_capacity(need as usize);
+    while (payload.len() as u64) < need {
+        interrupt.check().map_err(|e| e.at_element(label.clone()))?;
+        let want = (need - payload.len() as u64).min(CHUNK);
+        let got = z.by_ref().take(want).read_to_end(&mut payload).map_err(|e| zerr("mesh data", e))?;
+        if got == 0 {
+            break;
+        }
+    }
     if (payload.len() as u64) < need {
         return Err(err(format!(
             "truncated: {vertices} vertices and {triangles} triangles need {need} bytes of data, the stream holds {}",
             payload.len()
         )));
+    }
+    // ... and the stream must end there
+    let mut extra = [0u8; 1];
+    match z.read(&mut extra) {
+        Ok(0) => {}
+        Ok(_) => {
+            return Err(err(format!(
+                "the compressed stream holds more than the {need} bytes its header declares ({vertices} vertices, {triangles} triangles)"
+            )))
+        }
+        Err(e) => return Err(zerr("end of the mesh data", e)),
     }
     let v = vertices as usize;
     let mut at = 0usize;
@@ -358,7 +405,10 @@ mod tests {
         m.normals = None;
         m.uvs = None;
         let lie = relabel(&m, |d| d[12..20].copy_from_slice(&(1u64 << 31).to_le_bytes()));
-        assert!(err(&lie, 0).contains("truncated"));
+        assert!(err(&lie, 0).contains("more than 64 times"), "{}", err(&lie, 0));
+        // one vertex more than the stream holds
+        let lie = relabel(&m, |d| d[12..20].copy_from_slice(&(m.positions.len() as u64 + 1).to_le_bytes()));
+        assert!(err(&lie, 0).contains("truncated"), "{}", err(&lie, 0));
         let lie = relabel(&m, |d| d[20..28].copy_from_slice(&u64::MAX.to_le_bytes()));
         assert!(err(&lie, 0).contains("impossibly large"));
         // NaN vertex, out-of-range index
