@@ -52,9 +52,18 @@ pub(crate) fn quadratic_roots(a: f64, b: f64, c: f64, discrim: f64) -> Option<(f
 }
 
 impl Sphere {
+    /// A sphere of finite `center` and `radius` > 0 whose area 4πr² is finite and non-zero
+    /// in f32 (sampling divides by it).
     pub fn new(center: Vec3, radius: f32) -> Result<Sphere, String> {
         if !(center.is_finite() && radius.is_finite() && radius > 0.0) {
             return Err(format!("sphere needs a finite center and radius > 0 (got {center:?}, {radius})"));
+        }
+        let area = (4.0 * PI * (radius as f64).powi(2)) as f32;
+        if !area.is_finite() {
+            return Err(format!("sphere radius {radius:e} is too large (its square overflows f32)"));
+        }
+        if area == 0.0 {
+            return Err(format!("sphere radius {radius:e} is too small (its square underflows f32)"));
         }
         Ok(Sphere { center, radius })
     }

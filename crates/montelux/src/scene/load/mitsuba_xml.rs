@@ -57,6 +57,8 @@ use glam::{Mat3, Mat4, Vec2, Vec3};
 
 use crate::geometry::{Cylinder, Disk, Shape, Sphere, Transform, TriangleMesh};
 use crate::image::Image;
+use crate::input::bounded::{MAX_SPECTRUM_BYTES, MAX_XML_BYTES};
+use crate::input::{excerpt, read_text_bounded};
 use crate::scene::bsdf::{lookup_ior, Bsdf, ConductorIor, Distribution, Principled, Roughness, CONDUCTOR_MATERIALS, NAMED_IORS};
 use crate::scene::emitter::Emitter;
 use crate::scene::error::{SceneError, SceneResult};
@@ -1302,9 +1304,19 @@ impl<'p> Builder<'p> {
             "sphere" => {
                 let center = props.opt_vector("center")?.unwrap_or(Vec3::ZERO);
                 let radius = props.float("radius", 1.0)?;
-                let s = Transform::scale(Vec3::splat(radius)).ok_or_else(|| props.err("sphere radius must be non-zero"))?;
-                let t = to_world.compose(&Transform::translate(center)).compose(&s);
-                Shape::Sphere(Sphere::from_transform(&t).map_err(|m| node.loc.err(m))?)
+                // checked as written (f64): 1e-200 is too small for f32, not zero
+                let given = node.props.iter().find(|p| p.name == "radius");
+                let written = match given.map(|p| &p.value) {
+                    Some(Value::Float(v)) => *v,
+                    Some(Value::Integer(v)) => *v as f64,
+                    _ => radius as f64,
+                };
+                check_radius(written).map_err(|m| given.map_or(&node.loc, |p| &p.loc).err(m))?;
+                // the unit sphere under to_world · translate(center) (a similarity), scaled by
+                // |radius| about its centre
+                let t = to_world.compose(&Transform::translate(center));
+                let unit = Sphere::from_transform(&t).map_err(|m| node.loc.err(m))?;
+                Shape::Sphere(Sphere::new(unit.center, unit.radius * radius.abs()).map_err(|m| node.loc.err(m))?)
             }
             "disk" => Shape::Disk(Disk::new(to_world)),
             "cylinder" => {
@@ -1429,15 +1441,25 @@ impl<'p> Builder<'p> {
         })
     }
 
-    /// int_ior / ext_ior: a number or a name from Mitsuba's table.
+    /// int_ior / ext_ior: a number or a name from Mitsuba's table; a number must be finite
+    /// and positive (Mitsuba: "indices of refraction must be positive"; a zero or negative
+    /// one would make the surface vanish from the render).
     fn ior(&self, props: &Props, name: &str, default: &str) -> SceneResult<f32> {
+        let positive = |v: f64, loc: &Loc| {
+            let f = v as f32;
+            if f.is_finite() && f > 0.0 {
+                Ok(f)
+            } else {
+                Err(loc.err(format!("{name} of <bsdf type={}> must be a finite index of refraction > 0, got {v}", excerpt(&props.node.plugin))))
+            }
+        };
         match props.get(name) {
             None => Ok(lookup_ior(default).unwrap_or(1.0)),
-            Some(Prop { value: Value::Float(v), .. }) => Ok(*v as f32),
-            Some(Prop { value: Value::Integer(v), .. }) => Ok(*v as f32),
+            Some(Prop { value: Value::Float(v), loc, .. }) => positive(*v, loc),
+            Some(Prop { value: Value::Integer(v), loc, .. }) => positive(*v as f64, loc),
             Some(Prop { value: Value::Str(s), loc, .. }) => lookup_ior(s).ok_or_else(|| {
                 let names: Vec<&str> = NAMED_IORS.iter().map(|(n, _)| *n).collect();
-                loc.err(format!("unknown IOR name \"{s}\" (known: {})", names.join(", ")))
+                loc.err(format!("unknown IOR name {} (known: {})", excerpt(s), names.join(", ")))
             }),
             Some(p) => Err(props.type_err(p, "a <float> or a <string> material name")),
         }
@@ -2172,6 +2194,23 @@ fn default_sensor() -> Sensor {
 }
 
 /// A copy of `s` moved by `t` (for instances).
+/// A sphere's `radius`: non-zero, and small enough that its square (the sphere's area and
+/// sampling density need it) stays finite in f32 — 1e30 is "too large", not "zero" (as the
+/// scale transform it used to make said, its determinant r³ having overflowed).
+fn check_radius(r: f64) -> Result<(), String> {
+    if r == 0.0 {
+        return Err("sphere radius must be non-zero".into());
+    }
+    let area = 4.0 * std::f64::consts::PI * r.powi(2);
+    if !(r as f32).is_finite() || !(area as f32).is_finite() {
+        return Err(format!("sphere radius {r:e} is too large (its square overflows f32)"));
+    }
+    if (area as f32) == 0.0 {
+        return Err(format!("sphere radius {r:e} is too small (its square underflows f32)"));
+    }
+    Ok(())
+}
+
 fn transform_shape(s: &Shape, t: &Transform) -> Result<Shape, String> {
     Ok(match s {
         Shape::Mesh(m) => {
@@ -2180,9 +2219,8 @@ fn transform_shape(s: &Shape, t: &Transform) -> Result<Shape, String> {
             Shape::mesh(m)?
         }
         Shape::Sphere(sp) => {
-            let st = Transform::scale(Vec3::splat(sp.radius)).ok_or("zero-radius sphere")?;
-            let local = Transform::translate(sp.center).compose(&st);
-            Shape::Sphere(Sphere::from_transform(&t.compose(&local))?)
+            let unit = Sphere::from_transform(&t.compose(&Transform::translate(sp.center)))?;
+            Shape::Sphere(Sphere::new(unit.center, unit.radius * sp.radius)?)
         }
         Shape::Disk(d) => Shape::Disk(Disk::new(t.compose(&d.to_world))),
         Shape::Cylinder(c) => Shape::Cylinder(Cylinder::from_transform(t.compose(&c.to_world))),
