@@ -17,7 +17,7 @@ pub mod texture;
 pub use bsdf::Bsdf;
 pub use emitter::Emitter;
 pub use error::{SceneError, SceneResult};
-pub use load::load_file;
+pub use load::{load_file, load_file_with, Interrupt, LoadOptions};
 pub use load::mitsuba_xml::load_string;
 pub use scene::{Origin, Scene, SceneShape, SceneSummary};
 pub use sensor::{Camera, Film, RFilter, Sensor};

@@ -14,7 +14,7 @@ use std::path::Path;
 use glam::Vec3;
 
 use super::error::{SceneError, SceneResult};
-use super::load::{mitsuba_xml, obj, ply, serialized};
+use super::load::{mitsuba_xml, obj, ply, serialized, LoadOptions};
 use super::scene::Scene;
 
 /// The mesh formats a studio can be made for, by file extension.
@@ -25,11 +25,17 @@ const FOV: f32 = 39.6;
 
 /// The studio scene around the mesh file at `path`.
 pub fn studio_for_mesh(path: &Path, params: &[(String, String)]) -> SceneResult<Scene> {
+    studio_for_mesh_with(path, &LoadOptions::new(params))
+}
+
+/// [`studio_for_mesh`] with an interrupt check (`load::options`).
+pub fn studio_for_mesh_with(path: &Path, options: &LoadOptions) -> SceneResult<Scene> {
     let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
+    let interrupt = options.interrupt;
     let mesh = match ext.as_str() {
-        "obj" => obj::read_obj(path)?,
-        "ply" => ply::read_ply(path)?,
-        "serialized" => serialized::read_serialized(path, 0)?,
+        "obj" => obj::read_obj_with(path, interrupt)?,
+        "ply" => ply::read_ply_with(path, interrupt)?,
+        "serialized" => serialized::read_serialized_with(path, 0, interrupt)?,
         _ => return Err(SceneError::new("not a mesh file (expected .obj, .ply or .serialized)").in_file(path)),
     };
     let (mut lo, mut hi) = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
@@ -47,7 +53,16 @@ pub fn studio_for_mesh(path: &Path, params: &[(String, String)]) -> SceneResult<
     }
     let xml = studio_xml(&escape(file), &ext, lo, hi);
     let dir = absolute.parent().map(Path::to_path_buf).unwrap_or_default();
-    let mut scene = mitsuba_xml::load_string(&xml, &dir, params).map_err(|e| SceneError::new(format!("the studio scene around the mesh: {e}")).in_file(path))?;
+    let mut scene = mitsuba_xml::load_string_with(&xml, &dir, options).map_err(|e| {
+        if e.is_interrupted() {
+            SceneError::interrupted().in_file(path)
+        } else if e.line.is_none() && e.file.as_deref() == Some(Path::new("<string>")) {
+            // a whole-scene error (e.g. an unused parameter): the generated text has no name
+            SceneError::new(format!("the studio scene around the mesh: {}", e.message)).in_file(path)
+        } else {
+            SceneError::new(format!("the studio scene around the mesh: {e}")).in_file(path)
+        }
+    })?;
     scene.source = Some(path.to_path_buf());
     Ok(scene)
 }

@@ -14,7 +14,13 @@
 //!    plugin reads (Mitsuba's "unreferenced property" is an error here), and missing required
 //!    parameters, missing files and wrong value types are errors.
 //!
-//! Every error names the file, the line and the element (`<bsdf type="foo">`).
+//! Every error names the file, the line and the element (`<bsdf type="foo">`), quoting the
+//! document's own text only as a short escaped excerpt (`input::excerpt`).
+//!
+//! Time is linear in the size of the document: line numbers come from a table of line
+//! starts (binary search on a node's byte offset), duplicate properties from a hash set, and
+//! `$name` substitution looks names up by the lengths defined. The interrupt of
+//! [`LoadOptions`] is polled every few thousand elements and built objects.
 //! Relative filenames are searched in: the folders of `<path>` elements (latest first), the
 //! folder of the file that holds the element and of the files including it, and the scene's
 //! folder (`base_dir` for [`load_string`]).
@@ -22,8 +28,8 @@
 //! | element / plugin | supported | notes |
 //! |---|---|---|
 //! | `<scene version>` | yes | any x.y.z; < 2.0 upgraded as Mitsuba 3 does |
-//! | `<default>`, `$name` | yes | caller's params override defaults; unknown `$name` is an error; `\$` escapes |
-//! | `<include filename [name]>` | yes | relative to the including file; cycles detected; a `<scene>` root is merged |
+//! | `<default>`, `$name` | yes | caller's params override defaults; unknown `$name` is an error; a caller's param neither declared nor used is an error (Mitsuba's "unused parameters"); `\$` escapes |
+//! | `<include filename [name]>` | yes | relative to the including file; cycles detected; at most 10 000 documents and 512 MiB read in all; a `<scene>` root is merged |
 //! | `<path value>` | yes | child of the root only; folder must exist |
 //! | `id`, `<ref id [name]>`, `<alias id as>` | yes | refs to bsdfs, textures, spectra, emitters, shapegroups |
 //! | `<float> <integer> <boolean> <string> <rgb> <spectrum> <point> <vector>` | yes | `<spectrum value="0.5">`, `"400:0.1, 500:0.2"`, `filename` (two columns λ value) |
@@ -48,7 +54,7 @@
 //! Shapes in groups may not carry area emitters (as in Mitsuba).
 
 use std::cell::Cell;
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
 use std::rc::Rc;
 use std::sync::Arc;
@@ -68,11 +74,18 @@ use crate::scene::settings::{Integrator, ParamValue, Sampler, SamplerKind};
 use crate::scene::spectrum::{FloatParam, Spectrum, SpectrumParam};
 use crate::scene::texture::{FilterType, Texture, WrapMode};
 
+use super::options::{Interrupt, LoadOptions};
+
 /// Load a scene file; `params` override its `<default>`s (like `mitsuba -D name=value`).
 pub fn load_file(path: &Path, params: &[(String, String)]) -> SceneResult<Scene> {
-    let text = std::fs::read_to_string(path).map_err(|e| SceneError::io(path, e))?;
+    load_file_with(path, &LoadOptions::new(params))
+}
+
+/// [`load_file`] with an interrupt check (`options.rs`).
+pub fn load_file_with(path: &Path, options: &LoadOptions) -> SceneResult<Scene> {
+    let text = read_text_bounded(path, MAX_XML_BYTES).map_err(|e| SceneError::io(path, e))?;
     let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
-    let mut scene = load(&text, path, &dir, params)?;
+    let mut scene = load(&text, path, &dir, options)?;
     scene.source = Some(path.to_path_buf());
     Ok(scene)
 }
@@ -80,16 +93,24 @@ pub fn load_file(path: &Path, params: &[(String, String)]) -> SceneResult<Scene>
 /// Load a scene from XML text; relative filenames are resolved against `base_dir`.
 /// Errors name the file as `<string>`.
 pub fn load_string(xml: &str, base_dir: &Path, params: &[(String, String)]) -> SceneResult<Scene> {
-    load(xml, Path::new("<string>"), base_dir, params)
+    load_string_with(xml, base_dir, &LoadOptions::new(params))
 }
 
-fn load(text: &str, file: &Path, dir: &Path, params: &[(String, String)]) -> SceneResult<Scene> {
-    let mut parser = Parser::new(params);
+/// [`load_string`] with an interrupt check (`options.rs`).
+pub fn load_string_with(xml: &str, base_dir: &Path, options: &LoadOptions) -> SceneResult<Scene> {
+    load(xml, Path::new("<string>"), base_dir, options)
+}
+
+fn load(text: &str, file: &Path, dir: &Path, options: &LoadOptions) -> SceneResult<Scene> {
+    let mut parser = Parser::new(options.params, options.interrupt);
     let mut search = vec![dir.to_path_buf()];
     let canonical = std::fs::canonicalize(file).unwrap_or_else(|_| file.to_path_buf());
     parser.include_stack.push(canonical);
+    parser.expanded_bytes = text.len();
     parser.parse_text(text, Rc::new(file.to_path_buf()), dir, None, None, &mut search, &mut 0)?;
+    parser.check_params_used().map_err(|e| e.in_file(file))?;
     parser.final_search = search;
+    parser.prop_names = HashSet::new();
     Builder::new(&parser).build_scene()
 }
 
@@ -225,34 +246,108 @@ struct Node {
     legacy: bool,
 }
 
-struct Parser {
+struct Parser<'a> {
     nodes: Vec<Node>,
     ids: HashMap<String, usize>,
-    /// (`$name`, value), longest key first.
-    params: Vec<(String, String)>,
+    /// The `$name` parameters in force.
+    params: Params,
+    /// (node, property name) of every property so far: duplicates are errors.
+    prop_names: HashSet<(usize, String)>,
     include_stack: Vec<PathBuf>,
     final_search: Vec<PathBuf>,
     /// Bytes produced by `$name` substitution so far (bounded by [`MAX_SUBSTITUTED_BYTES`]).
     substituted: Cell<usize>,
     /// Object elements open around the one being parsed (bounded by [`MAX_NESTING`]).
     depth: usize,
+    /// Documents read so far, the main one included (bounded by [`MAX_DOCUMENTS`]), and
+    /// their bytes (bounded by [`MAX_EXPANDED_BYTES`]).
+    documents: usize,
+    expanded_bytes: usize,
+    /// Elements parsed so far (the interrupt is polled every `POLL_EVERY`).
+    elements: usize,
+    interrupt: Interrupt<'a>,
 }
 
-/// Per-file state while parsing one document.
-struct FileCtx<'d, 'i> {
-    doc: &'d roxmltree::Document<'i>,
-    file: Rc<PathBuf>,
-    dir: PathBuf,
-    legacy: bool,
+/// The `$name` parameters: the caller's, then each `<default>` the caller did not give (the
+/// first definition wins). At a `$` the longest defined name that follows is substituted.
+struct Params {
+    entries: Vec<Param>,
+    /// name (without `$`) → index in `entries`
+    index: HashMap<String, usize>,
+    /// The distinct lengths of the names, longest first.
+    lengths: Vec<usize>,
+    /// The names of the `<default>`s, in the order they were read (repeats skipped).
+    declared: Vec<String>,
 }
 
-impl FileCtx<'_, '_> {
-    fn line(&self, n: roxmltree::Node) -> usize {
-        self.doc.text_pos_at(n.range().start).row as usize
+struct Param {
+    name: String,
+    value: String,
+    /// Given by the caller (not by a `<default>`).
+    from_caller: bool,
+    /// Substituted somewhere, or named by a `<default>`.
+    used: Cell<bool>,
+}
+
+impl Params {
+    fn new(given: &[(String, String)]) -> Params {
+        let mut p = Params { entries: Vec::new(), index: HashMap::new(), lengths: Vec::new(), declared: Vec::new() };
+        for (k, v) in given {
+            p.add(k, v, true);
+        }
+        p
+    }
+    /// Add `name` unless it is defined already (the first definition wins).
+    fn add(&mut self, name: &str, value: &str, from_caller: bool) {
+        if self.index.contains_key(name) {
+            return;
+        }
+        self.index.insert(name.to_string(), self.entries.len());
+        self.entries.push(Param { name: name.to_string(), value: value.to_string(), from_caller, used: Cell::new(false) });
+        if let Err(at) = self.lengths.binary_search_by(|l| name.len().cmp(l)) {
+            self.lengths.insert(at, name.len());
+        }
+    }
+    /// The longest defined name that `text` starts with.
+    fn longest_prefix(&self, text: &str) -> Option<&Param> {
+        self.lengths.iter().find_map(|&l| text.get(..l).and_then(|name| self.index.get(name)).map(|&i| &self.entries[i]))
     }
 }
 
+/// Per-file state while parsing one document.
+struct FileCtx {
+    file: Rc<PathBuf>,
+    dir: PathBuf,
+    legacy: bool,
+    /// Byte offset of the start of each line (the first is 0): a node's line is found by
+    /// binary search, not by rescanning the text before it.
+    line_starts: Vec<usize>,
+}
+
+impl FileCtx {
+    fn line(&self, n: roxmltree::Node) -> usize {
+        line_of(&self.line_starts, n.range().start)
+    }
+}
+
+/// Offsets where the lines of `text` start.
+fn line_starts(text: &str) -> Vec<usize> {
+    std::iter::once(0).chain(text.bytes().enumerate().filter(|&(_, b)| b == b'\n').map(|(i, _)| i + 1)).collect()
+}
+
+/// The 1-based line holding byte `pos` (as roxmltree's `text_pos_at` counts: 1 + the
+/// newlines before it).
+fn line_of(starts: &[usize], pos: usize) -> usize {
+    starts.partition_point(|&s| s <= pos)
+}
+
 const MAX_INCLUDE_DEPTH: usize = 32;
+/// Most documents one load reads, the main file and every `<include>` (each include reads
+/// its file again: a "diamond" of files including the next one twice doubles at each
+/// level).
+const MAX_DOCUMENTS: usize = 10_000;
+/// Most XML bytes one load reads, all documents together.
+const MAX_EXPANDED_BYTES: usize = 512 << 20;
 /// Deepest nesting of objects in the XML, and longest chain of objects built through one
 /// another (refs included): both recurse, so unbounded depth would overflow the stack.
 const MAX_NESTING: usize = 100;
@@ -261,11 +356,10 @@ const MAX_NESTING: usize = 100;
 const MAX_SUBSTITUTED_BYTES: usize = 16 << 20;
 
 fn describe(tag: &str, attrs: &[(String, String)]) -> String {
-    let mut s = format!("<{tag}");
+    let mut s = format!("<{}", short(tag));
     for key in ["type", "name", "id", "filename", "value"] {
         if let Some((_, v)) = attrs.iter().find(|(k, _)| k == key) {
-            let v: String = if v.chars().count() > 40 { v.chars().take(40).chain("…".chars()).collect() } else { v.clone() };
-            s.push_str(&format!(" {key}=\"{v}\""));
+            s.push_str(&format!(" {key}={}", excerpt(v)));
             if key == "type" || key == "name" {
                 break;
             }
@@ -275,48 +369,89 @@ fn describe(tag: &str, attrs: &[(String, String)]) -> String {
     s
 }
 
-impl Parser {
-    fn new(params: &[(String, String)]) -> Parser {
-        let mut p: Vec<(String, String)> = params.iter().map(|(k, v)| (format!("${k}"), v.clone())).collect();
-        p.sort_by_key(|(k, _)| std::cmp::Reverse(k.len()));
-        Parser { nodes: Vec::new(), ids: HashMap::new(), params: p, include_stack: Vec::new(), final_search: Vec::new(), substituted: Cell::new(0), depth: 0 }
+/// `s` escaped and cut as [`excerpt`] does, without the quotes (for tag names).
+fn short(s: &str) -> String {
+    let e = excerpt(s);
+    e[1..e.len() - 1].to_string()
+}
+
+impl<'a> Parser<'a> {
+    fn new(params: &[(String, String)], interrupt: Interrupt<'a>) -> Parser<'a> {
+        Parser {
+            nodes: Vec::new(),
+            ids: HashMap::new(),
+            params: Params::new(params),
+            prop_names: HashSet::new(),
+            include_stack: Vec::new(),
+            final_search: Vec::new(),
+            substituted: Cell::new(0),
+            depth: 0,
+            documents: 1,
+            expanded_bytes: 0,
+            elements: 0,
+            interrupt,
+        }
     }
 
-    /// Replace `$name` by its value (longest names first); an undefined `$name` is an error;
-    /// `\$` stands for a literal `$`.
+    /// Replace each `$name` by its value — at each `$`, the longest defined name that
+    /// follows; values are inserted as they are, not searched again — and `\$` by a literal
+    /// `$`. A `$` followed by no defined name is an error.
     fn substitute(&self, value: &str, loc: &Loc) -> SceneResult<String> {
         if !value.contains('$') {
             return Ok(value.to_string());
         }
-        let mut v = value.to_string();
-        for (key, val) in &self.params {
-            let mut pos = 0;
-            while let Some(off) = v[pos..].find(key.as_str()) {
-                let at = pos + off;
-                if at > 0 && v.as_bytes()[at - 1] == b'\\' {
-                    pos = at + key.len();
-                } else {
-                    if self.substituted.get() + v.len() - key.len() + val.len() > MAX_SUBSTITUTED_BYTES {
-                        return Err(loc.err(format!(
-                            "$name substitution produces more than {} MiB of attribute text (<default>s defined from one another?)",
-                            MAX_SUBSTITUTED_BYTES >> 20
-                        )));
-                    }
-                    v.replace_range(at..at + key.len(), val);
-                    pos = at + val.len();
-                }
+        let mut out = String::with_capacity(value.len());
+        let (mut copied, mut from) = (0, 0);
+        while let Some(off) = value[from..].find('$') {
+            let at = from + off;
+            if at > 0 && value.as_bytes()[at - 1] == b'\\' {
+                out.push_str(&value[copied..at - 1]);
+                out.push('$');
+                (copied, from) = (at + 1, at + 1);
+                continue;
             }
-        }
-        let bytes = v.as_bytes();
-        for (i, &b) in bytes.iter().enumerate() {
-            if b == b'$' && !(i > 0 && bytes[i - 1] == b'\\') {
-                let name: String =
-                    v[i + 1..].chars().take_while(|c| c.is_ascii_alphanumeric() || *c == '_').collect();
+            let Some(param) = self.params.longest_prefix(&value[at + 1..]) else {
+                let name: String = value[at + 1..].chars().take_while(|c| c.is_ascii_alphanumeric() || *c == '_').collect();
+                let name = short(&name);
                 return Err(loc.err(format!("undefined parameter ${name} (define it with <default name=\"{name}\" value=\"…\"/> or pass it as a parameter)")));
+            };
+            param.used.set(true);
+            out.push_str(&value[copied..at]);
+            if self.substituted.get() + out.len() + param.value.len() > MAX_SUBSTITUTED_BYTES {
+                return Err(loc.err(format!(
+                    "$name substitution produces more than {} MiB of attribute text (<default>s defined from one another?)",
+                    MAX_SUBSTITUTED_BYTES >> 20
+                )));
             }
+            out.push_str(&param.value);
+            copied = at + 1 + param.name.len();
+            from = copied;
         }
-        self.substituted.set(self.substituted.get() + v.len());
-        Ok(v.replace("\\$", "$"))
+        out.push_str(&value[copied..]);
+        self.substituted.set(self.substituted.get() + out.len());
+        Ok(out)
+    }
+
+    /// Every parameter the caller gave must have been used: substituted as `$name`, or
+    /// named by a `<default>` (as in Mitsuba 3, a mistyped `-D resx=96` is an error, not a
+    /// render at the scene's own size).
+    fn check_params_used(&self) -> SceneResult<()> {
+        let unused: Vec<String> =
+            self.params.entries.iter().filter(|p| p.from_caller && !p.used.get()).map(|p| format!("${}={}", short(&p.name), excerpt(&p.value))).collect();
+        if unused.is_empty() {
+            return Ok(());
+        }
+        let declared = if self.params.declared.is_empty() {
+            "the scene declares no parameters (it has no <default>)".to_string()
+        } else {
+            let names: Vec<String> = self.params.declared.iter().map(|n| short(n)).collect();
+            format!("the scene's parameters: {}", names.join(", "))
+        };
+        let (s, them) = if unused.len() == 1 { ("", "it") } else { ("s", "them") };
+        Err(SceneError::new(format!(
+            "unused parameter{s} {} (the scene neither declares {them} with a <default> nor uses {them} as $name); {declared}",
+            unused.join(", ")
+        )))
     }
 
     /// Parse one document. `parent`: the node its content joins (None for the main file);
@@ -335,15 +470,16 @@ impl Parser {
         let doc = roxmltree::Document::parse(text).map_err(|e| {
             SceneError::new(format!("malformed XML: {e}")).in_file(&*file).at_line(e.pos().row as usize)
         })?;
+        let line_starts = line_starts(text);
         let root = doc.root_element();
-        let line = doc.text_pos_at(root.range().start).row as usize;
-        let root_loc = Loc { file: file.clone(), line, element: format!("<{}>", root.tag_name().name()) };
+        let line = line_of(&line_starts, root.range().start);
+        let root_loc = Loc { file: file.clone(), line, element: format!("<{}>", short(root.tag_name().name())) };
         let version = match root.attribute("version") {
             Some(v) => self.substitute(v, &root_loc)?,
             None => return Err(root_loc.err("the root element needs a version attribute (e.g. version=\"3.0.0\")")),
         };
-        let ver = parse_version(&version).ok_or_else(|| root_loc.err(format!("invalid version number \"{version}\"")))?;
-        let ctx = FileCtx { doc: &doc, file, dir: dir.to_path_buf(), legacy: ver < (2, 0, 0) };
+        let ver = parse_version(&version).ok_or_else(|| root_loc.err(format!("invalid version number {}", excerpt(&version))))?;
+        let ctx = FileCtx { file, dir: dir.to_path_buf(), legacy: ver < (2, 0, 0), line_starts };
         let is_scene = root.tag_name().name() == "scene";
         match (parent, is_scene) {
             (None, true) => {
@@ -372,11 +508,15 @@ impl Parser {
                 let before = self.nodes[p].props.len();
                 self.parse_element(root, p, false, &ctx, search, args)?;
                 if let (Some(name), Some(prop)) = (include_name, self.nodes[p].props.get_mut(before)) {
-                    prop.name = name;
+                    let old = std::mem::replace(&mut prop.name, name.clone());
+                    self.prop_names.remove(&(p, old));
+                    if !self.prop_names.insert((p, name.clone())) {
+                        return Err(root_loc.err(format!("property {} is given more than once", excerpt(&name))));
+                    }
                 }
             }
             (None, false) => {
-                return Err(root_loc.err(format!("the root element must be <scene>, not <{}>", root.tag_name().name())))
+                return Err(root_loc.err(format!("the root element must be <scene>, not <{}>", short(root.tag_name().name()))))
             }
         }
         Ok(())
@@ -401,7 +541,8 @@ impl Parser {
         for (k, _) in &out {
             if !allowed.contains(&k.as_str()) {
                 return Err(Loc { element, ..loc.clone() }.err(format!(
-                    "unexpected attribute \"{k}\" (allowed: {})",
+                    "unexpected attribute {} (allowed: {})",
+                    excerpt(k),
                     allowed.join(", ")
                 )));
             }
@@ -416,8 +557,8 @@ impl Parser {
 
     fn add_prop(&mut self, parent: usize, name: String, value: Value, loc: Loc, legacy: bool) -> SceneResult<()> {
         let name = if legacy { camel_to_snake(&name) } else { name };
-        if self.nodes[parent].props.iter().any(|p| p.name == name) {
-            return Err(loc.err(format!("property \"{name}\" is given more than once")));
+        if !self.prop_names.insert((parent, name.clone())) {
+            return Err(loc.err(format!("property {} is given more than once", excerpt(&name))));
         }
         self.nodes[parent].props.push(Prop { name, value, loc });
         Ok(())
@@ -436,6 +577,8 @@ impl Parser {
         let line = ctx.line(el);
         let raw: Vec<(String, String)> = el.attributes().map(|a| (a.name().to_string(), a.value().to_string())).collect();
         let loc = Loc { file: ctx.file.clone(), line, element: describe(tag_name, &raw) };
+        self.elements += 1;
+        self.interrupt.every(self.elements).map_err(|e| e.in_file(&*ctx.file).at_line(line))?;
         let get = |attrs: &[(String, String)], k: &str| attrs.iter().find(|(n, _)| n == k).map(|(_, v)| v.clone());
         let next_arg = |args: &mut usize| {
             let n = format!("_arg_{args}");
@@ -444,7 +587,7 @@ impl Parser {
         };
         let no_children = |loc: &Loc| -> SceneResult<()> {
             if let Some(c) = el.children().find(|c| c.is_element()) {
-                return Err(loc.err(format!("<{}> cannot occur inside a property element", c.tag_name().name())));
+                return Err(loc.err(format!("<{}> cannot occur inside a property element", short(c.tag_name().name()))));
             }
             Ok(())
         };
@@ -466,7 +609,7 @@ impl Parser {
             if let Some(id) = &id {
                 if let Some(&prev) = self.ids.get(id) {
                     let p = &self.nodes[prev].loc;
-                    return Err(loc.err(format!("duplicate id \"{id}\" (first defined at {}:{})", p.file.display(), p.line)));
+                    return Err(loc.err(format!("duplicate id {} (first defined at {}:{})", excerpt(id), p.file.display(), p.line)));
                 }
                 self.ids.insert(id.clone(), idx);
             }
@@ -495,12 +638,12 @@ impl Parser {
                 let value = match tag_name {
                     "float" => Value::Float(parse_f64(&v).map_err(|m| loc.err(m))?),
                     "integer" => Value::Integer(
-                        v.trim().parse::<i64>().map_err(|_| loc.err(format!("could not parse integer value \"{v}\"")))?,
+                        v.trim().parse::<i64>().map_err(|_| loc.err(format!("could not parse integer value {}", excerpt(&v))))?,
                     ),
                     "boolean" => match v.trim().to_ascii_lowercase().as_str() {
                         "true" => Value::Bool(true),
                         "false" => Value::Bool(false),
-                        _ => return Err(loc.err(format!("could not parse boolean value \"{v}\" (must be \"true\" or \"false\")"))),
+                        _ => return Err(loc.err(format!("could not parse boolean value {} (must be \"true\" or \"false\")", excerpt(&v)))),
                     },
                     "string" => Value::Str(v),
                     _ => {
@@ -522,8 +665,8 @@ impl Parser {
                 let spectrum = match (get(&attrs, "value"), get(&attrs, "filename")) {
                     (Some(v), None) => parse_spectrum(&v).map_err(|m| loc.err(m))?,
                     (None, Some(f)) => {
-                        let path = resolve_in(&f, search, &[]).ok_or_else(|| loc.err(format!("spectrum file \"{f}\" not found")))?;
-                        let text = std::fs::read_to_string(&path).map_err(|e| loc.err(format!("cannot read \"{}\": {e}", path.display())))?;
+                        let path = resolve_in(&f, search, &[]).ok_or_else(|| loc.err(format!("spectrum file {} not found", excerpt(&f))))?;
+                        let text = read_text_bounded(&path, MAX_SPECTRUM_BYTES).map_err(|e| loc.err(format!("cannot read \"{}\": {e}", path.display())))?;
                         spectrum_from_file(&text).map_err(|m| loc.err(format!("{}: {m}", path.display())))?
                     }
                     _ => return Err(loc.err("<spectrum> needs either a \"value\" or a \"filename\" attribute (not both)")),
@@ -544,7 +687,7 @@ impl Parser {
                 let mut t = Transform::IDENTITY;
                 for op in el.children().filter(|c| c.is_element()) {
                     let op_line = ctx.line(op);
-                    let op_loc = Loc { file: ctx.file.clone(), line: op_line, element: format!("<{}>", op.tag_name().name()) };
+                    let op_loc = Loc { file: ctx.file.clone(), line: op_line, element: format!("<{}>", short(op.tag_name().name())) };
                     let m = self.transform_op(op, ctx, &op_loc)?;
                     t = m.compose(&t);
                 }
@@ -566,9 +709,9 @@ impl Parser {
                 let loc = Loc { element: describe(tag_name, &attrs), ..loc };
                 let (src, dst) = (get(&attrs, "id").unwrap_or_default(), get(&attrs, "as").unwrap_or_default());
                 if self.ids.contains_key(&dst) {
-                    return Err(loc.err(format!("alias destination id \"{dst}\" already exists")));
+                    return Err(loc.err(format!("alias destination id {} already exists", excerpt(&dst))));
                 }
-                let idx = *self.ids.get(&src).ok_or_else(|| loc.err(format!("alias source id \"{src}\" not found")))?;
+                let idx = *self.ids.get(&src).ok_or_else(|| loc.err(format!("alias source id {} not found", excerpt(&src))))?;
                 self.ids.insert(dst, idx);
                 Ok(())
             }
@@ -579,10 +722,12 @@ impl Parser {
                 if name.is_empty() {
                     return Err(loc.err("<default> needs a non-empty name"));
                 }
-                let key = format!("${name}");
-                if !self.params.iter().any(|(k, _)| *k == key) {
-                    let pos = self.params.iter().position(|(k, _)| k.len() < key.len()).unwrap_or(self.params.len());
-                    self.params.insert(pos, (key, get(&attrs, "value").unwrap_or_default()));
+                self.params.add(&name, &get(&attrs, "value").unwrap_or_default(), false);
+                if let Some(&i) = self.params.index.get(&name) {
+                    self.params.entries[i].used.set(true);
+                }
+                if !self.params.declared.contains(&name) {
+                    self.params.declared.push(name);
                 }
                 Ok(())
             }
@@ -611,7 +756,7 @@ impl Parser {
                 let f = get(&attrs, "filename").unwrap_or_default();
                 let mut inc_search = search.clone();
                 inc_search.insert(0, ctx.dir.clone());
-                let path = resolve_in(&f, &inc_search, &[]).ok_or_else(|| loc.err(format!("included file \"{f}\" not found")))?;
+                let path = resolve_in(&f, &inc_search, &[]).ok_or_else(|| loc.err(format!("included file {} not found", excerpt(&f))))?;
                 let canonical = std::fs::canonicalize(&path).unwrap_or_else(|_| path.clone());
                 if let Some(i) = self.include_stack.iter().position(|p| *p == canonical) {
                     let chain: Vec<String> =
@@ -621,7 +766,20 @@ impl Parser {
                 if self.include_stack.len() >= MAX_INCLUDE_DEPTH {
                     return Err(loc.err(format!("includes nested deeper than {MAX_INCLUDE_DEPTH}")));
                 }
-                let text = std::fs::read_to_string(&path).map_err(|e| loc.err(format!("cannot read included file \"{}\": {e}", path.display())))?;
+                if self.documents >= MAX_DOCUMENTS {
+                    return Err(loc.err(format!(
+                        "more than {MAX_DOCUMENTS} documents read in all (each <include> reads its file again: files including one another repeatedly?)"
+                    )));
+                }
+                let text = read_text_bounded(&path, MAX_XML_BYTES).map_err(|e| loc.err(format!("cannot read included file \"{}\": {e}", path.display())))?;
+                self.documents += 1;
+                self.expanded_bytes += text.len();
+                if self.expanded_bytes > MAX_EXPANDED_BYTES {
+                    return Err(loc.err(format!(
+                        "more than {} MiB of XML read in all, includes counted each time they are read (files including one another repeatedly?)",
+                        MAX_EXPANDED_BYTES >> 20
+                    )));
+                }
                 let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
                 self.include_stack.push(canonical);
                 let r = self.parse_text(&text, Rc::new(path), &dir, Some(parent), get(&attrs, "name"), &mut inc_search, args);
@@ -631,7 +789,7 @@ impl Parser {
             "translate" | "rotate" | "scale" | "lookat" | "matrix" => {
                 Err(loc.err(format!("<{tag_name}> can only appear inside a <transform>")))
             }
-            other => Err(loc.err(format!("unknown element <{other}>"))),
+            other => Err(loc.err(format!("unknown element <{}>", short(other)))),
         }
     }
 
@@ -639,7 +797,7 @@ impl Parser {
     fn transform_op(&self, op: roxmltree::Node, ctx: &FileCtx, loc: &Loc) -> SceneResult<Transform> {
         let name = op.tag_name().name();
         if let Some(c) = op.children().find(|c| c.is_element()) {
-            return Err(loc.err(format!("<{}> cannot occur inside <{name}>", c.tag_name().name())));
+            return Err(loc.err(format!("<{}> cannot occur inside <{name}>", short(c.tag_name().name()))));
         }
         let get = |attrs: &[(String, String)], k: &str| attrs.iter().find(|(n, _)| n == k).map(|(_, v)| v.clone());
         match name {
@@ -686,7 +844,7 @@ impl Parser {
                 };
                 Transform::from_matrix(m).ok_or_else(|| loc.err("the matrix is singular or not finite"))
             }
-            other => Err(loc.err(format!("unexpected <{other}> inside <transform> (expected translate, rotate, scale, lookat or matrix)"))),
+            other => Err(loc.err(format!("unexpected <{}> inside <transform> (expected translate, rotate, scale, lookat or matrix)", short(other)))),
         }
     }
 }
@@ -733,8 +891,8 @@ fn parse_f64(s: &str) -> Result<f64, String> {
     let t = s.trim();
     match t.parse::<f64>() {
         Ok(v) if v.is_finite() => Ok(v),
-        Ok(_) => Err(format!("\"{s}\" is not a finite number")),
-        Err(_) => Err(format!("could not parse floating point value \"{s}\"")),
+        Ok(_) => Err(format!("{} is not a finite number", excerpt(s))),
+        Err(_) => Err(format!("could not parse floating point value {}", excerpt(s))),
     }
 }
 
@@ -745,7 +903,7 @@ fn parse_floats(s: &str) -> Result<Vec<f64>, String> {
 fn vec3_from(s: &str, loc: &Loc) -> SceneResult<Vec3> {
     let v = parse_floats(s).map_err(|m| loc.err(m))?;
     if v.len() != 3 {
-        return Err(loc.err(format!("expected 3 values, got {} in \"{s}\"", v.len())));
+        return Err(loc.err(format!("expected 3 values, got {} in {}", v.len(), excerpt(s))));
     }
     Ok(Vec3::new(v[0] as f32, v[1] as f32, v[2] as f32))
 }
@@ -796,7 +954,7 @@ fn parse_spectrum(s: &str) -> Result<Spectrum, String> {
     let mut wl = Vec::new();
     let mut vals = Vec::new();
     for t in toks {
-        let (a, b) = t.split_once(':').ok_or_else(|| format!("invalid spectrum entry \"{t}\" (expected wavelength:value pairs)"))?;
+        let (a, b) = t.split_once(':').ok_or_else(|| format!("invalid spectrum entry {} (expected wavelength:value pairs)", excerpt(t)))?;
         wl.push(parse_f64(a)? as f32);
         vals.push(parse_f64(b)? as f32);
     }
@@ -869,7 +1027,7 @@ impl<'a> Props<'a> {
         Some(&self.node.props[i])
     }
     fn type_err(&self, p: &Prop, want: &str) -> SceneError {
-        p.loc.err(format!("\"{}\" of <{} type=\"{}\"> must be {want}, not {}", p.name, self.node.tag.name(), self.node.plugin, p.value.type_name()))
+        p.loc.err(format!("{} of <{} type={}> must be {want}, not {}", excerpt(&p.name), self.node.tag.name(), excerpt(&self.node.plugin), p.value.type_name()))
     }
     fn opt_float(&self, name: &str) -> SceneResult<Option<f32>> {
         match self.get(name) {
@@ -945,8 +1103,8 @@ impl<'a> Props<'a> {
     fn finish(&self) -> SceneResult<()> {
         for (i, p) in self.node.props.iter().enumerate() {
             if !self.used[i].get() {
-                let what = if p.name.starts_with("_arg_") { "unexpected nested object".to_string() } else { format!("unknown parameter \"{}\"", p.name) };
-                return Err(p.loc.err(format!("{what} for <{} type=\"{}\"> (unreferenced property)", self.node.tag.name(), self.node.plugin)));
+                let what = if p.name.starts_with("_arg_") { "unexpected nested object".to_string() } else { format!("unknown parameter {}", excerpt(&p.name)) };
+                return Err(p.loc.err(format!("{what} for <{} type={}> (unreferenced property)", self.node.tag.name(), excerpt(&self.node.plugin))));
             }
         }
         Ok(())
@@ -962,7 +1120,9 @@ enum Built {
 }
 
 struct Builder<'p> {
-    p: &'p Parser,
+    p: &'p Parser<'p>,
+    /// Objects built so far (the interrupt is polled every `POLL_EVERY`).
+    objects: usize,
     shapes: Vec<SceneShape>,
     bsdfs: Vec<Bsdf>,
     bsdf_origins: Vec<crate::scene::Origin>,
@@ -1001,9 +1161,10 @@ const SUPPORTED: &[(Tag, &[&str])] = &[
 ];
 
 impl<'p> Builder<'p> {
-    fn new(p: &'p Parser) -> Builder<'p> {
+    fn new(p: &'p Parser<'p>) -> Builder<'p> {
         Builder {
             p,
+            objects: 0,
             shapes: vec![],
             bsdfs: vec![],
             bsdf_origins: vec![],
@@ -1027,9 +1188,9 @@ impl<'p> Builder<'p> {
         match SUPPORTED.iter().find(|(t, _)| *t == n.tag) {
             None => Err(n.loc.err(format!("<{}> is not supported (participating media and volumes are outside montelux's scope)", n.tag.name()))),
             Some((_, list)) if !list.contains(&n.plugin.as_str()) => Err(n.loc.err(format!(
-                "{} plugin \"{}\" is not supported (supported: {})",
+                "{} plugin {} is not supported (supported: {})",
                 n.tag.name(),
-                n.plugin,
+                excerpt(&n.plugin),
                 list.join(", ")
             ))),
             _ => Ok(()),
@@ -1040,8 +1201,8 @@ impl<'p> Builder<'p> {
     fn target(&self, p: &Prop) -> SceneResult<usize> {
         match &p.value {
             Value::Object(i) => Ok(*i),
-            Value::Ref(id) => self.p.ids.get(id).copied().ok_or_else(|| p.loc.err(format!("reference to undefined id \"{id}\""))),
-            _ => Err(p.loc.err(format!("\"{}\" must be an object, not {}", p.name, p.value.type_name()))),
+            Value::Ref(id) => self.p.ids.get(id).copied().ok_or_else(|| p.loc.err(format!("reference to undefined id {}", excerpt(id)))),
+            _ => Err(p.loc.err(format!("{} must be an object, not {}", excerpt(&p.name), p.value.type_name()))),
         }
     }
 
@@ -1071,7 +1232,7 @@ impl<'p> Builder<'p> {
                         dedup.push(d);
                     }
                 }
-                Err(loc.err(format!("file \"{f}\" not found (searched: {})", dedup.join(", "))))
+                Err(loc.err(format!("file {} not found (searched: {})", excerpt(&f), dedup.join(", "))))
             }
         }
     }
@@ -1096,6 +1257,8 @@ impl<'p> Builder<'p> {
         let mut sensor_node: Option<usize> = None;
         let mut integrator_node: Option<usize> = None;
         for prop in props.objects() {
+            self.objects += 1;
+            self.p.interrupt.every(self.objects).map_err(|e| e.in_file(&*prop.loc.file).at_line(prop.loc.line))?;
             let i = self.target(prop)?;
             let n = self.node(i);
             match n.tag {
@@ -1265,12 +1428,12 @@ impl<'p> Builder<'p> {
                 let (path, _) = self.resolve_file(&props, "filename")?;
                 let face_normals = props.bool("face_normals", false)?;
                 let (mesh, flip_uv) = match plugin {
-                    "obj" => (super::obj::read_obj(&path), props.bool("flip_tex_coords", true)?),
-                    "ply" => (super::ply::read_ply(&path), props.bool("flip_tex_coords", false)?),
+                    "obj" => (super::obj::read_obj_with(&path, self.p.interrupt), props.bool("flip_tex_coords", true)?),
+                    "ply" => (super::ply::read_ply_with(&path, self.p.interrupt), props.bool("flip_tex_coords", false)?),
                     _ => {
                         let index = props.int("shape_index", 0)?;
                         let index = usize::try_from(index).map_err(|_| props.err(format!("shape_index must be ≥ 0, got {index}")))?;
-                        (super::serialized::read_serialized(&path, index), false)
+                        (super::serialized::read_serialized_with(&path, index, self.p.interrupt), false)
                     }
                 };
                 let mut mesh2 = mesh.map_err(|e| self.mesh_error(e, node))?;
@@ -1326,7 +1489,7 @@ impl<'p> Builder<'p> {
                 let c = Cylinder::new(p0, p1, radius).map_err(|m| node.loc.err(m))?;
                 Shape::Cylinder(Cylinder::from_transform(to_world.compose(&c.to_world)))
             }
-            other => return Err(node.loc.err(format!("shape plugin \"{other}\" is not supported"))),
+            other => return Err(node.loc.err(format!("shape plugin {} is not supported", excerpt(other)))),
         };
 
         let mut bsdf = None;
@@ -1344,7 +1507,7 @@ impl<'p> Builder<'p> {
                 Tag::Emitter => {
                     self.check_plugin(c)?;
                     if cn.plugin != "area" {
-                        return Err(cn.loc.err(format!("only an area emitter can be attached to a shape, not \"{}\"", cn.plugin)));
+                        return Err(cn.loc.err(format!("only an area emitter can be attached to a shape, not {}", excerpt(&cn.plugin))));
                     }
                     if area.is_some() {
                         return Err(prop.loc.err("a shape takes one area emitter"));
@@ -1364,6 +1527,9 @@ impl<'p> Builder<'p> {
 
     fn mesh_error(&self, e: SceneError, node: &Node) -> SceneError {
         let mut e = e;
+        if e.is_interrupted() {
+            return e;
+        }
         if e.file.is_none() {
             return e.in_file(&*node.loc.file).at_line(node.loc.line).at_element(node.loc.element.clone());
         }
@@ -1471,7 +1637,7 @@ impl<'p> Builder<'p> {
             Some((s, loc)) => match s.as_str() {
                 "beckmann" => Distribution::Beckmann,
                 "ggx" => Distribution::Ggx,
-                _ => return Err(loc.err(format!("unknown microfacet distribution \"{s}\" (expected beckmann or ggx)"))),
+                _ => return Err(loc.err(format!("unknown microfacet distribution {} (expected beckmann or ggx)", excerpt(&s)))),
             },
         };
         let (alpha_u, alpha_v) = if anisotropic && (props.has("alpha_u") || props.has("alpha_v")) {
@@ -1499,7 +1665,7 @@ impl<'p> Builder<'p> {
                     return Err(loc.err("give either eta/k or material, not both"));
                 }
                 if !CONDUCTOR_MATERIALS.contains(&m.as_str()) {
-                    return Err(loc.err(format!("unknown conductor material \"{m}\" (known: {}, none)", CONDUCTOR_MATERIALS.join(", "))));
+                    return Err(loc.err(format!("unknown conductor material {} (known: {}, none)", excerpt(&m), CONDUCTOR_MATERIALS.join(", "))));
                 }
                 Ok(ConductorIor::Material(m))
             }
@@ -1669,7 +1835,7 @@ impl<'p> Builder<'p> {
                     Bsdf::Principled(Box::new(pr))
                 }
             }
-            other => return Err(node.loc.err(format!("bsdf plugin \"{other}\" is not supported"))),
+            other => return Err(node.loc.err(format!("bsdf plugin {} is not supported", excerpt(other)))),
         };
         props.finish()?;
         self.in_progress.pop();
@@ -1773,7 +1939,7 @@ impl<'p> Builder<'p> {
                     Some((s, loc)) => match s.as_str() {
                         "bilinear" => FilterType::Bilinear,
                         "nearest" => FilterType::Nearest,
-                        _ => return Err(loc.err(format!("unknown filter_type \"{s}\" (expected nearest or bilinear)"))),
+                        _ => return Err(loc.err(format!("unknown filter_type {} (expected nearest or bilinear)", excerpt(&s)))),
                     },
                 };
                 let wrap = match props.opt_string("wrap_mode")? {
@@ -1782,13 +1948,13 @@ impl<'p> Builder<'p> {
                         "repeat" => WrapMode::Repeat,
                         "mirror" => WrapMode::Mirror,
                         "clamp" => WrapMode::Clamp,
-                        _ => return Err(loc.err(format!("unknown wrap_mode \"{s}\" (expected repeat, mirror or clamp)"))),
+                        _ => return Err(loc.err(format!("unknown wrap_mode {} (expected repeat, mirror or clamp)", excerpt(&s)))),
                     },
                 };
                 props.bool("accel", true)?;
                 if let Some((f, loc)) = props.opt_string("format")? {
                     if !matches!(f.as_str(), "auto" | "variant") {
-                        return Err(loc.err(format!("bitmap format \"{f}\" is not supported (auto only)")));
+                        return Err(loc.err(format!("bitmap format {} is not supported (auto only)", excerpt(&f))));
                     }
                 }
                 let to_uv = to_uv(&props)?;
@@ -1803,12 +1969,12 @@ impl<'p> Builder<'p> {
             (Tag::Texture, "mesh_attribute") => {
                 let (name, loc) = props.opt_string("name")?.ok_or_else(|| node.loc.err("missing required parameter \"name\""))?;
                 if !(name.starts_with("vertex_") || name.starts_with("face_")) {
-                    return Err(loc.err(format!("mesh attribute \"{name}\" must start with vertex_ or face_")));
+                    return Err(loc.err(format!("mesh attribute {} must start with vertex_ or face_", excerpt(&name))));
                 }
                 let scale = props.float("scale", 1.0)?;
                 self.push_texture(i, Texture::MeshAttribute { name, scale }, &props)?
             }
-            (_, other) => return Err(node.loc.err(format!("{} plugin \"{other}\" is not supported", node.tag.name()))),
+            (_, other) => return Err(node.loc.err(format!("{} plugin {} is not supported", node.tag.name(), excerpt(other)))),
         };
         let _ = via;
         props.finish()?;
@@ -1873,7 +2039,7 @@ impl<'p> Builder<'p> {
                 let direction = d.try_normalize().ok_or_else(|| node.loc.err("the direction must be non-zero"))?;
                 Emitter::Directional { direction, irradiance: self.emission_param(&props, "irradiance", 1.0)? }
             }
-            other => return Err(node.loc.err(format!("emitter plugin \"{other}\" is not supported"))),
+            other => return Err(node.loc.err(format!("emitter plugin {} is not supported", excerpt(other)))),
         };
         props.finish()?;
         let _ = via;
@@ -1958,11 +2124,11 @@ impl<'p> Builder<'p> {
         }
         let pixel_format = props.opt_string("pixel_format")?.map(|s| s.0).unwrap_or_else(|| "rgb".into());
         if !matches!(pixel_format.as_str(), "rgb" | "rgba" | "luminance" | "luminance_alpha" | "xyz" | "xyza") {
-            return Err(node.loc.err(format!("unknown pixel_format \"{pixel_format}\"")));
+            return Err(node.loc.err(format!("unknown pixel_format {}", excerpt(&pixel_format))));
         }
         let component_format = props.opt_string("component_format")?.map(|s| s.0).unwrap_or_else(|| "float16".into());
         if !matches!(component_format.as_str(), "float16" | "float32" | "uint32") {
-            return Err(node.loc.err(format!("unknown component_format \"{component_format}\"")));
+            return Err(node.loc.err(format!("unknown component_format {}", excerpt(&component_format))));
         }
         props.opt_string("file_format")?;
         props.bool("banner", true)?;
@@ -2133,7 +2299,7 @@ fn parse_fov(props: &Props, aspect: f64) -> SceneResult<(f32, FovAxis, f32)> {
                 "diagonal" => FovAxis::Diagonal,
                 "smaller" => FovAxis::Smaller,
                 "larger" => FovAxis::Larger,
-                _ => return Err(loc.err(format!("fov_axis must be x, y, diagonal, smaller or larger, not \"{s}\""))),
+                _ => return Err(loc.err(format!("fov_axis must be x, y, diagonal, smaller or larger, not {}", excerpt(&s)))),
             },
         };
         (f as f64, axis)
@@ -2141,9 +2307,9 @@ fn parse_fov(props: &Props, aspect: f64) -> SceneResult<(f32, FovAxis, f32)> {
         props.opt_string("fov_axis")?;
         let (f, loc) = props.opt_string("focal_length")?.unwrap_or(("50mm".into(), &props.node.loc));
         let num = f.strip_suffix("mm").unwrap_or(&f);
-        let mm = parse_f64(num).map_err(|_| loc.err(format!("could not parse focal_length \"{f}\" (expected e.g. \"50mm\")")))?;
+        let mm = parse_f64(num).map_err(|_| loc.err(format!("could not parse focal_length {} (expected e.g. \"50mm\")", excerpt(&f))))?;
         if mm <= 0.0 {
-            return Err(loc.err(format!("focal_length must be positive, got \"{f}\"")));
+            return Err(loc.err(format!("focal_length must be positive, got {}", excerpt(&f))));
         }
         (2.0 * ((36f64 * 36.0 + 24.0 * 24.0).sqrt() / (2.0 * mm)).atan().to_degrees(), FovAxis::Diagonal)
     };

@@ -77,8 +77,12 @@ fn cornell_box_builtin_matches_its_file() {
     if let Some(shared) = montelux_testdata::shared("cornell-box/scene.xml") {
         assert_eq!(load_file(&shared, &[]).unwrap().summary().triangles, 36);
     }
-    let o = Scene::cornell_box_with(&[p("spp", "16"), p("res", "32"), p("max_depth", "-1"), p("unused", "1")]).unwrap();
+    let o = Scene::cornell_box_with(&[p("spp", "16"), p("res", "32"), p("max_depth", "-1")]).unwrap();
     assert_eq!((o.sensor.film.width, o.sensor.sampler.sample_count, o.integrator.max_depth), (32, 16, -1));
+    // a parameter the scene does not declare is an error naming it and those it declares
+    // (issue 22; Mitsuba 3: "Found unused parameters")
+    let e = Scene::cornell_box_with(&[p("spp", "16"), p("unused", "1")]).unwrap_err().to_string();
+    assert!(e.contains("unused parameter $unused=\"1\"") && e.contains("spp, res, max_depth") && !e.contains("$spp="), "{e}");
 }
 
 #[test]
@@ -125,8 +129,10 @@ fn defaults_params_and_overrides() {
         <film type="hdrfilm"><integer name="width" value="$sp$sp"/><integer name="height" value="2"/></film></sensor></scene>"#;
     let s = load_string(xml, Path::new("."), &[]).unwrap();
     assert_eq!((s.sensor.sampler.sample_count, s.sensor.film.width, s.integrator.kind.as_str()), (8, 11, "direct"));
-    let s = load_string(xml, Path::new("."), &[p("spp", "3"), p("kind", "path"), p("never", "x")]).unwrap();
+    let s = load_string(xml, Path::new("."), &[p("spp", "3"), p("kind", "path")]).unwrap();
     assert_eq!((s.sensor.sampler.sample_count, s.integrator.kind.as_str()), (3, "path"));
+    let e = load_string(xml, Path::new("."), &[p("spp", "3"), p("never", "x")]).unwrap_err().to_string();
+    assert!(e.contains("unused parameter $never=\"x\"") && e.contains("spp, sp, kind"), "{e}");
     let e = err(r#"<integrator type="path"><integer name="max_depth" value="$depth"/></integrator>"#);
     assert!(e.contains("$depth") && e.contains("<string>:1"), "{e}");
 }
