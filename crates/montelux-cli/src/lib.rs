@@ -4,6 +4,7 @@
 
 mod demo;
 mod expression;
+mod interrupt;
 mod numbers;
 mod render_cmd;
 mod scene_study;
@@ -157,11 +158,9 @@ fn parse_defines(defs: &[String]) -> Result<Vec<(String, String)>> {
 
 fn run_info(a: &InfoArgs) -> Result<()> {
     let params = parse_defines(&a.define)?;
+    interrupt::install(ProgressBar::hidden());
     let t = Instant::now();
-    let scene = match &a.scene {
-        Some(path) => montelux::scene::load_file(path, &params)?,
-        None => montelux::scene::Scene::cornell_box_with(&params)?,
-    };
+    let scene = interrupt::load_scene(a.scene.as_deref(), &params)?;
     let load = t.elapsed().as_secs_f64();
     println!("{}", scene.summary());
     println!("loaded in {load:.3} s");
@@ -337,7 +336,7 @@ fn run_quadrature(a: &QuadratureArgs) -> Result<()> {
 }
 
 /// Run the `montelux` command line on `args` (the program name first); the exit status:
-/// 0 done, 2 an error (printed), 130 interrupted after writing the partial image.
+/// 0 done, 2 an error (printed), 130 interrupted (a render writes its partial image first).
 pub fn main_with_args<I, T>(args: I) -> i32
 where
     I: IntoIterator<Item = T>,
@@ -361,6 +360,10 @@ where
     };
     match result {
         Ok(()) => 0,
+        Err(e) if e.downcast_ref::<interrupt::Interrupted>().is_some() => {
+            eprintln!("montelux: {e:#}");
+            interrupt::EXIT_CANCELLED
+        }
         Err(e) => {
             eprintln!("error: {e:#}");
             2

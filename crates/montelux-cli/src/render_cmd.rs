@@ -7,7 +7,7 @@
 
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::Ordering;
 use std::time::Duration;
 
 use anyhow::{bail, Context, Result};
@@ -18,11 +18,8 @@ use montelux::image::{write_image, WriteOptions};
 use montelux::mc::estimate::fmt_sig;
 use montelux::render::film::Reconstruction;
 use montelux::render::{render, IntegratorKind, MethodChoice, Progress, RenderRequest, SamplerType, StopReason, Strategy, World, UNBOUNDED_SPP};
-use montelux::scene::Scene;
 
-/// Exit status after Ctrl-C, SIGTERM or SIGHUP (the partial image is written first), as
-/// shells report SIGINT.
-const EXIT_CANCELLED: i32 = 130;
+use crate::interrupt::{install, load_scene, CANCEL, EXIT_CANCELLED};
 
 #[derive(Args)]
 pub struct RenderArgs {
@@ -241,26 +238,6 @@ fn fmt_percent(fraction: f64) -> String {
     format!("{}%", fmt_sig(fraction * 100.0, 2))
 }
 
-static CANCEL: AtomicBool = AtomicBool::new(false);
-
-/// The first Ctrl-C (or SIGTERM, SIGHUP: `timeout`, a closed terminal) asks the render to
-/// stop after its current pass and write what it has; the second exits without writing.
-fn install_ctrlc(bar: ProgressBar) {
-    let handler_bar = bar.clone();
-    let installed = ctrlc::set_handler(move || {
-        let bar = &handler_bar;
-        if CANCEL.swap(true, Ordering::SeqCst) {
-            bar.abandon();
-            eprintln!("montelux: interrupted again; no image written");
-            std::process::exit(EXIT_CANCELLED);
-        }
-        bar.suspend(|| eprintln!("montelux: interrupted; stopping after this pass to write the image (interrupt again to quit without it)"));
-    });
-    if let Err(e) = installed {
-        bar.suspend(|| eprintln!("montelux: warning: Ctrl-C will not stop the render cleanly: {e}"));
-    }
-}
-
 fn progress_bar(quiet: bool) -> ProgressBar {
     if quiet || !std::io::stderr().is_terminal() {
         ProgressBar::hidden()
@@ -274,12 +251,9 @@ pub fn run(a: &RenderArgs) -> Result<()> {
     check_flags(a)?;
     let (exr_path, png_path) = output_paths(a)?;
     let bar = progress_bar(a.quiet);
-    install_ctrlc(bar.clone());
+    install(bar.clone());
 
-    let scene = match &a.scene {
-        Some(path) => montelux::scene::load_file(path, &params)?,
-        None => Scene::cornell_box_with(&params).context("the built-in Cornell box")?,
-    };
+    let scene = load_scene(a.scene.as_deref(), &params)?;
     let scene_name = match &a.scene {
         Some(path) => path.display().to_string(),
         None => "the built-in Cornell box".to_string(),
