@@ -11,7 +11,7 @@ use pyo3::types::{PyDict, PyTuple};
 
 use montelux::geometry::Accel;
 use montelux::render::World;
-use montelux::scene::{load_file, Scene};
+use montelux::scene::{load_file_with, Interrupt, LoadOptions, Scene};
 
 use crate::ray_query;
 use crate::value_error;
@@ -116,8 +116,8 @@ impl PyScene {
     /// ----------
     /// **params
     ///     Overrides of the scene's ``<default>`` values, as for ``load_scene``: ``spp``,
-    ///     ``res`` (the width and height) and ``max_depth`` (−1: unbounded); other names
-    ///     are ignored.
+    ///     ``res`` (the width and height) and ``max_depth`` (−1: unbounded); any other name
+    ///     is a ValueError.
     ///
     /// Returns
     /// -------
@@ -126,7 +126,7 @@ impl PyScene {
     /// Raises
     /// ------
     /// ValueError
-    ///     If a value does not suit its parameter.
+    ///     If a value does not suit its parameter, or a name is none of the three.
     ///
     /// Examples
     /// --------
@@ -426,8 +426,9 @@ impl PyScene {
 /// **params
 ///     Values for the file's ``$name`` parameters, overriding its ``<default>``s (like
 ///     ``mitsuba -D spp=64``): e.g. ``spp=64, res=512``. Values are converted with
-///     ``str()`` (booleans to ``true`` / ``false``); names the file does not use are
-///     ignored.
+///     ``str()`` (booleans to ``true`` / ``false``). Each name must be one the file uses:
+///     declared by a ``<default>`` or substituted as ``$name`` (as in Mitsuba 3, a
+///     mistyped name is an error, not silently ignored).
 ///
 /// Returns
 /// -------
@@ -439,7 +440,10 @@ impl PyScene {
 ///     If ``path`` does not exist.
 /// ValueError
 ///     For a file that cannot be read as a scene, naming the file, line and element (e.g.
-///     an unsupported plugin such as ``sdfgrid``, or an unknown ``$name``).
+///     an unsupported plugin such as ``sdfgrid``, or an unknown ``$name``), and for a
+///     parameter the file does not use, naming it and the file's ``<default>`` names.
+/// KeyboardInterrupt
+///     On Ctrl-C while loading (the loader checks every few thousand elements).
 ///
 /// Examples
 /// --------
@@ -459,7 +463,30 @@ impl PyScene {
 #[pyo3(signature = (path, **params))]
 fn load_scene(py: Python<'_>, path: PathBuf, params: Option<&Bound<'_, PyDict>>) -> PyResult<PyScene> {
     let p = params_of(params)?;
-    let scene = py.detach(|| load_file(&path, &p)).map_err(|e| {
+    // The load runs without the GIL; its interrupt check takes the GIL back (every few
+    // thousand elements) to run Python's signal handlers, and stops the load when one raises.
+    let (loaded, raised) = py.detach(|| {
+        let raised: std::cell::RefCell<Option<PyErr>> = std::cell::RefCell::new(None);
+        let check = || {
+            Python::attach(|py| match py.check_signals() {
+                Ok(()) => false,
+                Err(e) => {
+                    *raised.borrow_mut() = Some(e);
+                    true
+                }
+            })
+        };
+        let loaded = load_file_with(&path, &LoadOptions { params: &p, interrupt: Interrupt::call(&check) });
+        (loaded, raised.into_inner())
+    });
+    if let Some(e) = raised {
+        // a KeyboardInterrupt says where the load stopped; other exceptions pass unchanged
+        return Err(match &loaded {
+            Err(stop) if e.is_instance_of::<pyo3::exceptions::PyKeyboardInterrupt>(py) => pyo3::exceptions::PyKeyboardInterrupt::new_err(stop.to_string()),
+            _ => e,
+        });
+    }
+    let scene = loaded.map_err(|e| {
         if !path.exists() {
             pyo3::exceptions::PyFileNotFoundError::new_err((2, e.to_string(), path.display().to_string()))
         } else {
