@@ -5,6 +5,13 @@
 //! window is ignored). Channels come back in the canonical order of the module docs.
 //! Writing stores one scan-line layer, every channel as f32, ZIP-compressed (lossless), so a
 //! write–read round trip is bit-exact.
+//!
+//! The decoder allocates every layer's samples from the header's data window before reading
+//! any pixel, so the headers are read first and what they declare is bounded: each layer at
+//! most `MAX_DIMENSION` on a side and `MAX_SAMPLES` samples, and all layers together at most
+//! [`MAX_EXPANSION`] bytes of samples per byte of the file (ZIP inflates at most about
+//! 1032:1, RLE 64:1; a header on a few hundred bytes claiming terabytes is refused, not
+//! allocated).
 
 use std::io::Cursor;
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -13,7 +20,41 @@ use std::path::Path;
 use ::exr::prelude::traits::{ReadChannels, ReadLayers, WritableImage};
 use ::exr::prelude::{read, AnyChannel, AnyChannels, Encoding, FlatSamples, Image as ExrImage, Layer, LayerAttributes, Text, Vec2};
 
-use super::{atomic, check_shape, Image, ImageError};
+use super::{atomic, check_shape, Image, ImageError, MAX_DIMENSION, MAX_SAMPLES};
+
+/// Most bytes of samples the headers may declare per byte of the file.
+pub const MAX_EXPANSION: usize = 4096;
+/// Bytes of samples allowed whatever the file's size (small files of constant images).
+const MIN_BUDGET: usize = 64 << 20;
+
+/// Refuse headers that declare more samples than the limits (module header) before the
+/// decoder allocates them. Headers the `exr` crate cannot read pass: the decoder reports them.
+fn check_declared_size(path: &Path, bytes: &[u8]) -> Result<(), ImageError> {
+    let meta = catch_unwind(AssertUnwindSafe(|| ::exr::meta::MetaData::read_from_buffered(Cursor::new(bytes), false)));
+    let Ok(Ok(meta)) = meta else { return Ok(()) };
+    let budget = bytes.len().saturating_mul(MAX_EXPANSION).max(MIN_BUDGET);
+    let mut total = 0usize;
+    for header in meta.headers.iter().filter(|h| !h.deep) {
+        let Vec2(w, h) = header.layer_size;
+        if w > MAX_DIMENSION || h > MAX_DIMENSION {
+            return Err(ImageError::format(path, format!("the header declares a {w}×{h} layer; at most {MAX_DIMENSION} pixels a side are read")));
+        }
+        let channels = header.channels.list.len();
+        let samples = (w * h).saturating_mul(channels);
+        if samples > MAX_SAMPLES {
+            return Err(ImageError::format(path, format!("the header declares a {w}×{h} layer of {channels} channels: more than {MAX_SAMPLES} samples")));
+        }
+        let layer: usize = header.channels.list.iter().map(|c| (w * h).saturating_mul(c.sample_type.bytes_per_sample())).fold(0, usize::saturating_add);
+        total = total.saturating_add(layer);
+    }
+    if total > budget {
+        return Err(ImageError::format(
+            path,
+            format!("the headers declare {total} bytes of samples in a {}-byte file: more than {MAX_EXPANSION} per byte (a corrupt or hostile header)", bytes.len()),
+        ));
+    }
+    Ok(())
+}
 
 /// Sort key of the canonical channel order: unprefixed first, then by prefix; within a
 /// prefix R, G, B, A, then the rest by name.
@@ -30,6 +71,7 @@ fn order_key(name: &str) -> (bool, &str, u8, &str) {
 }
 
 pub(crate) fn decode(path: &Path, bytes: Vec<u8>) -> Result<Image, ImageError> {
+    check_declared_size(path, &bytes)?;
     // The decoder is third-party code fed user data: a panic in it becomes an error.
     let decoded = catch_unwind(AssertUnwindSafe(|| {
         read()

@@ -437,3 +437,25 @@ fn jpeg_and_bmp_decode_through_the_image_crate() {
     assert_eq!((img.width, img.height), (8, 4));
     assert!((srgb_encode(img.get(0, 0, 2)) - 128.0 / 255.0).abs() < 0.05);
 }
+
+/// A fuzzed EXR of 476 bytes whose data window claimed 16 777 411 × 257 pixels made the
+/// decoder allocate 268 TB and abort (fuzz/smoke.sh, target exr): the headers are checked
+/// first.
+#[test]
+fn exr_headers_declaring_huge_layers_are_refused_before_allocating() {
+    let dir = TempDir::new("exr-huge");
+    let p = dir.path("small.exr");
+    write_image(&p, &Image::rgb(4, 3, values(36, 7)).unwrap(), &opts()).unwrap();
+    let good = std::fs::read(&p).unwrap();
+    // dataWindow: box2i xmin ymin xmax ymax after its name, type and size
+    let key = b"dataWindow\0box2i\0\x10\0\0\0";
+    let at = good.windows(key.len()).position(|w| w == key).unwrap() + key.len();
+    for (xmax, ymax, want) in [(16_777_410i32, 256i32, "pixels a side"), (200_000, 200_000, "samples"), (9_999, 9_999, "per byte")] {
+        let mut bad = good.clone();
+        bad[at + 8..at + 12].copy_from_slice(&xmax.to_le_bytes());
+        bad[at + 12..at + 16].copy_from_slice(&ymax.to_le_bytes());
+        let e = decode_image(Path::new("bad.exr"), bad).unwrap_err().to_string();
+        assert!(e.contains("bad.exr") && e.contains(want), "{xmax}×{ymax}: {e}");
+    }
+    assert_eq!(decode_image(Path::new("ok.exr"), good).unwrap().width, 4);
+}
