@@ -295,6 +295,8 @@ fn unused_parameters_are_errors() {
     assert_eq!(load_string(bare, Path::new("."), &[p("w", "9")]).unwrap().sensor.film.width, 9);
     let e = load_string(bare, Path::new("."), &[p("w", "9"), p("h", "1")]).unwrap_err().to_string();
     assert!(e.contains("$h=\"1\"") && e.contains("declares no parameters"), "{e}");
+    let e = load_string(bare, Path::new("."), &[p("w", "9"), p("", "1")]).unwrap_err().to_string();
+    assert!(e.contains("empty name"), "{e}");
     // the built-in box and the studio around a bare mesh go through the same check
     let e = crate::scene::Scene::cornell_box_with(&[p("resx", "96")]).unwrap_err().to_string();
     assert!(e.contains("$resx") && e.contains("spp, res, max_depth"), "{e}");

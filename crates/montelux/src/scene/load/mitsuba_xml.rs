@@ -102,6 +102,9 @@ pub fn load_string_with(xml: &str, base_dir: &Path, options: &LoadOptions) -> Sc
 }
 
 fn load(text: &str, file: &Path, dir: &Path, options: &LoadOptions) -> SceneResult<Scene> {
+    if let Some((_, v)) = options.params.iter().find(|(k, _)| k.is_empty()) {
+        return Err(SceneError::new(format!("a parameter with an empty name (value {})", excerpt(v))).in_file(file));
+    }
     let mut parser = Parser::new(options.params, options.interrupt);
     let mut search = vec![dir.to_path_buf()];
     let canonical = std::fs::canonicalize(file).unwrap_or_else(|_| file.to_path_buf());
