@@ -131,3 +131,17 @@ def test_rejection_bad_arguments():
 def test_negative_or_huge_integers_are_value_errors_naming_the_parameter(call, name):
     with pytest.raises(ValueError, match=name):
         call()
+
+
+def test_complex_integrand_values_are_refused():
+    with pytest.raises(ValueError, match=r"`f` must return a numeric array.*complex"):
+        ml.integrate(lambda x: np.exp(1j * x[:, 0]), domain=[(0, 1)], n=100)
+
+
+@pytest.mark.parametrize(
+    "domain, want",
+    [([(-1e308, 1e308)], "width"), ([(0, 1e200)] * 2, "volume .* overflows"), ([(0, 1e-200)] * 2, "underflows")],
+)
+def test_a_domain_whose_size_overflows_says_so(domain, want):
+    with pytest.raises(ValueError, match=rf"domain.*{want}"):
+        ml.integrate(lambda x: x[:, 0], domain=domain, n=100)

@@ -129,6 +129,12 @@ pub fn as_float64<'py>(py: Python<'py>, obj: &Bound<'py, PyAny>) -> PyResult<Bou
         }
     }
     let np = py.import("numpy")?;
+    // complex values would lose their imaginary part to the float64 cast (numpy only warns)
+    if let Ok(kind) = obj.getattr("dtype").and_then(|d| d.getattr("kind")).and_then(|k| k.extract::<String>()) {
+        if kind == "c" {
+            return Err(value_error("it holds complex values (integrate the real and imaginary parts separately: np.real, np.imag)"));
+        }
+    }
     let kwargs = PyDict::new(py);
     kwargs.set_item("dtype", np.getattr("float64")?)?;
     let arr = np.call_method("ascontiguousarray", (obj,), Some(&kwargs))?;

@@ -67,7 +67,8 @@ pub fn check_finite(what: &str, points: &[f64], dim: usize, values: &[f64], outp
     }
 }
 
-/// Validate an integration box [a₁,b₁]×…×[a_d,b_d]: non-empty, finite, a < b on every axis.
+/// Validate an integration box [a₁,b₁]×…×[a_d,b_d]: non-empty, finite, a < b on every axis,
+/// and a volume Π(bᵢ − aᵢ) that a double can hold.
 pub fn check_domain(domain: &[(f64, f64)]) -> McResult<()> {
     if domain.is_empty() {
         return Err(McError::param("domain", "is empty: give at least one interval (a, b)"));
@@ -79,6 +80,14 @@ pub fn check_domain(domain: &[(f64, f64)]) -> McResult<()> {
         if !(a < b) {
             return Err(McError::param("domain", format!("axis {i}: need a < b, got ({a}, {b})")));
         }
+        if !(b - a).is_finite() {
+            return Err(McError::param("domain", format!("axis {i}: the width b − a of ({a}, {b}) overflows a double")));
+        }
+    }
+    let volume: f64 = domain.iter().map(|&(a, b)| b - a).product();
+    if !volume.is_finite() || volume == 0.0 {
+        let what = if volume == 0.0 { "underflows" } else { "overflows" };
+        return Err(McError::param("domain", format!("the volume of the box (the product of its {} widths) {what} a double", domain.len())));
     }
     Ok(())
 }

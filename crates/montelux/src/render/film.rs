@@ -166,6 +166,24 @@ pub const TILE_SIZE: u32 = 16;
 impl Film {
     /// A film for the filter; `Splat` reconstruction of a filter too wide to splat (more
     /// than `splat::MAX_TAPS` pixels) falls back to `Sampled`.
+    /// Bytes the film of `new` will hold, plus what turning it into an image takes at the
+    /// end (the pixel values and the output channels): what a render must be able to
+    /// allocate. Exact for the tiles (their windows are ww(column) × wh(row)).
+    pub fn memory_estimate(width: u32, height: u32, adaptive: bool, filter: RFilter, reconstruction: Reconstruction) -> u64 {
+        let pad = match reconstruction {
+            Reconstruction::Splat => Splat::new(filter).map_or(0, |s| s.pad()),
+            Reconstruction::Sampled => 0,
+        };
+        let spans = |len: u32| -> u64 { (0..len).step_by(TILE_SIZE as usize).map(|a| ((a + TILE_SIZE + pad).min(len) - a.saturating_sub(pad)) as u64).sum() };
+        let window_pixels = spans(width) * spans(height);
+        let pixels = width as u64 * height as u64;
+        let sums = std::mem::size_of::<PixelSums>() as u64;
+        let per_pixel = 4 + 4 + 1 + if adaptive { sums } else { 0 };
+        // the end: PixelValue per pixel, then R G B, stderr.R/G/B, spp as f32
+        let finish = pixels * (std::mem::size_of::<PixelValue>() as u64 + 7 * 4 * 2);
+        window_pixels * sums + pixels * per_pixel + finish
+    }
+
     pub fn new(width: u32, height: u32, adaptive: bool, filter: RFilter, reconstruction: Reconstruction) -> Film {
         let splat = match reconstruction {
             Reconstruction::Splat => Splat::new(filter),

@@ -231,6 +231,29 @@ fn render_tile(world: &World, method: &Method, sampler_type: SamplerType, seed: 
     drawn
 }
 
+/// Memory this process may still allocate: the system's available memory (Linux:
+/// MemAvailable of /proc/meminfo) or the address-space limit, whichever is smaller; None
+/// where neither can be read.
+fn available_memory() -> Option<u64> {
+    #[cfg(target_os = "linux")]
+    {
+        let meminfo = std::fs::read_to_string("/proc/meminfo").ok()?;
+        let kib: u64 = meminfo.lines().find(|l| l.starts_with("MemAvailable:"))?.split_whitespace().nth(1)?.parse().ok()?;
+        let mut available = kib * 1024;
+        let mut limit = libc::rlimit { rlim_cur: 0, rlim_max: 0 };
+        // SAFETY: getrlimit writes the struct it is given.
+        if unsafe { libc::getrlimit(libc::RLIMIT_AS, &mut limit) } == 0 && limit.rlim_cur != libc::RLIM_INFINITY {
+            // SAFETY: sysconf reads a constant of the system.
+            let page = unsafe { libc::sysconf(libc::_SC_PAGESIZE) }.max(4096) as u64;
+            let used = std::fs::read_to_string("/proc/self/statm").ok().and_then(|s| s.split_whitespace().next()?.parse::<u64>().ok()).unwrap_or(0) * page;
+            available = available.min((limit.rlim_cur as u64).saturating_sub(used));
+        }
+        Some(available)
+    }
+    #[cfg(not(target_os = "linux"))]
+    None
+}
+
 /// Relative 95% CI half-width of luminance with the floor described above.
 #[inline]
 fn relative_half_width(mean_y: f64, stderr_y: f64, floor: f64) -> f64 {
@@ -280,6 +303,18 @@ pub fn render(world: &World, options: &RenderOptions, progress: &mut dyn FnMut(&
 fn render_on_pool(world: &World, options: &RenderOptions, pool: Option<&rayon::ThreadPool>, progress: &mut dyn FnMut(&Progress) -> bool) -> Result<RenderOutput, RenderError> {
     let (width, height) = world.size();
     let adaptive = options.adaptive && options.target_error.is_some();
+    let need = Film::memory_estimate(width, height, adaptive, world.filter.x().filter(), options.reconstruction);
+    if let Some(available) = available_memory() {
+        if need > available {
+            let gib = |b: u64| b as f64 / (1u64 << 30) as f64;
+            return Err(RenderError::InvalidArgument(format!(
+                "the film of {width}×{height} pixels needs about {:.1} GiB ({} bytes a pixel), more than the {:.1} GiB this process can have: render a smaller image",
+                gib(need),
+                need / (width as u64 * height as u64).max(1),
+                gib(available)
+            )));
+        }
+    }
     let mut film = Film::new(width, height, adaptive, world.filter.x().filter(), options.reconstruction);
     let goal = options.goal();
     // adaptive: pixel sample indices alternate image / pilot, so draw twice the goal

@@ -243,3 +243,20 @@ fn render_target_error_is_reached_and_counts_are_honest() {
         }
     }
 }
+
+/// A film larger than the memory the process can have is refused before it is allocated
+/// (a 100,000² film used to abort the process), naming its size and need.
+#[test]
+fn render_a_film_too_large_for_memory_is_refused_before_allocation() {
+    let scene = crate::scene::Scene::cornell_box_with(&[("res".into(), "100000".into()), ("spp".into(), "1".into())]).unwrap();
+    let world = World::new(&scene).unwrap();
+    let e = render(&world, &RenderOptions::new(Method::direct(Strategy::Light), 1), &mut |_| true).unwrap_err().to_string();
+    assert!(e.contains("100000×100000") && e.contains("GiB"), "{e}");
+    // the estimate matches what the film holds, to within the end's conversions
+    let filter = world.filter.x().filter();
+    let (w, h) = (96u32, 64u32);
+    let film = film::Film::new(w, h, false, filter, film::Reconstruction::Splat);
+    let held: u64 = film.tiles.iter().map(|t| t.count.len() as u64 * 9).sum::<u64>();
+    let estimate = film::Film::memory_estimate(w, h, false, filter, film::Reconstruction::Splat);
+    assert!(estimate > held && estimate < 2000 * (w * h) as u64, "{estimate}");
+}
