@@ -10,7 +10,8 @@ use std::time::Instant;
 
 use super::mitsuba_xml::{load_string, load_string_with};
 use super::options::{Interrupt, LoadOptions, POLL_EVERY};
-use super::{load_file, load_file_with, obj, ply, serialized};
+use super::{obj, ply, serialized};
+use crate::scene::{load_file, load_file_with};
 use crate::scene::studio::studio_for_mesh;
 
 fn temp_dir(name: &str) -> PathBuf {

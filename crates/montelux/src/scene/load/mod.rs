@@ -10,26 +10,3 @@ pub use options::{Interrupt, LoadOptions};
 
 #[cfg(test)]
 mod hostile_tests;
-
-use std::path::Path;
-
-use super::error::SceneResult;
-use super::scene::Scene;
-use super::studio::{studio_for_mesh_with, MESH_EXTENSIONS};
-
-/// Load a scene file: Mitsuba 3 XML, or a bare mesh (.obj, .ply, .serialized) placed in the
-/// default studio (studio.rs). `params` override the scene's `<default>`s, as
-/// `mitsuba -D name=value` does; one the scene does not use is an error.
-pub fn load_file(path: &Path, params: &[(String, String)]) -> SceneResult<Scene> {
-    load_file_with(path, &LoadOptions::new(params))
-}
-
-/// [`load_file`] with an interrupt check (`options.interrupt`, see `options.rs`).
-pub fn load_file_with(path: &Path, options: &LoadOptions) -> SceneResult<Scene> {
-    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
-    if MESH_EXTENSIONS.contains(&ext.as_str()) {
-        studio_for_mesh_with(path, options)
-    } else {
-        mitsuba_xml::load_file_with(path, options)
-    }
-}

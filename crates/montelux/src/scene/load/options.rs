@@ -68,7 +68,7 @@ impl<'a> Interrupt<'a> {
     }
 }
 
-/// Options of [`load_file_with`](super::load_file_with) and the readers behind it.
+/// Options of [`load_file_with`](crate::scene::load_file_with) and the readers behind it.
 #[derive(Clone, Copy, Default)]
 pub struct LoadOptions<'a> {
     /// `(name, value)` pairs overriding the scene's `<default>`s (`mitsuba -D name=value`).
