@@ -199,7 +199,7 @@ fn _render_convergence<'py>(
         Some(s) => spp_levels(s)?,
         None => (0..=8).map(|k| 1u32 << k).collect(),
     };
-    let largest = *levels.iter().max().expect("non-empty");
+    let largest = levels.iter().max().copied().unwrap_or(1);
     if largest.checked_mul(REFERENCE_FACTOR).is_none() && reference.is_none() {
         return Err(value_error(format!("`spp`: a self-rendered reference takes {REFERENCE_FACTOR} × the largest level, and {REFERENCE_FACTOR} × {largest} overflows; pass a `reference`")));
     }

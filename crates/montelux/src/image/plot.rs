@@ -542,11 +542,11 @@ impl LogLogPlot {
         let x_every = label_every(x_span, xw);
         let y_every = label_every(y_span, gh as f64);
         for k in xd.0..=xd.1 {
-            let (px, _) = lay.to_pixel(10f64.powi(k), 10f64.powi(yd.0)).unwrap();
+            let Some((px, _)) = lay.to_pixel(10f64.powi(k), 10f64.powi(yd.0)) else { continue };
             let px = px.round() as i64;
             if x_span >= 30.0 && k < xd.1 {
                 for m in 2..10 {
-                    let (mx, _) = lay.to_pixel(m as f64 * 10f64.powi(k), 10f64.powi(yd.0)).unwrap();
+                    let Some((mx, _)) = lay.to_pixel(m as f64 * 10f64.powi(k), 10f64.powi(yd.0)) else { continue };
                     let mx = mx.round() as i64;
                     cv.fill_rect(mx, t + 1, 1, b - t - 1, MINOR);
                     cv.fill_rect(mx, b, 1, 3, FRAME);
@@ -561,11 +561,11 @@ impl LogLogPlot {
             }
         }
         for k in yd.0..=yd.1 {
-            let (_, py) = lay.to_pixel(10f64.powi(xd.0), 10f64.powi(k)).unwrap();
+            let Some((_, py)) = lay.to_pixel(10f64.powi(xd.0), 10f64.powi(k)) else { continue };
             let py = py.round() as i64;
             if y_span >= 30.0 && k < yd.1 {
                 for m in 2..10 {
-                    let (_, my) = lay.to_pixel(10f64.powi(xd.0), m as f64 * 10f64.powi(k)).unwrap();
+                    let Some((_, my)) = lay.to_pixel(10f64.powi(xd.0), m as f64 * 10f64.powi(k)) else { continue };
                     let my = my.round() as i64;
                     cv.fill_rect(l + 1, my, r - l - 1, 1, MINOR);
                     cv.fill_rect(l - 3, my, 3, 1, FRAME);
@@ -644,7 +644,7 @@ impl LogLogPlot {
                 }
                 n
             };
-            let (x0, y0) = corners.iter().copied().min_by_key(|&c| crossings(c)).unwrap();
+            let (x0, y0) = corners.iter().copied().min_by_key(|&c| crossings(c)).unwrap_or(corners[0]);
             cv.fill_rect(x0, y0, bw, bh, WHITE);
             cv.stroke_rect(x0, y0, bw, bh, [0.5, 0.5, 0.5]);
             for (k, &i) in labelled.iter().enumerate() {
