@@ -1,16 +1,49 @@
-//! numpy ⇄ Rust conversions with shape checks that raise ValueError naming the argument.
+//! numpy ⇄ Rust conversions with shape checks that raise ValueError naming the argument:
+//! arrays (`as_float64`, rows, vectors, matrices) and integration domains (`parse_domain`).
 //! Allocations sized by the caller fail as `MemoryError`, never as a Rust panic or abort:
 //! new arrays come from `numpy.empty` (which raises it), copies from `try_reserve`.
 
 use numpy::{Element, PyArray1, PyArray2, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::exceptions::PyMemoryError;
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 
-use crate::value_error;
+use montelux::mc::integrand::check_domain;
+
+use crate::{to_py_err, value_error};
+
+/// `obj` as a C-contiguous float64 numpy array (no copy when it already is one).
+pub fn as_float64<'py>(py: Python<'py>, obj: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    if let Ok(a) = obj.cast::<PyArrayDyn<f64>>() {
+        if a.is_c_contiguous() {
+            return Ok(a.clone());
+        }
+    }
+    let np = py.import("numpy")?;
+    // complex values would lose their imaginary part to the float64 cast (numpy only warns)
+    if let Ok(kind) = obj.getattr("dtype").and_then(|d| d.getattr("kind")).and_then(|k| k.extract::<String>()) {
+        if kind == "c" {
+            return Err(value_error("it holds complex values (integrate the real and imaginary parts separately: np.real, np.imag)"));
+        }
+    }
+    let kwargs = PyDict::new(py);
+    kwargs.set_item("dtype", np.getattr("float64")?)?;
+    let arr = np.call_method("ascontiguousarray", (obj,), Some(&kwargs))?;
+    Ok(arr.cast_into::<PyArrayDyn<f64>>()?)
+}
+
+/// `domain` as a list of (a, b) pairs, validated.
+pub fn parse_domain(domain: &Bound<'_, PyAny>) -> PyResult<Vec<(f64, f64)>> {
+    let d: Vec<(f64, f64)> = domain
+        .extract()
+        .map_err(|_| value_error("`domain` must be a sequence of (a, b) pairs, e.g. [(0, 1), (0, 1)]"))?;
+    check_domain(&d).map_err(|e| to_py_err(e, None))?;
+    Ok(d)
+}
 
 /// A float64 array viewed as n rows of `cols` values: shape (n, cols), or (n,) when cols == 1.
 pub fn rows<'py>(py: Python<'py>, obj: &Bound<'py, PyAny>, cols: usize, name: &str) -> PyResult<(Vec<f64>, usize)> {
-    let arr = crate::integrate::as_float64(py, obj).map_err(|e| value_error(format!("`{name}` must be a numeric array: {e}")))?;
+    let arr = as_float64(py, obj).map_err(|e| value_error(format!("`{name}` must be a numeric array: {e}")))?;
     let shape: Vec<usize> = arr.shape().to_vec();
     let n = match shape.as_slice() {
         [n] if cols == 1 => *n,

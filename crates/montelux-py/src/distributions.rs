@@ -453,7 +453,7 @@ impl PyPiecewise2D {
         let (v, h, w) = matrix(py, image, "image")?;
         let d = match domain {
             Some(d) => {
-                let d = crate::integrate::parse_domain(d)?;
+                let d = crate::arrays::parse_domain(d)?;
                 if d.len() != 2 {
                     return Err(value_error(format!("`domain` must have 2 axes, got {}", d.len())));
                 }

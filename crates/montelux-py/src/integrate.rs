@@ -2,17 +2,16 @@
 //! vectorised (called with an (n, d) array, returning (n,) or (n, k)) and called in batches.
 
 use numpy::{PyArray1, PyArray2, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
-use pyo3::types::PyDict;
 use pyo3::prelude::*;
 
 use montelux::mc::error::{McError, McResult};
 use montelux::mc::estimate::fmt_sig;
-use montelux::mc::integrand::{check_domain, Integrand, TakeBatch};
+use montelux::mc::integrand::{Integrand, TakeBatch};
 use montelux::mc::integrate::{integrate as mc_integrate, integrate_points, Density, Integral, Options};
 use montelux::mc::quadrature::{quadrature as mc_quadrature, Rule};
 use montelux::mc::sequence::{PointSet, PointSetKind};
 
-use crate::arrays::{rows, to_array};
+use crate::arrays::{as_float64, parse_domain, rows, to_array};
 use crate::distributions::native_density;
 use crate::{to_py_err, value_error};
 
@@ -121,26 +120,6 @@ impl<'py> PyIntegrand<'py> {
     }
 }
 
-/// `obj` as a C-contiguous float64 numpy array (no copy when it already is one).
-pub fn as_float64<'py>(py: Python<'py>, obj: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    if let Ok(a) = obj.cast::<PyArrayDyn<f64>>() {
-        if a.is_c_contiguous() {
-            return Ok(a.clone());
-        }
-    }
-    let np = py.import("numpy")?;
-    // complex values would lose their imaginary part to the float64 cast (numpy only warns)
-    if let Ok(kind) = obj.getattr("dtype").and_then(|d| d.getattr("kind")).and_then(|k| k.extract::<String>()) {
-        if kind == "c" {
-            return Err(value_error("it holds complex values (integrate the real and imaginary parts separately: np.real, np.imag)"));
-        }
-    }
-    let kwargs = PyDict::new(py);
-    kwargs.set_item("dtype", np.getattr("float64")?)?;
-    let arr = np.call_method("ascontiguousarray", (obj,), Some(&kwargs))?;
-    Ok(arr.cast_into::<PyArrayDyn<f64>>()?)
-}
-
 impl Integrand for PyIntegrand<'_> {
     fn dim(&self) -> usize {
         self.dim
@@ -231,15 +210,6 @@ impl Density for PyDensity<'_> {
         pdf.copy_from_slice(&p);
         Ok(())
     }
-}
-
-/// `domain` as a list of (a, b) pairs, validated.
-pub fn parse_domain(domain: &Bound<'_, PyAny>) -> PyResult<Vec<(f64, f64)>> {
-    let d: Vec<(f64, f64)> = domain
-        .extract()
-        .map_err(|_| value_error("`domain` must be a sequence of (a, b) pairs, e.g. [(0, 1), (0, 1)]"))?;
-    check_domain(&d).map_err(|e| to_py_err(e, None))?;
-    Ok(d)
 }
 
 fn midpoint(domain: &[(f64, f64)]) -> Vec<f64> {

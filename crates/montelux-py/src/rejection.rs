@@ -4,8 +4,8 @@ use pyo3::prelude::*;
 
 use montelux::mc::rejection::{rejection_sample as mc_rejection, RejectionResult};
 
-use crate::arrays::to_array;
-use crate::integrate::{parse_domain, PyIntegrand};
+use crate::arrays::{parse_domain, to_array};
+use crate::integrate::PyIntegrand;
 use crate::{to_py_err, value_error};
 
 /// The result of ``rejection_sample``: the accepted points and the acceptance statistics.
