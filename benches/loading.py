@@ -56,7 +56,9 @@ def diamond(folder: str, levels: int) -> str:
         with open(os.path.join(folder, f"level{k}.xml"), "w") as f:
             if k + 1 < levels:
                 nxt = f"level{k + 1}.xml"
-                f.write(f'<scene version="3.0.0">\n  <include filename="{nxt}"/>\n  <include filename="{nxt}"/>\n</scene>\n')
+                f.write(
+                    f'<scene version="3.0.0">\n  <include filename="{nxt}"/>\n  <include filename="{nxt}"/>\n</scene>\n'
+                )
             else:
                 f.write('<scene version="3.0.0">\n  <shape type="sphere"/>\n</scene>\n')
     return os.path.join(folder, "level0.xml")
@@ -89,7 +91,9 @@ def run(cmd: list[str], timeout: float, rlimit_mb: int) -> dict:
             resource.setrlimit(resource.RLIMIT_AS, (rlimit_mb << 20, rlimit_mb << 20))
 
     t = time.perf_counter()
-    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, start_new_session=True, preexec_fn=limit)
+    p = subprocess.Popen(
+        cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, start_new_session=True, preexec_fn=limit
+    )
     deadline = t + timeout
     timed_out = False
     while True:
@@ -153,7 +157,10 @@ def main() -> None:
             r = run([a.bin, "info", path], a.timeout, a.rlimit_mb)
             r["case"] = label
             rows.append(r)
-            print(f"{label:55s} {r['wall']:8.2f} s  {r['rss_mib']:8.1f} MiB  exit {r['status']:7s}  {(r['loaded'] or r['last'])[:150]}", flush=True)
+            print(
+                f"{label:55s} {r['wall']:8.2f} s  {r['rss_mib']:8.1f} MiB  exit {r['status']:7s}  {(r['loaded'] or r['last'])[:150]}",
+                flush=True,
+            )
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
 
@@ -172,9 +179,13 @@ def main() -> None:
             f.write("each scene, one child process per case. *wall s*: the child's run time; *output*: the CLI's\n")
             f.write("`loaded in` line, or its last line (an error).\n")
         f.write(f"\n## {a.label or a.bin}\n\n")
-        f.write(f"- Date: {dt.datetime.now(dt.timezone.utc):%Y-%m-%d %H:%M} UTC; total {time.time() - started:.0f} s; time limit {a.timeout:.0f} s a case.\n")
-        f.write(f"- Machine: {cpu or platform.processor()}, {os.cpu_count()} CPUs; {platform.platform()}. Shared with other jobs: load average "
-                f"{' '.join(f'{x:.2f}' for x in load_before)} before, {' '.join(f'{x:.2f}' for x in os.getloadavg())} after.\n")
+        f.write(
+            f"- Date: {dt.datetime.now(dt.timezone.utc):%Y-%m-%d %H:%M} UTC; total {time.time() - started:.0f} s; time limit {a.timeout:.0f} s a case.\n"
+        )
+        f.write(
+            f"- Machine: {cpu or platform.processor()}, {os.cpu_count()} CPUs; {platform.platform()}. Shared with other jobs: load average "
+            f"{' '.join(f'{x:.2f}' for x in load_before)} before, {' '.join(f'{x:.2f}' for x in os.getloadavg())} after.\n"
+        )
         f.write(f"- Binary: `{a.bin}` (release profile); repository at {git}.\n")
         if a.rlimit_mb:
             f.write(f"- Each child ran with an address-space limit (RLIMIT_AS) of {a.rlimit_mb} MiB.\n")

@@ -62,8 +62,13 @@ import time
 import results_index  # benches/ (this script's folder)
 from concurrent.futures import ThreadPoolExecutor
 
-for _v in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMEXPR_NUM_THREADS",
-           "VECLIB_MAXIMUM_THREADS"):
+for _v in (
+    "OMP_NUM_THREADS",
+    "OPENBLAS_NUM_THREADS",
+    "MKL_NUM_THREADS",
+    "NUMEXPR_NUM_THREADS",
+    "VECLIB_MAXIMUM_THREADS",
+):
     os.environ.setdefault(_v, "1")
 
 import numpy as np  # noqa: E402
@@ -74,9 +79,9 @@ ROOT = os.path.dirname(HERE)
 # The hit record embreex's run(output=1) returns (tfar, u, v, Ng, geomID, primID), by
 # montelux's field names.
 EMBREE_FIELDS = ("t", "bary", "normal", "shape", "prim")
-EPS = 1e-4          # ray-origin offset along the normal (both scenes are ~2 units across)
-CHUNK = 32768       # rays per embreex call when Embree runs on several Python threads
-AGREE_TOL = 1e-4    # relative hit-distance tolerance of the cross-check
+EPS = 1e-4  # ray-origin offset along the normal (both scenes are ~2 units across)
+CHUNK = 32768  # rays per embreex call when Embree runs on several Python threads
+AGREE_TOL = 1e-4  # relative hit-distance tolerance of the cross-check
 
 # ---------------------------------------------------------------------------------------
 # Scenes
@@ -111,12 +116,12 @@ def cube_mesh():
 # The Cornell box of ../shared/scenes/cornell-box/scene.xml (= ml.Scene.cornell_box()):
 # (shape, scale, rotation axis, angle, translation); to_world = T·R·S.
 CORNELL = [
-    ("rect", (0.23, 0.19, 0.19), (1, 0, 0), 90, (0, 0.99, 0.01)),    # light
-    ("rect", (1, 1, 1), (1, 0, 0), -90, (0, -1, 0)),                # floor
-    ("rect", (1, 1, 1), (1, 0, 0), 90, (0, 1, 0)),                  # ceiling
-    ("rect", (1, 1, 1), (1, 0, 0), 0, (0, 0, -1)),                  # back
-    ("rect", (1, 1, 1), (0, 1, 0), -90, (1, 0, 0)),                 # green wall
-    ("rect", (1, 1, 1), (0, 1, 0), 90, (-1, 0, 0)),                 # red wall
+    ("rect", (0.23, 0.19, 0.19), (1, 0, 0), 90, (0, 0.99, 0.01)),  # light
+    ("rect", (1, 1, 1), (1, 0, 0), -90, (0, -1, 0)),  # floor
+    ("rect", (1, 1, 1), (1, 0, 0), 90, (0, 1, 0)),  # ceiling
+    ("rect", (1, 1, 1), (1, 0, 0), 0, (0, 0, -1)),  # back
+    ("rect", (1, 1, 1), (0, 1, 0), -90, (1, 0, 0)),  # green wall
+    ("rect", (1, 1, 1), (0, 1, 0), 90, (-1, 0, 0)),  # red wall
     ("cube", (0.3, 0.3, 0.3), (0, 1, 0), -17, (0.335, -0.7, 0.38)),  # small box
     ("cube", (0.3, 0.61, 0.3), (0, 1, 0), 18.25, (-0.33, -0.4, -0.28)),  # large box
 ]
@@ -138,7 +143,7 @@ def cornell_triangles():
 
 
 SPHERE_CAMERA = dict(origin=(0.4, 0.6, 2.4), target=(0, 0, 0), up=(0, 1, 0), fov=50.0)
-SPHERE_LIGHT = (np.array([3.0, 4.0, 5.0]), 0.5)   # a spherical light: centre, radius
+SPHERE_LIGHT = (np.array([3.0, 4.0, 5.0]), 0.5)  # a spherical light: centre, radius
 
 
 def displaced_sphere(n_theta, n_phi):
@@ -148,8 +153,13 @@ def displaced_sphere(n_theta, n_phi):
     ph = 2 * np.pi * np.arange(n_phi) / n_phi
     T, P = np.meshgrid(th, ph, indexing="ij")
     rng = np.random.default_rng(7)
-    r = (1 + 0.05 * np.sin(13 * T) * np.cos(17 * P) + 0.02 * np.sin(61 * T + 5 * P)
-         + 0.01 * np.sin(150 * T) * np.sin(140 * P) + 0.002 * rng.standard_normal(T.shape))
+    r = (
+        1
+        + 0.05 * np.sin(13 * T) * np.cos(17 * P)
+        + 0.02 * np.sin(61 * T + 5 * P)
+        + 0.01 * np.sin(150 * T) * np.sin(140 * P)
+        + 0.002 * rng.standard_normal(T.shape)
+    )
     V = np.stack([r * np.sin(T) * np.cos(P), r * np.cos(T), r * np.sin(T) * np.sin(P)], -1).reshape(-1, 3)
     V = np.concatenate([V, [[0, 1, 0], [0, -1, 0]]])
     north, south = len(V) - 2, len(V) - 1
@@ -160,16 +170,22 @@ def displaced_sphere(n_theta, n_phi):
     quads = np.concatenate([np.stack([a, b, c], -1).reshape(-1, 3), np.stack([a, c, d], -1).reshape(-1, 3)])
     jj = np.arange(n_phi)
     last = (n_theta - 2) * n_phi
-    caps = np.concatenate([np.stack([np.full(n_phi, north), jj, (jj + 1) % n_phi], -1),
-                           np.stack([np.full(n_phi, south), last + (jj + 1) % n_phi, last + jj], -1)])
+    caps = np.concatenate(
+        [
+            np.stack([np.full(n_phi, north), jj, (jj + 1) % n_phi], -1),
+            np.stack([np.full(n_phi, south), last + (jj + 1) % n_phi, last + jj], -1),
+        ]
+    )
     I = np.concatenate([quads, caps])
     return V.astype(np.float32), I.astype(np.int32)
 
 
 def write_ply(path, V, I):
-    header = ("ply\nformat binary_little_endian 1.0\ncomment montelux benches/raytracing.py\n"
-              f"element vertex {len(V)}\nproperty float x\nproperty float y\nproperty float z\n"
-              f"element face {len(I)}\nproperty list uchar int vertex_indices\nend_header\n")
+    header = (
+        "ply\nformat binary_little_endian 1.0\ncomment montelux benches/raytracing.py\n"
+        f"element vertex {len(V)}\nproperty float x\nproperty float y\nproperty float z\n"
+        f"element face {len(I)}\nproperty list uchar int vertex_indices\nend_header\n"
+    )
     face = np.empty(len(I), dtype=[("n", "u1"), ("v", "<i4", 3)])
     face["n"] = 3
     face["v"] = I
@@ -185,9 +201,9 @@ def write_sphere_xml(path, ply_name, res):
     with open(path, "w") as f:
         f.write(f"""<scene version="3.0.0">
     <sensor type="perspective">
-        <float name="fov" value="{c['fov']}"/>
+        <float name="fov" value="{c["fov"]}"/>
         <transform name="to_world">
-            <lookat origin="{fmt(c['origin'])}" target="{fmt(c['target'])}" up="{fmt(c['up'])}"/>
+            <lookat origin="{fmt(c["origin"])}" target="{fmt(c["target"])}" up="{fmt(c["up"])}"/>
         </transform>
         <film type="hdrfilm">
             <integer name="width" value="{res}"/>
@@ -258,7 +274,7 @@ def make_rays(scene, cam, res, light_points, inward, seed):
     hit = np.isfinite(h["t"])
     p = h["position"][hit]
     n = normalize(h["normal"][hit])
-    n = np.where((np.sum(n * d[hit], axis=1) > 0)[:, None], -n, n)   # facing the viewer
+    n = np.where((np.sum(n * d[hit], axis=1) > 0)[:, None], -n, n)  # facing the viewer
     L = light_points(len(p), rng)
     to_l = L - p
     side = np.where((np.sum(to_l * n, axis=1) >= 0)[:, None], n, -n)
@@ -295,11 +311,12 @@ def sphere_light_points(m, rng):
 def embree_scene(V, I, robust=True):
     from embreex import rtcore_scene as rtcs
     from embreex.mesh_construction import TriangleMesh
+
     es = rtcs.EmbreeScene(robust=robust)
     TriangleMesh(es, V, I)
     one = np.array([[0.0, 0.0, 1e6]], np.float32)
     c0, t0 = time.process_time(), time.perf_counter()
-    es.run(one, one)             # commits (builds the BVH) on the first call
+    es.run(one, one)  # commits (builds the BVH) on the first call
     return es, time.perf_counter() - t0, time.process_time() - c0
 
 
@@ -357,34 +374,51 @@ def seam_check(work, res):
     for montelux's built-in box, for the same triangles as Embree's loaded from a PLY, and
     Embree."""
     import montelux as ml
+
     V, I = np.load(os.path.join(work, "cornell_V.npy")), np.load(os.path.join(work, "cornell_I.npy"))
     write_ply(os.path.join(work, "cornell.ply"), V, I)
     with open(os.path.join(work, "cornell.xml"), "w") as f:
-        f.write('<scene version="3.0.0"><shape type="ply"><string name="filename" value="cornell.ply"/></shape></scene>\n')
+        f.write(
+            '<scene version="3.0.0"><shape type="ply"><string name="filename" value="cornell.ply"/></shape></scene>\n'
+        )
     o, d = f32(*camera_rays(CORNELL_CAMERA, res))
     em = embree_scene(V, I)[0].run(o, d, output=1)
     out = {"n": int(len(o))}
     for name, sc in (("builtin", ml.Scene.cornell_box()), ("ply", ml.load_scene(os.path.join(work, "cornell.xml")))):
         ok, tm, te = agree_t(sc.intersect(o.astype(np.float64), d.astype(np.float64)), em)
-        out[name] = {"agree": float(ok.mean()), "ml_miss_em_hit": int((np.isinf(tm) & np.isfinite(te)).sum()),
-                     "other": int((~ok).sum() - (np.isinf(tm) & np.isfinite(te)).sum())}
+        out[name] = {
+            "agree": float(ok.mean()),
+            "ml_miss_em_hit": int((np.isinf(tm) & np.isfinite(te)).sum()),
+            "other": int((~ok).sum() - (np.isinf(tm) & np.isfinite(te)).sum()),
+        }
         if name == "builtin" and (~ok).any():
             i = int(np.nonzero(~ok)[0][0])
-            out[name]["example"] = {"pixel": [i % res, i // res], "origin": o[i].tolist(), "dir": d[i].tolist(),
-                                    "t_montelux": float(tm[i]), "t_embree": float(te[i]),
-                                    "embree_hit_point": (o[i] + te[i] * d[i]).tolist() if np.isfinite(te[i]) else None}
+            out[name]["example"] = {
+                "pixel": [i % res, i // res],
+                "origin": o[i].tolist(),
+                "dir": d[i].tolist(),
+                "t_montelux": float(tm[i]),
+                "t_embree": float(te[i]),
+                "embree_hit_point": (o[i] + te[i] * d[i]).tolist() if np.isfinite(te[i]) else None,
+            }
     return out
 
 
 def worker(work, threads, reps, build_reps):
     import montelux as ml
     import embreex
-    out = {"threads": threads, "affinity": sorted(os.sched_getaffinity(0)),
-           "rayon_num_threads": os.environ.get("RAYON_NUM_THREADS"),
-           "montelux": getattr(ml, "__version__", "?"),
-           "embreex": getattr(embreex, "__version__", "?"), "scenes": {}}
+
+    out = {
+        "threads": threads,
+        "affinity": sorted(os.sched_getaffinity(0)),
+        "rayon_num_threads": os.environ.get("RAYON_NUM_THREADS"),
+        "montelux": getattr(ml, "__version__", "?"),
+        "embreex": getattr(embreex, "__version__", "?"),
+        "scenes": {},
+    }
     try:
         from embreex import rtcore
+
         out["embree"] = repr(rtcore.EmbreeDevice())
     except Exception as e:  # pragma: no cover
         out["embree"] = f"? ({e})"
@@ -408,8 +442,12 @@ def worker(work, threads, reps, build_reps):
         out["threads_in_process"] = len(os.listdir("/proc/self/task"))
     scenes = [
         ("cornell", lambda: ml.Scene.cornell_box(), Vc, Ic),
-        ("sphere", lambda: ml.load_scene(os.path.join(work, "sphere.xml")),
-         np.load(os.path.join(work, "sphere_V.npy")), np.load(os.path.join(work, "sphere_I.npy"))),
+        (
+            "sphere",
+            lambda: ml.load_scene(os.path.join(work, "sphere.xml")),
+            np.load(os.path.join(work, "sphere_V.npy")),
+            np.load(os.path.join(work, "sphere_I.npy")),
+        ),
     ]
     for name, load, V, I in scenes:
         res = {"triangles": int(len(I)), "build": {}, "rays": {}}
@@ -429,23 +467,29 @@ def worker(work, threads, reps, build_reps):
         res["build"]["embree_nonrobust"] = [{"wall": fw, "cpu": fc}]
         E, Ef = Embree(es, threads), Embree(es_fast, threads)
         rays = dict(np.load(os.path.join(work, f"{name}_rays.npz")))
-        kinds = [k for k in ("camera", "shadow", "diffuse", "diffuse-inward", "null", "null-shadow") if f"{k}_o" in rays]
+        kinds = [
+            k for k in ("camera", "shadow", "diffuse", "diffuse-inward", "null", "null-shadow") if f"{k}_o" in rays
+        ]
         for kind in kinds:
             o, d = rays[f"{kind}_o"], rays[f"{kind}_d"]
             t = rays.get(f"{kind}_t")
             o64, d64 = o.astype(np.float64), d.astype(np.float64)
             t64 = t.astype(np.float64) if t is not None else None
             if t is not None:
-                calls = {"montelux": lambda: sc.occluded(o, d, t),
-                         "embree": lambda: E.occluded(o, d, t),
-                         "embree_nonrobust": lambda: Ef.occluded(o, d, t),
-                         "montelux_full": lambda: sc.occluded(o64, d64, t64)}
+                calls = {
+                    "montelux": lambda: sc.occluded(o, d, t),
+                    "embree": lambda: E.occluded(o, d, t),
+                    "embree_nonrobust": lambda: Ef.occluded(o, d, t),
+                    "montelux_full": lambda: sc.occluded(o64, d64, t64),
+                }
             else:
-                calls = {"montelux": lambda: sc.intersect(o, d, fields=EMBREE_FIELDS),
-                         "embree": lambda: E.intersect(o, d),
-                         "embree_nonrobust": lambda: Ef.intersect(o, d),
-                         "montelux_full": lambda: sc.intersect(o64, d64)}
-            results = {k: f() for k, f in calls.items()}          # warm-up, and the answers
+                calls = {
+                    "montelux": lambda: sc.intersect(o, d, fields=EMBREE_FIELDS),
+                    "embree": lambda: E.intersect(o, d),
+                    "embree_nonrobust": lambda: Ef.intersect(o, d),
+                    "montelux_full": lambda: sc.intersect(o64, d64),
+                }
+            results = {k: f() for k, f in calls.items()}  # warm-up, and the answers
             times = {k: [] for k in calls}
             cpus = {k: [] for k in calls}
             for _ in range(reps):
@@ -456,12 +500,19 @@ def worker(work, threads, reps, build_reps):
                     cpus[k].append(time.process_time() - c0)
             entry = {"n": int(len(o)), "times": times, "cpu": cpus}
             if not kind.startswith("null"):
-                entry["agree"], entry["ml_hits"], entry["em_hits"] = agreement(kind, results["montelux"], results["embree"])
+                entry["agree"], entry["ml_hits"], entry["em_hits"] = agreement(
+                    kind, results["montelux"], results["embree"]
+                )
             res["rays"][kind] = entry
-            print(f"  [{threads} thr] {name:7s} {kind:14s} n={len(o):7d} "
-                  + "  ".join(f"{k} {len(o) / statistics.median(v) / 1e6:6.2f} Mr/s (cpu/wall "
-                              f"{sum(cpus[k]) / sum(v):.2f})" for k, v in times.items())
-                  + (f"  agree {entry['agree'] * 100:.3f}%" if "agree" in entry else ""), flush=True)
+            print(
+                f"  [{threads} thr] {name:7s} {kind:14s} n={len(o):7d} "
+                + "  ".join(
+                    f"{k} {len(o) / statistics.median(v) / 1e6:6.2f} Mr/s (cpu/wall {sum(cpus[k]) / sum(v):.2f})"
+                    for k, v in times.items()
+                )
+                + (f"  agree {entry['agree'] * 100:.3f}%" if "agree" in entry else ""),
+                flush=True,
+            )
         out["scenes"][name] = res
         del sc, es, es_fast, E, Ef
     if threads == 1:
@@ -475,6 +526,7 @@ def worker(work, threads, reps, build_reps):
 
 def prepare(work, quick):
     import montelux as ml
+
     n_sph = (200, 200) if quick else (1000, 1000)
     res = {"cornell": 256 if quick else 1024, "sphere": 320 if quick else 1280}
     V, I = cornell_triangles()
@@ -486,9 +538,14 @@ def prepare(work, quick):
     write_sphere_xml(os.path.join(work, "sphere.xml"), "sphere.ply", res["sphere"])
     np.save(os.path.join(work, "sphere_V.npy"), V)
     np.save(os.path.join(work, "sphere_I.npy"), I)
-    info = {"sphere_grid": n_sph, "sphere_triangles": int(len(I)), "sphere_vertices": int(len(V)),
-            "ply_mb": os.path.getsize(os.path.join(work, "sphere.ply")) / 2**20,
-            "res": res, "generate_s": time.perf_counter() - t0}
+    info = {
+        "sphere_grid": n_sph,
+        "sphere_triangles": int(len(I)),
+        "sphere_vertices": int(len(V)),
+        "ply_mb": os.path.getsize(os.path.join(work, "sphere.ply")) / 2**20,
+        "res": res,
+        "generate_s": time.perf_counter() - t0,
+    }
     for name, scene, cam, lp, inward in [
         ("cornell", ml.Scene.cornell_box(), CORNELL_CAMERA, cornell_light_points, False),
         ("sphere", ml.load_scene(os.path.join(work, "sphere.xml")), SPHERE_CAMERA, sphere_light_points, True),
@@ -508,10 +565,12 @@ def prepare(work, quick):
 
 def idle_fraction(seconds=2.0):
     """Share of all CPUs' time that was idle over the next `seconds` (from /proc/stat)."""
+
     def read():
         with open("/proc/stat") as f:
             v = [int(x) for x in f.readline().split()[1:]]
         return v[3] + v[4], sum(v)
+
     try:
         i0, t0 = read()
         time.sleep(seconds)
@@ -535,8 +594,18 @@ def wait_for_idle(max_wait):
 def run_worker(work, threads, reps, build_reps, max_wait):
     idle, waited = wait_for_idle(max_wait)
     env = dict(os.environ, RAYON_NUM_THREADS=str(threads), MONTELUX_RT_UNPIN="1")
-    cmd = [sys.executable, os.path.abspath(__file__), "--worker", str(threads), "--work", work,
-           "--reps", str(reps), "--build-reps", str(build_reps)]
+    cmd = [
+        sys.executable,
+        os.path.abspath(__file__),
+        "--worker",
+        str(threads),
+        "--work",
+        work,
+        "--reps",
+        str(reps),
+        "--build-reps",
+        str(build_reps),
+    ]
     if threads == 1 and shutil.which("taskset"):
         cmd = ["taskset", "-c", str(min(os.sched_getaffinity(0))), *cmd]
     print(f"== worker, {threads} thread(s): {' '.join(cmd[:3]) if cmd[0] == 'taskset' else ''}", flush=True)
@@ -553,8 +622,11 @@ def cargo_bench_log():
     if not path or not os.path.exists(path):
         return None, "not run (benches/raytracing.sh runs it; BENCH_CARGO=0 skips it)"
     text = open(path, errors="replace").read()
-    keep = [ln.rstrip() for ln in text.splitlines()
-            if re.search(r"triangles$|BVH:|build:|Mr/s|^\s+rays\s|^error|panicked", ln)]
+    keep = [
+        ln.rstrip()
+        for ln in text.splitlines()
+        if re.search(r"triangles$|BVH:|build:|Mr/s|^\s+rays\s|^error|panicked", ln)
+    ]
     if rc not in ("0", None) or not keep:
         why = "timed out" if rc in ("124", "137") else f"exit status {rc}"
         return keep or None, f"no usable output ({why}); last lines: " + " | ".join(text.strip().splitlines()[-3:])
@@ -563,6 +635,7 @@ def cargo_bench_log():
 
 # ---------------------------------------------------------------------------------------
 # Report
+
 
 def med(xs):
     return statistics.median(xs)
@@ -573,9 +646,13 @@ def mrays(entry, k):
 
 
 def machine_info():
-    info = {"date": datetime.datetime.now().astimezone().strftime("%Y-%m-%d %H:%M %Z"),
-            "python": platform.python_version(), "numpy": np.__version__,
-            "platform": platform.platform(), "nproc": os.cpu_count()}
+    info = {
+        "date": datetime.datetime.now().astimezone().strftime("%Y-%m-%d %H:%M %Z"),
+        "python": platform.python_version(),
+        "numpy": np.__version__,
+        "platform": platform.platform(),
+        "nproc": os.cpu_count(),
+    }
     try:
         ls = subprocess.run(["lscpu"], capture_output=True, text=True).stdout
         for key in ("Model name", "CPU(s)", "Thread(s) per core", "Core(s) per socket", "L2 cache", "L3 cache"):
@@ -589,20 +666,28 @@ def machine_info():
     except OSError:
         pass
     try:
-        info["git"] = subprocess.run(["git", "-C", ROOT, "rev-parse", "--short", "HEAD"], capture_output=True,
-                                     text=True).stdout.strip()
-        dirty = subprocess.run(["git", "-C", ROOT, "status", "--porcelain", "--", "crates/montelux/src/geometry"],
-                               capture_output=True, text=True).stdout.strip()
+        info["git"] = subprocess.run(
+            ["git", "-C", ROOT, "rev-parse", "--short", "HEAD"], capture_output=True, text=True
+        ).stdout.strip()
+        dirty = subprocess.run(
+            ["git", "-C", ROOT, "status", "--porcelain", "--", "crates/montelux/src/geometry"],
+            capture_output=True,
+            text=True,
+        ).stdout.strip()
         info["geometry_dirty"] = [ln[3:] for ln in dirty.splitlines()]
     except OSError:
         pass
     return info
 
 
-KIND_LABEL = {"camera": "camera (closest hit)", "shadow": "shadow (occlusion, t_max)",
-              "diffuse": "diffuse bounce (closest hit)", "diffuse-inward": "diffuse, inward (long, closest hit)",
-              "null": "null: misses the scene box (intersect)",
-              "null-shadow": "null: misses the scene box (occluded)"}
+KIND_LABEL = {
+    "camera": "camera (closest hit)",
+    "shadow": "shadow (occlusion, t_max)",
+    "diffuse": "diffuse bounce (closest hit)",
+    "diffuse-inward": "diffuse, inward (long, closest hit)",
+    "null": "null: misses the scene box (intersect)",
+    "null-shadow": "null: misses the scene box (occluded)",
+}
 
 
 def report(info, prep, workers, cargo, elapsed, quick):
@@ -612,42 +697,67 @@ def report(info, prep, workers, cargo, elapsed, quick):
     nall = wn["threads"]
     L.append("# Ray-tracing benchmark: montelux BVH vs Embree 4")
     L.append("")
-    L.append("Written by `bash benches/raytracing.sh` (`benches/raytracing.py`)" + (" — QUICK RUN, not for quoting" if quick else "") + ".")
+    L.append(
+        "Written by `bash benches/raytracing.sh` (`benches/raytracing.py`)"
+        + (" — QUICK RUN, not for quoting" if quick else "")
+        + "."
+    )
     L.append("")
     L.append(f"- Date: {info['date']}; total run {elapsed / 60:.1f} min.")
-    L.append(f"- Machine: {info.get('Model name', '?')}, {info.get('CPU(s)', '?')} CPUs "
-             f"({info.get('Core(s) per socket', '?')} cores × {info.get('Thread(s) per core', '?')} thread), "
-             f"L2 {info.get('L2 cache', '?')}, L3 {info.get('L3 cache', '?')}; {info['platform']}. "
-             f"Shared with other jobs: load average {info['load_before']} before, {info['load_after']} after; "
-             + ", ".join(f"before the {wk['threads']}-thread worker the CPUs were {wk['idle_before'] * 100:.0f}% idle "
-                         f"(waited {wk['waited_s']:.0f} s)" for wk in workers if wk.get("idle_before") is not None) + ".")
-    L.append(f"- Versions: montelux {w1['montelux']} (git {info.get('git', '?')}"
-             + (f", uncommitted changes in geometry/: {', '.join(info['geometry_dirty'])}" if info.get("geometry_dirty") else "")
-             + f"; {info.get('rustc', 'rustc ?')}, release wheel built by maturin); "
-             f"embreex {w1['embreex']} ({w1['embree']}); Python {info['python']}, numpy {info['numpy']}.")
-    L.append(f"- Scenes: Cornell box ({w1['scenes']['cornell']['triangles']} triangles, `ml.Scene.cornell_box()`; the same "
-             f"triangles rebuilt in numpy for Embree); displaced UV sphere {prep['sphere_grid'][0]}×{prep['sphere_grid'][1]}: "
-             f"{prep['sphere_triangles']:,} triangles, {prep['sphere_vertices']:,} vertices, binary PLY "
-             f"({prep['ply_mb']:.0f} MiB) loaded by `ml.load_scene` from a Mitsuba XML file; the same arrays to Embree.")
-    L.append(f"- Rays: camera {prep['res']['cornell']}² (Cornell, {prep['cornell_hit_fraction'] * 100:.1f}% hit) and "
-             f"{prep['res']['sphere']}² (sphere, {prep['sphere_hit_fraction'] * 100:.1f}% hit); one shadow and one "
-             "diffuse ray per camera hit. Median of "
-             f"{len(next(iter(w1['scenes']['sphere']['rays'].values()))['times']['montelux'])} timed calls "
-             "after one warm-up call, the engines interleaved.")
+    L.append(
+        f"- Machine: {info.get('Model name', '?')}, {info.get('CPU(s)', '?')} CPUs "
+        f"({info.get('Core(s) per socket', '?')} cores × {info.get('Thread(s) per core', '?')} thread), "
+        f"L2 {info.get('L2 cache', '?')}, L3 {info.get('L3 cache', '?')}; {info['platform']}. "
+        f"Shared with other jobs: load average {info['load_before']} before, {info['load_after']} after; "
+        + ", ".join(
+            f"before the {wk['threads']}-thread worker the CPUs were {wk['idle_before'] * 100:.0f}% idle "
+            f"(waited {wk['waited_s']:.0f} s)"
+            for wk in workers
+            if wk.get("idle_before") is not None
+        )
+        + "."
+    )
+    L.append(
+        f"- Versions: montelux {w1['montelux']} (git {info.get('git', '?')}"
+        + (
+            f", uncommitted changes in geometry/: {', '.join(info['geometry_dirty'])}"
+            if info.get("geometry_dirty")
+            else ""
+        )
+        + f"; {info.get('rustc', 'rustc ?')}, release wheel built by maturin); "
+        f"embreex {w1['embreex']} ({w1['embree']}); Python {info['python']}, numpy {info['numpy']}."
+    )
+    L.append(
+        f"- Scenes: Cornell box ({w1['scenes']['cornell']['triangles']} triangles, `ml.Scene.cornell_box()`; the same "
+        f"triangles rebuilt in numpy for Embree); displaced UV sphere {prep['sphere_grid'][0]}×{prep['sphere_grid'][1]}: "
+        f"{prep['sphere_triangles']:,} triangles, {prep['sphere_vertices']:,} vertices, binary PLY "
+        f"({prep['ply_mb']:.0f} MiB) loaded by `ml.load_scene` from a Mitsuba XML file; the same arrays to Embree."
+    )
+    L.append(
+        f"- Rays: camera {prep['res']['cornell']}² (Cornell, {prep['cornell_hit_fraction'] * 100:.1f}% hit) and "
+        f"{prep['res']['sphere']}² (sphere, {prep['sphere_hit_fraction'] * 100:.1f}% hit); one shadow and one "
+        "diffuse ray per camera hit. Median of "
+        f"{len(next(iter(w1['scenes']['sphere']['rays'].values()))['times']['montelux'])} timed calls "
+        "after one warm-up call, the engines interleaved."
+    )
     L.append("")
-    L.append("**Both engines are measured through Python array interfaces**: input conversion, output allocation "
-             "and (for Embree on several threads) chunking and concatenation are inside every number. "
-             "Both get float32 arrays and return the same hit record, float32 t, u, v (barycentrics), Ng and "
-             "int32 ids (montelux: `fields=(\"t\", \"bary\", \"normal\", \"shape\", \"prim\")`); the "
-             "*montelux full record* column is montelux given float64 arrays and returning its default record "
-             "(also position, shading normal, uv) in float64/int64. The *null* row "
-             "(rays that miss the scene's bounding box) shows that per-ray cost of each wrapper.")
+    L.append(
+        "**Both engines are measured through Python array interfaces**: input conversion, output allocation "
+        "and (for Embree on several threads) chunking and concatenation are inside every number. "
+        "Both get float32 arrays and return the same hit record, float32 t, u, v (barycentrics), Ng and "
+        'int32 ids (montelux: `fields=("t", "bary", "normal", "shape", "prim")`); the '
+        "*montelux full record* column is montelux given float64 arrays and returning its default record "
+        "(also position, shading normal, uv) in float64/int64. The *null* row "
+        "(rays that miss the scene's bounding box) shows that per-ray cost of each wrapper."
+    )
     L.append("")
-    L.append("Embree: `EmbreeScene(robust=True)` (embreex's default, `RTC_SCENE_FLAG_ROBUST`, the watertight mode "
-             "comparable to montelux's watertight triangle test) is the column the ratios use; the non-robust "
-             "(default Embree) speed is given alongside. Single-thread Embree is single-ray `rtcIntersect1` / "
-             "`rtcOccluded1` in embreex's loop; all-threads Embree is that loop on "
-             f"{nall} Python threads (it releases the GIL), chunks of {CHUNK} rays.")
+    L.append(
+        "Embree: `EmbreeScene(robust=True)` (embreex's default, `RTC_SCENE_FLAG_ROBUST`, the watertight mode "
+        "comparable to montelux's watertight triangle test) is the column the ratios use; the non-robust "
+        "(default Embree) speed is given alongside. Single-thread Embree is single-ray `rtcIntersect1` / "
+        "`rtcOccluded1` in embreex's loop; all-threads Embree is that loop on "
+        f"{nall} Python threads (it releases the GIL), chunks of {CHUNK} rays."
+    )
     L.append("")
 
     # Verdicts
@@ -657,39 +767,73 @@ def report(info, prep, workers, cargo, elapsed, quick):
         for kind in ("diffuse", "diffuse-inward"):
             e = w1["scenes"][scene]["rays"].get(kind)
             if e:
-                verdict_rows.append((scene, kind, mrays(e, "montelux") / mrays(e, "embree"),
-                                     mrays(e, "montelux") / mrays(e, "embree_nonrobust")))
+                verdict_rows.append(
+                    (
+                        scene,
+                        kind,
+                        mrays(e, "montelux") / mrays(e, "embree"),
+                        mrays(e, "montelux") / mrays(e, "embree_nonrobust"),
+                    )
+                )
     bN = wn["scenes"]["sphere"]["build"]["montelux"]
     build_rate_wall = prep["sphere_triangles"] / med([b["wall"] for b in bN]) / 1e6
-    build_rate_own = prep["sphere_triangles"] / med([b["reported"] for b in bN]) / 1e6 if all(b["reported"] for b in bN) else None
+    build_rate_own = (
+        prep["sphere_triangles"] / med([b["reported"] for b in bN]) / 1e6 if all(b["reported"] for b in bN) else None
+    )
     L.append("## Verdicts")
     L.append("")
     ok_inc = all(r[2] >= 0.8 for r in verdict_rows)
-    L.append(f"- **Incoherent rays, single thread, ≥ 80% of Embree's rays/s: {'MET' if ok_inc else 'NOT MET'}.** "
-             + "; ".join(f"{s} {k}: {r * 100:.0f}% of Embree robust ({rf * 100:.0f}% of non-robust)" for s, k, r, rf in verdict_rows) + ".")
-    L.append(f"- **Build ≥ 5M triangles/s on {nall} cores: {'MET' if build_rate_wall >= 5 else 'NOT MET'}.** "
-             f"Sphere ({prep['sphere_triangles'] / 1e6:.2f}M triangles), {nall} threads: {build_rate_wall:.2f} M tris/s "
-             f"(first-query wall time, median of {len(bN)})"
-             + (f"; {build_rate_own:.2f} M tris/s by montelux's own reported build seconds" if build_rate_own else "")
-             + f". Embree robust commit: {prep['sphere_triangles'] / med([b['wall'] for b in wn['scenes']['sphere']['build']['embree']]) / 1e6:.2f} M tris/s.")
+    L.append(
+        f"- **Incoherent rays, single thread, ≥ 80% of Embree's rays/s: {'MET' if ok_inc else 'NOT MET'}.** "
+        + "; ".join(
+            f"{s} {k}: {r * 100:.0f}% of Embree robust ({rf * 100:.0f}% of non-robust)" for s, k, r, rf in verdict_rows
+        )
+        + "."
+    )
+    L.append(
+        f"- **Build ≥ 5M triangles/s on {nall} cores: {'MET' if build_rate_wall >= 5 else 'NOT MET'}.** "
+        f"Sphere ({prep['sphere_triangles'] / 1e6:.2f}M triangles), {nall} threads: {build_rate_wall:.2f} M tris/s "
+        f"(first-query wall time, median of {len(bN)})"
+        + (f"; {build_rate_own:.2f} M tris/s by montelux's own reported build seconds" if build_rate_own else "")
+        + f". Embree robust commit: {prep['sphere_triangles'] / med([b['wall'] for b in wn['scenes']['sphere']['build']['embree']]) / 1e6:.2f} M tris/s."
+    )
     b1 = w1["scenes"]["sphere"]["build"]["montelux"]
     rate1 = prep["sphere_triangles"] / med([b["wall"] for b in b1]) / 1e6
     cpu_n = med([b["cpu"] / b["wall"] for b in bN])
-    got = med([sum(wn["scenes"][sc_]["rays"][k]["cpu"]["montelux"]) / sum(wn["scenes"][sc_]["rays"][k]["times"]["montelux"])
-               for sc_ in ("cornell", "sphere") for k in ("camera", "diffuse", "diffuse-inward") if k in wn["scenes"][sc_]["rays"]])
+    got = med(
+        [
+            sum(wn["scenes"][sc_]["rays"][k]["cpu"]["montelux"])
+            / sum(wn["scenes"][sc_]["rays"][k]["times"]["montelux"])
+            for sc_ in ("cornell", "sphere")
+            for k in ("camera", "diffuse", "diffuse-inward")
+            if k in wn["scenes"][sc_]["rays"]
+        ]
+    )
     if nall > 1 and min(got, cpu_n) < 0.75 * nall:
-        L.insert(len(L) - 2, f"> **Warning:** the {nall}-thread run got only {got:.2f} cores for traversal and {cpu_n:.2f} for "
-                 "the build (CPU ÷ wall): other jobs were using this shared machine, so its all-threads numbers "
-                 "understate both engines. Rerun when the machine is idle.")
+        L.insert(
+            len(L) - 2,
+            f"> **Warning:** the {nall}-thread run got only {got:.2f} cores for traversal and {cpu_n:.2f} for "
+            "the build (CPU ÷ wall): other jobs were using this shared machine, so its all-threads numbers "
+            "understate both engines. Rerun when the machine is idle.",
+        )
         L.insert(len(L) - 2, "")
-    L.append(f"  The same build on 1 thread: {rate1:.2f} M tris/s; the {nall}-thread build got {cpu_n:.2f} cores "
-             f"(CPU ÷ wall); {nall}× the 1-thread rate would be {nall * rate1:.2f} M tris/s.")
-    agrees = [(wk["threads"], s, k, e["agree"]) for wk in workers for s, sd in wk["scenes"].items()
-              for k, e in sd["rays"].items() if "agree" in e]
+    L.append(
+        f"  The same build on 1 thread: {rate1:.2f} M tris/s; the {nall}-thread build got {cpu_n:.2f} cores "
+        f"(CPU ÷ wall); {nall}× the 1-thread rate would be {nall * rate1:.2f} M tris/s."
+    )
+    agrees = [
+        (wk["threads"], s, k, e["agree"])
+        for wk in workers
+        for s, sd in wk["scenes"].items()
+        for k, e in sd["rays"].items()
+        if "agree" in e
+    ]
     worst = min(agrees, key=lambda a: a[3])
-    L.append(f"- **Cross-check (hit distances / occlusion agree for ≥ 99.9% of rays): "
-             f"{'MET' if worst[3] >= 0.999 else 'NOT MET'}** — worst: {worst[1]} {worst[2]} ({worst[0]} thr) "
-             f"{worst[3] * 100:.3f}%.")
+    L.append(
+        f"- **Cross-check (hit distances / occlusion agree for ≥ 99.9% of rays): "
+        f"{'MET' if worst[3] >= 0.999 else 'NOT MET'}** — worst: {worst[1]} {worst[2]} ({worst[0]} thr) "
+        f"{worst[3] * 100:.3f}%."
+    )
     L.append("")
 
     # Traversal table
@@ -714,35 +858,53 @@ def report(info, prep, workers, cargo, elapsed, quick):
                 mf = mrays(e, "montelux_full") if "montelux_full" in e["times"] else float("nan")
                 row += f"{m:.2f} | {em:.2f} | {m / em:.2f} | {ef:.2f} | {mf:.2f} | "
             ag = [wk["scenes"][scene]["rays"][kind].get("agree") for wk in workers]
-            row += (f"{min(ag) * 100:.3f}% |" if ag[0] is not None else "— |")
+            row += f"{min(ag) * 100:.3f}% |" if ag[0] is not None else "— |"
             L.append(row)
     L.append("")
-    L.append("Thread scaling (all threads ÷ 1 thread): "
-             + "; ".join(f"{s} {k}: montelux {mrays(wn['scenes'][s]['rays'][k], 'montelux') / mrays(w1['scenes'][s]['rays'][k], 'montelux'):.2f}×, "
-                         f"Embree {mrays(wn['scenes'][s]['rays'][k], 'embree') / mrays(w1['scenes'][s]['rays'][k], 'embree'):.2f}×"
-                         for s in ("cornell", "sphere") for k in ("camera", "diffuse")) + ".")
+    L.append(
+        "Thread scaling (all threads ÷ 1 thread): "
+        + "; ".join(
+            f"{s} {k}: montelux {mrays(wn['scenes'][s]['rays'][k], 'montelux') / mrays(w1['scenes'][s]['rays'][k], 'montelux'):.2f}×, "
+            f"Embree {mrays(wn['scenes'][s]['rays'][k], 'embree') / mrays(w1['scenes'][s]['rays'][k], 'embree'):.2f}×"
+            for s in ("cornell", "sphere")
+            for k in ("camera", "diffuse")
+        )
+        + "."
+    )
     L.append("")
+
     def cores(wk, s, k, eng):
         e = wk["scenes"][s]["rays"][k]
         return sum(e["cpu"][eng]) / sum(e["times"][eng])
+
     for wk in workers:
-        L.append(f"Cores actually obtained in the {wk['threads']}-thread run (process CPU time ÷ wall time of the "
-                 f"timed calls; {wk['threads']} would be perfect, less means other jobs on this shared machine took "
-                 "the rest): "
-                 + "; ".join(f"{s} {k}: montelux {cores(wk, s, k, 'montelux'):.2f}, Embree {cores(wk, s, k, 'embree'):.2f}"
-                             for s in ("cornell", "sphere") for k in ("camera", "diffuse")) + ".")
+        L.append(
+            f"Cores actually obtained in the {wk['threads']}-thread run (process CPU time ÷ wall time of the "
+            f"timed calls; {wk['threads']} would be perfect, less means other jobs on this shared machine took "
+            "the rest): "
+            + "; ".join(
+                f"{s} {k}: montelux {cores(wk, s, k, 'montelux'):.2f}, Embree {cores(wk, s, k, 'embree'):.2f}"
+                for s in ("cornell", "sphere")
+                for k in ("camera", "diffuse")
+            )
+            + "."
+        )
         L.append("")
     L.append("")
     # Wrapper-subtracted estimate
-    L.append("Per-ray time with the wrapper's cost (the null row) subtracted, single thread, ns/ray "
-             "(an estimate of traversal alone; noisy):")
+    L.append(
+        "Per-ray time with the wrapper's cost (the null row) subtracted, single thread, ns/ray "
+        "(an estimate of traversal alone; noisy):"
+    )
     L.append("")
     L.append("| scene | rays | montelux | Embree | ratio of speeds |")
     L.append("|---|---|---:|---:|---:|")
     for scene in ("cornell", "sphere"):
         rs = w1["scenes"][scene]["rays"]
-        ns = {k: (med(rs[k]["times"]["montelux"]) / rs[k]["n"] * 1e9, med(rs[k]["times"]["embree"]) / rs[k]["n"] * 1e9)
-              for k in ("null", "null-shadow")}
+        ns = {
+            k: (med(rs[k]["times"]["montelux"]) / rs[k]["n"] * 1e9, med(rs[k]["times"]["embree"]) / rs[k]["n"] * 1e9)
+            for k in ("null", "null-shadow")
+        }
         for kind, e in rs.items():
             if kind.startswith("null"):
                 continue
@@ -757,12 +919,16 @@ def report(info, prep, workers, cargo, elapsed, quick):
     # Build table
     L.append("## BVH build")
     L.append("")
-    L.append("montelux: wall time of the first `scene.bvh_stats()` (builds the BVH; includes copying the shapes "
-             "into the accelerator) and the build seconds montelux reports; Embree: `rtcCommitScene` (first "
-             "`run`). CPU = process CPU seconds over the same interval (all threads); wall < CPU means more than "
-             "one core was used. Medians.")
+    L.append(
+        "montelux: wall time of the first `scene.bvh_stats()` (builds the BVH; includes copying the shapes "
+        "into the accelerator) and the build seconds montelux reports; Embree: `rtcCommitScene` (first "
+        "`run`). CPU = process CPU seconds over the same interval (all threads); wall < CPU means more than "
+        "one core was used. Medians."
+    )
     L.append("")
-    L.append("| scene | triangles | threads | montelux wall ms | montelux M tris/s | montelux reported ms | montelux CPU ms | Embree ms | Embree M tris/s | Embree CPU ms | Embree non-robust ms |")
+    L.append(
+        "| scene | triangles | threads | montelux wall ms | montelux M tris/s | montelux reported ms | montelux CPU ms | Embree ms | Embree M tris/s | Embree CPU ms | Embree non-robust ms |"
+    )
     L.append("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     for scene in ("cornell", "sphere"):
         for wk in workers:
@@ -772,35 +938,53 @@ def report(info, prep, workers, cargo, elapsed, quick):
             mr = [x["reported"] for x in b["montelux"] if x["reported"] is not None]
             ew = med([x["wall"] for x in b["embree"]])
             ms = lambda x: f"{x * 1e3:.3f}" if x < 0.1 else f"{x * 1e3:.0f}"  # noqa: E731
-            L.append(f"| {scene} | {ntri:,} | {wk['threads']} | {ms(mw)} | {ntri / mw / 1e6:.2f} | "
-                     f"{(ms(med(mr)) if med(mr) > 0 else '< 1 (printed in whole ms)') if mr else '?'} | {ms(med([x['cpu'] for x in b['montelux']]))} | "
-                     f"{ms(ew)} | {ntri / ew / 1e6:.2f} | {ms(med([x['cpu'] for x in b['embree']]))} | "
-                     f"{ms(b['embree_nonrobust'][0]['wall'])} |")
+            L.append(
+                f"| {scene} | {ntri:,} | {wk['threads']} | {ms(mw)} | {ntri / mw / 1e6:.2f} | "
+                f"{(ms(med(mr)) if med(mr) > 0 else '< 1 (printed in whole ms)') if mr else '?'} | {ms(med([x['cpu'] for x in b['montelux']]))} | "
+                f"{ms(ew)} | {ntri / ew / 1e6:.2f} | {ms(med([x['cpu'] for x in b['embree']]))} | "
+                f"{ms(b['embree_nonrobust'][0]['wall'])} |"
+            )
     L.append("")
-    L.append(f"montelux's own statistics ({nall} threads): Cornell `{wn['scenes']['cornell']['bvh_stats']}`; "
-             f"sphere `{wn['scenes']['sphere']['bvh_stats']}`.")
+    L.append(
+        f"montelux's own statistics ({nall} threads): Cornell `{wn['scenes']['cornell']['bvh_stats']}`; "
+        f"sphere `{wn['scenes']['sphere']['bvh_stats']}`."
+    )
     L.append("")
-    L.append(f"Loading the sphere scene (`ml.load_scene`, PLY parse, not in the build time): "
-             f"{med([x['load_s'] for x in wn['scenes']['sphere']['build']['montelux']]):.2f} s.")
+    L.append(
+        f"Loading the sphere scene (`ml.load_scene`, PLY parse, not in the build time): "
+        f"{med([x['load_s'] for x in wn['scenes']['sphere']['build']['montelux']]):.2f} s."
+    )
     L.append("")
 
     # Notes computed from the numbers above
     L.append("## Notes (computed from this run)")
     L.append("")
-    wr = {s: {k: [med(w1["scenes"][s]["rays"][k]["times"][e]) / w1["scenes"][s]["rays"][k]["n"] * 1e9
-                  for e in ("montelux", "embree")] for k in ("null", "null-shadow")} for s in ("cornell", "sphere")}
+    wr = {
+        s: {
+            k: [
+                med(w1["scenes"][s]["rays"][k]["times"][e]) / w1["scenes"][s]["rays"][k]["n"] * 1e9
+                for e in ("montelux", "embree")
+            ]
+            for k in ("null", "null-shadow")
+        }
+        for s in ("cornell", "sphere")
+    }
     cam = w1["scenes"]["cornell"]["rays"]["camera"]
     cam_ns = med(cam["times"]["montelux"]) / cam["n"] * 1e9
+
     def span(k, i):
         a, b = sorted((wr["cornell"][k][i], wr["sphere"][k][i]))
         return f"{a:.0f}–{b:.0f}" if round(a) != round(b) else f"{a:.0f}"
-    L.append(f"- Python wrapper, single thread: montelux `intersect` costs {span('null', 0)} ns per ray that hits nothing "
-             f"(embreex `run(output=1)`: {span('null', 1)} ns), `occluded` {span('null-shadow', 0)} ns (embreex "
-             f"{span('null-shadow', 1)} ns); that is {wr['cornell']['null'][0] / cam_ns * 100:.0f}% of montelux's time per "
-             f"Cornell camera ray. In the {nall}-thread run the null rows got only {cores(wn, 'cornell', 'null', 'montelux'):.2f} / "
-             f"{cores(wn, 'sphere', 'null', 'montelux'):.2f} cores for montelux (Embree's chunked calls "
-             f"{cores(wn, 'cornell', 'null', 'embree'):.2f} / {cores(wn, 'sphere', 'null', 'embree'):.2f}): "
-             "what is left of montelux's wrapper runs on one thread around the parallel traversal.")
+
+    L.append(
+        f"- Python wrapper, single thread: montelux `intersect` costs {span('null', 0)} ns per ray that hits nothing "
+        f"(embreex `run(output=1)`: {span('null', 1)} ns), `occluded` {span('null-shadow', 0)} ns (embreex "
+        f"{span('null-shadow', 1)} ns); that is {wr['cornell']['null'][0] / cam_ns * 100:.0f}% of montelux's time per "
+        f"Cornell camera ray. In the {nall}-thread run the null rows got only {cores(wn, 'cornell', 'null', 'montelux'):.2f} / "
+        f"{cores(wn, 'sphere', 'null', 'montelux'):.2f} cores for montelux (Embree's chunked calls "
+        f"{cores(wn, 'cornell', 'null', 'embree'):.2f} / {cores(wn, 'sphere', 'null', 'embree'):.2f}): "
+        "what is left of montelux's wrapper runs on one thread around the parallel traversal."
+    )
     sub = []
     for scene in ("cornell", "sphere"):
         rs = w1["scenes"][scene]["rays"]
@@ -810,14 +994,18 @@ def report(info, prep, workers, cargo, elapsed, quick):
                 pm = med(rs[kind]["times"]["montelux"]) / rs[kind]["n"] * 1e9 - nm
                 pe = med(rs[kind]["times"]["embree"]) / rs[kind]["n"] * 1e9 - ne
                 sub.append(pe / pm)
-    L.append(f"- With the wrapper's cost taken out, montelux's closest-hit traversal runs at {min(sub) * 100:.0f}–{max(sub) * 100:.0f}% of "
-             "Embree's speed (robust), so the gap to the 80% target is in the traversal itself, not in the Python layer; "
-             "the Rust-only `cargo bench` numbers below (no Python at all) tell the same.")
+    L.append(
+        f"- With the wrapper's cost taken out, montelux's closest-hit traversal runs at {min(sub) * 100:.0f}–{max(sub) * 100:.0f}% of "
+        "Embree's speed (robust), so the gap to the 80% target is in the traversal itself, not in the Python layer; "
+        "the Rust-only `cargo bench` numbers below (no Python at all) tell the same."
+    )
     bs = wn["scenes"]["sphere"]["build"]["montelux"]
     if all(b["reported"] for b in bs):
-        L.append(f"- Build: the first query's wall time exceeds montelux's own build seconds by "
-                 f"{med([b['wall'] - b['reported'] for b in bs]) * 1e3:.0f} ms on the sphere (copying the shapes into the "
-                 "accelerator, and the statistics pass).")
+        L.append(
+            f"- Build: the first query's wall time exceeds montelux's own build seconds by "
+            f"{med([b['wall'] - b['reported'] for b in bs]) * 1e3:.0f} ms on the sphere (copying the shapes into the "
+            "accelerator, and the statistics pass)."
+        )
     L.append("")
 
     # Seam check
@@ -826,16 +1014,20 @@ def report(info, prep, workers, cargo, elapsed, quick):
         b, pl = sc_["builtin"], sc_["ply"]
         L.append("## Cross-check at exact pixel centres (untimed)")
         L.append("")
-        L.append(f"The timed camera rays are jittered within their pixels. Through exact pixel centres of a "
-                 f"{int(round(sc_['n'] ** 0.5))}² grid the Cornell camera's diagonal rays pass exactly through the box's "
-                 f"corner seams (where two wall rectangles meet). There `ml.Scene.cornell_box()` agrees with Embree "
-                 f"for {b['agree'] * 100:.3f}% of rays ({b['ml_miss_em_hit']} rays that montelux misses and Embree hits, "
-                 f"{b['other']} other differences); the same 36 triangles as Embree's, loaded into montelux from a PLY, "
-                 f"agree for {pl['agree'] * 100:.3f}% ({pl['ml_miss_em_hit']} misses).")
+        L.append(
+            f"The timed camera rays are jittered within their pixels. Through exact pixel centres of a "
+            f"{int(round(sc_['n'] ** 0.5))}² grid the Cornell camera's diagonal rays pass exactly through the box's "
+            f"corner seams (where two wall rectangles meet). There `ml.Scene.cornell_box()` agrees with Embree "
+            f"for {b['agree'] * 100:.3f}% of rays ({b['ml_miss_em_hit']} rays that montelux misses and Embree hits, "
+            f"{b['other']} other differences); the same 36 triangles as Embree's, loaded into montelux from a PLY, "
+            f"agree for {pl['agree'] * 100:.3f}% ({pl['ml_miss_em_hit']} misses)."
+        )
         if "example" in b:
             ex = b["example"]
-            L.append(f"Example: pixel {ex['pixel']}, direction {[round(x, 6) for x in ex['dir']]}: montelux t = {ex['t_montelux']}, "
-                     f"Embree t = {ex['t_embree']:.6f} at {[round(x, 7) for x in ex['embree_hit_point']] if ex['embree_hit_point'] else None}.")
+            L.append(
+                f"Example: pixel {ex['pixel']}, direction {[round(x, 6) for x in ex['dir']]}: montelux t = {ex['t_montelux']}, "
+                f"Embree t = {ex['t_embree']:.6f} at {[round(x, 7) for x in ex['embree_hit_point']] if ex['embree_hit_point'] else None}."
+            )
         L.append("")
 
     # Cargo bench
@@ -843,8 +1035,10 @@ def report(info, prep, workers, cargo, elapsed, quick):
     L.append("")
     lines, why = cargo
     if lines:
-        L.append("No Python in these numbers (crates/montelux/benches/bvh.rs: its own displaced sphere of 1,048,576 "
-                 "triangles and a Cornell box; 512² camera rays; best of 3; all threads = rayon's pool). Output:")
+        L.append(
+            "No Python in these numbers (crates/montelux/benches/bvh.rs: its own displaced sphere of 1,048,576 "
+            "triangles and a Cornell box; 512² camera rays; best of 3; all threads = rayon's pool). Output:"
+        )
         L.append("")
         L.append("```")
         L.extend(lines)
@@ -862,8 +1056,10 @@ def report(info, prep, workers, cargo, elapsed, quick):
     for wk in workers:
         for s, sd in wk["scenes"].items():
             for k, e in sd["rays"].items():
-                L.append(f"{wk['threads']}T {s} {k} n={e['n']}: " + "; ".join(
-                    f"{eng} " + " ".join(f"{t:.4f}" for t in ts) for eng, ts in e["times"].items()))
+                L.append(
+                    f"{wk['threads']}T {s} {k} n={e['n']}: "
+                    + "; ".join(f"{eng} " + " ".join(f"{t:.4f}" for t in ts) for eng, ts in e["times"].items())
+                )
     L.append("```")
     L.append("")
     L.append("</details>")
@@ -879,8 +1075,12 @@ def main():
     ap.add_argument("--work")
     ap.add_argument("--reps", type=int, default=9)
     ap.add_argument("--build-reps", type=int, default=3)
-    ap.add_argument("--max-wait", type=float, default=60.0,
-                    help="seconds to wait, before each worker, for other jobs to leave the CPUs idle (default 60)")
+    ap.add_argument(
+        "--max-wait",
+        type=float,
+        default=60.0,
+        help="seconds to wait, before each worker, for other jobs to leave the CPUs idle (default 60)",
+    )
     args = ap.parse_args()
     if args.worker:
         out = worker(args.work, args.worker, args.reps, args.build_reps)
@@ -894,12 +1094,17 @@ def main():
     try:
         print(f"== preparing scenes and rays in {work}", flush=True)
         prep = prepare(work, args.quick)
-        print(f"   sphere: {prep['sphere_triangles']:,} triangles; hit fractions cornell "
-              f"{prep['cornell_hit_fraction']:.3f} sphere {prep['sphere_hit_fraction']:.3f}", flush=True)
+        print(
+            f"   sphere: {prep['sphere_triangles']:,} triangles; hit fractions cornell "
+            f"{prep['cornell_hit_fraction']:.3f} sphere {prep['sphere_hit_fraction']:.3f}",
+            flush=True,
+        )
         reps = 3 if args.quick else args.reps
         threads = sorted({1, os.cpu_count() or 1})
-        workers = [run_worker(work, t, reps, 2 if args.quick else args.build_reps, 0 if args.quick else args.max_wait)
-                   for t in threads]
+        workers = [
+            run_worker(work, t, reps, 2 if args.quick else args.build_reps, 0 if args.quick else args.max_wait)
+            for t in threads
+        ]
         if len(workers) == 1:
             workers = workers * 2
         info["load_after"] = " ".join(f"{x:.2f}" for x in os.getloadavg())
@@ -910,8 +1115,16 @@ def main():
     path = os.path.join(args.out, "RESULTS-raytracing.md")
     with open(path, "w") as f:
         f.write(text)
-    results_index.write_section(args.out, "raytracing", results_index.summary(
-        text, ("Verdicts", "Traversal", "BVH build"), "Ray tracing: montelux BVH vs Embree 4", "RESULTS-raytracing.md"))
+    results_index.write_section(
+        args.out,
+        "raytracing",
+        results_index.summary(
+            text,
+            ("Verdicts", "Traversal", "BVH build"),
+            "Ray tracing: montelux BVH vs Embree 4",
+            "RESULTS-raytracing.md",
+        ),
+    )
     print(f"== wrote {path} and its section of {os.path.join(args.out, 'RESULTS.md')}")
     print(text.split("## Traversal")[0].split("## Verdicts")[1])
 

@@ -62,8 +62,13 @@ import time
 import results_index  # benches/ (this script's folder)
 import xml.etree.ElementTree as ET
 
-for _v in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMEXPR_NUM_THREADS",
-           "VECLIB_MAXIMUM_THREADS"):
+for _v in (
+    "OMP_NUM_THREADS",
+    "OPENBLAS_NUM_THREADS",
+    "MKL_NUM_THREADS",
+    "NUMEXPR_NUM_THREADS",
+    "VECLIB_MAXIMUM_THREADS",
+):
     os.environ.setdefault(_v, "1")
 
 import numpy as np  # noqa: E402
@@ -78,32 +83,59 @@ CORNELL_REF_SPP = 8192
 TESTS_REF_SPP = 32000
 
 # linear sRGB -> CIE XYZ (the matrix of ../shared/scenes/README.md)
-RGB2XYZ = np.array([[0.412453, 0.357580, 0.180423],
-                    [0.212671, 0.715160, 0.072169],
-                    [0.019334, 0.119193, 0.950227]])
+RGB2XYZ = np.array([[0.412453, 0.357580, 0.180423], [0.212671, 0.715160, 0.072169], [0.019334, 0.119193, 0.950227]])
 
 RENDERERS = ("montelux", "mitsuba-scalar", "mitsuba-llvm")
 VARIANT = {"mitsuba-scalar": "scalar_rgb", "mitsuba-llvm": "llvm_ad_rgb"}
-LABEL = {"montelux": "montelux", "mitsuba-scalar": "Mitsuba scalar_rgb", "mitsuba-llvm": "Mitsuba llvm_ad_rgb",
-         "montelux-cli": "montelux CLI"}
+LABEL = {
+    "montelux": "montelux",
+    "mitsuba-scalar": "Mitsuba scalar_rgb",
+    "mitsuba-llvm": "Mitsuba llvm_ad_rgb",
+    "montelux-cli": "montelux CLI",
+}
 # error-vs-time sweep keys with the low-discrepancy sampler
 LD = "+ld"
-LABEL.update({"montelux" + LD: "montelux, Sobol-Owen", "mitsuba-scalar" + LD: "Mitsuba scalar_rgb, ldsampler",
-              "mitsuba-llvm" + LD: "Mitsuba llvm_ad_rgb, ldsampler"})
+LABEL.update(
+    {
+        "montelux" + LD: "montelux, Sobol-Owen",
+        "mitsuba-scalar" + LD: "Mitsuba scalar_rgb, ldsampler",
+        "mitsuba-llvm" + LD: "Mitsuba llvm_ad_rgb, ldsampler",
+    }
+)
 
 CONFIG = {
-    "full": dict(reps=3, test_reps=2, sweep_reps=2, threads=2,
-                 cornell=[(256, 16), (512, 8)], big=dict(res=256, spp=16, grid=720),
-                 test_samples=250_000, test_limit=None,
-                 sweep_levels=[1, 2, 4, 8, 16, 32, 64, 128, 256, 512, 1024], sweep_budget=22.0,
-                 film_spp=4, film_renders=8,
-                 ref_spp={"cornell-512": 256, "bigmesh": 512}, ref_chunks=8),
-    "quick": dict(reps=1, test_reps=1, sweep_reps=1, threads=2,
-                  cornell=[(256, 2), (128, 2)], big=dict(res=64, spp=4, grid=100),
-                  test_samples=20_000, test_limit=3,
-                  sweep_levels=[1, 2, 4, 8], sweep_budget=2.0,
-                  film_spp=2, film_renders=3,
-                  ref_spp={"cornell-128": 32, "bigmesh": 32}, ref_chunks=4),
+    "full": dict(
+        reps=3,
+        test_reps=2,
+        sweep_reps=2,
+        threads=2,
+        cornell=[(256, 16), (512, 8)],
+        big=dict(res=256, spp=16, grid=720),
+        test_samples=250_000,
+        test_limit=None,
+        sweep_levels=[1, 2, 4, 8, 16, 32, 64, 128, 256, 512, 1024],
+        sweep_budget=22.0,
+        film_spp=4,
+        film_renders=8,
+        ref_spp={"cornell-512": 256, "bigmesh": 512},
+        ref_chunks=8,
+    ),
+    "quick": dict(
+        reps=1,
+        test_reps=1,
+        sweep_reps=1,
+        threads=2,
+        cornell=[(256, 2), (128, 2)],
+        big=dict(res=64, spp=4, grid=100),
+        test_samples=20_000,
+        test_limit=3,
+        sweep_levels=[1, 2, 4, 8],
+        sweep_budget=2.0,
+        film_spp=2,
+        film_renders=3,
+        ref_spp={"cornell-128": 32, "bigmesh": 32},
+        ref_chunks=4,
+    ),
 }
 
 
@@ -116,9 +148,10 @@ def displaced_sphere(n_theta, n_phi):
     area-weighted vertex normals: 2·n_phi·(n_theta-1) triangles."""
     sys.path.insert(0, HERE)
     from raytracing import displaced_sphere as sphere  # noqa: E402
+
     V, I = sphere(n_theta, n_phi)
     V64 = V.astype(np.float64)
-    fn = np.cross(V64[I[:, 1]] - V64[I[:, 0]], V64[I[:, 2]] - V64[I[:, 0]])   # 2·area·normal
+    fn = np.cross(V64[I[:, 1]] - V64[I[:, 0]], V64[I[:, 2]] - V64[I[:, 0]])  # 2·area·normal
     N = np.zeros_like(V64)
     for k in range(3):
         np.add.at(N, I[:, k], fn)
@@ -127,10 +160,12 @@ def displaced_sphere(n_theta, n_phi):
 
 
 def write_ply(path, V, N, I):
-    header = ("ply\nformat binary_little_endian 1.0\ncomment montelux benches/render.py\n"
-              f"element vertex {len(V)}\nproperty float x\nproperty float y\nproperty float z\n"
-              "property float nx\nproperty float ny\nproperty float nz\n"
-              f"element face {len(I)}\nproperty list uchar int vertex_indices\nend_header\n")
+    header = (
+        "ply\nformat binary_little_endian 1.0\ncomment montelux benches/render.py\n"
+        f"element vertex {len(V)}\nproperty float x\nproperty float y\nproperty float z\n"
+        "property float nx\nproperty float ny\nproperty float nz\n"
+        f"element face {len(I)}\nproperty list uchar int vertex_indices\nend_header\n"
+    )
     vert = np.concatenate([V, N], axis=1).astype("<f4")
     face = np.empty(len(I), dtype=[("n", "u1"), ("v", "<i4", 3)])
     face["n"] = 3
@@ -220,6 +255,7 @@ def mitsuba_test_scenes(limit=None):
     import glob
 
     import montelux as ml
+
     root = os.path.join(SHARED, "mitsuba-tests", "tests", "scenes")
     out, skipped = [], []
     for f in sorted(glob.glob(os.path.join(root, "*", "*.xml"))):
@@ -254,10 +290,12 @@ def worker(job_path):
     out = {"renderer": rend, "threads": threads, "tasks": []}
     if rend == "montelux":
         import montelux as ml
+
         out["version"] = ml.__version__
     else:
         import drjit as dr
         import mitsuba as mi
+
         mi.set_variant(VARIANT[rend])
         dr.set_thread_count(threads)
         out["version"] = f"mitsuba {mi.__version__}, drjit {dr.__version__}"
@@ -278,7 +316,7 @@ def worker(job_path):
         spent = 0.0
         for i, r in enumerate(task["renders"]):
             if task.get("budget") and i > 1 and spent + 2.1 * rec["renders"][-1]["wall"] > task["budget"]:
-                break   # sweep: the next level (2× the spp) would not fit the budget
+                break  # sweep: the next level (2× the spp) would not fit the budget
             c0, w0 = time.process_time(), time.perf_counter()
             if rend == "montelux":
                 res = ml.render(scene, spp=r["spp"], seed=r["seed"], threads=threads)
@@ -291,9 +329,18 @@ def worker(job_path):
             w1, c1 = time.perf_counter(), time.process_time()
             if i > 0 or not task.get("budget"):
                 spent += w1 - w0
-            rec["renders"].append({"spp": r["spp"], "seed": r["seed"], "wall": w1 - w0, "cpu": c1 - c0,
-                                   "reported": reported, "t_end": time.monotonic(), "warmup": r.get("warmup", False),
-                                   "mean": float(np.mean(img))})
+            rec["renders"].append(
+                {
+                    "spp": r["spp"],
+                    "seed": r["seed"],
+                    "wall": w1 - w0,
+                    "cpu": c1 - c0,
+                    "reported": reported,
+                    "t_end": time.monotonic(),
+                    "warmup": r.get("warmup", False),
+                    "mean": float(np.mean(img)),
+                }
+            )
             if r.get("save"):
                 np.save(r["save"], np.ascontiguousarray(img, np.float32))
         out["tasks"].append(rec)
@@ -356,8 +403,7 @@ class Runner:
         outp = os.path.join(self.work, f"out{self.n}.json")
         with open(job, "w") as f:
             json.dump({"renderer": renderer, "threads": threads, "tasks": tasks, "out": outp}, f)
-        env = dict(os.environ, RAYON_NUM_THREADS=str(threads),
-                   HOME=home or os.path.join(self.cache, "drjit-home"))
+        env = dict(os.environ, RAYON_NUM_THREADS=str(threads), HOME=home or os.path.join(self.cache, "drjit-home"))
         os.makedirs(env["HOME"], exist_ok=True)
         idle0, tot0 = proc_stat()
         t0 = time.monotonic()
@@ -371,31 +417,58 @@ class Runner:
             res = json.load(f)
         busy = ((tot1 - tot0) - (idle1 - idle0)) / TICK
         cpu = ru.ru_utime + ru.ru_stime
-        res.update(proc_wall=t1 - t0, maxrss_mb=res.get("vmhwm_mb") or ru.ru_maxrss / 1024, proc_cpu=cpu,
-                   others_cores=max(0.0, busy - cpu) / (t1 - t0), tag=tag)
+        res.update(
+            proc_wall=t1 - t0,
+            maxrss_mb=res.get("vmhwm_mb") or ru.ru_maxrss / 1024,
+            proc_cpu=cpu,
+            others_cores=max(0.0, busy - cpu) / (t1 - t0),
+            tag=tag,
+        )
         for t in res["tasks"]:
             if t["renders"]:
                 t["cold_s"] = t["renders"][0]["t_end"] - t0 if len(res["tasks"]) == 1 else None
         self.log.append(res)
         w = [r for t in res["tasks"] for r in t["renders"]] or [{"wall": 0.0, "cpu": 0.0}]
-        print(f"   {renderer:15} {threads}T {','.join(t['name'] for t in tasks)[:40]:40} "
-              f"process {t1 - t0:6.1f} s, last render {w[-1]['wall']:6.2f} s "
-              f"({w[-1]['cpu'] / max(w[-1]['wall'], 1e-9):.2f} cores), peak RSS {res['maxrss_mb']:.0f} MiB, "
-              f"others {res['others_cores']:.2f} cores", flush=True)
+        print(
+            f"   {renderer:15} {threads}T {','.join(t['name'] for t in tasks)[:40]:40} "
+            f"process {t1 - t0:6.1f} s, last render {w[-1]['wall']:6.2f} s "
+            f"({w[-1]['cpu'] / max(w[-1]['wall'], 1e-9):.2f} cores), peak RSS {res['maxrss_mb']:.0f} MiB, "
+            f"others {res['others_cores']:.2f} cores",
+            flush=True,
+        )
         return res
 
     def run_cli(self, cli, xml, params, spp, threads=None):
         threads = threads or self.threads
         out = os.path.join(self.work, "cli.exr")
         rss_file = os.path.join(self.work, "cli-rss.json")
-        cmd = [sys.executable, "-c", LAUNCHER, rss_file,
-               cli, "render", xml, "--spp", str(spp), "--threads", str(threads), "-q", "-o", out]
+        cmd = [
+            sys.executable,
+            "-c",
+            LAUNCHER,
+            rss_file,
+            cli,
+            "render",
+            xml,
+            "--spp",
+            str(spp),
+            "--threads",
+            str(threads),
+            "-q",
+            "-o",
+            out,
+        ]
         for k, v in params.items():
             cmd += ["-D", f"{k}={v}"]
         idle0, tot0 = proc_stat()
         t0 = time.monotonic()
-        p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                             env=dict(os.environ, RAYON_NUM_THREADS=str(threads)))
+        p = subprocess.Popen(
+            cmd,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.STDOUT,
+            text=True,
+            env=dict(os.environ, RAYON_NUM_THREADS=str(threads)),
+        )
         text = p.stdout.read()
         _, status, ru = os.wait4(p.pid, 0)
         t1 = time.monotonic()
@@ -407,11 +480,20 @@ class Runner:
             child = json.load(f)
         ru_maxrss, cpu = child["maxrss_kb"], child["cpu"]
         busy = ((tot1 - tot0) - (idle1 - idle0)) / TICK
-        res = dict(proc_wall=t1 - t0, maxrss_mb=ru_maxrss / 1024, proc_cpu=cpu,
-                   reported_s=float(m.group(1)) if m else None, reported_msps=float(m.group(2)) if m else None,
-                   others_cores=max(0.0, busy - cpu) / (t1 - t0), output=text.strip())
-        print(f"   montelux CLI    {threads}T {os.path.basename(os.path.dirname(xml))[:40]:40} process {t1 - t0:6.1f} s, "
-              f"peak RSS {res['maxrss_mb']:.0f} MiB ({text.strip()[:60]}…)", flush=True)
+        res = dict(
+            proc_wall=t1 - t0,
+            maxrss_mb=ru_maxrss / 1024,
+            proc_cpu=cpu,
+            reported_s=float(m.group(1)) if m else None,
+            reported_msps=float(m.group(2)) if m else None,
+            others_cores=max(0.0, busy - cpu) / (t1 - t0),
+            output=text.strip(),
+        )
+        print(
+            f"   montelux CLI    {threads}T {os.path.basename(os.path.dirname(xml))[:40]:40} process {t1 - t0:6.1f} s, "
+            f"peak RSS {res['maxrss_mb']:.0f} MiB ({text.strip()[:60]}…)",
+            flush=True,
+        )
         return res
 
 
@@ -438,6 +520,7 @@ def wait_for_idle(max_wait, threshold=0.8):
 
 def read_rgb(path):
     import montelux as ml
+
     px, _ = ml.read_image(path, channels=["R", "G", "B"])
     return np.asarray(px, np.float64)
 
@@ -473,14 +556,14 @@ class Reference:
         h, w = img_xyz.shape[:2]
         for dy in range(-3, 4):
             for dx in range(-3, 4):
-                near[3:3 + h, 3:3 + w] |= bright[3 + dy:3 + dy + h, 3 + dx:3 + dx + w]
-        self.keep = ~near[3:3 + h, 3:3 + w]
+                near[3 : 3 + h, 3 : 3 + w] |= bright[3 + dy : 3 + dy + h, 3 + dx : 3 + dx + w]
+        self.keep = ~near[3 : 3 + h, 3 : 3 + w]
         self.noise_away = float(self.noise_map[self.keep].mean()) if self.keep.any() else 0.0
 
     @classmethod
     def from_exr(cls, ref, var, spp, source):
         r = xyz(read_rgb(ref))
-        v = np.clip(xyz(read_rgb(var)), 0, None)   # the var images hold XYZ variances stored as RGB
+        v = np.clip(xyz(read_rgb(var)), 0, None)  # the var images hold XYZ variances stored as RGB
         return cls(r, v.mean(axis=-1) / spp, source)
 
     def rmse(self, img_rgb):
@@ -520,7 +603,9 @@ def make_reference(runner, key, renderer, xml, params, spp, chunks, cache):
         meta = json.loads(str(z["meta"]))
         return Reference(z["img"], z["noise_map"], meta["source"] + " (cached)", float(z["noise_block"]))
     per = max(1, spp // chunks)
-    renders = [{"spp": per, "seed": 1000 + k, "save": os.path.join(runner.work, f"{tag}-{k}.npy")} for k in range(chunks)]
+    renders = [
+        {"spp": per, "seed": 1000 + k, "save": os.path.join(runner.work, f"{tag}-{k}.npy")} for k in range(chunks)
+    ]
     print(f"== reference for {key}: {renderer}, {chunks} × {per} spp", flush=True)
     res = runner.run(renderer, [{"name": key, "xml": xml, "params": params, "renders": renders}], tag="reference")
     imgs = np.stack([xyz(np.load(r["save"])) for r in renders])
@@ -529,8 +614,13 @@ def make_reference(runner, key, renderer, xml, params, spp, chunks, cache):
     noise_block = float(np.mean(np.stack([blocks(x) for x in imgs]).var(axis=0, ddof=1)) / chunks)
     secs = sum(r["wall"] for r in res["tasks"][0]["renders"])
     source = f"{LABEL[renderer]}, {per * chunks} spp ({chunks} chunks), {secs:.0f} s"
-    np.savez(path, img=img, noise_map=noise_map, noise_block=noise_block,
-             meta=json.dumps({"source": source, "xml": xml, "params": params}))
+    np.savez(
+        path,
+        img=img,
+        noise_map=noise_map,
+        noise_block=noise_block,
+        meta=json.dumps({"source": source, "xml": xml, "params": params}),
+    )
     return Reference(img, noise_map, source, noise_block)
 
 
@@ -575,12 +665,27 @@ def fmt(x, digits=3, unit=""):
 def main_scene_tasks(cfg, big_xml):
     scenes = []
     for res, spp in cfg["cornell"]:
-        scenes.append(dict(key=f"cornell-{res}", title=f"Cornell box {res}², path, max_depth 8", xml=CORNELL_XML,
-                           params={"res": res, "max_depth": 8, "spp": spp}, spp=spp, pixels=res * res))
+        scenes.append(
+            dict(
+                key=f"cornell-{res}",
+                title=f"Cornell box {res}², path, max_depth 8",
+                xml=CORNELL_XML,
+                params={"res": res, "max_depth": 8, "spp": spp},
+                spp=spp,
+                pixels=res * res,
+            )
+        )
     b = cfg["big"]
-    scenes.append(dict(key="bigmesh", title=f"displaced sphere in the Cornell box {b['res']}², path, max_depth 8",
-                       xml=big_xml, params={"res": b["res"], "max_depth": 8, "spp": b["spp"]}, spp=b["spp"],
-                       pixels=b["res"] ** 2))
+    scenes.append(
+        dict(
+            key="bigmesh",
+            title=f"displaced sphere in the Cornell box {b['res']}², path, max_depth 8",
+            xml=big_xml,
+            params={"res": b["res"], "max_depth": 8, "spp": b["spp"]},
+            spp=b["spp"],
+            pixels=b["res"] ** 2,
+        )
+    )
     return scenes
 
 
@@ -592,17 +697,34 @@ def run_benchmark(args, cfg, out_dir, cache):
     renderers = [r for r in RENDERERS if args.llvm or r != "mitsuba-llvm"]
     info = machine_info(args)
     info["load_before"] = os.getloadavg()
-    cli = os.path.join(os.environ.get("CARGO_TARGET_DIR", os.path.join(ROOT, "target")), os.environ.get("BENCH_PROFILE", "dist"), "montelux")
+    cli = os.path.join(
+        os.environ.get("CARGO_TARGET_DIR", os.path.join(ROOT, "target")),
+        os.environ.get("BENCH_PROFILE", "dist"),
+        "montelux",
+    )
     cli = cli if os.path.exists(cli) else None
-    data = {"config": cfg, "info": info, "renderers": renderers, "main": {}, "tests": {}, "sweep": {}, "cli": {},
-            "baseline": {}, "scaling": {}, "scaling2": {}, "refs": {}}
+    data = {
+        "config": cfg,
+        "info": info,
+        "renderers": renderers,
+        "main": {},
+        "tests": {},
+        "sweep": {},
+        "cli": {},
+        "baseline": {},
+        "scaling": {},
+        "scaling2": {},
+        "refs": {},
+    }
     print("== preparing scenes", flush=True)
     big_xml, ntri, ply_size = make_bigmesh(cache, cfg["big"]["grid"])
     data["bigmesh"] = {"xml": big_xml, "triangles": ntri, "ply_mib": ply_size / 2**20, "grid": cfg["big"]["grid"]}
     tests, skipped = mitsuba_test_scenes(cfg["test_limit"])
     data["tests_skipped"] = skipped
-    print(f"   mitsuba-tests: {len(tests)} scenes montelux renders; not supported: {', '.join(s for s, _ in skipped)}",
-          flush=True)
+    print(
+        f"   mitsuba-tests: {len(tests)} scenes montelux renders; not supported: {', '.join(s for s, _ in skipped)}",
+        flush=True,
+    )
     scenes = main_scene_tasks(cfg, big_xml)
     idle, waited = wait_for_idle(args.max_wait)
     info["idle_at_start"], info["waited_s"] = idle, waited
@@ -622,10 +744,17 @@ def run_benchmark(args, cfg, out_dir, cache):
                     p = {k: v for k, v in sc["params"].items() if k != "spp"}
                     data["cli"].setdefault(sc["key"], []).append(runner.run_cli(cli, sc["xml"], p, sc["spp"]))
                     continue
-                renders = [{"spp": sc["spp"], "seed": 1 + 10 * rep, "warmup": True},
-                           {"spp": sc["spp"], "seed": 2 + 10 * rep,
-                            "save": os.path.join(work, f"{sc['key']}-{rend}-{rep}.npy")}]
-                res = runner.run(rend, [{"name": sc["key"], "xml": sc["xml"], "params": sc["params"], "renders": renders}])
+                renders = [
+                    {"spp": sc["spp"], "seed": 1 + 10 * rep, "warmup": True},
+                    {
+                        "spp": sc["spp"],
+                        "seed": 2 + 10 * rep,
+                        "save": os.path.join(work, f"{sc['key']}-{rend}-{rep}.npy"),
+                    },
+                ]
+                res = runner.run(
+                    rend, [{"name": sc["key"], "xml": sc["xml"], "params": sc["params"], "renders": renders}]
+                )
                 res["image"] = renders[1]["save"]
                 data["main"].setdefault(sc["key"], {}).setdefault(rend, []).append(res)
 
@@ -636,13 +765,19 @@ def run_benchmark(args, cfg, out_dir, cache):
     for rep in range(cfg["reps"]):
         idle, waited = wait_for_idle(args.scaling_wait, 0.9)
         data["scaling_idle"].append((idle, waited))
-        print(f"== scaling, repetition {rep + 1}/{cfg['reps']} (CPUs {idle * 100:.0f}% idle after {waited:.0f} s)",
-              flush=True)
+        print(
+            f"== scaling, repetition {rep + 1}/{cfg['reps']} (CPUs {idle * 100:.0f}% idle after {waited:.0f} s)",
+            flush=True,
+        )
         for rend in rotated([r for r in ("montelux", "mitsuba-llvm") if r in renderers], rep):
             for threads in (2, 1):
                 renders = [{"spp": sc["spp"], "seed": 1, "warmup": True}, {"spp": sc["spp"], "seed": 2}]
-                res = runner.run(rend, [{"name": sc["key"], "xml": sc["xml"], "params": sc["params"],
-                                         "renders": renders}], threads=threads, tag=f"scaling {threads}T")
+                res = runner.run(
+                    rend,
+                    [{"name": sc["key"], "xml": sc["xml"], "params": sc["params"], "renders": renders}],
+                    threads=threads,
+                    tag=f"scaling {threads}T",
+                )
                 data["scaling" if threads == 1 else "scaling2"].setdefault(rend, []).append(res)
 
     # 1b. Mitsuba LLVM with an empty kernel cache (its first run ever on a machine)
@@ -652,9 +787,12 @@ def run_benchmark(args, cfg, out_dir, cache):
         shutil.rmtree(home, ignore_errors=True)
         print("== Mitsuba LLVM with an empty Dr.Jit kernel cache", flush=True)
         renders = [{"spp": sc["spp"], "seed": 1, "warmup": True}, {"spp": sc["spp"], "seed": 2}]
-        data["llvm_empty_cache"] = runner.run("mitsuba-llvm", [{"name": sc["key"], "xml": sc["xml"],
-                                                                 "params": sc["params"], "renders": renders}],
-                                              home=home, tag="empty kernel cache")
+        data["llvm_empty_cache"] = runner.run(
+            "mitsuba-llvm",
+            [{"name": sc["key"], "xml": sc["xml"], "params": sc["params"], "renders": renders}],
+            home=home,
+            tag="empty kernel cache",
+        )
 
     # 2. mitsuba-tests scenes: one worker per renderer and repetition
     for rep in range(cfg["test_reps"]):
@@ -664,9 +802,17 @@ def run_benchmark(args, cfg, out_dir, cache):
             for name, xml, ref, var, px in tests:
                 spp = test_spp(cfg, px)
                 save = os.path.join(work, f"test-{name.replace('/', '-')}-{rend}-{rep}.npy")
-                tasks.append({"name": name, "xml": xml, "params": {},
-                              "renders": [{"spp": max(1, spp // 8), "seed": 1, "warmup": True},
-                                          {"spp": spp, "seed": 2, "save": save}]})
+                tasks.append(
+                    {
+                        "name": name,
+                        "xml": xml,
+                        "params": {},
+                        "renders": [
+                            {"spp": max(1, spp // 8), "seed": 1, "warmup": True},
+                            {"spp": spp, "seed": 2, "save": save},
+                        ],
+                    }
+                )
             res = runner.run(rend, tasks, tag="mitsuba-tests")
             data["tests"].setdefault(rend, []).append(res)
 
@@ -683,10 +829,22 @@ def run_benchmark(args, cfg, out_dir, cache):
                 key = rend + suffix
                 renders = [{"spp": 4, "seed": 99, "warmup": True}]
                 for spp in cfg["sweep_levels"]:
-                    renders.append({"spp": spp, "seed": 100 + spp,
-                                    "save": os.path.join(work, f"sweep-{key}-{rep}-{spp}.npy")})
-                res = runner.run(rend, [{"name": sc["key"], "xml": xml, "params": sc["params"], "renders": renders,
-                                         "budget": cfg["sweep_budget"]}], tag="sweep")
+                    renders.append(
+                        {"spp": spp, "seed": 100 + spp, "save": os.path.join(work, f"sweep-{key}-{rep}-{spp}.npy")}
+                    )
+                res = runner.run(
+                    rend,
+                    [
+                        {
+                            "name": sc["key"],
+                            "xml": xml,
+                            "params": sc["params"],
+                            "renders": renders,
+                            "budget": cfg["sweep_budget"],
+                        }
+                    ],
+                    tag="sweep",
+                )
                 res["saves"] = {str(r["spp"]): r["save"] for r in renders[1:]}
                 data["sweep"].setdefault(key, []).append(res)
 
@@ -700,10 +858,15 @@ def run_benchmark(args, cfg, out_dir, cache):
     data["film"] = {"spp": fspp, "renders": fk, "mitsuba": mi_best, "var": {}}
     for filt, xml in (("gaussian", sc["xml"]), ("box", box_xml)):
         for rend in ("montelux", mi_best):
-            renders = [{"spp": fspp, "seed": 500 + k, "save": os.path.join(work, f"film-{filt}-{rend}-{k}.npy")}
-                       for k in range(fk)]
-            runner.run(rend, [{"name": f"{sc['key']}-{filt}", "xml": xml, "params": sc["params"], "renders": renders}],
-                       tag="film check")
+            renders = [
+                {"spp": fspp, "seed": 500 + k, "save": os.path.join(work, f"film-{filt}-{rend}-{k}.npy")}
+                for k in range(fk)
+            ]
+            runner.run(
+                rend,
+                [{"name": f"{sc['key']}-{filt}", "xml": xml, "params": sc["params"], "renders": renders}],
+                tag="film check",
+            )
             data["film"]["var"].setdefault(filt, {})[rend] = [np.load(r["save"]) for r in renders]
 
     # 4. references and errors
@@ -711,19 +874,30 @@ def run_benchmark(args, cfg, out_dir, cache):
     refs = {}
     for sc in scenes:
         if sc["key"] == "cornell-256":
-            refs[sc["key"]] = Reference.from_exr(CORNELL_REF, CORNELL_VAR, CORNELL_REF_SPP,
-                                                 f"Mitsuba 3.9.1 llvm_ad_rgb, {CORNELL_REF_SPP} spp "
-                                                 "(../shared/scenes/cornell-box/ref_path_d8.exr)")
+            refs[sc["key"]] = Reference.from_exr(
+                CORNELL_REF,
+                CORNELL_VAR,
+                CORNELL_REF_SPP,
+                f"Mitsuba 3.9.1 llvm_ad_rgb, {CORNELL_REF_SPP} spp (../shared/scenes/cornell-box/ref_path_d8.exr)",
+            )
             continue
         fastest = min(renderers, key=lambda r: med([warm(x)["wall"] for x in data["main"][sc["key"]][r]]))
         key = sc["key"] + (f"-{ntri}" if sc["key"] == "bigmesh" else "")
         params = {k: v for k, v in sc["params"].items() if k != "spp"}
-        refs[sc["key"]] = make_reference(runner, key, fastest, sc["xml"], params, cfg["ref_spp"][sc["key"]],
-                                         cfg["ref_chunks"], cache)
+        refs[sc["key"]] = make_reference(
+            runner, key, fastest, sc["xml"], params, cfg["ref_spp"][sc["key"]], cfg["ref_chunks"], cache
+        )
     for name, xml, ref, var, px in tests:
         refs[name] = Reference.from_exr(ref, var, TESTS_REF_SPP, "mitsuba-tests reference")
-    data["refs"] = {k: {"source": r.source, "noise_rmse": math.sqrt(r.noise), "noise_rmse_away": math.sqrt(r.noise_away),
-                        "away_fraction": float(r.keep.mean())} for k, r in refs.items()}
+    data["refs"] = {
+        k: {
+            "source": r.source,
+            "noise_rmse": math.sqrt(r.noise),
+            "noise_rmse_away": math.sqrt(r.noise_away),
+            "away_fraction": float(r.keep.mean()),
+        }
+        for k, r in refs.items()
+    }
 
     for sc in scenes:
         for rend, runs in data["main"][sc["key"]].items():
@@ -745,17 +919,23 @@ def run_benchmark(args, cfg, out_dir, cache):
         for filt, by in data["film"]["var"].items():
             for rend, imgs in by.items():
                 X = np.stack([xyz(x) for x in imgs])
-                v = X.var(axis=0, ddof=1) * data["film"]["spp"]      # per-pixel variance × spp, XYZ
-                by[rend] = {"all": float(v.mean()), "away": float(v[keep].mean()),
-                            "light_share": float(1 - v[keep].sum() / max(v.sum(), 1e-30))}
+                v = X.var(axis=0, ddof=1) * data["film"]["spp"]  # per-pixel variance × spp, XYZ
+                by[rend] = {
+                    "all": float(v.mean()),
+                    "away": float(v[keep].mean()),
+                    "light_share": float(1 - v[keep].sum() / max(v.sum(), 1e-30)),
+                }
     if "cornell-256" in refs:
         v = xyz(read_rgb(CORNELL_VAR))[..., 1]
         data["pixvar_moment_cornell256"] = float(np.clip(v, 0, None).mean())
     for rend, runs in data["tests"].items():
         for res in runs:
             for t in res["tasks"]:
-                img = np.load(os.path.join(work, f"test-{t['name'].replace('/', '-')}-{rend}-"
-                                               f"{data['tests'][rend].index(res)}.npy"))
+                img = np.load(
+                    os.path.join(
+                        work, f"test-{t['name'].replace('/', '-')}-{rend}-{data['tests'][rend].index(res)}.npy"
+                    )
+                )
                 t["rmse"], t["rmse_raw"] = refs[t["name"]].rmse(img)
                 t["dy"] = refs[t["name"]].dy(img)
     for rend, runs in data["sweep"].items():
@@ -766,16 +946,25 @@ def run_benchmark(args, cfg, out_dir, cache):
                     continue
                 img = np.load(res["saves"][str(r["spp"])])
                 e, eraw = refs[scenes[0]["key"]].rmse(img)
-                res["points"].append({"spp": r["spp"], "wall": r["wall"], "rmse": e, "rmse_raw": eraw,
-                                      "rmse_block": refs[scenes[0]["key"]].rmse_block(img),
-                                      "rmse_away": refs[scenes[0]["key"]].rmse_away(img)})
+                res["points"].append(
+                    {
+                        "spp": r["spp"],
+                        "wall": r["wall"],
+                        "rmse": e,
+                        "rmse_raw": eraw,
+                        "rmse_block": refs[scenes[0]["key"]].rmse_block(img),
+                        "rmse_away": refs[scenes[0]["key"]].rmse_away(img),
+                    }
+                )
     info["load_after"] = os.getloadavg()
     info["elapsed_s"] = time.monotonic() - start
     data["cli_path"] = cli
     data["tests_list"] = [t[0] for t in tests]
     data["samples_px"] = {t[0]: t[4] for t in tests}
-    data["process_log"] = [{k: v for k, v in r.items() if k in ("renderer", "threads", "tag", "proc_wall", "maxrss_mb",
-                                                               "others_cores")} for r in runner.log]
+    data["process_log"] = [
+        {k: v for k, v in r.items() if k in ("renderer", "threads", "tag", "proc_wall", "maxrss_mb", "others_cores")}
+        for r in runner.log
+    ]
     if not args.keep_work:
         shutil.rmtree(work, ignore_errors=True)
     return data
@@ -799,8 +988,11 @@ def test_spp(cfg, px):
 def warm(res):
     """Figures of the warm (last) render of a single-task worker (`_samples`: set by annotate)."""
     r = res["tasks"][0]["renders"][-1]
-    return {"wall": r["wall"], "cores": r["cpu"] / max(r["wall"], 1e-9),
-            "msps": res["_samples"] / r["wall"] / 1e6 if "_samples" in res else None}
+    return {
+        "wall": r["wall"],
+        "cores": r["cpu"] / max(r["wall"], 1e-9),
+        "msps": res["_samples"] / r["wall"] / 1e6 if "_samples" in res else None,
+    }
 
 
 # ---------------------------------------------------------------------------------------
@@ -808,12 +1000,24 @@ def warm(res):
 
 
 def machine_info(args):
-    info = {"date": datetime.datetime.now().astimezone().strftime("%Y-%m-%d %H:%M %Z"),
-            "python": platform.python_version(), "numpy": np.__version__, "platform": platform.platform(),
-            "nproc": os.cpu_count()}
+    info = {
+        "date": datetime.datetime.now().astimezone().strftime("%Y-%m-%d %H:%M %Z"),
+        "python": platform.python_version(),
+        "numpy": np.__version__,
+        "platform": platform.platform(),
+        "nproc": os.cpu_count(),
+    }
     try:
         ls = subprocess.run(["lscpu"], capture_output=True, text=True).stdout
-        for key in ("Model name", "CPU(s)", "Thread(s) per core", "Core(s) per socket", "L2 cache", "L3 cache", "Flags"):
+        for key in (
+            "Model name",
+            "CPU(s)",
+            "Thread(s) per core",
+            "Core(s) per socket",
+            "L2 cache",
+            "L3 cache",
+            "Flags",
+        ):
             m = re.search(rf"^{re.escape(key)}:\s*(.+)$", ls, re.M)
             if m:
                 info[key] = m.group(1).strip()
@@ -821,15 +1025,19 @@ def machine_info(args):
         info["simd"] = " ".join(f for f in ("sse4_2", "avx", "avx2", "avx512f", "fma") if f in flags.split())
     except OSError:
         pass
-    for key, cmd in (("rustc", ["rustc", "--version"]), ("git", ["git", "-C", ROOT, "rev-parse", "--short", "HEAD"]),
-                     ("git_branch", ["git", "-C", ROOT, "rev-parse", "--abbrev-ref", "HEAD"])):
+    for key, cmd in (
+        ("rustc", ["rustc", "--version"]),
+        ("git", ["git", "-C", ROOT, "rev-parse", "--short", "HEAD"]),
+        ("git_branch", ["git", "-C", ROOT, "rev-parse", "--abbrev-ref", "HEAD"]),
+    ):
         try:
             info[key] = subprocess.run(cmd, capture_output=True, text=True).stdout.strip()
         except OSError:
             pass
     try:
-        dirty = subprocess.run(["git", "-C", ROOT, "status", "--porcelain", "--", "crates"], capture_output=True,
-                               text=True).stdout.strip()
+        dirty = subprocess.run(
+            ["git", "-C", ROOT, "status", "--porcelain", "--", "crates"], capture_output=True, text=True
+        ).stdout.strip()
         info["crates_dirty"] = [ln[3:] for ln in dirty.splitlines()]
     except OSError:
         pass
@@ -855,15 +1063,24 @@ def annotate(data):
 
 def summary(runs):
     w = [warm(r) for r in runs]
-    return {"wall": med([x["wall"] for x in w]), "msps": med([x["msps"] for x in w]),
-            "cores": med([x["cores"] for x in w]), "cold": med([r["tasks"][0].get("cold_s") for r in runs]),
-            "first": med([r["tasks"][0]["renders"][0]["wall"] for r in runs]),
-            "load": med([r["tasks"][0]["load_s"] for r in runs]), "import": med([r["t_imported"] for r in runs]),
-            "proc": med([r["proc_wall"] for r in runs]), "rss": med([r["maxrss_mb"] for r in runs]),
-            "rmse": med([r.get("rmse") for r in runs]), "rmse_raw": med([r.get("rmse_raw") for r in runs]),
-            "dy": med([r["dy"][0] for r in runs if r.get("dy")]), "dy_se": med([r["dy"][1] for r in runs if r.get("dy")]),
-            "others": med([r["others_cores"] for r in runs]), "n": len(runs),
-            "msps_all": [warm(r)["msps"] for r in runs]}
+    return {
+        "wall": med([x["wall"] for x in w]),
+        "msps": med([x["msps"] for x in w]),
+        "cores": med([x["cores"] for x in w]),
+        "cold": med([r["tasks"][0].get("cold_s") for r in runs]),
+        "first": med([r["tasks"][0]["renders"][0]["wall"] for r in runs]),
+        "load": med([r["tasks"][0]["load_s"] for r in runs]),
+        "import": med([r["t_imported"] for r in runs]),
+        "proc": med([r["proc_wall"] for r in runs]),
+        "rss": med([r["maxrss_mb"] for r in runs]),
+        "rmse": med([r.get("rmse") for r in runs]),
+        "rmse_raw": med([r.get("rmse_raw") for r in runs]),
+        "dy": med([r["dy"][0] for r in runs if r.get("dy")]),
+        "dy_se": med([r["dy"][1] for r in runs if r.get("dy")]),
+        "others": med([r["others_cores"] for r in runs]),
+        "n": len(runs),
+        "msps_all": [warm(r)["msps"] for r in runs],
+    }
 
 
 def verdict(ok):
@@ -877,39 +1094,53 @@ def report(data, quick, plot_name):
     L = []
     L.append("# Render benchmark: montelux vs Mitsuba 3")
     L.append("")
-    L.append("Written by `bash benches/render.sh` (`benches/render.py`)" + (" — QUICK RUN, not for quoting" if quick else "")
-             + ". Issue 6.")
+    L.append(
+        "Written by `bash benches/render.sh` (`benches/render.py`)"
+        + (" — QUICK RUN, not for quoting" if quick else "")
+        + ". Issue 6."
+    )
     L.append("")
     la = lambda v: " ".join(f"{x:.2f}" for x in v)  # noqa: E731
     others = [p["others_cores"] for p in data["process_log"]]
     L.append(f"- Date: {info['date']}; total run {info['elapsed_s'] / 60:.1f} min.")
-    L.append(f"- Machine: {info.get('Model name', '?')}, {info.get('CPU(s)', '?')} CPUs "
-             f"({info.get('Core(s) per socket', '?')} cores × {info.get('Thread(s) per core', '?')} thread), "
-             f"L2 {info.get('L2 cache', '?')}, L3 {info.get('L3 cache', '?')}, SIMD: {info.get('simd', '?')}; "
-             f"{info['platform']}.")
-    L.append(f"- Load from other jobs (this machine is shared): load average {la(info['load_before'])} before, "
-             f"{la(info['load_after'])} after; at the start the CPUs were {info['idle_at_start'] * 100:.0f}% idle "
-             f"(waited {info['waited_s']:.0f} s). During each worker process, other jobs used on average "
-             f"{statistics.median(others):.2f} cores (median over {len(others)} processes; max {max(others):.2f}) — "
-             "taken from /proc/stat minus the worker's own CPU time. The *cores* columns give the CPU time ÷ wall "
-             "time each renderer actually got during its timed render (2 would be perfect).")
+    L.append(
+        f"- Machine: {info.get('Model name', '?')}, {info.get('CPU(s)', '?')} CPUs "
+        f"({info.get('Core(s) per socket', '?')} cores × {info.get('Thread(s) per core', '?')} thread), "
+        f"L2 {info.get('L2 cache', '?')}, L3 {info.get('L3 cache', '?')}, SIMD: {info.get('simd', '?')}; "
+        f"{info['platform']}."
+    )
+    L.append(
+        f"- Load from other jobs (this machine is shared): load average {la(info['load_before'])} before, "
+        f"{la(info['load_after'])} after; at the start the CPUs were {info['idle_at_start'] * 100:.0f}% idle "
+        f"(waited {info['waited_s']:.0f} s). During each worker process, other jobs used on average "
+        f"{statistics.median(others):.2f} cores (median over {len(others)} processes; max {max(others):.2f}) — "
+        "taken from /proc/stat minus the worker's own CPU time. The *cores* columns give the CPU time ÷ wall "
+        "time each renderer actually got during its timed render (2 would be perfect)."
+    )
     v = {r: data["main"][next(iter(data["main"]))][r][0]["version"] for r in rends}
-    L.append(f"- Versions: montelux {v['montelux']} (git {info.get('git', '?')} on {info.get('git_branch', '?')}"
-             + (f", uncommitted changes in {', '.join(info['crates_dirty'])}" if info.get("crates_dirty") else "")
-             + f"; {info.get('rustc', 'rustc ?')}; release wheel built by maturin, measured through `ml.render`); "
-             f"{v['mitsuba-scalar']} (PyPI wheels)" + (f"; LLVM: {info['libllvm']}" if info.get("libllvm") else "")
-             + f"; Python {info['python']}, numpy {info['numpy']}.")
+    L.append(
+        f"- Versions: montelux {v['montelux']} (git {info.get('git', '?')} on {info.get('git_branch', '?')}"
+        + (f", uncommitted changes in {', '.join(info['crates_dirty'])}" if info.get("crates_dirty") else "")
+        + f"; {info.get('rustc', 'rustc ?')}; release wheel built by maturin, measured through `ml.render`); "
+        f"{v['mitsuba-scalar']} (PyPI wheels)"
+        + (f"; LLVM: {info['libllvm']}" if info.get("libllvm") else "")
+        + f"; Python {info['python']}, numpy {info['numpy']}."
+    )
     if "mitsuba-llvm" not in rends:
         L.append("- **Mitsuba llvm_ad_rgb was not run** (no libLLVM 19 found; see benches/render.sh): scalar only.")
     b = data["bigmesh"]
-    L.append(f"- Threads: {cfg['threads']} for every renderer (montelux `threads={cfg['threads']}` and "
-             f"RAYON_NUM_THREADS; Mitsuba `dr.set_thread_count({cfg['threads']})`), same resolution, spp, max depth "
-             "and sampler (independent) for all. Repetitions: "
-             f"{cfg['reps']} per main scene (one process each, renderers alternated), {cfg['test_reps']} for the "
-             f"mitsuba-tests scenes, {cfg['sweep_reps']} for the error-vs-time sweep; the tables give medians.")
-    L.append(f"- Big mesh: the displaced sphere of benches/raytracing.py at {b['grid']}×{b['grid']}: "
-             f"{b['triangles']:,} triangles, binary PLY with vertex normals ({b['ply_mib']:.0f} MiB), in the Cornell "
-             "box instead of its two boxes, lit by the box's area light.")
+    L.append(
+        f"- Threads: {cfg['threads']} for every renderer (montelux `threads={cfg['threads']}` and "
+        f"RAYON_NUM_THREADS; Mitsuba `dr.set_thread_count({cfg['threads']})`), same resolution, spp, max depth "
+        "and sampler (independent) for all. Repetitions: "
+        f"{cfg['reps']} per main scene (one process each, renderers alternated), {cfg['test_reps']} for the "
+        f"mitsuba-tests scenes, {cfg['sweep_reps']} for the error-vs-time sweep; the tables give medians."
+    )
+    L.append(
+        f"- Big mesh: the displaced sphere of benches/raytracing.py at {b['grid']}×{b['grid']}: "
+        f"{b['triangles']:,} triangles, binary PLY with vertex normals ({b['ply_mib']:.0f} MiB), in the Cornell "
+        "box instead of its two boxes, lit by the box's area light."
+    )
     L.append("")
 
     # ---- headline figures
@@ -923,17 +1154,25 @@ def report(data, quick, plot_name):
     r_llvm = ml_["msps"] / c256["mitsuba-llvm"]["msps"] if "mitsuba-llvm" in c256 else None
     r_scal = ml_["msps"] / c256["mitsuba-scalar"]["msps"]
     other_c = [k for k in main if k.startswith("cornell") and k != ckey]
-    extra = "".join(f"; at {k.split('-')[1]}²: {main[k]['montelux']['msps'] / main[k]['mitsuba-llvm']['msps']:.2f}× llvm, "
-                    f"{main[k]['montelux']['msps'] / main[k]['mitsuba-scalar']['msps']:.2f}× scalar"
-                    if "mitsuba-llvm" in main[k] else "" for k in other_c)
+    extra = "".join(
+        f"; at {k.split('-')[1]}²: {main[k]['montelux']['msps'] / main[k]['mitsuba-llvm']['msps']:.2f}× llvm, "
+        f"{main[k]['montelux']['msps'] / main[k]['mitsuba-scalar']['msps']:.2f}× scalar"
+        if "mitsuba-llvm" in main[k]
+        else ""
+        for k in other_c
+    )
     if r_llvm is not None:
-        L.append(f"- **Samples/s on the Cornell box ≥ 2× Mitsuba llvm_ad_rgb ({cfg['threads']} threads): "
-                 f"{verdict(r_llvm >= 2)}** — {r_llvm:.2f}× ({ml_['msps']:.3f} vs {c256['mitsuba-llvm']['msps']:.3f} "
-                 f"Msamples/s at {ckey.split('-')[1]}²{extra}; cores obtained in the timed renders: montelux "
-                 f"{ml_['cores']:.2f}, llvm_ad_rgb {c256['mitsuba-llvm']['cores']:.2f}).")
-    L.append(f"- **Samples/s on the Cornell box ≥ 5× Mitsuba scalar_rgb ({cfg['threads']} threads): "
-             f"{verdict(r_scal >= 5)}** — {r_scal:.2f}× ({ml_['msps']:.3f} vs {c256['mitsuba-scalar']['msps']:.3f} "
-             "Msamples/s).")
+        L.append(
+            f"- **Samples/s on the Cornell box ≥ 2× Mitsuba llvm_ad_rgb ({cfg['threads']} threads): "
+            f"{verdict(r_llvm >= 2)}** — {r_llvm:.2f}× ({ml_['msps']:.3f} vs {c256['mitsuba-llvm']['msps']:.3f} "
+            f"Msamples/s at {ckey.split('-')[1]}²{extra}; cores obtained in the timed renders: montelux "
+            f"{ml_['cores']:.2f}, llvm_ad_rgb {c256['mitsuba-llvm']['cores']:.2f})."
+        )
+    L.append(
+        f"- **Samples/s on the Cornell box ≥ 5× Mitsuba scalar_rgb ({cfg['threads']} threads): "
+        f"{verdict(r_scal >= 5)}** — {r_scal:.2f}× ({ml_['msps']:.3f} vs {c256['mitsuba-scalar']['msps']:.3f} "
+        "Msamples/s)."
+    )
     if sweep:
         best = min((r for r in rends if r != "montelux"), key=lambda r: sweep["at"][r][0])
         ratio = sweep["at"]["montelux"][0] / sweep["at"][best][0]
@@ -946,15 +1185,17 @@ def report(data, quick, plot_name):
         best_mi = min(mi_keys, key=lambda r: sweep["at"][r][0])
         best_ml = min(ml_keys, key=lambda r: sweep["at"][r][0])
         ratio_best = sweep["at"][best_ml][0] / sweep["at"][best_mi][0]
-        L.append(f"- **Equal-time RMSE ≤ 0.7× Mitsuba's best variant: {verdict(ratio_best <= 0.7)}** — on the Cornell "
-                 f"box {ckey.split('-')[1]}² after {sweep['T']:.2f} s of rendering, each renderer with its best sampler: "
-                 f"{LABEL[best_ml]}'s per-pixel RMSE is {ratio_best:.2f}× that of {LABEL[best_mi]} "
-                 f"({sweep['at'][best_ml][0]:.4g} vs {sweep['at'][best_mi][0]:.4g}). With the scene's own sampler "
-                 f"(independent) for both: {ratio:.2f}× {LABEL[best]}'s ({sweep['at']['montelux'][0]:.4g} vs "
-                 f"{sweep['at'][best][0]:.4g}); away from the light {ratio_a:.2f}× {LABEL[besta]}'s; for 32×32 block "
-                 f"means {ratio_b:.2f}× {LABEL[bestb]}'s. Both films splat (see the film check), so at equal spp and "
-                 "sampler the errors are alike and the gap is samples/s. Scene by scene, from the warm renders: the "
-                 "*eq-time RMSE* columns below (independent sampler).")
+        L.append(
+            f"- **Equal-time RMSE ≤ 0.7× Mitsuba's best variant: {verdict(ratio_best <= 0.7)}** — on the Cornell "
+            f"box {ckey.split('-')[1]}² after {sweep['T']:.2f} s of rendering, each renderer with its best sampler: "
+            f"{LABEL[best_ml]}'s per-pixel RMSE is {ratio_best:.2f}× that of {LABEL[best_mi]} "
+            f"({sweep['at'][best_ml][0]:.4g} vs {sweep['at'][best_mi][0]:.4g}). With the scene's own sampler "
+            f"(independent) for both: {ratio:.2f}× {LABEL[best]}'s ({sweep['at']['montelux'][0]:.4g} vs "
+            f"{sweep['at'][best][0]:.4g}); away from the light {ratio_a:.2f}× {LABEL[besta]}'s; for 32×32 block "
+            f"means {ratio_b:.2f}× {LABEL[bestb]}'s. Both films splat (see the film check), so at equal spp and "
+            "sampler the errors are alike and the gap is samples/s. Scene by scene, from the warm renders: the "
+            "*eq-time RMSE* columns below (independent sampler)."
+        )
     sc = data["scaling"].get("montelux")
     if sc:
         s1 = summary(sc)
@@ -962,47 +1203,71 @@ def report(data, quick, plot_name):
         sl = s2["msps"] / s1["msps"]
         cores2 = s2["cores"]
 
-        def per_cpu(runs):   # samples per CPU-second of the timed render (rayon's spinning counted)
+        def per_cpu(runs):  # samples per CPU-second of the timed render (rayon's spinning counted)
             return med([r["_samples"] / max(r["tasks"][0]["renders"][-1]["cpu"], 1e-9) for r in runs])
+
         eff = per_cpu(data["scaling2"]["montelux"]) / per_cpu(sc) if data.get("scaling2", {}).get("montelux") else None
         idle = data.get("scaling_idle") or []
-        L.append(f"- **Scaling, samples/s on 2 threads ≥ 1.8× 1 thread: {verdict(sl >= 1.8)}** — {sl:.2f}× on the "
-                 f"Cornell box {ckey.split('-')[1]}² ({s2['msps']:.3f} vs {s1['msps']:.3f} Msamples/s, the two run back "
-                 f"to back); the 2-thread renders got {cores2:.2f} cores (1-thread: {s1['cores']:.2f})"
-                 + ("; before each pair the CPUs were " + ", ".join(f"{i * 100:.0f}%" for i, _ in idle) + " idle"
-                    if idle else "")
-                 + (f". Mitsuba llvm_ad_rgb the same way: "
-                    f"{summary(data['scaling2']['mitsuba-llvm'])['msps'] / summary(data['scaling']['mitsuba-llvm'])['msps']:.2f}× "
-                    f"({summary(data['scaling2']['mitsuba-llvm'])['cores']:.2f} cores)"
-                    if data.get("scaling2", {}).get("mitsuba-llvm") else "")
-                 + (f". Samples per CPU-second, 2 threads ÷ 1 thread: {eff:.2f} (1.0: the work parallelises without "
-                    f"overhead, so {cfg['threads']} free cores would give ≈ {cfg['threads'] * eff:.2f}×)" if eff else "")
-                 + ".")
+        L.append(
+            f"- **Scaling, samples/s on 2 threads ≥ 1.8× 1 thread: {verdict(sl >= 1.8)}** — {sl:.2f}× on the "
+            f"Cornell box {ckey.split('-')[1]}² ({s2['msps']:.3f} vs {s1['msps']:.3f} Msamples/s, the two run back "
+            f"to back); the 2-thread renders got {cores2:.2f} cores (1-thread: {s1['cores']:.2f})"
+            + (
+                "; before each pair the CPUs were " + ", ".join(f"{i * 100:.0f}%" for i, _ in idle) + " idle"
+                if idle
+                else ""
+            )
+            + (
+                f". Mitsuba llvm_ad_rgb the same way: "
+                f"{summary(data['scaling2']['mitsuba-llvm'])['msps'] / summary(data['scaling']['mitsuba-llvm'])['msps']:.2f}× "
+                f"({summary(data['scaling2']['mitsuba-llvm'])['cores']:.2f} cores)"
+                if data.get("scaling2", {}).get("mitsuba-llvm")
+                else ""
+            )
+            + (
+                f". Samples per CPU-second, 2 threads ÷ 1 thread: {eff:.2f} (1.0: the work parallelises without "
+                f"overhead, so {cfg['threads']} free cores would give ≈ {cfg['threads'] * eff:.2f}×)"
+                if eff
+                else ""
+            )
+            + "."
+        )
         if cores2 < 0.8 * cfg["threads"]:
-            L.append(f"  **Caveat:** other jobs kept this shared machine busy: the {cfg['threads']}-thread renders got only "
-                     f"{cores2:.2f} cores, so this ratio measures the machine's load as much as montelux's scaling; "
-                     "rerun on an idle machine.")
+            L.append(
+                f"  **Caveat:** other jobs kept this shared machine busy: the {cfg['threads']}-thread renders got only "
+                f"{cores2:.2f} cores, so this ratio measures the machine's load as much as montelux's scaling; "
+                "rerun on an idle machine."
+            )
     bm = main["bigmesh"]
     mem = {r: bm["montelux"]["rss"] / bm[r]["rss"] for r in rends if r != "montelux"}
-    L.append(f"- **Peak memory on the {b['triangles'] / 1e6:.2f}M-triangle scene ≤ 1.2× Mitsuba's: "
-             f"{verdict(all(x <= 1.2 for x in mem.values()))}** — montelux {bm['montelux']['rss']:.0f} MiB; "
-             + "; ".join(f"{LABEL[r]} {bm[r]['rss']:.0f} MiB (ratio {x:.2f})" for r, x in mem.items())
-             + ". Over the import-only process (the scene's own share): montelux "
-             f"{bm['montelux']['rss'] - data['baseline']['montelux']['maxrss_mb']:.0f} MiB, "
-             + ", ".join(f"{LABEL[r]} {bm[r]['rss'] - data['baseline'][r]['maxrss_mb']:.0f} MiB" for r in mem)
-             + f" (montelux {(bm['montelux']['rss'] - data['baseline']['montelux']['maxrss_mb']) * 2**20 / b['triangles']:.0f}"
-             " bytes per triangle)"
-             + ". Whole worker processes (Python, numpy and the renderer's module included; import alone: "
-             + ", ".join(f"{LABEL[r]} {data['baseline'][r]['maxrss_mb']:.0f} MiB" for r in rends) + ")"
-             + (f"; the montelux CLI (no Python) peaks at {med([c['maxrss_mb'] for c in data['cli']['bigmesh']]):.0f} MiB"
-                if data["cli"].get("bigmesh") else "") + ".")
+    L.append(
+        f"- **Peak memory on the {b['triangles'] / 1e6:.2f}M-triangle scene ≤ 1.2× Mitsuba's: "
+        f"{verdict(all(x <= 1.2 for x in mem.values()))}** — montelux {bm['montelux']['rss']:.0f} MiB; "
+        + "; ".join(f"{LABEL[r]} {bm[r]['rss']:.0f} MiB (ratio {x:.2f})" for r, x in mem.items())
+        + ". Over the import-only process (the scene's own share): montelux "
+        f"{bm['montelux']['rss'] - data['baseline']['montelux']['maxrss_mb']:.0f} MiB, "
+        + ", ".join(f"{LABEL[r]} {bm[r]['rss'] - data['baseline'][r]['maxrss_mb']:.0f} MiB" for r in mem)
+        + f" (montelux {(bm['montelux']['rss'] - data['baseline']['montelux']['maxrss_mb']) * 2**20 / b['triangles']:.0f}"
+        " bytes per triangle)"
+        + ". Whole worker processes (Python, numpy and the renderer's module included; import alone: "
+        + ", ".join(f"{LABEL[r]} {data['baseline'][r]['maxrss_mb']:.0f} MiB" for r in rends)
+        + ")"
+        + (
+            f"; the montelux CLI (no Python) peaks at {med([c['maxrss_mb'] for c in data['cli']['bigmesh']]):.0f} MiB"
+            if data["cli"].get("bigmesh")
+            else ""
+        )
+        + "."
+    )
     L.append("")
 
     # ---- main table
     L.append("## Main scenes (medians; warm = second render in the process)")
     L.append("")
-    L.append("| scene | spp | renderer | warm s | Msamples/s | ml ÷ this | cores | first render s | load s | cold s "
-             "| process s | peak RSS MiB | RMSE | eq-time RMSE | ΔY vs ref |")
+    L.append(
+        "| scene | spp | renderer | warm s | Msamples/s | ml ÷ this | cores | first render s | load s | cold s "
+        "| process s | peak RSS MiB | RMSE | eq-time RMSE | ΔY vs ref |"
+    )
     L.append("|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     for key, by in main.items():
         spp = data["config"]["big"]["spp"] if key == "bigmesh" else dict(cfg["cornell"])[int(key.split("-")[1])]
@@ -1010,68 +1275,104 @@ def report(data, quick, plot_name):
         for r in rends:
             s = by[r]
             eq = s["rmse"] * math.sqrt(s["wall"] / m["wall"]) if s["rmse"] is not None else None
-            L.append(f"| {key} | {spp} | {LABEL[r]} | {s['wall']:.2f} | {s['msps']:.3f} | "
-                     f"{'' if r == 'montelux' else '%.2f×' % (m['msps'] / s['msps'])} | {s['cores']:.2f} | {s['first']:.2f} | "
-                     f"{s['load']:.2f} | {s['cold']:.2f} | {s['proc']:.2f} | {s['rss']:.0f} | {fmt(s['rmse'], 4)} | "
-                     f"{fmt(eq, 4)} | {s['dy'] * 100:+.2f}% ± {s['dy_se'] * 100:.2f}% |")
+            L.append(
+                f"| {key} | {spp} | {LABEL[r]} | {s['wall']:.2f} | {s['msps']:.3f} | "
+                f"{'' if r == 'montelux' else '%.2f×' % (m['msps'] / s['msps'])} | {s['cores']:.2f} | {s['first']:.2f} | "
+                f"{s['load']:.2f} | {s['cold']:.2f} | {s['proc']:.2f} | {s['rss']:.0f} | {fmt(s['rmse'], 4)} | "
+                f"{fmt(eq, 4)} | {s['dy'] * 100:+.2f}% ± {s['dy_se'] * 100:.2f}% |"
+            )
         if data["cli"].get(key):
             c = data["cli"][key]
-            L.append(f"| {key} | {spp} | montelux CLI | {fmt(med([x['reported_s'] for x in c]), 3)} | "
-                     f"{fmt(med([x['reported_msps'] for x in c]), 3)} | | | | | | {med([x['proc_wall'] for x in c]):.2f} | "
-                     f"{med([x['maxrss_mb'] for x in c]):.0f} | | | |")
+            L.append(
+                f"| {key} | {spp} | montelux CLI | {fmt(med([x['reported_s'] for x in c]), 3)} | "
+                f"{fmt(med([x['reported_msps'] for x in c]), 3)} | | | | | | {med([x['proc_wall'] for x in c]):.2f} | "
+                f"{med([x['maxrss_mb'] for x in c]):.0f} | | | |"
+            )
     L.append("")
-    L.append("*warm s*: wall time of the second `ml.render` / `mi.render` (+ conversion to a numpy array) in the "
-             "worker; *first render s*: the first one (montelux builds its BVH inside it; Mitsuba LLVM traces and "
-             "compiles or loads its kernels); *load s*: scene file loading (Mitsuba builds its Embree BVH here); "
-             "*cold s*: from spawning the worker process to the end of its first render — what a user waits for, "
-             "import and interpreter start included; *process s*: the whole worker process (two renders); "
-             "the *montelux CLI* row: `montelux render` with the same settings, one render and the EXR/PNG writes, "
-             "the time and rate it prints itself and its process wall time. *RMSE*: over pixels and XYZ channels of "
-             "the warm render, the reference's noise subtracted; *eq-time RMSE*: that RMSE scaled to montelux's warm "
-             "time (× √(t / t_montelux), MSE ∝ 1/time); *ΔY*: mean luminance against the reference's (± a rough "
-             "standard error, pixels taken as independent).")
+    L.append(
+        "*warm s*: wall time of the second `ml.render` / `mi.render` (+ conversion to a numpy array) in the "
+        "worker; *first render s*: the first one (montelux builds its BVH inside it; Mitsuba LLVM traces and "
+        "compiles or loads its kernels); *load s*: scene file loading (Mitsuba builds its Embree BVH here); "
+        "*cold s*: from spawning the worker process to the end of its first render — what a user waits for, "
+        "import and interpreter start included; *process s*: the whole worker process (two renders); "
+        "the *montelux CLI* row: `montelux render` with the same settings, one render and the EXR/PNG writes, "
+        "the time and rate it prints itself and its process wall time. *RMSE*: over pixels and XYZ channels of "
+        "the warm render, the reference's noise subtracted; *eq-time RMSE*: that RMSE scaled to montelux's warm "
+        "time (× √(t / t_montelux), MSE ∝ 1/time); *ΔY*: mean luminance against the reference's (± a rough "
+        "standard error, pixels taken as independent)."
+    )
     L.append("")
     if data.get("llvm_empty_cache"):
         e = data["llvm_empty_cache"]
         t = e["tasks"][0]
-        L.append(f"Mitsuba llvm_ad_rgb with an **empty Dr.Jit kernel cache** ({ckey}, its first run on a machine): "
-                 f"first render {t['renders'][0]['wall']:.2f} s (warm cache: {c256['mitsuba-llvm']['first']:.2f} s), "
-                 f"cold {t['cold_s']:.2f} s (warm cache: {c256['mitsuba-llvm']['cold']:.2f} s).")
+        L.append(
+            f"Mitsuba llvm_ad_rgb with an **empty Dr.Jit kernel cache** ({ckey}, its first run on a machine): "
+            f"first render {t['renders'][0]['wall']:.2f} s (warm cache: {c256['mitsuba-llvm']['first']:.2f} s), "
+            f"cold {t['cold_s']:.2f} s (warm cache: {c256['mitsuba-llvm']['cold']:.2f} s)."
+        )
         L.append("")
     if data.get("pixvar"):
-        L.append("Per-pixel variance of luminance Y × spp (from the spread of the repetitions' warm renders, "
-                 "independent seeds): " + "; ".join(
-                     f"{k}: " + ", ".join(f"{LABEL[r]} {x:.3g}" for r, x in by.items()) for k, by in data["pixvar"].items())
-                 + (f". For comparison, the per-sample variance of Y in Mitsuba's own moment image of the Cornell box "
-                    f"256² (ref_path_d8_var.exr, the variance of one sample's radiance before it is splatted): "
-                    f"{data['pixvar_moment_cornell256']:.3g}" if data.get("pixvar_moment_cornell256") else "")
-                 + ". montelux's per-pixel variance per sample is the variance of its samples (each pixel averages its "
-                 "own); Mitsuba's is several times lower because its Gaussian filter shares samples between pixels.")
+        L.append(
+            "Per-pixel variance of luminance Y × spp (from the spread of the repetitions' warm renders, "
+            "independent seeds): "
+            + "; ".join(
+                f"{k}: " + ", ".join(f"{LABEL[r]} {x:.3g}" for r, x in by.items()) for k, by in data["pixvar"].items()
+            )
+            + (
+                f". For comparison, the per-sample variance of Y in Mitsuba's own moment image of the Cornell box "
+                f"256² (ref_path_d8_var.exr, the variance of one sample's radiance before it is splatted): "
+                f"{data['pixvar_moment_cornell256']:.3g}"
+                if data.get("pixvar_moment_cornell256")
+                else ""
+            )
+            + ". montelux's per-pixel variance per sample is the variance of its samples (each pixel averages its "
+            "own); Mitsuba's is several times lower because its Gaussian filter shares samples between pixels."
+        )
         L.append("")
-    L.append("Msamples/s of each repetition (spread): " + "; ".join(
-        f"{k} {LABEL[r]}: " + ", ".join(f"{x:.3f}" for x in by[r]["msps_all"]) for k, by in main.items() for r in rends))
+    L.append(
+        "Msamples/s of each repetition (spread): "
+        + "; ".join(
+            f"{k} {LABEL[r]}: " + ", ".join(f"{x:.3f}" for x in by[r]["msps_all"])
+            for k, by in main.items()
+            for r in rends
+        )
+    )
     L.append("")
     if data["scaling"]:
-        L.append("Scaling runs (" + ckey + ", 2 threads / 1 thread, Msamples/s with the cores obtained): " + "; ".join(
-            f"{LABEL[r]} " + ", ".join(f"{warm(a)['msps']:.3f} ({warm(a)['cores']:.2f}) / {warm(b)['msps']:.3f} "
-                                       f"({warm(b)['cores']:.2f})" for a, b in zip(data["scaling2"].get(r, []), runs))
-            for r, runs in data["scaling"].items()) + ".")
+        L.append(
+            "Scaling runs ("
+            + ckey
+            + ", 2 threads / 1 thread, Msamples/s with the cores obtained): "
+            + "; ".join(
+                f"{LABEL[r]} "
+                + ", ".join(
+                    f"{warm(a)['msps']:.3f} ({warm(a)['cores']:.2f}) / {warm(b)['msps']:.3f} ({warm(b)['cores']:.2f})"
+                    for a, b in zip(data["scaling2"].get(r, []), runs)
+                )
+                for r, runs in data["scaling"].items()
+            )
+            + "."
+        )
         L.append("")
 
     # ---- sweep
     if sweep:
         L.append(f"## Error vs time, {ckey} (`{plot_name}`)")
         L.append("")
-        L.append(f"Each renderer renders spp = 1, 2, 4, … in one process (after a warm-up render) until its "
-                 f"budget of {cfg['sweep_budget']:.0f} s is spent; RMSE against {data['refs'][ckey]['source']}, "
-                 f"whose own noise (RMSE {data['refs'][ckey]['noise_rmse']:.2g}) is subtracted. Medians of "
-                 f"{cfg['sweep_reps']} repetitions. Equal time T = {sweep['T']:.2f} s (the longest time all renderers "
-                 "reached; log-log interpolation). *ldsampler* / *Sobol-Owen* rows: the scene's sampler set to "
-                 "`ldsampler` (Mitsuba's low-discrepancy sampler, which rounds spp up to a power of 4, at least 4: its points are "
-                 "listed at the spp it rendered; montelux maps it to its Owen-scrambled Sobol sampler).")
+        L.append(
+            f"Each renderer renders spp = 1, 2, 4, … in one process (after a warm-up render) until its "
+            f"budget of {cfg['sweep_budget']:.0f} s is spent; RMSE against {data['refs'][ckey]['source']}, "
+            f"whose own noise (RMSE {data['refs'][ckey]['noise_rmse']:.2g}) is subtracted. Medians of "
+            f"{cfg['sweep_reps']} repetitions. Equal time T = {sweep['T']:.2f} s (the longest time all renderers "
+            "reached; log-log interpolation). *ldsampler* / *Sobol-Owen* rows: the scene's sampler set to "
+            "`ldsampler` (Mitsuba's low-discrepancy sampler, which rounds spp up to a power of 4, at least 4: its points are "
+            "listed at the spp it rendered; montelux maps it to its Owen-scrambled Sobol sampler)."
+        )
         L.append("")
-        L.append("| renderer | RMSE at T | ÷ montelux's | RMSE·√t (lower is better) | RMSE away from the light at T "
-                 "| ÷ montelux's | 32×32-block RMSE at T | ÷ montelux's | points (spp: s, RMSE, away, block) |")
+        L.append(
+            "| renderer | RMSE at T | ÷ montelux's | RMSE·√t (lower is better) | RMSE away from the light at T "
+            "| ÷ montelux's | 32×32-block RMSE at T | ÷ montelux's | points (spp: s, RMSE, away, block) |"
+        )
         L.append("|---|---:|---:|---:|---:|---:|---:|---:|---|")
         m = sweep["at"]["montelux"][0]
         mb = sweep["at_block"]["montelux"][0]
@@ -1081,61 +1382,88 @@ def report(data, quick, plot_name):
             e, ex = sweep["at"][r]
             eb, exb = sweep["at_block"][r]
             ea, exa = sweep["at_away"][r]
-            L.append(f"| {LABEL[r]} | {e:.4g}{xt(ex)} | {e / m:.2f} | {sweep['eff'][r]:.4g} | {ea:.4g}{xt(exa)} | "
-                     f"{ea / ma:.2f} | {eb:.4g}{xt(exb)} | {eb / mb:.2f} | "
-                     + ", ".join(f"{p['spp']}: {p['wall']:.2f}, {p['rmse']:.3g}, {fmt(p['rmse_away'], 3)}, "
-                                 f"{p['rmse_block']:.2g}" for p in sweep["pts"][r]) + " |")
+            L.append(
+                f"| {LABEL[r]} | {e:.4g}{xt(ex)} | {e / m:.2f} | {sweep['eff'][r]:.4g} | {ea:.4g}{xt(exa)} | "
+                f"{ea / ma:.2f} | {eb:.4g}{xt(exb)} | {eb / mb:.2f} | "
+                + ", ".join(
+                    f"{p['spp']}: {p['wall']:.2f}, {p['rmse']:.3g}, {fmt(p['rmse_away'], 3)}, {p['rmse_block']:.2g}"
+                    for p in sweep["pts"][r]
+                )
+                + " |"
+            )
         L.append("")
-        L.append("The film: like Mitsuba's, montelux's default film *splats* every sample into all pixels within "
-                 "the filter's radius (Gaussian, σ = 0.5 px, radius 2 px), weighted by the filter, each pixel the "
-                 "ratio Σ w·L / Σ w (crates/montelux/src/render/film.rs; per-pixel error bars by the delta method). "
-                 "Neighbours share samples: lower variance per pixel at a given spp, correlated noise between "
-                 "neighbours. montelux's `reconstruction=\"sampled\"` importance-samples the filter instead (every "
-                 "pixel a plain mean of its own samples, independent of its neighbours) at about 5× the per-pixel "
-                 "variance on this scene. The *away from the light* columns leave out the pixels with reference "
-                 "Y > 1 and 3 px around them; the 32×32-block RMSE compares the error at a coarse scale.")
+        L.append(
+            "The film: like Mitsuba's, montelux's default film *splats* every sample into all pixels within "
+            "the filter's radius (Gaussian, σ = 0.5 px, radius 2 px), weighted by the filter, each pixel the "
+            "ratio Σ w·L / Σ w (crates/montelux/src/render/film.rs; per-pixel error bars by the delta method). "
+            "Neighbours share samples: lower variance per pixel at a given spp, correlated noise between "
+            'neighbours. montelux\'s `reconstruction="sampled"` importance-samples the filter instead (every '
+            "pixel a plain mean of its own samples, independent of its neighbours) at about 5× the per-pixel "
+            "variance on this scene. The *away from the light* columns leave out the pixels with reference "
+            "Y > 1 and 3 px around them; the 32×32-block RMSE compares the error at a coarse scale."
+        )
         L.append("")
 
     if data.get("film") and isinstance(next(iter(data["film"]["var"]["box"].values())), dict):
         f = data["film"]
         mb = f["mitsuba"]
-        L.append(f"### Film check: per-pixel variance × spp ({ckey}, XYZ, {f['renders']} independent renders of "
-                 f"{f['spp']} spp each)")
+        L.append(
+            f"### Film check: per-pixel variance × spp ({ckey}, XYZ, {f['renders']} independent renders of "
+            f"{f['spp']} spp each)"
+        )
         L.append("")
-        L.append(f"| filter | montelux, all pixels | {LABEL[mb]}, all pixels | ratio | montelux, away from the light | "
-                 f"{LABEL[mb]}, away | ratio | share of montelux's variance near the light |")
+        L.append(
+            f"| filter | montelux, all pixels | {LABEL[mb]}, all pixels | ratio | montelux, away from the light | "
+            f"{LABEL[mb]}, away | ratio | share of montelux's variance near the light |"
+        )
         L.append("|---|---:|---:|---:|---:|---:|---:|---:|")
         for filt in ("gaussian", "box"):
             a_, b_ = f["var"][filt]["montelux"], f["var"][filt][mb]
-            L.append(f"| {filt}{' (the scene' + chr(39) + 's)' if filt == 'gaussian' else ''} | {a_['all']:.4g} | "
-                     f"{b_['all']:.4g} | {a_['all'] / b_['all']:.2f} | {a_['away']:.4g} | {b_['away']:.4g} | "
-                     f"{a_['away'] / b_['away']:.2f} | {a_['light_share'] * 100:.0f}% |")
+            L.append(
+                f"| {filt}{' (the scene' + chr(39) + 's)' if filt == 'gaussian' else ''} | {a_['all']:.4g} | "
+                f"{b_['all']:.4g} | {a_['all'] / b_['all']:.2f} | {a_['away']:.4g} | {b_['away']:.4g} | "
+                f"{a_['away'] / b_['away']:.2f} | {a_['light_share'] * 100:.0f}% |"
+            )
         L.append("")
         rb = f["var"]["box"]["montelux"]["all"] / f["var"]["box"][mb]["all"]
         rg = f["var"]["gaussian"]["montelux"]["all"] / f["var"]["gaussian"][mb]["all"]
         if 0.8 <= rb <= 1.25 and 0.8 <= rg <= 1.25:
-            L.append(f"With either filter the two renderers' per-pixel variances agree (Gaussian {rg:.2f}, box "
-                     f"{rb:.2f}): same film, alike per-sample noise of the two path tracers.")
+            L.append(
+                f"With either filter the two renderers' per-pixel variances agree (Gaussian {rg:.2f}, box "
+                f"{rb:.2f}): same film, alike per-sample noise of the two path tracers."
+            )
         elif 0.8 <= rb <= 1.25:
-            L.append(f"With a box filter (no sharing, no wide footprint) the two renderers' per-pixel variances agree "
-                     f"(ratio {rb:.2f}): the per-sample noise of the two path tracers is alike, and the gap on the "
-                     "Cornell box comes from the film's handling of the Gaussian filter, not from the integrator.")
+            L.append(
+                f"With a box filter (no sharing, no wide footprint) the two renderers' per-pixel variances agree "
+                f"(ratio {rb:.2f}): the per-sample noise of the two path tracers is alike, and the gap on the "
+                "Cornell box comes from the film's handling of the Gaussian filter, not from the integrator."
+            )
         else:
-            L.append(f"Even with a box filter the per-pixel variances differ (ratio {rb:.2f}): the integrators' "
-                     "per-sample noise differs too, not only the film.")
+            L.append(
+                f"Even with a box filter the per-pixel variances differ (ratio {rb:.2f}): the integrators' "
+                "per-sample noise differs too, not only the film."
+            )
         L.append("")
 
     # ---- mitsuba-tests
     if data["tests"]:
         L.append("## mitsuba-tests scenes (warm render after a warm-up at spp/8; medians)")
         L.append("")
-        L.append("Reference: each scene's `refs/*_ref_rgb.exr` (Mitsuba), its noise from the variance image at "
-                 f"{TESTS_REF_SPP} spp. Msamples/s count camera samples (pixels × spp); these scenes are small "
-                 "(32²–128²), so per-render overheads weigh more than on the Cornell box.")
+        L.append(
+            "Reference: each scene's `refs/*_ref_rgb.exr` (Mitsuba), its noise from the variance image at "
+            f"{TESTS_REF_SPP} spp. Msamples/s count camera samples (pixels × spp); these scenes are small "
+            "(32²–128²), so per-render overheads weigh more than on the Cornell box."
+        )
         L.append("")
-        hdr = "| scene | px | spp | " + " | ".join(f"{LABEL[r]} Ms/s" for r in rends) + " | ml ÷ " + " | ml ÷ ".join(
-            LABEL[r].split()[-1] for r in rends if r != "montelux") + " | " + " | ".join(
-            f"RMSE {LABEL[r].split()[-1]}" for r in rends) + " | eq-time RMSE ml ÷ best Mitsuba | ΔY ml / Mitsuba |"
+        hdr = (
+            "| scene | px | spp | "
+            + " | ".join(f"{LABEL[r]} Ms/s" for r in rends)
+            + " | ml ÷ "
+            + " | ml ÷ ".join(LABEL[r].split()[-1] for r in rends if r != "montelux")
+            + " | "
+            + " | ".join(f"RMSE {LABEL[r].split()[-1]}" for r in rends)
+            + " | eq-time RMSE ml ÷ best Mitsuba | ΔY ml / Mitsuba |"
+        )
         L.append(hdr)
         L.append("|" + "---|" * 3 + "---:|" * (len(rends) * 3 - 1 + 1) + "---|")
         ratios = {r: [] for r in rends}
@@ -1147,8 +1475,13 @@ def report(data, quick, plot_name):
                 runs = data["tests"][r]
                 tasks = [x["tasks"][i] for x in runs]
                 wall = med([t["renders"][-1]["wall"] for t in tasks])
-                fig[r] = dict(wall=wall, spp=tasks[0]["renders"][-1]["spp"], rmse=med([t["rmse"] for t in tasks]),
-                              dy=med([t["dy"][0] for t in tasks]), dy_se=med([t["dy"][1] for t in tasks]))
+                fig[r] = dict(
+                    wall=wall,
+                    spp=tasks[0]["renders"][-1]["spp"],
+                    rmse=med([t["rmse"] for t in tasks]),
+                    dy=med([t["dy"][0] for t in tasks]),
+                    dy_se=med([t["dy"][1] for t in tasks]),
+                )
                 # the repetitions' ΔY pooled: |mean| beyond 4 of its standard errors and above 1% is flagged
                 dys = [t["dy"][0] for t in tasks]
                 se = math.sqrt(sum(t["dy"][1] ** 2 for t in tasks)) / len(tasks)
@@ -1162,26 +1495,46 @@ def report(data, quick, plot_name):
             best = min(eq[r] for r in rends if r != "montelux")
             eqr = eq["montelux"] / best if best > 0 else float("nan")
             eq_ratios.append(eqr)
-            L.append(f"| {name} | {px} | {spp} | " + " | ".join(f"{ms[r]:.3f}" for r in rends) + " | "
-                     + " | ".join(f"{ms['montelux'] / ms[r]:.2f}×" for r in rends if r != "montelux") + " | "
-                     + " | ".join(fmt(fig[r]["rmse"], 3) for r in rends) + f" | {eqr:.2f} | "
-                     + " / ".join(f"{fig[r]['dy'] * 100:+.2f}%{' ⚠' if fig[r]['flag'] else ''}" for r in rends) + " |")
+            L.append(
+                f"| {name} | {px} | {spp} | "
+                + " | ".join(f"{ms[r]:.3f}" for r in rends)
+                + " | "
+                + " | ".join(f"{ms['montelux'] / ms[r]:.2f}×" for r in rends if r != "montelux")
+                + " | "
+                + " | ".join(fmt(fig[r]["rmse"], 3) for r in rends)
+                + f" | {eqr:.2f} | "
+                + " / ".join(f"{fig[r]['dy'] * 100:+.2f}%{' ⚠' if fig[r]['flag'] else ''}" for r in rends)
+                + " |"
+            )
             flagged += [(name, LABEL[r], fig[r]["dy"], fig[r]["dy_se"]) for r in rends if fig[r]["flag"]]
         gm = lambda xs: math.exp(statistics.mean(math.log(x) for x in xs if x > 0))  # noqa: E731
         L.append("")
-        L.append("Geometric means over these scenes: samples/s montelux ÷ " + ", ".join(
-            f"{LABEL[r]} {gm(ratios[r]):.2f}×" for r in rends if r != "montelux")
-            + f"; equal-time RMSE montelux ÷ best Mitsuba {gm([x for x in eq_ratios if x == x]):.2f}.")
+        L.append(
+            "Geometric means over these scenes: samples/s montelux ÷ "
+            + ", ".join(f"{LABEL[r]} {gm(ratios[r]):.2f}×" for r in rends if r != "montelux")
+            + f"; equal-time RMSE montelux ÷ best Mitsuba {gm([x for x in eq_ratios if x == x]):.2f}."
+        )
         L.append("")
-        L.append("⚠: the image's mean luminance differs from the reference's by more than 1% and more than 4 standard "
-                 "errors (pooled over the repetitions; pixels taken as independent, so the error is rough): "
-                 + ("; ".join(f"{n} {lab} {d * 100:+.2f}% (± {e * 100:.2f}% each)" for n, lab, d, e in flagged)
-                    if flagged else "none") + ".")
+        L.append(
+            "⚠: the image's mean luminance differs from the reference's by more than 1% and more than 4 standard "
+            "errors (pooled over the repetitions; pixels taken as independent, so the error is rough): "
+            + (
+                "; ".join(f"{n} {lab} {d * 100:+.2f}% (± {e * 100:.2f}% each)" for n, lab, d, e in flagged)
+                if flagged
+                else "none"
+            )
+            + "."
+        )
         L.append("")
         if data.get("tests_skipped"):
-            L.append("Not rendered (montelux does not support them yet): " + "; ".join(
-                f"`{s}` ({why.replace(os.path.join(ROOT, '..') + os.sep, '../')})" for s, why in data["tests_skipped"])
-                + ".")
+            L.append(
+                "Not rendered (montelux does not support them yet): "
+                + "; ".join(
+                    f"`{s}` ({why.replace(os.path.join(ROOT, '..') + os.sep, '../')})"
+                    for s, why in data["tests_skipped"]
+                )
+                + "."
+            )
             L.append("")
 
     # ---- references
@@ -1189,16 +1542,20 @@ def report(data, quick, plot_name):
     L.append("")
     for k in [k for k in main]:
         rf = data["refs"][k]
-        L.append(f"- {k}: {rf['source']}; its noise, RMSE {rf['noise_rmse']:.2g} ({rf.get('noise_rmse_away', 0):.2g} away "
-                 f"from the light, {rf.get('away_fraction', 1) * 100:.1f}% of the pixels), is subtracted from the mean "
-                 "squared error.")
+        L.append(
+            f"- {k}: {rf['source']}; its noise, RMSE {rf['noise_rmse']:.2g} ({rf.get('noise_rmse_away', 0):.2g} away "
+            f"from the light, {rf.get('away_fraction', 1) * 100:.1f}% of the pixels), is subtracted from the mean "
+            "squared error."
+        )
     L.append("")
     L.append("## How to rerun")
     L.append("")
-    L.append("`bash benches/render.sh` (full, writes benches/RESULTS-render.md, benches/render_error_vs_time.png, "
-             "benches/results-render.json); `bash benches/render.sh --quick` for a smoke test into "
-             "/tmp/montelux-render-quick. References and the big mesh are cached in benches/.cache/ (delete it to "
-             "rebuild them).")
+    L.append(
+        "`bash benches/render.sh` (full, writes benches/RESULTS-render.md, benches/render_error_vs_time.png, "
+        "benches/results-render.json); `bash benches/render.sh --quick` for a smoke test into "
+        "/tmp/montelux-render-quick. References and the big mesh are cached in benches/.cache/ (delete it to "
+        "rebuild them)."
+    )
     L.append("")
     return "\n".join(L)
 
@@ -1222,32 +1579,44 @@ def sweep_summary(data):
                 spp = rendered_spp(r, p["spp"])
                 by.setdefault(spp, []).append(dict(p, spp=spp))
             tops.append(max(rendered_spp(r, p["spp"]) for p in res["points"]))
-        pts[r] = [{"spp": s, "wall": med([p["wall"] for p in ps]), "rmse": med([p["rmse"] for p in ps]),
-                   "rmse_block": med([p["rmse_block"] for p in ps]), "rmse_away": med([p["rmse_away"] for p in ps])}
-                  for s, ps in sorted(by.items()) if s <= min(tops)]
+        pts[r] = [
+            {
+                "spp": s,
+                "wall": med([p["wall"] for p in ps]),
+                "rmse": med([p["rmse"] for p in ps]),
+                "rmse_block": med([p["rmse_block"] for p in ps]),
+                "rmse_away": med([p["rmse_away"] for p in ps]),
+            }
+            for s, ps in sorted(by.items())
+            if s <= min(tops)
+        ]
         pts[r] = [p for p in pts[r] if p["rmse"] > 0]
         good = [p for p in pts[r] if p["spp"] >= 4] or pts[r]
         eff[r] = med([p["rmse"] * math.sqrt(p["wall"]) for p in good])
     T = min(max(p["wall"] for p in ps) for ps in pts.values())
     at = {r: interp_loglog([(p["wall"], p["rmse"]) for p in ps], T) for r, ps in pts.items()}
-    at_block = {r: interp_loglog([(p["wall"], p["rmse_block"]) for p in ps if p["rmse_block"] > 0], T)
-                for r, ps in pts.items()}
-    at_away = {r: interp_loglog([(p["wall"], p["rmse_away"]) for p in ps if p["rmse_away"]], T)
-               for r, ps in pts.items()}
+    at_block = {
+        r: interp_loglog([(p["wall"], p["rmse_block"]) for p in ps if p["rmse_block"] > 0], T) for r, ps in pts.items()
+    }
+    at_away = {
+        r: interp_loglog([(p["wall"], p["rmse_away"]) for p in ps if p["rmse_away"]], T) for r, ps in pts.items()
+    }
     return {"pts": pts, "eff": eff, "T": T, "at": at, "at_block": at_block, "at_away": at_away}
 
 
 def plot(data, path):
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
     s = sweep_summary(data)
     if not s:
         return
     fig, ax = plt.subplots(1, 3, figsize=(15, 4.6))
     colors = {"montelux": "C3", "mitsuba-scalar": "C0", "mitsuba-llvm": "C2"}
     for r, ps in s["pts"].items():
-        base = r[:-len(LD)] if r.endswith(LD) else r
+        base = r[: -len(LD)] if r.endswith(LD) else r
         ls = ":" if r.endswith(LD) else "-"
         t = [p["wall"] for p in ps]
         ax[0].loglog(t, [p["rmse"] for p in ps], "o" + ls, color=colors[base], label=LABEL[r])
@@ -1255,8 +1624,14 @@ def plot(data, path):
         ax[1].loglog([a for a, _ in away], [b for _, b in away], "s" + ls, color=colors[base], label=LABEL[r])
         ax[2].loglog([p["spp"] for p in ps], [p["rmse"] for p in ps], "o" + ls, color=colors[base], label=LABEL[r])
         for p in ps:
-            ax[0].annotate(str(p["spp"]), (p["wall"], p["rmse"]), textcoords="offset points", xytext=(3, 3),
-                           fontsize=6, color=colors[base])
+            ax[0].annotate(
+                str(p["spp"]),
+                (p["wall"], p["rmse"]),
+                textcoords="offset points",
+                xytext=(3, 3),
+                fontsize=6,
+                color=colors[base],
+            )
     for a in ax[:2]:
         a.axvline(s["T"], color="grey", ls=":", lw=1)
         a.set_xlabel(f"render wall time, s ({data['config']['threads']} threads, warm)")
@@ -1266,13 +1641,19 @@ def plot(data, path):
     ax[2].set_xlabel("samples per pixel")
     ax[2].set_title("per-pixel RMSE vs spp", fontsize=10)
     from matplotlib.ticker import NullFormatter
+
     for a in ax:
         a.grid(True, which="both", alpha=0.3)
         a.legend(fontsize=8)
         a.xaxis.set_minor_formatter(NullFormatter())
         a.yaxis.set_minor_formatter(NullFormatter())
-    fig.text(0.01, 0.01, f"montelux git {data['info'].get('git', '?')}, {data['info']['date']}; labels: spp",
-             fontsize=7, color="grey")
+    fig.text(
+        0.01,
+        0.01,
+        f"montelux git {data['info'].get('git', '?')}, {data['info']['date']}; labels: spp",
+        fontsize=7,
+        color="grey",
+    )
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
@@ -1280,13 +1661,23 @@ def plot(data, path):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--quick", action="store_true", help="smoke test: tiny sizes, results to /tmp/montelux-render-quick")
-    ap.add_argument("--out", help="folder for the results (default benches/, or /tmp/montelux-render-quick with --quick)")
+    ap.add_argument(
+        "--quick", action="store_true", help="smoke test: tiny sizes, results to /tmp/montelux-render-quick"
+    )
+    ap.add_argument(
+        "--out", help="folder for the results (default benches/, or /tmp/montelux-render-quick with --quick)"
+    )
     ap.add_argument("--no-llvm", dest="llvm", action="store_false", help="Mitsuba scalar_rgb only")
-    ap.add_argument("--max-wait", type=float,
-                    help="seconds to wait at the start for other jobs to leave the CPUs idle (default 30; --quick: 0)")
-    ap.add_argument("--scaling-wait", type=float,
-                    help="seconds to wait for idle CPUs before each 2-thread/1-thread scaling pair (default 60; --quick: 0)")
+    ap.add_argument(
+        "--max-wait",
+        type=float,
+        help="seconds to wait at the start for other jobs to leave the CPUs idle (default 30; --quick: 0)",
+    )
+    ap.add_argument(
+        "--scaling-wait",
+        type=float,
+        help="seconds to wait for idle CPUs before each 2-thread/1-thread scaling pair (default 60; --quick: 0)",
+    )
     ap.add_argument("--keep-work", action="store_true", help="keep the worker images (in the output folder)")
     ap.add_argument("--report-only", help="rewrite the report from a results JSON")
     ap.add_argument("--worker", help=argparse.SUPPRESS)
@@ -1316,8 +1707,13 @@ def main():
     path = os.path.join(out, "RESULTS-render.md")
     with open(path, "w") as f:
         f.write(text)
-    results_index.write_section(out, "render", results_index.summary(
-        text, ("Verdicts", "Main scenes"), "Rendering: montelux vs Mitsuba 3", "RESULTS-render.md"))
+    results_index.write_section(
+        out,
+        "render",
+        results_index.summary(
+            text, ("Verdicts", "Main scenes"), "Rendering: montelux vs Mitsuba 3", "RESULTS-render.md"
+        ),
+    )
     print(f"== wrote {path}, {os.path.join(out, plot_name)} and a section of {os.path.join(out, 'RESULTS.md')}")
     print(text.split("## Main scenes")[0].split("## Verdicts")[1])
 

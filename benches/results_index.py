@@ -3,6 +3,7 @@ writes the file itself, and the ray-tracing and render benchmarks (whose full re
 RESULTS-raytracing.md and RESULTS-render.md) each keep one section of it, between
 `<!-- section: NAME -->` and `<!-- end: NAME -->`. A benchmark rewrites only its own part.
 """
+
 import os
 import re
 

@@ -53,13 +53,12 @@ REFS = os.path.join(DIR, "refs")
 ASSETS = os.path.join(DIR, "assets")
 
 # rows of the linear sRGB -> XYZ matrix (../shared/scenes/README.md)
-SRGB_TO_XYZ = np.array([[0.412453, 0.357580, 0.180423],
-                        [0.212671, 0.715160, 0.072169],
-                        [0.019334, 0.119193, 0.950227]])
+SRGB_TO_XYZ = np.array([[0.412453, 0.357580, 0.180423], [0.212671, 0.715160, 0.072169], [0.019334, 0.119193, 0.950227]])
 XYZ_TO_SRGB = np.linalg.inv(SRGB_TO_XYZ)
 
 
 # ------------------------------------------------------------------------------ textures
+
 
 def tiles_png():
     """32×32 sRGB tiles: 4×4 tiles of 8 px, colours alternating, 1-px grout, light noise."""
@@ -68,7 +67,7 @@ def tiles_png():
     palette = np.array([[0.85, 0.80, 0.70], [0.55, 0.25, 0.18], [0.30, 0.45, 0.55], [0.75, 0.70, 0.35]])
     for ty in range(4):
         for tx in range(4):
-            img[ty * 8:(ty + 1) * 8, tx * 8:(tx + 1) * 8] = palette[(tx + 2 * ty) % 4]
+            img[ty * 8 : (ty + 1) * 8, tx * 8 : (tx + 1) * 8] = palette[(tx + 2 * ty) % 4]
     img *= 0.9 + 0.1 * rng.random((32, 32, 1))
     img[::8, :] = 0.15
     img[:, ::8] = 0.15
@@ -90,7 +89,7 @@ def sky_exr():
     """64×32 lat-long sky (Mitsuba's envmap layout: row 0 is up, +y): blue zenith, bright
     horizon, a broad warm glow (peak ~4× the mean), dark ground below the horizon."""
     h, w = 32, 64
-    theta = (np.arange(h) + 0.5) / h * np.pi           # from +y
+    theta = (np.arange(h) + 0.5) / h * np.pi  # from +y
     phi = (np.arange(w) + 0.5) / w * 2 * np.pi
     th, ph = np.meshgrid(theta, phi, indexing="ij")
     up = np.cos(th)
@@ -103,7 +102,7 @@ def sky_exr():
     g = np.array([0.5, 0.6, 0.62])
     g /= np.linalg.norm(g)
     c = np.clip(d @ g, 0, 1)
-    img = img + (c ** 16)[..., None] * np.array([3.0, 2.6, 1.8])
+    img = img + (c**16)[..., None] * np.array([3.0, 2.6, 1.8])
     return img.astype(np.float32)
 
 
@@ -117,12 +116,43 @@ def bumps_png():
 def ico_obj():
     """An icosahedron subdivided once (42 vertices, 80 faces) on the unit sphere, with
     vertex normals, as OBJ text: a smooth-shaded mesh with a faceted outline."""
-    t = (1 + 5 ** 0.5) / 2
-    v = [(-1, t, 0), (1, t, 0), (-1, -t, 0), (1, -t, 0), (0, -1, t), (0, 1, t), (0, -1, -t), (0, 1, -t),
-         (t, 0, -1), (t, 0, 1), (-t, 0, -1), (-t, 0, 1)]
-    f = [(0, 11, 5), (0, 5, 1), (0, 1, 7), (0, 7, 10), (0, 10, 11), (1, 5, 9), (5, 11, 4), (11, 10, 2), (10, 7, 6),
-         (7, 1, 8), (3, 9, 4), (3, 4, 2), (3, 2, 6), (3, 6, 8), (3, 8, 9), (4, 9, 5), (2, 4, 11), (6, 2, 10), (8, 6, 7),
-         (9, 8, 1)]
+    t = (1 + 5**0.5) / 2
+    v = [
+        (-1, t, 0),
+        (1, t, 0),
+        (-1, -t, 0),
+        (1, -t, 0),
+        (0, -1, t),
+        (0, 1, t),
+        (0, -1, -t),
+        (0, 1, -t),
+        (t, 0, -1),
+        (t, 0, 1),
+        (-t, 0, -1),
+        (-t, 0, 1),
+    ]
+    f = [
+        (0, 11, 5),
+        (0, 5, 1),
+        (0, 1, 7),
+        (0, 7, 10),
+        (0, 10, 11),
+        (1, 5, 9),
+        (5, 11, 4),
+        (11, 10, 2),
+        (10, 7, 6),
+        (7, 1, 8),
+        (3, 9, 4),
+        (3, 4, 2),
+        (3, 2, 6),
+        (3, 6, 8),
+        (3, 8, 9),
+        (4, 9, 5),
+        (2, 4, 11),
+        (6, 2, 10),
+        (8, 6, 7),
+        (9, 8, 1),
+    ]
     verts = [np.array(p, float) / np.linalg.norm(p) for p in v]
     mid = {}
 
@@ -150,10 +180,16 @@ def ico_obj():
 
 def make_assets(force):
     import mitsuba as mi
+
     os.makedirs(ASSETS, exist_ok=True)
     made = []
-    for name, make in (("tiles.png", tiles_png), ("holes.png", holes_png), ("bumps.png", bumps_png),
-                       ("sky.exr", sky_exr), ("ico.obj", ico_obj)):
+    for name, make in (
+        ("tiles.png", tiles_png),
+        ("holes.png", holes_png),
+        ("bumps.png", bumps_png),
+        ("sky.exr", sky_exr),
+        ("ico.obj", ico_obj),
+    ):
         path = os.path.join(ASSETS, name)
         if os.path.exists(path) and not force:
             continue
@@ -174,6 +210,7 @@ def make_assets(force):
 
 # ------------------------------------------------------------------------------ references
 
+
 def scene_names():
     return sorted(f[:-4] for f in os.listdir(DIR) if f.endswith(".xml"))
 
@@ -181,6 +218,7 @@ def scene_names():
 def render_reference(name, spp, pass_spp, variant):
     import drjit as dr
     import mitsuba as mi
+
     path = os.path.join(DIR, f"{name}.xml")
     scene = mi.load_file(path)
     sensor = scene.sensors()[0]
@@ -201,7 +239,9 @@ def render_reference(name, spp, pass_spp, variant):
         dr.sync_thread()
         if k == 0 or (k + 1) % 16 == 0 or k + 1 == passes:
             el = time.time() - t0
-            print(f"  {name}: pass {k + 1}/{passes}, {el:.0f} s (eta {el / (k + 1) * (passes - k - 1):.0f} s)", flush=True)
+            print(
+                f"  {name}: pass {k + 1}/{passes}, {el:.0f} s (eta {el / (k + 1) * (passes - k - 1):.0f} s)", flush=True
+            )
     seconds = time.time() - t0
     ch = {c: i for i, c in enumerate(names)}
     wsum = acc[..., ch["W"]]
@@ -242,7 +282,9 @@ def render_reference(name, spp, pass_spp, variant):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--scenes", help="comma-separated names (default: every scenes/validation/*.xml)")
-    ap.add_argument("--spp", type=int, help="samples per pixel (default: 4 × 32,000,000 / pixels, rounded up to --pass-spp)")
+    ap.add_argument(
+        "--spp", type=int, help="samples per pixel (default: 4 × 32,000,000 / pixels, rounded up to --pass-spp)"
+    )
     ap.add_argument("--pass-spp", type=int, default=256)
     ap.add_argument("--variant", default="llvm_ad_rgb")
     ap.add_argument("--assets", action="store_true", help="rewrite the assets (textures, mesh) even if present")
@@ -250,6 +292,7 @@ def main():
     args = ap.parse_args()
 
     import mitsuba as mi
+
     mi.set_variant(args.variant)
     made = make_assets(args.assets)
     if made:

@@ -12,7 +12,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-SHARED_ROOT = Path(os.environ.get("MONTELUX_SHARED_SCENES") or Path(__file__).resolve().parents[2] / "shared" / "scenes")
+SHARED_ROOT = Path(
+    os.environ.get("MONTELUX_SHARED_SCENES") or Path(__file__).resolve().parents[2] / "shared" / "scenes"
+)
 _skipped_for_shared = []
 
 

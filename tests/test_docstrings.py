@@ -60,7 +60,10 @@ def _public():
 
 
 PUBLIC = _public()
-BY_KIND = {k: [(q, o, c) for q, o, kind, c in PUBLIC if kind == k] for k in ("module", "function", "class", "method", "static", "property", "data")}
+BY_KIND = {
+    k: [(q, o, c) for q, o, kind, c in PUBLIC if kind == k]
+    for k in ("module", "function", "class", "method", "static", "property", "data")
+}
 
 
 def ids(items):
@@ -155,9 +158,18 @@ def check_callable(qualname, obj, doc, drop_self, need_params=True):
 
 def test_the_walk_finds_the_api():
     names = set(ids(PUBLIC))
-    for expected in ["montelux.integrate", "montelux.Scene", "montelux.Scene.intersect", "montelux.Estimate.ci",
-                     "montelux.Estimate.stderr", "montelux.warp", "montelux.warp.uniform_cone_pdf",
-                     "montelux.ConvergenceStudy.plot", "montelux.Render.save", "montelux.Analytic.power"]:
+    for expected in [
+        "montelux.integrate",
+        "montelux.Scene",
+        "montelux.Scene.intersect",
+        "montelux.Estimate.ci",
+        "montelux.Estimate.stderr",
+        "montelux.warp",
+        "montelux.warp.uniform_cone_pdf",
+        "montelux.ConvergenceStudy.plot",
+        "montelux.Render.save",
+        "montelux.Analytic.power",
+    ]:
         assert expected in names
     assert len(BY_KIND["function"]) >= 30 and len(BY_KIND["class"]) >= 16
 
@@ -169,7 +181,9 @@ def test_functions(qualname, obj, owner):
     check_callable(qualname, obj, doc, drop_self=False)
 
 
-@pytest.mark.parametrize("qualname,obj,owner", BY_KIND["method"] + BY_KIND["static"], ids=ids(BY_KIND["method"] + BY_KIND["static"]))
+@pytest.mark.parametrize(
+    "qualname,obj,owner", BY_KIND["method"] + BY_KIND["static"], ids=ids(BY_KIND["method"] + BY_KIND["static"])
+)
 def test_methods(qualname, obj, owner):
     doc = own_doc(obj)
     check_summary(qualname, doc)

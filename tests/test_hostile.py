@@ -34,7 +34,9 @@ def run_limited(code: str, extra_mib: int = 256, timeout: float = 120) -> subpro
         resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
         """
     )
-    return subprocess.run([sys.executable, "-c", prelude + textwrap.dedent(code)], capture_output=True, text=True, timeout=timeout)
+    return subprocess.run(
+        [sys.executable, "-c", prelude + textwrap.dedent(code)], capture_output=True, text=True, timeout=timeout
+    )
 
 
 def serialized_bomb(path: Path, inflated: int) -> None:
@@ -55,7 +57,9 @@ def serialized_bomb(path: Path, inflated: int) -> None:
 
 def test_a_file_of_the_wrong_type_is_not_echoed(tmp_path):
     passwd = tmp_path / "passwd.obj"
-    passwd.write_text("v root:x:0:0:root:/root:/bin/bash:SECRET-TAIL-of-the-line\nv daemon:x:1:1::/usr/sbin:/usr/sbin/nologin\n")
+    passwd.write_text(
+        "v root:x:0:0:root:/root:/bin/bash:SECRET-TAIL-of-the-line\nv daemon:x:1:1::/usr/sbin:/usr/sbin/nologin\n"
+    )
     with pytest.raises(ValueError, match="passwd.obj") as e:
         ml.load_scene(passwd)
     msg = str(e.value)
@@ -99,14 +103,18 @@ def test_an_unused_parameter_is_an_error():
 @pytest.mark.parametrize("name, value", [("int_ior", "-1.5"), ("ext_ior", "0")])
 def test_a_non_positive_ior_is_refused(tmp_path, plugin, name, value):
     f = tmp_path / "glass.xml"
-    f.write_text(f'<scene version="3.0.0">\n  <shape type="sphere">\n    <bsdf type="{plugin}">\n      <float name="{name}" value="{value}"/>\n    </bsdf>\n  </shape>\n</scene>\n')
+    f.write_text(
+        f'<scene version="3.0.0">\n  <shape type="sphere">\n    <bsdf type="{plugin}">\n      <float name="{name}" value="{value}"/>\n    </bsdf>\n  </shape>\n</scene>\n'
+    )
     with pytest.raises(ValueError, match=rf"glass\.xml:4: .*{name}.*> 0"):
         ml.load_scene(f)
 
 
 def test_a_huge_radius_is_too_large(tmp_path):
     f = tmp_path / "big.xml"
-    f.write_text('<scene version="3.0.0">\n  <shape type="sphere"><float name="radius" value="1e30"/></shape>\n</scene>\n')
+    f.write_text(
+        '<scene version="3.0.0">\n  <shape type="sphere"><float name="radius" value="1e30"/></shape>\n</scene>\n'
+    )
     with pytest.raises(ValueError, match=r"big\.xml:2: .*too large"):
         ml.load_scene(f)
 
@@ -117,7 +125,9 @@ def test_ctrl_c_stops_a_load(tmp_path):
     with open(big, "w") as f:
         f.write('<scene version="3.0.0">\n')
         for i in range(400_000):
-            f.write(f'  <shape type="sphere"><float name="radius" value="0.1"/><point name="center" x="{i % 1000}" y="{i // 1000}" z="0"/></shape>\n')
+            f.write(
+                f'  <shape type="sphere"><float name="radius" value="0.1"/><point name="center" x="{i % 1000}" y="{i // 1000}" z="0"/></shape>\n'
+            )
         f.write("</scene>\n")
     code = f"import montelux as ml, sys\nprint('ready', flush=True)\nml.load_scene({str(big)!r})\nprint('loaded', flush=True)\n"
     p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)

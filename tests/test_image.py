@@ -10,7 +10,6 @@ import pytest
 import montelux as ml
 
 
-
 def srgb(x):
     x = np.asarray(x, dtype=np.float64)
     return np.where(x <= 0.0031308, 12.92 * x, 1.055 * np.abs(x) ** (1 / 2.4) - 0.055)

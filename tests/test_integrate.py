@@ -50,13 +50,19 @@ def test_reported_error_matches_the_spread(method):
     f = lambda x: 5 * x[:, 0] ** 4 * (1 + x[:, 1])
     runs = [ml.integrate(f, [(0, 1), (0, 1)], n=1024, method=method, seed=s, replicates=16) for s in range(1000)]
     spread = np.std([r.mean for r in runs], ddof=1)
-    reported = np.sqrt(np.mean([r.stderr ** 2 for r in runs]))
+    reported = np.sqrt(np.mean([r.stderr**2 for r in runs]))
     assert reported / spread == pytest.approx(1.0, abs=0.10)
 
 
 def test_monte_carlo_slope_is_minus_one_half():
-    study = ml.convergence_study(lambda x: np.exp(x[:, 0]) * x[:, 1], [(0, 1), (0, 1)], truth=(np.e - 1) / 2,
-                                 ns=[2 ** k for k in range(8, 17, 2)], method="independent", seeds=200)
+    study = ml.convergence_study(
+        lambda x: np.exp(x[:, 0]) * x[:, 1],
+        [(0, 1), (0, 1)],
+        truth=(np.e - 1) / 2,
+        ns=[2**k for k in range(8, 17, 2)],
+        method="independent",
+        seeds=200,
+    )
     assert study.slope == pytest.approx(-0.5, abs=0.05)
     # and the reported error tracks the true RMSE at every N
     assert np.all(np.abs(study.reported_error / study.rmse - 1) < 0.25)
@@ -65,8 +71,9 @@ def test_monte_carlo_slope_is_minus_one_half():
 def test_sobol_slope_is_steeper_than_minus_0_8():
     f = lambda x: np.exp(x[:, 0]) * np.cos(x[:, 1])
     truth = (np.e - 1) * np.sin(1.0)
-    study = ml.convergence_study(f, [(0, 1), (0, 1)], truth=truth,
-                                 ns=[2 ** k for k in range(8, 17, 2)], method="sobol", seeds=32)
+    study = ml.convergence_study(
+        f, [(0, 1), (0, 1)], truth=truth, ns=[2**k for k in range(8, 17, 2)], method="sobol", seeds=32
+    )
     assert study.slope < -0.8
 
 
@@ -82,7 +89,7 @@ def test_importance_sampling_good_and_bad_densities():
     uniform = ml.integrate(f, [(0, 1)], n=100_000, seed=5)
     # a tabulated density close in shape lowers the variance
     grid = (np.arange(64) + 0.5) / 64
-    close = ml.integrate(f, [(0, 1)], n=100_000, seed=5, density=ml.Piecewise1D(5 * grid ** 4))
+    close = ml.integrate(f, [(0, 1)], n=100_000, seed=5, density=ml.Piecewise1D(5 * grid**4))
     # a density that puts its mass where f is small raises it
     bad = ml.integrate(f, [(0, 1)], n=100_000, seed=5, density=ml.Analytic.linear(1.0, 0.02))
     for r in (uniform, close, bad):
@@ -178,7 +185,7 @@ def test_quadrature_rules():
     # 8-point Gauss–Legendre errs by ~f⁽¹⁶⁾(8!)⁴/(17(16!)³) ≈ 5e-11 per axis on cos 2πx
     q = ml.quadrature(smooth6, [(0, 1)] * 6, n=8, rule="gauss-legendre")
     assert q.value == pytest.approx(1.0, abs=1e-9)
-    assert q.evaluations == 8 ** 6
+    assert q.evaluations == 8**6
     q = ml.quadrature(smooth6, [(0, 1)] * 6, n=12, rule="gauss-legendre")
     assert q.value == pytest.approx(1.0, abs=1e-13)
     q = ml.quadrature(lambda x: x[:, 0] ** 3 * x[:, 1], [(0, 1), (0, 2)], n=5, rule="simpson")
@@ -197,7 +204,7 @@ def test_points_api():
     for j in range(3):
         assert np.all(np.bincount((p[:, j] * 1024).astype(int), minlength=1024) == 1)
     # full double precision, not 32-bit values
-    assert np.any((p * 2.0 ** 40) % 1 != 0)
+    assert np.any((p * 2.0**40) % 1 != 0)
 
 
 def test_points_fill_every_element_of_their_fresh_array():
@@ -217,7 +224,7 @@ def test_sobol_lms_reaches_full_precision_on_the_peaked_integrand():
     # smooth 1D integrand falls far below scipy's 4.2e-9 floor at 2^22 points.
     eps = 1e-3
     truth = (np.arctan(0.7 / np.sqrt(eps)) + np.arctan(0.3 / np.sqrt(eps))) / np.sqrt(eps)
-    r = ml.integrate(lambda x: 1 / ((x[:, 0] - 0.3) ** 2 + eps), [(0, 1)], n=2 ** 22, method="sobol-lms", seed=0)
+    r = ml.integrate(lambda x: 1 / ((x[:, 0] - 0.3) ** 2 + eps), [(0, 1)], n=2**22, method="sobol-lms", seed=0)
     assert abs(r.mean - truth) < max(4 * r.stderr, 1e-13)
     assert abs(r.mean - truth) < 1e-9
 
@@ -255,17 +262,18 @@ def test_values_are_read_where_f_leaves_them_whatever_it_returns():
     # float32 array, or scribble on its input; the estimate is the same as from a copy.
     dom = [(0, 1)] * 2
     ref = ml.integrate(lambda x: x[:, 0].copy(), dom, n=20_000, method="sobol", seed=2, batch=3000)
-    for f in [lambda x: x[:, :1],                       # a (n, 1) view of the points
-              lambda x: x[:, 0],                        # a strided view
-              lambda x: np.ascontiguousarray(x[:, 0]).astype(np.float32).astype(np.float64),
-              lambda x: np.asfortranarray(np.stack([x[:, 0]] * 1, axis=1)),
-              ]:
+    for f in [
+        lambda x: x[:, :1],  # a (n, 1) view of the points
+        lambda x: x[:, 0],  # a strided view
+        lambda x: np.ascontiguousarray(x[:, 0]).astype(np.float32).astype(np.float64),
+        lambda x: np.asfortranarray(np.stack([x[:, 0]] * 1, axis=1)),
+    ]:
         r = ml.integrate(f, dom, n=20_000, method="sobol", seed=2, batch=3000)
         assert r.mean == pytest.approx(ref.mean, rel=1e-7) and r.n == ref.n
 
     def scribble(x):
         v = x[:, 0].copy()
-        x[:] = -1.0                                     # f may write to its input
+        x[:] = -1.0  # f may write to its input
         return v
 
     r = ml.integrate(scribble, dom, n=20_000, method="sobol", seed=2, batch=3000)

@@ -73,7 +73,9 @@ def test_the_python_command_is_the_rust_command():
     binary = ROOT / "target" / "release" / "montelux"
     if binary.exists():
         for sub in ["render", "integrate", "convergence"]:
-            ours = subprocess.run([montelux_command(), sub, "--help"], capture_output=True, text=True, timeout=60).stdout
+            ours = subprocess.run(
+                [montelux_command(), sub, "--help"], capture_output=True, text=True, timeout=60
+            ).stdout
             theirs = subprocess.run([str(binary), sub, "--help"], capture_output=True, text=True, timeout=60).stdout
             assert ours == theirs, sub
     bad = subprocess.run([montelux_command(), "render", "--spp", "-4"], capture_output=True, text=True, timeout=60)

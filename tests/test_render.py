@@ -104,7 +104,16 @@ def test_callback_once_per_pass_and_false_stops(box):
     assert [getattr(p, "pass") for p in seen] == list(range(1, r.passes + 1))
     last = seen[-1]
     assert last.spp == 64 and last.spp_goal == 64 and last.samples == r.samples
-    assert set(last.as_dict()) == {"pass", "spp", "spp_goal", "samples", "elapsed", "samples_per_second", "converged", "eta"}
+    assert set(last.as_dict()) == {
+        "pass",
+        "spp",
+        "spp_goal",
+        "samples",
+        "elapsed",
+        "samples_per_second",
+        "converged",
+        "eta",
+    }
     assert getattr(last, "pass") == r.passes and "RenderProgress(" in repr(last)
 
     calls = []
@@ -314,7 +323,11 @@ def test_unsupported_plugins_raise_value_error(tmp_path):
     path = tmp_path / "metal.xml"
     path.write_text(SCENE.format(integrator="path", bsdf="principled"))
     s = ml.load_scene(path)
-    for call in (lambda: ml.render(s, spp=1), lambda: s.irradiance([0, 0, 2], [0, 0, 1]), lambda: s.radiance([0, 0, 5], [0, 0, -1])):
+    for call in (
+        lambda: ml.render(s, spp=1),
+        lambda: s.irradiance([0, 0, 2], [0, 0, 1]),
+        lambda: s.radiance([0, 0, 5], [0, 0, -1]),
+    ):
         with pytest.raises(ValueError, match=r"metal.xml.*principled.*not supported yet"):
             call()
     # ray queries do not need the renderer
@@ -323,7 +336,7 @@ def test_unsupported_plugins_raise_value_error(tmp_path):
     path = tmp_path / "volpath.xml"
     path.write_text(SCENE.format(integrator="volpath", bsdf="diffuse"))
     s = ml.load_scene(path)
-    with pytest.raises(ValueError, match=r'volpath.*not supported yet.*integrator='):
+    with pytest.raises(ValueError, match=r"volpath.*not supported yet.*integrator="):
         ml.render(s, spp=1)
     r = ml.render(s, spp=2, integrator="path")
     assert r.image.shape == (8, 8, 3) and r.image.max() > 0

@@ -116,7 +116,12 @@ def test_reference_given_as_array_or_file_gives_the_same_errors(box, study, tmp_
 def test_reference_given_as_a_render(box):
     ref = ml.render(box, spp=1024, seed=11, threads=2)
     c = ml.convergence(box, spp=(2, 8, 32), reference=ref, seed=1, threads=2)
-    assert c.reference_info == {"source": "given", "kind": "Render", "path": None, "description": "reference: given (an ml.Render)"}
+    assert c.reference_info == {
+        "source": "given",
+        "kind": "Render",
+        "path": None,
+        "description": "reference: given (an ml.Render)",
+    }
     assert c.rmse[0] > c.rmse[1] > c.rmse[2], c
     assert np.array_equal(c.reference_image, ref.image)
 
@@ -126,8 +131,18 @@ def test_compare_every_strategy(box):
     assert isinstance(cmp, ml.StrategyComparison)
     assert [r["strategy"] for r in cmp.rows] == list(STRATEGIES)
     for r in cmp.rows:
-        for k in ("seconds", "samples_per_second", "variance_of_mean", "variance_per_sample", "efficiency", "relative_efficiency",
-                  "equal_time_seconds", "equal_time_spp", "equal_time_variance_of_mean", "equal_time_relative_efficiency"):
+        for k in (
+            "seconds",
+            "samples_per_second",
+            "variance_of_mean",
+            "variance_per_sample",
+            "efficiency",
+            "relative_efficiency",
+            "equal_time_seconds",
+            "equal_time_spp",
+            "equal_time_variance_of_mean",
+            "equal_time_relative_efficiency",
+        ):
             assert np.isfinite(r[k]) and r[k] > 0, (r["strategy"], k, r[k])
         assert r["spp"] == 16 and r["samples"] == 16 * 256
     v = {r["strategy"]: r["variance_of_mean"] for r in cmp.rows}

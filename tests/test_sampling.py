@@ -38,7 +38,7 @@ def test_cosine_pdf_is_cos_over_pi():
 
 def test_disk_and_triangle():
     p = ml.warp.uniform_disk(U)
-    assert np.all(np.sum(p ** 2, axis=1) <= 1 + 1e-12)
+    assert np.all(np.sum(p**2, axis=1) <= 1 + 1e-12)
     assert np.allclose(ml.warp.uniform_disk_invert(p), U, atol=1e-9)
     b = ml.warp.uniform_triangle(U)
     assert np.all(b >= 0) and np.all(b.sum(axis=1) <= 1 + 1e-12)
@@ -52,7 +52,7 @@ def test_cosine_hemisphere_chi_square_from_python():
     # cos θ of a cosine-weighted direction: P(cos θ ≤ c) = c²
     observed, _ = np.histogram(cos_theta, bins=20, range=(0, 1))
     edges = np.linspace(0, 1, 21)
-    expected = len(u) * np.diff(edges ** 2)
+    expected = len(u) * np.diff(edges**2)
     assert stats.chisquare(observed, expected).pvalue > 0.01
 
 
@@ -85,12 +85,14 @@ def test_piecewise1d_sample_pdf_invert():
 def test_analytic_power_matches_lecture_density():
     d = ml.Analytic.power(4)
     x = np.linspace(0.01, 1, 50)
-    assert np.allclose(d.pdf(x), 5 * x ** 4)
+    assert np.allclose(d.pdf(x), 5 * x**4)
     assert np.allclose(d.invert(d.sample(x)), x)
 
 
 def test_rejection_acceptance_rate():
-    r = ml.rejection_sample(lambda x: (x[:, 0] ** 2 + x[:, 1] ** 2 < 1).astype(float), 1.0, [(-1, 1), (-1, 1)], 50_000, seed=3)
+    r = ml.rejection_sample(
+        lambda x: (x[:, 0] ** 2 + x[:, 1] ** 2 < 1).astype(float), 1.0, [(-1, 1), (-1, 1)], 50_000, seed=3
+    )
     assert r.samples.shape == (50_000, 2)
     assert abs(r.acceptance_rate - np.pi / 4) < 4 * r.acceptance_stderr
     assert abs(r.integral - np.pi) < 4 * 4 * r.acceptance_stderr

@@ -9,7 +9,6 @@ import pytest
 import montelux as ml
 
 
-
 def test_cornell_box_summary():
     s = ml.Scene.cornell_box()
     d = s.summary()
@@ -71,7 +70,9 @@ def test_intersect_fields_and_float32_rows():
     d[:100] = [0, 0, 1]  # some leave through the open front
     o[:100] = [0, 0, 0.95]
     full = s.intersect(o.astype(np.float64), d.astype(np.float64), fields=ml.Scene.INTERSECT_FIELDS)
-    assert set(full) == set(ml.Scene.INTERSECT_FIELDS) and full["t"].dtype == np.float64 and full["prim"].dtype == np.int64
+    assert (
+        set(full) == set(ml.Scene.INTERSECT_FIELDS) and full["t"].dtype == np.float64 and full["prim"].dtype == np.int64
+    )
     # float32 rows: the same (single-precision) rays, so the same answers, in float32 / int32
     lean = s.intersect(o, d, fields=["t", "normal", "bary", "shape", "prim"])
     assert list(lean) == ["t", "normal", "bary", "shape", "prim"]
