@@ -58,9 +58,9 @@ import subprocess
 import sys
 import tempfile
 import time
+from concurrent.futures import ThreadPoolExecutor
 
 import results_index  # benches/ (this script's folder)
-from concurrent.futures import ThreadPoolExecutor
 
 for _v in (
     "OMP_NUM_THREADS",
@@ -405,8 +405,9 @@ def seam_check(work, res):
 
 
 def worker(work, threads, reps, build_reps):
-    import montelux as ml
     import embreex
+
+    import montelux as ml
 
     out = {
         "threads": threads,
@@ -514,7 +515,7 @@ def worker(work, threads, reps, build_reps):
                 flush=True,
             )
         out["scenes"][name] = res
-        del sc, es, es_fast, E, Ef
+        sc = es = es_fast = E = Ef = None  # free this scene's BVHs before the next
     if threads == 1:
         out["seam_check"] = seam_check(work, 256)
     return out
@@ -761,7 +762,6 @@ def report(info, prep, workers, cargo, elapsed, quick):
     L.append("")
 
     # Verdicts
-    sph1 = w1["scenes"]["sphere"]["rays"]
     verdict_rows = []
     for scene in ("cornell", "sphere"):
         for kind in ("diffuse", "diffuse-inward"):

@@ -58,9 +58,9 @@ import statistics
 import subprocess
 import sys
 import time
+import xml.etree.ElementTree as ET
 
 import results_index  # benches/ (this script's folder)
-import xml.etree.ElementTree as ET
 
 for _v in (
     "OMP_NUM_THREADS",
@@ -799,7 +799,7 @@ def run_benchmark(args, cfg, out_dir, cache):
         print(f"== mitsuba-tests scenes, repetition {rep + 1}/{cfg['test_reps']}", flush=True)
         for rend in rotated(renderers, rep):
             tasks = []
-            for name, xml, ref, var, px in tests:
+            for name, xml, _ref, _var, px in tests:
                 spp = test_spp(cfg, px)
                 save = os.path.join(work, f"test-{name.replace('/', '-')}-{rend}-{rep}.npy")
                 tasks.append(
@@ -887,7 +887,7 @@ def run_benchmark(args, cfg, out_dir, cache):
         refs[sc["key"]] = make_reference(
             runner, key, fastest, sc["xml"], params, cfg["ref_spp"][sc["key"]], cfg["ref_chunks"], cache
         )
-    for name, xml, ref, var, px in tests:
+    for name, _xml, ref, var, _px in tests:
         refs[name] = Reference.from_exr(ref, var, TESTS_REF_SPP, "mitsuba-tests reference")
     data["refs"] = {
         k: {
@@ -900,7 +900,7 @@ def run_benchmark(args, cfg, out_dir, cache):
     }
 
     for sc in scenes:
-        for rend, runs in data["main"][sc["key"]].items():
+        for _rend, runs in data["main"][sc["key"]].items():
             for res in runs:
                 img = np.load(res["image"])
                 res["rmse"], res["rmse_raw"] = refs[sc["key"]].rmse(img)
@@ -916,7 +916,7 @@ def run_benchmark(args, cfg, out_dir, cache):
                 data["pixvar"].setdefault(sc["key"], {})[rend] = float(Y.var(axis=0, ddof=1).mean()) * sc["spp"]
     if data.get("film"):
         keep = refs[scenes[0]["key"]].keep
-        for filt, by in data["film"]["var"].items():
+        for _filt, by in data["film"]["var"].items():
             for rend, imgs in by.items():
                 X = np.stack([xyz(x) for x in imgs])
                 v = X.var(axis=0, ddof=1) * data["film"]["spp"]  # per-pixel variance × spp, XYZ
@@ -938,7 +938,7 @@ def run_benchmark(args, cfg, out_dir, cache):
                 )
                 t["rmse"], t["rmse_raw"] = refs[t["name"]].rmse(img)
                 t["dy"] = refs[t["name"]].dy(img)
-    for rend, runs in data["sweep"].items():
+    for _rend, runs in data["sweep"].items():
         for res in runs:
             res["points"] = []
             for r in res["tasks"][0]["renders"]:
@@ -1050,15 +1050,15 @@ def annotate(data):
     cfg = data["config"]
     scenes = {f"cornell-{res}": res * res for res, _ in cfg["cornell"]}
     scenes["bigmesh"] = cfg["big"]["res"] ** 2
-    c0 = "cornell-%d" % cfg["cornell"][0][0]
+    c0 = f"cornell-{int(cfg['cornell'][0][0])}"
     for key, by in list(data["main"].items()) + [(c0, data["scaling"]), (c0, data.get("scaling2", {}))]:
-        for rend, runs in by.items():
+        for _rend, runs in by.items():
             for res in runs:
                 r = res["tasks"][0]["renders"][-1]
                 res["_samples"] = scenes[key] * r["spp"]
     if data.get("llvm_empty_cache"):
         r = data["llvm_empty_cache"]["tasks"][0]["renders"][-1]
-        data["llvm_empty_cache"]["_samples"] = scenes["cornell-%d" % cfg["cornell"][0][0]] * r["spp"]
+        data["llvm_empty_cache"]["_samples"] = scenes[c0] * r["spp"]
 
 
 def summary(runs):

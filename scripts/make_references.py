@@ -170,9 +170,9 @@ def ico_obj():
         faces += [(a, ab, ca), (b, bc, ab), (c, ca, bc), (ab, bc, ca)]
     lines = ["# icosphere (1 subdivision), made by scripts/make_references.py"]
     for p in verts:
-        lines.append("v %.6f %.6f %.6f" % tuple(p))
+        lines.append("v {:.6f} {:.6f} {:.6f}".format(*p))
     for p in verts:
-        lines.append("vn %.6f %.6f %.6f" % tuple(p))
+        lines.append("vn {:.6f} {:.6f} {:.6f}".format(*p))
     for a, b, c in faces:
         lines.append("f " + " ".join(f"{i + 1}//{i + 1}" for i in (a, b, c)))
     return "\n".join(lines) + "\n"

@@ -3,7 +3,6 @@ and a device read in bounded memory, a parameter the scene does not use, values 
 be accepted (a non-positive IOR) or misreported (a huge radius), and Ctrl-C during a load.
 Each error is a ValueError naming the file, line or parameter."""
 
-import os
 import signal
 import struct
 import subprocess

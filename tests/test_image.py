@@ -2,7 +2,6 @@
 and errors that name the file or the parameter."""
 
 import os
-from pathlib import Path
 
 import numpy as np
 import pytest

@@ -245,10 +245,10 @@ def test_integrand_arrays_it_keeps_are_never_rewritten():
         return x[:, 0] + x[:, 1]
 
     ml.integrate(keep, [(0, 1)] * 2, n=5000, method="sobol", seed=1, batch=512)
-    assert len(kept) > 3 and all(np.array_equal(a, b) for a, b in zip(kept, copies))
+    assert len(kept) > 3 and all(np.array_equal(a, b) for a, b in zip(kept, copies, strict=True))
     copies.clear()
     ml.integrate(keep_view, [(0, 1)] * 2, n=5000, method="sobol", seed=1, batch=512)
-    assert len(views) > 3 and all(np.array_equal(a, b) for a, b in zip(views, copies))
+    assert len(views) > 3 and all(np.array_equal(a, b) for a, b in zip(views, copies, strict=True))
     # Reuse does not change the estimate.
     f = lambda x: np.prod(1 + 0.5 * np.cos(2 * np.pi * x), axis=1)  # noqa: E731
     a = ml.integrate(f, [(0, 1)] * 3, n=1 << 14, method="sobol", seed=4, batch=1000).mean

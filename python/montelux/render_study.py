@@ -160,7 +160,9 @@ class RenderConvergence:
         return fig
 
     def __str__(self):
-        rows = "\n".join(f"{n:>8} {t:>10.4f} {e:>12.4g}" for n, t, e in zip(self.spp, self.seconds, self.rmse))
+        rows = "\n".join(
+            f"{n:>8} {t:>10.4f} {e:>12.4g}" for n, t, e in zip(self.spp, self.seconds, self.rmse, strict=True)
+        )
         return f"{'spp':>8} {'seconds':>10} {'RMSE':>12}\n{rows}\n{self.summary}"
 
 
@@ -426,8 +428,8 @@ def compare(
     return StrategyComparison(
         table=d["table"],
         rows=d["rows"],
-        images=dict(zip(names, d["images"])),
-        stderr=dict(zip(names, d["stderr"])),
+        images=dict(zip(names, d["images"], strict=True)),
+        stderr=dict(zip(names, d["stderr"], strict=True)),
         width=d["width"],
         height=d["height"],
         spp=d["spp"],
