@@ -8,12 +8,14 @@ use pyo3::prelude::*;
 
 use montelux::mc::McError;
 
+mod args;
 mod arrays;
 mod cli;
 mod distributions;
 mod estimate;
 mod image;
 mod integrate;
+mod probe;
 mod ray_query;
 mod rejection;
 mod render;
@@ -47,6 +49,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     rejection::register(m)?;
     image::register(m)?;
     scene::register(m)?;
+    probe::register(m)?;
     render::register(m)?;
     study::register(m)?;
     cli::register(m)?;

@@ -1,5 +1,4 @@
-//! `montelux.render`, its result `Render`, the per-pass `RenderProgress`, and the radiance
-//! probes behind `Scene.radiance` / `Scene.irradiance` (answered as an `EstimateRGB`).
+//! `montelux.render`, its result `Render` and the per-pass `RenderProgress`.
 //!
 //! Rendering runs with the GIL released on the engine's thread pool. After every pass the
 //! GIL is re-acquired on the calling thread to call the user's callback and to check for
@@ -7,81 +6,19 @@
 
 use std::path::PathBuf;
 
-use glam::Vec3;
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::exceptions::{PyKeyboardInterrupt, PyTypeError};
 use pyo3::prelude::*;
 use pyo3::types::PyBytes;
 
-use montelux::image::{self as img, srgb_encode, WriteOptions};
+use montelux::image::{self as img, WriteOptions};
 use montelux::mc::estimate::fmt_sig;
-use montelux::mc::EstimateN;
 use montelux::render::film::Reconstruction;
-use montelux::render::{probe, render as engine_render, IntegratorKind, Method, MethodChoice, Progress, RenderOutput, RenderRequest, SamplerType, StopReason, Strategy, World};
+use montelux::render::{render as engine_render, Progress, RenderOutput, RenderRequest, SamplerType, StopReason};
 
-use crate::arrays::vector;
-use crate::estimate::PyEstimate;
+use crate::args::{check_scene_integrator, method_choice, positive_u32, seed_of};
 use crate::scene::PyScene;
 use crate::value_error;
-
-// ---------------------------------------------------------------------------------------
-// argument checks
-
-fn positive_u32(name: &str, v: i64) -> PyResult<u32> {
-    if v < 1 {
-        return Err(value_error(format!("`{name}` must be ≥ 1, got {v}")));
-    }
-    u32::try_from(v).map_err(|_| value_error(format!("`{name}` must be at most {}, got {v}", u32::MAX)))
-}
-
-fn seed_of(seed: i128) -> PyResult<u64> {
-    crate::unsigned("seed", seed)
-}
-
-fn depth_of(name: &str, v: i64, min: i64) -> PyResult<i32> {
-    if v < min || v > i32::MAX as i64 {
-        return Err(value_error(format!("`{name}` must be ≥ {min}{}, got {v}", if min < 0 { " (−1: unbounded)" } else { "" })));
-    }
-    Ok(v as i32)
-}
-
-fn point_of(py: Python<'_>, obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec3> {
-    let v = vector(py, obj, name)?;
-    if v.len() != 3 {
-        return Err(value_error(format!("`{name}` must have shape (3,), got ({},)", v.len())));
-    }
-    if v.iter().any(|x| !x.is_finite()) {
-        return Err(value_error(format!("`{name}` must be finite, got {v:?}")));
-    }
-    Ok(Vec3::new(v[0] as f32, v[1] as f32, v[2] as f32))
-}
-
-/// The estimator asked for: `integrator` "path" | "direct" | None (the scene's own, or
-/// "direct" when a `strategy` is given); the engine's rules (`MethodChoice`) decide.
-pub(crate) fn resolve_method(world: &World, integrator: Option<&str>, strategy: Option<&str>, max_depth: Option<i64>, rr_depth: Option<i64>) -> PyResult<Method> {
-    let choice = method_choice(integrator, strategy, max_depth, rr_depth)?;
-    check_scene_integrator(world, &choice)?;
-    choice.resolve(&world.scene_integrator).map_err(|e| value_error(e.to_string()))
-}
-
-/// A scene whose own integrator the renderer lacks, rendered with no integrator chosen: say
-/// which keyword picks one.
-fn check_scene_integrator(world: &World, choice: &MethodChoice) -> PyResult<()> {
-    let kind = world.scene_integrator.kind.as_str();
-    if choice.integrator.is_none() && choice.strategy.is_none() && !matches!(kind, "path" | "direct") {
-        return Err(value_error(format!("the scene's integrator \"{kind}\" is not supported yet; pass integrator=\"path\" or integrator=\"direct\"")));
-    }
-    Ok(())
-}
-
-/// The keyword arguments of the estimator, as the engine's `MethodChoice`.
-fn method_choice(integrator: Option<&str>, strategy: Option<&str>, max_depth: Option<i64>, rr_depth: Option<i64>) -> PyResult<MethodChoice> {
-    let integrator = integrator.map(IntegratorKind::parse).transpose().map_err(|e| value_error(format!("`integrator`: {e}")))?;
-    let strategy = strategy.map(Strategy::parse).transpose().map_err(|e| value_error(format!("`strategy`: {e}")))?;
-    let max_depth = max_depth.map(|d| depth_of("max_depth", d, -1)).transpose()?;
-    let rr_depth = rr_depth.map(|d| depth_of("rr_depth", d, 1)).transpose()?;
-    Ok(MethodChoice { integrator, strategy, max_depth, rr_depth })
-}
 
 // ---------------------------------------------------------------------------------------
 // progress
@@ -240,21 +177,6 @@ impl PyRender {
             fmt_sig(m, 4)
         }
     }
-
-    /// 8-bit sRGB bytes, row-major RGB.
-    fn srgb8(&self, exposure: f32) -> Vec<u8> {
-        let scale = exposure.exp2();
-        self.out
-            .film
-            .mean_rgb()
-            .into_iter()
-            .map(|v| {
-                let v = v * scale;
-                let e = if v.is_nan() { 0.0 } else if v.is_infinite() { if v > 0.0 { 1.0 } else { 0.0 } } else { srgb_encode(v) };
-                (e.clamp(0.0, 1.0) * 255.0).round() as u8
-            })
-            .collect()
-    }
 }
 
 #[pymethods]
@@ -375,15 +297,12 @@ impl PyRender {
         py.detach(|| img::write_image(&path, &image, &options)).map_err(crate::image::to_py)
     }
 
-    /// PNG bytes of the tone-mapped image (sRGB, clamped): how Jupyter displays a Render.
+    /// PNG bytes of the tone-mapped image: the engine's PNG, as `save("….png")` writes it
+    /// (sRGB, clamped, 8 bits; a NaN pixel is a ValueError): how Jupyter displays a Render.
     fn _repr_png_<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyBytes>> {
-        use image::ImageEncoder;
-        let (w, h) = (self.out.film.width, self.out.film.height);
-        let rgb = self.srgb8(0.0);
-        let mut bytes = Vec::new();
-        image::codecs::png::PngEncoder::new(&mut bytes)
-            .write_image(&rgb, w, h, image::ExtendedColorType::Rgb8)
-            .map_err(|e| value_error(format!("cannot encode the render as PNG: {e}")))?;
+        let name = std::path::Path::new("render.png");
+        let image = self.out.film.to_image(false).map_err(|e| value_error(format!("cannot show the render as PNG: {e}")))?;
+        let bytes = img::encode_png(name, &image, &WriteOptions::default()).map_err(|e| value_error(format!("cannot show the render as PNG: {e}")))?;
         Ok(PyBytes::new(py, &bytes))
     }
 
@@ -638,195 +557,9 @@ fn render(
     }
 }
 
-// ---------------------------------------------------------------------------------------
-// probes
-
-/// An RGB Monte Carlo estimate: mean, standard error and interval per channel.
-///
-/// A radiance or an irradiance, from one set of ``n`` samples. Not constructed directly:
-/// ``Scene.radiance`` and ``Scene.irradiance`` return it. ``est[k]`` is channel k (0, 1, 2
-/// or negative) as an ``Estimate``; ``len(est)`` is 3.
-///
-/// Examples
-/// --------
-/// >>> import montelux as ml
-/// >>> e = ml.Scene.cornell_box().irradiance([0, -0.99, 0], [0, 1, 0], n=256)
-/// >>> e.mean.shape, e.n
-/// ((3,), 256)
-/// >>> red = e[0]
-/// >>> bool(red.mean == e.mean[0])
-/// True
-/// >>> lo, hi = e.ci(0.99)
-#[pyclass(name = "EstimateRGB", module = "montelux", frozen)]
-pub struct PyEstimateRGB {
-    inner: EstimateN<3>,
-}
-
-type Arrays<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>);
-
-impl PyEstimateRGB {
-    fn array<'py>(py: Python<'py>, v: [f64; 3]) -> Bound<'py, PyArray1<f64>> {
-        PyArray1::from_vec(py, v.to_vec())
-    }
-}
-
-#[pymethods]
-impl PyEstimateRGB {
-    /// Samples behind the estimate.
-    #[getter]
-    fn n(&self) -> u64 {
-        self.inner.count()
-    }
-    /// Samples behind the estimate (same as `n`).
-    #[getter]
-    fn count(&self) -> u64 {
-        self.inner.count()
-    }
-    /// Mean R, G, B, shape (3,).
-    #[getter]
-    fn mean<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        Self::array(py, self.inner.mean())
-    }
-    /// Standard error of the mean per channel, s/√n, shape (3,).
-    #[getter]
-    fn std_error<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        Self::array(py, self.inner.std_error())
-    }
-    /// Same as `std_error` (the name `Estimate` uses).
-    #[getter]
-    fn stderr<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        Self::array(py, self.inner.std_error())
-    }
-    /// Unbiased sample variance per channel.
-    #[getter]
-    fn variance<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        Self::array(py, self.inner.variance())
-    }
-    /// std_error / |mean| per channel.
-    #[getter]
-    fn relative_error<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        Self::array(py, std::array::from_fn(|k| self.inner.component(k).relative_error()))
-    }
-
-    /// Confidence interval for the mean of each channel.
-    ///
-    /// Parameters
-    /// ----------
-    /// level : float, default 0.95
-    ///     Coverage probability, in (0, 1).
-    /// kind : {"student", "normal"}, default "student"
-    ///     ``"student"`` (or ``"t"``): Student-t on n − 1 degrees of freedom;
-    ///     ``"normal"`` (or ``"z"``): the normal quantile.
-    ///
-    /// Returns
-    /// -------
-    /// tuple of numpy.ndarray
-    ///     ``(lo, hi)``, each of shape (3,).
-    ///
-    /// Raises
-    /// ------
-    /// ValueError
-    ///     If ``level`` is not in (0, 1) or ``kind`` is unknown.
-    ///
-    /// Examples
-    /// --------
-    /// >>> import numpy as np
-    /// >>> import montelux as ml
-    /// >>> e = ml.Scene.cornell_box().irradiance([0, -0.99, 0], [0, 1, 0], n=256)
-    /// >>> lo, hi = e.ci(0.95, kind="normal")
-    /// >>> bool(np.all(lo <= e.mean) and np.all(e.mean <= hi))
-    /// True
-    #[pyo3(signature = (level=0.95, kind="student"))]
-    fn ci<'py>(&self, py: Python<'py>, level: f64, kind: &str) -> PyResult<Arrays<'py>> {
-        if !(level > 0.0 && level < 1.0) {
-            return Err(value_error(format!("`level` must lie in (0, 1), got {level}")));
-        }
-        let student = match kind {
-            "student" | "t" => true,
-            "normal" | "z" => false,
-            other => return Err(value_error(format!("`kind` must be \"student\" or \"normal\", got {other:?}"))),
-        };
-        let ci: [(f64, f64); 3] = std::array::from_fn(|k| {
-            let c = self.inner.component(k);
-            if student {
-                c.ci_student(level)
-            } else {
-                c.ci_normal(level)
-            }
-        });
-        Ok((Self::array(py, ci.map(|c| c.0)), Self::array(py, ci.map(|c| c.1))))
-    }
-
-    /// Channel k (0, 1, 2 or −1 …) as an `Estimate`.
-    fn __getitem__(&self, k: isize) -> PyResult<PyEstimate> {
-        let i = if k < 0 { k + 3 } else { k };
-        if !(0..3).contains(&i) {
-            return Err(pyo3::exceptions::PyIndexError::new_err(format!("EstimateRGB has channels 0, 1, 2; got index {k}")));
-        }
-        Ok(PyEstimate { inner: self.inner.component(i as usize) })
-    }
-    fn __len__(&self) -> usize {
-        3
-    }
-    fn __repr__(&self) -> String {
-        let m = self.inner.mean().map(|x| fmt_sig(x, 5));
-        let s = self.inner.std_error().map(|x| fmt_sig(x, 2));
-        format!("EstimateRGB(mean=[{}], stderr=[{}], n={})", m.join(", "), s.join(", "), self.inner.count())
-    }
-}
-
-fn probe_n(n: i64) -> PyResult<u64> {
-    if n < 1 {
-        return Err(value_error(format!("`n` must be ≥ 1, got {n}")));
-    }
-    Ok(n as u64)
-}
-
-/// Scene.radiance: the radiance arriving at `point` from `direction`.
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn radiance(
-    py: Python<'_>,
-    scene: &PyScene,
-    point: &Bound<'_, PyAny>,
-    direction: &Bound<'_, PyAny>,
-    n: i64,
-    integrator: Option<&str>,
-    strategy: Option<&str>,
-    max_depth: Option<i64>,
-    seed: i128,
-) -> PyResult<PyEstimateRGB> {
-    let p = point_of(py, point, "point")?;
-    let d = point_of(py, direction, "direction")?;
-    if d == Vec3::ZERO {
-        return Err(value_error("`direction` must be a non-zero vector"));
-    }
-    let n = probe_n(n)?;
-    let seed = seed_of(seed)?;
-    let world = scene.world(py)?;
-    let method = resolve_method(world, integrator, strategy, max_depth, None)?;
-    let e = py.detach(|| probe::radiance(world, p, d, n, &method, seed)).map_err(|e| value_error(e.to_string()))?;
-    Ok(PyEstimateRGB { inner: e })
-}
-
-/// Scene.irradiance: the irradiance at `point` on a surface facing `normal`.
-pub(crate) fn irradiance(py: Python<'_>, scene: &PyScene, point: &Bound<'_, PyAny>, normal: &Bound<'_, PyAny>, n: i64, strategy: &str, seed: i128) -> PyResult<PyEstimateRGB> {
-    let p = point_of(py, point, "point")?;
-    let nrm = point_of(py, normal, "normal")?;
-    if nrm == Vec3::ZERO {
-        return Err(value_error("`normal` must be a non-zero vector"));
-    }
-    let n = probe_n(n)?;
-    let seed = seed_of(seed)?;
-    let strategy = Strategy::parse(strategy).map_err(|e| value_error(format!("`strategy`: {e}")))?;
-    let world = scene.world(py)?;
-    let e = py.detach(|| probe::irradiance(world, p, nrm, n, strategy, seed)).map_err(|e| value_error(e.to_string()))?;
-    Ok(PyEstimateRGB { inner: e })
-}
-
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyRender>()?;
     m.add_class::<PyProgress>()?;
-    m.add_class::<PyEstimateRGB>()?;
     m.add_function(wrap_pyfunction!(render, m)?)?;
     Ok(())
 }

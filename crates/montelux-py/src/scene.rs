@@ -13,6 +13,7 @@ use montelux::geometry::Accel;
 use montelux::render::World;
 use montelux::scene::{load_file_with, Interrupt, LoadOptions, Scene};
 
+use crate::probe::{self, PyEstimateRGB};
 use crate::ray_query;
 use crate::value_error;
 
@@ -345,8 +346,8 @@ impl PyScene {
     /// ((3,), 64)
     #[pyo3(signature = (point, direction, n=1024, integrator=None, strategy=None, max_depth=None, seed=0))]
     #[allow(clippy::too_many_arguments)]
-    fn radiance(&self, py: Python<'_>, point: &Bound<'_, PyAny>, direction: &Bound<'_, PyAny>, n: i64, integrator: Option<&str>, strategy: Option<&str>, max_depth: Option<i64>, seed: i128) -> PyResult<crate::render::PyEstimateRGB> {
-        crate::render::radiance(py, self, point, direction, n, integrator, strategy, max_depth, seed)
+    fn radiance(&self, py: Python<'_>, point: &Bound<'_, PyAny>, direction: &Bound<'_, PyAny>, n: i64, integrator: Option<&str>, strategy: Option<&str>, max_depth: Option<i64>, seed: i128) -> PyResult<PyEstimateRGB> {
+        probe::radiance(py, || self.world(py), point, direction, n, integrator, strategy, max_depth, seed)
     }
 
     /// The irradiance from the lights at ``point`` on a surface facing ``normal``.
@@ -389,8 +390,8 @@ impl PyScene {
     /// >>> bool(np.all(np.abs(a.mean - b.mean) < 5 * np.hypot(a.stderr, b.stderr)))
     /// True
     #[pyo3(signature = (point, normal, n=1024, strategy="mis", seed=0))]
-    fn irradiance(&self, py: Python<'_>, point: &Bound<'_, PyAny>, normal: &Bound<'_, PyAny>, n: i64, strategy: &str, seed: i128) -> PyResult<crate::render::PyEstimateRGB> {
-        crate::render::irradiance(py, self, point, normal, n, strategy, seed)
+    fn irradiance(&self, py: Python<'_>, point: &Bound<'_, PyAny>, normal: &Bound<'_, PyAny>, n: i64, strategy: &str, seed: i128) -> PyResult<PyEstimateRGB> {
+        probe::irradiance(py, || self.world(py), point, normal, n, strategy, seed)
     }
 
     /// Number of triangles in the scene's meshes (analytic shapes not counted).

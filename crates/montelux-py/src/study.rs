@@ -21,7 +21,8 @@ use montelux::render::compare::compare_with;
 use montelux::render::convergence::{convergence as engine_convergence, Reference, REFERENCE_FACTOR};
 use montelux::render::{Method, Strategy, World};
 
-use crate::render::{resolve_method, PyRender};
+use crate::args::resolve_method;
+use crate::render::PyRender;
 use crate::scene::PyScene;
 use crate::value_error;
 

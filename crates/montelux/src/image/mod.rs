@@ -289,6 +289,12 @@ pub fn write_image(path: &Path, image: &Image, options: &WriteOptions) -> Result
     prepare_image(path, image, options)?.commit()
 }
 
+/// The bytes of the PNG that [`write_image`] would write for `image` (the same tone map:
+/// exposure, sRGB, 8 or 16 bits; NaN colour is an error), in memory; `name` only labels errors.
+pub fn encode_png(name: &Path, image: &Image, options: &WriteOptions) -> Result<Vec<u8>, ImageError> {
+    ldr::encode_png(name, image, options)
+}
+
 /// Write several images together (an EXR and the PNG beside it): every file is encoded and
 /// written to its temporary first, and only when all are ready are they renamed over their
 /// targets, so an error in any of them leaves every old file as it was.
