@@ -9,7 +9,7 @@ use pyo3::prelude::*;
 use montelux::render::{IntegratorKind, Method, MethodChoice, Strategy, World};
 
 use crate::arrays::vector;
-use crate::value_error;
+use crate::errors::value_error;
 
 pub(crate) fn positive_u32(name: &str, v: i64) -> PyResult<u32> {
     if v < 1 {
@@ -19,7 +19,7 @@ pub(crate) fn positive_u32(name: &str, v: i64) -> PyResult<u32> {
 }
 
 pub(crate) fn seed_of(seed: i128) -> PyResult<u64> {
-    crate::unsigned("seed", seed)
+    crate::errors::unsigned("seed", seed)
 }
 
 pub(crate) fn depth_of(name: &str, v: i64, min: i64) -> PyResult<i32> {

@@ -10,7 +10,7 @@ use pyo3::types::PyDict;
 
 use montelux::mc::integrand::check_domain;
 
-use crate::{to_py_err, value_error};
+use crate::errors::{to_py_err, value_error};
 
 /// `obj` as a C-contiguous float64 numpy array (no copy when it already is one).
 pub fn as_float64<'py>(py: Python<'py>, obj: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {

@@ -9,7 +9,7 @@ use montelux::mc::distribution::{Alias, Analytic1D, Discrete, Piecewise1D, Piece
 use montelux::mc::integrate::Density;
 
 use crate::arrays::{matrix, rows, to_array, vector};
-use crate::{to_py_err, value_error};
+use crate::errors::{to_py_err, value_error};
 
 fn uniforms(py: Python<'_>, u: &Bound<'_, PyAny>, cols: usize) -> PyResult<(Vec<f64>, bool)> {
     if let Ok(x) = u.extract::<f64>() {

@@ -6,7 +6,7 @@ use pyo3::types::PyTuple;
 use montelux::mc::Estimate;
 
 use crate::arrays::vector;
-use crate::value_error;
+use crate::errors::value_error;
 
 /// A running Monte Carlo estimate of a scalar mean: count, mean, spread and errors.
 ///
@@ -96,7 +96,7 @@ impl PyEstimate {
     /// (1.0, 2.0)
     #[staticmethod]
     fn from_parts(n: i128, mean: f64, m2: f64) -> PyResult<Self> {
-        let n = crate::unsigned("n", n)?;
+        let n = crate::errors::unsigned("n", n)?;
         if !mean.is_finite() || !m2.is_finite() || m2 < 0.0 {
             return Err(value_error(format!("`mean` must be finite and `m2` finite and ≥ 0, got mean={mean}, m2={m2}")));
         }

@@ -12,7 +12,7 @@ use pyo3::prelude::*;
 
 use montelux::image::{self as img, Image, ImageError, WriteOptions};
 
-use crate::value_error;
+use crate::errors::value_error;
 
 /// An engine image error as the Python exception users expect.
 pub(crate) fn to_py(e: ImageError) -> PyErr {

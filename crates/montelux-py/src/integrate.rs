@@ -13,7 +13,7 @@ use montelux::mc::sequence::{PointSet, PointSetKind};
 
 use crate::arrays::{as_float64, parse_domain, rows, to_array};
 use crate::distributions::native_density;
-use crate::{to_py_err, value_error};
+use crate::errors::{to_py_err, value_error};
 
 /// A Python callable as an engine integrand. The first exception it raises is kept so the
 /// caller sees it unchanged.
@@ -521,7 +521,7 @@ fn integrate<'py>(
     points: Option<Bound<'py, PyAny>>,
     batch: i64,
 ) -> PyResult<PyIntegral> {
-    let seed = crate::unsigned("seed", seed)?;
+    let seed = crate::errors::unsigned("seed", seed)?;
     let domain = parse_domain(domain)?;
     let dim = domain.len();
     let kind: PointSetKind = method.parse().map_err(|e| to_py_err(e, None))?;
@@ -751,7 +751,7 @@ fn quadrature<'py>(py: Python<'py>, f: Bound<'py, PyAny>, domain: &Bound<'py, Py
 #[pyfunction]
 #[pyo3(signature = (n, dim, method="sobol", seed=0, replicate=0, start=0))]
 fn points<'py>(py: Python<'py>, n: i64, dim: i64, method: &str, seed: i128, replicate: i128, start: i128) -> PyResult<Bound<'py, PyAny>> {
-    let (seed, replicate, start) = (crate::unsigned("seed", seed)?, crate::unsigned("replicate", replicate)?, crate::unsigned("start", start)?);
+    let (seed, replicate, start) = (crate::errors::unsigned("seed", seed)?, crate::errors::unsigned("replicate", replicate)?, crate::errors::unsigned("start", start)?);
     let kind: PointSetKind = method.parse().map_err(|e| to_py_err(e, None))?;
     if n < 1 {
         return Err(value_error(format!("`n` must be at least 1, got {n}")));

@@ -11,7 +11,7 @@ use montelux::render::{probe, Strategy, World};
 
 use crate::args::{point_of, resolve_method, seed_of};
 use crate::estimate::PyEstimate;
-use crate::value_error;
+use crate::errors::value_error;
 
 /// An RGB Monte Carlo estimate: mean, standard error and interval per channel.
 ///

@@ -22,7 +22,7 @@ use rayon::prelude::*;
 
 use montelux::geometry::{Accel, Batch, Hit, Nearest, Ray};
 
-use crate::value_error;
+use crate::errors::value_error;
 
 /// Rays per piece of work.
 const CHUNK: usize = 4096;

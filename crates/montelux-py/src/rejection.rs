@@ -6,7 +6,7 @@ use montelux::mc::rejection::{rejection_sample as mc_rejection, RejectionResult}
 
 use crate::arrays::{parse_domain, to_array};
 use crate::integrate::PyIntegrand;
-use crate::{to_py_err, value_error};
+use crate::errors::{to_py_err, value_error};
 
 /// The result of ``rejection_sample``: the accepted points and the acceptance statistics.
 ///
@@ -137,8 +137,8 @@ fn rejection_sample<'py>(
     seed: i128,
     max_proposals: Option<i128>,
 ) -> PyResult<PyRejection> {
-    let seed = crate::unsigned("seed", seed)?;
-    let max_proposals = max_proposals.map(|m| crate::unsigned("max_proposals", m)).transpose()?;
+    let seed = crate::errors::unsigned("seed", seed)?;
+    let max_proposals = max_proposals.map(|m| crate::errors::unsigned("max_proposals", m)).transpose()?;
     let domain = parse_domain(domain)?;
     if n < 1 {
         return Err(value_error(format!("`n` must be at least 1, got {n}")));

@@ -18,7 +18,7 @@ use montelux::render::{render as engine_render, Progress, RenderOutput, RenderRe
 
 use crate::args::{check_scene_integrator, method_choice, positive_u32, seed_of};
 use crate::scene::PyScene;
-use crate::value_error;
+use crate::errors::value_error;
 
 // ---------------------------------------------------------------------------------------
 // progress

@@ -15,7 +15,7 @@ use montelux::scene::{load_file_with, Interrupt, LoadOptions, Scene};
 
 use crate::probe::{self, PyEstimateRGB};
 use crate::ray_query;
-use crate::value_error;
+use crate::errors::value_error;
 
 /// A loaded scene, with vectorised ray queries against its BVH.
 ///

@@ -24,7 +24,7 @@ use montelux::render::{Method, Strategy, World};
 use crate::args::resolve_method;
 use crate::render::PyRender;
 use crate::scene::PyScene;
-use crate::value_error;
+use crate::errors::value_error;
 
 // ---------------------------------------------------------------------------------------
 // argument checks (as render.rs)

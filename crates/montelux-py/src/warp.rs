@@ -7,7 +7,7 @@ use pyo3::prelude::*;
 use montelux::mc::warp as w;
 
 use crate::arrays::{rows, to_array};
-use crate::value_error;
+use crate::errors::value_error;
 
 /// Apply `f` to each row of `input` (shape (n, in_cols)), giving an (n, out_cols) array
 /// ((n,) when out_cols == 1). The GIL is released while computing.
