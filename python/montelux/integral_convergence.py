@@ -5,11 +5,17 @@ smooth integrands). The study runs in the engine; this module adds the plot.
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from . import _core
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
 
 
 @dataclass
@@ -47,14 +53,14 @@ class ConvergenceStudy:
     """
 
     method: str
-    ns: np.ndarray
-    rmse: np.ndarray
-    reported_error: np.ndarray
-    seconds: np.ndarray
+    ns: NDArray[np.uint64]
+    rmse: NDArray[np.float64]
+    reported_error: NDArray[np.float64]
+    seconds: NDArray[np.float64]
     slope: float
-    estimates: np.ndarray = field(repr=False)
+    estimates: NDArray[np.float64] = field(repr=False)
 
-    def plot(self, ax=None, against="n", label=None):
+    def plot(self, ax: Axes | None = None, against: str = "n", label: str | None = None) -> Axes:
         """Plot the RMSE against N or time on log–log axes (needs matplotlib).
 
         The RMS reported standard error is drawn dashed beside it.
@@ -91,7 +97,15 @@ class ConvergenceStudy:
         return ax
 
 
-def convergence_study(f, domain, truth, ns, method="independent", seeds=16, replicates=8) -> ConvergenceStudy:
+def convergence_study(
+    f: Callable[[NDArray[np.float64]], ArrayLike],
+    domain: Sequence[tuple[float, float]],
+    truth: float,
+    ns: Sequence[int],
+    method: str = "independent",
+    seeds: int = 16,
+    replicates: int = 8,
+) -> ConvergenceStudy:
     """Measure the RMSE of ``integrate`` against a known value as N grows.
 
     At each N in ``ns``, ``f`` is integrated with seeds 0 … seeds − 1; the study reports

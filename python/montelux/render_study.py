@@ -7,11 +7,18 @@ released; this module wraps their results and adds the matplotlib plot.
 from __future__ import annotations
 
 import os
+from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from . import _core
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure, SubFigure
 
 
 @dataclass
@@ -63,21 +70,21 @@ class RenderConvergence:
     (array([1, 2, 4]), 'rendered', (16, 16, 3))
     """
 
-    spp: np.ndarray
-    seconds: np.ndarray
-    rmse: np.ndarray
+    spp: NDArray[np.int64]
+    seconds: NDArray[np.float64]
+    rmse: NDArray[np.float64]
     slope_spp: float
     slope_time: float
     method: str
     width: int
     height: int
     seed: int
-    reference_info: dict
+    reference_info: dict[str, Any]
     csv: str = field(repr=False)
     summary: str = field(repr=False)
-    reference_image: np.ndarray | None = field(default=None, repr=False)
+    reference_image: NDArray[np.float32] | None = field(default=None, repr=False)
 
-    def to_csv(self, path=None):
+    def to_csv(self, path: str | os.PathLike[str] | None = None) -> str | None:
         """The results as CSV (columns spp, seconds, rmse), returned or written to a file.
 
         Parameters
@@ -109,7 +116,7 @@ class RenderConvergence:
             f.write(self.csv)
         return None
 
-    def plot(self, axes=None):
+    def plot(self, axes: Sequence[Axes] | None = None) -> Figure | SubFigure:
         """Plot the RMSE against spp and against render time, log–log (needs matplotlib).
 
         Each panel shows the measured points, a dashed slope −½ guide through their
@@ -133,6 +140,7 @@ class RenderConvergence:
         >>> fig = c.plot()
         >>> fig.savefig("convergence.png")
         """
+        fig: Figure | SubFigure
         if axes is None:
             from matplotlib.figure import Figure
 
@@ -159,7 +167,7 @@ class RenderConvergence:
             ax.legend()
         return fig
 
-    def __str__(self):
+    def __str__(self) -> str:
         rows = "\n".join(
             f"{n:>8} {t:>10.4f} {e:>12.4g}" for n, t, e in zip(self.spp, self.seconds, self.rmse, strict=True)
         )
@@ -167,16 +175,16 @@ class RenderConvergence:
 
 
 def convergence(
-    scene=None,
-    spp=(1, 2, 4, 8, 16, 32, 64, 128, 256),
-    reference=None,
-    integrator=None,
-    strategy=None,
-    max_depth=None,
-    seed=0,
-    threads=None,
+    scene: _core.Scene | None = None,
+    spp: int | Sequence[int] = (1, 2, 4, 8, 16, 32, 64, 128, 256),
+    reference: str | os.PathLike[str] | ArrayLike | _core.Render | None = None,
+    integrator: str | None = None,
+    strategy: str | None = None,
+    max_depth: int | None = None,
+    seed: int = 0,
+    threads: int | None = None,
     *,
-    hide_emitters=None,
+    hide_emitters: bool | None = None,
 ) -> RenderConvergence:
     """Measure the RMSE of a render against a reference as spp and time grow.
 
@@ -293,9 +301,9 @@ class StrategyComparison:
     """
 
     table: str
-    rows: list
-    images: dict
-    stderr: dict
+    rows: list[dict[str, Any]]
+    images: dict[str, NDArray[np.float32]]
+    stderr: dict[str, NDArray[np.float32]]
     width: int
     height: int
     spp: int
@@ -303,9 +311,9 @@ class StrategyComparison:
     show_emitters: bool
     time_budget: float
     csv: str = field(repr=False)
-    _side_by_side: np.ndarray = field(repr=False)
+    _side_by_side: NDArray[np.float32] = field(repr=False)
 
-    def side_by_side(self) -> np.ndarray:
+    def side_by_side(self) -> NDArray[np.float32]:
         """The engine's side-by-side image of the strategies.
 
         The equal-spp renders on top, their standard-error maps (one shared scale) below,
@@ -322,9 +330,10 @@ class StrategyComparison:
         >>> c = ml.compare(ml.Scene.cornell_box(res=16), strategies=("light", "mis"), spp=4)
         >>> ml.write_image("strategies.png", c.side_by_side())
         """
-        return self._side_by_side.copy()
+        out: NDArray[np.float32] = self._side_by_side.copy()
+        return out
 
-    def to_csv(self, path=None):
+    def to_csv(self, path: str | os.PathLike[str] | None = None) -> str | None:
         """The numbers as CSV (one row per strategy), returned or written to a file.
 
         Parameters
@@ -355,20 +364,20 @@ class StrategyComparison:
             f.write(self.csv)
         return None
 
-    def _repr_markdown_(self):
+    def _repr_markdown_(self) -> str:
         return self.table
 
-    def __str__(self):
+    def __str__(self) -> str:
         return self.table
 
 
 def compare(
-    scene=None,
-    strategies=("hemisphere-uniform", "hemisphere-cosine", "light", "mis"),
-    spp=16,
-    seed=0,
-    threads=None,
-    show_emitters=False,
+    scene: _core.Scene | None = None,
+    strategies: str | Sequence[str] = ("hemisphere-uniform", "hemisphere-cosine", "light", "mis"),
+    spp: int = 16,
+    seed: int = 0,
+    threads: int | None = None,
+    show_emitters: bool = False,
 ) -> StrategyComparison:
     """Compare direct-lighting strategies on a scene at equal spp and at equal time.
 
