@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Build everything and run all tests (Rust and Python). Creates .venv on first use.
+# Check, build everything and run all tests (Rust and Python). Creates .venv on first use.
 #
 # Everything is built once, in the release profile and the one target directory that
 # `make render` and the Python build (maturin) use too, so a fresh clone compiles the engine
@@ -14,6 +14,10 @@ cd "$(dirname "$0")/.."
 skip_log="$(mktemp)"
 trap 'rm -f "$skip_log"' EXIT
 export MONTELUX_SKIP_LOG="$skip_log"
+echo "== Python lint, format and types (ruff, mypy: pyproject.toml's [tool.ruff], [tool.mypy]) =="
+ruff check .
+ruff format --check .
+mypy  # --strict: the package against its stubs (python/montelux/_core.pyi) and tests/typed_example.py
 echo "== Rust tests (release profile, shared with make render and the Python build) =="
 if cargo nextest --version >/dev/null 2>&1; then
   cargo nextest run --workspace --exclude montelux-py --exclude montelux-bench --cargo-profile release --no-fail-fast
@@ -22,6 +26,8 @@ else
 fi
 echo "== Python package (maturin, release) =="
 maturin develop --release --quiet
+echo "== The stubs against the built module (mypy.stubtest) =="
+python -m mypy.stubtest montelux._core --allowlist tests/stubtest-allowlist.txt
 echo "== Python tests =="
 python -m pytest -q tests
 skipped=$(cut -d: -f1,2 "$skip_log" | sort -u | wc -l)
