@@ -8,7 +8,9 @@ it, and the public functions of ``montelux.warp``.
 
 import dataclasses
 import doctest
+import importlib
 import inspect
+import pkgutil
 import pydoc
 import re
 import types
@@ -248,7 +250,22 @@ def _examples():
     return out
 
 
-EXAMPLES = _examples()
+def _module_examples():
+    """The docstrings of the package and of its pure-Python modules (their classes and
+    functions are in the public walk already)."""
+    out = []
+    for info in pkgutil.iter_modules(ml.__path__):
+        module = importlib.import_module(f"montelux.{info.name}")
+        if not isinstance(getattr(module, "__file__", None), str) or not module.__file__.endswith(".py"):
+            continue  # the compiled extension: its objects are walked through montelux
+        if ">>>" in (module.__doc__ or ""):
+            out.append((module.__name__, module.__doc__))
+    if ">>>" in (ml.__doc__ or ""):
+        out.append(("montelux", ml.__doc__))
+    return out
+
+
+EXAMPLES = _examples() + _module_examples()
 
 
 @pytest.mark.parametrize("qualname,doc", EXAMPLES, ids=[q for q, _ in EXAMPLES])

@@ -1,7 +1,8 @@
-"""The README's examples run as written: every ```python block (each on its own, in a fresh
-namespace) and every `montelux …` line of the ```sh blocks, from a scratch folder that sees
-the project's `scenes/` as the project root does. The build commands themselves (`make`,
-`pip`, `cargo`) are what runs these tests, so they are not run again here."""
+"""The README's examples run as written (this is the README's doctest): every ```python
+block (each on its own, in a fresh namespace) and every `montelux …` line of the ```sh
+blocks, from a scratch folder that sees the project's `scenes/` as the project root does.
+The build commands themselves (`make`, `pip`, `cargo`) are what runs these tests, so they
+are not run again here."""
 
 import os
 import re
@@ -45,6 +46,18 @@ def workdir(tmp_path, monkeypatch):
 
 def test_readme_has_examples():
     assert len(PYTHON) >= 3 and len(SHELL) >= 10, (len(PYTHON), len(SHELL))
+
+
+def test_every_block_is_run():
+    """Every fenced block of the README is one that these tests run: a ```python block
+    (whole) or a ```sh block (its `montelux` lines). A block in another language, or in
+    none, would be skipped without a word; an indented example is no block at all."""
+    fences = re.findall(r"^```(\S*)$", README, flags=re.M)
+    assert len(fences) % 2 == 0, "an unclosed ``` fence"
+    openings = fences[0::2]
+    assert set(openings) <= {"python", "sh"}, openings
+    assert len(openings) == len(BLOCKS) and fences[1::2] == [""] * len(BLOCKS)
+    assert not re.search(r"^\s*>>> ", README, flags=re.M), "a >>> example in the README: make it a ```python block"
 
 
 @pytest.mark.parametrize("index", range(len(PYTHON)))

@@ -3,7 +3,8 @@ estimate.
 
     >>> import montelux as ml
     >>> est = ml.integrate(lambda x: 5 * x[:, 0] ** 4, domain=[(0, 1)], n=100_000, seed=1)
-    >>> print(est)            # 0.99691 ± 0.0042 (95% CI [0.98866, 1.0052], n=100000)
+    >>> print(est)
+    0.99691 ± 0.0042 (95% CI [0.98866, 1.0052], n=100000)
 
 Integrands are vectorised: called with an array of shape (n, d), they return shape (n,)
 or (n, k). Everything is computed by the Rust engine; this package re-exports it and adds
@@ -14,11 +15,13 @@ the convergence study and its plot.
     >>> hits = scene.intersect(np.array([[0, 0, 3.9]]), np.array([[0, 0, -1]]))  # dict of arrays
     >>> r = ml.render(scene, spp=16)          # r.image, r.stderr (H, W, 3), r.spp (H, W)
     >>> r.save("box.exr")                     # R G B + stderr.R/G/B + spp channels
-    >>> scene.irradiance([0, -0.99, 0], [0, 1, 0], n=4096)   # EstimateRGB: mean, stderr, ci()
-    >>> ml.convergence(scene, spp=(1, 4, 16)).plot()     # RMSE vs spp and time, slopes
-    >>> ml.compare(scene, spp=16).table                  # direct-lighting strategies
+    >>> scene.irradiance([0, -0.99, 0], [0, 1, 0], n=4096)   # mean, stderr, ci() per channel
+    EstimateRGB(mean=[0.6..., 0.5..., 0.2...], stderr=[...], n=4096)
+    >>> fig = ml.convergence(scene, spp=(1, 4, 16)).plot()   # RMSE vs spp and time, slopes
+    >>> table = ml.compare(scene, spp=16).table              # direct-lighting strategies
 
-Every public function and class documents itself: ``help(ml.integrate)``.
+Every public function and class documents itself: ``help(ml.integrate)``. The examples
+above run as doctests (tests/test_docstrings.py), as do those of every docstring.
 """
 
 from ._core import (
