@@ -56,6 +56,17 @@ fn check_level(level: f64) -> PyResult<()> {
     }
 }
 
+/// The interval `ci(level, kind)` of `e` (for `Estimate.ci` and each channel of
+/// `EstimateRGB.ci`): "student" / "t" or "normal" / "z".
+pub(crate) fn interval(e: &Estimate, level: f64, kind: &str) -> PyResult<(f64, f64)> {
+    check_level(level)?;
+    match kind {
+        "student" | "t" => Ok(e.ci_student(level)),
+        "normal" | "z" => Ok(e.ci_normal(level)),
+        other => Err(value_error(format!("`kind` must be \"student\" or \"normal\", got {other:?}"))),
+    }
+}
+
 #[pymethods]
 impl PyEstimate {
     #[new]
@@ -236,12 +247,7 @@ impl PyEstimate {
     /// True
     #[pyo3(signature = (level=0.95, kind="student"))]
     fn ci(&self, level: f64, kind: &str) -> PyResult<(f64, f64)> {
-        check_level(level)?;
-        match kind {
-            "student" | "t" => Ok(self.inner.ci_student(level)),
-            "normal" | "z" => Ok(self.inner.ci_normal(level)),
-            other => Err(value_error(format!("`kind` must be \"student\" or \"normal\", got {other:?}"))),
-        }
+        interval(&self.inner, level, kind)
     }
 
     fn __len__(&self) -> usize {

@@ -10,7 +10,7 @@ use montelux::mc::EstimateN;
 use montelux::render::{probe, Strategy, World};
 
 use crate::args::{point_of, resolve_method, seed_of};
-use crate::estimate::PyEstimate;
+use crate::estimate::{interval, PyEstimate};
 use crate::errors::value_error;
 
 /// An RGB Monte Carlo estimate: mean, standard error and interval per channel.
@@ -110,22 +110,10 @@ impl PyEstimateRGB {
     /// True
     #[pyo3(signature = (level=0.95, kind="student"))]
     fn ci<'py>(&self, py: Python<'py>, level: f64, kind: &str) -> PyResult<Arrays<'py>> {
-        if !(level > 0.0 && level < 1.0) {
-            return Err(value_error(format!("`level` must lie in (0, 1), got {level}")));
+        let mut ci = [(0.0, 0.0); 3];
+        for (k, c) in ci.iter_mut().enumerate() {
+            *c = interval(&self.inner.component(k), level, kind)?;
         }
-        let student = match kind {
-            "student" | "t" => true,
-            "normal" | "z" => false,
-            other => return Err(value_error(format!("`kind` must be \"student\" or \"normal\", got {other:?}"))),
-        };
-        let ci: [(f64, f64); 3] = std::array::from_fn(|k| {
-            let c = self.inner.component(k);
-            if student {
-                c.ci_student(level)
-            } else {
-                c.ci_normal(level)
-            }
-        });
         Ok((Self::array(py, ci.map(|c| c.0)), Self::array(py, ci.map(|c| c.1))))
     }
 

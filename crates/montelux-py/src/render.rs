@@ -17,8 +17,8 @@ use montelux::render::film::Reconstruction;
 use montelux::render::{render as engine_render, Progress, RenderOutput, RenderRequest, SamplerType, StopReason};
 
 use crate::args::{check_scene_integrator, method_choice, positive_u32, seed_of};
-use crate::scene::PyScene;
 use crate::errors::value_error;
+use crate::scene::with_world;
 
 // ---------------------------------------------------------------------------------------
 // progress
@@ -499,62 +499,49 @@ fn render(
         reconstruction: Some(reconstruction),
     };
 
-    let owned;
-    let scene: &PyScene = match scene {
-        None => {
-            owned = PyScene::builtin_cornell_box()?;
-            &owned
-        }
-        Some(s) => match s.cast::<PyScene>() {
-            Ok(s) => s.get(),
-            Err(_) => {
-                let t = s.get_type().name().map(|n| n.to_string()).unwrap_or_default();
-                return Err(PyTypeError::new_err(format!("`scene` must be a montelux.Scene (ml.load_scene(path) or ml.Scene.cornell_box()), got {t}")));
-            }
-        },
-    };
-    let world = scene.world(py)?;
-    check_scene_integrator(world, &request.method)?;
-    let options = request.resolve(world).map_err(|e| value_error(e.to_string()))?;
+    with_world(py, scene, |world| {
+        check_scene_integrator(world, &request.method)?;
+        let options = request.resolve(world).map_err(|e| value_error(e.to_string()))?;
 
-    let callback = callback.map(Bound::unbind);
-    let mut error: Option<PyErr> = None;
-    let result = py.detach(|| {
-        let mut progress = |p: &Progress| -> bool {
-            Python::attach(|py| {
-                if let Some(cb) = &callback {
-                    match call_back(py, cb, p) {
-                        Ok(true) => {}
-                        Ok(false) => return false,
-                        Err(e) => {
-                            error = Some(e);
-                            return false;
+        let callback = callback.map(Bound::unbind);
+        let mut error: Option<PyErr> = None;
+        let result = py.detach(|| {
+            let mut progress = |p: &Progress| -> bool {
+                Python::attach(|py| {
+                    if let Some(cb) = &callback {
+                        match call_back(py, cb, p) {
+                            Ok(true) => {}
+                            Ok(false) => return false,
+                            Err(e) => {
+                                error = Some(e);
+                                return false;
+                            }
                         }
                     }
+                    if let Err(e) = py.check_signals() {
+                        error = Some(e);
+                        return false;
+                    }
+                    true
+                })
+            };
+            engine_render(world, &options, &mut progress)
+        });
+        let out = result.map_err(|e| value_error(e.to_string()))?;
+        let r = PyRender::new(py, out)?;
+        match error {
+            None => Ok(r),
+            Some(e) => {
+                if e.is_instance_of::<PyKeyboardInterrupt>(py) {
+                    // best effort: keep the partial render on the exception
+                    if let Ok(obj) = Bound::new(py, r) {
+                        let _ = e.value(py).setattr("render", obj);
+                    }
                 }
-                if let Err(e) = py.check_signals() {
-                    error = Some(e);
-                    return false;
-                }
-                true
-            })
-        };
-        engine_render(world, &options, &mut progress)
-    });
-    let out = result.map_err(|e| value_error(e.to_string()))?;
-    let r = PyRender::new(py, out)?;
-    match error {
-        None => Ok(r),
-        Some(e) => {
-            if e.is_instance_of::<PyKeyboardInterrupt>(py) {
-                // best effort: keep the partial render on the exception
-                if let Ok(obj) = Bound::new(py, r) {
-                    let _ = e.value(py).setattr("render", obj);
-                }
+                Err(e)
             }
-            Err(e)
         }
-    }
+    })
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

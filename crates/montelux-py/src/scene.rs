@@ -82,6 +82,29 @@ impl PyScene {
     }
 }
 
+/// The World of a `scene` argument (default: the built-in Cornell box), built once with the
+/// GIL released, handed to `f`; TypeError for anything but a Scene (render and the studies).
+pub(crate) fn with_world<T>(py: Python<'_>, scene: Option<&Bound<'_, PyAny>>, f: impl FnOnce(&World) -> PyResult<T>) -> PyResult<T> {
+    match scene {
+        None => {
+            let owned = PyScene::builtin_cornell_box()?;
+            let world = owned.world(py)?;
+            f(world)
+        }
+        Some(s) => match s.cast::<PyScene>() {
+            Ok(s) => {
+                let world = s.get().world(py)?;
+                f(world)
+            }
+            Err(_) => {
+                let t = s.get_type().name().map(|n| n.to_string()).unwrap_or_default();
+                Err(pyo3::exceptions::PyTypeError::new_err(format!("`scene` must be a montelux.Scene (ml.load_scene(path) or ml.Scene.cornell_box()), got {t}")))
+            }
+        },
+    }
+}
+
+/// The spp levels: a sequence of integers ≥ 1 (or one integer), not empty.
 fn params_of(kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Vec<(String, String)>> {
     let mut out = Vec::new();
     if let Some(k) = kwargs {

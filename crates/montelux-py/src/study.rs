@@ -12,26 +12,21 @@
 use std::path::PathBuf;
 
 use numpy::{PyArray1, PyArrayMethods};
-use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyString};
 
 use montelux::image as img;
 use montelux::render::compare::compare_with;
 use montelux::render::convergence::{convergence as engine_convergence, Reference, REFERENCE_FACTOR};
-use montelux::render::{Method, Strategy, World};
+use montelux::render::{Method, Strategy};
 
-use crate::args::resolve_method;
+use crate::args::{resolve_method, seed_of};
 use crate::render::PyRender;
-use crate::scene::PyScene;
+use crate::scene::with_world;
 use crate::errors::value_error;
 
 // ---------------------------------------------------------------------------------------
 // argument checks (as render.rs)
-
-fn seed_of(seed: i128) -> PyResult<u64> {
-    u64::try_from(seed).map_err(|_| value_error(format!("`seed` must be an integer in [0, 2**64), got {seed}")))
-}
 
 fn threads_of(threads: Option<i64>) -> PyResult<Option<usize>> {
     match threads {
@@ -41,28 +36,6 @@ fn threads_of(threads: Option<i64>) -> PyResult<Option<usize>> {
     }
 }
 
-/// The scene (default: the built-in Cornell box) and its World (built once, GIL released).
-fn with_world<T>(py: Python<'_>, scene: Option<&Bound<'_, PyAny>>, f: impl FnOnce(&World) -> PyResult<T>) -> PyResult<T> {
-    match scene {
-        None => {
-            let owned = PyScene::builtin_cornell_box()?;
-            let world = owned.world(py)?;
-            f(world)
-        }
-        Some(s) => match s.cast::<PyScene>() {
-            Ok(s) => {
-                let world = s.get().world(py)?;
-                f(world)
-            }
-            Err(_) => {
-                let t = s.get_type().name().map(|n| n.to_string()).unwrap_or_default();
-                Err(PyTypeError::new_err(format!("`scene` must be a montelux.Scene (ml.load_scene(path) or ml.Scene.cornell_box()), got {t}")))
-            }
-        },
-    }
-}
-
-/// The spp levels: a sequence of integers ≥ 1 (or one integer), not empty.
 fn spp_levels(obj: &Bound<'_, PyAny>) -> PyResult<Vec<u32>> {
     let bad = |why: String| value_error(format!("`spp` must be a non-empty sequence of integers ≥ 1 (e.g. (1, 4, 16, 64)){why}"));
     if obj.is_instance_of::<PyString>() {
