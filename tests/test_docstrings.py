@@ -8,7 +8,9 @@ it, and the public functions of ``montelux.warp``.
 
 import dataclasses
 import doctest
+import importlib
 import inspect
+import pkgutil
 import pydoc
 import re
 import types
@@ -16,7 +18,6 @@ import types
 import pytest
 
 import montelux as ml
-
 
 # ---------------------------------------------------------------------------------------
 # what is public
@@ -60,7 +61,10 @@ def _public():
 
 
 PUBLIC = _public()
-BY_KIND = {k: [(q, o, c) for q, o, kind, c in PUBLIC if kind == k] for k in ("module", "function", "class", "method", "static", "property", "data")}
+BY_KIND = {
+    k: [(q, o, c) for q, o, kind, c in PUBLIC if kind == k]
+    for k in ("module", "function", "class", "method", "static", "property", "data")
+}
 
 
 def ids(items):
@@ -155,9 +159,18 @@ def check_callable(qualname, obj, doc, drop_self, need_params=True):
 
 def test_the_walk_finds_the_api():
     names = set(ids(PUBLIC))
-    for expected in ["montelux.integrate", "montelux.Scene", "montelux.Scene.intersect", "montelux.Estimate.ci",
-                     "montelux.Estimate.stderr", "montelux.warp", "montelux.warp.uniform_cone_pdf",
-                     "montelux.ConvergenceStudy.plot", "montelux.Render.save", "montelux.Analytic.power"]:
+    for expected in [
+        "montelux.integrate",
+        "montelux.Scene",
+        "montelux.Scene.intersect",
+        "montelux.Estimate.ci",
+        "montelux.Estimate.stderr",
+        "montelux.warp",
+        "montelux.warp.uniform_cone_pdf",
+        "montelux.ConvergenceStudy.plot",
+        "montelux.Render.save",
+        "montelux.Analytic.power",
+    ]:
         assert expected in names
     assert len(BY_KIND["function"]) >= 30 and len(BY_KIND["class"]) >= 16
 
@@ -169,7 +182,9 @@ def test_functions(qualname, obj, owner):
     check_callable(qualname, obj, doc, drop_self=False)
 
 
-@pytest.mark.parametrize("qualname,obj,owner", BY_KIND["method"] + BY_KIND["static"], ids=ids(BY_KIND["method"] + BY_KIND["static"]))
+@pytest.mark.parametrize(
+    "qualname,obj,owner", BY_KIND["method"] + BY_KIND["static"], ids=ids(BY_KIND["method"] + BY_KIND["static"])
+)
 def test_methods(qualname, obj, owner):
     doc = own_doc(obj)
     check_summary(qualname, doc)
@@ -235,7 +250,22 @@ def _examples():
     return out
 
 
-EXAMPLES = _examples()
+def _module_examples():
+    """The docstrings of the package and of its pure-Python modules (their classes and
+    functions are in the public walk already)."""
+    out = []
+    for info in pkgutil.iter_modules(ml.__path__):
+        module = importlib.import_module(f"montelux.{info.name}")
+        if not isinstance(getattr(module, "__file__", None), str) or not module.__file__.endswith(".py"):
+            continue  # the compiled extension: its objects are walked through montelux
+        if ">>>" in (module.__doc__ or ""):
+            out.append((module.__name__, module.__doc__))
+    if ">>>" in (ml.__doc__ or ""):
+        out.append(("montelux", ml.__doc__))
+    return out
+
+
+EXAMPLES = _examples() + _module_examples()
 
 
 @pytest.mark.parametrize("qualname,doc", EXAMPLES, ids=[q for q, _ in EXAMPLES])

@@ -2,13 +2,11 @@
 and errors that name the file or the parameter."""
 
 import os
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 import montelux as ml
-
 
 
 def srgb(x):

@@ -9,7 +9,7 @@ use montelux::mc::distribution::{Alias, Analytic1D, Discrete, Piecewise1D, Piece
 use montelux::mc::integrate::Density;
 
 use crate::arrays::{matrix, rows, to_array, vector};
-use crate::{to_py_err, value_error};
+use crate::errors::{to_py_err, value_error};
 
 fn uniforms(py: Python<'_>, u: &Bound<'_, PyAny>, cols: usize) -> PyResult<(Vec<f64>, bool)> {
     if let Ok(x) = u.extract::<f64>() {
@@ -453,7 +453,7 @@ impl PyPiecewise2D {
         let (v, h, w) = matrix(py, image, "image")?;
         let d = match domain {
             Some(d) => {
-                let d = crate::integrate::parse_domain(d)?;
+                let d = crate::arrays::parse_domain(d)?;
                 if d.len() != 2 {
                     return Err(value_error(format!("`domain` must have 2 axes, got {}", d.len())));
                 }

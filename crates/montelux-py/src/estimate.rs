@@ -6,7 +6,7 @@ use pyo3::types::PyTuple;
 use montelux::mc::Estimate;
 
 use crate::arrays::vector;
-use crate::value_error;
+use crate::errors::value_error;
 
 /// A running Monte Carlo estimate of a scalar mean: count, mean, spread and errors.
 ///
@@ -56,6 +56,17 @@ fn check_level(level: f64) -> PyResult<()> {
     }
 }
 
+/// The interval `ci(level, kind)` of `e` (for `Estimate.ci` and each channel of
+/// `EstimateRGB.ci`): "student" / "t" or "normal" / "z".
+pub(crate) fn interval(e: &Estimate, level: f64, kind: &str) -> PyResult<(f64, f64)> {
+    check_level(level)?;
+    match kind {
+        "student" | "t" => Ok(e.ci_student(level)),
+        "normal" | "z" => Ok(e.ci_normal(level)),
+        other => Err(value_error(format!("`kind` must be \"student\" or \"normal\", got {other:?}"))),
+    }
+}
+
 #[pymethods]
 impl PyEstimate {
     #[new]
@@ -96,7 +107,7 @@ impl PyEstimate {
     /// (1.0, 2.0)
     #[staticmethod]
     fn from_parts(n: i128, mean: f64, m2: f64) -> PyResult<Self> {
-        let n = crate::unsigned("n", n)?;
+        let n = crate::errors::unsigned("n", n)?;
         if !mean.is_finite() || !m2.is_finite() || m2 < 0.0 {
             return Err(value_error(format!("`mean` must be finite and `m2` finite and ≥ 0, got mean={mean}, m2={m2}")));
         }
@@ -236,12 +247,7 @@ impl PyEstimate {
     /// True
     #[pyo3(signature = (level=0.95, kind="student"))]
     fn ci(&self, level: f64, kind: &str) -> PyResult<(f64, f64)> {
-        check_level(level)?;
-        match kind {
-            "student" | "t" => Ok(self.inner.ci_student(level)),
-            "normal" | "z" => Ok(self.inner.ci_normal(level)),
-            other => Err(value_error(format!("`kind` must be \"student\" or \"normal\", got {other:?}"))),
-        }
+        interval(&self.inner, level, kind)
     }
 
     fn __len__(&self) -> usize {

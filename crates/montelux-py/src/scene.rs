@@ -13,8 +13,9 @@ use montelux::geometry::Accel;
 use montelux::render::World;
 use montelux::scene::{load_file_with, Interrupt, LoadOptions, Scene};
 
+use crate::probe::{self, PyEstimateRGB};
 use crate::ray_query;
-use crate::value_error;
+use crate::errors::value_error;
 
 /// A loaded scene, with vectorised ray queries against its BVH.
 ///
@@ -81,6 +82,29 @@ impl PyScene {
     }
 }
 
+/// The World of a `scene` argument (default: the built-in Cornell box), built once with the
+/// GIL released, handed to `f`; TypeError for anything but a Scene (render and the studies).
+pub(crate) fn with_world<T>(py: Python<'_>, scene: Option<&Bound<'_, PyAny>>, f: impl FnOnce(&World) -> PyResult<T>) -> PyResult<T> {
+    match scene {
+        None => {
+            let owned = PyScene::builtin_cornell_box()?;
+            let world = owned.world(py)?;
+            f(world)
+        }
+        Some(s) => match s.cast::<PyScene>() {
+            Ok(s) => {
+                let world = s.get().world(py)?;
+                f(world)
+            }
+            Err(_) => {
+                let t = s.get_type().name().map(|n| n.to_string()).unwrap_or_default();
+                Err(pyo3::exceptions::PyTypeError::new_err(format!("`scene` must be a montelux.Scene (ml.load_scene(path) or ml.Scene.cornell_box()), got {t}")))
+            }
+        },
+    }
+}
+
+/// The spp levels: a sequence of integers ≥ 1 (or one integer), not empty.
 fn params_of(kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Vec<(String, String)>> {
     let mut out = Vec::new();
     if let Some(k) = kwargs {
@@ -345,8 +369,8 @@ impl PyScene {
     /// ((3,), 64)
     #[pyo3(signature = (point, direction, n=1024, integrator=None, strategy=None, max_depth=None, seed=0))]
     #[allow(clippy::too_many_arguments)]
-    fn radiance(&self, py: Python<'_>, point: &Bound<'_, PyAny>, direction: &Bound<'_, PyAny>, n: i64, integrator: Option<&str>, strategy: Option<&str>, max_depth: Option<i64>, seed: i128) -> PyResult<crate::render::PyEstimateRGB> {
-        crate::render::radiance(py, self, point, direction, n, integrator, strategy, max_depth, seed)
+    fn radiance(&self, py: Python<'_>, point: &Bound<'_, PyAny>, direction: &Bound<'_, PyAny>, n: i64, integrator: Option<&str>, strategy: Option<&str>, max_depth: Option<i64>, seed: i128) -> PyResult<PyEstimateRGB> {
+        probe::radiance(py, || self.world(py), point, direction, n, integrator, strategy, max_depth, seed)
     }
 
     /// The irradiance from the lights at ``point`` on a surface facing ``normal``.
@@ -389,8 +413,8 @@ impl PyScene {
     /// >>> bool(np.all(np.abs(a.mean - b.mean) < 5 * np.hypot(a.stderr, b.stderr)))
     /// True
     #[pyo3(signature = (point, normal, n=1024, strategy="mis", seed=0))]
-    fn irradiance(&self, py: Python<'_>, point: &Bound<'_, PyAny>, normal: &Bound<'_, PyAny>, n: i64, strategy: &str, seed: i128) -> PyResult<crate::render::PyEstimateRGB> {
-        crate::render::irradiance(py, self, point, normal, n, strategy, seed)
+    fn irradiance(&self, py: Python<'_>, point: &Bound<'_, PyAny>, normal: &Bound<'_, PyAny>, n: i64, strategy: &str, seed: i128) -> PyResult<PyEstimateRGB> {
+        probe::irradiance(py, || self.world(py), point, normal, n, strategy, seed)
     }
 
     /// Number of triangles in the scene's meshes (analytic shapes not counted).
