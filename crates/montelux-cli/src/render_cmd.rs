@@ -327,11 +327,6 @@ pub fn run(a: &RenderArgs) -> Result<()> {
     let out = render(&world, &options, &mut on_pass).with_context(|| format!("{scene_name}: cannot render"))?;
     bar.finish_and_clear();
 
-    let image = out.film.to_image(true).context("the rendered image")?;
-    // both files, or neither: each is written in full to a temporary before either is renamed
-    let encoding = WriteOptions::default();
-    write_images(&[(&exr_path, &image, &encoding), (&png_path, &image, &encoding)]).context("cannot write the image")?;
-
     let film = &out.film;
     let pixels = (film.width as u64 * film.height as u64).max(1);
     let mean_spp = film.total_samples() as f64 / pixels as f64;
@@ -340,16 +335,23 @@ pub fn run(a: &RenderArgs) -> Result<()> {
         (Some(c), Some(e)) => format!(", {} of pixels within ±{}", fmt_percent(c), fmt_percent(e)),
         _ => String::new(),
     };
+    let (width, height, min_spp, rate) = (film.width, film.height, film.min_spp(), out.samples_per_second());
+    let image = film.to_image(true).context("the rendered image")?;
+    // the film is no longer needed: the encoders' copies take its place, not its side
+    drop(out.film);
+    // both files, or neither: each is written in full to a temporary before either is renamed
+    let encoding = WriteOptions::default();
+    write_images(&[(&exr_path, &image, &encoding), (&png_path, &image, &encoding)]).context("cannot write the image")?;
     println!(
         "wrote {}, {} — {}×{}, {} spp (min {}), {}, {} Msamples/s, {}{}, {}",
         exr_path.display(),
         png_path.display(),
-        film.width,
-        film.height,
+        width,
+        height,
         fmt_spp(mean_spp),
-        film.min_spp(),
+        min_spp,
         fmt_duration(out.seconds),
-        fmt_sig(out.samples_per_second() / 1e6, 3),
+        fmt_sig(rate / 1e6, 3),
         error,
         converged,
         out.stop.describe()

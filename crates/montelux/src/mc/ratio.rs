@@ -93,6 +93,28 @@ impl<const K: usize> RatioEstimate<K> {
         }
     }
 
+    /// Σ wᵢ².
+    pub fn weight_square_sum(&self) -> f64 {
+        self.w2
+    }
+
+    /// Σ wᵢxᵢ per channel (K·W + S₁).
+    pub fn weighted_sum(&self) -> [f64; K] {
+        std::array::from_fn(|c| self.shift[c] * self.w + self.s1[c])
+    }
+
+    /// The second moments about R per channel: (Σ wᵢ²(xᵢ − R), Σ wᵢ²(xᵢ − R)²) =
+    /// (S₂ − D·W₂, S₃ − 2D·S₂ + D²·W₂), D = S₁/W (zeros when empty).
+    pub fn centred_second_moments(&self) -> ([f64; K], [f64; K]) {
+        if !(self.w > 0.0) {
+            return ([0.0; K], [0.0; K]);
+        }
+        let d: [f64; K] = std::array::from_fn(|c| self.s1[c] / self.w);
+        let linear = std::array::from_fn(|c| self.s2[c] - d[c] * self.w2);
+        let square = std::array::from_fn(|c| (self.s3[c] - 2.0 * d[c] * self.s2[c] + d[c] * d[c] * self.w2).max(0.0));
+        (linear, square)
+    }
+
     /// R per channel (0 when empty).
     pub fn mean(&self) -> [f64; K] {
         std::array::from_fn(|c| if self.w > 0.0 { self.shift[c] + self.s1[c] / self.w } else { 0.0 })

@@ -1,7 +1,6 @@
 //! The film. A pixel's value is Mitsuba 3's estimator Σ wᵢLᵢ / Σ wᵢ over the camera samples
-//! that reach it, kept as a `RatioEstimate` (mc/ratio.rs) of R, G, B and luminance
-//! Y = 0.2126 R + 0.7152 G + 0.0722 B, so every pixel comes with a standard error (delta
-//! method) and its sample count. Two reconstructions:
+//! that reach it, with R, G, B and luminance Y = 0.2126 R + 0.7152 G + 0.0722 B, a standard
+//! error (delta method, mc/ratio.rs) and its sample count. Two reconstructions:
 //! * `Splat` (default): a sample uniform in its pixel adds L to every pixel its filter
 //!   reaches (splat.rs). Neighbours share samples, so pixels are less noisy at equal spp
 //!   (Cornell box, Gaussian σ = ½: ≈ 5× lower variance than `Sampled`; the effective count
@@ -12,22 +11,30 @@
 //!   own samples' weight·L (wᵢ = 1), unbiased and independent of its neighbours.
 //!   The box filter gives the same image both ways.
 //!
-//! Tiles: a worker owns a tile's pixels and a window of sums reaching the filter radius
-//! beyond them. Samples are added sample index first, then pixel, so a window's sums do not
-//! depend on how the passes split the sample indices, and the image adds the windows in
-//! tile order: it is bit-identical on any thread count and pass schedule.
+//! Memory: the store holds each pixel once (pixel_moments.rs): 32 B of f64 first moments,
+//! plus 32 B of f32 second moments when error bars are asked; a tile owns its own pixels'
+//! store, no margins. A worker renders a span of sample indices of a tile into a window of
+//! f64 sums (tile_window.rs: the tile grown by the filter's reach) and folds the window
+//! into the store of every tile it overlaps. The folds happen at fixed sample indices
+//! (flushes.rs) and, at each, in tile order (render_loop.rs), so the image is bit-identical
+//! on any thread count and pass schedule. Every pixel of a plain render has the same count,
+//! kept once for the film.
 //!
 //! Adaptive rendering keeps a second estimate per pixel: samples of even index form the
 //! image, samples of odd index (the pixel's own, box-weighted) only decide whether the pixel
 //! needs more. The number of image samples then depends only on the odd samples, which are
 //! independent of the even ones, so the image stays unbiased (a pixel stopped by its own
-//! image samples would not be).
+//! image samples would not be). The deciding estimate is a plain mean of Y (Welford's mean
+//! and Σ(Y − mean)², f32: it only decides), and a pixel's count is its next sample index n
+//! ((n + 1)/2 image samples, n/2 deciding ones).
 
 use crate::image::{Image, ImageError};
 use crate::mc::ratio::RatioEstimate;
 use crate::scene::sensor::RFilter;
 
-use super::splat::{Splat, MAX_TAPS};
+use super::pixel_moments::{fold, FirstMoments, SecondMoments};
+use super::splat::Splat;
+use super::tile_window::TileWindow;
 
 /// Luminance weights of linear sRGB (Rec. 709 Y).
 pub const LUMINANCE: [f64; 3] = [0.212671, 0.715160, 0.072169];
@@ -61,21 +68,26 @@ impl Reconstruction {
     }
 }
 
+
 /// A pixel of the finished image.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PixelValue {
     /// R, G, B, Y.
     pub mean: [f64; 4],
-    /// Standard error of each (NaN with fewer than 2 samples of its own).
+    /// Standard error of each (NaN with fewer than 2 samples of its own, or without error
+    /// bars).
     pub std_error: [f64; 4],
     /// Samples drawn in this pixel (image samples).
     pub count: u64,
 }
 
 impl PixelValue {
-    fn of(sums: &PixelSums, count: u64) -> PixelValue {
-        let std_error = if count < 2 { [f64::NAN; 4] } else { sums.std_error() };
-        PixelValue { mean: sums.mean(), std_error, count }
+    fn of(first: &FirstMoments, second: Option<&SecondMoments>, count: u64) -> PixelValue {
+        let std_error = match second {
+            Some(s) if count >= 2 => s.variance_of_mean(first).map(f64::sqrt),
+            _ => [f64::NAN; 4],
+        };
+        PixelValue { mean: first.mean(), std_error, count }
     }
 
     /// The variance of one of its samples, count · stderr² (what a plain mean of `count`
@@ -85,69 +97,91 @@ impl PixelValue {
     }
 }
 
-/// A rectangle of pixels owned by one worker at a time, with its window of sums.
+/// Adaptive rendering's deciding estimate of a pixel: Welford's running mean of Y and
+/// Σ(Y − mean)² over its n deciding samples (f32; the count is the pixel's).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Pilot {
+    mean: f32,
+    square: f32,
+}
+
+impl Pilot {
+    /// Add the deciding sample y, the pixel's n-th (from 1).
+    #[inline]
+    pub fn add(&mut self, y: f64, n: u32) {
+        let (mean, n) = (self.mean as f64, n.max(1) as f64);
+        let next = mean + (y - mean) / n;
+        self.square = (self.square as f64 + (y - mean) * (y - next)).max(0.0) as f32;
+        self.mean = next as f32;
+    }
+
+    pub fn mean(&self) -> f64 {
+        self.mean as f64
+    }
+
+    /// Standard error of the mean of n samples, √(Σ(Y − mean)² / (n(n − 1))); NaN below 2.
+    pub fn std_error(&self, n: u32) -> f64 {
+        if n < 2 {
+            return f64::NAN;
+        }
+        let n = n as f64;
+        (self.square as f64 / (n * (n - 1.0))).sqrt()
+    }
+}
+
+/// A rectangle of pixels owned by one worker at a time: the store of its own pixels (no
+/// margins) and, adaptive, their sample bookkeeping.
 #[derive(Clone, Debug)]
 pub struct Tile {
     pub x0: u32,
     pub y0: u32,
     pub width: u32,
     pub height: u32,
-    /// The window [wx0, wx0 + ww) × [wy0, wy0 + wh): the tile grown by the filter's reach,
-    /// clipped to the film.
-    wx0: u32,
-    wy0: u32,
-    ww: u32,
-    wh: u32,
-    /// Sums of every window pixel, row-major.
-    sums: Vec<PixelSums>,
-    /// Image samples drawn in each tile pixel.
-    pub count: Vec<u32>,
-    /// Adaptive rendering: the deciding estimate (odd samples) of each tile pixel.
-    pub pilot: Vec<PixelSums>,
-    /// Samples drawn so far per pixel (image and pilot together): the next sample index.
+    /// First moments of each tile pixel, row-major.
+    first: Vec<FirstMoments>,
+    /// Second moments of each tile pixel (empty without error bars).
+    second: Vec<SecondMoments>,
+    /// Adaptive only (else empty): the deciding estimate of each tile pixel,
+    pub pilot: Vec<Pilot>,
+    /// the samples drawn so far per pixel (image and pilot together: the next sample index),
     pub next_sample: Vec<u32>,
-    /// Whether the pixel still takes samples.
+    /// and whether the pixel still takes samples.
     pub active: Vec<bool>,
 }
 
 impl Tile {
-    /// Window index of tile pixel i.
-    #[inline]
-    fn own(&self, i: usize) -> usize {
-        let (dx, dy) = (self.x0 - self.wx0 + i as u32 % self.width, self.y0 - self.wy0 + i as u32 / self.width);
-        (dy * self.ww + dx) as usize
+    pub fn has_error_bars(&self) -> bool {
+        !self.second.is_empty()
     }
 
-    /// Tile pixel i's sample with its own weight w only (importance-sampled film; box).
-    #[inline]
-    pub fn add_own(&mut self, i: usize, w: f64, v: [f64; 4]) {
-        let k = self.own(i);
-        self.sums[k].add(w, v);
-        self.count[i] += 1;
-    }
-
-    /// Tile pixel i's sample at film position (x, y) into every pixel the filter reaches.
-    #[inline]
-    pub fn add_splat(&mut self, splat: &Splat, i: usize, x: f64, y: f64, v: [f64; 4]) {
-        let (mut wx, mut wy) = ([0.0; MAX_TAPS], [0.0; MAX_TAPS]);
-        let (fx, nx) = splat.axis(x, self.wx0, self.wx0 + self.ww, &mut wx);
-        let (fy, ny) = splat.axis(y, self.wy0, self.wy0 + self.wh, &mut wy);
-        for (j, &wy) in wy[..ny].iter().enumerate() {
-            if wy <= 0.0 {
-                continue;
-            }
-            let row = ((fy - self.wy0 + j as u32) * self.ww + (fx - self.wx0)) as usize;
-            for (k, &wx) in wx[..nx].iter().enumerate() {
-                self.sums[row + k].add(wx * wy, v);
+    /// Fold the window's sums of the pixels it shares with this tile into the store.
+    pub fn fold(&mut self, window: &TileWindow) {
+        let (x0, x1) = (self.x0.max(window.x0), (self.x0 + self.width).min(window.x0 + window.width));
+        let (y0, y1) = (self.y0.max(window.y0), (self.y0 + self.height).min(window.y0 + window.height));
+        if x0 >= x1 || y0 >= y1 {
+            return;
+        }
+        let errors = self.has_error_bars();
+        for y in y0..y1 {
+            let own = ((y - self.y0) * self.width + (x0 - self.x0)) as usize;
+            let theirs = ((y - window.y0) * window.width + (x0 - window.x0)) as usize;
+            let n = (x1 - x0) as usize;
+            let sums = &window.sums[theirs..theirs + n];
+            if errors {
+                for ((f, s), part) in self.first[own..own + n].iter_mut().zip(&mut self.second[own..own + n]).zip(sums) {
+                    fold(f, Some(s), part);
+                }
+            } else {
+                for (f, part) in self.first[own..own + n].iter_mut().zip(sums) {
+                    fold(f, None, part);
+                }
             }
         }
-        self.count[i] += 1;
     }
 
-    /// Tile pixel i's current image sums (its own window cell; final only once merged with
-    /// the neighbouring tiles' windows, see `Film::pixels`).
-    pub fn own_sums(&self, i: usize) -> &PixelSums {
-        &self.sums[self.own(i)]
+    /// Tile pixel i's value, given its image count.
+    fn value(&self, i: usize, count: u64) -> PixelValue {
+        PixelValue::of(&self.first[i], self.second.get(i), count)
     }
 }
 
@@ -156,65 +190,82 @@ pub struct Film {
     pub width: u32,
     pub height: u32,
     pub tiles: Vec<Tile>,
+    /// Tiles per row.
+    pub tiles_x: u32,
     pub adaptive: bool,
     /// Set when splatting (None: importance-sampled).
     pub splat: Option<Splat>,
+    /// Without adaptive rendering: the samples every pixel has drawn.
+    pub samples: u32,
 }
 
 pub const TILE_SIZE: u32 = 16;
 
+/// The windows of tiles being rendered at once take at most this much (render_loop.rs).
+pub const WINDOW_BUDGET: u64 = 64 << 20;
+
 impl Film {
-    /// A film for the filter; `Splat` reconstruction of a filter too wide to splat (more
-    /// than `splat::MAX_TAPS` pixels) falls back to `Sampled`.
-    /// Bytes the film of `new` will hold, plus what turning it into an image takes at the
-    /// end (the pixel values and the output channels): what a render must be able to
-    /// allocate. Exact for the tiles (their windows are ww(column) × wh(row)).
-    pub fn memory_estimate(width: u32, height: u32, adaptive: bool, filter: RFilter, reconstruction: Reconstruction) -> u64 {
-        let pad = match reconstruction {
-            Reconstruction::Splat => Splat::new(filter).map_or(0, |s| s.pad()),
-            Reconstruction::Sampled => 0,
-        };
-        let spans = |len: u32| -> u64 { (0..len).step_by(TILE_SIZE as usize).map(|a| ((a + TILE_SIZE + pad).min(len) - a.saturating_sub(pad)) as u64).sum() };
-        let window_pixels = spans(width) * spans(height);
-        let pixels = width as u64 * height as u64;
-        let sums = std::mem::size_of::<PixelSums>() as u64;
-        let per_pixel = 4 + 4 + 1 + if adaptive { sums } else { 0 };
-        // the end: PixelValue per pixel, then R G B, stderr.R/G/B, spp as f32
-        let finish = pixels * (std::mem::size_of::<PixelValue>() as u64 + 7 * 4 * 2);
-        window_pixels * sums + pixels * per_pixel + finish
+    /// Bytes the store holds per pixel: the first moments, the second moments with error
+    /// bars, and adaptive's deciding estimate, next sample index and active flag.
+    pub fn bytes_per_pixel(adaptive: bool, error_bars: bool) -> u64 {
+        let mut bytes = std::mem::size_of::<FirstMoments>();
+        if error_bars {
+            bytes += std::mem::size_of::<SecondMoments>();
+        }
+        if adaptive {
+            bytes += std::mem::size_of::<Pilot>() + std::mem::size_of::<u32>() + std::mem::size_of::<bool>();
+        }
+        bytes as u64
     }
 
-    pub fn new(width: u32, height: u32, adaptive: bool, filter: RFilter, reconstruction: Reconstruction) -> Film {
-        let splat = match reconstruction {
+    /// The splat of the reconstruction (None: importance-sampled, or a filter too wide).
+    fn splat_of(filter: RFilter, reconstruction: Reconstruction) -> Option<Splat> {
+        match reconstruction {
             Reconstruction::Splat => Splat::new(filter),
             Reconstruction::Sampled => None,
-        };
-        let pad = splat.map_or(0, |s| s.pad());
+        }
+    }
+
+    /// Bytes a render of this film must be able to allocate: the store
+    /// (`bytes_per_pixel`), the tiles' bookkeeping, the windows of the tiles in flight (at
+    /// most `WINDOW_BUDGET`), and turning it into an image at the end (`to_image`: R, G, B,
+    /// plus stderr.R/G/B and spp with error bars, f32). A face that keeps further copies
+    /// (an encoder's, numpy arrays) adds them.
+    pub fn memory_estimate(width: u32, height: u32, adaptive: bool, error_bars: bool, filter: RFilter, reconstruction: Reconstruction) -> u64 {
+        let pad = Self::splat_of(filter, reconstruction).map_or(0, |s| s.pad()) as u64;
+        let pixels = width as u64 * height as u64;
+        let tiles = (width as u64).div_ceil(TILE_SIZE as u64) * (height as u64).div_ceil(TILE_SIZE as u64);
+        let window = (TILE_SIZE as u64 + 2 * pad).pow(2) * std::mem::size_of::<PixelSums>() as u64;
+        let windows = (tiles * window).min(WINDOW_BUDGET.max(window));
+        let image = pixels * 4 * if error_bars { 7 } else { 3 };
+        pixels * Self::bytes_per_pixel(adaptive, error_bars) + tiles * std::mem::size_of::<Tile>() as u64 + windows + image
+    }
+
+    /// A film for the filter; `Splat` reconstruction of a filter too wide to splat (more
+    /// than `splat::MAX_TAPS` pixels) falls back to `Sampled`. Without `error_bars` only the
+    /// first moments are kept (every standard error is then NaN).
+    pub fn new(width: u32, height: u32, adaptive: bool, error_bars: bool, filter: RFilter, reconstruction: Reconstruction) -> Film {
+        let splat = Self::splat_of(filter, reconstruction);
         let mut tiles = Vec::new();
         for y0 in (0..height).step_by(TILE_SIZE as usize) {
             for x0 in (0..width).step_by(TILE_SIZE as usize) {
                 let (w, h) = (TILE_SIZE.min(width - x0), TILE_SIZE.min(height - y0));
                 let n = (w * h) as usize;
-                let (wx0, wy0) = (x0.saturating_sub(pad), y0.saturating_sub(pad));
-                let (ww, wh) = ((x0 + w + pad).min(width) - wx0, (y0 + h + pad).min(height) - wy0);
+                let per_pixel = |on: bool| if on { n } else { 0 };
                 tiles.push(Tile {
                     x0,
                     y0,
                     width: w,
                     height: h,
-                    wx0,
-                    wy0,
-                    ww,
-                    wh,
-                    sums: vec![PixelSums::new(); (ww * wh) as usize],
-                    count: vec![0; n],
-                    pilot: if adaptive { vec![PixelSums::new(); n] } else { Vec::new() },
-                    next_sample: vec![0; n],
-                    active: vec![true; n],
+                    first: vec![FirstMoments::default(); n],
+                    second: vec![SecondMoments::default(); per_pixel(error_bars)],
+                    pilot: vec![Pilot::default(); per_pixel(adaptive)],
+                    next_sample: vec![0; per_pixel(adaptive)],
+                    active: vec![true; per_pixel(adaptive)],
                 });
             }
         }
-        Film { width, height, tiles, adaptive, splat }
+        Film { width, height, tiles, tiles_x: width.div_ceil(TILE_SIZE), adaptive, splat, samples: 0 }
     }
 
     pub fn reconstruction(&self) -> Reconstruction {
@@ -225,83 +276,109 @@ impl Film {
         }
     }
 
-    /// Every pixel, row-major: the tiles' windows added in tile order.
-    pub fn pixels(&self) -> Vec<PixelValue> {
-        let (w, h) = (self.width as usize, self.height as usize);
-        let mut sums = vec![PixelSums::new(); w * h];
-        let mut counts = vec![0u64; w * h];
-        for t in &self.tiles {
-            for (k, s) in t.sums.iter().enumerate() {
-                let (x, y) = (t.wx0 as usize + k % t.ww as usize, t.wy0 as usize + k / t.ww as usize);
-                sums[y * w + x].merge(s);
-            }
-            for (i, &c) in t.count.iter().enumerate() {
-                let (x, y) = ((t.x0 + i as u32 % t.width) as usize, (t.y0 + i as u32 / t.width) as usize);
-                counts[y * w + x] = c as u64;
-            }
-        }
-        sums.iter().zip(&counts).map(|(s, &c)| PixelValue::of(s, c)).collect()
+    /// Pixels beyond its own a sample reaches, per side.
+    pub fn pad(&self) -> u32 {
+        self.splat.map_or(0, |s| s.pad())
     }
 
-    fn gather(pixels: &[PixelValue], channels: usize, value: impl Fn(&PixelValue) -> [f32; 4]) -> Vec<f32> {
-        let mut out = Vec::with_capacity(pixels.len() * channels);
-        for p in pixels {
-            out.extend_from_slice(&value(p)[..channels]);
+    /// Image samples of tile pixel i.
+    #[inline]
+    fn count_of(&self, tile: &Tile, i: usize) -> u32 {
+        if self.adaptive {
+            tile.next_sample[i].div_ceil(2)
+        } else {
+            self.samples
+        }
+    }
+
+    /// The tile of pixel (x, y) and its index there.
+    #[inline]
+    fn locate(&self, x: u32, y: u32) -> (&Tile, usize) {
+        let t = &self.tiles[((y / TILE_SIZE) * self.tiles_x + x / TILE_SIZE) as usize];
+        (t, ((y - t.y0) * t.width + (x - t.x0)) as usize)
+    }
+
+    /// Every pixel, row-major, computed as it is read (nothing is allocated).
+    pub fn pixel_values(&self) -> impl Iterator<Item = PixelValue> + '_ {
+        (0..self.height).flat_map(move |y| {
+            (0..self.width).map(move |x| {
+                let (t, i) = self.locate(x, y);
+                t.value(i, self.count_of(t, i) as u64)
+            })
+        })
+    }
+
+    /// Every pixel, row-major.
+    pub fn pixels(&self) -> Vec<PixelValue> {
+        self.pixel_values().collect()
+    }
+
+    /// `channels` f32 values per pixel, row-major, from each pixel's value.
+    fn gather<const C: usize>(&self, value: impl Fn(&PixelValue) -> [f32; C]) -> Vec<f32> {
+        let mut out = Vec::with_capacity(self.width as usize * self.height as usize * C);
+        for p in self.pixel_values() {
+            out.extend_from_slice(&value(&p));
         }
         out
     }
 
     /// Mean RGB, row-major H × W × 3.
     pub fn mean_rgb(&self) -> Vec<f32> {
-        Self::mean_rgb_of(&self.pixels())
-    }
-
-    fn mean_rgb_of(pixels: &[PixelValue]) -> Vec<f32> {
-        Self::gather(pixels, 3, |e| [e.mean[0] as f32, e.mean[1] as f32, e.mean[2] as f32, 0.0])
+        self.gather(|e| [e.mean[0] as f32, e.mean[1] as f32, e.mean[2] as f32])
     }
 
     /// Standard error of the mean per channel, H × W × 3; NaN where a pixel has fewer than
-    /// 2 samples (its error is unknown, not zero).
+    /// 2 samples (its error is unknown, not zero) or the film has no error bars.
     pub fn stderr_rgb(&self) -> Vec<f32> {
-        Self::stderr_rgb_of(&self.pixels())
-    }
-
-    fn stderr_rgb_of(pixels: &[PixelValue]) -> Vec<f32> {
-        Self::gather(pixels, 3, |e| {
+        self.gather(|e| {
             let f = |v: f64| if v.is_finite() { v as f32 } else { f32::NAN };
-            [f(e.std_error[0]), f(e.std_error[1]), f(e.std_error[2]), 0.0]
+            [f(e.std_error[0]), f(e.std_error[1]), f(e.std_error[2])]
         })
     }
 
     /// Image samples per pixel, H × W.
     pub fn counts(&self) -> Vec<u32> {
-        let mut out = vec![0u32; (self.width * self.height) as usize];
-        for t in &self.tiles {
-            for (i, &c) in t.count.iter().enumerate() {
-                out[((t.y0 + i as u32 / t.width) * self.width + t.x0 + i as u32 % t.width) as usize] = c;
+        let mut out = Vec::with_capacity(self.width as usize * self.height as usize);
+        for y in 0..self.height {
+            for x in 0..self.width {
+                let (t, i) = self.locate(x, y);
+                out.push(self.count_of(t, i));
             }
         }
         out
     }
 
+    fn pixel_count(&self) -> u64 {
+        self.width as u64 * self.height as u64
+    }
+
     /// All image samples.
     pub fn total_samples(&self) -> u64 {
-        self.tiles.iter().flat_map(|t| t.count.iter()).map(|&c| c as u64).sum()
+        if !self.adaptive {
+            return self.samples as u64 * self.pixel_count();
+        }
+        self.tiles.iter().flat_map(|t| t.next_sample.iter()).map(|&n| n.div_ceil(2) as u64).sum()
     }
 
     /// Samples drawn, image and pilot.
     pub fn drawn_samples(&self) -> u64 {
+        if !self.adaptive {
+            return self.samples as u64 * self.pixel_count();
+        }
         self.tiles.iter().flat_map(|t| t.next_sample.iter()).map(|&n| n as u64).sum()
     }
 
     /// The fewest image samples of any pixel.
     pub fn min_spp(&self) -> u64 {
-        self.tiles.iter().flat_map(|t| t.count.iter()).map(|&c| c as u64).min().unwrap_or(0)
+        if !self.adaptive {
+            return if self.pixel_count() > 0 { self.samples as u64 } else { 0 };
+        }
+        self.tiles.iter().flat_map(|t| t.next_sample.iter()).map(|&n| n.div_ceil(2) as u64).min().unwrap_or(0)
     }
 
     /// Mean luminance of the image.
     pub fn mean_luminance(&self) -> f64 {
-        Self::mean_luminance_of(&self.pixels())
+        self.tiles.iter().flat_map(|t| t.first.iter()).map(|f| f.mean()[3]).sum::<f64>() / (self.pixel_count() as f64).max(1.0)
     }
 
     pub fn mean_luminance_of(pixels: &[PixelValue]) -> f64 {
@@ -312,7 +389,7 @@ impl Film {
     /// with Y > 0 and at least 2 samples; NaN when there are none (e.g. at 1 spp).
     pub fn mean_relative_stderr(&self) -> f64 {
         let (mut sum, mut n) = (0.0, 0usize);
-        for e in self.pixels() {
+        for e in self.pixel_values() {
             let (y, s) = (e.mean[3], e.std_error[3]);
             if y > 0.0 && s.is_finite() && e.count >= 2 {
                 sum += s / y;
@@ -327,20 +404,18 @@ impl Film {
     }
 
     /// The image as R, G, B plus, with `with_error`, the channels `stderr.R`, `stderr.G`,
-    /// `stderr.B` (standard error of each pixel's mean) and `spp` (its sample count).
+    /// `stderr.B` (standard error of each pixel's mean) and `spp` (its sample count),
+    /// written straight from the store (one allocation: the image).
     pub fn to_image(&self, with_error: bool) -> Result<Image, ImageError> {
         let (w, h) = (self.width as usize, self.height as usize);
-        let pixels = self.pixels();
         if !with_error {
-            return Image::rgb(w, h, Self::mean_rgb_of(&pixels));
+            return Image::rgb(w, h, self.mean_rgb());
         }
-        let (mean, err, counts) = (Self::mean_rgb_of(&pixels), Self::stderr_rgb_of(&pixels), self.counts());
-        let mut data = Vec::with_capacity(w * h * 7);
-        for i in 0..w * h {
-            data.extend_from_slice(&mean[3 * i..3 * i + 3]);
-            data.extend_from_slice(&err[3 * i..3 * i + 3]);
-            data.push(counts[i] as f32);
-        }
+        let f = |v: f64| if v.is_finite() { v as f32 } else { f32::NAN };
+        let data = self.gather(|e| {
+            let (m, s) = (e.mean, e.std_error);
+            [m[0] as f32, m[1] as f32, m[2] as f32, f(s[0]), f(s[1]), f(s[2]), e.count as f32]
+        });
         let names = ["R", "G", "B", "stderr.R", "stderr.G", "stderr.B", "spp"].map(String::from).to_vec();
         Image::from_data(w, h, names, data)
     }

@@ -24,8 +24,10 @@ use std::time::Instant;
 use rayon::prelude::*;
 
 use super::checkpoints::Checkpoints;
-use super::film::{Film, Reconstruction, Tile, LUMINANCE};
+use super::film::{Film, PixelSums, Reconstruction, Tile, LUMINANCE, TILE_SIZE, WINDOW_BUDGET};
+use super::flushes::Flushes;
 use super::splat::Splat;
+use super::tile_window::TileWindow;
 use super::method::Method;
 use super::sampler::{Sampler, SamplerType};
 use super::world::{RenderError, World};
@@ -61,6 +63,9 @@ pub struct RenderOptions {
     pub reconstruction: Reconstruction,
     /// Which numbers camera samples draw (independent PCG or per-pixel Owen-scrambled Sobol).
     pub sampler: SamplerType,
+    /// Keep each pixel's second moments for its standard error (32 of the film's 64 bytes a
+    /// pixel); without, the errors are NaN (a non-adaptive target-error render keeps them).
+    pub error_bars: bool,
 }
 
 impl RenderOptions {
@@ -78,6 +83,7 @@ impl RenderOptions {
             adaptive: false,
             reconstruction: Reconstruction::Splat,
             sampler: SamplerType::Independent,
+            error_bars: true,
         }
     }
 
@@ -188,15 +194,18 @@ impl RenderOutput {
     }
 }
 
-/// Samples [next_sample, until) of the tile's active pixels, sample index first (film.rs).
+/// Samples [from, until) of the tile's active pixels into its window, sample index first
+/// (tile_window.rs); adaptive, each pixel from its own next sample and its odd samples into
+/// its deciding estimate.
 #[allow(clippy::too_many_arguments)]
 #[inline]
-fn render_tile(world: &World, method: &Method, sampler_type: SamplerType, seed: u64, film_width: u32, splat: Option<&Splat>, tile: &mut Tile, until: u32, adaptive: bool) -> u64 {
+fn render_tile(world: &World, method: &Method, sampler_type: SamplerType, seed: u64, film_width: u32, splat: Option<&Splat>, tile: &mut Tile, window: &mut TileWindow, from: u32, until: u32, adaptive: bool) -> u64 {
     let mut drawn = 0u64;
-    let first = (0..tile.next_sample.len()).filter(|&i| tile.active[i]).map(|i| tile.next_sample[i]).min().unwrap_or(until);
-    for s in first..until {
-        for i in 0..tile.next_sample.len() {
-            if !tile.active[i] || s < tile.next_sample[i] {
+    let pixels = (tile.width * tile.height) as usize;
+    let first = if adaptive { (0..pixels).filter(|&i| tile.active[i]).map(|i| tile.next_sample[i]).min().unwrap_or(until) } else { from };
+    for s in first.max(from)..until {
+        for i in 0..pixels {
+            if adaptive && (!tile.active[i] || s < tile.next_sample[i]) {
                 continue;
             }
             let (x, y) = (tile.x0 + i as u32 % tile.width, tile.y0 + i as u32 / tile.width);
@@ -216,17 +225,74 @@ fn render_tile(world: &World, method: &Method, sampler_type: SamplerType, seed: 
             let l = if l.is_finite() { l.as_dvec3() } else { glam::DVec3::ZERO };
             let v = [l.x, l.y, l.z, LUMINANCE[0] * l.x + LUMINANCE[1] * l.y + LUMINANCE[2] * l.z];
             match splat {
-                _ if pilot => tile.pilot[i].add(1.0, v),
-                Some(sp) if !sp.is_box() => tile.add_splat(sp, i, pos[0] as f64, pos[1] as f64, v),
-                _ => tile.add_own(i, 1.0, v),
+                _ if pilot => tile.pilot[i].add(v[3], s.div_ceil(2)),
+                Some(sp) if !sp.is_box() => window.add_splat(sp, pos[0] as f64, pos[1] as f64, v),
+                _ => window.add_own(i, 1.0, v),
             }
             drawn += 1;
         }
     }
-    for i in 0..tile.next_sample.len() {
-        if tile.active[i] {
-            tile.next_sample[i] = until.max(tile.next_sample[i]);
+    if adaptive {
+        for i in 0..pixels {
+            if tile.active[i] {
+                tile.next_sample[i] = until.max(tile.next_sample[i]);
+            }
         }
+    }
+    drawn
+}
+
+/// Tiles rendered at once (then folded, film.rs): enough for every thread to have many,
+/// within `WINDOW_BUDGET`.
+fn tiles_in_flight(threads: usize, window_cells: usize, tiles: usize) -> usize {
+    let window = (window_cells * std::mem::size_of::<PixelSums>()).max(1) as u64;
+    let budget = (WINDOW_BUDGET / window).max(1) as usize;
+    (64 * threads.max(1)).min(budget).min(tiles).max(1)
+}
+
+/// Samples [from, until) of every tile, then the fold of every window into the stores it
+/// overlaps: tiles in groups of `windows.len()`, each group rendered in parallel, then
+/// folded in parallel over the tiles receiving, each from its (≤ 9) neighbours in tile
+/// order. So every pixel gets its parts in tile order, whatever the grouping and threads.
+#[allow(clippy::too_many_arguments)]
+fn render_span(world: &World, options: &RenderOptions, film: &mut Film, windows: &mut [TileWindow], from: u32, until: u32, adaptive: bool) -> u64 {
+    let (width, height, pad, tiles_x) = (film.width, film.height, film.pad(), film.tiles_x as usize);
+    let (method, seed, sampler_type, splat) = (options.method, options.seed, options.sampler, film.splat);
+    let n = film.tiles.len();
+    let group = windows.len().max(1);
+    let mut drawn = 0;
+    for start in (0..n).step_by(group) {
+        let end = (start + group).min(n);
+        let windows = &mut windows[..end - start];
+        drawn += film.tiles[start..end]
+            .par_iter_mut()
+            .zip(windows.par_iter_mut())
+            .map(|(tile, window)| {
+                window.reset(tile, pad, width, height);
+                render_tile(world, &method, sampler_type, seed, width, splat.as_ref(), tile, window, from, until, adaptive)
+            })
+            .sum::<u64>();
+        let windows = &*windows;
+        let (lo, hi) = (start.saturating_sub(tiles_x + 1), (end + tiles_x + 1).min(n));
+        film.tiles[lo..hi].par_iter_mut().enumerate().for_each(|(k, tile)| {
+            let t = lo + k;
+            let (tx, ty) = ((t % tiles_x) as i64, (t / tiles_x) as i64);
+            for dy in -1..=1i64 {
+                for dx in -1..=1i64 {
+                    let (sx, sy) = (tx + dx, ty + dy);
+                    if sx < 0 || sy < 0 || sx >= tiles_x as i64 {
+                        continue;
+                    }
+                    let source = (sy * tiles_x as i64 + sx) as usize;
+                    if (start..end).contains(&source) && windows[source - start].touched {
+                        tile.fold(&windows[source - start]);
+                    }
+                }
+            }
+        });
+    }
+    if !adaptive {
+        film.samples = until;
     }
     drawn
 }
@@ -254,6 +320,20 @@ fn available_memory() -> Option<u64> {
     None
 }
 
+/// A film that needs more than the memory available is refused, naming its size and need.
+pub(crate) fn check_fits(width: u32, height: u32, need: u64, available: u64) -> Result<(), RenderError> {
+    if need <= available {
+        return Ok(());
+    }
+    let gib = |b: u64| b as f64 / (1u64 << 30) as f64;
+    Err(RenderError::InvalidArgument(format!(
+        "the film of {width}×{height} pixels needs about {:.1} GiB ({need} bytes, {} a pixel), more than the {:.1} GiB this process can have: render a smaller image",
+        gib(need),
+        need / (width as u64 * height as u64).max(1),
+        gib(available)
+    )))
+}
+
 /// Relative 95% CI half-width of luminance with the floor described above.
 #[inline]
 fn relative_half_width(mean_y: f64, stderr_y: f64, floor: f64) -> f64 {
@@ -267,26 +347,24 @@ fn relative_half_width(mean_y: f64, stderr_y: f64, floor: f64) -> f64 {
 /// also stop taking samples) or by their image estimate (which needs 2 samples for an
 /// error). Called from the first checkpoint on: before it nothing is trusted.
 fn converged_pixels(film: &mut Film, target: f64, adaptive: bool, retire: bool) -> u64 {
-    let mut ok = 0u64;
+    let floor = 0.01 * film.mean_luminance().abs().max(1e-12);
     if adaptive {
-        let floor = 0.01 * film.mean_luminance().abs().max(1e-12);
+        let mut ok = 0u64;
         for t in film.tiles.iter_mut() {
             for i in 0..t.pilot.len() {
-                let e = &t.pilot[i];
+                let (e, n) = (&t.pilot[i], t.next_sample[i] / 2);
                 // a retired pixel stays converged: its pilot no longer changes
-                let done = !t.active[i] || relative_half_width(e.mean()[3], e.std_error()[3], floor) <= target;
+                let done = !t.active[i] || relative_half_width(e.mean(), e.std_error(n), floor) <= target;
                 ok += u64::from(done);
                 if done && retire {
                     t.active[i] = false;
                 }
             }
         }
+        ok
     } else {
-        let values = film.pixels();
-        let floor = 0.01 * Film::mean_luminance_of(&values).abs().max(1e-12);
-        ok = values.iter().filter(|e| e.count >= 2 && relative_half_width(e.mean[3], e.std_error[3], floor) <= target).count() as u64;
+        film.pixel_values().filter(|e| e.count >= 2 && relative_half_width(e.mean[3], e.std_error[3], floor) <= target).count() as u64
     }
-    ok
 }
 
 /// Render the world with the options; `progress` is called after every pass and stops the
@@ -303,19 +381,16 @@ pub fn render(world: &World, options: &RenderOptions, progress: &mut dyn FnMut(&
 fn render_on_pool(world: &World, options: &RenderOptions, pool: Option<&rayon::ThreadPool>, progress: &mut dyn FnMut(&Progress) -> bool) -> Result<RenderOutput, RenderError> {
     let (width, height) = world.size();
     let adaptive = options.adaptive && options.target_error.is_some();
-    let need = Film::memory_estimate(width, height, adaptive, world.filter.x().filter(), options.reconstruction);
+    // the image's own error decides a non-adaptive target-error render
+    let error_bars = options.error_bars || (options.target_error.is_some() && !adaptive);
+    let need = Film::memory_estimate(width, height, adaptive, error_bars, world.filter.x().filter(), options.reconstruction);
     if let Some(available) = available_memory() {
-        if need > available {
-            let gib = |b: u64| b as f64 / (1u64 << 30) as f64;
-            return Err(RenderError::InvalidArgument(format!(
-                "the film of {width}×{height} pixels needs about {:.1} GiB ({} bytes a pixel), more than the {:.1} GiB this process can have: render a smaller image",
-                gib(need),
-                need / (width as u64 * height as u64).max(1),
-                gib(available)
-            )));
-        }
+        check_fits(width, height, need, available)?;
     }
-    let mut film = Film::new(width, height, adaptive, world.filter.x().filter(), options.reconstruction);
+    let mut film = Film::new(width, height, adaptive, error_bars, world.filter.x().filter(), options.reconstruction);
+    let threads = pool.map_or_else(rayon::current_num_threads, |p| p.current_num_threads());
+    let window_cells = TileWindow::largest_cells(TILE_SIZE, film.pad());
+    let mut windows = vec![TileWindow::default(); tiles_in_flight(threads, window_cells, film.tiles.len())];
     let goal = options.goal();
     // adaptive: pixel sample indices alternate image / pilot, so draw twice the goal
     let index_goal = if adaptive { goal.saturating_mul(2) } else { goal };
@@ -327,11 +402,13 @@ fn render_on_pool(world: &World, options: &RenderOptions, pool: Option<&rayon::T
     let mut converged = None;
     // convergence is tested at these sample indices only (never by the clock)
     let checkpoints = Checkpoints::new(options.min_spp, index_goal, adaptive);
+    // the windows are folded into the store at these sample indices only (flushes.rs)
+    let flushes = Flushes::new(pixels, index_goal, adaptive, options.target_error.map(|_| checkpoints));
     let stop = loop {
         // size the pass: 2 samples first, then about half a second of work, within the goal
         let elapsed = start.elapsed().as_secs_f64();
         let rate = if elapsed > 0.0 && drawn > 0 { drawn as f64 / elapsed } else { 0.0 };
-        let active_pixels: u64 = film.tiles.iter().flat_map(|t| t.active.iter()).filter(|&&a| a).count() as u64;
+        let active_pixels: u64 = if adaptive { film.tiles.iter().flat_map(|t| t.active.iter()).filter(|&&a| a).count() as u64 } else { pixels };
         // the first pass takes 2 samples (4 adaptive: 2 image + 2 pilot), so that every
         // image, even one stopped by time after a single pass, has a standard error
         let mut step = if pass == 0 {
@@ -344,11 +421,15 @@ fn render_on_pool(world: &World, options: &RenderOptions, pool: Option<&rayon::T
             let per_pass = (rate * 0.5 / active_pixels.max(1) as f64).floor() as u32;
             per_pass.clamp(1, 1 << 14)
         };
+        // a time limit may cut the pass short of the flush boundary (flushes.rs)
+        let mut time_cut = None;
         if let Some(limit) = options.time_limit {
             if rate > 0.0 {
                 let left = (limit - elapsed).max(0.0);
                 let fit = (left * rate / active_pixels.max(1) as f64).floor() as u32;
-                step = step.min(fit.max(1));
+                let fit = fit.max(1);
+                step = step.min(fit);
+                time_cut = Some(reached.saturating_add(fit + u32::from(adaptive && fit % 2 == 1)));
             }
         }
         if adaptive && step % 2 == 1 {
@@ -360,18 +441,28 @@ fn render_on_pool(world: &World, options: &RenderOptions, pool: Option<&rayon::T
             // adaptive, so image/pilot pairs stay whole)
             until = until.min(checkpoints.next_after(reached));
         }
-        let method = options.method;
-        let seed = options.seed;
-        let sampler_type = options.sampler;
-        let splat = film.splat;
-        let tiles = &mut film.tiles;
-        let mut work = move || tiles.par_iter_mut().map(|t| render_tile(world, &method, sampler_type, seed, width, splat.as_ref(), t, until, adaptive)).sum::<u64>();
+        // whole flush spans, unless the time limit says otherwise
+        let rounded = flushes.round_up(reached, until);
+        until = match time_cut {
+            Some(cut) if rounded > cut => until,
+            _ => rounded,
+        };
+        let mut work = || {
+            let mut drawn = 0;
+            let mut from = reached;
+            while from < until {
+                let to = flushes.next_after(from).min(until);
+                drawn += render_span(world, options, &mut film, &mut windows, from, to, adaptive);
+                from = to;
+            }
+            drawn
+        };
         drawn += match pool {
             Some(p) => p.install(work),
             None => work(),
         };
-        reached = until;
         pass += 1;
+        reached = until;
 
         // convergence: the fraction is reported after every pass; pixels retire and the
         // render stops on it only at a checkpoint
@@ -403,7 +494,7 @@ fn render_on_pool(world: &World, options: &RenderOptions, pool: Option<&rayon::T
                 break StopReason::TargetErrorReached;
             }
         }
-        if reached >= index_goal || film.tiles.iter().all(|t| t.active.iter().all(|a| !a)) {
+        if reached >= index_goal || (adaptive && film.tiles.iter().all(|t| t.active.iter().all(|a| !a))) {
             break if options.target_error.is_some() { StopReason::MaxSamplesReached } else { StopReason::SamplesReached };
         }
         if !keep_going {

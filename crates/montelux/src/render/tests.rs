@@ -143,7 +143,7 @@ fn render_same_seed_same_image_on_1_and_2_threads() {
     assert!(a.0.iter().zip(&b.0).all(|(x, y)| x.to_bits() == y.to_bits()));
     assert!(a.1.iter().zip(&b.1).all(|(x, y)| x.to_bits() == y.to_bits()));
     assert_eq!(a.2, b.2);
-    assert!(a.2.iter().all(|&n| n == 6));
+    assert!(a.2.iter().all(|&n| n == 6), "{:?}", &a.2[..4]);
 }
 
 /// A target-error render, adaptive or not, is a function of its seed and options: the same
@@ -255,8 +255,54 @@ fn render_a_film_too_large_for_memory_is_refused_before_allocation() {
     // the estimate matches what the film holds, to within the end's conversions
     let filter = world.filter.x().filter();
     let (w, h) = (96u32, 64u32);
-    let film = film::Film::new(w, h, false, filter, film::Reconstruction::Splat);
-    let held: u64 = film.tiles.iter().map(|t| t.count.len() as u64 * 9).sum::<u64>();
-    let estimate = film::Film::memory_estimate(w, h, false, filter, film::Reconstruction::Splat);
+    let film = film::Film::new(w, h, false, true, filter, film::Reconstruction::Splat);
+    let held: u64 = (w * h) as u64 * 64;
+    let estimate = film::Film::memory_estimate(w, h, false, true, filter, film::Reconstruction::Splat);
     assert!(estimate > held && estimate < 2000 * (w * h) as u64, "{estimate}");
+    assert_eq!(film.tiles.len(), 6 * 4);
+}
+
+/// The film holds at most 64 bytes a pixel (issue 22: it held about 361), 32 without error
+/// bars, and an 8K film with its image fits in 4 GB.
+#[test]
+fn render_film_bytes_per_pixel_at_most_64() {
+    assert_eq!(film::Film::bytes_per_pixel(false, true), 64);
+    assert_eq!(film::Film::bytes_per_pixel(false, false), 32);
+    let gaussian = crate::scene::sensor::RFilter::Gaussian { stddev: 0.5 };
+    for (w, h) in [(7680u32, 4320u32), (2048, 2048), (1000, 7)] {
+        let pixels = w as u64 * h as u64;
+        let estimate = film::Film::memory_estimate(w, h, false, true, gaussian, film::Reconstruction::Splat);
+        let image = pixels * 7 * 4;
+        let film_bytes = estimate - image;
+        // the store, its tiles' bookkeeping (< 1 B a pixel at 16 × 16) and the windows in flight
+        assert!(film_bytes <= pixels * 65 + film::WINDOW_BUDGET, "{w}×{h}: {film_bytes} bytes, {} a pixel", film_bytes / pixels);
+    }
+    let eight_k = film::Film::memory_estimate(7680, 4320, false, true, gaussian, film::Reconstruction::Splat);
+    assert!(eight_k < 4_000_000_000, "8K: {eight_k} bytes");
+}
+
+/// What does not fit is refused with its size and need, not allocated and aborted.
+#[test]
+fn render_check_fits_names_the_size_and_the_bytes() {
+    let e = render_loop::check_fits(7680, 4320, 3 << 30, 1 << 30).unwrap_err().to_string();
+    assert!(e.contains("7680×4320") && e.contains(&format!("{} bytes", 3u64 << 30)) && e.contains("GiB"), "{e}");
+    assert!(render_loop::check_fits(7680, 4320, 1 << 30, 1 << 30).is_ok());
+}
+
+/// A film without error bars holds the same image (bit for bit) and NaN errors.
+#[test]
+fn render_without_error_bars_same_image() {
+    let scene = crate::scene::Scene::cornell_box_with(&[("res".into(), "24".into())]).unwrap();
+    let w = World::new(&scene).unwrap();
+    let run = |error_bars| {
+        let mut o = RenderOptions::new(Method::from_scene(&scene.integrator).unwrap(), 4);
+        o.error_bars = error_bars;
+        o.seed = 5;
+        render(&w, &o, &mut |_| true).unwrap().film
+    };
+    let (a, b) = (run(true), run(false));
+    assert!(a.mean_rgb().iter().zip(&b.mean_rgb()).all(|(x, y)| x.to_bits() == y.to_bits()));
+    assert!(a.stderr_rgb().iter().all(|e| e.is_finite()));
+    assert!(b.stderr_rgb().iter().all(|e| e.is_nan()));
+    assert_eq!(a.counts(), b.counts());
 }

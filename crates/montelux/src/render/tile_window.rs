@@ -1,0 +1,81 @@
+//! A tile's window: the f64 sums (a RatioEstimate of R, G, B, Y per pixel, mc/ratio.rs) of
+//! the samples a worker draws in one tile over one span of sample indices, for every pixel
+//! they reach: the tile grown by the filter's reach (splat.rs, ⌈r − ½⌉ pixels a side),
+//! clipped to the film. It lives only while the tile renders; the render loop then folds it
+//! into the store of each tile it overlaps (pixel_moments.rs) and reuses it.
+//!
+//! Samples are added sample index first, then pixel (render_loop.rs), so a window's sums
+//! are a function of the tile and the span alone.
+
+use super::film::{PixelSums, Tile};
+use super::splat::{Splat, MAX_TAPS};
+
+#[derive(Clone, Debug, Default)]
+pub struct TileWindow {
+    /// The window [x0, x0 + width) × [y0, y0 + height) of the film.
+    pub x0: u32,
+    pub y0: u32,
+    pub width: u32,
+    pub height: u32,
+    /// The tile it belongs to: its origin and width.
+    tile_x0: u32,
+    tile_y0: u32,
+    tile_width: u32,
+    /// Sums of every window pixel, row-major.
+    pub sums: Vec<PixelSums>,
+    /// Whether any sample was added since `reset`.
+    pub touched: bool,
+}
+
+impl TileWindow {
+    /// Pixels of the window of a tile, the largest with this pad.
+    pub fn largest_cells(tile_size: u32, pad: u32) -> usize {
+        ((tile_size + 2 * pad) as usize).pow(2)
+    }
+
+    /// Empty sums over the window of `tile` on a film of `film_width` × `film_height` with
+    /// `pad` pixels of reach.
+    pub fn reset(&mut self, tile: &Tile, pad: u32, film_width: u32, film_height: u32) {
+        let (x0, y0) = (tile.x0.saturating_sub(pad), tile.y0.saturating_sub(pad));
+        let (x1, y1) = ((tile.x0 + tile.width + pad).min(film_width), (tile.y0 + tile.height + pad).min(film_height));
+        (self.x0, self.y0, self.width, self.height) = (x0, y0, x1 - x0, y1 - y0);
+        (self.tile_x0, self.tile_y0, self.tile_width) = (tile.x0, tile.y0, tile.width);
+        let cells = (self.width * self.height) as usize;
+        self.sums.clear();
+        self.sums.resize(cells, PixelSums::new());
+        self.touched = false;
+    }
+
+    /// Window index of tile pixel i.
+    #[inline]
+    fn own(&self, i: usize) -> usize {
+        let (dx, dy) = (self.tile_x0 - self.x0 + i as u32 % self.tile_width, self.tile_y0 - self.y0 + i as u32 / self.tile_width);
+        (dy * self.width + dx) as usize
+    }
+
+    /// Tile pixel i's sample with its own weight w only (importance-sampled film; box).
+    #[inline]
+    pub fn add_own(&mut self, i: usize, w: f64, v: [f64; 4]) {
+        let k = self.own(i);
+        self.sums[k].add(w, v);
+        self.touched = true;
+    }
+
+    /// A sample at film position (x, y) into every window pixel the filter reaches.
+    #[inline]
+    pub fn add_splat(&mut self, splat: &Splat, x: f64, y: f64, v: [f64; 4]) {
+        let (mut wx, mut wy) = ([0.0; MAX_TAPS], [0.0; MAX_TAPS]);
+        let (fx, nx) = splat.axis(x, self.x0, self.x0 + self.width, &mut wx);
+        let (fy, ny) = splat.axis(y, self.y0, self.y0 + self.height, &mut wy);
+        for (j, &wy) in wy[..ny].iter().enumerate() {
+            if wy <= 0.0 {
+                continue;
+            }
+            let row = ((fy - self.y0 + j as u32) * self.width + (fx - self.x0)) as usize;
+            for (k, &wx) in wx[..nx].iter().enumerate() {
+                self.sums[row + k].add(wx * wy, v);
+            }
+        }
+        self.touched = true;
+    }
+}
