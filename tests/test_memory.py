@@ -44,3 +44,38 @@ def test_allocation_failure_is_memory_error(name):
     assert "PanicException" not in p.stderr and "panicked" not in p.stderr, p.stderr
     want = "ok" if name == "warp" else "MemoryError"
     assert p.stdout.startswith(want), (p.stdout, p.stderr[-2000:])
+
+
+def test_a_film_too_large_is_refused_naming_its_size_and_bytes():
+    """A film that cannot fit in the memory the process may have (MemAvailable, RLIMIT_AS) is
+    refused before it is allocated, with a ValueError naming width×height and the bytes it
+    needs (a 100,000² film used to abort the interpreter); one that fits still renders under
+    the same limit."""
+    with pytest.raises(ValueError, match=r"100000×100000 pixels needs about [\d.]+ GiB \(\d+ bytes"):
+        ml_render_box(100000)
+    code = textwrap.dedent(
+        """
+        import resource
+        import montelux as ml
+        used = int(open("/proc/self/statm").read().split()[0]) * resource.getpagesize()
+        limit = used + (768 << 20)
+        resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
+        print(ml.render(ml.Scene.cornell_box(res=16), spp=2).image.shape)
+        try:
+            ml.render(ml.Scene.cornell_box(res=6000), spp=1)
+            print("rendered")
+        except ValueError as e:
+            print("ValueError", e)
+        """
+    )
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0, f"the interpreter died ({p.returncode}):\n{p.stderr[-3000:]}"
+    lines = p.stdout.splitlines()
+    assert lines[0] == "(16, 16, 3)", (p.stdout, p.stderr[-2000:])
+    assert lines[1].startswith("ValueError") and "6000×6000" in lines[1] and "bytes" in lines[1], p.stdout
+
+
+def ml_render_box(res):
+    import montelux as ml
+
+    return ml.render(ml.Scene.cornell_box(res=res), spp=1)
