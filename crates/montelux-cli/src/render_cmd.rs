@@ -78,6 +78,10 @@ pub struct RenderArgs {
     /// (filter importance sampling: every pixel a plain mean of its own samples).
     #[arg(long, value_name = "R", value_parser = parse_reconstruction)]
     reconstruction: Option<Reconstruction>,
+    /// Keep only each pixel's mean, not what its standard error needs (the film's 32 bytes
+    /// a pixel instead of 64): the EXR then holds R G B only.
+    #[arg(long)]
+    no_error_bars: bool,
     /// Wall-clock budget: 30s, 2m, 1.5h, or bare seconds (45). Without --spp the render
     /// goes on until the time is spent; with it, it stops at whichever comes first. The last
     /// pass is sized to end at the limit, and the image has its true per-pixel counts. Where
@@ -203,6 +207,7 @@ fn request(a: &RenderArgs) -> RenderRequest {
         max_spp: a.max_spp,
         adaptive: a.adaptive,
         reconstruction: a.reconstruction,
+        without_error_bars: a.no_error_bars,
     }
 }
 
@@ -330,13 +335,19 @@ pub fn run(a: &RenderArgs) -> Result<()> {
     let film = &out.film;
     let pixels = (film.width as u64 * film.height as u64).max(1);
     let mean_spp = film.total_samples() as f64 / pixels as f64;
-    let error = if film.min_spp() >= 2 { format!("mean relative std. error {}", fmt_percent(film.mean_relative_stderr())) } else { "no std. error (1 spp)".to_string() };
+    let error = if !film.has_error_bars() {
+        "no std. error (--no-error-bars)".to_string()
+    } else if film.min_spp() >= 2 {
+        format!("mean relative std. error {}", fmt_percent(film.mean_relative_stderr()))
+    } else {
+        "no std. error (1 spp)".to_string()
+    };
     let converged = match (out.converged, options.target_error) {
         (Some(c), Some(e)) => format!(", {} of pixels within ±{}", fmt_percent(c), fmt_percent(e)),
         _ => String::new(),
     };
     let (width, height, min_spp, rate) = (film.width, film.height, film.min_spp(), out.samples_per_second());
-    let image = film.to_image(true).context("the rendered image")?;
+    let image = film.to_image(!a.no_error_bars).context("the rendered image")?;
     // the film is no longer needed: the encoders' copies take its place, not its side
     drop(out.film);
     // both files, or neither: each is written in full to a temporary before either is renamed

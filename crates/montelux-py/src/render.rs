@@ -578,6 +578,7 @@ fn render(
         max_spp,
         adaptive,
         reconstruction: Some(reconstruction),
+        without_error_bars: false,
     };
 
     let owned;

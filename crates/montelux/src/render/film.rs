@@ -276,6 +276,11 @@ impl Film {
         }
     }
 
+    /// Whether the film keeps its pixels' second moments (their standard errors).
+    pub fn has_error_bars(&self) -> bool {
+        self.tiles.first().is_some_and(Tile::has_error_bars)
+    }
+
     /// Pixels beyond its own a sample reaches, per side.
     pub fn pad(&self) -> u32 {
         self.splat.map_or(0, |s| s.pad())

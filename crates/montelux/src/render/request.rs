@@ -112,6 +112,9 @@ pub struct RenderRequest {
     pub max_spp: Option<u32>,
     pub adaptive: bool,
     pub reconstruction: Option<Reconstruction>,
+    /// Keep each pixel's mean only, not its second moments (32 bytes a pixel, not 64; the
+    /// standard errors are then NaN).
+    pub without_error_bars: bool,
 }
 
 impl RenderRequest {
@@ -149,6 +152,7 @@ impl RenderRequest {
         }
         o.adaptive = self.adaptive;
         o.reconstruction = self.reconstruction.unwrap_or(o.reconstruction);
+        o.error_bars = !self.without_error_bars;
         o.validate()?;
         Ok(o)
     }
