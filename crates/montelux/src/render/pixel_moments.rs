@@ -79,8 +79,8 @@ pub fn fold(first: &mut FirstMoments, second: Option<&mut SecondMoments>, part: 
     }
     let old = *first;
     let part_sum = part.weighted_sum();
-    for c in 0..3 {
-        first.weighted[c] += part_sum[c];
+    for (sum, add) in first.weighted.iter_mut().zip(part_sum) {
+        *sum += add;
     }
     first.weight += part_weight;
     let Some(second) = second else { return };
