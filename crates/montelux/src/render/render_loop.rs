@@ -1,6 +1,8 @@
 //! The render loop: progressive passes over tiles, in parallel (rayon), until a stop rule
-//! holds. Sample s of pixel p draws its numbers from (seed, p, s) only and is added to p's
-//! Estimate in index order, so the image is bit-identical on 1 or N threads and whatever
+//! holds. Sample s of pixel p draws its numbers from (seed, p, s) only; a tile's samples go
+//! into its f64 window in index order and the windows are folded into the store at fixed
+//! sample indices (flushes.rs), each pixel taking its parts in tile order whatever the
+//! threads (`render_span`), so the image is bit-identical on 1 or N threads and whatever
 //! the pass schedule was — given which samples each pixel gets, which the stop rules fix.
 //!
 //! Stop rules, checked after every pass (a pass is never cut short, so the image written

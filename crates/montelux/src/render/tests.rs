@@ -146,6 +146,23 @@ fn render_same_seed_same_image_on_1_and_2_threads() {
     assert!(a.2.iter().all(|&n| n == 6), "{:?}", &a.2[..4]);
 }
 
+/// 100 tiles: one thread renders them in groups of 64 and 36, two in one group of 100 (and
+/// splits each group differently); every pixel still takes its parts in the same order.
+#[test]
+fn render_same_image_whatever_the_tile_groups() {
+    let scene = crate::scene::Scene::cornell_box_with(&[("res".into(), "160".into())]).unwrap();
+    let w = World::new(&scene).unwrap();
+    let run = |threads| {
+        let mut o = RenderOptions::new(Method::direct(Strategy::Mis), 3);
+        o.threads = Some(threads);
+        o.seed = 9;
+        let out = render(&w, &o, &mut |_| true).unwrap();
+        let bits = |v: Vec<f32>| v.into_iter().map(f32::to_bits).collect::<Vec<_>>();
+        (bits(out.film.mean_rgb()), bits(out.film.stderr_rgb()))
+    };
+    assert!(run(1) == run(2), "the image depends on the grouping of the tiles");
+}
+
 /// A target-error render, adaptive or not, is a function of its seed and options: the same
 /// film (means, errors, counts), stop and convergence on 1 and 2 threads, twice, and however
 /// the passes fall — a progress callback that sleeps makes the clock size them differently.
