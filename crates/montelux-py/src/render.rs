@@ -497,6 +497,7 @@ fn render(
         max_spp,
         adaptive,
         reconstruction: Some(reconstruction),
+        without_error_bars: false,
     };
 
     with_world(py, scene, |world| {
