@@ -213,7 +213,7 @@ def convergence(
     seed : int, default 0
         The seed the levels' seeds (and the reference's) are derived from.
     threads : int, optional
-        Worker threads, in [1, 4096]. Default: all cores.
+        Worker threads, in [1, 1024]. Default: all cores.
     hide_emitters : bool, optional
         Black out emitters seen directly, whose pixel-filter noise dominates the RMSE of
         small images. Default: the scene's setting.
@@ -399,7 +399,7 @@ def compare(
     seed : int, default 0
         Seed of the equal-spp renders (the equal-time ones derive theirs from it).
     threads : int, optional
-        Worker threads, in [1, 4096]. Default: all cores.
+        Worker threads, in [1, 1024]. Default: all cores.
     show_emitters : bool, default False
         Keep emitters seen directly. By default they are hidden: their noise is the same
         for every strategy and swamps the rest.

@@ -24,15 +24,16 @@ use crate::args::{resolve_method, seed_of};
 use crate::render::PyRender;
 use crate::scene::with_world;
 use crate::errors::value_error;
+use montelux::render::MAX_THREADS;
 
 // ---------------------------------------------------------------------------------------
-// argument checks (as render.rs)
+// argument checks (as render.rs; the thread limit is the engine's, as for `render` and the CLI)
 
 fn threads_of(threads: Option<i64>) -> PyResult<Option<usize>> {
     match threads {
         None => Ok(None),
-        Some(t) if (1..=4096).contains(&t) => Ok(Some(t as usize)),
-        Some(t) => Err(value_error(format!("`threads` must lie in [1, 4096], got {t}"))),
+        Some(t) if (1..=MAX_THREADS as i64).contains(&t) => Ok(Some(t as usize)),
+        Some(t) => Err(value_error(format!("`threads` must lie in [1, {MAX_THREADS}], got {t}"))),
     }
 }
 
