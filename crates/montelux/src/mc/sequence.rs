@@ -1394,4 +1394,47 @@ mod tests {
         let mean = acc / reps as f64;
         assert!((mean - 0.5).abs() < 4.0 * (1.0f64 / 12.0 / reps as f64).sqrt(), "{mean}");
     }
+
+    /// FNV-1a over 64-bit words.
+    fn fnv(words: impl Iterator<Item = u64>) -> u64 {
+        let mut h = 0xcbf2_9ce4_8422_2325u64;
+        for w in words {
+            for b in w.to_le_bytes() {
+                h = (h ^ b as u64).wrapping_mul(0x0100_0000_01b3);
+            }
+        }
+        h
+    }
+
+    /// The direction table and the points made from it are bit-identical to those of the
+    /// `sobol` crate (1.0.2, `JoeKuoD6::standard()`) that supplied the table before it
+    /// became our own data: checksums captured with that crate.
+    #[test]
+    fn sobol_points_are_those_of_the_former_sobol_crate() {
+        let dirs = sobol_directions();
+        let table = fnv(dirs.iter().flat_map(|row| row.iter().map(|&v| v as u64)));
+        let mut got = vec![("table".to_string(), table)];
+        for (kind, dim, reps, count) in [
+            (PointSetKind::Sobol, 1000usize, 1u64, 4096usize),
+            (PointSetKind::Sobol, 16, 2, 4096),
+            (PointSetKind::Sobol, 37, 2, 4096),
+            (PointSetKind::SobolLms, 1000, 1, 2048),
+            (PointSetKind::SobolLms, 21, 2, 4096),
+        ] {
+            let s = set(kind, dim, 1 << 20, 2024);
+            let h = fnv((0..reps).flat_map(|r| s.points(r, 3, count)).map(f64::to_bits));
+            got.push((format!("{} d={dim}", kind.name()), h));
+        }
+        let want: [(&str, u64); 6] = [
+            ("table", 0xfdf8_2727_ff3a_e8b9),
+            ("sobol d=1000", 0xbe6c_43bd_efd6_a16f),
+            ("sobol d=16", 0x6cb8_a895_cf39_a0d0),
+            ("sobol d=37", 0x8c1d_4538_6ca0_e4b7),
+            ("sobol-lms d=1000", 0x4d94_2572_2b2e_7073),
+            ("sobol-lms d=21", 0x409e_aca4_4554_8c30),
+        ];
+        for ((name, h), (wname, w)) in got.iter().zip(want) {
+            assert_eq!((name.as_str(), *h), (wname, w));
+        }
+    }
 }
