@@ -7,6 +7,8 @@ pub mod stats;
 pub mod estimate;
 pub mod ratio;
 pub mod sequence;
+mod joe_kuo;
+pub(crate) mod sobol_owen;
 pub mod sobol_lms;
 #[cfg(target_arch = "x86_64")]
 mod sobol_avx512;

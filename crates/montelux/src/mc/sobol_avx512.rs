@@ -7,7 +7,7 @@
 //! one XOR with a fixed table per word; the next block's state is
 //!   v(g(i₀ + B)) = v(g(i₀)) ⊕ m_{log₂B − 1} ⊕ m_{tz(i₀ + B)}   (g(B − 1) = B/2),
 //! one XOR with a table row per word. Each lane then runs exactly the hash of
-//! `sequence::scramble_lanes` (same keys per axis), so the points are bit-identical.
+//! `sobol_owen::scramble_lanes` (same keys per axis), so the points are bit-identical.
 //! The 53-bit result x = hi·2⁻³² + ⌊h / 2¹¹⌋·2⁻⁵³ is built as one exact u64,
 //! (hi·2³² + (h ∧ ¬(2¹¹ − 1))) · 2⁻⁶⁴: 53 significant bits, so its conversion and the
 //! power-of-two scale are exact. Pairing the 32-bit halves into u64s (unpack low / high)
@@ -16,7 +16,7 @@
 
 use std::arch::x86_64::*;
 
-use super::sequence::{LaneKeys, LANES, OWEN_FILL_M1, OWEN_FILL_M2, OWEN_M1, OWEN_M2, OWEN_M3};
+use super::sobol_owen::{LaneKeys, LANES, OWEN_FILL_M1, OWEN_FILL_M2, OWEN_M1, OWEN_M2, OWEN_M3};
 
 /// u32 lanes per word.
 const W: usize = 16;
@@ -189,7 +189,7 @@ fn run<const D: usize, const GFNI: bool>(pk: &Packed, rows: &mut [f64], first: u
     }
 }
 
-/// `sequence::scramble_lanes` on 16 lanes, returned as the two f64 halves in slot order.
+/// `sobol_owen::scramble_lanes` on 16 lanes, returned as the two f64 halves in slot order.
 #[inline(always)]
 unsafe fn scramble<const GFNI: bool>(v: __m512i, add: __m512i, mul: __m512i, fill: __m512i) -> (__m512d, __m512d) {
     let c = |k: u32| _mm512_set1_epi32(k as i32);

@@ -14,7 +14,7 @@
 //! C₀ (bit reversal: van der Corput) and C₁ (the Pascal matrix mod 2) are the generator
 //! matrices of Sobol's first two dimensions, a (0,2)-sequence: the 2^m indices of an aligned
 //! block (bits ≥ m fixed) give one point in every elementary interval 2^-a × 2^-(m−a). O is
-//! nested uniform (Owen) scrambling by hashing (`mc::sequence::owen_hash`, the scramble
+//! nested uniform (Owen) scrambling by hashing (`mc::sobol_owen::owen_hash`, the scramble
 //! `PointSet` uses: digit j is flipped by a hash of the digits above it). N is the same kind
 //! of nested scramble applied to the index read most significant bit first (Burley's
 //! shuffle): bit q of N(t) is t_q flipped by a hash of t's bits above q, so N maps every
@@ -42,7 +42,7 @@
 //! two 64-bit hashes, three Owen hashes, three bit reversals, four table loads.
 
 use crate::mc::rng::{hash_words, mix64};
-use crate::mc::sequence::owen_hash;
+use crate::mc::sobol_owen::owen_hash;
 
 const TAG: u64 = 0x534f_424f_4c50_4958; // "SOBOLPIX"
 const GOLDEN: u64 = 0x9e37_79b9_7f4a_7c15;
