@@ -1,60 +1,60 @@
-//! Atomic file writes: the bytes go to a temporary file beside the target
-//! (`.<name>.tmp-<pid>-<counter>`, created exclusively), which is flushed, fsynced and then
-//! renamed over the target. rename(2) within one directory is atomic, so a reader sees the
-//! old file or the new one, never a part. On any error the temporary is removed and the
-//! target is untouched. A set of files written together (an EXR and its PNG) is prepared
-//! in full first and renamed only when every one of them is ready, so a failure leaves all
-//! the old files; a process killed between the renames is the only way to mix old and new.
-//! A process killed mid-write leaves a hidden `.tmp-` file behind, never a truncated target;
-//! the next write of that target removes such leftovers of processes no longer running.
+//! Atomic file writes: the bytes go to a temporary file beside the target, created
+//! exclusively by `tempfile` (`.<name>.tmp-<pid>-<random>`, with the permissions a new file
+//! gets from the umask, as `File::create` gives), which is flushed, fsynced and then moved
+//! over the target (`TempPath::persist`, a rename). rename(2) within one directory is
+//! atomic, so a reader sees the old file or the new one, never a part. On any error the
+//! temporary is removed (dropping a `TempPath` deletes its file) and the target is
+//! untouched. A set of files written together (an EXR and its PNG) is prepared in full first
+//! and renamed only when every one of them is ready, so a failure leaves all the old files;
+//! a process killed between the renames is the only way to mix old and new. A process
+//! killed mid-write leaves a hidden `.tmp-` file behind, never a truncated target; the pid
+//! in its name lets the next write of that target remove such leftovers of processes no
+//! longer running.
 
-use std::fs::{File, OpenOptions};
+use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
+
+use tempfile::TempPath;
 
 use super::ImageError;
 
-static COUNTER: AtomicU64 = AtomicU64::new(0);
-
-fn temp_path(path: &Path) -> Result<PathBuf, ImageError> {
+/// A new, exclusively created temporary file beside `path` (removed when dropped).
+fn temp_file(path: &Path) -> Result<tempfile::NamedTempFile, ImageError> {
     let name = path
         .file_name()
         .ok_or_else(|| ImageError::unsupported(path, "the path names no file"))?;
     let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
     };
-    let n = COUNTER.fetch_add(1, Ordering::Relaxed);
-    let mut tmp = std::ffi::OsString::from(".");
-    tmp.push(name);
-    tmp.push(format!(".tmp-{}-{n}", std::process::id()));
-    Ok(dir.join(tmp))
+    let mut prefix = std::ffi::OsString::from(".");
+    prefix.push(name);
+    prefix.push(format!(".tmp-{}-", std::process::id()));
+    let mut builder = tempfile::Builder::new();
+    builder.prefix(&prefix);
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        // the mode File::create asks for: the umask applies, as to any new file
+        builder.permissions(std::fs::Permissions::from_mode(0o666));
+    }
+    builder.tempfile_in(dir).map_err(|e| ImageError::io(path, e))
 }
 
 /// A file written in full to its temporary, waiting to be renamed over its target. Dropped
 /// without `commit`, it removes the temporary.
 pub(crate) struct Pending {
-    tmp: PathBuf,
+    tmp: TempPath,
     path: PathBuf,
-    done: bool,
 }
 
 impl Pending {
     /// Move the temporary over the target.
-    pub(crate) fn commit(mut self) -> Result<(), ImageError> {
-        std::fs::rename(&self.tmp, &self.path).map_err(|e| ImageError::io(&self.path, e))?;
-        self.done = true;
+    pub(crate) fn commit(self) -> Result<(), ImageError> {
+        self.tmp.persist(&self.path).map_err(|e| ImageError::io(&self.path, e.error))?;
         sync_dir(&self.path);
         Ok(())
-    }
-}
-
-impl Drop for Pending {
-    fn drop(&mut self) {
-        if !self.done {
-            let _ = std::fs::remove_file(&self.tmp);
-        }
     }
 }
 
@@ -64,10 +64,7 @@ pub(crate) fn check_writable(path: &Path) -> Result<(), ImageError> {
     if path.is_dir() {
         return Err(ImageError::unsupported(path, "the path is a directory"));
     }
-    let tmp = temp_path(path)?;
-    OpenOptions::new().write(true).create_new(true).open(&tmp).map_err(|e| ImageError::io(path, e))?;
-    let _ = std::fs::remove_file(&tmp);
-    Ok(())
+    temp_file(path)?.close().map_err(|e| ImageError::io(path, e))
 }
 
 /// Write through `fill` into a temporary file beside `path`, flushed and fsynced, not yet
@@ -77,9 +74,8 @@ pub(crate) fn prepare(path: &Path, fill: impl FnOnce(&mut BufWriter<File>) -> Re
         return Err(ImageError::unsupported(path, "the path is a directory"));
     }
     remove_stale_temporaries(path);
-    let tmp = temp_path(path)?;
-    let file = OpenOptions::new().write(true).create_new(true).open(&tmp).map_err(|e| ImageError::io(path, e))?;
-    let pending = Pending { tmp, path: path.to_path_buf(), done: false };
+    let (file, tmp) = temp_file(path)?.into_parts();
+    let pending = Pending { tmp, path: path.to_path_buf() };
     let mut w = BufWriter::new(file);
     fill(&mut w)?;
     let file = w.into_inner().map_err(|e| ImageError::io(path, e.into_error()))?;
@@ -93,7 +89,7 @@ pub(crate) fn write_with(path: &Path, fill: impl FnOnce(&mut BufWriter<File>) ->
     prepare(path, fill)?.commit()
 }
 
-/// Remove `.<name>.tmp-<pid>-<n>` files beside `path` left by processes that no longer run
+/// Remove `.<name>.tmp-<pid>-<random>` files beside `path` left by processes that no longer run
 /// (a kill -9 mid-write). Only where a process's liveness can be told (Linux: /proc).
 fn remove_stale_temporaries(path: &Path) {
     #[cfg(target_os = "linux")]

@@ -328,6 +328,21 @@ fn atomic_writes_from_many_threads_do_not_collide() {
     assert_eq!(dir.listing(), vec!["same.pfm"]);
 }
 
+/// A written file gets the permissions any new file gets (the umask's), not a temporary's
+/// private 0600.
+#[cfg(unix)]
+#[test]
+fn atomic_writes_give_the_permissions_of_a_new_file() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = TempDir::new("mode");
+    let plain = dir.path("plain");
+    std::fs::write(&plain, b"x").unwrap();
+    let target = dir.path("img.pfm");
+    write_image(&target, &Image::rgb(1, 1, vec![0.5; 3]).unwrap(), &opts()).unwrap();
+    let mode = |p: &Path| std::fs::metadata(p).unwrap().permissions().mode() & 0o777;
+    assert_eq!(mode(&target), mode(&plain));
+}
+
 fn expect_format_error(path: &Path) {
     match read_image(path) {
         Err(e @ ImageError::Format { .. }) => {
