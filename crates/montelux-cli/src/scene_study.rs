@@ -232,7 +232,8 @@ pub fn run_scene_convergence(a: &super::ConvergenceArgs, scene_file: Option<&str
         println!("{:>8} {:>10.4} {:>12}", d.spp[i], d.seconds[i], fmt_sig(d.rmse[i], 4));
     }
     print!("{}", d.summary());
-    write_image(&output, &d.plot(), &WriteOptions::default()).context("cannot write the plot")?;
+    let plot = d.plot().context("cannot draw the plot")?;
+    write_image(&output, &plot, &WriteOptions::default()).context("cannot write the plot")?;
     let csv = output.with_extension("csv");
     write_text(&csv, &d.to_csv())?;
     let mut wrote = vec![output.display().to_string(), csv.display().to_string()];

@@ -24,6 +24,7 @@ mod exr;
 mod ldr;
 mod pfm;
 mod tonemap;
+#[cfg(feature = "plot")]
 pub mod plot;
 pub mod ztest;
 

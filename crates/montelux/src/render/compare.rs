@@ -35,7 +35,9 @@ use super::film::Film;
 use super::method::{Method, Strategy};
 use super::render_loop::{render, RenderOptions, RenderOutput};
 use super::world::{RenderError, World};
-use crate::image::plot::{text_height, text_width, Canvas, BLACK, WHITE};
+#[cfg(feature = "plot")]
+use crate::image::plot::{paste, sheet, text_size, Label};
+#[cfg(feature = "plot")]
 use crate::image::Image;
 use crate::mc::estimate::fmt_sig;
 
@@ -355,42 +357,52 @@ impl Comparison {
     /// scale, see `stderr_scale`) in the bottom row, a 4-pixel white gap between panels,
     /// each strategy's name above its column and the scale below. Linear RGB: write it as
     /// PNG for the sRGB view. Small renders are enlarged (nearest neighbour, an integer
-    /// factor) to at least 128 pixels wide so the labels fit.
+    /// factor) to at least 128 pixels wide so the labels fit. The labels are drawn with the
+    /// embedded font of `image::plot`; should it fail (a test rules that out) the figure
+    /// comes without them.
+    #[cfg(feature = "plot")]
     pub fn side_by_side(&self) -> Image {
+        const SIZE: f64 = 12.0;
         let (w, h) = (self.width as usize, self.height as usize);
         let zoom = 128usize.div_ceil(w.max(1)).max(1);
         let (pw, ph) = (w * zoom, h * zoom);
         let gap = 4usize;
         let n = self.results.len();
-        let scale = 1usize;
-        let th = text_height(scale);
+        let width_of = |t: &str| text_size(t, SIZE).map_or(0, |s| s.0 as usize);
+        let th = text_size("Ag", SIZE).map_or(SIZE as usize, |s| s.1 as usize);
         let header = th + 2 * gap;
         let footer = th + 2 * gap;
         let width = n * pw + (n + 1) * gap;
         let height = header + 2 * ph + gap + footer;
-        let mut cv = Canvas::new(width, height, WHITE);
         let s = self.stderr_scale();
         let fit = |text: String, room: usize| -> String {
             let mut t = text;
-            while text_width(&t, scale) > room && !t.is_empty() {
+            while width_of(&t) > room && !t.is_empty() {
                 t.pop();
             }
             t
         };
-        for (k, r) in self.equal_spp.iter().enumerate() {
-            let x = (gap + k * (pw + gap)) as i64;
+        let mut labels = Vec::with_capacity(n + 1);
+        for k in 0..n {
+            let x = gap + k * (pw + gap);
             let name = fit(self.results[k].strategy.name().to_string(), pw);
-            cv.text(x + (pw as i64 - text_width(&name, scale) as i64) / 2, gap as i64, &name, scale, BLACK);
-            let mean = r.film.mean_rgb();
-            let err: Vec<f32> = r.film.stderr_rgb().into_iter().map(|e| (e as f64 / s).min(1.0) as f32).collect();
-            let top = Image { width: w, height: h, channels: vec!["R".into(), "G".into(), "B".into()], data: mean };
-            let bottom = Image { width: w, height: h, channels: vec!["R".into(), "G".into(), "B".into()], data: err };
-            cv.blit(&top, x, header as i64, zoom);
-            cv.blit(&bottom, x, (header + ph + gap) as i64, zoom);
+            let left = x as i32 + (pw as i32 - width_of(&name) as i32) / 2;
+            labels.push(Label { x: left, y: gap as i32, text: name, size: SIZE, color: [0, 0, 0] });
         }
         let note = fit(format!("top: {} spp; bottom: std. error, white = {}", self.spp, fmt_sig(s, 3)), width - 2 * gap);
-        cv.text(gap as i64, (header + 2 * ph + 2 * gap) as i64, &note, scale, BLACK);
-        cv.into_image()
+        labels.push(Label { x: gap as i32, y: (header + 2 * ph + 2 * gap) as i32, text: note, size: SIZE, color: [0, 0, 0] });
+        let rgb = || vec!["R".to_string(), "G".to_string(), "B".to_string()];
+        let mut figure = sheet(width, height, &labels).unwrap_or_else(|_| Image { width, height, channels: rgb(), data: vec![1.0; width * height * 3] });
+        for (k, r) in self.equal_spp.iter().enumerate() {
+            let x = gap + k * (pw + gap);
+            let mean = r.film.mean_rgb();
+            let err: Vec<f32> = r.film.stderr_rgb().into_iter().map(|e| (e as f64 / s).min(1.0) as f32).collect();
+            let top = Image { width: w, height: h, channels: rgb(), data: mean };
+            let bottom = Image { width: w, height: h, channels: rgb(), data: err };
+            paste(&mut figure, &top, x, header, zoom);
+            paste(&mut figure, &bottom, x, header + ph + gap, zoom);
+        }
+        figure
     }
 }
 
@@ -444,13 +456,19 @@ mod tests {
         assert_eq!(csv.lines().count(), 5);
         assert!(csv.lines().all(|l| l.split(',').count() == 14));
 
-        let img = c.side_by_side();
-        // 16 px renders zoomed ×8 to 128; 4 columns, 5 gaps
-        assert_eq!(img.width, 4 * 128 + 5 * 4);
-        assert_eq!(img.channels, ["R", "G", "B"]);
-        assert!(img.data.iter().all(|v| v.is_finite() && *v >= 0.0));
-        // the gap between the first two columns is white, the error map is within [0, 1]
-        assert_eq!(img.pixel(4 + 128 + 1, 40), &[1.0, 1.0, 1.0]);
+        #[cfg(feature = "plot")]
+        {
+            let img = c.side_by_side();
+            // 16 px renders zoomed ×8 to 128; 4 columns, 5 gaps
+            assert_eq!(img.width, 4 * 128 + 5 * 4);
+            assert_eq!(img.channels, ["R", "G", "B"]);
+            assert!(img.data.iter().all(|v| v.is_finite() && *v >= 0.0));
+            // the gap between the first two columns is white, the error map is within [0, 1]
+            assert_eq!(img.pixel(4 + 128 + 1, 40), &[1.0, 1.0, 1.0]);
+            // the strategies' names above their columns: dark pixels in the header band
+            let dark = (4..132).flat_map(|x| (0..16).map(move |y| (x, y))).filter(|&(x, y)| img.pixel(x, y).iter().all(|v| *v < 0.2)).count();
+            assert!(dark > 10, "name pixels: {dark}");
+        }
     }
 
     #[test]

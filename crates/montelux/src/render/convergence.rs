@@ -14,8 +14,10 @@ use super::compare::{derive_seed, with_pool};
 use super::method::Method;
 use super::render_loop::{render, RenderOptions};
 use super::world::{RenderError, World};
-use crate::image::plot::{hstack, srgb8, LineStyle, LogLogPlot, Marker, Series, WHITE};
-use crate::image::Image;
+#[cfg(feature = "plot")]
+use crate::image::plot::{row, LineStyle, LogLogPlot, Marker, Series};
+#[cfg(feature = "plot")]
+use crate::image::{Image, ImageError};
 use crate::mc::convergence::slope;
 use crate::mc::estimate::fmt_sig;
 
@@ -173,16 +175,18 @@ impl ConvergenceData {
 
     /// Two log–log panels side by side: RMSE vs spp and RMSE vs render time, each with the
     /// measured points and a dashed slope −½ guide through their centroid.
-    pub fn plot(&self) -> Image {
+    #[cfg(feature = "plot")]
+    pub fn plot(&self) -> Result<Image, ImageError> {
         let name = self.method.name();
         let spp: Vec<f64> = self.spp.iter().map(|&n| n as f64).collect();
         let left = panel(&format!("RMSE vs spp: {name}"), "samples per pixel", &spp, &self.rmse, self.slope_spp);
         let right = panel(&format!("RMSE vs time: {name}"), "render time (s)", &self.seconds, &self.rmse, self.slope_time);
-        hstack(&[left, right], 0, WHITE).expect("two panels of the same kind")
+        row(&[left, right])
     }
 }
 
-fn panel(title: &str, x_label: &str, x: &[f64], y: &[f64], fitted: f64) -> Image {
+#[cfg(feature = "plot")]
+fn panel(title: &str, x_label: &str, x: &[f64], y: &[f64], fitted: f64) -> LogLogPlot {
     let pts: Vec<(f64, f64)> = x.iter().copied().zip(y.iter().copied()).collect();
     let label = if fitted.is_finite() { format!("measured, slope {fitted:.2}") } else { "measured".to_string() };
     let mut plot = LogLogPlot::new(title, x_label, "RMSE").size(600, 450);
@@ -193,10 +197,10 @@ fn panel(title: &str, x_label: &str, x: &[f64], y: &[f64], fitted: f64) -> Image
         let (mx, my) = (ok.iter().map(|p| p.0.ln()).sum::<f64>() / n, ok.iter().map(|p| p.1.ln()).sum::<f64>() / n);
         let (lo, hi) = ok.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), p| (lo.min(p.0), hi.max(p.0)));
         let at = |x: f64| (my - 0.5 * (x.ln() - mx)).exp();
-        plot.add(Series::new("slope -1/2", vec![(lo, at(lo)), (hi, at(hi))]).color(srgb8(128, 128, 128)).marker(Marker::None).line(LineStyle::Dashed));
+        plot.add(Series::new("slope -1/2", vec![(lo, at(lo)), (hi, at(hi))]).color([128, 128, 128]).marker(Marker::None).line(LineStyle::Dashed));
     }
-    plot.add(Series::new(label, pts).color(srgb8(31, 119, 180)).marker(Marker::Circle));
-    plot.render()
+    plot.add(Series::new(label, pts).color([31, 119, 180]).marker(Marker::Circle));
+    plot
 }
 
 #[cfg(test)]
@@ -237,8 +241,11 @@ mod tests {
         assert_eq!(csv.lines().count(), 1 + levels.len());
         assert!(csv.lines().skip(1).all(|l| l.split(',').count() == 3));
 
-        let img = d.plot();
-        assert_eq!((img.width, img.height), (1200, 450));
+        #[cfg(feature = "plot")]
+        {
+            let img = d.plot().unwrap();
+            assert_eq!((img.width, img.height), (1200, 450));
+        }
     }
 
     #[test]
