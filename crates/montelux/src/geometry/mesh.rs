@@ -223,14 +223,27 @@ impl TriangleMesh {
             let base = mesh.positions.len() as u32;
             for (i, (a, b)) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)].into_iter().enumerate() {
                 mesh.positions.push(n + s * a + t * b);
-                mesh.normals.as_mut().map(|v| v.push(n));
-                mesh.uvs.as_mut().map(|v| v.push(Vec2::new([0.0, 1.0, 1.0, 0.0][i], [0.0, 0.0, 1.0, 1.0][i])));
+                if let Some(v) = mesh.normals.as_mut() {
+                    v.push(n);
+                }
+                if let Some(v) = mesh.uvs.as_mut() {
+                    v.push(Vec2::new([0.0, 1.0, 1.0, 0.0][i], [0.0, 0.0, 1.0, 1.0][i]));
+                }
             }
             // s × t = n for each face above, so (0,1,2) winds counter-clockwise seen from outside.
             mesh.indices.push([base, base + 1, base + 2]);
             mesh.indices.push([base + 2, base + 3, base]);
         }
         mesh
+    }
+}
+
+/// The angle between unit vectors a and b, accurate near 0 and π (unlike acos of the dot).
+fn unit_angle(a: glam::DVec3, b: glam::DVec3) -> f64 {
+    if a.dot(b) < 0.0 {
+        std::f64::consts::PI - 2.0 * ((a + b).length() * 0.5).min(1.0).asin()
+    } else {
+        2.0 * ((a - b).length() * 0.5).min(1.0).asin()
     }
 }
 
@@ -343,14 +356,5 @@ mod tests {
         let mut m = TriangleMesh::rectangle();
         m.positions[1].x = f32::NAN;
         assert!(m.validate().unwrap_err().contains("vertex 1"));
-    }
-}
-
-/// The angle between unit vectors a and b, accurate near 0 and π (unlike acos of the dot).
-fn unit_angle(a: glam::DVec3, b: glam::DVec3) -> f64 {
-    if a.dot(b) < 0.0 {
-        std::f64::consts::PI - 2.0 * ((a + b).length() * 0.5).min(1.0).asin()
-    } else {
-        2.0 * ((a - b).length() * 0.5).min(1.0).asin()
     }
 }

@@ -34,7 +34,7 @@ pub fn slope(x: &[f64], y: &[f64]) -> f64 {
 /// Integrate `f` (first output component) at each N of `ns` with seeds 0..seeds, against
 /// the known value `truth`. `base` gives the method and the other options (n and seed are set here).
 pub fn study(f: &mut dyn Integrand, domain: &[(f64, f64)], truth: f64, ns: &[u64], seeds: u64, base: &Options) -> McResult<Study> {
-    if ns.len() < 2 || ns.iter().any(|&n| n == 0) {
+    if ns.len() < 2 || ns.contains(&0) {
         return Err(McError::param("ns", "need at least two positive sample counts"));
     }
     if seeds < 2 {

@@ -716,8 +716,8 @@ mod tests {
             mass[i] += a.threshold[i] / n as f64;
             mass[a.alias[i]] += (1.0 - a.threshold[i]) / n as f64;
         }
-        for i in 0..n {
-            assert!((mass[i] - a.pmf(i)).abs() < 1e-12, "{i}: {} vs {}", mass[i], a.pmf(i));
+        for (i, &m) in mass.iter().enumerate().take(n) {
+            assert!((m - a.pmf(i)).abs() < 1e-12, "{i}: {m} vs {}", a.pmf(i));
         }
         assert_pass("alias", &counts_test(|u| a.sample(u), |i| a.pmf(i), n, 202));
     }

@@ -297,7 +297,7 @@ fn validate(opts: &Options) -> McResult<()> {
 
 fn target_met(result: &Integral, opts: &Options) -> bool {
     let (abs, rel) = result.worst_errors();
-    opts.target_abs_error.map_or(true, |t| abs <= t) && opts.target_rel_error.map_or(true, |t| rel <= t)
+    opts.target_abs_error.is_none_or(|t| abs <= t) && opts.target_rel_error.is_none_or(|t| rel <= t)
 }
 
 /// Integrate `f` over `domain` with the given options; `density`, if given, is the
@@ -436,7 +436,7 @@ pub fn integrate_points(f: &mut dyn Integrand, domain: &[(f64, f64)], density: O
     let start = Instant::now();
     let mut s = Sampler::new(f, domain, density)?;
     let dim = s.dim;
-    if points.is_empty() || points.len() % dim != 0 {
+    if points.is_empty() || !points.len().is_multiple_of(dim) {
         return Err(McError::param("points", format!("need a non-empty array of shape (n, {dim}), got {} values", points.len())));
     }
     if let Some(i) = points.iter().position(|v| !v.is_finite()) {

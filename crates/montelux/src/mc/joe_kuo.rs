@@ -144,8 +144,8 @@ mod tests {
     fn joe_kuo_directions_follow_the_recurrence() {
         // axis 2 (s = 1, a = 0, m = 1): v_i = v_(i−1) ⊕ v_(i−1)/2, the classic second axis
         let mut v = 1u32 << 31;
-        for c in 0..32 {
-            assert_eq!(DIRECTIONS[1][c], v.reverse_bits());
+        for d in DIRECTIONS[1] {
+            assert_eq!(d, v.reverse_bits());
             v ^= v >> 1;
         }
         // axis 3 (s = 2, a = 1, m = 1 3): v_i = v_(i−2) ⊕ v_(i−2)/4 ⊕ v_(i−1)

@@ -708,10 +708,10 @@ impl HaltonState {
         let mut table = Vec::new();
         if tabulate {
             table.push(0u64);
-            for k in 0..low_digits {
+            for (perm, &pow) in perms.iter().zip(&ax.pows).take(low_digits) {
                 let mut next = Vec::with_capacity(table.len() * b as usize);
                 for a in 0..b {
-                    let c = perms[k].apply(a).wrapping_mul(ax.pows[k]);
+                    let c = perm.apply(a).wrapping_mul(pow);
                     next.extend(table.iter().map(|&t| t.wrapping_add(c)));
                 }
                 table = next;
@@ -1162,9 +1162,9 @@ mod tests {
             let g = start ^ (start >> 1);
             for j in 0..10 {
                 let mut v = 0u32;
-                for c in 0..32 {
+                for (c, &m) in dirs[j].iter().enumerate() {
                     if g >> c & 1 == 1 {
-                        v ^= dirs[j][c];
+                        v ^= m;
                     }
                 }
                 assert_eq!(state[j / LANES][j % LANES], v);
