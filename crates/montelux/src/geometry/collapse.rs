@@ -123,8 +123,8 @@ impl Ctx<'_> {
         let as_leaf = if count as usize <= self.max_leaf { area * C_PRIM * groups(count) } else { f32::INFINITY };
         let mut e = Entry { cost: [0.0; W], choice: [FEWER; W], node_split: d[W].1, first: l.first, count };
         (e.cost[0], e.choice[0]) = if as_leaf <= as_node { (as_leaf, LEAF) } else { (as_node, NODE) };
-        for j in 2..=W {
-            (e.cost[j - 1], e.choice[j - 1]) = if d[j].0 < e.cost[j - 2] { (d[j].0, d[j].1) } else { (e.cost[j - 2], FEWER) };
+        for (j, &(cost, split)) in d.iter().enumerate().skip(2) {
+            (e.cost[j - 1], e.choice[j - 1]) = if cost < e.cost[j - 2] { (cost, split) } else { (e.cost[j - 2], FEWER) };
         }
         *out = e;
     }
