@@ -39,7 +39,17 @@ fn temp_file(path: &Path) -> Result<tempfile::NamedTempFile, ImageError> {
         // the mode File::create asks for: the umask applies, as to any new file
         builder.permissions(std::fs::Permissions::from_mode(0o666));
     }
-    builder.tempfile_in(dir).map_err(|e| ImageError::io(path, e))
+    builder.tempfile_in(dir).map_err(|e| ImageError::io(path, without_temp_path(e)))
+}
+
+/// tempfile's error less the " at path …" it adds: the message names the target already,
+/// and the temporary's random name would only puzzle (kept whole if the form differs).
+fn without_temp_path(e: std::io::Error) -> std::io::Error {
+    let text = e.to_string();
+    match text.rfind(" at path ") {
+        Some(i) if e.get_ref().is_some() => std::io::Error::new(e.kind(), &text[..i]),
+        _ => e,
+    }
 }
 
 /// A file written in full to its temporary, waiting to be renamed over its target. Dropped
@@ -64,7 +74,7 @@ pub(crate) fn check_writable(path: &Path) -> Result<(), ImageError> {
     if path.is_dir() {
         return Err(ImageError::unsupported(path, "the path is a directory"));
     }
-    temp_file(path)?.close().map_err(|e| ImageError::io(path, e))
+    temp_file(path)?.close().map_err(|e| ImageError::io(path, without_temp_path(e)))
 }
 
 /// Write through `fill` into a temporary file beside `path`, flushed and fsynced, not yet

@@ -307,6 +307,7 @@ fn atomic_write_replaces_or_leaves_the_target() {
     let nowhere = dir.path("no/such/dir/img.exr");
     let e = write_image(&nowhere, &img, &opts()).unwrap_err();
     assert!(matches!(e, ImageError::Io { .. }) && e.to_string().contains("img.exr"), "{e}");
+    assert!(!e.to_string().contains(".tmp-"), "the temporary's name is not the user's business: {e}");
     assert!(!dir.path("no").exists());
     // the target is a directory
     std::fs::create_dir(dir.path("d.exr")).unwrap();
