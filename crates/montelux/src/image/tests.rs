@@ -307,6 +307,7 @@ fn atomic_write_replaces_or_leaves_the_target() {
     let nowhere = dir.path("no/such/dir/img.exr");
     let e = write_image(&nowhere, &img, &opts()).unwrap_err();
     assert!(matches!(e, ImageError::Io { .. }) && e.to_string().contains("img.exr"), "{e}");
+    assert!(!e.to_string().contains(".tmp-"), "the temporary's name is not the user's business: {e}");
     assert!(!dir.path("no").exists());
     // the target is a directory
     std::fs::create_dir(dir.path("d.exr")).unwrap();
@@ -326,6 +327,21 @@ fn atomic_writes_from_many_threads_do_not_collide() {
     let v = read_image(&target).unwrap().data[0];
     assert!((0.0..16.0).contains(&v) && v.fract() == 0.0);
     assert_eq!(dir.listing(), vec!["same.pfm"]);
+}
+
+/// A written file gets the permissions any new file gets (the umask's), not a temporary's
+/// private 0600.
+#[cfg(unix)]
+#[test]
+fn atomic_writes_give_the_permissions_of_a_new_file() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = TempDir::new("mode");
+    let plain = dir.path("plain");
+    std::fs::write(&plain, b"x").unwrap();
+    let target = dir.path("img.pfm");
+    write_image(&target, &Image::rgb(1, 1, vec![0.5; 3]).unwrap(), &opts()).unwrap();
+    let mode = |p: &Path| std::fs::metadata(p).unwrap().permissions().mode() & 0o777;
+    assert_eq!(mode(&target), mode(&plain));
 }
 
 fn expect_format_error(path: &Path) {

@@ -23,17 +23,17 @@
 //! Everything is a pure function of (seed, replicate, index): batches may be made in any order.
 
 use std::str::FromStr;
-use std::sync::OnceLock;
 
 use super::error::{McError, McResult};
+use super::joe_kuo::{DIMENSIONS, DIRECTIONS};
 use super::rng::{hash_words, mix64, Pcg32};
+use super::sobol_owen::{scramble_lanes, Lane, LaneKeys, LANES};
 
 /// The largest f64 below 1 (1 − 2^-53).
 const ONE_MINUS_EPS: f64 = 1.0 - f64::EPSILON / 2.0;
-const TWO_M32: f64 = 1.0 / 4_294_967_296.0;
 const TWO_M53: f64 = 1.0 / 9_007_199_254_740_992.0;
-/// Most dimensions with Joe–Kuo direction numbers (the `sobol` crate's standard table).
-pub const MAX_SOBOL_DIM: usize = 1000;
+/// Most dimensions with Joe–Kuo direction numbers (our copy of the table, `joe_kuo`).
+pub const MAX_SOBOL_DIM: usize = DIMENSIONS;
 /// Most Halton dimensions (the primes are generated on demand).
 pub const MAX_HALTON_DIM: usize = 100_000;
 /// Most points of one Sobol replicate (32-bit nets).
@@ -50,15 +50,6 @@ const GOLDEN: u64 = 0x9e37_79b9_7f4a_7c15;
 
 /// Points per chunk in the axis-by-axis loops (the chunk's rows stay in L1).
 const CHUNK: usize = 256;
-/// Sobol axes are processed eight at a time (one SIMD register of u32).
-pub(super) const LANES: usize = 8;
-type Lane = [u32; LANES];
-/// The constants of the Owen-scrambling hash (`scramble_lanes`).
-pub(super) const OWEN_M1: u32 = 0x3d20_adea;
-pub(super) const OWEN_M2: u32 = 0x0552_6c56;
-pub(super) const OWEN_M3: u32 = 0x53a2_2864;
-pub(super) const OWEN_FILL_M1: u32 = 0x9e37_79b1;
-pub(super) const OWEN_FILL_M2: u32 = 0x85eb_ca6b;
 
 /// Which construction a [`PointSet`] uses.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -717,10 +708,10 @@ impl HaltonState {
         let mut table = Vec::new();
         if tabulate {
             table.push(0u64);
-            for k in 0..low_digits {
+            for (perm, &pow) in perms.iter().zip(&ax.pows).take(low_digits) {
                 let mut next = Vec::with_capacity(table.len() * b as usize);
                 for a in 0..b {
-                    let c = perms[k].apply(a).wrapping_mul(ax.pows[k]);
+                    let c = perm.apply(a).wrapping_mul(pow);
                     next.extend(table.iter().map(|&t| t.wrapping_add(c)));
                 }
                 table = next;
@@ -836,71 +827,7 @@ fn halton_run_generic(st: &mut HaltonState, ax: &HaltonAxis, rows: &mut [f64], d
 
 /// Bit-reversed Joe–Kuo direction numbers, [axis][bit], for MAX_SOBOL_DIM axes.
 pub(crate) fn sobol_directions() -> &'static [[u32; 32]] {
-    static TABLE: OnceLock<Vec<[u32; 32]>> = OnceLock::new();
-    TABLE.get_or_init(|| {
-        let params = sobol::params::JoeKuoD6::standard();
-        let dirs = sobol::Sobol::<u32>::init_direction_vals::<u32>(MAX_SOBOL_DIM, 32, &params);
-        dirs.iter()
-            .map(|v| {
-                let mut row = [0u32; 32];
-                for (r, &m) in row.iter_mut().zip(v.iter()) {
-                    *r = m.reverse_bits();
-                }
-                row
-            })
-            .collect()
-    })
-}
-
-#[derive(Clone, Copy, Debug)]
-pub(super) struct LaneKeys {
-    pub(super) add: Lane,
-    pub(super) mul: Lane,
-    pub(super) fill: Lane,
-}
-
-/// Owen scrambling of 8 bit-reversed Sobol values and their conversion to f64.
-/// In the reversed order bit k of each step's output depends only on bits ≤ k of its input
-/// (add, odd multiply, xor with an even multiple), so each step is a nested permutation of
-/// the binary digits: the structure of Laine–Karras (2011), with the constants of
-/// Burley (2020) and a per-axis key in the add and the multiply.
-#[inline(always)]
-fn scramble_lanes(v: &Lane, k: &LaneKeys) -> [f64; LANES] {
-    let mut out = [0.0f64; LANES];
-    for l in 0..LANES {
-        let mut x = v[l];
-        x ^= x.wrapping_mul(OWEN_M1);
-        x = x.wrapping_add(k.add[l]);
-        x = x.wrapping_mul(k.mul[l]);
-        x ^= x.wrapping_mul(OWEN_M2);
-        x ^= x.wrapping_mul(OWEN_M3);
-        let hi = x.reverse_bits();
-        // Digits 33..53: what a full nested scramble gives below the 32-bit net, a hash of
-        // the (unique) scrambled prefix and the key.
-        let mut h = (hi ^ k.fill[l]).wrapping_mul(OWEN_FILL_M1);
-        h ^= h >> 16;
-        h = h.wrapping_mul(OWEN_FILL_M2);
-        h ^= h >> 13;
-        out[l] = hi as f64 * TWO_M32 + (h >> 11) as f64 * TWO_M53;
-    }
-    out
-}
-
-/// The Owen-scrambling hash of [`scramble_lanes`] on one word, for callers outside the
-/// lane kernels (the render sampler). `x` holds the digits of a value in [0,1) bit-reversed
-/// (bit 0 the most significant digit); every output bit depends on the same input bit and
-/// the ones below it only (xor with an even multiple, add, odd multiply), and flips it by
-/// a function of them, so `owen_hash(x, ..).reverse_bits()` is a nested scramble of the
-/// value keyed by (add, mul): Laine–Karras / Burley 2020. Exactly the 32 bits of
-/// `scramble_lanes` (checked in the tests).
-#[inline(always)]
-pub(crate) fn owen_hash(mut x: u32, add: u32, mul: u32) -> u32 {
-    x ^= x.wrapping_mul(OWEN_M1);
-    x = x.wrapping_add(add);
-    x = x.wrapping_mul(mul);
-    x ^= x.wrapping_mul(OWEN_M2);
-    x ^= x.wrapping_mul(OWEN_M3);
-    x
+    &DIRECTIONS
 }
 
 #[inline(always)]
@@ -1235,9 +1162,9 @@ mod tests {
             let g = start ^ (start >> 1);
             for j in 0..10 {
                 let mut v = 0u32;
-                for c in 0..32 {
+                for (c, &m) in dirs[j].iter().enumerate() {
                     if g >> c & 1 == 1 {
-                        v ^= dirs[j][c];
+                        v ^= m;
                     }
                 }
                 assert_eq!(state[j / LANES][j % LANES], v);
@@ -1285,20 +1212,6 @@ mod tests {
             super::super::sobol_avx512::fill_with(pk, &mut b, first, &s.sobol_state(first), &keys, false);
             assert_eq!(a, b, "d={dim}");
             assert_eq!(a, s.points(1, first as u64, n), "d={dim}");
-        }
-    }
-
-    #[test]
-    fn owen_hash_matches_the_lane_kernel() {
-        let mut rng = Pcg32::new(77, 1);
-        for _ in 0..1000 {
-            let v: Lane = std::array::from_fn(|_| rng.next_u32());
-            let k = LaneKeys { add: std::array::from_fn(|_| rng.next_u32()), mul: std::array::from_fn(|_| rng.next_u32() | 1), fill: [0; LANES] };
-            let f = scramble_lanes(&v, &k);
-            for l in 0..LANES {
-                let hi = owen_hash(v[l], k.add[l], k.mul[l]).reverse_bits();
-                assert_eq!((f[l] * 4_294_967_296.0).floor() as u32, hi);
-            }
         }
     }
 
@@ -1393,5 +1306,48 @@ mod tests {
         }
         let mean = acc / reps as f64;
         assert!((mean - 0.5).abs() < 4.0 * (1.0f64 / 12.0 / reps as f64).sqrt(), "{mean}");
+    }
+
+    /// FNV-1a over 64-bit words.
+    fn fnv(words: impl Iterator<Item = u64>) -> u64 {
+        let mut h = 0xcbf2_9ce4_8422_2325u64;
+        for w in words {
+            for b in w.to_le_bytes() {
+                h = (h ^ b as u64).wrapping_mul(0x0100_0000_01b3);
+            }
+        }
+        h
+    }
+
+    /// The direction table and the points made from it are bit-identical to those of the
+    /// `sobol` crate (1.0.2, `JoeKuoD6::standard()`) that supplied the table before it
+    /// became our own data: checksums captured with that crate.
+    #[test]
+    fn sobol_points_are_those_of_the_former_sobol_crate() {
+        let dirs = sobol_directions();
+        let table = fnv(dirs.iter().flat_map(|row| row.iter().map(|&v| v as u64)));
+        let mut got = vec![("table".to_string(), table)];
+        for (kind, dim, reps, count) in [
+            (PointSetKind::Sobol, 1000usize, 1u64, 4096usize),
+            (PointSetKind::Sobol, 16, 2, 4096),
+            (PointSetKind::Sobol, 37, 2, 4096),
+            (PointSetKind::SobolLms, 1000, 1, 2048),
+            (PointSetKind::SobolLms, 21, 2, 4096),
+        ] {
+            let s = set(kind, dim, 1 << 20, 2024);
+            let h = fnv((0..reps).flat_map(|r| s.points(r, 3, count)).map(f64::to_bits));
+            got.push((format!("{} d={dim}", kind.name()), h));
+        }
+        let want: [(&str, u64); 6] = [
+            ("table", 0xfdf8_2727_ff3a_e8b9),
+            ("sobol d=1000", 0xbe6c_43bd_efd6_a16f),
+            ("sobol d=16", 0x6cb8_a895_cf39_a0d0),
+            ("sobol d=37", 0x8c1d_4538_6ca0_e4b7),
+            ("sobol-lms d=1000", 0x4d94_2572_2b2e_7073),
+            ("sobol-lms d=21", 0x409e_aca4_4554_8c30),
+        ];
+        for ((name, h), (wname, w)) in got.iter().zip(want) {
+            assert_eq!((name.as_str(), *h), (wname, w));
+        }
     }
 }
