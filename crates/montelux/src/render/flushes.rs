@@ -79,7 +79,7 @@ mod tests {
         let mut b = 0;
         while b < 512 {
             let n = a.next_after(b);
-            assert!(n > b && n % 2 == 0, "{b} → {n}");
+            assert!(n > b && n.is_multiple_of(2), "{b} → {n}");
             assert!(c.next_after(b) >= n, "no checkpoint is skipped: {b} → {n}");
             b = n;
         }

@@ -314,7 +314,9 @@ fn available_memory() -> Option<u64> {
             // SAFETY: sysconf reads a constant of the system.
             let page = unsafe { libc::sysconf(libc::_SC_PAGESIZE) }.max(4096) as u64;
             let used = std::fs::read_to_string("/proc/self/statm").ok().and_then(|s| s.split_whitespace().next()?.parse::<u64>().ok()).unwrap_or(0) * page;
-            available = available.min((limit.rlim_cur as u64).saturating_sub(used));
+            #[allow(clippy::unnecessary_cast)] // rlim_t is u64 on Linux, narrower elsewhere
+            let limit = limit.rlim_cur as u64;
+            available = available.min(limit.saturating_sub(used));
         }
         Some(available)
     }

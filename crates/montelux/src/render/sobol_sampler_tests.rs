@@ -209,7 +209,8 @@ fn independent_across_pixels_and_requests() {
         }
         sm.next_2d()
     };
-    let cases: Vec<(&str, Box<dyn FnMut(u64, u64) -> (f32, f32)>)> = vec![
+    type Pair<'a> = Box<dyn FnMut(u64, u64) -> (f32, f32) + 'a>;
+    let cases: Vec<(&str, Pair)> = vec![
         ("pixel p vs p+1, request 0 x", Box::new(|p, s| (req(1, p, s, 0)[0], req(1, p + 1, s, 0)[0]))),
         ("pixel p vs p+width, request 2 y", Box::new(|p, s| (req(1, p, s, 2)[1], req(1, p + 640, s, 2)[1]))),
         ("request 0 x vs request 1 x", Box::new(|p, s| (req(2, p, s, 0)[0], req(2, p, s, 1)[0]))),
@@ -270,7 +271,8 @@ fn variance_reduction_on_smooth_and_discontinuous_integrands() {
     // (smooth 0.32, 0.040, 0.0045, 0.0004, 0.018; disk 0.51, 0.16, 0.074, 0.038, 0.075).
     let smooth_cases = [(4u64, 0usize, 0.6), (16, 0, 0.1), (64, 3, 0.012), (256, 0, 0.002), (100, 1, 0.05)];
     let disk_cases = [(4u64, 0usize, 0.8), (16, 0, 0.3), (64, 3, 0.15), (256, 0, 0.08), (100, 1, 0.15)];
-    let cases: [(&str, &dyn Fn(f32, f32) -> f64, f64, [(u64, usize, f64); 5]); 2] =
+    type Case<'a> = (&'a str, &'a dyn Fn(f32, f32) -> f64, f64, [(u64, usize, f64); 5]);
+    let cases: [Case; 2] =
         [("smooth", &smooth, 1.25, smooth_cases), ("quarter disk", &disk, PI * 0.6 / 4.0, disk_cases)];
     let reps = 2000u64;
     for (name, f, exact, sizes) in cases {

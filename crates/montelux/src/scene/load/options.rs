@@ -60,7 +60,7 @@ impl<'a> Interrupt<'a> {
     /// [`check`](Self::check) when `i` is a multiple of [`POLL_EVERY`] (the i-th element).
     #[inline]
     pub fn every(&self, i: usize) -> SceneResult<()> {
-        if i % POLL_EVERY == 0 {
+        if i.is_multiple_of(POLL_EVERY) {
             self.check()
         } else {
             Ok(())
