@@ -775,13 +775,13 @@ impl PyAnalytic {
 /// The engine density behind a montelux distribution object, if it is one.
 pub fn native_density(obj: &Bound<'_, PyAny>) -> PyResult<Option<Box<dyn Density>>> {
     if let Ok(d) = obj.cast::<PyPiecewise1D>() {
-        return Ok(Some(Box::new(d.borrow().inner)));
+        return Ok(Some(Box::new(d.borrow().inner.clone())));
     }
     if let Ok(d) = obj.cast::<PyPiecewise2D>() {
         return Ok(Some(Box::new(d.borrow().inner.clone())));
     }
     if let Ok(d) = obj.cast::<PyAnalytic>() {
-        return Ok(Some(Box::new(d.borrow().inner.clone())));
+        return Ok(Some(Box::new(d.borrow().inner)));
     }
     Ok(None)
 }
