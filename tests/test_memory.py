@@ -83,3 +83,17 @@ def ml_render_box(res):
     import montelux as ml
 
     return ml.render(ml.Scene.cornell_box(res=res), spp=1)
+
+
+def test_a_render_without_error_bars_has_the_same_image_and_no_stderr(tmp_path):
+    import numpy as np
+
+    import montelux as ml
+
+    box = ml.Scene.cornell_box(res=16)
+    with_bars = ml.render(box, spp=4, seed=3)
+    without = ml.render(box, spp=4, seed=3, error_bars=False)
+    assert np.array_equal(with_bars.image, without.image)
+    assert np.isfinite(with_bars.stderr).all() and np.isnan(without.stderr).all()
+    without.save(tmp_path / "box.exr")
+    assert ml.read_image(tmp_path / "box.exr")[1] == ["R", "G", "B", "spp"]

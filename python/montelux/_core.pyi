@@ -372,6 +372,7 @@ def render(
     adaptive: bool = False,
     reconstruction: str = "splat",
     time_limit: float | None = None,
+    error_bars: bool = True,
     callback: Callable[[RenderProgress], object] | None = None,
 ) -> Render: ...
 

@@ -253,8 +253,8 @@ impl PyRender {
 
     /// Write the render to an image file, atomically, in the format of its extension.
     ///
-    /// ``.exr`` stores ``R G B`` plus ``stderr.R stderr.G stderr.B`` and ``spp`` (all
-    /// float32); ``.pfm`` the colour only; ``.png`` the colour multiplied by
+    /// ``.exr`` stores ``R G B`` plus ``stderr.R stderr.G stderr.B`` (not for a render made
+    /// with ``error_bars=False``) and ``spp`` (all float32); ``.pfm`` the colour only; ``.png`` the colour multiplied by
     /// ``2**exposure``, sRGB-encoded and clamped to [0, 1].
     ///
     /// Parameters
@@ -291,7 +291,8 @@ impl PyRender {
         if !exposure.is_finite() {
             return Err(value_error(format!("`exposure` must be finite, got {exposure}")));
         }
-        let with_error = path.extension().and_then(|e| e.to_str()).is_some_and(|e| e.eq_ignore_ascii_case("exr"));
+        let exr = path.extension().and_then(|e| e.to_str()).is_some_and(|e| e.eq_ignore_ascii_case("exr"));
+        let with_error = exr && self.out.film.has_error_bars();
         let image = self.out.film.to_image(with_error).map_err(|e| value_error(format!("{}: {e}", path.display())))?;
         let options = WriteOptions { exposure, png_bit_depth: bit_depth };
         py.detach(|| img::write_image(&path, &image, &options)).map_err(crate::image::to_py)
@@ -395,6 +396,10 @@ impl PyRender {
 ///     limit; the image keeps its true per-pixel counts. Where the time stops a render
 ///     depends on the machine, so a render stopped by it (``stop_reason ==
 ///     "time_limit"``) is reproducible only up to where it stopped.
+/// error_bars : bool, default True
+///     ``False`` keeps only the film's first moments (32 bytes a pixel instead of 64, for
+///     very large images): ``stderr`` is then NaN. A ``target_error`` render that is not
+///     ``adaptive`` needs them and keeps them.
 /// callback : callable, optional
 ///     Called after every pass with a ``RenderProgress``. Returning ``False`` (any falsy
 ///     value but ``None``) stops the render after that pass (``stop_reason ==
@@ -450,7 +455,7 @@ impl PyRender {
 /// >>> r.method, r.stop_reason in ("target_error_reached", "max_spp_reached")
 /// ('direct (light)', True)
 #[pyfunction]
-#[pyo3(signature = (scene=None, spp=None, *, integrator=None, strategy=None, max_depth=None, rr_depth=None, seed=None, sampler=None, threads=None, target_error=None, target_fraction=None, max_spp=None, adaptive=false, reconstruction="splat", time_limit=None, callback=None))]
+#[pyo3(signature = (scene=None, spp=None, *, integrator=None, strategy=None, max_depth=None, rr_depth=None, seed=None, sampler=None, threads=None, target_error=None, target_fraction=None, max_spp=None, adaptive=false, reconstruction="splat", time_limit=None, error_bars=true, callback=None))]
 #[allow(clippy::too_many_arguments)]
 fn render(
     py: Python<'_>,
@@ -469,6 +474,7 @@ fn render(
     adaptive: bool,
     reconstruction: &str,
     time_limit: Option<f64>,
+    error_bars: bool,
     callback: Option<Bound<'_, PyAny>>,
 ) -> PyResult<PyRender> {
     // cheap checks first, before any scene work
@@ -497,7 +503,7 @@ fn render(
         max_spp,
         adaptive,
         reconstruction: Some(reconstruction),
-        without_error_bars: false,
+        without_error_bars: !error_bars,
     };
 
     with_world(py, scene, |world| {
