@@ -7,6 +7,7 @@ pub mod bvh8;
 mod collapse;
 pub mod cylinder;
 pub mod disk;
+pub mod frame;
 pub mod hit;
 mod huge_pages;
 pub mod mesh;

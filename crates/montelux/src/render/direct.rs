@@ -18,9 +18,9 @@
 
 use glam::Vec3;
 
-use super::frame::Frame;
+use crate::geometry::frame::Frame;
 use super::light::Light;
-use super::material::{Material, MaterialContext};
+use crate::scene::material::{Material, MaterialContext};
 use super::method::{Heuristic, Strategy};
 use super::sampler::Sampler;
 use super::world::{Interaction, World};
@@ -125,7 +125,7 @@ fn direction_sample(sp: &ShadingPoint, ctx: &MaterialContext, strategy: Strategy
             let (wo, pdf) = if strategy == Strategy::HemisphereUniform {
                 (warp::uniform_hemisphere(u2.as_dvec2()).as_vec3(), 0.5 * std::f32::consts::FRAC_1_PI)
             } else {
-                let w = super::material::cosine_hemisphere(u2);
+                let w = crate::scene::material::cosine_hemisphere(u2);
                 (w, w.z * std::f32::consts::FRAC_1_PI)
             };
             if !(pdf > 0.0) {

@@ -5,18 +5,18 @@
 
 use glam::Vec3;
 
-use super::bsdf::conductor::{named_conductor, Conductor};
-use super::bsdf::dielectric::Dielectric;
-use super::bsdf::microfacet::MicrofacetType;
-use super::bsdf::plastic::Plastic;
-use super::bsdf::roughconductor::RoughConductor;
-use super::bsdf::roughdielectric::RoughDielectric;
-use super::bsdf::roughplastic::RoughPlastic;
-use super::bsdf::thindielectric::ThinDielectric;
-use super::material::Material;
-use super::texture::{Color, RenderTexture, Scalar};
+use crate::scene::bsdf::conductor::{named_conductor, Conductor};
+use crate::scene::bsdf::dielectric::Dielectric;
+use crate::scene::bsdf::microfacet::MicrofacetType;
+use crate::scene::bsdf::plastic::Plastic;
+use crate::scene::bsdf::roughconductor::RoughConductor;
+use crate::scene::bsdf::roughdielectric::RoughDielectric;
+use crate::scene::bsdf::roughplastic::RoughPlastic;
+use crate::scene::bsdf::thindielectric::ThinDielectric;
+use crate::scene::material::Material;
+use crate::scene::texture::{Color, RenderTexture, Scalar};
 use super::world::RenderError;
-use crate::scene::bsdf::{ConductorIor, Distribution, Roughness};
+use crate::scene::bsdf_desc::{ConductorIor, Distribution, Roughness};
 use crate::scene::color::{spectrum_to_rgb, SpectrumRole};
 use crate::scene::{Bsdf, FloatParam, Origin, SpectrumParam};
 

@@ -5,7 +5,6 @@
 //! Flow: `World::new(&Scene)` (geometry, materials, lights, camera ready to sample) →
 //! `Method` (which estimator) → `render(&World, &RenderOptions, progress)` → `Film`.
 
-pub mod bsdf;
 pub mod camera;
 pub mod checkpoints;
 pub mod compare;
@@ -13,11 +12,8 @@ pub mod convergence;
 pub mod direct;
 pub mod film;
 pub mod filter;
-pub mod frame;
 pub mod light;
-pub mod material;
 pub mod material_build;
-pub mod mesh_attribute;
 pub mod method;
 pub mod path;
 pub mod probe;
@@ -26,7 +22,6 @@ pub mod request;
 pub mod sampler;
 pub mod sobol_sampler;
 pub mod splat;
-pub mod texture;
 pub mod world;
 
 pub use film::Film;

@@ -10,11 +10,11 @@
 use glam::{Vec2, Vec3};
 
 use super::direct::{reflected, ShadingPoint};
-use super::frame::Frame;
-use super::material::{Material, MaterialContext, SurfaceContext};
+use crate::geometry::frame::Frame;
+use crate::scene::material::{Material, MaterialContext, SurfaceContext};
 use super::method::{Heuristic, Method, Strategy};
 use super::sampler::Sampler;
-use super::texture::Color;
+use crate::scene::texture::Color;
 use super::world::{RenderError, World};
 use crate::geometry::{Hit, Ray};
 use crate::mc::estimate::EstimateN;

@@ -38,7 +38,11 @@ impl SamplerType {
 
     /// Ours for a scene file's `<sampler type=…>` (table in `scene::settings`).
     pub fn from_scene(kind: crate::scene::SamplerKind) -> SamplerType {
-        kind.camera_sampler()
+        use crate::scene::SamplerKind as K;
+        match kind {
+            K::Independent => SamplerType::Independent,
+            K::Stratified | K::Multijitter | K::LdSampler | K::Orthogonal => SamplerType::Sobol,
+        }
     }
 }
 

@@ -12,12 +12,12 @@ use glam::{Vec2, Vec3};
 
 use super::camera::CameraModel;
 use super::filter::PixelFilter;
-use super::bsdf::normalmap;
-use super::frame::Frame;
+use crate::scene::bsdf::normalmap;
+use crate::geometry::frame::Frame;
 use super::light::{AreaLight, ConstantLight, DirectionalLight, EnvmapLight, Light, LightContext, LightSelection, PointLight, SpotLight};
-use super::material::{Material, MaterialContext, SurfaceContext};
+use crate::scene::material::{Material, MaterialContext, SurfaceContext};
 use super::material_build::MaterialBuilder;
-use super::texture::{Color, RenderTexture};
+use crate::scene::texture::{Color, RenderTexture};
 use crate::geometry::{Accel, Hit, Ray, Shape};
 use crate::scene::color::{spectrum_to_rgb, SpectrumRole};
 use crate::scene::{Bsdf, Emitter, Scene, SpectrumParam};

@@ -2,11 +2,14 @@
 //! and film, the sampler and integrator settings), loaded into one `Scene`.
 
 pub mod bsdf;
+pub mod bsdf_desc;
 pub mod builtin;
 pub mod color;
 pub mod emitter;
 pub mod error;
 pub mod load;
+pub mod material;
+pub mod mesh_attribute;
 pub mod open;
 pub mod scene;
 pub mod sensor;
@@ -14,8 +17,9 @@ pub mod settings;
 pub mod spectrum;
 pub mod studio;
 pub mod texture;
+pub mod texture_desc;
 
-pub use bsdf::Bsdf;
+pub use bsdf_desc::Bsdf;
 pub use emitter::Emitter;
 pub use error::{SceneError, SceneResult};
 pub use load::{Interrupt, LoadOptions};
@@ -25,4 +29,4 @@ pub use scene::{Origin, Scene, SceneShape, SceneSummary};
 pub use sensor::{Camera, Film, RFilter, Sensor};
 pub use settings::{Integrator, Sampler, SamplerKind};
 pub use spectrum::{FloatParam, Spectrum, SpectrumParam};
-pub use texture::Texture;
+pub use texture_desc::Texture;

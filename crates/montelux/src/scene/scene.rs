@@ -4,11 +4,11 @@ use std::collections::BTreeMap;
 use std::fmt;
 use std::path::PathBuf;
 
-use super::bsdf::Bsdf;
+use super::bsdf_desc::Bsdf;
 use super::emitter::Emitter;
 use super::sensor::{Camera, Sensor};
 use super::settings::Integrator;
-use super::texture::Texture;
+use super::texture_desc::Texture;
 use crate::geometry::Shape;
 
 /// One shape of the scene with what is attached to it.

@@ -3,7 +3,7 @@
 //!
 //! Sampler mapping: the point set a study of the scene's integrand uses
 //! (`mc::sequence::PointSetKind`), and the camera samples the renderer draws
-//! (`render::SamplerType`: per-pixel Owen-scrambled Sobol for every stratified kind):
+//! (`render::SamplerType::from_scene`: per-pixel Owen-scrambled Sobol for every stratified kind):
 //!
 //! | Mitsuba       | point set        | camera samples | why |
 //! |---------------|------------------|----------------|-----|
@@ -16,7 +16,6 @@
 use std::collections::BTreeMap;
 
 use crate::mc::sequence::PointSetKind;
-use crate::render::SamplerType;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum SamplerKind {
@@ -44,13 +43,6 @@ impl SamplerKind {
             SamplerKind::Stratified => PointSetKind::Stratified,
             SamplerKind::Multijitter | SamplerKind::Orthogonal => PointSetKind::LatinHypercube,
             SamplerKind::LdSampler => PointSetKind::Sobol,
-        }
-    }
-    /// The renderer's camera samples for this sampler (table above).
-    pub fn camera_sampler(&self) -> SamplerType {
-        match self {
-            SamplerKind::Independent => SamplerType::Independent,
-            SamplerKind::Stratified | SamplerKind::Multijitter | SamplerKind::LdSampler | SamplerKind::Orthogonal => SamplerType::Sobol,
         }
     }
 }

@@ -22,7 +22,7 @@ use glam::{Vec2, Vec3};
 use super::triangles::EmitterTriangles;
 use super::{LightContext, LightSample};
 use crate::geometry::Shape;
-use crate::render::texture::Color;
+use crate::scene::texture::Color;
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct AreaLight {

@@ -63,7 +63,7 @@ pub use envmap::EnvmapLight;
 pub use point::PointLight;
 pub use spot::SpotLight;
 
-use super::texture::RenderTexture;
+use crate::scene::texture::RenderTexture;
 use crate::geometry::{Bounds3, Shape};
 use crate::mc::distribution::Discrete;
 

@@ -23,7 +23,7 @@ use glam::{Mat4, Vec2, Vec3};
 
 use super::{LightContext, LightSample};
 use crate::geometry::Transform;
-use crate::render::texture::Color;
+use crate::scene::texture::Color;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SpotLight {

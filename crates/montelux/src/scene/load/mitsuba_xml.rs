@@ -65,14 +65,14 @@ use crate::geometry::{Cylinder, Disk, Shape, Sphere, Transform, TriangleMesh};
 use crate::image::Image;
 use crate::input::bounded::{MAX_SPECTRUM_BYTES, MAX_XML_BYTES};
 use crate::input::{excerpt, read_text_bounded};
-use crate::scene::bsdf::{lookup_ior, Bsdf, ConductorIor, Distribution, Principled, Roughness, CONDUCTOR_MATERIALS, NAMED_IORS};
+use crate::scene::bsdf_desc::{lookup_ior, Bsdf, ConductorIor, Distribution, Principled, Roughness, CONDUCTOR_MATERIALS, NAMED_IORS};
 use crate::scene::emitter::Emitter;
 use crate::scene::error::{SceneError, SceneResult};
 use crate::scene::scene::{Scene, SceneShape};
 use crate::scene::sensor::{Camera, Film, FovAxis, Orthographic, Perspective, RFilter, Sensor};
 use crate::scene::settings::{Integrator, ParamValue, Sampler, SamplerKind};
 use crate::scene::spectrum::{FloatParam, Spectrum, SpectrumParam};
-use crate::scene::texture::{FilterType, Texture, WrapMode};
+use crate::scene::texture_desc::{FilterType, Texture, WrapMode};
 
 use super::options::{Interrupt, LoadOptions};
 

@@ -9,6 +9,8 @@
 
 use glam::{Vec2, Vec3};
 
+pub use super::bsdf::types::BsdfSample;
+pub use super::texture::SurfaceContext;
 use super::bsdf::conductor::Conductor;
 use super::bsdf::dielectric::Dielectric;
 use super::bsdf::nested::NestedBsdf;
@@ -18,9 +20,8 @@ use super::bsdf::roughdielectric::RoughDielectric;
 use super::bsdf::roughplastic::RoughPlastic;
 use super::bsdf::thindielectric::ThinDielectric;
 use super::bsdf::{blend, bumpmap, mask, normalmap};
-use super::frame::Frame;
-use crate::geometry::TriangleMesh;
-use super::texture::{Color, RenderTexture, Scalar};
+use crate::geometry::frame::Frame;
+use super::texture::{Color, Scalar};
 
 /// The closed set of materials, matched. Wrappers (mask, blend, normal and bump maps) hold
 /// what they wrap; `twosided` is resolved by the world into a front and a back material.
@@ -55,37 +56,6 @@ fn mirror(v: Vec3) -> Vec3 {
     Vec3::new(v.x, v.y, -v.z)
 }
 
-/// A direction drawn by a BSDF.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct BsdfSample {
-    pub wo: Vec3,
-    pub pdf: f32,
-    /// f·cos θo / pdf.
-    pub weight: Vec3,
-    /// Drawn from a Dirac lobe (pdf is then a probability, not a density).
-    pub delta: bool,
-    /// Relative index of refraction along the sampled direction (1 for reflection).
-    pub eta: f32,
-}
-
-/// What a material needs to know of the surface point besides the directions: its uv and
-/// the textures, and for mesh-attribute textures the hit mesh, triangle and barycentrics.
-#[derive(Clone, Copy, Debug)]
-pub struct SurfaceContext<'a> {
-    pub uv: Vec2,
-    pub textures: &'a [RenderTexture],
-    pub mesh: Option<&'a TriangleMesh>,
-    pub prim: u32,
-    pub bary: Vec2,
-}
-
-impl<'a> SurfaceContext<'a> {
-    /// A context off any mesh.
-    pub const fn new(uv: Vec2, textures: &'a [RenderTexture]) -> Self {
-        SurfaceContext { uv, textures, mesh: None, prim: 0, bary: Vec2::ZERO }
-    }
-}
-
 /// The surface point as the wrappers see it: the leaf context plus the geometry a
 /// normal or bump map perturbs (world space).
 #[derive(Clone, Copy, Debug)]
@@ -115,10 +85,7 @@ impl<'a> MaterialContext<'a> {
     }
 }
 
-#[inline]
-pub fn cosine_hemisphere(u: Vec2) -> Vec3 {
-    super::bsdf::cosine::cosine_hemisphere(u)
-}
+pub use super::bsdf::cosine::cosine_hemisphere;
 
 /// The diffuse lobe's sample: cosine-weighted, weight ρ.
 #[inline(always)]

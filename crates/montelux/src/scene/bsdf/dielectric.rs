@@ -13,8 +13,9 @@
 use glam::{Vec2, Vec3};
 
 use super::fresnel::{fresnel_dielectric, reflect, refract};
-use crate::render::material::{BsdfSample, SurfaceContext};
-use crate::render::texture::Color;
+use super::types::BsdfSample;
+use crate::scene::texture::SurfaceContext;
+use crate::scene::texture::Color;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Dielectric {

@@ -17,8 +17,9 @@
 
 use glam::{Vec2, Vec3};
 
-use crate::render::material::{BsdfSample, SurfaceContext};
-use crate::render::texture::Color;
+use super::types::BsdfSample;
+use crate::scene::texture::SurfaceContext;
+use crate::scene::texture::Color;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Conductor {
@@ -222,7 +223,7 @@ mod tests {
         let mut rng = Pcg32::new(5, 6);
         // white furnace: every sample carries exactly 1
         for _ in 0..1000 {
-            let wi = crate::render::material::cosine_hemisphere(Vec2::new(rng.next_f32(), rng.next_f32()));
+            let wi = crate::scene::bsdf::cosine::cosine_hemisphere(Vec2::new(rng.next_f32(), rng.next_f32()));
             if wi.z <= 0.0 {
                 continue;
             }
@@ -282,11 +283,11 @@ mod tests {
         assert_eq!(named_conductor("Unobtainium"), None);
         assert_eq!(named_conductor("au"), None);
         // every preset the scene loader accepts has data, and no more
-        for name in crate::scene::bsdf::CONDUCTOR_MATERIALS {
+        for name in crate::scene::bsdf_desc::CONDUCTOR_MATERIALS {
             let (eta, k) = named_conductor(name).unwrap_or_else(|| panic!("{name}"));
             assert!(eta.iter().chain(k.iter()).all(|v| v.is_finite() && *v >= 0.0), "{name}");
         }
-        assert_eq!(CONDUCTOR_IOR.len(), crate::scene::bsdf::CONDUCTOR_MATERIALS.len());
+        assert_eq!(CONDUCTOR_IOR.len(), crate::scene::bsdf_desc::CONDUCTOR_MATERIALS.len());
     }
 
     /// Rebuilds [`CONDUCTOR_IOR`] from Mitsuba's `.spd` files (directory in
@@ -314,7 +315,7 @@ mod tests {
             // no D65 weight, clamped at 0: Mitsuba's spectrum_list_to_srgb(…, false, false)
             spectrum_to_rgb(&Spectrum::Sampled { wavelengths, values }, SpectrumRole::Emission).unwrap()
         };
-        for name in crate::scene::bsdf::CONDUCTOR_MATERIALS {
+        for name in crate::scene::bsdf_desc::CONDUCTOR_MATERIALS {
             let (eta, k) = (rgb(name, "eta"), rgb(name, "k"));
             println!("    (\"{name}\", {eta:?}, {k:?}),");
             if let Some((e, kk)) = named_conductor(name) {

@@ -26,8 +26,8 @@ use glam::{Vec2, Vec3};
 
 use super::nested::NestedBsdf;
 use crate::geometry::tangent::coordinate_system;
-use crate::render::frame::Frame;
-use crate::render::material::BsdfSample;
+use crate::geometry::frame::Frame;
+use super::types::BsdfSample;
 
 /// Mitsuba's two switches of `normalmap` and `bumpmap` (both default on).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -143,7 +143,7 @@ pub fn sample_perturbed<B: NestedBsdf + ?Sized>(p: &Frame, nested: &B, wi: Vec3,
 pub(crate) mod tests {
     use super::*;
     use crate::geometry::{Accel, Ray, Shape, TriangleMesh};
-    use crate::render::bsdf::nested::testing::{Lambert, Mirror};
+    use crate::scene::bsdf::nested::testing::{Lambert, Mirror};
 
     fn close(a: Vec3, b: Vec3, tol: f32) -> bool {
         (a - b).abs().max_element() <= tol

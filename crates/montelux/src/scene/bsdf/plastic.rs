@@ -20,8 +20,10 @@
 use glam::{Vec2, Vec3};
 
 use super::fresnel::{fresnel_dielectric, fresnel_diffuse_reflectance, reflect};
-use crate::render::material::{cosine_hemisphere, BsdfSample, SurfaceContext};
-use crate::render::texture::{Color, RenderTexture};
+use super::cosine::cosine_hemisphere;
+use super::types::BsdfSample;
+use crate::scene::texture::SurfaceContext;
+use crate::scene::texture::{Color, RenderTexture};
 
 /// Mitsuba's default interior index of refraction ("polypropylene").
 pub const DEFAULT_INT_IOR: f32 = 1.49;
@@ -202,7 +204,7 @@ mod tests {
     use crate::image::Image;
     use crate::mc::chi2::{sidak_alpha, test_sphere_sampler};
     use crate::mc::rng::Pcg32;
-    use crate::scene::texture::{FilterType, WrapMode};
+    use crate::scene::texture_desc::{FilterType, WrapMode};
 
     const CTX: SurfaceContext<'static> = SurfaceContext::new(Vec2::new(0.3, 0.7), &[]);
 

@@ -20,8 +20,9 @@ use glam::{Vec2, Vec3};
 
 use super::conductor::fresnel_conductor;
 use super::microfacet::{Microfacet, MicrofacetType};
-use crate::render::material::{BsdfSample, SurfaceContext};
-use crate::render::texture::{Color, Scalar};
+use super::types::BsdfSample;
+use crate::scene::texture::SurfaceContext;
+use crate::scene::texture::{Color, Scalar};
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RoughConductor {
@@ -124,10 +125,10 @@ mod tests {
     use super::*;
     use crate::mc::chi2::{sidak_alpha, Chi2Result};
     use crate::mc::rng::Pcg32;
-    use crate::render::bsdf::conductor::named_conductor;
-    use crate::render::bsdf::microfacet::test_support::chi2_window;
-    use crate::render::bsdf::microfacet::visible_normalisation;
-    use crate::render::texture::RenderTexture;
+    use crate::scene::bsdf::conductor::named_conductor;
+    use crate::scene::bsdf::microfacet::test_support::chi2_window;
+    use crate::scene::bsdf::microfacet::visible_normalisation;
+    use crate::scene::texture::RenderTexture;
 
     const ALPHAS: [(f32, f32); 4] = [(0.05, 0.05), (0.2, 0.2), (0.6, 0.6), (0.1, 0.4)];
     const THETAS_DEG: [f32; 4] = [0.0, 30.0, 60.0, 85.0];
@@ -292,8 +293,8 @@ mod tests {
             for alpha in ALPHAS {
                 let b = gold(kind, alpha, true);
                 for _ in 0..200 {
-                    let wi = crate::render::material::cosine_hemisphere(Vec2::new(rng.next_f32(), rng.next_f32()));
-                    let wo = crate::render::material::cosine_hemisphere(Vec2::new(rng.next_f32(), rng.next_f32()));
+                    let wi = crate::scene::bsdf::cosine::cosine_hemisphere(Vec2::new(rng.next_f32(), rng.next_f32()));
+                    let wo = crate::scene::bsdf::cosine::cosine_hemisphere(Vec2::new(rng.next_f32(), rng.next_f32()));
                     if wi.z < 1e-3 || wo.z < 1e-3 {
                         continue;
                     }

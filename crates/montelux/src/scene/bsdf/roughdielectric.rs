@@ -28,8 +28,9 @@ use glam::{Vec2, Vec3};
 
 use super::fresnel::{fresnel_dielectric, reflect_about, refract_about};
 use super::microfacet::{Microfacet, MicrofacetType};
-use crate::render::material::{BsdfSample, SurfaceContext};
-use crate::render::texture::{Color, Scalar};
+use super::types::BsdfSample;
+use crate::scene::texture::SurfaceContext;
+use crate::scene::texture::{Color, Scalar};
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RoughDielectric {
@@ -556,7 +557,7 @@ mod tests {
         assert!(b.sample(&ctx(), wi, 0.5, Vec2::splat(0.5)).is_none());
         assert!(b.is_smooth());
         // roughness from a texture: the same as the constant
-        let textures = [crate::render::texture::RenderTexture::Constant(Vec3::splat(0.3))];
+        let textures = [crate::scene::texture::RenderTexture::Constant(Vec3::splat(0.3))];
         let tctx = SurfaceContext::new(Vec2::new(0.2, 0.7), &textures);
         let bt = RoughDielectric { alpha_u: Scalar::Texture(0), alpha_v: Scalar::Texture(0), ..b };
         let (wi, wo) = (dir(40.0, 10.0), dir(160.0, 200.0));

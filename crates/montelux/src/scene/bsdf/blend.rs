@@ -17,7 +17,7 @@
 use glam::{Vec2, Vec3};
 
 use super::nested::NestedBsdf;
-use crate::render::material::BsdfSample;
+use super::types::BsdfSample;
 
 /// The weight Mitsuba uses: the texture value clamped to [0, 1] (NaN → 0).
 #[inline]
@@ -56,8 +56,8 @@ pub fn sample<B0: NestedBsdf + ?Sized, B1: NestedBsdf + ?Sized>(weight: f32, b0:
 mod tests {
     use super::*;
     use crate::mc::rng::Pcg32;
-    use crate::render::bsdf::nested::testing::{binomial_z, Lambert, Mirror};
-    use crate::render::bsdf::nested::FnBsdf;
+    use crate::scene::bsdf::nested::testing::{binomial_z, Lambert, Mirror};
+    use crate::scene::bsdf::nested::FnBsdf;
 
     /// A glossy-ish lobe with a pdf ≠ the Lambert one: f = k (n + 1)/(2π) cosⁿ θo, sampled
     /// by its own cosⁿ distribution (tags its samples with η = 2 to tell them apart).

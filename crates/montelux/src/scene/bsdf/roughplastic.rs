@@ -33,8 +33,10 @@ use super::fresnel::{fresnel_dielectric, reflect_about, refract_about};
 use super::microfacet::{Microfacet, MicrofacetType, MIN_ALPHA};
 use super::plastic::{internal_scattering, specular_probability, specular_sampling_weight};
 use crate::mc::quadrature::gauss_legendre;
-use crate::render::material::{cosine_hemisphere, BsdfSample, SurfaceContext};
-use crate::render::texture::{Color, RenderTexture};
+use super::cosine::cosine_hemisphere;
+use super::types::BsdfSample;
+use crate::scene::texture::SurfaceContext;
+use crate::scene::texture::{Color, RenderTexture};
 
 /// Number of cos θ samples of the external transmittance table (Mitsuba's
 /// `MI_ROUGH_TRANSMITTANCE_RES`).
@@ -309,7 +311,7 @@ mod tests {
     use super::*;
     use crate::mc::chi2::{sidak_alpha, test_sphere_sampler};
     use crate::mc::rng::Pcg32;
-    use crate::render::bsdf::plastic::{DEFAULT_EXT_IOR, DEFAULT_INT_IOR};
+    use crate::scene::bsdf::plastic::{DEFAULT_EXT_IOR, DEFAULT_INT_IOR};
 
     const CTX: SurfaceContext<'static> = SurfaceContext::new(Vec2::new(0.3, 0.7), &[]);
     const ANGLES: [f32; 4] = [0.0, 30.0, 60.0, 85.0];

@@ -1,5 +1,6 @@
 //! BSDF building blocks and the non-diffuse materials, in the local shading frame.
 
+pub mod types;
 pub mod cosine;
 pub mod fresnel;
 pub mod dielectric;

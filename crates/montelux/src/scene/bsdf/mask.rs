@@ -20,7 +20,7 @@
 use glam::{Vec2, Vec3};
 
 use super::nested::NestedBsdf;
-use crate::render::material::BsdfSample;
+use super::types::BsdfSample;
 
 /// The opacity Mitsuba uses: the texture value clamped to [0, 1] (NaN → 0).
 #[inline]
@@ -74,7 +74,7 @@ pub fn null_transmission(opacity: f32, nested_null_transmission: Vec3) -> Vec3 {
 mod tests {
     use super::*;
     use crate::mc::rng::Pcg32;
-    use crate::render::bsdf::nested::testing::{binomial_z, Lambert};
+    use crate::scene::bsdf::nested::testing::{binomial_z, Lambert};
 
     #[test]
     fn render_bsdf_mask_sampling_probability_and_mixing() {

@@ -10,7 +10,7 @@
 
 use glam::{Vec2, Vec3};
 
-use crate::render::material::BsdfSample;
+use super::types::BsdfSample;
 
 /// A BSDF as a wrapper sees it.
 pub trait NestedBsdf {
@@ -62,7 +62,7 @@ where
 #[cfg(test)]
 pub(crate) mod testing {
     use super::*;
-    use crate::render::material::cosine_hemisphere;
+    use crate::scene::bsdf::cosine::cosine_hemisphere;
 
     /// Lambertian ρ/π, one-sided, cosine-sampled.
     pub struct Lambert(pub Vec3);

@@ -22,7 +22,7 @@
 use glam::{Vec2, Vec3};
 
 use crate::geometry::tangent::coordinate_system;
-use crate::render::frame::Frame;
+use crate::geometry::frame::Frame;
 
 /// The bump-mapped frame, local to `frame`.
 ///
@@ -62,10 +62,10 @@ mod tests {
 
     use super::*;
     use crate::image::Image;
-    use crate::render::bsdf::nested::testing::{Lambert, Mirror};
-    use crate::render::bsdf::normalmap::{compose, eval_perturbed, sample_perturbed, shading_frame};
-    use crate::render::texture::RenderTexture;
-    use crate::scene::texture::{FilterType, WrapMode};
+    use crate::scene::bsdf::nested::testing::{Lambert, Mirror};
+    use crate::scene::bsdf::normalmap::{compose, eval_perturbed, sample_perturbed, shading_frame};
+    use crate::scene::texture::RenderTexture;
+    use crate::scene::texture_desc::{FilterType, WrapMode};
 
     fn bitmap(w: usize, h: usize, f: impl Fn(usize, usize) -> f32, filter: FilterType, wrap: WrapMode, to_uv: Mat3) -> RenderTexture {
         let data: Vec<f32> = (0..h).flat_map(|y| (0..w).map(move |x| (x, y))).flat_map(|(x, y)| [f(x, y); 3]).collect();
@@ -122,7 +122,7 @@ mod tests {
     /// 3.9.1: the world normal (from a nested mirror), the mirror's weight and a diffuse value.
     #[test]
     fn render_bsdf_bumpmap_matches_mitsuba() {
-        use crate::render::bsdf::normalmap::tests::reference_hit;
+        use crate::scene::bsdf::normalmap::tests::reference_hit;
         let (hit, frame, wi) = reference_hit(Vec3::new(0.9, 0.5, 3.0), Vec3::new(0.1, 0.2, -1.0));
         let tex = ramp();
         let cases = [
