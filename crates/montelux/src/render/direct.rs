@@ -21,7 +21,7 @@ use glam::Vec3;
 use crate::geometry::frame::Frame;
 use super::light::Light;
 use crate::scene::material::{Material, MaterialContext};
-use super::method::{Heuristic, Strategy};
+use super::strategy::{Heuristic, Strategy};
 use super::sampler::Sampler;
 use super::world::{Interaction, World};
 use crate::geometry::{Hit, Ray};

@@ -3,71 +3,8 @@
 //! Direct illumination, L = Le + ∫ f Le cos θ dω, by five strategies (all unbiased for the
 //! same quantity; see direct.rs), and global illumination by the path tracer (path.rs).
 
-use super::world::RenderError;
-
-/// How the direct-lighting integral is sampled.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Strategy {
-    /// Directions uniform on the hemisphere, pdf 1/2π (hemisphere form).
-    HemisphereUniform,
-    /// Cosine-weighted directions, pdf cos θ/π.
-    HemisphereCosine,
-    /// Directions from the BSDF's own sampling routine.
-    Bsdf,
-    /// Points on the emitters (area form: V·G and the area → solid angle Jacobian).
-    Light,
-    /// Light and BSDF samples combined by multiple importance sampling.
-    Mis,
-}
-
-impl Strategy {
-    pub const ALL: [Strategy; 5] = [Strategy::HemisphereUniform, Strategy::HemisphereCosine, Strategy::Bsdf, Strategy::Light, Strategy::Mis];
-
-    pub fn name(&self) -> &'static str {
-        match self {
-            Strategy::HemisphereUniform => "hemisphere-uniform",
-            Strategy::HemisphereCosine => "hemisphere-cosine",
-            Strategy::Bsdf => "bsdf",
-            Strategy::Light => "light",
-            Strategy::Mis => "mis",
-        }
-    }
-
-    pub fn parse(name: &str) -> Result<Strategy, RenderError> {
-        Strategy::ALL.into_iter().find(|s| s.name() == name).ok_or_else(|| {
-            RenderError::InvalidArgument(format!(
-                "unknown strategy \"{name}\" (expected one of: {})",
-                Strategy::ALL.map(|s| s.name()).join(", ")
-            ))
-        })
-    }
-}
-
-/// Veach's weighting of the two techniques of `mis`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Heuristic {
-    /// w_a = (n_a p_a)² / ((n_a p_a)² + (n_b p_b)²)
-    Power,
-    /// w_a = n_a p_a / (n_a p_a + n_b p_b)
-    Balance,
-}
-
-impl Heuristic {
-    #[inline]
-    pub fn weight(&self, a: f32, b: f32) -> f32 {
-        let (a, b) = match self {
-            Heuristic::Power => (a * a, b * b),
-            Heuristic::Balance => (a, b),
-        };
-        if a + b > 0.0 && (a + b).is_finite() {
-            a / (a + b)
-        } else if a.is_infinite() {
-            1.0
-        } else {
-            0.0
-        }
-    }
-}
+pub use super::strategy::{Heuristic, Strategy};
+use super::error::RenderError;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Method {

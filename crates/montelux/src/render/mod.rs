@@ -10,10 +10,10 @@ pub mod checkpoints;
 pub mod compare;
 pub mod convergence;
 pub mod direct;
+pub mod error;
 pub mod film;
 pub mod filter;
 pub mod light;
-pub mod material_build;
 pub mod method;
 pub mod path;
 pub mod probe;
@@ -21,6 +21,7 @@ pub mod render_loop;
 pub mod request;
 pub mod sampler;
 pub mod sobol_sampler;
+pub mod strategy;
 pub mod splat;
 pub mod world;
 
@@ -29,7 +30,8 @@ pub use method::{Method, Strategy};
 pub use render_loop::{render, Progress, RenderOptions, RenderOutput, StopReason, MAX_THREADS, UNBOUNDED_SPP};
 pub use request::{IntegratorKind, MethodChoice, RenderRequest};
 pub use sampler::SamplerType;
-pub use world::{RenderError, World};
+pub use error::RenderError;
+pub use world::World;
 
 #[cfg(test)]
 mod tests;

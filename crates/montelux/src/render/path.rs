@@ -10,7 +10,7 @@
 use glam::Vec3;
 
 use super::direct::{light_sample, ShadingPoint};
-use super::method::Heuristic;
+use super::strategy::Heuristic;
 use super::sampler::Sampler;
 use super::world::World;
 use crate::geometry::Ray;

@@ -10,27 +10,17 @@
 
 use glam::{Vec2, Vec3};
 
+pub use super::error::RenderError;
 use super::camera::CameraModel;
 use super::filter::PixelFilter;
 use crate::scene::bsdf::normalmap;
 use crate::geometry::frame::Frame;
 use super::light::{AreaLight, ConstantLight, DirectionalLight, EnvmapLight, Light, LightContext, LightSelection, PointLight, SpotLight};
 use crate::scene::material::{Material, MaterialContext, SurfaceContext};
-use super::material_build::MaterialBuilder;
 use crate::scene::texture::{Color, RenderTexture};
 use crate::geometry::{Accel, Hit, Ray, Shape};
 use crate::scene::color::{spectrum_to_rgb, SpectrumRole};
-use crate::scene::{Bsdf, Emitter, Scene, SpectrumParam};
-
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum RenderError {
-    /// A plugin or parameter the renderer does not evaluate yet.
-    #[error("{0} is not supported yet")]
-    Unsupported(String),
-    /// A render option or probe argument out of range.
-    #[error("{0}")]
-    InvalidArgument(String),
-}
+use crate::scene::{Emitter, Scene, SpectrumParam};
 
 /// What is attached to one shape.
 #[derive(Clone, Copy, Debug)]
@@ -101,16 +91,34 @@ fn constant_rgb(s: &SpectrumParam, role: SpectrumRole, what: &str) -> Result<Vec
     }
 }
 
+/// The material of scene BSDF `i` for the shape `user`, or the error naming the shape and
+/// the BSDF at fault ("… (used by shape "x"; defined at file:line)").
+fn scene_material(scene: &Scene, i: usize, user: &str) -> Result<Material, RenderError> {
+    const MAX_DEPTH: usize = 16;
+    if scene.bsdfs[i].height > MAX_DEPTH {
+        // the first BSDF (depth first, in the order they were taken) past the limit
+        fn deep(scene: &Scene, i: usize, depth: usize) -> Option<usize> {
+            if depth > MAX_DEPTH {
+                return Some(i);
+            }
+            scene.bsdfs[i].nested.iter().find_map(|&j| deep(scene, j, depth + 1))
+        }
+        let at = deep(scene, i, 0).and_then(|j| scene.bsdf_origins.get(j));
+        let who = match at {
+            Some(o) => format!("{user}; defined at {o}"),
+            None => user.to_string(),
+        };
+        return Err(RenderError::Unsupported(format!("BSDFs nested more than {MAX_DEPTH} deep (used by {who})")));
+    }
+    scene.bsdfs[i].material.clone().map_err(|u| RenderError::Unsupported(u.message(user)))
+}
+
 impl World {
     pub fn new(scene: &Scene) -> Result<World, RenderError> {
         // textures (None: a kind we cannot evaluate; an error only if something uses it)
-        let scene_textures: Vec<Option<RenderTexture>> = scene
-            .textures
-            .iter()
-            .map(|t| RenderTexture::from_scene(t, |c| constant_rgb(c, SpectrumRole::Reflectance, "checkerboard colour").ok()))
-            .collect();
+        let scene_textures: Vec<Option<RenderTexture>> = scene.textures.iter().map(|t| t.texture.clone()).collect();
 
-        // materials, by scene bsdf index
+        // materials, by scene bsdf index (built by their plugins when the scene loaded)
         // Mitsuba 3's defaults for a shape without a BSDF: diffuse 0.5, or black diffuse when
         // the shape is an area emitter (its shape.cpp)
         const DEFAULT_MATERIAL: u32 = 0;
@@ -118,13 +126,11 @@ impl World {
         let mut materials: Vec<Material> =
             vec![Material::Diffuse { reflectance: Color::Constant(Vec3::splat(0.5)) }, Material::Diffuse { reflectance: Color::Constant(Vec3::ZERO) }];
         let mut leaf_index: Vec<Option<u32>> = vec![None; scene.bsdfs.len()];
-        let all_textures: Vec<RenderTexture> = scene_textures.iter().map(|t| t.clone().unwrap_or(RenderTexture::Constant(Vec3::ZERO))).collect();
-        let builder = MaterialBuilder { bsdfs: &scene.bsdfs, origins: &scene.bsdf_origins, textures: &scene_textures, all_textures: &all_textures };
         let mut leaf = |i: usize, materials: &mut Vec<Material>, who: &str| -> Result<u32, RenderError> {
             if let Some(m) = leaf_index[i] {
                 return Ok(m);
             }
-            materials.push(builder.build(i, who, 0)?);
+            materials.push(scene_material(scene, i, who)?);
             let k = (materials.len() - 1) as u32;
             leaf_index[i] = Some(k);
             Ok(k)
@@ -141,8 +147,10 @@ impl World {
             let (front, back) = match s.bsdf {
                 None if s.emitter.is_some() => (DEFAULT_EMITTER_MATERIAL, None),
                 None => (DEFAULT_MATERIAL, None),
-                Some(b) => match &scene.bsdfs[b] {
-                    Bsdf::TwoSided { front, back } => (leaf(*front, &mut materials, &who)?, Some(leaf(*back, &mut materials, &who)?)),
+                // a twosided at the top: a front and a back material (see `ShapeInfo`)
+                Some(b) => match (scene.bsdfs[b].kind.as_str(), scene.bsdfs[b].nested.as_slice()) {
+                    ("twosided", &[front]) => (leaf(front, &mut materials, &who)?, Some(leaf(front, &mut materials, &who)?)),
+                    ("twosided", &[front, back]) => (leaf(front, &mut materials, &who)?, Some(leaf(back, &mut materials, &who)?)),
                     _ => (leaf(b, &mut materials, &who)?, None),
                 },
             };

@@ -2,7 +2,6 @@
 //! and film, the sampler and integrator settings), loaded into one `Scene`.
 
 pub mod bsdf;
-pub mod bsdf_desc;
 pub mod builtin;
 pub mod color;
 pub mod emitter;
@@ -11,22 +10,24 @@ pub mod load;
 pub mod material;
 pub mod mesh_attribute;
 pub mod open;
+pub mod properties;
+pub mod registry;
 pub mod scene;
 pub mod sensor;
 pub mod settings;
+pub mod spectra;
 pub mod spectrum;
 pub mod studio;
 pub mod texture;
-pub mod texture_desc;
+pub mod textures;
 
-pub use bsdf_desc::Bsdf;
 pub use emitter::Emitter;
 pub use error::{SceneError, SceneResult};
 pub use load::{Interrupt, LoadOptions};
 pub use open::{load_file, load_file_with};
 pub use load::mitsuba_xml::load_string;
-pub use scene::{Origin, Scene, SceneShape, SceneSummary};
+pub use properties::Origin;
+pub use scene::{Scene, SceneBsdf, SceneShape, SceneSummary, SceneTexture};
 pub use sensor::{Camera, Film, RFilter, Sensor};
 pub use settings::{Integrator, Sampler, SamplerKind};
 pub use spectrum::{FloatParam, Spectrum, SpectrumParam};
-pub use texture_desc::Texture;

@@ -4,11 +4,13 @@ use std::collections::BTreeMap;
 use std::fmt;
 use std::path::PathBuf;
 
-use super::bsdf_desc::Bsdf;
 use super::emitter::Emitter;
+use super::material::Material;
+pub use super::properties::Origin;
+use super::properties::Built;
 use super::sensor::{Camera, Sensor};
 use super::settings::Integrator;
-use super::texture_desc::Texture;
+use super::texture::RenderTexture;
 use crate::geometry::Shape;
 
 /// One shape of the scene with what is attached to it.
@@ -46,29 +48,51 @@ fn shape_kind(s: &Shape) -> &'static str {
     }
 }
 
-/// Where an element was written: file and line (for messages about it after loading).
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct Origin {
-    pub file: PathBuf,
-    pub line: usize,
+/// A BSDF of the scene, built by its plugin (scene/bsdf/*.rs, named in registry.rs).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SceneBsdf {
+    /// Mitsuba's plugin name ("roughconductor").
+    pub kind: String,
+    /// The material as the renderer evaluates it (nested BSDFs inside), or why it cannot.
+    pub material: Built<Material>,
+    /// Indices into `Scene::bsdfs` of the BSDFs it wraps, in the order it took them.
+    pub nested: Vec<usize>,
+    /// Longest chain of wrapped BSDFs below it (0 for a BSDF wrapping none).
+    pub height: usize,
 }
 
-impl fmt::Display for Origin {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}:{}", self.file.display(), self.line)
+impl SceneBsdf {
+    pub fn kind(&self) -> &str {
+        &self.kind
+    }
+}
+
+/// A texture of the scene, built by its plugin (scene/textures/*.rs).
+#[derive(Clone, Debug)]
+pub struct SceneTexture {
+    /// Mitsuba's plugin name ("bitmap").
+    pub kind: String,
+    /// As the renderer evaluates it; None: a kind it cannot evaluate yet (an error only where
+    /// something uses it).
+    pub texture: Option<RenderTexture>,
+}
+
+impl SceneTexture {
+    pub fn kind(&self) -> &str {
+        &self.kind
     }
 }
 
 #[derive(Clone, Debug)]
 pub struct Scene {
     pub shapes: Vec<SceneShape>,
-    pub bsdfs: Vec<Bsdf>,
+    pub bsdfs: Vec<SceneBsdf>,
     /// Where each of `bsdfs` was written.
     pub bsdf_origins: Vec<Origin>,
     pub emitters: Vec<Emitter>,
     /// Where each of `emitters` was written (an area emitter: its shape).
     pub emitter_origins: Vec<Origin>,
-    pub textures: Vec<Texture>,
+    pub textures: Vec<SceneTexture>,
     /// Camera, film and sampler.
     pub sensor: Sensor,
     pub integrator: Integrator,

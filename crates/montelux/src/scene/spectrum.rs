@@ -20,6 +20,20 @@ pub enum Spectrum {
 }
 
 impl Spectrum {
+    /// A piecewise-linear spectrum: ≥ 2 samples, wavelengths strictly increasing.
+    pub fn sampled(wavelengths: Vec<f32>, values: Vec<f32>) -> Result<Spectrum, String> {
+        if wavelengths.len() < 2 {
+            return Err("a sampled spectrum needs at least two wavelength:value pairs".into());
+        }
+        if wavelengths.len() != values.len() {
+            return Err(format!("{} wavelengths but {} values", wavelengths.len(), values.len()));
+        }
+        if wavelengths.windows(2).any(|w| w[1] <= w[0]) {
+            return Err("wavelengths must be strictly increasing".into());
+        }
+        Ok(Spectrum::Sampled { wavelengths, values })
+    }
+
     /// A single value standing for the whole spectrum (mean of RGB, mean of samples; for a
     /// black body 1), for summaries and for scalar parameters given as spectra.
     pub fn average(&self) -> f32 {

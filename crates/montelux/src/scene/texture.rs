@@ -20,7 +20,19 @@ use glam::{Mat3, Vec2, Vec3};
 
 use crate::geometry::TriangleMesh;
 use crate::image::Image;
-use crate::scene::texture_desc::{FilterType, Texture, WrapMode};
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FilterType {
+    Nearest,
+    Bilinear,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum WrapMode {
+    Repeat,
+    Mirror,
+    Clamp,
+}
 
 /// What a material needs to know of the surface point besides the directions: its uv and
 /// the textures, and for mesh-attribute textures the hit mesh, triangle and barycentrics.
@@ -152,25 +164,6 @@ fn wrap(i: i64, n: i64, mode: WrapMode) -> usize {
 }
 
 impl RenderTexture {
-    /// From the scene's description; `None` for kinds the renderer does not evaluate yet.
-    pub fn from_scene(t: &Texture, checker_colors: impl Fn(&crate::scene::SpectrumParam) -> Option<Vec3>) -> Option<RenderTexture> {
-        match t {
-            Texture::Bitmap { image, filter, wrap, to_uv, .. } => Some(RenderTexture::Bitmap {
-                image: image.clone(),
-                filter: *filter,
-                wrap: *wrap,
-                to_uv: *to_uv,
-            }),
-            Texture::Checkerboard { color0, color1, to_uv } => Some(RenderTexture::Checkerboard {
-                color0: checker_colors(color0)?,
-                color1: checker_colors(color1)?,
-                to_uv: *to_uv,
-            }),
-            Texture::RawConstant { value, .. } => Some(RenderTexture::Constant(*value)),
-            Texture::MeshAttribute { name, scale } => Some(RenderTexture::MeshAttribute { name: name.clone(), scale: *scale }),
-        }
-    }
-
     #[inline]
     fn texel(image: &Image, x: usize, y: usize) -> Vec3 {
         let c = image.num_channels();

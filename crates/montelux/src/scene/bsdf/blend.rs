@@ -13,11 +13,21 @@
 //! and the other one its eval and pdf at wo (weight 0 when pdf ≤ 0). The sample keeps the
 //! drawing BSDF's other fields (Dirac, η). For a Dirac sample p_k is a probability and the
 //! other BSDF's density and value are added to it unchanged — Mitsuba's formula, kept.
+//!
+//!
+//! | parameter | type | default | meaning |
+//! |---|---|---|---|
+//! | `weight` | float or texture | required | w: the weight of the second BSDF |
+//! | (nested) | two bsdfs | — | f₀ and f₁ |
 
 use glam::{Vec2, Vec3};
 
 use super::nested::NestedBsdf;
 use super::types::BsdfSample;
+use super::nested::nested_bsdfs;
+use crate::scene::error::SceneResult;
+use crate::scene::properties::{scalar, BuildContext, Built, Properties};
+use crate::scene::texture::Scalar;
 
 /// The weight Mitsuba uses: the texture value clamped to [0, 1] (NaN → 0).
 #[inline]
@@ -50,6 +60,13 @@ pub fn sample<B0: NestedBsdf + ?Sized, B1: NestedBsdf + ?Sized>(weight: f32, b0:
     let value = own_w * s.weight * s.pdf + (1.0 - own_w) * other_eval;
     let weight = if pdf > 0.0 { value / pdf } else { Vec3::ZERO };
     Some(BsdfSample { pdf, weight, ..s })
+}
+
+/// The `blendbsdf` plugin (parameters in the header): (weight, the two BSDFs' indices).
+pub fn from_properties(props: &Properties, cx: &mut dyn BuildContext) -> SceneResult<(Built<Scalar>, [usize; 2])> {
+    let weight = props.float_param(cx, "weight", None)?;
+    let v = nested_bsdfs(props, cx, 2)?;
+    Ok((scalar(cx, &weight, "blendbsdf weight", true), [v[0], v[1]]))
 }
 
 #[cfg(test)]

@@ -18,11 +18,21 @@
 //!
 //! For a flat surface with orthogonal tangents of lengths L_u, L_v and a height ramp of
 //! slope g_u: n_b ∝ (−g_u/L_u, 0, 1) in the (∂p/∂u, ∂p/∂v, n) frame, a tilt of atan(g_u/L_u).
+//!
+//!
+//! | parameter | type | default | meaning |
+//! |---|---|---|---|
+//! | (nested) | texture | — | the height field (a bitmap: its gradient is needed) |
+//! | `scale` | float | 1 | a factor on the height |
+//! | `flip_invalid_normals`, `use_shadowing_function` | boolean | true | accepted |
+//! | (nested) | bsdf | — | the BSDF in the perturbed frame |
 
 use glam::{Vec2, Vec3};
 
 use crate::geometry::tangent::coordinate_system;
 use crate::geometry::frame::Frame;
+use crate::scene::error::SceneResult;
+use crate::scene::properties::{usable, BuildContext, Built, Object, Properties, Tag, Unevaluable};
 
 /// The bump-mapped frame, local to `frame`.
 ///
@@ -53,6 +63,34 @@ pub fn local_frame(frame: &Frame, n_geo: Vec3, dp_du: Vec3, dp_dv: Vec3, grad: V
     Frame { s, t: nb.cross(s), n: nb }
 }
 
+/// The `bumpmap` plugin (parameters in the header): (texture index, scale, the nested
+/// BSDF's index).
+pub fn from_properties(props: &Properties, cx: &mut dyn BuildContext) -> SceneResult<(Built<u32>, f32, usize)> {
+    let scale = props.float("scale", 1.0)?;
+    props.bool("flip_invalid_normals", true)?;
+    props.bool("use_shadowing_function", true)?;
+    let (mut tex, mut inner) = (None, None);
+    for prop in props.objects() {
+        match cx.describe(prop)?.0 {
+            Tag::Texture | Tag::Spectrum if tex.is_none() => tex = Some(props.texture_of(cx, prop)?),
+            Tag::Bsdf if inner.is_none() => {
+                if let Object::Bsdf(b) = cx.build(prop)? {
+                    inner = Some(b);
+                }
+            }
+            _ => return Err(prop.loc.err("a bumpmap takes one texture and one nested bsdf")),
+        }
+    }
+    let (Some(texture), Some(nested)) = (tex, inner) else {
+        return Err(props.loc.err("a bumpmap needs a nested texture and a nested bsdf"));
+    };
+    let t = usable(cx, texture, false, "bumpmap").and_then(|_| match cx.textures()[texture].eval_gradient(Vec2::ZERO) {
+        Some(_) => Ok(texture as u32),
+        None => Err(Unevaluable::of_plugin("a bump map from a non-bitmap texture")),
+    });
+    Ok((t, scale, nested))
+}
+
 #[cfg(test)]
 #[allow(clippy::excessive_precision)]
 mod tests {
@@ -65,7 +103,7 @@ mod tests {
     use crate::scene::bsdf::nested::testing::{Lambert, Mirror};
     use crate::scene::bsdf::normalmap::{compose, eval_perturbed, sample_perturbed, shading_frame};
     use crate::scene::texture::RenderTexture;
-    use crate::scene::texture_desc::{FilterType, WrapMode};
+    use crate::scene::texture::{FilterType, WrapMode};
 
     fn bitmap(w: usize, h: usize, f: impl Fn(usize, usize) -> f32, filter: FilterType, wrap: WrapMode, to_uv: Mat3) -> RenderTexture {
         let data: Vec<f32> = (0..h).flat_map(|y| (0..w).map(move |x| (x, y))).flat_map(|(x, y)| [f(x, y); 3]).collect();

@@ -14,12 +14,23 @@
 //!
 //! η = 0, k = 1 gives F_c ≡ 1 (Mitsuba's default, `material = "none"`). Named materials
 //! (`material = "Au"` …) use the RGB values of [`named_conductor`].
+//!
+//! | parameter | type | default | meaning |
+//! |---|---|---|---|
+//! | `material` | string | `none` | a measured metal by Mitsuba's name ([`CONDUCTOR_MATERIALS`]); `none`: η = 0, k = 1, a perfect mirror |
+//! | `eta`, `k` | spectrum or texture | 0, 1 | the complex IOR η + ik (instead of `material`) |
+//! | `specular_reflectance` | spectrum or texture | 1 | a factor on the reflectance (not physical) |
 
 use glam::{Vec2, Vec3};
 
 use super::types::BsdfSample;
 use crate::scene::texture::SurfaceContext;
 use crate::scene::texture::Color;
+use crate::scene::color::SpectrumRole;
+use crate::scene::error::SceneResult;
+use crate::scene::properties::{color, BuildContext, Built, Properties};
+use crate::scene::spectrum::SpectrumParam;
+use crate::input::excerpt;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Conductor {
@@ -184,6 +195,70 @@ pub const CONDUCTOR_IOR: &[(&str, [f32; 3], [f32; 3])] = &[
     ("W", [4.3708167, 3.3002465, 2.9984074], [3.5006406, 2.604874, 2.2732332]),
 ];
 
+/// Mitsuba's measured conductor presets (`material` of conductor / roughconductor).
+pub const CONDUCTOR_MATERIALS: &[&str] = &[
+    "a-C", "Ag", "Al", "AlAs", "AlAs_palik", "AlSb", "AlSb_palik", "Au", "Be", "Be_palik", "Cr", "CsI", "CsI_palik",
+    "Cu", "Cu_palik", "Cu2O", "Cu2O_palik", "CuO", "CuO_palik", "d-C", "d-C_palik", "Hg", "Hg_palik", "HgTe",
+    "HgTe_palik", "Ir", "Ir_palik", "K", "K_palik", "Li", "Li_palik", "MgO", "MgO_palik", "Mo", "Mo_palik",
+    "Na_palik", "Nb", "Nb_palik", "Ni_palik", "Rh", "Rh_palik", "Se", "Se_palik", "SiC", "SiC_palik", "SnTe",
+    "SnTe_palik", "Ta", "Ta_palik", "Te", "Te_palik", "ThF4", "ThF4_palik", "TiC", "TiC_palik", "TiN", "TiN_palik",
+    "TiO2", "TiO2_palik", "VC", "VC_palik", "V_palik", "VN", "VN_palik", "W",
+];
+
+/// Complex index of refraction η + i k of a conductor, as a file gives it.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ConductorIor {
+    /// A measured preset by Mitsuba's name (e.g. "Au", "Cu", "Al").
+    Material(String),
+    /// Explicit η and k (Mitsuba's `material="none"` is η = 0, k = 1: a perfect mirror).
+    Explicit { eta: SpectrumParam, k: SpectrumParam },
+}
+
+impl ConductorIor {
+    /// Read `material`, or `eta` and `k`.
+    pub fn from_properties(props: &Properties, cx: &mut dyn BuildContext) -> SceneResult<ConductorIor> {
+        let material = props.opt_string("material")?;
+        let explicit = props.has("eta") || props.has("k");
+        match material {
+            Some((m, loc)) if m != "none" => {
+                if explicit {
+                    return Err(loc.err("give either eta/k or material, not both"));
+                }
+                if !CONDUCTOR_MATERIALS.contains(&m.as_str()) {
+                    return Err(loc.err(format!("unknown conductor material {} (known: {}, none)", excerpt(&m), CONDUCTOR_MATERIALS.join(", "))));
+                }
+                Ok(ConductorIor::Material(m))
+            }
+            _ => Ok(ConductorIor::Explicit {
+                eta: props.spectrum(cx, "eta", SpectrumParam::uniform(0.0))?,
+                k: props.spectrum(cx, "k", SpectrumParam::uniform(1.0))?,
+            }),
+        }
+    }
+
+    /// (η, k) as the renderer's colours.
+    pub fn build(&self, cx: &dyn BuildContext) -> Built<(Color, Color)> {
+        match self {
+            ConductorIor::Material(name) => match named_conductor(name) {
+                Some((eta, k)) => Ok((Color::Constant(Vec3::from(eta)), Color::Constant(Vec3::from(k)))),
+                None => Err(crate::scene::properties::Unevaluable::of_plugin(format!("conductor material \"{name}\""))),
+            },
+            ConductorIor::Explicit { eta, k } => Ok((color(cx, eta, SpectrumRole::Unbounded, "conductor eta", true)?, color(cx, k, SpectrumRole::Unbounded, "conductor k", true)?)),
+        }
+    }
+}
+
+/// The `conductor` plugin (parameters in the header).
+pub fn from_properties(props: &Properties, cx: &mut dyn BuildContext) -> SceneResult<Built<Conductor>> {
+    let ior = ConductorIor::from_properties(props, cx)?;
+    let specular_reflectance = props.spectrum(cx, "specular_reflectance", SpectrumParam::uniform(1.0))?;
+    let cx = &*cx;
+    Ok((|| {
+        let (eta, k) = ior.build(cx)?;
+        Ok(Conductor { eta, k, specular_reflectance: color(cx, &specular_reflectance, SpectrumRole::Reflectance, "specular_reflectance", true)? })
+    })())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -283,11 +358,11 @@ mod tests {
         assert_eq!(named_conductor("Unobtainium"), None);
         assert_eq!(named_conductor("au"), None);
         // every preset the scene loader accepts has data, and no more
-        for name in crate::scene::bsdf_desc::CONDUCTOR_MATERIALS {
+        for name in CONDUCTOR_MATERIALS {
             let (eta, k) = named_conductor(name).unwrap_or_else(|| panic!("{name}"));
             assert!(eta.iter().chain(k.iter()).all(|v| v.is_finite() && *v >= 0.0), "{name}");
         }
-        assert_eq!(CONDUCTOR_IOR.len(), crate::scene::bsdf_desc::CONDUCTOR_MATERIALS.len());
+        assert_eq!(CONDUCTOR_IOR.len(), CONDUCTOR_MATERIALS.len());
     }
 
     /// Rebuilds [`CONDUCTOR_IOR`] from Mitsuba's `.spd` files (directory in
@@ -315,7 +390,7 @@ mod tests {
             // no D65 weight, clamped at 0: Mitsuba's spectrum_list_to_srgb(…, false, false)
             spectrum_to_rgb(&Spectrum::Sampled { wavelengths, values }, SpectrumRole::Emission).unwrap()
         };
-        for name in crate::scene::bsdf_desc::CONDUCTOR_MATERIALS {
+        for name in CONDUCTOR_MATERIALS {
             let (eta, k) = (rgb(name, "eta"), rgb(name, "k"));
             println!("    (\"{name}\", {eta:?}, {k:?}),");
             if let Some((e, kk)) = named_conductor(name) {

@@ -16,11 +16,21 @@
 //! mask when the nested BSDF is smooth, with bsdf_pdf = a · pdf_nested. Shadow rays treat the
 //! masked surface as opaque (scene.ray_test has no alpha test).
 //! The sample is seen from either side: Mitsuba's null component is FrontSide | BackSide.
+//!
+//!
+//! | parameter | type | default | meaning |
+//! |---|---|---|---|
+//! | `opacity` | float or texture | 0.5 | α: the fraction of light that meets the nested BSDF |
+//! | (nested) | bsdf | — | the BSDF masked |
 
 use glam::{Vec2, Vec3};
 
 use super::nested::NestedBsdf;
 use super::types::BsdfSample;
+use super::nested::nested_bsdfs;
+use crate::scene::error::SceneResult;
+use crate::scene::properties::{scalar, BuildContext, Built, Properties};
+use crate::scene::texture::Scalar;
 
 /// The opacity Mitsuba uses: the texture value clamped to [0, 1] (NaN → 0).
 #[inline]
@@ -68,6 +78,13 @@ pub fn sample<B: NestedBsdf + ?Sized>(opacity: f32, nested: &B, wi: Vec3, u1: f3
 #[inline]
 pub fn null_transmission(opacity: f32, nested_null_transmission: Vec3) -> Vec3 {
     Vec3::ONE - opacity * (Vec3::ONE - nested_null_transmission)
+}
+
+/// The `mask` plugin (parameters in the header): (opacity, the nested BSDF's index).
+pub fn from_properties(props: &Properties, cx: &mut dyn BuildContext) -> SceneResult<(Built<Scalar>, usize)> {
+    let opacity = props.float_param(cx, "opacity", Some(0.5))?;
+    let nested = nested_bsdfs(props, cx, 1)?[0];
+    Ok((scalar(cx, &opacity, "mask opacity", true), nested))
 }
 
 #[cfg(test)]

@@ -29,11 +29,25 @@
 //!
 //! α is clamped to ≥ 1e-4, as Mitsuba does (smaller is a smooth surface: use the smooth
 //! model).
+//!
+//! Roughness parameters (read by the microfacet plugins through [`RoughnessParams`]):
+//!
+//! | parameter | type | default | meaning |
+//! |---|---|---|---|
+//! | `distribution` | string | `beckmann` | `beckmann` or `ggx` |
+//! | `alpha` | float or texture | 0.1 | isotropic roughness α |
+//! | `alpha_u`, `alpha_v` | float or texture | — | anisotropic α along the tangents (both, instead of `alpha`; not for roughplastic) |
+//! | `sample_visible` | boolean | true | sample the visible normals (Heitz and d'Eon 2014) |
 
 use std::f32::consts::PI;
 
 use glam::{Vec2, Vec3};
 use statrs::function::erf::{erf, erf_inv};
+use crate::input::excerpt;
+use crate::scene::error::SceneResult;
+use crate::scene::properties::{scalar, BuildContext, Built, Properties};
+use crate::scene::spectrum::FloatParam;
+use crate::scene::texture::Scalar;
 
 /// The smallest roughness a distribution keeps (Mitsuba clamps to this too).
 pub const MIN_ALPHA: f32 = 1e-4;
@@ -253,6 +267,49 @@ fn beckmann_visible_11(cos_theta_i: f64, u: glam::DVec2) -> Vec2 {
 /// Test support: the factor G₁_exact(wi)/G₁(wi) by which the density of the normals
 /// `sample` draws (exact Smith masking) differs from `pdf` (which, as in Mitsuba, uses the
 /// rational fit for Beckmann; ≤ 0.35 % off); 1 for GGX, whose G₁ is exact.
+/// The roughness parameters as a file gives them (see the table in the header).
+#[derive(Clone, Debug, PartialEq)]
+pub struct RoughnessParams {
+    pub distribution: MicrofacetType,
+    pub alpha_u: FloatParam,
+    pub alpha_v: FloatParam,
+    pub sample_visible: bool,
+}
+
+impl RoughnessParams {
+    /// Read `distribution`, `alpha` (or, `anisotropic`, `alpha_u` and `alpha_v`) and
+    /// `sample_visible`.
+    pub fn from_properties(props: &Properties, cx: &mut dyn BuildContext, anisotropic: bool) -> SceneResult<RoughnessParams> {
+        let distribution = match props.opt_string("distribution")? {
+            None => MicrofacetType::Beckmann,
+            Some((s, loc)) => match s.as_str() {
+                "beckmann" => MicrofacetType::Beckmann,
+                "ggx" => MicrofacetType::Ggx,
+                _ => return Err(loc.err(format!("unknown microfacet distribution {} (expected beckmann or ggx)", excerpt(&s)))),
+            },
+        };
+        let (alpha_u, alpha_v) = if anisotropic && (props.has("alpha_u") || props.has("alpha_v")) {
+            if !props.has("alpha_u") || !props.has("alpha_v") {
+                return Err(props.err("give both alpha_u and alpha_v"));
+            }
+            if props.has("alpha") {
+                return Err(props.err("give either alpha or alpha_u/alpha_v, not both"));
+            }
+            (props.float_param(cx, "alpha_u", None)?, props.float_param(cx, "alpha_v", None)?)
+        } else {
+            let a = props.float_param(cx, "alpha", Some(0.1))?;
+            (a.clone(), a)
+        };
+        let sample_visible = props.bool("sample_visible", true)?;
+        Ok(RoughnessParams { distribution, alpha_u, alpha_v, sample_visible })
+    }
+
+    /// (distribution, α_u, α_v, sample_visible) as the renderer reads them.
+    pub fn build(&self, cx: &dyn BuildContext) -> Built<(MicrofacetType, Scalar, Scalar, bool)> {
+        Ok((self.distribution, scalar(cx, &self.alpha_u, "alpha_u", true)?, scalar(cx, &self.alpha_v, "alpha_v", true)?, self.sample_visible))
+    }
+}
+
 #[cfg(test)]
 pub(crate) fn visible_normalisation(md: &Microfacet, wi: Vec3) -> f64 {
     if md.kind == MicrofacetType::Ggx || !md.sample_visible {

@@ -1,6 +1,14 @@
-//! BSDF building blocks and the non-diffuse materials, in the local shading frame.
+//! The BSDF plugins, one file each (its parameter table in its header, `from_properties`
+//! reading them, and its math), and their building blocks (fresnel, microfacet, cosine,
+//! ior, nested, types), in the local shading frame. The registry (scene/registry.rs) names
+//! them; the material dispatch (scene/material.rs) matches them.
 
 pub mod types;
+pub mod diffuse;
+pub mod ior;
+pub mod null;
+pub mod principled;
+pub mod twosided;
 pub mod cosine;
 pub mod fresnel;
 pub mod dielectric;

@@ -11,6 +11,8 @@
 use glam::{Vec2, Vec3};
 
 use super::types::BsdfSample;
+use crate::scene::error::SceneResult;
+use crate::scene::properties::{BuildContext, Object, Properties, Tag};
 
 /// A BSDF as a wrapper sees it.
 pub trait NestedBsdf {
@@ -59,6 +61,40 @@ where
 }
 
 /// Test BSDFs shared by the wrappers' tests.
+/// The BSDFs nested in (or referenced by) a wrapper, in order: exactly `want` of them
+/// (`twosided` also takes one, used on both sides).
+pub fn nested_bsdfs(props: &Properties, cx: &mut dyn BuildContext, want: usize) -> SceneResult<Vec<usize>> {
+    let mut v = Vec::new();
+    for prop in props.objects() {
+        let (tag, _, element) = cx.describe(prop)?;
+        if tag != Tag::Bsdf {
+            return Err(prop.loc.err(format!("<bsdf type=\"{}\"> expects nested bsdfs here, not {element}", props.plugin)));
+        }
+        if let Object::Bsdf(b) = cx.build(prop)? {
+            v.push(b);
+        }
+    }
+    if v.len() != want && !(want == 2 && v.len() == 1 && props.plugin == "twosided") {
+        return Err(props.loc.err(format!("<bsdf type=\"{}\"> needs {want} nested bsdf(s), got {}", props.plugin, v.len())));
+    }
+    Ok(v)
+}
+
+/// The one BSDF a normal map wraps.
+pub fn nested_one_bsdf(props: &Properties, cx: &mut dyn BuildContext) -> SceneResult<usize> {
+    let mut out = None;
+    for prop in props.objects() {
+        let (tag, _, element) = cx.describe(prop)?;
+        if tag != Tag::Bsdf || out.is_some() {
+            return Err(prop.loc.err(format!("<bsdf type=\"{}\"> takes one nested bsdf, not {element}", props.plugin)));
+        }
+        if let Object::Bsdf(b) = cx.build(prop)? {
+            out = Some(b);
+        }
+    }
+    out.ok_or_else(|| props.loc.err(format!("<bsdf type=\"{}\"> needs a nested bsdf", props.plugin)))
+}
+
 #[cfg(test)]
 pub(crate) mod testing {
     use super::*;

@@ -21,6 +21,14 @@
 //! S is the shadowing term of Estévez et al. 2019 (`use_shadowing_function`, default on):
 //!   α² = min(tan²θ(n_p)/8, 1),  S = 2 / (1 + √(1 + α² tan²θ(wo))),
 //! with θ measured from the unperturbed normal (tan²θ(v) = (1 − v_z²)/v_z²); pdf has no S.
+//!
+//!
+//! | parameter | type | default | meaning |
+//! |---|---|---|---|
+//! | `normalmap` | texture | required | tangent-space normals, (r, g, b) = (n + 1)/2 (a raw bitmap) |
+//! | `flip_invalid_normals` | boolean | true | accepted (montelux always flips) |
+//! | `use_shadowing_function` | boolean | true | accepted (montelux always uses it) |
+//! | (nested) | bsdf | — | the BSDF in the perturbed frame |
 
 use glam::{Vec2, Vec3};
 
@@ -28,6 +36,9 @@ use super::nested::NestedBsdf;
 use crate::geometry::tangent::coordinate_system;
 use crate::geometry::frame::Frame;
 use super::types::BsdfSample;
+use super::nested::nested_one_bsdf;
+use crate::scene::error::SceneResult;
+use crate::scene::properties::{usable, BuildContext, Built, Properties};
 
 /// Mitsuba's two switches of `normalmap` and `bumpmap` (both default on).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -136,6 +147,19 @@ pub fn sample_perturbed<B: NestedBsdf + ?Sized>(p: &Frame, nested: &B, wi: Vec3,
     }
     let weight = if use_shadowing_function { s.weight * shadow_terminator(p.n, wo) } else { s.weight };
     Some(BsdfSample { wo, weight, ..s })
+}
+
+/// The `normalmap` plugin (parameters in the header): (texture index, the nested BSDF's
+/// index).
+pub fn from_properties(props: &Properties, cx: &mut dyn BuildContext) -> SceneResult<(Built<u32>, usize)> {
+    let Some(p) = props.get("normalmap") else {
+        return Err(props.loc.err("missing required parameter \"normalmap\" (a texture)"));
+    };
+    let normalmap = props.texture_of(cx, p)?;
+    props.bool("flip_invalid_normals", true)?;
+    props.bool("use_shadowing_function", true)?;
+    let nested = nested_one_bsdf(props, cx)?;
+    Ok((usable(cx, normalmap, false, "normalmap").map(|_| normalmap as u32), nested))
 }
 
 #[cfg(test)]

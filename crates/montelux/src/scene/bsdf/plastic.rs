@@ -16,6 +16,15 @@
 //! the specular sampling weight, fixed at construction from the textures' means s̄ of k_s
 //! and d̄ of ρ (Mitsuba's `Texture::mean`, see [`mitsuba_mean`]); otherwise a
 //! cosine-weighted direction with pdf (1 − P_s)·cos θo/π.
+//!
+//!
+//! | parameter | type | default | meaning |
+//! |---|---|---|---|
+//! | `diffuse_reflectance` | spectrum or texture | 0.5 | albedo of the diffuse base (no mesh attributes: its mean sets the sampling weight) |
+//! | `specular_reflectance` | spectrum or texture | 1 | a factor on the coat's reflection |
+//! | `nonlinear` | boolean | false | account for the colour shift of internal scattering (Mitsuba's `nonlinear`) |
+//! | `int_ior` | float or string | `polypropylene` (1.49) | IOR of the coat |
+//! | `ext_ior` | float or string | `air` | exterior IOR |
 
 use glam::{Vec2, Vec3};
 
@@ -24,6 +33,11 @@ use super::cosine::cosine_hemisphere;
 use super::types::BsdfSample;
 use crate::scene::texture::SurfaceContext;
 use crate::scene::texture::{Color, RenderTexture};
+use super::ior::ior;
+use crate::scene::color::SpectrumRole;
+use crate::scene::error::SceneResult;
+use crate::scene::properties::{color, BuildContext, Built, Properties};
+use crate::scene::spectrum::SpectrumParam;
 
 /// Mitsuba's default interior index of refraction ("polypropylene").
 pub const DEFAULT_INT_IOR: f32 = 1.49;
@@ -193,6 +207,25 @@ impl Plastic {
     }
 }
 
+/// The `plastic` plugin (parameters in the header).
+pub fn from_properties(props: &Properties, cx: &mut dyn BuildContext) -> SceneResult<Built<Plastic>> {
+    let diffuse_reflectance = props.spectrum(cx, "diffuse_reflectance", SpectrumParam::uniform(0.5))?;
+    let specular_reflectance = props.spectrum(cx, "specular_reflectance", SpectrumParam::uniform(1.0))?;
+    let nonlinear = props.bool("nonlinear", false)?;
+    let int_ior = ior(props, "int_ior", "polypropylene")?;
+    let ext_ior = ior(props, "ext_ior", "air")?;
+    let cx = &*cx;
+    Ok((|| {
+        Ok(Plastic::new(
+            color(cx, &diffuse_reflectance, SpectrumRole::Reflectance, "diffuse_reflectance", false)?,
+            color(cx, &specular_reflectance, SpectrumRole::Reflectance, "specular_reflectance", false)?,
+            int_ior / ext_ior,
+            nonlinear,
+            cx.textures(),
+        ))
+    })())
+}
+
 #[cfg(test)]
 mod tests {
     use std::cell::RefCell;
@@ -204,7 +237,7 @@ mod tests {
     use crate::image::Image;
     use crate::mc::chi2::{sidak_alpha, test_sphere_sampler};
     use crate::mc::rng::Pcg32;
-    use crate::scene::texture_desc::{FilterType, WrapMode};
+    use crate::scene::texture::{FilterType, WrapMode};
 
     const CTX: SurfaceContext<'static> = SurfaceContext::new(Vec2::new(0.3, 0.7), &[]);
 

@@ -15,6 +15,12 @@
 //! zero unless wi·h > 0 and wo·h > 0, and the weight eval/pdf is F_c·G₁(wo, m)·specular
 //! (visible) or F_c·G·(wi·m)/(cos θi cos θ_m)·specular (all normals). α comes from the
 //! roughness parameters at the surface point, clamped to ≥ 1e-4 by [`Microfacet::new`].
+//!
+//!
+//! | parameter | type | default | meaning |
+//! |---|---|---|---|
+//! | `material`, `eta`, `k`, `specular_reflectance` | | | as `conductor` (conductor.rs) |
+//! | `distribution`, `alpha`, `alpha_u`, `alpha_v`, `sample_visible` | | beckmann, 0.1 | roughness (microfacet.rs) |
 
 use glam::{Vec2, Vec3};
 
@@ -23,6 +29,12 @@ use super::microfacet::{Microfacet, MicrofacetType};
 use super::types::BsdfSample;
 use crate::scene::texture::SurfaceContext;
 use crate::scene::texture::{Color, Scalar};
+use super::conductor::ConductorIor;
+use super::microfacet::RoughnessParams;
+use crate::scene::color::SpectrumRole;
+use crate::scene::error::SceneResult;
+use crate::scene::properties::{color, BuildContext, Built, Properties};
+use crate::scene::spectrum::SpectrumParam;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RoughConductor {
@@ -116,6 +128,20 @@ impl RoughConductor {
     pub fn albedo(&self, ctx: &SurfaceContext) -> Vec3 {
         self.fresnel(ctx, 1.0)
     }
+}
+
+/// The `roughconductor` plugin (parameters in the header).
+pub fn from_properties(props: &Properties, cx: &mut dyn BuildContext) -> SceneResult<Built<RoughConductor>> {
+    let ior = ConductorIor::from_properties(props, cx)?;
+    let specular_reflectance = props.spectrum(cx, "specular_reflectance", SpectrumParam::uniform(1.0))?;
+    let roughness = RoughnessParams::from_properties(props, cx, true)?;
+    let cx = &*cx;
+    Ok((|| {
+        let (eta, k) = ior.build(cx)?;
+        let specular_reflectance = color(cx, &specular_reflectance, SpectrumRole::Reflectance, "specular_reflectance", true)?;
+        let (kind, alpha_u, alpha_v, sample_visible) = roughness.build(cx)?;
+        Ok(RoughConductor { eta, k, specular_reflectance, kind, alpha_u, alpha_v, sample_visible })
+    })())
 }
 
 #[cfg(test)]

@@ -23,6 +23,15 @@
 //! visible normals, is exact). `pdf` is zero where micro and macro surface disagree on
 //! the side ((v·m)·v_z ≤ 0 for wi or wo), exactly where `sample`'s weight vanishes; such
 //! samples are returned as `None`.
+//!
+//!
+//! | parameter | type | default | meaning |
+//! |---|---|---|---|
+//! | `int_ior` | float or string | `bk7` (1.5046) | interior IOR: a number or a name (ior.rs) |
+//! | `ext_ior` | float or string | `air` (1.000277) | exterior IOR |
+//! | `specular_reflectance` | spectrum or texture | 1 | a factor on the reflected part (not physical) |
+//! | `specular_transmittance` | spectrum or texture | 1 | a factor on the transmitted part (not physical) |
+//! | `distribution`, `alpha`, `alpha_u`, `alpha_v`, `sample_visible` | | beckmann, 0.1 | roughness (microfacet.rs) |
 
 use glam::{Vec2, Vec3};
 
@@ -31,6 +40,12 @@ use super::microfacet::{Microfacet, MicrofacetType};
 use super::types::BsdfSample;
 use crate::scene::texture::SurfaceContext;
 use crate::scene::texture::{Color, Scalar};
+use super::ior::ior;
+use super::microfacet::RoughnessParams;
+use crate::scene::color::SpectrumRole;
+use crate::scene::error::SceneResult;
+use crate::scene::properties::{color, BuildContext, Built, Properties};
+use crate::scene::spectrum::SpectrumParam;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RoughDielectric {
@@ -189,6 +204,22 @@ impl RoughDielectric {
         }
         Some(BsdfSample { wo, pdf, weight: colour * shadow, delta: false, eta })
     }
+}
+
+/// The `roughdielectric` plugin (parameters in the header).
+pub fn from_properties(props: &Properties, cx: &mut dyn BuildContext) -> SceneResult<Built<RoughDielectric>> {
+    let int_ior = ior(props, "int_ior", "bk7")?;
+    let ext_ior = ior(props, "ext_ior", "air")?;
+    let specular_reflectance = props.spectrum(cx, "specular_reflectance", SpectrumParam::uniform(1.0))?;
+    let specular_transmittance = props.spectrum(cx, "specular_transmittance", SpectrumParam::uniform(1.0))?;
+    let roughness = RoughnessParams::from_properties(props, cx, true)?;
+    let cx = &*cx;
+    Ok((|| {
+        let specular_reflectance = color(cx, &specular_reflectance, SpectrumRole::Reflectance, "specular_reflectance", true)?;
+        let specular_transmittance = color(cx, &specular_transmittance, SpectrumRole::Reflectance, "specular_transmittance", true)?;
+        let (kind, alpha_u, alpha_v, sample_visible) = roughness.build(cx)?;
+        Ok(RoughDielectric { eta: int_ior / ext_ior, specular_reflectance, specular_transmittance, kind, alpha_u, alpha_v, sample_visible })
+    })())
 }
 
 #[cfg(test)]

@@ -22,6 +22,16 @@
 //!   P_s·p_spec + (1 − P_s)·cos θo/π,
 //!   p_spec = D(h) G₁(wi, h)/(4 cos θi) (visible normals; else D(h) cos θh/(4 wo·h)),
 //! and the sample's weight is eval/pdf (no Dirac lobe).
+//!
+//!
+//! | parameter | type | default | meaning |
+//! |---|---|---|---|
+//! | `diffuse_reflectance` | spectrum or texture | 0.5 | albedo of the diffuse base (no mesh attributes: its mean sets the sampling weight) |
+//! | `specular_reflectance` | spectrum or texture | 1 | a factor on the coat's reflection |
+//! | `nonlinear` | boolean | false | account for the colour shift of internal scattering (Mitsuba's `nonlinear`) |
+//! | `int_ior` | float or string | `polypropylene` (1.49) | IOR of the coat |
+//! | `ext_ior` | float or string | `air` | exterior IOR |
+//! | `distribution`, `alpha`, `sample_visible` | | beckmann, 0.1 | roughness (microfacet.rs); isotropic and untextured only |
 
 use std::collections::HashMap;
 use std::sync::{Mutex, OnceLock};
@@ -36,7 +46,14 @@ use crate::mc::quadrature::gauss_legendre;
 use super::cosine::cosine_hemisphere;
 use super::types::BsdfSample;
 use crate::scene::texture::SurfaceContext;
-use crate::scene::texture::{Color, RenderTexture};
+use crate::scene::texture::{Color, RenderTexture, Scalar};
+use super::ior::ior;
+use super::microfacet::RoughnessParams;
+use crate::scene::properties::Unevaluable;
+use crate::scene::color::SpectrumRole;
+use crate::scene::error::SceneResult;
+use crate::scene::properties::{color, BuildContext, Built, Properties};
+use crate::scene::spectrum::SpectrumParam;
 
 /// Number of cos θ samples of the external transmittance table (Mitsuba's
 /// `MI_ROUGH_TRANSMITTANCE_RES`).
@@ -300,6 +317,33 @@ impl RoughPlastic {
         let weight = self.eval(ctx, wi, wo) / pdf;
         Some(BsdfSample { wo, pdf, weight, delta: false, eta: 1.0 })
     }
+}
+
+/// The `roughplastic` plugin (parameters in the header).
+pub fn from_properties(props: &Properties, cx: &mut dyn BuildContext) -> SceneResult<Built<Box<RoughPlastic>>> {
+    let diffuse_reflectance = props.spectrum(cx, "diffuse_reflectance", SpectrumParam::uniform(0.5))?;
+    let specular_reflectance = props.spectrum(cx, "specular_reflectance", SpectrumParam::uniform(1.0))?;
+    let nonlinear = props.bool("nonlinear", false)?;
+    let int_ior = ior(props, "int_ior", "polypropylene")?;
+    let ext_ior = ior(props, "ext_ior", "air")?;
+    let roughness = RoughnessParams::from_properties(props, cx, false)?;
+    let cx = &*cx;
+    Ok((|| {
+        let (kind, alpha, _, sample_visible) = roughness.build(cx)?;
+        let Scalar::Constant(alpha) = alpha else {
+            return Err(Unevaluable::of_plugin("a textured roughplastic alpha"));
+        };
+        Ok(Box::new(RoughPlastic::new(
+            color(cx, &diffuse_reflectance, SpectrumRole::Reflectance, "diffuse_reflectance", false)?,
+            color(cx, &specular_reflectance, SpectrumRole::Reflectance, "specular_reflectance", false)?,
+            int_ior / ext_ior,
+            nonlinear,
+            kind,
+            alpha,
+            sample_visible,
+            cx.textures(),
+        )))
+    })())
 }
 
 #[cfg(test)]

@@ -9,6 +9,14 @@
 //! colour as weight. Both lobes are Dirac (`delta`); no solid-angle compression (the ray
 //! leaves into the medium it came from), so `eta` is 1. Symmetric in wi.z: the sheet has no
 //! inside.
+//!
+//!
+//! | parameter | type | default | meaning |
+//! |---|---|---|---|
+//! | `int_ior` | float or string | `bk7` (1.5046) | interior IOR: a number or a name (ior.rs) |
+//! | `ext_ior` | float or string | `air` (1.000277) | exterior IOR |
+//! | `specular_reflectance` | spectrum or texture | 1 | a factor on the reflected part (not physical) |
+//! | `specular_transmittance` | spectrum or texture | 1 | a factor on the transmitted part (not physical) |
 
 use glam::{Vec2, Vec3};
 
@@ -16,6 +24,11 @@ use super::fresnel::{fresnel_dielectric, reflect};
 use super::types::BsdfSample;
 use crate::scene::texture::SurfaceContext;
 use crate::scene::texture::Color;
+use super::ior::ior;
+use crate::scene::color::SpectrumRole;
+use crate::scene::error::SceneResult;
+use crate::scene::properties::{color, BuildContext, Built, Properties};
+use crate::scene::spectrum::SpectrumParam;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ThinDielectric {
@@ -71,6 +84,22 @@ impl ThinDielectric {
         };
         (sample.pdf > 0.0).then_some(sample)
     }
+}
+
+/// The `thindielectric` plugin (parameters in the header).
+pub fn from_properties(props: &Properties, cx: &mut dyn BuildContext) -> SceneResult<Built<ThinDielectric>> {
+    let int_ior = ior(props, "int_ior", "bk7")?;
+    let ext_ior = ior(props, "ext_ior", "air")?;
+    let specular_reflectance = props.spectrum(cx, "specular_reflectance", SpectrumParam::uniform(1.0))?;
+    let specular_transmittance = props.spectrum(cx, "specular_transmittance", SpectrumParam::uniform(1.0))?;
+    let cx = &*cx;
+    Ok((|| {
+        Ok(ThinDielectric {
+            eta: int_ior / ext_ior,
+            specular_reflectance: color(cx, &specular_reflectance, SpectrumRole::Reflectance, "specular_reflectance", true)?,
+            specular_transmittance: color(cx, &specular_transmittance, SpectrumRole::Reflectance, "specular_transmittance", true)?,
+        })
+    })())
 }
 
 #[cfg(test)]

@@ -65,14 +65,16 @@ use crate::geometry::{Cylinder, Disk, Shape, Sphere, Transform, TriangleMesh};
 use crate::image::Image;
 use crate::input::bounded::{MAX_SPECTRUM_BYTES, MAX_XML_BYTES};
 use crate::input::{excerpt, read_text_bounded};
-use crate::scene::bsdf_desc::{lookup_ior, Bsdf, ConductorIor, Distribution, Principled, Roughness, CONDUCTOR_MATERIALS, NAMED_IORS};
 use crate::scene::emitter::Emitter;
 use crate::scene::error::{SceneError, SceneResult};
-use crate::scene::scene::{Scene, SceneShape};
+use crate::scene::properties::{parse_f64, parse_floats, tokens, BuildContext, Loc, Object, Prop, Properties, Tag, Unevaluable, Value};
+use crate::scene::registry::{self, BsdfContext};
+use crate::scene::scene::{Scene, SceneBsdf, SceneShape, SceneTexture};
 use crate::scene::sensor::{Camera, Film, FovAxis, Orthographic, Perspective, RFilter, Sensor};
 use crate::scene::settings::{Integrator, ParamValue, Sampler, SamplerKind};
-use crate::scene::spectrum::{FloatParam, Spectrum, SpectrumParam};
-use crate::scene::texture_desc::{FilterType, Texture, WrapMode};
+use crate::scene::spectrum::{Spectrum, SpectrumParam};
+use crate::scene::texture::RenderTexture;
+use crate::scene::textures::TexturePlugin;
 
 use super::options::{Interrupt, LoadOptions};
 
@@ -120,121 +122,6 @@ fn load(text: &str, file: &Path, dir: &Path, options: &LoadOptions) -> SceneResu
 // ============================================================================================
 //   Pass 1: XML → nodes
 // ============================================================================================
-
-/// Where an element is: file, line, and the element as written (`<bsdf type="foo">`).
-#[derive(Clone, Debug)]
-struct Loc {
-    file: Rc<PathBuf>,
-    line: usize,
-    element: String,
-}
-
-impl Loc {
-    fn origin(&self) -> crate::scene::Origin {
-        crate::scene::Origin { file: (*self.file).clone(), line: self.line }
-    }
-    fn err(&self, msg: impl Into<String>) -> SceneError {
-        SceneError::new(msg).in_file(&*self.file).at_line(self.line).at_element(self.element.clone())
-    }
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Tag {
-    Scene,
-    Shape,
-    Bsdf,
-    Texture,
-    /// `<spectrum type="…">`: a spectrum plugin (in Mitsuba, a texture).
-    Spectrum,
-    Emitter,
-    Sensor,
-    Film,
-    RFilter,
-    Sampler,
-    Integrator,
-    Medium,
-    Phase,
-    Volume,
-}
-
-impl Tag {
-    fn from_name(s: &str) -> Option<Tag> {
-        Some(match s {
-            "scene" => Tag::Scene,
-            "shape" => Tag::Shape,
-            "bsdf" => Tag::Bsdf,
-            "texture" => Tag::Texture,
-            "emitter" => Tag::Emitter,
-            "sensor" => Tag::Sensor,
-            "film" => Tag::Film,
-            "rfilter" => Tag::RFilter,
-            "sampler" => Tag::Sampler,
-            "integrator" => Tag::Integrator,
-            "medium" => Tag::Medium,
-            "phase" => Tag::Phase,
-            "volume" => Tag::Volume,
-            _ => return None,
-        })
-    }
-    fn name(&self) -> &'static str {
-        match self {
-            Tag::Scene => "scene",
-            Tag::Shape => "shape",
-            Tag::Bsdf => "bsdf",
-            Tag::Texture => "texture",
-            Tag::Spectrum => "spectrum",
-            Tag::Emitter => "emitter",
-            Tag::Sensor => "sensor",
-            Tag::Film => "film",
-            Tag::RFilter => "rfilter",
-            Tag::Sampler => "sampler",
-            Tag::Integrator => "integrator",
-            Tag::Medium => "medium",
-            Tag::Phase => "phase",
-            Tag::Volume => "volume",
-        }
-    }
-}
-
-#[derive(Clone, Debug)]
-enum Value {
-    Float(f64),
-    Integer(i64),
-    Bool(bool),
-    Str(String),
-    Vector(Vec3),
-    Rgb([f32; 3]),
-    Spectrum(Spectrum),
-    Transform(Transform),
-    /// A nested object (node index).
-    Object(usize),
-    /// `<ref id>`, resolved in pass 2.
-    Ref(String),
-}
-
-impl Value {
-    fn type_name(&self) -> &'static str {
-        match self {
-            Value::Float(_) => "a float",
-            Value::Integer(_) => "an integer",
-            Value::Bool(_) => "a boolean",
-            Value::Str(_) => "a string",
-            Value::Vector(_) => "a point/vector",
-            Value::Rgb(_) => "an rgb colour",
-            Value::Spectrum(_) => "a spectrum",
-            Value::Transform(_) => "a transform",
-            Value::Object(_) => "an object",
-            Value::Ref(_) => "a reference",
-        }
-    }
-}
-
-#[derive(Clone, Debug)]
-struct Prop {
-    name: String,
-    value: Value,
-    loc: Loc,
-}
 
 #[derive(Clone, Debug)]
 struct Node {
@@ -886,23 +773,6 @@ fn camel_to_snake(s: &str) -> String {
     out
 }
 
-fn tokens(s: &str) -> impl Iterator<Item = &str> {
-    s.split(|c: char| c == ',' || c.is_whitespace()).filter(|t| !t.is_empty())
-}
-
-fn parse_f64(s: &str) -> Result<f64, String> {
-    let t = s.trim();
-    match t.parse::<f64>() {
-        Ok(v) if v.is_finite() => Ok(v),
-        Ok(_) => Err(format!("{} is not a finite number", excerpt(s))),
-        Err(_) => Err(format!("could not parse floating point value {}", excerpt(s))),
-    }
-}
-
-fn parse_floats(s: &str) -> Result<Vec<f64>, String> {
-    tokens(s).map(parse_f64).collect()
-}
-
 fn vec3_from(s: &str, loc: &Loc) -> SceneResult<Vec3> {
     let v = parse_floats(s).map_err(|m| loc.err(m))?;
     if v.len() != 3 {
@@ -961,21 +831,9 @@ fn parse_spectrum(s: &str) -> Result<Spectrum, String> {
         wl.push(parse_f64(a)? as f32);
         vals.push(parse_f64(b)? as f32);
     }
-    sampled(wl, vals)
+    Spectrum::sampled(wl, vals)
 }
 
-fn sampled(wavelengths: Vec<f32>, values: Vec<f32>) -> Result<Spectrum, String> {
-    if wavelengths.len() < 2 {
-        return Err("a sampled spectrum needs at least two wavelength:value pairs".into());
-    }
-    if wavelengths.len() != values.len() {
-        return Err(format!("{} wavelengths but {} values", wavelengths.len(), values.len()));
-    }
-    if wavelengths.windows(2).any(|w| w[1] <= w[0]) {
-        return Err("wavelengths must be strictly increasing".into());
-    }
-    Ok(Spectrum::Sampled { wavelengths, values })
-}
 
 fn spectrum_from_file(text: &str) -> Result<Spectrum, String> {
     let (mut wl, mut vals) = (Vec::new(), Vec::new());
@@ -991,7 +849,7 @@ fn spectrum_from_file(text: &str) -> Result<Spectrum, String> {
         wl.push(parse_f64(t[0]).map_err(|m| format!("line {}: {m}", i + 1))? as f32);
         vals.push(parse_f64(t[1]).map_err(|m| format!("line {}: {m}", i + 1))? as f32);
     }
-    sampled(wl, vals)
+    Spectrum::sampled(wl, vals)
 }
 
 /// `name` if absolute and present, else the first `dir/name` that exists in `dirs`, then in
@@ -1008,111 +866,13 @@ fn resolve_in(name: &str, dirs: &[PathBuf], more: &[PathBuf]) -> Option<PathBuf>
 //   Pass 2: nodes → Scene
 // ============================================================================================
 
-/// A node's properties with "was it read" marks, so unread ones can be reported.
-struct Props<'a> {
-    node: &'a Node,
-    used: Vec<Cell<bool>>,
+/// The property bag of a node, for the plugin that reads it.
+fn props_of(node: &Node) -> Properties<'_> {
+    Properties::new(node.tag, &node.plugin, &node.loc, &node.props, &node.search, node.legacy)
 }
 
-impl<'a> Props<'a> {
-    fn new(node: &'a Node) -> Props<'a> {
-        Props { node, used: node.props.iter().map(|_| Cell::new(false)).collect() }
-    }
-    fn err(&self, msg: impl Into<String>) -> SceneError {
-        self.node.loc.err(msg)
-    }
-    fn has(&self, name: &str) -> bool {
-        self.node.props.iter().any(|p| p.name == name)
-    }
-    fn get(&self, name: &str) -> Option<&'a Prop> {
-        let i = self.node.props.iter().position(|p| p.name == name)?;
-        self.used[i].set(true);
-        Some(&self.node.props[i])
-    }
-    fn type_err(&self, p: &Prop, want: &str) -> SceneError {
-        p.loc.err(format!("{} of <{} type={}> must be {want}, not {}", excerpt(&p.name), self.node.tag.name(), excerpt(&self.node.plugin), p.value.type_name()))
-    }
-    fn opt_float(&self, name: &str) -> SceneResult<Option<f32>> {
-        match self.get(name) {
-            None => Ok(None),
-            Some(Prop { value: Value::Float(v), .. }) => Ok(Some(*v as f32)),
-            Some(Prop { value: Value::Integer(v), .. }) => Ok(Some(*v as f32)),
-            Some(p) => Err(self.type_err(p, "a <float>")),
-        }
-    }
-    fn float(&self, name: &str, default: f32) -> SceneResult<f32> {
-        Ok(self.opt_float(name)?.unwrap_or(default))
-    }
-    fn opt_int(&self, name: &str) -> SceneResult<Option<i64>> {
-        match self.get(name) {
-            None => Ok(None),
-            Some(Prop { value: Value::Integer(v), .. }) => Ok(Some(*v)),
-            Some(p) => Err(self.type_err(p, "an <integer>")),
-        }
-    }
-    fn int(&self, name: &str, default: i64) -> SceneResult<i64> {
-        Ok(self.opt_int(name)?.unwrap_or(default))
-    }
-    fn u32(&self, name: &str, default: u32) -> SceneResult<u32> {
-        let p = self.node.props.iter().find(|p| p.name == name);
-        let v = self.int(name, default as i64)?;
-        u32::try_from(v).map_err(|_| match p {
-            Some(p) => p.loc.err(format!("\"{name}\" must be a non-negative integer below 2³², got {v}")),
-            None => self.err(format!("\"{name}\" out of range")),
-        })
-    }
-    fn bool(&self, name: &str, default: bool) -> SceneResult<bool> {
-        match self.get(name) {
-            None => Ok(default),
-            Some(Prop { value: Value::Bool(v), .. }) => Ok(*v),
-            Some(p) => Err(self.type_err(p, "a <boolean>")),
-        }
-    }
-    fn opt_string(&self, name: &str) -> SceneResult<Option<(String, &'a Loc)>> {
-        match self.get(name) {
-            None => Ok(None),
-            Some(Prop { value: Value::Str(v), loc, .. }) => Ok(Some((v.clone(), loc))),
-            Some(p) => Err(self.type_err(p, "a <string>")),
-        }
-    }
-    fn opt_vector(&self, name: &str) -> SceneResult<Option<Vec3>> {
-        match self.get(name) {
-            None => Ok(None),
-            Some(Prop { value: Value::Vector(v), .. }) => Ok(Some(*v)),
-            Some(p) => Err(self.type_err(p, "a <point> or <vector>")),
-        }
-    }
-    fn transform(&self, name: &str) -> SceneResult<Option<Transform>> {
-        match self.get(name) {
-            None => Ok(None),
-            Some(Prop { value: Value::Transform(t), .. }) => Ok(Some(*t)),
-            Some(p) => Err(self.type_err(p, "a <transform>")),
-        }
-    }
-    /// Object-valued properties (nested or referenced) not yet read, in order.
-    fn objects(&self) -> Vec<&'a Prop> {
-        self.node
-            .props
-            .iter()
-            .enumerate()
-            .filter(|(i, p)| !self.used[*i].get() && matches!(p.value, Value::Object(_) | Value::Ref(_)))
-            .map(|(i, p)| {
-                self.used[i].set(true);
-                p
-            })
-            .collect()
-    }
-    /// Every property must have been read: Mitsuba's "unreferenced property" is an error.
-    fn finish(&self) -> SceneResult<()> {
-        for (i, p) in self.node.props.iter().enumerate() {
-            if !self.used[i].get() {
-                let what = if p.name.starts_with("_arg_") { "unexpected nested object".to_string() } else { format!("unknown parameter {}", excerpt(&p.name)) };
-                return Err(p.loc.err(format!("{what} for <{} type={}> (unreferenced property)", self.node.tag.name(), excerpt(&self.node.plugin))));
-            }
-        }
-        Ok(())
-    }
-}
+/// Longest chain of nested BSDFs a material may have (deeper: refused where used).
+const MAX_BSDF_HEIGHT: usize = 16;
 
 #[derive(Clone, Copy, Debug)]
 enum Built {
@@ -1127,11 +887,15 @@ struct Builder<'p> {
     /// Objects built so far (the interrupt is polled every `POLL_EVERY`).
     objects: usize,
     shapes: Vec<SceneShape>,
-    bsdfs: Vec<Bsdf>,
+    bsdfs: Vec<SceneBsdf>,
     bsdf_origins: Vec<crate::scene::Origin>,
     emitters: Vec<Emitter>,
     emitter_origins: Vec<crate::scene::Origin>,
-    textures: Vec<Texture>,
+    textures: Vec<SceneTexture>,
+    /// `textures` as the renderer evaluates them, a zero constant for those it cannot.
+    all_textures: Vec<RenderTexture>,
+    /// Per BSDF being built, the BSDFs it took so far.
+    nested: Vec<Vec<usize>>,
     groups: Vec<Vec<SceneShape>>,
     built: HashMap<usize, Built>,
     in_progress: Vec<usize>,
@@ -1140,15 +904,9 @@ struct Builder<'p> {
 
 const SUPPORTED: &[(Tag, &[&str])] = &[
     (Tag::Shape, &["obj", "ply", "serialized", "rectangle", "cube", "sphere", "disk", "cylinder", "shapegroup", "instance"]),
-    (
-        Tag::Bsdf,
-        &[
-            "diffuse", "twosided", "conductor", "roughconductor", "dielectric", "thindielectric", "roughdielectric", "plastic",
-            "roughplastic", "mask", "bumpmap", "normalmap", "blendbsdf", "null", "principled", "principledthin",
-        ],
-    ),
-    (Tag::Texture, &["bitmap", "checkerboard", "mesh_attribute", "rawconstant"]),
-    (Tag::Spectrum, &["uniform", "srgb", "regular", "irregular", "blackbody", "rawconstant"]),
+    (Tag::Bsdf, &[]),
+    (Tag::Texture, &[]),
+    (Tag::Spectrum, &[]),
     (Tag::Emitter, &["area", "point", "spot", "constant", "envmap", "directional"]),
     (Tag::Sensor, &["perspective", "orthographic"]),
     (Tag::Film, &["hdrfilm"]),
@@ -1163,6 +921,73 @@ const SUPPORTED: &[(Tag, &[&str])] = &[
     ),
 ];
 
+impl BuildContext for Builder<'_> {
+    fn describe(&self, via: &Prop) -> SceneResult<(Tag, String, String)> {
+        let n = self.node(self.target(via)?);
+        Ok((n.tag, n.plugin.clone(), n.loc.element.clone()))
+    }
+
+    fn build(&mut self, via: &Prop) -> SceneResult<Object> {
+        let i = self.target(via)?;
+        match self.node(i).tag {
+            Tag::Texture | Tag::Spectrum => self.build_texture_node(i, via),
+            Tag::Bsdf => {
+                let b = self.build_bsdf(i, via)?;
+                if let Some(top) = self.nested.last_mut() {
+                    top.push(b);
+                }
+                Ok(Object::Bsdf(b))
+            }
+            _ => Err(via.loc.err(format!("{} must be a texture, spectrum or bsdf, not {}", excerpt(&via.name), self.node(i).loc.element))),
+        }
+    }
+
+    fn texture(&self, i: usize) -> Option<&RenderTexture> {
+        self.textures.get(i)?.texture.as_ref()
+    }
+
+    fn textures(&self) -> &[RenderTexture] {
+        &self.all_textures
+    }
+
+    fn resolve_file(&self, props: &Properties, name: &str) -> SceneResult<(PathBuf, String)> {
+        let Some((f, loc)) = props.opt_string(name)? else {
+            return Err(props.err(format!("missing required parameter \"{name}\"")));
+        };
+        match resolve_in(&f, props.search, &self.p.final_search) {
+            Some(p) => Ok((p, f)),
+            None => {
+                let dirs: Vec<String> = props.search.iter().chain(&self.p.final_search).map(|d| d.display().to_string()).collect();
+                let mut dedup: Vec<String> = Vec::new();
+                for d in dirs {
+                    if !dedup.contains(&d) {
+                        dedup.push(d);
+                    }
+                }
+                Err(loc.err(format!("file {} not found (searched: {})", excerpt(&f), dedup.join(", "))))
+            }
+        }
+    }
+
+    fn load_image(&mut self, props: &Properties, raw: bool) -> SceneResult<(PathBuf, Arc<Image>)> {
+        let (path, _) = self.resolve_file(props, "filename")?;
+        if let Some(img) = self.images.get(&(path.clone(), raw)) {
+            return Ok((path, img.clone()));
+        }
+        let r = if raw { crate::image::read_texture_raw(&path) } else { crate::image::read_texture(&path) };
+        let loc = &props.get("filename").map(|p| p.loc.clone()).unwrap_or_else(|| props.loc.clone());
+        let img = Arc::new(r.map_err(|e| loc.err(format!("cannot load image: {e}")))?);
+        self.images.insert((path.clone(), raw), img.clone());
+        Ok((path, img))
+    }
+}
+
+impl BsdfContext for Builder<'_> {
+    fn bsdf(&self, i: usize) -> &SceneBsdf {
+        &self.bsdfs[i]
+    }
+}
+
 impl<'p> Builder<'p> {
     fn new(p: &'p Parser<'p>) -> Builder<'p> {
         Builder {
@@ -1174,6 +999,8 @@ impl<'p> Builder<'p> {
             emitters: vec![],
             emitter_origins: vec![],
             textures: vec![],
+            all_textures: vec![],
+            nested: vec![],
             groups: vec![],
             built: HashMap::new(),
             in_progress: vec![],
@@ -1188,7 +1015,17 @@ impl<'p> Builder<'p> {
     /// Check the node's plugin is one we build; the error names the plugin.
     fn check_plugin(&self, i: usize) -> SceneResult<()> {
         let n = self.node(i);
-        match SUPPORTED.iter().find(|(t, _)| *t == n.tag) {
+        let registered = match n.tag {
+            Tag::Bsdf => Some(registry::names(registry::BSDFS)),
+            Tag::Texture => Some(registry::names(registry::TEXTURES)),
+            Tag::Spectrum => Some(registry::names(registry::SPECTRA)),
+            _ => None,
+        };
+        let found = match &registered {
+            Some(names) => Some((n.tag, names.as_slice())),
+            None => SUPPORTED.iter().find(|(t, _)| *t == n.tag).copied(),
+        };
+        match found {
             None => Err(n.loc.err(format!("<{}> is not supported (participating media and volumes are outside montelux's scope)", n.tag.name()))),
             Some((_, list)) if !list.contains(&n.plugin.as_str()) => Err(n.loc.err(format!(
                 "{} plugin {} is not supported (supported: {})",
@@ -1220,43 +1057,11 @@ impl<'p> Builder<'p> {
         Ok(())
     }
 
-    fn resolve_file(&self, props: &Props, name: &str) -> SceneResult<(PathBuf, String)> {
-        let Some((f, loc)) = props.opt_string(name)? else {
-            return Err(props.err(format!("missing required parameter \"{name}\"")));
-        };
-        let node = props.node;
-        match resolve_in(&f, &node.search, &self.p.final_search) {
-            Some(p) => Ok((p, f)),
-            None => {
-                let dirs: Vec<String> = node.search.iter().chain(&self.p.final_search).map(|d| d.display().to_string()).collect();
-                let mut dedup: Vec<String> = Vec::new();
-                for d in dirs {
-                    if !dedup.contains(&d) {
-                        dedup.push(d);
-                    }
-                }
-                Err(loc.err(format!("file {} not found (searched: {})", excerpt(&f), dedup.join(", "))))
-            }
-        }
-    }
-
-    fn load_image(&mut self, props: &Props, raw: bool) -> SceneResult<(PathBuf, Arc<Image>)> {
-        let (path, _) = self.resolve_file(props, "filename")?;
-        if let Some(img) = self.images.get(&(path.clone(), raw)) {
-            return Ok((path, img.clone()));
-        }
-        let r = if raw { crate::image::read_texture_raw(&path) } else { crate::image::read_texture(&path) };
-        let loc = &props.get("filename").map(|p| p.loc.clone()).unwrap_or_else(|| props.node.loc.clone());
-        let img = Arc::new(r.map_err(|e| loc.err(format!("cannot load image: {e}")))?);
-        self.images.insert((path.clone(), raw), img.clone());
-        Ok((path, img))
-    }
-
     // ---------------------------------------------------------------- scene
 
     fn build_scene(mut self) -> SceneResult<Scene> {
         let root = self.node(0);
-        let props = Props::new(root);
+        let props = props_of(root);
         let mut sensor_node: Option<usize> = None;
         let mut integrator_node: Option<usize> = None;
         for prop in props.objects() {
@@ -1358,7 +1163,7 @@ impl<'p> Builder<'p> {
         }
         self.enter(i, via)?;
         let node = self.node(i);
-        let props = Props::new(node);
+        let props = props_of(node);
         let mut members = Vec::new();
         for prop in props.objects() {
             let c = self.target(prop)?;
@@ -1391,7 +1196,7 @@ impl<'p> Builder<'p> {
     fn shape_parts(&mut self, i: usize, via: &Prop, in_group: bool) -> SceneResult<(Vec<SceneShape>, Option<SpectrumParam>)> {
         self.check_plugin(i)?;
         let node = self.node(i);
-        let props = Props::new(node);
+        let props = props_of(node);
         let plugin = node.plugin.as_str();
         if plugin == "shapegroup" {
             return Err(node.loc.err("a shapegroup must be a direct child of the scene"));
@@ -1515,8 +1320,8 @@ impl<'p> Builder<'p> {
                     if area.is_some() {
                         return Err(prop.loc.err("a shape takes one area emitter"));
                     }
-                    let ep = Props::new(cn);
-                    let radiance = self.emission_param(&ep, "radiance", 1.0)?;
+                    let ep = props_of(cn);
+                    let radiance = ep.emission(self, "radiance", 1.0)?;
                     ep.finish()?;
                     area = Some(radiance);
                 }
@@ -1540,145 +1345,6 @@ impl<'p> Builder<'p> {
         e
     }
 
-    // ---------------------------------------------------------------- parameters
-
-    fn spectrum_param(&mut self, props: &Props, name: &str, default: SpectrumParam) -> SceneResult<SpectrumParam> {
-        let Some(p) = props.get(name) else { return Ok(default) };
-        Ok(match &p.value {
-            Value::Float(v) => SpectrumParam::uniform(*v as f32),
-            Value::Integer(v) => SpectrumParam::uniform(*v as f32),
-            Value::Rgb(c) => SpectrumParam::rgb(*c),
-            Value::Spectrum(s) => SpectrumParam::Value(s.clone()),
-            Value::Object(_) | Value::Ref(_) => {
-                let i = self.target(p)?;
-                match self.node(i).tag {
-                    Tag::Texture | Tag::Spectrum => match self.build_texture_node(i, p)? {
-                        Either::Spectrum(s) => SpectrumParam::Value(s),
-                        Either::Texture(t) => SpectrumParam::Texture(t),
-                    },
-                    _ => return Err(p.loc.err(format!("\"{name}\" must be a spectrum or a texture, not {}", self.node(i).loc.element))),
-                }
-            }
-            _ => return Err(props.type_err(p, "a spectrum (<rgb>, <spectrum>, <float> or a <texture>)")),
-        })
-    }
-
-    /// An emitter's radiance, intensity or irradiance. Mitsuba's RGB variants take a plain
-    /// number there — `<float>`, `<integer>`, `<spectrum type="uniform">`, or the default — as
-    /// the grey (v, v, v), but a `<spectrum value="v"/>` as a flat spectrum, v·xyz_to_srgb(1, 1, 1)
-    /// (see `scene::color`). The former are stored as `Spectrum::Rgb([v; 3])`, so that an
-    /// emitter's `Spectrum::Uniform` always means the latter.
-    fn emission_param(&mut self, props: &Props, name: &str, default: f32) -> SceneResult<SpectrumParam> {
-        let grey = |v: f32| SpectrumParam::rgb([v; 3]);
-        let uniform_plugin = match props.get(name) {
-            None => return Ok(grey(default)),
-            Some(Prop { value: Value::Float(v), .. }) => return Ok(grey(*v as f32)),
-            Some(Prop { value: Value::Integer(v), .. }) => return Ok(grey(*v as f32)),
-            Some(p @ Prop { value: Value::Object(_) | Value::Ref(_), .. }) => {
-                let n = self.node(self.target(p)?);
-                n.tag == Tag::Spectrum && n.plugin == "uniform"
-            }
-            Some(_) => false,
-        };
-        Ok(match self.spectrum_param(props, name, grey(default))? {
-            SpectrumParam::Value(Spectrum::Uniform(v)) if uniform_plugin => grey(v),
-            other => other,
-        })
-    }
-
-    fn float_param(&mut self, props: &Props, name: &str, default: Option<f32>) -> SceneResult<FloatParam> {
-        let Some(p) = props.get(name) else {
-            return default.map(FloatParam::Value).ok_or_else(|| props.err(format!("missing required parameter \"{name}\"")));
-        };
-        Ok(match &p.value {
-            Value::Float(v) => FloatParam::Value(*v as f32),
-            Value::Integer(v) => FloatParam::Value(*v as f32),
-            Value::Spectrum(Spectrum::Uniform(v)) => FloatParam::Value(*v),
-            Value::Rgb(c) if c[0] == c[1] && c[1] == c[2] => FloatParam::Value(c[0]),
-            Value::Object(_) | Value::Ref(_) => {
-                let i = self.target(p)?;
-                match self.node(i).tag {
-                    Tag::Texture | Tag::Spectrum => match self.build_texture_node(i, p)? {
-                        Either::Spectrum(Spectrum::Uniform(v)) => FloatParam::Value(v),
-                        Either::Spectrum(_) => return Err(p.loc.err(format!("\"{name}\" must be a scalar, not a coloured spectrum"))),
-                        Either::Texture(t) => FloatParam::Texture(t),
-                    },
-                    _ => return Err(p.loc.err(format!("\"{name}\" must be a float or a texture, not {}", self.node(i).loc.element))),
-                }
-            }
-            _ => return Err(props.type_err(p, "a <float> or a <texture>")),
-        })
-    }
-
-    /// int_ior / ext_ior: a number or a name from Mitsuba's table; a number must be finite
-    /// and positive (Mitsuba: "indices of refraction must be positive"; a zero or negative
-    /// one would make the surface vanish from the render).
-    fn ior(&self, props: &Props, name: &str, default: &str) -> SceneResult<f32> {
-        let positive = |v: f64, loc: &Loc| {
-            let f = v as f32;
-            if f.is_finite() && f > 0.0 {
-                Ok(f)
-            } else {
-                Err(loc.err(format!("{name} of <bsdf type={}> must be a finite index of refraction > 0, got {v}", excerpt(&props.node.plugin))))
-            }
-        };
-        match props.get(name) {
-            None => Ok(lookup_ior(default).unwrap_or(1.0)),
-            Some(Prop { value: Value::Float(v), loc, .. }) => positive(*v, loc),
-            Some(Prop { value: Value::Integer(v), loc, .. }) => positive(*v as f64, loc),
-            Some(Prop { value: Value::Str(s), loc, .. }) => lookup_ior(s).ok_or_else(|| {
-                let names: Vec<&str> = NAMED_IORS.iter().map(|(n, _)| *n).collect();
-                loc.err(format!("unknown IOR name {} (known: {})", excerpt(s), names.join(", ")))
-            }),
-            Some(p) => Err(props.type_err(p, "a <float> or a <string> material name")),
-        }
-    }
-
-    fn roughness(&mut self, props: &Props, anisotropic: bool) -> SceneResult<Roughness> {
-        let distribution = match props.opt_string("distribution")? {
-            None => Distribution::Beckmann,
-            Some((s, loc)) => match s.as_str() {
-                "beckmann" => Distribution::Beckmann,
-                "ggx" => Distribution::Ggx,
-                _ => return Err(loc.err(format!("unknown microfacet distribution {} (expected beckmann or ggx)", excerpt(&s)))),
-            },
-        };
-        let (alpha_u, alpha_v) = if anisotropic && (props.has("alpha_u") || props.has("alpha_v")) {
-            if !props.has("alpha_u") || !props.has("alpha_v") {
-                return Err(props.err("give both alpha_u and alpha_v"));
-            }
-            if props.has("alpha") {
-                return Err(props.err("give either alpha or alpha_u/alpha_v, not both"));
-            }
-            (self.float_param(props, "alpha_u", None)?, self.float_param(props, "alpha_v", None)?)
-        } else {
-            let a = self.float_param(props, "alpha", Some(0.1))?;
-            (a.clone(), a)
-        };
-        let sample_visible = props.bool("sample_visible", true)?;
-        Ok(Roughness { distribution, alpha_u, alpha_v, sample_visible })
-    }
-
-    fn conductor_ior(&mut self, props: &Props) -> SceneResult<ConductorIor> {
-        let material = props.opt_string("material")?;
-        let explicit = props.has("eta") || props.has("k");
-        match material {
-            Some((m, loc)) if m != "none" => {
-                if explicit {
-                    return Err(loc.err("give either eta/k or material, not both"));
-                }
-                if !CONDUCTOR_MATERIALS.contains(&m.as_str()) {
-                    return Err(loc.err(format!("unknown conductor material {} (known: {}, none)", excerpt(&m), CONDUCTOR_MATERIALS.join(", "))));
-                }
-                Ok(ConductorIor::Material(m))
-            }
-            _ => Ok(ConductorIor::Explicit {
-                eta: self.spectrum_param(props, "eta", SpectrumParam::uniform(0.0))?,
-                k: self.spectrum_param(props, "k", SpectrumParam::uniform(1.0))?,
-            }),
-        }
-    }
-
     // ---------------------------------------------------------------- bsdfs
 
     fn build_bsdf(&mut self, i: usize, via: &Prop) -> SceneResult<usize> {
@@ -1693,302 +1359,64 @@ impl<'p> Builder<'p> {
             return Err(via.loc.err(format!("expected a bsdf, found {}", node.loc.element)));
         }
         self.check_plugin(i)?;
+        let plugin = registry::find(registry::BSDFS, &node.plugin).ok_or_else(|| node.loc.err("bsdf plugin not registered"))?;
         self.enter(i, via)?;
-        let props = Props::new(node);
-        let nested = |b: &mut Self, want: usize| -> SceneResult<Vec<usize>> {
-            let mut v = Vec::new();
-            for prop in props.objects() {
-                let c = b.target(prop)?;
-                if b.node(c).tag != Tag::Bsdf {
-                    return Err(prop.loc.err(format!("<bsdf type=\"{}\"> expects nested bsdfs here, not {}", node.plugin, b.node(c).loc.element)));
-                }
-                v.push(b.build_bsdf(c, prop)?);
-            }
-            if v.len() != want && !(want == 2 && v.len() == 1 && node.plugin == "twosided") {
-                return Err(node.loc.err(format!("<bsdf type=\"{}\"> needs {want} nested bsdf(s), got {}", node.plugin, v.len())));
-            }
-            Ok(v)
-        };
-        let legacy_refl = node.legacy && node.plugin == "diffuse" && props.has("diffuse_reflectance");
-        let bsdf = match node.plugin.as_str() {
-            "diffuse" => {
-                let name = if legacy_refl { "diffuse_reflectance" } else { "reflectance" };
-                Bsdf::Diffuse { reflectance: self.spectrum_param(&props, name, SpectrumParam::uniform(0.5))? }
-            }
-            "twosided" => {
-                let v = nested(self, 2)?;
-                Bsdf::TwoSided { front: v[0], back: *v.get(1).unwrap_or(&v[0]) }
-            }
-            "conductor" | "roughconductor" => {
-                let ior = self.conductor_ior(&props)?;
-                let specular_reflectance = self.spectrum_param(&props, "specular_reflectance", SpectrumParam::uniform(1.0))?;
-                if node.plugin == "conductor" {
-                    Bsdf::Conductor { ior, specular_reflectance }
-                } else {
-                    let roughness = self.roughness(&props, true)?;
-                    Bsdf::RoughConductor { ior, specular_reflectance, roughness }
-                }
-            }
-            "dielectric" | "thindielectric" | "roughdielectric" => {
-                let int_ior = self.ior(&props, "int_ior", "bk7")?;
-                let ext_ior = self.ior(&props, "ext_ior", "air")?;
-                let specular_reflectance = self.spectrum_param(&props, "specular_reflectance", SpectrumParam::uniform(1.0))?;
-                let specular_transmittance = self.spectrum_param(&props, "specular_transmittance", SpectrumParam::uniform(1.0))?;
-                match node.plugin.as_str() {
-                    "dielectric" => Bsdf::Dielectric { int_ior, ext_ior, specular_reflectance, specular_transmittance },
-                    "thindielectric" => Bsdf::ThinDielectric { int_ior, ext_ior, specular_reflectance, specular_transmittance },
-                    _ => {
-                        let roughness = self.roughness(&props, true)?;
-                        Bsdf::RoughDielectric { int_ior, ext_ior, specular_reflectance, specular_transmittance, roughness }
-                    }
-                }
-            }
-            "plastic" | "roughplastic" => {
-                let diffuse_reflectance = self.spectrum_param(&props, "diffuse_reflectance", SpectrumParam::uniform(0.5))?;
-                let specular_reflectance = self.spectrum_param(&props, "specular_reflectance", SpectrumParam::uniform(1.0))?;
-                let nonlinear = props.bool("nonlinear", false)?;
-                let int_ior = self.ior(&props, "int_ior", "polypropylene")?;
-                let ext_ior = self.ior(&props, "ext_ior", "air")?;
-                if node.plugin == "plastic" {
-                    Bsdf::Plastic { diffuse_reflectance, specular_reflectance, nonlinear, int_ior, ext_ior }
-                } else {
-                    let roughness = self.roughness(&props, false)?;
-                    Bsdf::RoughPlastic { diffuse_reflectance, specular_reflectance, nonlinear, int_ior, ext_ior, roughness }
-                }
-            }
-            "mask" => {
-                let opacity = self.float_param(&props, "opacity", Some(0.5))?;
-                Bsdf::Mask { opacity, nested: nested(self, 1)?[0] }
-            }
-            "null" => Bsdf::Null,
-            "blendbsdf" => {
-                let weight = self.float_param(&props, "weight", None)?;
-                let v = nested(self, 2)?;
-                Bsdf::Blend { weight, bsdfs: [v[0], v[1]] }
-            }
-            "normalmap" => {
-                let Some(p) = props.get("normalmap") else {
-                    return Err(node.loc.err("missing required parameter \"normalmap\" (a texture)"));
-                };
-                let normalmap = self.texture_index(p)?;
-                props.bool("flip_invalid_normals", true)?;
-                props.bool("use_shadowing_function", true)?;
-                Bsdf::NormalMap { normalmap, nested: nested_one_bsdf(self, &props, node)? }
-            }
-            "bumpmap" => {
-                let scale = props.float("scale", 1.0)?;
-                props.bool("flip_invalid_normals", true)?;
-                props.bool("use_shadowing_function", true)?;
-                let (mut tex, mut inner) = (None, None);
-                for prop in props.objects() {
-                    let c = self.target(prop)?;
-                    match self.node(c).tag {
-                        Tag::Texture | Tag::Spectrum if tex.is_none() => tex = Some(self.texture_index(prop)?),
-                        Tag::Bsdf if inner.is_none() => inner = Some(self.build_bsdf(c, prop)?),
-                        _ => return Err(prop.loc.err("a bumpmap takes one texture and one nested bsdf")),
-                    }
-                }
-                match (tex, inner) {
-                    (Some(texture), Some(nested)) => Bsdf::BumpMap { texture, scale, nested },
-                    _ => return Err(node.loc.err("a bumpmap needs a nested texture and a nested bsdf")),
-                }
-            }
-            "principled" | "principledthin" => {
-                let thin = node.plugin == "principledthin";
-                let z = Some(0.0);
-                let base_color = self.spectrum_param(&props, "base_color", SpectrumParam::uniform(0.5))?;
-                let pr = Principled {
-                    base_color,
-                    roughness: self.float_param(&props, "roughness", Some(0.5))?,
-                    metallic: if thin { FloatParam::Value(0.0) } else { self.float_param(&props, "metallic", z)? },
-                    specular: if thin { 0.5 } else { props.float("specular", 0.5)? },
-                    spec_tint: self.float_param(&props, "spec_tint", z)?,
-                    anisotropic: self.float_param(&props, "anisotropic", z)?,
-                    sheen: self.float_param(&props, "sheen", z)?,
-                    sheen_tint: self.float_param(&props, "sheen_tint", z)?,
-                    clearcoat: if thin { FloatParam::Value(0.0) } else { self.float_param(&props, "clearcoat", z)? },
-                    clearcoat_gloss: if thin { FloatParam::Value(0.0) } else { self.float_param(&props, "clearcoat_gloss", z)? },
-                    spec_trans: self.float_param(&props, "spec_trans", z)?,
-                    eta: if thin {
-                        Some(self.float_param(&props, "eta", Some(1.5))?)
-                    } else if props.has("eta") {
-                        if props.has("specular") {
-                            return Err(node.loc.err("give either eta or specular, not both"));
-                        }
-                        Some(self.float_param(&props, "eta", None)?)
-                    } else {
-                        None
-                    },
-                    diff_trans: if thin { self.float_param(&props, "diff_trans", z)? } else { FloatParam::Value(0.0) },
-                    flatness: self.float_param(&props, "flatness", z)?,
-                };
-                for rate in [
-                    "diffuse_reflectance_sampling_rate",
-                    "main_specular_sampling_rate",
-                    "clearcoat_sampling_rate",
-                    "specular_reflectance_sampling_rate",
-                    "specular_transmittance_sampling_rate",
-                    "diffuse_transmittance_sampling_rate",
-                ] {
-                    props.opt_float(rate)?;
-                }
-                if thin {
-                    Bsdf::PrincipledThin(Box::new(pr))
-                } else {
-                    Bsdf::Principled(Box::new(pr))
-                }
-            }
-            other => return Err(node.loc.err(format!("bsdf plugin {} is not supported", excerpt(other)))),
-        };
+        let props = props_of(node);
+        self.nested.push(Vec::new());
+        let built = plugin(&props, self);
+        let nested = self.nested.pop().unwrap_or_default();
+        let mut material = built?;
         props.finish()?;
         self.in_progress.pop();
+        let height = nested.iter().map(|&j| self.bsdfs[j].height + 1).max().unwrap_or(0);
+        if height > MAX_BSDF_HEIGHT {
+            // (a shape using it is refused by the world; building it would copy its nested
+            // materials once per path through them)
+            material = Err(Unevaluable::of_plugin(format!("BSDFs nested more than {MAX_BSDF_HEIGHT} deep")));
+        }
+        if let Err(u) = &mut material {
+            if u.at.is_none() {
+                u.at = Some(node.loc.origin());
+            }
+        }
         let idx = self.bsdfs.len();
-        self.bsdfs.push(bsdf);
-        self.bsdf_origins.push(self.node(i).loc.origin());
+        self.bsdfs.push(SceneBsdf { kind: node.plugin.clone(), material, nested, height });
+        self.bsdf_origins.push(node.loc.origin());
         self.built.insert(i, Built::Bsdf(idx));
         Ok(idx)
     }
 
     // ---------------------------------------------------------------- textures
 
-    fn texture_index(&mut self, p: &Prop) -> SceneResult<usize> {
-        let i = self.target(p)?;
-        match self.node(i).tag {
-            Tag::Texture | Tag::Spectrum => match self.build_texture_node(i, p)? {
-                Either::Texture(t) => Ok(t),
-                Either::Spectrum(_) => Err(p.loc.err("expected a texture, got a constant spectrum")),
-            },
-            _ => Err(p.loc.err(format!("\"{}\" must be a texture, not {}", p.name, self.node(i).loc.element))),
-        }
-    }
-
-    fn build_texture_node(&mut self, i: usize, via: &Prop) -> SceneResult<Either> {
+    fn build_texture_node(&mut self, i: usize, via: &Prop) -> SceneResult<Object> {
         if let Some(Built::Texture(t)) = self.built.get(&i) {
-            return Ok(Either::Texture(*t));
+            return Ok(Object::Texture(*t));
         }
         // textures reference textures (`checkerboard`'s `color0`…): a cycle would recurse forever
         self.enter(i, via)?;
-        let r = self.build_texture_node_inner(i, via);
+        let r = self.build_texture_node_inner(i);
         self.in_progress.pop();
         r
     }
 
-    fn build_texture_node_inner(&mut self, i: usize, via: &Prop) -> SceneResult<Either> {
+    fn build_texture_node_inner(&mut self, i: usize) -> SceneResult<Object> {
         self.check_plugin(i)?;
         let node = self.node(i);
-        let props = Props::new(node);
-        let to_uv = |props: &Props| -> SceneResult<Mat3> {
-            let legacy = node.legacy && ["uoffset", "voffset", "uscale", "vscale"].iter().any(|k| props.has(k));
-            if legacy {
-                let uo = props.float("uoffset", 0.0)?;
-                let vo = props.float("voffset", 0.0)?;
-                let us = props.float("uscale", 1.0)?;
-                let vs = props.float("vscale", 1.0)?;
-                return Ok(Mat3::from_scale(Vec2::new(us, vs)) * Mat3::from_translation(Vec2::new(uo, vo)));
-            }
-            Ok(props.transform("to_uv")?.map(|t| uv_matrix(&t.matrix)).unwrap_or(Mat3::IDENTITY))
-        };
-        let result = match (node.tag, node.plugin.as_str()) {
-            (Tag::Spectrum, "uniform") => Either::Spectrum(Spectrum::Uniform(props.float("value", 1.0)?)),
-            (Tag::Spectrum, "srgb") => match props.get("color") {
-                Some(Prop { value: Value::Rgb(c), .. }) => Either::Spectrum(Spectrum::Rgb(*c)),
-                Some(p) => return Err(props.type_err(p, "an <rgb>")),
-                None => return Err(node.loc.err("missing required parameter \"color\"")),
-            },
-            (Tag::Spectrum, "blackbody") => {
-                let t = props.opt_float("temperature")?.ok_or_else(|| node.loc.err("missing required parameter \"temperature\""))?;
-                if t <= 0.0 {
-                    return Err(node.loc.err(format!("temperature must be positive, got {t}")));
-                }
-                props.opt_float("wavelength_min")?;
-                props.opt_float("wavelength_max")?;
-                Either::Spectrum(Spectrum::Blackbody { temperature: t })
-            }
-            (Tag::Spectrum, "regular") => {
-                let lo = props.float("wavelength_min", 360.0)?;
-                let hi = props.float("wavelength_max", 830.0)?;
-                let (v, loc) = props.opt_string("values")?.ok_or_else(|| node.loc.err("missing required parameter \"values\""))?;
-                let vals: Vec<f32> = parse_floats(&v).map_err(|m| loc.err(m))?.into_iter().map(|x| x as f32).collect();
-                let n = vals.len();
-                if n < 2 {
-                    return Err(loc.err("a regular spectrum needs at least 2 values"));
-                }
-                let wl = (0..n).map(|k| lo + (hi - lo) * k as f32 / (n - 1) as f32).collect();
-                Either::Spectrum(sampled(wl, vals).map_err(|m| loc.err(m))?)
-            }
-            (Tag::Spectrum, "irregular") => {
-                let (w, loc) = props.opt_string("wavelengths")?.ok_or_else(|| node.loc.err("missing required parameter \"wavelengths\""))?;
-                let (v, _) = props.opt_string("values")?.ok_or_else(|| node.loc.err("missing required parameter \"values\""))?;
-                let wl = parse_floats(&w).map_err(|m| loc.err(m))?.into_iter().map(|x| x as f32).collect();
-                let vals = parse_floats(&v).map_err(|m| loc.err(m))?.into_iter().map(|x| x as f32).collect();
-                Either::Spectrum(sampled(wl, vals).map_err(|m| loc.err(m))?)
-            }
-            (_, "rawconstant") => {
-                let (value, channels) = match props.get("value") {
-                    Some(Prop { value: Value::Float(v), .. }) => (Vec3::splat(*v as f32), 1),
-                    Some(Prop { value: Value::Integer(v), .. }) => (Vec3::splat(*v as f32), 1),
-                    Some(Prop { value: Value::Vector(v), .. }) => (*v, 3),
-                    Some(Prop { value: Value::Rgb(c), .. }) => (Vec3::from(*c), 3),
-                    Some(p) => return Err(props.type_err(p, "a <float> or a <vector>")),
-                    None => return Err(node.loc.err("missing required parameter \"value\"")),
-                };
-                self.push_texture(i, Texture::RawConstant { value, channels }, &props)?
-            }
-            (Tag::Texture, "bitmap") => {
-                let raw = props.bool("raw", false)?;
-                let (filename, image) = self.load_image(&props, raw)?;
-                let filter = match props.opt_string("filter_type")? {
-                    None => FilterType::Bilinear,
-                    Some((s, loc)) => match s.as_str() {
-                        "bilinear" => FilterType::Bilinear,
-                        "nearest" => FilterType::Nearest,
-                        _ => return Err(loc.err(format!("unknown filter_type {} (expected nearest or bilinear)", excerpt(&s)))),
-                    },
-                };
-                let wrap = match props.opt_string("wrap_mode")? {
-                    None => WrapMode::Repeat,
-                    Some((s, loc)) => match s.as_str() {
-                        "repeat" => WrapMode::Repeat,
-                        "mirror" => WrapMode::Mirror,
-                        "clamp" => WrapMode::Clamp,
-                        _ => return Err(loc.err(format!("unknown wrap_mode {} (expected repeat, mirror or clamp)", excerpt(&s)))),
-                    },
-                };
-                props.bool("accel", true)?;
-                if let Some((f, loc)) = props.opt_string("format")? {
-                    if !matches!(f.as_str(), "auto" | "variant") {
-                        return Err(loc.err(format!("bitmap format {} is not supported (auto only)", excerpt(&f))));
-                    }
-                }
-                let to_uv = to_uv(&props)?;
-                self.push_texture(i, Texture::Bitmap { filename, image, filter, wrap, raw, to_uv }, &props)?
-            }
-            (Tag::Texture, "checkerboard") => {
-                let color0 = self.spectrum_param(&props, "color0", SpectrumParam::uniform(0.4))?;
-                let color1 = self.spectrum_param(&props, "color1", SpectrumParam::uniform(0.2))?;
-                let to_uv = to_uv(&props)?;
-                self.push_texture(i, Texture::Checkerboard { color0, color1, to_uv }, &props)?
-            }
-            (Tag::Texture, "mesh_attribute") => {
-                let (name, loc) = props.opt_string("name")?.ok_or_else(|| node.loc.err("missing required parameter \"name\""))?;
-                if !(name.starts_with("vertex_") || name.starts_with("face_")) {
-                    return Err(loc.err(format!("mesh attribute {} must start with vertex_ or face_", excerpt(&name))));
-                }
-                let scale = props.float("scale", 1.0)?;
-                self.push_texture(i, Texture::MeshAttribute { name, scale }, &props)?
-            }
-            (_, other) => return Err(node.loc.err(format!("{} plugin {} is not supported", node.tag.name(), excerpt(other)))),
-        };
-        let _ = via;
+        let table = if node.tag == Tag::Spectrum { registry::SPECTRA } else { registry::TEXTURES };
+        let plugin = registry::find(table, &node.plugin).ok_or_else(|| node.loc.err("texture plugin not registered"))?;
+        let props = props_of(node);
+        let built = plugin(&props, self)?;
         props.finish()?;
-        Ok(result)
-    }
-
-    fn push_texture(&mut self, i: usize, t: Texture, _props: &Props) -> SceneResult<Either> {
-        let idx = self.textures.len();
-        self.textures.push(t);
-        self.built.insert(i, Built::Texture(idx));
-        Ok(Either::Texture(idx))
+        Ok(match built {
+            TexturePlugin::Constant(s) => Object::Spectrum(s),
+            TexturePlugin::Texture(texture) => {
+                let idx = self.textures.len();
+                self.all_textures.push(texture.clone().unwrap_or(RenderTexture::Constant(Vec3::ZERO)));
+                self.textures.push(SceneTexture { kind: node.plugin.clone(), texture });
+                self.built.insert(i, Built::Texture(idx));
+                Object::Texture(idx)
+            }
+        })
     }
 
     // ---------------------------------------------------------------- emitters
@@ -1999,7 +1427,7 @@ impl<'p> Builder<'p> {
         }
         self.check_plugin(i)?;
         let node = self.node(i);
-        let props = Props::new(node);
+        let props = props_of(node);
         let to_world = props.transform("to_world")?;
         let e = match node.plugin.as_str() {
             "point" => {
@@ -2010,22 +1438,22 @@ impl<'p> Builder<'p> {
                     (None, Some(t)) => t.point(Vec3::ZERO),
                     (None, None) => Vec3::ZERO,
                 };
-                Emitter::Point { position, intensity: self.emission_param(&props, "intensity", 1.0)? }
+                Emitter::Point { position, intensity: props.emission(self, "intensity", 1.0)? }
             }
             "spot" => {
-                let intensity = self.emission_param(&props, "intensity", 1.0)?;
+                let intensity = props.emission(self, "intensity", 1.0)?;
                 let cutoff_angle = props.float("cutoff_angle", 20.0)?;
                 let beam_width = props.float("beam_width", cutoff_angle * 0.75)?;
                 if !(cutoff_angle > 0.0 && cutoff_angle <= 180.0 && beam_width > 0.0) {
                     return Err(node.loc.err(format!("spot angles must be positive (cutoff_angle {cutoff_angle}, beam_width {beam_width})")));
                 }
                 let texture = match props.get("texture") {
-                    Some(p) => Some(self.texture_index(p)?),
+                    Some(p) => Some(props.texture_of(self, p)?),
                     None => None,
                 };
                 Emitter::Spot { to_world: to_world.unwrap_or_default(), intensity, cutoff_angle, beam_width, texture }
             }
-            "constant" => Emitter::Constant { radiance: self.emission_param(&props, "radiance", 1.0)? },
+            "constant" => Emitter::Constant { radiance: props.emission(self, "radiance", 1.0)? },
             "envmap" => {
                 let (filename, image) = self.load_image(&props, false)?;
                 let scale = props.float("scale", 1.0)?;
@@ -2040,7 +1468,7 @@ impl<'p> Builder<'p> {
                     (None, None) => Vec3::Z,
                 };
                 let direction = d.try_normalize().ok_or_else(|| node.loc.err("the direction must be non-zero"))?;
-                Emitter::Directional { direction, irradiance: self.emission_param(&props, "irradiance", 1.0)? }
+                Emitter::Directional { direction, irradiance: props.emission(self, "irradiance", 1.0)? }
             }
             other => return Err(node.loc.err(format!("emitter plugin {} is not supported", excerpt(other)))),
         };
@@ -2058,7 +1486,7 @@ impl<'p> Builder<'p> {
     fn build_sensor(&mut self, i: usize) -> SceneResult<Sensor> {
         self.check_plugin(i)?;
         let node = self.node(i);
-        let props = Props::new(node);
+        let props = props_of(node);
         let (mut film, mut sampler) = (None, None);
         for prop in props.objects() {
             let c = self.target(prop)?;
@@ -2103,7 +1531,7 @@ impl<'p> Builder<'p> {
     fn build_film(&mut self, i: usize) -> SceneResult<Film> {
         self.check_plugin(i)?;
         let node = self.node(i);
-        let props = Props::new(node);
+        let props = props_of(node);
         let width = props.u32("width", 768)?;
         let height = props.u32("height", 576)?;
         if width == 0 || height == 0 {
@@ -2163,7 +1591,7 @@ impl<'p> Builder<'p> {
     fn build_rfilter(&mut self, i: usize) -> SceneResult<RFilter> {
         self.check_plugin(i)?;
         let node = self.node(i);
-        let props = Props::new(node);
+        let props = props_of(node);
         let f = match node.plugin.as_str() {
             "box" => RFilter::Box,
             "gaussian" => RFilter::Gaussian { stddev: props.float("stddev", 0.5)? },
@@ -2182,7 +1610,7 @@ impl<'p> Builder<'p> {
     fn build_sampler(&mut self, i: usize) -> SceneResult<Sampler> {
         self.check_plugin(i)?;
         let node = self.node(i);
-        let props = Props::new(node);
+        let props = props_of(node);
         let kind = match node.plugin.as_str() {
             "independent" => SamplerKind::Independent,
             "stratified" => SamplerKind::Stratified,
@@ -2212,7 +1640,7 @@ impl<'p> Builder<'p> {
     fn build_integrator(&mut self, i: usize) -> SceneResult<Integrator> {
         self.check_plugin(i)?;
         let node = self.node(i);
-        let props = Props::new(node);
+        let props = props_of(node);
         if node.plugin == "moment" {
             let inner = props.objects();
             props.finish()?;
@@ -2261,35 +1689,8 @@ impl<'p> Builder<'p> {
     }
 }
 
-/// A constant spectrum (from a spectrum plugin) or a texture index.
-enum Either {
-    Spectrum(Spectrum),
-    Texture(usize),
-}
-
-fn nested_one_bsdf(b: &mut Builder, props: &Props, node: &Node) -> SceneResult<usize> {
-    let mut out = None;
-    for prop in props.objects() {
-        let c = b.target(prop)?;
-        if b.node(c).tag != Tag::Bsdf || out.is_some() {
-            return Err(prop.loc.err(format!("<bsdf type=\"{}\"> takes one nested bsdf, not {}", node.plugin, b.node(c).loc.element)));
-        }
-        out = Some(b.build_bsdf(c, prop)?);
-    }
-    out.ok_or_else(|| node.loc.err(format!("<bsdf type=\"{}\"> needs a nested bsdf", node.plugin)))
-}
-
-/// The 2-D affine part of a 4×4 `to_uv` transform: rows/columns x, y and the translation.
-fn uv_matrix(m: &Mat4) -> Mat3 {
-    Mat3::from_cols(
-        Vec3::new(m.x_axis.x, m.x_axis.y, 0.0),
-        Vec3::new(m.y_axis.x, m.y_axis.y, 0.0),
-        Vec3::new(m.w_axis.x, m.w_axis.y, 1.0),
-    )
-}
-
 /// Mitsuba's `parse_fov`: (fov as given, its axis, the horizontal fov) in degrees.
-fn parse_fov(props: &Props, aspect: f64) -> SceneResult<(f32, FovAxis, f32)> {
+fn parse_fov(props: &Properties, aspect: f64) -> SceneResult<(f32, FovAxis, f32)> {
     if props.has("fov") && props.has("focal_length") {
         return Err(props.err("give either fov or focal_length, not both"));
     }
@@ -2308,7 +1709,7 @@ fn parse_fov(props: &Props, aspect: f64) -> SceneResult<(f32, FovAxis, f32)> {
         (f as f64, axis)
     } else {
         props.opt_string("fov_axis")?;
-        let (f, loc) = props.opt_string("focal_length")?.unwrap_or(("50mm".into(), &props.node.loc));
+        let (f, loc) = props.opt_string("focal_length")?.unwrap_or(("50mm".into(), props.loc));
         let num = f.strip_suffix("mm").unwrap_or(&f);
         let mm = parse_f64(num).map_err(|_| loc.err(format!("could not parse focal_length {} (expected e.g. \"50mm\")", excerpt(&f))))?;
         if mm <= 0.0 {

@@ -6,7 +6,29 @@ use std::path::{Path, PathBuf};
 use glam::{Mat4, Vec3};
 
 use super::*;
+use crate::scene::bsdf::conductor::named_conductor;
+use crate::scene::bsdf::microfacet::MicrofacetType;
+use crate::scene::color::{spectrum_to_rgb, SpectrumRole};
+use crate::scene::material::Material;
 use crate::scene::sensor::Camera;
+use crate::scene::texture::{Color, FilterType, Scalar, WrapMode};
+
+/// Scene BSDF `i`'s material, or the message of why it cannot be evaluated.
+fn material(s: &Scene, i: usize) -> Result<Material, String> {
+    s.bsdfs[i].material.clone().map_err(|u| u.what)
+}
+
+/// The material a `diffuse` of reflectance `spectrum` builds (the colour converted as Mitsuba
+/// 3's RGB variants do).
+fn diffuse_of(spectrum: &Spectrum) -> Result<Material, String> {
+    spectrum_to_rgb(spectrum, SpectrumRole::Reflectance)
+        .map(|c| Material::Diffuse { reflectance: Color::Constant(Vec3::from(c)) })
+        .map_err(|e| format!("diffuse reflectance: {e}; this spectrum"))
+}
+
+fn constant(spectrum: &Spectrum, role: SpectrumRole) -> Color {
+    Color::Constant(Vec3::from(spectrum_to_rgb(spectrum, role).unwrap()))
+}
 
 /// The shared validation set, or None (the test skips, visibly) in a plain clone.
 #[track_caller]
@@ -148,7 +170,7 @@ fn include_path_and_cycles() {
         <sensor type="perspective"><film type="hdrfilm"><integer name="width" value="$w"/></film></sensor></scene>"#).unwrap();
     let s = load_file(&d.join("main.xml"), &[]).unwrap();
     assert_eq!((s.shapes.len(), s.bsdfs.len(), s.sensor.film.width), (2, 2, 7));
-    assert!(matches!(s.bsdfs[s.shapes[1].bsdf.unwrap()], Bsdf::Conductor { .. }));
+    assert!(matches!(material(&s, s.shapes[1].bsdf.unwrap()), Ok(Material::Conductor(_))));
     // cycle a → b → a
     std::fs::write(d.join("a.xml"), r#"<scene version="3.0.0"><include filename="b.xml"/></scene>"#).unwrap();
     std::fs::write(d.join("b.xml"), r#"<scene version="3.0.0">
@@ -177,7 +199,7 @@ fn refs_ids_and_moment() {
         <integrator type="moment"><integrator type="direct"><integer name="emitter_samples" value="2"/></integrator></integrator>"#);
     assert_eq!(s.shapes[0].bsdf, s.shapes[1].bsdf);
     assert_eq!(s.bsdfs.len(), 1);
-    assert!(matches!(s.bsdfs[0], Bsdf::Diffuse { reflectance: SpectrumParam::Texture(0) }));
+    assert_eq!(material(&s, 0), Ok(Material::Diffuse { reflectance: Color::Texture(0) }));
     assert_eq!((s.integrator.kind.as_str(), s.integrator.emitter_samples, s.integrator.bsdf_samples), ("direct", Some(2), Some(1)));
     let e = err(r#"<shape type="cube"><ref id="nothing"/></shape>"#);
     assert!(e.contains("undefined id \"nothing\""), "{e}");
@@ -213,8 +235,8 @@ fn legacy_camel_case_is_upgraded() {
     let want = 2.0 * ((20f64.to_radians().tan()) * 2.0).atan().to_degrees();
     assert!((pc.x_fov as f64 - want).abs() < 1e-4);
     assert_eq!(pc.to_world.point(Vec3::ZERO), Vec3::X);
-    assert_eq!(s.bsdfs[0], Bsdf::Diffuse { reflectance: SpectrumParam::rgb([0.2; 3]) });
-    assert!(matches!(s.bsdfs[1], Bsdf::Dielectric { int_ior, .. } if int_ior == 1.333));
+    assert_eq!(material(&s, 0), diffuse_of(&Spectrum::Rgb([0.2; 3])));
+    assert!(matches!(material(&s, 1), Ok(Material::Dielectric(d)) if d.eta == 1.333 / 1.000277));
     // in 3.0 the camelCase name is simply unknown (integrators keep unknown names in `params`)
     let e = err(r#"<sensor type="perspective"><sampler type="independent"><integer name="sampleCount" value="3"/></sampler></sensor>"#);
     assert!(e.contains("sampleCount") && e.contains("unreferenced"), "{e}");
@@ -231,19 +253,19 @@ fn spectra_forms() {
         <bsdf type="diffuse"><spectrum name="reflectance" type="blackbody"><float name="temperature" value="3000"/></spectrum></bsdf>
         <bsdf type="diffuse"><spectrum name="reflectance" type="regular"><float name="wavelength_min" value="400"/><float name="wavelength_max" value="600"/><string name="values" value="1, 2, 3"/></spectrum></bsdf>
         <bsdf type="diffuse"><spectrum name="reflectance" type="srgb"><rgb name="color" value="0.5"/></spectrum></bsdf>"#);
-    let r: Vec<SpectrumParam> = s.bsdfs.iter().map(|b| match b { Bsdf::Diffuse { reflectance } => reflectance.clone(), _ => panic!() }).collect();
-    assert_eq!(r[0], SpectrumParam::uniform(0.5));
-    assert_eq!(r[1], SpectrumParam::Value(Spectrum::Sampled { wavelengths: vec![400.0, 500.0, 600.0], values: vec![0.1, 0.2, 0.3] }));
-    assert_eq!(r[2], SpectrumParam::uniform(0.25));
-    assert_eq!(r[3], SpectrumParam::rgb([0.1, 0.2, 0.3]));
-    assert_eq!(r[4], SpectrumParam::Value(Spectrum::Blackbody { temperature: 3000.0 }));
-    assert_eq!(r[5], SpectrumParam::Value(Spectrum::Sampled { wavelengths: vec![400.0, 500.0, 600.0], values: vec![1.0, 2.0, 3.0] }));
-    assert_eq!(r[6], SpectrumParam::rgb([0.5; 3]));
+    let r: Vec<Result<Material, String>> = (0..s.bsdfs.len()).map(|i| material(&s, i)).collect();
+    assert_eq!(r[0], diffuse_of(&Spectrum::Uniform(0.5)));
+    assert_eq!(r[1], diffuse_of(&Spectrum::Sampled { wavelengths: vec![400.0, 500.0, 600.0], values: vec![0.1, 0.2, 0.3] }));
+    assert_eq!(r[2], diffuse_of(&Spectrum::Uniform(0.25)));
+    assert_eq!(r[3], diffuse_of(&Spectrum::Rgb([0.1, 0.2, 0.3])));
+    assert_eq!(r[4], diffuse_of(&Spectrum::Blackbody { temperature: 3000.0 }));
+    assert_eq!(r[5], diffuse_of(&Spectrum::Sampled { wavelengths: vec![400.0, 500.0, 600.0], values: vec![1.0, 2.0, 3.0] }));
+    assert_eq!(r[6], diffuse_of(&Spectrum::Rgb([0.5; 3])));
     // from a file
     let d = temp_dir("spd");
     std::fs::write(d.join("s.spd"), "# comment\n400 0.5\n700 0.25\n").unwrap();
     let s = load_string(r#"<scene version="3.0.0"><bsdf type="diffuse"><spectrum name="reflectance" filename="s.spd"/></bsdf></scene>"#, &d, &[]).unwrap();
-    assert!(matches!(&s.bsdfs[0], Bsdf::Diffuse { reflectance: SpectrumParam::Value(Spectrum::Sampled { values, .. }) } if values == &vec![0.5, 0.25]));
+    assert_eq!(material(&s, 0), diffuse_of(&Spectrum::Sampled { wavelengths: vec![400.0, 700.0], values: vec![0.5, 0.25] }));
     for bad in [r#"value="500:1, 400:2""#, r#"value="400:x""#, r#"value="1 2""#, r#"value="1" filename="x""#] {
         let e = err(&format!("<bsdf type=\"diffuse\"><spectrum name=\"reflectance\" {bad}/></bsdf>"));
         assert!(e.contains("<spectrum"), "{e}");
@@ -276,28 +298,26 @@ fn every_bsdf() {
     for k in ["diffuse", "twosided", "conductor", "roughconductor", "dielectric", "thindielectric", "roughdielectric", "plastic", "roughplastic", "mask", "bumpmap", "normalmap", "blendbsdf", "principled", "principledthin"] {
         assert!(kinds.contains(&k), "{k} missing from {kinds:?}");
     }
-    let find = |k: &str| s.bsdfs.iter().find(|b| b.kind() == k).unwrap();
-    assert!(matches!(find("twosided"), Bsdf::TwoSided { front, back } if front == back));
+    let find = |k: &str| material(&s, s.bsdfs.iter().position(|b| b.kind() == k).unwrap());
+    let first_twosided = s.bsdfs.iter().find(|b| b.kind() == "twosided").unwrap();
+    assert_eq!(first_twosided.nested.len(), 1);
+    assert!(matches!(find("twosided"), Ok(Material::TwoSided { bsdfs }) if bsdfs[0] == bsdfs[1]));
     match find("roughconductor") {
-        Bsdf::RoughConductor { ior: ConductorIor::Explicit { eta, k }, roughness, .. } => {
-            assert_eq!((eta, k), (&SpectrumParam::uniform(0.0), &SpectrumParam::uniform(1.0)));
-            assert_eq!((roughness.distribution, &roughness.alpha_u, &roughness.alpha_v, roughness.sample_visible), (Distribution::Ggx, &FloatParam::Value(0.3), &FloatParam::Value(0.1), false));
+        Ok(Material::RoughConductor(r)) => {
+            assert_eq!((r.eta, r.k), (constant(&Spectrum::Uniform(0.0), SpectrumRole::Unbounded), constant(&Spectrum::Uniform(1.0), SpectrumRole::Unbounded)));
+            assert_eq!((r.kind, r.alpha_u, r.alpha_v, r.sample_visible), (MicrofacetType::Ggx, Scalar::Constant(0.3), Scalar::Constant(0.1), false));
         }
         b => panic!("{b:?}"),
     }
-    assert!(matches!(find("conductor"), Bsdf::Conductor { ior: ConductorIor::Material(m), .. } if m == "Au"));
-    assert!(matches!(find("dielectric"), Bsdf::Dielectric { int_ior, ext_ior, .. } if *int_ior == 1.7 && *ext_ior == 1.333));
-    assert!(matches!(find("thindielectric"), Bsdf::ThinDielectric { int_ior, ext_ior, .. } if *int_ior == 1.5046 && *ext_ior == 1.000277));
-    assert!(matches!(find("plastic"), Bsdf::Plastic { int_ior, nonlinear: true, .. } if *int_ior == 1.49));
-    assert!(matches!(find("roughdielectric"), Bsdf::RoughDielectric { roughness, .. } if roughness.distribution == Distribution::Beckmann && roughness.alpha_u == FloatParam::Value(0.2)));
-    match find("principled") {
-        Bsdf::Principled(pr) => assert_eq!((pr.specular, &pr.roughness, &pr.metallic, &pr.eta), (0.5, &FloatParam::Value(0.5), &FloatParam::Value(0.7), &None)),
-        _ => unreachable!(),
-    }
-    match find("principledthin") {
-        Bsdf::PrincipledThin(pr) => assert_eq!((&pr.eta, &pr.diff_trans), (&Some(FloatParam::Value(1.33)), &FloatParam::Value(0.4))),
-        _ => unreachable!(),
-    }
+    let (eta, k) = named_conductor("Au").unwrap();
+    assert!(matches!(find("conductor"), Ok(Material::Conductor(c)) if (c.eta, c.k) == (Color::Constant(Vec3::from(eta)), Color::Constant(Vec3::from(k)))));
+    assert!(matches!(find("dielectric"), Ok(Material::Dielectric(d)) if d.eta == 1.7 / 1.333));
+    assert!(matches!(find("thindielectric"), Ok(Material::ThinDielectric(d)) if d.eta == 1.5046 / 1.000277));
+    assert!(matches!(find("plastic"), Ok(Material::Plastic(p)) if p.nonlinear && p.eta == 1.49 / 1.000277));
+    assert!(matches!(find("roughdielectric"), Ok(Material::RoughDielectric(r)) if r.kind == MicrofacetType::Beckmann && r.alpha_u == Scalar::Constant(0.2)));
+    // read and checked, not evaluated yet (a render using them is refused, naming the shape)
+    assert_eq!(find("principled"), Err("bsdf \"principled\"".to_string()));
+    assert_eq!(find("principledthin"), Err("bsdf \"principledthin\"".to_string()));
     for (bad, want) in [
         (r#"<bsdf type="conductor"><string name="material" value="Unobtainium"/></bsdf>"#, "Unobtainium"),
         (r#"<bsdf type="dielectric"><string name="int_ior" value="glass?"/></bsdf>"#, "glass?"),
@@ -348,15 +368,21 @@ fn textures_emitters_sensors_films_samplers() {
     assert!(s.shapes[1].flip_normals && matches!(s.shapes[1].shape, Shape::Cylinder(_)));
     let Shape::Cylinder(c) = &s.shapes[1].shape else { panic!() };
     assert!((c.to_world.point(Vec3::new(0.0, 0.0, 1.0)) - Vec3::new(0.0, 0.0, 3.0)).length() < 1e-6);
-    match &s.textures[0] {
-        Texture::Bitmap { filter, wrap, raw, to_uv, .. } => {
-            assert_eq!((*filter, *wrap, *raw), (FilterType::Nearest, WrapMode::Clamp, false));
+    match &s.textures[0].texture {
+        Some(RenderTexture::Bitmap { filter, wrap, to_uv, .. }) => {
+            assert_eq!((*filter, *wrap), (FilterType::Nearest, WrapMode::Clamp));
             assert!((to_uv.transform_point2(glam::Vec2::new(1.0, 1.0)) - glam::Vec2::new(2.5, 2.0)).length() < 1e-6);
         }
         t => panic!("{t:?}"),
     }
-    assert!(matches!(&s.textures[1], Texture::Bitmap { raw: true, filter: FilterType::Bilinear, wrap: WrapMode::Repeat, .. }));
-    assert!(matches!(&s.textures[2], Texture::MeshAttribute { name, scale } if name == "vertex_color" && *scale == 2.0));
+    match (&s.textures[0].texture, &s.textures[1].texture) {
+        // raw: the same file read without sRGB decoding
+        (Some(RenderTexture::Bitmap { image: srgb, .. }), Some(RenderTexture::Bitmap { image: raw, filter: FilterType::Bilinear, wrap: WrapMode::Repeat, .. })) => {
+            assert!(!std::sync::Arc::ptr_eq(srgb, raw) && srgb.data != raw.data);
+        }
+        t => panic!("{t:?}"),
+    }
+    assert!(matches!(&s.textures[2].texture, Some(RenderTexture::MeshAttribute { name, scale }) if name == "vertex_color" && *scale == 2.0));
     assert!(matches!(s.sensor.camera, Camera::Orthographic(ref o) if o.near_clip == 0.5));
     let f = &s.sensor.film;
     assert_eq!((f.width, f.height, f.crop_offset_x, f.crop_width, f.crop_height, f.rfilter), (64, 32, 8, 16, 32, RFilter::Tent { radius: 2.0 }));
@@ -536,7 +562,7 @@ fn scene_mesh_attributes_scenes_keep_their_attributes() {
         ("test_mesh_attributes_3_vertex_direct.xml", "vertex_color"),
     ] {
         let s = load_file(&dir.join(file), &[]).unwrap_or_else(|e| panic!("{file}: {e}"));
-        assert!(s.textures.iter().any(|t| matches!(t, Texture::MeshAttribute { name: n, scale } if n == name && *scale == 1.0)), "{file}");
+        assert!(s.textures.iter().any(|t| matches!(&t.texture, Some(RenderTexture::MeshAttribute { name: n, scale }) if n == name && *scale == 1.0)), "{file}");
         let meshes: Vec<&TriangleMesh> = s.shapes.iter().filter_map(|sh| if let Shape::Mesh(m) = &sh.shape { Some(m.mesh()) } else { None }).collect();
         assert_eq!(meshes.len(), 1, "{file}");
         let m = meshes[0];
