@@ -49,6 +49,16 @@ impl Method {
     /// Radiance along a camera ray.
     #[inline]
     pub fn radiance(&self, world: &super::World, ray: &crate::geometry::Ray, sampler: &mut super::sampler::Sampler) -> glam::Vec3 {
+        // a sensor measuring over a surface (irradiancemeter) draws its own ray and weight
+        if let Some((ray, weight)) = world.camera.sample(ray, world.geometry(), &mut || sampler.next_2d()) {
+            return self.estimate(world, &ray, sampler) * weight;
+        }
+        self.estimate(world, ray, sampler)
+    }
+
+    /// Radiance along a ray, by this estimator.
+    #[inline]
+    fn estimate(&self, world: &super::World, ray: &crate::geometry::Ray, sampler: &mut super::sampler::Sampler) -> glam::Vec3 {
         match *self {
             Method::Direct { strategy, heuristic, emitter_samples, bsdf_samples, hide_emitters } => {
                 super::direct::radiance(world, ray, sampler, strategy, heuristic, emitter_samples, bsdf_samples, hide_emitters)

@@ -14,6 +14,7 @@ pub mod properties;
 pub mod registry;
 pub mod scene;
 pub mod sensor;
+pub mod sensors;
 pub mod settings;
 pub mod spectra;
 pub mod spectrum;

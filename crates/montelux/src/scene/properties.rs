@@ -24,7 +24,7 @@ use super::color::{spectrum_to_rgb, SpectrumRole};
 use super::error::{SceneError, SceneResult};
 use super::spectrum::{FloatParam, Spectrum, SpectrumParam};
 use super::texture::{Color, RenderTexture, Scalar};
-use crate::geometry::Transform;
+use crate::geometry::{Shape, Transform};
 use crate::image::Image;
 use crate::input::excerpt;
 
@@ -332,6 +332,9 @@ pub trait BuildContext {
     /// Every texture so far, a zero constant standing in for those it cannot evaluate (for
     /// constructors that look at texture means).
     fn textures(&self) -> &[RenderTexture];
+    /// The shape a sensor is attached to (`<shape><sensor …/></shape>`): its index, the
+    /// shape, and whether its normals are flipped; None for anything else.
+    fn attached_shape(&self) -> Option<(usize, &Shape, bool)>;
     /// The file named by the string property `name`, found in the search folders: (path,
     /// the name as written).
     fn resolve_file(&self, props: &Properties, name: &str) -> SceneResult<(PathBuf, String)>;

@@ -12,6 +12,8 @@ use super::error::SceneResult;
 use super::material::Material;
 use super::properties::{BuildContext, Built, Properties};
 use super::scene::SceneBsdf;
+use super::sensor::{Camera, Film};
+use super::sensors::{orthographic, perspective};
 use super::spectra;
 use super::textures::{bitmap, checkerboard, mesh_attribute, rawconstant, TexturePlugin};
 
@@ -27,6 +29,8 @@ pub trait BsdfContext: BuildContext {
 
 pub type BsdfPlugin = fn(&Properties, &mut dyn BsdfContext) -> SceneResult<Built<Material>>;
 pub type TexturePluginFn = fn(&Properties, &mut dyn BuildContext) -> SceneResult<TexturePlugin>;
+/// A sensor plugin, given the film its `<sensor>` holds.
+pub type SensorPluginFn = fn(&Properties, &mut dyn BuildContext, &Film) -> SceneResult<Camera>;
 
 /// `<bsdf type="…">`.
 pub const BSDFS: &[(&str, BsdfPlugin)] = &[
@@ -79,6 +83,12 @@ pub const SPECTRA: &[(&str, TexturePluginFn)] = &[
     ("irregular", spectra::irregular),
     ("blackbody", spectra::blackbody),
     ("rawconstant", rawconstant::from_properties),
+];
+
+/// `<sensor type="…">`.
+pub const SENSORS: &[(&str, SensorPluginFn)] = &[
+    ("perspective", perspective::from_properties),
+    ("orthographic", orthographic::from_properties),
 ];
 
 /// The constructor `name` of a table.

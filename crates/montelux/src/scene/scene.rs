@@ -159,7 +159,7 @@ impl Scene {
             camera_direction: cam.direction().to_array(),
             x_fov: match cam {
                 Camera::Perspective(p) => Some(p.x_fov),
-                Camera::Orthographic(_) => None,
+                Camera::Orthographic(_) | Camera::Plugin(_) => None,
             },
             width: self.sensor.film.width,
             height: self.sensor.film.height,

@@ -6,8 +6,11 @@
 //! the image's right is the camera's −x (`look_at` puts +x at up × forward, i.e. left), and
 //! the principal point is shifted by (offset_x, offset_y) in units of the film size.
 
+use std::sync::Arc;
+
 use glam::Vec3;
 
+use super::sensors::SensorModel;
 use super::settings::Sampler;
 use crate::geometry::Transform;
 
@@ -45,10 +48,23 @@ pub struct Orthographic {
     pub far_clip: f32,
 }
 
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug)]
 pub enum Camera {
     Perspective(Perspective),
     Orthographic(Orthographic),
+    /// A sensor that generates its own rays (scene/sensors/*.rs: radiancemeter, …).
+    Plugin(Arc<dyn SensorModel>),
+}
+
+impl PartialEq for Camera {
+    fn eq(&self, other: &Camera) -> bool {
+        match (self, other) {
+            (Camera::Perspective(a), Camera::Perspective(b)) => a == b,
+            (Camera::Orthographic(a), Camera::Orthographic(b)) => a == b,
+            (Camera::Plugin(a), Camera::Plugin(b)) => Arc::ptr_eq(a, b),
+            _ => false,
+        }
+    }
 }
 
 impl Camera {
@@ -56,6 +72,7 @@ impl Camera {
         match self {
             Camera::Perspective(p) => &p.to_world,
             Camera::Orthographic(o) => &o.to_world,
+            Camera::Plugin(s) => s.to_world(),
         }
     }
     /// Camera position in world space.
@@ -70,6 +87,7 @@ impl Camera {
         match self {
             Camera::Perspective(_) => "perspective",
             Camera::Orthographic(_) => "orthographic",
+            Camera::Plugin(s) => s.kind(),
         }
     }
 }

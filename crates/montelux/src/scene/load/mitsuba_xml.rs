@@ -70,7 +70,8 @@ use crate::scene::error::{SceneError, SceneResult};
 use crate::scene::properties::{parse_f64, parse_floats, tokens, BuildContext, Loc, Object, Prop, Properties, Tag, Unevaluable, Value};
 use crate::scene::registry::{self, BsdfContext};
 use crate::scene::scene::{Scene, SceneBsdf, SceneShape, SceneTexture};
-use crate::scene::sensor::{Camera, Film, FovAxis, Orthographic, Perspective, RFilter, Sensor};
+use crate::scene::sensor::{Film, RFilter, Sensor};
+use crate::scene::sensors::perspective;
 use crate::scene::settings::{Integrator, ParamValue, Sampler, SamplerKind};
 use crate::scene::spectrum::{Spectrum, SpectrumParam};
 use crate::scene::texture::RenderTexture;
@@ -896,6 +897,11 @@ struct Builder<'p> {
     all_textures: Vec<RenderTexture>,
     /// Per BSDF being built, the BSDFs it took so far.
     nested: Vec<Vec<usize>>,
+    /// A `<sensor>` found in the shape being read, and the sensors attached to shapes
+    /// (sensor node, shape index); the sensor's shape, once chosen.
+    pending_sensor: Option<usize>,
+    attached_sensors: Vec<(usize, usize)>,
+    sensor_shape: Option<usize>,
     groups: Vec<Vec<SceneShape>>,
     built: HashMap<usize, Built>,
     in_progress: Vec<usize>,
@@ -908,7 +914,7 @@ const SUPPORTED: &[(Tag, &[&str])] = &[
     (Tag::Texture, &[]),
     (Tag::Spectrum, &[]),
     (Tag::Emitter, &["area", "point", "spot", "constant", "envmap", "directional"]),
-    (Tag::Sensor, &["perspective", "orthographic"]),
+    (Tag::Sensor, &[]),
     (Tag::Film, &["hdrfilm"]),
     (Tag::RFilter, &["box", "gaussian", "tent"]),
     (Tag::Sampler, &["independent", "stratified", "multijitter", "ldsampler", "orthogonal"]),
@@ -948,6 +954,11 @@ impl BuildContext for Builder<'_> {
 
     fn textures(&self) -> &[RenderTexture] {
         &self.all_textures
+    }
+
+    fn attached_shape(&self) -> Option<(usize, &Shape, bool)> {
+        let i = self.sensor_shape?;
+        self.shapes.get(i).map(|s| (i, &s.shape, s.flip_normals))
     }
 
     fn resolve_file(&self, props: &Properties, name: &str) -> SceneResult<(PathBuf, String)> {
@@ -1001,6 +1012,9 @@ impl<'p> Builder<'p> {
             textures: vec![],
             all_textures: vec![],
             nested: vec![],
+            pending_sensor: None,
+            attached_sensors: vec![],
+            sensor_shape: None,
             groups: vec![],
             built: HashMap::new(),
             in_progress: vec![],
@@ -1019,6 +1033,7 @@ impl<'p> Builder<'p> {
             Tag::Bsdf => Some(registry::names(registry::BSDFS)),
             Tag::Texture => Some(registry::names(registry::TEXTURES)),
             Tag::Spectrum => Some(registry::names(registry::SPECTRA)),
+            Tag::Sensor => Some(registry::names(registry::SENSORS)),
             _ => None,
         };
         let found = match &registered {
@@ -1115,6 +1130,14 @@ impl<'p> Builder<'p> {
             }
         }
         props.finish()?;
+        for &(i, shape) in &self.attached_sensors {
+            if let Some(prev) = sensor_node {
+                let pl = &self.node(prev).loc;
+                return Err(self.node(i).loc.err(format!("more than one <sensor> (the first is at line {}); montelux renders one sensor", pl.line)));
+            }
+            sensor_node = Some(i);
+            self.sensor_shape = Some(shape);
+        }
         let sensor = match sensor_node {
             Some(i) => self.build_sensor(i)?,
             None => default_sensor(),
@@ -1153,6 +1176,9 @@ impl<'p> Builder<'p> {
                 s.id = node.id.clone();
             }
             self.shapes.push(s);
+            if let Some(sensor) = self.pending_sensor.take() {
+                self.attached_sensors.push((sensor, index));
+            }
         }
         Ok(())
     }
@@ -1326,6 +1352,9 @@ impl<'p> Builder<'p> {
                     area = Some(radiance);
                 }
                 Tag::Medium | Tag::Phase | Tag::Volume => self.check_plugin(c)?,
+                // a sensor attached to the shape (an irradiancemeter measures over it)
+                Tag::Sensor if !in_group && self.pending_sensor.is_none() => self.pending_sensor = Some(c),
+                Tag::Sensor => return Err(prop.loc.err("a sensor can be attached to one shape outside shapegroups, one per shape")),
                 _ => return Err(prop.loc.err(format!("a shape cannot contain {}", cn.loc.element))),
             }
         }
@@ -1498,32 +1527,8 @@ impl<'p> Builder<'p> {
         }
         let film = film.unwrap_or_default();
         let sampler = sampler.unwrap_or_default();
-        let to_world = props.transform("to_world")?.unwrap_or_default();
-        let near_clip = props.float("near_clip", 0.01)?;
-        let far_clip = props.float("far_clip", 1e4)?;
-        if !(near_clip > 0.0 && far_clip > near_clip) {
-            return Err(node.loc.err(format!("need 0 < near_clip < far_clip, got {near_clip} and {far_clip}")));
-        }
-        props.opt_float("shutter_open")?;
-        props.opt_float("shutter_close")?;
-        let camera = if node.plugin == "perspective" {
-            let aspect = film.width as f64 / film.height as f64;
-            let focus_distance = props.float("focus_distance", far_clip)?;
-            let (fov, fov_axis, x_fov) = parse_fov(&props, aspect)?;
-            Camera::Perspective(Perspective {
-                to_world,
-                fov,
-                fov_axis,
-                x_fov,
-                principal_point_offset_x: props.float("principal_point_offset_x", 0.0)?,
-                principal_point_offset_y: props.float("principal_point_offset_y", 0.0)?,
-                near_clip,
-                far_clip,
-                focus_distance,
-            })
-        } else {
-            Camera::Orthographic(Orthographic { to_world, near_clip, far_clip })
-        };
+        let plugin = registry::find(registry::SENSORS, &node.plugin).ok_or_else(|| node.loc.err("sensor plugin not registered"))?;
+        let camera = plugin(&props, self, &film)?;
         props.finish()?;
         Ok(Sensor { camera, film, sampler })
     }
@@ -1689,78 +1694,9 @@ impl<'p> Builder<'p> {
     }
 }
 
-/// Mitsuba's `parse_fov`: (fov as given, its axis, the horizontal fov) in degrees.
-fn parse_fov(props: &Properties, aspect: f64) -> SceneResult<(f32, FovAxis, f32)> {
-    if props.has("fov") && props.has("focal_length") {
-        return Err(props.err("give either fov or focal_length, not both"));
-    }
-    let (fov, axis) = if let Some(f) = props.opt_float("fov")? {
-        let axis = match props.opt_string("fov_axis")? {
-            None => FovAxis::X,
-            Some((s, loc)) => match s.to_ascii_lowercase().as_str() {
-                "x" => FovAxis::X,
-                "y" => FovAxis::Y,
-                "diagonal" => FovAxis::Diagonal,
-                "smaller" => FovAxis::Smaller,
-                "larger" => FovAxis::Larger,
-                _ => return Err(loc.err(format!("fov_axis must be x, y, diagonal, smaller or larger, not {}", excerpt(&s)))),
-            },
-        };
-        (f as f64, axis)
-    } else {
-        props.opt_string("fov_axis")?;
-        let (f, loc) = props.opt_string("focal_length")?.unwrap_or(("50mm".into(), props.loc));
-        let num = f.strip_suffix("mm").unwrap_or(&f);
-        let mm = parse_f64(num).map_err(|_| loc.err(format!("could not parse focal_length {} (expected e.g. \"50mm\")", excerpt(&f))))?;
-        if mm <= 0.0 {
-            return Err(loc.err(format!("focal_length must be positive, got {}", excerpt(&f))));
-        }
-        (2.0 * ((36f64 * 36.0 + 24.0 * 24.0).sqrt() / (2.0 * mm)).atan().to_degrees(), FovAxis::Diagonal)
-    };
-    let resolved = match axis {
-        FovAxis::Smaller if aspect > 1.0 => FovAxis::Y,
-        FovAxis::Smaller => FovAxis::X,
-        FovAxis::Larger if aspect > 1.0 => FovAxis::X,
-        FovAxis::Larger => FovAxis::Y,
-        a => a,
-    };
-    let half = (0.5 * fov.to_radians()).tan();
-    let x_fov = match resolved {
-        FovAxis::Y => 2.0 * (half * aspect).atan().to_degrees(),
-        FovAxis::Diagonal => {
-            let width = 2.0 * half / (1.0 + 1.0 / (aspect * aspect)).sqrt();
-            2.0 * (width * 0.5).atan().to_degrees()
-        }
-        _ => fov,
-    };
-    if !(x_fov > 0.0 && x_fov < 180.0 && fov > 0.0 && fov < 180.0) {
-        return Err(props.err(format!("the field of view must lie in (0, 180) degrees, got {fov} (horizontal {x_fov})")));
-    }
-    Ok((fov as f32, axis, x_fov as f32))
-}
-
 fn default_sensor() -> Sensor {
     let film = Film::default();
-    let aspect = film.width as f64 / film.height as f64;
-    let fov = 2.0 * ((36f64 * 36.0 + 24.0 * 24.0).sqrt() / 100.0).atan().to_degrees();
-    let half = (0.5 * fov.to_radians()).tan();
-    let width = 2.0 * half / (1.0 + 1.0 / (aspect * aspect)).sqrt();
-    let x_fov = 2.0 * (width * 0.5).atan().to_degrees();
-    Sensor {
-        camera: Camera::Perspective(Perspective {
-            to_world: Transform::IDENTITY,
-            fov: fov as f32,
-            fov_axis: FovAxis::Diagonal,
-            x_fov: x_fov as f32,
-            principal_point_offset_x: 0.0,
-            principal_point_offset_y: 0.0,
-            near_clip: 0.01,
-            far_clip: 1e4,
-            focus_distance: 1e4,
-        }),
-        film,
-        sampler: Sampler::default(),
-    }
+    Sensor { camera: perspective::default_camera(&film), film, sampler: Sampler::default() }
 }
 
 /// A copy of `s` moved by `t` (for instances).
