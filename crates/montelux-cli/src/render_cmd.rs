@@ -266,7 +266,7 @@ pub fn run(a: &RenderArgs) -> Result<()> {
         None => "the built-in Cornell box".to_string(),
     };
     let world = World::new(&scene).with_context(|| format!("{scene_name}: cannot render"))?;
-    if a.integrator.is_none() && a.strategy.is_none() && !matches!(scene.integrator.kind.as_str(), "path" | "direct") {
+    if a.integrator.is_none() && a.strategy.is_none() && IntegratorKind::of_scene(&scene.integrator).is_none() {
         bail!("{scene_name}: the scene's integrator \"{}\" is not supported yet (render it with --integrator path or --integrator direct)", scene.integrator.kind);
     }
     let options = request(a).resolve(&world).with_context(|| format!("{scene_name}: cannot render"))?;

@@ -4,7 +4,6 @@
 //! same quantity; see direct.rs), and global illumination by the path tracer (path.rs).
 
 pub use super::strategy::{Heuristic, Strategy};
-use super::error::RenderError;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Method {
@@ -23,21 +22,6 @@ impl Method {
         match self {
             Method::Direct { strategy, .. } => format!("direct ({})", strategy.name()),
             Method::Path { max_depth, .. } => format!("path (max_depth {max_depth})"),
-        }
-    }
-
-    /// The method a Mitsuba `<integrator>` describes (`path`, `direct`).
-    pub fn from_scene(integrator: &crate::scene::Integrator) -> Result<Method, RenderError> {
-        match integrator.kind.as_str() {
-            "path" => Ok(Method::Path { max_depth: integrator.max_depth, rr_depth: integrator.rr_depth, hide_emitters: integrator.hide_emitters }),
-            "direct" => Ok(Method::Direct {
-                strategy: Strategy::Mis,
-                heuristic: Heuristic::Power,
-                emitter_samples: integrator.emitter_samples.unwrap_or(1),
-                bsdf_samples: integrator.bsdf_samples.unwrap_or(1),
-                hide_emitters: integrator.hide_emitters,
-            }),
-            other => Err(RenderError::Unsupported(format!("integrator \"{other}\""))),
         }
     }
 

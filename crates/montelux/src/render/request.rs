@@ -35,6 +35,12 @@ impl IntegratorKind {
         }
     }
 
+    /// The kind of a scene's `<integrator>`, if the renderer evaluates it (the one place a
+    /// scene's integrator name is matched).
+    pub fn of_scene(integrator: &Integrator) -> Option<IntegratorKind> {
+        IntegratorKind::ALL.into_iter().find(|k| k.name() == integrator.kind)
+    }
+
     pub fn parse(name: &str) -> Result<IntegratorKind, RenderError> {
         IntegratorKind::ALL
             .into_iter()
@@ -62,10 +68,9 @@ impl MethodChoice {
         let kind = match (self.integrator, self.strategy) {
             (Some(k), _) => k,
             (None, Some(_)) => IntegratorKind::Direct,
-            (None, None) => match scene.kind.as_str() {
-                "path" => IntegratorKind::Path,
-                "direct" => IntegratorKind::Direct,
-                other => return bad(format!("the scene's integrator \"{other}\" is not supported yet: choose the path or direct integrator")),
+            (None, None) => match IntegratorKind::of_scene(scene) {
+                Some(k) => k,
+                None => return bad(format!("the scene's integrator \"{}\" is not supported yet: choose the path or direct integrator", scene.kind)),
             },
         };
         match kind {
@@ -83,7 +88,7 @@ impl MethodChoice {
                 })
             }
             IntegratorKind::Path => {
-                let base = if scene.kind == "path" { scene.clone() } else { Integrator::default() };
+                let base = if IntegratorKind::of_scene(scene) == Some(IntegratorKind::Path) { scene.clone() } else { Integrator::default() };
                 let max_depth = self.max_depth.unwrap_or(base.max_depth);
                 let rr_depth = self.rr_depth.unwrap_or(base.rr_depth);
                 if max_depth < -1 {
@@ -94,6 +99,23 @@ impl MethodChoice {
                 }
                 Ok(Method::Path { max_depth, rr_depth, hide_emitters: scene.hide_emitters })
             }
+        }
+    }
+}
+
+impl Method {
+    /// The method a scene's `<integrator>` describes, with its own settings.
+    pub fn from_scene(integrator: &Integrator) -> Result<Method, RenderError> {
+        match IntegratorKind::of_scene(integrator) {
+            Some(IntegratorKind::Path) => Ok(Method::Path { max_depth: integrator.max_depth, rr_depth: integrator.rr_depth, hide_emitters: integrator.hide_emitters }),
+            Some(IntegratorKind::Direct) => Ok(Method::Direct {
+                strategy: Strategy::Mis,
+                heuristic: Heuristic::Power,
+                emitter_samples: integrator.emitter_samples.unwrap_or(1),
+                bsdf_samples: integrator.bsdf_samples.unwrap_or(1),
+                hide_emitters: integrator.hide_emitters,
+            }),
+            None => Err(RenderError::Unsupported(format!("integrator \"{}\"", integrator.kind))),
         }
     }
 }

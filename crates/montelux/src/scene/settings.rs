@@ -15,6 +15,8 @@
 
 use std::collections::BTreeMap;
 
+use super::error::SceneResult;
+use super::properties::{Properties, Value};
 use crate::mc::sequence::PointSetKind;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -100,16 +102,59 @@ pub struct Integrator {
     pub params: BTreeMap<String, ParamValue>,
 }
 
+/// Mitsuba 3's default depths of its path tracers (`max_depth` −1: unbounded; Russian
+/// roulette from `rr_depth` 5), the one place they are written.
+pub const DEFAULT_MAX_DEPTH: i32 = -1;
+pub const DEFAULT_RR_DEPTH: i32 = 5;
+
 impl Default for Integrator {
     fn default() -> Self {
         Integrator {
             kind: "path".into(),
-            max_depth: -1,
-            rr_depth: 5,
+            max_depth: DEFAULT_MAX_DEPTH,
+            rr_depth: DEFAULT_RR_DEPTH,
             hide_emitters: false,
             emitter_samples: None,
             bsdf_samples: None,
             params: BTreeMap::new(),
         }
+    }
+}
+
+impl Integrator {
+    /// An `<integrator type="…">` (any of Mitsuba's by name; `moment` is unwrapped by the
+    /// reader): `max_depth`, `rr_depth`, `hide_emitters`, for `direct` `emitter_samples` /
+    /// `bsdf_samples` (default `shading_samples`, 1); every other scalar parameter kept by
+    /// name in `params`.
+    pub fn from_properties(props: &Properties) -> SceneResult<Integrator> {
+        let mut it = Integrator { kind: props.plugin.to_string(), ..Integrator::default() };
+        let int32 = |v: i64, p: &str| i32::try_from(v).map_err(|_| props.loc.err(format!("{p} out of range: {v}")));
+        it.max_depth = int32(props.int("max_depth", DEFAULT_MAX_DEPTH as i64)?, "max_depth")?;
+        if it.max_depth < -1 {
+            return Err(props.loc.err(format!("max_depth must be -1 (unbounded) or ≥ 0, got {}", it.max_depth)));
+        }
+        it.rr_depth = int32(props.int("rr_depth", DEFAULT_RR_DEPTH as i64)?, "rr_depth")?;
+        it.hide_emitters = props.bool("hide_emitters", false)?;
+        if props.plugin == "direct" {
+            let shading = props.u32("shading_samples", 1)?;
+            it.emitter_samples = Some(props.u32("emitter_samples", shading)?);
+            it.bsdf_samples = Some(props.u32("bsdf_samples", shading)?);
+        }
+        for p in props.all() {
+            if props.has(&p.name) && !matches!(p.value, Value::Object(_) | Value::Ref(_)) {
+                let Some(pp) = props.get(&p.name) else { continue };
+                let v = match &pp.value {
+                    Value::Float(v) => ParamValue::Float(*v),
+                    Value::Integer(v) => ParamValue::Integer(*v),
+                    Value::Bool(v) => ParamValue::Boolean(*v),
+                    Value::Str(v) => ParamValue::String(v.clone()),
+                    _ => return Err(props.type_err(pp, "a float, integer, boolean or string")),
+                };
+                if !matches!(p.name.as_str(), "max_depth" | "rr_depth" | "hide_emitters" | "emitter_samples" | "bsdf_samples" | "shading_samples") {
+                    it.params.insert(p.name.clone(), v);
+                }
+            }
+        }
+        Ok(it)
     }
 }

@@ -72,7 +72,7 @@ use crate::scene::registry::{self, BsdfContext};
 use crate::scene::scene::{Scene, SceneBsdf, SceneShape, SceneTexture};
 use crate::scene::sensor::{Film, RFilter, Sensor};
 use crate::scene::sensors::perspective;
-use crate::scene::settings::{Integrator, ParamValue, Sampler, SamplerKind};
+use crate::scene::settings::{Integrator, Sampler, SamplerKind};
 use crate::scene::spectrum::{Spectrum, SpectrumParam};
 use crate::scene::texture::RenderTexture;
 use crate::scene::textures::TexturePlugin;
@@ -1661,34 +1661,7 @@ impl<'p> Builder<'p> {
             }
             return self.build_integrator(c);
         }
-        let mut it = Integrator { kind: node.plugin.clone(), ..Integrator::default() };
-        let int32 = |v: i64, p: &str| i32::try_from(v).map_err(|_| node.loc.err(format!("{p} out of range: {v}")));
-        it.max_depth = int32(props.int("max_depth", -1)?, "max_depth")?;
-        if it.max_depth < -1 {
-            return Err(node.loc.err(format!("max_depth must be -1 (unbounded) or ≥ 0, got {}", it.max_depth)));
-        }
-        it.rr_depth = int32(props.int("rr_depth", 5)?, "rr_depth")?;
-        it.hide_emitters = props.bool("hide_emitters", false)?;
-        if node.plugin == "direct" {
-            let shading = props.u32("shading_samples", 1)?;
-            it.emitter_samples = Some(props.u32("emitter_samples", shading)?);
-            it.bsdf_samples = Some(props.u32("bsdf_samples", shading)?);
-        }
-        for p in &node.props {
-            if props.has(&p.name) && !matches!(p.value, Value::Object(_) | Value::Ref(_)) {
-                let Some(pp) = props.get(&p.name) else { continue };
-                let v = match &pp.value {
-                    Value::Float(v) => ParamValue::Float(*v),
-                    Value::Integer(v) => ParamValue::Integer(*v),
-                    Value::Bool(v) => ParamValue::Boolean(*v),
-                    Value::Str(v) => ParamValue::String(v.clone()),
-                    _ => return Err(props.type_err(pp, "a float, integer, boolean or string")),
-                };
-                if !matches!(p.name.as_str(), "max_depth" | "rr_depth" | "hide_emitters" | "emitter_samples" | "bsdf_samples" | "shading_samples") {
-                    it.params.insert(p.name.clone(), v);
-                }
-            }
-        }
+        let it = Integrator::from_properties(&props)?;
         props.finish()?;
         Ok(it)
     }

@@ -11,6 +11,7 @@ use crate::scene::bsdf::microfacet::MicrofacetType;
 use crate::scene::color::{spectrum_to_rgb, SpectrumRole};
 use crate::scene::material::Material;
 use crate::scene::sensor::Camera;
+use crate::scene::settings::ParamValue;
 use crate::scene::texture::{Color, FilterType, Scalar, WrapMode};
 
 /// Scene BSDF `i`'s material, or the message of why it cannot be evaluated.
