@@ -13,7 +13,7 @@ benches/results-render.json and the `render` section of benches/RESULTS.md (resu
 What is measured, at the same resolution, spp, max depth and thread count for every renderer
 (2 threads: montelux `threads=` and RAYON_NUM_THREADS, Mitsuba `dr.set_thread_count`):
 
-- Scenes: the Cornell box (scenes/cornell-box.xml = ../shared/scenes/cornell-box/scene.xml)
+- Scenes: the Cornell box (crates/montelux/scenes/cornell-box.xml = ../shared/scenes/cornell-box/scene.xml)
   at 256² and 512², path tracer, max_depth 8; the scenes of ../shared/scenes/mitsuba-tests
   that montelux renders (found by trying each; their files wrap the integrator in Mitsuba's
   `moment`, so Mitsuba is given the inner integrator, read from the XML, as montelux renders
@@ -71,7 +71,7 @@ import numpy as np  # noqa: E402
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 SHARED = os.environ.get("MONTELUX_SHARED_SCENES", os.path.join(ROOT, "..", "shared", "scenes"))
-CORNELL_XML = os.path.join(ROOT, "scenes", "cornell-box.xml")
+CORNELL_XML = os.path.join(ROOT, "crates", "montelux", "scenes", "cornell-box.xml")
 CORNELL_REF = os.path.join(SHARED, "cornell-box", "ref_path_d8.exr")
 CORNELL_VAR = os.path.join(SHARED, "cornell-box", "ref_path_d8_var.exr")
 CORNELL_REF_SPP = 8192

@@ -17,7 +17,7 @@ import pytest
 import montelux as ml
 
 ROOT = Path(__file__).resolve().parents[1]
-CORNELL = ROOT / "scenes" / "cornell-box.xml"
+CORNELL = ROOT / "crates" / "montelux" / "scenes" / "cornell-box.xml"
 
 
 def run_limited(code: str, extra_mib: int = 256, timeout: float = 120) -> subprocess.CompletedProcess:

@@ -12,7 +12,7 @@ fn temp_dir(name: &str) -> PathBuf {
     common::temp_dir("hostile_cli", name)
 }
 
-const CORNELL: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes/cornell-box.xml");
+const CORNELL: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../montelux/scenes/cornell-box.xml");
 
 /// A flat scene of `n` spheres: loading 400 000 takes seconds.
 fn write_flat_scene(path: &std::path::Path, n: usize) {

@@ -64,7 +64,7 @@ fn default_output_is_the_scene_stem_in_the_current_directory() {
     assert!(stdout(&o).starts_with("wrote cornell-box.exr, cornell-box.png — 16×16, 2 spp"), "{}", stdout(&o));
 
     // a scene file: its stem names the output
-    let xml = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes/cornell-box.xml")).unwrap();
+    let xml = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../montelux/scenes/cornell-box.xml")).unwrap();
     std::fs::write(dir.join("my box.v2.xml"), xml).unwrap();
     let o = montelux(&dir, &["render", "my box.v2.xml", "-D", "res=16", "-D", "spp=3"]);
     assert_ok(&o);

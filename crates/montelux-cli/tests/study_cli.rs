@@ -6,7 +6,7 @@ use std::process::Output;
 
 use montelux::image::read_image;
 
-const SCENE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes/cornell-box.xml");
+const SCENE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../montelux/scenes/cornell-box.xml");
 
 mod common;
 use common::{files, montelux, stderr, stdout};

@@ -1,6 +1,7 @@
-//! The built-in scene: Mitsuba 3's Cornell box, shipped as `scenes/cornell-box.xml` (the same
-//! file as the validation scene `../shared/scenes/cornell-box/scene.xml`; a test keeps them
-//! identical) and compiled into the library, so it needs no file at build or run time.
+//! The built-in scene: Mitsuba 3's Cornell box, shipped inside the crate as
+//! `crates/montelux/scenes/cornell-box.xml` (so a published crate builds; the same file as the
+//! validation scene `../shared/scenes/cornell-box/scene.xml`, a test keeps them identical) and
+//! compiled into the library, so it needs no file at run time.
 
 use std::path::Path;
 
@@ -8,7 +9,7 @@ use super::load::mitsuba_xml;
 use super::scene::Scene;
 
 /// The Cornell box's XML, as compiled in.
-pub const CORNELL_BOX_XML: &str = include_str!("../../../../scenes/cornell-box.xml");
+pub const CORNELL_BOX_XML: &str = include_str!("../../scenes/cornell-box.xml");
 
 impl Scene {
     /// Mitsuba 3's Cornell box: 256², path tracer with max_depth 8, 64 spp.
@@ -28,6 +29,6 @@ mod tests {
     fn shipped_scene_is_the_validation_scene() {
         let Some(shared) = montelux_testdata::shared("cornell-box/scene.xml") else { return };
         let text = std::fs::read_to_string(&shared).unwrap();
-        assert_eq!(text, super::CORNELL_BOX_XML, "scenes/cornell-box.xml differs from {}", shared.display());
+        assert_eq!(text, super::CORNELL_BOX_XML, "crates/montelux/scenes/cornell-box.xml differs from {}", shared.display());
     }
 }
