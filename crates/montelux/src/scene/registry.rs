@@ -13,7 +13,7 @@ use super::material::Material;
 use super::properties::{BuildContext, Built, Properties};
 use super::scene::SceneBsdf;
 use super::sensor::{Camera, Film};
-use super::sensors::{orthographic, perspective};
+use super::sensors::{irradiancemeter, orthographic, perspective, radiancemeter};
 use super::spectra;
 use super::textures::{bitmap, checkerboard, mesh_attribute, rawconstant, TexturePlugin};
 
@@ -89,6 +89,8 @@ pub const SPECTRA: &[(&str, TexturePluginFn)] = &[
 pub const SENSORS: &[(&str, SensorPluginFn)] = &[
     ("perspective", perspective::from_properties),
     ("orthographic", orthographic::from_properties),
+    ("radiancemeter", radiancemeter::from_properties),
+    ("irradiancemeter", irradiancemeter::from_properties),
 ];
 
 /// The constructor `name` of a table.

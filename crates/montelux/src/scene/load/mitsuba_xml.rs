@@ -41,7 +41,7 @@
 //! | bsdfs | not: `hair`, `measured`, `pplastic`, `polarizer`, `retarder`, `circular`, `null`, … | error |
 //! | textures | `bitmap` (PNG/JPEG/BMP/EXR/HDR/PFM via `image::read_texture`), `checkerboard`, `mesh_attribute`, `rawconstant` | `volume`, `gridvolume`: error |
 //! | emitters | `area` (on a shape), `point`, `spot`, `constant`, `envmap`, `directional` | `projector`, `sunsky`, `directionalarea`: error |
-//! | sensors | `perspective`, `orthographic` | `thinlens`, `radiancemeter`, `irradiancemeter`, `batch`, `distant`: error; one sensor per scene |
+//! | sensors | `perspective`, `orthographic`, `radiancemeter`, `irradiancemeter` (nested in its `<shape>`) | `thinlens`, `batch`, `distant`: error; one sensor per scene |
 //! | film | `hdrfilm` | `specfilm`: error |
 //! | rfilter | `box`, `gaussian`, `tent` | `mitchell`, `catmullrom`, `lanczos`: error |
 //! | sampler | `independent stratified multijitter ldsampler orthogonal` | mapped to our point sets (see `settings`) |

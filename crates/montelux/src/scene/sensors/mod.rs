@@ -3,8 +3,10 @@
 //! `render::camera::CameraModel`), any other sensor as a [`SensorModel`] it implements
 //! itself, so that adding one is its file and its registry line.
 
+pub mod irradiancemeter;
 pub mod orthographic;
 pub mod perspective;
+pub mod radiancemeter;
 
 use glam::Vec2;
 
