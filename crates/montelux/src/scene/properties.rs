@@ -22,6 +22,7 @@ use glam::Vec3;
 
 use super::color::{spectrum_to_rgb, SpectrumRole};
 use super::error::{SceneError, SceneResult};
+use super::load::options::Interrupt;
 use super::spectrum::{FloatParam, Spectrum, SpectrumParam};
 use super::texture::{Color, RenderTexture, Scalar};
 use crate::geometry::{Shape, Transform};
@@ -335,6 +336,8 @@ pub trait BuildContext {
     /// The shape a sensor is attached to (`<shape><sensor …/></shape>`): its index, the
     /// shape, and whether its normals are flipped; None for anything else.
     fn attached_shape(&self) -> Option<(usize, &Shape, bool)>;
+    /// The load's interrupt check (for long reads: meshes).
+    fn interrupt(&self) -> Interrupt<'_>;
     /// The file named by the string property `name`, found in the search folders: (path,
     /// the name as written).
     fn resolve_file(&self, props: &Properties, name: &str) -> SceneResult<(PathBuf, String)>;

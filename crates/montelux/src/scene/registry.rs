@@ -8,12 +8,19 @@
 
 use super::bsdf::{blend, bumpmap, conductor, dielectric, diffuse, mask, normalmap, null, plastic, principled};
 use super::bsdf::{roughconductor, roughdielectric, roughplastic, thindielectric, twosided};
+use super::emitter::Emitter;
+use super::emitters::{area, constant, directional, envmap, point, spot};
 use super::error::SceneResult;
 use super::material::Material;
 use super::properties::{BuildContext, Built, Properties};
 use super::scene::SceneBsdf;
-use super::sensor::{Camera, Film};
+use super::films::hdrfilm;
+use super::sensor::{Camera, Film, RFilter};
+use crate::geometry::{Shape, Transform};
+use super::settings::Sampler;
+use super::{rfilters, samplers};
 use super::sensors::{irradiancemeter, orthographic, perspective, radiancemeter};
+use super::shapes::{cube, cylinder, disk, obj, ply, rectangle, serialized, sphere};
 use super::spectra;
 use super::textures::{bitmap, checkerboard, mesh_attribute, rawconstant, TexturePlugin};
 
@@ -91,6 +98,44 @@ pub const SENSORS: &[(&str, SensorPluginFn)] = &[
     ("orthographic", orthographic::from_properties),
     ("radiancemeter", radiancemeter::from_properties),
     ("irradiancemeter", irradiancemeter::from_properties),
+];
+
+/// `<shape type="…">`, given its `to_world` (`shapegroup` and `instance` are the reader's).
+pub const SHAPES: &[(&str, fn(&Properties, &mut dyn BuildContext, &Transform) -> SceneResult<Shape>)] = &[
+    ("obj", obj::from_properties),
+    ("ply", ply::from_properties),
+    ("serialized", serialized::from_properties),
+    ("rectangle", rectangle::from_properties),
+    ("cube", cube::from_properties),
+    ("sphere", sphere::from_properties),
+    ("disk", disk::from_properties),
+    ("cylinder", cylinder::from_properties),
+];
+
+/// `<emitter type="…">` (`area` only nested in a shape).
+pub const EMITTERS: &[(&str, fn(&Properties, &mut dyn BuildContext) -> SceneResult<Emitter>)] = &[
+    ("area", area::from_properties),
+    ("point", point::from_properties),
+    ("spot", spot::from_properties),
+    ("constant", constant::from_properties),
+    ("envmap", envmap::from_properties),
+    ("directional", directional::from_properties),
+];
+
+/// `<film type="…">`, given its nested `<rfilter>`.
+pub const FILMS: &[(&str, fn(&Properties, &mut dyn BuildContext, Option<RFilter>) -> SceneResult<Film>)] = &[("hdrfilm", hdrfilm::from_properties)];
+
+/// `<rfilter type="…">`.
+pub const RFILTERS: &[(&str, fn(&Properties) -> SceneResult<RFilter>)] =
+    &[("box", rfilters::box_filter), ("gaussian", rfilters::gaussian), ("tent", rfilters::tent)];
+
+/// `<sampler type="…">`.
+pub const SAMPLERS: &[(&str, fn(&Properties) -> SceneResult<Sampler>)] = &[
+    ("independent", samplers::independent),
+    ("stratified", samplers::stratified),
+    ("multijitter", samplers::multijitter),
+    ("ldsampler", samplers::ldsampler),
+    ("orthogonal", samplers::orthogonal),
 ];
 
 /// The constructor `name` of a table.

@@ -59,9 +59,9 @@ use std::path::{Path, PathBuf};
 use std::rc::Rc;
 use std::sync::Arc;
 
-use glam::{Mat3, Mat4, Vec2, Vec3};
+use glam::{Mat3, Mat4, Vec3};
 
-use crate::geometry::{Cylinder, Disk, Shape, Sphere, Transform, TriangleMesh};
+use crate::geometry::{Cylinder, Disk, Shape, Sphere, Transform};
 use crate::image::Image;
 use crate::input::bounded::{MAX_SPECTRUM_BYTES, MAX_XML_BYTES};
 use crate::input::{excerpt, read_text_bounded};
@@ -72,7 +72,7 @@ use crate::scene::registry::{self, BsdfContext};
 use crate::scene::scene::{Scene, SceneBsdf, SceneShape, SceneTexture};
 use crate::scene::sensor::{Film, RFilter, Sensor};
 use crate::scene::sensors::perspective;
-use crate::scene::settings::{Integrator, Sampler, SamplerKind};
+use crate::scene::settings::{Integrator, Sampler};
 use crate::scene::spectrum::{Spectrum, SpectrumParam};
 use crate::scene::texture::RenderTexture;
 use crate::scene::textures::TexturePlugin;
@@ -909,15 +909,15 @@ struct Builder<'p> {
 }
 
 const SUPPORTED: &[(Tag, &[&str])] = &[
-    (Tag::Shape, &["obj", "ply", "serialized", "rectangle", "cube", "sphere", "disk", "cylinder", "shapegroup", "instance"]),
+    (Tag::Shape, &[]),
     (Tag::Bsdf, &[]),
     (Tag::Texture, &[]),
     (Tag::Spectrum, &[]),
-    (Tag::Emitter, &["area", "point", "spot", "constant", "envmap", "directional"]),
+    (Tag::Emitter, &[]),
     (Tag::Sensor, &[]),
-    (Tag::Film, &["hdrfilm"]),
-    (Tag::RFilter, &["box", "gaussian", "tent"]),
-    (Tag::Sampler, &["independent", "stratified", "multijitter", "ldsampler", "orthogonal"]),
+    (Tag::Film, &[]),
+    (Tag::RFilter, &[]),
+    (Tag::Sampler, &[]),
     (
         Tag::Integrator,
         &[
@@ -954,6 +954,10 @@ impl BuildContext for Builder<'_> {
 
     fn textures(&self) -> &[RenderTexture] {
         &self.all_textures
+    }
+
+    fn interrupt(&self) -> Interrupt<'_> {
+        self.p.interrupt
     }
 
     fn attached_shape(&self) -> Option<(usize, &Shape, bool)> {
@@ -1034,6 +1038,11 @@ impl<'p> Builder<'p> {
             Tag::Texture => Some(registry::names(registry::TEXTURES)),
             Tag::Spectrum => Some(registry::names(registry::SPECTRA)),
             Tag::Sensor => Some(registry::names(registry::SENSORS)),
+            Tag::Emitter => Some(registry::names(registry::EMITTERS)),
+            Tag::Shape => Some(registry::names(registry::SHAPES).into_iter().chain(["shapegroup", "instance"]).collect()),
+            Tag::Film => Some(registry::names(registry::FILMS)),
+            Tag::RFilter => Some(registry::names(registry::RFILTERS)),
+            Tag::Sampler => Some(registry::names(registry::SAMPLERS)),
             _ => None,
         };
         let found = match &registered {
@@ -1257,74 +1266,8 @@ impl<'p> Builder<'p> {
         }
 
         let flip_normals = props.bool("flip_normals", false)?;
-        let shape = match plugin {
-            "obj" | "ply" | "serialized" => {
-                let (path, _) = self.resolve_file(&props, "filename")?;
-                let face_normals = props.bool("face_normals", false)?;
-                let (mesh, flip_uv) = match plugin {
-                    "obj" => (super::obj::read_obj_with(&path, self.p.interrupt), props.bool("flip_tex_coords", true)?),
-                    "ply" => (super::ply::read_ply_with(&path, self.p.interrupt), props.bool("flip_tex_coords", false)?),
-                    _ => {
-                        let index = props.int("shape_index", 0)?;
-                        let index = usize::try_from(index).map_err(|_| props.err(format!("shape_index must be ≥ 0, got {index}")))?;
-                        (super::serialized::read_serialized_with(&path, index, self.p.interrupt), false)
-                    }
-                };
-                let mut mesh2 = mesh.map_err(|e| self.mesh_error(e, node))?;
-                if face_normals {
-                    mesh2.normals = None;
-                }
-                if flip_uv {
-                    if let Some(uvs) = &mut mesh2.uvs {
-                        for uv in uvs.iter_mut() {
-                            *uv = Vec2::new(uv.x, 1.0 - uv.y);
-                        }
-                    }
-                }
-                mesh2.transform(&to_world);
-                if !face_normals && mesh2.normals.is_none() {
-                    // Mitsuba smooths a mesh that came without normals (its
-                    // recompute_vertex_normals, in world space).
-                    mesh2.compute_vertex_normals();
-                }
-                mesh2.validate().map_err(|m| node.loc.err(format!("{}: {m}", path.display())))?;
-                if mesh2.indices.is_empty() {
-                    return Err(node.loc.err(format!("{}: the mesh has no triangles", path.display())));
-                }
-                Shape::mesh(mesh2).map_err(|m| node.loc.err(format!("{}: {m}", path.display())))?
-            }
-            "rectangle" | "cube" => {
-                let mut m = if plugin == "rectangle" { TriangleMesh::rectangle() } else { TriangleMesh::cube() };
-                m.transform(&to_world);
-                Shape::mesh(m).map_err(|m| node.loc.err(m))?
-            }
-            "sphere" => {
-                let center = props.opt_vector("center")?.unwrap_or(Vec3::ZERO);
-                let radius = props.float("radius", 1.0)?;
-                // checked as written (f64): 1e-200 is too small for f32, not zero
-                let given = node.props.iter().find(|p| p.name == "radius");
-                let written = match given.map(|p| &p.value) {
-                    Some(Value::Float(v)) => *v,
-                    Some(Value::Integer(v)) => *v as f64,
-                    _ => radius as f64,
-                };
-                check_radius(written).map_err(|m| given.map_or(&node.loc, |p| &p.loc).err(m))?;
-                // the unit sphere under to_world · translate(center) (a similarity), scaled by
-                // |radius| about its centre
-                let t = to_world.compose(&Transform::translate(center));
-                let unit = Sphere::from_transform(&t).map_err(|m| node.loc.err(m))?;
-                Shape::Sphere(Sphere::new(unit.center, unit.radius * radius.abs()).map_err(|m| node.loc.err(m))?)
-            }
-            "disk" => Shape::Disk(Disk::new(to_world)),
-            "cylinder" => {
-                let p0 = props.opt_vector("p0")?.unwrap_or(Vec3::ZERO);
-                let p1 = props.opt_vector("p1")?.unwrap_or(Vec3::Z);
-                let radius = props.float("radius", 1.0)?;
-                let c = Cylinder::new(p0, p1, radius).map_err(|m| node.loc.err(m))?;
-                Shape::Cylinder(Cylinder::from_transform(to_world.compose(&c.to_world)))
-            }
-            other => return Err(node.loc.err(format!("shape plugin {} is not supported", excerpt(other)))),
-        };
+        let shape_plugin = registry::find(registry::SHAPES, plugin).ok_or_else(|| node.loc.err("shape plugin not registered"))?;
+        let shape = shape_plugin(&props, self, &to_world)?;
 
         let mut bsdf = None;
         let mut area = None;
@@ -1347,8 +1290,12 @@ impl<'p> Builder<'p> {
                         return Err(prop.loc.err("a shape takes one area emitter"));
                     }
                     let ep = props_of(cn);
-                    let radiance = ep.emission(self, "radiance", 1.0)?;
+                    let plugin = registry::find(registry::EMITTERS, &cn.plugin).ok_or_else(|| cn.loc.err("emitter plugin not registered"))?;
+                    let emitter = plugin(&ep, self)?;
                     ep.finish()?;
+                    let Emitter::Area { radiance, .. } = emitter else {
+                        return Err(cn.loc.err("an area emitter plugin must build an area emitter"));
+                    };
                     area = Some(radiance);
                 }
                 Tag::Medium | Tag::Phase | Tag::Volume => self.check_plugin(c)?,
@@ -1360,18 +1307,6 @@ impl<'p> Builder<'p> {
         }
         props.finish()?;
         Ok((vec![SceneShape { shape, bsdf, emitter: None, id: node.id.clone(), flip_normals }], area))
-    }
-
-    fn mesh_error(&self, e: SceneError, node: &Node) -> SceneError {
-        let mut e = e;
-        if e.is_interrupted() {
-            return e;
-        }
-        if e.file.is_none() {
-            return e.in_file(&*node.loc.file).at_line(node.loc.line).at_element(node.loc.element.clone());
-        }
-        e.message = format!("{} (loaded for {} at {}:{})", e.message, node.loc.element, node.loc.file.display(), node.loc.line);
-        e
     }
 
     // ---------------------------------------------------------------- bsdfs
@@ -1457,50 +1392,8 @@ impl<'p> Builder<'p> {
         self.check_plugin(i)?;
         let node = self.node(i);
         let props = props_of(node);
-        let to_world = props.transform("to_world")?;
-        let e = match node.plugin.as_str() {
-            "point" => {
-                let pos = props.opt_vector("position")?;
-                let position = match (pos, to_world) {
-                    (Some(_), Some(_)) => return Err(node.loc.err("give either position or to_world, not both")),
-                    (Some(p), None) => p,
-                    (None, Some(t)) => t.point(Vec3::ZERO),
-                    (None, None) => Vec3::ZERO,
-                };
-                Emitter::Point { position, intensity: props.emission(self, "intensity", 1.0)? }
-            }
-            "spot" => {
-                let intensity = props.emission(self, "intensity", 1.0)?;
-                let cutoff_angle = props.float("cutoff_angle", 20.0)?;
-                let beam_width = props.float("beam_width", cutoff_angle * 0.75)?;
-                if !(cutoff_angle > 0.0 && cutoff_angle <= 180.0 && beam_width > 0.0) {
-                    return Err(node.loc.err(format!("spot angles must be positive (cutoff_angle {cutoff_angle}, beam_width {beam_width})")));
-                }
-                let texture = match props.get("texture") {
-                    Some(p) => Some(props.texture_of(self, p)?),
-                    None => None,
-                };
-                Emitter::Spot { to_world: to_world.unwrap_or_default(), intensity, cutoff_angle, beam_width, texture }
-            }
-            "constant" => Emitter::Constant { radiance: props.emission(self, "radiance", 1.0)? },
-            "envmap" => {
-                let (filename, image) = self.load_image(&props, false)?;
-                let scale = props.float("scale", 1.0)?;
-                Emitter::Envmap { filename, image, scale, to_world: to_world.unwrap_or_default() }
-            }
-            "directional" => {
-                let dir = props.opt_vector("direction")?;
-                let d = match (dir, to_world) {
-                    (Some(_), Some(_)) => return Err(node.loc.err("give either direction or to_world, not both")),
-                    (Some(d), None) => d,
-                    (None, Some(t)) => t.vector(Vec3::Z),
-                    (None, None) => Vec3::Z,
-                };
-                let direction = d.try_normalize().ok_or_else(|| node.loc.err("the direction must be non-zero"))?;
-                Emitter::Directional { direction, irradiance: props.emission(self, "irradiance", 1.0)? }
-            }
-            other => return Err(node.loc.err(format!("emitter plugin {} is not supported", excerpt(other)))),
-        };
+        let plugin = registry::find(registry::EMITTERS, &node.plugin).ok_or_else(|| node.loc.err("emitter plugin not registered"))?;
+        let e = plugin(&props, self)?;
         props.finish()?;
         let _ = via;
         let idx = self.emitters.len();
@@ -1537,39 +1430,6 @@ impl<'p> Builder<'p> {
         self.check_plugin(i)?;
         let node = self.node(i);
         let props = props_of(node);
-        let width = props.u32("width", 768)?;
-        let height = props.u32("height", 576)?;
-        if width == 0 || height == 0 {
-            return Err(node.loc.err(format!("film size must be positive, got {width}×{height}")));
-        }
-        if width as usize > crate::image::MAX_DIMENSION || height as usize > crate::image::MAX_DIMENSION {
-            return Err(node.loc.err(format!("film size {width}×{height} exceeds {} per side", crate::image::MAX_DIMENSION)));
-        }
-        let crop_offset_x = props.u32("crop_offset_x", 0)?;
-        let crop_offset_y = props.u32("crop_offset_y", 0)?;
-        let crop_width = props.u32("crop_width", width)?;
-        let crop_height = props.u32("crop_height", height)?;
-        if crop_width == 0
-            || crop_height == 0
-            || crop_offset_x as u64 + crop_width as u64 > width as u64
-            || crop_offset_y as u64 + crop_height as u64 > height as u64
-        {
-            return Err(node.loc.err(format!(
-                "crop window {crop_width}×{crop_height} at ({crop_offset_x}, {crop_offset_y}) does not fit the {width}×{height} film"
-            )));
-        }
-        let pixel_format = props.opt_string("pixel_format")?.map(|s| s.0).unwrap_or_else(|| "rgb".into());
-        if !matches!(pixel_format.as_str(), "rgb" | "rgba" | "luminance" | "luminance_alpha" | "xyz" | "xyza") {
-            return Err(node.loc.err(format!("unknown pixel_format {}", excerpt(&pixel_format))));
-        }
-        let component_format = props.opt_string("component_format")?.map(|s| s.0).unwrap_or_else(|| "float16".into());
-        if !matches!(component_format.as_str(), "float16" | "float32" | "uint32") {
-            return Err(node.loc.err(format!("unknown component_format {}", excerpt(&component_format))));
-        }
-        props.opt_string("file_format")?;
-        props.bool("banner", true)?;
-        props.bool("compensate", false)?;
-        let sample_border = props.bool("sample_border", false)?;
         let mut rfilter = None;
         for prop in props.objects() {
             let c = self.target(prop)?;
@@ -1578,36 +1438,18 @@ impl<'p> Builder<'p> {
             }
             rfilter = Some(self.build_rfilter(c)?);
         }
+        let plugin = registry::find(registry::FILMS, &node.plugin).ok_or_else(|| node.loc.err("film plugin not registered"))?;
+        let film = plugin(&props, self, rfilter)?;
         props.finish()?;
-        Ok(Film {
-            width,
-            height,
-            crop_offset_x,
-            crop_offset_y,
-            crop_width,
-            crop_height,
-            rfilter: rfilter.unwrap_or(RFilter::Gaussian { stddev: 0.5 }),
-            pixel_format,
-            component_format,
-            sample_border,
-        })
+        Ok(film)
     }
 
     fn build_rfilter(&mut self, i: usize) -> SceneResult<RFilter> {
         self.check_plugin(i)?;
         let node = self.node(i);
         let props = props_of(node);
-        let f = match node.plugin.as_str() {
-            "box" => RFilter::Box,
-            "gaussian" => RFilter::Gaussian { stddev: props.float("stddev", 0.5)? },
-            _ => RFilter::Tent { radius: props.float("radius", 1.0)? },
-        };
-        match f {
-            RFilter::Gaussian { stddev: r } | RFilter::Tent { radius: r } if r <= 0.0 => {
-                return Err(node.loc.err(format!("filter width must be positive, got {r}")))
-            }
-            _ => {}
-        }
+        let plugin = registry::find(registry::RFILTERS, &node.plugin).ok_or_else(|| node.loc.err("rfilter plugin not registered"))?;
+        let f = plugin(&props)?;
         props.finish()?;
         Ok(f)
     }
@@ -1616,28 +1458,10 @@ impl<'p> Builder<'p> {
         self.check_plugin(i)?;
         let node = self.node(i);
         let props = props_of(node);
-        let kind = match node.plugin.as_str() {
-            "independent" => SamplerKind::Independent,
-            "stratified" => SamplerKind::Stratified,
-            "multijitter" => SamplerKind::Multijitter,
-            "ldsampler" => SamplerKind::LdSampler,
-            _ => SamplerKind::Orthogonal,
-        };
-        let sample_count = props.u32("sample_count", 4)?;
-        if sample_count == 0 {
-            return Err(node.loc.err("sample_count must be at least 1"));
-        }
-        let seed = props.u32("seed", 0)?;
-        let jitter = if matches!(kind, SamplerKind::Stratified | SamplerKind::Multijitter | SamplerKind::Orthogonal) {
-            props.bool("jitter", true)?
-        } else {
-            true
-        };
-        if kind == SamplerKind::Orthogonal {
-            props.opt_int("strength")?;
-        }
+        let plugin = registry::find(registry::SAMPLERS, &node.plugin).ok_or_else(|| node.loc.err("sampler plugin not registered"))?;
+        let sampler = plugin(&props)?;
         props.finish()?;
-        Ok(Sampler { kind, sample_count, seed, jitter })
+        Ok(sampler)
     }
 
     // ---------------------------------------------------------------- integrator
@@ -1673,22 +1497,6 @@ fn default_sensor() -> Sensor {
 }
 
 /// A copy of `s` moved by `t` (for instances).
-/// A sphere's `radius`: non-zero, and small enough that its square (the sphere's area and
-/// sampling density need it) stays finite in f32 — 1e30 is "too large", not "zero" (as the
-/// scale transform it used to make said, its determinant r³ having overflowed).
-fn check_radius(r: f64) -> Result<(), String> {
-    if r == 0.0 {
-        return Err("sphere radius must be non-zero".into());
-    }
-    let area = 4.0 * std::f64::consts::PI * r.powi(2);
-    if !(r as f32).is_finite() || !(area as f32).is_finite() {
-        return Err(format!("sphere radius {r:e} is too large (its square overflows f32)"));
-    }
-    if (area as f32) == 0.0 {
-        return Err(format!("sphere radius {r:e} is too small (its square underflows f32)"));
-    }
-    Ok(())
-}
 
 fn transform_shape(s: &Shape, t: &Transform) -> Result<Shape, String> {
     Ok(match s {

@@ -5,13 +5,15 @@ use std::path::{Path, PathBuf};
 
 use glam::{Mat4, Vec3};
 
+use crate::geometry::TriangleMesh;
+
 use super::*;
 use crate::scene::bsdf::conductor::named_conductor;
 use crate::scene::bsdf::microfacet::MicrofacetType;
 use crate::scene::color::{spectrum_to_rgb, SpectrumRole};
 use crate::scene::material::Material;
 use crate::scene::sensor::Camera;
-use crate::scene::settings::ParamValue;
+use crate::scene::settings::{ParamValue, SamplerKind};
 use crate::scene::texture::{Color, FilterType, Scalar, WrapMode};
 
 /// Scene BSDF `i`'s material, or the message of why it cannot be evaluated.

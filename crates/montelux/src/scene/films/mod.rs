@@ -1,0 +1,3 @@
+//! The film plugins, one file each.
+
+pub mod hdrfilm;
