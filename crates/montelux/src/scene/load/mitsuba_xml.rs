@@ -9,10 +9,13 @@
 //!    ones before it: T ← op · T), and files older than 2.0 get Mitsuba's upgrade
 //!    (camelCase names → snake_case; `diffuse_reflectance` of `diffuse` → `reflectance`;
 //!    `uoffset`/`voffset`/`uscale`/`vscale` → `to_uv`).
-//! 2. **build**: each node becomes a typed object of the [`Scene`]; references are resolved
-//!    (forward references work; reference cycles are errors), every property must be one the
-//!    plugin reads (Mitsuba's "unreferenced property" is an error here), and missing required
-//!    parameters, missing files and wrong value types are errors.
+//! 2. **build**: each node becomes a typed object of the [`Scene`]: the plugin that
+//!    `scene/registry.rs` names for it reads its own parameters from the node's
+//!    [`Properties`] (`scene/properties.rs`; this reader knows no plugin's parameters, only
+//!    the elements' structure); references are resolved (forward references work; reference
+//!    cycles are errors), every property must be one the plugin reads (Mitsuba's
+//!    "unreferenced property" is an error here), and missing required parameters, missing
+//!    files and wrong value types are errors.
 //!
 //! Every error names the file, the line and the element (`<bsdf type="foo">`), quoting the
 //! document's own text only as a short escaped excerpt (`input::excerpt`).
@@ -37,7 +40,7 @@
 //! | `<transform>` | `translate rotate scale matrix lookat` | matrix row-major, 16 or 9 values |
 //! | shapes | `obj ply serialized rectangle cube sphere disk cylinder shapegroup instance` | meshes transformed to world at load; instances flattened (see below) |
 //! | shapes | not: `sdfgrid`, `bsplinecurve`, `linearcurve`, `ellipsoids`, `heightfield`, `merge` | error naming the plugin |
-//! | bsdfs | `diffuse twosided conductor roughconductor dielectric thindielectric roughdielectric plastic roughplastic mask bumpmap normalmap blendbsdf null principled principledthin` | parameters stored; Mitsuba's defaults |
+//! | bsdfs | `diffuse twosided conductor roughconductor dielectric thindielectric roughdielectric plastic roughplastic mask bumpmap normalmap blendbsdf null principled principledthin` | built by their plugins (scene/bsdf/); Mitsuba's defaults; principled* read, not evaluated |
 //! | bsdfs | not: `hair`, `measured`, `pplastic`, `polarizer`, `retarder`, `circular`, `null`, … | error |
 //! | textures | `bitmap` (PNG/JPEG/BMP/EXR/HDR/PFM via `image::read_texture`), `checkerboard`, `mesh_attribute`, `rawconstant` | `volume`, `gridvolume`: error |
 //! | emitters | `area` (on a shape), `point`, `spot`, `constant`, `envmap`, `directional` | `projector`, `sunsky`, `directionalarea`: error |
