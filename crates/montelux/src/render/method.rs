@@ -3,71 +3,7 @@
 //! Direct illumination, L = Le + ∫ f Le cos θ dω, by five strategies (all unbiased for the
 //! same quantity; see direct.rs), and global illumination by the path tracer (path.rs).
 
-use super::world::RenderError;
-
-/// How the direct-lighting integral is sampled.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Strategy {
-    /// Directions uniform on the hemisphere, pdf 1/2π (hemisphere form).
-    HemisphereUniform,
-    /// Cosine-weighted directions, pdf cos θ/π.
-    HemisphereCosine,
-    /// Directions from the BSDF's own sampling routine.
-    Bsdf,
-    /// Points on the emitters (area form: V·G and the area → solid angle Jacobian).
-    Light,
-    /// Light and BSDF samples combined by multiple importance sampling.
-    Mis,
-}
-
-impl Strategy {
-    pub const ALL: [Strategy; 5] = [Strategy::HemisphereUniform, Strategy::HemisphereCosine, Strategy::Bsdf, Strategy::Light, Strategy::Mis];
-
-    pub fn name(&self) -> &'static str {
-        match self {
-            Strategy::HemisphereUniform => "hemisphere-uniform",
-            Strategy::HemisphereCosine => "hemisphere-cosine",
-            Strategy::Bsdf => "bsdf",
-            Strategy::Light => "light",
-            Strategy::Mis => "mis",
-        }
-    }
-
-    pub fn parse(name: &str) -> Result<Strategy, RenderError> {
-        Strategy::ALL.into_iter().find(|s| s.name() == name).ok_or_else(|| {
-            RenderError::InvalidArgument(format!(
-                "unknown strategy \"{name}\" (expected one of: {})",
-                Strategy::ALL.map(|s| s.name()).join(", ")
-            ))
-        })
-    }
-}
-
-/// Veach's weighting of the two techniques of `mis`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Heuristic {
-    /// w_a = (n_a p_a)² / ((n_a p_a)² + (n_b p_b)²)
-    Power,
-    /// w_a = n_a p_a / (n_a p_a + n_b p_b)
-    Balance,
-}
-
-impl Heuristic {
-    #[inline]
-    pub fn weight(&self, a: f32, b: f32) -> f32 {
-        let (a, b) = match self {
-            Heuristic::Power => (a * a, b * b),
-            Heuristic::Balance => (a, b),
-        };
-        if a + b > 0.0 && (a + b).is_finite() {
-            a / (a + b)
-        } else if a.is_infinite() {
-            1.0
-        } else {
-            0.0
-        }
-    }
-}
+pub use super::strategy::{Heuristic, Strategy};
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Method {
@@ -89,21 +25,6 @@ impl Method {
         }
     }
 
-    /// The method a Mitsuba `<integrator>` describes (`path`, `direct`).
-    pub fn from_scene(integrator: &crate::scene::Integrator) -> Result<Method, RenderError> {
-        match integrator.kind.as_str() {
-            "path" => Ok(Method::Path { max_depth: integrator.max_depth, rr_depth: integrator.rr_depth, hide_emitters: integrator.hide_emitters }),
-            "direct" => Ok(Method::Direct {
-                strategy: Strategy::Mis,
-                heuristic: Heuristic::Power,
-                emitter_samples: integrator.emitter_samples.unwrap_or(1),
-                bsdf_samples: integrator.bsdf_samples.unwrap_or(1),
-                hide_emitters: integrator.hide_emitters,
-            }),
-            other => Err(RenderError::Unsupported(format!("integrator \"{other}\""))),
-        }
-    }
-
     /// Direct illumination by one strategy, one sample of each kind.
     pub fn direct(strategy: Strategy) -> Method {
         Method::Direct { strategy, heuristic: Heuristic::Power, emitter_samples: 1, bsdf_samples: 1, hide_emitters: false }
@@ -112,6 +33,16 @@ impl Method {
     /// Radiance along a camera ray.
     #[inline]
     pub fn radiance(&self, world: &super::World, ray: &crate::geometry::Ray, sampler: &mut super::sampler::Sampler) -> glam::Vec3 {
+        // a sensor measuring over a surface (irradiancemeter) draws its own ray and weight
+        if let Some((ray, weight)) = world.camera.sample(ray, world.geometry(), &mut || sampler.next_2d()) {
+            return self.estimate(world, &ray, sampler) * weight;
+        }
+        self.estimate(world, ray, sampler)
+    }
+
+    /// Radiance along a ray, by this estimator.
+    #[inline]
+    fn estimate(&self, world: &super::World, ray: &crate::geometry::Ray, sampler: &mut super::sampler::Sampler) -> glam::Vec3 {
         match *self {
             Method::Direct { strategy, heuristic, emitter_samples, bsdf_samples, hide_emitters } => {
                 super::direct::radiance(world, ray, sampler, strategy, heuristic, emitter_samples, bsdf_samples, hide_emitters)

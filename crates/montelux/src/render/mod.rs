@@ -5,20 +5,16 @@
 //! Flow: `World::new(&Scene)` (geometry, materials, lights, camera ready to sample) →
 //! `Method` (which estimator) → `render(&World, &RenderOptions, progress)` → `Film`.
 
-pub mod bsdf;
 pub mod camera;
 pub mod checkpoints;
 pub mod compare;
 pub mod convergence;
 pub mod direct;
+pub mod error;
 pub mod film;
 pub mod filter;
 pub mod flushes;
-pub mod frame;
 pub mod light;
-pub mod material;
-pub mod material_build;
-pub mod mesh_attribute;
 pub mod method;
 pub mod path;
 pub mod pixel_moments;
@@ -27,8 +23,8 @@ pub mod render_loop;
 pub mod request;
 pub mod sampler;
 pub mod sobol_sampler;
+pub mod strategy;
 pub mod splat;
-pub mod texture;
 pub mod tile_window;
 pub mod world;
 
@@ -37,7 +33,8 @@ pub use method::{Method, Strategy};
 pub use render_loop::{render, Progress, RenderOptions, RenderOutput, StopReason, MAX_THREADS, UNBOUNDED_SPP};
 pub use request::{IntegratorKind, MethodChoice, RenderRequest};
 pub use sampler::SamplerType;
-pub use world::{RenderError, World};
+pub use error::RenderError;
+pub use world::World;
 
 #[cfg(test)]
 mod tests;

@@ -9,10 +9,13 @@
 //!    ones before it: T ← op · T), and files older than 2.0 get Mitsuba's upgrade
 //!    (camelCase names → snake_case; `diffuse_reflectance` of `diffuse` → `reflectance`;
 //!    `uoffset`/`voffset`/`uscale`/`vscale` → `to_uv`).
-//! 2. **build**: each node becomes a typed object of the [`Scene`]; references are resolved
-//!    (forward references work; reference cycles are errors), every property must be one the
-//!    plugin reads (Mitsuba's "unreferenced property" is an error here), and missing required
-//!    parameters, missing files and wrong value types are errors.
+//! 2. **build**: each node becomes a typed object of the [`Scene`]: the plugin that
+//!    `scene/registry.rs` names for it reads its own parameters from the node's
+//!    [`Properties`] (`scene/properties.rs`; this reader knows no plugin's parameters, only
+//!    the elements' structure); references are resolved (forward references work; reference
+//!    cycles are errors), every property must be one the plugin reads (Mitsuba's
+//!    "unreferenced property" is an error here), and missing required parameters, missing
+//!    files and wrong value types are errors.
 //!
 //! Every error names the file, the line and the element (`<bsdf type="foo">`), quoting the
 //! document's own text only as a short escaped excerpt (`input::excerpt`).
@@ -37,11 +40,11 @@
 //! | `<transform>` | `translate rotate scale matrix lookat` | matrix row-major, 16 or 9 values |
 //! | shapes | `obj ply serialized rectangle cube sphere disk cylinder shapegroup instance` | meshes transformed to world at load; instances flattened (see below) |
 //! | shapes | not: `sdfgrid`, `bsplinecurve`, `linearcurve`, `ellipsoids`, `heightfield`, `merge` | error naming the plugin |
-//! | bsdfs | `diffuse twosided conductor roughconductor dielectric thindielectric roughdielectric plastic roughplastic mask bumpmap normalmap blendbsdf null principled principledthin` | parameters stored; Mitsuba's defaults |
+//! | bsdfs | `diffuse twosided conductor roughconductor dielectric thindielectric roughdielectric plastic roughplastic mask bumpmap normalmap blendbsdf null principled principledthin` | built by their plugins (scene/bsdf/); Mitsuba's defaults; principled* read, not evaluated |
 //! | bsdfs | not: `hair`, `measured`, `pplastic`, `polarizer`, `retarder`, `circular`, `null`, … | error |
 //! | textures | `bitmap` (PNG/JPEG/BMP/EXR/HDR/PFM via `image::read_texture`), `checkerboard`, `mesh_attribute`, `rawconstant` | `volume`, `gridvolume`: error |
 //! | emitters | `area` (on a shape), `point`, `spot`, `constant`, `envmap`, `directional` | `projector`, `sunsky`, `directionalarea`: error |
-//! | sensors | `perspective`, `orthographic` | `thinlens`, `radiancemeter`, `irradiancemeter`, `batch`, `distant`: error; one sensor per scene |
+//! | sensors | `perspective`, `orthographic`, `radiancemeter`, `irradiancemeter` (nested in its `<shape>`) | `thinlens`, `batch`, `distant`: error; one sensor per scene |
 //! | film | `hdrfilm` | `specfilm`: error |
 //! | rfilter | `box`, `gaussian`, `tent` | `mitchell`, `catmullrom`, `lanczos`: error |
 //! | sampler | `independent stratified multijitter ldsampler orthogonal` | mapped to our point sets (see `settings`) |
@@ -59,20 +62,23 @@ use std::path::{Path, PathBuf};
 use std::rc::Rc;
 use std::sync::Arc;
 
-use glam::{Mat3, Mat4, Vec2, Vec3};
+use glam::{Mat3, Mat4, Vec3};
 
-use crate::geometry::{Cylinder, Disk, Shape, Sphere, Transform, TriangleMesh};
+use crate::geometry::{Cylinder, Disk, Shape, Sphere, Transform};
 use crate::image::Image;
 use crate::input::bounded::{MAX_SPECTRUM_BYTES, MAX_XML_BYTES};
 use crate::input::{excerpt, read_text_bounded};
-use crate::scene::bsdf::{lookup_ior, Bsdf, ConductorIor, Distribution, Principled, Roughness, CONDUCTOR_MATERIALS, NAMED_IORS};
 use crate::scene::emitter::Emitter;
 use crate::scene::error::{SceneError, SceneResult};
-use crate::scene::scene::{Scene, SceneShape};
-use crate::scene::sensor::{Camera, Film, FovAxis, Orthographic, Perspective, RFilter, Sensor};
-use crate::scene::settings::{Integrator, ParamValue, Sampler, SamplerKind};
-use crate::scene::spectrum::{FloatParam, Spectrum, SpectrumParam};
-use crate::scene::texture::{FilterType, Texture, WrapMode};
+use crate::scene::properties::{parse_f64, parse_floats, tokens, BuildContext, Loc, Object, Prop, Properties, Tag, Unevaluable, Value};
+use crate::scene::registry::{self, BsdfContext};
+use crate::scene::scene::{Scene, SceneBsdf, SceneShape, SceneTexture};
+use crate::scene::sensor::{Film, RFilter, Sensor};
+use crate::scene::sensors::perspective;
+use crate::scene::settings::{Integrator, Sampler};
+use crate::scene::spectrum::{Spectrum, SpectrumParam};
+use crate::scene::texture::RenderTexture;
+use crate::scene::textures::TexturePlugin;
 
 use super::options::{Interrupt, LoadOptions};
 
@@ -120,121 +126,6 @@ fn load(text: &str, file: &Path, dir: &Path, options: &LoadOptions) -> SceneResu
 // ============================================================================================
 //   Pass 1: XML → nodes
 // ============================================================================================
-
-/// Where an element is: file, line, and the element as written (`<bsdf type="foo">`).
-#[derive(Clone, Debug)]
-struct Loc {
-    file: Rc<PathBuf>,
-    line: usize,
-    element: String,
-}
-
-impl Loc {
-    fn origin(&self) -> crate::scene::Origin {
-        crate::scene::Origin { file: (*self.file).clone(), line: self.line }
-    }
-    fn err(&self, msg: impl Into<String>) -> SceneError {
-        SceneError::new(msg).in_file(&*self.file).at_line(self.line).at_element(self.element.clone())
-    }
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Tag {
-    Scene,
-    Shape,
-    Bsdf,
-    Texture,
-    /// `<spectrum type="…">`: a spectrum plugin (in Mitsuba, a texture).
-    Spectrum,
-    Emitter,
-    Sensor,
-    Film,
-    RFilter,
-    Sampler,
-    Integrator,
-    Medium,
-    Phase,
-    Volume,
-}
-
-impl Tag {
-    fn from_name(s: &str) -> Option<Tag> {
-        Some(match s {
-            "scene" => Tag::Scene,
-            "shape" => Tag::Shape,
-            "bsdf" => Tag::Bsdf,
-            "texture" => Tag::Texture,
-            "emitter" => Tag::Emitter,
-            "sensor" => Tag::Sensor,
-            "film" => Tag::Film,
-            "rfilter" => Tag::RFilter,
-            "sampler" => Tag::Sampler,
-            "integrator" => Tag::Integrator,
-            "medium" => Tag::Medium,
-            "phase" => Tag::Phase,
-            "volume" => Tag::Volume,
-            _ => return None,
-        })
-    }
-    fn name(&self) -> &'static str {
-        match self {
-            Tag::Scene => "scene",
-            Tag::Shape => "shape",
-            Tag::Bsdf => "bsdf",
-            Tag::Texture => "texture",
-            Tag::Spectrum => "spectrum",
-            Tag::Emitter => "emitter",
-            Tag::Sensor => "sensor",
-            Tag::Film => "film",
-            Tag::RFilter => "rfilter",
-            Tag::Sampler => "sampler",
-            Tag::Integrator => "integrator",
-            Tag::Medium => "medium",
-            Tag::Phase => "phase",
-            Tag::Volume => "volume",
-        }
-    }
-}
-
-#[derive(Clone, Debug)]
-enum Value {
-    Float(f64),
-    Integer(i64),
-    Bool(bool),
-    Str(String),
-    Vector(Vec3),
-    Rgb([f32; 3]),
-    Spectrum(Spectrum),
-    Transform(Transform),
-    /// A nested object (node index).
-    Object(usize),
-    /// `<ref id>`, resolved in pass 2.
-    Ref(String),
-}
-
-impl Value {
-    fn type_name(&self) -> &'static str {
-        match self {
-            Value::Float(_) => "a float",
-            Value::Integer(_) => "an integer",
-            Value::Bool(_) => "a boolean",
-            Value::Str(_) => "a string",
-            Value::Vector(_) => "a point/vector",
-            Value::Rgb(_) => "an rgb colour",
-            Value::Spectrum(_) => "a spectrum",
-            Value::Transform(_) => "a transform",
-            Value::Object(_) => "an object",
-            Value::Ref(_) => "a reference",
-        }
-    }
-}
-
-#[derive(Clone, Debug)]
-struct Prop {
-    name: String,
-    value: Value,
-    loc: Loc,
-}
 
 #[derive(Clone, Debug)]
 struct Node {
@@ -886,23 +777,6 @@ fn camel_to_snake(s: &str) -> String {
     out
 }
 
-fn tokens(s: &str) -> impl Iterator<Item = &str> {
-    s.split(|c: char| c == ',' || c.is_whitespace()).filter(|t| !t.is_empty())
-}
-
-fn parse_f64(s: &str) -> Result<f64, String> {
-    let t = s.trim();
-    match t.parse::<f64>() {
-        Ok(v) if v.is_finite() => Ok(v),
-        Ok(_) => Err(format!("{} is not a finite number", excerpt(s))),
-        Err(_) => Err(format!("could not parse floating point value {}", excerpt(s))),
-    }
-}
-
-fn parse_floats(s: &str) -> Result<Vec<f64>, String> {
-    tokens(s).map(parse_f64).collect()
-}
-
 fn vec3_from(s: &str, loc: &Loc) -> SceneResult<Vec3> {
     let v = parse_floats(s).map_err(|m| loc.err(m))?;
     if v.len() != 3 {
@@ -961,21 +835,9 @@ fn parse_spectrum(s: &str) -> Result<Spectrum, String> {
         wl.push(parse_f64(a)? as f32);
         vals.push(parse_f64(b)? as f32);
     }
-    sampled(wl, vals)
+    Spectrum::sampled(wl, vals)
 }
 
-fn sampled(wavelengths: Vec<f32>, values: Vec<f32>) -> Result<Spectrum, String> {
-    if wavelengths.len() < 2 {
-        return Err("a sampled spectrum needs at least two wavelength:value pairs".into());
-    }
-    if wavelengths.len() != values.len() {
-        return Err(format!("{} wavelengths but {} values", wavelengths.len(), values.len()));
-    }
-    if wavelengths.windows(2).any(|w| w[1] <= w[0]) {
-        return Err("wavelengths must be strictly increasing".into());
-    }
-    Ok(Spectrum::Sampled { wavelengths, values })
-}
 
 fn spectrum_from_file(text: &str) -> Result<Spectrum, String> {
     let (mut wl, mut vals) = (Vec::new(), Vec::new());
@@ -991,7 +853,7 @@ fn spectrum_from_file(text: &str) -> Result<Spectrum, String> {
         wl.push(parse_f64(t[0]).map_err(|m| format!("line {}: {m}", i + 1))? as f32);
         vals.push(parse_f64(t[1]).map_err(|m| format!("line {}: {m}", i + 1))? as f32);
     }
-    sampled(wl, vals)
+    Spectrum::sampled(wl, vals)
 }
 
 /// `name` if absolute and present, else the first `dir/name` that exists in `dirs`, then in
@@ -1008,111 +870,13 @@ fn resolve_in(name: &str, dirs: &[PathBuf], more: &[PathBuf]) -> Option<PathBuf>
 //   Pass 2: nodes → Scene
 // ============================================================================================
 
-/// A node's properties with "was it read" marks, so unread ones can be reported.
-struct Props<'a> {
-    node: &'a Node,
-    used: Vec<Cell<bool>>,
+/// The property bag of a node, for the plugin that reads it.
+fn props_of(node: &Node) -> Properties<'_> {
+    Properties::new(node.tag, &node.plugin, &node.loc, &node.props, &node.search, node.legacy)
 }
 
-impl<'a> Props<'a> {
-    fn new(node: &'a Node) -> Props<'a> {
-        Props { node, used: node.props.iter().map(|_| Cell::new(false)).collect() }
-    }
-    fn err(&self, msg: impl Into<String>) -> SceneError {
-        self.node.loc.err(msg)
-    }
-    fn has(&self, name: &str) -> bool {
-        self.node.props.iter().any(|p| p.name == name)
-    }
-    fn get(&self, name: &str) -> Option<&'a Prop> {
-        let i = self.node.props.iter().position(|p| p.name == name)?;
-        self.used[i].set(true);
-        Some(&self.node.props[i])
-    }
-    fn type_err(&self, p: &Prop, want: &str) -> SceneError {
-        p.loc.err(format!("{} of <{} type={}> must be {want}, not {}", excerpt(&p.name), self.node.tag.name(), excerpt(&self.node.plugin), p.value.type_name()))
-    }
-    fn opt_float(&self, name: &str) -> SceneResult<Option<f32>> {
-        match self.get(name) {
-            None => Ok(None),
-            Some(Prop { value: Value::Float(v), .. }) => Ok(Some(*v as f32)),
-            Some(Prop { value: Value::Integer(v), .. }) => Ok(Some(*v as f32)),
-            Some(p) => Err(self.type_err(p, "a <float>")),
-        }
-    }
-    fn float(&self, name: &str, default: f32) -> SceneResult<f32> {
-        Ok(self.opt_float(name)?.unwrap_or(default))
-    }
-    fn opt_int(&self, name: &str) -> SceneResult<Option<i64>> {
-        match self.get(name) {
-            None => Ok(None),
-            Some(Prop { value: Value::Integer(v), .. }) => Ok(Some(*v)),
-            Some(p) => Err(self.type_err(p, "an <integer>")),
-        }
-    }
-    fn int(&self, name: &str, default: i64) -> SceneResult<i64> {
-        Ok(self.opt_int(name)?.unwrap_or(default))
-    }
-    fn u32(&self, name: &str, default: u32) -> SceneResult<u32> {
-        let p = self.node.props.iter().find(|p| p.name == name);
-        let v = self.int(name, default as i64)?;
-        u32::try_from(v).map_err(|_| match p {
-            Some(p) => p.loc.err(format!("\"{name}\" must be a non-negative integer below 2³², got {v}")),
-            None => self.err(format!("\"{name}\" out of range")),
-        })
-    }
-    fn bool(&self, name: &str, default: bool) -> SceneResult<bool> {
-        match self.get(name) {
-            None => Ok(default),
-            Some(Prop { value: Value::Bool(v), .. }) => Ok(*v),
-            Some(p) => Err(self.type_err(p, "a <boolean>")),
-        }
-    }
-    fn opt_string(&self, name: &str) -> SceneResult<Option<(String, &'a Loc)>> {
-        match self.get(name) {
-            None => Ok(None),
-            Some(Prop { value: Value::Str(v), loc, .. }) => Ok(Some((v.clone(), loc))),
-            Some(p) => Err(self.type_err(p, "a <string>")),
-        }
-    }
-    fn opt_vector(&self, name: &str) -> SceneResult<Option<Vec3>> {
-        match self.get(name) {
-            None => Ok(None),
-            Some(Prop { value: Value::Vector(v), .. }) => Ok(Some(*v)),
-            Some(p) => Err(self.type_err(p, "a <point> or <vector>")),
-        }
-    }
-    fn transform(&self, name: &str) -> SceneResult<Option<Transform>> {
-        match self.get(name) {
-            None => Ok(None),
-            Some(Prop { value: Value::Transform(t), .. }) => Ok(Some(*t)),
-            Some(p) => Err(self.type_err(p, "a <transform>")),
-        }
-    }
-    /// Object-valued properties (nested or referenced) not yet read, in order.
-    fn objects(&self) -> Vec<&'a Prop> {
-        self.node
-            .props
-            .iter()
-            .enumerate()
-            .filter(|(i, p)| !self.used[*i].get() && matches!(p.value, Value::Object(_) | Value::Ref(_)))
-            .map(|(i, p)| {
-                self.used[i].set(true);
-                p
-            })
-            .collect()
-    }
-    /// Every property must have been read: Mitsuba's "unreferenced property" is an error.
-    fn finish(&self) -> SceneResult<()> {
-        for (i, p) in self.node.props.iter().enumerate() {
-            if !self.used[i].get() {
-                let what = if p.name.starts_with("_arg_") { "unexpected nested object".to_string() } else { format!("unknown parameter {}", excerpt(&p.name)) };
-                return Err(p.loc.err(format!("{what} for <{} type={}> (unreferenced property)", self.node.tag.name(), excerpt(&self.node.plugin))));
-            }
-        }
-        Ok(())
-    }
-}
+/// Longest chain of nested BSDFs a material may have (deeper: refused where used).
+const MAX_BSDF_HEIGHT: usize = 16;
 
 #[derive(Clone, Copy, Debug)]
 enum Built {
@@ -1127,11 +891,20 @@ struct Builder<'p> {
     /// Objects built so far (the interrupt is polled every `POLL_EVERY`).
     objects: usize,
     shapes: Vec<SceneShape>,
-    bsdfs: Vec<Bsdf>,
+    bsdfs: Vec<SceneBsdf>,
     bsdf_origins: Vec<crate::scene::Origin>,
     emitters: Vec<Emitter>,
     emitter_origins: Vec<crate::scene::Origin>,
-    textures: Vec<Texture>,
+    textures: Vec<SceneTexture>,
+    /// `textures` as the renderer evaluates them, a zero constant for those it cannot.
+    all_textures: Vec<RenderTexture>,
+    /// Per BSDF being built, the BSDFs it took so far.
+    nested: Vec<Vec<usize>>,
+    /// A `<sensor>` found in the shape being read, and the sensors attached to shapes
+    /// (sensor node, shape index); the sensor's shape, once chosen.
+    pending_sensor: Option<usize>,
+    attached_sensors: Vec<(usize, usize)>,
+    sensor_shape: Option<usize>,
     groups: Vec<Vec<SceneShape>>,
     built: HashMap<usize, Built>,
     in_progress: Vec<usize>,
@@ -1139,21 +912,15 @@ struct Builder<'p> {
 }
 
 const SUPPORTED: &[(Tag, &[&str])] = &[
-    (Tag::Shape, &["obj", "ply", "serialized", "rectangle", "cube", "sphere", "disk", "cylinder", "shapegroup", "instance"]),
-    (
-        Tag::Bsdf,
-        &[
-            "diffuse", "twosided", "conductor", "roughconductor", "dielectric", "thindielectric", "roughdielectric", "plastic",
-            "roughplastic", "mask", "bumpmap", "normalmap", "blendbsdf", "null", "principled", "principledthin",
-        ],
-    ),
-    (Tag::Texture, &["bitmap", "checkerboard", "mesh_attribute", "rawconstant"]),
-    (Tag::Spectrum, &["uniform", "srgb", "regular", "irregular", "blackbody", "rawconstant"]),
-    (Tag::Emitter, &["area", "point", "spot", "constant", "envmap", "directional"]),
-    (Tag::Sensor, &["perspective", "orthographic"]),
-    (Tag::Film, &["hdrfilm"]),
-    (Tag::RFilter, &["box", "gaussian", "tent"]),
-    (Tag::Sampler, &["independent", "stratified", "multijitter", "ldsampler", "orthogonal"]),
+    (Tag::Shape, &[]),
+    (Tag::Bsdf, &[]),
+    (Tag::Texture, &[]),
+    (Tag::Spectrum, &[]),
+    (Tag::Emitter, &[]),
+    (Tag::Sensor, &[]),
+    (Tag::Film, &[]),
+    (Tag::RFilter, &[]),
+    (Tag::Sampler, &[]),
     (
         Tag::Integrator,
         &[
@@ -1162,6 +929,82 @@ const SUPPORTED: &[(Tag, &[&str])] = &[
         ],
     ),
 ];
+
+impl BuildContext for Builder<'_> {
+    fn describe(&self, via: &Prop) -> SceneResult<(Tag, String, String)> {
+        let n = self.node(self.target(via)?);
+        Ok((n.tag, n.plugin.clone(), n.loc.element.clone()))
+    }
+
+    fn build(&mut self, via: &Prop) -> SceneResult<Object> {
+        let i = self.target(via)?;
+        match self.node(i).tag {
+            Tag::Texture | Tag::Spectrum => self.build_texture_node(i, via),
+            Tag::Bsdf => {
+                let b = self.build_bsdf(i, via)?;
+                if let Some(top) = self.nested.last_mut() {
+                    top.push(b);
+                }
+                Ok(Object::Bsdf(b))
+            }
+            _ => Err(via.loc.err(format!("{} must be a texture, spectrum or bsdf, not {}", excerpt(&via.name), self.node(i).loc.element))),
+        }
+    }
+
+    fn texture(&self, i: usize) -> Option<&RenderTexture> {
+        self.textures.get(i)?.texture.as_ref()
+    }
+
+    fn textures(&self) -> &[RenderTexture] {
+        &self.all_textures
+    }
+
+    fn interrupt(&self) -> Interrupt<'_> {
+        self.p.interrupt
+    }
+
+    fn attached_shape(&self) -> Option<(usize, &Shape, bool)> {
+        let i = self.sensor_shape?;
+        self.shapes.get(i).map(|s| (i, &s.shape, s.flip_normals))
+    }
+
+    fn resolve_file(&self, props: &Properties, name: &str) -> SceneResult<(PathBuf, String)> {
+        let Some((f, loc)) = props.opt_string(name)? else {
+            return Err(props.err(format!("missing required parameter \"{name}\"")));
+        };
+        match resolve_in(&f, props.search, &self.p.final_search) {
+            Some(p) => Ok((p, f)),
+            None => {
+                let dirs: Vec<String> = props.search.iter().chain(&self.p.final_search).map(|d| d.display().to_string()).collect();
+                let mut dedup: Vec<String> = Vec::new();
+                for d in dirs {
+                    if !dedup.contains(&d) {
+                        dedup.push(d);
+                    }
+                }
+                Err(loc.err(format!("file {} not found (searched: {})", excerpt(&f), dedup.join(", "))))
+            }
+        }
+    }
+
+    fn load_image(&mut self, props: &Properties, raw: bool) -> SceneResult<(PathBuf, Arc<Image>)> {
+        let (path, _) = self.resolve_file(props, "filename")?;
+        if let Some(img) = self.images.get(&(path.clone(), raw)) {
+            return Ok((path, img.clone()));
+        }
+        let r = if raw { crate::image::read_texture_raw(&path) } else { crate::image::read_texture(&path) };
+        let loc = &props.get("filename").map(|p| p.loc.clone()).unwrap_or_else(|| props.loc.clone());
+        let img = Arc::new(r.map_err(|e| loc.err(format!("cannot load image: {e}")))?);
+        self.images.insert((path.clone(), raw), img.clone());
+        Ok((path, img))
+    }
+}
+
+impl BsdfContext for Builder<'_> {
+    fn bsdf(&self, i: usize) -> &SceneBsdf {
+        &self.bsdfs[i]
+    }
+}
 
 impl<'p> Builder<'p> {
     fn new(p: &'p Parser<'p>) -> Builder<'p> {
@@ -1174,6 +1017,11 @@ impl<'p> Builder<'p> {
             emitters: vec![],
             emitter_origins: vec![],
             textures: vec![],
+            all_textures: vec![],
+            nested: vec![],
+            pending_sensor: None,
+            attached_sensors: vec![],
+            sensor_shape: None,
             groups: vec![],
             built: HashMap::new(),
             in_progress: vec![],
@@ -1188,7 +1036,23 @@ impl<'p> Builder<'p> {
     /// Check the node's plugin is one we build; the error names the plugin.
     fn check_plugin(&self, i: usize) -> SceneResult<()> {
         let n = self.node(i);
-        match SUPPORTED.iter().find(|(t, _)| *t == n.tag) {
+        let registered = match n.tag {
+            Tag::Bsdf => Some(registry::names(registry::BSDFS)),
+            Tag::Texture => Some(registry::names(registry::TEXTURES)),
+            Tag::Spectrum => Some(registry::names(registry::SPECTRA)),
+            Tag::Sensor => Some(registry::names(registry::SENSORS)),
+            Tag::Emitter => Some(registry::names(registry::EMITTERS)),
+            Tag::Shape => Some(registry::names(registry::SHAPES).into_iter().chain(["shapegroup", "instance"]).collect()),
+            Tag::Film => Some(registry::names(registry::FILMS)),
+            Tag::RFilter => Some(registry::names(registry::RFILTERS)),
+            Tag::Sampler => Some(registry::names(registry::SAMPLERS)),
+            _ => None,
+        };
+        let found = match &registered {
+            Some(names) => Some((n.tag, names.as_slice())),
+            None => SUPPORTED.iter().find(|(t, _)| *t == n.tag).copied(),
+        };
+        match found {
             None => Err(n.loc.err(format!("<{}> is not supported (participating media and volumes are outside montelux's scope)", n.tag.name()))),
             Some((_, list)) if !list.contains(&n.plugin.as_str()) => Err(n.loc.err(format!(
                 "{} plugin {} is not supported (supported: {})",
@@ -1220,43 +1084,11 @@ impl<'p> Builder<'p> {
         Ok(())
     }
 
-    fn resolve_file(&self, props: &Props, name: &str) -> SceneResult<(PathBuf, String)> {
-        let Some((f, loc)) = props.opt_string(name)? else {
-            return Err(props.err(format!("missing required parameter \"{name}\"")));
-        };
-        let node = props.node;
-        match resolve_in(&f, &node.search, &self.p.final_search) {
-            Some(p) => Ok((p, f)),
-            None => {
-                let dirs: Vec<String> = node.search.iter().chain(&self.p.final_search).map(|d| d.display().to_string()).collect();
-                let mut dedup: Vec<String> = Vec::new();
-                for d in dirs {
-                    if !dedup.contains(&d) {
-                        dedup.push(d);
-                    }
-                }
-                Err(loc.err(format!("file {} not found (searched: {})", excerpt(&f), dedup.join(", "))))
-            }
-        }
-    }
-
-    fn load_image(&mut self, props: &Props, raw: bool) -> SceneResult<(PathBuf, Arc<Image>)> {
-        let (path, _) = self.resolve_file(props, "filename")?;
-        if let Some(img) = self.images.get(&(path.clone(), raw)) {
-            return Ok((path, img.clone()));
-        }
-        let r = if raw { crate::image::read_texture_raw(&path) } else { crate::image::read_texture(&path) };
-        let loc = &props.get("filename").map(|p| p.loc.clone()).unwrap_or_else(|| props.node.loc.clone());
-        let img = Arc::new(r.map_err(|e| loc.err(format!("cannot load image: {e}")))?);
-        self.images.insert((path.clone(), raw), img.clone());
-        Ok((path, img))
-    }
-
     // ---------------------------------------------------------------- scene
 
     fn build_scene(mut self) -> SceneResult<Scene> {
         let root = self.node(0);
-        let props = Props::new(root);
+        let props = props_of(root);
         let mut sensor_node: Option<usize> = None;
         let mut integrator_node: Option<usize> = None;
         for prop in props.objects() {
@@ -1310,6 +1142,14 @@ impl<'p> Builder<'p> {
             }
         }
         props.finish()?;
+        for &(i, shape) in &self.attached_sensors {
+            if let Some(prev) = sensor_node {
+                let pl = &self.node(prev).loc;
+                return Err(self.node(i).loc.err(format!("more than one <sensor> (the first is at line {}); montelux renders one sensor", pl.line)));
+            }
+            sensor_node = Some(i);
+            self.sensor_shape = Some(shape);
+        }
         let sensor = match sensor_node {
             Some(i) => self.build_sensor(i)?,
             None => default_sensor(),
@@ -1348,6 +1188,9 @@ impl<'p> Builder<'p> {
                 s.id = node.id.clone();
             }
             self.shapes.push(s);
+            if let Some(sensor) = self.pending_sensor.take() {
+                self.attached_sensors.push((sensor, index));
+            }
         }
         Ok(())
     }
@@ -1358,7 +1201,7 @@ impl<'p> Builder<'p> {
         }
         self.enter(i, via)?;
         let node = self.node(i);
-        let props = Props::new(node);
+        let props = props_of(node);
         let mut members = Vec::new();
         for prop in props.objects() {
             let c = self.target(prop)?;
@@ -1391,7 +1234,7 @@ impl<'p> Builder<'p> {
     fn shape_parts(&mut self, i: usize, via: &Prop, in_group: bool) -> SceneResult<(Vec<SceneShape>, Option<SpectrumParam>)> {
         self.check_plugin(i)?;
         let node = self.node(i);
-        let props = Props::new(node);
+        let props = props_of(node);
         let plugin = node.plugin.as_str();
         if plugin == "shapegroup" {
             return Err(node.loc.err("a shapegroup must be a direct child of the scene"));
@@ -1426,74 +1269,8 @@ impl<'p> Builder<'p> {
         }
 
         let flip_normals = props.bool("flip_normals", false)?;
-        let shape = match plugin {
-            "obj" | "ply" | "serialized" => {
-                let (path, _) = self.resolve_file(&props, "filename")?;
-                let face_normals = props.bool("face_normals", false)?;
-                let (mesh, flip_uv) = match plugin {
-                    "obj" => (super::obj::read_obj_with(&path, self.p.interrupt), props.bool("flip_tex_coords", true)?),
-                    "ply" => (super::ply::read_ply_with(&path, self.p.interrupt), props.bool("flip_tex_coords", false)?),
-                    _ => {
-                        let index = props.int("shape_index", 0)?;
-                        let index = usize::try_from(index).map_err(|_| props.err(format!("shape_index must be ≥ 0, got {index}")))?;
-                        (super::serialized::read_serialized_with(&path, index, self.p.interrupt), false)
-                    }
-                };
-                let mut mesh2 = mesh.map_err(|e| self.mesh_error(e, node))?;
-                if face_normals {
-                    mesh2.normals = None;
-                }
-                if flip_uv {
-                    if let Some(uvs) = &mut mesh2.uvs {
-                        for uv in uvs.iter_mut() {
-                            *uv = Vec2::new(uv.x, 1.0 - uv.y);
-                        }
-                    }
-                }
-                mesh2.transform(&to_world);
-                if !face_normals && mesh2.normals.is_none() {
-                    // Mitsuba smooths a mesh that came without normals (its
-                    // recompute_vertex_normals, in world space).
-                    mesh2.compute_vertex_normals();
-                }
-                mesh2.validate().map_err(|m| node.loc.err(format!("{}: {m}", path.display())))?;
-                if mesh2.indices.is_empty() {
-                    return Err(node.loc.err(format!("{}: the mesh has no triangles", path.display())));
-                }
-                Shape::mesh(mesh2).map_err(|m| node.loc.err(format!("{}: {m}", path.display())))?
-            }
-            "rectangle" | "cube" => {
-                let mut m = if plugin == "rectangle" { TriangleMesh::rectangle() } else { TriangleMesh::cube() };
-                m.transform(&to_world);
-                Shape::mesh(m).map_err(|m| node.loc.err(m))?
-            }
-            "sphere" => {
-                let center = props.opt_vector("center")?.unwrap_or(Vec3::ZERO);
-                let radius = props.float("radius", 1.0)?;
-                // checked as written (f64): 1e-200 is too small for f32, not zero
-                let given = node.props.iter().find(|p| p.name == "radius");
-                let written = match given.map(|p| &p.value) {
-                    Some(Value::Float(v)) => *v,
-                    Some(Value::Integer(v)) => *v as f64,
-                    _ => radius as f64,
-                };
-                check_radius(written).map_err(|m| given.map_or(&node.loc, |p| &p.loc).err(m))?;
-                // the unit sphere under to_world · translate(center) (a similarity), scaled by
-                // |radius| about its centre
-                let t = to_world.compose(&Transform::translate(center));
-                let unit = Sphere::from_transform(&t).map_err(|m| node.loc.err(m))?;
-                Shape::Sphere(Sphere::new(unit.center, unit.radius * radius.abs()).map_err(|m| node.loc.err(m))?)
-            }
-            "disk" => Shape::Disk(Disk::new(to_world)),
-            "cylinder" => {
-                let p0 = props.opt_vector("p0")?.unwrap_or(Vec3::ZERO);
-                let p1 = props.opt_vector("p1")?.unwrap_or(Vec3::Z);
-                let radius = props.float("radius", 1.0)?;
-                let c = Cylinder::new(p0, p1, radius).map_err(|m| node.loc.err(m))?;
-                Shape::Cylinder(Cylinder::from_transform(to_world.compose(&c.to_world)))
-            }
-            other => return Err(node.loc.err(format!("shape plugin {} is not supported", excerpt(other)))),
-        };
+        let shape_plugin = registry::find(registry::SHAPES, plugin).ok_or_else(|| node.loc.err("shape plugin not registered"))?;
+        let shape = shape_plugin(&props, self, &to_world)?;
 
         let mut bsdf = None;
         let mut area = None;
@@ -1515,168 +1292,24 @@ impl<'p> Builder<'p> {
                     if area.is_some() {
                         return Err(prop.loc.err("a shape takes one area emitter"));
                     }
-                    let ep = Props::new(cn);
-                    let radiance = self.emission_param(&ep, "radiance", 1.0)?;
+                    let ep = props_of(cn);
+                    let plugin = registry::find(registry::EMITTERS, &cn.plugin).ok_or_else(|| cn.loc.err("emitter plugin not registered"))?;
+                    let emitter = plugin(&ep, self)?;
                     ep.finish()?;
+                    let Emitter::Area { radiance, .. } = emitter else {
+                        return Err(cn.loc.err("an area emitter plugin must build an area emitter"));
+                    };
                     area = Some(radiance);
                 }
                 Tag::Medium | Tag::Phase | Tag::Volume => self.check_plugin(c)?,
+                // a sensor attached to the shape (an irradiancemeter measures over it)
+                Tag::Sensor if !in_group && self.pending_sensor.is_none() => self.pending_sensor = Some(c),
+                Tag::Sensor => return Err(prop.loc.err("a sensor can be attached to one shape outside shapegroups, one per shape")),
                 _ => return Err(prop.loc.err(format!("a shape cannot contain {}", cn.loc.element))),
             }
         }
         props.finish()?;
         Ok((vec![SceneShape { shape, bsdf, emitter: None, id: node.id.clone(), flip_normals }], area))
-    }
-
-    fn mesh_error(&self, e: SceneError, node: &Node) -> SceneError {
-        let mut e = e;
-        if e.is_interrupted() {
-            return e;
-        }
-        if e.file.is_none() {
-            return e.in_file(&*node.loc.file).at_line(node.loc.line).at_element(node.loc.element.clone());
-        }
-        e.message = format!("{} (loaded for {} at {}:{})", e.message, node.loc.element, node.loc.file.display(), node.loc.line);
-        e
-    }
-
-    // ---------------------------------------------------------------- parameters
-
-    fn spectrum_param(&mut self, props: &Props, name: &str, default: SpectrumParam) -> SceneResult<SpectrumParam> {
-        let Some(p) = props.get(name) else { return Ok(default) };
-        Ok(match &p.value {
-            Value::Float(v) => SpectrumParam::uniform(*v as f32),
-            Value::Integer(v) => SpectrumParam::uniform(*v as f32),
-            Value::Rgb(c) => SpectrumParam::rgb(*c),
-            Value::Spectrum(s) => SpectrumParam::Value(s.clone()),
-            Value::Object(_) | Value::Ref(_) => {
-                let i = self.target(p)?;
-                match self.node(i).tag {
-                    Tag::Texture | Tag::Spectrum => match self.build_texture_node(i, p)? {
-                        Either::Spectrum(s) => SpectrumParam::Value(s),
-                        Either::Texture(t) => SpectrumParam::Texture(t),
-                    },
-                    _ => return Err(p.loc.err(format!("\"{name}\" must be a spectrum or a texture, not {}", self.node(i).loc.element))),
-                }
-            }
-            _ => return Err(props.type_err(p, "a spectrum (<rgb>, <spectrum>, <float> or a <texture>)")),
-        })
-    }
-
-    /// An emitter's radiance, intensity or irradiance. Mitsuba's RGB variants take a plain
-    /// number there — `<float>`, `<integer>`, `<spectrum type="uniform">`, or the default — as
-    /// the grey (v, v, v), but a `<spectrum value="v"/>` as a flat spectrum, v·xyz_to_srgb(1, 1, 1)
-    /// (see `scene::color`). The former are stored as `Spectrum::Rgb([v; 3])`, so that an
-    /// emitter's `Spectrum::Uniform` always means the latter.
-    fn emission_param(&mut self, props: &Props, name: &str, default: f32) -> SceneResult<SpectrumParam> {
-        let grey = |v: f32| SpectrumParam::rgb([v; 3]);
-        let uniform_plugin = match props.get(name) {
-            None => return Ok(grey(default)),
-            Some(Prop { value: Value::Float(v), .. }) => return Ok(grey(*v as f32)),
-            Some(Prop { value: Value::Integer(v), .. }) => return Ok(grey(*v as f32)),
-            Some(p @ Prop { value: Value::Object(_) | Value::Ref(_), .. }) => {
-                let n = self.node(self.target(p)?);
-                n.tag == Tag::Spectrum && n.plugin == "uniform"
-            }
-            Some(_) => false,
-        };
-        Ok(match self.spectrum_param(props, name, grey(default))? {
-            SpectrumParam::Value(Spectrum::Uniform(v)) if uniform_plugin => grey(v),
-            other => other,
-        })
-    }
-
-    fn float_param(&mut self, props: &Props, name: &str, default: Option<f32>) -> SceneResult<FloatParam> {
-        let Some(p) = props.get(name) else {
-            return default.map(FloatParam::Value).ok_or_else(|| props.err(format!("missing required parameter \"{name}\"")));
-        };
-        Ok(match &p.value {
-            Value::Float(v) => FloatParam::Value(*v as f32),
-            Value::Integer(v) => FloatParam::Value(*v as f32),
-            Value::Spectrum(Spectrum::Uniform(v)) => FloatParam::Value(*v),
-            Value::Rgb(c) if c[0] == c[1] && c[1] == c[2] => FloatParam::Value(c[0]),
-            Value::Object(_) | Value::Ref(_) => {
-                let i = self.target(p)?;
-                match self.node(i).tag {
-                    Tag::Texture | Tag::Spectrum => match self.build_texture_node(i, p)? {
-                        Either::Spectrum(Spectrum::Uniform(v)) => FloatParam::Value(v),
-                        Either::Spectrum(_) => return Err(p.loc.err(format!("\"{name}\" must be a scalar, not a coloured spectrum"))),
-                        Either::Texture(t) => FloatParam::Texture(t),
-                    },
-                    _ => return Err(p.loc.err(format!("\"{name}\" must be a float or a texture, not {}", self.node(i).loc.element))),
-                }
-            }
-            _ => return Err(props.type_err(p, "a <float> or a <texture>")),
-        })
-    }
-
-    /// int_ior / ext_ior: a number or a name from Mitsuba's table; a number must be finite
-    /// and positive (Mitsuba: "indices of refraction must be positive"; a zero or negative
-    /// one would make the surface vanish from the render).
-    fn ior(&self, props: &Props, name: &str, default: &str) -> SceneResult<f32> {
-        let positive = |v: f64, loc: &Loc| {
-            let f = v as f32;
-            if f.is_finite() && f > 0.0 {
-                Ok(f)
-            } else {
-                Err(loc.err(format!("{name} of <bsdf type={}> must be a finite index of refraction > 0, got {v}", excerpt(&props.node.plugin))))
-            }
-        };
-        match props.get(name) {
-            None => Ok(lookup_ior(default).unwrap_or(1.0)),
-            Some(Prop { value: Value::Float(v), loc, .. }) => positive(*v, loc),
-            Some(Prop { value: Value::Integer(v), loc, .. }) => positive(*v as f64, loc),
-            Some(Prop { value: Value::Str(s), loc, .. }) => lookup_ior(s).ok_or_else(|| {
-                let names: Vec<&str> = NAMED_IORS.iter().map(|(n, _)| *n).collect();
-                loc.err(format!("unknown IOR name {} (known: {})", excerpt(s), names.join(", ")))
-            }),
-            Some(p) => Err(props.type_err(p, "a <float> or a <string> material name")),
-        }
-    }
-
-    fn roughness(&mut self, props: &Props, anisotropic: bool) -> SceneResult<Roughness> {
-        let distribution = match props.opt_string("distribution")? {
-            None => Distribution::Beckmann,
-            Some((s, loc)) => match s.as_str() {
-                "beckmann" => Distribution::Beckmann,
-                "ggx" => Distribution::Ggx,
-                _ => return Err(loc.err(format!("unknown microfacet distribution {} (expected beckmann or ggx)", excerpt(&s)))),
-            },
-        };
-        let (alpha_u, alpha_v) = if anisotropic && (props.has("alpha_u") || props.has("alpha_v")) {
-            if !props.has("alpha_u") || !props.has("alpha_v") {
-                return Err(props.err("give both alpha_u and alpha_v"));
-            }
-            if props.has("alpha") {
-                return Err(props.err("give either alpha or alpha_u/alpha_v, not both"));
-            }
-            (self.float_param(props, "alpha_u", None)?, self.float_param(props, "alpha_v", None)?)
-        } else {
-            let a = self.float_param(props, "alpha", Some(0.1))?;
-            (a.clone(), a)
-        };
-        let sample_visible = props.bool("sample_visible", true)?;
-        Ok(Roughness { distribution, alpha_u, alpha_v, sample_visible })
-    }
-
-    fn conductor_ior(&mut self, props: &Props) -> SceneResult<ConductorIor> {
-        let material = props.opt_string("material")?;
-        let explicit = props.has("eta") || props.has("k");
-        match material {
-            Some((m, loc)) if m != "none" => {
-                if explicit {
-                    return Err(loc.err("give either eta/k or material, not both"));
-                }
-                if !CONDUCTOR_MATERIALS.contains(&m.as_str()) {
-                    return Err(loc.err(format!("unknown conductor material {} (known: {}, none)", excerpt(&m), CONDUCTOR_MATERIALS.join(", "))));
-                }
-                Ok(ConductorIor::Material(m))
-            }
-            _ => Ok(ConductorIor::Explicit {
-                eta: self.spectrum_param(props, "eta", SpectrumParam::uniform(0.0))?,
-                k: self.spectrum_param(props, "k", SpectrumParam::uniform(1.0))?,
-            }),
-        }
     }
 
     // ---------------------------------------------------------------- bsdfs
@@ -1693,302 +1326,64 @@ impl<'p> Builder<'p> {
             return Err(via.loc.err(format!("expected a bsdf, found {}", node.loc.element)));
         }
         self.check_plugin(i)?;
+        let plugin = registry::find(registry::BSDFS, &node.plugin).ok_or_else(|| node.loc.err("bsdf plugin not registered"))?;
         self.enter(i, via)?;
-        let props = Props::new(node);
-        let nested = |b: &mut Self, want: usize| -> SceneResult<Vec<usize>> {
-            let mut v = Vec::new();
-            for prop in props.objects() {
-                let c = b.target(prop)?;
-                if b.node(c).tag != Tag::Bsdf {
-                    return Err(prop.loc.err(format!("<bsdf type=\"{}\"> expects nested bsdfs here, not {}", node.plugin, b.node(c).loc.element)));
-                }
-                v.push(b.build_bsdf(c, prop)?);
-            }
-            if v.len() != want && !(want == 2 && v.len() == 1 && node.plugin == "twosided") {
-                return Err(node.loc.err(format!("<bsdf type=\"{}\"> needs {want} nested bsdf(s), got {}", node.plugin, v.len())));
-            }
-            Ok(v)
-        };
-        let legacy_refl = node.legacy && node.plugin == "diffuse" && props.has("diffuse_reflectance");
-        let bsdf = match node.plugin.as_str() {
-            "diffuse" => {
-                let name = if legacy_refl { "diffuse_reflectance" } else { "reflectance" };
-                Bsdf::Diffuse { reflectance: self.spectrum_param(&props, name, SpectrumParam::uniform(0.5))? }
-            }
-            "twosided" => {
-                let v = nested(self, 2)?;
-                Bsdf::TwoSided { front: v[0], back: *v.get(1).unwrap_or(&v[0]) }
-            }
-            "conductor" | "roughconductor" => {
-                let ior = self.conductor_ior(&props)?;
-                let specular_reflectance = self.spectrum_param(&props, "specular_reflectance", SpectrumParam::uniform(1.0))?;
-                if node.plugin == "conductor" {
-                    Bsdf::Conductor { ior, specular_reflectance }
-                } else {
-                    let roughness = self.roughness(&props, true)?;
-                    Bsdf::RoughConductor { ior, specular_reflectance, roughness }
-                }
-            }
-            "dielectric" | "thindielectric" | "roughdielectric" => {
-                let int_ior = self.ior(&props, "int_ior", "bk7")?;
-                let ext_ior = self.ior(&props, "ext_ior", "air")?;
-                let specular_reflectance = self.spectrum_param(&props, "specular_reflectance", SpectrumParam::uniform(1.0))?;
-                let specular_transmittance = self.spectrum_param(&props, "specular_transmittance", SpectrumParam::uniform(1.0))?;
-                match node.plugin.as_str() {
-                    "dielectric" => Bsdf::Dielectric { int_ior, ext_ior, specular_reflectance, specular_transmittance },
-                    "thindielectric" => Bsdf::ThinDielectric { int_ior, ext_ior, specular_reflectance, specular_transmittance },
-                    _ => {
-                        let roughness = self.roughness(&props, true)?;
-                        Bsdf::RoughDielectric { int_ior, ext_ior, specular_reflectance, specular_transmittance, roughness }
-                    }
-                }
-            }
-            "plastic" | "roughplastic" => {
-                let diffuse_reflectance = self.spectrum_param(&props, "diffuse_reflectance", SpectrumParam::uniform(0.5))?;
-                let specular_reflectance = self.spectrum_param(&props, "specular_reflectance", SpectrumParam::uniform(1.0))?;
-                let nonlinear = props.bool("nonlinear", false)?;
-                let int_ior = self.ior(&props, "int_ior", "polypropylene")?;
-                let ext_ior = self.ior(&props, "ext_ior", "air")?;
-                if node.plugin == "plastic" {
-                    Bsdf::Plastic { diffuse_reflectance, specular_reflectance, nonlinear, int_ior, ext_ior }
-                } else {
-                    let roughness = self.roughness(&props, false)?;
-                    Bsdf::RoughPlastic { diffuse_reflectance, specular_reflectance, nonlinear, int_ior, ext_ior, roughness }
-                }
-            }
-            "mask" => {
-                let opacity = self.float_param(&props, "opacity", Some(0.5))?;
-                Bsdf::Mask { opacity, nested: nested(self, 1)?[0] }
-            }
-            "null" => Bsdf::Null,
-            "blendbsdf" => {
-                let weight = self.float_param(&props, "weight", None)?;
-                let v = nested(self, 2)?;
-                Bsdf::Blend { weight, bsdfs: [v[0], v[1]] }
-            }
-            "normalmap" => {
-                let Some(p) = props.get("normalmap") else {
-                    return Err(node.loc.err("missing required parameter \"normalmap\" (a texture)"));
-                };
-                let normalmap = self.texture_index(p)?;
-                props.bool("flip_invalid_normals", true)?;
-                props.bool("use_shadowing_function", true)?;
-                Bsdf::NormalMap { normalmap, nested: nested_one_bsdf(self, &props, node)? }
-            }
-            "bumpmap" => {
-                let scale = props.float("scale", 1.0)?;
-                props.bool("flip_invalid_normals", true)?;
-                props.bool("use_shadowing_function", true)?;
-                let (mut tex, mut inner) = (None, None);
-                for prop in props.objects() {
-                    let c = self.target(prop)?;
-                    match self.node(c).tag {
-                        Tag::Texture | Tag::Spectrum if tex.is_none() => tex = Some(self.texture_index(prop)?),
-                        Tag::Bsdf if inner.is_none() => inner = Some(self.build_bsdf(c, prop)?),
-                        _ => return Err(prop.loc.err("a bumpmap takes one texture and one nested bsdf")),
-                    }
-                }
-                match (tex, inner) {
-                    (Some(texture), Some(nested)) => Bsdf::BumpMap { texture, scale, nested },
-                    _ => return Err(node.loc.err("a bumpmap needs a nested texture and a nested bsdf")),
-                }
-            }
-            "principled" | "principledthin" => {
-                let thin = node.plugin == "principledthin";
-                let z = Some(0.0);
-                let base_color = self.spectrum_param(&props, "base_color", SpectrumParam::uniform(0.5))?;
-                let pr = Principled {
-                    base_color,
-                    roughness: self.float_param(&props, "roughness", Some(0.5))?,
-                    metallic: if thin { FloatParam::Value(0.0) } else { self.float_param(&props, "metallic", z)? },
-                    specular: if thin { 0.5 } else { props.float("specular", 0.5)? },
-                    spec_tint: self.float_param(&props, "spec_tint", z)?,
-                    anisotropic: self.float_param(&props, "anisotropic", z)?,
-                    sheen: self.float_param(&props, "sheen", z)?,
-                    sheen_tint: self.float_param(&props, "sheen_tint", z)?,
-                    clearcoat: if thin { FloatParam::Value(0.0) } else { self.float_param(&props, "clearcoat", z)? },
-                    clearcoat_gloss: if thin { FloatParam::Value(0.0) } else { self.float_param(&props, "clearcoat_gloss", z)? },
-                    spec_trans: self.float_param(&props, "spec_trans", z)?,
-                    eta: if thin {
-                        Some(self.float_param(&props, "eta", Some(1.5))?)
-                    } else if props.has("eta") {
-                        if props.has("specular") {
-                            return Err(node.loc.err("give either eta or specular, not both"));
-                        }
-                        Some(self.float_param(&props, "eta", None)?)
-                    } else {
-                        None
-                    },
-                    diff_trans: if thin { self.float_param(&props, "diff_trans", z)? } else { FloatParam::Value(0.0) },
-                    flatness: self.float_param(&props, "flatness", z)?,
-                };
-                for rate in [
-                    "diffuse_reflectance_sampling_rate",
-                    "main_specular_sampling_rate",
-                    "clearcoat_sampling_rate",
-                    "specular_reflectance_sampling_rate",
-                    "specular_transmittance_sampling_rate",
-                    "diffuse_transmittance_sampling_rate",
-                ] {
-                    props.opt_float(rate)?;
-                }
-                if thin {
-                    Bsdf::PrincipledThin(Box::new(pr))
-                } else {
-                    Bsdf::Principled(Box::new(pr))
-                }
-            }
-            other => return Err(node.loc.err(format!("bsdf plugin {} is not supported", excerpt(other)))),
-        };
+        let props = props_of(node);
+        self.nested.push(Vec::new());
+        let built = plugin(&props, self);
+        let nested = self.nested.pop().unwrap_or_default();
+        let mut material = built?;
         props.finish()?;
         self.in_progress.pop();
+        let height = nested.iter().map(|&j| self.bsdfs[j].height + 1).max().unwrap_or(0);
+        if height > MAX_BSDF_HEIGHT {
+            // (a shape using it is refused by the world; building it would copy its nested
+            // materials once per path through them)
+            material = Err(Unevaluable::of_plugin(format!("BSDFs nested more than {MAX_BSDF_HEIGHT} deep")));
+        }
+        if let Err(u) = &mut material {
+            if u.at.is_none() {
+                u.at = Some(node.loc.origin());
+            }
+        }
         let idx = self.bsdfs.len();
-        self.bsdfs.push(bsdf);
-        self.bsdf_origins.push(self.node(i).loc.origin());
+        self.bsdfs.push(SceneBsdf { kind: node.plugin.clone(), material, nested, height });
+        self.bsdf_origins.push(node.loc.origin());
         self.built.insert(i, Built::Bsdf(idx));
         Ok(idx)
     }
 
     // ---------------------------------------------------------------- textures
 
-    fn texture_index(&mut self, p: &Prop) -> SceneResult<usize> {
-        let i = self.target(p)?;
-        match self.node(i).tag {
-            Tag::Texture | Tag::Spectrum => match self.build_texture_node(i, p)? {
-                Either::Texture(t) => Ok(t),
-                Either::Spectrum(_) => Err(p.loc.err("expected a texture, got a constant spectrum")),
-            },
-            _ => Err(p.loc.err(format!("\"{}\" must be a texture, not {}", p.name, self.node(i).loc.element))),
-        }
-    }
-
-    fn build_texture_node(&mut self, i: usize, via: &Prop) -> SceneResult<Either> {
+    fn build_texture_node(&mut self, i: usize, via: &Prop) -> SceneResult<Object> {
         if let Some(Built::Texture(t)) = self.built.get(&i) {
-            return Ok(Either::Texture(*t));
+            return Ok(Object::Texture(*t));
         }
         // textures reference textures (`checkerboard`'s `color0`…): a cycle would recurse forever
         self.enter(i, via)?;
-        let r = self.build_texture_node_inner(i, via);
+        let r = self.build_texture_node_inner(i);
         self.in_progress.pop();
         r
     }
 
-    fn build_texture_node_inner(&mut self, i: usize, via: &Prop) -> SceneResult<Either> {
+    fn build_texture_node_inner(&mut self, i: usize) -> SceneResult<Object> {
         self.check_plugin(i)?;
         let node = self.node(i);
-        let props = Props::new(node);
-        let to_uv = |props: &Props| -> SceneResult<Mat3> {
-            let legacy = node.legacy && ["uoffset", "voffset", "uscale", "vscale"].iter().any(|k| props.has(k));
-            if legacy {
-                let uo = props.float("uoffset", 0.0)?;
-                let vo = props.float("voffset", 0.0)?;
-                let us = props.float("uscale", 1.0)?;
-                let vs = props.float("vscale", 1.0)?;
-                return Ok(Mat3::from_scale(Vec2::new(us, vs)) * Mat3::from_translation(Vec2::new(uo, vo)));
-            }
-            Ok(props.transform("to_uv")?.map(|t| uv_matrix(&t.matrix)).unwrap_or(Mat3::IDENTITY))
-        };
-        let result = match (node.tag, node.plugin.as_str()) {
-            (Tag::Spectrum, "uniform") => Either::Spectrum(Spectrum::Uniform(props.float("value", 1.0)?)),
-            (Tag::Spectrum, "srgb") => match props.get("color") {
-                Some(Prop { value: Value::Rgb(c), .. }) => Either::Spectrum(Spectrum::Rgb(*c)),
-                Some(p) => return Err(props.type_err(p, "an <rgb>")),
-                None => return Err(node.loc.err("missing required parameter \"color\"")),
-            },
-            (Tag::Spectrum, "blackbody") => {
-                let t = props.opt_float("temperature")?.ok_or_else(|| node.loc.err("missing required parameter \"temperature\""))?;
-                if t <= 0.0 {
-                    return Err(node.loc.err(format!("temperature must be positive, got {t}")));
-                }
-                props.opt_float("wavelength_min")?;
-                props.opt_float("wavelength_max")?;
-                Either::Spectrum(Spectrum::Blackbody { temperature: t })
-            }
-            (Tag::Spectrum, "regular") => {
-                let lo = props.float("wavelength_min", 360.0)?;
-                let hi = props.float("wavelength_max", 830.0)?;
-                let (v, loc) = props.opt_string("values")?.ok_or_else(|| node.loc.err("missing required parameter \"values\""))?;
-                let vals: Vec<f32> = parse_floats(&v).map_err(|m| loc.err(m))?.into_iter().map(|x| x as f32).collect();
-                let n = vals.len();
-                if n < 2 {
-                    return Err(loc.err("a regular spectrum needs at least 2 values"));
-                }
-                let wl = (0..n).map(|k| lo + (hi - lo) * k as f32 / (n - 1) as f32).collect();
-                Either::Spectrum(sampled(wl, vals).map_err(|m| loc.err(m))?)
-            }
-            (Tag::Spectrum, "irregular") => {
-                let (w, loc) = props.opt_string("wavelengths")?.ok_or_else(|| node.loc.err("missing required parameter \"wavelengths\""))?;
-                let (v, _) = props.opt_string("values")?.ok_or_else(|| node.loc.err("missing required parameter \"values\""))?;
-                let wl = parse_floats(&w).map_err(|m| loc.err(m))?.into_iter().map(|x| x as f32).collect();
-                let vals = parse_floats(&v).map_err(|m| loc.err(m))?.into_iter().map(|x| x as f32).collect();
-                Either::Spectrum(sampled(wl, vals).map_err(|m| loc.err(m))?)
-            }
-            (_, "rawconstant") => {
-                let (value, channels) = match props.get("value") {
-                    Some(Prop { value: Value::Float(v), .. }) => (Vec3::splat(*v as f32), 1),
-                    Some(Prop { value: Value::Integer(v), .. }) => (Vec3::splat(*v as f32), 1),
-                    Some(Prop { value: Value::Vector(v), .. }) => (*v, 3),
-                    Some(Prop { value: Value::Rgb(c), .. }) => (Vec3::from(*c), 3),
-                    Some(p) => return Err(props.type_err(p, "a <float> or a <vector>")),
-                    None => return Err(node.loc.err("missing required parameter \"value\"")),
-                };
-                self.push_texture(i, Texture::RawConstant { value, channels }, &props)?
-            }
-            (Tag::Texture, "bitmap") => {
-                let raw = props.bool("raw", false)?;
-                let (filename, image) = self.load_image(&props, raw)?;
-                let filter = match props.opt_string("filter_type")? {
-                    None => FilterType::Bilinear,
-                    Some((s, loc)) => match s.as_str() {
-                        "bilinear" => FilterType::Bilinear,
-                        "nearest" => FilterType::Nearest,
-                        _ => return Err(loc.err(format!("unknown filter_type {} (expected nearest or bilinear)", excerpt(&s)))),
-                    },
-                };
-                let wrap = match props.opt_string("wrap_mode")? {
-                    None => WrapMode::Repeat,
-                    Some((s, loc)) => match s.as_str() {
-                        "repeat" => WrapMode::Repeat,
-                        "mirror" => WrapMode::Mirror,
-                        "clamp" => WrapMode::Clamp,
-                        _ => return Err(loc.err(format!("unknown wrap_mode {} (expected repeat, mirror or clamp)", excerpt(&s)))),
-                    },
-                };
-                props.bool("accel", true)?;
-                if let Some((f, loc)) = props.opt_string("format")? {
-                    if !matches!(f.as_str(), "auto" | "variant") {
-                        return Err(loc.err(format!("bitmap format {} is not supported (auto only)", excerpt(&f))));
-                    }
-                }
-                let to_uv = to_uv(&props)?;
-                self.push_texture(i, Texture::Bitmap { filename, image, filter, wrap, raw, to_uv }, &props)?
-            }
-            (Tag::Texture, "checkerboard") => {
-                let color0 = self.spectrum_param(&props, "color0", SpectrumParam::uniform(0.4))?;
-                let color1 = self.spectrum_param(&props, "color1", SpectrumParam::uniform(0.2))?;
-                let to_uv = to_uv(&props)?;
-                self.push_texture(i, Texture::Checkerboard { color0, color1, to_uv }, &props)?
-            }
-            (Tag::Texture, "mesh_attribute") => {
-                let (name, loc) = props.opt_string("name")?.ok_or_else(|| node.loc.err("missing required parameter \"name\""))?;
-                if !(name.starts_with("vertex_") || name.starts_with("face_")) {
-                    return Err(loc.err(format!("mesh attribute {} must start with vertex_ or face_", excerpt(&name))));
-                }
-                let scale = props.float("scale", 1.0)?;
-                self.push_texture(i, Texture::MeshAttribute { name, scale }, &props)?
-            }
-            (_, other) => return Err(node.loc.err(format!("{} plugin {} is not supported", node.tag.name(), excerpt(other)))),
-        };
-        let _ = via;
+        let table = if node.tag == Tag::Spectrum { registry::SPECTRA } else { registry::TEXTURES };
+        let plugin = registry::find(table, &node.plugin).ok_or_else(|| node.loc.err("texture plugin not registered"))?;
+        let props = props_of(node);
+        let built = plugin(&props, self)?;
         props.finish()?;
-        Ok(result)
-    }
-
-    fn push_texture(&mut self, i: usize, t: Texture, _props: &Props) -> SceneResult<Either> {
-        let idx = self.textures.len();
-        self.textures.push(t);
-        self.built.insert(i, Built::Texture(idx));
-        Ok(Either::Texture(idx))
+        Ok(match built {
+            TexturePlugin::Constant(s) => Object::Spectrum(s),
+            TexturePlugin::Texture(texture) => {
+                let idx = self.textures.len();
+                self.all_textures.push(texture.clone().unwrap_or(RenderTexture::Constant(Vec3::ZERO)));
+                self.textures.push(SceneTexture { kind: node.plugin.clone(), texture });
+                self.built.insert(i, Built::Texture(idx));
+                Object::Texture(idx)
+            }
+        })
     }
 
     // ---------------------------------------------------------------- emitters
@@ -1999,51 +1394,9 @@ impl<'p> Builder<'p> {
         }
         self.check_plugin(i)?;
         let node = self.node(i);
-        let props = Props::new(node);
-        let to_world = props.transform("to_world")?;
-        let e = match node.plugin.as_str() {
-            "point" => {
-                let pos = props.opt_vector("position")?;
-                let position = match (pos, to_world) {
-                    (Some(_), Some(_)) => return Err(node.loc.err("give either position or to_world, not both")),
-                    (Some(p), None) => p,
-                    (None, Some(t)) => t.point(Vec3::ZERO),
-                    (None, None) => Vec3::ZERO,
-                };
-                Emitter::Point { position, intensity: self.emission_param(&props, "intensity", 1.0)? }
-            }
-            "spot" => {
-                let intensity = self.emission_param(&props, "intensity", 1.0)?;
-                let cutoff_angle = props.float("cutoff_angle", 20.0)?;
-                let beam_width = props.float("beam_width", cutoff_angle * 0.75)?;
-                if !(cutoff_angle > 0.0 && cutoff_angle <= 180.0 && beam_width > 0.0) {
-                    return Err(node.loc.err(format!("spot angles must be positive (cutoff_angle {cutoff_angle}, beam_width {beam_width})")));
-                }
-                let texture = match props.get("texture") {
-                    Some(p) => Some(self.texture_index(p)?),
-                    None => None,
-                };
-                Emitter::Spot { to_world: to_world.unwrap_or_default(), intensity, cutoff_angle, beam_width, texture }
-            }
-            "constant" => Emitter::Constant { radiance: self.emission_param(&props, "radiance", 1.0)? },
-            "envmap" => {
-                let (filename, image) = self.load_image(&props, false)?;
-                let scale = props.float("scale", 1.0)?;
-                Emitter::Envmap { filename, image, scale, to_world: to_world.unwrap_or_default() }
-            }
-            "directional" => {
-                let dir = props.opt_vector("direction")?;
-                let d = match (dir, to_world) {
-                    (Some(_), Some(_)) => return Err(node.loc.err("give either direction or to_world, not both")),
-                    (Some(d), None) => d,
-                    (None, Some(t)) => t.vector(Vec3::Z),
-                    (None, None) => Vec3::Z,
-                };
-                let direction = d.try_normalize().ok_or_else(|| node.loc.err("the direction must be non-zero"))?;
-                Emitter::Directional { direction, irradiance: self.emission_param(&props, "irradiance", 1.0)? }
-            }
-            other => return Err(node.loc.err(format!("emitter plugin {} is not supported", excerpt(other)))),
-        };
+        let props = props_of(node);
+        let plugin = registry::find(registry::EMITTERS, &node.plugin).ok_or_else(|| node.loc.err("emitter plugin not registered"))?;
+        let e = plugin(&props, self)?;
         props.finish()?;
         let _ = via;
         let idx = self.emitters.len();
@@ -2058,7 +1411,7 @@ impl<'p> Builder<'p> {
     fn build_sensor(&mut self, i: usize) -> SceneResult<Sensor> {
         self.check_plugin(i)?;
         let node = self.node(i);
-        let props = Props::new(node);
+        let props = props_of(node);
         let (mut film, mut sampler) = (None, None);
         for prop in props.objects() {
             let c = self.target(prop)?;
@@ -2070,32 +1423,8 @@ impl<'p> Builder<'p> {
         }
         let film = film.unwrap_or_default();
         let sampler = sampler.unwrap_or_default();
-        let to_world = props.transform("to_world")?.unwrap_or_default();
-        let near_clip = props.float("near_clip", 0.01)?;
-        let far_clip = props.float("far_clip", 1e4)?;
-        if !(near_clip > 0.0 && far_clip > near_clip) {
-            return Err(node.loc.err(format!("need 0 < near_clip < far_clip, got {near_clip} and {far_clip}")));
-        }
-        props.opt_float("shutter_open")?;
-        props.opt_float("shutter_close")?;
-        let camera = if node.plugin == "perspective" {
-            let aspect = film.width as f64 / film.height as f64;
-            let focus_distance = props.float("focus_distance", far_clip)?;
-            let (fov, fov_axis, x_fov) = parse_fov(&props, aspect)?;
-            Camera::Perspective(Perspective {
-                to_world,
-                fov,
-                fov_axis,
-                x_fov,
-                principal_point_offset_x: props.float("principal_point_offset_x", 0.0)?,
-                principal_point_offset_y: props.float("principal_point_offset_y", 0.0)?,
-                near_clip,
-                far_clip,
-                focus_distance,
-            })
-        } else {
-            Camera::Orthographic(Orthographic { to_world, near_clip, far_clip })
-        };
+        let plugin = registry::find(registry::SENSORS, &node.plugin).ok_or_else(|| node.loc.err("sensor plugin not registered"))?;
+        let camera = plugin(&props, self, &film)?;
         props.finish()?;
         Ok(Sensor { camera, film, sampler })
     }
@@ -2103,40 +1432,7 @@ impl<'p> Builder<'p> {
     fn build_film(&mut self, i: usize) -> SceneResult<Film> {
         self.check_plugin(i)?;
         let node = self.node(i);
-        let props = Props::new(node);
-        let width = props.u32("width", 768)?;
-        let height = props.u32("height", 576)?;
-        if width == 0 || height == 0 {
-            return Err(node.loc.err(format!("film size must be positive, got {width}×{height}")));
-        }
-        if width as usize > crate::image::MAX_DIMENSION || height as usize > crate::image::MAX_DIMENSION {
-            return Err(node.loc.err(format!("film size {width}×{height} exceeds {} per side", crate::image::MAX_DIMENSION)));
-        }
-        let crop_offset_x = props.u32("crop_offset_x", 0)?;
-        let crop_offset_y = props.u32("crop_offset_y", 0)?;
-        let crop_width = props.u32("crop_width", width)?;
-        let crop_height = props.u32("crop_height", height)?;
-        if crop_width == 0
-            || crop_height == 0
-            || crop_offset_x as u64 + crop_width as u64 > width as u64
-            || crop_offset_y as u64 + crop_height as u64 > height as u64
-        {
-            return Err(node.loc.err(format!(
-                "crop window {crop_width}×{crop_height} at ({crop_offset_x}, {crop_offset_y}) does not fit the {width}×{height} film"
-            )));
-        }
-        let pixel_format = props.opt_string("pixel_format")?.map(|s| s.0).unwrap_or_else(|| "rgb".into());
-        if !matches!(pixel_format.as_str(), "rgb" | "rgba" | "luminance" | "luminance_alpha" | "xyz" | "xyza") {
-            return Err(node.loc.err(format!("unknown pixel_format {}", excerpt(&pixel_format))));
-        }
-        let component_format = props.opt_string("component_format")?.map(|s| s.0).unwrap_or_else(|| "float16".into());
-        if !matches!(component_format.as_str(), "float16" | "float32" | "uint32") {
-            return Err(node.loc.err(format!("unknown component_format {}", excerpt(&component_format))));
-        }
-        props.opt_string("file_format")?;
-        props.bool("banner", true)?;
-        props.bool("compensate", false)?;
-        let sample_border = props.bool("sample_border", false)?;
+        let props = props_of(node);
         let mut rfilter = None;
         for prop in props.objects() {
             let c = self.target(prop)?;
@@ -2145,36 +1441,18 @@ impl<'p> Builder<'p> {
             }
             rfilter = Some(self.build_rfilter(c)?);
         }
+        let plugin = registry::find(registry::FILMS, &node.plugin).ok_or_else(|| node.loc.err("film plugin not registered"))?;
+        let film = plugin(&props, self, rfilter)?;
         props.finish()?;
-        Ok(Film {
-            width,
-            height,
-            crop_offset_x,
-            crop_offset_y,
-            crop_width,
-            crop_height,
-            rfilter: rfilter.unwrap_or(RFilter::Gaussian { stddev: 0.5 }),
-            pixel_format,
-            component_format,
-            sample_border,
-        })
+        Ok(film)
     }
 
     fn build_rfilter(&mut self, i: usize) -> SceneResult<RFilter> {
         self.check_plugin(i)?;
         let node = self.node(i);
-        let props = Props::new(node);
-        let f = match node.plugin.as_str() {
-            "box" => RFilter::Box,
-            "gaussian" => RFilter::Gaussian { stddev: props.float("stddev", 0.5)? },
-            _ => RFilter::Tent { radius: props.float("radius", 1.0)? },
-        };
-        match f {
-            RFilter::Gaussian { stddev: r } | RFilter::Tent { radius: r } if r <= 0.0 => {
-                return Err(node.loc.err(format!("filter width must be positive, got {r}")))
-            }
-            _ => {}
-        }
+        let props = props_of(node);
+        let plugin = registry::find(registry::RFILTERS, &node.plugin).ok_or_else(|| node.loc.err("rfilter plugin not registered"))?;
+        let f = plugin(&props)?;
         props.finish()?;
         Ok(f)
     }
@@ -2182,29 +1460,11 @@ impl<'p> Builder<'p> {
     fn build_sampler(&mut self, i: usize) -> SceneResult<Sampler> {
         self.check_plugin(i)?;
         let node = self.node(i);
-        let props = Props::new(node);
-        let kind = match node.plugin.as_str() {
-            "independent" => SamplerKind::Independent,
-            "stratified" => SamplerKind::Stratified,
-            "multijitter" => SamplerKind::Multijitter,
-            "ldsampler" => SamplerKind::LdSampler,
-            _ => SamplerKind::Orthogonal,
-        };
-        let sample_count = props.u32("sample_count", 4)?;
-        if sample_count == 0 {
-            return Err(node.loc.err("sample_count must be at least 1"));
-        }
-        let seed = props.u32("seed", 0)?;
-        let jitter = if matches!(kind, SamplerKind::Stratified | SamplerKind::Multijitter | SamplerKind::Orthogonal) {
-            props.bool("jitter", true)?
-        } else {
-            true
-        };
-        if kind == SamplerKind::Orthogonal {
-            props.opt_int("strength")?;
-        }
+        let props = props_of(node);
+        let plugin = registry::find(registry::SAMPLERS, &node.plugin).ok_or_else(|| node.loc.err("sampler plugin not registered"))?;
+        let sampler = plugin(&props)?;
         props.finish()?;
-        Ok(Sampler { kind, sample_count, seed, jitter })
+        Ok(sampler)
     }
 
     // ---------------------------------------------------------------- integrator
@@ -2212,7 +1472,7 @@ impl<'p> Builder<'p> {
     fn build_integrator(&mut self, i: usize) -> SceneResult<Integrator> {
         self.check_plugin(i)?;
         let node = self.node(i);
-        let props = Props::new(node);
+        let props = props_of(node);
         if node.plugin == "moment" {
             let inner = props.objects();
             props.finish()?;
@@ -2228,157 +1488,18 @@ impl<'p> Builder<'p> {
             }
             return self.build_integrator(c);
         }
-        let mut it = Integrator { kind: node.plugin.clone(), ..Integrator::default() };
-        let int32 = |v: i64, p: &str| i32::try_from(v).map_err(|_| node.loc.err(format!("{p} out of range: {v}")));
-        it.max_depth = int32(props.int("max_depth", -1)?, "max_depth")?;
-        if it.max_depth < -1 {
-            return Err(node.loc.err(format!("max_depth must be -1 (unbounded) or ≥ 0, got {}", it.max_depth)));
-        }
-        it.rr_depth = int32(props.int("rr_depth", 5)?, "rr_depth")?;
-        it.hide_emitters = props.bool("hide_emitters", false)?;
-        if node.plugin == "direct" {
-            let shading = props.u32("shading_samples", 1)?;
-            it.emitter_samples = Some(props.u32("emitter_samples", shading)?);
-            it.bsdf_samples = Some(props.u32("bsdf_samples", shading)?);
-        }
-        for p in &node.props {
-            if props.has(&p.name) && !matches!(p.value, Value::Object(_) | Value::Ref(_)) {
-                let Some(pp) = props.get(&p.name) else { continue };
-                let v = match &pp.value {
-                    Value::Float(v) => ParamValue::Float(*v),
-                    Value::Integer(v) => ParamValue::Integer(*v),
-                    Value::Bool(v) => ParamValue::Boolean(*v),
-                    Value::Str(v) => ParamValue::String(v.clone()),
-                    _ => return Err(props.type_err(pp, "a float, integer, boolean or string")),
-                };
-                if !matches!(p.name.as_str(), "max_depth" | "rr_depth" | "hide_emitters" | "emitter_samples" | "bsdf_samples" | "shading_samples") {
-                    it.params.insert(p.name.clone(), v);
-                }
-            }
-        }
+        let it = Integrator::from_properties(&props)?;
         props.finish()?;
         Ok(it)
     }
 }
 
-/// A constant spectrum (from a spectrum plugin) or a texture index.
-enum Either {
-    Spectrum(Spectrum),
-    Texture(usize),
-}
-
-fn nested_one_bsdf(b: &mut Builder, props: &Props, node: &Node) -> SceneResult<usize> {
-    let mut out = None;
-    for prop in props.objects() {
-        let c = b.target(prop)?;
-        if b.node(c).tag != Tag::Bsdf || out.is_some() {
-            return Err(prop.loc.err(format!("<bsdf type=\"{}\"> takes one nested bsdf, not {}", node.plugin, b.node(c).loc.element)));
-        }
-        out = Some(b.build_bsdf(c, prop)?);
-    }
-    out.ok_or_else(|| node.loc.err(format!("<bsdf type=\"{}\"> needs a nested bsdf", node.plugin)))
-}
-
-/// The 2-D affine part of a 4×4 `to_uv` transform: rows/columns x, y and the translation.
-fn uv_matrix(m: &Mat4) -> Mat3 {
-    Mat3::from_cols(
-        Vec3::new(m.x_axis.x, m.x_axis.y, 0.0),
-        Vec3::new(m.y_axis.x, m.y_axis.y, 0.0),
-        Vec3::new(m.w_axis.x, m.w_axis.y, 1.0),
-    )
-}
-
-/// Mitsuba's `parse_fov`: (fov as given, its axis, the horizontal fov) in degrees.
-fn parse_fov(props: &Props, aspect: f64) -> SceneResult<(f32, FovAxis, f32)> {
-    if props.has("fov") && props.has("focal_length") {
-        return Err(props.err("give either fov or focal_length, not both"));
-    }
-    let (fov, axis) = if let Some(f) = props.opt_float("fov")? {
-        let axis = match props.opt_string("fov_axis")? {
-            None => FovAxis::X,
-            Some((s, loc)) => match s.to_ascii_lowercase().as_str() {
-                "x" => FovAxis::X,
-                "y" => FovAxis::Y,
-                "diagonal" => FovAxis::Diagonal,
-                "smaller" => FovAxis::Smaller,
-                "larger" => FovAxis::Larger,
-                _ => return Err(loc.err(format!("fov_axis must be x, y, diagonal, smaller or larger, not {}", excerpt(&s)))),
-            },
-        };
-        (f as f64, axis)
-    } else {
-        props.opt_string("fov_axis")?;
-        let (f, loc) = props.opt_string("focal_length")?.unwrap_or(("50mm".into(), &props.node.loc));
-        let num = f.strip_suffix("mm").unwrap_or(&f);
-        let mm = parse_f64(num).map_err(|_| loc.err(format!("could not parse focal_length {} (expected e.g. \"50mm\")", excerpt(&f))))?;
-        if mm <= 0.0 {
-            return Err(loc.err(format!("focal_length must be positive, got {}", excerpt(&f))));
-        }
-        (2.0 * ((36f64 * 36.0 + 24.0 * 24.0).sqrt() / (2.0 * mm)).atan().to_degrees(), FovAxis::Diagonal)
-    };
-    let resolved = match axis {
-        FovAxis::Smaller if aspect > 1.0 => FovAxis::Y,
-        FovAxis::Smaller => FovAxis::X,
-        FovAxis::Larger if aspect > 1.0 => FovAxis::X,
-        FovAxis::Larger => FovAxis::Y,
-        a => a,
-    };
-    let half = (0.5 * fov.to_radians()).tan();
-    let x_fov = match resolved {
-        FovAxis::Y => 2.0 * (half * aspect).atan().to_degrees(),
-        FovAxis::Diagonal => {
-            let width = 2.0 * half / (1.0 + 1.0 / (aspect * aspect)).sqrt();
-            2.0 * (width * 0.5).atan().to_degrees()
-        }
-        _ => fov,
-    };
-    if !(x_fov > 0.0 && x_fov < 180.0 && fov > 0.0 && fov < 180.0) {
-        return Err(props.err(format!("the field of view must lie in (0, 180) degrees, got {fov} (horizontal {x_fov})")));
-    }
-    Ok((fov as f32, axis, x_fov as f32))
-}
-
 fn default_sensor() -> Sensor {
     let film = Film::default();
-    let aspect = film.width as f64 / film.height as f64;
-    let fov = 2.0 * ((36f64 * 36.0 + 24.0 * 24.0).sqrt() / 100.0).atan().to_degrees();
-    let half = (0.5 * fov.to_radians()).tan();
-    let width = 2.0 * half / (1.0 + 1.0 / (aspect * aspect)).sqrt();
-    let x_fov = 2.0 * (width * 0.5).atan().to_degrees();
-    Sensor {
-        camera: Camera::Perspective(Perspective {
-            to_world: Transform::IDENTITY,
-            fov: fov as f32,
-            fov_axis: FovAxis::Diagonal,
-            x_fov: x_fov as f32,
-            principal_point_offset_x: 0.0,
-            principal_point_offset_y: 0.0,
-            near_clip: 0.01,
-            far_clip: 1e4,
-            focus_distance: 1e4,
-        }),
-        film,
-        sampler: Sampler::default(),
-    }
+    Sensor { camera: perspective::default_camera(&film), film, sampler: Sampler::default() }
 }
 
 /// A copy of `s` moved by `t` (for instances).
-/// A sphere's `radius`: non-zero, and small enough that its square (the sphere's area and
-/// sampling density need it) stays finite in f32 — 1e30 is "too large", not "zero" (as the
-/// scale transform it used to make said, its determinant r³ having overflowed).
-fn check_radius(r: f64) -> Result<(), String> {
-    if r == 0.0 {
-        return Err("sphere radius must be non-zero".into());
-    }
-    let area = 4.0 * std::f64::consts::PI * r.powi(2);
-    if !(r as f32).is_finite() || !(area as f32).is_finite() {
-        return Err(format!("sphere radius {r:e} is too large (its square overflows f32)"));
-    }
-    if (area as f32) == 0.0 {
-        return Err(format!("sphere radius {r:e} is too small (its square underflows f32)"));
-    }
-    Ok(())
-}
 
 fn transform_shape(s: &Shape, t: &Transform) -> Result<Shape, String> {
     Ok(match s {
