@@ -38,7 +38,7 @@ impl CameraModel {
         let aspect = w / h;
         match camera {
             Camera::Perspective(p) => CameraModel {
-                to_world: p.to_world.clone(),
+                to_world: p.to_world,
                 perspective: true,
                 tan_half_fov_x: (p.x_fov.to_radians() * 0.5).tan(),
                 aspect,
@@ -51,7 +51,7 @@ impl CameraModel {
                 sensor: None,
             },
             Camera::Orthographic(o) => CameraModel {
-                to_world: o.to_world.clone(),
+                to_world: o.to_world,
                 perspective: false,
                 tan_half_fov_x: 1.0,
                 aspect,
@@ -64,7 +64,7 @@ impl CameraModel {
                 sensor: None,
             },
             Camera::Plugin(s) => CameraModel {
-                to_world: s.to_world().clone(),
+                to_world: *s.to_world(),
                 perspective: false,
                 tan_half_fov_x: 1.0,
                 aspect,

@@ -6,7 +6,7 @@
 use std::path::Path;
 
 use super::load::mitsuba_xml;
-use super::scene::Scene;
+use super::description::Scene;
 
 /// The Cornell box's XML, as compiled in.
 pub const CORNELL_BOX_XML: &str = include_str!("../../scenes/cornell-box.xml");

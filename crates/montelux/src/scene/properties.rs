@@ -192,7 +192,7 @@ impl<'a> Properties<'a> {
         Some(&self.props[i])
     }
     pub fn type_err(&self, p: &Prop, want: &str) -> SceneError {
-        p.loc.err(format!("{} of <{} type={}> must be {want}, not {}", excerpt(&p.name), self.tag.name(), excerpt(&self.plugin), p.value.type_name()))
+        p.loc.err(format!("{} of <{} type={}> must be {want}, not {}", excerpt(&p.name), self.tag.name(), excerpt(self.plugin), p.value.type_name()))
     }
     pub fn opt_float(&self, name: &str) -> SceneResult<Option<f32>> {
         match self.get(name) {
@@ -268,7 +268,7 @@ impl<'a> Properties<'a> {
         for (i, p) in self.props.iter().enumerate() {
             if !self.used[i].get() {
                 let what = if p.name.starts_with("_arg_") { "unexpected nested object".to_string() } else { format!("unknown parameter {}", excerpt(&p.name)) };
-                return Err(p.loc.err(format!("{what} for <{} type={}> (unreferenced property)", self.tag.name(), excerpt(&self.plugin))));
+                return Err(p.loc.err(format!("{what} for <{} type={}> (unreferenced property)", self.tag.name(), excerpt(self.plugin))));
             }
         }
         Ok(())

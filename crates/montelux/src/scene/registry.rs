@@ -13,7 +13,7 @@ use super::emitters::{area, constant, directional, envmap, point, spot};
 use super::error::SceneResult;
 use super::material::Material;
 use super::properties::{BuildContext, Built, Properties};
-use super::scene::SceneBsdf;
+use super::description::SceneBsdf;
 use super::films::hdrfilm;
 use super::sensor::{Camera, Film, RFilter};
 use crate::geometry::{Shape, Transform};
@@ -38,6 +38,11 @@ pub type BsdfPlugin = fn(&Properties, &mut dyn BsdfContext) -> SceneResult<Built
 pub type TexturePluginFn = fn(&Properties, &mut dyn BuildContext) -> SceneResult<TexturePlugin>;
 /// A sensor plugin, given the film its `<sensor>` holds.
 pub type SensorPluginFn = fn(&Properties, &mut dyn BuildContext, &Film) -> SceneResult<Camera>;
+pub type ShapePluginFn = fn(&Properties, &mut dyn BuildContext, &Transform) -> SceneResult<Shape>;
+pub type EmitterPluginFn = fn(&Properties, &mut dyn BuildContext) -> SceneResult<Emitter>;
+pub type FilmPluginFn = fn(&Properties, &mut dyn BuildContext, Option<RFilter>) -> SceneResult<Film>;
+pub type RFilterPluginFn = fn(&Properties) -> SceneResult<RFilter>;
+pub type SamplerPluginFn = fn(&Properties) -> SceneResult<Sampler>;
 
 /// `<bsdf type="…">`.
 pub const BSDFS: &[(&str, BsdfPlugin)] = &[
@@ -101,7 +106,7 @@ pub const SENSORS: &[(&str, SensorPluginFn)] = &[
 ];
 
 /// `<shape type="…">`, given its `to_world` (`shapegroup` and `instance` are the reader's).
-pub const SHAPES: &[(&str, fn(&Properties, &mut dyn BuildContext, &Transform) -> SceneResult<Shape>)] = &[
+pub const SHAPES: &[(&str, ShapePluginFn)] = &[
     ("obj", obj::from_properties),
     ("ply", ply::from_properties),
     ("serialized", serialized::from_properties),
@@ -113,7 +118,7 @@ pub const SHAPES: &[(&str, fn(&Properties, &mut dyn BuildContext, &Transform) ->
 ];
 
 /// `<emitter type="…">` (`area` only nested in a shape).
-pub const EMITTERS: &[(&str, fn(&Properties, &mut dyn BuildContext) -> SceneResult<Emitter>)] = &[
+pub const EMITTERS: &[(&str, EmitterPluginFn)] = &[
     ("area", area::from_properties),
     ("point", point::from_properties),
     ("spot", spot::from_properties),
@@ -123,14 +128,14 @@ pub const EMITTERS: &[(&str, fn(&Properties, &mut dyn BuildContext) -> SceneResu
 ];
 
 /// `<film type="…">`, given its nested `<rfilter>`.
-pub const FILMS: &[(&str, fn(&Properties, &mut dyn BuildContext, Option<RFilter>) -> SceneResult<Film>)] = &[("hdrfilm", hdrfilm::from_properties)];
+pub const FILMS: &[(&str, FilmPluginFn)] = &[("hdrfilm", hdrfilm::from_properties)];
 
 /// `<rfilter type="…">`.
-pub const RFILTERS: &[(&str, fn(&Properties) -> SceneResult<RFilter>)] =
+pub const RFILTERS: &[(&str, RFilterPluginFn)] =
     &[("box", rfilters::box_filter), ("gaussian", rfilters::gaussian), ("tent", rfilters::tent)];
 
 /// `<sampler type="…">`.
-pub const SAMPLERS: &[(&str, fn(&Properties) -> SceneResult<Sampler>)] = &[
+pub const SAMPLERS: &[(&str, SamplerPluginFn)] = &[
     ("independent", samplers::independent),
     ("stratified", samplers::stratified),
     ("multijitter", samplers::multijitter),

@@ -15,7 +15,7 @@ use glam::Vec3;
 
 use super::error::{SceneError, SceneResult};
 use super::load::{mitsuba_xml, obj, ply, serialized, LoadOptions};
-use super::scene::Scene;
+use super::description::Scene;
 
 /// The mesh formats a studio can be made for, by file extension.
 pub const MESH_EXTENSIONS: [&str; 3] = ["obj", "ply", "serialized"];

@@ -397,6 +397,6 @@ mod tests {
         // a bitmap's eval_1 stays its luminance (Mitsuba: 0.46506631 for this texel)
         let image = Image::rgb(1, 1, vec![0.2, 0.5, 0.9]).unwrap();
         let b = RenderTexture::Bitmap { image: Arc::new(image), filter: FilterType::Bilinear, wrap: WrapMode::Repeat, to_uv: Mat3::IDENTITY };
-        assert!((b.eval_1(Vec2::new(0.3, 0.3)) - 0.46506631).abs() < 1e-6);
+        assert!((b.eval_1(Vec2::new(0.3, 0.3)) - 0.465_066_3).abs() < 1e-6);
     }
 }

@@ -72,7 +72,7 @@ use crate::scene::emitter::Emitter;
 use crate::scene::error::{SceneError, SceneResult};
 use crate::scene::properties::{parse_f64, parse_floats, tokens, BuildContext, Loc, Object, Prop, Properties, Tag, Unevaluable, Value};
 use crate::scene::registry::{self, BsdfContext};
-use crate::scene::scene::{Scene, SceneBsdf, SceneShape, SceneTexture};
+use crate::scene::description::{Scene, SceneBsdf, SceneShape, SceneTexture};
 use crate::scene::sensor::{Film, RFilter, Sensor};
 use crate::scene::sensors::perspective;
 use crate::scene::settings::{Integrator, Sampler};
@@ -1500,7 +1500,6 @@ fn default_sensor() -> Sensor {
 }
 
 /// A copy of `s` moved by `t` (for instances).
-
 fn transform_shape(s: &Shape, t: &Transform) -> Result<Shape, String> {
     Ok(match s {
         Shape::Mesh(m) => {
