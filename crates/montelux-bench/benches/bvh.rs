@@ -84,11 +84,7 @@ fn rate(rays: &[Ray], f: impl Fn(&Ray) -> bool + Sync, parallel: bool) -> f64 {
     let mut best = f64::INFINITY;
     for _ in 0..3 {
         let (t, c) = (Instant::now(), thread_cpu_seconds());
-        let hits = if parallel {
-            rays.par_iter().with_min_len(512).filter(|r| f(r)).count()
-        } else {
-            rays.iter().filter(|r| f(r)).count()
-        };
+        let hits = if parallel { rays.par_iter().with_min_len(512).filter(|r| f(r)).count() } else { rays.iter().filter(|r| f(r)).count() };
         black_box(hits);
         let took = if parallel { t.elapsed().as_secs_f64() } else { thread_cpu_seconds() - c };
         best = best.min(took);
@@ -123,11 +119,7 @@ fn report(name: &str, shapes: Vec<Shape>, eye: Vec3, target: Vec3, fov: f32, lig
         let mt = if one_thread_only() { f64::NAN } else { rate_pairs(rays, &pairs, true) };
         println!("  {:<10} {:>8} {:>9.2} Mr/s {:>9.2} Mr/s   (two at a time)", kind, rays.len(), st, mt);
     }
-    for (kind, rays, f) in [
-        ("camera", &cam, &closest as &(dyn Fn(&Ray) -> bool + Sync)),
-        ("shadow", &shadow, &occl),
-        ("diffuse", &bounce, &closest),
-    ] {
+    for (kind, rays, f) in [("camera", &cam, &closest as &(dyn Fn(&Ray) -> bool + Sync)), ("shadow", &shadow, &occl), ("diffuse", &bounce, &closest)] {
         let st = rate(rays, f, false);
         let mt = if one_thread_only() { f64::NAN } else { rate(rays, f, true) };
         println!("  {:<10} {:>8} {:>9.2} Mr/s {:>9.2} Mr/s", kind, rays.len(), st, mt);

@@ -9,7 +9,8 @@ fn main() {
     let threads: Option<usize> = args.get(2).and_then(|s| s.parse().ok());
     let scene = Scene::cornell_box_with(&[]).expect("built-in scene");
     let world = World::new(&scene).expect("world");
-    let method = if args.get(3).map(|s| s == "direct").unwrap_or(false) { Method::direct(Strategy::Mis) } else { Method::from_scene(&scene.integrator).unwrap() };
+    let method =
+        if args.get(3).map(|s| s == "direct").unwrap_or(false) { Method::direct(Strategy::Mis) } else { Method::from_scene(&scene.integrator).unwrap() };
     let mut options = RenderOptions::new(method, spp);
     options.threads = threads;
     let out = render(&world, &options, &mut |_| true).expect("render");

@@ -19,12 +19,7 @@ fn line(label: &str, r: &Integral, truth: f64) {
     let err = r.mean(0) - truth;
     // Below 1e-12 relative, both the error and its bar are rounding: no σ count then.
     let sigmas = if r.std_error(0) > 1e-12 * truth.abs() { format!("({:.1} σ)", err.abs() / r.std_error(0)) } else { "(zero variance)".into() };
-    println!(
-        "  {label:<34} {:>13} ± {:<9}  true error {:>10}  {sigmas}",
-        fmt_sig(r.mean(0), 8),
-        fmt_sig(r.std_error(0), 2),
-        fmt_sig(err, 2),
-    );
+    println!("  {label:<34} {:>13} ± {:<9}  true error {:>10}  {sigmas}", fmt_sig(r.mean(0), 8), fmt_sig(r.std_error(0), 2), fmt_sig(err, 2),);
 }
 
 fn opts(method: PointSetKind, n: u64, seed: u64) -> Options {
@@ -92,7 +87,11 @@ pub fn run() -> Result<()> {
     let cos_alpha = (PI / 6.0).cos();
     let mut hemi = FnIntegrand::new(2, move |u: &[f64]| {
         let w = warp::uniform_hemisphere(DVec2::new(u[0], u[1]));
-        if w.z >= cos_alpha { w.z / warp::uniform_hemisphere_pdf(w) } else { 0.0 }
+        if w.z >= cos_alpha {
+            w.z / warp::uniform_hemisphere_pdf(w)
+        } else {
+            0.0
+        }
     });
     line("E, uniform hemisphere directions", &integrate(&mut hemi, &[(0.0, 1.0); 2], None, &opts(PointSetKind::Independent, n, 5))?, PI * 0.25);
     let mut cone = FnIntegrand::new(2, move |u: &[f64]| {

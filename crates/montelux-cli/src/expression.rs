@@ -62,9 +62,7 @@ impl Expression {
         for (slot, &d) in self.var_dims.iter().enumerate() {
             vars[slot] = x[d];
         }
-        self.flat
-            .eval(&vars[..self.var_dims.len()])
-            .map_err(|e| McError::Callback(format!("evaluating `{}`: {e}", self.source)))
+        self.flat.eval(&vars[..self.var_dims.len()]).map_err(|e| McError::Callback(format!("evaluating `{}`: {e}", self.source)))
     }
 }
 
@@ -115,14 +113,12 @@ impl Integrand for Expression {
     fn eval_batch(&mut self, points: &[f64], out: &mut [f64]) -> McResult<()> {
         let dim = self.dim;
         let this = &*self;
-        out.par_chunks_mut(4096)
-            .zip(points.par_chunks(4096 * dim))
-            .try_for_each(|(o, p)| {
-                for (y, x) in o.iter_mut().zip(p.chunks_exact(dim)) {
-                    *y = this.eval_point(x)?;
-                }
-                Ok(())
-            })
+        out.par_chunks_mut(4096).zip(points.par_chunks(4096 * dim)).try_for_each(|(o, p)| {
+            for (y, x) in o.iter_mut().zip(p.chunks_exact(dim)) {
+                *y = this.eval_point(x)?;
+            }
+            Ok(())
+        })
     }
 }
 

@@ -169,7 +169,11 @@ fn run_info(a: &InfoArgs) -> Result<()> {
         for k in kinds {
             *m.entry(k).or_insert(0) += 1;
         }
-        if m.is_empty() { "none".to_string() } else { m.iter().map(|(k, n)| format!("{k} ×{n}")).collect::<Vec<_>>().join(", ") }
+        if m.is_empty() {
+            "none".to_string()
+        } else {
+            m.iter().map(|(k, n)| format!("{k} ×{n}")).collect::<Vec<_>>().join(", ")
+        }
     };
     println!("bsdfs      {}", count(scene.bsdfs.iter().map(|b| b.kind()).collect()));
     println!("emitters   {}", count(scene.emitters.iter().map(|e| e.kind()).collect()));

@@ -272,7 +272,10 @@ pub fn run(a: &RenderArgs) -> Result<()> {
     };
     let world = World::new(&scene).with_context(|| format!("{scene_name}: cannot render"))?;
     if a.integrator.is_none() && a.strategy.is_none() && IntegratorKind::of_scene(&scene.integrator).is_none() {
-        bail!("{scene_name}: the scene's integrator \"{}\" is not supported yet (render it with --integrator path or --integrator direct)", scene.integrator.kind);
+        bail!(
+            "{scene_name}: the scene's integrator \"{}\" is not supported yet (render it with --integrator path or --integrator direct)",
+            scene.integrator.kind
+        );
     }
     let options = request(a).resolve(&world).with_context(|| format!("{scene_name}: cannot render"))?;
     let (method, spp) = (options.method, options.spp);
@@ -283,7 +286,8 @@ pub fn run(a: &RenderArgs) -> Result<()> {
             None if spp == UNBOUNDED_SPP => "until the time limit".to_string(),
             None => format!("{spp} spp"),
         };
-        let threads = options.threads.map_or_else(|| format!("{} threads", rayon::current_num_threads()), |t| format!("{t} thread{}", if t == 1 { "" } else { "s" }));
+        let threads =
+            options.threads.map_or_else(|| format!("{} threads", rayon::current_num_threads()), |t| format!("{t} thread{}", if t == 1 { "" } else { "s" }));
         let limit = a.time.map(|t| format!(", at most {}", fmt_duration(t))).unwrap_or_default();
         eprintln!("rendering {scene_name}: {width}×{height}, {}, {goal}, {} sampler, seed {}, {threads}{limit}", method.name(), options.sampler, options.seed);
     }

@@ -223,7 +223,10 @@ pub fn run_scene_convergence(a: &super::ConvergenceArgs, scene_file: Option<&str
     eprintln!("convergence of {name}: {w}×{h}, {}, spp {}, seed {seed}, {}", method.name(), levels.join(","), threads_note(threads));
     if reference.is_none() {
         let largest = spp.iter().max().copied().unwrap_or(1);
-        eprintln!("rendering a reference first at {} spp ({REFERENCE_FACTOR} × {largest}); give --reference to use your own", largest.saturating_mul(REFERENCE_FACTOR));
+        eprintln!(
+            "rendering a reference first at {} spp ({REFERENCE_FACTOR} × {largest}); give --reference to use your own",
+            largest.saturating_mul(REFERENCE_FACTOR)
+        );
     }
     let d = convergence(&world, method, reference.as_deref(), &spp, seed, threads).with_context(|| format!("{name}: cannot render"))?;
 

@@ -58,7 +58,8 @@ fn ctrl_c_stops_a_scene_load() {
 #[test]
 fn a_mistyped_define_is_an_error() {
     let dir = temp_dir("define");
-    for args in [vec!["render", CORNELL, "-D", "resx=96", "--spp", "1"], vec!["info", CORNELL, "-D", "resx=96"], vec!["render", "-D", "resx=96", "--spp", "1"]] {
+    for args in [vec!["render", CORNELL, "-D", "resx=96", "--spp", "1"], vec!["info", CORNELL, "-D", "resx=96"], vec!["render", "-D", "resx=96", "--spp", "1"]]
+    {
         let o = montelux(&dir, &args);
         let err = stderr(&o);
         assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");

@@ -254,7 +254,25 @@ fn top_level_help_lists_render() {
     assert!(stdout(&o).lines().any(|l| l.trim_start().starts_with("render ")), "{}", stdout(&o));
     let o = Command::new(BIN).args(["render", "--help"]).output().unwrap();
     assert_ok(&o);
-    for flag in ["--spp", "--integrator", "--strategy", "--max-depth", "--rr-depth", "--seed", "--sampler", "--threads", "--target-error", "--target-fraction", "--max-spp", "--adaptive", "--reconstruction", "--time", "--output", "--quiet", "-D"] {
+    for flag in [
+        "--spp",
+        "--integrator",
+        "--strategy",
+        "--max-depth",
+        "--rr-depth",
+        "--seed",
+        "--sampler",
+        "--threads",
+        "--target-error",
+        "--target-fraction",
+        "--max-spp",
+        "--adaptive",
+        "--reconstruction",
+        "--time",
+        "--output",
+        "--quiet",
+        "-D",
+    ] {
         assert!(stdout(&o).contains(flag), "render --help lacks {flag}");
     }
 }

@@ -91,7 +91,8 @@ fn scene_convergence_writes_the_plot_the_csv_and_the_reference() {
     assert_eq!((reference.width, reference.height), (16, 16));
 
     // again against the saved reference: no new reference, and it says so
-    let o = montelux(&dir, &["convergence", SCENE, "-D", "res=16", "--spp", "2,8", "--strategy", "light", "--reference", "conv-reference.exr", "-o", "again.png"]);
+    let o =
+        montelux(&dir, &["convergence", SCENE, "-D", "res=16", "--spp", "2,8", "--strategy", "light", "--reference", "conv-reference.exr", "-o", "again.png"]);
     assert_ok(&o);
     assert!(stdout(&o).contains("reference: given"), "{}", stdout(&o));
     assert!(dir.join("again.png").exists() && dir.join("again.csv").exists() && !dir.join("again-reference.exr").exists());

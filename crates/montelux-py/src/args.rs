@@ -42,7 +42,13 @@ pub(crate) fn point_of(py: Python<'_>, obj: &Bound<'_, PyAny>, name: &str) -> Py
 
 /// The estimator asked for: `integrator` "path" | "direct" | None (the scene's own, or
 /// "direct" when a `strategy` is given); the engine's rules (`MethodChoice`) decide.
-pub(crate) fn resolve_method(world: &World, integrator: Option<&str>, strategy: Option<&str>, max_depth: Option<i64>, rr_depth: Option<i64>) -> PyResult<Method> {
+pub(crate) fn resolve_method(
+    world: &World,
+    integrator: Option<&str>,
+    strategy: Option<&str>,
+    max_depth: Option<i64>,
+    rr_depth: Option<i64>,
+) -> PyResult<Method> {
     let choice = method_choice(integrator, strategy, max_depth, rr_depth)?;
     check_scene_integrator(world, &choice)?;
     choice.resolve(&world.scene_integrator).map_err(|e| value_error(e.to_string()))

@@ -34,9 +34,7 @@ pub fn as_float64<'py>(py: Python<'py>, obj: &Bound<'py, PyAny>) -> PyResult<Bou
 
 /// `domain` as a list of (a, b) pairs, validated.
 pub fn parse_domain(domain: &Bound<'_, PyAny>) -> PyResult<Vec<(f64, f64)>> {
-    let d: Vec<(f64, f64)> = domain
-        .extract()
-        .map_err(|_| value_error("`domain` must be a sequence of (a, b) pairs, e.g. [(0, 1), (0, 1)]"))?;
+    let d: Vec<(f64, f64)> = domain.extract().map_err(|_| value_error("`domain` must be a sequence of (a, b) pairs, e.g. [(0, 1), (0, 1)]"))?;
     check_domain(&d).map_err(|e| to_py_err(e, None))?;
     Ok(d)
 }
@@ -60,9 +58,7 @@ pub fn rows<'py>(py: Python<'py>, obj: &Bound<'py, PyAny>, cols: usize, name: &s
 /// A 1-D float64 array of any length.
 pub fn vector<'py>(py: Python<'py>, obj: &Bound<'py, PyAny>, name: &str) -> PyResult<Vec<f64>> {
     let np = py.import("numpy")?;
-    let arr = np
-        .call_method1("asarray", (obj, "float64"))
-        .map_err(|e| value_error(format!("`{name}` must be a numeric array: {e}")))?;
+    let arr = np.call_method1("asarray", (obj, "float64")).map_err(|e| value_error(format!("`{name}` must be a numeric array: {e}")))?;
     let ndim: usize = arr.getattr("ndim")?.extract()?;
     if ndim != 1 {
         return Err(value_error(format!("`{name}` must be one-dimensional, got {ndim} dimensions")));
@@ -86,9 +82,7 @@ pub fn to_array<'py>(py: Python<'py>, data: Vec<f64>, cols: usize, squeeze: bool
 /// A 2-D array (rows × cols) into a row-major Vec.
 pub fn matrix<'py>(py: Python<'py>, obj: &Bound<'py, PyAny>, name: &str) -> PyResult<(Vec<f64>, usize, usize)> {
     let np = py.import("numpy")?;
-    let arr = np
-        .call_method1("asarray", (obj, "float64"))
-        .map_err(|e| value_error(format!("`{name}` must be a numeric array: {e}")))?;
+    let arr = np.call_method1("asarray", (obj, "float64")).map_err(|e| value_error(format!("`{name}` must be a numeric array: {e}")))?;
     let shape: Vec<usize> = arr.getattr("shape")?.extract()?;
     let (h, w) = match shape.as_slice() {
         [h, w] => (*h, *w),

@@ -488,10 +488,13 @@ impl PyPiecewise2D {
     fn sample<'py>(&self, py: Python<'py>, u: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
         let (u, _) = rows(py, u, 2, "u")?;
         check_unit(&u)?;
-        let out: Vec<f64> = u.chunks_exact(2).flat_map(|p| {
-            let (x, _) = self.inner.sample(DVec2::new(p[0], p[1]));
-            [x.x, x.y]
-        }).collect();
+        let out: Vec<f64> = u
+            .chunks_exact(2)
+            .flat_map(|p| {
+                let (x, _) = self.inner.sample(DVec2::new(p[0], p[1]));
+                [x.x, x.y]
+            })
+            .collect();
         to_array(py, out, 2, false)
     }
     /// The density p(x, y) = f(x, y) / ∫∫f: 0 outside the domain and in cells of zero value.
@@ -548,10 +551,13 @@ impl PyPiecewise2D {
     /// True
     fn invert<'py>(&self, py: Python<'py>, x: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
         let (x, _) = rows(py, x, 2, "x")?;
-        let out: Vec<f64> = x.chunks_exact(2).flat_map(|p| {
-            let u = self.inner.invert(DVec2::new(p[0], p[1])).unwrap_or(DVec2::splat(f64::NAN));
-            [u.x, u.y]
-        }).collect();
+        let out: Vec<f64> = x
+            .chunks_exact(2)
+            .flat_map(|p| {
+                let u = self.inner.invert(DVec2::new(p[0], p[1])).unwrap_or(DVec2::splat(f64::NAN));
+                [u.x, u.y]
+            })
+            .collect();
         to_array(py, out, 2, false)
     }
     /// ∫∫f over the domain, the integral of the step function (before normalisation).

@@ -80,11 +80,7 @@ pub(crate) fn to_py(e: ImageError) -> PyErr {
 /// ((2, 3, 1), dtype('float32'), ['Y'])
 #[pyfunction]
 #[pyo3(signature = (path, channels=None))]
-fn read_image<'py>(
-    py: Python<'py>,
-    path: PathBuf,
-    channels: Option<Vec<String>>,
-) -> PyResult<(Bound<'py, PyAny>, Vec<String>)> {
+fn read_image<'py>(py: Python<'py>, path: PathBuf, channels: Option<Vec<String>>) -> PyResult<(Bound<'py, PyAny>, Vec<String>)> {
     let image = py.detach(|| img::read_image(&path)).map_err(to_py)?;
     let image = match channels {
         Some(names) => {
@@ -154,18 +150,9 @@ fn read_image<'py>(
 /// ['Z', 'mask']
 #[pyfunction]
 #[pyo3(signature = (path, array, channels=None, exposure=0.0, bit_depth=8))]
-fn write_image(
-    py: Python<'_>,
-    path: PathBuf,
-    array: &Bound<'_, PyAny>,
-    channels: Option<Vec<String>>,
-    exposure: f32,
-    bit_depth: u8,
-) -> PyResult<()> {
+fn write_image(py: Python<'_>, path: PathBuf, array: &Bound<'_, PyAny>, channels: Option<Vec<String>>, exposure: f32, bit_depth: u8) -> PyResult<()> {
     let np = py.import("numpy")?;
-    let arr = np
-        .call_method1("asarray", (array,))
-        .map_err(|e| value_error(format!("`array` must be a numeric array: {e}")))?;
+    let arr = np.call_method1("asarray", (array,)).map_err(|e| value_error(format!("`array` must be a numeric array: {e}")))?;
     let kind: String = arr.getattr("dtype")?.getattr("kind")?.extract()?;
     if kind != "f" {
         let dtype = arr.getattr("dtype")?.str()?.to_string();
@@ -179,30 +166,18 @@ fn write_image(
     };
     let channels = match channels {
         Some(names) if names.len() == c => names,
-        Some(names) => {
-            return Err(value_error(format!(
-                "`channels` names {} channels but `array` has {c} (shape {shape:?})",
-                names.len()
-            )))
-        }
+        Some(names) => return Err(value_error(format!("`channels` names {} channels but `array` has {c} (shape {shape:?})", names.len()))),
         None => match c {
             1 => vec!["Y".to_string()],
             3 => ["R", "G", "B"].map(String::from).to_vec(),
             4 => ["R", "G", "B", "A"].map(String::from).to_vec(),
-            _ => {
-                return Err(value_error(format!(
-                    "`array` has {c} channels: pass `channels` to name them (defaults exist for 1, 3 and 4)"
-                )))
-            }
+            _ => return Err(value_error(format!("`array` has {c} channels: pass `channels` to name them (defaults exist for 1, 3 and 4)"))),
         },
     };
-    let flat = np
-        .call_method1("ascontiguousarray", (arr, "float32"))?
-        .call_method1("reshape", (-1,))?;
+    let flat = np.call_method1("ascontiguousarray", (arr, "float32"))?.call_method1("reshape", (-1,))?;
     let flat = flat.cast::<PyArray1<f32>>().map_err(|e| value_error(format!("`array`: {e}")))?;
     let data = flat.readonly().as_slice().map_err(|e| value_error(format!("`array`: {e}")))?.to_vec();
-    let image = Image::from_data(width, height, channels, data)
-        .map_err(|e| value_error(format!("`array`: {e}")))?;
+    let image = Image::from_data(width, height, channels, data).map_err(|e| value_error(format!("`array`: {e}")))?;
     let options = WriteOptions { exposure, png_bit_depth: bit_depth };
     py.detach(|| img::write_image(&path, &image, &options)).map_err(to_py)
 }

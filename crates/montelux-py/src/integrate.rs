@@ -337,10 +337,7 @@ impl PyIntegral {
         if !(level > 0.0 && level < 1.0) {
             return Err(value_error(format!("`level` must lie in (0, 1), got {level}")));
         }
-        Ok((
-            self.per_component(py, |k| self.inner.ci(k, level).0)?,
-            self.per_component(py, |k| self.inner.ci(k, level).1)?,
-        ))
+        Ok((self.per_component(py, |k| self.inner.ci(k, level).0)?, self.per_component(py, |k| self.inner.ci(k, level).1)?))
     }
     /// The per-component estimates over the units, as ``Estimate`` objects.
     ///
@@ -366,20 +363,11 @@ impl PyIntegral {
         let parts: Vec<String> = (0..self.inner.outputs())
             .map(|k| {
                 let (lo, hi) = self.inner.ci(k, 0.95);
-                format!(
-                    "{} ± {} (95% CI [{}, {}]",
-                    fmt_sig(self.inner.mean(k), 5),
-                    fmt_sig(self.inner.std_error(k), 2),
-                    fmt_sig(lo, 5),
-                    fmt_sig(hi, 5)
-                )
+                format!("{} ± {} (95% CI [{}, {}]", fmt_sig(self.inner.mean(k), 5), fmt_sig(self.inner.std_error(k), 2), fmt_sig(lo, 5), fmt_sig(hi, 5))
             })
             .collect();
-        let tail = if self.inner.units != self.inner.n {
-            format!(", n={}, {} replicates)", self.inner.n, self.inner.units)
-        } else {
-            format!(", n={})", self.inner.n)
-        };
+        let tail =
+            if self.inner.units != self.inner.n { format!(", n={}, {} replicates)", self.inner.n, self.inner.units) } else { format!(", n={})", self.inner.n) };
         if parts.len() == 1 {
             format!("{}{tail}", parts[0])
         } else {
@@ -549,16 +537,7 @@ fn integrate<'py>(
         _ => midpoint(&domain),
     };
     let mut integrand = PyIntegrand::new(py, f, dim, &probe, "f")?;
-    let opts = Options {
-        method: kind,
-        n: n as u64,
-        seed,
-        replicates: replicates as u64,
-        target_abs_error,
-        target_rel_error,
-        max_n,
-        batch: batch as usize,
-    };
+    let opts = Options { method: kind, n: n as u64, seed, replicates: replicates as u64, target_abs_error, target_rel_error, max_n, batch: batch as usize };
     let mut native = match &density {
         Some(d) => native_density(d)?,
         None => None,
@@ -567,7 +546,9 @@ fn integrate<'py>(
         (Some(d), None) => {
             for m in ["sample", "pdf"] {
                 if !d.hasattr(m)? {
-                    return Err(value_error(format!("`density` must be a montelux distribution or have vectorised `sample(u)` and `pdf(x)` methods; it has no `{m}`")));
+                    return Err(value_error(format!(
+                        "`density` must be a montelux distribution or have vectorised `sample(u)` and `pdf(x)` methods; it has no `{m}`"
+                    )));
                 }
             }
             Some(PyDensity { py, obj: d.clone(), dim, error: None })
@@ -751,7 +732,8 @@ fn quadrature<'py>(py: Python<'py>, f: Bound<'py, PyAny>, domain: &Bound<'py, Py
 #[pyfunction]
 #[pyo3(signature = (n, dim, method="sobol", seed=0, replicate=0, start=0))]
 fn points<'py>(py: Python<'py>, n: i64, dim: i64, method: &str, seed: i128, replicate: i128, start: i128) -> PyResult<Bound<'py, PyAny>> {
-    let (seed, replicate, start) = (crate::errors::unsigned("seed", seed)?, crate::errors::unsigned("replicate", replicate)?, crate::errors::unsigned("start", start)?);
+    let (seed, replicate, start) =
+        (crate::errors::unsigned("seed", seed)?, crate::errors::unsigned("replicate", replicate)?, crate::errors::unsigned("start", start)?);
     let kind: PointSetKind = method.parse().map_err(|e| to_py_err(e, None))?;
     if n < 1 {
         return Err(value_error(format!("`n` must be at least 1, got {n}")));
@@ -806,8 +788,7 @@ fn convergence_study<'py>(
     let mut integrand = PyIntegrand::new(py, f, domain.len(), &midpoint(&domain), "f")?;
     let ns: Vec<u64> = ns.into_iter().map(|n| n as u64).collect();
     let base = Options { method: kind, replicates: replicates as u64, ..Options::default() };
-    let s = montelux::mc::convergence::study(&mut integrand, &domain, truth, &ns, seeds as u64, &base)
-        .map_err(|e| to_py_err(e, integrand.error.take()))?;
+    let s = montelux::mc::convergence::study(&mut integrand, &domain, truth, &ns, seeds as u64, &base).map_err(|e| to_py_err(e, integrand.error.take()))?;
     let d = pyo3::types::PyDict::new(py);
     d.set_item("ns", PyArray1::from_vec(py, s.ns))?;
     d.set_item("rmse", PyArray1::from_vec(py, s.rmse))?;

@@ -10,8 +10,8 @@ use montelux::mc::EstimateN;
 use montelux::render::{probe, Strategy, World};
 
 use crate::args::{point_of, resolve_method, seed_of};
-use crate::estimate::{interval, PyEstimate};
 use crate::errors::value_error;
+use crate::estimate::{interval, PyEstimate};
 
 /// An RGB Monte Carlo estimate: mean, standard error and interval per channel.
 ///
@@ -170,7 +170,15 @@ pub(crate) fn radiance<'w>(
 }
 
 /// Scene.irradiance: the irradiance at `point` on a surface facing `normal`.
-pub(crate) fn irradiance<'w>(py: Python<'_>, world: impl FnOnce() -> PyResult<&'w World>, point: &Bound<'_, PyAny>, normal: &Bound<'_, PyAny>, n: i64, strategy: &str, seed: i128) -> PyResult<PyEstimateRGB> {
+pub(crate) fn irradiance<'w>(
+    py: Python<'_>,
+    world: impl FnOnce() -> PyResult<&'w World>,
+    point: &Bound<'_, PyAny>,
+    normal: &Bound<'_, PyAny>,
+    n: i64,
+    strategy: &str,
+    seed: i128,
+) -> PyResult<PyEstimateRGB> {
     let p = point_of(py, point, "point")?;
     let nrm = point_of(py, normal, "normal")?;
     if nrm == Vec3::ZERO {

@@ -28,26 +28,9 @@ use crate::errors::value_error;
 const CHUNK: usize = 4096;
 
 /// The output columns of `intersect`, in the order they are documented.
-pub(crate) const FIELDS: [&str; 8] = [
-    "t",
-    "position",
-    "normal",
-    "shading_normal",
-    "uv",
-    "bary",
-    "shape",
-    "prim",
-];
+pub(crate) const FIELDS: [&str; 8] = ["t", "position", "normal", "shading_normal", "uv", "bary", "shape", "prim"];
 /// What `intersect` returns when no `fields` are given.
-const DEFAULT_FIELDS: [&str; 7] = [
-    "t",
-    "position",
-    "normal",
-    "shading_normal",
-    "uv",
-    "shape",
-    "prim",
-];
+const DEFAULT_FIELDS: [&str; 7] = ["t", "position", "normal", "shading_normal", "uv", "shape", "prim"];
 /// Values per row of each column of FIELDS.
 const WIDTH: [usize; 8] = [1, 3, 3, 3, 2, 2, 1, 1];
 /// Columns that need the full hit record (the others come from `Accel::nearest`).
@@ -127,13 +110,7 @@ impl<T: Real> Rays<'_, T> {
 
     #[inline(always)]
     fn get(&self, i: usize) -> Ray {
-        let v = |a: &[T]| {
-            Vec3::new(
-                a[3 * i].to_f32(),
-                a[3 * i + 1].to_f32(),
-                a[3 * i + 2].to_f32(),
-            )
-        };
+        let v = |a: &[T]| Vec3::new(a[3 * i].to_f32(), a[3 * i + 1].to_f32(), a[3 * i + 2].to_f32());
         let t = self.t.map_or(self.t_all, |t| t[i].to_f64());
         Ray::with_t_max(v(self.o), v(self.d), t as f32)
     }
@@ -156,20 +133,13 @@ impl<T: Real> Rays<'_, T> {
 
     /// The error of the first bad row (there is one: a query met an invalid ray).
     fn first_problem(&self) -> String {
-        (0..self.len())
-            .find_map(|i| self.problem(i))
-            .unwrap_or_else(|| "a ray is invalid".to_string())
+        (0..self.len()).find_map(|i| self.problem(i)).unwrap_or_else(|| "a ray is invalid".to_string())
     }
 }
 
 /// `obj` as a C-contiguous array of T with shape (n, cols) (or (n,) when cols is 1),
 /// without a copy when it already is one.
-fn rows_of<'py, T: Real>(
-    py: Python<'py>,
-    obj: &Bound<'py, PyAny>,
-    cols: usize,
-    name: &str,
-) -> PyResult<Bound<'py, PyArrayDyn<T>>> {
+fn rows_of<'py, T: Real>(py: Python<'py>, obj: &Bound<'py, PyAny>, cols: usize, name: &str) -> PyResult<Bound<'py, PyArrayDyn<T>>> {
     let arr = match obj.cast::<PyArrayDyn<T>>() {
         Ok(a) if a.is_c_contiguous() => a.clone(),
         _ => {
@@ -184,9 +154,7 @@ fn rows_of<'py, T: Real>(
     match arr.shape() {
         [_] if cols == 1 => Ok(arr),
         [_, c] if *c == cols => Ok(arr),
-        shape => Err(value_error(format!(
-            "`{name}` must have shape (n, {cols}), got {shape:?}"
-        ))),
+        shape => Err(value_error(format!("`{name}` must have shape (n, {cols}), got {shape:?}"))),
     }
 }
 
@@ -204,40 +172,25 @@ struct RowArrays<'py, T: Real> {
 }
 
 impl<'py, T: Real> RowArrays<'py, T> {
-    fn new(
-        py: Python<'py>,
-        origins: &Bound<'py, PyAny>,
-        directions: &Bound<'py, PyAny>,
-        t_max: Option<&Bound<'py, PyAny>>,
-    ) -> PyResult<Self> {
+    fn new(py: Python<'py>, origins: &Bound<'py, PyAny>, directions: &Bound<'py, PyAny>, t_max: Option<&Bound<'py, PyAny>>) -> PyResult<Self> {
         let o = rows_of::<T>(py, origins, 3, "origins")?;
         let d = rows_of::<T>(py, directions, 3, "directions")?;
         let (n, m) = (o.shape()[0], d.shape()[0]);
         if n != m {
-            return Err(value_error(format!(
-                "`origins` has {n} rows but `directions` has {m}"
-            )));
+            return Err(value_error(format!("`origins` has {n} rows but `directions` has {m}")));
         }
         let t_all = t_max.and_then(|v| v.extract::<f64>().ok());
         let t = match (t_max, t_all) {
             (Some(v), None) => {
                 let t = rows_of::<T>(py, v, 1, "t_max")?;
                 if t.shape()[0] != n {
-                    return Err(value_error(format!(
-                        "`t_max` has {} values for {n} rays",
-                        t.shape()[0]
-                    )));
+                    return Err(value_error(format!("`t_max` has {} values for {n} rays", t.shape()[0])));
                 }
                 Some(t)
             }
             _ => None,
         };
-        Ok(RowArrays {
-            o,
-            d,
-            t,
-            t_all: t_all.unwrap_or(f64::INFINITY),
-        })
+        Ok(RowArrays { o, d, t, t_all: t_all.unwrap_or(f64::INFINITY) })
     }
 
     fn len(&self) -> usize {
@@ -259,14 +212,7 @@ impl<'py, T: Real> RowArrays<'py, T> {
             },
             t_all: self.t_all,
         };
-        py.detach(|| {
-            if run(&rays) {
-                Ok(())
-            } else {
-                Err(rays.first_problem())
-            }
-        })
-        .map_err(value_error)
+        py.detach(|| if run(&rays) { Ok(()) } else { Err(rays.first_problem()) }).map_err(value_error)
     }
 }
 
@@ -282,12 +228,7 @@ pub(crate) fn parse_fields(fields: Option<Vec<String>>) -> PyResult<Vec<usize>> 
         match FIELDS.iter().position(|f| f == name) {
             Some(k) if !out.contains(&k) => out.push(k),
             Some(_) => {}
-            None => {
-                return Err(value_error(format!(
-                    "`fields`: unknown field {name:?}; the fields are {}",
-                    FIELDS.join(", ")
-                )))
-            }
+            None => return Err(value_error(format!("`fields`: unknown field {name:?}; the fields are {}", FIELDS.join(", ")))),
         }
     }
     Ok(out)
@@ -319,18 +260,7 @@ impl<'a, T: Real> Columns<'a, T> {
                 (ia[k], ib[k]) = (Some(x), Some(y));
             }
         }
-        (
-            Columns {
-                floats: a,
-                ids: ia,
-                surface: self.surface,
-            },
-            Columns {
-                floats: b,
-                ids: ib,
-                surface: self.surface,
-            },
-        )
+        (Columns { floats: a, ids: ia, surface: self.surface }, Columns { floats: b, ids: ib, surface: self.surface })
     }
 
     /// Trace rays `range` into the rows; false if any ray was invalid. On one thread the
@@ -340,10 +270,7 @@ impl<'a, T: Real> Columns<'a, T> {
             let mid = range.len() / 2;
             let (a, b) = self.split_at(mid);
             let m = range.start + mid;
-            let (x, y) = rayon::join(
-                || a.fill(accel, rays, range.start..m),
-                || b.fill(accel, rays, m..range.end),
-            );
+            let (x, y) = rayon::join(|| a.fill(accel, rays, range.start..m), || b.fill(accel, rays, m..range.end));
             return x && y;
         }
         let mut query = Query { rays, start: range.start, cols: self };
@@ -468,27 +395,15 @@ pub(crate) fn intersect<'py, T: Real>(
     // each (hit or miss), and on an error they are dropped unread.
     let dims = |w: usize| if w == 1 { vec![n] } else { vec![n, w] };
     // numpy.empty: a size it cannot allocate raises MemoryError
-    let floats: Vec<Option<Bound<'py, PyArrayDyn<T>>>> = (0..6)
-        .map(|k| fields.contains(&k).then(|| crate::arrays::empty::<T>(py, &dims(WIDTH[k]))).transpose())
-        .collect::<PyResult<_>>()?;
-    let ids: Vec<Option<Bound<'py, PyArrayDyn<T::Id>>>> = (6..8)
-        .map(|k| fields.contains(&k).then(|| crate::arrays::empty::<T::Id>(py, &dims(1))).transpose())
-        .collect::<PyResult<_>>()?;
+    let floats: Vec<Option<Bound<'py, PyArrayDyn<T>>>> =
+        (0..6).map(|k| fields.contains(&k).then(|| crate::arrays::empty::<T>(py, &dims(WIDTH[k]))).transpose()).collect::<PyResult<_>>()?;
+    let ids: Vec<Option<Bound<'py, PyArrayDyn<T::Id>>>> =
+        (6..8).map(|k| fields.contains(&k).then(|| crate::arrays::empty::<T::Id>(py, &dims(1))).transpose()).collect::<PyResult<_>>()?;
     {
-        let mut float_rw: Vec<_> = floats
-            .iter()
-            .map(|a| a.as_ref().map(|a| a.readwrite()))
-            .collect();
-        let mut id_rw: Vec<_> = ids
-            .iter()
-            .map(|a| a.as_ref().map(|a| a.readwrite()))
-            .collect();
+        let mut float_rw: Vec<_> = floats.iter().map(|a| a.as_ref().map(|a| a.readwrite())).collect();
+        let mut id_rw: Vec<_> = ids.iter().map(|a| a.as_ref().map(|a| a.readwrite())).collect();
         let slice = |e: numpy::AsSliceError| value_error(format!("intersect: {e}"));
-        let mut cols = Columns::<T> {
-            floats: Default::default(),
-            ids: Default::default(),
-            surface: fields.iter().any(|&k| NEEDS_SURFACE[k]),
-        };
+        let mut cols = Columns::<T> { floats: Default::default(), ids: Default::default(), surface: fields.iter().any(|&k| NEEDS_SURFACE[k]) };
         for (k, rw) in float_rw.iter_mut().enumerate() {
             if let Some(rw) = rw {
                 cols.floats[k] = Some(rw.as_slice_mut().map_err(slice)?);
@@ -528,9 +443,7 @@ pub(crate) fn occluded<'py, T: Real>(
         // numpy.empty (MemoryError when it cannot allocate); every element is written below
         out.readwrite().as_slice_mut().map_err(|e| value_error(format!("occluded: {e}")))?.fill(false);
         let mut rw = out.readwrite();
-        let v = rw
-            .as_slice_mut()
-            .map_err(|e| value_error(format!("occluded: {e}")))?;
+        let v = rw.as_slice_mut().map_err(|e| value_error(format!("occluded: {e}")))?;
         rows.with(py, |rays| {
             if rayon::current_num_threads() == 1 {
                 return accel.occluded_each(v.len(), &mut Blocked { rays, start: 0, out: v });

@@ -5,8 +5,8 @@ use pyo3::prelude::*;
 use montelux::mc::rejection::{rejection_sample as mc_rejection, RejectionResult};
 
 use crate::arrays::{parse_domain, to_array};
-use crate::integrate::PyIntegrand;
 use crate::errors::{to_py_err, value_error};
+use crate::integrate::PyIntegrand;
 
 /// The result of ``rejection_sample``: the accepted points and the acceptance statistics.
 ///

@@ -109,7 +109,16 @@ impl PyProgress {
 
 impl From<&Progress> for PyProgress {
     fn from(p: &Progress) -> Self {
-        PyProgress { pass_: p.pass, spp: p.spp, spp_goal: p.spp_goal, samples: p.samples, elapsed: p.elapsed, samples_per_second: p.samples_per_second, converged: p.converged, eta: p.eta }
+        PyProgress {
+            pass_: p.pass,
+            spp: p.spp,
+            spp_goal: p.spp_goal,
+            samples: p.samples,
+            elapsed: p.elapsed,
+            samples_per_second: p.samples_per_second,
+            converged: p.converged,
+            eta: p.eta,
+        }
     }
 }
 

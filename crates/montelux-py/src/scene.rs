@@ -13,9 +13,9 @@ use montelux::geometry::Accel;
 use montelux::render::World;
 use montelux::scene::{load_file_with, Interrupt, LoadOptions, Scene};
 
+use crate::errors::value_error;
 use crate::probe::{self, PyEstimateRGB};
 use crate::ray_query;
-use crate::errors::value_error;
 
 /// A loaded scene, with vectorised ray queries against its BVH.
 ///
@@ -98,7 +98,9 @@ pub(crate) fn with_world<T>(py: Python<'_>, scene: Option<&Bound<'_, PyAny>>, f:
             }
             Err(_) => {
                 let t = s.get_type().name().map(|n| n.to_string()).unwrap_or_default();
-                Err(pyo3::exceptions::PyTypeError::new_err(format!("`scene` must be a montelux.Scene (ml.load_scene(path) or ml.Scene.cornell_box()), got {t}")))
+                Err(pyo3::exceptions::PyTypeError::new_err(format!(
+                    "`scene` must be a montelux.Scene (ml.load_scene(path) or ml.Scene.cornell_box()), got {t}"
+                )))
             }
         },
     }
@@ -272,7 +274,14 @@ impl PyScene {
     /// >>> np.round(h["t"], 4), h["shape"]
     /// (array([ 1., inf]), array([ 5, -1]))
     #[pyo3(signature = (origins, directions, t_max=None, fields=None))]
-    fn intersect<'py>(&self, py: Python<'py>, origins: &Bound<'py, PyAny>, directions: &Bound<'py, PyAny>, t_max: Option<&Bound<'py, PyAny>>, fields: Option<Vec<String>>) -> PyResult<Bound<'py, PyDict>> {
+    fn intersect<'py>(
+        &self,
+        py: Python<'py>,
+        origins: &Bound<'py, PyAny>,
+        directions: &Bound<'py, PyAny>,
+        t_max: Option<&Bound<'py, PyAny>>,
+        fields: Option<Vec<String>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
         let fields = ray_query::parse_fields(fields)?;
         let accel = self.accel(py);
         if ray_query::is_float32(origins, directions) {
@@ -314,7 +323,13 @@ impl PyScene {
     /// >>> scene.occluded([[0.0, 0.8, 0.0], [0.0, 0.8, 0.0]], [[-1.0, 0.0, 0.0]] * 2, [0.5, 2.0])
     /// array([False,  True])
     #[pyo3(signature = (origins, directions, t_max=None))]
-    fn occluded<'py>(&self, py: Python<'py>, origins: &Bound<'py, PyAny>, directions: &Bound<'py, PyAny>, t_max: Option<&Bound<'py, PyAny>>) -> PyResult<Bound<'py, PyArray1<bool>>> {
+    fn occluded<'py>(
+        &self,
+        py: Python<'py>,
+        origins: &Bound<'py, PyAny>,
+        directions: &Bound<'py, PyAny>,
+        t_max: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyArray1<bool>>> {
         let accel = self.accel(py);
         if ray_query::is_float32(origins, directions) {
             ray_query::occluded::<f32>(py, accel, origins, directions, t_max)
@@ -369,7 +384,17 @@ impl PyScene {
     /// ((3,), 64)
     #[pyo3(signature = (point, direction, n=1024, integrator=None, strategy=None, max_depth=None, seed=0))]
     #[allow(clippy::too_many_arguments)]
-    fn radiance(&self, py: Python<'_>, point: &Bound<'_, PyAny>, direction: &Bound<'_, PyAny>, n: i64, integrator: Option<&str>, strategy: Option<&str>, max_depth: Option<i64>, seed: i128) -> PyResult<PyEstimateRGB> {
+    fn radiance(
+        &self,
+        py: Python<'_>,
+        point: &Bound<'_, PyAny>,
+        direction: &Bound<'_, PyAny>,
+        n: i64,
+        integrator: Option<&str>,
+        strategy: Option<&str>,
+        max_depth: Option<i64>,
+        seed: i128,
+    ) -> PyResult<PyEstimateRGB> {
         probe::radiance(py, || self.world(py), point, direction, n, integrator, strategy, max_depth, seed)
     }
 

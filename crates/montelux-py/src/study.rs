@@ -21,9 +21,9 @@ use montelux::render::convergence::{convergence as engine_convergence, Reference
 use montelux::render::{Method, Strategy};
 
 use crate::args::{resolve_method, seed_of};
+use crate::errors::value_error;
 use crate::render::PyRender;
 use crate::scene::with_world;
-use crate::errors::value_error;
 use montelux::render::MAX_THREADS;
 
 // ---------------------------------------------------------------------------------------
@@ -45,7 +45,8 @@ fn spp_levels(obj: &Bound<'_, PyAny>) -> PyResult<Vec<u32>> {
     let values: Vec<i128> = if let Ok(n) = obj.extract::<i128>() {
         vec![n]
     } else {
-        let items: Vec<Bound<'_, PyAny>> = obj.try_iter().map_err(|_| bad(format!(", got {}", type_name(obj))))?.collect::<PyResult<_>>().map_err(|e| bad(format!(": {e}")))?;
+        let items: Vec<Bound<'_, PyAny>> =
+            obj.try_iter().map_err(|_| bad(format!(", got {}", type_name(obj))))?.collect::<PyResult<_>>().map_err(|e| bad(format!(": {e}")))?;
         items.iter().map(|v| v.extract::<i128>().map_err(|_| bad(format!(", got the element {}", repr_of(v))))).collect::<PyResult<_>>()?
     };
     if values.is_empty() {
@@ -138,7 +139,10 @@ fn reference_of(py: Python<'_>, obj: &Bound<'_, PyAny>, width: u32, height: u32)
     let arr = np.call_method1("asarray", (&array, "float32")).map_err(|e| value_error(format!("{what}; got {}: {e}", type_name(obj))))?;
     let shape: Vec<usize> = arr.getattr("shape")?.extract()?;
     if shape != [h, w, 3] {
-        return Err(value_error(format!("`reference` must have shape (H, W, 3) = ({h}, {w}, 3) to match the render, got ({})", shape.iter().map(|n| n.to_string()).collect::<Vec<_>>().join(", "))));
+        return Err(value_error(format!(
+            "`reference` must have shape (H, W, 3) = ({h}, {w}, 3) to match the render, got ({})",
+            shape.iter().map(|n| n.to_string()).collect::<Vec<_>>().join(", ")
+        )));
     }
     let arr = np.call_method1("ascontiguousarray", (arr,))?;
     let arr = arr.cast::<numpy::PyArrayDyn<f32>>().map_err(|e| value_error(format!("`reference`: {e}")))?;
@@ -176,7 +180,9 @@ fn _render_convergence<'py>(
     };
     let largest = levels.iter().max().copied().unwrap_or(1);
     if largest.checked_mul(REFERENCE_FACTOR).is_none() && reference.is_none() {
-        return Err(value_error(format!("`spp`: a self-rendered reference takes {REFERENCE_FACTOR} × the largest level, and {REFERENCE_FACTOR} × {largest} overflows; pass a `reference`")));
+        return Err(value_error(format!(
+            "`spp`: a self-rendered reference takes {REFERENCE_FACTOR} × the largest level, and {REFERENCE_FACTOR} × {largest} overflows; pass a `reference`"
+        )));
     }
     let seed = seed_of(seed)?;
     let threads = threads_of(threads)?;
@@ -190,12 +196,10 @@ fn _render_convergence<'py>(
         let (width, height) = world.size();
         let given = reference.map(|r| reference_of(py, r, width, height)).transpose()?;
         let reference_data = given.as_ref().map(|g| g.data.clone());
-        let d = py
-            .detach(|| engine_convergence(world, method, reference_data.as_deref(), &levels, seed, threads))
-            .map_err(|e| {
-                let m = e.to_string();
-                value_error(if m.contains("the reference") { format!("`reference`: {m}") } else { m })
-            })?;
+        let d = py.detach(|| engine_convergence(world, method, reference_data.as_deref(), &levels, seed, threads)).map_err(|e| {
+            let m = e.to_string();
+            value_error(if m.contains("the reference") { format!("`reference`: {m}") } else { m })
+        })?;
 
         let out = PyDict::new(py);
         out.set_item("spp", PyArray1::from_vec(py, d.spp.iter().map(|&n| n as i64).collect::<Vec<_>>()))?;
@@ -247,7 +251,15 @@ fn _render_convergence<'py>(
 /// ``montelux.compare``).
 #[pyfunction]
 #[pyo3(signature = (scene=None, strategies=None, spp=16, seed=0, threads=None, show_emitters=false))]
-fn _render_compare<'py>(py: Python<'py>, scene: Option<&Bound<'py, PyAny>>, strategies: Option<&Bound<'py, PyAny>>, spp: i64, seed: i128, threads: Option<i64>, show_emitters: bool) -> PyResult<Bound<'py, PyDict>> {
+fn _render_compare<'py>(
+    py: Python<'py>,
+    scene: Option<&Bound<'py, PyAny>>,
+    strategies: Option<&Bound<'py, PyAny>>,
+    spp: i64,
+    seed: i128,
+    threads: Option<i64>,
+    show_emitters: bool,
+) -> PyResult<Bound<'py, PyDict>> {
     let strategies = match strategies {
         Some(s) => strategies_of(s)?,
         None => vec![Strategy::HemisphereUniform, Strategy::HemisphereCosine, Strategy::Light, Strategy::Mis],

@@ -773,13 +773,27 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
         ($($f:ident),*) => { $( m.add_function(wrap_pyfunction!($f, m)?)?; )* };
     }
     add!(
-        uniform_hemisphere, uniform_hemisphere_pdf, uniform_hemisphere_invert,
-        cosine_hemisphere, cosine_hemisphere_pdf, cosine_hemisphere_invert,
-        uniform_sphere, uniform_sphere_pdf, uniform_sphere_invert,
-        uniform_disk, uniform_disk_pdf, uniform_disk_invert,
-        uniform_triangle, uniform_triangle_pdf, uniform_triangle_invert,
-        uniform_cone, uniform_cone_pdf, uniform_cone_invert,
-        power_cosine, power_cosine_pdf, power_cosine_invert
+        uniform_hemisphere,
+        uniform_hemisphere_pdf,
+        uniform_hemisphere_invert,
+        cosine_hemisphere,
+        cosine_hemisphere_pdf,
+        cosine_hemisphere_invert,
+        uniform_sphere,
+        uniform_sphere_pdf,
+        uniform_sphere_invert,
+        uniform_disk,
+        uniform_disk_pdf,
+        uniform_disk_invert,
+        uniform_triangle,
+        uniform_triangle_pdf,
+        uniform_triangle_invert,
+        uniform_cone,
+        uniform_cone_pdf,
+        uniform_cone_invert,
+        power_cosine,
+        power_cosine_pdf,
+        power_cosine_invert
     );
     Ok(())
 }

@@ -85,10 +85,13 @@ fn meters_refuse_a_larger_film_and_an_irradiancemeter_needs_a_shape() {
     )
     .unwrap_err();
     assert!(e.to_string().contains("1×1") && e.line == Some(1), "{e}");
-    let e = load_string(&format!(r#"<scene version="3.0.0"><sensor type="irradiancemeter">{FILM}</sensor></scene>"#), std::path::Path::new("."), &[]).unwrap_err();
+    let e =
+        load_string(&format!(r#"<scene version="3.0.0"><sensor type="irradiancemeter">{FILM}</sensor></scene>"#), std::path::Path::new("."), &[]).unwrap_err();
     assert!(e.to_string().contains("attached to a shape"), "{e}");
     let e = load_string(
-        &format!(r#"<scene version="3.0.0"><sensor type="radiancemeter"><point name="origin" value="0,0,0"/><transform name="to_world"/>{FILM}</sensor></scene>"#),
+        &format!(
+            r#"<scene version="3.0.0"><sensor type="radiancemeter"><point name="origin" value="0,0,0"/><transform name="to_world"/>{FILM}</sensor></scene>"#
+        ),
         std::path::Path::new("."),
         &[],
     )

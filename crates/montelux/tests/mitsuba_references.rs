@@ -12,7 +12,6 @@ use montelux::render::film::Reconstruction;
 use montelux::render::{render, Method, RenderOptions, SamplerType, Strategy, World};
 use montelux::scene::load_file;
 
-
 fn rgb_of(path: &Path) -> (Vec<f32>, usize, usize) {
     let img = read_image(path).unwrap_or_else(|e| panic!("{e}"));
     let img = img.select(&["R", "G", "B"]).unwrap();
@@ -213,7 +212,13 @@ fn max_block_z(a: &[f64], va: &[f64], b: &[f64], vb: &[f64], skip: impl Fn(usize
             continue;
         }
         let var = va[k] + vb[k] + (1e-3 * b[k]).powi(2);
-        let z = if var > 0.0 { (a[k] - b[k]).abs() / var.sqrt() } else if a[k] == b[k] { 0.0 } else { f64::INFINITY };
+        let z = if var > 0.0 {
+            (a[k] - b[k]).abs() / var.sqrt()
+        } else if a[k] == b[k] {
+            0.0
+        } else {
+            f64::INFINITY
+        };
         if z > worst.0 {
             worst = (z, k);
         }
@@ -309,7 +314,6 @@ fn render_direct_strategies_agree_pairwise() {
         }
     }
 }
-
 
 /// Our per-pixel error bars are honest, splatted or not: against Mitsuba's `direct`
 /// reference (8192 spp, its own variance added), z = (img − ref)/√(se² + var_ref/8192) per

@@ -89,11 +89,7 @@ fn veach_mis_strategies_agree() {
     let spp = 256;
     let strategies = [Strategy::Bsdf, Strategy::Light, Strategy::Mis];
     // independent seeds, so the renders' errors are independent and add in the z-test
-    let renders: Vec<_> = strategies
-        .iter()
-        .enumerate()
-        .map(|(k, &s)| render_strategy(&world, s, spp, 1000 + k as u64))
-        .collect();
+    let renders: Vec<_> = strategies.iter().enumerate().map(|(k, &s)| render_strategy(&world, s, spp, 1000 + k as u64)).collect();
     let block: Vec<_> = renders.iter().map(|(m, s)| blocks(m, s, w, h)).collect();
     let image: Vec<_> = renders.iter().map(|(m, s)| image_mean(m, s)).collect();
     let overall = image[2].iter().map(|c| c.0).sum::<f64>() / 3.0;
@@ -114,8 +110,7 @@ fn veach_mis_strategies_agree() {
 
     for a in 0..3 {
         for b in a + 1..3 {
-            let (mut max_z, mut at, mut tested, mut dark, mut noisy) =
-                (0.0f64, (0usize, 0usize), 0usize, 0usize, 0usize);
+            let (mut max_z, mut at, mut tested, mut dark, mut noisy) = (0.0f64, (0usize, 0usize), 0usize, 0usize, 0usize);
             for (k, (ba, bb)) in block[a].iter().zip(&block[b]).enumerate() {
                 for c in 0..3 {
                     let ((ma, sa), (mb, sb)) = (ba[c], bb[c]);
@@ -128,10 +123,7 @@ fn veach_mis_strategies_agree() {
                         continue;
                     }
                     let se = (sa * sa + sb * sb).sqrt();
-                    assert!(
-                        se > 0.0,
-                        "block {k} channel {c}: {ma} vs {mb} with zero standard error"
-                    );
+                    assert!(se > 0.0, "block {k} channel {c}: {ma} vs {mb} with zero standard error");
                     let z = (ma - mb) / se;
                     tested += 1;
                     if z.abs() > max_z.abs() {
@@ -154,22 +146,12 @@ fn veach_mis_strategies_agree() {
                 block[b][k][c].0,
                 block[b][k][c].1
             );
-            assert!(
-                max_z.abs() < 5.0,
-                "{} vs {}: block z = {max_z:.2}",
-                strategies[a].name(),
-                strategies[b].name()
-            );
+            assert!(max_z.abs() < 5.0, "{} vs {}: block z = {max_z:.2}", strategies[a].name(), strategies[b].name());
             for c in 0..3 {
                 let ((ma, sa), (mb, sb)) = (image[a][c], image[b][c]);
                 let z = (ma - mb) / (sa * sa + sb * sb).sqrt();
                 eprintln!("  image mean, channel {c}: {ma:.5e} ± {sa:.1e} vs {mb:.5e} ± {sb:.1e}, z = {z:.2}");
-                assert!(
-                    z.abs() < 4.0,
-                    "{} vs {}: image mean channel {c}, z = {z:.2}",
-                    strategies[a].name(),
-                    strategies[b].name()
-                );
+                assert!(z.abs() < 4.0, "{} vs {}: image mean channel {c}, z = {z:.2}", strategies[a].name(), strategies[b].name());
             }
         }
     }
@@ -179,29 +161,12 @@ fn veach_mis_strategies_agree() {
 fn veach_mis_wins() {
     let _serial = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
     let world = world();
-    let c = compare(
-        &world,
-        &[Strategy::Bsdf, Strategy::Light, Strategy::Mis],
-        32,
-        7,
-        None,
-    )
-    .unwrap();
+    let c = compare(&world, &[Strategy::Bsdf, Strategy::Light, Strategy::Mis], 32, 7, None).unwrap();
     println!("{}", c.table());
     let [bsdf, light, mis] = [&c.results[0], &c.results[1], &c.results[2]];
     // Equal-spp variance: deterministic for the fixed seed, unlike the timings.
-    assert!(
-        mis.variance_of_mean < bsdf.variance_of_mean,
-        "mis {} ≥ bsdf {}",
-        mis.variance_of_mean,
-        bsdf.variance_of_mean
-    );
-    assert!(
-        mis.variance_of_mean < light.variance_of_mean,
-        "mis {} ≥ light {}",
-        mis.variance_of_mean,
-        light.variance_of_mean
-    );
+    assert!(mis.variance_of_mean < bsdf.variance_of_mean, "mis {} ≥ bsdf {}", mis.variance_of_mean, bsdf.variance_of_mean);
+    assert!(mis.variance_of_mean < light.variance_of_mean, "mis {} ≥ light {}", mis.variance_of_mean, light.variance_of_mean);
     // Efficiency (variance × time) is printed, not asserted: timings on a shared machine
     // are noisy.
     println!(

@@ -19,9 +19,9 @@ use rayon::prelude::*;
 
 use super::bounds::Bounds3;
 use super::bvh::{BuildPrim, Bvh, TreeStats};
-use super::bvh8::{Bvh8, Lanes2x4, Lanes8};
 #[cfg(target_arch = "x86_64")]
 use super::bvh8::{has_avx2, Avx8};
+use super::bvh8::{Bvh8, Lanes2x4, Lanes8};
 use super::hit::{Hit, Nearest};
 use super::huge_pages;
 use super::ray::{PreparedRay, Ray};
@@ -353,8 +353,7 @@ impl Accel {
                     (None, Shape::Mesh(_)) => return None, // in the merged BVH
                     (None, s) => s.bounds(),
                 };
-                (!b.is_empty() && b.min.is_finite() && b.max.is_finite())
-                    .then(|| BuildPrim::new(b.min.into(), b.max.into(), i as u32))
+                (!b.is_empty() && b.min.is_finite() && b.max.is_finite()).then(|| BuildPrim::new(b.min.into(), b.max.into(), i as u32))
             })
             .collect();
         if let Some(m) = &merged {

@@ -401,10 +401,7 @@ fn geometry_accel_spawned_rays_do_not_self_intersect() {
 #[test]
 fn geometry_accel_hit_records() {
     // mesh with normals and uvs: the rectangle, hit at its centre
-    let accel = Accel::build(vec![
-        Shape::mesh(TriangleMesh::rectangle()).unwrap(),
-        Shape::Sphere(Sphere::new(Vec3::new(0.0, 0.0, -5.0), 1.0).unwrap()),
-    ]);
+    let accel = Accel::build(vec![Shape::mesh(TriangleMesh::rectangle()).unwrap(), Shape::Sphere(Sphere::new(Vec3::new(0.0, 0.0, -5.0), 1.0).unwrap())]);
     let h = accel.intersect(&Ray::new(Vec3::new(0.5, -0.5, 2.0), -Vec3::Z)).unwrap();
     assert_eq!((h.shape, h.t), (0, 2.0));
     assert!((h.uv - Vec2::new(0.75, 0.25)).length() < 1e-6 && h.n_geo == Vec3::Z && h.n_shading == Vec3::Z);

@@ -425,22 +425,9 @@ fn centroid_bounds(prims: &[BuildPrim]) -> Box3 {
 
 fn index_split(prims: &mut [BuildPrim], b: Box3) -> Decision {
     let mid = prims.len() / 2;
-    let axis = ((b.1 - b.0).max(Vec3A::ZERO)).to_array().iter().enumerate().fold(0, |best, (i, &v)| {
-        if v > (b.1 - b.0)[best] {
-            i
-        } else {
-            best
-        }
-    });
+    let axis = ((b.1 - b.0).max(Vec3A::ZERO)).to_array().iter().enumerate().fold(0, |best, (i, &v)| if v > (b.1 - b.0)[best] { i } else { best });
     let (l, r) = prims.split_at(mid);
-    Decision::Split {
-        axis,
-        mid,
-        left: bounds_of(l),
-        right: bounds_of(r),
-        left_c: centroid_bounds(l),
-        right_c: centroid_bounds(r),
-    }
+    Decision::Split { axis, mid, left: bounds_of(l), right: bounds_of(r), left_c: centroid_bounds(l), right_c: centroid_bounds(r) }
 }
 
 struct Ctx {
@@ -574,9 +561,7 @@ fn flatten(sub: Sub, out: &mut [Node], base: u32) {
 /// Bounds and centroid bounds of `prims` in one pass (in parallel: min and max give the
 /// same result in any order).
 fn both_bounds(prims: &[BuildPrim]) -> (Box3, Box3) {
-    let union = |a: (Box3, Box3), b: (Box3, Box3)| {
-        ((a.0 .0.min(b.0 .0), a.0 .1.max(b.0 .1)), (a.1 .0.min(b.1 .0), a.1 .1.max(b.1 .1)))
-    };
+    let union = |a: (Box3, Box3), b: (Box3, Box3)| ((a.0 .0.min(b.0 .0), a.0 .1.max(b.0 .1)), (a.1 .0.min(b.1 .0), a.1 .1.max(b.1 .1)));
     prims
         .par_chunks(1 << 14)
         .map(|chunk| {
@@ -609,13 +594,7 @@ impl Bvh {
         rayon::iter::repeat_n(Node::default(), sub.nodes()).collect_into_vec(&mut nodes);
         let mut order = huge_pages::vec_with_capacity(prims.len());
         rayon::join(|| flatten(sub, &mut nodes, 0), || prims.par_iter().with_min_len(1 << 14).map(|p| p.id()).collect_into_vec(&mut order));
-        let unit_stats = TreeStats {
-            nodes: tally.nodes,
-            leaves: tally.leaves,
-            max_depth: tally.max_depth,
-            primitives: order.len(),
-            sah_cost: tally.sah,
-        };
+        let unit_stats = TreeStats { nodes: tally.nodes, leaves: tally.leaves, max_depth: tally.max_depth, primitives: order.len(), sah_cost: tally.sah };
         Bvh { nodes, order, unit_stats }
     }
 
@@ -642,10 +621,8 @@ impl Bvh {
         if n.count() == 0 && end - i >= PAR_THRESHOLD {
             let rel = n.bounds().surface_area() as f64 / root_area;
             let second = n.offset as usize;
-            let (l, r) = rayon::join(
-                || self.stats_of(i + 1, second, depth + 1, root_area, leaf_cost),
-                || self.stats_of(second, end, depth + 1, root_area, leaf_cost),
-            );
+            let (l, r) =
+                rayon::join(|| self.stats_of(i + 1, second, depth + 1, root_area, leaf_cost), || self.stats_of(second, end, depth + 1, root_area, leaf_cost));
             return TreeStats {
                 nodes: 1 + l.nodes + r.nodes,
                 leaves: l.leaves + r.leaves,

@@ -360,7 +360,13 @@ impl<L: Lanes8> Walk<L> {
     /// Visit the current entry (a leaf: call `leaf`; a node: test its children, push the
     /// ones met), then choose the next.
     #[inline(always)]
-    fn step<const NEAREST_FIRST: bool, T, F: FnMut(usize, usize, &mut f32) -> bool>(&mut self, nodes: &[Node8], t_max: &mut f32, leaves: &[T], leaf: &mut F) -> Step {
+    fn step<const NEAREST_FIRST: bool, T, F: FnMut(usize, usize, &mut f32) -> bool>(
+        &mut self,
+        nodes: &[Node8],
+        t_max: &mut f32,
+        leaves: &[T],
+        leaf: &mut F,
+    ) -> Step {
         let cur = self.cur;
         if cur.count > 0 {
             if leaf(cur.child as usize, cur.count as usize, t_max) {

@@ -231,9 +231,10 @@ mod tests {
         let nodes = &bin.nodes;
         let mut kids = vec![b + 1, nodes[b].offset() as usize];
         while kids.len() < W {
-            let Some(j) = (0..kids.len()).filter(|&j| nodes[kids[j]].count() == 0).max_by(|&x, &y| {
-                nodes[kids[x]].bounds().surface_area().total_cmp(&nodes[kids[y]].bounds().surface_area())
-            }) else {
+            let Some(j) = (0..kids.len())
+                .filter(|&j| nodes[kids[j]].count() == 0)
+                .max_by(|&x, &y| nodes[kids[x]].bounds().surface_area().total_cmp(&nodes[kids[y]].bounds().surface_area()))
+            else {
                 break;
             };
             let c = kids[j];

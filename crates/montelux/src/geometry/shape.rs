@@ -243,7 +243,6 @@ fn area_to_solid_angle(pdf_area: f32, x: Vec3, p: Vec3, n: Vec3) -> f32 {
     (pdf_area as f64 * d2 / cos) as f32
 }
 
-
 #[cfg(test)]
 mod tests {
     use std::cell::RefCell;
@@ -396,11 +395,9 @@ mod tests {
         let sphere = Sphere::new(Vec3::new(1.0, 2.0, 3.0), 0.5).unwrap();
         let cyl = Cylinder::new(Vec3::ZERO, Vec3::new(0.0, 0.0, 2.0), 0.5).unwrap();
         let disk = Disk::new(Transform::translate(Vec3::Z));
-        for (shape, area) in [
-            (Shape::Sphere(sphere), std::f32::consts::PI),
-            (Shape::Cylinder(cyl), 2.0 * std::f32::consts::PI),
-            (Shape::Disk(disk), std::f32::consts::PI),
-        ] {
+        for (shape, area) in
+            [(Shape::Sphere(sphere), std::f32::consts::PI), (Shape::Cylinder(cyl), 2.0 * std::f32::consts::PI), (Shape::Disk(disk), std::f32::consts::PI)]
+        {
             assert!((shape.area() - area).abs() < 1e-4, "{shape:?}");
             let mut mean = Vec3::ZERO;
             for _ in 0..10_000 {

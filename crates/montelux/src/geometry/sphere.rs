@@ -76,9 +76,7 @@ impl Sphere {
         let l = cols.map(|c| c.length());
         let r = (l[0] + l[1] + l[2]) / 3.0;
         let tol = 1e-4 * r;
-        let orthogonal = cols[0].dot(cols[1]).abs() <= tol * r
-            && cols[1].dot(cols[2]).abs() <= tol * r
-            && cols[0].dot(cols[2]).abs() <= tol * r;
+        let orthogonal = cols[0].dot(cols[1]).abs() <= tol * r && cols[1].dot(cols[2]).abs() <= tol * r && cols[0].dot(cols[2]).abs() <= tol * r;
         if !(r > 0.0) || l.iter().any(|li| (li - r).abs() > tol) || !orthogonal {
             return Err(format!("sphere to_world must be a uniform scale (column lengths {l:?}, not orthogonal or unequal)"));
         }

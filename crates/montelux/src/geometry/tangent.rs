@@ -132,7 +132,9 @@ mod tests {
         }
 
         // disk: p(u, v) = M (u cos 2πv, u sin 2πv, 0)
-        let m = Transform::translate(Vec3::new(1.0, 2.0, 3.0)).compose(&Transform::rotate(Vec3::new(1.0, 0.3, 0.0), 40.0).unwrap()).compose(&Transform::scale(Vec3::new(2.0, 0.5, 1.0)).unwrap());
+        let m = Transform::translate(Vec3::new(1.0, 2.0, 3.0))
+            .compose(&Transform::rotate(Vec3::new(1.0, 0.3, 0.0), 40.0).unwrap())
+            .compose(&Transform::scale(Vec3::new(2.0, 0.5, 1.0)).unwrap());
         let disk = Disk::new(m);
         let fd = |u: f64, v: f64| m.matrix.as_dmat4().transform_point3(DVec3::new(u * (TAU * v).cos(), u * (TAU * v).sin(), 0.0));
         for (u, v) in [(0.3, 0.1), (0.9, 0.6)] {

@@ -115,20 +115,12 @@ pub(crate) fn triangle_normal(p0: Vec3, p1: Vec3, p2: Vec3) -> Vec3 {
     (b - a).cross(c - a).normalize_or_zero().as_vec3()
 }
 
-pub(crate) fn triangle_surface(
-    p: [Vec3; 3],
-    normals: Option<[Vec3; 3]>,
-    uvs: Option<[Vec2; 3]>,
-    b1: f32,
-    b2: f32,
-) -> TriangleSurface {
+pub(crate) fn triangle_surface(p: [Vec3; 3], normals: Option<[Vec3; 3]>, uvs: Option<[Vec2; 3]>, b1: f32, b2: f32) -> TriangleSurface {
     let b0 = 1.0 - b1 - b2;
     let point = b0 * p[0] + b1 * p[1] + b2 * p[2];
     let abs_sum = (b0 * p[0]).abs() + (b1 * p[1]).abs() + (b2 * p[2]).abs();
     let n_geo = triangle_normal(p[0], p[1], p[2]);
-    let n_shading = normals
-        .and_then(|n| (b0 * n[0] + b1 * n[1] + b2 * n[2]).try_normalize())
-        .unwrap_or(n_geo);
+    let n_shading = normals.and_then(|n| (b0 * n[0] + b1 * n[1] + b2 * n[2]).try_normalize()).unwrap_or(n_geo);
     let uv = match uvs {
         Some(t) => b0 * t[0] + b1 * t[1] + b2 * t[2],
         None => Vec2::new(b1, b2),

@@ -105,8 +105,7 @@ fn lanes(r4: &Ray4, tri: &Tri4, count: usize, t_max: f32) -> Lanes {
     let t_scaled = e0 * az + e1 * bz + e2 * cz;
     let t_det = Vec4::splat(t_max) * det;
     // det < 0: t_max·det ≤ t_scaled < 0; det > 0: 0 < t_scaled ≤ t_max·det.
-    let in_range = (det.cmplt(zero) & t_scaled.cmplt(zero) & t_scaled.cmpge(t_det))
-        | (det.cmpgt(zero) & t_scaled.cmpgt(zero) & t_scaled.cmple(t_det));
+    let in_range = (det.cmplt(zero) & t_scaled.cmplt(zero) & t_scaled.cmpge(t_det)) | (det.cmpgt(zero) & t_scaled.cmpgt(zero) & t_scaled.cmple(t_det));
     let finite = det.abs().cmplt(Vec4::INFINITY);
     let inv_det = Vec4::ONE / det;
     let t = t_scaled * inv_det;

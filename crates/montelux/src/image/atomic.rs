@@ -21,9 +21,7 @@ use super::ImageError;
 
 /// A new, exclusively created temporary file beside `path` (removed when dropped).
 fn temp_file(path: &Path) -> Result<tempfile::NamedTempFile, ImageError> {
-    let name = path
-        .file_name()
-        .ok_or_else(|| ImageError::unsupported(path, "the path names no file"))?;
+    let name = path.file_name().ok_or_else(|| ImageError::unsupported(path, "the path names no file"))?;
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),

@@ -50,7 +50,10 @@ fn check_declared_size(path: &Path, bytes: &[u8]) -> Result<(), ImageError> {
     if total > budget {
         return Err(ImageError::format(
             path,
-            format!("the headers declare {total} bytes of samples in a {}-byte file: more than {MAX_EXPANSION} per byte (a corrupt or hostile header)", bytes.len()),
+            format!(
+                "the headers declare {total} bytes of samples in a {}-byte file: more than {MAX_EXPANSION} per byte (a corrupt or hostile header)",
+                bytes.len()
+            ),
         ));
     }
     Ok(())
@@ -74,22 +77,14 @@ pub(crate) fn decode(path: &Path, bytes: Vec<u8>) -> Result<Image, ImageError> {
     check_declared_size(path, &bytes)?;
     // The decoder is third-party code fed user data: a panic in it becomes an error.
     let decoded = catch_unwind(AssertUnwindSafe(|| {
-        read()
-            .no_deep_data()
-            .largest_resolution_level()
-            .all_channels()
-            .first_valid_layer()
-            .all_attributes()
-            .pedantic()
-            .from_buffered(Cursor::new(bytes))
+        read().no_deep_data().largest_resolution_level().all_channels().first_valid_layer().all_attributes().pedantic().from_buffered(Cursor::new(bytes))
     }))
     .map_err(|_| ImageError::format(path, "the OpenEXR decoder failed on this file"))?
     .map_err(|e| ImageError::format(path, format!("not a readable OpenEXR file: {e}")))?;
 
     let layer = decoded.layer_data;
     let Vec2(width, height) = layer.size;
-    let mut list: Vec<(String, &AnyChannel<FlatSamples>)> =
-        layer.channel_data.list.iter().map(|c| (c.name.to_string(), c)).collect();
+    let mut list: Vec<(String, &AnyChannel<FlatSamples>)> = layer.channel_data.list.iter().map(|c| (c.name.to_string(), c)).collect();
     list.sort_by(|a, b| order_key(&a.0).cmp(&order_key(&b.0)));
     let channels: Vec<String> = list.iter().map(|(n, _)| n.clone()).collect();
     let n = check_shape(width, height, &channels).map_err(|e| ImageError::format(path, e.to_string()))?;
@@ -132,12 +127,7 @@ pub(crate) fn prepare(path: &Path, image: &Image) -> Result<atomic::Pending, Ima
         let samples: Vec<f32> = image.data.iter().skip(k).step_by(c).copied().collect();
         list.push(AnyChannel::new(text, FlatSamples::F32(samples)));
     }
-    let layer = Layer::new(
-        Vec2(image.width, image.height),
-        LayerAttributes::default(),
-        Encoding::SMALL_LOSSLESS,
-        AnyChannels::sort(list.into()),
-    );
+    let layer = Layer::new(Vec2(image.width, image.height), LayerAttributes::default(), Encoding::SMALL_LOSSLESS, AnyChannels::sort(list.into()));
     let exr_image = ExrImage::from_layer(layer);
     atomic::prepare(path, |w| {
         exr_image.write().to_buffered(w).map_err(|e| match e {
@@ -146,4 +136,3 @@ pub(crate) fn prepare(path: &Path, image: &Image) -> Result<atomic::Pending, Ima
         })
     })
 }
-

@@ -70,10 +70,7 @@ pub(crate) fn decode(path: &Path, bytes: Vec<u8>, format: ImageFormat, srgb: boo
 /// The bytes of a PNG of `image`'s colour channels.
 pub(crate) fn encode_png(path: &Path, image: &Image, options: &WriteOptions) -> Result<Vec<u8>, ImageError> {
     let Some((idx, colour)) = image.colour_indices() else {
-        return Err(ImageError::unsupported(
-            path,
-            format!("PNG needs channels R G B [A] or Y [A], the image has {:?}", image.channels),
-        ));
+        return Err(ImageError::unsupported(path, format!("PNG needs channels R G B [A] or Y [A], the image has {:?}", image.channels)));
     };
     let alpha = idx.len() == if colour { 4 } else { 2 };
     let bits = options.png_bit_depth;
@@ -99,11 +96,7 @@ pub(crate) fn encode_png(path: &Path, image: &Image, options: &WriteOptions) -> 
             }
         }
     });
-    let buf: Vec<u8> = if bits == 8 {
-        codes.iter().map(|&q| q as u8).collect()
-    } else {
-        codes.iter().flat_map(|q| q.to_ne_bytes()).collect()
-    };
+    let buf: Vec<u8> = if bits == 8 { codes.iter().map(|&q| q as u8).collect() } else { codes.iter().flat_map(|q| q.to_ne_bytes()).collect() };
     let ty = match (colour, alpha, bits) {
         (true, false, 8) => ExtendedColorType::Rgb8,
         (true, true, 8) => ExtendedColorType::Rgba8,

@@ -23,9 +23,9 @@ mod atomic;
 mod exr;
 mod ldr;
 mod pfm;
-mod tonemap;
 #[cfg(feature = "plot")]
 pub mod plot;
+mod tonemap;
 pub mod ztest;
 
 use std::path::{Path, PathBuf};
@@ -89,10 +89,7 @@ fn check_shape(width: usize, height: usize, channels: &[String]) -> Result<usize
         return Err(ImageError::Invalid(format!("size {width}×{height} exceeds the limit of {MAX_DIMENSION}")));
     }
     if channels.is_empty() || channels.len() > MAX_CHANNELS {
-        return Err(ImageError::Invalid(format!(
-            "{} channels: between 1 and {MAX_CHANNELS} are needed",
-            channels.len()
-        )));
+        return Err(ImageError::Invalid(format!("{} channels: between 1 and {MAX_CHANNELS} are needed", channels.len())));
     }
     for (i, name) in channels.iter().enumerate() {
         if name.is_empty() || name.chars().any(char::is_control) {
@@ -106,12 +103,7 @@ fn check_shape(width: usize, height: usize, channels: &[String]) -> Result<usize
         .checked_mul(height)
         .and_then(|p| p.checked_mul(channels.len()))
         .filter(|&n| n <= MAX_SAMPLES)
-        .ok_or_else(|| {
-            ImageError::Invalid(format!(
-                "{width}×{height}×{} samples exceed the limit of {MAX_SAMPLES}",
-                channels.len()
-            ))
-        })?;
+        .ok_or_else(|| ImageError::Invalid(format!("{width}×{height}×{} samples exceed the limit of {MAX_SAMPLES}", channels.len())))?;
     Ok(n)
 }
 
@@ -130,11 +122,7 @@ impl Image {
     pub fn from_data(width: usize, height: usize, channels: Vec<String>, data: Vec<f32>) -> Result<Image, ImageError> {
         let n = check_shape(width, height, &channels)?;
         if data.len() != n {
-            return Err(ImageError::Invalid(format!(
-                "{width}×{height} pixels of {} channels need {n} samples, got {}",
-                channels.len(),
-                data.len()
-            )));
+            return Err(ImageError::Invalid(format!("{width}×{height} pixels of {} channels need {n} samples, got {}", channels.len(), data.len())));
         }
         Ok(Image { width, height, channels, data })
     }
@@ -182,11 +170,7 @@ impl Image {
     pub fn select(&self, names: &[&str]) -> Result<Image, ImageError> {
         let idx: Vec<usize> = names
             .iter()
-            .map(|n| {
-                self.channel_index(n).ok_or_else(|| {
-                    ImageError::Invalid(format!("no channel {n:?}; the image has {:?}", self.channels))
-                })
-            })
+            .map(|n| self.channel_index(n).ok_or_else(|| ImageError::Invalid(format!("no channel {n:?}; the image has {:?}", self.channels))))
             .collect::<Result<_, _>>()?;
         let channels: Vec<String> = names.iter().map(|s| s.to_string()).collect();
         check_shape(self.width, self.height, &channels)?;
@@ -316,13 +300,7 @@ pub fn check_output(path: &Path) -> Result<(), ImageError> {
 fn prepare_image(path: &Path, image: &Image, options: &WriteOptions) -> Result<atomic::Pending, ImageError> {
     check_shape(image.width, image.height, &image.channels)?;
     if image.data.len() != image.width * image.height * image.channels.len() {
-        return Err(ImageError::Invalid(format!(
-            "{}×{}×{} image holds {} samples",
-            image.width,
-            image.height,
-            image.channels.len(),
-            image.data.len()
-        )));
+        return Err(ImageError::Invalid(format!("{}×{}×{} image holds {} samples", image.width, image.height, image.channels.len(), image.data.len())));
     }
     match format_of(path, WRITE_FORMATS)? {
         Format::Exr => exr::prepare(path, image),
@@ -334,9 +312,7 @@ fn prepare_image(path: &Path, image: &Image, options: &WriteOptions) -> Result<a
             let bytes = ldr::encode_png(path, image, options)?;
             atomic::prepare_bytes(path, &bytes)
         }
-        Format::Jpeg | Format::Bmp | Format::Hdr => {
-            Err(ImageError::Extension { path: path.to_path_buf(), ext: ext_of(path), expected: WRITE_FORMATS })
-        }
+        Format::Jpeg | Format::Bmp | Format::Hdr => Err(ImageError::Extension { path: path.to_path_buf(), ext: ext_of(path), expected: WRITE_FORMATS }),
     }
 }
 
@@ -358,10 +334,7 @@ pub fn read_texture_raw(path: &Path) -> Result<Image, ImageError> {
 
 fn to_rgb(path: &Path, image: Image) -> Result<Image, ImageError> {
     let Some((idx, colour)) = image.colour_indices() else {
-        return Err(ImageError::format(
-            path,
-            format!("a texture needs channels R G B or Y; the file has {:?}", image.channels),
-        ));
+        return Err(ImageError::format(path, format!("a texture needs channels R G B or Y; the file has {:?}", image.channels)));
     };
     let alpha = idx.len() == if colour { 4 } else { 2 };
     let take: Vec<usize> = if colour { idx } else { [idx[0]; 3].into_iter().chain(idx.get(1).copied()).collect() };

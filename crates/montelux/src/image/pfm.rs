@@ -26,8 +26,7 @@ impl<'a> Header<'a> {
         if start == self.pos {
             return Err(ImageError::format(path, format!("PFM header ends before its {what}")));
         }
-        std::str::from_utf8(&self.bytes[start..self.pos])
-            .map_err(|_| ImageError::format(path, format!("PFM header: the {what} is not text")))
+        std::str::from_utf8(&self.bytes[start..self.pos]).map_err(|_| ImageError::format(path, format!("PFM header: the {what} is not text")))
     }
 
     fn number<T: std::str::FromStr>(&mut self, path: &Path, what: &str) -> Result<T, ImageError> {

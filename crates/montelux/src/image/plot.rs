@@ -14,9 +14,9 @@ use std::sync::OnceLock;
 
 use plotters::coord::Shift;
 use plotters::element::{Drawable, PointCollection};
-use plotters_backend::{BackendCoord, DrawingErrorKind};
 use plotters::prelude::*;
 use plotters::style::{register_font, FontStyle};
+use plotters_backend::{BackendCoord, DrawingErrorKind};
 
 use super::{srgb_decode, Image, ImageError};
 
@@ -32,16 +32,8 @@ pub fn srgb8(r: u8, g: u8, b: u8) -> Rgb {
 }
 
 /// Series colours, in order (Matplotlib's "tab10", sRGB codes).
-pub const PALETTE: [[u8; 3]; 8] = [
-    [31, 119, 180],
-    [255, 127, 14],
-    [44, 160, 44],
-    [214, 39, 40],
-    [148, 103, 189],
-    [140, 86, 75],
-    [227, 119, 194],
-    [23, 190, 207],
-];
+pub const PALETTE: [[u8; 3]; 8] =
+    [[31, 119, 180], [255, 127, 14], [44, 160, 44], [214, 39, 40], [148, 103, 189], [140, 86, 75], [227, 119, 194], [23, 190, 207]];
 
 /// The `i`-th palette colour (cycling), sRGB codes.
 pub fn palette(i: usize) -> [u8; 3] {
@@ -345,14 +337,8 @@ impl LogLogPlot {
 
         // decade grid lines over the minor ones
         let (px, py) = chart.plotting_area().get_pixel_range();
-        let layout = Layout {
-            left: px.start as f64,
-            top: py.start as f64,
-            right: (px.end - 1) as f64,
-            bottom: (py.end - 1) as f64,
-            x_decades: xd,
-            y_decades: yd,
-        };
+        let layout =
+            Layout { left: px.start as f64, top: py.start as f64, right: (px.end - 1) as f64, bottom: (py.end - 1) as f64, x_decades: xd, y_decades: yd };
         for k in xd.0..=xd.1 {
             let x = 10f64.powi(k);
             chart.draw_series(std::iter::once(PathElement::new(vec![(x, y0), (x, y1)], GRID))).map_err(plot_error)?;
@@ -614,7 +600,9 @@ mod tests {
         // upper left, where both series start
         let grey = linear([128, 128, 128]);
         let (mx, my) = (((lay.left + lay.right) / 2.0) as usize, ((lay.top + lay.bottom) / 2.0) as usize);
-        let frame = |xs: std::ops::Range<usize>, ys: std::ops::Range<usize>| xs.flat_map(|x| ys.clone().map(move |y| (x, y))).filter(|&(x, y)| is(img.pixel(x, y), grey)).count();
+        let frame = |xs: std::ops::Range<usize>, ys: std::ops::Range<usize>| {
+            xs.flat_map(|x| ys.clone().map(move |y| (x, y))).filter(|&(x, y)| is(img.pixel(x, y), grey)).count()
+        };
         let (l, t, r, b) = (lay.left as usize, lay.top as usize, lay.right as usize, lay.bottom as usize);
         assert!(frame(l..r, t..b) > 100, "legend frame pixels: {}", frame(l..r, t..b));
         assert_eq!(frame(l..mx, t..my), 0);

@@ -19,8 +19,7 @@ impl TempDir {
     }
     /// Names in the directory (to catch leftover temporaries).
     fn listing(&self) -> Vec<String> {
-        let mut v: Vec<String> =
-            std::fs::read_dir(&self.0).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+        let mut v: Vec<String> = std::fs::read_dir(&self.0).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
         v.sort();
         v
     }
@@ -104,10 +103,7 @@ fn exr_half_and_uint_channels_are_widened() {
     let (w, h) = (4, 3);
     let y: Vec<f16> = (0..w * h).map(|i| f16::from_f32(i as f32 * 0.25)).collect();
     let id: Vec<u32> = (0..w * h).map(|i| 1000 + i as u32).collect();
-    let channels = vec![
-        AnyChannel::new("Y", FlatSamples::F16(y)),
-        AnyChannel::new("id", FlatSamples::U32(id)),
-    ];
+    let channels = vec![AnyChannel::new("Y", FlatSamples::F16(y)), AnyChannel::new("id", FlatSamples::U32(id))];
     let layer = Layer::new((w, h), LayerAttributes::default(), Encoding::FAST_LOSSLESS, AnyChannels::sort(channels.into()));
     ::exr::prelude::Image::from_layer(layer).write().to_file(&p).unwrap();
     let img = read_image(&p).unwrap();
@@ -212,11 +208,25 @@ fn png_round_trip_within_quantisation() {
     let raw = read_texture_raw(&p).unwrap();
     assert!((raw.get(1, 0, 0) - (srgb_encode(0.25) * 255.0).round() / 255.0).abs() < 1e-6);
     // out of range and infinities clamp; a PNG takes R G B by name and ignores the rest
-    let wide = Image::from_data(3, 1, strings(&["N", "B", "G", "R"]), vec![
-        9.0, f32::INFINITY, -1.0, 2.0, //
-        9.0, f32::NEG_INFINITY, 0.0, -3.0, //
-        9.0, 0.5, 0.5, 0.5,
-    ])
+    let wide = Image::from_data(
+        3,
+        1,
+        strings(&["N", "B", "G", "R"]),
+        vec![
+            9.0,
+            f32::INFINITY,
+            -1.0,
+            2.0, //
+            9.0,
+            f32::NEG_INFINITY,
+            0.0,
+            -3.0, //
+            9.0,
+            0.5,
+            0.5,
+            0.5,
+        ],
+    )
     .unwrap();
     let p = dir.path("clamp.png");
     write_image(&p, &wide, &opts()).unwrap();

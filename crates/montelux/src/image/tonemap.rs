@@ -26,7 +26,15 @@ pub fn srgb_decode(encoded: f32) -> f32 {
 /// Linear colour (already scaled by the exposure) → an integer code in 0..=max.
 /// NaN must be rejected by the caller; ±∞ clamp to max / 0.
 pub(crate) fn quantize_colour(scaled: f32, max: f32) -> u16 {
-    let v = if scaled.is_infinite() { if scaled > 0.0 { 1.0 } else { 0.0 } } else { srgb_encode(scaled) };
+    let v = if scaled.is_infinite() {
+        if scaled > 0.0 {
+            1.0
+        } else {
+            0.0
+        }
+    } else {
+        srgb_encode(scaled)
+    };
     (v.clamp(0.0, 1.0) * max).round() as u16
 }
 

@@ -47,7 +47,12 @@ pub struct BlockTest {
 fn check_sizes(img: &[f32], reference: &[f32], var: &[f32], width: usize, height: usize) -> Result<(), String> {
     let n = width * height * 3;
     if img.len() != n || reference.len() != n || var.len() != n {
-        return Err(format!("image sizes differ: render {} values, reference {}, variance {}, expected {n} ({width}×{height}×3)", img.len(), reference.len(), var.len()));
+        return Err(format!(
+            "image sizes differ: render {} values, reference {}, variance {}, expected {n} ({width}×{height}×3)",
+            img.len(),
+            reference.len(),
+            var.len()
+        ));
     }
     Ok(())
 }
@@ -103,7 +108,13 @@ pub fn block_test(img: &[f32], reference: &[f32], var: &[f32], width: usize, hei
             for c in 0..3 {
                 let (ib, rb, vb) = (sums[0][c] / 64.0, sums[1][c] / 64.0, (sums[2][c] / 64.0).max(0.0));
                 let var = vb / (64.0 * spp) + vb / (64.0 * spp_ref) + (1e-3 * rb).powi(2);
-                let z = if var > 0.0 { (ib - rb).abs() / var.sqrt() } else if ib == rb { 0.0 } else { f64::INFINITY };
+                let z = if var > 0.0 {
+                    (ib - rb).abs() / var.sqrt()
+                } else if ib == rb {
+                    0.0
+                } else {
+                    f64::INFINITY
+                };
                 let z = if z.is_nan() { f64::INFINITY } else { z };
                 if z > max_abs_z {
                     max_abs_z = z;

@@ -59,11 +59,7 @@ impl Chi2Result {
 
 impl std::fmt::Display for Chi2Result {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(
-            f,
-            "X² = {:.4}, dof = {}, p = {:.4e}, pooled cells = {}",
-            self.statistic, self.dof, self.p_value, self.pooled_cells
-        )?;
+        write!(f, "X² = {:.4}, dof = {}, p = {:.4e}, pooled cells = {}", self.statistic, self.dof, self.p_value, self.pooled_cells)?;
         if let Some(r) = &self.reason {
             write!(f, " (failed: {r})")?;
         }
@@ -85,11 +81,7 @@ const ZERO_EXPECTED: f64 = 1e-9;
 /// with expected < `min_expected` (Mitsuba uses 5).
 pub fn chi_square(observed: &[f64], expected: &[f64], min_expected: f64) -> Chi2Result {
     if observed.len() != expected.len() {
-        return Chi2Result::fail(format!(
-            "observed has {} cells but expected has {}",
-            observed.len(),
-            expected.len()
-        ));
+        return Chi2Result::fail(format!("observed has {} cells but expected has {}", observed.len(), expected.len()));
     }
     if let Some(i) = expected.iter().position(|e| !(e.is_finite() && *e >= 0.0)) {
         return Chi2Result::fail(format!("expected count of cell {i} is {} (need finite, ≥ 0)", expected[i]));
@@ -105,9 +97,7 @@ pub fn chi_square(observed: &[f64], expected: &[f64], min_expected: f64) -> Chi2
     for &i in &order {
         let (o, e) = (observed[i], expected[i]);
         if e <= ZERO_EXPECTED && o > 0.0 {
-            return Chi2Result::fail(format!(
-                "{o} samples in cell {i} where the pdf gives expected count {e:e} (outside the support)"
-            ));
+            return Chi2Result::fail(format!("{o} samples in cell {i} where the pdf gives expected count {e:e} (outside the support)"));
         }
         if e < min_expected || (pool_exp > 0.0 && pool_exp < min_expected) {
             pool_obs += o;
@@ -277,13 +267,7 @@ pub fn pdf_integral_square(pdf: impl Fn(DVec2) -> f64, domain: [(f64, f64); 2], 
 
 /// Chi-square test of a direction sampler: histogram in (cos θ ∈ [−1,1], φ ∈ [0,2π)) on a
 /// `res.0 × res.1` grid; `pdf` is w.r.t. solid angle.
-pub fn test_sphere_sampler(
-    sample: impl Fn(DVec2) -> DVec3,
-    pdf: impl Fn(DVec3) -> f64,
-    res: (usize, usize),
-    n_samples: usize,
-    seed: u64,
-) -> Chi2Result {
+pub fn test_sphere_sampler(sample: impl Fn(DVec2) -> DVec3, pdf: impl Fn(DVec3) -> f64, res: (usize, usize), n_samples: usize, seed: u64) -> Chi2Result {
     test_sphere_sampler_range(sample, pdf, (-1.0, 1.0), res, n_samples, seed)
 }
 
@@ -336,9 +320,7 @@ pub fn pdf_integral_sphere(pdf: impl Fn(DVec3) -> f64, res: (usize, usize)) -> f
     if res.0 == 0 || res.1 == 0 {
         return f64::NAN;
     }
-    grid_integrals(&|z, phi| pdf(direction(z, phi)), [(-1.0, 1.0), (0.0, std::f64::consts::TAU)], res)
-        .iter()
-        .sum()
+    grid_integrals(&|z, phi| pdf(direction(z, phi)), [(-1.0, 1.0), (0.0, std::f64::consts::TAU)], res).iter().sum()
 }
 
 // ---- 1D -------------------------------------------------------------------------------
@@ -365,41 +347,23 @@ fn check_1d(domain: (f64, f64), bins: usize, n_samples: usize) -> Option<String>
 
 /// Chi-square test of a 1D sampler against its pdf, over `bins` equal bins of `domain`
 /// (samples outside go to an overflow cell with expected N·(1 − ∫_domain p)).
-pub fn test_1d_sampler(
-    sample: impl Fn(f64) -> f64,
-    pdf: impl Fn(f64) -> f64,
-    domain: (f64, f64),
-    bins: usize,
-    n_samples: usize,
-    seed: u64,
-) -> Chi2Result {
+pub fn test_1d_sampler(sample: impl Fn(f64) -> f64, pdf: impl Fn(f64) -> f64, domain: (f64, f64), bins: usize, n_samples: usize, seed: u64) -> Chi2Result {
     if let Some(r) = check_1d(domain, bins, n_samples) {
         return Chi2Result::fail(r);
     }
     let counts = histogram_1d(sample, domain, bins, n_samples, seed);
-    let mass = (0..bins)
-        .map(|i| cell_integral_1d(&pdf, edge(domain.0, domain.1, i, bins), edge(domain.0, domain.1, i + 1, bins)))
-        .collect();
+    let mass = (0..bins).map(|i| cell_integral_1d(&pdf, edge(domain.0, domain.1, i, bins), edge(domain.0, domain.1, i + 1, bins))).collect();
     finish(counts, mass, n_samples)
 }
 
 /// Chi-square test of a 1D sampler against a cdf (exact bin masses F(b) − F(a); use it for
 /// densities with integrable singularities, where quadrature of the pdf is inaccurate).
-pub fn test_1d_sampler_cdf(
-    sample: impl Fn(f64) -> f64,
-    cdf: impl Fn(f64) -> f64,
-    domain: (f64, f64),
-    bins: usize,
-    n_samples: usize,
-    seed: u64,
-) -> Chi2Result {
+pub fn test_1d_sampler_cdf(sample: impl Fn(f64) -> f64, cdf: impl Fn(f64) -> f64, domain: (f64, f64), bins: usize, n_samples: usize, seed: u64) -> Chi2Result {
     if let Some(r) = check_1d(domain, bins, n_samples) {
         return Chi2Result::fail(r);
     }
     let counts = histogram_1d(sample, domain, bins, n_samples, seed);
-    let mass = (0..bins)
-        .map(|i| cdf(edge(domain.0, domain.1, i + 1, bins)) - cdf(edge(domain.0, domain.1, i, bins)))
-        .collect();
+    let mass = (0..bins).map(|i| cdf(edge(domain.0, domain.1, i + 1, bins)) - cdf(edge(domain.0, domain.1, i, bins))).collect();
     finish(counts, mass, n_samples)
 }
 
@@ -408,9 +372,7 @@ pub fn pdf_integral_1d(pdf: impl Fn(f64) -> f64, domain: (f64, f64), bins: usize
     if check_1d(domain, bins, 1).is_some() {
         return f64::NAN;
     }
-    (0..bins)
-        .map(|i| cell_integral_1d(&pdf, edge(domain.0, domain.1, i, bins), edge(domain.0, domain.1, i + 1, bins)))
-        .sum()
+    (0..bins).map(|i| cell_integral_1d(&pdf, edge(domain.0, domain.1, i, bins), edge(domain.0, domain.1, i + 1, bins))).sum()
 }
 
 #[cfg(test)]

@@ -539,12 +539,7 @@ impl Piecewise2D {
         }
         match width.checked_mul(height) {
             Some(n) if n == values.len() => {}
-            _ => {
-                return Err(McError::param(
-                    "values",
-                    format!("has {} entries, expected width·height = {width}·{height}", values.len()),
-                ))
-            }
+            _ => return Err(McError::param("values", format!("has {} entries, expected width·height = {width}·{height}", values.len()))),
         }
         validate_weights("values", values)?;
         for (k, &(a, b)) in domain.iter().enumerate() {
@@ -553,8 +548,7 @@ impl Piecewise2D {
             }
         }
         let [(x0, x1), (y0, y1)] = domain;
-        let conditional: Vec<Piecewise1D> =
-            values.chunks_exact(width).map(|row| Piecewise1D::build(row, x0, x1)).collect();
+        let conditional: Vec<Piecewise1D> = values.chunks_exact(width).map(|row| Piecewise1D::build(row, x0, x1)).collect();
         let row_integrals: Vec<f64> = conditional.iter().map(|c| c.integral).collect();
         let marginal = Piecewise1D::build(&row_integrals, y0, y1);
         let integral = marginal.integral;
@@ -616,10 +610,7 @@ impl Piecewise2D {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::mc::chi2::{
-        battery_alpha, chi_square, pdf_integral_1d, test_1d_sampler, test_1d_sampler_cdf, test_square_sampler,
-        Chi2Result,
-    };
+    use crate::mc::chi2::{battery_alpha, chi_square, pdf_integral_1d, test_1d_sampler, test_1d_sampler_cdf, test_square_sampler, Chi2Result};
     use crate::mc::rng::Pcg32;
 
     const N: usize = 1_000_000;
@@ -728,9 +719,7 @@ mod tests {
         let mut tables = vec![WEIGHTS.to_vec(), vec![0.0, 1.0], vec![1.0, 0.0, 0.0], vec![0.1; 7]];
         let mut rng = Pcg32::new(77, 1);
         for len in [3usize, 13, 100, 1000] {
-            tables.push(
-                (0..len).map(|_| if rng.next_f64() < 0.4 { 0.0 } else { rng.next_f64() * 1e-3 + 1e-9 }).collect(),
-            );
+            tables.push((0..len).map(|_| if rng.next_f64() < 0.4 { 0.0 } else { rng.next_f64() * 1e-3 + 1e-9 }).collect());
         }
         for w in tables {
             if w.iter().all(|&x| x == 0.0) {

@@ -113,7 +113,11 @@ impl Estimate {
         self.n
     }
     pub fn mean(&self) -> f64 {
-        if self.n == 0 { f64::NAN } else { self.mean }
+        if self.n == 0 {
+            f64::NAN
+        } else {
+            self.mean
+        }
     }
     /// Σ (x − x̄)².
     pub fn m2(&self) -> f64 {
@@ -121,7 +125,11 @@ impl Estimate {
     }
     /// Unbiased sample variance s² = M2 / (N − 1); NaN for fewer than two samples.
     pub fn variance(&self) -> f64 {
-        if self.n < 2 { f64::NAN } else { self.m2 / (self.n - 1) as f64 }
+        if self.n < 2 {
+            f64::NAN
+        } else {
+            self.m2 / (self.n - 1) as f64
+        }
     }
     /// Sample standard deviation s.
     pub fn std_dev(&self) -> f64 {
@@ -156,15 +164,7 @@ impl Estimate {
 impl fmt::Display for Estimate {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let (lo, hi) = self.ci(0.95);
-        write!(
-            f,
-            "{} ± {} (95% CI [{}, {}], n={})",
-            fmt_sig(self.mean(), 5),
-            fmt_sig(self.std_error(), 2),
-            fmt_sig(lo, 5),
-            fmt_sig(hi, 5),
-            self.n
-        )
+        write!(f, "{} ± {} (95% CI [{}, {}], n={})", fmt_sig(self.mean(), 5), fmt_sig(self.std_error(), 2), fmt_sig(lo, 5), fmt_sig(hi, 5), self.n)
     }
 }
 

@@ -93,9 +93,7 @@ impl Integral {
     }
     /// Worst standard error over the components, absolute and relative to |mean|.
     fn worst_errors(&self) -> (f64, f64) {
-        self.estimates.iter().fold((0.0f64, 0.0f64), |(a, r), e| {
-            (a.max(e.std_error()), r.max(e.relative_error()))
-        })
+        self.estimates.iter().fold((0.0f64, 0.0f64), |(a, r), e| (a.max(e.std_error()), r.max(e.relative_error())))
     }
 }
 
@@ -307,11 +305,8 @@ pub fn integrate(f: &mut dyn Integrand, domain: &[(f64, f64)], density: Option<&
     let start = Instant::now();
     let mut sampler = Sampler::new(f, domain, density)?;
     let has_target = opts.target_abs_error.is_some() || opts.target_rel_error.is_some();
-    let mut result = if opts.method.is_randomised_qmc() {
-        integrate_rqmc(&mut sampler, opts, has_target)?
-    } else {
-        integrate_independent(&mut sampler, opts, has_target)?
-    };
+    let mut result =
+        if opts.method.is_randomised_qmc() { integrate_rqmc(&mut sampler, opts, has_target)? } else { integrate_independent(&mut sampler, opts, has_target)? };
     result.seconds = start.elapsed().as_secs_f64();
     Ok(result)
 }
@@ -405,15 +400,8 @@ fn integrate_rqmc(s: &mut Sampler<'_, '_>, opts: &Options, has_target: bool) -> 
                 e
             })
             .collect();
-        let mut result = Integral {
-            estimates,
-            n: done_per_replicate * r,
-            evaluations: s.evaluations,
-            units: r,
-            method: opts.method,
-            converged: None,
-            seconds: 0.0,
-        };
+        let mut result =
+            Integral { estimates, n: done_per_replicate * r, evaluations: s.evaluations, units: r, method: opts.method, converged: None, seconds: 0.0 };
         if !has_target {
             return Ok(result);
         }
@@ -447,15 +435,7 @@ pub fn integrate_points(f: &mut dyn Integrand, domain: &[(f64, f64)], density: O
     let values = s.eval_points(points)?;
     accumulate(&mut estimates, values, k, 1.0, None)?;
     let n = (points.len() / dim) as u64;
-    Ok(Integral {
-        estimates,
-        n,
-        evaluations: n,
-        units: n,
-        method: PointSetKind::Independent,
-        converged: None,
-        seconds: start.elapsed().as_secs_f64(),
-    })
+    Ok(Integral { estimates, n, evaluations: n, units: n, method: PointSetKind::Independent, converged: None, seconds: start.elapsed().as_secs_f64() })
 }
 
 #[cfg(test)]
@@ -539,7 +519,11 @@ mod tests {
         calls: usize,
     }
     fn g(x: &[f64]) -> f64 {
-        if x[0] > 2.9 && x[1] > 1.0 { f64::NAN } else { x[0] * x[1].sin() }
+        if x[0] > 2.9 && x[1] > 1.0 {
+            f64::NAN
+        } else {
+            x[0] * x[1].sin()
+        }
     }
     impl Integrand for InPlace {
         fn dim(&self) -> usize {

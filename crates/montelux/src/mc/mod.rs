@@ -1,26 +1,26 @@
 //! Monte Carlo integration, usable without any rendering: random numbers, point sets,
 //! estimators with their errors, distributions, warps, quadrature and `integrate`.
 
-pub mod error;
-pub mod rng;
-pub mod stats;
-pub mod estimate;
-pub mod ratio;
-pub mod sequence;
-mod joe_kuo;
-pub(crate) mod sobol_owen;
-pub mod sobol_lms;
-#[cfg(target_arch = "x86_64")]
-mod sobol_avx512;
-pub mod quadrature;
-pub mod distribution;
-pub mod warp;
-pub mod rejection;
 pub mod chi2;
+pub mod convergence;
+pub mod densities;
+pub mod distribution;
+pub mod error;
+pub mod estimate;
 pub mod integrand;
 pub mod integrate;
-pub mod densities;
-pub mod convergence;
+mod joe_kuo;
+pub mod quadrature;
+pub mod ratio;
+pub mod rejection;
+pub mod rng;
+pub mod sequence;
+#[cfg(target_arch = "x86_64")]
+mod sobol_avx512;
+pub mod sobol_lms;
+pub(crate) mod sobol_owen;
+pub mod stats;
+pub mod warp;
 
 pub use error::{McError, McResult};
 pub use estimate::{Estimate, EstimateN};

@@ -54,10 +54,9 @@ impl FromStr for Rule {
             "trapezoid" | "trapezoidal" => Ok(Rule::Trapezoid),
             "simpson" => Ok(Rule::Simpson),
             "gauss-legendre" | "gauss" | "gl" => Ok(Rule::GaussLegendre),
-            _ => Err(McError::param(
-                "rule",
-                format!("unknown quadrature rule `{s}`; expected one of midpoint, trapezoid, simpson, gauss-legendre (gauss, gl)"),
-            )),
+            _ => {
+                Err(McError::param("rule", format!("unknown quadrature rule `{s}`; expected one of midpoint, trapezoid, simpson, gauss-legendre (gauss, gl)")))
+            }
         }
     }
 }
@@ -196,10 +195,7 @@ pub fn quadrature(f: &mut dyn Integrand, domain: &[(f64, f64)], n: usize, rule: 
     check_domain(domain)?;
     let d = domain.len();
     if f.dim() != d {
-        return Err(McError::param(
-            "domain",
-            format!("has {d} axes but the integrand takes {} variables", f.dim()),
-        ));
+        return Err(McError::param("domain", format!("has {d} axes but the integrand takes {} variables", f.dim())));
     }
     let k = f.outputs();
     if k == 0 {
@@ -210,16 +206,10 @@ pub fn quadrature(f: &mut dyn Integrand, domain: &[(f64, f64)], n: usize, rule: 
     for _ in 0..d {
         total = match total.checked_mul(n as u64) {
             Some(t) if t <= MAX_EVALUATIONS => t,
-            _ => {
-                return Err(McError::param(
-                    "n",
-                    format!("{n}^{d} evaluations exceed the limit of 2^40; use fewer nodes or Monte Carlo"),
-                ))
-            }
+            _ => return Err(McError::param("n", format!("{n}^{d} evaluations exceed the limit of 2^40; use fewer nodes or Monte Carlo"))),
         };
     }
-    let axes: Vec<(Vec<f64>, Vec<f64>)> =
-        domain.iter().map(|&(a, b)| rule_1d(rule, n, a, b)).collect::<McResult<_>>()?;
+    let axes: Vec<(Vec<f64>, Vec<f64>)> = domain.iter().map(|&(a, b)| rule_1d(rule, n, a, b)).collect::<McResult<_>>()?;
 
     let batch = (total as usize).min(BATCH);
     let mut points = vec![0.0; batch * d];
@@ -400,9 +390,7 @@ mod tests {
         let m = errs.len() as f64;
         let (sx, sy) = errs.iter().fold((0.0, 0.0), |(a, b), &(h, e)| (a + h.ln(), b + e.ln()));
         let (mx, my) = (sx / m, sy / m);
-        let (num, den) = errs
-            .iter()
-            .fold((0.0, 0.0), |(a, b), &(h, e)| (a + (h.ln() - mx) * (e.ln() - my), b + (h.ln() - mx).powi(2)));
+        let (num, den) = errs.iter().fold((0.0, 0.0), |(a, b), &(h, e)| (a + (h.ln() - mx) * (e.ln() - my), b + (h.ln() - mx).powi(2)));
         num / den
     }
 
@@ -427,9 +415,7 @@ mod tests {
         assert!((r.value[0] - 8.0).abs() < 1e-13, "{:?}", r.value);
 
         // ∏(1 + ½ cos 2πx_i) over [0,1]^6 = 1; 12 nodes per axis: 12^6 ≈ 3M points, 46 batches.
-        let mut f = FnIntegrand::new(6, |x: &[f64]| {
-            x.iter().map(|&t| 1.0 + 0.5 * (2.0 * std::f64::consts::PI * t).cos()).product()
-        });
+        let mut f = FnIntegrand::new(6, |x: &[f64]| x.iter().map(|&t| 1.0 + 0.5 * (2.0 * std::f64::consts::PI * t).cos()).product());
         let dom = [(0.0, 1.0); 6];
         let r = quadrature(&mut f, &dom, 12, Rule::GaussLegendre).unwrap();
         assert_eq!(r.evaluations, 12u64.pow(6));

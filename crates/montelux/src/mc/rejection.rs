@@ -94,10 +94,7 @@ pub fn rejection_sample(
     check_domain(domain)?;
     let dim = domain.len();
     if f.dim() != dim {
-        return Err(McError::param(
-            "domain",
-            format!("has {dim} axes but the integrand takes {} variables", f.dim()),
-        ));
+        return Err(McError::param("domain", format!("has {dim} axes but the integrand takes {} variables", f.dim())));
     }
     let outputs = f.outputs();
     if outputs != 1 {
@@ -145,10 +142,7 @@ pub fn rejection_sample(
                 return Err(McError::param("f", format!("is negative at {x:?}: f = {v}; rejection needs f ≥ 0")));
             }
             if v > bound {
-                return Err(McError::param(
-                    "bound",
-                    format!("f exceeds the bound M at {x:?}: f = {v} > M = {bound}"),
-                ));
+                return Err(McError::param("bound", format!("f exceeds the bound M at {x:?}: f = {v} > M = {bound}")));
             }
             proposed += 1;
             if xi[j] * bound < v {
@@ -189,8 +183,7 @@ mod tests {
             counts[((x * bins as f64) as usize).min(bins - 1)] += 1.0;
             n += 1.0;
         }
-        let exp: Vec<f64> =
-            (0..bins).map(|i| n * (cdf((i + 1) as f64 / bins as f64) - cdf(i as f64 / bins as f64))).collect();
+        let exp: Vec<f64> = (0..bins).map(|i| n * (cdf((i + 1) as f64 / bins as f64) - cdf(i as f64 / bins as f64))).collect();
         chi_square(&counts, &exp, 5.0)
     }
 

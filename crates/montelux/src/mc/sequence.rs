@@ -64,14 +64,8 @@ pub enum PointSetKind {
 }
 
 impl PointSetKind {
-    pub const ALL: [PointSetKind; 6] = [
-        PointSetKind::Independent,
-        PointSetKind::Stratified,
-        PointSetKind::LatinHypercube,
-        PointSetKind::Halton,
-        PointSetKind::Sobol,
-        PointSetKind::SobolLms,
-    ];
+    pub const ALL: [PointSetKind; 6] =
+        [PointSetKind::Independent, PointSetKind::Stratified, PointSetKind::LatinHypercube, PointSetKind::Halton, PointSetKind::Sobol, PointSetKind::SobolLms];
 
     /// Canonical name (parses back with `FromStr`).
     pub fn name(&self) -> &'static str {
@@ -185,41 +179,26 @@ impl PointSet {
             }
             PointSetKind::LatinHypercube => {
                 if design_size > MAX_LHS_POINTS {
-                    return Err(McError::param(
-                        "n",
-                        format!("a Latin hypercube has at most 2^48 points, got {design_size}"),
-                    ));
+                    return Err(McError::param("n", format!("a Latin hypercube has at most 2^48 points, got {design_size}")));
                 }
                 set.design_len = Some(design_size);
             }
             PointSetKind::Halton => {
                 if dim > MAX_HALTON_DIM {
-                    return Err(McError::param(
-                        "dim",
-                        format!("Halton supports at most {MAX_HALTON_DIM} dimensions, got {dim}"),
-                    ));
+                    return Err(McError::param("dim", format!("Halton supports at most {MAX_HALTON_DIM} dimensions, got {dim}")));
                 }
                 set.halton = first_primes(dim).into_iter().map(HaltonAxis::new).collect();
                 let cap = set.halton.iter().map(|a| a.capacity()).min().unwrap_or(u64::MAX);
                 if design_size > cap {
-                    return Err(McError::param(
-                        "n",
-                        format!("Halton in {dim} dimensions resolves at most {cap} points, got {design_size}"),
-                    ));
+                    return Err(McError::param("n", format!("Halton in {dim} dimensions resolves at most {cap} points, got {design_size}")));
                 }
             }
             PointSetKind::Sobol | PointSetKind::SobolLms => {
                 if dim > MAX_SOBOL_DIM {
-                    return Err(McError::param(
-                        "dim",
-                        format!("Sobol direction numbers exist for at most {MAX_SOBOL_DIM} dimensions, got {dim}"),
-                    ));
+                    return Err(McError::param("dim", format!("Sobol direction numbers exist for at most {MAX_SOBOL_DIM} dimensions, got {dim}")));
                 }
                 if design_size > MAX_SOBOL_POINTS {
-                    return Err(McError::param(
-                        "n",
-                        format!("a Sobol replicate has at most 2^32 points, got {design_size}"),
-                    ));
+                    return Err(McError::param("n", format!("a Sobol replicate has at most 2^32 points, got {design_size}")));
                 }
                 let table = sobol_directions();
                 let groups = dim.div_ceil(LANES);
@@ -314,8 +293,7 @@ impl PointSet {
         let mut blocks = out.chunks_exact_mut(G * d);
         let mut index = start;
         for block in &mut blocks {
-            let mut rngs: [Pcg32; G] =
-                std::array::from_fn(|q| Pcg32::for_sample(self.seed, replicate, index.wrapping_add(q as u64)));
+            let mut rngs: [Pcg32; G] = std::array::from_fn(|q| Pcg32::for_sample(self.seed, replicate, index.wrapping_add(q as u64)));
             for j in 0..d {
                 for (q, rng) in rngs.iter_mut().enumerate() {
                     block[q * d + j] = rng.next_f64();
@@ -364,11 +342,8 @@ impl PointSet {
         let jitter_seed = hash_words(&[self.seed, TAG_LHS_JITTER]);
         let mut block = start / n;
         let mut local = start % n;
-        let perms_for = |block: u64| -> Vec<Perm> {
-            (0..self.dim)
-                .map(|j| Perm::new(n, hash_words(&[self.seed, TAG_LHS_PERM, replicate, block, j as u64])))
-                .collect()
-        };
+        let perms_for =
+            |block: u64| -> Vec<Perm> { (0..self.dim).map(|j| Perm::new(n, hash_words(&[self.seed, TAG_LHS_PERM, replicate, block, j as u64]))).collect() };
         let mut perms = perms_for(block);
         for (p, row) in out.chunks_exact_mut(self.dim).enumerate() {
             if local == n {
@@ -387,12 +362,7 @@ impl PointSet {
     fn fill_halton(&self, replicate: u64, start: u64, out: &mut [f64]) {
         let d = self.dim;
         let count = out.len() / d;
-        let mut states: Vec<HaltonState> = self
-            .halton
-            .iter()
-            .enumerate()
-            .map(|(j, ax)| HaltonState::new(ax, self.seed, replicate, j, start, count))
-            .collect();
+        let mut states: Vec<HaltonState> = self.halton.iter().enumerate().map(|(j, ax)| HaltonState::new(ax, self.seed, replicate, j, start, count)).collect();
         let mut p0 = 0;
         while p0 < count {
             let pc = CHUNK.min(count - p0);
@@ -582,13 +552,7 @@ impl Perm {
                 break (m >> 64) as u64;
             }
         };
-        Perm {
-            n,
-            mask,
-            shift: w.div_ceil(2).max(1),
-            k: [rng.next_u64(), rng.next_u64() | 1, rng.next_u64(), rng.next_u64() | 1],
-            offset,
-        }
+        Perm { n, mask, shift: w.div_ceil(2).max(1), k: [rng.next_u64(), rng.next_u64() | 1, rng.next_u64(), rng.next_u64() | 1], offset }
     }
 
     #[inline]
@@ -692,9 +656,7 @@ impl HaltonState {
         let b = ax.base;
         let kd = ax.pows.len();
         let axis_key = hash_words(&[seed, TAG_HALTON, replicate, axis as u64]);
-        let perms: Vec<Perm> = (0..kd)
-            .map(|k| Perm::new(b, mix64(axis_key ^ (k as u64 + 1).wrapping_mul(GOLDEN))))
-            .collect();
+        let perms: Vec<Perm> = (0..kd).map(|k| Perm::new(b, mix64(axis_key ^ (k as u64 + 1).wrapping_mul(GOLDEN)))).collect();
         // Tabulate the low digits together while the table stays small and is used enough.
         let tabulate = (b as usize) <= count.max(64);
         let (mut low_digits, mut low_base) = (1usize, b);
@@ -730,17 +692,7 @@ impl HaltonState {
             contrib[k] = perms[k].apply(digits[k]).wrapping_mul(ax.pows[k]);
             rest = rest.wrapping_add(contrib[k]);
         }
-        HaltonState {
-            low_digits,
-            low_base,
-            low,
-            digits,
-            contrib,
-            perms,
-            rest,
-            table,
-            fill_key: mix64(axis_key ^ GOLDEN),
-        }
+        HaltonState { low_digits, low_base, low, digits, contrib, perms, rest, table, fill_key: mix64(axis_key ^ GOLDEN) }
     }
 
     /// Advance digits L.. by one (the super-digit just wrapped); past digit K−1 the index
@@ -886,9 +838,7 @@ fn sobol_any(rows: &mut [f64], d: usize, first: u32, state: &mut [Lane], dirs: &
 fn sobol_dispatch(rows: &mut [f64], d: usize, first: u32, state: &mut [Lane], dirs: &[[Lane; 32]], keys: &[LaneKeys]) {
     #[cfg(target_arch = "x86_64")]
     {
-        if std::arch::is_x86_feature_detected!("avx512f")
-            && std::arch::is_x86_feature_detected!("avx512vl")
-            && std::arch::is_x86_feature_detected!("avx512dq")
+        if std::arch::is_x86_feature_detected!("avx512f") && std::arch::is_x86_feature_detected!("avx512vl") && std::arch::is_x86_feature_detected!("avx512dq")
         {
             // SAFETY: the CPU supports the features the function is compiled for.
             return unsafe { sobol_avx512(rows, d, first, state, dirs, keys) };

@@ -91,9 +91,7 @@ impl Packed {
 
 /// Whether this CPU runs the kernel.
 fn available() -> bool {
-    std::arch::is_x86_feature_detected!("avx512f")
-        && std::arch::is_x86_feature_detected!("avx512bw")
-        && std::arch::is_x86_feature_detected!("avx512dq")
+    std::arch::is_x86_feature_detected!("avx512f") && std::arch::is_x86_feature_detected!("avx512bw") && std::arch::is_x86_feature_detected!("avx512dq")
 }
 
 fn has_gfni() -> bool {
@@ -118,11 +116,7 @@ pub(super) fn fill_with(pk: &Packed, rows: &mut [f64], first: u32, state: &[[u32
     let mut wk = [[[0u32; W]; 3]; MAX_DIM];
     for q in 0..r {
         st[q] = word(&|j| state[j / LANES][j % LANES], q);
-        wk[q] = [
-            word(&|j| keys[j / LANES].add[j % LANES], q),
-            word(&|j| keys[j / LANES].mul[j % LANES], q),
-            word(&|j| keys[j / LANES].fill[j % LANES], q),
-        ];
+        wk[q] = [word(&|j| keys[j / LANES].add[j % LANES], q), word(&|j| keys[j / LANES].mul[j % LANES], q), word(&|j| keys[j / LANES].fill[j % LANES], q)];
     }
     macro_rules! by_dim {
         ($($n:literal)*) => {

@@ -63,11 +63,7 @@ pub fn uniform_disk(u: DVec2) -> DVec2 {
     if a.x == 0.0 && a.y == 0.0 {
         return DVec2::ZERO;
     }
-    let (r, phi) = if a.x.abs() > a.y.abs() {
-        (a.x, FRAC_PI_4 * (a.y / a.x))
-    } else {
-        (a.y, FRAC_PI_2 - FRAC_PI_4 * (a.x / a.y))
-    };
+    let (r, phi) = if a.x.abs() > a.y.abs() { (a.x, FRAC_PI_4 * (a.y / a.x)) } else { (a.y, FRAC_PI_2 - FRAC_PI_4 * (a.x / a.y)) };
     DVec2::new(r * phi.cos(), r * phi.sin())
 }
 
@@ -203,10 +199,7 @@ impl Cone {
     /// A cap around +z of half-angle θ_max; `cos_theta_max` must lie in [−1, 1).
     pub fn new(cos_theta_max: f64) -> McResult<Cone> {
         if !(-1.0..1.0).contains(&cos_theta_max) {
-            return Err(McError::param(
-                "cos_theta_max",
-                format!("must lie in [-1, 1) (a cap of positive solid angle), got {cos_theta_max}"),
-            ));
+            return Err(McError::param("cos_theta_max", format!("must lie in [-1, 1) (a cap of positive solid angle), got {cos_theta_max}")));
         }
         Ok(Cone { cos_theta_max })
     }
@@ -349,8 +342,7 @@ pub fn triangle_point_invert(p: DVec3, a: DVec3, b: DVec3, c: DVec3) -> DVec2 {
 mod tests {
     use super::*;
     use crate::mc::chi2::{
-        battery_alpha, pdf_integral_sphere, pdf_integral_square, test_sphere_sampler, test_sphere_sampler_range,
-        test_square_sampler, Chi2Result,
+        battery_alpha, pdf_integral_sphere, pdf_integral_square, test_sphere_sampler, test_sphere_sampler_range, test_square_sampler, Chi2Result,
     };
     use crate::mc::rng::Pcg32;
 
@@ -396,14 +388,7 @@ mod tests {
 
     #[test]
     fn chi2_uniform_disk() {
-        let r = test_square_sampler(
-            |u| disk_chart(uniform_disk(u)),
-            disk_chart_pdf(uniform_disk_pdf),
-            DISK_CHART,
-            (20, 40),
-            N,
-            101,
-        );
+        let r = test_square_sampler(|u| disk_chart(uniform_disk(u)), disk_chart_pdf(uniform_disk_pdf), DISK_CHART, (20, 40), N, 101);
         assert_pass("uniform_disk", &r);
     }
 
@@ -433,28 +418,15 @@ mod tests {
         for (k, n) in [1.0, 7.5, 60.0].into_iter().enumerate() {
             // Zoom the cos θ axis onto where the lobe lives.
             let z0 = if n > 10.0 { 0.8 } else { 0.0 };
-            let r = test_sphere_sampler_range(
-                |u| power_cosine(u, n),
-                |w| power_cosine_pdf(w, n),
-                (z0, 1.0),
-                (20, 40),
-                N,
-                108 + k as u64,
-            );
+            let r = test_sphere_sampler_range(|u| power_cosine(u, n), |w| power_cosine_pdf(w, n), (z0, 1.0), (20, 40), N, 108 + k as u64);
             assert_pass(&format!("power_cosine {n}"), &r);
         }
     }
 
     #[test]
     fn chi2_triangle_and_triangle_point() {
-        let r = test_square_sampler(
-            |u| tri_chart(uniform_triangle(u)),
-            |q| uniform_triangle_pdf(tri_unchart(q)) * q.x,
-            [(0.0, 1.0), (0.0, 1.0)],
-            (30, 30),
-            N,
-            111,
-        );
+        let r =
+            test_square_sampler(|u| tri_chart(uniform_triangle(u)), |q| uniform_triangle_pdf(tri_unchart(q)) * q.x, [(0.0, 1.0), (0.0, 1.0)], (30, 30), N, 111);
         assert_pass("uniform_triangle", &r);
         // A skewed triangle in space: its barycentrics are uniform with density 2 iff the
         // points are uniform by area (the affine map has constant Jacobian).
@@ -486,10 +458,7 @@ mod tests {
         for n in [0.0, 1.0, 7.5, 60.0] {
             check("power_cosine", pdf_integral_sphere(|w| power_cosine_pdf(w, n), (256, 8)));
         }
-        check(
-            "triangle",
-            pdf_integral_square(|q| uniform_triangle_pdf(tri_unchart(q)) * q.x, [(0.0, 1.0), (0.0, 1.0)], res),
-        );
+        check("triangle", pdf_integral_square(|q| uniform_triangle_pdf(tri_unchart(q)) * q.x, [(0.0, 1.0), (0.0, 1.0)], res));
         // Square-domain quadrature straight over the disk is only approximate (the circle
         // crosses cells), but must still be close.
         let direct = pdf_integral_square(uniform_disk_pdf, [(-1.0, 1.0), (-1.0, 1.0)], (256, 256));
@@ -515,13 +484,7 @@ mod tests {
             for &b in &edge {
                 let u = DVec2::new(a, b);
                 assert!(uniform_disk(u).length() <= 1.0 + 1e-15);
-                for w in [
-                    uniform_hemisphere(u),
-                    cosine_hemisphere(u),
-                    uniform_sphere(u),
-                    uniform_cone(u, 0.3),
-                    power_cosine(u, 5.0),
-                ] {
+                for w in [uniform_hemisphere(u), cosine_hemisphere(u), uniform_sphere(u), uniform_cone(u, 0.3), power_cosine(u, 5.0)] {
                     assert!(w.is_finite() && (w.length() - 1.0).abs() < 1e-12, "{u:?} → {w:?}");
                 }
                 assert!(cosine_hemisphere_pdf(cosine_hemisphere(u)) >= 0.0);
@@ -571,14 +534,7 @@ mod tests {
         assert!(r.p_value < 1e-6, "{r}");
         // The naive polar disk map (r = u₀) is not uniform.
         let naive = |u: DVec2| DVec2::new(u.x * (TAU * u.y).cos(), u.x * (TAU * u.y).sin());
-        let r = test_square_sampler(
-            |u| disk_chart(naive(u)),
-            disk_chart_pdf(uniform_disk_pdf),
-            DISK_CHART,
-            (20, 40),
-            100_000,
-            9,
-        );
+        let r = test_square_sampler(|u| disk_chart(naive(u)), disk_chart_pdf(uniform_disk_pdf), DISK_CHART, (20, 40), 100_000, 9);
         assert!(r.p_value < 1e-6, "{r}");
     }
 

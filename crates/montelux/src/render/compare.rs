@@ -99,7 +99,8 @@ pub(crate) fn with_pool<T: Send>(threads: Option<usize>, f: impl FnOnce() -> Res
         None => f(),
         Some(0) => Err(RenderError::InvalidArgument("threads must be ≥ 1".into())),
         Some(n) => {
-            let pool = rayon::ThreadPoolBuilder::new().num_threads(n).build().map_err(|e| RenderError::InvalidArgument(format!("cannot start {n} threads: {e}")))?;
+            let pool =
+                rayon::ThreadPoolBuilder::new().num_threads(n).build().map_err(|e| RenderError::InvalidArgument(format!("cannot start {n} threads: {e}")))?;
             pool.install(f)
         }
     }
@@ -150,13 +151,22 @@ pub fn compare(world: &World, strategies: &[Strategy], spp: u32, seed: u64, thre
 /// The method a strategy is compared with.
 pub fn method_of(strategy: Strategy, show_emitters: bool) -> Method {
     match Method::direct(strategy) {
-        Method::Direct { strategy, heuristic, emitter_samples, bsdf_samples, .. } => Method::Direct { strategy, heuristic, emitter_samples, bsdf_samples, hide_emitters: !show_emitters },
+        Method::Direct { strategy, heuristic, emitter_samples, bsdf_samples, .. } => {
+            Method::Direct { strategy, heuristic, emitter_samples, bsdf_samples, hide_emitters: !show_emitters }
+        }
         other => other,
     }
 }
 
 /// As [`compare`], choosing whether directly seen emitters are rendered.
-pub fn compare_with(world: &World, strategies: &[Strategy], spp: u32, seed: u64, threads: Option<usize>, show_emitters: bool) -> Result<Comparison, RenderError> {
+pub fn compare_with(
+    world: &World,
+    strategies: &[Strategy],
+    spp: u32,
+    seed: u64,
+    threads: Option<usize>,
+    show_emitters: bool,
+) -> Result<Comparison, RenderError> {
     if strategies.is_empty() {
         return Err(RenderError::InvalidArgument("no strategies to compare".into()));
     }
@@ -278,15 +288,13 @@ impl Comparison {
             }
         }
         let line = |cells: &[String]| -> String {
-            let parts: Vec<String> = cells
-                .iter()
-                .enumerate()
-                .map(|(i, c)| if i == 0 { format!("{c:<w$}", w = widths[i]) } else { format!("{c:>w$}", w = widths[i]) })
-                .collect();
+            let parts: Vec<String> =
+                cells.iter().enumerate().map(|(i, c)| if i == 0 { format!("{c:<w$}", w = widths[i]) } else { format!("{c:>w$}", w = widths[i]) }).collect();
             format!("| {} |\n", parts.join(" | "))
         };
         let mut out = line(&COLUMNS.map(String::from));
-        let rule: Vec<String> = widths.iter().enumerate().map(|(i, &w)| if i == 0 { format!(":{}", "-".repeat(w + 1)) } else { format!("{}:", "-".repeat(w + 1)) }).collect();
+        let rule: Vec<String> =
+            widths.iter().enumerate().map(|(i, &w)| if i == 0 { format!(":{}", "-".repeat(w + 1)) } else { format!("{}:", "-".repeat(w + 1)) }).collect();
         out += &format!("|{}|\n", rule.join("|"));
         for r in &rows {
             out += &line(r);
@@ -301,7 +309,11 @@ impl Comparison {
             self.seed,
             self.results[0].strategy.name(),
             self.time_budget,
-            if self.show_emitters { "Emitters seen by the camera included." } else { "Emitters seen by the camera hidden (their noise is the same for every strategy)." }
+            if self.show_emitters {
+                "Emitters seen by the camera included."
+            } else {
+                "Emitters seen by the camera hidden (their noise is the same for every strategy)."
+            }
         );
         out
     }

@@ -68,7 +68,8 @@ pub fn rmse(image: &[f32], reference: &[f32]) -> f64 {
 /// The log–log slope over the points with positive, finite coordinates (NaN with fewer
 /// than two distinct x).
 fn log_slope(x: &[f64], y: &[f64]) -> f64 {
-    let (lx, ly): (Vec<f64>, Vec<f64>) = x.iter().zip(y).filter(|(a, b)| **a > 0.0 && **b > 0.0 && a.is_finite() && b.is_finite()).map(|(a, b)| (a.ln(), b.ln())).unzip();
+    let (lx, ly): (Vec<f64>, Vec<f64>) =
+        x.iter().zip(y).filter(|(a, b)| **a > 0.0 && **b > 0.0 && a.is_finite() && b.is_finite()).map(|(a, b)| (a.ln(), b.ln())).unzip();
     let distinct = lx.iter().any(|v| (v - lx[0]).abs() > 1e-12);
     if lx.len() < 2 || !distinct {
         f64::NAN
@@ -79,7 +80,14 @@ fn log_slope(x: &[f64], y: &[f64]) -> f64 {
 
 /// Render `world` by `method` at each spp of `spp_list` and measure the RMSE against
 /// `reference` (H × W × 3 linear RGB, row-major), or against a reference rendered here.
-pub fn convergence(world: &World, method: Method, reference: Option<&[f32]>, spp_list: &[u32], seed: u64, threads: Option<usize>) -> Result<ConvergenceData, RenderError> {
+pub fn convergence(
+    world: &World,
+    method: Method,
+    reference: Option<&[f32]>,
+    spp_list: &[u32],
+    seed: u64,
+    threads: Option<usize>,
+) -> Result<ConvergenceData, RenderError> {
     let bad = |m: String| Err(RenderError::InvalidArgument(m));
     if spp_list.is_empty() {
         return bad("no spp levels to study".into());
@@ -112,7 +120,9 @@ pub fn convergence(world: &World, method: Method, reference: Option<&[f32]>, spp
                 r
             }
             None => {
-                let spp = largest.checked_mul(REFERENCE_FACTOR).ok_or_else(|| RenderError::InvalidArgument(format!("{REFERENCE_FACTOR} × {largest} spp overflows")))?;
+                let spp = largest
+                    .checked_mul(REFERENCE_FACTOR)
+                    .ok_or_else(|| RenderError::InvalidArgument(format!("{REFERENCE_FACTOR} × {largest} spp overflows")))?;
                 let mut o = RenderOptions::new(method, spp);
                 o.seed = derive_seed(seed, u64::MAX);
                 let out = render(world, &o, &mut |_| true)?;
@@ -276,4 +286,3 @@ mod tests {
         assert!(log_slope(&[2.0], &[1.0]).is_nan());
     }
 }
-

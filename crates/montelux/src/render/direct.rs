@@ -18,14 +18,14 @@
 
 use glam::Vec3;
 
-use crate::geometry::frame::Frame;
 use super::light::Light;
-use crate::scene::material::{Material, MaterialContext};
-use super::strategy::{Heuristic, Strategy};
 use super::sampler::Sampler;
+use super::strategy::{Heuristic, Strategy};
 use super::world::{Interaction, World};
+use crate::geometry::frame::Frame;
 use crate::geometry::{Hit, Ray};
 use crate::mc::warp;
+use crate::scene::material::{Material, MaterialContext};
 
 /// A point to shade: where, its frame, the direction towards the viewer (local) and the
 /// material (by value, so probes can shade a virtual surface).
@@ -47,7 +47,16 @@ impl<'a> ShadingPoint<'a> {
 
 /// Radiance along a camera ray by direct illumination.
 #[allow(clippy::too_many_arguments)]
-pub fn radiance(world: &World, ray: &Ray, sampler: &mut Sampler, strategy: Strategy, heuristic: Heuristic, emitter_samples: u32, bsdf_samples: u32, hide_emitters: bool) -> Vec3 {
+pub fn radiance(
+    world: &World,
+    ray: &Ray,
+    sampler: &mut Sampler,
+    strategy: Strategy,
+    heuristic: Heuristic,
+    emitter_samples: u32,
+    bsdf_samples: u32,
+    hide_emitters: bool,
+) -> Vec3 {
     let Some(it) = world.intersect(ray) else {
         return if hide_emitters { Vec3::ZERO } else { world.environment_radiance(ray.d) };
     };
@@ -143,7 +152,15 @@ fn direction_sample(sp: &ShadingPoint, ctx: &MaterialContext, strategy: Strategy
 
 /// The reflected part ∫ f Le cos dω at the shading point, by the given strategy.
 #[allow(clippy::too_many_arguments)]
-pub fn reflected(world: &World, sp: &ShadingPoint, sampler: &mut Sampler, strategy: Strategy, heuristic: Heuristic, emitter_samples: u32, bsdf_samples: u32) -> Vec3 {
+pub fn reflected(
+    world: &World,
+    sp: &ShadingPoint,
+    sampler: &mut Sampler,
+    strategy: Strategy,
+    heuristic: Heuristic,
+    emitter_samples: u32,
+    bsdf_samples: u32,
+) -> Vec3 {
     let ctx = &sp.ctx;
     let mut total = Vec3::ZERO;
     match strategy {

@@ -68,7 +68,6 @@ impl Reconstruction {
     }
 }
 
-
 /// A pixel of the finished image.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PixelValue {

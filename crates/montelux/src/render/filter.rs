@@ -577,8 +577,7 @@ mod tests {
             let got = gaussian_integral(sigma, a, b);
             assert!((got - z).abs() < 1e-14 * z, "σ {sigma} [{a}, {b}]: {got} vs {z}");
             let s2 = sigma * std::f64::consts::SQRT_2;
-            let closed =
-                sigma * (0.5 * std::f64::consts::PI).sqrt() * (erf(b / s2) - erf(a / s2)) - (-8f64).exp() * (b - a);
+            let closed = sigma * (0.5 * std::f64::consts::PI).sqrt() * (erf(b / s2) - erf(a / s2)) - (-8f64).exp() * (b - a);
             assert!((closed - z).abs() < 1e-9 * z);
         }
         let s = FilterSampler::new(RFilter::Gaussian { stddev: 0.5 }, 5);
@@ -594,14 +593,7 @@ mod tests {
             let s = FilterSampler::new(filter, 5);
             for (m, &i) in pixels.iter().enumerate() {
                 let (a, b) = s.range(i);
-                let r = test_1d_sampler(
-                    |u| s.sample(i, u as f32).0 as f64,
-                    |d| s.pdf_f64(i, d),
-                    (a as f64, b as f64),
-                    48,
-                    200_000,
-                    1000 + (k * 10 + m) as u64,
-                );
+                let r = test_1d_sampler(|u| s.sample(i, u as f32).0 as f64, |d| s.pdf_f64(i, d), (a as f64, b as f64), 48, 200_000, 1000 + (k * 10 + m) as u64);
                 assert!(r.passes(alpha), "{filter:?} pixel {i} of 5: {r}");
             }
         }
@@ -614,19 +606,11 @@ mod tests {
         let s = FilterSampler::new(RFilter::Tent { radius: radius as f32 }, 64);
         for k in 1..100 {
             let d = -radius + 2.0 * radius * k as f64 / 100.0;
-            let f = if d <= 0.0 {
-                (d + radius).powi(2) / (2.0 * radius * radius)
-            } else {
-                1.0 - (radius - d).powi(2) / (2.0 * radius * radius)
-            };
+            let f = if d <= 0.0 { (d + radius).powi(2) / (2.0 * radius * radius) } else { 1.0 - (radius - d).powi(2) / (2.0 * radius * radius) };
             // The CDF at the returned offset is the (f32) uniform given.
             let u = f as f32;
             let (got, w) = s.sample_f64(20, u);
-            let cdf = if got <= 0.0 {
-                (got + radius).powi(2) / (2.0 * radius * radius)
-            } else {
-                1.0 - (radius - got).powi(2) / (2.0 * radius * radius)
-            };
+            let cdf = if got <= 0.0 { (got + radius).powi(2) / (2.0 * radius * radius) } else { 1.0 - (radius - got).powi(2) / (2.0 * radius * radius) };
             assert!((cdf - u as f64).abs() < 1e-14, "tent: u = {u} gave {got} with F = {cdf}");
             assert!((got - d).abs() < 1e-5, "tent: u = {f} gave {got}, expected {d}");
             assert_eq!(w, 1.0);
@@ -684,9 +668,7 @@ mod tests {
                 let (cx, cy) = (px as f64 + 0.5, py as f64 + 0.5);
                 let (ax, bx) = ((-r).max(-cx), r.min(width as f64 - cx));
                 let (ay, by) = ((-r).max(-cy), r.min(height as f64 - cy));
-                let num = integral(ay, by, |dy| {
-                    eval_f64(filter, dy) * integral(ax, bx, |dx| eval_f64(filter, dx) * l2(cx + dx, cy + dy))
-                });
+                let num = integral(ay, by, |dy| eval_f64(filter, dy) * integral(ax, bx, |dx| eval_f64(filter, dx) * l2(cx + dx, cy + dy)));
                 let den = integral(ax, bx, |d| eval_f64(filter, d)) * integral(ay, by, |d| eval_f64(filter, d));
                 let exact = num / den;
                 let mut rng = Pcg32::new(500 + k as u64, px as u64 * 16 + py as u64);
@@ -767,10 +749,7 @@ mod tests {
     fn render_filter_gaussian_weights_near_one() {
         for bins in [32, 64, 128, 256] {
             let (lo, hi, e2) = gaussian_weight_stats(0.5, bins);
-            eprintln!(
-                "gaussian σ = 0.5, {bins} bins: weights in [{lo:.5}, {hi:.5}], E[weight²] ≤ 1 + {:.2e}",
-                e2 - 1.0
-            );
+            eprintln!("gaussian σ = 0.5, {bins} bins: weights in [{lo:.5}, {hi:.5}], E[weight²] ≤ 1 + {:.2e}", e2 - 1.0);
         }
         for stddev in [0.5f32, 0.3, 0.8, 2.0] {
             let (lo, hi, e2) = gaussian_weight_stats(stddev, GAUSSIAN_BINS);

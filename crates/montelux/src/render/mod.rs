@@ -23,17 +23,17 @@ pub mod render_loop;
 pub mod request;
 pub mod sampler;
 pub mod sobol_sampler;
-pub mod strategy;
 pub mod splat;
+pub mod strategy;
 pub mod tile_window;
 pub mod world;
 
+pub use error::RenderError;
 pub use film::Film;
 pub use method::{Method, Strategy};
 pub use render_loop::{render, Progress, RenderOptions, RenderOutput, StopReason, MAX_THREADS, UNBOUNDED_SPP};
 pub use request::{IntegratorKind, MethodChoice, RenderRequest};
 pub use sampler::SamplerType;
-pub use error::RenderError;
 pub use world::World;
 
 #[cfg(test)]

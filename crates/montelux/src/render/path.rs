@@ -10,8 +10,8 @@
 use glam::Vec3;
 
 use super::direct::{light_sample, ShadingPoint};
-use super::strategy::Heuristic;
 use super::sampler::Sampler;
+use super::strategy::Heuristic;
 use super::world::World;
 use crate::geometry::Ray;
 

@@ -10,14 +10,14 @@
 use glam::{Vec2, Vec3};
 
 use super::direct::{reflected, ShadingPoint};
-use crate::geometry::frame::Frame;
-use crate::scene::material::{Material, MaterialContext, SurfaceContext};
 use super::method::{Heuristic, Method, Strategy};
 use super::sampler::Sampler;
-use crate::scene::texture::Color;
 use super::world::{RenderError, World};
+use crate::geometry::frame::Frame;
 use crate::geometry::{Hit, Ray};
 use crate::mc::estimate::EstimateN;
+use crate::scene::material::{Material, MaterialContext, SurfaceContext};
+use crate::scene::texture::Color;
 
 fn check(p: Vec3, d: Vec3, n: u64, what: &str) -> Result<Vec3, RenderError> {
     if n == 0 {
@@ -51,7 +51,19 @@ pub fn irradiance(world: &World, point: Vec3, normal: Vec3, n: u64, strategy: St
     let nrm = check(point, normal, n, "normal")?;
     // the point carries no rounding error of its own; offset by a relative epsilon
     let p_error = Vec3::splat(point.abs().max_element().max(1.0) * 1e-6);
-    let hit = Hit { t: 0.0, p: point, p_error, n_geo: nrm, n_shading: nrm, uv: Vec2::ZERO, dp_du: Vec3::ZERO, dp_dv: Vec3::ZERO, bary: Vec2::ZERO, shape: u32::MAX, prim: 0 };
+    let hit = Hit {
+        t: 0.0,
+        p: point,
+        p_error,
+        n_geo: nrm,
+        n_shading: nrm,
+        uv: Vec2::ZERO,
+        dp_du: Vec3::ZERO,
+        dp_dv: Vec3::ZERO,
+        bary: Vec2::ZERO,
+        shape: u32::MAX,
+        prim: 0,
+    };
     let white = Material::Diffuse { reflectance: Color::Constant(Vec3::ONE) };
     let frame = Frame::from_normal(nrm);
     let ctx = MaterialContext::flat(SurfaceContext::new(Vec2::ZERO, &world.textures), frame);

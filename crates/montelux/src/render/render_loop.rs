@@ -28,10 +28,10 @@ use rayon::prelude::*;
 use super::checkpoints::Checkpoints;
 use super::film::{Film, PixelSums, Reconstruction, Tile, LUMINANCE, TILE_SIZE, WINDOW_BUDGET};
 use super::flushes::Flushes;
-use super::splat::Splat;
-use super::tile_window::TileWindow;
 use super::method::Method;
 use super::sampler::{Sampler, SamplerType};
+use super::splat::Splat;
+use super::tile_window::TileWindow;
 use super::world::{RenderError, World};
 
 /// The spp goal of a render that runs until its time limit is spent (no sample goal).
@@ -201,7 +201,19 @@ impl RenderOutput {
 /// its deciding estimate.
 #[allow(clippy::too_many_arguments)]
 #[inline]
-fn render_tile(world: &World, method: &Method, sampler_type: SamplerType, seed: u64, film_width: u32, splat: Option<&Splat>, tile: &mut Tile, window: &mut TileWindow, from: u32, until: u32, adaptive: bool) -> u64 {
+fn render_tile(
+    world: &World,
+    method: &Method,
+    sampler_type: SamplerType,
+    seed: u64,
+    film_width: u32,
+    splat: Option<&Splat>,
+    tile: &mut Tile,
+    window: &mut TileWindow,
+    from: u32,
+    until: u32,
+    adaptive: bool,
+) -> u64 {
     let mut drawn = 0u64;
     let pixels = (tile.width * tile.height) as usize;
     let first = if adaptive { (0..pixels).filter(|&i| tile.active[i]).map(|i| tile.next_sample[i]).min().unwrap_or(until) } else { from };
@@ -214,7 +226,11 @@ fn render_tile(world: &World, method: &Method, sampler_type: SamplerType, seed: 
             let pixel = (y as u64) * film_width as u64 + x as u64;
             // adaptive: even samples feed the image, odd ones the pilot; each half must be a
             // low-discrepancy sequence of its own
-            let mut sampler = if adaptive { Sampler::with_type_interleaved(sampler_type, seed, pixel, s as u64) } else { Sampler::with_type(sampler_type, seed, pixel, s as u64) };
+            let mut sampler = if adaptive {
+                Sampler::with_type_interleaved(sampler_type, seed, pixel, s as u64)
+            } else {
+                Sampler::with_type(sampler_type, seed, pixel, s as u64)
+            };
             let u = sampler.next_2d();
             let pilot = adaptive && s % 2 == 1;
             let (pos, weight) = match splat {
@@ -376,13 +392,20 @@ fn converged_pixels(film: &mut Film, target: f64, adaptive: bool, retire: bool) 
 pub fn render(world: &World, options: &RenderOptions, progress: &mut dyn FnMut(&Progress) -> bool) -> Result<RenderOutput, RenderError> {
     options.validate()?;
     let pool = match options.threads {
-        Some(n) => Some(rayon::ThreadPoolBuilder::new().num_threads(n).build().map_err(|e| RenderError::InvalidArgument(format!("cannot start {n} threads: {e}")))?),
+        Some(n) => {
+            Some(rayon::ThreadPoolBuilder::new().num_threads(n).build().map_err(|e| RenderError::InvalidArgument(format!("cannot start {n} threads: {e}")))?)
+        }
         None => None,
     };
     render_on_pool(world, options, pool.as_ref(), progress)
 }
 
-fn render_on_pool(world: &World, options: &RenderOptions, pool: Option<&rayon::ThreadPool>, progress: &mut dyn FnMut(&Progress) -> bool) -> Result<RenderOutput, RenderError> {
+fn render_on_pool(
+    world: &World,
+    options: &RenderOptions,
+    pool: Option<&rayon::ThreadPool>,
+    progress: &mut dyn FnMut(&Progress) -> bool,
+) -> Result<RenderOutput, RenderError> {
     let (width, height) = world.size();
     let adaptive = options.adaptive && options.target_error.is_some();
     // the image's own error decides a non-adaptive target-error render
@@ -483,16 +506,7 @@ fn render_on_pool(world: &World, options: &RenderOptions, pool: Option<&rayon::T
         if let Some(limit) = options.time_limit {
             eta = eta.min((limit - elapsed).max(0.0));
         }
-        let keep_going = progress(&Progress {
-            pass,
-            spp: spp_mean,
-            spp_goal: goal,
-            samples: drawn,
-            elapsed,
-            samples_per_second,
-            converged,
-            eta,
-        });
+        let keep_going = progress(&Progress { pass, spp: spp_mean, spp_goal: goal, samples: drawn, elapsed, samples_per_second, converged, eta });
         if let (Some(c), true) = (converged, at_checkpoint) {
             if c >= options.target_fraction {
                 break StopReason::TargetErrorReached;

@@ -107,7 +107,9 @@ impl Method {
     /// The method a scene's `<integrator>` describes, with its own settings.
     pub fn from_scene(integrator: &Integrator) -> Result<Method, RenderError> {
         match IntegratorKind::of_scene(integrator) {
-            Some(IntegratorKind::Path) => Ok(Method::Path { max_depth: integrator.max_depth, rr_depth: integrator.rr_depth, hide_emitters: integrator.hide_emitters }),
+            Some(IntegratorKind::Path) => {
+                Ok(Method::Path { max_depth: integrator.max_depth, rr_depth: integrator.rr_depth, hide_emitters: integrator.hide_emitters })
+            }
             Some(IntegratorKind::Direct) => Ok(Method::Direct {
                 strategy: Strategy::Mis,
                 heuristic: Heuristic::Power,

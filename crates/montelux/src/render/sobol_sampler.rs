@@ -93,10 +93,7 @@ const fn c1_byte_tables() -> [[u32; 256]; 4] {
 /// (C₁ i), bit-reversed, from r = i bit-reversed.
 #[inline(always)]
 fn c1_of_reversed(g: u32) -> u32 {
-    C1_BYTES[0][(g & 0xff) as usize]
-        ^ C1_BYTES[1][((g >> 8) & 0xff) as usize]
-        ^ C1_BYTES[2][((g >> 16) & 0xff) as usize]
-        ^ C1_BYTES[3][(g >> 24) as usize]
+    C1_BYTES[0][(g & 0xff) as usize] ^ C1_BYTES[1][((g >> 8) & 0xff) as usize] ^ C1_BYTES[2][((g >> 16) & 0xff) as usize] ^ C1_BYTES[3][(g >> 24) as usize]
 }
 
 /// A scrambled 32-bit fraction to f32 in [0, 1) (its top 24 bits).

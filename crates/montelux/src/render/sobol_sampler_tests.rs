@@ -272,8 +272,7 @@ fn variance_reduction_on_smooth_and_discontinuous_integrands() {
     let smooth_cases = [(4u64, 0usize, 0.6), (16, 0, 0.1), (64, 3, 0.012), (256, 0, 0.002), (100, 1, 0.05)];
     let disk_cases = [(4u64, 0usize, 0.8), (16, 0, 0.3), (64, 3, 0.15), (256, 0, 0.08), (100, 1, 0.15)];
     type Case<'a> = (&'a str, &'a dyn Fn(f32, f32) -> f64, f64, [(u64, usize, f64); 5]);
-    let cases: [Case; 2] =
-        [("smooth", &smooth, 1.25, smooth_cases), ("quarter disk", &disk, PI * 0.6 / 4.0, disk_cases)];
+    let cases: [Case; 2] = [("smooth", &smooth, 1.25, smooth_cases), ("quarter disk", &disk, PI * 0.6 / 4.0, disk_cases)];
     let reps = 2000u64;
     for (name, f, exact, sizes) in cases {
         for (n, k, max_ratio) in sizes {

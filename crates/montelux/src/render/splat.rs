@@ -20,7 +20,11 @@ enum Kind {
     Box,
     Tent,
     /// w(d) = bias · expm1(α (r² − d²)), α = 1/2σ², bias = e^{−α r²}; step = e^{−2α}.
-    Gaussian { alpha: f64, bias: f64, step: f64 },
+    Gaussian {
+        alpha: f64,
+        bias: f64,
+        step: f64,
+    },
 }
 
 /// The splatting weights of one reconstruction filter.

@@ -36,10 +36,7 @@ impl Strategy {
 
     pub fn parse(name: &str) -> Result<Strategy, RenderError> {
         Strategy::ALL.into_iter().find(|s| s.name() == name).ok_or_else(|| {
-            RenderError::InvalidArgument(format!(
-                "unknown strategy \"{name}\" (expected one of: {})",
-                Strategy::ALL.map(|s| s.name()).join(", ")
-            ))
+            RenderError::InvalidArgument(format!("unknown strategy \"{name}\" (expected one of: {})", Strategy::ALL.map(|s| s.name()).join(", ")))
         })
     }
 }

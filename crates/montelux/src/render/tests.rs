@@ -121,7 +121,8 @@ fn render_diffuse_plane_under_constant_sky() {
 #[test]
 fn render_point_light_is_exact_for_every_strategy() {
     // a point light of intensity I at height 2 over a point facing up: E = I / 4
-    let w = world(&format!(r#"{SCENE_OPEN}<emitter type="point"><point name="position" x="0" y="0" z="2"/><rgb name="intensity" value="4"/></emitter></scene>"#));
+    let w =
+        world(&format!(r#"{SCENE_OPEN}<emitter type="point"><point name="position" x="0" y="0" z="2"/><rgb name="intensity" value="4"/></emitter></scene>"#));
     for s in Strategy::ALL {
         let e = probe::irradiance(&w, Vec3::ZERO, Vec3::Z, 100, s, 8).unwrap();
         assert!((e.mean()[0] - 1.0).abs() < 1e-5, "{}: {:?}", s.name(), e.mean());

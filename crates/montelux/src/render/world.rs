@@ -10,16 +10,16 @@
 
 use glam::{Vec2, Vec3};
 
-pub use super::error::RenderError;
 use super::camera::CameraModel;
+pub use super::error::RenderError;
 use super::filter::PixelFilter;
-use crate::scene::bsdf::normalmap;
-use crate::geometry::frame::Frame;
 use super::light::{AreaLight, ConstantLight, DirectionalLight, EnvmapLight, Light, LightContext, LightSelection, PointLight, SpotLight};
+use crate::geometry::frame::Frame;
+use crate::geometry::{Accel, Hit, Ray, Shape};
+use crate::scene::bsdf::normalmap;
+use crate::scene::color::{spectrum_to_rgb, SpectrumRole};
 use crate::scene::material::{Material, MaterialContext, SurfaceContext};
 use crate::scene::texture::{Color, RenderTexture};
-use crate::geometry::{Accel, Hit, Ray, Shape};
-use crate::scene::color::{spectrum_to_rgb, SpectrumRole};
 use crate::scene::{Emitter, Scene, SpectrumParam};
 
 /// What is attached to one shape.
@@ -75,7 +75,9 @@ pub struct World {
 
 fn rgb(s: &SpectrumParam, role: SpectrumRole, textures: &[Option<RenderTexture>], what: &str) -> Result<Color, RenderError> {
     match s {
-        SpectrumParam::Value(v) => spectrum_to_rgb(v, role).map(|c| Color::Constant(Vec3::from(c))).map_err(|e| RenderError::Unsupported(format!("{what}: {e}; this spectrum"))),
+        SpectrumParam::Value(v) => {
+            spectrum_to_rgb(v, role).map(|c| Color::Constant(Vec3::from(c))).map_err(|e| RenderError::Unsupported(format!("{what}: {e}; this spectrum")))
+        }
         SpectrumParam::Texture(i) => match textures.get(*i) {
             Some(Some(RenderTexture::MeshAttribute { .. })) => Err(RenderError::Unsupported(format!("{what}: a mesh_attribute texture here"))),
             Some(Some(_)) => Ok(Color::Texture(*i as u32)),
@@ -194,9 +196,12 @@ impl World {
                         return Err(RenderError::Unsupported("more than one environment emitter".into()));
                     }
                     let light = match e {
-                        Emitter::Constant { radiance } => Light::Constant(ConstantLight { radiance: constant_rgb(radiance, SpectrumRole::Emission, "constant emitter radiance")? }),
+                        Emitter::Constant { radiance } => {
+                            Light::Constant(ConstantLight { radiance: constant_rgb(radiance, SpectrumRole::Emission, "constant emitter radiance")? })
+                        }
                         Emitter::Envmap { image, scale, to_world, .. } => {
-                            let env = EnvmapLight::new(image, *scale, to_world).map_err(|m| RenderError::Unsupported(format!("envmap emitter (emitter {k}): {m}")))?;
+                            let env = EnvmapLight::new(image, *scale, to_world)
+                                .map_err(|m| RenderError::Unsupported(format!("envmap emitter (emitter {k}): {m}")))?;
                             Light::Envmap(std::sync::Arc::new(env))
                         }
                         _ => unreachable!(),

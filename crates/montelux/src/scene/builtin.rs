@@ -5,8 +5,8 @@
 
 use std::path::Path;
 
-use super::load::mitsuba_xml;
 use super::description::Scene;
+use super::load::mitsuba_xml;
 
 /// The Cornell box's XML, as compiled in.
 pub const CORNELL_BOX_XML: &str = include_str!("../../scenes/cornell-box.xml");

@@ -59,11 +59,7 @@ pub fn spectrum_to_rgb(s: &Spectrum, role: SpectrumRole) -> Result<[f32; 3], Str
         }),
         Spectrum::Sampled { wavelengths, values } => {
             if wavelengths.len() < 2 || wavelengths.len() != values.len() {
-                return Err(format!(
-                    "a sampled spectrum needs at least two wavelengths and as many values (got {} and {})",
-                    wavelengths.len(),
-                    values.len()
-                ));
+                return Err(format!("a sampled spectrum needs at least two wavelengths and as many values (got {} and {})", wavelengths.len(), values.len()));
             }
             let wl: Vec<f64> = wavelengths.iter().map(|&w| w as f64).collect();
             let v: Vec<f64> = values.iter().map(|&x| x as f64).collect();
@@ -110,16 +106,8 @@ fn single(x: f64) -> f64 {
     x as f32 as f64
 }
 
-const XYZ_TO_SRGB: [[f64; 3]; 3] = [
-    [3.240479, -1.537150, -0.498535],
-    [-0.969256, 1.875991, 0.041556],
-    [0.055648, -0.204043, 1.057311],
-];
-const SRGB_TO_XYZ: [[f64; 3]; 3] = [
-    [0.412453, 0.357580, 0.180423],
-    [0.212671, 0.715160, 0.072169],
-    [0.019334, 0.119193, 0.950227],
-];
+const XYZ_TO_SRGB: [[f64; 3]; 3] = [[3.240479, -1.537150, -0.498535], [-0.969256, 1.875991, 0.041556], [0.055648, -0.204043, 1.057311]];
+const SRGB_TO_XYZ: [[f64; 3]; 3] = [[0.412453, 0.357580, 0.180423], [0.212671, 0.715160, 0.072169], [0.019334, 0.119193, 0.950227]];
 
 fn mat_vec(m: &[[f64; 3]; 3], v: [f64; 3]) -> [f64; 3] {
     m.map(|row| single(row[0]) * v[0] + single(row[1]) * v[1] + single(row[2]) * v[2])

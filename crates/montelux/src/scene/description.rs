@@ -6,8 +6,8 @@ use std::path::PathBuf;
 
 use super::emitter::Emitter;
 use super::material::Material;
-pub use super::properties::Origin;
 use super::properties::Built;
+pub use super::properties::Origin;
 use super::sensor::{Camera, Sensor};
 use super::settings::Integrator;
 use super::texture::RenderTexture;

@@ -58,7 +58,7 @@ impl fmt::Display for SceneError {
         match (&self.file, self.line) {
             (Some(p), Some(l)) => write!(f, "{}:{l}: ", p.display())?,
             (Some(p), None) => write!(f, "{}: ", p.display())?,
-            (None, Some(l)) => write!(f, "line {l}: ", )?,
+            (None, Some(l)) => write!(f, "line {l}: ",)?,
             (None, None) => {}
         }
         if let Some(e) = &self.element {

@@ -9,8 +9,6 @@
 
 use glam::{Vec2, Vec3};
 
-pub use super::bsdf::types::BsdfSample;
-pub use super::texture::SurfaceContext;
 use super::bsdf::conductor::Conductor;
 use super::bsdf::dielectric::Dielectric;
 use super::bsdf::nested::NestedBsdf;
@@ -19,15 +17,19 @@ use super::bsdf::roughconductor::RoughConductor;
 use super::bsdf::roughdielectric::RoughDielectric;
 use super::bsdf::roughplastic::RoughPlastic;
 use super::bsdf::thindielectric::ThinDielectric;
+pub use super::bsdf::types::BsdfSample;
 use super::bsdf::{blend, bumpmap, mask, normalmap};
-use crate::geometry::frame::Frame;
+pub use super::texture::SurfaceContext;
 use super::texture::{Color, Scalar};
+use crate::geometry::frame::Frame;
 
 /// The closed set of materials, matched. Wrappers (mask, blend, normal and bump maps) hold
 /// what they wrap; `twosided` is resolved by the world into a front and a back material.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Material {
-    Diffuse { reflectance: Color },
+    Diffuse {
+        reflectance: Color,
+    },
     Conductor(Conductor),
     RoughConductor(RoughConductor),
     Dielectric(Dielectric),
@@ -36,16 +38,31 @@ pub enum Material {
     Plastic(Plastic),
     RoughPlastic(Box<RoughPlastic>),
     /// Opacity-weighted mix of `nested` and a pass-through (null) interface.
-    Mask { opacity: Scalar, nested: Box<Material> },
+    Mask {
+        opacity: Scalar,
+        nested: Box<Material>,
+    },
     /// (1 − w)·f₀ + w·f₁.
-    Blend { weight: Scalar, bsdfs: Box<[Material; 2]> },
+    Blend {
+        weight: Scalar,
+        bsdfs: Box<[Material; 2]>,
+    },
     /// `nested` in the shading frame of a tangent-space normal map (texture index).
-    NormalMap { texture: u32, nested: Box<Material> },
+    NormalMap {
+        texture: u32,
+        nested: Box<Material>,
+    },
     /// `nested` in the shading frame tilted by the gradient of a height texture · scale.
-    BumpMap { texture: u32, scale: f32, nested: Box<Material> },
+    BumpMap {
+        texture: u32,
+        scale: f32,
+        nested: Box<Material>,
+    },
     /// `twosided` inside another wrapper: seen from behind (wi.z < 0), the back material
     /// with wi.z and wo.z mirrored. (At the top level the world resolves it instead.)
-    TwoSided { bsdfs: Box<[Material; 2]> },
+    TwoSided {
+        bsdfs: Box<[Material; 2]>,
+    },
     /// Mitsuba's `null`: light passes straight through (a Dirac lobe wo = −wi, weight 1);
     /// nothing is reflected.
     Null,

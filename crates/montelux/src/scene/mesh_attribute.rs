@@ -40,11 +40,14 @@ pub fn resolve(mesh: &TriangleMesh, name: &str, use_: AttributeUse) -> Result<us
     if ok {
         Ok(i)
     } else {
-        Err(format!("mesh attribute \"{name}\" has {c} channels; a {use_:?} parameter takes {}", match use_ {
-            AttributeUse::Spectrum => "1 or 3",
-            AttributeUse::Scalar => "1",
-            AttributeUse::Rgb => "3",
-        }))
+        Err(format!(
+            "mesh attribute \"{name}\" has {c} channels; a {use_:?} parameter takes {}",
+            match use_ {
+                AttributeUse::Spectrum => "1 or 3",
+                AttributeUse::Scalar => "1",
+                AttributeUse::Rgb => "3",
+            }
+        ))
     }
 }
 
@@ -102,7 +105,12 @@ mod tests {
     #[test]
     fn render_mesh_attribute_interpolation_and_resolution() {
         let mut m = TriangleMesh::rectangle();
-        m.attributes.push(MeshAttribute { name: "vertex_color".into(), per_face: false, channels: 3, data: vec![1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.5, 0.5, 0.5] });
+        m.attributes.push(MeshAttribute {
+            name: "vertex_color".into(),
+            per_face: false,
+            channels: 3,
+            data: vec![1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.5, 0.5, 0.5],
+        });
         m.attributes.push(MeshAttribute { name: "face_weight".into(), per_face: true, channels: 1, data: vec![0.25, 0.75] });
         m.validate().unwrap();
         let c = resolve(&m, "vertex_color", AttributeUse::Spectrum).unwrap();
@@ -134,8 +142,22 @@ mod tests {
         let face_color = resolve(mesh, "face_color", AttributeUse::Rgb).unwrap();
         let weight = resolve(mesh, "face_weight", AttributeUse::Scalar).unwrap();
         let cases = [
-            (Vec3::new(0.1, 0.2, -5.0), Vec3::new(0.0, 0.0, 1.0), 14, Vec3::new(0.163585395, 0.69028914, 0.5673998), Vec3::new(0.629457593, 0.310209185, 0.252680689), 0.39292264),
-            (Vec3::new(-0.3, 0.45, 5.0), Vec3::new(0.02, -0.01, -1.0), 272, Vec3::new(0.371584624, 0.682398021, 0.206263065), Vec3::new(0.695992172, 0.937669933, 0.724656284), 0.910435319),
+            (
+                Vec3::new(0.1, 0.2, -5.0),
+                Vec3::new(0.0, 0.0, 1.0),
+                14,
+                Vec3::new(0.163585395, 0.69028914, 0.5673998),
+                Vec3::new(0.629457593, 0.310209185, 0.252680689),
+                0.39292264,
+            ),
+            (
+                Vec3::new(-0.3, 0.45, 5.0),
+                Vec3::new(0.02, -0.01, -1.0),
+                272,
+                Vec3::new(0.371584624, 0.682398021, 0.206263065),
+                Vec3::new(0.695992172, 0.937669933, 0.724656284),
+                0.910435319,
+            ),
         ];
         for (o, d, prim, vc, fc, fw) in cases {
             let hit = accel.intersect(&Ray::new(o, d.normalize())).unwrap();

@@ -4,9 +4,9 @@
 
 use std::path::Path;
 
+use super::description::Scene;
 use super::error::SceneResult;
 use super::load::{mitsuba_xml, LoadOptions};
-use super::description::Scene;
 use super::studio::{studio_for_mesh_with, MESH_EXTENSIONS};
 
 /// Load a scene file. `params` override the scene's `<default>`s, as `mitsuba -D

@@ -275,7 +275,6 @@ impl<'a> Properties<'a> {
     }
 }
 
-
 /// What an object-valued property designates, once built.
 #[derive(Clone, Debug)]
 pub enum Object {
@@ -446,7 +445,9 @@ pub fn usable(cx: &dyn BuildContext, i: usize, attributes: bool, what: &str) -> 
 /// variants do), or a texture; `attributes`: mesh-attribute textures allowed.
 pub fn color(cx: &dyn BuildContext, s: &SpectrumParam, role: SpectrumRole, what: &str, attributes: bool) -> Built<Color> {
     match s {
-        SpectrumParam::Value(v) => spectrum_to_rgb(v, role).map(|c| Color::Constant(Vec3::from(c))).map_err(|e| Unevaluable::new(format!("{what}: {e}; this spectrum"))),
+        SpectrumParam::Value(v) => {
+            spectrum_to_rgb(v, role).map(|c| Color::Constant(Vec3::from(c))).map_err(|e| Unevaluable::new(format!("{what}: {e}; this spectrum")))
+        }
         SpectrumParam::Texture(i) => usable(cx, *i, attributes, what).map(|_| Color::Texture(*i as u32)),
     }
 }

@@ -8,21 +8,21 @@
 
 use super::bsdf::{blend, bumpmap, conductor, dielectric, diffuse, mask, normalmap, null, plastic, principled};
 use super::bsdf::{roughconductor, roughdielectric, roughplastic, thindielectric, twosided};
+use super::description::SceneBsdf;
 use super::emitter::Emitter;
 use super::emitters::{area, constant, directional, envmap, point, spot};
 use super::error::SceneResult;
+use super::films::hdrfilm;
 use super::material::Material;
 use super::properties::{BuildContext, Built, Properties};
-use super::description::SceneBsdf;
-use super::films::hdrfilm;
 use super::sensor::{Camera, Film, RFilter};
-use crate::geometry::{Shape, Transform};
-use super::settings::Sampler;
-use super::{rfilters, samplers};
 use super::sensors::{irradiancemeter, orthographic, perspective, radiancemeter};
+use super::settings::Sampler;
 use super::shapes::{cube, cylinder, disk, obj, ply, rectangle, serialized, sphere};
 use super::spectra;
 use super::textures::{bitmap, checkerboard, mesh_attribute, rawconstant, TexturePlugin};
+use super::{rfilters, samplers};
+use crate::geometry::{Shape, Transform};
 
 /// What a BSDF constructor may ask besides [`BuildContext`]: the BSDFs built so far (a
 /// wrapper takes the materials it wraps).
@@ -131,8 +131,7 @@ pub const EMITTERS: &[(&str, EmitterPluginFn)] = &[
 pub const FILMS: &[(&str, FilmPluginFn)] = &[("hdrfilm", hdrfilm::from_properties)];
 
 /// `<rfilter type="…">`.
-pub const RFILTERS: &[(&str, RFilterPluginFn)] =
-    &[("box", rfilters::box_filter), ("gaussian", rfilters::gaussian), ("tent", rfilters::tent)];
+pub const RFILTERS: &[(&str, RFilterPluginFn)] = &[("box", rfilters::box_filter), ("gaussian", rfilters::gaussian), ("tent", rfilters::tent)];
 
 /// `<sampler type="…">`.
 pub const SAMPLERS: &[(&str, SamplerPluginFn)] = &[

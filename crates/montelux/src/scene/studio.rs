@@ -13,9 +13,9 @@ use std::path::Path;
 
 use glam::Vec3;
 
+use super::description::Scene;
 use super::error::{SceneError, SceneResult};
 use super::load::{mitsuba_xml, obj, ply, serialized, LoadOptions};
-use super::description::Scene;
 
 /// The mesh formats a studio can be made for, by file extension.
 pub const MESH_EXTENSIONS: [&str; 3] = ["obj", "ply", "serialized"];

@@ -55,12 +55,24 @@ impl<'a> SurfaceContext<'a> {
 /// A texture ready to evaluate (RGB).
 #[derive(Clone, Debug)]
 pub enum RenderTexture {
-    Bitmap { image: Arc<Image>, filter: FilterType, wrap: WrapMode, to_uv: Mat3 },
-    Checkerboard { color0: Vec3, color1: Vec3, to_uv: Mat3 },
+    Bitmap {
+        image: Arc<Image>,
+        filter: FilterType,
+        wrap: WrapMode,
+        to_uv: Mat3,
+    },
+    Checkerboard {
+        color0: Vec3,
+        color1: Vec3,
+        to_uv: Mat3,
+    },
     Constant(Vec3),
     /// A per-vertex or per-face attribute of the hit mesh, times `scale`: evaluated by the
     /// material dispatch, which knows the mesh (`MaterialContext::color`); `eval` gives 0.
-    MeshAttribute { name: String, scale: f32 },
+    MeshAttribute {
+        name: String,
+        scale: f32,
+    },
 }
 
 /// A colour parameter: constant, or a texture index into `World::textures`.

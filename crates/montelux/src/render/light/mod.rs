@@ -48,9 +48,9 @@ mod directional;
 mod envmap;
 mod point;
 mod spot;
-mod triangles;
 #[cfg(test)]
 mod tests;
+mod triangles;
 
 use std::sync::Arc;
 
@@ -63,9 +63,9 @@ pub use envmap::EnvmapLight;
 pub use point::PointLight;
 pub use spot::SpotLight;
 
-use crate::scene::texture::RenderTexture;
 use crate::geometry::{Bounds3, Shape};
 use crate::mc::distribution::Discrete;
+use crate::scene::texture::RenderTexture;
 
 #[derive(Clone, Debug)]
 pub enum Light {
@@ -277,7 +277,8 @@ impl LightSelection {
             .iter()
             .zip(&power)
             .map(|(l, &p)| {
-                let by_power = if l.is_infinite() { infinite_share * p / infinite_sum.max(f64::MIN_POSITIVE) } else { local_share * p / local_sum.max(f64::MIN_POSITIVE) };
+                let by_power =
+                    if l.is_infinite() { infinite_share * p / infinite_sum.max(f64::MIN_POSITIVE) } else { local_share * p / local_sum.max(f64::MIN_POSITIVE) };
                 (1.0 - UNIFORM_FRACTION) * by_power + UNIFORM_FRACTION / n
             })
             .collect();

@@ -347,7 +347,8 @@ fn render_light_constant_envmap_equals_constant_emitter() {
     let dir = temp_dir("const");
     write_pfm(&dir, "sky.pfm", 16, 8, |_, _| [0.5, 1.0, 2.0]);
     let l = Vec3::new(1.0, 2.0, 4.0);
-    let env = world_in(&format!(r#"{OPEN}<emitter type="envmap"><string name="filename" value="sky.pfm"/><float name="scale" value="2"/></emitter></scene>"#), &dir);
+    let env =
+        world_in(&format!(r#"{OPEN}<emitter type="envmap"><string name="filename" value="sky.pfm"/><float name="scale" value="2"/></emitter></scene>"#), &dir);
     let constant = world(&format!(r#"{OPEN}<emitter type="constant"><rgb name="radiance" value="1, 2, 4"/></emitter></scene>"#));
     let mut rng = Pcg32::new(1, 1);
     for _ in 0..100 {
@@ -539,4 +540,3 @@ fn render_light_kinds_and_world_wiring() {
     let sum: f32 = (0..3).map(|i| w.light_pmf(i)).sum();
     assert!((sum - 1.0).abs() < 1e-6);
 }
-

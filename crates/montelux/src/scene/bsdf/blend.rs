@@ -22,9 +22,9 @@
 
 use glam::{Vec2, Vec3};
 
+use super::nested::nested_bsdfs;
 use super::nested::NestedBsdf;
 use super::types::BsdfSample;
-use super::nested::nested_bsdfs;
 use crate::scene::error::SceneResult;
 use crate::scene::properties::{scalar, BuildContext, Built, Properties};
 use crate::scene::texture::Scalar;

@@ -29,8 +29,8 @@
 
 use glam::{Vec2, Vec3};
 
-use crate::geometry::tangent::coordinate_system;
 use crate::geometry::frame::Frame;
+use crate::geometry::tangent::coordinate_system;
 use crate::scene::error::SceneResult;
 use crate::scene::properties::{usable, BuildContext, Built, Object, Properties, Tag, Unevaluable};
 
@@ -124,7 +124,14 @@ mod tests {
         // past the clamped edge the lookup is flat
         assert!(t.eval_gradient(Vec2::new(0.05, 0.6)).unwrap().x.abs() < 1e-6);
         // against central differences of eval, away from texel centres' kinks
-        let wavy = bitmap(5, 3, |x, y| ((x * 7 + y * 3) % 5) as f32 * 0.2, FilterType::Bilinear, WrapMode::Repeat, Mat3::from_cols_array(&[2.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.1, 0.2, 1.0]));
+        let wavy = bitmap(
+            5,
+            3,
+            |x, y| ((x * 7 + y * 3) % 5) as f32 * 0.2,
+            FilterType::Bilinear,
+            WrapMode::Repeat,
+            Mat3::from_cols_array(&[2.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.1, 0.2, 1.0]),
+        );
         for uv in [Vec2::new(0.13, 0.61), Vec2::new(0.72, 0.27), Vec2::new(-0.43, 1.27)] {
             let h = 1e-4;
             let f = |u: Vec2| wavy.eval(u).x as f64;

@@ -24,13 +24,13 @@
 use glam::{Vec2, Vec3};
 
 use super::types::BsdfSample;
-use crate::scene::texture::SurfaceContext;
-use crate::scene::texture::Color;
+use crate::input::excerpt;
 use crate::scene::color::SpectrumRole;
 use crate::scene::error::SceneResult;
 use crate::scene::properties::{color, BuildContext, Built, Properties};
 use crate::scene::spectrum::SpectrumParam;
-use crate::input::excerpt;
+use crate::scene::texture::Color;
+use crate::scene::texture::SurfaceContext;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Conductor {
@@ -61,11 +61,7 @@ pub fn fresnel_conductor(cos_theta_i: f32, eta: Vec3, k: Vec3) -> Vec3 {
 impl Conductor {
     /// A perfect mirror (η = 0, k = 1: F = 1), Mitsuba's default.
     pub fn mirror() -> Self {
-        Conductor {
-            eta: Color::Constant(Vec3::ZERO),
-            k: Color::Constant(Vec3::ONE),
-            specular_reflectance: Color::Constant(Vec3::ONE),
-        }
+        Conductor { eta: Color::Constant(Vec3::ZERO), k: Color::Constant(Vec3::ONE), specular_reflectance: Color::Constant(Vec3::ONE) }
     }
 
     /// Dirac only: light sampling cannot help.
@@ -91,13 +87,7 @@ impl Conductor {
         }
         let (t, uv) = (ctx.textures, ctx.uv);
         let f = fresnel_conductor(wi.z, self.eta.eval(t, uv), self.k.eval(t, uv));
-        Some(BsdfSample {
-            wo: Vec3::new(-wi.x, -wi.y, wi.z),
-            pdf: 1.0,
-            weight: self.specular_reflectance.eval(t, uv) * f,
-            delta: true,
-            eta: 1.0,
-        })
+        Some(BsdfSample { wo: Vec3::new(-wi.x, -wi.y, wi.z), pdf: 1.0, weight: self.specular_reflectance.eval(t, uv) * f, delta: true, eta: 1.0 })
     }
 
     /// Reflectance at normal incidence (for summaries).
@@ -197,12 +187,71 @@ pub const CONDUCTOR_IOR: &[(&str, [f32; 3], [f32; 3])] = &[
 
 /// Mitsuba's measured conductor presets (`material` of conductor / roughconductor).
 pub const CONDUCTOR_MATERIALS: &[&str] = &[
-    "a-C", "Ag", "Al", "AlAs", "AlAs_palik", "AlSb", "AlSb_palik", "Au", "Be", "Be_palik", "Cr", "CsI", "CsI_palik",
-    "Cu", "Cu_palik", "Cu2O", "Cu2O_palik", "CuO", "CuO_palik", "d-C", "d-C_palik", "Hg", "Hg_palik", "HgTe",
-    "HgTe_palik", "Ir", "Ir_palik", "K", "K_palik", "Li", "Li_palik", "MgO", "MgO_palik", "Mo", "Mo_palik",
-    "Na_palik", "Nb", "Nb_palik", "Ni_palik", "Rh", "Rh_palik", "Se", "Se_palik", "SiC", "SiC_palik", "SnTe",
-    "SnTe_palik", "Ta", "Ta_palik", "Te", "Te_palik", "ThF4", "ThF4_palik", "TiC", "TiC_palik", "TiN", "TiN_palik",
-    "TiO2", "TiO2_palik", "VC", "VC_palik", "V_palik", "VN", "VN_palik", "W",
+    "a-C",
+    "Ag",
+    "Al",
+    "AlAs",
+    "AlAs_palik",
+    "AlSb",
+    "AlSb_palik",
+    "Au",
+    "Be",
+    "Be_palik",
+    "Cr",
+    "CsI",
+    "CsI_palik",
+    "Cu",
+    "Cu_palik",
+    "Cu2O",
+    "Cu2O_palik",
+    "CuO",
+    "CuO_palik",
+    "d-C",
+    "d-C_palik",
+    "Hg",
+    "Hg_palik",
+    "HgTe",
+    "HgTe_palik",
+    "Ir",
+    "Ir_palik",
+    "K",
+    "K_palik",
+    "Li",
+    "Li_palik",
+    "MgO",
+    "MgO_palik",
+    "Mo",
+    "Mo_palik",
+    "Na_palik",
+    "Nb",
+    "Nb_palik",
+    "Ni_palik",
+    "Rh",
+    "Rh_palik",
+    "Se",
+    "Se_palik",
+    "SiC",
+    "SiC_palik",
+    "SnTe",
+    "SnTe_palik",
+    "Ta",
+    "Ta_palik",
+    "Te",
+    "Te_palik",
+    "ThF4",
+    "ThF4_palik",
+    "TiC",
+    "TiC_palik",
+    "TiN",
+    "TiN_palik",
+    "TiO2",
+    "TiO2_palik",
+    "VC",
+    "VC_palik",
+    "V_palik",
+    "VN",
+    "VN_palik",
+    "W",
 ];
 
 /// Complex index of refraction η + i k of a conductor, as a file gives it.
@@ -243,7 +292,9 @@ impl ConductorIor {
                 Some((eta, k)) => Ok((Color::Constant(Vec3::from(eta)), Color::Constant(Vec3::from(k)))),
                 None => Err(crate::scene::properties::Unevaluable::of_plugin(format!("conductor material \"{name}\""))),
             },
-            ConductorIor::Explicit { eta, k } => Ok((color(cx, eta, SpectrumRole::Unbounded, "conductor eta", true)?, color(cx, k, SpectrumRole::Unbounded, "conductor k", true)?)),
+            ConductorIor::Explicit { eta, k } => {
+                Ok((color(cx, eta, SpectrumRole::Unbounded, "conductor eta", true)?, color(cx, k, SpectrumRole::Unbounded, "conductor k", true)?))
+            }
         }
     }
 }

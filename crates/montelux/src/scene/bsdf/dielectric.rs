@@ -21,14 +21,14 @@
 use glam::{Vec2, Vec3};
 
 use super::fresnel::{fresnel_dielectric, reflect, refract};
-use super::types::BsdfSample;
-use crate::scene::texture::SurfaceContext;
-use crate::scene::texture::Color;
 use super::ior::ior;
+use super::types::BsdfSample;
 use crate::scene::color::SpectrumRole;
 use crate::scene::error::SceneResult;
 use crate::scene::properties::{color, BuildContext, Built, Properties};
 use crate::scene::spectrum::SpectrumParam;
+use crate::scene::texture::Color;
+use crate::scene::texture::SurfaceContext;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Dielectric {
@@ -59,13 +59,7 @@ impl Dielectric {
     pub fn sample(&self, ctx: &SurfaceContext, wi: Vec3, u1: f32, _u2: Vec2) -> Option<BsdfSample> {
         let (r, cos_theta_t, eta_it, eta_ti) = fresnel_dielectric(wi.z, self.eta);
         let sample = if u1 <= r {
-            BsdfSample {
-                wo: reflect(wi),
-                pdf: r,
-                weight: self.specular_reflectance.at(ctx),
-                delta: true,
-                eta: 1.0,
-            }
+            BsdfSample { wo: reflect(wi), pdf: r, weight: self.specular_reflectance.at(ctx), delta: true, eta: 1.0 }
         } else {
             BsdfSample {
                 wo: refract(wi, cos_theta_t, eta_ti),
@@ -105,11 +99,7 @@ mod tests {
     }
 
     fn glass(eta: f32) -> Dielectric {
-        Dielectric {
-            eta,
-            specular_reflectance: Color::Constant(Vec3::ONE),
-            specular_transmittance: Color::Constant(Vec3::ONE),
-        }
+        Dielectric { eta, specular_reflectance: Color::Constant(Vec3::ONE), specular_transmittance: Color::Constant(Vec3::ONE) }
     }
 
     fn dir(theta_deg: f32, phi_deg: f32) -> Vec3 {
@@ -153,10 +143,7 @@ mod tests {
                     assert_eq!(b.pdf(&ctx(), wi, s.wo), 0.0);
                 }
                 let z = (reflected as f64 - n as f64 * f as f64) / (n as f64 * f as f64 * (1.0 - f as f64)).sqrt().max(1e-12);
-                assert!(
-                    z.abs() < 4.0 || (f == 1.0 && reflected == n),
-                    "eta {eta} θ {theta}: {reflected}/{n} reflected, F = {f}, z = {z}"
-                );
+                assert!(z.abs() < 4.0 || (f == 1.0 && reflected == n), "eta {eta} θ {theta}: {reflected}/{n} reflected, F = {f}, z = {z}");
                 let mean = sum / n as f64;
                 let sigma = ((sum2 / n as f64 - mean * mean).max(0.0) / n as f64).sqrt();
                 assert!((mean - 1.0).abs() <= 4.0 * sigma + 1e-6, "furnace {mean} ± {sigma}");

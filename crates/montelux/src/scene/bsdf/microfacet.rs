@@ -41,13 +41,13 @@
 
 use std::f32::consts::PI;
 
-use glam::{Vec2, Vec3};
-use statrs::function::erf::{erf, erf_inv};
 use crate::input::excerpt;
 use crate::scene::error::SceneResult;
 use crate::scene::properties::{scalar, BuildContext, Built, Properties};
 use crate::scene::spectrum::FloatParam;
 use crate::scene::texture::Scalar;
+use glam::{Vec2, Vec3};
+use statrs::function::erf::{erf, erf_inv};
 
 /// The smallest roughness a distribution keeps (Mitsuba clamps to this too).
 pub const MIN_ALPHA: f32 = 1e-4;
@@ -78,11 +78,7 @@ fn concentric_disk(u: Vec2) -> Vec2 {
     if x == 0.0 && y == 0.0 {
         return Vec2::ZERO;
     }
-    let (r, phi) = if x.abs() < y.abs() {
-        (y, 0.5 * PI - 0.25 * PI * (x / y))
-    } else {
-        (x, 0.25 * PI * (y / x))
-    };
+    let (r, phi) = if x.abs() < y.abs() { (y, 0.5 * PI - 0.25 * PI * (x / y)) } else { (x, 0.25 * PI * (y / x)) };
     let (s, c) = phi.sin_cos();
     Vec2::new(r * c, r * s)
 }
@@ -389,8 +385,8 @@ pub(crate) mod test_support {
 mod tests {
     use glam::{DVec2, DVec3};
 
-    use super::*;
     use super::test_support::chi2_window;
+    use super::*;
     use crate::mc::chi2::{pdf_integral_square, sidak_alpha};
 
     const KINDS: [MicrofacetType; 2] = [MicrofacetType::Beckmann, MicrofacetType::Ggx];

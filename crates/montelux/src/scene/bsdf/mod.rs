@@ -3,25 +3,25 @@
 //! ior, nested, types), in the local shading frame. The registry (scene/registry.rs) names
 //! them; the material dispatch (scene/material.rs) matches them.
 
-pub mod types;
-pub mod diffuse;
-pub mod ior;
-pub mod null;
-pub mod principled;
-pub mod twosided;
-pub mod cosine;
-pub mod fresnel;
-pub mod dielectric;
-pub mod thindielectric;
-pub mod plastic;
-pub mod microfacet;
 pub mod conductor;
+pub mod cosine;
+pub mod dielectric;
+pub mod diffuse;
+pub mod fresnel;
+pub mod ior;
+pub mod microfacet;
+pub mod null;
+pub mod plastic;
+pub mod principled;
 pub mod roughconductor;
+pub mod thindielectric;
+pub mod twosided;
+pub mod types;
 // The wrapping BSDFs (mask, blendbsdf, normalmap, bumpmap) over a `nested::NestedBsdf`.
 pub mod blend;
 pub mod bumpmap;
 pub mod mask;
 pub mod nested;
 pub mod normalmap;
-pub mod roughplastic;
 pub mod roughdielectric;
+pub mod roughplastic;

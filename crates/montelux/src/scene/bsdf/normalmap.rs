@@ -32,11 +32,11 @@
 
 use glam::{Vec2, Vec3};
 
-use super::nested::NestedBsdf;
-use crate::geometry::tangent::coordinate_system;
-use crate::geometry::frame::Frame;
-use super::types::BsdfSample;
 use super::nested::nested_one_bsdf;
+use super::nested::NestedBsdf;
+use super::types::BsdfSample;
+use crate::geometry::frame::Frame;
+use crate::geometry::tangent::coordinate_system;
 use crate::scene::error::SceneResult;
 use crate::scene::properties::{usable, BuildContext, Built, Properties};
 

@@ -28,16 +28,16 @@
 
 use glam::{Vec2, Vec3};
 
-use super::fresnel::{fresnel_dielectric, fresnel_diffuse_reflectance, reflect};
 use super::cosine::cosine_hemisphere;
-use super::types::BsdfSample;
-use crate::scene::texture::SurfaceContext;
-use crate::scene::texture::{Color, RenderTexture};
+use super::fresnel::{fresnel_dielectric, fresnel_diffuse_reflectance, reflect};
 use super::ior::ior;
+use super::types::BsdfSample;
 use crate::scene::color::SpectrumRole;
 use crate::scene::error::SceneResult;
 use crate::scene::properties::{color, BuildContext, Built, Properties};
 use crate::scene::spectrum::SpectrumParam;
+use crate::scene::texture::SurfaceContext;
+use crate::scene::texture::{Color, RenderTexture};
 
 /// Mitsuba's default interior index of refraction ("polypropylene").
 pub const DEFAULT_INT_IOR: f32 = 1.49;
@@ -113,13 +113,7 @@ pub struct Plastic {
 impl Plastic {
     /// `eta` = int_ior/ext_ior (Mitsuba: 1.49/1.000277 by default); `textures` resolves the
     /// colours' means for the specular sampling weight.
-    pub fn new(
-        diffuse_reflectance: Color,
-        specular_reflectance: Color,
-        eta: f32,
-        nonlinear: bool,
-        textures: &[RenderTexture],
-    ) -> Plastic {
+    pub fn new(diffuse_reflectance: Color, specular_reflectance: Color, eta: f32, nonlinear: bool, textures: &[RenderTexture]) -> Plastic {
         Plastic {
             diffuse_reflectance,
             specular_reflectance,
@@ -336,9 +330,7 @@ mod tests {
         let mut rng = Pcg32::new(seed, 1);
         let (mut s1, mut s2) = (0.0f64, 0.0f64);
         for _ in 0..n {
-            let w = m
-                .sample(&CTX, wi, rng.next_f32(), Vec2::new(rng.next_f32(), rng.next_f32()))
-                .map_or(0.0, |s| s.weight.x as f64);
+            let w = m.sample(&CTX, wi, rng.next_f32(), Vec2::new(rng.next_f32(), rng.next_f32())).map_or(0.0, |s| s.weight.x as f64);
             s1 += w;
             s2 += w * w;
         }
@@ -350,10 +342,14 @@ mod tests {
     /// F_i + (1 − F_i)/(η²(1 − F_dr,int)) · ∫₀¹ (1 − F(μ)) 2μ dμ, by Gauss–Legendre.
     fn exact_white_albedo(m: &Plastic, cos_i: f32) -> f64 {
         let (x, w) = crate::mc::quadrature::gauss_legendre(256);
-        let t_ext: f64 = x.iter().zip(&w).map(|(&x, &w)| {
-            let mu = 0.5 * (x + 1.0);
-            0.5 * w * (1.0 - m.fresnel(mu as f32) as f64) * 2.0 * mu
-        }).sum();
+        let t_ext: f64 = x
+            .iter()
+            .zip(&w)
+            .map(|(&x, &w)| {
+                let mu = 0.5 * (x + 1.0);
+                0.5 * w * (1.0 - m.fresnel(mu as f32) as f64) * 2.0 * mu
+            })
+            .sum();
         let f_i = m.fresnel(cos_i) as f64;
         f_i + (1.0 - f_i) * m.inv_eta_2 as f64 / (1.0 - m.fdr_int as f64) * t_ext
     }

@@ -39,21 +39,21 @@ use std::sync::{Mutex, OnceLock};
 use glam::{Vec2, Vec3};
 use rayon::prelude::*;
 
-use super::fresnel::{fresnel_dielectric, reflect_about, refract_about};
-use super::microfacet::{Microfacet, MicrofacetType, MIN_ALPHA};
-use super::plastic::{internal_scattering, specular_probability, specular_sampling_weight};
-use crate::mc::quadrature::gauss_legendre;
 use super::cosine::cosine_hemisphere;
-use super::types::BsdfSample;
-use crate::scene::texture::SurfaceContext;
-use crate::scene::texture::{Color, RenderTexture, Scalar};
+use super::fresnel::{fresnel_dielectric, reflect_about, refract_about};
 use super::ior::ior;
 use super::microfacet::RoughnessParams;
-use crate::scene::properties::Unevaluable;
+use super::microfacet::{Microfacet, MicrofacetType, MIN_ALPHA};
+use super::plastic::{internal_scattering, specular_probability, specular_sampling_weight};
+use super::types::BsdfSample;
+use crate::mc::quadrature::gauss_legendre;
 use crate::scene::color::SpectrumRole;
 use crate::scene::error::SceneResult;
+use crate::scene::properties::Unevaluable;
 use crate::scene::properties::{color, BuildContext, Built, Properties};
 use crate::scene::spectrum::SpectrumParam;
+use crate::scene::texture::SurfaceContext;
+use crate::scene::texture::{Color, RenderTexture, Scalar};
 
 /// Number of cos θ samples of the external transmittance table (Mitsuba's
 /// `MI_ROUGH_TRANSMITTANCE_RES`).
@@ -288,11 +288,7 @@ impl RoughPlastic {
         let p_s = self.prob_specular(self.transmittance(cos_i));
         let distr = self.distribution();
         let h = (wo + wi).normalize();
-        let specular = if self.sample_visible {
-            distr.d(h) * distr.smith_g1(wi, h) / (4.0 * cos_i)
-        } else {
-            distr.pdf(wi, h) / (4.0 * wo.dot(h))
-        };
+        let specular = if self.sample_visible { distr.d(h) * distr.smith_g1(wi, h) / (4.0 * cos_i) } else { distr.pdf(wi, h) / (4.0 * wo.dot(h)) };
         p_s * specular + (1.0 - p_s) * cos_o * std::f32::consts::FRAC_1_PI
     }
 
@@ -560,9 +556,7 @@ mod tests {
                 let n = 50_000;
                 let (mut s1, mut s2) = (0.0f64, 0.0f64);
                 for _ in 0..n {
-                    let w = m
-                        .sample(&CTX, wi, rng.next_f32(), Vec2::new(rng.next_f32(), rng.next_f32()))
-                        .map_or(0.0, |s| s.weight.x as f64);
+                    let w = m.sample(&CTX, wi, rng.next_f32(), Vec2::new(rng.next_f32(), rng.next_f32())).map_or(0.0, |s| s.weight.x as f64);
                     s1 += w;
                     s2 += w * w;
                 }
@@ -859,4 +853,3 @@ mod tests {
         eprintln!("largest relative deviation from Mitsuba: {:.2e}", worst.get());
     }
 }
-

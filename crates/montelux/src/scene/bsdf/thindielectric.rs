@@ -21,14 +21,14 @@
 use glam::{Vec2, Vec3};
 
 use super::fresnel::{fresnel_dielectric, reflect};
-use super::types::BsdfSample;
-use crate::scene::texture::SurfaceContext;
-use crate::scene::texture::Color;
 use super::ior::ior;
+use super::types::BsdfSample;
 use crate::scene::color::SpectrumRole;
 use crate::scene::error::SceneResult;
 use crate::scene::properties::{color, BuildContext, Built, Properties};
 use crate::scene::spectrum::SpectrumParam;
+use crate::scene::texture::Color;
+use crate::scene::texture::SurfaceContext;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ThinDielectric {
@@ -66,21 +66,9 @@ impl ThinDielectric {
     pub fn sample(&self, ctx: &SurfaceContext, wi: Vec3, u1: f32, _u2: Vec2) -> Option<BsdfSample> {
         let r = self.reflectance(wi.z);
         let sample = if u1 <= r {
-            BsdfSample {
-                wo: reflect(wi),
-                pdf: r,
-                weight: self.specular_reflectance.at(ctx),
-                delta: true,
-                eta: 1.0,
-            }
+            BsdfSample { wo: reflect(wi), pdf: r, weight: self.specular_reflectance.at(ctx), delta: true, eta: 1.0 }
         } else {
-            BsdfSample {
-                wo: -wi,
-                pdf: 1.0 - r,
-                weight: self.specular_transmittance.at(ctx),
-                delta: true,
-                eta: 1.0,
-            }
+            BsdfSample { wo: -wi, pdf: 1.0 - r, weight: self.specular_transmittance.at(ctx), delta: true, eta: 1.0 }
         };
         (sample.pdf > 0.0).then_some(sample)
     }
@@ -122,11 +110,7 @@ mod tests {
     fn render_bsdf_thindielectric_lobe_probabilities_and_furnace() {
         let n = 20_000;
         for &eta in &[1.5f32, 1.33, 2.4] {
-            let b = ThinDielectric {
-                eta,
-                specular_reflectance: Color::Constant(Vec3::ONE),
-                specular_transmittance: Color::Constant(Vec3::ONE),
-            };
+            let b = ThinDielectric { eta, specular_reflectance: Color::Constant(Vec3::ONE), specular_transmittance: Color::Constant(Vec3::ONE) };
             for &theta in &[0.0f32, 30.0, 60.0, 85.0, 95.0, 120.0, 150.0, 180.0] {
                 let wi = dir(theta, 70.0);
                 let r1 = fresnel_dielectric(wi.z.abs(), eta).0 as f64;

@@ -15,4 +15,3 @@ pub struct BsdfSample {
     /// Relative index of refraction along the sampled direction (1 for reflection).
     pub eta: f32,
 }
-

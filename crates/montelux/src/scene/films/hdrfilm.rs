@@ -36,9 +36,9 @@ pub fn from_properties(props: &Properties, _cx: &mut dyn BuildContext, rfilter: 
         || crop_offset_x as u64 + crop_width as u64 > width as u64
         || crop_offset_y as u64 + crop_height as u64 > height as u64
     {
-        return Err(props.loc.err(format!(
-            "crop window {crop_width}×{crop_height} at ({crop_offset_x}, {crop_offset_y}) does not fit the {width}×{height} film"
-        )));
+        return Err(props
+            .loc
+            .err(format!("crop window {crop_width}×{crop_height} at ({crop_offset_x}, {crop_offset_y}) does not fit the {width}×{height} film")));
     }
     let pixel_format = props.opt_string("pixel_format")?.map(|s| s.0).unwrap_or_else(|| "rgb".into());
     if !matches!(pixel_format.as_str(), "rgb" | "rgba" | "luminance" | "luminance_alpha" | "xyz" | "xyza") {

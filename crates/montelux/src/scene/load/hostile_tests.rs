@@ -11,8 +11,8 @@ use std::time::Instant;
 use super::mitsuba_xml::{load_string, load_string_with};
 use super::options::{Interrupt, LoadOptions, POLL_EVERY};
 use super::{obj, ply, serialized};
-use crate::scene::{load_file, load_file_with};
 use crate::scene::studio::studio_for_mesh;
+use crate::scene::{load_file, load_file_with};
 
 fn temp_dir(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("montelux-hostile-{name}-{}", std::process::id()));
@@ -229,7 +229,8 @@ fn errors_quote_short_escaped_excerpts() {
     ply_text.extend(b"0 0 nobody:*:65534:65534:nobody:/nonexistent:/usr/sbin/nologin\n");
     let e = ply::parse_ply(&ply_text, Path::new("p.ply")).unwrap_err().to_string();
     assert!(e.contains("\"nobody:*:65534:65534:nobody:/non…\"") && !e.contains("nologin"), "{e}");
-    let e = ply::parse_ply(b"ply\nformat ascii 1.0\nbogus-keyword-that-goes-on-and-on-and-on-forever\nend_header\n", Path::new("q.ply")).unwrap_err().to_string();
+    let e =
+        ply::parse_ply(b"ply\nformat ascii 1.0\nbogus-keyword-that-goes-on-and-on-and-on-forever\nend_header\n", Path::new("q.ply")).unwrap_err().to_string();
     assert!(e.contains("\"bogus-keyword-that-goes-on-and-o…\"") && !e.contains("forever"), "{e}");
     let xml = r#"<scene version="3.0.0"><shape type="sphere"><float name="radius" value="daemon:x:1:1:daemon:/usr/sbin:/usr/sbin/nologin"/></shape></scene>"#;
     let e = load_string(xml, Path::new("."), &[]).unwrap_err().to_string();
@@ -246,7 +247,9 @@ fn errors_quote_short_escaped_excerpts() {
 /// Radius 1e30 said "radius must be non-zero" (the scale transform's determinant overflowed).
 #[test]
 fn sphere_radius_errors_say_what_is_wrong() {
-    let sphere = |r: &str| load_string(&format!("<scene version=\"3.0.0\">\n<shape type=\"sphere\">\n<float name=\"radius\" value=\"{r}\"/></shape></scene>"), Path::new("."), &[]);
+    let sphere = |r: &str| {
+        load_string(&format!("<scene version=\"3.0.0\">\n<shape type=\"sphere\">\n<float name=\"radius\" value=\"{r}\"/></shape></scene>"), Path::new("."), &[])
+    };
     for r in ["1e30", "1e20", "-1e30", "1e300"] {
         let e = sphere(r).unwrap_err();
         assert!(e.message.contains("too large") && e.line == Some(3), "{r}: {e}");
@@ -274,7 +277,9 @@ fn non_positive_iors_are_refused() {
             let text = e.to_string();
             assert!(text.starts_with("<string>:3:") && text.contains(name) && text.contains("> 0"), "{plugin} {name}={value}: {text}");
         }
-        let xml = format!("<scene version=\"3.0.0\"><bsdf type=\"{plugin}\"><float name=\"int_ior\" value=\"1.33\"/><string name=\"ext_ior\" value=\"air\"/></bsdf></scene>");
+        let xml = format!(
+            "<scene version=\"3.0.0\"><bsdf type=\"{plugin}\"><float name=\"int_ior\" value=\"1.33\"/><string name=\"ext_ior\" value=\"air\"/></bsdf></scene>"
+        );
         load_string(&xml, Path::new("."), &[]).unwrap();
     }
 }

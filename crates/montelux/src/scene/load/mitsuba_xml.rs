@@ -68,11 +68,11 @@ use crate::geometry::{Cylinder, Disk, Shape, Sphere, Transform};
 use crate::image::Image;
 use crate::input::bounded::{MAX_SPECTRUM_BYTES, MAX_XML_BYTES};
 use crate::input::{excerpt, read_text_bounded};
+use crate::scene::description::{Scene, SceneBsdf, SceneShape, SceneTexture};
 use crate::scene::emitter::Emitter;
 use crate::scene::error::{SceneError, SceneResult};
 use crate::scene::properties::{parse_f64, parse_floats, tokens, BuildContext, Loc, Object, Prop, Properties, Tag, Unevaluable, Value};
 use crate::scene::registry::{self, BsdfContext};
-use crate::scene::description::{Scene, SceneBsdf, SceneShape, SceneTexture};
 use crate::scene::sensor::{Film, RFilter, Sensor};
 use crate::scene::sensors::perspective;
 use crate::scene::settings::{Integrator, Sampler};
@@ -361,9 +361,7 @@ impl<'a> Parser<'a> {
         search: &mut Vec<PathBuf>,
         args: &mut usize,
     ) -> SceneResult<()> {
-        let doc = roxmltree::Document::parse(text).map_err(|e| {
-            SceneError::new(format!("malformed XML: {e}")).in_file(&*file).at_line(e.pos().row as usize)
-        })?;
+        let doc = roxmltree::Document::parse(text).map_err(|e| SceneError::new(format!("malformed XML: {e}")).in_file(&*file).at_line(e.pos().row as usize))?;
         let line_starts = line_starts(text);
         let root = doc.root_element();
         let line = line_of(&line_starts, root.range().start);
@@ -379,15 +377,7 @@ impl<'a> Parser<'a> {
             (None, true) => {
                 let attrs = self.attributes(root, &ctx, &["version"], &["version"], &root_loc)?;
                 let loc = Loc { element: describe("scene", &attrs), ..root_loc };
-                self.nodes.push(Node {
-                    tag: Tag::Scene,
-                    plugin: "scene".into(),
-                    id: None,
-                    loc,
-                    props: vec![],
-                    search: search.clone(),
-                    legacy: ctx.legacy,
-                });
+                self.nodes.push(Node { tag: Tag::Scene, plugin: "scene".into(), id: None, loc, props: vec![], search: search.clone(), legacy: ctx.legacy });
                 let mut args = 0;
                 for child in root.children().filter(|c| c.is_element()) {
                     self.parse_element(child, 0, true, &ctx, search, &mut args)?;
@@ -409,22 +399,13 @@ impl<'a> Parser<'a> {
                     }
                 }
             }
-            (None, false) => {
-                return Err(root_loc.err(format!("the root element must be <scene>, not <{}>", short(root.tag_name().name()))))
-            }
+            (None, false) => return Err(root_loc.err(format!("the root element must be <scene>, not <{}>", short(root.tag_name().name())))),
         }
         Ok(())
     }
 
     /// Substituted attributes of `el`, checked against `allowed` (and `required`).
-    fn attributes(
-        &self,
-        el: roxmltree::Node,
-        ctx: &FileCtx,
-        allowed: &[&str],
-        required: &[&str],
-        loc: &Loc,
-    ) -> SceneResult<Vec<(String, String)>> {
+    fn attributes(&self, el: roxmltree::Node, ctx: &FileCtx, allowed: &[&str], required: &[&str], loc: &Loc) -> SceneResult<Vec<(String, String)>> {
         let _ = ctx;
         let mut out = Vec::new();
         for a in el.attributes() {
@@ -434,11 +415,7 @@ impl<'a> Parser<'a> {
         let element = describe(el.tag_name().name(), &out);
         for (k, _) in &out {
             if !allowed.contains(&k.as_str()) {
-                return Err(Loc { element, ..loc.clone() }.err(format!(
-                    "unexpected attribute {} (allowed: {})",
-                    excerpt(k),
-                    allowed.join(", ")
-                )));
+                return Err(Loc { element, ..loc.clone() }.err(format!("unexpected attribute {} (allowed: {})", excerpt(k), allowed.join(", "))));
             }
         }
         for r in required {
@@ -531,9 +508,7 @@ impl<'a> Parser<'a> {
                 let v = get(&attrs, "value").unwrap_or_default();
                 let value = match tag_name {
                     "float" => Value::Float(parse_f64(&v).map_err(|m| loc.err(m))?),
-                    "integer" => Value::Integer(
-                        v.trim().parse::<i64>().map_err(|_| loc.err(format!("could not parse integer value {}", excerpt(&v))))?,
-                    ),
+                    "integer" => Value::Integer(v.trim().parse::<i64>().map_err(|_| loc.err(format!("could not parse integer value {}", excerpt(&v))))?),
                     "boolean" => match v.trim().to_ascii_lowercase().as_str() {
                         "true" => Value::Bool(true),
                         "false" => Value::Bool(false),
@@ -653,8 +628,7 @@ impl<'a> Parser<'a> {
                 let path = resolve_in(&f, &inc_search, &[]).ok_or_else(|| loc.err(format!("included file {} not found", excerpt(&f))))?;
                 let canonical = std::fs::canonicalize(&path).unwrap_or_else(|_| path.clone());
                 if let Some(i) = self.include_stack.iter().position(|p| *p == canonical) {
-                    let chain: Vec<String> =
-                        self.include_stack[i..].iter().chain(std::iter::once(&canonical)).map(|p| p.display().to_string()).collect();
+                    let chain: Vec<String> = self.include_stack[i..].iter().chain(std::iter::once(&canonical)).map(|p| p.display().to_string()).collect();
                     return Err(loc.err(format!("cyclic include: {}", chain.join(" → "))));
                 }
                 if self.include_stack.len() >= MAX_INCLUDE_DEPTH {
@@ -680,9 +654,7 @@ impl<'a> Parser<'a> {
                 self.include_stack.pop();
                 r
             }
-            "translate" | "rotate" | "scale" | "lookat" | "matrix" => {
-                Err(loc.err(format!("<{tag_name}> can only appear inside a <transform>")))
-            }
+            "translate" | "rotate" | "scale" | "lookat" | "matrix" => Err(loc.err(format!("<{tag_name}> can only appear inside a <transform>"))),
             other => Err(loc.err(format!("unknown element <{}>", short(other)))),
         }
     }
@@ -722,8 +694,7 @@ impl<'a> Parser<'a> {
                     let d = (t - o).normalize_or_zero();
                     up = coordinate_system(d);
                 }
-                Transform::look_at(o, t, up)
-                    .ok_or_else(|| loc.err("invalid lookat: origin equals target, or up is parallel to the view direction"))
+                Transform::look_at(o, t, up).ok_or_else(|| loc.err("invalid lookat: origin equals target, or up is parallel to the view direction"))
             }
             "matrix" => {
                 let attrs = self.attributes(op, ctx, &["value"], &["value"], loc)?;
@@ -838,7 +809,6 @@ fn parse_spectrum(s: &str) -> Result<Spectrum, String> {
     Spectrum::sampled(wl, vals)
 }
 
-
 fn spectrum_from_file(text: &str) -> Result<Spectrum, String> {
     let (mut wl, mut vals) = (Vec::new(), Vec::new());
     for (i, line) in text.lines().enumerate() {
@@ -924,8 +894,20 @@ const SUPPORTED: &[(Tag, &[&str])] = &[
     (
         Tag::Integrator,
         &[
-            "path", "direct", "ptracer", "volpath", "volpathmis", "aov", "depth", "stokes", "moment", "prb", "prb_basic",
-            "prbvolpath", "direct_projective", "prb_projective",
+            "path",
+            "direct",
+            "ptracer",
+            "volpath",
+            "volpathmis",
+            "aov",
+            "depth",
+            "stokes",
+            "moment",
+            "prb",
+            "prb_basic",
+            "prbvolpath",
+            "direct_projective",
+            "prb_projective",
         ],
     ),
 ];
@@ -1054,12 +1036,9 @@ impl<'p> Builder<'p> {
         };
         match found {
             None => Err(n.loc.err(format!("<{}> is not supported (participating media and volumes are outside montelux's scope)", n.tag.name()))),
-            Some((_, list)) if !list.contains(&n.plugin.as_str()) => Err(n.loc.err(format!(
-                "{} plugin {} is not supported (supported: {})",
-                n.tag.name(),
-                excerpt(&n.plugin),
-                list.join(", ")
-            ))),
+            Some((_, list)) if !list.contains(&n.plugin.as_str()) => {
+                Err(n.loc.err(format!("{} plugin {} is not supported (supported: {})", n.tag.name(), excerpt(&n.plugin), list.join(", "))))
+            }
             _ => Ok(()),
         }
     }

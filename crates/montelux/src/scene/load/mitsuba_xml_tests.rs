@@ -139,7 +139,14 @@ fn transforms_match_hand_computed_matrices() {
     let s = ok(r#"<shape type="rectangle"><transform name="to_world"><scale value="2, 3, 1"/><translate z="1"/></transform></shape>"#);
     let Shape::Mesh(m) = &s.shapes[0].shape else { panic!() };
     assert!(m.mesh().positions.contains(&Vec3::new(2.0, 3.0, 1.0)));
-    for bad in [r#"<rotate angle="10"/>"#, r#"<scale value="0"/>"#, r#"<matrix value="1 2 3"/>"#, r#"<translate x="1" value="2"/>"#, r#"<lookat origin="0,0,0" target="0,0,0"/>"#, r#"<float name="a" value="1"/>"#] {
+    for bad in [
+        r#"<rotate angle="10"/>"#,
+        r#"<scale value="0"/>"#,
+        r#"<matrix value="1 2 3"/>"#,
+        r#"<translate x="1" value="2"/>"#,
+        r#"<lookat origin="0,0,0" target="0,0,0"/>"#,
+        r#"<float name="a" value="1"/>"#,
+    ] {
         let e = scene(&format!("<sensor type=\"perspective\"><transform name=\"to_world\">{bad}</transform></sensor>")).unwrap_err();
         assert_eq!(e.line, Some(1), "{e}");
     }
@@ -166,24 +173,40 @@ fn defaults_params_and_overrides() {
 fn include_path_and_cycles() {
     let d = temp_dir("include");
     std::fs::create_dir_all(d.join("sub/meshes")).unwrap();
-    std::fs::write(d.join("sub/part.xml"), r#"<scene version="2.0.0"><default name="w" value="7"/><bsdf type="diffuse" id="b"/><shape type="cube"><ref id="b"/></shape></scene>"#).unwrap();
+    std::fs::write(
+        d.join("sub/part.xml"),
+        r#"<scene version="2.0.0"><default name="w" value="7"/><bsdf type="diffuse" id="b"/><shape type="cube"><ref id="b"/></shape></scene>"#,
+    )
+    .unwrap();
     std::fs::write(d.join("sub/bsdf.xml"), r#"<bsdf version="3.0.0" type="conductor"/>"#).unwrap();
-    std::fs::write(d.join("main.xml"), r#"<scene version="3.0.0"><include filename="sub/part.xml"/>
+    std::fs::write(
+        d.join("main.xml"),
+        r#"<scene version="3.0.0"><include filename="sub/part.xml"/>
         <shape type="sphere"><include filename="sub/bsdf.xml"/></shape>
-        <sensor type="perspective"><film type="hdrfilm"><integer name="width" value="$w"/></film></sensor></scene>"#).unwrap();
+        <sensor type="perspective"><film type="hdrfilm"><integer name="width" value="$w"/></film></sensor></scene>"#,
+    )
+    .unwrap();
     let s = load_file(&d.join("main.xml"), &[]).unwrap();
     assert_eq!((s.shapes.len(), s.bsdfs.len(), s.sensor.film.width), (2, 2, 7));
     assert!(matches!(material(&s, s.shapes[1].bsdf.unwrap()), Ok(Material::Conductor(_))));
     // cycle a → b → a
     std::fs::write(d.join("a.xml"), r#"<scene version="3.0.0"><include filename="b.xml"/></scene>"#).unwrap();
-    std::fs::write(d.join("b.xml"), r#"<scene version="3.0.0">
-        <include filename="a.xml"/></scene>"#).unwrap();
+    std::fs::write(
+        d.join("b.xml"),
+        r#"<scene version="3.0.0">
+        <include filename="a.xml"/></scene>"#,
+    )
+    .unwrap();
     let e = load_file(&d.join("a.xml"), &[]).unwrap_err();
     assert!(e.to_string().contains("cyclic include") && e.line == Some(2), "{e}");
     assert!(e.file.as_ref().unwrap().ends_with("b.xml"));
     // <path> adds a search folder for relative filenames
     std::fs::write(d.join("sub/meshes/r.obj"), "v -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nf 1 2 3\nf 1 3 4\n").unwrap();
-    std::fs::write(d.join("p.xml"), r#"<scene version="3.0.0"><path value="sub"/><shape type="obj"><string name="filename" value="meshes/r.obj"/></shape></scene>"#).unwrap();
+    std::fs::write(
+        d.join("p.xml"),
+        r#"<scene version="3.0.0"><path value="sub"/><shape type="obj"><string name="filename" value="meshes/r.obj"/></shape></scene>"#,
+    )
+    .unwrap();
     assert_eq!(load_file(&d.join("p.xml"), &[]).unwrap().summary().triangles, 2);
     let e = scene(r#"<path value="/nonexistent/folder"/>"#).unwrap_err();
     assert!(e.message.contains("not found"));
@@ -298,7 +321,23 @@ fn every_bsdf() {
         <bsdf type="principled"><rgb name="base_color" value="0.2 0.8 0.1"/><float name="metallic" value="0.7"/></bsdf>
         <bsdf type="principledthin"><float name="eta" value="1.33"/><float name="diff_trans" value="0.4"/></bsdf>"#);
     let kinds: Vec<&str> = s.bsdfs.iter().map(|b| b.kind()).collect();
-    for k in ["diffuse", "twosided", "conductor", "roughconductor", "dielectric", "thindielectric", "roughdielectric", "plastic", "roughplastic", "mask", "bumpmap", "normalmap", "blendbsdf", "principled", "principledthin"] {
+    for k in [
+        "diffuse",
+        "twosided",
+        "conductor",
+        "roughconductor",
+        "dielectric",
+        "thindielectric",
+        "roughdielectric",
+        "plastic",
+        "roughplastic",
+        "mask",
+        "bumpmap",
+        "normalmap",
+        "blendbsdf",
+        "principled",
+        "principledthin",
+    ] {
         assert!(kinds.contains(&k), "{k} missing from {kinds:?}");
     }
     let find = |k: &str| material(&s, s.bsdfs.iter().position(|b| b.kind() == k).unwrap());
@@ -360,7 +399,9 @@ fn textures_emitters_sensors_films_samplers() {
     let s = load_string(xml, Path::new(&common), &[]).unwrap();
     let kinds: Vec<&str> = s.emitters.iter().map(|e| e.kind()).collect();
     assert_eq!(kinds, ["point", "point", "spot", "constant", "envmap", "directional", "directional", "area"]);
-    assert!(matches!(&s.emitters[0], Emitter::Point { position, intensity } if *position == Vec3::new(1.0, 2.0, 3.0) && *intensity == SpectrumParam::rgb([5.0; 3])));
+    assert!(
+        matches!(&s.emitters[0], Emitter::Point { position, intensity } if *position == Vec3::new(1.0, 2.0, 3.0) && *intensity == SpectrumParam::rgb([5.0; 3]))
+    );
     assert!(matches!(&s.emitters[1], Emitter::Point { position, .. } if *position == Vec3::new(0.0, 0.0, 4.0)));
     assert!(matches!(&s.emitters[2], Emitter::Spot { cutoff_angle, beam_width, texture: Some(0), .. } if *cutoff_angle == 30.0 && *beam_width == 22.5));
     assert!(matches!(&s.emitters[4], Emitter::Envmap { image, scale, .. } if image.width > 0 && *scale == 2.0));
@@ -380,7 +421,10 @@ fn textures_emitters_sensors_films_samplers() {
     }
     match (&s.textures[0].texture, &s.textures[1].texture) {
         // raw: the same file read without sRGB decoding
-        (Some(RenderTexture::Bitmap { image: srgb, .. }), Some(RenderTexture::Bitmap { image: raw, filter: FilterType::Bilinear, wrap: WrapMode::Repeat, .. })) => {
+        (
+            Some(RenderTexture::Bitmap { image: srgb, .. }),
+            Some(RenderTexture::Bitmap { image: raw, filter: FilterType::Bilinear, wrap: WrapMode::Repeat, .. }),
+        ) => {
             assert!(!std::sync::Arc::ptr_eq(srgb, raw) && srgb.data != raw.data);
         }
         t => panic!("{t:?}"),
@@ -394,7 +438,10 @@ fn textures_emitters_sensors_films_samplers() {
     let s = ok(r#"<sensor type="perspective"><string name="focal_length" value="35mm"/><float name="principal_point_offset_x" value="0.1"/>
         <film type="hdrfilm"><integer name="width" value="30"/><integer name="height" value="20"/><rfilter type="box"/></film><sampler type="stratified"/></sensor>"#);
     let Camera::Perspective(pc) = &s.sensor.camera else { panic!() };
-    assert_eq!((pc.fov_axis, pc.principal_point_offset_x, s.sensor.film.rfilter, s.sensor.sampler.sample_count), (crate::scene::sensor::FovAxis::Diagonal, 0.1, RFilter::Box, 4));
+    assert_eq!(
+        (pc.fov_axis, pc.principal_point_offset_x, s.sensor.film.rfilter, s.sensor.sampler.sample_count),
+        (crate::scene::sensor::FovAxis::Diagonal, 0.1, RFilter::Box, 4)
+    );
     let diag = 2.0 * (43.2666f64 / 70.0).atan();
     let w = 2.0 * (diag / 2.0).tan() / (1.0 + 1.0 / 2.25f64).sqrt();
     assert!((pc.x_fov as f64 - 2.0 * (w / 2.0).atan().to_degrees()).abs() < 1e-3, "{}", pc.x_fov);
@@ -494,7 +541,8 @@ fn shared_scenes_load_and_match_their_files() {
         let s = r.unwrap_or_else(|e| panic!("{name}: {e}"));
         let sum = s.summary();
         eprintln!("{name}\n{sum}\n");
-        let grid = f.to_string_lossy().contains("bsdf_spheres") && !["bumpmap", "normalmap", "roughdielectric", "roughplastic", "textured_diffuse", "texturedprincipled"].iter().any(|k| name.contains(k));
+        let grid = f.to_string_lossy().contains("bsdf_spheres")
+            && !["bumpmap", "normalmap", "roughdielectric", "roughplastic", "textured_diffuse", "texturedprincipled"].iter().any(|k| name.contains(k));
         let (tris, emitters, res, spp, integ) = match name.as_str() {
             "scene_path" => (3 * sphere_tris, 1, 32, 64, "path"),
             "test_directional_direct" => (2 + sphere_tris, 1, 48, 32, "direct"),
@@ -505,11 +553,21 @@ fn shared_scenes_load_and_match_their_files() {
             n if grid => (10 * sphere_tris + 4 + if n.contains("arealight") { 2 } else { 0 }, 1, 48, 128, "path"),
             // single-sphere scenes: the fragment's light rectangle, envmap and point light
             n => {
-                let objects = if n.contains("roughplastic") { 4 * sphere_tris } else if n.contains("principledthin") { 2 } else { sphere_tris };
+                let objects = if n.contains("roughplastic") {
+                    4 * sphere_tris
+                } else if n.contains("principledthin") {
+                    2
+                } else {
+                    sphere_tris
+                };
                 (objects + 2, 3, 48, 128, "path")
             }
         };
-        assert_eq!((sum.triangles, sum.emitters, sum.width, sum.height, sum.spp, sum.integrator.as_str()), (tris, emitters, res, res, spp, integ), "{name}\n{sum}");
+        assert_eq!(
+            (sum.triangles, sum.emitters, sum.width, sum.height, sum.spp, sum.integrator.as_str()),
+            (tris, emitters, res, res, spp, integ),
+            "{name}\n{sum}"
+        );
         match &s.sensor.camera {
             Camera::Perspective(pc) => assert!(pc.x_fov > 0.0),
             c => panic!("{name}: {c:?}"),
@@ -530,7 +588,9 @@ fn shared_scenes_load_and_match_their_files() {
 #[test]
 fn fuzz_regressions() {
     // a cycle of texture refs recursed until the stack overflowed (SIGSEGV)
-    let e = err(r#"<texture type="checkerboard" id="a"><ref name="color0" id="b"/></texture><texture type="checkerboard" id="b"><ref name="color0" id="a"/></texture><bsdf type="diffuse"><ref name="reflectance" id="a"/></bsdf>"#);
+    let e = err(
+        r#"<texture type="checkerboard" id="a"><ref name="color0" id="b"/></texture><texture type="checkerboard" id="b"><ref name="color0" id="a"/></texture><bsdf type="diffuse"><ref name="reflectance" id="a"/></bsdf>"#,
+    );
     assert!(e.contains("reference cycle"), "{e}");
     let e = err(r#"<texture type="checkerboard" id="a"><ref name="color0" id="a"/></texture><bsdf type="diffuse"><ref name="reflectance" id="a"/></bsdf>"#);
     assert!(e.contains("reference cycle"), "{e}");
@@ -551,7 +611,9 @@ fn fuzz_regressions() {
     let e = err(&body);
     assert!(e.contains("deeper than"), "{e}");
     // legitimate nesting and shared textures still load
-    ok(r#"<texture type="checkerboard" id="c"/><bsdf type="blendbsdf"><ref name="weight" id="c"/><bsdf type="twosided"><bsdf type="diffuse"><ref name="reflectance" id="c"/></bsdf></bsdf><bsdf type="diffuse"><ref name="reflectance" id="c"/></bsdf></bsdf>"#);
+    ok(
+        r#"<texture type="checkerboard" id="c"/><bsdf type="blendbsdf"><ref name="weight" id="c"/><bsdf type="twosided"><bsdf type="diffuse"><ref name="reflectance" id="c"/></bsdf></bsdf><bsdf type="diffuse"><ref name="reflectance" id="c"/></bsdf></bsdf>"#,
+    );
 }
 
 /// The mesh_attributes scenes: the PLY's attributes reach the scene's mesh (through the

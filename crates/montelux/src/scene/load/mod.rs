@@ -1,10 +1,10 @@
 //! Readers of scene and mesh files, one a format.
 
+pub mod mitsuba_xml;
 pub mod obj;
 pub mod options;
 pub mod ply;
 pub mod serialized;
-pub mod mitsuba_xml;
 
 pub use options::{Interrupt, LoadOptions};
 

@@ -66,7 +66,8 @@ fn check(text: &str, interrupt: Interrupt) -> SceneResult<bool> {
         let mut words = line.split_whitespace();
         let Some(key) = words.next() else { continue };
         let finite = |what: &str, n: usize, words: &mut std::str::SplitWhitespace| -> SceneResult<Vec<f32>> {
-            let vals: Vec<f32> = words.take(n).map(|w| w.parse::<f32>().map_err(|_| err(format!("{} is not a number ({what})", excerpt(w))))).collect::<Result<_, _>>()?;
+            let vals: Vec<f32> =
+                words.take(n).map(|w| w.parse::<f32>().map_err(|_| err(format!("{} is not a number ({what})", excerpt(w))))).collect::<Result<_, _>>()?;
             if vals.len() < n {
                 return Err(err(format!("a {what} needs {n} numbers, found {}", vals.len())));
             }
@@ -159,8 +160,8 @@ fn parse(text: &str, interrupt: Interrupt) -> SceneResult<TriangleMesh> {
     // `..Default::default()` covers the fields tobj's optional features add.
     #[allow(clippy::needless_update)]
     let options = tobj::LoadOptions { triangulate: true, single_index: true, ignore_points: true, ignore_lines: true, ..Default::default() };
-    let (models, _) = tobj::load_obj_buf(&mut text.as_bytes(), &options, |_| Ok(Default::default()))
-        .map_err(|e| SceneError::new(format!("malformed OBJ: {e}")))?;
+    let (models, _) =
+        tobj::load_obj_buf(&mut text.as_bytes(), &options, |_| Ok(Default::default())).map_err(|e| SceneError::new(format!("malformed OBJ: {e}")))?;
     interrupt.check()?;
 
     let total: usize = models.iter().map(|m| m.mesh.positions.len() / 3).sum();
@@ -303,7 +304,8 @@ mod tests {
     }
 
     pub(crate) fn obj_seeds() -> Vec<Vec<u8>> {
-        let mut seeds = vec![b"o a\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 1\nvn 0 0 1\nf 1/1/1 2/2/1 3/1/1 4/2/1\ng b\nf -1 -2 -3\nl 1 2\n".to_vec()];
+        let mut seeds =
+            vec![b"o a\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 1\nvn 0 0 1\nf 1/1/1 2/2/1 3/1/1 4/2/1\ng b\nf -1 -2 -3\nl 1 2\n".to_vec()];
         for rel in ["mitsuba-tests/tests/obj/rectangle_normals_uv.obj", "mitsuba-tests/common/meshes/cbox/smallbox.obj"] {
             let p = montelux_testdata::shared_root().join(rel);
             if let Ok(b) = std::fs::read(p) {

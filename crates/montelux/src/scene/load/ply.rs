@@ -238,10 +238,7 @@ fn attribute_layouts(kind: &str, props: &[Property], reserved: &[bool]) -> Vec<A
 
 /// Storage for the attributes of one element while its records are read.
 fn new_attributes(layouts: &[AttributeLayout], per_face: bool, count: usize) -> Vec<MeshAttribute> {
-    layouts
-        .iter()
-        .map(|l| MeshAttribute { name: l.name.clone(), per_face, channels: l.props.len(), data: Vec::with_capacity(count * l.props.len()) })
-        .collect()
+    layouts.iter().map(|l| MeshAttribute { name: l.name.clone(), per_face, channels: l.props.len(), data: Vec::with_capacity(count * l.props.len()) }).collect()
 }
 
 #[derive(Clone, Debug)]
@@ -302,7 +299,9 @@ fn parse_header(bytes: &[u8]) -> SceneResult<Header> {
     loop {
         if pos >= window.len() {
             if bytes.len() > MAX_HEADER_BYTES {
-                return Err(SceneError::new(format!("no end_header line in the first {} KiB (not a PLY file?)", MAX_HEADER_BYTES >> 10)).at_line(line_no.max(1)));
+                return Err(
+                    SceneError::new(format!("no end_header line in the first {} KiB (not a PLY file?)", MAX_HEADER_BYTES >> 10)).at_line(line_no.max(1))
+                );
             }
             return Err(SceneError::new("the header has no end_header line (file truncated or not a PLY file)").at_line(line_no.max(1)));
         }
@@ -346,7 +345,8 @@ fn parse_header(bytes: &[u8]) -> SceneResult<Header> {
                 let (Some(name), Some(count)) = (words.next(), words.next()) else {
                     return Err(err("expected `element NAME COUNT`".into()));
                 };
-                let count: u64 = count.parse().map_err(|_| err(format!("element {}: the count {} is not a non-negative integer", excerpt(name), excerpt(count))))?;
+                let count: u64 =
+                    count.parse().map_err(|_| err(format!("element {}: the count {} is not a non-negative integer", excerpt(name), excerpt(count))))?;
                 if elements.iter().any(|e| e.name == name) {
                     return Err(err(format!("a second element named {}", excerpt(name))));
                 }
@@ -463,9 +463,7 @@ impl Body for Binary<'_> {
     fn finish(&mut self) -> Result<(), SceneError> {
         match self.remaining() {
             0 => Ok(()),
-            n => Err(SceneError::new(format!(
-                "{n} bytes left after the last element: the header's element counts or property types do not match the data"
-            ))),
+            n => Err(SceneError::new(format!("{n} bytes left after the last element: the header's element counts or property types do not match the data"))),
         }
     }
     fn is_ascii(&self) -> bool {
@@ -625,7 +623,11 @@ fn read_body(header: &Header, body: &mut dyn Body, interrupt: Interrupt) -> Scen
                 let mut uvs = layout.uv.map(|_| Vec::with_capacity(count));
                 let own: Vec<usize> = layout.pos.iter().chain(layout.normal.iter().flatten()).chain(layout.uv.iter().flatten()).copied().collect();
                 let reserved: Vec<bool> = (0..el.props.len())
-                    .map(|k| own.contains(&k) || matches!(el.props[k].kind, Kind::List { .. }) || ["x", "y", "z", "nx", "ny", "nz", "u", "v"].contains(&el.props[k].name.as_str()))
+                    .map(|k| {
+                        own.contains(&k)
+                            || matches!(el.props[k].kind, Kind::List { .. })
+                            || ["x", "y", "z", "nx", "ny", "nz", "u", "v"].contains(&el.props[k].name.as_str())
+                    })
                     .collect();
                 let layouts = attribute_layouts("vertex_", &el.props, &reserved);
                 let mut attributes = new_attributes(&layouts, false, count);
@@ -700,10 +702,7 @@ fn read_body(header: &Header, body: &mut dyn Body, interrupt: Interrupt) -> Scen
                                 for _ in 0..n {
                                     let v = body.value(item).map_err(|e| at(e, body))?;
                                     if !(v >= 0.0 && v < vertex_count as f64 && v.fract() == 0.0) {
-                                        return Err(at(
-                                            SceneError::new(format!("vertex index {v} out of range: there are {vertex_count} vertices")),
-                                            body,
-                                        ));
+                                        return Err(at(SceneError::new(format!("vertex index {v} out of range: there are {vertex_count} vertices")), body));
                                     }
                                     face.push(v as u32);
                                 }
@@ -940,7 +939,10 @@ pub(crate) mod tests {
         // leaves the count of the following run one ahead, which drops it too (Mitsuba: [])
         assert!(groups(&["m_x", "m_z", "m_w", "skipped_x", "t_x"]).is_empty());
         // a prefix seen before is dropped the same way
-        assert_eq!(groups(&["s_x", "o_x", "s_y", "after_x", "z_0"]), [("vertex_s".to_string(), vec![0]), ("vertex_o".to_string(), vec![1]), ("vertex_z".to_string(), vec![4])]);
+        assert_eq!(
+            groups(&["s_x", "o_x", "s_y", "after_x", "z_0"]),
+            [("vertex_s".to_string(), vec![0]), ("vertex_o".to_string(), vec![1]), ("vertex_z".to_string(), vec![4])]
+        );
 
         // a quad's face attribute repeats over its two triangles; uv / normals are not attributes
         let text = "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\nproperty float s\nproperty float t\nproperty float nx\nproperty float ny\nproperty float nz\nproperty float k_0\n\

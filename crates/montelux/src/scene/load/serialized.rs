@@ -202,19 +202,14 @@ fn parse(bytes: &[u8], shape_index: usize, interrupt: Interrupt) -> SceneResult<
         }
     }
     if (payload.len() as u64) < need {
-        return Err(err(format!(
-            "truncated: {vertices} vertices and {triangles} triangles need {need} bytes of data, the stream holds {}",
-            payload.len()
-        )));
+        return Err(err(format!("truncated: {vertices} vertices and {triangles} triangles need {need} bytes of data, the stream holds {}", payload.len())));
     }
     // ... and the stream must end there
     let mut extra = [0u8; 1];
     match z.read(&mut extra) {
         Ok(0) => {}
         Ok(_) => {
-            return Err(err(format!(
-                "the compressed stream holds more than the {need} bytes its header declares ({vertices} vertices, {triangles} triangles)"
-            )))
+            return Err(err(format!("the compressed stream holds more than the {need} bytes its header declares ({vertices} vertices, {triangles} triangles)")))
         }
         Err(e) => return Err(zerr("end of the mesh data", e)),
     }

@@ -15,11 +15,11 @@
 //! | `shutter_open`, `shutter_close` | float | | accepted |
 
 use super::clip_planes;
+use crate::geometry::Transform;
 use crate::input::excerpt;
 use crate::scene::error::SceneResult;
 use crate::scene::properties::{parse_f64, BuildContext, Properties};
 use crate::scene::sensor::{Camera, Film, FovAxis, Perspective};
-use crate::geometry::Transform;
 
 /// The `perspective` plugin (parameters in the header).
 pub fn from_properties(props: &Properties, _cx: &mut dyn BuildContext, film: &Film) -> SceneResult<Camera> {

@@ -8,10 +8,10 @@
 
 use glam::Vec3;
 
+use crate::geometry::Cylinder;
 use crate::geometry::{Shape, Transform};
 use crate::scene::error::SceneResult;
 use crate::scene::properties::{BuildContext, Properties};
-use crate::geometry::Cylinder;
 
 /// The `cylinder` plugin (parameters in the header).
 pub fn from_properties(props: &Properties, _cx: &mut dyn BuildContext, to_world: &Transform) -> SceneResult<Shape> {

@@ -2,10 +2,10 @@
 //!
 //! No parameters of its own.
 
+use crate::geometry::Disk;
 use crate::geometry::{Shape, Transform};
 use crate::scene::error::SceneResult;
 use crate::scene::properties::{BuildContext, Properties};
-use crate::geometry::Disk;
 
 /// The `disk` plugin.
 pub fn from_properties(_props: &Properties, _cx: &mut dyn BuildContext, to_world: &Transform) -> SceneResult<Shape> {

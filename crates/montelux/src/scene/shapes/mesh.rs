@@ -9,7 +9,14 @@ use crate::scene::error::{SceneError, SceneResult};
 use crate::scene::properties::{Loc, Properties};
 
 /// `face_normals` (boolean, false: drop the file's normals and shade flat).
-pub fn finish(props: &Properties, mesh: SceneResult<TriangleMesh>, path: &std::path::Path, to_world: &Transform, flip_uv: bool, face_normals: bool) -> SceneResult<Shape> {
+pub fn finish(
+    props: &Properties,
+    mesh: SceneResult<TriangleMesh>,
+    path: &std::path::Path,
+    to_world: &Transform,
+    flip_uv: bool,
+    face_normals: bool,
+) -> SceneResult<Shape> {
     let mut mesh = mesh.map_err(|e| mesh_error(e, props.loc))?;
     if face_normals {
         mesh.normals = None;

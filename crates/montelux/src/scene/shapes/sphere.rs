@@ -8,10 +8,10 @@
 
 use glam::Vec3;
 
+use crate::geometry::Sphere;
 use crate::geometry::{Shape, Transform};
 use crate::scene::error::SceneResult;
 use crate::scene::properties::{BuildContext, Properties};
-use crate::geometry::Sphere;
 use crate::scene::properties::{Prop, Value};
 
 /// The `sphere` plugin (parameters in the header).

@@ -67,9 +67,5 @@ pub fn to_uv(props: &Properties) -> SceneResult<Mat3> {
 
 /// The 2-D affine part of a 4×4 `to_uv` transform: rows/columns x, y and the translation.
 pub fn uv_matrix(m: &Mat4) -> Mat3 {
-    Mat3::from_cols(
-        Vec3::new(m.x_axis.x, m.x_axis.y, 0.0),
-        Vec3::new(m.y_axis.x, m.y_axis.y, 0.0),
-        Vec3::new(m.w_axis.x, m.w_axis.y, 1.0),
-    )
+    Mat3::from_cols(Vec3::new(m.x_axis.x, m.x_axis.y, 0.0), Vec3::new(m.y_axis.x, m.y_axis.y, 0.0), Vec3::new(m.w_axis.x, m.w_axis.y, 1.0))
 }
