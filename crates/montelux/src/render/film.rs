@@ -29,17 +29,13 @@
 //! ((n + 1)/2 image samples, n/2 deciding ones).
 
 use crate::image::{Image, ImageError};
-use crate::mc::ratio::RatioEstimate;
 use crate::scene::sensor::RFilter;
 
 use super::pixel_moments::{fold, FirstMoments, SecondMoments};
 use super::splat::Splat;
 use super::tile_window::TileWindow;
 
-/// Luminance weights of linear sRGB (Rec. 709 Y).
-pub const LUMINANCE: [f64; 3] = [0.212671, 0.715160, 0.072169];
-
-pub type PixelSums = RatioEstimate<4>;
+pub use super::pixel_moments::{PixelSums, LUMINANCE};
 
 /// How samples become pixels.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]

@@ -22,7 +22,11 @@
 
 use crate::mc::ratio::RatioEstimate;
 
-use super::film::LUMINANCE;
+/// Luminance weights of linear sRGB (Rec. 709 Y).
+pub const LUMINANCE: [f64; 3] = [0.212671, 0.715160, 0.072169];
+
+/// A pixel's f64 sums while its tile renders (R, G, B, Y), before they are folded here.
+pub type PixelSums = RatioEstimate<4>;
 
 /// Σ wL (R, G, B) and Σ w of one pixel.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]

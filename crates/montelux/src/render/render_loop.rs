@@ -286,7 +286,7 @@ fn render_span(world: &World, options: &RenderOptions, film: &mut Film, windows:
             .par_iter_mut()
             .zip(windows.par_iter_mut())
             .map(|(tile, window)| {
-                window.reset(tile, pad, width, height);
+                window.reset([tile.x0, tile.y0, tile.width, tile.height], pad, width, height);
                 render_tile(world, &method, sampler_type, seed, width, splat.as_ref(), tile, window, from, until, adaptive)
             })
             .sum::<u64>();

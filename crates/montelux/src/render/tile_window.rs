@@ -7,7 +7,7 @@
 //! Samples are added sample index first, then pixel (render_loop.rs), so a window's sums
 //! are a function of the tile and the span alone.
 
-use super::film::{PixelSums, Tile};
+use super::pixel_moments::PixelSums;
 use super::splat::{Splat, MAX_TAPS};
 
 #[derive(Clone, Debug, Default)]
@@ -33,13 +33,14 @@ impl TileWindow {
         ((tile_size + 2 * pad) as usize).pow(2)
     }
 
-    /// Empty sums over the window of `tile` on a film of `film_width` × `film_height` with
-    /// `pad` pixels of reach.
-    pub fn reset(&mut self, tile: &Tile, pad: u32, film_width: u32, film_height: u32) {
-        let (x0, y0) = (tile.x0.saturating_sub(pad), tile.y0.saturating_sub(pad));
-        let (x1, y1) = ((tile.x0 + tile.width + pad).min(film_width), (tile.y0 + tile.height + pad).min(film_height));
+    /// Empty sums over the window of the tile `[x0, x0 + width) × [y0, y0 + height)` on a
+    /// film of `film_width` × `film_height` with `pad` pixels of reach.
+    pub fn reset(&mut self, tile: [u32; 4], pad: u32, film_width: u32, film_height: u32) {
+        let [tile_x0, tile_y0, tile_width, tile_height] = tile;
+        let (x0, y0) = (tile_x0.saturating_sub(pad), tile_y0.saturating_sub(pad));
+        let (x1, y1) = ((tile_x0 + tile_width + pad).min(film_width), (tile_y0 + tile_height + pad).min(film_height));
         (self.x0, self.y0, self.width, self.height) = (x0, y0, x1 - x0, y1 - y0);
-        (self.tile_x0, self.tile_y0, self.tile_width) = (tile.x0, tile.y0, tile.width);
+        (self.tile_x0, self.tile_y0, self.tile_width) = (tile_x0, tile_y0, tile_width);
         let cells = (self.width * self.height) as usize;
         self.sums.clear();
         self.sums.resize(cells, PixelSums::new());
