@@ -52,7 +52,9 @@ def test_a_film_too_large_is_refused_naming_its_size_and_bytes():
     refused before it is allocated, with a ValueError naming width×height and the bytes it
     needs (a 100,000² film used to abort the interpreter); one that fits still renders under
     the same limit."""
-    with pytest.raises(ValueError, match=r"100000×100000 pixels needs about [\d.]+ GiB \((\d+) bytes, (\d+) a pixel\)") as refused:
+    with pytest.raises(
+        ValueError, match=r"100000×100000 pixels needs about [\d.]+ GiB \((\d+) bytes, (\d+) a pixel\)"
+    ) as refused:
         ml_render_box(100000)
     total, per_pixel = map(int, re.search(r"\((\d+) bytes, (\d+) a pixel\)", str(refused.value)).groups())
     # the film's 64 bytes a pixel and the 28 of its image (R, G, B, 3 errors, spp as f32)

@@ -2,7 +2,7 @@
 //! a valid mesh or an error, never a panic, hang or huge allocation.
 #![no_main]
 use libfuzzer_sys::fuzz_target;
-use montelux::scene::load::obj::parse_obj;
+use montelux::scene::meshes::obj::parse_obj;
 use std::path::Path;
 
 fuzz_target!(|data: &[u8]| {

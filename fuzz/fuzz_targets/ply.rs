@@ -1,7 +1,7 @@
 //! PLY reader (ascii and binary): any bytes give a valid mesh or an error.
 #![no_main]
 use libfuzzer_sys::fuzz_target;
-use montelux::scene::load::ply::parse_ply;
+use montelux::scene::meshes::ply::parse_ply;
 use std::path::Path;
 
 fuzz_target!(|data: &[u8]| {

@@ -6,7 +6,7 @@
 #![no_main]
 use flate2::{write::ZlibEncoder, Compression};
 use libfuzzer_sys::fuzz_target;
-use montelux::scene::load::serialized::parse_serialized;
+use montelux::scene::meshes::serialized::parse_serialized;
 use std::io::Write;
 use std::path::Path;
 

@@ -1,7 +1,7 @@
 //! Interrupting the commands that load and render scenes (`render`, `info`): the first Ctrl-C
 //! (or SIGTERM, SIGHUP: `timeout`, a closed terminal) stops what is running at its next
 //! check — a scene load ends with an "interrupted" error (the loader polls the flag every few
-//! thousand elements or mesh records: `montelux::scene::load::options`), a render stops
+//! thousand elements or mesh records: `montelux::scene::load_options`), a render stops
 //! after its current pass and writes what it has —; the second exits at once, writing
 //! nothing. Either way the exit status is 130, as shells report SIGINT.
 

@@ -39,7 +39,7 @@ impl SceneError {
     pub fn io(file: impl AsRef<Path>, e: std::io::Error) -> Self {
         SceneError::new(format!("cannot read: {e}")).in_file(file)
     }
-    /// Loading was stopped by its interrupt check (`load::options`): Ctrl-C, a
+    /// Loading was stopped by its interrupt check (`load_options`): Ctrl-C, a
     /// KeyboardInterrupt.
     pub fn interrupted() -> Self {
         SceneError::new(INTERRUPTED)

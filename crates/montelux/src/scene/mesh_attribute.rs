@@ -95,7 +95,7 @@ pub fn eval_attribute_1(mesh: &TriangleMesh, attribute_index: usize, prim: u32, 
 mod tests {
     use super::*;
     use crate::geometry::{Accel, Ray, Shape};
-    use crate::scene::load::ply::read_ply;
+    use crate::scene::meshes::ply::read_ply;
 
     fn sphere_attribute_mesh() -> Option<TriangleMesh> {
         let p = montelux_testdata::shared("mitsuba-tests/tests/scenes/mesh_attributes/meshes/sphere_attribute.ply")?;

@@ -22,7 +22,7 @@ use glam::Vec3;
 
 use super::color::{spectrum_to_rgb, SpectrumRole};
 use super::error::{SceneError, SceneResult};
-use super::load::options::Interrupt;
+use super::load_options::Interrupt;
 use super::spectrum::{FloatParam, Spectrum, SpectrumParam};
 use super::texture::{Color, RenderTexture, Scalar};
 use crate::geometry::{Shape, Transform};

@@ -15,7 +15,8 @@ use glam::Vec3;
 
 use super::description::Scene;
 use super::error::{SceneError, SceneResult};
-use super::load::{mitsuba_xml, obj, ply, serialized, LoadOptions};
+use super::load::{mitsuba_xml, LoadOptions};
+use super::meshes::{obj, ply, serialized};
 
 /// The mesh formats a studio can be made for, by file extension.
 pub const MESH_EXTENSIONS: [&str; 3] = ["obj", "ply", "serialized"];
@@ -28,7 +29,7 @@ pub fn studio_for_mesh(path: &Path, params: &[(String, String)]) -> SceneResult<
     studio_for_mesh_with(path, &LoadOptions::new(params))
 }
 
-/// [`studio_for_mesh`] with an interrupt check (`load::options`).
+/// [`studio_for_mesh`] with an interrupt check (`load_options`).
 pub fn studio_for_mesh_with(path: &Path, options: &LoadOptions) -> SceneResult<Scene> {
     let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
     let interrupt = options.interrupt;

@@ -9,8 +9,8 @@ use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 
 use super::mitsuba_xml::{load_string, load_string_with};
-use super::options::{Interrupt, LoadOptions, POLL_EVERY};
-use super::{obj, ply, serialized};
+use crate::scene::load_options::{Interrupt, LoadOptions, POLL_EVERY};
+use crate::scene::meshes::{obj, ply, serialized};
 use crate::scene::studio::studio_for_mesh;
 use crate::scene::{load_file, load_file_with};
 

@@ -80,7 +80,7 @@ use crate::scene::spectrum::{Spectrum, SpectrumParam};
 use crate::scene::texture::RenderTexture;
 use crate::scene::textures::TexturePlugin;
 
-use super::options::{Interrupt, LoadOptions};
+use crate::scene::load_options::{Interrupt, LoadOptions};
 
 /// Load a scene file; `params` override its `<default>`s (like `mitsuba -D name=value`).
 pub fn load_file(path: &Path, params: &[(String, String)]) -> SceneResult<Scene> {

@@ -526,8 +526,8 @@ fn shared_scenes_load_and_match_their_files() {
     files.sort();
     assert_eq!(files.len(), 20);
     // the sphere.obj used everywhere, and the fragments' spheres
-    let sphere_tris = crate::scene::load::obj::read_obj(Path::new(&format!("{shared}/mitsuba-tests/common/meshes/sphere.obj"))).unwrap().triangle_count();
-    let attr_tris = crate::scene::load::ply::read_ply(Path::new(&format!("{dir}/mesh_attributes/meshes/sphere_attribute.ply"))).unwrap().triangle_count();
+    let sphere_tris = crate::scene::meshes::obj::read_obj(Path::new(&format!("{shared}/mitsuba-tests/common/meshes/sphere.obj"))).unwrap().triangle_count();
+    let attr_tris = crate::scene::meshes::ply::read_ply(Path::new(&format!("{dir}/mesh_attributes/meshes/sphere_attribute.ply"))).unwrap().triangle_count();
     for f in &files {
         let name = f.file_stem().unwrap().to_string_lossy().to_string();
         let r = load_file(f, &[]);
@@ -634,7 +634,7 @@ fn scene_mesh_attributes_scenes_keep_their_attributes() {
         let got: Vec<(&str, bool, usize, usize)> = m.attributes.iter().map(|a| (a.name.as_str(), a.per_face, a.channels, a.data.len())).collect();
         assert_eq!(got, [("vertex_color", false, 3, 3 * 1192), ("face_color", true, 3, 3 * 528), ("face_weight", true, 1, 528)], "{file}");
         // moved by to_world (translate 0 0 1), attributes as in the file
-        let raw = crate::scene::load::ply::read_ply(&dir.join("meshes/sphere_attribute.ply")).unwrap();
+        let raw = crate::scene::meshes::ply::read_ply(&dir.join("meshes/sphere_attribute.ply")).unwrap();
         assert!((m.positions[7] - (raw.positions[7] + Vec3::Z)).length() < 1e-6);
         assert_eq!(m.attributes, raw.attributes);
     }

@@ -1,12 +1,9 @@
-//! Readers of scene and mesh files, one a format.
+//! The reader of Mitsuba 3's XML scene files (syntax, references, defaults, includes,
+//! transforms; the plugins read their own parameters).
 
 pub mod mitsuba_xml;
-pub mod obj;
-pub mod options;
-pub mod ply;
-pub mod serialized;
 
-pub use options::{Interrupt, LoadOptions};
+pub use super::load_options::{Interrupt, LoadOptions};
 
 #[cfg(test)]
 mod hostile_tests;

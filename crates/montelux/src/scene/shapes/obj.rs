@@ -8,7 +8,7 @@
 
 use crate::geometry::{Shape, Transform};
 use crate::scene::error::SceneResult;
-use crate::scene::load::obj::read_obj_with;
+use crate::scene::meshes::obj::read_obj_with;
 use crate::scene::properties::{BuildContext, Properties};
 
 /// The `obj` plugin (parameters in the header).

@@ -8,7 +8,7 @@
 
 use crate::geometry::{Shape, Transform};
 use crate::scene::error::SceneResult;
-use crate::scene::load::ply::read_ply_with;
+use crate::scene::meshes::ply::read_ply_with;
 use crate::scene::properties::{BuildContext, Properties};
 
 /// The `ply` plugin (parameters in the header).

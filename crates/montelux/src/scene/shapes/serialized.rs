@@ -9,7 +9,7 @@
 
 use crate::geometry::{Shape, Transform};
 use crate::scene::error::SceneResult;
-use crate::scene::load::serialized::read_serialized_with;
+use crate::scene::meshes::serialized::read_serialized_with;
 use crate::scene::properties::{BuildContext, Properties};
 
 /// The `serialized` plugin (parameters in the header).

@@ -10,7 +10,7 @@
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use super::super::error::{SceneError, SceneResult};
+use super::error::{SceneError, SceneResult};
 
 /// Elements, records or objects between two polls of the interrupt check.
 pub const POLL_EVERY: usize = 4096;

@@ -30,11 +30,11 @@ use flate2::write::ZlibEncoder;
 use flate2::Compression;
 use glam::{Vec2, Vec3};
 
-use super::options::Interrupt;
 use crate::geometry::mesh::TriangleMesh;
 use crate::input::bounded::MAX_MESH_BYTES;
 use crate::input::{excerpt, read_bounded};
 use crate::scene::error::{SceneError, SceneResult};
+use crate::scene::load_options::Interrupt;
 
 /// Most bytes a mesh's stream may inflate to per compressed byte (plus [`INFLATION_SLACK`]).
 pub const MAX_INFLATION: u64 = 64;
@@ -303,7 +303,7 @@ pub(crate) fn encode(meshes: &[TriangleMesh], version: u16, double: bool) -> Vec
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::load::ply::tests::{mutate, shared, Rng};
+    use crate::scene::meshes::ply::tests::{mutate, shared, Rng};
 
     fn meshes() -> Vec<TriangleMesh> {
         let mut plain = TriangleMesh::cube();

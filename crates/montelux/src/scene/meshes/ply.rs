@@ -46,11 +46,11 @@ use std::path::Path;
 
 use glam::{Vec2, Vec3};
 
-use super::options::Interrupt;
 use crate::geometry::mesh::{MeshAttribute, TriangleMesh};
 use crate::input::bounded::MAX_MESH_BYTES;
 use crate::input::{excerpt, excerpt_bytes, read_bounded};
 use crate::scene::error::{SceneError, SceneResult};
+use crate::scene::load_options::Interrupt;
 
 /// Longest header accepted: a file without `end_header` in its first 64 KiB is not a PLY.
 pub const MAX_HEADER_BYTES: usize = 64 << 10;

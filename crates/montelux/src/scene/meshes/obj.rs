@@ -16,11 +16,11 @@ use std::path::Path;
 
 use glam::{Vec2, Vec3};
 
-use super::options::Interrupt;
 use crate::geometry::mesh::TriangleMesh;
 use crate::input::bounded::MAX_MESH_BYTES;
 use crate::input::{excerpt, read_bounded};
 use crate::scene::error::{SceneError, SceneResult};
+use crate::scene::load_options::Interrupt;
 
 /// Read and parse an OBJ file (a regular file of at most `input::bounded::MAX_MESH_BYTES`).
 pub fn read_obj(path: &Path) -> SceneResult<TriangleMesh> {
@@ -202,7 +202,7 @@ fn parse(text: &str, interrupt: Interrupt) -> SceneResult<TriangleMesh> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::load::ply::tests::{mutate, shared, Rng};
+    use crate::scene::meshes::ply::tests::{mutate, shared, Rng};
 
     /// Corners of the faces (`f` lines) and vertices (`v` lines) in an OBJ file, counted
     /// from the file itself: (positions, triangles after fan triangulation).
