@@ -58,7 +58,7 @@ pub(crate) fn resolve_method(
 /// which keyword picks one.
 pub(crate) fn check_scene_integrator(world: &World, choice: &MethodChoice) -> PyResult<()> {
     let kind = world.scene_integrator.kind.as_str();
-    if choice.integrator.is_none() && choice.strategy.is_none() && !matches!(kind, "path" | "direct") {
+    if choice.integrator.is_none() && choice.strategy.is_none() && IntegratorKind::of_scene(&world.scene_integrator).is_none() {
         return Err(value_error(format!("the scene's integrator \"{kind}\" is not supported yet; pass integrator=\"path\" or integrator=\"direct\"")));
     }
     Ok(())
