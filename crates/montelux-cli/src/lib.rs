@@ -2,6 +2,7 @@
 //! every computation is the engine's. A library, so that the Rust binary (`main.rs`) and the
 //! Python package's `montelux` command (`montelux-py`) are the same program, flag for flag.
 
+mod defines;
 mod demo;
 mod expression;
 mod interrupt;
@@ -144,20 +145,8 @@ struct InfoArgs {
     define: Vec<String>,
 }
 
-fn parse_defines(defs: &[String]) -> Result<Vec<(String, String)>> {
-    defs.iter()
-        .map(|d| {
-            let (k, v) = d.split_once('=').with_context(|| format!("-D {d}: expected NAME=VALUE"))?;
-            if k.is_empty() {
-                bail!("-D {d}: the parameter name is empty");
-            }
-            Ok((k.to_string(), v.to_string()))
-        })
-        .collect()
-}
-
 fn run_info(a: &InfoArgs) -> Result<()> {
-    let params = parse_defines(&a.define)?;
+    let params = defines::parse_defines(&a.define)?;
     interrupt::install(ProgressBar::hidden());
     let t = Instant::now();
     let scene = interrupt::load_scene(a.scene.as_deref(), &params)?;
@@ -221,7 +210,16 @@ pub(crate) struct ConvergenceArgs {
 fn run_convergence(a: &ConvergenceArgs) -> Result<()> {
     let expression = match &a.target {
         Some(t) if !scene_study::is_scene(t) => t,
-        scene => return scene_study::run_scene_convergence(a, scene.as_deref()),
+        scene => {
+            let what = scene.as_deref().unwrap_or("the built-in Cornell box");
+            if a.exact.is_some() {
+                bail!("--exact applies to an integrand; {what} is a scene (compare against --reference instead)");
+            }
+            if !a.domain.domain.is_empty() || a.domain.dim.is_some() {
+                bail!("--domain and --dim apply to an integrand; {what} is a scene");
+            }
+            return scene_study::run_scene_convergence(&a.scene, scene.as_deref());
+        }
     };
     if let Some(flag) = a.scene.first_given() {
         bail!("{flag} applies to a scene (a first argument ending in .xml, or none for the built-in Cornell box), not to the integrand {expression}");

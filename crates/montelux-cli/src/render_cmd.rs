@@ -256,7 +256,7 @@ fn progress_bar(quiet: bool) -> ProgressBar {
 }
 
 pub fn run(a: &RenderArgs) -> Result<()> {
-    let params = super::parse_defines(&a.define)?;
+    let params = crate::defines::parse_defines(&a.define)?;
     check_flags(a)?;
     let (exr_path, png_path) = output_paths(a)?;
     for path in [&exr_path, &png_path] {

@@ -24,7 +24,7 @@ fn parse_strategy(s: &str) -> Result<Strategy, String> {
 
 /// The scene (file or built-in box) and the name to call it by.
 fn load_scene(path: Option<&Path>, define: &[String]) -> Result<(Scene, String)> {
-    let params = super::parse_defines(define)?;
+    let params = crate::defines::parse_defines(define)?;
     match path {
         Some(p) => Ok((montelux::scene::load_file(p, &params)?, p.display().to_string())),
         None => Ok((Scene::cornell_box_with(&params).context("the built-in Cornell box")?, "the built-in Cornell box".to_string())),
@@ -186,15 +186,7 @@ fn scene_method(a: &SceneConvergenceArgs, scene: &Scene) -> Result<Method> {
 }
 
 /// `montelux convergence [scene.xml] …`: the scene file, or None for the built-in box.
-pub fn run_scene_convergence(a: &super::ConvergenceArgs, scene_file: Option<&str>) -> Result<()> {
-    let s = &a.scene;
-    let what = scene_file.unwrap_or("the built-in Cornell box");
-    if a.exact.is_some() {
-        bail!("--exact applies to an integrand; {what} is a scene (compare against --reference instead)");
-    }
-    if !a.domain.domain.is_empty() || a.domain.dim.is_some() {
-        bail!("--domain and --dim apply to an integrand; {what} is a scene");
-    }
+pub fn run_scene_convergence(s: &SceneConvergenceArgs, scene_file: Option<&str>) -> Result<()> {
     let output = s.output.clone().unwrap_or_else(|| PathBuf::from("conv.png"));
     check_output(&output, "-o")?;
     let spp: Vec<u32> = s.spp.clone().unwrap_or_else(|| (0..=8).map(|k| 1u32 << k).collect());

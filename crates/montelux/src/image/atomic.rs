@@ -17,7 +17,7 @@ use std::path::{Path, PathBuf};
 
 use tempfile::TempPath;
 
-use super::ImageError;
+use super::raster::ImageError;
 
 /// A new, exclusively created temporary file beside `path` (removed when dropped).
 fn temp_file(path: &Path) -> Result<tempfile::NamedTempFile, ImageError> {

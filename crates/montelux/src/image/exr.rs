@@ -20,7 +20,8 @@ use std::path::Path;
 use ::exr::prelude::traits::{ReadChannels, ReadLayers, WritableImage};
 use ::exr::prelude::{read, AnyChannel, AnyChannels, Encoding, FlatSamples, Image as ExrImage, Layer, LayerAttributes, Text, Vec2};
 
-use super::{atomic, check_shape, Image, ImageError, MAX_DIMENSION, MAX_SAMPLES};
+use super::atomic;
+use super::raster::{check_shape, Image, ImageError, MAX_DIMENSION, MAX_SAMPLES};
 
 /// Most bytes of samples the headers may declare per byte of the file.
 pub const MAX_EXPANSION: usize = 4096;

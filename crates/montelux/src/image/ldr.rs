@@ -13,8 +13,8 @@ use ::image::codecs::png::PngEncoder;
 use ::image::{DynamicImage, ExtendedColorType, ImageEncoder, ImageFormat};
 use rayon::prelude::*;
 
+use super::raster::{names, Image, ImageError, WriteOptions};
 use super::tonemap::{quantize_colour, quantize_linear, srgb_decode, srgb_decode_table_u8};
-use super::{names, Image, ImageError, WriteOptions};
 
 fn layout(colour: bool, alpha: bool) -> Vec<String> {
     match (colour, alpha) {

@@ -7,7 +7,7 @@
 
 use std::path::Path;
 
-use super::{check_shape, names, Image, ImageError};
+use super::raster::{check_shape, names, Image, ImageError};
 
 struct Header<'a> {
     bytes: &'a [u8],

@@ -18,7 +18,8 @@ use plotters::prelude::*;
 use plotters::style::{register_font, FontStyle};
 use plotters_backend::{BackendCoord, DrawingErrorKind};
 
-use super::{srgb_decode, Image, ImageError};
+use super::raster::{Image, ImageError};
+use super::tonemap::srgb_decode;
 
 /// A linear RGB colour.
 pub type Rgb = [f32; 3];

@@ -31,10 +31,12 @@
 //! the efficiency ratio measured directly, with no assumption that variance falls as 1/n.
 //! Passes are never cut short, so the times overshoot the budget a little (reported).
 
+use super::error::RenderError;
 use super::film::Film;
-use super::method::{Method, Strategy};
+use super::method::Method;
 use super::render_loop::{render, RenderOptions, RenderOutput};
-use super::world::{RenderError, World};
+use super::strategy::Strategy;
+use super::world::World;
 #[cfg(feature = "plot")]
 use crate::image::plot::{paste, sheet, text_size, Label};
 #[cfg(feature = "plot")]

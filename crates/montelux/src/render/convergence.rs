@@ -11,9 +11,10 @@
 //! bias (filter, sampling details): the RMSE then levels off where the bias dominates.
 
 use super::compare::{derive_seed, with_pool};
+use super::error::RenderError;
 use super::method::Method;
 use super::render_loop::{render, RenderOptions};
-use super::world::{RenderError, World};
+use super::world::World;
 #[cfg(feature = "plot")]
 use crate::image::plot::{row, LineStyle, LogLogPlot, Marker, Series};
 #[cfg(feature = "plot")]
@@ -216,7 +217,7 @@ fn panel(title: &str, x_label: &str, x: &[f64], y: &[f64], fitted: f64) -> LogLo
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::render::Strategy;
+    use crate::render::strategy::Strategy;
     use crate::scene::Scene;
 
     fn tiny_world() -> World {

@@ -3,7 +3,10 @@
 //! Direct illumination, L = Le + ∫ f Le cos θ dω, by five strategies (all unbiased for the
 //! same quantity; see direct.rs), and global illumination by the path tracer (path.rs).
 
-pub use super::strategy::{Heuristic, Strategy};
+use super::sampler::Sampler;
+use super::strategy::{Heuristic, Strategy};
+use super::world::World;
+use crate::geometry::Ray;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Method {
@@ -32,7 +35,7 @@ impl Method {
 
     /// Radiance along a camera ray.
     #[inline]
-    pub fn radiance(&self, world: &super::World, ray: &crate::geometry::Ray, sampler: &mut super::sampler::Sampler) -> glam::Vec3 {
+    pub fn radiance(&self, world: &World, ray: &Ray, sampler: &mut Sampler) -> glam::Vec3 {
         // a sensor measuring over a surface (irradiancemeter) draws its own ray and weight
         if let Some((ray, weight)) = world.camera.sample(ray, world.geometry(), &mut || sampler.next_2d()) {
             return self.estimate(world, &ray, sampler) * weight;
@@ -42,7 +45,7 @@ impl Method {
 
     /// Radiance along a ray, by this estimator.
     #[inline]
-    fn estimate(&self, world: &super::World, ray: &crate::geometry::Ray, sampler: &mut super::sampler::Sampler) -> glam::Vec3 {
+    fn estimate(&self, world: &World, ray: &Ray, sampler: &mut Sampler) -> glam::Vec3 {
         match *self {
             Method::Direct { strategy, heuristic, emitter_samples, bsdf_samples, hide_emitters } => {
                 super::direct::radiance(world, ray, sampler, strategy, heuristic, emitter_samples, bsdf_samples, hide_emitters)

@@ -30,10 +30,11 @@ pub mod world;
 
 pub use error::RenderError;
 pub use film::Film;
-pub use method::{Method, Strategy};
+pub use method::Method;
 pub use render_loop::{render, Progress, RenderOptions, RenderOutput, StopReason, MAX_THREADS, UNBOUNDED_SPP};
 pub use request::{IntegratorKind, MethodChoice, RenderRequest};
 pub use sampler::SamplerType;
+pub use strategy::Strategy;
 pub use world::World;
 
 #[cfg(test)]

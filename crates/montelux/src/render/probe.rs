@@ -10,9 +10,11 @@
 use glam::{Vec2, Vec3};
 
 use super::direct::{reflected, ShadingPoint};
-use super::method::{Heuristic, Method, Strategy};
+use super::error::RenderError;
+use super::method::Method;
 use super::sampler::Sampler;
-use super::world::{RenderError, World};
+use super::strategy::{Heuristic, Strategy};
+use super::world::World;
 use crate::geometry::frame::Frame;
 use crate::geometry::{Hit, Ray};
 use crate::mc::estimate::EstimateN;

@@ -26,13 +26,14 @@ use std::time::Instant;
 use rayon::prelude::*;
 
 use super::checkpoints::Checkpoints;
+use super::error::RenderError;
 use super::film::{Film, PixelSums, Reconstruction, Tile, LUMINANCE, TILE_SIZE, WINDOW_BUDGET};
 use super::flushes::Flushes;
 use super::method::Method;
 use super::sampler::{Sampler, SamplerType};
 use super::splat::Splat;
 use super::tile_window::TileWindow;
-use super::world::{RenderError, World};
+use super::world::World;
 
 /// The spp goal of a render that runs until its time limit is spent (no sample goal).
 pub const UNBOUNDED_SPP: u32 = u32::MAX;

@@ -11,11 +11,13 @@
 //!   else the scene's sampler count.
 //! * seed and sampler: the scene's `<sampler>` unless given.
 
+use super::error::RenderError;
 use super::film::Reconstruction;
-use super::method::{Heuristic, Method, Strategy};
+use super::method::Method;
 use super::render_loop::{RenderOptions, UNBOUNDED_SPP};
 use super::sampler::SamplerType;
-use super::world::{RenderError, World};
+use super::strategy::{Heuristic, Strategy};
+use super::world::World;
 use crate::scene::Integrator;
 
 /// The two integrators the renderer evaluates.

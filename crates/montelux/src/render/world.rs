@@ -11,7 +11,7 @@
 use glam::{Vec2, Vec3};
 
 use super::camera::CameraModel;
-pub use super::error::RenderError;
+use super::error::RenderError;
 use super::filter::PixelFilter;
 use super::light::{AreaLight, ConstantLight, DirectionalLight, EnvmapLight, Light, LightContext, LightSelection, PointLight, SpotLight};
 use crate::geometry::frame::Frame;
@@ -69,7 +69,7 @@ pub struct World {
     pub scene_spp: u32,
     pub scene_seed: u32,
     /// The scene's `<sampler>` type, as the camera samples it draws.
-    pub scene_sampler: super::SamplerType,
+    pub scene_sampler: super::sampler::SamplerType,
     pub scene_integrator: crate::scene::Integrator,
 }
 
@@ -232,7 +232,7 @@ impl World {
             crop,
             scene_spp: scene.sensor.sampler.sample_count,
             scene_seed: scene.sensor.sampler.seed,
-            scene_sampler: super::SamplerType::from_scene(scene.sensor.sampler.kind),
+            scene_sampler: super::sampler::SamplerType::from_scene(scene.sensor.sampler.kind),
             scene_integrator: scene.integrator.clone(),
         })
     }

@@ -18,7 +18,7 @@ impl Scene {
     }
 
     /// The Cornell box with its `<default>`s overridden (`spp`, `res`, `max_depth`).
-    pub fn cornell_box_with(params: &[(String, String)]) -> crate::scene::SceneResult<Scene> {
+    pub fn cornell_box_with(params: &[(String, String)]) -> super::error::SceneResult<Scene> {
         mitsuba_xml::load_string(CORNELL_BOX_XML, Path::new("."), params)
     }
 }

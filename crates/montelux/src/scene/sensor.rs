@@ -8,11 +8,10 @@
 
 use std::sync::Arc;
 
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 
-use super::sensors::SensorModel;
 use super::settings::Sampler;
-use crate::geometry::Transform;
+use crate::geometry::{Ray, Shape, Transform};
 
 /// Which extent of the film `fov` spans (Mitsuba's `fov_axis`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -152,4 +151,20 @@ pub struct Sensor {
     pub camera: Camera,
     pub film: Film,
     pub sampler: Sampler,
+}
+
+/// A sensor that generates its own rays (not in the hot loop: one call per camera sample).
+pub trait SensorModel: Send + Sync + std::fmt::Debug {
+    /// Mitsuba's plugin name.
+    fn kind(&self) -> &'static str;
+    /// Sensor to world (its origin and +z viewing direction, for summaries).
+    fn to_world(&self) -> &Transform;
+    /// The ray through film position (x, y) (pixels of the full film).
+    fn ray(&self, x: f32, y: f32) -> Ray;
+    /// For sensors that need more random numbers than the film position (a point and a
+    /// direction on a surface): the sample's ray and its weight, drawing 2-D uniforms from
+    /// `next_2d`; `shapes` are the scene's, by index. None: `ray(x, y)` as it is, weight 1.
+    fn sample(&self, _film_ray: &Ray, _shapes: &[Shape], _next_2d: &mut dyn FnMut() -> Vec2) -> Option<(Ray, f32)> {
+        None
+    }
 }

@@ -19,8 +19,8 @@ use std::sync::Arc;
 
 use glam::{Vec2, Vec3};
 
+use super::sample::{LightContext, LightSample};
 use super::triangles::EmitterTriangles;
-use super::{LightContext, LightSample};
 use crate::geometry::Shape;
 use crate::scene::texture::Color;
 

@@ -4,7 +4,7 @@
 
 use glam::{Vec2, Vec3};
 
-use super::LightSample;
+use super::sample::LightSample;
 use crate::mc::warp;
 
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -9,7 +9,7 @@
 
 use glam::Vec3;
 
-use super::LightSample;
+use super::sample::LightSample;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DirectionalLight {

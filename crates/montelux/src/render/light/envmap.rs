@@ -31,7 +31,7 @@
 
 use glam::{DVec2, DVec3, Mat4, Vec2, Vec3};
 
-use super::LightSample;
+use super::sample::LightSample;
 use crate::geometry::Transform;
 use crate::image::Image;
 use crate::mc::distribution::Piecewise2D;

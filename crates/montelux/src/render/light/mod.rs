@@ -47,6 +47,7 @@ mod constant;
 mod directional;
 mod envmap;
 mod point;
+mod sample;
 mod spot;
 #[cfg(test)]
 mod tests;
@@ -61,11 +62,11 @@ pub use constant::ConstantLight;
 pub use directional::DirectionalLight;
 pub use envmap::EnvmapLight;
 pub use point::PointLight;
+pub use sample::{LightContext, LightSample};
 pub use spot::SpotLight;
 
-use crate::geometry::{Bounds3, Shape};
+use crate::geometry::Bounds3;
 use crate::mc::distribution::Discrete;
-use crate::scene::texture::RenderTexture;
 
 #[derive(Clone, Debug)]
 pub enum Light {
@@ -75,30 +76,6 @@ pub enum Light {
     Directional(DirectionalLight),
     Constant(ConstantLight),
     Envmap(Arc<EnvmapLight>),
-}
-
-/// What lights read of the world: the shapes (area lights) and the textures (textured
-/// area lights, spot projections).
-#[derive(Clone, Copy, Debug)]
-pub struct LightContext<'a> {
-    pub shapes: &'a [Shape],
-    pub textures: &'a [RenderTexture],
-}
-
-/// A direction towards a light from a reference point.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct LightSample {
-    /// Unit direction from the reference point to the light.
-    pub wi: Vec3,
-    /// The point on the light (for shadow rays); unused when `infinite`.
-    pub p: Vec3,
-    /// Radiance arriving along −wi (for a Dirac light: the irradiance it delivers).
-    pub radiance: Vec3,
-    /// Solid-angle density of wi (1 for Dirac lights).
-    pub pdf: f32,
-    pub delta: bool,
-    /// At infinite distance (environment, directional): the shadow ray has no end.
-    pub infinite: bool,
 }
 
 impl Light {

@@ -4,7 +4,7 @@
 
 use glam::Vec3;
 
-use super::LightSample;
+use super::sample::LightSample;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PointLight {

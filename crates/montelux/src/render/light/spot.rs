@@ -21,7 +21,7 @@
 
 use glam::{Mat4, Vec2, Vec3};
 
-use super::{LightContext, LightSample};
+use super::sample::{LightContext, LightSample};
 use crate::geometry::Transform;
 use crate::scene::texture::Color;
 

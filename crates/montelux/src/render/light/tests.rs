@@ -15,7 +15,8 @@ use crate::image::{write_image, Image, WriteOptions};
 use crate::mc::chi2::{chi_square, pdf_integral_sphere, sidak_alpha, test_sphere_sampler};
 use crate::mc::estimate::EstimateN;
 use crate::mc::rng::Pcg32;
-use crate::render::method::{Method, Strategy};
+use crate::render::method::Method;
+use crate::render::strategy::Strategy;
 use crate::render::{probe, World};
 use crate::scene::load_string;
 

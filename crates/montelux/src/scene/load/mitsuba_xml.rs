@@ -862,9 +862,9 @@ struct Builder<'p> {
     objects: usize,
     shapes: Vec<SceneShape>,
     bsdfs: Vec<SceneBsdf>,
-    bsdf_origins: Vec<crate::scene::Origin>,
+    bsdf_origins: Vec<crate::scene::properties::Origin>,
     emitters: Vec<Emitter>,
-    emitter_origins: Vec<crate::scene::Origin>,
+    emitter_origins: Vec<crate::scene::properties::Origin>,
     textures: Vec<SceneTexture>,
     /// `textures` as the renderer evaluates them, a zero constant for those it cannot.
     all_textures: Vec<RenderTexture>,
