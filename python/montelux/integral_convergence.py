@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import _core
+import montelux._core as _core
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
