@@ -98,4 +98,4 @@ def test_a_render_without_error_bars_has_the_same_image_and_no_stderr(tmp_path):
     assert np.array_equal(with_bars.image, without.image)
     assert np.isfinite(with_bars.stderr).all() and np.isnan(without.stderr).all()
     without.save(tmp_path / "box.exr")
-    assert ml.read_image(tmp_path / "box.exr")[1] == ["R", "G", "B", "spp"]
+    assert ml.read_image(tmp_path / "box.exr")[1] == ["R", "G", "B"]

@@ -262,8 +262,9 @@ impl PyRender {
 
     /// Write the render to an image file, atomically, in the format of its extension.
     ///
-    /// ``.exr`` stores ``R G B`` plus ``stderr.R stderr.G stderr.B`` (not for a render made
-    /// with ``error_bars=False``) and ``spp`` (all float32); ``.pfm`` the colour only; ``.png`` the colour multiplied by
+    /// ``.exr`` stores ``R G B`` plus ``stderr.R stderr.G stderr.B`` and ``spp`` (all
+    /// float32; ``R G B`` only for a render made with ``error_bars=False``, as
+    /// ``montelux render --no-error-bars`` writes it); ``.pfm`` the colour only; ``.png`` the colour multiplied by
     /// ``2**exposure``, sRGB-encoded and clamped to [0, 1].
     ///
     /// Parameters
