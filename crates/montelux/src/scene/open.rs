@@ -15,7 +15,7 @@ pub fn load_file(path: &Path, params: &[(String, String)]) -> SceneResult<Scene>
     load_file_with(path, &LoadOptions::new(params))
 }
 
-/// [`load_file`] with an interrupt check (`options.interrupt`, see load/options.rs).
+/// [`load_file`] with an interrupt check (`options.interrupt`, see load_options.rs).
 pub fn load_file_with(path: &Path, options: &LoadOptions) -> SceneResult<Scene> {
     let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
     if MESH_EXTENSIONS.contains(&ext.as_str()) {

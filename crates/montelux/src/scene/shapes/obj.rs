@@ -1,4 +1,4 @@
-//! `obj`: a Wavefront OBJ mesh (scene/load/obj.rs).
+//! `obj`: a Wavefront OBJ mesh (scene/meshes/obj.rs).
 //!
 //! | parameter | type | default | meaning |
 //! |---|---|---|---|

@@ -1,4 +1,4 @@
-//! `ply`: a PLY mesh, ASCII or binary (scene/load/ply.rs).
+//! `ply`: a PLY mesh, ASCII or binary (scene/meshes/ply.rs).
 //!
 //! | parameter | type | default | meaning |
 //! |---|---|---|---|

@@ -1,5 +1,5 @@
 //! `serialized`: one mesh of a Mitsuba 0.x `.serialized` file (zlib-compressed records;
-//! scene/load/serialized.rs).
+//! scene/meshes/serialized.rs).
 //!
 //! | parameter | type | default | meaning |
 //! |---|---|---|---|
