@@ -18,14 +18,14 @@
 
 use glam::Vec3;
 
-use super::light::Light;
+use super::light::{Emission, Emitter};
 use super::sampler::Sampler;
 use super::strategy::{Heuristic, Strategy};
 use super::world::{Interaction, World};
 use crate::geometry::frame::Frame;
 use crate::geometry::{Hit, Ray};
 use crate::mc::warp;
-use crate::scene::material::{Material, MaterialContext};
+use crate::scene::{Bsdf, Material, MaterialContext};
 
 /// A point to shade: where, its frame, the direction towards the viewer (local) and the
 /// material (by value, so probes can shade a virtual surface).
@@ -134,7 +134,7 @@ fn direction_sample(sp: &ShadingPoint, ctx: &MaterialContext, strategy: Strategy
             let (wo, pdf) = if strategy == Strategy::HemisphereUniform {
                 (warp::uniform_hemisphere(u2.as_dvec2()).as_vec3(), 0.5 * std::f32::consts::FRAC_1_PI)
             } else {
-                let w = crate::scene::material::cosine_hemisphere(u2);
+                let w = crate::scene::bsdf::cosine::cosine_hemisphere(u2);
                 (w, w.z * std::f32::consts::FRAC_1_PI)
             };
             if !(pdf > 0.0) {
@@ -217,6 +217,6 @@ pub fn reflected(
 }
 
 /// Whether a light is at a point (used by probes and tests).
-pub fn is_dirac(light: &Light) -> bool {
+pub fn is_dirac(light: &Emitter) -> bool {
     light.is_delta()
 }

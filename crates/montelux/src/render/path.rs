@@ -14,6 +14,7 @@ use super::sampler::Sampler;
 use super::strategy::Heuristic;
 use super::world::World;
 use crate::geometry::Ray;
+use crate::scene::Bsdf;
 
 pub fn radiance(world: &World, camera_ray: &Ray, sampler: &mut Sampler, max_depth: i32, rr_depth: i32, hide_emitters: bool) -> Vec3 {
     if max_depth == 0 {

@@ -18,8 +18,10 @@ use super::world::World;
 use crate::geometry::frame::Frame;
 use crate::geometry::{Hit, Ray};
 use crate::mc::estimate::EstimateN;
-use crate::scene::material::{Material, MaterialContext, SurfaceContext};
+use crate::scene::bsdf::diffuse::Diffuse;
 use crate::scene::texture::Color;
+use crate::scene::texture::SurfaceContext;
+use crate::scene::{Material, MaterialContext};
 
 fn check(p: Vec3, d: Vec3, n: u64, what: &str) -> Result<Vec3, RenderError> {
     if n == 0 {
@@ -66,7 +68,7 @@ pub fn irradiance(world: &World, point: Vec3, normal: Vec3, n: u64, strategy: St
         shape: u32::MAX,
         prim: 0,
     };
-    let white = Material::Diffuse { reflectance: Color::Constant(Vec3::ONE) };
+    let white = Material::Diffuse(Diffuse { reflectance: Color::Constant(Vec3::ONE) });
     let frame = Frame::from_normal(nrm);
     let ctx = MaterialContext::flat(SurfaceContext::new(Vec2::ZERO, &world.textures), frame);
     let sp = ShadingPoint { hit: &hit, frame, wi: Vec3::Z, material: &white, ctx };

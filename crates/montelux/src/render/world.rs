@@ -13,14 +13,13 @@ use glam::{Vec2, Vec3};
 use super::camera::CameraModel;
 use super::error::RenderError;
 use super::filter::PixelFilter;
-use super::light::{AreaLight, ConstantLight, DirectionalLight, EnvmapLight, Light, LightContext, LightSelection, PointLight, SpotLight};
+use super::light::{Emission, LightContext, LightSelection};
 use crate::geometry::frame::Frame;
 use crate::geometry::{Accel, Hit, Ray, Shape};
+use crate::scene::bsdf::diffuse::Diffuse;
 use crate::scene::bsdf::normalmap;
-use crate::scene::color::{spectrum_to_rgb, SpectrumRole};
-use crate::scene::material::{Material, MaterialContext, SurfaceContext};
-use crate::scene::texture::{Color, RenderTexture};
-use crate::scene::{Emitter, Scene, SpectrumParam};
+use crate::scene::texture::{Color, ConstantTexture, RenderTexture, SurfaceContext};
+use crate::scene::{Bsdf, Emitter, Material, MaterialContext, Scene};
 
 /// What is attached to one shape.
 #[derive(Clone, Copy, Debug)]
@@ -55,7 +54,7 @@ pub struct World {
     pub materials: Vec<Material>,
     /// Per material: whether it has a non-Dirac component (`Material::is_smooth`).
     pub smooth: Vec<bool>,
-    pub lights: Vec<Light>,
+    pub lights: Vec<Emitter>,
     /// Which light a light sample uses (pmf ∝ power, mixed with uniform).
     pub light_selection: LightSelection,
     /// The environment light (constant or envmap), if any: radiance of escaped rays.
@@ -71,26 +70,6 @@ pub struct World {
     /// The scene's `<sampler>` type, as the camera samples it draws.
     pub scene_sampler: super::sampler::SamplerType,
     pub scene_integrator: crate::scene::Integrator,
-}
-
-fn rgb(s: &SpectrumParam, role: SpectrumRole, textures: &[Option<RenderTexture>], what: &str) -> Result<Color, RenderError> {
-    match s {
-        SpectrumParam::Value(v) => {
-            spectrum_to_rgb(v, role).map(|c| Color::Constant(Vec3::from(c))).map_err(|e| RenderError::Unsupported(format!("{what}: {e}; this spectrum")))
-        }
-        SpectrumParam::Texture(i) => match textures.get(*i) {
-            Some(Some(RenderTexture::MeshAttribute { .. })) => Err(RenderError::Unsupported(format!("{what}: a mesh_attribute texture here"))),
-            Some(Some(_)) => Ok(Color::Texture(*i as u32)),
-            _ => Err(RenderError::Unsupported(format!("{what}: this texture kind"))),
-        },
-    }
-}
-
-fn constant_rgb(s: &SpectrumParam, role: SpectrumRole, what: &str) -> Result<Vec3, RenderError> {
-    match s {
-        SpectrumParam::Value(v) => spectrum_to_rgb(v, role).map(Vec3::from).map_err(|e| RenderError::Unsupported(format!("{what}: {e}; this spectrum"))),
-        SpectrumParam::Texture(_) => Err(RenderError::Unsupported(format!("{what}: a textured value"))),
-    }
 }
 
 /// The material of scene BSDF `i` for the shape `user`, or the error naming the shape and
@@ -125,8 +104,10 @@ impl World {
         // the shape is an area emitter (its shape.cpp)
         const DEFAULT_MATERIAL: u32 = 0;
         const DEFAULT_EMITTER_MATERIAL: u32 = 1;
-        let mut materials: Vec<Material> =
-            vec![Material::Diffuse { reflectance: Color::Constant(Vec3::splat(0.5)) }, Material::Diffuse { reflectance: Color::Constant(Vec3::ZERO) }];
+        let mut materials: Vec<Material> = vec![
+            Material::Diffuse(Diffuse { reflectance: Color::Constant(Vec3::splat(0.5)) }),
+            Material::Diffuse(Diffuse { reflectance: Color::Constant(Vec3::ZERO) }),
+        ];
         let mut leaf_index: Vec<Option<u32>> = vec![None; scene.bsdfs.len()];
         let mut leaf = |i: usize, materials: &mut Vec<Material>, who: &str| -> Result<u32, RenderError> {
             if let Some(m) = leaf_index[i] {
@@ -150,69 +131,39 @@ impl World {
                 None if s.emitter.is_some() => (DEFAULT_EMITTER_MATERIAL, None),
                 None => (DEFAULT_MATERIAL, None),
                 // a twosided at the top: a front and a back material (see `ShapeInfo`)
-                Some(b) => match (scene.bsdfs[b].kind.as_str(), scene.bsdfs[b].nested.as_slice()) {
-                    ("twosided", &[front]) => (leaf(front, &mut materials, &who)?, Some(leaf(front, &mut materials, &who)?)),
-                    ("twosided", &[front, back]) => (leaf(front, &mut materials, &who)?, Some(leaf(back, &mut materials, &who)?)),
+                Some(b) => match (&scene.bsdfs[b].material, scene.bsdfs[b].nested.as_slice()) {
+                    (Ok(Material::TwoSided(_)), &[front]) => (leaf(front, &mut materials, &who)?, Some(leaf(front, &mut materials, &who)?)),
+                    (Ok(Material::TwoSided(_)), &[front, back]) => (leaf(front, &mut materials, &who)?, Some(leaf(back, &mut materials, &who)?)),
                     _ => (leaf(b, &mut materials, &who)?, None),
                 },
             };
             let light = match s.emitter {
                 None => None,
-                Some(e) => match &scene.emitters[e] {
-                    Emitter::Area { radiance, .. } => {
-                        let radiance = rgb(radiance, SpectrumRole::Emission, &scene_textures, &format!("area emitter radiance of {who}"))?;
-                        lights.push(Light::Area(AreaLight::new(k as u32, &s.shape, radiance, s.flip_normals)));
-                        Some((lights.len() - 1) as u32)
-                    }
-                    other => return Err(RenderError::Unsupported(format!("emitter \"{}\" on {who}", other.kind()))),
-                },
+                Some(e) => {
+                    let emitter = &scene.emitters[e];
+                    let mut light = emitter.emitter.clone().map_err(|u| RenderError::Unsupported(format!("{} (the emitter of {who})", u.message(&who))))?;
+                    light.on_shape(k as u32, &s.shape, s.flip_normals);
+                    lights.push(light);
+                    Some((lights.len() - 1) as u32)
+                }
             };
             shapes.push(ShapeInfo { front, back, light, flip: s.flip_normals });
             geometry.push(s.shape.clone());
         }
 
         let mut environment = None;
-        for (k, e) in scene.emitters.iter().enumerate() {
-            match e {
-                Emitter::Area { .. } => {}
-                Emitter::Point { position, intensity } => {
-                    let intensity = constant_rgb(intensity, SpectrumRole::Emission, "point emitter intensity")?;
-                    lights.push(Light::Point(PointLight { position: *position, intensity }));
+        for (k, e) in scene.emitters.iter().enumerate().filter(|(_, e)| !e.on_surface) {
+            let light = e.emitter.clone().map_err(|u| RenderError::Unsupported(u.message(&format!("emitter {k} ({})", e.kind))))?;
+            if light.is_environment() {
+                if environment.is_some() {
+                    return Err(RenderError::Unsupported("more than one environment emitter".into()));
                 }
-                Emitter::Spot { to_world, intensity, cutoff_angle, beam_width, texture } => {
-                    let intensity = constant_rgb(intensity, SpectrumRole::Emission, "spot emitter intensity")?;
-                    let texture = match texture {
-                        Some(t) => Some(rgb(&SpectrumParam::Texture(*t), SpectrumRole::Reflectance, &scene_textures, "spot emitter texture")?),
-                        None => None,
-                    };
-                    lights.push(Light::Spot(SpotLight::new(to_world, intensity, *cutoff_angle, *beam_width, texture)));
-                }
-                Emitter::Directional { direction, irradiance } => {
-                    let irradiance = constant_rgb(irradiance, SpectrumRole::Emission, "directional emitter irradiance")?;
-                    lights.push(Light::Directional(DirectionalLight { direction: direction.normalize(), irradiance }));
-                }
-                Emitter::Constant { .. } | Emitter::Envmap { .. } => {
-                    if environment.is_some() {
-                        return Err(RenderError::Unsupported("more than one environment emitter".into()));
-                    }
-                    let light = match e {
-                        Emitter::Constant { radiance } => {
-                            Light::Constant(ConstantLight { radiance: constant_rgb(radiance, SpectrumRole::Emission, "constant emitter radiance")? })
-                        }
-                        Emitter::Envmap { image, scale, to_world, .. } => {
-                            let env = EnvmapLight::new(image, *scale, to_world)
-                                .map_err(|m| RenderError::Unsupported(format!("envmap emitter (emitter {k}): {m}")))?;
-                            Light::Envmap(std::sync::Arc::new(env))
-                        }
-                        _ => unreachable!(),
-                    };
-                    lights.push(light);
-                    environment = Some((lights.len() - 1) as u32);
-                }
+                environment = Some(lights.len() as u32);
             }
+            lights.push(light);
         }
 
-        let textures: Vec<RenderTexture> = scene_textures.into_iter().map(|t| t.unwrap_or(RenderTexture::Constant(Vec3::ZERO))).collect();
+        let textures: Vec<RenderTexture> = scene_textures.into_iter().map(|t| t.unwrap_or(ConstantTexture::shared(Vec3::ZERO))).collect();
         let accel = Accel::build(geometry);
         let light_selection = LightSelection::by_power(&lights, &LightContext { shapes: accel.shapes(), textures: &textures }, &accel.bounds());
         let film = &scene.sensor.film;
@@ -322,8 +273,8 @@ impl World {
     pub fn emitted(&self, it: &Interaction) -> Vec3 {
         match it.light.map(|i| &self.lights[i as usize]) {
             // normals are already flipped for flip_normals shapes
-            Some(Light::Area(a)) => a.emitted(&self.light_context(), it.hit.uv, it.hit.n_shading, it.frame.to_world(it.wi)),
-            _ => Vec3::ZERO,
+            Some(light) => light.emitted(&self.light_context(), it.hit.uv, it.hit.n_shading, it.frame.to_world(it.wi)),
+            None => Vec3::ZERO,
         }
     }
 

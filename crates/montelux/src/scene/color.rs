@@ -226,8 +226,8 @@ use tables::{CIE_X, CIE_Y, CIE_Z, D65};
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::emitter::Emitter;
-    use crate::scene::spectrum::SpectrumParam;
+    use crate::scene::texture::Color;
+    use crate::scene::Emitter;
 
     fn sampled(pairs: &[(f32, f32)]) -> Spectrum {
         Spectrum::Sampled { wavelengths: pairs.iter().map(|p| p.0).collect(), values: pairs.iter().map(|p| p.1).collect() }
@@ -358,9 +358,9 @@ mod tests {
         let scene = |radiance: &str| {
             let xml = format!(r#"<scene version="3.0.0"><shape type="sphere"><emitter type="area">{radiance}</emitter></shape></scene>"#);
             let s = crate::scene::load_string(&xml, std::path::Path::new("."), &[]).unwrap();
-            let Emitter::Area { radiance, .. } = &s.emitters[0] else { panic!() };
-            let SpectrumParam::Value(v) = radiance else { panic!() };
-            spectrum_to_rgb(v, SpectrumRole::Emission).unwrap()
+            let Ok(Emitter::Area(area)) = &s.emitters[0].emitter else { panic!() };
+            let Color::Constant(c) = area.radiance else { panic!() };
+            c.to_array()
         };
         // Mitsuba: (5, 5, 5), (6.02397, 4.74146, 4.54458), 5.0 (uniform plugin), 1.0 (default)
         assert_eq!(scene(r#"<float name="radiance" value="5"/>"#), [5.0; 3]);

@@ -4,10 +4,10 @@ use std::collections::BTreeMap;
 use std::fmt;
 use std::path::PathBuf;
 
-use super::emitter::Emitter;
-use super::material::Material;
 use super::properties::Built;
 pub use super::properties::Origin;
+use super::registry::Emitter;
+use super::registry::Material;
 use super::sensor::{Camera, Sensor};
 use super::settings::Integrator;
 use super::texture::RenderTexture;
@@ -67,6 +67,23 @@ impl SceneBsdf {
     }
 }
 
+/// An emitter of the scene, built by its plugin (scene/emitters/*.rs).
+#[derive(Clone, Debug)]
+pub struct SceneEmitter {
+    /// Mitsuba's plugin name ("area").
+    pub kind: &'static str,
+    /// The emitter as the renderer samples it, or why it cannot.
+    pub emitter: Built<Emitter>,
+    /// It emits from the surface of the shape that holds it (`SceneShape::emitter`).
+    pub on_surface: bool,
+}
+
+impl SceneEmitter {
+    pub fn kind(&self) -> &str {
+        self.kind
+    }
+}
+
 /// A texture of the scene, built by its plugin (scene/textures/*.rs).
 #[derive(Clone, Debug)]
 pub struct SceneTexture {
@@ -89,7 +106,7 @@ pub struct Scene {
     pub bsdfs: Vec<SceneBsdf>,
     /// Where each of `bsdfs` was written.
     pub bsdf_origins: Vec<Origin>,
-    pub emitters: Vec<Emitter>,
+    pub emitters: Vec<SceneEmitter>,
     /// Where each of `emitters` was written (an area emitter: its shape).
     pub emitter_origins: Vec<Origin>,
     pub textures: Vec<SceneTexture>,

@@ -435,7 +435,7 @@ impl<'a> Properties<'a> {
 /// where a texture's mean is needed (the plastics' sampling weight) or a map is read by uv.
 pub fn usable(cx: &dyn BuildContext, i: usize, attributes: bool, what: &str) -> Built<()> {
     match cx.texture(i) {
-        Some(RenderTexture::MeshAttribute { .. }) if !attributes => Err(Unevaluable::new(format!("{what}: a mesh_attribute texture here"))),
+        Some(t) if t.needs_mesh() && !attributes => Err(Unevaluable::new(format!("{what}: a mesh_attribute texture here"))),
         Some(_) => Ok(()),
         None => Err(Unevaluable::new(format!("{what}: this texture kind"))),
     }
@@ -449,6 +449,14 @@ pub fn color(cx: &dyn BuildContext, s: &SpectrumParam, role: SpectrumRole, what:
             spectrum_to_rgb(v, role).map(|c| Color::Constant(Vec3::from(c))).map_err(|e| Unevaluable::new(format!("{what}: {e}; this spectrum")))
         }
         SpectrumParam::Texture(i) => usable(cx, *i, attributes, what).map(|_| Color::Texture(*i as u32)),
+    }
+}
+
+/// A spectral parameter that must be one colour (no texture), as the renderer's linear sRGB.
+pub fn constant_color(s: &SpectrumParam, role: SpectrumRole, what: &str) -> Built<Vec3> {
+    match s {
+        SpectrumParam::Value(v) => spectrum_to_rgb(v, role).map(Vec3::from).map_err(|e| Unevaluable::new(format!("{what}: {e}; this spectrum"))),
+        SpectrumParam::Texture(_) => Err(Unevaluable::new(format!("{what}: a textured value"))),
     }
 }
 

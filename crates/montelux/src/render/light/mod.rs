@@ -1,4 +1,4 @@
-//! Emitters as the renderer samples them, and how one of them is chosen.
+//! How the renderer chooses one of the scene's emitters (scene/emitters/, one file each).
 //!
 //! From a reference point x, `sample` returns a direction ω towards the light with the
 //! radiance arriving along it and the solid-angle density p(ω) of that direction:
@@ -10,10 +10,10 @@
 //! (I/r² times the spot's profile, or E) and p = 1, `delta` set. Infinite lights
 //! (constant, envmap, directional) are met by shadow rays of unbounded length.
 //!
-//! Each emitter's math is in its own file: area.rs (L on the front side of a shape, a
-//! constant or a texture of the surface uv), point.rs, spot.rs (Mitsuba's cone profile and
-//! projected texture), directional.rs, constant.rs, envmap.rs (lat-long image, importance
-//! sampled).
+//! Each emitter's math is in its plugin file under scene/emitters/: area.rs (L on the front
+//! side of a shape, a constant or a texture of the surface uv), point.rs, spot.rs (Mitsuba's
+//! cone profile and projected texture), directional.rs, constant.rs, envmap.rs (lat-long
+//! image, importance sampled).
 //!
 //! Selection ([`LightSelection`]): lights are drawn in proportion to their emitted power
 //! Φ_i (W, the mean over RGB), so that bright lights get the samples:
@@ -42,135 +42,14 @@
 //! uniform's 14%.) MIS needs the same pmf on both sides: `pmf(i)` of the light a
 //! BSDF-sampled ray actually meets.
 
-mod area;
-mod constant;
-mod directional;
-mod envmap;
-mod point;
-mod sample;
-mod spot;
 #[cfg(test)]
 mod tests;
-mod triangles;
 
-use std::sync::Arc;
-
-use glam::{Vec2, Vec3};
-
-pub use area::AreaLight;
-pub use constant::ConstantLight;
-pub use directional::DirectionalLight;
-pub use envmap::EnvmapLight;
-pub use point::PointLight;
-pub use sample::{LightContext, LightSample};
-pub use spot::SpotLight;
+pub use crate::scene::emitters::types::{Emission, LightContext, LightSample};
+pub use crate::scene::Emitter;
 
 use crate::geometry::Bounds3;
 use crate::mc::distribution::Discrete;
-
-#[derive(Clone, Debug)]
-pub enum Light {
-    Area(AreaLight),
-    Point(PointLight),
-    Spot(SpotLight),
-    Directional(DirectionalLight),
-    Constant(ConstantLight),
-    Envmap(Arc<EnvmapLight>),
-}
-
-impl Light {
-    pub fn kind(&self) -> &'static str {
-        match self {
-            Light::Area(_) => "area",
-            Light::Point(_) => "point",
-            Light::Spot(_) => "spot",
-            Light::Directional(_) => "directional",
-            Light::Constant(_) => "constant",
-            Light::Envmap(_) => "envmap",
-        }
-    }
-
-    /// A Dirac position or direction: no direction sampled by a BSDF can meet it.
-    pub fn is_delta(&self) -> bool {
-        matches!(self, Light::Point(_) | Light::Spot(_) | Light::Directional(_))
-    }
-
-    /// Met by rays that escape the scene (and so the world's `environment`).
-    pub fn is_environment(&self) -> bool {
-        matches!(self, Light::Constant(_) | Light::Envmap(_))
-    }
-
-    /// At infinite distance: the environment lights and directional lights.
-    pub fn is_infinite(&self) -> bool {
-        matches!(self, Light::Constant(_) | Light::Envmap(_) | Light::Directional(_))
-    }
-
-    /// A direction towards the light from x; `u` two uniforms, `u_choice` one more (which
-    /// triangle of a mesh). Area lights are inlined into the caller, the others dispatched.
-    #[inline(always)]
-    pub fn sample(&self, ctx: &LightContext, x: Vec3, u: Vec2, u_choice: f32) -> Option<LightSample> {
-        match self {
-            Light::Area(a) => a.sample(ctx, x, u, u_choice),
-            _ => self.sample_dispatch(ctx, x, u, u_choice),
-        }
-    }
-
-    fn sample_dispatch(&self, ctx: &LightContext, x: Vec3, u: Vec2, u_choice: f32) -> Option<LightSample> {
-        match self {
-            Light::Area(a) => a.sample(ctx, x, u, u_choice),
-            Light::Point(p) => p.sample(x),
-            Light::Spot(s) => s.sample(ctx, x),
-            Light::Directional(d) => Some(d.sample(x)),
-            Light::Constant(c) => Some(c.sample(x, u)),
-            Light::Envmap(e) => e.sample(x, u),
-        }
-    }
-
-    /// Solid-angle density of `sample` producing the direction from x towards point p
-    /// (normal n) of an area light; 0 for every other kind.
-    #[inline]
-    pub fn pdf(&self, ctx: &LightContext, x: Vec3, p: Vec3, n: Vec3) -> f32 {
-        match self {
-            Light::Area(a) => a.pdf(ctx, x, p, n),
-            _ => 0.0,
-        }
-    }
-
-    /// Solid-angle density of `sample` producing the unit direction d, for environment
-    /// lights; 0 for every other kind.
-    #[inline]
-    pub fn pdf_direction(&self, d: Vec3) -> f32 {
-        match self {
-            Light::Constant(c) => c.pdf_direction(d),
-            Light::Envmap(e) => e.pdf_direction(d),
-            _ => 0.0,
-        }
-    }
-
-    /// Radiance an escaped ray of unit direction d receives from an environment light
-    /// (L(x ← −d)); 0 for every other kind.
-    #[inline]
-    pub fn eval_direction(&self, d: Vec3) -> Vec3 {
-        match self {
-            Light::Constant(c) => c.radiance,
-            Light::Envmap(e) => e.eval(d),
-            _ => Vec3::ZERO,
-        }
-    }
-
-    /// Total emitted power Φ (W) per channel, for choosing lights in proportion to it;
-    /// `scene_radius` bounds the scene (infinite lights).
-    pub fn power(&self, ctx: &LightContext, scene_radius: f32) -> Vec3 {
-        match self {
-            Light::Area(a) => a.power(ctx),
-            Light::Point(p) => p.power(),
-            Light::Spot(s) => s.power(ctx),
-            Light::Directional(d) => d.power(scene_radius),
-            Light::Constant(c) => c.power(scene_radius),
-            Light::Envmap(e) => e.power(scene_radius),
-        }
-    }
-}
 
 /// Radius r of the bounding sphere of the box (half its diagonal), at least 1e-4 (Mitsuba
 /// keeps a ray epsilon for an empty scene).
@@ -215,11 +94,10 @@ impl LightSelection {
     /// infinite group, the groups split by count, mixed half and half with the uniform
     /// choice (see the module header); the infinite lights' power is taken through the
     /// bounding sphere of `scene_bounds` and the point and spot lights.
-    pub fn by_power(lights: &[Light], ctx: &LightContext, scene_bounds: &Bounds3) -> LightSelection {
-        let bounds = lights.iter().fold(*scene_bounds, |b, l| match l {
-            Light::Point(p) => b.extend(p.position),
-            Light::Spot(s) => b.extend(s.position),
-            _ => b,
+    pub fn by_power(lights: &[Emitter], ctx: &LightContext, scene_bounds: &Bounds3) -> LightSelection {
+        let bounds = lights.iter().fold(*scene_bounds, |b, l| match l.position() {
+            Some(p) => b.extend(p),
+            None => b,
         });
         let scene_radius = scene_radius(&bounds);
         let power: Vec<f64> = lights

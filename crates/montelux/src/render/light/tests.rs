@@ -18,6 +18,8 @@ use crate::mc::rng::Pcg32;
 use crate::render::method::Method;
 use crate::render::strategy::Strategy;
 use crate::render::{probe, World};
+use crate::scene::emitters::envmap::EnvmapLight;
+use crate::scene::emitters::spot::SpotLight;
 use crate::scene::load_string;
 
 const OPEN: &str = r#"<scene version="3.0.0"><sensor type="perspective"><film type="hdrfilm"><integer name="width" value="8"/><integer name="height" value="8"/></film></sensor>"#;
@@ -61,7 +63,7 @@ fn spot_texture(x: usize, y: usize) -> [f64; 3] {
 
 fn envmap_of(w: &World) -> &EnvmapLight {
     match &w.lights[w.environment.unwrap() as usize] {
-        Light::Envmap(e) => e,
+        Emitter::Envmap(e) => e,
         other => panic!("{other:?}"),
     }
 }

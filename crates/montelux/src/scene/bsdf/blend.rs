@@ -22,11 +22,10 @@
 
 use glam::{Vec2, Vec3};
 
-use super::nested::nested_bsdfs;
-use super::nested::NestedBsdf;
-use super::types::BsdfSample;
+use super::nested::{nested_bsdfs, BsdfContext, InContext, NestedBsdf};
+use super::types::{Bsdf, BsdfSample, MaterialContext};
 use crate::scene::error::SceneResult;
-use crate::scene::properties::{scalar, BuildContext, Built, Properties};
+use crate::scene::properties::{scalar, Built, Properties};
 use crate::scene::texture::Scalar;
 
 /// The weight Mitsuba uses: the texture value clamped to [0, 1] (NaN → 0).
@@ -62,11 +61,43 @@ pub fn sample<B0: NestedBsdf + ?Sized, B1: NestedBsdf + ?Sized>(weight: f32, b0:
     Some(BsdfSample { pdf, weight, ..s })
 }
 
-/// The `blendbsdf` plugin (parameters in the header): (weight, the two BSDFs' indices).
-pub fn from_properties(props: &Properties, cx: &mut dyn BuildContext) -> SceneResult<(Built<Scalar>, [usize; 2])> {
+/// (1 − w)·f₀ + w·f₁.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Blend<B> {
+    pub weight: Scalar,
+    pub bsdfs: Box<[B; 2]>,
+}
+
+impl<B: Bsdf> Blend<B> {
+    fn parts<'a, 'b>(&'a self, mc: &'a MaterialContext<'b>) -> (f32, InContext<'a, 'b, B>, InContext<'a, 'b, B>) {
+        (weight(mc.scalar(&self.weight)), InContext(&self.bsdfs[0], mc), InContext(&self.bsdfs[1], mc))
+    }
+}
+
+impl<B: Bsdf> Bsdf for Blend<B> {
+    fn is_smooth(&self) -> bool {
+        self.bsdfs[0].is_smooth() || self.bsdfs[1].is_smooth()
+    }
+    fn eval(&self, mc: &MaterialContext, wi: Vec3, wo: Vec3) -> Vec3 {
+        let (w, b0, b1) = self.parts(mc);
+        eval(w, &b0, &b1, wi, wo)
+    }
+    fn pdf(&self, mc: &MaterialContext, wi: Vec3, wo: Vec3) -> f32 {
+        let (w, b0, b1) = self.parts(mc);
+        pdf(w, &b0, &b1, wi, wo)
+    }
+    fn sample(&self, mc: &MaterialContext, wi: Vec3, u1: f32, u2: Vec2) -> Option<BsdfSample> {
+        let (w, b0, b1) = self.parts(mc);
+        sample(w, &b0, &b1, wi, u1, u2)
+    }
+}
+
+/// The `blendbsdf` plugin (parameters in the header).
+pub fn from_properties<M>(props: &Properties, cx: &mut dyn BsdfContext<M>) -> SceneResult<Built<Blend<M>>> {
     let weight = props.float_param(cx, "weight", None)?;
     let v = nested_bsdfs(props, cx, 2)?;
-    Ok((scalar(cx, &weight, "blendbsdf weight", true), [v[0], v[1]]))
+    let weight = scalar(cx, &weight, "blendbsdf weight", true);
+    Ok((|| Ok(Blend { weight: weight?, bsdfs: Box::new([cx.material(v[0])?, cx.material(v[1])?]) }))())
 }
 
 #[cfg(test)]

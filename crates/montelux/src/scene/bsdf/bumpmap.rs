@@ -1,7 +1,7 @@
 //! Bump mapping (Mitsuba 3's `bumpmap`, v3.9.1): a height texture h(u, v) displaces the
 //! surface along its shading normal, and the shading frame follows the displaced surface.
 //!
-//! With g = scale · ∇_uv h (`RenderTexture::eval_gradient`: the analytic derivative of the
+//! With g = scale · ∇_uv h (`Texture::eval_gradient`: the analytic derivative of the
 //! bilinear lookup, as Mitsuba's `eval_1_grad`; zero for nearest filtering), n the shading
 //! normal and ∂p/∂u, ∂p/∂v the surface tangents (world space, `Hit::dp_du/dp_dv`):
 //!   ∂p'/∂u = ∂p/∂u + n (g_u − n·∂p/∂u),   ∂p'/∂v = ∂p/∂v + n (g_v − n·∂p/∂v)
@@ -29,10 +29,13 @@
 
 use glam::{Vec2, Vec3};
 
+use super::nested::BsdfContext;
+use super::normalmap::{perturbed_eval, perturbed_pdf, perturbed_sample};
+use super::types::{Bsdf, BsdfSample, MaterialContext};
 use crate::geometry::frame::Frame;
 use crate::geometry::tangent::coordinate_system;
 use crate::scene::error::SceneResult;
-use crate::scene::properties::{usable, BuildContext, Built, Object, Properties, Tag, Unevaluable};
+use crate::scene::properties::{usable, Built, Object, Properties, Tag, Unevaluable};
 
 /// The bump-mapped frame, local to `frame`.
 ///
@@ -63,9 +66,41 @@ pub fn local_frame(frame: &Frame, n_geo: Vec3, dp_du: Vec3, dp_dv: Vec3, grad: V
     Frame { s, t: nb.cross(s), n: nb }
 }
 
-/// The `bumpmap` plugin (parameters in the header): (texture index, scale, the nested
-/// BSDF's index).
-pub fn from_properties(props: &Properties, cx: &mut dyn BuildContext) -> SceneResult<(Built<u32>, f32, usize)> {
+/// `nested` in the shading frame tilted by the gradient of a height texture · scale.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BumpMap<B> {
+    pub texture: u32,
+    pub scale: f32,
+    pub nested: Box<B>,
+}
+
+impl<B> BumpMap<B> {
+    /// The perturbed frame, relative to the unperturbed one.
+    #[inline]
+    fn frame(&self, mc: &MaterialContext, wi: Vec3) -> Option<Frame> {
+        let ctx = &mc.surface;
+        let g = ctx.textures[self.texture as usize].eval_gradient(ctx.uv).unwrap_or(Vec2::ZERO) * self.scale;
+        Some(local_frame(&mc.front, mc.n_geo, mc.dp_du, mc.dp_dv, g, wi, true))
+    }
+}
+
+impl<B: Bsdf> Bsdf for BumpMap<B> {
+    fn is_smooth(&self) -> bool {
+        self.nested.is_smooth()
+    }
+    fn eval(&self, mc: &MaterialContext, wi: Vec3, wo: Vec3) -> Vec3 {
+        perturbed_eval(self.frame(mc, wi), &*self.nested, mc, wi, wo)
+    }
+    fn pdf(&self, mc: &MaterialContext, wi: Vec3, wo: Vec3) -> f32 {
+        perturbed_pdf(self.frame(mc, wi), &*self.nested, mc, wi, wo)
+    }
+    fn sample(&self, mc: &MaterialContext, wi: Vec3, u1: f32, u2: Vec2) -> Option<BsdfSample> {
+        perturbed_sample(self.frame(mc, wi), &*self.nested, mc, wi, u1, u2)
+    }
+}
+
+/// The `bumpmap` plugin (parameters in the header).
+pub fn from_properties<M>(props: &Properties, cx: &mut dyn BsdfContext<M>) -> SceneResult<Built<BumpMap<M>>> {
     let scale = props.float("scale", 1.0)?;
     props.bool("flip_invalid_normals", true)?;
     props.bool("use_shadowing_function", true)?;
@@ -88,7 +123,7 @@ pub fn from_properties(props: &Properties, cx: &mut dyn BuildContext) -> SceneRe
         Some(_) => Ok(texture as u32),
         None => Err(Unevaluable::of_plugin("a bump map from a non-bitmap texture")),
     });
-    Ok((t, scale, nested))
+    Ok((|| Ok(BumpMap { texture: t?, scale, nested: Box::new(cx.material(nested)?) }))())
 }
 
 #[cfg(test)]
@@ -102,12 +137,12 @@ mod tests {
     use crate::image::Image;
     use crate::scene::bsdf::nested::testing::{Lambert, Mirror};
     use crate::scene::bsdf::normalmap::{compose, eval_perturbed, sample_perturbed, shading_frame};
-    use crate::scene::texture::RenderTexture;
-    use crate::scene::texture::{FilterType, WrapMode};
+    use crate::scene::texture::{ConstantTexture, RenderTexture};
+    use crate::scene::textures::bitmap::{BitmapTexture, FilterType, WrapMode};
 
     fn bitmap(w: usize, h: usize, f: impl Fn(usize, usize) -> f32, filter: FilterType, wrap: WrapMode, to_uv: Mat3) -> RenderTexture {
         let data: Vec<f32> = (0..h).flat_map(|y| (0..w).map(move |x| (x, y))).flat_map(|(x, y)| [f(x, y); 3]).collect();
-        RenderTexture::Bitmap { image: Arc::new(Image::rgb(w, h, data).unwrap()), filter, wrap, to_uv }
+        Arc::new(BitmapTexture { image: Arc::new(Image::rgb(w, h, data).unwrap()), filter, wrap, to_uv })
     }
 
     /// The reference height map: 4×4 texels, h = 0.1 x + 0.05 y (clamped, bilinear).
@@ -143,7 +178,7 @@ mod tests {
         // nearest: zero; not a bitmap: none (Mitsuba cannot bump-map it either)
         let near = bitmap(4, 4, |x, _| x as f32, FilterType::Nearest, WrapMode::Clamp, Mat3::IDENTITY);
         assert_eq!(near.eval_gradient(Vec2::new(0.4, 0.4)), Some(Vec2::ZERO));
-        assert_eq!(RenderTexture::Constant(Vec3::ONE).eval_gradient(Vec2::ZERO), None);
+        assert_eq!(ConstantTexture::shared(Vec3::ONE).eval_gradient(Vec2::ZERO), None);
     }
 
     /// A linear height ramp on the flat rectangle [−1, 1]² (uv over [0, 1]², so

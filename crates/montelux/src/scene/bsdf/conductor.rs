@@ -23,7 +23,7 @@
 
 use glam::{Vec2, Vec3};
 
-use super::types::BsdfSample;
+use super::types::{surface_bsdf, BsdfSample};
 use crate::input::excerpt;
 use crate::scene::color::SpectrumRole;
 use crate::scene::error::SceneResult;
@@ -96,6 +96,8 @@ impl Conductor {
         self.specular_reflectance.eval(t, uv) * fresnel_conductor(1.0, self.eta.eval(t, uv), self.k.eval(t, uv))
     }
 }
+
+surface_bsdf!(Conductor);
 
 /// The (η, k) in linear sRGB that Mitsuba 3's RGB variants use for a named conductor
 /// (`material` of `conductor` / `roughconductor`), or (0, 1) for `"none"`; `None` for an

@@ -3,8 +3,11 @@
 //! η = int_ior / ext_ior.
 
 use crate::input::excerpt;
+use crate::scene::color::SpectrumRole;
 use crate::scene::error::SceneResult;
-use crate::scene::properties::{Loc, Prop, Properties, Value};
+use crate::scene::properties::{color, BuildContext, Built, Loc, Prop, Properties, Value};
+use crate::scene::spectrum::SpectrumParam;
+use crate::scene::texture::Color;
 
 /// Mitsuba's table of named indices of refraction (Hecht, Optics; ~589 nm).
 pub const NAMED_IORS: &[(&str, f32)] = &[
@@ -61,4 +64,20 @@ pub fn ior(props: &Properties, name: &str, default: &str) -> SceneResult<f32> {
         }),
         Some(p) => Err(props.type_err(p, "a <float> or a <string> material name")),
     }
+}
+
+/// What the smooth dielectrics (`dielectric`, `thindielectric`) read: η = int_ior / ext_ior
+/// (defaults bk7 / air) and the `specular_reflectance` and `specular_transmittance` factors
+/// (default 1).
+pub fn smooth_dielectric(props: &Properties, cx: &mut dyn BuildContext) -> SceneResult<Built<(f32, Color, Color)>> {
+    let int_ior = ior(props, "int_ior", "bk7")?;
+    let ext_ior = ior(props, "ext_ior", "air")?;
+    let reflectance = props.spectrum(cx, "specular_reflectance", SpectrumParam::uniform(1.0))?;
+    let transmittance = props.spectrum(cx, "specular_transmittance", SpectrumParam::uniform(1.0))?;
+    let cx = &*cx;
+    Ok((|| {
+        let r = color(cx, &reflectance, SpectrumRole::Reflectance, "specular_reflectance", true)?;
+        let t = color(cx, &transmittance, SpectrumRole::Reflectance, "specular_transmittance", true)?;
+        Ok((int_ior / ext_ior, r, t))
+    })())
 }

@@ -25,11 +25,10 @@
 
 use glam::{Vec2, Vec3};
 
-use super::nested::nested_bsdfs;
-use super::nested::NestedBsdf;
-use super::types::BsdfSample;
+use super::nested::{nested_bsdfs, BsdfContext, InContext, NestedBsdf};
+use super::types::{Bsdf, BsdfSample, MaterialContext};
 use crate::scene::error::SceneResult;
-use crate::scene::properties::{scalar, BuildContext, Built, Properties};
+use crate::scene::properties::{scalar, Built, Properties};
 use crate::scene::texture::Scalar;
 
 /// The opacity Mitsuba uses: the texture value clamped to [0, 1] (NaN → 0).
@@ -80,11 +79,34 @@ pub fn null_transmission(opacity: f32, nested_null_transmission: Vec3) -> Vec3 {
     Vec3::ONE - opacity * (Vec3::ONE - nested_null_transmission)
 }
 
-/// The `mask` plugin (parameters in the header): (opacity, the nested BSDF's index).
-pub fn from_properties(props: &Properties, cx: &mut dyn BuildContext) -> SceneResult<(Built<Scalar>, usize)> {
+/// Opacity-weighted mix of `nested` and a pass-through (null) interface.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Mask<B> {
+    pub opacity: Scalar,
+    pub nested: Box<B>,
+}
+
+impl<B: Bsdf> Bsdf for Mask<B> {
+    fn is_smooth(&self) -> bool {
+        self.nested.is_smooth()
+    }
+    fn eval(&self, mc: &MaterialContext, wi: Vec3, wo: Vec3) -> Vec3 {
+        eval(opacity(mc.scalar(&self.opacity)), &InContext(&*self.nested, mc), wi, wo)
+    }
+    fn pdf(&self, mc: &MaterialContext, wi: Vec3, wo: Vec3) -> f32 {
+        pdf(opacity(mc.scalar(&self.opacity)), &InContext(&*self.nested, mc), wi, wo)
+    }
+    fn sample(&self, mc: &MaterialContext, wi: Vec3, u1: f32, u2: Vec2) -> Option<BsdfSample> {
+        sample(opacity(mc.scalar(&self.opacity)), &InContext(&*self.nested, mc), wi, u1, u2)
+    }
+}
+
+/// The `mask` plugin (parameters in the header).
+pub fn from_properties<M>(props: &Properties, cx: &mut dyn BsdfContext<M>) -> SceneResult<Built<Mask<M>>> {
     let opacity = props.float_param(cx, "opacity", Some(0.5))?;
     let nested = nested_bsdfs(props, cx, 1)?[0];
-    Ok((scalar(cx, &opacity, "mask opacity", true), nested))
+    let opacity = scalar(cx, &opacity, "mask opacity", true);
+    Ok((|| Ok(Mask { opacity: opacity?, nested: Box::new(cx.material(nested)?) }))())
 }
 
 #[cfg(test)]

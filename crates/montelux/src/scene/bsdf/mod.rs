@@ -1,7 +1,7 @@
 //! The BSDF plugins, one file each (its parameter table in its header, `from_properties`
 //! reading them, and its math), and their building blocks (fresnel, microfacet, cosine,
 //! ior, nested, types), in the local shading frame. The registry (scene/registry.rs) names
-//! them; the material dispatch (scene/material.rs) matches them.
+//! them; its BSDF list generates the `Material` enum that dispatches to them.
 
 pub mod conductor;
 pub mod cosine;

@@ -4,15 +4,22 @@
 //! conventions: `eval` = f(wi, wo)·cos θo, `pdf` the solid-angle density of `sample` (a
 //! probability for Dirac lobes), `sample` → (wo, pdf, weight = f·cos θo/pdf, …).
 //!
-//! The material dispatch implements `NestedBsdf` for whatever names a nested material (an
-//! index into the world's materials plus the surface context); `FnBsdf` turns three
-//! closures into one.
+//! [`InContext`] makes any [`Bsdf`] at a surface point a `NestedBsdf`; `FnBsdf` turns three
+//! closures into one. [`BsdfContext`] is what a wrapper asks of the scene reader: the
+//! materials of the BSDFs it nests.
 
 use glam::{Vec2, Vec3};
 
-use super::types::BsdfSample;
+use super::types::{Bsdf, BsdfSample, MaterialContext};
 use crate::scene::error::SceneResult;
-use crate::scene::properties::{BuildContext, Object, Properties, Tag};
+use crate::scene::properties::{BuildContext, Built, Object, Properties, Tag};
+
+/// What a wrapping BSDF's constructor asks besides [`BuildContext`]: the materials (of type
+/// `M`, the registry's `Material`) of the BSDFs built so far.
+pub trait BsdfContext<M>: BuildContext {
+    /// Scene BSDF `i`'s material (a clone), or why the renderer cannot evaluate it.
+    fn material(&self, i: usize) -> Built<M>;
+}
 
 /// A BSDF as a wrapper sees it.
 pub trait NestedBsdf {
@@ -34,6 +41,24 @@ impl<T: NestedBsdf + ?Sized> NestedBsdf for &T {
     #[inline]
     fn sample(&self, wi: Vec3, u1: f32, u2: Vec2) -> Option<BsdfSample> {
         (**self).sample(wi, u1, u2)
+    }
+}
+
+/// A BSDF at a surface point, as a wrapper's nested BSDF.
+pub struct InContext<'a, 'b, B: ?Sized>(pub &'a B, pub &'a MaterialContext<'b>);
+
+impl<B: Bsdf + ?Sized> NestedBsdf for InContext<'_, '_, B> {
+    #[inline]
+    fn eval(&self, wi: Vec3, wo: Vec3) -> Vec3 {
+        self.0.eval(self.1, wi, wo)
+    }
+    #[inline]
+    fn pdf(&self, wi: Vec3, wo: Vec3) -> f32 {
+        self.0.pdf(self.1, wi, wo)
+    }
+    #[inline]
+    fn sample(&self, wi: Vec3, u1: f32, u2: Vec2) -> Option<BsdfSample> {
+        self.0.sample(self.1, wi, u1, u2)
     }
 }
 

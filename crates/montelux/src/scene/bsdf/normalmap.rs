@@ -32,13 +32,12 @@
 
 use glam::{Vec2, Vec3};
 
-use super::nested::nested_one_bsdf;
-use super::nested::NestedBsdf;
-use super::types::BsdfSample;
+use super::nested::{nested_one_bsdf, BsdfContext, InContext, NestedBsdf};
+use super::types::{Bsdf, BsdfSample, MaterialContext};
 use crate::geometry::frame::Frame;
 use crate::geometry::tangent::coordinate_system;
 use crate::scene::error::SceneResult;
-use crate::scene::properties::{usable, BuildContext, Built, Properties};
+use crate::scene::properties::{usable, Built, Properties};
 
 /// Mitsuba's two switches of `normalmap` and `bumpmap` (both default on).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -149,9 +148,53 @@ pub fn sample_perturbed<B: NestedBsdf + ?Sized>(p: &Frame, nested: &B, wi: Vec3,
     Some(BsdfSample { wo, weight, ..s })
 }
 
-/// The `normalmap` plugin (parameters in the header): (texture index, the nested BSDF's
-/// index).
-pub fn from_properties(props: &Properties, cx: &mut dyn BuildContext) -> SceneResult<(Built<u32>, usize)> {
+/// `nested` in the shading frame of a tangent-space normal map (texture index).
+#[derive(Clone, Debug, PartialEq)]
+pub struct NormalMap<B> {
+    pub texture: u32,
+    pub nested: Box<B>,
+}
+
+/// The identity frame (no perturbation).
+const LOCAL: Frame = Frame { s: Vec3::X, t: Vec3::Y, n: Vec3::Z };
+
+/// The three queries of a nested BSDF in the perturbed frame `p` (a normal or a bump map).
+pub(crate) fn perturbed_eval<B: Bsdf>(p: Option<Frame>, nested: &B, mc: &MaterialContext, wi: Vec3, wo: Vec3) -> Vec3 {
+    eval_perturbed(&p.unwrap_or(LOCAL), &InContext(nested, mc), wi, wo, true)
+}
+pub(crate) fn perturbed_pdf<B: Bsdf>(p: Option<Frame>, nested: &B, mc: &MaterialContext, wi: Vec3, wo: Vec3) -> f32 {
+    pdf_perturbed(&p.unwrap_or(LOCAL), &InContext(nested, mc), wi, wo)
+}
+pub(crate) fn perturbed_sample<B: Bsdf>(p: Option<Frame>, nested: &B, mc: &MaterialContext, wi: Vec3, u1: f32, u2: Vec2) -> Option<BsdfSample> {
+    sample_perturbed(&p.unwrap_or(LOCAL), &InContext(nested, mc), wi, u1, u2, true)
+}
+
+impl<B> NormalMap<B> {
+    /// The perturbed frame, relative to the unperturbed one.
+    #[inline]
+    fn frame(&self, mc: &MaterialContext, wi: Vec3) -> Option<Frame> {
+        let ctx = &mc.surface;
+        Some(local_frame(ctx.textures[self.texture as usize].eval(ctx.uv), wi, true))
+    }
+}
+
+impl<B: Bsdf> Bsdf for NormalMap<B> {
+    fn is_smooth(&self) -> bool {
+        self.nested.is_smooth()
+    }
+    fn eval(&self, mc: &MaterialContext, wi: Vec3, wo: Vec3) -> Vec3 {
+        perturbed_eval(self.frame(mc, wi), &*self.nested, mc, wi, wo)
+    }
+    fn pdf(&self, mc: &MaterialContext, wi: Vec3, wo: Vec3) -> f32 {
+        perturbed_pdf(self.frame(mc, wi), &*self.nested, mc, wi, wo)
+    }
+    fn sample(&self, mc: &MaterialContext, wi: Vec3, u1: f32, u2: Vec2) -> Option<BsdfSample> {
+        perturbed_sample(self.frame(mc, wi), &*self.nested, mc, wi, u1, u2)
+    }
+}
+
+/// The `normalmap` plugin (parameters in the header).
+pub fn from_properties<M>(props: &Properties, cx: &mut dyn BsdfContext<M>) -> SceneResult<Built<NormalMap<M>>> {
     let Some(p) = props.get("normalmap") else {
         return Err(props.loc.err("missing required parameter \"normalmap\" (a texture)"));
     };
@@ -159,7 +202,8 @@ pub fn from_properties(props: &Properties, cx: &mut dyn BuildContext) -> SceneRe
     props.bool("flip_invalid_normals", true)?;
     props.bool("use_shadowing_function", true)?;
     let nested = nested_one_bsdf(props, cx)?;
-    Ok((usable(cx, normalmap, false, "normalmap").map(|_| normalmap as u32), nested))
+    let texture = usable(cx, normalmap, false, "normalmap").map(|_| normalmap as u32);
+    Ok((|| Ok(NormalMap { texture: texture?, nested: Box::new(cx.material(nested)?) }))())
 }
 
 #[cfg(test)]

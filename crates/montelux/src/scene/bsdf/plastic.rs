@@ -31,7 +31,7 @@ use glam::{Vec2, Vec3};
 use super::cosine::cosine_hemisphere;
 use super::fresnel::{fresnel_dielectric, fresnel_diffuse_reflectance, reflect};
 use super::ior::ior;
-use super::types::BsdfSample;
+use super::types::{surface_bsdf, BsdfSample};
 use crate::scene::color::SpectrumRole;
 use crate::scene::error::SceneResult;
 use crate::scene::properties::{color, BuildContext, Built, Properties};
@@ -50,15 +50,9 @@ pub const DEFAULT_DIFFUSE_REFLECTANCE: f32 = 0.5;
 /// constant colours (and for each colour of a checkerboard, averaged), the mean luminance
 /// (Rec. 709 / sRGB primaries) of the texels for bitmaps.
 pub fn mitsuba_mean(c: &Color, textures: &[RenderTexture]) -> f32 {
-    let channel_mean = |v: Vec3| (v.x + v.y + v.z) / 3.0;
     match *c {
-        Color::Constant(v) => channel_mean(v),
-        Color::Texture(i) => match &textures[i as usize] {
-            RenderTexture::Constant(v) => channel_mean(*v),
-            RenderTexture::Checkerboard { color0, color1, .. } => 0.5 * (channel_mean(*color0) + channel_mean(*color1)),
-            // luminance is linear, so the mean luminance is the luminance of the mean
-            t @ (RenderTexture::Bitmap { .. } | RenderTexture::MeshAttribute { .. }) => t.average().dot(Vec3::new(0.212671, 0.715160, 0.072169)),
-        },
+        Color::Constant(v) => (v.x + v.y + v.z) / 3.0,
+        Color::Texture(i) => textures[i as usize].mitsuba_mean(),
     }
 }
 
@@ -201,6 +195,8 @@ impl Plastic {
     }
 }
 
+surface_bsdf!(Plastic);
+
 /// The `plastic` plugin (parameters in the header).
 pub fn from_properties(props: &Properties, cx: &mut dyn BuildContext) -> SceneResult<Built<Plastic>> {
     let diffuse_reflectance = props.spectrum(cx, "diffuse_reflectance", SpectrumParam::uniform(0.5))?;
@@ -231,7 +227,9 @@ mod tests {
     use crate::image::Image;
     use crate::mc::chi2::{sidak_alpha, test_sphere_sampler};
     use crate::mc::rng::Pcg32;
-    use crate::scene::texture::{FilterType, WrapMode};
+    use crate::scene::texture::ConstantTexture;
+    use crate::scene::textures::bitmap::{BitmapTexture, FilterType, WrapMode};
+    use crate::scene::textures::checkerboard::Checkerboard;
 
     const CTX: SurfaceContext<'static> = SurfaceContext::new(Vec2::new(0.3, 0.7), &[]);
 
@@ -402,15 +400,15 @@ mod tests {
     #[test]
     fn render_bsdf_plastic_sampling_weight_from_texture_means() {
         // checkerboard: Mitsuba takes ½(mean(c0) + mean(c1)) with channel means
-        let tex = vec![
-            RenderTexture::Checkerboard { color0: Vec3::new(0.1, 0.2, 0.3), color1: Vec3::new(0.7, 0.8, 0.9), to_uv: Mat3::IDENTITY },
-            RenderTexture::Constant(Vec3::new(0.9, 0.6, 0.3)),
-            RenderTexture::Bitmap {
+        let tex: Vec<RenderTexture> = vec![
+            Arc::new(Checkerboard { color0: Vec3::new(0.1, 0.2, 0.3), color1: Vec3::new(0.7, 0.8, 0.9), to_uv: Mat3::IDENTITY }),
+            ConstantTexture::shared(Vec3::new(0.9, 0.6, 0.3)),
+            Arc::new(BitmapTexture {
                 image: Arc::new(Image::rgb(2, 1, vec![1.0, 0.0, 0.0, 0.0, 1.0, 0.0]).unwrap()),
                 filter: FilterType::Nearest,
                 wrap: WrapMode::Repeat,
                 to_uv: Mat3::IDENTITY,
-            },
+            }),
         ];
         let m = Plastic::new(Color::Texture(0), Color::Texture(1), 1.5, false, &tex);
         assert!((m.specular_sampling_weight - 0.6 / (0.5 + 0.6)).abs() < 1e-6);

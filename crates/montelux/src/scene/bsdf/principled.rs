@@ -19,7 +19,7 @@ use crate::scene::properties::{BuildContext, Built, Properties, Unevaluable};
 use crate::scene::spectrum::SpectrumParam;
 
 /// The `principled` / `principledthin` plugins (parameters in the header).
-pub fn from_properties(props: &Properties, cx: &mut dyn BuildContext) -> SceneResult<Built<()>> {
+pub fn from_properties(props: &Properties, cx: &mut dyn BuildContext) -> SceneResult<Built<std::convert::Infallible>> {
     let thin = props.plugin == "principledthin";
     let z = Some(0.0);
     props.spectrum(cx, "base_color", SpectrumParam::uniform(0.5))?;

@@ -28,7 +28,7 @@ use super::conductor::fresnel_conductor;
 use super::conductor::ConductorIor;
 use super::microfacet::RoughnessParams;
 use super::microfacet::{Microfacet, MicrofacetType};
-use super::types::BsdfSample;
+use super::types::{surface_bsdf, BsdfSample};
 use crate::scene::color::SpectrumRole;
 use crate::scene::error::SceneResult;
 use crate::scene::properties::{color, BuildContext, Built, Properties};
@@ -125,6 +125,8 @@ impl RoughConductor {
     }
 }
 
+surface_bsdf!(RoughConductor);
+
 /// The `roughconductor` plugin (parameters in the header).
 pub fn from_properties(props: &Properties, cx: &mut dyn BuildContext) -> SceneResult<Built<RoughConductor>> {
     let ior = ConductorIor::from_properties(props, cx)?;
@@ -149,7 +151,6 @@ mod tests {
     use crate::scene::bsdf::conductor::named_conductor;
     use crate::scene::bsdf::microfacet::test_support::chi2_window;
     use crate::scene::bsdf::microfacet::visible_normalisation;
-    use crate::scene::texture::RenderTexture;
 
     const ALPHAS: [(f32, f32); 4] = [(0.05, 0.05), (0.2, 0.2), (0.6, 0.6), (0.1, 0.4)];
     const THETAS_DEG: [f32; 4] = [0.0, 30.0, 60.0, 85.0];
@@ -338,7 +339,7 @@ mod tests {
     #[test]
     fn render_bsdf_roughconductor_textured_alpha() {
         // α from a (grey) texture behaves as the constant
-        let textures = [RenderTexture::Constant(Vec3::splat(0.3))];
+        let textures = [crate::scene::texture::ConstantTexture::shared(Vec3::splat(0.3))];
         let ctx_t = SurfaceContext::new(Vec2::new(0.4, 0.6), &textures);
         let constant = gold(MicrofacetType::Ggx, (0.3, 0.3), true);
         let textured = RoughConductor { alpha_u: Scalar::Texture(0), alpha_v: Scalar::Texture(0), ..constant };

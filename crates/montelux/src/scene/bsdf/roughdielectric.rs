@@ -39,7 +39,7 @@ use super::fresnel::{fresnel_dielectric, reflect_about, refract_about};
 use super::ior::ior;
 use super::microfacet::RoughnessParams;
 use super::microfacet::{Microfacet, MicrofacetType};
-use super::types::BsdfSample;
+use super::types::{surface_bsdf, BsdfSample};
 use crate::scene::color::SpectrumRole;
 use crate::scene::error::SceneResult;
 use crate::scene::properties::{color, BuildContext, Built, Properties};
@@ -196,6 +196,8 @@ impl RoughDielectric {
         Some(BsdfSample { wo, pdf, weight: colour * shadow, delta: false, eta })
     }
 }
+
+surface_bsdf!(RoughDielectric);
 
 /// The `roughdielectric` plugin (parameters in the header).
 pub fn from_properties(props: &Properties, cx: &mut dyn BuildContext) -> SceneResult<Built<RoughDielectric>> {
@@ -578,7 +580,7 @@ mod tests {
         assert!(b.sample(&ctx(), wi, 0.5, Vec2::splat(0.5)).is_none());
         assert!(b.is_smooth());
         // roughness from a texture: the same as the constant
-        let textures = [crate::scene::texture::RenderTexture::Constant(Vec3::splat(0.3))];
+        let textures = [crate::scene::texture::ConstantTexture::shared(Vec3::splat(0.3))];
         let tctx = SurfaceContext::new(Vec2::new(0.2, 0.7), &textures);
         let bt = RoughDielectric { alpha_u: Scalar::Texture(0), alpha_v: Scalar::Texture(0), ..b };
         let (wi, wo) = (dir(40.0, 10.0), dir(160.0, 200.0));

@@ -45,7 +45,7 @@ use super::ior::ior;
 use super::microfacet::RoughnessParams;
 use super::microfacet::{Microfacet, MicrofacetType, MIN_ALPHA};
 use super::plastic::{internal_scattering, specular_probability, specular_sampling_weight};
-use super::types::BsdfSample;
+use super::types::{surface_bsdf, BsdfSample};
 use crate::mc::quadrature::gauss_legendre;
 use crate::scene::color::SpectrumRole;
 use crate::scene::error::SceneResult;
@@ -314,6 +314,8 @@ impl RoughPlastic {
         Some(BsdfSample { wo, pdf, weight, delta: false, eta: 1.0 })
     }
 }
+
+surface_bsdf!(RoughPlastic);
 
 /// The `roughplastic` plugin (parameters in the header).
 pub fn from_properties(props: &Properties, cx: &mut dyn BuildContext) -> SceneResult<Built<Box<RoughPlastic>>> {

@@ -21,12 +21,10 @@
 use glam::{Vec2, Vec3};
 
 use super::fresnel::{fresnel_dielectric, reflect};
-use super::ior::ior;
-use super::types::BsdfSample;
-use crate::scene::color::SpectrumRole;
+use super::ior::smooth_dielectric;
+use super::types::{surface_bsdf, BsdfSample};
 use crate::scene::error::SceneResult;
-use crate::scene::properties::{color, BuildContext, Built, Properties};
-use crate::scene::spectrum::SpectrumParam;
+use crate::scene::properties::{BuildContext, Built, Properties};
 use crate::scene::texture::Color;
 use crate::scene::texture::SurfaceContext;
 
@@ -74,20 +72,15 @@ impl ThinDielectric {
     }
 }
 
+surface_bsdf!(ThinDielectric);
+
 /// The `thindielectric` plugin (parameters in the header).
 pub fn from_properties(props: &Properties, cx: &mut dyn BuildContext) -> SceneResult<Built<ThinDielectric>> {
-    let int_ior = ior(props, "int_ior", "bk7")?;
-    let ext_ior = ior(props, "ext_ior", "air")?;
-    let specular_reflectance = props.spectrum(cx, "specular_reflectance", SpectrumParam::uniform(1.0))?;
-    let specular_transmittance = props.spectrum(cx, "specular_transmittance", SpectrumParam::uniform(1.0))?;
-    let cx = &*cx;
-    Ok((|| {
-        Ok(ThinDielectric {
-            eta: int_ior / ext_ior,
-            specular_reflectance: color(cx, &specular_reflectance, SpectrumRole::Reflectance, "specular_reflectance", true)?,
-            specular_transmittance: color(cx, &specular_transmittance, SpectrumRole::Reflectance, "specular_transmittance", true)?,
-        })
-    })())
+    Ok(smooth_dielectric(props, cx)?.map(|(eta, specular_reflectance, specular_transmittance)| ThinDielectric {
+        eta,
+        specular_reflectance,
+        specular_transmittance,
+    }))
 }
 
 #[cfg(test)]

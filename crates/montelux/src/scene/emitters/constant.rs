@@ -1,17 +1,57 @@
-//! `constant`: the same radiance L from every direction, met by every ray that escapes
-//! (render/light/constant.rs).
+//! `constant`: an environment of the same radiance L from every direction, L(x ← ω) = L. Sampled
+//! uniformly on the sphere: ω = uniform_sphere(u), p(ω) = 1/4π. Power through the scene's
+//! bounding sphere of radius r: Φ = π r² ∫ L dω = 4π² r² L.
 //!
 //! | parameter | type | default | meaning |
 //! |---|---|---|---|
 //! | `radiance` | spectrum | 1 | L (W·m⁻²·sr⁻¹) |
 //! | `to_world` | transform | | accepted (a constant sky has no orientation) |
 
-use crate::scene::emitter::Emitter;
+use glam::{Vec2, Vec3};
+
+use super::types::{Emission, LightContext, LightSample};
+use crate::mc::warp;
+use crate::scene::color::SpectrumRole;
 use crate::scene::error::SceneResult;
-use crate::scene::properties::{BuildContext, Properties};
+use crate::scene::properties::{constant_color, BuildContext, Built, Properties};
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ConstantLight {
+    pub radiance: Vec3,
+}
+
+const INV_FOUR_PI: f32 = 0.25 * std::f32::consts::FRAC_1_PI;
+
+impl Emission for ConstantLight {
+    fn is_environment(&self) -> bool {
+        true
+    }
+
+    #[inline]
+    fn sample(&self, _ctx: &LightContext, x: Vec3, u: Vec2, _u_choice: f32) -> Option<LightSample> {
+        let wi = warp::uniform_sphere(u.as_dvec2()).as_vec3();
+        Some(LightSample { wi, p: x + wi, radiance: self.radiance, pdf: INV_FOUR_PI, delta: false, infinite: true })
+    }
+
+    #[inline]
+    fn pdf_direction(&self, _d: Vec3) -> f32 {
+        INV_FOUR_PI
+    }
+
+    #[inline]
+    fn eval_direction(&self, _d: Vec3) -> Vec3 {
+        self.radiance
+    }
+
+    fn power(&self, _ctx: &LightContext, scene_radius: f32) -> Vec3 {
+        let pi = std::f32::consts::PI;
+        self.radiance * (4.0 * pi * pi * scene_radius * scene_radius)
+    }
+}
 
 /// The `constant` plugin (parameters in the header).
-pub fn from_properties(props: &Properties, cx: &mut dyn BuildContext) -> SceneResult<Emitter> {
+pub fn from_properties(props: &Properties, cx: &mut dyn BuildContext) -> SceneResult<Built<ConstantLight>> {
     props.transform("to_world")?;
-    Ok(Emitter::Constant { radiance: props.emission(cx, "radiance", 1.0)? })
+    let radiance = props.emission(cx, "radiance", 1.0)?;
+    Ok(constant_color(&radiance, SpectrumRole::Emission, "constant emitter radiance").map(|radiance| ConstantLight { radiance }))
 }

@@ -1,5 +1,11 @@
-//! `directional`: parallel light of irradiance E (W·m⁻²) travelling along `direction`
-//! (render/light/directional.rs).
+//! `directional`: parallel light travelling along the unit direction d with irradiance
+//! E (W/m²) on a surface facing it, a Dirac direction. From any x the only direction is
+//! ω = −d and the irradiance delivered normal to ω is E, returned as the sample's
+//! "radiance" with pdf 1; a receiver of normal n gets E max(0, ⟨n, −d⟩).
+//!
+//! Mitsuba places the sample point at distance 2r behind x (r the scene's bounding-sphere
+//! radius); here the shadow ray is simply unbounded (`infinite`), which is the same for
+//! every x inside that sphere. Power: the flux through the scene's disk, Φ = π r² E.
 //!
 //! | parameter | type | default | meaning |
 //! |---|---|---|---|
@@ -7,14 +13,42 @@
 //! | `to_world` | transform | identity | direction = to_world·(0, 0, 1) |
 //! | `irradiance` | spectrum | 1 | E on a surface facing the light |
 
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 
-use crate::scene::emitter::Emitter;
+use super::types::{Emission, LightContext, LightSample};
+use crate::scene::color::SpectrumRole;
 use crate::scene::error::SceneResult;
-use crate::scene::properties::{BuildContext, Properties};
+use crate::scene::properties::{constant_color, BuildContext, Built, Properties};
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DirectionalLight {
+    /// Unit direction of travel.
+    pub direction: Vec3,
+    pub irradiance: Vec3,
+}
+
+impl Emission for DirectionalLight {
+    fn is_delta(&self) -> bool {
+        true
+    }
+
+    fn is_infinite(&self) -> bool {
+        true
+    }
+
+    #[inline]
+    fn sample(&self, _ctx: &LightContext, x: Vec3, _u: Vec2, _u_choice: f32) -> Option<LightSample> {
+        let wi = -self.direction;
+        Some(LightSample { wi, p: x + wi, radiance: self.irradiance, pdf: 1.0, delta: true, infinite: true })
+    }
+
+    fn power(&self, _ctx: &LightContext, scene_radius: f32) -> Vec3 {
+        self.irradiance * (std::f32::consts::PI * scene_radius * scene_radius)
+    }
+}
 
 /// The `directional` plugin (parameters in the header).
-pub fn from_properties(props: &Properties, cx: &mut dyn BuildContext) -> SceneResult<Emitter> {
+pub fn from_properties(props: &Properties, cx: &mut dyn BuildContext) -> SceneResult<Built<DirectionalLight>> {
     let to_world = props.transform("to_world")?;
     let dir = props.opt_vector("direction")?;
     let d = match (dir, to_world) {
@@ -24,5 +58,6 @@ pub fn from_properties(props: &Properties, cx: &mut dyn BuildContext) -> SceneRe
         (None, None) => Vec3::Z,
     };
     let direction = d.try_normalize().ok_or_else(|| props.loc.err("the direction must be non-zero"))?;
-    Ok(Emitter::Directional { direction, irradiance: props.emission(cx, "irradiance", 1.0)? })
+    let irradiance = props.emission(cx, "irradiance", 1.0)?;
+    Ok(constant_color(&irradiance, SpectrumRole::Emission, "directional emitter irradiance").map(|irradiance| DirectionalLight { direction, irradiance }))
 }

@@ -1,5 +1,7 @@
-//! The emitter plugins, one file each (the lights they describe are sampled and evaluated
-//! by render/light/).
+//! The emitter plugins, one file each (its parameter table in its header, `from_properties`
+//! reading them, and its math: sampling, evaluation, power), and what they share (types:
+//! the [`Emission`](types::Emission) trait and the light sample; triangles: a mesh emitter's
+//! sampling table). The registry (scene/registry.rs) names them.
 
 pub mod area;
 pub mod constant;
@@ -7,3 +9,5 @@ pub mod directional;
 pub mod envmap;
 pub mod point;
 pub mod spot;
+pub mod triangles;
+pub mod types;

@@ -68,16 +68,16 @@ use crate::geometry::{Cylinder, Disk, Shape, Sphere, Transform};
 use crate::image::Image;
 use crate::input::bounded::{MAX_SPECTRUM_BYTES, MAX_XML_BYTES};
 use crate::input::{excerpt, read_text_bounded};
-use crate::scene::description::{Scene, SceneBsdf, SceneShape, SceneTexture};
-use crate::scene::emitter::Emitter;
+use crate::scene::bsdf::nested::BsdfContext;
+use crate::scene::description::{Scene, SceneBsdf, SceneEmitter, SceneShape, SceneTexture};
 use crate::scene::error::{SceneError, SceneResult};
 use crate::scene::properties::{parse_f64, parse_floats, tokens, BuildContext, Loc, Object, Prop, Properties, Tag, Unevaluable, Value};
-use crate::scene::registry::{self, BsdfContext};
+use crate::scene::registry::{self, Material};
 use crate::scene::sensor::{Film, RFilter, Sensor};
 use crate::scene::sensors::perspective;
 use crate::scene::settings::{Integrator, Sampler};
-use crate::scene::spectrum::{Spectrum, SpectrumParam};
-use crate::scene::texture::RenderTexture;
+use crate::scene::spectrum::Spectrum;
+use crate::scene::texture::{ConstantTexture, RenderTexture};
 use crate::scene::textures::TexturePlugin;
 
 use crate::scene::load_options::{Interrupt, LoadOptions};
@@ -863,7 +863,7 @@ struct Builder<'p> {
     shapes: Vec<SceneShape>,
     bsdfs: Vec<SceneBsdf>,
     bsdf_origins: Vec<crate::scene::properties::Origin>,
-    emitters: Vec<Emitter>,
+    emitters: Vec<SceneEmitter>,
     emitter_origins: Vec<crate::scene::properties::Origin>,
     textures: Vec<SceneTexture>,
     /// `textures` as the renderer evaluates them, a zero constant for those it cannot.
@@ -982,9 +982,9 @@ impl BuildContext for Builder<'_> {
     }
 }
 
-impl BsdfContext for Builder<'_> {
-    fn bsdf(&self, i: usize) -> &SceneBsdf {
-        &self.bsdfs[i]
+impl BsdfContext<Material> for Builder<'_> {
+    fn material(&self, i: usize) -> crate::scene::properties::Built<Material> {
+        self.bsdfs[i].material.clone()
     }
 }
 
@@ -1035,7 +1035,7 @@ impl<'p> Builder<'p> {
             None => SUPPORTED.iter().find(|(t, _)| *t == n.tag).copied(),
         };
         match found {
-            None => Err(n.loc.err(format!("<{}> is not supported (participating media and volumes are outside montelux's scope)", n.tag.name()))),
+            None => Err(n.loc.err(format!("<{}> is not supported yet (participating media and volumes)", n.tag.name()))),
             Some((_, list)) if !list.contains(&n.plugin.as_str()) => {
                 Err(n.loc.err(format!("{} plugin {} is not supported (supported: {})", n.tag.name(), excerpt(&n.plugin), list.join(", "))))
             }
@@ -1094,11 +1094,11 @@ impl<'p> Builder<'p> {
                     self.build_texture_node(i, prop)?;
                 }
                 Tag::Emitter => {
-                    self.check_plugin(i)?;
-                    if n.plugin == "area" {
-                        return Err(n.loc.err("an area emitter must be nested in (or referenced from) a <shape>"));
+                    let e = self.build_emitter(i, prop)?;
+                    if self.emitters[e].on_surface {
+                        let kind = self.emitters[e].kind;
+                        return Err(self.node(i).loc.err(format!("an {kind} emitter must be nested in (or referenced from) a <shape>")));
                     }
-                    self.build_emitter(i, prop)?;
                 }
                 Tag::Sensor => {
                     if let Some(prev) = sensor_node {
@@ -1158,9 +1158,10 @@ impl<'p> Builder<'p> {
         let node = self.node(i);
         for mut s in shapes {
             let index = self.shapes.len();
-            if let Some(radiance) = &area {
+            if let Some(emitter) = &area {
+                let _ = index;
                 s.emitter = Some(self.emitters.len());
-                self.emitters.push(Emitter::Area { radiance: radiance.clone(), shape: index });
+                self.emitters.push(emitter.clone());
                 self.emitter_origins.push(node.loc.origin());
             }
             if s.id.is_none() {
@@ -1210,7 +1211,7 @@ impl<'p> Builder<'p> {
     }
 
     /// The shapes of node `i` (one, or an instance's copies) and its area emitter's radiance.
-    fn shape_parts(&mut self, i: usize, via: &Prop, in_group: bool) -> SceneResult<(Vec<SceneShape>, Option<SpectrumParam>)> {
+    fn shape_parts(&mut self, i: usize, via: &Prop, in_group: bool) -> SceneResult<(Vec<SceneShape>, Option<SceneEmitter>)> {
         self.check_plugin(i)?;
         let node = self.node(i);
         let props = props_of(node);
@@ -1264,21 +1265,14 @@ impl<'p> Builder<'p> {
                     bsdf = Some(self.build_bsdf(c, prop)?);
                 }
                 Tag::Emitter => {
-                    self.check_plugin(c)?;
-                    if cn.plugin != "area" {
-                        return Err(cn.loc.err(format!("only an area emitter can be attached to a shape, not {}", excerpt(&cn.plugin))));
+                    let emitter = self.emitter_of(c)?;
+                    if !emitter.on_surface {
+                        return Err(cn.loc.err(format!("only an emitter of a surface can be attached to a shape, not {}", excerpt(&cn.plugin))));
                     }
                     if area.is_some() {
                         return Err(prop.loc.err("a shape takes one area emitter"));
                     }
-                    let ep = props_of(cn);
-                    let plugin = registry::find(registry::EMITTERS, &cn.plugin).ok_or_else(|| cn.loc.err("emitter plugin not registered"))?;
-                    let emitter = plugin(&ep, self)?;
-                    ep.finish()?;
-                    let Emitter::Area { radiance, .. } = emitter else {
-                        return Err(cn.loc.err("an area emitter plugin must build an area emitter"));
-                    };
-                    area = Some(radiance);
+                    area = Some(emitter);
                 }
                 Tag::Medium | Tag::Phase | Tag::Volume => self.check_plugin(c)?,
                 // a sensor attached to the shape (an irradiancemeter measures over it)
@@ -1357,7 +1351,7 @@ impl<'p> Builder<'p> {
             TexturePlugin::Constant(s) => Object::Spectrum(s),
             TexturePlugin::Texture(texture) => {
                 let idx = self.textures.len();
-                self.all_textures.push(texture.clone().unwrap_or(RenderTexture::Constant(Vec3::ZERO)));
+                self.all_textures.push(texture.clone().unwrap_or(ConstantTexture::shared(Vec3::ZERO)));
                 self.textures.push(SceneTexture { kind: node.plugin.clone(), texture });
                 self.built.insert(i, Built::Texture(idx));
                 Object::Texture(idx)
@@ -1371,18 +1365,25 @@ impl<'p> Builder<'p> {
         if let Some(Built::Emitter(e)) = self.built.get(&i) {
             return Ok(*e);
         }
-        self.check_plugin(i)?;
-        let node = self.node(i);
-        let props = props_of(node);
-        let plugin = registry::find(registry::EMITTERS, &node.plugin).ok_or_else(|| node.loc.err("emitter plugin not registered"))?;
-        let e = plugin(&props, self)?;
-        props.finish()?;
+        let e = self.emitter_of(i)?;
         let _ = via;
         let idx = self.emitters.len();
         self.emitters.push(e);
         self.emitter_origins.push(self.node(i).loc.origin());
         self.built.insert(i, Built::Emitter(idx));
         Ok(idx)
+    }
+
+    /// Emitter node `i` built by its plugin (not yet added to the scene).
+    fn emitter_of(&mut self, i: usize) -> SceneResult<SceneEmitter> {
+        self.check_plugin(i)?;
+        let node = self.node(i);
+        let props = props_of(node);
+        let (kind, (plugin, on_surface)) =
+            registry::EMITTERS.iter().find(|(n, _)| *n == node.plugin).copied().ok_or_else(|| node.loc.err("emitter plugin not registered"))?;
+        let emitter = plugin(&props, self)?;
+        props.finish()?;
+        Ok(SceneEmitter { kind, emitter, on_surface })
     }
 
     // ---------------------------------------------------------------- sensor

@@ -9,12 +9,15 @@ use crate::geometry::TriangleMesh;
 
 use super::*;
 use crate::scene::bsdf::conductor::named_conductor;
+use crate::scene::bsdf::diffuse::Diffuse;
 use crate::scene::bsdf::microfacet::MicrofacetType;
 use crate::scene::color::{spectrum_to_rgb, SpectrumRole};
-use crate::scene::material::Material;
 use crate::scene::sensor::Camera;
 use crate::scene::settings::{ParamValue, SamplerKind};
-use crate::scene::texture::{Color, FilterType, Scalar, WrapMode};
+use crate::scene::texture::{downcast, Color, Scalar};
+use crate::scene::textures::bitmap::{BitmapTexture, FilterType, WrapMode};
+use crate::scene::textures::mesh_attribute::MeshAttribute;
+use crate::scene::{Emitter, Material};
 
 /// Scene BSDF `i`'s material, or the message of why it cannot be evaluated.
 fn material(s: &Scene, i: usize) -> Result<Material, String> {
@@ -25,7 +28,7 @@ fn material(s: &Scene, i: usize) -> Result<Material, String> {
 /// 3's RGB variants do).
 fn diffuse_of(spectrum: &Spectrum) -> Result<Material, String> {
     spectrum_to_rgb(spectrum, SpectrumRole::Reflectance)
-        .map(|c| Material::Diffuse { reflectance: Color::Constant(Vec3::from(c)) })
+        .map(|c| Material::Diffuse(Diffuse { reflectance: Color::Constant(Vec3::from(c)) }))
         .map_err(|e| format!("diffuse reflectance: {e}; this spectrum"))
 }
 
@@ -91,10 +94,10 @@ fn cornell_box_builtin_matches_its_file() {
     assert_eq!(sum.camera_origin, [0.0, 0.0, 3.9]);
     assert!((Vec3::from(sum.camera_direction) - Vec3::NEG_Z).length() < 1e-6);
     // the emitter is on the light rectangle, which has it back
-    let Emitter::Area { shape, radiance } = &s.emitters[0] else { panic!() };
-    assert_eq!(s.shapes[*shape].emitter, Some(0));
-    assert_eq!(s.shapes[*shape].id.as_deref(), Some("light"));
-    assert_eq!(*radiance, SpectrumParam::rgb([18.387, 13.9873, 6.75357]));
+    let Ok(Emitter::Area(area)) = &s.emitters[0].emitter else { panic!() };
+    let shape = s.shapes.iter().position(|sh| sh.emitter == Some(0)).unwrap();
+    assert_eq!(s.shapes[shape].id.as_deref(), Some("light"));
+    assert_eq!(area.radiance, Color::Constant(Vec3::new(18.387, 13.9873, 6.75357)));
     assert_eq!(s.bsdfs.len(), 3);
     let text = sum.to_string();
     assert!(text.contains("36") && text.contains("256×256") && text.contains("64 spp"), "{text}");
@@ -225,7 +228,7 @@ fn refs_ids_and_moment() {
         <integrator type="moment"><integrator type="direct"><integer name="emitter_samples" value="2"/></integrator></integrator>"#);
     assert_eq!(s.shapes[0].bsdf, s.shapes[1].bsdf);
     assert_eq!(s.bsdfs.len(), 1);
-    assert_eq!(material(&s, 0), Ok(Material::Diffuse { reflectance: Color::Texture(0) }));
+    assert_eq!(material(&s, 0), Ok(Material::Diffuse(Diffuse { reflectance: Color::Texture(0) })));
     assert_eq!((s.integrator.kind.as_str(), s.integrator.emitter_samples, s.integrator.bsdf_samples), ("direct", Some(2), Some(1)));
     let e = err(r#"<shape type="cube"><ref id="nothing"/></shape>"#);
     assert!(e.contains("undefined id \"nothing\""), "{e}");
@@ -343,7 +346,7 @@ fn every_bsdf() {
     let find = |k: &str| material(&s, s.bsdfs.iter().position(|b| b.kind() == k).unwrap());
     let first_twosided = s.bsdfs.iter().find(|b| b.kind() == "twosided").unwrap();
     assert_eq!(first_twosided.nested.len(), 1);
-    assert!(matches!(find("twosided"), Ok(Material::TwoSided { bsdfs }) if bsdfs[0] == bsdfs[1]));
+    assert!(matches!(find("twosided"), Ok(Material::TwoSided(t)) if t.bsdfs[0] == t.bsdfs[1]));
     match find("roughconductor") {
         Ok(Material::RoughConductor(r)) => {
             assert_eq!((r.eta, r.k), (constant(&Spectrum::Uniform(0.0), SpectrumRole::Unbounded), constant(&Spectrum::Uniform(1.0), SpectrumRole::Unbounded)));
@@ -399,37 +402,31 @@ fn textures_emitters_sensors_films_samplers() {
     let s = load_string(xml, Path::new(&common), &[]).unwrap();
     let kinds: Vec<&str> = s.emitters.iter().map(|e| e.kind()).collect();
     assert_eq!(kinds, ["point", "point", "spot", "constant", "envmap", "directional", "directional", "area"]);
+    let built: Vec<&Emitter> = s.emitters.iter().map(|e| e.emitter.as_ref().unwrap()).collect();
+    assert!(matches!(built[0], Emitter::Point(p) if p.position == Vec3::new(1.0, 2.0, 3.0) && p.intensity == Vec3::splat(5.0)));
+    assert!(matches!(built[1], Emitter::Point(p) if p.position == Vec3::new(0.0, 0.0, 4.0)));
+    // beam 22.5° (¾ of the cutoff), cutoff 30°: half the intensity halfway between
+    let halfway = 26.25f32.to_radians();
     assert!(
-        matches!(&s.emitters[0], Emitter::Point { position, intensity } if *position == Vec3::new(1.0, 2.0, 3.0) && *intensity == SpectrumParam::rgb([5.0; 3]))
+        matches!(built[2], Emitter::Spot(p) if p.texture == Some(Color::Texture(0)) && (p.falloff(Vec3::new(halfway.sin(), 0.0, halfway.cos())) - 0.5).abs() < 1e-4)
     );
-    assert!(matches!(&s.emitters[1], Emitter::Point { position, .. } if *position == Vec3::new(0.0, 0.0, 4.0)));
-    assert!(matches!(&s.emitters[2], Emitter::Spot { cutoff_angle, beam_width, texture: Some(0), .. } if *cutoff_angle == 30.0 && *beam_width == 22.5));
-    assert!(matches!(&s.emitters[4], Emitter::Envmap { image, scale, .. } if image.width > 0 && *scale == 2.0));
-    assert!(matches!(&s.emitters[5], Emitter::Directional { direction, .. } if *direction == Vec3::NEG_Z));
-    assert!(matches!(&s.emitters[6], Emitter::Directional { direction, .. } if (*direction - Vec3::NEG_Y).length() < 1e-6));
+    assert!(matches!(built[4], Emitter::Envmap(e) if e.size().0 > 0));
+    assert!(matches!(built[5], Emitter::Directional(d) if d.direction == Vec3::NEG_Z));
+    assert!(matches!(built[6], Emitter::Directional(d) if (d.direction - Vec3::NEG_Y).length() < 1e-6));
     assert_eq!(s.shapes[0].emitter, Some(7));
     assert!(matches!(s.shapes[0].shape, Shape::Disk(_)));
     assert!(s.shapes[1].flip_normals && matches!(s.shapes[1].shape, Shape::Cylinder(_)));
     let Shape::Cylinder(c) = &s.shapes[1].shape else { panic!() };
     assert!((c.to_world.point(Vec3::new(0.0, 0.0, 1.0)) - Vec3::new(0.0, 0.0, 3.0)).length() < 1e-6);
-    match &s.textures[0].texture {
-        Some(RenderTexture::Bitmap { filter, wrap, to_uv, .. }) => {
-            assert_eq!((*filter, *wrap), (FilterType::Nearest, WrapMode::Clamp));
-            assert!((to_uv.transform_point2(glam::Vec2::new(1.0, 1.0)) - glam::Vec2::new(2.5, 2.0)).length() < 1e-6);
-        }
-        t => panic!("{t:?}"),
-    }
-    match (&s.textures[0].texture, &s.textures[1].texture) {
-        // raw: the same file read without sRGB decoding
-        (
-            Some(RenderTexture::Bitmap { image: srgb, .. }),
-            Some(RenderTexture::Bitmap { image: raw, filter: FilterType::Bilinear, wrap: WrapMode::Repeat, .. }),
-        ) => {
-            assert!(!std::sync::Arc::ptr_eq(srgb, raw) && srgb.data != raw.data);
-        }
-        t => panic!("{t:?}"),
-    }
-    assert!(matches!(&s.textures[2].texture, Some(RenderTexture::MeshAttribute { name, scale }) if name == "vertex_color" && *scale == 2.0));
+    let bitmap = |i: usize| s.textures[i].texture.as_ref().and_then(downcast::<BitmapTexture>).unwrap_or_else(|| panic!("{:?}", s.textures[i]));
+    let (srgb, raw) = (bitmap(0), bitmap(1));
+    assert_eq!((srgb.filter, srgb.wrap), (FilterType::Nearest, WrapMode::Clamp));
+    assert!((srgb.to_uv.transform_point2(glam::Vec2::new(1.0, 1.0)) - glam::Vec2::new(2.5, 2.0)).length() < 1e-6);
+    // raw: the same file read without sRGB decoding
+    assert_eq!((raw.filter, raw.wrap), (FilterType::Bilinear, WrapMode::Repeat));
+    assert!(!std::sync::Arc::ptr_eq(&srgb.image, &raw.image) && srgb.image.data != raw.image.data);
+    let attribute = s.textures[2].texture.as_ref().and_then(downcast::<MeshAttribute>);
+    assert!(matches!(attribute, Some(MeshAttribute { name, scale }) if name == "vertex_color" && *scale == 2.0));
     assert!(matches!(s.sensor.camera, Camera::Orthographic(ref o) if o.near_clip == 0.5));
     let f = &s.sensor.film;
     assert_eq!((f.width, f.height, f.crop_offset_x, f.crop_width, f.crop_height, f.rfilter), (64, 32, 8, 16, 32, RFilter::Tent { radius: 2.0 }));
@@ -627,7 +624,12 @@ fn scene_mesh_attributes_scenes_keep_their_attributes() {
         ("test_mesh_attributes_3_vertex_direct.xml", "vertex_color"),
     ] {
         let s = load_file(&dir.join(file), &[]).unwrap_or_else(|e| panic!("{file}: {e}"));
-        assert!(s.textures.iter().any(|t| matches!(&t.texture, Some(RenderTexture::MeshAttribute { name: n, scale }) if n == name && *scale == 1.0)), "{file}");
+        assert!(
+            s.textures.iter().any(
+                |t| matches!(t.texture.as_ref().and_then(downcast::<MeshAttribute>), Some(MeshAttribute { name: n, scale }) if n == name && *scale == 1.0)
+            ),
+            "{file}"
+        );
         let meshes: Vec<&TriangleMesh> = s.shapes.iter().filter_map(|sh| if let Shape::Mesh(m) = &sh.shape { Some(m.mesh()) } else { None }).collect();
         assert_eq!(meshes.len(), 1, "{file}");
         let m = meshes[0];

@@ -1,5 +1,5 @@
-//! The texture plugins, one file each (parameter table in the header, `from_properties`);
-//! what they evaluate is `RenderTexture` (scene/texture.rs). A texture plugin gives a
+//! The texture plugins, one file each (parameter table in the header, `from_properties`,
+//! and the math of its [`Texture`](super::texture::Texture)). A texture plugin gives a
 //! [`TexturePlugin`]: a texture, or a constant spectrum (the `<spectrum type=…>` plugins,
 //! scene/spectra.rs, are textures in Mitsuba too).
 

@@ -10,7 +10,7 @@ use glam::Vec3;
 use super::TexturePlugin;
 use crate::scene::error::SceneResult;
 use crate::scene::properties::{BuildContext, Prop, Properties, Value};
-use crate::scene::texture::RenderTexture;
+use crate::scene::texture::ConstantTexture;
 
 /// The `rawconstant` plugin (parameters in the header).
 pub fn from_properties(props: &Properties, _cx: &mut dyn BuildContext) -> SceneResult<TexturePlugin> {
@@ -22,5 +22,5 @@ pub fn from_properties(props: &Properties, _cx: &mut dyn BuildContext) -> SceneR
         Some(p) => return Err(props.type_err(p, "a <float> or a <vector>")),
         None => return Err(props.loc.err("missing required parameter \"value\"")),
     };
-    Ok(TexturePlugin::Texture(Some(RenderTexture::Constant(value))))
+    Ok(TexturePlugin::Texture(Some(ConstantTexture::shared(value))))
 }
