@@ -17,7 +17,7 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use montelux::image::{check_output, write_images, WriteOptions};
 use montelux::mc::estimate::fmt_sig;
 use montelux::render::film::Reconstruction;
-use montelux::render::{render, IntegratorKind, MethodChoice, Progress, RenderRequest, SamplerType, StopReason, Strategy, World, UNBOUNDED_SPP};
+use montelux::render::{render, IntegratorKind, Method, MethodChoice, Progress, RenderRequest, SamplerType, StopReason, Strategy, World, UNBOUNDED_SPP};
 
 use crate::interrupt::{install, load_scene, CANCEL, EXIT_CANCELLED};
 
@@ -271,14 +271,13 @@ pub fn run(a: &RenderArgs) -> Result<()> {
         None => "the built-in Cornell box".to_string(),
     };
     let world = World::new(&scene).with_context(|| format!("{scene_name}: cannot render"))?;
-    if a.integrator.is_none() && a.strategy.is_none() && IntegratorKind::of_scene(&scene.integrator).is_none() {
-        bail!(
-            "{scene_name}: the scene's integrator \"{}\" is not supported yet (render it with --integrator path or --integrator direct)",
-            scene.integrator.kind
-        );
+    if a.integrator.is_none() && a.strategy.is_none() {
+        if let Err(e) = Method::from_scene(&scene.integrator) {
+            bail!("{scene_name}: the scene's integrator \"{}\": {e} (render it with --integrator path or --integrator direct)", scene.integrator.name());
+        }
     }
     let options = request(a).resolve(&world).with_context(|| format!("{scene_name}: cannot render"))?;
-    let (method, spp) = (options.method, options.spp);
+    let (method, spp) = (&options.method, options.spp);
     let (width, height) = world.size();
     if !a.quiet {
         let goal = match options.target_error {
@@ -351,9 +350,10 @@ pub fn run(a: &RenderArgs) -> Result<()> {
         _ => String::new(),
     };
     let (width, height, min_spp, rate) = (film.width, film.height, film.min_spp(), out.samples_per_second());
-    let image = film.to_image(!a.no_error_bars).context("the rendered image")?;
-    // the film is no longer needed: the encoders' copies take its place, not its side
+    let image = out.to_image(!a.no_error_bars).context("the rendered image")?;
+    // the films are no longer needed: the encoders' copies take their place, not their side
     drop(out.film);
+    drop(out.films);
     // both files, or neither: each is written in full to a temporary before either is renamed
     let encoding = WriteOptions::default();
     write_images(&[(&exr_path, &image, &encoding), (&png_path, &image, &encoding)]).context("cannot write the image")?;

@@ -179,7 +179,7 @@ fn scene_method(a: &SceneConvergenceArgs, scene: &Scene) -> Result<Method> {
         bail!("--strategy {} applies to the direct integrator, not --integrator path", s.name());
     }
     if a.integrator.is_none() && a.strategy.is_none() && IntegratorKind::of_scene(&scene.integrator).is_none() {
-        bail!("the scene's integrator \"{}\" is not supported yet (render it with --integrator path or --integrator direct)", scene.integrator.kind);
+        bail!("the scene's integrator \"{}\" is not supported yet (render it with --integrator path or --integrator direct)", scene.integrator.name());
     }
     let choice = MethodChoice { integrator: a.integrator, strategy: a.strategy, max_depth: None, rr_depth: None };
     Ok(choice.resolve(&scene.integrator)?)

@@ -57,9 +57,11 @@ pub(crate) fn resolve_method(
 /// A scene whose own integrator the renderer lacks, rendered with no integrator chosen: say
 /// which keyword picks one.
 pub(crate) fn check_scene_integrator(world: &World, choice: &MethodChoice) -> PyResult<()> {
-    let kind = world.scene_integrator.kind.as_str();
-    if choice.integrator.is_none() && choice.strategy.is_none() && IntegratorKind::of_scene(&world.scene_integrator).is_none() {
-        return Err(value_error(format!("the scene's integrator \"{kind}\" is not supported yet; pass integrator=\"path\" or integrator=\"direct\"")));
+    let kind = world.scene_integrator.name();
+    if choice.integrator.is_none() && choice.strategy.is_none() {
+        if let Err(e) = Method::from_scene(&world.scene_integrator) {
+            return Err(value_error(format!("the scene's integrator \"{kind}\": {e}; pass integrator=\"path\" or integrator=\"direct\"")));
+        }
     }
     Ok(())
 }

@@ -9,7 +9,7 @@ use std::path::PathBuf;
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::exceptions::{PyKeyboardInterrupt, PyTypeError};
 use pyo3::prelude::*;
-use pyo3::types::PyBytes;
+use pyo3::types::{PyBytes, PyDict};
 
 use montelux::image::{self as img, WriteOptions};
 use montelux::mc::estimate::fmt_sig;
@@ -208,6 +208,28 @@ impl PyRender {
     fn spp(&self, py: Python<'_>) -> Py<PyAny> {
         self.spp.clone_ref(py)
     }
+    /// Every channel the render's EXR holds, by name: (height, width) float32 arrays.
+    /// ``R G B`` (the image), for the ``aov`` and ``moment`` integrators their channels as
+    /// Mitsuba 3 names them (``dd.y.T``, ``nn.X``, ``m2_<name>.X``, …), and, with error bars,
+    /// ``stderr.<channel>`` for each and ``spp``. A new dict on every access.
+    ///
+    /// Examples
+    /// --------
+    /// >>> import montelux as ml
+    /// >>> r = ml.render(ml.Scene.cornell_box(res=8), spp=2)
+    /// >>> sorted(r.channels)
+    /// ['B', 'G', 'R', 'spp', 'stderr.B', 'stderr.G', 'stderr.R']
+    #[getter]
+    fn channels<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let image = self.out.to_image(self.out.film.has_error_bars()).map_err(|e| value_error(format!("the render's channels: {e}")))?;
+        let (w, h, c) = (image.width, image.height, image.channels.len());
+        let out = PyDict::new(py);
+        for (k, name) in image.channels.iter().enumerate() {
+            let plane: Vec<f32> = image.data.iter().skip(k).step_by(c).copied().collect();
+            out.set_item(name, PyArray1::from_vec(py, plane).reshape([h, w])?)?;
+        }
+        Ok(out)
+    }
     /// Image width in pixels.
     #[getter]
     fn width(&self) -> u32 {
@@ -303,7 +325,7 @@ impl PyRender {
         }
         let exr = path.extension().and_then(|e| e.to_str()).is_some_and(|e| e.eq_ignore_ascii_case("exr"));
         let with_error = exr && self.out.film.has_error_bars();
-        let image = self.out.film.to_image(with_error).map_err(|e| value_error(format!("{}: {e}", path.display())))?;
+        let image = self.out.to_image(with_error).map_err(|e| value_error(format!("{}: {e}", path.display())))?;
         let options = WriteOptions { exposure, png_bit_depth: bit_depth };
         py.detach(|| img::write_image(&path, &image, &options)).map_err(crate::image::to_py)
     }
@@ -312,7 +334,7 @@ impl PyRender {
     /// (sRGB, clamped, 8 bits; a NaN pixel is a ValueError): how Jupyter displays a Render.
     fn _repr_png_<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyBytes>> {
         let name = std::path::Path::new("render.png");
-        let image = self.out.film.to_image(false).map_err(|e| value_error(format!("cannot show the render as PNG: {e}")))?;
+        let image = self.out.to_image(false).map_err(|e| value_error(format!("cannot show the render as PNG: {e}")))?;
         let bytes = img::encode_png(name, &image, &WriteOptions::default()).map_err(|e| value_error(format!("cannot show the render as PNG: {e}")))?;
         Ok(PyBytes::new(py, &bytes))
     }

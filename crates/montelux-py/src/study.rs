@@ -191,6 +191,7 @@ fn _render_convergence<'py>(
         if let Some(hide) = hide_emitters {
             match &mut method {
                 Method::Path { hide_emitters, .. } | Method::Direct { hide_emitters, .. } => *hide_emitters = hide,
+                _ => return Err(value_error("`hide_emitters` applies to the path and direct integrators")),
             }
         }
         let (width, height) = world.size();

@@ -114,7 +114,7 @@ pub fn convergence(
         let reference: &[f32] = match reference {
             Some(r) => {
                 // warm-up (caches, worker threads), not timed
-                let mut o = RenderOptions::new(method, 1);
+                let mut o = RenderOptions::new(method.clone(), 1);
                 o.seed = derive_seed(seed, u64::MAX - 1);
                 render(world, &o, &mut |_| true)?;
                 reference_source = Reference::Given;
@@ -124,7 +124,7 @@ pub fn convergence(
                 let spp = largest
                     .checked_mul(REFERENCE_FACTOR)
                     .ok_or_else(|| RenderError::InvalidArgument(format!("{REFERENCE_FACTOR} × {largest} spp overflows")))?;
-                let mut o = RenderOptions::new(method, spp);
+                let mut o = RenderOptions::new(method.clone(), spp);
                 o.seed = derive_seed(seed, u64::MAX);
                 let out = render(world, &o, &mut |_| true)?;
                 let err = out.film.stderr_rgb();
@@ -136,7 +136,7 @@ pub fn convergence(
         };
         let (mut seconds, mut errors) = (Vec::new(), Vec::new());
         for (i, &n) in spp_list.iter().enumerate() {
-            let mut o = RenderOptions::new(method, n);
+            let mut o = RenderOptions::new(method.clone(), n);
             o.seed = derive_seed(seed, i as u64);
             let out = render(world, &o, &mut |_| true)?;
             seconds.push(out.seconds);
@@ -263,19 +263,19 @@ mod tests {
     fn render_convergence_against_a_given_reference() {
         let world = tiny_world();
         let method = Method::direct(Strategy::Light);
-        let mut o = RenderOptions::new(method, 1024);
+        let mut o = RenderOptions::new(method.clone(), 1024);
         o.seed = 11;
         let reference = render(&world, &o, &mut |_| true).unwrap().film.mean_rgb();
-        let d = convergence(&world, method, Some(&reference), &[2, 8, 32], 1, None).unwrap();
+        let d = convergence(&world, method.clone(), Some(&reference), &[2, 8, 32], 1, None).unwrap();
         assert_eq!(d.reference, Reference::Given);
         assert!(d.rmse[0] > d.rmse[1] && d.rmse[1] > d.rmse[2], "{:?}", d.rmse);
         assert!(d.summary().contains("reference: given"));
         // the same image as the reference has no error
         assert_eq!(rmse(&reference, &reference), 0.0);
         let short = &reference[..10];
-        assert!(matches!(convergence(&world, method, Some(short), &[2], 1, None), Err(RenderError::InvalidArgument(_))));
-        assert!(matches!(convergence(&world, method, None, &[], 1, None), Err(RenderError::InvalidArgument(_))));
-        assert!(matches!(convergence(&world, method, None, &[4, 0], 1, None), Err(RenderError::InvalidArgument(_))));
+        assert!(matches!(convergence(&world, method.clone(), Some(short), &[2], 1, None), Err(RenderError::InvalidArgument(_))));
+        assert!(matches!(convergence(&world, method.clone(), None, &[], 1, None), Err(RenderError::InvalidArgument(_))));
+        assert!(matches!(convergence(&world, method.clone(), None, &[4, 0], 1, None), Err(RenderError::InvalidArgument(_))));
     }
 
     #[test]

@@ -1,14 +1,19 @@
-//! Which estimator of L(x→Θ) to use for a camera ray, by name.
+//! Which estimator to use for a camera ray: what one film's three channels record.
 //!
 //! Direct illumination, L = Le + ∫ f Le cos θ dω, by five strategies (all unbiased for the
-//! same quantity; see direct.rs), and global illumination by the path tracer (path.rs).
+//! same quantity; see direct.rs), and global illumination by the path tracer (path.rs);
+//! besides radiance, the distance to the first hit (`Depth`), up to three AOV channels of
+//! the first hit (`Aov`, aov.rs), and the XYZ of a nested estimator or its square (`Moment`,
+//! the `moment` integrator's first and second moments). An integrator with more than three
+//! channels renders one film per three (outputs.rs), each with the same samples.
 
+use super::aov::AovSlot;
 use super::sampler::Sampler;
 use super::strategy::{Heuristic, Strategy};
 use super::world::World;
 use crate::geometry::Ray;
 
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum Method {
     /// Direct illumination. `emitter_samples` light samples and `bsdf_samples` direction
     /// samples per camera sample (Mitsuba's `direct` is `Mis` with its two counts); the
@@ -18,6 +23,13 @@ pub enum Method {
     /// Mitsuba 3's depth convention: max_depth = 1 sees emitters only, 2 adds direct light,
     /// −1 is unbounded; Russian roulette from `rr_depth` on.
     Path { max_depth: i32, rr_depth: i32, hide_emitters: bool },
+    /// Mitsuba's `depth`: the distance t to the first hit (0 for none) in R, G and B.
+    Depth,
+    /// Up to three AOV channels of the first hit, one per film channel (None: 0).
+    Aov { slots: [Option<AovSlot>; 3] },
+    /// The `nested` estimate L as CIE XYZ = M·L (Mitsuba's sRGB → XYZ matrix), or with
+    /// `square` its per-channel square (M·L)²: the `moment` integrator's two moments.
+    Moment { nested: Box<Method>, square: bool },
 }
 
 impl Method {
@@ -25,6 +37,9 @@ impl Method {
         match self {
             Method::Direct { strategy, .. } => format!("direct ({})", strategy.name()),
             Method::Path { max_depth, .. } => format!("path (max_depth {max_depth})"),
+            Method::Depth => "depth".to_string(),
+            Method::Aov { .. } => "aov".to_string(),
+            Method::Moment { nested, square } => format!("moment ({} of {})", if *square { "m2" } else { "xyz" }, nested.name()),
         }
     }
 
@@ -36,6 +51,11 @@ impl Method {
     /// Radiance along a camera ray.
     #[inline]
     pub fn radiance(&self, world: &World, ray: &Ray, sampler: &mut Sampler) -> glam::Vec3 {
+        if let Method::Moment { nested, square } = self {
+            // the moments of the nested integrator's whole sample (sensor weight included)
+            let xyz = glam::Vec3::from(crate::scene::color::srgb_to_xyz(nested.radiance(world, ray, sampler).as_dvec3().to_array()).map(|v| v as f32));
+            return if *square { xyz * xyz } else { xyz };
+        }
         // a sensor measuring over a surface (irradiancemeter) draws its own ray and weight
         if let Some((ray, weight)) = world.camera.sample(ray, world.geometry(), &mut || sampler.next_2d()) {
             return self.estimate(world, &ray, sampler) * weight;
@@ -46,11 +66,14 @@ impl Method {
     /// Radiance along a ray, by this estimator.
     #[inline]
     fn estimate(&self, world: &World, ray: &Ray, sampler: &mut Sampler) -> glam::Vec3 {
-        match *self {
-            Method::Direct { strategy, heuristic, emitter_samples, bsdf_samples, hide_emitters } => {
+        match self {
+            &Method::Direct { strategy, heuristic, emitter_samples, bsdf_samples, hide_emitters } => {
                 super::direct::radiance(world, ray, sampler, strategy, heuristic, emitter_samples, bsdf_samples, hide_emitters)
             }
-            Method::Path { max_depth, rr_depth, hide_emitters } => super::path::radiance(world, ray, sampler, max_depth, rr_depth, hide_emitters),
+            &Method::Path { max_depth, rr_depth, hide_emitters } => super::path::radiance(world, ray, sampler, max_depth, rr_depth, hide_emitters),
+            Method::Depth => glam::Vec3::splat(super::aov::depth(world, ray)),
+            Method::Aov { slots } => super::aov::channels(world, ray, slots),
+            Method::Moment { nested, .. } => nested.estimate(world, ray, sampler),
         }
     }
 }

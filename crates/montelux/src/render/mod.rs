@@ -5,6 +5,7 @@
 //! Flow: `World::new(&Scene)` (geometry, materials, lights, camera ready to sample) →
 //! `Method` (which estimator) → `render(&World, &RenderOptions, progress)` → `Film`.
 
+pub mod aov;
 pub mod camera;
 pub mod checkpoints;
 pub mod compare;
@@ -16,6 +17,7 @@ pub mod filter;
 pub mod flushes;
 pub mod light;
 pub mod method;
+pub mod outputs;
 pub mod path;
 pub mod pixel_moments;
 pub mod probe;

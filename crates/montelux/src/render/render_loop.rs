@@ -30,6 +30,7 @@ use super::error::RenderError;
 use super::film::{Film, PixelSums, Reconstruction, Tile, LUMINANCE, TILE_SIZE, WINDOW_BUDGET};
 use super::flushes::Flushes;
 use super::method::Method;
+use super::outputs::{self, Channels};
 use super::sampler::{Sampler, SamplerType};
 use super::splat::Splat;
 use super::tile_window::TileWindow;
@@ -69,6 +70,8 @@ pub struct RenderOptions {
     /// Keep each pixel's second moments for its standard error (32 of the film's 64 bytes a
     /// pixel); without, the errors are NaN (a non-adaptive target-error render keeps them).
     pub error_bars: bool,
+    /// The further films of an `aov` or `moment` integrator (outputs.rs); plain: none.
+    pub channels: Channels,
 }
 
 impl RenderOptions {
@@ -87,6 +90,7 @@ impl RenderOptions {
             reconstruction: Reconstruction::Splat,
             sampler: SamplerType::Independent,
             error_bars: true,
+            channels: Channels::default(),
         }
     }
 
@@ -118,6 +122,14 @@ impl RenderOptions {
         if let Some(t) = self.threads {
             if t == 0 || t > MAX_THREADS {
                 return bad(format!("threads must be in 1..={MAX_THREADS}, got {t}"));
+            }
+        }
+        if !self.channels.is_plain() {
+            if self.adaptive {
+                return bad("adaptive sampling is not available for an integrator of several images (aov, moment): give spp".into());
+            }
+            if self.target_error.is_some() {
+                return bad("target_error is not available for an integrator of several images (aov, moment): give spp or a time_limit".into());
             }
         }
         if let Method::Path { max_depth, .. } = self.method {
@@ -189,9 +201,21 @@ pub struct RenderOutput {
     /// Fraction of pixels at the target error (None without a target).
     pub converged: Option<f64>,
     pub method: Method,
+    /// The further films (outputs.rs) and the channels they hold; empty and plain for one film.
+    pub films: Vec<Film>,
+    pub channels: Channels,
 }
 
 impl RenderOutput {
+    /// The image: R, G, B (with `with_error` `stderr.R/G/B` and `spp`, Film::to_image) and,
+    /// for an integrator of several films, their channels with their errors (outputs.rs).
+    pub fn to_image(&self, with_error: bool) -> Result<crate::image::Image, crate::image::ImageError> {
+        if self.channels.is_plain() {
+            return self.film.to_image(with_error);
+        }
+        outputs::image(&self.film, &self.channels, &self.films, with_error)
+    }
+
     pub fn samples_per_second(&self) -> f64 {
         self.samples as f64 / self.seconds.max(1e-9)
     }
@@ -276,7 +300,7 @@ fn tiles_in_flight(threads: usize, window_cells: usize, tiles: usize) -> usize {
 #[allow(clippy::too_many_arguments)]
 fn render_span(world: &World, options: &RenderOptions, film: &mut Film, windows: &mut [TileWindow], from: u32, until: u32, adaptive: bool) -> u64 {
     let (width, height, pad, tiles_x) = (film.width, film.height, film.pad(), film.tiles_x as usize);
-    let (method, seed, sampler_type, splat) = (options.method, options.seed, options.sampler, film.splat);
+    let (method, seed, sampler_type, splat) = (&options.method, options.seed, options.sampler, film.splat);
     let n = film.tiles.len();
     let group = windows.len().max(1);
     let mut drawn = 0;
@@ -288,7 +312,7 @@ fn render_span(world: &World, options: &RenderOptions, film: &mut Film, windows:
             .zip(windows.par_iter_mut())
             .map(|(tile, window)| {
                 window.reset([tile.x0, tile.y0, tile.width, tile.height], pad, width, height);
-                render_tile(world, &method, sampler_type, seed, width, splat.as_ref(), tile, window, from, until, adaptive)
+                render_tile(world, method, sampler_type, seed, width, splat.as_ref(), tile, window, from, until, adaptive)
             })
             .sum::<u64>();
         let windows = &*windows;
@@ -398,7 +422,32 @@ pub fn render(world: &World, options: &RenderOptions, progress: &mut dyn FnMut(&
         }
         None => None,
     };
-    render_on_pool(world, options, pool.as_ref(), progress)
+    let mut out = render_on_pool(world, options, pool.as_ref(), progress)?;
+    // the further films of aov / moment: the same samples, as many as the main film took
+    for pass in &options.channels.passes {
+        if out.stop == StopReason::Cancelled {
+            break;
+        }
+        let mut o = options.clone();
+        o.channels = Channels::default();
+        o.method = pass.method.clone();
+        (o.spp, o.time_limit) = (out.film.samples.max(1), None);
+        let more = render_on_pool(world, &o, pool.as_ref(), progress)?;
+        (out.seconds, out.samples, out.passes) = (out.seconds + more.seconds, out.samples + more.samples, out.passes + more.passes);
+        if more.stop == StopReason::Cancelled {
+            out.stop = StopReason::Cancelled;
+        }
+        out.films.push(more.film);
+    }
+    if out.films.len() < options.channels.passes.len() {
+        // cancelled before every film was made: the missing ones are empty
+        while out.films.len() < options.channels.passes.len() {
+            let (w, h) = world.size();
+            out.films.push(Film::new(w, h, false, out.film.has_error_bars(), world.filter.x().filter(), options.reconstruction));
+        }
+    }
+    out.channels = options.channels.clone();
+    Ok(out)
 }
 
 fn render_on_pool(
@@ -526,5 +575,15 @@ fn render_on_pool(
         }
     };
     let seconds = start.elapsed().as_secs_f64();
-    Ok(RenderOutput { film, stop, passes: pass, seconds, samples: drawn, converged, method: options.method })
+    Ok(RenderOutput {
+        film,
+        stop,
+        passes: pass,
+        seconds,
+        samples: drawn,
+        converged,
+        method: options.method.clone(),
+        films: Vec::new(),
+        channels: Channels::default(),
+    })
 }

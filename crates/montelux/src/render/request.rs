@@ -3,7 +3,8 @@
 //! into `RenderOptions` by one set of rules, so the two faces cannot drift apart:
 //!
 //! * estimator: `integrator` (path | direct), or direct when a `strategy` is given, else the
-//!   scene's integrator. Path depths default to the scene's path integrator, or Mitsuba's
+//!   scene's integrator (path, direct, depth; aov and moment with their further films,
+//!   outputs.rs). Path depths default to the scene's path integrator, or Mitsuba's
 //!   defaults (max_depth −1, rr_depth 5) when the scene's integrator is another kind; a
 //!   strategy with the path tracer, or a depth with direct lighting, is refused.
 //! * samples: `spp`; else under `target_error` the goal is `max_spp` (default 65,536, or
@@ -14,6 +15,7 @@
 use super::error::RenderError;
 use super::film::Reconstruction;
 use super::method::Method;
+use super::outputs::{self, Channels};
 use super::render_loop::{RenderOptions, UNBOUNDED_SPP};
 use super::sampler::SamplerType;
 use super::strategy::{Heuristic, Strategy};
@@ -37,10 +39,13 @@ impl IntegratorKind {
         }
     }
 
-    /// The kind of a scene's `<integrator>`, if the renderer evaluates it (the one place a
-    /// scene's integrator name is matched).
+    /// The kind of a scene's `<integrator>` when it is one of these two.
     pub fn of_scene(integrator: &Integrator) -> Option<IntegratorKind> {
-        IntegratorKind::ALL.into_iter().find(|k| k.name() == integrator.kind)
+        match integrator {
+            Integrator::Path(_) => Some(IntegratorKind::Path),
+            Integrator::Direct(_) => Some(IntegratorKind::Direct),
+            _ => None,
+        }
     }
 
     pub fn parse(name: &str) -> Result<IntegratorKind, RenderError> {
@@ -72,7 +77,16 @@ impl MethodChoice {
             (None, Some(_)) => IntegratorKind::Direct,
             (None, None) => match IntegratorKind::of_scene(scene) {
                 Some(k) => k,
-                None => return bad(format!("the scene's integrator \"{}\" is not supported yet: choose the path or direct integrator", scene.kind)),
+                None => {
+                    let given = [("max_depth", self.max_depth.is_some()), ("rr_depth", self.rr_depth.is_some())];
+                    if let Some((name, _)) = given.iter().find(|(_, g)| *g) {
+                        return bad(format!("{name} applies to the path integrator; the scene's integrator is \"{}\"", scene.name()));
+                    }
+                    return match outputs::plan(scene) {
+                        Ok((method, _)) => Ok(method),
+                        Err(e) => bad(format!("{e} (the scene's integrator \"{}\"): choose the path or direct integrator", scene.name())),
+                    };
+                }
             },
         };
         match kind {
@@ -81,16 +95,23 @@ impl MethodChoice {
                 if let Some((name, _)) = given.iter().find(|(_, g)| *g) {
                     return bad(format!("{name} applies to the path integrator only; direct illumination has no depth"));
                 }
+                let d = match scene {
+                    Integrator::Direct(d) => d.clone(),
+                    _ => Default::default(),
+                };
                 Ok(Method::Direct {
                     strategy: self.strategy.unwrap_or(Strategy::Mis),
                     heuristic: Heuristic::Power,
-                    emitter_samples: scene.emitter_samples.unwrap_or(1),
-                    bsdf_samples: scene.bsdf_samples.unwrap_or(1),
-                    hide_emitters: scene.hide_emitters,
+                    emitter_samples: d.emitter_samples,
+                    bsdf_samples: d.bsdf_samples,
+                    hide_emitters: hide_emitters(scene),
                 })
             }
             IntegratorKind::Path => {
-                let base = if IntegratorKind::of_scene(scene) == Some(IntegratorKind::Path) { scene.clone() } else { Integrator::default() };
+                let base = match scene {
+                    Integrator::Path(p) => p.clone(),
+                    _ => Default::default(),
+                };
                 let max_depth = self.max_depth.unwrap_or(base.max_depth);
                 let rr_depth = self.rr_depth.unwrap_or(base.rr_depth);
                 if max_depth < -1 {
@@ -99,28 +120,36 @@ impl MethodChoice {
                 if rr_depth < 1 {
                     return bad(format!("rr_depth must be ≥ 1, got {rr_depth}"));
                 }
-                Ok(Method::Path { max_depth, rr_depth, hide_emitters: scene.hide_emitters })
+                Ok(Method::Path { max_depth, rr_depth, hide_emitters: hide_emitters(scene) })
             }
         }
+    }
+
+    /// The further films of the render: those of the scene's integrator when no estimator
+    /// is asked for (outputs.rs), else none.
+    pub fn channels(&self, scene: &Integrator) -> Channels {
+        if self.integrator.is_some() || self.strategy.is_some() {
+            return Channels::default();
+        }
+        outputs::plan(scene).map(|(_, c)| c).unwrap_or_default()
+    }
+}
+
+/// The scene integrator's `hide_emitters` (false for those without it).
+fn hide_emitters(scene: &Integrator) -> bool {
+    match scene {
+        Integrator::Path(p) => p.hide_emitters,
+        Integrator::Direct(d) => d.hide_emitters,
+        Integrator::Refused(r) => r.hide_emitters,
+        _ => false,
     }
 }
 
 impl Method {
-    /// The method a scene's `<integrator>` describes, with its own settings.
+    /// The method a scene's `<integrator>` describes, with its own settings (the main film's
+    /// for aov and moment, outputs.rs).
     pub fn from_scene(integrator: &Integrator) -> Result<Method, RenderError> {
-        match IntegratorKind::of_scene(integrator) {
-            Some(IntegratorKind::Path) => {
-                Ok(Method::Path { max_depth: integrator.max_depth, rr_depth: integrator.rr_depth, hide_emitters: integrator.hide_emitters })
-            }
-            Some(IntegratorKind::Direct) => Ok(Method::Direct {
-                strategy: Strategy::Mis,
-                heuristic: Heuristic::Power,
-                emitter_samples: integrator.emitter_samples.unwrap_or(1),
-                bsdf_samples: integrator.bsdf_samples.unwrap_or(1),
-                hide_emitters: integrator.hide_emitters,
-            }),
-            None => Err(RenderError::Unsupported(format!("integrator \"{}\"", integrator.kind))),
-        }
+        outputs::plan(integrator).map(|(m, _)| m)
     }
 }
 
@@ -167,6 +196,7 @@ impl RenderRequest {
             (None, None, None) => world.scene_spp,
         };
         let mut o = RenderOptions::new(method, spp);
+        o.channels = self.method.channels(&world.scene_integrator);
         o.seed = self.seed.unwrap_or(world.scene_seed as u64);
         o.sampler = self.sampler.unwrap_or(world.scene_sampler);
         o.threads = self.threads;
@@ -189,7 +219,12 @@ mod tests {
     use super::*;
 
     fn integrator(kind: &str) -> Integrator {
-        Integrator { kind: kind.into(), max_depth: 8, rr_depth: 3, ..Integrator::default() }
+        use crate::scene::integrators::{direct::Direct, path::Path, refused::Refused};
+        match kind {
+            "path" => Integrator::Path(Path { max_depth: 8, rr_depth: 3, ..Default::default() }),
+            "direct" => Integrator::Direct(Direct::default()),
+            _ => Integrator::Refused(Refused { plugin: kind.into(), max_depth: 8, rr_depth: 3, hide_emitters: false, params: Default::default() }),
+        }
     }
 
     #[test]

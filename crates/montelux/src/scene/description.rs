@@ -166,8 +166,8 @@ impl Scene {
             rfilter: self.sensor.film.rfilter.kind().to_string(),
             sampler: self.sensor.sampler.kind.name().to_string(),
             spp: self.sensor.sampler.sample_count,
-            integrator: self.integrator.kind.clone(),
-            max_depth: self.integrator.max_depth,
+            integrator: self.integrator.describe(),
+            max_depth: self.integrator.max_depth(),
         }
     }
 }

@@ -151,3 +151,28 @@ pub fn find<F: Copy>(table: &[(&str, F)], name: &str) -> Option<F> {
 pub fn names<F>(table: &[(&'static str, F)]) -> Vec<&'static str> {
     table.iter().map(|(n, _)| *n).collect()
 }
+
+// ---------------------------------------------------------------- integrators
+
+use super::integrators::{self, IntegratorContext};
+
+/// An integrator plugin, given the context through which a wrapper builds its nested ones.
+pub type IntegratorPluginFn = fn(&Properties, &mut dyn IntegratorContext) -> SceneResult<integrators::Integrator>;
+
+/// `<integrator type="…">` (those of `integrators::refused` are read and refused at render time).
+pub const INTEGRATORS: &[(&str, IntegratorPluginFn)] = &[
+    ("path", integrators::path::from_properties),
+    ("direct", integrators::direct::from_properties),
+    ("depth", integrators::depth::from_properties),
+    ("aov", integrators::aov::from_properties),
+    ("moment", integrators::moment::from_properties),
+    ("ptracer", integrators::refused::from_properties),
+    ("volpath", integrators::refused::from_properties),
+    ("volpathmis", integrators::refused::from_properties),
+    ("stokes", integrators::refused::from_properties),
+    ("prb", integrators::refused::from_properties),
+    ("prb_basic", integrators::refused::from_properties),
+    ("prbvolpath", integrators::refused::from_properties),
+    ("direct_projective", integrators::refused::from_properties),
+    ("prb_projective", integrators::refused::from_properties),
+];

@@ -48,7 +48,7 @@
 //! | film | `hdrfilm` | `specfilm`: error |
 //! | rfilter | `box`, `gaussian`, `tent` | `mitchell`, `catmullrom`, `lanczos`: error |
 //! | sampler | `independent stratified multijitter ldsampler orthogonal` | mapped to our point sets (see `settings`) |
-//! | integrator | any of Mitsuba's by name (`path direct ptracer volpath volpathmis aov depth stokes prb …`) | `moment` is unwrapped to its single inner integrator |
+//! | integrator | `path direct depth aov moment`; read, refused at render time: `ptracer volpath volpathmis stokes prb …` | built by their plugins (scene/integrators/) |
 //! | `<medium> <phase> <volume>` | no | error: participating media are not supported |
 //!
 //! Instancing: `<shape type="shapegroup" id>` holds shapes but renders nothing itself; each
@@ -71,11 +71,12 @@ use crate::input::{excerpt, read_text_bounded};
 use crate::scene::description::{Scene, SceneBsdf, SceneShape, SceneTexture};
 use crate::scene::emitter::Emitter;
 use crate::scene::error::{SceneError, SceneResult};
+use crate::scene::integrators::{Integrator, IntegratorContext};
 use crate::scene::properties::{parse_f64, parse_floats, tokens, BuildContext, Loc, Object, Prop, Properties, Tag, Unevaluable, Value};
 use crate::scene::registry::{self, BsdfContext};
 use crate::scene::sensor::{Film, RFilter, Sensor};
 use crate::scene::sensors::perspective;
-use crate::scene::settings::{Integrator, Sampler};
+use crate::scene::settings::Sampler;
 use crate::scene::spectrum::{Spectrum, SpectrumParam};
 use crate::scene::texture::RenderTexture;
 use crate::scene::textures::TexturePlugin;
@@ -891,25 +892,6 @@ const SUPPORTED: &[(Tag, &[&str])] = &[
     (Tag::Film, &[]),
     (Tag::RFilter, &[]),
     (Tag::Sampler, &[]),
-    (
-        Tag::Integrator,
-        &[
-            "path",
-            "direct",
-            "ptracer",
-            "volpath",
-            "volpathmis",
-            "aov",
-            "depth",
-            "stokes",
-            "moment",
-            "prb",
-            "prb_basic",
-            "prbvolpath",
-            "direct_projective",
-            "prb_projective",
-        ],
-    ),
 ];
 
 impl BuildContext for Builder<'_> {
@@ -1028,6 +1010,7 @@ impl<'p> Builder<'p> {
             Tag::Film => Some(registry::names(registry::FILMS)),
             Tag::RFilter => Some(registry::names(registry::RFILTERS)),
             Tag::Sampler => Some(registry::names(registry::SAMPLERS)),
+            Tag::Integrator => Some(registry::names(registry::INTEGRATORS)),
             _ => None,
         };
         let found = match &registered {
@@ -1452,24 +1435,23 @@ impl<'p> Builder<'p> {
         self.check_plugin(i)?;
         let node = self.node(i);
         let props = props_of(node);
-        if node.plugin == "moment" {
-            let inner = props.objects();
-            props.finish()?;
-            let [only] = inner.as_slice() else {
-                return Err(node.loc.err(format!("montelux unwraps a moment integrator holding exactly one integrator, found {}", inner.len())));
-            };
-            let c = self.target(only)?;
-            if self.node(c).tag != Tag::Integrator {
-                return Err(only.loc.err("a moment integrator wraps an <integrator>"));
-            }
-            if self.node(c).plugin == "moment" {
-                return Err(only.loc.err("nested moment integrators"));
-            }
-            return self.build_integrator(c);
-        }
-        let it = Integrator::from_properties(&props)?;
+        let plugin = registry::find(registry::INTEGRATORS, &node.plugin).ok_or_else(|| node.loc.err("integrator plugin not registered"))?;
+        let it = plugin(&props, self)?;
         props.finish()?;
         Ok(it)
+    }
+}
+
+impl IntegratorContext for Builder<'_> {
+    fn integrator(&mut self, via: &Prop) -> SceneResult<Integrator> {
+        let c = self.target(via)?;
+        if self.node(c).tag != Tag::Integrator {
+            return Err(via.loc.err(format!("an integrator nests <integrator> elements, not {}", self.node(c).loc.element)));
+        }
+        self.enter(c, via)?;
+        let it = self.build_integrator(c);
+        self.in_progress.pop();
+        it
     }
 }
 

@@ -103,7 +103,7 @@ fn cornell_box_builtin_matches_its_file() {
         assert_eq!(load_file(&shared, &[]).unwrap().summary().triangles, 36);
     }
     let o = Scene::cornell_box_with(&[p("spp", "16"), p("res", "32"), p("max_depth", "-1")]).unwrap();
-    assert_eq!((o.sensor.film.width, o.sensor.sampler.sample_count, o.integrator.max_depth), (32, 16, -1));
+    assert_eq!((o.sensor.film.width, o.sensor.sampler.sample_count, o.integrator.max_depth()), (32, 16, -1));
     // a parameter the scene does not declare is an error naming it and those it declares
     // (issue 22; Mitsuba 3: "Found unused parameters")
     let e = Scene::cornell_box_with(&[p("spp", "16"), p("unused", "1")]).unwrap_err().to_string();
@@ -160,9 +160,9 @@ fn defaults_params_and_overrides() {
         <sensor type="perspective"><sampler type="independent"><integer name="sample_count" value="$spp"/></sampler>
         <film type="hdrfilm"><integer name="width" value="$sp$sp"/><integer name="height" value="2"/></film></sensor></scene>"#;
     let s = load_string(xml, Path::new("."), &[]).unwrap();
-    assert_eq!((s.sensor.sampler.sample_count, s.sensor.film.width, s.integrator.kind.as_str()), (8, 11, "direct"));
+    assert_eq!((s.sensor.sampler.sample_count, s.sensor.film.width, s.integrator.name()), (8, 11, "direct"));
     let s = load_string(xml, Path::new("."), &[p("spp", "3"), p("kind", "path")]).unwrap();
-    assert_eq!((s.sensor.sampler.sample_count, s.integrator.kind.as_str()), (3, "path"));
+    assert_eq!((s.sensor.sampler.sample_count, s.integrator.name()), (3, "path"));
     let e = load_string(xml, Path::new("."), &[p("spp", "3"), p("never", "x")]).unwrap_err().to_string();
     assert!(e.contains("unused parameter $never=\"x\"") && e.contains("spp, sp, kind"), "{e}");
     let e = err(r#"<integrator type="path"><integer name="max_depth" value="$depth"/></integrator>"#);
@@ -226,7 +226,8 @@ fn refs_ids_and_moment() {
     assert_eq!(s.shapes[0].bsdf, s.shapes[1].bsdf);
     assert_eq!(s.bsdfs.len(), 1);
     assert_eq!(material(&s, 0), Ok(Material::Diffuse { reflectance: Color::Texture(0) }));
-    assert_eq!((s.integrator.kind.as_str(), s.integrator.emitter_samples, s.integrator.bsdf_samples), ("direct", Some(2), Some(1)));
+    let Integrator::Moment(m) = &s.integrator else { panic!("{:?}", s.integrator) };
+    assert!(matches!(&m.nested[..], [(name, Integrator::Direct(d))] if name == "_arg_0" && (d.emitter_samples, d.bsdf_samples) == (2, 1)), "{m:?}");
     let e = err(r#"<shape type="cube"><ref id="nothing"/></shape>"#);
     assert!(e.contains("undefined id \"nothing\""), "{e}");
     let e = err(r#"<bsdf type="diffuse" id="a"/><bsdf type="diffuse" id="a"/>"#);
@@ -254,7 +255,8 @@ fn legacy_camel_case_is_upgraded() {
         <shape type="cube"><bsdf type="diffuse"><rgb name="diffuseReflectance" value="0.2"/></bsdf></shape>
         <shape type="sphere"><bsdf type="dielectric"><string name="intIOR" value="water"/></bsdf></shape></scene>"#;
     let s = load_string(xml, Path::new("."), &[]).unwrap();
-    assert_eq!((s.integrator.max_depth, s.integrator.rr_depth, s.sensor.sampler.sample_count), (3, 2, 16));
+    let Integrator::Path(p) = &s.integrator else { panic!() };
+    assert_eq!((p.max_depth, p.rr_depth, s.sensor.sampler.sample_count), (3, 2, 16));
     assert_eq!(s.sensor.sampler.kind.point_set(), crate::mc::sequence::PointSetKind::Sobol);
     let Camera::Perspective(pc) = &s.sensor.camera else { panic!() };
     assert_eq!(pc.fov_axis, crate::scene::sensor::FovAxis::Y);
@@ -267,7 +269,7 @@ fn legacy_camel_case_is_upgraded() {
     let e = err(r#"<sensor type="perspective"><sampler type="independent"><integer name="sampleCount" value="3"/></sampler></sensor>"#);
     assert!(e.contains("sampleCount") && e.contains("unreferenced"), "{e}");
     let s = ok(r#"<integrator type="path"><integer name="maxDepth" value="3"/></integrator>"#);
-    assert_eq!((s.integrator.max_depth, s.integrator.params.get("maxDepth")), (-1, Some(&ParamValue::Integer(3))));
+    assert_eq!((s.integrator.max_depth(), s.integrator.params().and_then(|p| p.get("maxDepth"))), (-1, Some(&ParamValue::Integer(3))));
 }
 
 #[test]
@@ -450,7 +452,7 @@ fn textures_emitters_sensors_films_samplers() {
     assert_eq!((s.sensor.film.width, s.sensor.film.height), (768, 576));
     // no sensor / integrator at all: Mitsuba's defaults
     let s = ok("");
-    assert_eq!((s.integrator.kind.as_str(), s.integrator.max_depth, s.sensor.sampler.sample_count), ("path", -1, 4));
+    assert_eq!((s.integrator.name(), s.integrator.max_depth(), s.sensor.sampler.sample_count), ("path", -1, 4));
     for (bad, want) in [
         (r#"<emitter type="area"/>"#, "area emitter"),
         (r#"<emitter type="point"><point name="position" value="0 0 0"/><transform name="to_world"/></emitter>"#, "either"),
@@ -564,7 +566,8 @@ fn shared_scenes_load_and_match_their_files() {
             }
         };
         assert_eq!(
-            (sum.triangles, sum.emitters, sum.width, sum.height, sum.spp, sum.integrator.as_str()),
+            // `moment(path)` for the fragments wrapped in Mitsuba's moment integrator
+            (sum.triangles, sum.emitters, sum.width, sum.height, sum.spp, sum.integrator.trim_start_matches("moment(").trim_end_matches(')')),
             (tris, emitters, res, res, spp, integ),
             "{name}\n{sum}"
         );
@@ -579,7 +582,7 @@ fn shared_scenes_load_and_match_their_files() {
     assert_eq!((pc.fov, pc.x_fov, pc.near_clip, pc.far_clip), (50.0, 50.0, 0.01, 1e4));
     assert_eq!(s.summary().camera_direction, [0.0, 0.0, 1.0]);
     let s = load_file(&PathBuf::from(format!("{dir}/bsdf_spheres/test_constant_path.xml")), &[p("spp", "7")]).unwrap();
-    assert_eq!((s.summary().camera_origin, s.sensor.sampler.sample_count, s.integrator.max_depth), ([-24.0, 0.0, 0.0], 7, 2));
+    assert_eq!((s.summary().camera_origin, s.sensor.sampler.sample_count, s.integrator.max_depth()), ([-24.0, 0.0, 0.0], 7, 2));
     assert_eq!(s.summary().emitters_by_kind.get("constant"), Some(&1));
 }
 
