@@ -166,6 +166,14 @@ fn run_info(a: &InfoArgs) -> Result<()> {
     };
     println!("bsdfs      {}", count(scene.bsdfs.iter().map(|b| b.kind()).collect()));
     println!("emitters   {}", count(scene.emitters.iter().map(|e| e.kind()).collect()));
+    // the scene's integrator as the renderer takes it: its estimator(s) and image channels
+    match montelux::render::outputs::plan(&scene.integrator) {
+        Ok((method, channels)) => {
+            let films = 1 + channels.passes.len();
+            println!("integrator {} ({films} film{}): channels {}", method.name(), if films == 1 { "" } else { "s" }, channels.names().join(" "));
+        }
+        Err(e) => println!("integrator {e} (render with --integrator path or direct)"),
+    }
     // what the renderer makes of it: the first unsupported plugin, by name and user
     let t = Instant::now();
     match montelux::render::World::new(&scene) {

@@ -56,6 +56,12 @@ impl Channels {
     pub fn is_plain(&self) -> bool {
         self.main_rgb && self.main_names.iter().all(Option::is_none) && self.passes.is_empty()
     }
+
+    /// The image's channels in order (without the error bars'): R G B, then the further ones.
+    pub fn names(&self) -> Vec<String> {
+        let further = self.main_names.iter().chain(self.passes.iter().flat_map(|p| p.names.iter())).flatten().cloned();
+        ["R", "G", "B"].map(String::from).into_iter().chain(further).collect()
+    }
 }
 
 fn names3(prefix: &str, suffixes: [&str; 3]) -> Names {
