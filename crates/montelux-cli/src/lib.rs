@@ -170,9 +170,9 @@ fn run_info(a: &InfoArgs) -> Result<()> {
     match montelux::render::outputs::plan(&scene.integrator) {
         Ok((method, channels)) => {
             let films = 1 + channels.passes.len();
-            println!("integrator {} ({films} film{}): channels {}", method.name(), if films == 1 { "" } else { "s" }, channels.names().join(" "));
+            println!("renders    {} ({films} film{}): channels {}", method.name(), if films == 1 { "" } else { "s" }, channels.names().join(" "));
         }
-        Err(e) => println!("integrator {e} (render with --integrator path or direct)"),
+        Err(e) => println!("renders    {e} (render with --integrator path or direct)"),
     }
     // what the renderer makes of it: the first unsupported plugin, by name and user
     let t = Instant::now();
