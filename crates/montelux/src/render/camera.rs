@@ -3,10 +3,15 @@
 //! camera shoots along ((1 − 2X)·tan(fov_x/2), (1 − 2Y)·tan(fov_x/2)/aspect, 1) in camera
 //! space (+z forward, +y up; the image's right is the camera's −x, as in Mitsuba 3), from
 //! the near plane to the far plane; the orthographic camera shoots along +z from
-//! ((1 − 2X), (1 − 2Y)/aspect, near). Other sensors (scene/sensors/*.rs) generate their own
-//! rays ([`SensorModel`]); those that need a point and a direction of their own (the
-//! irradiancemeter) complete the ray in [`CameraModel::sample`], which the estimators'
-//! entry point (`Method::radiance`) calls.
+//! ((1 − 2X), (1 − 2Y)/aspect, near), for t ∈ [0, far − near] (Mitsuba's, whatever the
+//! scale of `to_world`). The thin lens (scene/sensors/thinlens.rs) takes the perspective
+//! ray p as its ray through the lens centre, then in [`CameraModel::sample`] draws an
+//! aperture point a = R·disk(u) and aims at the focal point f = p·F/p_z: ray from a along
+//! (f − a)/|f − a|, t ∈ [near, far]/d_z − near/d_z. Other sensors (scene/sensors/*.rs)
+//! generate their own rays ([`SensorModel`]); those that need a point and a direction of
+//! their own (the irradiancemeter) complete the ray in [`CameraModel::sample`] too, which
+//! the estimators' entry point (`Method::radiance`) calls. Pinhole and orthographic cameras
+//! draw no numbers there, so their images do not depend on whether a lens exists.
 
 use std::sync::Arc;
 
@@ -28,6 +33,10 @@ pub struct CameraModel {
     offset_y: f32,
     near: f32,
     far: f32,
+    /// The thin lens (aperture radius R, focus distance F) of a `thinlens` camera.
+    lens: Option<(f32, f32)>,
+    /// Width of the full film in pixels (a crop is a window of it).
+    film_width: u32,
     /// A sensor generating its own rays; None: the pinhole camera above.
     sensor: Option<Arc<dyn SensorModel>>,
 }
@@ -48,6 +57,23 @@ impl CameraModel {
                 offset_y: p.principal_point_offset_y,
                 near: p.near_clip,
                 far: p.far_clip,
+                lens: None,
+                film_width: film.width,
+                sensor: None,
+            },
+            Camera::ThinLens(t) => CameraModel {
+                to_world: t.to_world,
+                perspective: true,
+                tan_half_fov_x: (t.x_fov.to_radians() * 0.5).tan(),
+                aspect,
+                inv_width: 1.0 / w,
+                inv_height: 1.0 / h,
+                offset_x: 0.0,
+                offset_y: 0.0,
+                near: t.near_clip,
+                far: t.far_clip,
+                lens: Some((t.aperture_radius, t.focus_distance)),
+                film_width: film.width,
                 sensor: None,
             },
             Camera::Orthographic(o) => CameraModel {
@@ -61,6 +87,8 @@ impl CameraModel {
                 offset_y: 0.0,
                 near: o.near_clip,
                 far: o.far_clip,
+                lens: None,
+                film_width: film.width,
                 sensor: None,
             },
             Camera::Plugin(s) => CameraModel {
@@ -74,6 +102,8 @@ impl CameraModel {
                 offset_y: 0.0,
                 near: 0.0,
                 far: f32::INFINITY,
+                lens: None,
+                film_width: film.width,
                 sensor: Some(s.clone()),
             },
         }
@@ -99,15 +129,40 @@ impl CameraModel {
             let o = self.to_world.point(local);
             let dw = self.to_world.vector(Vec3::Z);
             let len = dw.length();
-            let dw = dw / len;
-            Ray::with_t_max(o, dw, (self.far - self.near) * len)
+            Ray::with_t_max(o, dw / len, self.far - self.near)
         }
+    }
+
+    /// Width of the full film in pixels (the row length of the pixel index that seeds a
+    /// pixel's samples, so that a crop's pixels draw what the full film's draw).
+    #[inline]
+    pub fn film_width(&self) -> u32 {
+        self.film_width
+    }
+
+    /// The thin lens's ray of a camera sample: `film_ray` is its ray through the lens centre
+    /// (from `ray`), u the aperture sample (see the header).
+    #[inline]
+    fn lens_ray(&self, film_ray: &Ray, radius: f32, focus: f32, u: Vec2) -> Ray {
+        // the pinhole direction in camera space, and its point on the focal plane z = F
+        let p = self.to_world.inverse.transform_vector3(film_ray.d);
+        let f = p * (focus / p.z);
+        let disk = crate::mc::warp::uniform_disk(u.as_dvec2()).as_vec2() * radius;
+        let a = Vec3::new(disk.x, disk.y, 0.0);
+        let d = (f - a).normalize();
+        let inv_z = 1.0 / d.z;
+        let (near_t, far_t) = (self.near * inv_z, self.far * inv_z);
+        let dw = self.to_world.vector(d).normalize();
+        Ray::with_t_max(self.to_world.point(a) + dw * near_t, dw, far_t - near_t)
     }
 
     /// The ray of a camera sample, for sensors that draw more than the film position (see
     /// the header), with its weight; None: `film_ray` as it is, weight 1 (every camera).
     #[inline]
     pub fn sample(&self, film_ray: &Ray, shapes: &[Shape], next_2d: &mut dyn FnMut() -> Vec2) -> Option<(Ray, f32)> {
+        if let Some((radius, focus)) = self.lens {
+            return Some((self.lens_ray(film_ray, radius, focus, next_2d()), 1.0));
+        }
         self.sensor.as_ref()?.sample(film_ray, shapes, next_2d)
     }
 }

@@ -119,8 +119,12 @@ pub struct SceneSummary {
     pub camera_direction: [f32; 3],
     /// Horizontal field of view (degrees); None for orthographic cameras.
     pub x_fov: Option<f32>,
+    /// A thin lens's (aperture radius, focus distance); None for the other cameras.
+    pub lens: Option<(f32, f32)>,
     pub width: u32,
     pub height: u32,
+    /// The film's crop window (offset x, y, width, height) when it is not the whole film.
+    pub crop: Option<(u32, u32, u32, u32)>,
     pub rfilter: String,
     pub sampler: String,
     pub spp: u32,
@@ -159,10 +163,20 @@ impl Scene {
             camera_direction: cam.direction().to_array(),
             x_fov: match cam {
                 Camera::Perspective(p) => Some(p.x_fov),
+                Camera::ThinLens(t) => Some(t.x_fov),
                 Camera::Orthographic(_) | Camera::Plugin(_) => None,
+            },
+            lens: match cam {
+                Camera::ThinLens(t) => Some((t.aperture_radius, t.focus_distance)),
+                _ => None,
             },
             width: self.sensor.film.width,
             height: self.sensor.film.height,
+            crop: {
+                let f = &self.sensor.film;
+                let c = (f.crop_offset_x, f.crop_offset_y, f.crop_width, f.crop_height);
+                (c != (0, 0, f.width, f.height)).then_some(c)
+            },
             rfilter: self.sensor.film.rfilter.kind().to_string(),
             sampler: self.sensor.sampler.kind.name().to_string(),
             spp: self.sensor.sampler.sample_count,
@@ -192,11 +206,18 @@ impl fmt::Display for SceneSummary {
         let [ox, oy, oz] = self.camera_origin;
         let [dx, dy, dz] = self.camera_direction;
         write!(f, "camera     {} at ({ox}, {oy}, {oz}) looking ({dx:.4}, {dy:.4}, {dz:.4})", self.camera)?;
-        match self.x_fov {
-            Some(fov) => writeln!(f, ", fov_x {fov:.4}°")?,
+        if let Some(fov) = self.x_fov {
+            write!(f, ", fov_x {fov:.4}°")?;
+        }
+        match self.lens {
+            Some((radius, focus)) => writeln!(f, ", aperture radius {radius}, focus distance {focus}")?,
             None => writeln!(f)?,
         }
-        writeln!(f, "film       {}×{}, {} filter", self.width, self.height, self.rfilter)?;
+        write!(f, "film       {}×{}", self.width, self.height)?;
+        if let Some((x, y, w, h)) = self.crop {
+            write!(f, ", crop {w}×{h} at ({x}, {y})")?;
+        }
+        writeln!(f, ", {} filter", self.rfilter)?;
         writeln!(f, "sampler    {}, {} spp", self.sampler, self.spp)?;
         write!(f, "integrator {}, max_depth {}", self.integrator, self.max_depth)
     }

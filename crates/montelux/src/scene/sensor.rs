@@ -1,5 +1,6 @@
-//! The sensor: a camera (perspective or orthographic, looking along +z of `to_world` with +y
-//! up), its film (pixel grid, crop window, reconstruction filter) and its sampler.
+//! The sensor: a camera (perspective, thin lens or orthographic, looking along +z of
+//! `to_world` with +y up), its film (pixel grid, crop window, reconstruction filter) and its
+//! sampler.
 //!
 //! Perspective (Mitsuba's convention): a film point (x, y) ∈ [0,1]² (x right, y down) maps to
 //! the camera-space direction ∝ ((½ − x)·2 tan(fov_x/2), (½ − y)·2 tan(fov_x/2)/aspect, 1):
@@ -39,6 +40,24 @@ pub struct Perspective {
     pub focus_distance: f32,
 }
 
+/// Mitsuba's `thinlens`: the perspective camera's film mapping (no principal-point offset)
+/// with a circular aperture of radius `aperture_radius` at the camera's origin, in focus at
+/// camera-space depth z = `focus_distance` (scene/sensors/thinlens.rs has the math).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ThinLens {
+    /// Camera to world, rigid (Mitsuba refuses a scale).
+    pub to_world: Transform,
+    /// The field of view as given (degrees) along `fov_axis`, as for `Perspective`.
+    pub fov: f32,
+    pub fov_axis: FovAxis,
+    /// The horizontal field of view (degrees).
+    pub x_fov: f32,
+    pub aperture_radius: f32,
+    pub focus_distance: f32,
+    pub near_clip: f32,
+    pub far_clip: f32,
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct Orthographic {
     /// Maps the [−1,1]² (x, y) square at z ∈ [near, far] to world space.
@@ -50,6 +69,7 @@ pub struct Orthographic {
 #[derive(Clone, Debug)]
 pub enum Camera {
     Perspective(Perspective),
+    ThinLens(ThinLens),
     Orthographic(Orthographic),
     /// A sensor that generates its own rays (scene/sensors/*.rs: radiancemeter, …).
     Plugin(Arc<dyn SensorModel>),
@@ -59,6 +79,7 @@ impl PartialEq for Camera {
     fn eq(&self, other: &Camera) -> bool {
         match (self, other) {
             (Camera::Perspective(a), Camera::Perspective(b)) => a == b,
+            (Camera::ThinLens(a), Camera::ThinLens(b)) => a == b,
             (Camera::Orthographic(a), Camera::Orthographic(b)) => a == b,
             (Camera::Plugin(a), Camera::Plugin(b)) => Arc::ptr_eq(a, b),
             _ => false,
@@ -70,6 +91,7 @@ impl Camera {
     pub fn to_world(&self) -> &Transform {
         match self {
             Camera::Perspective(p) => &p.to_world,
+            Camera::ThinLens(t) => &t.to_world,
             Camera::Orthographic(o) => &o.to_world,
             Camera::Plugin(s) => s.to_world(),
         }
@@ -85,6 +107,7 @@ impl Camera {
     pub fn kind(&self) -> &'static str {
         match self {
             Camera::Perspective(_) => "perspective",
+            Camera::ThinLens(_) => "thinlens",
             Camera::Orthographic(_) => "orthographic",
             Camera::Plugin(s) => s.kind(),
         }

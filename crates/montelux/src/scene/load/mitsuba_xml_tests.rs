@@ -63,7 +63,8 @@ fn cam_matrix(s: &Scene) -> Mat4 {
 }
 
 fn sensor_with(transform: &str) -> Scene {
-    ok(&format!("<sensor type=\"perspective\"><transform name=\"to_world\">{transform}</transform></sensor>"))
+    // orthographic: a projective camera that allows a scale (perspective refuses one)
+    ok(&format!("<sensor type=\"orthographic\"><transform name=\"to_world\">{transform}</transform></sensor>"))
 }
 
 fn temp_dir(name: &str) -> PathBuf {

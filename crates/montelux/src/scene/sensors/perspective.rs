@@ -5,7 +5,7 @@
 //!
 //! | parameter | type | default | meaning |
 //! |---|---|---|---|
-//! | `to_world` | transform | identity | camera to world (`lookat` …) |
+//! | `to_world` | transform | identity | camera to world (`lookat` …), rigid: a scale is refused, as in Mitsuba 3 |
 //! | `fov` | float | — | field of view in degrees along `fov_axis` (or `focal_length`) |
 //! | `fov_axis` | string | `x` | `x`, `y`, `diagonal`, `smaller` or `larger` |
 //! | `focal_length` | string | `50mm` | 35 mm equivalent: fov = 2 atan(√(36² + 24²) / 2f), diagonal |
@@ -14,7 +14,7 @@
 //! | `focus_distance` | float | `far_clip` | accepted (a pinhole has no focus) |
 //! | `shutter_open`, `shutter_close` | float | | accepted |
 
-use super::clip_planes;
+use super::{clip_planes, refuse_scale};
 use crate::geometry::Transform;
 use crate::input::excerpt;
 use crate::scene::error::SceneResult;
@@ -24,6 +24,7 @@ use crate::scene::sensor::{Camera, Film, FovAxis, Perspective};
 /// The `perspective` plugin (parameters in the header).
 pub fn from_properties(props: &Properties, _cx: &mut dyn BuildContext, film: &Film) -> SceneResult<Camera> {
     let to_world = props.transform("to_world")?.unwrap_or_default();
+    refuse_scale(props, &to_world)?;
     let (near_clip, far_clip) = clip_planes(props)?;
     let aspect = film.width as f64 / film.height as f64;
     let focus_distance = props.float("focus_distance", far_clip)?;
