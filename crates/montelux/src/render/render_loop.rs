@@ -207,7 +207,6 @@ fn render_tile(
     method: &Method,
     sampler_type: SamplerType,
     seed: u64,
-    film_width: u32,
     splat: Option<&Splat>,
     tile: &mut Tile,
     window: &mut TileWindow,
@@ -217,6 +216,9 @@ fn render_tile(
 ) -> u64 {
     let mut drawn = 0u64;
     let pixels = (tile.width * tile.height) as usize;
+    // a sample's numbers follow its pixel of the full film, so a crop draws what the same
+    // pixels of the uncropped film draw
+    let (crop_x, crop_y, film_width) = (world.crop.0 as u64, world.crop.1 as u64, world.camera.film_width() as u64);
     let first = if adaptive { (0..pixels).filter(|&i| tile.active[i]).map(|i| tile.next_sample[i]).min().unwrap_or(until) } else { from };
     for s in first.max(from)..until {
         for i in 0..pixels {
@@ -224,7 +226,7 @@ fn render_tile(
                 continue;
             }
             let (x, y) = (tile.x0 + i as u32 % tile.width, tile.y0 + i as u32 / tile.width);
-            let pixel = (y as u64) * film_width as u64 + x as u64;
+            let pixel = (y as u64 + crop_y) * film_width + x as u64 + crop_x;
             // adaptive: even samples feed the image, odd ones the pilot; each half must be a
             // low-discrepancy sequence of its own
             let mut sampler = if adaptive {
@@ -238,7 +240,12 @@ fn render_tile(
                 Some(_) => ([x as f32 + u.x, y as f32 + u.y], 1.0),
                 None => world.filter.sample(x, y, [u.x, u.y]),
             };
-            let fp = world.film_position(pos[0], pos[1]);
+            // the full film's position: from its integer pixel when splatting, so that a crop's
+            // sample lands where the full film's does, to the bit
+            let fp = match splat {
+                Some(_) => glam::Vec2::new((x as u64 + crop_x) as f32 + u.x, (y as u64 + crop_y) as f32 + u.y),
+                None => world.film_position(pos[0], pos[1]),
+            };
             let ray = world.camera.ray(fp.x, fp.y);
             let l = method.radiance(world, &ray, &mut sampler) * weight;
             let l = if l.is_finite() { l.as_dvec3() } else { glam::DVec3::ZERO };
@@ -288,7 +295,7 @@ fn render_span(world: &World, options: &RenderOptions, film: &mut Film, windows:
             .zip(windows.par_iter_mut())
             .map(|(tile, window)| {
                 window.reset([tile.x0, tile.y0, tile.width, tile.height], pad, width, height);
-                render_tile(world, &method, sampler_type, seed, width, splat.as_ref(), tile, window, from, until, adaptive)
+                render_tile(world, &method, sampler_type, seed, splat.as_ref(), tile, window, from, until, adaptive)
             })
             .sum::<u64>();
         let windows = &*windows;

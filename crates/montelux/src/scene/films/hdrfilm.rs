@@ -2,11 +2,20 @@
 //! standard error; the film itself is render/film.rs), its crop window and its
 //! reconstruction filter (a nested `<rfilter>`, default `gaussian` with σ = 0.5).
 //!
+//! Crop window (Mitsuba 3's `Film::set_crop_window`): the image is the crop_width ×
+//! crop_height window at (crop_offset_x, crop_offset_y) of the width × height film; the
+//! camera still maps the full film (film position x ∈ [0, width) spans the field of view),
+//! so a crop's pixels are the same pixels of the full image, samples drawn only inside the
+//! window (without `sample_border`, as Mitsuba: splats from outside are absent at its edge).
+//! A pixel's random numbers follow its index in the full film, so with the same seed a
+//! crop's samples are those of the full render's pixels. It needs offset + size ≤ size of
+//! the film on each axis.
+//!
 //! | parameter | type | default | meaning |
 //! |---|---|---|---|
 //! | `width`, `height` | integer | 768, 576 | pixels |
-//! | `crop_offset_x`, `crop_offset_y` | integer | 0 | the rendered window's corner |
-//! | `crop_width`, `crop_height` | integer | `width`, `height` | the rendered window |
+//! | `crop_offset_x`, `crop_offset_y` | integer | 0 | the rendered window's upper-left corner (pixels of the full film) |
+//! | `crop_width`, `crop_height` | integer | `width`, `height` | the rendered window's size (> 0, inside the film) |
 //! | `pixel_format` | string | `rgb` | `rgb`, `rgba`, `luminance`, `luminance_alpha`, `xyz`, `xyza` (accepted; montelux writes RGB) |
 //! | `component_format` | string | `float16` | `float16`, `float32`, `uint32` (accepted) |
 //! | `file_format`, `banner`, `compensate` | | | accepted |
@@ -16,6 +25,7 @@ use crate::input::excerpt;
 use crate::scene::error::SceneResult;
 use crate::scene::properties::{BuildContext, Properties};
 use crate::scene::sensor::{Film, RFilter};
+use crate::scene::sensors::loc_of;
 
 /// The `hdrfilm` plugin (parameters in the header), given its nested filter.
 pub fn from_properties(props: &Properties, _cx: &mut dyn BuildContext, rfilter: Option<RFilter>) -> SceneResult<Film> {
@@ -31,14 +41,19 @@ pub fn from_properties(props: &Properties, _cx: &mut dyn BuildContext, rfilter: 
     let crop_offset_y = props.u32("crop_offset_y", 0)?;
     let crop_width = props.u32("crop_width", width)?;
     let crop_height = props.u32("crop_height", height)?;
-    if crop_width == 0
-        || crop_height == 0
-        || crop_offset_x as u64 + crop_width as u64 > width as u64
-        || crop_offset_y as u64 + crop_height as u64 > height as u64
-    {
-        return Err(props
-            .loc
-            .err(format!("crop window {crop_width}×{crop_height} at ({crop_offset_x}, {crop_offset_y}) does not fit the {width}×{height} film")));
+    for (axis, offset, size, full) in [("x", crop_offset_x, crop_width, width), ("y", crop_offset_y, crop_height, height)] {
+        let (offset_name, size_name, full_name) =
+            if axis == "x" { ("crop_offset_x", "crop_width", "width") } else { ("crop_offset_y", "crop_height", "height") };
+        if size == 0 {
+            return Err(loc_of(props, size_name).err(format!("\"{size_name}\" must be positive, got 0")));
+        }
+        if offset as u64 + size as u64 > full as u64 {
+            let at = if props.has(offset_name) { offset_name } else { size_name };
+            return Err(loc_of(props, at).err(format!(
+                "crop window outside the film: \"{offset_name}\" {offset} + \"{size_name}\" {size} = {} exceeds the film's \"{full_name}\" {full} (Mitsuba 3: crop_offset + crop_size must not exceed size)",
+                offset as u64 + size as u64
+            )));
+        }
     }
     let pixel_format = props.opt_string("pixel_format")?.map(|s| s.0).unwrap_or_else(|| "rgb".into());
     if !matches!(pixel_format.as_str(), "rgb" | "rgba" | "luminance" | "luminance_alpha" | "xyz" | "xyza") {
