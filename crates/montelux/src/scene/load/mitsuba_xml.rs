@@ -44,8 +44,8 @@
 //! | bsdfs | not: `hair`, `measured`, `pplastic`, `polarizer`, `retarder`, `circular`, `null`, … | error |
 //! | textures | `bitmap` (PNG/JPEG/BMP/EXR/HDR/PFM via `image::read_texture`), `checkerboard`, `mesh_attribute`, `rawconstant` | `volume`, `gridvolume`: error |
 //! | emitters | `area` (on a shape), `point`, `spot`, `constant`, `envmap`, `directional` | `projector`, `sunsky`, `directionalarea`: error |
-//! | sensors | `perspective`, `orthographic`, `radiancemeter`, `irradiancemeter` (nested in its `<shape>`) | `thinlens`, `batch`, `distant`: error; one sensor per scene |
-//! | film | `hdrfilm` | `specfilm`: error |
+//! | sensors | `perspective`, `thinlens`, `orthographic`, `radiancemeter`, `irradiancemeter` (nested in its `<shape>`) | `batch`, `distant`: error; one sensor per scene |
+//! | film | `hdrfilm` (crop window: `crop_offset_x/y`, `crop_width/height`) | `specfilm`: error |
 //! | rfilter | `box`, `gaussian`, `tent` | `mitchell`, `catmullrom`, `lanczos`: error |
 //! | sampler | `independent stratified multijitter ldsampler orthogonal` | mapped to our point sets (see `settings`) |
 //! | integrator | any of Mitsuba's by name (`path direct ptracer volpath volpathmis aov depth stokes prb …`) | `moment` is unwrapped to its single inner integrator |
