@@ -3,7 +3,7 @@
 
 For each sensor of CASES (perspective with every fov_axis, focal_length, principal-point
 offsets and a crop; orthographic with a scaled to_world and a crop; thinlens with and
-without a crop, and a zero aperture), this loads the sensor's XML in Mitsuba 3
+without a crop, and a zero aperture; a batch of three), this loads the sensor's XML in Mitsuba 3
 (scalar_rgb) and records `Sensor.sample_ray(time, wavelength, position_sample,
 aperture_sample)` for a few position samples (crop-relative, in [0,1]^2) and aperture
 samples: origin, direction, maxt. The test loads the same XML in montelux and compares its
@@ -87,6 +87,19 @@ CASES = [
         "thinlens",
         f("fov", 30) + s("fov_axis", "y") + f("aperture_radius", 0.05) + f("focus_distance", 2) + LOOK,
         (40, 30, (10, 3, 16, 20)),
+    ),
+    (
+        "batch",
+        "batch",
+        '<sensor type="perspective">' + f("fov", 40) + s("fov_axis", "y") + LOOK + "</sensor>"
+        '<sensor type="orthographic">' + SCALED + "</sensor>"
+        '<sensor type="perspective">'
+        + f("fov", 30)
+        + f("principal_point_offset_x", 0.1)
+        + LOOK
+        + film(20, 40)
+        + "</sensor>",
+        (90, 30, None),
     ),
     ("thinlens_zero_aperture", "thinlens", f("aperture_radius", 0) + LOOK, (48, 32, None)),
     (

@@ -81,7 +81,7 @@ fn cameras_match_mitsuba_rays() {
             _ => panic!("{}: unknown line {line}", path.display()),
         }
     }
-    assert!(cases >= 14 && rays >= 14 * 20, "{cases} cases, {rays} rays");
+    assert!(cases >= 15 && rays >= 15 * 20, "{cases} cases, {rays} rays");
 }
 
 /// A thin-lens camera at `lookat` with aperture R and focus F, on a 48×32 film.
@@ -353,4 +353,25 @@ fn thinlens_and_perspective_refuse_bad_parameters_by_name() {
     ));
     let text = s.summary().to_string();
     assert!(text.contains("film       64×48, crop 16×48 at (8, 0), gaussian filter"), "{text}");
+}
+
+#[test]
+fn batch_refuses_what_it_cannot_render_by_name() {
+    let persp = r#"<sensor type="perspective"><float name="fov" value="30"/></sensor>"#;
+    let batch = |inner: &str, film: &str| format!(r#"<scene version="3.0.0"><sensor type="batch">{inner}<film type="hdrfilm">{film}</film></sensor></scene>"#);
+    let e = load_err(&batch("", FILM_64));
+    assert!(e.contains("at least one nested <sensor>"), "{e}");
+    let e = load_err(&batch(&format!("{persp}{persp}{persp}"), FILM_64));
+    assert!(e.contains("\"width\" (64)") && e.contains("multiple") && e.contains("(3)"), "{e}");
+    let e = load_err(&batch(r#"<sensor type="thinlens"><float name="aperture_radius" value="0.1"/></sensor>"#, FILM_64));
+    assert!(e.contains("thinlens") && e.contains("not supported"), "{e}");
+    let e = load_err(&batch(persp, &format!(r#"{FILM_64}<integer name="crop_width" value="32"/>"#)));
+    assert!(e.contains("crop"), "{e}");
+    // a sensor nested in any other sensor stays an error
+    let e = load_err(&format!(r#"<scene version="3.0.0"><sensor type="perspective">{persp}</sensor></scene>"#));
+    assert!(e.contains("a sensor takes one <film> and one <sampler>"), "{e}");
+    // two halves: the summary names the batch, the world renders the whole film
+    let s = scene(&batch(&format!("{persp}{persp}"), FILM_64));
+    assert!(s.summary().to_string().contains("camera     batch"), "{}", s.summary());
+    assert_eq!(World::new(&s).unwrap().size(), (64, 48));
 }

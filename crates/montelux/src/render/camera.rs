@@ -11,7 +11,9 @@
 //! generate their own rays ([`SensorModel`]); those that need a point and a direction of
 //! their own (the irradiancemeter) complete the ray in [`CameraModel::sample`] too, which
 //! the estimators' entry point (`Method::radiance`) calls. Pinhole and orthographic cameras
-//! draw no numbers there, so their images do not depend on whether a lens exists.
+//! draw no numbers there, so their images do not depend on whether a lens exists. A
+//! `batch` sensor's film position x picks camera i = min(⌊x/w⌋, n − 1) of its n (w = W/n),
+//! which maps (x − i·w, y) on its own w × H film.
 
 use std::sync::Arc;
 
@@ -37,6 +39,9 @@ pub struct CameraModel {
     lens: Option<(f32, f32)>,
     /// Width of the full film in pixels (a crop is a window of it).
     film_width: u32,
+    /// A `batch` sensor's cameras, side by side, each on a `sub_width` × H film.
+    subs: Vec<CameraModel>,
+    sub_width: f32,
     /// A sensor generating its own rays; None: the pinhole camera above.
     sensor: Option<Arc<dyn SensorModel>>,
 }
@@ -59,6 +64,8 @@ impl CameraModel {
                 far: p.far_clip,
                 lens: None,
                 film_width: film.width,
+                subs: Vec::new(),
+                sub_width: 0.0,
                 sensor: None,
             },
             Camera::ThinLens(t) => CameraModel {
@@ -74,6 +81,8 @@ impl CameraModel {
                 far: t.far_clip,
                 lens: Some((t.aperture_radius, t.focus_distance)),
                 film_width: film.width,
+                subs: Vec::new(),
+                sub_width: 0.0,
                 sensor: None,
             },
             Camera::Orthographic(o) => CameraModel {
@@ -89,8 +98,35 @@ impl CameraModel {
                 far: o.far_clip,
                 lens: None,
                 film_width: film.width,
+                subs: Vec::new(),
+                sub_width: 0.0,
                 sensor: None,
             },
+            Camera::Batch(cameras) => {
+                let n = cameras.len().max(1) as u32;
+                let sub_film = Film {
+                    width: (film.width / n).max(1),
+                    height: film.height,
+                    crop_offset_x: 0,
+                    crop_offset_y: 0,
+                    crop_width: (film.width / n).max(1),
+                    crop_height: film.height,
+                    ..film.clone()
+                };
+                let subs: Vec<CameraModel> = cameras.iter().map(|c| CameraModel::new(c, &sub_film)).collect();
+                let first = subs.first().cloned();
+                CameraModel {
+                    film_width: film.width,
+                    sub_width: sub_film.width as f32,
+                    subs,
+                    ..first.unwrap_or_else(|| {
+                        CameraModel::new(
+                            &Camera::Orthographic(crate::scene::sensor::Orthographic { to_world: Transform::IDENTITY, near_clip: 0.01, far_clip: 1e4 }),
+                            film,
+                        )
+                    })
+                }
+            }
             Camera::Plugin(s) => CameraModel {
                 to_world: *s.to_world(),
                 perspective: false,
@@ -104,6 +140,8 @@ impl CameraModel {
                 far: f32::INFINITY,
                 lens: None,
                 film_width: film.width,
+                subs: Vec::new(),
+                sub_width: 0.0,
                 sensor: Some(s.clone()),
             },
         }
@@ -114,6 +152,11 @@ impl CameraModel {
     pub fn ray(&self, x: f32, y: f32) -> Ray {
         if let Some(s) = &self.sensor {
             return s.ray(x, y);
+        }
+        if !self.subs.is_empty() {
+            // batch: sub-camera i draws columns [i·w, (i+1)·w) as its own film
+            let i = ((x / self.sub_width) as usize).min(self.subs.len() - 1);
+            return self.subs[i].ray(x - i as f32 * self.sub_width, y);
         }
         let sx = 1.0 - 2.0 * (x * self.inv_width + self.offset_x);
         let sy = 1.0 - 2.0 * (y * self.inv_height + self.offset_y);

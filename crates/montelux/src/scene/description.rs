@@ -164,7 +164,7 @@ impl Scene {
             x_fov: match cam {
                 Camera::Perspective(p) => Some(p.x_fov),
                 Camera::ThinLens(t) => Some(t.x_fov),
-                Camera::Orthographic(_) | Camera::Plugin(_) => None,
+                Camera::Orthographic(_) | Camera::Batch(_) | Camera::Plugin(_) => None,
             },
             lens: match cam {
                 Camera::ThinLens(t) => Some((t.aperture_radius, t.focus_distance)),

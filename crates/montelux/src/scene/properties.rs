@@ -342,6 +342,11 @@ pub trait BuildContext {
     fn resolve_file(&self, props: &Properties, name: &str) -> SceneResult<(PathBuf, String)>;
     /// The image named by `filename` (loaded once per file; `raw`: values as stored).
     fn load_image(&mut self, props: &Properties, raw: bool) -> SceneResult<(PathBuf, Arc<Image>)>;
+    /// The sensors nested in the sensor being built (`batch`'s sub-sensors), in order; each
+    /// call takes them.
+    fn take_nested_sensors(&mut self) -> Vec<super::sensor::Sensor> {
+        Vec::new()
+    }
 }
 
 impl<'a> Properties<'a> {

@@ -16,7 +16,7 @@ use super::films::hdrfilm;
 use super::material::Material;
 use super::properties::{BuildContext, Built, Properties};
 use super::sensor::{Camera, Film, RFilter};
-use super::sensors::{irradiancemeter, orthographic, perspective, radiancemeter, thinlens};
+use super::sensors::{batch, irradiancemeter, orthographic, perspective, radiancemeter, thinlens};
 use super::settings::Sampler;
 use super::shapes::{cube, cylinder, disk, obj, ply, rectangle, serialized, sphere};
 use super::spectra;
@@ -102,6 +102,7 @@ pub const SENSORS: &[(&str, SensorPluginFn)] = &[
     ("perspective", perspective::from_properties),
     ("thinlens", thinlens::from_properties),
     ("orthographic", orthographic::from_properties),
+    ("batch", batch::from_properties),
     ("radiancemeter", radiancemeter::from_properties),
     ("irradiancemeter", irradiancemeter::from_properties),
 ];

@@ -71,6 +71,9 @@ pub enum Camera {
     Perspective(Perspective),
     ThinLens(ThinLens),
     Orthographic(Orthographic),
+    /// Mitsuba's `batch`: these cameras side by side, camera i drawing the film's columns
+    /// [i·W/n, (i+1)·W/n) as its own W/n × H film (scene/sensors/batch.rs).
+    Batch(Vec<Camera>),
     /// A sensor that generates its own rays (scene/sensors/*.rs: radiancemeter, …).
     Plugin(Arc<dyn SensorModel>),
 }
@@ -80,6 +83,7 @@ impl PartialEq for Camera {
         match (self, other) {
             (Camera::Perspective(a), Camera::Perspective(b)) => a == b,
             (Camera::ThinLens(a), Camera::ThinLens(b)) => a == b,
+            (Camera::Batch(a), Camera::Batch(b)) => a == b,
             (Camera::Orthographic(a), Camera::Orthographic(b)) => a == b,
             (Camera::Plugin(a), Camera::Plugin(b)) => Arc::ptr_eq(a, b),
             _ => false,
@@ -92,6 +96,7 @@ impl Camera {
         match self {
             Camera::Perspective(p) => &p.to_world,
             Camera::ThinLens(t) => &t.to_world,
+            Camera::Batch(c) => c.first().map_or(&Transform::IDENTITY, |c| c.to_world()),
             Camera::Orthographic(o) => &o.to_world,
             Camera::Plugin(s) => s.to_world(),
         }
@@ -108,6 +113,7 @@ impl Camera {
         match self {
             Camera::Perspective(_) => "perspective",
             Camera::ThinLens(_) => "thinlens",
+            Camera::Batch(_) => "batch",
             Camera::Orthographic(_) => "orthographic",
             Camera::Plugin(s) => s.kind(),
         }

@@ -44,7 +44,7 @@
 //! | bsdfs | not: `hair`, `measured`, `pplastic`, `polarizer`, `retarder`, `circular`, `null`, … | error |
 //! | textures | `bitmap` (PNG/JPEG/BMP/EXR/HDR/PFM via `image::read_texture`), `checkerboard`, `mesh_attribute`, `rawconstant` | `volume`, `gridvolume`: error |
 //! | emitters | `area` (on a shape), `point`, `spot`, `constant`, `envmap`, `directional` | `projector`, `sunsky`, `directionalarea`: error |
-//! | sensors | `perspective`, `thinlens`, `orthographic`, `radiancemeter`, `irradiancemeter` (nested in its `<shape>`) | `batch`, `distant`: error; one sensor per scene |
+//! | sensors | `perspective`, `thinlens`, `orthographic`, `batch` (of perspective and orthographic sensors), `radiancemeter`, `irradiancemeter` (nested in its `<shape>`) | `distant`: error; one sensor per scene |
 //! | film | `hdrfilm` (crop window: `crop_offset_x/y`, `crop_width/height`) | `specfilm`: error |
 //! | rfilter | `box`, `gaussian`, `tent` | `mitchell`, `catmullrom`, `lanczos`: error |
 //! | sampler | `independent stratified multijitter ldsampler orthogonal` | mapped to our point sets (see `settings`) |
@@ -873,6 +873,8 @@ struct Builder<'p> {
     /// A `<sensor>` found in the shape being read, and the sensors attached to shapes
     /// (sensor node, shape index); the sensor's shape, once chosen.
     pending_sensor: Option<usize>,
+    /// The sub-sensors of the `batch` sensor being built, for its plugin to take.
+    nested_sensors: Vec<Sensor>,
     attached_sensors: Vec<(usize, usize)>,
     sensor_shape: Option<usize>,
     groups: Vec<Vec<SceneShape>>,
@@ -945,6 +947,9 @@ impl BuildContext for Builder<'_> {
         self.p.interrupt
     }
 
+    fn take_nested_sensors(&mut self) -> Vec<Sensor> {
+        std::mem::take(&mut self.nested_sensors)
+    }
     fn attached_shape(&self) -> Option<(usize, &Shape, bool)> {
         let i = self.sensor_shape?;
         self.shapes.get(i).map(|s| (i, &s.shape, s.flip_normals))
@@ -1002,6 +1007,7 @@ impl<'p> Builder<'p> {
             all_textures: vec![],
             nested: vec![],
             pending_sensor: None,
+            nested_sensors: Vec::new(),
             attached_sensors: vec![],
             sensor_shape: None,
             groups: vec![],
@@ -1391,19 +1397,23 @@ impl<'p> Builder<'p> {
         self.check_plugin(i)?;
         let node = self.node(i);
         let props = props_of(node);
-        let (mut film, mut sampler) = (None, None);
+        let (mut film, mut sampler, mut nested) = (None, None, Vec::new());
         for prop in props.objects() {
             let c = self.target(prop)?;
             match self.node(c).tag {
                 Tag::Film if film.is_none() => film = Some(self.build_film(c)?),
                 Tag::Sampler if sampler.is_none() => sampler = Some(self.build_sampler(c)?),
+                // `batch` holds sensors (its plugin takes them, scene/sensors/batch.rs)
+                Tag::Sensor if node.plugin == "batch" => nested.push(self.build_sensor(c)?),
                 _ => return Err(prop.loc.err(format!("a sensor takes one <film> and one <sampler>, not {}", self.node(c).loc.element))),
             }
         }
         let film = film.unwrap_or_default();
         let sampler = sampler.unwrap_or_default();
         let plugin = registry::find(registry::SENSORS, &node.plugin).ok_or_else(|| node.loc.err("sensor plugin not registered"))?;
+        self.nested_sensors = nested;
         let camera = plugin(&props, self, &film)?;
+        self.nested_sensors.clear();
         props.finish()?;
         Ok(Sensor { camera, film, sampler })
     }

@@ -3,6 +3,7 @@
 //! `render::camera::CameraModel`), any other sensor as a `sensor::SensorModel` it implements
 //! itself, so that adding one is its file and its registry line.
 
+pub mod batch;
 pub mod irradiancemeter;
 pub mod orthographic;
 pub mod perspective;
