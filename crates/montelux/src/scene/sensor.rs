@@ -1,5 +1,6 @@
-//! The sensor: a camera (perspective or orthographic, looking along +z of `to_world` with +y
-//! up), its film (pixel grid, crop window, reconstruction filter) and its sampler.
+//! The sensor: a camera (perspective, thin lens or orthographic, looking along +z of
+//! `to_world` with +y up), its film (pixel grid, crop window, reconstruction filter) and its
+//! sampler.
 //!
 //! Perspective (Mitsuba's convention): a film point (x, y) ∈ [0,1]² (x right, y down) maps to
 //! the camera-space direction ∝ ((½ − x)·2 tan(fov_x/2), (½ − y)·2 tan(fov_x/2)/aspect, 1):
@@ -39,6 +40,24 @@ pub struct Perspective {
     pub focus_distance: f32,
 }
 
+/// Mitsuba's `thinlens`: the perspective camera's film mapping (no principal-point offset)
+/// with a circular aperture of radius `aperture_radius` at the camera's origin, in focus at
+/// camera-space depth z = `focus_distance` (scene/sensors/thinlens.rs has the math).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ThinLens {
+    /// Camera to world, rigid (Mitsuba refuses a scale).
+    pub to_world: Transform,
+    /// The field of view as given (degrees) along `fov_axis`, as for `Perspective`.
+    pub fov: f32,
+    pub fov_axis: FovAxis,
+    /// The horizontal field of view (degrees).
+    pub x_fov: f32,
+    pub aperture_radius: f32,
+    pub focus_distance: f32,
+    pub near_clip: f32,
+    pub far_clip: f32,
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct Orthographic {
     /// Maps the [−1,1]² (x, y) square at z ∈ [near, far] to world space.
@@ -50,7 +69,11 @@ pub struct Orthographic {
 #[derive(Clone, Debug)]
 pub enum Camera {
     Perspective(Perspective),
+    ThinLens(ThinLens),
     Orthographic(Orthographic),
+    /// Mitsuba's `batch`: these cameras side by side, camera i drawing the film's columns
+    /// [i·W/n, (i+1)·W/n) as its own W/n × H film (scene/sensors/batch.rs).
+    Batch(Vec<Camera>),
     /// A sensor that generates its own rays (scene/sensors/*.rs: radiancemeter, …).
     Plugin(Arc<dyn SensorModel>),
 }
@@ -59,6 +82,8 @@ impl PartialEq for Camera {
     fn eq(&self, other: &Camera) -> bool {
         match (self, other) {
             (Camera::Perspective(a), Camera::Perspective(b)) => a == b,
+            (Camera::ThinLens(a), Camera::ThinLens(b)) => a == b,
+            (Camera::Batch(a), Camera::Batch(b)) => a == b,
             (Camera::Orthographic(a), Camera::Orthographic(b)) => a == b,
             (Camera::Plugin(a), Camera::Plugin(b)) => Arc::ptr_eq(a, b),
             _ => false,
@@ -70,6 +95,8 @@ impl Camera {
     pub fn to_world(&self) -> &Transform {
         match self {
             Camera::Perspective(p) => &p.to_world,
+            Camera::ThinLens(t) => &t.to_world,
+            Camera::Batch(c) => c.first().map_or(&Transform::IDENTITY, |c| c.to_world()),
             Camera::Orthographic(o) => &o.to_world,
             Camera::Plugin(s) => s.to_world(),
         }
@@ -85,6 +112,8 @@ impl Camera {
     pub fn kind(&self) -> &'static str {
         match self {
             Camera::Perspective(_) => "perspective",
+            Camera::ThinLens(_) => "thinlens",
+            Camera::Batch(_) => "batch",
             Camera::Orthographic(_) => "orthographic",
             Camera::Plugin(s) => s.kind(),
         }
