@@ -14,6 +14,7 @@ pub mod error;
 pub mod film;
 pub mod filter;
 pub mod flushes;
+pub mod lanes;
 pub mod light;
 pub mod method;
 pub mod path;

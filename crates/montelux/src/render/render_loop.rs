@@ -29,6 +29,7 @@ use super::checkpoints::Checkpoints;
 use super::error::RenderError;
 use super::film::{Film, PixelSums, Reconstruction, Tile, LUMINANCE, TILE_SIZE, WINDOW_BUDGET};
 use super::flushes::Flushes;
+use super::lanes::{self, Kernel, LaneScene};
 use super::method::Method;
 use super::sampler::{Sampler, SamplerType};
 use super::splat::Splat;
@@ -69,6 +70,9 @@ pub struct RenderOptions {
     /// Keep each pixel's second moments for its standard error (32 of the film's 64 bytes a
     /// pixel); without, the errors are NaN (a non-adaptive target-error render keeps them).
     pub error_bars: bool,
+    /// EXPERIMENTAL: which kernel runs the samples (render/lanes: `Lanes` renders only the
+    /// Cornell-box class of scenes and refuses the others). Default: the scalar kernel.
+    pub kernel: Kernel,
 }
 
 impl RenderOptions {
@@ -87,6 +91,7 @@ impl RenderOptions {
             reconstruction: Reconstruction::Splat,
             sampler: SamplerType::Independent,
             error_bars: true,
+            kernel: Kernel::Scalar,
         }
     }
 
@@ -274,7 +279,16 @@ fn tiles_in_flight(threads: usize, window_cells: usize, tiles: usize) -> usize {
 /// folded in parallel over the tiles receiving, each from its (≤ 9) neighbours in tile
 /// order. So every pixel gets its parts in tile order, whatever the grouping and threads.
 #[allow(clippy::too_many_arguments)]
-fn render_span(world: &World, options: &RenderOptions, film: &mut Film, windows: &mut [TileWindow], from: u32, until: u32, adaptive: bool) -> u64 {
+fn render_span(
+    world: &World,
+    lane_scene: Option<&LaneScene>,
+    options: &RenderOptions,
+    film: &mut Film,
+    windows: &mut [TileWindow],
+    from: u32,
+    until: u32,
+    adaptive: bool,
+) -> u64 {
     let (width, height, pad, tiles_x) = (film.width, film.height, film.pad(), film.tiles_x as usize);
     let (method, seed, sampler_type, splat) = (options.method, options.seed, options.sampler, film.splat);
     let n = film.tiles.len();
@@ -288,7 +302,13 @@ fn render_span(world: &World, options: &RenderOptions, film: &mut Film, windows:
             .zip(windows.par_iter_mut())
             .map(|(tile, window)| {
                 window.reset([tile.x0, tile.y0, tile.width, tile.height], pad, width, height);
-                render_tile(world, &method, sampler_type, seed, width, splat.as_ref(), tile, window, from, until, adaptive)
+                match lane_scene {
+                    Some(scene) => {
+                        let run = lanes::path::TileRun { world, scene, seed, film_width: width, splat: splat.as_ref() };
+                        lanes::render_tile(&run, tile, window, from, until)
+                    }
+                    None => render_tile(world, &method, sampler_type, seed, width, splat.as_ref(), tile, window, from, until, adaptive),
+                }
             })
             .sum::<u64>();
         let windows = &*windows;
@@ -415,6 +435,10 @@ fn render_on_pool(
     if let Some(available) = available_memory() {
         check_fits(width, height, need, available)?;
     }
+    let lane_scene = match options.kernel {
+        Kernel::Scalar => None,
+        Kernel::Lanes => Some(LaneScene::new(world, options)?),
+    };
     let mut film = Film::new(width, height, adaptive, error_bars, world.filter.x().filter(), options.reconstruction);
     let threads = pool.map_or_else(rayon::current_num_threads, |p| p.current_num_threads());
     let window_cells = TileWindow::largest_cells(TILE_SIZE, film.pad());
@@ -480,7 +504,7 @@ fn render_on_pool(
             let mut from = reached;
             while from < until {
                 let to = flushes.next_after(from).min(until);
-                drawn += render_span(world, options, &mut film, &mut windows, from, to, adaptive);
+                drawn += render_span(world, lane_scene.as_ref(), options, &mut film, &mut windows, from, to, adaptive);
                 from = to;
             }
             drawn

@@ -1,0 +1,99 @@
+//! EXPERIMENTAL: the SIMD-across-paths kernel, the spike of issue 17. Eight paths run at
+//! once, one per f32 lane, through the same estimator as the scalar `path` kernel
+//! (path.rs here gives the formulas; it draws the scalar sampler's numbers, rng.rs), for
+//! the Cornell-box class of scenes only (scene.rs: diffuse materials, triangle area
+//! lights, the independent sampler); every other render is refused with an error naming
+//! what is outside the class. Selected by `RenderOptions::kernel = Kernel::Lanes`; the
+//! scalar kernel stays the default.
+//!
+//! | file | concept |
+//! |---|---|
+//! | simd.rs | the lane types F8 / I8 / M8 / V3 |
+//! | rng.rs | eight PCG32 streams, seeded per (seed, pixel, sample) |
+//! | scene.rs | the flat tables gathered from, and the class check |
+//! | rays.rs | closest-hit and occlusion queries of a packet |
+//! | path.rs | the lane path loop with path regeneration |
+//! | film.rs | a finished sample into the tile's window |
+//!
+//! SIMD mechanism: plain `[f32; 8]` lanes whose operations are loops LLVM vectorises, the
+//! whole tile loop compiled once for AVX2 + FMA (`#[target_feature]` on the entry,
+//! everything below `#[inline(always)]`) and once portably (SSE2 on x86-64, NEON on
+//! aarch64), the AVX2 copy taken after runtime detection (`geometry::bvh8::has_avx2`,
+//! which honours MONTELUX_NO_AVX2 to force the portable copy). Why not `pulp` or
+//! `multiversion`: the engine already dispatches its traversal this way (accel.rs), so no
+//! new dependency and one detection for both; the lane code stays readable scalar-looking
+//! Rust that a later step can make generic over the lane type (f32 or F8) for "math written
+//! once"; and a vector width is one constant. `std::simd` is nightly-only; `wide` has no
+//! runtime dispatch. An AVX-512 copy (16 lanes) is one more `#[target_feature]` entry with
+//! LANES = 16 where the CPU has it; this machine (AMD EPYC, Zen 3) has only AVX2.
+
+mod film;
+pub mod path;
+mod rays;
+mod rng;
+pub mod scene;
+pub mod simd;
+
+use std::sync::atomic::{AtomicU64, Ordering};
+
+pub use scene::LaneScene;
+
+use super::film::Tile;
+use super::tile_window::TileWindow;
+use path::TileRun;
+
+/// Which kernel runs the camera samples. EXPERIMENTAL: `Lanes` renders only the spike's
+/// class of scenes (see the module header) and refuses the others.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Kernel {
+    /// One path at a time (render/path.rs), every feature.
+    #[default]
+    Scalar,
+    /// Eight paths per instruction (this module).
+    Lanes,
+}
+
+/// Lane-steps of the path loop: `steps` packet steps, `lane_steps` live lanes summed over
+/// them; occupancy = lane_steps / (LANES · steps).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Occupancy {
+    pub steps: u64,
+    pub lane_steps: u64,
+}
+
+impl Occupancy {
+    pub fn fraction(&self) -> f64 {
+        self.lane_steps as f64 / (simd::LANES as u64 * self.steps).max(1) as f64
+    }
+}
+
+static STEPS: AtomicU64 = AtomicU64::new(0);
+static LANE_STEPS: AtomicU64 = AtomicU64::new(0);
+
+/// The lane-steps of every lane render of this process so far (for benchmarks).
+pub fn occupancy() -> Occupancy {
+    Occupancy { steps: STEPS.load(Ordering::Relaxed), lane_steps: LANE_STEPS.load(Ordering::Relaxed) }
+}
+
+/// Samples [from, until) of the tile into its window by the lane kernel; the samples drawn.
+pub(crate) fn render_tile(run: &TileRun, tile: &Tile, window: &mut TileWindow, from: u32, until: u32) -> u64 {
+    let mut occupancy = Occupancy::default();
+    #[cfg(target_arch = "x86_64")]
+    let drawn = if crate::geometry::bvh8::has_avx2() {
+        // SAFETY: the CPU has AVX2 and FMA (checked at run time).
+        unsafe { render_tile_avx2(run, tile, window, from, until, &mut occupancy) }
+    } else {
+        path::run_tile(run, tile, window, from, until, &mut occupancy)
+    };
+    #[cfg(not(target_arch = "x86_64"))]
+    let drawn = path::run_tile(run, tile, window, from, until, &mut occupancy);
+    STEPS.fetch_add(occupancy.steps, Ordering::Relaxed);
+    LANE_STEPS.fetch_add(occupancy.lane_steps, Ordering::Relaxed);
+    drawn
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma,bmi1")]
+unsafe fn render_tile_avx2(run: &TileRun, tile: &Tile, window: &mut TileWindow, from: u32, until: u32, occupancy: &mut Occupancy) -> u64 {
+    path::run_tile(run, tile, window, from, until, occupancy)
+}

@@ -1,0 +1,372 @@
+//! The lane path loop: eight paths at a time, each step of the scalar `path` estimator
+//! (render/path.rs) done for all live lanes at once under masks,
+//!   L = Σ_k T_k · [ Le(x_k) · w_bsdf  +  f·Le·V / (pmf·p_ω) · w_light ],
+//!   T_{k+1} = T_k · ρ (cosine sampling: f cos θ / p = ρ),   T /= q past rr_depth,
+//! with the power heuristic w_a = p_a² / (p_a² + p_b²) between the light sample
+//! (p_light = pmf·p_ω) and the BSDF sample (p_bsdf = cos θ/π), the emission met by a BSDF
+//! sample weighted with the pmf·p_ω of the light it meets (weight 1 at the camera vertex),
+//! Russian roulette from rr_depth on with q = min(max(T)·η², 0.95) (η = 1: diffuse only).
+//!
+//! Each lane draws the numbers of the scalar renderer's sample (rng.rs) in the scalar
+//! order — film position (2); per vertex: light choice (1), point on the light (2),
+//! triangle choice (1), lobe (1), direction (2), then roulette (1) where depth ≥ rr_depth —
+//! so lane and scalar kernels compute the same estimator from the same streams (their
+//! images differ only by floating-point rounding where the lane form reorders a formula).
+//!
+//! Path regeneration: a lane whose path ends is refilled at the next step with the next
+//! camera sample of its tile, in the scalar order (sample index, then pixel), so lanes stay
+//! busy until the tile's last samples; occupancy = live lanes / (8 · steps) is counted.
+//! The shading frame, the emission with its MIS weight, the light sample's geometry and
+//! weights, the BSDF sample, the spawned rays and Russian roulette run on `F8` lanes; the
+//! ray queries (rays.rs), the gathers of per-shape / per-light data, the camera ray of a new
+//! path and the film's f64 splat of a finished one (film.rs) run lane by lane.
+
+use std::f32::consts::{FRAC_1_PI, FRAC_PI_4};
+
+use glam::Vec3;
+
+use super::film::finish_sample;
+use super::rays::{closest_hits, occluded, Rays};
+use super::rng::Pcg8;
+use super::scene::LaneScene;
+use super::simd::{F8, I8, LANES, M8, V3};
+use super::Occupancy;
+use crate::geometry::hit::SHADOW_EPSILON;
+use crate::render::film::Tile;
+use crate::render::splat::Splat;
+use crate::render::tile_window::TileWindow;
+use crate::render::world::World;
+
+/// What a tile's run shares with every other tile of the render.
+pub struct TileRun<'a> {
+    pub world: &'a World,
+    pub scene: &'a LaneScene,
+    pub seed: u64,
+    pub film_width: u32,
+    pub splat: Option<&'a Splat>,
+}
+
+/// The state of eight paths, by column.
+struct Paths {
+    live: M8,
+    /// Tile pixel index, film position (window pixels) and filter weight of each lane's sample.
+    tile_pixel: [u32; LANES],
+    position: [[f32; 2]; LANES],
+    weight: [f32; LANES],
+    rng: Pcg8,
+    ray: Rays,
+    throughput: V3,
+    radiance: V3,
+    depth: I8,
+    prev_p: V3,
+    prev_pdf: F8,
+    prev_delta: M8,
+}
+
+/// pa² / (pa² + pb²), 1 where pa² is infinite, 0 where both vanish (`Heuristic::Power`).
+#[inline(always)]
+fn power_heuristic(a: F8, b: F8) -> F8 {
+    let (a2, b2) = (a * a, b * b);
+    let s = a2 + b2;
+    let ok = s.gt(F8::ZERO) & s.is_finite();
+    F8::select(ok, a2 / s, F8::select(a2.eq(F8::splat(f32::INFINITY)), F8::ONE, F8::ZERO))
+}
+
+/// The next f32 above / below each lane (`geometry::ray::next_float_up` / `_down`).
+#[inline(always)]
+fn next_float(v: F8, up: bool) -> F8 {
+    let zero = v.eq(F8::ZERO);
+    let v0 = F8::select(zero, F8::splat(if up { 0.0 } else { -0.0 }), v);
+    let bits = v0.to_bits();
+    let grow = if up { v0.ge(F8::ZERO) } else { !v0.gt(F8::ZERO) };
+    let stepped = F8::from_bits(I8::select(grow, bits.add(I8::splat(1)), bits.add(I8::splat(-1))));
+    let keep = v.ne(v) | v.eq(F8::splat(if up { f32::INFINITY } else { f32::NEG_INFINITY }));
+    F8::select(keep, v, stepped)
+}
+
+/// `geometry::ray::offset_ray_origin` on lanes: p moved along ±n by |n|·p_error to w's
+/// side, each coordinate rounded one ulp away from the surface.
+#[inline(always)]
+fn offset_origin(p: V3, p_error: V3, n: V3, w: V3) -> V3 {
+    let d = n.abs().dot(p_error);
+    let flip = w.dot(n).lt(F8::ZERO);
+    let offset = n.scale(F8::select(flip, -d, d));
+    let po = p + offset;
+    V3 { x: round_away(po.x, offset.x), y: round_away(po.y, offset.y), z: round_away(po.z, offset.z) }
+}
+
+/// One coordinate of an offset origin rounded one ulp further in the offset's direction.
+#[inline(always)]
+fn round_away(po: F8, offset: F8) -> F8 {
+    F8::select(offset.gt(F8::ZERO), next_float(po, true), F8::select(offset.lt(F8::ZERO), next_float(po, false), po))
+}
+
+/// The shading frame (s, t, n) of `normalmap::shading_frame`: s from ∂p/∂u made
+/// orthogonal to n, else the branchless basis of n (`tangent::coordinate_system`).
+#[inline(always)]
+fn shading_frame(n: V3, dp_du: V3) -> [V3; 3] {
+    let s = (dp_du - n.scale(n.dot(dp_du))).normalize_or_zero();
+    let degenerate = s.x.eq(F8::ZERO) & s.y.eq(F8::ZERO) & s.z.eq(F8::ZERO);
+    let sign = n.z.sign_of();
+    let a = -(F8::ONE / (sign + n.z));
+    let b = n.x * n.y * a;
+    let basis = V3 { x: F8::ONE + sign * n.x * n.x * a, y: sign * b, z: -(sign * n.x) };
+    let s = V3::select(degenerate, basis, s);
+    [s, n.cross(s), n]
+}
+
+#[inline(always)]
+fn to_local(frame: &[V3; 3], v: V3) -> V3 {
+    V3 { x: v.dot(frame[0]), y: v.dot(frame[1]), z: v.dot(frame[2]) }
+}
+
+#[inline(always)]
+fn to_world(frame: &[V3; 3], v: V3) -> V3 {
+    frame[0].scale(v.x) + frame[1].scale(v.y) + frame[2].scale(v.z)
+}
+
+/// (sin φ, cos φ) for |φ| ≤ π/4 by the polynomials of `scene::bsdf::cosine`.
+#[inline(always)]
+fn sin_cos_quarter(phi: F8) -> (F8, F8) {
+    let one = F8::ONE;
+    let x2 = phi * phi;
+    let s = phi * (one - x2 * (1.0 / 6.0) * (one - x2 * (1.0 / 20.0) * (one - x2 * (1.0 / 42.0) * (one - x2 * (1.0 / 72.0)))));
+    let c = one - x2 * 0.5 * (one - x2 * (1.0 / 12.0) * (one - x2 * (1.0 / 30.0) * (one - x2 * (1.0 / 56.0) * (one - x2 * (1.0 / 90.0)))));
+    (s, c)
+}
+
+/// The cosine-weighted direction of `scene::bsdf::cosine::cosine_hemisphere` (concentric
+/// disk, lifted), both of its branches computed and selected.
+#[inline(always)]
+fn cosine_hemisphere(ux: F8, uy: F8) -> V3 {
+    let (ax, ay) = (ux * 2.0 - 1.0, uy * 2.0 - 1.0);
+    let wide = ax.abs().gt(ay.abs());
+    let (num, r) = (F8::select(wide, ay, ax), F8::select(wide, ax, ay));
+    let (s, c) = sin_cos_quarter((num / r) * FRAC_PI_4);
+    let x = r * F8::select(wide, c, s);
+    let y = r * F8::select(wide, s, c);
+    let z = (F8::ONE - r * r).max(F8::ZERO).sqrt();
+    let centre = ax.eq(F8::ZERO) & ay.eq(F8::ZERO);
+    V3::select(centre, V3::splat(Vec3::Z), V3 { x, y, z })
+}
+
+impl Paths {
+    fn new() -> Paths {
+        Paths {
+            live: M8::NONE,
+            tile_pixel: [0; LANES],
+            position: [[0.0; 2]; LANES],
+            weight: [0.0; LANES],
+            rng: Pcg8::default(),
+            ray: Rays { o: V3::ZERO, d: V3::splat(Vec3::Z), t_max: F8::ZERO },
+            throughput: V3::ZERO,
+            radiance: V3::ZERO,
+            depth: I8::splat(0),
+            prev_p: V3::ZERO,
+            prev_pdf: F8::ONE,
+            prev_delta: M8::ALL,
+        }
+    }
+
+    /// Lane `lane` takes camera sample `sample` of tile pixel `i` (the scalar
+    /// `render_tile`'s film position, filter weight and camera ray).
+    #[inline(always)]
+    fn start(&mut self, run: &TileRun, tile: &Tile, lane: usize, i: u32, sample: u32) {
+        let (x, y) = (tile.x0 + i % tile.width, tile.y0 + i / tile.width);
+        let pixel = y as u64 * run.film_width as u64 + x as u64;
+        self.rng.seed_lane(lane, run.seed, pixel, sample as u64);
+        let ux = self.rng.next_lane(lane);
+        let uy = self.rng.next_lane(lane);
+        let (pos, weight) = match run.splat {
+            Some(_) => ([x as f32 + ux, y as f32 + uy], 1.0),
+            None => run.world.filter.sample(x, y, [ux, uy]),
+        };
+        let fp = run.world.film_position(pos[0], pos[1]);
+        let ray = run.world.camera.ray(fp.x, fp.y);
+        self.tile_pixel[lane] = i;
+        self.position[lane] = pos;
+        self.weight[lane] = weight;
+        self.ray.o.set_lane(lane, ray.o);
+        self.ray.d.set_lane(lane, ray.d);
+        self.ray.t_max.0[lane] = ray.t_max;
+        self.throughput.set_lane(lane, Vec3::ONE);
+        self.radiance.set_lane(lane, Vec3::ZERO);
+        self.depth.0[lane] = 0;
+        self.prev_p.set_lane(lane, ray.o);
+        self.prev_pdf.0[lane] = 1.0;
+        self.prev_delta.set(lane, true);
+        self.live.set(lane, true);
+    }
+
+    /// One vertex of every live path; returns the lanes whose path ended.
+    #[inline(always)]
+    fn step(&mut self, run: &TileRun) -> M8 {
+        let (world, scene) = (run.world, run.scene);
+        let live = self.live;
+        let hits = closest_hits(&world.accel, &self.ray, live);
+        let at = hits.hit;
+
+        // per lane: the shape's material, light and normal orientation
+        let mut reflectance = V3::ZERO;
+        let mut light = I8::splat(-1);
+        let mut flip = M8::NONE;
+        let mut emitted = V3::ZERO;
+        let mut hit_pdf_scale = F8::ZERO; // pmf · 1/A of the light met
+        let mut bits = at.bits();
+        while bits != 0 {
+            let i = bits.trailing_zeros() as usize;
+            bits &= bits - 1;
+            let shape = hits.shape[i] as usize;
+            reflectance.set_lane(i, scene.reflectance[scene.shape_material[shape] as usize]);
+            flip.set(i, scene.shape_flip[shape]);
+            let l = scene.shape_light[shape];
+            if l >= 0 {
+                let ll = &scene.lights[l as usize];
+                light.0[i] = l;
+                emitted.set_lane(i, ll.radiance);
+                hit_pdf_scale.0[i] = scene.light_pmf[l as usize] * ll.inv_area;
+            }
+        }
+        let n_geo = V3::select(flip, -hits.n_geo, hits.n_geo);
+        let n_shading = V3::select(flip, -hits.n_shading, hits.n_shading);
+        let p = hits.p;
+        let dn = self.ray.d.normalize();
+        let frame = shading_frame(n_shading, hits.dp_du);
+        let wi = to_local(&frame, -dn);
+
+        // emission met, MIS-weighted with the light sample's density of this direction
+        let camera_vertex = self.depth.lt(I8::splat(1));
+        let visible = if scene.hide_emitters { !camera_vertex } else { M8::ALL };
+        let is_light = at & !light.lt(I8::splat(0)) & visible;
+        let cos = n_shading.dot(to_world(&frame, wi));
+        let emits = is_light & cos.gt(F8::ZERO);
+        let w = p - self.prev_p;
+        let d2 = w.length_squared();
+        let nw = n_geo.dot(w).abs();
+        let pdf_area = hit_pdf_scale * d2 * d2.sqrt() / nw;
+        let pdf_ok = d2.gt(F8::ZERO) & nw.gt(F8::ZERO) & pdf_area.is_finite();
+        let em_pdf = F8::select(self.prev_delta | !pdf_ok, F8::ZERO, pdf_area);
+        let mis = power_heuristic(self.prev_pdf, em_pdf);
+        let contribution = self.throughput.mul(emitted).scale(mis);
+        self.radiance = V3::select(emits, self.radiance + contribution, self.radiance);
+
+        // the depth limit
+        let cut = if scene.max_depth >= 0 { self.depth.add(I8::splat(1)).ge(I8::splat(scene.max_depth)) } else { M8::NONE };
+        let alive = at.and_not(cut);
+        if !alive.any() {
+            self.live = M8::NONE;
+            return live;
+        }
+
+        // next-event estimation: a point on a light, a shadow ray
+        let u_light = self.rng.next();
+        let (ux, uy) = (self.rng.next(), self.rng.next());
+        let u_choice = self.rng.next();
+        let (mut p0, mut e1, mut e2, mut n_l, mut le) = (V3::ZERO, V3::ZERO, V3::ZERO, V3::ZERO, V3::ZERO);
+        let (mut inv_area, mut pmf, mut light_flip, mut chosen) = (F8::ZERO, F8::ZERO, M8::NONE, M8::NONE);
+        let mut bits = alive.bits();
+        while bits != 0 {
+            let i = bits.trailing_zeros() as usize;
+            bits &= bits - 1;
+            if let Some((l, k, q)) = scene.choose(world, u_light.0[i], u_choice.0[i]) {
+                let (t, ll) = (&scene.triangles[k], &scene.lights[l]);
+                p0.set_lane(i, t.p0);
+                e1.set_lane(i, t.e1);
+                e2.set_lane(i, t.e2);
+                n_l.set_lane(i, t.n);
+                le.set_lane(i, ll.radiance);
+                inv_area.0[i] = ll.inv_area;
+                pmf.0[i] = q;
+                light_flip.set(i, ll.flip);
+                chosen.set(i, true);
+            }
+        }
+        let below = ux.lt(uy);
+        let b0 = F8::select(below, ux * 0.5, ux - uy * 0.5);
+        let b1 = F8::select(below, uy - ux * 0.5, uy * 0.5);
+        let b2 = F8::ONE - b0 - b1;
+        let y = p0 + e1.scale(b1) + e2.scale(b2);
+        let w = y - p;
+        let d2 = w.length_squared();
+        let dist = d2.sqrt();
+        let nw = n_l.dot(w);
+        let pdf = inv_area * d2 * dist / nw.abs();
+        let wi_light = w.scale(F8::ONE / dist);
+        let cos_light = nw / dist;
+        // front side: the normal faces away from x (cos < 0), or towards it under flip
+        let front = cos_light.lt(F8::ZERO) ^ light_flip;
+        let wo = to_local(&frame, wi_light);
+        let p_bsdf = wo.z * FRAC_1_PI;
+        let f = reflectance.scale(p_bsdf);
+        let mut ok = alive & chosen & pdf.gt(F8::ZERO) & pdf.is_finite() & front & le.any_nonzero();
+        ok = ok & wi.z.gt(F8::ZERO) & wo.z.gt(F8::ZERO) & f.any_nonzero();
+        let origin = offset_origin(p, hits.p_error, n_geo, y - p);
+        let shadow = Rays { o: origin, d: y - origin, t_max: F8::splat(1.0 - SHADOW_EPSILON) };
+        ok = ok.and_not(occluded(&world.accel, &shadow, ok));
+        let p_light = pdf * pmf;
+        let contribution = self.throughput.mul(f.mul(le).scale(power_heuristic(p_light, p_bsdf) / p_light));
+        self.radiance = V3::select(ok, self.radiance + contribution, self.radiance);
+
+        // the BSDF sample extends the path
+        let _lobe = self.rng.next();
+        let (ux, uy) = (self.rng.next(), self.rng.next());
+        let wo = cosine_hemisphere(ux, uy);
+        let pdf = wo.z * FRAC_1_PI;
+        let mut go = alive & wi.z.gt(F8::ZERO) & pdf.gt(F8::ZERO);
+        self.throughput = V3::select(go, self.throughput.mul(reflectance), self.throughput);
+        let direction = to_world(&frame, wo);
+        self.prev_p = V3::select(go, p, self.prev_p);
+        self.prev_pdf = F8::select(go, pdf, self.prev_pdf);
+        self.prev_delta = self.prev_delta.and_not(go);
+        self.ray.o = V3::select(go, offset_origin(p, hits.p_error, n_geo, direction), self.ray.o);
+        self.ray.d = V3::select(go, direction, self.ray.d);
+        self.ray.t_max = F8::select(go, F8::splat(f32::INFINITY), self.ray.t_max);
+        self.depth = I8::select(go, self.depth.add(I8::splat(1)), self.depth);
+        let t_max = self.throughput.max_element();
+        go = go & t_max.gt(F8::ZERO);
+        let roulette = go & self.depth.ge(I8::splat(scene.rr_depth));
+        let u_rr = self.rng.next_masked(roulette);
+        let q = t_max.min(F8::splat(0.95));
+        go = go.and_not(roulette & u_rr.ge(q));
+        self.throughput = V3::select(roulette & go, self.throughput.scale(F8::ONE / q), self.throughput);
+        self.live = go;
+        live.and_not(go)
+    }
+}
+
+/// Samples [from, until) of every pixel of the tile into its window; returns the samples
+/// drawn, and adds the lane-steps to `occupancy`.
+#[inline(always)]
+pub fn run_tile(run: &TileRun, tile: &Tile, window: &mut TileWindow, from: u32, until: u32, occupancy: &mut Occupancy) -> u64 {
+    let pixels = tile.width * tile.height;
+    let total = (until.saturating_sub(from) as u64) * pixels as u64;
+    let mut next = 0u64;
+    let mut paths = Paths::new();
+    loop {
+        for lane in 0..LANES {
+            while !paths.live.at(lane) && next < total {
+                let (s, i) = (from + (next / pixels as u64) as u32, (next % pixels as u64) as u32);
+                next += 1;
+                paths.start(run, tile, lane, i, s);
+                if run.scene.max_depth == 0 {
+                    // no segment at all: the sample is 0, still splatted at its position
+                    paths.live.set(lane, false);
+                    finish_sample(run.splat, window, i, paths.position[lane], Vec3::ZERO);
+                }
+            }
+        }
+        if !paths.live.any() {
+            break;
+        }
+        occupancy.steps += 1;
+        occupancy.lane_steps += paths.live.count() as u64;
+        let ended = paths.step(run);
+        let mut bits = ended.bits();
+        while bits != 0 {
+            let i = bits.trailing_zeros() as usize;
+            bits &= bits - 1;
+            finish_sample(run.splat, window, paths.tile_pixel[i], paths.position[i], paths.radiance.lane(i) * paths.weight[i]);
+        }
+    }
+    total
+}

@@ -1,0 +1,139 @@
+//! The experimental lane kernel (render/lanes) computes the scalar `path` estimator: the
+//! built-in Cornell box (128², max_depth 8) rendered by both kernels, compared by z-tests
+//! whose tolerances come from the two renders' own standard errors,
+//!   z = (a − b) / √(σ̂_a² + σ̂_b²),
+//! * per pixel and channel (R, G, B, Y), splatting film, independent seeds: pass when at
+//!   least 99.75% of them have p > α, α Šidák-corrected for the pixel count (the recipe of
+//!   image::ztest); a splatted pixel's error bar ignores its neighbours' shared samples,
+//!   which only makes the per-pixel z smaller than the truth would (conservative);
+//! * per 8×8 block mean and for the whole image's mean, on the filter-importance-sampled
+//!   film, whose pixels are independent (so σ̂²_block = Σ σ̂²ᵢ / 64²): |z| < 5 everywhere
+//!   (P(|z| ≥ 5) = 6·10⁻⁷ per block: < 10⁻³ over the 1024 block-channels); emitters
+//!   hidden from the camera (`hide_emitters`), whose edges would dominate these variances;
+//! * the image test must fail on the lane image scaled by 1.02 (|z| ≈ 12: it detects a 2%
+//!   bias; the block and per-pixel tests at this spp are at the edge, and printed only);
+//! * with the same seed both kernels draw the same random numbers for each sample, so
+//!   nearly every pixel agrees to float rounding (a path may still part where a rounding
+//!   difference flips a roulette or an edge test).
+
+use montelux::render::film::{Film, Reconstruction};
+use montelux::render::lanes::Kernel;
+use montelux::render::{render, Method, RenderOptions, World};
+use montelux::scene::Scene;
+use statrs::distribution::{ContinuousCDF, Normal};
+
+const SPP: u32 = 48;
+
+fn cornell() -> (World, Method) {
+    let scene = Scene::cornell_box_with(&[("res".into(), "128".into())]).expect("built-in scene");
+    let method = Method::from_scene(&scene.integrator).expect("method");
+    (World::new(&scene).expect("world"), method)
+}
+
+fn render_with(world: &World, method: Method, kernel: Kernel, reconstruction: Reconstruction, seed: u64) -> Film {
+    let mut options = RenderOptions::new(method, SPP);
+    options.seed = seed;
+    options.kernel = kernel;
+    options.reconstruction = reconstruction;
+    render(world, &options, &mut |_| true).expect("render").film
+}
+
+/// (mean, standard error) of every pixel's R, G, B, Y, the mean scaled by `scale`.
+fn pixels(film: &Film, scale: f64) -> Vec<([f64; 4], [f64; 4])> {
+    film.pixel_values().map(|p| (p.mean.map(|m| m * scale), p.std_error.map(|s| s * scale))).collect()
+}
+
+/// The fraction of pixel-channels whose two-sided p exceeds the Šidák level.
+fn per_pixel_pass_fraction(a: &[([f64; 4], [f64; 4])], b: &[([f64; 4], [f64; 4])]) -> f64 {
+    let normal = Normal::new(0.0, 1.0).unwrap();
+    let alpha = 1.0 - 0.99f64.powf(1.0 / a.len() as f64);
+    let mut ok = 0usize;
+    for (pa, pb) in a.iter().zip(b) {
+        for c in 0..4 {
+            let var = pa.1[c].powi(2) + pb.1[c].powi(2);
+            let d = (pa.0[c] - pb.0[c]).abs();
+            let z = if var > 0.0 {
+                d / var.sqrt()
+            } else if d == 0.0 {
+                0.0
+            } else {
+                f64::INFINITY
+            };
+            ok += usize::from(2.0 * (1.0 - normal.cdf(z)) > alpha);
+        }
+    }
+    ok as f64 / (4 * a.len()) as f64
+}
+
+/// Largest |z| of the 8×8 block means and of the whole image's mean (independent pixels).
+fn block_and_image_z(a: &[([f64; 4], [f64; 4])], b: &[([f64; 4], [f64; 4])], width: usize) -> (f64, f64) {
+    let z_of = |idx: &mut dyn Iterator<Item = usize>| -> f64 {
+        let (mut d, mut var, mut n) = ([0.0f64; 4], [0.0f64; 4], 0.0);
+        for i in idx {
+            for c in 0..4 {
+                d[c] += a[i].0[c] - b[i].0[c];
+                var[c] += a[i].1[c].powi(2) + b[i].1[c].powi(2);
+            }
+            n += 1.0;
+        }
+        (0..4).map(|c| if var[c] > 0.0 { (d[c] / n).abs() / (var[c].sqrt() / n) } else { 0.0 }).fold(0.0, f64::max)
+    };
+    let height = a.len() / width;
+    let mut block = 0.0f64;
+    for by in 0..height / 8 {
+        for bx in 0..width / 8 {
+            let mut idx = (0..64).map(|k| (by * 8 + k / 8) * width + bx * 8 + k % 8);
+            block = block.max(z_of(&mut idx));
+        }
+    }
+    (block, z_of(&mut (0..a.len())))
+}
+
+#[test]
+fn render_lanes_kernel_agrees_with_the_scalar_kernel() {
+    let (world, method) = cornell();
+    let width = world.size().0 as usize;
+
+    // splatting film: per-pixel z-test, independent seeds
+    let scalar = pixels(&render_with(&world, method, Kernel::Scalar, Reconstruction::Splat, 1), 1.0);
+    let lanes_film = render_with(&world, method, Kernel::Lanes, Reconstruction::Splat, 2);
+    let lanes = pixels(&lanes_film, 1.0);
+    let pass = per_pixel_pass_fraction(&lanes, &scalar);
+    assert!(pass >= 0.9975, "per-pixel z-test: {pass} of pixel-channels pass");
+    let biased = pixels(&lanes_film, 1.02);
+    let pass_biased = per_pixel_pass_fraction(&biased, &scalar);
+    println!("per pixel (splat): {pass:.5} pass; the lane image × 1.02: {pass_biased:.5}");
+
+    // filter-importance-sampled film: block and image means, independent seeds; emitters
+    // hidden from the camera (their edges would dominate the variance of these means)
+    let Method::Path { max_depth, rr_depth, .. } = method else { panic!("the Cornell box renders with path") };
+    let hidden = Method::Path { max_depth, rr_depth, hide_emitters: true };
+    let scalar = pixels(&render_with(&world, hidden, Kernel::Scalar, Reconstruction::Sampled, 3), 1.0);
+    let lanes_film = render_with(&world, hidden, Kernel::Lanes, Reconstruction::Sampled, 4);
+    let (block, image) = block_and_image_z(&pixels(&lanes_film, 1.0), &scalar, width);
+    let (block_biased, image_biased) = block_and_image_z(&pixels(&lanes_film, 1.02), &scalar, width);
+    println!("sampled film: max block |z| {block:.2}, image |z| {image:.2}; × 1.02: {block_biased:.2}, {image_biased:.2}");
+    assert!(block < 5.0 && image < 5.0, "block |z| {block}, image |z| {image}");
+    assert!(image_biased >= 5.0, "a 2% bias must fail the image test: |z| {image_biased}");
+
+    // same seed: the same random numbers, so the same image up to rounding
+    let a = pixels(&render_with(&world, method, Kernel::Scalar, Reconstruction::Splat, 5), 1.0);
+    let b = pixels(&render_with(&world, method, Kernel::Lanes, Reconstruction::Splat, 5), 1.0);
+    let close = a.iter().zip(&b).filter(|(p, q)| (0..4).all(|c| (p.0[c] - q.0[c]).abs() <= 1e-4 * (1.0 + p.0[c].abs()))).count();
+    let fraction = close as f64 / a.len() as f64;
+    println!("same seed: {fraction:.5} of pixels agree to 1e-4");
+    assert!(fraction >= 0.99, "same seed: only {fraction} of pixels agree to 1e-4");
+}
+
+#[test]
+fn render_lanes_kernel_refuses_scenes_outside_its_class() {
+    let (world, _) = cornell();
+    let mut options = RenderOptions::new(Method::direct(montelux::render::Strategy::Mis), 1);
+    options.kernel = Kernel::Lanes;
+    let err = render(&world, &options, &mut |_| true).expect_err("direct is outside the spike");
+    assert!(err.to_string().contains("lane kernel"), "{err}");
+    let mut options = RenderOptions::new(Method::Path { max_depth: 8, rr_depth: 5, hide_emitters: false }, 1);
+    options.kernel = Kernel::Lanes;
+    options.sampler = montelux::render::SamplerType::Sobol;
+    assert!(render(&world, &options, &mut |_| true).is_err());
+}
