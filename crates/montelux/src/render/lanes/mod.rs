@@ -11,7 +11,8 @@
 //! | simd.rs | the lane types F8 / I8 / M8 / V3 |
 //! | rng.rs | eight PCG32 streams, seeded per (seed, pixel, sample) |
 //! | scene.rs | the flat tables gathered from, and the class check |
-//! | rays.rs | closest-hit and occlusion queries of a packet |
+//! | rays.rs | closest-hit and occlusion queries of a packet, lane by lane (the BVH) |
+//! | packet.rs | the same queries for small scenes, eight rays per triangle test |
 //! | path.rs | the lane path loop with path regeneration |
 //! | film.rs | a finished sample into the tile's window |
 //!
@@ -28,6 +29,7 @@
 //! LANES = 16 where the CPU has it; this machine (AMD EPYC, Zen 3) has only AVX2.
 
 mod film;
+mod packet;
 pub mod path;
 mod rays;
 mod rng;

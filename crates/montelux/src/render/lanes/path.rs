@@ -203,7 +203,10 @@ impl Paths {
     fn step(&mut self, run: &TileRun) -> M8 {
         let (world, scene) = (run.world, run.scene);
         let live = self.live;
-        let hits = closest_hits(&world.accel, &self.ray, live);
+        let hits = match &scene.packet {
+            Some(packet) => packet.closest_hits(&self.ray, live),
+            None => closest_hits(&world.accel, &self.ray, live),
+        };
         let at = hits.hit;
 
         // per lane: the shape's material, light and normal orientation
@@ -302,7 +305,11 @@ impl Paths {
         ok = ok & wi.z.gt(F8::ZERO) & wo.z.gt(F8::ZERO) & f.any_nonzero();
         let origin = offset_origin(p, hits.p_error, n_geo, y - p);
         let shadow = Rays { o: origin, d: y - origin, t_max: F8::splat(1.0 - SHADOW_EPSILON) };
-        ok = ok.and_not(occluded(&world.accel, &shadow, ok));
+        let blocked = match &scene.packet {
+            Some(packet) => packet.occluded(&shadow, ok),
+            None => occluded(&world.accel, &shadow, ok),
+        };
+        ok = ok.and_not(blocked);
         let p_light = pdf * pmf;
         let contribution = self.throughput.mul(f.mul(le).scale(power_heuristic(p_light, p_bsdf) / p_light));
         self.radiance = V3::select(ok, self.radiance + contribution, self.radiance);

@@ -58,7 +58,7 @@ impl Pcg8 {
         for i in 0..LANES {
             let old = self.state[i];
             let new = old.wrapping_mul(MULTIPLIER).wrapping_add(self.increment[i]);
-            self.state[i] = if m.0[i] != 0 { new } else { old };
+            self.state[i] = if m.0[i] < 0 { new } else { old };
             u[i] = to_unit(old);
         }
         F8(u)

@@ -21,6 +21,7 @@ use super::super::method::Method;
 use super::super::render_loop::RenderOptions;
 use super::super::sampler::SamplerType;
 use super::super::world::World;
+use super::packet::PacketScene;
 use crate::geometry::triangle::{is_degenerate, triangle_normal};
 use crate::geometry::Shape;
 use crate::mc::distribution::Discrete;
@@ -68,6 +69,9 @@ pub struct LaneScene {
     pub max_depth: i32,
     pub rr_depth: i32,
     pub hide_emitters: bool,
+    /// The packet ray queries of small scenes (packet.rs); None: the per-lane BVH queries
+    /// (rays.rs), also forced by the environment variable MONTELUX_LANES_RAYS=single.
+    pub packet: Option<PacketScene>,
 }
 
 fn outside(what: &str) -> RenderError {
@@ -142,6 +146,7 @@ impl LaneScene {
             max_depth,
             rr_depth,
             hide_emitters,
+            packet: if std::env::var("MONTELUX_LANES_RAYS").is_ok_and(|v| v == "single") { None } else { PacketScene::new(world.geometry()) },
         })
     }
 

@@ -108,7 +108,7 @@ impl F8 {
     /// mᵢ ? aᵢ : bᵢ.
     #[inline(always)]
     pub fn select(m: M8, a: F8, b: F8) -> F8 {
-        F8(lanewise!(m, i => if m.0[i] != 0 { a.0[i] } else { b.0[i] }))
+        F8(lanewise!(m, i => if m.0[i] < 0 { a.0[i] } else { b.0[i] }))
     }
     /// 1.0 with the sign of each lane (±0 gives ±1), as `1.0f32.copysign(x)`.
     #[inline(always)]
@@ -136,7 +136,7 @@ impl I8 {
     }
     #[inline(always)]
     pub fn select(m: M8, a: I8, b: I8) -> I8 {
-        I8(lanewise!(m, i => if m.0[i] != 0 { a.0[i] } else { b.0[i] }))
+        I8(lanewise!(m, i => if m.0[i] < 0 { a.0[i] } else { b.0[i] }))
     }
 }
 
@@ -151,7 +151,7 @@ impl M8 {
     /// Lane i is set.
     #[inline(always)]
     pub fn at(self, i: usize) -> bool {
-        self.0[i] != 0
+        self.0[i] < 0
     }
     #[inline(always)]
     pub fn set(&mut self, i: usize, b: bool) {
@@ -160,6 +160,12 @@ impl M8 {
     /// Bit i set iff lane i is (`vmovmskps`).
     #[inline(always)]
     pub fn bits(self) -> u32 {
+        #[cfg(target_arch = "x86_64")]
+        if cfg!(target_feature = "avx") || crate::geometry::bvh8::has_avx2() {
+            // SAFETY: AVX is there (compiled in, or detected at run time: then this is
+            // inlined into the AVX2 copy of the kernel, mod.rs).
+            return unsafe { avx_bits(&self) };
+        }
         let mut b = 0u32;
         for i in 0..LANES {
             b |= ((self.0[i] < 0) as u32) << i;
@@ -178,6 +184,14 @@ impl M8 {
     pub fn and_not(self, b: M8) -> M8 {
         self & !b
     }
+}
+
+/// The sign bits of eight i32 lanes (`vmovmskps`).
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+unsafe fn avx_bits(m: &M8) -> u32 {
+    use std::arch::x86_64::{_mm256_castsi256_ps, _mm256_loadu_si256, _mm256_movemask_ps};
+    _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_loadu_si256(m.0.as_ptr().cast()))) as u32
 }
 
 macro_rules! binary {

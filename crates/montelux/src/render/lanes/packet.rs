@@ -1,0 +1,288 @@
+//! Packet ray queries for small scenes: every triangle of the scene against the eight rays
+//! of a packet, one triangle (broadcast) per step, one ray per lane — on a scene of a few
+//! dozen triangles an 8-wide BVH is one or two levels over leaves that most rays inside
+//! the box must visit anyway, so this is the masked packet traversal of that tree without
+//! its boxes. The test is the watertight one of `geometry::triangle` (Woop, Benthin & Wald
+//! 2013), lane for lane the same f32 operations in the same order: per lane the ray's own
+//! axis permutation (kz = argmax |d|) is applied by selects, then
+//!   shear:  x' = x_kx + S_x z, y' = y_ky + S_y z   (z = v_kz − o_kz)
+//!   edges:  e₀ = x₁y₂ − y₁x₂, e₁ = x₂y₀ − y₂x₀, e₂ = x₀y₁ − y₀x₁, one sign, det = Σeᵢ ≠ 0
+//!   t = Σ eᵢ S_z zᵢ / det ∈ (δt, t_max],   (b₁, b₂) = (e₁, e₂)/det;
+//! a lane whose edge function rounds to exactly 0 takes the one-triangle test (f64 edges).
+//! A triangle no lane is inside of stops after its edge functions, the common case.
+//! Closest hit keeps, per lane, the nearest t (shrinking t_max) and its triangle; the
+//! surface at the hit (point, error bound, normals, ∂p/∂u) is the scalar one's
+//! (`geometry::triangle::triangle_surface`), computed on lanes (`surfaces`).
+//! Only for scenes of triangle meshes with at most `MAX_TRIANGLES` triangles.
+
+use glam::{Vec2, Vec3};
+
+use super::rays::{Hits, Rays};
+use super::simd::{F8, I8, LANES, M8, V3};
+use crate::geometry::ray::{gamma, PreparedRay};
+use crate::geometry::triangle::{intersect_triangle, is_degenerate};
+use crate::geometry::{Ray, Shape};
+
+/// Above this many triangles the per-lane BVH queries are used.
+pub const MAX_TRIANGLES: usize = 128;
+
+#[derive(Clone, Debug)]
+pub struct PacketScene {
+    /// Vertices of every non-degenerate triangle, and its (shape, triangle) id.
+    vertices: Vec<[Vec3; 3]>,
+    ids: Vec<(u32, u32)>,
+    /// Vertex normals and uvs of each triangle (zeros where its mesh has none; `has_*`).
+    normals: Vec<[Vec3; 3]>,
+    uvs: Vec<[Vec2; 3]>,
+    has_normals: Vec<bool>,
+    has_uvs: Vec<bool>,
+}
+
+/// A packet's rays prepared for the watertight test: origin and shear by lane, and the
+/// permutation as masks (k == 0, k == 1; else 2) of each of kx, ky, kz.
+struct Prepared {
+    o: V3,
+    shear: V3,
+    k_is0: [M8; 3],
+    k_is1: [M8; 3],
+    valid: M8,
+}
+
+/// Component k_lane of v for each lane.
+#[inline(always)]
+fn pick(v: Vec3, is0: M8, is1: M8) -> F8 {
+    F8::select(is0, F8::splat(v.x), F8::select(is1, F8::splat(v.y), F8::splat(v.z)))
+}
+
+#[inline(always)]
+fn pick_lanes(v: V3, is0: M8, is1: M8) -> F8 {
+    F8::select(is0, v.x, F8::select(is1, v.y, v.z))
+}
+
+impl Prepared {
+    #[inline(always)]
+    fn new(rays: &Rays, m: M8) -> Prepared {
+        let mut k_is0 = [M8::NONE; 3];
+        let mut k_is1 = [M8::NONE; 3];
+        let mut shear = V3::ZERO;
+        let mut valid = M8::NONE;
+        let mut bits = m.bits();
+        while bits != 0 {
+            let i = bits.trailing_zeros() as usize;
+            bits &= bits - 1;
+            let ray = Ray { o: rays.o.lane(i), d: rays.d.lane(i), t_max: rays.t_max.0[i] };
+            if !ray.is_valid() {
+                continue;
+            }
+            let r = PreparedRay::new(&ray);
+            for a in 0..3 {
+                k_is0[a].set(i, r.k[a] == 0);
+                k_is1[a].set(i, r.k[a] == 1);
+            }
+            shear.set_lane(i, r.shear);
+            valid.set(i, true);
+        }
+        Prepared { o: rays.o, shear, k_is0, k_is1, valid }
+    }
+
+    /// The lane's `PreparedRay` (for the one-triangle fallback).
+    fn lane(&self, rays: &Rays, i: usize) -> PreparedRay {
+        PreparedRay::new(&Ray { o: rays.o.lane(i), d: rays.d.lane(i), t_max: rays.t_max.0[i] })
+    }
+}
+
+/// v − o in each lane's permuted axes (x_kx, y_ky, z_kz), `o` already permuted.
+#[inline(always)]
+fn relative(r: &Prepared, o: &[F8; 3], v: Vec3) -> (F8, F8, F8) {
+    (pick(v, r.k_is0[0], r.k_is1[0]) - o[0], pick(v, r.k_is0[1], r.k_is1[1]) - o[1], pick(v, r.k_is0[2], r.k_is1[2]) - o[2])
+}
+
+/// What the test of one triangle against the packet found.
+struct Lanes {
+    hit: M8,
+    /// Lanes to redo with the one-triangle test.
+    redo: M8,
+    t: F8,
+    b1: F8,
+    b2: F8,
+}
+
+#[inline(always)]
+fn test(r: &Prepared, tri: &[Vec3; 3], t_max: F8, m: M8) -> Lanes {
+    let o = [pick_lanes(r.o, r.k_is0[0], r.k_is1[0]), pick_lanes(r.o, r.k_is0[1], r.k_is1[1]), pick_lanes(r.o, r.k_is0[2], r.k_is1[2])];
+    let (a_x, a_y, az) = relative(r, &o, tri[0]);
+    let (b_x, b_y, bz) = relative(r, &o, tri[1]);
+    let (c_x, c_y, cz) = relative(r, &o, tri[2]);
+    let (sx, sy, sz) = (r.shear.x, r.shear.y, r.shear.z);
+    let ax = a_x + sx * az;
+    let ay = a_y + sy * az;
+    let bx = b_x + sx * bz;
+    let by = b_y + sy * bz;
+    let cx = c_x + sx * cz;
+    let cy = c_y + sy * cz;
+    let e0 = bx * cy - by * cx;
+    let e1 = cx * ay - cy * ax;
+    let e2 = ax * by - ay * bx;
+    let zero = F8::ZERO;
+    let redo = (e0.eq(zero) | e1.eq(zero) | e2.eq(zero)) & m;
+    let neg = e0.lt(zero) | e1.lt(zero) | e2.lt(zero);
+    let pos = e0.gt(zero) | e1.gt(zero) | e2.gt(zero);
+    let inside = m.and_not(neg & pos);
+    if !inside.any() && !redo.any() {
+        return Lanes { hit: M8::NONE, redo, t: zero, b1: zero, b2: zero };
+    }
+    let det = e0 + e1 + e2;
+    let (az, bz, cz) = (az * sz, bz * sz, cz * sz);
+    let t_scaled = e0 * az + e1 * bz + e2 * cz;
+    let t_det = t_max * det;
+    let in_range = (det.lt(zero) & t_scaled.lt(zero) & t_scaled.ge(t_det)) | (det.gt(zero) & t_scaled.gt(zero) & t_scaled.le(t_det));
+    let finite = det.abs().lt(F8::splat(f32::INFINITY));
+    let inv_det = F8::ONE / det;
+    let t = t_scaled * inv_det;
+    let max_zt = az.abs().max(bz.abs()).max(cz.abs());
+    let delta_z = max_zt * gamma(3);
+    let max_xt = ax.abs().max(bx.abs()).max(cx.abs());
+    let max_yt = ay.abs().max(by.abs()).max(cy.abs());
+    let delta_x = (max_xt + max_zt) * gamma(5);
+    let delta_y = (max_yt + max_zt) * gamma(5);
+    let delta_e = (max_xt * max_yt * gamma(2) + delta_y * max_xt + delta_x * max_yt) * 2.0;
+    let max_e = e0.abs().max(e1.abs()).max(e2.abs());
+    let delta_t = (max_e * max_zt * gamma(3) + delta_e * max_zt + delta_z * max_e) * 3.0 * inv_det.abs();
+    let hit = (inside & in_range & finite & t.gt(delta_t)).and_not(redo);
+    Lanes { hit, redo, t, b1: e1 * inv_det, b2: e2 * inv_det }
+}
+
+impl PacketScene {
+    /// The triangle table of a scene of meshes with at most `MAX_TRIANGLES` triangles.
+    pub fn new(shapes: &[Shape]) -> Option<PacketScene> {
+        let mut table =
+            PacketScene { vertices: Vec::new(), ids: Vec::new(), normals: Vec::new(), uvs: Vec::new(), has_normals: Vec::new(), has_uvs: Vec::new() };
+        for (s, shape) in shapes.iter().enumerate() {
+            let Shape::Mesh(m) = shape else { return None };
+            let mesh = m.mesh();
+            for i in 0..mesh.triangle_count() {
+                let [a, b, c] = m.vertices(i);
+                if is_degenerate(a, b, c) {
+                    continue;
+                }
+                let idx = mesh.indices[i].map(|v| v as usize);
+                table.vertices.push([a, b, c]);
+                table.ids.push((s as u32, i as u32));
+                table.normals.push(mesh.normals.as_ref().map_or([Vec3::ZERO; 3], |n| idx.map(|v| n[v])));
+                table.uvs.push(mesh.uvs.as_ref().map_or([Vec2::ZERO; 3], |u| idx.map(|v| u[v])));
+                table.has_normals.push(mesh.normals.is_some());
+                table.has_uvs.push(mesh.uvs.is_some());
+            }
+            if table.vertices.len() > MAX_TRIANGLES {
+                return None;
+            }
+        }
+        Some(table)
+    }
+
+    /// The closest hit of every lane in `m`.
+    #[inline(always)]
+    pub fn closest_hits(&self, rays: &Rays, m: M8) -> Hits {
+        let r = Prepared::new(rays, m);
+        let m = m & r.valid;
+        let mut t_max = rays.t_max;
+        let mut best = I8::splat(-1);
+        let (mut b1, mut b2) = (F8::ZERO, F8::ZERO);
+        for (k, tri) in self.vertices.iter().enumerate() {
+            let l = test(&r, tri, t_max, m);
+            if l.hit.any() {
+                t_max = F8::select(l.hit, l.t, t_max);
+                best = I8::select(l.hit, I8::splat(k as i32), best);
+                b1 = F8::select(l.hit, l.b1, b1);
+                b2 = F8::select(l.hit, l.b2, b2);
+            }
+            let mut redo = l.redo.bits();
+            while redo != 0 {
+                let i = redo.trailing_zeros() as usize;
+                redo &= redo - 1;
+                if let Some(h) = intersect_triangle(&r.lane(rays, i), tri[0], tri[1], tri[2], t_max.0[i]) {
+                    (t_max.0[i], best.0[i], b1.0[i], b2.0[i]) = (h.t, k as i32, h.b1, h.b2);
+                }
+            }
+        }
+        self.surfaces(best, b1, b2)
+    }
+
+    /// The surface at each lane's hit on triangle `best` (−1: none) at (b₁, b₂), as
+    /// `geometry::triangle::triangle_surface` computes it, on lanes:
+    ///   p = b₀p₀ + b₁p₁ + b₂p₂,  δp = γ₇ (|b₀p₀| + |b₁p₁| + |b₂p₂|),  n = e₁ × e₂ / |e₁ × e₂|,
+    ///   n_s = normalised Σ bᵢnᵢ (else n),  ∂p/∂u = (Δv₂ e₁ − Δv₁ e₂)/det (uvs; else e₁).
+    /// A lane whose normal needs the f64 fallback (|e₁ × e₂|² ≤ 10⁻³⁰) takes the scalar one.
+    #[inline(always)]
+    fn surfaces(&self, best: I8, b1: F8, b2: F8) -> Hits {
+        let (mut p0, mut p1, mut p2) = (V3::ZERO, V3::ZERO, V3::ZERO);
+        let (mut n0, mut n1, mut n2) = (V3::ZERO, V3::ZERO, V3::ZERO);
+        let (mut uv0, mut uv1, mut uv2) = ([F8::ZERO; 2], [F8::ZERO; 2], [F8::ZERO; 2]);
+        let (mut hit, mut has_normals, mut has_uvs) = (M8::NONE, M8::NONE, M8::NONE);
+        let mut shape = [0u32; LANES];
+        for i in 0..LANES {
+            let Ok(k) = usize::try_from(best.0[i]) else { continue };
+            let ([a, b, c], [na, nb, nc], [ta, tb, tc]) = (self.vertices[k], self.normals[k], self.uvs[k]);
+            (p0.set_lane(i, a), p1.set_lane(i, b), p2.set_lane(i, c));
+            (n0.set_lane(i, na), n1.set_lane(i, nb), n2.set_lane(i, nc));
+            for (uv, t) in [(&mut uv0, ta), (&mut uv1, tb), (&mut uv2, tc)] {
+                (uv[0].0[i], uv[1].0[i]) = (t.x, t.y);
+            }
+            hit.set(i, true);
+            has_normals.set(i, self.has_normals[k]);
+            has_uvs.set(i, self.has_uvs[k]);
+            shape[i] = self.ids[k].0;
+        }
+        let b0 = F8::ONE - b1 - b2;
+        let p = p0.scale(b0) + p1.scale(b1) + p2.scale(b2);
+        let abs_sum = p0.scale(b0).abs() + p1.scale(b1).abs() + p2.scale(b2).abs();
+        let (e1, e2) = (p1 - p0, p2 - p0);
+        let n = e1.cross(e2);
+        let l2 = n.length_squared();
+        let n_ok = l2.gt(F8::splat(1e-30)) & l2.is_finite();
+        let length = l2.sqrt();
+        let mut n_geo = V3 { x: n.x / length, y: n.y / length, z: n.z / length };
+        let mut bits = (hit.and_not(n_ok)).bits();
+        while bits != 0 {
+            let i = bits.trailing_zeros() as usize;
+            bits &= bits - 1;
+            n_geo.set_lane(i, crate::geometry::triangle::triangle_normal(p0.lane(i), p1.lane(i), p2.lane(i)));
+        }
+        let interpolated = n0.scale(b0) + n1.scale(b1) + n2.scale(b2);
+        let rcp = F8::ONE / interpolated.length_squared().sqrt();
+        let normalisable = has_normals & rcp.is_finite() & rcp.gt(F8::ZERO);
+        let n_shading = V3::select(normalisable, interpolated.scale(rcp), n_geo);
+        let (du0, dv0, du1, dv1) = (uv1[0] - uv0[0], uv1[1] - uv0[1], uv2[0] - uv0[0], uv2[1] - uv0[1]);
+        let det = du0 * dv1 - dv0 * du1;
+        let by_uv = (e1.scale(dv1) - e2.scale(dv0)).scale(F8::ONE / det);
+        let sign = n_geo.z.sign_of();
+        let a = -(F8::ONE / (sign + n_geo.z));
+        let basis = V3 { x: F8::ONE + sign * n_geo.x * n_geo.x * a, y: sign * (n_geo.x * n_geo.y * a), z: -(sign * n_geo.x) };
+        let dp_du = V3::select(has_uvs, V3::select(det.eq(F8::ZERO), basis, by_uv), e1);
+        Hits { hit, p, p_error: abs_sum.scale(F8::splat(gamma(7))), n_geo, n_shading, dp_du, shape }
+    }
+
+    /// Which lanes of `m` are blocked (any hit with t ∈ (0, t_max)); stops once all are.
+    #[inline(always)]
+    pub fn occluded(&self, rays: &Rays, m: M8) -> M8 {
+        let r = Prepared::new(rays, m);
+        let mut open = m & r.valid;
+        let t_max = rays.t_max;
+        for tri in &self.vertices {
+            if !open.any() {
+                break;
+            }
+            let l = test(&r, tri, t_max, open);
+            open = open.and_not(l.hit);
+            let mut redo = l.redo.bits();
+            while redo != 0 {
+                let i = redo.trailing_zeros() as usize;
+                redo &= redo - 1;
+                if intersect_triangle(&r.lane(rays, i), tri[0], tri[1], tri[2], t_max.0[i]).is_some() {
+                    open.set(i, false);
+                }
+            }
+        }
+        (m & r.valid).and_not(open)
+    }
+}
