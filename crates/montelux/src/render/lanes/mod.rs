@@ -13,6 +13,7 @@
 //! | scene.rs | the flat tables gathered from, and the class check |
 //! | rays.rs | closest-hit and occlusion queries of a packet, lane by lane (the BVH) |
 //! | packet.rs | the same queries for small scenes, eight rays per triangle test |
+//! | surface.rs | the surface at a packet's hits, on lanes |
 //! | path.rs | the lane path loop with path regeneration |
 //! | film.rs | a finished sample into the tile's window |
 //!
@@ -35,6 +36,7 @@ mod rays;
 mod rng;
 pub mod scene;
 pub mod simd;
+mod surface;
 
 use std::sync::atomic::{AtomicU64, Ordering};
 

@@ -19,6 +19,7 @@ use glam::{Vec2, Vec3};
 
 use super::rays::{Hits, Rays};
 use super::simd::{F8, I8, LANES, M8, V3};
+use super::surface::Corners;
 use crate::geometry::ray::{gamma, PreparedRay};
 use crate::geometry::triangle::{intersect_triangle, is_degenerate};
 use crate::geometry::{Ray, Shape};
@@ -208,58 +209,15 @@ impl PacketScene {
         self.surfaces(best, b1, b2)
     }
 
-    /// The surface at each lane's hit on triangle `best` (−1: none) at (b₁, b₂), as
-    /// `geometry::triangle::triangle_surface` computes it, on lanes:
-    ///   p = b₀p₀ + b₁p₁ + b₂p₂,  δp = γ₇ (|b₀p₀| + |b₁p₁| + |b₂p₂|),  n = e₁ × e₂ / |e₁ × e₂|,
-    ///   n_s = normalised Σ bᵢnᵢ (else n),  ∂p/∂u = (Δv₂ e₁ − Δv₁ e₂)/det (uvs; else e₁).
-    /// A lane whose normal needs the f64 fallback (|e₁ × e₂|² ≤ 10⁻³⁰) takes the scalar one.
+    /// The surface at each lane's hit on triangle `best` (−1: none) at (b₁, b₂).
     #[inline(always)]
     fn surfaces(&self, best: I8, b1: F8, b2: F8) -> Hits {
-        let (mut p0, mut p1, mut p2) = (V3::ZERO, V3::ZERO, V3::ZERO);
-        let (mut n0, mut n1, mut n2) = (V3::ZERO, V3::ZERO, V3::ZERO);
-        let (mut uv0, mut uv1, mut uv2) = ([F8::ZERO; 2], [F8::ZERO; 2], [F8::ZERO; 2]);
-        let (mut hit, mut has_normals, mut has_uvs) = (M8::NONE, M8::NONE, M8::NONE);
-        let mut shape = [0u32; LANES];
+        let mut corners = Corners::default();
         for i in 0..LANES {
             let Ok(k) = usize::try_from(best.0[i]) else { continue };
-            let ([a, b, c], [na, nb, nc], [ta, tb, tc]) = (self.vertices[k], self.normals[k], self.uvs[k]);
-            (p0.set_lane(i, a), p1.set_lane(i, b), p2.set_lane(i, c));
-            (n0.set_lane(i, na), n1.set_lane(i, nb), n2.set_lane(i, nc));
-            for (uv, t) in [(&mut uv0, ta), (&mut uv1, tb), (&mut uv2, tc)] {
-                (uv[0].0[i], uv[1].0[i]) = (t.x, t.y);
-            }
-            hit.set(i, true);
-            has_normals.set(i, self.has_normals[k]);
-            has_uvs.set(i, self.has_uvs[k]);
-            shape[i] = self.ids[k].0;
+            corners.set_lane(i, self.ids[k].0, &self.vertices[k], self.has_normals[k].then_some(&self.normals[k]), self.has_uvs[k].then_some(&self.uvs[k]));
         }
-        let b0 = F8::ONE - b1 - b2;
-        let p = p0.scale(b0) + p1.scale(b1) + p2.scale(b2);
-        let abs_sum = p0.scale(b0).abs() + p1.scale(b1).abs() + p2.scale(b2).abs();
-        let (e1, e2) = (p1 - p0, p2 - p0);
-        let n = e1.cross(e2);
-        let l2 = n.length_squared();
-        let n_ok = l2.gt(F8::splat(1e-30)) & l2.is_finite();
-        let length = l2.sqrt();
-        let mut n_geo = V3 { x: n.x / length, y: n.y / length, z: n.z / length };
-        let mut bits = (hit.and_not(n_ok)).bits();
-        while bits != 0 {
-            let i = bits.trailing_zeros() as usize;
-            bits &= bits - 1;
-            n_geo.set_lane(i, crate::geometry::triangle::triangle_normal(p0.lane(i), p1.lane(i), p2.lane(i)));
-        }
-        let interpolated = n0.scale(b0) + n1.scale(b1) + n2.scale(b2);
-        let rcp = F8::ONE / interpolated.length_squared().sqrt();
-        let normalisable = has_normals & rcp.is_finite() & rcp.gt(F8::ZERO);
-        let n_shading = V3::select(normalisable, interpolated.scale(rcp), n_geo);
-        let (du0, dv0, du1, dv1) = (uv1[0] - uv0[0], uv1[1] - uv0[1], uv2[0] - uv0[0], uv2[1] - uv0[1]);
-        let det = du0 * dv1 - dv0 * du1;
-        let by_uv = (e1.scale(dv1) - e2.scale(dv0)).scale(F8::ONE / det);
-        let sign = n_geo.z.sign_of();
-        let a = -(F8::ONE / (sign + n_geo.z));
-        let basis = V3 { x: F8::ONE + sign * n_geo.x * n_geo.x * a, y: sign * (n_geo.x * n_geo.y * a), z: -(sign * n_geo.x) };
-        let dp_du = V3::select(has_uvs, V3::select(det.eq(F8::ZERO), basis, by_uv), e1);
-        Hits { hit, p, p_error: abs_sum.scale(F8::splat(gamma(7))), n_geo, n_shading, dp_du, shape }
+        corners.surface(b1, b2)
     }
 
     /// Which lanes of `m` are blocked (any hit with t ∈ (0, t_max)); stops once all are.

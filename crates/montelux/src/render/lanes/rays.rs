@@ -7,10 +7,9 @@
 //! results go straight into the packet's columns (`Batch::found`), a `Hit` at a time.
 //! A lane outside the mask is not traced: its `hit` bit is 0.
 
-use glam::Vec3;
-
 use super::simd::{F8, LANES, M8, V3};
-use crate::geometry::{Accel, Batch, Hit, Ray};
+use super::surface::Corners;
+use crate::geometry::{Accel, Batch, Nearest as NearestHit, Ray, Shape};
 
 /// Eight rays o + t·d, t ∈ (0, t_max).
 #[derive(Clone, Copy, Debug)]
@@ -59,29 +58,26 @@ impl Packed {
     }
 }
 
+/// Where each lane's nearest hit is: shape, triangle, barycentrics (or none).
 struct Nearest<'a> {
     rays: &'a Rays,
     packed: &'a Packed,
-    out: &'a mut Hits,
+    found: [Option<(u32, u32)>; LANES],
+    b1: F8,
+    b2: F8,
 }
 
-impl Batch<Hit> for Nearest<'_> {
+impl Batch<NearestHit> for Nearest<'_> {
     #[inline(always)]
     fn ray(&mut self, k: usize) -> Ray {
         self.rays.lane(self.packed.lane[k])
     }
     #[inline(always)]
-    fn found(&mut self, k: usize, result: Option<Hit>) {
+    fn found(&mut self, k: usize, result: Option<NearestHit>) {
         let i = self.packed.lane[k];
         let Some(h) = result else { return };
-        let out = &mut *self.out;
-        out.hit.set(i, true);
-        out.p.set_lane(i, h.p);
-        out.p_error.set_lane(i, h.p_error);
-        out.n_geo.set_lane(i, h.n_geo);
-        out.n_shading.set_lane(i, h.n_shading);
-        out.dp_du.set_lane(i, h.dp_du);
-        out.shape[i] = h.shape;
+        self.found[i] = Some((h.shape, h.prim));
+        (self.b1.0[i], self.b2.0[i]) = (h.bary.x, h.bary.y);
     }
 }
 
@@ -102,21 +98,25 @@ impl Batch<()> for Blocked<'_> {
     }
 }
 
-/// The closest hit of every lane in `m`.
+/// The closest hit of every lane in `m`: where (`Accel::nearest_each`), then the surface
+/// there on lanes (surface.rs) from the triangle's corners. Triangle meshes only (the
+/// spike's class; an analytic shape's hit is reported as a miss).
 #[inline(always)]
 pub fn closest_hits(accel: &Accel, rays: &Rays, m: M8) -> Hits {
-    let mut out = Hits {
-        hit: M8::NONE,
-        p: V3::ZERO,
-        p_error: V3::ZERO,
-        n_geo: V3::splat(Vec3::Z),
-        n_shading: V3::splat(Vec3::Z),
-        dp_du: V3::splat(Vec3::X),
-        shape: [0; LANES],
-    };
     let packed = Packed::of(m);
-    accel.intersect_each(packed.count, &mut Nearest { rays, packed: &packed, out: &mut out });
-    out
+    let mut nearest = Nearest { rays, packed: &packed, found: [None; LANES], b1: F8::ZERO, b2: F8::ZERO };
+    accel.nearest_each(packed.count, &mut nearest);
+    let mut corners = Corners::default();
+    for i in 0..LANES {
+        let Some((shape, prim)) = nearest.found[i] else { continue };
+        let Some(Shape::Mesh(mesh)) = accel.shapes().get(shape as usize) else { continue };
+        let m = mesh.mesh();
+        let idx = m.indices[prim as usize].map(|v| v as usize);
+        let normals = m.normals.as_ref().map(|n| idx.map(|v| n[v]));
+        let uvs = m.uvs.as_ref().map(|u| idx.map(|v| u[v]));
+        corners.set_lane(i, shape, &idx.map(|v| m.positions[v]), normals.as_ref(), uvs.as_ref());
+    }
+    corners.surface(nearest.b1, nearest.b2)
 }
 
 /// Which lanes of `m` are blocked.

@@ -69,8 +69,9 @@ pub struct LaneScene {
     pub max_depth: i32,
     pub rr_depth: i32,
     pub hide_emitters: bool,
-    /// The packet ray queries of small scenes (packet.rs); None: the per-lane BVH queries
-    /// (rays.rs), also forced by the environment variable MONTELUX_LANES_RAYS=single.
+    /// The packet ray queries of small scenes (packet.rs), taken with the environment
+    /// variable MONTELUX_LANES_RAYS=packet; None (the default): the per-lane BVH queries
+    /// (rays.rs), which measured as fast on the Cornell box and serve any scene.
     pub packet: Option<PacketScene>,
 }
 
@@ -146,7 +147,7 @@ impl LaneScene {
             max_depth,
             rr_depth,
             hide_emitters,
-            packet: if std::env::var("MONTELUX_LANES_RAYS").is_ok_and(|v| v == "single") { None } else { PacketScene::new(world.geometry()) },
+            packet: if std::env::var("MONTELUX_LANES_RAYS").is_ok_and(|v| v == "packet") { PacketScene::new(world.geometry()) } else { None },
         })
     }
 
