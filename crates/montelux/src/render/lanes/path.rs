@@ -79,7 +79,7 @@ fn next_float(v: F8, up: bool) -> F8 {
     let v0 = F8::select(zero, F8::splat(if up { 0.0 } else { -0.0 }), v);
     let bits = v0.to_bits();
     let grow = if up { v0.ge(F8::ZERO) } else { !v0.gt(F8::ZERO) };
-    let stepped = F8::from_bits(I8::select(grow, bits.add(I8::splat(1)), bits.add(I8::splat(-1))));
+    let stepped = F8::from_bits(I8::select(grow, bits + I8::splat(1), bits + I8::splat(-1)));
     let keep = v.ne(v) | v.eq(F8::splat(if up { f32::INFINITY } else { f32::NEG_INFINITY }));
     F8::select(keep, v, stepped)
 }
@@ -250,11 +250,11 @@ impl Paths {
         let pdf_ok = d2.gt(F8::ZERO) & nw.gt(F8::ZERO) & pdf_area.is_finite();
         let em_pdf = F8::select(self.prev_delta | !pdf_ok, F8::ZERO, pdf_area);
         let mis = power_heuristic(self.prev_pdf, em_pdf);
-        let contribution = self.throughput.mul(emitted).scale(mis);
+        let contribution = self.throughput.mul_each(emitted).scale(mis);
         self.radiance = V3::select(emits, self.radiance + contribution, self.radiance);
 
         // the depth limit
-        let cut = if scene.max_depth >= 0 { self.depth.add(I8::splat(1)).ge(I8::splat(scene.max_depth)) } else { M8::NONE };
+        let cut = if scene.max_depth >= 0 { (self.depth + I8::splat(1)).ge(I8::splat(scene.max_depth)) } else { M8::NONE };
         let alive = at.and_not(cut);
         if !alive.any() {
             self.live = M8::NONE;
@@ -311,7 +311,7 @@ impl Paths {
         };
         ok = ok.and_not(blocked);
         let p_light = pdf * pmf;
-        let contribution = self.throughput.mul(f.mul(le).scale(power_heuristic(p_light, p_bsdf) / p_light));
+        let contribution = self.throughput.mul_each(f.mul_each(le).scale(power_heuristic(p_light, p_bsdf) / p_light));
         self.radiance = V3::select(ok, self.radiance + contribution, self.radiance);
 
         // the BSDF sample extends the path
@@ -320,7 +320,7 @@ impl Paths {
         let wo = cosine_hemisphere(ux, uy);
         let pdf = wo.z * FRAC_1_PI;
         let mut go = alive & wi.z.gt(F8::ZERO) & pdf.gt(F8::ZERO);
-        self.throughput = V3::select(go, self.throughput.mul(reflectance), self.throughput);
+        self.throughput = V3::select(go, self.throughput.mul_each(reflectance), self.throughput);
         let direction = to_world(&frame, wo);
         self.prev_p = V3::select(go, p, self.prev_p);
         self.prev_pdf = F8::select(go, pdf, self.prev_pdf);
@@ -328,7 +328,7 @@ impl Paths {
         self.ray.o = V3::select(go, offset_origin(p, hits.p_error, n_geo, direction), self.ray.o);
         self.ray.d = V3::select(go, direction, self.ray.d);
         self.ray.t_max = F8::select(go, F8::splat(f32::INFINITY), self.ray.t_max);
-        self.depth = I8::select(go, self.depth.add(I8::splat(1)), self.depth);
+        self.depth = I8::select(go, self.depth + I8::splat(1), self.depth);
         let t_max = self.throughput.max_element();
         go = go & t_max.gt(F8::ZERO);
         let roulette = go & self.depth.ge(I8::splat(scene.rr_depth));

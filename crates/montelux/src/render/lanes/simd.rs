@@ -123,10 +123,6 @@ impl I8 {
         I8([x; LANES])
     }
     #[inline(always)]
-    pub fn add(self, b: I8) -> I8 {
-        I8(lanewise!(self, i => self.0[i].wrapping_add(b.0[i])))
-    }
-    #[inline(always)]
     pub fn lt(self, b: I8) -> M8 {
         M8(lanewise!(self, i => -((self.0[i] < b.0[i]) as i32)))
     }
@@ -213,6 +209,15 @@ binary!(M8, BitAnd, bitand, &);
 binary!(M8, BitOr, bitor, |);
 binary!(M8, BitXor, bitxor, ^);
 
+impl Add for I8 {
+    type Output = I8;
+    /// Wrapping, lane by lane.
+    #[inline(always)]
+    fn add(self, b: I8) -> I8 {
+        I8(lanewise!(self, i => self.0[i].wrapping_add(b.0[i])))
+    }
+}
+
 impl Mul<f32> for F8 {
     type Output = F8;
     #[inline(always)]
@@ -289,7 +294,8 @@ impl V3 {
         V3 { x: self.x * s, y: self.y * s, z: self.z * s }
     }
     #[inline(always)]
-    pub fn mul(self, b: V3) -> V3 {
+    /// Component by component (a colour times a colour).
+    pub fn mul_each(self, b: V3) -> V3 {
         V3 { x: self.x * b.x, y: self.y * b.y, z: self.z * b.z }
     }
     #[inline(always)]
