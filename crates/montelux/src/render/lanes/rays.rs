@@ -1,0 +1,129 @@
+//! Ray queries for a packet of paths: the closest hit (t ∈ (0, t_max), the surface data a
+//! path vertex needs) and occlusion (any hit with t ∈ (0, t_max)) of every lane in a mask.
+//!
+//! Kept variant: the scene's single-ray kernel (`Accel::intersect_each` /
+//! `occluded_each`, 8-wide BVH, four triangles a test) called for each lane, over the
+//! lanes of the mask packed together, two rays interleaved (`Bvh8::traverse2`). The
+//! results go straight into the packet's columns (`Batch::found`), a `Hit` at a time.
+//! A lane outside the mask is not traced: its `hit` bit is 0.
+
+use super::simd::{F8, LANES, M8, V3};
+use super::surface::Corners;
+use crate::geometry::{Accel, Batch, Nearest as NearestHit, Ray, Shape};
+
+/// Eight rays o + t·d, t ∈ (0, t_max).
+#[derive(Clone, Copy, Debug)]
+pub struct Rays {
+    pub o: V3,
+    pub d: V3,
+    pub t_max: F8,
+}
+
+impl Rays {
+    #[inline(always)]
+    fn lane(&self, i: usize) -> Ray {
+        Ray { o: self.o.lane(i), d: self.d.lane(i), t_max: self.t_max.0[i] }
+    }
+}
+
+/// The closest hits of a packet, by column.
+#[derive(Clone, Copy, Debug)]
+pub struct Hits {
+    pub hit: M8,
+    pub p: V3,
+    pub p_error: V3,
+    pub n_geo: V3,
+    pub n_shading: V3,
+    pub dp_du: V3,
+    pub shape: [u32; LANES],
+}
+
+/// The lanes of a mask, packed: `lane[k]` for k < count.
+struct Packed {
+    lane: [usize; LANES],
+    count: usize,
+}
+
+impl Packed {
+    #[inline(always)]
+    fn of(m: M8) -> Packed {
+        let mut p = Packed { lane: [0; LANES], count: 0 };
+        let mut bits = m.bits();
+        while bits != 0 {
+            p.lane[p.count] = bits.trailing_zeros() as usize;
+            p.count += 1;
+            bits &= bits - 1;
+        }
+        p
+    }
+}
+
+/// Where each lane's nearest hit is: shape, triangle, barycentrics (or none).
+struct Nearest<'a> {
+    rays: &'a Rays,
+    packed: &'a Packed,
+    found: [Option<(u32, u32)>; LANES],
+    b1: F8,
+    b2: F8,
+}
+
+impl Batch<NearestHit> for Nearest<'_> {
+    #[inline(always)]
+    fn ray(&mut self, k: usize) -> Ray {
+        self.rays.lane(self.packed.lane[k])
+    }
+    #[inline(always)]
+    fn found(&mut self, k: usize, result: Option<NearestHit>) {
+        let i = self.packed.lane[k];
+        let Some(h) = result else { return };
+        self.found[i] = Some((h.shape, h.prim));
+        (self.b1.0[i], self.b2.0[i]) = (h.bary.x, h.bary.y);
+    }
+}
+
+struct Blocked<'a> {
+    rays: &'a Rays,
+    packed: &'a Packed,
+    out: &'a mut M8,
+}
+
+impl Batch<()> for Blocked<'_> {
+    #[inline(always)]
+    fn ray(&mut self, k: usize) -> Ray {
+        self.rays.lane(self.packed.lane[k])
+    }
+    #[inline(always)]
+    fn found(&mut self, k: usize, result: Option<()>) {
+        self.out.set(self.packed.lane[k], result.is_some());
+    }
+}
+
+/// The closest hit of every lane in `m`: where (`Accel::nearest_each`), then the surface
+/// there on lanes (surface.rs) from the triangle's corners. Triangle meshes only (the
+/// spike's class; an analytic shape's hit is reported as a miss).
+#[inline(always)]
+pub fn closest_hits(accel: &Accel, rays: &Rays, m: M8) -> Hits {
+    let packed = Packed::of(m);
+    let mut nearest = Nearest { rays, packed: &packed, found: [None; LANES], b1: F8::ZERO, b2: F8::ZERO };
+    accel.nearest_each(packed.count, &mut nearest);
+    let mut corners = Corners::default();
+    for i in 0..LANES {
+        let Some((shape, prim)) = nearest.found[i] else { continue };
+        let Some(Shape::Mesh(mesh)) = accel.shapes().get(shape as usize) else { continue };
+        let m = mesh.mesh();
+        let idx = m.indices[prim as usize].map(|v| v as usize);
+        let normals = m.normals.as_ref().map(|n| idx.map(|v| n[v]));
+        let uvs = m.uvs.as_ref().map(|u| idx.map(|v| u[v]));
+        corners.set_lane(i, shape, &idx.map(|v| m.positions[v]), normals.as_ref(), uvs.as_ref());
+    }
+    corners.surface(nearest.b1, nearest.b2)
+}
+
+/// Which lanes of `m` are blocked.
+#[inline(always)]
+pub fn occluded(accel: &Accel, rays: &Rays, m: M8) -> M8 {
+    let mut out = M8::NONE;
+    let packed = Packed::of(m);
+    accel.occluded_each(packed.count, &mut Blocked { rays, packed: &packed, out: &mut out });
+    out
+}
