@@ -329,7 +329,6 @@ pub fn names<F>(table: &[(&'static str, F)]) -> Vec<&'static str> {
 
 // ---------------------------------------------------------------- integrators
 
-
 /// An integrator plugin, given the context through which a wrapper builds its nested ones.
 pub type IntegratorPluginFn = fn(&Properties, &mut dyn IntegratorContext) -> SceneResult<integrators::Integrator>;
 

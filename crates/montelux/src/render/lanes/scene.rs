@@ -27,8 +27,8 @@ use crate::geometry::Shape;
 use crate::mc::distribution::Discrete;
 use crate::mc::warp;
 use crate::scene::bsdf::diffuse::Diffuse;
-use crate::scene::Material;
 use crate::scene::texture::Color;
+use crate::scene::Material;
 
 /// One emitter triangle, ready for sampling.
 #[derive(Clone, Copy, Debug, PartialEq)]
