@@ -493,7 +493,7 @@ fn render_on_pool(
     }
     let lane_scene = match options.kernel {
         Kernel::Scalar => None,
-        Kernel::Lanes => Some(LaneScene::new(world, options)?),
+        Kernel::Lanes => Some(LaneScene::new(world, &options.method, options.sampler, options.adaptive && options.target_error.is_some())?),
     };
     let mut film = Film::new(width, height, adaptive, error_bars, world.filter.x().filter(), options.reconstruction);
     let threads = pool.map_or_else(rayon::current_num_threads, |p| p.current_num_threads());

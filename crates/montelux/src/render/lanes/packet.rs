@@ -17,9 +17,10 @@
 
 use glam::{Vec2, Vec3};
 
-use super::rays::{Hits, Rays};
+use super::rays::Rays;
 use super::simd::{F8, I8, LANES, M8, V3};
 use super::surface::Corners;
+use super::surface::Hits;
 use crate::geometry::ray::{gamma, PreparedRay};
 use crate::geometry::triangle::{intersect_triangle, is_degenerate};
 use crate::geometry::{Ray, Shape};

@@ -8,7 +8,7 @@
 //! A lane outside the mask is not traced: its `hit` bit is 0.
 
 use super::simd::{F8, LANES, M8, V3};
-use super::surface::Corners;
+use super::surface::{Corners, Hits};
 use crate::geometry::{Accel, Batch, Nearest as NearestHit, Ray, Shape};
 
 /// Eight rays o + t·d, t ∈ (0, t_max).
@@ -24,18 +24,6 @@ impl Rays {
     fn lane(&self, i: usize) -> Ray {
         Ray { o: self.o.lane(i), d: self.d.lane(i), t_max: self.t_max.0[i] }
     }
-}
-
-/// The closest hits of a packet, by column.
-#[derive(Clone, Copy, Debug)]
-pub struct Hits {
-    pub hit: M8,
-    pub p: V3,
-    pub p_error: V3,
-    pub n_geo: V3,
-    pub n_shading: V3,
-    pub dp_du: V3,
-    pub shape: [u32; LANES],
 }
 
 /// The lanes of a mask, packed: `lane[k]` for k < count.

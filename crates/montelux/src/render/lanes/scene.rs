@@ -18,7 +18,6 @@ use glam::Vec3;
 use super::super::error::RenderError;
 use super::super::light::Emitter;
 use super::super::method::Method;
-use super::super::render_loop::RenderOptions;
 use super::super::sampler::SamplerType;
 use super::super::world::World;
 use super::packet::PacketScene;
@@ -81,15 +80,16 @@ fn outside(what: &str) -> RenderError {
 }
 
 impl LaneScene {
-    /// The tables of `world`, or the error naming what is outside the spike's class.
-    pub fn new(world: &World, options: &RenderOptions) -> Result<LaneScene, RenderError> {
-        let Method::Path { max_depth, rr_depth, hide_emitters } = options.method else {
-            return Err(outside(&format!("the integrator {}", options.method.name())));
+    /// The tables of `world` for a render by `method` with `sampler` (`adaptive`: with a
+    /// per-pixel target error), or the error naming what is outside the spike's class.
+    pub fn new(world: &World, method: &Method, sampler: SamplerType, adaptive: bool) -> Result<LaneScene, RenderError> {
+        let Method::Path { max_depth, rr_depth, hide_emitters } = *method else {
+            return Err(outside(&format!("the integrator {}", method.name())));
         };
-        if options.sampler != SamplerType::Independent {
-            return Err(outside(&format!("the {} sampler", options.sampler.name())));
+        if sampler != SamplerType::Independent {
+            return Err(outside(&format!("the {} sampler", sampler.name())));
         }
-        if options.adaptive && options.target_error.is_some() {
+        if adaptive {
             return Err(outside("adaptive sampling"));
         }
         if world.camera.sample(&crate::geometry::Ray::new(Vec3::ZERO, Vec3::Z), world.geometry(), &mut || glam::Vec2::ZERO).is_some() {

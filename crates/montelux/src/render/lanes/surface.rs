@@ -11,10 +11,21 @@
 
 use glam::{Vec2, Vec3};
 
-use super::rays::Hits;
 use super::simd::{F8, LANES, M8, V3};
 use crate::geometry::ray::gamma;
 use crate::geometry::triangle::triangle_normal;
+
+/// The closest hits of a packet, by column.
+#[derive(Clone, Copy, Debug)]
+pub struct Hits {
+    pub hit: M8,
+    pub p: V3,
+    pub p_error: V3,
+    pub n_geo: V3,
+    pub n_shading: V3,
+    pub dp_du: V3,
+    pub shape: [u32; LANES],
+}
 
 /// The corners of each lane's hit triangle, by column.
 #[derive(Clone, Copy, Debug)]
