@@ -96,8 +96,8 @@ impl PixelValue {
 /// Σ(Y − mean)² over its n deciding samples (f32; the count is the pixel's).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Pilot {
-    mean: f32,
-    square: f32,
+    pub(super) mean: f32,
+    pub(super) square: f32,
 }
 
 impl Pilot {
@@ -133,9 +133,9 @@ pub struct Tile {
     pub width: u32,
     pub height: u32,
     /// First moments of each tile pixel, row-major.
-    first: Vec<FirstMoments>,
+    pub(super) first: Vec<FirstMoments>,
     /// Second moments of each tile pixel (empty without error bars).
-    second: Vec<SecondMoments>,
+    pub(super) second: Vec<SecondMoments>,
     /// Adaptive only (else empty): the deciding estimate of each tile pixel,
     pub pilot: Vec<Pilot>,
     /// the samples drawn so far per pixel (image and pilot together: the next sample index),
@@ -145,6 +145,24 @@ pub struct Tile {
 }
 
 impl Tile {
+    /// The empty tile over the rectangle [x0, y0, width, height].
+    pub(super) fn empty(rect: [u32; 4], adaptive: bool, error_bars: bool) -> Tile {
+        let [x0, y0, width, height] = rect;
+        let n = (width * height) as usize;
+        let per_pixel = |on: bool| if on { n } else { 0 };
+        Tile {
+            x0,
+            y0,
+            width,
+            height,
+            first: vec![FirstMoments::default(); n],
+            second: vec![SecondMoments::default(); per_pixel(error_bars)],
+            pilot: vec![Pilot::default(); per_pixel(adaptive)],
+            next_sample: vec![0; per_pixel(adaptive)],
+            active: vec![true; per_pixel(adaptive)],
+        }
+    }
+
     pub fn has_error_bars(&self) -> bool {
         !self.second.is_empty()
     }
@@ -241,26 +259,17 @@ impl Film {
     /// first moments are kept (every standard error is then NaN).
     pub fn new(width: u32, height: u32, adaptive: bool, error_bars: bool, filter: RFilter, reconstruction: Reconstruction) -> Film {
         let splat = Self::splat_of(filter, reconstruction);
-        let mut tiles = Vec::new();
-        for y0 in (0..height).step_by(TILE_SIZE as usize) {
-            for x0 in (0..width).step_by(TILE_SIZE as usize) {
-                let (w, h) = (TILE_SIZE.min(width - x0), TILE_SIZE.min(height - y0));
-                let n = (w * h) as usize;
-                let per_pixel = |on: bool| if on { n } else { 0 };
-                tiles.push(Tile {
-                    x0,
-                    y0,
-                    width: w,
-                    height: h,
-                    first: vec![FirstMoments::default(); n],
-                    second: vec![SecondMoments::default(); per_pixel(error_bars)],
-                    pilot: vec![Pilot::default(); per_pixel(adaptive)],
-                    next_sample: vec![0; per_pixel(adaptive)],
-                    active: vec![true; per_pixel(adaptive)],
-                });
-            }
-        }
+        let count = (width.div_ceil(TILE_SIZE) * height.div_ceil(TILE_SIZE)) as usize;
+        let tiles = (0..count).map(|t| Tile::empty(Self::tile_rect(width, height, t), adaptive, error_bars)).collect();
         Film { width, height, tiles, tiles_x: width.div_ceil(TILE_SIZE), adaptive, splat, samples: 0 }
+    }
+
+    /// The rectangle [x0, y0, width, height] of tile `index` of a film of this size (tiles
+    /// row-major, `TILE_SIZE` square, clipped at the right and bottom edges).
+    pub fn tile_rect(width: u32, height: u32, index: usize) -> [u32; 4] {
+        let tiles_x = width.div_ceil(TILE_SIZE).max(1) as usize;
+        let (x0, y0) = ((index % tiles_x) as u32 * TILE_SIZE, (index / tiles_x) as u32 * TILE_SIZE);
+        [x0, y0, TILE_SIZE.min(width - x0), TILE_SIZE.min(height - y0)]
     }
 
     pub fn reconstruction(&self) -> Reconstruction {

@@ -13,6 +13,7 @@ pub mod convergence;
 pub mod direct;
 pub mod error;
 pub mod film;
+pub mod film_state;
 pub mod filter;
 pub mod flushes;
 pub mod lanes;

@@ -73,23 +73,70 @@ impl SecondMoments {
     }
 }
 
+/// What a fold adds to a pixel: a part's W, Σ wL (R, G, B), mean (R, G, B, Y), W₂ and its
+/// second moments about its own mean (B: R, G, B; Q: R, G, B, Y).
+struct Part {
+    weight: f64,
+    weighted: [f64; 3],
+    mean: [f64; 4],
+    weight_square: f64,
+    /// B of R, G, B and Y.
+    linear: [f64; 4],
+    square: [f64; 4],
+}
+
 /// Fold a tile's f64 sums of one pixel into the pixel's store (module header); `second`
 /// None: first moments only.
 #[inline]
 pub fn fold(first: &mut FirstMoments, second: Option<&mut SecondMoments>, part: &RatioEstimate<4>) {
-    let part_weight = part.weight_sum();
-    if !(part_weight > 0.0) {
+    let weight = part.weight_sum();
+    if !(weight > 0.0) {
         return;
     }
+    let w = part.weighted_sum();
+    let needs_second = second.is_some();
+    let (linear, square) = if needs_second { part.centred_second_moments() } else { ([0.0; 4], [0.0; 4]) };
+    let part = Part {
+        weight,
+        weighted: [w[0], w[1], w[2]],
+        mean: if needs_second { part.mean() } else { [0.0; 4] },
+        weight_square: part.weight_square_sum(),
+        linear,
+        square,
+    };
+    fold_part(first, second, &part);
+}
+
+/// Fold another store's pixel (a film rendered apart: a merge, film_state.rs) into this one,
+/// by the same rule; `second` and `part_second` are both given or both None.
+pub fn fold_stored(first: &mut FirstMoments, second: Option<&mut SecondMoments>, part_first: &FirstMoments, part_second: Option<&SecondMoments>) {
+    if !(part_first.weight > 0.0) {
+        return;
+    }
+    let s = part_second.copied().unwrap_or_default();
+    let part = Part {
+        weight: part_first.weight,
+        weighted: part_first.weighted,
+        mean: part_first.mean(),
+        weight_square: s.weight_square as f64,
+        linear: {
+            let b = s.linear.map(|b| b as f64);
+            [b[0], b[1], b[2], luminance(b)]
+        },
+        square: s.square.map(|q| q as f64),
+    };
+    fold_part(first, second.filter(|_| part_second.is_some()), &part);
+}
+
+#[inline]
+fn fold_part(first: &mut FirstMoments, second: Option<&mut SecondMoments>, part: &Part) {
     let old = *first;
-    let part_sum = part.weighted_sum();
-    for (sum, add) in first.weighted.iter_mut().zip(part_sum) {
+    for (sum, add) in first.weighted.iter_mut().zip(part.weighted) {
         *sum += add;
     }
-    first.weight += part_weight;
+    first.weight += part.weight;
     let Some(second) = second else { return };
-    let (part_linear, part_square) = part.centred_second_moments();
-    let part_w2 = part.weight_square_sum();
+    let (part_linear, part_square, part_w2) = (part.linear, part.square, part.weight_square);
     if !(old.weight > 0.0) {
         *second = SecondMoments {
             weight_square: part_w2 as f32,
@@ -98,7 +145,7 @@ pub fn fold(first: &mut FirstMoments, second: Option<&mut SecondMoments>, part: 
         };
         return;
     }
-    let (old_mean, new_mean, part_mean) = (old.mean(), first.mean(), part.mean());
+    let (old_mean, new_mean, part_mean) = (old.mean(), first.mean(), part.mean);
     let old_w2 = second.weight_square as f64;
     let old_linear: [f64; 3] = second.linear.map(|b| b as f64);
     let old_linear_y = luminance(old_linear);
@@ -121,6 +168,20 @@ pub fn fold(first: &mut FirstMoments, second: Option<&mut SecondMoments>, part: 
         second.linear[c] = b as f32;
     }
     second.weight_square = (old_w2 + part_w2) as f32;
+}
+
+impl SecondMoments {
+    /// The stored values as bits: W₂, B (R, G, B), Q (R, G, B, Y) (film_state.rs).
+    pub fn to_bits(&self) -> [u32; 8] {
+        let [b0, b1, b2] = self.linear.map(f32::to_bits);
+        let [q0, q1, q2, q3] = self.square.map(f32::to_bits);
+        [self.weight_square.to_bits(), b0, b1, b2, q0, q1, q2, q3]
+    }
+
+    pub fn from_bits(b: [u32; 8]) -> SecondMoments {
+        let f = f32::from_bits;
+        SecondMoments { weight_square: f(b[0]), linear: [f(b[1]), f(b[2]), f(b[3])], square: [f(b[4]), f(b[5]), f(b[6]), f(b[7])] }
+    }
 }
 
 #[cfg(test)]
