@@ -9,4 +9,8 @@ pub enum RenderError {
     /// A render option or probe argument out of range.
     #[error("{0}")]
     InvalidArgument(String),
+    /// A pass stopped before it finished (Ctrl-C, or its runner gave up, spans.rs): the film
+    /// keeps the passes before it.
+    #[error("cancelled")]
+    Cancelled,
 }

@@ -231,6 +231,16 @@ impl Film {
         bytes as u64
     }
 
+    /// The splat a film of this filter and reconstruction has (None: importance-sampled).
+    pub fn splat_for(filter: RFilter, reconstruction: Reconstruction) -> Option<Splat> {
+        Self::splat_of(filter, reconstruction)
+    }
+
+    /// Pixels beyond its own a sample of such a film reaches, per side.
+    pub fn pad_of(filter: RFilter, reconstruction: Reconstruction) -> u32 {
+        Self::splat_of(filter, reconstruction).map_or(0, |s| s.pad())
+    }
+
     /// The splat of the reconstruction (None: importance-sampled, or a filter too wide).
     fn splat_of(filter: RFilter, reconstruction: Reconstruction) -> Option<Splat> {
         match reconstruction {

@@ -6,6 +6,7 @@
 //! `Method` (which estimator) → `render(&World, &RenderOptions, progress)` → `Film`.
 
 pub mod aov;
+pub mod bands;
 pub mod camera;
 pub mod checkpoints;
 pub mod compare;
@@ -19,6 +20,7 @@ pub mod flushes;
 pub mod lanes;
 pub mod light;
 pub mod method;
+pub mod options;
 pub mod outputs;
 pub mod path;
 pub mod pixel_moments;
@@ -27,6 +29,7 @@ pub mod render_loop;
 pub mod request;
 pub mod sampler;
 pub mod sobol_sampler;
+pub mod spans;
 pub mod splat;
 pub mod strategy;
 pub mod tile_window;

@@ -23,137 +23,17 @@
 
 use std::time::Instant;
 
-use rayon::prelude::*;
-
 use super::checkpoints::Checkpoints;
 use super::error::RenderError;
-use super::film::{Film, PixelSums, Reconstruction, Tile, LUMINANCE, TILE_SIZE, WINDOW_BUDGET};
+use super::film::Film;
 use super::flushes::Flushes;
-use super::lanes::{self, Kernel, LaneScene};
+use super::lanes::{Kernel, LaneScene};
 use super::method::Method;
 use super::outputs::{self, Channels};
-use super::sampler::{Sampler, SamplerType};
-use super::splat::Splat;
-use super::tile_window::TileWindow;
+use super::spans::{LocalRunner, PassRunner};
 use super::world::World;
 
-/// The spp goal of a render that runs until its time limit is spent (no sample goal).
-pub const UNBOUNDED_SPP: u32 = u32::MAX;
-
-/// The most worker threads a render (or the CLI's integration) may ask for, in both faces.
-pub const MAX_THREADS: usize = 1024;
-
-#[derive(Clone, Debug)]
-pub struct RenderOptions {
-    pub method: Method,
-    /// Samples per pixel (the target when no target error is given).
-    pub spp: u32,
-    pub seed: u64,
-    /// Worker threads (None: all cores).
-    pub threads: Option<usize>,
-    /// Wall-clock budget in seconds.
-    pub time_limit: Option<f64>,
-    /// Relative 95% CI half-width to reach.
-    pub target_error: Option<f64>,
-    /// Fraction of pixels that must reach it.
-    pub target_fraction: f64,
-    /// Most samples per pixel under a target error.
-    pub max_spp: u32,
-    /// Fewest samples per pixel before the error is trusted: the first convergence
-    /// checkpoint (sample indices: image and pilot samples together when adaptive).
-    pub min_spp: u32,
-    /// Send further samples only to unconverged pixels.
-    pub adaptive: bool,
-    /// Splatted (Mitsuba's film, the default) or filter-importance-sampled pixels (film.rs).
-    pub reconstruction: Reconstruction,
-    /// Which numbers camera samples draw (independent PCG or per-pixel Owen-scrambled Sobol).
-    pub sampler: SamplerType,
-    /// Keep each pixel's second moments for its standard error (32 of the film's 64 bytes a
-    /// pixel); without, the errors are NaN (a non-adaptive target-error render keeps them).
-    pub error_bars: bool,
-    /// The further films of an `aov` or `moment` integrator (outputs.rs); plain: none.
-    pub channels: Channels,
-    /// EXPERIMENTAL: which kernel runs the samples (render/lanes: `Lanes` renders only the
-    /// Cornell-box class of scenes and refuses the others). Default: the scalar kernel.
-    pub kernel: Kernel,
-}
-
-impl RenderOptions {
-    pub fn new(method: Method, spp: u32) -> RenderOptions {
-        RenderOptions {
-            method,
-            spp,
-            seed: 0,
-            threads: None,
-            time_limit: None,
-            target_error: None,
-            target_fraction: 0.95,
-            max_spp: 1 << 16,
-            min_spp: 16,
-            adaptive: false,
-            reconstruction: Reconstruction::Splat,
-            sampler: SamplerType::Independent,
-            error_bars: true,
-            channels: Channels::default(),
-            kernel: Kernel::Scalar,
-        }
-    }
-
-    /// Every option in range, or an error naming it.
-    pub fn validate(&self) -> Result<(), RenderError> {
-        let bad = |m: String| Err(RenderError::InvalidArgument(m));
-        if self.spp == 0 && self.target_error.is_none() {
-            return bad("spp must be ≥ 1".into());
-        }
-        if self.spp == UNBOUNDED_SPP && self.target_error.is_none() && self.time_limit.is_none() {
-            return bad("an unbounded spp needs a time_limit (or a target_error) to stop".into());
-        }
-        if let Some(t) = self.time_limit {
-            if !(t > 0.0 && t.is_finite()) {
-                return bad(format!("time_limit must be > 0 seconds, got {t}"));
-            }
-        }
-        if let Some(e) = self.target_error {
-            if !(e > 0.0 && e.is_finite()) {
-                return bad(format!("target_error must be > 0, got {e}"));
-            }
-        }
-        if !(self.target_fraction > 0.0 && self.target_fraction <= 1.0) {
-            return bad(format!("target_fraction must be in (0, 1], got {}", self.target_fraction));
-        }
-        if self.max_spp == 0 {
-            return bad("max_spp must be ≥ 1".into());
-        }
-        if let Some(t) = self.threads {
-            if t == 0 || t > MAX_THREADS {
-                return bad(format!("threads must be in 1..={MAX_THREADS}, got {t}"));
-            }
-        }
-        if !self.channels.is_plain() {
-            if self.adaptive {
-                return bad("adaptive sampling is not available for an integrator of several images (aov, moment): give spp".into());
-            }
-            if self.target_error.is_some() {
-                return bad("target_error is not available for an integrator of several images (aov, moment): give spp or a time_limit".into());
-            }
-        }
-        if let Method::Path { max_depth, .. } = self.method {
-            if max_depth < -1 {
-                return bad(format!("max_depth must be ≥ −1, got {max_depth}"));
-            }
-        }
-        Ok(())
-    }
-
-    /// The per-pixel sample goal.
-    fn goal(&self) -> u32 {
-        if self.target_error.is_some() {
-            self.max_spp
-        } else {
-            self.spp
-        }
-    }
-}
+pub use super::options::{RenderOptions, MAX_THREADS, UNBOUNDED_SPP};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum StopReason {
@@ -224,147 +104,6 @@ impl RenderOutput {
     pub fn samples_per_second(&self) -> f64 {
         self.samples as f64 / self.seconds.max(1e-9)
     }
-}
-
-/// Samples [from, until) of the tile's active pixels into its window, sample index first
-/// (tile_window.rs); adaptive, each pixel from its own next sample and its odd samples into
-/// its deciding estimate.
-#[allow(clippy::too_many_arguments)]
-#[inline]
-fn render_tile(
-    world: &World,
-    method: &Method,
-    sampler_type: SamplerType,
-    seed: u64,
-    splat: Option<&Splat>,
-    tile: &mut Tile,
-    window: &mut TileWindow,
-    from: u32,
-    until: u32,
-    adaptive: bool,
-) -> u64 {
-    let mut drawn = 0u64;
-    let pixels = (tile.width * tile.height) as usize;
-    // a sample's numbers follow its pixel of the full film, so a crop draws what the same
-    // pixels of the uncropped film draw
-    let (crop_x, crop_y, film_width) = (world.crop.0 as u64, world.crop.1 as u64, world.camera.film_width() as u64);
-    let first = if adaptive { (0..pixels).filter(|&i| tile.active[i]).map(|i| tile.next_sample[i]).min().unwrap_or(until) } else { from };
-    for s in first.max(from)..until {
-        for i in 0..pixels {
-            if adaptive && (!tile.active[i] || s < tile.next_sample[i]) {
-                continue;
-            }
-            let (x, y) = (tile.x0 + i as u32 % tile.width, tile.y0 + i as u32 / tile.width);
-            let pixel = (y as u64 + crop_y) * film_width + x as u64 + crop_x;
-            // adaptive: even samples feed the image, odd ones the pilot; each half must be a
-            // low-discrepancy sequence of its own
-            let mut sampler = if adaptive {
-                Sampler::with_type_interleaved(sampler_type, seed, pixel, s as u64)
-            } else {
-                Sampler::with_type(sampler_type, seed, pixel, s as u64)
-            };
-            let u = sampler.next_2d();
-            let pilot = adaptive && s % 2 == 1;
-            let (pos, weight) = match splat {
-                Some(_) => ([x as f32 + u.x, y as f32 + u.y], 1.0),
-                None => world.filter.sample(x, y, [u.x, u.y]),
-            };
-            // the full film's position: from its integer pixel when splatting, so that a crop's
-            // sample lands where the full film's does, to the bit
-            let fp = match splat {
-                Some(_) => glam::Vec2::new((x as u64 + crop_x) as f32 + u.x, (y as u64 + crop_y) as f32 + u.y),
-                None => world.film_position(pos[0], pos[1]),
-            };
-            let ray = world.camera.ray(fp.x, fp.y);
-            let l = method.radiance(world, &ray, &mut sampler) * weight;
-            let l = if l.is_finite() { l.as_dvec3() } else { glam::DVec3::ZERO };
-            let v = [l.x, l.y, l.z, LUMINANCE[0] * l.x + LUMINANCE[1] * l.y + LUMINANCE[2] * l.z];
-            match splat {
-                _ if pilot => tile.pilot[i].add(v[3], s.div_ceil(2)),
-                Some(sp) if !sp.is_box() => window.add_splat(sp, pos[0] as f64, pos[1] as f64, v),
-                _ => window.add_own(i, 1.0, v),
-            }
-            drawn += 1;
-        }
-    }
-    if adaptive {
-        for i in 0..pixels {
-            if tile.active[i] {
-                tile.next_sample[i] = until.max(tile.next_sample[i]);
-            }
-        }
-    }
-    drawn
-}
-
-/// Tiles rendered at once (then folded, film.rs): enough for every thread to have many,
-/// within `WINDOW_BUDGET`.
-fn tiles_in_flight(threads: usize, window_cells: usize, tiles: usize) -> usize {
-    let window = (window_cells * std::mem::size_of::<PixelSums>()).max(1) as u64;
-    let budget = (WINDOW_BUDGET / window).max(1) as usize;
-    (64 * threads.max(1)).min(budget).min(tiles).max(1)
-}
-
-/// Samples [from, until) of every tile, then the fold of every window into the stores it
-/// overlaps: tiles in groups of `windows.len()`, each group rendered in parallel, then
-/// folded in parallel over the tiles receiving, each from its (≤ 9) neighbours in tile
-/// order. So every pixel gets its parts in tile order, whatever the grouping and threads.
-#[allow(clippy::too_many_arguments)]
-fn render_span(
-    world: &World,
-    lane_scene: Option<&LaneScene>,
-    options: &RenderOptions,
-    film: &mut Film,
-    windows: &mut [TileWindow],
-    from: u32,
-    until: u32,
-    adaptive: bool,
-) -> u64 {
-    let (width, height, pad, tiles_x) = (film.width, film.height, film.pad(), film.tiles_x as usize);
-    let (method, seed, sampler_type, splat) = (&options.method, options.seed, options.sampler, film.splat);
-    let n = film.tiles.len();
-    let group = windows.len().max(1);
-    let mut drawn = 0;
-    for start in (0..n).step_by(group) {
-        let end = (start + group).min(n);
-        let windows = &mut windows[..end - start];
-        drawn += film.tiles[start..end]
-            .par_iter_mut()
-            .zip(windows.par_iter_mut())
-            .map(|(tile, window)| {
-                window.reset([tile.x0, tile.y0, tile.width, tile.height], pad, width, height);
-                match lane_scene {
-                    Some(scene) => {
-                        let run = lanes::path::TileRun { world, scene, seed, film_width: width, splat: splat.as_ref() };
-                        lanes::render_tile(&run, tile, window, from, until)
-                    }
-                    None => render_tile(world, method, sampler_type, seed, splat.as_ref(), tile, window, from, until, adaptive),
-                }
-            })
-            .sum::<u64>();
-        let windows = &*windows;
-        let (lo, hi) = (start.saturating_sub(tiles_x + 1), (end + tiles_x + 1).min(n));
-        film.tiles[lo..hi].par_iter_mut().enumerate().for_each(|(k, tile)| {
-            let t = lo + k;
-            let (tx, ty) = ((t % tiles_x) as i64, (t / tiles_x) as i64);
-            for dy in -1..=1i64 {
-                for dx in -1..=1i64 {
-                    let (sx, sy) = (tx + dx, ty + dy);
-                    if sx < 0 || sy < 0 || sx >= tiles_x as i64 {
-                        continue;
-                    }
-                    let source = (sy * tiles_x as i64 + sx) as usize;
-                    if (start..end).contains(&source) && windows[source - start].touched {
-                        tile.fold(&windows[source - start]);
-                    }
-                }
-            }
-        });
-    }
-    if !adaptive {
-        film.samples = until;
-    }
-    drawn
 }
 
 /// Memory this process may still allocate: the system's available memory (Linux:
@@ -442,24 +181,50 @@ fn converged_pixels(film: &mut Film, target: f64, adaptive: bool, retire: bool) 
 /// Render the world with the options; `progress` is called after every pass and stops the
 /// render (cleanly, after that pass) by returning false.
 pub fn render(world: &World, options: &RenderOptions, progress: &mut dyn FnMut(&Progress) -> bool) -> Result<RenderOutput, RenderError> {
+    render_with(world, options, None, None, progress)
+}
+
+/// [`render`] with the passes run by `runner` (None: on this process's threads, spans.rs)
+/// and, with `resume`, continuing the film of an earlier render of the same scene and
+/// options from where it stopped (film_state.rs): its next sample indices are drawn, so the
+/// result is the render that had gone on.
+pub fn render_with(
+    world: &World,
+    options: &RenderOptions,
+    runner: Option<&mut dyn PassRunner>,
+    resume: Option<Film>,
+    progress: &mut dyn FnMut(&Progress) -> bool,
+) -> Result<RenderOutput, RenderError> {
     options.validate()?;
-    let pool = match options.threads {
-        Some(n) => {
+    if resume.is_some() && !options.channels.is_plain() {
+        return Err(RenderError::InvalidArgument("an integrator of several images (aov, moment) cannot resume a render: render it again".into()));
+    }
+    let pool = match (options.threads, &runner) {
+        (Some(n), None) => {
             Some(rayon::ThreadPoolBuilder::new().num_threads(n).build().map_err(|e| RenderError::InvalidArgument(format!("cannot start {n} threads: {e}")))?)
         }
-        None => None,
+        _ => None,
     };
-    let mut out = render_on_pool(world, options, pool.as_ref(), progress)?;
+    let mut local;
+    let runner: &mut dyn PassRunner = match runner {
+        Some(r) => r,
+        None => {
+            let lane_scene = match options.kernel {
+                Kernel::Scalar => None,
+                Kernel::Lanes => Some(LaneScene::new(world, &options.method, options.sampler, options.adaptive && options.target_error.is_some())?),
+            };
+            local = LocalRunner { world, lane_scene, pool: pool.as_ref(), windows: Vec::new() };
+            &mut local
+        }
+    };
+    let mut out = run_passes(world, options, 0, runner, resume, progress)?;
     // the further films of aov / moment: the same samples, as many as the main film took
-    for pass in &options.channels.passes {
+    for k in 0..options.channels.passes.len() {
         if out.stop == StopReason::Cancelled {
             break;
         }
-        let mut o = options.clone();
-        o.channels = Channels::default();
-        o.method = pass.method.clone();
-        (o.spp, o.time_limit) = (out.film.samples.max(1), None);
-        let more = render_on_pool(world, &o, pool.as_ref(), progress)?;
+        let o = film_options(options, k + 1, out.film.samples);
+        let more = run_passes(world, &o, k + 1, runner, None, progress)?;
         (out.seconds, out.samples, out.passes) = (out.seconds + more.seconds, out.samples + more.samples, out.passes + more.passes);
         if more.stop == StopReason::Cancelled {
             out.stop = StopReason::Cancelled;
@@ -477,41 +242,94 @@ pub fn render(world: &World, options: &RenderOptions, progress: &mut dyn FnMut(&
     Ok(out)
 }
 
-fn render_on_pool(
+/// The options of film `index` of a render (0: the main film; k ≥ 1: the k-th further film
+/// of an aov or moment integrator, outputs.rs, with the main film's `samples` per pixel).
+pub fn film_options(options: &RenderOptions, index: usize, samples: u32) -> RenderOptions {
+    if index == 0 {
+        return options.clone();
+    }
+    let mut o = options.clone();
+    o.channels = Channels::default();
+    o.method = options.channels.passes[index - 1].method.clone();
+    (o.spp, o.time_limit) = (samples.max(1), None);
+    o
+}
+
+/// The fixed points of a render of `pixels` pixels (checkpoints.rs, flushes.rs): where
+/// convergence is tested, where windows are folded, and the sample index goal; a function of
+/// the options and the size alone, so every process that renders part of it agrees.
+pub fn schedule(options: &RenderOptions, pixels: u64) -> (Checkpoints, Flushes, u32) {
+    let adaptive = options.adaptive && options.target_error.is_some();
+    let goal = options.goal();
+    // adaptive: pixel sample indices alternate image / pilot, so draw twice the goal
+    let index_goal = if adaptive { goal.saturating_mul(2) } else { goal };
+    // convergence is tested at these sample indices only (never by the clock)
+    let checkpoints = Checkpoints::new(options.min_spp, index_goal, adaptive);
+    // the windows are folded into the store at these sample indices only (flushes.rs)
+    let flushes = Flushes::new(pixels.max(1), index_goal, adaptive, options.target_error.map(|_| checkpoints));
+    (checkpoints, flushes, index_goal)
+}
+
+/// The film a render of these options makes (empty).
+pub fn new_film(world: &World, options: &RenderOptions) -> Film {
+    let (width, height) = world.size();
+    let adaptive = options.adaptive && options.target_error.is_some();
+    // the image's own error decides a non-adaptive target-error render
+    let error_bars = options.error_bars || (options.target_error.is_some() && !adaptive);
+    Film::new(width, height, adaptive, error_bars, world.filter.x().filter(), options.reconstruction)
+}
+
+fn run_passes(
     world: &World,
     options: &RenderOptions,
-    pool: Option<&rayon::ThreadPool>,
+    film_index: usize,
+    runner: &mut dyn PassRunner,
+    resume: Option<Film>,
     progress: &mut dyn FnMut(&Progress) -> bool,
 ) -> Result<RenderOutput, RenderError> {
     let (width, height) = world.size();
     let adaptive = options.adaptive && options.target_error.is_some();
-    // the image's own error decides a non-adaptive target-error render
     let error_bars = options.error_bars || (options.target_error.is_some() && !adaptive);
     let need = Film::memory_estimate(width, height, adaptive, error_bars, world.filter.x().filter(), options.reconstruction);
     if let Some(available) = available_memory() {
         check_fits(width, height, need, available)?;
     }
-    let lane_scene = match options.kernel {
-        Kernel::Scalar => None,
-        Kernel::Lanes => Some(LaneScene::new(world, &options.method, options.sampler, options.adaptive && options.target_error.is_some())?),
-    };
-    let mut film = Film::new(width, height, adaptive, error_bars, world.filter.x().filter(), options.reconstruction);
-    let threads = pool.map_or_else(rayon::current_num_threads, |p| p.current_num_threads());
-    let window_cells = TileWindow::largest_cells(TILE_SIZE, film.pad());
-    let mut windows = vec![TileWindow::default(); tiles_in_flight(threads, window_cells, film.tiles.len())];
+    let mut film = new_film(world, options);
     let goal = options.goal();
-    // adaptive: pixel sample indices alternate image / pilot, so draw twice the goal
-    let index_goal = if adaptive { goal.saturating_mul(2) } else { goal };
     let pixels = (width as u64 * height as u64).max(1);
+    let (checkpoints, flushes, index_goal) = schedule(options, pixels);
+    // sample index all active pixels have reached
+    let mut reached: u32 = 0;
+    if let Some(earlier) = resume {
+        let fits = (earlier.width, earlier.height, earlier.adaptive, earlier.has_error_bars(), earlier.splat.is_some())
+            == (film.width, film.height, film.adaptive, film.has_error_bars(), film.splat.is_some());
+        if !fits {
+            return Err(RenderError::InvalidArgument(format!(
+                "the render to resume is a {}×{} film{}{}; these options make a {}×{} film{}{}",
+                earlier.width,
+                earlier.height,
+                if earlier.adaptive { ", adaptive" } else { "" },
+                if earlier.has_error_bars() { ", with error bars" } else { ", without error bars" },
+                film.width,
+                film.height,
+                if film.adaptive { ", adaptive" } else { "" },
+                if film.has_error_bars() { ", with error bars" } else { ", without error bars" },
+            )));
+        }
+        reached = if earlier.adaptive { earlier.tiles.iter().flat_map(|t| t.next_sample.iter().copied()).max().unwrap_or(0) } else { earlier.samples };
+        if reached >= index_goal && index_goal > 0 {
+            let have = if adaptive { reached / 2 } else { reached };
+            return Err(RenderError::InvalidArgument(format!(
+                "the render to resume already has {have} samples per pixel, the goal of these options ({goal}): ask for more (spp, max_spp or a time limit)"
+            )));
+        }
+        film = earlier;
+    }
     let start = Instant::now();
     let mut drawn: u64 = 0;
     let mut pass = 0u32;
-    let mut reached: u32 = 0; // sample index all active pixels have reached
+    let first_pass = reached;
     let mut converged = None;
-    // convergence is tested at these sample indices only (never by the clock)
-    let checkpoints = Checkpoints::new(options.min_spp, index_goal, adaptive);
-    // the windows are folded into the store at these sample indices only (flushes.rs)
-    let flushes = Flushes::new(pixels, index_goal, adaptive, options.target_error.map(|_| checkpoints));
     let stop = loop {
         // size the pass: 2 samples first, then about half a second of work, within the goal
         let elapsed = start.elapsed().as_secs_f64();
@@ -519,14 +337,14 @@ fn render_on_pool(
         let active_pixels: u64 = if adaptive { film.tiles.iter().flat_map(|t| t.active.iter()).filter(|&&a| a).count() as u64 } else { pixels };
         // the first pass takes 2 samples (4 adaptive: 2 image + 2 pilot), so that every
         // image, even one stopped by time after a single pass, has a standard error
-        let mut step = if pass == 0 {
+        let mut step = if pass == 0 && first_pass == 0 {
             if adaptive {
                 4
             } else {
                 2
             }
         } else {
-            let per_pass = (rate * 0.5 / active_pixels.max(1) as f64).floor() as u32;
+            let per_pass = (rate * runner.pass_seconds() / active_pixels.max(1) as f64).floor() as u32;
             per_pass.clamp(1, 1 << 14)
         };
         // a time limit may cut the pass short of the flush boundary (flushes.rs)
@@ -555,20 +373,12 @@ fn render_on_pool(
             Some(cut) if rounded > cut => until,
             _ => rounded,
         };
-        let mut work = || {
-            let mut drawn = 0;
-            let mut from = reached;
-            while from < until {
-                let to = flushes.next_after(from).min(until);
-                drawn += render_span(world, lane_scene.as_ref(), options, &mut film, &mut windows, from, to, adaptive);
-                from = to;
-            }
-            drawn
-        };
-        drawn += match pool {
-            Some(p) => p.install(work),
-            None => work(),
-        };
+        match runner.run(options, film_index, &mut film, &flushes, reached, until) {
+            Ok(n) => drawn += n,
+            // a pass that could not finish leaves the film as it was: the passes before it stay
+            Err(RenderError::Cancelled) => break StopReason::Cancelled,
+            Err(e) => return Err(e),
+        }
         pass += 1;
         reached = until;
 

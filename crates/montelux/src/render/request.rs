@@ -16,7 +16,7 @@ use super::error::RenderError;
 use super::film::Reconstruction;
 use super::method::Method;
 use super::outputs::{self, Channels};
-use super::render_loop::{RenderOptions, UNBOUNDED_SPP};
+use super::options::{RenderOptions, UNBOUNDED_SPP};
 use super::sampler::SamplerType;
 use super::strategy::{Heuristic, Strategy};
 use super::world::World;
