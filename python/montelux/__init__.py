@@ -44,11 +44,11 @@ from ._core import (
     quadrature,
     read_image,
     rejection_sample,
-    render,
     warp,
     write_image,
 )
 from .integral_convergence import ConvergenceStudy, convergence_study
+from .render_api import render
 
 # integrals: convergence_study (integral_convergence.py); scenes: convergence (render_study.py)
 from .render_study import RenderConvergence, StrategyComparison, compare, convergence

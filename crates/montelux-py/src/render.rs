@@ -14,6 +14,8 @@ use pyo3::types::{PyBytes, PyDict};
 use montelux::image::{self as img, WriteOptions};
 use montelux::mc::estimate::fmt_sig;
 use montelux::render::film::Reconstruction;
+use montelux::render::bands::{render_band, BandRunner};
+use montelux::render::render_loop::render_with;
 use montelux::render::{render as engine_render, Progress, RenderOutput, RenderRequest, SamplerType, StopReason};
 
 use crate::args::{check_scene_integrator, method_choice, positive_u32, seed_of};
@@ -487,7 +489,7 @@ impl PyRender {
 /// >>> r.method, r.stop_reason in ("target_error_reached", "max_spp_reached")
 /// ('direct (light)', True)
 #[pyfunction]
-#[pyo3(signature = (scene=None, spp=None, *, integrator=None, strategy=None, max_depth=None, rr_depth=None, seed=None, sampler=None, threads=None, target_error=None, target_fraction=None, max_spp=None, adaptive=false, reconstruction="splat", time_limit=None, error_bars=true, callback=None))]
+#[pyo3(signature = (scene=None, spp=None, *, integrator=None, strategy=None, max_depth=None, rr_depth=None, seed=None, sampler=None, threads=None, target_error=None, target_fraction=None, max_spp=None, adaptive=false, reconstruction="splat", time_limit=None, error_bars=true, callback=None, _runner=None))]
 #[allow(clippy::too_many_arguments)]
 fn render(
     py: Python<'_>,
@@ -508,6 +510,7 @@ fn render(
     time_limit: Option<f64>,
     error_bars: bool,
     callback: Option<Bound<'_, PyAny>>,
+    _runner: Option<Bound<'_, PyAny>>,
 ) -> PyResult<PyRender> {
     // cheap checks first, before any scene work
     let spp = spp.map(|v| positive_u32("spp", v)).transpose()?;
@@ -543,7 +546,13 @@ fn render(
         let options = request.resolve(world).map_err(|e| value_error(e.to_string()))?;
 
         let callback = callback.map(Bound::unbind);
-        let mut error: Option<PyErr> = None;
+        // the first exception of the callback or the runner, raised once the render is back
+        let error: std::sync::Mutex<Option<PyErr>> = std::sync::Mutex::new(None);
+        let runner = match &_runner {
+            Some(r) => Some((r.getattr("bands")?.extract::<usize>()?, r.getattr("pass_seconds")?.extract::<f64>()?, r.clone().unbind())),
+            None => None,
+        };
+        let request_text = request.to_text();
         let result = py.detach(|| {
             let mut progress = |p: &Progress| -> bool {
                 Python::attach(|py| {
@@ -552,20 +561,42 @@ fn render(
                             Ok(true) => {}
                             Ok(false) => return false,
                             Err(e) => {
-                                error = Some(e);
+                                error.lock().unwrap_or_else(|p| p.into_inner()).get_or_insert(e);
                                 return false;
                             }
                         }
                     }
                     if let Err(e) = py.check_signals() {
-                        error = Some(e);
+                        error.lock().unwrap_or_else(|p| p.into_inner()).get_or_insert(e);
                         return false;
                     }
                     true
                 })
             };
-            engine_render(world, &options, &mut progress)
+            match &runner {
+                None => engine_render(world, &options, &mut progress),
+                Some((bands, pass_seconds, runner)) => {
+                    // each pass's band tasks go to the Python runner (the Dask client), which
+                    // returns their results in order
+                    let execute = |tasks: Vec<Vec<u8>>| -> Option<Vec<Vec<u8>>> {
+                        Python::attach(|py| {
+                            let list: Vec<Bound<'_, PyBytes>> = tasks.iter().map(|t| PyBytes::new(py, t)).collect();
+                            let got = runner.call1(py, (request_text.as_str(), list)).and_then(|r| r.extract::<Vec<Vec<u8>>>(py));
+                            match got {
+                                Ok(results) => Some(results),
+                                Err(e) => {
+                                    error.lock().unwrap_or_else(|p| p.into_inner()).get_or_insert(e);
+                                    None
+                                }
+                            }
+                        })
+                    };
+                    let mut band_runner = BandRunner { bands: *bands, pass_seconds: *pass_seconds, execute };
+                    render_with(world, &options, Some(&mut band_runner), None, &mut progress)
+                }
+            }
         });
+        let error = error.into_inner().unwrap_or_else(|p| p.into_inner());
         let out = result.map_err(|e| value_error(e.to_string()))?;
         let r = PyRender::new(py, out)?;
         match error {
@@ -583,7 +614,23 @@ fn render(
     })
 }
 
+/// Render one band task of a distributed render (montelux/render_distributed.py) on this
+/// process: `request` is the render's request as text, `task` the band's bytes; returns the
+/// result's bytes. Not part of the public API.
+#[pyfunction]
+#[pyo3(name = "_render_band", signature = (scene, request, task, threads=None))]
+fn render_band_task<'py>(py: Python<'py>, scene: &Bound<'py, PyAny>, request: &str, task: &[u8], threads: Option<i64>) -> PyResult<Bound<'py, PyBytes>> {
+    let threads = threads.map(|v| positive_u32("threads", v).map(|t| t as usize)).transpose()?;
+    let request = RenderRequest::from_text(request).map_err(|e| value_error(e.to_string()))?;
+    with_world(py, Some(scene), |world| {
+        let options = request.resolve(world).map_err(|e| value_error(e.to_string()))?;
+        let out = py.detach(|| render_band(world, &options, task, threads)).map_err(|e| value_error(e.to_string()))?;
+        Ok(PyBytes::new(py, &out))
+    })
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(render_band_task, m)?)?;
     m.add_class::<PyRender>()?;
     m.add_class::<PyProgress>()?;
     m.add_function(wrap_pyfunction!(render, m)?)?;

@@ -49,6 +49,10 @@ use crate::ray_query;
 #[pyclass(name = "Scene", module = "montelux", frozen)]
 pub struct PyScene {
     scene: Scene,
+    /// How it was made, for another process to make it again (`_recipe`): the parameters
+    /// given, and whether it is the built-in Cornell box.
+    params: Vec<(String, String)>,
+    builtin: bool,
     accel: OnceLock<Accel>,
     /// The scene compiled for rendering (render.rs), built on first use; Err: what the
     /// renderer cannot evaluate.
@@ -57,7 +61,12 @@ pub struct PyScene {
 
 impl PyScene {
     fn new(scene: Scene) -> PyScene {
-        PyScene { scene, accel: OnceLock::new(), world: OnceLock::new() }
+        PyScene { scene, params: Vec::new(), builtin: false, accel: OnceLock::new(), world: OnceLock::new() }
+    }
+
+    fn made_by(mut self, params: Vec<(String, String)>, builtin: bool) -> PyScene {
+        (self.params, self.builtin) = (params, builtin);
+        self
     }
 
     fn accel(&self, py: Python<'_>) -> &Accel {
@@ -78,7 +87,7 @@ impl PyScene {
     }
 
     pub(crate) fn builtin_cornell_box() -> PyResult<PyScene> {
-        Ok(PyScene::new(Scene::cornell_box_with(&[]).map_err(|e| value_error(e.to_string()))?))
+        Ok(PyScene::new(Scene::cornell_box_with(&[]).map_err(|e| value_error(e.to_string()))?).made_by(Vec::new(), true))
     }
 }
 
@@ -160,7 +169,20 @@ impl PyScene {
     fn cornell_box(params: Option<&Bound<'_, PyDict>>) -> PyResult<PyScene> {
         let p = params_of(params)?;
         let scene = Scene::cornell_box_with(&p).map_err(|e| value_error(e.to_string()))?;
-        Ok(PyScene::new(scene))
+        Ok(PyScene::new(scene).made_by(p, true))
+    }
+
+    /// How to make this scene again elsewhere (the distributed render packs it): a dict of
+    /// ``builtin`` (bool), ``params`` (list of (name, value)), ``source`` (the scene file or
+    /// None) and ``files`` (every file the load read, the scene file first). Not part of the
+    /// public API.
+    fn _recipe<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        d.set_item("builtin", self.builtin)?;
+        d.set_item("params", self.params.clone())?;
+        d.set_item("source", self.scene.source.as_ref().map(|p| p.display().to_string()))?;
+        d.set_item("files", self.scene.files.iter().map(|p| p.display().to_string()).collect::<Vec<_>>())?;
+        Ok(d)
     }
 
     /// The scene's counts and settings.
@@ -537,7 +559,7 @@ fn load_scene(py: Python<'_>, path: PathBuf, params: Option<&Bound<'_, PyDict>>)
             value_error(e.to_string())
         }
     })?;
-    Ok(PyScene::new(scene))
+    Ok(PyScene::new(scene).made_by(p, false))
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

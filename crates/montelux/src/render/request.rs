@@ -214,6 +214,65 @@ impl RenderRequest {
     }
 }
 
+impl RenderRequest {
+    /// The request as one line of `key=value` pairs (fields left to the scene are omitted;
+    /// floats to the bit), for another process to resolve against the same scene
+    /// (bands.rs). `threads` stays with each process.
+    pub fn to_text(&self) -> String {
+        let mut parts: Vec<String> = Vec::new();
+        let mut put = |k: &str, v: Option<String>| {
+            if let Some(v) = v {
+                parts.push(format!("{k}={v}"));
+            }
+        };
+        put("integrator", self.method.integrator.map(|k| k.name().to_string()));
+        put("strategy", self.method.strategy.map(|s| s.name().to_string()));
+        put("max_depth", self.method.max_depth.map(|v| v.to_string()));
+        put("rr_depth", self.method.rr_depth.map(|v| v.to_string()));
+        put("spp", self.spp.map(|v| v.to_string()));
+        put("seed", self.seed.map(|v| v.to_string()));
+        put("sampler", self.sampler.map(|v| v.name().to_string()));
+        put("time_limit", self.time_limit.map(|v| format!("{:016x}", v.to_bits())));
+        put("target_error", self.target_error.map(|v| format!("{:016x}", v.to_bits())));
+        put("target_fraction", self.target_fraction.map(|v| format!("{:016x}", v.to_bits())));
+        put("max_spp", self.max_spp.map(|v| v.to_string()));
+        put("adaptive", self.adaptive.then(|| "1".to_string()));
+        put("reconstruction", self.reconstruction.map(|r| r.name().to_string()));
+        put("without_error_bars", self.without_error_bars.then(|| "1".to_string()));
+        parts.join(" ")
+    }
+
+    /// The request `to_text` wrote.
+    pub fn from_text(text: &str) -> Result<RenderRequest, RenderError> {
+        let bad = |m: String| RenderError::InvalidArgument(format!("render request {text:?}: {m}"));
+        let mut r = RenderRequest::default();
+        for part in text.split_whitespace() {
+            let (k, v) = part.split_once('=').ok_or_else(|| bad(format!("{part:?} is not key=value")))?;
+            let int = |v: &str| v.parse::<i64>().map_err(|e| bad(format!("{k}: {e}")));
+            let float = |v: &str| u64::from_str_radix(v, 16).map(f64::from_bits).map_err(|e| bad(format!("{k}: {e}")));
+            let small = |v: i64| u32::try_from(v).map_err(|e| bad(format!("{k}: {e}")));
+            match k {
+                "integrator" => r.method.integrator = Some(IntegratorKind::parse(v)?),
+                "strategy" => r.method.strategy = Some(Strategy::parse(v)?),
+                "max_depth" => r.method.max_depth = Some(int(v)? as i32),
+                "rr_depth" => r.method.rr_depth = Some(int(v)? as i32),
+                "spp" => r.spp = Some(small(int(v)?)?),
+                "seed" => r.seed = Some(v.parse::<u64>().map_err(|e| bad(format!("seed: {e}")))?),
+                "sampler" => r.sampler = Some(v.parse::<SamplerType>().map_err(|e| bad(format!("sampler: {e}")))?),
+                "time_limit" => r.time_limit = Some(float(v)?),
+                "target_error" => r.target_error = Some(float(v)?),
+                "target_fraction" => r.target_fraction = Some(float(v)?),
+                "max_spp" => r.max_spp = Some(small(int(v)?)?),
+                "adaptive" => r.adaptive = v == "1",
+                "reconstruction" => r.reconstruction = Some(Reconstruction::from_name(v).ok_or_else(|| bad(format!("reconstruction {v:?}")))?),
+                "without_error_bars" => r.without_error_bars = v == "1",
+                _ => return Err(bad(format!("unknown key {k:?}"))),
+            }
+        }
+        Ok(r)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -253,5 +312,28 @@ mod tests {
         let e = MethodChoice::default().resolve(&integrator("volpath")).unwrap_err();
         assert!(e.to_string().contains("volpath"), "{e}");
         assert!(IntegratorKind::parse("bdpt").is_err());
+    }
+
+    #[test]
+    fn requests_round_trip_through_text() {
+        let r = RenderRequest {
+            method: MethodChoice { integrator: Some(IntegratorKind::Direct), strategy: Some(Strategy::Light), max_depth: Some(-1), rr_depth: Some(3) },
+            spp: Some(64),
+            seed: Some(u64::MAX),
+            sampler: Some(SamplerType::Sobol),
+            threads: None,
+            time_limit: Some(0.1),
+            target_error: Some(1.0 / 3.0),
+            target_fraction: Some(0.9),
+            max_spp: Some(1 << 20),
+            adaptive: true,
+            reconstruction: Some(Reconstruction::Sampled),
+            without_error_bars: true,
+        };
+        let back = RenderRequest::from_text(&r.to_text()).unwrap();
+        assert_eq!(format!("{back:?}"), format!("{r:?}"));
+        assert_eq!(RenderRequest::from_text("").unwrap().to_text(), "");
+        assert!(RenderRequest::from_text("spp=-1").is_err());
+        assert!(RenderRequest::from_text("colour=red").unwrap_err().to_string().contains("colour"));
     }
 }

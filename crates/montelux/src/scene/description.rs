@@ -115,6 +115,9 @@ pub struct Scene {
     pub integrator: Integrator,
     /// The file it was loaded from, if any.
     pub source: Option<PathBuf>,
+    /// Every file the load read, the scene file first (includes, meshes, images, spectra):
+    /// what another machine needs to load it too.
+    pub files: Vec<PathBuf>,
 }
 
 /// Counts and settings of a scene, for `montelux info` and `repr` in Python.

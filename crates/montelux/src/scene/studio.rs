@@ -65,6 +65,8 @@ pub fn studio_for_mesh_with(path: &Path, options: &LoadOptions) -> SceneResult<S
         }
     })?;
     scene.source = Some(path.to_path_buf());
+    // the studio's XML names the mesh by its absolute path: the file to ship is the mesh
+    scene.files = vec![path.to_path_buf()];
     Ok(scene)
 }
 

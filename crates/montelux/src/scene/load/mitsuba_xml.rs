@@ -94,6 +94,7 @@ pub fn load_file_with(path: &Path, options: &LoadOptions) -> SceneResult<Scene> 
     let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
     let mut scene = load(&text, path, &dir, options)?;
     scene.source = Some(path.to_path_buf());
+    scene.files.insert(0, path.to_path_buf());
     Ok(scene)
 }
 
@@ -161,6 +162,8 @@ struct Parser<'a> {
     /// Elements parsed so far (the interrupt is polled every `POLL_EVERY`).
     elements: usize,
     interrupt: Interrupt<'a>,
+    /// Every file read besides the main one (includes, spectra), in the order read.
+    files: Vec<PathBuf>,
 }
 
 /// The `$name` parameters: the caller's, then each `<default>` the caller did not give (the
@@ -285,6 +288,7 @@ impl<'a> Parser<'a> {
             expanded_bytes: 0,
             elements: 0,
             interrupt,
+            files: Vec::new(),
         }
     }
 
@@ -537,6 +541,7 @@ impl<'a> Parser<'a> {
                     (None, Some(f)) => {
                         let path = resolve_in(&f, search, &[]).ok_or_else(|| loc.err(format!("spectrum file {} not found", excerpt(&f))))?;
                         let text = read_text_bounded(&path, MAX_SPECTRUM_BYTES).map_err(|e| loc.err(format!("cannot read \"{}\": {e}", path.display())))?;
+                        self.files.push(path.clone());
                         spectrum_from_file(&text).map_err(|m| loc.err(format!("{}: {m}", path.display())))?
                     }
                     _ => return Err(loc.err("<spectrum> needs either a \"value\" or a \"filename\" attribute (not both)")),
@@ -641,6 +646,7 @@ impl<'a> Parser<'a> {
                     )));
                 }
                 let text = read_text_bounded(&path, MAX_XML_BYTES).map_err(|e| loc.err(format!("cannot read included file \"{}\": {e}", path.display())))?;
+                self.files.push(path.clone());
                 self.documents += 1;
                 self.expanded_bytes += text.len();
                 if self.expanded_bytes > MAX_EXPANDED_BYTES {
@@ -882,6 +888,8 @@ struct Builder<'p> {
     built: HashMap<usize, Built>,
     in_progress: Vec<usize>,
     images: HashMap<(PathBuf, bool), Arc<Image>>,
+    /// Every file a plugin named and the build found (meshes, images, …).
+    files: std::cell::RefCell<Vec<PathBuf>>,
 }
 
 const SUPPORTED: &[(Tag, &[&str])] = &[
@@ -942,7 +950,10 @@ impl BuildContext for Builder<'_> {
             return Err(props.err(format!("missing required parameter \"{name}\"")));
         };
         match resolve_in(&f, props.search, &self.p.final_search) {
-            Some(p) => Ok((p, f)),
+            Some(p) => {
+                self.files.borrow_mut().push(p.clone());
+                Ok((p, f))
+            }
             None => {
                 let dirs: Vec<String> = props.search.iter().chain(&self.p.final_search).map(|d| d.display().to_string()).collect();
                 let mut dedup: Vec<String> = Vec::new();
@@ -996,6 +1007,7 @@ impl<'p> Builder<'p> {
             built: HashMap::new(),
             in_progress: vec![],
             images: HashMap::new(),
+            files: Default::default(),
         }
     }
 
@@ -1136,6 +1148,15 @@ impl<'p> Builder<'p> {
             sensor,
             integrator,
             source: None,
+            files: {
+                let mut files = self.p.files.clone();
+                for f in self.files.take() {
+                    if !files.contains(&f) {
+                        files.push(f);
+                    }
+                }
+                files
+            },
         })
     }
 

@@ -1,0 +1,56 @@
+"""``montelux.render``: the engine's render (``_core.render``), on this machine or, given a
+Dask ``client``, with its passes on a cluster (render_distributed.py)."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+from . import _core
+
+
+def render(
+    scene: _core.Scene | None = None,
+    spp: int | None = None,
+    *,
+    integrator: str | None = None,
+    strategy: str | None = None,
+    max_depth: int | None = None,
+    rr_depth: int | None = None,
+    seed: int | None = None,
+    sampler: str | None = None,
+    threads: int | None = None,
+    target_error: float | None = None,
+    target_fraction: float | None = None,
+    max_spp: int | None = None,
+    adaptive: bool = False,
+    reconstruction: str = "splat",
+    time_limit: float | None = None,
+    error_bars: bool = True,
+    callback: Callable[[_core.RenderProgress], object] | None = None,
+    client: Any = None,
+) -> _core.Render:
+    options: dict[str, Any] = dict(
+        integrator=integrator,
+        strategy=strategy,
+        max_depth=max_depth,
+        rr_depth=rr_depth,
+        seed=seed,
+        sampler=sampler,
+        target_error=target_error,
+        target_fraction=target_fraction,
+        max_spp=max_spp,
+        adaptive=adaptive,
+        reconstruction=reconstruction,
+        time_limit=time_limit,
+        error_bars=error_bars,
+        callback=callback,
+    )
+    if client is None:
+        return _core.render(scene, spp, threads=threads, **options)
+    from .render_distributed import render_on
+
+    return render_on(client, scene, spp, threads=threads, **options)
+
+
+render.__doc__ = _core.render.__doc__
