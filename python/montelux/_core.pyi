@@ -377,8 +377,10 @@ def render(
     time_limit: float | None = None,
     error_bars: bool = True,
     callback: Callable[[RenderProgress], object] | None = None,
+    resume: str | os.PathLike[str] | None = None,
     _runner: object | None = None,
 ) -> Render: ...
+def merge(*paths: str | os.PathLike[str], output: str | os.PathLike[str] | None = None) -> Render: ...
 def _render_band(scene: Scene, request: str, task: bytes, threads: int | None = None) -> bytes: ...
 
 # ---------------------------------------------------------------------------------------

@@ -3,6 +3,7 @@ Dask ``client``, with its passes on a cluster (render_distributed.py)."""
 
 from __future__ import annotations
 
+import os
 from collections.abc import Callable
 from typing import Any
 
@@ -28,6 +29,7 @@ def render(
     time_limit: float | None = None,
     error_bars: bool = True,
     callback: Callable[[_core.RenderProgress], object] | None = None,
+    resume: str | os.PathLike[str] | None = None,
     client: Any = None,
 ) -> _core.Render:
     options: dict[str, Any] = dict(
@@ -45,6 +47,7 @@ def render(
         time_limit=time_limit,
         error_bars=error_bars,
         callback=callback,
+        resume=resume,
     )
     if client is None:
         return _core.render(scene, spp, threads=threads, **options)

@@ -6,6 +6,7 @@ mod defines;
 mod demo;
 mod expression;
 mod interrupt;
+mod merge_cmd;
 mod numbers;
 mod render_cmd;
 mod scene_study;
@@ -61,6 +62,10 @@ enum Command {
     /// count (spp); the PNG beside it is the tone-mapped 8-bit sRGB image. Ctrl-C, SIGTERM or
     /// SIGHUP stop it after the current pass and write what was rendered (exit status 130).
     Render(render_cmd::RenderArgs),
+    /// Merge renders of one scene and settings made with other seeds or disjoint sample
+    /// ranges (EXRs that montelux rendered) into one, exactly, with error bars:
+    /// `montelux merge a.exr b.exr -o c.exr`.
+    Merge(merge_cmd::MergeArgs),
 }
 
 /// Point sets of `--method`, as the help lists them.
@@ -366,6 +371,7 @@ where
         Command::Info(a) => run_info(a),
         Command::Demo => demo::run(),
         Command::Render(a) => render_cmd::run(a),
+        Command::Merge(a) => merge_cmd::run(a),
         Command::Compare(a) => scene_study::run_compare(a),
     };
     match result {

@@ -14,10 +14,12 @@ use anyhow::{bail, Context, Result};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
-use montelux::image::{check_output, write_images, WriteOptions};
+use montelux::image::{check_output, write_images_with, WriteOptions};
 use montelux::mc::estimate::fmt_sig;
 use montelux::render::film::Reconstruction;
-use montelux::render::{render, IntegratorKind, Method, MethodChoice, Progress, RenderRequest, SamplerType, StopReason, Strategy, World, UNBOUNDED_SPP};
+use montelux::render::record::RenderRecord;
+use montelux::render::render_loop::render_with;
+use montelux::render::{IntegratorKind, Method, MethodChoice, Progress, RenderRequest, SamplerType, StopReason, Strategy, World, UNBOUNDED_SPP};
 
 use crate::interrupt::{install, load_scene, CANCEL, EXIT_CANCELLED};
 
@@ -96,6 +98,13 @@ pub struct RenderArgs {
     /// No progress bar (there is none either when stderr is not a terminal).
     #[arg(long, short = 'q')]
     quiet: bool,
+    /// Go on with the render saved in FILE (an EXR that montelux rendered, of the same scene,
+    /// -D values and settings): its seed, its next sample indices, up to --spp (or for
+    /// --time); the output holds all its samples. When the earlier render stopped at one of
+    /// this render's fixed fold points (flushes), the image is the uninterrupted render's,
+    /// bit for bit; otherwise equal to rounding.
+    #[arg(long, value_name = "FILE")]
+    resume: Option<PathBuf>,
 }
 
 pub(crate) fn parse_integrator(s: &str) -> Result<IntegratorKind, String> {
@@ -276,7 +285,20 @@ pub fn run(a: &RenderArgs) -> Result<()> {
             bail!("{scene_name}: the scene's integrator \"{}\": {e} (render it with --integrator path or --integrator direct)", scene.integrator.name());
         }
     }
-    let options = request(a).resolve(&world).with_context(|| format!("{scene_name}: cannot render"))?;
+    let record = match &a.resume {
+        Some(path) => Some(RenderRecord::read(path).map_err(|e| anyhow::anyhow!("--resume {e}"))?),
+        None => None,
+    };
+    let mut asked = request(a);
+    if let (Some(r), None) = (&record, asked.seed) {
+        asked.seed = r.seed();
+    }
+    let options = asked.resolve(&world).with_context(|| format!("{scene_name}: cannot render"))?;
+    let fingerprint = scene.fingerprint().map_err(|e| anyhow::anyhow!("{scene_name}: {e}"))?;
+    let resume = match (&record, &a.resume) {
+        (Some(r), Some(path)) => Some(r.resume_film(fingerprint, &world, &options).map_err(|e| anyhow::anyhow!("--resume {}: {e}", path.display()))?),
+        _ => None,
+    };
     let (method, spp) = (&options.method, options.spp);
     let (width, height) = world.size();
     if !a.quiet {
@@ -332,7 +354,7 @@ pub fn run(a: &RenderArgs) -> Result<()> {
         }
         !cancelled
     };
-    let out = render(&world, &options, &mut on_pass).with_context(|| format!("{scene_name}: cannot render"))?;
+    let out = render_with(&world, &options, None, resume, &mut on_pass).with_context(|| format!("{scene_name}: cannot render"))?;
     bar.finish_and_clear();
 
     let film = &out.film;
@@ -351,12 +373,12 @@ pub fn run(a: &RenderArgs) -> Result<()> {
     };
     let (width, height, min_spp, rate) = (film.width, film.height, film.min_spp(), out.samples_per_second());
     let image = out.to_image(!a.no_error_bars).context("the rendered image")?;
-    // the films are no longer needed: the encoders' copies take their place, not their side
-    drop(out.film);
+    // what a later --resume or `montelux merge` needs (record.rs), for a render of one film
+    let attributes = if out.channels.is_plain() { RenderRecord::new(fingerprint, &world, &options, out.film, 0).attributes() } else { Vec::new() };
     drop(out.films);
     // both files, or neither: each is written in full to a temporary before either is renamed
     let encoding = WriteOptions::default();
-    write_images(&[(&exr_path, &image, &encoding), (&png_path, &image, &encoding)]).context("cannot write the image")?;
+    write_images_with(&[(&exr_path, &image, &encoding), (&png_path, &image, &encoding)], &attributes).context("cannot write the image")?;
     println!(
         "wrote {}, {} — {}×{}, {} spp (min {}), {}, {} Msamples/s, {}{}, {}",
         exr_path.display(),

@@ -15,8 +15,9 @@ use montelux::image::{self as img, WriteOptions};
 use montelux::mc::estimate::fmt_sig;
 use montelux::render::film::Reconstruction;
 use montelux::render::bands::{render_band, BandRunner};
+use montelux::render::record::{record_attributes, settings as record_settings, RenderRecord, SampleRange};
 use montelux::render::render_loop::render_with;
-use montelux::render::{render as engine_render, Progress, RenderOutput, RenderRequest, SamplerType, StopReason};
+use montelux::render::{Progress, RenderOutput, RenderRequest, SamplerType, StopReason};
 
 use crate::args::{check_scene_integrator, method_choice, positive_u32, seed_of};
 use crate::errors::value_error;
@@ -166,18 +167,29 @@ fn stop_token(s: StopReason) -> &'static str {
 #[pyclass(name = "Render", module = "montelux", frozen)]
 pub struct PyRender {
     out: RenderOutput,
+    /// Which scene, settings and samples (render/record.rs): written into a saved EXR so
+    /// that it can be resumed or merged; None for an integrator of several films.
+    record: Option<(u64, String, Vec<SampleRange>)>,
+    /// `method`'s text.
+    method: String,
     image: Py<PyAny>,
     stderr: Py<PyAny>,
     spp: Py<PyAny>,
 }
 
 impl PyRender {
+    fn with_record(mut self, record: Option<(u64, String, Vec<SampleRange>)>) -> PyRender {
+        self.record = record;
+        self
+    }
+
     fn new(py: Python<'_>, out: RenderOutput) -> PyResult<PyRender> {
         let (w, h) = (out.film.width as usize, out.film.height as usize);
         let image = PyArray1::from_vec(py, out.film.mean_rgb()).reshape([h, w, 3])?.into_any().unbind();
         let stderr = PyArray1::from_vec(py, out.film.stderr_rgb()).reshape([h, w, 3])?.into_any().unbind();
         let spp = PyArray1::from_vec(py, out.film.counts()).reshape([h, w])?.into_any().unbind();
-        Ok(PyRender { out, image, stderr, spp })
+        let method = out.method.name();
+        Ok(PyRender { out, record: None, method, image, stderr, spp })
     }
 
     fn mean_spp(&self) -> String {
@@ -281,7 +293,7 @@ impl PyRender {
     /// The estimator used, e.g. "path (max_depth 8)" or "direct (mis)".
     #[getter]
     fn method(&self) -> String {
-        self.out.method.name()
+        self.method.clone()
     }
 
     /// Write the render to an image file, atomically, in the format of its extension.
@@ -329,7 +341,11 @@ impl PyRender {
         let with_error = exr && self.out.film.has_error_bars();
         let image = self.out.to_image(with_error).map_err(|e| value_error(format!("{}: {e}", path.display())))?;
         let options = WriteOptions { exposure, png_bit_depth: bit_depth };
-        py.detach(|| img::write_image(&path, &image, &options)).map_err(crate::image::to_py)
+        let attributes = match (&self.record, exr) {
+            (Some((scene, settings, samples)), true) => record_attributes(*scene, settings, samples, &self.out.film),
+            _ => Vec::new(),
+        };
+        py.detach(|| img::write_images_with(&[(&path, &image, &options)], &attributes)).map_err(crate::image::to_py)
     }
 
     /// PNG bytes of the tone-mapped image: the engine's PNG, as `save("….png")` writes it
@@ -348,7 +364,7 @@ impl PyRender {
             "Render({}×{}, {}, {} spp (min {}), {} samples in {:.3} s ({} samples/s, {} passes), stopped: {}{conv}, mean relative stderr {:.3}%)",
             o.film.width,
             o.film.height,
-            o.method.name(),
+            self.method,
             self.mean_spp(),
             o.film.min_spp(),
             o.samples,
@@ -438,6 +454,19 @@ impl PyRender {
 ///     Called after every pass with a ``RenderProgress``. Returning ``False`` (any falsy
 ///     value but ``None``) stops the render after that pass (``stop_reason ==
 ///     "cancelled"``); if it raises, the render stops and the exception propagates.
+/// resume : str or path, optional
+///     Go on with a render saved by ``Render.save`` (an EXR of the same scene, parameters
+///     and settings): its seed and its next sample indices, up to ``spp`` (or for
+///     ``time_limit``); the result holds all its samples. Renders of other scenes or
+///     settings are refused, naming why.
+/// client : distributed.Client, optional
+///     Render on a Dask cluster (``pip install montelux[distributed]``): each pass is cut
+///     into bands of tile rows, rendered by the workers from the scene the client sends
+///     them once (they need not share its files), and merged in a fixed order, so the
+///     image, standard errors and spp equal those of the same call without ``client``, bit
+///     for bit. A lost worker costs only its tasks (Dask runs them again); progress,
+///     ``callback`` and Ctrl-C work as on one machine. ``threads`` is then refused (each
+///     worker renders on its own threads).
 ///
 /// Returns
 /// -------
@@ -489,7 +518,7 @@ impl PyRender {
 /// >>> r.method, r.stop_reason in ("target_error_reached", "max_spp_reached")
 /// ('direct (light)', True)
 #[pyfunction]
-#[pyo3(signature = (scene=None, spp=None, *, integrator=None, strategy=None, max_depth=None, rr_depth=None, seed=None, sampler=None, threads=None, target_error=None, target_fraction=None, max_spp=None, adaptive=false, reconstruction="splat", time_limit=None, error_bars=true, callback=None, _runner=None))]
+#[pyo3(signature = (scene=None, spp=None, *, integrator=None, strategy=None, max_depth=None, rr_depth=None, seed=None, sampler=None, threads=None, target_error=None, target_fraction=None, max_spp=None, adaptive=false, reconstruction="splat", time_limit=None, error_bars=true, callback=None, resume=None, _runner=None))]
 #[allow(clippy::too_many_arguments)]
 fn render(
     py: Python<'_>,
@@ -510,6 +539,7 @@ fn render(
     time_limit: Option<f64>,
     error_bars: bool,
     callback: Option<Bound<'_, PyAny>>,
+    resume: Option<PathBuf>,
     _runner: Option<Bound<'_, PyAny>>,
 ) -> PyResult<PyRender> {
     // cheap checks first, before any scene work
@@ -526,6 +556,10 @@ fn render(
             return Err(PyTypeError::new_err("`callback` must be callable (it is called with a RenderProgress after every pass)"));
         }
     }
+    let record = match &resume {
+        Some(path) => Some(py.detach(|| RenderRecord::read(path)).map_err(|e| value_error(format!("`resume`: {e}")))?),
+        None => None,
+    };
     let request = RenderRequest {
         method: choice,
         spp,
@@ -540,10 +574,20 @@ fn render(
         reconstruction: Some(reconstruction),
         without_error_bars: !error_bars,
     };
+    let mut request = request;
+    if let (Some(r), None) = (&record, request.seed) {
+        request.seed = r.seed();
+    }
+    let fingerprint = scene_fingerprint(py, scene)?;
 
     with_world(py, scene, |world| {
         check_scene_integrator(world, &request.method)?;
         let options = request.resolve(world).map_err(|e| value_error(e.to_string()))?;
+        let resume_film = match &record {
+            Some(r) => Some(r.resume_film(fingerprint, world, &options).map_err(|e| value_error(format!("`resume`: {e}")))?),
+            None => None,
+        };
+        let settings = record_settings(world, &options);
 
         let callback = callback.map(Bound::unbind);
         // the first exception of the callback or the runner, raised once the render is back
@@ -574,7 +618,7 @@ fn render(
                 })
             };
             match &runner {
-                None => engine_render(world, &options, &mut progress),
+                None => render_with(world, &options, None, resume_film, &mut progress),
                 Some((bands, pass_seconds, runner)) => {
                     // each pass's band tasks go to the Python runner (the Dask client), which
                     // returns their results in order
@@ -592,13 +636,17 @@ fn render(
                         })
                     };
                     let mut band_runner = BandRunner { bands: *bands, pass_seconds: *pass_seconds, execute };
-                    render_with(world, &options, Some(&mut band_runner), None, &mut progress)
+                    render_with(world, &options, Some(&mut band_runner), resume_film, &mut progress)
                 }
             }
         });
         let error = error.into_inner().unwrap_or_else(|p| p.into_inner());
         let out = result.map_err(|e| value_error(e.to_string()))?;
-        let r = PyRender::new(py, out)?;
+        let record = out.channels.is_plain().then(|| {
+            let until = if out.film.adaptive { out.film.tiles.iter().flat_map(|t| t.next_sample.iter().copied()).max().unwrap_or(0) } else { out.film.samples };
+            (fingerprint, settings, vec![SampleRange { seed: options.seed, from: 0, until }])
+        });
+        let r = PyRender::new(py, out)?.with_record(record);
         match error {
             None => Ok(r),
             Some(e) => {
@@ -612,6 +660,91 @@ fn render(
             }
         }
     })
+}
+
+/// The fingerprint of a `scene` argument (default: the built-in Cornell box).
+fn scene_fingerprint(py: Python<'_>, scene: Option<&Bound<'_, PyAny>>) -> PyResult<u64> {
+    let fp = match scene.and_then(|s| s.cast::<crate::scene::PyScene>().ok()) {
+        Some(s) => {
+            let scene = s.get();
+            py.detach(|| scene.fingerprint())
+        }
+        None => montelux::scene::Scene::cornell_box_with(&[]).map_err(|e| e.to_string()).and_then(|s| s.fingerprint()),
+    };
+    fp.map_err(value_error)
+}
+
+/// Merge renders saved by montelux (EXR files of one scene and settings, made with other
+/// seeds or disjoint sample ranges) into one, exactly.
+///
+/// The merged render is the render of all their samples: each pixel's estimate and standard
+/// error are those of the union of the samples (the films' sums fold exactly, as the
+/// renderer folds its own tiles), and its ``spp`` the sum. Renders of different scenes
+/// (their files and parameters), of different settings (size, film, filter, sampler,
+/// estimator) or holding the same samples twice are refused, naming why.
+///
+/// Parameters
+/// ----------
+/// *paths : str or path
+///     Two or more EXR files written by ``Render.save`` or ``montelux render``.
+/// output : str or path, optional
+///     Where to write the merged render (an ``.exr``, which can be merged or resumed again).
+///
+/// Returns
+/// -------
+/// Render
+///     The merged render (``time``, ``samples`` and ``passes`` are 0: nothing was rendered).
+///
+/// Raises
+/// ------
+/// ValueError
+///     Naming the file and the reason, for a file montelux did not render or renders that
+///     cannot be merged.
+///
+/// Examples
+/// --------
+/// >>> import montelux as ml
+/// >>> scene = ml.Scene.cornell_box(res=16)
+/// >>> ml.render(scene, spp=4, seed=1).save("a.exr")
+/// >>> ml.render(scene, spp=4, seed=2).save("b.exr")
+/// >>> m = ml.merge("a.exr", "b.exr", output="ab.exr")
+/// >>> int(m.spp.min())
+/// 8
+#[pyfunction]
+#[pyo3(signature = (*paths, output=None))]
+fn merge(py: Python<'_>, paths: Vec<PathBuf>, output: Option<PathBuf>) -> PyResult<PyRender> {
+    if paths.len() < 2 {
+        return Err(value_error(format!("merge needs two or more renders, got {}", paths.len())));
+    }
+    let merged = py
+        .detach(|| {
+            let mut merged = RenderRecord::read(&paths[0])?;
+            for p in &paths[1..] {
+                let r = RenderRecord::read(p)?;
+                merged.merge(&r).map_err(|e| format!("cannot merge {} into {}: {e}", p.display(), paths[0].display()))?;
+            }
+            Ok::<_, String>(merged)
+        })
+        .map_err(value_error)?;
+    let record = (merged.scene, merged.settings.clone(), merged.samples.clone());
+    let film = merged.film;
+    let out = RenderOutput {
+        film,
+        stop: StopReason::SamplesReached,
+        passes: 0,
+        seconds: 0.0,
+        samples: 0,
+        converged: None,
+        method: montelux::render::Method::Depth,
+        films: Vec::new(),
+        channels: Default::default(),
+    };
+    let mut r = PyRender::new(py, out)?.with_record(Some(record));
+    r.method = format!("merged from {} renders", paths.len());
+    if let Some(path) = output {
+        r.save(py, path, 0.0, 8)?;
+    }
+    Ok(r)
 }
 
 /// Render one band task of a distributed render (montelux/render_distributed.py) on this
@@ -631,6 +764,7 @@ fn render_band_task<'py>(py: Python<'py>, scene: &Bound<'py, PyAny>, request: &s
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(render_band_task, m)?)?;
+    m.add_function(wrap_pyfunction!(merge, m)?)?;
     m.add_class::<PyRender>()?;
     m.add_class::<PyProgress>()?;
     m.add_function(wrap_pyfunction!(render, m)?)?;

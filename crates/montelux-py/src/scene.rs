@@ -53,6 +53,8 @@ pub struct PyScene {
     /// given, and whether it is the built-in Cornell box.
     params: Vec<(String, String)>,
     builtin: bool,
+    /// The scene's fingerprint (scene/fingerprint.rs), computed on first use.
+    fingerprint: OnceLock<Result<u64, String>>,
     accel: OnceLock<Accel>,
     /// The scene compiled for rendering (render.rs), built on first use; Err: what the
     /// renderer cannot evaluate.
@@ -61,7 +63,12 @@ pub struct PyScene {
 
 impl PyScene {
     fn new(scene: Scene) -> PyScene {
-        PyScene { scene, params: Vec::new(), builtin: false, accel: OnceLock::new(), world: OnceLock::new() }
+        PyScene { scene, params: Vec::new(), builtin: false, fingerprint: OnceLock::new(), accel: OnceLock::new(), world: OnceLock::new() }
+    }
+
+    /// The scene's fingerprint, computed once (it reads the scene's files again).
+    pub(crate) fn fingerprint(&self) -> Result<u64, String> {
+        self.fingerprint.get_or_init(|| self.scene.fingerprint()).clone()
     }
 
     fn made_by(mut self, params: Vec<(String, String)>, builtin: bool) -> PyScene {

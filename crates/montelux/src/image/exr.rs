@@ -117,8 +117,43 @@ pub(crate) fn decode(path: &Path, bytes: Vec<u8>) -> Result<Image, ImageError> {
     Ok(Image { width, height, channels, data })
 }
 
+/// A header attribute of an EXR that montelux writes besides the channels (readers that do
+/// not know it skip it): text, or bytes (OpenEXR's untyped `bytes` attribute).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Attribute {
+    Text(String),
+    Bytes(Vec<u8>),
+}
+
+/// The attributes of the EXR at `path` that are text or bytes, by name (the layer's own).
+pub(crate) fn attributes(path: &Path, bytes: Vec<u8>) -> Result<Vec<(String, Attribute)>, ImageError> {
+    use ::exr::meta::attribute::AttributeValue;
+    check_declared_size(path, &bytes)?;
+    let meta = catch_unwind(AssertUnwindSafe(|| ::exr::meta::MetaData::read_from_buffered(Cursor::new(bytes), true)))
+        .map_err(|_| ImageError::format(path, "the OpenEXR decoder failed on this file"))?
+        .map_err(|e| ImageError::format(path, format!("not a readable OpenEXR file: {e}")))?;
+    let mut out = Vec::new();
+    for header in &meta.headers {
+        for (name, value) in header.own_attributes.other.iter().chain(&header.shared_attributes.other) {
+            let value = match value {
+                AttributeValue::Text(t) => Attribute::Text(t.to_string()),
+                AttributeValue::Bytes { bytes, .. } => Attribute::Bytes(bytes.to_vec()),
+                _ => continue,
+            };
+            out.push((name.to_string(), value));
+        }
+    }
+    out.sort_by(|a, b| a.0.cmp(&b.0));
+    Ok(out)
+}
+
 /// The EXR of `image` in a temporary beside `path` (atomic.rs), ready to be renamed.
 pub(crate) fn prepare(path: &Path, image: &Image) -> Result<atomic::Pending, ImageError> {
+    prepare_with(path, image, &[])
+}
+
+/// [`prepare`] with further header attributes.
+pub(crate) fn prepare_with(path: &Path, image: &Image, extra: &[(String, Attribute)]) -> Result<atomic::Pending, ImageError> {
     let c = image.channels.len();
     let mut list = Vec::with_capacity(c);
     for (k, name) in image.channels.iter().enumerate() {
@@ -128,7 +163,17 @@ pub(crate) fn prepare(path: &Path, image: &Image) -> Result<atomic::Pending, Ima
         let samples: Vec<f32> = image.data.iter().skip(k).step_by(c).copied().collect();
         list.push(AnyChannel::new(text, FlatSamples::F32(samples)));
     }
-    let layer = Layer::new(Vec2(image.width, image.height), LayerAttributes::default(), Encoding::SMALL_LOSSLESS, AnyChannels::sort(list.into()));
+    let mut attributes = LayerAttributes::default();
+    for (name, value) in extra {
+        use ::exr::meta::attribute::AttributeValue;
+        let key = Text::new_or_none(name).ok_or_else(|| ImageError::unsupported(path, format!("attribute name {name:?} is not valid in OpenEXR")))?;
+        let value = match value {
+            Attribute::Text(t) => AttributeValue::Text(Text::new_or_none(t).ok_or_else(|| ImageError::unsupported(path, format!("attribute {name:?}: not Latin-1 text")))?),
+            Attribute::Bytes(b) => AttributeValue::Bytes { type_hint: Text::from("montelux"), bytes: b.as_slice().into() },
+        };
+        attributes.other.insert(key, value);
+    }
+    let layer = Layer::new(Vec2(image.width, image.height), attributes, Encoding::SMALL_LOSSLESS, AnyChannels::sort(list.into()));
     let exr_image = ExrImage::from_layer(layer);
     atomic::prepare(path, |w| {
         exr_image.write().to_buffered(w).map_err(|e| match e {

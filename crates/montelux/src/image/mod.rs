@@ -32,6 +32,7 @@ pub mod ztest;
 use std::path::Path;
 
 use raster::{check_shape, names};
+pub use exr::Attribute;
 pub use raster::{Image, ImageError, WriteOptions, MAX_CHANNELS, MAX_DIMENSION, MAX_SAMPLES};
 pub use tonemap::{srgb_decode, srgb_encode};
 
@@ -109,6 +110,30 @@ pub fn encode_png(name: &Path, image: &Image, options: &WriteOptions) -> Result<
 pub fn write_images(files: &[(&Path, &Image, &WriteOptions)]) -> Result<(), ImageError> {
     let pending = files.iter().map(|(path, image, options)| prepare_image(path, image, options)).collect::<Result<Vec<_>, _>>()?;
     pending.into_iter().try_for_each(atomic::Pending::commit)
+}
+
+/// [`write_images`] with further header attributes in each EXR (exr.rs `Attribute`).
+pub fn write_images_with(files: &[(&Path, &Image, &WriteOptions)], exr_attributes: &[(String, Attribute)]) -> Result<(), ImageError> {
+    let pending = files
+        .iter()
+        .map(|(path, image, options)| match format_of(path, WRITE_FORMATS)? {
+            Format::Exr => {
+                check_shape(image.width, image.height, &image.channels)?;
+                exr::prepare_with(path, image, exr_attributes)
+            }
+            _ => prepare_image(path, image, options),
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    pending.into_iter().try_for_each(atomic::Pending::commit)
+}
+
+/// The text and bytes attributes of the EXR at `path` (what [`write_images_with`] wrote).
+pub fn read_exr_attributes(path: &Path) -> Result<Vec<(String, Attribute)>, ImageError> {
+    if format_of(path, ".exr")? != Format::Exr {
+        return Err(ImageError::Extension { path: path.to_path_buf(), ext: ext_of(path), expected: ".exr" });
+    }
+    let bytes = crate::input::read_bounded(path, crate::input::bounded::MAX_IMAGE_BYTES).map_err(|e| ImageError::io(path, e))?;
+    exr::attributes(path, bytes)
 }
 
 /// Check before any work that an image can be written to `path`: a format we write, not a

@@ -225,6 +225,14 @@ fn describe(adaptive: bool, error_bars: bool, splat: bool) -> String {
 }
 
 impl Film {
+    /// The film of a whole film's tiles, read without its scene (to merge files, record.rs):
+    /// its pixel values and state are exact; a splatted film's splat is the box, as it only
+    /// marks the reconstruction here (no sample is added to such a film).
+    pub fn from_tiles(set: TileSet) -> Film {
+        let splat = if set.splat { super::splat::Splat::new(crate::scene::sensor::RFilter::Box) } else { None };
+        Film { width: set.width, height: set.height, tiles_x: set.width.div_ceil(super::film::TILE_SIZE), adaptive: set.adaptive, splat, samples: set.samples, tiles: set.tiles }
+    }
+
     /// The whole store as bytes (module header).
     pub fn to_state(&self) -> Vec<u8> {
         TileSet::of(self, 0..self.tiles.len()).encode()

@@ -26,6 +26,7 @@ pub mod path;
 pub mod pixel_moments;
 pub mod probe;
 pub mod render_loop;
+pub mod record;
 pub mod request;
 pub mod sampler;
 pub mod sobol_sampler;

@@ -118,6 +118,8 @@ pub struct Scene {
     /// Every file the load read, the scene file first (includes, meshes, images, spectra):
     /// what another machine needs to load it too.
     pub files: Vec<PathBuf>,
+    /// A hash of the scene's text and parameters (fingerprint.rs).
+    pub origin: u64,
 }
 
 /// Counts and settings of a scene, for `montelux info` and `repr` in Python.

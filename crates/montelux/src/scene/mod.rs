@@ -7,6 +7,7 @@ pub mod color;
 pub mod description;
 pub mod emitters;
 pub mod error;
+pub mod fingerprint;
 pub mod films;
 pub mod integrators;
 pub mod load;

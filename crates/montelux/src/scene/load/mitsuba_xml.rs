@@ -122,7 +122,9 @@ fn load(text: &str, file: &Path, dir: &Path, options: &LoadOptions) -> SceneResu
     parser.check_params_used().map_err(|e| e.in_file(file))?;
     parser.final_search = search;
     parser.prop_names = HashSet::new();
-    Builder::new(&parser).build_scene()
+    let mut scene = Builder::new(&parser).build_scene()?;
+    scene.origin = crate::scene::fingerprint::of_text(text, options.params);
+    Ok(scene)
 }
 
 // ============================================================================================
@@ -1157,6 +1159,7 @@ impl<'p> Builder<'p> {
                 }
                 files
             },
+            origin: 0,
         })
     }
 
