@@ -44,13 +44,13 @@ _scenes_lock = threading.Lock()
 _passes = itertools.count()
 
 
-def _require_client(client: object) -> Any:
+def _require_client(client: object, check: bool = True) -> Any:
     """The ``distributed`` module, after checking ``client`` is one of its clients."""
     try:
         import distributed
     except ImportError as e:  # pragma: no cover - exercised by monkeypatching in the tests
-        raise ImportError(f"client= needs Dask's distributed scheduler: {EXTRA}") from e
-    if not isinstance(client, distributed.Client):
+        raise ImportError(f"rendering on a Dask cluster needs Dask's distributed scheduler: {EXTRA}") from e
+    if check and not isinstance(client, distributed.Client):
         raise TypeError(f"`client` must be a distributed.Client (from dask.distributed import Client), got {type(client).__name__}")
     return distributed
 
@@ -66,7 +66,11 @@ def pack_scene(scene: _core.Scene | None) -> dict[str, Any]:
         scene = _core.Scene.cornell_box()
     if not isinstance(scene, _core.Scene):
         raise TypeError(f"`scene` must be a montelux.Scene (ml.load_scene(path) or ml.Scene.cornell_box()), got {type(scene).__name__}")
-    recipe = scene._recipe()
+    return pack_recipe(scene._recipe())
+
+
+def pack_recipe(recipe: dict[str, Any]) -> dict[str, Any]:
+    """``pack_scene`` of a scene's recipe (``Scene._recipe()``)."""
     params = [tuple(p) for p in recipe["params"]]
     digest = hashlib.sha256(repr((recipe["builtin"], params)).encode())
     files: dict[str, bytes] = {}
@@ -141,6 +145,21 @@ class _DaskRunner:
             self.client.cancel(futures)
             raise
         return results
+
+
+def cli_runner(address: str, recipe: dict[str, Any]) -> _DaskRunner:
+    """The pass runner of ``montelux render --scheduler ADDRESS`` (the Rust command line calls
+    it through the Python package's ``montelux``): a client of that scheduler, the scene sent."""
+    distributed = _require_client(None, check=False)
+    try:
+        client = distributed.Client(address, timeout=30)
+    except (OSError, TimeoutError) as e:
+        raise OSError(f"cannot reach the Dask scheduler at {address}: {e}") from e
+    workers = client.nthreads()
+    if not workers:
+        raise ValueError(f"the Dask cluster at {address} has no workers (start some with `montelux worker {address}`)")
+    [packed] = client.scatter([pack_recipe(recipe)], broadcast=True, hash=False)
+    return _DaskRunner(client, packed, 2 * sum(workers.values()), PASS_SECONDS)
 
 
 def render_on(client: Any, scene: _core.Scene | None, spp: int | None, *, bands: int | None = None, pass_seconds: float = PASS_SECONDS, **options: Any) -> _core.Render:

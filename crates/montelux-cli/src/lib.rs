@@ -2,6 +2,7 @@
 //! every computation is the engine's. A library, so that the Rust binary (`main.rs`) and the
 //! Python package's `montelux` command (`montelux-py`) are the same program, flag for flag.
 
+pub mod cluster;
 mod defines;
 mod demo;
 mod expression;

@@ -105,6 +105,13 @@ pub struct RenderArgs {
     /// bit for bit; otherwise equal to rounding.
     #[arg(long, value_name = "FILE")]
     resume: Option<PathBuf>,
+    /// Render on the Dask cluster of this scheduler (tcp://host:8786): each pass's bands of
+    /// tile rows go to its workers, which load the scene from what this command sends them;
+    /// the image is the one this machine would render, bit for bit. Needs the Python
+    /// package's `montelux` (pip install montelux[distributed]); start workers with
+    /// `montelux worker tcp://host:8786` (or `dask worker`).
+    #[arg(long, value_name = "ADDRESS", conflicts_with = "threads")]
+    scheduler: Option<String>,
 }
 
 pub(crate) fn parse_integrator(s: &str) -> Result<IntegratorKind, String> {
@@ -354,7 +361,15 @@ pub fn run(a: &RenderArgs) -> Result<()> {
         }
         !cancelled
     };
-    let out = render_with(&world, &options, None, resume, &mut on_pass).with_context(|| format!("{scene_name}: cannot render"))?;
+    let mut cluster = match &a.scheduler {
+        Some(address) => {
+            let render = crate::cluster::ClusterRender { address, scene: &scene, params: &params, builtin: a.scene.is_none(), request: asked.to_text() };
+            Some(crate::cluster::runner(&render)?)
+        }
+        None => None,
+    };
+    let runner = cluster.as_deref_mut();
+    let out = render_with(&world, &options, runner, resume, &mut on_pass).with_context(|| format!("{scene_name}: cannot render"))?;
     bar.finish_and_clear();
 
     let film = &out.film;

@@ -188,10 +188,10 @@ pub fn render(world: &World, options: &RenderOptions, progress: &mut dyn FnMut(&
 /// and, with `resume`, continuing the film of an earlier render of the same scene and
 /// options from where it stopped (film_state.rs): its next sample indices are drawn, so the
 /// result is the render that had gone on.
-pub fn render_with(
+pub fn render_with<'s>(
     world: &World,
     options: &RenderOptions,
-    runner: Option<&mut dyn PassRunner>,
+    runner: Option<&mut (dyn PassRunner + 's)>,
     resume: Option<Film>,
     progress: &mut dyn FnMut(&Progress) -> bool,
 ) -> Result<RenderOutput, RenderError> {
@@ -205,18 +205,27 @@ pub fn render_with(
         }
         _ => None,
     };
-    let mut local;
-    let runner: &mut dyn PassRunner = match runner {
-        Some(r) => r,
+    match runner {
+        Some(r) => run_films(world, options, r, resume, progress),
         None => {
             let lane_scene = match options.kernel {
                 Kernel::Scalar => None,
                 Kernel::Lanes => Some(LaneScene::new(world, &options.method, options.sampler, options.adaptive && options.target_error.is_some())?),
             };
-            local = LocalRunner { world, lane_scene, pool: pool.as_ref(), windows: Vec::new() };
-            &mut local
+            let mut local = LocalRunner { world, lane_scene, pool: pool.as_ref(), windows: Vec::new() };
+            run_films(world, options, &mut local, resume, progress)
         }
-    };
+    }
+}
+
+/// The main film, then the further films of an aov or moment integrator.
+fn run_films(
+    world: &World,
+    options: &RenderOptions,
+    runner: &mut dyn PassRunner,
+    resume: Option<Film>,
+    progress: &mut dyn FnMut(&Progress) -> bool,
+) -> Result<RenderOutput, RenderError> {
     let mut out = run_passes(world, options, 0, runner, resume, progress)?;
     // the further films of aov / moment: the same samples, as many as the main film took
     for k in 0..options.channels.passes.len() {
