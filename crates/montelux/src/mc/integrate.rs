@@ -146,16 +146,18 @@ impl<'f, 'd> Sampler<'f, 'd> {
         Ok(Sampler { f, mapping, dim, outputs, u: Vec::new(), x: Vec::new(), pdf: Vec::new(), values: Vec::new(), evaluations: 0 })
     }
 
-    /// Add to `estimates` (one per output) the primary estimates at `count` unit-cube
-    /// points that `fill` writes (row-major).
+    /// The estimates (one per output) of the primary estimates at `count` unit-cube points
+    /// that `fill` writes (row-major): a function of those points alone, so a batch
+    /// evaluated anywhere (another thread, another machine) gives the same bits.
     ///
     /// Box domain: the points are written (and mapped onto the box in place) straight into
     /// the integrand's own buffer when it has one (`Integrand::eval_in_place`: the numpy
     /// array a Python integrand is called with), and its values are summed where it left
     /// them, in one pass that also checks that they are finite and scales them by |B|.
-    fn eval_fill(&mut self, count: usize, fill: &mut dyn FnMut(&mut [f64]), estimates: &mut [Estimate]) -> McResult<()> {
+    fn eval_fill(&mut self, count: usize, fill: &mut dyn FnMut(&mut [f64])) -> McResult<Vec<Estimate>> {
         let Sampler { f, mapping, dim, outputs, u, x, pdf, values, evaluations } = self;
         let (dim, k) = (*dim, *outputs);
+        let mut estimates = Vec::new();
         match mapping {
             Mapping::Box { lower, extent, volume, unit } => {
                 let mut to_box = |buf: &mut [f64]| {
@@ -170,7 +172,10 @@ impl<'f, 'd> Sampler<'f, 'd> {
                     }
                 };
                 let volume = *volume;
-                let mut take = |points: &[f64], vals: &[f64]| accumulate(estimates, vals, k, volume, Some((points, dim)));
+                let mut take = |points: &[f64], vals: &[f64]| {
+                    estimates = batch_estimates(vals, k, volume, Some((points, dim)))?;
+                    Ok(())
+                };
                 match f.eval_in_place(count, &mut to_box, &mut take) {
                     Some(r) => r?,
                     None => {
@@ -192,11 +197,11 @@ impl<'f, 'd> Sampler<'f, 'd> {
                 values.resize(count * k, 0.0);
                 eval_checked(&mut **f, x, dim, values, k)?;
                 divide_by_pdf(values, pdf, k);
-                accumulate(estimates, values, k, 1.0, None)?;
+                estimates = batch_estimates(values, k, 1.0, None)?;
             }
         }
         *evaluations += count as u64;
-        Ok(())
+        Ok(estimates)
     }
 
     /// Primary estimates at given points x of the domain.
@@ -242,18 +247,27 @@ fn divide_by_pdf(values: &mut [f64], pdf: &[f64], outputs: usize) {
     }
 }
 
-/// Add scale·values (row-major, `k` columns) to the per-component estimates: one pass per
-/// component (`Estimate::of_scaled`, about the running mean), merged by Chan's formula.
-/// With `check` = (the points, dim), a value that is not finite is an error naming its point
-/// (the first in row-major order), found by a second look only when a sum came out so.
-/// Finite values whose squares overflow are summed the two-pass way, as `add_all` does.
-fn accumulate(estimates: &mut [Estimate], values: &[f64], k: usize, scale: f64, check: Option<(&[f64], usize)>) -> McResult<()> {
+/// The per-component estimates of scale·values (row-major, `k` columns), a function of the
+/// values alone: one pass per component (`Estimate::of_scaled`, about the component's first
+/// value; again about the mean found when that first value lay more than 32 standard
+/// deviations from it, where the one-pass sums would lose digits). With `check` = (the
+/// points, dim), a value that is not finite is an error naming its point (the first in
+/// row-major order), found by a second look only when a sum came out so. Finite values
+/// whose squares overflow are summed the two-pass way, as `add_all` does.
+fn batch_estimates(values: &[f64], k: usize, scale: f64, check: Option<(&[f64], usize)>) -> McResult<Vec<Estimate>> {
     let mut batch = Vec::with_capacity(k);
-    for (c, e) in estimates.iter().enumerate() {
+    for c in 0..k {
         let col = &values[c.min(values.len())..];
-        let shift = if e.count() > 0 { e.mean() } else { col.first().map_or(0.0, |v| v * scale) };
+        let shift = col.first().map_or(0.0, |v| v * scale);
         match Estimate::of_scaled(col, k, scale, shift) {
-            Some(b) => batch.push(b),
+            Some(b) => {
+                let d = b.mean() - shift;
+                if b.count() > 1 && d * d > 1024.0 * b.variance() {
+                    batch.push(Estimate::of_scaled(col, k, scale, b.mean()).unwrap_or(b));
+                } else {
+                    batch.push(b);
+                }
+            }
             None => {
                 if let Some((points, dim)) = check {
                     check_finite("the integrand", points, dim, values, k)?;
@@ -263,8 +277,7 @@ fn accumulate(estimates: &mut [Estimate], values: &[f64], k: usize, scale: f64, 
             }
         }
     }
-    estimates.iter_mut().zip(&batch).for_each(|(e, b)| e.merge(b));
-    Ok(())
+    Ok(batch)
 }
 
 fn validate(opts: &Options) -> McResult<()> {
@@ -300,53 +313,275 @@ fn target_met(result: &Integral, opts: &Options) -> bool {
 
 /// Integrate `f` over `domain` with the given options; `density`, if given, is the
 /// importance-sampling density that points are drawn from.
+///
+/// The rounds of a [`Plan`], each batch evaluated here by a [`BatchEvaluator`]: the same
+/// plan with its batches evaluated elsewhere (`montelux.integrate(..., client=)` runs them
+/// on a Dask cluster) gives the same bits.
 pub fn integrate(f: &mut dyn Integrand, domain: &[(f64, f64)], density: Option<&mut dyn Density>, opts: &Options) -> McResult<Integral> {
     validate(opts)?;
     let start = Instant::now();
-    let mut sampler = Sampler::new(f, domain, density)?;
-    let has_target = opts.target_abs_error.is_some() || opts.target_rel_error.is_some();
-    let mut result =
-        if opts.method.is_randomised_qmc() { integrate_rqmc(&mut sampler, opts, has_target)? } else { integrate_independent(&mut sampler, opts, has_target)? };
+    let mut evaluator = BatchEvaluator::new(f, domain, density, opts.method)?;
+    let mut plan = Plan::new(domain.len(), opts)?;
+    while let Some(batches) = plan.next_round()? {
+        let results = batches.iter().map(|b| evaluator.eval(b)).collect::<McResult<Vec<_>>>()?;
+        plan.absorb(&results)?;
+    }
+    let mut result = plan.into_result()?;
     result.seconds = start.elapsed().as_secs_f64();
     Ok(result)
 }
 
-/// Independent points: every primary estimate is a unit; a target error keeps drawing.
-fn integrate_independent(s: &mut Sampler<'_, '_>, opts: &Options, has_target: bool) -> McResult<Integral> {
-    let dim = s.dim;
-    let points = PointSet::new(PointSetKind::Independent, dim, opts.max_n, opts.seed)?;
-    let mut estimates = vec![Estimate::new(); s.outputs];
-    let mut done = 0u64;
-    let mut goal = opts.n;
-    let mut result;
-    loop {
-        while done < goal {
-            let count = (goal - done).min(opts.batch as u64) as usize;
-            s.eval_fill(count, &mut |u| points.fill(0, done, u), &mut estimates)?;
-            done += count as u64;
-        }
-        result = Integral {
-            estimates: estimates.clone(),
-            n: done,
-            evaluations: s.evaluations,
-            units: done,
-            method: PointSetKind::Independent,
-            converged: None,
-            seconds: 0.0,
-        };
-        if !has_target {
-            break;
-        }
-        let met = target_met(&result, opts);
-        if met || done >= opts.max_n {
-            result.converged = Some(met);
-            break;
-        }
-        // Aim for the count the current variance says is needed (with 10% margin),
-        // at least doubling the batch we have and never past the maximum.
-        goal = next_goal(&result, opts, done).min(opts.max_n);
+/// One batch of an integration: the `count` points from index `start` of replicate
+/// `replicate` of the point set `PointSet::new(method, dim, design_size, seed)`, evaluated
+/// in one call of the integrand. Its estimates depend on nothing else.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Batch {
+    pub design_size: u64,
+    pub seed: u64,
+    pub replicate: u64,
+    pub start: u64,
+    pub count: u64,
+}
+
+/// Evaluates batches: the per-output estimates of f(x)/p(x) at a batch's points.
+pub struct BatchEvaluator<'f, 'd> {
+    sampler: Sampler<'f, 'd>,
+    method: PointSetKind,
+    /// The point set of the last batch, kept for the next one of the same set.
+    points: Option<PointSet>,
+}
+
+impl<'f, 'd> BatchEvaluator<'f, 'd> {
+    pub fn new(f: &'f mut dyn Integrand, domain: &[(f64, f64)], density: Option<&'d mut dyn Density>, method: PointSetKind) -> McResult<Self> {
+        Ok(BatchEvaluator { sampler: Sampler::new(f, domain, density)?, method, points: None })
     }
-    Ok(result)
+
+    /// The estimates (one per output of f) of the batch's primary estimates.
+    pub fn eval(&mut self, b: &Batch) -> McResult<Vec<Estimate>> {
+        if b.count == 0 {
+            return Err(McError::param("batch", "a batch needs at least one point"));
+        }
+        let count = usize::try_from(b.count).map_err(|_| McError::param("batch", format!("{} points do not fit in memory", b.count)))?;
+        let reuse = self.points.as_ref().is_some_and(|p| p.design_size() == b.design_size && p.seed() == b.seed);
+        if !reuse {
+            self.points = Some(PointSet::new(self.method, self.sampler.dim, b.design_size, b.seed)?);
+        }
+        let points = self.points.as_ref().expect("made above");
+        self.sampler.eval_fill(count, &mut |u| points.fill(b.replicate, b.start, u))
+    }
+
+    /// Integrand evaluations so far.
+    pub fn evaluations(&self) -> u64 {
+        self.sampler.evaluations
+    }
+}
+
+/// The rounds of an integration, without the integrand: which batches to evaluate, how
+/// their estimates merge, when to stop. Each round's batches are fixed by the options and
+/// the estimates of the rounds before; their estimates are merged in the order the round
+/// lists them (per replicate for randomised QMC), so where they were evaluated does not
+/// change a bit of the result.
+#[derive(Clone, Debug)]
+pub struct Plan {
+    opts: Options,
+    dim: usize,
+    has_target: bool,
+    /// Outputs of f, learned from the first batch's estimates.
+    outputs: Option<usize>,
+    evaluations: u64,
+    state: PlanState,
+    /// The round handed out and not yet absorbed.
+    pending: Option<Vec<Batch>>,
+    result: Option<Integral>,
+}
+
+#[derive(Clone, Debug)]
+enum PlanState {
+    /// Independent points: every primary estimate is a unit; a target error keeps drawing.
+    Independent { estimates: Vec<Estimate>, done: u64, goal: u64 },
+    /// Randomised QMC: R replicates, each a mean over its points; the error from their
+    /// spread. `sums[r]`: the running per-component estimates of replicate r.
+    Rqmc { per_replicate: u64, sums: Vec<Vec<Estimate>>, done_per_replicate: u64, round: u64, target_len: u64 },
+}
+
+impl Plan {
+    /// The plan of integrating a `dim`-dimensional integrand with `opts`.
+    pub fn new(dim: usize, opts: &Options) -> McResult<Plan> {
+        validate(opts)?;
+        if dim == 0 {
+            return Err(McError::param("domain", "is empty: give at least one interval (a, b)"));
+        }
+        let state = if opts.method.is_randomised_qmc() {
+            PlanState::Rqmc {
+                // at least n points in all: n rounded up to whole replicates
+                per_replicate: opts.n.div_ceil(opts.replicates),
+                sums: vec![Vec::new(); opts.replicates as usize],
+                done_per_replicate: 0,
+                round: 0,
+                target_len: 0,
+            }
+        } else {
+            PlanState::Independent { estimates: Vec::new(), done: 0, goal: opts.n }
+        };
+        let has_target = opts.target_abs_error.is_some() || opts.target_rel_error.is_some();
+        Ok(Plan { opts: opts.clone(), dim, has_target, outputs: None, evaluations: 0, state, pending: None, result: None })
+    }
+
+    pub fn options(&self) -> &Options {
+        &self.opts
+    }
+
+    /// The batches of the next round, in merge order; None once the integration is done.
+    /// Asked again before `absorb`, it gives the same round.
+    pub fn next_round(&mut self) -> McResult<Option<Vec<Batch>>> {
+        if self.result.is_some() {
+            return Ok(None);
+        }
+        if let Some(p) = &self.pending {
+            return Ok(Some(p.clone()));
+        }
+        let (opts, dim) = (&self.opts, self.dim);
+        let batch = opts.batch as u64;
+        let mut batches = Vec::new();
+        match &mut self.state {
+            PlanState::Independent { done, goal, .. } => {
+                let mut at = *done;
+                while at < *goal {
+                    let count = (*goal - at).min(batch);
+                    batches.push(Batch { design_size: opts.max_n, seed: opts.seed, replicate: 0, start: at, count });
+                    at += count;
+                }
+            }
+            PlanState::Rqmc { per_replicate, sums, done_per_replicate, round, target_len } => {
+                let r = opts.replicates;
+                let extensible = opts.method.is_extensible();
+                // Fixed-size designs start afresh each round (a design is not extensible): a
+                // new seed per round keeps rounds independent.
+                let seed = if extensible { opts.seed } else { super::rng::hash_words(&[opts.seed, *round]) };
+                let design_size = if extensible { (opts.max_n / r).max(*per_replicate) } else { *per_replicate };
+                let points = PointSet::new(opts.method, dim, design_size, seed)?;
+                *target_len = points.design_len().unwrap_or(*per_replicate);
+                if !extensible {
+                    sums.iter_mut().for_each(|v| v.iter_mut().for_each(|e| *e = Estimate::new()));
+                    *done_per_replicate = 0;
+                }
+                for replicate in 0..r {
+                    let mut at = *done_per_replicate;
+                    while at < *target_len {
+                        let count = (*target_len - at).min(batch);
+                        batches.push(Batch { design_size, seed, replicate, start: at, count });
+                        at += count;
+                    }
+                }
+            }
+        }
+        self.pending = Some(batches.clone());
+        Ok(Some(batches))
+    }
+
+    /// Take the round's results, one per batch in the order `next_round` gave them (each
+    /// the estimates per output of f), and decide what comes next.
+    pub fn absorb(&mut self, results: &[Vec<Estimate>]) -> McResult<()> {
+        let Some(batches) = self.pending.take() else {
+            return Err(McError::param("results", "no round is waiting for results (call next_round first)"));
+        };
+        if results.len() != batches.len() {
+            let (got, want) = (results.len(), batches.len());
+            self.pending = Some(batches);
+            return Err(McError::param("results", format!("{got} batch results for a round of {want} batches")));
+        }
+        let outputs = match self.outputs {
+            Some(k) => k,
+            None => results.first().map_or(0, Vec::len),
+        };
+        let misfit = batches.iter().zip(results).find(|(b, e)| outputs == 0 || e.len() != outputs || e.iter().any(|e| e.count() != b.count));
+        if let Some((b, e)) = misfit {
+            let reason = format!("gave a batch {} estimates of {} points, expected {outputs} of {}", e.len(), e.first().map_or(0, Estimate::count), b.count);
+            self.pending = Some(batches);
+            return Err(McError::param("f", reason));
+        }
+        self.outputs = Some(outputs);
+        self.evaluations += batches.iter().map(|b| b.count).sum::<u64>();
+        let (opts, has_target, evaluations) = (&self.opts, self.has_target, self.evaluations);
+        match &mut self.state {
+            PlanState::Independent { estimates, done, goal } => {
+                estimates.resize(outputs, Estimate::new());
+                for e in results {
+                    estimates.iter_mut().zip(e).for_each(|(a, b)| a.merge(b));
+                }
+                *done = *goal;
+                let mut result = Integral {
+                    estimates: estimates.clone(),
+                    n: *done,
+                    evaluations,
+                    units: *done,
+                    method: PointSetKind::Independent,
+                    converged: None,
+                    seconds: 0.0,
+                };
+                if !has_target {
+                    self.result = Some(result);
+                    return Ok(());
+                }
+                let met = target_met(&result, opts);
+                if met || *done >= opts.max_n {
+                    result.converged = Some(met);
+                    self.result = Some(result);
+                    return Ok(());
+                }
+                // Aim for the count the current variance says is needed (with 10% margin),
+                // at least doubling the count we have and never past the maximum.
+                *goal = next_goal(&result, opts, *done).min(opts.max_n);
+            }
+            PlanState::Rqmc { per_replicate, sums, done_per_replicate, round, target_len } => {
+                let r = opts.replicates;
+                let extensible = opts.method.is_extensible();
+                sums.iter_mut().for_each(|v| v.resize(outputs, Estimate::new()));
+                for (b, e) in batches.iter().zip(results) {
+                    sums[b.replicate as usize].iter_mut().zip(e).for_each(|(a, b)| a.merge(b));
+                }
+                *done_per_replicate = *target_len;
+                let estimates: Vec<Estimate> = (0..outputs)
+                    .map(|c| {
+                        let mut e = Estimate::new();
+                        sums.iter().for_each(|rep| e.add(rep[c].mean()));
+                        e
+                    })
+                    .collect();
+                let mut result = Integral { estimates, n: *done_per_replicate * r, evaluations, units: r, method: opts.method, converged: None, seconds: 0.0 };
+                if !has_target {
+                    self.result = Some(result);
+                    return Ok(());
+                }
+                let met = target_met(&result, opts);
+                let next = (*per_replicate * 2).min(opts.max_n / r);
+                // Extending a sequence re-uses its points; a fixed design starts afresh each round.
+                let within_budget = if extensible { next * r <= opts.max_n } else { evaluations + next * r <= opts.max_n };
+                if met || next <= *per_replicate || !within_budget {
+                    result.converged = Some(met);
+                    self.result = Some(result);
+                    return Ok(());
+                }
+                *per_replicate = next;
+                *round += 1;
+            }
+        }
+        Ok(())
+    }
+
+    /// Whether the integration is done (`result` is ready).
+    pub fn is_done(&self) -> bool {
+        self.result.is_some()
+    }
+
+    /// The integral, once `next_round` has said None (`seconds` is left 0).
+    pub fn result(&self) -> Option<&Integral> {
+        self.result.as_ref()
+    }
+
+    pub fn into_result(self) -> McResult<Integral> {
+        self.result.ok_or_else(|| McError::param("plan", "the integration is not finished: evaluate the rounds of next_round first"))
+    }
 }
 
 /// The count at which the error target would be met if the variance stays as estimated.
@@ -363,61 +598,6 @@ fn next_goal(result: &Integral, opts: &Options, done: u64) -> u64 {
     ((done as f64) * ratio).ceil() as u64
 }
 
-/// Randomised QMC: R replicates, each a mean over its points; the error from their spread.
-fn integrate_rqmc(s: &mut Sampler<'_, '_>, opts: &Options, has_target: bool) -> McResult<Integral> {
-    let dim = s.dim;
-    let r = opts.replicates;
-    let extensible = opts.method.is_extensible();
-    // at least n points in all: n rounded up to whole replicates
-    let mut per_replicate = opts.n.div_ceil(r);
-    // Running per-replicate, per-component means of the primary estimates.
-    let mut sums: Vec<Vec<Estimate>> = vec![vec![Estimate::new(); s.outputs]; r as usize];
-    let mut done_per_replicate = 0u64;
-    let mut round = 0u64;
-    loop {
-        // Fixed-size designs start afresh each round (a design is not extensible): a new
-        // seed per round keeps rounds independent.
-        let seed = if extensible { opts.seed } else { super::rng::hash_words(&[opts.seed, round]) };
-        let points = PointSet::new(opts.method, dim, if extensible { (opts.max_n / r).max(per_replicate) } else { per_replicate }, seed)?;
-        let target_len = points.design_len().unwrap_or(per_replicate);
-        if !extensible {
-            sums.iter_mut().for_each(|v| v.iter_mut().for_each(|e| *e = Estimate::new()));
-            done_per_replicate = 0;
-        }
-        for (rep, rep_sums) in sums.iter_mut().enumerate() {
-            let mut at = done_per_replicate;
-            while at < target_len {
-                let count = (target_len - at).min(opts.batch as u64) as usize;
-                s.eval_fill(count, &mut |u| points.fill(rep as u64, at, u), rep_sums)?;
-                at += count as u64;
-            }
-        }
-        done_per_replicate = target_len;
-        let estimates: Vec<Estimate> = (0..s.outputs)
-            .map(|c| {
-                let mut e = Estimate::new();
-                sums.iter().for_each(|rep| e.add(rep[c].mean()));
-                e
-            })
-            .collect();
-        let mut result =
-            Integral { estimates, n: done_per_replicate * r, evaluations: s.evaluations, units: r, method: opts.method, converged: None, seconds: 0.0 };
-        if !has_target {
-            return Ok(result);
-        }
-        let met = target_met(&result, opts);
-        let next = (per_replicate * 2).min(opts.max_n / r);
-        // Extending a sequence re-uses its points; a fixed design starts afresh each round.
-        let within_budget = if extensible { next * r <= opts.max_n } else { s.evaluations + next * r <= opts.max_n };
-        if met || next <= per_replicate || !within_budget {
-            result.converged = Some(met);
-            return Ok(result);
-        }
-        per_replicate = next;
-        round += 1;
-    }
-}
-
 /// The secondary estimator on given points x_i of the domain (the lecture's worked example):
 /// (1/N) Σ f(x_i)/p(x_i) with p the density's pdf, or 1/|B| without one.
 pub fn integrate_points(f: &mut dyn Integrand, domain: &[(f64, f64)], density: Option<&mut dyn Density>, points: &[f64]) -> McResult<Integral> {
@@ -430,10 +610,9 @@ pub fn integrate_points(f: &mut dyn Integrand, domain: &[(f64, f64)], density: O
     if let Some(i) = points.iter().position(|v| !v.is_finite()) {
         return Err(McError::param("points", format!("value {} at index {i} is not finite", points[i])));
     }
-    let mut estimates = vec![Estimate::new(); s.outputs];
     let k = s.outputs;
     let values = s.eval_points(points)?;
-    accumulate(&mut estimates, values, k, 1.0, None)?;
+    let estimates = batch_estimates(values, k, 1.0, None)?;
     let n = (points.len() / dim) as u64;
     Ok(Integral { estimates, n, evaluations: n, units: n, method: PointSetKind::Independent, converged: None, seconds: start.elapsed().as_secs_f64() })
 }
@@ -575,6 +754,76 @@ mod tests {
         let exact = Estimate::of(&u.iter().map(|&x| f(&[x])).collect::<Vec<_>>());
         assert!((r.mean(0) - exact.mean()).abs() <= 2.0 * f64::EPSILON * 1e8);
         assert!((r.estimates[0].m2() / exact.m2() - 1.0).abs() < 1e-6, "{} vs {}", r.estimates[0].m2(), exact.m2());
+    }
+
+    /// The estimates' bits, for comparisons that a -0.0 or a last ulp would fail.
+    fn bits(es: &[Estimate]) -> Vec<(u64, u64, u64)> {
+        es.iter().map(|e| (e.count(), e.mean().to_bits(), e.m2().to_bits())).collect()
+    }
+
+    #[test]
+    fn a_plan_evaluated_elsewhere_in_any_order_gives_the_same_bits() {
+        // What integrate(..., client=) does: each batch by an evaluator of its own (here the
+        // last batch first), its estimates sent as (count, mean, M2), merged by the plan in
+        // its order, rounds decided by the plan, including target-error rounds.
+        let d = [(1.0, 3.0), (-1.0, 0.5)];
+        let f = |x: &[f64]| x[0] * x[1].sin() + 2.0;
+        let cases = [
+            (PointSetKind::Independent, Some(2e-3)),
+            (PointSetKind::Sobol, Some(1e-7)),
+            (PointSetKind::Stratified, Some(1e-5)),
+            (PointSetKind::Halton, None),
+            (PointSetKind::LatinHypercube, None),
+            (PointSetKind::SobolLms, None),
+        ];
+        for (method, target) in cases {
+            let opts = Options { method, n: 5000, seed: 9, batch: 700, target_rel_error: target, max_n: 1 << 19, ..Options::default() };
+            let whole = integrate(&mut FnIntegrand::new(2, f), &d, None, &opts).unwrap();
+            let mut plan = Plan::new(2, &opts).unwrap();
+            let mut rounds = 0;
+            while let Some(batches) = plan.next_round().unwrap() {
+                let mut results = vec![Vec::new(); batches.len()];
+                for (i, b) in batches.iter().enumerate().rev() {
+                    let mut g = FnIntegrand::new(2, f);
+                    let mut ev = BatchEvaluator::new(&mut g, &d, None, method).unwrap();
+                    results[i] = ev.eval(b).unwrap().iter().map(|e| Estimate::from_parts(e.count(), e.mean(), e.m2())).collect();
+                }
+                plan.absorb(&results).unwrap();
+                rounds += 1;
+            }
+            let split = plan.into_result().unwrap();
+            assert_eq!(bits(&split.estimates), bits(&whole.estimates), "{method:?}");
+            assert_eq!((split.n, split.evaluations, split.units, split.converged), (whole.n, whole.evaluations, whole.units, whole.converged), "{method:?}");
+            assert!(target.is_none() || rounds > 1, "{method:?}: {rounds} round(s)");
+        }
+    }
+
+    #[test]
+    fn a_plan_refuses_results_that_do_not_fit_its_round() {
+        let opts = Options { n: 1000, batch: 300, ..Options::default() };
+        let mut plan = Plan::new(1, &opts).unwrap();
+        assert!(plan.absorb(&[]).is_err(), "no round handed out yet");
+        let round = plan.next_round().unwrap().unwrap();
+        assert_eq!(round.iter().map(|b| (b.start, b.count)).collect::<Vec<_>>(), [(0, 300), (300, 300), (600, 300), (900, 100)]);
+        assert_eq!(plan.next_round().unwrap().unwrap(), round, "asked again, the same round");
+        let one = vec![Estimate::of(&[1.0; 300])];
+        assert!(plan.absorb(&[one.clone(), one.clone()]).is_err());
+        assert!(plan.absorb(&[one.clone(), one.clone(), one.clone(), one.clone()]).is_err(), "the last batch has 100 points");
+        let last = vec![Estimate::of(&[1.0; 100])];
+        plan.absorb(&[one.clone(), one.clone(), one, last]).unwrap();
+        assert!(plan.next_round().unwrap().is_none());
+        assert_eq!(plan.into_result().unwrap().mean(0), 1.0);
+    }
+
+    #[test]
+    fn a_batch_whose_first_value_is_far_out_is_summed_again_about_its_mean() {
+        let mut rng = crate::mc::rng::Pcg32::new(1, 2);
+        let mut values: Vec<f64> = (0..10_000).map(|_| 1e3 + rng.next_f64()).collect();
+        values[0] = 1e9;
+        let e = batch_estimates(&values, 1, 1.0, None).unwrap();
+        let exact = Estimate::of(&values);
+        assert!((e[0].mean() / exact.mean() - 1.0).abs() < 1e-14);
+        assert!((e[0].m2() / exact.m2() - 1.0).abs() < 1e-12, "{} vs {}", e[0].m2(), exact.m2());
     }
 
     #[test]
