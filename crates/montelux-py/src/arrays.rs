@@ -63,7 +63,9 @@ pub fn vector<'py>(py: Python<'py>, obj: &Bound<'py, PyAny>, name: &str) -> PyRe
     if ndim != 1 {
         return Err(value_error(format!("`{name}` must be one-dimensional, got {ndim} dimensions")));
     }
-    let arr = np.call_method1("ascontiguousarray", (arr,))?;
+    // C-contiguous and aligned (an array unpickled from an out-of-band buffer, as Dask
+    // sends them, or made by frombuffer at an odd offset, may be misaligned)
+    let arr = np.call_method1("require", (arr, py.None(), "CA"))?;
     let arr = arr.cast::<PyArray1<f64>>().map_err(|e| value_error(format!("`{name}`: {e}")))?;
     let ro = arr.readonly();
     copy_of(ro.as_slice().map_err(|e| value_error(format!("`{name}`: {e}")))?, name)
@@ -88,7 +90,7 @@ pub fn matrix<'py>(py: Python<'py>, obj: &Bound<'py, PyAny>, name: &str) -> PyRe
         [h, w] => (*h, *w),
         _ => return Err(value_error(format!("`{name}` must be two-dimensional, got shape {shape:?}"))),
     };
-    let arr = np.call_method1("ascontiguousarray", (arr,))?;
+    let arr = np.call_method1("require", (arr, py.None(), "CA"))?;
     let arr = arr.cast::<PyArray2<f64>>().map_err(|e| value_error(format!("`{name}`: {e}")))?;
     let ro = arr.readonly();
     let _ = ro.shape();

@@ -11,6 +11,11 @@ use montelux::mc::integrate::Density;
 use crate::arrays::{matrix, rows, to_array, vector};
 use crate::errors::{to_py_err, value_error};
 
+/// What `__reduce__` gives pickle: a callable that makes the object again, and its arguments.
+type Reduced<'py, Args> = (Bound<'py, PyAny>, Args);
+/// The domain of a 2-D density, as its constructor takes it.
+type Domain2 = Vec<(f64, f64)>;
+
 fn uniforms(py: Python<'_>, u: &Bound<'_, PyAny>, cols: usize) -> PyResult<(Vec<f64>, bool)> {
     if let Ok(x) = u.extract::<f64>() {
         return Ok((vec![x], true));
@@ -402,6 +407,13 @@ impl PyPiecewise1D {
     fn __repr__(&self) -> String {
         format!("Piecewise1D(n={}, range=[{}, {}])", self.inner.len(), self.inner.min(), self.inner.max())
     }
+    /// Pickling (Dask sends a density to its workers so): the weights and interval it was
+    /// made from, which make the same density again.
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Reduced<'py, (Bound<'py, PyAny>, f64, f64)>> {
+        let me = slf.borrow();
+        let weights = PyArray1::from_slice(slf.py(), me.inner.func()).into_any();
+        Ok((slf.get_type().into_any(), (weights, me.inner.min(), me.inner.max())))
+    }
 }
 
 /// A piecewise-constant density on a rectangle, e.g. an image or an environment map.
@@ -572,6 +584,12 @@ impl PyPiecewise2D {
     }
     fn __repr__(&self) -> String {
         format!("Piecewise2D(shape=({}, {}))", self.inner.height(), self.inner.width())
+    }
+    /// Pickling: the image and domain it was made from.
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Reduced<'py, (Bound<'py, PyAny>, Domain2)>> {
+        let me = slf.borrow();
+        let image = to_array(slf.py(), me.inner.values().to_vec(), me.inner.width(), false)?;
+        Ok((slf.get_type().into_any(), (image, me.inner.domain().to_vec())))
     }
 }
 
@@ -775,6 +793,15 @@ impl PyAnalytic {
     }
     fn __repr__(&self) -> String {
         format!("Analytic({:?})", self.inner)
+    }
+    /// Pickling: the constructor and the parameters it was made with.
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Reduced<'py, Bound<'py, pyo3::types::PyTuple>>> {
+        let (name, args) = match slf.borrow().inner {
+            Analytic1D::Power { exponent } => ("power", vec![exponent]),
+            Analytic1D::Exponential { rate, max } => ("exponential", vec![rate, max]),
+            Analytic1D::Linear { a, b } => ("linear", vec![a, b]),
+        };
+        Ok((slf.get_type().getattr(name)?, pyo3::types::PyTuple::new(slf.py(), args)?))
     }
 }
 

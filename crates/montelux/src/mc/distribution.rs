@@ -605,6 +605,10 @@ impl Piecewise2D {
     pub fn domain(&self) -> [(f64, f64); 2] {
         self.domain
     }
+    /// The values it was made from, `values[row * width + col]`.
+    pub fn values(&self) -> &[f64] {
+        &self.values
+    }
 }
 
 #[cfg(test)]
