@@ -1,6 +1,7 @@
 # Sourced: make and activate the project's virtual environment with what the build and
 # the tests need: requirements-dev.txt (numpy, pytest, maturin, scipy for reference values,
-# ruff and mypy at pinned versions). It is installed again whenever that file changes.
+# dask and distributed for the cluster tests, ruff and mypy at pinned versions). It is
+# installed again whenever that file changes (a copy in .venv is compared with it).
 if [ ! -x .venv/bin/python ]; then
   python3 -m venv .venv
 fi

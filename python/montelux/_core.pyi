@@ -119,6 +119,35 @@ def integrate(
     batch: int = 65_536,
 ) -> Integral: ...
 
+# the rounds of ``integrate`` without the integrand, and the batches' estimates on a worker
+# (montelux.integrate_distributed: ``integrate(..., client=)``); a batch is
+# (design_size, seed, replicate, start, count)
+_Batch = tuple[int, int, int, int, int]
+
+@final
+class _IntegratePlan:
+    def __new__(
+        cls,
+        domain: _Domain,
+        n: int = 100_000,
+        method: str = "independent",
+        seed: int = 0,
+        replicates: int = 8,
+        target_abs_error: float | None = None,
+        target_rel_error: float | None = None,
+        max_n: int | None = None,
+        batch: int = 65_536,
+    ) -> _IntegratePlan: ...
+    @property
+    def method(self) -> str: ...
+    def next_round(self) -> list[_Batch] | None: ...
+    def absorb(self, results: bytes) -> None: ...
+    def result(self) -> Integral: ...
+
+def _integrate_batches(
+    f: _Integrand, domain: _Domain, method: str, batches: Sequence[_Batch], density: object | None = None
+) -> bytes: ...
+
 @final
 class QuadratureResult:
     @property

@@ -3,11 +3,13 @@
 
 use numpy::{PyArray1, PyArray2, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::prelude::*;
+use pyo3::types::PyBytes;
 
 use montelux::mc::error::{McError, McResult};
 use montelux::mc::estimate::fmt_sig;
+use montelux::mc::estimate::Estimate;
 use montelux::mc::integrand::{Integrand, TakeBatch};
-use montelux::mc::integrate::{integrate as mc_integrate, integrate_points, Density, Integral, Options};
+use montelux::mc::integrate::{integrate as mc_integrate, integrate_points, Batch, BatchEvaluator, Density, Integral, Options, Plan};
 use montelux::mc::quadrature::{quadrature as mc_quadrature, Rule};
 use montelux::mc::sequence::{PointSet, PointSetKind};
 
@@ -379,118 +381,8 @@ impl PyIntegral {
     }
 }
 
-/// Estimate the integral of ``f`` over a box by Monte Carlo or randomised QMC.
-///
-/// The estimate is (1/N) Σ f(xᵢ)/p(xᵢ): p = 1/|B| for points spread over the box B by
-/// ``method``, or the pdf of ``density`` (importance sampling). Independent sampling
-/// reports s/√N over the N values f(xᵢ)/p(xᵢ). The randomised QMC methods (every method
-/// but ``"independent"``) take their error bar from ``replicates`` independent
-/// randomisations: the estimate is the mean of the replicate means, with standard error
-/// s_R/√R and a Student-t interval on R − 1 degrees of freedom. With a target error, the
-/// number of points grows until the reported standard error meets it or ``max_n`` is
-/// reached. The points are generated in Rust; only ``f`` runs in Python.
-///
-/// Parameters
-/// ----------
-/// f : callable
-///     The vectorised integrand: called with a float64 array of shape (m, d), m ≤
-///     ``batch`` points of the domain (d = ``len(domain)``), it returns shape (m,), or
-///     (m, k) to estimate k integrals at once. Called once first at a single point (the
-///     domain's centre, or the first of ``points``) to learn k.
-/// domain : sequence of (float, float)
-///     The box [a₁, b₁] × … × [a_d, b_d] as d pairs (a, b), finite with a < b, e.g.
-///     ``[(0, 1)] * 3``.
-/// n : int, default 100000
-///     Number of integrand evaluations (with a target error: in the first round). For
-///     randomised QMC, ``n // replicates`` points per replicate (``"stratified"`` uses the
-///     largest grid of at most that many cells).
-/// method : str, default "independent"
-///     The points: ``"independent"`` (i.i.d. uniform; also ``"mc"``, ``"random"``),
-///     ``"stratified"`` (jittered; also ``"jittered"``), ``"lhs"`` (Latin hypercube; also
-///     ``"latin-hypercube"``), ``"halton"`` (randomly permuted digits), ``"sobol"``
-///     (Owen-scrambled) or ``"sobol-lms"`` (linear matrix scramble and digital shift: best
-///     on smooth low-dimensional integrands). With ``density`` they are the uniforms
-///     passed to ``density.sample``.
-/// seed : int, default 0
-///     Seed of the random numbers (an integer in [0, 2**64)); the same seed and options
-///     give the same estimate.
-/// replicates : int, default 8
-///     Independent randomisations for the randomised QMC methods (at least 2, and at most
-///     ``n``); not used by ``"independent"``.
-/// target_abs_error : float, optional
-///     Stop once the standard error (the largest over components) is at most this.
-/// target_rel_error : float, optional
-///     Stop once the standard error relative to |mean| (the largest over components) is
-///     at most this. With either target, independent sampling goes on drawing (at least
-///     doubling the count each round, more where the variance says so) and randomised QMC
-///     doubles the points per replicate; ``Integral.converged`` says whether it was met.
-/// max_n : int, optional
-///     Most evaluations of a target-error run (default ``max(2**30, n)``); must be ≥ ``n``.
-/// density : object, optional
-///     The importance-sampling density: a ``Piecewise1D``, ``Piecewise2D`` or ``Analytic``
-///     (evaluated natively), or any object with vectorised ``sample(u)`` (uniforms of
-///     shape (m, d), (m,) when d = 1, to points of the same shape) and ``pdf(x)`` (points to
-///     densities of shape (m,)). Its pdf is with respect to volume, must be positive and
-///     finite wherever it samples, and its dimension must be d.
-/// points : array_like, optional
-///     Given points of the domain, shape (m, d) (or (m,) when d = 1): the estimate is then
-///     (1/m) Σ f(xᵢ)/p(xᵢ) at exactly these points, with p as above (the lecture's worked
-///     example), and ``method``, ``seed``, ``replicates``, the targets and ``max_n`` are
-///     not used.
-/// batch : int, default 65536
-///     Most points per call of ``f`` (bounds the memory used).
-///
-/// Returns
-/// -------
-/// Integral
-///     The estimate (``.mean``), its error (``.stderr``, ``.ci()``), the counts (``.n``,
-///     ``.evaluations``, ``.units``) and whether a target was met (``.converged``).
-///
-/// Raises
-/// ------
-/// ValueError
-///     For bad input, naming the parameter: an empty or reversed domain, ``n`` or
-///     ``batch`` < 1, an unknown ``method``, too few ``replicates``, ``max_n`` < ``n``,
-///     ``f`` not callable or returning the wrong shape or a NaN or infinite value, a
-///     density of the wrong dimension or with a pdf ≤ 0 where it samples, ``points`` of the
-///     wrong shape or not finite.
-/// Exception
-///     An exception raised by ``f`` (or by a Python ``density``) reaches the caller
-///     unchanged.
-///
-/// See Also
-/// --------
-/// quadrature : Deterministic tensor-product rules.
-/// points : The point sets themselves.
-/// convergence_study : RMSE against N over independent seeds.
-///
-/// Examples
-/// --------
-/// >>> import numpy as np
-/// >>> import montelux as ml
-/// >>> est = ml.integrate(lambda x: 5 * x[:, 0] ** 4, domain=[(0, 1)], n=100_000, seed=1)
-/// >>> print(est)
-/// 0.99691 ± 0.0042 (95% CI [0.98866, 1.0052], n=100000)
-///
-/// Randomised QMC with a relative-error target, in six dimensions:
-///
-/// >>> f = lambda x: np.prod(1 + 0.5 * np.cos(2 * np.pi * x), axis=1)
-/// >>> r = ml.integrate(f, domain=[(0, 1)] * 6, method="sobol", n=4096, target_rel_error=1e-3)
-/// >>> r.converged, r.units
-/// (True, 8)
-///
-/// Importance sampling with a density proportional to f is exact:
-///
-/// >>> r = ml.integrate(lambda x: 5 * x[:, 0] ** 4, domain=[(0, 1)], n=1000,
-/// ...                  density=ml.Analytic.power(4))
-/// >>> round(r.mean, 12), round(r.stderr, 12)
-/// (1.0, 0.0)
-///
-/// The estimate at given points:
-///
-/// >>> x = np.array([[0.86], [0.41], [0.02], [0.38]])
-/// >>> round(ml.integrate(lambda x: 5 * x[:, 0] ** 4, domain=[(0, 1)], points=x).mean, 2)
-/// 0.75
+/// The engine of ``montelux.integrate``, which documents it (python/montelux/__init__.py:
+/// the same parameters and ``client``, to run the batches on a Dask cluster).
 #[pyfunction]
 #[pyo3(signature = (f, domain, n=100_000, method="independent", seed=0, replicates=8, target_abs_error=None, target_rel_error=None, max_n=None, density=None, points=None, batch=65_536))]
 #[allow(clippy::too_many_arguments)]
@@ -509,9 +401,46 @@ fn integrate<'py>(
     points: Option<Bound<'py, PyAny>>,
     batch: i64,
 ) -> PyResult<PyIntegral> {
-    let seed = crate::errors::unsigned("seed", seed)?;
     let domain = parse_domain(domain)?;
     let dim = domain.len();
+    let opts = parse_options(n, method, seed, replicates, target_abs_error, target_rel_error, max_n, batch)?;
+    let given = match &points {
+        Some(p) => Some(rows(py, p, dim, "points")?),
+        None => None,
+    };
+    let probe = match &given {
+        Some((v, _)) if !v.is_empty() => v[..dim].to_vec(),
+        _ => midpoint(&domain),
+    };
+    let mut integrand = PyIntegrand::new(py, f, dim, &probe, "f")?;
+    let mut density = DensityArg::new(py, density.as_ref(), dim)?;
+    let result = match given {
+        Some((v, _)) => integrate_points(&mut integrand, &domain, density.as_dyn(), &v),
+        None => mc_integrate(&mut integrand, &domain, density.as_dyn(), &opts),
+    };
+    match result {
+        Ok(inner) => Ok(PyIntegral { inner }),
+        Err(e) => {
+            let stashed = integrand.error.take().or_else(|| density.error());
+            Err(to_py_err(e, stashed))
+        }
+    }
+}
+
+/// The options of ``integrate`` (and of ``_IntegratePlan``), checked as ``integrate``
+/// checks them.
+#[allow(clippy::too_many_arguments)]
+fn parse_options(
+    n: i64,
+    method: &str,
+    seed: i128,
+    replicates: i64,
+    target_abs_error: Option<f64>,
+    target_rel_error: Option<f64>,
+    max_n: Option<i64>,
+    batch: i64,
+) -> PyResult<Options> {
+    let seed = crate::errors::unsigned("seed", seed)?;
     let kind: PointSetKind = method.parse().map_err(|e| to_py_err(e, None))?;
     if n < 1 {
         return Err(value_error(format!("`n` must be at least 1, got {n}")));
@@ -528,46 +457,175 @@ fn integrate<'py>(
         None if target_abs_error.is_some() || target_rel_error.is_some() => (1u64 << 30).max(n as u64),
         None => n as u64,
     };
-    let given = match &points {
-        Some(p) => Some(rows(py, p, dim, "points")?),
-        None => None,
-    };
-    let probe = match &given {
-        Some((v, _)) if !v.is_empty() => v[..dim].to_vec(),
-        _ => midpoint(&domain),
-    };
-    let mut integrand = PyIntegrand::new(py, f, dim, &probe, "f")?;
-    let opts = Options { method: kind, n: n as u64, seed, replicates: replicates as u64, target_abs_error, target_rel_error, max_n, batch: batch as usize };
-    let mut native = match &density {
-        Some(d) => native_density(d)?,
-        None => None,
-    };
-    let mut py_density = match (&density, &native) {
-        (Some(d), None) => {
-            for m in ["sample", "pdf"] {
-                if !d.hasattr(m)? {
-                    return Err(value_error(format!(
-                        "`density` must be a montelux distribution or have vectorised `sample(u)` and `pdf(x)` methods; it has no `{m}`"
-                    )));
-                }
-            }
-            Some(PyDensity { py, obj: d.clone(), dim, error: None })
+    Ok(Options { method: kind, n: n as u64, seed, replicates: replicates as u64, target_abs_error, target_rel_error, max_n, batch: batch as usize })
+}
+
+/// The ``density`` argument: a native distribution, a Python object with ``sample`` and
+/// ``pdf``, or none.
+struct DensityArg<'py> {
+    native: Option<Box<dyn Density>>,
+    python: Option<PyDensity<'py>>,
+}
+
+impl<'py> DensityArg<'py> {
+    fn new(py: Python<'py>, density: Option<&Bound<'py, PyAny>>, dim: usize) -> PyResult<Self> {
+        let Some(d) = density else {
+            return Ok(DensityArg { native: None, python: None });
+        };
+        if let Some(native) = native_density(d)? {
+            return Ok(DensityArg { native: Some(native), python: None });
         }
-        _ => None,
-    };
-    let density_ref: Option<&mut dyn Density> = match (&mut native, &mut py_density) {
-        (Some(d), _) => Some(d.as_mut()),
-        (None, Some(d)) => Some(d as &mut dyn Density),
-        _ => None,
-    };
-    let result = match given {
-        Some((v, _)) => integrate_points(&mut integrand, &domain, density_ref, &v),
-        None => mc_integrate(&mut integrand, &domain, density_ref, &opts),
-    };
-    match result {
-        Ok(inner) => Ok(PyIntegral { inner }),
+        for m in ["sample", "pdf"] {
+            if !d.hasattr(m)? {
+                return Err(value_error(format!(
+                    "`density` must be a montelux distribution or have vectorised `sample(u)` and `pdf(x)` methods; it has no `{m}`"
+                )));
+            }
+        }
+        Ok(DensityArg { native: None, python: Some(PyDensity { py, obj: d.clone(), dim, error: None }) })
+    }
+    fn as_dyn(&mut self) -> Option<&mut dyn Density> {
+        match (&mut self.native, &mut self.python) {
+            (Some(d), _) => Some(d.as_mut()),
+            (None, Some(d)) => Some(d as &mut dyn Density),
+            _ => None,
+        }
+    }
+    /// The exception a Python density raised, if any.
+    fn error(&mut self) -> Option<PyErr> {
+        self.python.as_mut().and_then(|d| d.error.take())
+    }
+}
+
+/// Bytes per estimate in the results of ``_integrate_batches``: its count (u64), mean
+/// and M2 (f64), little-endian.
+const ESTIMATE_BYTES: usize = 24;
+
+fn encode_estimates(batches: &[Vec<Estimate>]) -> Vec<u8> {
+    let mut out = Vec::with_capacity(batches.iter().map(|b| b.len() * ESTIMATE_BYTES).sum());
+    for e in batches.iter().flatten() {
+        out.extend_from_slice(&e.count().to_le_bytes());
+        out.extend_from_slice(&e.mean().to_le_bytes());
+        out.extend_from_slice(&e.m2().to_le_bytes());
+    }
+    out
+}
+
+fn decode_estimates(bytes: &[u8], batches: usize) -> PyResult<Vec<Vec<Estimate>>> {
+    let per_batch = bytes.len().checked_div(batches).unwrap_or(0);
+    if batches == 0 || per_batch == 0 || !per_batch.is_multiple_of(ESTIMATE_BYTES) || per_batch * batches != bytes.len() {
+        return Err(value_error(format!("`results`: {} bytes are not the estimates of {batches} batches", bytes.len())));
+    }
+    let word = |b: &[u8]| -> [u8; 8] { b.try_into().expect("8 bytes") };
+    Ok(bytes
+        .chunks_exact(per_batch)
+        .map(|batch| {
+            batch
+                .chunks_exact(ESTIMATE_BYTES)
+                .map(|e| Estimate::from_parts(u64::from_le_bytes(word(&e[..8])), f64::from_le_bytes(word(&e[8..16])), f64::from_le_bytes(word(&e[16..]))))
+                .collect()
+        })
+        .collect())
+}
+
+/// A batch as ``integrate``'s plan hands it out: ``(design_size, seed, replicate, start,
+/// count)``.
+type BatchTuple = (u64, u64, u64, u64, u64);
+
+fn batch_tuple(b: &Batch) -> BatchTuple {
+    (b.design_size, b.seed, b.replicate, b.start, b.count)
+}
+
+/// The rounds of ``integrate`` without the integrand, for ``montelux.integrate_distributed``:
+/// ``next_round()`` lists the batches to evaluate (``_integrate_batches``), ``absorb``
+/// takes their estimates in that order, ``result()`` is the ``Integral``. The same plan
+/// runs inside ``integrate``, so the result is the same to the bit.
+#[pyclass(name = "_IntegratePlan", module = "montelux._core")]
+pub struct PyIntegratePlan {
+    plan: Plan,
+    method: String,
+    start: std::time::Instant,
+}
+
+#[pymethods]
+impl PyIntegratePlan {
+    #[new]
+    #[pyo3(signature = (domain, n=100_000, method="independent", seed=0, replicates=8, target_abs_error=None, target_rel_error=None, max_n=None, batch=65_536))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        domain: &Bound<'_, PyAny>,
+        n: i64,
+        method: &str,
+        seed: i128,
+        replicates: i64,
+        target_abs_error: Option<f64>,
+        target_rel_error: Option<f64>,
+        max_n: Option<i64>,
+        batch: i64,
+    ) -> PyResult<Self> {
+        let domain = parse_domain(domain)?;
+        let opts = parse_options(n, method, seed, replicates, target_abs_error, target_rel_error, max_n, batch)?;
+        let plan = Plan::new(domain.len(), &opts).map_err(|e| to_py_err(e, None))?;
+        Ok(PyIntegratePlan { plan, method: opts.method.name().to_string(), start: std::time::Instant::now() })
+    }
+    /// The point set's canonical name, as ``_integrate_batches`` takes it.
+    #[getter]
+    fn method(&self) -> &str {
+        &self.method
+    }
+    /// The next round's batches, ``(design_size, seed, replicate, start, count)`` each, in
+    /// merge order; None when the integration is done.
+    fn next_round(&mut self) -> PyResult<Option<Vec<BatchTuple>>> {
+        let round = self.plan.next_round().map_err(|e| to_py_err(e, None))?;
+        Ok(round.map(|r| r.iter().map(batch_tuple).collect()))
+    }
+    /// The round's results: the bytes of ``_integrate_batches`` for its batches, in order
+    /// (concatenated).
+    fn absorb(&mut self, results: &[u8]) -> PyResult<()> {
+        let batches = self.plan.next_round().map_err(|e| to_py_err(e, None))?.map_or(0, |r| r.len());
+        let estimates = decode_estimates(results, batches)?;
+        self.plan.absorb(&estimates).map_err(|e| to_py_err(e, None))
+    }
+    /// The ``Integral`` (its ``seconds`` since the plan was made); ValueError before the
+    /// last round is absorbed.
+    fn result(&self) -> PyResult<PyIntegral> {
+        match self.plan.result() {
+            Some(r) => {
+                let mut inner = r.clone();
+                inner.seconds = self.start.elapsed().as_secs_f64();
+                Ok(PyIntegral { inner })
+            }
+            None => Err(value_error("the integration is not finished: absorb the results of every round of next_round() first")),
+        }
+    }
+}
+
+/// The estimates of f at some batches of a plan (what a worker of
+/// ``integrate(..., client=)`` runs): bytes for ``_IntegratePlan.absorb``, for each batch
+/// in turn and each output of f its count, mean and M2.
+#[pyfunction]
+#[pyo3(signature = (f, domain, method, batches, density=None))]
+fn _integrate_batches<'py>(
+    py: Python<'py>,
+    f: Bound<'py, PyAny>,
+    domain: &Bound<'py, PyAny>,
+    method: &str,
+    batches: Vec<BatchTuple>,
+    density: Option<Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyBytes>> {
+    let domain = parse_domain(domain)?;
+    let dim = domain.len();
+    let kind: PointSetKind = method.parse().map_err(|e| to_py_err(e, None))?;
+    let mut integrand = PyIntegrand::new(py, f, dim, &midpoint(&domain), "f")?;
+    let mut density = DensityArg::new(py, density.as_ref(), dim)?;
+    let results = (|| -> McResult<Vec<Vec<Estimate>>> {
+        let mut evaluator = BatchEvaluator::new(&mut integrand, &domain, density.as_dyn(), kind)?;
+        batches.iter().map(|&(design_size, seed, replicate, start, count)| evaluator.eval(&Batch { design_size, seed, replicate, start, count })).collect()
+    })();
+    match results {
+        Ok(r) => Ok(PyBytes::new(py, &encode_estimates(&r))),
         Err(e) => {
-            let stashed = integrand.error.take().or_else(|| py_density.as_mut().and_then(|d| d.error.take()));
+            let stashed = integrand.error.take().or_else(|| density.error());
             Err(to_py_err(e, stashed))
         }
     }
@@ -805,6 +863,8 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyIntegral>()?;
     m.add_class::<PyQuadrature>()?;
     m.add_function(wrap_pyfunction!(integrate, m)?)?;
+    m.add_class::<PyIntegratePlan>()?;
+    m.add_function(wrap_pyfunction!(_integrate_batches, m)?)?;
     m.add_function(wrap_pyfunction!(quadrature, m)?)?;
     m.add_function(wrap_pyfunction!(points, m)?)?;
     Ok(())
