@@ -249,8 +249,11 @@ def test_closing_the_client_leaves_nothing_running():
     while psutil.pid_exists(pid) and time.monotonic() < deadline:
         time.sleep(0.05)
     assert not psutil.pid_exists(pid) or psutil.Process(pid).status() == psutil.STATUS_ZOMBIE
+    # what the cluster started is gone (multiprocessing's resource tracker, started once
+    # for the whole interpreter, stays by design)
     left = [p for p in me.children(recursive=True) if p.pid not in before and p.is_running()]
-    assert not [p for p in left if p.status() != psutil.STATUS_ZOMBIE], left
+    left = [p for p in left if p.status() != psutil.STATUS_ZOMBIE and "resource_tracker" not in " ".join(p.cmdline())]
+    assert not left, [p.cmdline() for p in left]
 
 
 def test_without_dask_the_error_names_the_extra(monkeypatch):
