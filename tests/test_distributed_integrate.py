@@ -274,3 +274,7 @@ def test_bad_arguments_name_the_parameter(client):
         ml.integrate(smooth, [(0, 1)], method="sobol", replicates=1, client=client)
     with pytest.raises(ValueError, match="domain"):
         ml.integrate(smooth, [(1, 0)], client=client)
+    closed = distributed.Client(client.scheduler.address)
+    closed.close()
+    with pytest.raises(ValueError, match="`client` is closed"):
+        ml.integrate(smooth, [(0, 1)], client=closed)
