@@ -60,7 +60,9 @@ def test_workers_load_the_scene_from_what_the_client_sent(client, tmp_path):
     folder = tmp_path / "scene"
     (folder / "meshes").mkdir(parents=True)
     (folder / "meshes" / "quad.obj").write_text("v -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nf 1 2 3\nf 1 3 4\n")
-    (folder / "light.xml").write_text('<scene version="3.0.0"><emitter type="constant"><rgb name="radiance" value="1"/></emitter></scene>')
+    (folder / "light.xml").write_text(
+        '<scene version="3.0.0"><emitter type="constant"><rgb name="radiance" value="1"/></emitter></scene>'
+    )
     (folder / "main.xml").write_text(
         '<scene version="3.0.0"><include filename="light.xml"/>'
         '<sensor type="perspective"><transform name="to_world"><lookat origin="0,0,4" target="0,0,0" up="0,1,0"/></transform>'
@@ -76,7 +78,9 @@ def test_workers_load_the_scene_from_what_the_client_sent(client, tmp_path):
     assert not folder.exists()
     same(here, there)
     # a worker loads the pack with the folder gone
-    triangles = client.submit(lambda p: render_distributed.scene_of(dict(p, key="fresh")).triangles, pack, pure=False).result()
+    triangles = client.submit(
+        lambda p: render_distributed.scene_of(dict(p, key="fresh")).triangles, pack, pure=False
+    ).result()
     assert triangles == 2
 
 

@@ -21,7 +21,10 @@ def worker(argv: list[str]) -> None:
     try:
         from distributed.cli.dask_worker import main as dask_worker
     except ImportError:
-        print("error: montelux worker needs Dask's distributed scheduler: pip install montelux[distributed]", file=sys.stderr)
+        print(
+            "error: montelux worker needs Dask's distributed scheduler: pip install montelux[distributed]",
+            file=sys.stderr,
+        )
         sys.exit(2)
     sys.argv = ["montelux worker", *argv]
     dask_worker()

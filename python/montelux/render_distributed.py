@@ -24,14 +24,10 @@ import os
 import shutil
 import tempfile
 import threading
-import uuid
 from collections import OrderedDict
 from typing import Any
 
-from . import _core
-
-#: What ``client=`` needs installed.
-EXTRA = "pip install montelux[distributed]"
+from . import _core, _dask
 
 #: Seconds a pass lasts, about: long enough that Dask's per-task overhead (a few ms) and the
 #: film state's trip (64 bytes a pixel each way) stay a few per cent of it.
@@ -44,17 +40,6 @@ _scenes_lock = threading.Lock()
 _passes = itertools.count()
 
 
-def _require_client(client: object, check: bool = True) -> Any:
-    """The ``distributed`` module, after checking ``client`` is one of its clients."""
-    try:
-        import distributed
-    except ImportError as e:  # pragma: no cover - exercised by monkeypatching in the tests
-        raise ImportError(f"rendering on a Dask cluster needs Dask's distributed scheduler: {EXTRA}") from e
-    if check and not isinstance(client, distributed.Client):
-        raise TypeError(f"`client` must be a distributed.Client (from dask.distributed import Client), got {type(client).__name__}")
-    return distributed
-
-
 def pack_scene(scene: _core.Scene | None) -> dict[str, Any]:
     """The scene as a dict a worker can load without the client's files.
 
@@ -65,7 +50,9 @@ def pack_scene(scene: _core.Scene | None) -> dict[str, Any]:
     if scene is None:
         scene = _core.Scene.cornell_box()
     if not isinstance(scene, _core.Scene):
-        raise TypeError(f"`scene` must be a montelux.Scene (ml.load_scene(path) or ml.Scene.cornell_box()), got {type(scene).__name__}")
+        raise TypeError(
+            f"`scene` must be a montelux.Scene (ml.load_scene(path) or ml.Scene.cornell_box()), got {type(scene).__name__}"
+        )
     return pack_recipe(scene._recipe())
 
 
@@ -130,60 +117,73 @@ class _DaskRunner:
         self.pack = pack
         self.bands = bands
         self.pass_seconds = pass_seconds
-        self.render_id = uuid.uuid4().hex[:8]
+        self.token = _dask.run_token()
 
     def __call__(self, request: str, tasks: list[bytes]) -> list[bytes]:
         n = next(_passes)
+        # the dashboard groups the tasks as montelux-render-band
         futures = [
-            self.client.submit(render_band, self.pack, request, task, key=f"montelux-render-{self.render_id}-pass{n}-band{k}", pure=False)
+            self.client.submit(
+                render_band,
+                self.pack,
+                request,
+                task,
+                key=_dask.task_key("montelux-render-band", k, f"{self.token}-{n}"),
+                pure=False,
+            )
             for k, task in enumerate(tasks)
         ]
         try:
-            results: list[bytes] = self.client.gather(futures)
+            return _dask.gather(self.client, futures)
         except BaseException:
             # Ctrl-C or a failed task: nothing of this pass stays on the cluster
-            self.client.cancel(futures)
+            _dask.cancel(self.client, futures)
             raise
-        return results
 
 
 def cli_runner(address: str, recipe: dict[str, Any]) -> _DaskRunner:
     """The pass runner of ``montelux render --scheduler ADDRESS`` (the Rust command line calls
     it through the Python package's ``montelux``): a client of that scheduler, the scene sent."""
-    distributed = _require_client(None, check=False)
+    distributed = _dask.require_distributed()
     try:
         client = distributed.Client(address, timeout=30)
     except (OSError, TimeoutError) as e:
         raise OSError(f"cannot reach the Dask scheduler at {address}: {e}") from e
-    workers = client.nthreads()
-    if not workers:
+    if not client.nthreads():
         raise ValueError(f"the Dask cluster at {address} has no workers (start some with `montelux worker {address}`)")
     [packed] = client.scatter([pack_recipe(recipe)], broadcast=True, hash=False)
-    return _DaskRunner(client, packed, 2 * sum(workers.values()), PASS_SECONDS)
+    return _DaskRunner(client, packed, 2 * _dask.worker_threads(client), PASS_SECONDS)
 
 
-def render_on(client: Any, scene: _core.Scene | None, spp: int | None, *, bands: int | None = None, pass_seconds: float = PASS_SECONDS, **options: Any) -> _core.Render:
+def render_on(
+    client: Any,
+    scene: _core.Scene | None,
+    spp: int | None,
+    *,
+    bands: int | None = None,
+    pass_seconds: float = PASS_SECONDS,
+    **options: Any,
+) -> _core.Render:
     """``ml.render(scene, spp, **options)`` with its passes on the cluster of ``client``."""
-    distributed = _require_client(client)
+    client = _dask.check_client(client)
     if options.get("threads") is not None:
-        raise ValueError("`threads` applies to a render on this machine; with client=, each worker renders on its own threads (dask worker --nthreads)")
+        raise ValueError(
+            "`threads` applies to a render on this machine; with client=, each worker renders on its own threads (dask worker --nthreads)"
+        )
     if scene is None:
         scene = _core.Scene.cornell_box()
     pack = pack_scene(scene)
-    workers = client.nthreads()
-    if not workers:
-        raise ValueError("the Dask cluster has no workers (start some with `dask worker <scheduler address>`)")
-    threads = sum(workers.values())
+    untyped: Any = client
+    if not untyped.nthreads():
+        raise ValueError("the Dask cluster has no workers (start some with `montelux worker <scheduler address>`)")
     # a few bands a worker thread, so a slow or lost worker's share is small
-    bands = bands if bands is not None else 2 * threads
+    bands = bands if bands is not None else 2 * _dask.worker_threads(client)
     if not (isinstance(bands, int) and bands >= 1):
         raise ValueError(f"`bands` must be an integer ≥ 1, got {bands!r}")
-    [packed] = client.scatter([pack], broadcast=True, hash=False)
+    [packed] = untyped.scatter([pack], broadcast=True, hash=False)
     try:
         runner = _DaskRunner(client, packed, bands, pass_seconds)
         return _core.render(scene, spp, _runner=runner, **options)
     finally:
-        try:
-            client.cancel([packed])
-        except (distributed.client.FutureCancelledError, OSError, RuntimeError):  # pragma: no cover
-            pass
+        # the scene leaves the workers' memory with the render (their loaded copy stays)
+        _dask.cancel(client, [packed])

@@ -7,8 +7,8 @@
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use montelux::render::film::Film;
 use montelux::render::bands::BandRunner;
+use montelux::render::film::Film;
 use montelux::render::flushes::Flushes;
 use montelux::render::options::RenderOptions;
 use montelux::render::spans::PassRunner;

@@ -13,8 +13,8 @@ use pyo3::types::{PyBytes, PyDict};
 
 use montelux::image::{self as img, WriteOptions};
 use montelux::mc::estimate::fmt_sig;
-use montelux::render::film::Reconstruction;
 use montelux::render::bands::{render_band, BandRunner};
+use montelux::render::film::Reconstruction;
 use montelux::render::record::{record_attributes, settings as record_settings, RenderRecord, SampleRange};
 use montelux::render::render_loop::render_with;
 use montelux::render::{Progress, RenderOutput, RenderRequest, SamplerType, StopReason};

@@ -168,7 +168,9 @@ pub(crate) fn prepare_with(path: &Path, image: &Image, extra: &[(String, Attribu
         use ::exr::meta::attribute::AttributeValue;
         let key = Text::new_or_none(name).ok_or_else(|| ImageError::unsupported(path, format!("attribute name {name:?} is not valid in OpenEXR")))?;
         let value = match value {
-            Attribute::Text(t) => AttributeValue::Text(Text::new_or_none(t).ok_or_else(|| ImageError::unsupported(path, format!("attribute {name:?}: not Latin-1 text")))?),
+            Attribute::Text(t) => {
+                AttributeValue::Text(Text::new_or_none(t).ok_or_else(|| ImageError::unsupported(path, format!("attribute {name:?}: not Latin-1 text")))?)
+            }
             Attribute::Bytes(b) => AttributeValue::Bytes { type_hint: Text::from("montelux"), bytes: b.as_slice().into() },
         };
         attributes.other.insert(key, value);

@@ -31,8 +31,8 @@ pub mod ztest;
 
 use std::path::Path;
 
-use raster::{check_shape, names};
 pub use exr::Attribute;
+use raster::{check_shape, names};
 pub use raster::{Image, ImageError, WriteOptions, MAX_CHANNELS, MAX_DIMENSION, MAX_SAMPLES};
 pub use tonemap::{srgb_decode, srgb_encode};
 

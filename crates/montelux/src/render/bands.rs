@@ -101,13 +101,21 @@ pub fn render_band(world: &World, options: &RenderOptions, task: &[u8], threads:
     if r0 >= r1 || r1 > tile_rows || set.first_tile > r0 as usize * tiles_x || set.first_tile + set.tiles.len() < r1 as usize * tiles_x {
         return Err(bad(format!("band rows {r0}..{r1} are not within its tiles")));
     }
-    let frame = Frame { width, height, tiles_x, pad: Film::pad_of(world.filter.x().filter(), options.reconstruction), splat: Film::splat_for(world.filter.x().filter(), options.reconstruction) };
+    let frame = Frame {
+        width,
+        height,
+        tiles_x,
+        pad: Film::pad_of(world.filter.x().filter(), options.reconstruction),
+        splat: Film::splat_for(world.filter.x().filter(), options.reconstruction),
+    };
     let (_, flushes, index_goal) = schedule(&options, width as u64 * height as u64);
     if h.from > h.until || h.until > index_goal {
         return Err(bad(format!("samples {}..{} of a render of {index_goal}", h.from, h.until)));
     }
     let pool = match threads {
-        Some(n) => Some(rayon::ThreadPoolBuilder::new().num_threads(n).build().map_err(|e| RenderError::InvalidArgument(format!("cannot start {n} threads: {e}")))?),
+        Some(n) => {
+            Some(rayon::ThreadPoolBuilder::new().num_threads(n).build().map_err(|e| RenderError::InvalidArgument(format!("cannot start {n} threads: {e}")))?)
+        }
         None => None,
     };
     let lane_scene = match options.kernel {
@@ -135,7 +143,12 @@ pub fn render_band(world: &World, options: &RenderOptions, task: &[u8], threads:
         None => work(),
     };
     let start = receivers.start - set.first_tile;
-    let own = TileSet { first_tile: receivers.start, tiles: set.tiles.drain(start..start + receivers.len()).collect(), samples: if adaptive { set.samples } else { h.until }, ..set };
+    let own = TileSet {
+        first_tile: receivers.start,
+        tiles: set.tiles.drain(start..start + receivers.len()).collect(),
+        samples: if adaptive { set.samples } else { h.until },
+        ..set
+    };
     let mut out = own.encode();
     out.extend_from_slice(&drawn.to_le_bytes());
     Ok(out)
@@ -176,7 +189,8 @@ pub struct BandRunner<F: FnMut(Vec<Vec<u8>>) -> Option<Vec<Vec<u8>>>> {
 impl<F: FnMut(Vec<Vec<u8>>) -> Option<Vec<Vec<u8>>>> PassRunner for BandRunner<F> {
     fn run(&mut self, options: &RenderOptions, film_index: usize, film: &mut Film, _flushes: &Flushes, from: u32, until: u32) -> Result<u64, RenderError> {
         let tile_rows = film.height.div_ceil(TILE_SIZE);
-        let tasks: Vec<Vec<u8>> = band_rows(tile_rows, self.bands).into_iter().map(|rows| band_task(film, rows, film_index, options.spp, from, until)).collect();
+        let tasks: Vec<Vec<u8>> =
+            band_rows(tile_rows, self.bands).into_iter().map(|rows| band_task(film, rows, film_index, options.spp, from, until)).collect();
         let n = tasks.len();
         let Some(results) = (self.execute)(tasks) else { return Err(RenderError::Cancelled) };
         if results.len() != n {
@@ -231,9 +245,11 @@ mod tests {
         // a film of partial tiles (40 × 40: 3 × 3 tiles), the splatting film's Gaussian
         // reaching across band edges, and the importance-sampled film
         let world = cornell(40);
-        for (what, reconstruction, sampler) in
-            [("splat", Reconstruction::Splat, SamplerType::Independent), ("sampled", Reconstruction::Sampled, SamplerType::Independent), ("sobol", Reconstruction::Splat, SamplerType::Sobol)]
-        {
+        for (what, reconstruction, sampler) in [
+            ("splat", Reconstruction::Splat, SamplerType::Independent),
+            ("sampled", Reconstruction::Sampled, SamplerType::Independent),
+            ("sobol", Reconstruction::Splat, SamplerType::Sobol),
+        ] {
             let mut o = RenderOptions::new(Method::Path { max_depth: 4, rr_depth: 3, hide_emitters: false }, 9);
             (o.seed, o.reconstruction, o.sampler, o.threads) = (7, reconstruction, sampler, Some(2));
             let one = bits(&render(&world, &o, &mut |_| true).unwrap());

@@ -230,7 +230,15 @@ impl Film {
     /// marks the reconstruction here (no sample is added to such a film).
     pub fn from_tiles(set: TileSet) -> Film {
         let splat = if set.splat { super::splat::Splat::new(crate::scene::sensor::RFilter::Box) } else { None };
-        Film { width: set.width, height: set.height, tiles_x: set.width.div_ceil(super::film::TILE_SIZE), adaptive: set.adaptive, splat, samples: set.samples, tiles: set.tiles }
+        Film {
+            width: set.width,
+            height: set.height,
+            tiles_x: set.width.div_ceil(super::film::TILE_SIZE),
+            adaptive: set.adaptive,
+            splat,
+            samples: set.samples,
+            tiles: set.tiles,
+        }
     }
 
     /// The whole store as bytes (module header).
@@ -244,7 +252,12 @@ impl Film {
     pub fn restore(&mut self, bytes: &[u8]) -> Result<(), String> {
         let set = TileSet::decode(bytes)?;
         if set.first_tile != 0 || set.tiles.len() != self.tiles.len() {
-            return Err(format!("the film state holds tiles {}..{} of {}, not the whole film", set.first_tile, set.first_tile + set.tiles.len(), self.tiles.len()));
+            return Err(format!(
+                "the film state holds tiles {}..{} of {}, not the whole film",
+                set.first_tile,
+                set.first_tile + set.tiles.len(),
+                self.tiles.len()
+            ));
         }
         self.samples = set.samples;
         set.apply_to(self)

@@ -15,8 +15,8 @@
 use super::error::RenderError;
 use super::film::Reconstruction;
 use super::method::Method;
-use super::outputs::{self, Channels};
 use super::options::{RenderOptions, UNBOUNDED_SPP};
+use super::outputs::{self, Channels};
 use super::sampler::SamplerType;
 use super::strategy::{Heuristic, Strategy};
 use super::world::World;

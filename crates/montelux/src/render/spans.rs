@@ -78,7 +78,8 @@ fn render_tile(
     // pixels of the uncropped film draw
     let (crop_x, crop_y, film_width) = (world.crop.0 as u64, world.crop.1 as u64, world.camera.film_width() as u64);
     let first = if adaptive { (0..pixels).filter(|&i| tile.active[i]).map(|i| tile.next_sample[i]).min().unwrap_or(until) } else { from };
-    let own_rows = (tile.y0.max(rows.start) - tile.y0) as usize * tile.width as usize..(tile.y0 + tile.height).min(rows.end).saturating_sub(tile.y0) as usize * tile.width as usize;
+    let own_rows = (tile.y0.max(rows.start) - tile.y0) as usize * tile.width as usize
+        ..(tile.y0 + tile.height).min(rows.end).saturating_sub(tile.y0) as usize * tile.width as usize;
     for s in first.max(from)..until {
         for i in own_rows.clone() {
             if adaptive && (!tile.active[i] || s < tile.next_sample[i]) {
