@@ -118,15 +118,26 @@ def test_cluster_options_are_checked(client):
 
 
 def test_without_dask_client_names_the_extra(monkeypatch):
-    import builtins
+    import sys
 
-    real_import = builtins.__import__
-
-    def no_distributed(name, *args, **kwargs):
-        if name == "distributed" or name.startswith("distributed."):
-            raise ImportError("No module named 'distributed'")
-        return real_import(name, *args, **kwargs)
-
-    monkeypatch.setattr(builtins, "__import__", no_distributed)
+    monkeypatch.setitem(sys.modules, "distributed", None)  # as if not installed
     with pytest.raises(ImportError, match=r"montelux\[distributed\]"):
         ml.render(ml.Scene.cornell_box(res=8), spp=1, client=object())
+
+
+def test_the_command_line_renders_on_a_scheduler(client, tmp_path):
+    import subprocess
+    import sys
+
+    address = client.scheduler.address
+    cli = [sys.executable, "-m", "montelux._cli", "render", "-q", "-D", "res=32", "--spp", "8", "--seed", "2"]
+    here = subprocess.run([*cli, "-o", str(tmp_path / "here.exr")], capture_output=True, text=True)
+    there = subprocess.run([*cli, "--scheduler", address, "-o", str(tmp_path / "there.exr")], capture_output=True, text=True)
+    assert here.returncode == 0 and there.returncode == 0, there.stderr
+    (a, names), (b, _) = ml.read_image(tmp_path / "here.exr"), ml.read_image(tmp_path / "there.exr")
+    assert "stderr.R" in names and a.tobytes() == b.tobytes(), "the cluster's image differs"
+    # an unreachable scheduler: a clear error, no file
+    bad = subprocess.run([*cli, "--scheduler", "tcp://127.0.0.1:9", "-o", str(tmp_path / "bad.exr")], capture_output=True, text=True)
+    assert bad.returncode == 2 and "tcp://127.0.0.1:9" in bad.stderr and not (tmp_path / "bad.exr").exists()
+    usage = subprocess.run([sys.executable, "-m", "montelux._cli", "worker", "--help"], capture_output=True, text=True)
+    assert usage.returncode == 0 and "montelux worker tcp://" in usage.stdout

@@ -146,7 +146,7 @@ def cli_runner(address: str, recipe: dict[str, Any]) -> _DaskRunner:
     it through the Python package's ``montelux``): a client of that scheduler, the scene sent."""
     distributed = _dask.require_distributed()
     try:
-        client = distributed.Client(address, timeout=30)
+        client = distributed.Client(address, timeout=10)
     except (OSError, TimeoutError) as e:
         raise OSError(f"cannot reach the Dask scheduler at {address}: {e}") from e
     if not client.nthreads():
