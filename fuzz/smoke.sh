@@ -5,7 +5,7 @@
 # Fails on the first crash, panic, hang (-timeout) or allocation over -rss_limit_mb; a
 # finding is left in fuzz/artifacts/TARGET/ for `fuzz/run.sh TARGET 0 FILE` to replay.
 #   usage: fuzz/smoke.sh [SECONDS per target, default 8]
-# About 10 s a target once built (8 targets: ~1.5 min on 2 cores); a cold build of the fuzz
+# About 10 s a target once built (9 targets: ~1.7 min on 2 cores); a cold build of the fuzz
 # workspace (its own target folder) adds several minutes, a warm one seconds.
 set -euo pipefail
 cd "$(dirname "$0")"
@@ -16,7 +16,7 @@ corpora=target/smoke-corpus
 rm -rf "$corpora"
 mkdir -p target/empty-base
 failed=()
-for target in obj ply serialized mitsuba_xml_parse mitsuba_xml exr pfm ldr; do
+for target in obj ply serialized mitsuba_xml_parse mitsuba_xml exr pfm ldr film_state; do
   binary=$target
   base=()
   if [ "$target" = mitsuba_xml_parse ]; then

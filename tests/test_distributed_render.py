@@ -132,12 +132,45 @@ def test_the_command_line_renders_on_a_scheduler(client, tmp_path):
     address = client.scheduler.address
     cli = [sys.executable, "-m", "montelux._cli", "render", "-q", "-D", "res=32", "--spp", "8", "--seed", "2"]
     here = subprocess.run([*cli, "-o", str(tmp_path / "here.exr")], capture_output=True, text=True)
-    there = subprocess.run([*cli, "--scheduler", address, "-o", str(tmp_path / "there.exr")], capture_output=True, text=True)
+    there = subprocess.run(
+        [*cli, "--scheduler", address, "-o", str(tmp_path / "there.exr")], capture_output=True, text=True
+    )
     assert here.returncode == 0 and there.returncode == 0, there.stderr
     (a, names), (b, _) = ml.read_image(tmp_path / "here.exr"), ml.read_image(tmp_path / "there.exr")
     assert "stderr.R" in names and a.tobytes() == b.tobytes(), "the cluster's image differs"
     # an unreachable scheduler: a clear error, no file
-    bad = subprocess.run([*cli, "--scheduler", "tcp://127.0.0.1:9", "-o", str(tmp_path / "bad.exr")], capture_output=True, text=True)
+    bad = subprocess.run(
+        [*cli, "--scheduler", "tcp://127.0.0.1:9", "-o", str(tmp_path / "bad.exr")], capture_output=True, text=True
+    )
     assert bad.returncode == 2 and "tcp://127.0.0.1:9" in bad.stderr and not (tmp_path / "bad.exr").exists()
     usage = subprocess.run([sys.executable, "-m", "montelux._cli", "worker", "--help"], capture_output=True, text=True)
     assert usage.returncode == 0 and "montelux worker tcp://" in usage.stdout
+
+
+def test_integrators_of_several_films_render_on_the_cluster(client, tmp_path):
+    # aov: the further films (outputs.rs) are passes of their own, each in bands
+    path = tmp_path / "aov.xml"
+    path.write_text(
+        '<scene version="3.0.0"><integrator type="aov"><string name="aovs" value="dd.y:depth,nn:sh_normal"/>'
+        '<integrator type="path" name="img"/></integrator>'
+        '<sensor type="perspective"><transform name="to_world"><lookat origin="0,0,5" target="0,0,0" up="0,1,0"/>'
+        '</transform><film type="hdrfilm"><integer name="width" value="40"/><integer name="height" value="24"/></film>'
+        '</sensor><shape type="sphere"><bsdf type="diffuse"/></shape><emitter type="constant"/></scene>'
+    )
+    scene = ml.load_scene(path)
+    here, there = ml.render(scene, spp=8, seed=3), ml.render(scene, spp=8, seed=3, client=client)
+    same(here, there)
+    assert here.channels.keys() == there.channels.keys()
+    for name, value in here.channels.items():
+        assert value.tobytes() == there.channels[name].tobytes(), name
+
+
+def test_a_cluster_render_resumes_and_stops_by_time(client, tmp_path):
+    scene = ml.Scene.cornell_box(res=128)
+    ml.render(scene, spp=16, seed=6, integrator="direct").save(tmp_path / "half.exr")
+    here = ml.render(scene, spp=32, integrator="direct", resume=tmp_path / "half.exr")
+    there = ml.render(scene, spp=32, integrator="direct", resume=tmp_path / "half.exr", client=client)
+    same(here, there)
+    timed = ml.render(ml.Scene.cornell_box(res=32), time_limit=1.0, seed=1, client=client)
+    assert timed.stop_reason == "time_limit" and timed.time < 3.0
+    assert int(timed.spp.min()) == int(timed.spp.max()) >= 2

@@ -137,6 +137,9 @@ impl TileSet {
             return Err(format!("film state of size {width}×{height}"));
         }
         let flags = r.u8()?;
+        if flags > 7 {
+            return Err(format!("film state flags {flags:#x}"));
+        }
         let (adaptive, error_bars, splat) = (flags & 1 != 0, flags & 2 != 0, flags & 4 != 0);
         let samples = r.u32()?;
         let (first_tile, count) = (r.u64()?, r.u64()?);
@@ -173,7 +176,11 @@ impl TileSet {
                     *n = r.u32()?;
                 }
                 for a in t.active.iter_mut() {
-                    *a = r.u8()? != 0;
+                    *a = match r.u8()? {
+                        0 => false,
+                        1 => true,
+                        b => return Err(format!("film state: an active flag of {b}")),
+                    };
                 }
             }
             tiles.push(t);

@@ -224,4 +224,27 @@ mod tests {
             assert!(parse_ranges(bad).is_err(), "{bad}");
         }
     }
+
+    #[test]
+    fn hostile_records_are_errors_not_panics() {
+        let film = Film::new(20, 20, false, true, crate::scene::sensor::RFilter::Box, super::super::film::Reconstruction::Splat);
+        let good = record_attributes(7, "size 20x20", &[SampleRange { seed: 1, from: 0, until: 4 }], &film);
+        let record = RenderRecord::from_attributes(&good).unwrap();
+        assert_eq!((record.scene, record.film.width, record.samples.len()), (7, 20, 1));
+        let with = |name: &str, value: Attribute| {
+            let mut a = good.clone();
+            a.iter_mut().find(|(n, _)| n == name).unwrap().1 = value;
+            RenderRecord::from_attributes(&a).map(|_| ()).unwrap_err()
+        };
+        assert!(with("montelux.film", Attribute::Bytes(vec![1, 2, 3])).contains("montelux.film"));
+        let Attribute::Bytes(deflated) = &good[3].1 else { panic!() };
+        assert!(!with("montelux.film", Attribute::Bytes(deflated[..deflated.len() / 2].to_vec())).is_empty());
+        // a valid deflate stream of a bad state
+        let mut z = flate2::write::ZlibEncoder::new(Vec::new(), flate2::Compression::fast());
+        z.write_all(b"MLXF\x01\x00\x00\x00garbage").unwrap();
+        assert!(!with("montelux.film", Attribute::Bytes(z.finish().unwrap())).is_empty());
+        assert!(with("montelux.scene", Attribute::Text("zz".into())).contains("montelux.scene"));
+        assert!(with("montelux.samples", Attribute::Bytes(vec![])).contains("not text"));
+        assert!(RenderRecord::from_attributes(&[]).unwrap_err().contains("only an EXR that montelux rendered"));
+    }
 }
