@@ -2,9 +2,9 @@
 //! scene (its fingerprint, scene/fingerprint.rs), which settings (everything that decides
 //! the image besides the samples: size, crop, filter, film, sampler, estimator, error bars,
 //! adaptivity), which samples (seed and sample-index ranges), and the film's store itself
-//! (film_state.rs, deflated). As EXR header attributes: `montelux.scene`,
-//! `montelux.settings`, `montelux.samples` (text: `seed:from-until` ranges, `;`-separated)
-//! and `montelux.film` (bytes); viewers skip them.
+//! (film_state.rs). As one EXR header attribute, `montelux.render` (bytes, deflated: a text
+//! head of `scene`, `settings` and `samples` lines — `seed:from-until` ranges, `;`-separated
+//! — then the film's state); viewers skip it.
 //!
 //! Merging two records needs equal scenes and settings and disjoint samples (another seed,
 //! or other sample indices of the same seed); the film is the fold of both (film_state.rs),
@@ -64,7 +64,7 @@ fn parse_ranges(text: &str) -> Result<Vec<SampleRange>, String> {
     text.split(';')
         .filter(|p| !p.is_empty())
         .map(|p| {
-            let bad = || format!("montelux.samples: {p:?} is not seed:from-until");
+            let bad = || format!("{ATTRIBUTE}: samples {p:?} is not seed:from-until");
             let (seed, span) = p.split_once(':').ok_or_else(bad)?;
             let (from, until) = span.split_once('-').ok_or_else(bad)?;
             let r = SampleRange { seed: seed.parse().map_err(|_| bad())?, from: from.parse().map_err(|_| bad())?, until: until.parse().map_err(|_| bad())? };
@@ -89,17 +89,17 @@ fn coalesce(mut ranges: Vec<SampleRange>) -> Vec<SampleRange> {
     out
 }
 
-/// The EXR attributes of a record of these parts (module header).
+/// The name of the one EXR attribute a record is written as.
+pub const ATTRIBUTE: &str = "montelux.render";
+
+/// The EXR attribute of a record of these parts (module header): one attribute, as the EXR
+/// writer orders several by a hash map, and a file must be the same bytes on every run.
 pub fn record_attributes(scene: u64, settings: &str, samples: &[SampleRange], film: &Film) -> Vec<(String, Attribute)> {
     let mut deflated = flate2::write::ZlibEncoder::new(Vec::new(), flate2::Compression::fast());
+    let head = format!("montelux-render 1\nscene {scene:016x}\nsettings {settings}\nsamples {}\n\n", ranges_text(samples));
+    deflated.write_all(head.as_bytes()).expect("writing to memory");
     deflated.write_all(&film.to_state()).expect("writing to memory");
-    let film = deflated.finish().expect("writing to memory");
-    vec![
-        ("montelux.scene".into(), Attribute::Text(format!("{scene:016x}"))),
-        ("montelux.settings".into(), Attribute::Text(settings.to_string())),
-        ("montelux.samples".into(), Attribute::Text(ranges_text(samples))),
-        ("montelux.film".into(), Attribute::Bytes(film)),
-    ]
+    vec![(ATTRIBUTE.into(), Attribute::Bytes(deflated.finish().expect("writing to memory")))]
 }
 
 impl RenderRecord {
@@ -115,29 +115,37 @@ impl RenderRecord {
     }
 
     /// The record in an EXR's attributes; an error saying what is missing or wrong (an EXR
-    /// not written by a render of montelux has none of them).
+    /// not written by a render of montelux has none).
     pub fn from_attributes(attributes: &[(String, Attribute)]) -> Result<RenderRecord, String> {
-        let get = |name: &str| attributes.iter().find(|(n, _)| n == name).map(|(_, v)| v);
-        let text = |name: &str| match get(name) {
-            Some(Attribute::Text(t)) => Ok(t.clone()),
-            Some(_) => Err(format!("its attribute {name} is not text")),
-            None => Err(format!("it has no {name} attribute: only an EXR that montelux rendered (0.1 or later) can be resumed or merged")),
+        let Some((_, value)) = attributes.iter().find(|(n, _)| n == ATTRIBUTE) else {
+            return Err(format!("it has no {ATTRIBUTE} attribute: only an EXR that montelux rendered (0.1 or later) can be resumed or merged"));
         };
-        let scene = u64::from_str_radix(&text("montelux.scene")?, 16).map_err(|e| format!("montelux.scene: {e}"))?;
-        let settings = text("montelux.settings")?;
-        let samples = parse_ranges(&text("montelux.samples")?)?;
-        let Some(Attribute::Bytes(deflated)) = get("montelux.film") else {
-            return Err("it has no montelux.film attribute (the film's sums)".into());
+        let Attribute::Bytes(deflated) = value else {
+            return Err(format!("its {ATTRIBUTE} attribute is not bytes"));
         };
-        let mut state = Vec::new();
+        let mut all = Vec::new();
         flate2::read::ZlibDecoder::new(deflated.as_slice())
             .take(crate::input::bounded::MAX_IMAGE_BYTES)
-            .read_to_end(&mut state)
-            .map_err(|e| format!("montelux.film: {e}"))?;
-        let set = TileSet::decode(&state)?;
+            .read_to_end(&mut all)
+            .map_err(|e| format!("{ATTRIBUTE}: {e}"))?;
+        let split = all.windows(2).position(|w| w == b"\n\n").ok_or_else(|| format!("{ATTRIBUTE}: no header"))?;
+        let head = std::str::from_utf8(&all[..split]).map_err(|_| format!("{ATTRIBUTE}: the header is not text"))?;
+        let state = &all[split + 2..];
+        let mut lines = head.lines();
+        if lines.next() != Some("montelux-render 1") {
+            return Err(format!("{ATTRIBUTE}: not a montelux render record of version 1"));
+        }
+        let mut field = |name: &str| {
+            let line = lines.next().unwrap_or_default();
+            line.strip_prefix(name).and_then(|v| v.strip_prefix(' ')).map(str::to_string).ok_or_else(|| format!("{ATTRIBUTE}: no {name} line"))
+        };
+        let scene = u64::from_str_radix(&field("scene")?, 16).map_err(|e| format!("{ATTRIBUTE}: scene: {e}"))?;
+        let settings = field("settings")?;
+        let samples = parse_ranges(&field("samples")?)?;
+        let set = TileSet::decode(state)?;
         let whole = (set.width.div_ceil(super::film::TILE_SIZE) * set.height.div_ceil(super::film::TILE_SIZE)) as usize;
         if set.first_tile != 0 || set.tiles.len() != whole {
-            return Err("montelux.film holds part of a film, not all of it".into());
+            return Err(format!("{ATTRIBUTE} holds part of a film, not all of it"));
         }
         let film = Film::from_tiles(set);
         Ok(RenderRecord { scene, settings, samples, film })
@@ -230,21 +238,20 @@ mod tests {
         let film = Film::new(20, 20, false, true, crate::scene::sensor::RFilter::Box, super::super::film::Reconstruction::Splat);
         let good = record_attributes(7, "size 20x20", &[SampleRange { seed: 1, from: 0, until: 4 }], &film);
         let record = RenderRecord::from_attributes(&good).unwrap();
-        assert_eq!((record.scene, record.film.width, record.samples.len()), (7, 20, 1));
-        let with = |name: &str, value: Attribute| {
-            let mut a = good.clone();
-            a.iter_mut().find(|(n, _)| n == name).unwrap().1 = value;
-            RenderRecord::from_attributes(&a).map(|_| ()).unwrap_err()
+        assert_eq!((record.scene, record.film.width, record.samples.len(), record.settings.as_str()), (7, 20, 1, "size 20x20"));
+        let with = |value: Attribute| RenderRecord::from_attributes(&[(ATTRIBUTE.to_string(), value)]).map(|_| ()).unwrap_err();
+        assert!(with(Attribute::Bytes(vec![1, 2, 3])).contains(ATTRIBUTE));
+        let Attribute::Bytes(deflated) = &good[0].1 else { panic!() };
+        assert!(!with(Attribute::Bytes(deflated[..deflated.len() / 2].to_vec())).is_empty());
+        let deflate = |b: &[u8]| {
+            let mut z = flate2::write::ZlibEncoder::new(Vec::new(), flate2::Compression::fast());
+            z.write_all(b).unwrap();
+            Attribute::Bytes(z.finish().unwrap())
         };
-        assert!(with("montelux.film", Attribute::Bytes(vec![1, 2, 3])).contains("montelux.film"));
-        let Attribute::Bytes(deflated) = &good[3].1 else { panic!() };
-        assert!(!with("montelux.film", Attribute::Bytes(deflated[..deflated.len() / 2].to_vec())).is_empty());
-        // a valid deflate stream of a bad state
-        let mut z = flate2::write::ZlibEncoder::new(Vec::new(), flate2::Compression::fast());
-        z.write_all(b"MLXF\x01\x00\x00\x00garbage").unwrap();
-        assert!(!with("montelux.film", Attribute::Bytes(z.finish().unwrap())).is_empty());
-        assert!(with("montelux.scene", Attribute::Text("zz".into())).contains("montelux.scene"));
-        assert!(with("montelux.samples", Attribute::Bytes(vec![])).contains("not text"));
+        for bad in [&b"montelux-render 1\nscene zz\nsettings s\nsamples 1:0-4\n\nMLXF"[..], b"montelux-render 2\n\n", b"no header", b"montelux-render 1\nscene 07\nsettings s\nsamples 1:0-4\n\nMLXF\x01"] {
+            assert!(!with(deflate(bad)).is_empty());
+        }
+        assert!(with(Attribute::Text("x".into())).contains("not bytes"));
         assert!(RenderRecord::from_attributes(&[]).unwrap_err().contains("only an EXR that montelux rendered"));
     }
 }
