@@ -248,7 +248,12 @@ mod tests {
             z.write_all(b).unwrap();
             Attribute::Bytes(z.finish().unwrap())
         };
-        for bad in [&b"montelux-render 1\nscene zz\nsettings s\nsamples 1:0-4\n\nMLXF"[..], b"montelux-render 2\n\n", b"no header", b"montelux-render 1\nscene 07\nsettings s\nsamples 1:0-4\n\nMLXF\x01"] {
+        for bad in [
+            &b"montelux-render 1\nscene zz\nsettings s\nsamples 1:0-4\n\nMLXF"[..],
+            b"montelux-render 2\n\n",
+            b"no header",
+            b"montelux-render 1\nscene 07\nsettings s\nsamples 1:0-4\n\nMLXF\x01",
+        ] {
             assert!(!with(deflate(bad)).is_empty());
         }
         assert!(with(Attribute::Text("x".into())).contains("not bytes"));
