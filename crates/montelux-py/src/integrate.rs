@@ -516,7 +516,12 @@ fn decode_estimates(bytes: &[u8], batches: usize) -> PyResult<Vec<Vec<Estimate>>
     if batches == 0 || per_batch == 0 || !per_batch.is_multiple_of(ESTIMATE_BYTES) || per_batch * batches != bytes.len() {
         return Err(value_error(format!("`results`: {} bytes are not the estimates of {batches} batches", bytes.len())));
     }
-    let word = |b: &[u8]| -> [u8; 8] { b.try_into().expect("8 bytes") };
+    // e is ESTIMATE_BYTES (24) long, checked above: three 8-byte words
+    let word = |b: &[u8]| -> [u8; 8] {
+        let mut w = [0u8; 8];
+        w.copy_from_slice(&b[..8]);
+        w
+    };
     Ok(bytes
         .chunks_exact(per_batch)
         .map(|batch| {

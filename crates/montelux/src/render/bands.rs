@@ -62,7 +62,12 @@ fn header_of(task: &[u8]) -> Result<(Header, &[u8]), String> {
     if task.len() < 28 || &task[..4] != MAGIC {
         return Err("not a montelux band task".into());
     }
-    let v = |k: usize| u32::from_le_bytes(task[4 + 4 * k..8 + 4 * k].try_into().expect("4 bytes"));
+    // 28 bytes at least, checked above: six words after the magic
+    let v = |k: usize| {
+        let mut w = [0u8; 4];
+        w.copy_from_slice(&task[4 + 4 * k..8 + 4 * k]);
+        u32::from_le_bytes(w)
+    };
     Ok((Header { rows: [v(0), v(1)], film_index: v(2), film_spp: v(3), from: v(4), until: v(5) }, &task[28..]))
 }
 
@@ -174,7 +179,9 @@ pub fn apply_band(film: &mut Film, result: &[u8]) -> Result<u64, String> {
     if !film.adaptive {
         film.samples = samples;
     }
-    Ok(u64::from_le_bytes(drawn.try_into().expect("8 bytes")))
+    let mut w = [0u8; 8];
+    w.copy_from_slice(drawn);
+    Ok(u64::from_le_bytes(w))
 }
 
 /// Runs passes by handing band tasks to `execute` (which returns their results, in order,

@@ -30,8 +30,8 @@
 use glam::{Vec2, Vec3};
 
 use super::nested::BsdfContext;
-use super::normalmap::{perturbed_eval, perturbed_pdf, perturbed_sample};
-use super::types::{Bsdf, BsdfSample, MaterialContext};
+use super::normalmap::perturbed_bsdf;
+use super::types::MaterialContext;
 use crate::geometry::frame::Frame;
 use crate::geometry::tangent::coordinate_system;
 use crate::scene::error::SceneResult;
@@ -84,20 +84,7 @@ impl<B> BumpMap<B> {
     }
 }
 
-impl<B: Bsdf> Bsdf for BumpMap<B> {
-    fn is_smooth(&self) -> bool {
-        self.nested.is_smooth()
-    }
-    fn eval(&self, mc: &MaterialContext, wi: Vec3, wo: Vec3) -> Vec3 {
-        perturbed_eval(self.frame(mc, wi), &*self.nested, mc, wi, wo)
-    }
-    fn pdf(&self, mc: &MaterialContext, wi: Vec3, wo: Vec3) -> f32 {
-        perturbed_pdf(self.frame(mc, wi), &*self.nested, mc, wi, wo)
-    }
-    fn sample(&self, mc: &MaterialContext, wi: Vec3, u1: f32, u2: Vec2) -> Option<BsdfSample> {
-        perturbed_sample(self.frame(mc, wi), &*self.nested, mc, wi, u1, u2)
-    }
-}
+perturbed_bsdf!(BumpMap);
 
 /// The `bumpmap` plugin (parameters in the header).
 pub fn from_properties<M>(props: &Properties, cx: &mut dyn BsdfContext<M>) -> SceneResult<Built<BumpMap<M>>> {

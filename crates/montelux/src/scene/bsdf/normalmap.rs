@@ -169,6 +169,34 @@ pub(crate) fn perturbed_sample<B: Bsdf>(p: Option<Frame>, nested: &B, mc: &Mater
     sample_perturbed(&p.unwrap_or(LOCAL), &InContext(nested, mc), wi, u1, u2, true)
 }
 
+/// `impl Bsdf` for a wrapper `$name<B>` whose `nested: Box<B>` is evaluated in the frame its
+/// inherent `frame(mc, wi)` gives (the normal and the bump map).
+macro_rules! perturbed_bsdf {
+    ($name:ident) => {
+        impl<B: $crate::scene::bsdf::types::Bsdf> $crate::scene::bsdf::types::Bsdf for $name<B> {
+            fn is_smooth(&self) -> bool {
+                self.nested.is_smooth()
+            }
+            fn eval(&self, mc: &$crate::scene::bsdf::types::MaterialContext, wi: glam::Vec3, wo: glam::Vec3) -> glam::Vec3 {
+                $crate::scene::bsdf::normalmap::perturbed_eval(self.frame(mc, wi), &*self.nested, mc, wi, wo)
+            }
+            fn pdf(&self, mc: &$crate::scene::bsdf::types::MaterialContext, wi: glam::Vec3, wo: glam::Vec3) -> f32 {
+                $crate::scene::bsdf::normalmap::perturbed_pdf(self.frame(mc, wi), &*self.nested, mc, wi, wo)
+            }
+            fn sample(
+                &self,
+                mc: &$crate::scene::bsdf::types::MaterialContext,
+                wi: glam::Vec3,
+                u1: f32,
+                u2: glam::Vec2,
+            ) -> Option<$crate::scene::bsdf::types::BsdfSample> {
+                $crate::scene::bsdf::normalmap::perturbed_sample(self.frame(mc, wi), &*self.nested, mc, wi, u1, u2)
+            }
+        }
+    };
+}
+pub(crate) use perturbed_bsdf;
+
 impl<B> NormalMap<B> {
     /// The perturbed frame, relative to the unperturbed one.
     #[inline]
@@ -178,20 +206,7 @@ impl<B> NormalMap<B> {
     }
 }
 
-impl<B: Bsdf> Bsdf for NormalMap<B> {
-    fn is_smooth(&self) -> bool {
-        self.nested.is_smooth()
-    }
-    fn eval(&self, mc: &MaterialContext, wi: Vec3, wo: Vec3) -> Vec3 {
-        perturbed_eval(self.frame(mc, wi), &*self.nested, mc, wi, wo)
-    }
-    fn pdf(&self, mc: &MaterialContext, wi: Vec3, wo: Vec3) -> f32 {
-        perturbed_pdf(self.frame(mc, wi), &*self.nested, mc, wi, wo)
-    }
-    fn sample(&self, mc: &MaterialContext, wi: Vec3, u1: f32, u2: Vec2) -> Option<BsdfSample> {
-        perturbed_sample(self.frame(mc, wi), &*self.nested, mc, wi, u1, u2)
-    }
-}
+perturbed_bsdf!(NormalMap);
 
 /// The `normalmap` plugin (parameters in the header).
 pub fn from_properties<M>(props: &Properties, cx: &mut dyn BsdfContext<M>) -> SceneResult<Built<NormalMap<M>>> {
