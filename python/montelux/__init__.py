@@ -54,6 +54,7 @@ from ._core import (
     warp,
     write_image,
 )
+from .denoising import Denoised, denoise
 from .integral_convergence import ConvergenceStudy, convergence_study
 from .render_api import render
 
@@ -64,6 +65,7 @@ __all__ = [
     "Alias",
     "Analytic",
     "ConvergenceStudy",
+    "Denoised",
     "Discrete",
     "Estimate",
     "EstimateRGB",
@@ -80,6 +82,7 @@ __all__ = [
     "compare",
     "convergence",
     "convergence_study",
+    "denoise",
     "integrate",
     "load_scene",
     "merge",

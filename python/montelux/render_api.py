@@ -1,5 +1,6 @@
 """``montelux.render``: the engine's render (``_core.render``), on this machine or, given a
-Dask ``client``, with its passes on a cluster (render_distributed.py)."""
+Dask ``client``, with its passes on a cluster (render_distributed.py); with ``denoise``, the
+albedo and normal films a denoiser needs (denoising.py) rendered after the image."""
 
 from __future__ import annotations
 
@@ -25,12 +26,13 @@ def render(
     target_fraction: float | None = None,
     max_spp: int | None = None,
     adaptive: bool = False,
-    reconstruction: str = "splat",
+    reconstruction: str | None = None,
     time_limit: float | None = None,
     error_bars: bool = True,
     callback: Callable[[_core.RenderProgress], object] | None = None,
     resume: str | os.PathLike[str] | None = None,
     client: Any = None,
+    denoise: bool = False,
 ) -> _core.Render:
     options: dict[str, Any] = dict(
         integrator=integrator,
@@ -49,6 +51,15 @@ def render(
         callback=callback,
         resume=resume,
     )
+    if denoise:
+        from .denoising import available
+
+        available()  # before the render: a missing extra is said at once
+        options["features"] = True
+    if reconstruction is None:
+        # the denoiser takes the splatting film's shared (correlated) noise for texture and
+        # keeps it; it needs each pixel's noise its own
+        options["reconstruction"] = "sampled" if denoise else "splat"
     if client is None:
         return _core.render(scene, spp, threads=threads, **options)
     from .render_distributed import render_on

@@ -5,6 +5,7 @@
 pub mod cluster;
 mod defines;
 mod demo;
+pub mod denoise;
 mod expression;
 mod interrupt;
 mod merge_cmd;

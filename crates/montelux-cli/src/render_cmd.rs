@@ -112,6 +112,14 @@ pub struct RenderArgs {
     /// `montelux worker tcp://host:8786` (or `dask worker`).
     #[arg(long, value_name = "ADDRESS", conflicts_with = "threads")]
     scheduler: Option<String>,
+    /// Also write a denoised image (Open Image Denoise, guided by albedo and normal films
+    /// rendered after the image): BIASED, so labelled: the EXR layer `denoised_biased.*`
+    /// (with its trust map) and `<stem>.denoised_biased.png`. The unbiased image and its
+    /// standard errors stay as they are; its film is `sampled` unless --reconstruction says
+    /// otherwise (the denoiser keeps the splatting film's correlated noise). Needs the Python
+    /// package's `montelux` (pip install montelux[denoise]).
+    #[arg(long)]
+    denoise: bool,
 }
 
 pub(crate) fn parse_integrator(s: &str) -> Result<IntegratorKind, String> {
@@ -189,6 +197,12 @@ fn output_paths(a: &RenderArgs) -> Result<(PathBuf, PathBuf)> {
     Ok((exr, png))
 }
 
+/// `<stem>.denoised_biased.png` beside the PNG.
+fn denoised_png_path(png: &std::path::Path) -> PathBuf {
+    let stem = png.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    png.with_file_name(format!("{stem}.{}.png", crate::denoise::LAYER))
+}
+
 /// Flags that make no sense together, refused before the scene is read.
 fn check_flags(a: &RenderArgs) -> Result<()> {
     if a.target_error.is_none() {
@@ -222,8 +236,11 @@ fn request(a: &RenderArgs) -> RenderRequest {
         target_fraction: a.target_fraction,
         max_spp: a.max_spp,
         adaptive: a.adaptive,
-        reconstruction: a.reconstruction,
+        // the denoiser needs each pixel's noise its own: it keeps the splatting film's
+        // correlated noise as texture
+        reconstruction: a.reconstruction.or(a.denoise.then_some(Reconstruction::Sampled)),
         without_error_bars: a.no_error_bars,
+        features: a.denoise,
     }
 }
 
@@ -275,8 +292,12 @@ pub fn run(a: &RenderArgs) -> Result<()> {
     let params = crate::defines::parse_defines(&a.define)?;
     check_flags(a)?;
     let (exr_path, png_path) = output_paths(a)?;
-    for path in [&exr_path, &png_path] {
+    let denoised_png = a.denoise.then(|| denoised_png_path(&png_path));
+    for path in [&exr_path, &png_path].into_iter().chain(denoised_png.as_ref()) {
         check_output(path).context("cannot write the image")?;
+    }
+    if a.denoise {
+        crate::denoise::check()?;
     }
     let bar = progress_bar(a.quiet);
     install(bar.clone());
@@ -389,11 +410,21 @@ pub fn run(a: &RenderArgs) -> Result<()> {
     let (width, height, min_spp, rate) = (film.width, film.height, film.min_spp(), out.samples_per_second());
     let image = out.to_image(!a.no_error_bars).context("the rendered image")?;
     // what a later --resume or `montelux merge` needs (record.rs), for a render of one film
-    let attributes = if out.channels.is_plain() { RenderRecord::new(fingerprint, &world, &options, out.film, 0).attributes() } else { Vec::new() };
+    let attributes = if out.channels.is_radiance_only() { RenderRecord::new(fingerprint, &world, &options, out.film, 0).attributes() } else { Vec::new() };
     drop(out.films);
     // both files, or neither: each is written in full to a temporary before either is renamed
     let encoding = WriteOptions::default();
-    write_images_with(&[(&exr_path, &image, &encoding), (&png_path, &image, &encoding)], &attributes).context("cannot write the image")?;
+    let mut denoised_line = String::new();
+    match &denoised_png {
+        None => write_images_with(&[(&exr_path, &image, &encoding), (&png_path, &image, &encoding)], &attributes).context("cannot write the image")?,
+        Some(dpng) => {
+            let denoised = crate::denoise::denoise(&image)?;
+            let (all, alone) = crate::denoise::with_channels(&image, &denoised)?;
+            write_images_with(&[(&exr_path, &all, &encoding), (&png_path, &image, &encoding), (dpng, &alone, &encoding)], &attributes)
+                .context("cannot write the image")?;
+            denoised_line = format!("denoised (BIASED) → {} and the EXR's {} layer: {}", dpng.display(), crate::denoise::LAYER, denoised.summary);
+        }
+    }
     println!(
         "wrote {}, {} — {}×{}, {} spp (min {}), {}, {} Msamples/s, {}{}, {}",
         exr_path.display(),
@@ -408,6 +439,9 @@ pub fn run(a: &RenderArgs) -> Result<()> {
         converged,
         out.stop.describe()
     );
+    if !denoised_line.is_empty() {
+        println!("{denoised_line}");
+    }
     if out.stop == StopReason::Cancelled {
         std::io::stdout().flush().ok();
         std::process::exit(EXIT_CANCELLED);

@@ -7,6 +7,7 @@
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
+use montelux::image::Image;
 use montelux::render::bands::BandRunner;
 use montelux::render::film::Film;
 use montelux::render::flushes::Flushes;
@@ -14,6 +15,7 @@ use montelux::render::options::RenderOptions;
 use montelux::render::spans::PassRunner;
 use montelux::render::RenderError;
 use montelux_cli::cluster::{set_hook, ClusterRender};
+use montelux_cli::denoise::Denoised;
 
 /// A `--scheduler` render's passes, handed to the Python runner (`_DaskRunner`).
 struct PyClusterRunner {
@@ -67,12 +69,29 @@ fn cluster_runner(render: &ClusterRender) -> Result<Box<dyn PassRunner>, String>
     .map_err(|e| e.to_string())
 }
 
+/// `--denoise`: whether the denoiser is installed (montelux/denoising.py).
+fn denoise_check() -> Result<(), String> {
+    Python::attach(|py| py.import("montelux.denoising")?.call_method0("available").map(|_| ())).map_err(|e: PyErr| e.to_string())
+}
+
+/// `--denoise`: the denoised layer of the rendered image (montelux/denoising.py).
+fn denoise_image(image: &Image) -> Result<Denoised, String> {
+    Python::attach(|py| -> PyResult<Denoised> {
+        let data = numpy::PyArray1::from_slice(py, &image.data);
+        let got = py.import("montelux.denoising")?.call_method1("_cli_denoise", (image.channels.clone(), image.width, image.height, data))?;
+        let (channels, summary): (Vec<(String, Vec<f32>)>, String) = got.extract()?;
+        Ok(Denoised { channels, summary })
+    })
+    .map_err(|e| e.to_string())
+}
+
 /// Run the montelux command line with ``argv`` (the program name first) and return its
 /// exit status. Used by the ``montelux`` console script; not part of the library API.
 #[pyfunction]
 #[pyo3(name = "_cli_main")]
 fn cli_main(py: Python<'_>, argv: Vec<String>) -> i32 {
     set_hook(Box::new(cluster_runner));
+    montelux_cli::denoise::set_hook(montelux_cli::denoise::DenoiseHook { check: Box::new(denoise_check), denoise: Box::new(denoise_image) });
     py.detach(|| montelux_cli::main_with_args(argv))
 }
 

@@ -175,6 +175,8 @@ pub struct PyRender {
     image: Py<PyAny>,
     stderr: Py<PyAny>,
     spp: Py<PyAny>,
+    /// `denoised`, once asked for (montelux/denoising.py).
+    denoised: std::sync::OnceLock<Py<PyAny>>,
 }
 
 impl PyRender {
@@ -189,7 +191,7 @@ impl PyRender {
         let stderr = PyArray1::from_vec(py, out.film.stderr_rgb()).reshape([h, w, 3])?.into_any().unbind();
         let spp = PyArray1::from_vec(py, out.film.counts()).reshape([h, w])?.into_any().unbind();
         let method = out.method.name();
-        Ok(PyRender { out, record: None, method, image, stderr, spp })
+        Ok(PyRender { out, record: None, method, image, stderr, spp, denoised: Default::default() })
     }
 
     fn mean_spp(&self) -> String {
@@ -243,6 +245,29 @@ impl PyRender {
             out.set_item(name, PyArray1::from_vec(py, plane).reshape([h, w])?)?;
         }
         Ok(out)
+    }
+    /// The render denoised by Open Image Denoise, guided by its albedo and normal films:
+    /// BIASED (a ``Denoised``: ``.image``, and the trust map ``.error``, ``.z``,
+    /// ``.untrusted``; see ``montelux.denoising``). Made once, on first access, for a render
+    /// made with ``denoise=True``; ``save`` then also writes its EXR layer
+    /// ``denoised_biased.*``. The render's own ``image`` and ``stderr`` are unchanged.
+    ///
+    /// Raises
+    /// ------
+    /// ImportError
+    ///     Naming the extra, without ``pip install montelux[denoise]``.
+    /// ValueError
+    ///     For a render made without ``denoise=True`` (``ml.denoise(render, scene)`` renders
+    ///     the feature films it needs).
+    #[getter]
+    fn denoised(slf: &Bound<'_, Self>) -> PyResult<Py<PyAny>> {
+        let py = slf.py();
+        if let Some(d) = slf.get().denoised.get() {
+            return Ok(d.clone_ref(py));
+        }
+        let d = py.import("montelux.denoising")?.call_method1("denoise", (slf,))?.unbind();
+        let _ = slf.get().denoised.set(d.clone_ref(py));
+        Ok(d)
     }
     /// Image width in pixels.
     #[getter]
@@ -339,7 +364,18 @@ impl PyRender {
         }
         let exr = path.extension().and_then(|e| e.to_str()).is_some_and(|e| e.eq_ignore_ascii_case("exr"));
         let with_error = exr && self.out.film.has_error_bars();
-        let image = self.out.to_image(with_error).map_err(|e| value_error(format!("{}: {e}", path.display())))?;
+        let mut image = self.out.to_image(with_error).map_err(|e| value_error(format!("{}: {e}", path.display())))?;
+        if let (true, Some(d)) = (exr, self.denoised.get()) {
+            // the denoised layer beside the unbiased image (montelux/denoising.py)
+            let mut channels = Vec::new();
+            for (name, plane) in d.bind(py).getattr("channels")?.cast::<PyDict>()?.iter() {
+                let plane = py.import("numpy")?.call_method1("ascontiguousarray", (plane, "float32"))?.call_method1("reshape", (-1,))?;
+                let plane = plane.cast::<PyArray1<f32>>().map_err(|e| value_error(format!("the denoised layer: {e}")))?;
+                channels.push((name.extract::<String>()?, plane.readonly().as_slice().map_err(|e| value_error(e.to_string()))?.to_vec()));
+            }
+            let denoised = montelux_cli::denoise::Denoised { channels, summary: String::new() };
+            image = montelux_cli::denoise::with_channels(&image, &denoised).map_err(|e| value_error(format!("{}: {e}", path.display())))?.0;
+        }
         let options = WriteOptions { exposure, png_bit_depth: bit_depth };
         let attributes = match (&self.record, exr) {
             (Some((scene, settings, samples)), true) => record_attributes(*scene, settings, samples, &self.out.film),
@@ -518,7 +554,7 @@ impl PyRender {
 /// >>> r.method, r.stop_reason in ("target_error_reached", "max_spp_reached")
 /// ('direct (light)', True)
 #[pyfunction]
-#[pyo3(signature = (scene=None, spp=None, *, integrator=None, strategy=None, max_depth=None, rr_depth=None, seed=None, sampler=None, threads=None, target_error=None, target_fraction=None, max_spp=None, adaptive=false, reconstruction="splat", time_limit=None, error_bars=true, callback=None, resume=None, _runner=None))]
+#[pyo3(signature = (scene=None, spp=None, *, integrator=None, strategy=None, max_depth=None, rr_depth=None, seed=None, sampler=None, threads=None, target_error=None, target_fraction=None, max_spp=None, adaptive=false, reconstruction="splat", time_limit=None, error_bars=true, callback=None, resume=None, features=false, _runner=None))]
 #[allow(clippy::too_many_arguments)]
 fn render(
     py: Python<'_>,
@@ -540,6 +576,7 @@ fn render(
     error_bars: bool,
     callback: Option<Bound<'_, PyAny>>,
     resume: Option<PathBuf>,
+    features: bool,
     _runner: Option<Bound<'_, PyAny>>,
 ) -> PyResult<PyRender> {
     // cheap checks first, before any scene work
@@ -573,6 +610,7 @@ fn render(
         adaptive,
         reconstruction: Some(reconstruction),
         without_error_bars: !error_bars,
+        features,
     };
     let mut request = request;
     if let (Some(r), None) = (&record, request.seed) {
@@ -642,7 +680,7 @@ fn render(
         });
         let error = error.into_inner().unwrap_or_else(|p| p.into_inner());
         let out = result.map_err(|e| value_error(e.to_string()))?;
-        let record = out.channels.is_plain().then(|| {
+        let record = out.channels.is_radiance_only().then(|| {
             let until = if out.film.adaptive { out.film.tiles.iter().flat_map(|t| t.next_sample.iter().copied()).max().unwrap_or(0) } else { out.film.samples };
             (fingerprint, settings, vec![SampleRange { seed: options.seed, from: 0, until }])
         });
@@ -762,7 +800,35 @@ fn render_band_task<'py>(py: Python<'py>, scene: &Bound<'py, PyAny>, request: &s
     })
 }
 
+/// The albedo and normal films of `scene` at `spp` (montelux/denoising.py, for a render that
+/// has none): channel name → (height, width) float32. Not part of the public API.
+#[pyfunction]
+#[pyo3(name = "_render_features", signature = (scene, spp, seed=None, reconstruction="sampled"))]
+fn render_features<'py>(py: Python<'py>, scene: &Bound<'py, PyAny>, spp: i64, seed: Option<i128>, reconstruction: &str) -> PyResult<Bound<'py, PyDict>> {
+    let spp = positive_u32("spp", spp)?;
+    let seed = seed.map(seed_of).transpose()?;
+    let reconstruction = Reconstruction::from_name(reconstruction)
+        .ok_or_else(|| value_error(format!("`reconstruction` must be \"splat\" or \"sampled\", got {reconstruction:?}")))?;
+    with_world(py, Some(scene), |world| {
+        let request = RenderRequest { spp: Some(spp), seed, reconstruction: Some(reconstruction), ..Default::default() };
+        let mut options = request.resolve(world).map_err(|e| value_error(e.to_string()))?;
+        options.channels = Default::default();
+        let films = py.detach(|| montelux::render::features::render_films(world, &options, spp)).map_err(|e| value_error(e.to_string()))?;
+        let out = PyDict::new(py);
+        for (feature, film) in films {
+            let (w, h) = (film.width as usize, film.height as usize);
+            let mean = film.mean_rgb();
+            for (k, suffix) in feature.suffixes().iter().enumerate() {
+                let plane: Vec<f32> = mean.iter().skip(k).step_by(3).copied().collect();
+                out.set_item(format!("{}.{suffix}", feature.layer()), PyArray1::from_vec(py, plane).reshape([h, w])?)?;
+            }
+        }
+        Ok(out)
+    })
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(render_features, m)?)?;
     m.add_function(wrap_pyfunction!(render_band_task, m)?)?;
     m.add_function(wrap_pyfunction!(merge, m)?)?;
     m.add_class::<PyRender>()?;

@@ -41,7 +41,7 @@ pub fn band_rows(tile_rows: u32, bands: usize) -> Vec<Range<u32>> {
 }
 
 /// The task of the band of tile rows `rows` for samples [from, until) of film `film_index`
-/// (whose options have `film_spp` samples per pixel).
+/// (its options made from the main film's `film_spp` samples per pixel, render_loop::film_options).
 pub fn band_task(film: &Film, rows: Range<u32>, film_index: usize, film_spp: u32, from: u32, until: u32) -> Vec<u8> {
     let tiles_x = film.tiles_x as usize;
     let tile_rows = film.height.div_ceil(TILE_SIZE);
@@ -197,7 +197,7 @@ impl<F: FnMut(Vec<Vec<u8>>) -> Option<Vec<Vec<u8>>>> PassRunner for BandRunner<F
     fn run(&mut self, options: &RenderOptions, film_index: usize, film: &mut Film, _flushes: &Flushes, from: u32, until: u32) -> Result<u64, RenderError> {
         let tile_rows = film.height.div_ceil(TILE_SIZE);
         let tasks: Vec<Vec<u8>> =
-            band_rows(tile_rows, self.bands).into_iter().map(|rows| band_task(film, rows, film_index, options.spp, from, until)).collect();
+            band_rows(tile_rows, self.bands).into_iter().map(|rows| band_task(film, rows, film_index, options.made_from_spp, from, until)).collect();
         let n = tasks.len();
         let Some(results) = (self.execute)(tasks) else { return Err(RenderError::Cancelled) };
         if results.len() != n {

@@ -312,7 +312,13 @@ impl Film {
 
     /// The tile of pixel (x, y) and its index there.
     #[inline]
-    fn locate(&self, x: u32, y: u32) -> (&Tile, usize) {
+    pub(super) fn locate_mut(&mut self, x: u32, y: u32) -> (&mut Tile, usize) {
+        let t = &mut self.tiles[((y / TILE_SIZE) * self.tiles_x + x / TILE_SIZE) as usize];
+        let i = ((y - t.y0) * t.width + (x - t.x0)) as usize;
+        (t, i)
+    }
+
+    pub(super) fn locate(&self, x: u32, y: u32) -> (&Tile, usize) {
         let t = &self.tiles[((y / TILE_SIZE) * self.tiles_x + x / TILE_SIZE) as usize];
         (t, ((y - t.y0) * t.width + (x - t.x0)) as usize)
     }
@@ -367,7 +373,7 @@ impl Film {
         out
     }
 
-    fn pixel_count(&self) -> u64 {
+    pub fn pixel_count(&self) -> u64 {
         self.width as u64 * self.height as u64
     }
 

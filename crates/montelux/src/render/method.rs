@@ -4,10 +4,12 @@
 //! same quantity; see direct.rs), and global illumination by the path tracer (path.rs);
 //! besides radiance, the distance to the first hit (`Depth`), up to three AOV channels of
 //! the first hit (`Aov`, aov.rs), and the XYZ of a nested estimator or its square (`Moment`,
-//! the `moment` integrator's first and second moments). An integrator with more than three
+//! the `moment` integrator's first and second moments), and a denoiser's feature buffers
+//! (`Feature`, features.rs). An integrator with more than three
 //! channels renders one film per three (outputs.rs), each with the same samples.
 
 use super::aov::AovSlot;
+use super::features::{self, Feature};
 use super::sampler::Sampler;
 use super::strategy::{Heuristic, Strategy};
 use super::world::World;
@@ -30,6 +32,8 @@ pub enum Method {
     /// The `nested` estimate L as CIE XYZ = M·L (Mitsuba's sRGB → XYZ matrix), or with
     /// `square` its per-channel square (M·L)²: the `moment` integrator's two moments.
     Moment { nested: Box<Method>, square: bool },
+    /// A denoiser's feature (albedo or normal) at the first non-specular hit (features.rs).
+    Feature(Feature),
 }
 
 impl Method {
@@ -40,6 +44,7 @@ impl Method {
             Method::Depth => "depth".to_string(),
             Method::Aov { .. } => "aov".to_string(),
             Method::Moment { nested, square } => format!("moment ({} of {})", if *square { "m2" } else { "xyz" }, nested.name()),
+            Method::Feature(f) => f.layer().to_string(),
         }
     }
 
@@ -74,6 +79,7 @@ impl Method {
             Method::Depth => glam::Vec3::splat(super::aov::depth(world, ray)),
             Method::Aov { slots } => super::aov::channels(world, ray, slots),
             Method::Moment { nested, .. } => nested.estimate(world, ray, sampler),
+            &Method::Feature(f) => features::estimate(world, ray, sampler, f),
         }
     }
 }

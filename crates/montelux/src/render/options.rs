@@ -42,11 +42,16 @@ pub struct RenderOptions {
     /// Keep each pixel's second moments for its standard error (32 of the film's 64 bytes a
     /// pixel); without, the errors are NaN (a non-adaptive target-error render keeps them).
     pub error_bars: bool,
-    /// The further films of an `aov` or `moment` integrator (outputs.rs); plain: none.
+    /// The further films of an `aov` or `moment` integrator and the denoiser's feature films
+    /// (outputs.rs); plain: none.
     pub channels: Channels,
     /// EXPERIMENTAL: which kernel runs the samples (render/lanes: `Lanes` renders only the
     /// Cornell-box class of scenes and refuses the others). Default: the scalar kernel.
     pub kernel: Kernel,
+    /// For a further film (render_loop::film_options): the main film's samples per pixel its
+    /// options were made from (another process makes the same from it, bands.rs); 0 for the
+    /// main film.
+    pub made_from_spp: u32,
 }
 
 impl RenderOptions {
@@ -67,6 +72,7 @@ impl RenderOptions {
             error_bars: true,
             channels: Channels::default(),
             kernel: Kernel::Scalar,
+            made_from_spp: 0,
         }
     }
 
@@ -100,7 +106,7 @@ impl RenderOptions {
                 return bad(format!("threads must be in 1..={MAX_THREADS}, got {t}"));
             }
         }
-        if !self.channels.is_plain() {
+        if !self.channels.is_radiance_only() {
             if self.adaptive {
                 return bad("adaptive sampling is not available for an integrator of several images (aov, moment): give spp".into());
             }

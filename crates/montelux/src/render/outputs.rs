@@ -12,13 +12,18 @@
 //! | `aov` with nested n₁ … nₖ | n₁: R G B and n₁.R/G/B | n₂ … nₖ (nᵢ.R/G/B), then the AOV channels three per film |
 //! | `aov` without nested | the first three AOV channels (R G B are 0) | the other AOV channels, three per film |
 //! | `moment` with nested n₁ … nₖ | n₁: R G B | nᵢ XYZ (nᵢ.X/Y/Z), then nᵢ XYZ² (m2_nᵢ.X/Y/Z) |
+//! | any, with features (a denoiser's guides) | as above | then albedo.R/G/B, normal.X/Y/Z and (path, direct) emission.R/G/B |
 //!
 //! A render of several films takes its sample count from the main film (spp, or what a time
 //! limit allowed) and renders the others at that count; adaptive sampling and target errors
-//! (per-pixel counts that differ between films) are refused for them.
+//! (per-pixel counts that differ between films) are refused for them. The feature films are
+//! guides, not estimates a user compares: they take every render's options (an adaptive
+//! one's too) and are rendered at the main film's count (albedo and normal at most
+//! `FEATURE_SPP`, features.rs; their error bars say how clean they are).
 
 use super::aov::AovSlot;
 use super::error::RenderError;
+use super::features::Feature;
 use super::film::Film;
 use super::method::Method;
 use super::strategy::{Heuristic, Strategy};
@@ -55,6 +60,27 @@ impl Channels {
     /// One film, R G B only (path, direct, depth).
     pub fn is_plain(&self) -> bool {
         self.main_rgb && self.main_names.iter().all(Option::is_none) && self.passes.is_empty()
+    }
+
+    /// One radiance film, R G B, with at most the feature films after it: a render whose
+    /// main film alone is what stop rules, resumes and merges deal with.
+    pub fn is_radiance_only(&self) -> bool {
+        self.main_rgb && self.main_names.iter().all(Option::is_none) && self.passes.iter().all(|p| matches!(p.method, Method::Feature(_)))
+    }
+
+    /// With the feature films of a render by `method` (features.rs; `fine`: with the fine
+    /// emission film) after the others, once.
+    pub fn with_features(mut self, method: &Method, fine: bool) -> Channels {
+        if !self.has_features() {
+            for f in Feature::of(method, fine) {
+                self.passes.push(Pass { method: Method::Feature(f), names: names3(&format!("{}.", f.layer()), f.suffixes()) });
+            }
+        }
+        self
+    }
+
+    pub fn has_features(&self) -> bool {
+        self.passes.iter().any(|p| matches!(p.method, Method::Feature(_)))
     }
 
     /// The image's channels in order (without the error bars'): R G B, then the further ones.

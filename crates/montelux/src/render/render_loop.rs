@@ -196,7 +196,7 @@ pub fn render_with<'s>(
     progress: &mut dyn FnMut(&Progress) -> bool,
 ) -> Result<RenderOutput, RenderError> {
     options.validate()?;
-    if resume.is_some() && !options.channels.is_plain() {
+    if resume.is_some() && !options.channels.is_radiance_only() {
         return Err(RenderError::InvalidArgument("an integrator of several images (aov, moment) cannot resume a render: render it again".into()));
     }
     let pool = match (options.threads, &runner) {
@@ -232,8 +232,12 @@ fn run_films(
         if out.stop == StopReason::Cancelled {
             break;
         }
-        let o = film_options(options, k + 1, out.film.samples);
-        let more = run_passes(world, &o, k + 1, runner, None, progress)?;
+        // an adaptive main film's count: its mean image samples per pixel
+        let samples = if out.film.adaptive { out.film.total_samples().div_ceil(out.film.pixel_count().max(1)) as u32 } else { out.film.samples };
+        let o = film_options(options, k + 1, samples);
+        // a feature film may start from the one before it (features.rs)
+        let more =
+            super::features::render_feature(world, &o, out.films.last(), progress, |o, start, progress| run_passes(world, o, k + 1, runner, start, progress))?;
         (out.seconds, out.samples, out.passes) = (out.seconds + more.seconds, out.samples + more.samples, out.passes + more.passes);
         if more.stop == StopReason::Cancelled {
             out.stop = StopReason::Cancelled;
@@ -260,7 +264,11 @@ pub fn film_options(options: &RenderOptions, index: usize, samples: u32) -> Rend
     let mut o = options.clone();
     o.channels = Channels::default();
     o.method = options.channels.passes[index - 1].method.clone();
-    (o.spp, o.time_limit) = (samples.max(1), None);
+    (o.spp, o.time_limit, o.made_from_spp) = (samples.max(1), None, samples);
+    if let Method::Feature(f) = o.method {
+        // guides, at the main film's count or their own (features.rs)
+        f.film_options(&mut o, samples.max(1));
+    }
     o
 }
 

@@ -170,6 +170,8 @@ pub struct RenderRequest {
     /// Keep each pixel's mean only, not its second moments (32 bytes a pixel, not 64; the
     /// standard errors are then NaN).
     pub without_error_bars: bool,
+    /// Render the denoiser's feature films (albedo, normal: features.rs) after the image.
+    pub features: bool,
 }
 
 impl RenderRequest {
@@ -209,6 +211,10 @@ impl RenderRequest {
         o.adaptive = self.adaptive;
         o.reconstruction = self.reconstruction.unwrap_or(o.reconstruction);
         o.error_bars = !self.without_error_bars;
+        if self.features {
+            let fine = super::features::has_fine_emission(&o);
+            o.channels = std::mem::take(&mut o.channels).with_features(&o.method, fine);
+        }
         o.validate()?;
         Ok(o)
     }
@@ -239,6 +245,7 @@ impl RenderRequest {
         put("adaptive", self.adaptive.then(|| "1".to_string()));
         put("reconstruction", self.reconstruction.map(|r| r.name().to_string()));
         put("without_error_bars", self.without_error_bars.then(|| "1".to_string()));
+        put("features", self.features.then(|| "1".to_string()));
         parts.join(" ")
     }
 
@@ -266,6 +273,7 @@ impl RenderRequest {
                 "adaptive" => r.adaptive = v == "1",
                 "reconstruction" => r.reconstruction = Some(Reconstruction::from_name(v).ok_or_else(|| bad(format!("reconstruction {v:?}")))?),
                 "without_error_bars" => r.without_error_bars = v == "1",
+                "features" => r.features = v == "1",
                 _ => return Err(bad(format!("unknown key {k:?}"))),
             }
         }
@@ -329,6 +337,7 @@ mod tests {
             adaptive: true,
             reconstruction: Some(Reconstruction::Sampled),
             without_error_bars: true,
+            features: true,
         };
         let back = RenderRequest::from_text(&r.to_text()).unwrap();
         assert_eq!(format!("{back:?}"), format!("{r:?}"));
