@@ -212,6 +212,9 @@ fn check_flags(a: &RenderArgs) -> Result<()> {
             }
         }
     }
+    if a.denoise && a.no_error_bars {
+        bail!("--denoise needs the error bars (its trust map compares the denoised image with them): drop --no-error-bars");
+    }
     if let (Some(IntegratorKind::Path), Some(s)) = (a.integrator, a.strategy) {
         bail!("--strategy {} applies to the direct integrator, not --integrator path", s.name());
     }

@@ -47,4 +47,6 @@ pub use strategy::Strategy;
 pub use world::World;
 
 #[cfg(test)]
+mod features_tests;
+#[cfg(test)]
 mod tests;
