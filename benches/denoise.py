@@ -126,7 +126,9 @@ def measure(label, scene, ref, spp, seed=1):
     splat = ml.render(scene, spp=spp, seed=seed, threads=THREADS)
     noisy = np.asarray(r.image)
     # trust: "bad" pixels, denoised luminance off by > 3 standard errors (the map's own s)
-    s = np.maximum(luminance_stderr(r.stderr), 1e-3 * np.maximum(np.abs(noisy @ LUM), 0.01 * float(np.abs(noisy @ LUM).mean())))
+    s = np.maximum(
+        luminance_stderr(r.stderr), 1e-3 * np.maximum(np.abs(noisy @ LUM), 0.01 * float(np.abs(noisy @ LUM).mean()))
+    )
     err = np.abs(np.asarray(d.image, np.float64) @ LUM - ref.xyz[..., 1])
     bad = err > 3 * s
     recall = float(d.untrusted[bad].mean()) if bad.any() else float("nan")
@@ -147,7 +149,9 @@ def measure(label, scene, ref, spp, seed=1):
         precision=float(bad[d.untrusted].mean()) if d.untrusted.any() else float("nan"),
     )
     row["ratio"] = row["rmse_denoised"] / row["rmse_noisy"] if row["rmse_noisy"] > 0 else float("nan")
-    row["ratio_away"] = row["rmse_denoised_away"] / row["rmse_noisy_away"] if row["rmse_noisy_away"] > 0 else float("nan")
+    row["ratio_away"] = (
+        row["rmse_denoised_away"] / row["rmse_noisy_away"] if row["rmse_noisy_away"] > 0 else float("nan")
+    )
     return row
 
 
@@ -168,10 +172,20 @@ print(json.dumps(out))
 
 def mitsuba_curve(python, xml, spps, ref):
     env = dict(os.environ)
-    for cand in ["/usr/lib/x86_64-linux-gnu/libLLVM-19.so.1", "/usr/lib/llvm-19/lib/libLLVM-19.so", "/usr/lib/x86_64-linux-gnu/libLLVM-19.so"]:
+    for cand in [
+        "/usr/lib/x86_64-linux-gnu/libLLVM-19.so.1",
+        "/usr/lib/llvm-19/lib/libLLVM-19.so",
+        "/usr/lib/x86_64-linux-gnu/libLLVM-19.so",
+    ]:
         if os.path.exists(cand):
             env.setdefault("DRJIT_LIBLLVM_PATH", cand)
-    got = subprocess.run([python, "-c", MITSUBA_WORKER, xml, str(THREADS), ",".join(map(str, spps))], capture_output=True, text=True, env=env, check=True)
+    got = subprocess.run(
+        [python, "-c", MITSUBA_WORKER, xml, str(THREADS), ",".join(map(str, spps))],
+        capture_output=True,
+        text=True,
+        env=env,
+        check=True,
+    )
     rows = json.loads(got.stdout.strip().splitlines()[-1])
     return [dict(spp=r["spp"], seconds=r["seconds"], rmse=ref.rmse(np.array(r["image"]))) for r in rows]
 
@@ -184,7 +198,9 @@ def montelux_curve(scene, spps, ref):
         t = time.perf_counter()
         r = ml.render(scene, spp=spp, seed=spp, threads=THREADS, denoise=True)
         d = r.denoised
-        rows.append(dict(spp=spp, seconds=time.perf_counter() - t, rmse=ref.rmse(d.image), rmse_noisy=ref.rmse(r.image)))
+        rows.append(
+            dict(spp=spp, seconds=time.perf_counter() - t, rmse=ref.rmse(d.image), rmse_noisy=ref.rmse(r.image))
+        )
     return rows
 
 
@@ -200,8 +216,9 @@ def main():
     ap.add_argument("--mitsuba", metavar="PYTHON", help="a python with mitsuba (the equal-time curve)")
     ap.add_argument("--out", default=os.path.join(ROOT, "benches"))
     a = ap.parse_args()
-    import montelux as ml
     import pyoidn.version
+
+    import montelux as ml
 
     spps = [4, 16] if a.quick else [4, 16, 64, 256]
     scene, cref = cornell_reference()
@@ -248,7 +265,11 @@ def write_results(out, rows, curve, oidn_version, version):
     by_spp = {}
     for r in rows:
         by_spp.setdefault(r["spp"], []).append(r)
-    lines += ["", "Geometric mean of the ratio denoised / noisy RMSE over the scenes, and the recall pooled over them:", ""]
+    lines += [
+        "",
+        "Geometric mean of the ratio denoised / noisy RMSE over the scenes, and the recall pooled over them:",
+        "",
+    ]
     lines += ["| spp | ratio (all pixels) | ratio (away) | recall (pooled) |", "|---|---|---|---|"]
     for spp, rs in sorted(by_spp.items()):
         ratios = [r["ratio"] for r in rs if r["ratio"] > 0 and not math.isnan(r["ratio"])]
@@ -256,7 +277,9 @@ def write_results(out, rows, curve, oidn_version, version):
         nbad = sum(r["bad_fraction"] * r["pixels"] for r in rs)
         nflag = sum(r["bad_fraction"] * r["pixels"] * (0 if math.isnan(r["recall"]) else r["recall"]) for r in rs)
         g = lambda v: math.exp(sum(map(math.log, v)) / len(v)) if v else float("nan")  # noqa: E731
-        lines.append(f"| {spp} | {fmt(g(ratios), 2)} | {fmt(g(aways), 2)} | {fmt(100 * nflag / nbad if nbad else float('nan'), 3)}% |")
+        lines.append(
+            f"| {spp} | {fmt(g(ratios), 2)} | {fmt(g(aways), 2)} | {fmt(100 * nflag / nbad if nbad else float('nan'), 3)}% |"
+        )
     if curve:
         lines += [
             "",
@@ -267,7 +290,9 @@ def write_results(out, rows, curve, oidn_version, version):
             "|---|---|---|---|---|",
         ]
         for m, o in zip(curve["mitsuba"], curve["montelux"]):
-            lines.append(f"| {m['spp']} | {fmt(m['seconds'])} | {fmt(m['rmse'])} | {fmt(o['seconds'])} | {fmt(o['rmse'])} |")
+            lines.append(
+                f"| {m['spp']} | {fmt(m['seconds'])} | {fmt(m['rmse'])} | {fmt(o['seconds'])} | {fmt(o['rmse'])} |"
+            )
     with open(os.path.join(out, "RESULTS-denoise.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
     with open(os.path.join(out, "results-denoise.json"), "w") as f:

@@ -50,6 +50,20 @@ def test_cluster_renders_are_bit_identical_to_one_process(client, options):
     same(ml.render(scene, **options), ml.render(scene, client=client, **options))
 
 
+def test_a_render_for_the_denoiser_has_the_same_feature_films_on_the_cluster(client):
+    pytest.importorskip("pyoidn", reason="the denoise extra")
+    scene = ml.Scene.cornell_box(res=40)
+    here, there = (
+        ml.render(scene, spp=8, seed=6, denoise=True),
+        ml.render(scene, spp=8, seed=6, denoise=True, client=client),
+    )
+    same(here, there)
+    a, b = here.channels, there.channels
+    assert sorted(a) == sorted(b)
+    for name in a:
+        assert np.array_equal(a[name], b[name], equal_nan=True), name
+
+
 def test_a_scene_of_files_renders_on_the_cluster_as_here(client):
     scene = ml.load_scene(os.path.join(ROOT, "scenes", "veach-mis.xml"), spp=4)
     same(ml.render(scene, seed=9), ml.render(scene, seed=9, client=client))

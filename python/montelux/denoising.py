@@ -54,9 +54,7 @@ def _oidn() -> Any:
     try:
         import pyoidn
     except ImportError as e:
-        raise ImportError(
-            f"denoising needs Open Image Denoise's Python wheel: {_EXTRA} (it brings pyoidn)"
-        ) from e
+        raise ImportError(f"denoising needs Open Image Denoise's Python wheel: {_EXTRA} (it brings pyoidn)") from e
     return pyoidn
 
 
@@ -69,9 +67,34 @@ def available() -> None:
 class Denoised:
     """A denoised render: BIASED, with a trust map (module ``montelux.denoising``).
 
-    ``image`` (H, W, 3) float32 is the denoised colour; ``error`` (H, W) the estimated
-    |denoised − truth| of luminance, ``z`` (H, W) the signed z-score of denoised minus the
-    unbiased image, ``untrusted`` (H, W) bool where the denoised value should not be believed.
+    Made by ``denoise(render)`` or ``Render.denoised``; the render itself is unchanged.
+
+    Attributes
+    ----------
+    image : ndarray
+        (H, W, 3) float32, the denoised colour, linear sRGB. Biased.
+    error : ndarray
+        (H, W) float32, the estimated |denoised − truth| of luminance.
+    z : ndarray
+        (H, W) float32, (denoised − unbiased) / standard error, in luminance.
+    untrusted : ndarray
+        (H, W) bool, where |z| > 2: the denoiser moved the pixel further than its error bar
+        allows.
+    seconds : float
+        Seconds the denoiser took (its prefilters included).
+    how : str
+        How it was made, e.g. "Open Image Denoise 2.5.1, albedo + normal (prefiltered)".
+    channels : dict
+        The EXR layer ``denoised_biased.R/G/B/error/z/untrusted``: name → (H, W) float32.
+
+    Examples
+    --------
+    >>> import montelux as ml
+    >>> d = ml.render(ml.Scene.cornell_box(res=16), spp=4, denoise=True).denoised
+    >>> d.image.shape, "BIASED" in repr(d)
+    ((16, 16, 3), True)
+    >>> sorted(d.channels)[:3]
+    ['denoised_biased.B', 'denoised_biased.G', 'denoised_biased.R']
     """
 
     image: np.ndarray
@@ -87,7 +110,7 @@ class Denoised:
 
     @property
     def untrusted_fraction(self) -> float:
-        """Fraction of pixels the trust map flags."""
+        """Fraction of pixels the trust map flags untrusted (a float in [0, 1])."""
         return float(self.untrusted.mean()) if self.untrusted.size else 0.0
 
     def __repr__(self) -> str:
@@ -98,9 +121,28 @@ class Denoised:
         )
 
     def save(self, path: str | os.PathLike[str], exposure: float = 0.0) -> None:
-        """Write the denoised image: ``.png`` (tone-mapped colour), or ``.exr`` with the
-        layer ``denoised_biased.R/G/B`` and the trust map's channels. Name the file so that
-        it says biased; nothing here adds the label to a name you choose."""
+        """Write the denoised image to a file, in the format of its extension.
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            ``.exr``: the layer ``denoised_biased.R/G/B`` with the trust map's channels;
+            ``.png`` or ``.pfm``: the colour. Name the file so that it says biased: nothing
+            here adds the label to a name you choose.
+        exposure : float, default 0.0
+            PNG only: colour is multiplied by ``2**exposure``.
+
+        Returns
+        -------
+        None
+
+        Examples
+        --------
+        >>> import montelux as ml
+        >>> d = ml.render(ml.Scene.cornell_box(res=16), spp=4, denoise=True).denoised
+        >>> d.save("box.denoised_biased.exr")
+        >>> d.save("box.denoised_biased.png")
+        """
         from . import _core
 
         p = os.fspath(path)
@@ -110,6 +152,7 @@ class Denoised:
             _core.write_image(p, planes, channels=names)
         else:
             _core.write_image(p, self.image, exposure=exposure)
+        return None
 
     def _repr_png_(self) -> bytes:
         import tempfile
@@ -150,9 +193,7 @@ def _check(oidn: Any, device: Any, what: str) -> None:
         raise RuntimeError(f"Open Image Denoise failed {what} (error {code}): {text}")
 
 
-def trust(
-    denoised: np.ndarray, noisy: np.ndarray, stderr: np.ndarray
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def trust(denoised: np.ndarray, noisy: np.ndarray, stderr: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The trust map of a denoised image against the unbiased one (module header):
     (error, z, untrusted), each (H, W)."""
     d = denoised.astype(np.float64) @ _LUMINANCE
@@ -167,9 +208,7 @@ def trust(
     return error.astype(np.float32), z.astype(np.float32), untrusted
 
 
-def denoise_channels(
-    channels: dict[str, np.ndarray], *, prefilter: bool = True, quality: str = "high"
-) -> Denoised:
+def denoise_channels(channels: dict[str, np.ndarray], *, prefilter: bool = True, quality: str = "high") -> Denoised:
     """Denoise an image given by its channels (``R G B``, ``stderr.R/G/B``, ``albedo.R/G/B``,
     ``normal.X/Y/Z``, each (H, W)), as ``Render.channels`` or ``read_image`` give them."""
     oidn = _oidn()

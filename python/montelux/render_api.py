@@ -55,7 +55,9 @@ def render(
         from .denoising import available
 
         if not error_bars:
-            raise ValueError("`denoise=True` needs the error bars (its trust map compares the denoised image with them): drop `error_bars=False`")
+            raise ValueError(
+                "`denoise=True` needs the error bars (its trust map compares the denoised image with them): drop `error_bars=False`"
+            )
         available()  # before the render: a missing extra is said at once
         options["features"] = True
     if reconstruction is None:

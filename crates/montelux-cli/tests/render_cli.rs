@@ -271,8 +271,20 @@ fn top_level_help_lists_render() {
         "--time",
         "--output",
         "--quiet",
+        "--denoise",
         "-D",
     ] {
         assert!(stdout(&o).contains(flag), "render --help lacks {flag}");
     }
+}
+
+#[test]
+fn denoise_without_the_python_package_names_it_and_writes_nothing() {
+    // the binary alone has no denoiser (it comes with `pip install montelux[denoise]`)
+    let dir = temp_dir("denoise");
+    let before = files(&dir);
+    let o = montelux(&dir, &["render", "-q", "-D", "res=8", "--spp", "1", "--denoise", "-o", "d.exr"]);
+    assert_refused(&o, &["--denoise", "montelux[denoise]"], &dir, &before);
+    let o = montelux(&dir, &["render", "-q", "-D", "res=8", "--spp", "1", "--denoise", "--no-error-bars", "-o", "d.exr"]);
+    assert_refused(&o, &["--denoise", "--no-error-bars"], &dir, &before);
 }

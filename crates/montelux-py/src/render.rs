@@ -470,8 +470,9 @@ impl PyRender {
 ///     With ``target_error`` only: converged pixels stop taking samples. To keep the image
 ///     unbiased, samples of odd index only decide convergence and the image is made of
 ///     the even ones.
-/// reconstruction : {"splat", "sampled"}, default "splat"
-///     ``"splat"`` (Mitsuba's film): every sample is weighted into all pixels its filter
+/// reconstruction : {"splat", "sampled"}, optional
+///     Default ``"splat"`` (``"sampled"`` with ``denoise``). ``"splat"`` (Mitsuba's film):
+///     every sample is weighted into all pixels its filter
 ///     reaches, which lowers per-pixel noise but correlates neighbours (the per-pixel
 ///     ``stderr`` stays right; a sum over pixels has more variance than the sum of
 ///     theirs). ``"sampled"``: filter importance sampling, every pixel a plain mean of its
@@ -495,6 +496,15 @@ impl PyRender {
 ///     and settings): its seed and its next sample indices, up to ``spp`` (or for
 ///     ``time_limit``); the result holds all its samples. Renders of other scenes or
 ///     settings are refused, naming why.
+/// denoise : bool, default False
+///     (``montelux.render``) Also render the films a denoiser is guided by, after the image:
+///     albedo and normal (at most 8 spp), the directly seen emission (the image's own
+///     samples of it) and, with the ``sampled`` film, that emission converged at the
+///     emitters' edges; ``Render.denoised`` then gives the image denoised by Open Image
+///     Denoise, BIASED and labelled so, with a trust map (``montelux.denoising``). The image
+///     itself is unchanged. ``reconstruction`` defaults to ``"sampled"`` then (the denoiser
+///     keeps the splatting film's correlated noise as if it were texture). Needs ``pip
+///     install montelux[denoise]``; ``error_bars=False`` is refused with it.
 /// client : distributed.Client, optional
 ///     Render on a Dask cluster (``pip install montelux[distributed]``): each pass is cut
 ///     into bands of tile rows, rendered by the workers from the scene the client sends
