@@ -5,6 +5,7 @@ map finds the pixels where the denoised image is wrong; writes benches/RESULTS-d
     python benches/denoise.py --quick         # smoke run: two scenes, 4 and 16 spp
     python benches/denoise.py --mitsuba PY    # add the equal-time curve against Mitsuba 3's
                                               # llvm_ad_rgb (PY: a python with mitsuba)
+    python benches/denoise.py --mitsuba PY --curve-only   # the curve again, the table kept
 
 What is measured, per scene and spp (4, 16, 64, 256), montelux's render with ``denoise=True``
 (a `sampled` film, albedo and normal films after it, 2 threads):
@@ -187,10 +188,20 @@ def mitsuba_curve(python, xml, spps, ref):
         check=True,
     )
     rows = json.loads(got.stdout.strip().splitlines()[-1])
-    return [dict(spp=r["spp"], seconds=r["seconds"], rmse=ref.rmse(np.array(r["image"]))) for r in rows]
+    return [
+        dict(
+            spp=r["spp"],
+            seconds=r["seconds"],
+            rmse=ref.rmse(np.array(r["image"])),
+            rmse_away=ref.rmse(np.array(r["image"]), ref.keep),
+        )
+        for r in rows
+    ]
 
 
 def montelux_curve(scene, spps, ref):
+    """montelux render + features + denoise at each spp (timed whole), and the plain render
+    (the default splatting film, no features) beside it."""
     import montelux as ml
 
     rows = []
@@ -198,10 +209,31 @@ def montelux_curve(scene, spps, ref):
         t = time.perf_counter()
         r = ml.render(scene, spp=spp, seed=spp, threads=THREADS, denoise=True)
         d = r.denoised
+        seconds = time.perf_counter() - t
+        plain = ml.render(scene, spp=spp, seed=spp, threads=THREADS)
         rows.append(
-            dict(spp=spp, seconds=time.perf_counter() - t, rmse=ref.rmse(d.image), rmse_noisy=ref.rmse(r.image))
+            dict(
+                spp=spp,
+                seconds=seconds,
+                rmse=ref.rmse(d.image),
+                rmse_away=ref.rmse(d.image, ref.keep),
+                rmse_noisy=ref.rmse(r.image),
+                plain_seconds=plain.time,
+                rmse_plain=ref.rmse(plain.image),
+                rmse_plain_away=ref.rmse(plain.image, ref.keep),
+            )
         )
     return rows
+
+
+def at_time(points, seconds, key="rmse"):
+    """`key` of a (seconds, rmse) curve at `seconds`, log-log interpolated (None outside it)."""
+    pts = sorted((p["seconds"], p[key]) for p in points if p[key] > 0)
+    for (t0, e0), (t1, e1) in zip(pts, pts[1:]):
+        if t0 <= seconds <= t1:
+            f = (math.log(seconds) - math.log(t0)) / (math.log(t1) - math.log(t0))
+            return math.exp(math.log(e0) + f * (math.log(e1) - math.log(e0)))
+    return None
 
 
 def fmt(v, digits=3):
@@ -215,6 +247,7 @@ def main():
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--mitsuba", metavar="PYTHON", help="a python with mitsuba (the equal-time curve)")
     ap.add_argument("--out", default=os.path.join(ROOT, "benches"))
+    ap.add_argument("--curve-only", action="store_true", help="keep the table rows of the last run, redo the curve")
     a = ap.parse_args()
     import pyoidn.version
 
@@ -226,6 +259,10 @@ def main():
     for label, s in test_scenes(limit=1 if a.quick else None):
         scenes.append((label, s, own_reference(label, s, 1024 if a.quick else 4096)))
     rows = []
+    if a.curve_only:
+        with open(os.path.join(a.out, "results-denoise.json")) as f:
+            rows = json.load(f)["rows"]
+        scenes = []
     for label, s, ref in scenes:
         for spp in spps:
             row = measure(label, s, ref, spp)
@@ -233,7 +270,7 @@ def main():
             print(json.dumps(row), flush=True)
     curve = None
     if a.mitsuba:
-        cspps = [1, 2, 4, 8, 16, 32, 64]
+        cspps = [1, 2, 4, 8, 16, 32, 64, 128, 256, 1024]
         xml = os.path.join(SHARED, "cornell-box", "scene.xml")
         curve = dict(mitsuba=mitsuba_curve(a.mitsuba, xml, cspps, cref), montelux=montelux_curve(scene, cspps, cref))
         print(json.dumps(curve), flush=True)
@@ -283,15 +320,33 @@ def write_results(out, rows, curve, oidn_version, version):
     if curve:
         lines += [
             "",
-            "Equal time on the Cornell box 256² (RMSE against wall time; Mitsuba 3 llvm_ad_rgb undenoised, "
-            "its kernel compiled before the timed renders; montelux render + features + denoise, timed whole):",
+            "Equal time on the Cornell box 256², against Mitsuba 3 llvm_ad_rgb undenoised (its kernel compiled before "
+            "the timed renders; its default film). montelux: render + feature films + denoise, timed whole. RMSE over "
+            "all pixels, and *away* from the directly visible light (whose antialiased edge dominates the all-pixel "
+            "RMSE of every render here):",
             "",
-            "| spp | Mitsuba s | Mitsuba RMSE | montelux+denoise s | montelux+denoise RMSE |",
-            "|---|---|---|---|---|",
+            "| spp | Mitsuba s | Mitsuba RMSE | Mitsuba away | montelux+denoise s | RMSE | away | montelux plain s | RMSE | away |",
+            "|---|---|---|---|---|---|---|---|---|---|",
         ]
         for m, o in zip(curve["mitsuba"], curve["montelux"]):
             lines.append(
-                f"| {m['spp']} | {fmt(m['seconds'])} | {fmt(m['rmse'])} | {fmt(o['seconds'])} | {fmt(o['rmse'])} |"
+                f"| {m['spp']} | {fmt(m['seconds'])} | {fmt(m['rmse'])} | {fmt(m['rmse_away'])} | {fmt(o['seconds'])} | "
+                f"{fmt(o['rmse'])} | {fmt(o['rmse_away'])} | {fmt(o['plain_seconds'])} | {fmt(o['rmse_plain'])} | "
+                f"{fmt(o['rmse_plain_away'])} |"
+            )
+        lines += [
+            "",
+            "At equal time (Mitsuba's RMSE interpolated, log-log, at montelux + denoise's wall time; "
+            "ratio < 1: montelux + denoise is closer to the reference):",
+            "",
+            "| montelux spp | seconds | ratio, all pixels | ratio, away |",
+            "|---|---|---|---|",
+        ]
+        for o in curve["montelux"]:
+            m, ma = at_time(curve["mitsuba"], o["seconds"]), at_time(curve["mitsuba"], o["seconds"], "rmse_away")
+            lines.append(
+                f"| {o['spp']} | {fmt(o['seconds'])} | {fmt(o['rmse'] / m if m else None, 2)} | "
+                f"{fmt(o['rmse_away'] / ma if ma else None, 2)} |"
             )
     with open(os.path.join(out, "RESULTS-denoise.md"), "w") as f:
         f.write("\n".join(lines) + "\n")

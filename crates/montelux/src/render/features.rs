@@ -19,7 +19,7 @@
 //!   numbers (the path tracer draws no light sample at a Dirac vertex, so both take the same
 //!   branches). Rendered twice: at the image's spp and seed it is the directly seen part of
 //!   the image, sample for sample, so the image less it is the light that surfaces reflect,
-//!   which is what the denoiser is given; and `fine`, at 16× the image's spp on the pixels
+//!   which is what the denoiser is given; and `fine`, at 64× the image's spp on the pixels
 //!   where the emission varies within a pixel (an emitter's antialiased edge: where the
 //!   emission film's own samples differ, and their neighbours), which is added back. An emitter's pixels then never pass
 //!   through the network, which would blur their brightness into the neighbours, and their
@@ -121,12 +121,13 @@ impl Feature {
 
 /// The fine emission film is an adaptive film for its pixel mask only; every pixel of the
 /// mask takes this many times the image's spp (64 to 4096), its deciding samples as many again.
-pub const FINE_EMISSION_SPP_FACTOR: u32 = 16;
+pub const FINE_EMISSION_SPP_FACTOR: u32 = 64;
 const FINE_EMISSION_TARGET: f64 = 0.01;
 
 /// The fine emission film samples at most 1/this of the pixels (else none: `fine_start`), so
-/// it costs at most 2·16/10 ≈ 3 emission films (one ray a sample) at the image's spp.
-pub const FINE_EMISSION_MAX_SHARE: usize = 10;
+/// it costs at most 2·64/32 = 4 emission films (one ray a sample) at the image's spp, about
+/// one image of the path tracer.
+pub const FINE_EMISSION_MAX_SHARE: usize = 32;
 
 /// The feature's value for one camera sample (module header).
 pub fn estimate(world: &World, camera_ray: &Ray, sampler: &mut Sampler, feature: Feature) -> Vec3 {

@@ -96,13 +96,13 @@ fn the_emission_film_is_the_image_of_a_path_that_sees_emitters_only() {
 
 #[test]
 fn the_fine_emission_is_the_emission_converged_at_edges_and_exact_off_them() {
-    let w = cornell(32);
+    let w = cornell(96);
     let (options, out) = with_features(&w, 16, Reconstruction::Sampled, None);
     let (e, fine) = (film(&out, "emission"), film(&out, "emission_fine"));
-    // the emission converged: 4096 spp of it alone
+    // the emission converged: 2048 spp of it alone
     let mut o = options.clone();
     o.method = Method::Feature(Feature::Emission { vertices: 9, hide_first: false, fine: false });
-    (o.channels, o.spp, o.seed) = (Default::default(), 4096, 99);
+    (o.channels, o.spp, o.seed) = (Default::default(), 2048, 99);
     let truth = render(&w, &o, &mut |_| true).unwrap().film;
     let (em, es, fm, fs, tm, ts) = (e.pixels(), e.stderr_rgb(), fine.pixels(), fine.stderr_rgb(), truth.pixels(), truth.stderr_rgb());
     let (counts, fine_counts) = (e.counts(), fine.counts());
@@ -118,11 +118,15 @@ fn the_fine_emission_is_the_emission_converged_at_edges_and_exact_off_them() {
             } else {
                 let s = ((fs[3 * p + c] as f64).powi(2) + (ts[3 * p + c] as f64).powi(2)).sqrt();
                 assert!((b - t).abs() <= 5.0 * s + 1e-6, "pixel {p} channel {c}: fine {b} vs converged {t} (±{s})");
-                assert_eq!(fine_counts[p], 16 * 16, "pixel {p}");
+                assert_eq!(fine_counts[p], 16 * super::features::FINE_EMISSION_SPP_FACTOR, "pixel {p}");
             }
         }
     }
-    assert!(edges > 0 && edges < em.len() / 4, "{edges} edge pixels of {}", em.len());
+    assert!(edges > 0 && edges <= em.len() / super::features::FINE_EMISSION_MAX_SHARE, "{edges} edge pixels of {}", em.len());
+    // a small image, whose edges are more than that share of its pixels: the fine film is the
+    // emission film
+    let (_, out) = with_features(&cornell(16), 4, Reconstruction::Sampled, None);
+    assert_eq!(film(&out, "emission").mean_rgb(), film(&out, "emission_fine").mean_rgb());
     // a splatting film has no fine emission film
     let (_, out) = with_features(&w, 4, Reconstruction::Splat, None);
     assert!(!out.channels.passes.iter().any(|p| matches!(p.method, Method::Feature(Feature::Emission { fine: true, .. }))));
