@@ -20,11 +20,16 @@ pub struct Denoised {
     pub summary: String,
 }
 
+/// Whether the denoiser can run, or why not.
+pub type CheckFn = dyn Fn() -> Result<(), String> + Send + Sync;
+/// The denoised channels of a rendered image, or why not.
+pub type DenoiseFn = dyn Fn(&Image) -> Result<Denoised, String> + Send + Sync;
+
 /// The hook: `check` says whether the denoiser can run (before the render), `denoise` runs
-/// it on the rendered image (all its channels: R G B, stderr.*, albedo.*, normal.*).
+/// it on the rendered image (all its channels: R G B, stderr.*, albedo.*, normal.*, emission.*).
 pub struct DenoiseHook {
-    pub check: Box<dyn Fn() -> Result<(), String> + Send + Sync>,
-    pub denoise: Box<dyn Fn(&Image) -> Result<Denoised, String> + Send + Sync>,
+    pub check: Box<CheckFn>,
+    pub denoise: Box<DenoiseFn>,
 }
 
 static HOOK: OnceLock<DenoiseHook> = OnceLock::new();

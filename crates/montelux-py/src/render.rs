@@ -823,7 +823,7 @@ fn render_features<'py>(py: Python<'py>, scene: &Bound<'py, PyAny>, spp: i64, se
         let request = RenderRequest { spp: Some(spp), seed, reconstruction: Some(reconstruction), ..Default::default() };
         let mut options = request.resolve(world).map_err(|e| value_error(e.to_string()))?;
         options.channels = Default::default();
-        let films = py.detach(|| montelux::render::features::render_films(world, &options, spp)).map_err(|e| value_error(e.to_string()))?;
+        let films = py.detach(|| montelux::render::render_loop::render_feature_films(world, &options, spp)).map_err(|e| value_error(e.to_string()))?;
         let out = PyDict::new(py);
         for (feature, film) in films {
             let (w, h) = (film.width as usize, film.height as usize);

@@ -118,11 +118,11 @@ fn the_fine_emission_is_the_emission_converged_at_edges_and_exact_off_them() {
             } else {
                 let s = ((fs[3 * p + c] as f64).powi(2) + (ts[3 * p + c] as f64).powi(2)).sqrt();
                 assert!((b - t).abs() <= 5.0 * s + 1e-6, "pixel {p} channel {c}: fine {b} vs converged {t} (±{s})");
-                assert_eq!(fine_counts[p], 16 * super::features::FINE_EMISSION_SPP_FACTOR, "pixel {p}");
+                assert_eq!(fine_counts[p], 16 * super::feature_films::FINE_EMISSION_SPP_FACTOR, "pixel {p}");
             }
         }
     }
-    assert!(edges > 0 && edges <= em.len() / super::features::FINE_EMISSION_MAX_SHARE, "{edges} edge pixels of {}", em.len());
+    assert!(edges > 0 && edges <= em.len() / super::feature_films::FINE_EMISSION_MAX_SHARE, "{edges} edge pixels of {}", em.len());
     // a small image, whose edges are more than that share of its pixels: the fine film is the
     // emission film
     let (_, out) = with_features(&cornell(16), 4, Reconstruction::Sampled, None);

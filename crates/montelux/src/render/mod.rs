@@ -13,6 +13,7 @@ pub mod compare;
 pub mod convergence;
 pub mod direct;
 pub mod error;
+pub mod feature_films;
 pub mod features;
 pub mod film;
 pub mod film_state;

@@ -68,11 +68,10 @@ impl Channels {
         self.main_rgb && self.main_names.iter().all(Option::is_none) && self.passes.iter().all(|p| matches!(p.method, Method::Feature(_)))
     }
 
-    /// With the feature films of a render by `method` (features.rs; `fine`: with the fine
-    /// emission film) after the others, once.
-    pub fn with_features(mut self, method: &Method, fine: bool) -> Channels {
+    /// With these feature films (feature_films.rs) after the others, once.
+    pub fn with_features(mut self, features: Vec<Feature>) -> Channels {
         if !self.has_features() {
-            for f in Feature::of(method, fine) {
+            for f in features {
                 self.passes.push(Pass { method: Method::Feature(f), names: names3(&format!("{}.", f.layer()), f.suffixes()) });
             }
         }

@@ -25,6 +25,8 @@ use std::time::Instant;
 
 use super::checkpoints::Checkpoints;
 use super::error::RenderError;
+use super::feature_films;
+use super::features::Feature;
 use super::film::Film;
 use super::flushes::Flushes;
 use super::lanes::{Kernel, LaneScene};
@@ -235,9 +237,8 @@ fn run_films(
         // an adaptive main film's count: its mean image samples per pixel
         let samples = if out.film.adaptive { out.film.total_samples().div_ceil(out.film.pixel_count().max(1)) as u32 } else { out.film.samples };
         let o = film_options(options, k + 1, samples);
-        // a feature film may start from the one before it (features.rs)
-        let more =
-            super::features::render_feature(world, &o, out.films.last(), progress, |o, start, progress| run_passes(world, o, k + 1, runner, start, progress))?;
+        // a feature film may start from the one before it (feature_films.rs)
+        let more = feature_film(world, &o, out.films.last(), progress, |o, start, progress| run_passes(world, o, k + 1, runner, start, progress))?;
         (out.seconds, out.samples, out.passes) = (out.seconds + more.seconds, out.samples + more.samples, out.passes + more.passes);
         if more.stop == StopReason::Cancelled {
             out.stop = StopReason::Cancelled;
@@ -255,6 +256,45 @@ fn run_films(
     Ok(out)
 }
 
+/// A feature film rendered by `run` (its options, the film to start from, the progress): the
+/// fine emission film from and after the emission film before it (feature_films.rs).
+fn feature_film<R>(
+    world: &World,
+    options: &RenderOptions,
+    before: Option<&Film>,
+    progress: &mut dyn FnMut(&Progress) -> bool,
+    run: R,
+) -> Result<RenderOutput, RenderError>
+where
+    R: FnOnce(&RenderOptions, Option<Film>, &mut dyn FnMut(&Progress) -> bool) -> Result<RenderOutput, RenderError>,
+{
+    let fine = matches!(options.method, Method::Feature(Feature::Emission { fine: true, .. }));
+    let emission = before.filter(|_| fine);
+    let start = emission.map(|e| feature_films::fine_start(new_film(world, options), e));
+    let mut out = run(options, start, progress)?;
+    if let Some(e) = emission {
+        feature_films::fill_unsampled(&mut out.film, e);
+    }
+    Ok(out)
+}
+
+/// The feature films of a render of `options` (its size, filter, reconstruction, sampler and
+/// seed) whose image has `image_spp` samples per pixel: what a denoiser needs for a render
+/// that has none (a merged one; its emission film then holds other samples than the image,
+/// so it is only in expectation what the image saw directly).
+pub fn render_feature_films(world: &World, options: &RenderOptions, image_spp: u32) -> Result<Vec<(Feature, Film)>, RenderError> {
+    let mut films: Vec<(Feature, Film)> = Vec::new();
+    for feature in feature_films::of(&options.method, feature_films::has_fine_emission(options)) {
+        let mut o = options.clone();
+        o.method = Method::Feature(feature);
+        o.channels = Channels::default();
+        feature_films::film_options(feature, &mut o, image_spp);
+        let out = feature_film(world, &o, films.last().map(|(_, f)| f), &mut |_| true, |o, start, progress| render_with(world, o, None, start, progress))?;
+        films.push((feature, out.film));
+    }
+    Ok(films)
+}
+
 /// The options of film `index` of a render (0: the main film; k ≥ 1: the k-th further film
 /// of an aov or moment integrator, outputs.rs, with the main film's `samples` per pixel).
 pub fn film_options(options: &RenderOptions, index: usize, samples: u32) -> RenderOptions {
@@ -266,8 +306,8 @@ pub fn film_options(options: &RenderOptions, index: usize, samples: u32) -> Rend
     o.method = options.channels.passes[index - 1].method.clone();
     (o.spp, o.time_limit, o.made_from_spp) = (samples.max(1), None, samples);
     if let Method::Feature(f) = o.method {
-        // guides, at the main film's count or their own (features.rs)
-        f.film_options(&mut o, samples.max(1));
+        // guides, at the main film's count or their own (feature_films.rs)
+        feature_films::film_options(f, &mut o, samples.max(1));
     }
     o
 }

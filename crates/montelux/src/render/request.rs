@@ -212,8 +212,8 @@ impl RenderRequest {
         o.reconstruction = self.reconstruction.unwrap_or(o.reconstruction);
         o.error_bars = !self.without_error_bars;
         if self.features {
-            let fine = super::features::has_fine_emission(&o);
-            o.channels = std::mem::take(&mut o.channels).with_features(&o.method, fine);
+            let features = super::feature_films::of(&o.method, super::feature_films::has_fine_emission(&o));
+            o.channels = std::mem::take(&mut o.channels).with_features(features);
         }
         o.validate()?;
         Ok(o)
