@@ -116,8 +116,9 @@ pub struct RenderArgs {
     /// rendered after the image): BIASED, so labelled: the EXR layer `denoised_biased.*`
     /// (with its trust map) and `<stem>.denoised_biased.png`. The unbiased image and its
     /// standard errors stay as they are; its film is `sampled` unless --reconstruction says
-    /// otherwise (the denoiser keeps the splatting film's correlated noise). Needs the Python
-    /// package's `montelux` (pip install montelux[denoise]).
+    /// otherwise (the denoiser keeps the splatting film's correlated noise); --time bounds the
+    /// image, the feature films come after it. Needs the Python package's `montelux` (pip
+    /// install montelux[denoise]).
     #[arg(long)]
     denoise: bool,
 }
