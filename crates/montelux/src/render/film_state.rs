@@ -151,6 +151,12 @@ impl TileSet {
         if first_tile.checked_add(count).is_none_or(|end| end > total) {
             return Err(format!("film state holds tiles {first_tile}..+{count} of a film of {total}"));
         }
+        // every tile holds at least its rectangle (16 bytes): a count the bytes cannot hold is
+        // refused before anything is allocated for it
+        let left = (bytes.len() - r.at) as u64;
+        if count > left / 16 {
+            return Err(format!("film state says {count} tiles, and {left} bytes cannot hold them"));
+        }
         let mut tiles = Vec::with_capacity(count as usize);
         for k in 0..count as usize {
             let index = first_tile as usize + k;
@@ -375,6 +381,15 @@ mod tests {
         let mut bad = bytes.clone();
         bad[0] = b'X';
         assert!(fresh.restore(&bad).unwrap_err().contains("magic"));
+        // a header that claims more tiles than its bytes hold is refused before any allocation
+        // (found by the film_state fuzz target: it asked for 75 GB)
+        let mut huge = b"MLXF\x01\0\0\0\x06\0\x06\0\0\0\x06\0\0\0\x06\x02".to_vec();
+        huge.extend_from_slice(&[0; 11]);
+        huge.push(1);
+        huge.extend_from_slice(&[0x21, 0, 0, 0, 0, 0, 0, 0]);
+        huge.extend_from_slice(&[0; 7]);
+        huge.extend_from_slice(&[6, 0, 0x3e, 0, 0, 0, 0, 0, 0x56, 0x3c, 0x99, 0x27, 0x52, 0x3c, 0xca, 0x3f, 0xe5]);
+        assert!(TileSet::decode(&huge).is_err());
     }
 
     #[test]
