@@ -118,6 +118,10 @@ def test_bad_requests_are_refused_before_rendering():
         _ = ml.render(scene, spp=2).denoised
     with pytest.raises(ValueError, match="quality"):
         ml.denoise(ml.render(scene, spp=2, denoise=True), quality="best")
+    with pytest.raises(TypeError, match="Render"):
+        ml.denoise(42)
+    with pytest.raises(OSError, match="nowhere.exr"):
+        ml.denoise("nowhere.exr")
 
 
 def test_without_the_extra_the_error_names_it(monkeypatch):

@@ -343,8 +343,10 @@ def denoise(
     if isinstance(render, (str, os.PathLike)):
         data, names = _core.read_image(os.fspath(render))
         channels = {n: data[..., k] for k, n in enumerate(names)}
-    else:
+    elif isinstance(render, _core.Render):
         channels = dict(render.channels)
+    else:
+        raise TypeError(f"`render` must be a Render or the path of an EXR montelux wrote, got {type(render).__name__}")
     if not all(f"albedo.{c}" in channels for c in "RGB") and scene is not None:
         spp = features_spp
         if spp is None:
