@@ -1,5 +1,6 @@
 //! The feature films (features.rs) against what they must equal: a diffuse surface's albedo
-//! is its reflectance in every sample; the normal of a plane facing the camera is its normal;
+//! is its reflectance in every sample, a glossy one's the integral ∫ f cos dωo computed by
+//! other directions (within their standard errors); the normal of a plane facing the camera is its normal;
 //! the emission film of a path tracer that sees emitters only (max_depth 1) is that image,
 //! sample for sample; the fine emission film agrees with the emission film within their
 //! errors and is exact off the emitters' edges; and feature films rendered in bands on other
@@ -181,4 +182,42 @@ fn features_take_the_stop_rules_of_any_render() {
     let aov = world(&PLANE.replace("<emitter", r#"<integrator type="aov"><string name="aovs" value="nn:sh_normal"/></integrator><emitter"#));
     let request = RenderRequest { target_error: Some(0.5), adaptive: true, features: true, ..Default::default() };
     assert!(request.resolve(&aov).is_err());
+}
+
+#[test]
+fn the_albedo_of_a_glossy_surface_is_its_directional_albedo() {
+    // one BSDF sample's weight is an unbiased estimate of ρ(ωi) = ∫ f cos dωo for any
+    // material: the albedo film's mean against the same integral by uniform directions
+    // (another estimator of it), within 4 of their joint standard errors
+    use crate::mc::estimate::EstimateN;
+    use crate::mc::warp::uniform_hemisphere;
+    use crate::scene::Bsdf;
+    let scene = PLANE.replace(
+        r#"<bsdf type="diffuse"><rgb name="reflectance" value="0.2, 0.4, 0.6"/></bsdf>"#,
+        r#"<bsdf type="roughplastic"><float name="alpha" value="0.3"/><rgb name="diffuse_reflectance" value="0.5, 0.3, 0.1"/></bsdf>"#,
+    );
+    let scene = scene.replace(r#"<float name="fov" value="30"/>"#, r#"<float name="fov" value="0.5"/>"#);
+    let w = world(&scene.replace(r#"value="8""#, r#"value="1""#));
+    let (_, out) = with_features(&w, 8, Reconstruction::Splat, None);
+    // the albedo film takes at most FEATURE_SPP samples: estimate the albedo at many more
+    let mut o = RenderOptions::new(Method::Feature(Feature::Albedo), 200_000);
+    o.seed = 5;
+    let albedo = render(&w, &o, &mut |_| true).unwrap().film.pixels()[0];
+    assert!(out.channels.has_features());
+    // the surface point the camera sees, and ∫ f cos dωo there by uniform directions
+    let ray = w.camera.ray(0.5, 0.5);
+    let it = w.intersect(&ray).unwrap();
+    let sp = super::direct::ShadingPoint::of(&w, &it);
+    let mut rng = crate::mc::rng::Pcg32::new(7, 0);
+    let mut e = EstimateN::<3>::new();
+    for _ in 0..400_000 {
+        let wo = uniform_hemisphere(glam::DVec2::new(rng.next_f64(), rng.next_f64())).as_vec3();
+        let f = sp.material.eval(&sp.ctx, sp.wi, wo) * (2.0 * std::f32::consts::PI);
+        e.add([f.x as f64, f.y as f64, f.z as f64]);
+    }
+    let (m, s) = (e.mean(), e.std_error());
+    for c in 0..3 {
+        let z = (albedo.mean[c] - m[c]) / (albedo.std_error[c].powi(2) + s[c].powi(2)).sqrt();
+        assert!(z.abs() < 4.0, "channel {c}: albedo film {} ± {} vs ∫ f cos {} ± {} (z = {z:.2})", albedo.mean[c], albedo.std_error[c], m[c], s[c]);
+    }
 }
