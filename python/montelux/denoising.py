@@ -164,22 +164,25 @@ class Denoised:
                 return f.read()
 
 
-def _prefilter(oidn: Any, aux: np.ndarray, slot: str) -> np.ndarray:
-    """OIDN's advice for noisy guides: denoise each alone with the RT filter first."""
-    device = oidn.Device()
-    device.commit()
-    out = np.empty_like(aux)
+def _filter(
+    oidn: Any, device: Any, images: dict[str, np.ndarray], what: str, quality: int, **flags: bool
+) -> np.ndarray:
+    """One run of OIDN's RT filter on `device`: `images` by slot (colour, albedo, normal), the
+    output returned; `flags` are its boolean parameters (hdr, cleanAux)."""
+    out = np.empty_like(next(iter(images.values())))
     flt = oidn.Filter(device, oidn.OIDN_FILTER_TYPE_RT)
     try:
-        flt.set_image(slot, aux, oidn.OIDN_FORMAT_FLOAT3)
+        for slot, image in images.items():
+            flt.set_image(slot, image, oidn.OIDN_FORMAT_FLOAT3)
         flt.set_image(oidn.OIDN_IMAGE_OUTPUT, out, oidn.OIDN_FORMAT_FLOAT3)
-        flt.set_quality(oidn.OIDN_QUALITY_HIGH)
+        for name, value in flags.items():
+            flt.set_bool(name, value)
+        flt.set_quality(quality)
         flt.commit()
         flt.execute()
-        _check(oidn, device, f"prefiltering the {slot}")
+        _check(oidn, device, what)
     finally:
         flt.release()
-        device.release()
     return out
 
 
@@ -247,26 +250,21 @@ def denoise_channels(channels: dict[str, np.ndarray], *, prefilter: bool = True,
             emission = fine = None
     reflected = color if emission is None else np.ascontiguousarray(np.maximum(color - emission, 0.0))
     start = time.perf_counter()
-    if prefilter:
-        albedo = _prefilter(oidn, albedo, oidn.OIDN_IMAGE_ALBEDO)
-        normal = _prefilter(oidn, normal, oidn.OIDN_IMAGE_NORMAL)
     device = oidn.Device()
-    device.commit()
-    out = np.empty_like(color)
-    flt = oidn.Filter(device, oidn.OIDN_FILTER_TYPE_RT)
     try:
-        flt.set_image(oidn.OIDN_IMAGE_COLOR, reflected, oidn.OIDN_FORMAT_FLOAT3)
-        flt.set_image(oidn.OIDN_IMAGE_ALBEDO, albedo, oidn.OIDN_FORMAT_FLOAT3)
-        flt.set_image(oidn.OIDN_IMAGE_NORMAL, normal, oidn.OIDN_FORMAT_FLOAT3)
-        flt.set_image(oidn.OIDN_IMAGE_OUTPUT, out, oidn.OIDN_FORMAT_FLOAT3)
-        flt.set_bool("hdr", True)
-        flt.set_bool("cleanAux", prefilter)
-        flt.set_quality(qualities[quality])
-        flt.commit()
-        flt.execute()
-        _check(oidn, device, "denoising the image")
+        device.commit()
+        _check(oidn, device, "starting its CPU device")
+        if prefilter:
+            # OIDN's advice for noisy guides: denoise each alone first, then call them clean
+            albedo = _filter(
+                oidn, device, {oidn.OIDN_IMAGE_ALBEDO: albedo}, "prefiltering the albedo", oidn.OIDN_QUALITY_HIGH
+            )
+            normal = _filter(
+                oidn, device, {oidn.OIDN_IMAGE_NORMAL: normal}, "prefiltering the normal", oidn.OIDN_QUALITY_HIGH
+            )
+        images = {oidn.OIDN_IMAGE_COLOR: reflected, oidn.OIDN_IMAGE_ALBEDO: albedo, oidn.OIDN_IMAGE_NORMAL: normal}
+        out = _filter(oidn, device, images, "denoising the image", qualities[quality], hdr=True, cleanAux=prefilter)
     finally:
-        flt.release()
         device.release()
     seconds = time.perf_counter() - start
     out = np.maximum(out, 0.0)
