@@ -27,6 +27,9 @@ use super::shapes::{cube, cylinder, disk, obj, ply, rectangle, serialized, spher
 use super::spectra;
 use super::textures::{bitmap, checkerboard, mesh_attribute, rawconstant, TexturePlugin};
 use super::{rfilters, samplers};
+use super::media::{heterogeneous, homogeneous, Medium};
+use super::phase::{blendphase, hg, isotropic, rayleigh, Phase};
+use super::volumes::{constvolume, gridvolume, Volume};
 use std::sync::Arc;
 
 use crate::geometry::{Shape, Transform};
@@ -326,6 +329,26 @@ pub fn find<F: Copy>(table: &[(&str, F)], name: &str) -> Option<F> {
 pub fn names<F>(table: &[(&'static str, F)]) -> Vec<&'static str> {
     table.iter().map(|(n, _)| *n).collect()
 }
+
+// ---------------------------------------------------------------- media
+
+pub type VolumePluginFn = fn(&Properties, &mut dyn BuildContext) -> SceneResult<Volume>;
+pub type PhasePluginFn = fn(&Properties, &mut dyn BuildContext) -> SceneResult<Phase>;
+pub type MediumPluginFn = fn(&Properties, &mut dyn BuildContext) -> SceneResult<Built<Medium>>;
+
+/// `<volume type="…">`.
+pub const VOLUMES: &[(&str, VolumePluginFn)] = &[("constvolume", constvolume::from_properties), ("gridvolume", gridvolume::from_properties)];
+
+/// `<phase type="…">`.
+pub const PHASES: &[(&str, PhasePluginFn)] = &[
+    ("isotropic", isotropic::from_properties),
+    ("hg", hg::from_properties),
+    ("rayleigh", rayleigh::from_properties),
+    ("blendphase", blendphase::from_properties),
+];
+
+/// `<medium type="…">`.
+pub const MEDIA: &[(&str, MediumPluginFn)] = &[("homogeneous", homogeneous::from_properties), ("heterogeneous", heterogeneous::from_properties)];
 
 // ---------------------------------------------------------------- integrators
 
