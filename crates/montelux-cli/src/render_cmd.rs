@@ -36,7 +36,7 @@ pub struct RenderArgs {
     /// Samples per pixel (default: the scene's sampler sample_count).
     #[arg(long, value_name = "N", allow_hyphen_values = true, value_parser = crate::numbers::whole(1u32, u32::MAX), conflicts_with = "target_error")]
     spp: Option<u32>,
-    /// Integrator: path or direct (default: the scene's).
+    /// Integrator: path, direct, volpath or volpathmis (default: the scene's).
     #[arg(long, value_parser = parse_integrator)]
     integrator: Option<IntegratorKind>,
     /// Direct-lighting strategy: hemisphere-uniform, hemisphere-cosine, bsdf, light or mis
@@ -216,8 +216,10 @@ fn check_flags(a: &RenderArgs) -> Result<()> {
     if a.denoise && a.no_error_bars {
         bail!("--denoise needs the error bars (its trust map compares the denoised image with them): drop --no-error-bars");
     }
-    if let (Some(IntegratorKind::Path), Some(s)) = (a.integrator, a.strategy) {
-        bail!("--strategy {} applies to the direct integrator, not --integrator path", s.name());
+    if let (Some(k), Some(s)) = (a.integrator, a.strategy) {
+        if k.has_depth() {
+            bail!("--strategy {} applies to the direct integrator, not --integrator {}", s.name(), k.name());
+        }
     }
     let direct = a.integrator == Some(IntegratorKind::Direct) || a.strategy.is_some();
     if direct && (a.max_depth.is_some() || a.rr_depth.is_some()) {

@@ -175,8 +175,10 @@ pub fn is_scene(first: &str) -> bool {
 
 /// The estimator: the scene's integrator unless --integrator or --strategy say otherwise.
 fn scene_method(a: &SceneConvergenceArgs, scene: &Scene) -> Result<Method> {
-    if let (Some(IntegratorKind::Path), Some(s)) = (a.integrator, a.strategy) {
-        bail!("--strategy {} applies to the direct integrator, not --integrator path", s.name());
+    if let (Some(k), Some(s)) = (a.integrator, a.strategy) {
+        if k.has_depth() {
+            bail!("--strategy {} applies to the direct integrator, not --integrator {}", s.name(), k.name());
+        }
     }
     if a.integrator.is_none() && a.strategy.is_none() && IntegratorKind::of_scene(&scene.integrator).is_none() {
         bail!("the scene's integrator \"{}\" is not supported yet (render it with --integrator path or --integrator direct)", scene.integrator.name());

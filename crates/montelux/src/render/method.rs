@@ -12,6 +12,7 @@ use super::aov::AovSlot;
 use super::features::{self, Feature};
 use super::sampler::Sampler;
 use super::strategy::{Heuristic, Strategy};
+use super::volpath::VolPath;
 use super::world::World;
 use crate::geometry::Ray;
 
@@ -34,6 +35,9 @@ pub enum Method {
     Moment { nested: Box<Method>, square: bool },
     /// A denoiser's feature (albedo or normal) at the first non-specular hit (features.rs).
     Feature(Feature),
+    /// Volumetric path tracing through participating media (volpath.rs): Mitsuba's
+    /// `volpath`, or with spectral MIS its `volpathmis`.
+    VolPath(VolPath),
 }
 
 impl Method {
@@ -45,6 +49,7 @@ impl Method {
             Method::Aov { .. } => "aov".to_string(),
             Method::Moment { nested, square } => format!("moment ({} of {})", if *square { "m2" } else { "xyz" }, nested.name()),
             Method::Feature(f) => f.layer().to_string(),
+            Method::VolPath(v) => format!("{} (max_depth {})", if v.spectral_mis { "volpathmis" } else { "volpath" }, v.max_depth),
         }
     }
 
@@ -80,6 +85,7 @@ impl Method {
             Method::Aov { slots } => super::aov::channels(world, ray, slots),
             Method::Moment { nested, .. } => nested.estimate(world, ray, sampler),
             &Method::Feature(f) => features::estimate(world, ray, sampler, f),
+            Method::VolPath(v) => super::volpath::radiance(world, ray, sampler, v, world.camera_medium),
         }
     }
 }

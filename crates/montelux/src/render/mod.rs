@@ -19,6 +19,7 @@ pub mod film;
 pub mod film_state;
 pub mod filter;
 pub mod flushes;
+pub mod free_flight;
 pub mod lanes;
 pub mod light;
 pub mod method;
@@ -36,6 +37,7 @@ pub mod spans;
 pub mod splat;
 pub mod strategy;
 pub mod tile_window;
+pub mod volpath;
 pub mod world;
 
 pub use error::RenderError;

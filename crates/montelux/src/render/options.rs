@@ -114,7 +114,7 @@ impl RenderOptions {
                 return bad("target_error is not available for an integrator of several images (aov, moment): give spp or a time_limit".into());
             }
         }
-        if let Method::Path { max_depth, .. } = self.method {
+        if let Method::Path { max_depth, .. } | Method::VolPath(super::volpath::VolPath { max_depth, .. }) = self.method {
             if max_depth < -1 {
                 return bad(format!("max_depth must be ≥ −1, got {max_depth}"));
             }

@@ -27,6 +27,7 @@ use super::features::Feature;
 use super::film::Film;
 use super::method::Method;
 use super::strategy::{Heuristic, Strategy};
+use super::volpath::VolPath;
 use crate::image::{Image, ImageError};
 use crate::scene::integrators::Integrator;
 
@@ -105,9 +106,15 @@ fn single(integrator: &Integrator, within: &str) -> Result<Method, RenderError> 
             hide_emitters: d.hide_emitters,
         }),
         Integrator::Depth(_) => Ok(Method::Depth),
+        Integrator::VolPath(v) => Ok(Method::VolPath(VolPath {
+            max_depth: v.max_depth,
+            rr_depth: v.rr_depth,
+            hide_emitters: v.hide_emitters,
+            spectral_mis: v.spectral_mis,
+        })),
         Integrator::Refused(r) => Err(RenderError::Unsupported(format!("integrator \"{}\" ({})", r.plugin, r.reason()))),
         Integrator::Aov(_) | Integrator::Moment(_) => Err(RenderError::InvalidArgument(format!(
-            "an \"{}\" integrator nested in \"{within}\" is not supported (montelux nests path, direct and depth)",
+            "an \"{}\" integrator nested in \"{within}\" is not supported (montelux nests path, direct, depth, volpath and volpathmis)",
             integrator.name()
         ))),
     }

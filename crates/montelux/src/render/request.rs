@@ -19,40 +19,54 @@ use super::options::{RenderOptions, UNBOUNDED_SPP};
 use super::outputs::{self, Channels};
 use super::sampler::SamplerType;
 use super::strategy::{Heuristic, Strategy};
+use super::volpath::VolPath;
 use super::world::World;
 use crate::scene::Integrator;
 
-/// The two integrators the renderer evaluates.
+/// The radiance integrators a user can choose by name.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum IntegratorKind {
     Path,
     Direct,
+    /// Volumetric path tracing (Mitsuba's `volpath`).
+    VolPath,
+    /// Volumetric path tracing with spectral MIS (Mitsuba's `volpathmis`).
+    VolPathMis,
 }
 
 impl IntegratorKind {
-    pub const ALL: [IntegratorKind; 2] = [IntegratorKind::Path, IntegratorKind::Direct];
+    pub const ALL: [IntegratorKind; 4] = [IntegratorKind::Path, IntegratorKind::Direct, IntegratorKind::VolPath, IntegratorKind::VolPathMis];
 
     pub fn name(&self) -> &'static str {
         match self {
             IntegratorKind::Path => "path",
             IntegratorKind::Direct => "direct",
+            IntegratorKind::VolPath => "volpath",
+            IntegratorKind::VolPathMis => "volpathmis",
         }
     }
 
-    /// The kind of a scene's `<integrator>` when it is one of these two.
+    /// The kind of a scene's `<integrator>` when it is one of these.
     pub fn of_scene(integrator: &Integrator) -> Option<IntegratorKind> {
         match integrator {
             Integrator::Path(_) => Some(IntegratorKind::Path),
             Integrator::Direct(_) => Some(IntegratorKind::Direct),
+            Integrator::VolPath(v) if v.spectral_mis => Some(IntegratorKind::VolPathMis),
+            Integrator::VolPath(_) => Some(IntegratorKind::VolPath),
             _ => None,
         }
+    }
+
+    /// Whether it traces paths (max_depth and rr_depth apply).
+    pub fn has_depth(&self) -> bool {
+        !matches!(self, IntegratorKind::Direct)
     }
 
     pub fn parse(name: &str) -> Result<IntegratorKind, RenderError> {
         IntegratorKind::ALL
             .into_iter()
             .find(|k| k.name() == name.trim())
-            .ok_or_else(|| RenderError::InvalidArgument(format!("unknown integrator \"{name}\" (expected path or direct)")))
+            .ok_or_else(|| RenderError::InvalidArgument(format!("unknown integrator \"{name}\" (expected path, direct, volpath or volpathmis)")))
     }
 }
 
@@ -69,8 +83,10 @@ impl MethodChoice {
     /// The estimator for a scene whose integrator is `scene`.
     pub fn resolve(&self, scene: &Integrator) -> Result<Method, RenderError> {
         let bad = |m: String| Err(RenderError::InvalidArgument(m));
-        if let (Some(IntegratorKind::Path), Some(s)) = (self.integrator, self.strategy) {
-            return bad(format!("strategy {} selects a direct-lighting estimator; it cannot be combined with the path integrator", s.name()));
+        if let (Some(k), Some(s)) = (self.integrator, self.strategy) {
+            if k.has_depth() {
+                return bad(format!("strategy {} selects a direct-lighting estimator; it cannot be combined with the {} integrator", s.name(), k.name()));
+            }
         }
         let kind = match (self.integrator, self.strategy) {
             (Some(k), _) => k,
@@ -122,6 +138,23 @@ impl MethodChoice {
                 }
                 Ok(Method::Path { max_depth, rr_depth, hide_emitters: hide_emitters(scene) })
             }
+            IntegratorKind::VolPath | IntegratorKind::VolPathMis => {
+                let (base_max, base_rr) = match scene {
+                    Integrator::VolPath(v) => (v.max_depth, v.rr_depth),
+                    Integrator::Path(p) => (p.max_depth, p.rr_depth),
+                    _ => (crate::scene::settings::DEFAULT_MAX_DEPTH, crate::scene::settings::DEFAULT_RR_DEPTH),
+                };
+                let max_depth = self.max_depth.unwrap_or(base_max);
+                let rr_depth = self.rr_depth.unwrap_or(base_rr);
+                if max_depth < -1 {
+                    return bad(format!("max_depth must be ≥ −1 (−1: unbounded), got {max_depth}"));
+                }
+                if rr_depth < 1 {
+                    return bad(format!("rr_depth must be ≥ 1, got {rr_depth}"));
+                }
+                let spectral_mis = kind == IntegratorKind::VolPathMis;
+                Ok(Method::VolPath(VolPath { max_depth, rr_depth, hide_emitters: hide_emitters(scene), spectral_mis }))
+            }
         }
     }
 
@@ -140,6 +173,7 @@ fn hide_emitters(scene: &Integrator) -> bool {
     match scene {
         Integrator::Path(p) => p.hide_emitters,
         Integrator::Direct(d) => d.hide_emitters,
+        Integrator::VolPath(v) => v.hide_emitters,
         Integrator::Refused(r) => r.hide_emitters,
         _ => false,
     }

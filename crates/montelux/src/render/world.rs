@@ -17,6 +17,7 @@ use super::light::{Emission, LightContext, LightSelection};
 use crate::geometry::frame::Frame;
 use crate::geometry::{Accel, Hit, Ray, Shape};
 use crate::scene::bsdf::diffuse::Diffuse;
+use crate::scene::media::Medium;
 use crate::scene::bsdf::normalmap;
 use crate::scene::texture::{Color, ConstantTexture, RenderTexture, SurfaceContext};
 use crate::scene::{Bsdf, Emitter, Material, MaterialContext, Scene};
@@ -30,6 +31,29 @@ pub struct ShapeInfo {
     pub light: Option<u32>,
     /// flip_normals: the shape's normals (and emitting side) are reversed.
     pub flip: bool,
+    /// The media behind (interior) and in front of (exterior) the shape's geometric
+    /// normal, indices into `World::media`; a shape with either is a medium boundary.
+    pub interior: Option<u32>,
+    pub exterior: Option<u32>,
+}
+
+impl ShapeInfo {
+    /// Whether crossing the shape changes the medium.
+    #[inline]
+    pub fn is_medium_boundary(&self) -> bool {
+        self.interior.is_some() || self.exterior.is_some()
+    }
+
+    /// The medium a ray leaving the surface along d enters (n: geometric normal, flipped
+    /// for flip_normals): the exterior in front of it, the interior behind.
+    #[inline]
+    pub fn medium_towards(&self, n: Vec3, d: Vec3) -> Option<u32> {
+        if n.dot(d) > 0.0 {
+            self.exterior
+        } else {
+            self.interior
+        }
+    }
 }
 
 /// A camera ray's or a path's surface point, ready to shade.
@@ -60,6 +84,10 @@ pub struct World {
     /// The environment light (constant or envmap), if any: radiance of escaped rays.
     pub environment: Option<u32>,
     pub textures: Vec<RenderTexture>,
+    /// Participating media (volpath and volpathmis; path and direct ignore them).
+    pub media: Vec<Medium>,
+    /// The medium camera rays start in (the sensor's).
+    pub camera_medium: Option<u32>,
     pub camera: CameraModel,
     pub filter: PixelFilter,
     /// The rendered window (the film's crop) in pixels of the full film.
@@ -147,7 +175,8 @@ impl World {
                     Some((lights.len() - 1) as u32)
                 }
             };
-            shapes.push(ShapeInfo { front, back, light, flip: s.flip_normals });
+            let medium = |m: Option<usize>| m.map(|i| i as u32);
+            shapes.push(ShapeInfo { front, back, light, flip: s.flip_normals, interior: medium(s.interior), exterior: medium(s.exterior) });
             geometry.push(s.shape.clone());
         }
 
@@ -161,6 +190,15 @@ impl World {
                 environment = Some(lights.len() as u32);
             }
             lights.push(light);
+        }
+
+        let mut media = Vec::with_capacity(scene.media.len());
+        for (k, m) in scene.media.iter().enumerate() {
+            let who = match &m.id {
+                Some(id) => format!("medium \"{id}\""),
+                None => format!("medium {k} ({})", m.kind),
+            };
+            media.push(m.medium.clone().map_err(|u| RenderError::Unsupported(u.message(&who)))?);
         }
 
         let textures: Vec<RenderTexture> = scene_textures.into_iter().map(|t| t.unwrap_or(ConstantTexture::shared(Vec3::ZERO))).collect();
@@ -178,6 +216,8 @@ impl World {
             light_selection,
             environment,
             textures,
+            media,
+            camera_medium: scene.sensor_medium.map(|i| i as u32),
             camera: CameraModel::new(&scene.sensor.camera, film),
             filter: PixelFilter::new(film.rfilter, crop.2, crop.3),
             crop,

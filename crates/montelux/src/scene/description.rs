@@ -7,6 +7,7 @@ use std::path::PathBuf;
 use super::properties::Built;
 pub use super::properties::Origin;
 use super::registry::Emitter;
+use super::media::Medium;
 use super::registry::Material;
 use super::sensor::{Camera, Sensor};
 use super::settings::Integrator;
@@ -25,6 +26,10 @@ pub struct SceneShape {
     pub id: Option<String>,
     /// Normals (and so the emitting side of an area light) point inward.
     pub flip_normals: bool,
+    /// Indices into `Scene::media` of the medium inside (behind the normals) and outside:
+    /// crossing the shape changes the medium a path is in (Mitsuba's `interior`/`exterior`).
+    pub interior: Option<usize>,
+    pub exterior: Option<usize>,
 }
 
 impl SceneShape {
@@ -84,6 +89,15 @@ impl SceneEmitter {
     }
 }
 
+/// A participating medium of the scene, built by its plugin (scene/media/*.rs).
+#[derive(Clone, Debug)]
+pub struct SceneMedium {
+    /// Mitsuba's plugin name ("homogeneous").
+    pub kind: String,
+    pub medium: Built<Medium>,
+    pub id: Option<String>,
+}
+
 /// A texture of the scene, built by its plugin (scene/textures/*.rs).
 #[derive(Clone, Debug)]
 pub struct SceneTexture {
@@ -110,6 +124,10 @@ pub struct Scene {
     /// Where each of `emitters` was written (an area emitter: its shape).
     pub emitter_origins: Vec<Origin>,
     pub textures: Vec<SceneTexture>,
+    /// Participating media (referenced by shapes and the sensor).
+    pub media: Vec<SceneMedium>,
+    /// The medium the sensor is in (its rays start there).
+    pub sensor_medium: Option<usize>,
     /// Camera, film and sampler.
     pub sensor: Sensor,
     pub integrator: Integrator,
@@ -136,6 +154,8 @@ pub struct SceneSummary {
     pub emitters_by_kind: BTreeMap<String, usize>,
     pub bsdfs: usize,
     pub textures: usize,
+    /// Participating media by kind ("homogeneous", "heterogeneous").
+    pub media_by_kind: BTreeMap<String, usize>,
     pub camera: String,
     pub camera_origin: [f32; 3],
     pub camera_direction: [f32; 3],
@@ -180,6 +200,13 @@ impl Scene {
             emitters_by_kind,
             bsdfs: self.bsdfs.len(),
             textures: self.textures.len(),
+            media_by_kind: {
+                let mut m = BTreeMap::new();
+                for medium in &self.media {
+                    *m.entry(medium.kind.clone()).or_insert(0) += 1;
+                }
+                m
+            },
             camera: cam.kind().to_string(),
             camera_origin: cam.origin().to_array(),
             camera_direction: cam.direction().to_array(),
@@ -225,6 +252,10 @@ impl fmt::Display for SceneSummary {
         writeln!(f, "triangles  {} ({} vertices)", self.triangles, self.vertices)?;
         writeln!(f, "emitters   {} ({})", self.emitters, counts(&self.emitters_by_kind))?;
         writeln!(f, "materials  {} bsdfs, {} textures", self.bsdfs, self.textures)?;
+        if !self.media_by_kind.is_empty() {
+            let n: usize = self.media_by_kind.values().sum();
+            writeln!(f, "media      {n} ({}; rendered by volpath and volpathmis, ignored by path and direct as in Mitsuba)", counts(&self.media_by_kind))?;
+        }
         let [ox, oy, oz] = self.camera_origin;
         let [dx, dy, dz] = self.camera_direction;
         write!(f, "camera     {} at ({ox}, {oy}, {oz}) looking ({dx:.4}, {dy:.4}, {dz:.4})", self.camera)?;

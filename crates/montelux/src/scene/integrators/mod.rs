@@ -9,7 +9,8 @@
 //! | `depth` | depth.rs | the distance to the first hit, R = G = B = t (0 for a miss) |
 //! | `aov` | aov.rs | nested integrators plus geometric AOV channels |
 //! | `moment` | moment.rs | nested integrators' XYZ first and second moments |
-//! | `ptracer volpath volpathmis stokes prb prb_basic prbvolpath direct_projective prb_projective` | refused.rs | read, refused at render time |
+//! | `volpath`, `volpathmis` | volpath.rs | volumetric path tracing through participating media |
+//! | `ptracer stokes prb prb_basic prbvolpath direct_projective prb_projective` | refused.rs | read, refused at render time |
 //!
 //! Nested integrators (`aov`, `moment`) are built through [`IntegratorContext`], which the
 //! scene reader implements: the plugin asks for the integrator a nested element designates.
@@ -20,6 +21,7 @@ pub mod direct;
 pub mod moment;
 pub mod path;
 pub mod refused;
+pub mod volpath;
 
 use std::collections::BTreeMap;
 
@@ -61,6 +63,8 @@ pub enum Integrator {
     Depth(depth::Depth),
     Aov(aov::Aov),
     Moment(moment::Moment),
+    /// `volpath` / `volpathmis`.
+    VolPath(volpath::VolPath),
     /// Read (its parameters kept), refused at render time.
     Refused(refused::Refused),
 }
@@ -81,6 +85,13 @@ impl Integrator {
             Integrator::Depth(_) => "depth",
             Integrator::Aov(_) => "aov",
             Integrator::Moment(_) => "moment",
+            Integrator::VolPath(v) => {
+                if v.spectral_mis {
+                    "volpathmis"
+                } else {
+                    "volpath"
+                }
+            }
             Integrator::Refused(r) => &r.plugin,
         }
     }
@@ -99,6 +110,7 @@ impl Integrator {
     pub fn max_depth(&self) -> i32 {
         match self {
             Integrator::Path(p) => p.max_depth,
+            Integrator::VolPath(v) => v.max_depth,
             Integrator::Refused(r) => r.max_depth,
             Integrator::Aov(a) => a.nested.first().map_or(DEFAULT_MAX_DEPTH, |(_, i)| i.max_depth()),
             Integrator::Moment(m) => m.first().max_depth(),
@@ -111,6 +123,7 @@ impl Integrator {
         match self {
             Integrator::Path(p) => Some(&p.params),
             Integrator::Direct(d) => Some(&d.params),
+            Integrator::VolPath(v) => Some(&v.params),
             Integrator::Refused(r) => Some(&r.params),
             _ => None,
         }

@@ -6,7 +6,6 @@
 //! | plugin | why refused |
 //! |---|---|
 //! | `ptracer` | particle tracing from the lights: not implemented yet |
-//! | `volpath`, `volpathmis` | participating media are outside montelux's scope |
 //! | `stokes` | polarisation is outside montelux's scope |
 //! | `prb`, `prb_basic`, `prbvolpath`, `direct_projective`, `prb_projective` | differentiable rendering is outside montelux's scope |
 //!
@@ -24,7 +23,7 @@ use crate::scene::error::SceneResult;
 use crate::scene::properties::Properties;
 
 /// The plugins of this file.
-pub const NAMES: &[&str] = &["ptracer", "volpath", "volpathmis", "stokes", "prb", "prb_basic", "prbvolpath", "direct_projective", "prb_projective"];
+pub const NAMES: &[&str] = &["ptracer", "stokes", "prb", "prb_basic", "prbvolpath", "direct_projective", "prb_projective"];
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Refused {
@@ -40,7 +39,6 @@ impl Refused {
     pub fn reason(&self) -> &'static str {
         match self.plugin.as_str() {
             "ptracer" => "particle tracing is not implemented yet",
-            "volpath" | "volpathmis" => "participating media are outside montelux's scope",
             "stokes" => "polarisation is outside montelux's scope",
             _ => "differentiable rendering is outside montelux's scope",
         }

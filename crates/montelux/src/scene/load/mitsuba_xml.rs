@@ -42,14 +42,16 @@
 //! | shapes | not: `sdfgrid`, `bsplinecurve`, `linearcurve`, `ellipsoids`, `heightfield`, `merge` | error naming the plugin |
 //! | bsdfs | `diffuse twosided conductor roughconductor dielectric thindielectric roughdielectric plastic roughplastic mask bumpmap normalmap blendbsdf null principled principledthin` | built by their plugins (scene/bsdf/); Mitsuba's defaults; principled* read, not evaluated |
 //! | bsdfs | not: `hair`, `measured`, `pplastic`, `polarizer`, `retarder`, `circular`, `null`, … | error |
-//! | textures | `bitmap` (PNG/JPEG/BMP/EXR/HDR/PFM via `image::read_texture`), `checkerboard`, `mesh_attribute`, `rawconstant` | `volume`, `gridvolume`: error |
+//! | textures | `bitmap` (PNG/JPEG/BMP/EXR/HDR/PFM via `image::read_texture`), `checkerboard`, `mesh_attribute`, `rawconstant` | `volume`: error |
 //! | emitters | `area` (on a shape), `point`, `spot`, `constant`, `envmap`, `directional` | `projector`, `sunsky`, `directionalarea`: error |
 //! | sensors | `perspective`, `thinlens`, `orthographic`, `batch` (of perspective and orthographic sensors), `radiancemeter`, `irradiancemeter` (nested in its `<shape>`) | `distant`: error; one sensor per scene |
 //! | film | `hdrfilm` (crop window: `crop_offset_x/y`, `crop_width/height`) | `specfilm`: error |
 //! | rfilter | `box`, `gaussian`, `tent` | `mitchell`, `catmullrom`, `lanczos`: error |
 //! | sampler | `independent stratified multijitter ldsampler orthogonal` | mapped to our point sets (see `settings`) |
-//! | integrator | `path direct depth aov moment`; read, refused at render time: `ptracer volpath volpathmis stokes prb …` | built by their plugins (scene/integrators/) |
-//! | `<medium> <phase> <volume>` | no | error: participating media are not supported |
+//! | integrator | `path direct depth aov moment volpath volpathmis`; read, refused at render time: `ptracer stokes prb …` | built by their plugins (scene/integrators/) |
+//! | `<medium>` | `homogeneous`, `heterogeneous` (scene/media/) | a shape's `interior` / `exterior`, the sensor's (any name), an emitter's (read, not needed) |
+//! | `<phase>` | `isotropic`, `hg`, `rayleigh`, `blendphase` (scene/phase/) | `sggx`, `tabphase`: error |
+//! | `<volume>` | `constvolume`, `gridvolume` (scene/volumes/) | refs to media, phases and volumes by id as to other objects |
 //!
 //! Instancing: `<shape type="shapegroup" id>` holds shapes but renders nothing itself; each
 //! `<shape type="instance">` copies the group's shapes into world space through its
@@ -69,7 +71,9 @@ use crate::image::Image;
 use crate::input::bounded::{MAX_SPECTRUM_BYTES, MAX_XML_BYTES};
 use crate::input::{excerpt, read_text_bounded};
 use crate::scene::bsdf::nested::BsdfContext;
-use crate::scene::description::{Scene, SceneBsdf, SceneEmitter, SceneShape, SceneTexture};
+use crate::scene::description::{Scene, SceneBsdf, SceneEmitter, SceneMedium, SceneShape, SceneTexture};
+use crate::scene::phase::Phase;
+use crate::scene::volumes::Volume;
 use crate::scene::error::{SceneError, SceneResult};
 use crate::scene::integrators::{Integrator, IntegratorContext};
 use crate::scene::properties::{parse_f64, parse_floats, tokens, BuildContext, Loc, Object, Prop, Properties, Tag, Unevaluable, Value};
@@ -863,6 +867,9 @@ enum Built {
     Texture(usize),
     Emitter(usize),
     Group(usize),
+    Medium(usize),
+    Volume(usize),
+    Phase(usize),
 }
 
 struct Builder<'p> {
@@ -887,6 +894,12 @@ struct Builder<'p> {
     attached_sensors: Vec<(usize, usize)>,
     sensor_shape: Option<usize>,
     groups: Vec<Vec<SceneShape>>,
+    media: Vec<SceneMedium>,
+    /// The sensor's medium, once read.
+    sensor_medium: Option<usize>,
+    /// Volumes and phase functions built so far (by `Built::Volume` / `Built::Phase` index).
+    volumes: Vec<Volume>,
+    phases: Vec<Phase>,
     built: HashMap<usize, Built>,
     in_progress: Vec<usize>,
     images: HashMap<(PathBuf, bool), Arc<Image>>,
@@ -941,6 +954,48 @@ impl BuildContext for Builder<'_> {
 
     fn take_nested_sensors(&mut self) -> Vec<Sensor> {
         std::mem::take(&mut self.nested_sensors)
+    }
+
+    fn build_volume(&mut self, via: &Prop) -> SceneResult<Volume> {
+        let i = self.target(via)?;
+        if let Some(Built::Volume(v)) = self.built.get(&i) {
+            return Ok(self.volumes[*v].clone());
+        }
+        let node = self.node(i);
+        if node.tag != Tag::Volume {
+            return Err(via.loc.err(format!("{} must be a <volume>, not {}", excerpt(&via.name), node.loc.element)));
+        }
+        self.check_plugin(i)?;
+        let plugin = registry::find(registry::VOLUMES, &node.plugin).ok_or_else(|| node.loc.err("volume plugin not registered"))?;
+        self.enter(i, via)?;
+        let props = props_of(node);
+        let v = plugin(&props, self)?;
+        props.finish()?;
+        self.in_progress.pop();
+        self.built.insert(i, Built::Volume(self.volumes.len()));
+        self.volumes.push(v.clone());
+        Ok(v)
+    }
+
+    fn build_phase(&mut self, via: &Prop) -> SceneResult<Phase> {
+        let i = self.target(via)?;
+        if let Some(Built::Phase(v)) = self.built.get(&i) {
+            return Ok(self.phases[*v].clone());
+        }
+        let node = self.node(i);
+        if node.tag != Tag::Phase {
+            return Err(via.loc.err(format!("{} must be a <phase>, not {}", excerpt(&via.name), node.loc.element)));
+        }
+        self.check_plugin(i)?;
+        let plugin = registry::find(registry::PHASES, &node.plugin).ok_or_else(|| node.loc.err("phase plugin not registered"))?;
+        self.enter(i, via)?;
+        let props = props_of(node);
+        let v = plugin(&props, self)?;
+        props.finish()?;
+        self.in_progress.pop();
+        self.built.insert(i, Built::Phase(self.phases.len()));
+        self.phases.push(v.clone());
+        Ok(v)
     }
     fn attached_shape(&self) -> Option<(usize, &Shape, bool)> {
         let i = self.sensor_shape?;
@@ -1006,6 +1061,10 @@ impl<'p> Builder<'p> {
             attached_sensors: vec![],
             sensor_shape: None,
             groups: vec![],
+            media: vec![],
+            sensor_medium: None,
+            volumes: vec![],
+            phases: vec![],
             built: HashMap::new(),
             in_progress: vec![],
             images: HashMap::new(),
@@ -1031,6 +1090,9 @@ impl<'p> Builder<'p> {
             Tag::RFilter => Some(registry::names(registry::RFILTERS)),
             Tag::Sampler => Some(registry::names(registry::SAMPLERS)),
             Tag::Integrator => Some(registry::names(registry::INTEGRATORS)),
+            Tag::Medium => Some(registry::names(registry::MEDIA)),
+            Tag::Phase => Some(registry::names(registry::PHASES)),
+            Tag::Volume => Some(registry::names(registry::VOLUMES)),
             _ => None,
         };
         let found = match &registered {
@@ -1038,7 +1100,7 @@ impl<'p> Builder<'p> {
             None => SUPPORTED.iter().find(|(t, _)| *t == n.tag).copied(),
         };
         match found {
-            None => Err(n.loc.err(format!("<{}> is not supported yet (participating media and volumes)", n.tag.name()))),
+            None => Err(n.loc.err(format!("<{}> is not supported yet", n.tag.name()))),
             Some((_, list)) if !list.contains(&n.plugin.as_str()) => {
                 Err(n.loc.err(format!("{} plugin {} is not supported (supported: {})", n.tag.name(), excerpt(&n.plugin), list.join(", "))))
             }
@@ -1117,7 +1179,15 @@ impl<'p> Builder<'p> {
                     }
                     integrator_node = Some(i);
                 }
-                Tag::Medium | Tag::Phase | Tag::Volume => self.check_plugin(i)?,
+                Tag::Medium => {
+                    self.build_medium(i, prop)?;
+                }
+                Tag::Phase => {
+                    self.build_phase(prop)?;
+                }
+                Tag::Volume => {
+                    self.build_volume(prop)?;
+                }
                 Tag::Film | Tag::RFilter | Tag::Sampler | Tag::Scene => {
                     return Err(n.loc.err(format!("<{}> must be nested in a <sensor>/<film>, not in the scene", n.tag.name())))
                 }
@@ -1147,6 +1217,8 @@ impl<'p> Builder<'p> {
             emitters: self.emitters,
             emitter_origins: self.emitter_origins,
             textures: self.textures,
+            media: self.media,
+            sensor_medium: self.sensor_medium,
             sensor,
             integrator,
             source: None,
@@ -1255,7 +1327,7 @@ impl<'p> Builder<'p> {
             let mut out = Vec::new();
             for s in &self.groups[g] {
                 let shape = transform_shape(&s.shape, &to_world).map_err(|m| node.loc.err(m))?;
-                out.push(SceneShape { shape, bsdf: s.bsdf, emitter: None, id: s.id.clone(), flip_normals: s.flip_normals });
+                out.push(SceneShape { shape, emitter: None, id: s.id.clone(), ..*s });
             }
             let _ = (via, in_group);
             return Ok((out, None));
@@ -1267,6 +1339,7 @@ impl<'p> Builder<'p> {
 
         let mut bsdf = None;
         let mut area = None;
+        let (mut interior, mut exterior) = (None, None);
         for prop in props.objects() {
             let c = self.target(prop)?;
             let cn = self.node(c);
@@ -1287,7 +1360,19 @@ impl<'p> Builder<'p> {
                     }
                     area = Some(emitter);
                 }
-                Tag::Medium | Tag::Phase | Tag::Volume => self.check_plugin(c)?,
+                Tag::Medium => {
+                    let side = match prop.name.as_str() {
+                        "interior" => &mut interior,
+                        "exterior" => &mut exterior,
+                        other => {
+                            return Err(prop.loc.err(format!("a shape's medium is named \"interior\" or \"exterior\", not {}", excerpt(other))));
+                        }
+                    };
+                    if side.is_some() {
+                        return Err(prop.loc.err(format!("a shape takes one {} medium", prop.name)));
+                    }
+                    *side = Some(self.build_medium(c, prop)?);
+                }
                 // a sensor attached to the shape (an irradiancemeter measures over it)
                 Tag::Sensor if !in_group && self.pending_sensor.is_none() => self.pending_sensor = Some(c),
                 Tag::Sensor => return Err(prop.loc.err("a sensor can be attached to one shape outside shapegroups, one per shape")),
@@ -1295,7 +1380,7 @@ impl<'p> Builder<'p> {
             }
         }
         props.finish()?;
-        Ok((vec![SceneShape { shape, bsdf, emitter: None, id: node.id.clone(), flip_normals }], area))
+        Ok((vec![SceneShape { shape, bsdf, emitter: None, id: node.id.clone(), flip_normals, interior, exterior }], area))
     }
 
     // ---------------------------------------------------------------- bsdfs
@@ -1372,6 +1457,35 @@ impl<'p> Builder<'p> {
         })
     }
 
+    // ---------------------------------------------------------------- media
+
+    /// Build medium node `i` (once; shapes and the sensor refer to it by index).
+    fn build_medium(&mut self, i: usize, via: &Prop) -> SceneResult<usize> {
+        if let Some(Built::Medium(m)) = self.built.get(&i) {
+            return Ok(*m);
+        }
+        let node = self.node(i);
+        if node.tag != Tag::Medium {
+            return Err(via.loc.err(format!("expected a medium, found {}", node.loc.element)));
+        }
+        self.check_plugin(i)?;
+        let plugin = registry::find(registry::MEDIA, &node.plugin).ok_or_else(|| node.loc.err("medium plugin not registered"))?;
+        self.enter(i, via)?;
+        let props = props_of(node);
+        let mut medium = plugin(&props, self)?;
+        props.finish()?;
+        self.in_progress.pop();
+        if let Err(u) = &mut medium {
+            if u.at.is_none() {
+                u.at = Some(node.loc.origin());
+            }
+        }
+        let idx = self.media.len();
+        self.media.push(SceneMedium { kind: node.plugin.clone(), medium, id: node.id.clone() });
+        self.built.insert(i, Built::Medium(idx));
+        Ok(idx)
+    }
+
     // ---------------------------------------------------------------- emitters
 
     fn build_emitter(&mut self, i: usize, via: &Prop) -> SceneResult<usize> {
@@ -1394,6 +1508,15 @@ impl<'p> Builder<'p> {
         let props = props_of(node);
         let (kind, (plugin, on_surface)) =
             registry::EMITTERS.iter().find(|(n, _)| *n == node.plugin).copied().ok_or_else(|| node.loc.err("emitter plugin not registered"))?;
+        // an emitter's medium (Mitsuba's endpoints take one): read and built, not needed — a
+        // light sample's transmittance is tracked from the shading point's medium
+        for p in props.all() {
+            if matches!(p.value, Value::Object(_) | Value::Ref(_)) && self.describe(p)?.0 == Tag::Medium {
+                let p = props.get(&p.name).unwrap_or(p);
+                let c = self.target(p)?;
+                self.build_medium(c, p)?;
+            }
+        }
         let emitter = plugin(&props, self)?;
         props.finish()?;
         Ok(SceneEmitter { kind, emitter, on_surface })
@@ -1413,6 +1536,8 @@ impl<'p> Builder<'p> {
                 Tag::Sampler if sampler.is_none() => sampler = Some(self.build_sampler(c)?),
                 // `batch` holds sensors (its plugin takes them, scene/sensors/batch.rs)
                 Tag::Sensor if node.plugin == "batch" => nested.push(self.build_sensor(c)?),
+                Tag::Medium if self.sensor_medium.is_none() => self.sensor_medium = Some(self.build_medium(c, prop)?),
+                Tag::Medium => return Err(prop.loc.err("a sensor takes one medium")),
                 _ => return Err(prop.loc.err(format!("a sensor takes one <film> and one <sampler>, not {}", self.node(c).loc.element))),
             }
         }

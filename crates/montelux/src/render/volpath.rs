@@ -1,0 +1,293 @@
+//! Volumetric path tracing (Mitsuba 3's `volpath` and `volpathmis`): the path tracer of
+//! path.rs extended to the radiative transfer equation. Between surfaces a path flies
+//! through the medium it is in (free_flight.rs: delta tracking against a majorant); at a
+//! real collision x it scatters by the medium's phase function p:
+//!
+//!   L(x, ωi) = Σ over vertices: throughput · [emission met, MIS-weighted
+//!              + light sample · f (BSDF·cos or phase) · T(x → y) · Le / p_light, MIS-weighted]
+//!
+//! where the light sample's transmittance T is estimated through every medium and every
+//! `null` surface on the way (ratio tracking; any other surface blocks it). The MIS weights
+//! are the power heuristic between the light sample and the BSDF / phase sample that could
+//! have produced the same direction (as in path.rs); a vertex without a light sample
+//! (a Dirac BSDF sample, or a medium with `sample_emitters` false) counts what its
+//! sample meets whole.
+//!
+//! Media are entered and left at shapes with `interior` / `exterior` media: a ray leaving
+//! such a surface along d is in the exterior when d points along the geometric normal,
+//! else in the interior. A `null` surface is index-matched: the path passes through it
+//! without counting a bounce. The camera's rays start in the sensor's medium.
+//!
+//! Chromatic media: one hero channel per path samples the distances (free_flight.rs);
+//! `volpath` weights the path by f / p_hero (Mitsuba's volpath), `volpathmis` by
+//! f / mean_k(p_k), the one-sample MIS (balance heuristic) over the three channels' ways of
+//! sampling it (Miller et al. 2019's spectral MIS, as Mitsuba's volpathmis uses): both are
+//! unbiased, the second has far less colour noise where σ_t differs between channels.
+//! Depth counts scattering events (surfaces and media, not null surfaces), Mitsuba's
+//! convention: max_depth 1 sees emitters, 2 adds single scattering and direct light.
+//! Russian roulette from depth > rr_depth: continue with q = min(max(T)·η², 0.95).
+
+use glam::Vec3;
+
+use super::free_flight::{self, Flight};
+use super::light::Emission;
+use super::sampler::Sampler;
+use super::strategy::Heuristic;
+use super::world::{Interaction, World};
+use crate::geometry::hit::SHADOW_EPSILON;
+use crate::geometry::Ray;
+use crate::scene::{Bsdf, Material};
+
+/// The settings of one volumetric path tracer.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct VolPath {
+    pub max_depth: i32,
+    pub rr_depth: i32,
+    pub hide_emitters: bool,
+    /// `volpathmis`: weight chromatic paths by the spectral MIS over channels.
+    pub spectral_mis: bool,
+}
+
+/// Most surfaces a shadow ray passes through (null boundaries) before it counts as blocked.
+const MAX_CROSSINGS: usize = 256;
+
+/// Where a light sample starts: a surface point (offset along its normal, which may be a
+/// medium boundary) or a point in a medium.
+#[derive(Clone, Copy)]
+pub enum From<'a> {
+    Surface(&'a Interaction),
+    Point(Vec3),
+}
+
+/// Radiance arriving along `camera_ray`, the path starting in `medium`.
+pub fn radiance(world: &World, camera_ray: &Ray, sampler: &mut Sampler, settings: &VolPath, medium: Option<u32>) -> Vec3 {
+    let &VolPath { max_depth, rr_depth, hide_emitters, spectral_mis } = settings;
+    if max_depth == 0 {
+        return Vec3::ZERO;
+    }
+    let hero = ((sampler.next_1d() * 3.0) as usize).min(2);
+    let mis = Heuristic::Power;
+    let mut medium = medium;
+    let mut ray = Ray::new(camera_ray.o, camera_ray.d.normalize());
+    // f / p_hero per channel, and p_k / p_hero (spectral MIS)
+    let mut weight = Vec3::ONE;
+    let mut ratio = Vec3::ONE;
+    let throughput = |weight: Vec3, ratio: Vec3| if spectral_mis { weight * (3.0 / ratio.element_sum()) } else { weight };
+    let mut result = Vec3::ZERO;
+    let mut eta = 1.0f32;
+    let mut depth: i32 = 0;
+    let mut prev_p = ray.o;
+    let mut prev_pdf = 1.0f32;
+    // the last scattering vertex drew no light sample: what its sample meets counts whole
+    let mut prev_unsampled = true;
+    // a null surface was crossed: no new bounce, no new roulette
+    let mut crossed = false;
+    loop {
+        if depth > rr_depth && !crossed {
+            let q = (throughput(weight, ratio).max_element() * eta * eta).min(0.95);
+            if !(sampler.next_1d() < q) {
+                break;
+            }
+            weight /= q;
+        }
+        crossed = false;
+        if max_depth >= 0 && depth >= max_depth {
+            break;
+        }
+        let mut found = world.intersect(&ray);
+        if hide_emitters && depth == 0 && medium.is_none() {
+            // hidden emitters seen directly are skipped, not black (Mitsuba's skip_area_emitters)
+            let mut skipped = 0;
+            while let Some(it) = found.as_ref().filter(|it| it.light.is_some() && skipped < MAX_CROSSINGS) {
+                ray = it.hit.spawn_ray(ray.d);
+                found = world.intersect(&ray);
+                skipped += 1;
+            }
+        }
+        let t_surface = found.as_ref().map_or(f32::INFINITY, |it| it.hit.t);
+
+        if let Some(m) = medium {
+            let med = &world.media[m as usize];
+            if let Flight::Scatter { t } = free_flight::sample(med, ray.o, ray.d, t_surface, hero, sampler, &mut weight, &mut ratio) {
+                depth += 1;
+                if max_depth >= 0 && depth >= max_depth {
+                    break;
+                }
+                let x = ray.at(t);
+                let wi = -ray.d;
+                if med.sample_emitters {
+                    let f = |wo: Vec3| {
+                        let p = med.phase.eval(x, wi, wo);
+                        (Vec3::splat(p), med.phase.pdf(x, wi, wo))
+                    };
+                    if let Some((c, p_light, p_dir, delta)) = light_sample(world, From::Point(x), medium, sampler, f) {
+                        let w = if delta { 1.0 } else { mis.weight(p_light, p_dir) };
+                        result += throughput(weight, ratio) * c * w;
+                    }
+                }
+                prev_unsampled = !med.sample_emitters;
+                let Some(ps) = med.phase.sample(x, wi, sampler.next_1d(), sampler.next_2d()) else { break };
+                weight *= ps.weight;
+                prev_p = x;
+                prev_pdf = ps.pdf;
+                ray = Ray::new(x, ps.wo);
+                if !(weight.max_element() > 0.0) {
+                    break;
+                }
+                continue;
+            }
+        }
+
+        let Some(it) = found else {
+            if world.environment.is_some() && !(hide_emitters && depth == 0) {
+                let em_pdf = if prev_unsampled { 0.0 } else { world.environment_pdf(ray.d) };
+                result += throughput(weight, ratio) * world.environment_radiance(ray.d) * mis.weight(prev_pdf, em_pdf);
+            }
+            break;
+        };
+        if let Some(l) = it.light {
+            if !(hide_emitters && depth == 0) {
+                let le = world.emitted(&it);
+                if le != Vec3::ZERO {
+                    let em_pdf = if prev_unsampled { 0.0 } else { world.light_pdf(l, prev_p, &it) };
+                    result += throughput(weight, ratio) * le * mis.weight(prev_pdf, em_pdf);
+                }
+            }
+        }
+        let info = world.shapes[it.hit.shape as usize];
+        let material = &world.materials[it.material as usize];
+        if matches!(material, Material::Null(_)) {
+            if info.is_medium_boundary() {
+                medium = info.medium_towards(it.hit.n_geo, ray.d);
+            }
+            ray = it.hit.spawn_ray(ray.d);
+            crossed = true;
+            continue;
+        }
+        let ctx = world.material_context(&it);
+        if world.smooth[it.material as usize] && (max_depth < 0 || depth + 1 < max_depth) {
+            let f = |wo: Vec3| {
+                let (value, pdf) = material.eval_and_pdf(&ctx, it.wi, it.frame.to_local(wo));
+                (value, pdf.unwrap_or_else(|| material.pdf(&ctx, it.wi, it.frame.to_local(wo))))
+            };
+            if let Some((c, p_light, p_bsdf, delta)) = light_sample(world, From::Surface(&it), medium, sampler, f) {
+                let w = if delta { 1.0 } else { mis.weight(p_light, p_bsdf) };
+                result += throughput(weight, ratio) * c * w;
+            }
+        }
+        let Some(bs) = material.sample(&ctx, it.wi, sampler.next_1d(), sampler.next_2d()) else { break };
+        weight *= bs.weight;
+        eta *= bs.eta;
+        let wo = it.frame.to_world(bs.wo);
+        if info.is_medium_boundary() {
+            medium = info.medium_towards(it.hit.n_geo, wo);
+        }
+        prev_p = it.hit.p;
+        prev_pdf = bs.pdf;
+        prev_unsampled = bs.delta;
+        ray = it.hit.spawn_ray(wo);
+        depth += 1;
+        if !(weight.max_element() > 0.0) {
+            break;
+        }
+    }
+    result
+}
+
+/// One light sample from `from` in `medium`, through media and null surfaces:
+/// (f · T · Le / p_light, p_light (selection pmf included), p of the BSDF or phase
+/// sampling the same direction, delta light); `f(wo)` gives the BSDF·cos or phase value
+/// and density towards the light. None if it contributes nothing.
+pub fn light_sample(world: &World, from: From, medium: Option<u32>, sampler: &mut Sampler, f: impl Fn(Vec3) -> (Vec3, f32)) -> Option<(Vec3, f32, f32, bool)> {
+    let u_light = sampler.next_1d();
+    let u = sampler.next_2d();
+    let u_choice = sampler.next_1d();
+    let (index, pmf) = world.sample_light(u_light)?;
+    let x = match from {
+        From::Surface(it) => it.hit.p,
+        From::Point(x) => x,
+    };
+    let ls = world.lights[index].sample(&world.light_context(), x, u, u_choice)?;
+    if !(ls.pdf > 0.0) {
+        return None;
+    }
+    let (value, pdf) = f(ls.wi);
+    if value == Vec3::ZERO {
+        return None;
+    }
+    let (ray, medium) = match from {
+        From::Surface(it) => {
+            let ray = if ls.infinite { it.hit.spawn_ray(ls.wi) } else { it.hit.spawn_ray_to(ls.p) };
+            let info = world.shapes[it.hit.shape as usize];
+            let medium = if info.is_medium_boundary() { info.medium_towards(it.hit.n_geo, ls.wi) } else { medium };
+            (ray, medium)
+        }
+        From::Point(x) => {
+            let ray = if ls.infinite { Ray::new(x, ls.wi) } else { Ray::with_t_max(x, ls.p - x, 1.0 - SHADOW_EPSILON) };
+            (ray, medium)
+        }
+    };
+    let tr = transmittance(world, &ray, medium, sampler)?;
+    let p_light = ls.pdf * pmf;
+    Some((value * tr * ls.radiance / p_light, p_light, if ls.delta { 0.0 } else { pdf }, ls.delta))
+}
+
+/// An unbiased estimate of the transmittance along a shadow ray (o + t·d, t < t_max)
+/// starting in `medium`: through media and `null` surfaces; None if a surface blocks it.
+pub fn transmittance(world: &World, ray: &Ray, mut medium: Option<u32>, sampler: &mut Sampler) -> Option<Vec3> {
+    let length = ray.d.length();
+    let d = ray.d / length;
+    let end = (ray.t_max.is_finite()).then(|| ray.o + ray.d);
+    let mut o = ray.o;
+    let mut remaining = ray.t_max * length;
+    let mut tr = Vec3::ONE;
+    for _ in 0..MAX_CROSSINGS {
+        let found = world.intersect(&Ray::with_t_max(o, d, remaining));
+        let segment = found.as_ref().map_or(remaining, |it| it.hit.t);
+        if let Some(m) = medium {
+            tr *= free_flight::transmittance(&world.media[m as usize], o, d, segment, sampler);
+            if !(tr.max_element() > 0.0) {
+                return None;
+            }
+        }
+        let Some(it) = found else { return Some(tr) };
+        if !matches!(world.materials[it.material as usize], Material::Null(_)) {
+            return None;
+        }
+        let info = world.shapes[it.hit.shape as usize];
+        if info.is_medium_boundary() {
+            medium = info.medium_towards(it.hit.n_geo, d);
+        }
+        o = it.hit.spawn_ray(d).o;
+        if let Some(q) = end {
+            remaining = (q - o).dot(d) * (1.0 - SHADOW_EPSILON);
+            if !(remaining > 0.0) {
+                return Some(tr);
+            }
+        }
+    }
+    None
+}
+
+/// The medium a point is in: found from the first medium boundary along +z (then −z, ±x,
+/// ±y if a direction meets none): its exterior if the ray meets the boundary's front, its
+/// interior if its back; the camera's medium when no boundary is met (media without
+/// boundaries, such as fog around the camera, fill the scene).
+pub fn medium_at(world: &World, x: Vec3) -> Option<u32> {
+    if world.media.is_empty() {
+        return None;
+    }
+    for d in [Vec3::Z, Vec3::NEG_Z, Vec3::X, Vec3::NEG_X, Vec3::Y, Vec3::NEG_Y] {
+        let mut ray = Ray::new(x, d);
+        for _ in 0..MAX_CROSSINGS {
+            let Some(it) = world.intersect(&ray) else { break };
+            let info = world.shapes[it.hit.shape as usize];
+            if info.is_medium_boundary() {
+                // arriving along d, the point lies on the side −d points to
+                return info.medium_towards(it.hit.n_geo, -d);
+            }
+            ray = it.hit.spawn_ray(d);
+        }
+    }
+    world.camera_medium
+}
