@@ -243,7 +243,8 @@ pub fn transmittance(world: &World, ray: &Ray, mut medium: Option<u32>, sampler:
     let mut tr = Vec3::ONE;
     for _ in 0..MAX_CROSSINGS {
         let found = world.intersect(&Ray::with_t_max(o, d, remaining));
-        let segment = found.as_ref().map_or(remaining, |it| it.hit.t);
+        // the medium goes on to the light itself (the ray stops short of it, not the medium)
+        let segment = found.as_ref().map_or_else(|| end.map_or(remaining, |q| (q - o).dot(d)), |it| it.hit.t);
         if let Some(m) = medium {
             tr *= free_flight::transmittance(&world.media[m as usize], o, d, segment, sampler);
             if !(tr.max_element() > 0.0) {
@@ -290,4 +291,38 @@ pub fn medium_at(world: &World, x: Vec3) -> Option<u32> {
         }
     }
     world.camera_medium
+}
+
+/// What the ray from `x` along the unit direction d sees of the lights through media and
+/// null surfaces: (Le · T̂, the density with which a light sample from x gives d,
+/// selection included). (0, 0) where a surface that does not emit blocks it.
+pub fn light_along(world: &World, x: Vec3, d: Vec3, mut medium: Option<u32>, sampler: &mut Sampler) -> (Vec3, f32) {
+    let mut ray = Ray::new(x, d);
+    let mut tr = Vec3::ONE;
+    for _ in 0..MAX_CROSSINGS {
+        let found = world.intersect(&ray);
+        if let Some(m) = medium {
+            let t_end = found.as_ref().map_or(f32::INFINITY, |it| it.hit.t);
+            tr *= free_flight::transmittance(&world.media[m as usize], ray.o, d, t_end, sampler);
+            if !(tr.max_element() > 0.0) {
+                return (Vec3::ZERO, 0.0);
+            }
+        }
+        let Some(it) = found else { return (tr * world.environment_radiance(d), world.environment_pdf(d)) };
+        if let Some(l) = it.light {
+            let le = world.emitted(&it);
+            if le != Vec3::ZERO {
+                return (tr * le, world.light_pdf(l, x, &it));
+            }
+        }
+        if !matches!(world.materials[it.material as usize], Material::Null(_)) {
+            return (Vec3::ZERO, 0.0);
+        }
+        let info = world.shapes[it.hit.shape as usize];
+        if info.is_medium_boundary() {
+            medium = info.medium_towards(it.hit.n_geo, d);
+        }
+        ray = it.hit.spawn_ray(d);
+    }
+    (Vec3::ZERO, 0.0)
 }
