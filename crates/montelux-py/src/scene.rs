@@ -380,16 +380,17 @@ impl PyScene {
     ///     Shape (3,), non-zero (normalised here).
     /// n : int, default 1024
     ///     Number of samples (≥ 1).
-    /// integrator : {"path", "direct"}, optional
+    /// integrator : {"path", "direct", "volpath", "volpathmis"}, optional
     ///     The estimator. Default: the scene's own, or ``"direct"`` when a ``strategy`` is
-    ///     given.
+    ///     given. ``"volpath"`` / ``"volpathmis"`` see through participating media,
+    ///     starting in the medium ``point`` is in.
     /// strategy : str, optional
     ///     How ``"direct"`` samples the light: ``"hemisphere-uniform"``,
     ///     ``"hemisphere-cosine"``, ``"bsdf"``, ``"light"`` or ``"mis"`` (default: the
     ///     scene's, else ``"mis"``).
     /// max_depth : int, optional
-    ///     For ``"path"``: the longest path (1: emitters only, 2: direct light, −1:
-    ///     unbounded). Default: the scene's.
+    ///     For ``"path"``, ``"volpath"`` and ``"volpathmis"``: the longest path (1: emitters
+    ///     only, 2: direct light and single scattering, −1: unbounded). Default: the scene's.
     /// seed : int, default 0
     ///     Seed of the samples (an integer in [0, 2**64)).
     ///
@@ -431,7 +432,10 @@ impl PyScene {
     ///
     /// E = ∫ L cos θ dω, estimated from ``n`` samples of a direct-lighting strategy as π
     /// times the reflected radiance of a virtual white Lambertian surface at ``point``:
-    /// light reaching it directly from the emitters, with visibility.
+    /// light reaching it directly from the emitters, with visibility. In a scene with
+    /// participating media, that light is attenuated by the media it crosses (and passes
+    /// ``null`` surfaces), from the medium ``point`` is in; light scattered by the media
+    /// is not counted.
     ///
     /// Parameters
     /// ----------

@@ -461,7 +461,13 @@ fn textures_emitters_sensors_films_samplers() {
         (r#"<sensor type="perspective"><sampler type="independent"><integer name="sample_count" value="0"/></sampler></sensor>"#, "at least 1"),
         (r#"<texture type="mesh_attribute"/>"#, "name"),
         (r#"<texture type="bitmap"><string name="filename" value="textures/wood.jpg"/><string name="wrap_mode" value="tile"/></texture>"#, "tile"),
-        (r#"<medium type="homogeneous"/>"#, "not supported"),
+        (r#"<medium type="homogeneous"><phase type="sggx"/></medium>"#, "sggx"),
+        (r#"<medium type="fog"/>"#, "homogeneous, heterogeneous"),
+        (r#"<shape type="sphere"><medium type="homogeneous" name="inside"/></shape>"#, "interior"),
+        (r#"<shape type="sphere"><medium type="homogeneous" name="interior"/><medium type="homogeneous" name="interior"/></shape>"#, "more than once"),
+        (r#"<medium type="homogeneous"><float name="scale" value="-1"/></medium>"#, "scale"),
+        (r#"<medium type="homogeneous"><phase type="isotropic"/><phase type="isotropic"/></medium>"#, "one <phase>"),
+        (r#"<sensor type="perspective"><medium type="homogeneous"/><medium type="homogeneous"/></sensor>"#, "one medium"),
         (r#"<integrator type="bdpt"/>"#, "bdpt"),
     ] {
         let e = load_string(&format!("<scene version=\"3.0.0\">{bad}</scene>"), Path::new(&common), &[]).unwrap_err().to_string();
@@ -644,4 +650,25 @@ fn scene_mesh_attributes_scenes_keep_their_attributes() {
         assert!((m.positions[7] - (raw.positions[7] + Vec3::Z)).length() < 1e-6);
         assert_eq!(m.attributes, raw.attributes);
     }
+}
+
+#[test]
+fn media_are_read_from_shapes_the_sensor_and_emitters() {
+    let xml = r#"<scene version="3.0.0">
+        <medium type="homogeneous" id="fog"><float name="sigma_t" value="0.5"/><phase type="isotropic"/></medium>
+        <sensor type="perspective"><ref id="fog"/></sensor>
+        <shape type="sphere" id="ball"><bsdf type="null"/>
+            <medium type="heterogeneous" name="interior"><float name="albedo" value="0.9"/></medium>
+            <ref name="exterior" id="fog"/></shape>
+        <shape type="cube"/>
+        <emitter type="point"><ref name="medium" id="fog"/></emitter>
+    </scene>"#;
+    let scene = load_string(xml, Path::new("."), &[]).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(scene.media.len(), 2);
+    assert_eq!(scene.sensor_medium, Some(0));
+    assert_eq!((scene.shapes[0].interior, scene.shapes[0].exterior), (Some(1), Some(0)));
+    assert_eq!((scene.shapes[1].interior, scene.shapes[1].exterior), (None, None));
+    assert_eq!(scene.media[1].kind, "heterogeneous");
+    let summary = scene.summary().to_string();
+    assert!(summary.contains("media      2 (1 heterogeneous, 1 homogeneous"), "{summary}");
 }
