@@ -57,7 +57,9 @@ pub fn radiance(
     bsdf_samples: u32,
     hide_emitters: bool,
 ) -> Vec3 {
-    let Some(it) = world.intersect(ray) else {
+    // hidden emitters are passed, not black (Mitsuba's skip_area_emitters)
+    let (found, _) = if hide_emitters { world.intersect_past_emitters(ray) } else { (world.intersect(ray), *ray) };
+    let Some(it) = found else {
         return if hide_emitters { Vec3::ZERO } else { world.environment_radiance(ray.d) };
     };
     let emitted = if hide_emitters { Vec3::ZERO } else { world.emitted(&it) };

@@ -4,7 +4,8 @@
 //! sample (p_light = pmf · p_ω) and the BSDF sample (p_bsdf) at every vertex, as Mitsuba 3's
 //! `path`; emission met by a BSDF sample is weighted with pmf · p_ω of the light it meets
 //! (or of the environment, for escaped rays). Depth counts segments: max_depth = 1 sees
-//! emitters only, 2 adds direct light, −1 is unbounded. Russian roulette from rr_depth on: continue with q = min(max(T)·η², 0.95)
+//! emitters only, 2 adds direct light, −1 is unbounded. With hide_emitters a camera ray passes
+//! through the area emitters it meets and shades what lies behind them, as Mitsuba 3 does. Russian roulette from rr_depth on: continue with q = min(max(T)·η², 0.95)
 //! and divide the throughput by q, which keeps the estimator unbiased.
 
 use glam::Vec3;
@@ -30,7 +31,14 @@ pub fn radiance(world: &World, camera_ray: &Ray, sampler: &mut Sampler, max_dept
     let mut prev_pdf = 1.0f32;
     let mut prev_delta = true;
     loop {
-        let found = world.intersect(&ray);
+        let found = if hide_emitters && depth == 0 {
+            // hidden emitters seen directly are passed, not black (Mitsuba's skip_area_emitters)
+            let (found, past) = world.intersect_past_emitters(&ray);
+            ray = past;
+            found
+        } else {
+            world.intersect(&ray)
+        };
         let Some(it) = &found else {
             if world.environment.is_some() && !(hide_emitters && depth == 0) {
                 let em_pdf = if prev_delta { 0.0 } else { world.environment_pdf(ray.d) };

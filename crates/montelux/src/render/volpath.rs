@@ -94,16 +94,14 @@ pub fn radiance(world: &World, camera_ray: &Ray, sampler: &mut Sampler, settings
         if max_depth >= 0 && depth >= max_depth {
             break;
         }
-        let mut found = world.intersect(&ray);
-        if hide_emitters && depth == 0 && medium.is_none() {
-            // hidden emitters seen directly are skipped, not black (Mitsuba's skip_area_emitters)
-            let mut skipped = 0;
-            while let Some(it) = found.as_ref().filter(|it| it.light.is_some() && skipped < MAX_CROSSINGS) {
-                ray = it.hit.spawn_ray(ray.d);
-                found = world.intersect(&ray);
-                skipped += 1;
-            }
-        }
+        let found = if hide_emitters && depth == 0 && medium.is_none() {
+            // hidden emitters seen directly are passed, not black (Mitsuba's skip_area_emitters)
+            let (found, past) = world.intersect_past_emitters(&ray);
+            ray = past;
+            found
+        } else {
+            world.intersect(&ray)
+        };
         let t_surface = found.as_ref().map_or(f32::INFINITY, |it| it.hit.t);
 
         if let Some(m) = medium {

@@ -182,3 +182,27 @@ fn a_volumetric_render_is_the_same_on_one_and_two_threads() {
     };
     assert_eq!(image(Some(1)), image(Some(2)));
 }
+
+#[test]
+fn hidden_emitters_are_seen_through_not_black() {
+    // a small area light in front of a diffuse wall lit by a point light off to the side
+    let w = world(
+        r#"<scene version="3.0.0">
+        <shape type="rectangle"><transform name="to_world"><scale value="0.2"/></transform>
+            <emitter type="area"><rgb name="radiance" value="5"/></emitter></shape>
+        <shape type="rectangle"><transform name="to_world"><scale value="10"/><translate value="0, 0, -1"/></transform>
+            <bsdf type="diffuse"><rgb name="reflectance" value="0.5"/></bsdf></shape>
+        <emitter type="point"><point name="position" x="2" y="0" z="0"/><rgb name="intensity" value="1"/></emitter>
+    </scene>"#,
+    );
+    let want = 0.5 / std::f64::consts::PI * (1.0 / 5f64.sqrt()) / 5.0;
+    let methods = [
+        Method::Path { max_depth: 2, rr_depth: 5, hide_emitters: true },
+        Method::VolPath(VolPath { max_depth: 2, rr_depth: 5, hide_emitters: true, spectral_mis: false }),
+        Method::Direct { strategy: Strategy::Mis, heuristic: super::strategy::Heuristic::Power, emitter_samples: 1, bsdf_samples: 1, hide_emitters: true },
+    ];
+    for method in methods {
+        let got = probe_radiance(&w, Vec3::new(0.0, 0.0, 3.0), Vec3::NEG_Z, 4_000, &method, 7);
+        assert_close(&method.name(), got, [want; 3], 4.0);
+    }
+}

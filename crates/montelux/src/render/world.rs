@@ -303,6 +303,24 @@ impl World {
         Some(Interaction { hit, frame, wi, material, light: info.light, mirrored })
     }
 
+    /// The nearest surface along the ray that is not an area emitter, and the ray that
+    /// found it (from behind the last emitter passed): what a camera ray sees of a scene
+    /// whose emitters are hidden (Mitsuba's `skip_area_emitters`).
+    pub fn intersect_past_emitters(&self, ray: &Ray) -> (Option<Interaction>, Ray) {
+        let mut ray = *ray;
+        let mut found = self.intersect(&ray);
+        for _ in 0..1024 {
+            match &found {
+                Some(it) if it.light.is_some() => {
+                    ray = it.hit.spawn_ray(ray.d);
+                    found = self.intersect(&ray);
+                }
+                _ => break,
+            }
+        }
+        (found, ray)
+    }
+
     #[inline]
     pub fn occluded(&self, ray: &Ray) -> bool {
         self.accel.occluded(ray)
