@@ -199,7 +199,7 @@ impl PyScene {
     /// dict
     ///     ``source`` (the file, or None), ``shapes``, ``shapes_by_kind`` (a dict),
     ///     ``triangles``, ``vertices``, ``emitters``, ``emitters_by_kind``, ``bsdfs``,
-    ///     ``textures``, ``camera`` (its kind), ``camera_origin``, ``camera_direction``
+    ///     ``textures``, ``media_by_kind`` (participating media), ``camera`` (its kind), ``camera_origin``, ``camera_direction``
     ///     (lists of 3 floats), ``fov`` (horizontal field of view in degrees; None for an
     ///     orthographic camera), ``width``, ``height``, ``rfilter``, ``sampler``, ``spp``,
     ///     ``integrator`` and ``max_depth``.
@@ -222,6 +222,7 @@ impl PyScene {
         d.set_item("emitters_by_kind", s.emitters_by_kind)?;
         d.set_item("bsdfs", s.bsdfs)?;
         d.set_item("textures", s.textures)?;
+        d.set_item("media_by_kind", s.media_by_kind)?;
         d.set_item("camera", s.camera)?;
         d.set_item("camera_origin", s.camera_origin.to_vec())?;
         d.set_item("camera_direction", s.camera_direction.to_vec())?;

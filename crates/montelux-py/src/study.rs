@@ -191,7 +191,8 @@ fn _render_convergence<'py>(
         if let Some(hide) = hide_emitters {
             match &mut method {
                 Method::Path { hide_emitters, .. } | Method::Direct { hide_emitters, .. } => *hide_emitters = hide,
-                _ => return Err(value_error("`hide_emitters` applies to the path and direct integrators")),
+                Method::VolPath(v) => v.hide_emitters = hide,
+                _ => return Err(value_error("`hide_emitters` applies to the path, direct, volpath and volpathmis integrators")),
             }
         }
         let (width, height) = world.size();
