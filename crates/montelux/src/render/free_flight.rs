@@ -68,6 +68,8 @@ pub fn clip(bounds: &Bounds3, o: Vec3, d: Vec3, t_end: f32) -> Option<(f32, f32)
 
 /// Sample the flight of o + t·d through `medium` for t ∈ [0, t_end) with hero channel
 /// `hero`, multiplying `weight` (f / p for the hero's pdf) and `ratio` (p_k / p_hero).
+/// (Out of line: benches/media.py counts the time spent here.)
+#[inline(never)]
 pub fn sample(medium: &Medium, o: Vec3, d: Vec3, t_end: f32, hero: usize, sampler: &mut Sampler, weight: &mut Vec3, ratio: &mut Vec3) -> Flight {
     if let Some(sigma_t) = medium.constant_sigma_t() {
         return homogeneous(medium, sigma_t, o, d, t_end, hero, sampler, weight, ratio);
@@ -124,6 +126,7 @@ fn homogeneous(medium: &Medium, sigma_t: Vec3, o: Vec3, d: Vec3, t_end: f32, her
 }
 
 /// An unbiased estimate of the transmittance T(t_end) of o + t·d through `medium`.
+#[inline(never)]
 pub fn transmittance(medium: &Medium, o: Vec3, d: Vec3, t_end: f32, sampler: &mut Sampler) -> Vec3 {
     if let Some(sigma_t) = medium.constant_sigma_t() {
         return decay3(sigma_t, t_end);
