@@ -8,7 +8,8 @@ writes benches/RESULTS-media.md and benches/results-media.json.
 Scenes (written into benches/.cache/media/ by this script, deterministically):
 - `smoke`: a heterogeneous medium (a 64³ gridvolume of procedural smoke: gaussian puffs times
   fractal value noise, density scale 6, albedo 0.9, Henyey-Greenstein g = 0.4) in a null-BSDF
-  cube over a diffuse floor, lit by a rectangle area light and a dim constant sky; 128²,
+  cube held just above a diffuse floor (a boundary coplanar with the floor would make which
+  side a ray is on a matter of rounding), lit by a rectangle area light and a dim constant sky; 128²,
   volpath max_depth 8.
 - `fog`: a homogeneous, chromatic medium (σ_t = 0.25·(1, 1.4, 2)) filling a closed box with the
   camera and an area light inside it, a diffuse and a glass sphere (a dielectric boundary
@@ -88,14 +89,14 @@ SMOKE = """<scene version="3.0.0">
     <medium type="heterogeneous" id="smoke">
         <volume name="sigma_t" type="gridvolume">
             <string name="filename" value="smoke.vol"/>
-            <transform name="to_world"><translate value="-0.5, 0, -0.5"/></transform>
+            <transform name="to_world"><translate value="-0.5, 0.05, -0.5"/></transform>
         </volume>
         <float name="scale" value="6"/>
         <float name="albedo" value="0.9"/>
         <phase type="hg"><float name="g" value="0.4"/></phase>
     </medium>
     <shape type="cube">
-        <transform name="to_world"><scale value="0.5"/><translate value="0, 0.5, 0"/></transform>
+        <transform name="to_world"><scale value="0.5"/><translate value="0, 0.55, 0"/></transform>
         <bsdf type="null"/>
         <ref name="interior" id="smoke"/>
     </shape>
