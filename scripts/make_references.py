@@ -10,16 +10,20 @@ scene's own integrator in Mitsuba's `moment` integrator:
                          converted back to RGB with the inverse of the linear sRGB → XYZ
                          matrix, the convention of ../shared/scenes/README.md (so a channel
                          can be negative in RGB);
-- `refs/refs.json`       per scene: spp, Mitsuba version and variant, seconds, passes.
+- `refs/refs.json`       per scene: spp, Mitsuba version and variant, seconds, passes, and
+                         where it is not the default 32,000,000, "test_samples": the total
+                         samples (spp · pixels) that crates/montelux/tests/validation_scenes.rs
+                         renders of the scene.
 
 The render is split into passes of `--pass-spp` samples (seeds 0, 1, 2, …) whose raw film
 sums (Σ w·x, Σ w·x², Σ w: Mitsuba's splatting film, gaussian filter) are added in float64
 before dividing, so the result is exactly one render of `--spp` samples per pixel.
 
-It also writes the scenes' assets (assets/tiles.png, holes.png, bumps.png, sky.exr and the
-mesh ico.obj, made with numpy, deterministic) when they are missing, or always with
---assets. The references depend on them: after rewriting one, rerender every scene that
-uses it.
+It also writes the scenes' assets (assets/tiles.png, holes.png, bumps.png, sky.exr, the
+mesh ico.obj and the volume grids smoke.vol, blocks.vol, smoke_rgb.vol, albedo.vol and
+weight.vol in Mitsuba's binary .vol format; all made with numpy, deterministic) when they
+are missing, or always with --assets. The references depend on them: after rewriting one,
+rerender every scene that uses it.
 
 How to rerun (once: a venv outside the repository, and Debian's LLVM 19 for the LLVM
 variant; LLVM 15 aborts, and `--variant scalar_rgb` needs nothing but is ~2.5× slower):
@@ -31,10 +35,13 @@ variant; LLVM 15 aborts, and `--variant scalar_rgb` needs nothing but is ~2.5× 
         nice /work/mitsuba-venv/bin/python scripts/make_references.py [--scenes box,env] [--spp 32768]
 
 With --scenes only those are rerendered; the other entries of refs.json are kept. The
-default spp is 32768 at 64×64 (more than 4× the test's 32,000,000 / pixels, as the block
-test of crates/montelux/tests/validation_scenes.rs wants); 64×48 scenes get the same
-factor: spp = 4 · 32,000,000 / pixels rounded up to a multiple of --pass-spp, unless
---spp is given.
+Rust test renders test_samples / pixels spp per scene: 32,000,000 samples by default, and
+8,000,000 for the participating-media scenes `media_*` (TEST_SAMPLES; volumetric paths
+are slower, and the test suite has a time budget). The default reference spp is
+4 · max(test_samples, 32,000,000) / pixels rounded up to a multiple of --pass-spp (31,488
+at 64×64, 80,128 at 40×40), unless --spp is given: at least 4× the test's spp, as its
+block test wants, and for the media scenes 16×, so that their references would also serve
+a test at the default 32,000,000.
 """
 
 import argparse
@@ -55,6 +62,15 @@ ASSETS = os.path.join(DIR, "assets")
 # rows of the linear sRGB -> XYZ matrix (../shared/scenes/README.md)
 SRGB_TO_XYZ = np.array([[0.412453, 0.357580, 0.180423], [0.212671, 0.715160, 0.072169], [0.019334, 0.119193, 0.950227]])
 XYZ_TO_SRGB = np.linalg.inv(SRGB_TO_XYZ)
+
+# total samples the Rust test renders of a scene (spp = test_samples / pixels), by name prefix;
+# refs.json records it where it differs from the default
+DEFAULT_TEST_SAMPLES = 32_000_000
+TEST_SAMPLES = {"media_": 8_000_000}
+
+
+def samples_in_test(name):
+    return next((n for prefix, n in TEST_SAMPLES.items() if name.startswith(prefix)), DEFAULT_TEST_SAMPLES)
 
 
 # ------------------------------------------------------------------------------ textures
@@ -178,6 +194,108 @@ def ico_obj():
     return "\n".join(lines) + "\n"
 
 
+# ------------------------------------------------------------------------------ volumes
+
+
+def vol_bytes(data, bbox):
+    """Mitsuba's binary .vol grid: 'VOL', version 3, int32 encoding 1 (float32), int32 xres,
+    yres, zres, channels, float32 bbox (xmin, ymin, zmin, xmax, ymax, zmax), then float32
+    data[((z·yres + y)·xres + x)·channels + c], little endian. `data` has shape (z, y, x, c)."""
+    zres, yres, xres, ch = data.shape
+    head = b"VOL" + bytes([3]) + np.array([1, xres, yres, zres, ch], "<i4").tobytes()
+    return head + np.asarray(bbox, "<f4").tobytes() + np.ascontiguousarray(data, "<f4").tobytes()
+
+
+def grid_coords(nx, ny, nz):
+    """Voxel-centre coordinates in the unit cube, each of shape (nz, ny, nx) (indexed
+    [z, y, x], the .vol order)."""
+    c = [(np.arange(n) + 0.5) / n for n in (nz, ny, nx)]
+    z, y, x = np.meshgrid(*c, indexing="ij")
+    return x, y, z
+
+
+def wiggles(rng, x, y, z, terms=6, freq=(3, 9)):
+    """A smooth deterministic noise in [-1, 1]: a normalised sum of random plane waves."""
+    out = np.zeros_like(x)
+    for _ in range(terms):
+        k = rng.normal(size=3)
+        k *= rng.uniform(*freq) / np.linalg.norm(k)
+        out += np.sin(k[0] * x + k[1] * y + k[2] * z + rng.uniform(0, 2 * np.pi))
+    return out / np.abs(out).max()
+
+
+def zero_border(data):
+    """Sets the outer voxels to 0 (so that clamped look-ups outside the grid, and a boundary
+    shape on the grid's box, see no density)."""
+    data[[0, -1], :, :] = data[:, [0, -1], :] = data[:, :, [0, -1]] = 0
+    return data
+
+
+def plume(nx, ny, nz, seed):
+    """A smoke-like density in [0, 1] on an nx × ny × nz grid: a rising plume bending in x
+    (and less in z) that widens with height and fades at both ends, modulated by smooth
+    noise; 0 on the outer voxels."""
+    rng = np.random.default_rng(seed)
+    x, y, z = grid_coords(nx, ny, nz)
+    cx = 0.5 + 0.14 * np.sin(2.4 * y + 0.3)
+    cz = 0.5 + 0.10 * np.cos(3.1 * y)
+    r = 0.07 + 0.15 * y
+    d2 = ((x - cx) ** 2 + (z - cz) ** 2) / r**2
+    dens = np.exp(-1.5 * d2) * np.sin(np.pi * y) ** 1.2
+    dens *= np.clip(0.5 + 0.7 * wiggles(rng, x, y, z, terms=8, freq=(5, 14)), 0, None)
+    dens = zero_border(dens)
+    return dens / dens.max()
+
+
+# the bounding box stored in smoke.vol and blocks.vol, used by `use_grid_bbox`
+PLUME_BBOX = (-0.7, 0.05, -0.7, 0.7, 1.45, 0.7)
+
+
+def smoke_vol():
+    """24 × 32 × 20 (x, y, z; not a cube, so that a swapped axis or index order shows) smoke
+    plume, 1 channel (`plume`); the file's bbox is PLUME_BBOX."""
+    return vol_bytes(plume(24, 32, 20, seed=7)[..., None], PLUME_BBOX)
+
+
+def blocks_vol():
+    """The same plume on a coarse 10 × 14 × 8 grid (for `filter_type` nearest: blocks of
+    ~0.14 scene units, several pixels wide), 1 channel; the file's bbox is PLUME_BBOX."""
+    return vol_bytes(plume(10, 14, 8, seed=9)[..., None], PLUME_BBOX)
+
+
+def smoke_rgb_vol():
+    """16 × 12 × 14 chromatic extinction, 3 channels in [0, 1]: three soft blobs each with
+    one dominant channel, overlapping in the middle, times smooth noise; 0 on the outer
+    voxels; bbox the unit cube."""
+    rng = np.random.default_rng(8)
+    x, y, z = grid_coords(16, 12, 14)
+    centres = ((0.36, 0.42, 0.45), (0.64, 0.5, 0.5), (0.48, 0.64, 0.58))
+    mix = np.array([[1.0, 0.35, 0.15], [0.2, 1.0, 0.3], [0.25, 0.3, 1.0]])
+    blobs = [np.exp(-((x - c[0]) ** 2 + (y - c[1]) ** 2 + (z - c[2]) ** 2) / 0.035) for c in centres]
+    data = sum(b[..., None] * m for b, m in zip(blobs, mix, strict=True))
+    data *= np.clip(0.75 + 0.3 * wiggles(rng, x, y, z, terms=4, freq=(4, 8)), 0, None)[..., None]
+    return vol_bytes(zero_border(data) / data.max(), (0, 0, 0, 1, 1, 1))
+
+
+def albedo_vol():
+    """8 × 8 × 6 RGB single-scattering albedo in [0.25, 0.95]: warm at the bottom, blue-green
+    at the top, red tilting along x; bbox the unit cube."""
+    x, y, z = grid_coords(8, 8, 6)
+    r = 0.95 - 0.55 * y + 0.15 * (x - 0.5)
+    g = 0.45 + 0.4 * np.sin(np.pi * y) * (0.8 + 0.2 * z)
+    b = 0.25 + 0.7 * y
+    data = np.clip(np.stack([r, g, b], -1), 0.25, 0.95)
+    return vol_bytes(data, (0, 0, 0, 1, 1, 1))
+
+
+def weight_vol():
+    """12 × 16 × 10 blendphase weight in [0, 1]: a ramp along x with a wave along y and z
+    (0 picks the first phase function, 1 the second); bbox the unit cube."""
+    x, y, z = grid_coords(12, 16, 10)
+    w = np.clip(1.2 * (x - 0.5) + 0.5 + 0.25 * np.sin(2 * np.pi * y + 4 * z), 0, 1)
+    return vol_bytes(w[..., None], (0, 0, 0, 1, 1, 1))
+
+
 def make_assets(force):
     import mitsuba as mi
 
@@ -189,6 +307,11 @@ def make_assets(force):
         ("bumps.png", bumps_png),
         ("sky.exr", sky_exr),
         ("ico.obj", ico_obj),
+        ("smoke.vol", smoke_vol),
+        ("blocks.vol", blocks_vol),
+        ("smoke_rgb.vol", smoke_rgb_vol),
+        ("albedo.vol", albedo_vol),
+        ("weight.vol", weight_vol),
     ):
         path = os.path.join(ASSETS, name)
         if os.path.exists(path) and not force:
@@ -196,6 +319,9 @@ def make_assets(force):
         arr = make()
         if name.endswith(".obj"):
             with open(path, "w") as fh:
+                fh.write(arr)
+        elif name.endswith(".vol"):
+            with open(path, "wb") as fh:
                 fh.write(arr)
         elif name.endswith(".png"):
             pf = mi.Bitmap.PixelFormat.RGB if arr.shape[2] == 3 else mi.Bitmap.PixelFormat.Y
@@ -283,7 +409,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--scenes", help="comma-separated names (default: every scenes/validation/*.xml)")
     ap.add_argument(
-        "--spp", type=int, help="samples per pixel (default: 4 × 32,000,000 / pixels, rounded up to --pass-spp)"
+        "--spp", type=int, help="samples per pixel (default: 4 × test_samples / pixels, rounded up to --pass-spp)"
     )
     ap.add_argument("--pass-spp", type=int, default=256)
     ap.add_argument("--variant", default="llvm_ad_rgb")
@@ -309,10 +435,16 @@ def main():
     for name in names:
         scene = mi.load_file(os.path.join(DIR, f"{name}.xml"))
         w, h = scene.sensors()[0].film().crop_size()
-        spp = args.spp or math.ceil(4 * 32_000_000 / (w * h) / args.pass_spp) * args.pass_spp
+        test_samples = samples_in_test(name)
+        ref_samples = 4 * max(test_samples, DEFAULT_TEST_SAMPLES)
+        spp = args.spp or math.ceil(ref_samples / (w * h) / args.pass_spp) * args.pass_spp
+        if spp < 4 * (test_samples // (w * h)):
+            print(f"  warning: {spp} spp is under 4× the test's {test_samples // (w * h)}", flush=True)
         del scene
-        print(f"{name}: {w}×{h}, {spp} spp ({args.variant})", flush=True)
+        print(f"{name}: {w}×{h}, {spp} spp ({args.variant}; the test renders {test_samples} samples)", flush=True)
         e = render_reference(name, spp, args.pass_spp, args.variant)
+        if test_samples != DEFAULT_TEST_SAMPLES:
+            e["test_samples"] = test_samples
         print(f"  {name}: {e['seconds']} s, mean RGB {e['mean_rgb']}", flush=True)
         entries[name] = e
         # written after every scene, so that an interrupted run keeps what it finished

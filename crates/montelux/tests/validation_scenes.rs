@@ -1,9 +1,11 @@
 //! The repository's own validation set, `scenes/validation/` (its README says what each scene
 //! covers): every scene listed in `refs/refs.json` is rendered with its own integrator at
-//! spp = 32,000,000 / pixels and must pass both z-tests of `image::ztest` (per pixel and per
-//! 8×8 block, in XYZ; ../shared/scenes/README.md) against its Mitsuba 3 reference, made by
-//! `scripts/make_references.py` with the reference spp recorded in refs.json. The files are
-//! in the repository, so unlike `mitsuba_references.rs` this test runs in a plain clone.
+//! spp = test_samples / pixels (the entry's optional "test_samples", by default 32,000,000;
+//! 8,000,000 for the participating-media scenes) and must pass both z-tests of
+//! `image::ztest` (per pixel and per 8×8 block, in XYZ; ../shared/scenes/README.md) against
+//! its Mitsuba 3 reference, made by `scripts/make_references.py` with the reference spp
+//! recorded in refs.json. The files are in the repository, so unlike `mitsuba_references.rs`
+//! this test runs in a plain clone.
 //!
 //! Seeds are fixed per scene (from its name), so the result is deterministic. A failure is
 //! a bias to find, not a tolerance to loosen. MONTELUX_SCENES=substring renders only the
@@ -33,7 +35,12 @@ struct Entry {
     file: String,
     var: String,
     spp: f64,
+    /// Total samples the test renders (spp = test_samples / pixels): "test_samples" when
+    /// the entry has it, else DEFAULT_TEST_SAMPLES.
+    test_samples: u64,
 }
+
+const DEFAULT_TEST_SAMPLES: u64 = 32_000_000;
 
 /// The value of `"key": value` in one JSON object's text (written by make_references.py
 /// with `json.dump`: flat objects whose only nested values are arrays of numbers), as text
@@ -57,7 +64,10 @@ fn entries() -> Vec<Entry> {
     for object in text[1..text.len() - 1].split('}').filter(|o| o.contains('{')) {
         let get = |k: &str| field(object, k).unwrap_or_else(|| panic!("{}: an entry without \"{k}\": {object}", path.display())).to_string();
         let spp = get("spp").parse::<f64>().unwrap_or_else(|e| panic!("{}: spp: {e}", path.display()));
-        out.push(Entry { name: get("name"), scene: get("scene"), file: get("file"), var: get("var"), spp });
+        let test_samples = field(object, "test_samples")
+            .map(|v| v.parse::<u64>().unwrap_or_else(|e| panic!("{}: test_samples: {e}", path.display())))
+            .unwrap_or(DEFAULT_TEST_SAMPLES);
+        out.push(Entry { name: get("name"), scene: get("scene"), file: get("file"), var: get("var"), spp, test_samples });
     }
     out
 }
@@ -106,7 +116,7 @@ fn validation_scenes_match_mitsuba() {
         let world = World::new(&scene).unwrap_or_else(|err| panic!("{}: {err}", e.scene));
         let (w, h) = world.size();
         let (w, h) = (w as usize, h as usize);
-        let spp = (32_000_000u64 / (w * h) as u64).max(1) as u32;
+        let spp = (e.test_samples / (w * h) as u64).max(1) as u32;
         assert!(e.spp >= 4.0 * spp as f64, "{}: reference spp {} is under 4× the test's {spp}", e.name, e.spp);
         let method = Method::from_scene(&scene.integrator).unwrap_or_else(|err| panic!("{}: {err}", e.scene));
         let mut options = RenderOptions::new(method, spp);
@@ -139,6 +149,6 @@ fn validation_scenes_match_mitsuba() {
             failed.push(format!("{}: {pixel:?} {block:?}", e.name));
         }
     }
-    eprintln!("\nscenes/validation at spp = 32,000,000 / pixels ({:.1} s):\n{}", t_all.elapsed().as_secs_f64(), rows.join("\n"));
+    eprintln!("\nscenes/validation at spp = test_samples / pixels ({:.1} s):\n{}", t_all.elapsed().as_secs_f64(), rows.join("\n"));
     assert!(failed.is_empty(), "failing the z-tests against Mitsuba 3:\n{}", failed.join("\n"));
 }
