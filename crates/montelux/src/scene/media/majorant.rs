@@ -74,10 +74,10 @@ impl fmt::Debug for MajorantGrid {
     }
 }
 
-/// max(0, v)·HEADROOM.
+/// max(0, v)·HEADROOM (at most f32::MAX).
 fn bound(v: f32) -> f32 {
     if v > 0.0 {
-        v * HEADROOM
+        (v * HEADROOM).min(f32::MAX)
     } else {
         0.0
     }

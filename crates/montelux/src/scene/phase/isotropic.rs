@@ -1,7 +1,7 @@
 //! `isotropic`: the same density in every direction (Mitsuba 3's `IsotropicPhaseFunction`),
 //!   p(wi → wo) = 1/(4π),
-//! sampled uniformly on the sphere (cos θ = 1 − 2u₁, φ = 2πu₂, in world coordinates, as
-//! Mitsuba's `square_to_uniform_sphere`).
+//! sampled uniformly on the sphere: z = 1 − 2u_y, φ = 2πu_x, wo = (√(1 − z²) cos φ,
+//! √(1 − z²) sin φ, z) in world coordinates (Mitsuba's `square_to_uniform_sphere`).
 //!
 //! No parameters.
 
@@ -20,7 +20,10 @@ pub fn eval() -> f32 {
 /// A uniform direction and its density.
 #[inline]
 pub fn sample(u: Vec2) -> (Vec3, f32) {
-    (crate::mc::warp::uniform_sphere(u.as_dvec2()).as_vec3(), eval())
+    let z = 1.0 - 2.0 * u.y;
+    let r = (1.0 - z * z).max(0.0).sqrt();
+    let (s, c) = (std::f32::consts::TAU * u.x).sin_cos();
+    (Vec3::new(r * c, r * s, z), eval())
 }
 
 /// The `isotropic` plugin (no parameters).
