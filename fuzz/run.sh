@@ -2,13 +2,13 @@
 # Build the fuzz targets with libFuzzer on stable Rust (the flags cargo-fuzz passes for
 # `-s none`: SanitizerCoverage with inline 8-bit counters and comparison tracing) and run
 # one of them.   usage: fuzz/run.sh TARGET [SECONDS] [extra libFuzzer flags]
-#   TARGET: obj | ply | serialized | mitsuba_xml | mitsuba_xml_parse | exr | pfm | ldr
+#   TARGET: obj | ply | serialized | mitsuba_xml | mitsuba_xml_parse | exr | pfm | ldr | film_state | vol
 #   corpus: fuzz/corpus/TARGET (seeded from fuzz/seeds)
 #   crashes land in fuzz/artifacts/TARGET/; replay one with: fuzz/run.sh TARGET 0 FILE
 #   fuzz/run.sh --build-all   builds every target and runs none (fuzz/smoke.sh uses it)
 set -euo pipefail
 cd "$(dirname "$0")"
-target=${1:?usage: run.sh obj|ply|serialized|mitsuba_xml|mitsuba_xml_parse|exr|pfm|ldr|--build-all [seconds] [libFuzzer flags]}
+target=${1:?usage: run.sh obj|ply|serialized|mitsuba_xml|mitsuba_xml_parse|exr|pfm|ldr|film_state|vol|--build-all [seconds] [libFuzzer flags]}
 secs=${2:-60}
 shift $(( $# < 2 ? $# : 2 ))
 triple=$(rustc -vV | sed -n 's/^host: //p')
@@ -36,7 +36,7 @@ cp -n seeds/"$seeds"/* "corpus/$target/" 2>/dev/null || true
 shared=../../shared/scenes
 case "$target" in
   obj) ext=obj ;; ply) ext=ply ;; serialized) ext=serialized ;; mitsuba_xml*) ext=xml ;;
-  exr) ext=exr ;; pfm) ext=pfm ;;
+  exr) ext=exr ;; pfm) ext=pfm ;; vol) ext=vol ;;
   *) ext="" ;;  # ldr: its inputs start with a format byte, the shared files do not
 esac
 if [ -d "$shared" ] && [ -n "$ext" ]; then

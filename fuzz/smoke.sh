@@ -16,7 +16,7 @@ corpora=target/smoke-corpus
 rm -rf "$corpora"
 mkdir -p target/empty-base
 failed=()
-for target in obj ply serialized mitsuba_xml_parse mitsuba_xml exr pfm ldr film_state; do
+for target in obj ply serialized mitsuba_xml_parse mitsuba_xml exr pfm ldr film_state vol; do
   binary=$target
   base=()
   if [ "$target" = mitsuba_xml_parse ]; then
