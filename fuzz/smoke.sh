@@ -5,7 +5,7 @@
 # Fails on the first crash, panic, hang (-timeout) or allocation over -rss_limit_mb; a
 # finding is left in fuzz/artifacts/TARGET/ for `fuzz/run.sh TARGET 0 FILE` to replay.
 #   usage: fuzz/smoke.sh [SECONDS per target, default 8]
-# About 10 s a target once built (9 targets: ~1.7 min on 2 cores); a cold build of the fuzz
+# About 10 s a target once built (10 targets: ~1.9 min on 2 cores); a cold build of the fuzz
 # workspace (its own target folder) adds several minutes, a warm one seconds.
 set -euo pipefail
 cd "$(dirname "$0")"

@@ -28,7 +28,7 @@ use super::spectra;
 use super::textures::{bitmap, checkerboard, mesh_attribute, rawconstant, TexturePlugin};
 use super::{rfilters, samplers};
 use super::media::{heterogeneous, homogeneous, Medium};
-use super::phase::{blendphase, hg, isotropic, rayleigh, Phase};
+use super::phase::{blendphase, hg, isotropic, rayleigh, tabphase, Phase};
 use super::volumes::{constvolume, gridvolume, Volume};
 use std::sync::Arc;
 
@@ -345,6 +345,7 @@ pub const PHASES: &[(&str, PhasePluginFn)] = &[
     ("hg", hg::from_properties),
     ("rayleigh", rayleigh::from_properties),
     ("blendphase", blendphase::from_properties),
+    ("tabphase", tabphase::from_properties),
 ];
 
 /// `<medium type="…">`.

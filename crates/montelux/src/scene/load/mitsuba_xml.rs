@@ -50,7 +50,7 @@
 //! | sampler | `independent stratified multijitter ldsampler orthogonal` | mapped to our point sets (see `settings`) |
 //! | integrator | `path direct depth aov moment volpath volpathmis`; read, refused at render time: `ptracer stokes prb …` | built by their plugins (scene/integrators/) |
 //! | `<medium>` | `homogeneous`, `heterogeneous` (scene/media/) | a shape's `interior` / `exterior`, the sensor's (any name), an emitter's (read, not needed) |
-//! | `<phase>` | `isotropic`, `hg`, `rayleigh`, `blendphase` (scene/phase/) | `sggx`, `tabphase`: error |
+//! | `<phase>` | `isotropic`, `hg`, `rayleigh`, `blendphase`, `tabphase` (scene/phase/) | `sggx` (microflakes): error |
 //! | `<volume>` | `constvolume`, `gridvolume` (scene/volumes/) | refs to media, phases and volumes by id as to other objects |
 //!
 //! Instancing: `<shape type="shapegroup" id>` holds shapes but renders nothing itself; each
