@@ -9,6 +9,10 @@
 //!   L = ∫ e^{−σ_t t} σ_s p I e^{−σ_t r(t)} / r(t)² dt (max_depth 2);
 //! - irradiance from a point light through an absorbing medium, I e^{−σ_t r} cos θ / r²;
 //! - max_depth 1 sees emitters only, attenuated: Le e^{−σ_t d};
+//! - a heterogeneous slab (a graded gridvolume) lets e^{−τ} through, τ its optical depth by
+//!   Simpson on the lookups, by delta tracking and by ratio tracking; a heterogeneous white
+//!   furnace (Henyey–Greenstein) is invisible;
+//! - hidden emitters are seen through;
 //! - the same seed gives the same image on 1 and 2 threads.
 
 use std::path::Path;
@@ -129,6 +133,14 @@ fn single_scattering_in_fog_matches_its_integral() {
         let got = probe_radiance(&w, Vec3::from(x0.map(|v| v as f32)), Vec3::X, 100_000, &volpath(2, mis), 4);
         assert_close("single scattering", got, [want; 3], 4.0);
     }
+    // Henyey–Greenstein, g = 0.5: p(cos) with cos = wi·wo (wi = −d), Mitsuba's convention
+    let g = 0.5f64;
+    let w_hg = world(&FOG_AROUND_A_POINT_LIGHT.replace("</medium>", r#"<phase type="hg"><float name="g" value="0.5"/></phase></medium>"#));
+    let hg = |cos: f64| (1.0 - g * g) / (4.0 * std::f64::consts::PI * (1.0 + g * g + 2.0 * g * cos).powf(1.5));
+    let want_hg = single_scattering(x0, d, 0.4, 0.7, 3.0, hg);
+    let got = probe_radiance(&w_hg, Vec3::from(x0.map(|v| v as f32)), Vec3::X, 100_000, &volpath(2, false), 4);
+    assert_close("single scattering (hg)", got, [want_hg; 3], 4.0);
+    assert!((want_hg - want).abs() > 0.05 * want, "the phase function matters here: {want_hg} vs {want}");
     // with max_depth 3 double scattering adds light: clearly more
     let (more, se) = probe_radiance(&w, Vec3::from(x0.map(|v| v as f32)), Vec3::X, 100_000, &volpath(3, false), 4);
     assert!(more[0] > want + 6.0 * se[0], "{more:?} vs {want}");
@@ -205,4 +217,84 @@ fn hidden_emitters_are_seen_through_not_black() {
         let got = probe_radiance(&w, Vec3::new(0.0, 0.0, 3.0), Vec3::NEG_Z, 4_000, &method, 7);
         assert_close(&method.name(), got, [want; 3], 4.0);
     }
+}
+
+/// A 16×8×8 grid whose density rises along x (and wiggles along y, z), written as a .vol
+/// file into a fresh folder; the scene around it names the file.
+fn graded_grid(tag: &str) -> std::path::PathBuf {
+    use crate::scene::volumes::gridvolume::write_vol;
+    let res = [16usize, 8, 8];
+    let mut data = Vec::with_capacity(16 * 8 * 8);
+    for z in 0..8 {
+        for y in 0..8 {
+            for x in 0..16 {
+                data.push(0.2 + 1.8 * x as f32 / 15.0 + 0.3 * ((y + 2 * z) % 3) as f32);
+            }
+        }
+    }
+    let dir = std::env::temp_dir().join(format!("montelux-volpath-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("graded.vol"), write_vol(res, 1, [Vec3::ZERO, Vec3::ONE], &data)).unwrap();
+    dir
+}
+
+#[test]
+fn heterogeneous_transmittance_is_exp_of_the_optical_depth() {
+    let dir = graded_grid("slab");
+    // the grid fills the cube [-1, 1]³ (to_world: scale 2, translate −1); σ_t = 1.5 · density
+    let xml = r#"<scene version="3.0.0">
+        <medium type="heterogeneous" id="m">
+            <volume name="sigma_t" type="gridvolume"><string name="filename" value="graded.vol"/>
+                <transform name="to_world"><scale value="2"/><translate value="-1, -1, -1"/></transform></volume>
+            <float name="scale" value="1.5"/><float name="albedo" value="0"/></medium>
+        <shape type="cube"><bsdf type="null"/><ref name="interior" id="m"/></shape>
+        <emitter type="constant"><rgb name="radiance" value="1"/></emitter>
+    </scene>"#;
+    let scene = load_string(xml, &dir, &[]).unwrap_or_else(|e| panic!("{e}"));
+    let w = World::new(&scene).unwrap();
+    let m = &w.media[0];
+    for (o, d) in [(Vec3::new(-3.0, 0.1, 0.2), Vec3::X), (Vec3::new(0.3, 3.0, -0.4), Vec3::NEG_Y), (Vec3::new(2.0, 2.0, 2.0), Vec3::new(-1.0, -0.9, -1.1))] {
+        let d = d.normalize();
+        // the optical depth along the ray inside the cube, by Simpson's rule on the lookups
+        let (t0, t1) = super::free_flight::clip(&crate::geometry::Bounds3::new(Vec3::splat(-1.0), Vec3::ONE), o, d, f32::INFINITY).unwrap();
+        let n = 20_000;
+        let h = (t1 - t0) as f64 / n as f64;
+        let sigma = |i: usize| m.sigma_t(o + (t0 + (i as f64 * h) as f32) * d).x as f64;
+        let tau = h / 3.0 * (sigma(0) + sigma(n) + (1..n).map(|i| sigma(i) * if i % 2 == 1 { 4.0 } else { 2.0 }).sum::<f64>());
+        let want = (-tau).exp();
+        for mis in [false, true] {
+            let got = probe_radiance(&w, o, d, 20_000, &volpath(-1, mis), 8);
+            assert_close(&format!("heterogeneous slab from {o}"), got, [want; 3], 4.0);
+        }
+        // and the transmittance of a shadow ray (ratio tracking) through the same segment
+        let mut sampler = super::sampler::Sampler::new(11, 0, 0);
+        let mut e = crate::mc::estimate::EstimateN::<3>::new();
+        for _ in 0..20_000 {
+            let tr = super::free_flight::transmittance(m, o, d, t1 + 1.0, &mut sampler);
+            e.add([tr.x as f64, tr.y as f64, tr.z as f64]);
+        }
+        assert_close("ratio tracking", (e.mean(), e.std_error()), [want; 3], 4.0);
+    }
+    std::fs::remove_dir_all(dir).ok();
+}
+
+#[test]
+fn a_heterogeneous_white_furnace_is_invisible() {
+    let dir = graded_grid("furnace");
+    let xml = r#"<scene version="3.0.0">
+        <medium type="heterogeneous" id="m">
+            <volume name="sigma_t" type="gridvolume"><string name="filename" value="graded.vol"/>
+                <transform name="to_world"><scale value="2"/><translate value="-1, -1, -1"/></transform></volume>
+            <float name="scale" value="3"/><float name="albedo" value="1"/>
+            <phase type="hg"><float name="g" value="0.6"/></phase></medium>
+        <shape type="cube"><bsdf type="null"/><ref name="interior" id="m"/></shape>
+        <emitter type="constant"><rgb name="radiance" value="1"/></emitter>
+    </scene>"#;
+    let scene = load_string(xml, &dir, &[]).unwrap_or_else(|e| panic!("{e}"));
+    let w = World::new(&scene).unwrap();
+    for mis in [false, true] {
+        let got = probe_radiance(&w, Vec3::new(0.2, -0.1, 4.0), Vec3::NEG_Z, 20_000, &volpath(-1, mis), 9);
+        assert_close("heterogeneous furnace", got, [1.0; 3], 4.0);
+    }
+    std::fs::remove_dir_all(dir).ok();
 }
