@@ -28,6 +28,28 @@ use super::sampler::Sampler;
 use crate::geometry::Bounds3;
 use crate::scene::media::Medium;
 
+/// A path's weight per channel for the hero channel's sampling, f / p_hero, and what the
+/// other channels' sampling would have given, p_k / p_hero (spectral MIS).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Weights {
+    pub weight: Vec3,
+    pub ratio: Vec3,
+}
+
+impl Weights {
+    pub const ONE: Weights = Weights { weight: Vec3::ONE, ratio: Vec3::ONE };
+
+    /// The path's throughput: f / p_hero, or with spectral MIS f / mean_k(p_k).
+    #[inline]
+    pub fn throughput(&self, spectral_mis: bool) -> Vec3 {
+        if spectral_mis {
+            self.weight * (3.0 / self.ratio.element_sum())
+        } else {
+            self.weight
+        }
+    }
+}
+
 /// What a flight met before `t_end`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Flight {
@@ -67,12 +89,12 @@ pub fn clip(bounds: &Bounds3, o: Vec3, d: Vec3, t_end: f32) -> Option<(f32, f32)
 }
 
 /// Sample the flight of o + t·d through `medium` for t ∈ [0, t_end) with hero channel
-/// `hero`, multiplying `weight` (f / p for the hero's pdf) and `ratio` (p_k / p_hero).
+/// `hero`, updating the path's `weights`.
 /// (Out of line: benches/media.py counts the time spent here.)
 #[inline(never)]
-pub fn sample(medium: &Medium, o: Vec3, d: Vec3, t_end: f32, hero: usize, sampler: &mut Sampler, weight: &mut Vec3, ratio: &mut Vec3) -> Flight {
+pub fn sample(medium: &Medium, o: Vec3, d: Vec3, t_end: f32, hero: usize, sampler: &mut Sampler, weights: &mut Weights) -> Flight {
     if let Some(sigma_t) = medium.constant_sigma_t() {
-        return homogeneous(medium, sigma_t, o, d, t_end, hero, sampler, weight, ratio);
+        return homogeneous(medium, sigma_t, o, d, t_end, hero, sampler, weights);
     }
     let Some((t0, t1)) = medium.bounds.as_ref().map_or(Some((0.0, t_end)), |b| clip(b, o, d, t_end)) else {
         return Flight::Pass;
@@ -93,9 +115,9 @@ pub fn sample(medium: &Medium, o: Vec3, d: Vec3, t_end: f32, hero: usize, sample
             let sigma_n = (Vec3::splat(majorant) - sigma_t).max(Vec3::ZERO);
             let p_null = (sigma_n.element_sum() / (3.0 * majorant)).clamp(0.0, 1.0);
             if sampler.next_1d() < p_null {
-                *weight *= sigma_n / (majorant * p_null);
+                weights.weight *= sigma_n / (majorant * p_null);
             } else {
-                *weight *= sigma_s / (majorant * (1.0 - p_null));
+                weights.weight *= sigma_s / (majorant * (1.0 - p_null));
                 flight = Flight::Scatter { t };
                 return false;
             }
@@ -106,7 +128,7 @@ pub fn sample(medium: &Medium, o: Vec3, d: Vec3, t_end: f32, hero: usize, sample
 
 /// Homogeneous: t from the hero channel's exponential; the other channels reweighted.
 #[allow(clippy::too_many_arguments)]
-fn homogeneous(medium: &Medium, sigma_t: Vec3, o: Vec3, d: Vec3, t_end: f32, hero: usize, sampler: &mut Sampler, weight: &mut Vec3, ratio: &mut Vec3) -> Flight {
+fn homogeneous(medium: &Medium, sigma_t: Vec3, o: Vec3, d: Vec3, t_end: f32, hero: usize, sampler: &mut Sampler, weights: &mut Weights) -> Flight {
     let sigma_c = sigma_t[hero];
     let u = sampler.next_1d();
     let t = if sigma_c > 0.0 { -(1.0 - u).ln() / sigma_c } else { f32::INFINITY };
@@ -114,13 +136,13 @@ fn homogeneous(medium: &Medium, sigma_t: Vec3, o: Vec3, d: Vec3, t_end: f32, her
         // T_k / T_c = exp(−(σ_k − σ_c) t), without the underflow of either alone
         let relative = decay3(sigma_t - Vec3::splat(sigma_c), t);
         let albedo = medium.albedo.eval(o + t * d);
-        *weight *= relative * sigma_t * albedo / sigma_c;
-        *ratio *= relative * sigma_t / sigma_c;
+        weights.weight *= relative * sigma_t * albedo / sigma_c;
+        weights.ratio *= relative * sigma_t / sigma_c;
         Flight::Scatter { t }
     } else {
         let relative = decay3(sigma_t - Vec3::splat(sigma_c), t_end);
-        *weight *= relative;
-        *ratio *= relative;
+        weights.weight *= relative;
+        weights.ratio *= relative;
         Flight::Pass
     }
 }

@@ -52,6 +52,6 @@ pub use world::World;
 #[cfg(test)]
 mod features_tests;
 #[cfg(test)]
-mod volpath_tests;
-#[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod volpath_tests;

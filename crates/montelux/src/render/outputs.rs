@@ -106,12 +106,9 @@ fn single(integrator: &Integrator, within: &str) -> Result<Method, RenderError> 
             hide_emitters: d.hide_emitters,
         }),
         Integrator::Depth(_) => Ok(Method::Depth),
-        Integrator::VolPath(v) => Ok(Method::VolPath(VolPath {
-            max_depth: v.max_depth,
-            rr_depth: v.rr_depth,
-            hide_emitters: v.hide_emitters,
-            spectral_mis: v.spectral_mis,
-        })),
+        Integrator::VolPath(v) => {
+            Ok(Method::VolPath(VolPath { max_depth: v.max_depth, rr_depth: v.rr_depth, hide_emitters: v.hide_emitters, spectral_mis: v.spectral_mis }))
+        }
         Integrator::Refused(r) => Err(RenderError::Unsupported(format!("integrator \"{}\" ({})", r.plugin, r.reason()))),
         Integrator::Aov(_) | Integrator::Moment(_) => Err(RenderError::InvalidArgument(format!(
             "an \"{}\" integrator nested in \"{within}\" is not supported (montelux nests path, direct, depth, volpath and volpathmis)",

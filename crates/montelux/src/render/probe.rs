@@ -18,6 +18,7 @@ use glam::{Vec2, Vec3};
 
 use super::direct::{reflected, ShadingPoint};
 use super::error::RenderError;
+use super::light::Emission;
 use super::method::Method;
 use super::sampler::Sampler;
 use super::strategy::{Heuristic, Strategy};
@@ -29,7 +30,6 @@ use crate::scene::bsdf::diffuse::Diffuse;
 use crate::scene::texture::Color;
 use crate::scene::texture::SurfaceContext;
 use crate::scene::{Material, MaterialContext};
-use super::light::Emission;
 
 fn check(p: Vec3, d: Vec3, n: u64, what: &str) -> Result<Vec3, RenderError> {
     if n == 0 {

@@ -29,7 +29,7 @@
 
 use glam::Vec3;
 
-use super::free_flight::{self, Flight};
+use super::free_flight::{self, Flight, Weights};
 use super::light::Emission;
 use super::sampler::Sampler;
 use super::strategy::Heuristic;
@@ -69,10 +69,7 @@ pub fn radiance(world: &World, camera_ray: &Ray, sampler: &mut Sampler, settings
     let mis = Heuristic::Power;
     let mut medium = medium;
     let mut ray = Ray::new(camera_ray.o, camera_ray.d.normalize());
-    // f / p_hero per channel, and p_k / p_hero (spectral MIS)
-    let mut weight = Vec3::ONE;
-    let mut ratio = Vec3::ONE;
-    let throughput = |weight: Vec3, ratio: Vec3| if spectral_mis { weight * (3.0 / ratio.element_sum()) } else { weight };
+    let mut path = Weights::ONE;
     let mut result = Vec3::ZERO;
     let mut eta = 1.0f32;
     let mut depth: i32 = 0;
@@ -84,11 +81,11 @@ pub fn radiance(world: &World, camera_ray: &Ray, sampler: &mut Sampler, settings
     let mut crossed = false;
     loop {
         if depth > rr_depth && !crossed {
-            let q = (throughput(weight, ratio).max_element() * eta * eta).min(0.95);
+            let q = (path.throughput(spectral_mis).max_element() * eta * eta).min(0.95);
             if !(sampler.next_1d() < q) {
                 break;
             }
-            weight /= q;
+            path.weight /= q;
         }
         crossed = false;
         if max_depth >= 0 && depth >= max_depth {
@@ -106,7 +103,7 @@ pub fn radiance(world: &World, camera_ray: &Ray, sampler: &mut Sampler, settings
 
         if let Some(m) = medium {
             let med = &world.media[m as usize];
-            if let Flight::Scatter { t } = free_flight::sample(med, ray.o, ray.d, t_surface, hero, sampler, &mut weight, &mut ratio) {
+            if let Flight::Scatter { t } = free_flight::sample(med, ray.o, ray.d, t_surface, hero, sampler, &mut path) {
                 depth += 1;
                 if max_depth >= 0 && depth >= max_depth {
                     break;
@@ -120,16 +117,16 @@ pub fn radiance(world: &World, camera_ray: &Ray, sampler: &mut Sampler, settings
                     };
                     if let Some((c, p_light, p_dir, delta)) = light_sample(world, From::Point(x), medium, sampler, f) {
                         let w = if delta { 1.0 } else { mis.weight(p_light, p_dir) };
-                        result += throughput(weight, ratio) * c * w;
+                        result += path.throughput(spectral_mis) * c * w;
                     }
                 }
                 prev_unsampled = !med.sample_emitters;
                 let Some(ps) = med.phase.sample(x, wi, sampler.next_1d(), sampler.next_2d()) else { break };
-                weight *= ps.weight;
+                path.weight *= ps.weight;
                 prev_p = x;
                 prev_pdf = ps.pdf;
                 ray = Ray::new(x, ps.wo);
-                if !(weight.max_element() > 0.0) {
+                if !(path.weight.max_element() > 0.0) {
                     break;
                 }
                 continue;
@@ -139,7 +136,7 @@ pub fn radiance(world: &World, camera_ray: &Ray, sampler: &mut Sampler, settings
         let Some(it) = found else {
             if world.environment.is_some() && !(hide_emitters && depth == 0) {
                 let em_pdf = if prev_unsampled { 0.0 } else { world.environment_pdf(ray.d) };
-                result += throughput(weight, ratio) * world.environment_radiance(ray.d) * mis.weight(prev_pdf, em_pdf);
+                result += path.throughput(spectral_mis) * world.environment_radiance(ray.d) * mis.weight(prev_pdf, em_pdf);
             }
             break;
         };
@@ -148,7 +145,7 @@ pub fn radiance(world: &World, camera_ray: &Ray, sampler: &mut Sampler, settings
                 let le = world.emitted(&it);
                 if le != Vec3::ZERO {
                     let em_pdf = if prev_unsampled { 0.0 } else { world.light_pdf(l, prev_p, &it) };
-                    result += throughput(weight, ratio) * le * mis.weight(prev_pdf, em_pdf);
+                    result += path.throughput(spectral_mis) * le * mis.weight(prev_pdf, em_pdf);
                 }
             }
         }
@@ -170,11 +167,11 @@ pub fn radiance(world: &World, camera_ray: &Ray, sampler: &mut Sampler, settings
             };
             if let Some((c, p_light, p_bsdf, delta)) = light_sample(world, From::Surface(&it), medium, sampler, f) {
                 let w = if delta { 1.0 } else { mis.weight(p_light, p_bsdf) };
-                result += throughput(weight, ratio) * c * w;
+                result += path.throughput(spectral_mis) * c * w;
             }
         }
         let Some(bs) = material.sample(&ctx, it.wi, sampler.next_1d(), sampler.next_2d()) else { break };
-        weight *= bs.weight;
+        path.weight *= bs.weight;
         eta *= bs.eta;
         let wo = it.frame.to_world(bs.wo);
         if info.is_medium_boundary() {
@@ -185,7 +182,7 @@ pub fn radiance(world: &World, camera_ray: &Ray, sampler: &mut Sampler, settings
         prev_unsampled = bs.delta;
         ray = it.hit.spawn_ray(wo);
         depth += 1;
-        if !(weight.max_element() > 0.0) {
+        if !(path.weight.max_element() > 0.0) {
             break;
         }
     }

@@ -67,7 +67,7 @@ fn a_slab_of_absorber_lets_exp_minus_sigma_d_through() {
         r#"<medium type="homogeneous" id="m"><rgb name="sigma_t" value="0.5, 1.0, 2.0"/><float name="albedo" value="0"/></medium>
         <shape type="cube"><bsdf type="null"/><ref name="interior" id="m"/></shape>"#,
     ));
-    let want = sigma.map(|s| (-2.0 * s as f64).exp());
+    let want = sigma.map(|s: f64| (-2.0 * s).exp());
     for mis in [false, true] {
         let got = probe_radiance(&w, Vec3::new(0.1, 0.2, 5.0), Vec3::NEG_Z, 40_000, &volpath(-1, mis), 1);
         assert_close(&format!("slab (spectral MIS {mis})"), got, want, 4.0);

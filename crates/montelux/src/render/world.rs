@@ -17,8 +17,8 @@ use super::light::{Emission, LightContext, LightSelection};
 use crate::geometry::frame::Frame;
 use crate::geometry::{Accel, Hit, Ray, Shape};
 use crate::scene::bsdf::diffuse::Diffuse;
-use crate::scene::media::Medium;
 use crate::scene::bsdf::normalmap;
+use crate::scene::media::Medium;
 use crate::scene::texture::{Color, ConstantTexture, RenderTexture, SurfaceContext};
 use crate::scene::{Bsdf, Emitter, Material, MaterialContext, Scene};
 

@@ -4,10 +4,10 @@ use std::collections::BTreeMap;
 use std::fmt;
 use std::path::PathBuf;
 
+use super::media::Medium;
 use super::properties::Built;
 pub use super::properties::Origin;
 use super::registry::Emitter;
-use super::media::Medium;
 use super::registry::Material;
 use super::sensor::{Camera, Sensor};
 use super::settings::Integrator;

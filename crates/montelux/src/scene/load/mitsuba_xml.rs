@@ -72,10 +72,9 @@ use crate::input::bounded::{MAX_SPECTRUM_BYTES, MAX_XML_BYTES};
 use crate::input::{excerpt, read_text_bounded};
 use crate::scene::bsdf::nested::BsdfContext;
 use crate::scene::description::{Scene, SceneBsdf, SceneEmitter, SceneMedium, SceneShape, SceneTexture};
-use crate::scene::phase::Phase;
-use crate::scene::volumes::Volume;
 use crate::scene::error::{SceneError, SceneResult};
 use crate::scene::integrators::{Integrator, IntegratorContext};
+use crate::scene::phase::Phase;
 use crate::scene::properties::{parse_f64, parse_floats, tokens, BuildContext, Loc, Object, Prop, Properties, Tag, Unevaluable, Value};
 use crate::scene::registry::{self, Material};
 use crate::scene::sensor::{Film, RFilter, Sensor};
@@ -84,6 +83,7 @@ use crate::scene::settings::Sampler;
 use crate::scene::spectrum::Spectrum;
 use crate::scene::texture::{ConstantTexture, RenderTexture};
 use crate::scene::textures::TexturePlugin;
+use crate::scene::volumes::Volume;
 
 use crate::scene::load_options::{Interrupt, LoadOptions};
 
