@@ -233,30 +233,45 @@ pub fn transmittance(world: &World, ray: &Ray, mut medium: Option<u32>, sampler:
     let length = ray.d.length();
     let d = ray.d / length;
     let end = (ray.t_max.is_finite()).then(|| ray.o + ray.d);
+    let full = |o: Vec3, remaining: f32| end.map_or(remaining, |q| (q - o).dot(d));
+    let through = |medium: Option<u32>, o: Vec3, t_end: f32, sampler: &mut Sampler| match medium {
+        Some(m) => free_flight::transmittance(&world.media[m as usize], o, d, t_end, sampler),
+        None => Vec3::ONE,
+    };
+    if !world.has_null {
+        // every surface blocks: one visibility query, the medium unchanged to the end
+        if world.occluded(ray) {
+            return None;
+        }
+        let tr = through(medium, ray.o, full(ray.o, ray.t_max * length), sampler);
+        return (tr.max_element() > 0.0).then_some(tr);
+    }
     let mut o = ray.o;
     let mut remaining = ray.t_max * length;
     let mut tr = Vec3::ONE;
     for _ in 0..MAX_CROSSINGS {
-        let found = world.intersect(&Ray::with_t_max(o, d, remaining));
+        let segment_ray = Ray::with_t_max(o, d, remaining);
+        // the cheap query first: most shadow rays end at no surface or a blocking one
+        let nearest = world.accel.nearest(&segment_ray);
+        let crossing = match nearest {
+            None => None,
+            Some(n) if !world.is_null_seen_from(n.shape, n.n_geo, d) => return None,
+            Some(_) => world.intersect(&segment_ray),
+        };
         // the medium goes on to the light itself (the ray stops short of it, not the medium)
-        let segment = found.as_ref().map_or_else(|| end.map_or(remaining, |q| (q - o).dot(d)), |it| it.hit.t);
-        if let Some(m) = medium {
-            tr *= free_flight::transmittance(&world.media[m as usize], o, d, segment, sampler);
-            if !(tr.max_element() > 0.0) {
-                return None;
-            }
-        }
-        let Some(it) = found else { return Some(tr) };
-        if !matches!(world.materials[it.material as usize], Material::Null(_)) {
+        let segment = crossing.as_ref().map_or_else(|| full(o, remaining), |it| it.hit.t);
+        tr *= through(medium, o, segment, sampler);
+        if !(tr.max_element() > 0.0) {
             return None;
         }
+        let Some(it) = crossing else { return Some(tr) };
         let info = world.shapes[it.hit.shape as usize];
         if info.is_medium_boundary() {
             medium = info.medium_towards(it.hit.n_geo, d);
         }
         o = it.hit.spawn_ray(d).o;
-        if let Some(q) = end {
-            remaining = (q - o).dot(d) * (1.0 - SHADOW_EPSILON);
+        if end.is_some() {
+            remaining = full(o, remaining) * (1.0 - SHADOW_EPSILON);
             if !(remaining > 0.0) {
                 return Some(tr);
             }
