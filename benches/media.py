@@ -180,8 +180,12 @@ def scenes():
 
 
 def run_worker(python, renderer, xml, spp, res):
-    env = dict(os.environ, DRJIT_LIBLLVM_PATH=os.environ.get("DRJIT_LIBLLVM_PATH", "/usr/lib/x86_64-linux-gnu/libLLVM-19.so"))
-    got = subprocess.run([python, "-c", WORKER, renderer, xml, str(spp), str(res), str(THREADS)], capture_output=True, text=True, env=env)
+    env = dict(
+        os.environ, DRJIT_LIBLLVM_PATH=os.environ.get("DRJIT_LIBLLVM_PATH", "/usr/lib/x86_64-linux-gnu/libLLVM-19.so")
+    )
+    got = subprocess.run(
+        [python, "-c", WORKER, renderer, xml, str(spp), str(res), str(THREADS)], capture_output=True, text=True, env=env
+    )
     if got.returncode != 0:
         raise SystemExit(f"{renderer} worker failed on {xml}:\n{got.stderr[-2000:]}")
     return json.loads(got.stdout.strip().splitlines()[-1])
@@ -198,7 +202,11 @@ def tracking_share(binary, xml, spp, res):
         rec = subprocess.run(["perf", "record", "-F", "999", "-o", data, "--"] + cmd, capture_output=True, text=True)
         if rec.returncode != 0:
             return None
-        rep = subprocess.run(["perf", "report", "-i", data, "--no-children", "--sort", "symbol", "--stdio"], capture_output=True, text=True)
+        rep = subprocess.run(
+            ["perf", "report", "-i", data, "--no-children", "--sort", "symbol", "--stdio"],
+            capture_output=True,
+            text=True,
+        )
     total = tracked = 0.0
     for line in rep.stdout.splitlines():
         parts = line.split()
@@ -242,7 +250,9 @@ def main():
         print(json.dumps(row), flush=True)
     out = os.path.join(ROOT, "benches") if not a.quick else tempfile.mkdtemp(prefix="montelux-media-")
     with open(os.path.join(out, "results-media.json"), "w") as f:
-        json.dump({"rows": rows, "machine": platform.processor() or platform.machine(), "threads": THREADS}, f, indent=1)
+        json.dump(
+            {"rows": rows, "machine": platform.processor() or platform.machine(), "threads": THREADS}, f, indent=1
+        )
     lines = [
         "# Participating media: montelux volpath vs Mitsuba 3 llvm_ad_rgb volpath",
         "",
