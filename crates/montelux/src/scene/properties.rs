@@ -347,14 +347,6 @@ pub trait BuildContext {
     fn take_nested_sensors(&mut self) -> Vec<super::sensor::Sensor> {
         Vec::new()
     }
-    /// Build the `<volume>` `via` designates (scene/volumes/).
-    fn build_volume(&mut self, via: &Prop) -> SceneResult<super::volumes::Volume> {
-        Err(via.loc.err("a <volume> cannot be used here"))
-    }
-    /// Build the `<phase>` `via` designates (scene/phase/).
-    fn build_phase(&mut self, via: &Prop) -> SceneResult<super::phase::Phase> {
-        Err(via.loc.err("a <phase> cannot be used here"))
-    }
 }
 
 impl<'a> Properties<'a> {

@@ -20,7 +20,7 @@ use super::error::SceneResult;
 use super::films::hdrfilm;
 use super::integrators::{self, IntegratorContext};
 use super::media::{heterogeneous, homogeneous, Medium};
-use super::phase::{blendphase, hg, isotropic, rayleigh, tabphase, Phase};
+use super::phase::{blendphase, hg, isotropic, rayleigh, tabphase, Phase, PhaseContext};
 use super::properties::{BuildContext, Built, Properties};
 use super::sensor::{Camera, Film, RFilter};
 use super::sensors::{batch, irradiancemeter, orthographic, perspective, radiancemeter, thinlens};
@@ -333,8 +333,8 @@ pub fn names<F>(table: &[(&'static str, F)]) -> Vec<&'static str> {
 // ---------------------------------------------------------------- media
 
 pub type VolumePluginFn = fn(&Properties, &mut dyn BuildContext) -> SceneResult<Volume>;
-pub type PhasePluginFn = fn(&Properties, &mut dyn BuildContext) -> SceneResult<Phase>;
-pub type MediumPluginFn = fn(&Properties, &mut dyn BuildContext) -> SceneResult<Built<Medium>>;
+pub type PhasePluginFn = fn(&Properties, &mut dyn PhaseContext) -> SceneResult<Phase>;
+pub type MediumPluginFn = fn(&Properties, &mut dyn PhaseContext) -> SceneResult<Built<Medium>>;
 
 /// `<volume type="…">`.
 pub const VOLUMES: &[(&str, VolumePluginFn)] = &[("constvolume", constvolume::from_properties), ("gridvolume", gridvolume::from_properties)];

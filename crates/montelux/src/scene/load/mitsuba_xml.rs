@@ -74,7 +74,7 @@ use crate::scene::bsdf::nested::BsdfContext;
 use crate::scene::description::{Scene, SceneBsdf, SceneEmitter, SceneMedium, SceneShape, SceneTexture};
 use crate::scene::error::{SceneError, SceneResult};
 use crate::scene::integrators::{Integrator, IntegratorContext};
-use crate::scene::phase::Phase;
+use crate::scene::phase::{Phase, PhaseContext};
 use crate::scene::properties::{parse_f64, parse_floats, tokens, BuildContext, Loc, Object, Prop, Properties, Tag, Unevaluable, Value};
 use crate::scene::registry::{self, Material};
 use crate::scene::sensor::{Film, RFilter, Sensor};
@@ -83,7 +83,7 @@ use crate::scene::settings::Sampler;
 use crate::scene::spectrum::Spectrum;
 use crate::scene::texture::{ConstantTexture, RenderTexture};
 use crate::scene::textures::TexturePlugin;
-use crate::scene::volumes::Volume;
+use crate::scene::volumes::{Volume, VolumeContext};
 
 use crate::scene::load_options::{Interrupt, LoadOptions};
 
@@ -955,48 +955,6 @@ impl BuildContext for Builder<'_> {
     fn take_nested_sensors(&mut self) -> Vec<Sensor> {
         std::mem::take(&mut self.nested_sensors)
     }
-
-    fn build_volume(&mut self, via: &Prop) -> SceneResult<Volume> {
-        let i = self.target(via)?;
-        if let Some(Built::Volume(v)) = self.built.get(&i) {
-            return Ok(self.volumes[*v].clone());
-        }
-        let node = self.node(i);
-        if node.tag != Tag::Volume {
-            return Err(via.loc.err(format!("{} must be a <volume>, not {}", excerpt(&via.name), node.loc.element)));
-        }
-        self.check_plugin(i)?;
-        let plugin = registry::find(registry::VOLUMES, &node.plugin).ok_or_else(|| node.loc.err("volume plugin not registered"))?;
-        self.enter(i, via)?;
-        let props = props_of(node);
-        let v = plugin(&props, self)?;
-        props.finish()?;
-        self.in_progress.pop();
-        self.built.insert(i, Built::Volume(self.volumes.len()));
-        self.volumes.push(v.clone());
-        Ok(v)
-    }
-
-    fn build_phase(&mut self, via: &Prop) -> SceneResult<Phase> {
-        let i = self.target(via)?;
-        if let Some(Built::Phase(v)) = self.built.get(&i) {
-            return Ok(self.phases[*v].clone());
-        }
-        let node = self.node(i);
-        if node.tag != Tag::Phase {
-            return Err(via.loc.err(format!("{} must be a <phase>, not {}", excerpt(&via.name), node.loc.element)));
-        }
-        self.check_plugin(i)?;
-        let plugin = registry::find(registry::PHASES, &node.plugin).ok_or_else(|| node.loc.err("phase plugin not registered"))?;
-        self.enter(i, via)?;
-        let props = props_of(node);
-        let v = plugin(&props, self)?;
-        props.finish()?;
-        self.in_progress.pop();
-        self.built.insert(i, Built::Phase(self.phases.len()));
-        self.phases.push(v.clone());
-        Ok(v)
-    }
     fn attached_shape(&self) -> Option<(usize, &Shape, bool)> {
         let i = self.sensor_shape?;
         self.shapes.get(i).map(|s| (i, &s.shape, s.flip_normals))
@@ -1034,6 +992,52 @@ impl BuildContext for Builder<'_> {
         let img = Arc::new(r.map_err(|e| loc.err(format!("cannot load image: {e}")))?);
         self.images.insert((path.clone(), raw), img.clone());
         Ok((path, img))
+    }
+}
+
+impl VolumeContext for Builder<'_> {
+    fn build_volume(&mut self, via: &Prop) -> SceneResult<Volume> {
+        let i = self.target(via)?;
+        if let Some(Built::Volume(v)) = self.built.get(&i) {
+            return Ok(self.volumes[*v].clone());
+        }
+        let node = self.node(i);
+        if node.tag != Tag::Volume {
+            return Err(via.loc.err(format!("{} must be a <volume>, not {}", excerpt(&via.name), node.loc.element)));
+        }
+        self.check_plugin(i)?;
+        let plugin = registry::find(registry::VOLUMES, &node.plugin).ok_or_else(|| node.loc.err("volume plugin not registered"))?;
+        self.enter(i, via)?;
+        let props = props_of(node);
+        let v = plugin(&props, self)?;
+        props.finish()?;
+        self.in_progress.pop();
+        self.built.insert(i, Built::Volume(self.volumes.len()));
+        self.volumes.push(v.clone());
+        Ok(v)
+    }
+}
+
+impl PhaseContext for Builder<'_> {
+    fn build_phase(&mut self, via: &Prop) -> SceneResult<Phase> {
+        let i = self.target(via)?;
+        if let Some(Built::Phase(v)) = self.built.get(&i) {
+            return Ok(self.phases[*v].clone());
+        }
+        let node = self.node(i);
+        if node.tag != Tag::Phase {
+            return Err(via.loc.err(format!("{} must be a <phase>, not {}", excerpt(&via.name), node.loc.element)));
+        }
+        self.check_plugin(i)?;
+        let plugin = registry::find(registry::PHASES, &node.plugin).ok_or_else(|| node.loc.err("phase plugin not registered"))?;
+        self.enter(i, via)?;
+        let props = props_of(node);
+        let v = plugin(&props, self)?;
+        props.finish()?;
+        self.in_progress.pop();
+        self.built.insert(i, Built::Phase(self.phases.len()));
+        self.phases.push(v.clone());
+        Ok(v)
     }
 }
 

@@ -14,12 +14,12 @@
 use super::majorant::MajorantGrid;
 use super::Medium;
 use crate::scene::error::SceneResult;
-use crate::scene::phase::Phase;
-use crate::scene::properties::{BuildContext, Built, Properties};
+use crate::scene::phase::{Phase, PhaseContext};
+use crate::scene::properties::{Built, Properties};
 use crate::scene::volumes::volume_param;
 
 /// The `heterogeneous` plugin (parameters in the header).
-pub fn from_properties(props: &Properties, cx: &mut dyn BuildContext) -> SceneResult<Built<Medium>> {
+pub fn from_properties(props: &Properties, cx: &mut dyn PhaseContext) -> SceneResult<Built<Medium>> {
     let sigma_t = volume_param(props, cx, "sigma_t", 1.0)?;
     let albedo = volume_param(props, cx, "albedo", 0.75)?;
     let scale = read_scale(props)?;
@@ -40,7 +40,7 @@ pub(super) fn read_scale(props: &Properties) -> SceneResult<f32> {
 
 /// What both media read besides their coefficients: the nested phase function (isotropic
 /// when none), `sample_emitters`, and `has_spectral_extinction` (read, ignored).
-pub(super) fn read_common(props: &Properties, cx: &mut dyn BuildContext) -> SceneResult<(Phase, bool)> {
+pub(super) fn read_common(props: &Properties, cx: &mut dyn PhaseContext) -> SceneResult<(Phase, bool)> {
     let sample_emitters = props.bool("sample_emitters", true)?;
     props.bool("has_spectral_extinction", true)?;
     let mut phase = None;

@@ -16,11 +16,12 @@ use glam::Vec3;
 use super::majorant::MajorantGrid;
 use super::Medium;
 use crate::scene::error::SceneResult;
-use crate::scene::properties::{BuildContext, Built, Properties};
+use crate::scene::phase::PhaseContext;
+use crate::scene::properties::{Built, Properties};
 use crate::scene::volumes::{volume_param, Volume};
 
 /// The `homogeneous` plugin (parameters in the header).
-pub fn from_properties(props: &Properties, cx: &mut dyn BuildContext) -> SceneResult<Built<Medium>> {
+pub fn from_properties(props: &Properties, cx: &mut dyn PhaseContext) -> SceneResult<Built<Medium>> {
     let (sigma_t, albedo) = if props.has("sigma_a") || props.has("sigma_s") {
         absorption_and_scattering(props, cx)?
     } else {
@@ -36,7 +37,7 @@ pub fn from_properties(props: &Properties, cx: &mut dyn BuildContext) -> SceneRe
 }
 
 /// σ_t = σ_a + σ_s and albedo = σ_s / σ_t (0 where σ_t is 0) from `sigma_a` and `sigma_s`.
-fn absorption_and_scattering(props: &Properties, cx: &mut dyn BuildContext) -> SceneResult<(Volume, Volume)> {
+fn absorption_and_scattering(props: &Properties, cx: &mut dyn PhaseContext) -> SceneResult<(Volume, Volume)> {
     for name in ["sigma_t", "albedo"] {
         if props.has(name) {
             return Err(props.err(format!("homogeneous: give sigma_a and sigma_s, or sigma_t and albedo, not {name} with them")));

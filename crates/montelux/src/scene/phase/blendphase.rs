@@ -14,9 +14,10 @@
 
 use glam::{Vec2, Vec3};
 
+use super::PhaseContext;
 use super::{Phase, PhaseSample};
 use crate::scene::error::SceneResult;
-use crate::scene::properties::{BuildContext, Properties};
+use crate::scene::properties::Properties;
 use crate::scene::volumes::{volume_param, Volume};
 
 /// Largest f32 below 1.
@@ -65,7 +66,7 @@ impl BlendPhase {
 }
 
 /// The `blendphase` plugin (parameters in the header).
-pub fn from_properties(props: &Properties, cx: &mut dyn BuildContext) -> SceneResult<Phase> {
+pub fn from_properties(props: &Properties, cx: &mut dyn PhaseContext) -> SceneResult<Phase> {
     // `weight` first: a nested <volume> weight is an object too, and the phases are the rest
     if !props.has("weight") {
         return Err(props.err("blendphase: missing required parameter \"weight\" (the probability of the second phase function)"));

@@ -16,9 +16,10 @@
 
 use glam::{Vec2, Vec3};
 
+use super::PhaseContext;
 use super::{around, Phase};
 use crate::scene::error::SceneResult;
-use crate::scene::properties::{BuildContext, Properties};
+use crate::scene::properties::Properties;
 
 /// p at wi·wo = `cos_wi_wo`.
 #[inline]
@@ -43,7 +44,7 @@ pub fn sample(g: f32, wi: Vec3, u: Vec2) -> (Vec3, f32) {
 }
 
 /// The `hg` plugin (parameters in the header).
-pub fn from_properties(props: &Properties, _cx: &mut dyn BuildContext) -> SceneResult<Phase> {
+pub fn from_properties(props: &Properties, _cx: &mut dyn PhaseContext) -> SceneResult<Phase> {
     let g = props.float("g", 0.8)?;
     if !(g > -1.0 && g < 1.0) {
         let loc = props.all().iter().find(|p| p.name == "g").map(|p| &p.loc).unwrap_or(props.loc);

@@ -8,8 +8,9 @@
 use glam::{Vec2, Vec3};
 
 use super::Phase;
+use super::PhaseContext;
 use crate::scene::error::SceneResult;
-use crate::scene::properties::{BuildContext, Properties};
+use crate::scene::properties::Properties;
 
 /// 1/(4π).
 #[inline]
@@ -27,6 +28,6 @@ pub fn sample(u: Vec2) -> (Vec3, f32) {
 }
 
 /// The `isotropic` plugin (no parameters).
-pub fn from_properties(_props: &Properties, _cx: &mut dyn BuildContext) -> SceneResult<Phase> {
+pub fn from_properties(_props: &Properties, _cx: &mut dyn PhaseContext) -> SceneResult<Phase> {
     Ok(Phase::Isotropic)
 }

@@ -26,6 +26,16 @@ use glam::{Vec2, Vec3};
 use self::blendphase::BlendPhase;
 use self::tabphase::TabPhase;
 use crate::geometry::frame::Frame;
+use crate::scene::error::SceneResult;
+use crate::scene::properties::Prop;
+use crate::scene::volumes::VolumeContext;
+
+/// What building a phase function (or a medium, which holds one) asks of the scene besides
+/// volumes: the `<phase>` a property designates (implemented by the scene reader).
+pub trait PhaseContext: VolumeContext {
+    /// Build (or find, if built before) the `<phase>` `via` designates.
+    fn build_phase(&mut self, via: &Prop) -> SceneResult<Phase>;
+}
 
 /// A phase function as the renderer evaluates it.
 #[derive(Clone, Debug, PartialEq)]

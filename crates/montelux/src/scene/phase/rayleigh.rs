@@ -10,9 +10,10 @@
 
 use glam::{Vec2, Vec3};
 
+use super::PhaseContext;
 use super::{around, Phase};
 use crate::scene::error::SceneResult;
-use crate::scene::properties::{BuildContext, Properties};
+use crate::scene::properties::Properties;
 
 /// p at cos θ = `mu` (either sign).
 #[inline]
@@ -36,6 +37,6 @@ pub fn sample(wi: Vec3, u: Vec2) -> (Vec3, f32) {
 }
 
 /// The `rayleigh` plugin (no parameters).
-pub fn from_properties(_props: &Properties, _cx: &mut dyn BuildContext) -> SceneResult<Phase> {
+pub fn from_properties(_props: &Properties, _cx: &mut dyn PhaseContext) -> SceneResult<Phase> {
     Ok(Phase::Rayleigh)
 }

@@ -16,9 +16,10 @@
 
 use glam::{Vec2, Vec3};
 
+use super::PhaseContext;
 use super::{around, Phase};
 use crate::scene::error::SceneResult;
-use crate::scene::properties::{parse_floats, BuildContext, Properties};
+use crate::scene::properties::{parse_floats, Properties};
 
 /// The table and its running integral (formulas in the header).
 #[derive(Clone, Debug, PartialEq)]
@@ -90,7 +91,7 @@ impl TabPhase {
 }
 
 /// The `tabphase` plugin (parameters in the header).
-pub fn from_properties(props: &Properties, _cx: &mut dyn BuildContext) -> SceneResult<Phase> {
+pub fn from_properties(props: &Properties, _cx: &mut dyn PhaseContext) -> SceneResult<Phase> {
     let Some((s, loc)) = props.opt_string("values")? else {
         return Err(props.err("tabphase: missing required parameter \"values\""));
     };

@@ -14,7 +14,7 @@ use crate::mc::chi2::{sidak_alpha, test_sphere_sampler};
 use crate::mc::{Estimate, Pcg32};
 use crate::scene::properties::{Object, Tag, Value};
 use crate::scene::volumes::gridvolume::{Filter, GridVolume, Wrap};
-use crate::scene::volumes::testcx::TestCx;
+use crate::scene::volumes::reader_tests::TestCx;
 use crate::scene::volumes::Volume;
 
 /// z for the estimate tests: a correct estimator fails less than once in 10⁵ runs.

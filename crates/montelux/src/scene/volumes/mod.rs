@@ -27,7 +27,7 @@ pub mod constvolume;
 pub mod gridvolume;
 
 #[cfg(test)]
-pub(crate) mod testcx;
+pub(crate) mod reader_tests;
 #[cfg(test)]
 mod tests;
 
@@ -124,8 +124,16 @@ pub(crate) fn spectrum_rgb(p: &Prop, s: &Spectrum, role: SpectrumRole) -> SceneR
 }
 
 /// A volume-valued parameter: a number, `<rgb>`, `<spectrum>` (constant) or a nested /
+
+/// What building a volume-valued parameter asks of the scene besides a [`BuildContext`]:
+/// the `<volume>` a property designates (implemented by the scene reader).
+pub trait VolumeContext: BuildContext {
+    /// Build (or find, if built before) the `<volume>` `via` designates.
+    fn build_volume(&mut self, via: &Prop) -> SceneResult<Volume>;
+}
+
 /// referenced `<volume>`; `default` (grey) when absent (the table in the module header).
-pub fn volume_param(props: &Properties, cx: &mut dyn BuildContext, name: &str, default: f32) -> SceneResult<Volume> {
+pub fn volume_param(props: &Properties, cx: &mut dyn VolumeContext, name: &str, default: f32) -> SceneResult<Volume> {
     let Some(p) = props.get(name) else { return Ok(Volume::constant(Vec3::splat(default))) };
     let value = match &p.value {
         Value::Float(v) => Vec3::splat(*v as f32),

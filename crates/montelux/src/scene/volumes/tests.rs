@@ -6,7 +6,7 @@ use std::path::Path;
 use glam::{Affine3A, Mat4, Quat, Vec3};
 
 use super::gridvolume::{parse_vol, write_vol, Filter, GridVolume, Wrap};
-use super::testcx::TestCx;
+use super::reader_tests::TestCx;
 use super::*;
 use crate::geometry::Transform;
 use crate::mc::Pcg32;

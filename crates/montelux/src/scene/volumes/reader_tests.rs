@@ -11,11 +11,11 @@ use crate::geometry::Shape;
 use crate::image::Image;
 use crate::scene::error::SceneResult;
 use crate::scene::load_options::Interrupt;
-use crate::scene::phase::Phase;
+use crate::scene::phase::{Phase, PhaseContext};
 use crate::scene::properties::{BuildContext, Loc, Object, Prop, Properties, Tag, Value};
 use crate::scene::registry::{PHASES, VOLUMES};
 use crate::scene::texture::RenderTexture;
-use crate::scene::volumes::Volume;
+use crate::scene::volumes::{Volume, VolumeContext};
 
 #[derive(Clone)]
 pub(crate) struct Node {
@@ -137,6 +137,9 @@ impl BuildContext for TestCx {
     fn load_image(&mut self, props: &Properties, _raw: bool) -> SceneResult<(PathBuf, Arc<Image>)> {
         Err(props.err("test context: no images"))
     }
+}
+
+impl VolumeContext for TestCx {
     fn build_volume(&mut self, via: &Prop) -> SceneResult<Volume> {
         let i = Self::target(via);
         if self.nodes[i].tag != Tag::Volume {
@@ -144,6 +147,9 @@ impl BuildContext for TestCx {
         }
         self.volume(i)
     }
+}
+
+impl PhaseContext for TestCx {
     fn build_phase(&mut self, via: &Prop) -> SceneResult<Phase> {
         let i = Self::target(via);
         if self.nodes[i].tag != Tag::Phase {
