@@ -16,7 +16,9 @@
 //! Media are entered and left at shapes with `interior` / `exterior` media: a ray leaving
 //! such a surface along d is in the exterior when d points along the geometric normal,
 //! else in the interior. A `null` surface is index-matched: the path passes through it
-//! without counting a bounce. The camera's rays start in the sensor's medium.
+//! without counting a bounce, and so does a `mask`'s null lobe; shadow rays pass both,
+//! weighted by what goes straight through (1, or 1 − opacity: `Bsdf::null_transmission`).
+//! The camera's rays start in the sensor's medium.
 //!
 //! Chromatic media: one hero channel per path samples the distances (free_flight.rs);
 //! `volpath` weights the path by f / p_hero (Mitsuba's volpath), `volpathmis` by
@@ -177,6 +179,12 @@ pub fn radiance(world: &World, camera_ray: &Ray, sampler: &mut Sampler, settings
         if info.is_medium_boundary() {
             medium = info.medium_towards(it.hit.n_geo, wo);
         }
+        if bs.delta && bs.eta == 1.0 && bs.wo == -it.wi && world.passable[it.material as usize] {
+            // a mask's null lobe: straight on, not a bounce (Mitsuba's BSDFFlags::Null)
+            ray = it.hit.spawn_ray(wo);
+            crossed = true;
+            continue;
+        }
         prev_p = it.hit.p;
         prev_pdf = bs.pdf;
         prev_unsampled = bs.delta;
@@ -238,7 +246,7 @@ pub fn transmittance(world: &World, ray: &Ray, mut medium: Option<u32>, sampler:
         Some(m) => free_flight::transmittance(&world.media[m as usize], o, d, t_end, sampler),
         None => Vec3::ONE,
     };
-    if !world.has_null {
+    if !world.has_passable {
         // every surface blocks: one visibility query, the medium unchanged to the end
         if world.occluded(ray) {
             return None;
@@ -255,7 +263,7 @@ pub fn transmittance(world: &World, ray: &Ray, mut medium: Option<u32>, sampler:
         let nearest = world.accel.nearest(&segment_ray);
         let crossing = match nearest {
             None => None,
-            Some(n) if !world.is_null_seen_from(n.shape, n.n_geo, d) => return None,
+            Some(n) if !world.may_pass_seen_from(n.shape, n.n_geo, d) => return None,
             Some(_) => world.intersect(&segment_ray),
         };
         // the medium goes on to the light itself (the ray stops short of it, not the medium)
@@ -265,6 +273,11 @@ pub fn transmittance(world: &World, ray: &Ray, mut medium: Option<u32>, sampler:
             return None;
         }
         let Some(it) = crossing else { return Some(tr) };
+        // what passes the surface straight through (1 for null, 1 − opacity for a mask)
+        tr *= world.materials[it.material as usize].null_transmission(&world.material_context(&it));
+        if !(tr.max_element() > 0.0) {
+            return None;
+        }
         let info = world.shapes[it.hit.shape as usize];
         if info.is_medium_boundary() {
             medium = info.medium_towards(it.hit.n_geo, d);
@@ -325,9 +338,11 @@ pub fn light_along(world: &World, x: Vec3, d: Vec3, mut medium: Option<u32>, sam
                 return (tr * le, world.light_pdf(l, x, &it));
             }
         }
-        if !matches!(world.materials[it.material as usize], Material::Null(_)) {
+        let material = &world.materials[it.material as usize];
+        if !material.may_pass() {
             return (Vec3::ZERO, 0.0);
         }
+        tr *= material.null_transmission(&world.material_context(&it));
         let info = world.shapes[it.hit.shape as usize];
         if info.is_medium_boundary() {
             medium = info.medium_towards(it.hit.n_geo, d);

@@ -12,7 +12,8 @@
 //! - a heterogeneous slab (a graded gridvolume) lets e^{−τ} through, τ its optical depth by
 //!   Simpson on the lookups, by delta tracking and by ratio tracking; a heterogeneous white
 //!   furnace (Henyey–Greenstein) is invisible;
-//! - hidden emitters are seen through;
+//! - hidden emitters are seen through; a mask's null lobe is no bounce and passes 1 − opacity
+//!   of a shadow ray;
 //! - the same seed gives the same image on 1 and 2 threads.
 
 use std::path::Path;
@@ -297,4 +298,24 @@ fn a_heterogeneous_white_furnace_is_invisible() {
         assert_close("heterogeneous furnace", got, [1.0; 3], 4.0);
     }
     std::fs::remove_dir_all(dir).ok();
+}
+
+const MASK: &str = r#"<medium type="homogeneous" id="clear"><float name="sigma_t" value="0"/></medium>
+    <sensor type="perspective"><ref id="clear"/></sensor>
+    <shape type="rectangle"><transform name="to_world"><scale value="10"/></transform>
+        <bsdf type="mask"><float name="opacity" value="0.3"/><bsdf type="diffuse"><rgb name="reflectance" value="0"/></bsdf></bsdf></shape>
+    <emitter type="point"><point name="position" x="0" y="0" z="-2"/><rgb name="intensity" value="1"/></emitter>"#;
+
+#[test]
+fn a_masks_null_lobe_is_no_bounce_and_shadow_rays_pass_its_transparent_part() {
+    // a 30 %-opaque black mask in front of the sky: with max_depth 1, the 70 % that pass
+    // straight through still see the sky (a null lobe is not a bounce)
+    let w = world(&sky_and(MASK));
+    let got = probe_radiance(&w, Vec3::new(0.0, 0.0, 3.0), Vec3::NEG_Z, 20_000, &volpath(1, false), 10);
+    assert_close("through a mask, max_depth 1", got, [0.7; 3], 4.0);
+    // the point light 2 behind it, seen from 1 in front: 70 % of I/r², as Mitsuba's shadow
+    // rays (the same scene without its sky)
+    let w = world(&sky_and(MASK).replace(r#"<emitter type="constant"><rgb name="radiance" value="1"/></emitter>"#, ""));
+    let e = probe::irradiance(&w, Vec3::new(0.0, 0.0, 1.0), Vec3::NEG_Z, 2_000, Strategy::Light, 11).unwrap();
+    assert_close("irradiance through a mask", (e.mean(), e.std_error()), [0.7 / 9.0; 3], 4.0);
 }

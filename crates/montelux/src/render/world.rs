@@ -78,9 +78,11 @@ pub struct World {
     pub materials: Vec<Material>,
     /// Per material: whether it has a non-Dirac component (`Material::is_smooth`).
     pub smooth: Vec<bool>,
-    /// Some shape has a `null` material (index-matched: shadow rays of the volumetric path
-    /// tracers pass it).
-    pub has_null: bool,
+    /// Per material: whether light can pass straight through it (`Bsdf::may_pass`: null,
+    /// mask); the volumetric path tracers' shadow rays go on through such surfaces.
+    pub passable: Vec<bool>,
+    /// Some shape has a passable material.
+    pub has_passable: bool,
     pub lights: Vec<Emitter>,
     /// Which light a light sample uses (pmf ∝ power, mixed with uniform).
     pub light_selection: LightSelection,
@@ -210,13 +212,15 @@ impl World {
         let film = &scene.sensor.film;
         let crop = (film.crop_offset_x, film.crop_offset_y, film.crop_width.max(1), film.crop_height.max(1));
         let smooth = materials.iter().map(Material::is_smooth).collect();
-        let has_null = shapes.iter().any(|s| [Some(s.front), s.back].into_iter().flatten().any(|m| matches!(materials[m as usize], Material::Null(_))));
+        let passable: Vec<bool> = materials.iter().map(Material::may_pass).collect();
+        let has_passable = shapes.iter().any(|s| [Some(s.front), s.back].into_iter().flatten().any(|m| passable[m as usize]));
         Ok(World {
             accel,
             shapes,
             materials,
             smooth,
-            has_null,
+            passable,
+            has_passable,
             lights,
             light_selection,
             environment,
@@ -327,16 +331,16 @@ impl World {
     }
 
     /// Whether shape `shape`, met by a ray along d at a point of (unflipped) geometric normal
-    /// n, shows a `null` material on that side (as `intersect` chooses the side).
+    /// n, shows a passable material on that side (as `intersect` chooses the side).
     #[inline]
-    pub fn is_null_seen_from(&self, shape: u32, n: Vec3, d: Vec3) -> bool {
+    pub fn may_pass_seen_from(&self, shape: u32, n: Vec3, d: Vec3) -> bool {
         let info = self.shapes[shape as usize];
         let n = if info.flip { -n } else { n };
         let material = match info.back {
             Some(back) if n.dot(d) > 0.0 => back,
             _ => info.front,
         };
-        matches!(self.materials[material as usize], Material::Null(_))
+        self.passable[material as usize]
     }
 
     #[inline]

@@ -108,6 +108,18 @@ macro_rules! bsdf_registry {
                     _ => (self.eval(mc, wi, wo), None),
                 }
             }
+            fn may_pass(&self) -> bool {
+                match self {
+                    Material::$Hot(b) => Bsdf::may_pass(b),
+                    $(Material::$Var(b) => Bsdf::may_pass(b),)*
+                }
+            }
+            fn null_transmission(&self, mc: &MaterialContext) -> Vec3 {
+                match self {
+                    Material::$Hot(b) => Bsdf::null_transmission(b, mc),
+                    $(Material::$Var(b) => Bsdf::null_transmission(b, mc),)*
+                }
+            }
         }
 
         /// `<bsdf type="…">`.

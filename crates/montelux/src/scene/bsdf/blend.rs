@@ -90,6 +90,13 @@ impl<B: Bsdf> Bsdf for Blend<B> {
         let (w, b0, b1) = self.parts(mc);
         sample(w, &b0, &b1, wi, u1, u2)
     }
+    fn may_pass(&self) -> bool {
+        self.bsdfs[0].may_pass() || self.bsdfs[1].may_pass()
+    }
+    fn null_transmission(&self, mc: &MaterialContext) -> Vec3 {
+        let w = weight(mc.scalar(&self.weight));
+        self.bsdfs[0].null_transmission(mc) * (1.0 - w) + self.bsdfs[1].null_transmission(mc) * w
+    }
 }
 
 /// The `blendbsdf` plugin (parameters in the header).

@@ -99,6 +99,12 @@ impl<B: Bsdf> Bsdf for Mask<B> {
     fn sample(&self, mc: &MaterialContext, wi: Vec3, u1: f32, u2: Vec2) -> Option<BsdfSample> {
         sample(opacity(mc.scalar(&self.opacity)), &InContext(&*self.nested, mc), wi, u1, u2)
     }
+    fn may_pass(&self) -> bool {
+        true
+    }
+    fn null_transmission(&self, mc: &MaterialContext) -> Vec3 {
+        null_transmission(opacity(mc.scalar(&self.opacity)), self.nested.null_transmission(mc))
+    }
 }
 
 /// The `mask` plugin (parameters in the header).

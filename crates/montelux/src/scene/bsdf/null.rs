@@ -26,6 +26,12 @@ impl Bsdf for Null {
     fn sample(&self, _mc: &MaterialContext, wi: Vec3, _u1: f32, _u2: Vec2) -> Option<BsdfSample> {
         Some(BsdfSample { wo: -wi, pdf: 1.0, weight: Vec3::ONE, delta: true, eta: 1.0 })
     }
+    fn may_pass(&self) -> bool {
+        true
+    }
+    fn null_transmission(&self, _mc: &MaterialContext) -> Vec3 {
+        Vec3::ONE
+    }
 }
 
 /// The `null` plugin: reads nothing.

@@ -68,6 +68,18 @@ pub trait Bsdf {
     fn eval_and_pdf(&self, mc: &MaterialContext, wi: Vec3, wo: Vec3) -> (Vec3, Option<f32>) {
         (self.eval(mc, wi, wo), None)
     }
+    /// Whether some light can pass straight through it (a `null` part: `null`, `mask`, a
+    /// blend of them); the volumetric path tracers' shadow rays go on through such surfaces.
+    #[inline]
+    fn may_pass(&self) -> bool {
+        false
+    }
+    /// The fraction passing straight through (Mitsuba's `eval_null_transmission`): 1 for
+    /// `null`, 1 − a for a mask of opacity a, 0 for the surfaces that scatter (the default).
+    #[inline]
+    fn null_transmission(&self, _mc: &MaterialContext) -> Vec3 {
+        Vec3::ZERO
+    }
 }
 
 /// A boxed BSDF (large ones in the material enum).
@@ -91,6 +103,14 @@ impl<B: Bsdf + ?Sized> Bsdf for Box<B> {
     #[inline]
     fn eval_and_pdf(&self, mc: &MaterialContext, wi: Vec3, wo: Vec3) -> (Vec3, Option<f32>) {
         (**self).eval_and_pdf(mc, wi, wo)
+    }
+    #[inline]
+    fn may_pass(&self) -> bool {
+        (**self).may_pass()
+    }
+    #[inline]
+    fn null_transmission(&self, mc: &MaterialContext) -> Vec3 {
+        (**self).null_transmission(mc)
     }
 }
 
