@@ -96,31 +96,18 @@ pub fn sample(medium: &Medium, o: Vec3, d: Vec3, t_end: f32, hero: usize, sample
     if let Some(sigma_t) = medium.constant_sigma_t() {
         return homogeneous(medium, sigma_t, o, d, t_end, hero, sampler, weights);
     }
-    let Some((t0, t1)) = medium.bounds.as_ref().map_or(Some((0.0, t_end)), |b| clip(b, o, d, t_end)) else {
-        return Flight::Pass;
-    };
     let mut flight = Flight::Pass;
-    medium.majorant.walk(o, d, t0, t1, |a, b, majorant| {
-        if !(majorant > 0.0) {
-            return true;
-        }
-        let mut t = a;
-        loop {
-            t -= (1.0 - sampler.next_1d()).ln() / majorant;
-            if !(t < b) {
-                return true;
-            }
-            let x = o + t * d;
-            let (sigma_s, sigma_t) = medium.coefficients(x);
-            let sigma_n = (Vec3::splat(majorant) - sigma_t).max(Vec3::ZERO);
-            let p_null = (sigma_n.element_sum() / (3.0 * majorant)).clamp(0.0, 1.0);
-            if sampler.next_1d() < p_null {
-                weights.weight *= sigma_n / (majorant * p_null);
-            } else {
-                weights.weight *= sigma_s / (majorant * (1.0 - p_null));
-                flight = Flight::Scatter { t };
-                return false;
-            }
+    tentative_collisions(medium, o, d, t_end, sampler, |t, majorant, sampler| {
+        let (sigma_s, sigma_t) = medium.coefficients(o + t * d);
+        let sigma_n = (Vec3::splat(majorant) - sigma_t).max(Vec3::ZERO);
+        let p_null = (sigma_n.element_sum() / (3.0 * majorant)).clamp(0.0, 1.0);
+        if sampler.next_1d() < p_null {
+            weights.weight *= sigma_n / (majorant * p_null);
+            true
+        } else {
+            weights.weight *= sigma_s / (majorant * (1.0 - p_null));
+            flight = Flight::Scatter { t };
+            false
         }
     });
     flight
@@ -153,10 +140,28 @@ pub fn transmittance(medium: &Medium, o: Vec3, d: Vec3, t_end: f32, sampler: &mu
     if let Some(sigma_t) = medium.constant_sigma_t() {
         return decay3(sigma_t, t_end);
     }
-    let Some((t0, t1)) = medium.bounds.as_ref().map_or(Some((0.0, t_end)), |b| clip(b, o, d, t_end)) else {
-        return Vec3::ONE;
-    };
     let mut tr = Vec3::ONE;
+    tentative_collisions(medium, o, d, t_end, sampler, |t, majorant, _| {
+        tr *= (Vec3::splat(majorant) - medium.sigma_t(o + t * d)).max(Vec3::ZERO) / majorant;
+        if tr.max_element() > 0.0 {
+            true
+        } else {
+            tr = Vec3::ZERO;
+            false
+        }
+    });
+    tr
+}
+
+/// The tentative collisions of o + t·d, t ∈ [0, t_end), inside a heterogeneous medium's box:
+/// exponential steps at the rate of each majorant cell the ray crosses (memoryless, so a
+/// step that leaves a cell starts afresh in the next), in order, `at(t, majorant, sampler)`
+/// called at each; it returns false to stop.
+#[inline]
+fn tentative_collisions(medium: &Medium, o: Vec3, d: Vec3, t_end: f32, sampler: &mut Sampler, mut at: impl FnMut(f32, f32, &mut Sampler) -> bool) {
+    let Some((t0, t1)) = medium.bounds.as_ref().map_or(Some((0.0, t_end)), |b| clip(b, o, d, t_end)) else {
+        return;
+    };
     medium.majorant.walk(o, d, t0, t1, |a, b, majorant| {
         if !(majorant > 0.0) {
             return true;
@@ -167,13 +172,9 @@ pub fn transmittance(medium: &Medium, o: Vec3, d: Vec3, t_end: f32, sampler: &mu
             if !(t < b) {
                 return true;
             }
-            let sigma_t = medium.sigma_t(o + t * d);
-            tr *= (Vec3::splat(majorant) - sigma_t).max(Vec3::ZERO) / majorant;
-            if !(tr.max_element() > 0.0) {
-                tr = Vec3::ZERO;
+            if !at(t, majorant, sampler) {
                 return false;
             }
         }
     });
-    tr
 }

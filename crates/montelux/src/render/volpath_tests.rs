@@ -221,8 +221,10 @@ fn hidden_emitters_are_seen_through_not_black() {
 }
 
 /// A 16×8×8 grid whose density rises along x (and wiggles along y, z), written as a .vol
-/// file into a fresh folder; the scene around it names the file.
-fn graded_grid(tag: &str) -> std::path::PathBuf {
+/// file into a fresh folder, as the σ_t of a heterogeneous medium filling the null cube
+/// [−1, 1]³ (to_world: scale 2, translate −1) under a uniform sky; `more`: the medium's
+/// other parameters. The world, and the folder to remove.
+fn graded_world(tag: &str, more: &str) -> (World, std::path::PathBuf) {
     use crate::scene::volumes::gridvolume::write_vol;
     let res = [16usize, 8, 8];
     let mut data = Vec::with_capacity(16 * 8 * 8);
@@ -236,23 +238,24 @@ fn graded_grid(tag: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("montelux-volpath-{tag}-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     std::fs::write(dir.join("graded.vol"), write_vol(res, 1, [Vec3::ZERO, Vec3::ONE], &data)).unwrap();
-    dir
+    let xml = format!(
+        r#"<scene version="3.0.0">
+        <medium type="heterogeneous" id="m">
+            <volume name="sigma_t" type="gridvolume"><string name="filename" value="graded.vol"/>
+                <transform name="to_world"><scale value="2"/><translate value="-1, -1, -1"/></transform></volume>
+            {more}</medium>
+        <shape type="cube"><bsdf type="null"/><ref name="interior" id="m"/></shape>
+        <emitter type="constant"><rgb name="radiance" value="1"/></emitter>
+    </scene>"#
+    );
+    let scene = load_string(&xml, &dir, &[]).unwrap_or_else(|e| panic!("{e}"));
+    (World::new(&scene).unwrap(), dir)
 }
 
 #[test]
 fn heterogeneous_transmittance_is_exp_of_the_optical_depth() {
-    let dir = graded_grid("slab");
-    // the grid fills the cube [-1, 1]³ (to_world: scale 2, translate −1); σ_t = 1.5 · density
-    let xml = r#"<scene version="3.0.0">
-        <medium type="heterogeneous" id="m">
-            <volume name="sigma_t" type="gridvolume"><string name="filename" value="graded.vol"/>
-                <transform name="to_world"><scale value="2"/><translate value="-1, -1, -1"/></transform></volume>
-            <float name="scale" value="1.5"/><float name="albedo" value="0"/></medium>
-        <shape type="cube"><bsdf type="null"/><ref name="interior" id="m"/></shape>
-        <emitter type="constant"><rgb name="radiance" value="1"/></emitter>
-    </scene>"#;
-    let scene = load_string(xml, &dir, &[]).unwrap_or_else(|e| panic!("{e}"));
-    let w = World::new(&scene).unwrap();
+    // σ_t = 1.5 · density
+    let (w, dir) = graded_world("slab", r#"<float name="scale" value="1.5"/><float name="albedo" value="0"/>"#);
     let m = &w.media[0];
     for (o, d) in [(Vec3::new(-3.0, 0.1, 0.2), Vec3::X), (Vec3::new(0.3, 3.0, -0.4), Vec3::NEG_Y), (Vec3::new(2.0, 2.0, 2.0), Vec3::new(-1.0, -0.9, -1.1))] {
         let d = d.normalize();
@@ -281,18 +284,8 @@ fn heterogeneous_transmittance_is_exp_of_the_optical_depth() {
 
 #[test]
 fn a_heterogeneous_white_furnace_is_invisible() {
-    let dir = graded_grid("furnace");
-    let xml = r#"<scene version="3.0.0">
-        <medium type="heterogeneous" id="m">
-            <volume name="sigma_t" type="gridvolume"><string name="filename" value="graded.vol"/>
-                <transform name="to_world"><scale value="2"/><translate value="-1, -1, -1"/></transform></volume>
-            <float name="scale" value="3"/><float name="albedo" value="1"/>
-            <phase type="hg"><float name="g" value="0.6"/></phase></medium>
-        <shape type="cube"><bsdf type="null"/><ref name="interior" id="m"/></shape>
-        <emitter type="constant"><rgb name="radiance" value="1"/></emitter>
-    </scene>"#;
-    let scene = load_string(xml, &dir, &[]).unwrap_or_else(|e| panic!("{e}"));
-    let w = World::new(&scene).unwrap();
+    let (w, dir) =
+        graded_world("furnace", r#"<float name="scale" value="3"/><float name="albedo" value="1"/><phase type="hg"><float name="g" value="0.6"/></phase>"#);
     for mis in [false, true] {
         let got = probe_radiance(&w, Vec3::new(0.2, -0.1, 4.0), Vec3::NEG_Z, 20_000, &volpath(-1, mis), 9);
         assert_close("heterogeneous furnace", got, [1.0; 3], 4.0);

@@ -1001,17 +1001,8 @@ impl VolumeContext for Builder<'_> {
         if let Some(Built::Volume(v)) = self.built.get(&i) {
             return Ok(self.volumes[*v].clone());
         }
-        let node = self.node(i);
-        if node.tag != Tag::Volume {
-            return Err(via.loc.err(format!("{} must be a <volume>, not {}", excerpt(&via.name), node.loc.element)));
-        }
-        self.check_plugin(i)?;
-        let plugin = registry::find(registry::VOLUMES, &node.plugin).ok_or_else(|| node.loc.err("volume plugin not registered"))?;
-        self.enter(i, via)?;
-        let props = props_of(node);
-        let v = plugin(&props, self)?;
-        props.finish()?;
-        self.in_progress.pop();
+        let plugin = self.plugin_of(i, via, Tag::Volume, registry::VOLUMES)?;
+        let v = self.run_plugin(i, via, |props, cx| plugin(props, cx))?;
         self.built.insert(i, Built::Volume(self.volumes.len()));
         self.volumes.push(v.clone());
         Ok(v)
@@ -1024,17 +1015,8 @@ impl PhaseContext for Builder<'_> {
         if let Some(Built::Phase(v)) = self.built.get(&i) {
             return Ok(self.phases[*v].clone());
         }
-        let node = self.node(i);
-        if node.tag != Tag::Phase {
-            return Err(via.loc.err(format!("{} must be a <phase>, not {}", excerpt(&via.name), node.loc.element)));
-        }
-        self.check_plugin(i)?;
-        let plugin = registry::find(registry::PHASES, &node.plugin).ok_or_else(|| node.loc.err("phase plugin not registered"))?;
-        self.enter(i, via)?;
-        let props = props_of(node);
-        let v = plugin(&props, self)?;
-        props.finish()?;
-        self.in_progress.pop();
+        let plugin = self.plugin_of(i, via, Tag::Phase, registry::PHASES)?;
+        let v = self.run_plugin(i, via, |props, cx| plugin(props, cx))?;
         self.built.insert(i, Built::Phase(self.phases.len()));
         self.phases.push(v.clone());
         Ok(v)
@@ -1468,17 +1450,9 @@ impl<'p> Builder<'p> {
         if let Some(Built::Medium(m)) = self.built.get(&i) {
             return Ok(*m);
         }
+        let plugin = self.plugin_of(i, via, Tag::Medium, registry::MEDIA)?;
+        let mut medium = self.run_plugin(i, via, |props, cx| plugin(props, cx))?;
         let node = self.node(i);
-        if node.tag != Tag::Medium {
-            return Err(via.loc.err(format!("expected a medium, found {}", node.loc.element)));
-        }
-        self.check_plugin(i)?;
-        let plugin = registry::find(registry::MEDIA, &node.plugin).ok_or_else(|| node.loc.err("medium plugin not registered"))?;
-        self.enter(i, via)?;
-        let props = props_of(node);
-        let mut medium = plugin(&props, self)?;
-        props.finish()?;
-        self.in_progress.pop();
         if let Err(u) = &mut medium {
             if u.at.is_none() {
                 u.at = Some(node.loc.origin());
@@ -1488,6 +1462,28 @@ impl<'p> Builder<'p> {
         self.media.push(SceneMedium { kind: node.plugin.clone(), medium, id: node.id.clone() });
         self.built.insert(i, Built::Medium(idx));
         Ok(idx)
+    }
+
+    /// The plugin of node `i` (designated by `via`), which must be a `tag` element whose
+    /// plugin `table` lists.
+    fn plugin_of<F: Copy>(&self, i: usize, via: &Prop, tag: Tag, table: &[(&str, F)]) -> SceneResult<F> {
+        let node = self.node(i);
+        if node.tag != tag {
+            return Err(via.loc.err(format!("{} must be a <{}>, not {}", excerpt(&via.name), tag.name(), node.loc.element)));
+        }
+        self.check_plugin(i)?;
+        registry::find(table, &node.plugin).ok_or_else(|| node.loc.err(format!("{} plugin not registered", tag.name())))
+    }
+
+    /// Run a plugin on node `i`'s properties (a reference cycle through it is an error), then
+    /// require every property read.
+    fn run_plugin<T>(&mut self, i: usize, via: &Prop, plugin: impl FnOnce(&Properties, &mut Self) -> SceneResult<T>) -> SceneResult<T> {
+        self.enter(i, via)?;
+        let props = props_of(self.node(i));
+        let built = plugin(&props, self)?;
+        props.finish()?;
+        self.in_progress.pop();
+        Ok(built)
     }
 
     // ---------------------------------------------------------------- emitters
