@@ -333,10 +333,10 @@ def test_unsupported_plugins_raise_value_error(tmp_path):
     # ray queries do not need the renderer
     assert s.intersect([[0, 0, 5]], [[0, 0, -1]])["t"][0] == pytest.approx(4.0)
 
-    path = tmp_path / "volpath.xml"
-    path.write_text(SCENE.format(integrator="volpath", bsdf="diffuse"))
+    path = tmp_path / "ptracer.xml"
+    path.write_text(SCENE.format(integrator="ptracer", bsdf="diffuse"))
     s = ml.load_scene(path)
-    with pytest.raises(ValueError, match=r"volpath.*not supported yet.*integrator="):
+    with pytest.raises(ValueError, match=r"ptracer.*not supported yet.*integrator="):
         ml.render(s, spp=1)
     r = ml.render(s, spp=2, integrator="path")
     assert r.image.shape == (8, 8, 3) and r.image.max() > 0

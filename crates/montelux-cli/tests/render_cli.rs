@@ -128,7 +128,7 @@ fn bad_arguments_are_refused_with_the_parameter_named() {
     let before = files(&dir);
     let cases: &[(&[&str], &[&str])] = &[
         (&["--strategy", "sideways"], &["--strategy", "sideways", "hemisphere-uniform", "mis"]),
-        (&["--integrator", "volpath"], &["--integrator", "volpath"]),
+        (&["--integrator", "bdpt"], &["--integrator", "bdpt", "volpathmis"]),
         (&["--reconstruction", "blur"], &["--reconstruction", "blur", "splat or sampled"]),
         (&["--spp", "0"], &["--spp"]),
         (&["-D", "res"], &["-D res", "NAME=VALUE"]),
@@ -179,14 +179,14 @@ fn missing_and_unsupported_scenes_are_refused() {
     assert_refused(&o, &["shiny.xml", "principled", "not supported"], &dir, &before);
 
     // an integrator we do not have: refused, unless another is asked for
-    let xml = xml.replace(r#"<bsdf type="principled"/>"#, r#"<bsdf type="diffuse"/>"#).replace("<sensor", r#"<integrator type="volpath"/><sensor"#);
-    std::fs::write(dir.join("fog.xml"), xml).unwrap();
+    let xml = xml.replace(r#"<bsdf type="principled"/>"#, r#"<bsdf type="diffuse"/>"#).replace("<sensor", r#"<integrator type="ptracer"/><sensor"#);
+    std::fs::write(dir.join("particles.xml"), xml).unwrap();
     let before = files(&dir);
-    let o = montelux(&dir, &["render", "fog.xml", "--spp", "1"]);
-    assert_refused(&o, &["fog.xml", "volpath", "--integrator path"], &dir, &before);
-    let o = montelux(&dir, &["render", "fog.xml", "--spp", "2", "--integrator", "path"]);
+    let o = montelux(&dir, &["render", "particles.xml", "--spp", "1"]);
+    assert_refused(&o, &["particles.xml", "ptracer", "--integrator path"], &dir, &before);
+    let o = montelux(&dir, &["render", "particles.xml", "--spp", "2", "--integrator", "path"]);
     assert_ok(&o);
-    assert!(stdout(&o).starts_with("wrote fog.exr, fog.png — 8×8, 2 spp"), "{}", stdout(&o));
+    assert!(stdout(&o).starts_with("wrote particles.exr, particles.png — 8×8, 2 spp"), "{}", stdout(&o));
 }
 
 #[test]

@@ -203,10 +203,30 @@ impl Paths {
     fn step(&mut self, run: &TileRun) -> M8 {
         let (world, scene) = (run.world, run.scene);
         let live = self.live;
-        let hits = match &scene.packet {
-            Some(packet) => packet.closest_hits(&self.ray, live),
-            None => closest_hits(&world.accel, &self.ray, live),
+        let trace = |rays: &Rays| match &scene.packet {
+            Some(packet) => packet.closest_hits(rays, live),
+            None => closest_hits(&world.accel, rays, live),
         };
+        let mut hits = trace(&self.ray);
+        if scene.hide_emitters {
+            // camera rays pass through the area emitters they meet (path.rs, Mitsuba's
+            // skip_area_emitters): those lanes go on from behind the emitter
+            for _ in 0..16 {
+                let mut skip = M8::NONE;
+                let mut bits = (hits.hit & self.depth.lt(I8::splat(1))).bits();
+                while bits != 0 {
+                    let i = bits.trailing_zeros() as usize;
+                    bits &= bits - 1;
+                    skip.set(i, scene.shape_light[hits.shape[i] as usize] >= 0);
+                }
+                if !skip.any() {
+                    break;
+                }
+                let past = offset_origin(hits.p, hits.p_error, hits.n_geo, self.ray.d);
+                self.ray.o = V3::select(skip, past, self.ray.o);
+                hits = trace(&self.ray);
+            }
+        }
         let at = hits.hit;
 
         // per lane: the shape's material, light and normal orientation

@@ -123,8 +123,6 @@ pub(crate) fn spectrum_rgb(p: &Prop, s: &Spectrum, role: SpectrumRole) -> SceneR
     spectrum_to_rgb(s, role).map(Vec3::from).map_err(|e| p.loc.err(format!("\"{}\": {e}", p.name)))
 }
 
-/// A volume-valued parameter: a number, `<rgb>`, `<spectrum>` (constant) or a nested /
-
 /// What building a volume-valued parameter asks of the scene besides a [`BuildContext`]:
 /// the `<volume>` a property designates (implemented by the scene reader).
 pub trait VolumeContext: BuildContext {
@@ -132,6 +130,7 @@ pub trait VolumeContext: BuildContext {
     fn build_volume(&mut self, via: &Prop) -> SceneResult<Volume>;
 }
 
+/// A volume-valued parameter: a number, `<rgb>`, `<spectrum>` (constant) or a nested /
 /// referenced `<volume>`; `default` (grey) when absent (the table in the module header).
 pub fn volume_param(props: &Properties, cx: &mut dyn VolumeContext, name: &str, default: f32) -> SceneResult<Volume> {
     let Some(p) = props.get(name) else { return Ok(Volume::constant(Vec3::splat(default))) };
