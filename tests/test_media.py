@@ -62,12 +62,17 @@ def test_volpath_and_volpathmis_agree_within_their_errors(fog_box):
     assert np.all(np.abs(ma - mb) < 4 * np.hypot(sa, sb) + 1e-6), (ma, mb, sa, sb)
 
 
-def test_target_error_and_a_sobol_sampler_work_in_media(fog_box):
+def test_target_error_adaptive_sampled_sobol_and_progress_work_in_media(fog_box):
     scene = ml.load_scene(fog_box)
     r = ml.render(scene, target_error=0.2, max_spp=512, seed=4)
     assert r.spp.min() >= 1 and r.spp.max() <= 512
     s = ml.render(scene, spp=16, seed=4, sampler="sobol")
     assert np.all(np.isfinite(s.image))
+    a = ml.render(scene, target_error=0.3, max_spp=256, adaptive=True, seed=4, reconstruction="sampled")
+    assert a.spp.min() < a.spp.max() <= 256
+    seen = []
+    ml.render(scene, spp=8, seed=4, callback=lambda p: seen.append(p.spp))
+    assert seen and seen[-1] == 8
 
 
 def test_probes_see_through_an_absorber(tmp_path):
