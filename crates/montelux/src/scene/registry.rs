@@ -12,7 +12,7 @@ use glam::{Vec2, Vec3};
 
 use super::bsdf::nested::BsdfContext;
 use super::bsdf::types::{Bsdf, BsdfSample, MaterialContext};
-use super::bsdf::{blend, bumpmap, conductor, dielectric, diffuse, mask, normalmap, null, plastic, principled};
+use super::bsdf::{blend, bumpmap, conductor, dielectric, diffuse, mask, normalmap, null, plastic, principled, principledthin};
 use super::bsdf::{roughconductor, roughdielectric, roughplastic, thindielectric, twosided};
 use super::emitters::types::{Emission, LightContext, LightSample};
 use super::emitters::{area, constant, directional, envmap, point, spot};
@@ -146,9 +146,9 @@ bsdf_registry! {
     "normalmap" => NormalMap(normalmap::NormalMap<Material>, normalmap::from_properties),
     "blendbsdf" => Blend(blend::Blend<Material>, blend::from_properties),
     "null" => Null(null::Null, null::from_properties),
+    "principled" => Principled(Box<principled::Principled>, principled::from_properties),
+    "principledthin" => PrincipledThin(Box<principledthin::PrincipledThin>, principledthin::from_properties),
     refused:
-    "principled" => principled::from_properties,
-    "principledthin" => principled::from_properties,
 }
 
 /// `<texture type="…">`.

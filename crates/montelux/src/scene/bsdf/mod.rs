@@ -13,6 +13,8 @@ pub mod microfacet;
 pub mod null;
 pub mod plastic;
 pub mod principled;
+pub mod principledhelpers;
+pub mod principledthin;
 pub mod roughconductor;
 pub mod thindielectric;
 pub mod twosided;
