@@ -386,3 +386,158 @@ pub fn from_properties(props: &Properties, cx: &mut dyn BuildContext) -> SceneRe
         }))
     })())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::principledhelpers::test_support::{albedo, check_weights, chi2_sphere, dir, Drawn};
+    use super::*;
+    use crate::mc::chi2::sidak_alpha;
+
+    const CTX: SurfaceContext<'static> = SurfaceContext::new(Vec2::new(0.3, 0.7), &[]);
+    /// Chi-square tests in this file: 4 cases × 3 angles from outside, 2 from inside.
+    const N_CHI2: usize = 4 * 3 + 2;
+
+    fn rgb(r: f32, g: f32, b: f32) -> Color {
+        Color::Constant(Vec3::new(r, g, b))
+    }
+
+    fn on(v: f32) -> Option<Scalar> {
+        Some(Scalar::Constant(v))
+    }
+
+    /// The parameter sets of the tests (the same as `mitsuba_values`' Mitsuba dictionaries).
+    fn case(name: &str) -> Principled {
+        let mut p = Principled::new();
+        match name {
+            "metallic" => {
+                p.base_color = rgb(0.2, 0.8, 0.1);
+                p.roughness = Scalar::Constant(0.3);
+                (p.metallic, p.spec_tint, p.sheen, p.sheen_tint) = (on(0.7), on(0.4), on(0.5), on(0.3));
+            }
+            "clearcoat" => {
+                p.base_color = rgb(0.6, 0.3, 0.2);
+                p.roughness = Scalar::Constant(0.5);
+                (p.clearcoat, p.clearcoat_gloss, p.flatness) = (on(0.9), Scalar::Constant(0.4), on(0.5));
+                p.eta = eta_of_specular(0.7);
+            }
+            "aniso" => {
+                p.base_color = rgb(0.3, 0.5, 0.7);
+                p.roughness = Scalar::Constant(0.4);
+                (p.anisotropic, p.metallic) = (on(0.8), on(0.3));
+            }
+            "trans" => {
+                p.base_color = rgb(0.8, 0.7, 0.5);
+                p.roughness = Scalar::Constant(0.35);
+                (p.spec_trans, p.metallic) = (on(0.7), on(0.1));
+                p.eta = 1.4;
+            }
+            _ => unreachable!("{name}"),
+        }
+        p
+    }
+
+    /// f·cos θo and pdf from Mitsuba 3.9.1 (scalar_rgb, `bsdf.eval` / `bsdf.pdf`) for
+    /// (case, (θi, φi), (θo, φo)) in degrees.
+    #[rustfmt::skip]
+    const MITSUBA: &[(&str, (f32, f32), (f32, f32), [f32; 3], f32)] = &[
+        ("metallic", (30.0, 0.0), (40.0, 180.0), [4.6867737e-01, 1.8025675e+00, 2.4636233e-01], 2.3969128e+00),
+        ("metallic", (60.0, 20.0), (20.0, 230.0), [2.6162712e-02, 1.0308988e-01, 1.3341518e-02], 1.1125755e-01),
+        ("metallic", (10.0, 0.0), (170.0, 30.0), [0.0, 0.0, 0.0], 0.0),
+        ("metallic", (120.0, 0.0), (100.0, 180.0), [0.0, 0.0, 0.0], 8.8696766e-01),
+        ("clearcoat", (30.0, 0.0), (40.0, 180.0), [2.3282672e-01, 1.6823523e-01, 1.4670473e-01], 7.9421055e-01),
+        ("clearcoat", (60.0, 20.0), (20.0, 230.0), [1.8530577e-01, 1.0157143e-01, 7.3659979e-02], 2.5359240e-01),
+        ("clearcoat", (120.0, 0.0), (100.0, 180.0), [0.0, 0.0, 0.0], 1.1554875e+00),
+        ("aniso", (30.0, 0.0), (40.0, 180.0), [4.1558218e-01, 6.3159806e-01, 8.4761387e-01], 1.9121152e+00),
+        ("aniso", (60.0, 20.0), (20.0, 230.0), [1.7593327e-01, 2.7359125e-01, 3.7124926e-01], 6.7128527e-01),
+        ("aniso", (120.0, 0.0), (100.0, 180.0), [0.0, 0.0, 0.0], 3.4578986e+00),
+        ("trans", (30.0, 0.0), (40.0, 180.0), [3.4415552e-01, 3.1041721e-01, 2.4294056e-01], 8.8620502e-01),
+        ("trans", (60.0, 20.0), (20.0, 230.0), [7.4659467e-02, 6.5665245e-02, 4.7676791e-02], 9.2411943e-02),
+        ("trans", (10.0, 0.0), (170.0, 30.0), [1.3955293e-02, 1.3053981e-02, 1.1032627e-02], 2.4082245e-02),
+        ("trans", (45.0, 0.0), (150.0, 170.0), [1.5373957e+00, 1.4381019e+00, 1.2154179e+00], 2.6560431e+00),
+        ("trans", (120.0, 0.0), (100.0, 180.0), [6.7143559e-01, 6.7143559e-01, 6.7143559e-01], 1.1817493e+00),
+        ("trans", (130.0, 10.0), (60.0, 200.0), [2.2571267e-01, 2.1113485e-01, 1.7844152e-01], 2.0664343e-01),
+    ];
+
+    #[test]
+    fn render_bsdf_principled_matches_mitsuba_values() {
+        for &(name, (ti, pi), (to, po), f, p) in MITSUBA {
+            let b = case(name);
+            let (wi, wo) = (dir(ti, pi), dir(to, po));
+            let (v, q) = (b.eval(&CTX, wi, wo), b.pdf(&CTX, wi, wo));
+            let f = Vec3::from(f);
+            assert!((v - f).abs().max_element() <= 2e-4 * f.max_element() + 1e-7, "{name} {ti},{to}: eval {v:?} vs Mitsuba {f:?}");
+            assert!((q - p).abs() <= 2e-4 * p + 1e-7, "{name} {ti},{to}: pdf {q} vs Mitsuba {p}");
+        }
+    }
+
+    fn chi2_block(name: &str, thetas: &[f32]) {
+        let level = sidak_alpha(0.01, N_CHI2);
+        let b = case(name);
+        for (k, &theta) in thetas.iter().enumerate() {
+            let wi = dir(theta, 0.0);
+            let r = chi2_sphere(|u1, u2| b.sample(&CTX, wi, u1, u2).map(|s| s.wo), |wo| b.pdf(&CTX, wi, wo), (48, 144), 300_000, 7000 + 10 * k as u64 + name.len() as u64);
+            assert!(r.passes(level), "principled {name} θi={theta}: {r}");
+            eprintln!("principled {name} θi={theta}: p = {:.4} (level {level:.2e})", r.p_value);
+        }
+    }
+
+    #[test]
+    fn render_bsdf_principled_chi2_metallic() {
+        chi2_block("metallic", &[10.0, 45.0, 80.0]);
+    }
+
+    #[test]
+    fn render_bsdf_principled_chi2_clearcoat() {
+        chi2_block("clearcoat", &[10.0, 45.0, 80.0]);
+    }
+
+    #[test]
+    fn render_bsdf_principled_chi2_anisotropic() {
+        chi2_block("aniso", &[10.0, 45.0, 80.0]);
+    }
+
+    #[test]
+    fn render_bsdf_principled_chi2_transmissive() {
+        chi2_block("trans", &[10.0, 45.0, 80.0, 110.0, 160.0]);
+    }
+
+    #[test]
+    fn render_bsdf_principled_sample_weight_is_eval_over_pdf() {
+        for name in ["metallic", "clearcoat", "aniso", "trans"] {
+            let b = case(name);
+            for theta in [5.0, 40.0, 75.0, 89.0, 100.0, 150.0] {
+                let wi = dir(theta, 25.0);
+                let n = check_weights(
+                    |u1, u2| b.sample(&CTX, wi, u1, u2).map(|s| Drawn { wo: s.wo, pdf: s.pdf, weight: s.weight }),
+                    |wo| b.eval(&CTX, wi, wo),
+                    |wo| b.pdf(&CTX, wi, wo),
+                    20_000,
+                    11,
+                );
+                // from inside, only the transmissive case scatters
+                assert_eq!(n == 0, theta > 90.0 && name != "trans", "{name} θi={theta}: {n} draws");
+            }
+        }
+    }
+
+    /// White furnace, no gain: a white metal (F = 1, single-scattering GGX) and a white
+    /// clear dielectric (its energy F + (1 − F): the transmitted weight times η_it², which
+    /// undoes the radiance's 1/η_it², from either side) return at most 1 within 5 standard
+    /// errors (and not much less: single scattering loses little at roughness 0.5).
+    #[test]
+    fn render_bsdf_principled_white_furnace_no_gain() {
+        let mut metal = Principled::new();
+        (metal.base_color, metal.metallic) = (Color::Constant(Vec3::ONE), on(1.0));
+        let mut glass = Principled::new();
+        (glass.base_color, glass.spec_trans, glass.eta) = (Color::Constant(Vec3::ONE), on(1.0), 1.5);
+        for (what, b, thetas) in [("metal", metal, &[0.0, 45.0, 80.0][..]), ("glass", glass, &[0.0, 45.0, 80.0, 100.0, 135.0, 180.0][..])] {
+            for &theta in thetas {
+                let wi = dir(theta, 0.0);
+                let e = albedo(|u1, u2| b.sample(&CTX, wi, u1, u2).map(|s| s.weight * s.eta * s.eta), 200_000, 13);
+                eprintln!("principled {what} θi={theta}: albedo {:.5} ± {:.5}", e.mean(), e.std_error());
+                assert!(e.mean() - 5.0 * e.std_error() <= 1.0, "{what} θi={theta}: albedo {} ± {}", e.mean(), e.std_error());
+                assert!(e.mean() > 0.5, "{what} θi={theta}: albedo {}", e.mean());
+            }
+        }
+    }
+}

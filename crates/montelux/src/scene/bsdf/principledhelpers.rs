@@ -222,3 +222,157 @@ pub fn sheen_colour(base_color: Vec3, sheen_tint: Option<f32>) -> Vec3 {
         None => Vec3::ONE,
     }
 }
+
+/// The tests' harness of both principled BSDFs: the chi-square of a sampler against its pdf
+/// on the whole sphere, the sample weight, and the white furnace.
+#[cfg(test)]
+pub mod test_support {
+    use std::cell::RefCell;
+    use std::collections::HashMap;
+
+    use glam::{DVec2, DVec3, Vec2, Vec3};
+
+    use crate::mc::chi2::{test_sphere_sampler, Chi2Result};
+    use crate::mc::estimate::Estimate;
+    use crate::mc::rng::Pcg32;
+
+    /// The direction at (θ, φ) in degrees.
+    pub fn dir(theta_deg: f32, phi_deg: f32) -> Vec3 {
+        let (t, p) = (theta_deg.to_radians(), phi_deg.to_radians());
+        Vec3::new(t.sin() * p.cos(), t.sin() * p.sin(), t.cos())
+    }
+
+    /// ∫∫ f over a rectangle of the (cos θ, φ) chart, split in four while a 3×3 probe
+    /// lattice (inset by 10⁻³ of the piece) is partly zero, down to 4⁻⁸ of the cell; fully
+    /// supported pieces by 4×4 Gauss–Legendre (on each quarter at the two coarsest levels).
+    fn adaptive_integral(f: &impl Fn(f64, f64) -> f64, (z0, z1): (f64, f64), (p0, p1): (f64, f64), depth: u32) -> f64 {
+        const GL_X: [f64; 4] = [-0.8611363115940526, -0.3399810435848563, 0.3399810435848563, 0.8611363115940526];
+        const GL_W: [f64; 4] = [0.3478548451374538, 0.6521451548625461, 0.6521451548625461, 0.3478548451374538];
+        let gl = |(z0, z1): (f64, f64), (p0, p1): (f64, f64)| {
+            let (zm, pm) = (0.5 * (z0 + z1), 0.5 * (p0 + p1));
+            let mut sum = 0.0;
+            for (x, wx) in GL_X.iter().zip(GL_W) {
+                for (y, wy) in GL_X.iter().zip(GL_W) {
+                    sum += wx * wy * f(zm + 0.5 * (z1 - z0) * x, pm + 0.5 * (p1 - p0) * y);
+                }
+            }
+            sum * 0.25 * (z1 - z0) * (p1 - p0)
+        };
+        let (zm, pm) = (0.5 * (z0 + z1), 0.5 * (p0 + p1));
+        let inset = |a: f64, b: f64| [a + 1e-3 * (b - a), 0.5 * (a + b), b - 1e-3 * (b - a)];
+        let lattice = inset(z0, z1).map(|z| inset(p0, p1).map(|p| f(z, p)));
+        let nonzero = lattice.iter().flatten().filter(|v| **v > 0.0).count();
+        if nonzero == 0 && depth > 0 {
+            0.0
+        } else if nonzero == 9 && depth > 0 {
+            if depth <= 1 {
+                gl((z0, zm), (p0, pm)) + gl((zm, z1), (p0, pm)) + gl((z0, zm), (pm, p1)) + gl((zm, z1), (pm, p1))
+            } else {
+                gl((z0, z1), (p0, p1))
+            }
+        } else if depth >= 8 {
+            lattice.iter().flatten().sum::<f64>() / 9.0 * (z1 - z0) * (p1 - p0)
+        } else {
+            adaptive_integral(f, (z0, zm), (p0, pm), depth + 1)
+                + adaptive_integral(f, (zm, z1), (p0, pm), depth + 1)
+                + adaptive_integral(f, (z0, zm), (pm, p1), depth + 1)
+                + adaptive_integral(f, (zm, z1), (pm, p1), depth + 1)
+        }
+    }
+
+    /// Chi-square of `sample(u1, u2)` (u1 from a second generator; `None` to the overflow
+    /// cell, expected N(1 − ∫pdf)) against `pdf` over the whole sphere, for wi in the
+    /// xz-plane. As roughdielectric.rs's test does: the sphere is rotated by
+    /// R(x, y, z) = (x, z, −y) so that the plane of incidence (both lobes' peaks) lies on
+    /// the chart's equator and the horizon on the cell edges φ = 0, π; a cell where the pdf
+    /// has a support edge (the horizon's cut-offs, the macro/micro-surface tests) is
+    /// integrated adaptively and its nodes return that cell mean.
+    pub fn chi2_sphere(
+        sample: impl Fn(f32, Vec2) -> Option<Vec3>,
+        pdf: impl Fn(Vec3) -> f32,
+        res: (usize, usize),
+        n: usize,
+        seed: u64,
+    ) -> Chi2Result {
+        let rot = |w: DVec3| DVec3::new(w.x, w.z, -w.y);
+        let unrot = |v: DVec3| DVec3::new(v.x, -v.z, v.y);
+        let rng = RefCell::new(Pcg32::new(seed, 77));
+        let pdf_chart = |z: f64, phi: f64| {
+            let r = (1.0 - z * z).max(0.0).sqrt();
+            pdf(unrot(DVec3::new(r * phi.cos(), r * phi.sin(), z)).as_vec3()) as f64
+        };
+        let tau = std::f64::consts::TAU;
+        let (dz, dphi) = (2.0 / res.0 as f64, tau / res.1 as f64);
+        let cells: RefCell<HashMap<(usize, usize), Option<f64>>> = RefCell::new(HashMap::new());
+        let cell_value = |i: usize, j: usize| -> Option<f64> {
+            let (z0, phi0) = (-1.0 + i as f64 * dz, j as f64 * dphi);
+            let mut probes = (0..25).map(|k| (((k % 5) as f64 + 0.5) / 5.0, ((k / 5) as f64 + 0.5) / 5.0)).collect::<Vec<_>>();
+            for k in 0..=8 {
+                let t = (1e-3 + k as f64 / 8.0).min(1.0 - 1e-3);
+                probes.extend([(t, 1e-3), (t, 1.0 - 1e-3), (1e-3, t), (1.0 - 1e-3, t)]);
+            }
+            let nonzero = probes.iter().filter(|&&(a, c)| pdf_chart(z0 + a * dz, phi0 + c * dphi) > 0.0).count();
+            (nonzero > 0 && nonzero < probes.len()).then(|| adaptive_integral(&pdf_chart, (z0, z0 + dz), (phi0, phi0 + dphi), 0) / (dz * dphi))
+        };
+        test_sphere_sampler(
+            |u: DVec2| {
+                let u1 = rng.borrow_mut().next_f32();
+                match sample(u1, u.as_vec2()) {
+                    Some(wo) => rot(wo.as_dvec3().normalize()),
+                    None => DVec3::ZERO,
+                }
+            },
+            |v: DVec3| {
+                let mut phi = v.y.atan2(v.x);
+                if phi < 0.0 {
+                    phi += tau;
+                }
+                let i = (((v.z + 1.0) / dz) as usize).min(res.0 - 1);
+                let j = ((phi / dphi) as usize).min(res.1 - 1);
+                let cached = *cells.borrow_mut().entry((i, j)).or_insert_with(|| cell_value(i, j));
+                cached.unwrap_or_else(|| pdf_chart(v.z, phi))
+            },
+            res,
+            n,
+            seed,
+        )
+    }
+
+    /// A sampled direction with its pdf and weight, to compare with `pdf` and `eval`.
+    pub struct Drawn {
+        pub wo: Vec3,
+        pub pdf: f32,
+        pub weight: Vec3,
+    }
+
+    /// For `n` draws: the weight is eval/pdf and the pdf is `pdf(wo)` (relative 10⁻⁴);
+    /// returns how many draws succeeded.
+    pub fn check_weights(sample: impl Fn(f32, Vec2) -> Option<Drawn>, eval: impl Fn(Vec3) -> Vec3, pdf: impl Fn(Vec3) -> f32, n: usize, seed: u64) -> usize {
+        let mut rng = Pcg32::new(seed, 3);
+        let mut ok = 0;
+        for _ in 0..n {
+            let (u1, u2) = (rng.next_f32(), Vec2::new(rng.next_f32(), rng.next_f32()));
+            let Some(s) = sample(u1, u2) else { continue };
+            let p = pdf(s.wo);
+            assert!((s.pdf - p).abs() <= 1e-4 * p.abs(), "pdf {} vs {p} at {:?}", s.pdf, s.wo);
+            let want = eval(s.wo) / p;
+            let tol = 1e-4 * want.abs().max_element().max(1e-6);
+            assert!((s.weight - want).abs().max_element() <= tol, "weight {:?} vs eval/pdf {want:?} at {:?}", s.weight, s.wo);
+            assert!(s.weight.is_finite() && s.weight.min_element() >= 0.0, "{:?}", s.weight);
+            ok += 1;
+        }
+        ok
+    }
+
+    /// The white furnace: the mean over `n` draws of the sampled weight's largest channel
+    /// (failed draws count 0), with its standard error.
+    pub fn albedo(sample: impl Fn(f32, Vec2) -> Option<Vec3>, n: usize, seed: u64) -> Estimate {
+        let mut rng = Pcg32::new(seed, 5);
+        let mut e = Estimate::default();
+        for _ in 0..n {
+            let (u1, u2) = (rng.next_f32(), Vec2::new(rng.next_f32(), rng.next_f32()));
+            e.add(sample(u1, u2).map_or(0.0, |w| w.max_element() as f64));
+        }
+        e
+    }
+}
