@@ -68,14 +68,12 @@ pub fn schlick_r0_eta(eta: f32) -> f32 {
     r * r
 }
 
-/// Mitsuba's `mulsign`: v, negated where s has its sign bit set.
+/// Mitsuba's `mulsign`: v, negated where s has its sign bit set (the sign bit of s XORed
+/// into each component).
 #[inline]
 pub fn mulsign(v: Vec3, s: f32) -> Vec3 {
-    if s.is_sign_negative() {
-        -v
-    } else {
-        v
-    }
+    let sign = s.to_bits() & 0x8000_0000;
+    Vec3::from_array(v.to_array().map(|c| f32::from_bits(c.to_bits() ^ sign)))
 }
 
 /// Mitsuba's `mac_mic_compatibility`.
@@ -357,7 +355,7 @@ pub mod test_support {
             assert!((s.pdf - p).abs() <= 1e-4 * p.abs(), "pdf {} vs {p} at {:?}", s.pdf, s.wo);
             let want = eval(s.wo) / p;
             let tol = 1e-4 * want.abs().max_element().max(1e-6);
-            assert!((s.weight - want).abs().max_element() <= tol, "weight {:?} vs eval/pdf {want:?} at {:?}", s.weight, s.wo);
+            assert!((s.weight - want).abs().max_element() <= tol, "weight {:?} vs eval/pdf {want:?} at {:?} (pdf {p}, sampled pdf {}, u = {u1}, {u2:?})", s.weight, s.wo, s.pdf);
             assert!(s.weight.is_finite() && s.weight.min_element() >= 0.0, "{:?}", s.weight);
             ok += 1;
         }

@@ -308,3 +308,130 @@ pub fn from_properties(props: &Properties, cx: &mut dyn BuildContext) -> SceneRe
         }))
     })())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::principledhelpers::test_support::{albedo, check_weights, chi2_sphere, dir, Drawn};
+    use super::*;
+    use crate::mc::chi2::sidak_alpha;
+
+    const CTX: SurfaceContext<'static> = SurfaceContext::new(Vec2::new(0.3, 0.7), &[]);
+    /// Chi-square tests in this file: 2 cases × 5 angles.
+    const N_CHI2: usize = 2 * 5;
+
+    fn on(v: f32) -> Option<Scalar> {
+        Some(Scalar::Constant(v))
+    }
+
+    /// The parameter sets of the tests (the same as the Mitsuba dictionaries of `MITSUBA`).
+    fn case(name: &str) -> PrincipledThin {
+        let mut p = PrincipledThin::new();
+        match name {
+            "thin" => {
+                p.base_color = Color::Constant(Vec3::new(0.7, 0.1, 0.1));
+                p.roughness = Scalar::Constant(0.4);
+                p.eta = Scalar::Constant(1.33);
+                (p.spec_trans, p.diff_trans, p.sheen, p.spec_tint, p.flatness, p.anisotropic) = (on(0.5), on(0.6), on(0.4), on(0.3), on(0.2), on(0.3));
+            }
+            "thin2" => {
+                p.base_color = Color::Constant(Vec3::new(0.3, 0.6, 0.9));
+                p.roughness = Scalar::Constant(0.5);
+                (p.spec_trans, p.anisotropic, p.sheen, p.sheen_tint) = (on(0.8), on(0.5), on(0.3), on(0.6));
+            }
+            _ => unreachable!("{name}"),
+        }
+        p
+    }
+
+    /// f·cos θo and pdf from Mitsuba 3.9.1 (scalar_rgb, `bsdf.eval` / `bsdf.pdf`) for
+    /// (case, (θi, φi), (θo, φo)) in degrees.
+    #[rustfmt::skip]
+    const MITSUBA: &[(&str, (f32, f32), (f32, f32), [f32; 3], f32)] = &[
+        ("thin", (30.0, 0.0), (40.0, 180.0), [9.8463483e-02, 3.0355299e-02, 3.0355299e-02], 6.9746107e-01),
+        ("thin", (60.0, 20.0), (20.0, 230.0), [7.5533457e-02, 1.2566521e-02, 1.2566521e-02], 1.6477390e-01),
+        ("thin", (10.0, 0.0), (170.0, 30.0), [1.2269863e-01, 1.7528376e-02, 1.7528376e-02], 1.1246631e-01),
+        ("thin", (45.0, 0.0), (150.0, 170.0), [2.1704675e-01, 3.1006683e-02, 3.1006683e-02], 1.7889643e-01),
+        ("thin", (120.0, 0.0), (100.0, 180.0), [1.2333354e-01, 1.0215517e-01, 1.0215517e-01], 4.7199854e-01),
+        ("thin", (130.0, 10.0), (60.0, 200.0), [9.4085038e-02, 1.3440720e-02, 1.3440720e-02], 8.1672929e-02),
+        ("thin2", (30.0, 0.0), (40.0, 180.0), [5.8495086e-02, 7.3130183e-02, 8.7765284e-02], 5.6803089e-01),
+        ("thin2", (60.0, 20.0), (20.0, 230.0), [3.6506470e-02, 5.4522716e-02, 7.2538950e-02], 2.6568004e-01),
+        ("thin2", (10.0, 0.0), (170.0, 30.0), [2.4049720e-01, 4.8099440e-01, 7.2149152e-01], 4.1757640e-01),
+        ("thin2", (45.0, 0.0), (150.0, 170.0), [3.9858741e-01, 7.9717481e-01, 1.1957622e+00], 6.9596606e-01),
+        ("thin2", (120.0, 0.0), (100.0, 180.0), [1.3779013e-01, 1.4099787e-01, 1.4420561e-01], 6.2979716e-01),
+        ("thin2", (130.0, 10.0), (60.0, 200.0), [1.1731844e-01, 2.3463689e-01, 3.5195532e-01], 2.1245754e-01),
+    ];
+
+    #[test]
+    fn render_bsdf_principledthin_matches_mitsuba_values() {
+        for &(name, (ti, pi), (to, po), f, p) in MITSUBA {
+            let b = case(name);
+            let (wi, wo) = (dir(ti, pi), dir(to, po));
+            let (v, q) = (b.eval(&CTX, wi, wo), b.pdf(&CTX, wi, wo));
+            let f = Vec3::from(f);
+            assert!((v - f).abs().max_element() <= 2e-4 * f.max_element() + 1e-7, "{name} {ti},{to}: eval {v:?} vs Mitsuba {f:?}");
+            assert!((q - p).abs() <= 2e-4 * p + 1e-7, "{name} {ti},{to}: pdf {q} vs Mitsuba {p}");
+        }
+    }
+
+    fn chi2_block(name: &str) {
+        let level = sidak_alpha(0.01, N_CHI2);
+        let b = case(name);
+        for (k, theta) in [10.0, 45.0, 80.0, 120.0, 170.0].into_iter().enumerate() {
+            let wi = dir(theta, 0.0);
+            let r = chi2_sphere(|u1, u2| b.sample(&CTX, wi, u1, u2).map(|s| s.wo), |wo| b.pdf(&CTX, wi, wo), (48, 144), 300_000, 8000 + 10 * k as u64 + name.len() as u64);
+            assert!(r.passes(level), "principledthin {name} θi={theta}: {r}");
+            eprintln!("principledthin {name} θi={theta}: p = {:.4} (level {level:.2e})", r.p_value);
+        }
+    }
+
+    /// Specular and diffuse transmission, sheen, tint, flatness, anisotropy.
+    #[test]
+    fn render_bsdf_principledthin_chi2_diff_trans() {
+        chi2_block("thin");
+    }
+
+    /// Mostly specular (spec_trans 0.8), anisotropic, no diffuse transmission.
+    #[test]
+    fn render_bsdf_principledthin_chi2_spec_trans() {
+        chi2_block("thin2");
+    }
+
+    #[test]
+    fn render_bsdf_principledthin_sample_weight_is_eval_over_pdf() {
+        for name in ["thin", "thin2"] {
+            let b = case(name);
+            for theta in [5.0, 40.0, 75.0, 89.0, 100.0, 150.0] {
+                let wi = dir(theta, 25.0);
+                let n = check_weights(
+                    |u1, u2| b.sample(&CTX, wi, u1, u2).map(|s| Drawn { wo: s.wo, pdf: s.pdf, weight: s.weight }),
+                    |wo| b.eval(&CTX, wi, wo),
+                    |wo| b.pdf(&CTX, wi, wo),
+                    20_000,
+                    17,
+                );
+                assert!(n > 10_000, "{name} θi={theta}: {n} draws");
+            }
+        }
+    }
+
+    /// White furnace, no gain, from both sides: a white sheet that transmits half diffusely
+    /// (diff_trans = 1, roughness 0: (1 − d)·∫(1 − Fi/2)(1 − Fo/2) cos/π + d ≤ 1), and a
+    /// white rough specular sheet whose transmission lobe has the reflection's roughness
+    /// (η = 1.35/0.65: ∫(F + (1 − F)) D G/(4 cos θi) ≤ 1).
+    #[test]
+    fn render_bsdf_principledthin_white_furnace_no_gain() {
+        let mut diffuse = PrincipledThin::new();
+        (diffuse.base_color, diffuse.roughness, diffuse.diff_trans) = (Color::Constant(Vec3::ONE), Scalar::Constant(0.0), on(1.0));
+        let mut sheet = PrincipledThin::new();
+        (sheet.base_color, sheet.spec_trans, sheet.eta) = (Color::Constant(Vec3::ONE), on(1.0), Scalar::Constant(1.35 / 0.65));
+        for (what, b) in [("diffuse", diffuse), ("specular", sheet)] {
+            for theta in [0.0, 45.0, 80.0, 135.0] {
+                let wi = dir(theta, 0.0);
+                let e = albedo(|u1, u2| b.sample(&CTX, wi, u1, u2).map(|s| s.weight), 200_000, 19);
+                eprintln!("principledthin {what} θi={theta}: albedo {:.5} ± {:.5}", e.mean(), e.std_error());
+                assert!(e.mean() - 5.0 * e.std_error() <= 1.0, "{what} θi={theta}: albedo {} ± {}", e.mean(), e.std_error());
+                assert!(e.mean() > 0.5, "{what} θi={theta}: albedo {}", e.mean());
+            }
+        }
+    }
+}
