@@ -171,15 +171,17 @@ fn missing_and_unsupported_scenes_are_refused() {
         <film type="hdrfilm"><integer name="width" value="8"/><integer name="height" value="8"/></film>
     </sensor>
     <emitter type="constant"/>
-    <shape type="sphere"><bsdf type="principled"/></shape>
+    <shape type="sphere"><bsdf type="roughplastic"><texture type="checkerboard" name="alpha"/></bsdf></shape>
 </scene>"#;
     std::fs::write(dir.join("shiny.xml"), xml).unwrap();
     let before = files(&dir);
     let o = montelux(&dir, &["render", "shiny.xml", "--spp", "1"]);
-    assert_refused(&o, &["shiny.xml", "principled", "not supported"], &dir, &before);
+    assert_refused(&o, &["shiny.xml", "roughplastic", "not supported"], &dir, &before);
 
     // an integrator we do not have: refused, unless another is asked for
-    let xml = xml.replace(r#"<bsdf type="principled"/>"#, r#"<bsdf type="diffuse"/>"#).replace("<sensor", r#"<integrator type="ptracer"/><sensor"#);
+    let xml = xml
+        .replace(r#"<bsdf type="roughplastic"><texture type="checkerboard" name="alpha"/></bsdf>"#, r#"<bsdf type="diffuse"/>"#)
+        .replace("<sensor", r#"<integrator type="ptracer"/><sensor"#);
     std::fs::write(dir.join("particles.xml"), xml).unwrap();
     let before = files(&dir);
     let o = montelux(&dir, &["render", "particles.xml", "--spp", "1"]);

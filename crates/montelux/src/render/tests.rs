@@ -205,9 +205,14 @@ fn render_target_error_renders_are_reproducible_whatever_the_timing() {
 
 #[test]
 fn render_unsupported_plugins_are_refused_by_name() {
-    let scene = load_string(&format!(r#"{SCENE_OPEN}<shape type="sphere"><bsdf type="principled"/></shape></scene>"#), Path::new("."), &[]).unwrap();
+    let scene = load_string(
+        &format!(r#"{SCENE_OPEN}<shape type="sphere"><bsdf type="roughplastic"><texture type="checkerboard" name="alpha"/></bsdf></shape></scene>"#),
+        Path::new("."),
+        &[],
+    )
+    .unwrap();
     let e = World::new(&scene).unwrap_err().to_string();
-    assert!(e.contains("principled") && e.contains("not supported yet"), "{e}");
+    assert!(e.contains("roughplastic") && e.contains("not supported yet"), "{e}");
     assert!(e.contains("defined at <string>:1"), "names the file and line: {e}");
     let scene = load_string(&format!(r#"{SCENE_OPEN}<emitter type="constant"/><emitter type="constant"/></scene>"#), Path::new("."), &[]).unwrap();
     let e = World::new(&scene).unwrap_err().to_string();

@@ -436,10 +436,14 @@ mod tests {
         p
     }
 
+    /// (case, (θi, φi), (θo, φo), f·cos θo, pdf).
+    type Reference = (&'static str, (f32, f32), (f32, f32), [f32; 3], f32);
+
     /// f·cos θo and pdf from Mitsuba 3.9.1 (scalar_rgb, `bsdf.eval` / `bsdf.pdf`) for
     /// (case, (θi, φi), (θo, φo)) in degrees.
     #[rustfmt::skip]
-    const MITSUBA: &[(&str, (f32, f32), (f32, f32), [f32; 3], f32)] = &[
+    #[allow(clippy::excessive_precision)] // Mitsuba's values as printed
+    const MITSUBA: &[Reference] = &[
         ("metallic", (30.0, 0.0), (40.0, 180.0), [4.6867737e-01, 1.8025675e+00, 2.4636233e-01], 2.3969128e+00),
         ("metallic", (60.0, 20.0), (20.0, 230.0), [2.6162712e-02, 1.0308988e-01, 1.3341518e-02], 1.1125755e-01),
         ("metallic", (10.0, 0.0), (170.0, 30.0), [0.0, 0.0, 0.0], 0.0),
@@ -475,7 +479,13 @@ mod tests {
         let b = case(name);
         for (k, &theta) in thetas.iter().enumerate() {
             let wi = dir(theta, 0.0);
-            let r = chi2_sphere(|u1, u2| b.sample(&CTX, wi, u1, u2).map(|s| s.wo), |wo| b.pdf(&CTX, wi, wo), (48, 144), 300_000, 7000 + 10 * k as u64 + name.len() as u64);
+            let r = chi2_sphere(
+                |u1, u2| b.sample(&CTX, wi, u1, u2).map(|s| s.wo),
+                |wo| b.pdf(&CTX, wi, wo),
+                (48, 144),
+                300_000,
+                7000 + 10 * k as u64 + name.len() as u64,
+            );
             assert!(r.passes(level), "principled {name} θi={theta}: {r}");
             eprintln!("principled {name} θi={theta}: p = {:.4} (level {level:.2e})", r.p_value);
         }

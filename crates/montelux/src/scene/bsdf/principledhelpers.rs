@@ -285,13 +285,7 @@ pub mod test_support {
     /// the chart's equator and the horizon on the cell edges φ = 0, π; a cell where the pdf
     /// has a support edge (the horizon's cut-offs, the macro/micro-surface tests) is
     /// integrated adaptively and its nodes return that cell mean.
-    pub fn chi2_sphere(
-        sample: impl Fn(f32, Vec2) -> Option<Vec3>,
-        pdf: impl Fn(Vec3) -> f32,
-        res: (usize, usize),
-        n: usize,
-        seed: u64,
-    ) -> Chi2Result {
+    pub fn chi2_sphere(sample: impl Fn(f32, Vec2) -> Option<Vec3>, pdf: impl Fn(Vec3) -> f32, res: (usize, usize), n: usize, seed: u64) -> Chi2Result {
         let rot = |w: DVec3| DVec3::new(w.x, w.z, -w.y);
         let unrot = |v: DVec3| DVec3::new(v.x, -v.z, v.y);
         let rng = RefCell::new(Pcg32::new(seed, 77));
@@ -355,7 +349,13 @@ pub mod test_support {
             assert!((s.pdf - p).abs() <= 1e-4 * p.abs(), "pdf {} vs {p} at {:?}", s.pdf, s.wo);
             let want = eval(s.wo) / p;
             let tol = 1e-4 * want.abs().max_element().max(1e-6);
-            assert!((s.weight - want).abs().max_element() <= tol, "weight {:?} vs eval/pdf {want:?} at {:?} (pdf {p}, sampled pdf {}, u = {u1}, {u2:?})", s.weight, s.wo, s.pdf);
+            assert!(
+                (s.weight - want).abs().max_element() <= tol,
+                "weight {:?} vs eval/pdf {want:?} at {:?} (pdf {p}, sampled pdf {}, u = {u1}, {u2:?})",
+                s.weight,
+                s.wo,
+                s.pdf
+            );
             assert!(s.weight.is_finite() && s.weight.min_element() >= 0.0, "{:?}", s.weight);
             ok += 1;
         }

@@ -343,10 +343,14 @@ mod tests {
         p
     }
 
+    /// (case, (θi, φi), (θo, φo), f·cos θo, pdf).
+    type Reference = (&'static str, (f32, f32), (f32, f32), [f32; 3], f32);
+
     /// f·cos θo and pdf from Mitsuba 3.9.1 (scalar_rgb, `bsdf.eval` / `bsdf.pdf`) for
     /// (case, (θi, φi), (θo, φo)) in degrees.
     #[rustfmt::skip]
-    const MITSUBA: &[(&str, (f32, f32), (f32, f32), [f32; 3], f32)] = &[
+    #[allow(clippy::excessive_precision)] // Mitsuba's values as printed
+    const MITSUBA: &[Reference] = &[
         ("thin", (30.0, 0.0), (40.0, 180.0), [9.8463483e-02, 3.0355299e-02, 3.0355299e-02], 6.9746107e-01),
         ("thin", (60.0, 20.0), (20.0, 230.0), [7.5533457e-02, 1.2566521e-02, 1.2566521e-02], 1.6477390e-01),
         ("thin", (10.0, 0.0), (170.0, 30.0), [1.2269863e-01, 1.7528376e-02, 1.7528376e-02], 1.1246631e-01),
@@ -378,7 +382,13 @@ mod tests {
         let b = case(name);
         for (k, theta) in [10.0, 45.0, 80.0, 120.0, 170.0].into_iter().enumerate() {
             let wi = dir(theta, 0.0);
-            let r = chi2_sphere(|u1, u2| b.sample(&CTX, wi, u1, u2).map(|s| s.wo), |wo| b.pdf(&CTX, wi, wo), (48, 144), 300_000, 8000 + 10 * k as u64 + name.len() as u64);
+            let r = chi2_sphere(
+                |u1, u2| b.sample(&CTX, wi, u1, u2).map(|s| s.wo),
+                |wo| b.pdf(&CTX, wi, wo),
+                (48, 144),
+                300_000,
+                8000 + 10 * k as u64 + name.len() as u64,
+            );
             assert!(r.passes(level), "principledthin {name} θi={theta}: {r}");
             eprintln!("principledthin {name} θi={theta}: p = {:.4} (level {level:.2e})", r.p_value);
         }

@@ -363,9 +363,10 @@ fn every_bsdf() {
     assert!(matches!(find("thindielectric"), Ok(Material::ThinDielectric(d)) if d.eta == 1.5046 / 1.000277));
     assert!(matches!(find("plastic"), Ok(Material::Plastic(p)) if p.nonlinear && p.eta == 1.49 / 1.000277));
     assert!(matches!(find("roughdielectric"), Ok(Material::RoughDielectric(r)) if r.kind == MicrofacetType::Beckmann && r.alpha_u == Scalar::Constant(0.2)));
-    // read and checked, not evaluated yet (a render using them is refused, naming the shape)
-    assert_eq!(find("principled"), Err("bsdf \"principled\"".to_string()));
-    assert_eq!(find("principledthin"), Err("bsdf \"principledthin\"".to_string()));
+    assert!(matches!(find("principled"), Ok(Material::Principled(p)) if p.metallic == Some(Scalar::Constant(0.7)) && p.clearcoat.is_none()));
+    assert!(
+        matches!(find("principledthin"), Ok(Material::PrincipledThin(p)) if p.eta == Scalar::Constant(1.33) && p.diff_trans == Some(Scalar::Constant(0.4)))
+    );
     for (bad, want) in [
         (r#"<bsdf type="conductor"><string name="material" value="Unobtainium"/></bsdf>"#, "Unobtainium"),
         (r#"<bsdf type="dielectric"><string name="int_ior" value="glass?"/></bsdf>"#, "glass?"),
