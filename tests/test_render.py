@@ -321,14 +321,18 @@ SCENE = """<scene version="3.0.0">
 
 def test_unsupported_plugins_raise_value_error(tmp_path):
     path = tmp_path / "metal.xml"
-    path.write_text(SCENE.format(integrator="path", bsdf="principled"))
+    # a textured roughplastic alpha: read, not evaluated yet
+    textured = '<bsdf type="roughplastic"><texture type="checkerboard" name="alpha"/></bsdf>'
+    path.write_text(
+        SCENE.format(integrator="path", bsdf="roughplastic").replace('<bsdf type="roughplastic"/>', textured)
+    )
     s = ml.load_scene(path)
     for call in (
         lambda: ml.render(s, spp=1),
         lambda: s.irradiance([0, 0, 2], [0, 0, 1]),
         lambda: s.radiance([0, 0, 5], [0, 0, -1]),
     ):
-        with pytest.raises(ValueError, match=r"metal.xml.*principled.*not supported yet"):
+        with pytest.raises(ValueError, match=r"metal.xml.*roughplastic.*not supported yet"):
             call()
     # ray queries do not need the renderer
     assert s.intersect([[0, 0, 5]], [[0, 0, -1]])["t"][0] == pytest.approx(4.0)
