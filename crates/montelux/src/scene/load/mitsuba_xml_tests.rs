@@ -375,6 +375,11 @@ fn every_bsdf() {
         (r#"<bsdf type="diffuse"><string name="reflectance" value="red"/></bsdf>"#, "must be"),
         (r#"<bsdf type="mask"/>"#, "nested bsdf"),
         (r#"<bsdf type="hair"/>"#, "hair"),
+        (r#"<bsdf type="principled"><float name="eta" value="1.5"/><float name="specular" value="0.5"/></bsdf>"#, "either eta or specular"),
+        (r#"<bsdf type="principled"><float name="clearcoat_glos" value="0.5"/></bsdf>"#, "clearcoat_glos"),
+        (r#"<bsdf type="principled"><float name="diff_trans" value="0.5"/></bsdf>"#, "diff_trans"),
+        (r#"<bsdf type="principledthin"><float name="clearcoat" value="0.5"/></bsdf>"#, "clearcoat"),
+        (r#"<bsdf type="principledthin"><string name="sheen" value="lots"/></bsdf>"#, "sheen"),
     ] {
         let e = err(bad);
         assert!(e.contains(want) && e.contains("<string>:1"), "{e}");
