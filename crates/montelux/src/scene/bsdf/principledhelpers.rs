@@ -240,44 +240,6 @@ pub mod test_support {
         Vec3::new(t.sin() * p.cos(), t.sin() * p.sin(), t.cos())
     }
 
-    /// ∫∫ f over a rectangle of the (cos θ, φ) chart, split in four while a 3×3 probe
-    /// lattice (inset by 10⁻³ of the piece) is partly zero, down to 4⁻⁸ of the cell; fully
-    /// supported pieces by 4×4 Gauss–Legendre (on each quarter at the two coarsest levels).
-    fn adaptive_integral(f: &impl Fn(f64, f64) -> f64, (z0, z1): (f64, f64), (p0, p1): (f64, f64), depth: u32) -> f64 {
-        const GL_X: [f64; 4] = [-0.8611363115940526, -0.3399810435848563, 0.3399810435848563, 0.8611363115940526];
-        const GL_W: [f64; 4] = [0.3478548451374538, 0.6521451548625461, 0.6521451548625461, 0.3478548451374538];
-        let gl = |(z0, z1): (f64, f64), (p0, p1): (f64, f64)| {
-            let (zm, pm) = (0.5 * (z0 + z1), 0.5 * (p0 + p1));
-            let mut sum = 0.0;
-            for (x, wx) in GL_X.iter().zip(GL_W) {
-                for (y, wy) in GL_X.iter().zip(GL_W) {
-                    sum += wx * wy * f(zm + 0.5 * (z1 - z0) * x, pm + 0.5 * (p1 - p0) * y);
-                }
-            }
-            sum * 0.25 * (z1 - z0) * (p1 - p0)
-        };
-        let (zm, pm) = (0.5 * (z0 + z1), 0.5 * (p0 + p1));
-        let inset = |a: f64, b: f64| [a + 1e-3 * (b - a), 0.5 * (a + b), b - 1e-3 * (b - a)];
-        let lattice = inset(z0, z1).map(|z| inset(p0, p1).map(|p| f(z, p)));
-        let nonzero = lattice.iter().flatten().filter(|v| **v > 0.0).count();
-        if nonzero == 0 && depth > 0 {
-            0.0
-        } else if nonzero == 9 && depth > 0 {
-            if depth <= 1 {
-                gl((z0, zm), (p0, pm)) + gl((zm, z1), (p0, pm)) + gl((z0, zm), (pm, p1)) + gl((zm, z1), (pm, p1))
-            } else {
-                gl((z0, z1), (p0, p1))
-            }
-        } else if depth >= 8 {
-            lattice.iter().flatten().sum::<f64>() / 9.0 * (z1 - z0) * (p1 - p0)
-        } else {
-            adaptive_integral(f, (z0, zm), (p0, pm), depth + 1)
-                + adaptive_integral(f, (zm, z1), (p0, pm), depth + 1)
-                + adaptive_integral(f, (z0, zm), (pm, p1), depth + 1)
-                + adaptive_integral(f, (zm, z1), (pm, p1), depth + 1)
-        }
-    }
-
     /// Chi-square of `sample(u1, u2)` (u1 from a second generator; `None` to the overflow
     /// cell, expected N(1 − ∫pdf)) against `pdf` over the whole sphere, for wi in the
     /// xz-plane. As roughdielectric.rs's test does: the sphere is rotated by
@@ -304,7 +266,8 @@ pub mod test_support {
                 probes.extend([(t, 1e-3), (t, 1.0 - 1e-3), (1e-3, t), (1.0 - 1e-3, t)]);
             }
             let nonzero = probes.iter().filter(|&&(a, c)| pdf_chart(z0 + a * dz, phi0 + c * dphi) > 0.0).count();
-            (nonzero > 0 && nonzero < probes.len()).then(|| adaptive_integral(&pdf_chart, (z0, z0 + dz), (phi0, phi0 + dphi), 0) / (dz * dphi))
+            (nonzero > 0 && nonzero < probes.len())
+                .then(|| crate::scene::bsdf::roughdielectric::tests::adaptive_integral(&pdf_chart, (z0, z0 + dz), (phi0, phi0 + dphi), 0) / (dz * dphi))
         };
         test_sphere_sampler(
             |u: DVec2| {

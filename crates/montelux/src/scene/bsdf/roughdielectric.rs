@@ -216,7 +216,7 @@ pub fn from_properties(props: &Properties, cx: &mut dyn BuildContext) -> SceneRe
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use std::cell::RefCell;
     use std::collections::HashMap;
 
@@ -272,7 +272,7 @@ mod tests {
     /// centre) is partly zero, down to 1/256 of the cell; fully supported pieces get
     /// Gauss–Legendre (2×4 nodes a side, as the harness, for the two coarsest levels; 4
     /// after), the finest mixed ones the probe mean.
-    pub(super) fn adaptive_integral(f: &impl Fn(f64, f64) -> f64, (z0, z1): (f64, f64), (p0, p1): (f64, f64), depth: u32) -> f64 {
+    pub(crate) fn adaptive_integral(f: &impl Fn(f64, f64) -> f64, (z0, z1): (f64, f64), (p0, p1): (f64, f64), depth: u32) -> f64 {
         const GL_X: [f64; 4] = [-0.8611363115940526, -0.3399810435848563, 0.3399810435848563, 0.8611363115940526];
         const GL_W: [f64; 4] = [0.3478548451374538, 0.6521451548625461, 0.6521451548625461, 0.3478548451374538];
         let gl = |(z0, z1): (f64, f64), (p0, p1): (f64, f64)| {
