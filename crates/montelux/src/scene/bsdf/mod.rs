@@ -12,6 +12,7 @@ pub mod ior;
 pub mod microfacet;
 pub mod null;
 pub mod plastic;
+pub mod pplastic;
 pub mod principled;
 pub mod principledhelpers;
 pub mod principledthin;

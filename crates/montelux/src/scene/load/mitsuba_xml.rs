@@ -40,8 +40,8 @@
 //! | `<transform>` | `translate rotate scale matrix lookat` | matrix row-major, 16 or 9 values |
 //! | shapes | `obj ply serialized rectangle cube sphere disk cylinder shapegroup instance` | meshes transformed to world at load; instances flattened (see below) |
 //! | shapes | not: `sdfgrid`, `bsplinecurve`, `linearcurve`, `ellipsoids`, `heightfield`, `merge` | error naming the plugin |
-//! | bsdfs | `diffuse twosided conductor roughconductor dielectric thindielectric roughdielectric plastic roughplastic mask bumpmap normalmap blendbsdf null principled principledthin` | built by their plugins (scene/bsdf/); Mitsuba's defaults |
-//! | bsdfs | not: `hair`, `measured`, `pplastic`, `polarizer`, `retarder`, `circular`, `null`, … | error |
+//! | bsdfs | `diffuse twosided conductor roughconductor dielectric thindielectric roughdielectric plastic roughplastic mask bumpmap normalmap blendbsdf null principled principledthin pplastic measured` | built by their plugins (scene/bsdf/); Mitsuba's defaults |
+//! | bsdfs | not: `hair`, `polarizer`, `retarder`, `circular`, `null`, … | error |
 //! | textures | `bitmap` (PNG/JPEG/BMP/EXR/HDR/PFM via `image::read_texture`), `checkerboard`, `mesh_attribute`, `rawconstant` | `volume`: error |
 //! | emitters | `area` (on a shape), `point`, `spot`, `constant`, `envmap`, `directional` | `projector`, `sunsky`, `directionalarea`: error |
 //! | sensors | `perspective`, `thinlens`, `orthographic`, `batch` (of perspective and orthographic sensors), `radiancemeter`, `irradiancemeter` (nested in its `<shape>`) | `distant`: error; one sensor per scene |

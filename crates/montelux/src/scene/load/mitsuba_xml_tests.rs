@@ -325,7 +325,8 @@ fn every_bsdf() {
         <bsdf type="normalmap"><texture type="rawconstant" name="normalmap"><vector name="value" value="0.5, 0.5, 1"/></texture><ref id="d"/></bsdf>
         <bsdf type="blendbsdf"><float name="weight" value="0.25"/><ref id="d"/><bsdf type="conductor"/></bsdf>
         <bsdf type="principled"><rgb name="base_color" value="0.2 0.8 0.1"/><float name="metallic" value="0.7"/></bsdf>
-        <bsdf type="principledthin"><float name="eta" value="1.33"/><float name="diff_trans" value="0.4"/></bsdf>"#);
+        <bsdf type="principledthin"><float name="eta" value="1.33"/><float name="diff_trans" value="0.4"/></bsdf>
+        <bsdf type="pplastic"><string name="distribution" value="ggx"/><float name="alpha_u" value="0.2"/><float name="alpha_v" value="0.05"/><string name="int_ior" value="diamond"/><float name="ext_ior" value="1.2"/><rgb name="specular_reflectance" value="0.5"/><boolean name="sample_visible" value="false"/></bsdf>"#);
     let kinds: Vec<&str> = s.bsdfs.iter().map(|b| b.kind()).collect();
     for k in [
         "diffuse",
@@ -343,6 +344,7 @@ fn every_bsdf() {
         "blendbsdf",
         "principled",
         "principledthin",
+        "pplastic",
     ] {
         assert!(kinds.contains(&k), "{k} missing from {kinds:?}");
     }
@@ -367,8 +369,14 @@ fn every_bsdf() {
     assert!(
         matches!(find("principledthin"), Ok(Material::PrincipledThin(p)) if p.eta == Scalar::Constant(1.33) && p.diff_trans == Some(Scalar::Constant(0.4)))
     );
+    assert!(matches!(find("pplastic"), Ok(Material::PPlastic(p)) if p.eta == Scalar::Constant(2.419 / 1.2) && p.kind == MicrofacetType::Ggx
+        && (p.alpha_u, p.alpha_v) == (Scalar::Constant(0.2), Scalar::Constant(0.05)) && !p.sample_visible && (p.specular_sampling_weight - 0.5).abs() < 1e-6));
     for (bad, want) in [
         (r#"<bsdf type="conductor"><string name="material" value="Unobtainium"/></bsdf>"#, "Unobtainium"),
+        (r#"<bsdf type="pplastic"><float name="eta" value="1.5"/><float name="int_ior" value="1.4"/></bsdf>"#, "either eta or int_ior"),
+        (r#"<bsdf type="pplastic"><float name="int_ior" value="1.4"/><float name="ext_ior" value="1.4"/></bsdf>"#, "must differ"),
+        (r#"<bsdf type="pplastic"><float name="alpha_u" value="0.4"/></bsdf>"#, "alpha_u and alpha_v"),
+        (r#"<bsdf type="pplastic"><float name="nonlinear" value="1"/></bsdf>"#, "nonlinear"),
         (r#"<bsdf type="dielectric"><string name="int_ior" value="glass?"/></bsdf>"#, "glass?"),
         (r#"<bsdf type="roughconductor"><string name="distribution" value="phong"/></bsdf>"#, "phong"),
         (r#"<bsdf type="diffuse"><float name="reflectence" value="0.5"/></bsdf>"#, "reflectence"),
