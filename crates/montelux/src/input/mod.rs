@@ -4,6 +4,7 @@
 
 pub mod bounded;
 pub mod excerpt;
+pub mod tensor_file;
 
 pub use bounded::{read_bounded, read_text_bounded};
 pub use excerpt::{excerpt, excerpt_bytes};
