@@ -20,8 +20,9 @@ sums (Σ w·x, Σ w·x², Σ w: Mitsuba's splatting film, gaussian filter) are a
 before dividing, so the result is exactly one render of `--spp` samples per pixel.
 
 It also writes the scenes' assets (assets/tiles.png, holes.png, bumps.png, sky.exr, the
-mesh ico.obj and the volume grids smoke.vol, blocks.vol, smoke_rgb.vol, albedo.vol and
-weight.vol in Mitsuba's binary .vol format; all made with numpy, deterministic) when they
+mesh ico.obj, the volume grids smoke.vol, blocks.vol, smoke_rgb.vol, albedo.vol and
+weight.vol in Mitsuba's binary .vol format and the measured BRDF ggx_copper.bsdf (an RGL-format
+tensor file of an analytic GGX conductor, `measured_bsdf`); all made with numpy, deterministic) when they
 are missing, or always with --assets. The references depend on them: after rewriting one,
 rerender every scene that uses it.
 
@@ -66,7 +67,7 @@ XYZ_TO_SRGB = np.linalg.inv(SRGB_TO_XYZ)
 # total samples the Rust test renders of a scene (spp = test_samples / pixels), by name prefix;
 # refs.json records it where it differs from the default
 DEFAULT_TEST_SAMPLES = 32_000_000
-TEST_SAMPLES = {"media_": 8_000_000}
+TEST_SAMPLES = {"media_": 8_000_000, "pplastic": 8_000_000, "measured": 8_000_000}
 
 
 def samples_in_test(name):
@@ -296,6 +297,148 @@ def weight_vol():
     return vol_bytes(w[..., None], (0, 0, 0, 1, 1, 1))
 
 
+# ------------------------------------------------------------------------------ measured BSDF
+
+
+def tensor_file_bytes(fields):
+    """A Mitsuba tensor file (mi.tensor_io's format, data aligned to 8 bytes) of `fields`:
+    (name, numpy array) pairs."""
+    import struct
+
+    codes = {np.dtype(np.uint8): 1, np.dtype(np.float32): 10}
+    arrays = [(name, np.ascontiguousarray(a)) for name, a in fields]
+    header = b"tensor_file\0" + struct.pack("<BBI", 1, 0, len(arrays))
+    header_len = len(header) + sum(2 + len(n) + 2 + 1 + 8 + 8 * a.ndim for n, a in arrays)
+
+    def align(x):
+        return (x + 7) // 8 * 8
+
+    offset = align(header_len)
+    body = b""
+    for name, a in arrays:
+        label = name.encode("utf8")
+        header += struct.pack("<H", len(label)) + label + struct.pack("<HBQ", a.ndim, codes[a.dtype], offset)
+        header += struct.pack("<" + "Q" * a.ndim, *a.shape)
+        data = a.astype(a.dtype.newbyteorder("<")).tobytes()
+        body += data + b"\0" * (align(len(data)) - len(data))
+        offset += align(len(data))
+    header += b"\0" * (align(len(header)) - len(header))
+    return header + body
+
+
+class ContinuousWarp:
+    """One normalised slice of Mitsuba's Marginal2D<.., Continuous=true> (mc/marginal2d.rs),
+    enough to map a sample-space node s to the VNDF's u_m as Mitsuba's sample() does (f32
+    tables; arithmetic in float64, a sub-ulp difference that only moves where a table value sits)."""
+
+    def __init__(self, data):
+        self.h, self.w = data.shape
+        d = data.astype(np.float64)
+        cond = np.cumsum(0.5 / (self.w - 1) * (d[:, :-1] + d[:, 1:]), axis=1)
+        marg = np.cumsum(0.5 / (self.h - 1) * (cond[:-1, -1] + cond[1:, -1]))
+        norm = np.float32(1.0 / marg[-1])
+        self.cond = cond.astype(np.float32) * norm
+        self.marg = marg.astype(np.float32) * norm
+        self.data = data.astype(np.float32) * norm
+
+    @staticmethod
+    def segment(s, inv_width, v0, v1):
+        non_const = abs(v0 - v1) > 1e-4 * (v0 + v1)
+        divisor = v0 - v1 if non_const else v0 + v1
+        s *= 2.0 * inv_width
+        if non_const:
+            s = v0 - math.sqrt(max(0.0, v0 * v0 + s * (v1 - v0)))
+        return s / divisor if divisor != 0 else s
+
+    def sample(self, sx, sy):
+        eps = 5.9604645e-8
+        sx, sy = min(max(sx, eps), 1 - eps), min(max(sy, eps), 1 - eps)
+        row = int(np.searchsorted(self.marg, sy, side="left"))
+        row = min(row, self.h - 2)
+        if row > 0:
+            sy -= self.marg[row - 1]
+        r0, r1 = self.cond[row, -1], self.cond[row + 1, -1]
+        sy = self.segment(sy, self.h - 1, r0, r1)
+        sx *= (1 - sy) * r0 + sy * r1
+        c = (1 - sy) * self.cond[row] + sy * self.cond[row + 1]
+        col = min(int(np.searchsorted(c, sx, side="left")), self.w - 2)
+        if col > 0:
+            sx -= c[col - 1]
+        v = self.data
+        c0 = (1 - sy) * v[row, col] + sy * v[row + 1, col]
+        c1 = (1 - sy) * v[row, col + 1] + sy * v[row + 1, col + 1]
+        sx = self.segment(sx, self.w - 1, c0, c1)
+        return (col + sx) / (self.w - 1), (row + sy) / (self.h - 1)
+
+
+def measured_bsdf():
+    """A synthetic isotropic RGL-format measured BRDF (RGB version) of an analytic GGX
+    conductor: α = 0.3, Schlick Fresnel with F0 = (0.95, 0.64, 0.54) (copper-like), 9
+    incident elevations 0..80°, 24×24 tables, `jacobian` = 1, so that
+      f·cos θo = rgb(s) · D(h) / (4 σ(wi)),  rgb = F(wi·h) G₁(wo, h),
+    with s the VNDF warp's sample-space point of h. Fields as Mitsuba's measured.cpp reads
+    them: theta_i, phi_i (one value: isotropic), ndf and sigma (over u = (√(2θ/π),
+    (φ+π)/2π)), vndf [φi][θi][φ][θ] (D_wi(h)·dω/du, G₁(wi)(wi·h)D/cos θi · 2π²u sin θ),
+    luminance (Y of rgb on the sample space, plus 2 % of its mean so that sampling covers
+    the support), rgb [φi][θi][3][.][.], description, jacobian."""
+    alpha, f0, n, n_theta_i = 0.3, np.array([0.95, 0.64, 0.54]), 24, 9
+    u = np.linspace(0.0, 1.0, n)
+    theta = u * u * (np.pi / 2)  # u2theta along x (columns)
+    phi = (2 * u - 1) * np.pi  # u2phi along y (rows)
+    T, P = np.meshgrid(theta, phi)  # [row = φ][col = θ]
+    U = np.meshgrid(u, u)[0]
+
+    def ggx_d(cos_t):
+        c2 = cos_t * cos_t
+        return alpha**2 / (np.pi * (c2 * (alpha**2 - 1) + 1) ** 2)
+
+    def g1(cos_t):
+        c2 = np.clip(cos_t * cos_t, 1e-12, 1)
+        return 2.0 / (1.0 + np.sqrt(1.0 + alpha**2 * (1 - c2) / c2))
+
+    ndf = ggx_d(np.cos(T)).astype(np.float32)
+    sigma = (0.5 * (np.cos(T) + np.sqrt(np.cos(T) ** 2 + alpha**2 * np.sin(T) ** 2))).astype(np.float32)
+    theta_i = np.radians(np.linspace(0.0, 80.0, n_theta_i)).astype(np.float32)
+    vndf = np.zeros((1, n_theta_i, n, n), np.float32)
+    lum = np.zeros_like(vndf)
+    rgb = np.zeros((1, n_theta_i, 3, n, n), np.float32)
+    for k, ti in enumerate(theta_i.astype(np.float64)):
+        wi = np.array([np.sin(ti), 0.0, np.cos(ti)])
+        m = np.stack([np.cos(P) * np.sin(T), np.sin(P) * np.sin(T), np.cos(T)], axis=-1)
+        wim = np.maximum(m @ wi, 0.0)
+        v = g1(wi[2]) * wim * ggx_d(m[..., 2]) / wi[2] * 2 * np.pi**2 * U * np.sin(T)
+        vndf[0, k] = v
+        warp = ContinuousWarp(vndf[0, k])
+        for r in range(n):
+            for c in range(n):
+                # s = (x, y) = (u[c], u[r]); Mitsuba samples the VNDF at s after the luminance map
+                ux, uy = warp.sample(u[c], u[r])
+                tm, pm = ux * ux * np.pi / 2, (2 * uy - 1) * np.pi + 0.0  # φ_i = 0
+                h = np.array([np.cos(pm) * np.sin(tm), np.sin(pm) * np.sin(tm), np.cos(tm)])
+                c_ih = float(h @ wi)
+                wo = 2 * c_ih * h - wi
+                if wo[2] <= 0 or c_ih <= 0:
+                    continue
+                fres = f0 + (1 - f0) * (1 - c_ih) ** 5
+                rgb[0, k, :, r, c] = fres * g1(wo[2])
+        y = 0.2126 * rgb[0, k, 0] + 0.7152 * rgb[0, k, 1] + 0.0722 * rgb[0, k, 2]
+        lum[0, k] = y + 0.02 * y.mean()
+    desc = np.frombuffer(b"synthetic GGX copper, alpha 0.3 (montelux scripts/make_references.py)", np.uint8)
+    return tensor_file_bytes(
+        [
+            ("description", desc),
+            ("phi_i", np.zeros(1, np.float32)),
+            ("theta_i", theta_i),
+            ("ndf", ndf),
+            ("sigma", sigma),
+            ("vndf", vndf),
+            ("luminance", lum),
+            ("rgb", rgb),
+            ("jacobian", np.ones(1, np.uint8)),
+        ]
+    )
+
+
 def make_assets(force):
     import mitsuba as mi
 
@@ -312,6 +455,7 @@ def make_assets(force):
         ("smoke_rgb.vol", smoke_rgb_vol),
         ("albedo.vol", albedo_vol),
         ("weight.vol", weight_vol),
+        ("ggx_copper.bsdf", measured_bsdf),
     ):
         path = os.path.join(ASSETS, name)
         if os.path.exists(path) and not force:
@@ -320,7 +464,7 @@ def make_assets(force):
         if name.endswith(".obj"):
             with open(path, "w") as fh:
                 fh.write(arr)
-        elif name.endswith(".vol"):
+        elif name.endswith(".vol") or name.endswith(".bsdf"):
             with open(path, "wb") as fh:
                 fh.write(arr)
         elif name.endswith(".png"):

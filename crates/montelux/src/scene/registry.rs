@@ -12,7 +12,7 @@ use glam::{Vec2, Vec3};
 
 use super::bsdf::nested::BsdfContext;
 use super::bsdf::types::{Bsdf, BsdfSample, MaterialContext};
-use super::bsdf::{blend, bumpmap, conductor, dielectric, diffuse, mask, normalmap, null, plastic, pplastic, principled, principledthin};
+use super::bsdf::{blend, bumpmap, conductor, dielectric, diffuse, mask, measured, normalmap, null, plastic, pplastic, principled, principledthin};
 use super::bsdf::{roughconductor, roughdielectric, roughplastic, thindielectric, twosided};
 use super::emitters::types::{Emission, LightContext, LightSample};
 use super::emitters::{area, constant, directional, envmap, point, spot};
@@ -149,6 +149,7 @@ bsdf_registry! {
     "principled" => Principled(Box<principled::Principled>, principled::from_properties),
     "principledthin" => PrincipledThin(Box<principledthin::PrincipledThin>, principledthin::from_properties),
     "pplastic" => PPlastic(pplastic::PPlastic, pplastic::from_properties),
+    "measured" => Measured(Box<measured::Measured>, measured::from_properties),
     refused:
 }
 

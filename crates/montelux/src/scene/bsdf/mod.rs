@@ -9,6 +9,7 @@ pub mod dielectric;
 pub mod diffuse;
 pub mod fresnel;
 pub mod ior;
+pub mod measured;
 pub mod microfacet;
 pub mod null;
 pub mod plastic;
