@@ -19,7 +19,7 @@ The render is split into passes of `--pass-spp` samples (seeds 0, 1, 2, …) who
 sums (Σ w·x, Σ w·x², Σ w: Mitsuba's splatting film, gaussian filter) are added in float64
 before dividing, so the result is exactly one render of `--spp` samples per pixel.
 
-It also writes the scenes' assets (assets/tiles.png, holes.png, bumps.png, sky.exr, the
+It also writes the scenes' assets (assets/tiles.png, holes.png, bumps.png, sky.exr, slide.exr, the
 mesh ico.obj and the volume grids smoke.vol, blocks.vol, smoke_rgb.vol, albedo.vol and
 weight.vol in Mitsuba's binary .vol format; all made with numpy, deterministic) when they
 are missing, or always with --assets. The references depend on them: after rewriting one,
@@ -67,6 +67,8 @@ XYZ_TO_SRGB = np.linalg.inv(SRGB_TO_XYZ)
 # refs.json records it where it differs from the default
 DEFAULT_TEST_SAMPLES = 32_000_000
 TEST_SAMPLES = {"media_": 8_000_000}
+TEST_SAMPLES["projector"] = 8_000_000
+TEST_SAMPLES["envmap_mis"] = 8_000_000
 
 
 def samples_in_test(name):
@@ -119,6 +121,17 @@ def sky_exr():
     g /= np.linalg.norm(g)
     c = np.clip(d @ g, 0, 1)
     img = img + (c**16)[..., None] * np.array([3.0, 2.6, 1.8])
+    return img.astype(np.float32)
+
+
+def slide_exr():
+    """8×6 float slide for the projector (row 0 at the top): a colour ramp across, a bright
+    diagonal bar and a dark frame, so that a flipped or transposed projection shows."""
+    h, w = 6, 8
+    y, x = np.mgrid[0:h, 0:w]
+    img = np.stack([0.2 + 0.8 * x / (w - 1), 0.3 + 0.5 * y / (h - 1), 0.9 - 0.7 * x / (w - 1)], -1)
+    img[x == y + 1] = [1.6, 1.5, 1.2]
+    img[0, :] = img[:, 0] = 0.05
     return img.astype(np.float32)
 
 
@@ -306,6 +319,7 @@ def make_assets(force):
         ("holes.png", holes_png),
         ("bumps.png", bumps_png),
         ("sky.exr", sky_exr),
+        ("slide.exr", slide_exr),
         ("ico.obj", ico_obj),
         ("smoke.vol", smoke_vol),
         ("blocks.vol", blocks_vol),

@@ -15,7 +15,7 @@ use super::bsdf::types::{Bsdf, BsdfSample, MaterialContext};
 use super::bsdf::{blend, bumpmap, conductor, dielectric, diffuse, mask, normalmap, null, plastic, principled, principledthin};
 use super::bsdf::{roughconductor, roughdielectric, roughplastic, thindielectric, twosided};
 use super::emitters::types::{Emission, LightContext, LightSample};
-use super::emitters::{area, constant, directional, envmap, point, spot};
+use super::emitters::{area, constant, directional, envmap, point, projector, spot};
 use super::error::SceneResult;
 use super::films::hdrfilm;
 use super::integrators::{self, IntegratorContext};
@@ -315,6 +315,7 @@ emitter_registry! {
     "constant" => Constant(constant::ConstantLight, constant::from_properties),
     "envmap" => Envmap(Arc<envmap::EnvmapLight>, envmap::from_properties),
     "directional" => Directional(directional::DirectionalLight, directional::from_properties),
+    "projector" => Projector(projector::ProjectorLight, projector::from_properties),
 }
 
 /// `<film type="…">`, given its nested `<rfilter>`.

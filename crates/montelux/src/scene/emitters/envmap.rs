@@ -27,6 +27,14 @@
 //! poles. Mitsuba warps a piecewise-bilinear density instead: the two densities differ,
 //! the radiance they estimate does not.
 //!
+//! `mis_compensation` (Karlík et al. 2019, "MIS compensation", as envmap.cpp does it): the
+//! texel weights Y become max(0, Y − Ȳ), Ȳ the plain mean of the raw luminance over the
+//! W × H texels (after padding, no sin θ weighting), unless Ȳ − min Y ≤ 0.01 Ȳ (a nearly
+//! constant map: compensation off). Light sampling then never picks the directions darker
+//! than the mean; they are left to the BSDF samples that MIS combines with it, so the
+//! MIS-combined estimate keeps its expectation while light sampling alone (no MIS) misses
+//! those directions, in Mitsuba as here.
+//!
 //! Power: Φ = π r² ∫ L dω, ∫ L dω ≈ 2π² Σ_cells (mean RGB of the corners)·(mean sin θ)·ΔuΔv.
 //!
 //! | parameter | type | default | meaning |
@@ -34,6 +42,10 @@
 //! | `filename` | string | required | the image (EXR, HDR, PFM, PNG, …) |
 //! | `scale` | float | 1 | a factor on the radiance |
 //! | `to_world` | transform | identity | its orientation |
+//! | `mis_compensation` | boolean | false | sample max(0, Y − mean Y) (see above) |
+//!
+//! Mitsuba's `bitmap` (a Bitmap object passed from Python or C++) has no XML form and is
+//! refused; `data` is its traversal name for the texels, not a constructor parameter.
 
 use std::f64::consts::{PI, TAU};
 
@@ -66,6 +78,11 @@ pub struct EnvmapLight {
 
 impl EnvmapLight {
     pub fn new(image: &Image, scale: f32, to_world: &Transform) -> Result<EnvmapLight, String> {
+        Self::with_options(image, scale, to_world, false)
+    }
+
+    /// As [`EnvmapLight::new`], with Mitsuba's `mis_compensation` (see the header).
+    pub fn with_options(image: &Image, scale: f32, to_world: &Transform, mis_compensation: bool) -> Result<EnvmapLight, String> {
         let (w0, h0) = (image.width, image.height);
         let c = image.num_channels();
         if w0 == 0 || h0 == 0 || c == 0 || image.data.len() < w0 * h0 * c {
@@ -97,6 +114,7 @@ impl EnvmapLight {
                 }
             })
             .collect();
+        let lum = if mis_compensation { Self::compensated(&texels).unwrap_or(lum) } else { lum };
         let d_theta = PI / (height - 1) as f64;
         let cell_area = 1.0 / (width * (height - 1)) as f64;
         let mut values = Vec::with_capacity(width * (height - 1));
@@ -115,6 +133,19 @@ impl EnvmapLight {
         let distribution = Piecewise2D::new(&values, width, height - 1, [(0.0, 1.0), (0.0, 1.0)]).ok();
         let integral = (integral * (2.0 * PI * PI * scale as f64)).as_vec3();
         Ok(EnvmapLight { width, height, texels, scale, to_world: to_world.matrix, to_local: to_world.inverse, distribution, integral })
+    }
+
+    /// The `mis_compensation` texel weights max(0, Y − Ȳ) (envmap.cpp's `rebuild_distribution`),
+    /// or None when compensation is off for this map (Ȳ − min Y ≤ 0.01 Ȳ, or not finite).
+    fn compensated(texels: &[Vec3]) -> Option<Vec<f64>> {
+        // Mitsuba's luminance in f32, accumulated in f64, its mean rounded to f32
+        let raw: Vec<f32> = texels.iter().map(|t| t.dot(LUMINANCE.as_vec3())).collect();
+        let min = raw.iter().copied().fold(f32::INFINITY, f32::min);
+        let offset = (raw.iter().map(|&y| y as f64).sum::<f64>() / raw.len() as f64) as f32;
+        if !(offset.is_finite() && min.is_finite()) || offset - min <= 0.01 * offset {
+            return None;
+        }
+        Some(raw.iter().map(|&y| (y - offset).max(0.0) as f64).collect())
     }
 
     /// uv of a local unit direction.
@@ -261,8 +292,240 @@ impl Emission for EnvmapLight {
 
 /// The `envmap` plugin (parameters in the header).
 pub fn from_properties(props: &Properties, cx: &mut dyn BuildContext) -> SceneResult<Built<EnvmapLight>> {
+    if let Some(p) = props.get("bitmap") {
+        return Err(p.loc.err("envmap's \"bitmap\" is a Bitmap object given from Python or C++; in a scene file use \"filename\""));
+    }
     let to_world = props.transform("to_world")?.unwrap_or_default();
     let (_filename, image) = cx.load_image(props, false)?;
     let scale = props.float("scale", 1.0)?;
-    Ok(EnvmapLight::new(&image, scale, &to_world).map_err(|m| Unevaluable::new(format!("envmap emitter: {m}"))))
+    let mis_compensation = props.bool("mis_compensation", false)?;
+    Ok(EnvmapLight::with_options(&image, scale, &to_world, mis_compensation).map_err(|m| Unevaluable::new(format!("envmap emitter: {m}"))))
+}
+
+#[cfg(test)]
+mod tests {
+    //! `scale` and `mis_compensation`. Mitsuba numbers: Mitsuba 3.9.1 scalar_rgb,
+    //! `envmap.pdf_direction` for the same 64 × 32 image, scale 1.5 and to_world.
+    use super::*;
+    use crate::image::{write_image, WriteOptions};
+    use crate::mc::chi2::{chi_square, sidak_alpha};
+    use crate::mc::estimate::EstimateN;
+    use crate::mc::rng::Pcg32;
+    use crate::render::strategy::Strategy;
+    use crate::render::{probe, World};
+    use crate::scene::registry::Emitter;
+
+    /// Chi-square tests in this module (Šidák).
+    const CHI2_TESTS: usize = 1;
+
+    /// The 64 × 32 sky of render/light/tests.rs: a gradient and a sun of peak 400 at texel
+    /// (40.3, 9.6); its mean luminance (3.06) is exceeded by 3.5 % of the texels only.
+    fn sky(x: usize, y: usize) -> [f32; 3] {
+        let (u, v) = ((x as f64 + 0.5) / 64.0, (y as f64 + 0.5) / 32.0);
+        let s = 400.0 * (-((x as f64 - 40.3).powi(2) + (y as f64 - 9.6).powi(2)) / (2.0 * 1.5 * 1.5)).exp();
+        [0.2 + 0.8 * v + s, 0.3 + 0.5 * u + 0.9 * s, 0.5 + 0.25 * (TAU * u).sin() + 0.7 * s].map(|c| c as f32)
+    }
+
+    fn sky_image() -> Image {
+        Image::rgb(64, 32, (0..32).flat_map(|y| (0..64).flat_map(move |x| sky(x, y))).collect()).unwrap()
+    }
+
+    /// Rz(30°)·Rx(90°), as the Mitsuba runs.
+    fn to_world() -> Transform {
+        Transform::rotate(Vec3::Z, 30.0).unwrap().compose(&Transform::rotate(Vec3::X, 90.0).unwrap())
+    }
+
+    fn random_dir(rng: &mut Pcg32) -> Vec3 {
+        let z = 2.0 * rng.next_f32() - 1.0;
+        let phi = TAU as f32 * rng.next_f32();
+        let r = (1.0 - z * z).max(0.0).sqrt();
+        Vec3::new(r * phi.cos(), r * phi.sin(), z)
+    }
+
+    #[test]
+    fn envmap_scale_scales_the_image_only() {
+        let img = sky_image();
+        let one = EnvmapLight::new(&img, 1.0, &to_world()).unwrap();
+        let k = 3.7f32;
+        let scaled = EnvmapLight::new(&img, k, &to_world()).unwrap();
+        let mut rng = Pcg32::new(4, 2);
+        for _ in 0..2000 {
+            let d = random_dir(&mut rng);
+            let (a, b) = (one.eval(d), scaled.eval(d));
+            assert!((b - k * a).abs().max_element() <= 1e-6 * (k * a).abs().max_element(), "{d}: {b} vs {k}·{a}");
+            // the importance map ignores the scale
+            assert_eq!(one.pdf_direction(d), scaled.pdf_direction(d));
+        }
+        assert!((scaled.integral() - k * one.integral()).abs().max_element() <= 1e-5 * scaled.integral().max_element());
+    }
+
+    /// Mitsuba's pdf_direction, mis_compensation = true: eight directions at the edge of the
+    /// support (small non-zero pdf) and the eight nearest the sun where it is 0.
+    const MITSUBA_PDF: [([f32; 3], f64); 16] = [
+        ([-0.6622635, -0.5280986, 0.531525], 6.179543561302125e-05),
+        ([-0.53310305, -0.84400785, 0.05875273], 9.765865979716182e-05),
+        ([-0.66898924, -0.53582996, 0.5151113], 0.00010246277088299394),
+        ([-0.5867126, -0.5382247, 0.60504746], 0.00018466771871317178),
+        ([-0.6712408, -0.5776769, 0.46446228], 0.000280275329714641),
+        ([-0.6236474, -0.52621824, 0.57806426], 0.00036036677192896605),
+        ([-0.009734834, -0.4939135, 0.8694565], 0.00036456016823649406),
+        ([-0.6618029, -0.57726216, 0.47831506], 0.0005219391314312816),
+        ([-0.5391232, -0.5010459, 0.67697805], 0.0),
+        ([-0.5178107, -0.48585114, 0.70414543], 0.0),
+        ([-0.5818635, -0.5302286, 0.61667854], 0.0),
+        ([0.14654846, -0.7397759, 0.65670025], 0.0),
+        ([0.12687989, -0.68390083, 0.71845746], 0.0),
+        ([0.01238947, -0.5517093, 0.8339445], 0.0),
+        ([0.079788886, -0.6070112, 0.79067767], 0.0),
+        ([-0.57644385, -0.5013602, 0.6452522], 0.0),
+    ];
+
+    #[test]
+    fn envmap_mis_compensation_density_chi2_and_support() {
+        let img = sky_image();
+        let env = EnvmapLight::with_options(&img, 1.5, &to_world(), true).unwrap();
+        // the support is Mitsuba's: both warp the corner weights max(0, Y − Ȳ)·sin θ of each
+        // cell (Mitsuba bilinearly, here as their mean), so a cell is empty iff its four
+        // corners are
+        for (d, p) in MITSUBA_PDF {
+            let ours = env.pdf_direction(Vec3::from(d));
+            assert_eq!(ours > 0.0, p > 0.0, "{d:?}: pdf {ours} vs Mitsuba {p}");
+        }
+        // expected cell masses from the formula of the header, written out independently
+        let (w, h) = (64usize, 32usize);
+        let y: Vec<f64> =
+            (0..h).flat_map(|j| (0..w).map(move |i| (i, j))).map(|(i, j)| sky(i, j)).map(|t| Vec3::from(t).dot(LUMINANCE.as_vec3()) as f64).collect();
+        let mean = y.iter().sum::<f64>() / y.len() as f64;
+        assert!((mean - 3.0609418810199713).abs() < 1e-5, "Ȳ = {mean}"); // numpy on Mitsuba's input
+        let dt = PI / (h - 1) as f64;
+        let mut mass = vec![0.0; w * (h - 1)];
+        for j in 0..h - 1 {
+            for i in 0..w {
+                let c: f64 = [(i, j), ((i + 1) % w, j), (i, j + 1), ((i + 1) % w, j + 1)].iter().map(|&(a, b)| (y[b * w + a] - mean).max(0.0)).sum();
+                mass[j * w + i] = c * ((j as f64 * dt).cos() - ((j + 1) as f64 * dt).cos());
+            }
+        }
+        let total: f64 = mass.iter().sum();
+        let n = 400_000;
+        let expected: Vec<f64> = mass.iter().map(|m| m / total * n as f64).collect();
+        let empty = expected.iter().filter(|&&e| e == 0.0).count();
+        assert!(empty > (w * (h - 1)) * 9 / 10, "only {empty} empty cells: compensation inactive?");
+        let mut counts = vec![0.0; w * (h - 1)];
+        let mut rng = Pcg32::new(8, 3);
+        let mut mismatched = 0;
+        for _ in 0..n {
+            let (d, l, p) = env.sample_direction(Vec2::new(rng.next_f32(), rng.next_f32())).unwrap();
+            assert!((l - env.eval(d)).abs().max_element() <= 1e-4 * l.max_element(), "{d}: {l} vs {}", env.eval(d));
+            let (q, sin_t) = env.sampling_coordinates(d).unwrap();
+            let (i, j) = (((q.x * w as f64) as usize).min(w - 1), ((q.y * (h - 1) as f64) as usize).min(h - 2));
+            counts[j * w + i] += 1.0;
+            // the sample's density is its cell's mass over the cell's measure (a direction
+            // on a cell boundary may round into the neighbour)
+            let want = mass[j * w + i] / total * (w * (h - 1)) as f64 / (2.0 * PI * PI * sin_t);
+            if (p as f64 - want).abs() > 1e-3 * want {
+                mismatched += 1;
+            }
+        }
+        assert!(mismatched < n / 1000, "{mismatched} samples' pdf differ from their cell's density");
+        let r = chi_square(&counts, &expected, 5.0);
+        eprintln!("chi2 envmap with mis_compensation (64 × 31 importance cells, {} in the support): {r}", w * (h - 1) - empty);
+        assert!(r.passes(sidak_alpha(0.01, CHI2_TESTS)), "{r}");
+        // pdf_direction is this density: ∫ pdf dω = Σ_cells pdf(centre)·2π² sin θ_c ΔuΔv = 1
+        let mut s = 0.0;
+        for j in 0..h - 1 {
+            for i in 0..w {
+                let uv = DVec2::new((i as f64 + 0.5) / w as f64 + 0.5 / w as f64, (j as f64 + 0.5) / (h - 1) as f64);
+                let d = to_world().vector(EnvmapLight::uv_to_direction(uv).as_vec3());
+                let (_, sin_t) = env.sampling_coordinates(d).unwrap();
+                let p = env.pdf_direction(d) as f64;
+                let want = mass[j * w + i] / total * (w * (h - 1)) as f64 / (2.0 * PI * PI * sin_t);
+                assert!((p - want).abs() <= 1e-4 * want.max(1e-6), "cell ({i}, {j}): pdf {p} vs {want}");
+                s += p * 2.0 * PI * PI * sin_t / (w * (h - 1)) as f64;
+            }
+        }
+        assert!((s - 1.0).abs() < 1e-5, "∫ pdf = {s}");
+    }
+
+    #[test]
+    fn envmap_mis_compensation_off_for_a_nearly_constant_map() {
+        // Ȳ − min Y ≤ 1 % of Ȳ: Mitsuba disables the offset, so the density is the plain one
+        let img = Image::rgb(8, 4, (0..32).flat_map(|i| [1.0 + 0.004 * (i % 5) as f32; 3]).collect()).unwrap();
+        let (a, b) = (EnvmapLight::new(&img, 1.0, &Transform::default()).unwrap(), EnvmapLight::with_options(&img, 1.0, &Transform::default(), true).unwrap());
+        let mut rng = Pcg32::new(1, 7);
+        for _ in 0..500 {
+            let d = random_dir(&mut rng);
+            assert_eq!(a.pdf_direction(d), b.pdf_direction(d));
+        }
+        // 3 % below the mean: on
+        let img = Image::rgb(8, 4, (0..32).flat_map(|i| [if i == 5 { 0.1 } else { 1.0 }; 3]).collect()).unwrap();
+        let b = EnvmapLight::with_options(&img, 1.0, &Transform::default(), true).unwrap();
+        assert!(b.distribution.is_some());
+        let c = EnvmapLight::new(&img, 1.0, &Transform::default()).unwrap();
+        assert!((0..200).any(|_| {
+            let d = random_dir(&mut rng);
+            b.pdf_direction(d) != c.pdf_direction(d)
+        }));
+    }
+
+    #[test]
+    fn envmap_mis_compensation_keeps_the_mis_expectation() {
+        // E = ∫_{H²} L cos θ dω by quadrature of eval; MIS (light + cosine samples) and the
+        // BSDF strategy must give it with compensation on; light sampling alone loses the
+        // sky below the mean, as in Mitsuba (it is meant to be combined by MIS)
+        let dir = std::env::temp_dir().join(format!("montelux-envmap-mis-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        write_image(&dir.join("sky.pfm"), &sky_image(), &WriteOptions::default()).unwrap();
+        let xml = |comp: bool| {
+            format!(
+                r#"<scene version="3.0.0"><emitter type="envmap"><string name="filename" value="sky.pfm"/><float name="scale" value="1.5"/><boolean name="mis_compensation" value="{comp}"/>
+                <transform name="to_world"><rotate x="1" angle="90"/><rotate z="1" angle="30"/></transform></emitter></scene>"#
+            )
+        };
+        let load = |comp: bool| World::new(&crate::scene::load_string(&xml(comp), &dir, &[]).unwrap()).unwrap();
+        let (on, off) = (load(true), load(false));
+        let _ = std::fs::remove_dir_all(&dir);
+        let Emitter::Envmap(env) = &on.lights[0] else { panic!() };
+        for normal in [Vec3::Z, Vec3::NEG_Y] {
+            let frame = crate::geometry::frame::Frame::from_normal(normal);
+            let (nt, np) = (512, 1024);
+            let mut q = DVec3::ZERO;
+            for i in 0..nt {
+                let th = (i as f64 + 0.5) / nt as f64 * std::f64::consts::FRAC_PI_2;
+                for j in 0..np {
+                    let ph = (j as f64 + 0.5) / np as f64 * TAU;
+                    let d = frame.to_world(DVec3::new(th.sin() * ph.cos(), th.sin() * ph.sin(), th.cos()).as_vec3());
+                    q += env.eval(d).as_dvec3() * th.sin() * th.cos();
+                }
+            }
+            let expected = q * (std::f64::consts::FRAC_PI_2 / nt as f64) * (TAU / np as f64);
+            let z =
+                |e: &EstimateN<3>| (0..3).map(|c| (e.mean()[c] - expected[c]) / e.std_error()[c]).fold(0.0f64, |a, b| if b.abs() > a.abs() { b } else { a });
+            for (w, what) in [(&on, "compensated"), (&off, "plain")] {
+                for s in [Strategy::Mis, Strategy::HemisphereCosine] {
+                    let e = probe::irradiance(w, Vec3::ZERO, normal, 200_000, s, 11).unwrap();
+                    eprintln!("{what} {} n = {normal}: {:?} ± {:?} vs {expected} (z {:.2})", s.name(), e.mean(), e.std_error(), z(&e));
+                    assert!(z(&e).abs() < 4.5, "{what} {} n = {normal}: z = {:.2}", s.name(), z(&e));
+                }
+            }
+            let e = probe::irradiance(&on, Vec3::ZERO, normal, 50_000, Strategy::Light, 12).unwrap();
+            assert!(z(&e) < -6.0, "light sampling alone should miss the sky below the mean: z = {:.2}", z(&e));
+        }
+    }
+
+    #[test]
+    fn envmap_bitmap_and_bad_options_are_refused() {
+        let dir = std::env::temp_dir().join(format!("montelux-envmap-opt-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        write_image(&dir.join("sky.pfm"), &sky_image(), &WriteOptions::default()).unwrap();
+        for (body, want) in [
+            (r#"<string name="bitmap" value="x"/>"#, "bitmap"),
+            (r#"<string name="mis_compensation" value="yes"/>"#, "mis_compensation"),
+            (r#"<float name="filter_type" value="1"/>"#, "filter_type"),
+        ] {
+            let xml = format!(r#"<scene version="3.0.0"><emitter type="envmap"><string name="filename" value="sky.pfm"/>{body}</emitter></scene>"#);
+            let err = crate::scene::load_string(&xml, &dir, &[]).map(|_| ()).unwrap_err().to_string();
+            assert!(err.contains(want) && err.contains(":1"), "{err}");
+        }
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 }

@@ -8,6 +8,7 @@ pub mod constant;
 pub mod directional;
 pub mod envmap;
 pub mod point;
+pub mod projector;
 pub mod spot;
 pub mod triangles;
 pub mod types;
