@@ -177,7 +177,7 @@ mod tests {
         (a - b).abs().max_element() <= tol * b.abs().max_element().max(1e-6)
     }
 
-    type Table = [([f32; 3], [f32; 3]); 9];
+    type Table = [([f32; 3], [f64; 3]); 9];
 
     #[test]
     fn projector_textured_matches_mitsuba() {
@@ -232,7 +232,7 @@ mod tests {
             assert!(w.lights[0].is_delta());
             for (p, want) in table {
                 let got = w.lights[0].sample(&ctx, Vec3::from(p), Vec2::ZERO, 0.0);
-                let want = Vec3::from(want);
+                let want = glam::DVec3::from(want).as_vec3();
                 match got {
                     Some(s) => {
                         assert!(s.delta && s.pdf == 1.0 && !s.infinite);
