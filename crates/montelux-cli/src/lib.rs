@@ -190,7 +190,7 @@ fn run_info(a: &InfoArgs) -> Result<()> {
         }
         Err(e) => {
             println!("renderer   {e}");
-            let accel = montelux::geometry::Accel::build(scene.shapes.iter().map(|s| s.shape.clone()).collect());
+            let accel = scene.build_accel();
             println!("{}", accel.stats());
         }
     }

@@ -81,7 +81,7 @@ impl PyScene {
         if let Some(Ok(w)) = self.world.get() {
             return &w.accel;
         }
-        py.detach(|| self.accel.get_or_init(|| Accel::build(self.scene.shapes.iter().map(|s| s.shape.clone()).collect())))
+        py.detach(|| self.accel.get_or_init(|| self.scene.build_accel()))
     }
 
     /// The World for rendering and probes, built once (GIL released).

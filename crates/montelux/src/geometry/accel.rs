@@ -9,6 +9,13 @@
 //! Ids: Hit.shape is the index into `shapes()`, Hit.prim the triangle index in its mesh
 //! (0 for analytic shapes), Hit.bary its barycentrics (b₁, b₂) (0 for analytic shapes).
 //! Zero-area triangles are left out of the BVH and never hit.
+//!
+//! Instancing (`instance.rs`): `build_instanced` adds groups, each an `Accel` of its own
+//! over its shapes in object space (built once, whatever the number of instances), and
+//! instances as top-level leaves (group, to_world). A ray meeting an instance's box is
+//! carried into its object space and traverses the group; the hit comes back to world
+//! space. Hit.shape is then the flattened id `instance.first_id + k` (k: the shape in the
+//! group), past the scene's own shapes (`shape(id)` resolves it).
 
 use std::fmt;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -24,9 +31,11 @@ use super::bvh8::{has_avx2, Avx8};
 use super::bvh8::{Bvh8, Lanes2x4, Lanes8};
 use super::hit::{Hit, Nearest};
 use super::huge_pages;
+use super::instance::Instance;
 use super::ray::{PreparedRay, Ray};
 use super::shape::{Mesh, Shape};
 use super::tangent;
+use super::transform::Transform;
 #[cfg(test)]
 use super::triangle::intersect_triangle;
 use super::triangle::{is_degenerate, triangle_normal, triangle_surface};
@@ -110,7 +119,13 @@ pub struct BvhStats {
     /// Expected cost of a ray meeting the root, in primitive tests (C_trav = 1).
     pub sah_cost: f64,
     pub build_seconds: f64,
+    /// Bytes of the hierarchies and their triangle copies (a group's once, however often
+    /// it is instanced, plus the instance records).
     pub bytes: usize,
+    /// Instances in the top level, and the groups they use (counted once each in the
+    /// other fields).
+    pub instances: usize,
+    pub groups: usize,
 }
 
 impl fmt::Display for BvhStats {
@@ -129,7 +144,11 @@ impl fmt::Display for BvhStats {
             self.sah_cost,
             self.bytes as f64 / (1024.0 * 1024.0),
             self.build_seconds
-        )
+        )?;
+        if self.instances > 0 {
+            write!(f, ", {} instances of {} shape groups", self.instances, self.groups)?;
+        }
+        Ok(())
     }
 }
 
@@ -146,9 +165,12 @@ struct Record {
     slot: u32,
     b1: f32,
     b2: f32,
+    /// The instance the hit is in (`shape`, `prim`, `slot` are then its group's), or `NO_INST`.
+    inst: u32,
 }
 
 const NO_SLOT: u32 = u32::MAX;
+const NO_INST: u32 = u32::MAX;
 
 /// The two ends of a batch query (`Accel::nearest_each`, `intersect_each`): where ray i
 /// comes from and where its result (`Nearest` or `Hit`; None: a miss) goes.
@@ -164,6 +186,10 @@ pub struct Accel {
     meshes: Vec<Option<MeshAccel>>,
     /// The small meshes together; in the top level as the id `shapes.len()`.
     merged: Option<MergedAccel>,
+    /// Shape groups, each over its shapes in its object space (no instances inside).
+    groups: Vec<Accel>,
+    /// Instance j is the top-level id `shapes.len() + 1 + j`.
+    instances: Vec<Instance>,
     top: Bvh8,
     stats: BvhStats,
 }
@@ -269,6 +295,9 @@ trait Isa: Lanes8 {
     fn mesh_intersect(m: &MeshAccel, r: &PreparedRay, t_max: &mut f32) -> Option<(usize, f32, f32)>;
     fn mesh_intersect2(m: &MeshAccel, r: [&PreparedRay; 2], t_max: [&mut f32; 2]) -> [Option<(usize, f32, f32)>; 2];
     fn mesh_occluded(m: &MeshAccel, r: &PreparedRay, t_max: f32) -> bool;
+    /// A group's nearest hit / occlusion for a ray in its object space.
+    fn group_nearest(g: &Accel, r: &Ray) -> Option<Record>;
+    fn group_occluded(g: &Accel, r: &Ray) -> bool;
 }
 
 impl Isa for Lanes2x4 {
@@ -283,6 +312,14 @@ impl Isa for Lanes2x4 {
     #[inline(always)]
     fn mesh_occluded(m: &MeshAccel, r: &PreparedRay, t_max: f32) -> bool {
         m.occluded::<Self>(r, t_max)
+    }
+    #[inline(always)]
+    fn group_nearest(g: &Accel, r: &Ray) -> Option<Record> {
+        g.nearest_record_with::<Self>(r)
+    }
+    #[inline(always)]
+    fn group_occluded(g: &Accel, r: &Ray) -> bool {
+        g.occluded_with::<Self>(r)
     }
 }
 
@@ -302,6 +339,16 @@ impl Isa for Avx8 {
     fn mesh_occluded(m: &MeshAccel, r: &PreparedRay, t_max: f32) -> bool {
         // SAFETY: as above.
         unsafe { mesh_occluded_avx2(m, r, t_max) }
+    }
+    #[inline(always)]
+    fn group_nearest(g: &Accel, r: &Ray) -> Option<Record> {
+        // SAFETY: as above.
+        unsafe { g.nearest_record_avx2(r) }
+    }
+    #[inline(always)]
+    fn group_occluded(g: &Accel, r: &Ray) -> bool {
+        // SAFETY: as above.
+        unsafe { g.occluded_avx2(r) }
     }
 }
 
@@ -326,7 +373,34 @@ unsafe fn mesh_occluded_avx2(m: &MeshAccel, r: &PreparedRay, t_max: f32) -> bool
 impl Accel {
     /// Build the two-level structure (meshes in parallel, large meshes' subtrees too).
     pub fn build(shapes: Vec<Shape>) -> Accel {
+        Self::build_instanced(shapes, Vec::new(), Vec::new())
+    }
+
+    /// Build with shape groups (`groups[g]`: the group's shapes in its object space, each
+    /// group built once) and instances (group index, to_world) as top-level leaves.
+    /// Instances of a group index out of range are left out (the caller checks).
+    pub fn build_instanced(shapes: Vec<Shape>, groups: Vec<Vec<Shape>>, instances: Vec<(u32, Transform)>) -> Accel {
         let start = Instant::now();
+        let groups: Vec<Accel> = groups.into_par_iter().map(Accel::build).collect();
+        let mut next_id = shapes.len() as u64;
+        let instances: Vec<Instance> = instances
+            .into_iter()
+            .filter(|(g, _)| (*g as usize) < groups.len())
+            .map(|(group, to_world)| {
+                let first_id = next_id.min(u32::MAX as u64) as u32;
+                next_id += groups[group as usize].shapes.len() as u64;
+                Instance { group, to_world, first_id }
+            })
+            .collect();
+        let mut accel = Self::build_top(shapes, groups, instances, start);
+        if next_id > u32::MAX as u64 {
+            // (ids would wrap; the scene reader bounds instance counts far below this)
+            accel.instances.clear();
+        }
+        accel
+    }
+
+    fn build_top(shapes: Vec<Shape>, groups: Vec<Accel>, instances: Vec<Instance>, start: Instant) -> Accel {
         let built: Vec<Option<(MeshAccel, usize)>> = shapes
             .par_iter()
             .map(|s| match s {
@@ -362,6 +436,12 @@ impl Accel {
                 top_prims.push(BuildPrim::new(b.min.into(), b.max.into(), shapes.len() as u32));
             }
         }
+        for (j, inst) in instances.iter().enumerate() {
+            let b = inst.bounds_to_world(groups[inst.group as usize].bounds());
+            if !b.is_empty() && b.min.is_finite() && b.max.is_finite() {
+                top_prims.push(BuildPrim::new(b.min.into(), b.max.into(), (shapes.len() + 1 + j) as u32));
+            }
+        }
         let top = Bvh::build(top_prims, TOP_MAX_LEAF, 1);
         let build_seconds = start.elapsed().as_secs_f64();
 
@@ -373,6 +453,9 @@ impl Accel {
             let s = top.order[k] as usize;
             if s == shapes.len() {
                 return merged_stats.as_ref().map_or(1.0, |st| st.sah_cost);
+            }
+            if s > shapes.len() {
+                return groups[instances[s - shapes.len() - 1].group as usize].stats.sah_cost;
             }
             match (&meshes[s], &mesh_stats[s]) {
                 (Some(_), Some(st)) => st.sah_cost,
@@ -411,11 +494,63 @@ impl Accel {
             stats.bytes += m.mesh.bvh.bytes() + std::mem::size_of_val(&m.mesh.tris[..]) + m.ids.len() * 8;
             stats.wide_nodes += m.mesh.bvh.nodes.len();
         }
+        for g in &groups {
+            let st = &g.stats;
+            stats.primitives += st.primitives;
+            stats.degenerate_triangles += st.degenerate_triangles;
+            stats.nodes += st.nodes;
+            stats.leaves += st.leaves;
+            stats.wide_nodes += st.wide_nodes;
+            stats.bytes += st.bytes;
+            deepest_mesh = deepest_mesh.max(st.max_depth);
+        }
+        stats.instances = instances.len();
+        stats.groups = groups.len();
+        stats.bytes += std::mem::size_of_val(&instances[..]);
         stats.max_depth = top_stats.max_depth + deepest_mesh;
         let top = Bvh8::from_binary(&top, 1, TOP_MAX_LEAF, 1);
         stats.bytes += top.bytes();
         stats.wide_nodes += top.nodes.len();
-        Accel { shapes, meshes, merged, top, stats }
+        stats.build_seconds = start.elapsed().as_secs_f64();
+        Accel { shapes, meshes, merged, groups, instances, top, stats }
+    }
+
+    /// The instances (in the order given to `build_instanced`).
+    pub fn instances(&self) -> &[Instance] {
+        &self.instances
+    }
+
+    /// Shape groups' shapes (`group(g).shapes()`), in their object space.
+    pub fn group(&self, g: usize) -> &Accel {
+        &self.groups[g]
+    }
+
+    /// Number of flattened shape ids: the scene's own shapes, then every instance's.
+    pub fn shape_count(&self) -> usize {
+        match self.instances.last() {
+            Some(i) => i.first_id as usize + self.groups[i.group as usize].shapes.len(),
+            None => self.shapes.len(),
+        }
+    }
+
+    /// The instance holding flattened shape id `id` with the shape's index in its group
+    /// (None: one of the scene's own shapes, or past the end).
+    pub fn instance_of(&self, id: u32) -> Option<(usize, usize)> {
+        if (id as usize) < self.shapes.len() {
+            return None;
+        }
+        let j = self.instances.partition_point(|i| i.first_id <= id).checked_sub(1)?;
+        let i = &self.instances[j];
+        let k = (id - i.first_id) as usize;
+        (k < self.groups[i.group as usize].shapes.len()).then_some((j, k))
+    }
+
+    /// The shape of flattened id `id` (an instanced one in its group's object space).
+    pub fn shape(&self, id: u32) -> Option<&Shape> {
+        match self.instance_of(id) {
+            Some((j, k)) => self.groups[self.instances[j].group as usize].shapes.get(k),
+            None => self.shapes.get(id as usize),
+        }
     }
 
     pub fn shapes(&self) -> &[Shape] {
@@ -530,12 +665,16 @@ impl Accel {
         let one = |r: &Ray| self.nearest_record_with::<L>(r);
         let [s] = self.top.order[..] else { return [one(rays[0]), one(rays[1])] };
         let s = s as usize;
-        let mesh = if s == self.shapes.len() { self.merged.as_ref().map(|m| &m.mesh) } else { self.meshes[s].as_ref() };
+        let mesh = match s.cmp(&self.shapes.len()) {
+            std::cmp::Ordering::Less => self.meshes[s].as_ref(),
+            std::cmp::Ordering::Equal => self.merged.as_ref().map(|m| &m.mesh),
+            std::cmp::Ordering::Greater => None, // an instance
+        };
         let (Some(mesh), true) = (mesh, rays[0].is_valid() && rays[1].is_valid()) else { return [one(rays[0]), one(rays[1])] };
         let (r0, r1) = (PreparedRay::new(rays[0]), PreparedRay::new(rays[1]));
         let (mut t0, mut t1) = (rays[0].t_max, rays[1].t_max);
         let found = L::mesh_intersect2(mesh, [&r0, &r1], [&mut t0, &mut t1]);
-        let rec = |f: Option<(usize, f32, f32)>, t| f.map(|(k, b1, b2)| Record { t, shape: s as u32, prim: 0, slot: k as u32, b1, b2 });
+        let rec = |f: Option<(usize, f32, f32)>, t| f.map(|(k, b1, b2)| Record { t, shape: s as u32, prim: 0, slot: k as u32, b1, b2, inst: NO_INST });
         [rec(found[0], t0), rec(found[1], t1)]
     }
 
@@ -640,10 +779,13 @@ impl Accel {
     /// small meshes) below `t_max`, into `rec` (shrinking `t_max`).
     #[inline(always)]
     fn intersect_shape<L: Isa>(&self, s: usize, ray: &Ray, r: &PreparedRay, t_max: &mut f32, rec: &mut Option<Record>) {
-        if s == self.shapes.len() {
+        if s >= self.shapes.len() {
+            if s > self.shapes.len() {
+                return self.intersect_instance::<L>(s - self.shapes.len() - 1, ray, t_max, rec);
+            }
             if let Some(m) = &self.merged {
                 if let Some((k, b1, b2)) = L::mesh_intersect(&m.mesh, r, t_max) {
-                    *rec = Some(Record { t: *t_max, shape: s as u32, prim: 0, slot: k as u32, b1, b2 });
+                    *rec = Some(Record { t: *t_max, shape: s as u32, prim: 0, slot: k as u32, b1, b2, inst: NO_INST });
                 }
             }
             return;
@@ -652,15 +794,28 @@ impl Accel {
             Shape::Mesh(_) => {
                 if let Some(m) = &self.meshes[s] {
                     if let Some((k, b1, b2)) = L::mesh_intersect(m, r, t_max) {
-                        *rec = Some(Record { t: *t_max, shape: s as u32, prim: 0, slot: k as u32, b1, b2 });
+                        *rec = Some(Record { t: *t_max, shape: s as u32, prim: 0, slot: k as u32, b1, b2, inst: NO_INST });
                     }
                 }
             }
             shape => {
                 if let Some(t) = analytic_intersect(shape, ray, *t_max) {
                     *t_max = t;
-                    *rec = Some(Record { t, shape: s as u32, prim: 0, slot: NO_SLOT, b1: 0.0, b2: 0.0 });
+                    *rec = Some(Record { t, shape: s as u32, prim: 0, slot: NO_SLOT, b1: 0.0, b2: 0.0, inst: NO_INST });
                 }
+            }
+        }
+    }
+
+    /// The nearest hit in instance `j` below `t_max`, into `rec` (shrinking `t_max`).
+    #[inline(never)]
+    fn intersect_instance<L: Isa>(&self, j: usize, ray: &Ray, t_max: &mut f32, rec: &mut Option<Record>) {
+        let inst = &self.instances[j];
+        let r = inst.object_ray(ray, *t_max);
+        if let Some(found) = L::group_nearest(&self.groups[inst.group as usize], &r) {
+            if found.t < *t_max {
+                *t_max = found.t;
+                *rec = Some(Record { inst: j as u32, ..found });
             }
         }
     }
@@ -668,7 +823,11 @@ impl Accel {
     /// Whether top-level entry `s` is hit below `t_max`.
     #[inline(always)]
     fn occluded_shape<L: Isa>(&self, s: usize, ray: &Ray, r: &PreparedRay, t_max: f32) -> bool {
-        if s == self.shapes.len() {
+        if s >= self.shapes.len() {
+            if s > self.shapes.len() {
+                let inst = &self.instances[s - self.shapes.len() - 1];
+                return L::group_occluded(&self.groups[inst.group as usize], &inst.object_ray(ray, t_max));
+            }
             return self.merged.as_ref().is_some_and(|m| L::mesh_occluded(&m.mesh, r, t_max));
         }
         match &self.shapes[s] {
@@ -696,6 +855,11 @@ impl Accel {
 
     #[inline(always)]
     fn make_nearest(&self, ray: &Ray, rec: Record) -> Nearest {
+        if rec.inst != NO_INST {
+            let inst = &self.instances[rec.inst as usize];
+            let n = self.groups[inst.group as usize].make_nearest(&inst.object_ray(ray, ray.t_max), Record { inst: NO_INST, ..rec });
+            return inst.nearest_to_world(n);
+        }
         let (shape, prim, tri) = self.resolve(&rec);
         let bary = Vec2::new(rec.b1, rec.b2);
         let n_geo = match (&self.shapes[shape as usize], tri) {
@@ -710,6 +874,11 @@ impl Accel {
     }
 
     fn make_hit(&self, ray: &Ray, rec: Record) -> Hit {
+        if rec.inst != NO_INST {
+            let inst = &self.instances[rec.inst as usize];
+            let h = self.groups[inst.group as usize].make_hit(&inst.object_ray(ray, ray.t_max), Record { inst: NO_INST, ..rec });
+            return inst.hit_to_world(h);
+        }
         let (shape, prim, tri) = self.resolve(&rec);
         let rec = Record { shape, prim, slot: NO_SLOT, ..rec };
         let (p, p_error, n_geo, n_shading, uv, (dp_du, dp_dv)) = match &self.shapes[rec.shape as usize] {
@@ -771,24 +940,37 @@ impl Accel {
                         }
                         if let Some(h) = intersect_triangle(&r, a, b, c, t_max) {
                             t_max = h.t;
-                            rec = Some(Record { t: h.t, shape: s as u32, prim: prim as u32, slot: NO_SLOT, b1: h.b1, b2: h.b2 });
+                            rec = Some(Record { t: h.t, shape: s as u32, prim: prim as u32, slot: NO_SLOT, b1: h.b1, b2: h.b2, inst: NO_INST });
                         }
                     }
                 }
                 _ => {
                     if let Some(t) = analytic_intersect(shape, ray, t_max) {
                         t_max = t;
-                        rec = Some(Record { t, shape: s as u32, prim: 0, slot: NO_SLOT, b1: 0.0, b2: 0.0 });
+                        rec = Some(Record { t, shape: s as u32, prim: 0, slot: NO_SLOT, b1: 0.0, b2: 0.0, inst: NO_INST });
                     }
                 }
             }
         }
-        rec.map(|rec| self.make_hit(ray, rec))
+        let mut best = rec.map(|rec| self.make_hit(ray, rec));
+        for inst in &self.instances {
+            let t_max = best.map_or(ray.t_max, |h| h.t);
+            if let Some(h) = self.groups[inst.group as usize].intersect_brute(&inst.object_ray(ray, t_max)) {
+                if h.t < t_max {
+                    best = Some(inst.hit_to_world(h));
+                }
+            }
+        }
+        best
     }
 
     /// t of the given primitive alone along the ray (for tie checks in tests).
     #[cfg(test)]
     pub(crate) fn intersect_one(&self, ray: &Ray, shape: u32, prim: u32) -> Option<f32> {
+        if let Some((j, k)) = self.instance_of(shape) {
+            let inst = &self.instances[j];
+            return self.groups[inst.group as usize].intersect_one(&inst.object_ray(ray, ray.t_max), k as u32, prim);
+        }
         let r = PreparedRay::new(ray);
         match self.shapes.get(shape as usize)? {
             Shape::Mesh(m) => {

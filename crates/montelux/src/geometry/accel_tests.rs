@@ -419,3 +419,193 @@ fn geometry_accel_hit_records() {
     assert!(st.nodes >= 2 && st.sah_cost > 0.0);
     assert!(accel.bounds().contains(Vec3::new(0.0, 0.0, -5.5), 0.0));
 }
+
+// ---------------------------------------------------------------- instancing
+
+/// `s` moved by `t` as a scene would flatten it (meshes re-transformed, the analytic shapes'
+/// transforms composed; spheres under uniform scales only).
+fn flattened(s: &Shape, t: &Transform) -> Shape {
+    match s {
+        Shape::Mesh(m) => Shape::mesh(transformed(m.mesh().clone(), t)).unwrap(),
+        Shape::Sphere(sp) => {
+            let unit = Sphere::from_transform(&t.compose(&Transform::translate(sp.center))).unwrap();
+            Shape::Sphere(Sphere::new(unit.center, unit.radius * sp.radius).unwrap())
+        }
+        Shape::Disk(d) => Shape::Disk(Disk::new(t.compose(&d.to_world))),
+        Shape::Cylinder(c) => Shape::Cylinder(Cylinder::from_transform(t.compose(&c.to_world))),
+    }
+}
+
+/// Object-space groups: every kind of shape (one mesh above SMALL_MESH), and one without
+/// spheres (for non-uniform scales, which only instancing can apply to a sphere).
+fn instance_groups() -> Vec<Vec<Shape>> {
+    let rot = |axis: Vec3, deg: f32| Transform::rotate(axis, deg).unwrap();
+    let all = vec![
+        Shape::mesh(TriangleMesh::cube()).unwrap(),
+        Shape::Sphere(Sphere::new(Vec3::new(1.5, 0.3, -0.2), 0.7).unwrap()),
+        Shape::Disk(Disk::new(Transform::translate(Vec3::new(0.0, 0.0, 1.6)).compose(&rot(Vec3::X, 20.0)))),
+        Shape::Cylinder(Cylinder::new(Vec3::new(-1.8, 0.0, -1.0), Vec3::new(-1.5, 0.4, 1.0), 0.4).unwrap()),
+        Shape::mesh(transformed(soup(1100, 21), &Transform::translate(Vec3::splat(-1.5)).compose(&Transform::scale(Vec3::splat(0.3)).unwrap()))).unwrap(),
+    ];
+    let no_spheres = vec![
+        Shape::mesh(transformed(TriangleMesh::rectangle(), &rot(Vec3::Y, 30.0))).unwrap(),
+        Shape::Cylinder(Cylinder::new(Vec3::ZERO, Vec3::new(0.0, 0.0, 1.0), 0.5).unwrap()),
+        Shape::Disk(Disk::new(Transform::translate(Vec3::new(0.0, 1.0, 0.0)))),
+        Shape::mesh(transformed(TriangleMesh::cube(), &Transform::scale(Vec3::splat(0.4)).unwrap())).unwrap(),
+    ];
+    vec![all, no_spheres]
+}
+
+/// Instances of `instance_groups` scattered over [0, 12]³ (group 1 with non-uniform scales).
+fn instance_list(n: usize, seed: u64) -> Vec<(u32, Transform)> {
+    let mut rng = Pcg32::new(seed, 41);
+    (0..n)
+        .map(|k| {
+            let g = (k % 2) as u32;
+            let scale = if g == 0 { Vec3::splat(0.3 + rng.next_f32()) } else { Vec3::new(0.3, 0.3, 0.3) + rand3(&mut rng) * 1.2 };
+            let t = Transform::translate(rand3(&mut rng) * 12.0)
+                .compose(&Transform::rotate(rand_dir(&mut rng), rng.next_f32() * 360.0).unwrap())
+                .compose(&Transform::scale(scale).unwrap());
+            (g, t)
+        })
+        .collect()
+}
+
+#[test]
+fn geometry_accel_instances_match_brute_force_and_the_flattened_scene() {
+    let groups = instance_groups();
+    let instances = instance_list(40, 3);
+    let own = vec![
+        Shape::mesh(transformed(soup(1200, 5), &Transform::scale(Vec3::splat(1.2)).unwrap())).unwrap(),
+        Shape::Sphere(Sphere::new(Vec3::splat(6.0), 1.0).unwrap()),
+    ];
+    let accel = Accel::build_instanced(own.clone(), groups.clone(), instances.clone());
+    let mut flat = own.clone();
+    for (g, t) in &instances {
+        flat.extend(groups[*g as usize].iter().map(|s| flattened(s, t)));
+    }
+    let flat = Accel::build(flat);
+    assert_eq!(accel.shape_count(), flat.shapes().len());
+    assert_eq!((accel.stats().instances, accel.stats().groups), (40, 2));
+    assert!(accel.stats().to_string().contains("40 instances of 2 shape groups"));
+    // ids resolve to the group's shape
+    for id in 0..accel.shape_count() as u32 {
+        let kind = |s: &Shape| std::mem::discriminant(s);
+        assert_eq!(kind(accel.shape(id).unwrap()), kind(&flat.shapes()[id as usize]), "id {id}");
+    }
+    assert!(accel.shape(accel.shape_count() as u32).is_none() && accel.instance_of(0).is_none() && accel.instance_of(2) == Some((0, 0)));
+
+    let mut rays = random_rays(12_000, 7, Vec3::splat(-2.0), Vec3::splat(14.0));
+    let seeds = random_rays(4_000, 8, Vec3::splat(-2.0), Vec3::splat(14.0));
+    rays.extend(spawned_rays(&accel, &seeds, 9).into_iter().map(|(_, r)| r));
+    // the instanced traversal against its brute force (and portable, batch, paired queries)
+    check_against_brute(&accel, &rays);
+    // and against the same scene flattened: the same hit for every ray
+    let mut bad = vec![];
+    let mut hits = 0;
+    for (i, r) in rays.iter().enumerate() {
+        let (a, b) = (accel.intersect(r), flat.intersect(r));
+        match (a, b) {
+            (None, None) => {}
+            (Some(a), Some(b)) => {
+                hits += 1;
+                // t to rounding: relative, or absolute in distance for the short rays that
+                // start on a surface (the object-space origin carries M⁻¹'s rounding of o)
+                let len = r.d.length();
+                let near = |x: f32, y: f32| ((x - y) / y).abs() <= 1e-5 || (x - y).abs() * len <= 1e-5 * (1.0 + r.o.length());
+                let rel = if near(a.t, b.t) { 0.0 } else { 1.0 };
+                let tie = flat.intersect_one(r, a.shape, a.prim).is_some_and(|t| near(t, b.t));
+                let same = (a.shape, a.prim) == (b.shape, b.prim);
+                let close = |x: Vec3, y: Vec3, tol: f32| (x - y).length() <= tol * (1.0 + y.length());
+                let scale = r.d.length() * b.t;
+                if !(rel <= 1e-5 && (same || tie)) {
+                    bad.push(format!("ray {i}: instanced {}/{}/{} flattened {}/{}/{}", a.t, a.shape, a.prim, b.t, b.shape, b.prim));
+                } else if same
+                    && !(close(a.p, b.p, 1e-5 * (1.0 + scale))
+                        && close(a.n_geo, b.n_geo, 1e-3)
+                        && close(a.n_shading, b.n_shading, 1e-3)
+                        && a.bary.abs_diff_eq(b.bary, 1e-3))
+                {
+                    bad.push(format!("ray {i}: instanced {a:?}\nflattened {b:?}"));
+                } else if same
+                    && !matches!(accel.shape(a.shape), Some(Shape::Sphere(_)))
+                    && !((a.uv - b.uv).length() < 1e-3 && close(a.dp_du, b.dp_du, 1e-3) && close(a.dp_dv, b.dp_dv, 1e-3))
+                {
+                    // (a flattened sphere keeps only centre and radius, its uv axes the world's;
+                    // an instanced one's turn with the instance, as Mitsuba's sphere's to_world)
+                    bad.push(format!("ray {i}: tangents {:?} {:?} vs {:?} {:?}", a.dp_du, a.dp_dv, b.dp_du, b.dp_dv));
+                }
+            }
+            (a, b) => bad.push(format!("ray {i} {r:?}: instanced {:?} flattened {:?}", a.map(|h| (h.t, h.shape)), b.map(|h| (h.t, h.shape)))),
+        }
+        if accel.occluded(r) != flat.occluded(r) {
+            bad.push(format!("ray {i}: occluded {} vs {}", accel.occluded(r), flat.occluded(r)));
+        }
+    }
+    assert!(hits > 3_000, "{hits}");
+    assert!(bad.is_empty(), "{} of {} rays differ, e.g.\n{}", bad.len(), rays.len(), bad[..bad.len().min(6)].join("\n"));
+}
+
+#[test]
+fn geometry_accel_instanced_sphere_is_the_exact_ellipsoid() {
+    // a sphere group instanced with translation, rotation and a non-uniform scale: the
+    // ellipsoid M·S, hit distance and normal in closed form (f64)
+    let (c0, r0) = (Vec3::new(0.2, -0.1, 0.3), 0.8f32);
+    let group = vec![Shape::Sphere(Sphere::new(c0, r0).unwrap())];
+    let transforms = [
+        Transform::translate(Vec3::new(1.0, 2.0, -3.0))
+            .compose(&Transform::rotate(Vec3::new(1.0, -2.0, 0.5), 37.0).unwrap())
+            .compose(&Transform::scale(Vec3::new(2.5, 0.6, 1.3)).unwrap()),
+        Transform::translate(Vec3::new(-4.0, 0.0, 1.0)).compose(&Transform::scale(Vec3::new(-1.0, 2.0, 0.5)).unwrap()), // mirrored
+    ];
+    let mut rng = Pcg32::new(5, 6);
+    let mut tested = 0;
+    for (j, t) in transforms.iter().enumerate() {
+        let accel = Accel::build_instanced(vec![], vec![group.clone()], vec![(0, *t)]);
+        let m = t.matrix.as_dmat4();
+        let inv = m.inverse();
+        let centre = m.transform_point3(c0.as_dvec3());
+        for _ in 0..4000 {
+            let o = centre + (rand_dir(&mut rng) * (4.0 + 3.0 * rng.next_f32())).as_dvec3();
+            let target = m.transform_point3((c0 + rand_dir(&mut rng) * r0 * rng.next_f32().sqrt()).as_dvec3());
+            let d = ((target - o) * (0.3 + 2.0 * rng.next_f64())).as_vec3();
+            let ray = Ray::new(o.as_vec3(), d);
+            // closed form: |M⁻¹(o + t d) − c₀|² = r₀², the nearest positive root
+            let (oo, dd) = (inv.transform_point3(ray.o.as_dvec3()) - c0.as_dvec3(), inv.transform_vector3(ray.d.as_dvec3()));
+            let (a, b, c) = (dd.dot(dd), 2.0 * oo.dot(dd), oo.dot(oo) - (r0 as f64).powi(2));
+            let disc = b * b - 4.0 * a * c;
+            let hit = accel.intersect(&ray);
+            assert_eq!(hit.is_some(), accel.occluded(&ray));
+            if disc < 0.0 || disc < 1e-6 * b * b {
+                assert!(disc >= 0.0 || hit.is_none(), "instance {j}: hit {hit:?} where the ellipsoid is missed");
+                continue; // grazing: not compared
+            }
+            let (t0, t1) = ((-b - disc.sqrt()) / (2.0 * a), (-b + disc.sqrt()) / (2.0 * a));
+            let t_true = if t0 > 0.0 { t0 } else { t1 };
+            let h = hit.unwrap_or_else(|| panic!("instance {j}: ray {ray:?} misses, t = {t_true}"));
+            assert!(((h.t as f64 - t_true) / t_true).abs() < 2e-5, "instance {j}: t {} vs {t_true}", h.t);
+            assert_eq!((h.shape, h.prim), (0, 0));
+            let p_obj = oo + dd * t_true;
+            let n_true = (inv.transpose().transform_vector3(p_obj)).normalize();
+            assert!((h.n_geo.as_dvec3() - n_true).length() < 1e-4 && (h.n_shading - h.n_geo).length() < 1e-6, "instance {j}: n {} vs {n_true}", h.n_geo);
+            let p_true = ray.o.as_dvec3() + ray.d.as_dvec3() * t_true;
+            assert!((h.p.as_dvec3() - p_true).length() < 1e-4 * (1.0 + p_true.length()), "p {} vs {p_true}", h.p);
+            // the rounding bound holds the distance to the exact surface (|M⁻¹p − c₀| = r₀)
+            let x = inv.transform_point3(h.p.as_dvec3()) - c0.as_dvec3();
+            let grad = inv.transpose().transform_vector3(x / x.length());
+            let dist = (x.length() - r0 as f64).abs() / grad.length();
+            assert!(dist <= h.n_geo.abs().dot(h.p_error) as f64, "instance {j}: {dist:e} off the surface, bound {:e}", h.n_geo.abs().dot(h.p_error));
+            assert!(h.dp_du.dot(h.n_geo).abs() <= 1e-4 * h.dp_du.length() + 1e-6 && h.dp_dv.dot(h.n_geo).abs() <= 1e-4 * h.dp_dv.length() + 1e-6);
+            // occlusion: blocked iff the hit lies before t_max
+            let short = Ray::with_t_max(ray.o, ray.d, (t_true * (1.0 - 1e-3)) as f32);
+            let long = Ray::with_t_max(ray.o, ray.d, (t_true * (1.0 + 1e-3)) as f32);
+            assert!(!accel.occluded(&short) && accel.occluded(&long), "instance {j}: occlusion around t = {t_true}");
+            // a spawned ray leaving outward does not re-hit its own surface
+            if let Some(h2) = accel.intersect(&h.spawn_ray(h.n_geo)) {
+                assert!(h2.t * h.n_geo.length() > 1e-3, "self-hit at {}", h2.t);
+            }
+            tested += 1;
+        }
+    }
+    assert!(tested > 6000, "{tested}");
+}

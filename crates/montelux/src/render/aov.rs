@@ -43,7 +43,7 @@ pub fn channels(world: &World, ray: &Ray, slots: &[Option<AovSlot>; 3]) -> Vec3 
             AovType::DpDu => h.dp_du[c],
             AovType::DpDv => h.dp_dv[c],
             AovType::PrimIndex => h.prim as f32,
-            AovType::ShapeIndex => (h.shape + 1) as f32,
+            AovType::ShapeIndex => world.shape_index.get(h.shape as usize).map_or(0.0, |&i| i as f32),
             // refused before rendering (outputs.rs)
             AovType::Albedo | AovType::DuvDx | AovType::DuvDy => 0.0,
         };

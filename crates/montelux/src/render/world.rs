@@ -20,7 +20,7 @@ use crate::scene::bsdf::diffuse::Diffuse;
 use crate::scene::bsdf::normalmap;
 use crate::scene::media::Medium;
 use crate::scene::texture::{Color, ConstantTexture, RenderTexture, SurfaceContext};
-use crate::scene::{Bsdf, Emitter, Material, MaterialContext, Scene};
+use crate::scene::{Bsdf, Emitter, Material, MaterialContext, Scene, SceneShape};
 
 /// What is attached to one shape.
 #[derive(Clone, Copy, Debug)]
@@ -74,7 +74,11 @@ pub struct Interaction {
 #[derive(Clone, Debug)]
 pub struct World {
     pub accel: Accel,
+    /// Per flattened shape id (`Hit.shape`: the scene's shapes, then each instance's).
     pub shapes: Vec<ShapeInfo>,
+    /// Per flattened shape id, Mitsuba's 1-based shape index (an instanced shape reports
+    /// its instance's).
+    pub shape_index: Vec<u32>,
     pub materials: Vec<Material>,
     /// Per material: whether it has a non-Dirac component (`Material::is_smooth`).
     pub smooth: Vec<bool>,
@@ -155,21 +159,24 @@ impl World {
         let mut shapes = Vec::with_capacity(scene.shapes.len());
         let mut lights = Vec::new();
         let mut geometry: Vec<Shape> = Vec::with_capacity(scene.shapes.len());
+        let mut materials_of = |s: &SceneShape, who: &str, materials: &mut Vec<Material>| -> Result<(u32, Option<u32>), RenderError> {
+            Ok(match s.bsdf {
+                None if s.emitter.is_some() => (DEFAULT_EMITTER_MATERIAL, None),
+                None => (DEFAULT_MATERIAL, None),
+                // a twosided at the top: a front and a back material (see `ShapeInfo`)
+                Some(b) => match (&scene.bsdfs[b].material, scene.bsdfs[b].nested.as_slice()) {
+                    (Ok(Material::TwoSided(_)), &[front]) => (leaf(front, materials, who)?, Some(leaf(front, materials, who)?)),
+                    (Ok(Material::TwoSided(_)), &[front, back]) => (leaf(front, materials, who)?, Some(leaf(back, materials, who)?)),
+                    _ => (leaf(b, materials, who)?, None),
+                },
+            })
+        };
         for (k, s) in scene.shapes.iter().enumerate() {
             let who = match &s.id {
                 Some(id) => format!("shape \"{id}\""),
                 None => format!("shape {k} ({})", s.kind()),
             };
-            let (front, back) = match s.bsdf {
-                None if s.emitter.is_some() => (DEFAULT_EMITTER_MATERIAL, None),
-                None => (DEFAULT_MATERIAL, None),
-                // a twosided at the top: a front and a back material (see `ShapeInfo`)
-                Some(b) => match (&scene.bsdfs[b].material, scene.bsdfs[b].nested.as_slice()) {
-                    (Ok(Material::TwoSided(_)), &[front]) => (leaf(front, &mut materials, &who)?, Some(leaf(front, &mut materials, &who)?)),
-                    (Ok(Material::TwoSided(_)), &[front, back]) => (leaf(front, &mut materials, &who)?, Some(leaf(back, &mut materials, &who)?)),
-                    _ => (leaf(b, &mut materials, &who)?, None),
-                },
-            };
+            let (front, back) = materials_of(s, &who, &mut materials)?;
             let light = match s.emitter {
                 None => None,
                 Some(e) => {
@@ -183,6 +190,58 @@ impl World {
             let medium = |m: Option<usize>| m.map(|i| i as u32);
             shapes.push(ShapeInfo { front, back, light, flip: s.flip_normals, interior: medium(s.interior), exterior: medium(s.exterior) });
             geometry.push(s.shape.clone());
+        }
+
+        // Shape groups (those instanced), built once each; per instance its group's shapes
+        // with their own materials (as in Mitsuba), ids flattened after the scene's shapes.
+        let mut group_index: Vec<Option<u32>> = vec![None; scene.groups.len()];
+        let mut group_geometry: Vec<Vec<Shape>> = Vec::new();
+        let mut group_info: Vec<Vec<ShapeInfo>> = Vec::new();
+        let mut instances = Vec::with_capacity(scene.instances.len());
+        for inst in &scene.instances {
+            let g = match group_index.get(inst.group).copied() {
+                Some(Some(g)) => g,
+                Some(None) => {
+                    let group = &scene.groups[inst.group];
+                    let mut info = Vec::with_capacity(group.shapes.len());
+                    for (k, s) in group.shapes.iter().enumerate() {
+                        let who = match (&s.id, &group.id) {
+                            (Some(id), _) => format!("shape \"{id}\""),
+                            (None, Some(g)) => format!("shape {k} ({}) of shapegroup \"{g}\"", s.kind()),
+                            (None, None) => format!("shape {k} ({}) of a shapegroup", s.kind()),
+                        };
+                        if s.emitter.is_some() {
+                            return Err(RenderError::Unsupported(format!("an area emitter on {who} inside a shapegroup")));
+                        }
+                        let (front, back) = materials_of(s, &who, &mut materials)?;
+                        let medium = |m: Option<usize>| m.map(|i| i as u32);
+                        info.push(ShapeInfo { front, back, light: None, flip: s.flip_normals, interior: medium(s.interior), exterior: medium(s.exterior) });
+                    }
+                    group_geometry.push(group.shapes.iter().map(|s| s.shape.clone()).collect());
+                    group_info.push(info);
+                    let g = (group_info.len() - 1) as u32;
+                    group_index[inst.group] = Some(g);
+                    g
+                }
+                None => return Err(RenderError::Unsupported(format!("an instance of shapegroup {} of {}", inst.group, scene.groups.len()))),
+            };
+            instances.push((g, inst.to_world));
+        }
+        // Mitsuba's shape index (1-based, the `aov` integrator's shape_index): shapes and
+        // instances in the order they were declared; an instance's shapes report its index.
+        let mut shape_index: Vec<u32> = Vec::with_capacity(shapes.len());
+        let mut before = scene.instances.iter().map(|i| i.shapes_before).peekable();
+        let mut taken = 0u32;
+        for k in 0..shapes.len() {
+            while before.next_if(|&b| b <= k).is_some() {
+                taken += 1;
+            }
+            shape_index.push(k as u32 + taken + 1);
+        }
+        for (j, inst) in scene.instances.iter().enumerate() {
+            let (g, _) = instances[j];
+            shape_index.extend(std::iter::repeat_n((inst.shapes_before + j + 1) as u32, group_info[g as usize].len()));
+            shapes.extend_from_slice(&group_info[g as usize]);
         }
 
         let mut environment = None;
@@ -207,7 +266,7 @@ impl World {
         }
 
         let textures: Vec<RenderTexture> = scene_textures.into_iter().map(|t| t.unwrap_or(ConstantTexture::shared(Vec3::ZERO))).collect();
-        let accel = Accel::build(geometry);
+        let accel = Accel::build_instanced(geometry, group_geometry, instances);
         let light_selection = LightSelection::by_power(&lights, &LightContext { shapes: accel.shapes(), textures: &textures }, &accel.bounds());
         let film = &scene.sensor.film;
         let crop = (film.crop_offset_x, film.crop_offset_y, film.crop_width.max(1), film.crop_height.max(1));
@@ -217,6 +276,7 @@ impl World {
         Ok(World {
             accel,
             shapes,
+            shape_index,
             materials,
             smooth,
             passable,
@@ -360,7 +420,7 @@ impl World {
 
     #[inline]
     pub fn surface_context(&self, it: &Interaction) -> SurfaceContext<'_> {
-        let mesh = match self.geometry().get(it.hit.shape as usize) {
+        let mesh = match self.accel.shape(it.hit.shape) {
             Some(Shape::Mesh(m)) => Some(m.mesh()),
             _ => None,
         };

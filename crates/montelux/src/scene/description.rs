@@ -12,7 +12,7 @@ use super::registry::Material;
 use super::sensor::{Camera, Sensor};
 use super::settings::Integrator;
 use super::texture::RenderTexture;
-use crate::geometry::Shape;
+use crate::geometry::{Shape, Transform};
 
 /// One shape of the scene with what is attached to it.
 #[derive(Clone, Debug)]
@@ -114,9 +114,31 @@ impl SceneTexture {
     }
 }
 
+/// A `shapegroup`: shapes (with their BSDFs, media, flip_normals; never emitters) in the
+/// group's object space, rendered only through instances.
+#[derive(Clone, Debug)]
+pub struct SceneGroup {
+    pub id: Option<String>,
+    pub shapes: Vec<SceneShape>,
+}
+
+/// An `instance`: group `group` placed by `to_world`.
+#[derive(Clone, Debug)]
+pub struct SceneInstance {
+    pub group: usize,
+    pub to_world: Transform,
+    pub id: Option<String>,
+    /// How many of `Scene::shapes` were declared before it (Mitsuba's shape order, which
+    /// the `aov` integrator's shape_index follows, interleaves shapes and instances).
+    pub shapes_before: usize,
+}
+
 #[derive(Clone, Debug)]
 pub struct Scene {
     pub shapes: Vec<SceneShape>,
+    /// Shape groups and their instances (two-level instancing: each group built once).
+    pub groups: Vec<SceneGroup>,
+    pub instances: Vec<SceneInstance>,
     pub bsdfs: Vec<SceneBsdf>,
     /// Where each of `bsdfs` was written.
     pub bsdf_origins: Vec<Origin>,
@@ -175,15 +197,29 @@ pub struct SceneSummary {
 }
 
 impl Scene {
+    /// The scene's geometry in one acceleration structure, instances included (groups
+    /// built once), with the shape ids the renderer's world uses.
+    pub fn build_accel(&self) -> crate::geometry::Accel {
+        let groups = self.groups.iter().map(|g| g.shapes.iter().map(|s| s.shape.clone()).collect()).collect();
+        let instances = self.instances.iter().map(|i| (i.group as u32, i.to_world)).collect();
+        crate::geometry::Accel::build_instanced(self.shapes.iter().map(|s| s.shape.clone()).collect(), groups, instances)
+    }
+
     pub fn summary(&self) -> SceneSummary {
         let mut shapes_by_kind = BTreeMap::new();
         let (mut triangles, mut vertices) = (0, 0);
-        for s in &self.shapes {
-            *shapes_by_kind.entry(s.kind().to_string()).or_insert(0) += 1;
+        // a group's triangles once, however often it is instanced
+        for s in self.shapes.iter().chain(self.groups.iter().flat_map(|g| &g.shapes)) {
             if let Shape::Mesh(m) = &s.shape {
                 triangles += m.mesh().triangle_count();
                 vertices += m.mesh().vertex_count();
             }
+        }
+        for s in &self.shapes {
+            *shapes_by_kind.entry(s.kind().to_string()).or_insert(0) += 1;
+        }
+        if !self.instances.is_empty() {
+            shapes_by_kind.insert("instance".to_string(), self.instances.len());
         }
         let mut emitters_by_kind = BTreeMap::new();
         for e in &self.emitters {
@@ -192,7 +228,7 @@ impl Scene {
         let cam = &self.sensor.camera;
         SceneSummary {
             source: self.source.clone(),
-            shapes: self.shapes.len(),
+            shapes: self.shapes.len() + self.instances.len(),
             shapes_by_kind,
             triangles,
             vertices,

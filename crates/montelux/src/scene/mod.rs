@@ -33,7 +33,7 @@ pub mod textures;
 pub mod volumes;
 
 pub use bsdf::types::{Bsdf, BsdfSample, MaterialContext};
-pub use description::{Scene, SceneBsdf, SceneMedium, SceneShape, SceneSummary, SceneTexture};
+pub use description::{Scene, SceneBsdf, SceneGroup, SceneInstance, SceneMedium, SceneShape, SceneSummary, SceneTexture};
 pub use error::{SceneError, SceneResult};
 pub use integrators::Integrator;
 pub use load::mitsuba_xml::load_string;

@@ -110,6 +110,9 @@ impl LaneScene {
         if world.environment.is_some() {
             return Err(outside("an environment emitter"));
         }
+        if !world.accel.instances().is_empty() {
+            return Err(outside("instanced shapes (shapegroup)"));
+        }
         let mut lights = Vec::with_capacity(world.lights.len());
         let mut triangles = Vec::new();
         for light in &world.lights {

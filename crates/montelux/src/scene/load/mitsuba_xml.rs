@@ -38,7 +38,7 @@
 //! | `<float> <integer> <boolean> <string> <rgb> <spectrum> <point> <vector>` | yes | `<spectrum value="0.5">`, `"400:0.1, 500:0.2"`, `filename` (two columns λ value) |
 //! | `<spectrum type>` | `uniform`, `srgb`, `regular`, `irregular`, `blackbody` | others: error |
 //! | `<transform>` | `translate rotate scale matrix lookat` | matrix row-major, 16 or 9 values |
-//! | shapes | `obj ply serialized rectangle cube sphere disk cylinder shapegroup instance` | meshes transformed to world at load; instances flattened (see below) |
+//! | shapes | `obj ply serialized rectangle cube sphere disk cylinder shapegroup instance` | meshes transformed to world at load; instances by reference (see below) |
 //! | shapes | not: `sdfgrid`, `bsplinecurve`, `linearcurve`, `ellipsoids`, `heightfield`, `merge` | error naming the plugin |
 //! | bsdfs | `diffuse twosided conductor roughconductor dielectric thindielectric roughdielectric plastic roughplastic mask bumpmap normalmap blendbsdf null principled principledthin` | built by their plugins (scene/bsdf/); Mitsuba's defaults |
 //! | bsdfs | not: `hair`, `measured`, `pplastic`, `polarizer`, `retarder`, `circular`, `null`, … | error |
@@ -53,10 +53,12 @@
 //! | `<phase>` | `isotropic`, `hg`, `rayleigh`, `blendphase`, `tabphase` (scene/phase/) | `sggx` (microflakes): error |
 //! | `<volume>` | `constvolume`, `gridvolume` (scene/volumes/) | refs to media, phases and volumes by id as to other objects |
 //!
-//! Instancing: `<shape type="shapegroup" id>` holds shapes but renders nothing itself; each
-//! `<shape type="instance">` copies the group's shapes into world space through its
-//! `to_world` (meshes re-transformed; spheres, disks, cylinders get the composed transform).
-//! Shapes in groups may not carry area emitters (as in Mitsuba).
+//! Instancing: `<shape type="shapegroup" id>` holds shapes (any shape plugin, in the
+//! group's object space) but renders nothing itself; each `<shape type="instance">` records
+//! (group, `to_world`) and the renderer builds the group's acceleration structure once and
+//! instances it (`geometry/instance.rs`): no copies. As in Mitsuba, shapes in groups may
+//! not carry area emitters (or sensors), and groups hold no instances or groups. At most
+//! `MAX_INSTANCED_SHAPES` shapes in all (the scene's and every instance's group shapes).
 
 use std::cell::Cell;
 use std::collections::{HashMap, HashSet};
@@ -66,12 +68,12 @@ use std::sync::Arc;
 
 use glam::{Mat3, Mat4, Vec3};
 
-use crate::geometry::{Cylinder, Disk, Shape, Sphere, Transform};
+use crate::geometry::{Shape, Transform};
 use crate::image::Image;
 use crate::input::bounded::{MAX_SPECTRUM_BYTES, MAX_XML_BYTES};
 use crate::input::{excerpt, read_text_bounded};
 use crate::scene::bsdf::nested::BsdfContext;
-use crate::scene::description::{Scene, SceneBsdf, SceneEmitter, SceneMedium, SceneShape, SceneTexture};
+use crate::scene::description::{Scene, SceneBsdf, SceneEmitter, SceneGroup, SceneInstance, SceneMedium, SceneShape, SceneTexture};
 use crate::scene::error::{SceneError, SceneResult};
 use crate::scene::integrators::{Integrator, IntegratorContext};
 use crate::scene::phase::{Phase, PhaseContext};
@@ -860,6 +862,8 @@ fn props_of(node: &Node) -> Properties<'_> {
 
 /// Longest chain of nested BSDFs a material may have (deeper: refused where used).
 const MAX_BSDF_HEIGHT: usize = 16;
+/// Shapes in all, the scene's and those its instances flatten to (shape ids are u32).
+const MAX_INSTANCED_SHAPES: u64 = 1 << 30;
 
 #[derive(Clone, Copy, Debug)]
 enum Built {
@@ -893,7 +897,10 @@ struct Builder<'p> {
     nested_sensors: Vec<Sensor>,
     attached_sensors: Vec<(usize, usize)>,
     sensor_shape: Option<usize>,
-    groups: Vec<Vec<SceneShape>>,
+    groups: Vec<SceneGroup>,
+    instances: Vec<SceneInstance>,
+    /// Shape ids the instances flatten to so far (bounded: `MAX_INSTANCED_SHAPES`).
+    instanced_shapes: u64,
     media: Vec<SceneMedium>,
     /// The sensor's medium, once read.
     sensor_medium: Option<usize>,
@@ -1047,6 +1054,8 @@ impl<'p> Builder<'p> {
             attached_sensors: vec![],
             sensor_shape: None,
             groups: vec![],
+            instances: vec![],
+            instanced_shapes: 0,
             media: vec![],
             sensor_medium: None,
             volumes: vec![],
@@ -1198,6 +1207,8 @@ impl<'p> Builder<'p> {
         };
         Ok(Scene {
             shapes: self.shapes,
+            groups: self.groups,
+            instances: self.instances,
             bsdfs: self.bsdfs,
             bsdf_origins: self.bsdf_origins,
             emitters: self.emitters,
@@ -1223,8 +1234,11 @@ impl<'p> Builder<'p> {
 
     // ---------------------------------------------------------------- shapes
 
-    /// Build shape node `i` and add it (or, for an instance, its copies) to the scene.
+    /// Build shape node `i` and add it (or, for an instance, its record) to the scene.
     fn build_shape(&mut self, i: usize, via: &Prop) -> SceneResult<()> {
+        if self.node(i).plugin == "instance" {
+            return self.build_instance(i);
+        }
         let (shapes, area) = self.shape_parts(i, via, false)?;
         let node = self.node(i);
         for mut s in shapes {
@@ -1276,9 +1290,39 @@ impl<'p> Builder<'p> {
         props.finish()?;
         self.in_progress.pop();
         let g = self.groups.len();
-        self.groups.push(members);
+        self.groups.push(SceneGroup { id: node.id.clone(), shapes: members });
         self.built.insert(i, Built::Group(g));
         Ok(g)
+    }
+
+    /// An `instance` of a shapegroup: (group, to_world), the group's shapes not copied.
+    fn build_instance(&mut self, i: usize) -> SceneResult<()> {
+        let node = self.node(i);
+        let props = props_of(node);
+        let to_world = props.transform("to_world")?.unwrap_or_default();
+        let mut group = None;
+        for prop in props.objects() {
+            let c = self.target(prop)?;
+            let cn = self.node(c);
+            if cn.tag == Tag::Shape && cn.plugin == "shapegroup" {
+                if group.is_some() {
+                    return Err(prop.loc.err("an instance refers to exactly one shapegroup"));
+                }
+                group = Some(self.build_group(c, prop)?);
+            } else {
+                return Err(prop.loc.err(format!("an instance takes a reference to a shapegroup, not {}", cn.loc.element)));
+            }
+        }
+        props.finish()?;
+        let Some(group) = group else {
+            return Err(node.loc.err("an instance needs a <ref id=\"…\"/> to a shapegroup"));
+        };
+        self.instanced_shapes += self.groups[group].shapes.len() as u64;
+        if self.shapes.len() as u64 + self.instanced_shapes > MAX_INSTANCED_SHAPES {
+            return Err(node.loc.err(format!("instances of shapegroups add up to more than {MAX_INSTANCED_SHAPES} shapes")));
+        }
+        self.instances.push(SceneInstance { group, to_world, id: node.id.clone(), shapes_before: self.shapes.len() });
+        Ok(())
     }
 
     /// The shapes of node `i` (one, or an instance's copies) and its area emitter's radiance.
@@ -1293,31 +1337,10 @@ impl<'p> Builder<'p> {
         let to_world = props.transform("to_world")?.unwrap_or_default();
 
         if plugin == "instance" {
-            let mut group = None;
-            for prop in props.objects() {
-                let c = self.target(prop)?;
-                let cn = self.node(c);
-                if cn.tag == Tag::Shape && cn.plugin == "shapegroup" {
-                    if group.is_some() {
-                        return Err(prop.loc.err("an instance refers to exactly one shapegroup"));
-                    }
-                    group = Some(self.build_group(c, prop)?);
-                } else {
-                    return Err(prop.loc.err(format!("an instance takes a reference to a shapegroup, not {}", cn.loc.element)));
-                }
-            }
-            props.finish()?;
-            let Some(g) = group else {
-                return Err(node.loc.err("an instance needs a <ref id=\"…\"/> to a shapegroup"));
-            };
-            let mut out = Vec::new();
-            for s in &self.groups[g] {
-                let shape = transform_shape(&s.shape, &to_world).map_err(|m| node.loc.err(m))?;
-                out.push(SceneShape { shape, emitter: None, id: s.id.clone(), ..*s });
-            }
-            let _ = (via, in_group);
-            return Ok((out, None));
+            // (build_group refuses instances in groups; build_shape takes them at the top)
+            return Err(node.loc.err("an instance must be a direct child of the scene"));
         }
+        let _ = via;
 
         let flip_normals = props.bool("flip_normals", false)?;
         let shape_plugin = registry::find(registry::SHAPES, plugin).ok_or_else(|| node.loc.err("shape plugin not registered"))?;
@@ -1618,23 +1641,6 @@ impl IntegratorContext for Builder<'_> {
 fn default_sensor() -> Sensor {
     let film = Film::default();
     Sensor { camera: perspective::default_camera(&film), film, sampler: Sampler::default() }
-}
-
-/// A copy of `s` moved by `t` (for instances).
-fn transform_shape(s: &Shape, t: &Transform) -> Result<Shape, String> {
-    Ok(match s {
-        Shape::Mesh(m) => {
-            let mut m = m.mesh().clone();
-            m.transform(t);
-            Shape::mesh(m)?
-        }
-        Shape::Sphere(sp) => {
-            let unit = Sphere::from_transform(&t.compose(&Transform::translate(sp.center)))?;
-            Shape::Sphere(Sphere::new(unit.center, unit.radius * sp.radius)?)
-        }
-        Shape::Disk(d) => Shape::Disk(Disk::new(t.compose(&d.to_world))),
-        Shape::Cylinder(c) => Shape::Cylinder(Cylinder::from_transform(t.compose(&c.to_world))),
-    })
 }
 
 #[cfg(test)]

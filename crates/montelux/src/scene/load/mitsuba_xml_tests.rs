@@ -238,15 +238,39 @@ fn refs_ids_and_moment() {
     assert!(e.contains("duplicate id"), "{e}");
     let e = err(r#"<bsdf type="twosided" id="x"><ref id="x"/></bsdf>"#);
     assert!(e.contains("cycle"), "{e}");
-    // shapegroup / instance: flattened into world space
-    let s = ok(r#"<shape type="shapegroup" id="g"><shape type="cube"/><shape type="sphere"><float name="radius" value="0.5"/></shape></shape>
-        <shape type="instance"><ref id="g"/><transform name="to_world"><translate x="10"/></transform></shape>
-        <shape type="instance"><ref id="g"/><transform name="to_world"><scale value="2"/></transform></shape>"#);
-    assert_eq!(s.shapes.len(), 4);
-    let Shape::Sphere(sp) = &s.shapes[1].shape else { panic!() };
-    assert!((sp.center - Vec3::new(10.0, 0.0, 0.0)).length() < 1e-6 && (sp.radius - 0.5).abs() < 1e-6);
-    let Shape::Sphere(sp) = &s.shapes[3].shape else { panic!() };
-    assert!((sp.radius - 1.0).abs() < 1e-6);
+    // shapegroup / instance: the group's shapes once (in its object space), instances by
+    // reference with their to_world, in declaration order among the scene's shapes
+    let s = ok(r#"<shape type="disk"/><shape type="shapegroup" id="g"><shape type="cube"/><shape type="sphere" id="ball"><float name="radius" value="0.5"/>
+          <bsdf type="conductor"/></shape></shape>
+        <shape type="instance" id="i0"><ref id="g"/><transform name="to_world"><translate x="10"/></transform></shape>
+        <shape type="rectangle"/>
+        <shape type="instance"><ref id="g"/><transform name="to_world"><scale x="2" y="1" z="3"/></transform></shape>"#);
+    assert_eq!(s.shapes.len(), 2);
+    assert_eq!((s.groups.len(), s.groups[0].shapes.len(), s.groups[0].id.as_deref()), (1, 2, Some("g")));
+    let Shape::Sphere(sp) = &s.groups[0].shapes[1].shape else { panic!() };
+    assert!(sp.center == Vec3::ZERO && (sp.radius - 0.5).abs() < 1e-6);
+    assert_eq!(s.groups[0].shapes[1].id.as_deref(), Some("ball"));
+    assert!(s.groups[0].shapes[1].bsdf.is_some() && s.groups[0].shapes[0].bsdf.is_none());
+    assert_eq!(s.instances.len(), 2);
+    let (a, b) = (&s.instances[0], &s.instances[1]);
+    assert_eq!((a.group, a.shapes_before, a.id.as_deref(), b.shapes_before), (0, 1, Some("i0"), 2));
+    assert_eq!(a.to_world.point(Vec3::ZERO), Vec3::new(10.0, 0.0, 0.0));
+    assert_eq!(b.to_world.point(Vec3::ONE), Vec3::new(2.0, 1.0, 3.0));
+    let sum = s.summary();
+    assert_eq!((sum.shapes, sum.shapes_by_kind.get("instance"), sum.triangles), (4, Some(&2), 12 + 2));
+    // refused as Mitsuba refuses them: emitters and instances inside groups, groups inside groups
+    for (xml, want) in [
+        (r#"<shape type="shapegroup" id="g"><shape type="sphere"><emitter type="area"/></shape></shape>"#, "area emitters"),
+        (r#"<shape type="shapegroup" id="h"/><shape type="shapegroup" id="g"><shape type="instance"><ref id="h"/></shape></shape>"#, "nested"),
+        (r#"<shape type="shapegroup" id="g"><shape type="shapegroup" id="h"/></shape>"#, "nested"),
+        (r#"<shape type="instance"/>"#, "needs a <ref"),
+        (r#"<bsdf type="diffuse" id="b"/><shape type="instance"><ref id="b"/></shape>"#, "reference to a shapegroup"),
+        (r#"<shape type="shapegroup" id="g"/><shape type="instance"><ref id="g"/><ref id="g"/></shape>"#, "exactly one"),
+        (r#"<shape type="shapegroup" id="g"/><shape type="instance"><ref id="g"/><float name="radius" value="1"/></shape>"#, "radius"),
+    ] {
+        let e = err(xml);
+        assert!(e.contains(want), "{xml}: {e}");
+    }
 }
 
 #[test]
