@@ -446,3 +446,137 @@ impl World {
         Vec2::new(self.crop.0 as f32 + x, self.crop.1 as f32 + y)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use std::path::Path;
+
+    use glam::Vec3;
+
+    use super::*;
+    use crate::render::{render, Method, RenderOptions};
+    use crate::scene::load_string;
+
+    /// A group (cube mesh, disk, sphere: three BSDFs) placed by `instances` (each a list of
+    /// transform operations), as shapegroup + instances or flattened into plain shapes whose
+    /// to_world is the shape's operations followed by the instance's.
+    fn scene_xml(instances: &[&str], flattened: bool) -> String {
+        let members = [
+            (
+                r#"<shape type="cube">"#,
+                r#"<scale value="0.3"/><translate value="-0.5, 0.3, 0"/>"#,
+                r#"<bsdf type="diffuse"><rgb name="reflectance" value="0.8, 0.35, 0.1"/></bsdf>"#,
+            ),
+            (
+                r#"<shape type="disk">"#,
+                r#"<scale value="0.3"/><rotate y="1" angle="30"/><translate value="0, 0.5, -0.6"/>"#,
+                r#"<bsdf type="roughplastic"><rgb name="diffuse_reflectance" value="0.1, 0.5, 0.2"/></bsdf>"#,
+            ),
+            (
+                r#"<shape type="sphere">"#,
+                r#"<scale value="0.35"/><translate value="0.4, 0.35, 0"/>"#,
+                r#"<bsdf type="conductor"><string name="material" value="Au"/></bsdf>"#,
+            ),
+        ];
+        let mut s = String::from(
+            r#"<scene version="3.0.0"><integrator type="path"><integer name="max_depth" value="3"/></integrator>
+            <sensor type="perspective"><float name="fov" value="45"/><transform name="to_world"><lookat origin="0, 3.2, 6" target="0, 0.5, 0" up="0, 1, 0"/></transform>
+            <film type="hdrfilm"><integer name="width" value="24"/><integer name="height" value="24"/><rfilter type="box"/></film></sensor>
+            <emitter type="constant"><rgb name="radiance" value="0.4"/></emitter>
+            <shape type="rectangle"><transform name="to_world"><scale value="5, 5, 1"/><rotate x="1" angle="-90"/></transform></shape>"#,
+        );
+        if flattened {
+            for inst in instances {
+                for (open, ops, bsdf) in members {
+                    s += &format!(r#"{open}<transform name="to_world">{ops}{inst}</transform>{bsdf}</shape>"#);
+                }
+            }
+        } else {
+            s += r#"<shape type="shapegroup" id="g">"#;
+            for (open, ops, bsdf) in members {
+                s += &format!(r#"{open}<transform name="to_world">{ops}</transform>{bsdf}</shape>"#);
+            }
+            s += "</shape>";
+            for inst in instances {
+                s += &format!(r#"<shape type="instance"><ref id="g"/><transform name="to_world">{inst}</transform></shape>"#);
+            }
+        }
+        s + "</scene>"
+    }
+
+    const PLACES: [&str; 4] = [
+        r#"<translate value="-1.6, 0, 0.6"/>"#,
+        r#"<scale value="1.3"/><rotate y="1" angle="50"/><translate value="1.4, 0, 0.5"/>"#,
+        r#"<scale value="0.8"/><rotate y="1" angle="-35"/><rotate x="1" angle="12"/><translate value="0, 0.05, -1.2"/>"#,
+        r#"<rotate z="1" angle="20"/><translate value="0.1, 0.15, 1.5"/>"#,
+    ];
+
+    fn world_of(xml: &str) -> (Scene, World) {
+        let scene = load_string(xml, Path::new("."), &[]).unwrap_or_else(|e| panic!("{e}"));
+        let w = World::new(&scene).unwrap_or_else(|e| panic!("{e}"));
+        (scene, w)
+    }
+
+    #[test]
+    fn render_world_instances_hit_and_shade_as_the_flattened_scene() {
+        let (si, wi) = world_of(&scene_xml(&PLACES, false));
+        let (_, wf) = world_of(&scene_xml(&PLACES, true));
+        assert_eq!((si.shapes.len(), si.instances.len(), wi.shapes.len()), (1, 4, wf.shapes.len()));
+        assert_eq!(wi.accel.stats().groups, 1);
+        // Mitsuba's shape index: the floor 1, the instances 2…5 (all of an instance's shapes)
+        assert_eq!(wi.shape_index, [1, 2, 2, 2, 3, 3, 3, 4, 4, 4, 5, 5, 5]);
+        // every camera-like ray: the same shape, material and distance
+        let o = Vec3::new(0.0, 3.2, 6.0);
+        let mut hits = 0;
+        for i in 0..200 {
+            for j in 0..200 {
+                let target = Vec3::new(-3.0 + 6.0 * i as f32 / 199.0, -0.2 + 2.0 * j as f32 / 199.0, -2.0 + 4.0 * ((i * 7 + j * 3) % 200) as f32 / 199.0);
+                let ray = Ray::new(o, target - o);
+                match (wi.intersect(&ray), wf.intersect(&ray)) {
+                    (None, None) => {}
+                    (Some(a), Some(b)) => {
+                        assert_eq!((a.hit.shape, a.light), (b.hit.shape, b.light), "ray to {target}");
+                        // (the flattened copies each have their own BSDF: compared by value)
+                        assert_eq!(wi.materials[a.material as usize], wf.materials[b.material as usize], "ray to {target}");
+                        assert!((a.hit.t - b.hit.t).abs() <= 1e-5 * b.hit.t, "ray to {target}: t {} vs {}", a.hit.t, b.hit.t);
+                        assert!((a.frame.n - b.frame.n).length() < 1e-3, "ray to {target}");
+                        hits += 1;
+                    }
+                    (a, b) => panic!("ray to {target}: {:?} vs {:?}", a.map(|h| h.hit.shape), b.map(|h| h.hit.shape)),
+                }
+            }
+        }
+        assert!(hits > 20_000, "{hits}");
+        // path-traced images agree within their error bars (same seed)
+        let run = |w: &World, s: &Scene| {
+            let o = RenderOptions::new(Method::from_scene(&s.integrator).unwrap(), 64);
+            let out = render(w, &o, &mut |_| true).unwrap();
+            (out.film.mean_rgb(), out.film.stderr_rgb())
+        };
+        let (sf, _) = world_of(&scene_xml(&PLACES, true));
+        let (a, b) = (run(&wi, &si), run(&wf, &sf));
+        let mut zmax = 0.0f32;
+        for k in 0..a.0.len() {
+            let s = (a.1[k] * a.1[k] + b.1[k] * b.1[k]).sqrt();
+            let z = (a.0[k] - b.0[k]).abs() / s.max(1e-6);
+            zmax = zmax.max(z);
+        }
+        assert!(zmax < 4.5, "max |z| {zmax}");
+    }
+
+    #[test]
+    fn render_world_instance_refusals() {
+        // an instance's shape with an unevaluable BSDF is named; an unreferenced group is not built
+        let xml = r#"<scene version="3.0.0"><shape type="shapegroup" id="g"><shape type="sphere" id="odd"><bsdf type="hair"/></shape></shape></scene>"#;
+        match load_string(xml, Path::new("."), &[]) {
+            Ok(scene) => {
+                assert!(World::new(&scene).is_ok(), "an uninstanced group is not built");
+                let with = xml.replace("</scene>", r#"<shape type="instance"><ref id="g"/></shape></scene>"#);
+                let scene = load_string(&with, Path::new("."), &[]).unwrap();
+                let e = World::new(&scene).unwrap_err().to_string();
+                assert!(e.contains("odd"), "{e}");
+            }
+            Err(e) => assert!(e.to_string().contains("hair"), "{e}"),
+        }
+    }
+}
