@@ -609,3 +609,33 @@ fn geometry_accel_instanced_sphere_is_the_exact_ellipsoid() {
     }
     assert!(tested > 6000, "{tested}");
 }
+
+#[test]
+fn geometry_accel_instances_cost_one_copy_plus_the_instances() {
+    // 10⁴ instances of a 10⁵-triangle mesh: the group's hierarchy once, then a few hundred
+    // bytes an instance (its record and its share of the top level)
+    let mesh = Shape::mesh(uv_sphere(224, 224)).unwrap();
+    assert!(mesh.primitive_count() >= 99_000, "{}", mesh.primitive_count());
+    let one = Accel::build(vec![mesh.clone()]).stats().bytes;
+    let n = 10_000;
+    let mut rng = Pcg32::new(8, 8);
+    let instances = (0..n)
+        .map(|k| {
+            let t = Transform::translate(Vec3::new((k % 100) as f32 * 3.0, 0.0, (k / 100) as f32 * 3.0))
+                .compose(&Transform::rotate(rand_dir(&mut rng), 360.0 * rng.next_f32()).unwrap())
+                .compose(&Transform::scale(Vec3::splat(0.5) + rand3(&mut rng)).unwrap());
+            (0, t)
+        })
+        .collect();
+    let accel = Accel::build_instanced(vec![], vec![vec![mesh]], instances);
+    let st = accel.stats();
+    let per_instance = (st.bytes - one) as f64 / n as f64;
+    assert!(st.bytes > one && per_instance < 400.0, "{} bytes for one copy, {} for {n} instances: {per_instance:.0} an instance", one, st.bytes);
+    assert_eq!((st.instances, st.groups, accel.shape_count()), (n, 1, n));
+    // and they are all there: a ray down onto each instance's centre hits it
+    for k in (0..n).step_by(97) {
+        let c = Vec3::new((k % 100) as f32 * 3.0, 0.0, (k / 100) as f32 * 3.0);
+        let h = accel.intersect(&Ray::new(c + Vec3::Y * 5.0, -Vec3::Y)).unwrap();
+        assert_eq!(h.shape, k as u32);
+    }
+}
