@@ -856,10 +856,28 @@ impl Accel {
     #[inline(always)]
     fn make_nearest(&self, ray: &Ray, rec: Record) -> Nearest {
         if rec.inst != NO_INST {
-            let inst = &self.instances[rec.inst as usize];
-            let n = self.groups[inst.group as usize].make_nearest(&inst.object_ray(ray, ray.t_max), Record { inst: NO_INST, ..rec });
-            return inst.nearest_to_world(n);
+            return self.instance_nearest(ray, rec);
         }
+        self.make_nearest_here(ray, rec)
+    }
+
+    /// `make_nearest` / `make_hit` of a hit in an instance: the group's, moved to world
+    /// space (apart, so that the non-instanced paths stay free of recursion and inline).
+    #[inline(never)]
+    fn instance_nearest(&self, ray: &Ray, rec: Record) -> Nearest {
+        let inst = &self.instances[rec.inst as usize];
+        let n = self.groups[inst.group as usize].make_nearest_here(&inst.object_ray(ray, ray.t_max), Record { inst: NO_INST, ..rec });
+        inst.nearest_to_world(n)
+    }
+    #[inline(never)]
+    fn instance_hit(&self, ray: &Ray, rec: Record) -> Hit {
+        let inst = &self.instances[rec.inst as usize];
+        let h = self.groups[inst.group as usize].make_hit_here(&inst.object_ray(ray, ray.t_max), Record { inst: NO_INST, ..rec });
+        inst.hit_to_world(h)
+    }
+
+    #[inline(always)]
+    fn make_nearest_here(&self, ray: &Ray, rec: Record) -> Nearest {
         let (shape, prim, tri) = self.resolve(&rec);
         let bary = Vec2::new(rec.b1, rec.b2);
         let n_geo = match (&self.shapes[shape as usize], tri) {
@@ -868,17 +886,20 @@ impl Accel {
                 let [a, b, c] = m.vertices(prim as usize);
                 triangle_normal(a, b, c)
             }
-            _ => return self.make_hit(ray, rec).nearest(),
+            _ => return self.make_hit_here(ray, rec).nearest(),
         };
         Nearest { t: rec.t, shape, prim, bary, n_geo }
     }
 
     fn make_hit(&self, ray: &Ray, rec: Record) -> Hit {
         if rec.inst != NO_INST {
-            let inst = &self.instances[rec.inst as usize];
-            let h = self.groups[inst.group as usize].make_hit(&inst.object_ray(ray, ray.t_max), Record { inst: NO_INST, ..rec });
-            return inst.hit_to_world(h);
+            return self.instance_hit(ray, rec);
         }
+        self.make_hit_here(ray, rec)
+    }
+
+    /// The Hit of a record of this structure's own shapes (not an instance's).
+    fn make_hit_here(&self, ray: &Ray, rec: Record) -> Hit {
         let (shape, prim, tri) = self.resolve(&rec);
         let rec = Record { shape, prim, slot: NO_SLOT, ..rec };
         let (p, p_error, n_geo, n_shading, uv, (dp_du, dp_dv)) = match &self.shapes[rec.shape as usize] {
