@@ -20,7 +20,7 @@ use crate::scene::bsdf::diffuse::Diffuse;
 use crate::scene::bsdf::normalmap;
 use crate::scene::media::Medium;
 use crate::scene::texture::{Color, ConstantTexture, RenderTexture, SurfaceContext};
-use crate::scene::{Bsdf, Emitter, Material, MaterialContext, Scene};
+use crate::scene::{Bsdf, Emitter, Material, MaterialContext, Scene, SceneShape};
 
 /// What is attached to one shape.
 #[derive(Clone, Copy, Debug)]
@@ -74,7 +74,11 @@ pub struct Interaction {
 #[derive(Clone, Debug)]
 pub struct World {
     pub accel: Accel,
+    /// Per flattened shape id (`Hit.shape`: the scene's shapes, then each instance's).
     pub shapes: Vec<ShapeInfo>,
+    /// Per flattened shape id, Mitsuba's 1-based shape index (an instanced shape reports
+    /// its instance's).
+    pub shape_index: Vec<u32>,
     pub materials: Vec<Material>,
     /// Per material: whether it has a non-Dirac component (`Material::is_smooth`).
     pub smooth: Vec<bool>,
@@ -155,21 +159,24 @@ impl World {
         let mut shapes = Vec::with_capacity(scene.shapes.len());
         let mut lights = Vec::new();
         let mut geometry: Vec<Shape> = Vec::with_capacity(scene.shapes.len());
+        let mut materials_of = |s: &SceneShape, who: &str, materials: &mut Vec<Material>| -> Result<(u32, Option<u32>), RenderError> {
+            Ok(match s.bsdf {
+                None if s.emitter.is_some() => (DEFAULT_EMITTER_MATERIAL, None),
+                None => (DEFAULT_MATERIAL, None),
+                // a twosided at the top: a front and a back material (see `ShapeInfo`)
+                Some(b) => match (&scene.bsdfs[b].material, scene.bsdfs[b].nested.as_slice()) {
+                    (Ok(Material::TwoSided(_)), &[front]) => (leaf(front, materials, who)?, Some(leaf(front, materials, who)?)),
+                    (Ok(Material::TwoSided(_)), &[front, back]) => (leaf(front, materials, who)?, Some(leaf(back, materials, who)?)),
+                    _ => (leaf(b, materials, who)?, None),
+                },
+            })
+        };
         for (k, s) in scene.shapes.iter().enumerate() {
             let who = match &s.id {
                 Some(id) => format!("shape \"{id}\""),
                 None => format!("shape {k} ({})", s.kind()),
             };
-            let (front, back) = match s.bsdf {
-                None if s.emitter.is_some() => (DEFAULT_EMITTER_MATERIAL, None),
-                None => (DEFAULT_MATERIAL, None),
-                // a twosided at the top: a front and a back material (see `ShapeInfo`)
-                Some(b) => match (&scene.bsdfs[b].material, scene.bsdfs[b].nested.as_slice()) {
-                    (Ok(Material::TwoSided(_)), &[front]) => (leaf(front, &mut materials, &who)?, Some(leaf(front, &mut materials, &who)?)),
-                    (Ok(Material::TwoSided(_)), &[front, back]) => (leaf(front, &mut materials, &who)?, Some(leaf(back, &mut materials, &who)?)),
-                    _ => (leaf(b, &mut materials, &who)?, None),
-                },
-            };
+            let (front, back) = materials_of(s, &who, &mut materials)?;
             let light = match s.emitter {
                 None => None,
                 Some(e) => {
@@ -183,6 +190,58 @@ impl World {
             let medium = |m: Option<usize>| m.map(|i| i as u32);
             shapes.push(ShapeInfo { front, back, light, flip: s.flip_normals, interior: medium(s.interior), exterior: medium(s.exterior) });
             geometry.push(s.shape.clone());
+        }
+
+        // Shape groups (those instanced), built once each; per instance its group's shapes
+        // with their own materials (as in Mitsuba), ids flattened after the scene's shapes.
+        let mut group_index: Vec<Option<u32>> = vec![None; scene.groups.len()];
+        let mut group_geometry: Vec<Vec<Shape>> = Vec::new();
+        let mut group_info: Vec<Vec<ShapeInfo>> = Vec::new();
+        let mut instances = Vec::with_capacity(scene.instances.len());
+        for inst in &scene.instances {
+            let g = match group_index.get(inst.group).copied() {
+                Some(Some(g)) => g,
+                Some(None) => {
+                    let group = &scene.groups[inst.group];
+                    let mut info = Vec::with_capacity(group.shapes.len());
+                    for (k, s) in group.shapes.iter().enumerate() {
+                        let who = match (&s.id, &group.id) {
+                            (Some(id), _) => format!("shape \"{id}\""),
+                            (None, Some(g)) => format!("shape {k} ({}) of shapegroup \"{g}\"", s.kind()),
+                            (None, None) => format!("shape {k} ({}) of a shapegroup", s.kind()),
+                        };
+                        if s.emitter.is_some() {
+                            return Err(RenderError::Unsupported(format!("an area emitter on {who} inside a shapegroup")));
+                        }
+                        let (front, back) = materials_of(s, &who, &mut materials)?;
+                        let medium = |m: Option<usize>| m.map(|i| i as u32);
+                        info.push(ShapeInfo { front, back, light: None, flip: s.flip_normals, interior: medium(s.interior), exterior: medium(s.exterior) });
+                    }
+                    group_geometry.push(group.shapes.iter().map(|s| s.shape.clone()).collect());
+                    group_info.push(info);
+                    let g = (group_info.len() - 1) as u32;
+                    group_index[inst.group] = Some(g);
+                    g
+                }
+                None => return Err(RenderError::Unsupported(format!("an instance of shapegroup {} of {}", inst.group, scene.groups.len()))),
+            };
+            instances.push((g, inst.to_world));
+        }
+        // Mitsuba's shape index (1-based, the `aov` integrator's shape_index): shapes and
+        // instances in the order they were declared; an instance's shapes report its index.
+        let mut shape_index: Vec<u32> = Vec::with_capacity(shapes.len());
+        let mut before = scene.instances.iter().map(|i| i.shapes_before).peekable();
+        let mut taken = 0u32;
+        for k in 0..shapes.len() {
+            while before.next_if(|&b| b <= k).is_some() {
+                taken += 1;
+            }
+            shape_index.push(k as u32 + taken + 1);
+        }
+        for (j, inst) in scene.instances.iter().enumerate() {
+            let (g, _) = instances[j];
+            shape_index.extend(std::iter::repeat_n((inst.shapes_before + j + 1) as u32, group_info[g as usize].len()));
+            shapes.extend_from_slice(&group_info[g as usize]);
         }
 
         let mut environment = None;
@@ -207,7 +266,7 @@ impl World {
         }
 
         let textures: Vec<RenderTexture> = scene_textures.into_iter().map(|t| t.unwrap_or(ConstantTexture::shared(Vec3::ZERO))).collect();
-        let accel = Accel::build(geometry);
+        let accel = Accel::build_instanced(geometry, group_geometry, instances);
         let light_selection = LightSelection::by_power(&lights, &LightContext { shapes: accel.shapes(), textures: &textures }, &accel.bounds());
         let film = &scene.sensor.film;
         let crop = (film.crop_offset_x, film.crop_offset_y, film.crop_width.max(1), film.crop_height.max(1));
@@ -217,6 +276,7 @@ impl World {
         Ok(World {
             accel,
             shapes,
+            shape_index,
             materials,
             smooth,
             passable,
@@ -360,7 +420,7 @@ impl World {
 
     #[inline]
     pub fn surface_context(&self, it: &Interaction) -> SurfaceContext<'_> {
-        let mesh = match self.geometry().get(it.hit.shape as usize) {
+        let mesh = match self.accel.shape(it.hit.shape) {
             Some(Shape::Mesh(m)) => Some(m.mesh()),
             _ => None,
         };
@@ -384,5 +444,139 @@ impl World {
     #[inline]
     pub fn film_position(&self, x: f32, y: f32) -> Vec2 {
         Vec2::new(self.crop.0 as f32 + x, self.crop.1 as f32 + y)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::path::Path;
+
+    use glam::Vec3;
+
+    use super::*;
+    use crate::render::{render, Method, RenderOptions};
+    use crate::scene::load_string;
+
+    /// A group (cube mesh, disk, sphere: three BSDFs) placed by `instances` (each a list of
+    /// transform operations), as shapegroup + instances or flattened into plain shapes whose
+    /// to_world is the shape's operations followed by the instance's.
+    fn scene_xml(instances: &[&str], flattened: bool) -> String {
+        let members = [
+            (
+                r#"<shape type="cube">"#,
+                r#"<scale value="0.3"/><translate value="-0.5, 0.3, 0"/>"#,
+                r#"<bsdf type="diffuse"><rgb name="reflectance" value="0.8, 0.35, 0.1"/></bsdf>"#,
+            ),
+            (
+                r#"<shape type="disk">"#,
+                r#"<scale value="0.3"/><rotate y="1" angle="30"/><translate value="0, 0.5, -0.6"/>"#,
+                r#"<bsdf type="roughplastic"><rgb name="diffuse_reflectance" value="0.1, 0.5, 0.2"/></bsdf>"#,
+            ),
+            (
+                r#"<shape type="sphere">"#,
+                r#"<scale value="0.35"/><translate value="0.4, 0.35, 0"/>"#,
+                r#"<bsdf type="conductor"><string name="material" value="Au"/></bsdf>"#,
+            ),
+        ];
+        let mut s = String::from(
+            r#"<scene version="3.0.0"><integrator type="path"><integer name="max_depth" value="3"/></integrator>
+            <sensor type="perspective"><float name="fov" value="45"/><transform name="to_world"><lookat origin="0, 3.2, 6" target="0, 0.5, 0" up="0, 1, 0"/></transform>
+            <film type="hdrfilm"><integer name="width" value="24"/><integer name="height" value="24"/><rfilter type="box"/></film></sensor>
+            <emitter type="constant"><rgb name="radiance" value="0.4"/></emitter>
+            <shape type="rectangle"><transform name="to_world"><scale value="5, 5, 1"/><rotate x="1" angle="-90"/></transform></shape>"#,
+        );
+        if flattened {
+            for inst in instances {
+                for (open, ops, bsdf) in members {
+                    s += &format!(r#"{open}<transform name="to_world">{ops}{inst}</transform>{bsdf}</shape>"#);
+                }
+            }
+        } else {
+            s += r#"<shape type="shapegroup" id="g">"#;
+            for (open, ops, bsdf) in members {
+                s += &format!(r#"{open}<transform name="to_world">{ops}</transform>{bsdf}</shape>"#);
+            }
+            s += "</shape>";
+            for inst in instances {
+                s += &format!(r#"<shape type="instance"><ref id="g"/><transform name="to_world">{inst}</transform></shape>"#);
+            }
+        }
+        s + "</scene>"
+    }
+
+    const PLACES: [&str; 4] = [
+        r#"<translate value="-1.6, 0, 0.6"/>"#,
+        r#"<scale value="1.3"/><rotate y="1" angle="50"/><translate value="1.4, 0, 0.5"/>"#,
+        r#"<scale value="0.8"/><rotate y="1" angle="-35"/><rotate x="1" angle="12"/><translate value="0, 0.05, -1.2"/>"#,
+        r#"<rotate z="1" angle="20"/><translate value="0.1, 0.15, 1.5"/>"#,
+    ];
+
+    fn world_of(xml: &str) -> (Scene, World) {
+        let scene = load_string(xml, Path::new("."), &[]).unwrap_or_else(|e| panic!("{e}"));
+        let w = World::new(&scene).unwrap_or_else(|e| panic!("{e}"));
+        (scene, w)
+    }
+
+    #[test]
+    fn render_world_instances_hit_and_shade_as_the_flattened_scene() {
+        let (si, wi) = world_of(&scene_xml(&PLACES, false));
+        let (_, wf) = world_of(&scene_xml(&PLACES, true));
+        assert_eq!((si.shapes.len(), si.instances.len(), wi.shapes.len()), (1, 4, wf.shapes.len()));
+        assert_eq!(wi.accel.stats().groups, 1);
+        // Mitsuba's shape index: the floor 1, the instances 2…5 (all of an instance's shapes)
+        assert_eq!(wi.shape_index, [1, 2, 2, 2, 3, 3, 3, 4, 4, 4, 5, 5, 5]);
+        // every camera-like ray: the same shape, material and distance
+        let o = Vec3::new(0.0, 3.2, 6.0);
+        let mut hits = 0;
+        for i in 0..200 {
+            for j in 0..200 {
+                let target = Vec3::new(-3.0 + 6.0 * i as f32 / 199.0, -0.2 + 2.0 * j as f32 / 199.0, -2.0 + 4.0 * ((i * 7 + j * 3) % 200) as f32 / 199.0);
+                let ray = Ray::new(o, target - o);
+                match (wi.intersect(&ray), wf.intersect(&ray)) {
+                    (None, None) => {}
+                    (Some(a), Some(b)) => {
+                        assert_eq!((a.hit.shape, a.light), (b.hit.shape, b.light), "ray to {target}");
+                        // (the flattened copies each have their own BSDF: compared by value)
+                        assert_eq!(wi.materials[a.material as usize], wf.materials[b.material as usize], "ray to {target}");
+                        assert!((a.hit.t - b.hit.t).abs() <= 1e-5 * b.hit.t, "ray to {target}: t {} vs {}", a.hit.t, b.hit.t);
+                        assert!((a.frame.n - b.frame.n).length() < 1e-3, "ray to {target}");
+                        hits += 1;
+                    }
+                    (a, b) => panic!("ray to {target}: {:?} vs {:?}", a.map(|h| h.hit.shape), b.map(|h| h.hit.shape)),
+                }
+            }
+        }
+        assert!(hits > 20_000, "{hits}");
+        // path-traced images agree within their error bars (same seed)
+        let run = |w: &World, s: &Scene| {
+            let o = RenderOptions::new(Method::from_scene(&s.integrator).unwrap(), 64);
+            let out = render(w, &o, &mut |_| true).unwrap();
+            (out.film.mean_rgb(), out.film.stderr_rgb())
+        };
+        let (sf, _) = world_of(&scene_xml(&PLACES, true));
+        let (a, b) = (run(&wi, &si), run(&wf, &sf));
+        let mut zmax = 0.0f32;
+        for k in 0..a.0.len() {
+            let s = (a.1[k] * a.1[k] + b.1[k] * b.1[k]).sqrt();
+            let z = (a.0[k] - b.0[k]).abs() / s.max(1e-6);
+            zmax = zmax.max(z);
+        }
+        assert!(zmax < 4.5, "max |z| {zmax}");
+    }
+
+    #[test]
+    fn render_world_instance_refusals() {
+        // an instance's shape with an unevaluable BSDF is named; an unreferenced group is not built
+        let xml = r#"<scene version="3.0.0"><shape type="shapegroup" id="g"><shape type="sphere" id="odd"><bsdf type="hair"/></shape></shape></scene>"#;
+        match load_string(xml, Path::new("."), &[]) {
+            Ok(scene) => {
+                assert!(World::new(&scene).is_ok(), "an uninstanced group is not built");
+                let with = xml.replace("</scene>", r#"<shape type="instance"><ref id="g"/></shape></scene>"#);
+                let scene = load_string(&with, Path::new("."), &[]).unwrap();
+                let e = World::new(&scene).unwrap_err().to_string();
+                assert!(e.contains("odd"), "{e}");
+            }
+            Err(e) => assert!(e.to_string().contains("hair"), "{e}"),
+        }
     }
 }
