@@ -19,6 +19,17 @@ The render is split into passes of `--pass-spp` samples (seeds 0, 1, 2, …) who
 sums (Σ w·x, Σ w·x², Σ w: Mitsuba's splatting film, gaussian filter) are added in float64
 before dividing, so the result is exactly one render of `--spp` samples per pixel.
 
+A scene whose integrator is Mitsuba's `ptracer` (an AdjointIntegrator) cannot be wrapped in
+`moment` (it has no per-camera-sample `sample`: its light paths splat anywhere). Its passes
+are independent renders of n = --pass-spp light paths per pixel (seeds 0, 1, 2, …, the
+last pass as large as the others so that all are alike), each developed to an image I_k
+(the ptracer's film is a plain sum of splats, already normalised by its spp); the
+reference is their mean and the per-sample variance is n · s², s² the unbiased sample
+variance of the I_k over the K passes per pixel (computed in CIE XYZ and stored in RGB as
+above): the variance of one pass is that of the mean of its n samples, so n · Var I_k is
+the variance a render of spp samples divides by spp. With K ≈ 300 passes the variance
+itself is known to ≈ √(2/K) ≈ 8 %.
+
 It also writes the scenes' assets (assets/tiles.png, holes.png, bumps.png, sky.exr, the
 mesh ico.obj and the volume grids smoke.vol, blocks.vol, smoke_rgb.vol, albedo.vol and
 weight.vol in Mitsuba's binary .vol format; all made with numpy, deterministic) when they
@@ -36,8 +47,9 @@ variant; LLVM 15 aborts, and `--variant scalar_rgb` needs nothing but is ~2.5× 
 
 With --scenes only those are rerendered; the other entries of refs.json are kept. The
 Rust test renders test_samples / pixels spp per scene: 32,000,000 samples by default, and
-8,000,000 for the participating-media scenes `media_*` (TEST_SAMPLES; volumetric paths
-are slower, and the test suite has a time budget). The default reference spp is
+8,000,000 for the participating-media scenes `media_*` and the particle tracer's `ptracer`
+(TEST_SAMPLES; volumetric paths and light paths are slower, and the test suite has a time
+budget). The default reference spp is
 4 · max(test_samples, 32,000,000) / pixels rounded up to a multiple of --pass-spp (31,488
 at 64×64, 80,128 at 40×40), unless --spp is given: at least 4× the test's spp, as its
 block test wants, and for the media scenes 16×, so that their references would also serve
@@ -66,7 +78,7 @@ XYZ_TO_SRGB = np.linalg.inv(SRGB_TO_XYZ)
 # total samples the Rust test renders of a scene (spp = test_samples / pixels), by name prefix;
 # refs.json records it where it differs from the default
 DEFAULT_TEST_SAMPLES = 32_000_000
-TEST_SAMPLES = {"media_": 8_000_000}
+TEST_SAMPLES = {"media_": 8_000_000, "ptracer": 8_000_000}
 
 
 def samples_in_test(name):
@@ -350,6 +362,8 @@ def render_reference(name, spp, pass_spp, variant):
     sensor = scene.sensors()[0]
     film = sensor.film()
     w, h = film.crop_size()
+    if isinstance(scene.integrator(), mi.AdjointIntegrator):
+        return render_adjoint_reference(name, scene, spp, pass_spp, variant)
     moment = mi.load_dict({"type": "moment", "inner": scene.integrator()})
     passes = math.ceil(spp / pass_spp)
     acc, names = None, None
@@ -402,6 +416,61 @@ def render_reference(name, spp, pass_spp, variant):
         "mean_var_y": float(var_xyz[..., 1].mean()),
         "min_var_xyz": float(var_xyz.min()),
         "rgb_vs_xyz_moment_rel": consistency,
+    }
+
+
+def render_adjoint_reference(name, scene, spp, pass_spp, variant):
+    """The reference of a `ptracer` scene from independent passes (see the docstring)."""
+    import drjit as dr
+    import mitsuba as mi
+
+    sensor = scene.sensors()[0]
+    w, h = sensor.film().crop_size()
+    integrator = scene.integrator()
+    passes = math.ceil(spp / pass_spp)
+    spp = passes * pass_spp
+    s1 = np.zeros((h, w, 3))
+    s2 = np.zeros((h, w, 3))
+    t0 = time.time()
+    for k in range(passes):
+        img = integrator.render(scene, sensor, seed=k, spp=pass_spp, develop=True)
+        a = np.array(img, dtype=np.float64).reshape(h, w, -1)[..., :3]
+        xyz = a @ SRGB_TO_XYZ.T
+        s1 += xyz
+        s2 += xyz * xyz
+        dr.sync_thread()
+        if k == 0 or (k + 1) % 16 == 0 or k + 1 == passes:
+            el = time.time() - t0
+            print(
+                f"  {name}: pass {k + 1}/{passes}, {el:.0f} s (eta {el / (k + 1) * (passes - k - 1):.0f} s)", flush=True
+            )
+    seconds = time.time() - t0
+    m1 = s1 / passes
+    var_pass = (s2 - passes * m1 * m1) / (passes - 1)
+    var_xyz = pass_spp * var_pass
+    rgb = m1 @ XYZ_TO_SRGB.T
+    var_rgb = var_xyz @ XYZ_TO_SRGB.T
+    os.makedirs(REFS, exist_ok=True)
+    for fname, img in ((f"{name}.exr", rgb), (f"{name}_var.exr", var_rgb)):
+        mi.Bitmap(img.astype(np.float32), mi.Bitmap.PixelFormat.RGB).write(os.path.join(REFS, fname))
+    return {
+        "name": name,
+        "scene": f"{name}.xml",
+        "file": f"refs/{name}.exr",
+        "var": f"refs/{name}_var.exr",
+        "width": int(w),
+        "height": int(h),
+        "spp": int(spp),
+        "passes": passes,
+        "pass_spp": pass_spp,
+        "mitsuba": mi.__version__,
+        "variant": variant,
+        "integrator": "scene's own (ptracer): independent passes, variance from their spread",
+        "seconds": round(seconds, 1),
+        "date": datetime.date.today().isoformat(),
+        "mean_rgb": [float(v) for v in rgb.reshape(-1, 3).mean(0)],
+        "mean_var_y": float(var_xyz[..., 1].mean()),
+        "min_var_xyz": float(var_xyz.min()),
     }
 
 

@@ -179,7 +179,7 @@ fn run_info(a: &InfoArgs) -> Result<()> {
             let films = 1 + channels.passes.len();
             println!("renders    {} ({films} film{}): channels {}", method.name(), if films == 1 { "" } else { "s" }, channels.names().join(" "));
         }
-        Err(e) => println!("renders    {e} (render with --integrator path, direct, volpath or volpathmis)"),
+        Err(e) => println!("renders    {e} (render with --integrator path, direct, volpath, volpathmis or ptracer)"),
     }
     // what the renderer makes of it: the first unsupported plugin, by name and user
     let t = Instant::now();

@@ -36,7 +36,7 @@ pub struct RenderArgs {
     /// Samples per pixel (default: the scene's sampler sample_count).
     #[arg(long, value_name = "N", allow_hyphen_values = true, value_parser = crate::numbers::whole(1u32, u32::MAX), conflicts_with = "target_error")]
     spp: Option<u32>,
-    /// Integrator: path, direct, volpath or volpathmis (default: the scene's).
+    /// Integrator: path, direct, volpath, volpathmis or ptracer (default: the scene's).
     #[arg(long, value_parser = parse_integrator)]
     integrator: Option<IntegratorKind>,
     /// Direct-lighting strategy: hemisphere-uniform, hemisphere-cosine, bsdf, light or mis

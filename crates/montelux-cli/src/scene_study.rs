@@ -128,7 +128,7 @@ pub struct SceneConvergenceArgs {
     /// Samples per pixel to study, comma-separated [default: 1,2,4,8,16,32,64,128,256].
     #[arg(long, value_delimiter = ',', value_name = "N,…", allow_hyphen_values = true, value_parser = crate::numbers::whole(1u32, u32::MAX))]
     spp: Option<Vec<u32>>,
-    /// Integrator: path, direct, volpath or volpathmis (default: the scene's).
+    /// Integrator: path, direct, volpath, volpathmis or ptracer (default: the scene's).
     #[arg(long, value_parser = crate::render_cmd::parse_integrator)]
     integrator: Option<IntegratorKind>,
     /// Direct-lighting strategy (default mis); implies --integrator direct.

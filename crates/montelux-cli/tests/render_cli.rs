@@ -181,14 +181,28 @@ fn missing_and_unsupported_scenes_are_refused() {
     // an integrator we do not have: refused, unless another is asked for
     let xml = xml
         .replace(r#"<bsdf type="roughplastic"><texture type="checkerboard" name="alpha"/></bsdf>"#, r#"<bsdf type="diffuse"/>"#)
-        .replace("<sensor", r#"<integrator type="ptracer"/><sensor"#);
-    std::fs::write(dir.join("particles.xml"), xml).unwrap();
+        .replace("<sensor", r#"<integrator type="stokes"/><sensor"#);
+    std::fs::write(dir.join("particles.xml"), &xml).unwrap();
     let before = files(&dir);
     let o = montelux(&dir, &["render", "particles.xml", "--spp", "1"]);
-    assert_refused(&o, &["particles.xml", "ptracer", "--integrator path"], &dir, &before);
+    assert_refused(&o, &["particles.xml", "stokes", "--integrator path"], &dir, &before);
     let o = montelux(&dir, &["render", "particles.xml", "--spp", "2", "--integrator", "path"]);
     assert_ok(&o);
     assert!(stdout(&o).starts_with("wrote particles.exr, particles.png — 8×8, 2 spp"), "{}", stdout(&o));
+    // the particle tracer, by the scene's <integrator> or by --integrator; its environment
+    // light is refused clearly
+    let before = files(&dir);
+    let o = montelux(&dir, &["render", "particles.xml", "--spp", "2", "--integrator", "ptracer"]);
+    assert_refused(&o, &["ptracer", "\"constant\" is not supported"], &dir, &before);
+    let lit = xml
+        .replace(r#"<integrator type="stokes"/>"#, r#"<integrator type="ptracer"/>"#)
+        .replace(r#"<emitter type="constant"/>"#, r#"<emitter type="point"><point name="position" x="0" y="0" z="3"/></emitter>"#);
+    std::fs::write(dir.join("light.xml"), lit).unwrap();
+    let o = montelux(&dir, &["render", "light.xml", "--spp", "2"]);
+    assert_ok(&o);
+    assert!(stdout(&o).starts_with("wrote light.exr, light.png — 8×8, 2 spp"), "{}", stdout(&o));
+    let o = montelux(&dir, &["render", "light.xml", "--integrator", "ptracer", "--adaptive", "--target-error", "0.1"]);
+    assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("ptracer"), "{}", String::from_utf8_lossy(&o.stderr));
 }
 
 #[test]

@@ -266,7 +266,8 @@ fn bad_integrators_are_refused_with_their_line() {
     for (integrator, want) in [
         (r#"<integrator type="aov"><string name="aovs" value="a:albedo"/></integrator>"#, "albedo"),
         (r#"<integrator type="moment"><integrator type="aov"><string name="aovs" value="a:depth"/></integrator></integrator>"#, "nested in \"moment\""),
-        (r#"<integrator type="ptracer"/>"#, "ptracer"),
+        (r#"<integrator type="stokes"/>"#, "stokes"),
+        (r#"<integrator type="aov"><string name="aovs" value="a:depth"/><integrator type="ptracer"/></integrator>"#, "ptracer\" integrator nested"),
     ] {
         let scene = load_string(&scene_xml(integrator, "", 2, 2), std::path::Path::new("."), &[]).unwrap_or_else(|e| panic!("{e}"));
         let world = World::new(&scene).unwrap();

@@ -14,6 +14,18 @@
 //! draw no numbers there, so their images do not depend on whether a lens exists. A
 //! `batch` sensor's film position x picks camera i = min(⌊x/w⌋, n − 1) of its n (w = W/n),
 //! which maps (x − i·w, y) on its own w × H film.
+//!
+//! Importance (the particle tracer's connection to the camera, [`CameraModel::connect`]),
+//! Mitsuba 3's `sample_direction` of the perspective and thin-lens cameras: a point q (camera
+//! space, near ≤ q_z ≤ far) is seen through the film position that the inverse of the map
+//! above gives (the pinhole direction q/q_z; for the thin lens, from an aperture point a =
+//! R·disk(u), the point a + (q − a)·F/(q − a)_z of the focal plane). Camera rays leave the
+//! film uniformly on the image rectangle of area A = (2 tan(fov_x/2))²/aspect at distance 1,
+//! so their solid-angle density is 1/(A cos³θ); a pinhole's importance W = 1/(A cos⁴θ) per
+//! unit area and solid angle makes ∫ W cos θ dω = 1 over the film, and the connection weight
+//! is W cos θ_cam / d² = 1/(A cos³θ d²) (d = |q − a|; the thin lens's aperture density
+//! 1/(πR²) cancels against its area). The measurement normalised this way is the film's
+//! mean: a pixel's value is W·H times the expected splat into it (render/ptracer.rs).
 
 use std::sync::Arc;
 
@@ -22,6 +34,17 @@ use glam::{Vec2, Vec3};
 use crate::geometry::{Ray, Shape, Transform};
 use crate::scene::sensors::SensorModel;
 use crate::scene::{Camera, Film};
+
+/// A connection of a world point to the camera ([`CameraModel::connect`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CameraConnection {
+    /// Film position, pixels of the full film.
+    pub film: Vec2,
+    /// The camera's end of the connection (world space).
+    pub point: Vec3,
+    /// W cos θ_cam / d² = 1/(A cos³θ d²).
+    pub weight: f32,
+}
 
 #[derive(Clone, Debug)]
 pub struct CameraModel {
@@ -183,6 +206,12 @@ impl CameraModel {
         self.film_width
     }
 
+    /// Height of the full film in pixels.
+    #[inline]
+    pub fn film_height(&self) -> u32 {
+        (1.0 / self.inv_height).round() as u32
+    }
+
     /// The thin lens's ray of a camera sample: `film_ray` is its ray through the lens centre
     /// (from `ray`), u the aperture sample (see the header).
     #[inline]
@@ -197,6 +226,57 @@ impl CameraModel {
         let (near_t, far_t) = (self.near * inv_z, self.far * inv_z);
         let dw = self.to_world.vector(d).normalize();
         Ray::with_t_max(self.to_world.point(a) + dw * near_t, dw, far_t - near_t)
+    }
+
+    /// Whether the camera can be connected to by [`CameraModel::connect`] (perspective and
+    /// thin lens; not the orthographic, batch or plugin sensors).
+    pub fn connects(&self) -> bool {
+        self.perspective && self.sensor.is_none() && self.subs.is_empty()
+    }
+
+    /// A connection from the world point p to the camera (see the header): the film position
+    /// (pixels of the full film), the camera's point (the pinhole or the aperture point drawn
+    /// from u) and the weight 1/(A cos³θ d²); None when p is outside the clip range or the
+    /// frustum, or for a camera that does not `connect`.
+    pub fn connect(&self, p: Vec3, u: Vec2) -> Option<CameraConnection> {
+        if !self.connects() {
+            return None;
+        }
+        let q = self.to_world.inverse.transform_point3(p);
+        if !(q.z >= self.near && q.z <= self.far) {
+            return None;
+        }
+        let (a, focus) = match self.lens {
+            Some((radius, focus)) => {
+                let disk = crate::mc::warp::uniform_disk(u.as_dvec2()).as_vec2() * radius;
+                (Vec3::new(disk.x, disk.y, 0.0), Some(focus))
+            }
+            None => (Vec3::ZERO, None),
+        };
+        let v = q - a;
+        let dist = v.length();
+        if !(v.z > 0.0 && dist > 0.0 && dist.is_finite()) {
+            return None;
+        }
+        // the pinhole direction whose film position sees q
+        let f = match focus {
+            Some(focus) => a + v * (focus / v.z),
+            None => v,
+        };
+        let sx = f.x / (f.z * self.tan_half_fov_x);
+        let sy = f.y * self.aspect / (f.z * self.tan_half_fov_x);
+        let fx = 0.5 * (1.0 - sx) - self.offset_x;
+        let fy = 0.5 * (1.0 - sy) - self.offset_y;
+        if !((0.0..=1.0).contains(&fx) && (0.0..=1.0).contains(&fy)) {
+            return None;
+        }
+        let cos = v.z / dist;
+        let area = 4.0 * self.tan_half_fov_x * self.tan_half_fov_x / self.aspect;
+        let weight = 1.0 / (area * cos * cos * cos * dist * dist);
+        if !weight.is_finite() {
+            return None;
+        }
+        Some(CameraConnection { film: Vec2::new(fx / self.inv_width, fy / self.inv_height), point: self.to_world.point(a), weight })
     }
 
     /// The ray of a camera sample, for sensors that draw more than the film position (see

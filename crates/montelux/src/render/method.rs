@@ -38,6 +38,8 @@ pub enum Method {
     /// Volumetric path tracing through participating media (volpath.rs): Mitsuba's
     /// `volpath`, or with spectral MIS its `volpathmis`.
     VolPath(VolPath),
+    /// Particle tracing (ptracer.rs): rendered by its own loop, never per camera ray.
+    PTracer(super::ptracer::PTracer),
 }
 
 impl Method {
@@ -50,6 +52,7 @@ impl Method {
             Method::Moment { nested, square } => format!("moment ({} of {})", if *square { "m2" } else { "xyz" }, nested.name()),
             Method::Feature(f) => f.layer().to_string(),
             Method::VolPath(v) => format!("{} (max_depth {})", if v.spectral_mis { "volpathmis" } else { "volpath" }, v.max_depth),
+            Method::PTracer(p) => format!("ptracer (max_depth {})", p.max_depth),
         }
     }
 
@@ -86,6 +89,9 @@ impl Method {
             Method::Moment { nested, .. } => nested.estimate(world, ray, sampler),
             &Method::Feature(f) => features::estimate(world, ray, sampler, f),
             Method::VolPath(v) => super::volpath::radiance(world, ray, sampler, v, world.camera_medium),
+            // light paths have no estimate per camera ray: render_loop hands the render to
+            // ptracer.rs before any pixel is sampled
+            Method::PTracer(_) => glam::Vec3::ZERO,
         }
     }
 }

@@ -28,6 +28,7 @@ pub mod outputs;
 pub mod path;
 pub mod pixel_moments;
 pub mod probe;
+pub mod ptracer;
 pub mod record;
 pub mod render_loop;
 pub mod request;
@@ -51,6 +52,8 @@ pub use world::World;
 
 #[cfg(test)]
 mod features_tests;
+#[cfg(test)]
+mod ptracer_tests;
 #[cfg(test)]
 mod tests;
 #[cfg(test)]

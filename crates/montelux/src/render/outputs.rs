@@ -110,6 +110,15 @@ fn single(integrator: &Integrator, within: &str) -> Result<Method, RenderError> 
             Ok(Method::VolPath(VolPath { max_depth: v.max_depth, rr_depth: v.rr_depth, hide_emitters: v.hide_emitters, spectral_mis: v.spectral_mis }))
         }
         Integrator::Refused(r) => Err(RenderError::Unsupported(format!("integrator \"{}\" ({})", r.plugin, r.reason()))),
+        Integrator::PTracer(p) if within.is_empty() => Ok(Method::PTracer(super::ptracer::PTracer {
+            max_depth: p.max_depth,
+            rr_depth: p.rr_depth,
+            hide_emitters: p.hide_emitters,
+            samples_per_pass: p.samples_per_pass,
+        })),
+        Integrator::PTracer(_) => Err(RenderError::InvalidArgument(format!(
+            "a \"ptracer\" integrator nested in \"{within}\" is not supported (its light paths splat into one film; Mitsuba's AdjointIntegrator has no AOVs either)"
+        ))),
         Integrator::Aov(_) | Integrator::Moment(_) => Err(RenderError::InvalidArgument(format!(
             "an \"{}\" integrator nested in \"{within}\" is not supported (montelux nests path, direct, depth, volpath and volpathmis)",
             integrator.name()

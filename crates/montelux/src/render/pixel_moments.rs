@@ -61,6 +61,12 @@ impl FirstMoments {
 }
 
 impl SecondMoments {
+    /// The second moments of a plain mean of `n` samples of weight 1 about its own mean,
+    /// Q = Σ (L − R)² (R, G, B, Y): W₂ = n, B = 0 (the particle tracer's pixels, ptracer.rs).
+    pub fn of_plain_mean(n: f64, square: [f64; 4]) -> SecondMoments {
+        SecondMoments { weight_square: n as f32, linear: [0.0; 3], square: square.map(|q| q as f32) }
+    }
+
     /// The delta-method variance of R, G, B, Y; NaN while the effective count is ≤ 1.
     pub fn variance_of_mean(&self, first: &FirstMoments) -> [f64; 4] {
         let (w, w2) = (first.weight, self.weight_square as f64);

@@ -198,6 +198,19 @@ pub fn render_with<'s>(
     progress: &mut dyn FnMut(&Progress) -> bool,
 ) -> Result<RenderOutput, RenderError> {
     options.validate()?;
+    if let Method::PTracer(pt) = options.method {
+        // light paths land in any pixel: their own loop (ptracer.rs), not tiles of pixels
+        if resume.is_some() {
+            return Err(RenderError::InvalidArgument("ptracer cannot resume a render: render it again".into()));
+        }
+        if runner.is_some() {
+            return Err(RenderError::InvalidArgument("ptracer renders on this process's threads only (not in bands of other processes)".into()));
+        }
+        if options.kernel != Kernel::Scalar {
+            return Err(RenderError::InvalidArgument("ptracer has no lanes kernel: use the scalar kernel".into()));
+        }
+        return super::ptracer::render(world, options, pt, progress);
+    }
     if resume.is_some() && !options.channels.is_radiance_only() {
         return Err(RenderError::InvalidArgument("an integrator of several images (aov, moment) cannot resume a render: render it again".into()));
     }

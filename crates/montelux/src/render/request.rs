@@ -17,10 +17,12 @@ use super::film::Reconstruction;
 use super::method::Method;
 use super::options::{RenderOptions, UNBOUNDED_SPP};
 use super::outputs::{self, Channels};
+use super::ptracer::PTracer;
 use super::sampler::SamplerType;
 use super::strategy::{Heuristic, Strategy};
 use super::volpath::VolPath;
 use super::world::World;
+use crate::scene::integrators::ptracer::PTracer as PTracerSettings;
 use crate::scene::Integrator;
 
 /// The radiance integrators a user can choose by name.
@@ -32,10 +34,13 @@ pub enum IntegratorKind {
     VolPath,
     /// Volumetric path tracing with spectral MIS (Mitsuba's `volpathmis`).
     VolPathMis,
+    /// Particle tracing from the emitters (Mitsuba's `ptracer`, ptracer.rs).
+    PTracer,
 }
 
 impl IntegratorKind {
-    pub const ALL: [IntegratorKind; 4] = [IntegratorKind::Path, IntegratorKind::Direct, IntegratorKind::VolPath, IntegratorKind::VolPathMis];
+    pub const ALL: [IntegratorKind; 5] =
+        [IntegratorKind::Path, IntegratorKind::Direct, IntegratorKind::VolPath, IntegratorKind::VolPathMis, IntegratorKind::PTracer];
 
     pub fn name(&self) -> &'static str {
         match self {
@@ -43,6 +48,7 @@ impl IntegratorKind {
             IntegratorKind::Direct => "direct",
             IntegratorKind::VolPath => "volpath",
             IntegratorKind::VolPathMis => "volpathmis",
+            IntegratorKind::PTracer => "ptracer",
         }
     }
 
@@ -53,6 +59,7 @@ impl IntegratorKind {
             Integrator::Direct(_) => Some(IntegratorKind::Direct),
             Integrator::VolPath(v) if v.spectral_mis => Some(IntegratorKind::VolPathMis),
             Integrator::VolPath(_) => Some(IntegratorKind::VolPath),
+            Integrator::PTracer(_) => Some(IntegratorKind::PTracer),
             _ => None,
         }
     }
@@ -66,7 +73,7 @@ impl IntegratorKind {
         IntegratorKind::ALL
             .into_iter()
             .find(|k| k.name() == name.trim())
-            .ok_or_else(|| RenderError::InvalidArgument(format!("unknown integrator \"{name}\" (expected path, direct, volpath or volpathmis)")))
+            .ok_or_else(|| RenderError::InvalidArgument(format!("unknown integrator \"{name}\" (expected path, direct, volpath, volpathmis or ptracer)")))
     }
 }
 
@@ -155,6 +162,22 @@ impl MethodChoice {
                 let spectral_mis = kind == IntegratorKind::VolPathMis;
                 Ok(Method::VolPath(VolPath { max_depth, rr_depth, hide_emitters: hide_emitters(scene), spectral_mis }))
             }
+            IntegratorKind::PTracer => {
+                let base = match scene {
+                    Integrator::PTracer(p) => p.clone(),
+                    Integrator::Path(p) => PTracerSettings { max_depth: p.max_depth, rr_depth: p.rr_depth, ..Default::default() },
+                    _ => Default::default(),
+                };
+                let max_depth = self.max_depth.unwrap_or(base.max_depth);
+                let rr_depth = self.rr_depth.unwrap_or(base.rr_depth);
+                if max_depth < -1 {
+                    return bad(format!("max_depth must be ≥ −1 (−1: unbounded), got {max_depth}"));
+                }
+                if rr_depth < 1 {
+                    return bad(format!("rr_depth must be ≥ 1, got {rr_depth}"));
+                }
+                Ok(Method::PTracer(PTracer { max_depth, rr_depth, hide_emitters: hide_emitters(scene), samples_per_pass: base.samples_per_pass }))
+            }
         }
     }
 
@@ -174,6 +197,7 @@ fn hide_emitters(scene: &Integrator) -> bool {
         Integrator::Path(p) => p.hide_emitters,
         Integrator::Direct(d) => d.hide_emitters,
         Integrator::VolPath(v) => v.hide_emitters,
+        Integrator::PTracer(p) => p.hide_emitters,
         Integrator::Refused(r) => r.hide_emitters,
         _ => false,
     }

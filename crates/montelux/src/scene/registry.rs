@@ -375,7 +375,7 @@ pub const INTEGRATORS: &[(&str, IntegratorPluginFn)] = &[
     ("depth", integrators::depth::from_properties),
     ("aov", integrators::aov::from_properties),
     ("moment", integrators::moment::from_properties),
-    ("ptracer", integrators::refused::from_properties),
+    ("ptracer", integrators::ptracer::from_properties),
     ("volpath", integrators::volpath::from_properties),
     ("volpathmis", integrators::volpath::from_properties),
     ("stokes", integrators::refused::from_properties),

@@ -10,7 +10,8 @@
 //! | `aov` | aov.rs | nested integrators plus geometric AOV channels |
 //! | `moment` | moment.rs | nested integrators' XYZ first and second moments |
 //! | `volpath`, `volpathmis` | volpath.rs | volumetric path tracing through participating media |
-//! | `ptracer stokes prb prb_basic prbvolpath direct_projective prb_projective` | refused.rs | read, refused at render time |
+//! | `ptracer` | ptracer.rs | particle tracing from the emitters, splatted (render/ptracer.rs) |
+//! | `stokes prb prb_basic prbvolpath direct_projective prb_projective` | refused.rs | read, refused at render time |
 //!
 //! Nested integrators (`aov`, `moment`) are built through [`IntegratorContext`], which the
 //! scene reader implements: the plugin asks for the integrator a nested element designates.
@@ -20,6 +21,7 @@ pub mod depth;
 pub mod direct;
 pub mod moment;
 pub mod path;
+pub mod ptracer;
 pub mod refused;
 pub mod volpath;
 
@@ -65,6 +67,8 @@ pub enum Integrator {
     Moment(moment::Moment),
     /// `volpath` / `volpathmis`.
     VolPath(volpath::VolPath),
+    /// `ptracer`: light paths splatted into the film.
+    PTracer(ptracer::PTracer),
     /// Read (its parameters kept), refused at render time.
     Refused(refused::Refused),
 }
@@ -92,6 +96,7 @@ impl Integrator {
                     "volpath"
                 }
             }
+            Integrator::PTracer(_) => "ptracer",
             Integrator::Refused(r) => &r.plugin,
         }
     }
@@ -111,6 +116,7 @@ impl Integrator {
         match self {
             Integrator::Path(p) => p.max_depth,
             Integrator::VolPath(v) => v.max_depth,
+            Integrator::PTracer(p) => p.max_depth,
             Integrator::Refused(r) => r.max_depth,
             Integrator::Aov(a) => a.nested.first().map_or(DEFAULT_MAX_DEPTH, |(_, i)| i.max_depth()),
             Integrator::Moment(m) => m.first().max_depth(),
@@ -124,6 +130,7 @@ impl Integrator {
             Integrator::Path(p) => Some(&p.params),
             Integrator::Direct(d) => Some(&d.params),
             Integrator::VolPath(v) => Some(&v.params),
+            Integrator::PTracer(p) => Some(&p.params),
             Integrator::Refused(r) => Some(&r.params),
             _ => None,
         }

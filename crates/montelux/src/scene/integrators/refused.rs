@@ -5,7 +5,6 @@
 //!
 //! | plugin | why refused |
 //! |---|---|
-//! | `ptracer` | particle tracing from the lights: not implemented yet |
 //! | `stokes` | polarisation is outside montelux's scope |
 //! | `prb`, `prb_basic`, `prbvolpath`, `direct_projective`, `prb_projective` | differentiable rendering is outside montelux's scope |
 //!
@@ -23,7 +22,7 @@ use crate::scene::error::SceneResult;
 use crate::scene::properties::Properties;
 
 /// The plugins of this file.
-pub const NAMES: &[&str] = &["ptracer", "stokes", "prb", "prb_basic", "prbvolpath", "direct_projective", "prb_projective"];
+pub const NAMES: &[&str] = &["stokes", "prb", "prb_basic", "prbvolpath", "direct_projective", "prb_projective"];
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Refused {
@@ -38,7 +37,6 @@ impl Refused {
     /// Why it is not rendered (header table).
     pub fn reason(&self) -> &'static str {
         match self.plugin.as_str() {
-            "ptracer" => "particle tracing is not implemented yet",
             "stokes" => "polarisation is outside montelux's scope",
             _ => "differentiable rendering is outside montelux's scope",
         }
