@@ -68,8 +68,8 @@ def test_moment_writes_first_and_second_moments(tmp_path):
 def test_bad_aov_names_are_errors_with_their_line(tmp_path):
     with pytest.raises(ValueError, match=r"scene.xml:2: .*unknown AOV type \"normal\""):
         load(tmp_path, '<integrator type="aov"><string name="aovs" value="a:normal"/></integrator>')
-    s = load(tmp_path, '<integrator type="aov"><string name="aovs" value="a:albedo"/></integrator>')
-    with pytest.raises(ValueError, match=r"albedo"):
+    s = load(tmp_path, '<integrator type="aov"><string name="aovs" value="a:duv_dx"/></integrator>')
+    with pytest.raises(ValueError, match=r"duv_dx.*ray differentials"):
         ml.render(s, spp=1)
     with pytest.raises(ValueError, match=r"adaptive|target_error"):
         ml.render(load(tmp_path, '<integrator type="moment"><integrator type="path"/></integrator>'), target_error=0.1)

@@ -340,7 +340,17 @@ def test_unsupported_plugins_raise_value_error(tmp_path):
     path = tmp_path / "ptracer.xml"
     path.write_text(SCENE.format(integrator="ptracer", bsdf="diffuse"))
     s = ml.load_scene(path)
-    with pytest.raises(ValueError, match=r"ptracer.*not supported yet.*integrator="):
+    # the particle tracer renders area and point emitters; the constant one is refused
+    with pytest.raises(ValueError, match=r'ptracer.*"constant" is not supported yet'):
         ml.render(s, spp=1)
     r = ml.render(s, spp=2, integrator="path")
     assert r.image.shape == (8, 8, 3) and r.image.max() > 0
+    lit = SCENE.format(integrator="ptracer", bsdf="diffuse").replace(
+        '<emitter type="constant"/>', '<emitter type="point"><point name="position" x="0" y="0" z="3"/></emitter>'
+    )
+    path.write_text(lit)
+    s = ml.load_scene(path)
+    for r in (ml.render(s, spp=4, seed=3), ml.render(s, spp=4, seed=3, integrator="ptracer", threads=1)):
+        assert r.image.shape == (8, 8, 3) and r.image.max() > 0
+    with pytest.raises(ValueError, match=r"ptracer.*target_error"):
+        ml.render(s, target_error=0.1, integrator="ptracer")

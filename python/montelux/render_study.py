@@ -204,7 +204,7 @@ def convergence(
         R G B at the render's size), an (H, W, 3) array, or a ``Render``. Default: the
         engine renders one first by the same method at 16 × the largest spp with its own
         seed (its own noise is a floor under the RMSE, ``reference_info["rms_stderr"]``).
-    integrator : {"path", "direct", "volpath", "volpathmis"}, optional
+    integrator : {"path", "direct", "volpath", "volpathmis", "ptracer"}, optional
         The estimator, as for ``render``.
     strategy : str, optional
         The direct-lighting strategy, as for ``render`` (implies ``"direct"``).

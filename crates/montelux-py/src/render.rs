@@ -428,7 +428,7 @@ impl PyRender {
 /// spp : int, optional
 ///     Samples per pixel (≥ 1). Default: the scene's sample count; with ``time_limit``
 ///     and no ``spp``, the render goes on until the time is spent.
-/// integrator : {"path", "direct", "volpath", "volpathmis"}, optional
+/// integrator : {"path", "direct", "volpath", "volpathmis", "ptracer"}, optional
 ///     ``"path"``: path tracing with next-event estimation, MIS and Russian roulette;
 ///     ``"direct"``: direct illumination only. Default: the scene's own, or ``"direct"``
 ///     when a ``strategy`` is given.

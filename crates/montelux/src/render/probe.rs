@@ -47,6 +47,9 @@ fn check(p: Vec3, d: Vec3, n: u64, what: &str) -> Result<Vec3, RenderError> {
 /// RGB Estimate of the radiance arriving at `point` from `direction` (the ray point + t·direction).
 pub fn radiance(world: &World, point: Vec3, direction: Vec3, n: u64, method: &Method, seed: u64) -> Result<EstimateN<3>, RenderError> {
     let d = check(point, direction, n, "direction")?;
+    if let Method::PTracer(_) = method {
+        return Err(RenderError::InvalidArgument("ptracer estimates the film by light paths, not the radiance along one ray: use path".into()));
+    }
     let ray = Ray::new(point, d);
     let mut e = EstimateN::<3>::new();
     let medium = super::volpath::medium_at(world, point);

@@ -21,7 +21,8 @@
 //! | `dp_du`, `dp_dv` | `<name>.X/Y/Z` | ∂p/∂u, ∂p/∂v of the shape's uv parametrisation |
 //! | `prim_index` | `<name>.I` | primitive (triangle) index within its shape |
 //! | `shape_index` | `<name>.I` | 1 + the shape's index in the scene (0: no hit), as Mitsuba's scalar variants |
-//! | `albedo`, `duv_dx`, `duv_dy` | `.R/G/B`, `.U/V` | read, refused at render time (need each BSDF's diffuse reflectance / ray differentials) |
+//! | `albedo` | `<name>.R/G/B` | Mitsuba's `eval_diffuse_reflectance` of the BSDF met (render/aov.rs: a diffuse-like BSDF's reflectance texture, else π·eval(wi, n)) |
+//! | `duv_dx`, `duv_dy` | `.U/V` | read, refused at render time: they are Mitsuba's ray-differential uv derivatives, and montelux's camera rays carry no differentials (a finite-difference stand-in would not be Mitsuba's value at silhouettes and would need a second intersection per sample) |
 //!
 //! Without `R G B` from a nested integrator the image's R, G, B are 0, as in Mitsuba (its
 //! AOV pass returns no radiance). montelux writes no alpha channel (Mitsuba's `.A`).
@@ -82,7 +83,6 @@ impl AovType {
     /// Why the renderer cannot produce it (None: it can).
     pub fn unsupported(&self) -> Option<&'static str> {
         match self {
-            AovType::Albedo => Some("the albedo AOV needs each BSDF's diffuse reflectance, which montelux does not evaluate yet"),
             AovType::DuvDx | AovType::DuvDy => Some("the duv_dx / duv_dy AOVs need ray differentials, which montelux's cameras do not make"),
             _ => None,
         }

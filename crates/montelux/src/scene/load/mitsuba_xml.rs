@@ -48,7 +48,7 @@
 //! | film | `hdrfilm` (crop window: `crop_offset_x/y`, `crop_width/height`) | `specfilm`: error |
 //! | rfilter | `box`, `gaussian`, `tent` | `mitchell`, `catmullrom`, `lanczos`: error |
 //! | sampler | `independent stratified multijitter ldsampler orthogonal` | mapped to our point sets (see `settings`) |
-//! | integrator | `path direct depth aov moment volpath volpathmis`; read, refused at render time: `ptracer stokes prb …` | built by their plugins (scene/integrators/) |
+//! | integrator | `path direct depth aov moment volpath volpathmis ptracer`; read, refused at render time: `stokes prb …` | built by their plugins (scene/integrators/) |
 //! | `<medium>` | `homogeneous`, `heterogeneous` (scene/media/) | a shape's `interior` / `exterior`, the sensor's (any name), an emitter's (read, not needed) |
 //! | `<phase>` | `isotropic`, `hg`, `rayleigh`, `blendphase`, `tabphase` (scene/phase/) | `sggx` (microflakes): error |
 //! | `<volume>` | `constvolume`, `gridvolume` (scene/volumes/) | refs to media, phases and volumes by id as to other objects |
