@@ -171,9 +171,9 @@ fn eval_adjoint(sp: &ShadingPoint, wo: Vec3) -> Vec3 {
 #[inline]
 fn shading_correction(it: &Interaction, wi: Vec3, wo: Vec3) -> f32 {
     let ng = it.hit.n_geo;
-    // the shading normal of the shape's front (the mirrored frame of a back material flips
-    // both cosines, which the products below ignore)
-    let ns = it.frame.n;
+    // the shading normal of the shape's front (a twosided back material's frame is mirrored,
+    // n → −n: unmirrored here so that both normals are on the same side of the surface)
+    let ns = if it.mirrored { -it.frame.n } else { it.frame.n };
     let (gi, go, si, so) = (ng.dot(wi), ng.dot(wo), ns.dot(wi), ns.dot(wo));
     if !(gi * si > 0.0 && go * so > 0.0) {
         return 0.0;

@@ -55,51 +55,60 @@ fn z_stats(z: &[f64]) -> (f64, f64, f64) {
 fn ptracer_diffuse_plane_under_a_point_light_matches_the_closed_form() {
     let (w, h) = (24u32, 20u32);
     let (rho, intensity, light) = (0.6f64, 2.0f64, glam::DVec3::new(0.3, 0.2, 1.0));
-    let xml = format!(
-        r#"<scene version="3.0.0">{}
+    // the plane's front, or the back of a twosided plane facing away (the mirrored frame)
+    for (flip, bsdf) in [("", "diffuse"), (r#"<rotate x="1" angle="180"/>"#, "twosided")] {
+        let inner = format!(r#"<bsdf type="diffuse"><rgb name="reflectance" value="{rho}, {rho}, {rho}"/></bsdf>"#);
+        let material = if bsdf == "twosided" {
+            format!(r#"<bsdf type="twosided">{inner}<bsdf type="diffuse"><rgb name="reflectance" value="{rho}, {rho}, {rho}"/></bsdf></bsdf>"#)
+        } else {
+            inner
+        };
+        let xml = format!(
+            r#"<scene version="3.0.0">{}
             <emitter type="point"><point name="position" x="{}" y="{}" z="{}"/><rgb name="intensity" value="{intensity}, {intensity}, {intensity}"/></emitter>
-            <shape type="rectangle"><transform name="to_world"><scale value="10, 10, 1"/></transform>
-                <bsdf type="diffuse"><rgb name="reflectance" value="{rho}, {rho}, {rho}"/></bsdf></shape>
+            <shape type="rectangle"><transform name="to_world"><scale value="10, 10, 1"/>{flip}</transform>
+                {material}</shape>
         </scene>"#,
-        sensor(w, h, "box", "perspective"),
-        light.x,
-        light.y,
-        light.z
-    );
-    let world = world(&xml);
-    let mut o = RenderOptions::new(ptracer(-1, false), 400);
-    o.seed = 7;
-    let out = render(&world, &o, &mut |_| true).unwrap();
-    let px = out.film.pixels();
-    // the exact pixel: the mean of L over its footprint (8×8 midpoints)
-    let radiance = |x: f32, y: f32| {
-        let ray = world.camera.ray(x, y);
-        let t = -ray.o.z as f64 / ray.d.z as f64;
-        let p = ray.o.as_dvec3() + ray.d.as_dvec3() * t;
-        let d = light - p;
-        let r2 = d.length_squared();
-        rho / std::f64::consts::PI * intensity * (d.z / r2.sqrt()) / r2
-    };
-    let mut z = Vec::new();
-    for y in 0..h {
-        for x in 0..w {
-            let mut exact = 0.0;
-            for j in 0..8 {
-                for i in 0..8 {
-                    exact += radiance(x as f32 + (i as f32 + 0.5) / 8.0, y as f32 + (j as f32 + 0.5) / 8.0);
+            sensor(w, h, "box", "perspective"),
+            light.x,
+            light.y,
+            light.z
+        );
+        let world = world(&xml);
+        let mut o = RenderOptions::new(ptracer(-1, false), 400);
+        o.seed = 7;
+        let out = render(&world, &o, &mut |_| true).unwrap();
+        let px = out.film.pixels();
+        // the exact pixel: the mean of L over its footprint (8×8 midpoints)
+        let radiance = |x: f32, y: f32| {
+            let ray = world.camera.ray(x, y);
+            let t = -ray.o.z as f64 / ray.d.z as f64;
+            let p = ray.o.as_dvec3() + ray.d.as_dvec3() * t;
+            let d = light - p;
+            let r2 = d.length_squared();
+            rho / std::f64::consts::PI * intensity * (d.z / r2.sqrt()) / r2
+        };
+        let mut z = Vec::new();
+        for y in 0..h {
+            for x in 0..w {
+                let mut exact = 0.0;
+                for j in 0..8 {
+                    for i in 0..8 {
+                        exact += radiance(x as f32 + (i as f32 + 0.5) / 8.0, y as f32 + (j as f32 + 0.5) / 8.0);
+                    }
                 }
+                exact /= 64.0;
+                let p = px[(y * w + x) as usize];
+                z.push((p.mean[1] - exact) / p.std_error[1]);
             }
-            exact /= 64.0;
-            let p = px[(y * w + x) as usize];
-            z.push((p.mean[1] - exact) / p.std_error[1]);
         }
+        let (mean, var, max) = z_stats(&z);
+        eprintln!("point light on a plane ({bsdf}): z mean {mean:.3}, variance {var:.3}, max |z| {max:.2} over {} pixels", z.len());
+        assert!(max < 5.0, "max |z| {max}");
+        assert!(mean.abs() < 5.0 / (z.len() as f64).sqrt(), "mean z {mean}");
+        // the variance of n unit-variance z-scores has a standard deviation ≈ √(2/n) ≈ 0.07
+        assert!((var - 1.0).abs() < 0.3, "z variance {var}: the error bars are not calibrated");
     }
-    let (mean, var, max) = z_stats(&z);
-    eprintln!("point light on a plane: z mean {mean:.3}, variance {var:.3}, max |z| {max:.2} over {} pixels", z.len());
-    assert!(max < 5.0, "max |z| {max}");
-    assert!(mean.abs() < 5.0 / (z.len() as f64).sqrt(), "mean z {mean}");
-    // the variance of n unit-variance z-scores has a standard deviation ≈ √(2/n) ≈ 0.07
-    assert!((var - 1.0).abs() < 0.3, "z variance {var}: the error bars are not calibrated");
 }
 
 #[test]
