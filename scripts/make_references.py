@@ -20,8 +20,9 @@ sums (Σ w·x, Σ w·x², Σ w: Mitsuba's splatting film, gaussian filter) are a
 before dividing, so the result is exactly one render of `--spp` samples per pixel.
 
 It also writes the scenes' assets (assets/tiles.png, holes.png, bumps.png, sky.exr, the
-mesh ico.obj and the volume grids smoke.vol, blocks.vol, smoke_rgb.vol, albedo.vol and
-weight.vol in Mitsuba's binary .vol format; all made with numpy, deterministic) when they
+mesh ico.obj, the volume grids smoke.vol, blocks.vol, smoke_rgb.vol, albedo.vol and
+weight.vol and the SDF grid blob_sdf.vol in Mitsuba's binary .vol format, and the PLY of
+ellipsoids ellipsoids.ply; all made with numpy, deterministic) when they
 are missing, or always with --assets. The references depend on them: after rewriting one,
 rerender every scene that uses it.
 
@@ -36,7 +37,7 @@ variant; LLVM 15 aborts, and `--variant scalar_rgb` needs nothing but is ~2.5× 
 
 With --scenes only those are rerendered; the other entries of refs.json are kept. The
 Rust test renders test_samples / pixels spp per scene: 32,000,000 samples by default, and
-8,000,000 for the participating-media scenes `media_*` (TEST_SAMPLES; volumetric paths
+8,000,000 for the participating-media scenes `media_*` and the `sdf_*` / `ellipsoids_*` scenes (TEST_SAMPLES; volumetric paths
 are slower, and the test suite has a time budget). The default reference spp is
 4 · max(test_samples, 32,000,000) / pixels rounded up to a multiple of --pass-spp (31,488
 at 64×64, 80,128 at 40×40), unless --spp is given: at least 4× the test's spp, as its
@@ -66,7 +67,7 @@ XYZ_TO_SRGB = np.linalg.inv(SRGB_TO_XYZ)
 # total samples the Rust test renders of a scene (spp = test_samples / pixels), by name prefix;
 # refs.json records it where it differs from the default
 DEFAULT_TEST_SAMPLES = 32_000_000
-TEST_SAMPLES = {"media_": 8_000_000}
+TEST_SAMPLES = {"media_": 8_000_000, "sdf_": 8_000_000, "ellipsoids_": 8_000_000}
 
 
 def samples_in_test(name):
@@ -296,6 +297,42 @@ def weight_vol():
     return vol_bytes(w[..., None], (0, 0, 0, 1, 1, 1))
 
 
+def blob_sdf_vol():
+    """24³ signed-distance grid (nodes spanning the unit cube, Mitsuba's sdfgrid convention:
+    node i at i/(n − 1); a cube of nodes, as Mitsuba 3.9.1 decodes the voxel index of a
+    non-cubic grid with the wrong axis length and misses most of its surface), 1 channel: the union of a sphere (centre (0.4, 0.45,
+    0.5), radius 0.25) and a rounded box (centre (0.62, 0.5, 0.55), half-sizes (0.18, 0.3,
+    0.16), rounding 0.06), min of the two exact distances; bbox the unit cube."""
+    nx, ny, nz = 24, 24, 24
+    c = [np.arange(n) / (n - 1) for n in (nz, ny, nx)]
+    z, y, x = np.meshgrid(*c, indexing="ij")
+    sphere = np.sqrt((x - 0.4) ** 2 + (y - 0.45) ** 2 + (z - 0.5) ** 2) - 0.25
+    q = np.stack([np.abs(x - 0.62) - 0.12, np.abs(y - 0.5) - 0.24, np.abs(z - 0.55) - 0.10], -1)
+    box = np.linalg.norm(np.maximum(q, 0), axis=-1) + np.minimum(q.max(-1), 0) - 0.06
+    return vol_bytes(np.minimum(sphere, box)[..., None], (0, 0, 0, 1, 1, 1))
+
+
+def ellipsoids_ply():
+    """Nine ellipsoids in the 3D-Gaussian PLY layout Mitsuba's `ellipsoids` reads (binary,
+    float32): x y z nx ny nz f_dc_0 f_dc_1 f_dc_2 opacity scale_0 scale_1 scale_2 rot_0 rot_1
+    rot_2 rot_3 (log-scales; rotation quaternion w, x, y, z, not normalised; opacity before
+    the sigmoid). Centres on a 3 × 3 grid in x/z at y = 0, scales 0.05–0.17, random
+    rotations, opacities from −2 to 4 (one below the 0.01 cut of adaptive clamping)."""
+    rng = np.random.default_rng(19)
+    rows = []
+    for k in range(9):
+        cx, cz = (k % 3 - 1) * 0.55, (k // 3 - 1) * 0.55
+        centre = [cx + 0.05 * rng.normal(), 0.05 * rng.normal(), cz + 0.05 * rng.normal()]
+        scales = np.log(rng.uniform(0.05, 0.17, 3))
+        quat = rng.normal(size=4) * 1.7
+        opacity = [-6.0, -2.0, -1.0, 0.0, 0.5, 1.0, 2.0, 3.0, 4.0][k]
+        rows.append(centre + [0, 0, 0] + list(rng.uniform(-1, 1, 3)) + [opacity] + list(scales) + list(quat))
+    names = ["x", "y", "z", "nx", "ny", "nz", "f_dc_0", "f_dc_1", "f_dc_2", "opacity", "scale_0", "scale_1", "scale_2", "rot_0", "rot_1", "rot_2", "rot_3"]
+    head = "ply\nformat binary_little_endian 1.0\nelement vertex %d\n" % len(rows)
+    head += "".join("property float %s\n" % n for n in names) + "end_header\n"
+    return head.encode() + np.asarray(rows, "<f4").tobytes()
+
+
 def make_assets(force):
     import mitsuba as mi
 
@@ -312,6 +349,8 @@ def make_assets(force):
         ("smoke_rgb.vol", smoke_rgb_vol),
         ("albedo.vol", albedo_vol),
         ("weight.vol", weight_vol),
+        ("blob_sdf.vol", blob_sdf_vol),
+        ("ellipsoids.ply", ellipsoids_ply),
     ):
         path = os.path.join(ASSETS, name)
         if os.path.exists(path) and not force:
@@ -320,7 +359,7 @@ def make_assets(force):
         if name.endswith(".obj"):
             with open(path, "w") as fh:
                 fh.write(arr)
-        elif name.endswith(".vol"):
+        elif name.endswith(".vol") or name.endswith(".ply"):
             with open(path, "wb") as fh:
                 fh.write(arr)
         elif name.endswith(".png"):

@@ -113,10 +113,6 @@ def test_shared_scenes_load(shared):
     files = sorted(glob.glob(os.path.join(shared, "mitsuba-tests", "tests", "scenes", "*", "*.xml")))
     assert len(files) >= 15
     for f in files:
-        if "various_shapes" in f:
-            with pytest.raises(ValueError, match="sdfgrid"):
-                ml.load_scene(f)
-            continue
         s = ml.load_scene(f, spp=4)
         d = s.summary()
         assert d["shapes"] >= 1 and d["spp"] == 4, f

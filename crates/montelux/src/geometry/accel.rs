@@ -656,6 +656,18 @@ impl Accel {
                     }
                 }
             }
+            Shape::SdfGrid(g) => {
+                if let Some((t, id)) = g.intersect::<L>(ray, *t_max) {
+                    *t_max = t;
+                    *rec = Some(Record { t, shape: s as u32, prim: id, slot: NO_SLOT, b1: 0.0, b2: 0.0 });
+                }
+            }
+            Shape::Ellipsoids(e) => {
+                if let Some((t, prim, b1, b2)) = e.intersect::<L>(ray, r, *t_max) {
+                    *t_max = t;
+                    *rec = Some(Record { t, shape: s as u32, prim, slot: NO_SLOT, b1, b2 });
+                }
+            }
             shape => {
                 if let Some(t) = analytic_intersect(shape, ray, *t_max) {
                     *t_max = t;
@@ -673,6 +685,8 @@ impl Accel {
         }
         match &self.shapes[s] {
             Shape::Mesh(_) => self.meshes[s].as_ref().is_some_and(|m| L::mesh_occluded(m, r, t_max)),
+            Shape::SdfGrid(g) => g.occluded::<L>(ray, t_max),
+            Shape::Ellipsoids(e) => e.occluded::<L>(ray, r, t_max),
             shape => analytic_intersect(shape, ray, t_max).is_some(),
         }
     }
@@ -737,9 +751,21 @@ impl Accel {
                 let (p, e, n, uv) = c.surface(ray.o, ray.d, rec.t);
                 (p, e, n, n, uv, tangent::cylinder_dp_duv(c, p))
             }
+            Shape::SdfGrid(g) => {
+                let (p, e, n, ns) = g.surface(ray.o, ray.d, rec.t);
+                (p, e, n, ns, Vec2::ZERO, (Vec3::ZERO, Vec3::ZERO))
+            }
+            Shape::Ellipsoids(el) => {
+                let (p, e, n, ns, uv, du, dv) = el.surface(ray.o, ray.d, rec.t, rec.prim, rec.b1, rec.b2);
+                (p, e, n, ns, uv, (du, dv))
+            }
         };
         let bary = Vec2::new(rec.b1, rec.b2);
-        Hit { t: rec.t, p, p_error, n_geo, n_shading, uv, dp_du, dp_dv, bary, shape: rec.shape, prim: rec.prim }
+        let prim = match &self.shapes[rec.shape as usize] {
+            Shape::Ellipsoids(el) => el.ellipsoid_of(rec.prim),
+            _ => rec.prim,
+        };
+        Hit { t: rec.t, p, p_error, n_geo, n_shading, uv, dp_du, dp_dv, bary, shape: rec.shape, prim }
     }
 
     /// `intersect` and `occluded` on the portable lanes, whatever the CPU (for tests).
@@ -809,6 +835,8 @@ fn analytic_intersect(shape: &Shape, ray: &Ray, t_max: f32) -> Option<f32> {
         Shape::Sphere(s) => s.intersect(ray.o, ray.d, t_max),
         Shape::Disk(d) => d.intersect(ray.o, ray.d, t_max),
         Shape::Cylinder(c) => c.intersect(ray.o, ray.d, t_max),
+        Shape::SdfGrid(g) => g.intersect::<Lanes2x4>(ray, t_max).map(|h| h.0),
+        Shape::Ellipsoids(e) => e.intersect::<Lanes2x4>(ray, &PreparedRay::new(ray), t_max).map(|h| h.0),
         Shape::Mesh(_) => None,
     }
 }

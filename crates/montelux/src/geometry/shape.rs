@@ -19,7 +19,9 @@ use glam::{Vec2, Vec3};
 use super::bounds::Bounds3;
 use super::cylinder::Cylinder;
 use super::disk::Disk;
+use super::ellipsoid::Ellipsoids;
 use super::mesh::TriangleMesh;
+use super::sdfgrid::SdfGrid;
 use super::sphere::Sphere;
 use super::triangle::{is_degenerate, triangle_normal};
 use crate::mc::distribution::Discrete;
@@ -76,6 +78,10 @@ pub enum Shape {
     Sphere(Sphere),
     Disk(Disk),
     Cylinder(Cylinder),
+    /// A signed-distance grid (no area measure: never an emitter).
+    SdfGrid(Arc<SdfGrid>),
+    /// Ellipsoids, analytic or as triangle shells (no area measure: never an emitter).
+    Ellipsoids(Arc<Ellipsoids>),
 }
 
 /// A point sampled on a shape by area.
@@ -136,6 +142,8 @@ impl Shape {
             Shape::Sphere(s) => s.bounds(),
             Shape::Disk(d) => d.bounds(),
             Shape::Cylinder(c) => c.bounds(),
+            Shape::SdfGrid(g) => g.bounds(),
+            Shape::Ellipsoids(e) => e.bounds(),
         }
     }
 
@@ -145,12 +153,16 @@ impl Shape {
             Shape::Sphere(s) => s.area(),
             Shape::Disk(d) => d.area(),
             Shape::Cylinder(c) => c.area(),
+            // Mitsuba's surface_area() is 0 for both
+            Shape::SdfGrid(_) | Shape::Ellipsoids(_) => 0.0,
         }
     }
 
     pub fn primitive_count(&self) -> usize {
         match self {
             Shape::Mesh(m) => m.mesh.indices.len(),
+            Shape::SdfGrid(g) => g.surface_voxel_count(),
+            Shape::Ellipsoids(e) => e.count(),
             _ => 1,
         }
     }
@@ -200,6 +212,8 @@ impl Shape {
                 let (p, n, uv) = c.sample_area(u);
                 (p, n, 0, uv)
             }
+            // no area measure (pdf 0, as Mitsuba's sample_position returns zeros)
+            Shape::SdfGrid(_) | Shape::Ellipsoids(_) => (self.bounds().min, Vec3::Z, 0, Vec2::ZERO),
         };
         AreaSample { p, n, pdf_area, prim, uv }
     }

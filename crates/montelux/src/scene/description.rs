@@ -50,6 +50,9 @@ fn shape_kind(s: &Shape) -> &'static str {
         Shape::Sphere(_) => "sphere",
         Shape::Disk(_) => "disk",
         Shape::Cylinder(_) => "cylinder",
+        Shape::SdfGrid(_) => "sdfgrid",
+        Shape::Ellipsoids(e) if e.kind() == crate::geometry::ellipsoid::ShellKind::Analytic => "ellipsoids",
+        Shape::Ellipsoids(_) => "ellipsoidsmesh",
     }
 }
 

@@ -25,7 +25,7 @@ use super::properties::{BuildContext, Built, Properties};
 use super::sensor::{Camera, Film, RFilter};
 use super::sensors::{batch, irradiancemeter, orthographic, perspective, radiancemeter, thinlens};
 use super::settings::Sampler;
-use super::shapes::{cube, cylinder, disk, obj, ply, rectangle, serialized, sphere};
+use super::shapes::{cube, cylinder, disk, ellipsoids, ellipsoidsmesh, obj, ply, rectangle, sdfgrid, serialized, sphere};
 use super::spectra;
 use super::textures::{bitmap, checkerboard, mesh_attribute, rawconstant, TexturePlugin};
 use super::volumes::{constvolume, gridvolume, Volume};
@@ -189,6 +189,9 @@ pub const SHAPES: &[(&str, ShapePluginFn)] = &[
     ("sphere", sphere::from_properties),
     ("disk", disk::from_properties),
     ("cylinder", cylinder::from_properties),
+    ("sdfgrid", sdfgrid::from_properties),
+    ("ellipsoids", ellipsoids::from_properties),
+    ("ellipsoidsmesh", ellipsoidsmesh::from_properties),
 ];
 
 /// The emitter list → `enum Emitter` (one variant per plugin), `impl Emission for Emitter`

@@ -38,8 +38,8 @@
 //! | `<float> <integer> <boolean> <string> <rgb> <spectrum> <point> <vector>` | yes | `<spectrum value="0.5">`, `"400:0.1, 500:0.2"`, `filename` (two columns λ value) |
 //! | `<spectrum type>` | `uniform`, `srgb`, `regular`, `irregular`, `blackbody` | others: error |
 //! | `<transform>` | `translate rotate scale matrix lookat` | matrix row-major, 16 or 9 values |
-//! | shapes | `obj ply serialized rectangle cube sphere disk cylinder shapegroup instance` | meshes transformed to world at load; instances flattened (see below) |
-//! | shapes | not: `sdfgrid`, `bsplinecurve`, `linearcurve`, `ellipsoids`, `heightfield`, `merge` | error naming the plugin |
+//! | shapes | `obj ply serialized rectangle cube sphere disk cylinder sdfgrid ellipsoids ellipsoidsmesh shapegroup instance` | meshes transformed to world at load; instances flattened (see below); no area emitter on `sdfgrid`, `ellipsoids`, `ellipsoidsmesh` |
+//! | shapes | not: `bsplinecurve`, `linearcurve`, `heightfield`, `merge` | error naming the plugin |
 //! | bsdfs | `diffuse twosided conductor roughconductor dielectric thindielectric roughdielectric plastic roughplastic mask bumpmap normalmap blendbsdf null principled principledthin` | built by their plugins (scene/bsdf/); Mitsuba's defaults |
 //! | bsdfs | not: `hair`, `measured`, `pplastic`, `polarizer`, `retarder`, `circular`, `null`, … | error |
 //! | textures | `bitmap` (PNG/JPEG/BMP/EXR/HDR/PFM via `image::read_texture`), `checkerboard`, `mesh_attribute`, `rawconstant` | `volume`: error |
@@ -1365,6 +1365,14 @@ impl<'p> Builder<'p> {
                 _ => return Err(prop.loc.err(format!("a shape cannot contain {}", cn.loc.element))),
             }
         }
+        if area.is_some() && matches!(shape, Shape::SdfGrid(_) | Shape::Ellipsoids(_)) {
+            let why = if plugin == "ellipsoidsmesh" {
+                "montelux does not sample ellipsoid shells by area"
+            } else {
+                "Mitsuba 3's has no surface area and samples no positions"
+            };
+            return Err(node.loc.err(format!("an area emitter on a {plugin} shape is not supported ({why})")));
+        }
         props.finish()?;
         Ok((vec![SceneShape { shape, bsdf, emitter: None, id: node.id.clone(), flip_normals, interior, exterior }], area))
     }
@@ -1634,6 +1642,8 @@ fn transform_shape(s: &Shape, t: &Transform) -> Result<Shape, String> {
         }
         Shape::Disk(d) => Shape::Disk(Disk::new(t.compose(&d.to_world))),
         Shape::Cylinder(c) => Shape::Cylinder(Cylinder::from_transform(t.compose(&c.to_world))),
+        Shape::SdfGrid(g) => Shape::SdfGrid(std::sync::Arc::new(g.transformed(t)?)),
+        Shape::Ellipsoids(e) => Shape::Ellipsoids(std::sync::Arc::new(e.transformed(t)?)),
     })
 }
 

@@ -487,9 +487,9 @@ fn malformed_inputs_give_clear_errors() {
     assert!(e.message.contains("malformed XML") && e.line.is_some(), "{e}");
     let e = load_string("<scene>\n</scene>", Path::new("."), &[]).unwrap_err();
     assert!(e.message.contains("version"), "{e}");
-    let e = load_string("<scene version=\"3.0.0\">\n\n  <shape type=\"sdfgrid\"/></scene>", Path::new("."), &[]).unwrap_err();
-    assert_eq!((e.line, e.element.as_deref()), (Some(3), Some("<shape type=\"sdfgrid\">")));
-    assert!(e.to_string().contains("shape plugin \"sdfgrid\" is not supported"), "{e}");
+    let e = load_string("<scene version=\"3.0.0\">\n\n  <shape type=\"heightfield\"/></scene>", Path::new("."), &[]).unwrap_err();
+    assert_eq!((e.line, e.element.as_deref()), (Some(3), Some("<shape type=\"heightfield\">")));
+    assert!(e.to_string().contains("shape plugin \"heightfield\" is not supported"), "{e}");
     let e = err(r#"<shape type="obj"><string name="filename" value="missing.obj"/></shape>"#);
     assert!(e.contains("missing.obj") && e.contains("not found"), "{e}");
     let e = err(r#"<shape type="obj"/>"#);
@@ -543,13 +543,6 @@ fn shared_scenes_load_and_match_their_files() {
     for f in &files {
         let name = f.file_stem().unwrap().to_string_lossy().to_string();
         let r = load_file(f, &[]);
-        if name == "test_various_shapes_path" {
-            let e = r.unwrap_err();
-            assert!(e.to_string().contains("shape plugin \"sdfgrid\" is not supported"), "{e}");
-            assert_eq!(e.line, Some(141));
-            assert!(e.file.as_ref().unwrap().ends_with("test_various_shapes_path.xml"));
-            continue;
-        }
         let s = r.unwrap_or_else(|e| panic!("{name}: {e}"));
         let sum = s.summary();
         eprintln!("{name}\n{sum}\n");
@@ -557,6 +550,12 @@ fn shared_scenes_load_and_match_their_files() {
             && !["bumpmap", "normalmap", "roughdielectric", "roughplastic", "textured_diffuse", "texturedprincipled"].iter().any(|k| name.contains(k));
         let (tris, emitters, res, spp, integ) = match name.as_str() {
             "scene_path" => (3 * sphere_tris, 1, 32, 64, "path"),
+            // a rectangle and the obj / ply / serialized rectangles (2 triangles each) and two
+            // cubes (12 each): 32 triangles; analytic sphere, cylinder, disk; the instanced sdfgrid
+            "test_various_shapes_path" => {
+                assert!(s.shapes.iter().any(|sh| sh.kind() == "sdfgrid"), "{name}: no sdfgrid");
+                (32, 1, 480, 16, "path")
+            }
             "test_directional_direct" => (2 + sphere_tris, 1, 48, 32, "direct"),
             n if n.starts_with("test_mesh_attributes") => (attr_tris, 1, 48, 32, "direct"),
             "test_spot_direct" => (2, 2, 48, 32, "direct"),

@@ -739,6 +739,60 @@ fn read_body(header: &Header, body: &mut dyn Body, interrupt: Interrupt) -> Scen
     Ok(mesh)
 }
 
+/// The first element of a PLY file as a table of scalars (a point cloud such as Mitsuba's
+/// ellipsoids): its property names in order and each record's values as f32, row-major.
+/// Later elements are not read (as Mitsuba's ellipsoid loader).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlyTable {
+    pub element: String,
+    pub names: Vec<String>,
+    pub rows: usize,
+    pub values: Vec<f32>,
+}
+
+/// Read the first element of the PLY file at `path` as a [`PlyTable`] (bounded read; a list
+/// property is refused).
+pub fn read_ply_table(path: &Path, interrupt: Interrupt) -> SceneResult<PlyTable> {
+    let bytes = read_bounded(path, MAX_MESH_BYTES).map_err(|e| SceneError::io(path, e))?;
+    parse_table(&bytes, interrupt).map_err(|e| e.in_file(path))
+}
+
+fn parse_table(bytes: &[u8], interrupt: Interrupt) -> SceneResult<PlyTable> {
+    let header = parse_header(bytes)?;
+    let data = &bytes[header.body..];
+    let Some(el) = header.elements.first() else { return Err(SceneError::new("the header declares no element")) };
+    if let Some(p) = el.props.iter().find(|p| matches!(p.kind, Kind::List { .. })) {
+        return Err(SceneError::new(format!("property {} is a list; a point table holds scalars", excerpt(&p.name)))
+            .at_element(format!("element {}", excerpt(&el.name))));
+    }
+    let mut ascii = Ascii { data, pos: 0, line: header.lines + 1, token_line: header.lines + 1 };
+    let mut binary = Binary { data, pos: 0, big_endian: header.format == Format::BinaryBe };
+    let body: &mut dyn Body = if header.format == Format::Ascii { &mut ascii } else { &mut binary };
+    let min = if body.is_ascii() { 2 * el.props.len() } else { el.min_binary_size() };
+    let n = el.props.len();
+    let fits = usize::try_from(el.count).ok().and_then(|c| c.checked_mul(min.max(1))).is_some_and(|need| need <= body.remaining() + 1);
+    if !fits {
+        return Err(SceneError::new(format!(
+            "the header declares {} {} records of at least {min} bytes each, but only {} bytes remain",
+            el.count,
+            excerpt(&el.name),
+            body.remaining()
+        ))
+        .at_element(format!("element {}", excerpt(&el.name))));
+    }
+    let rows = el.count as usize;
+    let mut values = Vec::with_capacity(rows * n);
+    for i in 0..rows {
+        interrupt.every(i + 1).map_err(|e| body.locate(e.at_element(format!("{} {i}", excerpt(&el.name)))))?;
+        for p in &el.props {
+            let Kind::Scalar(ty) = p.kind else { unreachable!("lists refused above") };
+            let v = body.value(ty).map_err(|e| body.locate(e.at_element(format!("{} {i}", excerpt(&el.name)))))?;
+            values.push(v as f32);
+        }
+    }
+    Ok(PlyTable { element: el.name.clone(), names: el.props.iter().map(|p| p.name.clone()).collect(), rows, values })
+}
+
 /// Append one record's attribute values, `times` times (a face's triangles).
 fn push_attributes(attributes: &mut [MeshAttribute], layouts: &[AttributeLayout], props: &[Property], values: &[f64], times: usize) {
     for (a, l) in attributes.iter_mut().zip(layouts) {

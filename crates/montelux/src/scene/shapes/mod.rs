@@ -5,9 +5,12 @@
 pub mod cube;
 pub mod cylinder;
 pub mod disk;
+pub mod ellipsoids;
+pub mod ellipsoidsmesh;
 pub mod mesh;
 pub mod obj;
 pub mod ply;
 pub mod rectangle;
+pub mod sdfgrid;
 pub mod serialized;
 pub mod sphere;
