@@ -208,31 +208,35 @@ impl TriangleMesh {
         }
     }
 
-    /// The cube [−1,1]³ with outward faces, 4 vertices per face (Mitsuba's `cube`).
+    /// The cube [−1,1]³ with outward faces, 4 vertices per face, laid out as Mitsuba 3's
+    /// `cube` (v3.9.1: its vertex order, per-face uv corners (0,1) (1,1) (1,0) (0,0) and
+    /// triangles (0,1,2) (3,0,2) of each face), so that textures land where Mitsuba puts them.
     pub fn cube() -> TriangleMesh {
-        let mut mesh = TriangleMesh { normals: Some(vec![]), uvs: Some(vec![]), ..Default::default() };
-        let faces: [(Vec3, Vec3, Vec3); 6] = [
-            (Vec3::X, Vec3::Y, Vec3::Z),
-            (-Vec3::X, Vec3::Z, Vec3::Y),
-            (Vec3::Y, Vec3::Z, Vec3::X),
-            (-Vec3::Y, Vec3::X, Vec3::Z),
-            (Vec3::Z, Vec3::X, Vec3::Y),
-            (-Vec3::Z, Vec3::Y, Vec3::X),
+        // per face: the outward normal and its four corners in Mitsuba's order
+        let faces: [(Vec3, [[f32; 3]; 4]); 6] = [
+            (-Vec3::Y, [[1.0, -1.0, -1.0], [1.0, -1.0, 1.0], [-1.0, -1.0, 1.0], [-1.0, -1.0, -1.0]]),
+            (Vec3::Y, [[1.0, 1.0, -1.0], [-1.0, 1.0, -1.0], [-1.0, 1.0, 1.0], [1.0, 1.0, 1.0]]),
+            (Vec3::X, [[1.0, -1.0, -1.0], [1.0, 1.0, -1.0], [1.0, 1.0, 1.0], [1.0, -1.0, 1.0]]),
+            (Vec3::Z, [[1.0, -1.0, 1.0], [1.0, 1.0, 1.0], [-1.0, 1.0, 1.0], [-1.0, -1.0, 1.0]]),
+            (-Vec3::X, [[-1.0, -1.0, 1.0], [-1.0, 1.0, 1.0], [-1.0, 1.0, -1.0], [-1.0, -1.0, -1.0]]),
+            (-Vec3::Z, [[1.0, 1.0, -1.0], [1.0, -1.0, -1.0], [-1.0, -1.0, -1.0], [-1.0, 1.0, -1.0]]),
         ];
-        for (n, s, t) in faces {
+        let uv = [Vec2::new(0.0, 1.0), Vec2::new(1.0, 1.0), Vec2::new(1.0, 0.0), Vec2::new(0.0, 0.0)];
+        let mut mesh = TriangleMesh { normals: Some(vec![]), uvs: Some(vec![]), ..Default::default() };
+        for (n, corners) in faces {
             let base = mesh.positions.len() as u32;
-            for (i, (a, b)) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)].into_iter().enumerate() {
-                mesh.positions.push(n + s * a + t * b);
+            for (k, c) in corners.into_iter().enumerate() {
+                mesh.positions.push(Vec3::from(c));
                 if let Some(v) = mesh.normals.as_mut() {
                     v.push(n);
                 }
                 if let Some(v) = mesh.uvs.as_mut() {
-                    v.push(Vec2::new([0.0, 1.0, 1.0, 0.0][i], [0.0, 0.0, 1.0, 1.0][i]));
+                    v.push(uv[k]);
                 }
             }
-            // s × t = n for each face above, so (0,1,2) winds counter-clockwise seen from outside.
+            // (0, 1, 2) and (3, 0, 2) wind counter-clockwise seen from outside
             mesh.indices.push([base, base + 1, base + 2]);
-            mesh.indices.push([base + 2, base + 3, base]);
+            mesh.indices.push([base + 3, base, base + 2]);
         }
         mesh
     }

@@ -222,7 +222,7 @@ impl Shape {
     pub fn sample_solid_angle(&self, reference: Vec3, u: Vec2, u_choice: f32) -> Option<SolidAngleSample> {
         if let Shape::Sphere(s) = self {
             if let Some((p, n, pdf_sa)) = s.sample_cone(reference, u) {
-                return Some(SolidAngleSample { p, n, pdf_sa, prim: 0, uv: super::sphere::sphere_uv(n.as_dvec3()) });
+                return Some(SolidAngleSample { p, n, pdf_sa, prim: 0, uv: s.uv_of(n.as_dvec3()) });
             }
         }
         let a = self.sample_area(u, u_choice);

@@ -6,7 +6,8 @@
 //! Δ = 4a (r + |f|)(r − |f|) avoids the cancellation of b² − 4ac; roots
 //! q = −½(b ± √Δ), t₀ = q/a, t₁ = c/q. The hit is re-projected onto the sphere,
 //! p ← c + r (p − c)/|p − c|, so p_error = γ₄|p| bounds the rounding to f32.
-//! uv = (φ/2π, θ/π) with φ = atan2(y, x) ∈ [0, 2π), θ = acos z in the sphere's local frame.
+//! uv = (φ/2π, θ/π) with φ = atan2(y, x) ∈ [0, 2π), θ = acos z in the sphere's local frame
+//! (`frame`: the rotation of its to_world, as Mitsuba measures uv in object space).
 //!
 //! Sampling: by area, w uniform on S², p = c + r w, pdf_A = 1/(4πr²). Seen from a point x
 //! outside (|x − c| = d_c > r) the visible cap subtends sin θ_max = r/d_c: directions
@@ -15,7 +16,7 @@
 
 use std::f64::consts::{FRAC_1_PI, PI, TAU};
 
-use glam::{DVec2, DVec3, Vec2, Vec3};
+use glam::{DMat3, DVec2, DVec3, Mat3, Vec2, Vec3};
 
 use super::bounds::Bounds3;
 use super::ray::gamma;
@@ -26,6 +27,9 @@ use crate::mc::warp;
 pub struct Sphere {
     pub center: Vec3,
     pub radius: f32,
+    /// World ← local rotation (orthonormal columns: the local axes in the world); identity
+    /// unless the to_world rotates. Only uv and the tangents depend on it.
+    pub frame: Mat3,
 }
 
 /// Orthonormal basis (s, t) with s × t = n for unit n (Duff et al. 2017).
@@ -65,7 +69,7 @@ impl Sphere {
         if area == 0.0 {
             return Err(format!("sphere radius {radius:e} is too small (its square underflows f32)"));
         }
-        Ok(Sphere { center, radius })
+        Ok(Sphere { center, radius, frame: Mat3::IDENTITY })
     }
 
     /// The unit sphere at the origin under `t`: t must be a similarity (rotation, uniform
@@ -80,7 +84,14 @@ impl Sphere {
         if !(r > 0.0) || l.iter().any(|li| (li - r).abs() > tol) || !orthogonal {
             return Err(format!("sphere to_world must be a uniform scale (column lengths {l:?}, not orthogonal or unequal)"));
         }
-        Sphere::new(t.point(Vec3::ZERO), r)
+        let frame = DMat3::from_cols(cols[0].as_dvec3() / l[0] as f64, cols[1].as_dvec3() / l[1] as f64, cols[2].as_dvec3() / l[2] as f64);
+        Ok(Sphere { frame: frame.as_mat3(), ..Sphere::new(t.point(Vec3::ZERO), r)? })
+    }
+
+    /// The uv of the unit outward direction w (world): `sphere_uv` in the local frame.
+    #[inline]
+    pub fn uv_of(&self, w: DVec3) -> Vec2 {
+        sphere_uv(self.frame.as_dmat3().transpose() * w)
     }
 
     pub fn bounds(&self) -> Bounds3 {
@@ -119,13 +130,13 @@ impl Sphere {
         let p = o.as_dvec3() + t as f64 * d.as_dvec3();
         let w = (p - c).normalize_or(DVec3::Z);
         let p = (c + self.radius as f64 * w).as_vec3();
-        (p, gamma(4) * p.abs(), w.as_vec3(), sphere_uv(w))
+        (p, gamma(4) * p.abs(), w.as_vec3(), self.uv_of(w))
     }
 
     /// Uniform point by area: (p, n, uv), uv as in [`Sphere::surface`].
     pub fn sample_area(&self, u: Vec2) -> (Vec3, Vec3, Vec2) {
         let w = warp::uniform_sphere(u.as_dvec2());
-        ((self.center.as_dvec3() + self.radius as f64 * w).as_vec3(), w.as_vec3(), sphere_uv(w))
+        ((self.center.as_dvec3() + self.radius as f64 * w).as_vec3(), w.as_vec3(), self.uv_of(w))
     }
 
     /// cos θ_max of the cone of directions from `x` that meet the sphere, if x is outside.

@@ -9,7 +9,8 @@
 //!   ∂p/∂u = (Δuv₁.y Δp₀ − Δuv₀.y Δp₁)/det, ∂p/∂v = (Δuv₀.x Δp₁ − Δuv₁.x Δp₀)/det
 //!   (the inverse of the 2×2 uv Jacobian); det = 0: Mitsuba's fallback, the orthonormal
 //!   basis `coordinate_system(n_geo)` (Duff et al. 2017).
-//! - sphere (centre c, radius r, l = (p − c)/r, uv = (φ/2π, θ/π)): ∂p/∂u = 2π r (−l_y, l_x, 0),
+//! - sphere (centre c, radius r, l = R⁻¹(p − c)/r in its local frame R, uv = (φ/2π, θ/π), the
+//!   tangents below rotated back by R): ∂p/∂u = 2π r (−l_y, l_x, 0),
 //!   ∂p/∂v = π r (l_z cos φ, l_z sin φ, −ρ) with ρ = √(l_x² + l_y²); at the poles (ρ = 0)
 //!   ∂p/∂v = π r (1, 0, 0).
 //! - disk (object point l = M⁻¹p, uv = (ρ, φ/2π), ρ = |l_xy|): ∂p/∂u = M (cos φ, sin φ, 0),
@@ -55,11 +56,13 @@ pub fn triangle_dp_duv(p: [Vec3; 3], uvs: Option<[Vec2; 3]>, n_geo: Vec3) -> (Ve
 /// (∂p/∂u, ∂p/∂v) at the point p of the sphere.
 pub fn sphere_dp_duv(s: &Sphere, p: Vec3) -> (Vec3, Vec3) {
     let r = s.radius as f64;
-    let l = (p.as_dvec3() - s.center.as_dvec3()) / r;
+    // in the sphere's local frame, then rotated to the world
+    let f = s.frame.as_dmat3();
+    let l = f.transpose() * ((p.as_dvec3() - s.center.as_dvec3()) / r);
     let dp_du = TAU * r * DVec3::new(-l.y, l.x, 0.0);
     let rho = (l.x * l.x + l.y * l.y).sqrt();
     let dp_dv = if rho == 0.0 { DVec3::X } else { DVec3::new(l.z * l.x / rho, l.z * l.y / rho, -rho) } * (PI * r);
-    (dp_du.as_vec3(), dp_dv.as_vec3())
+    ((f * dp_du).as_vec3(), (f * dp_dv).as_vec3())
 }
 
 /// (∂p/∂u, ∂p/∂v) at the point p of the disk.

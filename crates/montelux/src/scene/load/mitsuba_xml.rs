@@ -1638,7 +1638,7 @@ fn transform_shape(s: &Shape, t: &Transform) -> Result<Shape, String> {
         }
         Shape::Sphere(sp) => {
             let unit = Sphere::from_transform(&t.compose(&Transform::translate(sp.center)))?;
-            Shape::Sphere(Sphere::new(unit.center, unit.radius * sp.radius)?)
+            Shape::Sphere(Sphere { frame: unit.frame * sp.frame, ..Sphere::new(unit.center, unit.radius * sp.radius)? })
         }
         Shape::Disk(d) => Shape::Disk(Disk::new(t.compose(&d.to_world))),
         Shape::Cylinder(c) => Shape::Cylinder(Cylinder::from_transform(t.compose(&c.to_world))),

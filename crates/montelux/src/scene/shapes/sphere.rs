@@ -28,7 +28,9 @@ pub fn from_properties(props: &Properties, _cx: &mut dyn BuildContext, to_world:
     check_radius(written).map_err(|m| given.map_or(props.loc, |p| &p.loc).err(m))?;
     let t = to_world.compose(&Transform::translate(center));
     let unit = Sphere::from_transform(&t).map_err(|m| props.loc.err(m))?;
-    Ok(Shape::Sphere(Sphere::new(unit.center, unit.radius * radius.abs()).map_err(|m| props.loc.err(m))?))
+    let sphere = Sphere::new(unit.center, unit.radius * radius.abs()).map_err(|m| props.loc.err(m))?;
+    // uv in the local frame of to_world, as Mitsuba's
+    Ok(Shape::Sphere(Sphere { frame: unit.frame, ..sphere }))
 }
 
 /// A sphere's `radius`: non-zero, and small enough that its square (the sphere's area and
