@@ -136,3 +136,104 @@ pub fn from_properties(props: &Properties, cx: &mut dyn BuildContext, to_world: 
     let items = load(props, cx, to_world, "ellipsoids")?;
     build(props, items, ShellKind::Analytic, "ellipsoids")
 }
+
+#[cfg(test)]
+mod tests {
+    use std::path::Path;
+
+    use crate::geometry::{Ray, Shape};
+    use crate::scene::load::load_string;
+
+    fn load(dir: &Path, body: &str) -> Result<crate::scene::Scene, String> {
+        load_string(&format!("<scene version=\"3.0.0\">\n{body}\n</scene>"), dir, &[]).map_err(|e| e.to_string())
+    }
+
+    /// A binary PLY of `rows` with the given property names (all float).
+    fn ply(names: &[&str], rows: &[Vec<f32>]) -> Vec<u8> {
+        let mut out = format!("ply\nformat binary_little_endian 1.0\nelement vertex {}\n", rows.len());
+        for n in names {
+            out += &format!("property float {n}\n");
+        }
+        out += "end_header\n";
+        let mut out = out.into_bytes();
+        for r in rows {
+            for v in r {
+                out.extend_from_slice(&v.to_le_bytes());
+            }
+        }
+        out
+    }
+
+    const NAMES: [&str; 17] =
+        ["x", "y", "z", "nx", "ny", "nz", "f_dc_0", "f_dc_1", "f_dc_2", "opacity", "scale_0", "scale_1", "scale_2", "rot_0", "rot_1", "rot_2", "rot_3"];
+
+    #[test]
+    fn ellipsoids_plugin_reads_the_ply_as_mitsuba() {
+        let dir = tempfile::tempdir().unwrap();
+        // two ellipsoids: log-scales ln 0.5, w-first quaternion of a 90° turn about z; the
+        // second's opacity sigmoid(−6) < 0.01 (dropped by adaptive clamping)
+        let (ln, h) = (0.5f32.ln(), std::f32::consts::FRAC_1_SQRT_2);
+        let rows = vec![
+            vec![1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.1, 0.2, 0.3, 2.0, ln, 2.0 * ln, ln, h, 0.0, 0.0, h],
+            vec![-3.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.1, 0.2, 0.3, -6.0, ln, ln, ln, 1.0, 0.0, 0.0, 0.0],
+        ];
+        std::fs::write(dir.path().join("e.ply"), ply(&NAMES, &rows)).unwrap();
+        let s = load(
+            dir.path(),
+            r#"<shape type="ellipsoids"><string name="filename" value="e.ply"/><float name="extent" value="2"/><float name="scale_factor" value="1.5"/>
+               <transform name="to_world"><scale value="2"/></transform></shape>"#,
+        )
+        .unwrap();
+        let Shape::Ellipsoids(e) = &s.shapes[0].shape else { panic!() };
+        assert_eq!(e.count(), 2);
+        // centre (2, 0, 0); scales (0.5, 0.25, 0.5) · 1.5 · 2 (to_world) · 2 (extent) = (3, 1.5, 3),
+        // rotated 90° about z: the x half-axis becomes y
+        let accel = crate::geometry::Accel::build(vec![s.shapes[0].shape.clone()]);
+        let hit = accel.intersect(&Ray::new(glam::Vec3::new(2.0, 10.0, 0.0), -glam::Vec3::Y)).unwrap();
+        assert!((hit.t - 7.0).abs() < 1e-4, "{}", hit.t);
+        let hit = accel.intersect(&Ray::new(glam::Vec3::new(12.0, 0.0, 0.0), -glam::Vec3::X)).unwrap();
+        assert!((hit.t - 8.5).abs() < 1e-4, "{}", hit.t);
+        // adaptive clamping: the first's extent is 2·√(2 ln(σ(2)/0.01))/3, the second is gone
+        let s = load(
+            dir.path(),
+            r#"<shape type="ellipsoidsmesh"><string name="filename" value="e.ply"/><float name="extent" value="2"/><boolean name="extent_adaptive_clamping" value="true"/></shape>"#,
+        )
+        .unwrap();
+        let accel = crate::geometry::Accel::build(vec![s.shapes[0].shape.clone()]);
+        assert!(accel.intersect(&Ray::new(glam::Vec3::new(-3.0, 10.0, 0.0), -glam::Vec3::Y)).is_none());
+        let ext = 2.0 * (2.0 * ((1.0 / (1.0 + (-2.0f64).exp())) / 0.01).ln()).sqrt() / 3.0;
+        let Shape::Ellipsoids(e) = &s.shapes[0].shape else { panic!() };
+        let half_y = (e.items()[0].m * glam::Vec3::X).length() as f64; // the x scale, 0.5·ext
+        assert!((half_y - 0.5 * ext).abs() < 1e-5, "{half_y} vs {}", 0.5 * ext);
+    }
+
+    #[test]
+    fn ellipsoids_plugin_refuses_bad_input() {
+        let dir = tempfile::tempdir().unwrap();
+        let row = vec![0.0f32; 17];
+        std::fs::write(dir.path().join("ok.ply"), ply(&NAMES, std::slice::from_ref(&row))).unwrap();
+        let mut names = NAMES;
+        names[13] = "rot_w";
+        std::fs::write(dir.path().join("bad.ply"), ply(&names, std::slice::from_ref(&row))).unwrap();
+        let mut short = ply(&NAMES, &[row.clone(), row.clone()]);
+        short.truncate(short.len() - 40);
+        std::fs::write(dir.path().join("short.ply"), short).unwrap();
+        for (body, want) in [
+            (r#"<shape type="ellipsoids"><string name="filename" value="bad.ply"/></shape>"#, "invalid structure"),
+            (r#"<shape type="ellipsoids"><string name="filename" value="short.ply"/></shape>"#, "short.ply"),
+            (r#"<shape type="ellipsoids"><string name="filename" value="nope.ply"/></shape>"#, "nope.ply"),
+            (r#"<shape type="ellipsoids"/>"#, "\"filename\""),
+            (r#"<shape type="ellipsoids"><string name="filename" value="ok.ply"/><float name="centers" value="1"/></shape>"#, "\"centers\""),
+            (r#"<shape type="ellipsoids"><string name="filename" value="ok.ply"/><emitter type="area"/></shape>"#, "area emitter"),
+            (r#"<shape type="ellipsoidsmesh"><string name="filename" value="ok.ply"/><string name="shell" value="uv_sphere"/></shape>"#, "uv_sphere"),
+            (r#"<shape type="ellipsoidsmesh"><string name="filename" value="ok.ply"/><string name="shell" value="cone"/></shape>"#, "cone"),
+            (
+                r#"<shape type="ellipsoids"><string name="filename" value="ok.ply"/><transform name="to_world"><scale x="-1"/></transform></shape>"#,
+                "handedness",
+            ),
+        ] {
+            let e = load(dir.path(), body).unwrap_err();
+            assert!(e.contains(want) && e.contains(":2"), "{body}: {e}");
+        }
+    }
+}

@@ -48,3 +48,49 @@ pub fn from_properties(props: &Properties, cx: &mut dyn BuildContext, to_world: 
     let grid = SdfGrid::new(vol.res, vol.data, *to_world, normals).map_err(fail)?;
     Ok(Shape::SdfGrid(Arc::new(grid)))
 }
+
+#[cfg(test)]
+mod tests {
+    use std::path::Path;
+
+    use glam::Vec3;
+
+    use crate::geometry::Shape;
+    use crate::scene::load::load_string;
+    use crate::scene::volumes::gridvolume::write_vol;
+
+    fn load(dir: &Path, body: &str) -> Result<crate::scene::Scene, String> {
+        load_string(&format!("<scene version=\"3.0.0\">\n{body}\n</scene>"), dir, &[]).map_err(|e| e.to_string())
+    }
+
+    #[test]
+    fn sdfgrid_plugin_reads_and_refuses() {
+        let dir = tempfile::tempdir().unwrap();
+        let plane: Vec<f32> = (0..27).map(|i| (i / 9) as f32 - 0.9).collect(); // z − 0.9 per node row
+        std::fs::write(dir.path().join("ok.vol"), write_vol([3, 3, 3], 1, [Vec3::ZERO, Vec3::ONE], &plane)).unwrap();
+        std::fs::write(dir.path().join("rgb.vol"), write_vol([3, 3, 3], 3, [Vec3::ZERO, Vec3::ONE], &[0.5; 81])).unwrap();
+        std::fs::write(dir.path().join("thin.vol"), write_vol([1, 3, 3], 1, [Vec3::ZERO, Vec3::ONE], &[0.5; 9])).unwrap();
+        std::fs::write(dir.path().join("empty.vol"), write_vol([2, 2, 2], 1, [Vec3::ZERO, Vec3::ONE], &[1.0; 8])).unwrap();
+        std::fs::write(dir.path().join("junk.vol"), b"not a volume").unwrap();
+        let s = load(dir.path(), r#"<shape type="sdfgrid"><string name="filename" value="ok.vol"/><string name="normals" value="analytic"/></shape>"#).unwrap();
+        let Shape::SdfGrid(g) = &s.shapes[0].shape else { panic!() };
+        assert_eq!((g.res(), g.normals()), ([3, 3, 3], crate::geometry::sdfgrid::SdfNormals::Analytic));
+        for (body, want) in [
+            (r#"<shape type="sdfgrid"><string name="filename" value="rgb.vol"/></shape>"#, "rgb.vol"),
+            (r#"<shape type="sdfgrid"><string name="filename" value="thin.vol"/></shape>"#, "at least 2 values"),
+            (r#"<shape type="sdfgrid"><string name="filename" value="empty.vol"/></shape>"#, "no voxel with surface"),
+            (r#"<shape type="sdfgrid"><string name="filename" value="junk.vol"/></shape>"#, "not a .vol file"),
+            (r#"<shape type="sdfgrid"><string name="filename" value="missing.vol"/></shape>"#, "missing.vol"),
+            (r#"<shape type="sdfgrid"/>"#, "\"filename\""),
+            (r#"<shape type="sdfgrid"><string name="filename" value="ok.vol"/><string name="normals" value="flat"/></shape>"#, "normals"),
+            (r#"<shape type="sdfgrid"><string name="filename" value="ok.vol"/><float name="grid" value="1"/></shape>"#, "\"grid\""),
+            (r#"<shape type="sdfgrid"><string name="filename" value="ok.vol"/><float name="radius" value="1"/></shape>"#, "radius"),
+            (r#"<shape type="sdfgrid"><string name="filename" value="ok.vol"/><emitter type="area"/></shape>"#, "area emitter on a sdfgrid"),
+        ] {
+            let e = load(dir.path(), body).unwrap_err();
+            assert!(e.contains(want) && e.contains(":2"), "{body}: {e}");
+        }
+        let e = load(dir.path(), r#"<shape type="sdfgrid"><string name="filename" value="rgb.vol"/></shape>"#).unwrap_err();
+        assert!(e.contains("3 channels") && e.contains("filename"), "{e}");
+    }
+}
