@@ -142,7 +142,7 @@ mod tests {
     use std::path::Path;
 
     use crate::geometry::{Ray, Shape};
-    use crate::scene::load::load_string;
+    use crate::scene::load_string;
 
     fn load(dir: &Path, body: &str) -> Result<crate::scene::Scene, String> {
         load_string(&format!("<scene version=\"3.0.0\">\n{body}\n</scene>"), dir, &[]).map_err(|e| e.to_string())
@@ -210,7 +210,8 @@ mod tests {
     #[test]
     fn ellipsoids_plugin_refuses_bad_input() {
         let dir = tempfile::tempdir().unwrap();
-        let row = vec![0.0f32; 17];
+        let mut row = vec![0.0f32; 17];
+        row[13] = 1.0; // rot_0 = w: the identity rotation (an all-zero quaternion is no rotation at all)
         std::fs::write(dir.path().join("ok.ply"), ply(&NAMES, std::slice::from_ref(&row))).unwrap();
         let mut names = NAMES;
         names[13] = "rot_w";

@@ -56,7 +56,7 @@ mod tests {
     use glam::Vec3;
 
     use crate::geometry::Shape;
-    use crate::scene::load::load_string;
+    use crate::scene::load_string;
     use crate::scene::volumes::gridvolume::write_vol;
 
     fn load(dir: &Path, body: &str) -> Result<crate::scene::Scene, String> {
