@@ -186,7 +186,7 @@ impl Ellipsoids {
                 }
                 (b.min, b.max)
             };
-            if !e.is_valid() || !(lo.is_finite() && hi.is_finite()) {
+            if !(e.is_valid() && lo.is_finite() && hi.is_finite()) {
                 continue;
             }
             bounds = bounds.union(&Bounds3 { min: lo, max: hi });

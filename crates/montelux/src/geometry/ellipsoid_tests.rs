@@ -17,6 +17,9 @@ fn accel(items: Vec<Ellipsoid>, kind: ShellKind) -> Accel {
 
 /// Mitsuba's test scene: ellipsoid 0 at the origin, scales (1, 0.5, 0.25); ellipsoid 1 at
 /// (0.5, 0, 0), scales 0.1; identity rotations; extent 1.
+/// (origin, direction, t, normal, ellipsoid) of a ray query.
+type Query = ([f32; 3], [f32; 3], f32, [f32; 3], u32);
+
 fn mitsuba_pair() -> Vec<Ellipsoid> {
     vec![
         Ellipsoid::new(Vec3::ZERO, [0.0, 0.0, 0.0, 1.0], Vec3::new(1.0, 0.5, 0.25)),
@@ -27,7 +30,7 @@ fn mitsuba_pair() -> Vec<Ellipsoid> {
 #[test]
 fn geometry_ellipsoids_match_mitsuba() {
     // (origin, direction, t, normal, ellipsoid) as Mitsuba 3.9.1 reports them
-    let analytic: [([f32; 3], [f32; 3], f32, [f32; 3], u32); 6] = [
+    let analytic: [Query; 6] = [
         ([-5.0, 0.0, 0.0], [1.0, 0.0, 0.0], 3.999_999_8, [-1.0, 0.0, 0.0], 0),
         // from inside ellipsoid 0: it is culled, ellipsoid 1 is hit
         ([0.0, 0.0, 0.0], [1.0, 0.0, 0.0], 0.400_000_1, [-1.0, 0.0, 0.0], 1),
@@ -45,7 +48,7 @@ fn geometry_ellipsoids_match_mitsuba() {
         assert_eq!((h.prim, h.uv, h.dp_du), (prim, glam::Vec2::ZERO, Vec3::ZERO));
         assert!(a.occluded(&ray));
     }
-    let mesh: [([f32; 3], [f32; 3], f32, [f32; 3], u32); 6] = [
+    let mesh: [Query; 6] = [
         ([-5.0, 0.0, 0.0], [1.0, 0.0, 0.0], 3.981_917_9, [-0.934_169, 0.356_83, 0.0], 0),
         ([0.0, 0.0, 0.0], [1.0, 0.0, 0.0], 0.398_191_8, [-0.982_246, 0.187_597, 0.0], 1),
         // off the shell's edges and vertices (where the face a ray meets is a tie)

@@ -32,6 +32,7 @@
 //!   left out (weight moved to the other side of their axis), blended trilinearly with
 //!   weights v − round(v) + ½. (A voxel whose gradient there is zero adds nothing; Mitsuba
 //!   divides by its zero length and shades with NaN.)
+//!
 //! No uv (0, 0), tangents zero: the shading frame is `coordinate_system(n)`. An sdfgrid has
 //! no area measure in Mitsuba (surface area 0, no position sampling): it cannot emit.
 

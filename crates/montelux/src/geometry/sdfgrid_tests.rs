@@ -242,7 +242,8 @@ fn geometry_sdfgrid_torus_matches_mitsuba() {
     // (x, y, −2) + t (0, 0, 1): t, geometric normal, smooth shading normal
     let Some(path) = montelux_testdata::shared("mitsuba-tests/docs/scenes/sdfgrid/torus_sdfgrid.vol") else { return };
     let vol = crate::scene::volumes::gridvolume::load_vol(&path, crate::scene::load_options::Interrupt::NEVER).unwrap();
-    let cases: [([f32; 2], f32, [f32; 3], [f32; 3]); 3] = [
+    type Case = ([f32; 2], f32, [f32; 3], [f32; 3]);
+    let cases: [Case; 3] = [
         ([0.5, 0.5], 2.15592, [-0.035_757_2, -0.127_241, -0.991_227], [-0.035_643_7, -0.126_837, -0.991_283]),
         ([0.4, 0.45], 2.19602, [-0.264_802, -0.616_796, -0.741_244], [-0.263_901, -0.619_111, -0.739_634]),
         ([0.3, 0.5], 2.22596, [-0.592_956, -0.125_618, -0.795_376], [-0.590_989, -0.127_403, -0.796_556]),
