@@ -518,7 +518,7 @@ impl PyScene {
 ///     If ``path`` does not exist.
 /// ValueError
 ///     For a file that cannot be read as a scene, naming the file, line and element (e.g.
-///     an unsupported plugin such as ``sdfgrid``, or an unknown ``$name``), and for a
+///     an unsupported plugin such as ``heightfield``, or an unknown ``$name``), and for a
 ///     parameter the file does not use, naming it and the file's ``<default>`` names.
 /// KeyboardInterrupt
 ///     On Ctrl-C while loading (the loader checks every few thousand elements).
