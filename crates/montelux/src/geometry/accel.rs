@@ -656,6 +656,12 @@ impl Accel {
                     }
                 }
             }
+            Shape::LinearCurve(c) => {
+                if let Some((t, k)) = c.intersect(ray, *t_max) {
+                    *t_max = t;
+                    *rec = Some(Record { t, shape: s as u32, prim: k, slot: NO_SLOT, b1: 0.0, b2: 0.0 });
+                }
+            }
             shape => {
                 if let Some(t) = analytic_intersect(shape, ray, *t_max) {
                     *t_max = t;
@@ -737,6 +743,11 @@ impl Accel {
                 let (p, e, n, uv) = c.surface(ray.o, ray.d, rec.t);
                 (p, e, n, n, uv, tangent::cylinder_dp_duv(c, p))
             }
+            Shape::LinearCurve(c) => {
+                // Mitsuba 3.9.1 reports no dp/du, dp/dv on curves: the shading frame is coordinate_system(n)
+                let (p, e, n, uv) = c.surface(ray.o, ray.d, rec.t, rec.prim);
+                (p, e, n, n, uv, (Vec3::ZERO, Vec3::ZERO))
+            }
         };
         let bary = Vec2::new(rec.b1, rec.b2);
         Hit { t: rec.t, p, p_error, n_geo, n_shading, uv, dp_du, dp_dv, bary, shape: rec.shape, prim: rec.prim }
@@ -775,6 +786,14 @@ impl Accel {
                         }
                     }
                 }
+                Shape::LinearCurve(c) => {
+                    for k in 0..c.segment_count() {
+                        if let Some(t) = c.intersect_segment(k, ray, t_max) {
+                            t_max = t;
+                            rec = Some(Record { t, shape: s as u32, prim: k as u32, slot: NO_SLOT, b1: 0.0, b2: 0.0 });
+                        }
+                    }
+                }
                 _ => {
                     if let Some(t) = analytic_intersect(shape, ray, t_max) {
                         t_max = t;
@@ -798,6 +817,7 @@ impl Accel {
                 }
                 intersect_triangle(&r, a, b, c, ray.t_max).map(|h| h.t)
             }
+            Shape::LinearCurve(c) => c.intersect_segment(prim as usize, ray, ray.t_max),
             s => analytic_intersect(s, ray, ray.t_max),
         }
     }
@@ -809,6 +829,7 @@ fn analytic_intersect(shape: &Shape, ray: &Ray, t_max: f32) -> Option<f32> {
         Shape::Sphere(s) => s.intersect(ray.o, ray.d, t_max),
         Shape::Disk(d) => d.intersect(ray.o, ray.d, t_max),
         Shape::Cylinder(c) => c.intersect(ray.o, ray.d, t_max),
+        Shape::LinearCurve(c) => c.intersect(ray, t_max).map(|h| h.0),
         Shape::Mesh(_) => None,
     }
 }

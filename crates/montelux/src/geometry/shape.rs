@@ -19,6 +19,7 @@ use glam::{Vec2, Vec3};
 use super::bounds::Bounds3;
 use super::cylinder::Cylinder;
 use super::disk::Disk;
+use super::linearcurve::LinearCurve;
 use super::mesh::TriangleMesh;
 use super::sphere::Sphere;
 use super::triangle::{is_degenerate, triangle_normal};
@@ -76,6 +77,8 @@ pub enum Shape {
     Sphere(Sphere),
     Disk(Disk),
     Cylinder(Cylinder),
+    /// Round linear curves (`linearcurve`): never sampled by area (not an emitter).
+    LinearCurve(LinearCurve),
 }
 
 /// A point sampled on a shape by area.
@@ -136,6 +139,7 @@ impl Shape {
             Shape::Sphere(s) => s.bounds(),
             Shape::Disk(d) => d.bounds(),
             Shape::Cylinder(c) => c.bounds(),
+            Shape::LinearCurve(c) => c.bounds(),
         }
     }
 
@@ -145,18 +149,23 @@ impl Shape {
             Shape::Sphere(s) => s.area(),
             Shape::Disk(d) => d.area(),
             Shape::Cylinder(c) => c.area(),
+            Shape::LinearCurve(c) => c.area(),
         }
     }
 
     pub fn primitive_count(&self) -> usize {
         match self {
             Shape::Mesh(m) => m.mesh.indices.len(),
+            Shape::LinearCurve(c) => c.segment_count(),
             _ => 1,
         }
     }
 
     /// Density of `sample_area` w.r.t. area: 1/area (0 if the area is 0).
     pub fn pdf_area(&self) -> f32 {
+        if matches!(self, Shape::LinearCurve(_)) {
+            return 0.0; // curves are not sampled (the loader refuses them as emitters)
+        }
         let a = self.area();
         if a > 0.0 && a.is_finite() {
             1.0 / a
@@ -200,6 +209,8 @@ impl Shape {
                 let (p, n, uv) = c.sample_area(u);
                 (p, n, 0, uv)
             }
+            // not sampled: pdf 0 (the loader refuses curves as emitters and sensors)
+            Shape::LinearCurve(c) => (c.points().first().map_or(Vec3::ZERO, |p| p.truncate()), Vec3::Z, 0, Vec2::ZERO),
         };
         AreaSample { p, n, pdf_area, prim, uv }
     }

@@ -50,6 +50,7 @@ fn shape_kind(s: &Shape) -> &'static str {
         Shape::Sphere(_) => "sphere",
         Shape::Disk(_) => "disk",
         Shape::Cylinder(_) => "cylinder",
+        Shape::LinearCurve(_) => "linearcurve",
     }
 }
 

@@ -10,6 +10,7 @@
 
 use glam::{Vec2, Vec3};
 
+use super::bsdf::hair;
 use super::bsdf::nested::BsdfContext;
 use super::bsdf::types::{Bsdf, BsdfSample, MaterialContext};
 use super::bsdf::{blend, bumpmap, conductor, dielectric, diffuse, mask, normalmap, null, plastic, principled, principledthin};
@@ -25,7 +26,7 @@ use super::properties::{BuildContext, Built, Properties};
 use super::sensor::{Camera, Film, RFilter};
 use super::sensors::{batch, irradiancemeter, orthographic, perspective, radiancemeter, thinlens};
 use super::settings::Sampler;
-use super::shapes::{cube, cylinder, disk, obj, ply, rectangle, serialized, sphere};
+use super::shapes::{cube, cylinder, disk, linearcurve, obj, ply, rectangle, serialized, sphere};
 use super::spectra;
 use super::textures::{bitmap, checkerboard, mesh_attribute, rawconstant, TexturePlugin};
 use super::volumes::{constvolume, gridvolume, Volume};
@@ -148,6 +149,7 @@ bsdf_registry! {
     "null" => Null(null::Null, null::from_properties),
     "principled" => Principled(Box<principled::Principled>, principled::from_properties),
     "principledthin" => PrincipledThin(Box<principledthin::PrincipledThin>, principledthin::from_properties),
+    "hair" => Hair(hair::Hair, hair::from_properties),
     refused:
 }
 
@@ -189,6 +191,7 @@ pub const SHAPES: &[(&str, ShapePluginFn)] = &[
     ("sphere", sphere::from_properties),
     ("disk", disk::from_properties),
     ("cylinder", cylinder::from_properties),
+    ("linearcurve", linearcurve::from_properties),
 ];
 
 /// The emitter list → `enum Emitter` (one variant per plugin), `impl Emission for Emitter`

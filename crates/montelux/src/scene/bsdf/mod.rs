@@ -8,6 +8,7 @@ pub mod cosine;
 pub mod dielectric;
 pub mod diffuse;
 pub mod fresnel;
+pub mod hair;
 pub mod ior;
 pub mod microfacet;
 pub mod null;

@@ -38,10 +38,10 @@
 //! | `<float> <integer> <boolean> <string> <rgb> <spectrum> <point> <vector>` | yes | `<spectrum value="0.5">`, `"400:0.1, 500:0.2"`, `filename` (two columns λ value) |
 //! | `<spectrum type>` | `uniform`, `srgb`, `regular`, `irregular`, `blackbody` | others: error |
 //! | `<transform>` | `translate rotate scale matrix lookat` | matrix row-major, 16 or 9 values |
-//! | shapes | `obj ply serialized rectangle cube sphere disk cylinder shapegroup instance` | meshes transformed to world at load; instances flattened (see below) |
+//! | shapes | `obj ply serialized rectangle cube sphere disk cylinder linearcurve shapegroup instance` | meshes transformed to world at load; instances flattened (see below) |
 //! | shapes | not: `sdfgrid`, `bsplinecurve`, `linearcurve`, `ellipsoids`, `heightfield`, `merge` | error naming the plugin |
-//! | bsdfs | `diffuse twosided conductor roughconductor dielectric thindielectric roughdielectric plastic roughplastic mask bumpmap normalmap blendbsdf null principled principledthin` | built by their plugins (scene/bsdf/); Mitsuba's defaults |
-//! | bsdfs | not: `hair`, `measured`, `pplastic`, `polarizer`, `retarder`, `circular`, `null`, … | error |
+//! | bsdfs | `diffuse twosided conductor roughconductor dielectric thindielectric roughdielectric plastic roughplastic mask bumpmap normalmap blendbsdf null principled principledthin hair` | built by their plugins (scene/bsdf/); Mitsuba's defaults |
+//! | bsdfs | not: `measured`, `pplastic`, `polarizer`, `retarder`, `circular`, `null`, … | error |
 //! | textures | `bitmap` (PNG/JPEG/BMP/EXR/HDR/PFM via `image::read_texture`), `checkerboard`, `mesh_attribute`, `rawconstant` | `volume`: error |
 //! | emitters | `area` (on a shape), `point`, `spot`, `constant`, `envmap`, `directional` | `projector`, `sunsky`, `directionalarea`: error |
 //! | sensors | `perspective`, `thinlens`, `orthographic`, `batch` (of perspective and orthographic sensors), `radiancemeter`, `irradiancemeter` (nested in its `<shape>`) | `distant`: error; one sensor per scene |
@@ -1344,6 +1344,12 @@ impl<'p> Builder<'p> {
                     if area.is_some() {
                         return Err(prop.loc.err("a shape takes one area emitter"));
                     }
+                    if matches!(shape, Shape::LinearCurve(_)) {
+                        // Mitsuba's curves have no sample_position: they cannot emit
+                        return Err(cn
+                            .loc
+                            .err(format!("<shape type={}> cannot carry an area emitter (Mitsuba 3 cannot sample points on curves)", excerpt(plugin))));
+                    }
                     area = Some(emitter);
                 }
                 Tag::Medium => {
@@ -1360,6 +1366,9 @@ impl<'p> Builder<'p> {
                     *side = Some(self.build_medium(c, prop)?);
                 }
                 // a sensor attached to the shape (an irradiancemeter measures over it)
+                Tag::Sensor if matches!(shape, Shape::LinearCurve(_)) => {
+                    return Err(cn.loc.err(format!("<shape type={}> cannot carry a sensor (Mitsuba 3 cannot sample points on curves)", excerpt(plugin))));
+                }
                 Tag::Sensor if !in_group && self.pending_sensor.is_none() => self.pending_sensor = Some(c),
                 Tag::Sensor => return Err(prop.loc.err("a sensor can be attached to one shape outside shapegroups, one per shape")),
                 _ => return Err(prop.loc.err(format!("a shape cannot contain {}", cn.loc.element))),
@@ -1634,6 +1643,7 @@ fn transform_shape(s: &Shape, t: &Transform) -> Result<Shape, String> {
         }
         Shape::Disk(d) => Shape::Disk(Disk::new(t.compose(&d.to_world))),
         Shape::Cylinder(c) => Shape::Cylinder(Cylinder::from_transform(t.compose(&c.to_world))),
+        Shape::LinearCurve(c) => Shape::LinearCurve(c.transformed(t)?),
     })
 }
 

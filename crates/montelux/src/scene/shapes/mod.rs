@@ -5,6 +5,7 @@
 pub mod cube;
 pub mod cylinder;
 pub mod disk;
+pub mod linearcurve;
 pub mod mesh;
 pub mod obj;
 pub mod ply;
