@@ -66,7 +66,7 @@ XYZ_TO_SRGB = np.linalg.inv(SRGB_TO_XYZ)
 # total samples the Rust test renders of a scene (spp = test_samples / pixels), by name prefix;
 # refs.json records it where it differs from the default
 DEFAULT_TEST_SAMPLES = 32_000_000
-TEST_SAMPLES = {"media_": 8_000_000}
+TEST_SAMPLES = {"media_": 8_000_000, "curves": 4_000_000}
 
 
 def samples_in_test(name):
@@ -127,6 +127,35 @@ def bumps_png():
     y, x = (np.mgrid[0:64, 0:64] + 0.5) / 64
     hgt = 0.5 + 0.3 * np.sin(2 * np.pi * 3 * (x + y)) + 0.2 * np.cos(2 * np.pi * x) * np.cos(2 * np.pi * y)
     return np.round(np.clip(hgt, 0, 1) * 255).astype(np.uint8)[..., None]
+
+
+def hair_curves_txt():
+    """Curve control points ("x y z radius" lines, a blank line between curves) for the
+    `curves` scene: a lock of 24 wavy fibres along x (radius tapering 0.022 -> 0.012);
+    deterministic (no random numbers)."""
+    lines = []
+    for i in range(24):
+        y = 0.12 + 0.5 * i / 23.0
+        z = 0.06 * math.sin(2.3 * i)
+        for k in range(14):
+            x = -0.9 + 1.8 * k / 13.0
+            lines.append(
+                "%.6f %.6f %.6f %.6f"
+                % (x, y + 0.05 * math.sin(4.0 * x + 0.7 * i), z + 0.04 * math.cos(3.0 * x + i), 0.022 - 0.010 * k / 13.0)
+            )
+        lines.append("")
+    return "\n".join(lines)
+
+
+def strands_txt():
+    """Three thick arched strands (radius 0.05) for the `curves` scene, as hair_curves.txt."""
+    lines = []
+    for j in range(3):
+        for k in range(9):
+            a = math.pi * k / 8.0
+            lines.append("%.6f %.6f %.6f %.6f" % (-0.55 + 0.5 * j + 0.25 * math.cos(a), 0.05 + 0.25 * math.sin(a), -0.35, 0.05))
+        lines.append("")
+    return "\n".join(lines)
 
 
 def ico_obj():
@@ -307,6 +336,8 @@ def make_assets(force):
         ("bumps.png", bumps_png),
         ("sky.exr", sky_exr),
         ("ico.obj", ico_obj),
+        ("hair_curves.txt", hair_curves_txt),
+        ("strands.txt", strands_txt),
         ("smoke.vol", smoke_vol),
         ("blocks.vol", blocks_vol),
         ("smoke_rgb.vol", smoke_rgb_vol),
@@ -317,7 +348,7 @@ def make_assets(force):
         if os.path.exists(path) and not force:
             continue
         arr = make()
-        if name.endswith(".obj"):
+        if name.endswith(".obj") or name.endswith(".txt"):
             with open(path, "w") as fh:
                 fh.write(arr)
         elif name.endswith(".vol"):

@@ -26,7 +26,7 @@ use super::properties::{BuildContext, Built, Properties};
 use super::sensor::{Camera, Film, RFilter};
 use super::sensors::{batch, irradiancemeter, orthographic, perspective, radiancemeter, thinlens};
 use super::settings::Sampler;
-use super::shapes::{cube, cylinder, disk, linearcurve, obj, ply, rectangle, serialized, sphere};
+use super::shapes::{bsplinecurve, cube, cylinder, disk, linearcurve, obj, ply, rectangle, serialized, sphere};
 use super::spectra;
 use super::textures::{bitmap, checkerboard, mesh_attribute, rawconstant, TexturePlugin};
 use super::volumes::{constvolume, gridvolume, Volume};
@@ -192,6 +192,7 @@ pub const SHAPES: &[(&str, ShapePluginFn)] = &[
     ("disk", disk::from_properties),
     ("cylinder", cylinder::from_properties),
     ("linearcurve", linearcurve::from_properties),
+    ("bsplinecurve", bsplinecurve::from_properties),
 ];
 
 /// The emitter list → `enum Emitter` (one variant per plugin), `impl Emission for Emitter`

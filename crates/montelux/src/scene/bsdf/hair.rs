@@ -148,7 +148,10 @@ fn rough_fiber_pdf(wo: Vec3, wi: Vec3, kappa: f32, exact: bool) -> f32 {
     let c = cos_i * cos_o * kappa;
     let s = sin_i * sin_o * kappa;
     if kappa > 10.0 {
-        (-s + log_i0(c) - kappa + 0.6931 + (0.5 * kappa).ln()).exp() / TAU
+        // Mitsuba writes ln 2 as 0.6931
+        #[allow(clippy::approx_constant)]
+        let ln2 = 0.6931;
+        (-s + log_i0(c) - kappa + ln2 + (0.5 * kappa).ln()).exp() / TAU
     } else {
         (-s).exp() * i0(c) * kappa / (2.0 * kappa.sinh()) / TAU
     }

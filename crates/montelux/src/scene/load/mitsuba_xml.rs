@@ -39,7 +39,7 @@
 //! | `<spectrum type>` | `uniform`, `srgb`, `regular`, `irregular`, `blackbody` | others: error |
 //! | `<transform>` | `translate rotate scale matrix lookat` | matrix row-major, 16 or 9 values |
 //! | shapes | `obj ply serialized rectangle cube sphere disk cylinder linearcurve shapegroup instance` | meshes transformed to world at load; instances flattened (see below) |
-//! | shapes | not: `sdfgrid`, `bsplinecurve`, `linearcurve`, `ellipsoids`, `heightfield`, `merge` | error naming the plugin |
+//! | shapes | not: `sdfgrid`, `bsplinecurve` (refused by its plugin file), `ellipsoids`, `heightfield`, `merge` | error naming the plugin |
 //! | bsdfs | `diffuse twosided conductor roughconductor dielectric thindielectric roughdielectric plastic roughplastic mask bumpmap normalmap blendbsdf null principled principledthin hair` | built by their plugins (scene/bsdf/); Mitsuba's defaults |
 //! | bsdfs | not: `measured`, `pplastic`, `polarizer`, `retarder`, `circular`, `null`, … | error |
 //! | textures | `bitmap` (PNG/JPEG/BMP/EXR/HDR/PFM via `image::read_texture`), `checkerboard`, `mesh_attribute`, `rawconstant` | `volume`: error |

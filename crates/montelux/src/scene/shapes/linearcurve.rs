@@ -27,12 +27,15 @@ use crate::input::{excerpt, read_bounded};
 use crate::scene::error::{SceneError, SceneResult};
 use crate::scene::properties::{BuildContext, Properties};
 
+/// Control points (x, y, z, r) and each curve's (first point, point count).
+pub type Curves = (Vec<Vec4>, Vec<(u32, u32)>);
+
 /// Mitsuba's line buffer: longer lines are an error.
 const MAX_LINE: usize = 1024;
 
 /// Control points (x, y, z, r) as written and each curve's (first point, count), from the
 /// text of a curve file; `min_points` per curve, `what` names the shape in messages.
-pub fn parse_curves(text: &str, min_points: usize, what: &str) -> SceneResult<(Vec<Vec4>, Vec<(u32, u32)>)> {
+pub fn parse_curves(text: &str, min_points: usize, what: &str) -> SceneResult<Curves> {
     let mut points: Vec<Vec4> = Vec::new();
     let mut curves: Vec<(u32, u32)> = Vec::new();
     let mut start: Option<(usize, usize)> = None; // (first point, its line)
@@ -92,7 +95,7 @@ pub fn parse_curves(text: &str, min_points: usize, what: &str) -> SceneResult<(V
 }
 
 /// Read a curve file (a regular file of at most `MAX_MESH_BYTES`), positions moved by `to_world`.
-pub fn read_curves(path: &Path, to_world: &Transform, min_points: usize, what: &str) -> SceneResult<(Vec<Vec4>, Vec<(u32, u32)>)> {
+pub fn read_curves(path: &Path, to_world: &Transform, min_points: usize, what: &str) -> SceneResult<Curves> {
     let bytes = read_bounded(path, MAX_MESH_BYTES).map_err(|e| SceneError::io(path, e))?;
     let text = std::str::from_utf8(&bytes).map_err(|e| {
         let line = 1 + bytes[..e.valid_up_to()].iter().filter(|&&b| b == b'\n').count();
@@ -161,5 +164,58 @@ mod tests {
         assert_eq!(p[1], Vec4::new(1.0, 0.0, 2.0, 0.1));
         let e = read_curves(&dir.path().join("missing.txt"), &Transform::default(), 2, "linear").unwrap_err().to_string();
         assert!(e.contains("missing.txt"), "{e}");
+    }
+}
+
+#[cfg(test)]
+mod scene_tests {
+    use crate::scene::load::mitsuba_xml::load_string;
+    use crate::scene::Material;
+
+    fn scene(dir: &std::path::Path, body: &str) -> Result<crate::scene::Scene, String> {
+        let xml = format!("<scene version=\"3.0.0\">\n{body}\n</scene>");
+        load_string(&xml, dir, &[]).map_err(|e| e.to_string())
+    }
+
+    #[test]
+    fn linearcurve_and_hair_in_a_scene() {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join("c.txt"), "0 0 0 0.1\n1 0 0 0.1\n2 1 0 0.2\n\n0 2 0 0.1\n0 3 0 0.1\n").unwrap();
+        let s = scene(
+            dir.path(),
+            r#"<shape type="linearcurve"><string name="filename" value="c.txt"/>
+                 <transform name="to_world"><scale value="2"/></transform>
+                 <bsdf type="hair"><float name="eumelanin" value="0.4"/><float name="longitudinal_roughness" value="0.2"/>
+                   <float name="azimuthal_roughness" value="0.4"/><float name="scale_tilt" value="3"/><float name="int_ior" value="1.5"/></bsdf></shape>
+               <shape type="linearcurve"><string name="filename" value="c.txt"/>
+                 <bsdf type="hair"><rgb name="sigma_a" value="0.2, 0.3, 0.4"/><float name="scale" value="2"/></bsdf></shape>"#,
+        )
+        .unwrap();
+        let crate::geometry::Shape::LinearCurve(c) = &s.shapes[0].shape else { panic!("not a curve") };
+        assert_eq!(c.segment_count(), 3);
+        // positions scaled by to_world, radii not
+        assert_eq!(c.points()[2], glam::Vec4::new(4.0, 2.0, 0.0, 0.2));
+        assert!(matches!(s.bsdfs[0].material, Ok(Material::Hair(_))));
+        let curve = |body: &str| scene(dir.path(), &format!(r#"<shape type="linearcurve"><string name="filename" value="c.txt"/>{body}</shape>"#));
+        let bad = [
+            (r#"<bsdf type="hair"><float name="eumelanin" value="0.4"/><rgb name="sigma_a" value="0.2, 0.3, 0.4"/></bsdf>"#, "not both"),
+            (r#"<bsdf type="hair"><float name="eta" value="1.5"/></bsdf>"#, "unknown parameter"),
+            (r#"<bsdf type="hair"><boolean name="use_pigmentation" value="true"/></bsdf>"#, "unknown parameter"),
+            (r#"<bsdf type="hair"><float name="longitudinal_roughnes" value="0.5"/></bsdf>"#, "unknown parameter"),
+            (r#"<bsdf type="hair"><float name="azimuthal_roughness" value="1.5"/></bsdf>"#, "[0, 1]"),
+            (r#"<bsdf type="hair"><float name="int_ior" value="1.0"/><float name="ext_ior" value="1.0"/></bsdf>"#, "must differ"),
+            (r#"<bsdf type="hair"><string name="scale_tilt" value="2"/></bsdf>"#, "must be a <float>"),
+            (r#"<emitter type="area"><rgb name="radiance" value="1"/></emitter>"#, "cannot carry an area emitter"),
+            (r#"<sensor type="irradiancemeter"/>"#, "cannot carry a sensor"),
+            (r#"<float name="radius" value="1"/>"#, "unknown parameter"),
+        ];
+        for (body, want) in bad {
+            let e = curve(body).unwrap_err();
+            assert!(e.contains(want) && e.contains(":1:") || e.contains(want) && e.contains(":2:"), "{body}: {e}");
+        }
+        let e = scene(dir.path(), r#"<shape type="linearcurve"><string name="filename" value="nope.txt"/></shape>"#).unwrap_err();
+        assert!(e.contains("nope.txt"), "{e}");
+        let e = scene(dir.path(), r#"<shape type="bsplinecurve"><string name="filename" value="c.txt"/></shape>"#).unwrap_err();
+        assert!(e.contains("bsplinecurve") && e.contains("not supported"), "{e}");
     }
 }

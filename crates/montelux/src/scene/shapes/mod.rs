@@ -2,6 +2,7 @@
 //! the parameters every shape has, are read by the reader with the shape's nested BSDF, area
 //! emitter and sensor; `shapegroup` and `instance` are the reader's structure).
 
+pub mod bsplinecurve;
 pub mod cube;
 pub mod cylinder;
 pub mod disk;
