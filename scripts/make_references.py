@@ -66,7 +66,7 @@ XYZ_TO_SRGB = np.linalg.inv(SRGB_TO_XYZ)
 # total samples the Rust test renders of a scene (spp = test_samples / pixels), by name prefix;
 # refs.json records it where it differs from the default
 DEFAULT_TEST_SAMPLES = 32_000_000
-TEST_SAMPLES = {"media_": 8_000_000, "curves": 4_000_000}
+TEST_SAMPLES = {"media_": 8_000_000, "curves": 4_000_000, "hair": 4_000_000}
 
 
 def samples_in_test(name):

@@ -11,7 +11,10 @@
 //! s(r₀ + s z_o)(d·a)), C = k²|o⊥|² − (r₀ + s z_o)² (⊥: the part normal to a, o taken from p₀).
 //! The caps are the spheres (p₀, r₀) where n·a ≤ −s and (p₁, r₁) where n·a ≥ −s. The entry
 //! point is the nearest front-facing (n·d < 0) root on these three pieces. A segment with
-//! |r₁ − r₀| ≥ L is its larger end sphere.
+//! |r₁ − r₀| ≥ L is its larger end sphere. As Embree does, a hit on a segment that lies
+//! inside the previous or next segment of the same curve is ignored: rays from inside the
+//! fibre (the `hair` BSDF's transmission) do not stop on the joints' inner surfaces (without
+//! this rule the hair validation scene came out 1–4% dark in the fibres).
 //!
 //! Back faces are culled, as Embree does (Mitsuba: "impossible to intersect the curve with a
 //! ray whose origin is inside"): a ray from inside a segment does not hit it. That is what lets
@@ -82,6 +85,21 @@ impl Segment {
                 }
             }
         }
+    }
+
+    /// Whether x lies strictly inside the segment's hull (by a relative margin).
+    fn contains(&self, x: DVec3) -> bool {
+        let v = match self.cone() {
+            Some((a, l, s, _)) => {
+                let w = x - self.p0;
+                let z = w.dot(a);
+                let rho = (w - z * a).length();
+                ((z + s * rho / (1.0 - s * s).sqrt()) / l).clamp(0.0, 1.0)
+            }
+            None => self.v_of(x),
+        };
+        let r = self.radius(v);
+        (x - self.center(v)).length() < r * (1.0 - 1e-4)
     }
 
     fn center(&self, v: f64) -> DVec3 {
@@ -278,6 +296,9 @@ impl LinearCurve {
     /// One segment's hit t alone (for tests).
     pub fn intersect_segment(&self, k: usize, ray: &Ray, t_max: f32) -> Option<f32> {
         let t = self.segment(k).intersect(ray.o.as_dvec3(), ray.d.as_dvec3(), t_max as f64)?;
+        if self.inside_neighbour(k, ray.o.as_dvec3() + t * ray.d.as_dvec3()) {
+            return None;
+        }
         let t32 = t as f32;
         (t32 > 0.0 && t32 < t_max).then_some(t32)
     }
@@ -292,7 +313,7 @@ impl LinearCurve {
             for &k in &self.bvh.order[first..first + count] {
                 if let Some(t) = self.segment(k as usize).intersect(o, d, *t_cur as f64) {
                     let t32 = t as f32;
-                    if t32 > 0.0 && t32 < *t_cur {
+                    if t32 > 0.0 && t32 < *t_cur && !self.inside_neighbour(k as usize, o + t * d) {
                         *t_cur = t32;
                         best = Some((t32, k));
                     }
@@ -301,6 +322,15 @@ impl LinearCurve {
             false
         });
         best
+    }
+
+    /// Whether x (on segment k) lies inside the segment before or after it on the same
+    /// curve: Embree ignores such hits (a joint's inner surfaces, met by rays from inside
+    /// the fibre), so that only the curve's outer surface is seen.
+    fn inside_neighbour(&self, k: usize, x: DVec3) -> bool {
+        let prev = k > 0 && self.segments[k - 1] + 1 == self.segments[k];
+        let next = k + 1 < self.segments.len() && self.segments[k + 1] == self.segments[k] + 1;
+        (prev && self.segment(k - 1).contains(x)) || (next && self.segment(k + 1).contains(x))
     }
 
     /// (p, p_error, n, uv) at the hit o + t d on segment `k`.
@@ -400,6 +430,27 @@ mod tests {
         let ball = LinearCurve::new(vec![Vec4::new(0.0, 0.0, 0.0, 1.0), Vec4::new(0.5, 0.0, 0.0, 0.2)], &[(0, 2)]).unwrap();
         let (t, _, n, uv) = hit(&ball, Vec3::new(0.0, 0.0, 3.0), -Vec3::Z).unwrap();
         assert!((t - 2.0).abs() < 1e-6 && (n - Vec3::Z).length() < 1e-6 && uv.y == 0.0);
+    }
+
+    #[test]
+    fn geometry_linearcurve_joint_inner_surfaces_are_not_hit() {
+        // an L of two segments (r 0.2): a ray from inside the first, towards the second,
+        // enters the second's hull while still inside the first: no hit (Embree's rule),
+        // and once out of the first it is inside the second (culled)
+        let r = 0.2;
+        let pts = vec![Vec4::new(0.0, 0.0, 0.0, r), Vec4::new(1.0, 0.0, 0.0, r), Vec4::new(1.0, 1.0, 0.0, r)];
+        let o = Vec3::new(0.7, 0.0, 0.0);
+        let d = Vec3::new(0.4, 0.5, 0.0);
+        let one = LinearCurve::new(pts.clone(), &[(0, 3)]).unwrap();
+        assert!(hit(&one, o, d).is_none());
+        // the same points as two separate curves: the second's surface is met at x = 0.8
+        let mut two_pts = pts.clone();
+        two_pts.insert(2, pts[1]);
+        let two = LinearCurve::new(two_pts, &[(0, 2), (2, 2)]).unwrap();
+        let (t, p, _, _) = hit(&two, o, d).unwrap();
+        assert!((p.x - 0.8).abs() < 1e-5 && (t - 0.25).abs() < 1e-5, "{t} {p}");
+        // from outside the curve's outer surface is hit as usual
+        assert!(hit(&one, Vec3::new(0.5, -2.0, 0.0), Vec3::Y).is_some_and(|h| (h.0 - 1.8).abs() < 1e-5));
     }
 
     #[test]
