@@ -810,6 +810,12 @@ impl Accel {
                     *rec = Some(Record { t, shape: s as u32, prim, slot: NO_SLOT, b1, b2, inst: NO_INST });
                 }
             }
+            Shape::LinearCurve(c) => {
+                if let Some((t, k)) = c.intersect(ray, *t_max) {
+                    *t_max = t;
+                    *rec = Some(Record { t, shape: s as u32, prim: k, slot: NO_SLOT, b1: 0.0, b2: 0.0, inst: NO_INST });
+                }
+            }
             shape => {
                 if let Some(t) = analytic_intersect(shape, ray, *t_max) {
                     *t_max = t;
@@ -949,6 +955,11 @@ impl Accel {
                 let (p, e, n, ns, uv, du, dv) = el.surface(ray.o, ray.d, rec.t, rec.prim, rec.b1, rec.b2);
                 (p, e, n, ns, uv, (du, dv))
             }
+            Shape::LinearCurve(c) => {
+                // Mitsuba 3.9.1 reports no dp/du, dp/dv on curves: the shading frame is coordinate_system(n)
+                let (p, e, n, uv) = c.surface(ray.o, ray.d, rec.t, rec.prim);
+                (p, e, n, n, uv, (Vec3::ZERO, Vec3::ZERO))
+            }
         };
         let bary = Vec2::new(rec.b1, rec.b2);
         let prim = match &self.shapes[rec.shape as usize] {
@@ -991,6 +1002,14 @@ impl Accel {
                         }
                     }
                 }
+                Shape::LinearCurve(c) => {
+                    for k in 0..c.segment_count() {
+                        if let Some(t) = c.intersect_segment(k, ray, t_max) {
+                            t_max = t;
+                            rec = Some(Record { t, shape: s as u32, prim: k as u32, slot: NO_SLOT, b1: 0.0, b2: 0.0 });
+                        }
+                    }
+                }
                 _ => {
                     if let Some(t) = analytic_intersect(shape, ray, t_max) {
                         t_max = t;
@@ -1027,6 +1046,7 @@ impl Accel {
                 }
                 intersect_triangle(&r, a, b, c, ray.t_max).map(|h| h.t)
             }
+            Shape::LinearCurve(c) => c.intersect_segment(prim as usize, ray, ray.t_max),
             s => analytic_intersect(s, ray, ray.t_max),
         }
     }
@@ -1040,6 +1060,7 @@ fn analytic_intersect(shape: &Shape, ray: &Ray, t_max: f32) -> Option<f32> {
         Shape::Cylinder(c) => c.intersect(ray.o, ray.d, t_max),
         Shape::SdfGrid(g) => g.intersect::<Lanes2x4>(ray, t_max).map(|h| h.0),
         Shape::Ellipsoids(e) => e.intersect::<Lanes2x4>(ray, &PreparedRay::new(ray), t_max).map(|h| h.0),
+        Shape::LinearCurve(c) => c.intersect(ray, t_max).map(|h| h.0),
         Shape::Mesh(_) => None,
     }
 }

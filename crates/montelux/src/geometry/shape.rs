@@ -20,6 +20,7 @@ use super::bounds::Bounds3;
 use super::cylinder::Cylinder;
 use super::disk::Disk;
 use super::ellipsoid::Ellipsoids;
+use super::linearcurve::LinearCurve;
 use super::mesh::TriangleMesh;
 use super::sdfgrid::SdfGrid;
 use super::sphere::Sphere;
@@ -82,6 +83,8 @@ pub enum Shape {
     SdfGrid(Arc<SdfGrid>),
     /// Ellipsoids, analytic or as triangle shells (no area measure: never an emitter).
     Ellipsoids(Arc<Ellipsoids>),
+    /// Round linear curves (`linearcurve`): never sampled by area (not an emitter).
+    LinearCurve(LinearCurve),
 }
 
 /// A point sampled on a shape by area.
@@ -144,6 +147,7 @@ impl Shape {
             Shape::Cylinder(c) => c.bounds(),
             Shape::SdfGrid(g) => g.bounds(),
             Shape::Ellipsoids(e) => e.bounds(),
+            Shape::LinearCurve(c) => c.bounds(),
         }
     }
 
@@ -155,6 +159,7 @@ impl Shape {
             Shape::Cylinder(c) => c.area(),
             // Mitsuba's surface_area() is 0 for both
             Shape::SdfGrid(_) | Shape::Ellipsoids(_) => 0.0,
+            Shape::LinearCurve(c) => c.area(),
         }
     }
 
@@ -163,12 +168,16 @@ impl Shape {
             Shape::Mesh(m) => m.mesh.indices.len(),
             Shape::SdfGrid(g) => g.surface_voxel_count(),
             Shape::Ellipsoids(e) => e.count(),
+            Shape::LinearCurve(c) => c.segment_count(),
             _ => 1,
         }
     }
 
     /// Density of `sample_area` w.r.t. area: 1/area (0 if the area is 0).
     pub fn pdf_area(&self) -> f32 {
+        if matches!(self, Shape::LinearCurve(_)) {
+            return 0.0; // curves are not sampled (the loader refuses them as emitters)
+        }
         let a = self.area();
         if a > 0.0 && a.is_finite() {
             1.0 / a
@@ -214,6 +223,8 @@ impl Shape {
             }
             // no area measure (pdf 0, as Mitsuba's sample_position returns zeros)
             Shape::SdfGrid(_) | Shape::Ellipsoids(_) => (self.bounds().min, Vec3::Z, 0, Vec2::ZERO),
+            // not sampled: pdf 0 (the loader refuses curves as emitters and sensors)
+            Shape::LinearCurve(c) => (c.points().first().map_or(Vec3::ZERO, |p| p.truncate()), Vec3::Z, 0, Vec2::ZERO),
         };
         AreaSample { p, n, pdf_area, prim, uv }
     }

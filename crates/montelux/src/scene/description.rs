@@ -53,6 +53,7 @@ fn shape_kind(s: &Shape) -> &'static str {
         Shape::SdfGrid(_) => "sdfgrid",
         Shape::Ellipsoids(e) if e.kind() == crate::geometry::ellipsoid::ShellKind::Analytic => "ellipsoids",
         Shape::Ellipsoids(_) => "ellipsoidsmesh",
+        Shape::LinearCurve(_) => "linearcurve",
     }
 }
 

@@ -10,6 +10,7 @@
 
 use glam::{Vec2, Vec3};
 
+use super::bsdf::hair;
 use super::bsdf::nested::BsdfContext;
 use super::bsdf::types::{Bsdf, BsdfSample, MaterialContext};
 use super::bsdf::{blend, bumpmap, conductor, dielectric, diffuse, mask, measured, normalmap, null, plastic, pplastic, principled, principledthin};
@@ -25,7 +26,7 @@ use super::properties::{BuildContext, Built, Properties};
 use super::sensor::{Camera, Film, RFilter};
 use super::sensors::{batch, irradiancemeter, orthographic, perspective, radiancemeter, thinlens};
 use super::settings::Sampler;
-use super::shapes::{cube, cylinder, disk, ellipsoids, ellipsoidsmesh, obj, ply, rectangle, sdfgrid, serialized, sphere};
+use super::shapes::{bsplinecurve, cube, cylinder, disk, ellipsoids, ellipsoidsmesh, linearcurve, obj, ply, rectangle, sdfgrid, serialized, sphere};
 use super::spectra;
 use super::textures::{bitmap, checkerboard, mesh_attribute, rawconstant, TexturePlugin};
 use super::volumes::{constvolume, gridvolume, Volume};
@@ -150,6 +151,7 @@ bsdf_registry! {
     "principledthin" => PrincipledThin(Box<principledthin::PrincipledThin>, principledthin::from_properties),
     "pplastic" => PPlastic(pplastic::PPlastic, pplastic::from_properties),
     "measured" => Measured(Box<measured::Measured>, measured::from_properties),
+    "hair" => Hair(hair::Hair, hair::from_properties),
     refused:
 }
 
@@ -194,6 +196,8 @@ pub const SHAPES: &[(&str, ShapePluginFn)] = &[
     ("sdfgrid", sdfgrid::from_properties),
     ("ellipsoids", ellipsoids::from_properties),
     ("ellipsoidsmesh", ellipsoidsmesh::from_properties),
+    ("linearcurve", linearcurve::from_properties),
+    ("bsplinecurve", bsplinecurve::from_properties),
 ];
 
 /// The emitter list → `enum Emitter` (one variant per plugin), `impl Emission for Emitter`
