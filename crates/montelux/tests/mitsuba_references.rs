@@ -121,15 +121,16 @@ fn render_texture_interp_matches_mitsuba() {
     assert!(o.pixel.passed, "{:?}", o.pixel);
 }
 
-/// Every scene of mitsuba-tests: supported ones are rendered, their pass fraction printed,
-/// and each must pass the per-pixel test; the others must fail to load or compile with a
-/// clear "not supported" error.
+/// Every scene of mitsuba-tests is rendered, its pass fraction printed, and each must pass
+/// the per-pixel test; a scene that fails to load or compile must do so with a clear
+/// "not supported" error, and (every one being supported today) fails the test too.
 #[test]
 fn render_mitsuba_test_scenes_report() {
     let Some(scenes) = mitsuba_test_scenes() else { return };
     assert!(scenes.len() >= 20, "found {} scenes", scenes.len());
     let mut rows = Vec::new();
     let mut failed = Vec::new();
+    let mut refused = Vec::new();
     for (scene_path, r, v) in scenes {
         let name = scene_path.file_name().unwrap().to_string_lossy().to_string();
         if name == "test_texture_interp_direct.xml" {
@@ -147,6 +148,7 @@ fn render_mitsuba_test_scenes_report() {
                 let msg = e.to_string();
                 assert!(msg.contains("not supported"), "{name}: unclear load error: {msg}");
                 rows.push(format!("{name:50} not loaded: {msg}"));
+                refused.push(name);
                 continue;
             }
         };
@@ -154,6 +156,7 @@ fn render_mitsuba_test_scenes_report() {
             let msg = e.to_string();
             assert!(msg.contains("not supported yet"), "{name}: unclear error: {msg}");
             rows.push(format!("{name:50} not supported yet: {msg}"));
+            refused.push(name);
             continue;
         }
         let o = check(&scene_path, None, &r, &v, None, 4);
@@ -165,6 +168,8 @@ fn render_mitsuba_test_scenes_report() {
     eprintln!("\nmitsuba-tests at spp = 32,000,000 / pixels:\n{}", rows.join("\n"));
     // every scene the renderer supports must pass (seeds are fixed: the result is deterministic)
     assert!(failed.is_empty(), "failing the per-pixel test: {failed:?}");
+    // every shared scene is supported today (README: "all 20"); a refusal is a regression
+    assert!(refused.is_empty(), "refused: {refused:?}");
 }
 
 /// Block means (8×8) per channel in XYZ of an H×W×3 RGB image.

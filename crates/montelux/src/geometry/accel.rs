@@ -1006,7 +1006,7 @@ impl Accel {
                     for k in 0..c.segment_count() {
                         if let Some(t) = c.intersect_segment(k, ray, t_max) {
                             t_max = t;
-                            rec = Some(Record { t, shape: s as u32, prim: k as u32, slot: NO_SLOT, b1: 0.0, b2: 0.0 });
+                            rec = Some(Record { t, shape: s as u32, prim: k as u32, slot: NO_SLOT, b1: 0.0, b2: 0.0, inst: NO_INST });
                         }
                     }
                 }

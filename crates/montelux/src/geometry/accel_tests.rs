@@ -429,10 +429,13 @@ fn flattened(s: &Shape, t: &Transform) -> Shape {
         Shape::Mesh(m) => Shape::mesh(transformed(m.mesh().clone(), t)).unwrap(),
         Shape::Sphere(sp) => {
             let unit = Sphere::from_transform(&t.compose(&Transform::translate(sp.center))).unwrap();
-            Shape::Sphere(Sphere::new(unit.center, unit.radius * sp.radius).unwrap())
+            Shape::Sphere(Sphere { frame: unit.frame * sp.frame, ..Sphere::new(unit.center, unit.radius * sp.radius).unwrap() })
         }
         Shape::Disk(d) => Shape::Disk(Disk::new(t.compose(&d.to_world))),
         Shape::Cylinder(c) => Shape::Cylinder(Cylinder::from_transform(t.compose(&c.to_world))),
+        Shape::SdfGrid(g) => Shape::SdfGrid(std::sync::Arc::new(g.transformed(t).unwrap())),
+        Shape::Ellipsoids(e) => Shape::Ellipsoids(std::sync::Arc::new(e.transformed(t).unwrap())),
+        Shape::LinearCurve(c) => Shape::LinearCurve(c.transformed(t).unwrap()),
     }
 }
 
