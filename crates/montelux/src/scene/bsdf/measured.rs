@@ -20,7 +20,8 @@
 //! the luminance warp L (u swapped, as Mitsuba), h = VNDF(s), wo = reflect(wi, h), weight =
 //! RGB(s)·[…]/pdf. Anisotropic files (more than 2 φ_i) cover 2π/r of azimuth (r = 2 or 4,
 //! `reduction`); wi and wo are mirrored into the measured quadrant(s) by the signs of wi.
-//! Isotropic files: no mirroring (Mitsuba leaves its `m_reduction` unset there).
+//! Isotropic files: Mitsuba leaves its `m_reduction` unset; 3.9.1 behaves as r = 2 (checked
+//! on its samples), which for isotropic data only turns wi = ẑ's φi from 0 into π.
 //!
 //! | parameter | type | default | meaning |
 //! |---|---|---|---|
@@ -51,7 +52,7 @@ pub struct MeasuredData {
     rgb: Marginal2D,
     pub isotropic: bool,
     pub jacobian: bool,
-    /// 2π over the measured azimuth range (anisotropic files), 0 for isotropic ones.
+    /// 2π over the measured azimuth range (anisotropic files), 2 for isotropic ones.
     pub reduction: i32,
 }
 
@@ -65,6 +66,21 @@ pub struct Measured {
 #[inline]
 fn mulsign_neg(a: f32, b: f32) -> f32 {
     f32::from_bits(a.to_bits() ^ (!b.to_bits() & 0x8000_0000))
+}
+
+/// Dr.Jit's atan2, which ignores the sign of a zero: atan2(±0, ±0) = 0, atan2(±0, x < 0) = π
+/// (IEEE: ±π, ±0). It matters at wi = ẑ, which the half-turn reduction maps to (−0, −0).
+#[inline]
+fn atan2(y: f32, x: f32) -> f32 {
+    if y == 0.0 {
+        if x < 0.0 {
+            PI
+        } else {
+            0.0
+        }
+    } else {
+        y.atan2(x)
+    }
 }
 
 #[inline]
@@ -138,7 +154,9 @@ impl MeasuredData {
         let description = String::from_utf8_lossy(tf.u8s("description")?).into_owned();
         let (thetas, phis) = (tf.f32s("theta_i")?, tf.f32s("phi_i")?);
         let isotropic = n_phi <= 2;
-        let mut reduction = 0;
+        // Mitsuba leaves m_reduction unset for isotropic files; 3.9.1 behaves as 2 (a
+        // half-turn, a no-op on isotropic data but for wi = ẑ, whose φi becomes π)
+        let mut reduction = 2;
         if !isotropic {
             let span = phis[phis.len() - 1] - phis[0];
             let r = (TAU / span).round();
@@ -199,8 +217,8 @@ impl MeasuredData {
     #[inline]
     fn coordinates(&self, wi: Vec3, wo: Vec3) -> (f32, f32, [f32; 2], [f32; 2], Vec3) {
         let m = (wo + wi).normalize();
-        let (theta_i, phi_i) = (elevation(wi), wi.y.atan2(wi.x));
-        let (theta_m, phi_m) = (elevation(m), m.y.atan2(m.x));
+        let (theta_i, phi_i) = (elevation(wi), atan2(wi.y, wi.x));
+        let (theta_m, phi_m) = (elevation(m), atan2(m.y, m.x));
         let u_wi = [theta2u(theta_i), phi2u(phi_i)];
         let mut u_m = [theta2u(theta_m), phi2u(if self.isotropic { phi_m - phi_i } else { phi_m })];
         u_m[1] -= u_m[1].floor();
@@ -269,7 +287,7 @@ impl Measured {
             wi.x = mulsign_neg(wi.x, sx);
             wi.y = mulsign_neg(wi.y, sy);
         }
-        let (theta_i, phi_i) = (elevation(wi), wi.y.atan2(wi.x));
+        let (theta_i, phi_i) = (elevation(wi), atan2(wi.y, wi.x));
         let params = [phi_i, theta_i];
         let u_wi = [theta2u(theta_i), phi2u(phi_i)];
         let (s, lum_pdf) = d.luminance.sample([u2.y, u2.x], &params);
@@ -358,7 +376,7 @@ mod tests {
     #[test]
     fn measured_loads_the_synthetic_rgl_file() {
         let m = copper();
-        assert!(m.data.isotropic && m.data.jacobian && m.data.reduction == 0);
+        assert!(m.data.isotropic && m.data.jacobian && m.data.reduction == 2);
         assert!(m.data.description.starts_with("synthetic GGX copper"), "{}", m.data.description);
         // it reproduces the analytic model it tabulates within a few per cent off the
         // grazing and pole regions (a 24×24 bilinear table of the lobe)
@@ -577,8 +595,11 @@ mod tests {
         std::fs::remove_dir_all(&dir).ok();
     }
 
-    /// The fields of a small valid file, as (name, dtype, shape, bytes).
-    fn small_fields() -> Vec<(String, DType, Vec<u64>, Vec<u8>)> {
+    /// A file's fields as (name, dtype, shape, bytes).
+    type Fields = Vec<(String, DType, Vec<u64>, Vec<u8>)>;
+
+    /// The fields of a small valid file.
+    fn small_fields() -> Fields {
         let f = |n: usize, v: f32| (0..n).flat_map(|i| (v + i as f32 * 0.01).to_le_bytes()).collect::<Vec<u8>>();
         vec![
             ("theta_i".into(), DType::F32, vec![2], [0.0f32, 0.5].iter().flat_map(|v| v.to_le_bytes()).collect()),
@@ -602,7 +623,7 @@ mod tests {
     #[test]
     fn measured_refuses_invalid_files() {
         assert!(build(&small_fields()).is_ok());
-        let with = |f: &dyn Fn(&mut Vec<(String, DType, Vec<u64>, Vec<u8>)>)| {
+        let with = |f: &dyn Fn(&mut Fields)| {
             let mut v = small_fields();
             f(&mut v);
             build(&v).unwrap_err()
