@@ -81,7 +81,11 @@ def scene(path: str, n: int, grouped: bool) -> None:
         f.write(HEAD.format(cx=-0.2 * span, cy=0.35 * span + 3, cz=-0.2 * span, tx=span / 2, tz=span / 2))
         mesh = '<shape type="ply"><string name="filename" value="mesh.ply"/><bsdf type="diffuse"><rgb name="reflectance" value="0.6, 0.4, 0.3"/></bsdf></shape>\n'
         if not grouped:
-            f.write(mesh.replace('<shape type="ply">', '<shape type="ply"><transform name="to_world"><translate y="1"/></transform>'))
+            f.write(
+                mesh.replace(
+                    '<shape type="ply">', '<shape type="ply"><transform name="to_world"><translate y="1"/></transform>'
+                )
+            )
         else:
             f.write(f'<shape type="shapegroup" id="g">{mesh}</shape>\n')
             for k in range(n):
@@ -120,14 +124,19 @@ def main() -> int:
             path = os.path.join(tmp, f"s{n}{'g' if grouped else ''}.xml")
             scene(path, n, grouped)
             info = run([a.bin, "info", path], tmp)
-            bvh = next((l for l in info["out"].splitlines() if l.startswith("BVH")), info["out"].strip().splitlines()[-1])
+            bvh = next(
+                (l for l in info["out"].splitlines() if l.startswith("BVH")), info["out"].strip().splitlines()[-1]
+            )
             render = run(
                 [a.bin, "render", path, "--spp", str(a.spp), "--threads", "2", "-o", os.path.join(tmp, "out.exr")],
                 tmp,
             )
             last = render["out"].strip().splitlines()[-1] if render["out"].strip() else ""
             rows.append((name, tris, info, bvh, render, last))
-            print(f"{name}: info {info['wall_s']:.2f} s {info['rss_mib']:.0f} MiB; render {render['wall_s']:.2f} s {render['rss_mib']:.0f} MiB\n  {bvh}\n  {last}", flush=True)
+            print(
+                f"{name}: info {info['wall_s']:.2f} s {info['rss_mib']:.0f} MiB; render {render['wall_s']:.2f} s {render['rss_mib']:.0f} MiB\n  {bvh}\n  {last}",
+                flush=True,
+            )
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     lines = [
@@ -136,7 +145,9 @@ def main() -> int:
         "|---|---|---|---|---|---|",
     ]
     for name, _, info, bvh, render, _ in rows:
-        lines.append(f"| {name} | {info['wall_s']:.2f} | {info['rss_mib']:.0f} | {render['wall_s']:.2f} | {render['rss_mib']:.0f} | {bvh} |")
+        lines.append(
+            f"| {name} | {info['wall_s']:.2f} | {info['rss_mib']:.0f} | {render['wall_s']:.2f} | {render['rss_mib']:.0f} | {bvh} |"
+        )
     text = "\n".join(lines) + "\n"
     print(text)
     if a.out:

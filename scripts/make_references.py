@@ -173,8 +173,15 @@ def hair_curves_txt():
         for k in range(14):
             x = -0.9 + 1.8 * k / 13.0
             lines.append(
-                "%.6f %.6f %.6f %.6f"
-                % (x, y + 0.05 * math.sin(4.0 * x + 0.7 * i), z + 0.04 * math.cos(3.0 * x + i), 0.022 - 0.010 * k / 13.0)
+                " ".join(
+                    f"{v:.6f}"
+                    for v in (
+                        x,
+                        y + 0.05 * math.sin(4.0 * x + 0.7 * i),
+                        z + 0.04 * math.cos(3.0 * x + i),
+                        0.022 - 0.010 * k / 13.0,
+                    )
+                )
             )
         lines.append("")
     return "\n".join(lines)
@@ -186,7 +193,11 @@ def strands_txt():
     for j in range(3):
         for k in range(9):
             a = math.pi * k / 8.0
-            lines.append("%.6f %.6f %.6f %.6f" % (-0.55 + 0.5 * j + 0.25 * math.cos(a), 0.05 + 0.25 * math.sin(a), -0.35, 0.05))
+            lines.append(
+                " ".join(
+                    f"{v:.6f}" for v in (-0.55 + 0.5 * j + 0.25 * math.cos(a), 0.05 + 0.25 * math.sin(a), -0.35, 0.05)
+                )
+            )
         lines.append("")
     return "\n".join(lines)
 
@@ -530,9 +541,27 @@ def ellipsoids_ply():
         quat = rng.normal(size=4) * 1.7
         opacity = [-6.0, -2.0, -1.0, 0.0, 0.5, 1.0, 2.0, 3.0, 4.0][k]
         rows.append(centre + [0, 0, 0] + list(rng.uniform(-1, 1, 3)) + [opacity] + list(scales) + list(quat))
-    names = ["x", "y", "z", "nx", "ny", "nz", "f_dc_0", "f_dc_1", "f_dc_2", "opacity", "scale_0", "scale_1", "scale_2", "rot_0", "rot_1", "rot_2", "rot_3"]
-    head = "ply\nformat binary_little_endian 1.0\nelement vertex %d\n" % len(rows)
-    head += "".join("property float %s\n" % n for n in names) + "end_header\n"
+    names = [
+        "x",
+        "y",
+        "z",
+        "nx",
+        "ny",
+        "nz",
+        "f_dc_0",
+        "f_dc_1",
+        "f_dc_2",
+        "opacity",
+        "scale_0",
+        "scale_1",
+        "scale_2",
+        "rot_0",
+        "rot_1",
+        "rot_2",
+        "rot_3",
+    ]
+    head = f"ply\nformat binary_little_endian 1.0\nelement vertex {len(rows)}\n"
+    head += "".join(f"property float {n}\n" for n in names) + "end_header\n"
     return head.encode() + np.asarray(rows, "<f4").tobytes()
 
 

@@ -6,6 +6,7 @@ the tests of crates/montelux/src/scene/bsdf/pplastic.rs and measured.rs.
         /work/mitsuba-venv/bin/python scripts/mitsuba_bsdf_values.py pplastic
     ... scripts/mitsuba_bsdf_values.py measured FILE.bsdf
 """
+
 import sys
 
 import mitsuba as mi
@@ -13,8 +14,18 @@ import numpy as np
 
 mi.set_variant("scalar_rgb")
 
-WIS = [[0.31448546, 0.104828484, 0.94345635], [0.91168463, -0.34188172, 0.22792116], [0.0, 0.0, 1.0], [-0.77849895, 0.62279916, 0.077849895]]
-WOS = [[-0.22792116, 0.34188172, 0.91168463], [0.13834289, 0.96840024, 0.20751435], [0.0, 0.0, 1.0], [0.5, -0.3, 0.8124038]]
+WIS = [
+    [0.31448546, 0.104828484, 0.94345635],
+    [0.91168463, -0.34188172, 0.22792116],
+    [0.0, 0.0, 1.0],
+    [-0.77849895, 0.62279916, 0.077849895],
+]
+WOS = [
+    [-0.22792116, 0.34188172, 0.91168463],
+    [0.13834289, 0.96840024, 0.20751435],
+    [0.0, 0.0, 1.0],
+    [0.5, -0.3, 0.8124038],
+]
 US = [(0.02, [0.4, 0.6]), (0.7, [0.13, 0.81]), (0.3, [0.9, 0.05]), (0.1, [0.62, 0.33])]
 
 
@@ -33,7 +44,7 @@ def values(bsdf, extra_wos=None):
     si = mi.SurfaceInteraction3f()
     si.uv = [0.3, 0.7]
     evals, samples = [], []
-    for k, wi in enumerate(WIS):
+    for wi in WIS:
         si.wi = mi.Vector3f(wi)
         wos = list(WOS)
         # the mirror direction, where the specular lobe peaks
@@ -60,9 +71,21 @@ def main():
     which = sys.argv[1]
     if which == "pplastic":
         configs = [
-            dict(type="pplastic", diffuse_reflectance=dict(type="rgb", value=[0.2, 0.5, 0.8]), specular_reflectance=dict(type="rgb", value=[0.9, 0.6, 0.3]), alpha=0.3),
+            dict(
+                type="pplastic",
+                diffuse_reflectance=dict(type="rgb", value=[0.2, 0.5, 0.8]),
+                specular_reflectance=dict(type="rgb", value=[0.9, 0.6, 0.3]),
+                alpha=0.3,
+            ),
             dict(type="pplastic", distribution="ggx", alpha=0.05, int_ior=1.5, ext_ior=1.2, sample_visible=False),
-            dict(type="pplastic", distribution="ggx", alpha_u=0.1, alpha_v=0.4, eta=1.7, diffuse_reflectance=dict(type="rgb", value=[0.7, 0.3, 0.1])),
+            dict(
+                type="pplastic",
+                distribution="ggx",
+                alpha_u=0.1,
+                alpha_v=0.4,
+                eta=1.7,
+                diffuse_reflectance=dict(type="rgb", value=[0.7, 0.3, 0.1]),
+            ),
             dict(type="pplastic", distribution="beckmann", alpha=0.6, int_ior="diamond", ext_ior="water"),
         ]
         for c in configs:
