@@ -409,7 +409,7 @@ mod tests {
                 worst = worst.max((back[0] - u[0]).abs()).max((back[1] - u[1]).abs());
             }
             eprintln!("marginal2d normalize = {normalize}: |invert(sample(u)) − u| ≤ {worst:.1e}");
-            assert!(worst < 1e-3, "invert(sample(u)) off by {worst}");
+            assert!(worst < 1e-4, "invert(sample(u)) off by {worst}");
         }
         // normalised: the density integrates to 1 (midpoint rule on a fine grid), for any
         // parameter; without it, eval gives the data at the nodes
