@@ -653,10 +653,24 @@ def render_reference(name, spp, pass_spp, variant):
     m1 = np.stack([acc[..., ch[f"inner.{c}"]] for c in "XYZ"], -1) / wsum[..., None]
     m2 = np.stack([acc[..., ch[f"m2_inner.{c}"]] for c in "XYZ"], -1) / wsum[..., None]
     var_xyz = m2 - m1 * m1
-    var_rgb = var_xyz @ XYZ_TO_SRGB.T
     # the moment integrator's first moment is the same render in XYZ
     xyz_of_rgb = rgb @ SRGB_TO_XYZ.T
     consistency = float(np.abs(xyz_of_rgb - m1).max() / max(np.abs(m1).max(), 1e-30))
+    entry = write_reference(
+        name, rgb, var_xyz, (w, h, spp, passes, pass_spp), variant, "scene's own, inside moment", seconds
+    )
+    entry["rgb_vs_xyz_moment_rel"] = consistency
+    return entry
+
+
+def write_reference(name, rgb, var_xyz, counts, variant, integrator, seconds):
+    """Write refs/<name>.exr (the mean, RGB) and refs/<name>_var.exr (the per-sample
+    variance, computed in XYZ, stored in RGB) and return the scene's refs.json entry;
+    counts = (width, height, spp, passes, pass_spp)."""
+    import mitsuba as mi
+
+    w, h, spp, passes, pass_spp = counts
+    var_rgb = var_xyz @ XYZ_TO_SRGB.T
     os.makedirs(REFS, exist_ok=True)
     for fname, img in ((f"{name}.exr", rgb), (f"{name}_var.exr", var_rgb)):
         mi.Bitmap(img.astype(np.float32), mi.Bitmap.PixelFormat.RGB).write(os.path.join(REFS, fname))
@@ -672,20 +686,18 @@ def render_reference(name, spp, pass_spp, variant):
         "pass_spp": pass_spp,
         "mitsuba": mi.__version__,
         "variant": variant,
-        "integrator": "scene's own, inside moment",
+        "integrator": integrator,
         "seconds": round(seconds, 1),
         "date": datetime.date.today().isoformat(),
         "mean_rgb": [float(v) for v in rgb.reshape(-1, 3).mean(0)],
         "mean_var_y": float(var_xyz[..., 1].mean()),
         "min_var_xyz": float(var_xyz.min()),
-        "rgb_vs_xyz_moment_rel": consistency,
     }
 
 
 def render_adjoint_reference(name, scene, spp, pass_spp, variant):
     """The reference of a `ptracer` scene from independent passes (see the docstring)."""
     import drjit as dr
-    import mitsuba as mi
 
     sensor = scene.sensors()[0]
     w, h = sensor.film().crop_size()
@@ -712,29 +724,8 @@ def render_adjoint_reference(name, scene, spp, pass_spp, variant):
     var_pass = (s2 - passes * m1 * m1) / (passes - 1)
     var_xyz = pass_spp * var_pass
     rgb = m1 @ XYZ_TO_SRGB.T
-    var_rgb = var_xyz @ XYZ_TO_SRGB.T
-    os.makedirs(REFS, exist_ok=True)
-    for fname, img in ((f"{name}.exr", rgb), (f"{name}_var.exr", var_rgb)):
-        mi.Bitmap(img.astype(np.float32), mi.Bitmap.PixelFormat.RGB).write(os.path.join(REFS, fname))
-    return {
-        "name": name,
-        "scene": f"{name}.xml",
-        "file": f"refs/{name}.exr",
-        "var": f"refs/{name}_var.exr",
-        "width": int(w),
-        "height": int(h),
-        "spp": int(spp),
-        "passes": passes,
-        "pass_spp": pass_spp,
-        "mitsuba": mi.__version__,
-        "variant": variant,
-        "integrator": "scene's own (ptracer): independent passes, variance from their spread",
-        "seconds": round(seconds, 1),
-        "date": datetime.date.today().isoformat(),
-        "mean_rgb": [float(v) for v in rgb.reshape(-1, 3).mean(0)],
-        "mean_var_y": float(var_xyz[..., 1].mean()),
-        "min_var_xyz": float(var_xyz.min()),
-    }
+    integrator = "scene's own (ptracer): independent passes, variance from their spread"
+    return write_reference(name, rgb, var_xyz, (w, h, spp, passes, pass_spp), variant, integrator, seconds)
 
 
 def main():
