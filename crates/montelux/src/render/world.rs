@@ -567,7 +567,7 @@ mod tests {
     #[test]
     fn render_world_instance_refusals() {
         // an instance's shape with an unevaluable BSDF is named; an unreferenced group is not built
-        let xml = r#"<scene version="3.0.0"><shape type="shapegroup" id="g"><shape type="sphere" id="odd"><bsdf type="hair"/></shape></shape></scene>"#;
+        let xml = r#"<scene version="3.0.0"><shape type="shapegroup" id="g"><shape type="sphere" id="odd"><bsdf type="roughplastic"><texture name="alpha" type="checkerboard"/></bsdf></shape></shape></scene>"#;
         match load_string(xml, Path::new("."), &[]) {
             Ok(scene) => {
                 assert!(World::new(&scene).is_ok(), "an uninstanced group is not built");
@@ -576,7 +576,7 @@ mod tests {
                 let e = World::new(&scene).unwrap_err().to_string();
                 assert!(e.contains("odd"), "{e}");
             }
-            Err(e) => assert!(e.to_string().contains("hair"), "{e}"),
+            Err(e) => assert!(e.to_string().contains("alpha"), "{e}"),
         }
     }
 }
