@@ -586,7 +586,9 @@ fn shared_scenes_load_and_match_their_files() {
             // a rectangle and the obj / ply / serialized rectangles (2 triangles each) and two
             // cubes (12 each): 32 triangles; analytic sphere, cylinder, disk; the instanced sdfgrid
             "test_various_shapes_path" => {
-                assert!(s.shapes.iter().any(|sh| sh.kind() == "sdfgrid"), "{name}: no sdfgrid");
+                let in_groups = s.groups.iter().flat_map(|g| &g.shapes);
+                assert!(s.shapes.iter().chain(in_groups).any(|sh| sh.kind() == "sdfgrid"), "{name}: no sdfgrid");
+                assert_eq!(s.instances.len(), 1, "{name}: the sdfgrid's instance");
                 (32, 1, 480, 16, "path")
             }
             "test_directional_direct" => (2 + sphere_tris, 1, 48, 32, "direct"),
