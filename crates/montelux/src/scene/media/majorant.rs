@@ -16,10 +16,12 @@
 //! above its segment's bound. The 3-D maxima are separable (max over x, then y, then z), so
 //! building costs about 1.5 reads per voxel (50 ms for 256³ voxels). The one-voxel margin
 //! holds while the rounding of a world position (|p|·1.2·10⁻⁷) stays below a voxel, i.e.
-//! for a volume not placed 10⁶ of its voxels away from the world origin. Each bound is σ̄ = max(0, scale·M)·(1 + 10⁻⁵):
-//! a trilinear value is a convex combination of voxels, but in f32 one that may exceed M by
-//! a few ulps (≤ 10⁻⁶ relative for non-negative data); the factor keeps σ̄ ≥ σ_t
-//! exactly, at no measurable cost. The whole-volume bound `max` is the same of the data's
+//! for a volume not placed 10⁶ of its voxels away from the world origin. Each bound is
+//! σ̄ = scale·M·(1 + 10⁻⁵) + 2⁻¹²⁶ for M > 0 (0 otherwise): a trilinear value is a convex
+//! combination of voxels, but in f32 one that may exceed M by a few ulps (≤ 10⁻⁶ relative
+//! for normal numbers; among subnormals an ulp is 2⁻¹⁴⁹ absolute, which the smallest normal
+//! number 2⁻¹²⁶ covers, a case the fuzzer found); the two keep σ̄ ≥ σ_t exactly, at no
+//! measurable cost. The whole-volume bound `max` is the same of the data's
 //! maximum (a grid's `max_value` is ignored here: the bound comes from the voxels).
 //!
 //! Walk. The ray x(t) = o + t·d (world space, d of any length) is mapped to the unit cube
@@ -74,10 +76,10 @@ impl fmt::Debug for MajorantGrid {
     }
 }
 
-/// max(0, v)·HEADROOM (at most f32::MAX).
+/// v·HEADROOM + the smallest normal number for v > 0, else 0 (at most f32::MAX).
 fn bound(v: f32) -> f32 {
     if v > 0.0 {
-        (v * HEADROOM).min(f32::MAX)
+        (v * HEADROOM + f32::MIN_POSITIVE).min(f32::MAX)
     } else {
         0.0
     }

@@ -215,3 +215,29 @@ fn scene_majorant_constant_volume_is_one_segment() {
     assert_eq!(segments(&m, Vec3::ZERO, Vec3::X, 0.5, f32::INFINITY), vec![(0.5, f32::INFINITY, 6.0)]);
     assert!(m.res().is_none());
 }
+
+/// A fuzzer find (fuzz/fuzz_targets/vol.rs): a 1³ grid of a subnormal value (its trilinear
+/// lookups round above it by an ulp, 2⁻¹⁴⁹: more than any relative headroom), a ray with a
+/// subnormal direction component.
+#[test]
+fn scene_majorant_subnormal_grid_and_ray() {
+    let bytes = [
+        0x56u8, 0x4f, 0x4c, 0x03, 0x01, 0, 0, 0, 0x01, 0, 0, 0, 0x01, 0, 0, 0, 0x01, 0, 0, 0, 0x01, 0, 0, 0, 0xcd, 0xcc, 0xcc, 0x3d, 0xcd, 0xcc, 0xcc, 0x3d,
+        0xcd, 0xce, 0xcc, 0x3d, 0x9a, 0x99, 0, 0, 0, 0, 0, 0, 0, 0, 0x4c, 0xbe, 0x03, 0x01, 0, 0,
+    ];
+    let vol = crate::scene::volumes::gridvolume::parse_vol(&bytes, crate::scene::Interrupt::NEVER).unwrap();
+    let (o, d) = (vol.bbox[0], vol.bbox[1]);
+    for filter in [Filter::Trilinear, Filter::Nearest] {
+        for wrap in [Wrap::Clamp, Wrap::Repeat, Wrap::Mirror] {
+            let g = GridVolume::new(vol.res, vol.channels, vol.data.clone(), filter, wrap, Affine3A::IDENTITY).unwrap();
+            let v = Volume::Grid(Arc::new(g));
+            let m = MajorantGrid::build(&v, 1.0);
+            for (a, b, maj) in segments(&m, o, d, 0.0, 4.0) {
+                for s in [a, 0.5 * (a + b), b.next_down().max(a)] {
+                    let x = v.eval(o + s * d);
+                    assert!(x.max_element() <= maj, "{filter:?} {wrap:?}: {x} > {maj} at t = {s} in [{a}, {b})");
+                }
+            }
+        }
+    }
+}
