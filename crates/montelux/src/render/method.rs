@@ -39,7 +39,7 @@ pub enum Method {
     /// `volpath`, or with spectral MIS its `volpathmis`.
     VolPath(VolPath),
     /// Particle tracing (ptracer.rs): rendered by its own loop, never per camera ray.
-    PTracer(super::ptracer::PTracer),
+    PTracer(PTracer),
 }
 
 impl Method {
@@ -94,4 +94,16 @@ impl Method {
             Method::PTracer(_) => glam::Vec3::ZERO,
         }
     }
+}
+
+/// The particle tracer's settings (scene/integrators/ptracer.rs). Its estimator and its own
+/// render loop are ptracer.rs, which needs the render loop's types; the settings live here
+/// so that `Method` does not import that loop (no import circle).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct PTracer {
+    pub max_depth: i32,
+    pub rr_depth: i32,
+    pub hide_emitters: bool,
+    /// Samples per pixel of each pass (None: passes sized by the clock).
+    pub samples_per_pass: Option<u32>,
 }

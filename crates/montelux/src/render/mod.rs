@@ -24,6 +24,7 @@ pub mod lanes;
 pub mod light;
 pub mod method;
 pub mod options;
+pub mod outcome;
 pub mod outputs;
 pub mod path;
 pub mod pixel_moments;

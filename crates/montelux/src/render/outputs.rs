@@ -110,7 +110,7 @@ fn single(integrator: &Integrator, within: &str) -> Result<Method, RenderError> 
             Ok(Method::VolPath(VolPath { max_depth: v.max_depth, rr_depth: v.rr_depth, hide_emitters: v.hide_emitters, spectral_mis: v.spectral_mis }))
         }
         Integrator::Refused(r) => Err(RenderError::Unsupported(format!("integrator \"{}\" ({})", r.plugin, r.reason()))),
-        Integrator::PTracer(p) if within.is_empty() => Ok(Method::PTracer(super::ptracer::PTracer {
+        Integrator::PTracer(p) if within.is_empty() => Ok(Method::PTracer(super::method::PTracer {
             max_depth: p.max_depth,
             rr_depth: p.rr_depth,
             hide_emitters: p.hide_emitters,

@@ -69,8 +69,9 @@ use rayon::prelude::*;
 use super::direct::ShadingPoint;
 use super::error::RenderError;
 use super::film::{Film, Reconstruction};
+pub use super::method::PTracer;
+use super::outcome::{Progress, RenderOutput, StopReason};
 use super::pixel_moments::{FirstMoments, SecondMoments, LUMINANCE};
-use super::render_loop::{Progress, RenderOutput, StopReason};
 use super::sampler::Sampler;
 use super::splat::Splat;
 use super::world::{Interaction, World};
@@ -80,16 +81,6 @@ use crate::geometry::hit::SHADOW_EPSILON;
 use crate::geometry::ray::offset_ray_origin;
 use crate::geometry::Ray;
 use crate::scene::{Bsdf, Emitter, Material};
-
-/// The particle tracer's settings (scene/integrators/ptracer.rs).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct PTracer {
-    pub max_depth: i32,
-    pub rr_depth: i32,
-    pub hide_emitters: bool,
-    /// Samples per pixel of each pass (None: passes sized by the clock).
-    pub samples_per_pass: Option<u32>,
-}
 
 /// Samples traced by one task (their contributions are merged before they are added).
 const CHUNK: u64 = 2048;

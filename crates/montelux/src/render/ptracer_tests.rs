@@ -18,8 +18,8 @@
 use std::path::Path;
 
 use super::method::Method;
+use super::method::PTracer;
 use super::options::RenderOptions;
-use super::ptracer::PTracer;
 use super::render_loop::render;
 use super::world::World;
 use crate::scene::load_string;

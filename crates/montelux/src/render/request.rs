@@ -15,9 +15,9 @@
 use super::error::RenderError;
 use super::film::Reconstruction;
 use super::method::Method;
+use super::method::PTracer;
 use super::options::{RenderOptions, UNBOUNDED_SPP};
 use super::outputs::{self, Channels};
-use super::ptracer::PTracer;
 use super::sampler::SamplerType;
 use super::strategy::{Heuristic, Strategy};
 use super::volpath::VolPath;
