@@ -19,7 +19,7 @@ fn line(label: &str, r: &Integral, truth: f64) {
     let err = r.mean(0) - truth;
     // Below 1e-12 relative, both the error and its bar are rounding: no σ count then.
     let sigmas = if r.std_error(0) > 1e-12 * truth.abs() { format!("({:.1} σ)", err.abs() / r.std_error(0)) } else { "(zero variance)".into() };
-    println!("  {label:<34} {:>13} ± {:<9}  true error {:>10}  {sigmas}", fmt_sig(r.mean(0), 8), fmt_sig(r.std_error(0), 2), fmt_sig(err, 2),);
+    outln!("  {label:<34} {:>13} ± {:<9}  true error {:>10}  {sigmas}", fmt_sig(r.mean(0), 8), fmt_sig(r.std_error(0), 2), fmt_sig(err, 2),);
 }
 
 fn opts(method: PointSetKind, n: u64, seed: u64) -> Options {
@@ -27,26 +27,26 @@ fn opts(method: PointSetKind, n: u64, seed: u64) -> Options {
 }
 
 pub fn run() -> Result<()> {
-    println!("montelux: Monte Carlo integration, with error bars on every estimate\n");
+    outln!("montelux: Monte Carlo integration, with error bars on every estimate\n");
 
-    println!("1. The lecture's worked example: ∫₀¹ 5x⁴ dx = 1 from the samples 0.86, 0.41, 0.02, 0.38");
+    outln!("1. The lecture's worked example: ∫₀¹ 5x⁴ dx = 1 from the samples 0.86, 0.41, 0.02, 0.38");
     let samples = [0.86, 0.41, 0.02, 0.38];
     let mut running = Vec::new();
     for k in 1..=samples.len() {
         let mut f = FnIntegrand::new(1, |x: &[f64]| 5.0 * x[0].powi(4));
         running.push(integrate_points(&mut f, &[(0.0, 1.0)], None, &samples[..k])?.mean(0));
     }
-    println!("   running secondary estimates: {}\n", running.iter().map(|v| format!("{v:.2}")).collect::<Vec<_>>().join(", "));
+    outln!("   running secondary estimates: {}\n", running.iter().map(|v| format!("{v:.2}")).collect::<Vec<_>>().join(", "));
 
-    println!("2. The error falls as σ/√N (σ² of 5x⁴ is 16/9, so σ/√N = 1.333/√N)");
+    outln!("2. The error falls as σ/√N (σ² of 5x⁴ is 16/9, so σ/√N = 1.333/√N)");
     for n in [100u64, 10_000, 1_000_000] {
         let mut f = FnIntegrand::new(1, |x: &[f64]| 5.0 * x[0].powi(4));
         let r = integrate(&mut f, &[(0.0, 1.0)], None, &opts(PointSetKind::Independent, n, 1))?;
         line(&format!("N = {n} (σ/√N = {})", fmt_sig(4.0 / 3.0 / (n as f64).sqrt(), 2)), &r, 1.0);
     }
-    println!();
+    outln!();
 
-    println!("3. Importance sampling of ∫₀¹ 5x⁴ dx, N = 10 000: p ∝ f gives zero variance");
+    outln!("3. Importance sampling of ∫₀¹ 5x⁴ dx, N = 10 000: p ∝ f gives zero variance");
     for (label, density) in [
         ("uniform p = 1", None),
         ("p = 2x (closer shape)", Some(Analytic1D::power(1.0)?)),
@@ -58,9 +58,9 @@ pub fn run() -> Result<()> {
         let r = integrate(&mut f, &[(0.0, 1.0)], d.as_mut().map(|d| d as _), &opts(PointSetKind::Independent, 10_000, 2))?;
         line(label, &r, 1.0);
     }
-    println!();
+    outln!();
 
-    println!("4. A smooth 6-D integral ∏(1 + ½cos 2πxᵢ) = 1 at about 2¹⁸ evaluations");
+    outln!("4. A smooth 6-D integral ∏(1 + ½cos 2πxᵢ) = 1 at about 2¹⁸ evaluations");
     let smooth = |x: &[f64]| x.iter().map(|&v| 1.0 + 0.5 * (2.0 * PI * v).cos()).product::<f64>();
     for method in [PointSetKind::Independent, PointSetKind::LatinHypercube, PointSetKind::Halton, PointSetKind::Sobol] {
         let mut f = FnIntegrand::new(6, smooth);
@@ -69,10 +69,10 @@ pub fn run() -> Result<()> {
     }
     let mut f = FnIntegrand::new(6, smooth);
     let q = quadrature(&mut f, &[(0.0, 1.0); 6], 8, Rule::GaussLegendre)?;
-    println!("  {:<34} {:>13}   ({} evaluations, no error bar)\n", "gauss-legendre 8⁶ (deterministic)", fmt_sig(q.value[0], 8), q.evaluations);
+    outln!("  {:<34} {:>13}   ({} evaluations, no error bar)\n", "gauss-legendre 8⁶ (deterministic)", fmt_sig(q.value[0], 8), q.evaluations);
 
-    println!("5. On the hemisphere: ∫ cos θ dω = π, and the irradiance of a spherical light (L = 1,");
-    println!("   half-angle 30°, overhead) E = π L sin²α = {}", fmt_sig(PI * 0.25, 8));
+    outln!("5. On the hemisphere: ∫ cos θ dω = π, and the irradiance of a spherical light (L = 1,");
+    outln!("   half-angle 30°, overhead) E = π L sin²α = {}", fmt_sig(PI * 0.25, 8));
     let n = 100_000;
     let mut uniform = FnIntegrand::new(2, |u: &[f64]| {
         let w = warp::uniform_hemisphere(DVec2::new(u[0], u[1]));
@@ -99,12 +99,12 @@ pub fn run() -> Result<()> {
         w.z / warp::uniform_cone_pdf(w, cos_alpha)
     });
     line("E, directions in the light's cone", &integrate(&mut cone, &[(0.0, 1.0); 2], None, &opts(PointSetKind::Independent, n, 5))?, PI * 0.25);
-    println!();
+    outln!();
 
-    println!("6. Rejection sampling of the unit disk in [−1,1]²: acceptance rate A(f)/A(box) = π/4");
+    outln!("6. Rejection sampling of the unit disk in [−1,1]²: acceptance rate A(f)/A(box) = π/4");
     let mut disk = FnIntegrand::new(2, |x: &[f64]| if x[0] * x[0] + x[1] * x[1] < 1.0 { 1.0 } else { 0.0 });
     let r = rejection_sample(&mut disk, 1.0, &[(-1.0, 1.0); 2], 100_000, 6, None)?;
-    println!(
+    outln!(
         "  accepted {} of {} proposals: rate {} ± {} (π/4 = {})\n",
         r.accepted,
         r.proposed,
@@ -113,7 +113,7 @@ pub fn run() -> Result<()> {
         fmt_sig(PI / 4.0, 6)
     );
 
-    println!("7. The lecture's average die (faces 2, 3, 3, 4, 4, 5), rolled by inverse CDF 600 000 times");
+    outln!("7. The lecture's average die (faces 2, 3, 3, 4, 4, 5), rolled by inverse CDF 600 000 times");
     let faces = [2.0, 3.0, 3.0, 4.0, 4.0, 5.0];
     let die = Discrete::new(&[1.0; 6])?;
     let mut rng = montelux::mc::Pcg32::new(7, 0);
@@ -121,6 +121,6 @@ pub fn run() -> Result<()> {
     for _ in 0..600_000 {
         e.add(faces[die.sample(rng.next_f64())]);
     }
-    println!("  mean {} (E = 3.5), variance {} (Var = 11/12 = {})", e, fmt_sig(e.variance(), 5), fmt_sig(11.0 / 12.0, 5));
+    outln!("  mean {} (E = 3.5), variance {} (Var = 11/12 = {})", e, fmt_sig(e.variance(), 5), fmt_sig(11.0 / 12.0, 5));
     Ok(())
 }

@@ -2,6 +2,8 @@
 //! every computation is the engine's. A library, so that the Rust binary (`main.rs`) and the
 //! Python package's `montelux` command (`montelux-py`) are the same program, flag for flag.
 
+#[macro_use]
+mod stdout;
 pub mod cluster;
 mod defines;
 mod demo;
@@ -158,8 +160,8 @@ fn run_info(a: &InfoArgs) -> Result<()> {
     let t = Instant::now();
     let scene = interrupt::load_scene(a.scene.as_deref(), &params)?;
     let load = t.elapsed().as_secs_f64();
-    println!("{}", scene.summary());
-    println!("loaded in {load:.3} s");
+    outln!("{}", scene.summary());
+    outln!("loaded in {load:.3} s");
     let count = |kinds: Vec<&str>| {
         let mut m = std::collections::BTreeMap::new();
         for k in kinds {
@@ -171,27 +173,27 @@ fn run_info(a: &InfoArgs) -> Result<()> {
             m.iter().map(|(k, n)| format!("{k} ×{n}")).collect::<Vec<_>>().join(", ")
         }
     };
-    println!("bsdfs      {}", count(scene.bsdfs.iter().map(|b| b.kind()).collect()));
-    println!("emitters   {}", count(scene.emitters.iter().map(|e| e.kind()).collect()));
+    outln!("bsdfs      {}", count(scene.bsdfs.iter().map(|b| b.kind()).collect()));
+    outln!("emitters   {}", count(scene.emitters.iter().map(|e| e.kind()).collect()));
     // the scene's integrator as the renderer takes it: its estimator(s) and image channels
     match montelux::render::outputs::plan(&scene.integrator) {
         Ok((method, channels)) => {
             let films = 1 + channels.passes.len();
-            println!("renders    {} ({films} film{}): channels {}", method.name(), if films == 1 { "" } else { "s" }, channels.names().join(" "));
+            outln!("renders    {} ({films} film{}): channels {}", method.name(), if films == 1 { "" } else { "s" }, channels.names().join(" "));
         }
-        Err(e) => println!("renders    {e} (render with --integrator path, direct, volpath, volpathmis or ptracer)"),
+        Err(e) => outln!("renders    {e} (render with --integrator path, direct, volpath, volpathmis or ptracer)"),
     }
     // what the renderer makes of it: the first unsupported plugin, by name and user
     let t = Instant::now();
     match montelux::render::World::new(&scene) {
         Ok(world) => {
-            println!("renderer   supported (world built in {:.3} s)", t.elapsed().as_secs_f64());
-            println!("{}", world.accel.stats());
+            outln!("renderer   supported (world built in {:.3} s)", t.elapsed().as_secs_f64());
+            outln!("{}", world.accel.stats());
         }
         Err(e) => {
-            println!("renderer   {e}");
+            outln!("renderer   {e}");
             let accel = scene.build_accel();
-            println!("{}", accel.stats());
+            outln!("{}", accel.stats());
         }
     }
     Ok(())
@@ -244,12 +246,12 @@ fn run_convergence(a: &ConvergenceArgs) -> Result<()> {
     let method: PointSetKind = a.method.parse()?;
     let base = Options { method, replicates: a.replicates, ..Options::default() };
     let s = montelux::mc::convergence::study(&mut expr, &domain, exact, &a.ns, a.seeds, &base)?;
-    println!("∫ {expression} over {} = {exact} ({} runs per N, method {})", describe_domain(&domain), a.seeds, method.name());
-    println!("{:>12} {:>12} {:>14} {:>12}", "N", "RMSE", "reported err", "time/run");
+    outln!("∫ {expression} over {} = {exact} ({} runs per N, method {})", describe_domain(&domain), a.seeds, method.name());
+    outln!("{:>12} {:>12} {:>14} {:>12}", "N", "RMSE", "reported err", "time/run");
     for i in 0..s.ns.len() {
-        println!("{:>12} {:>12} {:>14} {:>10.4} s", s.ns[i], fmt_sig(s.rmse[i], 3), fmt_sig(s.reported_error[i], 3), s.seconds[i]);
+        outln!("{:>12} {:>12} {:>14} {:>10.4} s", s.ns[i], fmt_sig(s.rmse[i], 3), fmt_sig(s.reported_error[i], 3), s.seconds[i]);
     }
-    println!("log–log slope of RMSE vs N: {:.3} (Monte Carlo: −0.5)", s.slope);
+    outln!("log–log slope of RMSE vs N: {:.3} (Monte Carlo: −0.5)", s.slope);
     Ok(())
 }
 
@@ -283,18 +285,18 @@ fn setup(expression: &str, args: &DomainSpec) -> Result<(Expression, Vec<(f64, f
 
 fn print_integral(r: &Integral, level: f64) {
     let (lo, hi) = r.ci(0, level);
-    println!("estimate   {}", fmt_sig(r.mean(0), 10));
-    println!("std error  {}  (relative {})", fmt_sig(r.std_error(0), 3), fmt_sig(r.estimates[0].relative_error(), 3));
-    println!("{:<10} [{}, {}]", format!("{}% CI", level * 100.0), fmt_sig(lo, 10), fmt_sig(hi, 10));
+    outln!("estimate   {}", fmt_sig(r.mean(0), 10));
+    outln!("std error  {}  (relative {})", fmt_sig(r.std_error(0), 3), fmt_sig(r.estimates[0].relative_error(), 3));
+    outln!("{:<10} [{}, {}]", format!("{}% CI", level * 100.0), fmt_sig(lo, 10), fmt_sig(hi, 10));
     if r.units != r.n {
-        println!("samples    {} ({} randomised replicates of {} points, method {})", r.n, r.units, r.n / r.units, r.method.name());
+        outln!("samples    {} ({} randomised replicates of {} points, method {})", r.n, r.units, r.n / r.units, r.method.name());
     } else {
-        println!("samples    {} (method {})", r.n, r.method.name());
+        outln!("samples    {} (method {})", r.n, r.method.name());
     }
     if let Some(c) = r.converged {
-        println!("target     {} after {} evaluations", if c { "met" } else { "NOT met (max_n reached)" }, r.evaluations);
+        outln!("target     {} after {} evaluations", if c { "met" } else { "NOT met (max_n reached)" }, r.evaluations);
     }
-    println!("time       {:.3} s  ({:.3} M samples/s)", r.seconds, r.evaluations as f64 / r.seconds.max(1e-12) / 1e6);
+    outln!("time       {:.3} s  ({:.3} M samples/s)", r.seconds, r.evaluations as f64 / r.seconds.max(1e-12) / 1e6);
 }
 
 fn run_integrate(a: &IntegrateArgs) -> Result<()> {
@@ -331,7 +333,7 @@ fn run_integrate(a: &IntegrateArgs) -> Result<()> {
     let r = pool.install(|| integrate(&mut counted, &domain, None, &opts));
     bar.finish_and_clear();
     let r = r?;
-    println!("∫ {} over {}", a.domain.expression, describe_domain(&domain));
+    outln!("∫ {} over {}", a.domain.expression, describe_domain(&domain));
     print_integral(&r, a.level);
     Ok(())
 }
@@ -345,15 +347,16 @@ fn run_quadrature(a: &QuadratureArgs) -> Result<()> {
     let rule: Rule = a.rule.parse()?;
     let t = Instant::now();
     let r = quadrature(&mut expr, &domain, a.n, rule)?;
-    println!("∫ {} over {}", a.domain.expression, describe_domain(&domain));
-    println!("value      {}", fmt_sig(r.value[0], 15));
-    println!("rule       {} with {} nodes per axis ({} evaluations)", a.rule, r.nodes_per_axis, r.evaluations);
-    println!("time       {:.3} s", t.elapsed().as_secs_f64());
+    outln!("∫ {} over {}", a.domain.expression, describe_domain(&domain));
+    outln!("value      {}", fmt_sig(r.value[0], 15));
+    outln!("rule       {} with {} nodes per axis ({} evaluations)", a.rule, r.nodes_per_axis, r.evaluations);
+    outln!("time       {:.3} s", t.elapsed().as_secs_f64());
     Ok(())
 }
 
 /// Run the `montelux` command line on `args` (the program name first); the exit status:
-/// 0 done, 2 an error (printed), 130 interrupted (a render writes its partial image first).
+/// 0 done, 2 an error (printed), 130 interrupted (a render writes its partial image first),
+/// 141 stdout closed by its reader.
 pub fn main_with_args<I, T>(args: I) -> i32
 where
     I: IntoIterator<Item = T>,
@@ -366,6 +369,10 @@ where
             return if e.use_stderr() { 2 } else { 0 };
         }
     };
+    stdout::catching_closed_pipe(|| run_command(&cli))
+}
+
+fn run_command(cli: &Cli) -> i32 {
     let result = match &cli.command {
         Command::Integrate(a) => run_integrate(a),
         Command::Quadrature(a) => run_quadrature(a),

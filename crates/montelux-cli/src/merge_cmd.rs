@@ -44,7 +44,7 @@ pub fn run(a: &MergeArgs) -> Result<()> {
     let encoding = WriteOptions::default();
     write_images_with(&[(&a.output, &image, &encoding), (&png, &image, &encoding)], &merged.attributes()).context("cannot write the merged render")?;
     let pixels = (film.width as u64 * film.height as u64).max(1);
-    println!(
+    outln!(
         "wrote {}, {} — {} renders merged, {}×{}, {} spp, mean relative std. error {:.3}%, samples {}",
         a.output.display(),
         png.display(),

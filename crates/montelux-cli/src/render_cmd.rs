@@ -431,7 +431,7 @@ pub fn run(a: &RenderArgs) -> Result<()> {
             denoised_line = format!("denoised (BIASED) → {} and the EXR's {} layer: {}", dpng.display(), crate::denoise::LAYER, denoised.summary);
         }
     }
-    println!(
+    outln!(
         "wrote {}, {} — {}×{}, {} spp (min {}), {}, {} Msamples/s, {}{}, {}",
         exr_path.display(),
         png_path.display(),
@@ -446,7 +446,7 @@ pub fn run(a: &RenderArgs) -> Result<()> {
         out.stop.describe()
     );
     if !denoised_line.is_empty() {
-        println!("{denoised_line}");
+        outln!("{denoised_line}");
     }
     if out.stop == StopReason::Cancelled {
         std::io::stdout().flush().ok();

@@ -104,13 +104,13 @@ pub fn run_compare(a: &CompareArgs) -> Result<()> {
     let c = compare_with(&world, &a.strategies, a.spp, seed, threads, a.show_emitters).with_context(|| format!("{name}: cannot compare"))?;
 
     let table = c.table();
-    print!("{table}");
+    out!("{table}");
     let image = c.side_by_side();
     write_image(&a.output, &image, &WriteOptions { exposure: a.exposure as f32, ..WriteOptions::default() }).context("cannot write the side-by-side image")?;
     let (csv, md) = (a.output.with_extension("csv"), a.output.with_extension("md"));
     write_text(&csv, &c.to_csv())?;
     write_text(&md, &format!("# Direct-lighting strategies on {name}\n\n{table}"))?;
-    println!("wrote {}, {}, {}", a.output.display(), csv.display(), md.display());
+    outln!("wrote {}, {}, {}", a.output.display(), csv.display(), md.display());
     Ok(())
 }
 
@@ -224,11 +224,11 @@ pub fn run_scene_convergence(s: &SceneConvergenceArgs, scene_file: Option<&str>)
     }
     let d = convergence(&world, method, reference.as_deref(), &spp, seed, threads).with_context(|| format!("{name}: cannot render"))?;
 
-    println!("{:>8} {:>10} {:>12}", "spp", "seconds", "RMSE");
+    outln!("{:>8} {:>10} {:>12}", "spp", "seconds", "RMSE");
     for i in 0..d.spp.len() {
-        println!("{:>8} {:>10.4} {:>12}", d.spp[i], d.seconds[i], fmt_sig(d.rmse[i], 4));
+        outln!("{:>8} {:>10.4} {:>12}", d.spp[i], d.seconds[i], fmt_sig(d.rmse[i], 4));
     }
-    print!("{}", d.summary());
+    out!("{}", d.summary());
     let plot = d.plot().context("cannot draw the plot")?;
     write_image(&output, &plot, &WriteOptions::default()).context("cannot write the plot")?;
     let csv = output.with_extension("csv");
@@ -241,6 +241,6 @@ pub fn run_scene_convergence(s: &SceneConvergenceArgs, scene_file: Option<&str>)
         write_image(&ref_path, &img, &WriteOptions::default()).context("cannot write the reference")?;
         wrote.push(ref_path.display().to_string());
     }
-    println!("wrote {}", wrote.join(", "));
+    outln!("wrote {}", wrote.join(", "));
     Ok(())
 }

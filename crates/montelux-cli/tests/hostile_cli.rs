@@ -83,3 +83,21 @@ fn a_device_named_as_a_mesh_is_refused_at_once() {
     assert!(err.contains("zero.ply") && err.contains("a character device"), "{err}");
     assert!(t.elapsed() < Duration::from_secs(10), "{:?}", t.elapsed());
 }
+
+/// `montelux info scene.xml | head -1` used to panic ("failed printing to stdout: Broken
+/// pipe") with a backtrace: a report to a reader that has gone away now ends quietly with
+/// status 141, as a Unix tool ended by SIGPIPE does. The reader here is closed before the
+/// command writes anything, so the first line already meets the closed pipe.
+#[cfg(unix)]
+#[test]
+fn a_closed_stdout_ends_quietly() {
+    let dir = temp_dir("closed_stdout");
+    for args in [vec!["info", CORNELL], vec!["demo"]] {
+        let (reader, writer) = std::io::pipe().unwrap();
+        drop(reader);
+        let o = Command::new(BIN).args(&args).current_dir(&dir).stdout(writer).stderr(Stdio::piped()).output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(141), "{args:?}: {err}");
+        assert!(!err.contains("panicked") && err.trim().is_empty(), "{args:?}: {err}");
+    }
+}

@@ -198,7 +198,8 @@ impl PyScene {
     /// -------
     /// dict
     ///     ``source`` (the file, or None), ``shapes``, ``shapes_by_kind`` (a dict),
-    ///     ``triangles``, ``vertices``, ``emitters``, ``emitters_by_kind``, ``bsdfs``,
+    ///     ``groups`` (how many ``shapegroup``s), ``grouped_shapes_by_kind`` (their shapes,
+    ///     each group counted once however often it is instanced), ``triangles``, ``vertices``, ``emitters``, ``emitters_by_kind``, ``bsdfs``,
     ///     ``textures``, ``media_by_kind`` (participating media), ``camera`` (its kind), ``camera_origin``, ``camera_direction``
     ///     (lists of 3 floats), ``fov`` (horizontal field of view in degrees; None for an
     ///     orthographic camera), ``width``, ``height``, ``rfilter``, ``sampler``, ``spp``,
@@ -216,6 +217,8 @@ impl PyScene {
         d.set_item("source", s.source.map(|p| p.display().to_string()))?;
         d.set_item("shapes", s.shapes)?;
         d.set_item("shapes_by_kind", s.shapes_by_kind)?;
+        d.set_item("groups", s.groups)?;
+        d.set_item("grouped_shapes_by_kind", s.grouped_shapes_by_kind)?;
         d.set_item("triangles", s.triangles)?;
         d.set_item("vertices", s.vertices)?;
         d.set_item("emitters", s.emitters)?;

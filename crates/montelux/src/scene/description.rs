@@ -173,6 +173,10 @@ pub struct SceneSummary {
     pub shapes: usize,
     /// Shapes by kind ("mesh", "sphere", "disk", "cylinder").
     pub shapes_by_kind: BTreeMap<String, usize>,
+    /// How many `shapegroup`s there are, and their shapes by kind (each group counted once,
+    /// however often it is instanced; the instances are `shapes_by_kind["instance"]`).
+    pub groups: usize,
+    pub grouped_shapes_by_kind: BTreeMap<String, usize>,
     pub triangles: usize,
     pub vertices: usize,
     pub emitters: usize,
@@ -225,6 +229,10 @@ impl Scene {
         if !self.instances.is_empty() {
             shapes_by_kind.insert("instance".to_string(), self.instances.len());
         }
+        let mut grouped_shapes_by_kind = BTreeMap::new();
+        for s in self.groups.iter().flat_map(|g| &g.shapes) {
+            *grouped_shapes_by_kind.entry(s.kind().to_string()).or_insert(0) += 1;
+        }
         let mut emitters_by_kind = BTreeMap::new();
         for e in &self.emitters {
             *emitters_by_kind.entry(e.kind().to_string()).or_insert(0) += 1;
@@ -234,6 +242,8 @@ impl Scene {
             source: self.source.clone(),
             shapes: self.shapes.len() + self.instances.len(),
             shapes_by_kind,
+            groups: self.groups.len(),
+            grouped_shapes_by_kind,
             triangles,
             vertices,
             emitters: self.emitters.len(),
@@ -289,6 +299,10 @@ impl fmt::Display for SceneSummary {
             None => writeln!(f, "scene      (built in)")?,
         }
         writeln!(f, "shapes     {} ({})", self.shapes, counts(&self.shapes_by_kind))?;
+        if self.groups > 0 {
+            let n: usize = self.grouped_shapes_by_kind.values().sum();
+            writeln!(f, "groups     {} shapegroup(s) of {n} shapes in all ({})", self.groups, counts(&self.grouped_shapes_by_kind))?;
+        }
         writeln!(f, "triangles  {} ({} vertices)", self.triangles, self.vertices)?;
         writeln!(f, "emitters   {} ({})", self.emitters, counts(&self.emitters_by_kind))?;
         writeln!(f, "materials  {} bsdfs, {} textures", self.bsdfs, self.textures)?;

@@ -258,6 +258,9 @@ fn refs_ids_and_moment() {
     assert_eq!(b.to_world.point(Vec3::ONE), Vec3::new(2.0, 1.0, 3.0));
     let sum = s.summary();
     assert_eq!((sum.shapes, sum.shapes_by_kind.get("instance"), sum.triangles), (4, Some(&2), 12 + 2));
+    let grouped: Vec<_> = sum.grouped_shapes_by_kind.iter().map(|(k, v)| (k.as_str(), *v)).collect();
+    assert_eq!((sum.groups, grouped), (1, vec![("mesh", 1), ("sphere", 1)]));
+    assert!(sum.to_string().contains("groups     1 shapegroup(s) of 2 shapes in all (1 mesh, 1 sphere)"), "{sum}");
     // refused as Mitsuba refuses them: emitters and instances inside groups, groups inside groups
     for (xml, want) in [
         (r#"<shape type="shapegroup" id="g"><shape type="sphere"><emitter type="area"/></shape></shape>"#, "area emitters"),
