@@ -62,9 +62,29 @@ impl TileWindow {
         self.touched = true;
     }
 
-    /// A sample at film position (x, y) into every window pixel the filter reaches.
+    /// A sample at film position (x, y) into every window pixel the filter reaches. Where
+    /// the CPU has AVX2 the same code runs compiled for it (four f64 channels per
+    /// instruction): the same IEEE operations in the same order, without FMA, so the sums
+    /// are bit-identical on either path.
     #[inline]
     pub fn add_splat(&mut self, splat: &Splat, x: f64, y: f64, v: [f64; 4]) {
+        #[cfg(target_arch = "x86_64")]
+        if crate::geometry::bvh8::has_avx2() {
+            // SAFETY: the CPU has AVX2 (detected at run time).
+            unsafe { self.add_splat_avx2(splat, x, y, v) };
+            return;
+        }
+        self.add_splat_lanewise(splat, x, y, v);
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn add_splat_avx2(&mut self, splat: &Splat, x: f64, y: f64, v: [f64; 4]) {
+        self.add_splat_lanewise(splat, x, y, v);
+    }
+
+    #[inline(always)]
+    fn add_splat_lanewise(&mut self, splat: &Splat, x: f64, y: f64, v: [f64; 4]) {
         let (mut wx, mut wy) = ([0.0; MAX_TAPS], [0.0; MAX_TAPS]);
         let (fx, nx) = splat.axis(x, self.x0, self.x0 + self.width, &mut wx);
         let (fy, ny) = splat.axis(y, self.y0, self.y0 + self.height, &mut wy);
@@ -78,5 +98,42 @@ impl TileWindow {
             }
         }
         self.touched = true;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::sensor::RFilter;
+
+    /// The AVX2 copy of the splat and the portable one leave bit-identical sums (PartialEq
+    /// on f64 fields: every bit of every pixel), for every filter, at windows clipped by
+    /// the film's edges, with values of very different sizes.
+    #[test]
+    fn render_tile_window_splat_same_bits_on_every_isa_path() {
+        #[cfg(target_arch = "x86_64")]
+        if !crate::geometry::bvh8::has_avx2() {
+            eprintln!("SKIP: no AVX2 here, only the portable copy exists");
+            return;
+        }
+        let mut rng = crate::mc::rng::Pcg32::new(7, 3);
+        for filter in super::super::filter::TEST_FILTERS.into_iter().chain([RFilter::Gaussian { stddev: 1.7 }]) {
+            let splat = Splat::new(filter).unwrap();
+            for tile in [[0, 0, 16, 16], [16, 8, 16, 16], [40, 30, 8, 10]] {
+                let (mut portable, mut dispatched) = (TileWindow::default(), TileWindow::default());
+                portable.reset(tile, splat.pad(), 48, 40);
+                dispatched.reset(tile, splat.pad(), 48, 40);
+                for _ in 0..2000 {
+                    let x = tile[0] as f64 + tile[2] as f64 * rng.next_f64();
+                    let y = tile[1] as f64 + tile[3] as f64 * rng.next_f64();
+                    let scale = 10f64.powi((rng.next_f64() * 8.0) as i32 - 4);
+                    let v = std::array::from_fn(|_| scale * rng.next_f64());
+                    portable.add_splat_lanewise(&splat, x, y, v);
+                    dispatched.add_splat(&splat, x, y, v);
+                }
+                assert!(portable.sums == dispatched.sums, "{filter:?} tile {tile:?}");
+                assert!(portable.sums.iter().any(|s| s.weight_sum() > 0.0));
+            }
+        }
     }
 }
