@@ -5,6 +5,12 @@ the tests of crates/montelux/src/scene/bsdf/pplastic.rs and measured.rs.
     DRJIT_LIBLLVM_PATH=/usr/lib/x86_64-linux-gnu/libLLVM-19.so \\
         /work/mitsuba-venv/bin/python scripts/mitsuba_bsdf_values.py pplastic
     ... scripts/mitsuba_bsdf_values.py measured FILE.bsdf
+    ... scripts/mitsuba_bsdf_values.py measured-anisotropic 2|4
+
+`measured-anisotropic R` writes (to a temporary file) the anisotropic test file of
+measured.rs's `anisotropic_file(R, false)`, whose azimuths φ_i span 2π/R, and prints Mitsuba's
+values for it; every table entry is 0.5 + (k mod 29)/29 in f32 for an integer k of its
+indices, so the Rust test builds the same bytes.
 """
 
 import sys
@@ -67,6 +73,30 @@ def values(bsdf, extra_wos=None):
     print("samples: &[\n    " + ",\n    ".join(samples) + ",\n],")
 
 
+def anisotropic_fields(reduction):
+    """The fields of measured.rs's `anisotropic_file`: 3 azimuths over [−π, −π + 2π/R]
+    (where Mitsuba's mirroring takes every incident direction), 5 elevations, 8×8 tables;
+    entry k of a table (row-major, plus `salt`) is 0.5 + (k·7 + salt mod 29)/29."""
+    n, n_phi, n_theta = 8, 3, 5
+    span = {2: np.pi, 4: np.pi / 2}[reduction]
+
+    def table(shape, salt):
+        k = np.arange(int(np.prod(shape)), dtype=np.int64).reshape(shape)
+        return ((k * 7 + salt) % 29).astype(np.float32) / np.float32(29.0) + np.float32(0.5)
+
+    return [
+        ("description", np.frombuffer(b"montelux anisotropic test", np.uint8)),
+        ("phi_i", np.array([-np.pi, -np.pi + span / 2, -np.pi + span], np.float32)),
+        ("theta_i", np.array([0.0, 0.3, 0.6, 0.9, 1.2], np.float32)),
+        ("ndf", table((n, n), 1)),
+        ("sigma", table((n, n), 2)),
+        ("vndf", table((n_phi, n_theta, n, n), 3)),
+        ("luminance", table((n_phi, n_theta, n, n), 4)),
+        ("rgb", table((n_phi, n_theta, 3, n, n), 5)),
+        ("jacobian", np.ones(1, np.uint8)),
+    ]
+
+
 def main():
     which = sys.argv[1]
     if which == "pplastic":
@@ -93,6 +123,17 @@ def main():
             values(mi.load_dict(c))
     elif which == "measured":
         values(mi.load_dict(dict(type="measured", filename=sys.argv[2])))
+    elif which == "measured-anisotropic":
+        import os
+        import tempfile
+
+        sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+        from make_references import tensor_file_bytes
+
+        path = os.path.join(tempfile.mkdtemp(), "anisotropic.bsdf")
+        with open(path, "wb") as out:
+            out.write(tensor_file_bytes(anisotropic_fields(int(sys.argv[2]))))
+        values(mi.load_dict(dict(type="measured", filename=path)))
 
 
 if __name__ == "__main__":
