@@ -83,6 +83,7 @@ DEFAULT_TEST_SAMPLES = 32_000_000
 TEST_SAMPLES = {"media_": 8_000_000, "pplastic": 8_000_000, "measured": 8_000_000}
 TEST_SAMPLES["projector"] = 8_000_000
 TEST_SAMPLES["envmap_mis"] = 8_000_000
+TEST_SAMPLES["sunsky"] = 8_000_000
 TEST_SAMPLES["instances"] = 8_000_000
 TEST_SAMPLES["ptracer"] = 8_000_000
 TEST_SAMPLES["sdf_"] = 8_000_000

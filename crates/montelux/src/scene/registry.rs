@@ -16,7 +16,7 @@ use super::bsdf::types::{Bsdf, BsdfSample, MaterialContext};
 use super::bsdf::{blend, bumpmap, conductor, dielectric, diffuse, mask, measured, normalmap, null, plastic, pplastic, principled, principledthin};
 use super::bsdf::{roughconductor, roughdielectric, roughplastic, thindielectric, twosided};
 use super::emitters::types::{Emission, LightContext, LightSample};
-use super::emitters::{area, constant, directional, envmap, point, projector, spot};
+use super::emitters::{area, constant, directional, envmap, point, projector, spot, sunsky};
 use super::error::SceneResult;
 use super::films::hdrfilm;
 use super::integrators::{self, IntegratorContext};
@@ -325,6 +325,7 @@ emitter_registry! {
     "envmap" => Envmap(Arc<envmap::EnvmapLight>, envmap::from_properties),
     "directional" => Directional(directional::DirectionalLight, directional::from_properties),
     "projector" => Projector(projector::ProjectorLight, projector::from_properties),
+    "sunsky" => Sunsky(Arc<sunsky::SunskyLight>, sunsky::from_properties),
 }
 
 /// `<film type="…">`, given its nested `<rfilter>`.

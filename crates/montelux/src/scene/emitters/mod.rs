@@ -10,5 +10,6 @@ pub mod envmap;
 pub mod point;
 pub mod projector;
 pub mod spot;
+pub mod sunsky;
 pub mod triangles;
 pub mod types;

@@ -43,7 +43,7 @@
 //! | bsdfs | `diffuse twosided conductor roughconductor dielectric thindielectric roughdielectric plastic roughplastic mask bumpmap normalmap blendbsdf null principled principledthin pplastic measured hair` | built by their plugins (scene/bsdf/); Mitsuba's defaults |
 //! | bsdfs | not: `polarizer`, `retarder`, `circular`, `null`, … | error |
 //! | textures | `bitmap` (PNG/JPEG/BMP/EXR/HDR/PFM via `image::read_texture`), `checkerboard`, `mesh_attribute`, `rawconstant` | `volume`: error |
-//! | emitters | `area` (on a shape), `point`, `spot`, `projector`, `constant`, `envmap`, `directional` | `sunsky`, `directionalarea`: error |
+//! | emitters | `area` (on a shape), `point`, `spot`, `projector`, `constant`, `envmap`, `directional`, `sunsky` (RGB) | `directionalarea`: error |
 //! | sensors | `perspective`, `thinlens`, `orthographic`, `batch` (of perspective and orthographic sensors), `radiancemeter`, `irradiancemeter` (nested in its `<shape>`) | `distant`: error; one sensor per scene |
 //! | film | `hdrfilm` (crop window: `crop_offset_x/y`, `crop_width/height`) | `specfilm`: error |
 //! | rfilter | `box`, `gaussian`, `tent` | `mitchell`, `catmullrom`, `lanczos`: error |
