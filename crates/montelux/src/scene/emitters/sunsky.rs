@@ -15,10 +15,9 @@
 //!
 //! * Coefficients: lerp in turbidity (index T − 1), then per channel in albedo, then the
 //!   quintic Bézier Σ_k C(5, k) x^k (1 − x)^{5−k} P_k with x = min((2η/π)^{1/3}, 1 − ε).
-//! * Sky (per channel, parameters A…I = p₀…p₈):
-//!   L_sky = sky_scale · N · (1 + A e^{B/(cos θ + 0.01)})
-//!           · (C + D e^{Eγ} + F cos²γ + G (1 + cos²γ)/(1 + I² − 2I cos γ)^{3/2} + H √cos θ) · R,
-//!   N = 1/106.7502593994140625 (Mitsuba's CIE Y normalisation).
+//! * Sky (per channel, parameters A…I = p₀…p₈), with N = 1/106.7502593994140625 (Mitsuba's
+//!   CIE Y normalisation) and χ = (1 + cos²γ)/(1 + I² − 2I cos γ)^{3/2}:
+//!   L_sky = sky_scale · N · (1 + A e^{B/(cos θ + 0.01)}) · (C + D e^{Eγ} + F cos²γ + G χ + H √cos θ) · R.
 //! * Sun, only where cos γ ≥ cos α (α = sun_aperture/2, its cosine taken in f32 as Mitsuba):
 //!   plain: L_sun = sun_scale · N · K · E(T, η) / (2π (1 − cos α)), bilinear in turbidity
 //!   and in (η° − 2)/3 clamped to [0, 29]; K = 467.069280386 (Mitsuba's spectral→RGB sun
@@ -83,7 +82,7 @@ use crate::scene::spectrum::SpectrumParam;
 static DATA: &[u8] = include_bytes!("../../../data/sunsky/sunsky_rgb.bin");
 
 /// Mitsuba's MI_CIE_Y_NORMALIZATION.
-const CIE_Y_NORMALIZATION: f64 = 1.0 / 106.750_259_399_414_062_5;
+const CIE_Y_NORMALIZATION: f64 = 1.0 / 106.750_259_399_414_06;
 /// Mitsuba's SPEC_TO_RGB_SUN_CONV.
 const SUN_RGB_CONSTANT: f64 = 467.069_280_386;
 /// The standard sun's half aperture (radians), Mitsuba's SUN_HALF_APERTURE.
@@ -194,7 +193,8 @@ impl SunTime {
     pub fn sun_angles(&self) -> (f32, f32) {
         // time of day in UT hours and the days elapsed since JD 2451545.0 (f32, as Mitsuba)
         let dec_hours = self.hour - self.timezone + (self.minute + self.second / 60.0) / 60.0;
-        let (y, m, d) = (self.year.wrapping_add(0), self.month, self.day);
+        // (in i64: the same integers as Mitsuba's i32 wherever those do not overflow)
+        let (y, m, d) = (self.year as i64, self.month as i64, self.day as i64);
         let aux1 = (m - 14) / 12;
         let aux2 = (1461 * (y + 4800 + aux1)) / 4 + (367 * (m - 2 - 12 * aux1)) / 12 - (3 * ((y + 4900 + aux1) / 100)) / 4 + d - 32075;
         let julian = aux2 as f32 - 0.5 + dec_hours / 24.0;
@@ -644,7 +644,8 @@ pub fn from_properties(props: &Properties, cx: &mut dyn BuildContext) -> SceneRe
             let def = SunTime::default();
             let int32 = |name: &str, default: i32, min: i64| -> SceneResult<i32> {
                 let v = props.int(name, default as i64)?;
-                if v < min || v > i32::MAX as i64 / 2 {
+                // (bounded so that the Julian-day arithmetic cannot overflow)
+                if v < min || v > 1_000_000 {
                     return Err(props
                         .get(name)
                         .map_or_else(|| props.err(name.to_string()), |p| p.loc.err(format!("sunsky: \"{name}\" = {v} is out of range"))));
@@ -662,7 +663,7 @@ pub fn from_properties(props: &Properties, cx: &mut dyn BuildContext) -> SceneRe
                 latitude: float("latitude", def.latitude)?,
                 longitude: float("longitude", def.longitude)?,
                 timezone: float("timezone", def.timezone)?,
-                year: int32("year", def.year, -(i32::MAX as i64 / 2))?,
+                year: int32("year", def.year, -1_000_000)?,
                 month: int32("month", def.month, 0)?,
                 day: int32("day", def.day, 0)?,
                 hour: float("hour", def.hour)?,
@@ -697,7 +698,7 @@ pub fn from_properties(props: &Properties, cx: &mut dyn BuildContext) -> SceneRe
         sun_aperture: props.float("sun_aperture", 0.5358)?,
         complex_sun: props.bool("complex_sun", false)?,
     };
-    SunskyLight::new(&params, &to_world).map(|l| Ok(l)).map_err(|m| props.err(format!("sunsky: {m}")))
+    SunskyLight::new(&params, &to_world).map(Ok).map_err(|m| props.err(format!("sunsky: {m}")))
 }
 
 #[cfg(test)]
@@ -974,6 +975,7 @@ mod tests {
             (r#"<float name="sun_scale" value="-1"/>"#, "sun_scale"),
             (r#"<string name="hour" value="9"/>"#, "hour"),
             (r#"<float name="sun_radius" value="1"/>"#, "sun_radius"),
+            (r#"<integer name="year" value="2000000000"/>"#, "year"),
             (r#"<texture type="checkerboard" name="albedo"/>"#, "albedo"),
         ] {
             let err = match load(&format!(r#"<emitter type="sunsky">{body}</emitter>"#)) {
