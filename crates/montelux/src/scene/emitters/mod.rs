@@ -10,6 +10,7 @@ pub mod envmap;
 pub mod point;
 pub mod projector;
 pub mod spot;
+pub mod sun_position;
 pub mod sunsky;
 pub mod triangles;
 pub mod types;
