@@ -20,6 +20,14 @@ def test_cornell_box_summary():
     assert "triangles  36" in repr(s)
     assert ml.Scene.cornell_box(spp=16, res=128).summary()["spp"] == 16
     assert ml.Scene.cornell_box(res=128).summary()["width"] == 128
+    assert (d["groups"], d["grouped_shapes_by_kind"]) == (0, {})
+
+
+def test_summary_names_the_shapes_inside_groups():
+    path = os.path.join(os.path.dirname(__file__), "..", "scenes", "validation", "instances.xml")
+    d = ml.load_scene(path).summary()
+    assert d["shapes_by_kind"] == {"instance": 4, "mesh": 2}
+    assert (d["groups"], d["grouped_shapes_by_kind"]) == (1, {"disk": 1, "mesh": 1, "sphere": 1})
 
 
 def test_rays_inside_the_box_hit_walls_at_known_distances():
