@@ -228,6 +228,11 @@ impl CameraModel {
         Ray::with_t_max(self.to_world.point(a) + dw * near_t, dw, far_t - near_t)
     }
 
+    /// The sensor's position (to_world·0: the pinhole, the lens centre).
+    pub fn position(&self) -> Vec3 {
+        self.to_world.point(Vec3::ZERO)
+    }
+
     /// Whether the camera can be connected to by [`CameraModel::connect`] (perspective and
     /// thin lens; not the orthographic, batch or plugin sensors).
     pub fn connects(&self) -> bool {

@@ -4,12 +4,20 @@
 //!
 //! One sample k (Mitsuba's `ParticleTracerIntegrator::sample`) is
 //! * unless `hide_emitters` (or max_depth = 0): a point y on an emitter (light i with
-//!   probability pmf_i, uniform by area, density 1/A_i) connected to the camera:
-//!   X = Le(y → c) cos θ_y · W cos θ_c / d² / (pmf_i / A_i), front side only, unoccluded
-//!   (Dirac lights are never seen: a pinhole cannot see a point);
-//! * a light path: y₀ on light i as above and ω₀ cosine-distributed about its emitting
-//!   normal (area: throughput T₀ = Le π A_i / pmf_i), or uniform on the sphere (point light:
-//!   T₀ = 4π I / pmf_i); at every vertex x_j (j ≥ 1, while j < max_depth) the connection
+//!   probability pmf_i) connected to the camera (Mitsuba's `sample_visible_emitters`): an
+//!   area light's y uniform by area (density 1/A_i),
+//!   X = Le(y → c) cos θ_y · W cos θ_c / d² / (pmf_i / A_i), front side only, unoccluded;
+//!   an environment (constant, envmap): a direction ω by its light sampling (density p(ω))
+//!   from the sensor's position s, y = s + D ω at D = 2 max(r, |s − c|) (the scene's
+//!   bounding sphere, centre c, radius r: outside the scene), X = L(ω) D² / p(ω) ·
+//!   W cos θ_c / d² / pmf_i when the segment y → camera is unoccluded: the background is seen
+//!   directly, as in Mitsuba's ptracer (D² · W cos θ_c / d² = W(ω) for the pinhole). Dirac
+//!   lights (point, spot, projector, directional) are never seen;
+//! * a light path: a ray (y₀, ω₀) and its weight by the light's `sample_ray` (each emitter's
+//!   file: area: y₀ uniform by area, ω₀ cosine, π A Le; point: 4π I; spot: uniform in the
+//!   cone; projector: uniform on its image; directional and envmap: a disk of the bounding
+//!   sphere perpendicular to the direction; constant: the sphere itself, cosine inwards),
+//!   T₀ = weight / pmf_i; at every vertex x_j (j ≥ 1, while j < max_depth) the connection
 //!   X_j = T_j · f*(x_j; ω_in → c) · W cos θ_c / d², f* the adjoint BSDF (f·cos θ at the
 //!   camera side); then ω_j by BSDF sampling, T_{j+1} = T_j · f* cos / p. Russian roulette
 //!   once j > rr_depth: go on with q = min(max(T)·η², 0.95), T /= q.
@@ -57,7 +65,8 @@
 //! splats), the lanes kernel, resuming a render. Light paths draw independent numbers
 //! whatever the sampler (Sobol's per-pixel nets do not apply to light paths; the error bars
 //! need independent samples). Refused scenes: media (as Mitsuba), sensors other than
-//! perspective and thinlens, emitters other than area and point, BSDFs whose adjoint differs
+//! perspective and thinlens, emitters without ray sampling (named: `Emission::samples_rays`),
+//! BSDFs whose adjoint differs
 //! from what is written here (principled with spec_trans, a rough dielectric inside a
 //! wrapper), filters wider than splat.rs reaches.
 
@@ -76,10 +85,10 @@ use super::sampler::Sampler;
 use super::splat::Splat;
 use super::world::{Interaction, World};
 use super::RenderOptions;
-use crate::geometry::frame::Frame;
 use crate::geometry::hit::SHADOW_EPSILON;
 use crate::geometry::ray::offset_ray_origin;
 use crate::geometry::Ray;
+use crate::scene::emitters::types::{BoundingSphere, Emission};
 use crate::scene::{Bsdf, Emitter, Material};
 
 /// Samples traced by one task (their contributions are merged before they are added).
@@ -117,8 +126,8 @@ fn check(world: &World, options: &RenderOptions, splat: Option<Splat>) -> Result
     if !world.media.is_empty() || world.camera_medium.is_some() || world.shapes.iter().any(|s| s.is_medium_boundary()) {
         return refuse("participating media are not supported (neither are they by Mitsuba's ptracer): use volpath".into());
     }
-    if let Some(l) = world.lights.iter().find(|l| !matches!(l, Emitter::Area(_) | Emitter::Point(_))) {
-        return refuse(format!("emitter \"{}\" is not supported yet (area and point emitters are)", l.kind()));
+    if let Some(l) = world.lights.iter().find(|l| !l.samples_rays()) {
+        return refuse(format!("emitter \"{}\" is not supported yet (it samples no rays; area, point, spot, projector, directional, constant and envmap emitters do)", l.kind()));
     }
     for m in &world.materials {
         adjoint_supported(m, true).map_err(|why| RenderError::Unsupported(format!("ptracer: {why}")))?;
@@ -194,6 +203,8 @@ struct Tracer<'a> {
     crop: (u32, u32, u32, u32),
     /// W·H of the full film (the camera's importance is normalised over it).
     film_pixels: f32,
+    /// The scene's bounding sphere (infinite lights' rays start on it).
+    sphere: BoundingSphere,
 }
 
 impl Tracer<'_> {
@@ -245,21 +256,39 @@ impl Tracer<'_> {
             return;
         }
         let shapes = world.geometry();
+        let ctx = world.light_context();
         if !pt.hide_emitters {
             // an emitter's own point, connected to the camera (Dirac lights: never seen)
             if let Some((i, pmf)) = world.sample_light(sampler.next_1d()) {
                 let (u, u_choice, u_cam) = (sampler.next_2d(), sampler.next_1d(), sampler.next_2d());
-                if let Emitter::Area(a) = &world.lights[i] {
-                    let s = shapes[a.shape as usize].sample_area(u, u_choice);
-                    let n = if a.flip { -s.n } else { s.n };
-                    if let Some(c) = world.camera.connect(s.p, u_cam) {
-                        let d = c.point - s.p;
-                        let cos = n.dot(d) / d.length();
-                        if cos > 0.0 && s.pdf_area > 0.0 && pmf > 0.0 && !world.occluded(&shadow_ray_from(s.p, n, c.point)) {
-                            let le = a.radiance.eval(&world.textures, s.uv);
-                            self.splat(c.film, le * (cos * c.weight / (pmf * s.pdf_area)), out);
+                match &world.lights[i] {
+                    Emitter::Area(a) => {
+                        let s = shapes[a.shape as usize].sample_area(u, u_choice);
+                        let n = if a.flip { -s.n } else { s.n };
+                        if let Some(c) = world.camera.connect(s.p, u_cam) {
+                            let d = c.point - s.p;
+                            let cos = n.dot(d) / d.length();
+                            if cos > 0.0 && s.pdf_area > 0.0 && pmf > 0.0 && !world.occluded(&shadow_ray_from(s.p, n, c.point)) {
+                                let le = a.radiance.eval(&world.textures, s.uv);
+                                self.splat(c.film, le * (cos * c.weight / (pmf * s.pdf_area)), out);
+                            }
                         }
                     }
+                    l if l.is_environment() && !l.is_delta() => {
+                        // the background, seen directly (header): a point far along a sampled
+                        // direction from the sensor's position
+                        let s_pos = world.camera.position();
+                        if let Some(ls) = l.sample(&ctx, s_pos, u, u_choice) {
+                            let dist = 2.0 * self.sphere.radius.max((s_pos - self.sphere.center).length());
+                            let y = s_pos + ls.wi * dist;
+                            if let Some(c) = world.camera.connect(y, u_cam) {
+                                if ls.pdf > 0.0 && pmf > 0.0 && !world.occluded(&Ray { o: y, d: c.point - y, t_max: 1.0 - SHADOW_EPSILON }) {
+                                    self.splat(c.film, ls.radiance * (dist * dist * c.weight / (ls.pdf * pmf)), out);
+                                }
+                            }
+                        }
+                    }
+                    _ => {}
                 }
             }
         }
@@ -269,24 +298,8 @@ impl Tracer<'_> {
         if !(pmf > 0.0) {
             return;
         }
-        let (mut ray, mut throughput) = match &world.lights[i] {
-            Emitter::Area(a) => {
-                let s = shapes[a.shape as usize].sample_area(u_pos, u_choice);
-                if !(s.pdf_area > 0.0) {
-                    return;
-                }
-                let n = if a.flip { -s.n } else { s.n };
-                let d = Frame::from_normal(n).to_world(crate::mc::warp::cosine_hemisphere(u_dir.as_dvec2()).as_vec3());
-                let le = a.radiance.eval(&world.textures, s.uv);
-                let err = (s.p.abs() + Vec3::ONE) * (64.0 * f32::EPSILON);
-                (Ray::new(offset_ray_origin(s.p, err, n, d), d), le * (std::f32::consts::PI / (s.pdf_area * pmf)))
-            }
-            Emitter::Point(p) => {
-                let d = crate::mc::warp::uniform_sphere(u_dir.as_dvec2()).as_vec3();
-                (Ray::new(p.position, d), p.intensity * (4.0 * std::f32::consts::PI / pmf))
-            }
-            _ => return,
-        };
+        let Some(rs) = world.lights[i].sample_ray(&ctx, &self.sphere, u_pos, u_choice, u_dir) else { return };
+        let (mut ray, mut throughput) = (rs.ray, rs.weight / pmf);
         if !(throughput.max_element() > 0.0) {
             return;
         }
@@ -418,7 +431,9 @@ pub fn render(world: &World, options: &RenderOptions, pt: PTracer, progress: &mu
     let (w, h) = world.size();
     let pixels = w as u64 * h as u64;
     let full = (world.camera.film_width() as f64) * (world.camera.film_height() as f64);
-    let tracer = Tracer { world, pt, splat, crop: world.crop, film_pixels: full as f32 };
+    let bounds = world.accel.bounds();
+    let sphere = BoundingSphere::of_box(bounds.min, bounds.max);
+    let tracer = Tracer { world, pt, splat, crop: world.crop, film_pixels: full as f32, sphere };
     let pool = match options.threads {
         Some(n) => {
             Some(rayon::ThreadPoolBuilder::new().num_threads(n).build().map_err(|e| RenderError::InvalidArgument(format!("cannot start {n} threads: {e}")))?)

@@ -15,7 +15,7 @@ use super::bsdf::nested::BsdfContext;
 use super::bsdf::types::{Bsdf, BsdfSample, MaterialContext};
 use super::bsdf::{blend, bumpmap, conductor, dielectric, diffuse, mask, measured, normalmap, null, plastic, pplastic, principled, principledthin};
 use super::bsdf::{roughconductor, roughdielectric, roughplastic, thindielectric, twosided};
-use super::emitters::types::{Emission, LightContext, LightSample};
+use super::emitters::types::{BoundingSphere, Emission, LightContext, LightSample, RaySample};
 use super::emitters::{area, constant, directional, envmap, point, projector, spot};
 use super::error::SceneResult;
 use super::films::hdrfilm;
@@ -304,6 +304,19 @@ macro_rules! emitter_registry {
                 match self {
                     Emitter::$Hot(e) => Emission::on_shape(e, index, shape, flip),
                     $(Emitter::$Var(e) => Emission::on_shape(e, index, shape, flip),)*
+                }
+            }
+            fn samples_rays(&self) -> bool {
+                match self {
+                    Emitter::$Hot(e) => Emission::samples_rays(e),
+                    $(Emitter::$Var(e) => Emission::samples_rays(e),)*
+                }
+            }
+            #[inline]
+            fn sample_ray(&self, ctx: &LightContext, sphere: &BoundingSphere, u_pos: Vec2, u_choice: f32, u_dir: Vec2) -> Option<RaySample> {
+                match self {
+                    Emitter::$Hot(e) => Emission::sample_ray(e, ctx, sphere, u_pos, u_choice, u_dir),
+                    $(Emitter::$Var(e) => Emission::sample_ray(e, ctx, sphere, u_pos, u_choice, u_dir),)*
                 }
             }
         }

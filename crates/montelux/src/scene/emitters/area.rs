@@ -15,6 +15,11 @@
 //!
 //! Power: Φ = π A L̄ (Lambertian emission over area A), L̄ the texture's mean.
 //!
+//! Ray sampling (particle tracing; Mitsuba's `area::sample_ray`): y uniform by area
+//! (density 1/A, the shape's `sample_area`), ω cosine-distributed about the emitting normal
+//! (density cos θ/π), so weight = L(uv(y)) cos θ / (cos θ/π · 1/A) = π A L(uv(y)); the
+//! origin is offset off the surface along the emitting side.
+//!
 //! | parameter | type | default | meaning |
 //! |---|---|---|---|
 //! | `radiance` | spectrum or texture | 1 | L (W·m⁻²·sr⁻¹) |
@@ -24,8 +29,10 @@ use std::sync::Arc;
 use glam::{Vec2, Vec3};
 
 use super::triangles::EmitterTriangles;
-use super::types::{Emission, LightContext, LightSample};
-use crate::geometry::Shape;
+use super::types::{BoundingSphere, Emission, LightContext, LightSample, RaySample};
+use crate::geometry::frame::Frame;
+use crate::geometry::ray::offset_ray_origin;
+use crate::geometry::{Ray, Shape};
 use crate::scene::color::SpectrumRole;
 use crate::scene::error::SceneResult;
 use crate::scene::properties::{color, BuildContext, Built, Properties};
@@ -108,6 +115,20 @@ impl AreaLight {
         ctx.shapes[self.shape as usize].pdf_solid_angle(x, p, n)
     }
 
+    /// A ray leaving the light (header): y from (u_pos, u_choice), ω from u_dir.
+    #[inline]
+    pub fn sample_ray(&self, ctx: &LightContext, u_pos: Vec2, u_choice: f32, u_dir: Vec2) -> Option<RaySample> {
+        let s = ctx.shapes[self.shape as usize].sample_area(u_pos, u_choice);
+        if !(s.pdf_area > 0.0) {
+            return None;
+        }
+        let n = if self.flip { -s.n } else { s.n };
+        let d = Frame::from_normal(n).to_world(crate::mc::warp::cosine_hemisphere(u_dir.as_dvec2()).as_vec3());
+        let weight = self.radiance.eval(ctx.textures, s.uv) * (std::f32::consts::PI / s.pdf_area);
+        let err = (s.p.abs() + Vec3::ONE) * (64.0 * f32::EPSILON);
+        Some(RaySample { ray: Ray::new(offset_ray_origin(s.p, err, n, d), d), weight })
+    }
+
     pub fn power(&self, ctx: &LightContext) -> Vec3 {
         self.radiance.average(ctx.textures) * (std::f32::consts::PI * ctx.shapes[self.shape as usize].area())
     }
@@ -132,6 +153,13 @@ impl Emission for AreaLight {
     }
     fn on_shape(&mut self, index: u32, shape: &Shape, flip: bool) {
         *self = AreaLight::new(index, shape, self.radiance, flip);
+    }
+    fn samples_rays(&self) -> bool {
+        true
+    }
+    #[inline]
+    fn sample_ray(&self, ctx: &LightContext, _sphere: &BoundingSphere, u_pos: Vec2, u_choice: f32, u_dir: Vec2) -> Option<RaySample> {
+        AreaLight::sample_ray(self, ctx, u_pos, u_choice, u_dir)
     }
 }
 

@@ -7,6 +7,12 @@
 //! radius); here the shadow ray is simply unbounded (`infinite`), which is the same for
 //! every x inside that sphere. Power: the flux through the scene's disk, Φ = π r² E.
 //!
+//! Ray sampling (particle tracing; Mitsuba's `directional::sample_ray`): a point o′ uniform
+//! on the disk of radius r through the sphere's centre c perpendicular to d (concentric
+//! map), moved back to o = o′ − r d (outside the sphere), the ray o + t d; density 1/(π r²)
+//! over the disk, so weight = E π r²: the rays carry irradiance E across every plane
+//! perpendicular to d within the sphere.
+//!
 //! | parameter | type | default | meaning |
 //! |---|---|---|---|
 //! | `direction` | vector | (0, 0, 1) | where the light travels (not with `to_world`) |
@@ -15,7 +21,9 @@
 
 use glam::{Vec2, Vec3};
 
-use super::types::{Emission, LightContext, LightSample};
+use super::types::{BoundingSphere, Emission, LightContext, LightSample, RaySample};
+use crate::geometry::frame::Frame;
+use crate::geometry::Ray;
 use crate::scene::color::SpectrumRole;
 use crate::scene::error::SceneResult;
 use crate::scene::properties::{constant_color, BuildContext, Built, Properties};
@@ -44,6 +52,19 @@ impl Emission for DirectionalLight {
 
     fn power(&self, _ctx: &LightContext, scene_radius: f32) -> Vec3 {
         self.irradiance * (std::f32::consts::PI * scene_radius * scene_radius)
+    }
+
+    fn samples_rays(&self) -> bool {
+        true
+    }
+
+    #[inline]
+    fn sample_ray(&self, _ctx: &LightContext, sphere: &BoundingSphere, u_pos: Vec2, _u_choice: f32, _u_dir: Vec2) -> Option<RaySample> {
+        let disk = crate::mc::warp::uniform_disk(u_pos.as_dvec2()).as_vec2();
+        let d = self.direction;
+        let offset = Frame::from_normal(d).to_world(Vec3::new(disk.x, disk.y, 0.0));
+        let o = sphere.center + (offset - d) * sphere.radius;
+        Some(RaySample { ray: Ray::new(o, d), weight: self.irradiance * (std::f32::consts::PI * sphere.radius * sphere.radius) })
     }
 }
 

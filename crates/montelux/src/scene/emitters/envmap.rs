@@ -37,6 +37,15 @@
 //!
 //! Power: Φ = π r² ∫ L dω, ∫ L dω ≈ 2π² Σ_cells (mean RGB of the corners)·(mean sin θ)·ΔuΔv.
 //!
+//! Ray sampling (particle tracing; Mitsuba's `envmap::sample_ray`): a direction ω towards
+//! the sky by the importance map above (density p(ω)), a point o′ uniform on the disk of
+//! the scene's bounding sphere (centre c, radius r) perpendicular to ω (concentric map,
+//! density 1/(π r²)), the ray from o = o′ + r ω along −ω, weight = L(ω) π r² / p(ω): across
+//! any plane inside the sphere the rays carry the irradiance ∫ L(ω) cos dω. (Mitsuba builds
+//! the disk's frame from the map's local direction, before to_world: for a rotated map its
+//! disk is not perpendicular to the ray, which biases its particle tracer; here the disk is
+//! perpendicular to the world direction.)
+//!
 //! | parameter | type | default | meaning |
 //! |---|---|---|---|
 //! | `filename` | string | required | the image (EXR, HDR, PFM, PNG, …) |
@@ -51,8 +60,9 @@ use std::f64::consts::{PI, TAU};
 
 use glam::{DVec2, DVec3, Mat4, Vec2, Vec3};
 
-use super::types::{Emission, LightContext, LightSample};
-use crate::geometry::Transform;
+use super::types::{BoundingSphere, Emission, LightContext, LightSample, RaySample};
+use crate::geometry::frame::Frame;
+use crate::geometry::{Ray, Transform};
 use crate::image::Image;
 use crate::mc::distribution::Piecewise2D;
 use crate::scene::error::SceneResult;
@@ -232,6 +242,21 @@ impl EnvmapLight {
         Some(LightSample { wi, p: x + wi, radiance, pdf, delta: false, infinite: true })
     }
 
+    /// A ray leaving the sky into the scene's bounding sphere (header): the direction from
+    /// u_dir, the disk point from u_pos.
+    #[inline]
+    pub fn sample_ray(&self, sphere: &BoundingSphere, u_pos: Vec2, u_dir: Vec2) -> Option<RaySample> {
+        let (wi, radiance, pdf) = self.sample_direction(u_dir)?;
+        if radiance == Vec3::ZERO {
+            return None;
+        }
+        let disk = crate::mc::warp::uniform_disk(u_pos.as_dvec2()).as_vec2();
+        let offset = Frame::from_normal(wi).to_world(Vec3::new(disk.x, disk.y, 0.0));
+        let o = sphere.center + (offset + wi) * sphere.radius;
+        let weight = radiance * (std::f32::consts::PI * sphere.radius * sphere.radius / pdf);
+        weight.is_finite().then_some(RaySample { ray: Ray::new(o, -wi), weight })
+    }
+
     /// The importance map's coordinates (u′, v) ∈ [0, 1)×[0, 1] of the world direction d
     /// and its sin θ (None for a zero vector).
     #[inline]
@@ -287,6 +312,13 @@ impl Emission for EnvmapLight {
     }
     fn power(&self, _ctx: &LightContext, scene_radius: f32) -> Vec3 {
         EnvmapLight::power(self, scene_radius)
+    }
+    fn samples_rays(&self) -> bool {
+        true
+    }
+    #[inline]
+    fn sample_ray(&self, _ctx: &LightContext, sphere: &BoundingSphere, u_pos: Vec2, _u_choice: f32, u_dir: Vec2) -> Option<RaySample> {
+        EnvmapLight::sample_ray(self, sphere, u_pos, u_dir)
     }
 }
 

@@ -9,6 +9,8 @@ pub mod directional;
 pub mod envmap;
 pub mod point;
 pub mod projector;
+#[cfg(test)]
+mod ray_tests;
 pub mod spot;
 pub mod triangles;
 pub mod types;

@@ -3,6 +3,9 @@
 //! (normal to ω) is E = I / |q − x|², returned as the sample's "radiance" with pdf 1.
 //! Power Φ = 4π I.
 //!
+//! Ray sampling (particle tracing; Mitsuba's `point::sample_ray`): from q, ω uniform on the
+//! sphere (density 1/4π), weight = I / (1/4π) = 4π I.
+//!
 //! | parameter | type | default | meaning |
 //! |---|---|---|---|
 //! | `position` | point | (0, 0, 0) | where (not with `to_world`) |
@@ -11,7 +14,8 @@
 
 use glam::{Vec2, Vec3};
 
-use super::types::{Emission, LightContext, LightSample};
+use super::types::{BoundingSphere, Emission, LightContext, LightSample, RaySample};
+use crate::geometry::Ray;
 use crate::scene::color::SpectrumRole;
 use crate::scene::error::SceneResult;
 use crate::scene::properties::{constant_color, BuildContext, Built, Properties};
@@ -43,6 +47,16 @@ impl Emission for PointLight {
 
     fn power(&self, _ctx: &LightContext, _scene_radius: f32) -> Vec3 {
         self.intensity * (4.0 * std::f32::consts::PI)
+    }
+
+    fn samples_rays(&self) -> bool {
+        true
+    }
+
+    #[inline]
+    fn sample_ray(&self, _ctx: &LightContext, _sphere: &BoundingSphere, _u_pos: Vec2, _u_choice: f32, u_dir: Vec2) -> Option<RaySample> {
+        let d = crate::mc::warp::uniform_sphere(u_dir.as_dvec2()).as_vec3();
+        Some(RaySample { ray: Ray::new(self.position, d), weight: self.intensity * (4.0 * std::f32::consts::PI) })
     }
 }
 

@@ -17,6 +17,13 @@
 //! of area A = (2t)(2t/a), so Φ = π · scale · T̄ · A (T̄ the texture's mean), as the weight of
 //! projector.cpp's `sample_ray`.
 //!
+//! Ray sampling (particle tracing; Mitsuba's `projector::sample_ray`): (u, v) uniform on the
+//! image (density 1), the local point on the plane z = 1, p = ((½ − u)·2t, (½ − v)·2t/a, 1)
+//! (the inverse of the map above), the ray from q along to_world·p̂; its direction density is
+//! 1/(A cos³α) (dω = cos³α dA on z = 1) and the intensity I(ω) = π·scale·T/cos³α, so
+//! weight = I/p = π·scale·T(u, v)·A. (Mitsuba draws (u, v) by the texture's
+//! `sample_position`, importance-sampling a bitmap; the expectation is the same.)
+//!
 //! | parameter | type | default | meaning |
 //! |---|---|---|---|
 //! | `irradiance` | spectrum or texture | 1 | T, on the virtual image plane z = 1 |
@@ -31,8 +38,8 @@
 
 use glam::{Mat4, Vec2, Vec3};
 
-use super::types::{Emission, LightContext, LightSample};
-use crate::geometry::Transform;
+use super::types::{BoundingSphere, Emission, LightContext, LightSample, RaySample};
+use crate::geometry::{Ray, Transform};
 use crate::scene::color::SpectrumRole;
 use crate::scene::error::SceneResult;
 use crate::scene::properties::{color, BuildContext, Built, Properties};
@@ -44,8 +51,9 @@ use crate::scene::textures::bitmap::BitmapTexture;
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ProjectorLight {
     pub position: Vec3,
-    /// to_world⁻¹ (applied to points).
+    /// to_world⁻¹ (applied to points) and to_world (to vectors).
     to_local: Mat4,
+    to_world: Mat4,
     /// to_world·(0, 0, 1), as Mitsuba takes it (not normalised).
     axis: Vec3,
     pub irradiance: Color,
@@ -61,6 +69,7 @@ impl ProjectorLight {
         ProjectorLight {
             position: to_world.point(Vec3::ZERO),
             to_local: to_world.inverse,
+            to_world: to_world.matrix,
             axis: to_world.vector(Vec3::Z),
             irradiance,
             scale,
@@ -106,6 +115,31 @@ impl ProjectorLight {
         Some(LightSample { wi, p: self.position, radiance: e, pdf: 1.0, delta: true, infinite: false })
     }
 
+    /// The local coordinates of the world point x.
+    #[inline]
+    pub fn to_local_point(&self, x: Vec3) -> Vec3 {
+        self.to_local.transform_point3(x)
+    }
+
+    /// The local point on the plane z = 1 that the image shows at uv (the inverse of `uv`).
+    #[inline]
+    pub fn image_point(&self, uv: Vec2) -> Vec3 {
+        let k = 2.0 * self.tan_half;
+        Vec3::new((0.5 - uv.x) * k, (0.5 - uv.y) * k / self.aspect, 1.0)
+    }
+
+    /// A ray leaving the pinhole (header), its image position from u.
+    #[inline]
+    pub fn sample_ray(&self, ctx: &LightContext, u: Vec2) -> Option<RaySample> {
+        let t = self.irradiance.eval(ctx.textures, u);
+        let d = self.to_world.transform_vector3(self.image_point(u).normalize()).normalize_or_zero();
+        let weight = t * (std::f32::consts::PI * self.scale * self.image_area());
+        if d == Vec3::ZERO || !(weight.max_element() > 0.0) || !weight.is_finite() {
+            return None;
+        }
+        Some(RaySample { ray: Ray::new(self.position, d), weight })
+    }
+
     pub fn power(&self, ctx: &LightContext) -> Vec3 {
         self.irradiance.average(ctx.textures) * (std::f32::consts::PI * self.scale * self.image_area())
     }
@@ -124,6 +158,13 @@ impl Emission for ProjectorLight {
     }
     fn power(&self, ctx: &LightContext, _scene_radius: f32) -> Vec3 {
         ProjectorLight::power(self, ctx)
+    }
+    fn samples_rays(&self) -> bool {
+        true
+    }
+    #[inline]
+    fn sample_ray(&self, ctx: &LightContext, _sphere: &BoundingSphere, _u_pos: Vec2, _u_choice: f32, u_dir: Vec2) -> Option<RaySample> {
+        ProjectorLight::sample_ray(self, ctx, u_dir)
     }
 }
 

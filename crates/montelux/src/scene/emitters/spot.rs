@@ -19,6 +19,11 @@
 //!                = 2π (1 − cos θ_c)                          (θ_b ≥ θ_c),
 //! T̄ the texture's mean (selection weight only).
 //!
+//! Ray sampling (particle tracing; Mitsuba's `spot::sample_ray`): from q, a local direction
+//! v uniform in the cutoff cone (density 1/(2π(1 − cos θ_c)), warp::uniform_cone), sent along
+//! to_world·v (normalised), weight = I(v) / p = I T(uv(v)) falloff(v) · 2π(1 − cos θ_c): the
+//! falloff is carried by the weight, not sampled (as Mitsuba).
+//!
 //! | parameter | type | default | meaning |
 //! |---|---|---|---|
 //! | `to_world` | transform | identity | position and orientation |
@@ -29,8 +34,8 @@
 
 use glam::{Mat4, Vec2, Vec3};
 
-use super::types::{Emission, LightContext, LightSample};
-use crate::geometry::Transform;
+use super::types::{BoundingSphere, Emission, LightContext, LightSample, RaySample};
+use crate::geometry::{Ray, Transform};
 use crate::scene::color::SpectrumRole;
 use crate::scene::error::SceneResult;
 use crate::scene::properties::{color, constant_color, BuildContext, Built, Properties};
@@ -40,8 +45,9 @@ use crate::scene::texture::Color;
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SpotLight {
     pub position: Vec3,
-    /// to_world⁻¹ (applied to vectors).
+    /// to_world⁻¹ and to_world (applied to vectors).
     to_local: Mat4,
+    to_world: Mat4,
     pub intensity: Vec3,
     pub texture: Option<Color>,
     cutoff_rad: f32,
@@ -60,6 +66,7 @@ impl SpotLight {
         SpotLight {
             position: to_world.point(Vec3::ZERO),
             to_local: to_world.inverse,
+            to_world: to_world.matrix,
             intensity,
             texture,
             cutoff_rad,
@@ -122,6 +129,30 @@ impl SpotLight {
         Some(LightSample { wi, p: self.position, radiance: e, pdf: 1.0, delta: true, infinite: false })
     }
 
+    /// The cosine of the cutoff angle (the cone `sample_ray` draws from).
+    pub fn cos_cutoff(&self) -> f32 {
+        self.cos_cutoff
+    }
+
+    /// The local direction of the world direction d (not normalised).
+    pub fn local(&self, d: Vec3) -> Vec3 {
+        self.to_local.transform_vector3(d)
+    }
+
+    /// A ray leaving the light (header), its direction from u.
+    #[inline]
+    pub fn sample_ray(&self, ctx: &LightContext, u: Vec2) -> Option<RaySample> {
+        let cos_c = self.cos_cutoff as f64;
+        let v = crate::mc::warp::uniform_cone(u.as_dvec2(), cos_c).as_vec3();
+        let i = self.intensity_towards(ctx, v);
+        let d = self.to_world.transform_vector3(v).normalize_or_zero();
+        if i == Vec3::ZERO || d == Vec3::ZERO {
+            return None;
+        }
+        let weight = i * (std::f64::consts::TAU * (1.0 - cos_c)) as f32;
+        Some(RaySample { ray: Ray::new(self.position, d), weight })
+    }
+
     /// ∫ falloff dω over the sphere (see the header).
     pub fn profile_solid_angle(&self) -> f64 {
         let (c, b) = (self.cutoff_rad as f64, self.beam_rad as f64);
@@ -151,6 +182,13 @@ impl Emission for SpotLight {
     }
     fn power(&self, ctx: &LightContext, _scene_radius: f32) -> Vec3 {
         SpotLight::power(self, ctx)
+    }
+    fn samples_rays(&self) -> bool {
+        true
+    }
+    #[inline]
+    fn sample_ray(&self, ctx: &LightContext, _sphere: &BoundingSphere, _u_pos: Vec2, _u_choice: f32, u_dir: Vec2) -> Option<RaySample> {
+        SpotLight::sample_ray(self, ctx, u_dir)
     }
 }
 

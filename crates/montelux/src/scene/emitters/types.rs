@@ -9,7 +9,7 @@
 
 use glam::{Vec2, Vec3};
 
-use crate::geometry::Shape;
+use crate::geometry::{Ray, Shape};
 use crate::scene::texture::RenderTexture;
 
 /// What lights read of the world: the shapes (area lights) and the textures (textured
@@ -34,6 +34,41 @@ pub struct LightSample {
     pub delta: bool,
     /// At infinite distance (environment, directional): the shadow ray has no end.
     pub infinite: bool,
+}
+
+/// The scene's bounding sphere, as Mitsuba's infinite emitters take it (`set_scene`): the
+/// sphere around the box of the scene's shapes, centre the box's centre, radius half its
+/// diagonal × (1 + ε), ε = Mitsuba's f32 ray epsilon (at least ε for an empty scene).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BoundingSphere {
+    pub center: Vec3,
+    pub radius: f32,
+}
+
+impl BoundingSphere {
+    /// Mitsuba's `math::RayEpsilon<float>` (2⁻²⁴ · 1500).
+    pub const RAY_EPSILON: f32 = 1500.0 / 16_777_216.0;
+
+    /// The sphere of the box [min, max] (as above; an empty or invalid box: radius ε at 0).
+    pub fn of_box(min: Vec3, max: Vec3) -> BoundingSphere {
+        if !(min.cmple(max).all() && min.is_finite() && max.is_finite()) {
+            return BoundingSphere { center: Vec3::ZERO, radius: Self::RAY_EPSILON };
+        }
+        let center = 0.5 * (min + max);
+        let radius = ((max - center).length() * (1.0 + Self::RAY_EPSILON)).max(Self::RAY_EPSILON);
+        BoundingSphere { center, radius }
+    }
+}
+
+/// A ray leaving a light, for particle tracing (Mitsuba's `Emitter::sample_ray`): the ray
+/// (unit direction, origin already offset off a surface) and its weight, the emitted
+/// quantity over the joint density of the origin and the direction, so that
+/// E[weight · g(ray)] = ∫∫ L_e(y, ω) g(y, ω) cos θ dA dω for any g (the light's power
+/// for g = 1: each emitter's file writes out its own form).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RaySample {
+    pub ray: Ray,
+    pub weight: Vec3,
 }
 
 /// An emitter as the renderer samples and evaluates it. Defaults: a light found only by
@@ -84,6 +119,17 @@ pub trait Emission {
     /// A surface light attached to shape `index` (geometry `shape`; `flip`: it emits on the
     /// side opposite to the normals).
     fn on_shape(&mut self, _index: u32, _shape: &Shape, _flip: bool) {}
+    /// Whether [`Emission::sample_ray`] is written for this light (the particle tracer
+    /// refuses a scene with a light that has none, naming it).
+    fn samples_rays(&self) -> bool {
+        false
+    }
+    /// A ray leaving the light (see [`RaySample`]): `u_pos` (and `u_choice`, a mesh's
+    /// triangle) for the origin, `u_dir` for the direction; `sphere` bounds the scene (the
+    /// infinite lights start their rays on it). None: no ray (zero weight).
+    fn sample_ray(&self, _ctx: &LightContext, _sphere: &BoundingSphere, _u_pos: Vec2, _u_choice: f32, _u_dir: Vec2) -> Option<RaySample> {
+        None
+    }
 }
 
 /// A shared emitter (a large environment map).
@@ -128,5 +174,12 @@ impl<E: Emission> Emission for std::sync::Arc<E> {
         if let Some(e) = std::sync::Arc::get_mut(self) {
             e.on_shape(index, shape, flip);
         }
+    }
+    fn samples_rays(&self) -> bool {
+        (**self).samples_rays()
+    }
+    #[inline]
+    fn sample_ray(&self, ctx: &LightContext, sphere: &BoundingSphere, u_pos: Vec2, u_choice: f32, u_dir: Vec2) -> Option<RaySample> {
+        (**self).sample_ray(ctx, sphere, u_pos, u_choice, u_dir)
     }
 }
