@@ -340,9 +340,10 @@ def test_unsupported_plugins_raise_value_error(tmp_path):
     path = tmp_path / "ptracer.xml"
     path.write_text(SCENE.format(integrator="ptracer", bsdf="diffuse"))
     s = ml.load_scene(path)
-    # the particle tracer renders area and point emitters; the constant one is refused
-    with pytest.raises(ValueError, match=r'ptracer.*"constant" is not supported yet'):
-        ml.render(s, spp=1)
+    # the particle tracer renders every emitter, the constant sky too (seen directly, as
+    # Mitsuba's ptracer sees it: the corners show the background)
+    r = ml.render(s, spp=4, seed=1)
+    assert r.image.shape == (8, 8, 3) and r.image[0, 0].min() > 0
     r = ml.render(s, spp=2, integrator="path")
     assert r.image.shape == (8, 8, 3) and r.image.max() > 0
     lit = SCENE.format(integrator="ptracer", bsdf="diffuse").replace(

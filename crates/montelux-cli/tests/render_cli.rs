@@ -189,11 +189,11 @@ fn missing_and_unsupported_scenes_are_refused() {
     let o = montelux(&dir, &["render", "particles.xml", "--spp", "2", "--integrator", "path"]);
     assert_ok(&o);
     assert!(stdout(&o).starts_with("wrote particles.exr, particles.png — 8×8, 2 spp"), "{}", stdout(&o));
-    // the particle tracer, by the scene's <integrator> or by --integrator; its environment
-    // light is refused clearly
-    let before = files(&dir);
-    let o = montelux(&dir, &["render", "particles.xml", "--spp", "2", "--integrator", "ptracer"]);
-    assert_refused(&o, &["ptracer", "\"constant\" is not supported"], &dir, &before);
+    // the particle tracer, by the scene's <integrator> or by --integrator; the environment
+    // light samples rays too (and is seen directly)
+    let o = montelux(&dir, &["render", "particles.xml", "--spp", "2", "--integrator", "ptracer", "-o", "env.exr"]);
+    assert_ok(&o);
+    assert!(stdout(&o).starts_with("wrote env.exr, env.png — 8×8, 2 spp"), "{}", stdout(&o));
     let lit = xml
         .replace(r#"<integrator type="stokes"/>"#, r#"<integrator type="ptracer"/>"#)
         .replace(r#"<emitter type="constant"/>"#, r#"<emitter type="point"><point name="position" x="0" y="0" z="3"/></emitter>"#);

@@ -127,7 +127,10 @@ fn check(world: &World, options: &RenderOptions, splat: Option<Splat>) -> Result
         return refuse("participating media are not supported (neither are they by Mitsuba's ptracer): use volpath".into());
     }
     if let Some(l) = world.lights.iter().find(|l| !l.samples_rays()) {
-        return refuse(format!("emitter \"{}\" is not supported yet (it samples no rays; area, point, spot, projector, directional, constant and envmap emitters do)", l.kind()));
+        return refuse(format!(
+            "emitter \"{}\" is not supported yet (it samples no rays; area, point, spot, projector, directional, constant and envmap emitters do)",
+            l.kind()
+        ));
     }
     for m in &world.materials {
         adjoint_supported(m, true).map_err(|why| RenderError::Unsupported(format!("ptracer: {why}")))?;

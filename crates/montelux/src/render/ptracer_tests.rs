@@ -12,6 +12,9 @@
 //!   variance (within 0.3: a glossy sphere's caustic on the floor makes the particle
 //!   tracer's per-pixel samples heavy-tailed, so its error bars are a little short at low
 //!   counts: variance 1.48 at 512 spp with α = 0.3, 1.06–1.10 at 2048 with α = 0.6), max |z| < 5;
+//! - every emitter that samples rays (spot, directional, constant, envmap, projector; area
+//!   and point above) agrees with the path tracer on a small scene of its own (box filter;
+//!   the environments seen directly past a small floor, as Mitsuba's ptracer sees them);
 //! - the same seed gives the same image on 1 and 2 threads and any pass schedule;
 //! - what does not apply is refused.
 
@@ -208,6 +211,91 @@ fn ptracer_agrees_with_the_path_tracer() {
     }
 }
 
+/// z-scores of two renders' pixels (luminance) where either has an error bar.
+fn z_of(a: &[super::film::PixelValue], b: &[super::film::PixelValue]) -> Vec<f64> {
+    a.iter()
+        .zip(b)
+        .filter(|(p, q)| p.std_error[3] > 0.0 || q.std_error[3] > 0.0)
+        .map(|(p, q)| (p.mean[3] - q.mean[3]) / (p.std_error[3].powi(2) + q.std_error[3].powi(2)).sqrt())
+        .collect()
+}
+
+#[test]
+fn ptracer_agrees_with_the_path_tracer_for_every_emitter() {
+    use crate::image::{write_image, Image, WriteOptions};
+    let dir = std::env::temp_dir().join(format!("montelux-ptracer-lights-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    // a 16 × 8 sky (gradient and a warm patch) and a 4 × 3 slide
+    let sky: Vec<f32> = (0..8)
+        .flat_map(|y| (0..16).map(move |x| (x, y)))
+        .flat_map(|(x, y)| {
+            let s = if (9..12).contains(&x) && (2..4).contains(&y) { 6.0 } else { 0.0 };
+            [0.3 + 0.1 * y as f32 + s, 0.4 + 0.05 * x as f32 + 0.8 * s, 0.8 - 0.05 * y as f32 + 0.3 * s]
+        })
+        .collect();
+    write_image(&dir.join("sky.pfm"), &Image::rgb(16, 8, sky).unwrap(), &WriteOptions::default()).unwrap();
+    let slide: Vec<f32> = (0..3).flat_map(|y| (0..4).flat_map(move |x| [(x + 1) as f32 / 2.0, (y + 1) as f32 / 1.5, ((x + 2 * y) % 3) as f32 + 0.2])).collect();
+    write_image(&dir.join("slide.pfm"), &Image::rgb(4, 3, slide).unwrap(), &WriteOptions::default()).unwrap();
+    let lights = [
+        (
+            "spot",
+            r#"<emitter type="spot"><transform name="to_world"><lookat origin="0.6, -0.5, 2" target="0, 0.1, 0" up="0, 1, 0"/></transform>
+            <rgb name="intensity" value="5, 4, 3"/><float name="cutoff_angle" value="30"/><float name="beam_width" value="20"/></emitter>"#,
+            3.0,
+        ),
+        (
+            "directional",
+            r#"<emitter type="directional"><vector name="direction" x="0.4" y="0.3" z="-1"/><rgb name="irradiance" value="1.5, 1.2, 1"/></emitter>"#,
+            3.0,
+        ),
+        ("constant", r#"<emitter type="constant"><rgb name="radiance" value="0.6, 0.8, 1"/></emitter>"#, 0.9),
+        (
+            "envmap",
+            r#"<emitter type="envmap"><string name="filename" value="sky.pfm"/><transform name="to_world"><rotate x="1" angle="80"/></transform></emitter>"#,
+            0.9,
+        ),
+        (
+            "projector",
+            r#"<emitter type="projector"><texture type="bitmap" name="irradiance"><string name="filename" value="slide.pfm"/><string name="filter_type" value="nearest"/></texture>
+            <float name="scale" value="2"/><float name="fov" value="35"/><transform name="to_world"><lookat origin="-0.8, 0.4, 2.2" target="0, 0, 0" up="0, 1, 0"/></transform></emitter>"#,
+            3.0,
+        ),
+    ];
+    for (name, emitter, floor) in lights {
+        let xml = format!(
+            r#"<scene version="3.0.0">{}{emitter}
+            <shape type="rectangle"><transform name="to_world"><scale value="{floor}, {floor}, 1"/></transform>
+                <bsdf type="diffuse"><rgb name="reflectance" value="0.7, 0.6, 0.5"/></bsdf></shape>
+            <shape type="sphere"><point name="center" x="0.4" y="0" z="0.4"/><float name="radius" value="0.4"/>
+                <bsdf type="roughconductor"><float name="alpha" value="0.6"/></bsdf></shape>
+            <shape type="sphere"><point name="center" x="-0.5" y="-0.3" z="0.3"/><float name="radius" value="0.3"/>
+                <bsdf type="roughplastic"><rgb name="diffuse_reflectance" value="0.2, 0.5, 0.3"/></bsdf></shape>
+        </scene>"#,
+            sensor(24, 24, "box", "perspective")
+        );
+        let scene = load_string(&xml, &dir, &[]).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let world = World::new(&scene).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let mut o = RenderOptions::new(ptracer(4, false), 2048);
+        o.seed = 21;
+        let a = render(&world, &o, &mut |_| true).unwrap_or_else(|e| panic!("{name}: {e}")).film.pixels();
+        let mut o = RenderOptions::new(Method::Path { max_depth: 4, rr_depth: 5, hide_emitters: false }, 2048);
+        o.seed = 22;
+        let b = render(&world, &o, &mut |_| true).unwrap().film.pixels();
+        // (the path tracer at 2048 spp too: at 256 its error bars are short where a Dirac
+        // light reaches the floor by the metal sphere (floor → BSDF sample → sphere → light),
+        // a heavy-tailed estimate; spot at max_depth 3: z variance 1.7 with path at 256 spp,
+        // 1.12 at 8192)
+        let z = z_of(&a, &b);
+        let (mean, var, max) = z_stats(&z);
+        eprintln!("{name}: ptracer vs path: z mean {mean:.3}, variance {var:.3}, max |z| {max:.2} over {} pixels", z.len());
+        assert!(z.len() > 400, "{name}: only {} pixels lit", z.len());
+        assert!(max < 5.0, "{name}: max |z| {max}");
+        assert!(mean.abs() < 5.0 / (z.len() as f64).sqrt(), "{name}: mean z {mean}");
+        assert!((var - 1.0).abs() < 0.3, "{name}: z variance {var}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 #[test]
 fn ptracer_is_deterministic_across_threads_and_seeded() {
     let world = world(&small_scene("gaussian", "perspective"));
@@ -247,8 +335,6 @@ fn ptracer_refuses_what_does_not_apply() {
     assert!(err(&ok, o).contains("sampled"));
     let ortho = world_of(&small_scene("gaussian", "orthographic"));
     assert!(err(&ortho, RenderOptions::new(ptracer(-1, false), 4)).contains("perspective or thinlens"));
-    let env = world_of(&small_scene("gaussian", "perspective").replace("</scene>", r#"<emitter type="constant"/></scene>"#));
-    assert!(err(&env, RenderOptions::new(ptracer(-1, false), 4)).contains("\"constant\""));
     let per = Method::PTracer(PTracer { max_depth: -1, rr_depth: 5, hide_emitters: false, samples_per_pass: Some(3) });
     assert!(err(&ok, RenderOptions::new(per, 4)).contains("samples_per_pass"));
 }

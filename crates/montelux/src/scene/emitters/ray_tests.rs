@@ -258,7 +258,13 @@ fn constant_ray_directions_are_cosine_inwards_and_uniform_overall() {
     eprintln!("constant: local directions {res}");
     assert!(res.passes(alpha()), "{res}");
     // marginal over the sphere's points: uniform
-    let res = test_sphere_sampler(|u| light.sample_ray(&ctx, &SPHERE, u.as_vec2(), 0.0, next()).unwrap().ray.d.as_dvec3().normalize(), |_| 0.25 / PI, (20, 40), 300_000, 29);
+    let res = test_sphere_sampler(
+        |u| light.sample_ray(&ctx, &SPHERE, u.as_vec2(), 0.0, next()).unwrap().ray.d.as_dvec3().normalize(),
+        |_| 0.25 / PI,
+        (20, 40),
+        300_000,
+        29,
+    );
     eprintln!("constant: marginal directions {res}");
     assert!(res.passes(alpha()), "{res}");
 }
@@ -304,7 +310,11 @@ fn envmap_rays_deliver_its_irradiance_inside_the_sphere() {
         }
         e
     };
-    for (c, n) in [(SPHERE.center, Vec3::new(0.2, 0.3, 1.0)), (SPHERE.center + Vec3::new(1.1, -1.0, 0.9), Vec3::new(-0.7, 0.6, -0.2)), (SPHERE.center, Vec3::new(0.0, -1.0, 0.1))] {
+    for (c, n) in [
+        (SPHERE.center, Vec3::new(0.2, 0.3, 1.0)),
+        (SPHERE.center + Vec3::new(1.1, -1.0, 0.9), Vec3::new(-0.7, 0.6, -0.2)),
+        (SPHERE.center, Vec3::new(0.0, -1.0, 0.1)),
+    ] {
         let patch = Patch::new(c, n, 0.3);
         let est = flux(&patch, 1_000_000, 4, |up, _, ud| env.sample_ray(&SPHERE, up, ud));
         assert_agrees(&format!("envmap patch at {c}, normal {n}"), est, exact(patch.frame.n));
