@@ -12,7 +12,7 @@
 //!   variance (within 0.3: a glossy sphere's caustic on the floor makes the particle
 //!   tracer's per-pixel samples heavy-tailed, so its error bars are a little short at low
 //!   counts: variance 1.48 at 512 spp with α = 0.3, 1.06–1.10 at 2048 with α = 0.6), max |z| < 5;
-//! - every emitter that samples rays (spot, directional, constant, envmap, projector; area
+//! - every emitter that samples rays (spot, directional, constant, envmap, sunsky, projector; area
 //!   and point above) agrees with the path tracer on a small scene of its own (box filter;
 //!   the environments seen directly past a small floor, as Mitsuba's ptracer sees them);
 //! - the same seed gives the same image on 1 and 2 threads and any pass schedule;
@@ -252,6 +252,12 @@ fn ptracer_agrees_with_the_path_tracer_for_every_emitter() {
         (
             "envmap",
             r#"<emitter type="envmap"><string name="filename" value="sky.pfm"/><transform name="to_world"><rotate x="1" angle="80"/></transform></emitter>"#,
+            0.9,
+        ),
+        (
+            "sunsky",
+            r#"<emitter type="sunsky"><vector name="sun_direction" x="0.3" y="0.4" z="0.8"/><float name="sun_aperture" value="4"/>
+            <float name="turbidity" value="4"/><float name="sun_scale" value="0.02"/><float name="sky_scale" value="0.1"/></emitter>"#,
             0.9,
         ),
         (

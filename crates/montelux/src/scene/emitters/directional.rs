@@ -22,8 +22,6 @@
 use glam::{Vec2, Vec3};
 
 use super::types::{BoundingSphere, Emission, LightContext, LightSample, RaySample};
-use crate::geometry::frame::Frame;
-use crate::geometry::Ray;
 use crate::scene::color::SpectrumRole;
 use crate::scene::error::SceneResult;
 use crate::scene::properties::{constant_color, BuildContext, Built, Properties};
@@ -60,11 +58,8 @@ impl Emission for DirectionalLight {
 
     #[inline]
     fn sample_ray(&self, _ctx: &LightContext, sphere: &BoundingSphere, u_pos: Vec2, _u_choice: f32, _u_dir: Vec2) -> Option<RaySample> {
-        let disk = crate::mc::warp::uniform_disk(u_pos.as_dvec2()).as_vec2();
-        let d = self.direction;
-        let offset = Frame::from_normal(d).to_world(Vec3::new(disk.x, disk.y, 0.0));
-        let o = sphere.center + (offset - d) * sphere.radius;
-        Some(RaySample { ray: Ray::new(o, d), weight: self.irradiance * (std::f32::consts::PI * sphere.radius * sphere.radius) })
+        let (ray, area) = sphere.ray_from_infinity(self.direction, u_pos);
+        Some(RaySample { ray, weight: self.irradiance * area })
     }
 }
 

@@ -61,8 +61,7 @@ use std::f64::consts::{PI, TAU};
 use glam::{DVec2, DVec3, Mat4, Vec2, Vec3};
 
 use super::types::{BoundingSphere, Emission, LightContext, LightSample, RaySample};
-use crate::geometry::frame::Frame;
-use crate::geometry::{Ray, Transform};
+use crate::geometry::Transform;
 use crate::image::Image;
 use crate::mc::distribution::Piecewise2D;
 use crate::scene::error::SceneResult;
@@ -250,11 +249,9 @@ impl EnvmapLight {
         if radiance == Vec3::ZERO {
             return None;
         }
-        let disk = crate::mc::warp::uniform_disk(u_pos.as_dvec2()).as_vec2();
-        let offset = Frame::from_normal(wi).to_world(Vec3::new(disk.x, disk.y, 0.0));
-        let o = sphere.center + (offset + wi) * sphere.radius;
-        let weight = radiance * (std::f32::consts::PI * sphere.radius * sphere.radius / pdf);
-        weight.is_finite().then_some(RaySample { ray: Ray::new(o, -wi), weight })
+        let (ray, area) = sphere.ray_from_infinity(-wi, u_pos);
+        let weight = radiance * (area / pdf);
+        weight.is_finite().then_some(RaySample { ray, weight })
     }
 
     /// The importance map's coordinates (u′, v) ∈ [0, 1)×[0, 1] of the world direction d

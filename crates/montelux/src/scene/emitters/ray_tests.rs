@@ -1,7 +1,7 @@
 //! The emitters' ray sampling (`Emission::sample_ray`, for particle tracing) against closed
 //! forms, within tolerances from the estimates' own standard errors (fixed seeds):
 //!
-//! - flux: for a square patch P (normal n) the rays' mean of weight · [the ray crosses P from
+//! - flux (every emitter, sunsky included): for a square patch P (normal n) the rays' mean of weight · [the ray crosses P from
 //!   its front] / |P| estimates the irradiance the light delivers onto P, averaged over P.
 //!   The exact value is a midpoint quadrature over P of what each light's `sample` (checked
 //!   against Mitsuba in its own file) delivers at a point, E(x) = sample(x).radiance · ⟨n, ωᵢ⟩⁺,
@@ -267,6 +267,53 @@ fn constant_ray_directions_are_cosine_inwards_and_uniform_overall() {
     );
     eprintln!("constant: marginal directions {res}");
     assert!(res.passes(alpha()), "{res}");
+}
+
+// ---- sunsky ----------------------------------------------------------------------------
+
+/// The sky alone (sun_scale 0) against a quadrature of its eval over the sphere
+/// (z = cos θ, φ: dω = dz dφ); the sun alone (sky_scale 0, a plain sun of 4°, uniform
+/// radiance L in its cone of half-angle α): E = L π sin²α cos β, β = ∠(n, sun), for a cone
+/// wholly in front of the patch. A rotated frame, the sun placed by date and place.
+#[test]
+fn sunsky_rays_deliver_its_irradiance_inside_the_sphere() {
+    use super::sunsky::{SunskyLight, SunskyParams};
+    let tw = Transform::rotate(Vec3::new(1.0, 0.2, 0.0), -80.0).unwrap();
+    let ctx = LightContext { shapes: &[], textures: &[] };
+    let sky = SunskyLight::new(&SunskyParams { sun_scale: 0.0, turbidity: 4.5, ..Default::default() }, &tw).unwrap();
+    let sun = SunskyLight::new(&SunskyParams { sky_scale: 0.0, sun_aperture: 4.0, ..Default::default() }, &tw).unwrap();
+    assert!(sky.samples_rays() && sun.samples_rays());
+    let s = sun.sun_world_direction();
+    let exact_sky = |n: Vec3| {
+        let (kz, kp) = (1024usize, 2048usize);
+        let mut e = DVec3::ZERO;
+        for j in 0..kz {
+            for i in 0..kp {
+                let z = -1.0 + 2.0 * (j as f64 + 0.5) / kz as f64;
+                let phi = 2.0 * PI * (i as f64 + 0.5) / kp as f64;
+                let r = (1.0 - z * z).sqrt();
+                let d = DVec3::new(r * phi.cos(), r * phi.sin(), z).as_vec3();
+                let cos = n.dot(d).max(0.0) as f64;
+                if cos > 0.0 {
+                    e += sky.eval(d).as_dvec3() * cos;
+                }
+            }
+        }
+        e * (4.0 * PI / (kz * kp) as f64)
+    };
+    for (c, n) in [(SPHERE.center, tw.vector(Vec3::Z)), (SPHERE.center + Vec3::new(1.0, -0.8, 0.9), Vec3::new(-0.7, 0.6, -0.2))] {
+        let patch = Patch::new(c, n, 0.3);
+        let est = flux(&patch, 1_000_000, 6, |up, _, ud| sky.sample_ray(&ctx, &SPHERE, up, 0.0, ud));
+        assert_agrees(&format!("sunsky's sky, patch at {c}, normal {n}"), est, exact_sky(patch.frame.n));
+    }
+    let l_sun = sun.eval(s).as_dvec3();
+    let alpha = (2.0f64).to_radians();
+    for (c, n) in [(SPHERE.center, s), (SPHERE.center + Vec3::new(-0.9, 0.7, 0.6), (s + 0.8 * s.any_orthonormal_vector()).normalize())] {
+        let patch = Patch::new(c, n, 0.3);
+        let cos_beta = patch.frame.n.dot(s) as f64;
+        let est = flux(&patch, 300_000, 7, |up, _, ud| sun.sample_ray(&ctx, &SPHERE, up, 0.0, ud));
+        assert_agrees(&format!("sunsky's sun, patch at {c}, normal {n}"), est, l_sun * (PI * alpha.sin().powi(2) * cos_beta));
+    }
 }
 
 // ---- envmap ----------------------------------------------------------------------------

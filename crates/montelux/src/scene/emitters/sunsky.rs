@@ -66,7 +66,7 @@ use std::sync::OnceLock;
 use glam::{DVec2, DVec3, Mat4, Vec2, Vec3};
 
 pub use super::sun_position::SunTime;
-use super::types::{Emission, LightContext, LightSample};
+use super::types::{BoundingSphere, Emission, LightContext, LightSample, RaySample};
 use crate::geometry::Transform;
 use crate::mc::distribution::Piecewise2D;
 use crate::scene::color::{spectrum_to_rgb, SpectrumRole};
@@ -551,6 +551,22 @@ impl Emission for SunskyLight {
     }
     fn power(&self, _ctx: &LightContext, scene_radius: f32) -> Vec3 {
         self.integral * (std::f32::consts::PI * scene_radius * scene_radius)
+    }
+    fn samples_rays(&self) -> bool {
+        true
+    }
+    /// A particle from the sky or the sun (for `ptracer`), as Mitsuba's: a direction by this
+    /// emitter's sampler, entering the scene's bounding sphere from its perpendicular disk;
+    /// weight L·πr²/p.
+    #[inline]
+    fn sample_ray(&self, _ctx: &LightContext, sphere: &BoundingSphere, u_pos: Vec2, _u_choice: f32, u_dir: Vec2) -> Option<RaySample> {
+        let (wi, radiance, pdf) = self.sample_direction(u_dir)?;
+        if radiance == Vec3::ZERO {
+            return None;
+        }
+        let (ray, area) = sphere.ray_from_infinity(-wi, u_pos);
+        let weight = radiance * (area / pdf);
+        weight.is_finite().then_some(RaySample { ray, weight })
     }
 }
 

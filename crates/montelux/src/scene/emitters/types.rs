@@ -58,6 +58,18 @@ impl BoundingSphere {
         let radius = ((max - center).length() * (1.0 + Self::RAY_EPSILON)).max(Self::RAY_EPSILON);
         BoundingSphere { center, radius }
     }
+
+    /// A ray travelling along the unit direction d into the sphere, from the point u_pos
+    /// (uniform on the disk of radius r perpendicular to d, one radius behind the centre)
+    /// and the disk's area πr²: how a light at infinity (directional, envmap, sunsky)
+    /// starts a particle, with density 1/(πr²) in area.
+    #[inline]
+    pub fn ray_from_infinity(&self, d: Vec3, u_pos: Vec2) -> (Ray, f32) {
+        let disk = crate::mc::warp::uniform_disk(u_pos.as_dvec2()).as_vec2();
+        let offset = crate::geometry::frame::Frame::from_normal(d).to_world(Vec3::new(disk.x, disk.y, 0.0));
+        let o = self.center + (offset - d) * self.radius;
+        (Ray::new(o, d), std::f32::consts::PI * self.radius * self.radius)
+    }
 }
 
 /// A ray leaving a light, for particle tracing (Mitsuba's `Emitter::sample_ray`): the ray
