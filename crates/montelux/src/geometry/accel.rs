@@ -816,6 +816,13 @@ impl Accel {
                     *rec = Some(Record { t, shape: s as u32, prim: k, slot: NO_SLOT, b1: 0.0, b2: 0.0, inst: NO_INST });
                 }
             }
+            Shape::BSplineCurve(c) => {
+                // b1: the segment-local u (refined again in `surface`)
+                if let Some((t, k, u)) = c.intersect(ray, *t_max) {
+                    *t_max = t;
+                    *rec = Some(Record { t, shape: s as u32, prim: k, slot: NO_SLOT, b1: u, b2: 0.0, inst: NO_INST });
+                }
+            }
             shape => {
                 if let Some(t) = analytic_intersect(shape, ray, *t_max) {
                     *t_max = t;
@@ -960,6 +967,10 @@ impl Accel {
                 let (p, e, n, uv) = c.surface(ray.o, ray.d, rec.t, rec.prim);
                 (p, e, n, n, uv, (Vec3::ZERO, Vec3::ZERO))
             }
+            Shape::BSplineCurve(c) => {
+                let (p, e, n, uv, du, dv) = c.surface(ray.o, ray.d, rec.t, rec.prim, rec.b1);
+                (p, e, n, n, uv, (du, dv))
+            }
         };
         let bary = Vec2::new(rec.b1, rec.b2);
         let prim = match &self.shapes[rec.shape as usize] {
@@ -1010,6 +1021,14 @@ impl Accel {
                         }
                     }
                 }
+                Shape::BSplineCurve(c) => {
+                    for k in 0..c.segment_count() {
+                        if let Some((t, u)) = c.intersect_segment(k, ray, t_max) {
+                            t_max = t;
+                            rec = Some(Record { t, shape: s as u32, prim: k as u32, slot: NO_SLOT, b1: u, b2: 0.0, inst: NO_INST });
+                        }
+                    }
+                }
                 _ => {
                     if let Some(t) = analytic_intersect(shape, ray, t_max) {
                         t_max = t;
@@ -1047,6 +1066,7 @@ impl Accel {
                 intersect_triangle(&r, a, b, c, ray.t_max).map(|h| h.t)
             }
             Shape::LinearCurve(c) => c.intersect_segment(prim as usize, ray, ray.t_max),
+            Shape::BSplineCurve(c) => c.intersect_segment(prim as usize, ray, ray.t_max).map(|h| h.0),
             s => analytic_intersect(s, ray, ray.t_max),
         }
     }
@@ -1061,6 +1081,7 @@ fn analytic_intersect(shape: &Shape, ray: &Ray, t_max: f32) -> Option<f32> {
         Shape::SdfGrid(g) => g.intersect::<Lanes2x4>(ray, t_max).map(|h| h.0),
         Shape::Ellipsoids(e) => e.intersect::<Lanes2x4>(ray, &PreparedRay::new(ray), t_max).map(|h| h.0),
         Shape::LinearCurve(c) => c.intersect(ray, t_max).map(|h| h.0),
+        Shape::BSplineCurve(c) => c.intersect(ray, t_max).map(|h| h.0),
         Shape::Mesh(_) => None,
     }
 }

@@ -436,6 +436,7 @@ fn flattened(s: &Shape, t: &Transform) -> Shape {
         Shape::SdfGrid(g) => Shape::SdfGrid(std::sync::Arc::new(g.transformed(t).unwrap())),
         Shape::Ellipsoids(e) => Shape::Ellipsoids(std::sync::Arc::new(e.transformed(t).unwrap())),
         Shape::LinearCurve(c) => Shape::LinearCurve(c.transformed(t).unwrap()),
+        Shape::BSplineCurve(c) => Shape::BSplineCurve(c.transformed(t).unwrap()),
     }
 }
 

@@ -2,6 +2,7 @@
 
 pub mod accel;
 pub mod bounds;
+pub mod bsplinecurve;
 pub mod bvh;
 pub mod bvh8;
 mod collapse;
@@ -25,6 +26,7 @@ pub mod triangle4;
 
 pub use accel::{Accel, Batch, BvhStats};
 pub use bounds::Bounds3;
+pub use bsplinecurve::BSplineCurve;
 pub use cylinder::Cylinder;
 pub use disk::Disk;
 pub use hit::{Hit, Nearest};

@@ -20,6 +20,7 @@ use super::bounds::Bounds3;
 use super::cylinder::Cylinder;
 use super::disk::Disk;
 use super::ellipsoid::Ellipsoids;
+use super::bsplinecurve::BSplineCurve;
 use super::linearcurve::LinearCurve;
 use super::mesh::TriangleMesh;
 use super::sdfgrid::SdfGrid;
@@ -85,6 +86,8 @@ pub enum Shape {
     Ellipsoids(Arc<Ellipsoids>),
     /// Round linear curves (`linearcurve`): never sampled by area (not an emitter).
     LinearCurve(LinearCurve),
+    /// Round cubic B-spline curves (`bsplinecurve`): never sampled by area (not an emitter).
+    BSplineCurve(BSplineCurve),
 }
 
 /// A point sampled on a shape by area.
@@ -148,6 +151,7 @@ impl Shape {
             Shape::SdfGrid(g) => g.bounds(),
             Shape::Ellipsoids(e) => e.bounds(),
             Shape::LinearCurve(c) => c.bounds(),
+            Shape::BSplineCurve(c) => c.bounds(),
         }
     }
 
@@ -160,6 +164,7 @@ impl Shape {
             // Mitsuba's surface_area() is 0 for both
             Shape::SdfGrid(_) | Shape::Ellipsoids(_) => 0.0,
             Shape::LinearCurve(c) => c.area(),
+            Shape::BSplineCurve(c) => c.area(),
         }
     }
 
@@ -169,13 +174,14 @@ impl Shape {
             Shape::SdfGrid(g) => g.surface_voxel_count(),
             Shape::Ellipsoids(e) => e.count(),
             Shape::LinearCurve(c) => c.segment_count(),
+            Shape::BSplineCurve(c) => c.segment_count(),
             _ => 1,
         }
     }
 
     /// Density of `sample_area` w.r.t. area: 1/area (0 if the area is 0).
     pub fn pdf_area(&self) -> f32 {
-        if matches!(self, Shape::LinearCurve(_)) {
+        if matches!(self, Shape::LinearCurve(_) | Shape::BSplineCurve(_)) {
             return 0.0; // curves are not sampled (the loader refuses them as emitters)
         }
         let a = self.area();
@@ -225,6 +231,7 @@ impl Shape {
             Shape::SdfGrid(_) | Shape::Ellipsoids(_) => (self.bounds().min, Vec3::Z, 0, Vec2::ZERO),
             // not sampled: pdf 0 (the loader refuses curves as emitters and sensors)
             Shape::LinearCurve(c) => (c.points().first().map_or(Vec3::ZERO, |p| p.truncate()), Vec3::Z, 0, Vec2::ZERO),
+            Shape::BSplineCurve(c) => (c.points().first().map_or(Vec3::ZERO, |p| p.truncate()), Vec3::Z, 0, Vec2::ZERO),
         };
         AreaSample { p, n, pdf_area, prim, uv }
     }

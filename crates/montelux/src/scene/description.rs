@@ -54,6 +54,7 @@ fn shape_kind(s: &Shape) -> &'static str {
         Shape::Ellipsoids(e) if e.kind() == crate::geometry::ellipsoid::ShellKind::Analytic => "ellipsoids",
         Shape::Ellipsoids(_) => "ellipsoidsmesh",
         Shape::LinearCurve(_) => "linearcurve",
+        Shape::BSplineCurve(_) => "bsplinecurve",
     }
 }
 

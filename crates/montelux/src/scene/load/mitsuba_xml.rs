@@ -38,8 +38,8 @@
 //! | `<float> <integer> <boolean> <string> <rgb> <spectrum> <point> <vector>` | yes | `<spectrum value="0.5">`, `"400:0.1, 500:0.2"`, `filename` (two columns λ value) |
 //! | `<spectrum type>` | `uniform`, `srgb`, `regular`, `irregular`, `blackbody` | others: error |
 //! | `<transform>` | `translate rotate scale matrix lookat` | matrix row-major, 16 or 9 values |
-//! | shapes | `obj ply serialized rectangle cube sphere disk cylinder sdfgrid ellipsoids ellipsoidsmesh linearcurve shapegroup instance` | meshes transformed to world at load; instances by reference (see below); no area emitter on `sdfgrid`, `ellipsoids`, `ellipsoidsmesh`, `linearcurve` |
-//! | shapes | not: `bsplinecurve` (refused by its plugin file), `heightfield`, `merge` | error naming the plugin |
+//! | shapes | `obj ply serialized rectangle cube sphere disk cylinder sdfgrid ellipsoids ellipsoidsmesh linearcurve bsplinecurve shapegroup instance` | meshes transformed to world at load; instances by reference (see below); no area emitter on `sdfgrid`, `ellipsoids`, `ellipsoidsmesh`, `linearcurve`, `bsplinecurve` |
+//! | shapes | not: `heightfield`, `merge` | error naming the plugin |
 //! | bsdfs | `diffuse twosided conductor roughconductor dielectric thindielectric roughdielectric plastic roughplastic mask bumpmap normalmap blendbsdf null principled principledthin pplastic measured hair` | built by their plugins (scene/bsdf/); Mitsuba's defaults |
 //! | bsdfs | not: `polarizer`, `retarder`, `circular`, `null`, … | error |
 //! | textures | `bitmap` (PNG/JPEG/BMP/EXR/HDR/PFM via `image::read_texture`), `checkerboard`, `mesh_attribute`, `rawconstant` | `volume`: error |
@@ -1367,7 +1367,7 @@ impl<'p> Builder<'p> {
                     if area.is_some() {
                         return Err(prop.loc.err("a shape takes one area emitter"));
                     }
-                    if matches!(shape, Shape::LinearCurve(_)) {
+                    if matches!(shape, Shape::LinearCurve(_) | Shape::BSplineCurve(_)) {
                         // Mitsuba's curves have no sample_position: they cannot emit
                         return Err(cn
                             .loc
@@ -1389,7 +1389,7 @@ impl<'p> Builder<'p> {
                     *side = Some(self.build_medium(c, prop)?);
                 }
                 // a sensor attached to the shape (an irradiancemeter measures over it)
-                Tag::Sensor if matches!(shape, Shape::LinearCurve(_)) => {
+                Tag::Sensor if matches!(shape, Shape::LinearCurve(_) | Shape::BSplineCurve(_)) => {
                     return Err(cn.loc.err(format!("<shape type={}> cannot carry a sensor (Mitsuba 3 cannot sample points on curves)", excerpt(plugin))));
                 }
                 Tag::Sensor if !in_group && self.pending_sensor.is_none() => self.pending_sensor = Some(c),

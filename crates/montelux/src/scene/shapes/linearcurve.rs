@@ -215,7 +215,8 @@ mod scene_tests {
         }
         let e = scene(dir.path(), r#"<shape type="linearcurve"><string name="filename" value="nope.txt"/></shape>"#).unwrap_err();
         assert!(e.contains("nope.txt"), "{e}");
+        // three points are too few for a B-spline curve (its own tests in scene/shapes/bsplinecurve.rs)
         let e = scene(dir.path(), r#"<shape type="bsplinecurve"><string name="filename" value="c.txt"/></shape>"#).unwrap_err();
-        assert!(e.contains("bsplinecurve") && e.contains("not supported"), "{e}");
+        assert!(e.contains("at least 4") && e.contains("c.txt"), "{e}");
     }
 }
