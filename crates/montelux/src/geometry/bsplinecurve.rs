@@ -565,4 +565,189 @@ mod tests {
             assert!(hit(&c, Vec3::from(o), Vec3::from(d)).is_none(), "{o:?} {d:?}");
         }
     }
+
+    /// A dense ray grid over a closed circle-like spline of constant radius (8 segments)
+    /// against the brute-force envelope: with constant r the circle sweep is the boundary of
+    /// the union of spheres about c(u), whose entry t along the ray is sampled at 512 u a
+    /// segment (error ~ (Δu|c′|)²/8r ≈ 1e-6). Every ray off a thin silhouette band agrees on
+    /// hit or miss and on t: no holes at piece or segment boundaries, no double or far roots.
+    #[test]
+    fn geometry_bsplinecurve_circle_is_watertight_against_dense_sampling() {
+        let r = 0.2f32;
+        let mut pts: Vec<[f32; 4]> = (0..8).map(|i| {
+            let a = TAU as f32 * i as f32 / 8.0;
+            [a.cos(), a.sin(), 0.1 * (2.0 * a).sin(), r]
+        }).collect();
+        pts.extend_from_within(0..3);
+        let c = curve(&pts);
+        assert_eq!(c.segment_count(), 8);
+        let segs: Vec<Segment> = (0..8).map(|k| c.segment(k)).collect();
+        let d = Vec3::new(0.3, -0.2, -1.0).normalize();
+        let dd = d.as_dvec3();
+        let n = 110;
+        let (mut compared, mut hits, mut near_joint) = (0, 0, 0);
+        for i in 0..n {
+            for j in 0..n {
+                let o = Vec3::new(-1.5 + 3.0 * (i as f32 + 0.5) / n as f32, -1.5 + 3.0 * (j as f32 + 0.5) / n as f32, 0.0) - 4.0 * d;
+                let od = o.as_dvec3();
+                let (mut dmin, mut t_ref) = (f64::INFINITY, f64::INFINITY);
+                for s in &segs {
+                    for m in 0..=512 {
+                        let e = s.eval(m as f64 / 512.0);
+                        let tc = (e.c - od).dot(dd);
+                        let q = (od + tc * dd - e.c).length_squared();
+                        dmin = dmin.min(q.sqrt());
+                        let rr = r as f64;
+                        if q < rr * rr {
+                            t_ref = t_ref.min(tc - (rr * rr - q).sqrt());
+                        }
+                    }
+                }
+                if (dmin - r as f64).abs() < 2e-5 {
+                    continue; // the silhouette band, where sampling cannot decide
+                }
+                compared += 1;
+                let got = c.intersect(&Ray::new(o, d), f32::INFINITY);
+                match got {
+                    None => assert!(t_ref.is_infinite(), "hole at {o}: reference t {t_ref}"),
+                    Some((t, k, u)) => {
+                        assert!(t_ref.is_finite(), "hit at {o} (t {t}, segment {k}) where the reference misses");
+                        // the sampled spheres' union lies inside the true one by ≲ 1e-6 along
+                        // the normal: t_ref is later, by that over the cosine at most
+                        let (_, _, nrm, _, _, _) = c.surface(o, d, t, k, u);
+                        let tol = 3e-6 / nrm.dot(d).abs().max(0.02) as f64;
+                        assert!(t_ref - (t as f64) > -1e-6 && t_ref - (t as f64) < tol, "{o}: t {t} vs {t_ref}");
+                        hits += 1;
+                        if !(0.01..=0.99).contains(&u) {
+                            near_joint += 1;
+                        }
+                    }
+                }
+            }
+        }
+        assert!(compared > 11000 && hits > 2000 && near_joint > 20, "{compared} {hits} {near_joint}");
+    }
+
+    /// The same over an open curve whose radius varies (0.05 to 0.3, 4 segments), against
+    /// the circles themselves: a ray meets the solid tube iff for some u its crossing of the
+    /// plane normal to c′(u) lies within r(u) of c(u) (sampled at 1024 u a segment; the view
+    /// keeps |d·T| well above 0 so that crossing is well defined). Rays whose crossing set
+    /// reaches the open ends are left out (they may look into the tube); the hit must lie on
+    /// the surface, face the ray, and be the first crossing (t within the sampling error).
+    #[test]
+    fn geometry_bsplinecurve_varying_radius_is_watertight_against_dense_sampling() {
+        let pts = [
+            [-1.6f32, 0.0, 0.0, 0.1],
+            [-1.0, 0.5, 0.1, 0.3],
+            [-0.3, -0.4, 0.0, 0.05],
+            [0.4, 0.3, -0.2, 0.25],
+            [1.0, -0.2, 0.2, 0.1],
+            [1.6, 0.4, 0.0, 0.3],
+            [2.2, 0.0, 0.1, 0.2],
+        ];
+        let c = curve(&pts);
+        let ns = c.segment_count();
+        assert_eq!(ns, 4);
+        let segs: Vec<Segment> = (0..ns).map(|k| c.segment(k)).collect();
+        let d = Vec3::new(0.8, 0.0, -1.0).normalize();
+        let dd = d.as_dvec3();
+        const M: usize = 1024;
+        for s in &segs {
+            for m in 0..=M {
+                let e = s.eval(m as f64 / M as f64);
+                assert!(dd.dot(e.c1.normalize()).abs() > 0.2);
+            }
+        }
+        let (nx, ny) = (150, 60);
+        let (mut compared, mut hits) = (0, 0);
+        for i in 0..nx {
+            for j in 0..ny {
+                let o = Vec3::new(-1.8 + 4.2 * (i as f32 + 0.5) / nx as f32, -0.8 + 1.6 * (j as f32 + 0.5) / ny as f32, 0.0) - 4.0 * d;
+                let od = o.as_dvec3();
+                let (mut hmin, mut t_ref, mut at_end) = (f64::INFINITY, f64::INFINITY, false);
+                for (k, s) in segs.iter().enumerate() {
+                    for m in 0..=M {
+                        let u = m as f64 / M as f64;
+                        let e = s.eval(u);
+                        let t = (e.c - od).dot(e.c1) / dd.dot(e.c1);
+                        let h = ((od + t * dd - e.c).length_squared() - e.r * e.r) / (e.r * e.r);
+                        hmin = hmin.min(h);
+                        if h < 0.0 && t > 0.0 {
+                            t_ref = t_ref.min(t);
+                            let g = (u + k as f64) / ns as f64;
+                            at_end |= !(0.02..=0.98).contains(&g);
+                        }
+                    }
+                }
+                if hmin.abs() < 1e-3 || at_end {
+                    continue;
+                }
+                compared += 1;
+                match c.intersect(&Ray::new(o, d), f32::INFINITY) {
+                    None => assert!(t_ref.is_infinite(), "hole at {o}: reference t {t_ref}"),
+                    Some((t, k, u)) => {
+                        assert!(t_ref.is_finite(), "hit at {o} (t {t}, segment {k}) where the reference misses");
+                        assert!((t as f64 - t_ref).abs() < 3e-3, "{o}: t {t} vs {t_ref}");
+                        let x = od + t as f64 * dd;
+                        let (fg, _, _) = segs[k as usize].residual(x, dd, 0.0, u as f64).unwrap();
+                        assert!(fg[0].abs() < 1e-5 && fg[1].abs() < 1e-5, "{o}: off the surface {fg:?}");
+                        assert!(segs[k as usize].front_facing(x, u as f64, dd));
+                        hits += 1;
+                    }
+                }
+            }
+        }
+        assert!(compared > 7000 && hits > 1000, "{compared} {hits}");
+    }
+
+    #[test]
+    fn geometry_bsplinecurve_hits_lie_on_the_surface_and_bvh_matches_brute_force() {
+        // many random curves: the accel agrees with testing every segment, hits are on the
+        // surface and front-facing, and rays leaving a hit do not hit it again
+        let mut rng = Pcg32::new(5, 9);
+        let mut points = Vec::new();
+        let mut curves = Vec::new();
+        for _ in 0..200 {
+            let first = points.len() as u32;
+            let mut p = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 4.0 - 2.0;
+            let n = 4 + (rng.next_u32() % 5);
+            for _ in 0..n {
+                points.push(p.extend(0.02 + 0.06 * rng.next_f32()));
+                p += Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 0.5 - 0.25;
+            }
+            curves.push((first, n));
+        }
+        let c = BSplineCurve::new(points, &curves).unwrap();
+        let accel = Accel::build(vec![Shape::BSplineCurve(c.clone())]);
+        let mut hits = 0;
+        for _ in 0..3000 {
+            let o = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 8.0 - 4.0;
+            let target = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 4.0 - 2.0;
+            let ray = Ray::new(o, target - o);
+            let a = accel.intersect(&ray);
+            let b = accel.intersect_brute(&ray);
+            assert_eq!(a.map(|h| h.t), b.map(|h| h.t), "{ray:?}");
+            if let Some(h) = a {
+                hits += 1;
+                let seg = c.segment(h.prim as usize);
+                let u = (h.uv.y as f64 * c.segment_count() as f64 - h.prim as f64).clamp(0.0, 1.0);
+                let (fg, _, _) = seg.residual(h.p.as_dvec3(), ray.d.as_dvec3(), 0.0, u).unwrap();
+                assert!(fg[0].abs() < 1e-4 && fg[1].abs() < 1e-5, "{fg:?}");
+                assert!(h.n_geo.dot(ray.d) < 0.0, "front faces only");
+                assert!(h.dp_du.dot(h.n_geo).abs() < 1e-4 * h.dp_du.length(), "dp_du tangent");
+                let out = h.spawn_ray(h.n_geo);
+                assert!(accel.intersect(&out).is_none_or(|g| g.t > 1e-4), "self-hit outward");
+                let through = h.spawn_ray(ray.d);
+                if let Some(g) = accel.intersect(&through) {
+                    assert!(g.prim != h.prim || g.t > 1e-4, "self-hit through the fibre");
+                }
+            }
+        }
+        assert!(hits > 300, "{hits}");
+        // transformed: the radii stay, the segments too
+        let moved = c.transformed(&Transform::translate(Vec3::new(1.0, 0.0, 0.0))).unwrap();
+        assert_eq!(moved.segment_count(), c.segment_count());
+        assert_eq!(moved.points()[3].w, c.points()[3].w);
+        assert!(BSplineCurve::new(vec![Vec4::ZERO; 3], &[(0, 3)]).is_err());
+    }
 }
