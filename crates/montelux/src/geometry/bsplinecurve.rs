@@ -185,7 +185,7 @@ impl Segment {
             if dist2 > cap * cap * (1.0 + 1e-9) {
                 continue;
             }
-            let leaf = depth >= MAX_DEPTH || (eps <= 0.02 * cap && r_hi - r_lo <= 0.1 * cap);
+            let leaf = depth >= MAX_DEPTH || (eps <= 0.25 * cap && r_hi - r_lo <= 0.5 * cap);
             if !leaf {
                 let m = 0.5 * (a + b);
                 // nearer half last, so it is popped first
