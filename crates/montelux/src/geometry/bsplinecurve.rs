@@ -210,7 +210,7 @@ impl Segment {
                 let x0 = o + t0 * d;
                 let s0 = ((x0 - ea.c).dot(eb.c - ea.c) / (eb.c - ea.c).length_squared().max(1e-300)).clamp(0.0, 1.0);
                 let Some((t, u)) = self.newton(o, d, t0, a + s0 * (b - a), tol) else { continue };
-                if !(u >= u_lo && u <= u_hi) || !(t > 0.0 && t < t_max) {
+                if !(u >= u_lo && u <= u_hi && t > 0.0 && t < t_max) {
                     continue;
                 }
                 if !self.front_facing(o + t * d, u, d) {
@@ -336,7 +336,7 @@ impl BSplineCurve {
     /// ∫ 2π r |c′| du over the segments (Gauss–Legendre, 4 nodes a segment; informative
     /// only: curves are never sampled by area).
     pub fn area(&self) -> f32 {
-        let nodes = [(0.069431844202973712, 0.17392742256872693), (0.33000947820757187, 0.32607257743127307)];
+        let nodes = [(0.0694318442029737, 0.1739274225687269), (0.3300094782075719, 0.3260725774312731)];
         (0..self.segments.len())
             .map(|k| {
                 let s = self.segment(k);
@@ -516,8 +516,11 @@ mod tests {
         curve(&[[-1.5, 0.0, 0.0, 0.1], [-0.5, 0.8, 0.0, 0.25], [0.5, -0.4, 0.3, 0.15], [1.5, 0.6, -0.2, 0.3], [2.2, 0.0, 0.4, 0.2]])
     }
 
+    /// (origin, direction, t, n, uv, segment, dp_du, dp_dv)
+    type MitsubaHit = ([f32; 3], [f32; 3], f32, [f32; 3], [f32; 2], u32, [f32; 3], [f32; 3]);
+
     #[rustfmt::skip]
-    const MITSUBA_HITS: [([f32; 3], [f32; 3], f32, [f32; 3], [f32; 2], u32, [f32; 3], [f32; 3]); 20] = [
+    const MITSUBA_HITS: [MitsubaHit; 20] = [
     ([-1.030553, 0.4435951, 3.198023], [0.5783944, -0.06927994, -0.8128101], 3.608501, [0.03981594, 0.2239898, 0.9737778], [0.2217219, 0.7697947], 1, [0.7389539, -1.205574, 0.2470935], [4.420101, -3.126042, 0.5383271]),
     ([1.711049, -3.712904, -0.1300574], [-0.1327589, 0.9901904, 0.04356756], 3.718153, [0.4297217, -0.9023853, 0.03224904], [0.4973523, 0.8062556], 1, [-0.2580214, -0.1743896, -1.441572], [1.149972, 0.3689889, -4.99853]),
     ([2.939507, -2.061246, -0.002077941], [-0.8088399, 0.5880283, -0.0008578359], 3.555136, [-0.2053729, -0.5398057, -0.8163528], [0.6543072, 0.3045008], 0, [0.6102621, 0.8153158, -0.6926458], [2.471757, -0.6271997, -0.2071009]),
@@ -574,10 +577,12 @@ mod tests {
     #[test]
     fn geometry_bsplinecurve_circle_is_watertight_against_dense_sampling() {
         let r = 0.2f32;
-        let mut pts: Vec<[f32; 4]> = (0..8).map(|i| {
-            let a = TAU as f32 * i as f32 / 8.0;
-            [a.cos(), a.sin(), 0.1 * (2.0 * a).sin(), r]
-        }).collect();
+        let mut pts: Vec<[f32; 4]> = (0..8)
+            .map(|i| {
+                let a = TAU as f32 * i as f32 / 8.0;
+                [a.cos(), a.sin(), 0.1 * (2.0 * a).sin(), r]
+            })
+            .collect();
         pts.extend_from_within(0..3);
         let c = curve(&pts);
         assert_eq!(c.segment_count(), 8);

@@ -17,10 +17,10 @@ use std::sync::Arc;
 use glam::{Vec2, Vec3};
 
 use super::bounds::Bounds3;
+use super::bsplinecurve::BSplineCurve;
 use super::cylinder::Cylinder;
 use super::disk::Disk;
 use super::ellipsoid::Ellipsoids;
-use super::bsplinecurve::BSplineCurve;
 use super::linearcurve::LinearCurve;
 use super::mesh::TriangleMesh;
 use super::sdfgrid::SdfGrid;

@@ -28,3 +28,57 @@ pub fn from_properties(props: &Properties, cx: &mut dyn BuildContext, to_world: 
     let (points, curves) = read_curves(&path, to_world, 4, "B-spline")?;
     BSplineCurve::new(points, &curves).map(Shape::BSplineCurve).map_err(|m| SceneError::new(m).in_file(&path))
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::scene::load::mitsuba_xml::load_string;
+
+    fn scene(dir: &std::path::Path, body: &str) -> Result<crate::scene::Scene, String> {
+        let xml = format!("<scene version=\"3.0.0\">\n{body}\n</scene>");
+        load_string(&xml, dir, &[]).map_err(|e| e.to_string())
+    }
+
+    #[test]
+    fn bsplinecurve_in_a_scene_and_its_errors() {
+        let dir = tempfile::tempdir().unwrap();
+        // Mitsuba's documentation example: 4 and 6 points, 1 + 3 segments
+        std::fs::write(
+            dir.path().join("c.txt"),
+            "-1.0 0.1 0.1 0.5\n-0.3 1.2 1.0 0.5\n 0.3 0.3 1.1 0.5\n 1.0 1.4 1.2 0.5\n\n-1.0 5.0 2.2 1\n-2.3 4.0 2.3 2\n 3.3 3.0 2.2 3\n 4.0 2.0 2.3 4\n 4.0 1.0 2.2 5\n 4.0 0.0 2.3 6\n",
+        )
+        .unwrap();
+        let s = scene(
+            dir.path(),
+            r#"<shape type="bsplinecurve"><string name="filename" value="c.txt"/>
+                 <transform name="to_world"><scale value="2"/><translate x="1" y="0" z="0"/></transform>
+                 <float name="silhouette_sampling_weight" value="0.5"/></shape>"#,
+        )
+        .unwrap();
+        let crate::geometry::Shape::BSplineCurve(c) = &s.shapes[0].shape else { panic!("not a B-spline curve") };
+        assert_eq!(c.segment_count(), 4);
+        // positions moved by to_world (scale then translate), radii not
+        assert_eq!(c.points()[9], glam::Vec4::new(9.0, 0.0, 4.6, 6.0));
+        assert_eq!(s.shapes[0].kind(), "bsplinecurve");
+        assert!(s.summary().to_string().contains("1 bsplinecurve"), "{}", s.summary());
+        let curve = |body: &str| scene(dir.path(), &format!(r#"<shape type="bsplinecurve"><string name="filename" value="c.txt"/>{body}</shape>"#));
+        let bad = [
+            (r#"<emitter type="area"><rgb name="radiance" value="1"/></emitter>"#, "cannot carry an area emitter"),
+            (r#"<sensor type="irradiancemeter"/>"#, "cannot carry a sensor"),
+            (r#"<float name="radius" value="1"/>"#, "unknown parameter"),
+            (r#"<string name="silhouette_sampling_weight" value="1"/>"#, "must be a <float>"),
+        ];
+        for (body, want) in bad {
+            let e = curve(body).unwrap_err();
+            assert!(e.contains(want), "{body}: {e}");
+        }
+        // a curve of three points: Mitsuba refuses it too; the reader names the file and line
+        std::fs::write(dir.path().join("short.txt"), "0 0 0 0.1\n1 0 0 0.1\n2 0 0 0.1\n3 0 0 0.1\n\n0 1 0 0.1\n1 1 0 0.1\n2 1 0 0.1\n").unwrap();
+        let e = scene(dir.path(), r#"<shape type="bsplinecurve"><string name="filename" value="short.txt"/></shape>"#).unwrap_err();
+        assert!(e.contains("short.txt:6:") && e.contains("at least 4"), "{e}");
+        std::fs::write(dir.path().join("bad.txt"), "0 0 0 0.1\n1 0 0 0.1\n2 0 x 0.1\n3 0 0 0.1\n").unwrap();
+        let e = scene(dir.path(), r#"<shape type="bsplinecurve"><string name="filename" value="bad.txt"/></shape>"#).unwrap_err();
+        assert!(e.contains("bad.txt:3:") && e.contains("not a number"), "{e}");
+        let e = scene(dir.path(), r#"<shape type="bsplinecurve"><string name="filename" value="nope.txt"/></shape>"#).unwrap_err();
+        assert!(e.contains("nope.txt"), "{e}");
+    }
+}
