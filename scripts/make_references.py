@@ -210,12 +210,32 @@ def bspline_strands_txt():
     lying on the floor, a short tube pointing at the camera (radius 0.07, its open mouth in
     view), and a coil of radius 0.025 tapering to 0 at its top (a closed tip)."""
     curves = []
-    curves.append([(-0.85 + 0.9 * k / 7.0, 0.04 + 0.32 * math.sin(math.pi * k / 7.0), -0.35 + 0.08 * math.cos(2.0 * k),
-                    0.03 + 0.06 * math.sin(math.pi * k / 7.0)) for k in range(8)])
-    curves.append([(-0.35 + 0.95 * k / 9.0, 0.05, 0.15 + 0.14 * math.sin(2.4 * math.pi * k / 9.0), 0.045) for k in range(10)])
+    curves.append(
+        [
+            (
+                -0.85 + 0.9 * k / 7.0,
+                0.04 + 0.32 * math.sin(math.pi * k / 7.0),
+                -0.35 + 0.08 * math.cos(2.0 * k),
+                0.03 + 0.06 * math.sin(math.pi * k / 7.0),
+            )
+            for k in range(8)
+        ]
+    )
+    curves.append(
+        [(-0.35 + 0.95 * k / 9.0, 0.05, 0.15 + 0.14 * math.sin(2.4 * math.pi * k / 9.0), 0.045) for k in range(10)]
+    )
     curves.append([(0.42 + 0.05 * k, 0.22 + 0.05 * k, -0.45 + 0.2 * k, 0.07) for k in range(4)])
-    curves.append([(0.5 + 0.14 * math.cos(1.1 * k), 0.03 + 0.035 * k, -0.05 + 0.14 * math.sin(1.1 * k),
-                    0.025 if k < 9 else 0.0) for k in range(12)])
+    curves.append(
+        [
+            (
+                0.5 + 0.14 * math.cos(1.1 * k),
+                0.03 + 0.035 * k,
+                -0.05 + 0.14 * math.sin(1.1 * k),
+                0.025 if k < 9 else 0.0,
+            )
+            for k in range(12)
+        ]
+    )
     lines = []
     for c in curves:
         lines += [" ".join(f"{v:.6f}" for v in pt) for pt in c]

@@ -31,9 +31,9 @@ import os
 import struct
 import sys
 
-import numpy as np
 import drjit as dr
 import mitsuba as mi
+import numpy as np
 
 mi.set_variant("scalar_rgb")
 
@@ -69,7 +69,7 @@ def main():
     out += struct.pack("<II", 1, len(tables))
     for t in tables:
         out += struct.pack("<I", t.ndim)
-        out += struct.pack("<%dI" % t.ndim, *t.shape)
+        out += struct.pack(f"<{t.ndim}I", *t.shape)
         out += t.astype("<f4").tobytes(order="C")
     os.makedirs(os.path.dirname(OUT), exist_ok=True)
     with open(OUT, "wb") as f:

@@ -11,8 +11,8 @@ the sphere by a fixed seed (some below the horizon, where it is 0), 2 close to t
         /work/mitsuba-venv/bin/python scripts/sunsky_reference_values.py
 """
 
-import numpy as np
 import mitsuba as mi
+import numpy as np
 
 mi.set_variant("scalar_rgb")
 
@@ -21,11 +21,31 @@ ROT = mi.ScalarTransform4f().rotate(AXIS, 35.0)
 
 SETS = {
     "A": {"type": "sunsky", "sun_direction": [0.3, 0.5, 0.6]},
-    "B": {"type": "sunsky", "turbidity": 6.5, "albedo": {"type": "rgb", "value": [0.1, 0.5, 0.8]},
-          "complex_sun": True, "sun_aperture": 3.0, "sky_scale": 0.7, "sun_scale": 1.3, "to_world": ROT},
-    "C": {"type": "sunsky", "latitude": 48.85, "longitude": 2.35, "timezone": 1.0, "year": 2024,
-          "month": 12, "day": 21, "hour": 9.5, "minute": 12.0, "second": 30.0, "turbidity": 9.3,
-          "albedo": 0.9, "sun_aperture": 1.5},
+    "B": {
+        "type": "sunsky",
+        "turbidity": 6.5,
+        "albedo": {"type": "rgb", "value": [0.1, 0.5, 0.8]},
+        "complex_sun": True,
+        "sun_aperture": 3.0,
+        "sky_scale": 0.7,
+        "sun_scale": 1.3,
+        "to_world": ROT,
+    },
+    "C": {
+        "type": "sunsky",
+        "latitude": 48.85,
+        "longitude": 2.35,
+        "timezone": 1.0,
+        "year": 2024,
+        "month": 12,
+        "day": 21,
+        "hour": 9.5,
+        "minute": 12.0,
+        "second": 30.0,
+        "turbidity": 9.3,
+        "albedo": 0.9,
+        "sun_aperture": 1.5,
+    },
 }
 
 
