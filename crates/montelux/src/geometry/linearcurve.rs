@@ -31,15 +31,13 @@
 use std::f64::consts::TAU;
 use std::sync::Arc;
 
-use glam::{DVec3, Vec2, Vec3, Vec3A, Vec4};
+use glam::{DVec3, Vec2, Vec3, Vec4};
 
 use super::bounds::Bounds3;
-use super::bvh::{BuildPrim, Bvh};
 use super::bvh8::{Bvh8, Lanes2x4};
+use super::curve_segments::{curves_of, CurveSegments};
 use super::ray::{gamma, PreparedRay, Ray};
 use super::transform::Transform;
-
-const MAX_LEAF: usize = 4;
 
 /// A set of linear curves: control points (x, y, z, radius) in world space and the segments
 /// (index of each segment's first point).
@@ -214,19 +212,6 @@ impl LinearCurve {
     /// Curves from control points (x, y, z, r) in world space, `curves` giving each curve's
     /// (first point, point count ≥ 2).
     pub fn new(points: Vec<Vec4>, curves: &[(u32, u32)]) -> Result<LinearCurve, String> {
-        let mut segments = Vec::new();
-        for &(first, count) in curves {
-            if count < 2 || first as usize + count as usize > points.len() {
-                return Err(format!("a linear curve needs at least two control points (curve at point {first} has {count})"));
-            }
-            segments.extend(first..first + count - 1);
-        }
-        if let Some(p) = points.iter().find(|p| !p.is_finite() || p.w < 0.0) {
-            return Err(format!("control point {p} is not finite or has a negative radius"));
-        }
-        if segments.is_empty() {
-            return Err("no curve segments".into());
-        }
         let seg_bounds = |k: u32| -> Bounds3 {
             let (a, b) = (points[k as usize], points[k as usize + 1]);
             let lo = (a.truncate() - a.w).min(b.truncate() - b.w);
@@ -234,33 +219,14 @@ impl LinearCurve {
             let pad = gamma(4) * lo.abs().max(hi.abs()) + 1e-30;
             Bounds3 { min: lo - pad, max: hi + pad }
         };
-        let prims: Vec<BuildPrim> = (0..segments.len())
-            .map(|i| {
-                let b = seg_bounds(segments[i]);
-                BuildPrim::new(Vec3A::from(b.min), Vec3A::from(b.max), i as u32)
-            })
-            .collect();
-        let bounds = prims.iter().fold(Bounds3::EMPTY, |b, p| b.union(&Bounds3 { min: p.lo().into(), max: p.hi().into() }));
-        let bin = Bvh::build(prims, MAX_LEAF, 1);
-        let bvh = Bvh8::from_binary(&bin, 1, MAX_LEAF, 1);
-        Ok(LinearCurve { points: Arc::new(points), segments: Arc::new(segments), bvh: Arc::new(bvh), bounds })
+        let set = CurveSegments::new(&points, curves, 2, "a linear curve needs at least two control points", seg_bounds)?;
+        Ok(LinearCurve { points: Arc::new(points), segments: Arc::new(set.segments), bvh: Arc::new(set.bvh), bounds: set.bounds })
     }
 
     /// The same curves with the points moved by `t` (the radii unchanged, as in Mitsuba).
     pub fn transformed(&self, t: &Transform) -> Result<LinearCurve, String> {
         let points: Vec<Vec4> = self.points.iter().map(|p| t.point(p.truncate()).extend(p.w)).collect();
-        let mut curves = Vec::new();
-        let mut k = 0;
-        while k < self.segments.len() {
-            let first = self.segments[k];
-            let mut count = 2;
-            while k + 1 < self.segments.len() && self.segments[k + 1] == self.segments[k] + 1 {
-                k += 1;
-                count += 1;
-            }
-            curves.push((first, count));
-            k += 1;
-        }
+        let curves = curves_of(&self.segments, 2);
         LinearCurve::new(points, &curves)
     }
 

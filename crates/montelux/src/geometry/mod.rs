@@ -6,6 +6,7 @@ pub mod bsplinecurve;
 pub mod bvh;
 pub mod bvh8;
 mod collapse;
+pub(crate) mod curve_segments;
 pub mod cylinder;
 pub mod disk;
 pub mod ellipsoid;
