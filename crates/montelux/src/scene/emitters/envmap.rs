@@ -245,13 +245,7 @@ impl EnvmapLight {
     /// u_dir, the disk point from u_pos.
     #[inline]
     pub fn sample_ray(&self, sphere: &BoundingSphere, u_pos: Vec2, u_dir: Vec2) -> Option<RaySample> {
-        let (wi, radiance, pdf) = self.sample_direction(u_dir)?;
-        if radiance == Vec3::ZERO {
-            return None;
-        }
-        let (ray, area) = sphere.ray_from_infinity(-wi, u_pos);
-        let weight = radiance * (area / pdf);
-        weight.is_finite().then_some(RaySample { ray, weight })
+        sphere.ray_from_sky(self.sample_direction(u_dir)?, u_pos)
     }
 
     /// The importance map's coordinates (u′, v) ∈ [0, 1)×[0, 1] of the world direction d

@@ -560,13 +560,7 @@ impl Emission for SunskyLight {
     /// weight L·πr²/p.
     #[inline]
     fn sample_ray(&self, _ctx: &LightContext, sphere: &BoundingSphere, u_pos: Vec2, _u_choice: f32, u_dir: Vec2) -> Option<RaySample> {
-        let (wi, radiance, pdf) = self.sample_direction(u_dir)?;
-        if radiance == Vec3::ZERO {
-            return None;
-        }
-        let (ray, area) = sphere.ray_from_infinity(-wi, u_pos);
-        let weight = radiance * (area / pdf);
-        weight.is_finite().then_some(RaySample { ray, weight })
+        sphere.ray_from_sky(self.sample_direction(u_dir)?, u_pos)
     }
 }
 

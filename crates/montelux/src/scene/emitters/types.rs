@@ -70,6 +70,19 @@ impl BoundingSphere {
         let o = self.center + (offset - d) * self.radius;
         (Ray::new(o, d), std::f32::consts::PI * self.radius * self.radius)
     }
+
+    /// The particle of a sky (envmap, sunsky) that sampled the direction wi towards it with
+    /// radiance L and solid-angle density p: entering along −wi from the disk, weight
+    /// L·πr²/p (None where L is zero or the weight not finite).
+    #[inline]
+    pub fn ray_from_sky(&self, (wi, radiance, pdf): (Vec3, Vec3, f32), u_pos: Vec2) -> Option<RaySample> {
+        if radiance == Vec3::ZERO {
+            return None;
+        }
+        let (ray, area) = self.ray_from_infinity(-wi, u_pos);
+        let weight = radiance * (area / pdf);
+        weight.is_finite().then_some(RaySample { ray, weight })
+    }
 }
 
 /// A ray leaving a light, for particle tracing (Mitsuba's `Emitter::sample_ray`): the ray
