@@ -28,7 +28,13 @@ reference is their mean and the per-sample variance is n · s², s² the unbiase
 variance of the I_k over the K passes per pixel (computed in CIE XYZ and stored in RGB as
 above): the variance of one pass is that of the mean of its n samples, so n · Var I_k is
 the variance a render of spp samples divides by spp. With K ≈ 300 passes the variance
-itself is known to ≈ √(2/K) ≈ 8 %.
+itself is known to ≈ √(2/K) ≈ 8 %. One light path splats into many pixels (the filter's
+taps, and every vertex it connects), so neighbouring pixels of a pass are correlated and
+an 8×8 block mean varies more than its pixels' variances say (≈ 2.4× for the Gaussian of
+σ = ½). So these scenes also get refs/<name>_blockvar.exr: over each whole 8×8 block the
+constant 64 · n · s_b², s_b² the unbiased variance of the block's mean over the passes, so
+that the block test's var_b/(64·spp) is the variance of a block mean at spp samples (the
+pixels outside whole blocks keep their own variance); refs.json names it "block_var".
 
 It also writes the scenes' assets (assets/tiles.png, holes.png, bumps.png, sky.exr, slide.exr, the
 mesh ico.obj, the volume grids smoke.vol, blocks.vol, smoke_rgb.vol, albedo.vol and
@@ -705,18 +711,22 @@ def render_reference(name, spp, pass_spp, variant):
     return entry
 
 
-def write_reference(name, rgb, var_xyz, counts, variant, integrator, seconds):
+def write_reference(name, rgb, var_xyz, counts, variant, integrator, seconds, block_var_xyz=None):
     """Write refs/<name>.exr (the mean, RGB) and refs/<name>_var.exr (the per-sample
-    variance, computed in XYZ, stored in RGB) and return the scene's refs.json entry;
+    variance, computed in XYZ, stored in RGB), with `block_var_xyz` also
+    refs/<name>_blockvar.exr (see the docstring), and return the scene's refs.json entry;
     counts = (width, height, spp, passes, pass_spp)."""
     import mitsuba as mi
 
     w, h, spp, passes, pass_spp = counts
-    var_rgb = var_xyz @ XYZ_TO_SRGB.T
+    images = [(f"{name}.exr", rgb), (f"{name}_var.exr", var_xyz @ XYZ_TO_SRGB.T)]
+    if block_var_xyz is not None:
+        images.append((f"{name}_blockvar.exr", block_var_xyz @ XYZ_TO_SRGB.T))
     os.makedirs(REFS, exist_ok=True)
-    for fname, img in ((f"{name}.exr", rgb), (f"{name}_var.exr", var_rgb)):
+    for fname, img in images:
         mi.Bitmap(img.astype(np.float32), mi.Bitmap.PixelFormat.RGB).write(os.path.join(REFS, fname))
-    return {
+    extra = {} if block_var_xyz is None else {"block_var": f"refs/{name}_blockvar.exr"}
+    return extra | {
         "name": name,
         "scene": f"{name}.xml",
         "file": f"refs/{name}.exr",
@@ -748,6 +758,9 @@ def render_adjoint_reference(name, scene, spp, pass_spp, variant):
     spp = passes * pass_spp
     s1 = np.zeros((h, w, 3))
     s2 = np.zeros((h, w, 3))
+    bh, bw = h // 8, w // 8
+    b1 = np.zeros((bh, bw, 3))
+    b2 = np.zeros((bh, bw, 3))
     t0 = time.time()
     for k in range(passes):
         img = integrator.render(scene, sensor, seed=k, spp=pass_spp, develop=True)
@@ -755,6 +768,9 @@ def render_adjoint_reference(name, scene, spp, pass_spp, variant):
         xyz = a @ SRGB_TO_XYZ.T
         s1 += xyz
         s2 += xyz * xyz
+        block = xyz[: bh * 8, : bw * 8].reshape(bh, 8, bw, 8, 3).mean(axis=(1, 3))
+        b1 += block
+        b2 += block * block
         dr.sync_thread()
         if k == 0 or (k + 1) % 16 == 0 or k + 1 == passes:
             el = time.time() - t0
@@ -765,9 +781,14 @@ def render_adjoint_reference(name, scene, spp, pass_spp, variant):
     m1 = s1 / passes
     var_pass = (s2 - passes * m1 * m1) / (passes - 1)
     var_xyz = pass_spp * var_pass
+    bm = b1 / passes
+    block_var = 64 * pass_spp * (b2 - passes * bm * bm) / (passes - 1)
+    block_var_xyz = var_xyz.copy()
+    block_var_xyz[: bh * 8, : bw * 8] = np.repeat(np.repeat(block_var, 8, axis=0), 8, axis=1)
     rgb = m1 @ XYZ_TO_SRGB.T
     integrator = "scene's own (ptracer): independent passes, variance from their spread"
-    return write_reference(name, rgb, var_xyz, (w, h, spp, passes, pass_spp), variant, integrator, seconds)
+    counts = (w, h, spp, passes, pass_spp)
+    return write_reference(name, rgb, var_xyz, counts, variant, integrator, seconds, block_var_xyz)
 
 
 def main():

@@ -7,6 +7,10 @@
 //! recorded in refs.json. The files are in the repository, so unlike `mitsuba_references.rs`
 //! this test runs in a plain clone.
 //!
+//! A particle tracer's pixels are correlated (one light path splats into many), so its
+//! references carry the block test's variance apart ("block_var", from the spread of the
+//! passes' block means), without which its block z-scores come out ≈ 1.5× too wide.
+//!
 //! Seeds are fixed per scene (from its name), so the result is deterministic. A failure is
 //! a bias to find, not a tolerance to loosen. MONTELUX_SCENES=substring renders only the
 //! matching scenes (for development; the check that every scene has a reference still runs).
@@ -34,6 +38,9 @@ struct Entry {
     scene: String,
     file: String,
     var: String,
+    /// The variance image of the block test where one differs from `var` ("block_var":
+    /// particle-tracer references, whose pixels are correlated; make_references.py).
+    block_var: Option<String>,
     spp: f64,
     /// Total samples the test renders (spp = test_samples / pixels): "test_samples" when
     /// the entry has it, else DEFAULT_TEST_SAMPLES.
@@ -67,7 +74,8 @@ fn entries() -> Vec<Entry> {
         let test_samples = field(object, "test_samples")
             .map(|v| v.parse::<u64>().unwrap_or_else(|e| panic!("{}: test_samples: {e}", path.display())))
             .unwrap_or(DEFAULT_TEST_SAMPLES);
-        out.push(Entry { name: get("name"), scene: get("scene"), file: get("file"), var: get("var"), spp, test_samples });
+        let block_var = field(object, "block_var").map(str::to_string);
+        out.push(Entry { name: get("name"), scene: get("scene"), file: get("file"), var: get("var"), block_var, spp, test_samples });
     }
     out
 }
@@ -129,7 +137,8 @@ fn validation_scenes_match_mitsuba() {
         let (v, vw, vh) = rgb_of(&dir().join(&e.var));
         assert_eq!((rw, rh, vw, vh), (w, h, w, h), "{}: reference size differs from the scene's film", e.name);
         let pixel = ztest::per_pixel_test(&img, &r, &v, w, h, spp as f64).unwrap();
-        let block = ztest::block_test(&img, &r, &v, w, h, spp as f64, e.spp).unwrap();
+        let block_var = e.block_var.as_ref().map(|f| rgb_of(&dir().join(f)).0);
+        let block = ztest::block_test(&img, &r, block_var.as_ref().unwrap_or(&v), w, h, spp as f64, e.spp).unwrap();
         let ok = pixel.passed && block.passed;
         let row = format!(
             "{:8} {w}×{h} {spp} spp (ref {}), {seconds:.1} s ({:.2} Msamples/s): per-pixel pass {:.5} (max z {:.2}); block max |z| {:.2} at {:?}; ΔY {:+.4}%  {}",
