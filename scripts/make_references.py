@@ -688,11 +688,7 @@ def render_reference(name, spp, pass_spp, variant):
         a = np.array(bmp, dtype=np.float64).reshape(h, w, len(names))
         acc = a if acc is None else acc + a
         dr.sync_thread()
-        if k == 0 or (k + 1) % 16 == 0 or k + 1 == passes:
-            el = time.time() - t0
-            print(
-                f"  {name}: pass {k + 1}/{passes}, {el:.0f} s (eta {el / (k + 1) * (passes - k - 1):.0f} s)", flush=True
-            )
+        report_pass(name, k, passes, t0)
     seconds = time.time() - t0
     ch = {c: i for i, c in enumerate(names)}
     wsum = acc[..., ch["W"]]
@@ -709,6 +705,13 @@ def render_reference(name, spp, pass_spp, variant):
     )
     entry["rgb_vs_xyz_moment_rel"] = consistency
     return entry
+
+
+def report_pass(name, k, passes, t0):
+    """Progress after pass k (0-based) of `passes` begun at time t0: the first, every 16th, the last."""
+    if k == 0 or (k + 1) % 16 == 0 or k + 1 == passes:
+        el = time.time() - t0
+        print(f"  {name}: pass {k + 1}/{passes}, {el:.0f} s (eta {el / (k + 1) * (passes - k - 1):.0f} s)", flush=True)
 
 
 def write_reference(name, rgb, var_xyz, counts, variant, integrator, seconds, block_var_xyz=None):
@@ -772,11 +775,7 @@ def render_adjoint_reference(name, scene, spp, pass_spp, variant):
         b1 += block
         b2 += block * block
         dr.sync_thread()
-        if k == 0 or (k + 1) % 16 == 0 or k + 1 == passes:
-            el = time.time() - t0
-            print(
-                f"  {name}: pass {k + 1}/{passes}, {el:.0f} s (eta {el / (k + 1) * (passes - k - 1):.0f} s)", flush=True
-            )
+        report_pass(name, k, passes, t0)
     seconds = time.time() - t0
     m1 = s1 / passes
     var_pass = (s2 - passes * m1 * m1) / (passes - 1)

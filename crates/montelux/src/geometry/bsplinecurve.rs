@@ -677,18 +677,7 @@ mod tests {
         // many random curves: the accel agrees with testing every segment, hits are on the
         // surface and front-facing, and rays leaving a hit do not hit it again
         let mut rng = Pcg32::new(5, 9);
-        let mut points = Vec::new();
-        let mut curves = Vec::new();
-        for _ in 0..200 {
-            let first = points.len() as u32;
-            let mut p = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 4.0 - 2.0;
-            let n = 4 + (rng.next_u32() % 5);
-            for _ in 0..n {
-                points.push(p.extend(0.02 + 0.06 * rng.next_f32()));
-                p += Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 0.5 - 0.25;
-            }
-            curves.push((first, n));
-        }
+        let (points, curves) = crate::geometry::curve_segments::random_curves(&mut rng, 200, (4, 5), (0.02, 0.06), 0.25);
         let c = BSplineCurve::new(points, &curves).unwrap();
         let accel = Accel::build(vec![Shape::BSplineCurve(c.clone())]);
         let mut hits = 0;

@@ -70,3 +70,30 @@ pub(crate) fn curves_of(segments: &[u32], span: u32) -> Vec<(u32, u32)> {
     }
     curves
 }
+
+/// Random curves for the tests of both kinds: `count` curves of `min_points` + (a random
+/// number below `extra_points`) points, starting in [−2, 2]³, each point a random step of
+/// up to ±`step` per axis from the last, radius r₀ + Δr·ξ.
+#[cfg(test)]
+pub(crate) fn random_curves(
+    rng: &mut crate::mc::rng::Pcg32,
+    count: usize,
+    (min_points, extra_points): (u32, u32),
+    (r0, dr): (f32, f32),
+    step: f32,
+) -> (Vec<Vec4>, Vec<(u32, u32)>) {
+    use glam::Vec3;
+    let mut points = Vec::new();
+    let mut curves = Vec::new();
+    for _ in 0..count {
+        let first = points.len() as u32;
+        let mut p = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 4.0 - 2.0;
+        let n = min_points + (rng.next_u32() % extra_points);
+        for _ in 0..n {
+            points.push(p.extend(r0 + dr * rng.next_f32()));
+            p += Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * (2.0 * step) - step;
+        }
+        curves.push((first, n));
+    }
+    (points, curves)
+}

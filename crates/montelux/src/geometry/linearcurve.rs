@@ -425,18 +425,7 @@ mod tests {
         // axis point c(v) = r(v), normal ⟂ to the sphere there), and the accel agrees with
         // testing every segment
         let mut rng = Pcg32::new(3, 8);
-        let mut points = Vec::new();
-        let mut curves = Vec::new();
-        for _ in 0..300 {
-            let first = points.len() as u32;
-            let mut p = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 4.0 - 2.0;
-            let n = 2 + (rng.next_u32() % 6);
-            for _ in 0..n {
-                points.push(p.extend(0.01 + 0.05 * rng.next_f32()));
-                p += Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 0.4 - 0.2;
-            }
-            curves.push((first, n));
-        }
+        let (points, curves) = crate::geometry::curve_segments::random_curves(&mut rng, 300, (2, 6), (0.01, 0.05), 0.2);
         let c = LinearCurve::new(points, &curves).unwrap();
         let accel = Accel::build(vec![Shape::LinearCurve(c.clone())]);
         let mut hits = 0;
