@@ -102,6 +102,37 @@ struct MeshAccel {
     tris: Vec<Tri4>,
 }
 
+/// A scene's only triangle BVH (`Accel::sole_mesh`): its wide nodes, whose leaf children
+/// name groups of `tris`, and the (shape, triangle) of each triangle slot (4·group + lane).
+pub(crate) struct SoleMesh<'a> {
+    pub bvh: &'a Bvh8,
+    pub tris: &'a [Tri4],
+    ids: SoleIds<'a>,
+}
+
+enum SoleIds<'a> {
+    /// The merged small meshes: (shape, triangle) per slot.
+    Merged(&'a [(u32, u32)]),
+    /// Shape 0's own BVH: the triangle per slot.
+    Mesh(&'a [u32]),
+}
+
+impl SoleMesh<'_> {
+    /// (shape, triangle in its mesh) of triangle slot `slot`.
+    #[inline(always)]
+    pub fn id(&self, slot: usize) -> (u32, u32) {
+        match self.ids {
+            SoleIds::Merged(ids) => ids[slot],
+            SoleIds::Mesh(order) => (0, order[slot]),
+        }
+    }
+    /// The vertices of triangle slot `slot`.
+    #[inline(always)]
+    pub fn triangle(&self, slot: usize) -> [Vec3; 3] {
+        self.tris[slot / LANES].triangle(slot % LANES)
+    }
+}
+
 /// Statistics of the built structure (top level and all mesh levels together).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct BvhStats {
@@ -513,6 +544,20 @@ impl Accel {
         stats.wide_nodes += top.nodes.len();
         stats.build_seconds = start.elapsed().as_secs_f64();
         Accel { shapes, meshes, merged, groups, instances, top, stats }
+    }
+
+    /// The scene's one triangle BVH, where every shape is a triangle mesh in it (the merged
+    /// small meshes, or a single large mesh) and there are no instances: what a packet of
+    /// rays can walk as a whole (render/lanes/traverse.rs). None otherwise.
+    pub(crate) fn sole_mesh(&self) -> Option<SoleMesh<'_>> {
+        if !self.instances.is_empty() || self.shapes.is_empty() || self.shapes.iter().any(|s| !matches!(s, Shape::Mesh(_))) {
+            return None;
+        }
+        match (&self.merged, self.meshes.as_slice()) {
+            (Some(m), meshes) if meshes.iter().all(Option::is_none) => Some(SoleMesh { bvh: &m.mesh.bvh, tris: &m.mesh.tris, ids: SoleIds::Merged(&m.ids) }),
+            (None, [Some(m)]) => Some(SoleMesh { bvh: &m.bvh, tris: &m.tris, ids: SoleIds::Mesh(&m.bvh.order) }),
+            _ => None,
+        }
     }
 
     /// The instances (in the order given to `build_instanced`).

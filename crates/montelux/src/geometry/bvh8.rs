@@ -44,11 +44,11 @@ const W: usize = 8;
 #[derive(Clone, Copy, Debug)]
 #[repr(C, align(64))]
 pub(crate) struct Node8 {
-    planes: [[f32; W]; 6],
+    pub(crate) planes: [[f32; W]; 6],
     /// Interior child: node index. Leaf child: first primitive (leaf order).
-    child: [u32; W],
+    pub(crate) child: [u32; W],
     /// 0: interior child (or an unused slot); > 0: leaf with this many primitives.
-    count: [u32; W],
+    pub(crate) count: [u32; W],
 }
 
 const _: () = assert!(std::mem::size_of::<Node8>() == 256);
@@ -218,7 +218,7 @@ fn detect_avx2() -> bool {
 
 /// Entries of the traversal stack: the binary build bounds the depth below 80, and each
 /// wide node leaves at most 7 behind.
-const STACK: usize = 576;
+pub(crate) const STACK: usize = 576;
 
 /// The collapsed hierarchy: wide nodes, `order[k]` = id of the k-th primitive in leaf
 /// order (the binary hierarchy's), and the root box.

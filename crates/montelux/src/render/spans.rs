@@ -188,7 +188,8 @@ pub(super) fn render_span(
                 window.reset([tile.x0, tile.y0, tile.width, tile.height], pad, width, height);
                 let drawn = match lane_scene {
                     Some(scene) => {
-                        let run = lanes::path::TileRun { world, scene, seed, film_width: width, splat: splat.as_ref() };
+                        let mesh = (scene.rays == lanes::scene::RayQueries::Packet).then(|| world.accel.sole_mesh()).flatten();
+                        let run = lanes::path::TileRun { world, scene, seed, film_width: width, splat: splat.as_ref(), mesh };
                         lanes::render_tile(&run, tile, window, from, until)
                     }
                     None => render_tile(world, method, sampler_type, seed, splat.as_ref(), tile, window, from, until, adaptive, &rows),

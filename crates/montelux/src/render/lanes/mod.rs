@@ -12,7 +12,8 @@
 //! | rng.rs | eight PCG32 streams, seeded per (seed, pixel, sample) |
 //! | scene.rs | the flat tables gathered from, and the class check |
 //! | rays.rs | closest-hit and occlusion queries of a packet, lane by lane (the BVH) |
-//! | packet.rs | the same queries for small scenes, eight rays per triangle test |
+//! | traverse.rs | the same queries, the packet walking the BVH together |
+//! | packet.rs | the packet's triangle test; the same queries by every triangle |
 //! | surface.rs | the surface at a packet's hits, on lanes |
 //! | path.rs | the lane path loop with path regeneration |
 //! | film.rs | a finished sample into the tile's window |
@@ -37,6 +38,7 @@ mod rng;
 pub mod scene;
 pub mod simd;
 mod surface;
+mod traverse;
 
 use std::sync::atomic::{AtomicU64, Ordering};
 

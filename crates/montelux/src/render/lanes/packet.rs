@@ -40,14 +40,18 @@ pub struct PacketScene {
     has_uvs: Vec<bool>,
 }
 
-/// A packet's rays prepared for the watertight test: origin and shear by lane, and the
-/// permutation as masks (k == 0, k == 1; else 2) of each of kx, ky, kz.
-struct Prepared {
-    o: V3,
+/// A packet's rays prepared for the watertight test (origin and shear by lane, the
+/// permutation as masks (k == 0, k == 1; else 2) of each of kx, ky, kz) and for the slab
+/// test of the BVH's boxes (traverse.rs: 1/d, the far planes' 1/d·(1 + 2γ₄), d < 0 by axis).
+pub(super) struct Prepared {
+    pub o: V3,
     shear: V3,
     k_is0: [M8; 3],
     k_is1: [M8; 3],
-    valid: M8,
+    pub inv: V3,
+    pub inv_far: V3,
+    pub neg: [M8; 3],
+    pub valid: M8,
 }
 
 /// Component k_lane of v for each lane.
@@ -62,11 +66,13 @@ fn pick_lanes(v: V3, is0: M8, is1: M8) -> F8 {
 }
 
 impl Prepared {
+    /// The rays of `m` (`valid`: those of them that are valid rays, `Ray::is_valid`).
     #[inline(always)]
-    fn new(rays: &Rays, m: M8) -> Prepared {
+    pub fn new(rays: &Rays, m: M8) -> Prepared {
         let mut k_is0 = [M8::NONE; 3];
         let mut k_is1 = [M8::NONE; 3];
-        let mut shear = V3::ZERO;
+        let mut neg = [M8::NONE; 3];
+        let (mut shear, mut inv) = (V3::ZERO, V3::ZERO);
         let mut valid = M8::NONE;
         let mut bits = m.bits();
         while bits != 0 {
@@ -80,11 +86,16 @@ impl Prepared {
             for a in 0..3 {
                 k_is0[a].set(i, r.k[a] == 0);
                 k_is1[a].set(i, r.k[a] == 1);
+                neg[a].set(i, r.neg[a]);
             }
             shear.set_lane(i, r.shear);
+            inv.set_lane(i, r.inv.into());
             valid.set(i, true);
         }
-        Prepared { o: rays.o, shear, k_is0, k_is1, valid }
+        // bvh8's Walk::new: the far planes' margin 1 + 2γ₄ covers the rounding of inv·scale
+        let c = F8::splat(1.0 + 2.0 * gamma(4));
+        let inv_far = V3 { x: inv.x * c, y: inv.y * c, z: inv.z * c };
+        Prepared { o: rays.o, shear, k_is0, k_is1, inv, inv_far, neg, valid }
     }
 
     /// The lane's `PreparedRay` (for the one-triangle fallback).
@@ -100,17 +111,69 @@ fn relative(r: &Prepared, o: &[F8; 3], v: Vec3) -> (F8, F8, F8) {
 }
 
 /// What the test of one triangle against the packet found.
-struct Lanes {
-    hit: M8,
+pub(super) struct Lanes {
+    pub hit: M8,
     /// Lanes to redo with the one-triangle test.
-    redo: M8,
+    pub redo: M8,
     t: F8,
     b1: F8,
     b2: F8,
 }
 
+/// Each lane's nearest hit so far: t (the lane's t_max), the triangle's id (−1: none) and
+/// barycentrics.
+pub(super) struct Closest {
+    pub t_max: F8,
+    pub best: I8,
+    pub b1: F8,
+    pub b2: F8,
+}
+
+impl Closest {
+    #[inline(always)]
+    pub fn new(t_max: F8) -> Closest {
+        Closest { t_max, best: I8::splat(-1), b1: F8::ZERO, b2: F8::ZERO }
+    }
+
+    /// Test triangle `tri` (id `id`) against the rays of `m`, keeping each lane's nearest.
+    #[inline(always)]
+    pub fn triangle(&mut self, r: &Prepared, rays: &Rays, tri: &[Vec3; 3], id: i32, m: M8) {
+        let l = test(r, tri, self.t_max, m);
+        if l.hit.any() {
+            self.t_max = F8::select(l.hit, l.t, self.t_max);
+            self.best = I8::select(l.hit, I8::splat(id), self.best);
+            self.b1 = F8::select(l.hit, l.b1, self.b1);
+            self.b2 = F8::select(l.hit, l.b2, self.b2);
+        }
+        let mut redo = l.redo.bits();
+        while redo != 0 {
+            let i = redo.trailing_zeros() as usize;
+            redo &= redo - 1;
+            if let Some(h) = intersect_triangle(&r.lane(rays, i), tri[0], tri[1], tri[2], self.t_max.0[i]) {
+                (self.t_max.0[i], self.best.0[i], self.b1.0[i], self.b2.0[i]) = (h.t, id, h.b1, h.b2);
+            }
+        }
+    }
+}
+
+/// The lanes of `open` that triangle `tri` blocks (t ∈ (0, t_max)).
 #[inline(always)]
-fn test(r: &Prepared, tri: &[Vec3; 3], t_max: F8, m: M8) -> Lanes {
+pub(super) fn blocks(r: &Prepared, rays: &Rays, tri: &[Vec3; 3], open: M8) -> M8 {
+    let l = test(r, tri, rays.t_max, open);
+    let mut blocked = l.hit;
+    let mut redo = l.redo.bits();
+    while redo != 0 {
+        let i = redo.trailing_zeros() as usize;
+        redo &= redo - 1;
+        if intersect_triangle(&r.lane(rays, i), tri[0], tri[1], tri[2], rays.t_max.0[i]).is_some() {
+            blocked.set(i, true);
+        }
+    }
+    blocked
+}
+
+#[inline(always)]
+pub(super) fn test(r: &Prepared, tri: &[Vec3; 3], t_max: F8, m: M8) -> Lanes {
     let o = [pick_lanes(r.o, r.k_is0[0], r.k_is1[0]), pick_lanes(r.o, r.k_is0[1], r.k_is1[1]), pick_lanes(r.o, r.k_is0[2], r.k_is1[2])];
     let (a_x, a_y, az) = relative(r, &o, tri[0]);
     let (b_x, b_y, bz) = relative(r, &o, tri[1]);
@@ -187,27 +250,11 @@ impl PacketScene {
     pub fn closest_hits(&self, rays: &Rays, m: M8) -> Hits {
         let r = Prepared::new(rays, m);
         let m = m & r.valid;
-        let mut t_max = rays.t_max;
-        let mut best = I8::splat(-1);
-        let (mut b1, mut b2) = (F8::ZERO, F8::ZERO);
+        let mut closest = Closest::new(rays.t_max);
         for (k, tri) in self.vertices.iter().enumerate() {
-            let l = test(&r, tri, t_max, m);
-            if l.hit.any() {
-                t_max = F8::select(l.hit, l.t, t_max);
-                best = I8::select(l.hit, I8::splat(k as i32), best);
-                b1 = F8::select(l.hit, l.b1, b1);
-                b2 = F8::select(l.hit, l.b2, b2);
-            }
-            let mut redo = l.redo.bits();
-            while redo != 0 {
-                let i = redo.trailing_zeros() as usize;
-                redo &= redo - 1;
-                if let Some(h) = intersect_triangle(&r.lane(rays, i), tri[0], tri[1], tri[2], t_max.0[i]) {
-                    (t_max.0[i], best.0[i], b1.0[i], b2.0[i]) = (h.t, k as i32, h.b1, h.b2);
-                }
-            }
+            closest.triangle(&r, rays, tri, k as i32, m);
         }
-        self.surfaces(best, b1, b2)
+        self.surfaces(closest.best, closest.b1, closest.b2)
     }
 
     /// The surface at each lane's hit on triangle `best` (−1: none) at (b₁, b₂).
@@ -226,21 +273,11 @@ impl PacketScene {
     pub fn occluded(&self, rays: &Rays, m: M8) -> M8 {
         let r = Prepared::new(rays, m);
         let mut open = m & r.valid;
-        let t_max = rays.t_max;
         for tri in &self.vertices {
             if !open.any() {
                 break;
             }
-            let l = test(&r, tri, t_max, open);
-            open = open.and_not(l.hit);
-            let mut redo = l.redo.bits();
-            while redo != 0 {
-                let i = redo.trailing_zeros() as usize;
-                redo &= redo - 1;
-                if intersect_triangle(&r.lane(rays, i), tri[0], tri[1], tri[2], t_max.0[i]).is_some() {
-                    open.set(i, false);
-                }
-            }
+            open = open.and_not(blocks(&r, rays, tri, open));
         }
         (m & r.valid).and_not(open)
     }

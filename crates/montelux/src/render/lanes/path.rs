@@ -30,7 +30,10 @@ use super::rays::{closest_hits, occluded, Rays};
 use super::rng::Pcg8;
 use super::scene::LaneScene;
 use super::simd::{F8, I8, LANES, M8, V3};
+use super::surface::Hits;
+use super::traverse;
 use super::Occupancy;
+use crate::geometry::accel::SoleMesh;
 use crate::geometry::hit::SHADOW_EPSILON;
 use crate::render::film::Tile;
 use crate::render::splat::Splat;
@@ -44,6 +47,9 @@ pub struct TileRun<'a> {
     pub seed: u64,
     pub film_width: u32,
     pub splat: Option<&'a Splat>,
+    /// The scene's one triangle BVH where its packets walk it together
+    /// (`RayQueries::Packet`), else None.
+    pub(crate) mesh: Option<SoleMesh<'a>>,
 }
 
 /// The state of eight paths, by column.
@@ -61,6 +67,28 @@ struct Paths {
     prev_p: V3,
     prev_pdf: F8,
     prev_delta: M8,
+}
+
+/// The closest hits of the rays of `m`, by the scene's ray queries (scene.rs
+/// `RayQueries`). (A function, not a closure: a closure is compiled apart from the AVX2
+/// copy of the kernel, without its target features.)
+#[inline(always)]
+fn trace(run: &TileRun, rays: &Rays, m: M8) -> Hits {
+    match (&run.mesh, &run.scene.brute) {
+        (_, Some(brute)) => brute.closest_hits(rays, m),
+        (Some(mesh), _) => traverse::closest_hits(&run.world.accel, mesh, rays, m),
+        _ => closest_hits(&run.world.accel, rays, m),
+    }
+}
+
+/// Which rays of `m` are blocked (as `trace`).
+#[inline(always)]
+fn blocked(run: &TileRun, rays: &Rays, m: M8) -> M8 {
+    match (&run.mesh, &run.scene.brute) {
+        (_, Some(brute)) => brute.occluded(rays, m),
+        (Some(mesh), _) => traverse::occluded(mesh, rays, m),
+        _ => occluded(&run.world.accel, rays, m),
+    }
 }
 
 /// pa² / (pa² + pb²), 1 where pa² is infinite, 0 where both vanish (`Heuristic::Power`).
@@ -203,11 +231,7 @@ impl Paths {
     fn step(&mut self, run: &TileRun) -> M8 {
         let (world, scene) = (run.world, run.scene);
         let live = self.live;
-        let trace = |rays: &Rays| match &scene.packet {
-            Some(packet) => packet.closest_hits(rays, live),
-            None => closest_hits(&world.accel, rays, live),
-        };
-        let mut hits = trace(&self.ray);
+        let mut hits = trace(run, &self.ray, live);
         if scene.hide_emitters {
             // camera rays pass through the area emitters they meet (path.rs, Mitsuba's
             // skip_area_emitters): those lanes go on from behind the emitter
@@ -224,7 +248,7 @@ impl Paths {
                 }
                 let past = offset_origin(hits.p, hits.p_error, hits.n_geo, self.ray.d);
                 self.ray.o = V3::select(skip, past, self.ray.o);
-                hits = trace(&self.ray);
+                hits = trace(run, &self.ray, live);
             }
         }
         let at = hits.hit;
@@ -325,10 +349,7 @@ impl Paths {
         ok = ok & wi.z.gt(F8::ZERO) & wo.z.gt(F8::ZERO) & f.any_nonzero();
         let origin = offset_origin(p, hits.p_error, n_geo, y - p);
         let shadow = Rays { o: origin, d: y - origin, t_max: F8::splat(1.0 - SHADOW_EPSILON) };
-        let blocked = match &scene.packet {
-            Some(packet) => packet.occluded(&shadow, ok),
-            None => occluded(&world.accel, &shadow, ok),
-        };
+        let blocked = blocked(run, &shadow, ok);
         ok = ok.and_not(blocked);
         let p_light = pdf * pmf;
         let contribution = self.throughput.mul_each(f.mul_each(le).scale(power_heuristic(p_light, p_bsdf) / p_light));

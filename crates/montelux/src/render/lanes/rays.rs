@@ -100,11 +100,21 @@ pub fn closest_hits(accel: &Accel, rays: &Rays, m: M8) -> Hits {
         let Some(Shape::Mesh(mesh)) = accel.shapes().get(shape as usize) else { continue };
         let m = mesh.mesh();
         let idx = m.indices[prim as usize].map(|v| v as usize);
-        let normals = m.normals.as_ref().map(|n| idx.map(|v| n[v]));
-        let uvs = m.uvs.as_ref().map(|u| idx.map(|v| u[v]));
-        corners.set_lane(i, shape, &idx.map(|v| m.positions[v]), normals.as_ref(), uvs.as_ref());
+        set_corners(&mut corners, i, accel, shape, prim, &idx.map(|v| m.positions[v]));
     }
     corners.surface(nearest.b1, nearest.b2)
+}
+
+/// Lane i hit triangle `prim` of mesh `shape`, with these vertices: its corners, with the
+/// mesh's vertex normals and uvs where it has them (an analytic shape's hit: a miss).
+#[inline(always)]
+pub(super) fn set_corners(corners: &mut Corners, i: usize, accel: &Accel, shape: u32, prim: u32, positions: &[glam::Vec3; 3]) {
+    let Some(Shape::Mesh(mesh)) = accel.shapes().get(shape as usize) else { return };
+    let m = mesh.mesh();
+    let idx = m.indices[prim as usize].map(|v| v as usize);
+    let normals = m.normals.as_ref().map(|n| idx.map(|v| n[v]));
+    let uvs = m.uvs.as_ref().map(|u| idx.map(|v| u[v]));
+    corners.set_lane(i, shape, positions, normals.as_ref(), uvs.as_ref());
 }
 
 /// Which lanes of `m` are blocked.

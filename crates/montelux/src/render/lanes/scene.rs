@@ -69,11 +69,28 @@ pub struct LaneScene {
     pub max_depth: i32,
     pub rr_depth: i32,
     pub hide_emitters: bool,
-    /// The packet ray queries of small scenes (packet.rs), taken with the environment
-    /// variable MONTELUX_LANES_RAYS=packet; None (the default): the per-lane BVH queries
-    /// (rays.rs), which measured as fast on the Cornell box and serve any scene.
-    pub packet: Option<PacketScene>,
+    /// How the packets' rays are traced.
+    pub rays: RayQueries,
+    /// The triangle table of `RayQueries::Brute`.
+    pub brute: Option<PacketScene>,
 }
+
+/// How a packet's rays are traced: `Packet` (traverse.rs: the packet walks the BVH
+/// together), the default where the scene is one triangle BVH (`Accel::sole_mesh`) with
+/// at most `PACKET_MAX_TRIANGLES` triangles; else `Lane` (rays.rs: the one-ray BVH kernel
+/// per lane). `Brute` (packet.rs: every triangle against the packet) only on request.
+/// The environment variable MONTELUX_LANES_RAYS = lane | packet | brute asks for one
+/// (where the scene allows it), to compare them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RayQueries {
+    Lane,
+    Packet,
+    Brute,
+}
+
+/// Above this many triangles incoherent packets part too early for the packet walk to
+/// pay (benches/RESULTS-lanes-spike.md).
+pub const PACKET_MAX_TRIANGLES: usize = 1 << 16;
 
 fn outside(what: &str) -> RenderError {
     RenderError::Unsupported(format!("the experimental lane kernel (kernel = lanes) renders only the Cornell-box class of scenes (path integrator, independent sampler, diffuse materials with constant reflectance, triangle-mesh area lights with constant radiance); this render has {what}: use the scalar kernel"))
@@ -140,6 +157,16 @@ impl LaneScene {
             lights.push(LaneLight { radiance, inv_area, flip: a.flip, first, choice });
         }
         let light_pmf = (0..world.lights.len()).map(|i| world.light_pmf(i as u32)).collect();
+        let asked = std::env::var("MONTELUX_LANES_RAYS").ok();
+        let sole = world.accel.sole_mesh().map(|m| m.bvh.order.len());
+        let brute = if asked.as_deref() == Some("brute") { PacketScene::new(world.geometry()) } else { None };
+        let rays = match (asked.as_deref(), sole) {
+            (Some("lane"), _) | (_, None) => RayQueries::Lane,
+            _ if brute.is_some() => RayQueries::Brute,
+            (Some("packet"), Some(_)) => RayQueries::Packet,
+            (_, Some(slots)) if slots <= PACKET_MAX_TRIANGLES => RayQueries::Packet,
+            _ => RayQueries::Lane,
+        };
         Ok(LaneScene {
             reflectance,
             shape_material: world.shapes.iter().map(|s| s.front).collect(),
@@ -151,7 +178,8 @@ impl LaneScene {
             max_depth,
             rr_depth,
             hide_emitters,
-            packet: if std::env::var("MONTELUX_LANES_RAYS").is_ok_and(|v| v == "packet") { PacketScene::new(world.geometry()) } else { None },
+            rays,
+            brute,
         })
     }
 

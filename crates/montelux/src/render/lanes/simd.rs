@@ -110,6 +110,16 @@ impl F8 {
     pub fn select(m: M8, a: F8, b: F8) -> F8 {
         F8(lanewise!(m, i => if m.0[i] < 0 { a.0[i] } else { b.0[i] }))
     }
+    /// The least lane of those in `m` (+∞ where `m` is empty).
+    #[inline(always)]
+    pub fn min_over(self, m: M8) -> f32 {
+        let v = F8::select(m, self, F8::splat(f32::INFINITY));
+        let mut least = v.0[0];
+        for i in 1..LANES {
+            least = if v.0[i] < least { v.0[i] } else { least };
+        }
+        least
+    }
     /// 1.0 with the sign of each lane (±0 gives ±1), as `1.0f32.copysign(x)`.
     #[inline(always)]
     pub fn sign_of(self) -> F8 {
@@ -167,6 +177,11 @@ impl M8 {
             b |= ((self.0[i] < 0) as u32) << i;
         }
         b
+    }
+    /// The mask with lane i set iff bit i of `bits` is.
+    #[inline(always)]
+    pub fn from_bits(bits: u32) -> M8 {
+        M8(lanewise!(bits, i => -(((bits >> i) & 1) as i32)))
     }
     #[inline(always)]
     pub fn any(self) -> bool {
