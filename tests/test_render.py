@@ -86,6 +86,21 @@ def test_sampler_choice(box, small):
     assert abs(sobol.image.mean() / small.image.mean() - 1) < 0.1
 
 
+def test_kernel_choice(box, small):
+    # auto (the default) takes the lane kernel where the render is in its class
+    assert small.kernel == "lanes"
+    scalar = ml.render(box, spp=8, seed=3, kernel="scalar")
+    assert scalar.kernel == "scalar"
+    # the same estimator from the same random numbers: the same image to rounding
+    np.testing.assert_allclose(scalar.image, small.image, rtol=1e-4, atol=1e-6)
+    np.testing.assert_array_equal(ml.render(box, spp=8, seed=3, kernel="lanes", threads=1).image, small.image)
+    assert ml.render(box, spp=2, integrator="direct").kernel == "scalar"
+    with pytest.raises(ValueError, match="lane kernel.*integrator direct"):
+        ml.render(box, spp=2, integrator="direct", kernel="lanes")
+    with pytest.raises(ValueError, match="`kernel` must be"):
+        ml.render(box, spp=2, kernel="simd")
+
+
 def test_integrators_and_strategies(box):
     d = ml.render(box, spp=4, integrator="direct")
     assert d.method == "direct (mis)"

@@ -33,6 +33,7 @@ def render(
     resume: str | os.PathLike[str] | None = None,
     client: Any = None,
     denoise: bool = False,
+    kernel: str = "auto",
 ) -> _core.Render:
     options: dict[str, Any] = dict(
         integrator=integrator,
@@ -50,6 +51,7 @@ def render(
         error_bars=error_bars,
         callback=callback,
         resume=resume,
+        kernel=kernel,
     )
     if denoise:
         from .denoising import available

@@ -17,6 +17,7 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use montelux::image::{check_output, write_images_with, WriteOptions};
 use montelux::mc::estimate::fmt_sig;
 use montelux::render::film::Reconstruction;
+use montelux::render::lanes::Kernel;
 use montelux::render::record::RenderRecord;
 use montelux::render::render_loop::render_with;
 use montelux::render::{IntegratorKind, Method, MethodChoice, Progress, RenderRequest, SamplerType, StopReason, Strategy, World, UNBOUNDED_SPP};
@@ -80,6 +81,13 @@ pub struct RenderArgs {
     /// (filter importance sampling: every pixel a plain mean of its own samples).
     #[arg(long, value_name = "R", value_parser = parse_reconstruction)]
     reconstruction: Option<Reconstruction>,
+    /// Which kernel runs the camera samples: auto (default: lanes where the render is in
+    /// its class, else scalar), lanes (eight paths per instruction; for the path
+    /// integrator with the independent sampler on triangle meshes with diffuse materials of
+    /// constant reflectance and area lights of constant radiance, refused elsewhere) or
+    /// scalar (one path at a time, every feature). Both give the same image to rounding.
+    #[arg(long, value_name = "K", value_parser = parse_kernel)]
+    kernel: Option<Kernel>,
     /// Keep only each pixel's mean, not what its standard error needs (the film's 32 bytes
     /// a pixel instead of 64): the EXR then holds R G B only.
     #[arg(long)]
@@ -133,6 +141,10 @@ fn parse_strategy(s: &str) -> Result<Strategy, String> {
 
 fn parse_reconstruction(s: &str) -> Result<Reconstruction, String> {
     Reconstruction::from_name(s.trim()).ok_or_else(|| format!("expected splat or sampled, got \"{s}\""))
+}
+
+fn parse_kernel(s: &str) -> Result<Kernel, String> {
+    Kernel::from_name(s.trim()).ok_or_else(|| format!("expected auto, scalar or lanes, got \"{s}\""))
 }
 
 fn parse_sampler(s: &str) -> Result<SamplerType, String> {
@@ -247,6 +259,7 @@ fn request(a: &RenderArgs) -> RenderRequest {
         reconstruction: a.reconstruction.or(a.denoise.then_some(Reconstruction::Sampled)),
         without_error_bars: a.no_error_bars,
         features: a.denoise,
+        kernel: a.kernel,
     }
 }
 
@@ -413,7 +426,7 @@ pub fn run(a: &RenderArgs) -> Result<()> {
         (Some(c), Some(e)) => format!(", {} of pixels within ±{}", fmt_percent(c), fmt_percent(e)),
         _ => String::new(),
     };
-    let (width, height, min_spp, rate) = (film.width, film.height, film.min_spp(), out.samples_per_second());
+    let (width, height, min_spp, rate, kernel) = (film.width, film.height, film.min_spp(), out.samples_per_second(), out.kernel.name());
     let image = out.to_image(!a.no_error_bars).context("the rendered image")?;
     // what a later --resume or `montelux merge` needs (record.rs), for a render of one film
     let attributes = if out.channels.is_radiance_only() { RenderRecord::new(fingerprint, &world, &options, out.film, 0).attributes() } else { Vec::new() };
@@ -432,7 +445,7 @@ pub fn run(a: &RenderArgs) -> Result<()> {
         }
     }
     outln!(
-        "wrote {}, {} — {}×{}, {} spp (min {}), {}, {} Msamples/s, {}{}, {}",
+        "wrote {}, {} — {}×{}, {} spp (min {}), {}, {} Msamples/s ({} kernel), {}{}, {}",
         exr_path.display(),
         png_path.display(),
         width,
@@ -441,6 +454,7 @@ pub fn run(a: &RenderArgs) -> Result<()> {
         min_spp,
         fmt_duration(out.seconds),
         fmt_sig(rate / 1e6, 3),
+        kernel,
         error,
         converged,
         out.stop.describe()

@@ -15,6 +15,7 @@ use montelux::image::{self as img, WriteOptions};
 use montelux::mc::estimate::fmt_sig;
 use montelux::render::bands::{render_band, BandRunner};
 use montelux::render::film::Reconstruction;
+use montelux::render::lanes::Kernel;
 use montelux::render::record::{record_attributes, settings as record_settings, RenderRecord, SampleRange};
 use montelux::render::render_loop::render_with;
 use montelux::render::{Progress, RenderOutput, RenderRequest, SamplerType, StopReason};
@@ -320,6 +321,12 @@ impl PyRender {
     fn method(&self) -> String {
         self.method.clone()
     }
+    /// The kernel that ran the camera samples: ``"lanes"`` (eight paths per instruction) or
+    /// ``"scalar"`` (one path at a time); see ``render``'s ``kernel``.
+    #[getter]
+    fn kernel(&self) -> &'static str {
+        self.out.kernel.name()
+    }
 
     /// Write the render to an image file, atomically, in the format of its extension.
     ///
@@ -477,6 +484,15 @@ impl PyRender {
 ///     ``stderr`` stays right; a sum over pixels has more variance than the sum of
 ///     theirs). ``"sampled"``: filter importance sampling, every pixel a plain mean of its
 ///     own samples, independent of its neighbours.
+/// kernel : {"auto", "scalar", "lanes"}, default "auto"
+///     Which kernel runs the camera samples. ``"lanes"``: eight paths per instruction
+///     (AVX2; portable SIMD elsewhere), for the class of scenes it covers so far (the
+///     ``path`` integrator, the independent sampler, no adaptive sampling, a pinhole camera,
+///     triangle meshes with one-sided diffuse materials of constant reflectance, area
+///     lights of constant radiance) and refused outside it; ``"scalar"``: one path at a
+///     time, every feature, the readable reference. ``"auto"``: ``"lanes"`` where the render
+///     is in its class, else ``"scalar"``. The two compute the same estimator from the same
+///     random numbers (images equal to float rounding); ``Render.kernel`` says which ran.
 /// time_limit : float, optional
 ///     A budget in seconds (> 0): without ``spp`` the render runs until it is spent, with
 ///     ``spp`` it stops at whichever comes first. The last pass is sized to end at the
@@ -564,7 +580,7 @@ impl PyRender {
 /// >>> r.method, r.stop_reason in ("target_error_reached", "max_spp_reached")
 /// ('direct (light)', True)
 #[pyfunction]
-#[pyo3(signature = (scene=None, spp=None, *, integrator=None, strategy=None, max_depth=None, rr_depth=None, seed=None, sampler=None, threads=None, target_error=None, target_fraction=None, max_spp=None, adaptive=false, reconstruction="splat", time_limit=None, error_bars=true, callback=None, resume=None, features=false, _runner=None))]
+#[pyo3(signature = (scene=None, spp=None, *, integrator=None, strategy=None, max_depth=None, rr_depth=None, seed=None, sampler=None, threads=None, target_error=None, target_fraction=None, max_spp=None, adaptive=false, reconstruction="splat", time_limit=None, error_bars=true, callback=None, resume=None, features=false, kernel="auto", _runner=None))]
 #[allow(clippy::too_many_arguments)]
 fn render(
     py: Python<'_>,
@@ -587,6 +603,7 @@ fn render(
     callback: Option<Bound<'_, PyAny>>,
     resume: Option<PathBuf>,
     features: bool,
+    kernel: &str,
     _runner: Option<Bound<'_, PyAny>>,
 ) -> PyResult<PyRender> {
     // cheap checks first, before any scene work
@@ -597,6 +614,7 @@ fn render(
     let reconstruction = Reconstruction::from_name(reconstruction)
         .ok_or_else(|| value_error(format!("`reconstruction` must be \"splat\" or \"sampled\", got {reconstruction:?}")))?;
     let sampler = sampler.map(|s| s.parse::<SamplerType>().map_err(|e| value_error(format!("`sampler`: {e}")))).transpose()?;
+    let kernel = Kernel::from_name(kernel).ok_or_else(|| value_error(format!("`kernel` must be \"auto\", \"scalar\" or \"lanes\", got {kernel:?}")))?;
     let choice = method_choice(integrator, strategy, max_depth, rr_depth)?;
     if let Some(cb) = &callback {
         if !cb.is_callable() {
@@ -621,6 +639,7 @@ fn render(
         reconstruction: Some(reconstruction),
         without_error_bars: !error_bars,
         features,
+        kernel: Some(kernel),
     };
     let mut request = request;
     if let (Some(r), None) = (&record, request.seed) {
@@ -786,6 +805,7 @@ fn merge(py: Python<'_>, paths: Vec<PathBuf>, output: Option<PathBuf>) -> PyResu
         method: montelux::render::Method::Depth,
         films: Vec::new(),
         channels: Default::default(),
+        kernel: montelux::render::lanes::Kernel::Scalar,
     };
     let mut r = PyRender::new(py, out)?.with_record(Some(record));
     r.method = format!("merged from {} renders", paths.len());

@@ -137,3 +137,52 @@ fn render_lanes_kernel_refuses_scenes_outside_its_class() {
     options.sampler = montelux::render::SamplerType::Sobol;
     assert!(render(&world, &options, &mut |_| true).is_err());
 }
+
+/// `Kernel::Auto` (the default) runs the lane kernel where the render is in its class and
+/// the scalar one elsewhere (a sphere, the direct integrator, the Sobol sampler, another
+/// material), and says which ran; `Kernel::Lanes` refuses those, naming what is outside.
+#[test]
+fn render_auto_kernel_takes_lanes_where_the_render_is_in_their_class() {
+    use montelux::render::{RenderRequest, SamplerType};
+    use montelux::scene::load_string;
+    let scene = |extra: &str, bsdf: &str| {
+        let xml = format!(
+            r#"<scene version="3.0.0"><integrator type="path"/>
+            <sensor type="perspective"><float name="fov" value="40"/>
+              <transform name="to_world"><lookat origin="0, 0, -4" target="0, 0, 0" up="0, 1, 0"/></transform>
+              <sampler type="independent"><integer name="sample_count" value="2"/></sampler>
+              <film type="hdrfilm"><integer name="width" value="16"/><integer name="height" value="12"/></film></sensor>
+            <bsdf type="{bsdf}" id="m"/>
+            <shape type="rectangle"><ref id="m"/></shape>
+            <shape type="rectangle"><transform name="to_world"><translate value="0, 0, -3"/></transform>
+              <emitter type="area"><rgb name="radiance" value="2"/></emitter></shape>{extra}</scene>"#
+        );
+        World::new(&load_string(&xml, std::path::Path::new("."), &[]).unwrap_or_else(|e| panic!("{e}"))).unwrap_or_else(|e| panic!("{e}"))
+    };
+    let run = |world: &World, request: RenderRequest| {
+        let o = request.resolve(world).unwrap_or_else(|e| panic!("{e}"));
+        render(world, &o, &mut |_| true).map(|out| out.kernel)
+    };
+    let default = || RenderRequest { spp: Some(2), ..Default::default() };
+    let lanes = || RenderRequest { kernel: Some(Kernel::Lanes), ..default() };
+    let plain = scene("", "diffuse");
+    assert_eq!(run(&plain, default()), Ok(Kernel::Lanes));
+    assert_eq!(run(&plain, RenderRequest { kernel: Some(Kernel::Scalar), ..default() }), Ok(Kernel::Scalar));
+    let sphere = scene(r#"<shape type="sphere"><float name="radius" value="0.3"/><ref id="m"/></shape>"#, "diffuse");
+    let direct = || montelux::render::MethodChoice { integrator: Some(montelux::render::IntegratorKind::Direct), ..Default::default() };
+    let outside: [(&World, RenderRequest, &str); 4] = [
+        (&sphere, default(), "sphere"),
+        (&plain, RenderRequest { method: direct(), ..default() }, "direct"),
+        (&plain, RenderRequest { sampler: Some(SamplerType::Sobol), ..default() }, "sobol"),
+        (&scene("", "roughplastic"), default(), "material"),
+    ];
+    for (world, request, what) in outside {
+        assert_eq!(run(world, RenderRequest { kernel: None, ..request.clone() }), Ok(Kernel::Scalar), "{what}");
+        let err = run(world, RenderRequest { kernel: Some(Kernel::Lanes), ..request }).expect_err(what).to_string();
+        assert!(err.contains("lane kernel") && err.to_lowercase().contains(what), "{what}: {err}");
+    }
+    // the same image to rounding from either kernel, by default
+    let a = render(&plain, &lanes().resolve(&plain).unwrap(), &mut |_| true).unwrap().film.mean_rgb();
+    let b = render(&plain, &RenderRequest { kernel: Some(Kernel::Scalar), ..default() }.resolve(&plain).unwrap(), &mut |_| true).unwrap().film.mean_rgb();
+    assert!(a.iter().zip(&b).all(|(x, y)| (x - y).abs() <= 1e-4 * (1.0 + y.abs())));
+}

@@ -137,6 +137,20 @@ impl From<Mesh> for Shape {
 }
 
 impl Shape {
+    /// The kind, as a scene file names it (a mesh: "mesh", whatever file it came from).
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Shape::Mesh(_) => "mesh",
+            Shape::Sphere(_) => "sphere",
+            Shape::Disk(_) => "disk",
+            Shape::Cylinder(_) => "cylinder",
+            Shape::SdfGrid(_) => "sdfgrid",
+            Shape::Ellipsoids(_) => "ellipsoids",
+            Shape::LinearCurve(_) => "linearcurve",
+            Shape::BSplineCurve(_) => "bsplinecurve",
+        }
+    }
+
     /// A mesh shape (validated).
     pub fn mesh(mesh: TriangleMesh) -> Result<Shape, String> {
         Mesh::new(mesh).map(Shape::Mesh)

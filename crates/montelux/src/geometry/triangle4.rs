@@ -37,10 +37,11 @@ impl Tri4 {
     }
 
     /// The triangle in `lane`.
-    #[inline]
+    #[inline(always)]
     pub fn triangle(&self, lane: usize) -> [Vec3; 3] {
         let v = &self.v;
-        [0, 1, 2].map(|k| Vec3::new(v[k][0][lane], v[k][1][lane], v[k][2][lane]))
+        let corner = |k: usize| Vec3::new(v[k][0][lane], v[k][1][lane], v[k][2][lane]);
+        [corner(0), corner(1), corner(2)]
     }
 }
 

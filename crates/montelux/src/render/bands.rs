@@ -16,7 +16,7 @@ use super::error::RenderError;
 use super::film::{Film, TILE_SIZE};
 use super::film_state::TileSet;
 use super::flushes::Flushes;
-use super::lanes::{Kernel, LaneScene};
+use super::lanes;
 use super::options::RenderOptions;
 use super::render_loop::{film_options, schedule};
 use super::spans::{render_span, windows_for, Frame, PassRunner, SpanTiles};
@@ -123,10 +123,8 @@ pub fn render_band(world: &World, options: &RenderOptions, task: &[u8], threads:
         }
         None => None,
     };
-    let lane_scene = match options.kernel {
-        Kernel::Scalar => None,
-        Kernel::Lanes => Some(LaneScene::new(world, &options.method, options.sampler, set.adaptive)?),
-    };
+    // the main film only, as LocalRunner (spans.rs) does: the same image as a local render
+    let lane_scene = if film_index == 0 { lanes::scene_for(options.kernel, world, &options.method, options.sampler, set.adaptive)? } else { None };
     let receivers = r0 as usize * tiles_x..(r1 as usize * tiles_x).min(set.first_tile + set.tiles.len());
     let rows = (r0 * TILE_SIZE).saturating_sub(frame.pad)..(r1 * TILE_SIZE + frame.pad).min(height);
     let threads_here = pool.as_ref().map_or_else(rayon::current_num_threads, |p| p.current_num_threads());

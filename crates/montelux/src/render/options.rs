@@ -71,7 +71,7 @@ impl RenderOptions {
             sampler: SamplerType::Independent,
             error_bars: true,
             channels: Channels::default(),
-            kernel: Kernel::Scalar,
+            kernel: Kernel::Auto,
             made_from_spp: 0,
         }
     }

@@ -60,6 +60,8 @@ pub struct RenderOutput {
     /// The further films (outputs.rs) and the channels they hold; empty and plain for one film.
     pub films: Vec<Film>,
     pub channels: Channels,
+    /// The kernel that ran the camera samples (`Scalar` or `Lanes`; `Kernel::Auto` resolved).
+    pub kernel: super::lanes::Kernel,
 }
 
 impl RenderOutput {

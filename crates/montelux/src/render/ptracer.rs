@@ -500,5 +500,6 @@ pub fn render(world: &World, options: &RenderOptions, pt: PTracer, progress: &mu
         method: options.method.clone(),
         films: Vec::new(),
         channels: Default::default(),
+        kernel: super::lanes::Kernel::Scalar,
     })
 }

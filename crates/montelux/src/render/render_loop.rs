@@ -29,7 +29,7 @@ use super::feature_films;
 use super::features::Feature;
 use super::film::Film;
 use super::flushes::Flushes;
-use super::lanes::{Kernel, LaneScene};
+use super::lanes::{self, Kernel};
 use super::method::Method;
 use super::outputs::Channels;
 use super::spans::{LocalRunner, PassRunner};
@@ -137,7 +137,7 @@ pub fn render_with<'s>(
         if runner.is_some() {
             return Err(RenderError::InvalidArgument("ptracer renders on this process's threads only (not in bands of other processes)".into()));
         }
-        if options.kernel != Kernel::Scalar {
+        if options.kernel == Kernel::Lanes {
             return Err(RenderError::InvalidArgument("ptracer has no lanes kernel: use the scalar kernel".into()));
         }
         return super::ptracer::render(world, options, pt, progress);
@@ -151,17 +151,17 @@ pub fn render_with<'s>(
         }
         _ => None,
     };
-    match runner {
+    let lane_scene = lanes::scene_for(options.kernel, world, &options.method, options.sampler, options.adaptive && options.target_error.is_some())?;
+    let kernel = if lane_scene.is_some() { Kernel::Lanes } else { Kernel::Scalar };
+    let out = match runner {
+        // the bands' processes choose the same way (bands.rs)
         Some(r) => run_films(world, options, r, resume, progress),
         None => {
-            let lane_scene = match options.kernel {
-                Kernel::Scalar => None,
-                Kernel::Lanes => Some(LaneScene::new(world, &options.method, options.sampler, options.adaptive && options.target_error.is_some())?),
-            };
             let mut local = LocalRunner { world, lane_scene, pool: pool.as_ref(), windows: Vec::new() };
             run_films(world, options, &mut local, resume, progress)
         }
-    }
+    };
+    out.map(|o| RenderOutput { kernel, ..o })
 }
 
 /// The main film, then the further films of an aov or moment integrator.
@@ -427,5 +427,6 @@ fn run_passes(
         method: options.method.clone(),
         films: Vec::new(),
         channels: Channels::default(),
+        kernel: Kernel::Scalar,
     })
 }

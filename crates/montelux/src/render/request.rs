@@ -14,6 +14,7 @@
 
 use super::error::RenderError;
 use super::film::Reconstruction;
+use super::lanes::Kernel;
 use super::method::Method;
 use super::method::PTracer;
 use super::options::{RenderOptions, UNBOUNDED_SPP};
@@ -230,6 +231,8 @@ pub struct RenderRequest {
     pub without_error_bars: bool,
     /// Render the denoiser's feature films (albedo, normal: features.rs) after the image.
     pub features: bool,
+    /// Which kernel runs the camera samples (None: `Kernel::Auto`).
+    pub kernel: Option<Kernel>,
 }
 
 impl RenderRequest {
@@ -269,6 +272,7 @@ impl RenderRequest {
         o.adaptive = self.adaptive;
         o.reconstruction = self.reconstruction.unwrap_or(o.reconstruction);
         o.error_bars = !self.without_error_bars;
+        o.kernel = self.kernel.unwrap_or_default();
         if self.features {
             let features = super::feature_films::of(&o.method, super::feature_films::has_fine_emission(&o));
             o.channels = std::mem::take(&mut o.channels).with_features(features);
@@ -304,6 +308,7 @@ impl RenderRequest {
         put("reconstruction", self.reconstruction.map(|r| r.name().to_string()));
         put("without_error_bars", self.without_error_bars.then(|| "1".to_string()));
         put("features", self.features.then(|| "1".to_string()));
+        put("kernel", self.kernel.map(|k| k.name().to_string()));
         parts.join(" ")
     }
 
@@ -332,6 +337,7 @@ impl RenderRequest {
                 "reconstruction" => r.reconstruction = Some(Reconstruction::from_name(v).ok_or_else(|| bad(format!("reconstruction {v:?}")))?),
                 "without_error_bars" => r.without_error_bars = v == "1",
                 "features" => r.features = v == "1",
+                "kernel" => r.kernel = Some(Kernel::from_name(v).ok_or_else(|| bad(format!("kernel {v:?}")))?),
                 _ => return Err(bad(format!("unknown key {k:?}"))),
             }
         }
@@ -396,11 +402,13 @@ mod tests {
             reconstruction: Some(Reconstruction::Sampled),
             without_error_bars: true,
             features: true,
+            kernel: Some(Kernel::Scalar),
         };
         let back = RenderRequest::from_text(&r.to_text()).unwrap();
         assert_eq!(format!("{back:?}"), format!("{r:?}"));
         assert_eq!(RenderRequest::from_text("").unwrap().to_text(), "");
         assert!(RenderRequest::from_text("spp=-1").is_err());
         assert!(RenderRequest::from_text("colour=red").unwrap_err().to_string().contains("colour"));
+        assert!(RenderRequest::from_text("kernel=simd").unwrap_err().to_string().contains("kernel"));
     }
 }

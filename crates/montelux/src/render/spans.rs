@@ -239,14 +239,17 @@ pub struct LocalRunner<'a> {
 }
 
 impl PassRunner for LocalRunner<'_> {
-    fn run(&mut self, options: &RenderOptions, _film_index: usize, film: &mut Film, flushes: &Flushes, from: u32, until: u32) -> Result<u64, RenderError> {
+    fn run(&mut self, options: &RenderOptions, film_index: usize, film: &mut Film, flushes: &Flushes, from: u32, until: u32) -> Result<u64, RenderError> {
         let adaptive = film.adaptive;
         let frame = Frame::of(film);
         if self.windows.is_empty() {
             let threads = self.pool.map_or_else(rayon::current_num_threads, |p| p.current_num_threads());
             self.windows = windows_for(&frame, threads, film.tiles.len());
         }
-        let (world, lane_scene, windows) = (self.world, self.lane_scene.as_ref(), &mut self.windows);
+        // the lane tables are the main film's (an aov / moment integrator's further films,
+        // and the denoiser's feature films, are other estimators: the scalar kernel's)
+        let lane_scene = self.lane_scene.as_ref().filter(|_| film_index == 0);
+        let (world, windows) = (self.world, &mut self.windows);
         let mut work = || {
             let mut drawn = 0;
             let mut at = from;

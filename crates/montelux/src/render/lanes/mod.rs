@@ -1,10 +1,12 @@
-//! EXPERIMENTAL: the SIMD-across-paths kernel, the spike of issue 17. Eight paths run at
-//! once, one per f32 lane, through the same estimator as the scalar `path` kernel
-//! (path.rs here gives the formulas; it draws the scalar sampler's numbers, rng.rs), for
-//! the Cornell-box class of scenes only (scene.rs: diffuse materials, triangle area
-//! lights, the independent sampler); every other render is refused with an error naming
-//! what is outside the class. Selected by `RenderOptions::kernel = Kernel::Lanes`; the
-//! scalar kernel stays the default.
+//! The SIMD-across-paths kernel (issue 17): eight paths run at once, one per f32 lane,
+//! through the same estimator as the scalar `path` kernel (path.rs here gives the
+//! formulas; it draws the scalar sampler's numbers, rng.rs), for the class of scenes it
+//! covers so far (scene.rs: triangle meshes, diffuse materials, triangle area lights, the
+//! independent sampler). `Kernel::Auto`, the default, runs it where a render is in that
+//! class and the scalar kernel elsewhere; `Kernel::Lanes` asks for it and refuses a render
+//! outside the class with an error naming what is outside; `Kernel::Scalar` is the
+//! readable reference. Only the main film of a render runs here (an aov / moment
+//! integrator's further films and the denoiser's feature films are other estimators).
 //!
 //! | file | concept |
 //! |---|---|
@@ -13,7 +15,7 @@
 //! | scene.rs | the flat tables gathered from, and the class check |
 //! | rays.rs | closest-hit and occlusion queries of a packet, lane by lane (the BVH) |
 //! | traverse.rs | the same queries, the packet walking the BVH together |
-//! | packet.rs | the packet's triangle test; the same queries by every triangle |
+//! | packet.rs | the watertight triangle test of eight rays at once |
 //! | surface.rs | the surface at a packet's hits, on lanes |
 //! | path.rs | the lane path loop with path regeneration |
 //! | film.rs | a finished sample into the tile's window |
@@ -44,19 +46,54 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 pub use scene::LaneScene;
 
+use super::error::RenderError;
 use super::film::Tile;
+use super::method::Method;
+use super::sampler::SamplerType;
 use super::tile_window::TileWindow;
+use super::world::World;
 use path::TileRun;
 
-/// Which kernel runs the camera samples. EXPERIMENTAL: `Lanes` renders only the spike's
-/// class of scenes (see the module header) and refuses the others.
+/// Which kernel runs the camera samples.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Kernel {
-    /// One path at a time (render/path.rs), every feature.
+    /// `Lanes` where the render is in its class (the module header), else `Scalar`.
     #[default]
+    Auto,
+    /// One path at a time (render/path.rs), every feature: the readable reference.
     Scalar,
-    /// Eight paths per instruction (this module).
+    /// Eight paths per instruction (this module); a render outside its class is refused.
     Lanes,
+}
+
+impl Kernel {
+    /// `auto`, `scalar` or `lanes`.
+    pub fn from_name(name: &str) -> Option<Kernel> {
+        match name {
+            "auto" => Some(Kernel::Auto),
+            "scalar" => Some(Kernel::Scalar),
+            "lanes" => Some(Kernel::Lanes),
+            _ => None,
+        }
+    }
+    pub fn name(self) -> &'static str {
+        match self {
+            Kernel::Auto => "auto",
+            Kernel::Scalar => "scalar",
+            Kernel::Lanes => "lanes",
+        }
+    }
+}
+
+/// The lane kernel's tables for a render by `kernel`: Some where the lane kernel runs it
+/// (`Lanes`: else the error naming what is outside its class; `Auto`: where it is in the
+/// class), None where the scalar kernel does.
+pub(crate) fn scene_for(kernel: Kernel, world: &World, method: &Method, sampler: SamplerType, adaptive: bool) -> Result<Option<LaneScene>, RenderError> {
+    match kernel {
+        Kernel::Scalar => Ok(None),
+        Kernel::Lanes => LaneScene::new(world, method, sampler, adaptive).map(Some),
+        Kernel::Auto => Ok(LaneScene::new(world, method, sampler, adaptive).ok()),
+    }
 }
 
 /// Lane-steps of the path loop: `steps` packet steps, `lane_steps` live lanes summed over

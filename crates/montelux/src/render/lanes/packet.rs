@@ -1,44 +1,22 @@
-//! Packet ray queries for small scenes: every triangle of the scene against the eight rays
-//! of a packet, one triangle (broadcast) per step, one ray per lane — on a scene of a few
-//! dozen triangles an 8-wide BVH is one or two levels over leaves that most rays inside
-//! the box must visit anyway, so this is the masked packet traversal of that tree without
-//! its boxes. The test is the watertight one of `geometry::triangle` (Woop, Benthin & Wald
-//! 2013), lane for lane the same f32 operations in the same order: per lane the ray's own
-//! axis permutation (kz = argmax |d|) is applied by selects, then
+//! The watertight ray-triangle test of `geometry::triangle` (Woop, Benthin & Wald 2013)
+//! for the eight rays of a packet against one triangle (broadcast), one ray per lane,
+//! lane for lane the same f32 operations in the same order: per lane the ray's own axis
+//! permutation (kz = argmax |d|) is applied by selects, then
 //!   shear:  x' = x_kx + S_x z, y' = y_ky + S_y z   (z = v_kz − o_kz)
 //!   edges:  e₀ = x₁y₂ − y₁x₂, e₁ = x₂y₀ − y₂x₀, e₂ = x₀y₁ − y₀x₁, one sign, det = Σeᵢ ≠ 0
 //!   t = Σ eᵢ S_z zᵢ / det ∈ (δt, t_max],   (b₁, b₂) = (e₁, e₂)/det;
 //! a lane whose edge function rounds to exactly 0 takes the one-triangle test (f64 edges).
 //! A triangle no lane is inside of stops after its edge functions, the common case.
-//! Closest hit keeps, per lane, the nearest t (shrinking t_max) and its triangle; the
-//! surface at the hit (point, error bound, normals, ∂p/∂u) is the scalar one's
-//! (`geometry::triangle::triangle_surface`), computed on lanes (`surfaces`).
-//! Only for scenes of triangle meshes with at most `MAX_TRIANGLES` triangles.
+//! `Closest` keeps, per lane, the nearest t (shrinking t_max) and its triangle; `blocks`
+//! answers occlusion. The packet walk of the BVH (traverse.rs) calls them at its leaves.
 
-use glam::{Vec2, Vec3};
+use glam::Vec3;
 
 use super::rays::Rays;
-use super::simd::{F8, I8, LANES, M8, V3};
-use super::surface::Corners;
-use super::surface::Hits;
+use super::simd::{F8, I8, M8, V3};
 use crate::geometry::ray::{gamma, PreparedRay};
-use crate::geometry::triangle::{intersect_triangle, is_degenerate};
-use crate::geometry::{Ray, Shape};
-
-/// Above this many triangles the per-lane BVH queries are used.
-pub const MAX_TRIANGLES: usize = 128;
-
-#[derive(Clone, Debug)]
-pub struct PacketScene {
-    /// Vertices of every non-degenerate triangle, and its (shape, triangle) id.
-    vertices: Vec<[Vec3; 3]>,
-    ids: Vec<(u32, u32)>,
-    /// Vertex normals and uvs of each triangle (zeros where its mesh has none; `has_*`).
-    normals: Vec<[Vec3; 3]>,
-    uvs: Vec<[Vec2; 3]>,
-    has_normals: Vec<bool>,
-    has_uvs: Vec<bool>,
-}
+use crate::geometry::triangle::intersect_triangle;
+use crate::geometry::Ray;
 
 /// A packet's rays prepared for the watertight test (origin and shear by lane, the
 /// permutation as masks (k == 0, k == 1; else 2) of each of kx, ky, kz) and for the slab
@@ -215,70 +193,4 @@ pub(super) fn test(r: &Prepared, tri: &[Vec3; 3], t_max: F8, m: M8) -> Lanes {
     let delta_t = (max_e * max_zt * gamma(3) + delta_e * max_zt + delta_z * max_e) * 3.0 * inv_det.abs();
     let hit = (inside & in_range & finite & t.gt(delta_t)).and_not(redo);
     Lanes { hit, redo, t, b1: e1 * inv_det, b2: e2 * inv_det }
-}
-
-impl PacketScene {
-    /// The triangle table of a scene of meshes with at most `MAX_TRIANGLES` triangles.
-    pub fn new(shapes: &[Shape]) -> Option<PacketScene> {
-        let mut table =
-            PacketScene { vertices: Vec::new(), ids: Vec::new(), normals: Vec::new(), uvs: Vec::new(), has_normals: Vec::new(), has_uvs: Vec::new() };
-        for (s, shape) in shapes.iter().enumerate() {
-            let Shape::Mesh(m) = shape else { return None };
-            let mesh = m.mesh();
-            for i in 0..mesh.triangle_count() {
-                let [a, b, c] = m.vertices(i);
-                if is_degenerate(a, b, c) {
-                    continue;
-                }
-                let idx = mesh.indices[i].map(|v| v as usize);
-                table.vertices.push([a, b, c]);
-                table.ids.push((s as u32, i as u32));
-                table.normals.push(mesh.normals.as_ref().map_or([Vec3::ZERO; 3], |n| idx.map(|v| n[v])));
-                table.uvs.push(mesh.uvs.as_ref().map_or([Vec2::ZERO; 3], |u| idx.map(|v| u[v])));
-                table.has_normals.push(mesh.normals.is_some());
-                table.has_uvs.push(mesh.uvs.is_some());
-            }
-            if table.vertices.len() > MAX_TRIANGLES {
-                return None;
-            }
-        }
-        Some(table)
-    }
-
-    /// The closest hit of every lane in `m`.
-    #[inline(always)]
-    pub fn closest_hits(&self, rays: &Rays, m: M8) -> Hits {
-        let r = Prepared::new(rays, m);
-        let m = m & r.valid;
-        let mut closest = Closest::new(rays.t_max);
-        for (k, tri) in self.vertices.iter().enumerate() {
-            closest.triangle(&r, rays, tri, k as i32, m);
-        }
-        self.surfaces(closest.best, closest.b1, closest.b2)
-    }
-
-    /// The surface at each lane's hit on triangle `best` (−1: none) at (b₁, b₂).
-    #[inline(always)]
-    fn surfaces(&self, best: I8, b1: F8, b2: F8) -> Hits {
-        let mut corners = Corners::default();
-        for i in 0..LANES {
-            let Ok(k) = usize::try_from(best.0[i]) else { continue };
-            corners.set_lane(i, self.ids[k].0, &self.vertices[k], self.has_normals[k].then_some(&self.normals[k]), self.has_uvs[k].then_some(&self.uvs[k]));
-        }
-        corners.surface(b1, b2)
-    }
-
-    /// Which lanes of `m` are blocked (any hit with t ∈ (0, t_max)); stops once all are.
-    #[inline(always)]
-    pub fn occluded(&self, rays: &Rays, m: M8) -> M8 {
-        let r = Prepared::new(rays, m);
-        let mut open = m & r.valid;
-        for tri in &self.vertices {
-            if !open.any() {
-                break;
-            }
-            open = open.and_not(blocks(&r, rays, tri, open));
-        }
-        (m & r.valid).and_not(open)
-    }
 }

@@ -74,20 +74,18 @@ struct Paths {
 /// copy of the kernel, without its target features.)
 #[inline(always)]
 fn trace(run: &TileRun, rays: &Rays, m: M8) -> Hits {
-    match (&run.mesh, &run.scene.brute) {
-        (_, Some(brute)) => brute.closest_hits(rays, m),
-        (Some(mesh), _) => traverse::closest_hits(&run.world.accel, mesh, rays, m),
-        _ => closest_hits(&run.world.accel, rays, m),
+    match &run.mesh {
+        Some(mesh) => traverse::closest_hits(&run.world.accel, mesh, rays, m),
+        None => closest_hits(&run.world.accel, rays, m),
     }
 }
 
 /// Which rays of `m` are blocked (as `trace`).
 #[inline(always)]
 fn blocked(run: &TileRun, rays: &Rays, m: M8) -> M8 {
-    match (&run.mesh, &run.scene.brute) {
-        (_, Some(brute)) => brute.occluded(rays, m),
-        (Some(mesh), _) => traverse::occluded(mesh, rays, m),
-        _ => occluded(&run.world.accel, rays, m),
+    match &run.mesh {
+        Some(mesh) => traverse::occluded(mesh, rays, m),
+        None => occluded(&run.world.accel, rays, m),
     }
 }
 

@@ -1,8 +1,10 @@
 //! What the lane kernel reads of the world, in flat tables it can gather from lane by lane,
-//! and the check that a render is in the spike's class (anything else is refused with an
-//! error naming what is outside it, never rendered differently):
+//! and the check that a render is in its class (anything else is refused with an error
+//! naming what is outside it, never rendered differently; `Kernel::Auto` then runs the
+//! scalar kernel):
 //! * the `path` integrator, the independent sampler, no adaptive sampling;
 //! * the pinhole camera (perspective or orthographic; no sensor plugin);
+//! * triangle meshes only (no analytic shapes, curves, grids or instances);
 //! * every material diffuse with a constant reflectance ρ (f = ρ/π), one-sided;
 //! * every light an area light on a triangle mesh with a constant radiance L; no
 //!   environment and no Dirac lights.
@@ -20,7 +22,6 @@ use super::super::light::Emitter;
 use super::super::method::Method;
 use super::super::sampler::SamplerType;
 use super::super::world::World;
-use super::packet::PacketScene;
 use crate::geometry::triangle::{is_degenerate, triangle_normal};
 use crate::geometry::Shape;
 use crate::mc::distribution::Discrete;
@@ -71,29 +72,21 @@ pub struct LaneScene {
     pub hide_emitters: bool,
     /// How the packets' rays are traced.
     pub rays: RayQueries,
-    /// The triangle table of `RayQueries::Brute`.
-    pub brute: Option<PacketScene>,
 }
 
-/// How a packet's rays are traced: `Packet` (traverse.rs: the packet walks the BVH
-/// together), the default where the scene is one triangle BVH (`Accel::sole_mesh`) with
-/// at most `PACKET_MAX_TRIANGLES` triangles; else `Lane` (rays.rs: the one-ray BVH kernel
-/// per lane). `Brute` (packet.rs: every triangle against the packet) only on request.
-/// The environment variable MONTELUX_LANES_RAYS = lane | packet | brute asks for one
-/// (where the scene allows it), to compare them.
+/// How a packet's rays are traced: `Lane` (rays.rs: the one-ray BVH kernel for each lane,
+/// two rays interleaved), the default; `Packet` (traverse.rs: the packet walks the BVH
+/// together), where the scene is one triangle BVH (`Accel::sole_mesh`), on request: the
+/// environment variable MONTELUX_LANES_RAYS=packet. On the Cornell box the two measured
+/// the same (benches/RESULTS-lanes-spike.md); on large meshes incoherent packets part early.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum RayQueries {
     Lane,
     Packet,
-    Brute,
 }
 
-/// Above this many triangles incoherent packets part too early for the packet walk to
-/// pay (benches/RESULTS-lanes-spike.md).
-pub const PACKET_MAX_TRIANGLES: usize = 1 << 16;
-
 fn outside(what: &str) -> RenderError {
-    RenderError::Unsupported(format!("the experimental lane kernel (kernel = lanes) renders only the Cornell-box class of scenes (path integrator, independent sampler, diffuse materials with constant reflectance, triangle-mesh area lights with constant radiance); this render has {what}: use the scalar kernel"))
+    RenderError::InvalidArgument(format!("the lane kernel (kernel lanes) renders only its class of scenes so far (the path integrator, the independent sampler without adaptive sampling, a pinhole camera, triangle meshes with one-sided diffuse materials of constant reflectance, area lights of constant radiance); this render has {what}: use kernel auto or scalar"))
 }
 
 impl LaneScene {
@@ -127,6 +120,9 @@ impl LaneScene {
         if world.environment.is_some() {
             return Err(outside("an environment emitter"));
         }
+        if let Some(shape) = world.geometry().iter().find(|s| !matches!(s, Shape::Mesh(_))) {
+            return Err(outside(&format!("a {} shape (triangle meshes only)", shape.kind())));
+        }
         if !world.accel.instances().is_empty() {
             return Err(outside("instanced shapes (shapegroup)"));
         }
@@ -157,16 +153,8 @@ impl LaneScene {
             lights.push(LaneLight { radiance, inv_area, flip: a.flip, first, choice });
         }
         let light_pmf = (0..world.lights.len()).map(|i| world.light_pmf(i as u32)).collect();
-        let asked = std::env::var("MONTELUX_LANES_RAYS").ok();
-        let sole = world.accel.sole_mesh().map(|m| m.bvh.order.len());
-        let brute = if asked.as_deref() == Some("brute") { PacketScene::new(world.geometry()) } else { None };
-        let rays = match (asked.as_deref(), sole) {
-            (Some("lane"), _) | (_, None) => RayQueries::Lane,
-            _ if brute.is_some() => RayQueries::Brute,
-            (Some("packet"), Some(_)) => RayQueries::Packet,
-            (_, Some(slots)) if slots <= PACKET_MAX_TRIANGLES => RayQueries::Packet,
-            _ => RayQueries::Lane,
-        };
+        let packet = std::env::var("MONTELUX_LANES_RAYS").is_ok_and(|v| v == "packet") && world.accel.sole_mesh().is_some();
+        let rays = if packet { RayQueries::Packet } else { RayQueries::Lane };
         Ok(LaneScene {
             reflectance,
             shape_material: world.shapes.iter().map(|s| s.front).collect(),
@@ -179,7 +167,6 @@ impl LaneScene {
             rr_depth,
             hide_emitters,
             rays,
-            brute,
         })
     }
 

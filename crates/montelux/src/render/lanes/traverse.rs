@@ -228,3 +228,95 @@ pub fn occluded(mesh: &SoleMesh, rays: &Rays, m: M8) -> M8 {
     walk(mesh, &r, m & r.valid, &mut v);
     v.blocked
 }
+
+#[cfg(test)]
+mod tests {
+    use glam::Vec3;
+
+    use super::*;
+    use crate::geometry::{Shape, TriangleMesh};
+    use crate::mc::rng::Pcg32;
+    use crate::render::lanes::rays;
+    use crate::render::lanes::simd::V3;
+
+    fn soup(n: usize, rng: &mut Pcg32, with_normals: bool) -> TriangleMesh {
+        let mut m = TriangleMesh::default();
+        let mut r3 = || Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32());
+        for i in 0..n {
+            let c = r3() * 10.0;
+            let s = 0.1 + r3().x * 1.5;
+            for _ in 0..3 {
+                m.positions.push(c + (r3() - 0.5) * s);
+            }
+            let b = 3 * i as u32;
+            m.indices.push([b, b + 1, b + 2]);
+        }
+        if with_normals {
+            m.normals = Some(m.positions.iter().map(|p| (*p - Vec3::splat(5.0)).normalize()).collect());
+        }
+        m
+    }
+
+    /// Packets of random rays through the scene, some with a finite t_max, some lanes off;
+    /// and shared edges hit exactly (rays aimed at vertices and edge midpoints).
+    fn packets(accel: &Accel, count: usize, seed: u64) -> Vec<(Rays, M8)> {
+        let mut rng = Pcg32::new(seed, 5);
+        let tris: Vec<[Vec3; 3]> = accel
+            .shapes()
+            .iter()
+            .flat_map(|s| if let Shape::Mesh(m) = s { (0..m.mesh().triangle_count()).map(|i| m.vertices(i)).collect() } else { Vec::new() })
+            .collect();
+        (0..count)
+            .map(|k| {
+                let mut rays = Rays { o: V3::ZERO, d: V3::ZERO, t_max: F8::ZERO };
+                let mut m = M8::NONE;
+                for i in 0..LANES {
+                    let o = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 14.0 - 2.0;
+                    let t = &tris[(rng.next_u32() as usize) % tris.len()];
+                    let target = match (k + i) % 4 {
+                        0 => t[1],
+                        1 => (t[0] + t[2]) * 0.5,
+                        _ => (t[0] + t[1] + t[2]) / 3.0 + (Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) - 0.5),
+                    };
+                    rays.o.set_lane(i, o);
+                    rays.d.set_lane(i, target - o);
+                    rays.t_max.0[i] = if (k + i) % 3 == 0 { 0.5 + rng.next_f32() } else { f32::INFINITY };
+                    m.set(i, (k + 2 * i) % 7 != 0);
+                }
+                (rays, m)
+            })
+            .collect()
+    }
+
+    /// The packet walk finds what the one-ray kernel finds, lane for lane: the same lanes hit
+    /// (the same triangle, or one at the same point where two share an edge) and blocked.
+    #[test]
+    fn render_lanes_packet_walk_matches_the_one_ray_kernel() {
+        let mut rng = Pcg32::new(17, 1);
+        let one_large = Accel::build(vec![Shape::mesh(soup(5_000, &mut rng, true)).unwrap()]);
+        let small_ones = Accel::build((0..6).map(|k| Shape::mesh(soup(40 + 30 * k, &mut rng, k % 2 == 0)).unwrap()).collect());
+        let mut checked = (0, 0);
+        for (name, accel) in [("one large mesh", &one_large), ("merged small meshes", &small_ones)] {
+            let mesh = accel.sole_mesh().expect("a scene of meshes in one BVH");
+            for (rays, m) in packets(accel, 3_000, 3) {
+                let (a, b) = (closest_hits(accel, &mesh, &rays, m), rays::closest_hits(accel, &rays, m));
+                assert_eq!(a.hit, b.hit, "{name}: hit lanes differ");
+                for i in (0..LANES).filter(|&i| a.hit.at(i)) {
+                    let (pa, pb) = (a.p.lane(i), b.p.lane(i));
+                    assert!(
+                        a.shape[i] == b.shape[i] && pa == pb || (pa - pb).length() < 1e-4 * (1.0 + pb.length()),
+                        "{name}: lane {i} hit {pa} on {} vs {pb} on {}",
+                        a.shape[i],
+                        b.shape[i]
+                    );
+                    assert!(a.n_geo.lane(i) == b.n_geo.lane(i) || a.shape[i] != b.shape[i] || pa != pb, "{name}: same hit, other normal");
+                    checked.0 += 1;
+                }
+                let shadow = Rays { t_max: F8::select(rays.t_max.is_finite(), rays.t_max, F8::splat(8.0)), ..rays };
+                assert_eq!(occluded(&mesh, &shadow, m), rays::occluded(accel, &shadow, m), "{name}: blocked lanes differ");
+                checked.1 += m.count();
+            }
+        }
+        assert!(checked.0 > 10_000 && checked.1 > 30_000, "{checked:?}");
+    }
+}
