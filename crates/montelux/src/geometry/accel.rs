@@ -102,6 +102,17 @@ struct MeshAccel {
     tris: Vec<Tri4>,
 }
 
+/// A triangle hit as the lane kernel takes it (`Accel::triangle_hits_each`): the shape,
+/// the triangle in its mesh, the barycentrics (b₁, b₂) and the triangle's corners.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct TriangleHit {
+    pub shape: u32,
+    pub prim: u32,
+    pub b1: f32,
+    pub b2: f32,
+    pub corners: [Vec3; 3],
+}
+
 /// A scene's only triangle BVH (`Accel::sole_mesh`): its wide nodes, whose leaf children
 /// name groups of `tris`, and the (shape, triangle) of each triangle slot (4·group + lane).
 pub(crate) struct SoleMesh<'a> {
@@ -650,6 +661,33 @@ impl Accel {
             return unsafe { self.each_avx2(n, batch, Self::make_nearest) };
         }
         self.each_with::<Lanes2x4, _, _, _>(n, batch, Self::make_nearest)
+    }
+
+    /// `nearest_each` for the scenes of triangle meshes the lane kernel renders: where each
+    /// ray's nearest hit is, with the triangle's corners as the BVH holds them
+    /// (`TriangleHit`), and no more (no normal, nothing read through the index buffer); a
+    /// hit on any other shape is `Some(None)`.
+    pub(crate) fn triangle_hits_each<B: Batch<Option<TriangleHit>>>(&self, n: usize, batch: &mut B) -> bool {
+        #[cfg(target_arch = "x86_64")]
+        if has_avx2() {
+            // SAFETY: the CPU has AVX2 (and FMA, BMI1).
+            return unsafe { self.each_avx2(n, batch, Self::make_triangle_hit) };
+        }
+        self.each_with::<Lanes2x4, _, _, _>(n, batch, Self::make_triangle_hit)
+    }
+
+    #[inline(always)]
+    fn make_triangle_hit(&self, _ray: &Ray, rec: Record) -> Option<TriangleHit> {
+        if rec.inst != NO_INST {
+            return None;
+        }
+        let (shape, prim, tri) = self.resolve(&rec);
+        let corners = match (tri, &self.shapes[shape as usize]) {
+            (Some(c), _) => c,
+            (None, Shape::Mesh(m)) => m.vertices(prim as usize),
+            _ => return None,
+        };
+        Some(TriangleHit { shape, prim, b1: rec.b1, b2: rec.b2, corners })
     }
 
     /// `intersect` of `batch`'s rays, as `nearest_each`.

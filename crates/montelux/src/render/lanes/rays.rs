@@ -1,15 +1,17 @@
 //! Ray queries for a packet of paths: the closest hit (t ∈ (0, t_max), the surface data a
 //! path vertex needs) and occlusion (any hit with t ∈ (0, t_max)) of every lane in a mask.
 //!
-//! Kept variant: the scene's single-ray kernel (`Accel::intersect_each` /
-//! `occluded_each`, 8-wide BVH, four triangles a test) called for each lane, over the
-//! lanes of the mask packed together, two rays interleaved (`Bvh8::traverse2`). The
-//! results go straight into the packet's columns (`Batch::found`), a `Hit` at a time.
+//! The default variant (scene.rs `RayQueries`): the scene's single-ray kernel
+//! (`Accel::triangle_hits_each` / `occluded_each`, 8-wide BVH, four triangles a test)
+//! called for each lane, over the lanes of the mask packed together, two rays interleaved
+//! (`Bvh8::traverse2`). The results go straight into the packet's columns
+//! (`Batch::found`): where the hit is and the triangle's corners, as the BVH holds them.
 //! A lane outside the mask is not traced: its `hit` bit is 0.
 
 use super::simd::{F8, LANES, M8, V3};
 use super::surface::{Corners, Hits};
-use crate::geometry::{Accel, Batch, Nearest as NearestHit, Ray, Shape};
+use crate::geometry::accel::TriangleHit;
+use crate::geometry::{Accel, Batch, Ray, Shape};
 
 /// Eight rays o + t·d, t ∈ (0, t_max).
 #[derive(Clone, Copy, Debug)]
@@ -46,26 +48,21 @@ impl Packed {
     }
 }
 
-/// Where each lane's nearest hit is: shape, triangle, barycentrics (or none).
+/// Each lane's nearest hit (or none).
 struct Nearest<'a> {
     rays: &'a Rays,
     packed: &'a Packed,
-    found: [Option<(u32, u32)>; LANES],
-    b1: F8,
-    b2: F8,
+    found: [Option<TriangleHit>; LANES],
 }
 
-impl Batch<NearestHit> for Nearest<'_> {
+impl Batch<Option<TriangleHit>> for Nearest<'_> {
     #[inline(always)]
     fn ray(&mut self, k: usize) -> Ray {
         self.rays.lane(self.packed.lane[k])
     }
     #[inline(always)]
-    fn found(&mut self, k: usize, result: Option<NearestHit>) {
-        let i = self.packed.lane[k];
-        let Some(h) = result else { return };
-        self.found[i] = Some((h.shape, h.prim));
-        (self.b1.0[i], self.b2.0[i]) = (h.bary.x, h.bary.y);
+    fn found(&mut self, k: usize, result: Option<Option<TriangleHit>>) {
+        self.found[self.packed.lane[k]] = result.flatten();
     }
 }
 
@@ -86,23 +83,21 @@ impl Batch<()> for Blocked<'_> {
     }
 }
 
-/// The closest hit of every lane in `m`: where (`Accel::nearest_each`), then the surface
-/// there on lanes (surface.rs) from the triangle's corners. Triangle meshes only (the
-/// spike's class; an analytic shape's hit is reported as a miss).
+/// The closest hit of every lane in `m`: where (`Accel::triangle_hits_each`), then the
+/// surface there on lanes (surface.rs) from the triangle's corners. Triangle meshes only
+/// (the lane kernel's class; a hit on another shape is reported as a miss).
 #[inline(always)]
 pub fn closest_hits(accel: &Accel, rays: &Rays, m: M8) -> Hits {
     let packed = Packed::of(m);
-    let mut nearest = Nearest { rays, packed: &packed, found: [None; LANES], b1: F8::ZERO, b2: F8::ZERO };
-    accel.nearest_each(packed.count, &mut nearest);
-    let mut corners = Corners::default();
-    for i in 0..LANES {
-        let Some((shape, prim)) = nearest.found[i] else { continue };
-        let Some(Shape::Mesh(mesh)) = accel.shapes().get(shape as usize) else { continue };
-        let m = mesh.mesh();
-        let idx = m.indices[prim as usize].map(|v| v as usize);
-        set_corners(&mut corners, i, accel, shape, prim, &idx.map(|v| m.positions[v]));
+    let mut nearest = Nearest { rays, packed: &packed, found: [None; LANES] };
+    accel.triangle_hits_each(packed.count, &mut nearest);
+    let (mut corners, mut b1, mut b2) = (Corners::default(), F8::ZERO, F8::ZERO);
+    for (i, h) in nearest.found.iter().enumerate() {
+        let Some(h) = h else { continue };
+        set_corners(&mut corners, i, accel, h.shape, h.prim, &h.corners);
+        (b1.0[i], b2.0[i]) = (h.b1, h.b2);
     }
-    corners.surface(nearest.b1, nearest.b2)
+    corners.surface(b1, b2)
 }
 
 /// Lane i hit triangle `prim` of mesh `shape`, with these vertices: its corners, with the
