@@ -233,6 +233,54 @@ fn same_seed_same_image_on_one_and_two_threads() {
     assert_eq!(std::fs::read(dir.join("i.exr")).unwrap(), std::fs::read(dir.join("a.exr")).unwrap());
 }
 
+/// Both kernels on every ISA path this machine has (AVX2 where detected; the portable
+/// SSE2 / NEON copy forced by MONTELUX_NO_AVX2): with the same seed the same image to
+/// rounding (the same f32 operations, vectorised differently), and with other seeds images
+/// that agree by a per-pixel z-test on their own standard errors,
+///   z = (a − b) / √(σ̂_a² + σ̂_b²),  at most 0.2 % of pixel-channels beyond |z| = 4
+/// (6·10⁻⁵ of them would be, were the two the same estimator), and on the image mean.
+#[test]
+fn both_kernels_agree_across_isa_paths() {
+    let dir = temp_dir("isa_paths");
+    let render = |kernel: &str, portable: bool, seed: &str, name: &str| {
+        let mut c = Command::new(BIN);
+        c.args(["render", "-q", "-D", "res=48", "--spp", "64", "--kernel", kernel, "--seed", seed, "-o", name]).current_dir(&dir);
+        if portable {
+            c.env("MONTELUX_NO_AVX2", "1");
+        }
+        let o = c.output().unwrap();
+        assert_ok(&o);
+        assert!(stdout(&o).contains(&format!("({kernel} kernel)")), "{}", stdout(&o));
+        read_image(&dir.join(name)).unwrap()
+    };
+    for kernel in ["lanes", "scalar"] {
+        let detected = render(kernel, false, "5", "detected.exr");
+        let portable = render(kernel, true, "5", "portable.exr");
+        let other = render(kernel, true, "6", "other.exr");
+        let (a, b, c) = (channel(&detected, "R"), channel(&portable, "R"), channel(&other, "R"));
+        let close = a.iter().zip(&b).filter(|(x, y)| (**x - **y).abs() <= 1e-4 * (1.0 + y.abs())).count();
+        assert!(close as f64 >= 0.99 * a.len() as f64, "{kernel}: same seed, only {close} of {} pixels agree", a.len());
+        let (mut beyond, mut n, mut sum, mut var) = (0, 0, 0.0f64, 0.0f64);
+        for ch in ["R", "G", "B"] {
+            let (x, y) = (channel(&detected, ch), channel(&other, ch));
+            let (sx, sy) = (channel(&detected, &format!("stderr.{ch}")), channel(&other, &format!("stderr.{ch}")));
+            for i in 0..x.len() {
+                let s2 = (sx[i] as f64).powi(2) + (sy[i] as f64).powi(2);
+                sum += x[i] as f64 - y[i] as f64;
+                var += s2;
+                if s2 > 0.0 && ((x[i] - y[i]) as f64).abs() > 4.0 * s2.sqrt() {
+                    beyond += 1;
+                }
+                n += 1;
+            }
+        }
+        assert!(beyond as f64 <= 0.002 * n as f64, "{kernel}: {beyond} of {n} pixel-channels beyond |z| = 4 across ISA paths");
+        // the splatting film correlates neighbours, so Σσ² understates the sum's variance: a loose bound
+        assert!(sum.abs() < 6.0 * var.sqrt(), "{kernel}: image sums differ by {sum} (σ {})", var.sqrt());
+        assert!(c.iter().zip(&a).any(|(x, y)| x != y), "{kernel}: another seed, another image");
+    }
+}
+
 #[cfg(unix)]
 #[test]
 fn ctrl_c_stops_after_the_pass_and_writes_the_partial_image() {
