@@ -488,7 +488,7 @@ impl PyRender {
 ///     Which kernel runs the camera samples. ``"lanes"``: eight paths per instruction
 ///     (AVX2; portable SIMD elsewhere), for the class of scenes it covers so far (the
 ///     ``path`` integrator, the independent sampler, no adaptive sampling, a pinhole camera,
-///     triangle meshes with one-sided diffuse materials of constant reflectance, area
+///     triangle meshes with diffuse materials (one-sided or twosided) of constant reflectance, area
 ///     lights of constant radiance) and refused outside it; ``"scalar"``: one path at a
 ///     time, every feature, the readable reference. ``"auto"``: ``"lanes"`` where the render
 ///     is in its class, else ``"scalar"``. The two compute the same estimator from the same

@@ -186,3 +186,54 @@ fn render_auto_kernel_takes_lanes_where_the_render_is_in_their_class() {
     let b = render(&plain, &RenderRequest { kernel: Some(Kernel::Scalar), ..default() }.resolve(&plain).unwrap(), &mut |_| true).unwrap().film.mean_rgb();
     assert!(a.iter().zip(&b).all(|(x, y)| (x - y).abs() <= 1e-4 * (1.0 + y.abs())));
 }
+
+/// Twosided diffuse surfaces seen from behind (the back material in the mirrored frame):
+/// the lane kernel against the scalar one on a plane whose back faces the camera and a
+/// light, by the per-pixel z-test and the block / image means of the filter-importance
+/// film (independent seeds); the same seed gives the same image to rounding; and the back
+/// is lit (a one-sided plane there is black, which the scalar kernel agrees with too).
+#[test]
+fn render_lanes_kernel_agrees_on_twosided_surfaces_seen_from_behind() {
+    use montelux::scene::load_string;
+    let world = |plane: &str| {
+        let xml = format!(
+            r#"<scene version="3.0.0"><integrator type="path"><integer name="max_depth" value="6"/></integrator>
+            <sensor type="perspective"><float name="fov" value="50"/>
+              <transform name="to_world"><lookat origin="0, 0, -4" target="0, 0, 0" up="0, 1, 0"/></transform>
+              <sampler type="independent"><integer name="sample_count" value="2"/></sampler>
+              <film type="hdrfilm"><integer name="width" value="48"/><integer name="height" value="40"/></film></sensor>
+            <bsdf type="diffuse" id="grey"><rgb name="reflectance" value="0.6, 0.5, 0.4"/></bsdf>
+            <bsdf type="twosided" id="two"><bsdf type="diffuse"><rgb name="reflectance" value="0.3, 0.7, 0.5"/></bsdf></bsdf>
+            <shape type="rectangle"><transform name="to_world"><scale value="1.6"/></transform>{plane}</shape>
+            <shape type="rectangle"><transform name="to_world"><scale value="3"/><rotate x="1" angle="-90"/><translate value="0, -1.2, 0"/></transform><ref id="grey"/></shape>
+            <shape type="rectangle"><transform name="to_world"><scale value="0.5"/><rotate x="1" angle="90"/><translate value="0, 1.6, -1.5"/></transform>
+              <emitter type="area"><rgb name="radiance" value="8"/></emitter></shape></scene>"#
+        );
+        World::new(&load_string(&xml, std::path::Path::new("."), &[]).unwrap_or_else(|e| panic!("{e}"))).unwrap_or_else(|e| panic!("{e}"))
+    };
+    let (two, one) = (world(r#"<ref id="two"/>"#), world(r#"<ref id="grey"/>"#));
+    let method = Method::Path { max_depth: 6, rr_depth: 5, hide_emitters: false };
+    let render_film = |w: &World, kernel: Kernel, reconstruction: Reconstruction, seed: u64| {
+        let mut options = RenderOptions::new(method.clone(), 256);
+        (options.seed, options.kernel, options.reconstruction) = (seed, kernel, reconstruction);
+        render(w, &options, &mut |_| true).expect("render").film
+    };
+    let scalar = pixels(&render_film(&two, Kernel::Scalar, Reconstruction::Splat, 1), 1.0);
+    let lanes = pixels(&render_film(&two, Kernel::Lanes, Reconstruction::Splat, 2), 1.0);
+    let pass = per_pixel_pass_fraction(&lanes, &scalar);
+    let (a, b) = (
+        pixels(&render_film(&two, Kernel::Scalar, Reconstruction::Sampled, 3), 1.0),
+        pixels(&render_film(&two, Kernel::Lanes, Reconstruction::Sampled, 4), 1.0),
+    );
+    let (block, image) = block_and_image_z(&b, &a, 48);
+    println!("twosided: per pixel {pass:.5} pass; sampled film: max block |z| {block:.2}, image |z| {image:.2}");
+    assert!(pass >= 0.9975 && block < 5.0 && image < 5.0, "per pixel {pass}, block {block}, image {image}");
+    let same = |w: &World| {
+        let (a, b) = (render_film(w, Kernel::Scalar, Reconstruction::Splat, 9).mean_rgb(), render_film(w, Kernel::Lanes, Reconstruction::Splat, 9).mean_rgb());
+        assert!(a.iter().zip(&b).filter(|(x, y)| (**x - **y).abs() <= 1e-4 * (1.0 + y.abs())).count() as f64 >= 0.99 * a.len() as f64);
+        a.iter().map(|&x| x as f64).sum::<f64>()
+    };
+    let (lit, dark) = (same(&two), same(&one));
+    // the plane covers the middle of the image: its lit back must show
+    assert!(lit > 1.3 * dark, "twosided back {lit} vs one-sided {dark}");
+}

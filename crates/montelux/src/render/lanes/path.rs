@@ -252,7 +252,8 @@ impl Paths {
         let at = hits.hit;
 
         // per lane: the shape's material, light and normal orientation
-        let mut reflectance = V3::ZERO;
+        let (mut reflectance, mut back) = (V3::ZERO, V3::ZERO);
+        let mut twosided = M8::NONE;
         let mut light = I8::splat(-1);
         let mut flip = M8::NONE;
         let mut emitted = V3::ZERO;
@@ -263,6 +264,10 @@ impl Paths {
             bits &= bits - 1;
             let shape = hits.shape[i] as usize;
             reflectance.set_lane(i, scene.reflectance[scene.shape_material[shape] as usize]);
+            if let Some(b) = scene.shape_back[shape] {
+                back.set_lane(i, scene.reflectance[b as usize]);
+                twosided.set(i, true);
+            }
             flip.set(i, scene.shape_flip[shape]);
             let l = scene.shape_light[shape];
             if l >= 0 {
@@ -276,8 +281,14 @@ impl Paths {
         let n_shading = V3::select(flip, -hits.n_shading, hits.n_shading);
         let p = hits.p;
         let dn = self.ray.d.normalize();
-        let frame = shading_frame(n_shading, hits.dp_du);
-        let wi = to_local(&frame, -dn);
+        let mut frame = shading_frame(n_shading, hits.dp_du);
+        let mut wi = to_local(&frame, -dn);
+        // twosided, seen from behind: the back material in the front frame mirrored (n, and
+        // so wi.z and wo.z, negated), as `World::intersect` does
+        let mirrored = twosided & wi.z.lt(F8::ZERO);
+        frame[2] = V3::select(mirrored, -frame[2], frame[2]);
+        wi.z = F8::select(mirrored, -wi.z, wi.z);
+        let reflectance = V3::select(mirrored, back, reflectance);
 
         // emission met, MIS-weighted with the light sample's density of this direction
         let camera_vertex = self.depth.lt(I8::splat(1));

@@ -5,7 +5,8 @@
 //! * the `path` integrator, the independent sampler, no adaptive sampling;
 //! * the pinhole camera (perspective or orthographic; no sensor plugin);
 //! * triangle meshes only (no analytic shapes, curves, grids or instances);
-//! * every material diffuse with a constant reflectance ρ (f = ρ/π), one-sided;
+//! * every material diffuse with a constant reflectance ρ (f = ρ/π), one-sided or
+//!   twosided (seen from behind: the back material in the mirrored frame);
 //! * every light an area light on a triangle mesh with a constant radiance L; no
 //!   environment and no Dirac lights.
 //!
@@ -59,8 +60,10 @@ pub const NO_LIGHT: i32 = -1;
 pub struct LaneScene {
     /// ρ of each material (`World::materials` index).
     pub reflectance: Vec<Vec3>,
-    /// Per shape: its material, its light (or `NO_LIGHT`), whether its normals are flipped.
+    /// Per shape: its material, its back material (twosided), its light (or `NO_LIGHT`),
+    /// whether its normals are flipped.
     pub shape_material: Vec<u32>,
+    pub shape_back: Vec<Option<u32>>,
     pub shape_light: Vec<i32>,
     pub shape_flip: Vec<bool>,
     pub lights: Vec<LaneLight>,
@@ -86,7 +89,7 @@ pub enum RayQueries {
 }
 
 fn outside(what: &str) -> RenderError {
-    RenderError::InvalidArgument(format!("the lane kernel (kernel lanes) renders only its class of scenes so far (the path integrator, the independent sampler without adaptive sampling, a pinhole camera, triangle meshes with one-sided diffuse materials of constant reflectance, area lights of constant radiance); this render has {what}: use kernel auto or scalar"))
+    RenderError::InvalidArgument(format!("the lane kernel (kernel lanes) renders only its class of scenes so far (the path integrator, the independent sampler without adaptive sampling, a pinhole camera, triangle meshes with diffuse materials of constant reflectance, one-sided or twosided, area lights of constant radiance); this render has {what}: use kernel auto or scalar"))
 }
 
 impl LaneScene {
@@ -113,9 +116,6 @@ impl LaneScene {
                 _ if !world.shapes.iter().any(|s| s.front as usize == k || s.back == Some(k as u32)) => reflectance.push(Vec3::ZERO),
                 _ => return Err(outside("a material other than a diffuse one of constant reflectance")),
             }
-        }
-        if world.shapes.iter().any(|s| s.back.is_some()) {
-            return Err(outside("a twosided material"));
         }
         if world.environment.is_some() {
             return Err(outside("an environment emitter"));
@@ -158,6 +158,7 @@ impl LaneScene {
         Ok(LaneScene {
             reflectance,
             shape_material: world.shapes.iter().map(|s| s.front).collect(),
+            shape_back: world.shapes.iter().map(|s| s.back).collect(),
             shape_light: world.shapes.iter().map(|s| s.light.map_or(NO_LIGHT, |l| l as i32)).collect(),
             shape_flip: world.shapes.iter().map(|s| s.flip).collect(),
             lights,
