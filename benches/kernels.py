@@ -1,9 +1,11 @@
-"""The render kernels side by side on the Cornell box (issue 17): montelux's lane kernel
-(`kernel="lanes"`, what `auto` runs there), its scalar kernel, and Mitsuba 3's
-`llvm_ad_rgb`, all in one run on this machine; prints a Markdown table.
+"""The render kernels side by side (issue 17): montelux's lane kernel (`kernel="lanes"`,
+what `auto` runs on the Cornell box), its scalar kernel, and Mitsuba 3's `llvm_ad_rgb`,
+all in one run on this machine; prints a Markdown table.
 
     python benches/kernels.py --mitsuba PY          # PY: a python with mitsuba 3.9.1
     python benches/kernels.py --mitsuba PY --threads 1 --res 256 --spp 16 --reps 5
+    python benches/kernels.py --mitsuba PY --scene S.xml   # another scene with `res` and
+                                                           # `max_depth` parameters
 
 Each repetition is one process per renderer, the renderers alternated (the machine's
 speed drifts); a process loads the scene, renders once untimed (Mitsuba JIT-compiles or
@@ -72,15 +74,16 @@ def main() -> None:
     ap.add_argument("--spp", type=int, default=16)
     ap.add_argument("--reps", type=int, default=5)
     ap.add_argument("--renders", type=int, default=3)
+    ap.add_argument("--scene", default=CORNELL, help="a scene file with `res` and `max_depth` defaults")
     a = ap.parse_args()
     samples = a.res * a.res * a.spp
     common = [str(a.threads), str(a.res), str(a.spp), str(a.renders)]
     renderers = {
-        "montelux lanes": lambda: run([sys.executable, "-c", MONTELUX, "lanes", *common, CORNELL]),
-        "montelux scalar": lambda: run([sys.executable, "-c", MONTELUX, "scalar", *common, CORNELL]),
+        "montelux lanes": lambda: run([sys.executable, "-c", MONTELUX, "lanes", *common, a.scene]),
+        "montelux scalar": lambda: run([sys.executable, "-c", MONTELUX, "scalar", *common, a.scene]),
     }
     if a.mitsuba:
-        renderers["Mitsuba llvm_ad_rgb"] = lambda: run([a.mitsuba, "-c", MITSUBA, *common, CORNELL])
+        renderers["Mitsuba llvm_ad_rgb"] = lambda: run([a.mitsuba, "-c", MITSUBA, *common, a.scene])
     rates: dict[str, list[float]] = {k: [] for k in renderers}
     for rep in range(a.reps):
         for name, go in renderers.items():
@@ -88,7 +91,8 @@ def main() -> None:
             rates[name].append(rate)
             print(f"rep {rep}: {name} {rate:.3f} Msamples/s", file=sys.stderr, flush=True)
     print(
-        f"Cornell box {a.res}², path max_depth 8, {a.spp} spp, {a.threads} threads, {a.reps} alternated repetitions\n"
+        f"{'Cornell box' if a.scene == CORNELL else os.path.relpath(a.scene)} {a.res}², path max_depth 8, {a.spp} spp, "
+        f"{a.threads} threads, {a.reps} alternated repetitions\n"
     )
     peer = "Mitsuba llvm_ad_rgb" if a.mitsuba else "montelux scalar"
     print(f"| renderer | Msamples/s (median; min–max) | ÷ {peer} (median of pairs) |")
