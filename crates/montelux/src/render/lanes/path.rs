@@ -70,8 +70,7 @@ struct Paths {
 }
 
 /// The closest hits of the rays of `m`, by the scene's ray queries (scene.rs
-/// `RayQueries`). (A function, not a closure: a closure is compiled apart from the AVX2
-/// copy of the kernel, without its target features.)
+/// `RayQueries`).
 #[inline(always)]
 fn trace(run: &TileRun, rays: &Rays, m: M8) -> Hits {
     match &run.mesh {
