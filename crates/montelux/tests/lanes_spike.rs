@@ -138,9 +138,10 @@ fn render_lanes_kernel_refuses_scenes_outside_its_class() {
     assert!(render(&world, &options, &mut |_| true).is_err());
 }
 
-/// `Kernel::Auto` (the default) runs the lane kernel where the render is in its class and
-/// the scalar one elsewhere (a sphere, the direct integrator, the Sobol sampler, another
-/// material), and says which ran; `Kernel::Lanes` refuses those, naming what is outside.
+/// `Kernel::Auto` (the default) runs the lane kernel where the render is in its class (any
+/// shape and material: a sphere, a rough plastic) and the scalar one elsewhere (the direct
+/// integrator, the Sobol sampler, adaptive sampling), and says which ran; `Kernel::Lanes`
+/// refuses those, naming what is outside.
 #[test]
 fn render_auto_kernel_takes_lanes_where_the_render_is_in_their_class() {
     use montelux::render::{RenderRequest, SamplerType};
@@ -169,12 +170,13 @@ fn render_auto_kernel_takes_lanes_where_the_render_is_in_their_class() {
     assert_eq!(run(&plain, default()), Ok(Kernel::Lanes));
     assert_eq!(run(&plain, RenderRequest { kernel: Some(Kernel::Scalar), ..default() }), Ok(Kernel::Scalar));
     let sphere = scene(r#"<shape type="sphere"><float name="radius" value="0.3"/><ref id="m"/></shape>"#, "diffuse");
+    assert_eq!(run(&sphere, default()), Ok(Kernel::Lanes));
+    assert_eq!(run(&scene("", "roughplastic"), default()), Ok(Kernel::Lanes));
     let direct = || montelux::render::MethodChoice { integrator: Some(montelux::render::IntegratorKind::Direct), ..Default::default() };
-    let outside: [(&World, RenderRequest, &str); 4] = [
-        (&sphere, default(), "sphere"),
+    let outside: [(&World, RenderRequest, &str); 3] = [
         (&plain, RenderRequest { method: direct(), ..default() }, "direct"),
         (&plain, RenderRequest { sampler: Some(SamplerType::Sobol), ..default() }, "sobol"),
-        (&scene("", "roughplastic"), default(), "material"),
+        (&plain, RenderRequest { spp: None, target_error: Some(0.2), max_spp: Some(8), adaptive: true, ..default() }, "adaptive"),
     ];
     for (world, request, what) in outside {
         assert_eq!(run(world, RenderRequest { kernel: None, ..request.clone() }), Ok(Kernel::Scalar), "{what}");
@@ -185,6 +187,104 @@ fn render_auto_kernel_takes_lanes_where_the_render_is_in_their_class() {
     let a = render(&plain, &lanes().resolve(&plain).unwrap(), &mut |_| true).unwrap().film.mean_rgb();
     let b = render(&plain, &RenderRequest { kernel: Some(Kernel::Scalar), ..default() }.resolve(&plain).unwrap(), &mut |_| true).unwrap().film.mean_rgb();
     assert!(a.iter().zip(&b).all(|(x, y)| (x - y).abs() <= 1e-4 * (1.0 + y.abs())));
+}
+
+/// A scene of every kind of vertex: a checkerboard-textured diffuse floor, a rough
+/// conductor box, a dielectric (`glass`: a sphere, or a cube for a scene of meshes only),
+/// a plastic sphere by instance (`instanced`), twosided and plain constant diffuse
+/// panels, an area light on a rectangle, and `lights` more (a point light, an environment).
+fn mixed_scene(glass: &str, instanced: bool, lights: &str, crop: bool) -> World {
+    let glass = match glass {
+        "sphere" => r#"<shape type="sphere"><point name="center" x="-0.9" y="-0.3" z="0"/><float name="radius" value="0.6"/><ref id="glass"/></shape>"#,
+        _ => {
+            r#"<shape type="cube"><transform name="to_world"><scale value="0.5"/><rotate y="1" angle="30"/><translate value="-0.9, -0.5, 0"/></transform><ref id="glass"/></shape>"#
+        }
+    };
+    let instance = if instanced {
+        r#"<shape type="shapegroup" id="g"><shape type="sphere"><float name="radius" value="0.3"/><ref id="plastic"/></shape></shape>
+        <shape type="instance"><ref id="g"/><transform name="to_world"><translate value="0.3, -0.7, -1.2"/></transform></shape>"#
+    } else {
+        ""
+    };
+    let crop = if crop {
+        r#"<integer name="crop_offset_x" value="7"/><integer name="crop_offset_y" value="5"/><integer name="crop_width" value="25"/><integer name="crop_height" value="20"/>"#
+    } else {
+        ""
+    };
+    let xml = format!(
+        r#"<scene version="3.0.0"><integrator type="path"><integer name="max_depth" value="7"/><integer name="rr_depth" value="3"/></integrator>
+        <sensor type="perspective"><float name="fov" value="50"/>
+          <transform name="to_world"><lookat origin="0, 0.8, -4.5" target="0, -0.3, 0" up="0, 1, 0"/></transform>
+          <sampler type="independent"><integer name="sample_count" value="2"/></sampler>
+          <film type="hdrfilm"><integer name="width" value="40"/><integer name="height" value="32"/>{crop}</film></sensor>
+        <bsdf type="diffuse" id="check"><texture type="checkerboard" name="reflectance"><rgb name="color0" value="0.1, 0.2, 0.3"/><rgb name="color1" value="0.8, 0.7, 0.2"/><transform name="to_uv"><scale x="4" y="4"/></transform></texture></bsdf>
+        <bsdf type="roughconductor" id="metal"><float name="alpha" value="0.25"/></bsdf>
+        <bsdf type="dielectric" id="glass"/>
+        <bsdf type="plastic" id="plastic"><rgb name="diffuse_reflectance" value="0.2, 0.4, 0.7"/></bsdf>
+        <bsdf type="diffuse" id="white"><rgb name="reflectance" value="0.7, 0.7, 0.6"/></bsdf>
+        <bsdf type="twosided" id="two"><bsdf type="diffuse"><rgb name="reflectance" value="0.3, 0.7, 0.5"/></bsdf></bsdf>
+        <shape type="rectangle"><transform name="to_world"><scale value="4"/><rotate x="1" angle="-90"/><translate value="0, -1, 0"/></transform><ref id="check"/></shape>
+        <shape type="rectangle"><transform name="to_world"><scale value="4"/><translate value="0, 0, 2.5"/></transform><ref id="white"/></shape>
+        <shape type="rectangle"><transform name="to_world"><scale value="1"/><rotate y="1" angle="70"/><translate value="2, 0, 0.5"/></transform><ref id="two"/></shape>
+        <shape type="cube"><transform name="to_world"><scale value="0.45"/><rotate y="1" angle="-20"/><translate value="0.9, -0.55, 0.4"/></transform><ref id="metal"/></shape>
+        {glass}{instance}
+        <shape type="rectangle"><transform name="to_world"><scale value="0.6"/><rotate x="1" angle="90"/><translate value="0, 2, 0"/></transform>
+          <emitter type="area"><rgb name="radiance" value="6"/></emitter></shape>{lights}</scene>"#
+    );
+    World::new(&montelux::scene::load_string(&xml, std::path::Path::new("."), &[]).unwrap_or_else(|e| panic!("{e}"))).unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn render_spp(world: &World, kernel: Kernel, reconstruction: Reconstruction, seed: u64, spp: u32) -> Film {
+    let mut options = RenderOptions::new(Method::Path { max_depth: 7, rr_depth: 3, hide_emitters: false }, spp);
+    (options.seed, options.kernel, options.reconstruction) = (seed, kernel, reconstruction);
+    render(world, &options, &mut |_| true).expect("render").film
+}
+
+/// Where no vertex has the lane form (a point light and an environment: the lane form's
+/// light sample needs area lights only), every lane runs the scalar kernel's own vertex on
+/// its own numbers, after the lane ray queries (whole hits: a sphere, an instance): the
+/// image is the scalar kernel's up to the order of the film's f64 sums, with a crop too.
+#[test]
+fn render_lanes_kernel_runs_the_scalar_vertex_where_no_surface_has_the_lane_form() {
+    let lights = r#"<emitter type="point"><point name="position" x="0.5" y="2.5" z="-1.5"/><rgb name="intensity" value="6"/></emitter>
+        <emitter type="constant"><rgb name="radiance" value="0.25"/></emitter>"#;
+    for crop in [false, true] {
+        let world = mixed_scene("sphere", true, lights, crop);
+        let a = render_spp(&world, Kernel::Scalar, Reconstruction::Splat, 7, 16);
+        let b = render_spp(&world, Kernel::Lanes, Reconstruction::Splat, 7, 16);
+        let (a, b): (Vec<_>, Vec<_>) = (a.pixel_values().map(|p| p.mean).collect(), b.pixel_values().map(|p| p.mean).collect());
+        assert!(a.iter().any(|p| p[3] > 0.0));
+        // the window's f64 sums take the lanes' samples in the order their paths end
+        let same = a.iter().zip(&b).filter(|(p, q)| (0..4).all(|c| (p[c] - q[c]).abs() <= 1e-12 * (1.0 + p[c].abs()))).count();
+        assert_eq!(same, a.len(), "crop {crop}: {same} of {} pixels the same", a.len());
+    }
+}
+
+/// Mixed materials under area lights: the constant diffuse vertices on lanes, the others
+/// (texture, conductor, dielectric, plastic) by the scalar vertex, in one packet; on a
+/// scene of meshes only (triangle queries, the scalar hit made from the triangle hit) and
+/// with a sphere and an instance (whole-hit queries). Against the scalar kernel: the
+/// per-pixel z-test and the image mean (independent seeds, tolerances from the renders'
+/// own standard errors), a 2% bias failing the image test; the same seed giving the same
+/// image to rounding.
+#[test]
+fn render_lanes_kernel_agrees_where_lane_and_scalar_vertices_meet_in_one_packet() {
+    for (glass, instanced) in [("cube", false), ("sphere", true)] {
+        let world = mixed_scene(glass, instanced, "", false);
+        let scalar = pixels(&render_spp(&world, Kernel::Scalar, Reconstruction::Sampled, 1, 2048), 1.0);
+        let lanes_film = render_spp(&world, Kernel::Lanes, Reconstruction::Sampled, 2, 2048);
+        let lanes = pixels(&lanes_film, 1.0);
+        let pass = per_pixel_pass_fraction(&lanes, &scalar);
+        let (block, image) = block_and_image_z(&lanes, &scalar, 40);
+        let (_, image_biased) = block_and_image_z(&pixels(&lanes_film, 1.02), &scalar, 40);
+        println!("{glass}: per pixel {pass:.5} pass; max block |z| {block:.2}, image |z| {image:.2}; × 1.02: {image_biased:.2}");
+        assert!(pass >= 0.9975 && block < 5.0 && image < 5.0, "{glass}: per pixel {pass}, block {block}, image {image}");
+        assert!(image_biased >= 5.0, "{glass}: a 2% bias must fail the image test: |z| {image_biased}");
+        let a = pixels(&render_spp(&world, Kernel::Scalar, Reconstruction::Splat, 9, 16), 1.0);
+        let b = pixels(&render_spp(&world, Kernel::Lanes, Reconstruction::Splat, 9, 16), 1.0);
+        let close = a.iter().zip(&b).filter(|(p, q)| (0..4).all(|c| (p.0[c] - q.0[c]).abs() <= 1e-4 * (1.0 + p.0[c].abs()))).count();
+        assert!(close as f64 >= 0.99 * a.len() as f64, "{glass}: same seed, {close} of {} pixels agree", a.len());
+    }
 }
 
 /// Twosided diffuse surfaces seen from behind (the back material in the mirrored frame):

@@ -110,6 +110,7 @@ pub(crate) struct TriangleHit {
     pub prim: u32,
     pub b1: f32,
     pub b2: f32,
+    pub t: f32,
     pub corners: [Vec3; 3],
 }
 
@@ -687,7 +688,28 @@ impl Accel {
             (None, Shape::Mesh(m)) => m.vertices(prim as usize),
             _ => return None,
         };
-        Some(TriangleHit { shape, prim, b1: rec.b1, b2: rec.b2, corners })
+        Some(TriangleHit { shape, prim, b1: rec.b1, b2: rec.b2, t: rec.t, corners })
+    }
+
+    /// The `Hit` that `intersect` makes of the same hit (`make_hit_here`'s triangle case).
+    pub(crate) fn triangle_hit_surface(&self, h: &TriangleHit) -> Hit {
+        let Shape::Mesh(m) = &self.shapes[h.shape as usize] else { unreachable!("a TriangleHit is on a mesh") };
+        let mesh = m.mesh();
+        let idx = mesh.indices[h.prim as usize].map(|i| i as usize);
+        let s = triangle_surface(h.corners, mesh.normals.as_ref().map(|n| idx.map(|i| n[i])), mesh.uvs.as_ref().map(|u| idx.map(|i| u[i])), h.b1, h.b2);
+        Hit {
+            t: h.t,
+            p: s.p,
+            p_error: s.p_error,
+            n_geo: s.n_geo,
+            n_shading: s.n_shading,
+            uv: s.uv,
+            dp_du: s.dp_du,
+            dp_dv: s.dp_dv,
+            bary: Vec2::new(h.b1, h.b2),
+            shape: h.shape,
+            prim: h.prim,
+        }
     }
 
     /// `intersect` of `batch`'s rays, as `nearest_each`.

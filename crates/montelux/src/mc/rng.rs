@@ -32,6 +32,18 @@ pub fn hash_words(words: &[u64]) -> u64 {
 }
 
 impl Pcg32 {
+    /// The generator in the state (state, increment) that `parts` gave.
+    #[inline]
+    pub(crate) fn from_parts(state: u64, increment: u64) -> Self {
+        Pcg32 { state, increment }
+    }
+
+    /// (state, increment): where the generator is, for a structure-of-arrays copy.
+    #[inline]
+    pub(crate) fn parts(&self) -> (u64, u64) {
+        (self.state, self.increment)
+    }
+
     /// A generator for `seed` on stream `stream` (any u64; streams are independent sequences).
     pub fn new(seed: u64, stream: u64) -> Self {
         let mut rng = Pcg32 { state: 0, increment: (stream << 1) | 1 };

@@ -80,6 +80,21 @@ impl Sampler {
         Sampler { inner: Inner::Independent(Pcg32::for_sample(seed, pixel, sample)) }
     }
 
+    /// The independent sampler drawing from `rng` (the lane kernel's hand-over).
+    #[inline]
+    pub(crate) fn independent(rng: Pcg32) -> Sampler {
+        Sampler { inner: Inner::Independent(rng) }
+    }
+
+    /// The generator of an independent sampler, where it stands (None for Sobol).
+    #[inline]
+    pub(crate) fn into_independent(self) -> Option<Pcg32> {
+        match self.inner {
+            Inner::Independent(rng) => Some(rng),
+            Inner::Sobol(_) => None,
+        }
+    }
+
     /// Sample `sample` of pixel `pixel` under sampler type `kind`.
     #[inline]
     pub fn with_type(kind: SamplerType, seed: u64, pixel: u64, sample: u64) -> Sampler {

@@ -189,7 +189,7 @@ pub(super) fn render_span(
                 let drawn = match lane_scene {
                     Some(scene) => {
                         let mesh = (scene.rays == lanes::scene::RayQueries::Packet).then(|| world.accel.sole_mesh()).flatten();
-                        let run = lanes::path::TileRun { world, scene, seed, film_width: width, splat: splat.as_ref(), mesh };
+                        let run = lanes::path::TileRun { world, scene, seed, splat: splat.as_ref(), mesh };
                         lanes::render_tile(&run, tile, window, from, until)
                     }
                     None => render_tile(world, method, sampler_type, seed, splat.as_ref(), tile, window, from, until, adaptive, &rows),

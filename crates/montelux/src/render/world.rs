@@ -349,13 +349,20 @@ impl World {
     /// The nearest surface along the ray, prepared for shading.
     #[inline]
     pub fn intersect(&self, ray: &Ray) -> Option<Interaction> {
-        let mut hit = self.accel.intersect(ray)?;
+        Some(self.interaction(self.accel.intersect(ray)?, ray.d))
+    }
+
+    /// The surface of `hit`, met along the direction d, prepared for shading: normals
+    /// flipped for flip_normals, the shading frame, and a twosided shape's back material
+    /// where d meets its back.
+    #[inline]
+    pub fn interaction(&self, mut hit: Hit, d: Vec3) -> Interaction {
         let info = self.shapes[hit.shape as usize];
         if info.flip {
             hit.n_geo = -hit.n_geo;
             hit.n_shading = -hit.n_shading;
         }
-        let d = ray.d.normalize();
+        let d = d.normalize();
         let mut frame = normalmap::shading_frame(hit.n_shading, hit.dp_du);
         let mut wi = frame.to_local(-d);
         let mut material = info.front;
@@ -369,7 +376,7 @@ impl World {
                 mirrored = true;
             }
         }
-        Some(Interaction { hit, frame, wi, material, light: info.light, mirrored })
+        Interaction { hit, frame, wi, material, light: info.light, mirrored }
     }
 
     /// The nearest surface along the ray that is not an area emitter, and the ray that

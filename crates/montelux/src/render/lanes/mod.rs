@@ -1,8 +1,9 @@
 //! The SIMD-across-paths kernel (issue 17): eight paths run at once, one per f32 lane,
 //! through the same estimator as the scalar `path` kernel (path.rs here gives the
-//! formulas; it draws the scalar sampler's numbers, rng.rs), for the class of scenes it
-//! covers so far (scene.rs: triangle meshes, diffuse materials, triangle area lights, the
-//! independent sampler). `Kernel::Auto`, the default, runs it where a render is in that
+//! formulas; it draws the scalar sampler's numbers, rng.rs), for the renders it covers so
+//! far (scene.rs: the `path` integrator with the independent sampler, any scene). Vertices
+//! on constant diffuse surfaces under constant area lights run on lanes; every other vertex
+//! runs the scalar kernel's own vertex function for its lane. `Kernel::Auto`, the default, runs it where a render is in that
 //! class and the scalar kernel elsewhere; `Kernel::Lanes` asks for it and refuses a render
 //! outside the class with an error naming what is outside; `Kernel::Scalar` is the
 //! readable reference. Only the main film of a render runs here (an aov / moment
@@ -13,7 +14,7 @@
 //! | simd.rs | the lane types F8 / I8 / M8 / V3 |
 //! | rng.rs | eight PCG32 streams, seeded per (seed, pixel, sample) |
 //! | scene.rs | the flat tables gathered from, and the class check |
-//! | rays.rs | closest-hit and occlusion queries of a packet, lane by lane (the BVH) |
+//! | rays.rs | closest-hit and occlusion queries of a packet, lane by lane (the BVH), and each lane's hit in the scalar form |
 //! | traverse.rs | the same queries, the packet walking the BVH together |
 //! | packet.rs | the watertight triangle test of eight rays at once |
 //! | surface.rs | the surface at a packet's hits, on lanes |

@@ -5,13 +5,21 @@
 //! with the power heuristic w_a = p_a² / (p_a² + p_b²) between the light sample
 //! (p_light = pmf·p_ω) and the BSDF sample (p_bsdf = cos θ/π), the emission met by a BSDF
 //! sample weighted with the pmf·p_ω of the light it meets (weight 1 at the camera vertex),
-//! Russian roulette from rr_depth on with q = min(max(T)·η², 0.95) (η = 1: diffuse only).
+//! Russian roulette from rr_depth on with q = min(max(T)·η², 0.95) (η: the relative IORs
+//! crossed at the path's scalar vertices; 1 at diffuse ones).
 //!
 //! Each lane draws the numbers of the scalar renderer's sample (rng.rs) in the scalar
 //! order — film position (2); per vertex: light choice (1), point on the light (2),
 //! triangle choice (1), lobe (1), direction (2), then roulette (1) where depth ≥ rr_depth —
 //! so lane and scalar kernels compute the same estimator from the same streams (their
 //! images differ only by floating-point rounding where the lane form reorders a formula).
+//!
+//! Dispatch per vertex: the lanes whose hit has the lane form (scene.rs `vector_shape`:
+//! constant diffuse under constant area lights) run the formulas above on `F8` lanes; every
+//! other live lane — another material, a texture, another light, a miss — runs the scalar
+//! kernel's own vertex (render/path.rs `PathState::vertex`) on that lane's state and
+//! numbers, its generator handed over and back (so the same source, the same numbers).
+//! The lane form's draws advance only its own lanes (`next_masked`).
 //!
 //! Path regeneration: a lane whose path ends is refilled at the next step with the next
 //! camera sample of its tile, in the scalar order (sample index, then pixel), so lanes stay
@@ -26,9 +34,9 @@ use std::f32::consts::{FRAC_1_PI, FRAC_PI_4};
 use glam::Vec3;
 
 use super::film::finish_sample;
-use super::rays::{closest_hits, occluded, Rays};
+use super::rays::{closest_hits, closest_hits_general, occluded, Found, Rays};
 use super::rng::Pcg8;
-use super::scene::LaneScene;
+use super::scene::{LaneScene, RayQueries};
 use super::simd::{F8, I8, LANES, M8, V3};
 use super::surface::Hits;
 use super::traverse;
@@ -36,6 +44,8 @@ use super::Occupancy;
 use crate::geometry::accel::SoleMesh;
 use crate::geometry::hit::SHADOW_EPSILON;
 use crate::render::film::Tile;
+use crate::render::path::PathState;
+use crate::render::sampler::Sampler;
 use crate::render::splat::Splat;
 use crate::render::tile_window::TileWindow;
 use crate::render::world::World;
@@ -45,7 +55,6 @@ pub struct TileRun<'a> {
     pub world: &'a World,
     pub scene: &'a LaneScene,
     pub seed: u64,
-    pub film_width: u32,
     pub splat: Option<&'a Splat>,
     /// The scene's one triangle BVH where its packets walk it together
     /// (`RayQueries::Packet`), else None.
@@ -63,6 +72,7 @@ struct Paths {
     ray: Rays,
     throughput: V3,
     radiance: V3,
+    eta: F8,
     depth: I8,
     prev_p: V3,
     prev_pdf: F8,
@@ -72,9 +82,10 @@ struct Paths {
 /// The closest hits of the rays of `m`, by the scene's ray queries (scene.rs
 /// `RayQueries`).
 #[inline(always)]
-fn trace(run: &TileRun, rays: &Rays, m: M8) -> Hits {
+fn trace(run: &TileRun, rays: &Rays, m: M8) -> (Hits, Found) {
     match &run.mesh {
-        Some(mesh) => traverse::closest_hits(&run.world.accel, mesh, rays, m),
+        Some(mesh) => (traverse::closest_hits(&run.world.accel, mesh, rays, m), Found::Nothing),
+        None if run.scene.rays == RayQueries::General => closest_hits_general(&run.world.accel, rays, m),
         None => closest_hits(&run.world.accel, rays, m),
     }
 }
@@ -186,6 +197,7 @@ impl Paths {
             ray: Rays { o: V3::ZERO, d: V3::splat(Vec3::Z), t_max: F8::ZERO },
             throughput: V3::ZERO,
             radiance: V3::ZERO,
+            eta: F8::ONE,
             depth: I8::splat(0),
             prev_p: V3::ZERO,
             prev_pdf: F8::ONE,
@@ -197,17 +209,23 @@ impl Paths {
     /// `render_tile`'s film position, filter weight and camera ray).
     #[inline(always)]
     fn start(&mut self, run: &TileRun, tile: &Tile, lane: usize, i: u32, sample: u32) {
+        let world = run.world;
         let (x, y) = (tile.x0 + i % tile.width, tile.y0 + i / tile.width);
-        let pixel = y as u64 * run.film_width as u64 + x as u64;
+        // the numbers of the full film's pixel, so a crop draws what the uncropped film does
+        let (crop_x, crop_y) = (world.crop.0 as u64, world.crop.1 as u64);
+        let pixel = (y as u64 + crop_y) * world.camera.film_width() as u64 + x as u64 + crop_x;
         self.rng.seed_lane(lane, run.seed, pixel, sample as u64);
         let ux = self.rng.next_lane(lane);
         let uy = self.rng.next_lane(lane);
         let (pos, weight) = match run.splat {
             Some(_) => ([x as f32 + ux, y as f32 + uy], 1.0),
-            None => run.world.filter.sample(x, y, [ux, uy]),
+            None => world.filter.sample(x, y, [ux, uy]),
         };
-        let fp = run.world.film_position(pos[0], pos[1]);
-        let ray = run.world.camera.ray(fp.x, fp.y);
+        let fp = match run.splat {
+            Some(_) => glam::Vec2::new((x as u64 + crop_x) as f32 + ux, (y as u64 + crop_y) as f32 + uy),
+            None => world.film_position(pos[0], pos[1]),
+        };
+        let ray = world.camera.ray(fp.x, fp.y);
         self.tile_pixel[lane] = i;
         self.position[lane] = pos;
         self.weight[lane] = weight;
@@ -216,6 +234,7 @@ impl Paths {
         self.ray.t_max.0[lane] = ray.t_max;
         self.throughput.set_lane(lane, Vec3::ONE);
         self.radiance.set_lane(lane, Vec3::ZERO);
+        self.eta.0[lane] = 1.0;
         self.depth.0[lane] = 0;
         self.prev_p.set_lane(lane, ray.o);
         self.prev_pdf.0[lane] = 1.0;
@@ -228,11 +247,11 @@ impl Paths {
     fn step(&mut self, run: &TileRun) -> M8 {
         let (world, scene) = (run.world, run.scene);
         let live = self.live;
-        let mut hits = trace(run, &self.ray, live);
+        let (mut hits, mut found) = trace(run, &self.ray, live);
         if scene.hide_emitters {
             // camera rays pass through the area emitters they meet (path.rs, Mitsuba's
             // skip_area_emitters): those lanes go on from behind the emitter
-            for _ in 0..16 {
+            for _ in 0..1024 {
                 let mut skip = M8::NONE;
                 let mut bits = (hits.hit & self.depth.lt(I8::splat(1))).bits();
                 while bits != 0 {
@@ -245,10 +264,19 @@ impl Paths {
                 }
                 let past = offset_origin(hits.p, hits.p_error, hits.n_geo, self.ray.d);
                 self.ray.o = V3::select(skip, past, self.ray.o);
-                hits = trace(run, &self.ray, live);
+                (hits, found) = trace(run, &self.ray, live);
             }
         }
-        let at = hits.hit;
+
+        // the lanes whose surface has no lane form (and misses) take the scalar vertex
+        let mut at = M8::NONE;
+        let mut bits = hits.hit.bits();
+        while bits != 0 {
+            let i = bits.trailing_zeros() as usize;
+            bits &= bits - 1;
+            at.set(i, scene.vector_shape[hits.shape[i] as usize]);
+        }
+        let go_scalar = self.scalar_vertices(run, live.and_not(at), &found);
 
         // per lane: the shape's material, light and normal orientation
         let (mut reflectance, mut back) = (V3::ZERO, V3::ZERO);
@@ -309,14 +337,14 @@ impl Paths {
         let cut = if scene.max_depth >= 0 { (self.depth + I8::splat(1)).ge(I8::splat(scene.max_depth)) } else { M8::NONE };
         let alive = at.and_not(cut);
         if !alive.any() {
-            self.live = M8::NONE;
-            return live;
+            self.live = go_scalar;
+            return live.and_not(go_scalar);
         }
 
         // next-event estimation: a point on a light, a shadow ray
-        let u_light = self.rng.next();
-        let (ux, uy) = (self.rng.next(), self.rng.next());
-        let u_choice = self.rng.next();
+        let u_light = self.rng.next_masked(alive);
+        let (ux, uy) = (self.rng.next_masked(alive), self.rng.next_masked(alive));
+        let u_choice = self.rng.next_masked(alive);
         let (mut p0, mut e1, mut e2, mut n_l, mut le) = (V3::ZERO, V3::ZERO, V3::ZERO, V3::ZERO, V3::ZERO);
         let (mut inv_area, mut pmf, mut light_flip, mut chosen) = (F8::ZERO, F8::ZERO, M8::NONE, M8::NONE);
         let mut bits = alive.bits();
@@ -364,8 +392,8 @@ impl Paths {
         self.radiance = V3::select(ok, self.radiance + contribution, self.radiance);
 
         // the BSDF sample extends the path
-        let _lobe = self.rng.next();
-        let (ux, uy) = (self.rng.next(), self.rng.next());
+        let _lobe = self.rng.next_masked(alive);
+        let (ux, uy) = (self.rng.next_masked(alive), self.rng.next_masked(alive));
         let wo = cosine_hemisphere(ux, uy);
         let pdf = wo.z * FRAC_1_PI;
         let mut go = alive & wi.z.gt(F8::ZERO) & pdf.gt(F8::ZERO);
@@ -382,11 +410,53 @@ impl Paths {
         go = go & t_max.gt(F8::ZERO);
         let roulette = go & self.depth.ge(I8::splat(scene.rr_depth));
         let u_rr = self.rng.next_masked(roulette);
-        let q = t_max.min(F8::splat(0.95));
+        let q = (t_max * self.eta * self.eta).min(F8::splat(0.95));
         go = go.and_not(roulette & u_rr.ge(q));
         self.throughput = V3::select(roulette & go, self.throughput.scale(F8::ONE / q), self.throughput);
-        self.live = go;
-        live.and_not(go)
+        self.live = go | go_scalar;
+        live.and_not(self.live)
+    }
+
+    /// The scalar kernel's vertex (render/path.rs `PathState::vertex`) for each lane of
+    /// `m`, on its own lane's numbers; returns the lanes whose paths go on.
+    #[inline(always)]
+    fn scalar_vertices(&mut self, run: &TileRun, m: M8, found: &Found) -> M8 {
+        let world = run.world;
+        let mut go = M8::NONE;
+        let mut bits = m.bits();
+        while bits != 0 {
+            let i = bits.trailing_zeros() as usize;
+            bits &= bits - 1;
+            let ray = self.ray.lane(i);
+            let it = found.hit(&world.accel, i).map(|h| world.interaction(h, ray.d));
+            let mut path = PathState {
+                ray,
+                throughput: self.throughput.lane(i),
+                result: self.radiance.lane(i),
+                eta: self.eta.0[i],
+                depth: self.depth.0[i],
+                prev_p: self.prev_p.lane(i),
+                prev_pdf: self.prev_pdf.0[i],
+                prev_delta: self.prev_delta.at(i),
+            };
+            let mut sampler = Sampler::independent(self.rng.lane(i));
+            let on = path.vertex(world, it.as_ref(), &mut sampler, run.scene.params);
+            if let Some(rng) = sampler.into_independent() {
+                self.rng.set_lane(i, rng);
+            }
+            self.ray.o.set_lane(i, path.ray.o);
+            self.ray.d.set_lane(i, path.ray.d);
+            self.ray.t_max.0[i] = path.ray.t_max;
+            self.throughput.set_lane(i, path.throughput);
+            self.radiance.set_lane(i, path.result);
+            self.eta.0[i] = path.eta;
+            self.depth.0[i] = path.depth;
+            self.prev_p.set_lane(i, path.prev_p);
+            self.prev_pdf.0[i] = path.prev_pdf;
+            self.prev_delta.set(i, path.prev_delta);
+            go.set(i, on);
+        }
+        go
     }
 }
 

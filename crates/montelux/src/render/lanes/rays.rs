@@ -6,12 +6,15 @@
 //! called for each lane, over the lanes of the mask packed together, two rays interleaved
 //! (`Bvh8::traverse2`). The results go straight into the packet's columns
 //! (`Batch::found`): where the hit is and the triangle's corners, as the BVH holds them.
-//! A lane outside the mask is not traced: its `hit` bit is 0.
+//! A lane outside the mask is not traced: its `hit` bit is 0. The general variant, for
+//! scenes with other shapes or instances, asks `Accel::intersect_each` for whole hits.
+//! Both keep each lane's hit in the scalar kernel's form too (`Found`), for the lanes whose
+//! surface the scalar vertex shades.
 
 use super::simd::{F8, LANES, M8, V3};
 use super::surface::{Corners, Hits};
 use crate::geometry::accel::TriangleHit;
-use crate::geometry::{Accel, Batch, Ray, Shape};
+use crate::geometry::{Accel, Batch, Hit, Ray, Shape};
 
 /// Eight rays o + t·d, t ∈ (0, t_max).
 #[derive(Clone, Copy, Debug)]
@@ -23,7 +26,7 @@ pub struct Rays {
 
 impl Rays {
     #[inline(always)]
-    fn lane(&self, i: usize) -> Ray {
+    pub fn lane(&self, i: usize) -> Ray {
         Ray { o: self.o.lane(i), d: self.d.lane(i), t_max: self.t_max.0[i] }
     }
 }
@@ -83,11 +86,34 @@ impl Batch<()> for Blocked<'_> {
     }
 }
 
+/// Each lane's hit as the scalar kernel takes it, for the lanes that the scalar vertex
+/// shades (path.rs): what the query kept of it.
+pub enum Found {
+    /// Triangle queries: the triangle hit, whose `Hit` is made where it is asked for.
+    Triangles([Option<TriangleHit>; LANES]),
+    /// General queries: the whole hit.
+    Hits([Option<Hit>; LANES]),
+    /// The packet walk (traverse.rs), for scenes the lane form shades throughout: nothing.
+    Nothing,
+}
+
+impl Found {
+    /// Lane i's hit (None: a miss), as `Accel::intersect` makes it.
+    #[inline(always)]
+    pub fn hit(&self, accel: &Accel, i: usize) -> Option<Hit> {
+        match self {
+            Found::Triangles(t) => t[i].as_ref().map(|h| accel.triangle_hit_surface(h)),
+            Found::Hits(h) => h[i],
+            Found::Nothing => None,
+        }
+    }
+}
+
 /// The closest hit of every lane in `m`: where (`Accel::triangle_hits_each`), then the
 /// surface there on lanes (surface.rs) from the triangle's corners. Triangle meshes only
-/// (the lane kernel's class; a hit on another shape is reported as a miss).
+/// (scene.rs `RayQueries::Lane`; a hit on another shape is reported as a miss).
 #[inline(always)]
-pub fn closest_hits(accel: &Accel, rays: &Rays, m: M8) -> Hits {
+pub fn closest_hits(accel: &Accel, rays: &Rays, m: M8) -> (Hits, Found) {
     let packed = Packed::of(m);
     let mut nearest = Nearest { rays, packed: &packed, found: [None; LANES] };
     accel.triangle_hits_each(packed.count, &mut nearest);
@@ -97,7 +123,47 @@ pub fn closest_hits(accel: &Accel, rays: &Rays, m: M8) -> Hits {
         set_corners(&mut corners, i, accel, h.shape, h.prim, &h.corners);
         (b1.0[i], b2.0[i]) = (h.b1, h.b2);
     }
-    corners.surface(b1, b2)
+    (corners.surface(b1, b2), Found::Triangles(nearest.found))
+}
+
+/// Each lane's whole hit.
+struct Whole<'a> {
+    rays: &'a Rays,
+    packed: &'a Packed,
+    found: [Option<Hit>; LANES],
+}
+
+impl Batch<Hit> for Whole<'_> {
+    #[inline(always)]
+    fn ray(&mut self, k: usize) -> Ray {
+        self.rays.lane(self.packed.lane[k])
+    }
+    #[inline(always)]
+    fn found(&mut self, k: usize, result: Option<Hit>) {
+        self.found[self.packed.lane[k]] = result;
+    }
+}
+
+/// The closest hit of every lane in `m` on any shape, instances included
+/// (`Accel::intersect_each`; scene.rs `RayQueries::General`), its surface gathered into
+/// the packet's columns.
+#[inline(always)]
+pub fn closest_hits_general(accel: &Accel, rays: &Rays, m: M8) -> (Hits, Found) {
+    let packed = Packed::of(m);
+    let mut whole = Whole { rays, packed: &packed, found: [None; LANES] };
+    accel.intersect_each(packed.count, &mut whole);
+    let mut hits = Hits { hit: M8::NONE, p: V3::ZERO, p_error: V3::ZERO, n_geo: V3::ZERO, n_shading: V3::ZERO, dp_du: V3::ZERO, shape: [0; LANES] };
+    for (i, h) in whole.found.iter().enumerate() {
+        let Some(h) = h else { continue };
+        hits.hit.set(i, true);
+        hits.p.set_lane(i, h.p);
+        hits.p_error.set_lane(i, h.p_error);
+        hits.n_geo.set_lane(i, h.n_geo);
+        hits.n_shading.set_lane(i, h.n_shading);
+        hits.dp_du.set_lane(i, h.dp_du);
+        hits.shape[i] = h.shape;
+    }
+    (hits, Found::Hits(whole.found))
 }
 
 /// Lane i hit triangle `prim` of mesh `shape`, with these vertices: its corners, with the

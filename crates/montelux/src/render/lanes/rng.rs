@@ -9,7 +9,7 @@
 //! The 64-bit multiply of eight lanes compiles to AVX2's 32×32→64 multiplies (three a lane).
 
 use super::simd::{F8, LANES, M8};
-use crate::mc::rng::{hash_words, mix64};
+use crate::mc::rng::{hash_words, mix64, Pcg32};
 
 const MULTIPLIER: u64 = 6364136223846793005;
 
@@ -30,24 +30,24 @@ impl Pcg8 {
         self.increment[lane] = increment;
     }
 
+    /// Lane `lane`'s generator, where it stands.
+    #[inline(always)]
+    pub fn lane(&self, lane: usize) -> Pcg32 {
+        Pcg32::from_parts(self.state[lane], self.increment[lane])
+    }
+
+    /// Lane `lane` continues from `rng`.
+    #[inline(always)]
+    pub fn set_lane(&mut self, lane: usize, rng: Pcg32) {
+        (self.state[lane], self.increment[lane]) = rng.parts();
+    }
+
     /// The next uniform in [0, 1) of one lane.
     #[inline(always)]
     pub fn next_lane(&mut self, lane: usize) -> f32 {
         let old = self.state[lane];
         self.state[lane] = old.wrapping_mul(MULTIPLIER).wrapping_add(self.increment[lane]);
         to_unit(old)
-    }
-
-    /// The next uniform of every lane.
-    #[inline(always)]
-    pub fn next(&mut self) -> F8 {
-        let mut u = [0.0f32; LANES];
-        for i in 0..LANES {
-            let old = self.state[i];
-            self.state[i] = old.wrapping_mul(MULTIPLIER).wrapping_add(self.increment[i]);
-            u[i] = to_unit(old);
-        }
-        F8(u)
     }
 
     /// The next uniform of the lanes in `m` (the others keep their state; their value is
@@ -76,7 +76,6 @@ fn to_unit(old: u64) -> f32 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::mc::rng::Pcg32;
 
     #[test]
     fn render_lanes_rng_draws_the_scalar_samplers_numbers() {
@@ -89,7 +88,7 @@ mod tests {
         }
         for round in 0..200 {
             let m = M8(std::array::from_fn(|i| -(((round + i) % 3 != 0) as i32)));
-            let u = if round % 2 == 0 { lanes.next() } else { lanes.next_masked(m) };
+            let u = if round % 2 == 0 { lanes.next_masked(M8::ALL) } else { lanes.next_masked(m) };
             for (lane, rng) in scalar.iter_mut().enumerate() {
                 if round % 2 == 0 || m.at(lane) {
                     assert_eq!(u.0[lane], rng.next_f32(), "round {round} lane {lane}");
@@ -97,5 +96,10 @@ mod tests {
             }
         }
         assert_eq!(lanes.next_lane(5), scalar[5].next_f32());
+        // a lane handed to a scalar generator and back goes on where it stood
+        let mut handed = lanes.lane(3);
+        assert_eq!(handed.next_f32(), scalar[3].next_f32());
+        lanes.set_lane(3, handed);
+        assert_eq!(lanes.next_masked(M8::ALL).0[3], scalar[3].next_f32());
     }
 }

@@ -1,14 +1,17 @@
 //! What the lane kernel reads of the world, in flat tables it can gather from lane by lane,
 //! and the check that a render is in its class (anything else is refused with an error
 //! naming what is outside it, never rendered differently; `Kernel::Auto` then runs the
-//! scalar kernel):
-//! * the `path` integrator, the independent sampler, no adaptive sampling;
-//! * the pinhole camera (perspective or orthographic; no sensor plugin);
-//! * triangle meshes only (no analytic shapes, curves, grids or instances);
-//! * every material diffuse with a constant reflectance ρ (f = ρ/π), one-sided or
-//!   twosided (seen from behind: the back material in the mirrored frame);
-//! * every light an area light on a triangle mesh with a constant radiance L; no
-//!   environment and no Dirac lights.
+//! scalar kernel): the `path` integrator, the independent sampler without adaptive
+//! sampling, a sensor whose rays the camera model gives (perspective, orthographic, thin
+//! lens), and any shapes, materials and lights.
+//!
+//! Which vertices the lane form shades (`vector_shape`): a hit on a shape whose materials
+//! are diffuse with a constant reflectance ρ (f = ρ/π; one-sided, or twosided: seen from
+//! behind, the back material in the mirrored frame) and which emits, if at all, as a
+//! constant area light, in a scene whose lights are all constant area lights on triangle
+//! meshes (no environment, no Dirac lights: `vector_lights`). Every other vertex, misses
+//! included, runs the scalar kernel's own vertex (render/path.rs `PathState::vertex`) for
+//! that lane: the same source, the same random numbers.
 //!
 //! Emitter triangles: per triangle p₀, e₁ = p₁ − p₀, e₂ = p₂ − p₀ and the unit normal n, the
 //! triangle chosen ∝ area by the same `Discrete` table as `render::light::triangles` (so the
@@ -21,6 +24,7 @@ use glam::Vec3;
 use super::super::error::RenderError;
 use super::super::light::Emitter;
 use super::super::method::Method;
+use super::super::path::PathParams;
 use super::super::sampler::SamplerType;
 use super::super::world::World;
 use crate::geometry::triangle::{is_degenerate, triangle_normal};
@@ -58,8 +62,13 @@ pub const NO_LIGHT: i32 = -1;
 
 #[derive(Clone, Debug)]
 pub struct LaneScene {
-    /// ρ of each material (`World::materials` index).
+    /// ρ of each material (`World::materials` index; 0 for those the lane form lacks).
     pub reflectance: Vec<Vec3>,
+    /// Per shape: whether the lane form shades its vertices (the header).
+    pub vector_shape: Vec<bool>,
+    /// The lane form shades every vertex that meets a surface, and no ray escapes to an
+    /// environment: no lane ever takes the scalar vertex but at a miss.
+    pub pure: bool,
     /// Per shape: its material, its back material (twosided), its light (or `NO_LIGHT`),
     /// whether its normals are flipped.
     pub shape_material: Vec<u32>,
@@ -73,28 +82,72 @@ pub struct LaneScene {
     pub max_depth: i32,
     pub rr_depth: i32,
     pub hide_emitters: bool,
+    pub params: PathParams,
     /// How the packets' rays are traced.
     pub rays: RayQueries,
 }
 
 /// How a packet's rays are traced: `Lane` (rays.rs: the one-ray BVH kernel for each lane,
-/// two rays interleaved), the default; `Packet` (traverse.rs: the packet walks the BVH
-/// together), where the scene is one triangle BVH (`Accel::sole_mesh`), on request: the
-/// environment variable MONTELUX_LANES_RAYS=packet. On the Cornell box the two measured
-/// the same (benches/RESULTS-lanes-spike.md); on large meshes incoherent packets part early.
+/// two rays interleaved, triangle hits only), the default for scenes of triangle meshes;
+/// `General` (rays.rs: whole hits of any shape), for scenes with other shapes or
+/// instances; `Packet` (traverse.rs: the packet walks the BVH together), where the scene is
+/// one triangle BVH (`Accel::sole_mesh`) that the lane form shades throughout, on request:
+/// the environment variable MONTELUX_LANES_RAYS=packet. On the Cornell box `Lane` and
+/// `Packet` measured the same (benches/RESULTS-lanes-spike.md); on large meshes incoherent
+/// packets part early.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum RayQueries {
     Lane,
+    General,
     Packet,
 }
 
 fn outside(what: &str) -> RenderError {
-    RenderError::InvalidArgument(format!("the lane kernel (kernel lanes) renders only its class of scenes so far (the path integrator, the independent sampler without adaptive sampling, a pinhole camera, triangle meshes with diffuse materials of constant reflectance, one-sided or twosided, area lights of constant radiance); this render has {what}: use kernel auto or scalar"))
+    RenderError::InvalidArgument(format!("the lane kernel (kernel lanes) renders only its class of renders so far (the path integrator, the independent sampler without adaptive sampling, a sensor without a ray sampler of its own); this render has {what}: use kernel auto or scalar"))
+}
+
+/// Whether material `m` has the lane form: diffuse with a constant reflectance.
+fn lane_reflectance(m: &Material) -> Option<Vec3> {
+    match m {
+        Material::Diffuse(Diffuse { reflectance: Color::Constant(c) }) => Some(*c),
+        _ => None,
+    }
+}
+
+/// The lane tables of the lights: Some where every light is a constant area light on a
+/// triangle mesh and there is no environment, else None (then no vertex is shaded on lanes).
+fn lane_lights(world: &World) -> Option<(Vec<LaneLight>, Vec<EmitterTriangle>)> {
+    if world.environment.is_some() {
+        return None;
+    }
+    let mut lights = Vec::with_capacity(world.lights.len());
+    let mut triangles = Vec::new();
+    for light in &world.lights {
+        let Emitter::Area(a) = light else { return None };
+        let Color::Constant(radiance) = a.radiance else { return None };
+        let Some(Shape::Mesh(mesh)) = world.geometry().get(a.shape as usize) else { return None };
+        let m = mesh.mesh();
+        let area = mesh.area();
+        let inv_area = (1.0 / area) as f32;
+        if !(area > 0.0 && area.is_finite() && inv_area > 0.0 && inv_area.is_finite()) {
+            return None;
+        }
+        let first = triangles.len() as u32;
+        let mut weights = Vec::with_capacity(m.indices.len());
+        for i in 0..m.indices.len() {
+            let [p0, p1, p2] = mesh.vertices(i);
+            weights.push(if is_degenerate(p0, p1, p2) { 0.0 } else { warp::triangle_area(p0.as_dvec3(), p1.as_dvec3(), p2.as_dvec3()) });
+            triangles.push(EmitterTriangle { p0, e1: p1 - p0, e2: p2 - p0, n: triangle_normal(p0, p1, p2) });
+        }
+        let choice = if m.indices.len() > 1 { Some(Discrete::new(&weights).ok()?) } else { None };
+        lights.push(LaneLight { radiance, inv_area, flip: a.flip, first, choice });
+    }
+    Some((lights, triangles))
 }
 
 impl LaneScene {
     /// The tables of `world` for a render by `method` with `sampler` (`adaptive`: with a
-    /// per-pixel target error), or the error naming what is outside the spike's class.
+    /// per-pixel target error), or the error naming what is outside the kernel's class.
     pub fn new(world: &World, method: &Method, sampler: SamplerType, adaptive: bool) -> Result<LaneScene, RenderError> {
         let Method::Path { max_depth, rr_depth, hide_emitters } = *method else {
             return Err(outside(&format!("the integrator {}", method.name())));
@@ -108,55 +161,27 @@ impl LaneScene {
         if world.camera.sample(&crate::geometry::Ray::new(Vec3::ZERO, Vec3::Z), world.geometry(), &mut || glam::Vec2::ZERO).is_some() {
             return Err(outside("a sensor that draws its own rays"));
         }
-        let mut reflectance = Vec::with_capacity(world.materials.len());
-        for (k, m) in world.materials.iter().enumerate() {
-            match m {
-                Material::Diffuse(Diffuse { reflectance: Color::Constant(c) }) => reflectance.push(*c),
-                // a material no shape uses may be anything
-                _ if !world.shapes.iter().any(|s| s.front as usize == k || s.back == Some(k as u32)) => reflectance.push(Vec3::ZERO),
-                _ => return Err(outside("a material other than a diffuse one of constant reflectance")),
-            }
-        }
-        if world.environment.is_some() {
-            return Err(outside("an environment emitter"));
-        }
-        if let Some(shape) = world.geometry().iter().find(|s| !matches!(s, Shape::Mesh(_))) {
-            return Err(outside(&format!("a {} shape (triangle meshes only)", shape.kind())));
-        }
-        if !world.accel.instances().is_empty() {
-            return Err(outside("instanced shapes (shapegroup)"));
-        }
-        let mut lights = Vec::with_capacity(world.lights.len());
-        let mut triangles = Vec::new();
-        for light in &world.lights {
-            let Emitter::Area(a) = light else { return Err(outside(&format!("a {} emitter", light.kind()))) };
-            let Color::Constant(radiance) = a.radiance else { return Err(outside("a textured area emitter")) };
-            let Some(Shape::Mesh(mesh)) = world.geometry().get(a.shape as usize) else { return Err(outside("an area emitter on an analytic shape")) };
-            let m = mesh.mesh();
-            let area = mesh.area();
-            let inv_area = (1.0 / area) as f32;
-            if !(area > 0.0 && area.is_finite() && inv_area > 0.0 && inv_area.is_finite()) {
-                return Err(outside("an area emitter without area"));
-            }
-            let first = triangles.len() as u32;
-            let mut weights = Vec::with_capacity(m.indices.len());
-            for i in 0..m.indices.len() {
-                let [p0, p1, p2] = mesh.vertices(i);
-                weights.push(if is_degenerate(p0, p1, p2) { 0.0 } else { warp::triangle_area(p0.as_dvec3(), p1.as_dvec3(), p2.as_dvec3()) });
-                triangles.push(EmitterTriangle { p0, e1: p1 - p0, e2: p2 - p0, n: triangle_normal(p0, p1, p2) });
-            }
-            let choice = if m.indices.len() > 1 {
-                Some(Discrete::new(&weights).map_err(|_| outside("an area emitter whose triangles cannot be chosen"))?)
-            } else {
-                None
-            };
-            lights.push(LaneLight { radiance, inv_area, flip: a.flip, first, choice });
-        }
+        let reflectance: Vec<Vec3> = world.materials.iter().map(|m| lane_reflectance(m).unwrap_or(Vec3::ZERO)).collect();
+        let lane_material: Vec<bool> = world.materials.iter().map(|m| lane_reflectance(m).is_some()).collect();
+        let (lights, triangles, vector_lights) = match lane_lights(world) {
+            Some((l, t)) => (l, t, true),
+            None => (Vec::new(), Vec::new(), false),
+        };
+        let vector_shape: Vec<bool> =
+            world.shapes.iter().map(|s| vector_lights && lane_material[s.front as usize] && s.back.is_none_or(|b| lane_material[b as usize])).collect();
+        let pure = vector_shape.iter().all(|&v| v);
         let light_pmf = (0..world.lights.len()).map(|i| world.light_pmf(i as u32)).collect();
-        let packet = std::env::var("MONTELUX_LANES_RAYS").is_ok_and(|v| v == "packet") && world.accel.sole_mesh().is_some();
-        let rays = if packet { RayQueries::Packet } else { RayQueries::Lane };
+        let triangles_only = world.geometry().iter().all(|s| matches!(s, Shape::Mesh(_))) && world.accel.instances().is_empty();
+        let packet = std::env::var("MONTELUX_LANES_RAYS").is_ok_and(|v| v == "packet") && pure && world.accel.sole_mesh().is_some();
+        let rays = match (packet, triangles_only) {
+            (true, _) => RayQueries::Packet,
+            (false, true) => RayQueries::Lane,
+            (false, false) => RayQueries::General,
+        };
         Ok(LaneScene {
             reflectance,
+            vector_shape,
+            pure,
             shape_material: world.shapes.iter().map(|s| s.front).collect(),
             shape_back: world.shapes.iter().map(|s| s.back).collect(),
             shape_light: world.shapes.iter().map(|s| s.light.map_or(NO_LIGHT, |l| l as i32)).collect(),
@@ -167,6 +192,7 @@ impl LaneScene {
             max_depth,
             rr_depth,
             hide_emitters,
+            params: PathParams { max_depth, rr_depth, hide_emitters },
             rays,
         })
     }

@@ -299,7 +299,7 @@ mod tests {
         for (name, accel) in [("one large mesh", &one_large), ("merged small meshes", &small_ones)] {
             let mesh = accel.sole_mesh().expect("a scene of meshes in one BVH");
             for (rays, m) in packets(accel, 3_000, 3) {
-                let (a, b) = (closest_hits(accel, &mesh, &rays, m), rays::closest_hits(accel, &rays, m));
+                let (a, b) = (closest_hits(accel, &mesh, &rays, m), rays::closest_hits(accel, &rays, m).0);
                 assert_eq!(a.hit, b.hit, "{name}: hit lanes differ");
                 for i in (0..LANES).filter(|&i| a.hit.at(i)) {
                     let (pa, pb) = (a.p.lane(i), b.p.lane(i));
