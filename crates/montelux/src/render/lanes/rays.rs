@@ -87,7 +87,9 @@ impl Batch<()> for Blocked<'_> {
 }
 
 /// Each lane's hit as the scalar kernel takes it, for the lanes that the scalar vertex
-/// shades (path.rs): what the query kept of it.
+/// shades (path.rs): what the query kept of it. One lives on the stack per step, so its
+/// variants' sizes differing costs nothing a box would not cost more.
+#[allow(clippy::large_enum_variant)]
 pub enum Found {
     /// Triangle queries: the triangle hit, whose `Hit` is made where it is asked for.
     Triangles([Option<TriangleHit>; LANES]),
