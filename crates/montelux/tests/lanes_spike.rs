@@ -193,7 +193,8 @@ fn render_auto_kernel_takes_lanes_where_the_render_is_in_their_class() {
 /// conductor box, a dielectric (`glass`: a sphere, or a cube for a scene of meshes only),
 /// a plastic sphere by instance (`instanced`), twosided and plain constant diffuse
 /// panels, an area light on a rectangle, and `lights` more (a point light, an environment).
-fn mixed_scene(glass: &str, instanced: bool, lights: &str, crop: bool) -> World {
+/// Without `diffuse`, rough plastics take the diffuse materials' places (and the light's).
+fn mixed_scene(glass: &str, instanced: bool, lights: &str, crop: bool, diffuse: bool) -> World {
     let glass = match glass {
         "sphere" => r#"<shape type="sphere"><point name="center" x="-0.9" y="-0.3" z="0"/><float name="radius" value="0.6"/><ref id="glass"/></shape>"#,
         _ => {
@@ -211,25 +212,27 @@ fn mixed_scene(glass: &str, instanced: bool, lights: &str, crop: bool) -> World 
     } else {
         ""
     };
+    let (kind, light_bsdf) = if diffuse { ("diffuse", "") } else { ("roughplastic", r#"<bsdf type="roughplastic"/>"#) };
     let xml = format!(
         r#"<scene version="3.0.0"><integrator type="path"><integer name="max_depth" value="7"/><integer name="rr_depth" value="3"/></integrator>
         <sensor type="perspective"><float name="fov" value="50"/>
           <transform name="to_world"><lookat origin="0, 0.8, -4.5" target="0, -0.3, 0" up="0, 1, 0"/></transform>
           <sampler type="independent"><integer name="sample_count" value="2"/></sampler>
           <film type="hdrfilm"><integer name="width" value="40"/><integer name="height" value="32"/>{crop}</film></sensor>
-        <bsdf type="diffuse" id="check"><texture type="checkerboard" name="reflectance"><rgb name="color0" value="0.1, 0.2, 0.3"/><rgb name="color1" value="0.8, 0.7, 0.2"/><transform name="to_uv"><scale x="4" y="4"/></transform></texture></bsdf>
+        <bsdf type="{kind}" id="check"><texture type="checkerboard" name="{refl}"><rgb name="color0" value="0.1, 0.2, 0.3"/><rgb name="color1" value="0.8, 0.7, 0.2"/><transform name="to_uv"><scale x="4" y="4"/></transform></texture></bsdf>
         <bsdf type="roughconductor" id="metal"><float name="alpha" value="0.25"/></bsdf>
         <bsdf type="dielectric" id="glass"/>
         <bsdf type="plastic" id="plastic"><rgb name="diffuse_reflectance" value="0.2, 0.4, 0.7"/></bsdf>
-        <bsdf type="diffuse" id="white"><rgb name="reflectance" value="0.7, 0.7, 0.6"/></bsdf>
-        <bsdf type="twosided" id="two"><bsdf type="diffuse"><rgb name="reflectance" value="0.3, 0.7, 0.5"/></bsdf></bsdf>
+        <bsdf type="{kind}" id="white"><rgb name="{refl}" value="0.7, 0.7, 0.6"/></bsdf>
+        <bsdf type="twosided" id="two"><bsdf type="{kind}"><rgb name="{refl}" value="0.3, 0.7, 0.5"/></bsdf></bsdf>
         <shape type="rectangle"><transform name="to_world"><scale value="4"/><rotate x="1" angle="-90"/><translate value="0, -1, 0"/></transform><ref id="check"/></shape>
         <shape type="rectangle"><transform name="to_world"><scale value="4"/><translate value="0, 0, 2.5"/></transform><ref id="white"/></shape>
         <shape type="rectangle"><transform name="to_world"><scale value="1"/><rotate y="1" angle="70"/><translate value="2, 0, 0.5"/></transform><ref id="two"/></shape>
         <shape type="cube"><transform name="to_world"><scale value="0.45"/><rotate y="1" angle="-20"/><translate value="0.9, -0.55, 0.4"/></transform><ref id="metal"/></shape>
         {glass}{instance}
-        <shape type="rectangle"><transform name="to_world"><scale value="0.6"/><rotate x="1" angle="90"/><translate value="0, 2, 0"/></transform>
-          <emitter type="area"><rgb name="radiance" value="6"/></emitter></shape>{lights}</scene>"#
+        <shape type="rectangle"><transform name="to_world"><scale value="0.6"/><rotate x="1" angle="90"/><translate value="0, 2, 0"/></transform>{light_bsdf}
+          <emitter type="area"><rgb name="radiance" value="6"/></emitter></shape>{lights}</scene>"#,
+        refl = if diffuse { "reflectance" } else { "diffuse_reflectance" }
     );
     World::new(&montelux::scene::load_string(&xml, std::path::Path::new("."), &[]).unwrap_or_else(|e| panic!("{e}"))).unwrap_or_else(|e| panic!("{e}"))
 }
@@ -240,16 +243,17 @@ fn render_spp(world: &World, kernel: Kernel, reconstruction: Reconstruction, see
     render(world, &options, &mut |_| true).expect("render").film
 }
 
-/// Where no vertex has the lane form (a point light and an environment: the lane form's
-/// light sample needs area lights only), every lane runs the scalar kernel's own vertex on
-/// its own numbers, after the lane ray queries (whole hits: a sphere, an instance): the
-/// image is the scalar kernel's up to the order of the film's f64 sums, with a crop too.
+const MORE_LIGHTS: &str = r#"<emitter type="point"><point name="position" x="0.5" y="2.5" z="-1.5"/><rgb name="intensity" value="6"/></emitter>
+        <emitter type="constant"><rgb name="radiance" value="0.25"/></emitter>"#;
+
+/// Where no vertex has the lane form (no diffuse surface), every lane runs the scalar
+/// kernel's own vertex on its own numbers, after the lane ray queries (whole hits: a
+/// sphere, an instance): the image is the scalar kernel's up to the order of the film's
+/// f64 sums, with a crop too; `Kernel::Auto` leaves such a scene to the scalar kernel.
 #[test]
 fn render_lanes_kernel_runs_the_scalar_vertex_where_no_surface_has_the_lane_form() {
-    let lights = r#"<emitter type="point"><point name="position" x="0.5" y="2.5" z="-1.5"/><rgb name="intensity" value="6"/></emitter>
-        <emitter type="constant"><rgb name="radiance" value="0.25"/></emitter>"#;
     for crop in [false, true] {
-        let world = mixed_scene("sphere", true, lights, crop);
+        let world = mixed_scene("sphere", true, MORE_LIGHTS, crop, false);
         let a = render_spp(&world, Kernel::Scalar, Reconstruction::Splat, 7, 16);
         let b = render_spp(&world, Kernel::Lanes, Reconstruction::Splat, 7, 16);
         let (a, b): (Vec<_>, Vec<_>) = (a.pixel_values().map(|p| p.mean).collect(), b.pixel_values().map(|p| p.mean).collect());
@@ -257,20 +261,26 @@ fn render_lanes_kernel_runs_the_scalar_vertex_where_no_surface_has_the_lane_form
         // the window's f64 sums take the lanes' samples in the order their paths end
         let same = a.iter().zip(&b).filter(|(p, q)| (0..4).all(|c| (p[c] - q[c]).abs() <= 1e-12 * (1.0 + p[c].abs()))).count();
         assert_eq!(same, a.len(), "crop {crop}: {same} of {} pixels the same", a.len());
+        let mut options = RenderOptions::new(Method::Path { max_depth: 7, rr_depth: 3, hide_emitters: false }, 1);
+        options.kernel = Kernel::Auto;
+        assert_eq!(render(&world, &options, &mut |_| true).expect("render").kernel, Kernel::Scalar);
     }
 }
 
-/// Mixed materials under area lights: the constant diffuse vertices on lanes, the others
-/// (texture, conductor, dielectric, plastic) by the scalar vertex, in one packet; on a
-/// scene of meshes only (triangle queries, the scalar hit made from the triangle hit) and
-/// with a sphere and an instance (whole-hit queries). Against the scalar kernel: the
-/// per-pixel z-test and the image mean (independent seeds, tolerances from the renders'
-/// own standard errors), a 2% bias failing the image test; the same seed giving the same
-/// image to rounding.
+/// Mixed materials: the diffuse vertices on lanes (constant ρ, and a checkerboard ρ read
+/// lane by lane), the others (conductor, dielectric, plastic) by the scalar vertex, in one
+/// packet; on a scene of meshes only (triangle queries, the scalar hit made from the
+/// triangle hit) and with a sphere and an instance (whole-hit queries); under the area
+/// light alone (sampled on lanes) and with a point light and an environment (sampled lane
+/// by lane by their own code, and met by escaping rays). Against the scalar kernel: the
+/// per-pixel z-test, the 8×8 blocks and the image mean of the filter-importance film
+/// (independent seeds, tolerances from the renders' own standard errors), a 2% bias
+/// failing the image test; the same seed giving the same image to rounding.
 #[test]
 fn render_lanes_kernel_agrees_where_lane_and_scalar_vertices_meet_in_one_packet() {
-    for (glass, instanced) in [("cube", false), ("sphere", true)] {
-        let world = mixed_scene(glass, instanced, "", false);
+    for (glass, instanced, lights) in [("cube", false, ""), ("sphere", true, ""), ("cube", false, MORE_LIGHTS), ("sphere", true, MORE_LIGHTS)] {
+        let world = mixed_scene(glass, instanced, lights, false, true);
+        let glass = if lights.is_empty() { glass.to_string() } else { format!("{glass} + point and environment") };
         let scalar = pixels(&render_spp(&world, Kernel::Scalar, Reconstruction::Sampled, 1, 2048), 1.0);
         let lanes_film = render_spp(&world, Kernel::Lanes, Reconstruction::Sampled, 2, 2048);
         let lanes = pixels(&lanes_film, 1.0);

@@ -88,12 +88,14 @@ impl Kernel {
 
 /// The lane kernel's tables for a render by `kernel`: Some where the lane kernel runs it
 /// (`Lanes`: else the error naming what is outside its class; `Auto`: where it is in the
-/// class), None where the scalar kernel does.
+/// class and some vertex has the lane form), None where the scalar kernel does.
 pub(crate) fn scene_for(kernel: Kernel, world: &World, method: &Method, sampler: SamplerType, adaptive: bool) -> Result<Option<LaneScene>, RenderError> {
     match kernel {
         Kernel::Scalar => Ok(None),
         Kernel::Lanes => LaneScene::new(world, method, sampler, adaptive).map(Some),
-        Kernel::Auto => Ok(LaneScene::new(world, method, sampler, adaptive).ok()),
+        // where no vertex has the lane form, every lane would run the scalar vertex: the
+        // scalar kernel does the same without the lanes' bookkeeping
+        Kernel::Auto => Ok(LaneScene::new(world, method, sampler, adaptive).ok().filter(LaneScene::has_lane_vertices)),
     }
 }
 

@@ -44,11 +44,13 @@ use super::Occupancy;
 use crate::geometry::accel::SoleMesh;
 use crate::geometry::hit::SHADOW_EPSILON;
 use crate::render::film::Tile;
+use crate::render::light::Emission;
 use crate::render::path::PathState;
 use crate::render::sampler::Sampler;
 use crate::render::splat::Splat;
 use crate::render::tile_window::TileWindow;
 use crate::render::world::World;
+use crate::scene::Material;
 
 /// What a tile's run shares with every other tile of the render.
 pub struct TileRun<'a> {
@@ -277,12 +279,16 @@ impl Paths {
             at.set(i, scene.vector_shape[hits.shape[i] as usize]);
         }
         let go_scalar = self.scalar_vertices(run, live.and_not(at), &found);
+        if !at.any() {
+            self.live = go_scalar;
+            return live.and_not(go_scalar);
+        }
 
-        // per lane: the shape's material, light and normal orientation
+        // per lane: the shape's material, light and normal orientation; where ρ is a
+        // texture or the light met has no lane tables, the scalar surface (`scalar_at`)
         let (mut reflectance, mut back) = (V3::ZERO, V3::ZERO);
-        let mut twosided = M8::NONE;
+        let (mut twosided, mut flip, mut needs_surface) = (M8::NONE, M8::NONE, M8::NONE);
         let mut light = I8::splat(-1);
-        let mut flip = M8::NONE;
         let mut emitted = V3::ZERO;
         let mut hit_pdf_scale = F8::ZERO; // pmf · 1/A of the light met
         let mut bits = at.bits();
@@ -290,19 +296,27 @@ impl Paths {
             let i = bits.trailing_zeros() as usize;
             bits &= bits - 1;
             let shape = hits.shape[i] as usize;
-            reflectance.set_lane(i, scene.reflectance[scene.shape_material[shape] as usize]);
+            let front = scene.shape_material[shape] as usize;
+            reflectance.set_lane(i, scene.reflectance[front]);
+            let mut textured = scene.textured[front];
             if let Some(b) = scene.shape_back[shape] {
                 back.set_lane(i, scene.reflectance[b as usize]);
                 twosided.set(i, true);
+                textured |= scene.textured[b as usize];
             }
             flip.set(i, scene.shape_flip[shape]);
             let l = scene.shape_light[shape];
             if l >= 0 {
-                let ll = &scene.lights[l as usize];
                 light.0[i] = l;
-                emitted.set_lane(i, ll.radiance);
-                hit_pdf_scale.0[i] = scene.light_pmf[l as usize] * ll.inv_area;
+                match &scene.lights[l as usize] {
+                    Some(ll) => {
+                        emitted.set_lane(i, ll.radiance);
+                        hit_pdf_scale.0[i] = scene.light_pmf[l as usize] * ll.inv_area;
+                    }
+                    None => textured = true,
+                }
             }
+            needs_surface.set(i, textured);
         }
         let n_geo = V3::select(flip, -hits.n_geo, hits.n_geo);
         let n_shading = V3::select(flip, -hits.n_shading, hits.n_shading);
@@ -315,20 +329,38 @@ impl Paths {
         let mirrored = twosided & wi.z.lt(F8::ZERO);
         frame[2] = V3::select(mirrored, -frame[2], frame[2]);
         wi.z = F8::select(mirrored, -wi.z, wi.z);
-        let reflectance = V3::select(mirrored, back, reflectance);
+        let mut reflectance = V3::select(mirrored, back, reflectance);
 
         // emission met, MIS-weighted with the light sample's density of this direction
         let camera_vertex = self.depth.lt(I8::splat(1));
         let visible = if scene.hide_emitters { !camera_vertex } else { M8::ALL };
         let is_light = at & !light.lt(I8::splat(0)) & visible;
         let cos = n_shading.dot(to_world(&frame, wi));
-        let emits = is_light & cos.gt(F8::ZERO);
+        let mut emits = is_light & cos.gt(F8::ZERO);
         let w = p - self.prev_p;
         let d2 = w.length_squared();
         let nw = n_geo.dot(w).abs();
         let pdf_area = hit_pdf_scale * d2 * d2.sqrt() / nw;
         let pdf_ok = d2.gt(F8::ZERO) & nw.gt(F8::ZERO) & pdf_area.is_finite();
-        let em_pdf = F8::select(self.prev_delta | !pdf_ok, F8::ZERO, pdf_area);
+        let mut em_pdf = F8::select(self.prev_delta | !pdf_ok, F8::ZERO, pdf_area);
+        // the scalar surface where the lanes lack a table: ρ by its texture, the emission
+        // of a light without lane tables by its own `emitted` and `pdf`
+        let mut bits = needs_surface.bits();
+        while bits != 0 {
+            let i = bits.trailing_zeros() as usize;
+            bits &= bits - 1;
+            let Some(hit) = found.hit(&world.accel, i) else { continue };
+            let it = world.interaction(hit, self.ray.d.lane(i));
+            if let Material::Diffuse(d) = &world.materials[it.material as usize] {
+                reflectance.set_lane(i, world.material_context(&it).color(&d.reflectance));
+            }
+            if let Some(l) = it.light.filter(|&l| scene.lights[l as usize].is_none()) {
+                let le = if is_light.at(i) { world.emitted(&it) } else { Vec3::ZERO };
+                emitted.set_lane(i, le);
+                emits.set(i, le != Vec3::ZERO);
+                em_pdf.0[i] = if self.prev_delta.at(i) || le == Vec3::ZERO { 0.0 } else { world.light_pdf(l, self.prev_p.lane(i), &it) };
+            }
+        }
         let mis = power_heuristic(self.prev_pdf, em_pdf);
         let contribution = self.throughput.mul_each(emitted).scale(mis);
         self.radiance = V3::select(emits, self.radiance + contribution, self.radiance);
@@ -341,27 +373,39 @@ impl Paths {
             return live.and_not(go_scalar);
         }
 
-        // next-event estimation: a point on a light, a shadow ray
+        // next-event estimation: a point on a light (an emitter triangle on lanes, any
+        // other light by its own `sample`, lane by lane), a shadow ray
         let u_light = self.rng.next_masked(alive);
         let (ux, uy) = (self.rng.next_masked(alive), self.rng.next_masked(alive));
         let u_choice = self.rng.next_masked(alive);
         let (mut p0, mut e1, mut e2, mut n_l, mut le) = (V3::ZERO, V3::ZERO, V3::ZERO, V3::ZERO, V3::ZERO);
         let (mut inv_area, mut pmf, mut light_flip, mut chosen) = (F8::ZERO, F8::ZERO, M8::NONE, M8::NONE);
+        let (mut sampled, mut infinite, mut delta) = (M8::NONE, M8::NONE, M8::NONE);
+        let (mut s_wi, mut s_p, mut s_pdf) = (V3::ZERO, V3::ZERO, F8::ZERO);
         let mut bits = alive.bits();
         while bits != 0 {
             let i = bits.trailing_zeros() as usize;
             bits &= bits - 1;
-            if let Some((l, k, q)) = scene.choose(world, u_light.0[i], u_choice.0[i]) {
-                let (t, ll) = (&scene.triangles[k], &scene.lights[l]);
+            let Some((l, q)) = world.sample_light(u_light.0[i]) else { continue };
+            pmf.0[i] = q;
+            if let Some(k) = scene.triangle(l, u_choice.0[i]) {
+                let (t, ll) = (&scene.triangles[k], scene.lights[l].as_ref().expect("a lane light"));
                 p0.set_lane(i, t.p0);
                 e1.set_lane(i, t.e1);
                 e2.set_lane(i, t.e2);
                 n_l.set_lane(i, t.n);
                 le.set_lane(i, ll.radiance);
                 inv_area.0[i] = ll.inv_area;
-                pmf.0[i] = q;
                 light_flip.set(i, ll.flip);
                 chosen.set(i, true);
+            } else if let Some(ls) = world.lights[l].sample(&world.light_context(), p.lane(i), glam::Vec2::new(ux.0[i], uy.0[i]), u_choice.0[i]) {
+                s_wi.set_lane(i, ls.wi);
+                s_p.set_lane(i, ls.p);
+                s_pdf.0[i] = ls.pdf;
+                le.set_lane(i, ls.radiance);
+                infinite.set(i, ls.infinite);
+                delta.set(i, ls.delta);
+                sampled.set(i, true);
             }
         }
         let below = ux.lt(uy);
@@ -373,22 +417,30 @@ impl Paths {
         let d2 = w.length_squared();
         let dist = d2.sqrt();
         let nw = n_l.dot(w);
-        let pdf = inv_area * d2 * dist / nw.abs();
-        let wi_light = w.scale(F8::ONE / dist);
+        let pdf = F8::select(sampled, s_pdf, inv_area * d2 * dist / nw.abs());
+        let wi_light = V3::select(sampled, s_wi, w.scale(F8::ONE / dist));
         let cos_light = nw / dist;
         // front side: the normal faces away from x (cos < 0), or towards it under flip
-        let front = cos_light.lt(F8::ZERO) ^ light_flip;
+        let front = sampled | ((cos_light.lt(F8::ZERO) ^ light_flip) & chosen);
         let wo = to_local(&frame, wi_light);
         let p_bsdf = wo.z * FRAC_1_PI;
         let f = reflectance.scale(p_bsdf);
-        let mut ok = alive & chosen & pdf.gt(F8::ZERO) & pdf.is_finite() & front & le.any_nonzero();
+        let mut ok = alive & front & pdf.gt(F8::ZERO) & pdf.is_finite() & le.any_nonzero();
         ok = ok & wi.z.gt(F8::ZERO) & wo.z.gt(F8::ZERO) & f.any_nonzero();
-        let origin = offset_origin(p, hits.p_error, n_geo, y - p);
-        let shadow = Rays { o: origin, d: y - origin, t_max: F8::splat(1.0 - SHADOW_EPSILON) };
+        // to the point on the light (t < 1 − ε), or along the direction to an infinite one
+        let target = V3::select(sampled, s_p, y);
+        let towards = V3::select(infinite, wi_light, target - p);
+        let origin = offset_origin(p, hits.p_error, n_geo, towards);
+        let shadow = Rays {
+            o: origin,
+            d: V3::select(infinite, wi_light, target - origin),
+            t_max: F8::select(infinite, F8::splat(f32::INFINITY), F8::splat(1.0 - SHADOW_EPSILON)),
+        };
         let blocked = blocked(run, &shadow, ok);
         ok = ok.and_not(blocked);
         let p_light = pdf * pmf;
-        let contribution = self.throughput.mul_each(f.mul_each(le).scale(power_heuristic(p_light, p_bsdf) / p_light));
+        let weight = F8::select(delta, F8::ONE, power_heuristic(p_light, p_bsdf));
+        let contribution = self.throughput.mul_each(f.mul_each(le).scale(weight / p_light));
         self.radiance = V3::select(ok, self.radiance + contribution, self.radiance);
 
         // the BSDF sample extends the path

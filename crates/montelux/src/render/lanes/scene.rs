@@ -6,12 +6,14 @@
 //! lens), and any shapes, materials and lights.
 //!
 //! Which vertices the lane form shades (`vector_shape`): a hit on a shape whose materials
-//! are diffuse with a constant reflectance ρ (f = ρ/π; one-sided, or twosided: seen from
-//! behind, the back material in the mirrored frame) and which emits, if at all, as a
-//! constant area light, in a scene whose lights are all constant area lights on triangle
-//! meshes (no environment, no Dirac lights: `vector_lights`). Every other vertex, misses
-//! included, runs the scalar kernel's own vertex (render/path.rs `PathState::vertex`) for
-//! that lane: the same source, the same random numbers.
+//! are diffuse (f = ρ/π; one-sided, or twosided: seen from behind, the back material in the
+//! mirrored frame), ρ a constant (`reflectance`) or a texture (`textured`: evaluated lane by
+//! lane by the scalar texture code), under any lights: constant area lights on triangle
+//! meshes are sampled on lanes from the tables below (`lights[l]` Some), every other light
+//! lane by lane by its own `sample`, and the emission met at a hit on such a light is its
+//! own `emitted` / `pdf`. Every other vertex, misses included, runs the scalar kernel's own
+//! vertex (render/path.rs `PathState::vertex`) for that lane: the same source, the same
+//! random numbers.
 //!
 //! Emitter triangles: per triangle p₀, e₁ = p₁ − p₀, e₂ = p₂ − p₀ and the unit normal n, the
 //! triangle chosen ∝ area by the same `Discrete` table as `render::light::triangles` (so the
@@ -62,12 +64,16 @@ pub const NO_LIGHT: i32 = -1;
 
 #[derive(Clone, Debug)]
 pub struct LaneScene {
-    /// ρ of each material (`World::materials` index; 0 for those the lane form lacks).
+    /// ρ of each material (`World::materials` index; 0 for those the lane form lacks or
+    /// whose ρ is a texture).
     pub reflectance: Vec<Vec3>,
+    /// Per material: diffuse with a textured ρ.
+    pub textured: Vec<bool>,
     /// Per shape: whether the lane form shades its vertices (the header).
     pub vector_shape: Vec<bool>,
-    /// The lane form shades every vertex that meets a surface, and no ray escapes to an
-    /// environment: no lane ever takes the scalar vertex but at a miss.
+    /// The lane form shades every vertex that meets a surface from its tables alone (no
+    /// texture, every light in `lights`), and no ray escapes to an environment: no lane
+    /// ever takes the scalar vertex but at a miss, and no lane needs the scalar hit.
     pub pure: bool,
     /// Per shape: its material, its back material (twosided), its light (or `NO_LIGHT`),
     /// whether its normals are flipped.
@@ -75,7 +81,9 @@ pub struct LaneScene {
     pub shape_back: Vec<Option<u32>>,
     pub shape_light: Vec<i32>,
     pub shape_flip: Vec<bool>,
-    pub lights: Vec<LaneLight>,
+    /// Per light of the world: its lane tables, where it is a constant area light on a
+    /// triangle mesh.
+    pub lights: Vec<Option<LaneLight>>,
     /// The selection pmf of each light.
     pub light_pmf: Vec<f32>,
     pub triangles: Vec<EmitterTriangle>,
@@ -106,43 +114,38 @@ fn outside(what: &str) -> RenderError {
     RenderError::InvalidArgument(format!("the lane kernel (kernel lanes) renders only its class of renders so far (the path integrator, the independent sampler without adaptive sampling, a sensor without a ray sampler of its own); this render has {what}: use kernel auto or scalar"))
 }
 
-/// Whether material `m` has the lane form: diffuse with a constant reflectance.
-fn lane_reflectance(m: &Material) -> Option<Vec3> {
+/// Whether material `m` has the lane form, diffuse: Some(its ρ, or None for a texture).
+fn lane_reflectance(m: &Material) -> Option<Option<Vec3>> {
     match m {
-        Material::Diffuse(Diffuse { reflectance: Color::Constant(c) }) => Some(*c),
+        Material::Diffuse(Diffuse { reflectance: Color::Constant(c) }) => Some(Some(*c)),
+        Material::Diffuse(_) => Some(None),
         _ => None,
     }
 }
 
-/// The lane tables of the lights: Some where every light is a constant area light on a
-/// triangle mesh and there is no environment, else None (then no vertex is shaded on lanes).
-fn lane_lights(world: &World) -> Option<(Vec<LaneLight>, Vec<EmitterTriangle>)> {
-    if world.environment.is_some() {
+/// The lane tables of `light` (its triangles appended to `triangles`), where it is a
+/// constant area light on a triangle mesh with an area.
+fn lane_light(world: &World, light: &Emitter, triangles: &mut Vec<EmitterTriangle>) -> Option<LaneLight> {
+    let Emitter::Area(a) = light else { return None };
+    let Color::Constant(radiance) = a.radiance else { return None };
+    let Some(Shape::Mesh(mesh)) = world.geometry().get(a.shape as usize) else { return None };
+    let m = mesh.mesh();
+    let area = mesh.area();
+    let inv_area = (1.0 / area) as f32;
+    if !(area > 0.0 && area.is_finite() && inv_area > 0.0 && inv_area.is_finite()) {
         return None;
     }
-    let mut lights = Vec::with_capacity(world.lights.len());
-    let mut triangles = Vec::new();
-    for light in &world.lights {
-        let Emitter::Area(a) = light else { return None };
-        let Color::Constant(radiance) = a.radiance else { return None };
-        let Some(Shape::Mesh(mesh)) = world.geometry().get(a.shape as usize) else { return None };
-        let m = mesh.mesh();
-        let area = mesh.area();
-        let inv_area = (1.0 / area) as f32;
-        if !(area > 0.0 && area.is_finite() && inv_area > 0.0 && inv_area.is_finite()) {
-            return None;
-        }
-        let first = triangles.len() as u32;
-        let mut weights = Vec::with_capacity(m.indices.len());
-        for i in 0..m.indices.len() {
-            let [p0, p1, p2] = mesh.vertices(i);
-            weights.push(if is_degenerate(p0, p1, p2) { 0.0 } else { warp::triangle_area(p0.as_dvec3(), p1.as_dvec3(), p2.as_dvec3()) });
-            triangles.push(EmitterTriangle { p0, e1: p1 - p0, e2: p2 - p0, n: triangle_normal(p0, p1, p2) });
-        }
-        let choice = if m.indices.len() > 1 { Some(Discrete::new(&weights).ok()?) } else { None };
-        lights.push(LaneLight { radiance, inv_area, flip: a.flip, first, choice });
+    let mut weights = Vec::with_capacity(m.indices.len());
+    let mut own = Vec::with_capacity(m.indices.len());
+    for i in 0..m.indices.len() {
+        let [p0, p1, p2] = mesh.vertices(i);
+        weights.push(if is_degenerate(p0, p1, p2) { 0.0 } else { warp::triangle_area(p0.as_dvec3(), p1.as_dvec3(), p2.as_dvec3()) });
+        own.push(EmitterTriangle { p0, e1: p1 - p0, e2: p2 - p0, n: triangle_normal(p0, p1, p2) });
     }
-    Some((lights, triangles))
+    let choice = if m.indices.len() > 1 { Some(Discrete::new(&weights).ok()?) } else { None };
+    let first = triangles.len() as u32;
+    triangles.extend(own);
+    Some(LaneLight { radiance, inv_area, flip: a.flip, first, choice })
 }
 
 impl LaneScene {
@@ -161,15 +164,15 @@ impl LaneScene {
         if world.camera.sample(&crate::geometry::Ray::new(Vec3::ZERO, Vec3::Z), world.geometry(), &mut || glam::Vec2::ZERO).is_some() {
             return Err(outside("a sensor that draws its own rays"));
         }
-        let reflectance: Vec<Vec3> = world.materials.iter().map(|m| lane_reflectance(m).unwrap_or(Vec3::ZERO)).collect();
-        let lane_material: Vec<bool> = world.materials.iter().map(|m| lane_reflectance(m).is_some()).collect();
-        let (lights, triangles, vector_lights) = match lane_lights(world) {
-            Some((l, t)) => (l, t, true),
-            None => (Vec::new(), Vec::new(), false),
-        };
+        let lane: Vec<Option<Option<Vec3>>> = world.materials.iter().map(lane_reflectance).collect();
+        let reflectance = lane.iter().map(|m| m.flatten().unwrap_or(Vec3::ZERO)).collect();
+        let textured: Vec<bool> = lane.iter().map(|m| matches!(m, Some(None))).collect();
+        let mut triangles = Vec::new();
+        let lights: Vec<Option<LaneLight>> = world.lights.iter().map(|l| lane_light(world, l, &mut triangles)).collect();
         let vector_shape: Vec<bool> =
-            world.shapes.iter().map(|s| vector_lights && lane_material[s.front as usize] && s.back.is_none_or(|b| lane_material[b as usize])).collect();
-        let pure = vector_shape.iter().all(|&v| v);
+            world.shapes.iter().map(|s| lane[s.front as usize].is_some() && s.back.is_none_or(|b| lane[b as usize].is_some())).collect();
+        let untextured = world.shapes.iter().all(|s| !textured[s.front as usize] && s.back.is_none_or(|b| !textured[b as usize]));
+        let pure = vector_shape.iter().all(|&v| v) && untextured && lights.iter().all(Option::is_some) && world.environment.is_none();
         let light_pmf = (0..world.lights.len()).map(|i| world.light_pmf(i as u32)).collect();
         let triangles_only = world.geometry().iter().all(|s| matches!(s, Shape::Mesh(_))) && world.accel.instances().is_empty();
         let packet = std::env::var("MONTELUX_LANES_RAYS").is_ok_and(|v| v == "packet") && pure && world.accel.sole_mesh().is_some();
@@ -180,6 +183,7 @@ impl LaneScene {
         };
         Ok(LaneScene {
             reflectance,
+            textured,
             vector_shape,
             pure,
             shape_material: world.shapes.iter().map(|s| s.front).collect(),
@@ -197,17 +201,21 @@ impl LaneScene {
         })
     }
 
-    /// The light and emitter triangle a light sample uses: (light, triangle index, light pmf),
-    /// from the same two uniforms as the scalar light sample (`World::sample_light`, then
-    /// the triangle table); None without lights.
+    /// The emitter triangle of lane light `light` that `u_choice` picks (the same as the
+    /// scalar light sample's triangle table), None where the light has no lane tables.
     #[inline]
-    pub fn choose(&self, world: &World, u_light: f32, u_choice: f32) -> Option<(usize, usize, f32)> {
-        let (light, pmf) = world.sample_light(u_light)?;
-        let l = self.lights.get(light)?;
+    pub fn triangle(&self, light: usize, u_choice: f32) -> Option<usize> {
+        let l = self.lights.get(light)?.as_ref()?;
         let k = match &l.choice {
             Some(d) => d.sample(u_choice as f64),
             None => 0,
         };
-        Some((light, l.first as usize + k, pmf))
+        Some(l.first as usize + k)
+    }
+
+    /// Whether the lane form shades any vertex of the scene (else the lane kernel is the
+    /// scalar vertex on every lane, which `Kernel::Auto` leaves to the scalar kernel).
+    pub fn has_lane_vertices(&self) -> bool {
+        self.vector_shape.iter().any(|&v| v)
     }
 }
