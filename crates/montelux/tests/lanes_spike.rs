@@ -132,16 +132,41 @@ fn render_lanes_kernel_refuses_scenes_outside_its_class() {
     options.kernel = Kernel::Lanes;
     let err = render(&world, &options, &mut |_| true).expect_err("direct is outside the spike");
     assert!(err.to_string().contains("lane kernel"), "{err}");
-    let mut options = RenderOptions::new(Method::Path { max_depth: 8, rr_depth: 5, hide_emitters: false }, 1);
-    options.kernel = Kernel::Lanes;
-    options.sampler = montelux::render::SamplerType::Sobol;
-    assert!(render(&world, &options, &mut |_| true).is_err());
+}
+
+/// The Sobol sampler on lanes: each lane draws its sample's Sobol numbers (one 2-d request
+/// one point, as the scalar sampler), so with the same seed both kernels give the same
+/// image to rounding, on the Cornell box (every vertex on lanes) and where lane and scalar
+/// vertices meet (a lane's Sobol sampler handed to the scalar vertex and back).
+#[test]
+fn render_lanes_kernel_draws_the_sobol_samplers_numbers() {
+    let (cornell, method) = cornell();
+    let mixed = mixed_scene("sphere", true, MORE_LIGHTS, false, true);
+    for (name, world, method) in [("cornell", &cornell, method), ("mixed", &mixed, Method::Path { max_depth: 7, rr_depth: 3, hide_emitters: false })] {
+        let film = |kernel: Kernel| {
+            let mut options = RenderOptions::new(method.clone(), 16);
+            (options.seed, options.kernel, options.sampler) = (3, kernel, montelux::render::SamplerType::Sobol);
+            let out = render(world, &options, &mut |_| true).expect("render");
+            assert_eq!(out.kernel, if kernel == Kernel::Auto { Kernel::Lanes } else { kernel });
+            pixels(&out.film, 1.0)
+        };
+        let (a, b) = (film(Kernel::Scalar), film(Kernel::Auto));
+        let close = a.iter().zip(&b).filter(|(p, q)| (0..4).all(|c| (p.0[c] - q.0[c]).abs() <= 1e-4 * (1.0 + p.0[c].abs()))).count();
+        println!("{name}: sobol, same seed: {close} of {} pixels agree to 1e-4", a.len());
+        assert!(close as f64 >= 0.99 * a.len() as f64, "{name}: sobol, same seed: {close} of {} pixels agree", a.len());
+        // and not by chance: another seed moves most pixels
+        let mut options = RenderOptions::new(method.clone(), 16);
+        (options.seed, options.sampler) = (4, montelux::render::SamplerType::Sobol);
+        let c = pixels(&render(world, &options, &mut |_| true).expect("render").film, 1.0);
+        let moved = a.iter().zip(&c).filter(|(p, q)| (p.0[3] - q.0[3]).abs() > 1e-4 * (1.0 + p.0[3].abs())).count();
+        assert!(moved as f64 > 0.5 * a.len() as f64, "{name}: seed 4 moved only {moved} pixels");
+    }
 }
 
 /// `Kernel::Auto` (the default) runs the lane kernel where the render is in its class (any
-/// shape and material: a sphere, a rough plastic) and the scalar one elsewhere (the direct
-/// integrator, the Sobol sampler, adaptive sampling), and says which ran; `Kernel::Lanes`
-/// refuses those, naming what is outside.
+/// shape and material: a sphere, a rough plastic; the Sobol sampler) and the scalar one
+/// elsewhere (the direct integrator, adaptive sampling), and says which ran;
+/// `Kernel::Lanes` refuses those, naming what is outside.
 #[test]
 fn render_auto_kernel_takes_lanes_where_the_render_is_in_their_class() {
     use montelux::render::{RenderRequest, SamplerType};
@@ -173,9 +198,9 @@ fn render_auto_kernel_takes_lanes_where_the_render_is_in_their_class() {
     assert_eq!(run(&sphere, default()), Ok(Kernel::Lanes));
     assert_eq!(run(&scene("", "roughplastic"), default()), Ok(Kernel::Lanes));
     let direct = || montelux::render::MethodChoice { integrator: Some(montelux::render::IntegratorKind::Direct), ..Default::default() };
-    let outside: [(&World, RenderRequest, &str); 3] = [
+    assert_eq!(run(&plain, RenderRequest { sampler: Some(SamplerType::Sobol), ..default() }), Ok(Kernel::Lanes));
+    let outside: [(&World, RenderRequest, &str); 2] = [
         (&plain, RenderRequest { method: direct(), ..default() }, "direct"),
-        (&plain, RenderRequest { sampler: Some(SamplerType::Sobol), ..default() }, "sobol"),
         (&plain, RenderRequest { spp: None, target_error: Some(0.2), max_spp: Some(8), adaptive: true, ..default() }, "adaptive"),
     ];
     for (world, request, what) in outside {

@@ -95,6 +95,21 @@ impl Sampler {
         }
     }
 
+    /// The Sobol sampler `s` (the lane kernel's hand-over).
+    #[inline]
+    pub(crate) fn sobol(s: SobolSampler) -> Sampler {
+        Sampler { inner: Inner::Sobol(s) }
+    }
+
+    /// The Sobol sampler inside, where it stands (None for independent).
+    #[inline]
+    pub(crate) fn into_sobol(self) -> Option<SobolSampler> {
+        match self.inner {
+            Inner::Sobol(s) => Some(s),
+            Inner::Independent(_) => None,
+        }
+    }
+
     /// Sample `sample` of pixel `pixel` under sampler type `kind`.
     #[inline]
     pub fn with_type(kind: SamplerType, seed: u64, pixel: u64, sample: u64) -> Sampler {

@@ -13,6 +13,7 @@
 //! |---|---|
 //! | simd.rs | the lane types F8 / I8 / M8 / V3 |
 //! | rng.rs | eight PCG32 streams, seeded per (seed, pixel, sample) |
+//! | sampler.rs | the lanes' samplers (independent, Sobol) and their hand-over to the scalar vertex |
 //! | scene.rs | the flat tables gathered from, and the class check |
 //! | rays.rs | closest-hit and occlusion queries of a packet, lane by lane (the BVH), and each lane's hit in the scalar form |
 //! | traverse.rs | the same queries, the packet walking the BVH together |
@@ -38,6 +39,7 @@ mod packet;
 pub mod path;
 mod rays;
 mod rng;
+mod sampler;
 pub mod scene;
 pub mod simd;
 mod surface;
@@ -54,6 +56,7 @@ use super::sampler::SamplerType;
 use super::tile_window::TileWindow;
 use super::world::World;
 use path::TileRun;
+use sampler::LaneSampler;
 
 /// Which kernel runs the camera samples.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -124,22 +127,28 @@ pub fn occupancy() -> Occupancy {
 /// Samples [from, until) of the tile into its window by the lane kernel; the samples drawn.
 pub(crate) fn render_tile(run: &TileRun, tile: &Tile, window: &mut TileWindow, from: u32, until: u32) -> u64 {
     let mut occupancy = Occupancy::default();
-    #[cfg(target_arch = "x86_64")]
-    let drawn = if crate::geometry::bvh8::has_avx2() {
-        // SAFETY: the CPU has AVX2 and FMA (checked at run time).
-        unsafe { render_tile_avx2(run, tile, window, from, until, &mut occupancy) }
-    } else {
-        path::run_tile(run, tile, window, from, until, &mut occupancy)
+    let drawn = match run.scene.sampler {
+        SamplerType::Independent => render_tile_on::<rng::Pcg8>(run, tile, window, from, until, &mut occupancy),
+        SamplerType::Sobol => render_tile_on::<sampler::Sobol8>(run, tile, window, from, until, &mut occupancy),
     };
-    #[cfg(not(target_arch = "x86_64"))]
-    let drawn = path::run_tile(run, tile, window, from, until, &mut occupancy);
     STEPS.fetch_add(occupancy.steps, Ordering::Relaxed);
     LANE_STEPS.fetch_add(occupancy.lane_steps, Ordering::Relaxed);
     drawn
 }
 
+/// `render_tile` with the lane sampler S, on the CPU's widest path.
+#[inline(always)]
+fn render_tile_on<S: LaneSampler>(run: &TileRun, tile: &Tile, window: &mut TileWindow, from: u32, until: u32, occupancy: &mut Occupancy) -> u64 {
+    #[cfg(target_arch = "x86_64")]
+    if crate::geometry::bvh8::has_avx2() {
+        // SAFETY: the CPU has AVX2 and FMA (checked at run time).
+        return unsafe { render_tile_avx2::<S>(run, tile, window, from, until, occupancy) };
+    }
+    path::run_tile::<S>(run, tile, window, from, until, occupancy)
+}
+
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma,bmi1")]
-unsafe fn render_tile_avx2(run: &TileRun, tile: &Tile, window: &mut TileWindow, from: u32, until: u32, occupancy: &mut Occupancy) -> u64 {
-    path::run_tile(run, tile, window, from, until, occupancy)
+unsafe fn render_tile_avx2<S: LaneSampler>(run: &TileRun, tile: &Tile, window: &mut TileWindow, from: u32, until: u32, occupancy: &mut Occupancy) -> u64 {
+    path::run_tile::<S>(run, tile, window, from, until, occupancy)
 }

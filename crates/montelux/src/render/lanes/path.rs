@@ -8,8 +8,8 @@
 //! Russian roulette from rr_depth on with q = min(max(T)·η², 0.95) (η: the relative IORs
 //! crossed at the path's scalar vertices; 1 at diffuse ones).
 //!
-//! Each lane draws the numbers of the scalar renderer's sample (rng.rs) in the scalar
-//! order — film position (2); per vertex: light choice (1), point on the light (2),
+//! Each lane draws the numbers of the scalar renderer's sample (sampler.rs: independent or
+//! Sobol) in the scalar order — film position (2); per vertex: light choice (1), point on the light (2),
 //! triangle choice (1), lobe (1), direction (2), then roulette (1) where depth ≥ rr_depth —
 //! so lane and scalar kernels compute the same estimator from the same streams (their
 //! images differ only by floating-point rounding where the lane form reorders a formula).
@@ -35,7 +35,7 @@ use glam::Vec3;
 
 use super::film::finish_sample;
 use super::rays::{closest_hits, closest_hits_general, occluded, Found, Rays};
-use super::rng::Pcg8;
+use super::sampler::LaneSampler;
 use super::scene::{LaneScene, RayQueries};
 use super::simd::{F8, I8, LANES, M8, V3};
 use super::surface::Hits;
@@ -46,7 +46,6 @@ use crate::geometry::hit::SHADOW_EPSILON;
 use crate::render::film::Tile;
 use crate::render::light::Emission;
 use crate::render::path::PathState;
-use crate::render::sampler::Sampler;
 use crate::render::splat::Splat;
 use crate::render::tile_window::TileWindow;
 use crate::render::world::World;
@@ -64,13 +63,13 @@ pub struct TileRun<'a> {
 }
 
 /// The state of eight paths, by column.
-struct Paths {
+struct Paths<S: LaneSampler> {
     live: M8,
     /// Tile pixel index, film position (window pixels) and filter weight of each lane's sample.
     tile_pixel: [u32; LANES],
     position: [[f32; 2]; LANES],
     weight: [f32; LANES],
-    rng: Pcg8,
+    rng: S,
     ray: Rays,
     throughput: V3,
     radiance: V3,
@@ -188,14 +187,14 @@ fn cosine_hemisphere(ux: F8, uy: F8) -> V3 {
     V3::select(centre, V3::splat(Vec3::Z), V3 { x, y, z })
 }
 
-impl Paths {
-    fn new() -> Paths {
+impl<S: LaneSampler> Paths<S> {
+    fn new() -> Paths<S> {
         Paths {
             live: M8::NONE,
             tile_pixel: [0; LANES],
             position: [[0.0; 2]; LANES],
             weight: [0.0; LANES],
-            rng: Pcg8::default(),
+            rng: S::new(),
             ray: Rays { o: V3::ZERO, d: V3::splat(Vec3::Z), t_max: F8::ZERO },
             throughput: V3::ZERO,
             radiance: V3::ZERO,
@@ -217,8 +216,7 @@ impl Paths {
         let (crop_x, crop_y) = (world.crop.0 as u64, world.crop.1 as u64);
         let pixel = (y as u64 + crop_y) * world.camera.film_width() as u64 + x as u64 + crop_x;
         self.rng.seed_lane(lane, run.seed, pixel, sample as u64);
-        let ux = self.rng.next_lane(lane);
-        let uy = self.rng.next_lane(lane);
+        let [ux, uy] = self.rng.next_2d_lane(lane);
         let (pos, weight) = match run.splat {
             Some(_) => ([x as f32 + ux, y as f32 + uy], 1.0),
             None => world.filter.sample(x, y, [ux, uy]),
@@ -375,9 +373,9 @@ impl Paths {
 
         // next-event estimation: a point on a light (an emitter triangle on lanes, any
         // other light by its own `sample`, lane by lane), a shadow ray
-        let u_light = self.rng.next_masked(alive);
-        let (ux, uy) = (self.rng.next_masked(alive), self.rng.next_masked(alive));
-        let u_choice = self.rng.next_masked(alive);
+        let u_light = self.rng.next_1d(alive);
+        let (ux, uy) = self.rng.next_2d(alive);
+        let u_choice = self.rng.next_1d(alive);
         let (mut p0, mut e1, mut e2, mut n_l, mut le) = (V3::ZERO, V3::ZERO, V3::ZERO, V3::ZERO, V3::ZERO);
         let (mut inv_area, mut pmf, mut light_flip, mut chosen) = (F8::ZERO, F8::ZERO, M8::NONE, M8::NONE);
         let (mut sampled, mut infinite, mut delta) = (M8::NONE, M8::NONE, M8::NONE);
@@ -444,8 +442,8 @@ impl Paths {
         self.radiance = V3::select(ok, self.radiance + contribution, self.radiance);
 
         // the BSDF sample extends the path
-        let _lobe = self.rng.next_masked(alive);
-        let (ux, uy) = (self.rng.next_masked(alive), self.rng.next_masked(alive));
+        let _lobe = self.rng.next_1d(alive);
+        let (ux, uy) = self.rng.next_2d(alive);
         let wo = cosine_hemisphere(ux, uy);
         let pdf = wo.z * FRAC_1_PI;
         let mut go = alive & wi.z.gt(F8::ZERO) & pdf.gt(F8::ZERO);
@@ -461,7 +459,7 @@ impl Paths {
         let t_max = self.throughput.max_element();
         go = go & t_max.gt(F8::ZERO);
         let roulette = go & self.depth.ge(I8::splat(scene.rr_depth));
-        let u_rr = self.rng.next_masked(roulette);
+        let u_rr = self.rng.next_1d(roulette);
         let q = (t_max * self.eta * self.eta).min(F8::splat(0.95));
         go = go.and_not(roulette & u_rr.ge(q));
         self.throughput = V3::select(roulette & go, self.throughput.scale(F8::ONE / q), self.throughput);
@@ -491,11 +489,9 @@ impl Paths {
                 prev_pdf: self.prev_pdf.0[i],
                 prev_delta: self.prev_delta.at(i),
             };
-            let mut sampler = Sampler::independent(self.rng.lane(i));
+            let mut sampler = self.rng.take(i);
             let on = path.vertex(world, it.as_ref(), &mut sampler, run.scene.params);
-            if let Some(rng) = sampler.into_independent() {
-                self.rng.set_lane(i, rng);
-            }
+            self.rng.put(i, sampler);
             self.ray.o.set_lane(i, path.ray.o);
             self.ray.d.set_lane(i, path.ray.d);
             self.ray.t_max.0[i] = path.ray.t_max;
@@ -515,11 +511,11 @@ impl Paths {
 /// Samples [from, until) of every pixel of the tile into its window; returns the samples
 /// drawn, and adds the lane-steps to `occupancy`.
 #[inline(always)]
-pub fn run_tile(run: &TileRun, tile: &Tile, window: &mut TileWindow, from: u32, until: u32, occupancy: &mut Occupancy) -> u64 {
+pub fn run_tile<S: LaneSampler>(run: &TileRun, tile: &Tile, window: &mut TileWindow, from: u32, until: u32, occupancy: &mut Occupancy) -> u64 {
     let pixels = tile.width * tile.height;
     let total = (until.saturating_sub(from) as u64) * pixels as u64;
     let mut next = 0u64;
-    let mut paths = Paths::new();
+    let mut paths = Paths::<S>::new();
     loop {
         for lane in 0..LANES {
             while !paths.live.at(lane) && next < total {

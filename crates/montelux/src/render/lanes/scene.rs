@@ -1,8 +1,8 @@
 //! What the lane kernel reads of the world, in flat tables it can gather from lane by lane,
 //! and the check that a render is in its class (anything else is refused with an error
 //! naming what is outside it, never rendered differently; `Kernel::Auto` then runs the
-//! scalar kernel): the `path` integrator, the independent sampler without adaptive
-//! sampling, a sensor whose rays the camera model gives (perspective, orthographic, thin
+//! scalar kernel): the `path` integrator, the independent or Sobol sampler without
+//! adaptive sampling, a sensor whose rays the camera model gives (perspective, orthographic, thin
 //! lens), and any shapes, materials and lights.
 //!
 //! Which vertices the lane form shades (`vector_shape`): a hit on a shape whose materials
@@ -91,6 +91,8 @@ pub struct LaneScene {
     pub rr_depth: i32,
     pub hide_emitters: bool,
     pub params: PathParams,
+    /// The camera samples' sampler.
+    pub sampler: SamplerType,
     /// How the packets' rays are traced.
     pub rays: RayQueries,
 }
@@ -111,7 +113,7 @@ pub enum RayQueries {
 }
 
 fn outside(what: &str) -> RenderError {
-    RenderError::InvalidArgument(format!("the lane kernel (kernel lanes) renders only its class of renders so far (the path integrator, the independent sampler without adaptive sampling, a sensor without a ray sampler of its own); this render has {what}: use kernel auto or scalar"))
+    RenderError::InvalidArgument(format!("the lane kernel (kernel lanes) renders only its class of renders so far (the path integrator without adaptive sampling, a sensor without a ray sampler of its own); this render has {what}: use kernel auto or scalar"))
 }
 
 /// Whether material `m` has the lane form, diffuse: Some(its ρ, or None for a texture).
@@ -155,9 +157,6 @@ impl LaneScene {
         let Method::Path { max_depth, rr_depth, hide_emitters } = *method else {
             return Err(outside(&format!("the integrator {}", method.name())));
         };
-        if sampler != SamplerType::Independent {
-            return Err(outside(&format!("the {} sampler", sampler.name())));
-        }
         if adaptive {
             return Err(outside("adaptive sampling"));
         }
@@ -197,6 +196,7 @@ impl LaneScene {
             rr_depth,
             hide_emitters,
             params: PathParams { max_depth, rr_depth, hide_emitters },
+            sampler,
             rays,
         })
     }
