@@ -164,8 +164,8 @@ fn render_lanes_kernel_draws_the_sobol_samplers_numbers() {
 }
 
 /// `Kernel::Auto` (the default) runs the lane kernel where the render is in its class (any
-/// shape and material: a sphere, a rough plastic; the Sobol sampler) and the scalar one
-/// elsewhere (the direct integrator, adaptive sampling), and says which ran;
+/// shape and material: a sphere, a rough plastic; the Sobol sampler; adaptive sampling) and
+/// the scalar one elsewhere (the direct integrator), and says which ran;
 /// `Kernel::Lanes` refuses those, naming what is outside.
 #[test]
 fn render_auto_kernel_takes_lanes_where_the_render_is_in_their_class() {
@@ -199,10 +199,8 @@ fn render_auto_kernel_takes_lanes_where_the_render_is_in_their_class() {
     assert_eq!(run(&scene("", "roughplastic"), default()), Ok(Kernel::Lanes));
     let direct = || montelux::render::MethodChoice { integrator: Some(montelux::render::IntegratorKind::Direct), ..Default::default() };
     assert_eq!(run(&plain, RenderRequest { sampler: Some(SamplerType::Sobol), ..default() }), Ok(Kernel::Lanes));
-    let outside: [(&World, RenderRequest, &str); 2] = [
-        (&plain, RenderRequest { method: direct(), ..default() }, "direct"),
-        (&plain, RenderRequest { spp: None, target_error: Some(0.2), max_spp: Some(8), adaptive: true, ..default() }, "adaptive"),
-    ];
+    assert_eq!(run(&plain, RenderRequest { spp: None, target_error: Some(0.2), max_spp: Some(8), adaptive: true, ..default() }), Ok(Kernel::Lanes));
+    let outside: [(&World, RenderRequest, &str); 1] = [(&plain, RenderRequest { method: direct(), ..default() }, "direct")];
     for (world, request, what) in outside {
         assert_eq!(run(world, RenderRequest { kernel: None, ..request.clone() }), Ok(Kernel::Scalar), "{what}");
         let err = run(world, RenderRequest { kernel: Some(Kernel::Lanes), ..request }).expect_err(what).to_string();
@@ -319,6 +317,36 @@ fn render_lanes_kernel_agrees_where_lane_and_scalar_vertices_meet_in_one_packet(
         let b = pixels(&render_spp(&world, Kernel::Lanes, Reconstruction::Splat, 9, 16), 1.0);
         let close = a.iter().zip(&b).filter(|(p, q)| (0..4).all(|c| (p.0[c] - q.0[c]).abs() <= 1e-4 * (1.0 + p.0[c].abs()))).count();
         assert!(close as f64 >= 0.99 * a.len() as f64, "{glass}: same seed, {close} of {} pixels agree", a.len());
+    }
+}
+
+/// Adaptive sampling on lanes: each active pixel from its own next sample, odd samples
+/// into its pilot estimate (which decides when it has converged), with the independent and
+/// the Sobol sampler (whose adaptive samples are two interleaved sequences): with the same
+/// seed both kernels stop the same pixels at the same sample counts and give the same
+/// image to rounding (a pixel whose test sits on the edge may part by a rounding).
+#[test]
+fn render_lanes_kernel_samples_adaptively_as_the_scalar_kernel() {
+    let scene = Scene::cornell_box_with(&[("res".into(), "48".into())]).expect("built-in scene");
+    let method = Method::from_scene(&scene.integrator).expect("method");
+    let world = World::new(&scene).expect("world");
+    for sampler in [montelux::render::SamplerType::Independent, montelux::render::SamplerType::Sobol] {
+        let film = |kernel: Kernel| {
+            let mut options = RenderOptions::new(method.clone(), 256);
+            (options.seed, options.kernel, options.sampler) = (5, kernel, sampler);
+            (options.adaptive, options.target_error, options.max_spp, options.target_fraction) = (true, Some(0.08), 256, 1.0);
+            let out = render(&world, &options, &mut |_| true).expect("render");
+            assert_eq!(out.kernel, if kernel == Kernel::Auto { Kernel::Lanes } else { kernel });
+            out.film.pixel_values().collect::<Vec<_>>()
+        };
+        let (a, b) = (film(Kernel::Scalar), film(Kernel::Auto));
+        let spp: Vec<u64> = a.iter().map(|p| p.count).collect();
+        let (lo, hi) = (spp.iter().min().unwrap(), spp.iter().max().unwrap());
+        assert!(lo < hi, "{sampler:?}: adaptive sampling stopped every pixel at {lo}");
+        let same_spp = a.iter().zip(&b).filter(|(p, q)| p.count == q.count).count();
+        let close = a.iter().zip(&b).filter(|(p, q)| (0..4).all(|c| (p.mean[c] - q.mean[c]).abs() <= 1e-4 * (1.0 + p.mean[c].abs()))).count();
+        println!("{sampler:?}: spp {lo}..{hi}; the same spp in {same_spp}, the same value in {close} of {} pixels", a.len());
+        assert!(same_spp as f64 >= 0.99 * a.len() as f64 && close as f64 >= 0.99 * a.len() as f64, "{sampler:?}: {same_spp} / {close} of {}", a.len());
     }
 }
 

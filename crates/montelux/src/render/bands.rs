@@ -124,7 +124,7 @@ pub fn render_band(world: &World, options: &RenderOptions, task: &[u8], threads:
         None => None,
     };
     // the main film only, as LocalRunner (spans.rs) does: the same image as a local render
-    let lane_scene = if film_index == 0 { lanes::scene_for(options.kernel, world, &options.method, options.sampler, set.adaptive)? } else { None };
+    let lane_scene = if film_index == 0 { lanes::scene_for(options.kernel, world, &options.method, options.sampler)? } else { None };
     let receivers = r0 as usize * tiles_x..(r1 as usize * tiles_x).min(set.first_tile + set.tiles.len());
     let rows = (r0 * TILE_SIZE).saturating_sub(frame.pad)..(r1 * TILE_SIZE + frame.pad).min(height);
     let threads_here = pool.as_ref().map_or_else(rayon::current_num_threads, |p| p.current_num_threads());

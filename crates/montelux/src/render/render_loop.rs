@@ -151,7 +151,7 @@ pub fn render_with<'s>(
         }
         _ => None,
     };
-    let lane_scene = lanes::scene_for(options.kernel, world, &options.method, options.sampler, options.adaptive && options.target_error.is_some())?;
+    let lane_scene = lanes::scene_for(options.kernel, world, &options.method, options.sampler)?;
     let kernel = if lane_scene.is_some() { Kernel::Lanes } else { Kernel::Scalar };
     let out = match runner {
         // the bands' processes choose the same way (bands.rs)

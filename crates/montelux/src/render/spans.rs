@@ -190,7 +190,7 @@ pub(super) fn render_span(
                     Some(scene) => {
                         let mesh = (scene.rays == lanes::scene::RayQueries::Packet).then(|| world.accel.sole_mesh()).flatten();
                         let run = lanes::path::TileRun { world, scene, seed, splat: splat.as_ref(), mesh };
-                        lanes::render_tile(&run, tile, window, from, until)
+                        lanes::render_tile(&run, tile, window, from, until, adaptive)
                     }
                     None => render_tile(world, method, sampler_type, seed, splat.as_ref(), tile, window, from, until, adaptive, &rows),
                 };

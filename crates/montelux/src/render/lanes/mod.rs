@@ -92,13 +92,13 @@ impl Kernel {
 /// The lane kernel's tables for a render by `kernel`: Some where the lane kernel runs it
 /// (`Lanes`: else the error naming what is outside its class; `Auto`: where it is in the
 /// class and some vertex has the lane form), None where the scalar kernel does.
-pub(crate) fn scene_for(kernel: Kernel, world: &World, method: &Method, sampler: SamplerType, adaptive: bool) -> Result<Option<LaneScene>, RenderError> {
+pub(crate) fn scene_for(kernel: Kernel, world: &World, method: &Method, sampler: SamplerType) -> Result<Option<LaneScene>, RenderError> {
     match kernel {
         Kernel::Scalar => Ok(None),
-        Kernel::Lanes => LaneScene::new(world, method, sampler, adaptive).map(Some),
+        Kernel::Lanes => LaneScene::new(world, method, sampler).map(Some),
         // where no vertex has the lane form, every lane would run the scalar vertex: the
         // scalar kernel does the same without the lanes' bookkeeping
-        Kernel::Auto => Ok(LaneScene::new(world, method, sampler, adaptive).ok().filter(LaneScene::has_lane_vertices)),
+        Kernel::Auto => Ok(LaneScene::new(world, method, sampler).ok().filter(LaneScene::has_lane_vertices)),
     }
 }
 
@@ -124,12 +124,14 @@ pub fn occupancy() -> Occupancy {
     Occupancy { steps: STEPS.load(Ordering::Relaxed), lane_steps: LANE_STEPS.load(Ordering::Relaxed) }
 }
 
-/// Samples [from, until) of the tile into its window by the lane kernel; the samples drawn.
-pub(crate) fn render_tile(run: &TileRun, tile: &Tile, window: &mut TileWindow, from: u32, until: u32) -> u64 {
+/// Samples [from, until) of the tile into its window by the lane kernel (`adaptive`: of
+/// its active pixels, each from its own next sample, odd samples into its pilot estimate,
+/// as the scalar `render_tile`); the samples drawn.
+pub(crate) fn render_tile(run: &TileRun, tile: &mut Tile, window: &mut TileWindow, from: u32, until: u32, adaptive: bool) -> u64 {
     let mut occupancy = Occupancy::default();
     let drawn = match run.scene.sampler {
-        SamplerType::Independent => render_tile_on::<rng::Pcg8>(run, tile, window, from, until, &mut occupancy),
-        SamplerType::Sobol => render_tile_on::<sampler::Sobol8>(run, tile, window, from, until, &mut occupancy),
+        SamplerType::Independent => render_tile_on::<rng::Pcg8>(run, tile, window, from, until, adaptive, &mut occupancy),
+        SamplerType::Sobol => render_tile_on::<sampler::Sobol8>(run, tile, window, from, until, adaptive, &mut occupancy),
     };
     STEPS.fetch_add(occupancy.steps, Ordering::Relaxed);
     LANE_STEPS.fetch_add(occupancy.lane_steps, Ordering::Relaxed);
@@ -138,17 +140,33 @@ pub(crate) fn render_tile(run: &TileRun, tile: &Tile, window: &mut TileWindow, f
 
 /// `render_tile` with the lane sampler S, on the CPU's widest path.
 #[inline(always)]
-fn render_tile_on<S: LaneSampler>(run: &TileRun, tile: &Tile, window: &mut TileWindow, from: u32, until: u32, occupancy: &mut Occupancy) -> u64 {
+fn render_tile_on<S: LaneSampler>(
+    run: &TileRun,
+    tile: &mut Tile,
+    window: &mut TileWindow,
+    from: u32,
+    until: u32,
+    adaptive: bool,
+    occupancy: &mut Occupancy,
+) -> u64 {
     #[cfg(target_arch = "x86_64")]
     if crate::geometry::bvh8::has_avx2() {
         // SAFETY: the CPU has AVX2 and FMA (checked at run time).
-        return unsafe { render_tile_avx2::<S>(run, tile, window, from, until, occupancy) };
+        return unsafe { render_tile_avx2::<S>(run, tile, window, from, until, adaptive, occupancy) };
     }
-    path::run_tile::<S>(run, tile, window, from, until, occupancy)
+    path::run_tile::<S>(run, tile, window, from, until, adaptive, occupancy)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma,bmi1")]
-unsafe fn render_tile_avx2<S: LaneSampler>(run: &TileRun, tile: &Tile, window: &mut TileWindow, from: u32, until: u32, occupancy: &mut Occupancy) -> u64 {
-    path::run_tile::<S>(run, tile, window, from, until, occupancy)
+unsafe fn render_tile_avx2<S: LaneSampler>(
+    run: &TileRun,
+    tile: &mut Tile,
+    window: &mut TileWindow,
+    from: u32,
+    until: u32,
+    adaptive: bool,
+    occupancy: &mut Occupancy,
+) -> u64 {
+    path::run_tile::<S>(run, tile, window, from, until, adaptive, occupancy)
 }

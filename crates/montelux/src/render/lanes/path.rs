@@ -33,7 +33,7 @@ use std::f32::consts::{FRAC_1_PI, FRAC_PI_4};
 
 use glam::Vec3;
 
-use super::film::finish_sample;
+use super::film::{finish_pilot, finish_sample};
 use super::rays::{closest_hits, closest_hits_general, occluded, Found, Rays};
 use super::sampler::LaneSampler;
 use super::scene::{LaneScene, RayQueries};
@@ -67,6 +67,9 @@ struct Paths<S: LaneSampler> {
     live: M8,
     /// Tile pixel index, film position (window pixels) and filter weight of each lane's sample.
     tile_pixel: [u32; LANES],
+    /// Each lane's sample index, and whether it goes to its pixel's pilot (adaptive).
+    sample: [u32; LANES],
+    pilot: M8,
     position: [[f32; 2]; LANES],
     weight: [f32; LANES],
     rng: S,
@@ -192,6 +195,8 @@ impl<S: LaneSampler> Paths<S> {
         Paths {
             live: M8::NONE,
             tile_pixel: [0; LANES],
+            sample: [0; LANES],
+            pilot: M8::NONE,
             position: [[0.0; 2]; LANES],
             weight: [0.0; LANES],
             rng: S::new(),
@@ -209,13 +214,13 @@ impl<S: LaneSampler> Paths<S> {
     /// Lane `lane` takes camera sample `sample` of tile pixel `i` (the scalar
     /// `render_tile`'s film position, filter weight and camera ray).
     #[inline(always)]
-    fn start(&mut self, run: &TileRun, tile: &Tile, lane: usize, i: u32, sample: u32) {
+    fn start(&mut self, run: &TileRun, tile: &Tile, lane: usize, i: u32, sample: u32, adaptive: bool) {
         let world = run.world;
         let (x, y) = (tile.x0 + i % tile.width, tile.y0 + i / tile.width);
         // the numbers of the full film's pixel, so a crop draws what the uncropped film does
         let (crop_x, crop_y) = (world.crop.0 as u64, world.crop.1 as u64);
         let pixel = (y as u64 + crop_y) * world.camera.film_width() as u64 + x as u64 + crop_x;
-        self.rng.seed_lane(lane, run.seed, pixel, sample as u64);
+        self.rng.seed_lane(lane, run.seed, pixel, sample as u64, adaptive);
         let [ux, uy] = self.rng.next_2d_lane(lane);
         let (pos, weight) = match run.splat {
             Some(_) => ([x as f32 + ux, y as f32 + uy], 1.0),
@@ -227,6 +232,8 @@ impl<S: LaneSampler> Paths<S> {
         };
         let ray = world.camera.ray(fp.x, fp.y);
         self.tile_pixel[lane] = i;
+        self.sample[lane] = sample;
+        self.pilot.set(lane, adaptive && sample % 2 == 1);
         self.position[lane] = pos;
         self.weight[lane] = weight;
         self.ray.o.set_lane(lane, ray.o);
@@ -508,24 +515,77 @@ impl<S: LaneSampler> Paths<S> {
     }
 }
 
-/// Samples [from, until) of every pixel of the tile into its window; returns the samples
-/// drawn, and adds the lane-steps to `occupancy`.
+/// The camera samples of a tile in the scalar order (sample index, then pixel), from
+/// `from` until `until`; adaptive: of the active pixels only, each from its own next sample.
+struct Samples {
+    s: u32,
+    i: u32,
+    until: u32,
+    pixels: u32,
+    adaptive: bool,
+}
+
+impl Samples {
+    fn new(tile: &Tile, from: u32, until: u32, adaptive: bool) -> Samples {
+        let pixels = tile.width * tile.height;
+        let first = if adaptive { (0..pixels as usize).filter(|&i| tile.active[i]).map(|i| tile.next_sample[i]).min().unwrap_or(until) } else { from };
+        Samples { s: first.max(from), i: 0, until, pixels, adaptive }
+    }
+
+    /// The next (sample, tile pixel), if any.
+    #[inline(always)]
+    fn next(&mut self, tile: &Tile) -> Option<(u32, u32)> {
+        while self.s < self.until && self.pixels > 0 {
+            let (s, i) = (self.s, self.i);
+            self.i += 1;
+            if self.i == self.pixels {
+                (self.i, self.s) = (0, self.s + 1);
+            }
+            if !self.adaptive || (tile.active[i as usize] && s >= tile.next_sample[i as usize]) {
+                return Some((s, i));
+            }
+        }
+        None
+    }
+}
+
+/// A finished sample: into the window, or (adaptive, odd samples) its pixel's pilot.
 #[inline(always)]
-pub fn run_tile<S: LaneSampler>(run: &TileRun, tile: &Tile, window: &mut TileWindow, from: u32, until: u32, occupancy: &mut Occupancy) -> u64 {
-    let pixels = tile.width * tile.height;
-    let total = (until.saturating_sub(from) as u64) * pixels as u64;
-    let mut next = 0u64;
+fn finish<S: LaneSampler>(run: &TileRun, tile: &mut Tile, window: &mut TileWindow, paths: &Paths<S>, lane: usize, l: Vec3) {
+    let i = paths.tile_pixel[lane];
+    if paths.pilot.at(lane) {
+        finish_pilot(tile, i, paths.sample[lane], l);
+    } else {
+        finish_sample(run.splat, window, i, paths.position[lane], l);
+    }
+}
+
+/// Samples [from, until) of every pixel of the tile (`adaptive`: of its active pixels, each
+/// from its own next sample) into its window; returns the samples drawn, and adds the
+/// lane-steps to `occupancy`.
+#[inline(always)]
+pub fn run_tile<S: LaneSampler>(
+    run: &TileRun,
+    tile: &mut Tile,
+    window: &mut TileWindow,
+    from: u32,
+    until: u32,
+    adaptive: bool,
+    occupancy: &mut Occupancy,
+) -> u64 {
+    let mut samples = Samples::new(tile, from, until, adaptive);
+    let mut drawn = 0u64;
     let mut paths = Paths::<S>::new();
     loop {
         for lane in 0..LANES {
-            while !paths.live.at(lane) && next < total {
-                let (s, i) = (from + (next / pixels as u64) as u32, (next % pixels as u64) as u32);
-                next += 1;
-                paths.start(run, tile, lane, i, s);
+            while !paths.live.at(lane) {
+                let Some((s, i)) = samples.next(tile) else { break };
+                drawn += 1;
+                paths.start(run, tile, lane, i, s, adaptive);
                 if run.scene.max_depth == 0 {
                     // no segment at all: the sample is 0, still splatted at its position
                     paths.live.set(lane, false);
-                    finish_sample(run.splat, window, i, paths.position[lane], Vec3::ZERO);
+                    finish(run, tile, window, &paths, lane, Vec3::ZERO);
                 }
             }
         }
@@ -539,8 +599,15 @@ pub fn run_tile<S: LaneSampler>(run: &TileRun, tile: &Tile, window: &mut TileWin
         while bits != 0 {
             let i = bits.trailing_zeros() as usize;
             bits &= bits - 1;
-            finish_sample(run.splat, window, paths.tile_pixel[i], paths.position[i], paths.radiance.lane(i) * paths.weight[i]);
+            finish(run, tile, window, &paths, i, paths.radiance.lane(i) * paths.weight[i]);
         }
     }
-    total
+    if adaptive {
+        for i in 0..tile.active.len() {
+            if tile.active[i] {
+                tile.next_sample[i] = until.max(tile.next_sample[i]);
+            }
+        }
+    }
+    drawn
 }

@@ -14,8 +14,10 @@ use crate::render::sobol_sampler::SobolSampler;
 
 pub trait LaneSampler: Sized {
     fn new() -> Self;
-    /// Lane `lane` becomes the sampler of sample `sample` of pixel `pixel` under `seed`.
-    fn seed_lane(&mut self, lane: usize, seed: u64, pixel: u64, sample: u64);
+    /// Lane `lane` becomes the sampler of sample `sample` of pixel `pixel` under `seed`
+    /// (`interleaved`: of a pixel whose even and odd samples are used apart, as
+    /// `Sampler::with_type_interleaved`).
+    fn seed_lane(&mut self, lane: usize, seed: u64, pixel: u64, sample: u64, interleaved: bool);
     /// A 2-d request of one lane.
     fn next_2d_lane(&mut self, lane: usize) -> [f32; 2];
     /// A 1-d request of the lanes of `m` (the others' values are meaningless).
@@ -33,7 +35,7 @@ impl LaneSampler for Pcg8 {
         Pcg8::default()
     }
     #[inline(always)]
-    fn seed_lane(&mut self, lane: usize, seed: u64, pixel: u64, sample: u64) {
+    fn seed_lane(&mut self, lane: usize, seed: u64, pixel: u64, sample: u64, _interleaved: bool) {
         Pcg8::seed_lane(self, lane, seed, pixel, sample);
     }
     #[inline(always)]
@@ -72,8 +74,8 @@ impl LaneSampler for Sobol8 {
         Sobol8 { lanes: std::array::from_fn(|_| SobolSampler::new(0, 0, 0)) }
     }
     #[inline(always)]
-    fn seed_lane(&mut self, lane: usize, seed: u64, pixel: u64, sample: u64) {
-        self.lanes[lane] = SobolSampler::new(seed, pixel, sample);
+    fn seed_lane(&mut self, lane: usize, seed: u64, pixel: u64, sample: u64, interleaved: bool) {
+        self.lanes[lane] = if interleaved { SobolSampler::new_interleaved(seed, pixel, sample) } else { SobolSampler::new(seed, pixel, sample) };
     }
     #[inline(always)]
     fn next_2d_lane(&mut self, lane: usize) -> [f32; 2] {

@@ -1,8 +1,8 @@
 //! What the lane kernel reads of the world, in flat tables it can gather from lane by lane,
 //! and the check that a render is in its class (anything else is refused with an error
 //! naming what is outside it, never rendered differently; `Kernel::Auto` then runs the
-//! scalar kernel): the `path` integrator, the independent or Sobol sampler without
-//! adaptive sampling, a sensor whose rays the camera model gives (perspective, orthographic, thin
+//! scalar kernel): the `path` integrator (independent or Sobol sampler, adaptive or
+//! not), a sensor whose rays the camera model gives (perspective, orthographic, thin
 //! lens), and any shapes, materials and lights.
 //!
 //! Which vertices the lane form shades (`vector_shape`): a hit on a shape whose materials
@@ -113,7 +113,7 @@ pub enum RayQueries {
 }
 
 fn outside(what: &str) -> RenderError {
-    RenderError::InvalidArgument(format!("the lane kernel (kernel lanes) renders only its class of renders so far (the path integrator without adaptive sampling, a sensor without a ray sampler of its own); this render has {what}: use kernel auto or scalar"))
+    RenderError::InvalidArgument(format!("the lane kernel (kernel lanes) renders only its class of renders so far (the path integrator, a sensor without a ray sampler of its own); this render has {what}: use kernel auto or scalar"))
 }
 
 /// Whether material `m` has the lane form, diffuse: Some(its ρ, or None for a texture).
@@ -151,15 +151,12 @@ fn lane_light(world: &World, light: &Emitter, triangles: &mut Vec<EmitterTriangl
 }
 
 impl LaneScene {
-    /// The tables of `world` for a render by `method` with `sampler` (`adaptive`: with a
-    /// per-pixel target error), or the error naming what is outside the kernel's class.
-    pub fn new(world: &World, method: &Method, sampler: SamplerType, adaptive: bool) -> Result<LaneScene, RenderError> {
+    /// The tables of `world` for a render by `method` with `sampler`, or the error naming
+    /// what is outside the kernel's class.
+    pub fn new(world: &World, method: &Method, sampler: SamplerType) -> Result<LaneScene, RenderError> {
         let Method::Path { max_depth, rr_depth, hide_emitters } = *method else {
             return Err(outside(&format!("the integrator {}", method.name())));
         };
-        if adaptive {
-            return Err(outside("adaptive sampling"));
-        }
         if world.camera.sample(&crate::geometry::Ray::new(Vec3::ZERO, Vec3::Z), world.geometry(), &mut || glam::Vec2::ZERO).is_some() {
             return Err(outside("a sensor that draws its own rays"));
         }
