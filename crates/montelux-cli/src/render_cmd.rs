@@ -81,11 +81,12 @@ pub struct RenderArgs {
     /// (filter importance sampling: every pixel a plain mean of its own samples).
     #[arg(long, value_name = "R", value_parser = parse_reconstruction)]
     reconstruction: Option<Reconstruction>,
-    /// Which kernel runs the camera samples: auto (default: lanes where the render is in
-    /// its class, else scalar), lanes (eight paths per instruction; for the path
-    /// integrator with the independent sampler on triangle meshes with diffuse materials of
-    /// constant reflectance and area lights of constant radiance, refused elsewhere) or
-    /// scalar (one path at a time, every feature). Both give the same image to rounding.
+    /// Which kernel runs the camera samples: auto (default: lanes for the path integrator
+    /// where some surface is diffuse, else scalar), lanes (eight paths per instruction,
+    /// for the path integrator with any sampler, sensor and scene: diffuse vertices run on
+    /// the SIMD lanes, every other vertex the scalar code for its lane; refused for other
+    /// integrators) or scalar (one path at a time, every feature). Both give the same image
+    /// to rounding.
     #[arg(long, value_name = "K", value_parser = parse_kernel)]
     kernel: Option<Kernel>,
     /// Keep only each pixel's mean, not what its standard error needs (the film's 32 bytes

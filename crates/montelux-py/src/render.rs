@@ -486,12 +486,11 @@ impl PyRender {
 ///     own samples, independent of its neighbours.
 /// kernel : {"auto", "scalar", "lanes"}, default "auto"
 ///     Which kernel runs the camera samples. ``"lanes"``: eight paths per instruction
-///     (AVX2; portable SIMD elsewhere), for the class of scenes it covers so far (the
-///     ``path`` integrator, the independent sampler, no adaptive sampling, a pinhole camera,
-///     triangle meshes with diffuse materials (one-sided or twosided) of constant reflectance, area
-///     lights of constant radiance) and refused outside it; ``"scalar"``: one path at a
-///     time, every feature, the readable reference. ``"auto"``: ``"lanes"`` where the render
-///     is in its class, else ``"scalar"``. The two compute the same estimator from the same
+///     (AVX2; portable SIMD elsewhere), for the ``path`` integrator (any sampler, adaptive
+///     or not, any sensor and scene: diffuse vertices on the SIMD lanes, every other vertex
+///     by the scalar code for its lane), refused for other integrators; ``"scalar"``: one
+///     path at a time, every feature, the readable reference. ``"auto"``: ``"lanes"`` for
+///     the ``path`` integrator where some surface is diffuse, else ``"scalar"``. The two compute the same estimator from the same
 ///     random numbers (images equal to float rounding); ``Render.kernel`` says which ran.
 /// time_limit : float, optional
 ///     A budget in seconds (> 0): without ``spp`` the render runs until it is spent, with

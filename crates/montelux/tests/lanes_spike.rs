@@ -218,6 +218,15 @@ fn render_auto_kernel_takes_lanes_where_the_render_is_in_their_class() {
 /// panels, an area light on a rectangle, and `lights` more (a point light, an environment).
 /// Without `diffuse`, rough plastics take the diffuse materials' places (and the light's).
 fn mixed_scene(glass: &str, instanced: bool, lights: &str, crop: bool, diffuse: bool) -> World {
+    world_of(&mixed_xml(glass, instanced, lights, crop, diffuse))
+}
+
+fn world_of(xml: &str) -> World {
+    World::new(&montelux::scene::load_string(xml, std::path::Path::new("."), &[]).unwrap_or_else(|e| panic!("{e}"))).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// The scene file of `mixed_scene`.
+fn mixed_xml(glass: &str, instanced: bool, lights: &str, crop: bool, diffuse: bool) -> String {
     let glass = match glass {
         "sphere" => r#"<shape type="sphere"><point name="center" x="-0.9" y="-0.3" z="0"/><float name="radius" value="0.6"/><ref id="glass"/></shape>"#,
         _ => {
@@ -257,7 +266,7 @@ fn mixed_scene(glass: &str, instanced: bool, lights: &str, crop: bool, diffuse: 
           <emitter type="area"><rgb name="radiance" value="6"/></emitter></shape>{lights}</scene>"#,
         refl = if diffuse { "reflectance" } else { "diffuse_reflectance" }
     );
-    World::new(&montelux::scene::load_string(&xml, std::path::Path::new("."), &[]).unwrap_or_else(|e| panic!("{e}"))).unwrap_or_else(|e| panic!("{e}"))
+    xml
 }
 
 fn render_spp(world: &World, kernel: Kernel, reconstruction: Reconstruction, seed: u64, spp: u32) -> Film {
@@ -347,6 +356,36 @@ fn render_lanes_kernel_samples_adaptively_as_the_scalar_kernel() {
         let close = a.iter().zip(&b).filter(|(p, q)| (0..4).all(|c| (p.mean[c] - q.mean[c]).abs() <= 1e-4 * (1.0 + p.mean[c].abs()))).count();
         println!("{sampler:?}: spp {lo}..{hi}; the same spp in {same_spp}, the same value in {close} of {} pixels", a.len());
         assert!(same_spp as f64 >= 0.99 * a.len() as f64 && close as f64 >= 0.99 * a.len() as f64, "{sampler:?}: {same_spp} / {close} of {}", a.len());
+    }
+}
+
+/// Sensors that draw their own rays on lanes: a thin lens (the lens point from the lane's
+/// next numbers) and an irradiance meter on the floor (ray and weight from the sensor):
+/// with the same seed, the image (the meter's one value) of the scalar kernel to rounding.
+#[test]
+fn render_lanes_kernel_takes_the_rays_of_sensors_that_draw_them() {
+    let lens = mixed_xml("sphere", false, MORE_LIGHTS, false, true)
+        .replace(r#"<sensor type="perspective">"#, r#"<sensor type="thinlens"><float name="aperture_radius" value="0.2"/><float name="focus_distance" value="3.5"/>"#);
+    let meter = r#"<scene version="3.0.0"><integrator type="path"><integer name="max_depth" value="5"/></integrator>
+        <shape type="rectangle"><transform name="to_world"><scale value="3"/><rotate x="1" angle="-90"/><translate value="0, -1, 0"/></transform>
+          <bsdf type="diffuse"><rgb name="reflectance" value="0.6"/></bsdf>
+          <sensor type="irradiancemeter"><sampler type="independent"><integer name="sample_count" value="4"/></sampler><film type="hdrfilm"><integer name="width" value="1"/><integer name="height" value="1"/></film></sensor></shape>
+        <shape type="cube"><transform name="to_world"><scale value="0.4"/></transform><bsdf type="diffuse"><rgb name="reflectance" value="0.5, 0.3, 0.2"/></bsdf></shape>
+        <shape type="rectangle"><transform name="to_world"><scale value="0.5"/><rotate x="1" angle="90"/><translate value="0, 2, 0"/></transform><emitter type="area"><rgb name="radiance" value="5"/></emitter></shape>
+        <emitter type="constant"><rgb name="radiance" value="0.2"/></emitter></scene>"#;
+    for (name, xml, spp) in [("thinlens", lens, 16), ("irradiancemeter", meter.to_string(), 4096)] {
+        let world = world_of(&xml);
+        let film = |kernel: Kernel| {
+            let mut options = RenderOptions::new(Method::Path { max_depth: 5, rr_depth: 3, hide_emitters: false }, spp);
+            (options.seed, options.kernel) = (11, kernel);
+            let out = render(&world, &options, &mut |_| true).expect("render");
+            assert_eq!(out.kernel, if kernel == Kernel::Auto { Kernel::Lanes } else { kernel });
+            pixels(&out.film, 1.0)
+        };
+        let (a, b) = (film(Kernel::Scalar), film(Kernel::Auto));
+        assert!(a.iter().any(|p| p.0[3] > 0.0), "{name}: black");
+        let close = a.iter().zip(&b).filter(|(p, q)| (0..4).all(|c| (p.0[c] - q.0[c]).abs() <= 1e-4 * (1.0 + p.0[c].abs()))).count();
+        assert!(close as f64 >= 0.99 * a.len() as f64, "{name}: same seed, {close} of {} pixels agree", a.len());
     }
 }
 

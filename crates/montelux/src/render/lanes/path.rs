@@ -72,6 +72,8 @@ struct Paths<S: LaneSampler> {
     pilot: M8,
     position: [[f32; 2]; LANES],
     weight: [f32; LANES],
+    /// The sensor's weight on each lane's sample (1 but for sensors that draw their rays).
+    sensor_weight: [f32; LANES],
     rng: S,
     ray: Rays,
     throughput: V3,
@@ -199,6 +201,7 @@ impl<S: LaneSampler> Paths<S> {
             pilot: M8::NONE,
             position: [[0.0; 2]; LANES],
             weight: [0.0; LANES],
+            sensor_weight: [1.0; LANES],
             rng: S::new(),
             ray: Rays { o: V3::ZERO, d: V3::splat(Vec3::Z), t_max: F8::ZERO },
             throughput: V3::ZERO,
@@ -231,6 +234,14 @@ impl<S: LaneSampler> Paths<S> {
             None => world.film_position(pos[0], pos[1]),
         };
         let ray = world.camera.ray(fp.x, fp.y);
+        // a sensor that draws its own ray (a thin lens, a surface meter): from the lane's
+        // next numbers, its weight on the sample (`Method::radiance`)
+        let rng = &mut self.rng;
+        let (ray, sensor_weight) = match world.camera.sample(&ray, world.geometry(), &mut || glam::Vec2::from(rng.next_2d_lane(lane))) {
+            Some((r, w)) => (r, w),
+            None => (ray, 1.0),
+        };
+        self.sensor_weight[lane] = sensor_weight;
         self.tile_pixel[lane] = i;
         self.sample[lane] = sample;
         self.pilot.set(lane, adaptive && sample % 2 == 1);
@@ -599,7 +610,7 @@ pub fn run_tile<S: LaneSampler>(
         while bits != 0 {
             let i = bits.trailing_zeros() as usize;
             bits &= bits - 1;
-            finish(run, tile, window, &paths, i, paths.radiance.lane(i) * paths.weight[i]);
+            finish(run, tile, window, &paths, i, paths.radiance.lane(i) * paths.sensor_weight[i] * paths.weight[i]);
         }
     }
     if adaptive {

@@ -4,6 +4,7 @@
 //! * independent: eight PCG32 streams side by side (rng.rs), a 2-d request two draws;
 //! * sobol: eight Owen-scrambled Sobol samplers (render/sobol_sampler.rs), one a lane, a
 //!   2-d request one point of the (0, 2)-sequence, as the scalar sampler's.
+//!
 //! A request is drawn by the lanes of a mask only, so each lane stays on its own sequence;
 //! `take` / `put` hand a lane's sampler to the scalar vertex and back.
 

@@ -2,8 +2,8 @@
 //! and the check that a render is in its class (anything else is refused with an error
 //! naming what is outside it, never rendered differently; `Kernel::Auto` then runs the
 //! scalar kernel): the `path` integrator (independent or Sobol sampler, adaptive or
-//! not), a sensor whose rays the camera model gives (perspective, orthographic, thin
-//! lens), and any shapes, materials and lights.
+//! not), with any sensor (a thin lens or a surface meter draws its ray from the lane's
+//! numbers), shapes, materials and lights.
 //!
 //! Which vertices the lane form shades (`vector_shape`): a hit on a shape whose materials
 //! are diffuse (f = ρ/π; one-sided, or twosided: seen from behind, the back material in the
@@ -113,7 +113,7 @@ pub enum RayQueries {
 }
 
 fn outside(what: &str) -> RenderError {
-    RenderError::InvalidArgument(format!("the lane kernel (kernel lanes) renders only its class of renders so far (the path integrator, a sensor without a ray sampler of its own); this render has {what}: use kernel auto or scalar"))
+    RenderError::InvalidArgument(format!("the lane kernel (kernel lanes) renders only the path integrator so far; this render has {what}: use kernel auto or scalar"))
 }
 
 /// Whether material `m` has the lane form, diffuse: Some(its ρ, or None for a texture).
@@ -157,9 +157,6 @@ impl LaneScene {
         let Method::Path { max_depth, rr_depth, hide_emitters } = *method else {
             return Err(outside(&format!("the integrator {}", method.name())));
         };
-        if world.camera.sample(&crate::geometry::Ray::new(Vec3::ZERO, Vec3::Z), world.geometry(), &mut || glam::Vec2::ZERO).is_some() {
-            return Err(outside("a sensor that draws its own rays"));
-        }
         let lane: Vec<Option<Option<Vec3>>> = world.materials.iter().map(lane_reflectance).collect();
         let reflectance = lane.iter().map(|m| m.flatten().unwrap_or(Vec3::ZERO)).collect();
         let textured: Vec<bool> = lane.iter().map(|m| matches!(m, Some(None))).collect();
