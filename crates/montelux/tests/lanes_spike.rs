@@ -147,10 +147,10 @@ fn render_lanes_kernel_draws_the_sobol_samplers_numbers() {
             let mut options = RenderOptions::new(method.clone(), 16);
             (options.seed, options.kernel, options.sampler) = (3, kernel, montelux::render::SamplerType::Sobol);
             let out = render(world, &options, &mut |_| true).expect("render");
-            assert_eq!(out.kernel, if kernel == Kernel::Auto { Kernel::Lanes } else { kernel });
+            assert_eq!(out.kernel, kernel);
             pixels(&out.film, 1.0)
         };
-        let (a, b) = (film(Kernel::Scalar), film(Kernel::Auto));
+        let (a, b) = (film(Kernel::Scalar), film(Kernel::Lanes));
         let close = a.iter().zip(&b).filter(|(p, q)| (0..4).all(|c| (p.0[c] - q.0[c]).abs() <= 1e-4 * (1.0 + p.0[c].abs()))).count();
         println!("{name}: sobol, same seed: {close} of {} pixels agree to 1e-4", a.len());
         assert!(close as f64 >= 0.99 * a.len() as f64, "{name}: sobol, same seed: {close} of {} pixels agree", a.len());
@@ -163,10 +163,11 @@ fn render_lanes_kernel_draws_the_sobol_samplers_numbers() {
     }
 }
 
-/// `Kernel::Auto` (the default) runs the lane kernel where the render is in its class (any
-/// shape and material: a sphere, a rough plastic; the Sobol sampler; adaptive sampling) and
-/// the scalar one elsewhere (the direct integrator), and says which ran;
-/// `Kernel::Lanes` refuses those, naming what is outside.
+/// `Kernel::Auto` (the default) runs the lane kernel where the render is in its class (the
+/// path integrator: any shape, material, sampler; adaptive sampling) and the lane form pays
+/// (lights sampled on lanes, half the view or more of the lane form), the scalar one
+/// elsewhere, and says which ran; `Kernel::Lanes` runs any render in the class and refuses
+/// the others (the direct integrator), naming what is outside.
 #[test]
 fn render_auto_kernel_takes_lanes_where_the_render_is_in_their_class() {
     use montelux::render::{RenderRequest, SamplerType};
@@ -179,8 +180,8 @@ fn render_auto_kernel_takes_lanes_where_the_render_is_in_their_class() {
               <sampler type="independent"><integer name="sample_count" value="2"/></sampler>
               <film type="hdrfilm"><integer name="width" value="16"/><integer name="height" value="12"/></film></sensor>
             <bsdf type="{bsdf}" id="m"/>
-            <shape type="rectangle"><ref id="m"/></shape>
-            <shape type="rectangle"><transform name="to_world"><translate value="0, 0, -3"/></transform>
+            <shape type="rectangle"><transform name="to_world"><scale value="3"/></transform><ref id="m"/></shape>
+            <shape type="rectangle"><transform name="to_world"><translate value="0, 0, -3"/></transform><ref id="m"/>
               <emitter type="area"><rgb name="radiance" value="2"/></emitter></shape>{extra}</scene>"#
         );
         World::new(&load_string(&xml, std::path::Path::new("."), &[]).unwrap_or_else(|e| panic!("{e}"))).unwrap_or_else(|e| panic!("{e}"))
@@ -196,7 +197,14 @@ fn render_auto_kernel_takes_lanes_where_the_render_is_in_their_class() {
     assert_eq!(run(&plain, RenderRequest { kernel: Some(Kernel::Scalar), ..default() }), Ok(Kernel::Scalar));
     let sphere = scene(r#"<shape type="sphere"><float name="radius" value="0.3"/><ref id="m"/></shape>"#, "diffuse");
     assert_eq!(run(&sphere, default()), Ok(Kernel::Lanes));
-    assert_eq!(run(&scene("", "roughplastic"), default()), Ok(Kernel::Lanes));
+    // where the lane form would not pay, auto leaves the render to the scalar kernel, and
+    // lanes, asked for, runs it: a view of another material; lights sampled lane by lane
+    let rough = scene("", "roughplastic");
+    let lit = scene(r#"<emitter type="constant"><rgb name="radiance" value="0.5"/></emitter>"#, "diffuse");
+    for (world, what) in [(&rough, "rough plastic"), (&lit, "environment")] {
+        assert_eq!(run(world, default()), Ok(Kernel::Scalar), "{what}");
+        assert_eq!(run(world, lanes()), Ok(Kernel::Lanes), "{what}");
+    }
     let direct = || montelux::render::MethodChoice { integrator: Some(montelux::render::IntegratorKind::Direct), ..Default::default() };
     assert_eq!(run(&plain, RenderRequest { sampler: Some(SamplerType::Sobol), ..default() }), Ok(Kernel::Lanes));
     assert_eq!(run(&plain, RenderRequest { spp: None, target_error: Some(0.2), max_spp: Some(8), adaptive: true, ..default() }), Ok(Kernel::Lanes));
@@ -364,8 +372,10 @@ fn render_lanes_kernel_samples_adaptively_as_the_scalar_kernel() {
 /// with the same seed, the image (the meter's one value) of the scalar kernel to rounding.
 #[test]
 fn render_lanes_kernel_takes_the_rays_of_sensors_that_draw_them() {
-    let lens = mixed_xml("sphere", false, MORE_LIGHTS, false, true)
-        .replace(r#"<sensor type="perspective">"#, r#"<sensor type="thinlens"><float name="aperture_radius" value="0.2"/><float name="focus_distance" value="3.5"/>"#);
+    let lens = mixed_xml("sphere", false, MORE_LIGHTS, false, true).replace(
+        r#"<sensor type="perspective">"#,
+        r#"<sensor type="thinlens"><float name="aperture_radius" value="0.2"/><float name="focus_distance" value="3.5"/>"#,
+    );
     let meter = r#"<scene version="3.0.0"><integrator type="path"><integer name="max_depth" value="5"/></integrator>
         <shape type="rectangle"><transform name="to_world"><scale value="3"/><rotate x="1" angle="-90"/><translate value="0, -1, 0"/></transform>
           <bsdf type="diffuse"><rgb name="reflectance" value="0.6"/></bsdf>
@@ -379,10 +389,10 @@ fn render_lanes_kernel_takes_the_rays_of_sensors_that_draw_them() {
             let mut options = RenderOptions::new(Method::Path { max_depth: 5, rr_depth: 3, hide_emitters: false }, spp);
             (options.seed, options.kernel) = (11, kernel);
             let out = render(&world, &options, &mut |_| true).expect("render");
-            assert_eq!(out.kernel, if kernel == Kernel::Auto { Kernel::Lanes } else { kernel });
+            assert_eq!(out.kernel, kernel);
             pixels(&out.film, 1.0)
         };
-        let (a, b) = (film(Kernel::Scalar), film(Kernel::Auto));
+        let (a, b) = (film(Kernel::Scalar), film(Kernel::Lanes));
         assert!(a.iter().any(|p| p.0[3] > 0.0), "{name}: black");
         let close = a.iter().zip(&b).filter(|(p, q)| (0..4).all(|c| (p.0[c] - q.0[c]).abs() <= 1e-4 * (1.0 + p.0[c].abs()))).count();
         assert!(close as f64 >= 0.99 * a.len() as f64, "{name}: same seed, {close} of {} pixels agree", a.len());
@@ -438,4 +448,40 @@ fn render_lanes_kernel_agrees_on_twosided_surfaces_seen_from_behind() {
     let (lit, dark) = (same(&two), same(&one));
     // the plane covers the middle of the image: its lit back must show
     assert!(lit > 1.3 * dark, "twosided back {lit} vs one-sided {dark}");
+}
+
+/// Every validation scene of the repository (scenes/validation) that the lane kernel runs
+/// (the path integrator), rendered by both kernels with one seed: the same image to
+/// rounding, whatever their shapes, materials, lights, sensors and films.
+#[test]
+fn render_lanes_kernel_agrees_on_every_validation_scene() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/validation");
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .expect("scenes/validation")
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "xml"))
+        .collect();
+    files.sort();
+    let mut ran = 0;
+    for path in files {
+        let scene = montelux::scene::load_file(&path, &[("spp".into(), "4".into())]).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let Ok(method) = Method::from_scene(&scene.integrator) else { continue };
+        if !matches!(method, Method::Path { .. }) {
+            continue;
+        }
+        let world = World::new(&scene).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let film = |kernel: Kernel| {
+            let mut options = RenderOptions::new(method.clone(), 4);
+            (options.seed, options.kernel) = (13, kernel);
+            let out = render(&world, &options, &mut |_| true).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            assert_eq!(out.kernel, kernel);
+            pixels(&out.film, 1.0)
+        };
+        let (a, b) = (film(Kernel::Scalar), film(Kernel::Lanes));
+        let close = a.iter().zip(&b).filter(|(p, q)| (0..4).all(|c| (p.0[c] - q.0[c]).abs() <= 1e-4 * (1.0 + p.0[c].abs()))).count();
+        println!("{}: {close} of {} pixels agree", path.display(), a.len());
+        assert!(close as f64 >= 0.99 * a.len() as f64, "{}: same seed, {close} of {} pixels agree", path.display(), a.len());
+        ran += 1;
+    }
+    assert!(ran >= 15, "only {ran} validation scenes ran on lanes");
 }

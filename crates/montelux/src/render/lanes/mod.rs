@@ -58,6 +58,14 @@ use super::world::World;
 use path::TileRun;
 use sampler::LaneSampler;
 
+/// `Kernel::Auto` takes the lane kernel where every light is sampled on lanes
+/// (`LaneScene::lane_lights`) and at least this share of the camera's view has the lane
+/// form (`LaneScene::view_share`). Measured on the validation scenes against the scalar
+/// kernel (benches/RESULTS-lanes-spike.md): lanes gained 1.10–1.34× on such scenes, and lost
+/// up to 10% where under about a third of the vertices had the lane form or where an
+/// environment or other lights were sampled lane by lane.
+const AUTO_VIEW_SHARE: f64 = 0.5;
+
 /// Which kernel runs the camera samples.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Kernel {
@@ -91,14 +99,15 @@ impl Kernel {
 
 /// The lane kernel's tables for a render by `kernel`: Some where the lane kernel runs it
 /// (`Lanes`: else the error naming what is outside its class; `Auto`: where it is in the
-/// class and some vertex has the lane form), None where the scalar kernel does.
+/// class and the lane form pays: `AUTO_VIEW_SHARE`), None where the scalar kernel does.
 pub(crate) fn scene_for(kernel: Kernel, world: &World, method: &Method, sampler: SamplerType) -> Result<Option<LaneScene>, RenderError> {
     match kernel {
         Kernel::Scalar => Ok(None),
         Kernel::Lanes => LaneScene::new(world, method, sampler).map(Some),
-        // where no vertex has the lane form, every lane would run the scalar vertex: the
-        // scalar kernel does the same without the lanes' bookkeeping
-        Kernel::Auto => Ok(LaneScene::new(world, method, sampler).ok().filter(LaneScene::has_lane_vertices)),
+        // where few vertices have the lane form, or their light samples are taken lane by
+        // lane, most of the work is the scalar code's: the scalar kernel does it without
+        // the lanes' bookkeeping
+        Kernel::Auto => Ok(LaneScene::new(world, method, sampler).ok().filter(|s| s.lane_lights() && s.view_share(world) >= AUTO_VIEW_SHARE)),
     }
 }
 

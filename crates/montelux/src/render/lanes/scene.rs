@@ -91,6 +91,8 @@ pub struct LaneScene {
     pub rr_depth: i32,
     pub hide_emitters: bool,
     pub params: PathParams,
+    /// The world has an environment light.
+    pub environment: bool,
     /// The camera samples' sampler.
     pub sampler: SamplerType,
     /// How the packets' rays are traced.
@@ -113,7 +115,9 @@ pub enum RayQueries {
 }
 
 fn outside(what: &str) -> RenderError {
-    RenderError::InvalidArgument(format!("the lane kernel (kernel lanes) renders only the path integrator so far; this render has {what}: use kernel auto or scalar"))
+    RenderError::InvalidArgument(format!(
+        "the lane kernel (kernel lanes) renders only the path integrator so far; this render has {what}: use kernel auto or scalar"
+    ))
 }
 
 /// Whether material `m` has the lane form, diffuse: Some(its ρ, or None for a texture).
@@ -190,6 +194,7 @@ impl LaneScene {
             rr_depth,
             hide_emitters,
             params: PathParams { max_depth, rr_depth, hide_emitters },
+            environment: world.environment.is_some(),
             sampler,
             rays,
         })
@@ -207,9 +212,31 @@ impl LaneScene {
         Some(l.first as usize + k)
     }
 
-    /// Whether the lane form shades any vertex of the scene (else the lane kernel is the
-    /// scalar vertex on every lane, which `Kernel::Auto` leaves to the scalar kernel).
-    pub fn has_lane_vertices(&self) -> bool {
-        self.vector_shape.iter().any(|&v| v)
+    /// Every light is sampled on lanes (a constant area light on a mesh), and no ray
+    /// escapes to an environment.
+    pub fn lane_lights(&self) -> bool {
+        self.lights.iter().all(Option::is_some) && !self.environment
+    }
+
+    /// The share of the camera's view whose first vertex has the lane form: of the camera
+    /// rays through the centres of a 16 × 16 grid over the rendered window, those whose
+    /// first hit is on a shape the lane form shades (a miss counts as not). A proxy for
+    /// the share of all vertices, at 256 rays' cost, and the same on any thread count.
+    pub fn view_share(&self, world: &World) -> f64 {
+        if !self.vector_shape.iter().any(|&v| v) {
+            return 0.0;
+        }
+        let (w, h) = world.size();
+        const N: u32 = 16;
+        let mut on = 0u32;
+        for gy in 0..N {
+            for gx in 0..N {
+                let (x, y) = ((gx as f32 + 0.5) * w as f32 / N as f32, (gy as f32 + 0.5) * h as f32 / N as f32);
+                let fp = world.film_position(x, y);
+                let hit = world.accel.nearest(&world.camera.ray(fp.x, fp.y));
+                on += u32::from(hit.is_some_and(|h| self.vector_shape.get(h.shape as usize).copied().unwrap_or(false)));
+            }
+        }
+        on as f64 / (N * N) as f64
     }
 }
