@@ -82,7 +82,7 @@ pub struct RenderArgs {
     #[arg(long, value_name = "R", value_parser = parse_reconstruction)]
     reconstruction: Option<Reconstruction>,
     /// Which kernel runs the camera samples: auto (default: lanes for the path integrator
-    /// where some surface is diffuse, else scalar), lanes (eight paths per instruction,
+    /// where its lights are sampled on lanes and half the view is diffuse, else scalar), lanes (eight paths per instruction,
     /// for the path integrator with any sampler, sensor and scene: diffuse vertices run on
     /// the SIMD lanes, every other vertex the scalar code for its lane; refused for other
     /// integrators) or scalar (one path at a time, every feature). Both give the same image

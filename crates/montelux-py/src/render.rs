@@ -490,7 +490,8 @@ impl PyRender {
 ///     or not, any sensor and scene: diffuse vertices on the SIMD lanes, every other vertex
 ///     by the scalar code for its lane), refused for other integrators; ``"scalar"``: one
 ///     path at a time, every feature, the readable reference. ``"auto"``: ``"lanes"`` for
-///     the ``path`` integrator where some surface is diffuse, else ``"scalar"``. The two compute the same estimator from the same
+///     the ``path`` integrator where every light is sampled on lanes (constant area lights
+///     on meshes) and half the view or more is diffuse, else ``"scalar"``. The two compute the same estimator from the same
 ///     random numbers (images equal to float rounding); ``Render.kernel`` says which ran.
 /// time_limit : float, optional
 ///     A budget in seconds (> 0): without ``spp`` the render runs until it is spent, with
