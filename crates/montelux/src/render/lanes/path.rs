@@ -105,6 +105,13 @@ fn blocked(run: &TileRun, rays: &Rays, m: M8) -> M8 {
     }
 }
 
+/// A step runs the lane form only for at least this many lanes; fewer go to the scalar
+/// vertex with the others (the same numbers either way): the lane form costs about the
+/// same for one live lane as for eight (measured on the `crop` validation scene, an area
+/// light and an environment over diffuse and rough surfaces: 0.85× the scalar kernel
+/// with no minimum, 0.98× with 3; benches/RESULTS-lanes-spike.md).
+const MIN_LANE_FORM: u32 = 3;
+
 /// pa² / (pa² + pb²), 1 where pa² is infinite, 0 where both vanish (`Heuristic::Power`).
 #[inline(always)]
 fn power_heuristic(a: F8, b: F8) -> F8 {
@@ -293,6 +300,10 @@ impl<S: LaneSampler> Paths<S> {
             let i = bits.trailing_zeros() as usize;
             bits &= bits - 1;
             at.set(i, scene.vector_shape[hits.shape[i] as usize]);
+        }
+        // (the packet walk keeps no scalar hits: its lanes all stay on the lane form)
+        if at.count() < MIN_LANE_FORM && !matches!(found, Found::Nothing) {
+            at = M8::NONE;
         }
         let go_scalar = self.scalar_vertices(run, live.and_not(at), &found);
         if !at.any() {
