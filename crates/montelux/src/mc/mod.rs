@@ -10,6 +10,7 @@ pub mod estimate;
 pub mod integrand;
 pub mod integrate;
 mod joe_kuo;
+pub mod lane;
 pub mod marginal2d;
 pub mod quadrature;
 pub mod ratio;

@@ -5,6 +5,7 @@
 //! power w_a = (n_a p_a)² / ((n_a p_a)² + (n_b p_b)²), balance w_a = n_a p_a / (n_a p_a + n_b p_b).
 
 use super::error::RenderError;
+use crate::mc::lane::Lane;
 
 /// How the direct-lighting integral is sampled.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -53,16 +54,24 @@ pub enum Heuristic {
 impl Heuristic {
     #[inline]
     pub fn weight(&self, a: f32, b: f32) -> f32 {
-        let (a, b) = match self {
-            Heuristic::Power => (a * a, b * b),
-            Heuristic::Balance => (a, b),
-        };
-        if a + b > 0.0 && (a + b).is_finite() {
-            a / (a + b)
-        } else if a.is_infinite() {
-            1.0
-        } else {
-            0.0
+        match self {
+            Heuristic::Power => power_heuristic(a, b),
+            Heuristic::Balance => mis_ratio(a, b),
         }
     }
+}
+
+/// a / (a + b) of the heuristic's terms, 1 where a is infinite, 0 where both vanish; on
+/// any lane type (`mc::lane::Lane`: the scalar kernel's f32, the lane kernel's lanes).
+#[inline(always)]
+pub fn mis_ratio<L: Lane>(a: L, b: L) -> L {
+    let s = a + b;
+    let ok = s.gt(L::splat(0.0)) & s.is_finite();
+    L::select(ok, a / s, L::select(a.eq(L::splat(f32::INFINITY)), L::splat(1.0), L::splat(0.0)))
+}
+
+/// The power heuristic pa² / (pa² + pb²) (`mis_ratio` of the squares), on any lane type.
+#[inline(always)]
+pub fn power_heuristic<L: Lane>(a: L, b: L) -> L {
+    mis_ratio(a * a, b * b)
 }

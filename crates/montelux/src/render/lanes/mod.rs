@@ -29,8 +29,9 @@
 //! which honours MONTELUX_NO_AVX2 to force the portable copy). Why not `pulp` or
 //! `multiversion`: the engine already dispatches its traversal this way (accel.rs), so no
 //! new dependency and one detection for both; the lane code stays readable scalar-looking
-//! Rust that a later step can make generic over the lane type (f32 or F8) for "math written
-//! once"; and a vector width is one constant. `std::simd` is nightly-only; `wide` has no
+//! Rust, and math written once over the lane type (`mc::lane::Lane`, for f32 and F8: so far
+//! the cosine warp of scene/bsdf/cosine.rs and the MIS weights of render/strategy.rs) runs
+//! in both kernels, tested bit for bit lane by lane (simd.rs); and a vector width is one constant. `std::simd` is nightly-only; `wide` has no
 //! runtime dispatch. An AVX-512 copy (16 lanes) is one more `#[target_feature]` entry with
 //! LANES = 16 where the CPU has it; this machine (AMD EPYC, Zen 3) has only AVX2.
 

@@ -29,7 +29,7 @@
 //! ray queries (rays.rs), the gathers of per-shape / per-light data, the camera ray of a new
 //! path and the film's f64 splat of a finished one (film.rs) run lane by lane.
 
-use std::f32::consts::{FRAC_1_PI, FRAC_PI_4};
+use std::f32::consts::FRAC_1_PI;
 
 use glam::Vec3;
 
@@ -47,8 +47,10 @@ use crate::render::film::Tile;
 use crate::render::light::Emission;
 use crate::render::path::PathState;
 use crate::render::splat::Splat;
+use crate::render::strategy::power_heuristic;
 use crate::render::tile_window::TileWindow;
 use crate::render::world::World;
+use crate::scene::bsdf::cosine::cosine_hemisphere_of;
 use crate::scene::Material;
 
 /// What a tile's run shares with every other tile of the render.
@@ -112,15 +114,6 @@ fn blocked(run: &TileRun, rays: &Rays, m: M8) -> M8 {
 /// with no minimum, 0.98× with 3; benches/RESULTS-lanes-spike.md).
 const MIN_LANE_FORM: u32 = 3;
 
-/// pa² / (pa² + pb²), 1 where pa² is infinite, 0 where both vanish (`Heuristic::Power`).
-#[inline(always)]
-fn power_heuristic(a: F8, b: F8) -> F8 {
-    let (a2, b2) = (a * a, b * b);
-    let s = a2 + b2;
-    let ok = s.gt(F8::ZERO) & s.is_finite();
-    F8::select(ok, a2 / s, F8::select(a2.eq(F8::splat(f32::INFINITY)), F8::ONE, F8::ZERO))
-}
-
 /// The next f32 above / below each lane (`geometry::ray::next_float_up` / `_down`).
 #[inline(always)]
 fn next_float(v: F8, up: bool) -> F8 {
@@ -172,31 +165,6 @@ fn to_local(frame: &[V3; 3], v: V3) -> V3 {
 #[inline(always)]
 fn to_world(frame: &[V3; 3], v: V3) -> V3 {
     frame[0].scale(v.x) + frame[1].scale(v.y) + frame[2].scale(v.z)
-}
-
-/// (sin φ, cos φ) for |φ| ≤ π/4 by the polynomials of `scene::bsdf::cosine`.
-#[inline(always)]
-fn sin_cos_quarter(phi: F8) -> (F8, F8) {
-    let one = F8::ONE;
-    let x2 = phi * phi;
-    let s = phi * (one - x2 * (1.0 / 6.0) * (one - x2 * (1.0 / 20.0) * (one - x2 * (1.0 / 42.0) * (one - x2 * (1.0 / 72.0)))));
-    let c = one - x2 * 0.5 * (one - x2 * (1.0 / 12.0) * (one - x2 * (1.0 / 30.0) * (one - x2 * (1.0 / 56.0) * (one - x2 * (1.0 / 90.0)))));
-    (s, c)
-}
-
-/// The cosine-weighted direction of `scene::bsdf::cosine::cosine_hemisphere` (concentric
-/// disk, lifted), both of its branches computed and selected.
-#[inline(always)]
-fn cosine_hemisphere(ux: F8, uy: F8) -> V3 {
-    let (ax, ay) = (ux * 2.0 - 1.0, uy * 2.0 - 1.0);
-    let wide = ax.abs().gt(ay.abs());
-    let (num, r) = (F8::select(wide, ay, ax), F8::select(wide, ax, ay));
-    let (s, c) = sin_cos_quarter((num / r) * FRAC_PI_4);
-    let x = r * F8::select(wide, c, s);
-    let y = r * F8::select(wide, s, c);
-    let z = (F8::ONE - r * r).max(F8::ZERO).sqrt();
-    let centre = ax.eq(F8::ZERO) & ay.eq(F8::ZERO);
-    V3::select(centre, V3::splat(Vec3::Z), V3 { x, y, z })
 }
 
 impl<S: LaneSampler> Paths<S> {
@@ -473,7 +441,8 @@ impl<S: LaneSampler> Paths<S> {
         // the BSDF sample extends the path
         let _lobe = self.rng.next_1d(alive);
         let (ux, uy) = self.rng.next_2d(alive);
-        let wo = cosine_hemisphere(ux, uy);
+        let [x, y, z] = cosine_hemisphere_of(ux, uy);
+        let wo = V3 { x, y, z };
         let pdf = wo.z * FRAC_1_PI;
         let mut go = alive & wi.z.gt(F8::ZERO) & pdf.gt(F8::ZERO);
         self.throughput = V3::select(go, self.throughput.mul_each(reflectance), self.throughput);

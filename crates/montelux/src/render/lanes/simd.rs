@@ -366,9 +366,73 @@ impl Neg for V3 {
     }
 }
 
+impl crate::mc::lane::Lane for F8 {
+    type Mask = M8;
+    #[inline(always)]
+    fn splat(v: f32) -> F8 {
+        F8::splat(v)
+    }
+    #[inline(always)]
+    fn abs(self) -> F8 {
+        F8::abs(self)
+    }
+    #[inline(always)]
+    fn sqrt(self) -> F8 {
+        F8::sqrt(self)
+    }
+    #[inline(always)]
+    fn max(self, b: F8) -> F8 {
+        F8::max(self, b)
+    }
+    #[inline(always)]
+    fn gt(self, b: F8) -> M8 {
+        F8::gt(self, b)
+    }
+    #[inline(always)]
+    fn eq(self, b: F8) -> M8 {
+        F8::eq(self, b)
+    }
+    #[inline(always)]
+    fn is_finite(self) -> M8 {
+        F8::is_finite(self)
+    }
+    #[inline(always)]
+    fn select(m: M8, a: F8, b: F8) -> F8 {
+        F8::select(m, a, b)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Routines written once over `mc::lane::Lane` give, on eight lanes, each lane's f32
+    /// result bit for bit (the cosine warp with its centre and diagonals, the MIS weights
+    /// with zero, infinite and NaN densities).
+    #[test]
+    fn render_lanes_math_written_once_agrees_lane_for_lane() {
+        use crate::render::strategy::{mis_ratio, power_heuristic};
+        use crate::scene::bsdf::cosine::cosine_hemisphere_of;
+        let mut rng = crate::mc::rng::Pcg32::new(4, 1);
+        let special = [0.0, 0.5, 0.25, 0.75, 1.0 - f32::EPSILON, f32::INFINITY, f32::NAN, 1e-30];
+        for round in 0..2000 {
+            let (a, b) = if round == 0 {
+                (F8(special), F8([0.5, 0.5, 0.75, 0.25, 0.0, 0.0, 1.0, 0.0]))
+            } else {
+                (F8(std::array::from_fn(|_| rng.next_f32())), F8(std::array::from_fn(|_| rng.next_f32())))
+            };
+            let w = cosine_hemisphere_of(a, b);
+            let (p, m) = (power_heuristic(a, b), mis_ratio(a, b));
+            for i in 0..LANES {
+                if a.0[i] <= 1.0 && b.0[i] <= 1.0 {
+                    let s = cosine_hemisphere_of(a.0[i], b.0[i]);
+                    assert_eq!([w[0].0[i], w[1].0[i], w[2].0[i]].map(f32::to_bits), s.map(f32::to_bits), "cosine at ({}, {})", a.0[i], b.0[i]);
+                }
+                assert_eq!(p.0[i].to_bits(), power_heuristic(a.0[i], b.0[i]).to_bits(), "power at ({}, {})", a.0[i], b.0[i]);
+                assert_eq!(m.0[i].to_bits(), mis_ratio(a.0[i], b.0[i]).to_bits(), "balance at ({}, {})", a.0[i], b.0[i]);
+            }
+        }
+    }
 
     #[test]
     fn render_lanes_simd_ops_are_the_scalar_ops_lane_by_lane() {

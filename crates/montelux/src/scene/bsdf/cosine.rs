@@ -6,33 +6,44 @@
 //! lifted to z = √(1 − r²) (Malley), so p(ω) = cos θ/π. With |φ| ≤ π/4, sin and cos are
 //! their Taylor polynomials to degree 9 and 10 (truncation below 2·10⁻⁹, under f32 rounding).
 
+//!
+//! Written once over the lane type (`mc::lane::Lane`): the scalar BSDFs take it on `f32`,
+//! the lane kernel on eight lanes, both branches of the concentric map computed and
+//! selected (the same operations on either, so the same directions).
+
 use glam::{Vec2, Vec3};
 
+use crate::mc::lane::Lane;
+
 /// (sin φ, cos φ) for |φ| ≤ π/4.
-#[inline]
-fn sin_cos_quarter(phi: f32) -> (f32, f32) {
+#[inline(always)]
+fn sin_cos_quarter<L: Lane>(phi: L) -> (L, L) {
+    let (one, k) = (L::splat(1.0), L::splat);
     let x2 = phi * phi;
-    let s = phi * (1.0 - x2 / 6.0 * (1.0 - x2 / 20.0 * (1.0 - x2 / 42.0 * (1.0 - x2 / 72.0))));
-    let c = 1.0 - x2 / 2.0 * (1.0 - x2 / 12.0 * (1.0 - x2 / 30.0 * (1.0 - x2 / 56.0 * (1.0 - x2 / 90.0))));
+    let s = phi * (one - x2 * k(1.0 / 6.0) * (one - x2 * k(1.0 / 20.0) * (one - x2 * k(1.0 / 42.0) * (one - x2 * k(1.0 / 72.0)))));
+    let c = one - x2 * k(0.5) * (one - x2 * k(1.0 / 12.0) * (one - x2 * k(1.0 / 30.0) * (one - x2 * k(1.0 / 56.0) * (one - x2 * k(1.0 / 90.0)))));
     (s, c)
+}
+
+/// A cosine-weighted direction (x, y, z ≥ 0) from two uniforms, on any lane type.
+#[inline(always)]
+pub fn cosine_hemisphere_of<L: Lane>(ux: L, uy: L) -> [L; 3] {
+    let (one, two) = (L::splat(1.0), L::splat(2.0));
+    let (ax, ay) = (ux * two - one, uy * two - one);
+    let wide = ax.abs().gt(ay.abs());
+    let (num, r) = (L::select(wide, ay, ax), L::select(wide, ax, ay));
+    let (s, c) = sin_cos_quarter((num / r) * L::splat(std::f32::consts::FRAC_PI_4));
+    let x = r * L::select(wide, c, s);
+    let y = r * L::select(wide, s, c);
+    let z = (one - r * r).max(L::splat(0.0)).sqrt();
+    let centre = ax.eq(L::splat(0.0)) & ay.eq(L::splat(0.0));
+    [L::select(centre, L::splat(0.0), x), L::select(centre, L::splat(0.0), y), L::select(centre, one, z)]
 }
 
 /// A cosine-weighted direction (z ≥ 0) from two uniforms.
 #[inline]
 pub fn cosine_hemisphere(u: Vec2) -> Vec3 {
-    let a = 2.0 * u - Vec2::ONE;
-    let (ax, ay) = (a.x.abs(), a.y.abs());
-    if ax == 0.0 && ay == 0.0 {
-        return Vec3::Z;
-    }
-    let (x, y, r) = if ax > ay {
-        let (s, c) = sin_cos_quarter(std::f32::consts::FRAC_PI_4 * (a.y / a.x));
-        (a.x * c, a.x * s, a.x)
-    } else {
-        let (s, c) = sin_cos_quarter(std::f32::consts::FRAC_PI_4 * (a.x / a.y));
-        (a.y * s, a.y * c, a.y)
-    };
-    Vec3::new(x, y, (1.0 - r * r).max(0.0).sqrt())
+    Vec3::from(cosine_hemisphere_of(u.x, u.y))
 }
 
 #[cfg(test)]
