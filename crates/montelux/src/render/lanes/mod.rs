@@ -56,7 +56,7 @@ use super::method::Method;
 use super::sampler::SamplerType;
 use super::tile_window::TileWindow;
 use super::world::World;
-use path::TileRun;
+use path::{TilePass, TileRun};
 use sampler::LaneSampler;
 
 /// `Kernel::Auto` takes the lane kernel where every light is sampled on lanes
@@ -138,10 +138,11 @@ pub fn occupancy() -> Occupancy {
 /// its active pixels, each from its own next sample, odd samples into its pilot estimate,
 /// as the scalar `render_tile`); the samples drawn.
 pub(crate) fn render_tile(run: &TileRun, tile: &mut Tile, window: &mut TileWindow, from: u32, until: u32, adaptive: bool) -> u64 {
+    let pass = TilePass { tile, window, from, until, adaptive };
     let mut occupancy = Occupancy::default();
     let drawn = match run.scene.sampler {
-        SamplerType::Independent => render_tile_on::<rng::Pcg8>(run, tile, window, from, until, adaptive, &mut occupancy),
-        SamplerType::Sobol => render_tile_on::<sampler::Sobol8>(run, tile, window, from, until, adaptive, &mut occupancy),
+        SamplerType::Independent => render_tile_on::<rng::Pcg8>(run, pass, &mut occupancy),
+        SamplerType::Sobol => render_tile_on::<sampler::Sobol8>(run, pass, &mut occupancy),
     };
     STEPS.fetch_add(occupancy.steps, Ordering::Relaxed);
     LANE_STEPS.fetch_add(occupancy.lane_steps, Ordering::Relaxed);
@@ -150,33 +151,17 @@ pub(crate) fn render_tile(run: &TileRun, tile: &mut Tile, window: &mut TileWindo
 
 /// `render_tile` with the lane sampler S, on the CPU's widest path.
 #[inline(always)]
-fn render_tile_on<S: LaneSampler>(
-    run: &TileRun,
-    tile: &mut Tile,
-    window: &mut TileWindow,
-    from: u32,
-    until: u32,
-    adaptive: bool,
-    occupancy: &mut Occupancy,
-) -> u64 {
+fn render_tile_on<S: LaneSampler>(run: &TileRun, pass: TilePass, occupancy: &mut Occupancy) -> u64 {
     #[cfg(target_arch = "x86_64")]
     if crate::geometry::bvh8::has_avx2() {
         // SAFETY: the CPU has AVX2 and FMA (checked at run time).
-        return unsafe { render_tile_avx2::<S>(run, tile, window, from, until, adaptive, occupancy) };
+        return unsafe { render_tile_avx2::<S>(run, pass, occupancy) };
     }
-    path::run_tile::<S>(run, tile, window, from, until, adaptive, occupancy)
+    path::run_tile::<S>(run, pass, occupancy)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma,bmi1")]
-unsafe fn render_tile_avx2<S: LaneSampler>(
-    run: &TileRun,
-    tile: &mut Tile,
-    window: &mut TileWindow,
-    from: u32,
-    until: u32,
-    adaptive: bool,
-    occupancy: &mut Occupancy,
-) -> u64 {
-    path::run_tile::<S>(run, tile, window, from, until, adaptive, occupancy)
+unsafe fn render_tile_avx2<S: LaneSampler>(run: &TileRun, pass: TilePass, occupancy: &mut Occupancy) -> u64 {
+    path::run_tile::<S>(run, pass, occupancy)
 }

@@ -551,19 +551,21 @@ fn finish<S: LaneSampler>(run: &TileRun, tile: &mut Tile, window: &mut TileWindo
     }
 }
 
-/// Samples [from, until) of every pixel of the tile (`adaptive`: of its active pixels, each
-/// from its own next sample) into its window; returns the samples drawn, and adds the
+/// One tile's part of a pass: its samples [from, until) (`adaptive`: of its active pixels,
+/// each from its own next sample), into its window.
+pub struct TilePass<'a> {
+    pub tile: &'a mut Tile,
+    pub window: &'a mut TileWindow,
+    pub from: u32,
+    pub until: u32,
+    pub adaptive: bool,
+}
+
+/// The samples of `pass` through the lanes; returns the samples drawn, and adds the
 /// lane-steps to `occupancy`.
 #[inline(always)]
-pub fn run_tile<S: LaneSampler>(
-    run: &TileRun,
-    tile: &mut Tile,
-    window: &mut TileWindow,
-    from: u32,
-    until: u32,
-    adaptive: bool,
-    occupancy: &mut Occupancy,
-) -> u64 {
+pub fn run_tile<S: LaneSampler>(run: &TileRun, pass: TilePass, occupancy: &mut Occupancy) -> u64 {
+    let TilePass { tile, window, from, until, adaptive } = pass;
     let mut samples = Samples::new(tile, from, until, adaptive);
     let mut drawn = 0u64;
     let mut paths = Paths::<S>::new();
