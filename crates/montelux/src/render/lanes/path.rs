@@ -280,7 +280,7 @@ impl<S: LaneSampler> Paths<S> {
         }
 
         // per lane: the shape's material, light and normal orientation; where ρ is a
-        // texture or the light met has no lane tables, the scalar surface (`scalar_at`)
+        // texture or the light met has no lane tables, the scalar surface (`Found::hit`)
         let (mut reflectance, mut back) = (V3::ZERO, V3::ZERO);
         let (mut twosided, mut flip, mut needs_surface) = (M8::NONE, M8::NONE, M8::NONE);
         let mut light = I8::splat(-1);
