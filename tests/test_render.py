@@ -94,9 +94,15 @@ def test_kernel_choice(box, small):
     # the same estimator from the same random numbers: the same image to rounding
     np.testing.assert_allclose(scalar.image, small.image, rtol=1e-4, atol=1e-6)
     np.testing.assert_array_equal(ml.render(box, spp=8, seed=3, kernel="lanes", threads=1).image, small.image)
-    assert ml.render(box, spp=2, integrator="direct").kernel == "scalar"
-    with pytest.raises(ValueError, match="lane kernel.*integrator direct"):
-        ml.render(box, spp=2, integrator="direct", kernel="lanes")
+    # direct by mis (one sample of each kind) runs on lanes as the path of max_depth 2
+    direct = ml.render(box, spp=8, seed=3, integrator="direct")
+    assert direct.kernel == "lanes"
+    np.testing.assert_allclose(
+        ml.render(box, spp=8, seed=3, integrator="direct", kernel="scalar").image, direct.image, rtol=1e-4, atol=1e-6
+    )
+    assert ml.render(box, spp=2, strategy="light").kernel == "scalar"
+    with pytest.raises(ValueError, match="lane kernel.*integrator direct \\(light\\)"):
+        ml.render(box, spp=2, strategy="light", kernel="lanes")
     with pytest.raises(ValueError, match="`kernel` must be"):
         ml.render(box, spp=2, kernel="simd")
 

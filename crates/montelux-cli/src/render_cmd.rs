@@ -81,11 +81,13 @@ pub struct RenderArgs {
     /// (filter importance sampling: every pixel a plain mean of its own samples).
     #[arg(long, value_name = "R", value_parser = parse_reconstruction)]
     reconstruction: Option<Reconstruction>,
-    /// Which kernel runs the camera samples: auto (default: lanes for the path integrator
-    /// where its lights are sampled on lanes and half the view is diffuse, else scalar), lanes (eight paths per instruction,
-    /// for the path integrator with any sampler, sensor and scene: diffuse vertices run on
-    /// the SIMD lanes, every other vertex the scalar code for its lane; refused for other
-    /// integrators) or scalar (one path at a time, every feature). Both give the same image
+    /// Which kernel runs the camera samples: auto (default: lanes for the renders lanes
+    /// runs where their lights are sampled on lanes and half the view is diffuse, else
+    /// scalar), lanes (eight paths per instruction, for the path integrator and for direct
+    /// by mis with one emitter and one bsdf sample, as the path of max_depth 2; any
+    /// sampler, sensor and scene: diffuse vertices run on the SIMD lanes, every other
+    /// vertex the scalar code for its lane; refused for other integrators and strategies)
+    /// or scalar (one path at a time, every feature). Both give the same image
     /// to rounding.
     #[arg(long, value_name = "K", value_parser = parse_kernel)]
     kernel: Option<Kernel>,

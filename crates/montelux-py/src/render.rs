@@ -486,11 +486,12 @@ impl PyRender {
 ///     own samples, independent of its neighbours.
 /// kernel : {"auto", "scalar", "lanes"}, default "auto"
 ///     Which kernel runs the camera samples. ``"lanes"``: eight paths per instruction
-///     (AVX2; portable SIMD elsewhere), for the ``path`` integrator (any sampler, adaptive
-///     or not, any sensor and scene: diffuse vertices on the SIMD lanes, every other vertex
-///     by the scalar code for its lane), refused for other integrators; ``"scalar"``: one
-///     path at a time, every feature, the readable reference. ``"auto"``: ``"lanes"`` for
-///     the ``path`` integrator where every light is sampled on lanes (constant area lights
+///     (AVX2; portable SIMD elsewhere), for the ``path`` integrator and ``direct`` by
+///     ``mis`` with one emitter and one bsdf sample (as the path of max_depth 2; any
+///     sampler, adaptive or not, any sensor and scene: diffuse vertices on the SIMD lanes,
+///     every other vertex by the scalar code for its lane), refused for other integrators
+///     and strategies; ``"scalar"``: one path at a time, every feature, the readable
+///     reference. ``"auto"``: ``"lanes"`` for those renders where every light is sampled on lanes (constant area lights
 ///     on meshes) and half the view or more is diffuse, else ``"scalar"``. The two compute the same estimator from the same
 ///     random numbers (images equal to float rounding); ``Render.kernel`` says which ran.
 /// time_limit : float, optional

@@ -18,7 +18,8 @@
 
 use montelux::render::film::{Film, Reconstruction};
 use montelux::render::lanes::Kernel;
-use montelux::render::{render, Method, RenderOptions, World};
+use montelux::render::strategy::Heuristic;
+use montelux::render::{render, Method, RenderOptions, Strategy, World};
 use montelux::scene::Scene;
 use statrs::distribution::{ContinuousCDF, Normal};
 
@@ -128,10 +129,16 @@ fn render_lanes_kernel_agrees_with_the_scalar_kernel() {
 #[test]
 fn render_lanes_kernel_refuses_scenes_outside_its_class() {
     let (world, _) = cornell();
-    let mut options = RenderOptions::new(Method::direct(montelux::render::Strategy::Mis), 1);
+    for strategy in ["light", "bsdf", "hemisphere-uniform", "hemisphere-cosine"] {
+        let mut options = RenderOptions::new(Method::direct(Strategy::parse(strategy).unwrap()), 1);
+        options.kernel = Kernel::Lanes;
+        let err = render(&world, &options, &mut |_| true).expect_err("direct by one technique is outside the class");
+        assert!(err.to_string().contains("lane kernel") && err.to_string().contains(strategy), "{err}");
+    }
+    let two = Method::Direct { strategy: Strategy::Mis, heuristic: Heuristic::Power, emitter_samples: 2, bsdf_samples: 1, hide_emitters: false };
+    let mut options = RenderOptions::new(two, 1);
     options.kernel = Kernel::Lanes;
-    let err = render(&world, &options, &mut |_| true).expect_err("direct is outside the spike");
-    assert!(err.to_string().contains("lane kernel"), "{err}");
+    assert!(render(&world, &options, &mut |_| true).is_err(), "two light samples per vertex are outside the class");
 }
 
 /// The Sobol sampler on lanes: each lane draws its sample's Sobol numbers (one 2-d request
@@ -167,7 +174,7 @@ fn render_lanes_kernel_draws_the_sobol_samplers_numbers() {
 /// path integrator: any shape, material, sampler; adaptive sampling) and the lane form pays
 /// (lights sampled on lanes, half the view or more of the lane form), the scalar one
 /// elsewhere, and says which ran; `Kernel::Lanes` runs any render in the class and refuses
-/// the others (the direct integrator), naming what is outside.
+/// the others (direct by a single technique), naming what is outside.
 #[test]
 fn render_auto_kernel_takes_lanes_where_the_render_is_in_their_class() {
     use montelux::render::{RenderRequest, SamplerType};
@@ -206,9 +213,12 @@ fn render_auto_kernel_takes_lanes_where_the_render_is_in_their_class() {
         assert_eq!(run(world, lanes()), Ok(Kernel::Lanes), "{what}");
     }
     let direct = || montelux::render::MethodChoice { integrator: Some(montelux::render::IntegratorKind::Direct), ..Default::default() };
+    let light_only = || montelux::render::MethodChoice { strategy: Some(Strategy::Light), ..Default::default() };
+    // direct by mis (the default strategy), one sample of each kind: the path of depth 2
+    assert_eq!(run(&plain, RenderRequest { method: direct(), ..default() }), Ok(Kernel::Lanes));
     assert_eq!(run(&plain, RenderRequest { sampler: Some(SamplerType::Sobol), ..default() }), Ok(Kernel::Lanes));
     assert_eq!(run(&plain, RenderRequest { spp: None, target_error: Some(0.2), max_spp: Some(8), adaptive: true, ..default() }), Ok(Kernel::Lanes));
-    let outside: [(&World, RenderRequest, &str); 1] = [(&plain, RenderRequest { method: direct(), ..default() }, "direct")];
+    let outside: [(&World, RenderRequest, &str); 1] = [(&plain, RenderRequest { method: light_only(), ..default() }, "direct (light)")];
     for (world, request, what) in outside {
         assert_eq!(run(world, RenderRequest { kernel: None, ..request.clone() }), Ok(Kernel::Scalar), "{what}");
         let err = run(world, RenderRequest { kernel: Some(Kernel::Lanes), ..request }).expect_err(what).to_string();
@@ -218,6 +228,55 @@ fn render_auto_kernel_takes_lanes_where_the_render_is_in_their_class() {
     let a = render(&plain, &lanes().resolve(&plain).unwrap(), &mut |_| true).unwrap().film.mean_rgb();
     let b = render(&plain, &RenderRequest { kernel: Some(Kernel::Scalar), ..default() }.resolve(&plain).unwrap(), &mut |_| true).unwrap().film.mean_rgb();
     assert!(a.iter().zip(&b).all(|(x, y)| (x - y).abs() <= 1e-4 * (1.0 + y.abs())));
+}
+
+/// `direct` by mis with one light and one BSDF sample (Mitsuba's `direct`) runs on lanes as
+/// the path estimator it equals (lanes/scene.rs `direct_as_path`: max_depth 2, no
+/// roulette). The scalar kernel's two estimators give the Cornell box bit for bit the same
+/// image with the same seed (they draw the same numbers in the same order there); the lane
+/// kernel's direct image agrees with the scalar `direct` by the same seed (to rounding) and,
+/// where lane and scalar vertices meet (the mixed scene, with a point light and an
+/// environment; its glass draws light samples only in `direct`) and with the emitters
+/// hidden from the camera (the Cornell box), by z-tests from the
+/// renders' own standard errors, a 2% bias failing the image test.
+#[test]
+fn render_lanes_kernel_renders_direct_by_mis_as_the_path_of_depth_two() {
+    let direct = Method::direct(Strategy::Mis);
+    let (cornell, _) = cornell();
+    let as_path = Method::Path { max_depth: 2, rr_depth: i32::MAX, hide_emitters: false };
+    let film = |world: &World, method: &Method, kernel: Kernel, reconstruction: Reconstruction, seed: u64, spp: u32| {
+        let mut options = RenderOptions::new(method.clone(), spp);
+        (options.seed, options.kernel, options.reconstruction) = (seed, kernel, reconstruction);
+        let out = render(world, &options, &mut |_| true).expect("render");
+        assert_eq!(out.kernel, kernel);
+        pixels(&out.film, 1.0)
+    };
+    let a = film(&cornell, &direct, Kernel::Scalar, Reconstruction::Splat, 5, 16);
+    let b = film(&cornell, &as_path, Kernel::Scalar, Reconstruction::Splat, 5, 16);
+    assert!(a.iter().any(|p| p.0[3] > 0.0));
+    assert!(a.iter().zip(&b).all(|(p, q)| p.0 == q.0), "scalar direct and path of depth 2 differ on the Cornell box");
+    let c = film(&cornell, &direct, Kernel::Lanes, Reconstruction::Splat, 5, 16);
+    let close = a.iter().zip(&c).filter(|(p, q)| (0..4).all(|k| (p.0[k] - q.0[k]).abs() <= 1e-4 * (1.0 + p.0[k].abs()))).count();
+    println!("cornell, direct, same seed: {close} of {} pixels agree to 1e-4", a.len());
+    assert!(close as f64 >= 0.99 * a.len() as f64, "direct, same seed: {close} of {} pixels agree", a.len());
+    let mixed = mixed_scene("sphere", true, MORE_LIGHTS, false, true);
+    for (name, world, hide_emitters, spp) in [("mixed", &mixed, false, 1024), ("cornell, emitters hidden", &cornell, true, 128)] {
+        let width = world.size().0 as usize;
+        let method = Method::Direct { strategy: Strategy::Mis, heuristic: Heuristic::Power, emitter_samples: 1, bsdf_samples: 1, hide_emitters };
+        let scalar = film(world, &method, Kernel::Scalar, Reconstruction::Sampled, 1, spp);
+        let lanes_film = {
+            let mut options = RenderOptions::new(method.clone(), spp);
+            (options.seed, options.kernel, options.reconstruction) = (2, Kernel::Lanes, Reconstruction::Sampled);
+            render(world, &options, &mut |_| true).expect("render").film
+        };
+        let lanes = pixels(&lanes_film, 1.0);
+        let pass = per_pixel_pass_fraction(&lanes, &scalar);
+        let (block, image) = block_and_image_z(&lanes, &scalar, width);
+        let (_, image_biased) = block_and_image_z(&pixels(&lanes_film, 1.02), &scalar, width);
+        println!("{name}, direct: per pixel {pass:.5} pass; max block |z| {block:.2}, image |z| {image:.2}; × 1.02: {image_biased:.2}");
+        assert!(pass >= 0.9975 && block < 5.0 && image < 5.0, "per pixel {pass}, block {block}, image {image}");
+        assert!(image_biased >= 5.0, "a 2% bias must fail the image test: |z| {image_biased}");
+    }
 }
 
 /// A scene of every kind of vertex: a checkerboard-textured diffuse floor, a rough
@@ -451,7 +510,7 @@ fn render_lanes_kernel_agrees_on_twosided_surfaces_seen_from_behind() {
 }
 
 /// Every validation scene of the repository (scenes/validation) that the lane kernel runs
-/// (the path integrator), rendered by both kernels with one seed: the same image to
+/// (the path integrator; direct by mis), rendered by both kernels with one seed: the same image to
 /// rounding, whatever their shapes, materials, lights, sensors and films.
 #[test]
 fn render_lanes_kernel_agrees_on_every_validation_scene() {
@@ -466,22 +525,29 @@ fn render_lanes_kernel_agrees_on_every_validation_scene() {
     for path in files {
         let scene = montelux::scene::load_file(&path, &[("spp".into(), "4".into())]).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         let Ok(method) = Method::from_scene(&scene.integrator) else { continue };
-        if !matches!(method, Method::Path { .. }) {
-            continue;
-        }
+        // direct by mis, one sample of each kind, runs on lanes as the path of depth 2: the
+        // scalar kernel's path of depth 2 draws the same numbers (its `direct` draws a light
+        // sample more at a smooth surface)
+        let scalar_method = match method {
+            Method::Path { .. } => method.clone(),
+            Method::Direct { strategy: Strategy::Mis, heuristic: Heuristic::Power, emitter_samples: 1, bsdf_samples: 1, hide_emitters } => {
+                Method::Path { max_depth: 2, rr_depth: i32::MAX, hide_emitters }
+            }
+            _ => continue,
+        };
         let world = World::new(&scene).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-        let film = |kernel: Kernel| {
+        let film = |method: &Method, kernel: Kernel| {
             let mut options = RenderOptions::new(method.clone(), 4);
             (options.seed, options.kernel) = (13, kernel);
             let out = render(&world, &options, &mut |_| true).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
             assert_eq!(out.kernel, kernel);
             pixels(&out.film, 1.0)
         };
-        let (a, b) = (film(Kernel::Scalar), film(Kernel::Lanes));
+        let (a, b) = (film(&scalar_method, Kernel::Scalar), film(&method, Kernel::Lanes));
         let close = a.iter().zip(&b).filter(|(p, q)| (0..4).all(|c| (p.0[c] - q.0[c]).abs() <= 1e-4 * (1.0 + p.0[c].abs()))).count();
         println!("{}: {close} of {} pixels agree", path.display(), a.len());
         assert!(close as f64 >= 0.99 * a.len() as f64, "{}: same seed, {close} of {} pixels agree", path.display(), a.len());
         ran += 1;
     }
-    assert!(ran >= 15, "only {ran} validation scenes ran on lanes");
+    assert!(ran >= 20, "only {ran} validation scenes ran on lanes");
 }

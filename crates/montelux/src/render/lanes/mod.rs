@@ -1,8 +1,8 @@
 //! The SIMD-across-paths kernel (issue 17): eight paths run at once, one per f32 lane,
 //! through the same estimator as the scalar `path` kernel (path.rs here gives the
 //! formulas; it draws the scalar sampler's numbers, rng.rs), for the renders it covers so
-//! far (scene.rs: the `path` integrator with the independent sampler, any scene). Vertices
-//! on constant diffuse surfaces under constant area lights run on lanes; every other vertex
+//! far (scene.rs: the `path` integrator, and `direct` by mis as the path of depth 2; any
+//! sampler and scene). Vertices on diffuse surfaces run on lanes; every other vertex
 //! runs the scalar kernel's own vertex function for its lane. `Kernel::Auto`, the default, runs it where a render is in that
 //! class and the scalar kernel elsewhere; `Kernel::Lanes` asks for it and refuses a render
 //! outside the class with an error naming what is outside; `Kernel::Scalar` is the

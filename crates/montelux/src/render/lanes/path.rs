@@ -241,7 +241,7 @@ impl<S: LaneSampler> Paths<S> {
         let (world, scene) = (run.world, run.scene);
         let live = self.live;
         let (mut hits, mut found) = trace(run, &self.ray, live);
-        if scene.hide_emitters {
+        if scene.params.hide_emitters {
             // camera rays pass through the area emitters they meet (path.rs, Mitsuba's
             // skip_area_emitters): those lanes go on from behind the emitter
             for _ in 0..1024 {
@@ -328,7 +328,7 @@ impl<S: LaneSampler> Paths<S> {
 
         // emission met, MIS-weighted with the light sample's density of this direction
         let camera_vertex = self.depth.lt(I8::splat(1));
-        let visible = if scene.hide_emitters { !camera_vertex } else { M8::ALL };
+        let visible = if scene.params.hide_emitters { !camera_vertex } else { M8::ALL };
         let is_light = at & !light.lt(I8::splat(0)) & visible;
         let cos = n_shading.dot(to_world(&frame, wi));
         let mut emits = is_light & cos.gt(F8::ZERO);
@@ -361,7 +361,7 @@ impl<S: LaneSampler> Paths<S> {
         self.radiance = V3::select(emits, self.radiance + contribution, self.radiance);
 
         // the depth limit
-        let cut = if scene.max_depth >= 0 { (self.depth + I8::splat(1)).ge(I8::splat(scene.max_depth)) } else { M8::NONE };
+        let cut = if scene.params.max_depth >= 0 { (self.depth + I8::splat(1)).ge(I8::splat(scene.params.max_depth)) } else { M8::NONE };
         let alive = at.and_not(cut);
         if !alive.any() {
             self.live = go_scalar;
@@ -456,7 +456,7 @@ impl<S: LaneSampler> Paths<S> {
         self.depth = I8::select(go, self.depth + I8::splat(1), self.depth);
         let t_max = self.throughput.max_element();
         go = go & t_max.gt(F8::ZERO);
-        let roulette = go & self.depth.ge(I8::splat(scene.rr_depth));
+        let roulette = go & self.depth.ge(I8::splat(scene.params.rr_depth));
         let u_rr = self.rng.next_1d(roulette);
         let q = (t_max * self.eta * self.eta).min(F8::splat(0.95));
         go = go.and_not(roulette & u_rr.ge(q));
@@ -575,7 +575,7 @@ pub fn run_tile<S: LaneSampler>(run: &TileRun, pass: TilePass, occupancy: &mut O
                 let Some((s, i)) = samples.next(tile) else { break };
                 drawn += 1;
                 paths.start(run, tile, lane, i, s, adaptive);
-                if run.scene.max_depth == 0 {
+                if run.scene.params.max_depth == 0 {
                     // no segment at all: the sample is 0, still splatted at its position
                     paths.live.set(lane, false);
                     finish(run, tile, window, &paths, lane, Vec3::ZERO);

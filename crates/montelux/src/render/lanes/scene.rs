@@ -1,8 +1,8 @@
 //! What the lane kernel reads of the world, in flat tables it can gather from lane by lane,
 //! and the check that a render is in its class (anything else is refused with an error
 //! naming what is outside it, never rendered differently; `Kernel::Auto` then runs the
-//! scalar kernel): the `path` integrator (independent or Sobol sampler, adaptive or
-//! not), with any sensor (a thin lens or a surface meter draws its ray from the lane's
+//! scalar kernel): the `path` integrator and `direct` by mis with one sample of each kind
+//! (`direct_as_path`), by the independent or Sobol sampler, adaptive or not, with any sensor (a thin lens or a surface meter draws its ray from the lane's
 //! numbers), shapes, materials and lights.
 //!
 //! Which vertices the lane form shades (`vector_shape`): a hit on a shape whose materials
@@ -87,9 +87,8 @@ pub struct LaneScene {
     /// The selection pmf of each light.
     pub light_pmf: Vec<f32>,
     pub triangles: Vec<EmitterTriangle>,
-    pub max_depth: i32,
-    pub rr_depth: i32,
-    pub hide_emitters: bool,
+    /// The path estimator's depths (`direct` by mis, one sample of each kind: the path of
+    /// max_depth 2 without roulette, `direct_as_path`).
     pub params: PathParams,
     /// The world has an environment light.
     pub environment: bool,
@@ -116,8 +115,25 @@ pub enum RayQueries {
 
 fn outside(what: &str) -> RenderError {
     RenderError::InvalidArgument(format!(
-        "the lane kernel (kernel lanes) renders only the path integrator so far; this render has {what}: use kernel auto or scalar"
+        "the lane kernel (kernel lanes) renders only the path integrator and direct by mis with one emitter and one bsdf sample (the power heuristic) so far; this render has {what}: use kernel auto or scalar"
     ))
+}
+
+/// `direct` by `mis` with one light and one BSDF sample and the power heuristic (Mitsuba's
+/// `direct`, render/direct.rs) as the path estimator it equals: max_depth 2 (the camera
+/// vertex's emission with weight 1, one light sample, one BSDF sample whose emission met is
+/// weighted against the light sample's density) and no Russian roulette. The two draw the
+/// same numbers in the same order (light choice, point, triangle, lobe, direction), but
+/// at a material with no non-Dirac lobe, where `direct` draws a light sample that `path`
+/// skips (both add nothing there). Other strategies and sample counts: None.
+pub(crate) fn direct_as_path(method: &Method) -> Option<PathParams> {
+    use super::super::strategy::{Heuristic, Strategy};
+    match *method {
+        Method::Direct { strategy: Strategy::Mis, heuristic: Heuristic::Power, emitter_samples: 1, bsdf_samples: 1, hide_emitters } => {
+            Some(PathParams { max_depth: 2, rr_depth: i32::MAX, hide_emitters })
+        }
+        _ => None,
+    }
 }
 
 /// Whether material `m` has the lane form, diffuse: Some(its ρ, or None for a texture).
@@ -158,8 +174,9 @@ impl LaneScene {
     /// The tables of `world` for a render by `method` with `sampler`, or the error naming
     /// what is outside the kernel's class.
     pub fn new(world: &World, method: &Method, sampler: SamplerType) -> Result<LaneScene, RenderError> {
-        let Method::Path { max_depth, rr_depth, hide_emitters } = *method else {
-            return Err(outside(&format!("the integrator {}", method.name())));
+        let params = match *method {
+            Method::Path { max_depth, rr_depth, hide_emitters } => PathParams { max_depth, rr_depth, hide_emitters },
+            _ => direct_as_path(method).ok_or_else(|| outside(&format!("the integrator {}", method.name())))?,
         };
         let lane: Vec<Option<Option<Vec3>>> = world.materials.iter().map(lane_reflectance).collect();
         let reflectance = lane.iter().map(|m| m.flatten().unwrap_or(Vec3::ZERO)).collect();
@@ -190,10 +207,7 @@ impl LaneScene {
             lights,
             light_pmf,
             triangles,
-            max_depth,
-            rr_depth,
-            hide_emitters,
-            params: PathParams { max_depth, rr_depth, hide_emitters },
+            params,
             environment: world.environment.is_some(),
             sampler,
             rays,
