@@ -374,3 +374,62 @@ fn aov_albedo_matches_mitsuba() {
     eprintln!("albedo AOV vs Mitsuba: max |z| {worst:.2} over {n} pixel channels with variance");
     assert!(n > 50 && worst < 5.0, "max |z| {worst}");
 }
+
+/// `moment`'s films of its first nested integrator (its XYZ and XYZ², render/companion.rs)
+/// are filled in the main film's own passes from the same samples: the same films, to the
+/// bit, as passes of their own (a runner that renders them so), with the scalar kernel,
+/// splatting (Gaussian) and box films, one or two nested integrators (the second's films
+/// still passes of their own); with the lane kernel on the main film, the same to rounding.
+#[test]
+fn moment_fills_its_films_in_the_main_films_passes() {
+    use montelux::render::flushes::Flushes;
+    use montelux::render::lanes::Kernel;
+    use montelux::render::render_loop::render_with;
+    use montelux::render::spans::{LocalRunner, PassRunner};
+    use montelux::render::{Film, RenderError, RenderOptions};
+
+    /// The local runner, its companion films left to passes of their own.
+    struct Separate<'a>(LocalRunner<'a>);
+    impl PassRunner for Separate<'_> {
+        fn run(&mut self, options: &RenderOptions, film_index: usize, film: &mut Film, flushes: &Flushes, from: u32, until: u32) -> Result<u64, RenderError> {
+            self.0.run(options, film_index, film, flushes, from, until)
+        }
+    }
+    let body = r#"<emitter type="constant"><rgb name="radiance" value="0.4, 0.5, 0.6"/></emitter>
+        <shape type="sphere"><point name="center" value="0, 0, 5"/><float name="radius" value="1"/><bsdf type="roughplastic"/></shape>
+        <shape type="rectangle"><transform name="to_world"><scale value="3"/><translate value="0, 0, 7"/></transform><bsdf type="diffuse"/></shape>
+        <shape type="rectangle"><transform name="to_world"><rotate x="1" angle="90"/><translate value="0, 2, 5"/></transform>
+          <emitter type="area"><rgb name="radiance" value="3"/></emitter></shape>"#;
+    let integrators = [
+        r#"<integrator type="moment"><integrator type="path" name="p"/></integrator>"#,
+        r#"<integrator type="moment"><integrator type="path" name="p"><integer name="max_depth" value="3"/></integrator><integrator type="direct" name="d"/></integrator>"#,
+    ];
+    for (integrator, splat, kernel) in [(0, true, Kernel::Scalar), (0, false, Kernel::Scalar), (1, true, Kernel::Scalar), (0, true, Kernel::Lanes)] {
+        let mut xml = scene_xml(integrators[integrator], body, 12, 10);
+        if splat {
+            xml = xml.replace(r#"<rfilter type="box"/>"#, r#"<rfilter type="gaussian"/>"#);
+        }
+        let scene = load_string(&xml, std::path::Path::new("."), &[]).unwrap_or_else(|e| panic!("{e}"));
+        let world = World::new(&scene).unwrap_or_else(|e| panic!("{e}"));
+        let mut o = RenderRequest { spp: Some(8), seed: Some(3), ..Default::default() }.resolve(&world).unwrap_or_else(|e| panic!("{e}"));
+        o.kernel = kernel;
+        let one_here = render(&world, &o, &mut |_| true).unwrap();
+        o.kernel = Kernel::Scalar;
+        let mut separate = Separate(LocalRunner { world: &world, lane_scene: None, pool: None, windows: Vec::new() });
+        let apart = render_with(&world, &o, Some(&mut separate), None, &mut |_| true).unwrap();
+        assert_eq!(one_here.films.len(), apart.films.len());
+        let (a, b) = (one_here.to_image(true).unwrap(), apart.to_image(true).unwrap());
+        assert_eq!(a.channels, b.channels);
+        let mut noisy = 0;
+        for name in a.channels.iter().filter(|c| c.contains('.') || c.len() == 1) {
+            let (x, y) = (channel(&a, name), channel(&b, name));
+            if kernel == Kernel::Scalar {
+                assert_eq!(x, y, "{name}: one pass and passes of their own differ ({integrator}, splat {splat})");
+            } else {
+                assert!(x.iter().zip(&y).all(|(p, q)| (p - q).abs() <= 1e-4 * (1.0 + q.abs())), "{name}: lanes' companions differ beyond rounding");
+            }
+            noisy += x.iter().filter(|v| **v != 0.0).count();
+        }
+        assert!(noisy > 100, "an image of zeros");
+    }
+}

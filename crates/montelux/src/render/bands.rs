@@ -136,7 +136,7 @@ pub fn render_band(world: &World, options: &RenderOptions, task: &[u8], threads:
         while at < h.until {
             let to = flushes.next_after(at).min(h.until);
             let mut span = SpanTiles { tiles: &mut set.tiles, base: set.first_tile, receivers: receivers.clone(), rows: rows.clone() };
-            drawn += render_span(world, lane_scene.as_ref(), &options, &frame, &mut span, &mut windows, at, to, adaptive);
+            drawn += render_span(world, lane_scene.as_ref(), &options, &frame, &mut span, &mut [], &mut windows, at, to, adaptive);
             at = to;
         }
         drawn

@@ -66,8 +66,7 @@ impl Method {
     pub fn radiance(&self, world: &World, ray: &Ray, sampler: &mut Sampler) -> glam::Vec3 {
         if let Method::Moment { nested, square } = self {
             // the moments of the nested integrator's whole sample (sensor weight included)
-            let xyz = glam::Vec3::from(crate::scene::color::srgb_to_xyz(nested.radiance(world, ray, sampler).as_dvec3().to_array()).map(|v| v as f32));
-            return if *square { xyz * xyz } else { xyz };
+            return moment_of(nested.radiance(world, ray, sampler), *square);
         }
         // a sensor measuring over a surface (irradiancemeter) draws its own ray and weight
         if let Some((ray, weight)) = world.camera.sample(ray, world.geometry(), &mut || sampler.next_2d()) {
@@ -93,6 +92,18 @@ impl Method {
             // ptracer.rs before any pixel is sampled
             Method::PTracer(_) => glam::Vec3::ZERO,
         }
+    }
+}
+
+/// The `moment` integrator's sample of a nested sample L: its XYZ = M·L (Mitsuba's sRGB →
+/// XYZ matrix, in f64), or with `square` the XYZ squared channel by channel.
+#[inline]
+pub fn moment_of(l: glam::Vec3, square: bool) -> glam::Vec3 {
+    let xyz = glam::Vec3::from(crate::scene::color::srgb_to_xyz(l.as_dvec3().to_array()).map(|v| v as f32));
+    if square {
+        xyz * xyz
+    } else {
+        xyz
     }
 }
 

@@ -9,6 +9,7 @@ pub mod aov;
 pub mod bands;
 pub mod camera;
 pub mod checkpoints;
+pub mod companion;
 pub mod compare;
 pub mod convergence;
 pub mod direct;

@@ -14,6 +14,10 @@
 //! | `moment` with nested n₁ … nₖ | n₁: R G B | nᵢ XYZ (nᵢ.X/Y/Z), then nᵢ XYZ² (m2_nᵢ.X/Y/Z) |
 //! | any, with features (a denoiser's guides) | as above | then albedo.R/G/B, normal.X/Y/Z and (path, direct) emission.R/G/B |
 //!
+//! `moment`'s films of n₁ are companions of the main film (companion.rs): each of their
+//! samples is a function of the main film's, so the local runner fills them in the main
+//! film's own passes (one path per camera sample, not three); a runner that cannot (the
+//! bands of a cluster) renders them as further films of their own, to the same bits.
 //! A render of several films takes its sample count from the main film (spp, or what a time
 //! limit allowed) and renders the others at that count; adaptive sampling and target errors
 //! (per-pixel counts that differ between films) are refused for them. The feature films are

@@ -24,6 +24,7 @@
 use std::time::Instant;
 
 use super::checkpoints::Checkpoints;
+use super::companion::Companion;
 use super::error::RenderError;
 use super::feature_films;
 use super::features::Feature;
@@ -172,32 +173,45 @@ fn run_films(
     resume: Option<Film>,
     progress: &mut dyn FnMut(&Progress) -> bool,
 ) -> Result<RenderOutput, RenderError> {
-    let mut out = run_passes(world, options, 0, runner, resume, progress)?;
+    // the companion films (companion.rs: moment's films of the main estimator) in the main
+    // film's own passes, where the runner can; the other further films after it
+    let companions = if runner.fills_companions() && resume.is_none() { Companion::of_render(&options.method, &options.channels) } else { Vec::new() };
+    let kinds: Vec<Companion> = companions.iter().map(|(_, c)| *c).collect();
+    let mut out = run_passes(world, options, 0, runner, resume, progress, &kinds)?;
+    let mut filled: Vec<Option<Film>> = vec![None; options.channels.passes.len()];
+    for ((k, _), film) in companions.iter().zip(std::mem::take(&mut out.films)) {
+        filled[*k] = Some(film);
+    }
     // the further films of aov / moment: the same samples, as many as the main film took
     for k in 0..options.channels.passes.len() {
+        if let Some(film) = filled[k].take() {
+            out.films.push(film);
+            continue;
+        }
         if out.stop == StopReason::Cancelled {
-            break;
+            // cancelled before this film was made: it stays empty
+            out.films.push(empty_film(world, options, &out.film));
+            continue;
         }
         // an adaptive main film's count: its mean image samples per pixel
         let samples = if out.film.adaptive { out.film.total_samples().div_ceil(out.film.pixel_count().max(1)) as u32 } else { out.film.samples };
         let o = film_options(options, k + 1, samples);
         // a feature film may start from the one before it (feature_films.rs)
-        let more = feature_film(world, &o, out.films.last(), progress, |o, start, progress| run_passes(world, o, k + 1, runner, start, progress))?;
+        let more = feature_film(world, &o, out.films.last(), progress, |o, start, progress| run_passes(world, o, k + 1, runner, start, progress, &[]))?;
         (out.seconds, out.samples, out.passes) = (out.seconds + more.seconds, out.samples + more.samples, out.passes + more.passes);
         if more.stop == StopReason::Cancelled {
             out.stop = StopReason::Cancelled;
         }
         out.films.push(more.film);
     }
-    if out.films.len() < options.channels.passes.len() {
-        // cancelled before every film was made: the missing ones are empty
-        while out.films.len() < options.channels.passes.len() {
-            let (w, h) = world.size();
-            out.films.push(Film::new(w, h, false, out.film.has_error_bars(), world.filter.x().filter(), options.reconstruction));
-        }
-    }
     out.channels = options.channels.clone();
     Ok(out)
+}
+
+/// An empty further film beside `main`.
+fn empty_film(world: &World, options: &RenderOptions, main: &Film) -> Film {
+    let (w, h) = world.size();
+    Film::new(w, h, false, main.has_error_bars(), world.filter.x().filter(), options.reconstruction)
 }
 
 /// A feature film rendered by `run` (its options, the film to start from, the progress): the
@@ -280,6 +294,7 @@ pub fn new_film(world: &World, options: &RenderOptions) -> Film {
     Film::new(width, height, adaptive, error_bars, world.filter.x().filter(), options.reconstruction)
 }
 
+#[allow(clippy::too_many_arguments)]
 fn run_passes(
     world: &World,
     options: &RenderOptions,
@@ -287,15 +302,18 @@ fn run_passes(
     runner: &mut dyn PassRunner,
     resume: Option<Film>,
     progress: &mut dyn FnMut(&Progress) -> bool,
+    companions: &[Companion],
 ) -> Result<RenderOutput, RenderError> {
     let (width, height) = world.size();
     let adaptive = options.adaptive && options.target_error.is_some();
     let error_bars = options.error_bars || (options.target_error.is_some() && !adaptive);
     let need = Film::memory_estimate(width, height, adaptive, error_bars, world.filter.x().filter(), options.reconstruction);
     if let Some(available) = available_memory() {
-        check_fits(width, height, need, available)?;
+        check_fits(width, height, need.saturating_mul(1 + companions.len() as u64), available)?;
     }
     let mut film = new_film(world, options);
+    // the companion films, filled in the same passes (returned in `films`)
+    let mut others: Vec<Film> = companions.iter().map(|_| new_film(world, options)).collect();
     let goal = options.goal();
     let pixels = (width as u64 * height as u64).max(1);
     let (checkpoints, flushes, index_goal) = schedule(options, pixels);
@@ -374,7 +392,13 @@ fn run_passes(
             Some(cut) if rounded > cut => until,
             _ => rounded,
         };
-        match runner.run(options, film_index, &mut film, &flushes, reached, until) {
+        let ran = if companions.is_empty() {
+            runner.run(options, film_index, &mut film, &flushes, reached, until)
+        } else {
+            let mut pairs: Vec<(Companion, &mut Film)> = companions.iter().copied().zip(others.iter_mut()).collect();
+            runner.run_companions(options, &mut film, &mut pairs, &flushes, reached, until)
+        };
+        match ran {
             Ok(n) => drawn += n,
             // a pass that could not finish leaves the film as it was: the passes before it stay
             Err(RenderError::Cancelled) => break StopReason::Cancelled,
@@ -425,7 +449,7 @@ fn run_passes(
         samples: drawn,
         converged,
         method: options.method.clone(),
-        films: Vec::new(),
+        films: others,
         channels: Channels::default(),
         kernel: Kernel::Scalar,
     })

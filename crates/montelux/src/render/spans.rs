@@ -12,15 +12,16 @@ use std::ops::Range;
 
 use rayon::prelude::*;
 
+use super::companion::Companion;
 use super::error::RenderError;
-use super::film::{Film, PixelSums, Tile, LUMINANCE, TILE_SIZE, WINDOW_BUDGET};
+use super::film::{Film, PixelSums, Tile, TILE_SIZE, WINDOW_BUDGET};
 use super::flushes::Flushes;
 use super::lanes::{self, LaneScene};
 use super::method::Method;
 use super::options::RenderOptions;
 use super::sampler::{Sampler, SamplerType};
 use super::splat::Splat;
-use super::tile_window::TileWindow;
+use super::tile_window::{sample_values, TileWindow};
 use super::world::World;
 
 /// Runs the samples of one pass of the render loop.
@@ -35,6 +36,27 @@ pub trait PassRunner {
     /// About how long a pass should last, in seconds (the loop sizes passes by it).
     fn pass_seconds(&self) -> f64 {
         0.5
+    }
+
+    /// Whether `run_companions` fills companion films (companion.rs) in the main film's
+    /// passes; where not, the render loop renders them as further films of their own.
+    fn fills_companions(&self) -> bool {
+        false
+    }
+
+    /// `run` of the main film (`film_index` 0), filling the companion films `companions`
+    /// (each as large as `film`) from the same samples at the same flushes. Called only
+    /// where `fills_companions`.
+    fn run_companions(
+        &mut self,
+        _options: &RenderOptions,
+        _film: &mut Film,
+        _companions: &mut [(Companion, &mut Film)],
+        _flushes: &Flushes,
+        _from: u32,
+        _until: u32,
+    ) -> Result<u64, RenderError> {
+        Err(RenderError::InvalidArgument("this pass runner renders companion films as films of their own".into()))
     }
 }
 
@@ -55,13 +77,15 @@ impl Frame {
 }
 
 /// Samples [from, until) of the tile's active pixels in the film rows `rows` into its
-/// window (tile_window.rs); adaptive, each pixel from its own next sample and its odd
-/// samples into its deciding estimate.
+/// window (tile_window.rs), and their companions' values (companion.rs) into the window's
+/// companion windows; adaptive, each pixel from its own next sample and its odd samples
+/// into its deciding estimate.
 #[allow(clippy::too_many_arguments)]
 #[inline]
 fn render_tile(
     world: &World,
     method: &Method,
+    companions: &[Companion],
     sampler_type: SamplerType,
     seed: u64,
     splat: Option<&Splat>,
@@ -107,13 +131,15 @@ fn render_tile(
                 None => world.film_position(pos[0], pos[1]),
             };
             let ray = world.camera.ray(fp.x, fp.y);
-            let l = method.radiance(world, &ray, &mut sampler) * weight;
-            let l = if l.is_finite() { l.as_dvec3() } else { glam::DVec3::ZERO };
-            let v = [l.x, l.y, l.z, LUMINANCE[0] * l.x + LUMINANCE[1] * l.y + LUMINANCE[2] * l.z];
-            match splat {
-                _ if pilot => tile.pilot[i].add(v[3], s.div_ceil(2)),
-                Some(sp) if !sp.is_box() => window.add_splat(sp, pos[0] as f64, pos[1] as f64, v),
-                _ => window.add_own(i, 1.0, v),
+            let l = method.radiance(world, &ray, &mut sampler);
+            let v = sample_values(l * weight);
+            if pilot {
+                tile.pilot[i].add(v[3], s.div_ceil(2));
+            } else {
+                window.add_sample(splat, i, pos, v);
+                for (c, w) in companions.iter().zip(window.companions.iter_mut()) {
+                    w.add_sample(splat, i, pos, sample_values(c.value(l) * weight));
+                }
             }
             drawn += 1;
         }
@@ -157,6 +183,8 @@ pub(super) struct SpanTiles<'t> {
 /// overlaps: tiles in groups of `windows.len()`, each group rendered in parallel, then
 /// folded in parallel over the tiles receiving, each from its (≤ 9) neighbours in tile
 /// order. So every pixel gets its parts in tile order, whatever the grouping and threads.
+/// The companion films (companion.rs) `companions`, each the same tiles of its own film,
+/// are filled from the same samples (each window holding one companion window per film).
 /// Returns the samples drawn in the receivers.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn render_span(
@@ -165,11 +193,13 @@ pub(super) fn render_span(
     options: &RenderOptions,
     frame: &Frame,
     span: &mut SpanTiles,
+    companions: &mut [(Companion, &mut [Tile])],
     windows: &mut [TileWindow],
     from: u32,
     until: u32,
     adaptive: bool,
 ) -> u64 {
+    let kinds: Vec<Companion> = companions.iter().map(|(c, _)| *c).collect();
     let (width, height, pad, tiles_x) = (frame.width, frame.height, frame.pad, frame.tiles_x);
     let (method, seed, sampler_type, splat) = (&options.method, options.seed, options.sampler, frame.splat);
     let (base, n) = (span.base, span.tiles.len());
@@ -189,10 +219,10 @@ pub(super) fn render_span(
                 let drawn = match lane_scene {
                     Some(scene) => {
                         let mesh = (scene.rays == lanes::scene::RayQueries::Packet).then(|| world.accel.sole_mesh()).flatten();
-                        let run = lanes::path::TileRun { world, scene, seed, splat: splat.as_ref(), mesh };
+                        let run = lanes::path::TileRun { world, scene, seed, splat: splat.as_ref(), mesh, companions: &kinds };
                         lanes::render_tile(&run, tile, window, from, until, adaptive)
                     }
-                    None => render_tile(world, method, sampler_type, seed, splat.as_ref(), tile, window, from, until, adaptive, &rows),
+                    None => render_tile(world, method, &kinds, sampler_type, seed, splat.as_ref(), tile, window, from, until, adaptive, &rows),
                 };
                 if receivers.contains(&(base + start + k)) {
                     drawn
@@ -202,8 +232,33 @@ pub(super) fn render_span(
             })
             .sum::<u64>();
         let windows = &*windows;
+        let group = Group { base, tiles_x, receivers: &receivers, start, end };
+        group.fold(span.tiles, |j| &windows[j]);
+        for (c, (_, tiles)) in companions.iter_mut().enumerate() {
+            group.fold(tiles, |j| &windows[j].companions[c]);
+        }
+    }
+    drawn
+}
+
+/// A group of a span's tiles rendered together, [start, end) of the span's tiles (the first
+/// being the film's tile `base`), and the film tiles that receive folds.
+struct Group<'r> {
+    base: usize,
+    tiles_x: usize,
+    receivers: &'r Range<usize>,
+    start: usize,
+    end: usize,
+}
+
+impl Group<'_> {
+    /// Fold the group's windows (`window(j)`: that of its j-th tile) into the receiving
+    /// tiles of `tiles` near them, each from its (≤ 9) neighbours in tile order.
+    fn fold<'w>(&self, tiles: &mut [Tile], window: impl Fn(usize) -> &'w TileWindow + Sync) {
+        let Group { base, tiles_x, receivers, start, end } = *self;
+        let n = tiles.len();
         let (lo, hi) = (start.saturating_sub(tiles_x + 1), (end + tiles_x + 1).min(n));
-        span.tiles[lo..hi].par_iter_mut().enumerate().for_each(|(k, tile)| {
+        tiles[lo..hi].par_iter_mut().enumerate().for_each(|(k, tile)| {
             let t = base + lo + k;
             if !receivers.contains(&t) {
                 return;
@@ -220,14 +275,13 @@ pub(super) fn render_span(
                         continue;
                     }
                     let source = source - base;
-                    if (start..end).contains(&source) && windows[source - start].touched {
-                        tile.fold(&windows[source - start]);
+                    if (start..end).contains(&source) && window(source - start).touched {
+                        tile.fold(window(source - start));
                     }
                 }
             }
         });
     }
-    drawn
 }
 
 /// Runs passes on this process's threads (the pool, or rayon's global one).
@@ -240,11 +294,48 @@ pub struct LocalRunner<'a> {
 
 impl PassRunner for LocalRunner<'_> {
     fn run(&mut self, options: &RenderOptions, film_index: usize, film: &mut Film, flushes: &Flushes, from: u32, until: u32) -> Result<u64, RenderError> {
+        Ok(self.run_films(options, film_index, film, &mut [], flushes, from, until))
+    }
+
+    fn fills_companions(&self) -> bool {
+        true
+    }
+
+    fn run_companions(
+        &mut self,
+        options: &RenderOptions,
+        film: &mut Film,
+        companions: &mut [(Companion, &mut Film)],
+        flushes: &Flushes,
+        from: u32,
+        until: u32,
+    ) -> Result<u64, RenderError> {
+        Ok(self.run_films(options, 0, film, companions, flushes, from, until))
+    }
+}
+
+impl LocalRunner<'_> {
+    /// Samples [from, until) into `film` (film `film_index` of the render) and its
+    /// `companions`, folded at the flushes; the samples drawn.
+    #[allow(clippy::too_many_arguments)]
+    fn run_films(
+        &mut self,
+        options: &RenderOptions,
+        film_index: usize,
+        film: &mut Film,
+        companions: &mut [(Companion, &mut Film)],
+        flushes: &Flushes,
+        from: u32,
+        until: u32,
+    ) -> u64 {
         let adaptive = film.adaptive;
         let frame = Frame::of(film);
         if self.windows.is_empty() {
             let threads = self.pool.map_or_else(rayon::current_num_threads, |p| p.current_num_threads());
             self.windows = windows_for(&frame, threads, film.tiles.len());
+        }
+        for w in &mut self.windows {
+            w.companions.resize_with(companions.len(), TileWindow::default);
         }
         // the lane tables are the main film's (an aov / moment integrator's further films,
         // and the denoiser's feature films, are other estimators: the scalar kernel's)
@@ -257,17 +348,21 @@ impl PassRunner for LocalRunner<'_> {
                 let to = flushes.next_after(at).min(until);
                 let receivers = 0..film.tiles.len();
                 let mut span = SpanTiles { tiles: &mut film.tiles, base: 0, receivers, rows: 0..frame.height };
-                drawn += render_span(world, lane_scene, options, &frame, &mut span, windows, at, to, adaptive);
+                let mut others: Vec<(Companion, &mut [Tile])> = companions.iter_mut().map(|(c, f)| (*c, &mut f.tiles[..])).collect();
+                drawn += render_span(world, lane_scene, options, &frame, &mut span, &mut others, windows, at, to, adaptive);
                 if !adaptive {
                     film.samples = to;
+                    for (_, f) in companions.iter_mut() {
+                        f.samples = to;
+                    }
                 }
                 at = to;
             }
             drawn
         };
-        Ok(match self.pool {
+        match self.pool {
             Some(p) => p.install(work),
             None => work(),
-        })
+        }
     }
 }

@@ -7,8 +7,19 @@
 //! Samples are added sample index first, then pixel (render_loop.rs), so a window's sums
 //! are a function of the tile and the span alone.
 
+use glam::Vec3;
+
+use super::film::LUMINANCE;
 use super::pixel_moments::PixelSums;
 use super::splat::{Splat, MAX_TAPS};
+
+/// A sample's radiance L as the window's (R, G, B, Y) in f64 (non-finite → 0), Y = the
+/// film's luminance of L.
+#[inline(always)]
+pub fn sample_values(l: Vec3) -> [f64; 4] {
+    let l = if l.is_finite() { l.as_dvec3() } else { glam::DVec3::ZERO };
+    [l.x, l.y, l.z, LUMINANCE[0] * l.x + LUMINANCE[1] * l.y + LUMINANCE[2] * l.z]
+}
 
 #[derive(Clone, Debug, Default)]
 pub struct TileWindow {
@@ -25,6 +36,8 @@ pub struct TileWindow {
     pub sums: Vec<PixelSums>,
     /// Whether any sample was added since `reset`.
     pub touched: bool,
+    /// The same tile's windows of the companion films of the render (companion.rs), if any.
+    pub companions: Vec<TileWindow>,
 }
 
 impl TileWindow {
@@ -45,6 +58,9 @@ impl TileWindow {
         self.sums.clear();
         self.sums.resize(cells, PixelSums::new());
         self.touched = false;
+        for c in &mut self.companions {
+            c.reset(tile, pad, film_width, film_height);
+        }
     }
 
     /// Window index of tile pixel i.
@@ -60,6 +76,17 @@ impl TileWindow {
         let k = self.own(i);
         self.sums[k].add(w, v);
         self.touched = true;
+    }
+
+    /// A sample with values `v` at film position `pos` (window pixels) of tile pixel i: splatted
+    /// (`splat`, not the box), else into its own pixel with weight 1 (the filter weight, if
+    /// any, already in v).
+    #[inline]
+    pub fn add_sample(&mut self, splat: Option<&Splat>, i: usize, pos: [f32; 2], v: [f64; 4]) {
+        match splat {
+            Some(sp) if !sp.is_box() => self.add_splat(sp, pos[0] as f64, pos[1] as f64, v),
+            _ => self.add_own(i, 1.0, v),
+        }
     }
 
     /// A sample at film position (x, y) into every window pixel the filter reaches. Where

@@ -43,6 +43,7 @@ use super::traverse;
 use super::Occupancy;
 use crate::geometry::accel::SoleMesh;
 use crate::geometry::hit::SHADOW_EPSILON;
+use crate::render::companion::Companion;
 use crate::render::film::Tile;
 use crate::render::light::Emission;
 use crate::render::path::PathState;
@@ -62,6 +63,8 @@ pub struct TileRun<'a> {
     /// The scene's one triangle BVH where its packets walk it together
     /// (`RayQueries::Packet`), else None.
     pub(crate) mesh: Option<SoleMesh<'a>>,
+    /// The render's companion films, filled from the same samples (render/companion.rs).
+    pub companions: &'a [Companion],
 }
 
 /// The state of eight paths, by column.
@@ -540,14 +543,16 @@ impl Samples {
     }
 }
 
-/// A finished sample: into the window, or (adaptive, odd samples) its pixel's pilot.
+/// A finished sample (`l`: its radiance, the sensor's weight included; the filter weight is
+/// the lane's): into the window with its companions, or (adaptive, odd samples) its pixel's
+/// pilot.
 #[inline(always)]
 fn finish<S: LaneSampler>(run: &TileRun, tile: &mut Tile, window: &mut TileWindow, paths: &Paths<S>, lane: usize, l: Vec3) {
-    let i = paths.tile_pixel[lane];
+    let (i, weight) = (paths.tile_pixel[lane], paths.weight[lane]);
     if paths.pilot.at(lane) {
-        finish_pilot(tile, i, paths.sample[lane], l);
+        finish_pilot(tile, i, paths.sample[lane], l * weight);
     } else {
-        finish_sample(run.splat, window, i, paths.position[lane], l);
+        finish_sample(run.splat, window, run.companions, i, paths.position[lane], l, weight);
     }
 }
 
@@ -592,7 +597,7 @@ pub fn run_tile<S: LaneSampler>(run: &TileRun, pass: TilePass, occupancy: &mut O
         while bits != 0 {
             let i = bits.trailing_zeros() as usize;
             bits &= bits - 1;
-            finish(run, tile, window, &paths, i, paths.radiance.lane(i) * paths.sensor_weight[i] * paths.weight[i]);
+            finish(run, tile, window, &paths, i, paths.radiance.lane(i) * paths.sensor_weight[i]);
         }
     }
     if adaptive {
