@@ -9,8 +9,7 @@
 
 use glam::Vec3;
 
-use super::film::LUMINANCE;
-use super::pixel_moments::PixelSums;
+use super::pixel_moments::{PixelSums, LUMINANCE};
 use super::splat::{Splat, MAX_TAPS};
 
 /// A sample's radiance L as the window's (R, G, B, Y) in f64 (non-finite → 0), Y = the
