@@ -492,7 +492,8 @@ impl PyRender {
 ///     every other vertex by the scalar code for its lane), refused for other integrators
 ///     and strategies; ``"scalar"``: one path at a time, every feature, the readable
 ///     reference. ``"auto"``: ``"lanes"`` for those renders where every light is sampled on lanes (constant area lights
-///     on meshes) and half the view or more is diffuse, else ``"scalar"``. The two compute the same estimator from the same
+///     on meshes) or is a point, spot or directional light, and half the view or more is
+///     diffuse (or open sky without an environment), else ``"scalar"``. The two compute the same estimator from the same
 ///     random numbers (images equal to float rounding); ``Render.kernel`` says which ran.
 /// time_limit : float, optional
 ///     A budget in seconds (> 0): without ``spp`` the render runs until it is spent, with

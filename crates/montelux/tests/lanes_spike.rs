@@ -204,6 +204,12 @@ fn render_auto_kernel_takes_lanes_where_the_render_is_in_their_class() {
     assert_eq!(run(&plain, RenderRequest { kernel: Some(Kernel::Scalar), ..default() }), Ok(Kernel::Scalar));
     let sphere = scene(r#"<shape type="sphere"><float name="radius" value="0.3"/><ref id="m"/></shape>"#, "diffuse");
     assert_eq!(run(&sphere, default()), Ok(Kernel::Lanes));
+    // a point, spot or directional light is sampled lane by lane by its own few operations
+    let point = scene(r#"<emitter type="point"><point name="position" x="0" y="1" z="-2"/><rgb name="intensity" value="3"/></emitter>"#, "diffuse");
+    assert_eq!(run(&point, default()), Ok(Kernel::Lanes));
+    let a = render(&point, &lanes().resolve(&point).unwrap(), &mut |_| true).unwrap().film.mean_rgb();
+    let b = render(&point, &RenderRequest { kernel: Some(Kernel::Scalar), ..default() }.resolve(&point).unwrap(), &mut |_| true).unwrap().film.mean_rgb();
+    assert!(a.iter().zip(&b).all(|(x, y)| (x - y).abs() <= 1e-4 * (1.0 + y.abs())), "point light: {a:?} vs {b:?}");
     // where the lane form would not pay, auto leaves the render to the scalar kernel, and
     // lanes, asked for, runs it: a view of another material; lights sampled lane by lane
     let rough = scene("", "roughplastic");

@@ -276,7 +276,10 @@ impl<S: LaneSampler> Paths<S> {
         if at.count() < MIN_LANE_FORM && !matches!(found, Found::Nothing) {
             at = M8::NONE;
         }
-        let go_scalar = self.scalar_vertices(run, live.and_not(at), &found);
+        // a miss where no environment shines ends its path with nothing added: no scalar
+        // vertex needed for it
+        let scalar = if scene.environment { live.and_not(at) } else { (live & hits.hit).and_not(at) };
+        let go_scalar = self.scalar_vertices(run, scalar, &found);
         if !at.any() {
             self.live = go_scalar;
             return live.and_not(go_scalar);

@@ -11,9 +11,10 @@
 //! lane by the scalar texture code), under any lights: constant area lights on triangle
 //! meshes are sampled on lanes from the tables below (`lights[l]` Some), every other light
 //! lane by lane by its own `sample`, and the emission met at a hit on such a light is its
-//! own `emitted` / `pdf`. Every other vertex, misses included, runs the scalar kernel's own
-//! vertex (render/path.rs `PathState::vertex`) for that lane: the same source, the same
-//! random numbers.
+//! own `emitted` / `pdf`. Every other vertex, and misses into an environment, runs the
+//! scalar kernel's own vertex (render/path.rs `PathState::vertex`) for that lane: the same
+//! source, the same random numbers (a miss where no environment shines ends its path on
+//! lanes).
 //!
 //! Emitter triangles: per triangle p₀, e₁ = p₁ − p₀, e₂ = p₂ − p₀ and the unit normal n, the
 //! triangle chosen ∝ area by the same `Discrete` table as `render::light::triangles` (so the
@@ -92,6 +93,8 @@ pub struct LaneScene {
     pub params: PathParams,
     /// The world has an environment light.
     pub environment: bool,
+    /// `lane_lights`.
+    lights_on_lanes: bool,
     /// The camera samples' sampler.
     pub sampler: SamplerType,
     /// How the packets' rays are traced.
@@ -186,7 +189,11 @@ impl LaneScene {
         let vector_shape: Vec<bool> =
             world.shapes.iter().map(|s| lane[s.front as usize].is_some() && s.back.is_none_or(|b| lane[b as usize].is_some())).collect();
         let untextured = world.shapes.iter().all(|s| !textured[s.front as usize] && s.back.is_none_or(|b| !textured[b as usize]));
-        let pure = vector_shape.iter().all(|&v| v) && untextured && lights.iter().all(Option::is_some) && world.environment.is_none();
+        // (a light on no shape, a point / spot / directional one, is never met by a ray)
+        let met_lights_on_lanes = world.shapes.iter().all(|s| s.light.is_none_or(|l| lights[l as usize].is_some()));
+        let pure = vector_shape.iter().all(|&v| v) && untextured && met_lights_on_lanes && world.environment.is_none();
+        let cheap = |l: &Emitter| matches!(l, Emitter::Point(_) | Emitter::Spot(_) | Emitter::Directional(_));
+        let lights_on_lanes = world.environment.is_none() && world.lights.iter().zip(&lights).all(|(l, ll)| ll.is_some() || cheap(l));
         let light_pmf = (0..world.lights.len()).map(|i| world.light_pmf(i as u32)).collect();
         let triangles_only = world.geometry().iter().all(|s| matches!(s, Shape::Mesh(_))) && world.accel.instances().is_empty();
         let packet = std::env::var("MONTELUX_LANES_RAYS").is_ok_and(|v| v == "packet") && pure && world.accel.sole_mesh().is_some();
@@ -209,6 +216,7 @@ impl LaneScene {
             triangles,
             params,
             environment: world.environment.is_some(),
+            lights_on_lanes,
             sampler,
             rays,
         })
@@ -226,15 +234,17 @@ impl LaneScene {
         Some(l.first as usize + k)
     }
 
-    /// Every light is sampled on lanes (a constant area light on a mesh), and no ray
-    /// escapes to an environment.
+    /// Every light is sampled on lanes (a constant area light on a mesh) or is a point,
+    /// spot or directional light (whose own `sample`, lane by lane, is a few operations),
+    /// and no ray escapes to an environment.
     pub fn lane_lights(&self) -> bool {
-        self.lights.iter().all(Option::is_some) && !self.environment
+        self.lights_on_lanes
     }
 
     /// The share of the camera's view whose first vertex has the lane form: of the camera
     /// rays through the centres of a 16 × 16 grid over the rendered window, those whose
-    /// first hit is on a shape the lane form shades (a miss counts as not). A proxy for
+    /// first hit is on a shape the lane form shades, or that miss where no environment
+    /// shines (the path ends on lanes there; a miss into an environment counts as not). A proxy for
     /// the share of all vertices, at 256 rays' cost, and the same on any thread count.
     pub fn view_share(&self, world: &World) -> f64 {
         if !self.vector_shape.iter().any(|&v| v) {
@@ -248,7 +258,10 @@ impl LaneScene {
                 let (x, y) = ((gx as f32 + 0.5) * w as f32 / N as f32, (gy as f32 + 0.5) * h as f32 / N as f32);
                 let fp = world.film_position(x, y);
                 let hit = world.accel.nearest(&world.camera.ray(fp.x, fp.y));
-                on += u32::from(hit.is_some_and(|h| self.vector_shape.get(h.shape as usize).copied().unwrap_or(false)));
+                on += u32::from(match hit {
+                    Some(h) => self.vector_shape.get(h.shape as usize).copied().unwrap_or(false),
+                    None => !self.environment,
+                });
             }
         }
         on as f64 / (N * N) as f64
