@@ -46,8 +46,19 @@ fn linearise<T: Copy + Into<u32>>(raw: &[T], c: usize, alpha: bool, bits: u32, s
 }
 
 pub(crate) fn decode(path: &Path, bytes: Vec<u8>, format: ImageFormat, srgb: bool) -> Result<Image, ImageError> {
-    let dynamic = ::image::load_from_memory_with_format(&bytes, format).map_err(|e| match e {
+    // the decoder's buffer is bounded so that the f32 image made of it stays within
+    // MAX_DECODED_BYTES: 8/16-bit codes widen up to 4× (a header claiming a huge size is an
+    // error, not an allocation that takes the machine's memory)
+    let max_alloc = if format == ImageFormat::Hdr { MAX_DECODED_BYTES } else { MAX_DECODED_BYTES / 4 };
+    let mut limits = ::image::Limits::default();
+    limits.max_alloc = Some(max_alloc);
+    let mut reader = ::image::ImageReader::with_format(std::io::Cursor::new(&bytes), format);
+    reader.limits(limits);
+    let dynamic = reader.decode().map_err(|e| match e {
         ::image::ImageError::IoError(io) => ImageError::format(path, format!("truncated or unreadable {format:?} file: {io}")),
+        ::image::ImageError::Limits(l) => {
+            ImageError::format(path, format!("{format:?} image too large to read ({l}; at most {} MiB of decoded codes)", max_alloc >> 20))
+        }
         other => ImageError::format(path, format!("not a readable {format:?} file: {other}")),
     })?;
     let (w, h) = (dynamic.width() as usize, dynamic.height() as usize);
@@ -66,6 +77,10 @@ pub(crate) fn decode(path: &Path, bytes: Vec<u8>, format: ImageFormat, srgb: boo
     };
     Image::from_data(w, h, channels, data).map_err(|e| ImageError::format(path, e.to_string()))
 }
+
+/// The most bytes of f32 samples a read image may take (1 GiB: an 8192² RGBA 8-bit image,
+/// or an HDR of 89 M pixels).
+const MAX_DECODED_BYTES: u64 = 1 << 30;
 
 /// The bytes of a PNG of `image`'s colour channels.
 pub(crate) fn encode_png(path: &Path, image: &Image, options: &WriteOptions) -> Result<Vec<u8>, ImageError> {

@@ -521,3 +521,15 @@ fn exr_headers_declaring_huge_layers_are_refused_before_allocating() {
     }
     assert_eq!(decode_image(Path::new("ok.exr"), good).unwrap().width, 4);
 }
+
+/// A 528-byte JPEG whose header claims a size whose f32 image would take gigabytes (found
+/// by the `ldr` fuzz target as an out-of-memory): refused with an error naming the file,
+/// before any such allocation.
+#[test]
+fn an_image_header_claiming_a_huge_size_is_an_error_not_an_allocation() {
+    let bytes = include_bytes!("testdata_huge_jpeg.bin")[1..].to_vec();
+    match decode_image(Path::new("huge.jpg"), bytes) {
+        Ok(img) => assert!(img.data.len() * 4 <= 1 << 30, "{}×{}", img.width, img.height),
+        Err(e) => assert!(e.to_string().contains("huge.jpg"), "{e}"),
+    }
+}
