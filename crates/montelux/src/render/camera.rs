@@ -46,6 +46,22 @@ pub struct CameraConnection {
     pub weight: f32,
 }
 
+/// A pinhole camera's constants (`CameraModel::pinhole`): its position, the columns of
+/// its camera-to-world matrix, and the film-to-direction map of `CameraModel::ray`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Pinhole {
+    pub origin: Vec3,
+    pub axes: [Vec3; 3],
+    pub tan_half_fov_x: f32,
+    pub aspect: f32,
+    pub inv_width: f32,
+    pub inv_height: f32,
+    pub offset_x: f32,
+    pub offset_y: f32,
+    pub near: f32,
+    pub far: f32,
+}
+
 #[derive(Clone, Debug)]
 pub struct CameraModel {
     to_world: Transform,
@@ -197,6 +213,23 @@ impl CameraModel {
             let len = dw.length();
             Ray::with_t_max(o, dw / len, self.far - self.near)
         }
+    }
+
+    /// The pinhole camera's constants, where this is one (perspective, no lens, no sensor
+    /// of its own, not a batch): what `ray` computes its rays from (render/lanes/camera.rs).
+    pub(crate) fn pinhole(&self) -> Option<Pinhole> {
+        (self.perspective && self.lens.is_none() && self.sensor.is_none() && self.subs.is_empty()).then(|| Pinhole {
+            origin: self.to_world.point(Vec3::ZERO),
+            axes: [0, 1, 2].map(|k| self.to_world.matrix.col(k).truncate()),
+            tan_half_fov_x: self.tan_half_fov_x,
+            aspect: self.aspect,
+            inv_width: self.inv_width,
+            inv_height: self.inv_height,
+            offset_x: self.offset_x,
+            offset_y: self.offset_y,
+            near: self.near,
+            far: self.far,
+        })
     }
 
     /// Width of the full film in pixels (the row length of the pixel index that seeds a

@@ -13,6 +13,7 @@
 //! |---|---|
 //! | simd.rs | the lane types F8 / I8 / M8 / V3 |
 //! | rng.rs | eight PCG32 streams, seeded per (seed, pixel, sample) |
+//! | camera.rs | the pinhole camera's rays of a packet |
 //! | sampler.rs | the lanes' samplers (independent, Sobol) and their hand-over to the scalar vertex |
 //! | scene.rs | the flat tables gathered from, and the class check |
 //! | rays.rs | closest-hit and occlusion queries of a packet, lane by lane (the BVH), and each lane's hit in the scalar form |
@@ -35,6 +36,7 @@
 //! runtime dispatch. An AVX-512 copy (16 lanes) is one more `#[target_feature]` entry with
 //! LANES = 16 where the CPU has it; this machine (AMD EPYC, Zen 3) has only AVX2.
 
+mod camera;
 mod film;
 mod packet;
 pub mod path;

@@ -23,6 +23,8 @@ use crate::geometry::Ray;
 /// test of the BVH's boxes (traverse.rs: 1/d, the far planes' 1/d·(1 + 2γ₄), d < 0 by axis).
 pub(super) struct Prepared {
     pub o: V3,
+    /// o in each lane's permuted axes (o_kx, o_ky, o_kz).
+    o_k: [F8; 3],
     shear: V3,
     k_is0: [M8; 3],
     k_is1: [M8; 3],
@@ -73,7 +75,8 @@ impl Prepared {
         // bvh8's Walk::new: the far planes' margin 1 + 2γ₄ covers the rounding of inv·scale
         let c = F8::splat(1.0 + 2.0 * gamma(4));
         let inv_far = V3 { x: inv.x * c, y: inv.y * c, z: inv.z * c };
-        Prepared { o: rays.o, shear, k_is0, k_is1, inv, inv_far, neg, valid }
+        let o_k = std::array::from_fn(|a| pick_lanes(rays.o, k_is0[a], k_is1[a]));
+        Prepared { o: rays.o, o_k, shear, k_is0, k_is1, inv, inv_far, neg, valid }
     }
 
     /// The lane's `PreparedRay` (for the one-triangle fallback).
@@ -82,9 +85,10 @@ impl Prepared {
     }
 }
 
-/// v − o in each lane's permuted axes (x_kx, y_ky, z_kz), `o` already permuted.
+/// v − o in each lane's permuted axes (x_kx, y_ky, z_kz).
 #[inline(always)]
-fn relative(r: &Prepared, o: &[F8; 3], v: Vec3) -> (F8, F8, F8) {
+fn relative(r: &Prepared, v: Vec3) -> (F8, F8, F8) {
+    let o = &r.o_k;
     (pick(v, r.k_is0[0], r.k_is1[0]) - o[0], pick(v, r.k_is0[1], r.k_is1[1]) - o[1], pick(v, r.k_is0[2], r.k_is1[2]) - o[2])
 }
 
@@ -152,10 +156,9 @@ pub(super) fn blocks(r: &Prepared, rays: &Rays, tri: &[Vec3; 3], open: M8) -> M8
 
 #[inline(always)]
 pub(super) fn test(r: &Prepared, tri: &[Vec3; 3], t_max: F8, m: M8) -> Lanes {
-    let o = [pick_lanes(r.o, r.k_is0[0], r.k_is1[0]), pick_lanes(r.o, r.k_is0[1], r.k_is1[1]), pick_lanes(r.o, r.k_is0[2], r.k_is1[2])];
-    let (a_x, a_y, az) = relative(r, &o, tri[0]);
-    let (b_x, b_y, bz) = relative(r, &o, tri[1]);
-    let (c_x, c_y, cz) = relative(r, &o, tri[2]);
+    let (a_x, a_y, az) = relative(r, tri[0]);
+    let (b_x, b_y, bz) = relative(r, tri[1]);
+    let (c_x, c_y, cz) = relative(r, tri[2]);
     let (sx, sy, sz) = (r.shear.x, r.shear.y, r.shear.z);
     let ax = a_x + sx * az;
     let ay = a_y + sy * az;

@@ -33,6 +33,7 @@ use std::f32::consts::FRAC_1_PI;
 
 use glam::Vec3;
 
+use super::camera::pinhole_rays;
 use super::film::{finish_pilot, finish_sample};
 use super::rays::{closest_hits, closest_hits_general, occluded, Found, Rays};
 use super::sampler::LaneSampler;
@@ -76,6 +77,8 @@ struct Paths<S: LaneSampler> {
     sample: [u32; LANES],
     pilot: M8,
     position: [[f32; 2]; LANES],
+    /// Each lane's film position (pixels of the full film), until `aim` makes its ray.
+    film: [F8; 2],
     weight: [f32; LANES],
     /// The sensor's weight on each lane's sample (1 but for sensors that draw their rays).
     sensor_weight: [f32; LANES],
@@ -178,6 +181,7 @@ impl<S: LaneSampler> Paths<S> {
             sample: [0; LANES],
             pilot: M8::NONE,
             position: [[0.0; 2]; LANES],
+            film: [F8::ZERO; 2],
             weight: [0.0; LANES],
             sensor_weight: [1.0; LANES],
             rng: S::new(),
@@ -211,31 +215,52 @@ impl<S: LaneSampler> Paths<S> {
             Some(_) => glam::Vec2::new((x as u64 + crop_x) as f32 + ux, (y as u64 + crop_y) as f32 + uy),
             None => world.film_position(pos[0], pos[1]),
         };
-        let ray = world.camera.ray(fp.x, fp.y);
-        // a sensor that draws its own ray (a thin lens, a surface meter): from the lane's
-        // next numbers, its weight on the sample (`Method::radiance`)
-        let rng = &mut self.rng;
-        let (ray, sensor_weight) = match world.camera.sample(&ray, world.geometry(), &mut || glam::Vec2::from(rng.next_2d_lane(lane))) {
-            Some((r, w)) => (r, w),
-            None => (ray, 1.0),
-        };
-        self.sensor_weight[lane] = sensor_weight;
+        if run.scene.pinhole.is_some() {
+            // its ray is made with the others' (`aim`)
+            (self.film[0].0[lane], self.film[1].0[lane]) = (fp.x, fp.y);
+            self.sensor_weight[lane] = 1.0;
+        } else {
+            let ray = world.camera.ray(fp.x, fp.y);
+            // a sensor that draws its own ray (a thin lens, a surface meter): from the lane's
+            // next numbers, its weight on the sample (`Method::radiance`)
+            let rng = &mut self.rng;
+            let (ray, sensor_weight) = match world.camera.sample(&ray, world.geometry(), &mut || glam::Vec2::from(rng.next_2d_lane(lane))) {
+                Some((r, w)) => (r, w),
+                None => (ray, 1.0),
+            };
+            self.sensor_weight[lane] = sensor_weight;
+            self.ray.o.set_lane(lane, ray.o);
+            self.ray.d.set_lane(lane, ray.d);
+            self.ray.t_max.0[lane] = ray.t_max;
+            self.prev_p.set_lane(lane, ray.o);
+        }
         self.tile_pixel[lane] = i;
         self.sample[lane] = sample;
         self.pilot.set(lane, adaptive && sample % 2 == 1);
         self.position[lane] = pos;
         self.weight[lane] = weight;
-        self.ray.o.set_lane(lane, ray.o);
-        self.ray.d.set_lane(lane, ray.d);
-        self.ray.t_max.0[lane] = ray.t_max;
         self.throughput.set_lane(lane, Vec3::ONE);
         self.radiance.set_lane(lane, Vec3::ZERO);
         self.eta.0[lane] = 1.0;
         self.depth.0[lane] = 0;
-        self.prev_p.set_lane(lane, ray.o);
         self.prev_pdf.0[lane] = 1.0;
         self.prev_delta.set(lane, true);
         self.live.set(lane, true);
+    }
+
+    /// The camera rays of the lanes of `m`, just started, through their film positions,
+    /// where the camera is a pinhole (camera.rs; else `start` made them).
+    #[inline(always)]
+    fn aim(&mut self, run: &TileRun, m: M8) {
+        let Some(pinhole) = &run.scene.pinhole else { return };
+        if !m.any() {
+            return;
+        }
+        let rays = pinhole_rays(pinhole, self.film[0], self.film[1]);
+        self.ray.o = V3::select(m, rays.o, self.ray.o);
+        self.ray.d = V3::select(m, rays.d, self.ray.d);
+        self.ray.t_max = F8::select(m, rays.t_max, self.ray.t_max);
+        self.prev_p = V3::select(m, rays.o, self.prev_p);
     }
 
     /// One vertex of every live path; returns the lanes whose path ended.
@@ -578,6 +603,7 @@ pub fn run_tile<S: LaneSampler>(run: &TileRun, pass: TilePass, occupancy: &mut O
     let mut drawn = 0u64;
     let mut paths = Paths::<S>::new();
     loop {
+        let idle = !paths.live;
         for lane in 0..LANES {
             while !paths.live.at(lane) {
                 let Some((s, i)) = samples.next(tile) else { break };
@@ -590,6 +616,7 @@ pub fn run_tile<S: LaneSampler>(run: &TileRun, pass: TilePass, occupancy: &mut O
                 }
             }
         }
+        paths.aim(run, idle & paths.live);
         if !paths.live.any() {
             break;
         }

@@ -30,6 +30,7 @@ use super::super::method::Method;
 use super::super::path::PathParams;
 use super::super::sampler::SamplerType;
 use super::super::world::World;
+use crate::render::camera::Pinhole;
 use crate::geometry::triangle::{is_degenerate, triangle_normal};
 use crate::geometry::Shape;
 use crate::mc::distribution::Discrete;
@@ -99,6 +100,9 @@ pub struct LaneScene {
     pub sampler: SamplerType,
     /// How the packets' rays are traced.
     pub rays: RayQueries,
+    /// The camera's constants where it is a pinhole (its rays then made on lanes,
+    /// camera.rs), else None (lane by lane, `CameraModel::ray`).
+    pub(crate) pinhole: Option<Pinhole>,
 }
 
 /// How a packet's rays are traced: `Lane` (rays.rs: the one-ray BVH kernel for each lane,
@@ -219,6 +223,7 @@ impl LaneScene {
             lights_on_lanes,
             sampler,
             rays,
+            pinhole: world.camera.pinhole(),
         })
     }
 
