@@ -34,7 +34,9 @@
 //! the cosine warp of scene/bsdf/cosine.rs and the MIS weights of render/strategy.rs) runs
 //! in both kernels, tested bit for bit lane by lane (simd.rs); and a vector width is one constant. `std::simd` is nightly-only; `wide` has no
 //! runtime dispatch. An AVX-512 copy (16 lanes) is one more `#[target_feature]` entry with
-//! LANES = 16 where the CPU has it; this machine (AMD EPYC, Zen 3) has only AVX2.
+//! LANES = 16 where the CPU has it; a CPU with AVX-512 runs the AVX2 copy for now (on one,
+//! the whole engine built for the native CPU, AVX-512 included, measured no faster at 8
+//! lanes: benches/RESULTS-lanes-spike.md, 2026-12-25).
 
 mod camera;
 mod film;

@@ -26,8 +26,10 @@
 //! busy until the tile's last samples; occupancy = live lanes / (8 · steps) is counted.
 //! The shading frame, the emission with its MIS weight, the light sample's geometry and
 //! weights, the BSDF sample, the spawned rays and Russian roulette run on `F8` lanes; the
-//! ray queries (rays.rs), the gathers of per-shape / per-light data, the camera ray of a new
-//! path and the film's f64 splat of a finished one (film.rs) run lane by lane.
+//! ray queries (rays.rs), the gathers of per-shape / per-light data, the film position of
+//! a new path and the film's f64 splat of a finished one (film.rs) run lane by lane; the
+//! new paths' camera rays run on lanes where the camera is a pinhole (camera.rs, `aim`),
+//! else lane by lane.
 
 use std::f32::consts::FRAC_1_PI;
 
