@@ -233,30 +233,36 @@ fn same_seed_same_image_on_one_and_two_threads() {
     assert_eq!(std::fs::read(dir.join("i.exr")).unwrap(), std::fs::read(dir.join("a.exr")).unwrap());
 }
 
-/// Both kernels on every ISA path this machine has (AVX2 where detected; the portable
-/// SSE2 / NEON copy forced by MONTELUX_NO_AVX2): with the same seed the same image to
-/// rounding (the same f32 operations, vectorised differently), and with other seeds images
-/// that agree by a per-pixel z-test on their own standard errors,
+/// Both kernels on every ISA path this machine has (AVX-512 and AVX2 where detected, AVX2
+/// forced by MONTELUX_NO_AVX512; the portable SSE2 / NEON copy forced by MONTELUX_NO_AVX2):
+/// AVX-512 and AVX2 the same image bit for bit (the same lanes, the same IEEE operations);
+/// the portable copy with the same seed the same image to rounding (the same f32
+/// operations, vectorised differently), and with other seeds images that agree by a
+/// per-pixel z-test on their own standard errors,
 ///   z = (a − b) / √(σ̂_a² + σ̂_b²),  at most 0.2 % of pixel-channels beyond |z| = 4
 /// (6·10⁻⁵ of them would be, were the two the same estimator), and on the image mean.
 #[test]
 fn both_kernels_agree_across_isa_paths() {
     let dir = temp_dir("isa_paths");
-    let render = |kernel: &str, portable: bool, seed: &str, name: &str| {
+    let render = |kernel: &str, isa: &str, seed: &str, name: &str| {
         let mut c = Command::new(BIN);
         c.args(["render", "-q", "-D", "res=48", "--spp", "64", "--kernel", kernel, "--seed", seed, "-o", name]).current_dir(&dir);
-        if portable {
-            c.env("MONTELUX_NO_AVX2", "1");
-        }
+        match isa {
+            "avx2" => c.env("MONTELUX_NO_AVX512", "1"),
+            "portable" => c.env("MONTELUX_NO_AVX2", "1"),
+            _ => &mut c,
+        };
         let o = c.output().unwrap();
         assert_ok(&o);
         assert!(stdout(&o).contains(&format!("({kernel} kernel)")), "{}", stdout(&o));
         read_image(&dir.join(name)).unwrap()
     };
     for kernel in ["lanes", "scalar"] {
-        let detected = render(kernel, false, "5", "detected.exr");
-        let portable = render(kernel, true, "5", "portable.exr");
-        let other = render(kernel, true, "6", "other.exr");
+        let detected = render(kernel, "detected", "5", "detected.exr");
+        let avx2 = render(kernel, "avx2", "5", "avx2.exr");
+        assert!(detected.data == avx2.data, "{kernel}: AVX-512 and AVX2 differ");
+        let portable = render(kernel, "portable", "5", "portable.exr");
+        let other = render(kernel, "portable", "6", "other.exr");
         let (a, b, c) = (channel(&detected, "R"), channel(&portable, "R"), channel(&other, "R"));
         let close = a.iter().zip(&b).filter(|(x, y)| (**x - **y).abs() <= 1e-4 * (1.0 + y.abs())).count();
         assert!(close as f64 >= 0.99 * a.len() as f64, "{kernel}: same seed, only {close} of {} pixels agree", a.len());

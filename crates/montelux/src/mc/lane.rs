@@ -1,5 +1,5 @@
 //! The lane type that math written once is generic over: `f32` (one path, the scalar
-//! kernel; its mask a `bool`) or eight f32 lanes (`render::lanes::simd::F8`, the lane
+//! kernel; its mask a `bool`) or a packet of f32 lanes (`render::lanes::simd::Floats`, the lane
 //! kernel; its mask a lane mask). A routine written against `Lane` computes the same IEEE
 //! operations in the same order on either, so both kernels get the same value for each
 //! lane; a branch becomes `select` between both sides, computed.

@@ -32,6 +32,7 @@ use std::sync::Arc;
 use glam::{Vec2, Vec3};
 
 use crate::geometry::{Ray, Shape, Transform};
+use crate::mc::lane::Lane;
 use crate::scene::sensors::SensorModel;
 use crate::scene::{Camera, Film};
 
@@ -46,10 +47,12 @@ pub struct CameraConnection {
     pub weight: f32,
 }
 
-/// A pinhole camera's constants (`CameraModel::pinhole`): its position, the columns of
-/// its camera-to-world matrix, and the film-to-direction map of `CameraModel::ray`.
+/// The film-to-camera map that the perspective and orthographic cameras share (the header:
+/// tan(fov_x/2), aspect, 1/W, 1/H, principal-point offset, near and far planes), with the
+/// camera's position and the columns of its camera-to-world matrix: all that a pinhole's
+/// ray is made of ([`pinhole_ray`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct Pinhole {
+pub(crate) struct Projection {
     pub origin: Vec3,
     pub axes: [Vec3; 3],
     pub tan_half_fov_x: f32,
@@ -62,18 +65,63 @@ pub(crate) struct Pinhole {
     pub far: f32,
 }
 
+impl Projection {
+    /// On a W × H film, with the principal-point offset and the clip planes (near, far).
+    fn new(to_world: &Transform, tan_half_fov_x: f32, (w, h): (f32, f32), (offset_x, offset_y): (f32, f32), (near, far): (f32, f32)) -> Projection {
+        Projection {
+            origin: to_world.point(Vec3::ZERO),
+            axes: [0, 1, 2].map(|k| to_world.matrix.col(k).truncate()),
+            tan_half_fov_x,
+            aspect: w / h,
+            inv_width: 1.0 / w,
+            inv_height: 1.0 / h,
+            offset_x,
+            offset_y,
+            near,
+            far,
+        }
+    }
+
+    /// The screen point (1 − 2X, 1 − 2Y) of film position (x, y): X = x/W + offset_x,
+    /// Y = y/H + offset_y.
+    #[inline(always)]
+    fn screen<L: Lane>(&self, x: L, y: L) -> (L, L) {
+        let (one, two) = (L::splat(1.0), L::splat(2.0));
+        let sx = one - two * (x * L::splat(self.inv_width) + L::splat(self.offset_x));
+        (sx, one - two * (y * L::splat(self.inv_height) + L::splat(self.offset_y)))
+    }
+}
+
+/// v/|v| as glam's `normalize` computes it: v · 1/√(v·v).
+#[inline(always)]
+fn normalize<L: Lane>(v: [L; 3]) -> [L; 3] {
+    let r = L::splat(1.0) / (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+    v.map(|c| c * r)
+}
+
+/// The pinhole camera's ray through film position (x, y) (pixels of the full film), on
+/// any lane type (`mc::lane::Lane`: one ray on f32, the scalar kernel's; a packet of rays
+/// on the lane kernel's lanes, render/lanes/path.rs): for the screen point (s, t),
+/// d = normalize(s·tan(fov_x/2), t·tan(fov_x/2)/aspect, 1), d_w = M·d/|M·d| (M: the
+/// columns `axes`), the ray from o + d_w·near/d_z along d_w, t ∈ (0, (far − near)/d_z).
+/// Returns origin, direction, t_max.
+#[inline(always)]
+pub(crate) fn pinhole_ray<L: Lane>(c: &Projection, x: L, y: L) -> ([L; 3], [L; 3], L) {
+    let (sx, sy) = c.screen(x, y);
+    let tan = L::splat(c.tan_half_fov_x);
+    let d = normalize([sx * tan, sy * tan / L::splat(c.aspect), L::splat(1.0)]);
+    let inv_z = L::splat(1.0) / d[2];
+    let (near_t, far_t) = (L::splat(c.near) * inv_z, L::splat(c.far) * inv_z);
+    let a = c.axes;
+    let dw = normalize(std::array::from_fn(|k| L::splat(a[0][k]) * d[0] + L::splat(a[1][k]) * d[1] + L::splat(a[2][k]) * d[2]));
+    (std::array::from_fn(|k| L::splat(c.origin[k]) + dw[k] * near_t), dw, far_t - near_t)
+}
+
 #[derive(Clone, Debug)]
 pub struct CameraModel {
     to_world: Transform,
     perspective: bool,
-    tan_half_fov_x: f32,
-    aspect: f32,
-    inv_width: f32,
-    inv_height: f32,
-    offset_x: f32,
-    offset_y: f32,
-    near: f32,
-    far: f32,
+    projection: Projection,
     /// The thin lens (aperture radius R, focus distance F) of a `thinlens` camera.
     lens: Option<(f32, f32)>,
     /// Width of the full film in pixels (a crop is a window of it).
@@ -87,20 +135,18 @@ pub struct CameraModel {
 
 impl CameraModel {
     pub fn new(camera: &Camera, film: &Film) -> CameraModel {
-        let (w, h) = (film.width.max(1) as f32, film.height.max(1) as f32);
-        let aspect = w / h;
+        let size = (film.width.max(1) as f32, film.height.max(1) as f32);
         match camera {
             Camera::Perspective(p) => CameraModel {
                 to_world: p.to_world,
                 perspective: true,
-                tan_half_fov_x: (p.x_fov.to_radians() * 0.5).tan(),
-                aspect,
-                inv_width: 1.0 / w,
-                inv_height: 1.0 / h,
-                offset_x: p.principal_point_offset_x,
-                offset_y: p.principal_point_offset_y,
-                near: p.near_clip,
-                far: p.far_clip,
+                projection: Projection::new(
+                    &p.to_world,
+                    (p.x_fov.to_radians() * 0.5).tan(),
+                    size,
+                    (p.principal_point_offset_x, p.principal_point_offset_y),
+                    (p.near_clip, p.far_clip),
+                ),
                 lens: None,
                 film_width: film.width,
                 subs: Vec::new(),
@@ -110,14 +156,7 @@ impl CameraModel {
             Camera::ThinLens(t) => CameraModel {
                 to_world: t.to_world,
                 perspective: true,
-                tan_half_fov_x: (t.x_fov.to_radians() * 0.5).tan(),
-                aspect,
-                inv_width: 1.0 / w,
-                inv_height: 1.0 / h,
-                offset_x: 0.0,
-                offset_y: 0.0,
-                near: t.near_clip,
-                far: t.far_clip,
+                projection: Projection::new(&t.to_world, (t.x_fov.to_radians() * 0.5).tan(), size, (0.0, 0.0), (t.near_clip, t.far_clip)),
                 lens: Some((t.aperture_radius, t.focus_distance)),
                 film_width: film.width,
                 subs: Vec::new(),
@@ -127,14 +166,7 @@ impl CameraModel {
             Camera::Orthographic(o) => CameraModel {
                 to_world: o.to_world,
                 perspective: false,
-                tan_half_fov_x: 1.0,
-                aspect,
-                inv_width: 1.0 / w,
-                inv_height: 1.0 / h,
-                offset_x: 0.0,
-                offset_y: 0.0,
-                near: o.near_clip,
-                far: o.far_clip,
+                projection: Projection::new(&o.to_world, 1.0, size, (0.0, 0.0), (o.near_clip, o.far_clip)),
                 lens: None,
                 film_width: film.width,
                 subs: Vec::new(),
@@ -169,14 +201,7 @@ impl CameraModel {
             Camera::Plugin(s) => CameraModel {
                 to_world: *s.to_world(),
                 perspective: false,
-                tan_half_fov_x: 1.0,
-                aspect,
-                inv_width: 1.0 / w,
-                inv_height: 1.0 / h,
-                offset_x: 0.0,
-                offset_y: 0.0,
-                near: 0.0,
-                far: f32::INFINITY,
+                projection: Projection::new(s.to_world(), 1.0, size, (0.0, 0.0), (0.0, f32::INFINITY)),
                 lens: None,
                 film_width: film.width,
                 subs: Vec::new(),
@@ -197,39 +222,24 @@ impl CameraModel {
             let i = ((x / self.sub_width) as usize).min(self.subs.len() - 1);
             return self.subs[i].ray(x - i as f32 * self.sub_width, y);
         }
-        let sx = 1.0 - 2.0 * (x * self.inv_width + self.offset_x);
-        let sy = 1.0 - 2.0 * (y * self.inv_height + self.offset_y);
+        let c = &self.projection;
         if self.perspective {
-            let d = Vec3::new(sx * self.tan_half_fov_x, sy * self.tan_half_fov_x / self.aspect, 1.0).normalize();
-            let inv_z = 1.0 / d.z;
-            let (near_t, far_t) = (self.near * inv_z, self.far * inv_z);
-            let o = self.to_world.point(Vec3::ZERO);
-            let dw = self.to_world.vector(d).normalize();
-            Ray::with_t_max(o + dw * near_t, dw, far_t - near_t)
+            let (o, d, t_max) = pinhole_ray(c, x, y);
+            Ray::with_t_max(Vec3::from(o), Vec3::from(d), t_max)
         } else {
-            let local = Vec3::new(sx, sy / self.aspect, self.near);
-            let o = self.to_world.point(local);
+            let (sx, sy) = c.screen(x, y);
+            let o = self.to_world.point(Vec3::new(sx, sy / c.aspect, c.near));
             let dw = self.to_world.vector(Vec3::Z);
             let len = dw.length();
-            Ray::with_t_max(o, dw / len, self.far - self.near)
+            Ray::with_t_max(o, dw / len, c.far - c.near)
         }
     }
 
-    /// The pinhole camera's constants, where this is one (perspective, no lens, no sensor
-    /// of its own, not a batch): what `ray` computes its rays from (render/lanes/camera.rs).
-    pub(crate) fn pinhole(&self) -> Option<Pinhole> {
-        (self.perspective && self.lens.is_none() && self.sensor.is_none() && self.subs.is_empty()).then(|| Pinhole {
-            origin: self.to_world.point(Vec3::ZERO),
-            axes: [0, 1, 2].map(|k| self.to_world.matrix.col(k).truncate()),
-            tan_half_fov_x: self.tan_half_fov_x,
-            aspect: self.aspect,
-            inv_width: self.inv_width,
-            inv_height: self.inv_height,
-            offset_x: self.offset_x,
-            offset_y: self.offset_y,
-            near: self.near,
-            far: self.far,
-        })
+    /// The pinhole camera's projection, where this is one (perspective, no lens, no sensor
+    /// of its own, not a batch): its rays are `pinhole_ray`'s (the lane kernel makes them
+    /// on lanes, render/lanes/path.rs).
+    pub(crate) fn pinhole(&self) -> Option<&Projection> {
+        (self.perspective && self.lens.is_none() && self.sensor.is_none() && self.subs.is_empty()).then_some(&self.projection)
     }
 
     /// Width of the full film in pixels (the row length of the pixel index that seeds a
@@ -242,7 +252,7 @@ impl CameraModel {
     /// Height of the full film in pixels.
     #[inline]
     pub fn film_height(&self) -> u32 {
-        (1.0 / self.inv_height).round() as u32
+        (1.0 / self.projection.inv_height).round() as u32
     }
 
     /// The thin lens's ray of a camera sample: `film_ray` is its ray through the lens centre
@@ -256,7 +266,7 @@ impl CameraModel {
         let a = Vec3::new(disk.x, disk.y, 0.0);
         let d = (f - a).normalize();
         let inv_z = 1.0 / d.z;
-        let (near_t, far_t) = (self.near * inv_z, self.far * inv_z);
+        let (near_t, far_t) = (self.projection.near * inv_z, self.projection.far * inv_z);
         let dw = self.to_world.vector(d).normalize();
         Ray::with_t_max(self.to_world.point(a) + dw * near_t, dw, far_t - near_t)
     }
@@ -281,7 +291,7 @@ impl CameraModel {
             return None;
         }
         let q = self.to_world.inverse.transform_point3(p);
-        if !(q.z >= self.near && q.z <= self.far) {
+        if !(q.z >= self.projection.near && q.z <= self.projection.far) {
             return None;
         }
         let (a, focus) = match self.lens {
@@ -301,20 +311,20 @@ impl CameraModel {
             Some(focus) => a + v * (focus / v.z),
             None => v,
         };
-        let sx = f.x / (f.z * self.tan_half_fov_x);
-        let sy = f.y * self.aspect / (f.z * self.tan_half_fov_x);
-        let fx = 0.5 * (1.0 - sx) - self.offset_x;
-        let fy = 0.5 * (1.0 - sy) - self.offset_y;
+        let sx = f.x / (f.z * self.projection.tan_half_fov_x);
+        let sy = f.y * self.projection.aspect / (f.z * self.projection.tan_half_fov_x);
+        let fx = 0.5 * (1.0 - sx) - self.projection.offset_x;
+        let fy = 0.5 * (1.0 - sy) - self.projection.offset_y;
         if !((0.0..=1.0).contains(&fx) && (0.0..=1.0).contains(&fy)) {
             return None;
         }
         let cos = v.z / dist;
-        let area = 4.0 * self.tan_half_fov_x * self.tan_half_fov_x / self.aspect;
+        let area = 4.0 * self.projection.tan_half_fov_x * self.projection.tan_half_fov_x / self.projection.aspect;
         let weight = 1.0 / (area * cos * cos * cos * dist * dist);
         if !weight.is_finite() {
             return None;
         }
-        Some(CameraConnection { film: Vec2::new(fx / self.inv_width, fy / self.inv_height), point: self.to_world.point(a), weight })
+        Some(CameraConnection { film: Vec2::new(fx / self.projection.inv_width, fy / self.projection.inv_height), point: self.to_world.point(a), weight })
     }
 
     /// The ray of a camera sample, for sensors that draw more than the film position (see
@@ -325,5 +335,58 @@ impl CameraModel {
             return Some((self.lens_ray(film_ray, radius, focus, next_2d()), 1.0));
         }
         self.sensor.as_ref()?.sample(film_ray, shapes, next_2d)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mc::rng::Pcg32;
+    use crate::render::lanes::simd::{Floats, LANES};
+    use crate::scene::sensor::{FovAxis, Perspective};
+
+    /// `pinhole_ray` on lanes gives every lane the scalar camera's ray bit for bit, over
+    /// cameras of several placements, fields of view, principal-point offsets and film shapes.
+    #[test]
+    fn render_lanes_pinhole_rays_are_the_scalar_cameras_bit_for_bit() {
+        let mut rng = Pcg32::new(5, 9);
+        let mut checked = 0;
+        for k in 0..24 {
+            let mut u = || rng.next_f32();
+            let origin = Vec3::new(u() * 10.0 - 5.0, u() * 10.0 - 5.0, u() * 10.0 - 5.0);
+            let target = Vec3::new(u(), u(), u());
+            let to_world = Transform::look_at(origin, target, Vec3::new(u() - 0.5, 1.0, u() - 0.5)).unwrap();
+            let (w, h) = (16 + (k * 37) % 300, 9 + (k * 53) % 200);
+            let fov = 10.0 + 150.0 * u();
+            let offset = if k % 3 == 1 { (u() - 0.5, u() - 0.5) } else { (0.0, 0.0) };
+            let p = Perspective {
+                to_world,
+                fov,
+                fov_axis: FovAxis::X,
+                x_fov: fov,
+                principal_point_offset_x: offset.0,
+                principal_point_offset_y: offset.1,
+                near_clip: 10f32.powf(-3.0 + 3.0 * u()),
+                far_clip: 1e3 + 1e4 * u(),
+                focus_distance: 1.0,
+            };
+            let film = Film { width: w, height: h, crop_width: w, crop_height: h, ..Film::default() };
+            let camera = CameraModel::new(&Camera::Perspective(p), &film);
+            let pinhole = camera.pinhole().expect("a perspective camera is a pinhole");
+            for _ in 0..50 {
+                let (mut x, mut y) = (Floats::ZERO, Floats::ZERO);
+                for i in 0..LANES {
+                    (x.0[i], y.0[i]) = (rng.next_f32() * w as f32, rng.next_f32() * h as f32);
+                }
+                let (o, d, t_max) = pinhole_ray(pinhole, x, y);
+                for i in 0..LANES {
+                    let r = camera.ray(x.0[i], y.0[i]);
+                    let (lo, ld) = (Vec3::new(o[0].0[i], o[1].0[i], o[2].0[i]), Vec3::new(d[0].0[i], d[1].0[i], d[2].0[i]));
+                    assert!(lo == r.o && ld == r.d && t_max.0[i].to_bits() == r.t_max.to_bits(), "{lo} {ld} {} vs {r:?}", t_max.0[i]);
+                    checked += 1;
+                }
+            }
+        }
+        assert_eq!(checked, 24 * 50 * LANES);
     }
 }

@@ -1,4 +1,4 @@
-//! The SIMD-across-paths kernel (issue 17): eight paths run at once, one per f32 lane,
+//! The SIMD-across-paths kernel (issue 17): LANES (16) paths run at once, one per f32 lane,
 //! through the same estimator as the scalar `path` kernel (path.rs here gives the
 //! formulas; it draws the scalar sampler's numbers, rng.rs), for the renders it covers so
 //! far (scene.rs: the `path` integrator, and `direct` by mis as the path of depth 2; any
@@ -11,34 +11,39 @@
 //!
 //! | file | concept |
 //! |---|---|
-//! | simd.rs | the lane types F8 / I8 / M8 / V3 |
-//! | rng.rs | eight PCG32 streams, seeded per (seed, pixel, sample) |
-//! | camera.rs | the pinhole camera's rays of a packet |
+//! | simd.rs | the lane types Floats / Ints / Bools / V3 |
+//! | rng.rs | a PCG32 stream per lane, seeded per (seed, pixel, sample) |
 //! | sampler.rs | the lanes' samplers (independent, Sobol) and their hand-over to the scalar vertex |
 //! | scene.rs | the flat tables gathered from, and the class check |
 //! | rays.rs | closest-hit and occlusion queries of a packet, lane by lane (the BVH), and each lane's hit in the scalar form |
 //! | traverse.rs | the same queries, the packet walking the BVH together |
-//! | packet.rs | the watertight triangle test of eight rays at once |
+//! | packet.rs | the watertight triangle test of a packet's rays at once |
 //! | surface.rs | the surface at a packet's hits, on lanes |
 //! | path.rs | the lane path loop with path regeneration |
 //! | film.rs | a finished sample into the tile's window |
 //!
-//! SIMD mechanism: plain `[f32; 8]` lanes whose operations are loops LLVM vectorises, the
-//! whole tile loop compiled once for AVX2 + FMA (`#[target_feature]` on the entry,
-//! everything below `#[inline(always)]`) and once portably (SSE2 on x86-64, NEON on
-//! aarch64), the AVX2 copy taken after runtime detection (`geometry::bvh8::has_avx2`,
-//! which honours MONTELUX_NO_AVX2 to force the portable copy). Why not `pulp` or
-//! `multiversion`: the engine already dispatches its traversal this way (accel.rs), so no
-//! new dependency and one detection for both; the lane code stays readable scalar-looking
-//! Rust, and math written once over the lane type (`mc::lane::Lane`, for f32 and F8: so far
-//! the cosine warp of scene/bsdf/cosine.rs and the MIS weights of render/strategy.rs) runs
-//! in both kernels, tested bit for bit lane by lane (simd.rs); and a vector width is one constant. `std::simd` is nightly-only; `wide` has no
-//! runtime dispatch. An AVX-512 copy (16 lanes) is one more `#[target_feature]` entry with
-//! LANES = 16 where the CPU has it; a CPU with AVX-512 runs the AVX2 copy for now (on one,
-//! the whole engine built for the native CPU, AVX-512 included, measured no faster at 8
-//! lanes: benches/RESULTS-lanes-spike.md, 2026-12-25).
+//! SIMD mechanism: plain `[f32; LANES]` lanes (LANES = 16, simd.rs) whose operations are
+//! loops LLVM vectorises, the whole tile loop compiled three times — for AVX-512
+//! (F/VL/BW/DQ: one zmm register an operation), for AVX2 + FMA (two ymm registers) and
+//! portably (SSE2 on x86-64, NEON on aarch64: four xmm / q registers) — by
+//! `#[target_feature]` on the entries, everything below `#[inline(always)]`; the widest
+//! the CPU has is taken after runtime detection (`has_avx512`, then
+//! `geometry::bvh8::has_avx2`). MONTELUX_NO_AVX512 forces the AVX2 copy, MONTELUX_NO_AVX2
+//! the portable one. All three copies run 16 lanes and the same IEEE operations (no
+//! contraction into FMA): AVX-512 and AVX2 give the same image bit for bit, the portable
+//! copy the same to rounding (the traversal's portable lanes group some operations
+//! differently; tests/render_cli.rs checks both); one width everywhere also keeps a
+//! render's samples in the same packets on every CPU. Sixteen lanes measured
+//! faster than eight on the AVX2 copy too (the per-packet work — masks, loops over lanes,
+//! the ray queries' set-up — is shared by twice the paths: benches/RESULTS-lanes-spike.md,
+//! 2026-12-25 third section). Why not `pulp` or `multiversion`: the engine already
+//! dispatches its traversal this way (accel.rs), so no new dependency and one detection
+//! for both; the lane code stays readable scalar-looking Rust, and math written once over
+//! the lane type (`mc::lane::Lane`, for f32 and Floats: so far the cosine warp of
+//! scene/bsdf/cosine.rs, the MIS weights of render/strategy.rs and the pinhole camera of
+//! render/camera.rs) runs in both kernels, tested bit for bit lane by lane (simd.rs,
+//! render/camera.rs). `std::simd` is nightly-only; `wide` has no runtime dispatch.
 
-mod camera;
 mod film;
 mod packet;
 pub mod path;
@@ -79,7 +84,7 @@ pub enum Kernel {
     Auto,
     /// One path at a time (render/path.rs), every feature: the readable reference.
     Scalar,
-    /// Eight paths per instruction (this module); a render outside its class is refused.
+    /// A packet of paths per instruction (this module); a render outside its class is refused.
     Lanes,
 }
 
@@ -145,8 +150,8 @@ pub(crate) fn render_tile(run: &TileRun, tile: &mut Tile, window: &mut TileWindo
     let pass = TilePass { tile, window, from, until, adaptive };
     let mut occupancy = Occupancy::default();
     let drawn = match run.scene.sampler {
-        SamplerType::Independent => render_tile_on::<rng::Pcg8>(run, pass, &mut occupancy),
-        SamplerType::Sobol => render_tile_on::<sampler::Sobol8>(run, pass, &mut occupancy),
+        SamplerType::Independent => render_tile_on::<rng::PcgLanes>(run, pass, &mut occupancy),
+        SamplerType::Sobol => render_tile_on::<sampler::SobolLanes>(run, pass, &mut occupancy),
     };
     STEPS.fetch_add(occupancy.steps, Ordering::Relaxed);
     LANE_STEPS.fetch_add(occupancy.lane_steps, Ordering::Relaxed);
@@ -157,11 +162,43 @@ pub(crate) fn render_tile(run: &TileRun, tile: &mut Tile, window: &mut TileWindo
 #[inline(always)]
 fn render_tile_on<S: LaneSampler>(run: &TileRun, pass: TilePass, occupancy: &mut Occupancy) -> u64 {
     #[cfg(target_arch = "x86_64")]
+    if has_avx512() {
+        // SAFETY: the CPU has AVX-512 F/VL/BW/DQ, AVX2 and FMA (checked at run time).
+        return unsafe { render_tile_avx512::<S>(run, pass, occupancy) };
+    }
+    #[cfg(target_arch = "x86_64")]
     if crate::geometry::bvh8::has_avx2() {
         // SAFETY: the CPU has AVX2 and FMA (checked at run time).
         return unsafe { render_tile_avx2::<S>(run, pass, occupancy) };
     }
     path::run_tile::<S>(run, pass, occupancy)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx512vl,avx512bw,avx512dq,avx2,fma,bmi1")]
+unsafe fn render_tile_avx512<S: LaneSampler>(run: &TileRun, pass: TilePass, occupancy: &mut Occupancy) -> u64 {
+    path::run_tile::<S>(run, pass, occupancy)
+}
+
+/// The CPU has AVX-512 F/VL/BW/DQ (and AVX2), and MONTELUX_NO_AVX512 is unset.
+#[cfg(target_arch = "x86_64")]
+fn has_avx512() -> bool {
+    use std::sync::atomic::{AtomicU8, Ordering};
+    // 0: not checked yet, 1: no, 2: yes.
+    static STATE: AtomicU8 = AtomicU8::new(0);
+    match STATE.load(Ordering::Relaxed) {
+        0 => {
+            let yes = crate::geometry::bvh8::has_avx2()
+                && std::arch::is_x86_feature_detected!("avx512f")
+                && std::arch::is_x86_feature_detected!("avx512vl")
+                && std::arch::is_x86_feature_detected!("avx512bw")
+                && std::arch::is_x86_feature_detected!("avx512dq")
+                && std::env::var_os("MONTELUX_NO_AVX512").is_none();
+            STATE.store(1 + yes as u8, Ordering::Relaxed);
+            yes
+        }
+        s => s == 2,
+    }
 }
 
 #[cfg(target_arch = "x86_64")]

@@ -1,5 +1,5 @@
 //! The watertight ray-triangle test of `geometry::triangle` (Woop, Benthin & Wald 2013)
-//! for the eight rays of a packet against one triangle (broadcast), one ray per lane,
+//! for the rays of a packet against one triangle (broadcast), one ray per lane,
 //! lane for lane the same f32 operations in the same order: per lane the ray's own axis
 //! permutation (kz = argmax |d|) is applied by selects, then
 //!   shear:  x' = x_kx + S_x z, y' = y_ky + S_y z   (z = v_kz − o_kz)
@@ -13,7 +13,7 @@
 use glam::Vec3;
 
 use super::rays::Rays;
-use super::simd::{F8, I8, M8, V3};
+use super::simd::{Bools, Floats, Ints, V3};
 use crate::geometry::ray::{gamma, PreparedRay};
 use crate::geometry::triangle::intersect_triangle;
 use crate::geometry::Ray;
@@ -24,36 +24,36 @@ use crate::geometry::Ray;
 pub(super) struct Prepared {
     pub o: V3,
     /// o in each lane's permuted axes (o_kx, o_ky, o_kz).
-    o_k: [F8; 3],
+    o_k: [Floats; 3],
     shear: V3,
-    k_is0: [M8; 3],
-    k_is1: [M8; 3],
+    k_is0: [Bools; 3],
+    k_is1: [Bools; 3],
     pub inv: V3,
     pub inv_far: V3,
-    pub neg: [M8; 3],
-    pub valid: M8,
+    pub neg: [Bools; 3],
+    pub valid: Bools,
 }
 
 /// Component k_lane of v for each lane.
 #[inline(always)]
-fn pick(v: Vec3, is0: M8, is1: M8) -> F8 {
-    F8::select(is0, F8::splat(v.x), F8::select(is1, F8::splat(v.y), F8::splat(v.z)))
+fn pick(v: Vec3, is0: Bools, is1: Bools) -> Floats {
+    Floats::select(is0, Floats::splat(v.x), Floats::select(is1, Floats::splat(v.y), Floats::splat(v.z)))
 }
 
 #[inline(always)]
-fn pick_lanes(v: V3, is0: M8, is1: M8) -> F8 {
-    F8::select(is0, v.x, F8::select(is1, v.y, v.z))
+fn pick_lanes(v: V3, is0: Bools, is1: Bools) -> Floats {
+    Floats::select(is0, v.x, Floats::select(is1, v.y, v.z))
 }
 
 impl Prepared {
     /// The rays of `m` (`valid`: those of them that are valid rays, `Ray::is_valid`).
     #[inline(always)]
-    pub fn new(rays: &Rays, m: M8) -> Prepared {
-        let mut k_is0 = [M8::NONE; 3];
-        let mut k_is1 = [M8::NONE; 3];
-        let mut neg = [M8::NONE; 3];
+    pub fn new(rays: &Rays, m: Bools) -> Prepared {
+        let mut k_is0 = [Bools::NONE; 3];
+        let mut k_is1 = [Bools::NONE; 3];
+        let mut neg = [Bools::NONE; 3];
         let (mut shear, mut inv) = (V3::ZERO, V3::ZERO);
-        let mut valid = M8::NONE;
+        let mut valid = Bools::NONE;
         let mut bits = m.bits();
         while bits != 0 {
             let i = bits.trailing_zeros() as usize;
@@ -73,7 +73,7 @@ impl Prepared {
             valid.set(i, true);
         }
         // bvh8's Walk::new: the far planes' margin 1 + 2γ₄ covers the rounding of inv·scale
-        let c = F8::splat(1.0 + 2.0 * gamma(4));
+        let c = Floats::splat(1.0 + 2.0 * gamma(4));
         let inv_far = V3 { x: inv.x * c, y: inv.y * c, z: inv.z * c };
         let o_k = std::array::from_fn(|a| pick_lanes(rays.o, k_is0[a], k_is1[a]));
         Prepared { o: rays.o, o_k, shear, k_is0, k_is1, inv, inv_far, neg, valid }
@@ -87,45 +87,45 @@ impl Prepared {
 
 /// v − o in each lane's permuted axes (x_kx, y_ky, z_kz).
 #[inline(always)]
-fn relative(r: &Prepared, v: Vec3) -> (F8, F8, F8) {
+fn relative(r: &Prepared, v: Vec3) -> (Floats, Floats, Floats) {
     let o = &r.o_k;
     (pick(v, r.k_is0[0], r.k_is1[0]) - o[0], pick(v, r.k_is0[1], r.k_is1[1]) - o[1], pick(v, r.k_is0[2], r.k_is1[2]) - o[2])
 }
 
 /// What the test of one triangle against the packet found.
 pub(super) struct Lanes {
-    pub hit: M8,
+    pub hit: Bools,
     /// Lanes to redo with the one-triangle test.
-    pub redo: M8,
-    t: F8,
-    b1: F8,
-    b2: F8,
+    pub redo: Bools,
+    t: Floats,
+    b1: Floats,
+    b2: Floats,
 }
 
 /// Each lane's nearest hit so far: t (the lane's t_max), the triangle's id (−1: none) and
 /// barycentrics.
 pub(super) struct Closest {
-    pub t_max: F8,
-    pub best: I8,
-    pub b1: F8,
-    pub b2: F8,
+    pub t_max: Floats,
+    pub best: Ints,
+    pub b1: Floats,
+    pub b2: Floats,
 }
 
 impl Closest {
     #[inline(always)]
-    pub fn new(t_max: F8) -> Closest {
-        Closest { t_max, best: I8::splat(-1), b1: F8::ZERO, b2: F8::ZERO }
+    pub fn new(t_max: Floats) -> Closest {
+        Closest { t_max, best: Ints::splat(-1), b1: Floats::ZERO, b2: Floats::ZERO }
     }
 
     /// Test triangle `tri` (id `id`) against the rays of `m`, keeping each lane's nearest.
     #[inline(always)]
-    pub fn triangle(&mut self, r: &Prepared, rays: &Rays, tri: &[Vec3; 3], id: i32, m: M8) {
+    pub fn triangle(&mut self, r: &Prepared, rays: &Rays, tri: &[Vec3; 3], id: i32, m: Bools) {
         let l = test(r, tri, self.t_max, m);
         if l.hit.any() {
-            self.t_max = F8::select(l.hit, l.t, self.t_max);
-            self.best = I8::select(l.hit, I8::splat(id), self.best);
-            self.b1 = F8::select(l.hit, l.b1, self.b1);
-            self.b2 = F8::select(l.hit, l.b2, self.b2);
+            self.t_max = Floats::select(l.hit, l.t, self.t_max);
+            self.best = Ints::select(l.hit, Ints::splat(id), self.best);
+            self.b1 = Floats::select(l.hit, l.b1, self.b1);
+            self.b2 = Floats::select(l.hit, l.b2, self.b2);
         }
         let mut redo = l.redo.bits();
         while redo != 0 {
@@ -140,7 +140,7 @@ impl Closest {
 
 /// The lanes of `open` that triangle `tri` blocks (t ∈ (0, t_max)).
 #[inline(always)]
-pub(super) fn blocks(r: &Prepared, rays: &Rays, tri: &[Vec3; 3], open: M8) -> M8 {
+pub(super) fn blocks(r: &Prepared, rays: &Rays, tri: &[Vec3; 3], open: Bools) -> Bools {
     let l = test(r, tri, rays.t_max, open);
     let mut blocked = l.hit;
     let mut redo = l.redo.bits();
@@ -155,7 +155,7 @@ pub(super) fn blocks(r: &Prepared, rays: &Rays, tri: &[Vec3; 3], open: M8) -> M8
 }
 
 #[inline(always)]
-pub(super) fn test(r: &Prepared, tri: &[Vec3; 3], t_max: F8, m: M8) -> Lanes {
+pub(super) fn test(r: &Prepared, tri: &[Vec3; 3], t_max: Floats, m: Bools) -> Lanes {
     let (a_x, a_y, az) = relative(r, tri[0]);
     let (b_x, b_y, bz) = relative(r, tri[1]);
     let (c_x, c_y, cz) = relative(r, tri[2]);
@@ -169,21 +169,21 @@ pub(super) fn test(r: &Prepared, tri: &[Vec3; 3], t_max: F8, m: M8) -> Lanes {
     let e0 = bx * cy - by * cx;
     let e1 = cx * ay - cy * ax;
     let e2 = ax * by - ay * bx;
-    let zero = F8::ZERO;
+    let zero = Floats::ZERO;
     let redo = (e0.eq(zero) | e1.eq(zero) | e2.eq(zero)) & m;
     let neg = e0.lt(zero) | e1.lt(zero) | e2.lt(zero);
     let pos = e0.gt(zero) | e1.gt(zero) | e2.gt(zero);
     let inside = m.and_not(neg & pos);
     if !inside.any() && !redo.any() {
-        return Lanes { hit: M8::NONE, redo, t: zero, b1: zero, b2: zero };
+        return Lanes { hit: Bools::NONE, redo, t: zero, b1: zero, b2: zero };
     }
     let det = e0 + e1 + e2;
     let (az, bz, cz) = (az * sz, bz * sz, cz * sz);
     let t_scaled = e0 * az + e1 * bz + e2 * cz;
     let t_det = t_max * det;
     let in_range = (det.lt(zero) & t_scaled.lt(zero) & t_scaled.ge(t_det)) | (det.gt(zero) & t_scaled.gt(zero) & t_scaled.le(t_det));
-    let finite = det.abs().lt(F8::splat(f32::INFINITY));
-    let inv_det = F8::ONE / det;
+    let finite = det.abs().lt(Floats::splat(f32::INFINITY));
+    let inv_det = Floats::ONE / det;
     let t = t_scaled * inv_det;
     let max_zt = az.abs().max(bz.abs()).max(cz.abs());
     let delta_z = max_zt * gamma(3);

@@ -1,4 +1,4 @@
-//! The lane path loop: eight paths at a time, each step of the scalar `path` estimator
+//! The lane path loop: LANES (16) paths at a time, each step of the scalar `path` estimator
 //! (render/path.rs) done for all live lanes at once under masks,
 //!   L = Σ_k T_k · [ Le(x_k) · w_bsdf  +  f·Le·V / (pmf·p_ω) · w_light ],
 //!   T_{k+1} = T_k · ρ (cosine sampling: f cos θ / p = ρ),   T /= q past rr_depth,
@@ -15,7 +15,7 @@
 //! images differ only by floating-point rounding where the lane form reorders a formula).
 //!
 //! Dispatch per vertex: the lanes whose hit has the lane form (scene.rs `vector_shape`:
-//! constant diffuse under constant area lights) run the formulas above on `F8` lanes; every
+//! constant diffuse under constant area lights) run the formulas above on `Floats` lanes; every
 //! other live lane — another material, a texture, another light, a miss — runs the scalar
 //! kernel's own vertex (render/path.rs `PathState::vertex`) on that lane's state and
 //! numbers, its generator handed over and back (so the same source, the same numbers).
@@ -23,29 +23,30 @@
 //!
 //! Path regeneration: a lane whose path ends is refilled at the next step with the next
 //! camera sample of its tile, in the scalar order (sample index, then pixel), so lanes stay
-//! busy until the tile's last samples; occupancy = live lanes / (8 · steps) is counted.
+//! busy until the tile's last samples; occupancy = live lanes / (LANES · steps) is counted.
 //! The shading frame, the emission with its MIS weight, the light sample's geometry and
-//! weights, the BSDF sample, the spawned rays and Russian roulette run on `F8` lanes; the
+//! weights, the BSDF sample, the spawned rays and Russian roulette run on `Floats` lanes; the
 //! ray queries (rays.rs), the gathers of per-shape / per-light data, the film position of
 //! a new path and the film's f64 splat of a finished one (film.rs) run lane by lane; the
-//! new paths' camera rays run on lanes where the camera is a pinhole (camera.rs, `aim`),
+//! new paths' camera rays run on lanes where the camera is a pinhole (render/camera.rs `pinhole_ray`,
+//! written once over the lane type; `aim`),
 //! else lane by lane.
 
 use std::f32::consts::FRAC_1_PI;
 
 use glam::Vec3;
 
-use super::camera::pinhole_rays;
 use super::film::{finish_pilot, finish_sample};
 use super::rays::{closest_hits, closest_hits_general, occluded, Found, Rays};
 use super::sampler::LaneSampler;
 use super::scene::{LaneScene, RayQueries};
-use super::simd::{F8, I8, LANES, M8, V3};
+use super::simd::{Bools, Floats, Ints, LANES, V3};
 use super::surface::Hits;
 use super::traverse;
 use super::Occupancy;
 use crate::geometry::accel::SoleMesh;
 use crate::geometry::hit::SHADOW_EPSILON;
+use crate::render::camera::pinhole_ray;
 use crate::render::companion::Companion;
 use crate::render::film::Tile;
 use crate::render::light::Emission;
@@ -70,17 +71,17 @@ pub struct TileRun<'a> {
     pub companions: &'a [Companion],
 }
 
-/// The state of eight paths, by column.
+/// The state of a packet's paths, by column.
 struct Paths<S: LaneSampler> {
-    live: M8,
+    live: Bools,
     /// Tile pixel index, film position (window pixels) and filter weight of each lane's sample.
     tile_pixel: [u32; LANES],
     /// Each lane's sample index, and whether it goes to its pixel's pilot (adaptive).
     sample: [u32; LANES],
-    pilot: M8,
+    pilot: Bools,
     position: [[f32; 2]; LANES],
     /// Each lane's film position (pixels of the full film), until `aim` makes its ray.
-    film: [F8; 2],
+    film: [Floats; 2],
     weight: [f32; LANES],
     /// The sensor's weight on each lane's sample (1 but for sensors that draw their rays).
     sensor_weight: [f32; LANES],
@@ -88,17 +89,17 @@ struct Paths<S: LaneSampler> {
     ray: Rays,
     throughput: V3,
     radiance: V3,
-    eta: F8,
-    depth: I8,
+    eta: Floats,
+    depth: Ints,
     prev_p: V3,
-    prev_pdf: F8,
-    prev_delta: M8,
+    prev_pdf: Floats,
+    prev_delta: Bools,
 }
 
 /// The closest hits of the rays of `m`, by the scene's ray queries (scene.rs
 /// `RayQueries`).
 #[inline(always)]
-fn trace(run: &TileRun, rays: &Rays, m: M8) -> (Hits, Found) {
+fn trace(run: &TileRun, rays: &Rays, m: Bools) -> (Hits, Found) {
     match &run.mesh {
         Some(mesh) => (traverse::closest_hits(&run.world.accel, mesh, rays, m), Found::Nothing),
         None if run.scene.rays == RayQueries::General => closest_hits_general(&run.world.accel, rays, m),
@@ -108,7 +109,7 @@ fn trace(run: &TileRun, rays: &Rays, m: M8) -> (Hits, Found) {
 
 /// Which rays of `m` are blocked (as `trace`).
 #[inline(always)]
-fn blocked(run: &TileRun, rays: &Rays, m: M8) -> M8 {
+fn blocked(run: &TileRun, rays: &Rays, m: Bools) -> Bools {
     match &run.mesh {
         Some(mesh) => traverse::occluded(mesh, rays, m),
         None => occluded(&run.world.accel, rays, m),
@@ -117,21 +118,21 @@ fn blocked(run: &TileRun, rays: &Rays, m: M8) -> M8 {
 
 /// A step runs the lane form only for at least this many lanes; fewer go to the scalar
 /// vertex with the others (the same numbers either way): the lane form costs about the
-/// same for one live lane as for eight (measured on the `crop` validation scene, an area
-/// light and an environment over diffuse and rough surfaces: 0.85× the scalar kernel
-/// with no minimum, 0.98× with 3; benches/RESULTS-lanes-spike.md).
+/// same for one live lane as for all of them (measured on the `crop` validation scene, an
+/// area light and an environment over diffuse and rough surfaces, at 8 lanes: 0.85× the
+/// scalar kernel with no minimum, 0.98× with 3; benches/RESULTS-lanes-spike.md).
 const MIN_LANE_FORM: u32 = 3;
 
 /// The next f32 above / below each lane (`geometry::ray::next_float_up` / `_down`).
 #[inline(always)]
-fn next_float(v: F8, up: bool) -> F8 {
-    let zero = v.eq(F8::ZERO);
-    let v0 = F8::select(zero, F8::splat(if up { 0.0 } else { -0.0 }), v);
+fn next_float(v: Floats, up: bool) -> Floats {
+    let zero = v.eq(Floats::ZERO);
+    let v0 = Floats::select(zero, Floats::splat(if up { 0.0 } else { -0.0 }), v);
     let bits = v0.to_bits();
-    let grow = if up { v0.ge(F8::ZERO) } else { !v0.gt(F8::ZERO) };
-    let stepped = F8::from_bits(I8::select(grow, bits + I8::splat(1), bits + I8::splat(-1)));
-    let keep = v.ne(v) | v.eq(F8::splat(if up { f32::INFINITY } else { f32::NEG_INFINITY }));
-    F8::select(keep, v, stepped)
+    let grow = if up { v0.ge(Floats::ZERO) } else { !v0.gt(Floats::ZERO) };
+    let stepped = Floats::from_bits(Ints::select(grow, bits + Ints::splat(1), bits + Ints::splat(-1)));
+    let keep = v.ne(v) | v.eq(Floats::splat(if up { f32::INFINITY } else { f32::NEG_INFINITY }));
+    Floats::select(keep, v, stepped)
 }
 
 /// `geometry::ray::offset_ray_origin` on lanes: p moved along ±n by |n|·p_error to w's
@@ -139,16 +140,16 @@ fn next_float(v: F8, up: bool) -> F8 {
 #[inline(always)]
 fn offset_origin(p: V3, p_error: V3, n: V3, w: V3) -> V3 {
     let d = n.abs().dot(p_error);
-    let flip = w.dot(n).lt(F8::ZERO);
-    let offset = n.scale(F8::select(flip, -d, d));
+    let flip = w.dot(n).lt(Floats::ZERO);
+    let offset = n.scale(Floats::select(flip, -d, d));
     let po = p + offset;
     V3 { x: round_away(po.x, offset.x), y: round_away(po.y, offset.y), z: round_away(po.z, offset.z) }
 }
 
 /// One coordinate of an offset origin rounded one ulp further in the offset's direction.
 #[inline(always)]
-fn round_away(po: F8, offset: F8) -> F8 {
-    F8::select(offset.gt(F8::ZERO), next_float(po, true), F8::select(offset.lt(F8::ZERO), next_float(po, false), po))
+fn round_away(po: Floats, offset: Floats) -> Floats {
+    Floats::select(offset.gt(Floats::ZERO), next_float(po, true), Floats::select(offset.lt(Floats::ZERO), next_float(po, false), po))
 }
 
 /// The shading frame (s, t, n) of `normalmap::shading_frame`: s from ∂p/∂u made
@@ -156,11 +157,11 @@ fn round_away(po: F8, offset: F8) -> F8 {
 #[inline(always)]
 fn shading_frame(n: V3, dp_du: V3) -> [V3; 3] {
     let s = (dp_du - n.scale(n.dot(dp_du))).normalize_or_zero();
-    let degenerate = s.x.eq(F8::ZERO) & s.y.eq(F8::ZERO) & s.z.eq(F8::ZERO);
+    let degenerate = s.x.eq(Floats::ZERO) & s.y.eq(Floats::ZERO) & s.z.eq(Floats::ZERO);
     let sign = n.z.sign_of();
-    let a = -(F8::ONE / (sign + n.z));
+    let a = -(Floats::ONE / (sign + n.z));
     let b = n.x * n.y * a;
-    let basis = V3 { x: F8::ONE + sign * n.x * n.x * a, y: sign * b, z: -(sign * n.x) };
+    let basis = V3 { x: Floats::ONE + sign * n.x * n.x * a, y: sign * b, z: -(sign * n.x) };
     let s = V3::select(degenerate, basis, s);
     [s, n.cross(s), n]
 }
@@ -178,23 +179,23 @@ fn to_world(frame: &[V3; 3], v: V3) -> V3 {
 impl<S: LaneSampler> Paths<S> {
     fn new() -> Paths<S> {
         Paths {
-            live: M8::NONE,
+            live: Bools::NONE,
             tile_pixel: [0; LANES],
             sample: [0; LANES],
-            pilot: M8::NONE,
+            pilot: Bools::NONE,
             position: [[0.0; 2]; LANES],
-            film: [F8::ZERO; 2],
+            film: [Floats::ZERO; 2],
             weight: [0.0; LANES],
             sensor_weight: [1.0; LANES],
             rng: S::new(),
-            ray: Rays { o: V3::ZERO, d: V3::splat(Vec3::Z), t_max: F8::ZERO },
+            ray: Rays { o: V3::ZERO, d: V3::splat(Vec3::Z), t_max: Floats::ZERO },
             throughput: V3::ZERO,
             radiance: V3::ZERO,
-            eta: F8::ONE,
-            depth: I8::splat(0),
+            eta: Floats::ONE,
+            depth: Ints::splat(0),
             prev_p: V3::ZERO,
-            prev_pdf: F8::ONE,
-            prev_delta: M8::ALL,
+            prev_pdf: Floats::ONE,
+            prev_delta: Bools::ALL,
         }
     }
 
@@ -253,21 +254,22 @@ impl<S: LaneSampler> Paths<S> {
     /// The camera rays of the lanes of `m`, just started, through their film positions,
     /// where the camera is a pinhole (camera.rs; else `start` made them).
     #[inline(always)]
-    fn aim(&mut self, run: &TileRun, m: M8) {
+    fn aim(&mut self, run: &TileRun, m: Bools) {
         let Some(pinhole) = &run.scene.pinhole else { return };
         if !m.any() {
             return;
         }
-        let rays = pinhole_rays(pinhole, self.film[0], self.film[1]);
-        self.ray.o = V3::select(m, rays.o, self.ray.o);
-        self.ray.d = V3::select(m, rays.d, self.ray.d);
-        self.ray.t_max = F8::select(m, rays.t_max, self.ray.t_max);
-        self.prev_p = V3::select(m, rays.o, self.prev_p);
+        let (o, d, t_max) = pinhole_ray(pinhole, self.film[0], self.film[1]);
+        let o = V3::from(o);
+        self.ray.o = V3::select(m, o, self.ray.o);
+        self.ray.d = V3::select(m, V3::from(d), self.ray.d);
+        self.ray.t_max = Floats::select(m, t_max, self.ray.t_max);
+        self.prev_p = V3::select(m, o, self.prev_p);
     }
 
     /// One vertex of every live path; returns the lanes whose path ended.
     #[inline(always)]
-    fn step(&mut self, run: &TileRun) -> M8 {
+    fn step(&mut self, run: &TileRun) -> Bools {
         let (world, scene) = (run.world, run.scene);
         let live = self.live;
         let (mut hits, mut found) = trace(run, &self.ray, live);
@@ -275,8 +277,8 @@ impl<S: LaneSampler> Paths<S> {
             // camera rays pass through the area emitters they meet (path.rs, Mitsuba's
             // skip_area_emitters): those lanes go on from behind the emitter
             for _ in 0..1024 {
-                let mut skip = M8::NONE;
-                let mut bits = (hits.hit & self.depth.lt(I8::splat(1))).bits();
+                let mut skip = Bools::NONE;
+                let mut bits = (hits.hit & self.depth.lt(Ints::splat(1))).bits();
                 while bits != 0 {
                     let i = bits.trailing_zeros() as usize;
                     bits &= bits - 1;
@@ -292,7 +294,7 @@ impl<S: LaneSampler> Paths<S> {
         }
 
         // the lanes whose surface has no lane form (and misses) take the scalar vertex
-        let mut at = M8::NONE;
+        let mut at = Bools::NONE;
         let mut bits = hits.hit.bits();
         while bits != 0 {
             let i = bits.trailing_zeros() as usize;
@@ -301,7 +303,7 @@ impl<S: LaneSampler> Paths<S> {
         }
         // (the packet walk keeps no scalar hits: its lanes all stay on the lane form)
         if at.count() < MIN_LANE_FORM && !matches!(found, Found::Nothing) {
-            at = M8::NONE;
+            at = Bools::NONE;
         }
         // a miss where no environment shines ends its path with nothing added: no scalar
         // vertex needed for it
@@ -315,10 +317,10 @@ impl<S: LaneSampler> Paths<S> {
         // per lane: the shape's material, light and normal orientation; where ρ is a
         // texture or the light met has no lane tables, the scalar surface (`Found::hit`)
         let (mut reflectance, mut back) = (V3::ZERO, V3::ZERO);
-        let (mut twosided, mut flip, mut needs_surface) = (M8::NONE, M8::NONE, M8::NONE);
-        let mut light = I8::splat(-1);
+        let (mut twosided, mut flip, mut needs_surface) = (Bools::NONE, Bools::NONE, Bools::NONE);
+        let mut light = Ints::splat(-1);
         let mut emitted = V3::ZERO;
-        let mut hit_pdf_scale = F8::ZERO; // pmf · 1/A of the light met
+        let mut hit_pdf_scale = Floats::ZERO; // pmf · 1/A of the light met
         let mut bits = at.bits();
         while bits != 0 {
             let i = bits.trailing_zeros() as usize;
@@ -354,23 +356,23 @@ impl<S: LaneSampler> Paths<S> {
         let mut wi = to_local(&frame, -dn);
         // twosided, seen from behind: the back material in the front frame mirrored (n, and
         // so wi.z and wo.z, negated), as `World::intersect` does
-        let mirrored = twosided & wi.z.lt(F8::ZERO);
+        let mirrored = twosided & wi.z.lt(Floats::ZERO);
         frame[2] = V3::select(mirrored, -frame[2], frame[2]);
-        wi.z = F8::select(mirrored, -wi.z, wi.z);
+        wi.z = Floats::select(mirrored, -wi.z, wi.z);
         let mut reflectance = V3::select(mirrored, back, reflectance);
 
         // emission met, MIS-weighted with the light sample's density of this direction
-        let camera_vertex = self.depth.lt(I8::splat(1));
-        let visible = if scene.params.hide_emitters { !camera_vertex } else { M8::ALL };
-        let is_light = at & !light.lt(I8::splat(0)) & visible;
+        let camera_vertex = self.depth.lt(Ints::splat(1));
+        let visible = if scene.params.hide_emitters { !camera_vertex } else { Bools::ALL };
+        let is_light = at & !light.lt(Ints::splat(0)) & visible;
         let cos = n_shading.dot(to_world(&frame, wi));
-        let mut emits = is_light & cos.gt(F8::ZERO);
+        let mut emits = is_light & cos.gt(Floats::ZERO);
         let w = p - self.prev_p;
         let d2 = w.length_squared();
         let nw = n_geo.dot(w).abs();
         let pdf_area = hit_pdf_scale * d2 * d2.sqrt() / nw;
-        let pdf_ok = d2.gt(F8::ZERO) & nw.gt(F8::ZERO) & pdf_area.is_finite();
-        let mut em_pdf = F8::select(self.prev_delta | !pdf_ok, F8::ZERO, pdf_area);
+        let pdf_ok = d2.gt(Floats::ZERO) & nw.gt(Floats::ZERO) & pdf_area.is_finite();
+        let mut em_pdf = Floats::select(self.prev_delta | !pdf_ok, Floats::ZERO, pdf_area);
         // the scalar surface where the lanes lack a table: ρ by its texture, the emission
         // of a light without lane tables by its own `emitted` and `pdf`
         let mut bits = needs_surface.bits();
@@ -394,7 +396,7 @@ impl<S: LaneSampler> Paths<S> {
         self.radiance = V3::select(emits, self.radiance + contribution, self.radiance);
 
         // the depth limit
-        let cut = if scene.params.max_depth >= 0 { (self.depth + I8::splat(1)).ge(I8::splat(scene.params.max_depth)) } else { M8::NONE };
+        let cut = if scene.params.max_depth >= 0 { (self.depth + Ints::splat(1)).ge(Ints::splat(scene.params.max_depth)) } else { Bools::NONE };
         let alive = at.and_not(cut);
         if !alive.any() {
             self.live = go_scalar;
@@ -407,9 +409,9 @@ impl<S: LaneSampler> Paths<S> {
         let (ux, uy) = self.rng.next_2d(alive);
         let u_choice = self.rng.next_1d(alive);
         let (mut p0, mut e1, mut e2, mut n_l, mut le) = (V3::ZERO, V3::ZERO, V3::ZERO, V3::ZERO, V3::ZERO);
-        let (mut inv_area, mut pmf, mut light_flip, mut chosen) = (F8::ZERO, F8::ZERO, M8::NONE, M8::NONE);
-        let (mut sampled, mut infinite, mut delta) = (M8::NONE, M8::NONE, M8::NONE);
-        let (mut s_wi, mut s_p, mut s_pdf) = (V3::ZERO, V3::ZERO, F8::ZERO);
+        let (mut inv_area, mut pmf, mut light_flip, mut chosen) = (Floats::ZERO, Floats::ZERO, Bools::NONE, Bools::NONE);
+        let (mut sampled, mut infinite, mut delta) = (Bools::NONE, Bools::NONE, Bools::NONE);
+        let (mut s_wi, mut s_p, mut s_pdf) = (V3::ZERO, V3::ZERO, Floats::ZERO);
         let mut bits = alive.bits();
         while bits != 0 {
             let i = bits.trailing_zeros() as usize;
@@ -437,24 +439,24 @@ impl<S: LaneSampler> Paths<S> {
             }
         }
         let below = ux.lt(uy);
-        let b0 = F8::select(below, ux * 0.5, ux - uy * 0.5);
-        let b1 = F8::select(below, uy - ux * 0.5, uy * 0.5);
-        let b2 = F8::ONE - b0 - b1;
+        let b0 = Floats::select(below, ux * 0.5, ux - uy * 0.5);
+        let b1 = Floats::select(below, uy - ux * 0.5, uy * 0.5);
+        let b2 = Floats::ONE - b0 - b1;
         let y = p0 + e1.scale(b1) + e2.scale(b2);
         let w = y - p;
         let d2 = w.length_squared();
         let dist = d2.sqrt();
         let nw = n_l.dot(w);
-        let pdf = F8::select(sampled, s_pdf, inv_area * d2 * dist / nw.abs());
-        let wi_light = V3::select(sampled, s_wi, w.scale(F8::ONE / dist));
+        let pdf = Floats::select(sampled, s_pdf, inv_area * d2 * dist / nw.abs());
+        let wi_light = V3::select(sampled, s_wi, w.scale(Floats::ONE / dist));
         let cos_light = nw / dist;
         // front side: the normal faces away from x (cos < 0), or towards it under flip
-        let front = sampled | ((cos_light.lt(F8::ZERO) ^ light_flip) & chosen);
+        let front = sampled | ((cos_light.lt(Floats::ZERO) ^ light_flip) & chosen);
         let wo = to_local(&frame, wi_light);
         let p_bsdf = wo.z * FRAC_1_PI;
         let f = reflectance.scale(p_bsdf);
-        let mut ok = alive & front & pdf.gt(F8::ZERO) & pdf.is_finite() & le.any_nonzero();
-        ok = ok & wi.z.gt(F8::ZERO) & wo.z.gt(F8::ZERO) & f.any_nonzero();
+        let mut ok = alive & front & pdf.gt(Floats::ZERO) & pdf.is_finite() & le.any_nonzero();
+        ok = ok & wi.z.gt(Floats::ZERO) & wo.z.gt(Floats::ZERO) & f.any_nonzero();
         // to the point on the light (t < 1 − ε), or along the direction to an infinite one
         let target = V3::select(sampled, s_p, y);
         let towards = V3::select(infinite, wi_light, target - p);
@@ -462,12 +464,12 @@ impl<S: LaneSampler> Paths<S> {
         let shadow = Rays {
             o: origin,
             d: V3::select(infinite, wi_light, target - origin),
-            t_max: F8::select(infinite, F8::splat(f32::INFINITY), F8::splat(1.0 - SHADOW_EPSILON)),
+            t_max: Floats::select(infinite, Floats::splat(f32::INFINITY), Floats::splat(1.0 - SHADOW_EPSILON)),
         };
         let blocked = blocked(run, &shadow, ok);
         ok = ok.and_not(blocked);
         let p_light = pdf * pmf;
-        let weight = F8::select(delta, F8::ONE, power_heuristic(p_light, p_bsdf));
+        let weight = Floats::select(delta, Floats::ONE, power_heuristic(p_light, p_bsdf));
         let contribution = self.throughput.mul_each(f.mul_each(le).scale(weight / p_light));
         self.radiance = V3::select(ok, self.radiance + contribution, self.radiance);
 
@@ -477,23 +479,23 @@ impl<S: LaneSampler> Paths<S> {
         let [x, y, z] = cosine_hemisphere_of(ux, uy);
         let wo = V3 { x, y, z };
         let pdf = wo.z * FRAC_1_PI;
-        let mut go = alive & wi.z.gt(F8::ZERO) & pdf.gt(F8::ZERO);
+        let mut go = alive & wi.z.gt(Floats::ZERO) & pdf.gt(Floats::ZERO);
         self.throughput = V3::select(go, self.throughput.mul_each(reflectance), self.throughput);
         let direction = to_world(&frame, wo);
         self.prev_p = V3::select(go, p, self.prev_p);
-        self.prev_pdf = F8::select(go, pdf, self.prev_pdf);
+        self.prev_pdf = Floats::select(go, pdf, self.prev_pdf);
         self.prev_delta = self.prev_delta.and_not(go);
         self.ray.o = V3::select(go, offset_origin(p, hits.p_error, n_geo, direction), self.ray.o);
         self.ray.d = V3::select(go, direction, self.ray.d);
-        self.ray.t_max = F8::select(go, F8::splat(f32::INFINITY), self.ray.t_max);
-        self.depth = I8::select(go, self.depth + I8::splat(1), self.depth);
+        self.ray.t_max = Floats::select(go, Floats::splat(f32::INFINITY), self.ray.t_max);
+        self.depth = Ints::select(go, self.depth + Ints::splat(1), self.depth);
         let t_max = self.throughput.max_element();
-        go = go & t_max.gt(F8::ZERO);
-        let roulette = go & self.depth.ge(I8::splat(scene.params.rr_depth));
+        go = go & t_max.gt(Floats::ZERO);
+        let roulette = go & self.depth.ge(Ints::splat(scene.params.rr_depth));
         let u_rr = self.rng.next_1d(roulette);
-        let q = (t_max * self.eta * self.eta).min(F8::splat(0.95));
+        let q = (t_max * self.eta * self.eta).min(Floats::splat(0.95));
         go = go.and_not(roulette & u_rr.ge(q));
-        self.throughput = V3::select(roulette & go, self.throughput.scale(F8::ONE / q), self.throughput);
+        self.throughput = V3::select(roulette & go, self.throughput.scale(Floats::ONE / q), self.throughput);
         self.live = go | go_scalar;
         live.and_not(self.live)
     }
@@ -501,9 +503,9 @@ impl<S: LaneSampler> Paths<S> {
     /// The scalar kernel's vertex (render/path.rs `PathState::vertex`) for each lane of
     /// `m`, on its own lane's numbers; returns the lanes whose paths go on.
     #[inline(always)]
-    fn scalar_vertices(&mut self, run: &TileRun, m: M8, found: &Found) -> M8 {
+    fn scalar_vertices(&mut self, run: &TileRun, m: Bools, found: &Found) -> Bools {
         let world = run.world;
-        let mut go = M8::NONE;
+        let mut go = Bools::NONE;
         let mut bits = m.bits();
         while bits != 0 {
             let i = bits.trailing_zeros() as usize;

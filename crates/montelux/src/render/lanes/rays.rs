@@ -11,17 +11,17 @@
 //! Both keep each lane's hit in the scalar kernel's form too (`Found`), for the lanes whose
 //! surface the scalar vertex shades.
 
-use super::simd::{F8, LANES, M8, V3};
+use super::simd::{Bools, Floats, LANES, V3};
 use super::surface::{Corners, Hits};
 use crate::geometry::accel::TriangleHit;
 use crate::geometry::{Accel, Batch, Hit, Ray, Shape};
 
-/// Eight rays o + t·d, t ∈ (0, t_max).
+/// A packet's rays o + t·d, t ∈ (0, t_max).
 #[derive(Clone, Copy, Debug)]
 pub struct Rays {
     pub o: V3,
     pub d: V3,
-    pub t_max: F8,
+    pub t_max: Floats,
 }
 
 impl Rays {
@@ -39,7 +39,7 @@ struct Packed {
 
 impl Packed {
     #[inline(always)]
-    fn of(m: M8) -> Packed {
+    fn of(m: Bools) -> Packed {
         let mut p = Packed { lane: [0; LANES], count: 0 };
         let mut bits = m.bits();
         while bits != 0 {
@@ -72,7 +72,7 @@ impl Batch<Option<TriangleHit>> for Nearest<'_> {
 struct Blocked<'a> {
     rays: &'a Rays,
     packed: &'a Packed,
-    out: &'a mut M8,
+    out: &'a mut Bools,
 }
 
 impl Batch<()> for Blocked<'_> {
@@ -115,11 +115,11 @@ impl Found {
 /// surface there on lanes (surface.rs) from the triangle's corners. Triangle meshes only
 /// (scene.rs `RayQueries::Lane`; a hit on another shape is reported as a miss).
 #[inline(always)]
-pub fn closest_hits(accel: &Accel, rays: &Rays, m: M8) -> (Hits, Found) {
+pub fn closest_hits(accel: &Accel, rays: &Rays, m: Bools) -> (Hits, Found) {
     let packed = Packed::of(m);
     let mut nearest = Nearest { rays, packed: &packed, found: [None; LANES] };
     accel.triangle_hits_each(packed.count, &mut nearest);
-    let (mut corners, mut b1, mut b2) = (Corners::default(), F8::ZERO, F8::ZERO);
+    let (mut corners, mut b1, mut b2) = (Corners::default(), Floats::ZERO, Floats::ZERO);
     for (i, h) in nearest.found.iter().enumerate() {
         let Some(h) = h else { continue };
         set_corners(&mut corners, i, accel, h.shape, h.prim, &h.corners);
@@ -150,11 +150,11 @@ impl Batch<Hit> for Whole<'_> {
 /// (`Accel::intersect_each`; scene.rs `RayQueries::General`), its surface gathered into
 /// the packet's columns.
 #[inline(always)]
-pub fn closest_hits_general(accel: &Accel, rays: &Rays, m: M8) -> (Hits, Found) {
+pub fn closest_hits_general(accel: &Accel, rays: &Rays, m: Bools) -> (Hits, Found) {
     let packed = Packed::of(m);
     let mut whole = Whole { rays, packed: &packed, found: [None; LANES] };
     accel.intersect_each(packed.count, &mut whole);
-    let mut hits = Hits { hit: M8::NONE, p: V3::ZERO, p_error: V3::ZERO, n_geo: V3::ZERO, n_shading: V3::ZERO, dp_du: V3::ZERO, shape: [0; LANES] };
+    let mut hits = Hits { hit: Bools::NONE, p: V3::ZERO, p_error: V3::ZERO, n_geo: V3::ZERO, n_shading: V3::ZERO, dp_du: V3::ZERO, shape: [0; LANES] };
     for (i, h) in whole.found.iter().enumerate() {
         let Some(h) = h else { continue };
         hits.hit.set(i, true);
@@ -182,8 +182,8 @@ pub(super) fn set_corners(corners: &mut Corners, i: usize, accel: &Accel, shape:
 
 /// Which lanes of `m` are blocked.
 #[inline(always)]
-pub fn occluded(accel: &Accel, rays: &Rays, m: M8) -> M8 {
-    let mut out = M8::NONE;
+pub fn occluded(accel: &Accel, rays: &Rays, m: Bools) -> Bools {
+    let mut out = Bools::NONE;
     let packed = Packed::of(m);
     accel.occluded_each(packed.count, &mut Blocked { rays, packed: &packed, out: &mut out });
     out

@@ -1,4 +1,4 @@
-//! Eight PCG32 generators side by side (structure of arrays), lane i the generator of
+//! LANES (16) PCG32 generators side by side (structure of arrays), lane i the generator of
 //! the camera sample that lane runs, seeded exactly as the scalar sampler's
 //! (`mc::rng::Pcg32::for_sample`): key = hash(seed, pixel, sample), stream = mix64(key ⊕ c),
 //!   inc = 2·stream + 1,  s ← 0;  s ← a·s + inc;  s ← s + key;  s ← a·s + inc,
@@ -6,20 +6,20 @@
 //! draws the same numbers, in the same order, as the scalar renderer's path of the same
 //! sample (tested below); `next_masked` advances only the lanes that draw (Russian
 //! roulette draws at some depths only), which keeps each lane on its own sequence.
-//! The 64-bit multiply of eight lanes compiles to AVX2's 32×32→64 multiplies (three a lane).
+//! The 64-bit multiply of the lanes compiles to AVX2's 32×32→64 multiplies (three a lane).
 
-use super::simd::{F8, LANES, M8};
+use super::simd::{Bools, Floats, LANES};
 use crate::mc::rng::{hash_words, mix64, Pcg32};
 
 const MULTIPLIER: u64 = 6364136223846793005;
 
 #[derive(Clone, Copy, Debug, Default)]
-pub struct Pcg8 {
+pub struct PcgLanes {
     state: [u64; LANES],
     increment: [u64; LANES],
 }
 
-impl Pcg8 {
+impl PcgLanes {
     /// Lane `lane` becomes the generator of `Pcg32::for_sample(seed, pixel, sample)`.
     #[inline]
     pub fn seed_lane(&mut self, lane: usize, seed: u64, pixel: u64, sample: u64) {
@@ -53,7 +53,7 @@ impl Pcg8 {
     /// The next uniform of the lanes in `m` (the others keep their state; their value is
     /// meaningless).
     #[inline(always)]
-    pub fn next_masked(&mut self, m: M8) -> F8 {
+    pub fn next_masked(&mut self, m: Bools) -> Floats {
         let mut u = [0.0f32; LANES];
         for i in 0..LANES {
             let old = self.state[i];
@@ -61,7 +61,7 @@ impl Pcg8 {
             self.state[i] = if m.0[i] < 0 { new } else { old };
             u[i] = to_unit(old);
         }
-        F8(u)
+        Floats(u)
     }
 }
 
@@ -79,7 +79,7 @@ mod tests {
 
     #[test]
     fn render_lanes_rng_draws_the_scalar_samplers_numbers() {
-        let mut lanes = Pcg8::default();
+        let mut lanes = PcgLanes::default();
         let mut scalar: Vec<Pcg32> = Vec::new();
         for lane in 0..LANES {
             let (seed, pixel, sample) = (3 + lane as u64 % 2, 1000 * lane as u64 + 7, 13 * lane as u64);
@@ -87,8 +87,8 @@ mod tests {
             scalar.push(Pcg32::for_sample(seed, pixel, sample));
         }
         for round in 0..200 {
-            let m = M8(std::array::from_fn(|i| -(((round + i) % 3 != 0) as i32)));
-            let u = if round % 2 == 0 { lanes.next_masked(M8::ALL) } else { lanes.next_masked(m) };
+            let m = Bools(std::array::from_fn(|i| -(((round + i) % 3 != 0) as i32)));
+            let u = if round % 2 == 0 { lanes.next_masked(Bools::ALL) } else { lanes.next_masked(m) };
             for (lane, rng) in scalar.iter_mut().enumerate() {
                 if round % 2 == 0 || m.at(lane) {
                     assert_eq!(u.0[lane], rng.next_f32(), "round {round} lane {lane}");
@@ -100,6 +100,6 @@ mod tests {
         let mut handed = lanes.lane(3);
         assert_eq!(handed.next_f32(), scalar[3].next_f32());
         lanes.set_lane(3, handed);
-        assert_eq!(lanes.next_masked(M8::ALL).0[3], scalar[3].next_f32());
+        assert_eq!(lanes.next_masked(Bools::ALL).0[3], scalar[3].next_f32());
     }
 }

@@ -1,15 +1,15 @@
 //! The numbers a packet's lanes draw: each lane the sequence of the scalar sampler of the
 //! camera sample it runs (render/sampler.rs), requests of one or two dimensions in the
 //! scalar order, so lane and scalar kernels draw the same numbers for the same sample:
-//! * independent: eight PCG32 streams side by side (rng.rs), a 2-d request two draws;
-//! * sobol: eight Owen-scrambled Sobol samplers (render/sobol_sampler.rs), one a lane, a
+//! * independent: LANES PCG32 streams side by side (rng.rs), a 2-d request two draws;
+//! * sobol: LANES Owen-scrambled Sobol samplers (render/sobol_sampler.rs), one a lane, a
 //!   2-d request one point of the (0, 2)-sequence, as the scalar sampler's.
 //!
 //! A request is drawn by the lanes of a mask only, so each lane stays on its own sequence;
 //! `take` / `put` hand a lane's sampler to the scalar vertex and back.
 
-use super::rng::Pcg8;
-use super::simd::{F8, LANES, M8};
+use super::rng::PcgLanes;
+use super::simd::{Bools, Floats, LANES};
 use crate::render::sampler::Sampler;
 use crate::render::sobol_sampler::SobolSampler;
 
@@ -22,22 +22,22 @@ pub trait LaneSampler: Sized {
     /// A 2-d request of one lane.
     fn next_2d_lane(&mut self, lane: usize) -> [f32; 2];
     /// A 1-d request of the lanes of `m` (the others' values are meaningless).
-    fn next_1d(&mut self, m: M8) -> F8;
+    fn next_1d(&mut self, m: Bools) -> Floats;
     /// A 2-d request of the lanes of `m`.
-    fn next_2d(&mut self, m: M8) -> (F8, F8);
+    fn next_2d(&mut self, m: Bools) -> (Floats, Floats);
     /// Lane `lane`'s sampler, where it stands, for the scalar vertex.
     fn take(&mut self, lane: usize) -> Sampler;
     /// Lane `lane` goes on from `sampler` (what `take` gave, advanced).
     fn put(&mut self, lane: usize, sampler: Sampler);
 }
 
-impl LaneSampler for Pcg8 {
+impl LaneSampler for PcgLanes {
     fn new() -> Self {
-        Pcg8::default()
+        PcgLanes::default()
     }
     #[inline(always)]
     fn seed_lane(&mut self, lane: usize, seed: u64, pixel: u64, sample: u64, _interleaved: bool) {
-        Pcg8::seed_lane(self, lane, seed, pixel, sample);
+        PcgLanes::seed_lane(self, lane, seed, pixel, sample);
     }
     #[inline(always)]
     fn next_2d_lane(&mut self, lane: usize) -> [f32; 2] {
@@ -45,11 +45,11 @@ impl LaneSampler for Pcg8 {
         [x, self.next_lane(lane)]
     }
     #[inline(always)]
-    fn next_1d(&mut self, m: M8) -> F8 {
+    fn next_1d(&mut self, m: Bools) -> Floats {
         self.next_masked(m)
     }
     #[inline(always)]
-    fn next_2d(&mut self, m: M8) -> (F8, F8) {
+    fn next_2d(&mut self, m: Bools) -> (Floats, Floats) {
         let x = self.next_masked(m);
         (x, self.next_masked(m))
     }
@@ -65,14 +65,14 @@ impl LaneSampler for Pcg8 {
     }
 }
 
-/// Eight Sobol samplers, one a lane.
-pub struct Sobol8 {
+/// A Sobol sampler per lane.
+pub struct SobolLanes {
     lanes: [SobolSampler; LANES],
 }
 
-impl LaneSampler for Sobol8 {
+impl LaneSampler for SobolLanes {
     fn new() -> Self {
-        Sobol8 { lanes: std::array::from_fn(|_| SobolSampler::new(0, 0, 0)) }
+        SobolLanes { lanes: std::array::from_fn(|_| SobolSampler::new(0, 0, 0)) }
     }
     #[inline(always)]
     fn seed_lane(&mut self, lane: usize, seed: u64, pixel: u64, sample: u64, interleaved: bool) {
@@ -83,8 +83,8 @@ impl LaneSampler for Sobol8 {
         self.lanes[lane].next_2d()
     }
     #[inline(always)]
-    fn next_1d(&mut self, m: M8) -> F8 {
-        let mut u = F8::ZERO;
+    fn next_1d(&mut self, m: Bools) -> Floats {
+        let mut u = Floats::ZERO;
         let mut bits = m.bits();
         while bits != 0 {
             let i = bits.trailing_zeros() as usize;
@@ -94,8 +94,8 @@ impl LaneSampler for Sobol8 {
         u
     }
     #[inline(always)]
-    fn next_2d(&mut self, m: M8) -> (F8, F8) {
-        let (mut x, mut y) = (F8::ZERO, F8::ZERO);
+    fn next_2d(&mut self, m: Bools) -> (Floats, Floats) {
+        let (mut x, mut y) = (Floats::ZERO, Floats::ZERO);
         let mut bits = m.bits();
         while bits != 0 {
             let i = bits.trailing_zeros() as usize;

@@ -34,7 +34,7 @@ use crate::geometry::triangle::{is_degenerate, triangle_normal};
 use crate::geometry::Shape;
 use crate::mc::distribution::Discrete;
 use crate::mc::warp;
-use crate::render::camera::Pinhole;
+use crate::render::camera::Projection;
 use crate::scene::bsdf::diffuse::Diffuse;
 use crate::scene::texture::Color;
 use crate::scene::Material;
@@ -102,7 +102,7 @@ pub struct LaneScene {
     pub rays: RayQueries,
     /// The camera's constants where it is a pinhole (its rays then made on lanes,
     /// camera.rs), else None (lane by lane, `CameraModel::ray`).
-    pub(crate) pinhole: Option<Pinhole>,
+    pub(crate) pinhole: Option<Projection>,
 }
 
 /// How a packet's rays are traced: `Lane` (rays.rs: the one-ray BVH kernel for each lane,
@@ -223,7 +223,7 @@ impl LaneScene {
             lights_on_lanes,
             sampler,
             rays,
-            pinhole: world.camera.pinhole(),
+            pinhole: world.camera.pinhole().copied(),
         })
     }
 

@@ -1,13 +1,14 @@
-//! The lane types of the lane kernel: `F8` (eight f32), `I8` (eight i32), `M8` (eight lane
-//! masks, all bits set = true) and `V3` (a 3-vector of `F8`, one vector per lane, stored by
-//! component: structure of arrays). Every operation is the scalar one applied lane by lane,
+//! The lane types of the lane kernel: `Floats` (LANES f32), `Ints` (LANES i32), `Bools`
+//! (LANES lane masks, all bits set = true) and `V3` (a 3-vector of `Floats`, one vector per
+//! lane, stored by component: structure of arrays). Every operation is the scalar one
+//! applied lane by lane,
 //!   (a ⊙ b)ᵢ = aᵢ ⊙ bᵢ,   select(m, a, b)ᵢ = mᵢ ? aᵢ : bᵢ,
-//! written as a loop over a `[_; 8]` that LLVM turns into one vector instruction once the
-//! caller is compiled for AVX2 (`#[target_feature]`, see mod.rs): `vaddps`, `vcmpps`,
-//! `vblendvps`, `vsqrtps`, …; compiled without it (the portable path, aarch64) the same
-//! loops become two SSE2 / NEON halves or scalar code. Everything is `#[inline(always)]` so
-//! that it is compiled inside the caller's target features: a call across a function
-//! compiled without them would pass the lanes through memory.
+//! written as a loop over a `[_; LANES]` that LLVM turns into vector instructions for the
+//! caller's target features (`#[target_feature]`, see mod.rs): one zmm instruction under
+//! AVX-512, two ymm ones under AVX2 (`vaddps`, `vcmpps`, `vblendvps`, `vsqrtps`, …), four
+//! SSE2 / NEON ones on the portable path. Everything is `#[inline(always)]` so that it is
+//! compiled inside the caller's target features: a call across a function compiled
+//! without them would pass the lanes through memory.
 //!
 //! Comparisons follow IEEE: with a NaN operand every comparison but `ne` is false, so
 //! `!(x > 0)` style guards keep refusing NaN as the scalar code does.
@@ -15,21 +16,21 @@
 use glam::Vec3;
 use std::ops::{Add, BitAnd, BitOr, BitXor, Div, Mul, Neg, Not, Sub};
 
-/// Paths per packet (one AVX2 register of f32).
-pub const LANES: usize = 8;
+/// Paths per packet: one AVX-512 register of f32, two AVX2 ones (mod.rs).
+pub const LANES: usize = 16;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
-#[repr(C, align(32))]
-pub struct F8(pub [f32; LANES]);
+#[repr(C, align(64))]
+pub struct Floats(pub [f32; LANES]);
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[repr(C, align(32))]
-pub struct I8(pub [i32; LANES]);
+#[repr(C, align(64))]
+pub struct Ints(pub [i32; LANES]);
 
 /// Lane masks: −1 (all bits) for true, 0 for false.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[repr(C, align(32))]
-pub struct M8(pub [i32; LANES]);
+#[repr(C, align(64))]
+pub struct Bools(pub [i32; LANES]);
 
 macro_rules! lanewise {
     ($a:expr, $i:ident => $e:expr) => {{
@@ -42,78 +43,78 @@ macro_rules! lanewise {
     }};
 }
 
-impl F8 {
-    pub const ZERO: F8 = F8([0.0; LANES]);
-    pub const ONE: F8 = F8([1.0; LANES]);
+impl Floats {
+    pub const ZERO: Floats = Floats([0.0; LANES]);
+    pub const ONE: Floats = Floats([1.0; LANES]);
 
     #[inline(always)]
-    pub fn splat(x: f32) -> F8 {
-        F8([x; LANES])
+    pub fn splat(x: f32) -> Floats {
+        Floats([x; LANES])
     }
     #[inline(always)]
-    pub fn sqrt(self) -> F8 {
-        F8(lanewise!(self, i => self.0[i].sqrt()))
+    pub fn sqrt(self) -> Floats {
+        Floats(lanewise!(self, i => self.0[i].sqrt()))
     }
     #[inline(always)]
-    pub fn abs(self) -> F8 {
-        F8(lanewise!(self, i => self.0[i].abs()))
+    pub fn abs(self) -> Floats {
+        Floats(lanewise!(self, i => self.0[i].abs()))
     }
     /// aᵢ < bᵢ ? aᵢ : bᵢ (`vminps`: b where either is NaN).
     #[inline(always)]
-    pub fn min(self, b: F8) -> F8 {
-        F8(lanewise!(self, i => if self.0[i] < b.0[i] { self.0[i] } else { b.0[i] }))
+    pub fn min(self, b: Floats) -> Floats {
+        Floats(lanewise!(self, i => if self.0[i] < b.0[i] { self.0[i] } else { b.0[i] }))
     }
     /// aᵢ > bᵢ ? aᵢ : bᵢ (`vmaxps`).
     #[inline(always)]
-    pub fn max(self, b: F8) -> F8 {
-        F8(lanewise!(self, i => if self.0[i] > b.0[i] { self.0[i] } else { b.0[i] }))
+    pub fn max(self, b: Floats) -> Floats {
+        Floats(lanewise!(self, i => if self.0[i] > b.0[i] { self.0[i] } else { b.0[i] }))
     }
     #[inline(always)]
-    pub fn lt(self, b: F8) -> M8 {
-        M8(lanewise!(self, i => -((self.0[i] < b.0[i]) as i32)))
+    pub fn lt(self, b: Floats) -> Bools {
+        Bools(lanewise!(self, i => -((self.0[i] < b.0[i]) as i32)))
     }
     #[inline(always)]
-    pub fn le(self, b: F8) -> M8 {
-        M8(lanewise!(self, i => -((self.0[i] <= b.0[i]) as i32)))
+    pub fn le(self, b: Floats) -> Bools {
+        Bools(lanewise!(self, i => -((self.0[i] <= b.0[i]) as i32)))
     }
     #[inline(always)]
-    pub fn gt(self, b: F8) -> M8 {
-        M8(lanewise!(self, i => -((self.0[i] > b.0[i]) as i32)))
+    pub fn gt(self, b: Floats) -> Bools {
+        Bools(lanewise!(self, i => -((self.0[i] > b.0[i]) as i32)))
     }
     #[inline(always)]
-    pub fn ge(self, b: F8) -> M8 {
-        M8(lanewise!(self, i => -((self.0[i] >= b.0[i]) as i32)))
+    pub fn ge(self, b: Floats) -> Bools {
+        Bools(lanewise!(self, i => -((self.0[i] >= b.0[i]) as i32)))
     }
     #[inline(always)]
-    pub fn eq(self, b: F8) -> M8 {
-        M8(lanewise!(self, i => -((self.0[i] == b.0[i]) as i32)))
+    pub fn eq(self, b: Floats) -> Bools {
+        Bools(lanewise!(self, i => -((self.0[i] == b.0[i]) as i32)))
     }
     #[inline(always)]
-    pub fn ne(self, b: F8) -> M8 {
-        M8(lanewise!(self, i => -((self.0[i] != b.0[i]) as i32)))
+    pub fn ne(self, b: Floats) -> Bools {
+        Bools(lanewise!(self, i => -((self.0[i] != b.0[i]) as i32)))
     }
     /// Finite (not ±∞, not NaN).
     #[inline(always)]
-    pub fn is_finite(self) -> M8 {
-        self.abs().lt(F8::splat(f32::INFINITY))
+    pub fn is_finite(self) -> Bools {
+        self.abs().lt(Floats::splat(f32::INFINITY))
     }
     #[inline(always)]
-    pub fn to_bits(self) -> I8 {
-        I8(lanewise!(self, i => self.0[i].to_bits() as i32))
+    pub fn to_bits(self) -> Ints {
+        Ints(lanewise!(self, i => self.0[i].to_bits() as i32))
     }
     #[inline(always)]
-    pub fn from_bits(b: I8) -> F8 {
-        F8(lanewise!(b, i => f32::from_bits(b.0[i] as u32)))
+    pub fn from_bits(b: Ints) -> Floats {
+        Floats(lanewise!(b, i => f32::from_bits(b.0[i] as u32)))
     }
     /// mᵢ ? aᵢ : bᵢ.
     #[inline(always)]
-    pub fn select(m: M8, a: F8, b: F8) -> F8 {
-        F8(lanewise!(m, i => if m.0[i] < 0 { a.0[i] } else { b.0[i] }))
+    pub fn select(m: Bools, a: Floats, b: Floats) -> Floats {
+        Floats(lanewise!(m, i => if m.0[i] < 0 { a.0[i] } else { b.0[i] }))
     }
     /// The least lane of those in `m` (+∞ where `m` is empty).
     #[inline(always)]
-    pub fn min_over(self, m: M8) -> f32 {
-        let v = F8::select(m, self, F8::splat(f32::INFINITY));
+    pub fn min_over(self, m: Bools) -> f32 {
+        let v = Floats::select(m, self, Floats::splat(f32::INFINITY));
         let mut least = v.0[0];
         for i in 1..LANES {
             least = if v.0[i] < least { v.0[i] } else { least };
@@ -122,37 +123,37 @@ impl F8 {
     }
     /// 1.0 with the sign of each lane (±0 gives ±1), as `1.0f32.copysign(x)`.
     #[inline(always)]
-    pub fn sign_of(self) -> F8 {
-        F8(lanewise!(self, i => 1.0f32.copysign(self.0[i])))
+    pub fn sign_of(self) -> Floats {
+        Floats(lanewise!(self, i => 1.0f32.copysign(self.0[i])))
     }
 }
 
-impl I8 {
+impl Ints {
     #[inline(always)]
-    pub fn splat(x: i32) -> I8 {
-        I8([x; LANES])
+    pub fn splat(x: i32) -> Ints {
+        Ints([x; LANES])
     }
     #[inline(always)]
-    pub fn lt(self, b: I8) -> M8 {
-        M8(lanewise!(self, i => -((self.0[i] < b.0[i]) as i32)))
+    pub fn lt(self, b: Ints) -> Bools {
+        Bools(lanewise!(self, i => -((self.0[i] < b.0[i]) as i32)))
     }
     #[inline(always)]
-    pub fn ge(self, b: I8) -> M8 {
-        M8(lanewise!(self, i => -((self.0[i] >= b.0[i]) as i32)))
+    pub fn ge(self, b: Ints) -> Bools {
+        Bools(lanewise!(self, i => -((self.0[i] >= b.0[i]) as i32)))
     }
     #[inline(always)]
-    pub fn select(m: M8, a: I8, b: I8) -> I8 {
-        I8(lanewise!(m, i => if m.0[i] < 0 { a.0[i] } else { b.0[i] }))
+    pub fn select(m: Bools, a: Ints, b: Ints) -> Ints {
+        Ints(lanewise!(m, i => if m.0[i] < 0 { a.0[i] } else { b.0[i] }))
     }
 }
 
-impl M8 {
-    pub const NONE: M8 = M8([0; LANES]);
-    pub const ALL: M8 = M8([-1; LANES]);
+impl Bools {
+    pub const NONE: Bools = Bools([0; LANES]);
+    pub const ALL: Bools = Bools([-1; LANES]);
 
     #[inline(always)]
-    pub fn splat(b: bool) -> M8 {
-        M8([-(b as i32); LANES])
+    pub fn splat(b: bool) -> Bools {
+        Bools([-(b as i32); LANES])
     }
     /// Lane i is set.
     #[inline(always)]
@@ -180,8 +181,8 @@ impl M8 {
     }
     /// The mask with lane i set iff bit i of `bits` is.
     #[inline(always)]
-    pub fn from_bits(bits: u32) -> M8 {
-        M8(lanewise!(bits, i => -(((bits >> i) & 1) as i32)))
+    pub fn from_bits(bits: u32) -> Bools {
+        Bools(lanewise!(bits, i => -(((bits >> i) & 1) as i32)))
     }
     #[inline(always)]
     pub fn any(self) -> bool {
@@ -192,17 +193,21 @@ impl M8 {
         self.bits().count_ones()
     }
     #[inline(always)]
-    pub fn and_not(self, b: M8) -> M8 {
+    pub fn and_not(self, b: Bools) -> Bools {
         self & !b
     }
 }
 
-/// The sign bits of eight i32 lanes (`vmovmskps`).
+/// The sign bits of the i32 lanes (`vmovmskps`, eight at a time).
 #[cfg(target_arch = "x86_64")]
 #[inline(always)]
-unsafe fn avx_bits(m: &M8) -> u32 {
+unsafe fn avx_bits(m: &Bools) -> u32 {
     use std::arch::x86_64::{_mm256_castsi256_ps, _mm256_loadu_si256, _mm256_movemask_ps};
-    _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_loadu_si256(m.0.as_ptr().cast()))) as u32
+    let mut b = 0u32;
+    for (k, half) in m.0.chunks_exact(8).enumerate() {
+        b |= (_mm256_movemask_ps(_mm256_castsi256_ps(_mm256_loadu_si256(half.as_ptr().cast()))) as u32) << (8 * k);
+    }
+    b
 }
 
 macro_rules! binary {
@@ -216,73 +221,73 @@ macro_rules! binary {
         }
     };
 }
-binary!(F8, Add, add, +);
-binary!(F8, Sub, sub, -);
-binary!(F8, Mul, mul, *);
-binary!(F8, Div, div, /);
-binary!(M8, BitAnd, bitand, &);
-binary!(M8, BitOr, bitor, |);
-binary!(M8, BitXor, bitxor, ^);
+binary!(Floats, Add, add, +);
+binary!(Floats, Sub, sub, -);
+binary!(Floats, Mul, mul, *);
+binary!(Floats, Div, div, /);
+binary!(Bools, BitAnd, bitand, &);
+binary!(Bools, BitOr, bitor, |);
+binary!(Bools, BitXor, bitxor, ^);
 
-impl Add for I8 {
-    type Output = I8;
+impl Add for Ints {
+    type Output = Ints;
     /// Wrapping, lane by lane.
     #[inline(always)]
-    fn add(self, b: I8) -> I8 {
-        I8(lanewise!(self, i => self.0[i].wrapping_add(b.0[i])))
+    fn add(self, b: Ints) -> Ints {
+        Ints(lanewise!(self, i => self.0[i].wrapping_add(b.0[i])))
     }
 }
 
-impl Mul<f32> for F8 {
-    type Output = F8;
+impl Mul<f32> for Floats {
+    type Output = Floats;
     #[inline(always)]
-    fn mul(self, b: f32) -> F8 {
-        self * F8::splat(b)
+    fn mul(self, b: f32) -> Floats {
+        self * Floats::splat(b)
     }
 }
-impl Add<f32> for F8 {
-    type Output = F8;
+impl Add<f32> for Floats {
+    type Output = Floats;
     #[inline(always)]
-    fn add(self, b: f32) -> F8 {
-        self + F8::splat(b)
+    fn add(self, b: f32) -> Floats {
+        self + Floats::splat(b)
     }
 }
-impl Sub<f32> for F8 {
-    type Output = F8;
+impl Sub<f32> for Floats {
+    type Output = Floats;
     #[inline(always)]
-    fn sub(self, b: f32) -> F8 {
-        self - F8::splat(b)
+    fn sub(self, b: f32) -> Floats {
+        self - Floats::splat(b)
     }
 }
-impl Neg for F8 {
-    type Output = F8;
+impl Neg for Floats {
+    type Output = Floats;
     #[inline(always)]
-    fn neg(self) -> F8 {
-        F8(lanewise!(self, i => -self.0[i]))
+    fn neg(self) -> Floats {
+        Floats(lanewise!(self, i => -self.0[i]))
     }
 }
-impl Not for M8 {
-    type Output = M8;
+impl Not for Bools {
+    type Output = Bools;
     #[inline(always)]
-    fn not(self) -> M8 {
-        M8(lanewise!(self, i => !self.0[i]))
+    fn not(self) -> Bools {
+        Bools(lanewise!(self, i => !self.0[i]))
     }
 }
 
-/// Eight 3-vectors by component.
+/// LANES 3-vectors by component.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct V3 {
-    pub x: F8,
-    pub y: F8,
-    pub z: F8,
+    pub x: Floats,
+    pub y: Floats,
+    pub z: Floats,
 }
 
 impl V3 {
-    pub const ZERO: V3 = V3 { x: F8::ZERO, y: F8::ZERO, z: F8::ZERO };
+    pub const ZERO: V3 = V3 { x: Floats::ZERO, y: Floats::ZERO, z: Floats::ZERO };
 
     #[inline(always)]
     pub fn splat(v: Vec3) -> V3 {
-        V3 { x: F8::splat(v.x), y: F8::splat(v.y), z: F8::splat(v.z) }
+        V3 { x: Floats::splat(v.x), y: Floats::splat(v.y), z: Floats::splat(v.z) }
     }
     #[inline(always)]
     pub fn lane(&self, i: usize) -> Vec3 {
@@ -293,7 +298,7 @@ impl V3 {
         (self.x.0[i], self.y.0[i], self.z.0[i]) = (v.x, v.y, v.z);
     }
     #[inline(always)]
-    pub fn dot(self, b: V3) -> F8 {
+    pub fn dot(self, b: V3) -> Floats {
         self.x * b.x + self.y * b.y + self.z * b.z
     }
     #[inline(always)]
@@ -301,11 +306,11 @@ impl V3 {
         V3 { x: self.y * b.z - self.z * b.y, y: self.z * b.x - self.x * b.z, z: self.x * b.y - self.y * b.x }
     }
     #[inline(always)]
-    pub fn length_squared(self) -> F8 {
+    pub fn length_squared(self) -> Floats {
         self.dot(self)
     }
     #[inline(always)]
-    pub fn scale(self, s: F8) -> V3 {
+    pub fn scale(self, s: Floats) -> V3 {
         V3 { x: self.x * s, y: self.y * s, z: self.z * s }
     }
     #[inline(always)]
@@ -318,29 +323,36 @@ impl V3 {
         V3 { x: self.x.abs(), y: self.y.abs(), z: self.z.abs() }
     }
     #[inline(always)]
-    pub fn max_element(self) -> F8 {
+    pub fn max_element(self) -> Floats {
         self.x.max(self.y).max(self.z)
     }
     /// v/|v| (glam's `normalize`: no guard).
     #[inline(always)]
     pub fn normalize(self) -> V3 {
-        self.scale(F8::ONE / self.length_squared().sqrt())
+        self.scale(Floats::ONE / self.length_squared().sqrt())
     }
     /// glam's `normalize_or_zero`: v/|v| where 1/|v| is finite and positive, else 0.
     #[inline(always)]
     pub fn normalize_or_zero(self) -> V3 {
-        let rcp = F8::ONE / self.length_squared().sqrt();
-        let ok = rcp.is_finite() & rcp.gt(F8::ZERO);
+        let rcp = Floats::ONE / self.length_squared().sqrt();
+        let ok = rcp.is_finite() & rcp.gt(Floats::ZERO);
         V3::select(ok, self.scale(rcp), V3::ZERO)
     }
     #[inline(always)]
-    pub fn select(m: M8, a: V3, b: V3) -> V3 {
-        V3 { x: F8::select(m, a.x, b.x), y: F8::select(m, a.y, b.y), z: F8::select(m, a.z, b.z) }
+    pub fn select(m: Bools, a: V3, b: V3) -> V3 {
+        V3 { x: Floats::select(m, a.x, b.x), y: Floats::select(m, a.y, b.y), z: Floats::select(m, a.z, b.z) }
     }
     /// Any component ≠ 0 (a colour that is not black).
     #[inline(always)]
-    pub fn any_nonzero(self) -> M8 {
-        self.x.ne(F8::ZERO) | self.y.ne(F8::ZERO) | self.z.ne(F8::ZERO)
+    pub fn any_nonzero(self) -> Bools {
+        self.x.ne(Floats::ZERO) | self.y.ne(Floats::ZERO) | self.z.ne(Floats::ZERO)
+    }
+}
+
+impl From<[Floats; 3]> for V3 {
+    #[inline(always)]
+    fn from([x, y, z]: [Floats; 3]) -> V3 {
+        V3 { x, y, z }
     }
 }
 
@@ -366,39 +378,39 @@ impl Neg for V3 {
     }
 }
 
-impl crate::mc::lane::Lane for F8 {
-    type Mask = M8;
+impl crate::mc::lane::Lane for Floats {
+    type Mask = Bools;
     #[inline(always)]
-    fn splat(v: f32) -> F8 {
-        F8::splat(v)
+    fn splat(v: f32) -> Floats {
+        Floats::splat(v)
     }
     #[inline(always)]
-    fn abs(self) -> F8 {
-        F8::abs(self)
+    fn abs(self) -> Floats {
+        Floats::abs(self)
     }
     #[inline(always)]
-    fn sqrt(self) -> F8 {
-        F8::sqrt(self)
+    fn sqrt(self) -> Floats {
+        Floats::sqrt(self)
     }
     #[inline(always)]
-    fn max(self, b: F8) -> F8 {
-        F8::max(self, b)
+    fn max(self, b: Floats) -> Floats {
+        Floats::max(self, b)
     }
     #[inline(always)]
-    fn gt(self, b: F8) -> M8 {
-        F8::gt(self, b)
+    fn gt(self, b: Floats) -> Bools {
+        Floats::gt(self, b)
     }
     #[inline(always)]
-    fn eq(self, b: F8) -> M8 {
-        F8::eq(self, b)
+    fn eq(self, b: Floats) -> Bools {
+        Floats::eq(self, b)
     }
     #[inline(always)]
-    fn is_finite(self) -> M8 {
-        F8::is_finite(self)
+    fn is_finite(self) -> Bools {
+        Floats::is_finite(self)
     }
     #[inline(always)]
-    fn select(m: M8, a: F8, b: F8) -> F8 {
-        F8::select(m, a, b)
+    fn select(m: Bools, a: Floats, b: Floats) -> Floats {
+        Floats::select(m, a, b)
     }
 }
 
@@ -406,7 +418,7 @@ impl crate::mc::lane::Lane for F8 {
 mod tests {
     use super::*;
 
-    /// Routines written once over `mc::lane::Lane` give, on eight lanes, each lane's f32
+    /// Routines written once over `mc::lane::Lane` give, on the lanes, each lane's f32
     /// result bit for bit (the cosine warp with its centre and diagonals, the MIS weights
     /// with zero, infinite and NaN densities).
     #[test]
@@ -415,11 +427,12 @@ mod tests {
         use crate::scene::bsdf::cosine::cosine_hemisphere_of;
         let mut rng = crate::mc::rng::Pcg32::new(4, 1);
         let special = [0.0, 0.5, 0.25, 0.75, 1.0 - f32::EPSILON, f32::INFINITY, f32::NAN, 1e-30];
+        let against = [0.5, 0.5, 0.75, 0.25, 0.0, 0.0, 1.0, 0.0];
         for round in 0..2000 {
             let (a, b) = if round == 0 {
-                (F8(special), F8([0.5, 0.5, 0.75, 0.25, 0.0, 0.0, 1.0, 0.0]))
+                (Floats(std::array::from_fn(|i| special[i % 8])), Floats(std::array::from_fn(|i| against[(i + i / 8) % 8])))
             } else {
-                (F8(std::array::from_fn(|_| rng.next_f32())), F8(std::array::from_fn(|_| rng.next_f32())))
+                (Floats(std::array::from_fn(|_| rng.next_f32())), Floats(std::array::from_fn(|_| rng.next_f32())))
             };
             let w = cosine_hemisphere_of(a, b);
             let (p, m) = (power_heuristic(a, b), mis_ratio(a, b));
@@ -436,18 +449,21 @@ mod tests {
 
     #[test]
     fn render_lanes_simd_ops_are_the_scalar_ops_lane_by_lane() {
-        let a = F8([1.0, -2.0, 0.0, -0.0, f32::NAN, f32::INFINITY, 3.5, 1e-30]);
-        let b = F8::splat(0.5);
+        let values = [1.0, -2.0, 0.0, -0.0, f32::NAN, f32::INFINITY, 3.5, 1e-30];
+        let a = Floats(std::array::from_fn(|i| values[i % 8]));
+        let b = Floats::splat(0.5);
         for i in 0..LANES {
             let (x, y) = (a.0[i], b.0[i]);
             assert_eq!((a + b).0[i].to_bits(), (x + y).to_bits());
             assert_eq!(a.gt(b).at(i), x > y);
             assert_eq!(a.le(b).at(i), x <= y);
-            assert_eq!(F8::select(a.lt(b), a, b).0[i].to_bits(), if x < y { x } else { y }.to_bits());
+            assert_eq!(Floats::select(a.lt(b), a, b).0[i].to_bits(), if x < y { x } else { y }.to_bits());
             assert_eq!(a.sign_of().0[i], 1.0f32.copysign(x));
         }
-        assert_eq!(a.is_finite().bits(), 0b1100_1111);
-        let v = V3 { x: a, y: b, z: F8::ONE };
+        let finite = (0..LANES).filter(|i| values[i % 8].is_finite()).fold(0u32, |b, i| b | 1 << i);
+        assert_eq!(a.is_finite().bits(), finite);
+        assert_eq!(Bools::from_bits(finite).bits(), finite);
+        let v = V3 { x: a, y: b, z: Floats::ONE };
         for i in 0..LANES {
             let s = v.lane(i);
             let n = v.normalize_or_zero().lane(i);

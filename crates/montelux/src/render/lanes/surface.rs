@@ -11,14 +11,14 @@
 
 use glam::{Vec2, Vec3};
 
-use super::simd::{F8, LANES, M8, V3};
+use super::simd::{Bools, Floats, LANES, V3};
 use crate::geometry::ray::gamma;
 use crate::geometry::triangle::triangle_normal;
 
 /// The closest hits of a packet, by column.
 #[derive(Clone, Copy, Debug)]
 pub struct Hits {
-    pub hit: M8,
+    pub hit: Bools,
     pub p: V3,
     pub p_error: V3,
     pub n_geo: V3,
@@ -32,16 +32,24 @@ pub struct Hits {
 pub struct Corners {
     p: [V3; 3],
     n: [V3; 3],
-    uv: [[F8; 2]; 3],
-    hit: M8,
-    has_normals: M8,
-    has_uvs: M8,
+    uv: [[Floats; 2]; 3],
+    hit: Bools,
+    has_normals: Bools,
+    has_uvs: Bools,
     shape: [u32; LANES],
 }
 
 impl Default for Corners {
     fn default() -> Corners {
-        Corners { p: [V3::ZERO; 3], n: [V3::ZERO; 3], uv: [[F8::ZERO; 2]; 3], hit: M8::NONE, has_normals: M8::NONE, has_uvs: M8::NONE, shape: [0; LANES] }
+        Corners {
+            p: [V3::ZERO; 3],
+            n: [V3::ZERO; 3],
+            uv: [[Floats::ZERO; 2]; 3],
+            hit: Bools::NONE,
+            has_normals: Bools::NONE,
+            has_uvs: Bools::NONE,
+            shape: [0; LANES],
+        }
     }
 }
 
@@ -70,17 +78,17 @@ impl Corners {
 
     /// The surfaces at (b₁, b₂) (the header's formulas).
     #[inline(always)]
-    pub fn surface(&self, b1: F8, b2: F8) -> Hits {
+    pub fn surface(&self, b1: Floats, b2: Floats) -> Hits {
         let [p0, p1, p2] = self.p;
         let [n0, n1, n2] = self.n;
         let [uv0, uv1, uv2] = self.uv;
-        let b0 = F8::ONE - b1 - b2;
+        let b0 = Floats::ONE - b1 - b2;
         let p = p0.scale(b0) + p1.scale(b1) + p2.scale(b2);
         let abs_sum = p0.scale(b0).abs() + p1.scale(b1).abs() + p2.scale(b2).abs();
         let (e1, e2) = (p1 - p0, p2 - p0);
         let n = e1.cross(e2);
         let l2 = n.length_squared();
-        let n_ok = l2.gt(F8::splat(1e-30)) & l2.is_finite();
+        let n_ok = l2.gt(Floats::splat(1e-30)) & l2.is_finite();
         let length = l2.sqrt();
         let mut n_geo = V3 { x: n.x / length, y: n.y / length, z: n.z / length };
         let mut bits = self.hit.and_not(n_ok).bits();
@@ -90,16 +98,16 @@ impl Corners {
             n_geo.set_lane(i, triangle_normal(p0.lane(i), p1.lane(i), p2.lane(i)));
         }
         let interpolated = n0.scale(b0) + n1.scale(b1) + n2.scale(b2);
-        let rcp = F8::ONE / interpolated.length_squared().sqrt();
-        let normalisable = self.has_normals & rcp.is_finite() & rcp.gt(F8::ZERO);
+        let rcp = Floats::ONE / interpolated.length_squared().sqrt();
+        let normalisable = self.has_normals & rcp.is_finite() & rcp.gt(Floats::ZERO);
         let n_shading = V3::select(normalisable, interpolated.scale(rcp), n_geo);
         let (du0, dv0, du1, dv1) = (uv1[0] - uv0[0], uv1[1] - uv0[1], uv2[0] - uv0[0], uv2[1] - uv0[1]);
         let det = du0 * dv1 - dv0 * du1;
-        let by_uv = (e1.scale(dv1) - e2.scale(dv0)).scale(F8::ONE / det);
+        let by_uv = (e1.scale(dv1) - e2.scale(dv0)).scale(Floats::ONE / det);
         let sign = n_geo.z.sign_of();
-        let a = -(F8::ONE / (sign + n_geo.z));
-        let basis = V3 { x: F8::ONE + sign * n_geo.x * n_geo.x * a, y: sign * (n_geo.x * n_geo.y * a), z: -(sign * n_geo.x) };
-        let dp_du = V3::select(self.has_uvs, V3::select(det.eq(F8::ZERO), basis, by_uv), e1);
-        Hits { hit: self.hit, p, p_error: abs_sum.scale(F8::splat(gamma(7))), n_geo, n_shading, dp_du, shape: self.shape }
+        let a = -(Floats::ONE / (sign + n_geo.z));
+        let basis = V3 { x: Floats::ONE + sign * n_geo.x * n_geo.x * a, y: sign * (n_geo.x * n_geo.y * a), z: -(sign * n_geo.x) };
+        let dp_du = V3::select(self.has_uvs, V3::select(det.eq(Floats::ZERO), basis, by_uv), e1);
+        Hits { hit: self.hit, p, p_error: abs_sum.scale(Floats::splat(gamma(7))), n_geo, n_shading, dp_du, shape: self.shape }
     }
 }

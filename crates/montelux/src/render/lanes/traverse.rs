@@ -1,4 +1,4 @@
-//! Packet traversal: the eight rays of a packet walk the scene's one triangle BVH
+//! Packet traversal: the rays of a packet walk the scene's one triangle BVH
 //! (`Accel::sole_mesh`, 8-wide, `geometry::bvh8`) together, one ray per lane, under masks.
 //!
 //! A node's children are tested one at a time against all the entry's rays: per child and
@@ -17,7 +17,7 @@
 //!
 //! Against one ray at a time (rays.rs) this shares every node load and the loop's
 //! bookkeeping among the packet's rays, and pays for a child or a triangle test of all
-//! eight lanes where only some need it: it wins where a packet's rays meet mostly the
+//! the lanes where only some need it: it wins where a packet's rays meet mostly the
 //! same nodes (small scenes), and loses on large meshes, where incoherent rays part early
 //! (benches/RESULTS-lanes-spike.md). scene.rs picks which.
 
@@ -25,7 +25,7 @@ use std::mem::MaybeUninit;
 
 use super::packet::{blocks, Closest, Prepared};
 use super::rays::{set_corners, Rays};
-use super::simd::{F8, LANES, M8};
+use super::simd::{Bools, Floats, LANES};
 use super::surface::{Corners, Hits};
 use crate::geometry::accel::SoleMesh;
 use crate::geometry::bvh8::{Node8, STACK};
@@ -41,20 +41,20 @@ struct Entry {
     /// 0: a node; > 0: a leaf of this many triangles from group `child`.
     count: u32,
     lanes: u32,
-    t_near: F8,
+    t_near: Floats,
 }
 
 /// Which lanes of `r` (those of `active`) meet child `s` of `node` before `t_max`, and t_near.
 #[inline(always)]
-fn meets(node: &Node8, s: usize, r: &Prepared, t_max: F8, active: M8) -> (M8, F8) {
+fn meets(node: &Node8, s: usize, r: &Prepared, t_max: Floats, active: Bools) -> (Bools, Floats) {
     let p = &node.planes;
-    let plane = |k: usize| F8::splat(p[k][s]);
-    let axis = |a: usize| (F8::select(r.neg[a], plane(2 * a + 1), plane(2 * a)), F8::select(r.neg[a], plane(2 * a), plane(2 * a + 1)));
+    let plane = |k: usize| Floats::splat(p[k][s]);
+    let axis = |a: usize| (Floats::select(r.neg[a], plane(2 * a + 1), plane(2 * a)), Floats::select(r.neg[a], plane(2 * a), plane(2 * a + 1)));
     let ((nx, fx), (ny, fy), (nz, fz)) = (axis(0), axis(1), axis(2));
     let tx = (nx - r.o.x) * r.inv.x;
     let ty = (ny - r.o.y) * r.inv.y;
     let tz = (nz - r.o.z) * r.inv.z;
-    let t_near = tz.max(ty.max(tx.max(F8::ZERO)));
+    let t_near = tz.max(ty.max(tx.max(Floats::ZERO)));
     let ux = (fx - r.o.x) * r.inv_far.x;
     let uy = (fy - r.o.y) * r.inv_far.y;
     let uz = (fz - r.o.z) * r.inv_far.z;
@@ -73,14 +73,14 @@ trait Visitor {
     /// Children nearest first (else in slot order).
     const NEAREST_FIRST: bool;
     /// Each lane's reach (its t_max so far).
-    fn reach(&self) -> F8;
+    fn reach(&self) -> Floats;
     /// Test the `count` triangles from group `first` against `lanes`; the lanes still going.
-    fn leaf(&mut self, first: usize, count: usize, lanes: M8) -> M8;
+    fn leaf(&mut self, first: usize, count: usize, lanes: Bools) -> Bools;
 }
 
 /// Walk `mesh` with the lanes of `m`, until no lane is going.
 #[inline(always)]
-fn walk<V: Visitor>(mesh: &SoleMesh, r: &Prepared, m: M8, v: &mut V) {
+fn walk<V: Visitor>(mesh: &SoleMesh, r: &Prepared, m: Bools, v: &mut V) {
     let nodes = &mesh.bvh.nodes;
     if nodes.is_empty() || !m.any() {
         return;
@@ -88,9 +88,9 @@ fn walk<V: Visitor>(mesh: &SoleMesh, r: &Prepared, m: M8, v: &mut V) {
     let mut going = m;
     let mut stack = [MaybeUninit::<Entry>::uninit(); STACK];
     let mut sp = 0usize;
-    let mut cur = Entry { child: 0, count: 0, lanes: m.bits(), t_near: F8::ZERO };
+    let mut cur = Entry { child: 0, count: 0, lanes: m.bits(), t_near: Floats::ZERO };
     loop {
-        let active = M8::from_bits(cur.lanes) & going;
+        let active = Bools::from_bits(cur.lanes) & going;
         if cur.count > 0 {
             going = going.and_not(active) | v.leaf(cur.child as usize, cur.count as usize, active);
             if !going.any() {
@@ -99,7 +99,7 @@ fn walk<V: Visitor>(mesh: &SoleMesh, r: &Prepared, m: M8, v: &mut V) {
         } else {
             let node = &nodes[cur.child as usize];
             let reach = v.reach();
-            let mut kids = [Entry { child: 0, count: 0, lanes: 0, t_near: F8::ZERO }; 8];
+            let mut kids = [Entry { child: 0, count: 0, lanes: 0, t_near: Floats::ZERO }; 8];
             let mut keys = [0f32; 8];
             let mut n = 0;
             for s in 0..8 {
@@ -145,7 +145,7 @@ fn walk<V: Visitor>(mesh: &SoleMesh, r: &Prepared, m: M8, v: &mut V) {
             sp -= 1;
             // SAFETY: entries below sp were all written above.
             let e = unsafe { stack[sp].assume_init() };
-            let lanes = (M8::from_bits(e.lanes) & going & e.t_near.le(v.reach())).bits();
+            let lanes = (Bools::from_bits(e.lanes) & going & e.t_near.le(v.reach())).bits();
             if lanes != 0 {
                 cur = Entry { lanes, ..e };
                 break;
@@ -164,11 +164,11 @@ struct Nearest<'a> {
 impl Visitor for Nearest<'_> {
     const NEAREST_FIRST: bool = true;
     #[inline(always)]
-    fn reach(&self) -> F8 {
+    fn reach(&self) -> Floats {
         self.closest.t_max
     }
     #[inline(always)]
-    fn leaf(&mut self, first: usize, count: usize, lanes: M8) -> M8 {
+    fn leaf(&mut self, first: usize, count: usize, lanes: Bools) -> Bools {
         for k in 0..count {
             let slot = first * GROUP + k;
             self.closest.triangle(self.r, self.rays, &self.mesh.triangle(slot), slot as i32, lanes);
@@ -181,17 +181,17 @@ struct AnyHit<'a> {
     mesh: &'a SoleMesh<'a>,
     r: &'a Prepared,
     rays: &'a Rays,
-    blocked: M8,
+    blocked: Bools,
 }
 
 impl Visitor for AnyHit<'_> {
     const NEAREST_FIRST: bool = false;
     #[inline(always)]
-    fn reach(&self) -> F8 {
+    fn reach(&self) -> Floats {
         self.rays.t_max
     }
     #[inline(always)]
-    fn leaf(&mut self, first: usize, count: usize, lanes: M8) -> M8 {
+    fn leaf(&mut self, first: usize, count: usize, lanes: Bools) -> Bools {
         let mut open = lanes;
         for k in 0..count {
             open = open.and_not(blocks(self.r, self.rays, &self.mesh.triangle(first * GROUP + k), open));
@@ -206,7 +206,7 @@ impl Visitor for AnyHit<'_> {
 
 /// The closest hit of every lane of `m` in `mesh`, and the surface there.
 #[inline(always)]
-pub fn closest_hits(accel: &Accel, mesh: &SoleMesh, rays: &Rays, m: M8) -> Hits {
+pub fn closest_hits(accel: &Accel, mesh: &SoleMesh, rays: &Rays, m: Bools) -> Hits {
     let r = Prepared::new(rays, m);
     let mut v = Nearest { mesh, r: &r, rays, closest: Closest::new(rays.t_max) };
     walk(mesh, &r, m & r.valid, &mut v);
@@ -222,9 +222,9 @@ pub fn closest_hits(accel: &Accel, mesh: &SoleMesh, rays: &Rays, m: M8) -> Hits 
 
 /// Which lanes of `m` are blocked in `mesh` (any hit with t ∈ (0, t_max)).
 #[inline(always)]
-pub fn occluded(mesh: &SoleMesh, rays: &Rays, m: M8) -> M8 {
+pub fn occluded(mesh: &SoleMesh, rays: &Rays, m: Bools) -> Bools {
     let r = Prepared::new(rays, m);
-    let mut v = AnyHit { mesh, r: &r, rays, blocked: M8::NONE };
+    let mut v = AnyHit { mesh, r: &r, rays, blocked: Bools::NONE };
     walk(mesh, &r, m & r.valid, &mut v);
     v.blocked
 }
@@ -259,7 +259,7 @@ mod tests {
 
     /// Packets of random rays through the scene, some with a finite t_max, some lanes off;
     /// and shared edges hit exactly (rays aimed at vertices and edge midpoints).
-    fn packets(accel: &Accel, count: usize, seed: u64) -> Vec<(Rays, M8)> {
+    fn packets(accel: &Accel, count: usize, seed: u64) -> Vec<(Rays, Bools)> {
         let mut rng = Pcg32::new(seed, 5);
         let tris: Vec<[Vec3; 3]> = accel
             .shapes()
@@ -268,8 +268,8 @@ mod tests {
             .collect();
         (0..count)
             .map(|k| {
-                let mut rays = Rays { o: V3::ZERO, d: V3::ZERO, t_max: F8::ZERO };
-                let mut m = M8::NONE;
+                let mut rays = Rays { o: V3::ZERO, d: V3::ZERO, t_max: Floats::ZERO };
+                let mut m = Bools::NONE;
                 for i in 0..LANES {
                     let o = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 14.0 - 2.0;
                     let t = &tris[(rng.next_u32() as usize) % tris.len()];
@@ -312,7 +312,7 @@ mod tests {
                     assert!(a.n_geo.lane(i) == b.n_geo.lane(i) || a.shape[i] != b.shape[i] || pa != pb, "{name}: same hit, other normal");
                     checked.0 += 1;
                 }
-                let shadow = Rays { t_max: F8::select(rays.t_max.is_finite(), rays.t_max, F8::splat(8.0)), ..rays };
+                let shadow = Rays { t_max: Floats::select(rays.t_max.is_finite(), rays.t_max, Floats::splat(8.0)), ..rays };
                 assert_eq!(occluded(&mesh, &shadow, m), rays::occluded(accel, &shadow, m), "{name}: blocked lanes differ");
                 checked.1 += m.count();
             }
