@@ -46,37 +46,33 @@ fn pick_lanes(v: V3, is0: Bools, is1: Bools) -> Floats {
 }
 
 impl Prepared {
-    /// The rays of `m` (`valid`: those of them that are valid rays, `Ray::is_valid`).
+    /// The rays of `m` (`valid`: those of them that are valid rays, `Ray::is_valid`), on
+    /// lanes: `PreparedRay::new`'s operations lane for lane (d + 0 turns −0 into +0;
+    /// kz = argmax |d|, the first of equal ones by its tests, kx = kz + 1, ky = kx + 1 mod 3).
     #[inline(always)]
     pub fn new(rays: &Rays, m: Bools) -> Prepared {
-        let mut k_is0 = [Bools::NONE; 3];
-        let mut k_is1 = [Bools::NONE; 3];
-        let mut neg = [Bools::NONE; 3];
-        let (mut shear, mut inv) = (V3::ZERO, V3::ZERO);
-        let mut valid = Bools::NONE;
-        let mut bits = m.bits();
-        while bits != 0 {
-            let i = bits.trailing_zeros() as usize;
-            bits &= bits - 1;
-            let ray = Ray { o: rays.o.lane(i), d: rays.d.lane(i), t_max: rays.t_max.0[i] };
-            if !ray.is_valid() {
-                continue;
-            }
-            let r = PreparedRay::new(&ray);
-            for a in 0..3 {
-                k_is0[a].set(i, r.k[a] == 0);
-                k_is1[a].set(i, r.k[a] == 1);
-                neg[a].set(i, r.neg[a]);
-            }
-            shear.set_lane(i, r.shear);
-            inv.set_lane(i, r.inv.into());
-            valid.set(i, true);
-        }
+        let (o, zero) = (rays.o, Floats::ZERO);
+        let d = V3 { x: rays.d.x + zero, y: rays.d.y + zero, z: rays.d.z + zero };
+        let inv = V3 { x: Floats::ONE / d.x, y: Floats::ONE / d.y, z: Floats::ONE / d.z };
+        let a = d.abs();
+        let z0 = a.x.gt(a.y) & a.x.gt(a.z);
+        let z1 = a.y.gt(a.z).and_not(z0);
+        let z2 = !(z0 | z1);
+        // (kx, ky, kz) = (1, 2, 0) where kz = 0, (2, 0, 1) where 1, (0, 1, 2) where 2
+        let (k_is0, k_is1) = ([z2, z1, z0], [z0, z2, z1]);
+        let dz = Floats::select(z0, d.x, Floats::select(z1, d.y, d.z));
+        let dx = Floats::select(z0, d.y, Floats::select(z1, d.z, d.x));
+        let dy = Floats::select(z0, d.z, Floats::select(z1, d.x, d.y));
+        let shear = V3 { x: -dx / dz, y: -dy / dz, z: Floats::ONE / dz };
+        let neg = [inv.x.lt(zero), inv.y.lt(zero), inv.z.lt(zero)];
+        let d0 = rays.d;
+        let finite = o.x.is_finite() & o.y.is_finite() & o.z.is_finite() & d0.x.is_finite() & d0.y.is_finite() & d0.z.is_finite();
+        let valid = m & finite & (d0.x.ne(zero) | d0.y.ne(zero) | d0.z.ne(zero)) & rays.t_max.gt(zero);
         // bvh8's Walk::new: the far planes' margin 1 + 2γ₄ covers the rounding of inv·scale
         let c = Floats::splat(1.0 + 2.0 * gamma(4));
         let inv_far = V3 { x: inv.x * c, y: inv.y * c, z: inv.z * c };
-        let o_k = std::array::from_fn(|a| pick_lanes(rays.o, k_is0[a], k_is1[a]));
-        Prepared { o: rays.o, o_k, shear, k_is0, k_is1, inv, inv_far, neg, valid }
+        let o_k = std::array::from_fn(|a| pick_lanes(o, k_is0[a], k_is1[a]));
+        Prepared { o, o_k, shear, k_is0, k_is1, inv, inv_far, neg, valid }
     }
 
     /// The lane's `PreparedRay` (for the one-triangle fallback).
@@ -196,4 +192,50 @@ pub(super) fn test(r: &Prepared, tri: &[Vec3; 3], t_max: Floats, m: Bools) -> La
     let delta_t = (max_e * max_zt * gamma(3) + delta_e * max_zt + delta_z * max_e) * 3.0 * inv_det.abs();
     let hit = (inside & in_range & finite & t.gt(delta_t)).and_not(redo);
     Lanes { hit, redo, t, b1: e1 * inv_det, b2: e2 * inv_det }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mc::rng::Pcg32;
+    use crate::render::lanes::simd::LANES;
+
+    /// `Prepared::new` on lanes is `PreparedRay::new` and `Ray::is_valid` lane for lane, bit
+    /// for bit: random directions, and ones with ±0, equal or infinite components, zero
+    /// and NaN directions, and t_max ≤ 0.
+    #[test]
+    fn render_lanes_prepared_rays_are_the_one_ray_preparation() {
+        let mut rng = Pcg32::new(3, 8);
+        let special = [0.0, -0.0, 1.0, -1.0, 0.5, -2.0, f32::INFINITY, f32::NAN];
+        let mut checked = 0;
+        for round in 0..3000 {
+            let mut rays = Rays { o: V3::ZERO, d: V3::ZERO, t_max: Floats::ZERO };
+            for i in 0..LANES {
+                let mut u = || if round % 3 == 0 { special[(rng.next_u32() % 8) as usize] } else { rng.next_f32() * 4.0 - 2.0 };
+                let d = Vec3::new(u(), u(), u());
+                let o = Vec3::new(rng.next_f32(), rng.next_f32(), if i == 3 && round % 5 == 0 { f32::NAN } else { 1.0 });
+                rays.o.set_lane(i, o);
+                rays.d.set_lane(i, d);
+                rays.t_max.0[i] = if i == 5 { 0.0 } else { 1.0 + rng.next_f32() };
+            }
+            let m = Bools::from_bits(rng.next_u32() | 1);
+            let p = Prepared::new(&rays, m);
+            for i in 0..LANES {
+                let ray = rays.lane(i);
+                assert_eq!(p.valid.at(i), m.at(i) && ray.is_valid(), "{ray:?}");
+                if !p.valid.at(i) {
+                    continue;
+                }
+                let r = PreparedRay::new(&ray);
+                for a in 0..3 {
+                    assert_eq!((p.k_is0[a].at(i), p.k_is1[a].at(i)), (r.k[a] == 0, r.k[a] == 1), "{ray:?}: axis {a}");
+                    assert_eq!(p.neg[a].at(i), r.neg[a], "{ray:?}");
+                }
+                assert_eq!(p.shear.lane(i).to_array().map(f32::to_bits), r.shear.to_array().map(f32::to_bits), "{ray:?}");
+                assert_eq!(p.inv.lane(i).to_array().map(f32::to_bits), r.inv.to_array().map(f32::to_bits), "{ray:?}");
+                checked += 1;
+            }
+        }
+        assert!(checked > 15_000, "{checked}");
+    }
 }
