@@ -83,7 +83,7 @@ pub struct RenderArgs {
     reconstruction: Option<Reconstruction>,
     /// Which kernel runs the camera samples: auto (default: lanes for the renders lanes
     /// runs where their lights are sampled on lanes or are point, spot or directional
-    /// lights, and half the view is diffuse or open sky, else scalar), lanes (eight paths per instruction, for the path integrator and for direct
+    /// lights, and half the view is diffuse or open sky, else scalar), lanes (sixteen paths per instruction, for the path integrator and for direct
     /// by mis with one emitter and one bsdf sample, as the path of max_depth 2; any
     /// sampler, sensor and scene: diffuse vertices run on the SIMD lanes, every other
     /// vertex the scalar code for its lane; refused for other integrators and strategies)

@@ -321,7 +321,7 @@ impl PyRender {
     fn method(&self) -> String {
         self.method.clone()
     }
-    /// The kernel that ran the camera samples: ``"lanes"`` (eight paths per instruction) or
+    /// The kernel that ran the camera samples: ``"lanes"`` (sixteen paths per instruction) or
     /// ``"scalar"`` (one path at a time); see ``render``'s ``kernel``.
     #[getter]
     fn kernel(&self) -> &'static str {
@@ -485,7 +485,7 @@ impl PyRender {
 ///     theirs). ``"sampled"``: filter importance sampling, every pixel a plain mean of its
 ///     own samples, independent of its neighbours.
 /// kernel : {"auto", "scalar", "lanes"}, default "auto"
-///     Which kernel runs the camera samples. ``"lanes"``: eight paths per instruction
+///     Which kernel runs the camera samples. ``"lanes"``: sixteen paths per instruction
 ///     (AVX2; portable SIMD elsewhere), for the ``path`` integrator and ``direct`` by
 ///     ``mis`` with one emitter and one bsdf sample (as the path of max_depth 2; any
 ///     sampler, adaptive or not, any sensor and scene: diffuse vertices on the SIMD lanes,

@@ -8,7 +8,7 @@
 
 //!
 //! Written once over the lane type (`mc::lane::Lane`): the scalar BSDFs take it on `f32`,
-//! the lane kernel on eight lanes, both branches of the concentric map computed and
+//! the lane kernel on its lanes, both branches of the concentric map computed and
 //! selected (the same operations on either, so the same directions).
 
 use glam::{Vec2, Vec3};
