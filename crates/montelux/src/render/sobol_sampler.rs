@@ -39,7 +39,9 @@
 //!
 //! Keys: one 64-bit hash per request (shuffle and x seeds), one more for y; each Owen hash
 //! takes a 32-bit seed (its multiplier from the seed, as Burley 2020). Cost per 2D request:
-//! two 64-bit hashes, three Owen hashes, three bit reversals, four table loads.
+//! two 64-bit hashes, three Owen hashes, three bit reversals, one superset transform.
+//! The request is a pure function of (key, index, request number): the lane kernel's
+//! sampler (render/lanes/sampler.rs) runs the same functions on sixteen lanes.
 
 use crate::mc::rng::{hash_words, mix64};
 use crate::mc::sobol_owen::owen_hash;
@@ -49,7 +51,9 @@ const GOLDEN: u64 = 0x9e37_79b9_7f4a_7c15;
 const KEY_Y: u64 = 0x1319_8a2e_0370_7344;
 
 /// Bit-reversed direction numbers of C₁ (Sobol's second dimension): v₀ = 1/2,
-/// v_{c+1} = v_c ⊕ v_c/2 as 32-bit fractions, reversed.
+/// v_{c+1} = v_c ⊕ v_c/2 as 32-bit fractions, reversed (the reference `c1_reversed` is
+/// checked against).
+#[cfg(test)]
 const fn c1_directions() -> [u32; 32] {
     let mut d = [0u32; 32];
     let mut v = 1u32 << 31;
@@ -62,43 +66,23 @@ const fn c1_directions() -> [u32; 32] {
     d
 }
 
-/// `C1_BYTES[j][b]`: ⊕ of the reversed directions of index bits 31 − (8j + c) over the set
-/// bits c of the byte b: indexed by the bytes of the *bit-reversed* index, which is what the
-/// shuffle produces, so that (C₁ i) reversed is four loads with no reversal of i.
-static C1_BYTES: [[u32; 256]; 4] = c1_byte_tables();
-
-const fn c1_byte_tables() -> [[u32; 256]; 4] {
-    let d = c1_directions();
-    let mut t = [[0u32; 256]; 4];
-    let mut j = 0;
-    while j < 4 {
-        let mut b = 0;
-        while b < 256 {
-            let mut x = 0u32;
-            let mut c = 0;
-            while c < 8 {
-                if (b >> c) & 1 == 1 {
-                    x ^= d[31 - (8 * j + c)];
-                }
-                c += 1;
-            }
-            t[j][b] = x;
-            b += 1;
-        }
-        j += 1;
-    }
-    t
-}
-
-/// (C₁ i), bit-reversed, from r = i bit-reversed.
+/// (C₁ i) bit-reversed, from i: digit r of C₁ i (bit r of the result) is the ⊕ of the
+/// index bits i_c over the c whose bits contain r's (Lucas: C(c, r) is odd iff r ⊆ c), a
+/// superset transform done one bit of r at a time: five shift-mask-xor steps, no tables,
+/// the same operations on one lane or sixteen.
 #[inline(always)]
-fn c1_of_reversed(g: u32) -> u32 {
-    C1_BYTES[0][(g & 0xff) as usize] ^ C1_BYTES[1][((g >> 8) & 0xff) as usize] ^ C1_BYTES[2][((g >> 16) & 0xff) as usize] ^ C1_BYTES[3][(g >> 24) as usize]
+pub(crate) fn c1_reversed(i: u32) -> u32 {
+    let mut x = i;
+    x ^= (x >> 1) & 0x5555_5555;
+    x ^= (x >> 2) & 0x3333_3333;
+    x ^= (x >> 4) & 0x0f0f_0f0f;
+    x ^= (x >> 8) & 0x00ff_00ff;
+    x ^ (x >> 16)
 }
 
 /// A scrambled 32-bit fraction to f32 in [0, 1) (its top 24 bits).
 #[inline(always)]
-fn to_unit(v: u32) -> f32 {
+pub(crate) fn to_unit(v: u32) -> f32 {
     (v >> 8) as f32 * (1.0 / (1u32 << 24) as f32)
 }
 
@@ -107,6 +91,30 @@ fn to_unit(v: u32) -> f32 {
 #[inline(always)]
 fn owen(x: u32, seed: u32) -> u32 {
     owen_hash(x, seed, (seed >> 16) | 1)
+}
+
+/// Request `request` of the sample (key, rev_index): its key bits h and its shuffled
+/// index N(t), where N(t) reversed is the Owen hash of t reversed (seed: the low half of h).
+#[inline(always)]
+fn request_index(key: u64, rev_index: u32, request: u32) -> (u64, u32) {
+    let h = mix64(key.wrapping_add((request as u64 + 1).wrapping_mul(GOLDEN)));
+    (h, owen(rev_index, h as u32).reverse_bits())
+}
+
+/// Request `request` as a 1D point: O_κx(C₀ i) as a 32-bit fraction (C₀ i reversed is i).
+#[inline(always)]
+pub(crate) fn request_1d(key: u64, rev_index: u32, request: u32) -> u32 {
+    let (h, i) = request_index(key, rev_index, request);
+    owen(i, (h >> 32) as u32).reverse_bits()
+}
+
+/// Request `request` as a 2D point: (O_κx(C₀ i), O_κy(C₁ i)) as 32-bit fractions.
+#[inline(always)]
+pub(crate) fn request_2d(key: u64, rev_index: u32, request: u32) -> [u32; 2] {
+    let (h, i) = request_index(key, rev_index, request);
+    let x = owen(i, (h >> 32) as u32).reverse_bits();
+    let y = owen(c1_reversed(i), mix64(h ^ KEY_Y) as u32).reverse_bits();
+    [x, y]
 }
 
 /// The numbers of one camera sample; see the module header.
@@ -134,13 +142,16 @@ impl SobolSampler {
         SobolSampler { key: hash_words(&[seed, TAG, pixel, s >> 32, stream]), rev_index: (s as u32).reverse_bits(), request: 0 }
     }
 
-    /// The next request's key bits h and its shuffled index i, bit-reversed: N(t)
-    /// reversed is the Owen hash of t reversed (seed: the low half of h).
+    /// (key, rev_index, request): where the sampler stands, for the lane kernel.
     #[inline(always)]
-    fn next_request(&mut self) -> (u64, u32) {
-        let h = mix64(self.key.wrapping_add((self.request as u64 + 1).wrapping_mul(GOLDEN)));
-        self.request = self.request.wrapping_add(1);
-        (h, owen(self.rev_index, h as u32))
+    pub(crate) fn parts(&self) -> (u64, u32, u32) {
+        (self.key, self.rev_index, self.request)
+    }
+
+    /// The sampler that `parts` gave.
+    #[inline(always)]
+    pub(crate) fn from_parts(key: u64, rev_index: u32, request: u32) -> SobolSampler {
+        SobolSampler { key, rev_index, request }
     }
 
     /// Uniform in [0, 1).
@@ -156,20 +167,18 @@ impl SobolSampler {
         [to_unit(x), to_unit(y)]
     }
 
-    /// O_κx(C₀ i) as a 32-bit fraction: C₀ i reversed is i itself.
     #[inline(always)]
     fn next_1d_bits(&mut self) -> u32 {
-        let (h, r) = self.next_request();
-        owen(r.reverse_bits(), (h >> 32) as u32).reverse_bits()
+        let x = request_1d(self.key, self.rev_index, self.request);
+        self.request = self.request.wrapping_add(1);
+        x
     }
 
-    /// (O_κx(C₀ i), O_κy(C₁ i)) as 32-bit fractions.
     #[inline(always)]
     fn next_2d_bits(&mut self) -> [u32; 2] {
-        let (h, r) = self.next_request();
-        let x = owen(r.reverse_bits(), (h >> 32) as u32).reverse_bits();
-        let y = owen(c1_of_reversed(r), mix64(h ^ KEY_Y) as u32).reverse_bits();
-        [x, y]
+        let xy = request_2d(self.key, self.rev_index, self.request);
+        self.request = self.request.wrapping_add(1);
+        xy
     }
 }
 

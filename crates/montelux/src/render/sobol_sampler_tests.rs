@@ -17,14 +17,16 @@ fn cell(u: f32, n: usize) -> usize {
 fn directions_match_the_joe_kuo_table() {
     let dirs = sobol_directions();
     assert_eq!(c1_directions(), dirs[1], "C1 is Sobol's second dimension");
-    for g in [0u32, 1, 2, 3, 0xff, 0x100, 0xdead_beef, u32::MAX] {
+    let mut rng = Pcg32::new(5, 9);
+    let fixed = [0u32, 1, 2, 3, 0xff, 0x100, 0xdead_beef, u32::MAX];
+    for g in fixed.into_iter().chain((0..10_000).map(|_| rng.next_u32())) {
         let mut v = 0u32;
         for c in 0..32 {
             if g >> c & 1 == 1 {
                 v ^= dirs[1][c];
             }
         }
-        assert_eq!(c1_of_reversed(g.reverse_bits()), v, "g = {g:#x}");
+        assert_eq!(c1_reversed(g), v, "g = {g:#x}");
     }
 }
 

@@ -2,8 +2,11 @@
 //! camera sample it runs (render/sampler.rs), requests of one or two dimensions in the
 //! scalar order, so lane and scalar kernels draw the same numbers for the same sample:
 //! * independent: LANES PCG32 streams side by side (rng.rs), a 2-d request two draws;
-//! * sobol: LANES Owen-scrambled Sobol samplers (render/sobol_sampler.rs), one a lane, a
-//!   2-d request one point of the (0, 2)-sequence, as the scalar sampler's.
+//! * sobol: LANES Owen-scrambled Sobol samplers (render/sobol_sampler.rs) side by side, a
+//!   2-d request one point of the (0, 2)-sequence: each lane's (key, index, request number)
+//!   in arrays, and every request the scalar sampler's own pure function of those, run
+//!   on all lanes at once (hashes, multiplies, shifts and bit reversals, no tables, so
+//!   it vectorises); the lanes outside the mask compute too, and keep their request number.
 //!
 //! A request is drawn by the lanes of a mask only, so each lane stays on its own sequence;
 //! `take` / `put` hand a lane's sampler to the scalar vertex and back.
@@ -11,7 +14,7 @@
 use super::rng::PcgLanes;
 use super::simd::{Bools, Floats, LANES};
 use crate::render::sampler::Sampler;
-use crate::render::sobol_sampler::SobolSampler;
+use crate::render::sobol_sampler::{request_1d, request_2d, to_unit, SobolSampler};
 
 pub trait LaneSampler: Sized {
     fn new() -> Self;
@@ -65,53 +68,102 @@ impl LaneSampler for PcgLanes {
     }
 }
 
-/// A Sobol sampler per lane.
+/// LANES Sobol samplers, structure of arrays (`SobolSampler::parts` of each lane).
 pub struct SobolLanes {
-    lanes: [SobolSampler; LANES],
+    key: [u64; LANES],
+    rev_index: [u32; LANES],
+    request: [u32; LANES],
+}
+
+impl SobolLanes {
+    /// The lanes of `m` go on to their next request (a mask lane is 0 or −1).
+    #[inline(always)]
+    fn advance(&mut self, m: Bools) {
+        for (r, b) in self.request.iter_mut().zip(m.0) {
+            *r = r.wrapping_sub(b as u32);
+        }
+    }
 }
 
 impl LaneSampler for SobolLanes {
     fn new() -> Self {
-        SobolLanes { lanes: std::array::from_fn(|_| SobolSampler::new(0, 0, 0)) }
+        SobolLanes { key: [0; LANES], rev_index: [0; LANES], request: [0; LANES] }
     }
     #[inline(always)]
     fn seed_lane(&mut self, lane: usize, seed: u64, pixel: u64, sample: u64, interleaved: bool) {
-        self.lanes[lane] = if interleaved { SobolSampler::new_interleaved(seed, pixel, sample) } else { SobolSampler::new(seed, pixel, sample) };
+        let s = if interleaved { SobolSampler::new_interleaved(seed, pixel, sample) } else { SobolSampler::new(seed, pixel, sample) };
+        (self.key[lane], self.rev_index[lane], self.request[lane]) = s.parts();
     }
     #[inline(always)]
     fn next_2d_lane(&mut self, lane: usize) -> [f32; 2] {
-        self.lanes[lane].next_2d()
+        let [x, y] = request_2d(self.key[lane], self.rev_index[lane], self.request[lane]);
+        self.request[lane] = self.request[lane].wrapping_add(1);
+        [to_unit(x), to_unit(y)]
     }
     #[inline(always)]
     fn next_1d(&mut self, m: Bools) -> Floats {
         let mut u = Floats::ZERO;
-        let mut bits = m.bits();
-        while bits != 0 {
-            let i = bits.trailing_zeros() as usize;
-            bits &= bits - 1;
-            u.0[i] = self.lanes[i].next_1d();
+        for l in 0..LANES {
+            u.0[l] = to_unit(request_1d(self.key[l], self.rev_index[l], self.request[l]));
         }
+        self.advance(m);
         u
     }
     #[inline(always)]
     fn next_2d(&mut self, m: Bools) -> (Floats, Floats) {
         let (mut x, mut y) = (Floats::ZERO, Floats::ZERO);
-        let mut bits = m.bits();
-        while bits != 0 {
-            let i = bits.trailing_zeros() as usize;
-            bits &= bits - 1;
-            [x.0[i], y.0[i]] = self.lanes[i].next_2d();
+        for l in 0..LANES {
+            let [a, b] = request_2d(self.key[l], self.rev_index[l], self.request[l]);
+            (x.0[l], y.0[l]) = (to_unit(a), to_unit(b));
         }
+        self.advance(m);
         (x, y)
     }
     #[inline(always)]
     fn take(&mut self, lane: usize) -> Sampler {
-        Sampler::sobol(self.lanes[lane].clone())
+        Sampler::sobol(SobolSampler::from_parts(self.key[lane], self.rev_index[lane], self.request[lane]))
     }
     #[inline(always)]
     fn put(&mut self, lane: usize, sampler: Sampler) {
         if let Some(s) = sampler.into_sobol() {
-            self.lanes[lane] = s;
+            (self.key[lane], self.rev_index[lane], self.request[lane]) = s.parts();
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every lane draws its own scalar sampler's numbers, request for request, under masks
+    /// that skip lanes, through a hand-over to the scalar vertex and back.
+    #[test]
+    fn render_lanes_sobol_lanes_draw_the_scalar_samplers_numbers() {
+        let mut lanes = SobolLanes::new();
+        let mut scalar: Vec<SobolSampler> = Vec::new();
+        for lane in 0..LANES {
+            let (seed, pixel, sample, interleaved) = (3 + lane as u64 % 2, 1000 * lane as u64 + 7, 13 * lane as u64 + ((lane as u64 % 2) << 33), lane % 3 == 0);
+            lanes.seed_lane(lane, seed, pixel, sample, interleaved);
+            scalar.push(if interleaved { SobolSampler::new_interleaved(seed, pixel, sample) } else { SobolSampler::new(seed, pixel, sample) });
+        }
+        for round in 0..300 {
+            let m = if round % 4 == 0 { Bools::ALL } else { Bools(std::array::from_fn(|i| -(((round + i) % 3 != 0) as i32))) };
+            if round % 2 == 0 {
+                let (x, y) = lanes.next_2d(m);
+                for (lane, s) in scalar.iter_mut().enumerate().filter(|(l, _)| m.at(*l)) {
+                    assert_eq!([x.0[lane], y.0[lane]], s.next_2d(), "round {round} lane {lane}");
+                }
+            } else {
+                let u = lanes.next_1d(m);
+                for (lane, s) in scalar.iter_mut().enumerate().filter(|(l, _)| m.at(*l)) {
+                    assert_eq!(u.0[lane], s.next_1d(), "round {round} lane {lane}");
+                }
+            }
+        }
+        assert_eq!(lanes.next_2d_lane(5), scalar[5].next_2d());
+        let mut handed = lanes.take(3);
+        assert_eq!(handed.next_1d(), scalar[3].next_1d());
+        lanes.put(3, handed);
+        assert_eq!(lanes.next_2d(Bools::ALL).0 .0[3], scalar[3].next_2d()[0]);
     }
 }
