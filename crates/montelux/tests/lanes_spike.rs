@@ -126,19 +126,61 @@ fn render_lanes_kernel_agrees_with_the_scalar_kernel() {
     assert!(fraction >= 0.99, "same seed: only {fraction} of pixels agree to 1e-4");
 }
 
+/// `direct` by every strategy and sample count runs under `Kernel::Lanes`: its camera
+/// rays and their hits on lanes, each lane's shading by the scalar estimator on the lane's
+/// own numbers (lanes/scene.rs `DirectShading`), so with the same seed both kernels give
+/// the same image to rounding, on the Cornell box and on the mixed scene (a point light,
+/// an environment, glass, textures, instances), some with the emitters hidden; and not by chance:
+/// another seed moves most pixels. An integrator outside the class is refused, naming it.
 #[test]
-fn render_lanes_kernel_refuses_scenes_outside_its_class() {
-    let (world, _) = cornell();
-    for strategy in ["light", "bsdf", "hemisphere-uniform", "hemisphere-cosine"] {
-        let mut options = RenderOptions::new(Method::direct(Strategy::parse(strategy).unwrap()), 1);
-        options.kernel = Kernel::Lanes;
-        let err = render(&world, &options, &mut |_| true).expect_err("direct by one technique is outside the class");
-        assert!(err.to_string().contains("lane kernel") && err.to_string().contains(strategy), "{err}");
+fn render_lanes_kernel_runs_direct_by_every_strategy() {
+    let (cornell, _) = cornell();
+    let mixed = mixed_scene("sphere", true, MORE_LIGHTS, false, true);
+    let film = |world: &World, method: &Method, kernel: Kernel, seed: u64, sampler: montelux::render::SamplerType| {
+        let mut options = RenderOptions::new(method.clone(), 8);
+        (options.seed, options.kernel, options.sampler) = (seed, kernel, sampler);
+        let out = render(world, &options, &mut |_| true).expect("render");
+        assert_eq!(out.kernel, kernel);
+        pixels(&out.film, 1.0)
+    };
+    let direct = |strategy: &str, heuristic, ne, nb, hide_emitters| Method::Direct {
+        strategy: Strategy::parse(strategy).unwrap(),
+        heuristic,
+        emitter_samples: ne,
+        bsdf_samples: nb,
+        hide_emitters,
+    };
+    let cases = [
+        ("light", Heuristic::Power, 1, 1, false),
+        ("light", Heuristic::Power, 3, 1, true),
+        ("bsdf", Heuristic::Power, 1, 2, false),
+        ("hemisphere-uniform", Heuristic::Power, 1, 1, false),
+        ("hemisphere-cosine", Heuristic::Power, 1, 1, true),
+        ("mis", Heuristic::Balance, 1, 1, false),
+        ("mis", Heuristic::Power, 2, 3, false),
+        ("mis", Heuristic::Power, 0, 2, false),
+        ("mis", Heuristic::Power, 2, 0, true),
+    ];
+    for (i, (strategy, heuristic, ne, nb, hide)) in cases.into_iter().enumerate() {
+        let method = direct(strategy, heuristic, ne, nb, hide);
+        let sampler = if i % 2 == 0 { montelux::render::SamplerType::Independent } else { montelux::render::SamplerType::Sobol };
+        for (name, world) in [("cornell", &cornell), ("mixed", &mixed)] {
+            let what = format!("{name}, direct {strategy} {heuristic:?} {ne}+{nb}, hide {hide}, {sampler:?}");
+            let a = film(world, &method, Kernel::Scalar, 5, sampler);
+            let b = film(world, &method, Kernel::Lanes, 5, sampler);
+            assert!(a.iter().any(|p| p.0[3] > 0.0), "{what}: black");
+            let close = a.iter().zip(&b).filter(|(p, q)| (0..4).all(|k| (p.0[k] - q.0[k]).abs() <= 1e-4 * (1.0 + p.0[k].abs()))).count();
+            println!("{what}: {close} of {} pixels agree to 1e-4", a.len());
+            assert!(close as f64 >= 0.99 * a.len() as f64, "{what}: {close} of {} pixels agree", a.len());
+            let c = film(world, &method, Kernel::Lanes, 6, sampler);
+            let moved = a.iter().zip(&c).filter(|(p, q)| (p.0[3] - q.0[3]).abs() > 1e-4 * (1.0 + p.0[3].abs())).count();
+            assert!(moved as f64 > 0.3 * a.len() as f64, "{what}: seed 6 moved only {moved} of {} pixels", a.len());
+        }
     }
-    let two = Method::Direct { strategy: Strategy::Mis, heuristic: Heuristic::Power, emitter_samples: 2, bsdf_samples: 1, hide_emitters: false };
-    let mut options = RenderOptions::new(two, 1);
+    let mut options = RenderOptions::new(Method::Depth, 1);
     options.kernel = Kernel::Lanes;
-    assert!(render(&world, &options, &mut |_| true).is_err(), "two light samples per vertex are outside the class");
+    let err = render(&cornell, &options, &mut |_| true).expect_err("depth is outside the class").to_string();
+    assert!(err.contains("lane kernel") && err.contains("depth"), "{err}");
 }
 
 /// The Sobol sampler on lanes: each lane draws its sample's Sobol numbers (one 2-d request
@@ -224,12 +266,10 @@ fn render_auto_kernel_takes_lanes_where_the_render_is_in_their_class() {
     assert_eq!(run(&plain, RenderRequest { method: direct(), ..default() }), Ok(Kernel::Lanes));
     assert_eq!(run(&plain, RenderRequest { sampler: Some(SamplerType::Sobol), ..default() }), Ok(Kernel::Lanes));
     assert_eq!(run(&plain, RenderRequest { spp: None, target_error: Some(0.2), max_spp: Some(8), adaptive: true, ..default() }), Ok(Kernel::Lanes));
-    let outside: [(&World, RenderRequest, &str); 1] = [(&plain, RenderRequest { method: light_only(), ..default() }, "direct (light)")];
-    for (world, request, what) in outside {
-        assert_eq!(run(world, RenderRequest { kernel: None, ..request.clone() }), Ok(Kernel::Scalar), "{what}");
-        let err = run(world, RenderRequest { kernel: Some(Kernel::Lanes), ..request }).expect_err(what).to_string();
-        assert!(err.contains("lane kernel") && err.to_lowercase().contains(what), "{what}: {err}");
-    }
+    // direct by a single technique runs on lanes when asked for (its shading lane by lane
+    // by the scalar estimator), and auto leaves it to the scalar kernel
+    assert_eq!(run(&plain, RenderRequest { method: light_only(), ..default() }), Ok(Kernel::Scalar));
+    assert_eq!(run(&plain, RenderRequest { method: light_only(), ..lanes() }), Ok(Kernel::Lanes));
     // the same image to rounding from either kernel, by default
     let a = render(&plain, &lanes().resolve(&plain).unwrap(), &mut |_| true).unwrap().film.mean_rgb();
     let b = render(&plain, &RenderRequest { kernel: Some(Kernel::Scalar), ..default() }.resolve(&plain).unwrap(), &mut |_| true).unwrap().film.mean_rgb();

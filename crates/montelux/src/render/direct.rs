@@ -59,11 +59,29 @@ pub fn radiance(
 ) -> Vec3 {
     // hidden emitters are passed, not black (Mitsuba's skip_area_emitters)
     let (found, _) = if hide_emitters { world.intersect_past_emitters(ray) } else { (world.intersect(ray), *ray) };
+    seen(world, found.as_ref(), ray.d, sampler, strategy, heuristic, emitter_samples, bsdf_samples, hide_emitters)
+}
+
+/// Radiance along a camera ray in direction `d` whose query found `found` (past the
+/// emitters where they are hidden), by direct illumination: `radiance` after its ray query,
+/// which the lane kernel makes for a packet (render/lanes/path.rs `direct_vertices`).
+#[allow(clippy::too_many_arguments)]
+pub fn seen(
+    world: &World,
+    found: Option<&Interaction>,
+    d: Vec3,
+    sampler: &mut Sampler,
+    strategy: Strategy,
+    heuristic: Heuristic,
+    emitter_samples: u32,
+    bsdf_samples: u32,
+    hide_emitters: bool,
+) -> Vec3 {
     let Some(it) = found else {
-        return if hide_emitters { Vec3::ZERO } else { world.environment_radiance(ray.d) };
+        return if hide_emitters { Vec3::ZERO } else { world.environment_radiance(d) };
     };
-    let emitted = if hide_emitters { Vec3::ZERO } else { world.emitted(&it) };
-    emitted + reflected(world, &ShadingPoint::of(world, &it), sampler, strategy, heuristic, emitter_samples, bsdf_samples)
+    let emitted = if hide_emitters { Vec3::ZERO } else { world.emitted(it) };
+    emitted + reflected(world, &ShadingPoint::of(world, it), sampler, strategy, heuristic, emitter_samples, bsdf_samples)
 }
 
 /// One light sample from the shading point: (f·cos·Le/p, p_light (incl. pmf), p_bsdf, delta).

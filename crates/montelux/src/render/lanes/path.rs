@@ -39,7 +39,7 @@ use glam::Vec3;
 use super::film::{finish_pilot, finish_sample};
 use super::rays::{closest_hits, closest_hits_general, occluded, Found, Rays};
 use super::sampler::LaneSampler;
-use super::scene::{LaneScene, RayQueries};
+use super::scene::{DirectShading, LaneScene, RayQueries};
 use super::simd::{Bools, Floats, Ints, LANES, V3};
 use super::surface::Hits;
 use super::traverse;
@@ -48,6 +48,7 @@ use crate::geometry::accel::SoleMesh;
 use crate::geometry::hit::SHADOW_EPSILON;
 use crate::render::camera::pinhole_ray;
 use crate::render::companion::Companion;
+use crate::render::direct::seen;
 use crate::render::film::Tile;
 use crate::render::light::Emission;
 use crate::render::path::PathState;
@@ -293,6 +294,12 @@ impl<S: LaneSampler> Paths<S> {
             }
         }
 
+        if let Some(direct) = &scene.direct {
+            self.direct_vertices(run, live, &found, direct);
+            self.live = Bools::NONE;
+            return live;
+        }
+
         // the lanes whose surface has no lane form (and misses) take the scalar vertex
         let mut at = Bools::NONE;
         let mut bits = hits.hit.bits();
@@ -498,6 +505,25 @@ impl<S: LaneSampler> Paths<S> {
         self.throughput = V3::select(roulette & go, self.throughput.scale(Floats::ONE / q), self.throughput);
         self.live = go | go_scalar;
         live.and_not(self.live)
+    }
+
+    /// `direct` by `direct`'s strategy at the camera rays' hits (`found`) of the lanes of
+    /// `m`: the scalar estimator (render/direct.rs `seen`) on each lane's own numbers.
+    #[inline(always)]
+    fn direct_vertices(&mut self, run: &TileRun, m: Bools, found: &Found, direct: &DirectShading) {
+        let world = run.world;
+        let mut bits = m.bits();
+        while bits != 0 {
+            let i = bits.trailing_zeros() as usize;
+            bits &= bits - 1;
+            let d = self.ray.d.lane(i);
+            let it = found.hit(&world.accel, i).map(|h| world.interaction(h, d));
+            let mut sampler = self.rng.take(i);
+            let hide = run.scene.params.hide_emitters;
+            let l = seen(world, it.as_ref(), d, &mut sampler, direct.strategy, direct.heuristic, direct.emitter_samples, direct.bsdf_samples, hide);
+            self.rng.put(i, sampler);
+            self.radiance.set_lane(i, l);
+        }
     }
 
     /// The scalar kernel's vertex (render/path.rs `PathState::vertex`) for each lane of

@@ -1,8 +1,10 @@
 //! What the lane kernel reads of the world, in flat tables it can gather from lane by lane,
 //! and the check that a render is in its class (anything else is refused with an error
 //! naming what is outside it, never rendered differently; `Kernel::Auto` then runs the
-//! scalar kernel): the `path` integrator and `direct` by mis with one sample of each kind
-//! (`direct_as_path`), by the independent or Sobol sampler, adaptive or not, with any sensor (a thin lens or a surface meter draws its ray from the lane's
+//! scalar kernel): the `path` integrator, `direct` by mis with one sample of each kind
+//! (`direct_as_path`) on the path's lane form, and `direct` by every other strategy and
+//! sample count with its camera rays on lanes and its shading lane by lane
+//! (`DirectShading`), by the independent or Sobol sampler, adaptive or not, with any sensor (a thin lens or a surface meter draws its ray from the lane's
 //! numbers), shapes, materials and lights.
 //!
 //! Which vertices the lane form shades (`vector_shape`): a hit on a shape whose materials
@@ -29,6 +31,7 @@ use super::super::light::Emitter;
 use super::super::method::Method;
 use super::super::path::PathParams;
 use super::super::sampler::SamplerType;
+use super::super::strategy::{Heuristic, Strategy};
 use super::super::world::World;
 use crate::geometry::triangle::{is_degenerate, triangle_normal};
 use crate::geometry::Shape;
@@ -92,6 +95,8 @@ pub struct LaneScene {
     /// The path estimator's depths (`direct` by mis, one sample of each kind: the path of
     /// max_depth 2 without roulette, `direct_as_path`).
     pub params: PathParams,
+    /// `direct` shaded lane by lane by the scalar estimator (`DirectShading`), else None.
+    pub direct: Option<DirectShading>,
     /// The world has an environment light.
     pub environment: bool,
     /// `lane_lights`.
@@ -122,8 +127,21 @@ pub enum RayQueries {
 
 fn outside(what: &str) -> RenderError {
     RenderError::InvalidArgument(format!(
-        "the lane kernel (kernel lanes) renders only the path integrator and direct by mis with one emitter and one bsdf sample (the power heuristic) so far; this render has {what}: use kernel auto or scalar"
+        "the lane kernel (kernel lanes) renders only the path and direct integrators so far; this render has {what}: use kernel auto or scalar"
     ))
+}
+
+/// `direct` by a strategy or sample counts that the path estimator does not equal (not
+/// `direct_as_path`): the camera rays and their closest hits run on lanes, and each lane's
+/// shading at its hit is the scalar `direct::seen` on that lane's own numbers (so the same
+/// image as the scalar kernel, to rounding; no faster than it, and `Kernel::Auto` leaves
+/// these renders to the scalar kernel).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct DirectShading {
+    pub strategy: Strategy,
+    pub heuristic: Heuristic,
+    pub emitter_samples: u32,
+    pub bsdf_samples: u32,
 }
 
 /// `direct` by `mis` with one light and one BSDF sample and the power heuristic (Mitsuba's
@@ -134,7 +152,6 @@ fn outside(what: &str) -> RenderError {
 /// at a material with no non-Dirac lobe, where `direct` draws a light sample that `path`
 /// skips (both add nothing there). Other strategies and sample counts: None.
 pub(crate) fn direct_as_path(method: &Method) -> Option<PathParams> {
-    use super::super::strategy::{Heuristic, Strategy};
     match *method {
         Method::Direct { strategy: Strategy::Mis, heuristic: Heuristic::Power, emitter_samples: 1, bsdf_samples: 1, hide_emitters } => {
             Some(PathParams { max_depth: 2, rr_depth: i32::MAX, hide_emitters })
@@ -181,9 +198,15 @@ impl LaneScene {
     /// The tables of `world` for a render by `method` with `sampler`, or the error naming
     /// what is outside the kernel's class.
     pub fn new(world: &World, method: &Method, sampler: SamplerType) -> Result<LaneScene, RenderError> {
-        let params = match *method {
-            Method::Path { max_depth, rr_depth, hide_emitters } => PathParams { max_depth, rr_depth, hide_emitters },
-            _ => direct_as_path(method).ok_or_else(|| outside(&format!("the integrator {}", method.name())))?,
+        let (params, direct) = match *method {
+            Method::Path { max_depth, rr_depth, hide_emitters } => (PathParams { max_depth, rr_depth, hide_emitters }, None),
+            Method::Direct { strategy, heuristic, emitter_samples, bsdf_samples, hide_emitters } => match direct_as_path(method) {
+                Some(params) => (params, None),
+                None => {
+                    (PathParams { max_depth: 2, rr_depth: i32::MAX, hide_emitters }, Some(DirectShading { strategy, heuristic, emitter_samples, bsdf_samples }))
+                }
+            },
+            _ => return Err(outside(&format!("the integrator {}", method.name()))),
         };
         let lane: Vec<Option<Option<Vec3>>> = world.materials.iter().map(lane_reflectance).collect();
         let reflectance = lane.iter().map(|m| m.flatten().unwrap_or(Vec3::ZERO)).collect();
@@ -200,7 +223,7 @@ impl LaneScene {
         let lights_on_lanes = world.environment.is_none() && world.lights.iter().zip(&lights).all(|(l, ll)| ll.is_some() || cheap(l));
         let light_pmf = (0..world.lights.len()).map(|i| world.light_pmf(i as u32)).collect();
         let triangles_only = world.geometry().iter().all(|s| matches!(s, Shape::Mesh(_))) && world.accel.instances().is_empty();
-        let packet = std::env::var("MONTELUX_LANES_RAYS").is_ok_and(|v| v == "packet") && pure && world.accel.sole_mesh().is_some();
+        let packet = std::env::var("MONTELUX_LANES_RAYS").is_ok_and(|v| v == "packet") && pure && direct.is_none() && world.accel.sole_mesh().is_some();
         let rays = match (packet, triangles_only) {
             (true, _) => RayQueries::Packet,
             (false, true) => RayQueries::Lane,
@@ -219,6 +242,7 @@ impl LaneScene {
             light_pmf,
             triangles,
             params,
+            direct,
             environment: world.environment.is_some(),
             lights_on_lanes,
             sampler,
