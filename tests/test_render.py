@@ -100,12 +100,16 @@ def test_kernel_choice(box, small):
     np.testing.assert_allclose(
         ml.render(box, spp=8, seed=3, integrator="direct", kernel="scalar").image, direct.image, rtol=1e-4, atol=1e-6
     )
-    # direct by another strategy: auto leaves it to the scalar kernel; lanes, asked for,
-    # traces its camera rays on lanes and shades lane by lane, the same image to rounding
-    assert ml.render(box, spp=2, strategy="light").kernel == "scalar"
-    light = ml.render(box, spp=4, seed=3, strategy="light", kernel="lanes")
-    assert light.kernel == "lanes"
-    np.testing.assert_allclose(ml.render(box, spp=4, seed=3, strategy="light", kernel="scalar").image, light.image, rtol=1e-4, atol=1e-6)
+    # direct by light samples only runs on lanes; by a direction strategy auto leaves it to
+    # the scalar kernel, and lanes, asked for, traces its camera rays on lanes and shades
+    # lane by lane: the same images to rounding
+    assert ml.render(box, spp=2, strategy="bsdf").kernel == "scalar"
+    for strategy in ["light", "bsdf"]:
+        lanes = ml.render(box, spp=4, seed=3, strategy=strategy, kernel="lanes")
+        assert lanes.kernel == "lanes"
+        scalar = ml.render(box, spp=4, seed=3, strategy=strategy, kernel="scalar")
+        np.testing.assert_allclose(scalar.image, lanes.image, rtol=1e-4, atol=1e-6)
+    assert ml.render(box, spp=2, strategy="light").kernel == "lanes"
     with pytest.raises(ValueError, match="lane kernel.*integrator volpath"):
         ml.render(box, spp=2, integrator="volpath", kernel="lanes")
     with pytest.raises(ValueError, match="`kernel` must be"):

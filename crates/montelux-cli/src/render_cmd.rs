@@ -86,8 +86,9 @@ pub struct RenderArgs {
     /// lights, and half the view is diffuse or open sky, else scalar), lanes (sixteen paths per instruction, for the path integrator and for direct
     /// by mis with one emitter and one bsdf sample, as the path of max_depth 2; any
     /// sampler, sensor and scene: diffuse vertices run on the SIMD lanes, every other
-    /// vertex the scalar code for its lane; direct by its other strategies with its
-    /// camera rays on lanes and its shading lane by lane; refused for other integrators)
+    /// vertex the scalar code for its lane; direct by light samples only on lanes too, by
+    /// its direction strategies with its camera rays on lanes and its shading lane by
+    /// lane; refused for other integrators)
     /// or scalar (one path at a time, every feature). Both give the same image
     /// to rounding.
     #[arg(long, value_name = "K", value_parser = parse_kernel)]

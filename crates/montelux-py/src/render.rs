@@ -489,9 +489,9 @@ impl PyRender {
 ///     (AVX-512 or AVX2, picked at run time; portable SIMD elsewhere), for the ``path`` integrator and ``direct`` by
 ///     ``mis`` with one emitter and one bsdf sample (as the path of max_depth 2; any
 ///     sampler, adaptive or not, any sensor and scene: diffuse vertices on the SIMD lanes,
-///     every other vertex by the scalar code for its lane), ``direct`` by its other
-///     strategies with its camera rays on lanes and its shading lane by lane, refused for
-///     other integrators; ``"scalar"``: one path at a time, every feature, the readable
+///     every other vertex by the scalar code for its lane), ``direct`` by light samples
+///     only on lanes too, by its direction strategies with its camera rays on lanes and
+///     its shading lane by lane, refused for other integrators; ``"scalar"``: one path at a time, every feature, the readable
 ///     reference. ``"auto"``: ``"lanes"`` for those renders where every light is sampled on lanes (constant area lights
 ///     on meshes) or is a point, spot or directional light, and half the view or more is
 ///     diffuse (or open sky without an environment), else ``"scalar"``. The two compute the same estimator from the same

@@ -266,10 +266,13 @@ fn render_auto_kernel_takes_lanes_where_the_render_is_in_their_class() {
     assert_eq!(run(&plain, RenderRequest { method: direct(), ..default() }), Ok(Kernel::Lanes));
     assert_eq!(run(&plain, RenderRequest { sampler: Some(SamplerType::Sobol), ..default() }), Ok(Kernel::Lanes));
     assert_eq!(run(&plain, RenderRequest { spp: None, target_error: Some(0.2), max_spp: Some(8), adaptive: true, ..default() }), Ok(Kernel::Lanes));
-    // direct by a single technique runs on lanes when asked for (its shading lane by lane
-    // by the scalar estimator), and auto leaves it to the scalar kernel
-    assert_eq!(run(&plain, RenderRequest { method: light_only(), ..default() }), Ok(Kernel::Scalar));
-    assert_eq!(run(&plain, RenderRequest { method: light_only(), ..lanes() }), Ok(Kernel::Lanes));
+    // direct by light samples only runs on the lane form; by a direction strategy its
+    // shading is the scalar estimator's, lane by lane: lanes runs it when asked for, auto
+    // leaves it to the scalar kernel
+    assert_eq!(run(&plain, RenderRequest { method: light_only(), ..default() }), Ok(Kernel::Lanes));
+    let bsdf_only = || montelux::render::MethodChoice { strategy: Some(Strategy::Bsdf), ..Default::default() };
+    assert_eq!(run(&plain, RenderRequest { method: bsdf_only(), ..default() }), Ok(Kernel::Scalar));
+    assert_eq!(run(&plain, RenderRequest { method: bsdf_only(), ..lanes() }), Ok(Kernel::Lanes));
     // the same image to rounding from either kernel, by default
     let a = render(&plain, &lanes().resolve(&plain).unwrap(), &mut |_| true).unwrap().film.mean_rgb();
     let b = render(&plain, &RenderRequest { kernel: Some(Kernel::Scalar), ..default() }.resolve(&plain).unwrap(), &mut |_| true).unwrap().film.mean_rgb();

@@ -52,8 +52,9 @@ pub enum Heuristic {
 }
 
 impl Heuristic {
-    #[inline]
-    pub fn weight(&self, a: f32, b: f32) -> f32 {
+    /// On any lane type (the scalar kernel's f32, the lane kernel's lanes).
+    #[inline(always)]
+    pub fn weight<L: Lane>(&self, a: L, b: L) -> L {
         match self {
             Heuristic::Power => power_heuristic(a, b),
             Heuristic::Balance => mis_ratio(a, b),

@@ -2,8 +2,8 @@
 //! through the same estimator as the scalar `path` kernel (path.rs here gives the
 //! formulas; it draws the scalar sampler's numbers, rng.rs), for the renders it covers so
 //! far (scene.rs: the `path` integrator, and `direct` by mis as the path of depth 2; any
-//! sampler and scene; `direct` by its other strategies with its camera rays on lanes and
-//! its shading lane by lane). Vertices on diffuse surfaces run on lanes; every other vertex
+//! sampler and scene; `direct` by light samples only on lanes too, by its direction
+//! strategies with its camera rays on lanes and its shading lane by lane). Vertices on diffuse surfaces run on lanes; every other vertex
 //! runs the scalar kernel's own vertex function for its lane. `Kernel::Auto`, the default, runs it where a render is in that
 //! class and the scalar kernel elsewhere; `Kernel::Lanes` asks for it and refuses a render
 //! outside the class with an error naming what is outside; `Kernel::Scalar` is the
@@ -118,10 +118,10 @@ pub(crate) fn scene_for(kernel: Kernel, world: &World, method: &Method, sampler:
         // where few vertices have the lane form, or their light samples are taken lane by
         // lane, most of the work is the scalar code's: the scalar kernel does it without
         // the lanes' bookkeeping
-        // (nor does `direct` shaded lane by lane: `DirectShading`)
-        Kernel::Auto => {
-            Ok(LaneScene::new(world, method, sampler).ok().filter(|s| s.direct.is_none() && s.lane_lights() && s.view_share(world) >= AUTO_VIEW_SHARE))
-        }
+        // (nor does `direct` shaded lane by lane: `DirectShading` but by light samples only)
+        Kernel::Auto => Ok(LaneScene::new(world, method, sampler)
+            .ok()
+            .filter(|s| s.direct.is_none_or(|d| d.light_only().is_some()) && s.lane_lights() && s.view_share(world) >= AUTO_VIEW_SHARE)),
     }
 }
 

@@ -8,6 +8,12 @@
 //! Russian roulette from rr_depth on with q = min(max(T)·η², 0.95) (η: the relative IORs
 //! crossed at the path's scalar vertices; 1 at diffuse ones).
 //!
+//! `direct` (scene.rs `DirectShading`): by mis with one sample of each kind it is this path
+//! of max_depth 2; by light samples only, the first vertex's n light samples, each
+//! weighted 1/n (w(n·p_light, 0)/n by mis), and the path ends; by the other strategies
+//! every lane is shaded by the scalar estimator (render/direct.rs `seen`), as are the
+//! light-only lanes without the lane form.
+//!
 //! Each lane draws the numbers of the scalar renderer's sample (sampler.rs: independent or
 //! Sobol) in the scalar order — film position (2); per vertex: light choice (1), point on the light (2),
 //! triangle choice (1), lobe (1), direction (2), then roulette (1) where depth ≥ rr_depth —
@@ -53,7 +59,7 @@ use crate::render::film::Tile;
 use crate::render::light::Emission;
 use crate::render::path::PathState;
 use crate::render::splat::Splat;
-use crate::render::strategy::power_heuristic;
+use crate::render::strategy::{power_heuristic, Strategy};
 use crate::render::tile_window::TileWindow;
 use crate::render::world::World;
 use crate::scene::bsdf::cosine::cosine_hemisphere_of;
@@ -294,7 +300,10 @@ impl<S: LaneSampler> Paths<S> {
             }
         }
 
-        if let Some(direct) = &scene.direct {
+        // direct: by light samples only, n of them at the lane form's vertices; else every
+        // lane by the scalar estimator
+        let light_only = scene.direct.and_then(|d| d.light_only());
+        if let (Some(direct), None) = (&scene.direct, light_only) {
             self.direct_vertices(run, live, &found, direct);
             self.live = Bools::NONE;
             return live;
@@ -315,7 +324,13 @@ impl<S: LaneSampler> Paths<S> {
         // a miss where no environment shines ends its path with nothing added: no scalar
         // vertex needed for it
         let scalar = if scene.environment { live.and_not(at) } else { (live & hits.hit).and_not(at) };
-        let go_scalar = self.scalar_vertices(run, scalar, &found);
+        let go_scalar = match &scene.direct {
+            Some(direct) => {
+                self.direct_vertices(run, scalar, &found, direct);
+                Bools::NONE
+            }
+            None => self.scalar_vertices(run, scalar, &found),
+        };
         if !at.any() {
             self.live = go_scalar;
             return live.and_not(go_scalar);
@@ -412,73 +427,92 @@ impl<S: LaneSampler> Paths<S> {
 
         // next-event estimation: a point on a light (an emitter triangle on lanes, any
         // other light by its own `sample`, lane by lane), a shadow ray
-        let u_light = self.rng.next_1d(alive);
-        let (ux, uy) = self.rng.next_2d(alive);
-        let u_choice = self.rng.next_1d(alive);
-        let (mut p0, mut e1, mut e2, mut n_l, mut le) = (V3::ZERO, V3::ZERO, V3::ZERO, V3::ZERO, V3::ZERO);
-        let (mut inv_area, mut pmf, mut light_flip, mut chosen) = (Floats::ZERO, Floats::ZERO, Bools::NONE, Bools::NONE);
-        let (mut sampled, mut infinite, mut delta) = (Bools::NONE, Bools::NONE, Bools::NONE);
-        let (mut s_wi, mut s_p, mut s_pdf) = (V3::ZERO, V3::ZERO, Floats::ZERO);
-        let mut bits = alive.bits();
-        while bits != 0 {
-            let i = bits.trailing_zeros() as usize;
-            bits &= bits - 1;
-            let Some((l, q)) = world.sample_light(u_light.0[i]) else { continue };
-            pmf.0[i] = q;
-            if let Some(k) = scene.triangle(l, u_choice.0[i]) {
-                let (t, ll) = (&scene.triangles[k], scene.lights[l].as_ref().expect("a lane light"));
-                p0.set_lane(i, t.p0);
-                e1.set_lane(i, t.e1);
-                e2.set_lane(i, t.e2);
-                n_l.set_lane(i, t.n);
-                le.set_lane(i, ll.radiance);
-                inv_area.0[i] = ll.inv_area;
-                light_flip.set(i, ll.flip);
-                chosen.set(i, true);
-            } else if let Some(ls) = world.lights[l].sample(&world.light_context(), p.lane(i), glam::Vec2::new(ux.0[i], uy.0[i]), u_choice.0[i]) {
-                s_wi.set_lane(i, ls.wi);
-                s_p.set_lane(i, ls.p);
-                s_pdf.0[i] = ls.pdf;
-                le.set_lane(i, ls.radiance);
-                infinite.set(i, ls.infinite);
-                delta.set(i, ls.delta);
-                sampled.set(i, true);
+        // (direct by light samples only: n of them, and the path ends)
+        for _ in 0..light_only.unwrap_or(1) {
+            let u_light = self.rng.next_1d(alive);
+            let (ux, uy) = self.rng.next_2d(alive);
+            let u_choice = self.rng.next_1d(alive);
+            let (mut p0, mut e1, mut e2, mut n_l, mut le) = (V3::ZERO, V3::ZERO, V3::ZERO, V3::ZERO, V3::ZERO);
+            let (mut inv_area, mut pmf, mut light_flip, mut chosen) = (Floats::ZERO, Floats::ZERO, Bools::NONE, Bools::NONE);
+            let (mut sampled, mut infinite, mut delta) = (Bools::NONE, Bools::NONE, Bools::NONE);
+            let (mut s_wi, mut s_p, mut s_pdf) = (V3::ZERO, V3::ZERO, Floats::ZERO);
+            let mut bits = alive.bits();
+            while bits != 0 {
+                let i = bits.trailing_zeros() as usize;
+                bits &= bits - 1;
+                let Some((l, q)) = world.sample_light(u_light.0[i]) else { continue };
+                pmf.0[i] = q;
+                if let Some(k) = scene.triangle(l, u_choice.0[i]) {
+                    let (t, ll) = (&scene.triangles[k], scene.lights[l].as_ref().expect("a lane light"));
+                    p0.set_lane(i, t.p0);
+                    e1.set_lane(i, t.e1);
+                    e2.set_lane(i, t.e2);
+                    n_l.set_lane(i, t.n);
+                    le.set_lane(i, ll.radiance);
+                    inv_area.0[i] = ll.inv_area;
+                    light_flip.set(i, ll.flip);
+                    chosen.set(i, true);
+                } else if let Some(ls) = world.lights[l].sample(&world.light_context(), p.lane(i), glam::Vec2::new(ux.0[i], uy.0[i]), u_choice.0[i]) {
+                    s_wi.set_lane(i, ls.wi);
+                    s_p.set_lane(i, ls.p);
+                    s_pdf.0[i] = ls.pdf;
+                    le.set_lane(i, ls.radiance);
+                    infinite.set(i, ls.infinite);
+                    delta.set(i, ls.delta);
+                    sampled.set(i, true);
+                }
             }
+            let below = ux.lt(uy);
+            let b0 = Floats::select(below, ux * 0.5, ux - uy * 0.5);
+            let b1 = Floats::select(below, uy - ux * 0.5, uy * 0.5);
+            let b2 = Floats::ONE - b0 - b1;
+            let y = p0 + e1.scale(b1) + e2.scale(b2);
+            let w = y - p;
+            let d2 = w.length_squared();
+            let dist = d2.sqrt();
+            let nw = n_l.dot(w);
+            let pdf = Floats::select(sampled, s_pdf, inv_area * d2 * dist / nw.abs());
+            let wi_light = V3::select(sampled, s_wi, w.scale(Floats::ONE / dist));
+            let cos_light = nw / dist;
+            // front side: the normal faces away from x (cos < 0), or towards it under flip
+            let front = sampled | ((cos_light.lt(Floats::ZERO) ^ light_flip) & chosen);
+            let wo = to_local(&frame, wi_light);
+            let p_bsdf = wo.z * FRAC_1_PI;
+            let f = reflectance.scale(p_bsdf);
+            let mut ok = alive & front & pdf.gt(Floats::ZERO) & pdf.is_finite() & le.any_nonzero();
+            ok = ok & wi.z.gt(Floats::ZERO) & wo.z.gt(Floats::ZERO) & f.any_nonzero();
+            // to the point on the light (t < 1 − ε), or along the direction to an infinite one
+            let target = V3::select(sampled, s_p, y);
+            let towards = V3::select(infinite, wi_light, target - p);
+            let origin = offset_origin(p, hits.p_error, n_geo, towards);
+            let shadow = Rays {
+                o: origin,
+                d: V3::select(infinite, wi_light, target - origin),
+                t_max: Floats::select(infinite, Floats::splat(f32::INFINITY), Floats::splat(1.0 - SHADOW_EPSILON)),
+            };
+            let blocked = blocked(run, &shadow, ok);
+            ok = ok.and_not(blocked);
+            let p_light = pdf * pmf;
+            let weight = match (scene.direct, light_only) {
+                (Some(d), Some(n)) => {
+                    // each weighted 1/n; by mis, w(n·p_light, 0)/n (no BSDF sample)
+                    let n = Floats::splat(n as f32);
+                    let w = if d.strategy == Strategy::Mis {
+                        Floats::select(delta, Floats::ONE, d.heuristic.weight(n * p_light, Floats::ZERO))
+                    } else {
+                        Floats::ONE
+                    };
+                    w / n
+                }
+                _ => Floats::select(delta, Floats::ONE, power_heuristic(p_light, p_bsdf)),
+            };
+            let contribution = self.throughput.mul_each(f.mul_each(le).scale(weight / p_light));
+            self.radiance = V3::select(ok, self.radiance + contribution, self.radiance);
         }
-        let below = ux.lt(uy);
-        let b0 = Floats::select(below, ux * 0.5, ux - uy * 0.5);
-        let b1 = Floats::select(below, uy - ux * 0.5, uy * 0.5);
-        let b2 = Floats::ONE - b0 - b1;
-        let y = p0 + e1.scale(b1) + e2.scale(b2);
-        let w = y - p;
-        let d2 = w.length_squared();
-        let dist = d2.sqrt();
-        let nw = n_l.dot(w);
-        let pdf = Floats::select(sampled, s_pdf, inv_area * d2 * dist / nw.abs());
-        let wi_light = V3::select(sampled, s_wi, w.scale(Floats::ONE / dist));
-        let cos_light = nw / dist;
-        // front side: the normal faces away from x (cos < 0), or towards it under flip
-        let front = sampled | ((cos_light.lt(Floats::ZERO) ^ light_flip) & chosen);
-        let wo = to_local(&frame, wi_light);
-        let p_bsdf = wo.z * FRAC_1_PI;
-        let f = reflectance.scale(p_bsdf);
-        let mut ok = alive & front & pdf.gt(Floats::ZERO) & pdf.is_finite() & le.any_nonzero();
-        ok = ok & wi.z.gt(Floats::ZERO) & wo.z.gt(Floats::ZERO) & f.any_nonzero();
-        // to the point on the light (t < 1 − ε), or along the direction to an infinite one
-        let target = V3::select(sampled, s_p, y);
-        let towards = V3::select(infinite, wi_light, target - p);
-        let origin = offset_origin(p, hits.p_error, n_geo, towards);
-        let shadow = Rays {
-            o: origin,
-            d: V3::select(infinite, wi_light, target - origin),
-            t_max: Floats::select(infinite, Floats::splat(f32::INFINITY), Floats::splat(1.0 - SHADOW_EPSILON)),
-        };
-        let blocked = blocked(run, &shadow, ok);
-        ok = ok.and_not(blocked);
-        let p_light = pdf * pmf;
-        let weight = Floats::select(delta, Floats::ONE, power_heuristic(p_light, p_bsdf));
-        let contribution = self.throughput.mul_each(f.mul_each(le).scale(weight / p_light));
-        self.radiance = V3::select(ok, self.radiance + contribution, self.radiance);
+        if light_only.is_some() {
+            self.live = go_scalar;
+            return live.and_not(go_scalar);
+        }
 
         // the BSDF sample extends the path
         let _lobe = self.rng.next_1d(alive);

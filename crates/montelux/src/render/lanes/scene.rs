@@ -3,8 +3,8 @@
 //! naming what is outside it, never rendered differently; `Kernel::Auto` then runs the
 //! scalar kernel): the `path` integrator, `direct` by mis with one sample of each kind
 //! (`direct_as_path`) on the path's lane form, and `direct` by every other strategy and
-//! sample count with its camera rays on lanes and its shading lane by lane
-//! (`DirectShading`), by the independent or Sobol sampler, adaptive or not, with any sensor (a thin lens or a surface meter draws its ray from the lane's
+//! sample count with its camera rays on lanes (by light samples only on the lane form,
+//! the other strategies' shading lane by lane: `DirectShading`), by the independent or Sobol sampler, adaptive or not, with any sensor (a thin lens or a surface meter draws its ray from the lane's
 //! numbers), shapes, materials and lights.
 //!
 //! Which vertices the lane form shades (`vector_shape`): a hit on a shape whose materials
@@ -132,16 +132,31 @@ fn outside(what: &str) -> RenderError {
 }
 
 /// `direct` by a strategy or sample counts that the path estimator does not equal (not
-/// `direct_as_path`): the camera rays and their closest hits run on lanes, and each lane's
-/// shading at its hit is the scalar `direct::seen` on that lane's own numbers (so the same
-/// image as the scalar kernel, to rounding; no faster than it, and `Kernel::Auto` leaves
-/// these renders to the scalar kernel).
+/// `direct_as_path`): the camera rays and their closest hits run on lanes; by light
+/// samples only (`light_only`) the lane form shades its vertices as the path's first
+/// vertex without the BSDF sample, n light samples each weighted 1/n (the MIS weight of
+/// no BSDF sample, w(n·p_light, 0), where the strategy is mis); every other lane, and every
+/// lane of the other strategies, is shaded by the scalar `direct::seen` on that lane's own
+/// numbers (so the same image as the scalar kernel, to rounding; no faster than it, and
+/// `Kernel::Auto` leaves those renders to the scalar kernel).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct DirectShading {
     pub strategy: Strategy,
     pub heuristic: Heuristic,
     pub emitter_samples: u32,
     pub bsdf_samples: u32,
+}
+
+impl DirectShading {
+    /// The light samples per vertex where the estimator takes light samples only (`light`,
+    /// or `mis` with no BSDF sample), else None.
+    pub fn light_only(&self) -> Option<u32> {
+        match self.strategy {
+            Strategy::Light => Some(self.emitter_samples.max(1)),
+            Strategy::Mis if self.bsdf_samples == 0 && self.emitter_samples > 0 => Some(self.emitter_samples),
+            _ => None,
+        }
+    }
 }
 
 /// `direct` by `mis` with one light and one BSDF sample and the power heuristic (Mitsuba's
