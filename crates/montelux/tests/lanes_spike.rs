@@ -128,7 +128,7 @@ fn render_lanes_kernel_agrees_with_the_scalar_kernel() {
 
 /// `direct` by every strategy and sample count runs under `Kernel::Lanes`: its camera
 /// rays and their hits on lanes, each lane's shading by the scalar estimator on the lane's
-/// own numbers (lanes/scene.rs `DirectShading`), so with the same seed both kernels give
+/// own numbers (lanes/scene.rs `LaneScene::direct`), so with the same seed both kernels give
 /// the same image to rounding, on the Cornell box and on the mixed scene (a point light,
 /// an environment, glass, textures, instances), some with the emitters hidden; and not by chance:
 /// another seed moves most pixels. An integrator outside the class is refused, naming it.

@@ -45,42 +45,45 @@ impl<'a> ShadingPoint<'a> {
     }
 }
 
+/// The techniques of a `direct` estimate: the strategy, the heuristic that weights `mis`,
+/// and the light and direction samples per camera sample (the single-technique strategies
+/// use the count of their own kind).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Techniques {
+    pub strategy: Strategy,
+    pub heuristic: Heuristic,
+    pub emitter_samples: u32,
+    pub bsdf_samples: u32,
+}
+
+impl Techniques {
+    /// The light samples per vertex where the estimate takes light samples only (`light`,
+    /// or `mis` with no BSDF sample), else None.
+    pub fn light_only(&self) -> Option<u32> {
+        match self.strategy {
+            Strategy::Light => Some(self.emitter_samples.max(1)),
+            Strategy::Mis if self.bsdf_samples == 0 && self.emitter_samples > 0 => Some(self.emitter_samples),
+            _ => None,
+        }
+    }
+}
+
 /// Radiance along a camera ray by direct illumination.
-#[allow(clippy::too_many_arguments)]
-pub fn radiance(
-    world: &World,
-    ray: &Ray,
-    sampler: &mut Sampler,
-    strategy: Strategy,
-    heuristic: Heuristic,
-    emitter_samples: u32,
-    bsdf_samples: u32,
-    hide_emitters: bool,
-) -> Vec3 {
+pub fn radiance(world: &World, ray: &Ray, sampler: &mut Sampler, techniques: &Techniques, hide_emitters: bool) -> Vec3 {
     // hidden emitters are passed, not black (Mitsuba's skip_area_emitters)
     let (found, _) = if hide_emitters { world.intersect_past_emitters(ray) } else { (world.intersect(ray), *ray) };
-    seen(world, found.as_ref(), ray.d, sampler, strategy, heuristic, emitter_samples, bsdf_samples, hide_emitters)
+    seen(world, found.as_ref(), ray.d, sampler, techniques, hide_emitters)
 }
 
 /// Radiance along a camera ray in direction `d` whose query found `found` (past the
 /// emitters where they are hidden), by direct illumination: `radiance` after its ray query,
 /// which the lane kernel makes for a packet (render/lanes/path.rs `direct_vertices`).
-#[allow(clippy::too_many_arguments)]
-pub fn seen(
-    world: &World,
-    found: Option<&Interaction>,
-    d: Vec3,
-    sampler: &mut Sampler,
-    strategy: Strategy,
-    heuristic: Heuristic,
-    emitter_samples: u32,
-    bsdf_samples: u32,
-    hide_emitters: bool,
-) -> Vec3 {
+pub fn seen(world: &World, found: Option<&Interaction>, d: Vec3, sampler: &mut Sampler, techniques: &Techniques, hide_emitters: bool) -> Vec3 {
     let Some(it) = found else {
         return if hide_emitters { Vec3::ZERO } else { world.environment_radiance(d) };
     };
     let emitted = if hide_emitters { Vec3::ZERO } else { world.emitted(it) };
+    let Techniques { strategy, heuristic, emitter_samples, bsdf_samples } = *techniques;
     emitted + reflected(world, &ShadingPoint::of(world, it), sampler, strategy, heuristic, emitter_samples, bsdf_samples)
 }
 

@@ -80,7 +80,8 @@ impl Method {
     fn estimate(&self, world: &World, ray: &Ray, sampler: &mut Sampler) -> glam::Vec3 {
         match self {
             &Method::Direct { strategy, heuristic, emitter_samples, bsdf_samples, hide_emitters } => {
-                super::direct::radiance(world, ray, sampler, strategy, heuristic, emitter_samples, bsdf_samples, hide_emitters)
+                let techniques = super::direct::Techniques { strategy, heuristic, emitter_samples, bsdf_samples };
+                super::direct::radiance(world, ray, sampler, &techniques, hide_emitters)
             }
             &Method::Path { max_depth, rr_depth, hide_emitters } => super::path::radiance(world, ray, sampler, max_depth, rr_depth, hide_emitters),
             Method::Depth => glam::Vec3::splat(super::aov::depth(world, ray)),

@@ -118,7 +118,7 @@ pub(crate) fn scene_for(kernel: Kernel, world: &World, method: &Method, sampler:
         // where few vertices have the lane form, or their light samples are taken lane by
         // lane, most of the work is the scalar code's: the scalar kernel does it without
         // the lanes' bookkeeping
-        // (nor does `direct` shaded lane by lane: `DirectShading` but by light samples only)
+        // (nor does `direct` shaded lane by lane: `LaneScene::direct` but by light samples only)
         Kernel::Auto => Ok(LaneScene::new(world, method, sampler)
             .ok()
             .filter(|s| s.direct.is_none_or(|d| d.light_only().is_some()) && s.lane_lights() && s.view_share(world) >= AUTO_VIEW_SHARE)),

@@ -8,7 +8,7 @@
 //! Russian roulette from rr_depth on with q = min(max(T)·η², 0.95) (η: the relative IORs
 //! crossed at the path's scalar vertices; 1 at diffuse ones).
 //!
-//! `direct` (scene.rs `DirectShading`): by mis with one sample of each kind it is this path
+//! `direct` (scene.rs `LaneScene::direct`): by mis with one sample of each kind it is this path
 //! of max_depth 2; by light samples only, the first vertex's n light samples, each
 //! weighted 1/n (w(n·p_light, 0)/n by mis), and the path ends; by the other strategies
 //! every lane is shaded by the scalar estimator (render/direct.rs `seen`), as are the
@@ -45,7 +45,7 @@ use glam::Vec3;
 use super::film::{finish_pilot, finish_sample};
 use super::rays::{closest_hits, closest_hits_general, occluded, Found, Rays};
 use super::sampler::LaneSampler;
-use super::scene::{DirectShading, LaneScene, RayQueries};
+use super::scene::{LaneScene, RayQueries};
 use super::simd::{Bools, Floats, Ints, LANES, V3};
 use super::surface::Hits;
 use super::traverse;
@@ -54,7 +54,7 @@ use crate::geometry::accel::SoleMesh;
 use crate::geometry::hit::SHADOW_EPSILON;
 use crate::render::camera::pinhole_ray;
 use crate::render::companion::Companion;
-use crate::render::direct::seen;
+use crate::render::direct::{seen, Techniques};
 use crate::render::film::Tile;
 use crate::render::light::Emission;
 use crate::render::path::PathState;
@@ -544,7 +544,7 @@ impl<S: LaneSampler> Paths<S> {
     /// `direct` by `direct`'s strategy at the camera rays' hits (`found`) of the lanes of
     /// `m`: the scalar estimator (render/direct.rs `seen`) on each lane's own numbers.
     #[inline(always)]
-    fn direct_vertices(&mut self, run: &TileRun, m: Bools, found: &Found, direct: &DirectShading) {
+    fn direct_vertices(&mut self, run: &TileRun, m: Bools, found: &Found, direct: &Techniques) {
         let world = run.world;
         let mut bits = m.bits();
         while bits != 0 {
@@ -554,7 +554,7 @@ impl<S: LaneSampler> Paths<S> {
             let it = found.hit(&world.accel, i).map(|h| world.interaction(h, d));
             let mut sampler = self.rng.take(i);
             let hide = run.scene.params.hide_emitters;
-            let l = seen(world, it.as_ref(), d, &mut sampler, direct.strategy, direct.heuristic, direct.emitter_samples, direct.bsdf_samples, hide);
+            let l = seen(world, it.as_ref(), d, &mut sampler, direct, hide);
             self.rng.put(i, sampler);
             self.radiance.set_lane(i, l);
         }

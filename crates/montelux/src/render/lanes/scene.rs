@@ -4,7 +4,7 @@
 //! scalar kernel): the `path` integrator, `direct` by mis with one sample of each kind
 //! (`direct_as_path`) on the path's lane form, and `direct` by every other strategy and
 //! sample count with its camera rays on lanes (by light samples only on the lane form,
-//! the other strategies' shading lane by lane: `DirectShading`), by the independent or Sobol sampler, adaptive or not, with any sensor (a thin lens or a surface meter draws its ray from the lane's
+//! the other strategies' shading lane by lane: `LaneScene::direct`), by the independent or Sobol sampler, adaptive or not, with any sensor (a thin lens or a surface meter draws its ray from the lane's
 //! numbers), shapes, materials and lights.
 //!
 //! Which vertices the lane form shades (`vector_shape`): a hit on a shape whose materials
@@ -26,6 +26,7 @@
 
 use glam::Vec3;
 
+use super::super::direct::Techniques;
 use super::super::error::RenderError;
 use super::super::light::Emitter;
 use super::super::method::Method;
@@ -95,8 +96,15 @@ pub struct LaneScene {
     /// The path estimator's depths (`direct` by mis, one sample of each kind: the path of
     /// max_depth 2 without roulette, `direct_as_path`).
     pub params: PathParams,
-    /// `direct` shaded lane by lane by the scalar estimator (`DirectShading`), else None.
-    pub direct: Option<DirectShading>,
+    /// `direct` by a strategy or sample counts that the path estimator does not equal (not
+    /// `direct_as_path`), else None: the camera rays and their closest hits run on lanes;
+    /// by light samples only (`Techniques::light_only`) the lane form shades its vertices as
+    /// the path's first vertex without the BSDF sample, n light samples each weighted 1/n
+    /// (by mis, the weight of no BSDF sample, w(n·p_light, 0)/n); every other lane, and
+    /// every lane of the direction strategies, is shaded by the scalar `direct::seen` on
+    /// that lane's own numbers (so the same image as the scalar kernel, to rounding; no
+    /// faster than it, and `Kernel::Auto` leaves those renders to the scalar kernel).
+    pub direct: Option<Techniques>,
     /// The world has an environment light.
     pub environment: bool,
     /// `lane_lights`.
@@ -129,34 +137,6 @@ fn outside(what: &str) -> RenderError {
     RenderError::InvalidArgument(format!(
         "the lane kernel (kernel lanes) renders only the path and direct integrators so far; this render has {what}: use kernel auto or scalar"
     ))
-}
-
-/// `direct` by a strategy or sample counts that the path estimator does not equal (not
-/// `direct_as_path`): the camera rays and their closest hits run on lanes; by light
-/// samples only (`light_only`) the lane form shades its vertices as the path's first
-/// vertex without the BSDF sample, n light samples each weighted 1/n (the MIS weight of
-/// no BSDF sample, w(n·p_light, 0), where the strategy is mis); every other lane, and every
-/// lane of the other strategies, is shaded by the scalar `direct::seen` on that lane's own
-/// numbers (so the same image as the scalar kernel, to rounding; no faster than it, and
-/// `Kernel::Auto` leaves those renders to the scalar kernel).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct DirectShading {
-    pub strategy: Strategy,
-    pub heuristic: Heuristic,
-    pub emitter_samples: u32,
-    pub bsdf_samples: u32,
-}
-
-impl DirectShading {
-    /// The light samples per vertex where the estimator takes light samples only (`light`,
-    /// or `mis` with no BSDF sample), else None.
-    pub fn light_only(&self) -> Option<u32> {
-        match self.strategy {
-            Strategy::Light => Some(self.emitter_samples.max(1)),
-            Strategy::Mis if self.bsdf_samples == 0 && self.emitter_samples > 0 => Some(self.emitter_samples),
-            _ => None,
-        }
-    }
 }
 
 /// `direct` by `mis` with one light and one BSDF sample and the power heuristic (Mitsuba's
@@ -218,7 +198,7 @@ impl LaneScene {
             Method::Direct { strategy, heuristic, emitter_samples, bsdf_samples, hide_emitters } => match direct_as_path(method) {
                 Some(params) => (params, None),
                 None => {
-                    (PathParams { max_depth: 2, rr_depth: i32::MAX, hide_emitters }, Some(DirectShading { strategy, heuristic, emitter_samples, bsdf_samples }))
+                    (PathParams { max_depth: 2, rr_depth: i32::MAX, hide_emitters }, Some(Techniques { strategy, heuristic, emitter_samples, bsdf_samples }))
                 }
             },
             _ => return Err(outside(&format!("the integrator {}", method.name()))),
